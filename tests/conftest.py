@@ -1,0 +1,33 @@
+"""Fixtures that read like the paper's setting."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from toolkit import Arc, Kostic2009, Line, Path, ProfileLimits
+
+
+@pytest.fixture
+def paper_controller() -> Kostic2009:
+    """Controller (32): v_max 0.1 m/s, omega_max 2 rad/s, c_x = k_xy = 20, k_y = 11, c_theta = 0.5."""
+    return Kostic2009.paper_experiment()
+
+
+@pytest.fixture
+def line_arc_line_path() -> Path:
+    """0.5 m line, a 90 degree left arc of radius 0.2 m, 0.5 m line."""
+    return Path((0.0, 0.0, 0.0), [Line(0.5), Arc(0.2, math.pi / 2), Line(0.5)])
+
+
+@pytest.fixture
+def paper_limits() -> ProfileLimits:
+    """The paper's limits with the headroom of (18c) for k_y = 11 and a_max 0.5 m/s^2."""
+    return ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5)
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    return np.random.default_rng(20091215)

@@ -1,0 +1,93 @@
+"""Path geometry: closed-form end poses, curvature jumps at the knots, YAML errors."""
+
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from toolkit import Arc, Line, Path, PathError, load_path
+from toolkit.errors import FileFormatError
+
+
+def test_line_arc_line_end_pose_closed_form(line_arc_line_path):
+    x, y, th = line_arc_line_path.end_pose
+    # 0.5 along x, a quarter circle of radius 0.2 to (0.7, 0.2) heading +y, then 0.5 up.
+    assert abs(x - 0.7) < 1e-15 and abs(y - 0.7) < 1e-15 and abs(th - math.pi / 2) < 1e-15
+    assert line_arc_line_path.length == pytest.approx(1.0 + 0.1 * math.pi, abs=1e-15)
+
+
+def test_full_circle_returns_to_start():
+    p = Path((1.0, -2.0, 0.3), [Arc(0.5, 2 * math.pi)])
+    x, y, th = p.end_pose
+    assert abs(x - 1.0) < 1e-14 and abs(y + 2.0) < 1e-14 and abs(th - 0.3 - 2 * math.pi) < 1e-14
+
+
+def test_pose_on_arc_is_on_the_circle(line_arc_line_path):
+    s = np.linspace(0.5, 0.5 + 0.1 * math.pi, 101)
+    x, y, th = line_arc_line_path.pose(s)
+    assert np.max(np.abs(np.hypot(x - 0.5, y - 0.2) - 0.2)) < 1e-15
+    assert np.max(np.abs(th - (s - 0.5) / 0.2)) < 1e-14
+
+
+def test_pose_derivative_is_the_heading(line_arc_line_path):
+    s = np.linspace(0.01, line_arc_line_path.length - 0.01, 333)
+    h = 1e-6
+    xp, yp, _ = line_arc_line_path.pose(s + h)
+    xm, ym, _ = line_arc_line_path.pose(s - h)
+    _, _, th = line_arc_line_path.pose(s)
+    near_knot = np.min(np.abs(s[:, None] - line_arc_line_path.knots[None, :]), axis=1) < 2 * h
+    err = np.hypot((xp - xm) / (2 * h) - np.cos(th), (yp - ym) / (2 * h) - np.sin(th))
+    assert np.max(err[~near_knot]) < 1e-8
+
+
+def test_curvature_jumps_exactly_at_the_knots(line_arc_line_path):
+    k1, k2 = line_arc_line_path.knots[1], line_arc_line_path.knots[2]
+    c = line_arc_line_path.curvature
+    assert c(np.nextafter(k1, 0)) == 0.0 and c(k1) == 5.0
+    assert c(np.nextafter(k2, 0)) == 5.0 and c(k2) == 0.0
+    assert c(k1, side="left") == 0.0 and c(k2, side="left") == 5.0
+    assert c(k1, side="max") == 5.0 and c(k2, side="max") == 5.0
+
+
+def test_right_turn_has_negative_curvature():
+    p = Path((0, 0, 0), [Arc(1.0, -math.pi / 2)])
+    assert p.curvature(0.1) == -1.0
+    x, y, th = p.end_pose
+    assert abs(x - 1) < 1e-15 and abs(y + 1) < 1e-15 and abs(th + math.pi / 2) < 1e-15
+
+
+def test_yaml_round_trip(tmp_path, line_arc_line_path):
+    f = tmp_path / "p.yaml"
+    f.write_text(yaml.safe_dump(line_arc_line_path.to_dict()))
+    p = load_path(f)
+    assert np.allclose(p.knots, line_arc_line_path.knots, atol=1e-15)
+    assert np.allclose(p.end_pose, line_arc_line_path.end_pose, atol=1e-14)
+
+
+@pytest.mark.parametrize(
+    "data, message",
+    [
+        ({"start": [0, 0], "segments": [{"line": 1}]}, r"path.start: must be \[x, y, heading_deg\]"),
+        ({"start": [0, 0, 0], "segments": []}, "path.segments: must be a non-empty list"),
+        ({"start": [0, 0, 0], "segments": [{"line": -1}]}, r"path.segments\[0\].line: length must be > 0, got -1"),
+        ({"start": [0, 0, 0], "segments": [{"line": 1}, {"arc": {"radius": -0.2, "angle": 90}}]},
+         r"path.segments\[1\].arc.radius: must be > 0, got -0.2"),
+        ({"start": [0, 0, 0], "segments": [{"arc": {"radius": 0.2}}]}, r"path.segments\[0\].arc.angle: missing"),
+        ({"start": [0, 0, 0], "segments": [{"spline": 1}]}, r"path.segments\[0\].spline: unknown segment kind"),
+        ({"start": [0, 0, 0], "segment": [{"line": 1}]}, "path.segment: unknown key"),
+        ({"start": [0, 0, "a"], "segments": [{"line": 1}]}, r"path.start\[2\]: must be a number, got 'a'"),
+    ],
+)
+def test_bad_path_data_names_the_field(data, message):
+    with pytest.raises(PathError, match=message):
+        Path.from_dict(data)
+
+
+def test_missing_and_broken_files(tmp_path):
+    with pytest.raises(FileFormatError, match="no such file"):
+        load_path(tmp_path / "nope.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("start: [0, 0\nsegments: ]")
+    with pytest.raises(FileFormatError, match="not valid YAML"):
+        load_path(bad)

@@ -1,0 +1,189 @@
+"""Velocity profiles: closed forms, convergence, dense limits, NLP and toppra agreement, infeasibility."""
+
+import math
+
+import numpy as np
+import pytest
+
+from toolkit import Arc, InfeasibleError, Line, ParameterError, Path, ProfileLimits, knot_grid, plan_profile
+from toolkit.profiles import solve_nlp, sweep
+from toolkit.profiles.limits import CAP_NAMES
+
+
+def assert_within_limits(path, prof, limits, rtol=1e-9):
+    """Every output sample and a dense resampling obey every speed cap and |a| <= a_max."""
+    s, v, a = prof.dense(16)
+    for side in ("left", "right"):
+        caps = limits.speed_caps(path.curvature(s, side=side)).min(axis=0)
+        on_knot = np.isin(s, path.knots) if side == "left" else np.zeros_like(s, bool)
+        ok = (v <= caps * (1 + rtol)) | (on_knot & (side == "left") & False)
+        assert ok.all(), f"cap exceeded at s = {s[~ok][0]}"
+    if limits.a_max is not None:
+        assert np.max(np.abs(prof.a)) <= limits.a_max * (1 + rtol)
+    assert prof.v[0] == pytest.approx(limits.v_start) and prof.v[-1] == pytest.approx(limits.v_end)
+
+
+def test_trapezoid_on_a_line_is_exact_on_an_aligned_grid():
+    path = Path((0, 0, 0), [Line(1.0)])
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, a_max=0.5)
+    prof = plan_profile(path, lim, grid=101)  # ds = 0.01 m = the ramp length v^2 / (2 a)
+    assert abs(prof.traversal_time - (1.0 / 0.1 + 0.1 / 0.5)) < 1e-12
+    assert prof.active[1:-1].count("v_max") == 99
+
+
+def test_triangle_on_a_short_line():
+    path = Path((0, 0, 0), [Line(0.004)])
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, a_max=0.5)
+    prof = plan_profile(path, lim, grid=3)  # peak at the midpoint: v = sqrt(a L) < v_max
+    assert abs(prof.traversal_time - 2 * math.sqrt(0.004 / 0.5)) < 1e-14
+
+
+def test_capped_speed_on_an_arc_is_the_18c_headroom():
+    path = Path((0, 0, 0), [Arc(0.1, math.pi / 2)])
+    lim0 = ProfileLimits(v_max=0.1, omega_max=2.0)
+    cap = 2.0 / (1 / 0.1 + 11.0)  # (|kappa| + k_y) v <= omega_max
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, v_start=cap, v_end=cap)
+    prof = plan_profile(path, lim, grid=50)
+    assert np.allclose(prof.v, cap, rtol=0, atol=1e-16)
+    assert abs(prof.traversal_time - path.length / cap) < 1e-13
+    assert set(prof.active) == {"headroom_18c"}
+    # Without the controller's gain k_y only omega_max itself caps: omega_max * R = 0.2 > v_max.
+    assert plan_profile(path, lim0).v.max() == pytest.approx(0.1)
+
+
+def line_arc_time(L1, R, L2, v_max, a, cap):
+    """Closed-form optimal time of line L1 - arc (cap) - line L2, rest to rest (assumes long lines)."""
+    t_acc, d_acc = v_max / a, v_max**2 / (2 * a)
+    t_dec, d_dec = (v_max - cap) / a, (v_max**2 - cap**2) / (2 * a)
+    t1 = t_acc + t_dec + (L1 - d_acc - d_dec) / v_max
+    t_arc = R * math.pi / 2 / cap
+    t2 = t_dec + t_acc + (L2 - d_acc - d_dec) / v_max
+    return t1 + t_arc + t2
+
+
+def test_line_arc_line_converges_to_the_closed_form_at_first_order():
+    R, a = 0.1, 0.5
+    path = Path((0, 0, 0), [Line(0.5), Arc(R, math.pi / 2), Line(0.5)])
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=a)
+    exact = line_arc_time(0.5, R, 0.5, 0.1, a, 2.0 / (1 / R + 11.0))
+    ns = np.array([100, 200, 400, 800, 1600, 3200])
+    err = np.array([plan_profile(path, lim, grid=int(n)).traversal_time - exact for n in ns])
+    assert np.all(err >= -1e-12), "a grid optimum can only be slower than the continuous one"
+    slope = np.polyfit(np.log(ns), np.log(err), 1)[0]
+    assert slope < -0.9, f"convergence order {-slope:.2f} < 1"
+    assert err[-1] / exact < 1e-4
+
+
+def test_dense_resampling_obeys_all_limits(line_arc_line_path):
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.2, a_lat=0.04, axle=0.052, v_wheel=0.11,
+                        m_x=0.005, m_theta=0.1)
+    prof = plan_profile(line_arc_line_path, lim, grid=300)
+    assert_within_limits(line_arc_line_path, prof, lim)
+    assert {"wheel", "a_lat"} & set(prof.active) or "headroom_18c" in prof.active
+
+
+def test_alpha_max_limits_acceleration_inside_arcs():
+    path = Path((0, 0, 0), [Arc(0.5, math.pi)])
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, a_max=0.5, alpha_max=0.2)
+    prof = plan_profile(path, lim, grid=200)
+    kappa = 2.0
+    assert np.max(np.abs(kappa * prof.a)) <= 0.2 * (1 + 1e-12)
+    exact = path.length / 0.1 + 0.1 / 0.1  # ramps at a = alpha / kappa = 0.1 m/s^2
+    assert 0 <= prof.traversal_time - exact < 2e-3  # first order in ds (the ramp ends between points)
+
+
+def test_at_time_inverts_the_timing(line_arc_line_path, paper_limits):
+    prof = plan_profile(line_arc_line_path, paper_limits, grid=200)
+    s, v, a = prof.at_time(prof.t)
+    assert np.max(np.abs(s - prof.s)) < 1e-12
+    assert np.max(np.abs(v - prof.v)) < 1e-12
+    tau = np.linspace(1e-3, prof.traversal_time - 1e-3, 5001)
+    s, v, a = prof.at_time(tau)
+    h = 1e-7
+    ds_dt = (prof.at_time(tau + h)[0] - prof.at_time(tau - h)[0]) / (2 * h)
+    assert np.max(np.abs(ds_dt - v)) < 1e-7
+    assert np.max(np.abs(prof(s) - v)) < 1e-9
+
+
+@pytest.mark.parametrize("n", [60, 301])
+def test_nlp_agrees_with_the_sweep(line_arc_line_path, paper_limits, n):
+    g = knot_grid(line_arc_line_path, n)
+    a, b = sweep(g, paper_limits), solve_nlp(g, paper_limits)
+    assert abs(a.traversal_time - b.traversal_time) / a.traversal_time < 1e-5
+    assert_within_limits(line_arc_line_path, b, paper_limits, rtol=1e-7)
+
+
+def test_toppra_agrees_with_the_sweep(line_arc_line_path):
+    pytest.importorskip("toppra")
+    from toolkit.profiles.toppra_ref import toppra_profile
+
+    for lim in (ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5),
+                ProfileLimits(v_max=0.3, omega_max=1.0, k_y=2.0, a_max=0.05),
+                ProfileLimits(v_max=0.2, omega_max=2.0, k_y=11.0, a_max=0.1, v_start=0.05)):
+        g = knot_grid(line_arc_line_path, 400)
+        ours = sweep(g, lim).traversal_time
+        theirs, _, _ = toppra_profile(g, lim)
+        assert abs(ours - theirs) / ours < 1e-4
+
+
+def test_jerk_limit_is_honoured_and_costs_time(line_arc_line_path, paper_limits):
+    jl = ProfileLimits(**{**paper_limits.to_dict(), "jerk_max": 0.5})
+    prof = plan_profile(line_arc_line_path, jl, grid=200)
+    free = plan_profile(line_arc_line_path, paper_limits, grid=200)
+    dt = np.diff(prof.t)
+    jerk = np.diff(prof.a) / (0.5 * (dt[:-1] + dt[1:]))
+    assert np.max(np.abs(jerk)) <= 0.5 * (1 + 1e-5)
+    assert prof.traversal_time > free.traversal_time
+    assert "jerk" in prof.active
+    assert_within_limits(line_arc_line_path, prof, jl, rtol=1e-7)
+    loose = plan_profile(line_arc_line_path, ProfileLimits(**{**paper_limits.to_dict(), "jerk_max": 1e4}), grid=200)
+    assert abs(loose.traversal_time - free.traversal_time) / free.traversal_time < 1e-5
+
+
+def test_nlp_is_built_once_per_grid_size(line_arc_line_path, paper_limits):
+    other = Path((1, 1, 0.3), [Line(1.0), Arc(0.4, -math.pi / 2), Line(1.0)])  # same proportions
+    jl = ProfileLimits(**{**paper_limits.to_dict(), "jerk_max": 0.7})
+    g1, g2 = knot_grid(line_arc_line_path, 157), knot_grid(other, 157)
+    assert g1.n == g2.n
+    solve_nlp(g1, jl)
+    second = solve_nlp(g2, jl)
+    assert second.stats["build_time_s"] == 0.0
+
+
+@pytest.mark.parametrize(
+    "limits, match",
+    [
+        (dict(v_start=0.2), r"v_start = 0.2 m/s exceeds the cap 0.1 m/s \(v_max\) at s = 0 m"),
+        (dict(v_end=0.11), r"v_end = 0.11 m/s exceeds the cap"),
+        (dict(omega_max=1.0, v_start=0.09, a_max=0.003),
+         r"v_start = 0.09 m/s cannot brake for the cap 0.0625 m/s \(headroom_18c\) at s = 0.5 m"),
+        (dict(omega_max=1.0, v_min=0.09), r"no positive speed satisfies headroom_18c at s = 0.5 m"),
+    ],
+)
+def test_infeasible_requests_name_cause_and_place(line_arc_line_path, limits, match):
+    lim = ProfileLimits(**{**dict(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5), **limits})
+    with pytest.raises(InfeasibleError, match=match):
+        plan_profile(line_arc_line_path, lim)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [(dict(v_max=-0.1, omega_max=2.0), "v_max: must be > 0, got -0.1"),
+     (dict(v_max=0.1, omega_max=2.0, a_max=0.0), "a_max: must be > 0, got 0.0"),
+     (dict(v_max=0.1, omega_max=2.0, m_x=0.1), "m_x: must be < v_max"),
+     (dict(v_max=0.1, omega_max=2.0, axle=0.05), "v_wheel: the wheel-speed limit needs both")],
+)
+def test_bad_limits_name_the_field(kwargs, match):
+    with pytest.raises(ParameterError, match=match):
+        ProfileLimits(**kwargs)
+
+
+def test_sweep_refuses_jerk(line_arc_line_path, paper_limits):
+    jl = ProfileLimits(**{**paper_limits.to_dict(), "jerk_max": 0.5})
+    with pytest.raises(ParameterError, match="solver: 'sweep' cannot honour jerk_max"):
+        plan_profile(line_arc_line_path, jl, solver="sweep")
+
+
+def test_cap_names_are_reported(line_arc_line_path, paper_limits):
+    prof = plan_profile(line_arc_line_path, paper_limits)
+    assert set(prof.active) <= set(CAP_NAMES) | {"start", "end", "accel", "brake", "free"}

@@ -1,0 +1,25 @@
+"""cftc: collision-free tracking control of unicycle robots (Kostic et al., CDC 2009).
+
+The public API, re-exported explicitly. Each law is written once against a
+math namespace (:mod:`toolkit.ops`) and runs with NumPy, SymPy and CasADi.
+"""
+
+from .controllers import ComplementGain, ConstantGain, Kostic2009
+from .errors import FileFormatError, InfeasibleError, ParameterError, PathError, ScenarioError, ToolkitError
+from .ops import CASADI, NUMPY, SYMPY, Ops
+from .paths import Arc, Line, Path, load_path
+from .profiles import Profile, ProfileLimits, knot_grid, plan_profile
+from .shaping import RATIONAL, TANH, Saturation, check_penalty, check_saturation, penalty
+from .unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, zoh_step
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Kostic2009", "ConstantGain", "ComplementGain",
+    "ToolkitError", "ParameterError", "PathError", "ScenarioError", "InfeasibleError", "FileFormatError",
+    "Ops", "NUMPY", "SYMPY", "CASADI",
+    "Path", "Line", "Arc", "load_path",
+    "Profile", "ProfileLimits", "plan_profile", "knot_grid",
+    "Saturation", "TANH", "RATIONAL", "penalty", "check_saturation", "check_penalty",
+    "vector_field", "zoh_step", "tracking_error", "error_dynamics", "wrap_angle",
+]

@@ -1,0 +1,266 @@
+"""Paths of lines and circular arcs, parameterised by arc length ``s``.
+
+A path starts at a pose and chains segments with a continuous heading; the
+curvature is piecewise constant and jumps at the knots between segments
+(which is why ``omega_ref = kappa(s) v_ref`` is discontinuous there, the
+situation the paper's advantage (iv) covers).
+
+YAML format (heading and arc angles in degrees, lengths in metres)::
+
+    start: [0.0, 0.0, 0.0]            # x [m], y [m], heading [deg]
+    segments:
+      - line: 0.5                     # length [m]
+      - arc: {radius: 0.2, angle: 90} # angle [deg], positive turns left
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path as _FsPath
+from typing import Sequence
+
+import numpy as np
+
+from .errors import FileFormatError, PathError, fmt
+from .ops import NUMPY
+
+__all__ = ["Line", "Arc", "Path", "load_path"]
+
+
+@dataclass(frozen=True)
+class Line:
+    """A straight segment of length ``length`` [m]."""
+
+    length: float
+
+    @property
+    def curvature(self) -> float:
+        return 0.0
+
+    def to_dict(self) -> dict:
+        return {"line": self.length}
+
+
+@dataclass(frozen=True)
+class Arc:
+    """A circular arc of radius ``radius`` [m] turning by ``angle`` [rad] (positive: left)."""
+
+    radius: float
+    angle: float
+
+    @property
+    def length(self) -> float:
+        return self.radius * abs(self.angle)
+
+    @property
+    def curvature(self) -> float:
+        return math.copysign(1.0 / self.radius, self.angle)
+
+    def to_dict(self) -> dict:
+        return {"arc": {"radius": self.radius, "angle": math.degrees(self.angle)}}
+
+
+class Path:
+    """A chain of :class:`Line` and :class:`Arc` segments from a start pose.
+
+    Parameters
+    ----------
+    start : sequence of 3 floats
+        ``(x, y, theta)`` [m, m, rad].
+    segments : sequence of Line or Arc
+        At least one segment, each of positive length.
+
+    Attributes
+    ----------
+    length : float
+        Total arc length [m].
+    knots : ndarray, shape (m + 1,)
+        Arc lengths of the segment boundaries, from 0 to ``length``.
+    """
+
+    def __init__(self, start: Sequence[float], segments: Sequence[Line | Arc]):
+        if len(start) != 3:
+            raise PathError(f"start: must be [x, y, heading], got {fmt(list(start))}")
+        start = tuple(float(v) for v in start)
+        if not all(math.isfinite(v) for v in start):
+            raise PathError(f"start: must be finite, got {fmt(list(start))}")
+        if len(segments) == 0:
+            raise PathError("segments: must hold at least one segment, got []")
+        for i, seg in enumerate(segments):
+            _validate_segment(f"segments[{i}]", seg)
+        self.start = start
+        self.segments = tuple(segments)
+        lengths = np.array([seg.length for seg in self.segments], dtype=float)
+        self._kappa = np.array([seg.curvature for seg in self.segments], dtype=float)
+        self.knots = np.concatenate([[0.0], np.cumsum(lengths)])
+        self.length = float(self.knots[-1])
+        # Start pose of every segment, accumulated exactly with the chord formula.
+        n = len(self.segments)
+        self._x0, self._y0, self._th0 = np.empty(n), np.empty(n), np.empty(n)
+        x, y, th = start
+        for i in range(n):
+            self._x0[i], self._y0[i], self._th0[i] = x, y, th
+            x, y, th = _advance(x, y, th, self._kappa[i], lengths[i])
+        self._end = (x, y, th)
+
+    # -------------------------------------------------------------- geometry
+    @property
+    def curvatures(self) -> np.ndarray:
+        """Curvature of each segment [1/m], shape (m,)."""
+        return self._kappa.copy()
+
+    def segment_index(self, s) -> np.ndarray:
+        """Index of the segment holding ``s`` (right-continuous; the end is in the last)."""
+        s = np.asarray(s, dtype=float)
+        i = np.searchsorted(self.knots, s, side="right") - 1
+        return np.clip(i, 0, len(self.segments) - 1)
+
+    def pose(self, s):
+        """Pose on the path at arc length ``s``.
+
+        Parameters
+        ----------
+        s : array_like
+            Arc length [m]; clipped to ``[0, length]``.
+
+        Returns
+        -------
+        tuple of ndarray
+            ``(x, y, theta)`` shaped like ``s`` [m, m, rad] (theta not wrapped).
+        """
+        s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
+        i = self.segment_index(s)
+        ds = s - self.knots[i]
+        kappa = self._kappa[i]
+        half = 0.5 * kappa * ds
+        chord = ds * NUMPY.sinc(half)
+        th0 = self._th0[i]
+        return (
+            self._x0[i] + chord * np.cos(th0 + half),
+            self._y0[i] + chord * np.sin(th0 + half),
+            th0 + kappa * ds,
+        )
+
+    def curvature(self, s, side: str = "right"):
+        """Curvature ``kappa(s)`` [1/m]; at a knot ``side`` picks the segment after or before."""
+        s = np.asarray(s, dtype=float)
+        if side == "right":
+            return self._kappa[self.segment_index(s)]
+        if side == "left":
+            i = np.searchsorted(self.knots, s, side="left") - 1
+            return self._kappa[np.clip(i, 0, len(self.segments) - 1)]
+        if side == "max":
+            return np.maximum(np.abs(self.curvature(s, "left")), np.abs(self.curvature(s, "right")))
+        raise PathError(f"side: must be 'left', 'right' or 'max', got {side!r}")
+
+    @property
+    def end_pose(self) -> tuple[float, float, float]:
+        """Pose at the end of the path."""
+        return self._end
+
+    def sample(self, n: int = 400):
+        """``(s, x, y, theta)`` at ``n`` points including every knot (for plots)."""
+        s = np.union1d(np.linspace(0.0, self.length, n), self.knots)
+        return (s, *self.pose(s))
+
+    # -------------------------------------------------------------- data
+    def to_dict(self) -> dict:
+        """The YAML form (degrees)."""
+        x, y, th = self.start
+        return {"start": [x, y, math.degrees(th)], "segments": [seg.to_dict() for seg in self.segments]}
+
+    @classmethod
+    def from_dict(cls, data, where: str = "path") -> "Path":
+        """Build a path from its YAML form; errors name ``where`` and the field."""
+        if not isinstance(data, dict):
+            raise PathError(f"{where}: must be a mapping with 'start' and 'segments', got {fmt(data)}")
+        unknown = set(data) - {"start", "segments"}
+        if unknown:
+            raise PathError(f"{where}.{sorted(unknown)[0]}: unknown key (expected 'start', 'segments')")
+        if "start" not in data:
+            raise PathError(f"{where}.start: missing (expected [x, y, heading_deg])")
+        if "segments" not in data:
+            raise PathError(f"{where}.segments: missing (expected a list of line/arc entries)")
+        start = data["start"]
+        if not isinstance(start, (list, tuple)) or len(start) != 3:
+            raise PathError(f"{where}.start: must be [x, y, heading_deg], got {fmt(start)}")
+        vals = []
+        for j, v in enumerate(start):
+            vals.append(_finite_number(f"{where}.start[{j}]", v))
+        segs_in = data["segments"]
+        if not isinstance(segs_in, list) or not segs_in:
+            raise PathError(f"{where}.segments: must be a non-empty list, got {fmt(segs_in)}")
+        segs = [_segment_from_dict(f"{where}.segments[{i}]", item) for i, item in enumerate(segs_in)]
+        return cls((vals[0], vals[1], math.radians(vals[2])), segs)
+
+    def __repr__(self) -> str:
+        return f"Path(length={self.length:.4g} m, segments={len(self.segments)})"
+
+
+def load_path(file) -> Path:
+    """Read a path YAML file; errors name the file and the field."""
+    import yaml
+
+    p = _FsPath(file)
+    if not p.is_file():
+        raise FileFormatError(f"{p}: no such file")
+    try:
+        data = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as exc:
+        line = getattr(getattr(exc, "problem_mark", None), "line", None)
+        where = f" (line {line + 1})" if line is not None else ""
+        raise FileFormatError(f"{p}: not valid YAML{where}") from None
+    return Path.from_dict(data, where=str(p))
+
+
+# ------------------------------------------------------------------ helpers
+def _advance(x, y, th, kappa, length):
+    half = 0.5 * kappa * length
+    chord = length * float(NUMPY.sinc(half))
+    return x + chord * math.cos(th + half), y + chord * math.sin(th + half), th + kappa * length
+
+
+def _finite_number(field, v):
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise PathError(f"{field}: must be a number, got {fmt(v)}")
+    if not math.isfinite(v):
+        raise PathError(f"{field}: must be finite, got {fmt(v)}")
+    return float(v)
+
+
+def _validate_segment(field, seg):
+    if isinstance(seg, Line):
+        if not (isinstance(seg.length, (int, float)) and math.isfinite(seg.length) and seg.length > 0):
+            raise PathError(f"{field}.line: length must be > 0, got {fmt(seg.length)}")
+    elif isinstance(seg, Arc):
+        if not (math.isfinite(seg.radius) and seg.radius > 0):
+            raise PathError(f"{field}.arc.radius: must be > 0, got {fmt(seg.radius)}")
+        if not (math.isfinite(seg.angle) and seg.angle != 0):
+            raise PathError(f"{field}.arc.angle: must be nonzero, got {fmt(math.degrees(seg.angle))}")
+    else:
+        raise PathError(f"{field}: must be a Line or an Arc, got {fmt(seg)}")
+
+
+def _segment_from_dict(field, item) -> Line | Arc:
+    if not isinstance(item, dict) or len(item) != 1:
+        raise PathError(f"{field}: must be one of {{line: L}} or {{arc: {{radius: R, angle: A}}}}, got {fmt(item)}")
+    (kind, val), = item.items()
+    if kind == "line":
+        length = _finite_number(f"{field}.line", val)
+        seg = Line(length)
+    elif kind == "arc":
+        if not isinstance(val, dict):
+            raise PathError(f"{field}.arc: must be {{radius: R, angle: A}}, got {fmt(val)}")
+        unknown = set(val) - {"radius", "angle"}
+        if unknown:
+            raise PathError(f"{field}.arc.{sorted(unknown)[0]}: unknown key (expected radius, angle)")
+        for key in ("radius", "angle"):
+            if key not in val:
+                raise PathError(f"{field}.arc.{key}: missing")
+        seg = Arc(_finite_number(f"{field}.arc.radius", val["radius"]),
+                  math.radians(_finite_number(f"{field}.arc.angle", val["angle"])))
+    else:
+        raise PathError(f"{field}.{kind}: unknown segment kind (expected 'line' or 'arc')")
+    _validate_segment(field, seg)
+    return seg

@@ -1,0 +1,132 @@
+"""The :class:`Profile` result: a velocity profile on a grid, exact between grid points.
+
+Between grid points the acceleration is constant, so ``b = v^2`` is linear in
+``s`` and ``v`` is linear in time. The profile is therefore an exact function
+of both ``s`` and time, and the references of the fleet read it as such.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .limits import ProfileLimits
+
+__all__ = ["Profile"]
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A velocity profile ``v_des(s)`` with its timing and active constraints.
+
+    Attributes
+    ----------
+    s : ndarray, shape (N,)
+        Grid of arc lengths [m], including every knot.
+    v : ndarray, shape (N,)
+        Speed at the grid points [m/s].
+    a : ndarray, shape (N - 1,)
+        Constant tangential acceleration on each interval [m/s^2].
+    t : ndarray, shape (N,)
+        Time at which each grid point is reached [s].
+    active : tuple of str, length N
+        The constraint that binds at each grid point (``v_max``, ``omega_max``,
+        ``headroom_18c``, ``a_lat``, ``wheel``, ``accel``, ``brake``, ``jerk``,
+        ``start``, ``end`` or ``free``).
+    limits : ProfileLimits
+        The limits used.
+    solver : str
+        ``"sweep"`` or ``"casadi"``.
+    status : str
+        ``"optimal"`` or a solver message.
+    stats : dict
+        Solver timings and counts.
+    """
+
+    s: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    t: np.ndarray
+    active: tuple
+    limits: ProfileLimits
+    solver: str
+    status: str = "optimal"
+    stats: dict = field(default_factory=dict)
+
+    @property
+    def traversal_time(self) -> float:
+        """Time to traverse the path [s]."""
+        return float(self.t[-1])
+
+    @property
+    def length(self) -> float:
+        """Path length [m]."""
+        return float(self.s[-1])
+
+    # ---------------------------------------------------------------- evaluation
+    def __call__(self, s):
+        """``v_des(s)`` [m/s], exact between grid points; clipped to the path."""
+        s = np.clip(np.asarray(s, dtype=float), self.s[0], self.s[-1])
+        i = np.clip(np.searchsorted(self.s, s, side="right") - 1, 0, len(self.a) - 1)
+        b = self.v[i] ** 2 + 2.0 * self.a[i] * (s - self.s[i])
+        return np.sqrt(np.maximum(b, 0.0))
+
+    def acceleration(self, s):
+        """Tangential acceleration at ``s`` [m/s^2] (right-continuous)."""
+        s = np.asarray(s, dtype=float)
+        i = np.clip(np.searchsorted(self.s, s, side="right") - 1, 0, len(self.a) - 1)
+        return self.a[i]
+
+    def at_time(self, tau):
+        """State of a point moving with the profile, ``tau`` seconds after it starts.
+
+        Parameters
+        ----------
+        tau : array_like
+            Time since the start [s]; clipped to ``[0, traversal_time]``.
+
+        Returns
+        -------
+        tuple of ndarray
+            ``(s, v, a)``: arc length [m], speed [m/s], acceleration [m/s^2].
+        """
+        tau = np.clip(np.asarray(tau, dtype=float), 0.0, self.t[-1])
+        i = np.clip(np.searchsorted(self.t, tau, side="right") - 1, 0, len(self.a) - 1)
+        dt = tau - self.t[i]
+        a = self.a[i]
+        v = self.v[i] + a * dt
+        s = self.s[i] + self.v[i] * dt + 0.5 * a * dt * dt
+        done = tau >= self.t[-1]
+        return np.where(done, self.s[-1], np.minimum(s, self.s[i + 1])), np.where(done, self.v[-1], v), np.where(done, 0.0, a)
+
+    def dense(self, per_interval: int = 8):
+        """Dense resampling ``(s, v, a)`` with ``per_interval`` points inside each interval."""
+        frac = np.linspace(0.0, 1.0, per_interval + 1)[:-1]
+        s = (self.s[:-1, None] + frac[None, :] * np.diff(self.s)[:, None]).ravel()
+        s = np.append(s, self.s[-1])
+        return s, self(s), self.acceleration(s)
+
+    def to_dict(self) -> dict:
+        """Plain data for JSON: grid, speeds, times, accelerations, active constraints, limits."""
+        return {
+            "solver": self.solver,
+            "status": self.status,
+            "traversal_time": self.traversal_time,
+            "length": self.length,
+            "limits": self.limits.to_dict(),
+            "s": self.s.tolist(),
+            "v": self.v.tolist(),
+            "t": self.t.tolist(),
+            "a": self.a.tolist(),
+            "active": list(self.active),
+            "stats": {k: (float(v) if isinstance(v, (int, float, np.floating)) else v) for k, v in self.stats.items()},
+        }
+
+
+def interval_times(s: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Times of the intervals under constant acceleration: ``2 ds / (v_i + v_{i+1})``."""
+    ds = np.diff(s)
+    den = v[:-1] + v[1:]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(ds > 0, 2.0 * ds / den, 0.0)

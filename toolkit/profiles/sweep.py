@@ -1,0 +1,134 @@
+"""The exact forward/backward sweep on ``b(s) = v(s)^2``.
+
+With caps on ``b`` at the grid points and ``|db/ds| <= 2 a_max`` on each
+interval, the pointwise-largest feasible ``b`` is reached by accelerating as
+hard as allowed (forward pass) and braking as late as allowed (backward pass).
+It is pointwise maximal, hence time-optimal for the grid, and exact between
+grid points (constant acceleration per interval).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..errors import InfeasibleError
+from .grid import Grid
+from .limits import CAP_NAMES, ProfileLimits
+from .result import Profile, interval_times
+
+__all__ = ["sweep", "caps_on_grid", "label_active"]
+
+
+def caps_on_grid(grid: Grid, limits: ProfileLimits):
+    """Speed caps at the points and acceleration caps on the intervals.
+
+    Returns
+    -------
+    cap : ndarray, shape (N,)
+        The binding speed cap [m/s].
+    which : ndarray of int, shape (N,)
+        Index into :data:`CAP_NAMES` of the binding cap.
+    acap : ndarray, shape (N - 1,)
+        Acceleration cap per interval [m/s^2].
+    """
+    all_caps = limits.speed_caps(grid.kappa_point)
+    which = np.argmin(all_caps, axis=0)
+    cap = all_caps[which, np.arange(grid.n)]
+    acap = limits.accel_caps(grid.kappa_interval)
+    return cap, which, acap
+
+
+def _check_caps(grid, limits, cap, which):
+    bad = np.flatnonzero(cap < max(limits.v_min, 0.0) + (0.0 if limits.v_min > 0 else 1e-300))
+    if bad.size:
+        i = int(bad[0])
+        raise InfeasibleError(
+            f"no positive speed satisfies {CAP_NAMES[which[i]]} at s = {grid.s[i]:.4g} m "
+            f"(cap {cap[i]:.4g} m/s, v_min {limits.v_min:g} m/s)", s=float(grid.s[i]))
+    for name, v, i in (("v_start", limits.v_start, 0), ("v_end", limits.v_end, grid.n - 1)):
+        if v > cap[i] * (1 + 1e-12):
+            raise InfeasibleError(
+                f"{name} = {v:g} m/s exceeds the cap {cap[i]:.4g} m/s ({CAP_NAMES[which[i]]}) "
+                f"at s = {grid.s[i]:.4g} m", s=float(grid.s[i]))
+
+
+def sweep(grid: Grid, limits: ProfileLimits) -> Profile:
+    """Time-optimal profile on ``grid`` under caps and acceleration limits (exact).
+
+    Parameters
+    ----------
+    grid : Grid
+        Knot-aware grid.
+    limits : ProfileLimits
+        Limits; ``jerk_max`` must be ``None`` (use the CasADi solver for jerk).
+
+    Returns
+    -------
+    Profile
+
+    Raises
+    ------
+    InfeasibleError
+        A boundary speed above its cap, a cap below ``v_min``, or a start
+        speed too high to brake for a cap ahead (or an end speed out of reach).
+    """
+    t0 = time.perf_counter()
+    cap, which, acap = caps_on_grid(grid, limits)
+    _check_caps(grid, limits, cap, which)
+    s = grid.s
+    ds = np.diff(s)
+    two_a_ds = (2.0 * acap * ds).tolist()
+    bcap = (cap * cap).tolist()
+    n = grid.n
+    b = list(bcap)
+    b[0] = min(b[0], limits.v_start**2)
+    b[-1] = min(b[-1], limits.v_end**2)
+    for i in range(n - 1):  # accelerate as hard as allowed
+        reach = b[i] + two_a_ds[i]
+        if reach < b[i + 1]:
+            b[i + 1] = reach
+    if b[-1] < limits.v_end**2 * (1 - 1e-12):
+        raise InfeasibleError(
+            f"v_end = {limits.v_end:g} m/s cannot be reached at s = {s[-1]:.4g} m "
+            f"(at most {np.sqrt(b[-1]):.4g} m/s with the acceleration limit)", s=float(s[-1]))
+    for i in range(n - 2, -1, -1):  # brake as late as allowed
+        reach = b[i + 1] + two_a_ds[i]
+        if reach < b[i]:
+            b[i] = reach
+    if b[0] < limits.v_start**2 * (1 - 1e-12):
+        # Find the first cap the start speed cannot brake for.
+        bf = limits.v_start**2 - np.concatenate([[0.0], np.cumsum(two_a_ds)])
+        k = int(np.argmax(bf > np.asarray(bcap) * (1 + 1e-12)))
+        raise InfeasibleError(
+            f"v_start = {limits.v_start:g} m/s cannot brake for the cap {cap[k]:.4g} m/s "
+            f"({CAP_NAMES[which[k]]}) at s = {s[k]:.4g} m", s=float(s[k]))
+    b = np.asarray(b)
+    v = np.sqrt(b)
+    a = np.diff(b) / (2.0 * ds)
+    t = np.concatenate([[0.0], np.cumsum(interval_times(s, v))])
+    stats = {"time_s": time.perf_counter() - t0, "grid": n}
+    return Profile(s=s, v=v, a=a, t=t, active=label_active(grid, limits, v, a), limits=limits,
+                   solver="sweep", stats=stats)
+
+
+def label_active(grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.ndarray, rtol: float = 1e-6) -> tuple:
+    """Name the binding constraint at each grid point."""
+    cap, which, acap = caps_on_grid(grid, limits)
+    labels = []
+    n = len(v)
+    for i in range(n):
+        if np.isfinite(cap[i]) and v[i] >= cap[i] * (1 - rtol) and v[i] > 0:
+            labels.append(CAP_NAMES[which[i]])
+        elif i == 0:
+            labels.append("start")
+        elif i == n - 1:
+            labels.append("end")
+        elif np.isfinite(acap[i - 1]) and a[i - 1] >= acap[i - 1] * (1 - rtol):
+            labels.append("accel")
+        elif np.isfinite(acap[i]) and a[i] <= -acap[i] * (1 - rtol):
+            labels.append("brake")
+        else:
+            labels.append("free")
+    return tuple(labels)
