@@ -20,7 +20,7 @@ __all__ = [
 ]
 
 
-def vector_field(t, x, u, params=None):
+def vector_field(t, x, u, params=None, ops: Ops = NUMPY):
     """Unicycle kinematics (1), in python-control's order ``f(t, x, u, params)``.
 
     Parameters
@@ -33,15 +33,18 @@ def vector_field(t, x, u, params=None):
         Input ``(v, omega)`` [m/s, rad/s].
     params : dict, optional
         Unused; accepted for python-control compatibility.
+    ops : Ops
+        Math namespace; with NumPy an array is returned, otherwise a tuple.
 
     Returns
     -------
-    ndarray, shape like ``x``
+    ndarray, shape like ``x`` (or tuple of 3 expressions)
         ``(v cos theta, v sin theta, omega)``.
     """
     theta = x[2]
     v, omega = u[0], u[1]
-    return np.array([v * np.cos(theta), v * np.sin(theta), omega + 0.0 * v])
+    f = (v * ops.cos(theta), v * ops.sin(theta), omega + 0 * v)
+    return np.array(f) if ops is NUMPY else f
 
 
 def zoh_step(x, y, theta, v, omega, T, ops: Ops = NUMPY):

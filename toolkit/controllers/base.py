@@ -35,6 +35,11 @@ class DissipationTerm:
     sector : str
         Why ``z phi(z) >= 0``: ``"square"`` (phi is the identity) or the name
         of a saturation family whose S-membership is proved in the derivations.
+    scale : expression or None
+        The bound ``r`` of the saturation, which must be > 0 (``k_x``, ``k_theta``).
+    hypothesis : str
+        LaTeX of the hypothesis that makes ``weight >= 0`` when SymPy cannot
+        decide it alone (e.g. ``v_ref >= 0`` for Kanayama's law).
     """
 
     weight: Any
@@ -42,6 +47,8 @@ class DissipationTerm:
     phi: Callable[[Any], Any]
     label: str
     sector: str
+    scale: Any = None
+    hypothesis: str = ""
 
     def value(self):
         """The term ``-weight * z * phi(z)``."""

@@ -168,6 +168,7 @@ class Kostic2009:
                 phi=lambda z: sx(k_x, z, ops),
                 label="x_e term of (20)",
                 sector=sx.name,
+                scale=k_x,
             ),
             DissipationTerm(
                 weight=1 / self.c_theta,
@@ -175,6 +176,7 @@ class Kostic2009:
                 phi=lambda z: st(k_theta, z, ops),
                 label="theta_e term of (20)",
                 sector=st.name,
+                scale=k_theta,
             ),
         )
 

@@ -21,7 +21,7 @@ from .result import Profile, interval_times
 __all__ = ["sweep", "caps_on_grid", "label_active"]
 
 
-def caps_on_grid(grid: Grid, limits: ProfileLimits):
+def caps_on_grid(grid: Grid, limits: ProfileLimits, extra_cap=None):
     """Speed caps at the points and acceleration caps on the intervals.
 
     Returns
@@ -34,6 +34,8 @@ def caps_on_grid(grid: Grid, limits: ProfileLimits):
         Acceleration cap per interval [m/s^2].
     """
     all_caps = limits.speed_caps(grid.kappa_point)
+    if extra_cap is not None:  # a cap of the user's (desired speeds per segment), reported as v_max
+        all_caps[0] = np.minimum(all_caps[0], np.asarray(extra_cap, dtype=float))
     which = np.argmin(all_caps, axis=0)
     cap = all_caps[which, np.arange(grid.n)]
     acap = limits.accel_caps(grid.kappa_interval)
@@ -54,7 +56,7 @@ def _check_caps(grid, limits, cap, which):
                 f"at s = {grid.s[i]:.4g} m", s=float(grid.s[i]))
 
 
-def sweep(grid: Grid, limits: ProfileLimits) -> Profile:
+def sweep(grid: Grid, limits: ProfileLimits, extra_cap=None) -> Profile:
     """Time-optimal profile on ``grid`` under caps and acceleration limits (exact).
 
     Parameters
@@ -63,6 +65,8 @@ def sweep(grid: Grid, limits: ProfileLimits) -> Profile:
         Knot-aware grid.
     limits : ProfileLimits
         Limits; ``jerk_max`` must be ``None`` (use the CasADi solver for jerk).
+    extra_cap : ndarray, shape (N,), optional
+        A further speed cap per grid point [m/s].
 
     Returns
     -------
@@ -75,7 +79,7 @@ def sweep(grid: Grid, limits: ProfileLimits) -> Profile:
         speed too high to brake for a cap ahead (or an end speed out of reach).
     """
     t0 = time.perf_counter()
-    cap, which, acap = caps_on_grid(grid, limits)
+    cap, which, acap = caps_on_grid(grid, limits, extra_cap)
     _check_caps(grid, limits, cap, which)
     s = grid.s
     ds = np.diff(s)
@@ -109,13 +113,14 @@ def sweep(grid: Grid, limits: ProfileLimits) -> Profile:
     a = np.diff(b) / (2.0 * ds)
     t = np.concatenate([[0.0], np.cumsum(interval_times(s, v))])
     stats = {"time_s": time.perf_counter() - t0, "grid": n}
-    return Profile(s=s, v=v, a=a, t=t, active=label_active(grid, limits, v, a), limits=limits,
+    return Profile(s=s, v=v, a=a, t=t, active=label_active(grid, limits, v, a, extra_cap=extra_cap), limits=limits,
                    solver="sweep", stats=stats)
 
 
-def label_active(grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.ndarray, rtol: float = 1e-6) -> tuple:
+def label_active(grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.ndarray, rtol: float = 1e-6,
+                 extra_cap=None) -> tuple:
     """Name the binding constraint at each grid point."""
-    cap, which, acap = caps_on_grid(grid, limits)
+    cap, which, acap = caps_on_grid(grid, limits, extra_cap)
     labels = []
     n = len(v)
     for i in range(n):

@@ -1,0 +1,98 @@
+"""Symbolic claims of the paper, regenerated from the toolkit's own code.
+
+``run_claims()`` evaluates every claim: those about the model and the shaping
+functions once, those about a controller for each subject (by default the
+paper's controller (32) and the general (15) with symbolic gains, for both
+saturation families). Each claim is a :class:`~derivations.claims.Claim`.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from toolkit.controllers import ConstantGain, Kostic2009
+from toolkit.shaping import RATIONAL, TANH
+
+from . import bounds, functions, kinematics, lyapunov
+from .claims import CONDITIONAL, FAILS, HOLDS, SKIPPED, Claim
+
+__all__ = ["Claim", "run_claims", "default_subjects", "general_controller", "HOLDS", "FAILS", "CONDITIONAL",
+           "SKIPPED", "controller_claims"]
+
+
+def general_controller(family=TANH) -> Kostic2009:
+    """Controller (15) with every gain a positive symbol and constant k_x, k_theta."""
+    k_y, k_xy, c_x, c_th, v_max, w_max, k_x, k_th = sp.symbols(
+        "k_y k_xy c_x c_theta v_max omega_max k_x k_theta", positive=True)
+    return Kostic2009(k_y=k_y, k_xy=k_xy, c_x=c_x, c_theta=c_th, v_max=v_max, omega_max=w_max,
+                      saturation_x=family, saturation_theta=family,
+                      k_x=ConstantGain(k_x), k_theta=ConstantGain(k_th))
+
+
+def default_subjects():
+    """``(name, controller)`` pairs: the paper's (32) and the general (15) for both families."""
+    return [
+        ("paper-32", Kostic2009.paper_experiment()),
+        ("general-15-tanh", general_controller(TANH)),
+        ("general-15-rational", general_controller(RATIONAL)),
+    ]
+
+
+def _families_of(controllers):
+    fams = {}
+    for c in controllers:
+        for name in ("saturation_x", "saturation_theta"):
+            f = getattr(c, name, None)
+            if f is not None:
+                fams[f.name] = f
+    return fams
+
+
+def controller_claims(controller, subject: str, proved_families: dict) -> list[Claim]:
+    """The claims of Theorem 1's proof for one controller."""
+    return [
+        lyapunov.claim_lyapunov_candidate(controller, subject),
+        lyapunov.claim_dissipation(controller, subject),
+        lyapunov.claim_dissipation_sign(controller, subject, proved_families),
+        lyapunov.claim_theta_equation(controller, subject),
+        lyapunov.claim_x_equation(controller, subject),
+        lyapunov.claim_limit_facts(controller, subject),
+        bounds.claim_input_bounds(controller, subject),
+        bounds.claim_worst_case(controller, subject),
+    ]
+
+
+def run_claims(subjects=None, progress=None) -> list[Claim]:
+    """Evaluate every claim.
+
+    Parameters
+    ----------
+    subjects : list of (str, controller), optional
+        Controllers to check; default :func:`default_subjects`.
+    progress : callable, optional
+        Called with each finished claim (the CLI prints a line per claim).
+
+    Returns
+    -------
+    list of Claim
+    """
+    subjects = default_subjects() if subjects is None else subjects
+    out = []
+
+    def emit(c):
+        out.append(c)
+        if progress is not None:
+            progress(c)
+        return c
+
+    for f in kinematics.CLAIMS + functions.CLAIMS:
+        emit(f())
+    fams = _families_of(c for _, c in subjects)
+    proved = {}
+    for name, fam in sorted(fams.items()):
+        c = emit(functions.claim_saturation_in_S(fam))
+        proved[name] = c.verdict == HOLDS
+    for name, ctrl in subjects:
+        for c in controller_claims(ctrl, name, proved):
+            emit(c)
+    return out

@@ -1,0 +1,246 @@
+"""Claims: the values the derivations produce, and the canonical forms that decide them.
+
+A :class:`Claim` is a statement of the paper (its equation number, LaTeX), the
+hypotheses it uses, the expression the toolkit's own code gives for it, and
+a verdict. Where a claim fails it carries a residual (what should have been 0)
+or a counterexample point.
+
+Canonicalisation is how the identities are decided quickly and exactly:
+every ``sqrt(A)`` becomes a positive symbol named after the expanded ``A``,
+and ``sinc(t)`` becomes ``sin(t)/t`` (the point ``t = 0`` is checked apart, by
+substitution, where ``sinc(0) = 1``). The difference is then a rational
+function of those symbols and ``expand`` reaches 0 when the identity holds.
+A naive ``simplify`` of the difference in (20) took 45 s here and did not.
+"""
+
+from __future__ import annotations
+
+import time
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from typing import Any
+
+import sympy as sp
+
+__all__ = [
+    "exact", "exact_controller", "Claim", "HOLDS", "FAILS", "CONDITIONAL", "SKIPPED",
+    "SYM", "canonical", "is_identically_zero", "prove_positive", "prove_nonnegative", "Stopwatch",
+]
+
+HOLDS = "holds"
+FAILS = "fails"
+CONDITIONAL = "holds under hypotheses"
+SKIPPED = "not applicable"
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One checked statement.
+
+    Attributes
+    ----------
+    id : str
+        Stable identifier, e.g. ``"eq20"`` or ``"paper-32/eq20"``.
+    equation : str
+        The paper's equation number(s), e.g. ``"(20)"``.
+    title : str
+        One line of plain text.
+    statement : str
+        The statement in LaTeX (for Markdown).
+    hypotheses : tuple of str
+        LaTeX of the hypotheses used.
+    verdict : str
+        :data:`HOLDS`, :data:`CONDITIONAL`, :data:`FAILS` or :data:`SKIPPED`.
+    formula : sympy object or None
+        The derived expression or relation, rendered as MathML and LaTeX.
+    residual : sympy object or None
+        What should be 0, where the claim fails.
+    counterexample : dict or None
+        A point where it fails.
+    note : str
+        The reasoning in words (for limit arguments stated in text).
+    subject : str
+        The controller the claim is about, or ``""`` for a claim about the model.
+    seconds : float
+        Time taken (not part of the reports: they must be deterministic).
+    """
+
+    id: str
+    equation: str
+    title: str
+    statement: str
+    verdict: str
+    hypotheses: tuple = ()
+    formula: Any = None
+    residual: Any = None
+    counterexample: dict | None = None
+    note: str = ""
+    subject: str = ""
+    seconds: float = 0.0
+    numbers: dict = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        """True unless the verdict is :data:`FAILS`."""
+        return self.verdict != FAILS
+
+    def to_dict(self) -> dict:
+        """JSON-ready form (LaTeX strings for the expressions; no timing)."""
+        return {
+            "id": self.id,
+            "equation": self.equation,
+            "title": self.title,
+            "subject": self.subject,
+            "statement": self.statement,
+            "hypotheses": list(self.hypotheses),
+            "verdict": self.verdict,
+            "formula": None if self.formula is None else sp.latex(self.formula),
+            "residual": None if self.residual is None else sp.latex(self.residual),
+            "counterexample": self.counterexample,
+            "numbers": self.numbers,
+            "note": self.note,
+        }
+
+
+class _Symbols:
+    """The error coordinates and references, with the assumptions the proof uses."""
+
+    def __init__(self):
+        self.x_e, self.y_e = sp.symbols("x_e y_e", real=True)
+        self.theta_e = sp.Symbol("theta_e", real=True)
+        self.v_ref = sp.Symbol("v_ref", real=True)
+        self.omega_ref = sp.Symbol("omega_ref", real=True)
+        self.errors = (self.x_e, self.y_e, self.theta_e)
+        self.refs = (self.v_ref, self.omega_ref)
+
+
+SYM = _Symbols()
+
+
+def _sqrt_symbol(base) -> sp.Symbol:
+    key = sp.srepr(sp.expand(base))
+    sym = _ROOTS.get(key)
+    if sym is None:
+        sym = sp.Symbol(f"R_{len(_ROOTS)}", positive=True)
+        _ROOTS[key] = sym
+    return sym
+
+
+_ROOTS: dict[str, sp.Symbol] = {}
+
+
+def exact(expr):
+    """Replace every Float by the rational its shortest repr denotes (0.55 -> 11/20).
+
+    Gains typed as decimals (0.1, 0.5, 11.0) then enter the identities exactly.
+    """
+    expr = sp.sympify(expr)
+    floats = expr.atoms(sp.Float)
+    return expr.xreplace({f: sp.Rational(repr(float(f))) for f in floats}) if floats else expr
+
+
+def canonical(expr):
+    """Canonical form: ``sinc(t) -> sin(t)/t``, each ``sqrt(A)`` -> a positive symbol of ``expand(A)``.
+
+    Valid wherever ``t != 0`` (the caller checks ``t = 0`` apart) and
+    exact because ``sqrt(A) > 0`` for the ``A = 1 + ...`` of the laws.
+    """
+    expr = exact(expr).replace(sp.sinc, lambda a: sp.sin(a) / a)
+
+    def is_half_power(e):
+        return e.is_Pow and e.exp.is_Rational and e.exp.q == 2
+
+    def to_symbol(e):
+        return _sqrt_symbol(e.base) ** (2 * e.exp)
+
+    return expr.replace(is_half_power, to_symbol)
+
+
+def is_identically_zero(expr, at_zero=()) -> tuple[bool, Any]:
+    """Decide ``expr == 0`` identically; returns ``(verdict, canonical residual)``.
+
+    Parameters
+    ----------
+    expr : sympy expression
+        The difference that must vanish.
+    at_zero : iterable of symbols
+        Symbols ``t`` whose value ``t = 0`` is excluded by the ``sinc`` rewrite;
+        the expression is also checked with each set to 0 (``sinc(0) = 1``).
+    """
+    residual = sp.expand(canonical(expr))
+    if residual != 0:
+        residual = sp.expand(sp.cancel(sp.together(residual)))
+    ok = residual == 0
+    for t in at_zero:
+        r0 = sp.expand(canonical(exact(expr).subs(t, 0)))
+        if r0 != 0:
+            r0 = sp.expand(sp.cancel(sp.together(r0)))
+        ok = ok and r0 == 0
+        if r0 != 0 and residual == 0:
+            residual = r0
+    return bool(ok), residual
+
+
+def prove_positive(expr) -> bool:
+    """True when SymPy's assumptions decide ``expr > 0`` (after rewrites that keep the value)."""
+    return _decide(expr, "is_positive")
+
+
+def prove_nonnegative(expr) -> bool:
+    """True when SymPy's assumptions decide ``expr >= 0``."""
+    return _decide(expr, "is_nonnegative")
+
+
+def _decide(expr, attr) -> bool:
+    expr = exact(expr)
+    for form in (lambda e: e, canonical, sp.simplify, lambda e: sp.simplify(e.rewrite(sp.exp)),
+                 lambda e: sp.factor(sp.simplify(canonical(e)))):
+        try:
+            val = getattr(form(expr), attr)
+        except Exception:  # a rewrite that SymPy cannot do: try the next
+            continue
+        if val is True:
+            return True
+        if val is False:
+            return False
+    return False
+
+
+def exact_controller(controller):
+    """A copy of a dataclass controller with float fields (and gain schedules) as exact rationals."""
+    import dataclasses
+
+    if not dataclasses.is_dataclass(controller):
+        return controller
+    changes = {}
+    for f in dataclasses.fields(controller):
+        val = getattr(controller, f.name)
+        if isinstance(val, float):
+            changes[f.name] = sp.Rational(repr(val))
+        elif dataclasses.is_dataclass(val) and not isinstance(val, type):
+            inner = {g.name: sp.Rational(repr(getattr(val, g.name))) for g in dataclasses.fields(val)
+                     if isinstance(getattr(val, g.name), float)}
+            if inner:
+                changes[f.name] = dataclasses.replace(val, **inner)
+    try:
+        return dataclasses.replace(controller, **changes) if changes else controller
+    except Exception:  # a user dataclass that refuses exact numbers: keep it, exact() still helps
+        return controller
+
+
+class Stopwatch:
+    """Times a claim: ``with Stopwatch() as w: ...; w.seconds``."""
+
+    def __enter__(self):
+        self._t0 = time.perf_counter()
+        self.seconds = 0.0
+        return self
+
+    def __exit__(self, *exc):
+        self.seconds = time.perf_counter() - self._t0
+        return False
+
+
+@contextmanager
+def _noop():
+    yield

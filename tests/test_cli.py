@@ -1,0 +1,119 @@
+"""The command line: exit codes, one-line errors, no partial output."""
+
+import json
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+from toolkit.cli import main
+
+DATA = pathlib.Path(__file__).parent / "data"
+PATH_YAML = """start: [0.0, 0.0, 0.0]
+segments:
+  - line: 0.5
+  - arc: {radius: 0.2, angle: 90}
+  - line: 0.5
+"""
+
+
+@pytest.fixture
+def path_file(tmp_path):
+    f = tmp_path / "lal.yaml"
+    f.write_text(PATH_YAML)
+    return f
+
+
+def run(argv, capsys):
+    code = main(argv)
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_help_lists_the_subcommands(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["--help"])
+    assert e.value.code == 0
+    out = capsys.readouterr().out
+    for cmd in ("derive", "report", "profile", "simulate", "check", "reproduce", "bench"):
+        assert cmd in out
+
+
+def test_python_dash_m_toolkit_is_cftc():
+    r = subprocess.run([sys.executable, "-m", "toolkit", "--help"], capture_output=True, text=True)
+    assert r.returncode == 0 and "derive" in r.stdout
+
+
+def test_derive_passes_for_the_paper(capsys):
+    code, out, _ = run(["derive"], capsys)
+    assert code == 0
+    assert "0 failed" in out and "paper-32/eq20" in out
+
+
+@pytest.mark.parametrize("name", ["dropped_y_term", "flipped_sign", "extra_term", "no_cosine", "cos_instead_of_sinc"])
+def test_derive_rejects_mutants_with_exit_1_naming_the_claim(name, capsys):
+    code, out, _ = run(["derive", "--controller", f"{DATA / 'mutants.py'}:{name}", "--name", name], capsys)
+    assert code == 1
+    assert f"FAILS                    {name}/eq20" in out
+    assert "residual:" in out
+    assert f"failed: {name}/eq20" in out or f"{name}/eq20," in out
+
+
+def test_derive_accepts_the_unmutated_controller_object(capsys):
+    code, out, _ = run(["derive", "--controller", f"{DATA / 'mutants.py'}:paper"], capsys)
+    assert code == 0, out
+
+
+@pytest.mark.parametrize(
+    "spec, message",
+    [("nofile.py:x", "--controller: no such file 'nofile.py'"),
+     ("justaname", "--controller: expected FILE.py:NAME"),
+     (f"{DATA / 'mutants.py'}:nothing", "has no attribute 'nothing'"),
+     (f"{DATA / 'mutants.py'}:MUTANTS", "is not a controller"),
+     ("os.path:join", "join() failed")],
+)
+def test_derive_bad_controller_specs_exit_2(spec, message, capsys):
+    code, out, err = run(["derive", "--controller", spec], capsys)
+    assert code == 2
+    assert message in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+def test_profile_writes_json_csv_and_figure(path_file, tmp_path, capsys):
+    out_json, out_csv, out_png = tmp_path / "p.json", tmp_path / "p.csv", tmp_path / "p.png"
+    code, out, _ = run(["profile", str(path_file), "--v-max", "0.1", "--omega-max", "2", "--k-y", "11",
+                        "--a-max", "0.5", "-o", str(out_json), "--csv", str(out_csv), "--plot", str(out_png)], capsys)
+    assert code == 0, out
+    data = json.loads(out_json.read_text())
+    for key in ("s", "v", "t", "a", "traversal_time", "active", "limits"):
+        assert key in data
+    assert data["limits"]["k_y"] == 11.0
+    assert max(data["v"]) <= 0.1 + 1e-15
+    assert out_csv.read_text().splitlines()[0] == "s,v,t,a_next,active"
+    assert out_png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [(["--v-max", "-0.1", "--omega-max", "2"], "v_max: must be > 0, got -0.1"),
+     (["--v-max", "0.1", "--omega-max", "2", "--v-start", "0.3"], "v_start = 0.3 m/s exceeds the cap"),
+     (["--v-max", "0.1", "--omega-max", "2", "--a-max", "0"], "a_max: must be > 0, got 0.0"),
+     (["--v-max", "zero", "--omega-max", "2"], "--v-max: must be a number, got 'zero'"),
+     (["--v-max", "0.1", "--omega-max", "2", "--jerk-max", "1", "--solver", "sweep"], "cannot honour jerk_max")],
+)
+def test_profile_bad_input_one_line_exit_2_no_output(path_file, tmp_path, extra, message, capsys):
+    outs = [tmp_path / "o.json", tmp_path / "o.csv", tmp_path / "o.png"]
+    code, _, err = run(["profile", str(path_file), *extra, "-o", str(outs[0]), "--csv", str(outs[1]),
+                        "--plot", str(outs[2])], capsys)
+    assert code == 2
+    assert message in err and len(err.strip().splitlines()) == 1
+    assert not any(p.exists() for p in outs)
+    assert [p.name for p in tmp_path.iterdir()] == ["lal.yaml"]
+
+
+def test_profile_bad_path_file(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("start: [0, 0, 0]\nsegments:\n  - arc: {radius: -1, angle: 90}\n")
+    code, _, err = run(["profile", str(bad), "--v-max", "0.1", "--omega-max", "2", "-o", str(tmp_path / "x.json")], capsys)
+    assert code == 2 and "segments[0].arc.radius: must be > 0, got -1.0" in err
+    assert not (tmp_path / "x.json").exists()

@@ -1,0 +1,74 @@
+"""The committed Theorem 1 reports are what `cftc report` writes now, and they render."""
+
+import json
+import pathlib
+import shutil
+import subprocess
+
+import pytest
+
+from toolkit.cli import main
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+REPORTS = REPO / "reports"
+
+
+@pytest.fixture(scope="module")
+def fresh(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reports")
+    assert main(["report", "--out", str(out)]) == 0
+    return out
+
+
+@pytest.mark.parametrize("name", ["theorem1.md", "theorem1.html", "theorem1.json"])
+def test_committed_reports_are_not_stale(fresh, name):
+    committed = REPORTS / name
+    assert committed.exists(), f"{committed} is missing: run `cftc report`"
+    assert committed.read_text() == (fresh / name).read_text(), f"{name} is stale: run `cftc report`"
+
+
+def test_report_is_deterministic(fresh, tmp_path):
+    assert main(["report", "--out", str(tmp_path)]) == 0
+    for name in ("theorem1.md", "theorem1.html", "theorem1.json"):
+        assert (tmp_path / name).read_bytes() == (fresh / name).read_bytes()
+
+
+def test_json_has_every_claim_and_verdict(fresh):
+    data = json.loads((fresh / "theorem1.json").read_text())
+    assert data["all_hold"] is True
+    ids = [c["id"] for c in data["claims"]]
+    assert "paper-32/eq20" in ids and len(ids) == len(set(ids))
+    assert all(c["verdict"] in ("holds", "holds under hypotheses", "not applicable") for c in data["claims"])
+
+
+def test_html_is_self_contained_mathml(fresh):
+    text = (fresh / "theorem1.html").read_text()
+    assert "<math" in text and "<mfrac>" in text
+    assert "http://" not in text.replace('xmlns="http://www.w3.org/1998/Math/MathML"', "")
+    assert "https://" not in text and "<script" not in text
+
+
+def test_markdown_math_is_github_latex(fresh):
+    text = (fresh / "theorem1.md").read_text()
+    assert text.count("$$") % 2 == 0 and "\\frac" in text
+
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser") or shutil.which("google-chrome")
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="headless Chromium is not installed")
+def test_chromium_lays_out_the_mathml(fresh, tmp_path):
+    """A fraction must be drawn with its numerator above its denominator (MathML laid out, not raw text)."""
+    probe = """<script>
+const fr = document.querySelectorAll('mfrac'); let ok = fr.length > 0;
+for (const f of fr) { const a = f.children[0].getBoundingClientRect(), b = f.children[1].getBoundingClientRect();
+  if (!(a.height > 0 && a.bottom <= b.top + 1)) { ok = false; break; } }
+document.title = ok ? 'MATHML-LAID-OUT ' + fr.length : 'MATHML-RAW';
+</script></body>"""
+    page = tmp_path / "t.html"
+    page.write_text((fresh / "theorem1.html").read_text().replace("</body>", probe))
+    r = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                        "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                        f"--user-data-dir={tmp_path / 'profile'}", "--dump-dom", page.as_uri()],
+                       capture_output=True, text=True, timeout=120)
+    assert "MATHML-LAID-OUT" in r.stdout, r.stdout[:300] + r.stderr[-500:]

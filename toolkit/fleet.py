@@ -1,0 +1,359 @@
+"""The sampled-data fleet harness, vectorised over robots.
+
+Every sample: measure poses -> distances to collision (29) -> priority
+penalties (31) -> reference speeds ``v_ref = v_des * penalty`` -> reference
+poses on the paths -> errors (3) -> controller -> exact zero-order-hold
+motion of every robot (arrays of shape (n,), no loop over robots or pairs).
+Collisions are detected between samples too: for every pair that can meet
+within a sample, the distance along both exact arcs is minimised.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .assumptions import AssumptionReport, check_references
+from .coordination import NeighbourList, RulePriorities, coordination_penalty, distances_to_collision
+from .errors import ParameterError
+from .references import FleetReferences
+from .unicycle import tracking_error, wrap_angle, zoh_step
+
+__all__ = ["FleetSetup", "FleetResult", "simulate", "Collision", "min_distance_between_samples", "track"]
+
+_SUBSTEPS = 8
+
+
+@dataclass(frozen=True)
+class Collision:
+    """Two robots closer than their diameter: ``Delta_ij < 0`` first at ``time``."""
+
+    robots: tuple
+    time: float
+    depth: float
+
+    def to_dict(self) -> dict:
+        return {"robots": list(self.robots), "time": round(self.time, 6), "depth": round(self.depth, 9)}
+
+
+@dataclass(frozen=True)
+class FleetSetup:
+    """What a fleet run needs (built from a scenario by :mod:`toolkit.scenarios`).
+
+    Attributes
+    ----------
+    references : FleetReferences
+    controller : Kostic2009-like
+    diameter : float
+        Robot diameter D [m].
+    sample_time : float
+        T [s].
+    duration : float
+        [s].
+    initial_pose : tuple of 3 ndarrays, shape (n,)
+    coordination : bool
+    gamma : float
+        Penalty threshold [m].
+    ranks : ndarray of int, shape (n,), or None
+        Explicit priorities (0 is highest); ``None`` with coordination means the paper's rules.
+    stop_on_collision : bool
+    a_ref_max : float
+        Acceleration above which a step of v_ref counts as a jump (assumption check).
+    record_pairs : bool or None
+        Store every pair's distance at every sample (default: when n <= 32).
+    """
+
+    references: FleetReferences
+    controller: object
+    diameter: float
+    sample_time: float
+    duration: float
+    initial_pose: tuple
+    coordination: bool = True
+    gamma: float = 0.05
+    ranks: np.ndarray | None = None
+    stop_on_collision: bool = False
+    a_ref_max: float = 1.0
+    record_pairs: bool | None = None
+    completion_tolerance: float = 0.01
+
+
+@dataclass(frozen=True)
+class FleetResult:
+    """A fleet run. Arrays have one row per sample time ``t`` (shape (K+1, n) or (K, n) for inputs)."""
+
+    names: tuple
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    theta: np.ndarray
+    s: np.ndarray
+    x_ref: np.ndarray
+    y_ref: np.ndarray
+    theta_ref: np.ndarray
+    v_des: np.ndarray
+    v_ref: np.ndarray
+    omega_ref: np.ndarray
+    v: np.ndarray
+    omega: np.ndarray
+    pairs: tuple
+    pair_distance: np.ndarray | None
+    min_distance: float
+    min_distance_pair: tuple
+    min_distance_time: float
+    collisions: tuple
+    completed: dict
+    finish_time: dict
+    coordinated: AssumptionReport | None
+    status: str
+    stats: dict = field(default_factory=dict)
+    decisions: tuple = ()
+
+    @property
+    def n(self) -> int:
+        return len(self.names)
+
+    def metrics(self) -> dict:
+        """The summary that ``cftc simulate`` writes as metrics.json."""
+        return {
+            "status": self.status,
+            "robots": list(self.names),
+            "collisions": [c.to_dict() for c in self.collisions],
+            "min_distance": round(float(self.min_distance), 9),
+            "min_distance_pair": list(self.min_distance_pair),
+            "min_distance_time": round(float(self.min_distance_time), 6),
+            "max_abs_v": round(float(np.max(np.abs(self.v))), 12),
+            "max_abs_omega": round(float(np.max(np.abs(self.omega))), 12),
+            "max_abs_v_per_robot": {n: round(float(np.max(np.abs(self.v[:, i]))), 12) for i, n in enumerate(self.names)},
+            "max_abs_omega_per_robot": {n: round(float(np.max(np.abs(self.omega[:, i]))), 12)
+                                        for i, n in enumerate(self.names)},
+            "completed": self.completed,
+            "finish_time": self.finish_time,
+            "final_position_error": {n: round(float(np.hypot(self.x[-1, i] - self.x_ref[-1, i],
+                                                             self.y[-1, i] - self.y_ref[-1, i])), 9)
+                                     for i, n in enumerate(self.names)},
+            "theorem1": None if self.coordinated is None else self.coordinated.to_dict(),
+            "priority_decisions": [list(d) for d in self.decisions],
+            "stats": self.stats,
+        }
+
+
+def min_distance_between_samples(x, y, th, v, w, i, j, T, substeps: int = _SUBSTEPS):
+    """Minimum centre distance of pairs over one sample, both robots on their exact arcs.
+
+    Parameters
+    ----------
+    x, y, th, v, w : ndarray, shape (n,)
+        Poses at the start of the sample and the held inputs.
+    i, j : ndarray of int, shape (m,)
+        Pairs.
+    T : float
+        Sample length [s].
+
+    Returns
+    -------
+    dist : ndarray, shape (m,)
+        Minimum centre distance over ``[0, T]`` [m].
+    when : ndarray, shape (m,)
+        Time within the sample where it is attained [s].
+    """
+    h = np.linspace(0.0, T, substeps + 1)[:, None]
+    xi, yi, _ = zoh_step(x[i], y[i], th[i], v[i], w[i], h)
+    xj, yj, _ = zoh_step(x[j], y[j], th[j], v[j], w[j], h)
+    d2 = (xi - xj) ** 2 + (yi - yj) ** 2
+    k = np.argmin(d2, axis=0)
+    cols = np.arange(len(i))
+    # Parabola through the neighbours of the best sub-sample (distance^2 is smooth in time).
+    km, kp = np.clip(k - 1, 0, substeps), np.clip(k + 1, 0, substeps)
+    f0, fm, fp = d2[k, cols], d2[km, cols], d2[kp, cols]
+    interior = (k > 0) & (k < substeps)
+    curv = fm - 2 * f0 + fp
+    with np.errstate(divide="ignore", invalid="ignore"):
+        off = np.where(interior & (curv > 0), 0.5 * (fm - fp) / curv, 0.0)
+    off = np.clip(off, -1.0, 1.0)
+    best = np.where(interior & (curv > 0), f0 - 0.25 * (fm - fp) * off, f0)
+    dt = T / substeps
+    return np.sqrt(np.maximum(np.minimum(best, f0), 0.0)), (k + off) * dt
+
+
+def simulate(setup: FleetSetup, progress=None) -> FleetResult:
+    """Run the coordinated fleet.
+
+    Parameters
+    ----------
+    setup : FleetSetup
+    progress : callable, optional
+        Called as ``progress(k, K)`` every few hundred samples.
+
+    Returns
+    -------
+    FleetResult
+    """
+    refs, ctrl = setup.references, setup.controller
+    n, T, D, gamma = refs.n, float(setup.sample_time), float(setup.diameter), float(setup.gamma)
+    if not (T > 0):
+        raise ParameterError(f"sample_time: must be > 0, got {T}")
+    K = int(round(setup.duration / T))
+    if K < 1:
+        raise ParameterError(f"duration: must hold at least one sample of {T} s, got {setup.duration}")
+    t_all = np.arange(K + 1) * T
+    record_pairs = (n <= 32) if setup.record_pairs is None else setup.record_pairs
+    v_max = float(ctrl.v_max)
+    reach = D + max(gamma, 2 * v_max * T) + 1e-9
+    nbrs = NeighbourList(reach, skin=max(20 * v_max * T, 0.05 * reach))
+    rules = RulePriorities(refs.names, lane_width=D) if setup.coordination and setup.ranks is None else None
+    ranks = None if setup.ranks is None else np.asarray(setup.ranks)
+
+    X, Y, TH = (np.empty((K + 1, n)) for _ in range(3))
+    S = np.empty((K + 1, n))
+    XR, YR, THR, VD, VR, WR, V, W = (np.empty((K, n)) for _ in range(8))
+    all_i, all_j = np.triu_indices(n, k=1)
+    PD = np.empty((K + 1, len(all_i))) if record_pairs else None
+
+    x, y, th = (np.array(a, dtype=float) for a in setup.initial_pose)
+    tau = np.zeros(n)
+    start = refs.start_time
+    best = (np.inf, (), 0.0)
+    collisions = []
+    in_contact: set = set()
+    finish = np.full(n, np.nan)
+    status = "completed"
+    t_run = time.perf_counter()
+    k_done = K
+    for k in range(K):
+        t = k * T
+        X[k], Y[k], TH[k] = x, y, th
+        s, v_prof, _ = refs.profile_at(tau)
+        S[k] = s
+        # Coordination on the measured positions (feedback), as in the paper.
+        i, j = nbrs.update(x, y)
+        if setup.coordination and len(i):
+            if ranks is not None:
+                lower = np.where(ranks[i] > ranks[j], i, j)
+            else:
+                lower = _rule_lower(rules, i, j, x, y, th, refs.length - s, t, D, gamma)
+            factor, delta = coordination_penalty(x, y, D, gamma, i, j, lower, n)
+        else:
+            factor = np.ones(n)
+            delta = distances_to_collision(x, y, D, i, j) if len(i) else np.zeros(0)
+        if record_pairs:
+            PD[k] = distances_to_collision(x, y, D, all_i, all_j)
+        started = t >= start
+        v_ref = np.where(started, v_prof * factor, 0.0)
+        xr, yr, thr, kappa = refs.pose_and_curvature(s)
+        w_ref = kappa * v_ref
+        x_e, y_e, th_e = tracking_error(x, y, th, xr, yr, thr)
+        v, w = ctrl(x_e, y_e, th_e, v_ref, w_ref)
+        XR[k], YR[k], THR[k], VD[k], VR[k], WR[k], V[k], W[k] = xr, yr, thr, v_prof, v_ref, w_ref, v, w
+        # Collisions between samples, for the pairs that can meet within this one.
+        if len(i):
+            cand = delta < 2 * v_max * T + 1e-12
+            if cand.any():
+                ci, cj = i[cand], j[cand]
+                dmin, when = min_distance_between_samples(x, y, th, v, w, ci, cj, T)
+                gap = dmin - D
+                m = int(np.argmin(gap))
+                if gap[m] < best[0]:
+                    best = (float(gap[m]), (refs.names[ci[m]], refs.names[cj[m]]), t + float(when[m]))
+                hit = np.flatnonzero(gap < 0)
+                now = set()
+                for h in hit:  # only colliding pairs: rare, not the hot path
+                    key = (int(ci[h]), int(cj[h]))
+                    now.add(key)
+                    if key not in in_contact:
+                        collisions.append(Collision((refs.names[key[0]], refs.names[key[1]]), t + float(when[h]),
+                                                    float(-gap[h])))
+                in_contact = now
+            else:
+                in_contact = set()
+            dm = float(delta.min())
+            if dm < best[0]:
+                m = int(np.argmin(delta))
+                best = (dm, (refs.names[i[m]], refs.names[j[m]]), t)
+        if collisions and setup.stop_on_collision:
+            status, k_done = "stopped at collision", k + 1
+            x, y, th = zoh_step(x, y, th, v, w, T)
+            break
+        # Motion and reference clocks over the sample.
+        x, y, th = zoh_step(x, y, th, v, w, T)
+        th = wrap_angle(th)
+        run = np.clip(t + T - start, 0.0, T)
+        tau = tau + factor * run
+        newly = np.isnan(finish) & (tau >= refs.duration)
+        if newly.any():
+            finish[newly] = t + T
+        if progress is not None and k % 250 == 0:
+            progress(k, K)
+    K = k_done
+    X[K], Y[K], TH[K] = x, y, th
+    S[K] = refs.profile_at(tau)[0]
+    if record_pairs:
+        PD[K] = distances_to_collision(x, y, D, all_i, all_j)
+    elapsed = time.perf_counter() - t_run
+    sl = slice(0, K)
+    names = refs.names
+    xr_end, yr_end, _ = refs.pose(S[K])
+    err_end = np.hypot(x - xr_end, y - yr_end)
+    completed = {nm: bool(tau[r] >= refs.duration[r] and err_end[r] <= setup.completion_tolerance)
+                 for r, nm in enumerate(names)}
+    finish_time = {nm: (None if np.isnan(finish[r]) else round(float(finish[r]), 6)) for r, nm in enumerate(names)}
+    coordinated = check_references(t_all[:K], VR[sl], WR[sl], ctrl, names, label="coordinated references",
+                                   a_ref_max=setup.a_ref_max)
+    if status == "completed" and not all(completed.values()):
+        status = "incomplete"
+    return FleetResult(
+        names=names, t=t_all[:K + 1], x=X[:K + 1], y=Y[:K + 1], theta=TH[:K + 1], s=S[:K + 1],
+        x_ref=XR[sl], y_ref=YR[sl], theta_ref=THR[sl], v_des=VD[sl], v_ref=VR[sl], omega_ref=WR[sl],
+        v=V[sl], omega=W[sl], pairs=tuple((names[a], names[b]) for a, b in zip(all_i, all_j)),
+        pair_distance=None if PD is None else PD[:K + 1], min_distance=best[0], min_distance_pair=best[1],
+        min_distance_time=best[2], collisions=tuple(collisions), completed=completed, finish_time=finish_time,
+        coordinated=coordinated, status=status,
+        stats={"steps": K, "robots": n, "seconds": round(elapsed, 4),
+               "robot_steps_per_s": round(K * n / elapsed, 1) if elapsed > 0 else None,
+               "neighbour_rebuilds": nbrs.rebuilds},
+        decisions=tuple(rules.decisions) if rules is not None else (),
+    )
+
+
+def _rule_lower(rules, i, j, x, y, th, remaining, t, D, gamma):
+    """Rule priorities are decided only for pairs in reach; others get a placeholder (not penalised)."""
+    lower = np.minimum(i, j)
+    near = distances_to_collision(x, y, D, i, j) < gamma
+    if near.any():
+        lower[near] = rules.lower_of(i[near], j[near], x, y, th, remaining, t)
+    else:
+        rules.lower_of(i[:0], j[:0], x, y, th, remaining, t)
+    return lower
+
+
+def track(controller, x_ref, y_ref, theta_ref, v_ref, omega_ref, initial_pose, T):
+    """Batched uncoordinated tracking with precomputed references (no coordination, no pairs).
+
+    Parameters
+    ----------
+    controller : Kostic2009-like
+    x_ref, y_ref, theta_ref, v_ref, omega_ref : ndarray, shape (K, n)
+        References at the samples.
+    initial_pose : tuple of 3 arrays, shape (n,)
+    T : float
+        Sample time [s].
+
+    Returns
+    -------
+    tuple
+        ``(x, y, theta)`` of shape (K + 1, n) and ``(v, omega)`` of shape (K, n).
+    """
+    K, n = v_ref.shape
+    X, Y, TH = (np.empty((K + 1, n)) for _ in range(3))
+    V, W = np.empty((K, n)), np.empty((K, n))
+    x, y, th = (np.array(a, dtype=float) for a in initial_pose)
+    for k in range(K):
+        X[k], Y[k], TH[k] = x, y, th
+        e = tracking_error(x, y, th, x_ref[k], y_ref[k], theta_ref[k])
+        v, w = controller(*e, v_ref[k], omega_ref[k])
+        V[k], W[k] = v, w
+        x, y, th = zoh_step(x, y, th, v, w, T)
+    X[K], Y[K], TH[K] = x, y, th
+    return (X, Y, TH), (V, W)

@@ -1,0 +1,211 @@
+"""Claims and results rendered as Markdown (GitHub LaTeX), self-contained HTML (MathML) and JSON.
+
+Pure functions from objects to strings: the CLI writes them. The output is
+deterministic (no timings, no dates, sorted keys), so a test can regenerate
+the reports and fail when the committed ones are stale.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+
+__all__ = ["theorem1_markdown", "theorem1_html", "theorem1_json", "VERDICT_MARK"]
+
+VERDICT_MARK = {"holds": "holds", "holds under hypotheses": "holds under hypotheses", "fails": "FAILS",
+                "not applicable": "n/a"}
+
+_INTRO = (
+    "Each claim below is a statement of Kostić et al., *Collision-free tracking control of unicycle "
+    "mobile robots* (CDC 2009), checked symbolically against the toolkit's own code: the expressions "
+    "come from evaluating `toolkit.controllers.Kostic2009`, `toolkit.unicycle` and `toolkit.shaping` with "
+    "the SymPy backend, never from retyped formulas. If the control law in the code changes, these "
+    "verdicts change. Regenerate with `cftc report`; check with `cftc derive`."
+)
+
+_ARGUMENT = [
+    ("Boundedness", "By (19) and (20), V is positive definite, proper and nonincreasing along the closed loop, "
+     "so the errors are uniformly bounded."),
+    ("(21)-(22), Barbalat", "V is bounded below and nonincreasing, so the integral of -dV/dt over [0, oo) is finite: "
+     "x_e phi_x and theta_e phi_theta are in L1. They are uniformly continuous, since the errors solve (4) driven "
+     "by bounded, uniformly continuous inputs; Barbalat's lemma gives their limit 0, and the zero set of "
+     "x_e phi_x(c_x x_e) (claim eq22-24) gives (23): x_e -> 0 and theta_e -> 0."),
+    ("(24), case 1", "With v_ref bounded away from 0, Lemma 1 applied to (25) (claim eq25) shows the y_e term of (26) "
+     "tends to 0; with (17), (23) and v_ref != 0 its zero set (claim eq22-24) gives y_e -> 0."),
+    ("(24), case 2", "With v_ref -> 0 and omega_ref nonzero and uniformly continuous, Lemma 1 applied to (27) "
+     "(claim eq27) gives y_e omega_ref -> 0, hence y_e -> 0."),
+    ("(14)", "The input limits follow from (18) by the bound of claim eq18-14."),
+]
+
+
+def _claims_by_subject(claims):
+    general = [c for c in claims if not c.subject]
+    subjects = []
+    for c in claims:
+        if c.subject and c.subject not in subjects:
+            subjects.append(c.subject)
+    return general, {s: [c for c in claims if c.subject == s] for s in subjects}
+
+
+def _latex(expr) -> str:
+    import sympy as sp
+
+    return sp.latex(expr)
+
+
+def _md_claim(c) -> list[str]:
+    out = [f"#### `{c.id}` {c.equation}: {c.title}", "", f"**Verdict: {VERDICT_MARK.get(c.verdict, c.verdict)}.**", ""]
+    if c.statement:
+        out += ["$$", c.statement, "$$", ""]
+    if c.hypotheses:
+        out += ["Hypotheses: " + "; ".join(f"${h}$" for h in c.hypotheses) + ".", ""]
+    if c.formula is not None:
+        out += ["Derived from the code:", "", "$$", _latex(c.formula), "$$", ""]
+    if c.residual is not None:
+        out += ["Residual (should be 0):", "", "$$", _latex(c.residual), "$$", ""]
+    if c.counterexample:
+        out += ["Counterexample / failed conditions: `" + json.dumps(c.counterexample, sort_keys=True) + "`", ""]
+    pts = c.numbers.get("points") if c.numbers else None
+    if pts:
+        out += ["| v_ref [m/s] | omega_ref [rad/s] | sup abs(v) | bound | ratio | sup abs(omega) | bound | ratio |",
+                "|---:|---:|---:|---:|---:|---:|---:|---:|"]
+        for p in pts:
+            out.append(f"| {p['v_ref']:.4g} | {p['omega_ref']:.4g} | {p['sup_v']:.4g} | {p['bound_v']:.4g} | "
+                       f"{p['ratio_v']:.4f} | {p['sup_omega']:.4g} | {p['bound_omega']:.4g} | {p['ratio_omega']:.4f} |")
+        out.append("")
+    if c.note:
+        out += [c.note, ""]
+    return out
+
+
+def theorem1_markdown(claims, subjects_desc: dict) -> str:
+    """The Theorem 1 report in Markdown with LaTeX math (GitHub renders ``$$ ... $$``).
+
+    Parameters
+    ----------
+    claims : list of Claim
+    subjects_desc : dict
+        ``{subject: description}`` of the controllers checked.
+    """
+    general, by_subject = _claims_by_subject(claims)
+    n_fail = sum(c.verdict == "fails" for c in claims)
+    out = ["# Theorem 1, regenerated from the code", "", _INTRO, "",
+           f"**{len(claims)} claims: {len(claims) - n_fail} hold, {n_fail} fail.**", "", "## Summary", "",
+           "| claim | equation | subject | verdict |", "|---|---|---|---|"]
+    for c in claims:
+        out.append(f"| `{c.id}` | {c.equation} | {c.subject or 'model'} | {VERDICT_MARK.get(c.verdict, c.verdict)} |")
+    out += ["", "## Controllers checked", ""]
+    for s, d in subjects_desc.items():
+        out.append(f"- `{s}`: {d}")
+    out += ["", "## Findings", ""] + [f"- {f}" for f in _findings(claims)] + [""]
+    out += ["## The model and the shaping functions", ""]
+    for c in general:
+        out += _md_claim(c)
+    for s, cs in by_subject.items():
+        out += [f"## Proof of Theorem 1 for `{s}`", ""]
+        for c in cs:
+            out += _md_claim(c)
+    out += ["## The limit arguments, in words", ""]
+    for head, text in _ARGUMENT:
+        out += [f"- **{head}.** {text}"]
+    out.append("")
+    return "\n".join(out)
+
+
+def _findings(claims) -> list[str]:
+    out = []
+    for c in claims:
+        if c.id.endswith("/worst-case") and c.numbers.get("points"):
+            rw = [p["ratio_omega"] for p in c.numbers["points"]]
+            out.append(f"`{c.subject}`: the bound on |v| is approached (ratio 1.0000), but |omega| reaches only "
+                       f"{min(rw):.0%} to {max(rw):.0%} of its bound over the operating points searched: (18c) is "
+                       "conservative for this tuning (see the worst-case table).")
+        if c.id.endswith("/eq25") and c.numbers.get("depends_on_omega_ref"):
+            out.append(f"`{c.subject}`: (25) depends on omega_ref through the scheduled k_theta(t); the paper's "
+                       "remark that case 1 needs no uniform continuity of omega_ref holds for a constant k_theta.")
+        if c.verdict == "fails":
+            out.append(f"`{c.id}` FAILS: {c.title}.")
+    if not out:
+        out.append("Every claim holds.")
+    return out
+
+
+# ------------------------------------------------------------------ HTML
+
+_CSS = """
+body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:60rem;margin:2rem auto;padding:0 1rem;
+line-height:1.45;color:#1b1b1b}
+h1{font-size:1.6rem}h2{font-size:1.25rem;margin-top:2rem;border-bottom:1px solid #ddd}
+h4{margin-bottom:.3rem}
+.claim{border-left:4px solid #2e7d32;padding:.2rem 1rem;margin:1rem 0;background:#fafafa}
+.claim.fails{border-color:#c62828}.claim.cond{border-color:#f9a825}.claim.na{border-color:#9e9e9e}
+.v{font-weight:600}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.2rem .5rem;text-align:right}
+code{background:#f0f0f0;padding:0 .2rem}math[display=block]{margin:.5rem 0;overflow-x:auto}
+"""
+
+
+def _mathml(expr) -> str:
+    from sympy.printing.mathml import mathml
+
+    return f'<math xmlns="http://www.w3.org/1998/Math/MathML" display="block">{mathml(expr, printer="presentation")}</math>'
+
+
+def _html_claim(c) -> str:
+    cls = {"fails": "fails", "holds under hypotheses": "cond", "not applicable": "na"}.get(c.verdict, "")
+    parts = [f'<div class="claim {cls}" id="{html.escape(c.id)}">',
+             f"<h4><code>{html.escape(c.id)}</code> {html.escape(c.equation)}: {html.escape(c.title)}</h4>",
+             f'<p class="v">Verdict: {html.escape(VERDICT_MARK.get(c.verdict, c.verdict))}</p>']
+    if c.hypotheses:
+        parts.append("<p>Hypotheses (LaTeX): " + "; ".join(f"<code>{html.escape(h)}</code>" for h in c.hypotheses) + "</p>")
+    if c.formula is not None:
+        parts.append("<p>Derived from the code:</p>" + _mathml(c.formula))
+    if c.residual is not None:
+        parts.append("<p>Residual (should be 0):</p>" + _mathml(c.residual))
+    if c.counterexample:
+        parts.append(f"<p>Counterexample: <code>{html.escape(json.dumps(c.counterexample, sort_keys=True))}</code></p>")
+    pts = c.numbers.get("points") if c.numbers else None
+    if pts:
+        rows = "".join(
+            f"<tr><td>{p['v_ref']:.4g}</td><td>{p['omega_ref']:.4g}</td><td>{p['sup_v']:.4g}</td><td>{p['bound_v']:.4g}</td>"
+            f"<td>{p['ratio_v']:.4f}</td><td>{p['sup_omega']:.4g}</td><td>{p['bound_omega']:.4g}</td><td>{p['ratio_omega']:.4f}</td></tr>"
+            for p in pts)
+        parts.append("<table><tr><th>v_ref</th><th>omega_ref</th><th>sup |v|</th><th>bound</th><th>ratio</th>"
+                     f"<th>sup |omega|</th><th>bound</th><th>ratio</th></tr>{rows}</table>")
+    if c.note:
+        parts.append(f"<p>{html.escape(c.note)}</p>")
+    parts.append("</div>")
+    return "\n".join(parts)
+
+
+def theorem1_html(claims, subjects_desc: dict) -> str:
+    """The Theorem 1 report as one self-contained HTML file (MathML from SymPy, no network)."""
+    general, by_subject = _claims_by_subject(claims)
+    n_fail = sum(c.verdict == "fails" for c in claims)
+    body = [f"<h1>Theorem 1, regenerated from the code</h1><p>{html.escape(_INTRO)}</p>",
+            f"<p><b>{len(claims)} claims: {len(claims) - n_fail} hold, {n_fail} fail.</b></p>",
+            "<h2>Summary</h2><table><tr><th>claim</th><th>equation</th><th>subject</th><th>verdict</th></tr>"]
+    for c in claims:
+        body.append(f'<tr><td style="text-align:left"><a href="#{html.escape(c.id)}"><code>{html.escape(c.id)}</code></a></td>'
+                    f"<td>{html.escape(c.equation)}</td><td>{html.escape(c.subject or 'model')}</td>"
+                    f"<td>{html.escape(VERDICT_MARK.get(c.verdict, c.verdict))}</td></tr>")
+    body.append("</table><h2>Controllers checked</h2><ul>")
+    body += [f"<li><code>{html.escape(s)}</code>: {html.escape(d)}</li>" for s, d in subjects_desc.items()]
+    body.append("</ul><h2>Findings</h2><ul>" + "".join(f"<li>{html.escape(f)}</li>" for f in _findings(claims)) + "</ul>")
+    body.append("<h2>The model and the shaping functions</h2>")
+    body += [_html_claim(c) for c in general]
+    for s, cs in by_subject.items():
+        body.append(f"<h2>Proof of Theorem 1 for <code>{html.escape(s)}</code></h2>")
+        body += [_html_claim(c) for c in cs]
+    body.append("<h2>The limit arguments, in words</h2><ul>")
+    body += [f"<li><b>{html.escape(h)}.</b> {html.escape(t)}</li>" for h, t in _ARGUMENT]
+    body.append("</ul>")
+    return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Theorem 1, regenerated</title>"
+            f"<style>{_CSS}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n")
+
+
+def theorem1_json(claims, subjects_desc: dict) -> str:
+    """Claims and verdicts as JSON (sorted keys, no timings)."""
+    data = {"report": "theorem1", "subjects": subjects_desc,
+            "all_hold": all(c.verdict != "fails" for c in claims),
+            "claims": [c.to_dict() for c in claims]}
+    return json.dumps(data, indent=2, sort_keys=True) + "\n"

@@ -1,0 +1,1 @@
+"""Scenario files of fleets: schema, validation and the built-in scenarios."""
