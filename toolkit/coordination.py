@@ -23,6 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from .errors import ScenarioError
 from .shaping import penalty
@@ -88,8 +89,6 @@ class NeighbourList:
             ax, ay = self._anchor
             if np.max((x - ax) ** 2 + (y - ay) ** 2) < (0.5 * self.skin) ** 2:
                 return self.i, self.j
-        from scipy.spatial import cKDTree
-
         pts = np.column_stack([x, y])
         pairs = cKDTree(pts).query_pairs(self.reach + self.skin, output_type="ndarray")
         self.i, self.j = (pairs[:, 0].astype(np.intp), pairs[:, 1].astype(np.intp)) if len(pairs) else (

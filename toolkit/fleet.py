@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -63,6 +64,12 @@ class FleetSetup:
         Acceleration above which a step of v_ref counts as a jump (assumption check).
     record_pairs : bool or None
         Store every pair's distance at every sample (default: when n <= 32).
+    completion_tolerance : float
+        A robot has completed when its reference reached the end and it is this close [m].
+    record : {"full", "summary"}
+        ``full`` keeps every time series; ``summary`` keeps only the metrics and
+        checks Theorem 1's hypotheses online (for very large fleets, where
+        writing the series costs more than computing them).
     """
 
     references: FleetReferences
@@ -78,6 +85,7 @@ class FleetSetup:
     a_ref_max: float = 1.0
     record_pairs: bool | None = None
     completion_tolerance: float = 0.01
+    record: str = "full"
 
 
 @dataclass(frozen=True)
@@ -90,9 +98,7 @@ class FleetResult:
     y: np.ndarray
     theta: np.ndarray
     s: np.ndarray
-    x_ref: np.ndarray
-    y_ref: np.ndarray
-    theta_ref: np.ndarray
+    references: FleetReferences
     v_des: np.ndarray
     v_ref: np.ndarray
     omega_ref: np.ndarray
@@ -114,6 +120,26 @@ class FleetResult:
     @property
     def n(self) -> int:
         return len(self.names)
+
+    @cached_property
+    def _ref_pose(self):
+        # Recomputed from the recorded arc lengths on first use: exact, and no memory in the hot loop.
+        return self.references.pose(self.s[: len(self.v)])
+
+    @property
+    def x_ref(self) -> np.ndarray:
+        """Reference x at the samples, shape (K, n) [m]."""
+        return self._ref_pose[0]
+
+    @property
+    def y_ref(self) -> np.ndarray:
+        """Reference y at the samples, shape (K, n) [m]."""
+        return self._ref_pose[1]
+
+    @property
+    def theta_ref(self) -> np.ndarray:
+        """Reference heading at the samples, shape (K, n) [rad]."""
+        return self._ref_pose[2]
 
     def metrics(self) -> dict:
         """The summary that ``cftc simulate`` writes as metrics.json."""
@@ -140,7 +166,7 @@ class FleetResult:
         }
 
 
-def min_distance_between_samples(x, y, th, v, w, i, j, T, substeps: int = _SUBSTEPS):
+def min_distance_between_samples(x, y, th, v, w, i, j, T, substeps: int = _SUBSTEPS, h=None):
     """Minimum centre distance of pairs over one sample, both robots on their exact arcs.
 
     Parameters
@@ -151,6 +177,8 @@ def min_distance_between_samples(x, y, th, v, w, i, j, T, substeps: int = _SUBST
         Pairs.
     T : float
         Sample length [s].
+    h : ndarray, shape (substeps + 1, 1), optional
+        The sub-sample times (precomputed by the harness).
 
     Returns
     -------
@@ -159,7 +187,8 @@ def min_distance_between_samples(x, y, th, v, w, i, j, T, substeps: int = _SUBST
     when : ndarray, shape (m,)
         Time within the sample where it is attained [s].
     """
-    h = np.linspace(0.0, T, substeps + 1)[:, None]
+    if h is None:
+        h = np.linspace(0.0, T, substeps + 1)[:, None]
     xi, yi, _ = zoh_step(x[i], y[i], th[i], v[i], w[i], h)
     xj, yj, _ = zoh_step(x[j], y[j], th[j], v[j], w[j], h)
     d2 = (xi - xj) ** 2 + (yi - yj) ** 2
@@ -170,10 +199,9 @@ def min_distance_between_samples(x, y, th, v, w, i, j, T, substeps: int = _SUBST
     f0, fm, fp = d2[k, cols], d2[km, cols], d2[kp, cols]
     interior = (k > 0) & (k < substeps)
     curv = fm - 2 * f0 + fp
-    with np.errstate(divide="ignore", invalid="ignore"):
-        off = np.where(interior & (curv > 0), 0.5 * (fm - fp) / curv, 0.0)
-    off = np.clip(off, -1.0, 1.0)
-    best = np.where(interior & (curv > 0), f0 - 0.25 * (fm - fp) * off, f0)
+    fit = interior & (curv > 0)
+    off = np.clip(np.where(fit, 0.5 * (fm - fp) / np.where(fit, curv, 1.0), 0.0), -1.0, 1.0)
+    best = np.where(fit, f0 - 0.25 * (fm - fp) * off, f0)
     dt = T / substeps
     return np.sqrt(np.maximum(np.minimum(best, f0), 0.0)), (k + off) * dt
 
@@ -206,10 +234,17 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
     rules = RulePriorities(refs.names, lane_width=D) if setup.coordination and setup.ranks is None else None
     ranks = None if setup.ranks is None else np.asarray(setup.ranks)
 
-    X, Y, TH = (np.empty((K + 1, n)) for _ in range(3))
-    S = np.empty((K + 1, n))
-    XR, YR, THR, VD, VR, WR, V, W = (np.empty((K, n)) for _ in range(8))
-    all_i, all_j = np.triu_indices(n, k=1)
+    if setup.record not in ("full", "summary"):
+        raise ParameterError(f"record: must be 'full' or 'summary', got {setup.record!r}")
+    full = setup.record == "full"
+    rows_k = K if full else 1  # summary mode: one scratch row, overwritten every sample
+    X, Y, TH = (np.empty((rows_k + 1, n)) for _ in range(3))
+    S = np.empty((rows_k + 1, n))
+    VD, VR, WR, V, W = (np.empty((rows_k, n)) for _ in range(5))
+    online = None if full else _OnlineCheck(ctrl, n, T, setup.a_ref_max)
+    h_sub = np.linspace(0.0, T, _SUBSTEPS + 1)[:, None]
+    # Every pair only when recorded (small fleets): E = n(n-1)/2 grows too fast otherwise.
+    all_i, all_j = np.triu_indices(n, k=1) if record_pairs else (np.zeros(0, np.intp), np.zeros(0, np.intp))
     PD = np.empty((K + 1, len(all_i))) if record_pairs else None
 
     x, y, th = (np.array(a, dtype=float) for a in setup.initial_pose)
@@ -224,9 +259,10 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
     k_done = K
     for k in range(K):
         t = k * T
-        X[k], Y[k], TH[k] = x, y, th
+        r = k if full else 0
+        X[r], Y[r], TH[r] = x, y, th
         s, v_prof, _ = refs.profile_at(tau)
-        S[k] = s
+        S[r] = s
         # Coordination on the measured positions (feedback), as in the paper.
         i, j = nbrs.update(x, y)
         if setup.coordination and len(i):
@@ -246,13 +282,15 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
         w_ref = kappa * v_ref
         x_e, y_e, th_e = tracking_error(x, y, th, xr, yr, thr)
         v, w = ctrl(x_e, y_e, th_e, v_ref, w_ref)
-        XR[k], YR[k], THR[k], VD[k], VR[k], WR[k], V[k], W[k] = xr, yr, thr, v_prof, v_ref, w_ref, v, w
+        VD[r], VR[r], WR[r], V[r], W[r] = v_prof, v_ref, w_ref, v, w  # poses: recomputed from S when asked
+        if online is not None:
+            online.update(t, v_ref, w_ref, v, w)
         # Collisions between samples, for the pairs that can meet within this one.
         if len(i):
             cand = delta < 2 * v_max * T + 1e-12
             if cand.any():
                 ci, cj = i[cand], j[cand]
-                dmin, when = min_distance_between_samples(x, y, th, v, w, ci, cj, T)
+                dmin, when = min_distance_between_samples(x, y, th, v, w, ci, cj, T, h=h_sub)
                 gap = dmin - D
                 m = int(np.argmin(gap))
                 if gap[m] < best[0]:
@@ -277,8 +315,7 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
             x, y, th = zoh_step(x, y, th, v, w, T)
             break
         # Motion and reference clocks over the sample.
-        x, y, th = zoh_step(x, y, th, v, w, T)
-        th = wrap_angle(th)
+        x, y, th = zoh_step(x, y, th, v, w, T)  # theta is wrapped once, after the run
         run = np.clip(t + T - start, 0.0, T)
         tau = tau + factor * run
         newly = np.isnan(finish) & (tau >= refs.duration)
@@ -287,34 +324,102 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
         if progress is not None and k % 250 == 0:
             progress(k, K)
     K = k_done
-    X[K], Y[K], TH[K] = x, y, th
-    S[K] = refs.profile_at(tau)[0]
+    R = K if full else 1
+    X[R], Y[R], TH[R] = x, y, th
+    TH[: R + 1] = wrap_angle(TH[: R + 1])
+    S[R] = refs.profile_at(tau)[0]
     if record_pairs:
         PD[K] = distances_to_collision(x, y, D, all_i, all_j)
     elapsed = time.perf_counter() - t_run
-    sl = slice(0, K)
+    sl = slice(0, R)
     names = refs.names
-    xr_end, yr_end, _ = refs.pose(S[K])
+    xr_end, yr_end, _ = refs.pose(S[R])
     err_end = np.hypot(x - xr_end, y - yr_end)
     completed = {nm: bool(tau[r] >= refs.duration[r] and err_end[r] <= setup.completion_tolerance)
                  for r, nm in enumerate(names)}
     finish_time = {nm: (None if np.isnan(finish[r]) else round(float(finish[r]), 6)) for r, nm in enumerate(names)}
-    coordinated = check_references(t_all[:K], VR[sl], WR[sl], ctrl, names, label="coordinated references",
-                                   a_ref_max=setup.a_ref_max)
+    t_chk = time.perf_counter()
+    if full:
+        coordinated = check_references(t_all[:K], VR[sl], WR[sl], ctrl, names, label="coordinated references",
+                                       a_ref_max=setup.a_ref_max)
+    else:
+        coordinated = online.report(names)
+    check_seconds = time.perf_counter() - t_chk
     if status == "completed" and not all(completed.values()):
         status = "incomplete"
+    if not full:
+        VR[0], WR[0], V[0], W[0] = online.max_abs_v_ref, online.max_abs_w_ref, online.max_abs_v, online.max_abs_w
+    t_out = t_all[:K + 1] if full else t_all[[0, K]]
     return FleetResult(
-        names=names, t=t_all[:K + 1], x=X[:K + 1], y=Y[:K + 1], theta=TH[:K + 1], s=S[:K + 1],
-        x_ref=XR[sl], y_ref=YR[sl], theta_ref=THR[sl], v_des=VD[sl], v_ref=VR[sl], omega_ref=WR[sl],
+        names=names, t=t_out, x=X[:R + 1], y=Y[:R + 1], theta=TH[:R + 1], s=S[:R + 1],
+        references=refs, v_des=VD[sl], v_ref=VR[sl], omega_ref=WR[sl],
         v=V[sl], omega=W[sl], pairs=tuple((names[a], names[b]) for a, b in zip(all_i, all_j)),
         pair_distance=None if PD is None else PD[:K + 1], min_distance=best[0], min_distance_pair=best[1],
         min_distance_time=best[2], collisions=tuple(collisions), completed=completed, finish_time=finish_time,
         coordinated=coordinated, status=status,
-        stats={"steps": K, "robots": n, "seconds": round(elapsed, 4),
+        stats={"steps": K, "robots": n, "seconds": round(elapsed, 4), "record": setup.record, "check_seconds": round(check_seconds, 4),
                "robot_steps_per_s": round(K * n / elapsed, 1) if elapsed > 0 else None,
                "neighbour_rebuilds": nbrs.rebuilds},
         decisions=tuple(rules.decisions) if rules is not None else (),
     )
+
+
+class _OnlineCheck:
+    """Theorem 1's hypotheses accumulated sample by sample (``record="summary"``): extremes and first violations."""
+
+    def __init__(self, ctrl, n, T, a_ref_max):
+        self.ctrl, self.T, self.a_ref_max = ctrl, T, a_ref_max
+        inf = np.full(n, np.inf)
+        self.max_abs_v_ref, self.max_abs_w_ref = np.zeros(n), np.zeros(n)
+        self.max_abs_v, self.max_abs_w = np.zeros(n), np.zeros(n)
+        self.min_kx, self.min_kth, self.max_rate = inf.copy(), inf.copy(), np.zeros(n)
+        self.max_bv, self.max_bw = np.zeros(n), np.zeros(n)
+        self.prev = None
+        self.first = {}
+        self.samples = 0
+
+    def _flag(self, name, mask, t):
+        if mask.any():
+            f = self.first.setdefault(name, np.full(len(mask), np.nan))
+            f[mask & np.isnan(f)] = t
+
+    def update(self, t, v_ref, w_ref, v, w):
+        c = self.ctrl
+        av, aw = np.abs(v_ref), np.abs(w_ref)
+        np.maximum(self.max_abs_v_ref, av, out=self.max_abs_v_ref)
+        np.maximum(self.max_abs_w_ref, aw, out=self.max_abs_w_ref)
+        np.maximum(self.max_abs_v, np.abs(v), out=self.max_abs_v)
+        np.maximum(self.max_abs_w, np.abs(w), out=self.max_abs_w)
+        kx, kth = c.gains(v_ref, w_ref)
+        bv, bw = c.input_bounds(v_ref, w_ref)
+        np.minimum(self.min_kx, kx, out=self.min_kx)
+        np.minimum(self.min_kth, kth, out=self.min_kth)
+        np.maximum(self.max_bv, bv, out=self.max_bv)
+        np.maximum(self.max_bw, bw, out=self.max_bw)
+        if self.prev is not None:
+            rate = np.abs(v_ref - self.prev) / self.T
+            np.maximum(self.max_rate, rate, out=self.max_rate)
+            self._flag("v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)", rate > self.a_ref_max, t - self.T)
+        self.prev = v_ref.copy()
+        self.samples += 1
+        vm, wm = float(c.v_max), float(c.omega_max)
+        self._flag("|v_ref| < v_max", av >= vm, t)
+        self._flag("|omega_ref| < omega_max", aw >= wm, t)
+        self._flag("k_x(t) > 0 (18b)", kx <= 0, t)
+        self._flag("k_theta(t) > 0 (18c)", kth <= 0, t)
+
+    def report(self, names) -> AssumptionReport:
+        from .assumptions import RobotVerdict, Violation
+
+        robots = []
+        for r, name in enumerate(names):
+            viol = tuple(Violation(name, hyp, float(f[r]), float("nan"), float("nan"))
+                         for hyp, f in self.first.items() if not np.isnan(f[r]))
+            robots.append(RobotVerdict(name, float(self.max_abs_v_ref[r]), float(self.max_abs_w_ref[r]),
+                                       float(self.min_kx[r]), float(self.min_kth[r]), float(self.max_rate[r]),
+                                       (), tuple(sorted(viol, key=lambda v: v.time))))
+        return AssumptionReport(tuple(robots), label="coordinated references (online, no intervals)",
+                                settings={"a_ref_max": self.a_ref_max, "samples": self.samples})
 
 
 def _rule_lower(rules, i, j, x, y, th, remaining, t, D, gamma):

@@ -55,8 +55,9 @@ class Ops:
 
 
 def _np_sinc(x):
-    # np.sinc is sin(pi x)/(pi x), exact (=1) at 0 and accurate near it.
-    return np.sinc(np.asarray(x, dtype=float) / np.pi)
+    # sin(x)/x where x != 0 and exactly 1 at 0 (for |x| < 1e-8, sin(x)/x rounds to 1 anyway).
+    x = np.asarray(x, dtype=float)
+    return np.divide(np.sin(x), x, out=np.ones_like(x), where=x != 0)
 
 
 NUMPY = Ops(

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["profile_figure"]
+__all__ = ["profile_figure", "distances_figure", "paths_figure", "linear_velocities_figure",
+           "angular_velocities_figure"]
 
 
 def _plt():
@@ -80,4 +81,92 @@ def profile_figure(profile, path, title: str = ""):
     ax2.set_xlabel("arc length s [m]")
     ax2.set_ylim(0, lim.omega_max * 1.15)
     ax2.legend(loc="lower center", fontsize=7, ncol=2)
+    return fig
+
+
+_ROBOT_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:gray")
+
+
+def distances_figure(result, title: str):
+    """Distances to collision (29) of every pair over time (the paper's Figs. 2 and 4)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(8.0, 4.2), constrained_layout=True)
+    if result.pair_distance is None:
+        raise ValueError("the result has no pair distances (record_pairs was off)")
+    for k, (a, b) in enumerate(result.pairs):
+        ax.plot(result.t, result.pair_distance[:, k], lw=1.3, label=f"Delta_{a},{b}")
+    ax.axhline(0.0, color="k", lw=1.0)
+    for c in result.collisions:
+        ax.axvline(c.time, color="tab:red", ls=":", lw=1.0)
+        ax.annotate(f"collision {c.robots[0]}-{c.robots[1]} at {c.time:.2f} s", (c.time, 0.0),
+                    xytext=(6, 12), textcoords="offset points", color="tab:red", fontsize=8)
+    ax.set_ylim(min(-0.1, float(np.min(result.pair_distance)) * 1.1), 1.0)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("distance to collision [m]")
+    ax.set_title(title)
+    ax.legend(ncol=3, fontsize=8, loc="upper right")
+    return fig
+
+
+def paths_figure(result, paths, diameter: float, title: str):
+    """Reference (solid) and actual (dotted) paths; initial reference/actual positions as
+    diamonds/crosses and final actual positions as circles of the robot's diameter (Fig. 3)."""
+    from matplotlib.patches import Circle
+
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7.0, 6.0), constrained_layout=True)
+    for r, name in enumerate(result.names):
+        col = _ROBOT_COLORS[r % len(_ROBOT_COLORS)]
+        _, px, py, _ = paths[r].sample(400)
+        ax.plot(px, py, "-", color=col, lw=1.4, label=f"robot {name}: reference")
+        ax.plot(result.x[:, r], result.y[:, r], ":", color=col, lw=1.8, label=f"robot {name}: actual")
+        ax.plot(px[0], py[0], "D", color=col, mfc="none", ms=7)
+        ax.plot(result.x[0, r], result.y[0, r], "x", color=col, ms=8, mew=1.8)
+        ax.add_patch(Circle((result.x[-1, r], result.y[-1, r]), diameter / 2, fill=False, color=col, lw=1.5))
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title)
+    ax.legend(fontsize=7, ncol=2, loc="lower right")
+    return fig
+
+
+def _per_robot(result, title, ylabel):
+    plt = _plt()
+    n = result.n
+    fig, axes = plt.subplots(n, 1, figsize=(8.0, 1.8 * n + 0.6), sharex=True, constrained_layout=True)
+    axes = np.atleast_1d(axes)
+    fig.suptitle(title)
+    axes[-1].set_xlabel("time [s]")
+    for ax in axes:
+        ax.set_ylabel(ylabel)
+    return fig, axes
+
+
+def linear_velocities_figure(result, v_max: float, title: str):
+    """Desired, reference and actual linear velocities per robot (Fig. 5)."""
+    fig, axes = _per_robot(result, title, "v [m/s]")
+    t = result.t[: len(result.v)]
+    for r, ax in enumerate(axes):
+        ax.plot(t, result.v_des[:, r], "--", color="tab:gray", lw=1.3, label="desired v_des(s)")
+        ax.plot(t, result.v_ref[:, r], "-", color="tab:blue", lw=1.4, label="reference v_ref")
+        ax.plot(t, result.v[:, r], ":", color="tab:red", lw=1.4, label="actual v (control)")
+        ax.axhline(v_max, color="k", lw=0.8, ls="-.")
+        ax.set_title(f"robot {result.names[r]}", fontsize=8, loc="left")
+        ax.set_ylim(-0.03, v_max * 1.12)
+    axes[0].legend(fontsize=7, ncol=4, loc="upper right")
+    return fig
+
+
+def angular_velocities_figure(result, omega_max: float, title: str):
+    """Reference and actual angular velocities per robot (Fig. 6)."""
+    fig, axes = _per_robot(result, title, "omega [rad/s]")
+    t = result.t[: len(result.omega)]
+    for r, ax in enumerate(axes):
+        ax.plot(t, result.omega_ref[:, r], "-", color="tab:blue", lw=1.4, label="reference omega_ref")
+        ax.plot(t, result.omega[:, r], ":", color="tab:red", lw=1.4, label="actual omega (control)")
+        lim = max(float(np.max(np.abs(result.omega[:, r]))), float(np.max(np.abs(result.omega_ref[:, r])))) * 1.2 + 0.05
+        ax.set_ylim(-lim, lim)
+        ax.set_title(f"robot {result.names[r]}   (limit +-{omega_max:g} rad/s, off scale)", fontsize=8, loc="left")
+    axes[0].legend(fontsize=7, ncol=3, loc="upper right")
     return fig

@@ -86,6 +86,10 @@ class FleetReferences:
         self._p_s = np.concatenate([p.s for p in prof])
         self._p_v = np.concatenate([p.v for p in prof])
         self._p_a = np.concatenate([np.append(p.a, 0.0) for p in prof])
+        # One row per grid point (t, s, v, a, s_next): one gather serves a lookup.
+        s_next = np.concatenate([np.append(p.s[1:], p.s[-1]) for p in prof])
+        self._p_tab = np.column_stack([self._p_t, self._p_s, self._p_v, self._p_a, s_next])
+        self._pt_hi = self._pt_start + self._pt_len - 2
         self.duration = np.array([p.traversal_time for p in prof])
         self.length = np.array([r.path.length for r in self.robots])
         # Paths, keyed by arc length.
@@ -96,21 +100,21 @@ class FleetReferences:
         self._seg_th0 = np.concatenate([np.append(p._th0, p._th0[-1]) for p in paths])
         self._seg_k = np.concatenate([np.append(p._kappa, p._kappa[-1]) for p in paths])
         self._knots = np.concatenate([p.knots for p in paths])
+        self._k_tab = np.column_stack([self._knots, self._seg_x0, self._seg_y0, self._seg_th0, self._seg_k])
+        self._k_hi = self._k_start + self._k_len - 2
         self._idx = np.arange(self.n)
 
     # ------------------------------------------------------------ profiles
     def profile_at(self, tau):
         """Arc length, profile speed and acceleration of every robot at its clock ``tau``, shape (n,)."""
-        tau = np.clip(tau, 0.0, self.duration)
+        tau = np.minimum(tau, self.duration)
         i = np.searchsorted(self._pt_keys, tau + self._pt_shift, side="right") - 1
-        i = np.clip(i, self._pt_start, self._pt_start + self._pt_len - 2)
-        dt = tau - self._p_t[i]
-        a = self._p_a[i]
-        v0 = self._p_v[i]
-        v = v0 + a * dt
-        s = np.minimum(self._p_s[i] + (v0 + 0.5 * a * dt) * dt, self._p_s[i + 1])
-        done = tau >= self.duration
-        return np.where(done, self.length, s), np.where(done, self._p_v[i + 1], v), np.where(done, 0.0, a)
+        i = np.minimum(i, self._pt_hi)
+        t0, s0, v0, a, s1 = self._p_tab[i].T
+        dt = tau - t0
+        # Past the end tau is clipped to the duration: dt reaches the last interval's end,
+        # so s and v land on the end values without a separate branch.
+        return np.minimum(s0 + (v0 + 0.5 * a * dt) * dt, s1), v0 + a * dt, a
 
     # ------------------------------------------------------------ paths
     def _segment(self, s):
@@ -135,15 +139,14 @@ class FleetReferences:
         return self._seg_k[i]
 
     def pose_and_curvature(self, s):
-        """``(x, y, theta, kappa)`` in one segment lookup."""
-        s, i = self._segment(s)
-        ds = s - self._knots[i]
-        kappa = self._seg_k[i]
+        """``(x, y, theta, kappa)`` in one segment lookup (s of shape (n,), within [0, length])."""
+        i = np.minimum(np.searchsorted(self._k_keys, s + self._k_shift, side="right") - 1, self._k_hi)
+        k0, x0, y0, th0, kappa = self._k_tab[i].T
+        ds = s - k0
         half = 0.5 * kappa * ds
         chord = ds * NUMPY.sinc(half)
-        th0 = self._seg_th0[i]
-        return (self._seg_x0[i] + chord * np.cos(th0 + half), self._seg_y0[i] + chord * np.sin(th0 + half),
-                th0 + kappa * ds, kappa)
+        mid = th0 + half
+        return x0 + chord * np.cos(mid), y0 + chord * np.sin(mid), th0 + kappa * ds, kappa
 
     def start_poses(self):
         """Start pose of every path, shape (n,) each."""

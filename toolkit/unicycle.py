@@ -106,7 +106,8 @@ def tracking_error(x, y, theta, x_ref, y_ref, theta_ref, ops: Ops = NUMPY, wrap:
     ops : Ops
         Math namespace.
     wrap : bool
-        Wrap ``theta_e`` to ``(-pi, pi]`` (NumPy only; symbolic use leaves it raw).
+        Wrap ``theta_e`` to ``(-pi, pi]`` (NumPy: exact modulo; other backends:
+        ``atan2(sin, cos)``). The derivations pass ``wrap=False``.
 
     Returns
     -------
@@ -118,8 +119,8 @@ def tracking_error(x, y, theta, x_ref, y_ref, theta_ref, ops: Ops = NUMPY, wrap:
     x_e = c * dx + s * dy
     y_e = -s * dx + c * dy
     theta_e = theta_ref - theta
-    if wrap and ops is NUMPY:
-        theta_e = wrap_angle(theta_e)
+    if wrap:
+        theta_e = wrap_angle(theta_e) if ops is NUMPY else ops.atan2(ops.sin(theta_e), ops.cos(theta_e))
     return x_e, y_e, theta_e
 
 
