@@ -46,16 +46,21 @@ def profile_benchmark(sizes=(100, 500, 2000), repeat: int = 5):
         g = knot_grid(path, n)
         t_sweep, prof = _best(lambda: sweep(g, lim), repeat)
         t0 = time.perf_counter()
-        nlp = PathDomainNLP(g.n, jerk=False)
+        nlp = PathDomainNLP(g.n, jerk=False, warm=True)
         t_build = time.perf_counter() - t0
+        cold = PathDomainNLP(g.n, jerk=False, warm=False)
         warm = prof.v[1:-1] ** 2
-        t_solve, (b, status, _) = _best(lambda: nlp.solve(g, lim, warm=None), max(2, repeat // 2))
-        t_warm, _ = _best(lambda: nlp.solve(g, lim, warm=warm), max(2, repeat // 2))
+        t_solve, _ = _best(lambda: cold.solve(g, lim, warm=None), max(2, repeat // 2))
+        t_warm, (b, status, _) = _best(lambda: nlp.solve(g, lim, warm=warm), max(2, repeat // 2))
+        jl = ProfileLimits(**{**lim.to_dict(), "jerk_max": 0.5})
+        jerk_nlp = PathDomainNLP(g.n, jerk=True, warm=False)
+        jw = sweep(g, lim).v[1:-1] ** 2
+        t_jerk, _ = _best(lambda: jerk_nlp.solve(g, jl, warm=jw), max(2, repeat // 2))
         v_nlp = np.sqrt(np.maximum(b, 0))
         T_nlp = float(np.sum(2 * np.diff(g.s) / (v_nlp[:-1] + v_nlp[1:])))
         t_top, (T_top, _, _) = _best(lambda: toppra_profile(g, lim), max(2, repeat // 2))
         rows.append({"N": g.n, "sweep_s": t_sweep, "nlp_build_s": t_build, "nlp_solve_s": t_solve,
-                     "nlp_warm_solve_s": t_warm, "toppra_s": t_top, "T_sweep": prof.traversal_time,
+                     "nlp_warm_solve_s": t_warm, "nlp_jerk_solve_s": t_jerk, "toppra_s": t_top, "T_sweep": prof.traversal_time,
                      "T_nlp": T_nlp, "T_toppra": T_top, "nlp_status": status})
     return rows
 

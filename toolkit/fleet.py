@@ -301,7 +301,8 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
                     key = (int(ci[h]), int(cj[h]))
                     now.add(key)
                     if key not in in_contact:
-                        collisions.append(Collision((refs.names[key[0]], refs.names[key[1]]), t + float(when[h]),
+                        t_in = _entry_time(x, y, th, v, w, key[0], key[1], T, D, float(when[h]))
+                        collisions.append(Collision((refs.names[key[0]], refs.names[key[1]]), t + t_in,
                                                     float(-gap[h])))
                 in_contact = now
             else:
@@ -362,6 +363,18 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
                "neighbour_rebuilds": nbrs.rebuilds},
         decisions=tuple(rules.decisions) if rules is not None else (),
     )
+
+
+def _entry_time(x, y, th, v, w, a, b, T, D, t_min, fine: int = 256):
+    """First time within the sample when the centre distance drops below D (linear between fine sub-samples)."""
+    h = np.linspace(0.0, max(t_min, T / fine), fine + 1)
+    xa, ya, _ = zoh_step(x[a], y[a], th[a], v[a], w[a], h)
+    xb, yb, _ = zoh_step(x[b], y[b], th[b], v[b], w[b], h)
+    g = np.hypot(xa - xb, ya - yb) - D
+    k = int(np.argmax(g < 0)) if (g < 0).any() else fine
+    if k == 0:
+        return 0.0
+    return float(h[k - 1] + (h[k] - h[k - 1]) * g[k - 1] / (g[k - 1] - g[k]))
 
 
 class _OnlineCheck:

@@ -114,7 +114,7 @@ def paths_figure(result, paths, diameter: float, title: str):
     from matplotlib.patches import Circle
 
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7.0, 6.0), constrained_layout=True)
+    fig, ax = plt.subplots(figsize=(8.6, 6.0), constrained_layout=True)
     for r, name in enumerate(result.names):
         col = _ROBOT_COLORS[r % len(_ROBOT_COLORS)]
         _, px, py, _ = paths[r].sample(400)
@@ -127,7 +127,10 @@ def paths_figure(result, paths, diameter: float, title: str):
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title(title)
-    ax.legend(fontsize=7, ncol=2, loc="lower right")
+    ax.plot([], [], "kD", mfc="none", label="initial reference position")
+    ax.plot([], [], "kx", mew=1.8, label="initial actual position")
+    ax.plot([], [], "ko", mfc="none", ms=9, label="final actual position (diameter D)")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     return fig
 
 

@@ -37,13 +37,16 @@ class PathDomainNLP:
         Number of grid points.
     jerk : bool
         Whether the jerk constraints are part of the problem.
+    warm : bool
+        Tune Ipopt for a start near the solution (the sweep's profile): a small
+        initial barrier and bound pushes, which cut the iterations from ~15 to ~5.
     """
 
-    def __init__(self, n: int, jerk: bool):
+    def __init__(self, n: int, jerk: bool, warm: bool = True):
         import casadi as ca
 
         t0 = time.perf_counter()
-        self.n, self.jerk = n, jerk
+        self.n, self.jerk, self.warm = n, jerk, warm
         m = n - 1
         x = ca.SX.sym("b", n - 2)
         ds = ca.SX.sym("ds", m)
@@ -62,6 +65,10 @@ class PathDomainNLP:
         opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
                 "ipopt.tol": 1e-10, "calc_lam_p": False, "ipopt.constr_viol_tol": 1e-12,
                 "ipopt.bound_relax_factor": 0.0, "ipopt.acceptable_tol": 1e-8, "ipopt.max_iter": 3000}
+        if warm:
+            opts.update({"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-6,
+                         "ipopt.warm_start_bound_push": 1e-9, "ipopt.warm_start_mult_bound_push": 1e-9,
+                         "ipopt.warm_start_slack_bound_push": 1e-9})
         self.solver = ca.nlpsol("profile_nlp", "ipopt", {"x": x, "p": p, "f": f, "g": ca.vertcat(*g)}, opts)
         self.build_time = time.perf_counter() - t0
 
@@ -87,6 +94,7 @@ class PathDomainNLP:
                           lbg=np.concatenate(lbg), ubg=np.concatenate(ubg))
         dt = time.perf_counter() - t0
         status = self.solver.stats()["return_status"]
+        self.iterations = int(self.solver.stats().get("iter_count", -1))
         b = np.concatenate([[b0], np.asarray(sol["x"]).ravel(), [bn]])
         return b, status, dt
 
@@ -121,7 +129,9 @@ def solve_nlp(grid: Grid, limits: ProfileLimits, smooth: float = 0.0) -> Profile
     key = (grid.n, jerk)
     built = key not in _CACHE
     if built:
-        _CACHE[key] = PathDomainNLP(grid.n, jerk)
+        # The sweep's profile is optimal without jerk, so Ipopt's warm-start tuning pays; with a jerk
+        # limit that start is infeasible and the default barrier start converges faster.
+        _CACHE[key] = PathDomainNLP(grid.n, jerk, warm=not jerk)
     nlp = _CACHE[key]
     b, status, solve_time = nlp.solve(grid, limits, smooth=smooth, warm=warm.v[1:-1] ** 2)
     if status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
@@ -140,6 +150,6 @@ def solve_nlp(grid: Grid, limits: ProfileLimits, smooth: float = 0.0) -> Profile
             if active[i] == "free":
                 active[i] = "jerk"
     stats = {"build_time_s": nlp.build_time if built else 0.0, "solve_time_s": solve_time,
-             "grid": grid.n, "ipopt_status": status}
+             "grid": grid.n, "ipopt_status": status, "ipopt_iterations": nlp.iterations}
     return Profile(s=grid.s, v=v, a=a, t=t, active=tuple(active), limits=limits, solver="casadi",
                    status="optimal" if status == "Solve_Succeeded" else status, stats=stats)

@@ -30,7 +30,7 @@ robots:
       segments:
         - line: 1.2
         - arc: {radius: 0.2, angle: 90}
-        - line: 0.35
+        - line: 0.15
     profile: {constant: 0.04, a_max: 0.05}
     start_time: 10.0
     offset: [0.02, -0.03, -8.0]

@@ -1,0 +1,123 @@
+"""The fleet commands: check, simulate, reproduce; exit codes and no partial output."""
+
+import json
+import pathlib
+
+import pytest
+import yaml
+
+from toolkit.cli import main
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+
+
+def run(argv, capsys):
+    code = main(argv)
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_scenarios_lists_the_builtins(capsys):
+    code, out, _ = run(["scenarios"], capsys)
+    assert code == 0 and "paper-exp1" in out and "paper-exp2" in out
+
+
+@pytest.mark.parametrize("name", ["paper-exp1", "paper-exp2"])
+def test_check_passes_the_paper_scenarios(name, capsys):
+    code, out, _ = run(["check", name], capsys)
+    assert code == 0 and "HOLD" in out and "case 1" in out
+
+
+@pytest.fixture
+def violating(tmp_path):
+    from importlib import resources
+
+    d = yaml.safe_load((resources.files("toolkit.scenarios") / "builtin" / "paper-exp2.yaml").read_text())
+    d["robots"][2]["profile"] = {"constant": 0.1, "a_max": 0.05}  # |v_ref| = v_max: k_x = 0 breaks (18b)
+    f = tmp_path / "bad.yaml"
+    f.write_text(yaml.safe_dump(d))
+    return f
+
+
+def test_check_reports_violations_with_exit_1(violating, capsys):
+    code, out, _ = run(["check", str(violating)], capsys)
+    assert code == 1
+    assert "VIOLATION robot 3: |v_ref| < v_max" in out
+
+
+def test_simulate_refuses_a_violating_scenario_unless_forced(violating, tmp_path, capsys):
+    out_dir = tmp_path / "run"
+    code, out, _ = run(["simulate", str(violating), "-o", str(out_dir)], capsys)
+    assert code == 1 and "refusing to run" in out and not out_dir.exists()
+    code, out, _ = run(["simulate", str(violating), "-o", str(out_dir), "--force", "--duration", "5"], capsys)
+    assert code == 0 and (out_dir / "metrics.json").exists()
+
+
+def test_simulate_writes_metrics_series_and_figures(tmp_path, capsys):
+    out_dir = tmp_path / "exp1"
+    code, out, _ = run(["simulate", "paper-exp2", "--no-coordination", "-o", str(out_dir), "--plot"], capsys)
+    assert code == 0
+    m = json.loads((out_dir / "metrics.json").read_text())
+    for key in ("collisions", "min_distance", "max_abs_v", "max_abs_omega", "completed", "theorem1"):
+        assert key in m
+    assert m["coordination"] is False
+    assert [c["robots"] for c in m["collisions"]] == [["1", "2"]]
+    assert 25 < m["collisions"][0]["time"] < 29
+    head = (out_dir / "timeseries.csv").read_text().splitlines()[0]
+    assert head.startswith("t,robot,x,y,theta,x_ref")
+    assert (out_dir / "distances.csv").exists()
+    for fig in ("distances.png", "paths.png", "linear_velocities.png", "angular_velocities.png"):
+        assert (out_dir / fig).read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [(["simulate", "nope.yaml", "-o", "X"], "nope.yaml: no such scenario file"),
+     (["simulate", "paper-exp2", "-o", "X", "--duration", "-3"], "--duration: must be > 0, got -3.0"),
+     (["check", "paper-exp7"], "no such scenario file or built-in"),
+     (["simulate", "paper-exp2"], "the following arguments are required: -o/--output")],
+)
+def test_fleet_bad_input_exit_2_one_line_no_output(argv, message, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(argv, capsys)
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_bad_scenario_field_exit_2(tmp_path, capsys):
+    f = tmp_path / "s.yaml"
+    f.write_text("robots:\n  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n    profile: {constant: 0.05}\n"
+                 "    start_tme: 3\n")
+    code, _, err = run(["check", str(f)], capsys)
+    assert code == 2 and "robots[0].start_tme: unknown key" in err
+
+
+@pytest.fixture(scope="module")
+def reproduced(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rep")
+    assert main(["reproduce", "--out", str(out)]) == 0
+    return out
+
+
+def test_reproduce_writes_the_papers_figures_and_summary(reproduced):
+    exp = reproduced / "experiments"
+    for f in ("fig2_distances_exp1.png", "fig3_paths_exp2.png", "fig4_distances_exp2.png",
+              "fig5_linear_velocities_exp2.png", "fig6_angular_velocities_exp2.png", "summary.md",
+              "exp1_metrics.json", "exp2_metrics.json", "profile_robot3.png"):
+        assert (exp / f).exists(), f
+    text = (exp / "summary.md").read_text()
+    assert "**Reproduced: yes.**" in text and "robots 1 and 2 collide at" in text
+
+
+@pytest.mark.parametrize("name", ["experiments/summary.md", "experiments/exp1_metrics.json",
+                                  "experiments/exp2_metrics.json", "theorem1.md", "theorem1.json"])
+def test_committed_experiment_reports_are_not_stale(reproduced, name):
+    committed = REPO / "reports" / name
+    assert committed.exists(), f"{committed} missing: run `cftc reproduce`"
+    assert committed.read_text() == (reproduced / name).read_text(), f"{name} is stale: run `cftc reproduce`"
+
+
+def test_committed_figures_exist():
+    for f in ("fig2_distances_exp1.png", "fig3_paths_exp2.png", "fig4_distances_exp2.png",
+              "fig5_linear_velocities_exp2.png", "fig6_angular_velocities_exp2.png"):
+        assert (REPO / "reports" / "experiments" / f).stat().st_size > 10_000
