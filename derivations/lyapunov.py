@@ -77,13 +77,19 @@ def claim_lyapunov_candidate(controller, subject: str) -> Claim:
         x, y, th = SYM.errors
         V = exact(controller.lyapunov(x, y, th, ops=SYMPY))
         at0 = sp.simplify(V.subs({x: 0, y: 0, th: 0}))
-        xy_terms, th_terms = [], []
+        xy_terms, th_terms, consts = [], [], []
         mixed = False
         for term in sp.Add.make_args(sp.expand(V, deep=False)):
             fs = term.free_symbols & {x, y, th}
             if th in fs and fs & {x, y}:
                 mixed = True
-            (th_terms if th in fs else xy_terms).append(term)
+            (consts if not fs else th_terms if th in fs else xy_terms).append(term)
+        # A constant belongs to the part it cancels at the origin, e.g. 1/K_y in (1 - cos theta)/K_y.
+        c = sp.Add(*consts)
+        if sp.simplify(sp.Add(*th_terms).subs(th, 0) + c) == 0 and consts:
+            th_terms += consts
+        else:
+            xy_terms += consts
         rho = sp.Symbol("rho", nonnegative=True)
         V_xy = _rho_part(sp.Add(*xy_terms), rho) if not mixed else None
         V_th = sp.Add(*th_terms)

@@ -36,7 +36,7 @@ def test_help_lists_the_subcommands(capsys):
         main(["--help"])
     assert e.value.code == 0
     out = capsys.readouterr().out
-    for cmd in ("derive", "report", "profile", "simulate", "check", "reproduce", "bench"):
+    for cmd in ("derive", "report", "profile", "simulate", "check", "reproduce", "bench", "compare", "scenarios"):
         assert cmd in out
 
 

@@ -4,7 +4,8 @@ The public API, re-exported explicitly. Each law is written once against a
 math namespace (:mod:`toolkit.ops`) and runs with NumPy, SymPy and CasADi.
 """
 
-from .controllers import ComplementGain, ConstantGain, Kostic2009
+from .controllers import Clipped, ComplementGain, ConstantGain, JLN2001, Jiang1997, Kanayama1990, Kostic2009, Scaled
+from .disturbances import Disturbances
 from .errors import FileFormatError, InfeasibleError, ParameterError, PathError, ScenarioError, ToolkitError
 from .ops import CASADI, NUMPY, SYMPY, Ops
 from .paths import Arc, Line, Path, load_path
@@ -15,7 +16,8 @@ from .unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, 
 __version__ = "0.1.0"
 
 __all__ = [
-    "Kostic2009", "ConstantGain", "ComplementGain",
+    "Kostic2009", "ConstantGain", "ComplementGain", "Kanayama1990", "Jiang1997", "JLN2001", "Clipped", "Scaled",
+    "Disturbances",
     "ToolkitError", "ParameterError", "PathError", "ScenarioError", "InfeasibleError", "FileFormatError",
     "Ops", "NUMPY", "SYMPY", "CASADI",
     "Path", "Line", "Arc", "load_path",

@@ -59,6 +59,14 @@ def add_commands(sub, staging_cls, out):
     r.add_argument("--out", default="reports", help="report directory (default: reports)")
     r.set_defaults(func=cmd_reproduce)
 
+    k = sub.add_parser("compare", help="measure the paper's claimed advantages against baseline laws; write reports/comparison.md",
+                       description="Four experiments (large lateral errors, low speed under disturbances, a "
+                                   "discontinuous omega_ref, tuning freedom), the same loop and limits for every "
+                                   "controller, verdicts on the paper's claims, local modes, and the baselines' "
+                                   "symbolic Lyapunov checks.")
+    k.add_argument("--out", default="reports", help="report directory (default: reports)")
+    k.set_defaults(func=cmd_compare)
+
     b = sub.add_parser("bench", help="benchmarks with ratios measured side by side in one run",
                        description="profiles: sweep vs CasADi NLP vs toppra; loop: one robot's closed loop vs "
                                    "python-control; fleet: robot-steps/s for random fleets and peak memory.")
@@ -332,6 +340,51 @@ def experiments_summary(sc1, res1, d1, sc2, res2, d2, claims):
               "- Fig. 6: ![angular velocities, experiment 2](fig6_angular_velocities_exp2.png)",
               "- Robot 3's optimal profile: ![profile](profile_robot3.png)", ""]
     return "\n".join(lines), ok
+
+
+# ---------------------------------------------------------------- compare
+def baseline_claims():
+    """The Lyapunov claims (19), (20) and the sign of (20) for each baseline law."""
+    import derivations
+    from derivations import functions, lyapunov
+
+    from .controllers import JLN2001, Jiang1997, Kanayama1990
+
+    laws = [("kanayama1990", Kanayama1990(1.0, 220.0, 14.5)), ("jiang1997", Jiang1997(0.725, 1.0, 220.0)),
+            ("jln2001-reconstructed", JLN2001(22.0, 0.05, 20.0, 1.45, 0.5))]
+    from .shaping import TANH
+
+    proved = {"tanh": functions.claim_saturation_in_S(TANH).verdict == derivations.HOLDS}
+    out = []
+    for name, law in laws:
+        out += [lyapunov.claim_lyapunov_candidate(law, name), lyapunov.claim_dissipation(law, name),
+                lyapunov.claim_dissipation_sign(law, name, proved)]
+    return out
+
+
+def cmd_compare(args) -> int:
+    from . import compare, plotting, report
+
+    out = FsPath(args.out)
+    _out("running the four experiments (about 10 s)")
+    res = compare.run_all()
+    verdicts = compare.verdicts(res["lateral"][0], res["low_speed"][0], res["blend"][0], res["tuning"][0])
+    claims = baseline_claims()
+    stage = Staging()
+    stage.add(out / "comparison.md", report.comparison_markdown(res, verdicts, claims, compare.DIST.describe()))
+    fig_dir = out / "comparison"
+    y0s = sorted({r["y0"] for r in res["lateral"][0]})
+    stage.add_figure(fig_dir / "lateral_y0_1.png", plotting.comparison_lateral_figure(res["lateral"][1], y0s.index(1.0), 1.0))
+    stage.add_figure(fig_dir / "low_speed.png", plotting.comparison_low_speed_figure(res["low_speed"][0]))
+    stage.add_figure(fig_dir / "blend.png", plotting.comparison_blend_figure(res["blend"][1]))
+    stage.add_figure(fig_dir / "tuning.png", plotting.comparison_tuning_figure(res["tuning"][0]))
+    stage.commit()
+    for claim, verdict, _ in verdicts:
+        _out(f"  {verdict:<14} {claim}")
+    bad = [c.id for c in claims if c.verdict == "fails"]
+    _out(f"  baselines' Lyapunov claims: {len(claims) - len(bad)}/{len(claims)} hold" + (f" (failed: {bad})" if bad else ""))
+    _out("wrote " + ", ".join(str(p) for p in stage.files))
+    return EXIT_CHECK if bad else EXIT_OK
 
 
 # ---------------------------------------------------------------- bench

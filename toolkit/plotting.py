@@ -9,7 +9,8 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["profile_figure", "distances_figure", "paths_figure", "linear_velocities_figure",
-           "angular_velocities_figure"]
+           "angular_velocities_figure", "comparison_lateral_figure", "comparison_low_speed_figure",
+           "comparison_blend_figure", "comparison_tuning_figure"]
 
 
 def _plt():
@@ -172,4 +173,71 @@ def angular_velocities_figure(result, omega_max: float, title: str):
         ax.set_ylim(-lim, lim)
         ax.set_title(f"robot {result.names[r]}   (limit +-{omega_max:g} rad/s, off scale)", fontsize=8, loc="left")
     axes[0].legend(fontsize=7, ncol=3, loc="upper right")
+    return fig
+
+
+def comparison_lateral_figure(traces, y0_index: int, y0: float):
+    """Experiment 1: position error |e_xy|(t) of every controller for one initial lateral offset."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(8.0, 4.2), constrained_layout=True)
+    for k, (label, (t, pos)) in enumerate(traces.items()):
+        ax.semilogy(t, np.maximum(pos[:, y0_index], 1e-5), lw=1.4, ls="-" if k % 2 == 0 else "--", label=label)
+    ax.axhline(0.01, color="k", lw=0.8, ls=":")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("position error |e_xy| [m]")
+    ax.set_title(f"Experiment 1: straight reference at 0.05 m/s, start {y0:g} m to the side (dotted: 1 cm)")
+    ax.set_ylim(1e-4, 2.0)
+    ax.legend(fontsize=7)
+    return fig
+
+
+def comparison_low_speed_figure(rows):
+    """Experiment 2: RMS position error over the last half, per controller and speed (bars)."""
+    plt = _plt()
+    speeds = sorted({r["v_ref"] for r in rows})
+    labels = list(dict.fromkeys(r["controller"] for r in rows))
+    fig, axes = plt.subplots(1, len(speeds), figsize=(10.0, 4.0), constrained_layout=True)
+    for ax, v in zip(np.atleast_1d(axes), speeds):
+        vals = [next(r["rms_position_mm"] for r in rows if r["controller"] == lab and r["v_ref"] == v) for lab in labels]
+        ax.bar(range(len(labels)), vals, color=_ROBOT_COLORS[: len(labels)])
+        ax.set_xticks(range(len(labels)))
+        ax.set_xticklabels([lab.replace(" (reconstructed)", "*").replace(", ", "\n") for lab in labels], fontsize=6,
+                           rotation=60, ha="right")
+        ax.set_title(f"v_ref = {v:g} m/s", fontsize=9)
+        ax.set_ylabel("RMS position error, last half [mm]")
+    fig.suptitle("Experiment 2: circle of radius 0.5 m with camera noise, actuator lag and a wheel deadband")
+    return fig
+
+
+def comparison_blend_figure(traces):
+    """Experiment 3: position error along a path whose omega_ref jumps at every blend."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(8.0, 4.0), constrained_layout=True)
+    for k, (label, (t, pos, tb)) in enumerate(traces.items()):
+        if "scaled" in label:
+            continue
+        ax.plot(t, pos * 1e3, lw=1.3, ls="-" if k % 2 == 0 else "--", label=label)
+    for x in next(iter(traces.values()))[2]:
+        ax.axvline(x, color="k", lw=0.6, alpha=0.5)
+    ax.set_xlabel("time [s]  (vertical lines: line/arc blends, where omega_ref jumps)")
+    ax.set_ylabel("position error [mm]")
+    ax.set_title("Experiment 3: constant v_ref = 0.05 m/s on line-arc-line-arc-line")
+    ax.legend(fontsize=7)
+    return fig
+
+
+def comparison_tuning_figure(rows):
+    """Experiment 4: settling time against peak |omega| over the gain grids."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7.0, 4.5), constrained_layout=True)
+    for fam, mk, col in (("Kostic 2009 (32)", "o", "tab:blue"), ("Kanayama 1990, clipped", "s", "tab:orange")):
+        pts = [(r["peak_abs_omega"], r["settle_s"]) for r in rows if r["family"] == fam and np.isfinite(r["settle_s"])]
+        if pts:
+            a = np.array(pts)
+            ax.scatter(a[:, 0], a[:, 1], marker=mk, color=col, label=f"{fam} ({len(pts)} gain sets)", alpha=0.8)
+    ax.axvline(2.0, color="k", lw=0.8, ls=":")
+    ax.set_xlabel("peak |omega| [rad/s]  (dotted: omega_max)")
+    ax.set_ylabel("settling time of |e_xy| < 1 cm [s]")
+    ax.set_title("Experiment 4: tuning freedom, y0 = 0.5 m")
+    ax.legend(fontsize=8)
     return fig
