@@ -60,6 +60,22 @@ def test_derive_rejects_mutants_with_exit_1_naming_the_claim(name, capsys):
     assert f"failed: {name}/eq20" in out or f"{name}/eq20," in out
 
 
+def test_derive_with_baselines_checks_their_lyapunov_claims(capsys):
+    code, out, _ = run(["derive", "--baselines"], capsys)
+    assert code == 0
+    for name in ("kanayama1990/eq20", "jiang1997/eq20", "jln2001-reconstructed/eq20"):
+        assert name in out
+
+
+def test_outputs_refuse_an_existing_file_before_any_work(tmp_path, capsys):
+    f = tmp_path / "afile"
+    f.write_text("x")
+    for cmd in (["report", "--out", str(f)], ["reproduce", "--out", str(f)], ["compare", "--out", str(f)]):
+        code, out, err = run(cmd, capsys)
+        assert code == 2 and "exists and is not a directory" in err and out == ""
+    assert f.read_text() == "x"
+
+
 def test_derive_accepts_the_unmutated_controller_object(capsys):
     code, out, _ = run(["derive", "--controller", f"{DATA / 'mutants.py'}:paper"], capsys)
     assert code == 0, out
@@ -71,10 +87,12 @@ def test_derive_accepts_the_unmutated_controller_object(capsys):
      ("justaname", "--controller: expected FILE.py:NAME"),
      (f"{DATA / 'mutants.py'}:nothing", "has no attribute 'nothing'"),
      (f"{DATA / 'mutants.py'}:MUTANTS", "is not a controller"),
-     ("os.path:join", "join() failed")],
+     ("os.path:join", "join() failed"),
+     ("{tmp}/notes.txt:x", "expected a .py file or a dotted module name")],
 )
-def test_derive_bad_controller_specs_exit_2(spec, message, capsys):
-    code, out, err = run(["derive", "--controller", spec], capsys)
+def test_derive_bad_controller_specs_exit_2(spec, message, capsys, tmp_path):
+    (tmp_path / "notes.txt").write_text("not python")
+    code, out, err = run(["derive", "--controller", spec.format(tmp=tmp_path)], capsys)
     assert code == 2
     assert message in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
 

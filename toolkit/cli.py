@@ -81,12 +81,22 @@ def _out(msg=""):
     print(msg, flush=True)
 
 
+def check_out_dir(path, flag="--out"):
+    """Refuse an output directory that is an existing file, before any work is done."""
+    p = FsPath(path)
+    if p.exists() and not p.is_dir():
+        raise FileFormatError(f"{flag}: {str(path)!r} exists and is not a directory")
+    return p
+
+
 # ---------------------------------------------------------------- derive / report
 def _load_controller(spec: str):
     """``FILE.py:NAME`` or ``package.module:NAME`` -> a controller (object or zero-argument factory)."""
     if ":" not in spec:
         raise ParameterError(f"--controller: expected FILE.py:NAME or module:NAME, got {spec!r}")
     where, name = spec.rsplit(":", 1)
+    if not where.endswith(".py") and ("/" in where or os.sep in where or FsPath(where).is_file()):
+        raise ParameterError(f"--controller: expected a .py file or a dotted module name, got {where!r}")
     try:
         if where.endswith(".py"):
             p = FsPath(where)
@@ -122,6 +132,12 @@ def _load_controller(spec: str):
 
 
 def _subjects(args):
+    if getattr(args, "baselines", False):
+        from .cli_fleet import baseline_subjects
+
+        base, desc = _subjects(type("A", (), {"controller": args.controller, "name": args.name})())
+        extra, edesc = baseline_subjects()
+        return base + extra, {**desc, **edesc}
     if args.controller:
         c = _load_controller(args.controller)
         return [(args.name or "user", c)], {args.name or "user": f"user controller {args.controller}"}
@@ -175,6 +191,7 @@ def _stage_theorem1(stage, out_dir, claims, desc):
 
 
 def cmd_report(args) -> int:
+    check_out_dir(args.out)
     claims, desc, total = _run_claims(args, quiet=True)
     stage = Staging()
     _stage_theorem1(stage, args.out, claims, desc)
@@ -256,6 +273,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="check your own controller instead: a controller object or zero-argument factory with the "
                         "call and proof data of toolkit.controllers.Kostic2009 (or package.module:NAME)")
     d.add_argument("--name", help="subject name used in the claim ids (default 'user')")
+    d.add_argument("--baselines", action="store_true",
+                   help="also check the baseline laws' own Lyapunov claims (Kanayama 1990, Jiang-Nijmeijer 1997, "
+                        "JLN 2001 reconstructed)")
     d.set_defaults(func=cmd_derive)
 
     r = sub.add_parser("report", help="regenerate reports/theorem1.{md,html,json}",

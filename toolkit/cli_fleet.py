@@ -231,11 +231,11 @@ def cmd_reproduce(args) -> int:
     from .plotting import profile_figure
     from .scenarios.schema import load_scenario
 
-    out = FsPath(args.out)
+    out = core.check_out_dir(args.out)
     exp = out / "experiments"
     stage = Staging()
     _out("1/5 derivations: every claim of Theorem 1 against the code")
-    ns = type("A", (), {"controller": None, "name": None})()
+    ns = type("A", (), {"controller": None, "name": None, "baselines": False})()
     claims, desc, secs = core._run_claims(ns, quiet=True)
     failed = [c.id for c in claims if c.verdict == "fails"]
     _out(f"    {len(claims)} claims, {len(failed)} failed ({secs:.2f} s)")
@@ -343,15 +343,28 @@ def experiments_summary(sc1, res1, d1, sc2, res2, d2, claims):
 
 
 # ---------------------------------------------------------------- compare
+def _baseline_laws():
+    from .controllers import JLN2001, Jiang1997, Kanayama1990
+
+    return [("kanayama1990", Kanayama1990(1.0, 220.0, 14.5)), ("jiang1997", Jiang1997(0.725, 1.0, 220.0)),
+            ("jln2001-reconstructed", JLN2001(22.0, 0.05, 20.0, 1.45, 0.5))]
+
+
+def baseline_subjects():
+    """``(subjects, descriptions)`` of the baseline laws for ``cftc derive --baselines``."""
+    laws = _baseline_laws()
+    desc = {"kanayama1990": "Kanayama et al. 1990, K_x = 1, K_y = 220, K_theta = 14.5",
+            "jiang1997": "Jiang & Nijmeijer 1997, c_1 = 0.725, c_2 = 1, gamma = 220",
+            "jln2001-reconstructed": "Jiang, Lefeber & Nijmeijer 2001 (RECONSTRUCTED), l = 22, tanh saturations"}
+    return laws, desc
+
+
 def baseline_claims():
     """The Lyapunov claims (19), (20) and the sign of (20) for each baseline law."""
     import derivations
     from derivations import functions, lyapunov
 
-    from .controllers import JLN2001, Jiang1997, Kanayama1990
-
-    laws = [("kanayama1990", Kanayama1990(1.0, 220.0, 14.5)), ("jiang1997", Jiang1997(0.725, 1.0, 220.0)),
-            ("jln2001-reconstructed", JLN2001(22.0, 0.05, 20.0, 1.45, 0.5))]
+    laws = _baseline_laws()
     from .shaping import TANH
 
     proved = {"tanh": functions.claim_saturation_in_S(TANH).verdict == derivations.HOLDS}
@@ -363,9 +376,10 @@ def baseline_claims():
 
 
 def cmd_compare(args) -> int:
+    from . import cli as core
     from . import compare, plotting, report
 
-    out = FsPath(args.out)
+    out = core.check_out_dir(args.out)
     _out("running the four experiments (about 10 s)")
     res = compare.run_all()
     verdicts = compare.verdicts(res["lateral"][0], res["low_speed"][0], res["blend"][0], res["tuning"][0])
