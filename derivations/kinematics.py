@@ -34,7 +34,8 @@ def claim_error_dynamics() -> Claim:
         statement=r"\frac{d}{dt}\,T(\theta)\,(p_{\mathrm{ref}} - p) = \text{(4)} \text{ along (1) for robot and reference}",
         hypotheses=(r"\dot p = (v\cos\theta, v\sin\theta, \omega),\ \dot p_{\mathrm{ref}} = (v_{\mathrm{ref}}\cos\theta_{\mathrm{ref}}, v_{\mathrm{ref}}\sin\theta_{\mathrm{ref}}, \omega_{\mathrm{ref}})",),
         verdict=HOLDS if ok else FAILS,
-        formula=sp.Matrix(claimed).subs({e[0]: sp.Symbol("x_e"), e[1]: sp.Symbol("y_e")}),
+        formula=sp.Eq(sp.Matrix([sp.Derivative(sp.Function(n)(t), t) for n in ("x_e", "y_e", "theta_e")]),
+                      sp.Matrix(error_dynamics(*sp.symbols("x_e y_e theta_e"), v, omega, v_r, omega_r, ops=SYMPY))),
         residual=None if ok else sp.Matrix(residual),
         note="Differentiated symbolically from toolkit.unicycle.tracking_error and compared with "
              "toolkit.unicycle.error_dynamics; residual simplified to 0 componentwise.",
@@ -56,7 +57,9 @@ def claim_skew_property() -> Claim:
     return Claim(
         id="eq5", equation="(5)", title="The skew-symmetric S has x^T S x = 0",
         statement=r"x^{T} S x \equiv 0,\quad S = \begin{bmatrix}0 & -1\\ 1 & 0\end{bmatrix}",
-        verdict=HOLDS if ok else FAILS, formula=sp.Eq(sp.Symbol("x^T S x"), q),
+        verdict=HOLDS if ok else FAILS,
+        formula=sp.Eq(sp.MatrixSymbol("x", 2, 1).T * sp.MatrixSymbol("S", 2, 2) * sp.MatrixSymbol("x", 2, 1),
+                      sp.ZeroMatrix(1, 1)),
         residual=None if ok else sp.Matrix([q, code_S]),
         note="Also checked on the code: the omega terms of (4a) contribute e^T(-omega S e) = 0.",
         seconds=w.seconds,

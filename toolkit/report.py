@@ -140,8 +140,18 @@ h4{margin-bottom:.3rem}
 .claim{border-left:4px solid #2e7d32;padding:.2rem 1rem;margin:1rem 0;background:#fafafa}
 .claim.fails{border-color:#c62828}.claim.cond{border-color:#f9a825}.claim.na{border-color:#9e9e9e}
 .v{font-weight:600}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.2rem .5rem;text-align:right}
-code{background:#f0f0f0;padding:0 .2rem}math[display=block]{margin:.5rem 0;overflow-x:auto}
+code{background:#f0f0f0;padding:0 .2rem}math[display=block]{margin:.5rem 0}
+td:first-child,th:first-child{text-align:left}
 """
+
+
+def _inline(text: str) -> str:
+    """Escape text for HTML, turning the Markdown `code` and *emphasis* of the prose into tags."""
+    import re
+
+    out = html.escape(text)
+    out = re.sub(r"`([^`]+)`", r"<code>\1</code>", out)
+    return re.sub(r"\*([^*]+)\*", r"<em>\1</em>", out)
 
 
 def _mathml(expr) -> str:
@@ -181,7 +191,7 @@ def theorem1_html(claims, subjects_desc: dict) -> str:
     """The Theorem 1 report as one self-contained HTML file (MathML from SymPy, no network)."""
     general, by_subject = _claims_by_subject(claims)
     n_fail = sum(c.verdict == "fails" for c in claims)
-    body = [f"<h1>Theorem 1, regenerated from the code</h1><p>{html.escape(_INTRO)}</p>",
+    body = [f"<h1>Theorem 1, regenerated from the code</h1><p>{_inline(_INTRO)}</p>",
             f"<p><b>{len(claims)} claims: {len(claims) - n_fail} hold, {n_fail} fail.</b></p>",
             "<h2>Summary</h2><table><tr><th>claim</th><th>equation</th><th>subject</th><th>verdict</th></tr>"]
     for c in claims:
@@ -190,7 +200,7 @@ def theorem1_html(claims, subjects_desc: dict) -> str:
                     f"<td>{html.escape(VERDICT_MARK.get(c.verdict, c.verdict))}</td></tr>")
     body.append("</table><h2>Controllers checked</h2><ul>")
     body += [f"<li><code>{html.escape(s)}</code>: {html.escape(d)}</li>" for s, d in subjects_desc.items()]
-    body.append("</ul><h2>Findings</h2><ul>" + "".join(f"<li>{html.escape(f)}</li>" for f in _findings(claims)) + "</ul>")
+    body.append("</ul><h2>Findings</h2><ul>" + "".join(f"<li>{_inline(f)}</li>" for f in _findings(claims)) + "</ul>")
     body.append("<h2>The model and the shaping functions</h2>")
     body += [_html_claim(c) for c in general]
     for s, cs in by_subject.items():
