@@ -16,7 +16,7 @@ from toolkit.shaping import RATIONAL, TANH
 from . import bounds, functions, kinematics, lyapunov
 from .claims import CONDITIONAL, FAILS, HOLDS, SKIPPED, Claim
 
-__all__ = ["Claim", "run_claims", "default_subjects", "general_controller", "HOLDS", "FAILS", "CONDITIONAL",
+__all__ = ["Claim", "run_claims", "default_subjects", "general_controller", "general_complement_controller", "HOLDS", "FAILS", "CONDITIONAL",
            "SKIPPED", "controller_claims"]
 
 
@@ -29,12 +29,24 @@ def general_controller(family=TANH) -> Kostic2009:
                       k_x=ConstantGain(k_x), k_theta=ConstantGain(k_th))
 
 
+def general_complement_controller(family=TANH) -> Kostic2009:
+    """Controller (15) with symbolic gains and the complement schedules of (32) with symbolic margins."""
+    from toolkit.controllers import ComplementGain
+
+    k_y, k_xy, c_x, c_th, v_max, w_max = sp.symbols("k_y k_xy c_x c_theta v_max omega_max", positive=True)
+    m_x, m_th = sp.symbols("m_x m_theta", nonnegative=True)
+    return Kostic2009(k_y=k_y, k_xy=k_xy, c_x=c_x, c_theta=c_th, v_max=v_max, omega_max=w_max,
+                      saturation_x=family, saturation_theta=family,
+                      k_x=ComplementGain(m_x), k_theta=ComplementGain(m_th))
+
+
 def default_subjects():
-    """``(name, controller)`` pairs: the paper's (32) and the general (15) for both families."""
+    """``(name, controller)`` pairs: (32), the general (15) for both families, and (15) with scheduled gains."""
     return [
         ("paper-32", Kostic2009.paper_experiment()),
         ("general-15-tanh", general_controller(TANH)),
         ("general-15-rational", general_controller(RATIONAL)),
+        ("general-15-scheduled", general_complement_controller(TANH)),
     ]
 
 

@@ -135,3 +135,12 @@ def test_profile_bad_path_file(tmp_path, capsys):
     code, _, err = run(["profile", str(bad), "--v-max", "0.1", "--omega-max", "2", "-o", str(tmp_path / "x.json")], capsys)
     assert code == 2 and "segments[0].arc.radius: must be > 0, got -1.0" in err
     assert not (tmp_path / "x.json").exists()
+
+
+def test_profile_with_a_jerk_limit_uses_the_nlp(path_file, tmp_path, capsys):
+    out = tmp_path / "j.json"
+    code, text, _ = run(["profile", str(path_file), "--v-max", "0.1", "--omega-max", "2", "--k-y", "11",
+                         "--a-max", "0.5", "--jerk-max", "0.5", "--grid", "150", "-o", str(out)], capsys)
+    assert code == 0 and "solver casadi" in text
+    data = json.loads(out.read_text())
+    assert data["solver"] == "casadi" and "jerk" in data["active"] and data["limits"]["jerk_max"] == 0.5

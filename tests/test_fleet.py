@@ -127,3 +127,23 @@ def test_stop_on_collision_ends_the_run():
     res = simulate(sc.setup(stop_on_collision=True))
     assert res.status == "stopped at collision"
     assert res.t[-1] < 28.0 and len(res.collisions) == 1
+
+
+def test_a_robot_held_for_ever_is_reported_as_deadlock():
+    # Robot 1 (higher priority) parks on the lane after 0.1 m; robot 2 follows it on the same lane and
+    # wants to drive 1 m: the penalty holds it behind the parked robot until the end.
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
+    p1, p2 = Path((0.2, 0.0, 0.0), [Line(0.1)]), Path((0.0, 0.0, 0.0), [Line(1.0)])
+    refs = FleetReferences([RobotReference("1", p1, plan_profile(p1, lim, grid=20)),
+                            RobotReference("2", p2, plan_profile(p2, lim, grid=50))])
+    setup = FleetSetup(references=refs, controller=Kostic2009.paper_experiment(), diameter=0.07, sample_time=0.04,
+                       duration=20.0, initial_pose=(np.array([0.2, 0.0]), np.zeros(2), np.zeros(2)),
+                       coordination=True, gamma=0.1, ranks=np.array([0, 1]))
+    res = simulate(setup)
+    assert res.status == "deadlock" and res.collisions == ()
+    assert res.longest_stop["2"] > 10.0 and res.longest_stop["1"] == 0.0
+    assert res.completed == {"1": True, "2": False}
+
+
+def test_exp2_waits_are_short(exp2):
+    assert max(exp2.longest_stop.values()) < 5.0

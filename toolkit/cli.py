@@ -148,6 +148,9 @@ def _subjects(args):
                     "k_x = v_max - |v_ref|, k_theta = omega_max - |omega_ref| - 11 |v_ref|, v_max = 0.1, omega_max = 2",
         "general-15-tanh": "controller (15) with every gain a positive symbol, constant k_x, k_theta, tanh (10b)",
         "general-15-rational": "controller (15) with every gain a positive symbol, constant k_x, k_theta, rational (10a)",
+        "general-15-scheduled": "controller (15) with every gain a positive symbol and the schedules of (32) with "
+                                "symbolic margins: k_x = v_max - |v_ref| - m_x, k_theta = omega_max - |omega_ref| "
+                                "- k_y |v_ref| - m_theta, tanh (10b)",
     }
     return derivations.default_subjects(), desc
 

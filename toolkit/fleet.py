@@ -112,6 +112,7 @@ class FleetResult:
     collisions: tuple
     completed: dict
     finish_time: dict
+    longest_stop: dict
     coordinated: AssumptionReport | None
     status: str
     stats: dict = field(default_factory=dict)
@@ -157,6 +158,7 @@ class FleetResult:
                                         for i, n in enumerate(self.names)},
             "completed": self.completed,
             "finish_time": self.finish_time,
+            "longest_stop_by_penalty_s": self.longest_stop,
             "final_position_error": {n: round(float(np.hypot(self.x[-1, i] - self.x_ref[-1, i],
                                                              self.y[-1, i] - self.y_ref[-1, i])), 9)
                                      for i, n in enumerate(self.names)},
@@ -254,6 +256,8 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
     collisions = []
     in_contact: set = set()
     finish = np.full(n, np.nan)
+    # Time held by the penalty below 5 % of the desired speed (delta creeps toward 0, never reaches it).
+    wait_now, wait_max = np.zeros(n), np.zeros(n)
     status = "completed"
     t_run = time.perf_counter()
     k_done = K
@@ -318,6 +322,9 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
         # Motion and reference clocks over the sample.
         x, y, th = zoh_step(x, y, th, v, w, T)  # theta is wrapped once, after the run
         run = np.clip(t + T - start, 0.0, T)
+        held = (run > 0) & (factor < 0.05) & (tau < refs.duration)
+        wait_now = np.where(held, wait_now + T, 0.0)
+        np.maximum(wait_max, wait_now, out=wait_max)
         tau = tau + factor * run
         newly = np.isnan(finish) & (tau >= refs.duration)
         if newly.any():
@@ -347,7 +354,8 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
         coordinated = online.report(names)
     check_seconds = time.perf_counter() - t_chk
     if status == "completed" and not all(completed.values()):
-        status = "incomplete"
+        # A robot still held by the penalty at the end is waiting for ever: a deadlock of priorities.
+        status = "deadlock" if bool(np.any(wait_now > 0)) else "incomplete"
     if not full:
         VR[0], WR[0], V[0], W[0] = online.max_abs_v_ref, online.max_abs_w_ref, online.max_abs_v, online.max_abs_w
     t_out = t_all[:K + 1] if full else t_all[[0, K]]
@@ -357,6 +365,7 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
         v=V[sl], omega=W[sl], pairs=tuple((names[a], names[b]) for a, b in zip(all_i, all_j)),
         pair_distance=None if PD is None else PD[:K + 1], min_distance=best[0], min_distance_pair=best[1],
         min_distance_time=best[2], collisions=tuple(collisions), completed=completed, finish_time=finish_time,
+        longest_stop={nm: round(float(wait_max[r]), 6) for r, nm in enumerate(names)},
         coordinated=coordinated, status=status,
         stats={"steps": K, "robots": n, "seconds": round(elapsed, 4), "record": setup.record, "check_seconds": round(check_seconds, 4),
                "robot_steps_per_s": round(K * n / elapsed, 1) if elapsed > 0 else None,
