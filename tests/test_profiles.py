@@ -187,3 +187,47 @@ def test_sweep_refuses_jerk(line_arc_line_path, paper_limits):
 def test_cap_names_are_reported(line_arc_line_path, paper_limits):
     prof = plan_profile(line_arc_line_path, paper_limits)
     assert set(prof.active) <= set(CAP_NAMES) | {"start", "end", "accel", "brake", "free"}
+
+
+# ---------------------------------------------------------------- properties and nasty cases
+import pathlib
+
+import yaml
+from hypothesis import given, settings, strategies as st
+
+CASES = yaml.safe_load((pathlib.Path(__file__).parent / "data" / "profile_cases.yaml").read_text())
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c["name"] for c in CASES])
+def test_nasty_profile_cases(case):
+    path = Path.from_dict(case["path"])
+    lim = ProfileLimits(**case["limits"])
+    if "error" in case:
+        with pytest.raises(InfeasibleError, match=case["error"].replace("(", r"\(").replace(")", r"\)")):
+            plan_profile(path, lim)
+        return
+    prof = plan_profile(path, lim, grid=300)
+    assert_within_limits(path, prof, lim)
+    if "time" in case:
+        assert prof.traversal_time == pytest.approx(case["time"], rel=1e-12)
+
+
+segment = st.one_of(
+    st.builds(Line, st.floats(0.01, 1.0)),
+    st.builds(Arc, st.floats(0.03, 1.0), st.floats(0.1, 3.0).flatmap(lambda a: st.sampled_from([a, -a]))),
+)
+
+
+@settings(max_examples=25, deadline=None)
+@given(segs=st.lists(segment, min_size=1, max_size=4), v_max=st.floats(0.05, 0.5), w_max=st.floats(0.5, 3.0),
+       k_y=st.floats(0.0, 12.0), a_max=st.floats(0.02, 1.0))
+def test_sweep_obeys_every_limit_and_matches_the_nlp(segs, v_max, w_max, k_y, a_max):
+    path = Path((0.0, 0.0, 0.0), segs)
+    lim = ProfileLimits(v_max=v_max, omega_max=w_max, k_y=k_y, a_max=a_max)
+    g = knot_grid(path, 80)
+    prof = sweep(g, lim)
+    assert_within_limits(path, prof, lim)
+    nlp = solve_nlp(g, lim)
+    assert abs(nlp.traversal_time - prof.traversal_time) <= 1e-5 * prof.traversal_time
+    # The sweep is pointwise maximal: the NLP's (feasible) optimum is nowhere faster.
+    assert np.all(nlp.v <= prof.v * (1 + 1e-6) + 1e-9)
