@@ -105,7 +105,8 @@ class ProfileLimits:
         """
         k = np.abs(np.asarray(kappa, dtype=float))
         inf = np.full_like(k, np.inf)
-        with np.errstate(divide="ignore"):
+        # A cap of +inf (no cap) may come from 1/0 or from overflow with a tiny k_y: both are right.
+        with np.errstate(divide="ignore", over="ignore"):
             c_v = np.full_like(k, self.v_max - self.m_x)
             c_w = np.where(k > 0, self.omega_max / k, np.inf)
             c_h = (self.omega_max - self.m_theta) / (k + self.k_y) if self.k_y > 0 else (
