@@ -115,6 +115,10 @@ def test_harness_matches_batched_tracking_without_coordination():
 def test_summary_recording_gives_the_same_metrics(exp2):
     sc = load_scenario("paper-exp2")
     small = simulate(sc.setup(record="summary"))
+    for a, b in zip(small.coordinated.robots, exp2.coordinated.robots):  # online (blocked) check = full check
+        assert (a.max_abs_v_ref, a.max_abs_omega_ref, a.min_k_x, a.min_k_theta) == (
+            b.max_abs_v_ref, b.max_abs_omega_ref, b.min_k_x, b.min_k_theta)
+        assert a.lipschitz_v_ref == pytest.approx(b.lipschitz_v_ref, rel=1e-12)
     assert small.collisions == exp2.collisions
     assert small.min_distance == exp2.min_distance
     assert small.completed == exp2.completed
@@ -147,3 +151,19 @@ def test_a_robot_held_for_ever_is_reported_as_deadlock():
 
 def test_exp2_waits_are_short(exp2):
     assert max(exp2.longest_stop.values()) < 5.0
+
+
+def test_online_check_finds_the_first_violation_across_blocks():
+    from toolkit.fleet import _OnlineCheck
+
+    ctrl = Kostic2009.paper_experiment()
+    chk = _OnlineCheck(ctrl, 2, 0.04, a_ref_max=1.0)
+    for k in range(200):
+        v = np.array([0.05, 0.12 if k >= 130 else 0.05])  # robot 2 exceeds v_max from sample 130 (a jump too)
+        chk.update(k * 0.04, v, np.zeros(2), v, np.zeros(2))
+    rep = chk.report(["a", "b"])
+    assert rep.robots[0].violations == ()
+    hyps = {v.hypothesis: v.time for v in rep.robots[1].violations}
+    assert hyps["|v_ref| < v_max"] == pytest.approx(130 * 0.04)
+    assert hyps["v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)"] == pytest.approx(129 * 0.04)
+    assert rep.settings["samples"] == 200

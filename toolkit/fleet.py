@@ -263,10 +263,9 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
     k_done = K
     for k in range(K):
         t = k * T
-        r = k if full else 0
-        X[r], Y[r], TH[r] = x, y, th
         s, v_prof, _ = refs.profile_at(tau)
-        S[r] = s
+        if full:
+            X[k], Y[k], TH[k], S[k] = x, y, th, s
         # Coordination on the measured positions (feedback), as in the paper.
         i, j = nbrs.update(x, y)
         if setup.coordination and len(i):
@@ -286,12 +285,15 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
         w_ref = kappa * v_ref
         x_e, y_e, th_e = tracking_error(x, y, th, xr, yr, thr)
         v, w = ctrl(x_e, y_e, th_e, v_ref, w_ref)
-        VD[r], VR[r], WR[r], V[r], W[r] = v_prof, v_ref, w_ref, v, w  # poses: recomputed from S when asked
-        if online is not None:
+        if full:
+            VD[k], VR[k], WR[k], V[k], W[k] = v_prof, v_ref, w_ref, v, w  # poses: recomputed from S when asked
+        else:
             online.update(t, v_ref, w_ref, v, w)
         # Collisions between samples, for the pairs that can meet within this one.
         if len(i):
-            cand = delta < 2 * v_max * T + 1e-12
+            # They can meet within the sample only if their gap is below the distance both can cover.
+            speed = np.abs(v)
+            cand = delta < (speed[i] + speed[j]) * T + 1e-12
             if cand.any():
                 ci, cj = i[cand], j[cand]
                 dmin, when = min_distance_between_samples(x, y, th, v, w, ci, cj, T, h=h_sub)
@@ -333,6 +335,10 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
             progress(k, K)
     K = k_done
     R = K if full else 1
+    if not full:  # summary: the first and the last pose only
+        X[0], Y[0], TH[0] = setup.initial_pose
+        S[0] = 0.0
+        VD[0] = 0.0
     X[R], Y[R], TH[R] = x, y, th
     TH[: R + 1] = wrap_angle(TH[: R + 1])
     S[R] = refs.profile_at(tau)[0]
@@ -387,7 +393,13 @@ def _entry_time(x, y, th, v, w, a, b, T, D, t_min, fine: int = 256):
 
 
 class _OnlineCheck:
-    """Theorem 1's hypotheses accumulated sample by sample (``record="summary"``): extremes and first violations."""
+    """Theorem 1's hypotheses accumulated during a run (``record="summary"``): extremes and first violations.
+
+    Samples are buffered and checked in blocks, so the per-sample cost is a row copy, not a dozen
+    NumPy calls.
+    """
+
+    BLOCK = 64
 
     def __init__(self, ctrl, n, T, a_ref_max):
         self.ctrl, self.T, self.a_ref_max = ctrl, T, a_ref_max
@@ -395,44 +407,64 @@ class _OnlineCheck:
         self.max_abs_v_ref, self.max_abs_w_ref = np.zeros(n), np.zeros(n)
         self.max_abs_v, self.max_abs_w = np.zeros(n), np.zeros(n)
         self.min_kx, self.min_kth, self.max_rate = inf.copy(), inf.copy(), np.zeros(n)
-        self.max_bv, self.max_bw = np.zeros(n), np.zeros(n)
         self.prev = None
         self.first = {}
         self.samples = 0
-
-    def _flag(self, name, mask, t):
-        if mask.any():
-            f = self.first.setdefault(name, np.full(len(mask), np.nan))
-            f[mask & np.isnan(f)] = t
+        self._buf = np.empty((4, self.BLOCK, n))
+        self._t = np.empty(self.BLOCK)
+        self._k = 0
 
     def update(self, t, v_ref, w_ref, v, w):
+        b, k = self._buf, self._k
+        b[0, k], b[1, k], b[2, k], b[3, k] = v_ref, w_ref, v, w
+        self._t[k] = t
+        self._k = k + 1
+        if self._k == self.BLOCK:
+            self._flush()
+
+    def _flag(self, name, mask, t):
+        any_ = mask.any(axis=0)
+        if any_.any():
+            f = self.first.setdefault(name, np.full(mask.shape[1], np.nan))
+            first_t = t[np.argmax(mask, axis=0)]
+            new = any_ & np.isnan(f)
+            f[new] = first_t[new]
+
+    def _flush(self):
+        m = self._k
+        if m == 0:
+            return
         c = self.ctrl
-        av, aw = np.abs(v_ref), np.abs(w_ref)
-        np.maximum(self.max_abs_v_ref, av, out=self.max_abs_v_ref)
-        np.maximum(self.max_abs_w_ref, aw, out=self.max_abs_w_ref)
-        np.maximum(self.max_abs_v, np.abs(v), out=self.max_abs_v)
-        np.maximum(self.max_abs_w, np.abs(w), out=self.max_abs_w)
-        kx, kth = c.gains(v_ref, w_ref)
-        bv, bw = c.input_bounds(v_ref, w_ref)
-        np.minimum(self.min_kx, kx, out=self.min_kx)
-        np.minimum(self.min_kth, kth, out=self.min_kth)
-        np.maximum(self.max_bv, bv, out=self.max_bv)
-        np.maximum(self.max_bw, bw, out=self.max_bw)
-        if self.prev is not None:
-            rate = np.abs(v_ref - self.prev) / self.T
-            np.maximum(self.max_rate, rate, out=self.max_rate)
-            self._flag("v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)", rate > self.a_ref_max, t - self.T)
-        self.prev = v_ref.copy()
-        self.samples += 1
+        vr, wr, v, w = (self._buf[q, :m] for q in range(4))
+        t = self._t[:m]
+        av, aw = np.abs(vr), np.abs(wr)
+        np.maximum(self.max_abs_v_ref, av.max(axis=0), out=self.max_abs_v_ref)
+        np.maximum(self.max_abs_w_ref, aw.max(axis=0), out=self.max_abs_w_ref)
+        np.maximum(self.max_abs_v, np.abs(v).max(axis=0), out=self.max_abs_v)
+        np.maximum(self.max_abs_w, np.abs(w).max(axis=0), out=self.max_abs_w)
+        kx, kth = c.gains(vr, wr)
+        kx, kth = np.broadcast_to(kx, vr.shape), np.broadcast_to(kth, vr.shape)
+        np.minimum(self.min_kx, kx.min(axis=0), out=self.min_kx)
+        np.minimum(self.min_kth, kth.min(axis=0), out=self.min_kth)
+        seq = vr if self.prev is None else np.vstack([self.prev[None, :], vr])
+        t_rate = t[:-1] if self.prev is None else t - self.T
+        if len(seq) > 1:
+            rate = np.abs(np.diff(seq, axis=0)) / self.T
+            np.maximum(self.max_rate, rate.max(axis=0), out=self.max_rate)
+            self._flag("v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)", rate > self.a_ref_max, t_rate)
+        self.prev = vr[-1].copy()
         vm, wm = float(c.v_max), float(c.omega_max)
         self._flag("|v_ref| < v_max", av >= vm, t)
         self._flag("|omega_ref| < omega_max", aw >= wm, t)
         self._flag("k_x(t) > 0 (18b)", kx <= 0, t)
         self._flag("k_theta(t) > 0 (18c)", kth <= 0, t)
+        self.samples += m
+        self._k = 0
 
     def report(self, names) -> AssumptionReport:
         from .assumptions import RobotVerdict, Violation
 
+        self._flush()
         robots = []
         for r, name in enumerate(names):
             viol = tuple(Violation(name, hyp, float(f[r]), float("nan"), float("nan"))

@@ -88,7 +88,8 @@ class FleetReferences:
         self._p_a = np.concatenate([np.append(p.a, 0.0) for p in prof])
         # One row per grid point (t, s, v, a, s_next): one gather serves a lookup.
         s_next = np.concatenate([np.append(p.s[1:], p.s[-1]) for p in prof])
-        self._p_tab = np.column_stack([self._p_t, self._p_s, self._p_v, self._p_a, s_next])
+        # Column-major (5, M): a gather along axis 1 yields contiguous rows for the arithmetic that follows.
+        self._p_tab = np.vstack([self._p_t, self._p_s, self._p_v, self._p_a, s_next])
         self._pt_hi = self._pt_start + self._pt_len - 2
         self.duration = np.array([p.traversal_time for p in prof])
         self.length = np.array([r.path.length for r in self.robots])
@@ -100,7 +101,7 @@ class FleetReferences:
         self._seg_th0 = np.concatenate([np.append(p._th0, p._th0[-1]) for p in paths])
         self._seg_k = np.concatenate([np.append(p._kappa, p._kappa[-1]) for p in paths])
         self._knots = np.concatenate([p.knots for p in paths])
-        self._k_tab = np.column_stack([self._knots, self._seg_x0, self._seg_y0, self._seg_th0, self._seg_k])
+        self._k_tab = np.vstack([self._knots, self._seg_x0, self._seg_y0, self._seg_th0, self._seg_k])
         self._k_hi = self._k_start + self._k_len - 2
         self._idx = np.arange(self.n)
 
@@ -110,7 +111,7 @@ class FleetReferences:
         tau = np.minimum(tau, self.duration)
         i = np.searchsorted(self._pt_keys, tau + self._pt_shift, side="right") - 1
         i = np.minimum(i, self._pt_hi)
-        t0, s0, v0, a, s1 = self._p_tab[i].T
+        t0, s0, v0, a, s1 = self._p_tab[:, i]
         dt = tau - t0
         # Past the end tau is clipped to the duration: dt reaches the last interval's end,
         # so s and v land on the end values without a separate branch.
@@ -141,7 +142,7 @@ class FleetReferences:
     def pose_and_curvature(self, s):
         """``(x, y, theta, kappa)`` in one segment lookup (s of shape (n,), within [0, length])."""
         i = np.minimum(np.searchsorted(self._k_keys, s + self._k_shift, side="right") - 1, self._k_hi)
-        k0, x0, y0, th0, kappa = self._k_tab[i].T
+        k0, x0, y0, th0, kappa = self._k_tab[:, i]
         ds = s - k0
         half = 0.5 * kappa * ds
         chord = ds * NUMPY.sinc(half)
