@@ -18,7 +18,6 @@ import math
 import numpy as np
 import sympy as sp
 
-from toolkit.controllers.base import ConstantGain
 from toolkit.ops import CASADI, SYMPY
 
 from .claims import (CONDITIONAL, FAILS, HOLDS, SKIPPED, SYM, Claim, Stopwatch, exact_controller, prove_nonnegative,

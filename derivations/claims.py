@@ -16,7 +16,6 @@ A naive ``simplify`` of the difference in (20) took 45 s here and did not.
 from __future__ import annotations
 
 import time
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -240,7 +239,3 @@ class Stopwatch:
         self.seconds = time.perf_counter() - self._t0
         return False
 
-
-@contextmanager
-def _noop():
-    yield

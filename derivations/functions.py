@@ -83,7 +83,6 @@ def claim_saturation_in_S(family: Saturation) -> Claim:
     """A saturation family r sigma(z) is in S_{r,k} (9), from its code with the SymPy backend."""
     with Stopwatch() as w:
         z = sp.Symbol("z", real=True)
-        r = sp.Symbol("r", positive=True)
         sigma = family.sigma(z, SYMPY)
         d = sp.diff(sigma, z)
         checks = {
@@ -117,7 +116,6 @@ def claim_penalty_in_P() -> Claim:
     with Stopwatch() as w:
         x = sp.Symbol("x", real=True)
         g = sp.Symbol("gamma", positive=True)
-        u = sp.Symbol("u", positive=True)
         pw = sp.piecewise_fold(penalty(x, g, ops=SYMPY))
 
         def piece(point):

@@ -3,7 +3,6 @@
 import math
 
 import numpy as np
-import pytest
 
 from toolkit import Arc, Kostic2009, Line, Path, ProfileLimits, plan_profile
 from toolkit.assumptions import check_desired_references, check_references

@@ -8,10 +8,10 @@ import sympy as sp
 
 import derivations
 from derivations import FAILS, HOLDS, CONDITIONAL, bounds, functions, lyapunov
-from derivations.claims import SYM, canonical, is_identically_zero
-from toolkit import ConstantGain, Kostic2009
+from derivations.claims import SYM, is_identically_zero
+from toolkit import Kostic2009
 from toolkit.ops import SYMPY
-from toolkit.shaping import RATIONAL, TANH, Saturation
+from toolkit.shaping import Saturation
 
 DATA = pathlib.Path(__file__).parent / "data"
 

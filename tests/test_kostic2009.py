@@ -6,7 +6,7 @@ import pytest
 import sympy as sp
 from hypothesis import given, settings, strategies as st
 
-from toolkit import CASADI, NUMPY, SYMPY, ComplementGain, ConstantGain, Kostic2009, ParameterError, RATIONAL, TANH
+from toolkit import CASADI, SYMPY, ComplementGain, ConstantGain, Kostic2009, ParameterError, RATIONAL, TANH
 
 
 def law_32(x_e, y_e, th_e, v_ref, w_ref, v_max=0.1, w_max=2.0):

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
-from toolkit import Arc, Line, Path, PathError, load_path
+from toolkit import Arc, Path, PathError, load_path
 from toolkit.errors import FileFormatError
 
 

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, strategies as st
 from scipy.integrate import solve_ivp
 
 from toolkit.unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, zoh_step

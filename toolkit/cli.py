@@ -13,7 +13,6 @@ import importlib.util
 import io
 import json
 import os
-import shutil
 import sys
 import tempfile
 import time
@@ -251,7 +250,7 @@ def cmd_profile(args) -> int:
 
 
 # ---------------------------------------------------------------- parser
-def _nonneg_float(name):
+def _number(name):
     def conv(text):
         try:
             x = float(text)
@@ -300,7 +299,7 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("-o", "--output", required=True, help="profile JSON to write")
     f.add_argument("--csv", help="also write the grid as CSV")
     f.add_argument("--plot", help="also write a figure (PNG, SVG or PDF) of v_des(s) with its caps")
-    num = _nonneg_float
+    num = _number
     f.add_argument("--v-max", type=num("--v-max"), required=True, help="speed limit [m/s]")
     f.add_argument("--omega-max", type=num("--omega-max"), required=True, help="turn-rate limit [rad/s]")
     f.add_argument("--k-y", type=num("--k-y"), default=0.0, help="controller gain k_y for the (18c) headroom (default 0)")

@@ -13,7 +13,7 @@ from pathlib import Path as FsPath
 
 import numpy as np
 
-from .errors import ParameterError, ToolkitError
+from .errors import ParameterError
 
 __all__ = ["add_commands", "experiments_summary"]
 
@@ -198,7 +198,7 @@ def cmd_simulate(args) -> int:
     stage.commit()
     _out(f"{sc.name}: {res.status}, {res.stats['steps']} samples of {len(res.names)} robots in "
          f"{res.stats['seconds']:.2f} s, coordination {'on' if metrics['coordination'] else 'off'}")
-    _out(f"  collisions: " + (", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in res.collisions) or "none"))
+    _out("  collisions: " + (", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in res.collisions) or "none"))
     _out(f"  min distance to collision {res.min_distance:.4f} m ({'-'.join(res.min_distance_pair)} at "
          f"{res.min_distance_time:.2f} s); max|v| {metrics['max_abs_v']:.4g} m/s, max|omega| {metrics['max_abs_omega']:.4g} rad/s")
     _out(f"  Theorem 1 on the coordinated references: {'holds' if res.coordinated.holds else 'BROKEN'}")

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .ops import CASADI, NUMPY
+from .ops import CASADI
 from .unicycle import error_dynamics, tracking_error, vector_field
 
 __all__ = ["tracking_system", "error_system", "linearize_closed_loop", "local_modes"]

@@ -163,13 +163,6 @@ def _real_line_sample(span: float) -> np.ndarray:
     return np.concatenate([-pos[::-1], pos])
 
 
-def _modulus(f, x: np.ndarray, h: float) -> tuple[float, float]:
-    """max |f(x + h) - f(x)| over the sample, and where it is attained."""
-    d = np.abs(f(x + h) - f(x))
-    i = int(np.nanargmax(d))
-    return float(d[i]), float(x[i])
-
-
 def _as_array_function(fn: Callable) -> Callable:
     def g(x):
         y = np.asarray(fn(np.asarray(x, dtype=float)), dtype=float)

@@ -8,7 +8,6 @@ each interval. The jerk limit couples neighbouring intervals and needs the NLP.
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -132,6 +131,3 @@ class ProfileLimits:
         parts = [f"{k}={v:g}" for k, v in asdict(self).items() if v is not None and not (k.startswith(("m_", "v_s", "v_e", "v_min", "k_y")) and v == 0)]
         return ", ".join(parts)
 
-
-def _isfinite(x) -> bool:
-    return x is not None and math.isfinite(x)
