@@ -12,7 +12,7 @@ import dataclasses
 
 import sympy as sp
 
-from toolkit.controllers.base import ComplementGain, ConstantGain
+from toolkit.controllers.base import ConstantGain
 from toolkit.ops import SYMPY
 from toolkit.unicycle import error_dynamics
 
@@ -298,4 +298,4 @@ def symbolic_gains_variant(controller):
         return None
 
 
-__all__ += ["symbolic_gains_variant", "ComplementGain"]
+__all__ += ["symbolic_gains_variant"]

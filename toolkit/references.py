@@ -96,14 +96,13 @@ class FleetReferences:
         # Paths, keyed by arc length.
         paths = [r.path for r in self.robots]
         self._k_keys, self._k_start, self._k_len, self._k_shift, _ = _pack([p.knots for p in paths])
-        self._seg_x0 = np.concatenate([np.append(p._x0, p._x0[-1]) for p in paths])
-        self._seg_y0 = np.concatenate([np.append(p._y0, p._y0[-1]) for p in paths])
-        self._seg_th0 = np.concatenate([np.append(p._th0, p._th0[-1]) for p in paths])
-        self._seg_k = np.concatenate([np.append(p._kappa, p._kappa[-1]) for p in paths])
-        self._knots = np.concatenate([p.knots for p in paths])
-        self._k_tab = np.vstack([self._knots, self._seg_x0, self._seg_y0, self._seg_th0, self._seg_k])
+        # Per knot (padded with the last segment): start arc length, start pose, curvature.
+        def per_knot(a):
+            return np.concatenate([np.append(a(p), a(p)[-1]) for p in paths])
+
+        self._k_tab = np.vstack([np.concatenate([p.knots for p in paths]), per_knot(lambda p: p._x0),
+                                 per_knot(lambda p: p._y0), per_knot(lambda p: p._th0), per_knot(lambda p: p._kappa)])
         self._k_hi = self._k_start + self._k_len - 2
-        self._idx = np.arange(self.n)
 
     # ------------------------------------------------------------ profiles
     def profile_at(self, tau):
@@ -118,29 +117,16 @@ class FleetReferences:
         return np.minimum(s0 + (v0 + 0.5 * a * dt) * dt, s1), v0 + a * dt, a
 
     # ------------------------------------------------------------ paths
-    def _segment(self, s):
-        s = np.clip(s, 0.0, self.length)
-        i = np.searchsorted(self._k_keys, s + self._k_shift, side="right") - 1
-        return s, np.clip(i, self._k_start, self._k_start + self._k_len - 2)
-
     def pose(self, s):
-        """Reference pose ``(x, y, theta)`` of every robot at arc lengths ``s``, shape (n,) each."""
-        s, i = self._segment(s)
-        ds = s - self._knots[i]
-        kappa = self._seg_k[i]
-        half = 0.5 * kappa * ds
-        chord = ds * NUMPY.sinc(half)
-        th0 = self._seg_th0[i]
-        return (self._seg_x0[i] + chord * np.cos(th0 + half), self._seg_y0[i] + chord * np.sin(th0 + half),
-                th0 + kappa * ds)
+        """Reference pose ``(x, y, theta)`` at arc lengths ``s`` of shape (n,) or (K, n), clipped to the paths."""
+        return self.pose_and_curvature(np.clip(s, 0.0, self.length))[:3]
 
     def curvature(self, s):
         """Curvature of every robot's path at ``s`` [1/m] (right-continuous)."""
-        _, i = self._segment(s)
-        return self._seg_k[i]
+        return self.pose_and_curvature(np.clip(s, 0.0, self.length))[3]
 
     def pose_and_curvature(self, s):
-        """``(x, y, theta, kappa)`` in one segment lookup (s of shape (n,), within [0, length])."""
+        """``(x, y, theta, kappa)`` in one segment lookup; ``s`` of shape (n,) or (K, n), within [0, length]."""
         i = np.minimum(np.searchsorted(self._k_keys, s + self._k_shift, side="right") - 1, self._k_hi)
         k0, x0, y0, th0, kappa = self._k_tab[:, i]
         ds = s - k0
