@@ -10,14 +10,15 @@ from __future__ import annotations
 
 import sympy as sp
 
+from toolkit.ops import SYMPY
 from toolkit.controllers import ConstantGain, Kostic2009
 from toolkit.shaping import RATIONAL, TANH
 
-from . import bounds, functions, kinematics, lyapunov
-from .claims import CONDITIONAL, FAILS, HOLDS, SKIPPED, Claim
+from . import backends, bounds, functions, kinematics, lyapunov
+from .claims import ASSUMED, CONDITIONAL, FAILS, HOLDS, NUMERIC, SKIPPED, SYM, Claim, Verdict, exact_controller
 
 __all__ = ["Claim", "run_claims", "default_subjects", "general_controller", "general_complement_controller", "HOLDS", "FAILS", "CONDITIONAL",
-           "SKIPPED", "controller_claims"]
+           "ASSUMED", "NUMERIC", "SKIPPED", "Verdict", "controller_claims", "shape_claims"]
 
 
 def general_controller(family=TANH) -> Kostic2009:
@@ -50,31 +51,58 @@ def default_subjects():
     ]
 
 
-def _families_of(controllers):
-    fams = {}
-    for c in controllers:
-        for name in ("saturation_x", "saturation_theta"):
-            f = getattr(c, name, None)
-            if f is not None:
-                fams[f.name] = f
-    return fams
+def shape_claims(subjects, seen=None) -> list[Claim]:
+    """S-membership of every unit shape the subjects' dissipation terms use, decided per expression (cached).
+
+    The built-in families keep their equation ids (``eq10a``, ``eq10b``); any other shape gets
+    ``S/<label>`` (with a number when two different expressions share a label).
+    """
+    from toolkit.shaping import RATIONAL as _R, TANH as _T
+
+    seen = {} if seen is None else seen
+    out = []
+    for fam in (_R, _T):
+        key = functions.sigma_key(fam.sigma(functions._Z, SYMPY), functions._Z)
+        if key not in seen:
+            seen[key] = functions.claim_saturation_in_S(fam)
+            out.append(seen[key])
+    labels = {c.id for c in seen.values()}
+    for _, ctrl in subjects:
+        try:
+            shapes = bounds.unit_shapes(exact_controller(ctrl))
+            terms = ctrl.dissipation(*SYM.errors, *SYM.refs, ops=SYMPY)
+        except Exception:  # the law's proof data cannot be read: the subject's claims say so
+            continue
+        labs = [str(getattr(t, "sector", "sigma")) for t in terms]
+        for (sigma, w, _z, _s), lab in zip(shapes, labs):
+            key = functions.sigma_key(sigma, w)
+            if key in seen:
+                continue
+            cid, k = f"S/{lab}", 2
+            while cid in labels:
+                cid, k = f"S/{lab}-{k}", k + 1
+            labels.add(cid)
+            seen[key] = functions.membership(sigma, w, name=lab, claim_id=cid)
+            out.append(seen[key])
+    return out
 
 
-def controller_claims(controller, subject: str, proved_families: dict) -> list[Claim]:
-    """The claims of Theorem 1's proof for one controller."""
+def controller_claims(controller, subject: str, proved_families=None) -> list[Claim]:
+    """The claims of Theorem 1's proof for one controller (every claim that applies; the others say why not)."""
     return [
         lyapunov.claim_lyapunov_candidate(controller, subject),
         lyapunov.claim_dissipation(controller, subject),
-        lyapunov.claim_dissipation_sign(controller, subject, proved_families),
+        lyapunov.claim_dissipation_sign(controller, subject),
         lyapunov.claim_theta_equation(controller, subject),
         lyapunov.claim_x_equation(controller, subject),
         lyapunov.claim_limit_facts(controller, subject),
         bounds.claim_input_bounds(controller, subject),
         bounds.claim_worst_case(controller, subject),
+        backends.claim_backends(controller, subject),
     ]
 
 
-def run_claims(subjects=None, progress=None) -> list[Claim]:
+def run_claims(subjects=None, progress=None, model=True) -> list[Claim]:
     """Evaluate every claim.
 
     Parameters
@@ -83,6 +111,8 @@ def run_claims(subjects=None, progress=None) -> list[Claim]:
         Controllers to check; default :func:`default_subjects`.
     progress : callable, optional
         Called with each finished claim (the CLI prints a line per claim).
+    model : bool
+        Include the claims about the model and the shaping functions (default True).
 
     Returns
     -------
@@ -97,14 +127,12 @@ def run_claims(subjects=None, progress=None) -> list[Claim]:
             progress(c)
         return c
 
-    for f in kinematics.CLAIMS + functions.CLAIMS:
-        emit(f())
-    fams = _families_of(c for _, c in subjects)
-    proved = {}
-    for name, fam in sorted(fams.items()):
-        c = emit(functions.claim_saturation_in_S(fam))
-        proved[name] = c.verdict == HOLDS
+    if model:
+        for f in kinematics.CLAIMS + functions.CLAIMS:
+            emit(f())
+    for c in shape_claims(subjects):
+        emit(c)
     for name, ctrl in subjects:
-        for c in controller_claims(ctrl, name, proved):
+        for c in controller_claims(ctrl, name):
             emit(c)
     return out

@@ -1,14 +1,22 @@
-"""(18) => (14): a bound derived over the controller's own expression, and its tightness.
+"""(18) => (14) over the admissible references, and the worst case of (14) searched numerically.
 
-The bound is built by walking the SymPy expression of ``(v, omega)`` with the
-triangle inequality and the atom bounds ``|cos| <= 1``, ``|sin| <= 1``,
-``|sinc| <= 1``, ``|tanh| <= 1`` and, for a product holding ``s`` and
-``1/sqrt(1 + q s^2 + ...)``, ``|s| / sqrt(1 + q s^2 + ...) <= 1/sqrt(q)``
-(which covers both the (10a) saturation and the y_e term of (15b)). The
-saturation scales are symbols ``k_x, k_theta > 0`` during the walk and the
-controller's schedules are substituted afterwards, exactly as the paper
-argues. A CasADi/Ipopt search over the states then shows how closely the
-bound is approached.
+The claim quantifies over the set of admissible references
+``R = {|v_ref| < v_max, |omega_ref| < omega_max}`` and every state. It decides,
+for the law's own schedules ``k_x(t)``, ``k_theta(t)`` (``Form15.gains``):
+
+- ``k_x > 0`` and ``k_theta > 0``; where a schedule is positive only on part of R
+  (a margin), that sub-domain D is stated as a hypothesis on the references
+  (the pre-run and online checks of :mod:`toolkit.hypotheses` enforce exactly it);
+- (18b) ``k_x <= v_max - |v_ref|`` and (18c) ``k_theta <= omega_max - |omega_ref| - k_y |v_ref|`` on D;
+- (14) itself: ``|v| <= v_max``, ``|omega| <= omega_max`` on D and every state, by a bound walked over
+  the law's expression (triangle inequality; ``|cos|, |sin|, |sinc| <= 1``; ``|sigma| <= 1`` for every
+  unit shape whose membership in S was proved; ``|s| / sqrt(c + q s^2 + ...) <= 1/sqrt(q)`` for
+  ``c >= 0``, ``q > 0``).
+
+Signs on R are decided with ``|v_ref| = v_max p/(1+p)``, ``|omega_ref| = omega_max q/(1+q)``,
+``p, q >= 0`` (so both range over ``[0, limit)``) and SymPy's assumptions. What SymPy cannot
+decide is searched on a grid of R (near its boundary too); a negative value is a counterexample
+(reported with a state where the NumPy law exceeds the limit), none gives "checked numerically".
 """
 
 from __future__ import annotations
@@ -18,43 +26,49 @@ import math
 import numpy as np
 import sympy as sp
 
-from toolkit.ops import CASADI, SYMPY
+from toolkit.controllers.base import Form15, missing_members
+from toolkit.hypotheses import OMEGA_REF, V_REF, theorem1_hypotheses
+from toolkit.ops import CASADI, NUMPY, SYMPY
 
-from .claims import (CONDITIONAL, FAILS, HOLDS, SKIPPED, SYM, Claim, Stopwatch, exact_controller, prove_nonnegative,
-                     prove_positive)
-from .lyapunov import symbolic_gains_variant
+from .claims import (ASSUMED, FAILS, HOLDS, NUMERIC, SKIPPED, SYM, Claim, Stopwatch, exact, exact_controller,
+                     prove_negative, prove_nonnegative, prove_positive)
 
-__all__ = ["abs_bound", "claim_input_bounds", "claim_worst_case"]
+__all__ = ["abs_bound", "claim_input_bounds", "claim_worst_case", "unit_shapes", "Region"]
 
-_BOUNDED_BY_ONE = (sp.cos, sp.sin, sp.tanh, sp.sinc)
+_BOUNDED_BY_ONE = (sp.cos, sp.sin, sp.sinc)
+_P, _Q = sp.Symbol("p_", nonnegative=True), sp.Symbol("q_", nonnegative=True)
 
 
-def abs_bound(e, states=None):
+def abs_bound(e, states=None, bounded=()):
     """An upper bound on ``|e|`` by the triangle inequality and the atom bounds.
 
     Parameters
     ----------
     e : sympy expression
     states : set of symbols
-        The state variables (default: the error coordinates); only they play
-        the role of ``s`` in ``|s| / sqrt(1 + q s^2 + ...) <= 1/sqrt(q)``.
+        The state variables (default: the error coordinates).
+    bounded : iterable of symbols
+        Placeholders known to satisfy ``|s| <= 1`` (proved unit shapes).
 
-    Returns ``Abs(e)`` for a part it cannot bound (the caller then cannot conclude).
+    A factor free of the states is kept exact, as ``Abs(factor)``. Returns ``Abs(e)`` for a
+    part it cannot bound (the caller then cannot conclude).
     """
     states = set(SYM.errors) if states is None else set(states)
+    bounded = set(bounded)
     e = sp.sympify(e)
-    if e.is_number:
+    if not (e.free_symbols & (states | bounded)):
         return sp.Abs(e)
-    if e.is_Symbol:
-        return e if e.is_nonnegative else sp.Abs(e)
+    if e in bounded:
+        return sp.Integer(1)
     if isinstance(e, sp.Abs):
-        return abs_bound(e.args[0], states)
+        return abs_bound(e.args[0], states, bounded)
     if isinstance(e, _BOUNDED_BY_ONE):
         return sp.Integer(1)
     if e.is_Add:
-        return sp.Add(*[abs_bound(a, states) for a in e.args])
+        return sp.Add(*[abs_bound(a, states, bounded) for a in e.args])
     if e.is_Mul:
-        factors = list(e.args)
+        const, rest = e.as_independent(*(states | bounded), as_Add=False)
+        factors = list(sp.Mul.make_args(rest))
         out = []
         for f in list(factors):
             if f in factors and f.is_Pow and f.exp == -sp.S.Half:
@@ -65,107 +79,372 @@ def abs_bound(e, states=None):
                         factors.remove(f)
                         out.append(1 / sp.sqrt(q))
                         break
-        return sp.Mul(*out, *[abs_bound(f, states) for f in factors])
+        return sp.Abs(const) * sp.Mul(*out, *[abs_bound(f, states, bounded) for f in factors])
     if e.is_Pow and e.exp.is_Integer and e.exp > 0:
-        return abs_bound(e.base, states) ** e.exp
+        return abs_bound(e.base, states, bounded) ** e.exp
     return sp.Abs(e)
 
 
 def _square_coefficients(base, states) -> dict:
-    """For ``1 + q1 s1^2 + q2 s2^2 + ...`` (states s, q > 0 free of states) return ``{s: q}``, else ``{}``."""
-    rest = sp.expand(base) - 1
+    """For ``c + q1 s1^2 + q2 s2^2 + ...`` (``c >= 0``, ``q > 0``, free of states) return ``{s: q}``, else ``{}``.
+
+    Any positive constant factor is allowed (``1/k^2 + x^2`` as well as ``1 + k^2 x^2``).
+    """
+    A = sp.expand(base)
+    const = sp.Add(*[t for t in sp.Add.make_args(A) if not (t.free_symbols & states)])
+    if const != 0 and not prove_nonnegative(const):
+        return {}
     out = {}
-    for term in sp.Add.make_args(rest):
-        coeff, powers = term.as_coeff_mul()
-        syms = [p for p in powers if p.is_Pow and p.exp == 2 and p.base in states]
-        others = [p for p in powers if p not in syms]
-        if len(syms) != 1:
+    for term in sp.Add.make_args(sp.expand(A - const)):
+        coeff, powers = term.as_independent(*states, as_Add=False)
+        p = powers
+        if not (p.is_Pow and p.exp == 2 and p.base in states):
             return {}
-        q = coeff * sp.Mul(*others)
-        if not q.is_positive or q.free_symbols & states:
+        if coeff.is_positive is not True:
             return {}
-        out[syms[0].base] = q
+        out[p.base] = out.get(p.base, 0) + coeff
     return out
 
 
-def claim_input_bounds(controller, subject: str) -> Claim:
-    """(18) => (14) for ``controller``: |v| <= |v_ref| + k_x <= v_max, |omega| <= ... <= omega_max."""
-    controller = exact_controller(controller)
-    var = symbolic_gains_variant(controller)
-    if var is None:
-        return Claim(id=f"{subject}/eq18-14", equation="(18) => (14)", subject=subject, title="(18) => (14)",
-                     statement="", verdict=SKIPPED, note="the controller is not of the form (15)")
-    generic, kx, kth = var
+def unit_shapes(controller):
+    """``[(sigma(w), w, z, scale)]`` of the law's saturated dissipation terms: the unit shape of each."""
+    x, y, th = SYM.errors
+    out = []
+    for t in controller.dissipation(x, y, th, V_REF, OMEGA_REF, ops=SYMPY):
+        w = sp.Dummy("w", real=True)
+        val = sp.sympify(t.phi(w))
+        if not val.has(w) or sp.simplify(val - w) == 0:
+            continue  # the identity ("square"): z phi(z) = z^2
+        scale = t.scale if t.scale is not None else sp.Integer(1)
+        out.append((sp.simplify(exact(val / scale)), w, t.z, exact(scale)))
+    return out
+
+
+def _fast_sign(e, attr):
+    """SymPy's assumptions on ``e``, then on ``factor(together(e))``: no ``simplify`` (too slow here)."""
+    val = getattr(e, attr)
+    if val is not None:
+        return val
+    try:
+        return getattr(sp.factor(sp.together(e)), attr)
+    except Exception:  # a form factor cannot handle: undecided
+        return None
+
+
+class Region:
+    """The admissible references R (and a sub-domain D of it given by hypotheses), symbolic and sampled."""
+
+    def __init__(self, v_max, omega_max, domain=()):
+        self.v_max, self.omega_max = exact(v_max), exact(omega_max)
+        self.domain = tuple(domain)
+        self.numeric = self.v_max.is_number and self.omega_max.is_number and all(
+            not (h.relation.free_symbols - {V_REF, OMEGA_REF}) for h in self.domain)
+        self.cases = [{V_REF: sv * self.v_max * _P / (1 + _P), OMEGA_REF: sw * self.omega_max * _Q / (1 + _Q)}
+                      for sv in (1, -1) for sw in (1, -1)]
+        if self.numeric:
+            u = np.unique(np.concatenate([np.linspace(0.0, 1.0, 41)[:-1], [1e-9, 1e-3, 0.999, 1 - 1e-6, 1 - 1e-9]]))
+            u = np.concatenate([-u[::-1], u[1:]])
+            vv, ww = np.meshgrid(u * float(self.v_max), u * float(self.omega_max), indexing="ij")
+            vv, ww = vv.ravel(), ww.ravel()
+            keep = np.ones(vv.shape, bool)
+            for h in self.domain:
+                keep &= h.holds_at(vv, ww)
+            self.grid = (vv[keep], ww[keep])
+            self.full_grid = (vv, ww)
+
+    def decide(self, expr, strict=False):
+        """Sign of ``expr(v_ref, omega_ref) >= 0`` on R: ``"proved"``, ``"refuted"`` (with a point) or ``"open"``.
+
+        Returns
+        -------
+        (str, dict or None, float or None)
+            The status, a counterexample reference, and (numeric) the minimum found on the grid of D.
+        """
+        expr = exact(expr)
+        ok = True
+        attr = "is_positive" if strict else "is_nonnegative"
+        for case in self.cases:
+            e = expr.xreplace(case)
+            if _fast_sign(e, attr) is not True:
+                ok = False
+                if _fast_sign(e, "is_negative") is True:
+                    pt = {str(k): v.xreplace({_P: 1, _Q: 1}) for k, v in case.items()}
+                    return "refuted", {k: (float(v) if v.is_number else str(v)) for k, v in pt.items()}, None
+        if ok:
+            return "proved", None, None
+        if not self.numeric:
+            return "open", None, None
+        vv, ww = self.grid
+        if vv.size == 0:
+            return "refuted", {"reason": "the sub-domain D of R is empty"}, None
+        f = sp.lambdify([V_REF, OMEGA_REF], expr, "numpy")
+        vals = np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape)
+        i = int(np.nanargmin(vals))
+        tol = 1e-12 * max(1.0, float(self.v_max), float(self.omega_max))
+        if vals[i] < -tol or not np.all(np.isfinite(vals)):
+            return "refuted", {"v_ref": float(vv[i]), "omega_ref": float(ww[i]), "value": float(vals[i])}, float(vals[i])
+        return "open", None, float(vals[i])
+
+    def somewhere(self, expr):
+        """True when ``expr > 0`` somewhere on R (numeric grid), None if not numeric."""
+        if not self.numeric:
+            return None
+        vv, ww = self.full_grid
+        f = sp.lambdify([V_REF, OMEGA_REF], exact(expr), "numpy")
+        return bool(np.any(np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape) > 0))
+
+
+_STATES = None
+
+
+def _state_grid():
+    global _STATES
+    if _STATES is None:
+        s = np.array([0.0, 1e-6, 1e-3, 0.01, 0.05, 0.1, 0.3, 1.0, 3.0, 10.0, 100.0])
+        s = np.concatenate([-s[:0:-1], s])
+        th = np.array([0.0, 1e-6, 0.3, 0.8, 1.2, math.pi / 2, 2.0, 2.6, 3.0, math.pi])
+        th = np.concatenate([-th[:0:-1], th])
+        X, Y, TH = np.meshgrid(s, s, th, indexing="ij")
+        _STATES = (X.ravel(), Y.ravel(), TH.ravel())
+    return _STATES
+
+
+def reached(controller, v_ref, omega_ref, which):
+    """The state of a grid where the NumPy law gives the largest ``|v|`` (``which="v"``) or ``|omega|``."""
+    X, Y, TH = _state_grid()
+    v, w = controller(X, Y, TH, np.full(X.shape, v_ref), np.full(X.shape, omega_ref), ops=NUMPY)
+    val = np.abs(np.broadcast_to(v if which == "v" else w, X.shape))
+    i = int(np.nanargmax(val))
+    return {"x_e": float(X[i]), "y_e": float(Y[i]), "theta_e": float(TH[i]), which: float(
+        np.broadcast_to(v if which == "v" else w, X.shape)[i])}
+
+
+def _positive_on_D(expr, positives):
+    """Replace ``Abs(g)`` by ``g`` for each ``g`` of ``positives`` (schedules positive on D)."""
+    def is_abs_of_positive(e):
+        return isinstance(e, sp.Abs) and any(sp.expand(e.args[0] - g) == 0 or sp.expand(e.args[0] + g) == 0
+                                             for g in positives)
+
+    def rep(e):
+        g = next(g for g in positives if sp.expand(e.args[0] - g) == 0 or sp.expand(e.args[0] + g) == 0)
+        return g
+
+    return expr.replace(is_abs_of_positive, rep)
+
+
+def claim_input_bounds(controller, subject: str, members=None) -> Claim:
+    """(18) => (14) on the admissible references R, for a law of the form (15).
+
+    Parameters
+    ----------
+    members : callable, optional
+        ``members(sigma, w) -> Claim``: S-membership of a unit shape (cached); default
+        :func:`derivations.functions.membership`.
+    """
+    cid = f"{subject}/eq18-14"
+    if not isinstance(controller, Form15):
+        return Claim(id=cid, equation="(18) => (14)", subject=subject, title="(18) => (14)", statement="",
+                     verdict=SKIPPED, note="not of the form (15): the law does not provide "
+                     + ", ".join(missing_members(controller, Form15)) + " (protocol toolkit.controllers.base.Form15), "
+                     "so (18) is not defined for it")
+    if members is None:
+        from .functions import membership as members
+    ctrl = exact_controller(controller)
     with Stopwatch() as w:
+        hyps = theorem1_hypotheses(ctrl)
+        law_h = hyps[6:]
+        v_max, w_max = exact(ctrl.v_max), exact(ctrl.omega_max)
+        k_x, k_th = (exact(g) for g in ctrl.gains(V_REF, OMEGA_REF, ops=SYMPY))
+        rows, assumptions, failures, numeric = [], [], [], []
+        # 1. positivity of the saturation levels: proved on R, else the sub-domain D is a hypothesis
+        region_R = Region(v_max, w_max, law_h)
+        domain = list(law_h)
+        positives = []
+        for h, g in ((hyps[2], k_x), (hyps[3], k_th)):
+            status, cex, _ = region_R.decide(g, strict=True)
+            if status == "proved":
+                rows.append((h.name, "proved on R"))
+                positives.append(g)
+                continue
+            anywhere = region_R.somewhere(g)
+            if anywhere is False or (not region_R.numeric and all(
+                    _fast_sign(-g.xreplace(c), "is_nonnegative") for c in region_R.cases)):
+                failures.append((h.name, {"reason": f"{h.name} fails for every reference in R", **(cex or {})}))
+                rows.append((h.name, "fails on R"))
+                continue
+            rows.append((h.name, "hypothesis on the references (sub-domain D of R)"))
+            assumptions.append(h)
+            domain.append(h)
+            positives.append(g)
+        region = Region(v_max, w_max, domain)
+        # 2. (18b), (18c) on D
+        gaps = {}
+        for h in hyps[4:6]:
+            rel = h.relation
+            if rel is sp.true:
+                rows.append((h.name, "proved (identity)"))
+                continue
+            gap = rel.gts - rel.lts
+            status, cex, mn = region.decide(gap)
+            gaps["v" if "18b" in h.name else "omega"] = (gap, h.name)
+            _record(h, status, cex, rows, assumptions, failures, numeric, ctrl,
+                    "v" if "18b" in h.name else "omega")
+        # 3. (14) itself, from the law's expression
         x, y, th = SYM.errors
-        v_r, w_r = SYM.refs
-        v, om = generic(x, y, th, v_r, w_r, ops=SYMPY)
-        B_v, B_w = sp.simplify(abs_bound(v)), sp.simplify(abs_bound(om))
-        derived = not (B_v.has(x, y, th) or B_w.has(x, y, th))
-        v_max, w_max = controller.v_max, controller.omega_max
-        # (18b), (18c) as "limit - bound >= 0" in the scheduled gains:
-        h_v = v_max - sp.Abs(v_r) - kx
-        h_w = w_max - sp.Abs(w_r) - controller.k_y * sp.Abs(v_r) - kth
-        same_v = sp.simplify((v_max - B_v) - h_v) == 0
-        same_w = sp.simplify((w_max - B_w) - h_w) == 0
-        sk_x, sk_th = controller.gains(v_r, w_r, ops=SYMPY)
-        sched = {kx: sk_x, kth: sk_th}
-        slack_v, slack_w = sp.simplify(h_v.subs(sched)), sp.simplify(h_w.subs(sched))
-        always_v, always_w = prove_nonnegative(slack_v), prove_nonnegative(slack_w)
-        # A slack that is negative for every reference breaks (14) whatever the references do.
-        never = prove_positive(-slack_v) or prove_positive(-slack_w)
-        ok = derived and same_v and same_w and not never
-    hyps = []
-    if not always_v:
-        hyps.append(r"\text{(18b): } " + sp.latex(sp.GreaterThan(slack_v, 0)))
-    if not always_w:
-        hyps.append(r"\text{(18c): } " + sp.latex(sp.GreaterThan(slack_w, 0)))
-    verdict = FAILS if not ok else (CONDITIONAL if hyps else HOLDS)
+        v, om = (exact(e) for e in ctrl(x, y, th, V_REF, OMEGA_REF, ops=SYMPY))
+        bounded, subs = [], {}
+        for sigma, wv, z, _scale in unit_shapes(ctrl):
+            m = members(sigma, wv)
+            if m.verdict in (HOLDS, NUMERIC):
+                s = sp.Symbol(f"sigma_{len(bounded)}", real=True)
+                bounded.append(s)
+                subs[sp.expand(sigma.subs(wv, z))] = s
+        vs, oms = v, om
+        for pat, s in subs.items():
+            vs, oms = vs.subs(pat, s), oms.subs(pat, s)
+        B_v, B_w = abs_bound(vs, bounded=bounded), abs_bound(oms, bounded=bounded)
+        derived = not (B_v.free_symbols | B_w.free_symbols) & (set(SYM.errors) | set(bounded))
+        bounds_txt = {}
+        for name, B, lim, which in (("(14) |v| <= v_max", B_v, v_max, "v"), ("(14) |omega| <= omega_max", B_w, w_max,
+                                                                               "omega")):
+            if not derived:
+                status, cex = _state_search(ctrl, region, which, lim)
+                bounds_txt[which] = "not derived (a part of the law is not bounded by the walker)"
+            else:
+                slack = _positive_on_D(lim - B, positives)
+                bounds_txt[which] = sp.sstr(_positive_on_D(B, positives))
+                same = gaps.get(which)
+                if same is not None and sp.expand(slack - same[0]) == 0:
+                    rows.append((name, f"the bound equals that of {same[1].split()[0]}: follows from it"))
+                    continue
+                status, cex, _ = region.decide(slack)
+            _record(_Named(name), status, cex, rows, assumptions, failures, numeric, ctrl, which,
+                    assume_open=not derived)
+    verdict = FAILS if failures else NUMERIC if numeric else ASSUMED if assumptions else HOLDS
+    cex = None
+    if failures:
+        cex = {"failed": failures[0][0], **failures[0][1]}
     return Claim(
-        id=f"{subject}/eq18-14", equation="(18) => (14)", subject=subject,
-        title="The input limits (14) follow from (18) by a bound derived over the controller's expression",
-        statement=(r"|v| \le |v_{\mathrm{ref}}| + k_x \le v_{\max},\quad |\omega| \le |\omega_{\mathrm{ref}}| + "
-                   r"k_y|v_{\mathrm{ref}}| + k_\theta \le \omega_{\max}"),
-        hypotheses=tuple(hyps), verdict=verdict,
-        formula=sp.Tuple(sp.LessThan(sp.Symbol("|v|"), B_v), sp.LessThan(sp.Symbol("|omega|"), B_w)),
-        residual=None if ok else sp.Tuple((v_max - B_v) - h_v, (w_max - B_w) - h_w),
-        numbers={"slack_v_with_schedule": str(slack_v), "slack_omega_with_schedule": str(slack_w)},
-        note=("Bound walked over the code's expression (triangle inequality, atom bounds). v_max - bound equals "
-              "the slack of (18b) and omega_max - bound the slack of (18c) identically; with the controller's "
-              f"schedules the slacks are {slack_v} and {slack_w}"
-              + (", nonnegative for every reference." if not hyps else
-                 ", which the references must keep nonnegative (checked by `cftc check`).")),
+        id=cid, equation="(18) => (14)", subject=subject,
+        title="For every admissible reference and state: 0 < k_x <= v_max - |v_ref|, 0 < k_theta <= "
+              "omega_max - |omega_ref| - k_y |v_ref|, |v| <= v_max, |omega| <= omega_max",
+        statement=(r"\forall (v_{\mathrm{ref}}, \omega_{\mathrm{ref}}) \in R = \{|v_{\mathrm{ref}}| < v_{\max},\ "
+                   r"|\omega_{\mathrm{ref}}| < \omega_{\max}\},\ \forall e:\ 0 < k_x \le v_{\max} - |v_{\mathrm{ref}}|,"
+                   r"\ 0 < k_\theta \le \omega_{\max} - |\omega_{\mathrm{ref}}| - k_y|v_{\mathrm{ref}}|,\ |v| \le v_{\max},"
+                   r"\ |\omega| \le \omega_{\max}"),
+        hypotheses=tuple(h.latex() for h in assumptions), verdict=verdict,
+        formula=sp.Tuple(sp.LessThan(sp.Symbol("|v|"), _positive_on_D(B_v, positives)),
+                         sp.LessThan(sp.Symbol("|omega|"), _positive_on_D(B_w, positives))) if derived else None,
+        counterexample=cex,
+        numbers={"steps": [f"{a}: {b}" for a, b in rows], "bound_v": bounds_txt.get("v"),
+                 "bound_omega": bounds_txt.get("omega"),
+                 "assumptions": [h.name for h in assumptions], "numerical": [n for n in numeric]},
+        note=("Decided on R with |v_ref| = v_max p/(1+p), |omega_ref| = omega_max q/(1+q), p, q >= 0. "
+              + "; ".join(f"{a}: {b}" for a, b in rows) + "."
+              + (" Assumed (enforced on the references by the pre-run and online checks): "
+                 + "; ".join(h.name for h in assumptions) + "." if assumptions else "")
+              + (" Numerical evidence only (grid of D, no counterexample): " + "; ".join(numeric) + "."
+                 if numeric else "")),
         seconds=w.seconds,
     )
 
 
+class _Named:
+    def __init__(self, name):
+        self.name = name
+
+    def latex(self):
+        return r"\text{" + self.name + "}"
+
+
+def _record(h, status, cex, rows, assumptions, failures, numeric, ctrl, which, assume_open=False):
+    if status == "proved":
+        rows.append((h.name, "proved on D" if assumptions else "proved on R"))
+    elif status == "refuted":
+        info = dict(cex or {})
+        if "v_ref" in info and isinstance(info["v_ref"], float) and isinstance(info.get("omega_ref"), float):
+            try:
+                info["state"] = reached(ctrl, info["v_ref"], info["omega_ref"], which)
+                info["limit"] = float(ctrl.v_max if which == "v" else ctrl.omega_max)
+            except Exception as exc:  # the NumPy law fails at that point: say so in the counterexample
+                info["state"] = f"NumPy law raised {type(exc).__name__}"
+        failures.append((h.name, info))
+        rows.append((h.name, "fails"))
+    elif status == "numeric":
+        numeric.append(h.name)
+        rows.append((h.name, "checked numerically"))
+    else:  # open: symbolic parameters (an assumption) or numeric with no counterexample
+        if getattr(ctrl, "v_max", None) is not None and exact(ctrl.v_max).is_number and not _has_symbols(ctrl):
+            numeric.append(h.name)
+            rows.append((h.name, "checked numerically (grid of D, no counterexample)"))
+        else:
+            assumptions.append(h)
+            rows.append((h.name, "hypothesis on the references"))
+
+
+def _has_symbols(ctrl):
+    try:
+        k_x, k_th = ctrl.gains(V_REF, OMEGA_REF, ops=SYMPY)
+    except Exception:
+        return False
+    fs = sp.sympify(k_x).free_symbols | sp.sympify(k_th).free_symbols | sp.sympify(ctrl.k_y).free_symbols
+    return bool(fs - {V_REF, OMEGA_REF})
+
+
+def _state_search(ctrl, region, which, lim):
+    """No state-free bound: search the NumPy law over a grid of states at grid references of D."""
+    if not region.numeric:
+        return "open", None
+    vv, ww = region.grid
+    idx = np.linspace(0, vv.size - 1, min(vv.size, 60)).astype(int)
+    X, Y, TH = _state_grid()
+    worst = (-np.inf, None)
+    for i in idx:
+        v, w = ctrl(X, Y, TH, np.full(X.shape, vv[i]), np.full(X.shape, ww[i]), ops=NUMPY)
+        val = np.abs(np.broadcast_to(v if which == "v" else w, X.shape))
+        j = int(np.nanargmax(val))
+        if val[j] > worst[0]:
+            worst = (float(val[j]), (float(vv[i]), float(ww[i])))
+    if worst[0] > float(lim) * (1 + 1e-12):
+        return "refuted", {"v_ref": worst[1][0], "omega_ref": worst[1][1], "value": worst[0]}
+    return "numeric", None
+
+
 def claim_worst_case(controller, subject: str, points=None) -> Claim:
-    """How closely the bounds are approached: maximise |v|, |omega| over the states with Ipopt."""
-    numeric = all(isinstance(getattr(controller, a, None), float) for a in ("k_y", "v_max", "omega_max"))
-    if not numeric or symbolic_gains_variant(controller) is None:
-        return Claim(id=f"{subject}/worst-case", equation="(14)", subject=subject, title="Worst case of (14)",
-                     statement="", verdict=SKIPPED, note="needs numeric gains")
+    """Numerical evidence for (14): maximise |v|, |omega| over the states with Ipopt at admissible references."""
+    cid = f"{subject}/worst-case"
+    if not isinstance(controller, Form15):
+        return Claim(id=cid, equation="(14)", subject=subject, title="Worst case of (14)", statement="",
+                     verdict=SKIPPED, note="not of the form (15) (missing " + ", ".join(
+                         missing_members(controller, Form15)) + "): no admissible set of references is defined")
+    numeric = all(isinstance(getattr(controller, a, None), (float, int)) for a in ("k_y", "v_max", "omega_max"))
+    if not numeric or _has_symbols(controller):
+        return Claim(id=cid, equation="(14)", subject=subject, title="Worst case of (14)", statement="",
+                     verdict=SKIPPED, note="symbolic gains: a numerical search needs numbers")
     import casadi as ca
 
     with Stopwatch() as w:
-        vm, wm, ky = controller.v_max, controller.omega_max, controller.k_y
+        vm, wm, ky = float(controller.v_max), float(controller.omega_max), float(controller.k_y)
+        hyps = theorem1_hypotheses(controller)
         if points is None:
             points = [(0.5 * vm, 0.0), (0.5 * vm, 0.5 * (wm - ky * 0.5 * vm)), (0.9 * vm, 0.5 * (wm - ky * 0.9 * vm)),
-                      (0.1 * vm, 0.9 * (wm - ky * 0.1 * vm))]
+                      (0.1 * vm, 0.9 * (wm - ky * 0.1 * vm)), (0.0, 0.5 * wm)]
+        # only admissible references: R and the sub-domain on which the schedules are positive
+        points = [(a, b) for a, b in points
+                  if all(bool(h.holds_at(a, b)) for h in hyps[:4] + hyps[6:]) and abs(b) < wm]
         e = ca.SX.sym("e", 3)
         p = ca.SX.sym("p", 2)
         v, om = controller(e[0], e[1], e[2], p[0], p[1], ops=CASADI)
         box = 50.0
         lbx, ubx = [-box, -box, -math.pi], [box, box, math.pi]
-        opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": 500}
+        opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": 200}
         solvers = {name: ca.nlpsol(f"wc_{name}", "ipopt", {"x": e, "p": p, "f": -expr**2}, opts)
                    for name, expr in (("v", v), ("omega", om))}
         fv = ca.Function("f", [e, p], [v, om])
-        starts = [np.array([a, b, c]) for a in (-1.0, 0.3) for b in (-0.7, 0.05, 2.0) for c in (-2.5, 0.4, 3.0)]
+        starts = [np.array([a, b, c]) for a in (-1.0, 0.3) for b in (-0.7, 2.0) for c in (-2.5, 0.4)]
         rows = []
         worst_ratio = 0.0
         for v_r, w_r in points:
-            bv, bw = controller.input_bounds(v_r, w_r)
             best = {}
             for name, sol in solvers.items():
                 vals = []
@@ -174,24 +453,26 @@ def claim_worst_case(controller, subject: str, points=None) -> Claim:
                     out = fv(np.asarray(r["x"]).ravel(), [v_r, w_r])
                     vals.append(abs(float(out[0 if name == "v" else 1])))
                 best[name] = max(vals)
-            ratio_v, ratio_w = best["v"] / float(bv), best["omega"] / float(bw)
+            ratio_v, ratio_w = best["v"] / vm, best["omega"] / wm
             worst_ratio = max(worst_ratio, ratio_v, ratio_w)
             rows.append({"v_ref": round(v_r, 6), "omega_ref": round(w_r, 6),
-                         "sup_v": round(best["v"], 6), "bound_v": round(float(bv), 6), "ratio_v": round(ratio_v, 4),
-                         "sup_omega": round(best["omega"], 6), "bound_omega": round(float(bw), 6),
+                         "sup_v": round(best["v"], 6), "bound_v": round(vm, 6), "ratio_v": round(ratio_v, 4),
+                         "sup_omega": round(best["omega"], 6), "bound_omega": round(wm, 6),
                          "ratio_omega": round(ratio_w, 4)})
         ok = worst_ratio <= 1.0 + 1e-9
     c_th = float(controller.c_theta)
     return Claim(
-        id=f"{subject}/worst-case", equation="(14)", subject=subject,
-        title="Worst case over the states: how closely |v| and |omega| approach the bounds",
-        statement=r"\sup_{e}|v| \big/ (|v_{\mathrm{ref}}| + k_x),\quad \sup_{e}|\omega| \big/ (|\omega_{\mathrm{ref}}| + k_y|v_{\mathrm{ref}}| + k_\theta)",
+        id=cid, equation="(14)", subject=subject,
+        title="Worst case over the states (numerical evidence): |v| and |omega| against v_max and omega_max",
+        statement=r"\sup_{e}|v| \big/ v_{\max},\quad \sup_{e}|\omega| \big/ \omega_{\max}",
         hypotheses=(rf"|x_e|, |y_e| \le {box:g},\ \theta_e \in [-\pi, \pi]",),
-        verdict=HOLDS if ok else FAILS, numbers={"points": rows, "worst_ratio": round(worst_ratio, 4)},
-        note=(f"Ipopt from {len(starts)} starts per point on the CasADi form of the controller. No point exceeds "
-              "its bound. The v bound is approached (ratio -> 1 as |x_e| grows); the omega bound is not reached "
-              f"on theta_e in (-pi, pi]: with c_theta = {c_th:g}, |tanh(c_theta theta_e)| <= "
-              f"tanh({c_th:g} pi) = {math.tanh(c_th * math.pi):.4f}, and where the y_e term is largest "
-              "(theta_e near 0) the theta_e term is small."),
+        verdict=NUMERIC if ok else FAILS, numbers={"points": rows, "worst_ratio": round(worst_ratio, 4)},
+        counterexample=None if ok else {"worst_ratio": round(worst_ratio, 6)},
+        note=(f"Ipopt from {len(starts)} starts per admissible reference on the CasADi form of the law; a search, "
+              "not a proof (the proof is claim eq18-14). " + (
+                  "No point exceeds v_max or omega_max." if ok else "A point exceeds a limit of (14).")
+              + f" With c_theta = {c_th:g} the theta_e term is at most tanh({c_th:g} pi) = "
+              f"{math.tanh(c_th * math.pi):.4f} of k_theta on theta_e in (-pi, pi] (for tanh), so omega stays "
+              "below its bound."),
         seconds=w.seconds,
     )

@@ -17,19 +17,56 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from enum import Enum
 from typing import Any
 
 import sympy as sp
 
 __all__ = [
-    "exact", "exact_controller", "Claim", "HOLDS", "FAILS", "CONDITIONAL", "SKIPPED",
-    "SYM", "canonical", "is_identically_zero", "prove_positive", "prove_nonnegative", "Stopwatch",
+    "exact", "exact_controller", "Claim", "Verdict", "HOLDS", "FAILS", "CONDITIONAL", "ASSUMED", "NUMERIC",
+    "SKIPPED", "SYM", "canonical", "is_identically_zero", "prove_positive", "prove_nonnegative", "prove_negative",
+    "Stopwatch", "combine",
 ]
 
-HOLDS = "holds"
-FAILS = "fails"
-CONDITIONAL = "holds under hypotheses"
-SKIPPED = "not applicable"
+
+class Verdict(str, Enum):
+    """What a claim's check showed; the values are the messages printed and written to the reports.
+
+    ``HOLDS``: proved symbolically from the code and the declared domain, nothing assumed.
+    ``ASSUMED``: proved, but using stated assumptions that are not themselves proved; the claim
+    lists them and the pre-run / online checks (``toolkit.hypotheses``) enforce them on the references.
+    ``NUMERIC``: supported by numerical evidence only (a sample or an optimiser found no counterexample).
+    ``FAILS``: refuted; the claim carries a residual or a counterexample.
+    ``SKIPPED``: the claim does not apply to this subject; the note says why.
+    """
+
+    HOLDS = "holds"
+    ASSUMED = "holds under assumptions"
+    NUMERIC = "checked numerically"
+    FAILS = "fails"
+    SKIPPED = "not applicable"
+
+    def __str__(self) -> str:
+        return self.value
+
+    def __format__(self, spec) -> str:
+        return format(self.value, spec)
+
+
+HOLDS = Verdict.HOLDS
+ASSUMED = Verdict.ASSUMED
+CONDITIONAL = Verdict.ASSUMED  # the old name, kept for callers
+NUMERIC = Verdict.NUMERIC
+FAILS = Verdict.FAILS
+SKIPPED = Verdict.SKIPPED
+
+_RANK = {HOLDS: 0, ASSUMED: 1, NUMERIC: 2, FAILS: 3}
+
+
+def combine(*verdicts) -> Verdict:
+    """The weakest of several verdicts (fails < checked numerically < holds under assumptions < holds)."""
+    vs = [Verdict(v) for v in verdicts if Verdict(v) is not SKIPPED]
+    return max(vs, key=_RANK.__getitem__) if vs else HOLDS
 
 
 @dataclass(frozen=True)
@@ -48,8 +85,8 @@ class Claim:
         The statement in LaTeX (for Markdown).
     hypotheses : tuple of str
         LaTeX of the hypotheses used.
-    verdict : str
-        :data:`HOLDS`, :data:`CONDITIONAL`, :data:`FAILS` or :data:`SKIPPED`.
+    verdict : Verdict
+        :data:`HOLDS`, :data:`ASSUMED`, :data:`NUMERIC`, :data:`FAILS` or :data:`SKIPPED`.
     formula : sympy object or None
         The derived expression or relation, rendered as MathML and LaTeX.
     residual : sympy object or None
@@ -78,6 +115,9 @@ class Claim:
     seconds: float = 0.0
     numbers: dict = field(default_factory=dict)
 
+    def __post_init__(self):
+        object.__setattr__(self, "verdict", Verdict(self.verdict))
+
     @property
     def ok(self) -> bool:
         """True unless the verdict is :data:`FAILS`."""
@@ -92,7 +132,7 @@ class Claim:
             "subject": self.subject,
             "statement": self.statement,
             "hypotheses": list(self.hypotheses),
-            "verdict": self.verdict,
+            "verdict": self.verdict.value,
             "formula": None if self.formula is None else sp.latex(self.formula),
             "residual": None if self.residual is None else sp.latex(self.residual),
             "counterexample": self.counterexample,
@@ -125,6 +165,26 @@ def _sqrt_symbol(base) -> sp.Symbol:
     return sym
 
 
+def normalise_base(base, states=None):
+    """``A = c * A1`` with ``c > 0`` free of the states and ``A1`` monic: the constant term of ``A1`` is 1
+    (or, without one, the coefficient of its first monomial in SymPy's canonical order).
+
+    ``sqrt(1/k^2 + x^2)`` and ``sqrt(1 + k^2 x^2) / k`` then share ``A1 = 1 + k^2 x^2``.
+    Returns ``(c, A1)``; ``c = 1`` when no positive factor can be proved.
+    """
+    states = set(SYM.errors) if states is None else set(states)
+    A = sp.expand(base)
+    const = sp.Add(*[t for t in sp.Add.make_args(A) if not (t.free_symbols & states)])
+    if const != 0:
+        c = const
+    else:
+        terms = sorted(sp.Add.make_args(A), key=sp.default_sort_key)
+        c = terms[0].as_independent(*states, as_Add=False)[0]
+    if c == 1 or c.is_positive is not True:
+        return sp.Integer(1), A
+    return c, sp.expand(A / c)
+
+
 _ROOTS: dict[str, sp.Symbol] = {}
 
 
@@ -150,7 +210,8 @@ def canonical(expr):
         return e.is_Pow and e.exp.is_Rational and e.exp.q == 2
 
     def to_symbol(e):
-        return _sqrt_symbol(e.base) ** (2 * e.exp)
+        c, A1 = normalise_base(e.base)
+        return sp.sqrt(c) ** (2 * e.exp) * _sqrt_symbol(A1) ** (2 * e.exp)
 
     return expr.replace(is_half_power, to_symbol)
 
@@ -188,6 +249,11 @@ def prove_positive(expr) -> bool:
 def prove_nonnegative(expr) -> bool:
     """True when SymPy's assumptions decide ``expr >= 0``."""
     return _decide(expr, "is_nonnegative")
+
+
+def prove_negative(expr) -> bool:
+    """True when SymPy's assumptions decide ``expr < 0``."""
+    return _decide(expr, "is_negative")
 
 
 def _decide(expr, attr) -> bool:

@@ -1,10 +1,8 @@
 """Claims about the shaping functions: (16), (17); (10a), (10b) in S; (12) in P_gamma.
 
-Membership in S (9) of a family ``r sigma(z)`` is proved by the route that
-needs no sampling: ``sigma(0) = 0``, ``sigma' > 0`` everywhere (so
-``z sigma(z) > 0`` for ``z != 0``), ``sigma(+-oo) = +-1`` (so ``|r sigma| < r``),
-and ``sup |sigma'|`` finite (Lipschitz, hence uniformly continuous), the
-supremum taken over the critical points of ``sigma'`` and the limits at infinity.
+Membership in S (9) is decided per function expression (user functions too,
+never by a family's name): see :func:`membership`. What SymPy cannot decide is
+sampled and labelled "checked numerically".
 """
 
 from __future__ import annotations
@@ -14,9 +12,10 @@ import sympy as sp
 from toolkit.ops import CASADI, NUMPY, SYMPY
 from toolkit.shaping import Saturation, penalty
 
-from .claims import FAILS, HOLDS, Claim, Stopwatch, prove_nonnegative, prove_positive
+from .claims import FAILS, HOLDS, NUMERIC, Claim, Stopwatch, prove_negative, prove_nonnegative, prove_positive
 
-__all__ = ["claim_sinc_integral", "claim_sinc_limit", "claim_saturation_in_S", "claim_penalty_in_P", "CLAIMS"]
+__all__ = ["claim_sinc_integral", "claim_sinc_limit", "claim_saturation_in_S", "claim_penalty_in_P", "CLAIMS",
+           "membership", "continuous_on_R", "sigma_key"]
 
 
 def claim_sinc_integral() -> Claim:
@@ -67,48 +66,162 @@ def claim_sinc_limit() -> Claim:
     )
 
 
-def _sup_abs(expr, z):
-    """sup |expr| over the real line: critical points and the limits at +-oo."""
-    cands = [sp.limit(expr, z, sp.oo), sp.limit(expr, z, -sp.oo)]
+_CONTINUOUS = (sp.tanh, sp.atan, sp.erf, sp.exp, sp.sin, sp.cos, sp.Abs, sp.sinc, sp.asinh, sp.erfc)
+
+
+def continuous_on_R(expr, z) -> bool:
+    """Structural proof that ``expr`` is continuous on the real line.
+
+    Sums, products and compositions of functions continuous on R are continuous; a power with a
+    negative or fractional exponent is continuous where its base is proved positive for every real z.
+    """
+    expr = sp.sympify(expr)
+    if not expr.has(z):
+        return bool(expr.is_finite is not False)
+    if expr == z:
+        return True
+    if expr.is_Add or expr.is_Mul:
+        return all(continuous_on_R(a, z) for a in expr.args)
+    if expr.is_Pow:
+        b, e = expr.args
+        if e.has(z):
+            return False
+        if e.is_Integer and e >= 0:
+            return continuous_on_R(b, z)
+        u = sp.Symbol("u_", real=True)
+        return continuous_on_R(b, z) and prove_positive(b.subs(z, u))
+    if isinstance(expr, _CONTINUOUS):
+        return all(continuous_on_R(a, z) for a in expr.args)
+    return False
+
+
+_MEMBERSHIP: dict = {}
+BUILTIN_IDS = {}
+
+
+def sigma_key(sigma, z) -> str:
+    """Cache key of a unit shape: its expression in a fixed symbol."""
+    return sp.srepr(sp.sympify(sigma).xreplace({z: _Z}))
+
+
+_Z = sp.Symbol("z", real=True)
+
+
+def membership(sigma, z=None, name: str = "sigma", equation: str = "(9)", claim_id: str | None = None) -> Claim:
+    """``r sigma(z)`` is in ``S_{r,k}`` (9) for every ``r, k > 0``, decided for the expression ``sigma``.
+
+    Symbolic route (verdict ``holds``), with ``u > 0``: ``sigma(0) = 0``; sector ``sigma(u) > 0 > sigma(-u)``;
+    bound ``|sigma| <= 1`` from ``1 - sigma(u) >= 0`` and ``1 + sigma(-u) >= 0`` directly, or from
+    ``sigma' >= 0`` on each half-line with limits ``+-1`` at ``+-oo``; uniform continuity from continuity on R
+    (structural) and finite limits at ``+-oo`` (a continuous function with finite limits at both ends is
+    uniformly continuous). A condition SymPy cannot decide is checked on a dense sample
+    (:func:`toolkit.shaping.check_saturation`): no counterexample gives ``checked numerically``, one gives
+    ``fails`` with the point. Results are cached per expression.
+    """
+    z = _Z if z is None else z
+    sigma = sp.sympify(sigma).xreplace({z: _Z})
+    key = sp.srepr(sigma)
+    cid = claim_id or f"S/{name}"
+    hit = _MEMBERSHIP.get(key)
+    if hit is not None:
+        return hit if hit.id == cid else _replace_id(hit, cid, name)
+    with Stopwatch() as w:
+        z = _Z
+        u = sp.Symbol("u", positive=True)
+        pos, neg = sigma.subs(z, u), sigma.subs(z, -u)
+        lim_p, lim_m = _safe_limit(sigma, z, sp.oo), _safe_limit(sigma, z, -sp.oo)
+        checks = {}
+        checks["sigma(0) = 0"] = _tri(sp.simplify(sigma.subs(z, 0)) == 0 if sigma.subs(z, 0).is_number else None)
+        sector = prove_positive(pos) and prove_positive(-neg)
+        if not sector:
+            d = sp.diff(sigma, z)
+            sector = checks["sigma(0) = 0"] is True and prove_positive(d.subs(z, u)) and prove_positive(d.subs(z, -u))
+        checks["sector: z sigma(z) > 0 for z != 0"] = True if sector else _refuted_sector(pos, neg)
+        bound = prove_nonnegative(1 - pos) and prove_nonnegative(1 + neg)
+        if not bound:
+            d = sp.diff(sigma, z)
+            bound = (prove_nonnegative(d.subs(z, u)) and prove_nonnegative(d.subs(z, -u))
+                     and lim_p is not None and lim_m is not None and bool(lim_p <= 1) and bool(lim_m >= -1)
+                     if (lim_p is not None and lim_m is not None and lim_p.is_number and lim_m.is_number) else False)
+        checks["bounded: |sigma| <= 1"] = True if bound else None
+        finite_limits = (lim_p is not None and lim_m is not None and lim_p.is_finite and lim_m.is_finite)
+        checks["uniformly continuous: continuous on R, finite limits at +-oo"] = (
+            True if (continuous_on_R(sigma, z) and finite_limits) else None)
+        undecided = [k for k, v in checks.items() if v is None]
+        refuted = [k for k, v in checks.items() if v is False]
+        sample = None
+        if undecided or refuted:
+            sample = _numeric_membership(sigma, z)
+            for cond in sample.failed:
+                refuted.append(f"{cond.name} (sample: at {cond.where}, {cond.detail})")
+        if refuted:
+            verdict = FAILS
+        elif undecided:
+            verdict = NUMERIC
+        else:
+            verdict = HOLDS
+    claim = Claim(
+        id=cid, equation=equation, title=f"The unit shape {name} gives r sigma(k x) in S_(r,k) for every r, k > 0",
+        statement=rf"\phi_{{r,k}}(kx) = r\,{sp.latex(sigma.subs(z, sp.Symbol('kx')))} \in \mathcal{{S}}_{{r,k}}",
+        hypotheses=(r"r > 0,\ k > 0",), verdict=verdict, formula=sp.Eq(sp.Symbol("sigma(z)"), sigma),
+        counterexample={"failed": refuted} if refuted else None,
+        numbers={"undecided_symbolically": undecided},
+        note=("Decided for this expression (not its name): "
+              + "; ".join(f"{k}: {'proved' if v is True else 'refuted' if v is False else 'sampled'}"
+                          for k, v in checks.items())
+              + (". Conditions SymPy could not decide were checked on a dense sample of the real line only."
+                 if undecided and not refuted else ".")),
+        seconds=w.seconds,
+    )
+    _MEMBERSHIP[key] = claim
+    return claim
+
+
+def _replace_id(claim, cid, name):
+    import dataclasses
+
+    return dataclasses.replace(claim, id=cid, title=f"The unit shape {name} gives r sigma(k x) in S_(r,k) "
+                                                    "for every r, k > 0")
+
+
+def _tri(v):
+    return None if v is None else bool(v)
+
+
+def _safe_limit(expr, z, where):
     try:
-        crit = sp.solve(sp.diff(expr, z), z)
-    except NotImplementedError:
+        lim = sp.limit(expr, z, where)
+    except Exception:  # SymPy cannot take this limit: undecided
         return None
-    cands += [expr.subs(z, c) for c in crit if c.is_real]
-    vals = [sp.Abs(sp.simplify(c)) for c in cands]
-    return sp.Max(*vals)
+    return lim if lim.is_number or lim.is_infinite else None
+
+
+def _refuted_sector(pos, neg):
+    if prove_negative(pos) or prove_negative(-neg):
+        return False
+    return None
+
+
+def _numeric_membership(sigma, z):
+    import numpy as np
+
+    from toolkit.shaping import check_saturation
+
+    f = sp.lambdify([z], sigma, "numpy")
+
+    def g(x):
+        return np.broadcast_to(np.asarray(f(x), dtype=float), np.shape(x))
+
+    return check_saturation(g, r=1.0, k=1.0, span=1e6)
 
 
 def claim_saturation_in_S(family: Saturation) -> Claim:
-    """A saturation family r sigma(z) is in S_{r,k} (9), from its code with the SymPy backend."""
-    with Stopwatch() as w:
-        z = sp.Symbol("z", real=True)
-        sigma = family.sigma(z, SYMPY)
-        d = sp.diff(sigma, z)
-        checks = {
-            "sigma(0) = 0": sp.simplify(sigma.subs(z, 0)) == 0,
-            "sigma' > 0 on R (strictly increasing, so z sigma(z) > 0 for z != 0)": prove_positive(d),
-            "sigma(+oo) = 1": sp.limit(sigma, z, sp.oo) == 1,
-            "sigma(-oo) = -1": sp.limit(sigma, z, -sp.oo) == -1,
-        }
-        lip = _sup_abs(d, z)
-        checks["sup |sigma'| finite (Lipschitz, so uniformly continuous)"] = bool(lip is not None and lip.is_finite)
-        ok = all(checks.values())
-    failed = [k for k, v in checks.items() if not v]
-    return Claim(
-        id=f"eq{family.equation.strip('()') or family.name}", equation=family.equation or "(9)",
-        title=f"The {family.name} saturation r sigma(k x) is in S_(r,k)",
-        statement=rf"\phi_{{r,k}}(kx) = r\,{sp.latex(sigma.subs(z, sp.Symbol('kx')))} \in \mathcal{{S}}_{{r,k}}",
-        hypotheses=(r"r > 0,\ k > 0",),
-        verdict=HOLDS if ok else FAILS,
-        formula=sp.Eq(sp.Symbol("phi'(z)/r"), sp.simplify(d)),
-        counterexample=None if ok else {"failed": failed},
-        numbers={"lipschitz_sigma": None if lip is None else float(lip)},
-        note="Bounded by r since sigma is increasing with limits -1 and 1; sector condition from "
-             "sigma(0) = 0 and sigma' > 0; Lipschitz constant r k sup|sigma'| = r k "
-             f"{'?' if lip is None else sp.latex(lip)}.",
-        seconds=w.seconds,
-    )
+    """A saturation family r sigma(z) is in S_{r,k} (9), decided for its expression (SymPy backend)."""
+    z = _Z
+    sigma = family.sigma(z, SYMPY)
+    eq = family.equation.strip("()")
+    return membership(sigma, z, name=family.name, equation=family.equation or "(9)",
+                      claim_id=f"eq{eq}" if eq else f"S/{family.name}")
 
 
 def claim_penalty_in_P() -> Claim:

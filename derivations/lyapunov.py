@@ -16,7 +16,7 @@ from toolkit.controllers.base import ConstantGain
 from toolkit.ops import SYMPY
 from toolkit.unicycle import error_dynamics
 
-from .claims import (CONDITIONAL, FAILS, HOLDS, SKIPPED, SYM, Claim, Stopwatch, canonical, exact, exact_controller,
+from .claims import (ASSUMED, CONDITIONAL, FAILS, HOLDS, SKIPPED, SYM, Claim, Stopwatch, canonical, exact, exact_controller,
                      is_identically_zero, prove_nonnegative, prove_positive)
 
 __all__ = ["claim_lyapunov_candidate", "claim_dissipation", "claim_dissipation_sign", "claim_theta_equation",
@@ -145,55 +145,134 @@ def claim_dissipation(controller, subject: str) -> Claim:
     )
 
 
-def claim_dissipation_sign(controller, subject: str, proved_families: dict) -> Claim:
-    """(20), last step: each claimed term is <= 0 (weight >= 0, sector function, positive scale)."""
+def claim_dissipation_sign(controller, subject: str, proved_families=None, members=None) -> Claim:
+    """(20), last step: each claimed term ``-w z phi(z)`` is <= 0.
+
+    ``w >= 0``: proved by SymPy's assumptions, or under the term's declared hypothesis (a SymPy
+    relation or a vocabulary string of :mod:`toolkit.hypotheses`), which must be consistent with the
+    domain R and is either proved from it or listed as an assumption. A weight SymPy finds negative
+    fails whatever the hypothesis says. ``z phi(z) >= 0``: ``phi = r sigma`` with ``sigma`` in S,
+    decided for the expression of ``sigma`` (``proved_families`` is ignored: names prove nothing),
+    and ``r > 0`` proved on R or stated as the hypothesis on the references.
+    """
+    from toolkit.errors import ParameterError
+    from toolkit.hypotheses import as_relation
+
+    from .bounds import Region, _fast_sign
+    from .claims import combine, prove_negative
+
+    if members is None:
+        from .functions import membership as members
     controller = exact_controller(controller)
     with Stopwatch() as w:
         x, y, th = SYM.errors
         v_r, w_r = SYM.refs
         terms = controller.dissipation(x, y, th, v_r, w_r, ops=SYMPY)
-        rows, hyps, ok = [], [], True
+        region = Region(controller.v_max, controller.omega_max)
+        rows, hyps, failed, verdicts = [], [], [], []
         for t in terms:
-            weight_ok = prove_nonnegative(t.weight)
-            hyp = getattr(t, "hypothesis", "")
-            if not weight_ok and hyp:  # nonnegative exactly under the stated hypothesis
+            weight = exact(t.weight)
+            why = ""
+            if prove_nonnegative(weight):
                 weight_ok = True
-                hyps.append(hyp)
-            if t.sector == "square":
-                sector_ok = prove_nonnegative(sp.expand(t.z * t.phi(t.z)))
+            elif _fast_sign(weight, "is_negative") is True or prove_negative(weight):
+                weight_ok, why = False, "weight < 0 (SymPy's sign analysis), whatever the hypothesis"
             else:
-                sector_ok = proved_families.get(t.sector, False)
-            scale = getattr(t, "scale", None)
-            if scale is not None and not prove_positive(scale):
-                # Not positive for every reference: it is the hypothesis (18b)/(18c), strict.
-                hyps.append(sp.latex(sp.StrictGreaterThan(scale, 0)))
-            rows.append((t.label, weight_ok, sector_ok))
-            ok = ok and weight_ok and sector_ok
-        verdict = (CONDITIONAL if hyps else HOLDS) if ok else FAILS
-    failed = [label for label, a, b in rows if not (a and b)]
+                weight_ok, why = _weight_under_hypothesis(weight, t, region, hyps, as_relation, ParameterError)
+            sector_ok = True
+            w_ = sp.Dummy("w", real=True)
+            val = sp.sympify(t.phi(w_))
+            if sp.simplify(val - w_) != 0:
+                scale = exact(t.scale) if t.scale is not None else sp.Integer(1)
+                sigma = sp.simplify(exact(val / scale))
+                m = members(sigma, w_, name=str(getattr(t, "sector", "sigma")))
+                verdicts.append(m.verdict)
+                if m.verdict == FAILS:
+                    sector_ok, why = False, why or f"its unit shape {sp.sstr(sigma.subs(w_, sp.Symbol('z')))} is not in S"
+                status, _, _ = region.decide(scale, strict=True)
+                if status != "proved":
+                    if region.numeric and region.somewhere(scale) is False:
+                        sector_ok, why = False, why or "its saturation level r is <= 0 for every reference in R"
+                    else:
+                        hyps.append(sp.latex(sp.StrictGreaterThan(scale, 0)))
+            rows.append((t.label, weight_ok, sector_ok, why))
+            if not (weight_ok and sector_ok):
+                failed.append(f"{t.label}: {why}")
+        ok = not failed
+        verdict = FAILS if not ok else combine(ASSUMED if hyps else HOLDS, *verdicts)
     return Claim(
         id=f"{subject}/eq20-sign", equation="(20), (9)", subject=subject,
-        title="Each term of dV/dt is <= 0: a nonnegative weight times z phi(z) of a sector function",
-        statement=r"-w\, z\, \phi(z) \le 0 \text{ for } w \ge 0,\ \phi \in \mathcal{S}_{r,k},\ r > 0",
+        title="Each term of dV/dt is <= 0: a nonnegative weight times z phi(z) of a function in S",
+        statement=r"-w\, z\, \phi(z) \le 0 \text{ for } w \ge 0,\ \phi = r\sigma,\ \sigma \in \mathcal{S},\ r > 0",
         hypotheses=tuple(dict.fromkeys(hyps)),
-        verdict=verdict, formula=sp.Tuple(*[t.weight for t in terms]),
+        verdict=verdict, formula=sp.Tuple(*[exact(t.weight) for t in terms]),
         counterexample=None if ok else {"failed": failed},
-        note="Weights decided by SymPy's assumptions; sector terms by the family's S-membership claim; "
-             "the saturation scales k_x, k_theta are positive exactly under (18b), (18c) with strict inequality.",
+        note="Weights decided by SymPy's assumptions (a declared hypothesis must be a relation, consistent with "
+             "R, and is proved from R or listed); sector terms by the S-membership of each unit shape's expression; "
+             "the saturation levels k_x, k_theta positive on R or, where a schedule is positive only on part of R, "
+             "by the hypothesis on the references that the pre-run and online checks enforce.",
         seconds=w.seconds,
     )
 
 
+def _weight_under_hypothesis(weight, term, region, hyps, as_relation, ParameterError):
+    """``(ok, why)``: is ``weight >= 0`` under the term's declared hypothesis? Appends it to ``hyps`` if assumed."""
+    from toolkit.hypotheses import OMEGA_REF, V_REF
+
+    h = getattr(term, "hypothesis", "")
+    if h is None or (isinstance(h, str) and not h):
+        return False, "weight not proved >= 0 and no hypothesis declared"
+    try:
+        rels = [as_relation(one, f"{term.label}.hypothesis") for one in (h if isinstance(h, (tuple, list)) else (h,))]
+    except ParameterError as exc:
+        return False, f"refused: {exc}"
+    sub = {}
+    for rel in rels:
+        if rel is sp.false:
+            return False, "the hypothesis is false"
+        if rel is sp.true:
+            continue
+        gap = rel.gts - rel.lts
+        status, _, _ = region.decide(-gap, strict=True)  # -gap > 0 on all of R: the hypothesis never holds
+        if status == "proved" or (region.numeric and region.somewhere(gap + (0 if rel.rel_op in (">", "<") else
+                                                                               sp.Rational(1, 10**15))) is False):
+            return False, f"the hypothesis {sp.sstr(rel)} contradicts the domain R"
+        syms = [s_ for s_ in (V_REF, OMEGA_REF) if rel.has(s_)]
+        if len(syms) != 1:
+            return False, f"the hypothesis {sp.sstr(rel)} is not a bound on one reference"
+        s_ = syms[0]
+        sol = sp.solve(sp.Eq(gap, 0), s_)
+        if len(sol) != 1 or sp.diff(gap, s_).is_number is False or sp.diff(gap, s_) == 0:
+            return False, f"the hypothesis {sp.sstr(rel)} is not affine in {s_}"
+        d = sp.diff(gap, s_)
+        t_ = sp.Symbol("t_", nonnegative=True)
+        sub[s_] = sol[0] + (t_ if d.is_positive else -t_)
+        status, _, _ = region.decide(gap)
+        if status != "proved":
+            hyps.append(sp.latex(rel))
+    if prove_nonnegative(weight.xreplace(sub)):
+        return True, ""
+    return False, "weight not proved >= 0 under the declared hypothesis"
+
+
 def _is_kostic_like(controller) -> bool:
-    return all(hasattr(controller, a) for a in ("k_y", "k_xy", "c_x", "c_theta", "saturation_x",
-                                                 "saturation_theta", "gains"))
+    from toolkit.controllers.base import Form15
+
+    return isinstance(controller, Form15)
+
+
+def _not_form15(controller) -> str:
+    from toolkit.controllers.base import Form15, missing_members
+
+    return ("not of the form (15): the law does not provide " + ", ".join(missing_members(controller, Form15))
+            + " (protocol toolkit.controllers.base.Form15)")
 
 
 def claim_theta_equation(controller, subject: str) -> Claim:
     """(25): the closed-loop theta_e equation, and whether it depends on omega_ref."""
     controller = exact_controller(controller)
     if not _is_kostic_like(controller):
-        return _skipped(subject, "eq25", "(25)", "the controller is not of the form (15)")
+        return _skipped(subject, "eq25", "(25)", _not_form15(controller))
     with Stopwatch() as w:
         x, y, th = SYM.errors
         v_r, w_r = SYM.refs
@@ -228,7 +307,7 @@ def claim_x_equation(controller, subject: str) -> Claim:
     """(27): with v_ref = 0 the x_e equation is -phi_x + y_e (omega_ref + phi_theta)."""
     controller = exact_controller(controller)
     if not _is_kostic_like(controller):
-        return _skipped(subject, "eq27", "(27)", "the controller is not of the form (15)")
+        return _skipped(subject, "eq27", "(27)", _not_form15(controller))
     with Stopwatch() as w:
         x, y, th = SYM.errors
         v_r, w_r = SYM.refs
@@ -244,40 +323,71 @@ def claim_x_equation(controller, subject: str) -> Claim:
         verdict=HOLDS if ok else FAILS, formula=sp.Eq(sp.Symbol("dx_e/dt"), rates[0].subs(v_r, 0)),
         residual=None if ok else residual,
         note="Lemma 1 applied to (27) with (23) gives y_e omega_ref -> 0; this needs omega_ref uniformly "
-             "continuous and bounded away from 0 (case 2).",
+             "continuous and bounded away from 0 (case 2, as the pre-run check classifies it).",
         seconds=w.seconds,
     )
 
 
 def claim_limit_facts(controller, subject: str) -> Claim:
-    """The algebraic facts behind (22)-(24): the zero sets the limit arguments use."""
+    """The algebraic facts behind (22)-(24), from the code: zero sets, and (23)'s uniform positivity.
+
+    - ``x_e phi_x(c_x x_e) = 0`` only at ``x_e = 0`` and ``theta_e phi_theta(c_theta theta_e) = 0`` only at
+      ``theta_e = 0`` (the dissipation terms of the code, with the saturation level a positive symbol);
+    - the y_e term of (26), taken from the code's omega at ``x_e = theta_e = 0`` minus ``omega_ref``, vanishes
+      only at ``y_e = 0`` when ``v_ref != 0``;
+    - (23) needs ``k_x(t)`` and ``k_theta(t)`` uniformly positive (``inf_t > 0``): for constant gains this is
+      (18a); for schedules it is a hypothesis on the references, checked before and during a run.
+    """
     controller = exact_controller(controller)
     if not _is_kostic_like(controller):
-        return _skipped(subject, "eq22-24", "(22)-(24)", "the controller is not of the form (15)")
+        return _skipped(subject, "eq22-24", "(22)-(24)", _not_form15(controller))
+    from toolkit.hypotheses import OMEGA_REF, V_REF
+
     with Stopwatch() as w:
         x, y, th = SYM.errors
-        v_r = sp.Symbol("v_ref", positive=True)
+        v_pos = sp.Symbol("v_ref", positive=True)
         c = controller
-        kx = sp.Symbol("k_x", positive=True)
-        sx = c.saturation_x(kx, c.c_x * x, SYMPY)
-        zero_x = sp.solveset(sp.Eq(x * sx, 0), x, sp.S.Reals)
-        term26 = (c.k_y * c.k_xy * y * v_r / sp.sqrt(1 + (c.k_xy * y) ** 2)).subs(th, 0)
-        zero_y = sp.solveset(sp.Eq(term26, 0), y, sp.S.Reals)
-        ok = zero_x == sp.FiniteSet(0) and zero_y == sp.FiniteSet(0)
+        r_ = sp.Symbol("r", positive=True)
+        zero = {}
+        for var, sat, cc in ((x, c.saturation_x, c.c_x), (th, c.saturation_theta, c.c_theta)):
+            prod = exact(var * sat(r_, cc * var, SYMPY))
+            try:
+                zero[str(var)] = sp.solveset(sp.Eq(prod, 0), var, sp.S.Reals)
+            except Exception:  # solveset cannot: undecided, not proved
+                zero[str(var)] = None
+        _, om = c(x, y, th, V_REF, OMEGA_REF, ops=SYMPY)
+        term26 = exact(sp.sympify(om).subs({x: 0, th: 0}) - OMEGA_REF).subs(V_REF, v_pos)
+        try:
+            zero["y_e (26)"] = sp.solveset(sp.Eq(term26, 0), y, sp.S.Reals)
+        except Exception:
+            zero["y_e (26)"] = None
+        k_x, k_th = c.gains(V_REF, OMEGA_REF, ops=SYMPY)
+        constant = not (sp.sympify(k_x).has(V_REF, OMEGA_REF) or sp.sympify(k_th).has(V_REF, OMEGA_REF))
+        ok = all(z == sp.FiniteSet(0) for z in zero.values())
+    hyps = [r"v_{\mathrm{ref}} \ne 0 \text{ (case 1, for (26))}"]
+    if not constant:
+        hyps.append(r"\inf_t k_x(t) > 0,\ \inf_t k_\theta(t) > 0 \text{ (for (23))}")
+    verdict = FAILS if not ok else (ASSUMED if not constant else HOLDS)
     return Claim(
         id=f"{subject}/eq22-24", equation="(22)-(24)", subject=subject,
-        title="The zero sets used by the limit arguments: x_e phi_x = 0 only at 0; (26) at x_e = theta_e = 0 only at y_e = 0",
-        statement=(r"x_e\phi_{k_x,c_x}(c_x x_e) = 0 \Leftrightarrow x_e = 0;\quad "
-                   r"\frac{k_y k_{xy} y_e v_{\mathrm{ref}}}{\sqrt{1+(k_{xy}y_e)^2}} = 0,\ v_{\mathrm{ref}} \ne 0 \Leftrightarrow y_e = 0"),
-        hypotheses=(r"v_{\mathrm{ref}} \ne 0 \text{ (case 1)}", r"k_x > 0"),
-        verdict=HOLDS if ok else FAILS,
-        counterexample=None if ok else {"x_e zeros": str(zero_x), "y_e zeros": str(zero_y)},
+        title="The zero sets used by the limit arguments (from the code), and (23)'s uniformly positive levels",
+        statement=(r"x_e\phi_{k_x,c_x}(c_x x_e) = 0 \Leftrightarrow x_e = 0;\quad \theta_e\phi_{k_\theta,c_\theta}"
+                   r"(c_\theta\theta_e) = 0 \Leftrightarrow \theta_e = 0;\quad \omega^*|_{x_e=\theta_e=0} - "
+                   r"\omega_{\mathrm{ref}} = 0,\ v_{\mathrm{ref}} \ne 0 \Leftrightarrow y_e = 0"),
+        hypotheses=tuple(hyps), verdict=verdict,
+        formula=sp.Eq(sp.Symbol("omega*(0, y_e, 0) - omega_ref"), term26),
+        counterexample=None if ok else {k: str(v) for k, v in zero.items()},
+        numbers={"zero_sets": {k: str(v) for k, v in zero.items()}, "constant_gains": constant},
         note=("The limit steps themselves are analysis, stated here in words. (21): V is nonincreasing and "
               "bounded below, so the integral of -dV/dt is finite and x_e phi_x, theta_e phi_theta are in L1. "
-              "They are uniformly continuous (the errors solve (4) with bounded, uniformly continuous inputs), "
-              "so Barbalat's lemma gives (22), and the zero set above gives (23). In case 1, Lemma 1 on (25) "
-              "gives (26); with (17), (23) and v_ref != 0 the zero set of (26) gives (24). In case 2, Lemma 1 on "
-              "(27) gives y_e omega_ref -> 0, and omega_ref != 0 gives (24)."),
+              "Barbalat's lemma gives (22) where they are uniformly continuous (between the knots of the references "
+              "if k_theta(t) is scheduled on omega_ref). (23) follows from the x_e and theta_e zero sets only if the "
+              "levels k_x(t), k_theta(t) stay above a positive constant: "
+              + ("they are constants (18a)." if constant else
+                 "with these schedules that is a hypothesis on the references (|v_ref| and |omega_ref| + k_y|v_ref| "
+                 "bounded away from their limits), checked by the pre-run check as min k_x, min k_theta > 0.")
+              + " In case 1, Lemma 1 on (25) gives (26); with (17), (23) and v_ref != 0 the y_e zero set gives (24). "
+              "In case 2, Lemma 1 on (27) gives y_e omega_ref -> 0, and omega_ref bounded away from 0 gives (24)."),
         seconds=w.seconds,
     )
 

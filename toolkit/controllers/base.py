@@ -13,9 +13,58 @@ against the derivative of ``V`` along the closed loop built from the call.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any, Callable, Protocol, runtime_checkable
 
-__all__ = ["DissipationTerm", "ScheduledGain", "ConstantGain", "ComplementGain"]
+__all__ = ["DissipationTerm", "ScheduledGain", "ConstantGain", "ComplementGain", "TrackingLaw", "Form15",
+           "missing_members"]
+
+
+@runtime_checkable
+class TrackingLaw(Protocol):
+    """What a user supplies for ``cftc derive --controller FILE.py:NAME`` (and for a fleet).
+
+    ``__call__(x_e, y_e, theta_e, v_ref, omega_ref, ops) -> (v, omega)``: the law, written against the
+    math namespace ``ops`` (NumPy, SymPy and CasADi must give the same values: claim ``backends``).
+    ``lyapunov(x_e, y_e, theta_e, ops) -> V``: the Lyapunov function (19).
+    ``dissipation(x_e, y_e, theta_e, v_ref, omega_ref, ops) -> tuple of DissipationTerm``: the claimed
+    right-hand side of (20). ``v_max``, ``omega_max``: the limits (14).
+    """
+
+    v_max: Any
+    omega_max: Any
+
+    def __call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=...): ...
+
+    def lyapunov(self, x_e, y_e, theta_e, ops=...): ...
+
+    def dissipation(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=...): ...
+
+
+@runtime_checkable
+class Form15(TrackingLaw, Protocol):
+    """A law of the form (15): also declares the constants of (18a) and the schedules of (18b)-(18c).
+
+    ``gains(v_ref, omega_ref, ops) -> (k_x, k_theta)`` are the saturation levels of (15a), (15b);
+    ``saturation_x(r, z, ops)``, ``saturation_theta(r, z, ops)`` evaluate ``r sigma(z)``. With these the
+    claims (18) => (14), (22)-(24), (23), (25) and (27) apply.
+    """
+
+    k_y: Any
+    k_xy: Any
+    c_x: Any
+    c_theta: Any
+    saturation_x: Any
+    saturation_theta: Any
+
+    def gains(self, v_ref, omega_ref, ops=...): ...
+
+
+def missing_members(obj, proto) -> list[str]:
+    """The members of ``proto`` that ``obj`` lacks (for a not-applicable claim's reason)."""
+    names = ("v_max", "omega_max", "lyapunov", "dissipation")
+    if proto is Form15:
+        names += ("k_y", "k_xy", "c_x", "c_theta", "saturation_x", "saturation_theta", "gains")
+    return sorted(n for n in names if not hasattr(obj, n))
 
 
 @dataclass(frozen=True)
@@ -37,9 +86,12 @@ class DissipationTerm:
         of a saturation family whose S-membership is proved in the derivations.
     scale : expression or None
         The bound ``r`` of the saturation, which must be > 0 (``k_x``, ``k_theta``).
-    hypothesis : str
-        LaTeX of the hypothesis that makes ``weight >= 0`` when SymPy cannot
-        decide it alone (e.g. ``v_ref >= 0`` for Kanayama's law).
+    hypothesis : sympy relation, vocabulary string, or tuple of them
+        The hypothesis on the references that makes ``weight >= 0`` when SymPy
+        cannot decide it alone (e.g. ``sympy.Ge(V_REF, 0)`` or ``"v_ref >= 0"``
+        for Kanayama's law): see :mod:`toolkit.hypotheses`. It is either proved
+        from the domain or listed as an assumption; free text is refused, and
+        no hypothesis excuses a weight SymPy finds negative.
     """
 
     weight: Any
@@ -48,7 +100,7 @@ class DissipationTerm:
     label: str
     sector: str
     scale: Any = None
-    hypothesis: str = ""
+    hypothesis: Any = ""
 
     def value(self):
         """The term ``-weight * z * phi(z)``."""

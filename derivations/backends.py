@@ -1,0 +1,96 @@
+"""Backend agreement: the NumPy law (what the simulator runs), the lambdified SymPy law (what the proofs
+read) and the CasADi law (what the NLPs use) give the same (v, omega).
+
+Checked on a deterministic set of states and admissible references: random ones (seed 0), theta_e = 0
+and +-pi, tiny (1e-9) and large (1e3) errors, to 1e-12 relative (relative to the larger of the two
+values and the limit v_max or omega_max, so that values near 0 are compared at the limit's scale).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import sympy as sp
+
+from toolkit.hypotheses import OMEGA_REF, V_REF
+from toolkit.ops import CASADI, NUMPY, SYMPY
+
+from .claims import FAILS, HOLDS, SKIPPED, SYM, Claim, Stopwatch
+
+__all__ = ["claim_backends", "sample_points", "RTOL"]
+
+RTOL = 1e-12
+
+
+def sample_points(v_max: float, omega_max: float, seed: int = 0):
+    """``(x_e, y_e, theta_e, v_ref, omega_ref)`` arrays: random, special angles, tiny and large errors."""
+    rng = np.random.default_rng(seed)
+    n = 64
+    x = rng.normal(scale=0.5, size=n)
+    y = rng.normal(scale=0.5, size=n)
+    th = rng.uniform(-math.pi, math.pi, size=n)
+    special_th = np.array([0.0, math.pi, -math.pi, 1e-9, -1e-9, 0.0, math.pi, 0.0])
+    special_xy = np.array([1e-9, 1e-9, -1e-9, 1e3, -1e3, 1e3, 0.0, 0.0])
+    x = np.concatenate([x, special_xy, -special_xy[::-1]])
+    y = np.concatenate([y, special_xy[::-1], special_xy])
+    th = np.concatenate([th, special_th, special_th[::-1]])
+    m = x.size
+    v_r = rng.uniform(-0.95, 0.95, size=m) * v_max
+    w_r = rng.uniform(-0.95, 0.95, size=m) * omega_max
+    v_r[n:n + 4] = 0.0
+    return x, y, th, v_r, w_r
+
+
+def claim_backends(controller, subject: str) -> Claim:
+    """NumPy, lambdified SymPy and CasADi evaluations of the law agree to 1e-12 relative."""
+    cid = f"{subject}/backends"
+    try:
+        vm, wm = float(controller.v_max), float(controller.omega_max)
+        x, y, th, v_r, w_r = sample_points(vm, wm)
+        v_np, w_np = (np.broadcast_to(np.asarray(a, dtype=float), x.shape)
+                      for a in controller(x, y, th, v_r, w_r, ops=NUMPY))
+    except TypeError:
+        return Claim(id=cid, equation="(15)", subject=subject, title="NumPy, SymPy and CasADi agree",
+                     statement="", verdict=SKIPPED, note="symbolic parameters: the backends are compared on the "
+                     "numeric subjects (a numeric instance runs the same code)")
+    import casadi as ca
+
+    with Stopwatch() as w:
+        xs, ys, ts = SYM.errors
+        v_s, w_s = controller(xs, ys, ts, V_REF, OMEGA_REF, ops=SYMPY)
+        f = sp.lambdify([xs, ys, ts, V_REF, OMEGA_REF], [v_s, w_s], "numpy")
+        with np.errstate(all="ignore"):
+            v_sp, w_sp = (np.broadcast_to(np.asarray(a, dtype=float), x.shape) for a in f(x, y, th, v_r, w_r))
+        e = ca.SX.sym("e", 5)
+        v_c, w_c = controller(e[0], e[1], e[2], e[3], e[4], ops=CASADI)
+        F = ca.Function("law", [e], [v_c, w_c])
+        out = F.map(x.size)(np.vstack([x, y, th, v_r, w_r]))
+        v_ca, w_ca = np.asarray(out[0]).ravel(), np.asarray(out[1]).ravel()
+        worst = {}
+        bad = None
+        for name, ref, lim, others in (("v", v_np, vm, {"sympy": v_sp, "casadi": v_ca}),
+                                       ("omega", w_np, wm, {"sympy": w_sp, "casadi": w_ca})):
+            for bname, val in others.items():
+                scale = np.maximum(np.maximum(np.abs(ref), np.abs(val)), lim)
+                err = np.abs(val - ref) / scale
+                err = np.where(np.isfinite(val) & np.isfinite(ref), err, np.inf)
+                i = int(np.argmax(err))
+                worst[f"{name}: numpy vs {bname}"] = float(err[i])
+                if err[i] > RTOL and bad is None:
+                    bad = {"input": name, "backend": bname, "x_e": float(x[i]), "y_e": float(y[i]),
+                           "theta_e": float(th[i]), "v_ref": float(v_r[i]), "omega_ref": float(w_r[i]),
+                           "numpy": float(ref[i]), bname: float(val[i]), "relative_error": float(err[i])}
+    ok = bad is None
+    return Claim(
+        id=cid, equation="(15)", subject=subject,
+        title="The NumPy law (simulated), the SymPy law (proved) and the CasADi law (optimised) agree",
+        statement=r"|u_{\mathrm{numpy}} - u_{\mathrm{sympy}}|,\ |u_{\mathrm{numpy}} - u_{\mathrm{casadi}}| \le "
+                  r"10^{-12} \max(|u|, u_{\max})",
+        verdict=HOLDS if ok else FAILS, counterexample=bad,
+        numbers={"points": int(x.size), "worst_relative_error": {k: float(f"{v:.3g}") for k, v in worst.items()}},
+        note=(f"{x.size} points (seed 0): random states and admissible references, theta_e = 0 and +-pi, errors of "
+              "1e-9 and 1e3, v_ref = 0. A finite check over these points (the proofs read the SymPy branch: this "
+              "claim ties it to the branch the simulator runs)." + ("" if ok else " The backends disagree.")),
+        seconds=w.seconds,
+    )
