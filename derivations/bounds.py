@@ -106,6 +106,16 @@ def _square_coefficients(base, states) -> dict:
     return out
 
 
+def unit_shape(val, scale, w):
+    """``sigma(w) = phi(w) / r``, free of everything but ``w`` when the code writes ``phi = r sigma``."""
+    sigma = exact(sp.sympify(val) / exact(scale))
+    if sigma.free_symbols - {w}:
+        sigma = sp.cancel(sigma)
+    if sigma.free_symbols - {w}:
+        sigma = sp.simplify(sigma)
+    return sigma
+
+
 def unit_shapes(controller):
     """``[(sigma(w), w, z, scale)]`` of the law's saturated dissipation terms: the unit shape of each."""
     x, y, th = SYM.errors
@@ -113,10 +123,10 @@ def unit_shapes(controller):
     for t in controller.dissipation(x, y, th, V_REF, OMEGA_REF, ops=SYMPY):
         w = sp.Dummy("w", real=True)
         val = sp.sympify(t.phi(w))
-        if not val.has(w) or sp.simplify(val - w) == 0:
+        if not val.has(w) or sp.expand(val - w) == 0:
             continue  # the identity ("square"): z phi(z) = z^2
         scale = t.scale if t.scale is not None else sp.Integer(1)
-        out.append((sp.simplify(exact(val / scale)), w, t.z, exact(scale)))
+        out.append((unit_shape(val, scale, w), w, t.z, exact(scale)))
     return out
 
 
@@ -287,7 +297,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
             gap = rel.gts - rel.lts
             status, cex, mn = region.decide(gap)
             gaps["v" if "18b" in h.name else "omega"] = (gap, h.name)
-            _record(h, status, cex, rows, assumptions, failures, numeric, ctrl,
+            _record(h, status, cex, rows, assumptions, failures, numeric, controller,
                     "v" if "18b" in h.name else "omega")
         # 3. (14) itself, from the law's expression
         x, y, th = SYM.errors
@@ -308,17 +318,17 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
         for name, B, lim, which in (("(14) |v| <= v_max", B_v, v_max, "v"), ("(14) |omega| <= omega_max", B_w, w_max,
                                                                                "omega")):
             if not derived:
-                status, cex = _state_search(ctrl, region, which, lim)
+                status, cex = _state_search(controller, region, which, lim)
                 bounds_txt[which] = "not derived (a part of the law is not bounded by the walker)"
             else:
                 slack = _positive_on_D(lim - B, positives)
                 bounds_txt[which] = sp.sstr(_positive_on_D(B, positives))
                 same = gaps.get(which)
                 if same is not None and sp.expand(slack - same[0]) == 0:
-                    rows.append((name, f"the bound equals that of {same[1].split()[0]}: follows from it"))
+                    rows.append((name, f"the bound equals that of {same[1]}: follows from it"))
                     continue
                 status, cex, _ = region.decide(slack)
-            _record(_Named(name), status, cex, rows, assumptions, failures, numeric, ctrl, which,
+            _record(_Named(name), status, cex, rows, assumptions, failures, numeric, controller, which,
                     assume_open=not derived)
     verdict = FAILS if failures else NUMERIC if numeric else ASSUMED if assumptions else HOLDS
     cex = None

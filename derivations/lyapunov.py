@@ -156,7 +156,7 @@ def claim_dissipation_sign(controller, subject: str, proved_families=None, membe
     and ``r > 0`` proved on R or stated as the hypothesis on the references.
     """
     from toolkit.errors import ParameterError
-    from toolkit.hypotheses import as_relation
+    from toolkit.hypotheses import as_relation, tex
 
     from .bounds import Region, _fast_sign
     from .claims import combine, prove_negative
@@ -182,9 +182,11 @@ def claim_dissipation_sign(controller, subject: str, proved_families=None, membe
             sector_ok = True
             w_ = sp.Dummy("w", real=True)
             val = sp.sympify(t.phi(w_))
-            if sp.simplify(val - w_) != 0:
+            if sp.expand(val - w_) != 0:
+                from .bounds import unit_shape
+
                 scale = exact(t.scale) if t.scale is not None else sp.Integer(1)
-                sigma = sp.simplify(exact(val / scale))
+                sigma = unit_shape(val, scale, w_)
                 m = members(sigma, w_, name=str(getattr(t, "sector", "sigma")))
                 verdicts.append(m.verdict)
                 if m.verdict == FAILS:
@@ -194,7 +196,7 @@ def claim_dissipation_sign(controller, subject: str, proved_families=None, membe
                     if region.numeric and region.somewhere(scale) is False:
                         sector_ok, why = False, why or "its saturation level r is <= 0 for every reference in R"
                     else:
-                        hyps.append(sp.latex(sp.StrictGreaterThan(scale, 0)))
+                        hyps.append(tex(sp.StrictGreaterThan(scale, 0)))
             rows.append((t.label, weight_ok, sector_ok, why))
             if not (weight_ok and sector_ok):
                 failed.append(f"{t.label}: {why}")
@@ -217,7 +219,7 @@ def claim_dissipation_sign(controller, subject: str, proved_families=None, membe
 
 def _weight_under_hypothesis(weight, term, region, hyps, as_relation, ParameterError):
     """``(ok, why)``: is ``weight >= 0`` under the term's declared hypothesis? Appends it to ``hyps`` if assumed."""
-    from toolkit.hypotheses import OMEGA_REF, V_REF
+    from toolkit.hypotheses import OMEGA_REF, V_REF, tex
 
     h = getattr(term, "hypothesis", "")
     if h is None or (isinstance(h, str) and not h):
@@ -249,7 +251,7 @@ def _weight_under_hypothesis(weight, term, region, hyps, as_relation, ParameterE
         sub[s_] = sol[0] + (t_ if d.is_positive else -t_)
         status, _, _ = region.decide(gap)
         if status != "proved":
-            hyps.append(sp.latex(rel))
+            hyps.append(tex(rel))
     if prove_nonnegative(weight.xreplace(sub)):
         return True, ""
     return False, "weight not proved >= 0 under the declared hypothesis"

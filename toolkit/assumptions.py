@@ -17,7 +17,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Violation", "CaseInterval", "RobotVerdict", "AssumptionReport", "check_references", "check_desired_references"]
+from .hypotheses import theorem1_hypotheses
+
+__all__ = ["Violation", "CaseInterval", "RobotVerdict", "AssumptionReport", "check_references", "check_desired_references",
+           "OnlineCheck", "CASE_1", "CASE_2"]
+
+#: The case hypotheses of Theorem 1 exactly as this module checks them (and the reports state them).
+CASE_1 = "case 1: |v_ref| >= v_eps (v_ref bounded away from 0; v_eps = 1e-3 v_max by default)"
+CASE_2 = ("case 2: |v_ref| < v_eps and |omega_ref| >= omega_eps (v_ref -> 0, omega_ref bounded away from 0; "
+          "omega_eps = 1e-3 omega_max)")
 
 
 @dataclass(frozen=True)
@@ -43,8 +51,9 @@ class CaseInterval:
     case: int | None
 
     def describe(self) -> str:
-        what = {1: "case 1 (v_ref bounded away from 0)", 2: "case 2 (v_ref -> 0, omega_ref != 0)",
-                None: "neither case (v_ref ~ 0, omega_ref ~ 0): x_e, theta_e converge, y_e not guaranteed"}
+        what = {1: CASE_1, 2: CASE_2,
+                None: "neither case (|v_ref| < v_eps, |omega_ref| < omega_eps): x_e, theta_e converge, "
+                      "y_e not guaranteed"}
         return f"[{self.start:.2f}, {self.end:.2f}] s: {what[self.case]}"
 
 
@@ -95,6 +104,17 @@ class AssumptionReport:
                 "intervals": [{"start": c.start, "end": c.end, "case": c.case} for c in r.intervals],
             } for r in self.robots],
         }
+
+
+def _levels(controller, v_ref, omega_ref):
+    """The saturation levels ``k_x(t)``, ``k_theta(t)`` of a law of the form (15), else NaN."""
+    from .controllers.base import Form15
+
+    if isinstance(controller, Form15):
+        k_x, k_th = controller.gains(v_ref, omega_ref)
+        return np.broadcast_to(k_x, v_ref.shape), np.broadcast_to(k_th, v_ref.shape)
+    nan = np.full(v_ref.shape, np.nan)
+    return nan, nan
 
 
 def _intervals(t, cls):
@@ -155,17 +175,12 @@ def check_references(t, v_ref, omega_ref, controller, names, label="desired refe
     v_eps = 1e-3 * v_max if v_eps is None else v_eps
     w_eps = 1e-3 * w_max
     av, aw = np.abs(v_ref), np.abs(omega_ref)
-    k_x, k_th = controller.gains(v_ref, omega_ref)
-    k_x = np.broadcast_to(k_x, v_ref.shape)
-    k_th = np.broadcast_to(k_th, v_ref.shape)
-    bv, bw = controller.input_bounds(v_ref, omega_ref)
+    k_x, k_th = _levels(controller, v_ref, omega_ref)
     viol = [[] for _ in range(n)]
-    _first(av >= v_max, t, av, v_max, names, "|v_ref| < v_max", viol)
-    _first(aw >= w_max, t, aw, w_max, names, "|omega_ref| < omega_max", viol)
-    _first(k_x <= 0, t, k_x, 0.0, names, "k_x(t) > 0 (18b)", viol)
-    _first(k_th <= 0, t, k_th, 0.0, names, "k_theta(t) > 0 (18c)", viol)
-    _first(bv > v_max * (1 + 1e-12), t, bv, v_max, names, "|v_ref| + k_x <= v_max (18b)", viol)
-    _first(bw > w_max * (1 + 1e-12), t, bw, w_max, names, "|omega_ref| + k_y |v_ref| + k_theta <= omega_max (18c)", viol)
+    # Theorem 1's hypotheses as the controller declares them (toolkit.hypotheses): one checker for all
+    for h in theorem1_hypotheses(controller):
+        bad = ~h.holds_at(v_ref, omega_ref)
+        _first(bad, t, -h.margin(v_ref, omega_ref), 0.0, names, h.name, viol)
     if len(t) > 1:
         rate = np.abs(np.diff(v_ref, axis=0)) / np.diff(t)[:, None]
         lip = rate.max(axis=0)
@@ -203,24 +218,14 @@ def check_desired_references(references, controller, sample_time: float, duratio
         p = r.profile
         if p.v[0] > 0 and r.start_time > 0:
             rows.append((r.start_time, "v_ref uniformly continuous (jump from rest at the start time)", p.v[0], 0.0))
-        for side in ("left", "right"):  # exact maxima: v is monotone between grid points, kappa constant
+        hyps = theorem1_hypotheses(controller)
+        for side in ("left", "right"):  # exact extremes: v is monotone between grid points, kappa constant
             kap = np.abs(r.path.curvature(p.s, side=side))
-            bv, bw = controller.input_bounds(p.v, kap * p.v)
-            k_x, k_th = controller.gains(p.v, kap * p.v)
-            i = int(np.argmax(p.v))
-            if p.v[i] >= v_max:
-                rows.append((r.start_time + p.t[i], "|v_ref| < v_max", p.v[i], v_max))
-            i = int(np.argmax(kap * p.v))
-            if kap[i] * p.v[i] >= w_max:
-                rows.append((r.start_time + p.t[i], "|omega_ref| < omega_max", kap[i] * p.v[i], w_max))
-            k_th = np.broadcast_to(k_th, p.v.shape)
-            i = int(np.argmin(k_th))
-            if k_th[i] <= 0:
-                rows.append((r.start_time + p.t[i], "k_theta(t) > 0 (18c)", k_th[i], 0.0))
-            bw = np.broadcast_to(bw, p.v.shape)
-            i = int(np.argmax(bw))
-            if bw[i] > w_max * (1 + 1e-12):
-                rows.append((r.start_time + p.t[i], "|omega_ref| + k_y |v_ref| + k_theta <= omega_max (18c)", bw[i], w_max))
+            for h in hyps:
+                bad = ~h.holds_at(p.v, kap * p.v)
+                if bad.any():
+                    i = int(np.argmax(bad))
+                    rows.append((r.start_time + p.t[i], h.name, float(-h.margin(p.v[i], kap[i] * p.v[i])), 0.0))
         if rows:
             extra[r.name] = rows
     rep = check_references(t, v, w, controller, references.names, a_ref_max=a_ref_max, extra_times=extra)
@@ -235,3 +240,94 @@ def check_desired_references(references, controller, sample_time: float, duratio
         robots.append(RobotVerdict(rv.robot, rv.max_abs_v_ref, rv.max_abs_omega_ref, rv.min_k_x, rv.min_k_theta,
                                    rv.lipschitz_v_ref, rv.intervals, tuple(keep)))
     return AssumptionReport(tuple(robots), label="desired references", settings=rep.settings)
+
+
+class OnlineCheck:
+    """Theorem 1's hypotheses accumulated during a run (``record="summary"``): extremes and first violations.
+
+    The same hypotheses as the pre-run check (:func:`toolkit.hypotheses.theorem1_hypotheses`), plus the
+    uniform continuity of ``v_ref`` (a rate bound between samples). Samples are buffered and checked in
+    blocks, so the per-sample cost is a row copy.
+
+    Parameters
+    ----------
+    ctrl : controller
+    n : int
+        Number of robots.
+    T : float
+        Sample time [s].
+    a_ref_max : float
+        Largest accepted |dv_ref/dt| [m/s^2].
+    """
+
+    BLOCK = 64
+
+    def __init__(self, ctrl, n, T, a_ref_max):
+        self.ctrl, self.T, self.a_ref_max = ctrl, T, a_ref_max
+        self.hypotheses = theorem1_hypotheses(ctrl)
+        inf = np.full(n, np.inf)
+        self.max_abs_v_ref, self.max_abs_w_ref = np.zeros(n), np.zeros(n)
+        self.max_abs_v, self.max_abs_w = np.zeros(n), np.zeros(n)
+        self.min_kx, self.min_kth, self.max_rate = inf.copy(), inf.copy(), np.zeros(n)
+        self.prev = None
+        self.first = {}
+        self.samples = 0
+        self._buf = np.empty((4, self.BLOCK, n))
+        self._t = np.empty(self.BLOCK)
+        self._k = 0
+
+    def update(self, t, v_ref, w_ref, v, w):
+        """Record one sample: references and inputs, arrays of shape (n,)."""
+        b, k = self._buf, self._k
+        b[0, k], b[1, k], b[2, k], b[3, k] = v_ref, w_ref, v, w
+        self._t[k] = t
+        self._k = k + 1
+        if self._k == self.BLOCK:
+            self._flush()
+
+    def _flag(self, name, mask, t):
+        any_ = mask.any(axis=0)
+        if any_.any():
+            f = self.first.setdefault(name, np.full(mask.shape[1], np.nan))
+            first_t = t[np.argmax(mask, axis=0)]
+            new = any_ & np.isnan(f)
+            f[new] = first_t[new]
+
+    def _flush(self):
+        m = self._k
+        if m == 0:
+            return
+        vr, wr, v, w = (self._buf[q, :m] for q in range(4))
+        t = self._t[:m]
+        av, aw = np.abs(vr), np.abs(wr)
+        np.maximum(self.max_abs_v_ref, av.max(axis=0), out=self.max_abs_v_ref)
+        np.maximum(self.max_abs_w_ref, aw.max(axis=0), out=self.max_abs_w_ref)
+        np.maximum(self.max_abs_v, np.abs(v).max(axis=0), out=self.max_abs_v)
+        np.maximum(self.max_abs_w, np.abs(w).max(axis=0), out=self.max_abs_w)
+        kx, kth = _levels(self.ctrl, vr, wr)
+        np.fmin(self.min_kx, kx.min(axis=0), out=self.min_kx)
+        np.fmin(self.min_kth, kth.min(axis=0), out=self.min_kth)
+        seq = vr if self.prev is None else np.vstack([self.prev[None, :], vr])
+        t_rate = t[:-1] if self.prev is None else t - self.T
+        if len(seq) > 1:
+            rate = np.abs(np.diff(seq, axis=0)) / self.T
+            np.maximum(self.max_rate, rate.max(axis=0), out=self.max_rate)
+            self._flag("v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)", rate > self.a_ref_max, t_rate)
+        self.prev = vr[-1].copy()
+        for h in self.hypotheses:
+            self._flag(h.name, ~h.holds_at(vr, wr), t)
+        self.samples += m
+        self._k = 0
+
+    def report(self, names) -> AssumptionReport:
+        """The accumulated verdict (no case intervals: they need the whole record)."""
+        self._flush()
+        robots = []
+        for r, name in enumerate(names):
+            viol = tuple(Violation(name, hyp, float(f[r]), float("nan"), float("nan"))
+                         for hyp, f in self.first.items() if not np.isnan(f[r]))
+            robots.append(RobotVerdict(name, float(self.max_abs_v_ref[r]), float(self.max_abs_w_ref[r]),
+                                       float(self.min_kx[r]), float(self.min_kth[r]), float(self.max_rate[r]),
+                                       (), tuple(sorted(viol, key=lambda v: v.time))))
+        return AssumptionReport(tuple(robots), label="coordinated references (online, no intervals)",
+                                settings={"a_ref_max": self.a_ref_max, "samples": int(self.samples)})

@@ -101,9 +101,16 @@ def _load_controller(spec: str):
             p = FsPath(where)
             if not p.is_file():
                 raise FileFormatError(f"--controller: no such file {where!r}")
-            mspec = importlib.util.spec_from_file_location(f"_cftc_user_{p.stem}", p)
+            modname = f"_cftc_user_{p.stem}"
+            mspec = importlib.util.spec_from_file_location(modname, p)
             mod = importlib.util.module_from_spec(mspec)
-            mspec.loader.exec_module(mod)
+            # registered before it runs: dataclasses under `from __future__ import annotations` look it up
+            sys.modules[modname] = mod
+            try:
+                mspec.loader.exec_module(mod)
+            except BaseException:
+                sys.modules.pop(modname, None)
+                raise
         else:
             mod = importlib.import_module(where)
     except ToolkitError:
@@ -114,8 +121,10 @@ def _load_controller(spec: str):
         raise ParameterError(f"--controller: {where!r} has no attribute {name!r}")
     obj = getattr(mod, name)
 
+    from .controllers.base import TrackingLaw
+
     def is_controller(o):
-        return callable(o) and hasattr(o, "lyapunov") and hasattr(o, "dissipation") and not isinstance(o, type)
+        return isinstance(o, TrackingLaw) and not isinstance(o, type)
 
     if not is_controller(obj) and callable(obj):
         try:
@@ -125,9 +134,32 @@ def _load_controller(spec: str):
         except Exception as exc:
             raise ParameterError(f"--controller: {name}() failed: {type(exc).__name__}: {exc}") from None
     if not is_controller(obj):
-        raise ParameterError(f"--controller: {name!r} is not a controller (needs __call__, lyapunov, dissipation), "
+        raise ParameterError(f"--controller: {name!r} is not a controller (the protocol toolkit.controllers.base.TrackingLaw needs __call__, lyapunov, dissipation, v_max, omega_max), "
                              f"got {type(obj).__name__}")
     return obj
+
+
+def _check_proof_data(c, spec):
+    """The law and its proof data must evaluate with the SymPy backend: else one line, exit 2."""
+    import sympy as sp
+
+    from .hypotheses import OMEGA_REF, V_REF
+    from .ops import SYMPY
+
+    x, y, th = sp.symbols("x_e y_e theta_e", real=True)
+    what = "the law"
+    try:
+        c(x, y, th, V_REF, OMEGA_REF, ops=SYMPY)
+        what = "lyapunov"
+        c.lyapunov(x, y, th, ops=SYMPY)
+        what = "dissipation"
+        for t in c.dissipation(x, y, th, V_REF, OMEGA_REF, ops=SYMPY):
+            sp.sympify(t.weight), sp.sympify(t.phi(sp.Symbol("z", real=True)))
+    except ToolkitError:
+        raise
+    except Exception as exc:
+        msg = " ".join(str(exc).split())[:160]
+        raise ParameterError(f"--controller: {spec}: SymPy cannot read {what}: {type(exc).__name__}: {msg}") from None
 
 
 def _subjects(args):
@@ -139,6 +171,7 @@ def _subjects(args):
         return base + extra, {**desc, **edesc}
     if args.controller:
         c = _load_controller(args.controller)
+        _check_proof_data(c, args.controller)
         return [(args.name or "user", c)], {args.name or "user": f"user controller {args.controller}"}
     import derivations
 
@@ -162,7 +195,8 @@ def _run_claims(args, quiet=False):
 
     def line(c):
         if not quiet:
-            _out(f"{c.verdict.upper() if c.verdict == 'fails' else c.verdict:<24} {c.id:<34} {c.equation:<18} {c.seconds:6.3f} s")
+            _out(f"{c.verdict.value.upper() if c.verdict == 'fails' else c.verdict.value:<24} {c.id:<34} "
+                 f"{c.equation:<18} {c.seconds:6.3f} s")
             if c.verdict == "fails" and c.residual is not None:
                 import sympy as sp
 

@@ -33,7 +33,7 @@ import sympy as sp
 from .errors import ParameterError
 
 __all__ = ["V_REF", "OMEGA_REF", "VOCABULARY", "Hypothesis", "as_relation", "theorem1_hypotheses",
-           "violations", "law_hypotheses"]
+           "violations", "law_hypotheses", "tex"]
 
 V_REF = sp.Symbol("v_ref", real=True)
 OMEGA_REF = sp.Symbol("omega_ref", real=True)
@@ -51,6 +51,16 @@ VOCABULARY = {
 }
 
 _FUNCS: dict = {}
+
+
+def tex(expr) -> str:
+    """LaTeX with the paper's names (``v_{\\mathrm{ref}}``, ``\\omega_{\\max}``) and ``\\ge``, ``\\le``."""
+    names = {V_REF: r"v_{\mathrm{ref}}", OMEGA_REF: r"\omega_{\mathrm{ref}}"}
+    for s_ in getattr(expr, "free_symbols", ()):
+        if s_.name in ("v_max", "omega_max"):
+            names[s_] = r"v_{\max}" if s_.name == "v_max" else r"\omega_{\max}"
+    out = sp.latex(expr, symbol_names=names)
+    return out.replace(r"\geq", r"\ge").replace(r"\leq", r"\le")
 
 
 def as_relation(h, field: str = "hypothesis"):
@@ -85,7 +95,7 @@ class Hypothesis:
     relation: object
 
     def latex(self) -> str:
-        return sp.latex(self.relation)
+        return tex(self.relation)
 
     def holds_at(self, v_ref, omega_ref) -> np.ndarray:
         """Boolean array: where the sampled references satisfy the relation (shape of the broadcast inputs)."""
@@ -153,10 +163,10 @@ def theorem1_hypotheses(controller) -> tuple:
     if isinstance(controller, Form15):
         k_x, k_th = (_exact(g) for g in controller.gains(V_REF, OMEGA_REF, ops=SYMPY))
         k_y = _exact(controller.k_y)
-        out += [Hypothesis("k_x(t) > 0", sp.Gt(k_x, 0)),
-                Hypothesis("k_theta(t) > 0", sp.Gt(k_th, 0)),
-                Hypothesis("(18b) k_x(t) <= v_max - |v_ref|", sp.Le(k_x, _exact(v_max) - sp.Abs(V_REF))),
-                Hypothesis("(18c) k_theta(t) <= omega_max - |omega_ref| - k_y |v_ref|",
+        out += [Hypothesis("k_x(t) > 0 (18b)", sp.Gt(k_x, 0)),
+                Hypothesis("k_theta(t) > 0 (18c)", sp.Gt(k_th, 0)),
+                Hypothesis("|v_ref| + k_x <= v_max (18b)", sp.Le(k_x, _exact(v_max) - sp.Abs(V_REF))),
+                Hypothesis("|omega_ref| + k_y |v_ref| + k_theta <= omega_max (18c)",
                            sp.Le(k_th, _exact(w_max) - sp.Abs(OMEGA_REF) - k_y * sp.Abs(V_REF)))]
     out += list(law_hypotheses(controller))
     return tuple(out)
