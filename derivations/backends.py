@@ -88,7 +88,7 @@ def claim_backends(controller, subject: str) -> Claim:
         statement=r"|u_{\mathrm{numpy}} - u_{\mathrm{sympy}}|,\ |u_{\mathrm{numpy}} - u_{\mathrm{casadi}}| \le "
                   r"10^{-12} \max(|u|, u_{\max})",
         verdict=HOLDS if ok else FAILS, counterexample=bad,
-        numbers={"points": int(x.size), "worst_relative_error": {k: float(f"{v:.3g}") for k, v in worst.items()}},
+        numbers={"n_points": int(x.size), "worst_relative_error": {k: float(f"{v:.3g}") for k, v in worst.items()}},
         note=(f"{x.size} points (seed 0): random states and admissible references, theta_e = 0 and +-pi, errors of "
               "1e-9 and 1e3, v_ref = 0. A finite check over these points (the proofs read the SymPy branch: this "
               "claim ties it to the branch the simulator runs)." + ("" if ok else " The backends disagree.")),

@@ -294,6 +294,13 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
             if rel is sp.true:
                 rows.append((h.name, "proved (identity)"))
                 continue
+            if rel is sp.false:  # SymPy evaluated it to False for every reference
+                status, mn = "refuted", None
+                cex = ({"v_ref": 0.5 * float(v_max), "omega_ref": 0.0} if region.numeric else
+                       {"reason": "false for every reference"})
+                _record(h, status, cex, rows, assumptions, failures, numeric, controller,
+                        "v" if "18b" in h.name else "omega")
+                continue
             gap = rel.gts - rel.lts
             status, cex, mn = region.decide(gap)
             gaps["v" if "18b" in h.name else "omega"] = (gap, h.name)

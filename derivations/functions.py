@@ -48,20 +48,28 @@ def claim_sinc_limit() -> Claim:
 
     with Stopwatch() as w:
         t = sp.Symbol("theta_e", real=True)
-        lim = sp.limit(sp.sin(t) / t, t, 0)
+        lim_r = sp.limit(sp.sin(t) / t, t, 0, dir="+")
+        lim_l = sp.limit(sp.sin(t) / t, t, 0, dir="-")
+        lim = lim_r if lim_r == lim_l else sp.nan
         z = ca.SX.sym("z")
+        fc = ca.Function("s", [z], [CASADI.sinc(z)])
         backends = {
             "numpy": float(NUMPY.sinc(0.0)),
             "sympy": SYMPY.sinc(sp.Integer(0)),
-            "casadi": float(ca.Function("s", [z], [CASADI.sinc(z)])(0.0)),
+            "casadi": float(fc(0.0)),
         }
-        ok = lim == 1 and all(v == 1 for v in backends.values())
+        # both sides, in every backend: sinc(+-1e-8) within 1e-15 of 1 (the Taylor remainder is 1.7e-17)
+        near = {f"{name}({h:+g})": val for h in (1e-8, -1e-8) for name, val in (
+            ("numpy", float(NUMPY.sinc(h))), ("sympy", float(SYMPY.sinc(sp.Float(h)))), ("casadi", float(fc(h))))}
+        ok = (lim_r == 1 and lim_l == 1 and all(v == 1 for v in backends.values())
+              and all(abs(v - 1) <= 1e-15 for v in near.values()))
     return Claim(
-        id="eq17", equation="(17)", title="sin(t)/t tends to 1 at 0, and each backend's sinc(0) is exactly 1",
+        id="eq17", equation="(17)", title="sin(t)/t tends to 1 from both sides, and each backend's sinc is 1 at 0 and near it",
         statement=r"\lim_{\theta_e\to 0} \frac{\sin\theta_e}{\theta_e} = 1",
         verdict=HOLDS if ok else FAILS, formula=sp.Eq(sp.Limit(sp.sin(t) / t, t, 0), lim),
-        counterexample=None if ok else {k: float(v) for k, v in backends.items()},
-        note="Evaluated at 0 exactly in NumPy, SymPy and CasADi (the controller (15) runs at theta_e = 0).",
+        counterexample=None if ok else {**{k: float(v) for k, v in backends.items()}, **near},
+        note="Both one-sided limits are 1 (SymPy, dir = '+' and '-'); each backend gives exactly 1 at 0 and within "
+             "1e-15 of 1 at +-1e-8 (the controller (15) runs at and near theta_e = 0).",
         seconds=w.seconds,
     )
 
@@ -162,7 +170,8 @@ def membership(sigma, z=None, name: str = "sigma", equation: str = "(9)", claim_
             verdict = HOLDS
     claim = Claim(
         id=cid, equation=equation, title=f"The unit shape {name} gives r sigma(k x) in S_(r,k) for every r, k > 0",
-        statement=rf"\phi_{{r,k}}(kx) = r\,{sp.latex(sigma.subs(z, sp.Symbol('kx')))} \in \mathcal{{S}}_{{r,k}}",
+        statement=(rf"\phi_{{r,k}}(kx) = r\,\sigma(kx),\quad \sigma(z) = {sp.latex(sigma)},\quad "
+                   r"\phi_{r,k} \in \mathcal{S}_{r,k}"),
         hypotheses=(r"r > 0,\ k > 0",), verdict=verdict, formula=sp.Eq(sp.Symbol("sigma(z)"), sigma),
         counterexample={"failed": refuted} if refuted else None,
         numbers={"undecided_symbolically": undecided},

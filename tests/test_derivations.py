@@ -47,7 +47,10 @@ def test_claim_20_is_an_exact_identity_with_zero_residual(all_claims):
 def test_hypotheses_of_the_paper_controller_are_18b_and_18c(all_claims):
     sign = next(c for c in all_claims if c.id == "paper-32/eq20-sign")
     assert sign.verdict == CONDITIONAL
-    assert any("v_{ref}" in h and "> 0" in h for h in sign.hypotheses)
+    # k_theta(t) = 2 - |omega_ref| - 11 |v_ref| > 0 is not implied by R: the sub-domain is the stated hypothesis
+    assert any(r"v_{\mathrm{ref}}" in h and "> 0" in h for h in sign.hypotheses)
+    bound = next(c for c in all_claims if c.id == "paper-32/eq18-14")
+    assert bound.verdict == CONDITIONAL and bound.numbers["assumptions"] == ["k_theta(t) > 0 (18c)"]
     general = next(c for c in all_claims if c.id == "general-15-tanh/eq20-sign")
     assert general.verdict == HOLDS  # k_x, k_theta declared positive: (18b), (18c) strict as assumptions
 
@@ -100,7 +103,14 @@ def test_bound_derivation_on_the_code_expression():
     x, y, th = SYM.errors
     v_r = SYM.v_ref
     kx = sp.Symbol("k_x", positive=True)
-    assert bounds.abs_bound(v_r * sp.cos(th) + kx * sp.tanh(20 * x)) == sp.Abs(v_r) + kx
+    s = sp.Symbol("sigma_0", real=True)  # a unit shape whose |sigma| <= 1 was proved
+    assert bounds.abs_bound(v_r * sp.cos(th) + kx * s, bounded=[s]) == sp.Abs(v_r) + kx
+    # tanh is not on a fixed list: without the proved bound the walker cannot conclude
+    assert bounds.abs_bound(kx * sp.tanh(20 * x)).has(x)
+    # a positive constant factor inside the root: sqrt(1/k^2 + x^2 + y^2) = sqrt(1 + k^2 (x^2 + y^2)) / k
+    k = sp.Integer(20)
+    e2 = 11 * y * v_r * sp.sinc(th) / sp.sqrt(1 / k**2 + x**2 + y**2)
+    assert sp.simplify(bounds.abs_bound(e2) - 11 * sp.Abs(v_r)) == 0
     e = 220 * y * v_r * sp.sinc(th) / sp.sqrt(400 * x**2 + 400 * y**2 + 1)
     assert sp.simplify(bounds.abs_bound(e) - 11 * sp.Abs(v_r)) == 0
     # (10a): |k z / sqrt(1 + z^2)| <= k with z = c x
@@ -116,7 +126,18 @@ def test_a_gain_schedule_breaking_18b_fails_the_bound_claim():
     ctrl = Greedy(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0)
     c = bounds.claim_input_bounds(ctrl, "greedy")
     assert c.verdict == FAILS
-    assert c.residual is not None
+    assert c.counterexample["failed"] == "|v_ref| + k_x <= v_max (18b)"
+
+
+def test_canonical_form_is_invariant_to_positive_factors_in_roots():
+    x, y, _ = SYM.errors
+    k = sp.Symbol("k_xy", positive=True)
+    ok, res = is_identically_zero(k * y / sp.sqrt(1 + k**2 * (x**2 + y**2)) - y / sp.sqrt(1 / k**2 + x**2 + y**2))
+    assert ok and res == 0
+    ok, _ = is_identically_zero(y / sp.sqrt(4 + 4 * x**2) - y / (2 * sp.sqrt(1 + x**2)))
+    assert ok
+    ok, _ = is_identically_zero(y / sp.sqrt(4 + 4 * x**2) - y / sp.sqrt(1 + x**2))
+    assert not ok
 
 
 def test_canonical_form_decides_20_where_naive_simplify_stalls():

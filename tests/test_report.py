@@ -15,33 +15,74 @@ REPORTS = REPO / "reports"
 
 @pytest.fixture(scope="module")
 def fresh(tmp_path_factory):
+    """The reports as `cftc report` writes them now; a failing claim is named by the tests, not here."""
     out = tmp_path_factory.mktemp("reports")
-    assert main(["report", "--out", str(out)]) == 0
-    return out
+    code = main(["report", "--out", str(out)])
+    return out, code
+
+
+def _failing(out):
+    data = json.loads((out / "theorem1.json").read_text())
+    return [c["id"] for c in data["claims"] if c["verdict"] == "fails"]
 
 
 @pytest.mark.parametrize("name", ["theorem1.md", "theorem1.html", "theorem1.json"])
 def test_committed_reports_are_not_stale(fresh, name):
+    fresh, code = fresh
+    assert code == 0, f"`cftc report` exits {code}: failing claims {_failing(fresh)}"
     committed = REPORTS / name
     assert committed.exists(), f"{committed} is missing: run `cftc report`"
     assert committed.read_text() == (fresh / name).read_text(), f"{name} is stale: run `cftc report`"
 
 
 def test_report_is_deterministic(fresh, tmp_path):
+    fresh, _ = fresh
     assert main(["report", "--out", str(tmp_path)]) == 0
     for name in ("theorem1.md", "theorem1.html", "theorem1.json"):
         assert (tmp_path / name).read_bytes() == (fresh / name).read_bytes()
 
 
 def test_json_has_every_claim_and_verdict(fresh):
+    fresh, _ = fresh
     data = json.loads((fresh / "theorem1.json").read_text())
-    assert data["all_hold"] is True
+    assert data["all_hold"] is True, f"failing claims {_failing(fresh)}"
     ids = [c["id"] for c in data["claims"]]
     assert "paper-32/eq20" in ids and len(ids) == len(set(ids))
-    assert all(c["verdict"] in ("holds", "holds under hypotheses", "not applicable") for c in data["claims"])
+    from derivations import Verdict
+
+    assert {c["verdict"] for c in data["claims"]} <= {v.value for v in Verdict} - {"fails"}
+    # the worst-case search is evidence, never proof
+    assert all(c["verdict"] in ("checked numerically", "not applicable") for c in data["claims"]
+               if c["id"].endswith("/worst-case"))
+
+
+def test_report_states_the_paper_and_the_code_the_same_way(fresh):
+    fresh, _ = fresh
+    from toolkit.assumptions import CASE_1, CASE_2
+
+    md = (fresh / "theorem1.md").read_text()
+    import html
+
+    html_text = (fresh / "theorem1.html").read_text()
+    for text in (md, html.unescape(html_text)):
+        assert "|v_ref(t)| < v_max and |omega_ref(t)| < omega_max" in text  # Theorem 1's own conditions
+        assert CASE_1 in text and CASE_2 in text  # the cases exactly as the check classifies them
+        assert "11 |v_ref|" in text and "11 v_ref" in text  # (32b) as printed and as coded
+        assert "uniformly positive" in text  # (23)
+    assert "Hypotheses (LaTeX)" not in html_text and "<code>\\" not in html_text
+
+
+def test_tex_to_mathml_renders_hypotheses_as_math():
+    from toolkit.report import tex_to_mathml
+
+    m = tex_to_mathml(r"\frac{2}{25} - \left|{v_{\mathrm{ref}}}\right| > 0")
+    assert "<mfrac><mrow><mn>2</mn></mrow><mrow><mn>25</mn></mrow></mfrac>" in m
+    assert "<msub><mi>v</mi><mrow><mi mathvariant=\"normal\">ref</mi></mrow></msub>" in m
+    assert "\\" not in m
 
 
 def test_html_is_self_contained_mathml(fresh):
+    fresh, _ = fresh
     text = (fresh / "theorem1.html").read_text()
     assert "<math" in text and "<mfrac>" in text
     assert "http://" not in text.replace('xmlns="http://www.w3.org/1998/Math/MathML"', "")
@@ -49,6 +90,7 @@ def test_html_is_self_contained_mathml(fresh):
 
 
 def test_markdown_math_is_github_latex(fresh):
+    fresh, _ = fresh
     text = (fresh / "theorem1.md").read_text()
     assert text.count("$$") % 2 == 0 and "\\frac" in text
 
@@ -59,6 +101,7 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser") or shuti
 @pytest.mark.skipif(CHROMIUM is None, reason="headless Chromium is not installed")
 def test_chromium_lays_out_the_mathml(fresh, tmp_path):
     """A fraction must be drawn with its numerator above its denominator (MathML laid out, not raw text)."""
+    fresh, _ = fresh
     probe = """<script>
 const fr = document.querySelectorAll('mfrac'); let ok = fr.length > 0;
 for (const f of fr) { const a = f.children[0].getBoundingClientRect(), b = f.children[1].getBoundingClientRect();

@@ -177,7 +177,8 @@ def _subjects(args):
 
     desc = {
         "paper-32": "controller (32) of the experiments: k_y = 11, k_xy = c_x = 20, c_theta = 0.5, tanh, "
-                    "k_x = v_max - |v_ref|, k_theta = omega_max - |omega_ref| - 11 |v_ref|, v_max = 0.1, omega_max = 2",
+                    "k_x = v_max - |v_ref|, k_theta = omega_max - |omega_ref| - 11 |v_ref| (the paper prints 11 v_ref), "
+                    "v_max = 0.1, omega_max = 2",
         "general-15-tanh": "controller (15) with every gain a positive symbol, constant k_x, k_theta, tanh (10b)",
         "general-15-rational": "controller (15) with every gain a positive symbol, constant k_x, k_theta, rational (10a)",
         "general-15-scheduled": "controller (15) with every gain a positive symbol and the schedules of (32) with "

@@ -12,8 +12,17 @@ import json
 
 __all__ = ["theorem1_markdown", "theorem1_html", "theorem1_json", "VERDICT_MARK"]
 
-VERDICT_MARK = {"holds": "holds", "holds under hypotheses": "holds under hypotheses", "fails": "FAILS",
-                "not applicable": "n/a"}
+VERDICT_MARK = {"holds": "holds", "holds under assumptions": "holds under assumptions",
+                "checked numerically": "checked numerically", "fails": "FAILS", "not applicable": "n/a"}
+
+_VERDICTS_TEXT = (
+    "Verdicts: **holds** means proved symbolically from the code and the declared domain, nothing assumed; "
+    "**holds under assumptions** means proved using the listed hypotheses, which are not themselves proved "
+    "(hypotheses on the references are enforced by the pre-run check `cftc check` and the online check of a "
+    "run); **checked numerically** means supported by numerical evidence only (a sample or an optimiser found "
+    "no counterexample); **FAILS** carries a residual or a counterexample; **n/a** says why the claim does "
+    "not apply."
+)
 
 _INTRO = (
     "Each claim below is a statement of Kostić et al., *Collision-free tracking control of unicycle "
@@ -23,19 +32,60 @@ _INTRO = (
     "verdicts change. Regenerate with `cftc report`; check with `cftc derive`."
 )
 
+def _case_text():
+    from .assumptions import CASE_1, CASE_2
+
+    return CASE_1, CASE_2
+
+
+_HYPOTHESES = [
+    ("Theorem 1's own conditions", "|v_ref(t)| < v_max and |omega_ref(t)| < omega_max for all t >= 0: the set R of "
+     "admissible references over which claim eq18-14 quantifies."),
+    ("(18a)", "k_y, k_xy, c_x, c_theta are positive constants."),
+    ("(18b), (18c)", "k_x(t) <= v_max - |v_ref(t)| and k_theta(t) <= omega_max - |omega_ref(t)| - k_y |v_ref(t)|, "
+     "with k_x(t), k_theta(t) > 0 (the saturation levels of (15) must be positive). Where a schedule is positive only "
+     "on part of R (a margin, or (32)'s k_theta at large |omega_ref| + 11 |v_ref|), that sub-domain is a hypothesis "
+     "on the references, checked before and during a run."),
+    ("(23)", "k_x(t) and k_theta(t) uniformly positive (inf over t > 0): without it x_e phi_x -> 0 need not give "
+     "x_e -> 0. Constant gains satisfy it by (18a); for schedules the pre-run check reports min k_x and min k_theta."),
+    ("Case 1 (as checked)", None),
+    ("Case 2 (as checked)", None),
+    ("The paper's wording", "Theorem 1 says v_ref is \"nonzero\" in case 1 and omega_ref \"nonzero\" in case 2. Lemma 1 "
+     "and (26) need them bounded away from 0 along the run; the check classifies each sample with the thresholds "
+     "above, which is what it can verify on sampled references."),
+]
+
 _ARGUMENT = [
     ("Boundedness", "By (19) and (20), V is positive definite, proper and nonincreasing along the closed loop, "
      "so the errors are uniformly bounded."),
     ("(21)-(22), Barbalat", "V is bounded below and nonincreasing, so the integral of -dV/dt over [0, oo) is finite: "
-     "x_e phi_x and theta_e phi_theta are in L1. They are uniformly continuous, since the errors solve (4) driven "
-     "by bounded, uniformly continuous inputs; Barbalat's lemma gives their limit 0, and the zero set of "
-     "x_e phi_x(c_x x_e) (claim eq22-24) gives (23): x_e -> 0 and theta_e -> 0."),
+     "x_e phi_x and theta_e phi_theta are in L1. Where k_x(t), k_theta(t) are constant or scheduled on uniformly "
+     "continuous references they are uniformly continuous, since the errors solve (4) driven by bounded inputs; "
+     "with (32)'s k_theta(t) scheduled on omega_ref, a jump of omega_ref at a line/arc knot makes them jump, so "
+     "the argument holds piecewise, between the knots (claim eq25). Barbalat's lemma gives their limit 0, and "
+     "the zero sets of x_e phi_x(c_x x_e) and theta_e phi_theta(c_theta theta_e) (claim eq22-24), with k_x, "
+     "k_theta uniformly positive, give (23): x_e -> 0 and theta_e -> 0."),
     ("(24), case 1", "With v_ref bounded away from 0, Lemma 1 applied to (25) (claim eq25) shows the y_e term of (26) "
-     "tends to 0; with (17), (23) and v_ref != 0 its zero set (claim eq22-24) gives y_e -> 0."),
-    ("(24), case 2", "With v_ref -> 0 and omega_ref nonzero and uniformly continuous, Lemma 1 applied to (27) "
-     "(claim eq27) gives y_e omega_ref -> 0, hence y_e -> 0."),
-    ("(14)", "The input limits follow from (18) by the bound of claim eq18-14."),
+     "tends to 0; with (17), (23) and v_ref bounded away from 0 its zero set, taken from the code's omega at "
+     "x_e = theta_e = 0 (claim eq22-24), gives y_e -> 0."),
+    ("(24), case 2", "With v_ref -> 0 and omega_ref bounded away from 0 and uniformly continuous, Lemma 1 applied "
+     "to (27) (claim eq27) gives y_e omega_ref -> 0, hence y_e -> 0."),
+    ("(14)", "The input limits follow from (18) for every admissible reference and state by claim eq18-14; the "
+     "worst-case search is numerical evidence only."),
+    ("(32b)", "The paper prints (32b) as k_theta(t) = omega_max - |omega_ref| - 11 v_ref; the code (and (18c)) "
+     "use 11 |v_ref|. They agree for v_ref >= 0, the paper's experiments; for v_ref < 0 the printed form would "
+     "break (18c)."),
 ]
+
+
+def _hypotheses_rows():
+    c1, c2 = _case_text()
+    out = []
+    for head, text in _HYPOTHESES:
+        if text is None:
+            text = c1 if head.startswith("Case 1") else c2
+        out.append((head, text))
+    return out
 
 
 def _claims_by_subject(claims):
@@ -67,7 +117,7 @@ def _md_claim(c) -> list[str]:
         out += ["Counterexample / failed conditions: `" + json.dumps(c.counterexample, sort_keys=True) + "`", ""]
     pts = c.numbers.get("points") if c.numbers else None
     if pts:
-        out += ["| v_ref [m/s] | omega_ref [rad/s] | sup abs(v) | bound | ratio | sup abs(omega) | bound | ratio |",
+        out += ["| v_ref [m/s] | omega_ref [rad/s] | sup abs(v) | v_max | ratio | sup abs(omega) | omega_max | ratio |",
                 "|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for p in pts:
             out.append(f"| {p['v_ref']:.4g} | {p['omega_ref']:.4g} | {p['sup_v']:.4g} | {p['bound_v']:.4g} | "
@@ -89,8 +139,11 @@ def theorem1_markdown(claims, subjects_desc: dict) -> str:
     """
     general, by_subject = _claims_by_subject(claims)
     n_fail = sum(c.verdict == "fails" for c in claims)
-    out = ["# Theorem 1, regenerated from the code", "", _INTRO, "",
-           f"**{len(claims)} claims: {len(claims) - n_fail} hold, {n_fail} fail.**", "", "## Summary", "",
+    counts = _counts(claims)
+    out = ["# Theorem 1, regenerated from the code", "", _INTRO, "", _VERDICTS_TEXT, "",
+           f"**{len(claims)} claims: {counts}.**", "", "## Theorem 1's hypotheses, as the code checks them", ""]
+    out += [f"- **{h}.** {t}" for h, t in _hypotheses_rows()]
+    out += ["", "## Summary", "",
            "| claim | equation | subject | verdict |", "|---|---|---|---|"]
     for c in claims:
         out.append(f"| `{c.id}` | {c.equation} | {c.subject or 'model'} | {VERDICT_MARK.get(c.verdict, c.verdict)} |")
@@ -112,14 +165,26 @@ def theorem1_markdown(claims, subjects_desc: dict) -> str:
     return "\n".join(out)
 
 
+def _counts(claims) -> str:
+    from collections import Counter
+
+    n = Counter(str(c.verdict) for c in claims)
+    order = ["holds", "holds under assumptions", "checked numerically", "fails", "not applicable"]
+    return ", ".join(f"{n[k]} {k}" for k in order if n[k])
+
+
 def _findings(claims) -> list[str]:
     out = []
     for c in claims:
         if c.id.endswith("/worst-case") and c.numbers.get("points"):
-            rw = [p["ratio_omega"] for p in c.numbers["points"]]
-            out.append(f"`{c.subject}`: the bound on |v| is approached (ratio 1.0000), but |omega| reaches only "
-                       f"{min(rw):.0%} to {max(rw):.0%} of its bound over the operating points searched: (18c) is "
-                       "conservative for this tuning (see the worst-case table).")
+            pts = c.numbers["points"]
+            rv, rw = [p["ratio_v"] for p in pts], [p["ratio_omega"] for p in pts]
+            out.append(f"`{c.subject}` (numerical evidence): over the admissible references searched, sup |v| reaches "
+                       f"{min(rv):.0%} to {max(rv):.0%} of v_max and sup |omega| {min(rw):.0%} to {max(rw):.0%} of "
+                       "omega_max (see the worst-case table).")
+        if c.id.endswith("/eq18-14") and c.numbers.get("assumptions"):
+            out.append(f"`{c.subject}`: (18) => (14) is proved on the sub-domain of R where "
+                       + ", ".join(c.numbers["assumptions"]) + "; that sub-domain is a hypothesis on the references.")
         if c.id.endswith("/eq25") and c.numbers.get("depends_on_omega_ref"):
             out.append(f"`{c.subject}`: (25) depends on omega_ref through the scheduled k_theta(t); the paper's "
                        "remark that case 1 needs no uniform continuity of omega_ref holds for a constant k_theta.")
@@ -127,6 +192,8 @@ def _findings(claims) -> list[str]:
             out.append(f"`{c.id}` FAILS: {c.title}.")
     if not out:
         out.append("Every claim holds.")
+    out.append("(32b): the paper prints k_theta(t) = omega_max - |omega_ref| - 11 v_ref; the code uses 11 |v_ref| "
+               "as (18c) requires (the same for v_ref >= 0).")
     return out
 
 
@@ -138,7 +205,8 @@ line-height:1.45;color:#1b1b1b}
 h1{font-size:1.6rem}h2{font-size:1.25rem;margin-top:2rem;border-bottom:1px solid #ddd}
 h4{margin-bottom:.3rem}
 .claim{border-left:4px solid #2e7d32;padding:.2rem 1rem;margin:1rem 0;background:#fafafa}
-.claim.fails{border-color:#c62828}.claim.cond{border-color:#f9a825}.claim.na{border-color:#9e9e9e}
+.claim.fails{border-color:#c62828}.claim.cond{border-color:#f9a825}.claim.num{border-color:#1565c0}
+.claim.na{border-color:#9e9e9e}
 .v{font-weight:600}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:.2rem .5rem;text-align:right}
 code{background:#f0f0f0;padding:0 .2rem}math[display=block]{margin:.5rem 0}
 td:first-child,th:first-child{text-align:left}
@@ -151,6 +219,7 @@ def _inline(text: str) -> str:
 
     out = html.escape(text)
     out = re.sub(r"`([^`]+)`", r"<code>\1</code>", out)
+    out = re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", out)
     return re.sub(r"\*([^*]+)\*", r"<em>\1</em>", out)
 
 
@@ -161,12 +230,13 @@ def _mathml(expr) -> str:
 
 
 def _html_claim(c) -> str:
-    cls = {"fails": "fails", "holds under hypotheses": "cond", "not applicable": "na"}.get(c.verdict, "")
+    cls = {"fails": "fails", "holds under assumptions": "cond", "checked numerically": "num",
+           "not applicable": "na"}.get(str(c.verdict), "")
     parts = [f'<div class="claim {cls}" id="{html.escape(c.id)}">',
              f"<h4><code>{html.escape(c.id)}</code> {html.escape(c.equation)}: {html.escape(c.title)}</h4>",
              f'<p class="v">Verdict: {html.escape(VERDICT_MARK.get(c.verdict, c.verdict))}</p>']
     if c.hypotheses:
-        parts.append("<p>Hypotheses (LaTeX): " + "; ".join(f"<code>{html.escape(h)}</code>" for h in c.hypotheses) + "</p>")
+        parts.append("<p>Hypotheses:</p>" + "".join(tex_to_mathml(h) for h in c.hypotheses))
     if c.formula is not None:
         parts.append("<p>Derived from the code:</p>" + _mathml(c.formula))
     if c.residual is not None:
@@ -179,8 +249,8 @@ def _html_claim(c) -> str:
             f"<tr><td>{p['v_ref']:.4g}</td><td>{p['omega_ref']:.4g}</td><td>{p['sup_v']:.4g}</td><td>{p['bound_v']:.4g}</td>"
             f"<td>{p['ratio_v']:.4f}</td><td>{p['sup_omega']:.4g}</td><td>{p['bound_omega']:.4g}</td><td>{p['ratio_omega']:.4f}</td></tr>"
             for p in pts)
-        parts.append("<table><tr><th>v_ref</th><th>omega_ref</th><th>sup |v|</th><th>bound</th><th>ratio</th>"
-                     f"<th>sup |omega|</th><th>bound</th><th>ratio</th></tr>{rows}</table>")
+        parts.append("<table><tr><th>v_ref</th><th>omega_ref</th><th>sup |v|</th><th>v_max</th><th>ratio</th>"
+                     f"<th>sup |omega|</th><th>omega_max</th><th>ratio</th></tr>{rows}</table>")
     if c.note:
         parts.append(f"<p>{html.escape(c.note)}</p>")
     parts.append("</div>")
@@ -192,7 +262,10 @@ def theorem1_html(claims, subjects_desc: dict) -> str:
     general, by_subject = _claims_by_subject(claims)
     n_fail = sum(c.verdict == "fails" for c in claims)
     body = [f"<h1>Theorem 1, regenerated from the code</h1><p>{_inline(_INTRO)}</p>",
-            f"<p><b>{len(claims)} claims: {len(claims) - n_fail} hold, {n_fail} fail.</b></p>",
+            f"<p>{_inline(_VERDICTS_TEXT)}</p>",
+            f"<p><b>{len(claims)} claims: {html.escape(_counts(claims))}.</b></p>",
+            "<h2>Theorem 1's hypotheses, as the code checks them</h2><ul>"
+            + "".join(f"<li><b>{html.escape(h)}.</b> {html.escape(t)}</li>" for h, t in _hypotheses_rows()) + "</ul>",
             "<h2>Summary</h2><table><tr><th>claim</th><th>equation</th><th>subject</th><th>verdict</th></tr>"]
     for c in claims:
         body.append(f'<tr><td style="text-align:left"><a href="#{html.escape(c.id)}"><code>{html.escape(c.id)}</code></a></td>'
@@ -296,3 +369,133 @@ def comparison_markdown(results: dict, verdicts, baseline_claims, disturbances: 
                    f"{c.note.split('. ')[0] if c.note else ''} |")
     out.append("")
     return "\n".join(out)
+
+
+# ------------------------------------------------------------------ LaTeX subset -> MathML (hypotheses)
+
+_TEX_SYMBOLS = {
+    "le": "≤", "ge": "≥", "leq": "≤", "geq": "≥", "ne": "≠", "neq": "≠", "in": "∈", "to": "→", "infty": "∞",
+    "pi": "π", "theta": "θ", "omega": "ω", "phi": "φ", "sigma": "σ", "gamma": "γ", "delta": "δ", "cdot": "·",
+    "Leftrightarrow": "⇔", "Rightarrow": "⇒", "forall": "∀", "times": "×", "mathbb{R}": "ℝ", "pm": "±",
+}
+_TEX_OPS = set("+-=<>,;|()[]/!")
+_TEX_FUNCS = {"inf", "max", "min", "sup", "lim", "sin", "cos", "tanh", "sqrt"}
+
+
+def tex_to_mathml(tex: str) -> str:
+    """Render the LaTeX subset the claims' hypotheses use as MathML (no network, no JavaScript).
+
+    Supports letters, digits, operators, ``\\text{}``, ``\\mathrm{}``, ``_`` and ``^`` (braced or one token),
+    ``\\frac{}{}``, ``\\sqrt{}``, ``\\left|``/``\\right|``, Greek letters and relations; spacing commands are
+    dropped. Anything else is shown as text, never as raw LaTeX source.
+    """
+    pos = 0
+
+    def group():
+        nonlocal pos
+        if pos < len(tex) and tex[pos] == "{":
+            depth, start = 0, pos
+            while pos < len(tex):
+                if tex[pos] == "{":
+                    depth += 1
+                elif tex[pos] == "}":
+                    depth -= 1
+                    if depth == 0:
+                        break
+                pos += 1
+            inner = tex[start + 1:pos]
+            pos += 1
+            return inner
+        return atom_src()
+
+    def atom_src():
+        nonlocal pos
+        if pos >= len(tex):
+            return ""
+        if tex[pos] == "\\":
+            m = pos + 1
+            while m < len(tex) and tex[m].isalpha():
+                m += 1
+            if m == pos + 1:
+                m += 1
+            src = tex[pos:m]
+            pos = m
+            return src
+        pos += 1
+        return tex[pos - 1]
+
+    def parse(src):
+        nonlocal tex, pos
+        saved = (tex, pos)
+        tex, pos = src, 0
+        out = []
+        while pos < len(tex):
+            ch = tex[pos]
+            if ch.isspace() or ch == "&":
+                pos += 1
+                continue
+            if ch in "_^":
+                pos += 1
+                sub = parse(group())
+                base = out.pop() if out else "<mrow/>"
+                out.append(f"<m{'sub' if ch == '_' else 'sup'}>{base}<mrow>{sub}</mrow></m{'sub' if ch == '_' else 'sup'}>")
+                continue
+            if ch == "{":
+                out.append(f"<mrow>{parse(group())}</mrow>")
+                continue
+            if ch == "\\":
+                cmd = atom_src()[1:]
+                if cmd in (",", " ", ";", "!", "quad", "qquad", "big", "Big", "bigl", "bigr", "left", "right",
+                           "displaystyle", "limits"):
+                    continue
+                if cmd in ("text", "mathrm", "operatorname"):
+                    word = group()
+                    tag = "mtext" if cmd == "text" else "mi"
+                    attr = ' mathvariant="normal"' if cmd != "text" else ""
+                    out.append(f"<{tag}{attr}>{html.escape(word)}</{tag}>")
+                    continue
+                if cmd in ("frac", "tfrac", "dfrac"):
+                    a, b = parse(group()), parse(group())
+                    out.append(f"<mfrac><mrow>{a}</mrow><mrow>{b}</mrow></mfrac>")
+                    continue
+                if cmd == "sqrt":
+                    out.append(f"<msqrt>{parse(group())}</msqrt>")
+                    continue
+                if cmd == "dot":
+                    out.append(f"<mover>{parse(group())}<mo>˙</mo></mover>")
+                    continue
+                if cmd == "mathbb":
+                    word = group()
+                    out.append(f"<mi>{_TEX_SYMBOLS.get('mathbb{' + word + '}', word)}</mi>")
+                    continue
+                if cmd in ("{", "}"):
+                    out.append(f"<mo>{cmd}</mo>")
+                    continue
+                if cmd in _TEX_FUNCS:
+                    out.append(f'<mi mathvariant="normal">{cmd}</mi>')
+                    continue
+                sym = _TEX_SYMBOLS.get(cmd)
+                if sym is not None:
+                    tag = "mi" if cmd in ("pi", "theta", "omega", "phi", "sigma", "gamma", "delta", "infty") else "mo"
+                    out.append(f"<{tag}>{sym}</{tag}>")
+                else:
+                    out.append(f"<mtext>{html.escape(cmd)}</mtext>")
+                continue
+            pos += 1
+            if ch.isdigit() or ch == ".":
+                num = ch
+                while pos < len(tex) and (tex[pos].isdigit() or tex[pos] == "."):
+                    num += tex[pos]
+                    pos += 1
+                out.append(f"<mn>{num}</mn>")
+            elif ch.isalpha():
+                out.append(f"<mi>{ch}</mi>")
+            elif ch in _TEX_OPS:
+                out.append(f"<mo>{html.escape(ch)}</mo>")
+            else:
+                out.append(f"<mtext>{html.escape(ch)}</mtext>")
+        tex, pos = saved
+        return "".join(out)
+
+    body = parse(tex)
+    return f'<math xmlns="http://www.w3.org/1998/Math/MathML" display="block"><mrow>{body}</mrow></math>'
