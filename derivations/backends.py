@@ -59,7 +59,7 @@ def claim_backends(controller, subject: str) -> Claim:
     with Stopwatch() as w:
         xs, ys, ts = SYM.errors
         v_s, w_s = controller(xs, ys, ts, V_REF, OMEGA_REF, ops=SYMPY)
-        f = sp.lambdify([xs, ys, ts, V_REF, OMEGA_REF], [v_s, w_s], "numpy")
+        f = sp.lambdify([xs, ys, ts, V_REF, OMEGA_REF], [v_s, w_s], ["scipy", "numpy"])
         with np.errstate(all="ignore"):
             v_sp, w_sp = (np.broadcast_to(np.asarray(a, dtype=float), x.shape) for a in f(x, y, th, v_r, w_r))
         e = ca.SX.sym("e", 5)

@@ -187,7 +187,7 @@ class Region:
         vv, ww = self.grid
         if vv.size == 0:
             return "refuted", {"reason": "the sub-domain D of R is empty"}, None
-        f = sp.lambdify([V_REF, OMEGA_REF], expr, "numpy")
+        f = sp.lambdify([V_REF, OMEGA_REF], expr, ["scipy", "numpy"])
         vals = np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape)
         i = int(np.nanargmin(vals))
         tol = 1e-12 * max(1.0, float(self.v_max), float(self.omega_max))
@@ -195,13 +195,13 @@ class Region:
             return "refuted", {"v_ref": float(vv[i]), "omega_ref": float(ww[i]), "value": float(vals[i])}, float(vals[i])
         return "open", None, float(vals[i])
 
-    def somewhere(self, expr):
-        """True when ``expr > 0`` somewhere on R (numeric grid), None if not numeric."""
+    def somewhere(self, expr, on_D=False):
+        """True when ``expr > 0`` (with room, 1e-12) somewhere on R, or on D; None if not numeric."""
         if not self.numeric:
             return None
-        vv, ww = self.full_grid
-        f = sp.lambdify([V_REF, OMEGA_REF], exact(expr), "numpy")
-        return bool(np.any(np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape) > 0))
+        vv, ww = self.grid if on_D else self.full_grid
+        f = sp.lambdify([V_REF, OMEGA_REF], exact(expr), ["scipy", "numpy"])
+        return bool(np.any(np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape) > 1e-12))
 
 
 _STATES = None
@@ -261,7 +261,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
         from .functions import membership as members
     ctrl = exact_controller(controller)
     with Stopwatch() as w:
-        hyps = theorem1_hypotheses(ctrl)
+        hyps = theorem1_hypotheses(ctrl, invalid="skip")
         law_h = hyps[6:]
         v_max, w_max = exact(ctrl.v_max), exact(ctrl.omega_max)
         k_x, k_th = (exact(g) for g in ctrl.gains(V_REF, OMEGA_REF, ops=SYMPY))
@@ -302,10 +302,28 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                         "v" if "18b" in h.name else "omega")
                 continue
             gap = rel.gts - rel.lts
+            which = "v" if "18b" in h.name else "omega"
             status, cex, mn = region.decide(gap)
-            gaps["v" if "18b" in h.name else "omega"] = (gap, h.name)
-            _record(h, status, cex, rows, assumptions, failures, numeric, controller,
-                    "v" if "18b" in h.name else "omega")
+            if status == "proved":
+                gaps[which] = (gap, h.name)
+                _record(h, status, cex, rows, assumptions, failures, numeric, controller, which)
+                continue
+            # Not on all of D: a hypothesis on the references if it holds with room somewhere on D
+            # (a constant gain: |v_ref| <= v_max - k_x), a failure if only on a null set (v_ref = 0) or nowhere.
+            room = region.somewhere(gap, on_D=True) if region.numeric else not all(
+                _fast_sign(-gap.xreplace(c), "is_nonnegative") for c in region.cases)
+            if status == "open" and region.numeric:
+                _record(h, "numeric", None, rows, assumptions, failures, numeric, controller, which)
+            elif room:
+                gaps[which] = (gap, h.name)
+                rows.append((h.name, "hypothesis on the references (sub-domain of R)"))
+                assumptions.append(h)
+                domain.append(h)
+            else:
+                if cex is None or "v_ref" not in cex:
+                    cex = _any_point(region, gap) or cex or {"reason": f"{h.name} fails on all of R but a null set"}
+                _record(h, "refuted", cex, rows, assumptions, failures, numeric, controller, which)
+        region = Region(v_max, w_max, domain)
         # 3. (14) itself, from the law's expression
         x, y, th = SYM.errors
         v, om = (exact(e) for e in ctrl(x, y, th, V_REF, OMEGA_REF, ops=SYMPY))
@@ -364,6 +382,17 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                  if numeric else "")),
         seconds=w.seconds,
     )
+
+
+def _any_point(region, gap):
+    """A grid point of D where ``gap < 0`` (numeric), else None."""
+    if not region.numeric or region.grid[0].size == 0:
+        return None
+    vv, ww = region.grid
+    f = sp.lambdify([V_REF, OMEGA_REF], gap, ["scipy", "numpy"])
+    vals = np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape)
+    i = int(np.argmin(vals))
+    return {"v_ref": float(vv[i]), "omega_ref": float(ww[i]), "value": float(vals[i])} if vals[i] < 0 else None
 
 
 class _Named:
@@ -442,13 +471,13 @@ def claim_worst_case(controller, subject: str, points=None) -> Claim:
 
     with Stopwatch() as w:
         vm, wm, ky = float(controller.v_max), float(controller.omega_max), float(controller.k_y)
-        hyps = theorem1_hypotheses(controller)
+        hyps = theorem1_hypotheses(controller, invalid="skip")
         if points is None:
             points = [(0.5 * vm, 0.0), (0.5 * vm, 0.5 * (wm - ky * 0.5 * vm)), (0.9 * vm, 0.5 * (wm - ky * 0.9 * vm)),
                       (0.1 * vm, 0.9 * (wm - ky * 0.1 * vm)), (0.0, 0.5 * wm)]
         # only admissible references: R and the sub-domain on which the schedules are positive
         points = [(a, b) for a, b in points
-                  if all(bool(h.holds_at(a, b)) for h in hyps[:4] + hyps[6:]) and abs(b) < wm]
+                  if all(bool(h.holds_at(a, b)) for h in hyps)]
         e = ca.SX.sym("e", 3)
         p = ca.SX.sym("p", 2)
         v, om = controller(e[0], e[1], e[2], p[0], p[1], ops=CASADI)

@@ -191,11 +191,13 @@ _ROOTS: dict[str, sp.Symbol] = {}
 def exact(expr):
     """Replace every Float by the rational its shortest repr denotes (0.55 -> 11/20).
 
-    Gains typed as decimals (0.1, 0.5, 11.0) then enter the identities exactly.
+    Gains typed as decimals (0.1, 0.5, 11.0) then enter the identities exactly; a decimal is read to 15
+    significant digits, so products of decimals computed in floating point keep their intended value.
     """
     expr = sp.sympify(expr)
     floats = expr.atoms(sp.Float)
-    return expr.xreplace({f: sp.Rational(repr(float(f))) for f in floats}) if floats else expr
+    # 15 significant digits: 0.8 * 0.1 computed in floating point (0.08000000000000002) is the 0.08 meant
+    return expr.xreplace({f: sp.Rational(f"{float(f):.15g}") for f in floats}) if floats else expr
 
 
 def canonical(expr):

@@ -216,7 +216,7 @@ def _numeric_membership(sigma, z):
 
     from toolkit.shaping import check_saturation
 
-    f = sp.lambdify([z], sigma, "numpy")
+    f = sp.lambdify([z], sigma, ["scipy", "numpy"])
 
     def g(x):
         return np.broadcast_to(np.asarray(f(x), dtype=float), np.shape(x))

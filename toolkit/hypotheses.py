@@ -113,7 +113,7 @@ class Hypothesis:
         f = _FUNCS.get(key)
         if f is None:
             # lhs - rhs compared in NumPy: lambdify of a relation gives the same comparison
-            f = _FUNCS[key] = sp.lambdify([V_REF, OMEGA_REF], rel, "numpy")
+            f = _FUNCS[key] = sp.lambdify([V_REF, OMEGA_REF], rel, ["scipy", "numpy"])
         return np.broadcast_to(np.asarray(f(v_ref, omega_ref), bool), shape)
 
     def margin(self, v_ref, omega_ref) -> np.ndarray:
@@ -127,12 +127,16 @@ class Hypothesis:
         key = "m" + sp.srepr(gap)
         f = _FUNCS.get(key)
         if f is None:
-            f = _FUNCS[key] = sp.lambdify([V_REF, OMEGA_REF], gap, "numpy")
+            f = _FUNCS[key] = sp.lambdify([V_REF, OMEGA_REF], gap, ["scipy", "numpy"])
         return np.broadcast_to(np.asarray(f(v_ref, omega_ref), dtype=float), shape)
 
 
-def law_hypotheses(controller) -> tuple:
-    """The hypotheses a law's dissipation terms declare, as :class:`Hypothesis` (relations only)."""
+def law_hypotheses(controller, invalid: str = "raise") -> tuple:
+    """The hypotheses a law's dissipation terms declare, as :class:`Hypothesis`.
+
+    ``invalid="raise"``: free text raises ParameterError (the pre-run check); ``"skip"``: it is left out
+    (the derivations, whose claim eq20-sign fails on it with the reason).
+    """
     from .ops import SYMPY
 
     x, y, th = sp.symbols("x_e y_e theta_e", real=True)
@@ -142,11 +146,17 @@ def law_hypotheses(controller) -> tuple:
         if h is None or (isinstance(h, str) and not h):
             continue
         for one in (h if isinstance(h, (tuple, list)) else (h,)):
-            out.append(Hypothesis(f"{t.label}: weight >= 0", as_relation(one, f"{t.label}.hypothesis")))
+            try:
+                rel = as_relation(one, f"{t.label}.hypothesis")
+            except ParameterError:
+                if invalid == "raise":
+                    raise
+                continue
+            out.append(Hypothesis(f"{t.label}: weight >= 0", rel))
     return tuple(out)
 
 
-def theorem1_hypotheses(controller) -> tuple:
+def theorem1_hypotheses(controller, invalid: str = "raise") -> tuple:
     """Theorem 1's hypotheses on the references for ``controller`` (see the module docstring).
 
     Returns
@@ -168,14 +178,14 @@ def theorem1_hypotheses(controller) -> tuple:
                 Hypothesis("|v_ref| + k_x <= v_max (18b)", sp.Le(k_x, _exact(v_max) - sp.Abs(V_REF))),
                 Hypothesis("|omega_ref| + k_y |v_ref| + k_theta <= omega_max (18c)",
                            sp.Le(k_th, _exact(w_max) - sp.Abs(OMEGA_REF) - k_y * sp.Abs(V_REF)))]
-    out += list(law_hypotheses(controller))
+    out += list(law_hypotheses(controller, invalid))
     return tuple(out)
 
 
 def _exact(x):
     x = sp.sympify(x)
     floats = x.atoms(sp.Float)
-    return x.xreplace({f: sp.Rational(repr(float(f))) for f in floats}) if floats else x
+    return x.xreplace({f: sp.Rational(f"{float(f):.15g}") for f in floats}) if floats else x
 
 
 def violations(hypotheses, v_ref, omega_ref):
