@@ -3,6 +3,7 @@
 import importlib.util
 import pathlib
 
+import numpy as np
 import pytest
 import sympy as sp
 
@@ -169,3 +170,165 @@ def test_claim_suite_runs_in_well_under_ten_seconds(all_claims):
     # Not a timing assertion on a noisy machine: the sum of per-claim times is reported,
     # and a regression by an order of magnitude would show here.
     assert sum(c.seconds for c in all_claims) < 30.0
+
+
+# ------------------------------------------------------------------ the corpus (issue 9)
+
+def load_corpus():
+    import sys
+
+    spec = importlib.util.spec_from_file_location("cftc_corpus", DATA / "corpus.py")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules["cftc_corpus"] = mod  # dataclasses look their module up
+    spec.loader.exec_module(mod)
+    return mod
+
+
+CORPUS = load_corpus().CORPUS
+_RUNS: dict = {}
+
+
+def corpus_run(variant):
+    """One run of every claim per variant, shared by the tests below (S-membership is cached per expression)."""
+    if variant.name not in _RUNS:
+        ctrl = variant.factory()
+        _RUNS[variant.name] = (ctrl, derivations.run_claims([(variant.name, ctrl)], model=False))
+    return _RUNS[variant.name]
+
+
+def test_the_corpus_covers_every_class_with_40_variants():
+    from collections import Counter
+
+    classes = Counter(v.cls for v in CORPUS)
+    assert len(CORPUS) >= 40 and len({v.name for v in CORPUS}) == len(CORPUS)
+    assert sum(v.verdict == "fails" for v in CORPUS) >= 20
+    for cls in ("wrong schedule", "margin", "name collision", "hypothesis abuse", "backend-only change",
+                "sign/normalisation", "admissible"):
+        assert classes[cls] >= 2, cls
+
+
+@pytest.mark.parametrize("variant", CORPUS, ids=lambda v: v.name)
+def test_corpus_variant_gets_its_verdict_from_the_right_claim(variant):
+    _, claims = corpus_run(variant)
+    by_id = {c.id: c for c in claims}
+    target = by_id[f"{variant.name}/{variant.claim}"]
+    failed = [c.id for c in claims if c.verdict == FAILS]
+    assert target.verdict.value == variant.verdict, (target.verdict, target.note, target.counterexample)
+    if variant.verdict == "fails":
+        assert target.id in failed
+        assert target.counterexample or target.residual is not None  # a failure always shows why
+    else:
+        assert failed == [], failed
+
+
+@pytest.mark.parametrize("variant", [v for v in CORPUS if v.claim == "eq18-14" and v.verdict == "fails"
+                                     and v.name != "kx-negative-everywhere"], ids=lambda v: v.name)
+def test_a_wrong_schedule_counterexample_exceeds_the_limit_in_numpy(variant):
+    ctrl, claims = corpus_run(variant)
+    c = next(c for c in claims if c.id == f"{variant.name}/eq18-14")
+    cex = c.counterexample
+    v_ref, w_ref, state = cex["v_ref"], cex["omega_ref"], cex["state"]
+    assert abs(v_ref) < ctrl.v_max and abs(w_ref) < ctrl.omega_max  # an admissible reference
+    v, w = ctrl(state["x_e"], state["y_e"], state["theta_e"], v_ref, w_ref)
+    assert abs(float(v)) > ctrl.v_max or abs(float(w)) > ctrl.omega_max
+
+
+ACCEPTED = [v for v in CORPUS if v.verdict != "fails"]
+
+
+@pytest.mark.parametrize("variant", [v for v in ACCEPTED if v.cls in ("admissible", "margin")
+                                     and "kanayama" not in v.name], ids=lambda v: v.name)
+def test_an_accepted_law_satisfies_14_in_numpy_for_admissible_references(variant):
+    """Property: references drawn from R that satisfy the stated hypotheses, states from a wide box."""
+    from hypothesis import given, settings, strategies as st
+
+    from toolkit.hypotheses import theorem1_hypotheses
+
+    ctrl, _ = corpus_run(variant)
+    hyps = theorem1_hypotheses(ctrl)
+    vm, wm = float(ctrl.v_max), float(ctrl.omega_max)
+    unit = st.floats(-1.0, 1.0, exclude_min=True, exclude_max=True)
+    big = st.floats(-1e3, 1e3, allow_nan=False)
+
+    @settings(max_examples=60, deadline=None, derandomize=True)
+    @given(unit, unit, big, big, st.floats(-np.pi, np.pi))
+    def prop(a, b, x, y, th):
+        v_ref, w_ref = a * vm, b * wm
+        if not all(bool(h.holds_at(v_ref, w_ref)) for h in hyps):
+            return  # outside the stated hypotheses: the claim says nothing there
+        v, w = ctrl(np.array([x]), np.array([y]), np.array([th]), np.array([v_ref]), np.array([w_ref]))
+        assert abs(float(v[0])) <= vm * (1 + 1e-12) and abs(float(w[0])) <= wm * (1 + 1e-12)
+
+    prop()
+
+
+def test_membership_is_decided_per_expression_not_per_name():
+    z = sp.Symbol("z", real=True)
+    assert functions.membership(2 * sp.atan(z) / sp.pi, z, "atan").verdict == HOLDS
+    assert functions.membership(z / (1 + sp.Abs(z)), z, "x/(1+|x|)").verdict == HOLDS
+    assert functions.membership(sp.erf(z), z, "erf").verdict == HOLDS
+    assert functions.membership(-sp.tanh(z), z, "tanh").verdict == FAILS  # the name proves nothing
+    assert functions.membership(sp.atan(z), z, "atan-unscaled").verdict == FAILS  # |atan| reaches pi/2 > 1
+
+
+def test_an_undecidable_member_is_labelled_numerical():
+    from derivations import NUMERIC
+
+    z = sp.Symbol("z", real=True)
+    f = sp.Function("g_user")  # SymPy knows nothing about it ...
+    c = functions.membership(sp.tanh(z) * sp.Abs(sp.cos(0 * z)) ** 0, z, "plain")  # (simplifies to tanh)
+    assert c.verdict == HOLDS
+    # ... a shape SymPy cannot decide (a piecewise clip) is sampled and labelled so
+    clip = sp.Piecewise((-1, z < -1), (1, z > 1), (z, True))
+    c = functions.membership(clip, z, "clip")
+    assert c.verdict == NUMERIC and c.numbers["undecided_symbolically"]
+    del f
+
+
+def test_verdicts_are_an_enum_whose_values_are_the_messages():
+    from derivations import ASSUMED, NUMERIC, SKIPPED, Verdict
+
+    assert [v.value for v in Verdict] == ["holds", "holds under assumptions", "checked numerically", "fails",
+                                          "not applicable"]
+    assert f"{ASSUMED}" == "holds under assumptions" and NUMERIC == "checked numerically"
+    assert CONDITIONAL is ASSUMED and SKIPPED.value == "not applicable"
+
+
+def test_a_law_outside_form_15_says_which_claims_do_not_apply_and_why():
+    from toolkit.controllers import Kanayama1990
+
+    claims = derivations.run_claims([("k", Kanayama1990(1.0, 220.0, 14.5))], model=False)
+    skipped = {c.id: c.note for c in claims if c.verdict.value == "not applicable"}
+    assert set(skipped) == {"k/eq25", "k/eq27", "k/eq22-24", "k/eq18-14", "k/worst-case"}
+    assert all("gains" in note for note in skipped.values())
+    assert next(c for c in claims if c.id == "k/backends").verdict == HOLDS  # the agreement claim applies
+
+
+def test_cli_registers_the_user_module_and_refuses_unreadable_proof_data(tmp_path, capsys):
+    from toolkit.cli import main
+
+    good = tmp_path / "mylaw.py"
+    good.write_text(
+        "from __future__ import annotations\n"
+        "from dataclasses import dataclass\n"
+        "from toolkit import Kostic2009\n\n"
+        "@dataclass(frozen=True)\n"
+        "class Mine(Kostic2009):\n"
+        "    note: str = 'a dataclass field under postponed annotations'\n\n"
+        "def law():\n"
+        "    return Mine(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0)\n")
+    assert main(["derive", "--controller", f"{good}:law"]) == 0
+    capsys.readouterr()
+    bad = tmp_path / "opaque.py"
+    bad.write_text(
+        "import numpy as np\n"
+        "from toolkit import Kostic2009\n\n"
+        "class Opaque(Kostic2009):\n"
+        "    def lyapunov(self, x_e, y_e, theta_e, ops=None):\n"
+        "        return float(np.hypot(x_e, y_e))  # NumPy only: SymPy cannot read it\n\n"
+        "def law():\n"
+        "    return Opaque(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0)\n")
+    code = main(["derive", "--controller", f"{bad}:law"])
+    out, err = capsys.readouterr()
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and "SymPy cannot read lyapunov" in err and "Traceback" not in err
