@@ -397,17 +397,3 @@ def claim_limit_facts(controller, subject: str) -> Claim:
 def _skipped(subject, cid, eq, why) -> Claim:
     return Claim(id=f"{subject}/{cid}", equation=eq, subject=subject, title=f"{eq} (not applicable)",
                  statement="", verdict=SKIPPED, note=why)
-
-
-def symbolic_gains_variant(controller):
-    """The controller with constant symbolic gains k_x, k_theta (for the bound derivation), or None."""
-    if not dataclasses.is_dataclass(controller) or not _is_kostic_like(controller):
-        return None
-    kx, kth = sp.Symbol("k_x", positive=True), sp.Symbol("k_theta", positive=True)
-    try:
-        return dataclasses.replace(controller, k_x=ConstantGain(kx), k_theta=ConstantGain(kth)), kx, kth
-    except Exception:
-        return None
-
-
-__all__ += ["symbolic_gains_variant"]

@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from toolkit import Arc, Kostic2009, Line, Path, ProfileLimits, plan_profile
 from toolkit.assumptions import check_desired_references, check_references
@@ -77,3 +78,97 @@ def test_case_2_is_recognised_on_synthetic_references():
     w = np.full_like(v, 0.3)  # spinning on the spot while v_ref -> 0
     rep = check_references(t, v, w, Kostic2009.paper_experiment(), ["r"])
     assert [c.case for c in rep.robots[0].intervals] == [1, 2]
+
+
+# ------------------------------------------------------------------ one checker (toolkit.hypotheses)
+
+def _samples(v, w):
+    t = np.arange(len(v)) * 0.04
+    return t, np.asarray(v, float)[:, None], np.asarray(w, float)[:, None]
+
+
+def test_a_margin_sub_domain_is_what_the_pre_run_check_enforces():
+    """(18) => (14) states k_x > 0, i.e. |v_ref| < v_max - m_x, as its hypothesis: the check enforces exactly it."""
+    from derivations import bounds
+
+    from toolkit import ComplementGain
+
+    ctrl = Kostic2009.paper_experiment().with_gains(k_x=ComplementGain(0.02))
+    claim = bounds.claim_input_bounds(ctrl, "margin")
+    assert claim.numbers["assumptions"] == ["k_x(t) > 0 (18b)", "k_theta(t) > 0 (18c)"]
+    t, v, w = _samples([0.05, 0.079, 0.095], [0.0, 0.0, 0.0])
+    rep = check_references(t, v, w, ctrl, ["r"], a_ref_max=10.0)
+    bad = [x for x in rep.violations if x.hypothesis == "k_x(t) > 0 (18b)"]
+    assert len(bad) == 1 and bad[0].time == pytest.approx(0.08)  # v_ref = 0.095 > 0.08, nothing before
+    # and there the law would leave (14): v = 0.11 > v_max
+    v_out, _ = ctrl(np.array([-100.0]), np.array([0.0]), np.array([0.0]), np.array([0.095]), np.array([0.0]))
+    assert abs(float(v_out[0])) > 0.1
+
+
+def test_a_user_law_hypothesis_is_checked_before_and_during_a_run_without_editing_the_harness():
+    import sympy as sp
+
+    from toolkit.assumptions import OnlineCheck
+    from toolkit.controllers import DissipationTerm, Kanayama1990
+    from toolkit.hypotheses import V_REF
+
+    class Mine(Kanayama1990):  # declares v_ref >= 0 as a SymPy relation
+        def dissipation(self, *a, **k):
+            x, th = super().dissipation(*a, **k)
+            return x, DissipationTerm(th.weight, th.z, th.phi, th.label, th.sector, hypothesis=sp.Ge(V_REF, 0))
+
+    law = Mine(1.0, 220.0, 14.5)
+    v = np.array([0.05, 0.02, -0.01, 0.03])
+    w = np.zeros(4)
+    t, vv, ww = _samples(v, w)
+    pre = check_references(t, vv, ww, law, ["r"], a_ref_max=10.0)
+    online = OnlineCheck(law, 1, 0.04, a_ref_max=10.0)
+    for k in range(4):
+        online.update(t[k], vv[k], ww[k], vv[k], ww[k])
+    on = online.report(["r"])
+    name = "theta_e term: weight >= 0"
+    assert [x.time for x in pre.violations if x.hypothesis == name] == [pytest.approx(0.08)]
+    assert [x.time for x in on.violations if x.hypothesis == name] == [pytest.approx(0.08)]
+    assert np.isnan(pre.robots[0].min_k_x)  # not of the form (15): no saturation levels to report
+
+
+def test_online_and_pre_run_checks_flag_the_same_hypotheses_on_the_same_samples():
+    from toolkit.assumptions import OnlineCheck
+
+    rng = np.random.default_rng(3)
+    ctrl = Kostic2009.paper_experiment()
+    K, n = 200, 5
+    v = rng.uniform(-0.11, 0.11, (K, n))
+    w = rng.uniform(-2.1, 2.1, (K, n))
+    t = np.arange(K) * 0.04
+    pre = check_references(t, v, w, ctrl, [str(i) for i in range(n)], a_ref_max=1e9)
+    online = OnlineCheck(ctrl, n, 0.04, a_ref_max=1e9)
+    for k in range(K):
+        online.update(t[k], v[k], w[k], v[k], w[k])
+    on = online.report([str(i) for i in range(n)])
+    key = lambda rep: sorted((x.robot, x.hypothesis, round(x.time, 6)) for x in rep.violations)  # noqa: E731
+    assert key(pre) == key(on) and len(key(pre)) > 0
+
+
+def test_case_hypotheses_are_stated_as_they_are_checked():
+    from toolkit.assumptions import CASE_1, CASE_2, CaseInterval
+
+    assert CaseInterval(0.0, 1.0, 1).describe().endswith(CASE_1)
+    assert CaseInterval(0.0, 1.0, 2).describe().endswith(CASE_2)
+    t, v, w = _samples([0.05, 0.5e-4, 0.5e-4, 0.0], [0.0, 0.5, 0.5, 0.0])
+    rep = check_references(t, v, w, Kostic2009.paper_experiment(), ["r"], a_ref_max=10.0)
+    assert [c.case for c in rep.robots[0].intervals] == [1, 2, None]  # 1e-3 v_max and 1e-3 omega_max
+
+
+def test_free_text_hypotheses_are_refused_by_the_checks():
+    from toolkit.controllers import DissipationTerm, Kanayama1990
+    from toolkit.errors import ParameterError
+
+    class Vague(Kanayama1990):
+        def dissipation(self, *a, **k):
+            x, th = super().dissipation(*a, **k)
+            return x, DissipationTerm(th.weight, th.z, th.phi, th.label, th.sector, hypothesis="usually fine")
+
+    t, v, w = _samples([0.05], [0.0])
+    with pytest.raises(ParameterError, match="usually fine"):
+        check_references(t, v, w, Vague(1.0, 220.0, 14.5), ["r"])

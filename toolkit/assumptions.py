@@ -1,11 +1,14 @@
 """Theorem 1's hypotheses, checked on references before a run (and on the penalised ones after).
 
-For each robot: ``|v_ref| < v_max``, ``|omega_ref| < omega_max``; the gain
-schedules strictly positive, i.e. the controller's bounds (18b)-(18c) hold
-with room; ``v_ref`` bounded and uniformly continuous (no jumps: a Lipschitz
+For each robot: the hypotheses the controller declares as data
+(:func:`toolkit.hypotheses.theorem1_hypotheses`: ``|v_ref| < v_max``,
+``|omega_ref| < omega_max``, the gain schedules strictly positive, (18b)-(18c),
+and the law's own, e.g. ``v_ref >= 0``), the same objects the derivations
+prove or assume; ``v_ref`` bounded and uniformly continuous (no jumps: a Lipschitz
 bound from the samples, compared with ``a_ref_max``); and per time interval,
-which case of Theorem 1 applies: case 1 (``v_ref`` bounded away from 0),
-case 2 (``v_ref -> 0`` with ``omega_ref`` nonzero), or neither (the robot waits
+which case of Theorem 1 applies, exactly as :data:`CASE_1` and :data:`CASE_2`
+state it: case 1 ``|v_ref| >= v_eps``, case 2 ``|v_ref| < v_eps`` and
+``|omega_ref| >= omega_eps`` (``v_eps = 1e-3 v_max``, ``omega_eps = 1e-3 omega_max``), or neither (the robot waits
 or stops with ``omega_ref = 0``: ``x_e``, ``theta_e`` still converge, ``y_e`` is
 not guaranteed). For path-following references ``omega_ref = kappa v_ref``,
 so case 2 cannot occur: a stopped reference has ``omega_ref = 0``.
@@ -148,8 +151,9 @@ def check_references(t, v_ref, omega_ref, controller, names, label="desired refe
         Sample times [s].
     v_ref, omega_ref : ndarray, shape (K, n)
         Reference velocities.
-    controller : Kostic2009-like
-        Provides ``v_max``, ``omega_max``, ``gains`` and ``input_bounds``.
+    controller : TrackingLaw
+        Its hypotheses come from :func:`toolkit.hypotheses.theorem1_hypotheses` (R, and for a law of the
+        form (15) the positivity of k_x, k_theta and (18b), (18c); plus the law's declared hypotheses).
     names : sequence of str
         Robot names.
     a_ref_max : float
