@@ -330,6 +330,8 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
         bounded, subs = [], {}
         for sigma, wv, z, _scale in unit_shapes(ctrl):
             m = members(sigma, wv)
+            if m.verdict == NUMERIC:  # the bound |sigma| <= 1 below is then numerical evidence only
+                numeric.append(f"|sigma| <= 1 for {sp.sstr(sigma.subs(wv, sp.Symbol('z')))} (sampled)")
             if m.verdict in (HOLDS, NUMERIC):
                 s = sp.Symbol(f"sigma_{len(bounded)}", real=True)
                 bounded.append(s)

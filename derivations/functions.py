@@ -131,8 +131,27 @@ def membership(sigma, z=None, name: str = "sigma", equation: str = "(9)", claim_
     key = sp.srepr(sigma)
     cid = claim_id or f"S/{name}"
     hit = _MEMBERSHIP.get(key)
-    if hit is not None:
-        return hit if hit.id == cid else _replace_id(hit, cid, name)
+    if hit is None:
+        hit = _MEMBERSHIP[key] = _decide_membership(sigma)
+    checks, undecided, refuted, verdict, seconds = hit
+    return Claim(
+        id=cid, equation=equation, title=f"The unit shape {name} gives r sigma(k x) in S_(r,k) for every r, k > 0",
+        statement=(rf"\phi_{{r,k}}(kx) = r\,\sigma(kx),\quad \sigma(z) = {sp.latex(sigma)},\quad "
+                   r"\phi_{r,k} \in \mathcal{S}_{r,k}"),
+        hypotheses=(r"r > 0,\ k > 0",), verdict=verdict, formula=sp.Eq(sp.Symbol("sigma(z)"), sigma),
+        counterexample={"failed": list(refuted)} if refuted else None,
+        numbers={"undecided_symbolically": list(undecided)},
+        note=("Decided for this expression (not its name): "
+              + "; ".join(f"{k}: {'proved' if v is True else 'refuted' if v is False else 'sampled'}"
+                          for k, v in checks.items())
+              + (". Conditions SymPy could not decide were checked on a dense sample of the real line only."
+                 if undecided and not refuted else ".")),
+        seconds=seconds,
+    )
+
+
+def _decide_membership(sigma):
+    """``(checks, undecided, refuted, verdict, seconds)`` for a unit shape in the fixed symbol ``z``."""
     with Stopwatch() as w:
         z = _Z
         u = sp.Symbol("u", positive=True)
@@ -168,29 +187,7 @@ def membership(sigma, z=None, name: str = "sigma", equation: str = "(9)", claim_
             verdict = NUMERIC
         else:
             verdict = HOLDS
-    claim = Claim(
-        id=cid, equation=equation, title=f"The unit shape {name} gives r sigma(k x) in S_(r,k) for every r, k > 0",
-        statement=(rf"\phi_{{r,k}}(kx) = r\,\sigma(kx),\quad \sigma(z) = {sp.latex(sigma)},\quad "
-                   r"\phi_{r,k} \in \mathcal{S}_{r,k}"),
-        hypotheses=(r"r > 0,\ k > 0",), verdict=verdict, formula=sp.Eq(sp.Symbol("sigma(z)"), sigma),
-        counterexample={"failed": refuted} if refuted else None,
-        numbers={"undecided_symbolically": undecided},
-        note=("Decided for this expression (not its name): "
-              + "; ".join(f"{k}: {'proved' if v is True else 'refuted' if v is False else 'sampled'}"
-                          for k, v in checks.items())
-              + (". Conditions SymPy could not decide were checked on a dense sample of the real line only."
-                 if undecided and not refuted else ".")),
-        seconds=w.seconds,
-    )
-    _MEMBERSHIP[key] = claim
-    return claim
-
-
-def _replace_id(claim, cid, name):
-    import dataclasses
-
-    return dataclasses.replace(claim, id=cid, title=f"The unit shape {name} gives r sigma(k x) in S_(r,k) "
-                                                    "for every r, k > 0")
+    return checks, tuple(undecided), tuple(refuted), verdict, w.seconds
 
 
 def _tri(v):
