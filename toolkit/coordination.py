@@ -11,8 +11,14 @@ Priorities are explicit ranks, or decided per encounter by the paper's rules:
 (ii) no overtaking: a follower on the same lane ranks below the robot ahead
 (one-way lanes, rule (i), make every same-lane pair a leader/follower pair);
 (iii) at a crossing the robot coming from the right goes first; otherwise the
-shorter remaining distance to the target goes first. A decision is latched for
-the whole encounter (until the pair is out of reach) so it cannot chatter.
+shorter remaining distance to the target goes first. Beyond the paper: a robot
+that has finished its path is an obstacle, not a competitor (the moving robot
+yields to it); a tie that the rules cannot break (equal remaining distance,
+e.g. two finished robots at 0 m) is broken deterministically by the tie-break
+order (file order, or ``coordination.tie_break``) and recorded, never an error.
+A decision is latched for the whole encounter: it is kept while the pair stays
+within ``gamma + hysteresis`` (see :func:`rule_lower`), so measurement noise on a
+pair jittering around ``Delta = gamma`` cannot re-rank it.
 
 Neighbours are found with a Verlet list: pairs within ``reach + skin`` from a
 k-d tree, rebuilt only when some robot may have moved ``skin / 2``.
@@ -25,10 +31,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .errors import ScenarioError
 from .shaping import penalty
 
-__all__ = ["distances_to_collision", "pair_count", "NeighbourList", "RulePriorities", "coordination_penalty"]
+__all__ = ["distances_to_collision", "pair_count", "NeighbourList", "RulePriorities", "coordination_penalty",
+           "rule_lower", "FINISHED_TOLERANCE"]
+
+# Remaining path below which a robot counts as finished [m] (its reference clock reached the end).
+FINISHED_TOLERANCE = 1e-9
 
 
 def pair_count(n: int) -> int:
@@ -105,7 +114,7 @@ class RulePriorities:
     Parameters
     ----------
     names : tuple of str
-        Robot names, for the error on a tie.
+        Robot names, for the decisions.
     lane_angle : float
         Headings within this angle [rad] and a lateral offset below ``lane_width``
         make two robots "on the same lane".
@@ -116,8 +125,13 @@ class RulePriorities:
     names: tuple
     lane_angle: float = np.radians(30.0)
     lane_width: float = 0.07
+    tie_break: tuple | None = None
 
     def __post_init__(self):
+        # Tie-break rank of every robot: position in ``tie_break`` (names, first wins), else file order.
+        order = list(self.names) if self.tie_break is None else [str(n) for n in self.tie_break]
+        pos = {name: k for k, name in enumerate(order)}
+        self._tie_rank = np.array([pos.get(name, len(order) + k) for k, name in enumerate(self.names)])
         self._keys = np.zeros(0, dtype=np.int64)
         self._lower = np.zeros(0, dtype=np.intp)
         self.decisions = []  # (time, lower, higher, rule), for the report
@@ -149,16 +163,23 @@ class RulePriorities:
         j_right_of_i = hx_i * dy - hy_i * dx < 0
         i_right_of_j = hx_j * (-dy) - hy_j * (-dx) < 0
         right_decides = j_right_of_i != i_right_of_j
+        rem_i, rem_j = remaining[i], remaining[j]
+        fin_i, fin_j = rem_i <= FINISHED_TOLERANCE, rem_j <= FINISHED_TOLERANCE
+        one_finished = fin_i != fin_j
+        tie = ~same_lane & ~right_decides & (np.abs(rem_i - rem_j) <= 1e-9)
+        # The robot later in the tie-break order yields; both finished: nobody moves, the choice is moot.
+        tie_lower = np.where(self._tie_rank[i] > self._tie_rank[j], i, j)
         lower = np.where(same_lane, np.where(ahead_j, i, j),
                          np.where(right_decides, np.where(j_right_of_i, i, j),
-                                  np.where(remaining[i] < remaining[j], j, i)))
-        tie = ~same_lane & ~right_decides & (np.abs(remaining[i] - remaining[j]) <= 1e-9)
-        if tie.any():
-            k = int(np.flatnonzero(tie)[0])
-            raise ScenarioError(
-                f"coordination.priorities: the rules cannot rank robots {self.names[i[k]]!r} and "
-                f"{self.names[j[k]]!r} at t = {t:.2f} s (equal remaining distance); give explicit priorities")
+                                  np.where(rem_i < rem_j, j, i)))
+        lower = np.where(tie, tie_lower, lower)
+        # A finished robot is an obstacle: the moving robot yields to it, whatever the other rules say.
+        lower = np.where(one_finished, np.where(fin_i, j, i), lower)
+        tie_rule = "tie broken by file order" if self.tie_break is None else "tie broken by tie_break"
         rule = np.where(same_lane, "no overtaking", np.where(right_decides, "from the right", "shorter remaining"))
+        rule = np.where(tie, tie_rule, rule)
+        rule = np.where(fin_i & fin_j, "both finished (" + tie_rule + ")", rule)
+        rule = np.where(one_finished, "finished robot is an obstacle", rule)
         for a, b, lo, r in zip(i, j, lower, rule):
             hi = b if lo == a else a
             self.decisions.append((round(float(t), 6), self.names[lo], self.names[hi], str(r)))
@@ -194,3 +215,44 @@ def coordination_penalty(x, y, D, gamma, i, j, lower, n):
     if near.any():
         np.multiply.at(factor, lower[near], penalty(delta[near], gamma))
     return factor, delta
+
+
+def rule_lower(rules: RulePriorities, i, j, x, y, th, remaining, t: float, D: float, gamma: float,
+               hysteresis: float | None = None):
+    """The robot to penalise in each candidate pair, from latched rule decisions (Section IV, with hysteresis).
+
+    A pair enters an encounter when ``Delta_ij < gamma`` (29) and leaves it only once
+    ``Delta_ij >= gamma + hysteresis``; the decision made on entry is kept for the whole encounter.
+    Pairs outside an encounter get a placeholder (they are not penalised: ``delta_gamma = 1`` there).
+
+    Parameters
+    ----------
+    rules : RulePriorities
+    i, j : ndarray of int, shape (m,)
+        Candidate pairs.
+    x, y, th : ndarray, shape (n,)
+        Poses used by the rules [m, m, rad].
+    remaining : ndarray, shape (n,)
+        Remaining path length of every robot [m]; ``<= FINISHED_TOLERANCE`` means finished.
+    t : float
+        Time [s], for the decisions.
+    D, gamma : float
+        Diameter and threshold [m].
+    hysteresis : float, optional
+        Extra distance before an encounter ends [m]; default ``gamma / 2``.
+
+    Returns
+    -------
+    ndarray of int, shape (m,)
+    """
+    h = 0.5 * gamma if hysteresis is None else float(hysteresis)
+    lower = np.minimum(i, j)
+    delta = distances_to_collision(x, y, D, i, j)
+    keys = i.astype(np.int64) * len(x) + j
+    latched = np.isin(keys, rules._keys)
+    engaged = (delta < gamma) | (latched & (delta < gamma + h))
+    if engaged.any():
+        lower[engaged] = rules.lower_of(i[engaged], j[engaged], x, y, th, remaining, t)
+    else:
+        rules.lower_of(i[:0], j[:0], x, y, th, remaining, t)
+    return lower

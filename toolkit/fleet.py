@@ -17,7 +17,7 @@ from functools import cached_property
 import numpy as np
 
 from .assumptions import AssumptionReport, check_references
-from .coordination import NeighbourList, RulePriorities, coordination_penalty, distances_to_collision
+from .coordination import NeighbourList, RulePriorities, coordination_penalty, distances_to_collision, rule_lower
 from .errors import ParameterError
 from .references import FleetReferences
 from .unicycle import tracking_error, wrap_angle, zoh_step
@@ -70,6 +70,12 @@ class FleetSetup:
         ``full`` keeps every time series; ``summary`` keeps only the metrics and
         checks Theorem 1's hypotheses online (for very large fleets, where
         writing the series costs more than computing them).
+    clock_rates : ndarray, shape (K, n), or None
+        Planned coordination (:mod:`toolkit.planned`): the penalty product applied to robot i's
+        reference clock during sample k, fixed before the run; ``None`` is the paper's feedback
+        coordination on measured poses.
+    tie_break : tuple of str or None
+        Order that breaks ties the paper's rules leave (first wins); ``None`` is file order.
     """
 
     references: FleetReferences
@@ -86,6 +92,8 @@ class FleetSetup:
     record_pairs: bool | None = None
     completion_tolerance: float = 0.01
     record: str = "full"
+    clock_rates: np.ndarray | None = None
+    tie_break: tuple | None = None
 
 
 @dataclass(frozen=True)
@@ -233,7 +241,8 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
     v_max = float(ctrl.v_max)
     reach = D + max(gamma, 2 * v_max * T) + 1e-9
     nbrs = NeighbourList(reach, skin=max(20 * v_max * T, 0.05 * reach))
-    rules = RulePriorities(refs.names, lane_width=D) if setup.coordination and setup.ranks is None else None
+    rules = (RulePriorities(refs.names, lane_width=D, tie_break=setup.tie_break)
+             if setup.coordination and setup.ranks is None else None)
     ranks = None if setup.ranks is None else np.asarray(setup.ranks)
 
     if setup.record not in ("full", "summary"):
@@ -268,11 +277,14 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
             X[k], Y[k], TH[k], S[k] = x, y, th, s
         # Coordination on the measured positions (feedback), as in the paper.
         i, j = nbrs.update(x, y)
-        if setup.coordination and len(i):
+        if setup.clock_rates is not None:  # planned: penalties fixed on the references before the run
+            factor = setup.clock_rates[k]
+            delta = distances_to_collision(x, y, D, i, j) if len(i) else np.zeros(0)
+        elif setup.coordination and len(i):
             if ranks is not None:
                 lower = np.where(ranks[i] > ranks[j], i, j)
             else:
-                lower = _rule_lower(rules, i, j, x, y, th, refs.length - s, t, D, gamma)
+                lower = rule_lower(rules, i, j, x, y, th, refs.length - s, t, D, gamma)
             factor, delta = coordination_penalty(x, y, D, gamma, i, j, lower, n)
         else:
             factor = np.ones(n)
@@ -474,17 +486,6 @@ class _OnlineCheck:
                                        (), tuple(sorted(viol, key=lambda v: v.time))))
         return AssumptionReport(tuple(robots), label="coordinated references (online, no intervals)",
                                 settings={"a_ref_max": self.a_ref_max, "samples": self.samples})
-
-
-def _rule_lower(rules, i, j, x, y, th, remaining, t, D, gamma):
-    """Rule priorities are decided only for pairs in reach; others get a placeholder (not penalised)."""
-    lower = np.minimum(i, j)
-    near = distances_to_collision(x, y, D, i, j) < gamma
-    if near.any():
-        lower[near] = rules.lower_of(i[near], j[near], x, y, th, remaining, t)
-    else:
-        rules.lower_of(i[:0], j[:0], x, y, th, remaining, t)
-    return lower
 
 
 def track(controller, x_ref, y_ref, theta_ref, v_ref, omega_ref, initial_pose, T):

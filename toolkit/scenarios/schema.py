@@ -10,7 +10,9 @@ error names the file, the field path and the value. Format::
                  k_x: complement, k_theta: complement, m_x: 0.0, m_theta: 0.0}   # default: (32)
     sample_time: 0.04
     duration: 70
-    coordination: {enabled: true, gamma: 0.1, priorities: rules}   # or a list of names, highest first
+    coordination: {enabled: true, gamma: 0.1, priorities: rules,   # or a list of names, highest first
+                   method: feedback,        # the paper's (default) | planned (toolkit.planned)
+                   tie_break: [names]}      # breaks ties the rules leave (default: file order)
     check: {a_ref_max: 1.0}
     robots:
       - name: "1"
@@ -71,6 +73,8 @@ class Scenario:
     priorities: object  # tuple of names (highest first) or "rules"
     a_ref_max: float
     robots: tuple = field(default_factory=tuple)
+    method: str = "feedback"
+    tie_break: tuple | None = None
 
     @property
     def names(self) -> tuple:
@@ -92,9 +96,17 @@ class Scenario:
         args = dict(references=refs, controller=self.controller, diameter=self.diameter,
                     sample_time=self.sample_time, duration=self.duration,
                     initial_pose=(x0 + off[:, 0], y0 + off[:, 1], th0 + np.radians(off[:, 2])),
-                    coordination=coord, gamma=self.gamma, ranks=ranks, a_ref_max=self.a_ref_max)
+                    coordination=coord, gamma=self.gamma, ranks=ranks, a_ref_max=self.a_ref_max,
+                    tie_break=self.tie_break)
         args.update(overrides)
-        return FleetSetup(**args)
+        setup = FleetSetup(**args)
+        if coord and self.method == "planned" and "clock_rates" not in overrides:
+            from dataclasses import replace
+
+            from ..safety import plan_for
+
+            setup = replace(setup, clock_rates=plan_for(setup).clock_rates)
+        return setup
 
 
 # ------------------------------------------------------------------ loading
@@ -171,7 +183,10 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     duration = c.number(data.get("duration", 60.0), "duration", positive=True)
     if duration < T:
         raise c.err("duration", f"must be at least one sample_time ({T:g} s), got {duration:g}")
-    co = c.mapping(data.get("coordination", {}), "coordination", {"enabled", "gamma", "priorities"})
+    co = c.mapping(data.get("coordination", {}), "coordination", {"enabled", "gamma", "priorities", "method", "tie_break"})
+    method = co.get("method", "feedback")
+    if method not in ("feedback", "planned"):
+        raise c.err("coordination.method", f"must be 'feedback' or 'planned', got {fmt(method)}")
     enabled = co.get("enabled", True)
     if not isinstance(enabled, bool):
         raise c.err("coordination.enabled", f"must be true or false, got {fmt(enabled)}")
@@ -192,10 +207,15 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
             raise c.err("coordination.priorities",
                         f"must be 'rules' or a list of every robot name once, highest first; got {fmt(pri)}")
         pri = tuple(str(p) for p in pri)
+    tie = co.get("tie_break")
+    if tie is not None:
+        if not isinstance(tie, list) or len({str(p) for p in tie}) != len(tie) or not {str(p) for p in tie} <= set(names):
+            raise c.err("coordination.tie_break", f"must be a list of distinct robot names, got {fmt(tie)}")
+        tie = tuple(str(p) for p in tie)
     name = data.get("name", FsPath(source).stem)
     return Scenario(name=str(name), description=str(data.get("description", "")), source=source, diameter=D,
                     controller=ctrl, sample_time=T, duration=duration, coordination=enabled, gamma=gamma,
-                    priorities=pri, a_ref_max=a_ref_max, robots=tuple(robots))
+                    priorities=pri, a_ref_max=a_ref_max, robots=tuple(robots), method=method, tie_break=tie)
 
 
 _CTRL = {"law", "k_y", "k_xy", "c_x", "c_theta", "saturation", "k_x", "k_theta", "m_x", "m_theta"}
