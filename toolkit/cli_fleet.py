@@ -70,7 +70,7 @@ def add_commands(sub, staging_cls, out):
     b = sub.add_parser("bench", help="benchmarks with ratios measured side by side in one run",
                        description="profiles: sweep vs CasADi NLP vs toppra; loop: one robot's closed loop vs "
                                    "python-control; fleet: robot-steps/s for random fleets and peak memory.")
-    b.add_argument("which", nargs="?", choices=("all", "profiles", "loop", "fleet"), default="all")
+    b.add_argument("which", nargs="?", choices=("all", "profiles", "loop", "fleet", "coordination"), default="all")
     b.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
     b.set_defaults(func=cmd_bench)
 
@@ -118,17 +118,29 @@ def cmd_scenarios(args) -> int:
     return EXIT_OK
 
 
+def _safety(sc):
+    from .safety import analyse
+
+    return analyse(sc.setup(), sc.method)
+
+
 def cmd_check(args) -> int:
     from .scenarios.schema import load_scenario
 
     sc = load_scenario(args.scenario)
     rep = _check(sc)
+    saf = _safety(sc)
     if args.json:
-        _out(json.dumps(rep.to_dict(), indent=2, sort_keys=True))
+        d = saf.to_dict()
+        d["scenario"] = sc.name
+        d["analysis_seconds"] = round(saf.seconds, 4)
+        _out(json.dumps(d, indent=2, sort_keys=True))
     else:
         _out(f"{sc.name}: {len(sc.robots)} robots, T = {sc.sample_time:g} s, duration {sc.duration:g} s")
         _print_check(rep, _out)
-    return EXIT_OK if rep.holds else EXIT_CHECK
+        for line in saf.lines():
+            _out(line)
+    return EXIT_OK if rep.holds and saf.verdict.value != "fails" else EXIT_CHECK
 
 
 def _timeseries_csv(res) -> str:
@@ -189,6 +201,17 @@ def cmd_simulate(args) -> int:
     stage = Staging()
     metrics = _metrics(sc, res, desired)
     metrics["coordination"] = bool(sc.coordination if coord is None else coord)
+    from dataclasses import replace as _replace
+
+    from .safety import prediction_outcomes, tube_excursion
+
+    run_sc = sc if coord is None else _replace(sc, coordination=coord)
+    saf = _safety(run_sc)
+    metrics["coordination_method"] = run_sc.method if metrics["coordination"] else None
+    metrics["verdict"] = saf.verdict.value
+    metrics["hazards_predicted"] = prediction_outcomes(saf, res)
+    if metrics["coordination"] and run_sc.method == "planned":
+        metrics["tube_excursion"] = tube_excursion(res, sc.controller, saf)
     stage.add(out_dir / "metrics.json", json.dumps(metrics, indent=2, sort_keys=True) + "\n")
     stage.add(out_dir / "timeseries.csv", _timeseries_csv(res))
     if res.pair_distance is not None:
@@ -202,8 +225,16 @@ def cmd_simulate(args) -> int:
     _out(f"  min distance to collision {res.min_distance:.4f} m ({'-'.join(res.min_distance_pair)} at "
          f"{res.min_distance_time:.2f} s); max|v| {metrics['max_abs_v']:.4g} m/s, max|omega| {metrics['max_abs_omega']:.4g} rad/s")
     _out(f"  Theorem 1 on the coordinated references: {'holds' if res.coordinated.holds else 'BROKEN'}")
+    _out(f"  safety verdict before the run: {saf.verdict.value}; predicted hazards: "
+         + (", ".join(f"{h['what']} ({'-'.join(h['robots'])}: {'came true' if h['came_true'] else 'did not happen'})"
+                      for h in metrics["hazards_predicted"]) or "none"))
+    if "tube_excursion" in metrics:
+        _out(f"  largest tube excursion max_t V_i(t) - V_i(0): {metrics['tube_excursion']['max_over_fleet']:.3g}")
     _out("wrote " + ", ".join(str(p) for p in stage.files))
-    return EXIT_OK
+    bad = metrics["coordination"] and (bool(res.collisions) or res.status == "deadlock")
+    if bad:
+        _out(f"coordinated run {'collided' if res.collisions else 'deadlocked'}: exit 1 (all output written)")
+    return EXIT_CHECK if bad else EXIT_OK
 
 
 def _stage_figures(stage, out_dir, sc, res, tag, names=None):
@@ -427,6 +458,12 @@ def cmd_bench(args) -> int:
              f"{r['numpy_batch_per_traj_s'] * 1e3:.3f} ms per trajectory ({r['batch_per_traj_vs_nlsys']:.0f}x faster per trajectory)")
         _out(f"  max state difference to python-control: CasADi {r['max_state_difference_casadi']:.1e}, "
              f"NumPy {r['max_state_difference_numpy']:.1e}")
+    if args.which in ("all", "coordination"):
+        from .bench_coordination import coordination_benchmark, format_rows
+
+        for line in format_rows(coordination_benchmark(fleets=20 if args.quick else 200,
+                                                       scaling=(10, 100) if args.quick else (10, 100, 1000))):
+            _out(line)
     if args.which in ("all", "fleet"):
         sizes = (10, 100, 1000) if args.quick else (10, 100, 1000, 10000)
         _out("Coordinated fleets of random robots, 60 s at 25 Hz (summary recording; memory with full recording):")

@@ -457,7 +457,49 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
             "can be certified)" if engaged else
             "the dry run never engages the penalties and keeps every pair outside the tubes; the margin is "
             "positive, but the run's references are not fixed before it (use coordination.method: planned)"))
-    return SafetyReport(method=method if setup.coordination else "none", verdict=verdict, hazards=tuple(hazards),
+    return SafetyReport(method=method if setup.coordination else "no", verdict=verdict, hazards=tuple(hazards),
                         rho=rho, theta_bound=th_b, V0=V0, names=names, smallest_margin=best, reasons=tuple(reasons),
                         desired=desired, coordinated=coordinated, dry=dry, plan=the_plan, waits=waits,
                         finish_time=finish_time, seconds=time.perf_counter() - t0)
+
+
+def prediction_outcomes(report: SafetyReport, result) -> list:
+    """Every blocking hazard the analysis predicted, and whether the run made it come true.
+
+    A predicted collision or contact comes true when the run has a collision of the same pair; a
+    deadlock or an incomplete robot when the robot did not complete; a hypothesis when the run's own
+    check of the coordinated references reports it.
+    """
+    pairs = {frozenset(c.robots) for c in result.collisions}
+    run_viol = {(v.robot, v.hypothesis) for v in (result.coordinated.violations if result.coordinated else [])}
+    out = []
+    for h in report.hazards:
+        if not h.blocking:
+            continue
+        if h.kind in (HazardKind.COLLISION, HazardKind.CONTACT):
+            true = frozenset(h.robots) in pairs
+        elif h.kind in (HazardKind.DEADLOCK, HazardKind.INCOMPLETE, HazardKind.CONFLICT):
+            true = any(not result.completed.get(r, True) for r in h.robots)
+        else:
+            true = any((r, hyp) in run_viol for r in h.robots for hyp in [h.detail.split(" on the ")[0]])
+        d = h.to_dict()
+        d["came_true"] = bool(true)
+        out.append(d)
+    return out
+
+
+def tube_excursion(result, controller, report: SafetyReport) -> dict:
+    """``max_k V_i(t_k) - V_i(0)`` per robot: how far the sampled-data loop leaves the tube of (20).
+
+    Uses the controller's own ``lyapunov`` (19) on the recorded errors; a positive value is the
+    sampled-data effect (Theorem 1 is a continuous-time result).
+    """
+    K = len(result.v)
+    e = tracking_error(result.x[:K], result.y[:K], result.theta[:K], result.x_ref, result.y_ref, result.theta_ref)
+    V = np.asarray(controller.lyapunov(*e), dtype=float)
+    ex = V.max(axis=0) - report.V0
+    err = np.hypot(result.x[:K] - result.x_ref, result.y[:K] - result.y_ref).max(axis=0)
+    return {"per_robot": {n: round(float(ex[r]), 12) for r, n in enumerate(result.names)},
+            "max_over_fleet": round(float(ex.max()), 12),
+            "max_position_error": {n: round(float(err[r]), 9) for r, n in enumerate(result.names)},
+            "rho": {n: round(float(report.rho[r]), 9) for r, n in enumerate(result.names)}}
