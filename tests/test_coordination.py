@@ -7,8 +7,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from toolkit.coordination import (NeighbourList, RulePriorities, coordination_penalty, distances_to_collision,
-                                  pair_count)
-from toolkit.errors import ScenarioError
+                                  pair_count, rule_lower)
 from toolkit.shaping import penalty
 
 
@@ -95,8 +94,63 @@ def test_rule_decision_is_latched_for_the_encounter():
     assert later[0] == 1 and len(r.decisions) == 2
 
 
-def test_an_unbreakable_tie_names_the_robots():
+def test_a_tie_is_broken_by_file_order_and_recorded():
     r = rules()
     x, y, th = np.array([0.0, 0.15]), np.array([0.0, 0.02]), np.array([0.0, math.pi])
-    with pytest.raises(ScenarioError, match="cannot rank robots '1' and '2'"):
-        r.lower_of(np.array([0]), np.array([1]), x, y, th, np.array([2.0, 2.0]), 1.0)
+    lower = r.lower_of(np.array([0]), np.array([1]), x, y, th, np.array([2.0, 2.0]), 1.0)
+    assert lower[0] == 1 and r.decisions[-1] == (1.0, "2", "1", "tie broken by file order")
+
+
+def test_an_explicit_tie_break_reverses_the_tie():
+    r = RulePriorities(("1", "2"), lane_width=0.07, tie_break=("2", "1"))
+    x, y, th = np.array([0.0, 0.15]), np.array([0.0, 0.02]), np.array([0.0, math.pi])
+    lower = r.lower_of(np.array([0]), np.array([1]), x, y, th, np.array([2.0, 2.0]), 1.0)
+    assert lower[0] == 0 and r.decisions[-1][3] == "tie broken by tie_break"
+
+
+@pytest.mark.parametrize("remaining, lower_expected, rule", [
+    ((0.0, 0.0), 1, "both finished (tie broken by file order)"),
+    ((0.0, 3.0), 1, "finished robot is an obstacle"),
+    ((3.0, 0.0), 0, "finished robot is an obstacle"),
+])
+def test_finished_robots_are_obstacles_not_competitors(remaining, lower_expected, rule):
+    # Same lane, robot 2 ahead: "no overtaking" would make robot 1 yield; a finished robot overrides it.
+    r = rules()
+    x, y, th = np.array([0.0, 0.12]), np.array([0.0, 0.0]), np.array([0.0, 0.0])
+    lower = r.lower_of(np.array([0]), np.array([1]), x, y, th, np.array(remaining), 2.0)
+    assert lower[0] == lower_expected and r.decisions[-1][3] == rule
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.lists(st.floats(-0.02, 0.02), min_size=20, max_size=60), st.integers(0, 10**6))
+def test_noise_around_gamma_cannot_re_rank_a_pair(noise, seed):
+    # A pair jitters around Delta = gamma with pose noise up to 2 cm, and the rule inputs flip every sample:
+    # with hysteresis gamma / 2 the encounter never ends, so exactly one decision is made.
+    rng = np.random.default_rng(seed)
+    r = rules()
+    D, gamma = 0.07, 0.1
+    i, j = np.array([0]), np.array([1])
+    after = []
+    for k, e in enumerate(noise):
+        gap = D + gamma + e
+        x, y = np.array([0.0, gap]), np.array([0.0, 0.0])
+        th = np.array([0.0, math.pi])
+        remaining = np.array([1.0, 2.0]) if rng.random() < 0.5 else np.array([2.0, 1.0])
+        lo = int(rule_lower(r, i, j, x, y, th, remaining, 0.04 * k, D, gamma)[0])
+        if r.decisions:
+            after.append(lo)
+    engaged = any(e < 0 for e in noise)
+    assert len(r.decisions) == (1 if engaged else 0)
+    if engaged:
+        decided = r.decisions[0][1]
+        assert all(r.names[lo] == decided for lo in after)
+
+
+def test_an_encounter_ends_beyond_the_hysteresis():
+    r = rules()
+    i, j = np.array([0]), np.array([1])
+    th = np.array([0.0, math.pi])
+    for gap, rem in ((0.15, (3.0, 1.0)), (0.2, (1.0, 3.0)), (0.3, (1.0, 3.0)), (0.15, (1.0, 3.0))):
+        rule_lower(r, i, j, np.array([0.0, gap]), np.zeros(2), th, np.array(rem), 0.0, 0.07, 0.1)
+    # Entered at 0.15 (Delta 0.08), kept at 0.2 (Delta 0.13 < 0.15), released at 0.3, decided again at 0.15.
+    assert [d[1] for d in r.decisions] == ["1", "2"]

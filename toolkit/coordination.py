@@ -172,7 +172,7 @@ class RulePriorities:
         lower = np.where(same_lane, np.where(ahead_j, i, j),
                          np.where(right_decides, np.where(j_right_of_i, i, j),
                                   np.where(rem_i < rem_j, j, i)))
-        lower = np.where(tie, tie_lower, lower)
+        lower = np.where(tie | (fin_i & fin_j), tie_lower, lower)
         # A finished robot is an obstacle: the moving robot yields to it, whatever the other rules say.
         lower = np.where(one_finished, np.where(fin_i, j, i), lower)
         tie_rule = "tie broken by file order" if self.tie_break is None else "tie broken by tie_break"

@@ -190,6 +190,8 @@ def conflict_zones(references, diameter: float, rho, clearance: float, h: float 
     d = np.hypot(x[p] - x[q], y[p] - y[q])
     keep = d < base + rho[rp] + rho[rq]
     p, q, rp, rq = p[keep], q[keep], rp[keep], rq[keep]
+    if len(p) == 0:
+        return ()
     swap = rp > rq
     p, q = np.where(swap, q, p), np.where(swap, p, q)
     rp, rq = np.minimum(rp, rq), np.maximum(rp, rq)

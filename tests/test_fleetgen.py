@@ -1,0 +1,45 @@
+"""The rule-abiding random fleets, and the measurement on a few of them (the full one is `cftc bench coordination`)."""
+
+import numpy as np
+import pytest
+
+from toolkit.assumptions import check_desired_references
+from toolkit.bench_coordination import run_pair, summarise
+from toolkit.fleetgen import DEPOT_CLEARANCE, random_fleet
+from toolkit.scenarios.schema import load_scenario, scenario_from_dict
+
+
+def test_same_seed_same_fleet_and_seeds_differ():
+    assert random_fleet(3) == random_fleet(3)
+    assert random_fleet(3) != random_fleet(4)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_fleets_abide_by_the_rules(seed):
+    sc = scenario_from_dict(random_fleet(seed))
+    n = len(sc.robots)
+    assert 4 <= n <= 10
+    dense = [r.path.pose(np.linspace(0, r.path.length, 400))[:2] for r in sc.robots]
+    for a, ra in enumerate(sc.robots):
+        xa, ya = dense[a]
+        for b in range(n):
+            if a == b:
+                continue
+            xb, yb = dense[b]
+            d = np.hypot(xa[:, None] - xb[None, :], ya[:, None] - yb[None, :])
+            # Depots off every other lane; lanes cross but never share a stretch (one-way, no overtaking).
+            assert d[[0, -1]].min() >= DEPOT_CLEARANCE - 0.02
+            assert np.count_nonzero(d.min(axis=1) < 0.1) * ra.path.length / 399 <= 0.6
+        # Depots outside the 2 m square, the lanes across it.
+        assert not (0 < xa[0] < 2 and 0 < ya[0] < 2) and not (0 < xa[-1] < 2 and 0 < ya[-1] < 2)
+    assert check_desired_references(sc.references(), sc.controller, sc.sample_time, sc.duration, sc.a_ref_max).holds
+
+
+def test_measurement_on_a_few_fleets_and_the_crossroad():
+    rows = [run_pair(scenario_from_dict(random_fleet(s))) for s in (0, 2, 3)]
+    rows.append(run_pair(load_scenario("crossroad6")))
+    s = summarise(rows)
+    assert s["planned_collisions"] == 0 and s["planned_unpredicted_deadlocks"] == 0
+    assert s["planned_certified"] == s["planned_completed"] == len(rows)
+    assert s["said_safe_but_collided"] == 0
+    assert s["feedback_collisions"] >= 1 and s["feedback_collisions_flagged"] == s["feedback_collisions"]

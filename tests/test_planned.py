@@ -1,0 +1,110 @@
+"""Planned coordination: zone geometry, the acyclic order, hold points never crossed, continuous release,
+and the fleet loop honouring the rate table exactly."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from toolkit import Kostic2009, Line, Path, ProfileLimits, plan_profile
+from toolkit.fleet import FleetSetup, simulate
+from toolkit.fleetgen import random_fleet
+from toolkit.planned import conflict_zones, order_zones, planned_clock_rates
+from toolkit.references import FleetReferences, RobotReference
+from toolkit.safety import HazardKind, Verdict, analyse, plan_for, tracking_tubes
+from toolkit.scenarios.schema import load_scenario, scenario_from_dict
+
+CTRL = Kostic2009.paper_experiment()
+
+
+@pytest.fixture(scope="module")
+def cross():
+    sc = replace(load_scenario("crossroad6"), method="planned")
+    setup = sc.setup()
+    return sc, setup, plan_for(replace(setup, clock_rates=None))
+
+
+def test_outside_its_zones_a_reference_keeps_the_tube_distance(cross):
+    sc, setup, plan = cross
+    refs = setup.references
+    _, rho, _ = tracking_tubes(CTRL, refs, setup.initial_pose)
+    for z in plan.zones[:6]:
+        s_i = np.linspace(0, refs.length[z.i], 2001)
+        s_j = np.linspace(0, refs.length[z.j], 2001)
+        xi, yi, _ = refs.robots[z.i].path.pose(s_i)
+        xj, yj, _ = refs.robots[z.j].path.pose(s_j)
+        d = np.hypot(xi[:, None] - xj[None, :], yi[:, None] - yj[None, :]).min(axis=1)
+        outside = (s_i <= z.a_i) | (s_i >= z.b_i + 0.011)
+        assert d[outside].min() >= 0.07 + rho[z.i] + rho[z.j]
+
+
+def test_the_order_is_total_and_consistent_with_every_zone(cross):
+    _, _, plan = cross
+    assert sorted(plan.rank.tolist()) == list(range(6))
+    assert all(plan.rank[d.hi] < plan.rank[d.lo] for d in plan.decisions)
+    assert len(plan.decisions) == len(plan.zones) == 9  # 3 x 3 crossings
+
+
+def test_a_cycle_of_from_the_right_decisions_is_reversed():
+    # Three lanes around a triangle, all arriving together: "from the right" alone is cyclic.
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
+    robots = []
+    for k in range(3):
+        a = 2 * math.pi * k / 3
+        th = a + math.pi / 2
+        x0, y0 = 0.4 * math.cos(a) - 1.0 * math.cos(th), 0.4 * math.sin(a) - 1.0 * math.sin(th)
+        p = Path((x0, y0, th), [Line(2.0)])
+        robots.append(RobotReference(str(k), p, plan_profile(p, lim, solver="sweep")))
+    refs = FleetReferences(robots)
+    zones = conflict_zones(refs, 0.07, np.full(3, 0.03), 0.006)
+    decisions, rank, conflicts = order_zones(refs, zones, np.arange(3))
+    rules = [d.rule for d in decisions]
+    assert len(decisions) == 3 and any("reversed" in r for r in rules) and conflicts == ()
+    assert all(rank[d.hi] < rank[d.lo] for d in decisions)
+
+
+def test_hold_points_are_never_crossed_and_release_is_continuous(cross):
+    sc, setup, plan = cross
+    refs = setup.references
+    K = plan.clock_rates.shape[0]
+    rates, tau, s = planned_clock_rates(refs, plan.decisions, plan.gamma_z, plan.ramp, setup.sample_time, K)
+    assert np.array_equal(rates, plan.clock_rates) and rates.min() >= 0 and rates.max() <= 1
+    for d, gz, ramp in zip(plan.decisions, plan.gamma_z, plan.ramp):
+        a_lo = d.zone.a_i if d.lo == d.zone.i else d.zone.a_j
+        b_hi = d.zone.b_i if d.hi == d.zone.i else d.zone.b_j
+        hi_in = s[:, d.hi] <= b_hi
+        assert np.all(s[hi_in, d.lo] < a_lo)  # lo never enters before hi has left
+    # The rate is a C^1 function of an argument that moves at most (v_lo + gamma_z v_hi / l_Z) T per sample.
+    v = np.array([float(np.max(r.profile.v)) for r in refs.robots])
+    T = setup.sample_time
+    bound = np.zeros(refs.n)
+    for d, gz, ramp in zip(plan.decisions, plan.gamma_z, plan.ramp):
+        bound[d.lo] += 2 / gz * (v[d.lo] + gz * v[d.hi] / ramp) * T
+    assert np.all(np.abs(np.diff(rates, axis=0)).max(axis=0) <= bound + 1e-12)
+
+
+def test_the_loop_follows_the_planned_references_exactly(cross):
+    sc, setup, plan = cross
+    res = simulate(setup)
+    rep = analyse(setup, "planned")
+    K = len(res.v)
+    assert np.array_equal(res.s[:K], rep.dry.s[:K])
+    assert rep.verdict is Verdict.CERTIFIED and res.collisions == () and all(res.completed.values())
+    assert np.all(res.v_ref <= res.v_des + 1e-15) and np.all(res.v_ref >= 0)
+    # v_ref ~ 0 intervals are reported as Theorem 1's "neither case" honestly.
+    held = [r for r in rep.coordinated.robots if any(c.case is None and c.start > 0 for c in r.intervals)]
+    assert held and set(rep.waits) >= {r.robot for r in held if r.robot in rep.waits}
+
+
+def test_two_depots_in_each_others_lane_cannot_be_planned():
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
+    p1 = Path((-0.5, 0.0, 0.0), [Line(1.0)])  # ends at (0.5, 0) on robot 2's lane
+    p2 = Path((0.5, -0.5, math.pi / 2), [Line(0.52)])  # ends on robot 1's end point, robot 1 ends on its lane
+    refs = FleetReferences([RobotReference("a", p1, plan_profile(p1, lim, solver="sweep")),
+                            RobotReference("b", p2, plan_profile(p2, lim, solver="sweep"))])
+    x0, y0, th0 = refs.start_poses()
+    setup = FleetSetup(refs, CTRL, 0.07, 0.04, 60.0, (x0, y0, th0), gamma=0.1)
+    rep = analyse(setup, "planned")
+    assert rep.verdict is Verdict.FAILS
+    assert any(h.kind is HazardKind.CONFLICT for h in rep.hazards)

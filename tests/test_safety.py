@@ -1,0 +1,105 @@
+"""Safety analysis: the tube from (19), the dry run's predictions, verdicts, and the paper's numbers unchanged."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from toolkit import Kostic2009, Line, Path, ProfileLimits, plan_profile
+from toolkit.fleet import FleetSetup, simulate
+from toolkit.references import FleetReferences, RobotReference
+from toolkit.safety import HazardKind, Verdict, analyse, tracking_tubes, tube_excursion, tube_radius
+from toolkit.scenarios.schema import load_scenario
+from toolkit.unicycle import tracking_error
+
+CTRL = Kostic2009.paper_experiment()
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.floats(1e-6, 5.0))
+def test_tube_radius_inverts_the_lyapunov_function_19(V0):
+    rho = tube_radius(V0, CTRL.k_y, CTRL.k_xy)
+    # V at a pure position error rho (theta_e = 0) is exactly V0: the tube is the level set of (19).
+    assert float(CTRL.lyapunov(rho, 0.0, 0.0)) == pytest.approx(V0, rel=1e-9)
+    # Any error with the same V has |e_xy| <= rho (theta_e takes part of V).
+    th = math.sqrt(V0)
+    r_th = tube_radius(V0 - th**2 / 2, CTRL.k_y, CTRL.k_xy)
+    assert r_th <= rho
+
+
+@pytest.fixture(scope="module")
+def exp():
+    sc1, sc2 = load_scenario("paper-exp1"), load_scenario("paper-exp2")
+    return sc1, simulate(sc1.setup()), sc2, simulate(sc2.setup())
+
+
+def test_the_papers_experiments_are_unchanged(exp):
+    _, r1, _, r2 = exp
+    assert [set(c.robots) for c in r1.collisions] == [{"1", "2"}] and round(r1.collisions[0].time, 2) == 26.82
+    assert r2.collisions == () and round(r2.min_distance, 4) == 0.0144
+
+
+def test_tubes_bound_the_measured_errors_of_exp2(exp):
+    _, _, sc2, r2 = exp
+    V0, rho, th_b = tracking_tubes(sc2.controller, sc2.references(), sc2.setup().initial_pose)
+    assert np.all((rho > 0.033) & (rho < 0.039))  # the issue's 3.4-3.8 cm
+    K = len(r2.v)
+    err = np.hypot(r2.x[:K] - r2.x_ref, r2.y[:K] - r2.y_ref).max(axis=0)
+    assert np.all(err <= rho) and np.all(err >= 0.5 * rho)
+    _, _, th_e = tracking_error(r2.x[:K], r2.y[:K], r2.theta[:K], r2.x_ref, r2.y_ref, r2.theta_ref)
+    assert np.all(np.abs(th_e).max(axis=0) <= th_b)
+
+
+def test_exp1_collision_is_predicted_before_the_run(exp):
+    sc1, r1, _, _ = exp
+    rep = analyse(sc1.setup(), "feedback")
+    assert rep.verdict is Verdict.FAILS
+    hit = [h for h in rep.hazards if h.kind is HazardKind.COLLISION]
+    assert [set(h.robots) for h in hit] == [{"1", "2"}]
+    assert abs(hit[0].time - r1.collisions[0].time) < 0.5
+    assert "remedy: enable coordination" in hit[0].describe()
+
+
+def _two_robots(y2, start2=0.0, coordination=True, crossing=False):
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
+    p1 = Path((-1.0, 0.0, 0.0), [Line(2.0)])
+    p2 = Path((0.0, -1.0, math.pi / 2), [Line(2.0)]) if crossing else Path((-1.0, y2, 0.0), [Line(2.0)])
+    refs = FleetReferences([RobotReference("a", p1, plan_profile(p1, lim, solver="sweep")),
+                            RobotReference("b", p2, plan_profile(p2, lim, solver="sweep"), start2)])
+    x0, y0, th0 = refs.start_poses()
+    return FleetSetup(refs, CTRL, 0.07, 0.04, 60.0, (x0 + 0.01, y0 - 0.01, th0 + 0.05), coordination=coordination,
+                      gamma=0.1)
+
+
+def test_far_apart_lanes_hold_in_feedback_and_are_certified_when_planned():
+    fb = analyse(_two_robots(1.0), "feedback")
+    pl = analyse(_two_robots(1.0), "planned")
+    assert fb.verdict is Verdict.HOLDS and "not certified" in fb.reasons[0]
+    assert pl.verdict is Verdict.CERTIFIED and pl.smallest_margin["margin"] > 0
+    assert fb.blocking == [] and pl.blocking == []
+
+
+def test_a_close_parallel_lane_is_a_contact_hazard_with_the_shortfall():
+    setup = _two_robots(0.09, coordination=False)
+    rep = analyse(setup, "feedback")
+    h = [h for h in rep.hazards if h.kind is HazardKind.CONTACT]
+    assert rep.verdict is Verdict.FAILS and len(h) == 1
+    need = 0.07 + rep.rho.sum()
+    # The sampled gap is 0.09 m; between samples the bound subtracts at most (v_a + v_b) T / 2 = 0.002 m.
+    assert 0.09 - need - 0.002 - 1e-9 <= rep.smallest_margin["margin"] <= 0.09 - need + 1e-9 < 0
+
+
+def test_planned_crossing_is_certified_and_the_run_stays_in_the_tubes():
+    setup = _two_robots(0.0, crossing=True)
+    rep = analyse(setup, "planned")
+    assert rep.verdict is Verdict.CERTIFIED
+    res = simulate(replace(setup, clock_rates=rep.plan.clock_rates))
+    assert res.collisions == () and all(res.completed.values())
+    ex = tube_excursion(res, CTRL, rep)
+    K = len(res.v)
+    err = np.hypot(res.x[:K] - res.x_ref, res.y[:K] - res.y_ref).max(axis=0)
+    assert np.all(err <= rep.rho) and ex["max_over_fleet"] <= 1e-9
+    # Certified margin: the measured separation exceeds D by at least the margin (robots inside their tubes).
+    assert res.min_distance >= rep.smallest_margin["margin"]
