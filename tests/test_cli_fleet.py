@@ -23,9 +23,50 @@ def test_scenarios_lists_the_builtins(capsys):
 
 
 @pytest.mark.parametrize("name", ["paper-exp1", "paper-exp2"])
-def test_check_passes_the_paper_scenarios(name, capsys):
+def test_check_passes_the_paper_scenarios_hypotheses(name, capsys):
     code, out, _ = run(["check", name], capsys)
-    assert code == 0 and "HOLD" in out and "case 1" in out
+    assert "Theorem 1 hypotheses on the desired references: HOLD" in out and "case 1" in out
+    # The safety analysis: exp1 (no coordination) predicts the 1-2 collision; exp2's references come closer
+    # than the tracking tubes allow, so nothing certifies it: both fail with one line per hazard.
+    assert code == 1 and "safety analysis" in out and "FAILS" in out
+    if name == "paper-exp1":
+        assert "references collide: robots 1, 2 at t = 26.8" in out
+    else:
+        assert "tubes overlap (contact possible): robots 1, 2" in out
+
+
+def test_check_certifies_the_planned_crossroad_and_prints_json(tmp_path, capsys):
+    from importlib import resources
+
+    d = yaml.safe_load((resources.files("toolkit.scenarios") / "builtin" / "crossroad6.yaml").read_text())
+    d["coordination"]["method"] = "planned"
+    f = tmp_path / "planned.yaml"
+    f.write_text(yaml.safe_dump(d))
+    code, out, _ = run(["check", str(f)], capsys)
+    assert code == 0 and "CERTIFIED" in out and "tube of robot S5" in out
+    code, out, _ = run(["check", str(f), "--json"], capsys)
+    j = json.loads(out)
+    assert code == 0 and j["verdict"] == "certified" and j["sample_time"] is None and j["hazards"] == []
+    assert set(j["tubes"]) == {"E1", "W2", "E3", "N4", "S5", "N6"} and j["smallest_margin"]["margin"] > 0
+    out_dir = tmp_path / "run"
+    code, out, _ = run(["simulate", str(f), "-o", str(out_dir)], capsys)
+    m = json.loads((out_dir / "metrics.json").read_text())
+    assert code == 0 and m["verdict"] == "certified" and m["collisions"] == [] and m["hazards_predicted"] == []
+    assert m["coordination_method"] == "planned" and m["tube_excursion"]["max_over_fleet"] <= 1e-9
+
+
+def test_simulate_exits_1_after_a_coordinated_collision_and_writes_everything(tmp_path, capsys):
+    from toolkit.fleetgen import random_fleet
+
+    f = tmp_path / "fleet.yaml"
+    f.write_text(yaml.safe_dump(random_fleet(2)))  # a fleet where the paper's feedback coordination collides
+    out_dir = tmp_path / "run"
+    code, out, _ = run(["simulate", str(f), "-o", str(out_dir)], capsys)
+    m = json.loads((out_dir / "metrics.json").read_text())
+    assert code == 1 and "coordinated run collided" in out and m["collisions"]
+    assert (out_dir / "timeseries.csv").exists() and m["verdict"] == "fails"
+    came = {frozenset(h["robots"]) for h in m["hazards_predicted"] if h["came_true"]}
+    assert {frozenset(c["robots"]) for c in m["collisions"]} <= came
 
 
 @pytest.fixture

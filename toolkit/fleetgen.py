@@ -81,6 +81,17 @@ def _compatible(p, others, D):
     return True
 
 
+def _plain(obj):
+    """Plain Python numbers (YAML and JSON safe), rounded to 12 digits so files are stable."""
+    if isinstance(obj, dict):
+        return {k: _plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_plain(v) for v in obj]
+    if isinstance(obj, (float, np.floating)):
+        return round(float(obj), 12)
+    return obj
+
+
 def random_fleet(seed: int, robots=(4, 10), side: float = 2.0, method: str = "feedback", gamma: float = 0.1,
                  speeds=(0.03, 0.08), a_max: float = 0.05, start_times=(0.0, 8.0), max_tries: int = 400) -> dict:
     """A random rule-abiding fleet as a scenario dict (accepted by ``scenario_from_dict``).
@@ -126,9 +137,7 @@ def random_fleet(seed: int, robots=(4, 10), side: float = 2.0, method: str = "fe
         t0 = float(np.round(rng.uniform(*start_times), 2))
         off = [float(np.round(rng.uniform(-0.02, 0.02), 4)), float(np.round(rng.uniform(-0.02, 0.02), 4)),
                float(np.round(rng.uniform(-10.0, 10.0), 2))]
-        d = p.to_dict()
-        d["start"] = [float(np.round(d["start"][0], 6)), float(np.round(d["start"][1], 6)),
-                      float(np.round(d["start"][2], 6))]
+        d = _plain(p.to_dict())
         items.append({"name": f"r{k + 1}", "path": d, "profile": {"constant": v, "a_max": a_max},
                       "start_time": t0, "offset": off})
         finish.append(t0 + p.length / v + 2 * v / a_max)

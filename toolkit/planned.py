@@ -48,8 +48,10 @@ enough after the zone; the coordinated references are checked anyway.
 *An order that makes cycles impossible.* Each zone's priority is decided once,
 by the paper's rules on the desired references: a robot that starts inside the
 zone must go first and one that ends inside it must go last (forced); if the two
-robots' desired occupation windows do not overlap, the first to arrive goes
-first; otherwise (ii) no overtaking on a shared lane (the leader first), (iii)
+robots' desired occupation windows do not overlap, or their desired arrivals at
+the zone are more than a slack (2 s) apart, the first to arrive goes first (it
+is already in the crossing when the other arrives); otherwise, for a
+simultaneous arrival, (ii) no overtaking on a shared lane (the leader first), (iii)
 the robot coming from the right goes first, then the shorter remaining
 distance, then the tie-break order. The decisions are inserted in that order of
 strength into a directed graph of robots; a decision that would close a cycle is
@@ -121,8 +123,8 @@ class Plan:
         Penalty product on each reference clock during each sample.
     gamma_z, ramp : ndarray, shape (m,)
         Stopping length ``gamma_Z`` and release ramp ``l_Z`` of every decided zone [m].
-    conflicts : tuple of str
-        Forced decisions that contradict each other (cannot be planned safely).
+    conflicts : tuple of (int, int, str)
+        Forced decisions that contradict each other (cannot be planned safely): the robots and why.
     """
 
     zones: tuple
@@ -271,7 +273,7 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0):
     -------
     decisions : tuple of ZoneDecision
     rank : ndarray of int, shape (n,)
-    conflicts : tuple of str
+    conflicts : tuple of (int, int, str)
     """
     n, length = references.n, references.length
     names = references.names
@@ -288,7 +290,7 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0):
         if forced:
             his = {f[0] for f in forced}
             if len(his) > 1:
-                conflicts.append(f"robots {names[i]} and {names[j]}: " + "; ".join(f[2] for f in forced))
+                conflicts.append((i, j, f"robots {names[i]} and {names[j]}: " + "; ".join(f[2] for f in forced)))
             hi, lo, why = forced[0]
             proposals.append((0, hi, lo, why, z))
             continue
@@ -297,6 +299,11 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0):
         if tout_i < tin_j or tout_j < tin_i:
             hi, lo = (i, j) if tin_i < tin_j else (j, i)
             proposals.append((1, hi, lo, "arrives first (the desired passages do not overlap)", z))
+            continue
+        if abs(tin_i - tin_j) > slack:
+            # Not a simultaneous arrival: the first robot is already in the crossing when the other arrives.
+            hi, lo = (i, j) if tin_i < tin_j else (j, i)
+            proposals.append((1, hi, lo, "first in the zone (arrivals more than the slack apart)", z))
             continue
         mid_i, mid_j = 0.5 * (z.a_i + z.b_i), 0.5 * (z.a_j + z.b_j)
         _, _, th_i = references.robots[i].path.pose(np.array(mid_i))
@@ -339,8 +346,8 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0):
             continue
         if reaches(lo, hi):  # hi -> lo would close a cycle: keep the order already implied
             if strength == 0:
-                conflicts.append(f"robots {names[hi]} and {names[lo]}: the forced order ({rule}) contradicts "
-                                 "stronger decisions")
+                conflicts.append((hi, lo, f"robots {names[hi]} and {names[lo]}: the forced order ({rule}) "
+                                          "contradicts stronger decisions"))
             hi, lo, rule = lo, hi, rule + "; reversed to keep the priority order acyclic"
         succ[hi].add(lo)
         decided.append((hi, lo, rule, z))

@@ -79,6 +79,7 @@ class Hazard:
     detail: str
     remedy: str
     blocking: bool = True
+    hypothesis: str = ""  # the hypothesis of a HYPOTHESIS hazard, to match it with the run's own check
 
     def describe(self) -> str:
         when = "" if self.time is None else f" at t = {self.time:.2f} s"
@@ -349,11 +350,11 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
             seen.add((v.robot, v.hypothesis))
             hazards.append(Hazard(HazardKind.HYPOTHESIS, (v.robot,), v.time, None,
                                   f"{v.hypothesis} on the {rep.label} ({v.value:.4g} vs {v.limit:.4g})",
-                                  "a slower or smoother desired profile, or a larger v_max/omega_max margin"))
+                                  "a slower or smoother desired profile, or a larger v_max/omega_max margin",
+                                  hypothesis=v.hypothesis))
     if the_plan is not None:
-        for c in the_plan.conflicts:
-            hazards.append(Hazard(HazardKind.CONFLICT, tuple(names[r] for r in range(n) if f"robot {names[r]} " in c)[:2]
-                                  or names[:1], None, None, c,
+        for a, b, why in the_plan.conflicts:
+            hazards.append(Hazard(HazardKind.CONFLICT, (names[a], names[b]), None, None, why,
                                   "move a depot (start or end pose) off the other robot's lane"))
     # Margins of every pair whose paths come within reach (the others are separated by construction).
     v_top = np.array([float(np.max(r.profile.v)) for r in refs.robots])
@@ -481,7 +482,7 @@ def prediction_outcomes(report: SafetyReport, result) -> list:
         elif h.kind in (HazardKind.DEADLOCK, HazardKind.INCOMPLETE, HazardKind.CONFLICT):
             true = any(not result.completed.get(r, True) for r in h.robots)
         else:
-            true = any((r, hyp) in run_viol for r in h.robots for hyp in [h.detail.split(" on the ")[0]])
+            true = any((r, h.hypothesis) in run_viol for r in h.robots)
         d = h.to_dict()
         d["came_true"] = bool(true)
         out.append(d)
