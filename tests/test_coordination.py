@@ -109,7 +109,6 @@ def test_an_explicit_tie_break_reverses_the_tie():
 
 
 @pytest.mark.parametrize("remaining, lower_expected, rule", [
-    ((0.0, 0.0), 1, "both finished (tie broken by file order)"),
     ((0.0, 3.0), 1, "finished robot is an obstacle"),
     ((3.0, 0.0), 0, "finished robot is an obstacle"),
 ])
@@ -154,3 +153,10 @@ def test_an_encounter_ends_beyond_the_hysteresis():
         rule_lower(r, i, j, np.array([0.0, gap]), np.zeros(2), th, np.array(rem), 0.0, 0.07, 0.1)
     # Entered at 0.15 (Delta 0.08), kept at 0.2 (Delta 0.13 < 0.15), released at 0.3, decided again at 0.15.
     assert [d[1] for d in r.decisions] == ["1", "2"]
+
+
+def test_two_finished_robots_are_not_ranked_and_do_not_raise():
+    r = rules()
+    x, y, th = np.array([0.0, 0.12]), np.array([0.0, 0.0]), np.array([0.0, 0.0])
+    lower = r.lower_of(np.array([0]), np.array([1]), x, y, th, np.array([0.0, 0.0]), 2.0)
+    assert lower[0] in (0, 1) and r.decisions == []

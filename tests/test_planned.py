@@ -108,3 +108,42 @@ def test_two_depots_in_each_others_lane_cannot_be_planned():
     rep = analyse(setup, "planned")
     assert rep.verdict is Verdict.FAILS
     assert any(h.kind is HazardKind.CONFLICT for h in rep.hazards)
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("method", "fast", "coordination.method: must be 'feedback' or 'planned', got 'fast'"),
+    ("tie_break", ["r1", "zz"], "coordination.tie_break: must be a list of distinct robot names"),
+])
+def test_bad_coordination_keys_name_the_field(key, value, message, tmp_path, capsys):
+    import yaml
+
+    from toolkit.cli import main
+
+    d = random_fleet(1)
+    d["coordination"][key] = value
+    f = tmp_path / "bad.yaml"
+    f.write_text(yaml.safe_dump(d))
+    code = main(["check", str(f)])
+    out = capsys.readouterr()
+    assert code == 2 and out.out == "" and message in out.err and len(out.err.strip().splitlines()) == 1
+
+
+def test_tie_break_reaches_the_fleet_rules():
+    d = random_fleet(1)
+    d["coordination"]["tie_break"] = [r["name"] for r in d["robots"]][::-1]
+    sc = scenario_from_dict(d)
+    assert sc.setup().tie_break == tuple(d["coordination"]["tie_break"])
+
+
+def test_coordination_figure_shows_both_modes(cross):
+    from toolkit.plotting import coordination_figure
+
+    sc, setup, plan = cross
+    res = simulate(setup)
+    zones = [(z.i, z.a_i, z.b_i) for z in plan.zones]
+    pan = {"title": "planned", "result": res, "paths": [r.path for r in sc.robots], "rho": np.full(6, 0.03),
+           "zones": zones}
+    fig = coordination_figure([pan, dict(pan, title="again", zones=[])], sc.diameter, "t")
+    a, b = fig.axes[:2]
+    assert len(a.patches) == len(b.patches) == 6 + 2 * 6  # tube bands, discs and tube circles
+    assert len(a.lines) - len(b.lines) == len(zones)  # one thick stroke per conflict-zone interval

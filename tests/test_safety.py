@@ -103,3 +103,31 @@ def test_planned_crossing_is_certified_and_the_run_stays_in_the_tubes():
     assert np.all(err <= rep.rho) and ex["max_over_fleet"] <= 1e-9
     # Certified margin: the measured separation exceeds D by at least the margin (robots inside their tubes).
     assert res.min_distance >= rep.smallest_margin["margin"]
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_pose_noise_of_1_cm_on_exp2_never_aborts_and_never_re_ranks(seed):
+    # The paper's feedback coordination on exp2's references seen through 1 cm of position noise: the finished
+    # robots tie on remaining distance (0 m = 0 m) and pairs jitter around gamma. No tie may abort, and a pair
+    # decided once keeps its order for the whole encounter.
+    from toolkit.coordination import RulePriorities, coordination_penalty, rule_lower
+
+    sc = load_scenario("paper-exp2")
+    refs, D, gamma, T = sc.references(), sc.diameter, sc.gamma, sc.sample_time
+    rng = np.random.default_rng(seed)
+    rules = RulePriorities(refs.names, lane_width=D)
+    i, j = np.triu_indices(refs.n, k=1)
+    tau = np.zeros(refs.n)
+    for k in range(int(round(sc.duration / T))):
+        s, _, _ = refs.profile_at(tau)
+        x, y, th, _ = refs.pose_and_curvature(s)
+        x, y = x + rng.normal(0, 0.01, refs.n), y + rng.normal(0, 0.01, refs.n)
+        lower = rule_lower(rules, i, j, x, y, th, refs.length - s, k * T, D, gamma)
+        f, _ = coordination_penalty(x, y, D, gamma, i, j, lower, refs.n)
+        tau = tau + f * np.clip(k * T + T - refs.start_time, 0.0, T)
+    assert np.all(tau >= refs.duration - 1e-9)  # every robot finishes
+    # A pair may meet again after its encounter ended (Delta >= 1.5 gamma), but noise never re-ranks it.
+    per_pair = {}
+    for t, lo, hi, rule in rules.decisions:
+        per_pair.setdefault(frozenset((lo, hi)), set()).add(lo)
+    assert per_pair and all(len(v) == 1 for v in per_pair.values())

@@ -127,3 +127,28 @@ def format_rows(result) -> list:
     for r in result["timing"]:
         out.append(f"{r['n']:>6} {r['feedback_s']:>11.3f} {r['planned_s']:>10.3f} {r['zones']:>7}")
     return out
+
+
+def crossroad_panels(name: str = "crossroad6") -> list:
+    """The crossroad run in both modes, as panels for :func:`toolkit.plotting.coordination_figure`."""
+    from .fleet import simulate
+    from .safety import analyse
+    from .scenarios.schema import load_scenario
+
+    sc = load_scenario(name)
+    panels = []
+    for method in ("feedback", "planned"):
+        s = replace(sc, method=method, coordination=True)
+        setup = s.setup()
+        rep = analyse(setup, method)
+        res = simulate(setup)
+        zones = []
+        if rep.plan is not None:
+            for z in rep.plan.zones:
+                zones += [(z.i, z.a_i, z.b_i), (z.j, z.a_j, z.b_j)]
+        coll = ", ".join(f"{c.robots[0]}-{c.robots[1]}" for c in res.collisions) or "no collision"
+        fin = [v for v in res.finish_time.values()]
+        span = "-" if any(v is None for v in fin) else f"{max(fin):.1f} s"
+        panels.append({"title": f"{method}: verdict {rep.verdict.value}, {coll}, makespan {span}", "result": res,
+                       "paths": [r.path for r in sc.robots], "rho": rep.rho, "zones": zones})
+    return panels, sc.diameter

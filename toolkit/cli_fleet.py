@@ -72,6 +72,8 @@ def add_commands(sub, staging_cls, out):
                                    "python-control; fleet: robot-steps/s for random fleets and peak memory.")
     b.add_argument("which", nargs="?", choices=("all", "profiles", "loop", "fleet", "coordination"), default="all")
     b.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
+    b.add_argument("--figure", help="with 'coordination': also write the six-robot crossroad in both modes "
+                                    "(tubes, conflict zones) to this PNG")
     b.set_defaults(func=cmd_bench)
 
 
@@ -436,6 +438,13 @@ def cmd_compare(args) -> int:
 def cmd_bench(args) -> int:
     from . import bench
 
+    if args.figure is not None:
+        if args.which != "coordination":
+            raise ParameterError(f"--figure: only with 'coordination', got {args.which!r}")
+        fig_path = FsPath(args.figure)
+        if fig_path.exists() and fig_path.is_dir():
+            raise ParameterError(f"--figure: {args.figure!r} is a directory")
+
     if args.which in ("all", "profiles"):
         sizes = (100, 500) if args.quick else (100, 500, 2000)
         _out("Velocity profiles on a line-arc-line path (best of repeated runs, seconds). NLP cold: re-solve from a")
@@ -464,6 +473,16 @@ def cmd_bench(args) -> int:
         for line in format_rows(coordination_benchmark(fleets=20 if args.quick else 200,
                                                        scaling=(10, 100) if args.quick else (10, 100, 1000))):
             _out(line)
+        if args.figure is not None:
+            from .bench_coordination import crossroad_panels
+            from .plotting import coordination_figure
+
+            panels, D = crossroad_panels()
+            stage = Staging()
+            stage.add_figure(FsPath(args.figure), coordination_figure(
+                panels, D, "Six-robot crossroad: the paper's feedback coordination vs the planned mode"))
+            stage.commit()
+            _out(f"wrote {args.figure}")
     if args.which in ("all", "fleet"):
         sizes = (10, 100, 1000) if args.quick else (10, 100, 1000, 10000)
         _out("Coordinated fleets of random robots, 60 s at 25 Hz (summary recording; memory with full recording):")

@@ -180,7 +180,9 @@ class RulePriorities:
         rule = np.where(tie, tie_rule, rule)
         rule = np.where(fin_i & fin_j, "both finished (" + tie_rule + ")", rule)
         rule = np.where(one_finished, "finished robot is an obstacle", rule)
-        for a, b, lo, r in zip(i, j, lower, rule):
+        for a, b, lo, r, moot in zip(i, j, lower, rule, fin_i & fin_j):
+            if moot:  # two finished robots: nobody moves, there is nothing to decide or report
+                continue
             hi = b if lo == a else a
             self.decisions.append((round(float(t), 6), self.names[lo], self.names[hi], str(r)))
         return lower

@@ -10,7 +10,7 @@ import numpy as np
 
 __all__ = ["profile_figure", "distances_figure", "paths_figure", "linear_velocities_figure",
            "angular_velocities_figure", "comparison_lateral_figure", "comparison_low_speed_figure",
-           "comparison_blend_figure", "comparison_tuning_figure"]
+           "comparison_blend_figure", "comparison_tuning_figure", "coordination_figure"]
 
 
 def _plt():
@@ -240,4 +240,65 @@ def comparison_tuning_figure(rows):
     ax.set_ylabel("settling time of |e_xy| < 1 cm [s]")
     ax.set_title("Experiment 4: tuning freedom, y0 = 0.5 m")
     ax.legend(fontsize=8)
+    return fig
+
+
+def coordination_figure(panels, diameter: float, title: str):
+    """One crossroad in several coordination modes: lanes, tracking tubes, conflict zones, closest approach.
+
+    Parameters
+    ----------
+    panels : sequence of dict
+        Each with ``title``, ``result`` (FleetResult), ``paths`` (one Path per robot), ``rho`` (tube
+        radii, shape (n,)) and ``zones`` (``(robot, a, b)`` arc-length intervals to mark, may be empty).
+    diameter : float
+        D [m].
+    title : str
+
+    Notes
+    -----
+    The shaded band around each lane is the region the robot's disc can sweep while it stays in
+    its tube (half-width ``D/2 + rho``); at the run's closest approach the robots are drawn as
+    discs of diameter D at their actual positions and as dashed circles of radius ``D/2 + rho``
+    around their reference positions.
+    """
+    from matplotlib.patches import Circle, Polygon
+
+    plt = _plt()
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.2 * len(panels), 6.4), constrained_layout=True, squeeze=False)
+    for ax, pan in zip(axes[0], panels):
+        res, rho = pan["result"], np.asarray(pan["rho"])
+        for r, name in enumerate(res.names):
+            col = _ROBOT_COLORS[r % len(_ROBOT_COLORS)]
+            s, px, py, th = pan["paths"][r].sample(300)
+            w = diameter / 2 + rho[r]
+            nx, ny = -np.sin(th), np.cos(th)
+            band = np.concatenate([np.column_stack([px + w * nx, py + w * ny]),
+                                   np.column_stack([px - w * nx, py - w * ny])[::-1]])
+            ax.add_patch(Polygon(band, closed=True, color=col, alpha=0.12, lw=0))
+            ax.plot(px, py, "-", color=col, lw=1.0, label=f"{name}")
+            ax.plot(res.x[:, r], res.y[:, r], ":", color=col, lw=1.4)
+            ax.annotate("", xy=(px[12], py[12]), xytext=(px[0], py[0]),
+                        arrowprops={"arrowstyle": "->", "color": col, "lw": 1.2})
+        for r, a, b in pan["zones"]:
+            s = np.linspace(max(a, 0.0), b, 40)
+            x, y, _ = pan["paths"][r].pose(s)
+            ax.plot(x, y, "-", color="k", lw=3.2, alpha=0.45, solid_capstyle="butt")
+        k = int(np.argmin(np.abs(res.t - res.min_distance_time)))
+        k = min(k, len(res.v) - 1)
+        for r in range(res.n):
+            col = _ROBOT_COLORS[r % len(_ROBOT_COLORS)]
+            ax.add_patch(Circle((res.x[k, r], res.y[k, r]), diameter / 2, color=col, alpha=0.8))
+            ax.add_patch(Circle((res.x_ref[k, r], res.y_ref[k, r]), diameter / 2 + rho[r], fill=False, color=col,
+                                ls="--", lw=1.0))
+        ax.set_aspect("equal")
+        ax.set_xlim(-1.05, 1.05)
+        ax.set_ylim(-1.05, 1.05)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_title(f"{pan['title']}\nsnapshot at t = {res.t[k]:.2f} s (closest approach, "
+                     f"gap {res.min_distance:.4f} m)", fontsize=9)
+        ax.plot([], [], "-", color="k", lw=3.2, alpha=0.45, label="conflict zone")
+        ax.legend(fontsize=7, loc="upper right")
+    fig.suptitle(title)
     return fig
