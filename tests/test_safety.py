@@ -77,7 +77,7 @@ def test_far_apart_lanes_hold_in_feedback_and_are_certified_when_planned():
     fb = analyse(_two_robots(1.0), "feedback")
     pl = analyse(_two_robots(1.0), "planned")
     assert fb.verdict is Verdict.HOLDS and "not certified" in fb.reasons[0]
-    assert pl.verdict is Verdict.CERTIFIED and pl.smallest_margin["margin"] > 0
+    assert pl.verdict is Verdict.CERTIFIED and pl.smallest_margin["margin"] is None  # no pair within reach
     assert fb.blocking == [] and pl.blocking == []
 
 
@@ -131,3 +131,41 @@ def test_pose_noise_of_1_cm_on_exp2_never_aborts_and_never_re_ranks(seed):
     for t, lo, hi, rule in rules.decisions:
         per_pair.setdefault(frozenset((lo, hi)), set()).add(lo)
     assert per_pair and all(len(v) == 1 for v in per_pair.values())
+
+
+def test_a_wait_for_cycle_is_a_deadlock_and_a_chain_is_not():
+    from toolkit.safety import _cycles
+
+    assert _cycles([(0, 1), (1, 2), (2, 0), (3, 0)]) == [[0, 1, 2]]
+    assert _cycles([(0, 1), (1, 2), (3, 2)]) == []
+    assert _cycles([(0, 1), (1, 0), (2, 3), (3, 2), (4, 0)]) == [[0, 1], [2, 3]]
+
+
+def _pair(p1, p2, start2=0.0):
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
+    refs = FleetReferences([RobotReference("a", p1, plan_profile(p1, lim, solver="sweep")),
+                            RobotReference("b", p2, plan_profile(p2, lim, solver="sweep"), start2)])
+    x0, y0, th0 = refs.start_poses()
+    return FleetSetup(refs, CTRL, 0.07, 0.04, 60.0, (x0, y0, th0), gamma=0.1)
+
+
+def test_head_on_is_predicted_as_the_held_robot_being_hit():
+    # One lane, both directions: the tie is broken (a note), the lower robot is held inside the higher
+    # one's lane and the higher one, which never yields, drives into it: the mechanism, predicted.
+    rep = analyse(_pair(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((1.0, 0.0, math.pi), [Line(2.0)])), "feedback")
+    hit = [h for h in rep.blocking if h.kind is HazardKind.COLLISION]
+    assert rep.verdict is Verdict.FAILS and len(hit) == 1 and "held there by the penalty" in hit[0].detail
+    assert [h.kind for h in rep.hazards if not h.blocking] == [HazardKind.TIE]
+
+
+def test_a_robot_parked_on_a_lane_is_predicted_as_a_deadlock_and_planned_avoids_it():
+    setup = _pair(Path((0.0, -1.0, math.pi / 2), [Line(1.0)]), Path((-1.0, 0.0, 0.0), [Line(2.0)]), start2=10.0)
+    rep = analyse(setup, "feedback")
+    dl = [h for h in rep.blocking if h.kind is HazardKind.DEADLOCK]
+    assert rep.verdict is Verdict.FAILS and [h.robots for h in dl] == [("b",)]
+    assert "held by the penalty to the end (by robot a)" in dl[0].detail
+    res = simulate(setup)
+    assert res.status == "deadlock"  # the prediction comes true
+    # Planned: robot a ends inside the zone, so it must go last; b passes first and nobody waits for ever.
+    pl = analyse(setup, "planned")
+    assert pl.verdict is Verdict.CERTIFIED and pl.plan.decisions[0].rule == "robot a ends inside the zone"

@@ -290,24 +290,22 @@ def _candidate_pairs(refs, D, rho, clearance, zones=None):
 
 
 def _cycles(edges):
-    """One cycle per strongly connected set of the wait-for graph (list of index lists)."""
-    succ = {}
-    for a, b in edges:
-        succ.setdefault(a, []).append(b)
-    found, seen_cycles = [], set()
-    for s0 in succ:
-        path, pos, u = [], {}, s0
-        while u in succ and u not in pos:
-            pos[u] = len(path)
-            path.append(u)
-            u = succ[u][0]
-        if u in pos:
-            cyc = path[pos[u]:]
-            key = frozenset(cyc)
-            if key not in seen_cycles:
-                seen_cycles.add(key)
-                found.append(cyc)
-    return found
+    """The strongly connected sets (more than one robot) of the wait-for graph: each holds a cycle."""
+    if not edges:
+        return []
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    nodes = sorted({u for e in edges for u in e})
+    idx = {u: k for k, u in enumerate(nodes)}
+    a = np.array([idx[u] for u, _ in edges])
+    b = np.array([idx[w] for _, w in edges])
+    g = coo_matrix((np.ones(len(a)), (a, b)), shape=(len(nodes), len(nodes)))
+    _, label = connected_components(g, directed=True, connection="strong")
+    groups = {}
+    for k, lab in enumerate(label):
+        groups.setdefault(int(lab), []).append(nodes[k])
+    return [sorted(m) for m in groups.values() if len(m) > 1]
 
 
 def analyse(setup, method: str = "feedback") -> SafetyReport:
@@ -360,7 +358,8 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
     v_top = np.array([float(np.max(r.profile.v)) for r in refs.robots])
     clearance = float(np.max(v_top)) * T + 0.002
     pairs = _candidate_pairs(refs, D, rho, clearance, None if the_plan is None else the_plan.zones)
-    best = {"margin": float("inf"), "robots": [], "time": None, "where": None}
+    # No pair within reach: the margin is not a number worth reporting (JSON has no infinity).
+    best = {"margin": None, "robots": [], "time": None, "where": None}
     held_now = (dry.rates < HELD) & started & (dry.tau[:K] < refs.duration)
     if pairs:
         pi = np.array([p[0] for p in pairs])
