@@ -129,7 +129,7 @@ def test_summary_recording_gives_the_same_metrics(exp2):
 def test_stop_on_collision_ends_the_run():
     sc = load_scenario("paper-exp1")
     res = simulate(sc.setup(stop_on_collision=True))
-    assert res.status == "stopped at collision"
+    assert res.status == "collided"
     assert res.t[-1] < 28.0 and len(res.collisions) == 1
 
 

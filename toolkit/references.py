@@ -116,6 +116,25 @@ class FleetReferences:
         # so s and v land on the end values without a separate branch.
         return np.minimum(s0 + (v0 + 0.5 * a * dt) * dt, s1), v0 + a * dt, a
 
+    def state_at(self, tau):
+        """The reference of every robot at its clock ``tau`` before any penalty (INTERFACES item 4).
+
+        Parameters
+        ----------
+        tau : ndarray, shape (n,)
+            Reference clocks [s].
+
+        Returns
+        -------
+        tuple of 6 ndarrays, shape (n,)
+            ``(s, x_ref, y_ref, theta_ref, v_des, omega_des)``: arc length [m], reference pose (2)
+            [m, m, rad], desired speed [m/s] and ``omega_des = kappa(s) v_des`` [rad/s] (lines and arcs).
+            The loop uses ``v_ref = v_des P`` and ``omega_ref = omega_des P`` with the penalty P (31).
+        """
+        s, v_des, _ = self.profile_at(tau)
+        x, y, th, kappa = self.pose_and_curvature(s)
+        return s, x, y, th, v_des, kappa * v_des
+
     # ------------------------------------------------------------ paths
     def pose(self, s):
         """Reference pose ``(x, y, theta)`` at arc lengths ``s`` of shape (n,) or (K, n), clipped to the paths."""
