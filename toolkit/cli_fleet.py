@@ -50,6 +50,7 @@ def add_commands(sub, staging_cls, out):
     m.add_argument("--force", action="store_true", help="run even if the desired references break Theorem 1's hypotheses")
     m.add_argument("--stop-on-collision", action="store_true", help="end the run at the first collision")
     m.add_argument("--duration", type=float, help="override the scenario's duration [s]")
+    m.add_argument("--animate", metavar="RUN.gif", help="also write an animation of the fleet (GIF, Pillow)")
     m.set_defaults(func=cmd_simulate)
 
     r = sub.add_parser("reproduce", help="the main job: derivations, profiles, checks, the paper's two experiments, reports",
@@ -70,7 +71,7 @@ def add_commands(sub, staging_cls, out):
     b = sub.add_parser("bench", help="benchmarks with ratios measured side by side in one run",
                        description="profiles: sweep vs CasADi NLP vs toppra; loop: one robot's closed loop vs "
                                    "python-control; fleet: robot-steps/s for random fleets and peak memory.")
-    b.add_argument("which", nargs="?", choices=("all", "profiles", "loop", "fleet"), default="all")
+    b.add_argument("which", nargs="?", choices=("all", "profiles", "loop", "fleet", "faults"), default="all")
     b.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
     b.set_defaults(func=cmd_bench)
 
@@ -123,12 +124,48 @@ def cmd_check(args) -> int:
 
     sc = load_scenario(args.scenario)
     rep = _check(sc)
+    cons = _fault_check(sc)
     if args.json:
-        _out(json.dumps(rep.to_dict(), indent=2, sort_keys=True))
+        d = rep.to_dict()
+        if cons:
+            d["faults_void"] = [c.to_dict() for c in cons]
+        _out(json.dumps(d, indent=2, sort_keys=True))
     else:
         _out(f"{sc.name}: {len(sc.robots)} robots, T = {sc.sample_time:g} s, duration {sc.duration:g} s")
         _print_check(rep, _out)
+        _print_faults(cons, _out)
     return EXIT_OK if rep.holds else EXIT_CHECK
+
+
+def _fault_check(sc):
+    from .faults import scenario_consequences
+
+    return scenario_consequences(sc)
+
+
+def _print_faults(cons, out):
+    if cons:
+        out("Guarantees voided by the scenario's sensing, actuation and faults (predicted from the references):")
+        for c in cons:
+            out(f"  {c.describe()}")
+
+
+def _commit_uninterrupted(stage):
+    """Move the staged files into place with Ctrl-C deferred, so a directory is never half-written."""
+    import signal
+
+    caught = []
+    try:
+        old = signal.signal(signal.SIGINT, lambda *a: caught.append(a))
+    except ValueError:  # not the main thread: no signals to defer
+        stage.commit()
+        return
+    try:
+        stage.commit()
+    finally:
+        signal.signal(signal.SIGINT, old)
+    if caught:
+        raise KeyboardInterrupt
 
 
 def _timeseries_csv(res) -> str:
@@ -184,6 +221,9 @@ def cmd_simulate(args) -> int:
         _print_check(desired, _out)
         _out(f"refusing to run {sc.name}: the desired references break Theorem 1's hypotheses (use --force)")
         return EXIT_CHECK
+    if args.animate is not None and FsPath(args.animate).suffix.lower() != ".gif":
+        raise ParameterError(f"--animate: must name a .gif file, got {args.animate!r}")
+    _print_faults(_fault_check(sc), _out)
     coord = True if args.coordination else (False if args.no_coordination else None)
     res = _run(sc, coord, args.duration, args.stop_on_collision, label=sc.name)
     stage = Staging()
@@ -193,9 +233,15 @@ def cmd_simulate(args) -> int:
     stage.add(out_dir / "timeseries.csv", _timeseries_csv(res))
     if res.pair_distance is not None:
         stage.add(out_dir / "distances.csv", _distances_csv(res))
-    if args.plot:
+    if args.plot and len(res.v):
         _stage_figures(stage, out_dir, sc, res, tag=sc.name)
-    stage.commit()
+    if args.animate is not None and len(res.v):
+        stage.add(FsPath(args.animate), _animation_bytes(res, sc))
+    _commit_uninterrupted(stage)
+    if res.status == "aborted":
+        _out(f"{sc.name}: aborted: {res.reason}")
+        _out("wrote what was computed: " + ", ".join(str(p) for p in stage.files))
+        return 130 if "KeyboardInterrupt" in res.reason else 3
     _out(f"{sc.name}: {res.status}, {res.stats['steps']} samples of {len(res.names)} robots in "
          f"{res.stats['seconds']:.2f} s, coordination {'on' if metrics['coordination'] else 'off'}")
     _out("  collisions: " + (", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in res.collisions) or "none"))
@@ -204,6 +250,23 @@ def cmd_simulate(args) -> int:
     _out(f"  Theorem 1 on the coordinated references: {'holds' if res.coordinated.holds else 'BROKEN'}")
     _out("wrote " + ", ".join(str(p) for p in stage.files))
     return EXIT_OK
+
+
+def _animation_bytes(res, sc) -> bytes:
+    import tempfile
+
+    from matplotlib.animation import PillowWriter
+
+    from . import plotting
+
+    anim = plotting.fleet_animation(res, [r.path for r in sc.robots], sc.diameter, title=sc.name)
+    with tempfile.TemporaryDirectory() as tmp:
+        f = FsPath(tmp) / "run.gif"
+        anim.save(f, writer=PillowWriter(fps=10))
+        import matplotlib.pyplot as plt
+
+        plt.close(anim._fig)
+        return f.read_bytes()
 
 
 def _stage_figures(stage, out_dir, sc, res, tag, names=None):

@@ -26,7 +26,7 @@ import numpy as np
 from ._validate import nonnegative, positive
 from .errors import ParameterError
 
-__all__ = ["Fault", "FaultSchedule", "Consequence", "fault_consequences"]
+__all__ = ["Fault", "FaultSchedule", "Consequence", "fault_consequences", "scenario_consequences"]
 
 _EPS_T = 1e-9  # a fault "at t" applies at sample t_k when t_k >= t - _EPS_T (sample times are k T in floats)
 
@@ -224,3 +224,10 @@ def fault_consequences(references, schedule: FaultSchedule | None, diameter: flo
                 t_wait = since + max(s_wait - s_j, 0.0) / max(float(np.max(ref.profile.v)), 1e-9)
                 queue.append((j, float(wx[0]), float(wy[0]), float(wth[0]), t_wait, f"waiting behind robot {names[r]}"))
     return tuple(out)
+
+
+def scenario_consequences(scenario) -> tuple:
+    """:func:`fault_consequences` of a :class:`~toolkit.scenarios.schema.Scenario` (its faults, sensing, actuation)."""
+    return fault_consequences(scenario.references(), scenario.fault_schedule(), scenario.diameter, scenario.gamma,
+                              ranks=scenario.ranks(), sensing=scenario.sensor() is not None,
+                              actuation=scenario.actuator() is not None)

@@ -19,6 +19,15 @@ error names the file, the field path and the value. Format::
                                                                    # or {optimal: {a_max: .., v_max: ..}}
         start_time: 0.0
         offset: [dx, dy, dheading_deg]                             # initial pose minus reference start
+        sensing: {position_noise: 0.005}                           # per robot: overrides the fleet's value
+        actuation: {lag: 0.2}
+        faults:                                                    # each takes effect at the first sample >= at
+          - {at: 20.0, stop: true}                                 # halts for good, stays an obstacle
+          - {at: 12.0, blind: 3.0}                                 # pose measurement frozen for 3 s
+          - {at: 30.0, slow: 0.5, for: 10.0}                       # actuators deliver half (for 10 s; default: to the end)
+    sensing: {position_noise: 0.002, heading_noise: 0.01, latency: 2, seed: 7}  # std [m], [rad]; latency [samples]
+    actuation: {lag: 0.1, deadband: 0.005, wheel_speed_max: 6.28}               # [s], [m/s] rim speed, [rad/s]
+    # deadband needs robot.axle; wheel_speed_max needs robot.axle and robot.wheel_radius [m]
 """
 
 from __future__ import annotations
@@ -40,7 +49,8 @@ from ..references import FleetReferences, RobotReference
 
 __all__ = ["Scenario", "RobotSpec", "load_scenario", "builtin_names", "scenario_from_dict"]
 
-_TOP = {"name", "description", "robot", "controller", "sample_time", "duration", "coordination", "check", "robots"}
+_TOP = {"name", "description", "robot", "controller", "sample_time", "duration", "coordination", "check", "robots",
+        "sensing", "actuation"}
 
 
 @dataclass(frozen=True)
@@ -53,6 +63,9 @@ class RobotSpec:
     profile_kind: str
     start_time: float
     offset: tuple
+    sensing: dict = field(default_factory=dict)
+    actuation: dict = field(default_factory=dict)
+    faults: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -71,6 +84,10 @@ class Scenario:
     priorities: object  # tuple of names (highest first) or "rules"
     a_ref_max: float
     robots: tuple = field(default_factory=tuple)
+    sensing: dict = field(default_factory=dict)
+    actuation: dict = field(default_factory=dict)
+    axle: float | None = None
+    wheel_radius: float | None = None
 
     @property
     def names(self) -> tuple:
@@ -78,6 +95,47 @@ class Scenario:
 
     def references(self) -> FleetReferences:
         return FleetReferences([RobotReference(r.name, r.path, r.profile, r.start_time) for r in self.robots])
+
+    def _per_robot(self, block: str, key: str, default):
+        fleet = getattr(self, block).get(key, default)
+        return np.array([getattr(r, block).get(key, fleet) for r in self.robots])
+
+    def sensor(self):
+        """The measure stage of the scenario's ``sensing`` (fleet-wide, per robot overriding), or None."""
+        if not (self.sensing or any(r.sensing for r in self.robots)):
+            return None
+        from ..sensing import CameraSensor
+
+        return CameraSensor(position_noise=self._per_robot("sensing", "position_noise", 0.0),
+                            heading_noise=self._per_robot("sensing", "heading_noise", 0.0),
+                            latency=self._per_robot("sensing", "latency", 0).astype(int),
+                            seed=int(self.sensing.get("seed", 0)))
+
+    def actuator(self):
+        """The actuate stage of the scenario's ``actuation``, or None."""
+        if not (self.actuation or any(r.actuation for r in self.robots)):
+            return None
+        from ..actuation import MotorActuator
+
+        top = self._per_robot("actuation", "wheel_speed_max", np.inf)
+        return MotorActuator(lag=self._per_robot("actuation", "lag", 0.0),
+                             deadband=self._per_robot("actuation", "deadband", 0.0),
+                             wheel_speed_max=None if np.all(np.isinf(top)) else top,
+                             axle=self.axle, wheel_radius=self.wheel_radius)
+
+    def fault_schedule(self):
+        """The robots' faults as a :class:`~toolkit.faults.FaultSchedule`, or None."""
+        from ..faults import Fault, FaultSchedule
+
+        faults = tuple(Fault(k, **f) for k, r in enumerate(self.robots) for f in r.faults)
+        return FaultSchedule(len(self.robots), faults) if faults else None
+
+    def ranks(self):
+        """Explicit priorities (0 highest) as an array of shape (n,), or None for the rules."""
+        if self.priorities == "rules":
+            return None
+        order = {name: k for k, name in enumerate(self.priorities)}
+        return np.array([order[n] for n in self.names])
 
     def setup(self, coordination: bool | None = None, **overrides) -> FleetSetup:
         """The :class:`~toolkit.fleet.FleetSetup` of this scenario (coordination may be switched)."""
@@ -92,7 +150,8 @@ class Scenario:
         args = dict(references=refs, controller=self.controller, diameter=self.diameter,
                     sample_time=self.sample_time, duration=self.duration,
                     initial_pose=(x0 + off[:, 0], y0 + off[:, 1], th0 + np.radians(off[:, 2])),
-                    coordination=coord, gamma=self.gamma, ranks=ranks, a_ref_max=self.a_ref_max)
+                    coordination=coord, gamma=self.gamma, ranks=ranks, a_ref_max=self.a_ref_max,
+                    sensor=self.sensor(), actuator=self.actuator(), faults=self.fault_schedule())
         args.update(overrides)
         return FleetSetup(**args)
 
@@ -162,7 +221,9 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     """Validate a scenario mapping and build its paths and profiles."""
     c = _Ctx(source)
     data = c.mapping(data, "", _TOP, required=("robots",))
-    robot = c.mapping(data.get("robot", {}), "robot", {"diameter", "v_max", "omega_max"})
+    robot = c.mapping(data.get("robot", {}), "robot", {"diameter", "v_max", "omega_max", "axle", "wheel_radius"})
+    axle = c.number(robot["axle"], "robot.axle", positive=True) if "axle" in robot else None
+    wheel_radius = c.number(robot["wheel_radius"], "robot.wheel_radius", positive=True) if "wheel_radius" in robot else None
     D = c.number(robot.get("diameter", 0.07), "robot.diameter", positive=True)
     v_max = c.number(robot.get("v_max", 0.1), "robot.v_max", positive=True)
     w_max = c.number(robot.get("omega_max", 2.0), "robot.omega_max", positive=True)
@@ -181,7 +242,9 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     robots_in = data["robots"]
     if not isinstance(robots_in, list) or not robots_in:
         raise c.err("robots", f"must be a non-empty list, got {fmt(robots_in)}")
-    robots = [_robot(c, f"robots[{k}]", item, ctrl, base) for k, item in enumerate(robots_in)]
+    sensing = _sensing(c, "sensing", data.get("sensing", {}), fleet=True)
+    actuation = _actuation(c, "actuation", data.get("actuation", {}), axle, wheel_radius)
+    robots = [_robot(c, f"robots[{k}]", item, ctrl, base, axle, wheel_radius) for k, item in enumerate(robots_in)]
     names = [r.name for r in robots]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
@@ -195,7 +258,8 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     name = data.get("name", FsPath(source).stem)
     return Scenario(name=str(name), description=str(data.get("description", "")), source=source, diameter=D,
                     controller=ctrl, sample_time=T, duration=duration, coordination=enabled, gamma=gamma,
-                    priorities=pri, a_ref_max=a_ref_max, robots=tuple(robots))
+                    priorities=pri, a_ref_max=a_ref_max, robots=tuple(robots), sensing=sensing, actuation=actuation,
+                    axle=axle, wheel_radius=wheel_radius)
 
 
 _CTRL = {"law", "k_y", "k_xy", "c_x", "c_theta", "saturation", "k_x", "k_theta", "m_x", "m_theta"}
@@ -227,10 +291,80 @@ def _controller(c, spec, v_max, w_max) -> Kostic2009:
         raise c.err("controller", str(exc)) from None
 
 
-_ROBOT = {"name", "path", "profile", "start_time", "offset"}
+_ROBOT = {"name", "path", "profile", "start_time", "offset", "sensing", "actuation", "faults"}
+_SENSING = {"position_noise", "heading_noise", "latency", "seed"}
+_ACTUATION = {"lag", "deadband", "wheel_speed_max"}
 
 
-def _robot(c, fp, item, ctrl, base) -> RobotSpec:
+def _count(c, value, fieldpath):
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise c.err(fieldpath, f"must be a whole number >= 0, got {fmt(value)}")
+    return int(value)
+
+
+def _sensing(c, fp, spec, fleet):
+    """``sensing``: noise std [m], [rad], latency [samples], seed (fleet-wide only)."""
+    allowed = _SENSING if fleet else _SENSING - {"seed"}
+    if not fleet and isinstance(spec, dict) and "seed" in spec:
+        raise c.err(f"{fp}.seed", "unknown key (the seed is fleet-wide: give it in the top-level sensing)")
+    spec = c.mapping(spec, fp, allowed)
+    out = {}
+    for key in ("position_noise", "heading_noise"):
+        if key in spec:
+            out[key] = c.number(spec[key], f"{fp}.{key}", nonneg=True)
+    for key in ("latency", "seed"):
+        if key in spec:
+            out[key] = _count(c, spec[key], f"{fp}.{key}")
+    return out
+
+
+def _actuation(c, fp, spec, axle, wheel_radius):
+    """``actuation``: lag [s], deadband [m/s] (needs robot.axle), wheel_speed_max [rad/s] (needs axle and radius)."""
+    spec = c.mapping(spec, fp, _ACTUATION)
+    out = {}
+    for key in ("lag", "deadband"):
+        if key in spec:
+            out[key] = c.number(spec[key], f"{fp}.{key}", nonneg=True)
+    if out.get("deadband", 0.0) > 0 and axle is None:
+        raise c.err(f"{fp}.deadband", f"needs robot.axle (the rim speeds depend on it), got deadband {out['deadband']:g}")
+    if "wheel_speed_max" in spec:
+        out["wheel_speed_max"] = c.number(spec["wheel_speed_max"], f"{fp}.wheel_speed_max", positive=True)
+        if axle is None or wheel_radius is None:
+            raise c.err(f"{fp}.wheel_speed_max", "needs robot.axle and robot.wheel_radius, got "
+                                                 f"axle {fmt(axle)}, wheel_radius {fmt(wheel_radius)}")
+    return out
+
+
+def _faults(c, fp, spec):
+    if not isinstance(spec, list):
+        raise c.err(fp, f"must be a list of faults, got {fmt(spec)}")
+    out = []
+    for k, f in enumerate(spec):
+        q = f"{fp}[{k}]"
+        f = c.mapping(f, q, {"at", "stop", "blind", "slow", "for"}, required=("at",))
+        kinds = [key for key in ("stop", "blind", "slow") if key in f]
+        if len(kinds) != 1:
+            raise c.err(q, f"must hold exactly one of stop, blind, slow; got {fmt(f)}")
+        at = c.number(f["at"], f"{q}.at", nonneg=True)
+        kind = kinds[0]
+        if "for" in f and kind != "slow":
+            raise c.err(f"{q}.for", f"only a slow fault has a duration ({kind} has its own), got {fmt(f['for'])}")
+        if kind == "stop":
+            if f["stop"] is not True:
+                raise c.err(f"{q}.stop", f"must be true, got {fmt(f['stop'])}")
+            out.append({"kind": "stop", "at": at})
+        elif kind == "blind":
+            out.append({"kind": "blind", "at": at, "duration": c.number(f["blind"], f"{q}.blind", positive=True)})
+        else:
+            frac = c.number(f["slow"], f"{q}.slow", nonneg=True)
+            if frac > 1:
+                raise c.err(f"{q}.slow", f"must be a fraction in [0, 1], got {fmt(f['slow'])}")
+            dur = c.number(f["for"], f"{q}.for", positive=True) if "for" in f else math.inf
+            out.append({"kind": "slow", "at": at, "fraction": frac, "duration": dur})
+    return tuple(out)
+
+
+def _robot(c, fp, item, ctrl, base, axle=None, wheel_radius=None) -> RobotSpec:
     item = c.mapping(item, fp, _ROBOT, required=("name", "path", "profile"))
     name = item["name"]
     if not isinstance(name, (str, int)) or isinstance(name, bool):
@@ -252,7 +386,10 @@ def _robot(c, fp, item, ctrl, base) -> RobotSpec:
     if not isinstance(off, list) or len(off) != 3:
         raise c.err(f"{fp}.offset", f"must be [dx, dy, dheading_deg], got {fmt(off)}")
     off = tuple(c.number(v, f"{fp}.offset[{k}]") for k, v in enumerate(off))
-    return RobotSpec(name, path, profile, kind, start, off)
+    sensing = _sensing(c, f"{fp}.sensing", item.get("sensing", {}), fleet=False)
+    actuation = _actuation(c, f"{fp}.actuation", item.get("actuation", {}), axle, wheel_radius)
+    faults = _faults(c, f"{fp}.faults", item.get("faults", []))
+    return RobotSpec(name, path, profile, kind, start, off, sensing, actuation, faults)
 
 
 def _profile(c, fp, spec, path, ctrl):
