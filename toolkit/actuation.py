@@ -140,7 +140,8 @@ class MotorActuator:
         if lim is not None:
             b, r, top = lim
             fastest = np.maximum(np.abs(v - 0.5 * b * omega), np.abs(v + 0.5 * b * omega)) / r
-            scale = np.minimum(1.0, top / np.where(fastest > 0, fastest, 1.0))
+            # Only wheels above the limit are scaled (no division by a tiny speed).
+            scale = np.where(fastest > top, top / np.where(fastest > top, fastest, 1.0), 1.0)
             v, omega = v * scale, omega * scale
         if lagged_any:
             va, wa = (np.zeros_like(v), np.zeros_like(v)) if state is None else state
