@@ -25,7 +25,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from enum import Enum
-from typing import Callable, Protocol
+from typing import Callable, NamedTuple, Protocol
 
 import numpy as np
 
@@ -166,9 +166,8 @@ class PlannedCoordinator:
 
 
 # ---------------------------------------------------------------- state and step
-@dataclass(frozen=True)
-class FleetState:
-    """Everything that changes from one sample to the next (arrays of shape (n,)).
+class FleetState(NamedTuple):
+    """Everything that changes from one sample to the next (arrays of shape (n,)); immutable (a named tuple).
 
     Attributes
     ----------
@@ -197,21 +196,41 @@ class FleetState:
     actuation: object
     coordination: object
     contact: tuple
-    held_pose: tuple | None
+    held_pose: object
     wait_now: np.ndarray
     wait_max: np.ndarray
     finish: np.ndarray
 
 
-class Sample:
-    """What one step produced, for the recorders (arrays of shape (n,))."""
+class Sample(NamedTuple):
+    """What one step produced, for the recorders: sample index and time [s], then arrays of shape (n,).
 
-    __slots__ = ("k", "t", "x", "y", "th", "xm", "ym", "thm", "s", "x_ref", "y_ref", "v_des", "v_ref", "w_ref",
-                 "x_e", "y_e", "v", "w", "va", "wa", "factor")
+    True pose ``x, y, th`` at the sample, measured ``xm, ym, thm``, arc length ``s``, reference position,
+    ``v_des``, ``v_ref``, ``w_ref``, the errors ``x_e, y_e`` of the measured pose, the commands ``v, w``,
+    the delivered rates ``va, wa`` and the clock rates ``factor``.
+    """
 
-    def __init__(self, **kw):
-        for key, val in kw.items():
-            setattr(self, key, val)
+    k: int
+    t: float
+    x: np.ndarray
+    y: np.ndarray
+    th: np.ndarray
+    xm: np.ndarray
+    ym: np.ndarray
+    thm: np.ndarray
+    s: np.ndarray
+    x_ref: np.ndarray
+    y_ref: np.ndarray
+    v_des: np.ndarray
+    v_ref: np.ndarray
+    w_ref: np.ndarray
+    x_e: np.ndarray
+    y_e: np.ndarray
+    v: np.ndarray
+    w: np.ndarray
+    va: np.ndarray
+    wa: np.ndarray
+    factor: np.ndarray
 
 
 @dataclass
@@ -266,6 +285,7 @@ class Loop:
         self.ideal_actuation = bool(getattr(self.actuator, "exact", False)) and self.faults is None
         self.no_pairs = np.zeros(0, np.intp)
         self.any_start = bool(np.any(self.start_time > 0))
+        self.any_blind = self.faults is not None and self.faults.any_blind
 
     def initial_state(self, pose0) -> FleetState:
         n = self.n
@@ -294,7 +314,7 @@ def step(st: FleetState, lp: Loop):
     # 1. measure
     sensing, (xm, ym, thm) = lp.sensor.measure(st.sensing, k, x, y, th)
     held = st.held_pose
-    if lp.faults is not None and lp.faults.any_blind:
+    if lp.any_blind:
         blind = lp.faults.blind(t)
         if blind is not None and held is not None:
             xm, ym, thm = (np.where(blind, h, m) for h, m in zip(held, (xm, ym, thm)))
@@ -343,11 +363,9 @@ def step(st: FleetState, lp: Loop):
         contact = lp.collisions.detect(contact, t, x, y, th, va, wa, i, j, delta)
     # 7. move by the exact ZOH arc
     x1, y1, th1 = lp.motion(x, y, th, va, wa, T)
-    nxt = FleetState(k=k + 1, x=x1, y=y1, th=th1, tau=tau_next, sensing=sensing, actuation=actuation,
-                     coordination=coord, contact=contact, held_pose=held, wait_now=wait_now, wait_max=wait_max,
-                     finish=finish)
-    return nxt, Sample(k=k, t=t, x=x, y=y, th=th, xm=xm, ym=ym, thm=thm, s=s, x_ref=xr, y_ref=yr, v_des=v_des,
-                       v_ref=v_ref, w_ref=w_ref, x_e=x_e, y_e=y_e, v=v, w=w, va=va, wa=wa, factor=factor)
+    # Positional construction of the named tuples: the same fields, a fraction of the keyword cost per sample.
+    nxt = FleetState(k + 1, x1, y1, th1, tau_next, sensing, actuation, coord, contact, held, wait_now, wait_max, finish)
+    return nxt, Sample(k, t, x, y, th, xm, ym, thm, s, xr, yr, v_des, v_ref, w_ref, x_e, y_e, v, w, va, wa, factor)
 
 
 def run(lp: Loop, state: FleetState, K: int, recorders=(), progress=None, stop_on_collision: bool = False,

@@ -102,19 +102,36 @@ class SummaryRecorder:
         self.x0 = (state.x.copy(), state.y.copy(), state.th.copy())
         self.e2 = np.zeros(n)
         self.count = 0
+        # Position errors buffered and summed in blocks: a row copy per sample, not four NumPy calls.
+        self._ex, self._ey = np.empty((self.BLOCK, n)), np.empty((self.BLOCK, n))
+        self._m = 0
+
+    BLOCK = 64
+
+    def _flush(self):
+        m = self._m
+        if m:
+            ex, ey = self._ex[:m], self._ey[:m]
+            self.e2 += np.einsum("ij,ij->j", ex, ex) + np.einsum("ij,ij->j", ey, ey)
+            self.count += m
+            self._m = 0
 
     def record(self, p):
         self.online.update(p.t, p.v_ref, p.w_ref, p.v, p.w)
+        m = self._m
         if p.xm is p.x:  # exact sensing: the controller's error is the true error
-            self.e2 += p.x_e * p.x_e + p.y_e * p.y_e
+            self._ex[m], self._ey[m] = p.x_e, p.y_e
         else:
-            dx, dy = p.x_ref - p.x, p.y_ref - p.y
-            self.e2 += dx * dx + dy * dy
-        self.count += 1
+            np.subtract(p.x_ref, p.x, out=self._ex[m])
+            np.subtract(p.y_ref, p.y, out=self._ey[m])
+        self._m = m + 1
+        if self._m == self.BLOCK:
+            self._flush()
 
     def series(self, k_done, st):
         on = self.online
         report = on.report(self.names)  # flushes the last block, so the extremes below are final
+        self._flush()
         first = np.vstack  # rows: the first and the last sample
         row = lambda a: a[None, :]  # noqa: E731
         rms = np.sqrt(self.e2 / max(self.count, 1))
