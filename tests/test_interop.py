@@ -75,3 +75,20 @@ def test_matched_baselines_have_the_same_local_poles_as_32():
     p32 = local_modes(Kostic2009.paper_experiment(), 0.05, 0.0)[0]
     for law in (Kanayama1990(1.0, 220.0, 14.5), Jiang1997(0.725, 1.0, 220.0)):
         assert np.max(np.abs(np.sort_complex(local_modes(law, 0.05, 0.0)[0]) - np.sort_complex(p32))) < 1e-12
+
+
+def test_compiled_stages_agree_with_the_numpy_loop():
+    ctrl = Kostic2009.paper_experiment()
+    t, R = reference(0.04, duration=30.0)
+    rows = [R[i][:, None].repeat(3, axis=1) for i in range(5)]
+    p0 = (np.array([0.0, 0.02, -0.05]), np.array([0.0, -0.03, 0.04]), np.array([0.0, 0.2, -0.4]))
+    (Xn, Yn, THn), (Vn, Wn) = track(ctrl, *rows, p0, 0.04, compiled=False)
+    (Xc, Yc, THc), (Vc, Wc) = track(ctrl, *rows, p0, 0.04, compiled=True)
+    assert np.max(np.abs(Xc - Xn)) < 1e-13 and np.max(np.abs(THc - THn)) < 1e-12 and np.max(np.abs(Wc - Wn)) < 1e-12
+
+    def no_casadi(x_e, y_e, theta_e, v_ref, omega_ref):  # a plain NumPy law: the loop falls back to NumPy
+        return 0.05 + 0.0 * x_e, 0.0 * x_e
+
+    (X1, _, _), _ = track(no_casadi, *rows, p0, 0.04)
+    (X2, _, _), _ = track(no_casadi, *rows, p0, 0.04, compiled=False)
+    assert np.array_equal(X1, X2)

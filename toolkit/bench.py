@@ -20,6 +20,7 @@ from .paths import Arc, Line, Path
 from .profiles import ProfileLimits, knot_grid
 from .profiles.nlp import PathDomainNLP
 from .profiles.sweep import sweep
+from .compiled import CompiledLoop
 from .unicycle import tracking_error, zoh_step
 
 __all__ = ["profile_benchmark", "fleet_benchmark", "random_fleet", "closed_loop_comparison", "CompiledLoop"]
@@ -88,33 +89,6 @@ def random_fleet(n: int, seed: int = 0, duration: float = 60.0, speed: float = 0
                       gamma=0.1, ranks=np.arange(n), record_pairs=False, record=record)
 
 
-class CompiledLoop:
-    """One robot's sampled-data closed loop over K samples as a CasADi ``mapaccum``.
-
-    The controller and the exact ZOH step are the toolkit's own functions with
-    the CasADi backend, so this is the same loop as the NumPy harness, compiled
-    to CasADi's virtual machine once.
-    """
-
-    def __init__(self, controller, K: int, T: float):
-        import casadi as ca
-
-        t0 = time.perf_counter()
-        z = ca.SX.sym("z", 3)
-        r = ca.SX.sym("r", 5)
-        e = tracking_error(z[0], z[1], z[2], r[0], r[1], r[2], ops=CASADI)
-        v, w = controller(*e, r[3], r[4], ops=CASADI)
-        nxt = zoh_step(z[0], z[1], z[2], v, w, T, ops=CASADI)
-        step = ca.Function("step", [z, r], [ca.vertcat(*nxt), ca.vertcat(v, w)])
-        self.loop = step.mapaccum("loop", K)
-        self.build_time = time.perf_counter() - t0
-
-    def __call__(self, pose0, refs):
-        """``refs`` of shape (5, K); returns poses (3, K) after each step and inputs (2, K)."""
-        x, u = self.loop(np.asarray(pose0, dtype=float), refs)
-        return np.asarray(x), np.asarray(u)
-
-
 def _one_robot_refs(T=0.04, duration=60.0):
     from .profiles import plan_profile
     from .references import RobotReference
@@ -155,19 +129,30 @@ def closed_loop_comparison(batch: int = 1000, repeat: int = 3):
     # python-control's states[:, k] is the state at t_k (before the k-th update).
     agree_ca = float(np.max(np.abs(x_ca[:, :-1] - x_ct[:, 1:])))
 
-    t_np1, ((X, Y, TH), _) = _best(lambda: track(ctrl, *(R[i][:, None] for i in range(5)),
-                                                 tuple(np.array([p]) for p in pose0), T), repeat)
+    one = [R[i][:, None] for i in range(5)]
+    p1 = tuple(np.array([p]) for p in pose0)
+    t_np1, ((X, Y, TH), _) = _best(lambda: track(ctrl, *one, p1, T, compiled=False), repeat)
     agree_np = float(np.max(np.abs(np.vstack([X[:, 0], Y[:, 0], TH[:, 0]])[:, :K] - x_ct)))
+    t_first = time.perf_counter()
+    from .compiled import _CACHE
+
+    _CACHE.clear()  # the first call of track() builds the compiled loop: measured apart
+    track(ctrl, *one, p1, T)
+    t_first = time.perf_counter() - t_first
+    t_c1, ((Xc, Yc, THc), _) = _best(lambda: track(ctrl, *one, p1, T), max(repeat, 5))
+    agree_c1 = float(np.max(np.abs(np.vstack([Xc[:, 0], Yc[:, 0], THc[:, 0]])[:, :K] - x_ct)))
 
     Rb = [np.repeat(R[i][:, None], batch, axis=1) for i in range(5)]
     rng = np.random.default_rng(1)
     p0 = (rng.normal(0.0, 0.03, batch), rng.normal(0.0, 0.03, batch), rng.normal(0.0, 0.2, batch))
-    t_batch, _ = _best(lambda: track(ctrl, *Rb, p0, T), 1)
+    t_batch, _ = _best(lambda: track(ctrl, *Rb, p0, T, compiled=False), 1)
     return {
         "samples": K,
         "python_control_nlsys_s": t_ct,
         "casadi_loop_s": t_ca, "casadi_build_s": build, "casadi_vs_nlsys": t_ct / t_ca,
         "numpy_single_s": t_np1, "numpy_single_vs_nlsys": t_ct / t_np1,
+        "track_single_s": t_c1, "track_single_vs_nlsys": t_ct / t_c1, "track_first_call_s": t_first,
+        "max_state_difference_track": agree_c1,
         "batch": batch, "numpy_batch_s": t_batch, "numpy_batch_per_traj_s": t_batch / batch,
         "batch_per_traj_vs_nlsys": t_ct / (t_batch / batch),
         "max_state_difference_casadi": agree_ca, "max_state_difference_numpy": agree_np,

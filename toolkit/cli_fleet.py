@@ -485,11 +485,13 @@ def cmd_bench(args) -> int:
         _out(f"  python-control nlsys input_output_response: {r['python_control_nlsys_s']:.4f}")
         _out(f"  toolkit, CasADi-compiled loop:              {r['casadi_loop_s']:.5f}  "
              f"({r['casadi_vs_nlsys']:.1f}x faster; one-time build {r['casadi_build_s']:.3f} s)")
-        _out(f"  toolkit, NumPy harness, one robot:          {r['numpy_single_s']:.4f}  ({r['numpy_single_vs_nlsys']:.2f}x)")
+        _out(f"  toolkit, NumPy loop, one robot:             {r['numpy_single_s']:.4f}  ({r['numpy_single_vs_nlsys']:.2f}x)")
+        _out(f"  toolkit, track() one robot (compiled stages): {r['track_single_s']:.5f}  "
+             f"({r['track_single_vs_nlsys']:.1f}x faster; first call, with the build, {r['track_first_call_s']:.3f} s)")
         _out(f"  toolkit, NumPy harness, {r['batch']} robots batched: {r['numpy_batch_s']:.4f} total, "
              f"{r['numpy_batch_per_traj_s'] * 1e3:.3f} ms per trajectory ({r['batch_per_traj_vs_nlsys']:.0f}x faster per trajectory)")
         _out(f"  max state difference to python-control: CasADi {r['max_state_difference_casadi']:.1e}, "
-             f"NumPy {r['max_state_difference_numpy']:.1e}")
+             f"NumPy {r['max_state_difference_numpy']:.1e}, track() {r['max_state_difference_track']:.1e}")
     if args.which in ("all", "fleet"):
         sizes = (10, 100, 1000) if args.quick else (10, 100, 1000, 10000)
         _out("Coordinated fleets of random robots, 60 s at 25 Hz (summary recording; memory with full recording):")

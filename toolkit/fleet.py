@@ -341,7 +341,7 @@ class _PairRecorder:
 
 
 def track(controller, x_ref, y_ref, theta_ref, v_ref, omega_ref, initial_pose, T, sensor=None, actuator=None,
-          errors=False):
+          errors=False, compiled=None):
     """Batched uncoordinated tracking of precomputed references: the one loop, without coordination or pairs.
 
     Parameters
@@ -356,6 +356,10 @@ def track(controller, x_ref, y_ref, theta_ref, v_ref, omega_ref, initial_pose, T
         The measure and actuate stages (default: exact).
     errors : bool
         Also return the errors (3) of the *true* pose, shape (K, n) each.
+    compiled : bool or None
+        Run the errors, control and ZOH stages compiled (:mod:`toolkit.compiled`, CasADi) instead of the
+        NumPy loop. None: when it pays, i.e. for at most 4 robots with ideal sensing and actuation and a
+        controller that has a CasADi form (the NumPy loop otherwise). The two agree to round-off.
 
     Returns
     -------
@@ -364,6 +368,17 @@ def track(controller, x_ref, y_ref, theta_ref, v_ref, omega_ref, initial_pose, T
         with ``errors``, a third item ``(x_e, y_e, theta_e)``.
     """
     K, n = v_ref.shape
+    ideal = sensor is None and actuator is None
+    if compiled or (compiled is None and ideal and n <= 4):
+        out = _track_compiled(controller, (x_ref, y_ref, theta_ref, v_ref, omega_ref), initial_pose, T, K, n,
+                              strict=bool(compiled))
+        if out is not None:
+            if errors:
+                from .unicycle import tracking_error
+
+                (X, Y, TH), _ = out
+                out = out + (tracking_error(X[:K], Y[:K], TH[:K], x_ref, y_ref, theta_ref),)
+            return out
     refs = _loop.TableReferences(x_ref, y_ref, theta_ref, v_ref, omega_ref)
     lp = _loop.Loop(references=refs, controller=controller, T=float(T), n=n, names=tuple(map(str, range(n))),
                     start_time=np.zeros(n), duration=np.full(n, np.inf), coordinator=_loop.Uncoordinated(n),
@@ -378,3 +393,22 @@ def track(controller, x_ref, y_ref, theta_ref, v_ref, omega_ref, initial_pose, T
 
         out = out + (tracking_error(ser.x[:K], ser.y[:K], ser.theta[:K], x_ref, y_ref, theta_ref),)
     return out
+
+
+def _track_compiled(controller, rows, initial_pose, T, K, n, strict):
+    from .compiled import compiled_tracker
+
+    loop = compiled_tracker(controller, K, T)
+    if loop is None:
+        if strict:
+            raise ParameterError(f"compiled: this controller has no CasADi form, got {type(controller).__name__}")
+        return None
+    X, Y, TH = (np.empty((K + 1, n)) for _ in range(3))
+    V, W = np.empty((K, n)), np.empty((K, n))
+    p0 = [np.asarray(a, dtype=float) for a in initial_pose]
+    for r in range(n):
+        poses, u = loop([p0[0][r], p0[1][r], p0[2][r]], np.vstack([a[:, r] for a in rows]))
+        X[0, r], Y[0, r], TH[0, r] = p0[0][r], p0[1][r], p0[2][r]
+        X[1:, r], Y[1:, r], TH[1:, r] = poses
+        V[:, r], W[:, r] = u
+    return (X, Y, TH), (V, W)
