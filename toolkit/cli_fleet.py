@@ -492,6 +492,8 @@ def cmd_bench(args) -> int:
              f"{r['numpy_batch_per_traj_s'] * 1e3:.3f} ms per trajectory ({r['batch_per_traj_vs_nlsys']:.0f}x faster per trajectory)")
         _out(f"  max state difference to python-control: CasADi {r['max_state_difference_casadi']:.1e}, "
              f"NumPy {r['max_state_difference_numpy']:.1e}, track() {r['max_state_difference_track']:.1e}")
+    if args.which in ("all", "faults"):
+        _bench_faults(bench, args.quick)
     if args.which in ("all", "fleet"):
         sizes = (10, 100, 1000) if args.quick else (10, 100, 1000, 10000)
         _out("Coordinated fleets of random robots, 60 s at 25 Hz (summary recording; memory with full recording):")
@@ -500,3 +502,34 @@ def cmd_bench(args) -> int:
             _out(f"{r['n']:>6} {r['loop_s']:>8.3f} {r['robot_steps_per_s']:>14,.0f} {r['real_time_factor']:>12.1f} "
                  f"{'-' if r['peak_memory_MiB'] is None else format(r['peak_memory_MiB'], '.0f'):>9} {r['collisions']:>11}")
     return EXIT_OK
+
+
+def _bench_faults(bench, quick):
+    from .robustness import SENSING_GRID, sensing_sweep, stop_in_each_lane
+    from .scenarios.schema import load_scenario
+
+    sc = load_scenario("paper-exp2")
+    grid = SENSING_GRID[::4] if quick else SENSING_GRID
+    fleets = [("paper-exp2 (feedback, rules)", sc.setup())]
+    fleets.append(("random fleet n=20 (feedback, ranks)", bench.random_fleet(20, duration=20.0 if quick else 60.0)))
+    _out("Sensing noise and latency (seed 2009): collisions, min distance to collision, completion, RMS of the true")
+    _out("position error (largest / mean over robots). Planned coordination: see clock_rates (branch i10's planner).")
+    for label, setup in fleets:
+        _out(f"  {label}")
+        _out(f"  {'pos mm':>7} {'head rad':>9} {'lat':>4} {'status':>11} {'collisions':>11} {'min dist m':>11} "
+             f"{'completed':>10} {'RMS max mm':>11} {'RMS mean mm':>12}")
+        rows = sensing_sweep(setup, grid)
+        for r in rows:
+            _out(f"  {r['position_noise'] * 1e3:>7g} {r['heading_noise']:>9g} {r['latency']:>4d} {r['status']:>11} "
+                 f"{r['collisions']:>11d} {r['min_distance']:>11.4f} {r['completed']:>6d}/{r['robots']:<3d} "
+                 f"{r['rms_mm']:>11.2f} {r['rms_mean_mm']:>12.2f}")
+        for reason in dict.fromkeys(r["reason"] for r in rows if r["reason"]):
+            _out(f"    aborted: {reason}")
+    for where, frac in (("halfway along its path", 0.5), ("at its first crossing", None)):
+        _out(f"One robot of paper-exp2 stops dead {where}: predicted before the run, then simulated")
+        for r in stop_in_each_lane(sc, frac):
+            pred = ", ".join(f"{k}: {v}" for k, v in r["predicted"].items()) or "nothing"
+            _out(f"  robot {r['robot']} stops at {r['at']:.2f} s: status {r['status']}; deadlocked "
+                 f"{', '.join(r['deadlocked']) or 'nobody'}; completed {', '.join(r['completed']) or 'nobody'}; "
+                 f"collisions {', '.join(r['collisions']) or 'none'}; min distance {r['min_distance']:.4f} m; "
+                 f"predicted: {pred}")
