@@ -185,7 +185,15 @@ def fleet_benchmark(sizes=(10, 100, 1000, 10000), duration: float = 60.0, memory
         peak = peak_memory_mib(n, duration) if n == memory_for else None
         steps = res.stats["steps"]
         loop = res.stats["seconds"]
+        # The same fleet with camera noise (3 mm, 0.03 rad) and a latency of 2 samples, measured right after.
+        from dataclasses import replace
+
+        from .sensing import CameraSensor
+
+        noisy = simulate(replace(setup, sensor=CameraSensor(0.003, 0.03, 2, seed=1)))
+        loop_noisy = noisy.stats["seconds"]
         rows.append({"n": n, "steps": steps, "loop_s": loop, "total_s": el, "robot_steps_per_s": n * steps / loop,
                      "real_time_factor": duration / loop, "real_time_factor_total": duration / el, "peak_memory_MiB": peak,
-                     "collisions": len(res.collisions), "neighbour_rebuilds": res.stats["neighbour_rebuilds"]})
+                     "collisions": len(res.collisions), "neighbour_rebuilds": res.stats["neighbour_rebuilds"],
+                     "noisy_loop_s": loop_noisy, "noisy_slowdown": loop_noisy / loop})
     return rows

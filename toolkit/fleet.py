@@ -12,6 +12,7 @@ precomputed references without coordination or pairs (batched tracking, the comp
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -28,7 +29,7 @@ from .errors import ParameterError
 from .loop import Status
 from .recorders import FullRecorder, SummaryRecorder
 from .references import FleetReferences
-from .sensing import PerfectSensor
+from .sensing import CameraSensor, PerfectSensor
 from .unicycle import wrap_angle
 
 __all__ = ["FleetSetup", "FleetResult", "simulate", "Collision", "min_distance_between_samples", "track",
@@ -216,7 +217,12 @@ def build_loop(setup: FleetSetup) -> tuple:
     v_max = float(ctrl.v_max)
     reach = D + max(gamma, 2 * v_max * T) + 1e-9
     skin = max(20 * v_max * T, 0.05 * reach)
-    nbrs = NeighbourList(reach, skin=skin)
+    sensor = PerfectSensor() if setup.sensor is None else setup.sensor
+    exact = getattr(sensor, "exact", False) and (setup.faults is None or not setup.faults.any_blind)
+    # With a real sensor one list of the true positions serves the coordinator too, its reach widened by a
+    # margin that covers the measurement error in most samples (the loop checks; otherwise a second list).
+    margin = 0.0 if exact else _pair_margin(sensor, v_max, T)
+    nbrs = NeighbourList(reach + margin, skin=skin)
     if setup.clock_rates is not None:
         rates = np.asarray(setup.clock_rates, dtype=float)
         if rates.shape != (K, n):
@@ -232,17 +238,28 @@ def build_loop(setup: FleetSetup) -> tuple:
         coordinator = _loop.FeedbackCoordinator(D, gamma, n, ranks=ranks, rules=rules, remaining=lambda s: length - s)
     else:
         coordinator = _loop.Uncoordinated(n)
-    sensor = PerfectSensor() if setup.sensor is None else setup.sensor
     actuator = IdealActuator() if setup.actuator is None else setup.actuator
-    exact = getattr(sensor, "exact", False) and (setup.faults is None or not setup.faults.any_blind)
-    # The coordinator's pairs come from the measured positions; the collision stage's from the true ones.
-    true_nbrs = None if exact else NeighbourList(reach, skin=skin)
+    meas_nbrs = None if exact else NeighbourList(reach, skin=skin)
     lp = _loop.Loop(references=_loop.ClockReferences(refs), controller=ctrl, T=T, n=n, names=refs.names,
                     start_time=refs.start_time, duration=refs.duration, coordinator=coordinator, sensor=sensor,
                     actuator=actuator, faults=setup.faults, collisions=ArcCollisions(refs.names, D, T),
-                    neighbours=nbrs.update, true_neighbours=None if true_nbrs is None else true_nbrs.update, D=D)
+                    neighbours=nbrs.update, measured_neighbours=None if meas_nbrs is None else meas_nbrs.update,
+                    pair_margin=margin, D=D)
     lp._nbrs = nbrs
     return lp, K, lp.initial_state(setup.initial_pose)
+
+
+def _pair_margin(sensor, v_max, T):
+    """Widening of the neighbour reach [m] that covers a sensor's error in most samples.
+
+    A :class:`CameraSensor`: 6 standard deviations of the position error plus the distance travelled
+    during the latency; any other sensor: 2 cm. A sample with a larger error uses a second list.
+    """
+    sig = np.max(np.atleast_1d(getattr(sensor, "position_noise", 0.0))) if isinstance(sensor, CameraSensor) else None
+    if sig is None:
+        return 0.02
+    lat = float(np.max(np.atleast_1d(sensor.latency)))
+    return 2.0 * (6.0 * math.sqrt(2.0) * float(sig) + lat * v_max * T) + 1e-3
 
 
 def simulate(setup: FleetSetup, progress=None) -> FleetResult:

@@ -255,7 +255,12 @@ class Loop:
     collisions : CollisionDetector or None
         None: no collision stage (and no pairs).
     neighbours : callable or None
-        ``neighbours(x, y) -> (i, j)`` candidate pairs (a Verlet list); None: no pairs.
+        ``neighbours(x, y) -> (i, j)`` candidate pairs (a Verlet list) of the *true* positions; None: no pairs.
+    measured_neighbours : callable or None
+        The same on the measured positions, used only in a sample where some measurement is off by
+        more than ``pair_margin / 2`` (the true list's reach is widened by ``pair_margin``).
+    pair_margin : float
+        [m]; a pair whose measured distance is within reach is within reach + 2 err of the true one.
     D : float
         Diameter [m].
     motion : callable
@@ -275,7 +280,8 @@ class Loop:
     faults: object = None
     collisions: CollisionDetector | None = None
     neighbours: object = None
-    true_neighbours: object = None
+    measured_neighbours: object = None
+    pair_margin: float = 0.0
     D: float = 0.0
     motion: Callable = zoh_step
 
@@ -322,12 +328,20 @@ def step(st: FleetState, lp: Loop):
     # 3a. references at the clocks (before the penalty)
     s, xr, yr, thr, v_des, w_des = lp.references.reference(k, tau)
     # 2. coordinate on the measured poses
-    if lp.neighbours is not None:
-        i, j = lp.neighbours(xm, ym)
-        delta = distances_to_collision(xm, ym, lp.D, i, j) if len(i) else np.zeros(0)
-    else:
+    if lp.neighbours is None:
         i = j = lp.no_pairs
-        delta = np.zeros(0)
+        delta = delta_true = np.zeros(0)
+    elif lp.exact_sensing:
+        i, j = lp.neighbours(x, y)
+        delta = delta_true = distances_to_collision(x, y, lp.D, i, j) if len(i) else np.zeros(0)
+    else:
+        # One list of the true positions serves both while every measurement is within pair_margin / 2.
+        i, j = i_true, j_true = lp.neighbours(x, y)
+        err2 = np.max((xm - x) ** 2 + (ym - y) ** 2)
+        if not err2 <= (0.5 * lp.pair_margin) ** 2:
+            i, j = lp.measured_neighbours(xm, ym)
+        delta = distances_to_collision(xm, ym, lp.D, i, j) if len(i) else np.zeros(0)
+        delta_true = distances_to_collision(x, y, lp.D, i_true, j_true) if len(i_true) else np.zeros(0)
     coord, factor = lp.coordinator.coordinate(st.coordination, k, t, xm, ym, thm, s, i, j, delta)
     # 3b. the references with the penalty; 3c. advance the clocks over the sample
     if lp.any_start:
@@ -357,10 +371,9 @@ def step(st: FleetState, lp: Loop):
     # 8. collisions between samples, on the true poses and the delivered rates
     contact = st.contact
     if lp.collisions is not None:
-        if not lp.exact_sensing and lp.true_neighbours is not None:
-            i, j = lp.true_neighbours(x, y)
-            delta = distances_to_collision(x, y, lp.D, i, j) if len(i) else np.zeros(0)
-        contact = lp.collisions.detect(contact, t, x, y, th, va, wa, i, j, delta)
+        if not lp.exact_sensing and lp.neighbours is not None:
+            i, j = i_true, j_true
+        contact = lp.collisions.detect(contact, t, x, y, th, va, wa, i, j, delta_true)
     # 7. move by the exact ZOH arc
     x1, y1, th1 = lp.motion(x, y, th, va, wa, T)
     # Positional construction of the named tuples: the same fields, a fraction of the keyword cost per sample.
