@@ -159,6 +159,34 @@ def closed_loop_comparison(batch: int = 1000, repeat: int = 3):
     }
 
 
+def pyrvo_rate(n: int, seed: int = 0, duration: float = 60.0, speed: float = 0.05, T: float = 0.04):
+    """Agent-steps per second of pyrvo (ORCA, C++) on the random fleet's start poses, or None without pyrvo.
+
+    Same density and lanes as :func:`random_fleet`; the preferred velocities (along each lane at ``speed``)
+    are set from Python every step, as a user of pyrvo driving it from a planner would.
+    """
+    try:
+        import pyrvo
+    except ImportError:
+        return None
+    rng = np.random.default_rng(seed)
+    side = math.sqrt(n / 0.7)
+    x0, y0 = rng.uniform(0, side, n), rng.uniform(0, side, n)
+    th0 = rng.uniform(-math.pi, math.pi, n)
+    # timeStep, neighborDist, maxNeighbors, timeHorizon, timeHorizonObst, radius, maxSpeed
+    sim = pyrvo.RVOSimulator(T, 0.25, 10, 2.0, 2.0, 0.035, 0.1)
+    for i in range(n):
+        sim.add_agent((float(x0[i]), float(y0[i])))
+    pref = [(speed * math.cos(a), speed * math.sin(a)) for a in th0]
+    K = int(round(duration / T))
+    t0 = time.perf_counter()
+    for _ in range(K):
+        for i in range(n):
+            sim.set_agent_pref_velocity(i, pref[i])
+        sim.do_step()
+    return n * K / (time.perf_counter() - t0)
+
+
 def peak_memory_mib(n: int, duration: float = 60.0) -> float:
     """Peak resident memory [MiB] of a fresh process that builds and runs a random fleet of n robots."""
     import subprocess
@@ -171,7 +199,8 @@ def peak_memory_mib(n: int, duration: float = 60.0) -> float:
     return int(out.stdout.split()[-1]) / 1024.0  # ru_maxrss is in KiB on Linux
 
 
-def fleet_benchmark(sizes=(10, 100, 1000, 10000), duration: float = 60.0, memory_for: int | None = 10000):
+def fleet_benchmark(sizes=(10, 100, 1000, 10000), duration: float = 60.0, memory_for: int | None = 10000,
+                    repeat: int = 5, pyrvo: bool = True):
     """Robot-steps per second with coordination on, real-time factor, and peak memory (own process)."""
     from .fleet import simulate
 
@@ -179,21 +208,28 @@ def fleet_benchmark(sizes=(10, 100, 1000, 10000), duration: float = 60.0, memory
     rows = []
     for n in sizes:
         setup = random_fleet(n, duration=duration, record="summary")
-        t0 = time.perf_counter()
-        res = simulate(setup)
-        el = time.perf_counter() - t0
+        runs = []
+        for _ in range(repeat if n <= 1000 else 1):  # median of `repeat` (one run at n = 10 000: it takes seconds)
+            t0 = time.perf_counter()
+            res = simulate(setup)
+            runs.append((res.stats["seconds"], time.perf_counter() - t0))
+        runs.sort()
+        loop_s, el = runs[len(runs) // 2]
         peak = peak_memory_mib(n, duration) if n == memory_for else None
         steps = res.stats["steps"]
-        loop = res.stats["seconds"]
+        loop = loop_s
         # The same fleet with camera noise (3 mm, 0.03 rad) and a latency of 2 samples, measured right after.
         from dataclasses import replace
 
         from .sensing import CameraSensor
 
-        noisy = simulate(replace(setup, sensor=CameraSensor(0.003, 0.03, 2, seed=1)))
-        loop_noisy = noisy.stats["seconds"]
+        noisy = sorted(simulate(replace(setup, sensor=CameraSensor(0.003, 0.03, 2, seed=1))).stats["seconds"]
+                       for _ in range(repeat if n <= 1000 else 1))
+        loop_noisy = noisy[len(noisy) // 2]
+        rvo = pyrvo_rate(n, duration=duration if n <= 1000 else 10.0) if pyrvo else None
         rows.append({"n": n, "steps": steps, "loop_s": loop, "total_s": el, "robot_steps_per_s": n * steps / loop,
                      "real_time_factor": duration / loop, "real_time_factor_total": duration / el, "peak_memory_MiB": peak,
                      "collisions": len(res.collisions), "neighbour_rebuilds": res.stats["neighbour_rebuilds"],
-                     "noisy_loop_s": loop_noisy, "noisy_slowdown": loop_noisy / loop})
+                     "noisy_loop_s": loop_noisy, "noisy_slowdown": loop_noisy / loop,
+                     "pyrvo_steps_per_s": rvo, "vs_pyrvo": None if rvo is None else n * steps / loop / rvo})
     return rows

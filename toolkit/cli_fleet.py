@@ -497,12 +497,16 @@ def cmd_bench(args) -> int:
     if args.which in ("all", "fleet"):
         sizes = (10, 100, 1000) if args.quick else (10, 100, 1000, 10000)
         _out("Coordinated fleets of random robots, 60 s at 25 Hz (summary recording; memory with full recording):")
+        _out("(median of 5 runs up to n = 1000; pyrvo: ORCA in C++ on the same start poses, preferred velocities set")
+        _out(" from Python each step; noise+latency: 3 mm, 0.03 rad, 2 samples)")
         _out(f"{'n':>6} {'loop s':>8} {'robot-steps/s':>14} {'x real time':>12} {'peak MiB':>9} {'collisions':>11} "
-             f"{'noise+latency slowdown':>23}")
+             f"{'noise+latency slowdown':>23} {'pyrvo steps/s':>14} {'vs pyrvo':>9}")
         for r in bench.fleet_benchmark(sizes, memory_for=None if args.quick else 10000):
             _out(f"{r['n']:>6} {r['loop_s']:>8.3f} {r['robot_steps_per_s']:>14,.0f} {r['real_time_factor']:>12.1f} "
                  f"{'-' if r['peak_memory_MiB'] is None else format(r['peak_memory_MiB'], '.0f'):>9} {r['collisions']:>11} "
-                 f"{r['noisy_slowdown']:>22.2f}x")
+                 f"{r['noisy_slowdown']:>22.2f}x "
+                 + ("{:>14} {:>9}".format("-", "-") if r["pyrvo_steps_per_s"] is None else
+                    f"{r['pyrvo_steps_per_s']:>14,.0f} {r['vs_pyrvo']:>8.2f}x"))
     return EXIT_OK
 
 
