@@ -123,3 +123,22 @@ def test_an_interrupted_run_writes_what_it_has_with_status_aborted(base, tmp_pat
     rows = (out / "timeseries.csv").read_text().splitlines()
     assert len(rows) == 1 + 200 * 4  # header + every completed sample of every robot
     assert sorted(p.name for p in out.iterdir()) == ["distances.csv", "metrics.json", "timeseries.csv"]  # no temp files
+
+
+def test_progress_bar_on_a_terminal_only(monkeypatch):
+    import io
+    import sys
+
+    from toolkit import cli_fleet
+
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    monkeypatch.setattr(sys, "stderr", io.StringIO())
+    assert cli_fleet._progress("run") is None  # not a terminal: silent
+    tty = Tty()
+    monkeypatch.setattr(sys, "stderr", tty)
+    show = cli_fleet._progress("run")
+    show(500, 1000)
+    assert "run [###############               ]  50.0%" in tty.getvalue()

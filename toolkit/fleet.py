@@ -244,8 +244,7 @@ def build_loop(setup: FleetSetup) -> tuple:
                     start_time=refs.start_time, duration=refs.duration, coordinator=coordinator, sensor=sensor,
                     actuator=actuator, faults=setup.faults, collisions=ArcCollisions(refs.names, D, T),
                     neighbours=nbrs.update, measured_neighbours=None if meas_nbrs is None else meas_nbrs.update,
-                    pair_margin=margin, D=D)
-    lp._nbrs = nbrs
+                    pair_margin=margin, neighbour_list=nbrs, D=D)
     return lp, K, lp.initial_state(setup.initial_pose)
 
 
@@ -323,7 +322,7 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
     all_i, all_j = np.triu_indices(n, k=1) if record_pairs else (np.zeros(0, np.intp), np.zeros(0, np.intp))
     PD = pairs.finish(K, x, y) if record_pairs else None
     rules = getattr(lp.coordinator, "rules", None)
-    nbrs = lp._nbrs
+    nbrs = lp.neighbour_list
     return FleetResult(
         names=names, t=t_all if full else t_all[[0, K]], x=ser.x, y=ser.y, theta=ser.theta, s=ser.s,
         references=refs, v_des=ser.v_des, v_ref=ser.v_ref, omega_ref=ser.omega_ref, v=ser.v, omega=ser.omega,

@@ -55,7 +55,7 @@ class Status(str, Enum):
 
 # ---------------------------------------------------------------- stage protocols
 class ReferenceSource(Protocol):
-    """The references stage: ``state_at(k, tau) -> (s, x_ref, y_ref, theta_ref, v_des, omega_des)``, shape (n,)."""
+    """The references stage: ``reference(k, tau) -> (s, x_ref, y_ref, theta_ref, v_des, omega_des)``, shape (n,)."""
 
     def reference(self, k: int, tau: np.ndarray) -> tuple:
         ...
@@ -282,6 +282,7 @@ class Loop:
     neighbours: object = None
     measured_neighbours: object = None
     pair_margin: float = 0.0
+    neighbour_list: object = None  # the NeighbourList behind ``neighbours`` (for its statistics)
     D: float = 0.0
     motion: Callable = zoh_step
 

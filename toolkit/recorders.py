@@ -47,9 +47,6 @@ class Series:
 class FullRecorder:
     """Every time series, preallocated for K samples."""
 
-    def __init__(self, online_check=None):
-        self.online = online_check  # not needed: the full series are checked after the run
-
     def start(self, K, n, state):
         self.X, self.Y, self.TH, self.S = (np.empty((K + 1, n)) for _ in range(4))
         self.VD, self.VR, self.WR, self.V, self.W = (np.empty((K, n)) for _ in range(5))
