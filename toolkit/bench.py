@@ -208,28 +208,28 @@ def fleet_benchmark(sizes=(10, 100, 1000, 10000), duration: float = 60.0, memory
     rows = []
     for n in sizes:
         setup = random_fleet(n, duration=duration, record="summary")
-        runs = []
-        for _ in range(repeat if n <= 1000 else 1):  # median of `repeat` (one run at n = 10 000: it takes seconds)
+        from dataclasses import replace
+
+        from .sensing import CameraSensor
+
+        noisy_setup = replace(setup, sensor=CameraSensor(0.003, 0.03, 2, seed=1))
+        runs, ratios = [], []
+        # Clean and noisy runs interleaved, so a change of machine load hits both: the median of the ratios.
+        for _ in range(repeat if n <= 1000 else 1):
             t0 = time.perf_counter()
             res = simulate(setup)
             runs.append((res.stats["seconds"], time.perf_counter() - t0))
+            ratios.append(simulate(noisy_setup).stats["seconds"] / res.stats["seconds"])
         runs.sort()
         loop_s, el = runs[len(runs) // 2]
         peak = peak_memory_mib(n, duration) if n == memory_for else None
         steps = res.stats["steps"]
         loop = loop_s
-        # The same fleet with camera noise (3 mm, 0.03 rad) and a latency of 2 samples, measured right after.
-        from dataclasses import replace
-
-        from .sensing import CameraSensor
-
-        noisy = sorted(simulate(replace(setup, sensor=CameraSensor(0.003, 0.03, 2, seed=1))).stats["seconds"]
-                       for _ in range(repeat if n <= 1000 else 1))
-        loop_noisy = noisy[len(noisy) // 2]
+        slowdown = sorted(ratios)[len(ratios) // 2]
         rvo = pyrvo_rate(n, duration=duration if n <= 1000 else 10.0) if pyrvo else None
         rows.append({"n": n, "steps": steps, "loop_s": loop, "total_s": el, "robot_steps_per_s": n * steps / loop,
                      "real_time_factor": duration / loop, "real_time_factor_total": duration / el, "peak_memory_MiB": peak,
                      "collisions": len(res.collisions), "neighbour_rebuilds": res.stats["neighbour_rebuilds"],
-                     "noisy_loop_s": loop_noisy, "noisy_slowdown": loop_noisy / loop,
+                     "noisy_slowdown": slowdown,
                      "pyrvo_steps_per_s": rvo, "vs_pyrvo": None if rvo is None else n * steps / loop / rvo})
     return rows
