@@ -138,7 +138,7 @@ def test_noise_around_gamma_cannot_re_rank_a_pair(noise, seed):
         lo = int(rule_lower(r, i, j, x, y, th, remaining, 0.04 * k, D, gamma)[0])
         if r.decisions:
             after.append(lo)
-    engaged = any(e < 0 for e in noise)
+    engaged = any((D + gamma + e) - D < gamma for e in noise)  # the distance (29) as the code rounds it
     assert len(r.decisions) == (1 if engaged else 0)
     if engaged:
         decided = r.decisions[0][1]

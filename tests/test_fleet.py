@@ -129,7 +129,7 @@ def test_summary_recording_gives_the_same_metrics(exp2):
 def test_stop_on_collision_ends_the_run():
     sc = load_scenario("paper-exp1")
     res = simulate(sc.setup(stop_on_collision=True))
-    assert res.status == "stopped at collision"
+    assert res.status == "collided"
     assert res.t[-1] < 28.0 and len(res.collisions) == 1
 
 
@@ -154,7 +154,7 @@ def test_exp2_waits_are_short(exp2):
 
 
 def test_online_check_finds_the_first_violation_across_blocks():
-    from toolkit.fleet import _OnlineCheck
+    from toolkit.assumptions import OnlineCheck as _OnlineCheck
 
     ctrl = Kostic2009.paper_experiment()
     chk = _OnlineCheck(ctrl, 2, 0.04, a_ref_max=1.0)

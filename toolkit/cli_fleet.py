@@ -50,6 +50,7 @@ def add_commands(sub, staging_cls, out):
     m.add_argument("--force", action="store_true", help="run even if the desired references break Theorem 1's hypotheses")
     m.add_argument("--stop-on-collision", action="store_true", help="end the run at the first collision")
     m.add_argument("--duration", type=float, help="override the scenario's duration [s]")
+    m.add_argument("--animate", metavar="RUN.gif", help="also write an animation of the fleet (GIF, Pillow)")
     m.set_defaults(func=cmd_simulate)
 
     r = sub.add_parser("reproduce", help="the main job: derivations, profiles, checks, the paper's two experiments, reports",
@@ -70,7 +71,7 @@ def add_commands(sub, staging_cls, out):
     b = sub.add_parser("bench", help="benchmarks with ratios measured side by side in one run",
                        description="profiles: sweep vs CasADi NLP vs toppra; loop: one robot's closed loop vs "
                                    "python-control; fleet: robot-steps/s for random fleets and peak memory.")
-    b.add_argument("which", nargs="?", choices=("all", "profiles", "loop", "fleet", "coordination"), default="all")
+    b.add_argument("which", nargs="?", choices=("all", "profiles", "loop", "fleet", "coordination", "faults"), default="all")
     b.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
     b.add_argument("--figure", help="with 'coordination': also write the six-robot crossroad in both modes "
                                     "(tubes, conflict zones) to this PNG")
@@ -132,17 +133,54 @@ def cmd_check(args) -> int:
     sc = load_scenario(args.scenario)
     rep = _check(sc)
     saf = _safety(sc)
+    cons = _fault_check(sc)
     if args.json:
         d = saf.to_dict()
         d["scenario"] = sc.name
         d["analysis_seconds"] = round(saf.seconds, 4)
+        if cons:
+            d["faults_void"] = [c.to_dict() for c in cons]
         _out(json.dumps(d, indent=2, sort_keys=True))
     else:
         _out(f"{sc.name}: {len(sc.robots)} robots, T = {sc.sample_time:g} s, duration {sc.duration:g} s")
         _print_check(rep, _out)
         for line in saf.lines():
             _out(line)
-    return EXIT_OK if rep.holds and saf.verdict.value != "fails" else EXIT_CHECK
+        _print_faults(cons, _out)
+    # A fault that is predicted to deadlock or collide a robot is a hazard like any other.
+    faulty = any(c.kind.startswith("predicted") for c in cons)
+    return EXIT_OK if rep.holds and saf.verdict.value != "fails" and not faulty else EXIT_CHECK
+
+
+def _fault_check(sc):
+    from .faults import scenario_consequences
+
+    return scenario_consequences(sc)
+
+
+def _print_faults(cons, out):
+    if cons:
+        out("Guarantees voided by the scenario's sensing, actuation and faults (predicted from the references):")
+        for c in cons:
+            out(f"  {c.describe()}")
+
+
+def _commit_uninterrupted(stage):
+    """Move the staged files into place with Ctrl-C deferred, so a directory is never half-written."""
+    import signal
+
+    caught = []
+    try:
+        old = signal.signal(signal.SIGINT, lambda *a: caught.append(a))
+    except ValueError:  # not the main thread: no signals to defer
+        stage.commit()
+        return
+    try:
+        stage.commit()
+    finally:
+        signal.signal(signal.SIGINT, old)
+    if caught:
+        raise KeyboardInterrupt
 
 
 def _timeseries_csv(res) -> str:
@@ -198,6 +236,9 @@ def cmd_simulate(args) -> int:
         _print_check(desired, _out)
         _out(f"refusing to run {sc.name}: the desired references break Theorem 1's hypotheses (use --force)")
         return EXIT_CHECK
+    if args.animate is not None and FsPath(args.animate).suffix.lower() != ".gif":
+        raise ParameterError(f"--animate: must name a .gif file, got {args.animate!r}")
+    _print_faults(_fault_check(sc), _out)
     coord = True if args.coordination else (False if args.no_coordination else None)
     res = _run(sc, coord, args.duration, args.stop_on_collision, label=sc.name)
     stage = Staging()
@@ -218,9 +259,15 @@ def cmd_simulate(args) -> int:
     stage.add(out_dir / "timeseries.csv", _timeseries_csv(res))
     if res.pair_distance is not None:
         stage.add(out_dir / "distances.csv", _distances_csv(res))
-    if args.plot:
+    if args.plot and len(res.v):
         _stage_figures(stage, out_dir, sc, res, tag=sc.name)
-    stage.commit()
+    if args.animate is not None and len(res.v):
+        stage.add(FsPath(args.animate), _animation_bytes(res, sc))
+    _commit_uninterrupted(stage)
+    if res.status == "aborted":
+        _out(f"{sc.name}: aborted: {res.reason}")
+        _out("wrote what was computed: " + ", ".join(str(p) for p in stage.files))
+        return 130 if "KeyboardInterrupt" in res.reason else 3
     _out(f"{sc.name}: {res.status}, {res.stats['steps']} samples of {len(res.names)} robots in "
          f"{res.stats['seconds']:.2f} s, coordination {'on' if metrics['coordination'] else 'off'}")
     _out("  collisions: " + (", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in res.collisions) or "none"))
@@ -237,6 +284,23 @@ def cmd_simulate(args) -> int:
     if bad:
         _out(f"coordinated run {'collided' if res.collisions else 'deadlocked'}: exit 1 (all output written)")
     return EXIT_CHECK if bad else EXIT_OK
+
+
+def _animation_bytes(res, sc) -> bytes:
+    import tempfile
+
+    from matplotlib.animation import PillowWriter
+
+    from . import plotting
+
+    anim = plotting.fleet_animation(res, [r.path for r in sc.robots], sc.diameter, title=sc.name)
+    with tempfile.TemporaryDirectory() as tmp:
+        f = FsPath(tmp) / "run.gif"
+        anim.save(f, writer=PillowWriter(fps=10))
+        import matplotlib.pyplot as plt
+
+        plt.close(anim._fig)
+        return f.read_bytes()
 
 
 def _stage_figures(stage, out_dir, sc, res, tag, names=None):
@@ -462,11 +526,13 @@ def cmd_bench(args) -> int:
         _out(f"  python-control nlsys input_output_response: {r['python_control_nlsys_s']:.4f}")
         _out(f"  toolkit, CasADi-compiled loop:              {r['casadi_loop_s']:.5f}  "
              f"({r['casadi_vs_nlsys']:.1f}x faster; one-time build {r['casadi_build_s']:.3f} s)")
-        _out(f"  toolkit, NumPy harness, one robot:          {r['numpy_single_s']:.4f}  ({r['numpy_single_vs_nlsys']:.2f}x)")
+        _out(f"  toolkit, NumPy loop, one robot:             {r['numpy_single_s']:.4f}  ({r['numpy_single_vs_nlsys']:.2f}x)")
+        _out(f"  toolkit, track() one robot (compiled stages): {r['track_single_s']:.5f}  "
+             f"({r['track_single_vs_nlsys']:.1f}x faster; first call, with the build, {r['track_first_call_s']:.3f} s)")
         _out(f"  toolkit, NumPy harness, {r['batch']} robots batched: {r['numpy_batch_s']:.4f} total, "
              f"{r['numpy_batch_per_traj_s'] * 1e3:.3f} ms per trajectory ({r['batch_per_traj_vs_nlsys']:.0f}x faster per trajectory)")
         _out(f"  max state difference to python-control: CasADi {r['max_state_difference_casadi']:.1e}, "
-             f"NumPy {r['max_state_difference_numpy']:.1e}")
+             f"NumPy {r['max_state_difference_numpy']:.1e}, track() {r['max_state_difference_track']:.1e}")
     if args.which in ("all", "coordination"):
         from .bench_coordination import coordination_benchmark, format_rows
 
@@ -483,11 +549,50 @@ def cmd_bench(args) -> int:
                 panels, D, "Six-robot crossroad: the paper's feedback coordination vs the planned mode"))
             stage.commit()
             _out(f"wrote {args.figure}")
+    if args.which in ("all", "faults"):
+        _bench_faults(bench, args.quick)
     if args.which in ("all", "fleet"):
         sizes = (10, 100, 1000) if args.quick else (10, 100, 1000, 10000)
         _out("Coordinated fleets of random robots, 60 s at 25 Hz (summary recording; memory with full recording):")
-        _out(f"{'n':>6} {'loop s':>8} {'robot-steps/s':>14} {'x real time':>12} {'peak MiB':>9} {'collisions':>11}")
+        _out("(median of 5 runs up to n = 1000; pyrvo: ORCA in C++ on the same start poses, preferred velocities set")
+        _out(" from Python each step; noise+latency: 3 mm, 0.03 rad, 2 samples)")
+        _out(f"{'n':>6} {'loop s':>8} {'robot-steps/s':>14} {'x real time':>12} {'peak MiB':>9} {'collisions':>11} "
+             f"{'noise+latency slowdown':>23} {'pyrvo steps/s':>14} {'vs pyrvo':>9}")
         for r in bench.fleet_benchmark(sizes, memory_for=None if args.quick else 10000):
             _out(f"{r['n']:>6} {r['loop_s']:>8.3f} {r['robot_steps_per_s']:>14,.0f} {r['real_time_factor']:>12.1f} "
-                 f"{'-' if r['peak_memory_MiB'] is None else format(r['peak_memory_MiB'], '.0f'):>9} {r['collisions']:>11}")
+                 f"{'-' if r['peak_memory_MiB'] is None else format(r['peak_memory_MiB'], '.0f'):>9} {r['collisions']:>11} "
+                 f"{r['noisy_slowdown']:>22.2f}x "
+                 + ("{:>14} {:>9}".format("-", "-") if r["pyrvo_steps_per_s"] is None else
+                    f"{r['pyrvo_steps_per_s']:>14,.0f} {r['vs_pyrvo']:>8.2f}x"))
     return EXIT_OK
+
+
+def _bench_faults(bench, quick):
+    from .robustness import SENSING_GRID, sensing_sweep, stop_in_each_lane
+    from .scenarios.schema import load_scenario
+
+    sc = load_scenario("paper-exp2")
+    grid = SENSING_GRID[::4] if quick else SENSING_GRID
+    fleets = [("paper-exp2 (feedback, rules)", sc.setup())]
+    fleets.append(("random fleet n=20 (feedback, ranks)", bench.random_fleet(20, duration=20.0 if quick else 60.0)))
+    _out("Sensing noise and latency (seed 2009): collisions, min distance to collision, completion, RMS of the true")
+    _out("position error (largest / mean over robots). Planned coordination: see clock_rates (branch i10's planner).")
+    for label, setup in fleets:
+        _out(f"  {label}")
+        _out(f"  {'pos mm':>7} {'head rad':>9} {'lat':>4} {'status':>11} {'collisions':>11} {'min dist m':>11} "
+             f"{'completed':>10} {'RMS max mm':>11} {'RMS mean mm':>12}")
+        rows = sensing_sweep(setup, grid)
+        for r in rows:
+            _out(f"  {r['position_noise'] * 1e3:>7g} {r['heading_noise']:>9g} {r['latency']:>4d} {r['status']:>11} "
+                 f"{r['collisions']:>11d} {r['min_distance']:>11.4f} {r['completed']:>6d}/{r['robots']:<3d} "
+                 f"{r['rms_mm']:>11.2f} {r['rms_mean_mm']:>12.2f}")
+        for reason in dict.fromkeys(r["reason"] for r in rows if r["reason"]):
+            _out(f"    aborted: {reason}")
+    for where, frac in (("halfway along its path", 0.5), ("at its first crossing", None)):
+        _out(f"One robot of paper-exp2 stops dead {where}: predicted before the run, then simulated")
+        for r in stop_in_each_lane(sc, frac):
+            pred = ", ".join(f"{k}: {v}" for k, v in r["predicted"].items()) or "nothing"
+            _out(f"  robot {r['robot']} stops at {r['at']:.2f} s: status {r['status']}; deadlocked "
+                 f"{', '.join(r['deadlocked']) or 'nobody'}; completed {', '.join(r['completed']) or 'nobody'}; "
+                 f"collisions {', '.join(r['collisions']) or 'none'}; min distance {r['min_distance']:.4f} m; "
+                 f"predicted: {pred}")

@@ -409,6 +409,7 @@ def planned_clock_rates(references, decisions, gamma_z, ramp, T: float, K: int):
             release = gamma_z * np.clip((s[hi] - b_hi) / ramp, 0.0, 1.0)
             delta = np.maximum(a_lo - s[lo], 0.0) + release
             np.multiply.at(f, lo, penalty(delta, gamma_z))
+        np.clip(f, 0.0, 1.0, out=f)  # (12) can round to 1 + 1 ulp near x = gamma
         rates[k] = f
         run = np.clip(k * T + T - start, 0.0, T)
         tk = tk + f * run
