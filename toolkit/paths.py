@@ -1,16 +1,20 @@
-"""Paths of lines and circular arcs, parameterised by arc length ``s``.
+"""Paths of segments (lines, arcs, clothoids, turns on the spot), parameterised by arc length ``s``.
 
-A path starts at a pose and chains segments with a continuous heading; the
-curvature is piecewise constant and jumps at the knots between segments
-(which is why ``omega_ref = kappa(s) v_ref`` is discontinuous there, the
-situation the paper's advantage (iv) covers).
+A path starts at a pose and chains segments with a continuous heading (a turn
+on the spot changes it at a fixed position). The segments implement one
+protocol, :class:`toolkit.segments.Segment`: curvature affine in ``s`` on each
+segment (constant on lines and arcs, so ``omega_ref = kappa(s) v_ref`` jumps at
+their knots, the situation the paper's advantage (iv) covers; linear on
+clothoids, which :func:`smooth_junctions` inserts to make it continuous).
 
-YAML format (heading and arc angles in degrees, lengths in metres)::
+YAML format (heading and angles in degrees, lengths in metres, curvatures in 1/m)::
 
-    start: [0.0, 0.0, 0.0]            # x [m], y [m], heading [deg]
+    start: [0.0, 0.0, 0.0]                        # x [m], y [m], heading [deg]
     segments:
-      - line: 0.5                     # length [m]
-      - arc: {radius: 0.2, angle: 90} # angle [deg], positive turns left
+      - line: 0.5                                 # length [m]
+      - arc: {radius: 0.2, angle: 90}             # angle [deg], positive turns left
+      - clothoid: {length: 0.3, curvature: [0, 5]}  # curvature linear from 0 to 5 1/m
+      - turn: {angle: 90}                         # rotate on the spot [deg]
 """
 
 from __future__ import annotations
@@ -23,63 +27,57 @@ from typing import Sequence
 import numpy as np
 
 from .errors import FileFormatError, PathError, fmt
-from .ops import NUMPY
+from .segments import Arc, Clothoid, Line, Segment, Turn, affine_curvature_pose, segment_from_dict
 
-__all__ = ["Line", "Arc", "Path", "load_path"]
-
-
-@dataclass(frozen=True)
-class Line:
-    """A straight segment of length ``length`` [m]."""
-
-    length: float
-
-    @property
-    def curvature(self) -> float:
-        return 0.0
-
-    def to_dict(self) -> dict:
-        return {"line": self.length}
+__all__ = ["Line", "Arc", "Clothoid", "Turn", "Path", "SegmentTable", "load_path", "smooth_junctions"]
 
 
 @dataclass(frozen=True)
-class Arc:
-    """A circular arc of radius ``radius`` [m] turning by ``angle`` [rad] (positive: left)."""
+class SegmentTable:
+    """Per segment, what evaluating the path needs (the public form of a path's geometry).
 
-    radius: float
-    angle: float
+    Attributes
+    ----------
+    s0 : ndarray, shape (m,)
+        Arc length at the start of each segment [m].
+    x0, y0, th0 : ndarray, shape (m,)
+        Pose at the start of each segment, after its spin [m, m, rad].
+    kappa0, kappa1 : ndarray, shape (m,)
+        Curvature coefficients, ``kappa = kappa0 + kappa1 (s - s0)``.
+    spin : ndarray, shape (m,)
+        Heading turned on the spot at the start of each segment [rad].
+    """
 
-    @property
-    def length(self) -> float:
-        return self.radius * abs(self.angle)
-
-    @property
-    def curvature(self) -> float:
-        return math.copysign(1.0 / self.radius, self.angle)
-
-    def to_dict(self) -> dict:
-        return {"arc": {"radius": self.radius, "angle": math.degrees(self.angle)}}
+    s0: np.ndarray
+    x0: np.ndarray
+    y0: np.ndarray
+    th0: np.ndarray
+    kappa0: np.ndarray
+    kappa1: np.ndarray
+    spin: np.ndarray
 
 
 class Path:
-    """A chain of :class:`Line` and :class:`Arc` segments from a start pose.
+    """A chain of segments from a start pose.
 
     Parameters
     ----------
     start : sequence of 3 floats
         ``(x, y, theta)`` [m, m, rad].
-    segments : sequence of Line or Arc
-        At least one segment, each of positive length.
+    segments : sequence of Segment
+        At least one segment of positive length (line, arc or clothoid); turns have length 0.
 
     Attributes
     ----------
     length : float
         Total arc length [m].
     knots : ndarray, shape (m + 1,)
-        Arc lengths of the segment boundaries, from 0 to ``length``.
+        Arc lengths of the segment boundaries, from 0 to ``length`` (repeated at a turn).
+    table : SegmentTable
+        Start pose and curvature coefficients of every segment.
     """
 
-    def __init__(self, start: Sequence[float], segments: Sequence[Line | Arc]):
+    def __init__(self, start: Sequence[float], segments: Sequence[Segment]):
         if len(start) != 3:
             raise PathError(f"start: must be [x, y, heading], got {fmt(list(start))}")
         start = tuple(float(v) for v in start)
@@ -88,36 +86,46 @@ class Path:
         if len(segments) == 0:
             raise PathError("segments: must hold at least one segment, got []")
         for i, seg in enumerate(segments):
-            _validate_segment(f"segments[{i}]", seg)
+            if not isinstance(seg, Segment):
+                raise PathError(f"segments[{i}]: must be a Line, Arc, Clothoid or Turn, got {fmt(seg)}")
+            seg.check(f"segments[{i}]")
         self.start = start
         self.segments = tuple(segments)
         lengths = np.array([seg.length for seg in self.segments], dtype=float)
-        self._kappa = np.array([seg.curvature for seg in self.segments], dtype=float)
+        if not np.any(lengths > 0):
+            raise PathError("segments: need at least one line, arc or clothoid (turns alone have no length)")
         self.knots = np.concatenate([[0.0], np.cumsum(lengths)])
         self.length = float(self.knots[-1])
-        # Start pose of every segment, accumulated exactly with the chord formula.
         n = len(self.segments)
-        self._x0, self._y0, self._th0 = np.empty(n), np.empty(n), np.empty(n)
+        x0, y0, th0 = np.empty(n), np.empty(n), np.empty(n)
         x, y, th = start
-        for i in range(n):
-            self._x0[i], self._y0[i], self._th0[i] = x, y, th
-            x, y, th = _advance(x, y, th, self._kappa[i], lengths[i])
+        for i, seg in enumerate(self.segments):
+            x0[i], y0[i], th0[i] = x, y, th + seg.spin
+            x, y, th = seg.end_pose(x, y, th)
         self._end = (x, y, th)
+        coef = np.array([seg.curvature_coefficients for seg in self.segments], dtype=float).reshape(n, 2)
+        self.table = SegmentTable(s0=self.knots[:-1].copy(), x0=x0, y0=y0, th0=th0, kappa0=coef[:, 0],
+                                  kappa1=coef[:, 1], spin=np.array([seg.spin for seg in self.segments]))
 
     # -------------------------------------------------------------- geometry
     @property
     def curvatures(self) -> np.ndarray:
-        """Curvature of each segment [1/m], shape (m,)."""
-        return self._kappa.copy()
+        """Curvature at the start of each segment [1/m], shape (m,)."""
+        return self.table.kappa0.copy()
 
-    def segment_index(self, s) -> np.ndarray:
-        """Index of the segment holding ``s`` (right-continuous; the end is in the last)."""
+    @property
+    def has_turns(self) -> bool:
+        """Whether the path turns on the spot somewhere."""
+        return bool(np.any(self.table.spin != 0))
+
+    def segment_index(self, s, side: str = "right") -> np.ndarray:
+        """Index of the segment holding ``s`` (right-continuous, past every turn at ``s``; the end is in the last)."""
         s = np.asarray(s, dtype=float)
-        i = np.searchsorted(self.knots, s, side="right") - 1
+        i = np.searchsorted(self.knots, s, side=side) - 1
         return np.clip(i, 0, len(self.segments) - 1)
 
     def pose(self, s):
-        """Pose on the path at arc length ``s``.
+        """Pose on the path at arc length ``s`` (right-continuous: after any turn at ``s``).
 
         Parameters
         ----------
@@ -131,38 +139,55 @@ class Path:
         """
         s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
         i = self.segment_index(s)
-        ds = s - self.knots[i]
-        kappa = self._kappa[i]
-        half = 0.5 * kappa * ds
-        chord = ds * NUMPY.sinc(half)
-        th0 = self._th0[i]
-        return (
-            self._x0[i] + chord * np.cos(th0 + half),
-            self._y0[i] + chord * np.sin(th0 + half),
-            th0 + kappa * ds,
-        )
+        tb = self.table
+        return affine_curvature_pose(tb.x0[i], tb.y0[i], tb.th0[i], tb.kappa0[i], tb.kappa1[i], s - tb.s0[i])
 
     def curvature(self, s, side: str = "right"):
-        """Curvature ``kappa(s)`` [1/m]; at a knot ``side`` picks the segment after or before."""
+        """Curvature ``kappa(s)`` [1/m]; at a knot ``side`` picks the segment after or before, or ``max`` |both|."""
         s = np.asarray(s, dtype=float)
-        if side == "right":
-            return self._kappa[self.segment_index(s)]
-        if side == "left":
-            i = np.searchsorted(self.knots, s, side="left") - 1
-            return self._kappa[np.clip(i, 0, len(self.segments) - 1)]
+        if side in ("right", "left"):
+            i = self.segment_index(s, side)
+            return self.table.kappa0[i] + self.table.kappa1[i] * (s - self.table.s0[i])
         if side == "max":
             return np.maximum(np.abs(self.curvature(s, "left")), np.abs(self.curvature(s, "right")))
         raise PathError(f"side: must be 'left', 'right' or 'max', got {side!r}")
 
+    def dcurvature(self, s, side: str = "right"):
+        """``dkappa/ds`` [1/m^2] (0 on lines and arcs); at a knot ``side`` picks the segment."""
+        return self.table.kappa1[self.segment_index(s, side)]
+
     @property
     def end_pose(self) -> tuple[float, float, float]:
-        """Pose at the end of the path."""
+        """Pose at the end of the path (after a final turn)."""
         return self._end
 
     def sample(self, n: int = 400):
         """``(s, x, y, theta)`` at ``n`` points including every knot (for plots)."""
         s = np.union1d(np.linspace(0.0, self.length, n), self.knots)
         return (s, *self.pose(s))
+
+    def stretches(self):
+        """The path cut at its turns: a list of ``("move", s0, Path)`` and ``("turn", s0, angle)`` items.
+
+        Each moving stretch is a path of its own (start pose included); ``s0`` is
+        where it starts on this path [m].
+        """
+        out, run, run_s0 = [], [], 0.0
+        tb = self.table
+        for i, seg in enumerate(self.segments):
+            if seg.length > 0:
+                if not run:
+                    run_s0 = float(self.knots[i])
+                    start = (float(tb.x0[i]), float(tb.y0[i]), float(tb.th0[i]))
+                run.append(seg)
+                continue
+            if run:
+                out.append(("move", run_s0, Path(start, run)))
+                run = []
+            out.append(("turn", float(self.knots[i]), float(seg.spin)))
+        if run:
+            out.append(("move", run_s0, Path(start, run)))
+        return out
 
     # -------------------------------------------------------------- data
     def to_dict(self) -> dict:
@@ -181,18 +206,19 @@ class Path:
         if "start" not in data:
             raise PathError(f"{where}.start: missing (expected [x, y, heading_deg])")
         if "segments" not in data:
-            raise PathError(f"{where}.segments: missing (expected a list of line/arc entries)")
+            raise PathError(f"{where}.segments: missing (expected a list of line/arc/clothoid/turn entries)")
         start = data["start"]
         if not isinstance(start, (list, tuple)) or len(start) != 3:
             raise PathError(f"{where}.start: must be [x, y, heading_deg], got {fmt(start)}")
-        vals = []
-        for j, v in enumerate(start):
-            vals.append(_finite_number(f"{where}.start[{j}]", v))
+        vals = [_finite_number(f"{where}.start[{j}]", v) for j, v in enumerate(start)]
         segs_in = data["segments"]
         if not isinstance(segs_in, list) or not segs_in:
             raise PathError(f"{where}.segments: must be a non-empty list, got {fmt(segs_in)}")
-        segs = [_segment_from_dict(f"{where}.segments[{i}]", item) for i, item in enumerate(segs_in)]
-        return cls((vals[0], vals[1], math.radians(vals[2])), segs)
+        segs = [segment_from_dict(f"{where}.segments[{i}]", item) for i, item in enumerate(segs_in)]
+        try:
+            return cls((vals[0], vals[1], math.radians(vals[2])), segs)
+        except PathError as exc:
+            raise PathError(f"{where}.{exc}") from None
 
     def __repr__(self) -> str:
         return f"Path(length={self.length:.4g} m, segments={len(self.segments)})"
@@ -214,53 +240,55 @@ def load_path(file) -> Path:
     return Path.from_dict(data, where=str(p))
 
 
+def smooth_junctions(path: Path, length: float) -> Path:
+    """The path with a clothoid of ``length`` [m] at every junction where the curvature jumps.
+
+    Each neighbour gives up ``length / 2`` at the junction and the clothoid runs
+    linearly from one curvature to the other, so the heading turned is kept
+    exactly (``length (kappa_a + kappa_b) / 2`` = what the two halves turned);
+    the position shifts by ``O(length^2 |kappa_b - kappa_a|)``. Junctions next
+    to a turn on the spot are left as they are: the robot is at rest there, so
+    ``omega_ref = kappa v_ref = 0`` is continuous already.
+
+    Raises
+    ------
+    PathError
+        ``length`` not positive, or a segment too short to give up its share.
+    """
+    if isinstance(length, bool) or not isinstance(length, (int, float)) or not (math.isfinite(length) and length > 0):
+        raise PathError(f"length: must be > 0, got {fmt(length)}")
+    segs = list(path.segments)
+    m = len(segs)
+    cut = [[0.0, 0.0] for _ in range(m)]
+    joins = []
+    for i in range(m - 1):
+        a, b = segs[i], segs[i + 1]
+        if a.length == 0 or b.length == 0:
+            continue
+        ka, kb = float(a.curvature(a.length)), float(b.curvature(0.0))
+        if ka != kb:
+            joins.append((i, ka, kb))
+            cut[i][1] += 0.5 * length
+            cut[i + 1][0] += 0.5 * length
+    for i, (h, t) in enumerate(cut):
+        if h + t > 0 and segs[i].length <= h + t:
+            raise PathError(f"segments[{i}]: length {segs[i].length:.4g} m is too short for clothoids of "
+                            f"{length:g} m at its junctions (needs > {h + t:.4g} m)")
+    trimmed = [seg.trimmed(*cut[i]) if cut[i] != [0.0, 0.0] else seg for i, seg in enumerate(segs)]
+    left = {i for i, _, _ in joins}
+    out = []
+    for i, seg in enumerate(trimmed):
+        out.append(seg)
+        if i in left:  # from the curvature where the trimmed neighbours now end and start
+            nxt = trimmed[i + 1]
+            out.append(Clothoid(float(length), float(seg.curvature(seg.length)), float(nxt.curvature(0.0))))
+    return Path(path.start, out)
+
+
 # ------------------------------------------------------------------ helpers
-def _advance(x, y, th, kappa, length):
-    half = 0.5 * kappa * length
-    chord = length * float(NUMPY.sinc(half))
-    return x + chord * math.cos(th + half), y + chord * math.sin(th + half), th + kappa * length
-
-
 def _finite_number(field, v):
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise PathError(f"{field}: must be a number, got {fmt(v)}")
     if not math.isfinite(v):
         raise PathError(f"{field}: must be finite, got {fmt(v)}")
     return float(v)
-
-
-def _validate_segment(field, seg):
-    if isinstance(seg, Line):
-        if not (isinstance(seg.length, (int, float)) and math.isfinite(seg.length) and seg.length > 0):
-            raise PathError(f"{field}.line: length must be > 0, got {fmt(seg.length)}")
-    elif isinstance(seg, Arc):
-        if not (math.isfinite(seg.radius) and seg.radius > 0):
-            raise PathError(f"{field}.arc.radius: must be > 0, got {fmt(seg.radius)}")
-        if not (math.isfinite(seg.angle) and seg.angle != 0):
-            raise PathError(f"{field}.arc.angle: must be nonzero, got {fmt(math.degrees(seg.angle))}")
-    else:
-        raise PathError(f"{field}: must be a Line or an Arc, got {fmt(seg)}")
-
-
-def _segment_from_dict(field, item) -> Line | Arc:
-    if not isinstance(item, dict) or len(item) != 1:
-        raise PathError(f"{field}: must be one of {{line: L}} or {{arc: {{radius: R, angle: A}}}}, got {fmt(item)}")
-    (kind, val), = item.items()
-    if kind == "line":
-        length = _finite_number(f"{field}.line", val)
-        seg = Line(length)
-    elif kind == "arc":
-        if not isinstance(val, dict):
-            raise PathError(f"{field}.arc: must be {{radius: R, angle: A}}, got {fmt(val)}")
-        unknown = set(val) - {"radius", "angle"}
-        if unknown:
-            raise PathError(f"{field}.arc.{sorted(unknown)[0]}: unknown key (expected radius, angle)")
-        for key in ("radius", "angle"):
-            if key not in val:
-                raise PathError(f"{field}.arc.{key}: missing")
-        seg = Arc(_finite_number(f"{field}.arc.radius", val["radius"]),
-                  math.radians(_finite_number(f"{field}.arc.angle", val["angle"])))
-    else:
-        raise PathError(f"{field}.{kind}: unknown segment kind (expected 'line' or 'arc')")
-    _validate_segment(field, seg)
-    return seg

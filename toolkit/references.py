@@ -6,10 +6,16 @@ Robot i follows its path with arc length ``s_i``; its reference speed is
 advanced at rate ``P_i``: ``ds/dt = v_prof(tau) dtau/dt = v_des(s) P``. This is
 exactly the paper's reference and avoids the rest-start singularity of
 ``ds/dt = v_des(s)`` with ``v_des(0) = 0``. The reference pose is
-``path(s_i)`` and ``omega_ref = kappa(s_i) v_ref``.
+``path(s_i)`` (heading plus the profile's offset ``psi`` during a turn on the
+spot) and the desired turn rate is ``omega_des = kappa(s_i) v_des + omega_spin``:
+``kappa v_des`` on lines, arcs and clothoids, the turn's ramp on a turn (where
+``v_des = 0``). The loop applies the penalty to both: ``v_ref = v_des P``,
+``omega_ref = omega_des P``.
 
 All robots' profiles and paths are packed into concatenated arrays so that one
-``searchsorted`` serves the whole fleet: no Python loop over robots.
+``searchsorted`` serves the whole fleet: no Python loop over robots. The pose
+on a segment is :func:`toolkit.segments.affine_curvature_pose`, the toolkit's one
+closed form (the unicycle's exact ZOH step on lines and arcs).
 """
 
 from __future__ import annotations
@@ -19,9 +25,9 @@ from typing import Sequence
 
 import numpy as np
 
-from .ops import NUMPY
 from .paths import Path
 from .profiles import Profile
+from .segments import affine_curvature_pose
 
 __all__ = ["RobotReference", "FleetReferences"]
 
@@ -35,7 +41,7 @@ class RobotReference:
     name : str
     path : Path
     profile : Profile
-        ``v_des(s)`` along ``path``.
+        ``v_des(s)`` along ``path`` (and the turns' ``omega`` ramps).
     start_time : float
         Time [s] at which the reference starts moving.
     """
@@ -48,15 +54,18 @@ class RobotReference:
     def desired_at(self, t):
         """The uncoordinated reference at times ``t`` (exact): ``(s, v_ref, omega_ref, x, y, theta)``."""
         t = np.asarray(t, dtype=float)
-        s, v, _ = self.profile.at_time(t - self.start_time)
-        v = np.where(t < self.start_time, 0.0, v)
+        tau = t - self.start_time
+        s, v, _ = self.profile.at_time(tau)
+        psi, w_spin = self.profile.turn_at(tau)
+        before = t < self.start_time
+        v = np.where(before, 0.0, v)
         kappa = self.path.curvature(s)
         x, y, th = self.path.pose(s)
-        return s, v, kappa * v, x, y, th
+        return s, v, np.where(before, 0.0, kappa * v + w_spin), x, y, th + psi
 
 
 def _pack(blocks: Sequence[np.ndarray]):
-    """Concatenate strictly increasing blocks into one increasing key array with block offsets."""
+    """Concatenate non-decreasing blocks into one non-decreasing key array with block offsets."""
     lengths = np.array([len(b) for b in blocks])
     starts = np.concatenate([[0], np.cumsum(lengths)[:-1]])
     span = max(float(np.max([b[-1] - b[0] for b in blocks])), 1.0)
@@ -90,35 +99,79 @@ class FleetReferences:
         s_next = np.concatenate([np.append(p.s[1:], p.s[-1]) for p in prof])
         # Column-major (5, M): a gather along axis 1 yields contiguous rows for the arithmetic that follows.
         self._p_tab = np.vstack([self._p_t, self._p_s, self._p_v, self._p_a, s_next])
+        # Turns on the spot: heading offset, rate and angular acceleration per grid point (zeros elsewhere).
+        self.has_turns = any(p.has_turns for p in prof)
+        spins = [p.spin_tables() for p in prof]
+        self._p_spin = np.vstack([np.concatenate([sp[0] for sp in spins]), np.concatenate([sp[1] for sp in spins]),
+                                  np.concatenate([np.append(sp[2], 0.0) for sp in spins])])
         self._pt_hi = self._pt_start + self._pt_len - 2
         self.duration = np.array([p.traversal_time for p in prof])
         self.length = np.array([r.path.length for r in self.robots])
-        # Paths, keyed by arc length.
+        # Paths, keyed by arc length: one row per segment (plus the end knot, padded with the last segment).
         paths = [r.path for r in self.robots]
         self._k_keys, self._k_start, self._k_len, self._k_shift, _ = _pack([p.knots for p in paths])
-        # Per knot (padded with the last segment): start arc length, start pose, curvature.
-        def per_knot(a):
-            return np.concatenate([np.append(a(p), a(p)[-1]) for p in paths])
 
-        self._k_tab = np.vstack([np.concatenate([p.knots for p in paths]), per_knot(lambda p: p._x0),
-                                 per_knot(lambda p: p._y0), per_knot(lambda p: p._th0), per_knot(lambda p: p._kappa)])
+        def per_knot(a):
+            return np.concatenate([np.append(a(p.table), a(p.table)[-1]) for p in paths])
+
+        self._k_tab = np.vstack([np.concatenate([p.knots for p in paths]), per_knot(lambda tb: tb.x0),
+                                 per_knot(lambda tb: tb.y0), per_knot(lambda tb: tb.th0),
+                                 per_knot(lambda tb: tb.kappa0), per_knot(lambda tb: tb.kappa1)])
         self._k_hi = self._k_start + self._k_len - 2
 
     # ------------------------------------------------------------ profiles
-    def profile_at(self, tau):
-        """Arc length, profile speed and acceleration of every robot at its clock ``tau``, shape (n,)."""
+    def _profile_rows(self, tau):
         tau = np.minimum(tau, self.duration)
         i = np.searchsorted(self._pt_keys, tau + self._pt_shift, side="right") - 1
-        i = np.minimum(i, self._pt_hi)
+        return tau, np.minimum(i, self._pt_hi)
+
+    def profile_at(self, tau):
+        """Arc length, profile speed and acceleration of every robot at its clock ``tau``, shape (n,)."""
+        tau, i = self._profile_rows(tau)
         t0, s0, v0, a, s1 = self._p_tab[:, i]
         dt = tau - t0
         # Past the end tau is clipped to the duration: dt reaches the last interval's end,
         # so s and v land on the end values without a separate branch.
         return np.minimum(s0 + (v0 + 0.5 * a * dt) * dt, s1), v0 + a * dt, a
 
+    def state_at(self, tau):
+        """The reference of every robot at its clock ``tau`` (INTERFACES item 4), before any penalty.
+
+        Parameters
+        ----------
+        tau : ndarray, shape (n,)
+            Profile clocks [s] (clipped to each profile's duration).
+
+        Returns
+        -------
+        tuple of ndarray, shape (n,)
+            ``(s, x_ref, y_ref, theta_ref, v_des, omega_des)``: arc length [m], reference
+            pose (2) [m, m, rad], desired speed [m/s] and turn rate [rad/s]. On lines, arcs
+            and clothoids ``omega_des = kappa(s) v_des``; on a turn on the spot ``v_des = 0``
+            and ``omega_des`` is the turn's ramp, ``theta_ref`` the path heading plus the
+            turn's offset ``psi``. Exact: ``d(theta_ref)/dtau = omega_des`` and
+            ``d(x_ref, y_ref)/dtau = v_des (cos, sin)(theta_ref)``.
+        """
+        tau, i = self._profile_rows(tau)
+        t0, s0, v0, a, s1 = self._p_tab[:, i]
+        psi0, w0, alpha = self._p_spin[:, i]
+        dt = tau - t0
+        s = np.minimum(s0 + (v0 + 0.5 * a * dt) * dt, s1)
+        v = v0 + a * dt
+        x, y, th, kappa = self.pose_and_curvature(np.clip(s, 0.0, self.length))
+        if self.has_turns:
+            th = th + psi0 + (w0 + 0.5 * alpha * dt) * dt
+            w = kappa * v + w0 + alpha * dt
+        else:
+            w = kappa * v
+        return s, x, y, th, v, w
+
     # ------------------------------------------------------------ paths
     def pose(self, s):
-        """Reference pose ``(x, y, theta)`` at arc lengths ``s`` of shape (n,) or (K, n), clipped to the paths."""
+        """Path pose ``(x, y, theta)`` at arc lengths ``s`` of shape (n,) or (K, n), clipped to the paths.
+
+        During a turn on the spot the reference heading adds the profile's offset: use :meth:`state_at`.
+        """
         return self.pose_and_curvature(np.clip(s, 0.0, self.length))[:3]
 
     def curvature(self, s):
@@ -128,16 +181,15 @@ class FleetReferences:
     def pose_and_curvature(self, s):
         """``(x, y, theta, kappa)`` in one segment lookup; ``s`` of shape (n,) or (K, n), within [0, length]."""
         i = np.minimum(np.searchsorted(self._k_keys, s + self._k_shift, side="right") - 1, self._k_hi)
-        k0, x0, y0, th0, kappa = self._k_tab[:, i]
+        k0, x0, y0, th0, kappa0, kappa1 = self._k_tab[:, i]
         ds = s - k0
-        half = 0.5 * kappa * ds
-        chord = ds * NUMPY.sinc(half)
-        mid = th0 + half
-        return x0 + chord * np.cos(mid), y0 + chord * np.sin(mid), th0 + kappa * ds, kappa
+        x, y, th = affine_curvature_pose(x0, y0, th0, kappa0, kappa1, ds)
+        return x, y, th, kappa0 + kappa1 * ds
 
     def start_poses(self):
-        """Start pose of every path, shape (n,) each."""
-        return self.pose(np.zeros(self.n))
+        """Start pose of every reference, shape (n,) each (before a first turn on the spot)."""
+        _, x, y, th, _, _ = self.state_at(np.zeros(self.n))
+        return x, y, th
 
     def desired(self, t):
         """Uncoordinated references at times ``t`` of shape (K,): arrays of shape (K, n).

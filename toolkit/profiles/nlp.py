@@ -6,7 +6,11 @@ rest endpoint is data, never a variable). The acceleration on each interval,
 ``a_i = (b_{i+1} - b_i) / (2 ds_i)``, is linear in ``b``; the time is
 ``sum 2 ds_i / (sqrt(b_i) + sqrt(b_{i+1}))``. Jerk is measured between the
 constant accelerations of neighbouring intervals over the time between their
-midpoints. The problem is built once per grid size and re-solved with new
+midpoints. The angular acceleration along the path, ``kappa' b + kappa a``, is
+affine in ``s`` on each interval (``b`` linear, ``kappa`` affine, ``a`` constant),
+so ``|kappa' b + kappa a| <= alpha_max`` at both ends of every interval is exact;
+on clothoids it is the coupled constraint the sweep can only bound
+conservatively, so there the NLP is the reference. The problem is built once per grid size and re-solved with new
 parameters and bounds, so a second path of the same size costs only the solve.
 """
 
@@ -51,17 +55,18 @@ class PathDomainNLP:
         x = ca.SX.sym("b", n - 2)
         ds = ca.SX.sym("ds", m)
         b0, bn, jmax, w = ca.SX.sym("b0"), ca.SX.sym("bn"), ca.SX.sym("jmax"), ca.SX.sym("w")
+        ks, ke, dk = ca.SX.sym("ks", m), ca.SX.sym("ke", m), ca.SX.sym("dk", m)
         b = ca.vertcat(b0, x, bn)
         r = ca.sqrt(b)
         dt = 2 * ds / (r[:-1] + r[1:])
         a = (b[1:] - b[:-1]) / (2 * ds)
         da = a[1:] - a[:-1]
         f = ca.sum1(dt) + w * ca.sumsqr(da)
-        g = [a]
+        g = [a, ks * a + dk * b[:-1], ke * a + dk * b[1:]]
         if jerk:
             half = 0.5 * (dt[:-1] + dt[1:])
             g += [da - jmax * half, -da - jmax * half]
-        p = ca.vertcat(ds, b0, bn, jmax, w)
+        p = ca.vertcat(ds, b0, bn, jmax, w, ks, ke, dk)
         opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
                 "ipopt.tol": 1e-10, "calc_lam_p": False, "ipopt.constr_viol_tol": 1e-12,
                 "ipopt.bound_relax_factor": 0.0, "ipopt.acceptable_tol": 1e-8, "ipopt.max_iter": 3000}
@@ -74,7 +79,7 @@ class PathDomainNLP:
 
     def solve(self, grid: Grid, limits: ProfileLimits, smooth: float = 0.0, warm: np.ndarray | None = None):
         """Solve for ``b`` on ``grid``; returns ``(b, status, solve_time)``."""
-        cap, _, acap = caps_on_grid(grid, limits)
+        cap, _, acap = caps_on_grid(grid, limits, coupled=True)
         ds = np.diff(grid.s)
         b0, bn = limits.v_start**2, limits.v_end**2
         jmax = limits.jerk_max if limits.jerk_max is not None else 0.0
@@ -83,14 +88,16 @@ class PathDomainNLP:
         ubx = np.minimum(cap[1:-1] ** 2, big)
         lbx = np.full(self.n - 2, _B_FLOOR)
         ac = np.where(np.isfinite(acap), acap, big)
-        lbg = [-ac]
-        ubg = [ac]
+        al = np.full(m, big if limits.alpha_max is None else limits.alpha_max)
+        lbg = [-ac, -al, -al]
+        ubg = [ac, al, al]
         if self.jerk:
             lbg += [np.full(m - 1, -big)] * 2
             ubg += [np.zeros(m - 1)] * 2
         x0 = np.clip(warm if warm is not None else 0.5 * ubx, lbx, ubx)
         t0 = time.perf_counter()
-        sol = self.solver(x0=x0, p=np.concatenate([ds, [b0, bn, jmax, smooth]]), lbx=lbx, ubx=ubx,
+        sol = self.solver(x0=x0, p=np.concatenate([ds, [b0, bn, jmax, smooth], grid.kappa_start,
+                                                           grid.kappa_end, grid.dkappa]), lbx=lbx, ubx=ubx,
                           lbg=np.concatenate(lbg), ubg=np.concatenate(ubg))
         dt = time.perf_counter() - t0
         status = self.solver.stats()["return_status"]
@@ -136,13 +143,13 @@ def solve_nlp(grid: Grid, limits: ProfileLimits, smooth: float = 0.0) -> Profile
     b, status, solve_time = nlp.solve(grid, limits, smooth=smooth, warm=warm.v[1:-1] ** 2)
     if status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
         raise InfeasibleError(f"Ipopt failed: {status} (grid {grid.n} points, {limits})")
-    cap, _, acap = caps_on_grid(grid, limits)
+    cap, _, acap = caps_on_grid(grid, limits, coupled=True)
     b = np.clip(b, 0.0, cap**2)  # remove solver round-off above a cap
     v = np.sqrt(b)
     ds = np.diff(grid.s)
     a = np.diff(b) / (2.0 * ds)
     t = np.concatenate([[0.0], np.cumsum(interval_times(grid.s, v))])
-    active = list(label_active(grid, limits, v, a))
+    active = list(label_active(grid, limits, v, a, coupled=True))
     if jerk:
         dt = np.diff(t)
         jerk_val = np.diff(a) / (0.5 * (dt[:-1] + dt[1:]))

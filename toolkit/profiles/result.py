@@ -3,6 +3,12 @@
 Between grid points the acceleration is constant, so ``b = v^2`` is linear in
 ``s`` and ``v`` is linear in time. The profile is therefore an exact function
 of both ``s`` and time, and the references of the fleet read it as such.
+
+A path with turns on the spot adds intervals of zero length (``s`` repeats) on
+which ``v = 0`` and the heading turns with a constant angular acceleration
+``alpha``: ``psi`` (the heading still to turn, negated: ``theta_ref = theta_path(s) + psi``)
+is quadratic and ``omega`` linear in time there, so ``omega_ref`` is continuous
+(piecewise linear) and the reference is exact in time as well.
 """
 
 from __future__ import annotations
@@ -42,6 +48,12 @@ class Profile:
         ``"optimal"`` or a solver message.
     stats : dict
         Solver timings and counts.
+    psi : ndarray, shape (N,), optional
+        Heading offset at the grid points [rad]: minus the part of a turn on the spot still to come (0 elsewhere).
+    w : ndarray, shape (N,), optional
+        Turn rate on the spot at the grid points [rad/s] (0 off turns).
+    alpha : ndarray, shape (N - 1,), optional
+        Constant angular acceleration of the turn on each interval [rad/s^2] (0 off turns).
     """
 
     s: np.ndarray
@@ -53,6 +65,30 @@ class Profile:
     solver: str
     status: str = "optimal"
     stats: dict = field(default_factory=dict)
+    psi: np.ndarray | None = None
+    w: np.ndarray | None = None
+    alpha: np.ndarray | None = None
+
+    @property
+    def has_turns(self) -> bool:
+        """Whether the profile turns on the spot."""
+        return self.w is not None
+
+    def spin_tables(self):
+        """``(psi, w, alpha)`` arrays (zeros without turns)."""
+        if self.w is None:
+            n = len(self.s)
+            return np.zeros(n), np.zeros(n), np.zeros(n - 1)
+        return self.psi, self.w, self.alpha
+
+    def turn_at(self, tau):
+        """Heading offset ``psi`` [rad] and turn rate ``omega_spin`` [rad/s] at ``tau`` (0 off turns)."""
+        tau = np.clip(np.asarray(tau, dtype=float), 0.0, self.t[-1])
+        if self.w is None:
+            return np.zeros_like(tau), np.zeros_like(tau)
+        i = np.clip(np.searchsorted(self.t, tau, side="right") - 1, 0, len(self.a) - 1)
+        dt = tau - self.t[i]
+        return self.psi[i] + (self.w[i] + 0.5 * self.alpha[i] * dt) * dt, self.w[i] + self.alpha[i] * dt
 
     @property
     def traversal_time(self) -> float:
@@ -120,6 +156,8 @@ class Profile:
             "t": self.t.tolist(),
             "a": self.a.tolist(),
             "active": list(self.active),
+            **({"psi": self.psi.tolist(), "omega_turn": self.w.tolist(), "alpha_turn": self.alpha.tolist()}
+               if self.w is not None else {}),
             "stats": {k: (float(v) if isinstance(v, (int, float, np.floating)) else v) for k, v in self.stats.items()},
         }
 

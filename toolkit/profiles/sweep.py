@@ -21,8 +21,15 @@ from .result import Profile, interval_times
 __all__ = ["sweep", "caps_on_grid", "label_active"]
 
 
-def caps_on_grid(grid: Grid, limits: ProfileLimits, extra_cap=None):
+def caps_on_grid(grid: Grid, limits: ProfileLimits, extra_cap=None, coupled: bool = False):
     """Speed caps at the points and acceleration caps on the intervals.
+
+    With ``coupled=False`` (the sweep, toppra's check of it) the angular acceleration
+    ``kappa' v^2 + kappa a`` of clothoid intervals is bounded conservatively: a
+    cap ``|kappa'| v^2 <= alpha_max / 2`` and ``|a| <= (alpha_max - |kappa'| b) / |kappa|``
+    with the largest ``b`` the interval's caps allow. With ``coupled=True`` (the NLP,
+    which imposes ``|kappa' b + kappa a| <= alpha_max`` itself at both ends of each
+    interval) neither is applied, and ``acap`` is the tangential limit only on clothoids.
 
     Returns
     -------
@@ -33,12 +40,19 @@ def caps_on_grid(grid: Grid, limits: ProfileLimits, extra_cap=None):
     acap : ndarray, shape (N - 1,)
         Acceleration cap per interval [m/s^2].
     """
-    all_caps = limits.speed_caps(grid.kappa_point)
+    dk_point = None if coupled else grid.dkappa_point
+    all_caps = limits.speed_caps(grid.kappa_point, dk_point)
     if extra_cap is not None:  # a cap of the user's (desired speeds per segment), reported as v_max
         all_caps[0] = np.minimum(all_caps[0], np.asarray(extra_cap, dtype=float))
     which = np.argmin(all_caps, axis=0)
     cap = all_caps[which, np.arange(grid.n)]
-    acap = limits.accel_caps(grid.kappa_interval)
+    dk = np.abs(grid.dkappa)
+    if coupled:
+        acap = limits.accel_caps(np.where(dk > 0, 0.0, grid.kappa_abs_interval))
+    else:
+        b_hi = np.maximum(cap[:-1], cap[1:]) ** 2
+        with np.errstate(invalid="ignore"):
+            acap = limits.accel_caps(grid.kappa_abs_interval, np.where(dk > 0, dk * b_hi, 0.0))
     return cap, which, acap
 
 
@@ -118,9 +132,9 @@ def sweep(grid: Grid, limits: ProfileLimits, extra_cap=None) -> Profile:
 
 
 def label_active(grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.ndarray, rtol: float = 1e-6,
-                 extra_cap=None) -> tuple:
-    """Name the binding constraint at each grid point."""
-    cap, which, acap = caps_on_grid(grid, limits, extra_cap)
+                 extra_cap=None, coupled: bool = False) -> tuple:
+    """Name the binding constraint at each grid point (``coupled``: the NLP's caps, see :func:`caps_on_grid`)."""
+    cap, which, acap = caps_on_grid(grid, limits, extra_cap, coupled=coupled)
     labels = []
     n = len(v)
     for i in range(n):
