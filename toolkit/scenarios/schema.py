@@ -19,6 +19,13 @@ error names the file, the field path and the value. Format::
                                                                    # or {optimal: {a_max: .., v_max: ..}}
         start_time: 0.0
         offset: [dx, dy, dheading_deg]                             # initial pose minus reference start
+      - name: "2"                                                  # a time-stamped trajectory instead
+        trajectory: {file: traj.csv, start: [x, y, heading_deg]}   # or inline lists t, x, y, theta / t, v, omega
+
+Paths may hold ``turn`` and ``clothoid`` segments in every profile kind; a turn's
+``omega_ref(t)`` comes from the limits (``omega_max - m_theta`` and ``alpha_max``,
+keys of every kind), since a speed along the path means nothing there. The
+``segments`` kind lists one speed per line, arc or clothoid (turns excluded).
 """
 
 from __future__ import annotations
@@ -34,9 +41,10 @@ from ..controllers import ComplementGain, ConstantGain, Kostic2009
 from ..errors import FileFormatError, ParameterError, PathError, ScenarioError, ToolkitError, fmt
 from ..fleet import FleetSetup
 from ..paths import Path, load_path
-from ..profiles import Profile, ProfileLimits, knot_grid, plan_profile
-from ..profiles.sweep import sweep
+from ..profiles import Profile, ProfileLimits, plan_profile
+from ..profiles.limits import ALPHA_MAX_DEFAULT
 from ..references import FleetReferences, RobotReference
+from ..trajectory import load_trajectory_csv, trajectory_from_poses, trajectory_from_velocities
 
 __all__ = ["Scenario", "RobotSpec", "load_scenario", "builtin_names", "scenario_from_dict"]
 
@@ -227,15 +235,66 @@ def _controller(c, spec, v_max, w_max) -> Kostic2009:
         raise c.err("controller", str(exc)) from None
 
 
-_ROBOT = {"name", "path", "profile", "start_time", "offset"}
+_ROBOT = {"name", "path", "profile", "start_time", "offset", "trajectory"}
+_TRAJ = {"file", "start", "t", "x", "y", "theta", "v", "omega", "tol"}
+
+
+def _trajectory(c, fp, spec, ctrl, base):
+    """A trajectory robot's path and profile, and its first time stamp."""
+    spec = c.mapping(spec, fp, _TRAJ)
+    start = spec.get("start")
+    if start is not None:
+        if not isinstance(start, list) or len(start) != 3:
+            raise c.err(f"{fp}.start", f"must be [x, y, heading_deg], got {fmt(start)}")
+        start = [c.number(v, f"{fp}.start[{k}]") for k, v in enumerate(start)]
+        start = (start[0], start[1], math.radians(start[2]))
+    tol = c.number(spec.get("tol", 1e-6), f"{fp}.tol", positive=True)
+    lim = dict(v_max=ctrl.v_max, omega_max=ctrl.omega_max)
+    try:
+        if "file" in spec:
+            if set(spec) & {"t", "x", "y", "theta", "v", "omega"}:
+                raise c.err(fp, "give either file or inline samples, not both")
+            if base is None:
+                raise c.err(f"{fp}.file", "a trajectory file needs a scenario file (not a built-in)")
+            tr = load_trajectory_csv(base / str(spec["file"]), start=start, tol=tol, **lim)
+        else:
+            cols = {k: spec[k] for k in ("t", "x", "y", "theta", "v", "omega") if k in spec}
+            for k, v in cols.items():
+                if not isinstance(v, list):
+                    raise c.err(f"{fp}.{k}", f"must be a list of numbers, got {fmt(v)}")
+                cols[k] = [c.number(a, f"{fp}.{k}[{j}]") for j, a in enumerate(v)]
+            if set(cols) == {"t", "x", "y", "theta"}:
+                tr = trajectory_from_poses(cols["t"], cols["x"], cols["y"], cols["theta"], tol=tol, **lim,
+                                           where=f"{fp}: ")
+            elif set(cols) == {"t", "v", "omega"}:
+                if start is None:
+                    raise c.err(f"{fp}.start", "missing (a t, v, omega trajectory needs [x, y, heading_deg])")
+                tr = trajectory_from_velocities(cols["t"], cols["v"], cols["omega"], start, **lim, where=f"{fp}: ")
+            else:
+                raise c.err(fp, f"needs file, or lists t, x, y, theta, or t, v, omega; got {', '.join(sorted(cols))}")
+    except (PathError, FileFormatError) as exc:
+        raise ScenarioError(f"{c.source}: {fp}: {exc}") from None
+    path = tr.path()
+    return path, tr.profile(path), float(tr.t[0])
 
 
 def _robot(c, fp, item, ctrl, base) -> RobotSpec:
-    item = c.mapping(item, fp, _ROBOT, required=("name", "path", "profile"))
+    item = c.mapping(item, fp, _ROBOT, required=("name",))
     name = item["name"]
     if not isinstance(name, (str, int)) or isinstance(name, bool):
         raise c.err(f"{fp}.name", f"must be a string, got {fmt(name)}")
     name = str(name)
+    if "trajectory" in item:
+        extra = sorted(set(item) & {"path", "profile"})
+        if extra:
+            raise c.err(f"{fp}.{extra[0]}", "a trajectory robot takes its path and timing from the trajectory")
+        path, profile, t0 = _trajectory(c, f"{fp}.trajectory", item["trajectory"], ctrl, base)
+        start = c.number(item.get("start_time", t0), f"{fp}.start_time", nonneg=True)
+        off = _offset(c, fp, item)
+        return RobotSpec(name, path, profile, "trajectory", start, off)
+    for key in ("path", "profile"):
+        if key not in item:
+            raise c.err(f"{fp}.{key}", "missing")
     p = item["path"]
     try:
         if isinstance(p, str):
@@ -248,11 +307,23 @@ def _robot(c, fp, item, ctrl, base) -> RobotSpec:
         raise ScenarioError(f"{c.source}: {exc}") from None
     profile, kind = _profile(c, f"{fp}.profile", item["profile"], path, ctrl)
     start = c.number(item.get("start_time", 0.0), f"{fp}.start_time", nonneg=True)
+    return RobotSpec(name, path, profile, kind, start, _offset(c, fp, item))
+
+
+def _offset(c, fp, item):
     off = item.get("offset", [0.0, 0.0, 0.0])
     if not isinstance(off, list) or len(off) != 3:
         raise c.err(f"{fp}.offset", f"must be [dx, dy, dheading_deg], got {fmt(off)}")
-    off = tuple(c.number(v, f"{fp}.offset[{k}]") for k, v in enumerate(off))
-    return RobotSpec(name, path, profile, kind, start, off)
+    return tuple(c.number(v, f"{fp}.offset[{k}]") for k, v in enumerate(off))
+
+
+def _turn_limits(c, fp, spec, ctrl):
+    """``m_theta`` and ``alpha_max`` of a profile (what a turn on the spot's ramp needs)."""
+    m_theta = c.number(spec.get("m_theta", 0.05), f"{fp}.m_theta", nonneg=True)
+    if m_theta >= ctrl.omega_max:
+        raise c.err(f"{fp}.m_theta", f"must be < robot.omega_max = {ctrl.omega_max:g}, got {m_theta:g}")
+    alpha = c.number(spec.get("alpha_max", ALPHA_MAX_DEFAULT), f"{fp}.alpha_max", positive=True)
+    return m_theta, alpha
 
 
 def _profile(c, fp, spec, path, ctrl):
@@ -260,29 +331,30 @@ def _profile(c, fp, spec, path, ctrl):
         raise c.err(fp, f"must hold exactly one of constant, segments, optimal; got {fmt(spec)}")
     try:
         if "constant" in spec:
-            c.mapping(spec, fp, {"constant", "a_max"})
+            c.mapping(spec, fp, {"constant", "a_max", "m_theta", "alpha_max"})
             speed = c.number(spec["constant"], f"{fp}.constant", positive=True)
             a = c.number(spec.get("a_max", 0.05), f"{fp}.a_max", positive=True)
-            # Only the speed and the ramps: Theorem 1's caps are *checked*, not imposed.
-            lim = ProfileLimits(v_max=speed, omega_max=1e9, a_max=a)
+            m_theta, alpha = _turn_limits(c, fp, spec, ctrl)
+            # Only the speed and the ramps: Theorem 1's caps are *checked*, not imposed. Turns on the spot
+            # take their rate from the robot, (18c) at v_ref = 0: |omega_ref| <= omega_max - m_theta.
+            lim = ProfileLimits(v_max=speed, omega_max=1e9, a_max=a, alpha_max=alpha,
+                                omega_turn=ctrl.omega_max - m_theta)
             return plan_profile(path, lim, solver="sweep"), f"constant {speed:g} m/s"
         if "segments" in spec:
-            c.mapping(spec, fp, {"segments", "a_max"})
+            c.mapping(spec, fp, {"segments", "a_max", "m_theta", "alpha_max"})
             sp = spec["segments"]
-            if not isinstance(sp, list) or len(sp) != len(path.segments):
-                raise c.err(f"{fp}.segments", f"must list one speed per path segment ({len(path.segments)}), got {fmt(sp)}")
+            moving = [seg for seg in path.segments if seg.length > 0]
+            if not isinstance(sp, list) or len(sp) != len(moving):
+                raise c.err(f"{fp}.segments", f"must list one speed per path segment ({len(moving)}) "
+                                              f"(lines, arcs, clothoids; turns take theirs from the limits), got {fmt(sp)}")
             speeds = [c.number(v, f"{fp}.segments[{k}]", positive=True) for k, v in enumerate(sp)]
             a = c.number(spec.get("a_max", 0.05), f"{fp}.a_max", positive=True)
-            grid = knot_grid(path, 500)
-            seg = path.segment_index(grid.s)
-            cap = np.asarray(speeds)[seg]
-            at_knot = np.isin(grid.s, path.knots[1:-1])
-            prev = np.asarray(speeds)[np.clip(seg - 1, 0, None)]
-            cap = np.where(at_knot, np.minimum(cap, prev), cap)
-            lim = ProfileLimits(v_max=max(speeds), omega_max=1e9, a_max=a)
-            return sweep(grid, lim, extra_cap=cap), "per segment " + ", ".join(f"{v:g}" for v in speeds)
+            m_theta, alpha = _turn_limits(c, fp, spec, ctrl)
+            lim = ProfileLimits(v_max=max(speeds), omega_max=1e9, a_max=a, alpha_max=alpha,
+                                omega_turn=ctrl.omega_max - m_theta)
+            return plan_profile(path, lim, solver="sweep", speeds=speeds), "per segment " + ", ".join(f"{v:g}" for v in speeds)
         opt = c.mapping(spec["optimal"] if spec["optimal"] is not None else {}, f"{fp}.optimal",
-                        {"v_max", "a_max", "m_x", "m_theta", "a_lat", "jerk_max", "grid"})
+                        {"v_max", "a_max", "m_x", "m_theta", "a_lat", "jerk_max", "grid", "alpha_max"})
         v_cap = c.number(opt.get("v_max", ctrl.v_max), f"{fp}.optimal.v_max", positive=True)
         if v_cap > ctrl.v_max:
             raise c.err(f"{fp}.optimal.v_max", f"must be <= robot.v_max = {ctrl.v_max:g}, got {v_cap:g}")
@@ -292,7 +364,9 @@ def _profile(c, fp, spec, path, ctrl):
                             m_x=max(m_x, ctrl.v_max - v_cap),
                             m_theta=c.number(opt.get("m_theta", 0.05), f"{fp}.optimal.m_theta", nonneg=True),
                             a_max=c.number(opt.get("a_max", 0.05), f"{fp}.optimal.a_max", positive=True),
-                            a_lat=opt.get("a_lat"), jerk_max=opt.get("jerk_max"))
+                            a_lat=opt.get("a_lat"), jerk_max=opt.get("jerk_max"),
+                            alpha_max=c.number(opt.get("alpha_max", ALPHA_MAX_DEFAULT), f"{fp}.optimal.alpha_max",
+                                               positive=True))
         grid = int(opt.get("grid", 500))
         return plan_profile(path, lim, grid=grid), "optimal"
     except ToolkitError as exc:
