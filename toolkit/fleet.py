@@ -281,8 +281,8 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
             PD[k] = distances_to_collision(x, y, D, all_i, all_j)
         started = t >= start
         v_ref = np.where(started, v_prof * factor, 0.0)
-        xr, yr, thr, kappa = refs.pose_and_curvature(s)
-        w_ref = kappa * v_ref
+        _, xr, yr, thr, _, w_des = refs.state_at(tau)
+        w_ref = np.where(started, w_des * factor, 0.0)
         x_e, y_e, th_e = tracking_error(x, y, th, xr, yr, thr)
         v, w = ctrl(x_e, y_e, th_e, v_ref, w_ref)
         if full:

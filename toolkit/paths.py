@@ -15,6 +15,7 @@ YAML format (heading and angles in degrees, lengths in metres, curvatures in 1/m
       - arc: {radius: 0.2, angle: 90}             # angle [deg], positive turns left
       - clothoid: {length: 0.3, curvature: [0, 5]}  # curvature linear from 0 to 5 1/m
       - turn: {angle: 90}                         # rotate on the spot [deg]
+    smooth: 0.1                                   # optional: clothoids of 0.1 m at every line/arc junction
 """
 
 from __future__ import annotations
@@ -200,9 +201,9 @@ class Path:
         """Build a path from its YAML form; errors name ``where`` and the field."""
         if not isinstance(data, dict):
             raise PathError(f"{where}: must be a mapping with 'start' and 'segments', got {fmt(data)}")
-        unknown = set(data) - {"start", "segments"}
+        unknown = set(data) - {"start", "segments", "smooth"}
         if unknown:
-            raise PathError(f"{where}.{sorted(unknown)[0]}: unknown key (expected 'start', 'segments')")
+            raise PathError(f"{where}.{sorted(unknown)[0]}: unknown key (expected 'start', 'segments', 'smooth')")
         if "start" not in data:
             raise PathError(f"{where}.start: missing (expected [x, y, heading_deg])")
         if "segments" not in data:
@@ -216,9 +217,12 @@ class Path:
             raise PathError(f"{where}.segments: must be a non-empty list, got {fmt(segs_in)}")
         segs = [segment_from_dict(f"{where}.segments[{i}]", item) for i, item in enumerate(segs_in)]
         try:
-            return cls((vals[0], vals[1], math.radians(vals[2])), segs)
+            path = cls((vals[0], vals[1], math.radians(vals[2])), segs)
+            if "smooth" in data:
+                path = smooth_junctions(path, data["smooth"])
         except PathError as exc:
             raise PathError(f"{where}.{exc}") from None
+        return path
 
     def __repr__(self) -> str:
         return f"Path(length={self.length:.4g} m, segments={len(self.segments)})"
@@ -256,7 +260,7 @@ def smooth_junctions(path: Path, length: float) -> Path:
         ``length`` not positive, or a segment too short to give up its share.
     """
     if isinstance(length, bool) or not isinstance(length, (int, float)) or not (math.isfinite(length) and length > 0):
-        raise PathError(f"length: must be > 0, got {fmt(length)}")
+        raise PathError(f"smooth: clothoid length must be > 0, got {fmt(length)}")
     segs = list(path.segments)
     m = len(segs)
     cut = [[0.0, 0.0] for _ in range(m)]
