@@ -204,3 +204,28 @@ def fleet_benchmark(sizes=(10, 100, 1000, 10000), duration: float = 60.0, memory
                      "real_time_factor": duration / loop, "real_time_factor_total": duration / el, "peak_memory_MiB": peak,
                      "collisions": len(res.collisions), "neighbour_rebuilds": res.stats["neighbour_rebuilds"]})
     return rows
+
+
+def clothoid_profile_benchmark(sizes=(100, 500, 2000), repeat: int = 5, alpha_max: float = 0.5):
+    """Rows on a clothoid-smoothed line-arc-line path where ``alpha_max`` binds (``kappa' v^2 + kappa a``).
+
+    The sweep bounds the coupled angular acceleration conservatively, the NLP and toppra
+    impose it exactly (the NLP at both ends of every interval, toppra at the start: collocation),
+    so ``T_sweep - T_nlp`` is the sweep's gap and ``T_toppra - T_nlp`` shrinks with the grid.
+    """
+    from .paths import smooth_junctions
+    from .profiles import solve_nlp
+    from .profiles.toppra_ref import toppra_profile
+
+    path = smooth_junctions(Path((0.0, 0.0, 0.0), [Line(0.5), Arc(0.2, math.pi / 2), Line(0.5)]), 0.1)
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5, alpha_max=alpha_max)
+    rows = []
+    for n in sizes:
+        g = knot_grid(path, n)
+        t_sweep, prof = _best(lambda: sweep(g, lim), repeat)
+        solve_nlp(g, lim)  # build once per grid size: what follows is the re-solve
+        t_nlp, nlp = _best(lambda: solve_nlp(g, lim), max(2, repeat // 2))
+        t_top, (T_top, _, _) = _best(lambda: toppra_profile(g, lim), max(2, repeat // 2))
+        rows.append({"N": g.n, "sweep_s": t_sweep, "nlp_resolve_s": t_nlp, "toppra_s": t_top,
+                     "T_sweep": prof.traversal_time, "T_nlp": nlp.traversal_time, "T_toppra": T_top})
+    return rows

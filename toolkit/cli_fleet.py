@@ -416,6 +416,15 @@ def cmd_bench(args) -> int:
                  f"{r['nlp_warm_solve_s']:>9.4f} {r['nlp_jerk_solve_s']:>9.4f} {r['toppra_s']:>9.4f} "
                  f"{r['toppra_s'] / r['sweep_s']:>13.1f} {r['toppra_s'] / r['nlp_warm_solve_s']:>12.2f} "
                  f"{r['T_nlp'] - r['T_sweep']:>14.2e} {r['T_toppra'] - r['T_sweep']:>17.2e}")
+        _out("Clothoid-smoothed line-arc-line, alpha_max = 0.5 rad/s^2 binding on kappa' v^2 + kappa a: the NLP is the")
+        _out("reference (exact at both ends of each interval), the sweep is conservative, toppra collocates (seconds):")
+        _out(f"{'N':>6} {'sweep':>9} {'NLP':>9} {'toppra':>9} {'toppra/sweep':>13} {'toppra/NLP':>11} "
+             f"{'T NLP':>9} {'sweep gap':>10} {'T toppra-T NLP':>15}")
+        for r in bench.clothoid_profile_benchmark(sizes):
+            _out(f"{r['N']:>6} {r['sweep_s']:>9.5f} {r['nlp_resolve_s']:>9.4f} {r['toppra_s']:>9.4f} "
+                 f"{r['toppra_s'] / r['sweep_s']:>13.1f} {r['toppra_s'] / r['nlp_resolve_s']:>11.2f} "
+                 f"{r['T_nlp']:>9.4f} {100 * (r['T_sweep'] - r['T_nlp']) / r['T_nlp']:>9.2f}% "
+                 f"{r['T_toppra'] - r['T_nlp']:>15.2e}")
     if args.which in ("all", "loop"):
         r = bench.closed_loop_comparison(batch=100 if args.quick else 1000)
         _out("One robot, 60 s at 25 Hz, the same sampled-data loop (seconds):")

@@ -44,9 +44,13 @@ class PathDomainNLP:
     warm : bool
         Tune Ipopt for a start near the solution (the sweep's profile): a small
         initial barrier and bound pushes, which cut the iterations from ~15 to ~5.
+    coupled : bool
+        Tune Ipopt for a binding clothoid coupling ``kappa' b + kappa a`` (the sweep's start is
+        then conservative, not near the solution): Mehrotra's predictor-corrector, constant
+        constraint Jacobian (the constraints are linear in ``b``); ~10 iterations instead of ~40.
     """
 
-    def __init__(self, n: int, jerk: bool, warm: bool = True):
+    def __init__(self, n: int, jerk: bool, warm: bool = True, coupled: bool = False):
         import casadi as ca
 
         t0 = time.perf_counter()
@@ -70,7 +74,10 @@ class PathDomainNLP:
         opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
                 "ipopt.tol": 1e-10, "calc_lam_p": False, "ipopt.constr_viol_tol": 1e-12,
                 "ipopt.bound_relax_factor": 0.0, "ipopt.acceptable_tol": 1e-8, "ipopt.max_iter": 3000}
-        if warm:
+        if coupled:
+            opts.update({"ipopt.mehrotra_algorithm": "yes", "ipopt.jac_c_constant": "yes",
+                         "ipopt.jac_d_constant": "yes"})
+        elif warm:
             opts.update({"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-6,
                          "ipopt.warm_start_bound_push": 1e-9, "ipopt.warm_start_mult_bound_push": 1e-9,
                          "ipopt.warm_start_slack_bound_push": 1e-9})
@@ -106,7 +113,7 @@ class PathDomainNLP:
         return b, status, dt
 
 
-_CACHE: dict[tuple[int, bool], PathDomainNLP] = {}
+_CACHE: dict[tuple[int, bool, bool], PathDomainNLP] = {}
 
 
 def solve_nlp(grid: Grid, limits: ProfileLimits, smooth: float = 0.0) -> Profile:
@@ -133,12 +140,13 @@ def solve_nlp(grid: Grid, limits: ProfileLimits, smooth: float = 0.0) -> Profile
     relaxed = ProfileLimits(**{**limits.to_dict(), "jerk_max": None})
     warm = sweep(grid, relaxed)  # raises the sweep's clear infeasibility messages
     jerk = limits.jerk_max is not None
-    key = (grid.n, jerk)
+    coupled = limits.alpha_max is not None and bool(np.any(grid.dkappa != 0)) and not jerk
+    key = (grid.n, jerk, coupled)
     built = key not in _CACHE
     if built:
-        # The sweep's profile is optimal without jerk, so Ipopt's warm-start tuning pays; with a jerk
-        # limit that start is infeasible and the default barrier start converges faster.
-        _CACHE[key] = PathDomainNLP(grid.n, jerk, warm=not jerk)
+        # The sweep's profile is optimal without jerk or clothoid coupling, so Ipopt's warm-start tuning pays;
+        # otherwise that start is infeasible (jerk) or conservative (clothoids) and a default start is faster.
+        _CACHE[key] = PathDomainNLP(grid.n, jerk, warm=not (jerk or coupled), coupled=coupled)
     nlp = _CACHE[key]
     b, status, solve_time = nlp.solve(grid, limits, smooth=smooth, warm=warm.v[1:-1] ** 2)
     if status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
