@@ -274,10 +274,37 @@ def cmd_reproduce(args) -> int:
         res2, float(sc2.controller.omega_max), "Fig. 6 equivalent: reference and actual angular velocities, experiment 2"))
     summary, ok = experiments_summary(sc1, res1, d1, sc2, res2, d2, claims)
     stage.add(exp / "summary.md", summary)
+    ok = _reproduce_warehouse(stage, out, claims, [("paper-exp1", d1), ("paper-exp2", d2)]) and ok
     stage.commit()
     _out(f"wrote {len(stage.files)} files under {out}/ (summary: {exp / 'summary.md'})")
     _out("reproduced: " + ("yes" if ok and not failed else "NO (see the summary)"))
     return EXIT_OK if ok and not failed else EXIT_CHECK
+
+
+def _reproduce_warehouse(stage, out, claims, checked):
+    """warehouse-turns (turns on the spot: Theorem 1's case 2; clothoid lanes): run, figures, and the proof map."""
+    from . import plotting, report
+    from .scenarios.schema import load_scenario
+
+    sc = load_scenario("warehouse-turns")
+    d = _check(sc)
+    res = _run(sc, label=sc.name)
+    exp = out / "experiments"
+    m = _metrics(sc, res, d)
+    m["coordination"] = bool(sc.coordination)
+    stage.add(exp / "warehouse_metrics.json", json.dumps(m, indent=2, sort_keys=True) + "\n")
+    stage.add_figure(exp / "warehouse_paths.png", plotting.segment_paths_figure(
+        [r.path for r in sc.robots], sc.diameter, "warehouse-turns: stations (turns on the spot) and clothoid-smoothed lanes",
+        names=sc.names))
+    stage.add_figure(exp / "warehouse_tracking.png", plotting.paths_figure(
+        res, [r.path for r in sc.robots], sc.diameter, "warehouse-turns: reference (solid) and actual (dotted) paths"))
+    stage.add_figure(exp / "warehouse_omega_cases.png", plotting.omega_cases_figure(
+        res, res.coordinated, "warehouse-turns: omega_ref, v_ref and Theorem 1's cases along the coordinated references"))
+    stage.add(out / "proof_map.md", report.proof_map_markdown(checked + [(sc.name, d)], claims))
+    cases = {c.case for rv in d.robots for c in rv.intervals}
+    _out(f"    {sc.name}: collisions {len(res.collisions)}; completed {sum(res.completed.values())}/{len(res.completed)}; "
+         f"case 2 intervals {'present' if 2 in cases else 'ABSENT'}")
+    return d.holds and not res.collisions and all(res.completed.values()) and 2 in cases
 
 
 def experiments_summary(sc1, res1, d1, sc2, res2, d2, claims):

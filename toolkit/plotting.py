@@ -10,7 +10,7 @@ import numpy as np
 
 __all__ = ["profile_figure", "distances_figure", "paths_figure", "linear_velocities_figure",
            "angular_velocities_figure", "comparison_lateral_figure", "comparison_low_speed_figure",
-           "comparison_blend_figure", "comparison_tuning_figure"]
+           "comparison_blend_figure", "comparison_tuning_figure", "segment_paths_figure", "omega_cases_figure"]
 
 
 def _plt():
@@ -240,4 +240,83 @@ def comparison_tuning_figure(rows):
     ax.set_ylabel("settling time of |e_xy| < 1 cm [s]")
     ax.set_title("Experiment 4: tuning freedom, y0 = 0.5 m")
     ax.legend(fontsize=8)
+    return fig
+
+
+# ---------------------------------------------------------------- turns on the spot, clothoids, Theorem 1's cases
+_CASE_STYLE = {1: ("case 1: v_ref != 0", "tab:green", 0.10), 2: ("case 2: v_ref -> 0, omega_ref != 0", "tab:orange", 0.28),
+               None: ("neither: v_ref ~ 0, omega_ref ~ 0", "tab:gray", 0.12)}
+
+
+def segment_paths_figure(paths, diameter: float, title: str, names=None):
+    """Reference paths drawn by segment kind: lines and arcs solid, clothoids thick, turns on the spot as rings.
+
+    Parameters
+    ----------
+    paths : sequence of Path
+    diameter : float
+        Robot diameter [m]: a turn's station is drawn as the disc the robot occupies.
+    title : str
+    names : sequence of str, optional
+    """
+    from matplotlib.patches import Circle
+
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(8.6, 6.0), constrained_layout=True)
+    for r, path in enumerate(paths):
+        col = _ROBOT_COLORS[r % len(_ROBOT_COLORS)]
+        tb = path.table
+        ends = np.append(tb.s0[1:], path.length)
+        for i in range(len(tb.s0)):
+            if ends[i] > tb.s0[i]:
+                s = np.linspace(tb.s0[i], ends[i], 60)
+                x, y, _ = path.pose(np.clip(s, tb.s0[i], ends[i] - 1e-12 * max(1.0, ends[i])))
+                clothoid = tb.kappa1[i] != 0
+                ax.plot(x, y, "-", color=col, lw=3.2 if clothoid else 1.3, alpha=0.55 if clothoid else 1.0)
+            if tb.spin[i] != 0:
+                x, y, th = path.pose(tb.s0[i])
+                ax.add_patch(Circle((float(x), float(y)), diameter / 2, fill=False, color=col, lw=1.2, ls="--"))
+                ax.annotate(f"turn {np.degrees(tb.spin[i]):+.0f} deg", (float(x), float(y)), fontsize=7, color=col,
+                            xytext=(6, -12), textcoords="offset points")
+        x0, y0, _ = path.pose(0.0)
+        label = f"robot {names[r]}" if names is not None else f"path {r}"
+        ax.plot(float(x0), float(y0), "D", color=col, mfc="none", ms=7, label=label)
+    ax.plot([], [], "k-", lw=1.3, label="line / arc")
+    ax.plot([], [], "k-", lw=3.2, alpha=0.55, label="clothoid")
+    ax.plot([], [], "ko", mfc="none", ls="none", ms=9, label="turn on the spot (robot disc)")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    return fig
+
+
+def omega_cases_figure(result, report, title: str):
+    """``omega_ref(t)`` and ``v_ref(t)`` per robot with Theorem 1's case intervals shaded on the time axis.
+
+    Parameters
+    ----------
+    result : FleetRun
+        A run recorded in full (``t``, ``v_ref``, ``omega_ref``).
+    report : AssumptionReport
+        Its robots' ``intervals`` (case 1, case 2, neither) are shaded.
+    title : str
+    """
+    fig, axes = _per_robot(result, title, "omega_ref [rad/s]")
+    t = result.t[: len(result.omega_ref)]
+    for r, ax in enumerate(axes):
+        for c in report.robots[r].intervals:
+            _, col, alpha = _CASE_STYLE[c.case]
+            ax.axvspan(c.start, max(c.end, c.start + float(t[1] - t[0])), color=col, alpha=alpha, lw=0)
+        ax.plot(t, result.omega_ref[:, r], "-", color="tab:blue", lw=1.4, label="omega_ref")
+        tw = ax.twinx()
+        tw.plot(t, result.v_ref[:, r], "--", color="tab:red", lw=1.1, label="v_ref")
+        tw.set_ylabel("v_ref [m/s]", color="tab:red", fontsize=8)
+        tw.grid(False)
+        ax.set_title(f"robot {result.names[r]}", fontsize=8, loc="left")
+    for case, (label, col, alpha) in _CASE_STYLE.items():
+        axes[0].fill_between([], [], color=col, alpha=max(alpha, 0.25), label=label)
+    axes[0].plot([], [], "--", color="tab:red", label="v_ref (right axis)")
+    axes[0].legend(fontsize=7, ncol=3, loc="lower left", bbox_to_anchor=(0.0, 1.12), borderaxespad=0.0)
     return fig

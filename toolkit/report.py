@@ -296,3 +296,66 @@ def comparison_markdown(results: dict, verdicts, baseline_claims, disturbances: 
                    f"{c.note.split('. ')[0] if c.note else ''} |")
     out.append("")
     return "\n".join(out)
+
+
+# ---------------------------------------------------------------- proof map
+#: Which claims of the derivation report carry each case of Theorem 1 (ids relative to a subject).
+PROOF_MAP_CLAIMS = {
+    1: ("eq19", "eq20", "eq20-sign", "eq22-24", "eq25"),
+    2: ("eq19", "eq20", "eq20-sign", "eq22-24", "eq27"),
+    None: ("eq19", "eq20", "eq20-sign", "eq22-24"),
+}
+_PROOF_MAP_ARGUMENT = {
+    1: "case 1: V (19) does not increase (20); Barbalat gives x_e, theta_e -> 0 (21)-(23); v_ref != 0 in (25)-(26) "
+       "gives y_e -> 0",
+    2: "case 2: V (19) does not increase (20); x_e, theta_e -> 0 (21)-(23); with v_ref -> 0, (27) and Lemma 1 give "
+       "y_e omega_ref -> 0, and omega_ref != 0 (uniformly continuous) gives y_e -> 0",
+    None: "neither case: V (19) does not increase (20) and x_e, theta_e -> 0 (21)-(23); no claim gives y_e -> 0",
+}
+
+
+def proof_map_markdown(entries, claims=None, subject: str = "paper-32") -> str:
+    """The "proof map": which claim of Theorem 1 covers which time interval of each scenario.
+
+    Parameters
+    ----------
+    entries : sequence of (str, AssumptionReport)
+        Scenario name and the check of its desired references (``toolkit.assumptions``).
+    claims : sequence of Claim, optional
+        The derivation report's claims; their verdicts are shown next to the ids.
+    subject : str
+        The claims' subject (the controller of the scenarios; ``paper-32`` is law (32)).
+
+    Returns
+    -------
+    str
+        A Markdown section.
+    """
+    verdict = {c.id: c.verdict for c in (claims or ())}
+
+    def ids(case):
+        out = []
+        for cid in PROOF_MAP_CLAIMS[case]:
+            full = f"{subject}/{cid}"
+            v = verdict.get(full)
+            out.append(f"`{full}`" + (f" ({VERDICT_MARK.get(v, v)})" if v is not None else ""))
+        return ", ".join(out)
+
+    lines = ["## Proof map: which claim of Theorem 1 covers which interval", "",
+             "Each interval is classified from the desired references sampled at the scenario's sample time "
+             "(`toolkit.assumptions`; numerical evidence about the reference, not a proof). Theorem 1's cases are "
+             "statements on [0, inf): the map says which argument of the proof the reference satisfies on each "
+             "interval, the claims being those of the derivation report above.", ""]
+    for case in (1, 2, None):
+        lines.append(f"- {_PROOF_MAP_ARGUMENT[case]}: {ids(case)}")
+    for name, rep in entries:
+        lines += ["", f"### {name}", "", "| robot | interval [s] | case | claims |", "|---|---|---|---|"]
+        for rv in rep.robots:
+            for c in rv.intervals:
+                label = {1: "1", 2: "2", None: "neither"}[c.case]
+                lines.append(f"| {rv.robot} | [{c.start:.2f}, {c.end:.2f}] | {label} | {ids(c.case)} |")
+        if not rep.holds:
+            lines.append("")
+            lines += [f"- hypothesis broken: {v}" for v in rep.violations]
+    lines.append("")
+    return "\n".join(lines)
