@@ -110,7 +110,8 @@ def test_reproduce_writes_the_papers_figures_and_summary(reproduced):
 
 
 @pytest.mark.parametrize("name", ["experiments/summary.md", "experiments/exp1_metrics.json",
-                                  "experiments/exp2_metrics.json", "theorem1.md", "theorem1.json"])
+                                  "experiments/exp2_metrics.json", "theorem1.md", "theorem1.json",
+                                  "experiments/warehouse_metrics.json", "proof_map.md"])
 def test_committed_experiment_reports_are_not_stale(reproduced, name):
     committed = REPO / "reports" / name
     assert committed.exists(), f"{committed} missing: run `cftc reproduce`"

@@ -345,15 +345,18 @@ def proof_map_markdown(entries, claims=None, subject: str = "paper-32") -> str:
              "Each interval is classified from the desired references sampled at the scenario's sample time "
              "(`toolkit.assumptions`; numerical evidence about the reference, not a proof). Theorem 1's cases are "
              "statements on [0, inf): the map says which argument of the proof the reference satisfies on each "
-             "interval, the claims being those of the derivation report above.", ""]
+             "interval, the claims being those of the derivation report (`theorem1.md`). Every interval rests on the "
+             "common claims of its case; the table names the one that gives y_e -> 0.", ""]
     for case in (1, 2, None):
         lines.append(f"- {_PROOF_MAP_ARGUMENT[case]}: {ids(case)}")
     for name, rep in entries:
-        lines += ["", f"### {name}", "", "| robot | interval [s] | case | claims |", "|---|---|---|---|"]
+        lines += ["", f"### {name}", "", "| robot | interval [s] | case | y_e -> 0 by |", "|---|---|---|---|"]
         for rv in rep.robots:
             for c in rv.intervals:
                 label = {1: "1", 2: "2", None: "neither"}[c.case]
-                lines.append(f"| {rv.robot} | [{c.start:.2f}, {c.end:.2f}] | {label} | {ids(c.case)} |")
+                last = PROOF_MAP_CLAIMS[c.case][-1]
+                by = "no claim (y_e not guaranteed)" if c.case is None else f"`{subject}/{last}`"
+                lines.append(f"| {rv.robot} | [{c.start:.2f}, {c.end:.2f}] | {label} | {by} |")
         if not rep.holds:
             lines.append("")
             lines += [f"- hypothesis broken: {v}" for v in rep.violations]
