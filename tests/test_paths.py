@@ -91,3 +91,59 @@ def test_missing_and_broken_files(tmp_path):
     bad.write_text("start: [0, 0\nsegments: ]")
     with pytest.raises(FileFormatError, match="not valid YAML"):
         load_path(bad)
+
+
+# ------------------------------------------------------------------ turns, clothoids, smoothing
+from toolkit.paths import Clothoid, Line, Turn, smooth_junctions  # noqa: E402
+
+
+def test_turn_changes_heading_only_and_pose_is_right_continuous():
+    p = Path((0.2, -0.1, 0.3), [Line(0.5), Turn(math.pi / 2), Line(0.4)])
+    x_before, y_before, th_before = p.pose(0.5 - 1e-12)
+    x, y, th = p.pose(0.5)
+    assert abs(x - x_before) < 1e-11 and abs(y - y_before) < 1e-11
+    assert abs(th - (th_before + math.pi / 2)) < 1e-11
+    assert np.allclose(p.end_pose, (0.2 + 0.5 * math.cos(0.3) - 0.4 * math.sin(0.3),
+                                    -0.1 + 0.5 * math.sin(0.3) + 0.4 * math.cos(0.3), 0.3 + math.pi / 2), atol=1e-14)
+    kinds = [(k, s0) for k, s0, _ in p.stretches()]
+    assert kinds == [("move", 0.0), ("turn", 0.5), ("move", 0.5)]
+
+
+def test_final_turn_is_in_the_end_pose():
+    p = Path((0, 0, 0), [Line(1.0), Turn(-1.0)])
+    assert np.allclose(p.pose(1.0), (1.0, 0.0, -1.0)) and np.allclose(p.end_pose, (1.0, 0.0, -1.0))
+
+
+@pytest.mark.parametrize("L", [0.02, 0.1, 0.2])
+def test_smoothing_makes_curvature_continuous_and_keeps_the_heading(line_arc_line_path, L):
+    p = smooth_junctions(line_arc_line_path, L)
+    inner = p.knots[1:-1]
+    assert np.allclose(p.curvature(inner, "left"), p.curvature(inner, "right"), atol=1e-12)
+    assert abs(p.end_pose[2] - line_arc_line_path.end_pose[2]) < 1e-14
+    assert abs(p.length - line_arc_line_path.length) < 1e-14  # each clothoid replaces L/2 + L/2
+    # The position shifts by O(L^2 dkappa): halving L quarters the shift.
+    shift = math.dist(p.end_pose[:2], line_arc_line_path.end_pose[:2])
+    half = math.dist(smooth_junctions(line_arc_line_path, L / 2).end_pose[:2], line_arc_line_path.end_pose[:2])
+    assert 3.5 < shift / half < 4.5
+
+
+def test_smoothing_leaves_junctions_at_turns_and_refuses_short_segments():
+    p = Path((0, 0, 0), [Line(0.3), Turn(1.0), Arc(0.2, 1.0), Line(0.3)])
+    q = smooth_junctions(p, 0.1)
+    assert [type(s).__name__ for s in q.segments] == ["Line", "Turn", "Arc", "Clothoid", "Line"]
+    with pytest.raises(PathError, match=r"segments\[0\]: length 0.04 m is too short"):
+        smooth_junctions(Path((0, 0, 0), [Line(0.04), Arc(0.2, 1.0)]), 0.1)
+
+
+def test_new_segments_round_trip_through_yaml():
+    data = {"start": [0, 0, 30], "segments": [{"line": 0.2}, {"clothoid": {"length": 0.3, "curvature": [0, 5]}},
+                                              {"turn": {"angle": -45}}, {"arc": {"radius": 0.2, "angle": 60}}]}
+    p = Path.from_dict(data)
+    q = Path.from_dict(p.to_dict())
+    assert np.allclose(p.end_pose, q.end_pose, atol=1e-14)
+    s = Path.from_dict({"start": [0, 0, 0], "segments": [{"line": 0.2}, {"arc": {"radius": 0.2, "angle": 60}}],
+                        "smooth": 0.05})
+    assert [(type(g).__name__, g.kappa_start, g.kappa_end) for g in s.segments if isinstance(g, Clothoid)] == [
+        ("Clothoid", 0.0, 5.0)]
+    with pytest.raises(PathError, match=r"path.smooth: clothoid length must be > 0, got -1"):
+        Path.from_dict({**data, "smooth": -1})

@@ -42,7 +42,7 @@ from .errors import FileFormatError, PathError, fmt
 from .paths import Path
 from .profiles import Profile, ProfileLimits
 from .segments import Arc, Line, Turn
-from .unicycle import zoh_step
+from .unicycle import zoh_inputs, zoh_step
 
 __all__ = ["Trajectory", "trajectory_from_velocities", "trajectory_from_poses", "load_trajectory_csv"]
 
@@ -217,10 +217,7 @@ def trajectory_from_poses(t, x, y, theta, tol: float = 1e-6, v_max=None, omega_m
     dt = np.diff(t)
     dth = np.mod(np.diff(theta) + np.pi, 2 * np.pi) - np.pi  # the shortest rotation: (-pi, pi]
     dth = np.where(dth == -np.pi, np.pi, dth)
-    mid = theta[:-1] + 0.5 * dth
-    dx, dy = np.diff(x), np.diff(y)
-    along = np.cos(mid) * dx + np.sin(mid) * dy
-    lateral = -np.sin(mid) * dx + np.cos(mid) * dy
+    v, omega, along, lateral = zoh_inputs(x[:-1], y[:-1], theta[:-1], x[1:], y[1:], dth, dt)
     bad = np.flatnonzero(np.abs(lateral) > tol)
     if bad.size:
         k = int(bad[0])
@@ -230,9 +227,7 @@ def trajectory_from_poses(t, x, y, theta, tol: float = 1e-6, v_max=None, omega_m
     if bad.size:
         k = int(bad[0])
         raise PathError(f"{where}row {k + 1}: a backward step of {-along[k]:.6g} m (forward references only)")
-    along = np.maximum(along, 0.0)
-    arc = np.where(along > 0, along / np.sinc(dth / (2 * np.pi)), 0.0)  # np.sinc(z) = sin(pi z)/(pi z)
-    v, omega = arc / dt, dth / dt
+    v = np.maximum(v, 0.0)  # a backward step within the tolerance is a stop
     _limits(v, omega, v_max, omega_max, where, what=" to reach the next pose")
     if not np.any(v > 0):
         raise PathError(f"{where}x, y: the trajectory never moves")

@@ -14,6 +14,7 @@ from .ops import NUMPY, Ops
 __all__ = [
     "vector_field",
     "zoh_step",
+    "zoh_inputs",
     "wrap_angle",
     "tracking_error",
     "error_dynamics",
@@ -74,6 +75,40 @@ def zoh_step(x, y, theta, v, omega, T, ops: Ops = NUMPY):
     chord = v * T * ops.sinc(half)
     heading = theta + half
     return x + chord * ops.cos(heading), y + chord * ops.sin(heading), theta + omega * T
+
+
+def zoh_inputs(x, y, theta, x1, y1, dtheta, T):
+    """The inverse of :func:`zoh_step`: the held ``(v, omega)`` that move ``(x, y, theta)`` to ``(x1, y1)``
+    while turning by ``dtheta`` in ``T``, and how far off the arc's chord the target lies.
+
+    The chord of the step points along ``theta + dtheta / 2`` and has length
+    ``v T sinc(dtheta / 2)``; its component along that heading gives ``v``, the
+    component across it must vanish for the target to be reachable.
+
+    Parameters
+    ----------
+    x, y, theta : array_like
+        Start pose [m, m, rad].
+    x1, y1 : array_like
+        Target position [m].
+    dtheta : array_like
+        Heading change [rad], ``|dtheta| < 2 pi``.
+    T : array_like
+        Step length [s], > 0.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``(v, omega, along, lateral)``: inputs [m/s, rad/s] and the chord's components
+        along and across the arc's chord heading [m]; ``v`` is computed from ``along``.
+    """
+    half = 0.5 * np.asarray(dtheta, dtype=float)
+    heading = theta + half
+    dx, dy = x1 - x, y1 - y
+    along = np.cos(heading) * dx + np.sin(heading) * dy
+    lateral = -np.sin(heading) * dx + np.cos(heading) * dy
+    v = along / (T * NUMPY.sinc(half))
+    return v, 2.0 * half / T, along, lateral
 
 
 def wrap_angle(a):
