@@ -231,3 +231,128 @@ def test_sweep_obeys_every_limit_and_matches_the_nlp(segs, v_max, w_max, k_y, a_
     assert abs(nlp.traversal_time - prof.traversal_time) <= 1e-5 * prof.traversal_time
     # The sweep is pointwise maximal: the NLP's (feasible) optimum is nowhere faster.
     assert np.all(nlp.v <= prof.v * (1 + 1e-6) + 1e-9)
+
+
+# ------------------------------------------------------------------ clothoids and turns on the spot
+from toolkit.errors import InfeasibleError  # noqa: E402
+from toolkit.paths import Turn, smooth_junctions  # noqa: E402
+from toolkit.profiles import turn_profile  # noqa: E402
+from toolkit.profiles.limits import ALPHA_MAX_DEFAULT  # noqa: E402
+from toolkit.profiles.toppra_ref import toppra_profile  # noqa: E402
+
+
+def _angular_accel_at_ends(grid, prof):
+    b = prof.v ** 2
+    return (grid.kappa_start * prof.a + grid.dkappa * b[:-1], grid.kappa_end * prof.a + grid.dkappa * b[1:])
+
+
+@pytest.fixture
+def clothoid_path(line_arc_line_path):
+    return smooth_junctions(line_arc_line_path, 0.1)
+
+
+@pytest.mark.parametrize("alpha", [0.05, 0.5])
+def test_clothoid_profiles_sweep_feasible_nlp_reference_toppra_agrees(clothoid_path, alpha):
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, m_theta=0.05, a_max=0.5, alpha_max=alpha)
+    g = knot_grid(clothoid_path, 400)
+    sw, nlp = sweep(g, lim), solve_nlp(g, lim)
+    # Both keep |kappa' v^2 + kappa a| <= alpha_max at both ends of every interval, hence on all of it (affine).
+    for prof in (sw, nlp):
+        for w_dot in _angular_accel_at_ends(g, prof):
+            assert np.max(np.abs(w_dot)) <= alpha * (1 + 1e-6)
+    # The sweep is conservative on clothoids: the NLP is faster, never slower.
+    assert nlp.traversal_time <= sw.traversal_time + 1e-9
+    # toppra imposes the same coupled constraint at interval starts only (collocation), a relaxation of the
+    # NLP's both ends: never slower, and within O(1/N) (the shrinking is the next test).
+    T_top, _, _ = toppra_profile(g, lim)
+    assert T_top <= nlp.traversal_time * (1 + 1e-6)
+    assert (nlp.traversal_time - T_top) / nlp.traversal_time < 1e-2
+
+
+def test_toppra_nlp_gap_on_clothoids_shrinks_with_the_grid(clothoid_path):
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5, alpha_max=0.05)
+    gaps = []
+    for n in (100, 400):
+        g = knot_grid(clothoid_path, n)
+        gaps.append(abs(toppra_profile(g, lim)[0] - solve_nlp(g, lim).traversal_time))
+    assert gaps[1] < 0.5 * gaps[0]
+
+
+def test_caps_hold_between_grid_points_on_clothoids(clothoid_path):
+    lim = ProfileLimits(v_max=0.1, omega_max=0.4, k_y=0.0, a_max=0.5)
+    prof = plan_profile(clothoid_path, lim, grid=120)
+    s = np.linspace(0, clothoid_path.length, 20001)
+    omega = np.abs(clothoid_path.curvature(s)) * prof(s)
+    assert np.max(omega) <= 0.4 * (1 + 1e-9)
+
+
+def test_kappa_prime_term_is_in_the_cap(clothoid_path):
+    # A steep clothoid at high speed: kappa' v^2 alone would exceed alpha_max without the term.
+    from toolkit.paths import Clothoid
+
+    p = Path((0, 0, 0), [Line(0.3), Clothoid(0.02, 0.0, 2.0), Clothoid(0.02, 2.0, 0.0), Line(0.3)])
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, a_max=1.0, alpha_max=0.3)
+    g = knot_grid(p, 300)
+    prof = sweep(g, lim)
+    dk = np.abs(g.dkappa)
+    assert np.max(dk) == pytest.approx(100.0)
+    for w_dot in _angular_accel_at_ends(g, prof):
+        assert np.max(np.abs(w_dot)) <= 0.3 * (1 + 1e-9)
+    assert np.max(prof.v) > 0.09  # the straights still reach full speed
+    assert np.min(prof.v[np.isin(np.arange(g.n), np.flatnonzero(np.append(dk, 0) > 0))]) < 0.06
+
+
+@pytest.mark.parametrize("angle", [0.3, math.pi / 2, -3 * math.pi])
+def test_turn_profile_is_time_optimal_continuous_and_within_limits(angle):
+    W, al = 1.2, 2.0
+    t, psi, w, alpha = turn_profile(angle, W, al, omega_max=2.0)
+    A = abs(angle)
+    T_opt = A / W + W / al if A > W * W / al else 2 * math.sqrt(A / al)
+    assert t[-1] == pytest.approx(T_opt, rel=1e-14)
+    assert w[0] == 0 and w[-1] == 0 and np.max(np.abs(w)) <= W and psi[0] == -angle and psi[-1] == 0
+    # Exact integrals on each phase: w and psi are what alpha integrates to.
+    dt = np.diff(t)
+    assert np.allclose(w[1:], w[:-1] + alpha * dt, atol=1e-14)
+    assert np.allclose(psi[1:], psi[:-1] + w[:-1] * dt + 0.5 * alpha * dt ** 2, atol=1e-14)
+    assert np.all(np.abs(alpha) <= al)
+
+
+def test_turn_needs_headroom_for_k_theta():
+    with pytest.raises(InfeasibleError, match=r"leaves no headroom .* \(18c\)"):
+        turn_profile(1.0, 2.0, 1.0, omega_max=2.0)
+
+
+def test_alpha_max_has_a_finite_default():
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0)
+    assert lim.alpha_max == ALPHA_MAX_DEFAULT and math.isfinite(ALPHA_MAX_DEFAULT)
+    assert lim.turn_rate == 2.0 and ProfileLimits(v_max=0.1, omega_max=2.0, m_theta=0.5).turn_rate == 1.5
+
+
+@pytest.mark.parametrize("solver", ["sweep", "casadi"])
+def test_paths_with_turns_stop_turn_and_go(solver):
+    from toolkit.paths import Clothoid
+
+    p = Path((0, 0, 0), [Line(0.3), Turn(math.pi / 2), Clothoid(0.1, 0.0, 5.0), Arc(0.2, 1.0), Turn(-1.0), Line(0.2)])
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, m_theta=0.5, a_max=0.05, alpha_max=1.0)
+    prof = plan_profile(p, lim, solver=solver, grid=300)
+    assert np.all(np.diff(prof.t) > 0)
+    on_turn = np.diff(prof.s) == 0
+    assert on_turn.sum() > 0 and np.all(prof.a[on_turn] == 0)
+    assert np.all(prof.v[:-1][on_turn] == 0) and np.all(prof.v[1:][on_turn] == 0)
+    assert np.max(np.abs(prof.w)) <= 1.5 + 1e-12
+    # omega is continuous: the turn ramps start and end at 0, where the moving stretches are at rest.
+    tau = np.linspace(0, prof.traversal_time, 20001)
+    s, v, _ = prof.at_time(tau)
+    psi, w_spin = prof.turn_at(tau)
+    omega = p.curvature(s) * v + w_spin
+    assert np.max(np.abs(np.diff(omega))) < 1.5 * 1.0 * (tau[1] - tau[0]) + 5 * 0.1 * (tau[1] - tau[0]) + 1e-9
+    # The total turned on the spot is what the turns say; psi is 0 off turns at the end.
+    assert psi[-1] == 0
+    turned = np.sum(np.diff(tau) * 0.5 * (w_spin[1:] + w_spin[:-1]))
+    assert turned == pytest.approx(math.pi / 2 - 1.0, abs=1e-6)
+
+
+def test_a_start_speed_into_a_turn_is_refused():
+    p = Path((0, 0, 0), [Turn(1.0), Line(0.3)])
+    with pytest.raises(InfeasibleError, match="v_start = 0.05 m/s: the path starts with a turn"):
+        plan_profile(p, ProfileLimits(v_max=0.1, omega_max=2.0, m_theta=0.1, v_start=0.05))

@@ -55,3 +55,53 @@ def test_desired_reference_waits_for_its_start(three_robots):
     assert v[0] == 0.0 and v[1] == 0.0 and s[0] == 0.0
     assert v[3] > 0.0
     assert np.all(w == 0.0)  # a straight path: omega_ref = kappa v_ref = 0
+
+
+# ------------------------------------------------------------------ state_at on every segment kind
+from toolkit.paths import Clothoid, Turn, smooth_junctions  # noqa: E402
+
+
+@pytest.fixture
+def mixed_robots(line_arc_line_path):
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, m_theta=0.5, a_max=0.1, alpha_max=1.5)
+    paths = [
+        Path((0.0, 0.0, 0.3), [Line(0.3), Turn(math.pi / 2), Clothoid(0.2, 0.0, 4.0), Arc(0.25, 1.0), Line(0.2)]),
+        smooth_junctions(line_arc_line_path, 0.1),
+        Path((1.0, -1.0, 2.0), [Turn(-1.0), Turn(0.5), Line(0.4), Turn(2.0)]),
+    ]
+    return [RobotReference(str(k), p, plan_profile(p, lim, grid=150), start_time=0.0) for k, p in enumerate(paths)]
+
+
+def test_state_at_satisfies_the_unicycle_reference_model(mixed_robots, rng):
+    # (2): d(x_ref, y_ref)/dtau = v_des (cos, sin)(theta_ref), d(theta_ref)/dtau = omega_des, on all kinds.
+    refs = FleetReferences(mixed_robots)
+    h = 1e-6
+    for _ in range(200):
+        tau = rng.uniform(0.0, refs.duration)
+        _, x1, y1, th1, _, _ = refs.state_at(tau + h)
+        _, x0, y0, th0, _, _ = refs.state_at(tau - h)
+        _, _, _, th, v, w = refs.state_at(tau)
+        ok = (tau > h) & (tau < refs.duration - h)
+        assert np.allclose(((x1 - x0) / (2 * h))[ok], (v * np.cos(th))[ok], atol=1e-6)
+        assert np.allclose(((y1 - y0) / (2 * h))[ok], (v * np.sin(th))[ok], atol=1e-6)
+        assert np.allclose(((th1 - th0) / (2 * h))[ok], w[ok], atol=1e-5)
+
+
+def test_state_at_matches_each_robot_and_turns_at_rest(mixed_robots):
+    refs = FleetReferences(mixed_robots)
+    tau = np.linspace(0, refs.duration.max(), 3001)
+    for r, rob in enumerate(mixed_robots):
+        s1, v1, w1, x1, y1, th1 = rob.desired_at(tau)
+        for k in range(0, len(tau), 97):
+            s, x, y, th, v, w = refs.state_at(np.full(refs.n, tau[k]))
+            assert abs(s[r] - s1[k]) < 1e-12 and abs(v[r] - v1[k]) < 1e-12 and abs(w[r] - w1[k]) < 1e-12
+            assert abs(x[r] - x1[k]) < 1e-12 and abs(y[r] - y1[k]) < 1e-12 and abs(th[r] - th1[k]) < 1e-12
+    # Robot 2 starts with two turns: at rest, heading from 2 to 2 - 1 + 0.5, then drives.
+    s, x, y, th, v, w = refs.state_at(np.zeros(3))
+    assert th[2] == pytest.approx(2.0) and v[2] == 0 and w[2] == 0
+    t_turns = mixed_robots[2].profile.t[np.flatnonzero(np.diff(mixed_robots[2].profile.s) > 0)[0]]
+    _, x, y, th, v, _ = refs.state_at(np.full(3, t_turns))
+    assert (x[2], y[2]) == pytest.approx((1.0, -1.0)) and th[2] == pytest.approx(1.5, abs=1e-12)
+    # ... and at the end, after its last turn.
+    _, x, y, th, v, w = refs.state_at(refs.duration + 1.0)
+    assert th[2] == pytest.approx(3.5, abs=1e-12) and v[2] == 0 and w[2] == 0

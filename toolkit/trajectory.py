@@ -120,7 +120,7 @@ def _times(t, where):
     return t
 
 
-def _limits(v, omega, v_max, omega_max, where, what=""):
+def _limits(v, omega, v_max, omega_max, where, what="", row=0):
     bad = np.flatnonzero(v < 0)
     if bad.size:
         k = int(bad[0])
@@ -129,12 +129,12 @@ def _limits(v, omega, v_max, omega_max, where, what=""):
         bad = np.flatnonzero(v > v_max)
         if bad.size:
             k = int(bad[0])
-            raise PathError(f"{where}row {k}: a jump: v = {v[k]:.6g} m/s exceeds v_max = {v_max:g} m/s{what}")
+            raise PathError(f"{where}row {k + row}: a jump: v = {v[k]:.6g} m/s exceeds v_max = {v_max:g} m/s{what}")
     if omega_max is not None:
         bad = np.flatnonzero(np.abs(omega) > omega_max)
         if bad.size:
             k = int(bad[0])
-            raise PathError(f"{where}row {k}: a jump: |omega| = {abs(omega[k]):.6g} rad/s exceeds omega_max = "
+            raise PathError(f"{where}row {k + row}: a jump: |omega| = {abs(omega[k]):.6g} rad/s exceeds omega_max = "
                             f"{omega_max:g} rad/s{what}")
 
 
@@ -218,17 +218,17 @@ def trajectory_from_poses(t, x, y, theta, tol: float = 1e-6, v_max=None, omega_m
     dth = np.mod(np.diff(theta) + np.pi, 2 * np.pi) - np.pi  # the shortest rotation: (-pi, pi]
     dth = np.where(dth == -np.pi, np.pi, dth)
     v, omega, along, lateral = zoh_inputs(x[:-1], y[:-1], theta[:-1], x[1:], y[1:], dth, dt)
-    bad = np.flatnonzero(np.abs(lateral) > tol)
+    # The first row with a problem is reported (in time order), sideways before backward within a row.
+    sideways, backward = np.abs(lateral) > tol, along < -tol
+    bad = np.flatnonzero(sideways | backward)
     if bad.size:
         k = int(bad[0])
-        raise PathError(f"{where}row {k + 1}: a sideways step: {lateral[k]:+.6g} m across the heading "
-                        f"(the unicycle cannot move sideways; tolerance {tol:g} m)")
-    bad = np.flatnonzero(along < -tol)
-    if bad.size:
-        k = int(bad[0])
+        if sideways[k]:
+            raise PathError(f"{where}row {k + 1}: a sideways step: {lateral[k]:+.6g} m across the heading "
+                            f"(the unicycle cannot move sideways; tolerance {tol:g} m)")
         raise PathError(f"{where}row {k + 1}: a backward step of {-along[k]:.6g} m (forward references only)")
     v = np.maximum(v, 0.0)  # a backward step within the tolerance is a stop
-    _limits(v, omega, v_max, omega_max, where, what=" to reach the next pose")
+    _limits(v, omega, v_max, omega_max, where, what=" to reach this pose", row=1)
     if not np.any(v > 0):
         raise PathError(f"{where}x, y: the trajectory never moves")
     xi, yi, thi = _integrate(t, v, omega, (x[0], y[0], theta[0]))
