@@ -105,3 +105,62 @@ def test_state_at_matches_each_robot_and_turns_at_rest(mixed_robots):
     # ... and at the end, after its last turn.
     _, x, y, th, v, w = refs.state_at(refs.duration + 1.0)
     assert th[2] == pytest.approx(3.5, abs=1e-12) and v[2] == 0 and w[2] == 0
+
+
+# ------------------------------------------------------------------ Theorem 1's case 2 in simulation
+def _turn_loop(W, e0, T=0.04):
+    """One robot of controller (32) on a long turn on the spot at rate W; returns t, errors, and the reference."""
+    from toolkit import Kostic2009
+    from toolkit.unicycle import tracking_error, zoh_step
+
+    ctrl = Kostic2009.paper_experiment()
+    path = Path((0.0, 0.0, 0.0), [Line(0.05), Turn(6 * math.pi), Line(0.05)])
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, m_theta=2.0 - W, a_max=0.05, alpha_max=2.0)
+    prof = plan_profile(path, lim)
+    refs = FleetReferences([RobotReference("r", path, prof)])
+    spin = np.flatnonzero(np.diff(prof.s) == 0)
+    t0 = prof.t[spin[0]]                              # the turn starts: v_ref = 0 from here on
+    cruise = (prof.t[spin[1]], prof.t[spin[-1]])      # omega_ref = W constant
+    _, xr, yr, thr, _, _ = refs.state_at(np.array([t0]))
+    x_e, y_e, th_e = e0  # robot pose = reference minus the error, in the robot frame (3)
+    th = thr[0] - th_e
+    x, y = xr[0] - (math.cos(th) * x_e - math.sin(th) * y_e), yr[0] - (math.sin(th) * x_e + math.cos(th) * y_e)
+    ts, E = [], []
+    t = t0
+    while t < cruise[1]:
+        _, xr, yr, thr, v_ref, w_ref = refs.state_at(np.array([t]))
+        e = tracking_error(np.array([x]), np.array([y]), np.array([th]), xr, yr, thr)
+        ts.append(t), E.append([float(a[0]) for a in e])
+        v, w = ctrl(*e, v_ref, w_ref)
+        x, y, th = (float(a[0]) for a in zoh_step(np.array([x]), np.array([y]), np.array([th]), v, w, T))
+        t += T
+    return np.array(ts), np.array(E), cruise, ctrl
+
+
+@pytest.mark.parametrize("W", [0.8, 1.5])
+def test_case_2_y_e_converges_at_the_linearised_rate(W):
+    # At v_ref = 0 and omega_ref = W the loop linearises to x_e' = -k_x c_x x_e + W y_e, y_e' = -W x_e
+    # (theta_e decouples), k_x c_x = (v_max - 0) * 20 = 2 /s: eigenvalues -1 +- sqrt(1 - W^2).
+    from scipy.linalg import expm
+
+    T = 0.04
+    t, E, (c0, c1), ctrl = _turn_loop(W, (0.004, 0.006, 0.02), T)
+    A = np.array([[-2.0, W], [-W, 0.0]])
+    rate_ct = -np.max(np.linalg.eigvals(A).real)
+    # The exact discrete-time linearisation of the sampled loop: (v, omega) held over T, e_xy' = S e_xy - (dv, 0).
+    aug = np.zeros((3, 3))
+    aug[:2, :2] = [[0.0, W], [-W, 0.0]]
+    aug[0, 2] = -1.0
+    F = expm(aug * T)
+    M = F[:2, :2] + np.outer(F[:2, 2], [2.0, 0.0])
+    mu, V = np.linalg.eig(M)
+    rate_dt = -np.log(np.max(np.abs(mu))) / T
+    # In M's eigen-coordinates the slowest mode's modulus decays exactly at rate_dt (no beating of a complex pair).
+    m = (t > c0 + 3.0) & (t < c1 - 0.5)
+    z = np.linalg.solve(V, E[m, :2].T)
+    r = np.max(np.abs(z), axis=0)
+    slope = -np.polyfit(t[m] - t[m][0], np.log(r), 1)[0]
+    assert slope == pytest.approx(rate_dt, rel=0.02)
+    assert slope == pytest.approx(rate_ct, rel=0.05)
+    # y_e converges, as case 2 promises (v_ref = 0 here: case 1's argument (25)-(26) does not apply).
+    assert abs(E[-1, 1]) < 1e-3 * 0.006 and abs(E[-1, 0]) < 1e-3 * 0.004
