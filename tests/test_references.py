@@ -164,3 +164,41 @@ def test_case_2_y_e_converges_at_the_linearised_rate(W):
     assert slope == pytest.approx(rate_ct, rel=0.05)
     # y_e converges, as case 2 promises (v_ref = 0 here: case 1's argument (25)-(26) does not apply).
     assert abs(E[-1, 1]) < 1e-3 * 0.006 and abs(E[-1, 0]) < 1e-3 * 0.004
+
+
+# ------------------------------------------------------------------ end to end: profile, check, simulate, report
+def test_all_segment_kinds_end_to_end(tmp_path, capsys):
+    import json
+
+    import yaml
+
+    from toolkit import report
+    from toolkit.cli import main
+    from toolkit.cli_fleet import _check
+    from toolkit.scenarios.schema import load_scenario
+
+    path = {"start": [0, 0, 0], "segments": [{"line": 0.3}, {"turn": {"angle": 90}},
+                                              {"clothoid": {"length": 0.1, "curvature": [0, 5]}},
+                                              {"arc": {"radius": 0.2, "angle": 45}}, {"line": 0.2}], "smooth": 0.05}
+    (tmp_path / "p.yaml").write_text(yaml.safe_dump(path))
+    for solver in ("sweep", "casadi"):
+        assert main(["profile", str(tmp_path / "p.yaml"), "--v-max", "0.1", "--omega-max", "2", "--k-y", "11",
+                     "--m-theta", "0.5", "--a-max", "0.05", "--alpha-max", "1", "--solver", solver,
+                     "-o", str(tmp_path / f"{solver}.json")]) == 0
+        prof = json.loads((tmp_path / f"{solver}.json").read_text())
+        # 90 deg at alpha_max = 1 never reaches omega_max - m_theta = 1.5: the peak is sqrt(angle alpha_max).
+        assert max(abs(w) for w in prof["omega_turn"]) == pytest.approx(math.sqrt(math.pi / 2 * 1.0), rel=1e-12)
+    capsys.readouterr()
+    assert main(["check", "warehouse-turns"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("case 2 (v_ref -> 0, omega_ref != 0)") == 3
+    out_dir = tmp_path / "run"
+    assert main(["simulate", "warehouse-turns", "-o", str(out_dir)]) == 0
+    m = json.loads((out_dir / "metrics.json").read_text())
+    assert m["collisions"] == [] and all(m["completed"].values())
+    # The coordinated references keep the case 2 intervals, and the tracking error is small through the turns.
+    assert all(any(c["case"] == 2 for c in r["intervals"]) for r in m["theorem1"]["robots"])
+    assert max(m["final_position_error"].values()) < 1e-4
+    sc = load_scenario("warehouse-turns")
+    text = report.proof_map_markdown([(sc.name, _check(sc))])
+    assert text.count("| 2 | `paper-32/eq27` |") == 3
