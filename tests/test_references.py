@@ -202,3 +202,40 @@ def test_all_segment_kinds_end_to_end(tmp_path, capsys):
     sc = load_scenario("warehouse-turns")
     text = report.proof_map_markdown([(sc.name, _check(sc))])
     assert text.count("| 2 | `paper-32/eq27` |") == 3
+
+
+def test_state_at_clips_the_clock(mixed_robots):
+    refs = FleetReferences(mixed_robots)
+    below, at0 = refs.state_at(np.full(3, -5.0)), refs.state_at(np.zeros(3))
+    for a, b in zip(below, at0):
+        assert np.array_equal(a, b)
+
+
+@pytest.mark.parametrize("profile", [{"constant": 0.04, "a_max": 0.05, "m_theta": 0.5},
+                                     {"segments": [0.03, 0.05, 0.04, 0.05, 0.03], "m_theta": 0.5, "alpha_max": 1.0},
+                                     {"optimal": {"a_max": 0.05, "m_theta": 0.5, "alpha_max": 1.0}}])
+def test_every_profile_kind_accepts_turns_and_clothoids(profile):
+    from toolkit.scenarios.schema import scenario_from_dict
+
+    path = {"start": [0, 0, 0], "segments": [{"line": 0.3}, {"turn": {"angle": 90}}, {"line": 0.2},
+                                              {"clothoid": {"length": 0.1, "curvature": [0, 4]}},
+                                              {"arc": {"radius": 0.25, "angle": 60}}, {"line": 0.2}]}
+    sc = scenario_from_dict({"robots": [{"name": "a", "path": path, "profile": profile}]})
+    prof = sc.robots[0].profile
+    assert prof.has_turns and np.max(np.abs(prof.w)) <= 1.5 + 1e-12
+    rep_w = sc.references().desired(np.linspace(0, prof.traversal_time, 2001))[2]
+    assert np.max(np.abs(rep_w)) < 2.0
+
+
+@pytest.mark.parametrize("seg,msg", [
+    ({"turn": {"angle": 0}}, r"robots\[0\]\.path\.segments\[1\]\.turn\.angle: must be nonzero, got 0"),
+    ({"clothoid": {"length": 0.1, "curvature": [0, "x"]}},
+     r"robots\[0\]\.path\.segments\[1\]\.clothoid\.curvature\[1\]: must be a number"),
+])
+def test_scenario_errors_name_the_segment_field(seg, msg):
+    from toolkit.errors import ScenarioError
+    from toolkit.scenarios.schema import scenario_from_dict
+
+    path = {"start": [0, 0, 0], "segments": [{"line": 0.3}, seg, {"line": 0.2}]}
+    with pytest.raises(ScenarioError, match=msg):
+        scenario_from_dict({"robots": [{"name": "a", "path": path, "profile": {"constant": 0.04}}]})

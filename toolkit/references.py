@@ -121,7 +121,8 @@ class FleetReferences:
 
     # ------------------------------------------------------------ profiles
     def _profile_rows(self, tau):
-        tau = np.minimum(tau, self.duration)
+        # Clipped on both sides: a clock below 0 would otherwise land in the previous robot's packed block.
+        tau = np.clip(tau, 0.0, self.duration)
         i = np.searchsorted(self._pt_keys, tau + self._pt_shift, side="right") - 1
         return tau, np.minimum(i, self._pt_hi)
 
