@@ -239,3 +239,26 @@ def test_scenario_errors_name_the_segment_field(seg, msg):
     path = {"start": [0, 0, 0], "segments": [{"line": 0.3}, seg, {"line": 0.2}]}
     with pytest.raises(ScenarioError, match=msg):
         scenario_from_dict({"robots": [{"name": "a", "path": path, "profile": {"constant": 0.04}}]})
+
+
+def test_case_figures_shade_exactly_the_reported_intervals():
+    from matplotlib.patches import Circle
+
+    from toolkit import plotting
+    from toolkit.fleet import simulate
+    from toolkit.scenarios.schema import load_scenario
+
+    sc = load_scenario("warehouse-turns")
+    res = simulate(sc.setup(duration=14.0))
+    fig = plotting.omega_cases_figure(res, res.coordinated, "t")
+    axes = [ax for ax in fig.axes if ax.get_ylabel().startswith("omega_ref")]
+    assert len(axes) == 3
+    for r, ax in enumerate(axes):
+        spans = [p for p in ax.patches]
+        assert len(spans) == len(res.coordinated.robots[r].intervals)
+        line = next(ln for ln in ax.get_lines() if ln.get_label() == "omega_ref")
+        assert np.array_equal(line.get_ydata(), res.omega_ref[:, r])
+    assert any(c.case == 2 for rv in res.coordinated.robots for c in rv.intervals)
+    fig2 = plotting.segment_paths_figure([r.path for r in sc.robots], sc.diameter, "p", names=sc.names)
+    rings = [p for p in fig2.axes[0].patches if isinstance(p, Circle)]
+    assert len(rings) == sum(int(np.count_nonzero(r.path.table.spin)) for r in sc.robots) == 3
