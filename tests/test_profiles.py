@@ -260,8 +260,9 @@ def test_clothoid_profiles_sweep_feasible_nlp_reference_toppra_agrees(clothoid_p
     for prof in (sw, nlp):
         for w_dot in _angular_accel_at_ends(g, prof):
             assert np.max(np.abs(w_dot)) <= alpha * (1 + 1e-6)
-    # The sweep is conservative on clothoids: the NLP is faster, never slower.
+    # The sweep is conservative on clothoids: the NLP is faster, never slower, and the sweep says so.
     assert nlp.traversal_time <= sw.traversal_time + 1e-9
+    assert sw.status.startswith("feasible") and nlp.status == "optimal"
     # toppra imposes the same coupled constraint at interval starts only (collocation), a relaxation of the
     # NLP's both ends: never slower, and within O(1/N) (the shrinking is the next test).
     T_top, _, _ = toppra_profile(g, lim)

@@ -62,7 +62,7 @@ def plan_profile(path: Path, limits: ProfileLimits, solver: str = "auto", grid: 
     if limits.v_end > 0 and items[-1][0] == "turn":
         raise InfeasibleError(f"v_end = {limits.v_end:g} m/s: the path ends with a turn on the spot (needs 0)",
                               s=path.length)
-    pieces, used, solvers = [], 0, []
+    pieces, used, solvers, statuses = [], 0, [], []
     for k, (kind, s0, what) in enumerate(items):
         if kind == "move":
             sub = replace(limits, v_start=limits.v_start if k == 0 else 0.0,
@@ -74,6 +74,7 @@ def plan_profile(path: Path, limits: ProfileLimits, solver: str = "auto", grid: 
             prof = _plan_moving(what, sub, solver, n_k, smooth, sp)
             pieces.append((s0 + prof.s, prof.v, prof.a, prof.t, None, prof.active))
             solvers.append(prof.solver)
+            statuses.append(prof.status)
         else:
             # The heading of the path at s0 is past every turn there: count the later ones of a run of turns.
             later = 0.0
@@ -85,7 +86,9 @@ def plan_profile(path: Path, limits: ProfileLimits, solver: str = "auto", grid: 
             P = len(t)
             pieces.append((np.full(P, s0), np.zeros(P), np.zeros(P - 1), t, (psi - later, w, alpha),
                            ("turn",) * P))
-    return _join(pieces, limits, "+".join(sorted(set(solvers))) + "+turns")
+    # The turns are time-optimal in closed form: the whole is as good as its moving stretches.
+    status = next((st for st in statuses if st != "optimal"), "optimal")
+    return _join(pieces, limits, "+".join(sorted(set(solvers))) + "+turns", status)
 
 
 def _plan_moving(path, limits, solver, grid, smooth, speeds):
@@ -112,7 +115,7 @@ def _plan_moving(path, limits, solver, grid, smooth, speeds):
     raise ParameterError(f"solver: must be 'auto', 'sweep' or 'casadi', got {solver!r}")
 
 
-def _join(pieces, limits, solver):
+def _join(pieces, limits, solver, status):
     """Concatenate pieces in time; at a junction the later piece's first point is kept (same s, v = 0)."""
     S, V, A, T, PSI, W, AL, ACT = [], [], [], [], [], [], [], []
     t_off = 0.0
@@ -127,4 +130,4 @@ def _join(pieces, limits, solver):
         t_off += float(t[-1])
     cat = np.concatenate
     return Profile(s=cat(S), v=cat(V), a=cat(A), t=cat(T), active=tuple(x for a in ACT for x in a), limits=limits,
-                   solver=solver, stats={"pieces": len(pieces)}, psi=cat(PSI), w=cat(W), alpha=cat(AL))
+                   solver=solver, status=status, stats={"pieces": len(pieces)}, psi=cat(PSI), w=cat(W), alpha=cat(AL))

@@ -4,7 +4,10 @@ With caps on ``b`` at the grid points and ``|db/ds| <= 2 a_max`` on each
 interval, the pointwise-largest feasible ``b`` is reached by accelerating as
 hard as allowed (forward pass) and braking as late as allowed (backward pass).
 It is pointwise maximal, hence time-optimal for the grid, and exact between
-grid points (constant acceleration per interval).
+grid points (constant acceleration per interval). On clothoids with an
+``alpha_max`` the angular acceleration ``kappa' v^2 + kappa a`` couples ``a`` and
+``b``; the sweep then bounds it conservatively (see :func:`caps_on_grid`) and
+reports the status ``feasible``, the NLP being the reference.
 """
 
 from __future__ import annotations
@@ -127,8 +130,11 @@ def sweep(grid: Grid, limits: ProfileLimits, extra_cap=None) -> Profile:
     a = np.diff(b) / (2.0 * ds)
     t = np.concatenate([[0.0], np.cumsum(interval_times(s, v))])
     stats = {"time_s": time.perf_counter() - t0, "grid": n}
+    # On clothoids the coupled kappa' v^2 + kappa a is bounded conservatively: feasible, not proved optimal.
+    coupled = limits.alpha_max is not None and bool(np.any(grid.dkappa != 0))
     return Profile(s=s, v=v, a=a, t=t, active=label_active(grid, limits, v, a, extra_cap=extra_cap), limits=limits,
-                   solver="sweep", stats=stats)
+                   solver="sweep", stats=stats,
+                   status="feasible (conservative on clothoids: the NLP is the reference)" if coupled else "optimal")
 
 
 def label_active(grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.ndarray, rtol: float = 1e-6,
