@@ -43,7 +43,11 @@ def test_nearly_circular_clothoids_stay_exact(k0, k1):
 
 def test_the_fresnel_form_is_used_where_well_conditioned(monkeypatch):
     calls = []
-    monkeypatch.setattr(segments, "_quadrature_local", lambda *a: calls.append(a) or (_ for _ in ()).throw(AssertionError))
+    def refuse(*args):
+        calls.append(args)
+        raise AssertionError("the quadrature fallback was used")
+
+    monkeypatch.setattr(segments, "_quadrature_local", refuse)
     affine_curvature_pose(0.0, 0.0, 0.0, np.zeros(50), np.linspace(1, 100, 50), 0.3)
     assert not calls
 

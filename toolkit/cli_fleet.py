@@ -294,15 +294,17 @@ def _reproduce_warehouse(stage, out, claims, checked):
     m["coordination"] = bool(sc.coordination)
     stage.add(exp / "warehouse_metrics.json", json.dumps(m, indent=2, sort_keys=True) + "\n")
     stage.add_figure(exp / "warehouse_paths.png", plotting.segment_paths_figure(
-        [r.path for r in sc.robots], sc.diameter, "warehouse-turns: stations (turns on the spot) and clothoid-smoothed lanes",
-        names=sc.names))
+        [r.path for r in sc.robots], sc.diameter,
+        "warehouse-turns: stations (turns on the spot) and clothoid-smoothed lanes", names=sc.names))
     stage.add_figure(exp / "warehouse_tracking.png", plotting.paths_figure(
         res, [r.path for r in sc.robots], sc.diameter, "warehouse-turns: reference (solid) and actual (dotted) paths"))
     stage.add_figure(exp / "warehouse_omega_cases.png", plotting.omega_cases_figure(
-        res, res.coordinated, "warehouse-turns: omega_ref, v_ref and Theorem 1's cases along the coordinated references"))
+        res, res.coordinated,
+        "warehouse-turns: omega_ref, v_ref and Theorem 1's cases along the coordinated references"))
     stage.add(out / "proof_map.md", report.proof_map_markdown(checked + [(sc.name, d)], claims))
     cases = {c.case for rv in d.robots for c in rv.intervals}
-    _out(f"    {sc.name}: collisions {len(res.collisions)}; completed {sum(res.completed.values())}/{len(res.completed)}; "
+    _out(f"    {sc.name}: collisions {len(res.collisions)}; "
+         f"completed {sum(res.completed.values())}/{len(res.completed)}; "
          f"case 2 intervals {'present' if 2 in cases else 'ABSENT'}")
     return d.holds and not res.collisions and all(res.completed.values()) and 2 in cases
 

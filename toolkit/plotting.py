@@ -244,7 +244,8 @@ def comparison_tuning_figure(rows):
 
 
 # ---------------------------------------------------------------- turns on the spot, clothoids, Theorem 1's cases
-_CASE_STYLE = {1: ("case 1: v_ref != 0", "tab:green", 0.10), 2: ("case 2: v_ref -> 0, omega_ref != 0", "tab:orange", 0.28),
+_CASE_STYLE = {1: ("case 1: v_ref != 0", "tab:green", 0.10),
+               2: ("case 2: v_ref -> 0, omega_ref != 0", "tab:orange", 0.28),
                None: ("neither: v_ref ~ 0, omega_ref ~ 0", "tab:gray", 0.12)}
 
 

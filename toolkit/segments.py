@@ -270,7 +270,10 @@ class Arc(_Affine):
 
 @dataclass(frozen=True)
 class Clothoid(_Affine):
-    """A clothoid (Euler spiral) of length ``length`` [m], curvature linear from ``kappa_start`` to ``kappa_end`` [1/m]."""
+    """A clothoid (Euler spiral) of length ``length`` [m].
+
+    Its curvature runs linearly from ``kappa_start`` to ``kappa_end`` [1/m].
+    """
 
     length: float
     kappa_start: float
@@ -281,7 +284,8 @@ class Clothoid(_Affine):
         return self.kappa_start, (self.kappa_end - self.kappa_start) / self.length
 
     def trimmed(self, head, tail):
-        return Clothoid(self.length - head - tail, float(self.curvature(head)), float(self.curvature(self.length - tail)))
+        return Clothoid(self.length - head - tail, float(self.curvature(head)),
+                        float(self.curvature(self.length - tail)))
 
     def check(self, field):
         if not (math.isfinite(self.length) and self.length > 0):

@@ -53,12 +53,14 @@ def plan_profile(path: Path, limits: ProfileLimits, solver: str = "auto", grid: 
     """
     moving = [seg for seg in path.segments if seg.length > 0]
     if speeds is not None and len(speeds) != len(moving):
-        raise ParameterError(f"speeds: must give one speed per line/arc/clothoid ({len(moving)}), got {fmt(list(speeds))}")
+        raise ParameterError(f"speeds: must give one speed per line/arc/clothoid ({len(moving)}), "
+                             f"got {fmt(list(speeds))}")
     if not path.has_turns:
         return _plan_moving(path, limits, solver, grid, smooth, speeds)
     items = path.stretches()
     if limits.v_start > 0 and items[0][0] == "turn":
-        raise InfeasibleError(f"v_start = {limits.v_start:g} m/s: the path starts with a turn on the spot (needs 0)", s=0.0)
+        raise InfeasibleError(f"v_start = {limits.v_start:g} m/s: the path starts with a turn on the spot (needs 0)",
+                              s=0.0)
     if limits.v_end > 0 and items[-1][0] == "turn":
         raise InfeasibleError(f"v_end = {limits.v_end:g} m/s: the path ends with a turn on the spot (needs 0)",
                               s=path.length)

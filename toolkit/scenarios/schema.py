@@ -346,13 +346,15 @@ def _profile(c, fp, spec, path, ctrl):
             moving = [seg for seg in path.segments if seg.length > 0]
             if not isinstance(sp, list) or len(sp) != len(moving):
                 raise c.err(f"{fp}.segments", f"must list one speed per path segment ({len(moving)}) "
-                                              f"(lines, arcs, clothoids; turns take theirs from the limits), got {fmt(sp)}")
+                                              f"(lines, arcs, clothoids; turns take theirs from the limits), "
+                                              f"got {fmt(sp)}")
             speeds = [c.number(v, f"{fp}.segments[{k}]", positive=True) for k, v in enumerate(sp)]
             a = c.number(spec.get("a_max", 0.05), f"{fp}.a_max", positive=True)
             m_theta, alpha = _turn_limits(c, fp, spec, ctrl)
             lim = ProfileLimits(v_max=max(speeds), omega_max=1e9, a_max=a, alpha_max=alpha,
                                 omega_turn=ctrl.omega_max - m_theta)
-            return plan_profile(path, lim, solver="sweep", speeds=speeds), "per segment " + ", ".join(f"{v:g}" for v in speeds)
+            prof = plan_profile(path, lim, solver="sweep", speeds=speeds)
+            return prof, "per segment " + ", ".join(f"{v:g}" for v in speeds)
         opt = c.mapping(spec["optimal"] if spec["optimal"] is not None else {}, f"{fp}.optimal",
                         {"v_max", "a_max", "m_x", "m_theta", "a_lat", "jerk_max", "grid", "alpha_max"})
         v_cap = c.number(opt.get("v_max", ctrl.v_max), f"{fp}.optimal.v_max", positive=True)
