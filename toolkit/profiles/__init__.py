@@ -38,7 +38,9 @@ def plan_profile(path: Path, limits: ProfileLimits, solver: str = "auto", grid: 
     limits : ProfileLimits
         Limits of the profile; turns take ``turn_rate`` and ``turn_accel`` from it.
     solver : {"auto", "sweep", "casadi"}
-        ``auto`` takes the sweep unless a jerk limit or smoothing needs the NLP.
+        ``auto`` takes the sweep unless a jerk limit or smoothing needs the NLP, or the sweep's
+        conservative bound of the clothoid coupling ``kappa' v^2 + kappa a`` binds (then the NLP,
+        the reference there, is solved from the sweep's profile).
     grid : int
         Target number of grid points (a point on every knot is added).
     smooth : float
@@ -96,7 +98,8 @@ def plan_profile(path: Path, limits: ProfileLimits, solver: str = "auto", grid: 
 def _plan_moving(path, limits, solver, grid, smooth, speeds):
     g = knot_grid(path, grid)
     needs_nlp = limits.jerk_max is not None or smooth > 0
-    if solver == "auto":
+    auto = solver == "auto"
+    if auto:
         solver = "casadi" if needs_nlp else "sweep"
     if speeds is not None:
         if solver != "sweep" or needs_nlp:
@@ -111,7 +114,10 @@ def _plan_moving(path, limits, solver, grid, smooth, speeds):
         if needs_nlp:
             what = "jerk_max" if limits.jerk_max is not None else "smooth"
             raise ParameterError(f"solver: 'sweep' cannot honour {what}; use --solver casadi")
-        return sweep(g, limits)
+        prof = sweep(g, limits)
+        if auto and prof.status != "optimal":  # the conservative clothoid bound binds: the NLP is the reference
+            return solve_nlp(g, limits)
+        return prof
     if solver == "casadi":
         return solve_nlp(g, limits, smooth=smooth)
     raise ParameterError(f"solver: must be 'auto', 'sweep' or 'casadi', got {solver!r}")

@@ -130,11 +130,30 @@ def sweep(grid: Grid, limits: ProfileLimits, extra_cap=None) -> Profile:
     a = np.diff(b) / (2.0 * ds)
     t = np.concatenate([[0.0], np.cumsum(interval_times(s, v))])
     stats = {"time_s": time.perf_counter() - t0, "grid": n}
-    # On clothoids the coupled kappa' v^2 + kappa a is bounded conservatively: feasible, not proved optimal.
-    coupled = limits.alpha_max is not None and bool(np.any(grid.dkappa != 0))
-    return Profile(s=s, v=v, a=a, t=t, active=label_active(grid, limits, v, a, extra_cap=extra_cap), limits=limits,
-                   solver="sweep", stats=stats,
-                   status="feasible (conservative on clothoids: the NLP is the reference)" if coupled else "optimal")
+    active = label_active(grid, limits, v, a, extra_cap=extra_cap)
+    # On clothoids the coupled kappa' v^2 + kappa a is bounded conservatively: where that bound binds,
+    # the profile is feasible but not proved optimal.
+    status = ("feasible (conservative on clothoids: the NLP is the reference)"
+              if conservative_binds(grid, limits, v, a, extra_cap) else "optimal")
+    return Profile(s=s, v=v, a=a, t=t, active=active, limits=limits, solver="sweep", stats=stats, status=status)
+
+
+def conservative_binds(grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.ndarray, extra_cap=None,
+                       rtol: float = 1e-6) -> bool:
+    """Whether the sweep's conservative clothoid bound (see :func:`caps_on_grid`) binds on the profile ``(v, a)``.
+
+    It binds where the cap ``alpha_dkappa`` is reached, or where a clothoid interval (whose
+    acceleration cap the coupling lowered) accelerates or brakes at that cap. Where it binds
+    nowhere, the sweep's profile is the time-optimal one of the exact problem too.
+    """
+    clo = np.asarray(grid.dkappa) != 0
+    if limits.alpha_max is None or not np.any(clo):
+        return False
+    cap, which, acap = caps_on_grid(grid, limits, extra_cap)
+    k = CAP_NAMES.index("alpha_dkappa")
+    at_cap = (which == k) & (v >= cap * (1 - rtol)) & np.isfinite(cap)
+    at_acc = clo & np.isfinite(acap) & (np.abs(a) >= acap * (1 - rtol))
+    return bool(np.any(at_cap) or np.any(at_acc))
 
 
 def label_active(grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.ndarray, rtol: float = 1e-6,
