@@ -357,3 +357,17 @@ def test_a_start_speed_into_a_turn_is_refused():
     p = Path((0, 0, 0), [Turn(1.0), Line(0.3)])
     with pytest.raises(InfeasibleError, match="v_start = 0.05 m/s: the path starts with a turn"):
         plan_profile(p, ProfileLimits(v_max=0.1, omega_max=2.0, m_theta=0.1, v_start=0.05))
+
+
+@pytest.mark.parametrize("alpha,binds", [(0.05, True), (5.0, False)])
+def test_auto_takes_the_nlp_exactly_where_the_conservative_bound_binds(clothoid_path, alpha, binds):
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.05, alpha_max=alpha)
+    g = knot_grid(clothoid_path, 300)
+    sw, nlp = sweep(g, lim), solve_nlp(g, lim)
+    auto = plan_profile(clothoid_path, lim, grid=300)
+    assert (sw.status != "optimal") == binds
+    assert auto.solver == ("casadi" if binds else "sweep")
+    if binds:
+        assert nlp.traversal_time < sw.traversal_time * (1 - 1e-3)
+    else:  # nothing conservative binds: the sweep is the exact problem's optimum
+        assert abs(nlp.traversal_time - sw.traversal_time) < 1e-6 * sw.traversal_time
