@@ -8,7 +8,7 @@ from .controllers import Clipped, ComplementGain, ConstantGain, JLN2001, Jiang19
 from .disturbances import Disturbances
 from .errors import FileFormatError, InfeasibleError, ParameterError, PathError, ScenarioError, ToolkitError
 from .ops import CASADI, NUMPY, SYMPY, Ops
-from .paths import Arc, Line, Path, load_path
+from .paths import Arc, Clothoid, Line, Path, Turn, load_path, smooth_junctions
 from .profiles import Profile, ProfileLimits, knot_grid, plan_profile
 from .shaping import RATIONAL, TANH, Saturation, check_penalty, check_saturation, penalty
 from .unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, zoh_step
@@ -20,7 +20,7 @@ __all__ = [
     "Disturbances",
     "ToolkitError", "ParameterError", "PathError", "ScenarioError", "InfeasibleError", "FileFormatError",
     "Ops", "NUMPY", "SYMPY", "CASADI",
-    "Path", "Line", "Arc", "load_path",
+    "Path", "Line", "Arc", "Clothoid", "Turn", "load_path", "smooth_junctions",
     "Profile", "ProfileLimits", "plan_profile", "knot_grid",
     "Saturation", "TANH", "RATIONAL", "penalty", "check_saturation", "check_penalty",
     "vector_field", "zoh_step", "tracking_error", "error_dynamics", "wrap_angle",
