@@ -147,3 +147,38 @@ def test_new_segments_round_trip_through_yaml():
         ("Clothoid", 0.0, 5.0)]
     with pytest.raises(PathError, match=r"path.smooth: clothoid length must be > 0, got -1"):
         Path.from_dict({**data, "smooth": -1})
+
+
+from hypothesis import given  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+_seg = st.one_of(
+    st.floats(0.05, 1.0).map(Line),
+    st.tuples(st.floats(0.05, 1.0), st.floats(-3.0, 3.0).filter(lambda a: abs(a) > 0.05)).map(lambda p: Arc(*p)),
+    st.tuples(st.floats(0.05, 0.5), st.floats(-8, 8), st.floats(-8, 8)).map(lambda p: Clothoid(*p)),
+    st.floats(-4.0, 4.0).filter(lambda a: abs(a) > 0.05).map(Turn),
+)
+
+
+@given(st.lists(_seg, min_size=1, max_size=8).filter(lambda segs: any(s.length > 0 for s in segs)),
+       st.tuples(st.floats(-2, 2), st.floats(-2, 2), st.floats(-3, 3)))
+def test_random_chains_are_continuous_and_turn_only_at_turns(segs, start):
+    p = Path(start, segs)
+    k = p.knots
+    eps = 1e-9
+    for j, seg in enumerate(segs):
+        s = k[j]
+        if 0 < s < p.length:
+            xl, yl, thl = p.pose(s - eps)
+            xr, yr, thr = p.pose(s + eps)
+            assert math.hypot(xr - xl, yr - yl) < 3 * eps
+            # The heading jumps at s by the spins of every turn located there, and by nothing else.
+            spins = sum(g.spin for g, kk in zip(segs, k[:-1]) if kk == s and g.length == 0)
+            assert abs((thr - thl) - spins) < 1e-6
+    x, y, th = p.pose(p.length)
+    assert np.allclose((x, y, th), p.end_pose, atol=1e-12)
+    # The end pose is the segments' end poses chained by their own protocol.
+    pose = start
+    for seg in segs:
+        pose = seg.end_pose(*pose)
+    assert np.allclose(pose, p.end_pose, atol=1e-12)
