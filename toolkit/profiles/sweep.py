@@ -4,7 +4,10 @@ With caps on ``b`` at the grid points and ``|db/ds| <= 2 a_max`` on each
 interval, the pointwise-largest feasible ``b`` is reached by accelerating as
 hard as allowed (forward pass) and braking as late as allowed (backward pass).
 It is pointwise maximal, hence time-optimal for the grid, and exact between
-grid points (constant acceleration per interval).
+grid points (constant acceleration per interval). On clothoids with an
+``alpha_max`` the angular acceleration ``kappa' v^2 + kappa a`` couples ``a`` and
+``b``; the sweep then bounds it conservatively (see :func:`caps_on_grid`) and
+reports the status ``feasible``, the NLP being the reference.
 """
 
 from __future__ import annotations
@@ -21,8 +24,15 @@ from .result import Profile, interval_times
 __all__ = ["sweep", "caps_on_grid", "label_active"]
 
 
-def caps_on_grid(grid: Grid, limits: ProfileLimits, extra_cap=None):
+def caps_on_grid(grid: Grid, limits: ProfileLimits, extra_cap=None, coupled: bool = False):
     """Speed caps at the points and acceleration caps on the intervals.
+
+    With ``coupled=False`` (the sweep, toppra's check of it) the angular acceleration
+    ``kappa' v^2 + kappa a`` of clothoid intervals is bounded conservatively: a
+    cap ``|kappa'| v^2 <= alpha_max / 2`` and ``|a| <= (alpha_max - |kappa'| b) / |kappa|``
+    with the largest ``b`` the interval's caps allow. With ``coupled=True`` (the NLP,
+    which imposes ``|kappa' b + kappa a| <= alpha_max`` itself at both ends of each
+    interval) neither is applied, and ``acap`` is the tangential limit only on clothoids.
 
     Returns
     -------
@@ -33,12 +43,19 @@ def caps_on_grid(grid: Grid, limits: ProfileLimits, extra_cap=None):
     acap : ndarray, shape (N - 1,)
         Acceleration cap per interval [m/s^2].
     """
-    all_caps = limits.speed_caps(grid.kappa_point)
+    dk_point = None if coupled else grid.dkappa_point
+    all_caps = limits.speed_caps(grid.kappa_point, dk_point)
     if extra_cap is not None:  # a cap of the user's (desired speeds per segment), reported as v_max
         all_caps[0] = np.minimum(all_caps[0], np.asarray(extra_cap, dtype=float))
     which = np.argmin(all_caps, axis=0)
     cap = all_caps[which, np.arange(grid.n)]
-    acap = limits.accel_caps(grid.kappa_interval)
+    dk = np.abs(grid.dkappa)
+    if coupled:
+        acap = limits.accel_caps(np.where(dk > 0, 0.0, grid.kappa_abs_interval))
+    else:
+        b_hi = np.maximum(cap[:-1], cap[1:]) ** 2
+        with np.errstate(invalid="ignore"):
+            acap = limits.accel_caps(grid.kappa_abs_interval, np.where(dk > 0, dk * b_hi, 0.0))
     return cap, which, acap
 
 
@@ -113,14 +130,36 @@ def sweep(grid: Grid, limits: ProfileLimits, extra_cap=None) -> Profile:
     a = np.diff(b) / (2.0 * ds)
     t = np.concatenate([[0.0], np.cumsum(interval_times(s, v))])
     stats = {"time_s": time.perf_counter() - t0, "grid": n}
-    return Profile(s=s, v=v, a=a, t=t, active=label_active(grid, limits, v, a, extra_cap=extra_cap), limits=limits,
-                   solver="sweep", stats=stats)
+    active = label_active(grid, limits, v, a, extra_cap=extra_cap)
+    # On clothoids the coupled kappa' v^2 + kappa a is bounded conservatively: where that bound binds,
+    # the profile is feasible but not proved optimal.
+    status = ("feasible (conservative on clothoids: the NLP is the reference)"
+              if conservative_binds(grid, limits, v, a, extra_cap) else "optimal")
+    return Profile(s=s, v=v, a=a, t=t, active=active, limits=limits, solver="sweep", stats=stats, status=status)
+
+
+def conservative_binds(grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.ndarray, extra_cap=None,
+                       rtol: float = 1e-6) -> bool:
+    """Whether the sweep's conservative clothoid bound (see :func:`caps_on_grid`) binds on the profile ``(v, a)``.
+
+    It binds where the cap ``alpha_dkappa`` is reached, or where a clothoid interval (whose
+    acceleration cap the coupling lowered) accelerates or brakes at that cap. Where it binds
+    nowhere, the sweep's profile is the time-optimal one of the exact problem too.
+    """
+    clo = np.asarray(grid.dkappa) != 0
+    if limits.alpha_max is None or not np.any(clo):
+        return False
+    cap, which, acap = caps_on_grid(grid, limits, extra_cap)
+    k = CAP_NAMES.index("alpha_dkappa")
+    at_cap = (which == k) & (v >= cap * (1 - rtol)) & np.isfinite(cap)
+    at_acc = clo & np.isfinite(acap) & (np.abs(a) >= acap * (1 - rtol))
+    return bool(np.any(at_cap) or np.any(at_acc))
 
 
 def label_active(grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.ndarray, rtol: float = 1e-6,
-                 extra_cap=None) -> tuple:
-    """Name the binding constraint at each grid point."""
-    cap, which, acap = caps_on_grid(grid, limits, extra_cap)
+                 extra_cap=None, coupled: bool = False) -> tuple:
+    """Name the binding constraint at each grid point (``coupled``: the NLP's caps, see :func:`caps_on_grid`)."""
+    cap, which, acap = caps_on_grid(grid, limits, extra_cap, coupled=coupled)
     labels = []
     n = len(v)
     for i in range(n):
