@@ -173,8 +173,12 @@ class Region:
         expr = exact(expr)
         ok = True
         attr = "is_positive" if strict else "is_nonnegative"
+        seen = set()
         for case in self.cases:
             e = expr.xreplace(case)
+            if e in seen:  # a function of |v_ref|, |omega_ref| only: the four sign cases coincide
+                continue
+            seen.add(e)
             if _fast_sign(e, attr) is not True:
                 ok = False
                 if _fast_sign(e, "is_negative") is True:

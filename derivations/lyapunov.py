@@ -236,8 +236,8 @@ def _weight_under_hypothesis(weight, term, region, hyps, as_relation, ParameterE
             continue
         gap = rel.gts - rel.lts
         status, _, _ = region.decide(-gap, strict=True)  # -gap > 0 on all of R: the hypothesis never holds
-        if status == "proved" or (region.numeric and region.somewhere(gap + (0 if rel.rel_op in (">", "<") else
-                                                                               sp.Rational(1, 10**15))) is False):
+        # never true on R (proved), or nowhere true with room on a grid of R: it contradicts the domain
+        if status == "proved" or (region.numeric and region.somewhere(gap) is False):
             return False, f"the hypothesis {sp.sstr(rel)} contradicts the domain R"
         syms = [s_ for s_ in (V_REF, OMEGA_REF) if rel.has(s_)]
         if len(syms) != 1:

@@ -147,3 +147,30 @@ def test_complement_schedule_is_18_with_equality(paper_controller):
     k_x, k_th = paper_controller.gains(np.array([0.03, -0.05]), np.array([0.4, -0.2]))
     assert np.allclose(k_x, [0.07, 0.05], rtol=0, atol=1e-16)
     assert np.allclose(k_th, [2 - 0.4 - 0.33, 2 - 0.2 - 0.55], rtol=0, atol=1e-15)
+
+
+def test_the_controllers_follow_the_documented_protocols():
+    from toolkit.controllers import Clipped, JLN2001, Jiang1997, Kanayama1990
+    from toolkit.controllers.base import Form15, TrackingLaw, missing_members
+
+    paper = Kostic2009.paper_experiment()
+    assert isinstance(paper, Form15) and isinstance(paper, TrackingLaw)
+    for law in (Kanayama1990(1.0, 220.0, 14.5), Jiang1997(0.725, 1.0, 220.0), JLN2001(22.0, 0.05, 20.0, 1.45, 0.5)):
+        assert isinstance(law, TrackingLaw) and not isinstance(law, Form15)
+        assert "gains" in missing_members(law, Form15)
+    assert not isinstance(object(), TrackingLaw)
+    assert isinstance(Clipped(Kanayama1990(1.0, 220.0, 14.5)), TrackingLaw)
+
+
+def test_theorem1_hypotheses_of_32_are_relations_on_the_references():
+    import sympy as sp
+
+    from toolkit.hypotheses import OMEGA_REF, V_REF, theorem1_hypotheses
+
+    hyps = {h.name: h.relation for h in theorem1_hypotheses(Kostic2009.paper_experiment())}
+    assert hyps["|v_ref| < v_max"] == sp.Lt(sp.Abs(V_REF), sp.Rational(1, 10))
+    assert hyps["k_theta(t) > 0 (18c)"] == sp.Gt(2 - sp.Abs(OMEGA_REF) - 11 * sp.Abs(V_REF), 0)
+    assert hyps["|v_ref| + k_x <= v_max (18b)"] is sp.true  # the complement schedule meets (18b) with equality
+    h = next(h for h in theorem1_hypotheses(Kostic2009.paper_experiment()) if h.name == "k_theta(t) > 0 (18c)")
+    ok = h.holds_at(np.array([0.1, 0.1, 0.05]), np.array([0.85, 0.95, 1.0]))
+    assert ok.tolist() == [True, False, True]  # |omega_ref| < 0.9 at full speed
