@@ -82,10 +82,12 @@ class DissipationTerm:
     label : str
         What the term is, for reports.
     sector : str
-        Why ``z phi(z) >= 0``: ``"square"`` (phi is the identity) or the name
-        of a saturation family whose S-membership is proved in the derivations.
+        A label for reports (``"square"`` or the family's name). It proves
+        nothing: the derivations decide ``sigma = phi / scale`` in S from its
+        expression, whatever it is called.
     scale : expression or None
-        The bound ``r`` of the saturation, which must be > 0 (``k_x``, ``k_theta``).
+        The bound ``r`` of the saturation, which must be > 0 (``k_x``, ``k_theta``);
+        ``phi(z) = scale * sigma(z)``.
     hypothesis : sympy relation, vocabulary string, or tuple of them
         The hypothesis on the references that makes ``weight >= 0`` when SymPy
         cannot decide it alone (e.g. ``sympy.Ge(V_REF, 0)`` or ``"v_ref >= 0"``

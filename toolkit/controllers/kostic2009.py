@@ -196,13 +196,10 @@ class Kostic2009:
 
     @property
     def hypotheses(self) -> tuple[str, ...]:
-        """Theorem 1's hypotheses on the references and gains, as LaTeX."""
-        return (
-            r"|v_{\mathrm{ref}}| < v_{\max},\ |\omega_{\mathrm{ref}}| < \omega_{\max}",
-            r"k_y, k_{xy}, c_x, c_\theta > 0 \text{ constant (18a)}",
-            r"0 < k_x \le v_{\max} - |v_{\mathrm{ref}}| \text{ (18b)}",
-            r"0 < k_\theta \le \omega_{\max} - |\omega_{\mathrm{ref}}| - k_y |v_{\mathrm{ref}}| \text{ (18c)}",
-        )
+        """Theorem 1's hypotheses on the references, as LaTeX: derived from :mod:`toolkit.hypotheses` (one source)."""
+        from ..hypotheses import theorem1_hypotheses
+
+        return tuple(h.latex() for h in theorem1_hypotheses(self))
 
     def headroom_k_y(self) -> Any:
         """The gain ``k_y`` that (18c) charges against ``omega_max`` per unit ``|v_ref|``."""
