@@ -87,19 +87,35 @@ def shape_claims(subjects, seen=None) -> list[Claim]:
     return out
 
 
+_CONTROLLER_CLAIMS = (
+    ("eq19", "(19)", lyapunov.claim_lyapunov_candidate),
+    ("eq20", "(20)", lyapunov.claim_dissipation),
+    ("eq20-sign", "(20), (9)", lyapunov.claim_dissipation_sign),
+    ("eq25", "(25)", lyapunov.claim_theta_equation),
+    ("eq27", "(27)", lyapunov.claim_x_equation),
+    ("eq22-24", "(22)-(24)", lyapunov.claim_limit_facts),
+    ("eq18-14", "(18) => (14)", bounds.claim_input_bounds),
+    ("worst-case", "(14)", bounds.claim_worst_case),
+    ("backends", "(15)", backends.claim_backends),
+)
+
+
 def controller_claims(controller, subject: str, proved_families=None) -> list[Claim]:
-    """The claims of Theorem 1's proof for one controller (every claim that applies; the others say why not)."""
-    return [
-        lyapunov.claim_lyapunov_candidate(controller, subject),
-        lyapunov.claim_dissipation(controller, subject),
-        lyapunov.claim_dissipation_sign(controller, subject),
-        lyapunov.claim_theta_equation(controller, subject),
-        lyapunov.claim_x_equation(controller, subject),
-        lyapunov.claim_limit_facts(controller, subject),
-        bounds.claim_input_bounds(controller, subject),
-        bounds.claim_worst_case(controller, subject),
-        backends.claim_backends(controller, subject),
-    ]
+    """The claims of Theorem 1's proof for one controller (every claim that applies; the others say why not).
+
+    A claim whose check raises (a law that SymPy, NumPy or CasADi cannot evaluate as the claim needs)
+    fails with the exception as its reason: a gate must never pass a law it could not check.
+    """
+    out = []
+    for cid, eq, fn in _CONTROLLER_CLAIMS:
+        try:
+            out.append(fn(controller, subject))
+        except Exception as exc:  # noqa: BLE001 - reported as the claim's failure, not swallowed
+            msg = " ".join(str(exc).split())[:200]
+            out.append(Claim(id=f"{subject}/{cid}", equation=eq, subject=subject, title=f"{eq} could not be checked",
+                             statement="", verdict=FAILS, counterexample={"raised": f"{type(exc).__name__}: {msg}"},
+                             note="The check raised while evaluating the law or its proof data; the claim fails."))
+    return out
 
 
 def run_claims(subjects=None, progress=None, model=True) -> list[Claim]:

@@ -274,6 +274,10 @@ def _np_clip(c, v, w, a, ops):
     return np.clip(v, -0.05, 0.05), w  # a hidden clip, only where the simulator runs
 
 
+def _ca_raises(c, v, w, a, ops):
+    raise TypeError("this law has no CasADi form")
+
+
 def _ca_drop_cos(c, v, w, a, ops):
     x, y, th, vr, wr = a
     return v - vr * ops.cos(th) + vr, w
@@ -342,6 +346,7 @@ CORPUS = [
     Variant("numpy-sign", "backend-only change", lambda: backend_only(_np_sign), "backends", "fails"),
     Variant("numpy-clip", "backend-only change", lambda: backend_only(_np_clip), "backends", "fails"),
     Variant("casadi-no-cos", "backend-only change", lambda: backend_only(_ca_drop_cos, CASADI), "backends", "fails"),
+    Variant("casadi-raises", "backend-only change", lambda: backend_only(_ca_raises, CASADI), "backends", "fails"),
     # sign and normalisation changes of the law or its proof data
     Variant("dropped-y-term", "sign/normalisation", lambda: _mut("dropped_y_term"), "eq20", "fails"),
     Variant("flipped-sign", "sign/normalisation", lambda: _mut("flipped_sign"), "eq20", "fails"),
