@@ -268,7 +268,10 @@ class OnlineCheck:
 
     def __init__(self, ctrl, n, T, a_ref_max):
         self.ctrl, self.T, self.a_ref_max = ctrl, T, a_ref_max
-        self.hypotheses = theorem1_hypotheses(ctrl)
+        import sympy as sp
+
+        # identities (the complement schedule meets (18b), (18c) with equality) need no evaluation per block
+        self.hypotheses = tuple(h for h in theorem1_hypotheses(ctrl) if h.relation is not sp.true)
         inf = np.full(n, np.inf)
         self.max_abs_v_ref, self.max_abs_w_ref = np.zeros(n), np.zeros(n)
         self.max_abs_v, self.max_abs_w = np.zeros(n), np.zeros(n)
