@@ -17,7 +17,8 @@ from toolkit.shaping import RATIONAL, TANH
 from . import backends, bounds, functions, kinematics, lyapunov
 from .claims import ASSUMED, CONDITIONAL, FAILS, HOLDS, NUMERIC, SKIPPED, SYM, Claim, Verdict, exact_controller
 
-__all__ = ["Claim", "run_claims", "default_subjects", "general_controller", "general_complement_controller", "HOLDS", "FAILS", "CONDITIONAL",
+__all__ = ["Claim", "run_claims", "default_subjects", "general_controller", "general_complement_controller",
+           "HOLDS", "FAILS", "CONDITIONAL",
            "ASSUMED", "NUMERIC", "SKIPPED", "Verdict", "controller_claims", "shape_claims"]
 
 

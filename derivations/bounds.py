@@ -196,7 +196,8 @@ class Region:
         i = int(np.nanargmin(vals))
         tol = 1e-12 * max(1.0, float(self.v_max), float(self.omega_max))
         if vals[i] < -tol or not np.all(np.isfinite(vals)):
-            return "refuted", {"v_ref": float(vv[i]), "omega_ref": float(ww[i]), "value": float(vals[i])}, float(vals[i])
+            cex = {"v_ref": float(vv[i]), "omega_ref": float(ww[i]), "value": float(vals[i])}
+            return "refuted", cex, float(vals[i])
         return "open", None, float(vals[i])
 
     def somewhere(self, expr, on_D=False):
@@ -371,7 +372,8 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
               "omega_max - |omega_ref| - k_y |v_ref|, |v| <= v_max, |omega| <= omega_max",
         statement=(r"\forall (v_{\mathrm{ref}}, \omega_{\mathrm{ref}}) \in R = \{|v_{\mathrm{ref}}| < v_{\max},\ "
                    r"|\omega_{\mathrm{ref}}| < \omega_{\max}\},\ \forall e:\ 0 < k_x \le v_{\max} - |v_{\mathrm{ref}}|,"
-                   r"\ 0 < k_\theta \le \omega_{\max} - |\omega_{\mathrm{ref}}| - k_y|v_{\mathrm{ref}}|,\ |v| \le v_{\max},"
+                   r"\ 0 < k_\theta \le \omega_{\max} - |\omega_{\mathrm{ref}}| - k_y|v_{\mathrm{ref}}|,"
+                   r"\ |v| \le v_{\max},"
                    r"\ |\omega| \le \omega_{\max}"),
         hypotheses=tuple(h.latex() for h in assumptions), verdict=verdict,
         formula=sp.Tuple(sp.LessThan(sp.Symbol("|v|"), _positive_on_D(B_v, positives)),

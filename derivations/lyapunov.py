@@ -190,7 +190,8 @@ def claim_dissipation_sign(controller, subject: str, proved_families=None, membe
                 m = members(sigma, w_, name=str(getattr(t, "sector", "sigma")))
                 verdicts.append(m.verdict)
                 if m.verdict == FAILS:
-                    sector_ok, why = False, why or f"its unit shape {sp.sstr(sigma.subs(w_, sp.Symbol('z')))} is not in S"
+                    shape = sp.sstr(sigma.subs(w_, sp.Symbol("z")))
+                    sector_ok, why = False, why or f"its unit shape {shape} is not in S"
                 status, _, _ = region.decide(scale, strict=True)
                 if status != "proved":
                     if region.numeric and region.somewhere(scale) is False:

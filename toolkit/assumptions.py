@@ -22,8 +22,8 @@ import numpy as np
 
 from .hypotheses import theorem1_hypotheses
 
-__all__ = ["Violation", "CaseInterval", "RobotVerdict", "AssumptionReport", "check_references", "check_desired_references",
-           "OnlineCheck", "CASE_1", "CASE_2"]
+__all__ = ["Violation", "CaseInterval", "RobotVerdict", "AssumptionReport", "check_references",
+           "check_desired_references", "OnlineCheck", "CASE_1", "CASE_2"]
 
 #: The case hypotheses of Theorem 1 exactly as this module checks them (and the reports state them).
 CASE_1 = "case 1: |v_ref| >= v_eps (v_ref bounded away from 0; v_eps = 1e-3 v_max by default)"

@@ -50,7 +50,8 @@ _HYPOTHESES = [
      "x_e -> 0. Constant gains satisfy it by (18a); for schedules the pre-run check reports min k_x and min k_theta."),
     ("Case 1 (as checked)", None),
     ("Case 2 (as checked)", None),
-    ("The paper's wording", "Theorem 1 says v_ref is \"nonzero\" in case 1 and omega_ref \"nonzero\" in case 2. Lemma 1 "
+    ("The paper's wording", "Theorem 1 says v_ref is \"nonzero\" in case 1 and omega_ref \"nonzero\" in case 2. "
+     "Lemma 1 "
      "and (26) need them bounded away from 0 along the run; the check classifies each sample with the thresholds "
      "above, which is what it can verify on sampled references."),
 ]
