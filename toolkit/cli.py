@@ -204,6 +204,10 @@ def _run_claims(args, quiet=False):
                 _out(f"    residual: {sp.sstr(c.residual)[:400]}")
             if c.verdict == "fails" and c.counterexample:
                 _out(f"    counterexample: {json.dumps(c.counterexample, sort_keys=True)[:400]}")
+            if c.verdict == "not applicable" and c.note:
+                _out(f"    why: {c.note[:200]}")
+            if c.verdict == "holds under assumptions" and c.numbers.get("assumptions"):
+                _out(f"    assumes: {'; '.join(c.numbers['assumptions'])[:300]}")
 
     claims = derivations.run_claims(subjects, progress=line)
     return claims, desc, time.perf_counter() - t0
