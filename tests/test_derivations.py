@@ -275,14 +275,13 @@ def test_an_undecidable_member_is_labelled_numerical():
     from derivations import NUMERIC
 
     z = sp.Symbol("z", real=True)
-    f = sp.Function("g_user")  # SymPy knows nothing about it ...
-    c = functions.membership(sp.tanh(z) * sp.Abs(sp.cos(0 * z)) ** 0, z, "plain")  # (simplifies to tanh)
-    assert c.verdict == HOLDS
-    # ... a shape SymPy cannot decide (a piecewise clip) is sampled and labelled so
+    # a shape SymPy cannot decide (a piecewise clip) is sampled, and the verdict says so
     clip = sp.Piecewise((-1, z < -1), (1, z > 1), (z, True))
     c = functions.membership(clip, z, "clip")
     assert c.verdict == NUMERIC and c.numbers["undecided_symbolically"]
-    del f
+    # the same sample refutes a clip that overshoots
+    over = sp.Piecewise((-1, z < -1), (1, z > 1), (1.5 * z, True))
+    assert functions.membership(over, z, "overshoot").verdict == FAILS
 
 
 def test_verdicts_are_an_enum_whose_values_are_the_messages():
