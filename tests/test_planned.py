@@ -7,7 +7,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from toolkit import Kostic2009, Line, Path, ProfileLimits, plan_profile
+from toolkit import Arc, Kostic2009, Line, Path, ProfileLimits, plan_profile
 from toolkit.fleet import FleetSetup, simulate
 from toolkit.fleetgen import random_fleet
 from toolkit.planned import conflict_zones, order_zones, planned_clock_rates
@@ -39,15 +39,31 @@ def test_outside_its_zones_a_reference_keeps_the_tube_distance(cross):
         assert d[outside].min() >= 0.07 + rho[z.i] + rho[z.j]
 
 
-def test_the_order_is_total_and_consistent_with_every_zone(cross):
+def _acyclic(edges):
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    nodes = sorted({u for e in edges for u in e})
+    ix = {u: k for k, u in enumerate(nodes)}
+    g = coo_matrix((np.ones(len(edges)), ([ix[a] for a, _ in edges], [ix[b] for _, b in edges])),
+                   shape=(len(nodes), len(nodes)))
+    n_comp, _ = connected_components(g, directed=True, connection="strong")
+    return n_comp == len(nodes)
+
+
+def test_the_precedence_graph_is_acyclic_and_holds_every_decision(cross):
     _, _, plan = cross
-    assert sorted(plan.rank.tolist()) == list(range(6))
-    assert all(plan.rank[d.hi] < plan.rank[d.lo] for d in plan.decisions)
     assert len(plan.decisions) == len(plan.zones) == 9  # 3 x 3 crossings
+    assert _acyclic(list(plan.precedence))  # independent check (strongly connected components)
+    for q, d in enumerate(plan.decisions):
+        side = lambda r: 0 if r == d.zone.i else 1  # noqa: E731
+        assert (4 * q + 2 * side(d.hi) + 1, 4 * q + 2 * side(d.lo)) in plan.precedence
 
 
-def test_a_cycle_of_from_the_right_decisions_is_reversed():
-    # Three lanes around a triangle, all arriving together: "from the right" alone is cyclic.
+def test_cyclic_rules_over_robots_need_no_reversal_in_the_event_graph():
+    # Three lanes around a triangle; with a slack longer than the run every arrival counts as simultaneous,
+    # so rule (iii) decides every crossing: over robots, "from the right" is cyclic (1 > 0 > 2 > 1), but each
+    # robot leaves its first crossing before it reaches its second, so the events are consistent.
     lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
     robots = []
     for k in range(3):
@@ -58,10 +74,40 @@ def test_a_cycle_of_from_the_right_decisions_is_reversed():
         robots.append(RobotReference(str(k), p, plan_profile(p, lim, solver="sweep")))
     refs = FleetReferences(robots)
     zones = conflict_zones(refs, 0.07, np.full(3, 0.03), 0.006)
-    decisions, rank, conflicts = order_zones(refs, zones, np.arange(3))
-    rules = [d.rule for d in decisions]
-    assert len(decisions) == 3 and any("reversed" in r for r in rules) and conflicts == ()
-    assert all(rank[d.hi] < rank[d.lo] for d in decisions)
+    decisions, graph, conflicts = order_zones(refs, zones, np.arange(3), slack=100.0)
+    assert [d.rule for d in decisions] == ["from the right"] * 3 and conflicts == ()
+    succ = {d.hi: d.lo for d in decisions}
+    assert len(succ) == 3 and succ[succ[succ[0]]] == 0  # a cycle of robots
+    assert _acyclic(graph.path_edges + graph.decision_edges)
+
+
+def _crossing_twice():
+    # A drives east along y = 0; B crosses it at x = 0.5 early on its path, loops over and crosses again at
+    # x = -0.5 late on its path. A meets x = -0.5 early and x = 0.5 late.
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
+    pa = Path((-1.0, 0.0, 0.0), [Line(2.0)])
+    pb = Path((0.5, -0.6, math.pi / 2), [Line(0.6), Arc(0.5, math.pi), Line(0.6)])
+    return FleetReferences([RobotReference("A", pa, plan_profile(pa, lim, solver="sweep")),
+                            RobotReference("B", pb, plan_profile(pb, lim, solver="sweep"))])
+
+
+def test_crossing_twice_in_opposite_orders_is_a_cycle_of_events():
+    from toolkit.planned import _Precedence
+
+    refs = _crossing_twice()
+    zones = conflict_zones(refs, 0.07, np.full(2, 0.03), 0.006)
+    assert len(zones) == 2
+    late_for_a = max(range(2), key=lambda q: zones[q].a_i)
+    early_for_a = 1 - late_for_a
+    g = _Precedence(refs, zones, ramp_length=0.1)
+    g.add(late_for_a, 0, 1)  # A first where A is late and B early: B waits early for A's late passage
+    # Then B first where B is late: A would wait early for it: each waits for the other. Cycle.
+    assert g.would_close_cycle(early_for_a, 1, 0)
+    assert not g.would_close_cycle(early_for_a, 0, 1)
+    # The planner never builds that cycle, and the dry run completes.
+    x0, y0, th0 = refs.start_poses()
+    rep = analyse(FleetSetup(refs, CTRL, 0.07, 0.04, 120.0, (x0, y0, th0), gamma=0.1), "planned")
+    assert rep.verdict is Verdict.CERTIFIED and all(v is not None for v in rep.finish_time.values())
 
 
 def test_hold_points_are_never_crossed_and_release_is_continuous(cross):

@@ -40,10 +40,10 @@ cleared.
 *Stopping distance under a_max.* ``v_ref = v_des delta_gamma(Delta)``; the slope of
 ``delta_gamma`` is at most ``2 / gamma`` (12), so braking toward a hold point changes
 ``v_ref`` at most at ``2 v_des^2 / gamma_Z`` and the release at ``2 v_lo v_hi / l_Z``.
-``gamma_Z = max(gamma, 2 v_lo^2 / a_lo)`` and ``l_Z = min(gamma_Z', L_hi - b_hi)``
-with ``gamma_Z' = max(gamma, 2 v_lo v_hi / a_lo)`` keep both within the robot's
-acceleration ``a_lo`` (its profile's largest |a|) whenever hi's path is long
-enough after the zone; the coordinated references are checked anyway.
+``gamma_Z = max(gamma, 2 v_lo^2 / a_lo)`` and ``l_Z = min(l, L_hi - b_hi)`` with one
+fleet-wide ``l = max(gamma, 2 v_max^2 / a_min)`` keep both within the robots'
+accelerations (their profiles' largest |a|) whenever hi's path is long enough after
+the zone; the coordinated references are checked against ``a_ref_max`` anyway.
 
 *An order that makes cycles impossible.* Each zone's priority is decided once,
 by the paper's rules on the desired references: a robot that starts inside the
@@ -51,15 +51,21 @@ zone must go first and one that ends inside it must go last (forced); if the two
 robots' desired occupation windows do not overlap, or their desired arrivals at
 the zone are more than a slack (2 s) apart, the first to arrive goes first (it
 is already in the crossing when the other arrives); otherwise, for a
-simultaneous arrival, (ii) no overtaking on a shared lane (the leader first), (iii)
-the robot coming from the right goes first, then the shorter remaining
+simultaneous arrival, (ii) no overtaking on a shared lane (the leader first),
+(iii) the robot coming from the right goes first, then the shorter remaining
 distance, then the tie-break order. The decisions are inserted in that order of
-strength into a directed graph of robots; a decision that would close a cycle is
-reversed (and recorded so). The graph is acyclic by construction, so a
-topological order is a total priority order consistent with every zone, and a
-robot only ever waits for robots of strictly higher rank. The highest unfinished
-robot therefore never waits for an unfinished robot, and a finished robot never
-blocks (no robot of higher rank ends inside a lower robot's zone): no deadlock.
+strength into an *event precedence graph*: its nodes are "robot r enters / leaves
+its stretch of zone Z", ordered along each path by arc length (a reference
+never moves back), and a decision adds "hi leaves before lo enters". A decision
+that would close a cycle is reversed (and recorded so); if both orders would,
+the zone is reported as a conflict. The graph is acyclic by construction. A robot
+only waits at an "enter" event whose predecessors are not all done; in an
+acyclic graph the pending event that is earliest in a topological order has all
+its predecessors done, so its robot is not held and moves: the wait-for relation
+has no cycle, and no deadlock can occur (robots that end inside a zone go last,
+so no "leave" event is pending for ever). Decisions by arrival time never close
+a cycle among themselves (they point forward in desired time, like path order);
+only simultaneous arrivals can, and those are the ones reversed.
 """
 
 from __future__ import annotations
@@ -116,9 +122,10 @@ class Plan:
     ----------
     zones : tuple of ConflictZone
     decisions : tuple of ZoneDecision
-        One per zone, after cycle removal.
-    rank : ndarray of int, shape (n,)
-        Position of every robot in the total priority order (0 goes first).
+        One per zone (same order), after cycle removal.
+    precedence : tuple of (int, int)
+        Edges of the event precedence graph (path order and decisions; node ``4 q + 2 side + exit``
+        is robot ``zones[q].i`` (side 0) or ``.j`` (side 1) entering (0) or leaving (1) zone q).
     clock_rates : ndarray, shape (K, n)
         Penalty product on each reference clock during each sample.
     gamma_z, ramp : ndarray, shape (m,)
@@ -129,7 +136,7 @@ class Plan:
 
     zones: tuple
     decisions: tuple
-    rank: np.ndarray
+    precedence: tuple
     clock_rates: np.ndarray
     gamma_z: np.ndarray
     ramp: np.ndarray
@@ -257,7 +264,7 @@ def _ends_inside(z: ConflictZone, r: int, length) -> bool:
     return (z.b_i if r == z.i else z.b_j) >= length[r] - 1e-9
 
 
-def order_zones(references, zones, tie_rank, slack: float = 2.0):
+def order_zones(references, zones, tie_rank, slack: float = 2.0, ramp_length: float = 0.1):
     """Decide every zone by the rules, then remove cycles (module docstring).
 
     Parameters
@@ -268,18 +275,23 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0):
         Tie-break position of every robot (lower goes first).
     slack : float
         Time [s] added to both ends of the desired occupation windows.
+    ramp_length : float
+        Release ramp ``l`` [m]: a robot has left a zone (for the robot it releases) once it is ``l``
+        past its stretch, or at its path's end.
 
     Returns
     -------
     decisions : tuple of ZoneDecision
-    rank : ndarray of int, shape (n,)
+        One per zone, in the order of ``zones``.
+    graph : _Precedence
+        The event precedence graph (acyclic unless ``conflicts`` says otherwise).
     conflicts : tuple of (int, int, str)
     """
     n, length = references.n, references.length
     names = references.names
     proposals = []  # (strength, hi, lo, rule, zone)
     conflicts = []
-    for z in zones:
+    for q, z in enumerate(zones):
         i, j = z.i, z.j
         forced = []
         for r, o in ((i, j), (j, i)):
@@ -292,18 +304,18 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0):
             if len(his) > 1:
                 conflicts.append((i, j, f"robots {names[i]} and {names[j]}: " + "; ".join(f[2] for f in forced)))
             hi, lo, why = forced[0]
-            proposals.append((0, hi, lo, why, z))
+            proposals.append((0, hi, lo, why, q))
             continue
         tin_i, tout_i = _time_at(references, i, z.a_i) - slack, _time_at(references, i, z.b_i) + slack
         tin_j, tout_j = _time_at(references, j, z.a_j) - slack, _time_at(references, j, z.b_j) + slack
         if tout_i < tin_j or tout_j < tin_i:
             hi, lo = (i, j) if tin_i < tin_j else (j, i)
-            proposals.append((1, hi, lo, "arrives first (the desired passages do not overlap)", z))
+            proposals.append((1, hi, lo, "arrives first (the desired passages do not overlap)", q))
             continue
         if abs(tin_i - tin_j) > slack:
             # Not a simultaneous arrival: the first robot is already in the crossing when the other arrives.
             hi, lo = (i, j) if tin_i < tin_j else (j, i)
-            proposals.append((1, hi, lo, "first in the zone (arrivals more than the slack apart)", z))
+            proposals.append((1, hi, lo, "first in the zone (arrivals more than the slack apart)", q))
             continue
         mid_i, mid_j = 0.5 * (z.a_i + z.b_i), 0.5 * (z.a_j + z.b_j)
         _, _, th_i = references.robots[i].path.pose(np.array(mid_i))
@@ -312,19 +324,52 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0):
         cross = float(np.sin(th_j - th_i))  # cross(h_i, h_j): > 0 when j comes from i's right
         if cos_rel > np.cos(np.radians(30.0)):
             hi, lo = (i, j) if tin_i < tin_j else (j, i)
-            proposals.append((2, hi, lo, "no overtaking (the leader on the shared lane first)", z))
+            proposals.append((2, hi, lo, "no overtaking (the leader on the shared lane first)", q))
         elif abs(cross) > np.sin(np.radians(20.0)):
             hi, lo = (j, i) if cross > 0 else (i, j)
-            proposals.append((3, hi, lo, "from the right", z))
+            proposals.append((3, hi, lo, "from the right", q))
         else:
             rem_i, rem_j = length[i] - z.a_i, length[j] - z.a_j
             if abs(rem_i - rem_j) > 1e-9:
                 hi, lo = (i, j) if rem_i < rem_j else (j, i)
-                proposals.append((4, hi, lo, "shorter remaining", z))
+                proposals.append((4, hi, lo, "shorter remaining", q))
             else:
                 hi, lo = (i, j) if tie_rank[i] < tie_rank[j] else (j, i)
-                proposals.append((5, hi, lo, "tie broken by the tie-break order", z))
-    proposals.sort(key=lambda p: p[0])
+                proposals.append((5, hi, lo, "tie broken by the tie-break order", q))
+    proposals.sort(key=lambda p: (p[0], p[4]))
+    decided, graph, more = _event_order(references, zones, proposals, names, ramp_length)
+    if decided is None:
+        # The greedy event order painted itself into a corner (a zone where both orders close a cycle):
+        # fall back to one total order of robots, which always exists and is also acyclic.
+        decided, more = _robot_order(zones, proposals, n, tie_rank, names)
+        graph = _Precedence(references, zones, ramp_length)
+        for q, d in enumerate(decided):
+            graph.add(q, d.hi, d.lo)
+    return tuple(decided), graph, tuple(conflicts + more)
+
+
+def _event_order(references, zones, proposals, names, ramp_length):
+    """Insert the proposals into the event precedence graph; ``None`` if some zone admits neither order."""
+    graph = _Precedence(references, zones, ramp_length)
+    decided = [None] * len(zones)
+    conflicts = []
+    for strength, hi, lo, rule, q in proposals:
+        if graph.would_close_cycle(q, hi, lo):
+            if graph.would_close_cycle(q, lo, hi):
+                return None, None, None
+            if strength == 0:
+                conflicts.append((hi, lo, f"robots {names[hi]} and {names[lo]}: the forced order ({rule}) "
+                                          "contradicts stronger decisions"))
+            hi, lo, rule = lo, hi, rule + "; reversed to keep the precedence graph acyclic"
+        graph.add(q, hi, lo)
+        decided[q] = ZoneDecision(zones[q], hi, lo, rule)
+    return decided, graph, conflicts
+
+
+def _robot_order(zones, proposals, n, tie_rank, names):
+    """One total order of robots consistent with the proposals (reversing those that close a cycle)."""
+    import heapq
+
     succ = [set() for _ in range(n)]  # edges hi -> lo
 
     def reaches(a, b):
@@ -339,44 +384,110 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0):
                     stack.append(w)
         return False
 
-    decided = []
-    for strength, hi, lo, rule, z in proposals:
-        if lo in succ[hi]:
-            decided.append((hi, lo, rule, z))
-            continue
-        if reaches(lo, hi):  # hi -> lo would close a cycle: keep the order already implied
+    conflicts, decided = [], [None] * len(zones)
+    for strength, hi, lo, rule, q in proposals:
+        if lo not in succ[hi] and reaches(lo, hi):
             if strength == 0:
                 conflicts.append((hi, lo, f"robots {names[hi]} and {names[lo]}: the forced order ({rule}) "
                                           "contradicts stronger decisions"))
-            hi, lo, rule = lo, hi, rule + "; reversed to keep the priority order acyclic"
+            hi, lo, rule = lo, hi, rule + "; reversed to keep the priority order of robots acyclic"
         succ[hi].add(lo)
-        decided.append((hi, lo, rule, z))
-    # Topological order (Kahn), ties by the tie-break order: deterministic.
+        decided[q] = (hi, lo, rule)
     indeg = np.zeros(n, dtype=int)
     for u in range(n):
         for w in succ[u]:
             indeg[w] += 1
-    import heapq
-
     heap = [(int(tie_rank[u]), u) for u in range(n) if indeg[u] == 0]
     heapq.heapify(heap)
-    rank = np.empty(n, dtype=int)
-    k = 0
+    rank, k = np.empty(n, dtype=int), 0
     while heap:
         _, u = heapq.heappop(heap)
-        rank[u] = k
-        k += 1
+        rank[u], k = k, k + 1
         for w in sorted(succ[u]):
             indeg[w] -= 1
             if indeg[w] == 0:
                 heapq.heappush(heap, (int(tie_rank[w]), w))
-    # Every zone follows the robot-level order (one order per pair, whatever zone proposed it).
-    decisions = []
-    for hi, lo, rule, z in decided:
+    out = []
+    for q, (hi, lo, rule) in enumerate(decided):
         if rank[hi] > rank[lo]:
             hi, lo, rule = lo, hi, rule + "; reversed by the total order"
-        decisions.append(ZoneDecision(z, hi, lo, rule))
-    return tuple(decisions), rank, tuple(conflicts)
+        out.append(ZoneDecision(zones[q], hi, lo, rule + " (total order of robots)"))
+    return out, conflicts
+
+
+class _Precedence:
+    """Event precedence graph of a plan: nodes are "robot r enters / leaves its interval of zone q".
+
+    Along each path the events are ordered by arc length (a reference never moves back); a zone
+    decision adds "hi leaves before lo enters". The plan is deadlock-free when this graph is acyclic:
+    then some pending event always has all its predecessors done, so some robot can move.
+    Node ids: ``4 q + 0/1`` enter/leave of ``zones[q].i``, ``4 q + 2/3`` of ``zones[q].j``.
+
+    Cycle checks prune with the desired times: path edges never go back in desired time, so a path
+    from u to v can only visit nodes whose desired time is at most ``t(v) + W``, where ``W`` is the sum
+    of the backward time steps of the decision edges added so far.
+    """
+
+    def __init__(self, references, zones, ramp_length: float):
+        self.zones = tuple(zones)
+        self.succ = {}
+        self.time = {}
+        per_robot = {}
+        for q, z in enumerate(zones):
+            for side, (r, a, b) in enumerate(((z.i, z.a_i, z.b_i), (z.j, z.a_j, z.b_j))):
+                e, x = 4 * q + 2 * side, 4 * q + 2 * side + 1
+                # "Leaves" means: has released the other robot fully (the end of the release ramp).
+                b = min(b + ramp_length, float(references.length[r]))
+                per_robot.setdefault(r, []).extend([(max(a, 0.0), e), (b, x)])
+                self.time[e] = _time_at(references, r, max(a, 0.0))
+                self.time[x] = _time_at(references, r, b)
+        self.path_edges = []
+        for r, ev in per_robot.items():
+            ev.sort()
+            pos = np.array([p for p, _ in ev])
+            groups = np.split(np.arange(len(ev)), np.flatnonzero(np.diff(pos) > 0) + 1)
+            for g0, g1 in zip(groups[:-1], groups[1:]):
+                for u in g0:
+                    for v in g1:
+                        self._edge(ev[u][1], ev[v][1])
+                        self.path_edges.append((ev[u][1], ev[v][1]))
+        self.back = 0.0
+        self.decision_edges = []
+
+    def _edge(self, u, v):
+        self.succ.setdefault(u, []).append(v)
+
+    @staticmethod
+    def _nodes(q, hi, lo, z):
+        side_hi = 0 if hi == z.i else 1
+        side_lo = 0 if lo == z.i else 1
+        return 4 * q + 2 * side_hi + 1, 4 * q + 2 * side_lo  # hi leaves, lo enters
+
+    def would_close_cycle(self, q, hi, lo) -> bool:
+        """Would "hi leaves zone q before lo enters it" close a cycle (does lo's entry reach hi's exit)?"""
+        z = self._zone(q)
+        x_hi, e_lo = self._nodes(q, hi, lo, z)
+        limit = self.time[x_hi] + self.back + 1e-9
+        seen, stack = {e_lo}, [e_lo]
+        while stack:
+            u = stack.pop()
+            if u == x_hi:
+                return True
+            for w in self.succ.get(u, ()):
+                if w not in seen and self.time[w] <= limit:
+                    seen.add(w)
+                    stack.append(w)
+        return False
+
+    def add(self, q, hi, lo):
+        z = self._zone(q)
+        x_hi, e_lo = self._nodes(q, hi, lo, z)
+        self._edge(x_hi, e_lo)
+        self.decision_edges.append((x_hi, e_lo))
+        self.back += max(0.0, self.time[x_hi] - self.time[e_lo])
+
+    def _zone(self, q):
+        return self.zones[q]
 
 
 def planned_clock_rates(references, decisions, gamma_z, ramp, T: float, K: int):
@@ -447,17 +558,20 @@ def plan(references, diameter: float, rho, sample_time: float, duration: float, 
         h = 0.01 if float(np.sum(references.length)) < 500.0 else 0.025
     clearance = float(np.max(v_top)) * sample_time + 0.002
     zones = conflict_zones(references, diameter, rho, clearance, h)
-    decisions, rank, conflicts = order_zones(references, zones, np.asarray(tie_rank))
+    a_brake = np.asarray(a_brake, dtype=float)
+    ramp_length = max(gamma, 2 * float(np.max(v_top)) ** 2 / float(np.min(a_brake)))
+    decisions, graph, conflicts = order_zones(references, zones, np.asarray(tie_rank), ramp_length=ramp_length)
     lo = np.array([d.lo for d in decisions], dtype=np.intp)
     hi = np.array([d.hi for d in decisions], dtype=np.intp)
     a_brake = np.asarray(a_brake, dtype=float)
     if len(decisions):
         b_hi = np.array([d.zone.b_i if d.hi == d.zone.i else d.zone.b_j for d in decisions])
         gamma_z = np.maximum(gamma, 2 * v_top[lo] ** 2 / a_brake[lo])
-        gamma_r = np.maximum(gamma, 2 * v_top[lo] * v_top[hi] / a_brake[lo])
-        ramp = np.maximum(np.minimum(gamma_r, references.length[hi] - b_hi), 1e-6)
+        # One ramp length for the fleet (the precedence graph's "has left"), so the release never
+        # exceeds a_brake: 2 v_lo v_hi / l <= a.
+        ramp = np.maximum(np.minimum(ramp_length, references.length[hi] - b_hi), 1e-6)
     else:
         gamma_z = ramp = np.zeros(0)
     K = int(round(duration / sample_time))
     rates, _, _ = planned_clock_rates(references, decisions, gamma_z, ramp, sample_time, K)
-    return Plan(zones, decisions, rank, rates, gamma_z, ramp, conflicts)
+    return Plan(zones, decisions, tuple(graph.path_edges + graph.decision_edges), rates, gamma_z, ramp, conflicts)

@@ -155,7 +155,6 @@ class SafetyReport:
             "theorem1_desired": self.desired.to_dict(), "theorem1_coordinated": self.coordinated.to_dict(),
             "waits": self.waits, "finish_time": self.finish_time,
             "zones": None if self.plan is None else len(self.plan.zones),
-            "priority_order": None if self.plan is None else [self.names[r] for r in np.argsort(self.plan.rank)],
             "decisions": ([[self.names[d.hi], self.names[d.lo], d.rule] for d in self.plan.decisions]
                           if self.plan is not None else [list(d) for d in self.dry.decisions]),
             "sample_time": self.sample_time,
