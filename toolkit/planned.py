@@ -256,6 +256,16 @@ def _time_at(references, r: int, s: float) -> float:
     return float(references.start_time[r] + np.interp(s, p.s, p.t))
 
 
+def _times(references, robots, s):
+    """Desired times at arc lengths ``s`` of ``robots`` (arrays of the same shape) [s]."""
+    out = np.empty(len(s))
+    for r in np.unique(robots):
+        m = robots == r
+        p = references.robots[r].profile
+        out[m] = references.start_time[r] + np.interp(s[m], p.s, p.t)
+    return out
+
+
 def _starts_inside(z: ConflictZone, r: int) -> bool:
     return (z.a_i if r == z.i else z.a_j) < 0.0
 
@@ -432,25 +442,32 @@ class _Precedence:
         self.zones = tuple(zones)
         self.succ = {}
         self.time = {}
-        per_robot = {}
+        rob, pos, node = [], [], []
         for q, z in enumerate(zones):
             for side, (r, a, b) in enumerate(((z.i, z.a_i, z.b_i), (z.j, z.a_j, z.b_j))):
-                e, x = 4 * q + 2 * side, 4 * q + 2 * side + 1
                 # "Leaves" means: has released the other robot fully (the end of the release ramp).
                 b = min(b + ramp_length, float(references.length[r]))
-                per_robot.setdefault(r, []).extend([(max(a, 0.0), e), (b, x)])
-                self.time[e] = _time_at(references, r, max(a, 0.0))
-                self.time[x] = _time_at(references, r, b)
+                rob += [r, r]
+                pos += [max(a, 0.0), b]
+                node += [4 * q + 2 * side, 4 * q + 2 * side + 1]
+        rob, pos, node = np.array(rob, dtype=np.intp), np.array(pos), np.array(node, dtype=np.intp)
+        t = _times(references, rob, pos)
+        self.time = dict(zip(node.tolist(), t.tolist()))
         self.path_edges = []
-        for r, ev in per_robot.items():
-            ev.sort()
-            pos = np.array([p for p, _ in ev])
-            groups = np.split(np.arange(len(ev)), np.flatnonzero(np.diff(pos) > 0) + 1)
-            for g0, g1 in zip(groups[:-1], groups[1:]):
-                for u in g0:
-                    for v in g1:
-                        self._edge(ev[u][1], ev[v][1])
-                        self.path_edges.append((ev[u][1], ev[v][1]))
+        order = np.lexsort((pos, rob))
+        rob, pos, node = rob[order].tolist(), pos[order].tolist(), node[order].tolist()
+        prev_group, group = [], []
+        for k in range(len(rob)):
+            if k and (rob[k] != rob[k - 1] or pos[k] > pos[k - 1]):
+                if rob[k] == rob[k - 1]:
+                    prev_group = group
+                else:
+                    prev_group = []
+                group = []
+            group.append(node[k])
+            for u in prev_group:  # every event of the previous position precedes this one
+                self._edge(u, node[k])
+                self.path_edges.append((u, node[k]))
         self.back = 0.0
         self.decision_edges = []
 
@@ -519,7 +536,9 @@ def planned_clock_rates(references, decisions, gamma_z, ramp, T: float, K: int):
         if len(lo):
             release = gamma_z * np.clip((s[hi] - b_hi) / ramp, 0.0, 1.0)
             delta = np.maximum(a_lo - s[lo], 0.0) + release
-            np.multiply.at(f, lo, penalty(delta, gamma_z))
+            act = delta < gamma_z  # elsewhere delta_gamma = 1: skip the sines
+            if act.any():
+                np.multiply.at(f, lo[act], penalty(delta[act], gamma_z[act]))
         rates[k] = f
         run = np.clip(k * T + T - start, 0.0, T)
         tk = tk + f * run
