@@ -17,12 +17,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from pathlib import Path as _FsPath
 from typing import Sequence
 
 import numpy as np
 
-from .errors import FileFormatError, PathError, fmt
+from .errors import PathError, fmt
 from .ops import NUMPY
 
 __all__ = ["Line", "Arc", "Path", "load_path"]
@@ -89,20 +88,19 @@ class Path:
             raise PathError("segments: must hold at least one segment, got []")
         for i, seg in enumerate(segments):
             _validate_segment(f"segments[{i}]", seg)
+        self._build(start, segments)
+
+    def _build(self, start, segments):
         self.start = start
         self.segments = tuple(segments)
         lengths = np.array([seg.length for seg in self.segments], dtype=float)
         self._kappa = np.array([seg.curvature for seg in self.segments], dtype=float)
         self.knots = np.concatenate([[0.0], np.cumsum(lengths)])
         self.length = float(self.knots[-1])
-        # Start pose of every segment, accumulated exactly with the chord formula.
-        n = len(self.segments)
-        self._x0, self._y0, self._th0 = np.empty(n), np.empty(n), np.empty(n)
-        x, y, th = start
-        for i in range(n):
-            self._x0[i], self._y0[i], self._th0[i] = x, y, th
-            x, y, th = _advance(x, y, th, self._kappa[i], lengths[i])
-        self._end = (x, y, th)
+        # Start pose of every segment, accumulated with the exact chord formula. np.cumsum adds in
+        # order, so this is the same sum as a loop over the segments, at NumPy speed (700 k segments
+        # of a 10 MB path file took 6.5 s in a Python loop).
+        self._x0, self._y0, self._th0, self._end = _accumulate(start, self._kappa, lengths)
 
     # -------------------------------------------------------------- geometry
     @property
@@ -172,55 +170,81 @@ class Path:
 
     @classmethod
     def from_dict(cls, data, where: str = "path") -> "Path":
-        """Build a path from its YAML form; errors name ``where`` and the field."""
+        """Build a path from its YAML form; errors name the field path below ``where`` (``""``: the top)."""
         if not isinstance(data, dict):
-            raise PathError(f"{where}: must be a mapping with 'start' and 'segments', got {fmt(data)}")
+            raise PathError(f"{where or 'path'}: must be a mapping with 'start' and 'segments', got {fmt(data)}")
         unknown = set(data) - {"start", "segments"}
         if unknown:
-            raise PathError(f"{where}.{sorted(unknown)[0]}: unknown key (expected 'start', 'segments')")
+            raise PathError(f"{_at(where, sorted(map(str, unknown))[0])}: unknown key (expected 'start', 'segments')")
         if "start" not in data:
-            raise PathError(f"{where}.start: missing (expected [x, y, heading_deg])")
+            raise PathError(f"{_at(where, 'start')}: missing (expected [x, y, heading_deg])")
         if "segments" not in data:
-            raise PathError(f"{where}.segments: missing (expected a list of line/arc entries)")
+            raise PathError(f"{_at(where, 'segments')}: missing (expected a list of line/arc entries)")
         start = data["start"]
         if not isinstance(start, (list, tuple)) or len(start) != 3:
-            raise PathError(f"{where}.start: must be [x, y, heading_deg], got {fmt(start)}")
+            raise PathError(f"{_at(where, 'start')}: must be [x, y, heading_deg], got {fmt(start)}")
         vals = []
         for j, v in enumerate(start):
-            vals.append(_finite_number(f"{where}.start[{j}]", v))
+            vals.append(_finite_number(f"{_at(where, 'start')}[{j}]", v))
         segs_in = data["segments"]
         if not isinstance(segs_in, list) or not segs_in:
-            raise PathError(f"{where}.segments: must be a non-empty list, got {fmt(segs_in)}")
-        segs = [_segment_from_dict(f"{where}.segments[{i}]", item) for i, item in enumerate(segs_in)]
-        return cls((vals[0], vals[1], math.radians(vals[2])), segs)
+            raise PathError(f"{_at(where, 'segments')}: must be a non-empty list, got {fmt(segs_in)}")
+        segs = _segments_from_list(_at(where, "segments"), segs_in)
+        path = cls.__new__(cls)  # the segments were validated while they were read
+        path._build((vals[0], vals[1], math.radians(vals[2])), segs)
+        return path
 
     def __repr__(self) -> str:
         return f"Path(length={self.length:.4g} m, segments={len(self.segments)})"
 
 
 def load_path(file) -> Path:
-    """Read a path YAML file; errors name the file and the field."""
-    import yaml
+    """Read a path YAML file; errors read ``file: field.path: message``."""
+    from .yamlio import load_file
 
-    p = _FsPath(file)
-    if not p.is_file():
-        raise FileFormatError(f"{p}: no such file")
+    data = load_file(file, what="path file")
     try:
-        data = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as exc:
-        line = getattr(getattr(exc, "problem_mark", None), "line", None)
-        where = f" (line {line + 1})" if line is not None else ""
-        raise FileFormatError(f"{p}: not valid YAML{where}") from None
-    return Path.from_dict(data, where=str(p))
+        return Path.from_dict(data, where="")
+    except PathError as exc:
+        raise PathError(f"{file}: {exc}") from None
+
+
+def _at(where: str, key: str) -> str:
+    return f"{where}.{key}" if where else key
+
+
+def _accumulate(start, kappa, lengths):
+    """Start pose of each segment and the end pose, by the chord formula, summed in segment order."""
+    half = 0.5 * kappa * lengths
+    chord = lengths * NUMPY.sinc(half)
+    th = np.cumsum(np.concatenate([[start[2]], kappa * lengths]))
+    x = np.cumsum(np.concatenate([[start[0]], chord * np.cos(th[:-1] + half)]))
+    y = np.cumsum(np.concatenate([[start[1]], chord * np.sin(th[:-1] + half)]))
+    return x[:-1].copy(), y[:-1].copy(), th[:-1].copy(), (float(x[-1]), float(y[-1]), float(th[-1]))
+
+
+def _segments_from_list(field, items) -> list:
+    """Segments from their YAML form; the common shapes are read without per-item function calls."""
+    out = []
+    append = out.append
+    fin = math.isfinite
+    for i, item in enumerate(items):
+        if type(item) is dict and len(item) == 1:
+            val = item.get("line")
+            if type(val) in (float, int) and fin(val) and val > 0:
+                append(Line(float(val)))
+                continue
+            val = item.get("arc")
+            if type(val) is dict and len(val) == 2:
+                r, a = val.get("radius"), val.get("angle")
+                if type(r) in (float, int) and type(a) in (float, int) and fin(r) and fin(a) and r > 0 and a != 0:
+                    append(Arc(float(r), math.radians(a)))
+                    continue
+        append(_segment_from_dict(f"{field}[{i}]", item))  # the slow path words the error, or builds it
+    return out
 
 
 # ------------------------------------------------------------------ helpers
-def _advance(x, y, th, kappa, length):
-    half = 0.5 * kappa * length
-    chord = length * float(NUMPY.sinc(half))
-    return x + chord * math.cos(th + half), y + chord * math.sin(th + half), th + kappa * length
-
-
 def _finite_number(field, v):
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise PathError(f"{field}: must be a number, got {fmt(v)}")
@@ -245,7 +269,7 @@ def _validate_segment(field, seg):
 def _segment_from_dict(field, item) -> Line | Arc:
     if not isinstance(item, dict) or len(item) != 1:
         raise PathError(f"{field}: must be one of {{line: L}} or {{arc: {{radius: R, angle: A}}}}, got {fmt(item)}")
-    (kind, val), = item.items()
+    ((kind, val),) = item.items()
     if kind == "line":
         length = _finite_number(f"{field}.line", val)
         seg = Line(length)

@@ -106,23 +106,19 @@ def builtin_names() -> list[str]:
 
 def load_scenario(ref: str) -> Scenario:
     """Load a scenario from a file or by built-in name (``paper-exp1``)."""
-    import yaml
+    from ..yamlio import loads, read_text
 
     p = FsPath(ref)
-    if p.suffix in (".yaml", ".yml") or p.exists():
-        if not p.is_file():
+    if p.suffix in (".yaml", ".yml") or p.exists() or "/" in str(ref) or len(str(ref)) > 200:
+        if not p.exists() and not p.is_symlink() and len(str(ref)) <= 200:
             raise FileFormatError(f"{ref}: no such scenario file (built-ins: {', '.join(builtin_names())})")
-        text, source, base = p.read_text(), str(p), p.parent
+        text, source, base = read_text(p, "scenario file"), str(p), p.parent
     else:
         f = resources.files("toolkit.scenarios") / "builtin" / f"{ref}.yaml"
         if not f.is_file():
             raise FileFormatError(f"{ref}: no such scenario file or built-in (built-ins: {', '.join(builtin_names())})")
         text, source, base = f.read_text(), f"builtin:{ref}", None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        raise FileFormatError(f"{source}: not valid YAML" + (f" (line {mark.line + 1})" if mark else "")) from None
+    data = loads(text, source=source)
     return scenario_from_dict(data, source=source, base=base)
 
 
@@ -245,7 +241,8 @@ def _robot(c, fp, item, ctrl, base) -> RobotSpec:
         else:
             path = Path.from_dict(p, where=f"{fp}.path")
     except (PathError, FileFormatError) as exc:
-        raise ScenarioError(f"{c.source}: {exc}") from None
+        where = f"{fp}.path: " if isinstance(p, str) else ""  # a path file's error already names that file
+        raise ScenarioError(f"{c.source}: {where}{exc}") from None
     profile, kind = _profile(c, f"{fp}.profile", item["profile"], path, ctrl)
     start = c.number(item.get("start_time", 0.0), f"{fp}.start_time", nonneg=True)
     off = item.get("offset", [0.0, 0.0, 0.0])
