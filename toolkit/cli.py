@@ -2,7 +2,8 @@
 
 Exit codes: 0 success; 1 a check failed (a claim, Theorem 1's assumptions, a
 collision where none was allowed); 2 bad input (one line on stderr naming the
-field and the value, no traceback, no partial output).
+field and the value, no traceback, no partial output); 3 an internal error (one
+line; ``--debug`` shows the traceback).
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ import importlib
 import importlib.util
 import io
 import json
+import math
 import os
 import sys
 import tempfile
@@ -22,7 +24,7 @@ from .errors import FileFormatError, ParameterError, ToolkitError
 
 __all__ = ["main"]
 
-EXIT_OK, EXIT_CHECK, EXIT_INPUT = 0, 1, 2
+EXIT_OK, EXIT_CHECK, EXIT_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 _UMASK = os.umask(0)
 os.umask(_UMASK)
 
@@ -31,7 +33,22 @@ class _UsageError(ToolkitError):
     """Bad command-line input (reported like any ToolkitError)."""
 
 
+class _HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """Shows each option's default (unless it is None or False, or the help states it already)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if ("%(default)" not in text and "default" not in text and action.default not in (None, False)
+                and action.default is not argparse.SUPPRESS and action.option_strings):
+            text += " (default: %(default)s)"
+        return text
+
+
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *a, **kw):
+        kw.setdefault("formatter_class", _HelpFormatter)
+        super().__init__(*a, **kw)
+
     def error(self, message):  # one line, exit 2, as for every other bad input
         raise _UsageError(f"{self.prog}: {message}")
 
@@ -58,10 +75,13 @@ class Staging:
         self.add(path, buf.getvalue())
 
     def commit(self):
-        done = []
+        done, made = [], []
         try:
             for path, data in self.files.items():
-                path.parent.mkdir(parents=True, exist_ok=True)
+                missing = [d for d in (path.parent, *path.parent.parents) if not d.exists()]
+                for d in reversed(missing):  # remember what we create, to remove it if a later write fails
+                    d.mkdir()
+                    made.append(d)
                 fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
                 with os.fdopen(fd, "wb") as fh:
                     fh.write(data)
@@ -73,6 +93,11 @@ class Staging:
             for tmp, _ in done:
                 if os.path.exists(tmp):
                     os.unlink(tmp)
+            for d in reversed(made):  # no empty directories left behind
+                try:
+                    d.rmdir()
+                except OSError:
+                    pass
             raise FileFormatError(f"{exc.filename or 'output'}: cannot write ({exc.strerror})") from None
 
 
@@ -204,30 +229,59 @@ def cmd_report(args) -> int:
 
 
 # ---------------------------------------------------------------- profile
+def _profile_k_y(args) -> float:
+    """The (18c) headroom gain: ``--k-y`` when given (0 opts out), else the ``--controller``'s k_y."""
+    if args.k_y is not None:
+        return args.k_y
+    if args.controller in (None, "paper-32"):
+        from .controllers import Kostic2009
+
+        return float(Kostic2009.paper_experiment().k_y)
+    ctrl = _load_controller(args.controller)
+    k_y = getattr(ctrl, "k_y", None)
+    try:
+        k_y = float(k_y)
+    except (TypeError, ValueError):
+        raise ParameterError(f"--controller: {args.controller!r} has no numeric gain k_y for the (18c) headroom "
+                             f"(got {k_y!r}); give --k-y") from None
+    return k_y
+
+
 def _limits_from_args(args):
     from .profiles import ProfileLimits
 
     return ProfileLimits(
-        v_max=args.v_max, omega_max=args.omega_max, k_y=args.k_y, m_x=args.m_x, m_theta=args.m_theta,
+        v_max=args.v_max, omega_max=args.omega_max, k_y=_profile_k_y(args), m_x=args.m_x, m_theta=args.m_theta,
         a_max=args.a_max, a_lat=args.a_lat, axle=args.axle, v_wheel=args.v_wheel, alpha_max=args.alpha_max,
         jerk_max=args.jerk_max, v_start=args.v_start, v_end=args.v_end, v_min=args.v_min)
 
 
 def cmd_profile(args) -> int:
+    from . import cli_guard
     from .paths import load_path
     from .profiles import plan_profile
 
-    for flag in ("output", "csv", "plot"):
-        val = getattr(args, flag)
-        if val and FsPath(val).is_dir():
-            raise FileFormatError(f"--{'o' if flag == 'output' else flag}: {val!r} is a directory, expected a file")
     path = load_path(args.path)
     limits = _limits_from_args(args)
+    cli_guard.check_budget(cli_guard.RunEstimate("the grid", args.grid + len(path.segments), 1,
+                                                 (args.grid + len(path.segments)) * 400.0, 0.0), "--grid")
     prof = plan_profile(path, limits, solver=args.solver, grid=args.grid, smooth=args.smooth)
     stage = Staging()
+    reference = None
+    if args.sample_time is not None:
+        from .profiles.series import reference_csv, sampled_reference
+
+        rows = prof.traversal_time / args.sample_time + 2
+        cli_guard.check_budget(cli_guard.RunEstimate("the reference CSV", rows, 1, rows * 400.0, 0.0),
+                               "--sample-time")
+        ref = sampled_reference(path, prof, args.sample_time)
+        stage.add(args.reference, reference_csv(ref))
+        reference = {"file": str(args.reference), "sample_time": args.sample_time, "rows": int(len(ref["t"])),
+                     "end_pose": [float(ref[c][-1]) for c in ("x_ref", "y_ref", "theta_ref")]}
     data = prof.to_dict()
     data["path"] = {"file": str(args.path), **path.to_dict(), "length": path.length, "knots": path.knots.tolist()}
-    stage.add(args.output, json.dumps(data, indent=2) + "\n")
+    if args.output:
+        stage.add(args.output, json.dumps(data, indent=2) + "\n")
     if args.csv:
         lines = ["s,v,t,a_next,active"]
         a_next = list(prof.a) + [0.0]
@@ -239,23 +293,47 @@ def cmd_profile(args) -> int:
 
         stage.add_figure(args.plot, profile_figure(prof, path, title=f"{FsPath(args.path).name}: v_des(s), {limits}"))
     stage.commit()
+    if args.json:
+        from .cli_guard import profile_json
+
+        _out(json.dumps(profile_json(prof, path, str(args.path), list(stage.files), reference), indent=2))
+        return EXIT_OK
     counts = {}
     for a in prof.active:
         counts[a] = counts.get(a, 0) + 1
     _out(f"{args.path}: {path.length:.4g} m, {len(path.segments)} segments, grid {len(prof.s)} points, solver {prof.solver}")
     _out(f"traversal time {prof.traversal_time:.6g} s, peak speed {prof.v.max():.4g} m/s, "
          f"active: {', '.join(f'{k} {v}' for k, v in sorted(counts.items()))}")
-    _out("wrote " + ", ".join(str(p) for p in stage.files))
+    _out("wrote " + ", ".join(str(p) for p in stage.files) if stage.files else "wrote nothing (no -o, --csv, --plot)")
     return EXIT_OK
 
 
 # ---------------------------------------------------------------- parser
-def _number(name):
+def _number(name, positive=False, nonneg=False):
     def conv(text):
         try:
             x = float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name}: must be a number, got {text!r}") from None
+            raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+        if not math.isfinite(x):  # leave an option out for "unlimited"; inf and nan are never a limit
+            raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
+        if positive and not x > 0:
+            raise argparse.ArgumentTypeError(f"must be > 0, got {text!r}")
+        if nonneg and not x >= 0:
+            raise argparse.ArgumentTypeError(f"must be >= 0, got {text!r}")
+        return x
+
+    return conv
+
+
+def _integer(name, lo=None, hi=None):
+    def conv(text):
+        try:
+            x = int(text, 10)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
+        if (lo is not None and x < lo) or (hi is not None and x > hi):
+            raise argparse.ArgumentTypeError(f"must be in [{lo}, {hi}], got {text!r}")
         return x
 
     return conv
@@ -265,7 +343,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="cftc", description=(
         "Collision-free tracking control of unicycle robots (Kostic et al., CDC 2009): symbolic proofs of "
         "Theorem 1 from the code, velocity profiles v_des(s), and a coordinated-fleet simulator."),
-        epilog="Exit codes: 0 ok, 1 a check failed, 2 bad input. Start with `cftc reproduce`.")
+        epilog="Exit codes: 0 all holds, 1 a check failed, 2 bad input (one line on stderr, nothing written), "
+               "3 internal error. File formats: `cftc schema scenario|path|campaign` and the README. "
+               "Start with `cftc reproduce`.")
+    p.add_argument("--debug", action="store_true", help="show the Python traceback of an internal error")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
     d = sub.add_parser("derive", help="check every claim of Theorem 1's proof against the code (exit 1 on a failure)",
@@ -278,6 +359,11 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--baselines", action="store_true",
                    help="also check the baseline laws' own Lyapunov claims (Kanayama 1990, Jiang-Nijmeijer 1997, "
                         "JLN 2001 reconstructed)")
+    d.add_argument("--json", action="store_true",
+                   help="print one JSON object (verdicts, failed claims, residuals, counterexamples) instead of lines; "
+                        "schema: toolkit/schemas/derive.json")
+    d.epilog = ("Example: cftc derive --controller my_law.py:my_controller --name mine. The controller interface is "
+                "described in the README (section 'Command line'). Exit 0 when every claim holds, 1 when one fails.")
     d.set_defaults(func=cmd_derive)
 
     r = sub.add_parser("report", help="regenerate reports/theorem1.{md,html,json}",
@@ -286,6 +372,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--out", default="reports", help="output directory (default: reports)")
     r.add_argument("--controller", metavar="FILE.py:NAME", help="report on your own controller")
     r.add_argument("--name", help="subject name for --controller")
+    r.epilog = "Example: cftc report --out /tmp/reports"
     r.set_defaults(func=cmd_report)
 
     f = sub.add_parser("profile", help="the fastest v_des(s) along a path within v_max, omega_max and (18c)",
@@ -295,32 +382,54 @@ def build_parser() -> argparse.ArgumentParser:
                                    "|a| <= a_max; jerk with --solver casadi.",
                        epilog="Example: cftc profile path.yaml --v-max 0.1 --omega-max 2 --k-y 11 --a-max 0.5 "
                               "-o profile.json --plot profile.png")
-    f.add_argument("path", help="path YAML file (start: [x, y, heading_deg], segments: [line: L | arc: {radius, angle}])")
-    f.add_argument("-o", "--output", required=True, help="profile JSON to write")
-    f.add_argument("--csv", help="also write the grid as CSV")
-    f.add_argument("--plot", help="also write a figure (PNG, SVG or PDF) of v_des(s) with its caps")
+    f.epilog = ("Example: cftc profile path.yaml --v-max 0.1 --omega-max 2 --a-max 0.5 -o profile.json --plot "
+                "profile.png --sample-time 0.04. Path format: `cftc schema path`. Leaving out --a-max (or another "
+                "optional limit) means that limit is absent: unlimited acceleration. Outputs: JSON (s, v, t, a, "
+                "active, limits; schema toolkit/schemas/profile.json for --json), CSV s,v,t,a_next,active, and with "
+                "--sample-time the reference t,x_ref,y_ref,theta_ref,v_ref,omega_ref at that rate.")
+    f.add_argument("path", help="path YAML file (start: [x, y, heading_deg], segments: [line: L | arc: {radius, angle}]); "
+                                "format: `cftc schema path`")
+    f.add_argument("-o", "--output", help="profile JSON to write (required unless --json)")
+    f.add_argument("--csv", help="also write the grid as CSV: s [m], v [m/s], t [s], a_next [m/s^2], active")
+    f.add_argument("--plot", help="also write a figure of v_des(s) with its caps (.png, .svg or .pdf)")
+    f.add_argument("--json", action="store_true", help="print a JSON summary on stdout (toolkit/schemas/profile.json)")
     num = _number
     f.add_argument("--v-max", type=num("--v-max"), required=True, help="speed limit [m/s]")
     f.add_argument("--omega-max", type=num("--omega-max"), required=True, help="turn-rate limit [rad/s]")
-    f.add_argument("--k-y", type=num("--k-y"), default=0.0, help="controller gain k_y for the (18c) headroom (default 0)")
-    f.add_argument("--m-x", type=num("--m-x"), default=0.0, help="headroom left for k_x, (18b) [m/s]")
-    f.add_argument("--m-theta", type=num("--m-theta"), default=0.0, help="headroom left for k_theta, (18c) [rad/s]")
-    f.add_argument("--a-max", type=num("--a-max"), help="tangential acceleration limit [m/s^2]")
-    f.add_argument("--a-lat", type=num("--a-lat"), help="lateral acceleration limit [m/s^2]")
-    f.add_argument("--axle", type=num("--axle"), help="axle width W [m] (with --v-wheel)")
-    f.add_argument("--v-wheel", type=num("--v-wheel"), help="wheel rim speed limit [m/s] (with --axle)")
-    f.add_argument("--alpha-max", type=num("--alpha-max"), help="angular acceleration limit inside segments [rad/s^2]")
-    f.add_argument("--jerk-max", type=num("--jerk-max"), help="jerk limit [m/s^3] (CasADi solver)")
-    f.add_argument("--v-start", type=num("--v-start"), default=0.0, help="start speed [m/s] (default 0)")
-    f.add_argument("--v-end", type=num("--v-end"), default=0.0, help="end speed [m/s] (default 0)")
-    f.add_argument("--v-min", type=num("--v-min"), default=0.0, help="smallest acceptable cap [m/s] (default 0)")
+    f.add_argument("--controller", metavar="paper-32|FILE.py:NAME", default="paper-32",
+                   help="controller whose gain k_y sets the (18c) headroom (|kappa| + k_y) v <= omega_max - m_theta "
+                        "(default: paper-32, controller (32), k_y = 11)")
+    f.add_argument("--k-y", type=num("--k-y", nonneg=True), default=None,
+                   help="override the controller's k_y [rad/m]; --k-y 0 opts out of the (18c) headroom "
+                        "(default: the --controller's k_y)")
+    f.add_argument("--m-x", type=num("--m-x", nonneg=True), default=0.0, help="headroom left for k_x, (18b) [m/s]")
+    f.add_argument("--m-theta", type=num("--m-theta", nonneg=True), default=0.0,
+                   help="headroom left for k_theta, (18c) [rad/s]")
+    f.add_argument("--a-max", type=num("--a-max"), help="tangential acceleration limit [m/s^2] (default: unlimited)")
+    f.add_argument("--a-lat", type=num("--a-lat"), help="lateral acceleration limit [m/s^2] (default: none)")
+    f.add_argument("--axle", type=num("--axle"), help="axle width W [m] (with --v-wheel; default: none)")
+    f.add_argument("--v-wheel", type=num("--v-wheel"), help="wheel rim speed limit [m/s] (with --axle; default: none)")
+    f.add_argument("--alpha-max", type=num("--alpha-max"),
+                   help="angular acceleration limit inside segments [rad/s^2] (default: none)")
+    f.add_argument("--jerk-max", type=num("--jerk-max"), help="jerk limit [m/s^3] (CasADi solver; default: none)")
+    f.add_argument("--v-start", type=num("--v-start", nonneg=True), default=0.0, help="start speed [m/s] (default 0)")
+    f.add_argument("--v-end", type=num("--v-end", nonneg=True), default=0.0, help="end speed [m/s] (default 0)")
+    f.add_argument("--v-min", type=num("--v-min", nonneg=True), default=0.0,
+                   help="smallest acceptable cap [m/s] (default 0)")
     f.add_argument("--solver", choices=("auto", "sweep", "casadi"), default="auto",
                    help="exact sweep (default when no jerk) or the CasADi path-domain NLP")
-    f.add_argument("--grid", type=int, default=500, help="number of grid points (a point on every knot is added)")
-    f.add_argument("--smooth", type=num("--smooth"), default=0.0, help="weight of the smoothness term (CasADi)")
+    f.add_argument("--grid", type=_integer("--grid", 2, 10_000_000), default=500,
+                   help="number of grid points, 2 to 10^7 (a point on every knot is added)")
+    f.add_argument("--smooth", type=num("--smooth", nonneg=True), default=0.0,
+                   help="weight >= 0 of the smoothness term (CasADi)")
+    f.add_argument("--sample-time", type=num("--sample-time", positive=True),
+                   help="also write the time-parameterised reference at this rate [s], e.g. 0.04 for 25 Hz")
+    f.add_argument("--reference", help="file for the --sample-time reference CSV (default: the -o name with "
+                                       "_reference.csv)")
     f.set_defaults(func=cmd_profile)
 
     _add_fleet_commands(sub)
+    _add_ci_options(sub)
     return p
 
 
@@ -333,22 +442,172 @@ def _add_fleet_commands(sub):
     cli_fleet.add_commands(sub, Staging, _out)
 
 
+def _add_ci_options(sub):
+    """Options and help shared by the commands: ``--json`` on simulate, examples, where formats are documented."""
+    from . import cli_schema
+
+    cli_schema.add_command(sub, _out)
+    if "simulate" in sub.choices:
+        m = sub.choices["simulate"]
+        if not any("--json" in a.option_strings for a in m._actions):
+            m.add_argument("--json", action="store_true",
+                           help="print a JSON summary on stdout (toolkit/schemas/simulate.json)")
+        for a in m._actions:
+            if "--duration" in a.option_strings:
+                a.type = _number("--duration")
+    if "check" in sub.choices:
+        c = sub.choices["check"]
+        c.epilog = c.epilog or ("Example: cftc check paper-exp2 --json. Scenario format: `cftc schema scenario`; "
+                                "JSON schema: toolkit/schemas/check.json. Exit 0 when the hypotheses hold, 1 when not "
+                                "(or when robots overlap at t = 0).")
+    if "simulate" in sub.choices:
+        sub.choices["simulate"].epilog = (sub.choices["simulate"].epilog or "") + (". Scenario format: `cftc schema scenario`. Robots that overlap at t = 0 "
+                                           "are a failed check (exit 1).")
+    for name, ex in (("reproduce", "cftc reproduce --out reports"), ("compare", "cftc compare --out reports"),
+                     ("bench", "cftc bench profiles --quick"), ("scenarios", "cftc scenarios")):
+        if name in sub.choices and not sub.choices[name].epilog:
+            sub.choices[name].epilog = f"Example: {ex}"
+
+
+def _guard(args):
+    """Checks before a command does any work; an exit code to stop with, or None to go on."""
+    from . import cli_guard as g
+
+    cmd = args.command
+    if cmd == "profile":
+        if not args.output and not args.json:
+            raise _UsageError("cftc profile: -o/--output is required unless --json is given")
+        if args.sample_time is not None and not args.reference:
+            if not args.output:
+                raise _UsageError("cftc profile: --sample-time needs --reference FILE (or -o to name it after)")
+            o = FsPath(args.output)
+            args.reference = str(o.with_name(o.stem + "_reference.csv"))
+        if args.reference and args.sample_time is None:
+            raise _UsageError("cftc profile: --reference needs --sample-time")
+        g.check_figure_name("--plot", args.plot)
+        g.check_outputs([("-o", args.output), ("--csv", args.csv), ("--plot", args.plot),
+                         ("--reference", args.reference)], inputs=[("PATH", args.path)])
+    elif cmd in ("report", "reproduce", "compare"):
+        g.check_outputs([], directories=[("--out", args.out)])
+    elif cmd in ("check", "simulate"):
+        if cmd == "simulate":
+            g.check_outputs([], directories=[("-o", args.output)])
+        from .scenarios.schema import load_scenario
+
+        sc = load_scenario(args.scenario)
+        duration = getattr(args, "duration", None) or sc.duration
+        est = g.estimate_run(len(sc.robots), duration, sc.sample_time, what=f"{sc.name}: the {cmd}")
+        g.check_budget(est, "--duration" if getattr(args, "duration", None) else "duration/sample_time")
+        setup = sc.setup()
+        x0, y0, _ = setup.initial_pose
+        hits = g.initial_overlaps(sc.names, x0, y0, sc.diameter)
+        if hits:
+            msg = g.overlap_message(sc.name, hits, sc.diameter)
+            if getattr(args, "json", False):
+                _out(json.dumps({"command": cmd, "schema_version": g.SCHEMA_VERSION, "exit_code": EXIT_CHECK,
+                                 "verdict": "fails", "holds": False, "label": "initial poses", "violations": [msg],
+                                 "robots": [], "overlaps": [{"robots": [a, b], "distance": d} for a, b, d in hits]},
+                                indent=2, sort_keys=True))
+            else:
+                _out(msg)
+            return EXIT_CHECK
+    return None
+
+
+def _derive_json(args) -> int:
+    from .cli_guard import claims_json
+
+    claims, _, total = _run_claims(args, quiet=True)
+    code = EXIT_CHECK if any(c.verdict == "fails" for c in claims) else EXIT_OK
+    _out(json.dumps(claims_json(claims, code, total), indent=2, sort_keys=True))
+    return code
+
+
+def _simulate_json(args) -> int:
+    import contextlib
+
+    from .cli_guard import simulate_json
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):  # the human lines are replaced by the JSON document
+        code = args.func(args)
+    out_dir = FsPath(args.output)
+    lines = buf.getvalue().splitlines()
+    written = [p for p in sorted(out_dir.iterdir())] if out_dir.is_dir() else []
+    metrics_file = out_dir / "metrics.json"
+    if code == EXIT_CHECK and not metrics_file.exists():
+        from .cli_fleet import _check
+        from .scenarios.schema import load_scenario
+
+        doc = simulate_json(None, code, [], refused=lines[-1] if lines else "refused",
+                            desired=_check(load_scenario(args.scenario)).to_dict())
+    else:
+        doc = simulate_json(json.loads(metrics_file.read_text()), code, written)
+    _out(json.dumps(doc, indent=2, sort_keys=True))
+    return code
+
+
+def _dispatch(args) -> int:
+    stop = _guard(args)
+    if stop is not None:
+        return stop
+    if args.command == "derive" and getattr(args, "json", False):
+        run = _derive_json
+    elif args.command == "simulate" and getattr(args, "json", False):
+        run = _simulate_json
+    else:
+        run = args.func
+    if args.command == "derive" and args.controller and not args.debug:
+        try:
+            return run(args)
+        except ToolkitError:
+            raise
+        except Exception as exc:  # the user's proof data: SymPy could not read or evaluate it
+            raise ParameterError(f"--controller: the proof data of {args.controller!r} cannot be evaluated "
+                                 f"symbolically ({type(exc).__name__}: {_one_line(exc)})") from None
+    return run(args)
+
+
+def _one_line(exc, limit=200) -> str:
+    text = " ".join(str(exc).split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
 def main(argv=None) -> int:
-    """Entry point of ``cftc``; returns the exit code."""
+    """Entry point of ``cftc``; returns the exit code (0 holds, 1 a check failed, 2 bad input, 3 internal error)."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in argv
+    argv = [a for a in argv if a != "--debug"]  # accepted before or after the command
     parser = build_parser()
+    if not argv:
+        parser.print_usage(sys.stderr)
+        print("cftc: error: a command is required (cftc --help lists them)", file=sys.stderr, flush=True)
+        return EXIT_INPUT
     try:
         args = parser.parse_args(argv)
+        args.debug = debug
         if not getattr(args, "command", None):
-            parser.print_help()
+            parser.print_usage(sys.stderr)
             return EXIT_INPUT
-        return args.func(args)
+        return _dispatch(args)
     except ToolkitError as exc:
-        msg = str(exc)
+        msg = " ".join(str(exc).splitlines())
         print(msg if msg.startswith("cftc") else f"cftc: error: {msg}", file=sys.stderr, flush=True)
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("cftc: interrupted", file=sys.stderr)
         return 130
+    except MemoryError:
+        if debug:
+            raise
+        print("cftc: error: out of memory (the run is larger than this machine; shorten it)", file=sys.stderr)
+        return EXIT_INPUT
+    except Exception as exc:  # noqa: BLE001 - a bug: one line, never a bare traceback
+        if debug:
+            raise
+        print(f"cftc: internal error: {type(exc).__name__}: {_one_line(exc)}; rerun with --debug for the traceback",
+              file=sys.stderr, flush=True)
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":  # pragma: no cover
