@@ -8,6 +8,8 @@ import toolkit
 
 PKG = pathlib.Path(toolkit.__file__).parent
 CLI = {"cli.py", "cli_fleet.py", "__main__.py"}
+# Front ends like the CLI: the assertion API and the pytest plugin run the derivations too (they do not print).
+FRONT_ENDS = {"testing.py", "pytest_plugin.py"}
 
 
 def modules():
@@ -26,7 +28,7 @@ def imported_names(path):
 
 
 def test_only_the_cli_imports_the_derivations():
-    offenders = [p.name for p in modules() if "derivations" in imported_names(p) and p.name not in CLI]
+    offenders = [p.name for p in modules() if "derivations" in imported_names(p) and p.name not in CLI | FRONT_ENDS]
     assert offenders == []
 
 

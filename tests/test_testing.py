@@ -1,0 +1,64 @@
+"""toolkit.testing: assertions that raise with the failing claim and its counterexample."""
+
+import math
+import pathlib
+
+import pytest
+
+from toolkit import Arc, Line, Path, ProfileLimits
+from toolkit.controllers import Kostic2009
+from toolkit.testing import assert_profile, assert_scenario, assert_theorem1
+
+DATA = pathlib.Path(__file__).parent / "data"
+
+
+def _mutant(name):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("_mut", DATA / "mutants.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    obj = getattr(mod, name)
+    return obj() if callable(obj) and not hasattr(obj, "lyapunov") else obj
+
+
+def test_assert_theorem1_returns_the_report_for_the_paper():
+    rep = assert_theorem1(Kostic2009.paper_experiment(), "paper")
+    assert rep.ok and any(c.id == "theorem1::paper::eq20" and c.verdict == "holds" for c in rep.checks)
+    assert "\n" not in repr(rep) and "all hold" in repr(rep)
+    assert "| `theorem1::paper::eq20` | holds |" in rep._repr_markdown_()
+
+
+def test_assert_theorem1_names_the_failing_claim_and_its_residual():
+    with pytest.raises(AssertionError) as e:
+        assert_theorem1(_mutant("dropped_y_term"), "mutant")
+    msg = str(e.value)
+    assert "theorem1::mutant::eq20" in msg and "FAILS" in msg and "residual" in msg and "should be 0" in msg
+
+
+def test_assert_scenario_holds_for_the_paper_and_fails_with_a_counterexample(tmp_path):
+    assert assert_scenario("paper-exp2").ok
+    import yaml
+    from importlib import resources
+
+    d = yaml.safe_load((resources.files("toolkit.scenarios") / "builtin" / "paper-exp2.yaml").read_text())
+    d["robots"][2]["profile"] = {"constant": 0.1, "a_max": 0.05}  # |v_ref| = v_max: k_x = 0 breaks (18b)
+    f = tmp_path / "bad.yaml"
+    f.write_text(yaml.safe_dump(d))
+    with pytest.raises(AssertionError) as e:
+        assert_scenario(f)
+    msg = str(e.value)
+    assert "theorem1::robot-3::eq18b" in msg and '"robot": "3"' in msg and '"limit": 0.0' in msg
+    with pytest.raises(Exception, match="certified"):
+        assert_scenario("paper-exp2", certified=True)
+
+
+def test_assert_profile_checks_the_limits_independently():
+    path = Path((0, 0, 0), [Line(0.5), Arc(0.2, math.pi / 2), Line(0.5)])
+    rep = assert_profile(path, ProfileLimits(v_max=0.1, omega_max=2, k_y=11, a_max=0.5))
+    prof = rep.result
+    # on the arc the (18c) cap binds: (1/0.2 + 11) v <= 2  ->  v <= 0.125, so v_max 0.1 binds there too
+    assert abs(prof.traversal_time - 13.3422) < 1e-3
+    assert all(c.ok for c in rep.checks)
+    with pytest.raises(AssertionError, match=r"profile::feasible.*v_start"):
+        assert_profile(path, {"v_max": 0.1, "omega_max": 2, "v_start": 0.3})
