@@ -597,6 +597,9 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("cftc: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # `cftc ... | head`: the reader left; not an error of ours
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_OK
     except MemoryError:
         if debug:
             raise

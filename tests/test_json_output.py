@@ -1,0 +1,92 @@
+"""``--json`` documents of derive, check, profile and simulate, validated against the shipped JSON Schemas."""
+
+import json
+import pathlib
+from importlib import resources
+
+import jsonschema
+import pytest
+import yaml
+
+from toolkit.cli import main
+
+DATA = pathlib.Path(__file__).parent / "data"
+PATH_YAML = "start: [0, 0, 0]\nsegments:\n  - line: 0.5\n  - arc: {radius: 0.2, angle: 90}\n  - line: 5e-1\n"
+
+
+def schema(name):
+    doc = json.loads((resources.files("toolkit") / "schemas" / f"{name}.json").read_text())
+    jsonschema.Draft202012Validator.check_schema(doc)
+    return jsonschema.Draft202012Validator(doc)
+
+
+def run_json(argv, capsys):
+    code = main(argv)
+    out = capsys.readouterr()
+    return code, json.loads(out.out), out.err
+
+
+def test_derive_json_for_a_failing_controller(capsys):
+    code, doc, err = run_json(["derive", "--json", "--controller", f"{DATA / 'mutants.py'}:flipped_sign",
+                               "--name", "flipped"], capsys)
+    schema("derive").validate(doc)
+    assert code == 1 and doc["exit_code"] == 1 and doc["verdict"] == "fails" and err == ""
+    assert "flipped/eq20" in doc["failed"]
+    bad = next(c for c in doc["claims"] if c["id"] == "flipped/eq20")
+    assert bad["verdict"] == "fails" and bad["residual"] not in (None, "0")
+    assert sum(doc["counts"].values()) == len(doc["claims"])
+
+
+@pytest.fixture
+def violating(tmp_path):
+    d = yaml.safe_load((resources.files("toolkit.scenarios") / "builtin" / "paper-exp2.yaml").read_text())
+    d["robots"][2]["profile"] = {"constant": 0.1, "a_max": 0.05}
+    f = tmp_path / "bad.yaml"
+    f.write_text(yaml.safe_dump(d))
+    return f
+
+
+def test_check_json_holds_and_fails(violating, capsys):
+    v = schema("check")
+    code, doc, _ = run_json(["check", "paper-exp2", "--json"], capsys)
+    v.validate(doc)
+    assert code == 0 and doc["holds"] is True and doc["violations"] == []
+    code, doc, _ = run_json(["check", str(violating), "--json"], capsys)
+    v.validate(doc)
+    assert code == 1 and doc["holds"] is False and any("robot 3" in s for s in doc["violations"])
+
+
+def test_check_json_schema_admits_the_safety_keys():
+    v = schema("check")
+    v.validate({"holds": True, "violations": [], "robots": [], "verdict": "certified", "hazards": [], "tubes": [],
+                "sample_time": {"bound": 0.9}})
+    with pytest.raises(jsonschema.ValidationError):
+        v.validate({"holds": True, "violations": [], "robots": [], "verdict": "maybe"})
+
+
+def test_profile_json_with_the_sampled_reference(tmp_path, capsys):
+    p = tmp_path / "p.yaml"
+    p.write_text(PATH_YAML)
+    code, doc, _ = run_json(["profile", str(p), "--v-max", "0.1", "--omega-max", "2", "--a-max", "0.5", "--json",
+                             "-o", str(tmp_path / "o.json"), "--sample-time", "0.04"], capsys)
+    schema("profile").validate(doc)
+    assert code == 0 and doc["limits"]["k_y"] == 11.0  # the default controller (32) supplies the (18c) headroom
+    ref = (tmp_path / "o_reference.csv").read_text().splitlines()
+    assert ref[0] == "t,x_ref,y_ref,theta_ref,v_ref,omega_ref"
+    last = [float(x) for x in ref[-1].split(",")]
+    assert last[0] == doc["traversal_time"] and last[4] == 0.0
+    assert last[1:4] == doc["reference"]["end_pose"]
+    # the end pose is the path's, (0.7, 0.7, pi/2) up to the rounding of the chord sums
+    assert abs(last[1] - 0.7) < 1e-12 and abs(last[2] - 0.7) < 1e-12 and abs(last[3] - 1.5707963267948966) < 1e-15
+
+
+def test_simulate_json_run_and_refusal(violating, tmp_path, capsys):
+    v = schema("simulate")
+    code, doc, _ = run_json(["simulate", "paper-exp2", "-o", str(tmp_path / "run"), "--duration", "2", "--json"],
+                            capsys)
+    v.validate(doc)
+    assert code == 0 and doc["verdict"] == "no collision" and doc["theorem1_desired"]["holds"] is True
+    assert str(tmp_path / "run" / "metrics.json") in doc["outputs"]
+    code, doc, _ = run_json(["simulate", str(violating), "-o", str(tmp_path / "r2"), "--json"], capsys)
+    v.validate(doc)
+    assert code == 1 and doc["verdict"] == "refused" and not (tmp_path / "r2").exists()
