@@ -76,6 +76,7 @@ class Staging:
 
     def commit(self):
         done, made = [], []
+        path = None
         try:
             for path, data in self.files.items():
                 missing = [d for d in (path.parent, *path.parent.parents) if not d.exists()]
@@ -98,7 +99,7 @@ class Staging:
                     d.rmdir()
                 except OSError:
                     pass
-            raise FileFormatError(f"{exc.filename or 'output'}: cannot write ({exc.strerror})") from None
+            raise FileFormatError(f"{path or exc.filename or 'output'}: cannot write ({exc.strerror})") from None
 
 
 def _out(msg=""):
@@ -474,8 +475,12 @@ def _guard(args):
     from . import cli_guard as g
 
     cmd = args.command
+    if cmd in ("derive", "report") and args.controller is not None:
+        if not args.controller.strip():
+            raise ParameterError("--controller: expected FILE.py:NAME or module:NAME, got ''")
+        g.probe_proof_data(_load_controller(args.controller), args.controller)
     if cmd == "profile":
-        if not args.output and not args.json:
+        if args.output is None and not args.json:
             raise _UsageError("cftc profile: -o/--output is required unless --json is given")
         if args.sample_time is not None and not args.reference:
             if not args.output:

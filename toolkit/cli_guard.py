@@ -19,7 +19,7 @@ from pathlib import Path as FsPath
 from .errors import FileFormatError, ParameterError, fmt
 
 __all__ = ["check_outputs", "FIGURE_FORMATS", "RunEstimate", "estimate_run", "check_budget", "initial_overlaps",
-           "memory_limit_bytes", "TIME_LIMIT_S", "claims_json", "profile_json", "simulate_json", "SCHEMA_VERSION"]
+           "memory_limit_bytes", "TIME_LIMIT_S", "probe_proof_data", "claims_json", "profile_json", "simulate_json", "SCHEMA_VERSION"]
 
 SCHEMA_VERSION = 1
 FIGURE_FORMATS = (".png", ".svg", ".pdf")
@@ -162,6 +162,30 @@ def check_budget(est: RunEstimate, flag: str, limit_bytes: int | None = None, li
                              "(set CFTC_MEMORY_LIMIT_GIB to change it)")
     if est.seconds > limit_s:
         raise ParameterError(f"{flag}: {est.describe()}, longer than the limit of {_duration(limit_s)}")
+
+
+# ---------------------------------------------------------------- user controllers
+def probe_proof_data(ctrl, spec: str):
+    """Evaluate a user controller's law and proof data once with SymPy, before any claim is printed.
+
+    A law or a Lyapunov function that SymPy cannot read (a string that does not parse, an object that
+    is not an expression) is bad input naming ``--controller``, not a traceback after the claim lines.
+    """
+    import sympy as sp
+
+    from .ops import SYMPY
+
+    x, y, th, v, w = sp.symbols("x_e y_e theta_e v_ref omega_ref", real=True)
+    try:
+        out = ctrl(x, y, th, v, w, SYMPY)
+        for e in out:
+            sp.sympify(e, strict=True)
+        sp.sympify(ctrl.lyapunov(x, y, th, SYMPY), strict=True)
+        ctrl.dissipation(x, y, th, v, w, SYMPY)
+    except Exception as exc:  # noqa: BLE001 - whatever the user's code raises, it is their input
+        text = " ".join(str(exc).split())
+        raise ParameterError(f"--controller: the law or proof data of {spec!r} cannot be evaluated symbolically "
+                             f"({type(exc).__name__}: {text[:160]})") from None
 
 
 # ---------------------------------------------------------------- t = 0

@@ -109,8 +109,8 @@ def load_scenario(ref: str) -> Scenario:
     from ..yamlio import loads, read_text
 
     p = FsPath(ref)
-    if p.suffix in (".yaml", ".yml") or p.exists() or "/" in str(ref) or len(str(ref)) > 200:
-        if not p.exists() and not p.is_symlink() and len(str(ref)) <= 200:
+    if p.suffix in (".yaml", ".yml") or _exists(p) or "/" in str(ref) or len(str(ref)) > 200:
+        if not _exists(p) and len(str(ref)) <= 200:
             raise FileFormatError(f"{ref}: no such scenario file (built-ins: {', '.join(builtin_names())})")
         text, source, base = read_text(p, "scenario file"), str(p), p.parent
     else:
@@ -120,6 +120,13 @@ def load_scenario(ref: str) -> Scenario:
         text, source, base = f.read_text(), f"builtin:{ref}", None
     data = loads(text, source=source)
     return scenario_from_dict(data, source=source, base=base)
+
+
+def _exists(p) -> bool:
+    try:
+        return p.exists() or p.is_symlink()
+    except OSError:  # a name the OS refuses (too long): let the reader report it
+        return True
 
 
 class _Ctx:
@@ -290,7 +297,9 @@ def _profile(c, fp, spec, path, ctrl):
                             m_theta=c.number(opt.get("m_theta", 0.05), f"{fp}.optimal.m_theta", nonneg=True),
                             a_max=c.number(opt.get("a_max", 0.05), f"{fp}.optimal.a_max", positive=True),
                             a_lat=opt.get("a_lat"), jerk_max=opt.get("jerk_max"))
-        grid = int(opt.get("grid", 500))
+        grid = opt.get("grid", 500)
+        if isinstance(grid, bool) or not isinstance(grid, int) or grid < 2:
+            raise c.err(f"{fp}.optimal.grid", f"must be a whole number >= 2, got {fmt(grid)}")
         return plan_profile(path, lim, grid=grid), "optimal"
     except ToolkitError as exc:
         if isinstance(exc, ScenarioError):
