@@ -82,6 +82,20 @@ class AssumptionReport:
     def violations(self) -> list:
         return [v for r in self.robots for v in r.violations]
 
+    def __repr__(self) -> str:
+        v = self.violations
+        return (f"AssumptionReport({self.label}: {'hold' if self.holds else 'BROKEN'}, {len(self.robots)} robots, "
+                f"{len(v)} violations{': ' + str(v[0]) if v else ''})")
+
+    def _repr_markdown_(self) -> str:
+        rows = [f"**Theorem 1's hypotheses on the {self.label}: {'hold' if self.holds else 'BROKEN'}**", "",
+                "| robot | max abs(v_ref) | max abs(omega_ref) | min k_x | min k_theta | violations |",
+                "|---|---:|---:|---:|---:|---|"]
+        for r in self.robots:
+            rows.append(f"| {r.robot} | {r.max_abs_v_ref:.4g} | {r.max_abs_omega_ref:.4g} | {r.min_k_x:.4g} | "
+                        f"{r.min_k_theta:.4g} | {'; '.join(str(x) for x in r.violations) or 'none'} |")
+        return "\n".join(rows)
+
     def to_dict(self) -> dict:
         return {
             "label": self.label,

@@ -118,6 +118,18 @@ class FleetResult:
     stats: dict = field(default_factory=dict)
     decisions: tuple = ()
 
+    def __repr__(self) -> str:
+        coll = ", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in self.collisions[:3]) or "none"
+        return (f"FleetResult({self.status}: {len(self.names)} robots, {len(self.t)} samples to t = "
+                f"{float(self.t[-1]):.4g} s, collisions: {coll}, min distance {self.min_distance:.4g} m)")
+
+    def _repr_markdown_(self) -> str:
+        done = sum(bool(v) for v in self.completed.values())
+        coll = ", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in self.collisions) or "none"
+        return (f"**Fleet run: {self.status}**, {len(self.names)} robots, {float(self.t[-1]):.4g} s\n\n"
+                f"| collisions | min distance to collision [m] | paths completed |\n|---|---:|---:|\n"
+                f"| {coll} | {self.min_distance:.4g} ({'-'.join(self.min_distance_pair)}) | {done}/{len(self.names)} |")
+
     @property
     def n(self) -> int:
         return len(self.names)

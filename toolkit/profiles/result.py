@@ -64,6 +64,20 @@ class Profile:
         """Path length [m]."""
         return float(self.s[-1])
 
+    def __repr__(self) -> str:
+        return (f"Profile(traversal_time={self.traversal_time:.6g} s, length={self.length:.6g} m, "
+                f"points={len(self.s)}, peak v={float(np.max(self.v)):.4g} m/s, solver={self.solver!r}, "
+                f"status={self.status!r}, limits: {self.limits})")
+
+    def _repr_markdown_(self) -> str:
+        counts: dict = {}
+        for a in self.active:
+            counts[a] = counts.get(a, 0) + 1
+        return (f"**Profile** ({self.solver}, {self.status}): traversal time **{self.traversal_time:.6g} s** over "
+                f"{self.length:.6g} m, {len(self.s)} grid points, peak speed {float(np.max(self.v)):.4g} m/s\n\n"
+                f"limits: {self.limits}\n\nactive constraints: "
+                + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
+
     # ---------------------------------------------------------------- evaluation
     def __call__(self, s):
         """``v_des(s)`` [m/s], exact between grid points; clipped to the path."""
