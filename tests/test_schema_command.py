@@ -3,7 +3,6 @@
 import pytest
 
 from toolkit.cli import main
-from toolkit.cli_schema import FORMATS
 
 
 @pytest.mark.parametrize("kind", ["path", "scenario"])

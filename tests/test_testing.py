@@ -38,8 +38,9 @@ def test_assert_theorem1_names_the_failing_claim_and_its_residual():
 
 def test_assert_scenario_holds_for_the_paper_and_fails_with_a_counterexample(tmp_path):
     assert assert_scenario("paper-exp2").ok
-    import yaml
     from importlib import resources
+
+    import yaml
 
     d = yaml.safe_load((resources.files("toolkit.scenarios") / "builtin" / "paper-exp2.yaml").read_text())
     d["robots"][2]["profile"] = {"constant": 0.1, "a_max": 0.05}  # |v_ref| = v_max: k_x = 0 breaks (18b)

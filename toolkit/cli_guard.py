@@ -19,7 +19,8 @@ from pathlib import Path as FsPath
 from .errors import FileFormatError, ParameterError, fmt
 
 __all__ = ["check_outputs", "FIGURE_FORMATS", "RunEstimate", "estimate_run", "check_budget", "initial_overlaps",
-           "memory_limit_bytes", "TIME_LIMIT_S", "probe_proof_data", "claims_json", "profile_json", "simulate_json", "SCHEMA_VERSION"]
+           "memory_limit_bytes", "TIME_LIMIT_S", "probe_proof_data", "claims_json", "profile_json", "simulate_json",
+           "SCHEMA_VERSION"]
 
 SCHEMA_VERSION = 1
 FIGURE_FORMATS = (".png", ".svg", ".pdf")
