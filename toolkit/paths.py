@@ -16,6 +16,7 @@ YAML format (heading and arc angles in degrees, lengths in metres)::
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -90,11 +91,13 @@ class Path:
             _validate_segment(f"segments[{i}]", seg)
         self._build(start, segments)
 
-    def _build(self, start, segments):
+    def _build(self, start, segments, lengths=None, kappa=None):
         self.start = start
         self.segments = tuple(segments)
-        lengths = np.array([seg.length for seg in self.segments], dtype=float)
-        self._kappa = np.array([seg.curvature for seg in self.segments], dtype=float)
+        if lengths is None:
+            lengths = np.array([seg.length for seg in self.segments], dtype=float)
+            kappa = np.array([seg.curvature for seg in self.segments], dtype=float)
+        self._kappa = kappa
         self.knots = np.concatenate([[0.0], np.cumsum(lengths)])
         self.length = float(self.knots[-1])
         # Start pose of every segment, accumulated with the exact chord formula. np.cumsum adds in
@@ -200,13 +203,87 @@ class Path:
 
 def load_path(file) -> Path:
     """Read a path YAML file; errors read ``file: field.path: message``."""
-    from .yamlio import load_file
+    from .yamlio import loads, read_text
 
-    data = load_file(file, what="path file")
+    text = read_text(file, what="path file")
+    fast = _read_canonical(text)
+    if fast is not None:
+        return fast
+    data = loads(text, source=str(file))
     try:
         return Path.from_dict(data, where="")
     except PathError as exc:
         raise PathError(f"{file}: {exc}") from None
+
+
+# The canonical layout of a path file, one entry a line, as `cftc schema path` prints it. Numbers are the
+# decimal forms that the YAML loader reads as the same float (no leading zeros: 010 is octal in YAML 1.1).
+_NUM = r"[-+]?(?:(?:0|[1-9][0-9]*)(?:\.[0-9]*)?(?:[eE][-+]?[0-9]+)?|\.[0-9]+(?:[eE][-+]?[0-9]+)?)"
+_END = r" *(?:#.*)?$"
+_LINE_RE = re.compile(rf"( *)- +line: +({_NUM}){_END}")
+_ARC_RE = re.compile(rf"( *)- +arc: +\{{ *radius: +({_NUM}) *, *angle: +({_NUM}) *\}}{_END}")
+_START_RE = re.compile(rf"start: +\[ *({_NUM}) *, *({_NUM}) *, *({_NUM}) *\]{_END}")
+_SEGMENTS_RE = re.compile(rf"segments:{_END}")
+_BLANK_RE = re.compile(rf" *(?:#.*)?$")
+
+
+def _read_canonical(text: str):
+    """A path in the canonical layout, read line by line with NumPy validation; None for anything else.
+
+    A 10 MB path file holds about 400 000 segments; building YAML nodes and then one dict per segment
+    took most of the 50-72 s the loader needed. This reader accepts only lines whose YAML meaning is
+    certain (a ``start`` flow list, ``segments:``, ``- line: L``, ``- arc: {radius: R, angle: A}``,
+    comments); any other line, or an invalid value, returns None and the YAML loader (which words the
+    errors) reads the file instead, so both readers give the same path.
+    """
+    start = None
+    seen_segments = False
+    kinds, a_vals, b_vals = [], [], []
+    indent = None
+    line_m, arc_m = _LINE_RE.match, _ARC_RE.match
+    for raw in text.splitlines():
+        m = line_m(raw)
+        if m is not None:
+            kinds.append(0)
+            a_vals.append(m.group(2))
+            b_vals.append("0")
+        else:
+            m = arc_m(raw)
+            if m is not None:
+                kinds.append(1)
+                a_vals.append(m.group(2))
+                b_vals.append(m.group(3))
+            else:
+                if _BLANK_RE.match(raw):
+                    continue
+                ms = _START_RE.match(raw)
+                if ms is not None and start is None:
+                    start = tuple(float(v) for v in ms.groups())
+                    continue
+                if _SEGMENTS_RE.match(raw) and not seen_segments and not kinds:
+                    seen_segments = True
+                    continue
+                return None
+        if not seen_segments or (indent is not None and len(m.group(1)) != indent):
+            return None
+        indent = len(m.group(1))
+    if start is None or not kinds or not all(math.isfinite(v) for v in start):
+        return None
+    kind = np.array(kinds, dtype=np.int8)
+    a = np.array([float(v) for v in a_vals])
+    b = np.array([float(v) for v in b_vals])
+    is_arc = kind == 1
+    with np.errstate(over="ignore", invalid="ignore"):
+        ok = np.isfinite(a) & (a > 0) & np.isfinite(b) & (~is_arc | (b != 0))
+        if not ok.all():
+            return None
+        angle = np.radians(b)
+        lengths = np.where(is_arc, a * np.abs(angle), a)
+        kappa = np.where(is_arc, np.copysign(1.0 / a, angle), 0.0)
+    segs = [Arc(r, th) if arc else Line(r) for arc, r, th in zip(is_arc.tolist(), a.tolist(), angle.tolist())]
+    path = Path.__new__(Path)
+    path._build((start[0], start[1], math.radians(start[2])), segs, lengths, kappa)
+    return path
 
 
 def _at(where: str, key: str) -> str:
