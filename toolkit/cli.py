@@ -257,6 +257,16 @@ def _limits_from_args(args):
         jerk_max=args.jerk_max, v_start=args.v_start, v_end=args.v_end, v_min=args.v_min)
 
 
+def _json_document(data: dict) -> str:
+    """JSON with one top-level key a line and each value compact.
+
+    ``json.dumps(indent=2)`` runs the pure-Python encoder: 38 s for the 800 000-point profile of a
+    10 MB path file. Each value through the C encoder takes about 1 s and reads the same to a parser.
+    """
+    items = [f"  {json.dumps(str(k))}: {json.dumps(v)}" for k, v in data.items()]
+    return "{\n" + ",\n".join(items) + "\n}\n"
+
+
 def cmd_profile(args) -> int:
     from . import cli_guard
     from .paths import load_path
@@ -282,7 +292,7 @@ def cmd_profile(args) -> int:
     data = prof.to_dict()
     data["path"] = {"file": str(args.path), **path.to_dict(), "length": path.length, "knots": path.knots.tolist()}
     if args.output:
-        stage.add(args.output, json.dumps(data, indent=2) + "\n")
+        stage.add(args.output, _json_document(data))
     if args.csv:
         lines = ["s,v,t,a_next,active"]
         a_next = list(prof.a) + [0.0]
@@ -419,8 +429,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="smallest acceptable cap [m/s] (default 0)")
     f.add_argument("--solver", choices=("auto", "sweep", "casadi"), default="auto",
                    help="exact sweep (default when no jerk) or the CasADi path-domain NLP")
-    f.add_argument("--grid", type=_integer("--grid", 2, 10_000_000), default=500,
-                   help="number of grid points, 2 to 10^7 (a point on every knot is added)")
+    f.add_argument("--grid", type=_integer("--grid", 3, 10_000_000), default=500,
+                   help="number of grid points, 3 to 10^7 (a point on every knot is added)")
     f.add_argument("--smooth", type=num("--smooth", nonneg=True), default=0.0,
                    help="weight >= 0 of the smoothness term (CasADi)")
     f.add_argument("--sample-time", type=num("--sample-time", positive=True),

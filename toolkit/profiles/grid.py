@@ -59,8 +59,12 @@ def knot_grid(path: Path, n: int = 500) -> Grid:
         raise ParameterError(f"grid: must be an integer >= 3, got {fmt(n)}")
     lengths = np.diff(path.knots)
     m = np.maximum(2, np.round((n - 1) * lengths / path.length).astype(int))
-    pieces = [np.linspace(path.knots[i], path.knots[i + 1], m[i] + 1)[:-1] for i in range(len(lengths))]
-    s = np.concatenate(pieces + [[path.length]])
+    # np.linspace(knot_i, knot_i+1, m_i + 1)[:-1] for every segment at once: start + k * (delta / m_i),
+    # the same arithmetic as linspace (one call per segment took 9 s on a 400 000-segment path).
+    seg = np.repeat(np.arange(len(lengths)), m)
+    k = np.arange(len(seg)) - np.repeat(np.cumsum(m) - m, m)
+    step = lengths / m
+    s = np.append(k * step[seg] + path.knots[:-1][seg], path.length)
     kappa_point = path.curvature(s, side="max")
     mid = 0.5 * (s[:-1] + s[1:])
     return Grid(s=s, kappa_point=np.asarray(kappa_point, dtype=float),
