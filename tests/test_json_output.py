@@ -5,6 +5,7 @@ import pathlib
 from importlib import resources
 
 import jsonschema
+import numpy as np
 import pytest
 import yaml
 
@@ -90,3 +91,41 @@ def test_simulate_json_run_and_refusal(violating, tmp_path, capsys):
     code, doc, _ = run_json(["simulate", str(violating), "-o", str(tmp_path / "r2"), "--json"], capsys)
     v.validate(doc)
     assert code == 1 and doc["verdict"] == "refused" and not (tmp_path / "r2").exists()
+
+
+def test_profile_takes_the_18c_headroom_from_the_controller_and_k_y_0_opts_out(tmp_path, capsys):
+    p = tmp_path / "tight.yaml"
+    p.write_text("start: [0, 0, 0]\nsegments:\n  - line: 0.5\n  - arc: {radius: 0.1, angle: 180}\n  - line: 0.5\n")
+    peaks = {}
+    for extra in ([], ["--k-y", "0"]):
+        out = tmp_path / f"o{len(extra)}.json"
+        assert main(["profile", str(p), "--v-max", "0.1", "--omega-max", "2", "-o", str(out), *extra]) == 0
+        capsys.readouterr()
+        d = json.loads(out.read_text())
+        on_arc = [v for s, v in zip(d["s"], d["v"]) if 0.5 + 0.01 < s < 0.5 + 0.1 * 3.14159 - 0.01]
+        peaks[d["limits"]["k_y"]] = max(on_arc)
+    # (18c) with k_y = 11 on a 0.1 m arc: (10 + 11) v <= 2 -> v <= 2/21; without headroom v_max = 0.1 binds
+    assert abs(peaks[11.0] - 2 / 21) < 1e-12 and peaks[0.0] == 0.1
+
+
+def test_the_sampled_reference_is_the_profile_on_the_path():
+    import math
+
+    from toolkit import Arc, Line, Path, ProfileLimits, plan_profile
+    from toolkit.profiles.series import sampled_reference
+
+    path = Path((0.3, -0.2, 0.4), [Line(0.5), Arc(0.2, math.pi / 2), Line(0.3), Arc(0.3, -1.0)])
+    prof = plan_profile(path, ProfileLimits(v_max=0.1, omega_max=2, k_y=11, a_max=0.5))
+    T = 0.04
+    ref = sampled_reference(path, prof, T)
+    t = ref["t"]
+    assert t[0] == 0 and t[-1] == prof.traversal_time and (abs(t[:-1] - T * np.arange(len(t) - 1)) < 1e-12).all()
+    assert (ref["x_ref"][-1], ref["y_ref"][-1], ref["theta_ref"][-1]) == path.end_pose
+    # unicycle kinematics (1) along the reference: finite differences match v cos(theta), v sin(theta), omega
+    dt = (t[1:-1] - t[:-2])
+    for key, rate in (("x_ref", ref["v_ref"] * np.cos(ref["theta_ref"])),
+                      ("y_ref", ref["v_ref"] * np.sin(ref["theta_ref"]))):
+        fd = (ref[key][1:-1] - ref[key][:-2]) / dt
+        assert abs(fd - 0.5 * (rate[1:-1] + rate[:-2])).max() < 2e-3  # O(T) for a midpoint rule
+    assert abs(ref["omega_ref"] - path.curvature(prof.at_time(t)[0]) * ref["v_ref"]).max() < 1e-15
+
