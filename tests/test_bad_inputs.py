@@ -51,6 +51,9 @@ FILES = {
     "two-docs.yaml": GOOD_PATH + "---\n" + GOOD_PATH,
     "unicode-é.yaml": "start: [0, 0, 0]\nsegments: [{ligne: 1}]\n",
     "bom.yaml": "\ufeffstart: [0, 0, 0]\nsegments: [{line: -2}]\n",
+    "emoji.yaml": "start: [0, 0, 0]\nsegments: [{\U0001f680: 1}]\n",
+    "sc-ü.yaml": "dürätion: 5\n" + sc(),
+    "sc-名前.yaml": sc(robot_extra="    öffset: [0, 0, 0]\n"),
     "huge-len.yaml": "start: [0, 0, 0]\nsegments: [{line: 1e400}]\n",
     # scenarios
     "sc-good.yaml": GOOD_SC,
@@ -162,6 +165,10 @@ CASES = [
     (prof(path="{d}/bom.yaml"), 2, "segments[0].line: length must be > 0, got -2"),
     (prof(path="{d}/" + LONG + ".yaml"), 2, "file name too long"),
     (prof(path="/proc/self/nonexistent.yaml"), 2, "no such file"),
+    (prof(path="{d}/emoji.yaml"), 2, "segments[0].\U0001f680: unknown segment kind"),
+    (prof(path="/proc/self/mem"), 2, "/proc/self/mem: cannot read the path file (Input/output error)"),
+    (prof(path="/proc/1/environ"), 2, "/proc/1/environ: "),  # permission denied here even to root, else binary
+    (prof("--a-max", "１e999"), 2, "--a-max: must be finite"),  # full-width digits are digits to Python
     # ---------------------------------------------------------------- profile: numbers
     (prof("--a-max", "inf"), 2, "--a-max: must be finite, got 'inf'"),
     (prof("--a-max", "nan"), 2, "--a-max: must be finite, got 'nan'"),
@@ -291,6 +298,11 @@ CASES = [
     (["check", "{d}/sc-path-missing.yaml"], 2, "robots[0].path: "),
     (["check", "{d}/sc-path-binary.yaml"], 2, "is a binary file"),
     (["check", "paper-exp2", "--jsn"], 2, "unrecognized arguments: --jsn"),
+    (["check", "{d}/sc-ü.yaml"], 2, "sc-ü.yaml: dürätion: unknown key"),
+    (["check", "{d}/sc-名前.yaml"], 2, "sc-名前.yaml: robots[0].öffset: unknown key"),
+    (["check", "{d}/sćénário.yaml"], 2, "sćénário.yaml: no such scenario file"),
+    (["check", "/proc/self/mem"], 2, "cannot read the scenario file (Input/output error)"),
+    (["check", "{d}/good.yaml/x.yaml"], 2, "good.yaml/x.yaml: no such scenario file"),
     (["check", "paper-exp1", "paper-exp2"], 2, "unrecognized arguments: paper-exp2"),
     # ---------------------------------------------------------------- simulate
     (["simulate", "paper-exp2"], 2, "the following arguments are required: -o/--output"),
@@ -311,6 +323,9 @@ CASES = [
     (["simulate", "{d}/binary.yaml", "-o", "{o}/run"], 2, "is a binary file"),
     (["simulate", "{d}", "-o", "{o}/run"], 2, "is a directory"),
     (["simulate", "paper-exp2", "-o", "{o}/run", "--plot", "png"], 2, "unrecognized arguments: png"),
+    # /proc refuses new files even to root: the run happens, the write fails, nothing is left behind
+    (["simulate", "paper-exp2", "-o", "/proc/cftc-run", "--duration", "0.5"], 2,
+     "/proc/cftc-run/metrics.json: cannot write"),
     # ---------------------------------------------------------------- derive / report
     (["derive", "--controller", "nofile.py:x"], 2, "--controller: no such file 'nofile.py'"),
     (["derive", "--controller", "justaname"], 2, "--controller: expected FILE.py:NAME"),
