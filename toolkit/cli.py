@@ -295,9 +295,10 @@ def cmd_profile(args) -> int:
         stage.add(args.output, _json_document(data))
     if args.csv:
         lines = ["s,v,t,a_next,active"]
-        a_next = list(prof.a) + [0.0]
-        for i in range(len(prof.s)):
-            lines.append(f"{prof.s[i]:.9g},{prof.v[i]:.9g},{prof.t[i]:.9g},{a_next[i]:.9g},{prof.active[i]}")
+        a_next = prof.a.tolist() + [0.0]
+        # zip over Python floats: indexing NumPy arrays per element cost 4 s on an 800 000-point grid
+        lines += [f"{s_:.9g},{v_:.9g},{t_:.9g},{a_:.9g},{act}"
+                  for s_, v_, t_, a_, act in zip(prof.s.tolist(), prof.v.tolist(), prof.t.tolist(), a_next, prof.active)]
         stage.add(args.csv, "\n".join(lines) + "\n")
     if args.plot:
         from .plotting import profile_figure
