@@ -135,7 +135,8 @@ def cmd_check(args) -> int:
     saf = _safety(sc)
     cons = _fault_check(sc)
     if args.json:
-        d = saf.to_dict()
+        d = rep.to_dict()  # Theorem 1 on the desired references: holds, violations, robots
+        d.update(saf.to_dict())  # the safety analysis: verdict, hazards, tubes, sample_time, ...
         d["scenario"] = sc.name
         d["analysis_seconds"] = round(saf.seconds, 4)
         if cons:

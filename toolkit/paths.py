@@ -21,14 +21,15 @@ YAML format (heading and angles in degrees, lengths in metres, curvatures in 1/m
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
-from pathlib import Path as _FsPath
 from typing import Sequence
 
 import numpy as np
 
 from .errors import FileFormatError, PathError, fmt
 from .segments import Arc, Clothoid, Line, Segment, Turn, affine_curvature_pose, segment_from_dict
+from .unicycle import zoh_step
 
 __all__ = ["Line", "Arc", "Clothoid", "Turn", "Path", "SegmentTable", "load_path", "smooth_junctions"]
 
@@ -90,23 +91,43 @@ class Path:
             if not isinstance(seg, Segment):
                 raise PathError(f"segments[{i}]: must be a Line, Arc, Clothoid or Turn, got {fmt(seg)}")
             seg.check(f"segments[{i}]")
+        self._build(start, tuple(segments))
+
+    def _build(self, start, segments, lengths=None, kappa0=None):
+        """Fill the table; ``lengths`` and ``kappa0`` given: lines and arcs already validated (fast readers)."""
         self.start = start
-        self.segments = tuple(segments)
-        lengths = np.array([seg.length for seg in self.segments], dtype=float)
+        self.segments = segments
+        n = len(segments)
+        if lengths is None:
+            lengths = np.array([seg.length for seg in segments], dtype=float)
+            coef = np.array([seg.curvature_coefficients for seg in segments], dtype=float).reshape(n, 2)
+            kappa0, kappa1 = coef[:, 0], coef[:, 1]
+            spin = np.array([seg.spin for seg in segments], dtype=float)
+        else:
+            kappa1, spin = np.zeros(n), np.zeros(n)
         if not np.any(lengths > 0):
             raise PathError("segments: need at least one line, arc or clothoid (turns alone have no length)")
         self.knots = np.concatenate([[0.0], np.cumsum(lengths)])
         self.length = float(self.knots[-1])
-        n = len(self.segments)
-        x0, y0, th0 = np.empty(n), np.empty(n), np.empty(n)
-        x, y, th = start
-        for i, seg in enumerate(self.segments):
-            x0[i], y0[i], th0[i] = x, y, th + seg.spin
-            x, y, th = seg.end_pose(x, y, th)
-        self._end = (x, y, th)
-        coef = np.array([seg.curvature_coefficients for seg in self.segments], dtype=float).reshape(n, 2)
-        self.table = SegmentTable(s0=self.knots[:-1].copy(), x0=x0, y0=y0, th0=th0, kappa0=coef[:, 0],
-                                  kappa1=coef[:, 1], spin=np.array([seg.spin for seg in self.segments]))
+        if not kappa1.any() and not spin.any():
+            # Lines and arcs: the same exact ZOH step as the loop below, for all segments at once; np.cumsum adds
+            # in segment order, so the poses are the loop's to the bit (a Python loop over the 400 000 segments
+            # of a 10 MB path file took seconds).
+            th = np.cumsum(np.concatenate([[start[2]], kappa0 * lengths]))
+            dx, dy, _ = zoh_step(0.0, 0.0, th[:-1], 1.0, kappa0, lengths)
+            x = np.cumsum(np.concatenate([[start[0]], dx]))
+            y = np.cumsum(np.concatenate([[start[1]], dy]))
+            x0, y0, th0 = x[:-1].copy(), y[:-1].copy(), th[:-1].copy()
+            self._end = (float(x[-1]), float(y[-1]), float(th[-1]))
+        else:
+            x0, y0, th0 = np.empty(n), np.empty(n), np.empty(n)
+            x, y, t = start
+            for i, seg in enumerate(segments):
+                x0[i], y0[i], th0[i] = x, y, t + seg.spin
+                x, y, t = seg.end_pose(x, y, t)
+            self._end = (x, y, t)
+        self.table = SegmentTable(s0=self.knots[:-1].copy(), x0=x0, y0=y0, th0=th0, kappa0=np.asarray(kappa0, float),
+                                  kappa1=kappa1, spin=spin)
 
     # -------------------------------------------------------------- geometry
     @property
@@ -198,30 +219,30 @@ class Path:
 
     @classmethod
     def from_dict(cls, data, where: str = "path") -> "Path":
-        """Build a path from its YAML form; errors name ``where`` and the field."""
+        """Build a path from its YAML form; errors name the field path below ``where`` (``""``: the top)."""
         if not isinstance(data, dict):
-            raise PathError(f"{where}: must be a mapping with 'start' and 'segments', got {fmt(data)}")
+            raise PathError(f"{where or 'path'}: must be a mapping with 'start' and 'segments', got {fmt(data)}")
         unknown = set(data) - {"start", "segments", "smooth"}
         if unknown:
-            raise PathError(f"{where}.{sorted(unknown)[0]}: unknown key (expected 'start', 'segments', 'smooth')")
+            raise PathError(f"{_at(where, sorted(map(str, unknown))[0])}: unknown key (expected 'start', 'segments', 'smooth')")
         if "start" not in data:
-            raise PathError(f"{where}.start: missing (expected [x, y, heading_deg])")
+            raise PathError(f"{_at(where, 'start')}: missing (expected [x, y, heading_deg])")
         if "segments" not in data:
-            raise PathError(f"{where}.segments: missing (expected a list of line/arc/clothoid/turn entries)")
+            raise PathError(f"{_at(where, 'segments')}: missing (expected a list of line/arc/clothoid/turn entries)")
         start = data["start"]
         if not isinstance(start, (list, tuple)) or len(start) != 3:
-            raise PathError(f"{where}.start: must be [x, y, heading_deg], got {fmt(start)}")
-        vals = [_finite_number(f"{where}.start[{j}]", v) for j, v in enumerate(start)]
+            raise PathError(f"{_at(where, 'start')}: must be [x, y, heading_deg], got {fmt(start)}")
+        vals = [_finite_number(f"{_at(where, 'start')}[{j}]", v) for j, v in enumerate(start)]
         segs_in = data["segments"]
         if not isinstance(segs_in, list) or not segs_in:
-            raise PathError(f"{where}.segments: must be a non-empty list, got {fmt(segs_in)}")
-        segs = [segment_from_dict(f"{where}.segments[{i}]", item) for i, item in enumerate(segs_in)]
+            raise PathError(f"{_at(where, 'segments')}: must be a non-empty list, got {fmt(segs_in)}")
+        segs = [segment_from_dict(f"{_at(where, 'segments')}[{i}]", item) for i, item in enumerate(segs_in)]
         try:
             path = cls((vals[0], vals[1], math.radians(vals[2])), segs)
             if "smooth" in data:
                 path = smooth_junctions(path, data["smooth"])
         except PathError as exc:
-            raise PathError(f"{where}.{exc}") from None
+            raise PathError(f"{_at(where, str(exc))}") from None
         return path
 
     def __repr__(self) -> str:
@@ -229,19 +250,92 @@ class Path:
 
 
 def load_path(file) -> Path:
-    """Read a path YAML file; errors name the file and the field."""
-    import yaml
+    """Read a path YAML file; errors read ``file: field.path: message``."""
+    from .yamlio import loads, read_text
 
-    p = _FsPath(file)
-    if not p.is_file():
-        raise FileFormatError(f"{p}: no such file")
+    text = read_text(file, what="path file")
+    fast = _read_canonical(text)
+    if fast is not None:
+        return fast
+    data = loads(text, source=str(file))
     try:
-        data = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as exc:
-        line = getattr(getattr(exc, "problem_mark", None), "line", None)
-        where = f" (line {line + 1})" if line is not None else ""
-        raise FileFormatError(f"{p}: not valid YAML{where}") from None
-    return Path.from_dict(data, where=str(p))
+        return Path.from_dict(data, where="")
+    except PathError as exc:
+        raise PathError(f"{file}: {exc}") from None
+
+
+# The canonical layout of a path file, one entry a line, as `cftc schema path` prints it. Numbers are the
+# decimal forms that the YAML loader reads as the same float (no leading zeros: 010 is octal in YAML 1.1).
+_NUM = r"[-+]?(?:(?:0|[1-9][0-9]*)(?:\.[0-9]*)?(?:[eE][-+]?[0-9]+)?|\.[0-9]+(?:[eE][-+]?[0-9]+)?)"
+_END = r" *(?:#.*)?$"
+_LINE_RE = re.compile(rf"( *)- +line: +({_NUM}){_END}")
+_ARC_RE = re.compile(rf"( *)- +arc: +\{{ *radius: +({_NUM}) *, *angle: +({_NUM}) *\}}{_END}")
+_START_RE = re.compile(rf"start: +\[ *({_NUM}) *, *({_NUM}) *, *({_NUM}) *\]{_END}")
+_SEGMENTS_RE = re.compile(rf"segments:{_END}")
+_BLANK_RE = re.compile(rf" *(?:#.*)?$")
+
+
+def _read_canonical(text: str):
+    """A path in the canonical layout, read line by line with NumPy validation; None for anything else.
+
+    A 10 MB path file holds about 400 000 segments; building YAML nodes and then one dict per segment
+    took most of the 50-72 s the loader needed. This reader accepts only lines whose YAML meaning is
+    certain (a ``start`` flow list, ``segments:``, ``- line: L``, ``- arc: {radius: R, angle: A}``,
+    comments); any other line, or an invalid value, returns None and the YAML loader (which words the
+    errors) reads the file instead, so both readers give the same path.
+    """
+    start = None
+    seen_segments = False
+    kinds, a_vals, b_vals = [], [], []
+    indent = None
+    line_m, arc_m = _LINE_RE.match, _ARC_RE.match
+    for raw in text.splitlines():
+        m = line_m(raw)
+        if m is not None:
+            kinds.append(0)
+            a_vals.append(m.group(2))
+            b_vals.append("0")
+        else:
+            m = arc_m(raw)
+            if m is not None:
+                kinds.append(1)
+                a_vals.append(m.group(2))
+                b_vals.append(m.group(3))
+            else:
+                if _BLANK_RE.match(raw):
+                    continue
+                ms = _START_RE.match(raw)
+                if ms is not None and start is None:
+                    start = tuple(float(v) for v in ms.groups())
+                    continue
+                if _SEGMENTS_RE.match(raw) and not seen_segments and not kinds:
+                    seen_segments = True
+                    continue
+                return None
+        if not seen_segments or (indent is not None and len(m.group(1)) != indent):
+            return None
+        indent = len(m.group(1))
+    if start is None or not kinds or not all(math.isfinite(v) for v in start):
+        return None
+    kind = np.array(kinds, dtype=np.int8)
+    a = np.array([float(v) for v in a_vals])
+    b = np.array([float(v) for v in b_vals])
+    is_arc = kind == 1
+    with np.errstate(over="ignore", invalid="ignore"):
+        ok = np.isfinite(a) & (a > 0) & np.isfinite(b) & (~is_arc | (b != 0))
+        if not ok.all():
+            return None
+        angle = np.radians(b)
+        lengths = np.where(is_arc, a * np.abs(angle), a)
+        kappa = np.where(is_arc, np.copysign(1.0 / a, angle), 0.0)
+    segs = [Arc(r, th) if arc else Line(r) for arc, r, th in zip(is_arc.tolist(), a.tolist(), angle.tolist())]
+    path = Path.__new__(Path)
+    path._build((start[0], start[1], math.radians(start[2])), tuple(segs), lengths, kappa)
+    return path
+
+
+def _at(where: str, key: str) -> str:
+    return f"{where}.{key}" if where else key
 
 
 def smooth_junctions(path: Path, length: float) -> Path:

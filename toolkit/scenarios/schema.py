@@ -185,24 +185,27 @@ def builtin_names() -> list[str]:
 
 def load_scenario(ref: str) -> Scenario:
     """Load a scenario from a file or by built-in name (``paper-exp1``)."""
-    import yaml
+    from ..yamlio import loads, read_text
 
     p = FsPath(ref)
-    if p.suffix in (".yaml", ".yml") or p.exists():
-        if not p.is_file():
+    if p.suffix in (".yaml", ".yml") or _exists(p) or "/" in str(ref) or len(str(ref)) > 200:
+        if not _exists(p) and len(str(ref)) <= 200:
             raise FileFormatError(f"{ref}: no such scenario file (built-ins: {', '.join(builtin_names())})")
-        text, source, base = p.read_text(), str(p), p.parent
+        text, source, base = read_text(p, "scenario file"), str(p), p.parent
     else:
         f = resources.files("toolkit.scenarios") / "builtin" / f"{ref}.yaml"
         if not f.is_file():
             raise FileFormatError(f"{ref}: no such scenario file or built-in (built-ins: {', '.join(builtin_names())})")
         text, source, base = f.read_text(), f"builtin:{ref}", None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        raise FileFormatError(f"{source}: not valid YAML" + (f" (line {mark.line + 1})" if mark else "")) from None
+    data = loads(text, source=source)
     return scenario_from_dict(data, source=source, base=base)
+
+
+def _exists(p) -> bool:
+    try:
+        return p.exists() or p.is_symlink()
+    except OSError:  # a name the OS refuses (too long): let the reader report it
+        return True
 
 
 class _Ctx:
@@ -467,7 +470,8 @@ def _robot(c, fp, item, ctrl, base, axle=None, wheel_radius=None) -> RobotSpec:
         else:
             path = Path.from_dict(p, where=f"{fp}.path")
     except (PathError, FileFormatError) as exc:
-        raise ScenarioError(f"{c.source}: {exc}") from None
+        where = f"{fp}.path: " if isinstance(p, str) else ""  # a path file's error already names that file
+        raise ScenarioError(f"{c.source}: {where}{exc}") from None
     profile, kind = _profile(c, f"{fp}.profile", item["profile"], path, ctrl)
     start = c.number(item.get("start_time", 0.0), f"{fp}.start_time", nonneg=True)
     return RobotSpec(name, path, profile, kind, start, _offset(c, fp, item),
@@ -533,7 +537,9 @@ def _profile(c, fp, spec, path, ctrl):
                             a_lat=opt.get("a_lat"), jerk_max=opt.get("jerk_max"),
                             alpha_max=c.number(opt.get("alpha_max", ALPHA_MAX_DEFAULT), f"{fp}.optimal.alpha_max",
                                                positive=True))
-        grid = int(opt.get("grid", 500))
+        grid = opt.get("grid", 500)
+        if isinstance(grid, bool) or not isinstance(grid, int) or grid < 2:
+            raise c.err(f"{fp}.optimal.grid", f"must be a whole number >= 2, got {fmt(grid)}")
         return plan_profile(path, lim, grid=grid), "optimal"
     except ToolkitError as exc:
         if isinstance(exc, ScenarioError):
