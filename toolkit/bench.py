@@ -22,7 +22,8 @@ from .profiles.nlp import PathDomainNLP
 from .profiles.sweep import sweep
 from .unicycle import tracking_error, zoh_step
 
-__all__ = ["profile_benchmark", "fleet_benchmark", "random_fleet", "closed_loop_comparison", "CompiledLoop"]
+__all__ = ["profile_benchmark", "fleet_benchmark", "random_fleet", "closed_loop_comparison", "CompiledLoop",
+           "scalar_update", "campaign_benchmark"]
 
 
 def _best(f, repeat):
@@ -89,30 +90,23 @@ def random_fleet(n: int, seed: int = 0, duration: float = 60.0, speed: float = 0
 
 
 class CompiledLoop:
-    """One robot's sampled-data closed loop over K samples as a CasADi ``mapaccum``.
+    """One robot's sampled-data closed loop over K samples as a CasADi ``mapaccum`` on CasADi's VM.
 
-    The controller and the exact ZOH step are the toolkit's own functions with
-    the CasADi backend, so this is the same loop as the NumPy harness, compiled
-    to CasADi's virtual machine once.
+    Kept for callers of the earlier API; :class:`toolkit.compiled.CompiledLoop` is the same loop
+    compiled to C (and falls back to this VM when no compiler is present).
     """
 
     def __init__(self, controller, K: int, T: float):
-        import casadi as ca
+        from .compiled import CompiledLoop as _Loop
 
         t0 = time.perf_counter()
-        z = ca.SX.sym("z", 3)
-        r = ca.SX.sym("r", 5)
-        e = tracking_error(z[0], z[1], z[2], r[0], r[1], r[2], ops=CASADI)
-        v, w = controller(*e, r[3], r[4], ops=CASADI)
-        nxt = zoh_step(z[0], z[1], z[2], v, w, T, ops=CASADI)
-        step = ca.Function("step", [z, r], [ca.vertcat(*nxt), ca.vertcat(v, w)])
-        self.loop = step.mapaccum("loop", K)
+        self._impl = _Loop(controller, K, T, compiler=None)
+        self.loop = self._impl.vm
         self.build_time = time.perf_counter() - t0
 
     def __call__(self, pose0, refs):
         """``refs`` of shape (5, K); returns poses (3, K) after each step and inputs (2, K)."""
-        x, u = self.loop(np.asarray(pose0, dtype=float), refs)
-        return np.asarray(x), np.asarray(u)
+        return self._impl(pose0, refs)
 
 
 def _one_robot_refs(T=0.04, duration=60.0):
@@ -127,10 +121,50 @@ def _one_robot_refs(T=0.04, duration=60.0):
     return t, np.vstack([x, y, th, v, w])
 
 
+def scalar_update(ctrl, T):
+    """Controller (32) (tanh saturations, complement gains) and the exact ZOH in scalar ``math`` calls.
+
+    This is the update a python-control user writes for one robot: the fair baseline. It is the
+    same law as :class:`~toolkit.controllers.Kostic2009` (the benchmark checks the states agree).
+    """
+    k_y, k_xy, c_x, c_th = (float(ctrl.k_y), float(ctrl.k_xy), float(ctrl.c_x), float(ctrl.c_theta))
+    v_max, w_max = float(ctrl.v_max), float(ctrl.omega_max)
+    m_x, m_th = float(ctrl.k_x.margin), float(ctrl.k_theta.margin)
+    sin, cos, tanh, sqrt, atan2 = math.sin, math.cos, math.tanh, math.sqrt, math.atan2
+
+    def upd(t, z, u, params=None):
+        x, y, th = z[0], z[1], z[2]
+        x_r, y_r, th_r, v_r, w_r = u[0], u[1], u[2], u[3], u[4]
+        c, s = cos(th), sin(th)
+        dx, dy = x_r - x, y_r - y
+        x_e, y_e = c * dx + s * dy, -s * dx + c * dy
+        d = th_r - th
+        th_e = atan2(sin(d), cos(d))
+        k_x = v_max - abs(v_r) - m_x
+        k_th = w_max - abs(w_r) - k_y * abs(v_r) - m_th
+        v = v_r * cos(th_e) + k_x * tanh(c_x * x_e)
+        sinc_e = sin(th_e) / th_e if th_e != 0.0 else 1.0
+        w = (w_r + k_y * k_xy * y_e * v_r / sqrt(1.0 + (k_xy * x_e) ** 2 + (k_xy * y_e) ** 2) * sinc_e
+             + k_th * tanh(c_th * th_e))
+        half = 0.5 * w * T
+        chord = v * T * (sin(half) / half if half != 0.0 else 1.0)
+        return [x + chord * cos(th + half), y + chord * sin(th + half), th + w * T]
+
+    return upd
+
+
 def closed_loop_comparison(batch: int = 1000, repeat: int = 3):
-    """One robot, 60 s at 25 Hz: python-control against this toolkit, same loop, same numbers."""
+    """One robot, 60 s at 25 Hz: the fair python-control baseline first, then the toolkit's loops as ratios.
+
+    Rows (seconds, best of ``repeat``): python-control ``nlsys`` + ``input_output_response`` with the
+    update in scalar ``math`` (the anchor); the same update in a plain Python loop; python-control
+    with the toolkit's NumPy law called on scalars (what earlier figures were measured against);
+    the compiled C loop; the CasADi VM loop; the NumPy harness on one robot and on ``batch``
+    robots at once (per trajectory). Every loop's states are compared with the anchor's.
+    """
     import control as ct
 
+    from .compiled import CompiledLoop as CLoop
     from .fleet import track
 
     T = 0.04
@@ -138,39 +172,63 @@ def closed_loop_comparison(batch: int = 1000, repeat: int = 3):
     t, R = _one_robot_refs(T)
     K = R.shape[1]
     pose0 = np.array([0.02, -0.03, 0.1])
+    upd = scalar_update(ctrl, T)
+    sys_fair = ct.nlsys(upd, None, states=3, inputs=5, outputs=3, dt=T, name="unicycle_fair")
+    t_fair, resp = _best(lambda: ct.input_output_response(sys_fair, t, R, pose0), repeat)
+    x_ct = np.asarray(resp.states)
 
-    def upd(tk, z, u, params=None):
+    def plain():
+        z = [float(v) for v in pose0]
+        cols = R.T.tolist()
+        out = [z]
+        for k in range(K):
+            z = upd(0.0, z, cols[k])
+            out.append(z)
+        return np.array(out).T
+
+    t_plain, x_plain = _best(plain, repeat)
+
+    def upd_np(tk, z, u, params=None):
         e = tracking_error(z[0], z[1], z[2], u[0], u[1], u[2])
         v, w = ctrl(*e, u[3], u[4])
         return np.array(zoh_step(z[0], z[1], z[2], v, w, T))
 
-    sys_d = ct.nlsys(upd, None, states=3, inputs=5, outputs=3, dt=T, name="unicycle_kostic")
-    t_ct, resp = _best(lambda: ct.input_output_response(sys_d, t, R, pose0), repeat)
-    x_ct = np.asarray(resp.states)
+    sys_np = ct.nlsys(upd_np, None, states=3, inputs=5, outputs=3, dt=T, name="unicycle_numpy_law")
+    t_nplaw, resp_np = _best(lambda: ct.input_output_response(sys_np, t, R, pose0), max(1, repeat - 1))
 
-    t_build0 = time.perf_counter()
-    loop = CompiledLoop(ctrl, K, T)
-    build = time.perf_counter() - t_build0
-    t_ca, (x_ca, _) = _best(lambda: loop(pose0, R), max(repeat, 5))
-    # python-control's states[:, k] is the state at t_k (before the k-th update).
-    agree_ca = float(np.max(np.abs(x_ca[:, :-1] - x_ct[:, 1:])))
+    t0 = time.perf_counter()
+    cl = CLoop(ctrl, K, T)
+    build = time.perf_counter() - t0
+    t_c, (x_c, _) = _best(lambda: cl(pose0, R), max(repeat, 20))
+    vm = CLoop(ctrl, K, T, compiler=None)
+    t_vm, (x_vm, _) = _best(lambda: vm(pose0, R), max(repeat, 5))
 
     t_np1, ((X, Y, TH), _) = _best(lambda: track(ctrl, *(R[i][:, None] for i in range(5)),
                                                  tuple(np.array([p]) for p in pose0), T), repeat)
-    agree_np = float(np.max(np.abs(np.vstack([X[:, 0], Y[:, 0], TH[:, 0]])[:, :K] - x_ct)))
-
     Rb = [np.repeat(R[i][:, None], batch, axis=1) for i in range(5)]
     rng = np.random.default_rng(1)
     p0 = (rng.normal(0.0, 0.03, batch), rng.normal(0.0, 0.03, batch), rng.normal(0.0, 0.2, batch))
-    t_batch, _ = _best(lambda: track(ctrl, *Rb, p0, T), 1)
+    p0[0][0], p0[1][0], p0[2][0] = pose0
+    t_batch, ((XB, YB, THB), _) = _best(lambda: track(ctrl, *Rb, p0, T), 1)
+    # python-control's states[:, k] is the state at t_k (before the k-th update); the C loop returns after.
+    diff = {
+        "plain_python": float(np.max(np.abs(x_plain[:, :K] - x_ct))),
+        "python_control_numpy_law": float(np.max(np.abs(np.asarray(resp_np.states) - x_ct))),
+        "compiled": float(np.max(np.abs(x_c[:, :-1] - x_ct[:, 1:]))),
+        "casadi_vm": float(np.max(np.abs(x_vm[:, :-1] - x_ct[:, 1:]))),
+        "numpy_single": float(np.max(np.abs(np.vstack([X[:, 0], Y[:, 0], TH[:, 0]])[:, :K] - x_ct))),
+        "numpy_batch": float(np.max(np.abs(np.vstack([XB[:, 0], YB[:, 0], THB[:, 0]])[:, :K] - x_ct))),
+    }
     return {
-        "samples": K,
-        "python_control_nlsys_s": t_ct,
-        "casadi_loop_s": t_ca, "casadi_build_s": build, "casadi_vs_nlsys": t_ct / t_ca,
-        "numpy_single_s": t_np1, "numpy_single_vs_nlsys": t_ct / t_np1,
-        "batch": batch, "numpy_batch_s": t_batch, "numpy_batch_per_traj_s": t_batch / batch,
-        "batch_per_traj_vs_nlsys": t_ct / (t_batch / batch),
-        "max_state_difference_casadi": agree_ca, "max_state_difference_numpy": agree_np,
+        "samples": K, "batch": batch,
+        "fair_python_control_s": t_fair, "plain_python_s": t_plain, "python_control_numpy_law_s": t_nplaw,
+        "compiled_s": t_c, "compiled_backend": cl.backend, "compiled_build_s": build,
+        "casadi_vm_s": t_vm, "numpy_single_s": t_np1,
+        "numpy_batch_s": t_batch, "numpy_batch_per_traj_s": t_batch / batch,
+        "ratio": {"plain_python": t_fair / t_plain, "python_control_numpy_law": t_fair / t_nplaw,
+                  "compiled": t_fair / t_c, "casadi_vm": t_fair / t_vm, "numpy_single": t_fair / t_np1,
+                  "numpy_batch_per_traj": t_fair / (t_batch / batch)},
+        "max_state_difference": diff,
     }
 
 

@@ -10,7 +10,8 @@ import numpy as np
 
 __all__ = ["profile_figure", "distances_figure", "paths_figure", "linear_velocities_figure",
            "angular_velocities_figure", "comparison_lateral_figure", "comparison_low_speed_figure",
-           "comparison_blend_figure", "comparison_tuning_figure"]
+           "comparison_blend_figure", "comparison_tuning_figure",
+           "campaign_rate_figure", "campaign_distribution_figure"]
 
 
 def _plt():
@@ -240,4 +241,97 @@ def comparison_tuning_figure(rows):
     ax.set_ylabel("settling time of |e_xy| < 1 cm [s]")
     ax.set_title("Experiment 4: tuning freedom, y0 = 0.5 m")
     ax.legend(fontsize=8)
+    return fig
+
+
+# ---------------------------------------------------------------- campaigns
+def _campaign_groups(result):
+    """x values (first varied key) and one group per combination of the other varied keys."""
+    spec = result.spec
+    keys = [k for k, _ in spec.vary]
+    groups = {}
+    for c, values in enumerate(spec.combinations):
+        groups.setdefault(tuple(values[1:]), []).append((values[0], c))
+    label = {g: ", ".join(f"{k} = {v}" for k, v in zip(keys[1:], g)) for g in groups}
+    return keys, groups, label
+
+
+def _x(v, i):
+    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else float(i)
+
+
+def campaign_rate_figure(result, metric: str = "collisions", mark=None):
+    """A rate (collision or completion) against the first varied key, with 95 % Wilson intervals.
+
+    Parameters
+    ----------
+    result : CampaignResult
+    metric : {"collisions", "completed"}
+    mark : (float, str), optional
+        A vertical line (e.g. the predicted sample-time bound) and its label.
+    """
+    from .campaign import aggregate
+
+    plt = _plt()
+    agg = aggregate(result.spec, result.rows)
+    keys, groups, label = _campaign_groups(result)
+    fig, ax = plt.subplots(figsize=(7.0, 4.0), constrained_layout=True)
+    name = "collision rate" if metric == "collisions" else "completion rate"
+    categorical = False
+    for g, members in groups.items():
+        xs, ps, lo, hi = [], [], [], []
+        for i, (v, c) in enumerate(members):
+            _, k, n, a, b = agg[c]["rates"][metric]
+            categorical |= not (isinstance(v, (int, float)) and not isinstance(v, bool))
+            xs.append(_x(v, i))
+            ps.append(k / n if n else np.nan)
+            lo.append(a)
+            hi.append(b)
+        ps, lo, hi = np.array(ps), np.array(lo), np.array(hi)
+        ax.errorbar(xs, ps, yerr=[ps - lo, hi - ps], marker="o", capsize=3, label=label[g] or None)
+    if categorical:
+        first = list(groups.values())[0]
+        ax.set_xticks(range(len(first)), [str(v) for v, _ in first])
+    if mark is not None:
+        ax.axvline(mark[0], color="tab:red", ls="--", label=mark[1])
+    ax.set_ylim(-0.05, 1.05)
+    ax.set_xlabel(keys[0])
+    ax.set_ylabel(f"{name} (95 % Wilson interval)")
+    ax.set_title(f"{result.spec.name}: {name} over {keys[0]} ({result.spec.seeds} seeds per point)")
+    if any(label.values()) or mark is not None:
+        ax.legend(fontsize=7)
+    return fig
+
+
+def campaign_distribution_figure(result, metric: str):
+    """Per combination, every run's value of ``metric`` (dots) and its 5/50/95 % quantiles (bars)."""
+    plt = _plt()
+    spec = result.spec
+    keys, groups, label = _campaign_groups(result)
+    by = {}
+    for r in result.rows:
+        if r["status"] == "ok" and r[metric] not in ("",):
+            v = float(r[metric])
+            if np.isfinite(v):
+                by.setdefault(int(r["combination"]), []).append(v)
+    fig, ax = plt.subplots(figsize=(7.0, 4.0), constrained_layout=True)
+    ng = len(groups)
+    for gi, (g, members) in enumerate(groups.items()):
+        color = f"C{gi % 10}"
+        for i, (v, c) in enumerate(members):
+            vals = np.array(by.get(c, []))
+            x = i + (gi - (ng - 1) / 2) * 0.8 / max(ng, 1)
+            if len(vals):
+                ax.plot(np.full(len(vals), x), vals, ".", color=color, alpha=0.5, ms=4)
+                q = np.quantile(vals, [0.05, 0.5, 0.95])
+                ax.plot([x, x], [q[0], q[2]], color=color, lw=2)
+                ax.plot([x], [q[1]], "_", color=color, ms=12, mew=2, label=(label[g] or None) if i == 0 else None)
+    first = list(groups.values())[0]
+    ax.set_xticks(range(len(first)), [str(v) for v, _ in first])
+    ax.set_xlabel(keys[0])
+    units = {"min_distance": "[m]", "settle_time": "[s]", "max_abs_omega": "[rad/s]", "final_error": "[m]"}
+    ax.set_ylabel(f"{metric} {units.get(metric, '')}")
+    ax.set_title(f"{spec.name}: {metric} per combination (dots: runs; bar: 5-95 %, tick: median)")
+    if any(label.values()):
+        ax.legend(fontsize=7)
     return fig
