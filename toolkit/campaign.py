@@ -434,8 +434,9 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
         y = np.concatenate([[pose0[1][0]], X[1]])
         err = np.hypot(x[:K] - R[0], y[:K] - R[1])[:, None]
         ex, ey = prep["end_pose"]
-        final = float(np.hypot(x[K] - ex, y[K] - ey))
-        done = prep["tau_done"] and final <= setup.completion_tolerance
+        done = prep["tau_done"] and float(np.hypot(x[K] - ex, y[K] - ey)) <= setup.completion_tolerance
+        # As FleetResult.metrics(): the final pose against the reference of the last sample.
+        final = float(np.hypot(x[K] - R[0, K - 1], y[K] - R[1, K - 1]))
         m = {"collisions": 0, "min_distance": math.inf, "completed": done,
              "makespan": prep["finish"] if done else math.nan, "final_error": final,
              "max_abs_v": float(np.max(np.abs(U[0]))), "max_abs_omega": float(np.max(np.abs(U[1]))),
@@ -653,7 +654,8 @@ def wilson_interval(successes: int, n: int, z: float = 1.959963984540054):
     den = 1 + z * z / n
     mid = (p + z * z / (2 * n)) / den
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
-    return max(0.0, mid - half), min(1.0, mid + half)
+    # At p = 0 or 1 the exact bound equals p; round-off must not put it on the wrong side.
+    return max(0.0, min(mid - half, p)), min(1.0, max(mid + half, p))
 
 
 _RATES = {"collisions": ("collision rate", lambda v: float(v) > 0), "completed": ("completion rate", lambda v: v == "1"),
