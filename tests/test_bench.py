@@ -8,8 +8,8 @@ from toolkit import bench
 def test_closed_loop_benchmark_compares_the_same_trajectory():
     r = bench.closed_loop_comparison(batch=8, repeat=1)
     assert r["samples"] == 1500
-    assert r["max_state_difference_casadi"] < 1e-12  # CasADi loop vs python-control, same sampled-data loop
-    assert r["max_state_difference_numpy"] < 1e-12
+    # Every loop (fair scalar baseline, plain Python, compiled C, CasADi VM, NumPy) is the same sampled-data loop.
+    assert max(r["max_state_difference"].values()) < 1e-12
 
 
 def test_profile_benchmark_solvers_agree():

@@ -148,6 +148,20 @@ def test_local_cluster_of_two_processes_gives_the_in_process_bytes_even_when_a_w
         assert killed and res.status is C.CampaignStatus.COMPLETE and res.csv() == serial
 
 
+def test_the_cli_on_an_existing_scheduler_writes_the_in_process_bytes(tmp_path):
+    from distributed import LocalCluster
+
+    f = tmp_path / "c.yaml"
+    f.write_text(yaml.safe_dump({"name": "c", "scenario": ONE_ROBOT, "vary": {"sample_time": [0.3, 1.1]}, "seeds": 2,
+                                 "seed": 5, "perturb": {"initial_pose": [0.01, 0.01, 5.0]}, "engine": "fleet",
+                                 "metrics": ["completed", "final_error", "settle_time"]}))
+    assert main(["campaign", str(f), "-o", str(tmp_path / "a"), "--workers", "0"]) == 0
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        assert main(["campaign", str(f), "-o", str(tmp_path / "b"), "--scheduler", cluster.scheduler_address]) == 0
+    assert (tmp_path / "a" / "runs.csv").read_bytes() == (tmp_path / "b" / "runs.csv").read_bytes()
+    assert "completion rate" in (tmp_path / "b" / "summary.md").read_text()
+
+
 def test_interrupted_campaign_keeps_what_finished_and_resume_gives_the_same_bytes(tmp_path):
     spec = small()
     full = C.run(spec).csv()

@@ -262,3 +262,68 @@ def fleet_benchmark(sizes=(10, 100, 1000, 10000), duration: float = 60.0, memory
                      "real_time_factor": duration / loop, "real_time_factor_total": duration / el, "peak_memory_MiB": peak,
                      "collisions": len(res.collisions), "neighbour_rebuilds": res.stats["neighbour_rebuilds"]})
     return rows
+
+
+def _bench_campaign(seeds, scenario, engine):
+    from .campaign import campaign_from_dict
+
+    return campaign_from_dict({"name": "bench", "scenario": scenario, "seeds": seeds, "seed": 1, "engine": engine,
+                               "perturb": {"initial_pose": [0.01, 0.01, 5.0]},
+                               "metrics": ["collisions", "min_distance", "completed", "rms_error", "settle_time"]},
+                              source="bench")
+
+
+_BENCH_ROBOT = {"name": "one-robot-60s", "sample_time": 0.04, "duration": 60, "coordination": {"enabled": False},
+                "robots": [{"name": "1", "path": {"start": [0, 0, 0], "segments": [
+                    {"line": 1.0}, {"arc": {"radius": 0.3, "angle": 90}}, {"line": 1.0}]},
+                    "profile": {"constant": 0.05, "a_max": 0.05}, "offset": [0.0, 0.02, 5.0]}]}
+
+
+def campaign_benchmark(runs: int = 10000, exp2_runs: int = 1000, serial_sample: int = 20):
+    """Campaign throughput, measured side by side in one run.
+
+    1. ``runs`` single-robot runs of 60 s at 25 Hz on a fresh 2-worker LocalCluster, wall time
+       including the cluster's start, against a plain serial Python loop over ``fleet.simulate``
+       (timed on ``serial_sample`` runs).
+    2. ``exp2_runs`` paper-exp2 runs (random initial poses) on 1 worker and on 2 workers.
+    """
+    from distributed import Client, LocalCluster
+
+    from . import fleet
+    from .campaign import _initial_pose, run
+    from .scenarios.schema import scenario_from_dict
+
+    out = {}
+    spec = _bench_campaign(runs, _BENCH_ROBOT, "auto")
+    sc = scenario_from_dict(_BENCH_ROBOT)
+    setup = sc.setup()
+    t0 = time.perf_counter()
+    for k in range(serial_sample):
+        fleet.simulate(replace_pose(setup, _initial_pose(sc, setup.initial_pose, spec, k)))
+    out["serial_simulate_runs_per_s"] = serial_sample / (time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
+            Client(cl) as client:
+        out["cluster_start_s"] = time.perf_counter() - t0
+        res = run(spec, client=client)
+    out["single_robot_runs"] = runs
+    out["single_robot_total_s"] = time.perf_counter() - t0
+    out["single_robot_runs_per_s"] = runs / out["single_robot_total_s"]
+    out["single_robot_batch"] = res.stats["batch"]
+    out["single_robot_vs_serial"] = out["single_robot_runs_per_s"] / out["serial_simulate_runs_per_s"]
+    spec2 = _bench_campaign(exp2_runs, "paper-exp2", "fleet")
+    for w in (1, 2):
+        with LocalCluster(n_workers=w, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
+                Client(cl) as client:
+            r2 = run(spec2, client=client)
+            out[f"exp2_{w}_workers_runs_per_s"] = exp2_runs / r2.stats["seconds"]
+    out["exp2_runs"] = exp2_runs
+    out["exp2_scaling"] = out["exp2_2_workers_runs_per_s"] / out["exp2_1_workers_runs_per_s"]
+    return out
+
+
+def replace_pose(setup, pose):
+    """A copy of a FleetSetup with another initial pose."""
+    from dataclasses import replace
+
+    return replace(setup, initial_pose=pose)

@@ -433,15 +433,31 @@ def cmd_bench(args) -> int:
                  f"{r['T_nlp'] - r['T_sweep']:>14.2e} {r['T_toppra'] - r['T_sweep']:>17.2e}")
     if args.which in ("all", "loop"):
         r = bench.closed_loop_comparison(batch=100 if args.quick else 1000)
-        _out("One robot, 60 s at 25 Hz, the same sampled-data loop (seconds):")
-        _out(f"  python-control nlsys input_output_response: {r['python_control_nlsys_s']:.4f}")
-        _out(f"  toolkit, CasADi-compiled loop:              {r['casadi_loop_s']:.5f}  "
-             f"({r['casadi_vs_nlsys']:.1f}x faster; one-time build {r['casadi_build_s']:.3f} s)")
-        _out(f"  toolkit, NumPy harness, one robot:          {r['numpy_single_s']:.4f}  ({r['numpy_single_vs_nlsys']:.2f}x)")
-        _out(f"  toolkit, NumPy harness, {r['batch']} robots batched: {r['numpy_batch_s']:.4f} total, "
-             f"{r['numpy_batch_per_traj_s'] * 1e3:.3f} ms per trajectory ({r['batch_per_traj_vs_nlsys']:.0f}x faster per trajectory)")
-        _out(f"  max state difference to python-control: CasADi {r['max_state_difference_casadi']:.1e}, "
-             f"NumPy {r['max_state_difference_numpy']:.1e}")
+        q, d = r["ratio"], r["max_state_difference"]
+        _out("One robot, 60 s at 25 Hz, the same sampled-data loop (best of repeats; ratio = fair baseline / this):")
+        _out(f"  fair baseline: python-control nlsys + input_output_response, update in scalar math: "
+             f"{r['fair_python_control_s'] * 1e3:8.3f} ms  1x")
+        rows = [("the same update in a plain Python loop", r["plain_python_s"], "plain_python"),
+                ("python-control with the toolkit's NumPy law on scalars", r["python_control_numpy_law_s"],
+                 "python_control_numpy_law"),
+                (f"compiled loop, {r['compiled_backend']} (build {r['compiled_build_s']:.2f} s, cached)",
+                 r["compiled_s"], "compiled"),
+                ("the same loop on CasADi's VM (no compiler)", r["casadi_vm_s"], "casadi_vm"),
+                ("NumPy harness, one robot", r["numpy_single_s"], "numpy_single"),
+                (f"NumPy harness, {r['batch']} robots batched, per trajectory", r["numpy_batch_per_traj_s"],
+                 "numpy_batch_per_traj")]
+        for label, sec, key in rows:
+            diff = d.get(key.replace("_per_traj", ""), float("nan"))
+            _out(f"  {label:<78} {sec * 1e3:8.3f} ms  {q[key]:7.1f}x  (states differ by {diff:.1e})")
+    if args.which == "campaign":
+        r = bench.campaign_benchmark(runs=1000 if args.quick else 10000, exp2_runs=40 if args.quick else 1000)
+        _out(f"Campaign of {r['single_robot_runs']} single-robot runs of 60 s on a fresh 2-worker LocalCluster "
+             f"(start {r['cluster_start_s']:.2f} s): {r['single_robot_total_s']:.2f} s in all, "
+             f"{r['single_robot_runs_per_s']:.0f} runs/s (batches of {r['single_robot_batch']})")
+        _out(f"  plain serial Python loop over fleet.simulate: {r['serial_simulate_runs_per_s']:.1f} runs/s; "
+             f"campaign / serial = {r['single_robot_vs_serial']:.0f}x")
+        _out(f"{r['exp2_runs']} paper-exp2 runs: 1 worker {r['exp2_1_workers_runs_per_s']:.2f} runs/s, 2 workers "
+             f"{r['exp2_2_workers_runs_per_s']:.2f} runs/s: {r['exp2_scaling']:.2f}x")
     if args.which in ("all", "fleet"):
         sizes = (10, 100, 1000) if args.quick else (10, 100, 1000, 10000)
         _out("Coordinated fleets of random robots, 60 s at 25 Hz (summary recording; memory with full recording):")

@@ -246,14 +246,24 @@ def comparison_tuning_figure(rows):
 
 # ---------------------------------------------------------------- campaigns
 def _campaign_groups(result):
-    """x values (first varied key) and one group per combination of the other varied keys."""
+    """The x key (the first numeric varied key, else the first) and one group per value of the others.
+
+    Returns ``(x_key, groups, labels)``; ``groups[g]`` lists ``(x value, combination index)``.
+    """
     spec = result.spec
     keys = [k for k, _ in spec.vary]
+
+    def numeric(vals):
+        return all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals)
+
+    xi = next((i for i, (_, vals) in enumerate(spec.vary) if numeric(vals)), 0)
     groups = {}
     for c, values in enumerate(spec.combinations):
-        groups.setdefault(tuple(values[1:]), []).append((values[0], c))
-    label = {g: ", ".join(f"{k} = {v}" for k, v in zip(keys[1:], g)) for g in groups}
-    return keys, groups, label
+        rest = tuple(v for i, v in enumerate(values) if i != xi)
+        groups.setdefault(rest, []).append((values[xi], c))
+    others = [k for i, k in enumerate(keys) if i != xi]
+    label = {g: ", ".join(f"{k} = {v}" for k, v in zip(others, g)) for g in groups}
+    return keys[xi], groups, label
 
 
 def _x(v, i):
@@ -274,30 +284,34 @@ def campaign_rate_figure(result, metric: str = "collisions", mark=None):
 
     plt = _plt()
     agg = aggregate(result.spec, result.rows)
-    keys, groups, label = _campaign_groups(result)
+    xkey, groups, label = _campaign_groups(result)
     fig, ax = plt.subplots(figsize=(7.0, 4.0), constrained_layout=True)
     name = "collision rate" if metric == "collisions" else "completion rate"
     categorical = False
-    for g, members in groups.items():
+    first = list(groups.values())[0]
+    xs0 = sorted({_x(v, i) for i, (v, _) in enumerate(first)})
+    gap = min(np.diff(xs0)) if len(xs0) > 1 else 1.0
+    ng = len(groups)
+    for gi, (g, members) in enumerate(groups.items()):
         xs, ps, lo, hi = [], [], [], []
+        dodge = (gi - (ng - 1) / 2) * 0.12 * gap / max(ng, 1)  # overlapping groups stay visible
         for i, (v, c) in enumerate(members):
             _, k, n, a, b = agg[c]["rates"][metric]
             categorical |= not (isinstance(v, (int, float)) and not isinstance(v, bool))
-            xs.append(_x(v, i))
+            xs.append(_x(v, i) + dodge)
             ps.append(k / n if n else np.nan)
             lo.append(a)
             hi.append(b)
         ps, lo, hi = np.array(ps), np.array(lo), np.array(hi)
         ax.errorbar(xs, ps, yerr=[np.maximum(ps - lo, 0), np.maximum(hi - ps, 0)], marker="o", capsize=3, label=label[g] or None)
     if categorical:
-        first = list(groups.values())[0]
         ax.set_xticks(range(len(first)), [str(v) for v, _ in first])
     if mark is not None:
         ax.axvline(mark[0], color="tab:red", ls="--", label=mark[1])
     ax.set_ylim(-0.05, 1.05)
-    ax.set_xlabel(keys[0])
+    ax.set_xlabel(xkey)
     ax.set_ylabel(f"{name} (95 % Wilson interval)")
-    ax.set_title(f"{result.spec.name}: {name} over {keys[0]} ({result.spec.seeds} seeds per point)")
+    ax.set_title(f"{result.spec.name}: {name} over {xkey} ({result.spec.seeds} seeds per point)")
     if any(label.values()) or mark is not None:
         ax.legend(fontsize=7)
     return fig
@@ -307,7 +321,7 @@ def campaign_distribution_figure(result, metric: str):
     """Per combination, every run's value of ``metric`` (dots) and its 5/50/95 % quantiles (bars)."""
     plt = _plt()
     spec = result.spec
-    keys, groups, label = _campaign_groups(result)
+    xkey, groups, label = _campaign_groups(result)
     by = {}
     for r in result.rows:
         if r["status"] == "ok" and r[metric] not in ("",):
@@ -328,10 +342,10 @@ def campaign_distribution_figure(result, metric: str):
                 ax.plot([x], [q[1]], "_", color=color, ms=12, mew=2, label=(label[g] or None) if i == 0 else None)
     first = list(groups.values())[0]
     ax.set_xticks(range(len(first)), [str(v) for v, _ in first])
-    ax.set_xlabel(keys[0])
+    ax.set_xlabel(xkey)
     units = {"min_distance": "[m]", "settle_time": "[s]", "max_abs_omega": "[rad/s]", "final_error": "[m]"}
     ax.set_ylabel(f"{metric} {units.get(metric, '')}")
-    ax.set_title(f"{spec.name}: {metric} per combination (dots: runs; bar: 5-95 %, tick: median)")
+    ax.set_title(f"{spec.name}: {metric} per combination\n(dots: runs; bar: 5-95 % quantiles; tick: median)")
     if any(label.values()):
         ax.legend(fontsize=7)
     return fig
