@@ -205,5 +205,14 @@ def test_sample_time_study_breaks_down_where_the_bound_predicts_and_report_is_fr
     step = max(np.diff(grid))
     assert seen is not None and abs(seen - bound.t_star) <= step
     assert abs(bound.t_star - 1.0) < 1e-6  # rest decides for this path: 2 / (k_x c_x)
+    # Beyond T* the rest loop x_e+ = x_e - T k_x tanh(c_x x_e) settles on its period-2 orbit x -> -x, whose
+    # amplitude solves 2 x = k_x T tanh(c_x x) (a nonzero root exists iff T k_x c_x / 2 > 1, i.e. T > 1 s).
+    from scipy.optimize import brentq
+
+    for r in res.rows:
+        T = float(r["sample_time"])
+        if 1.0 < T < 2.0:
+            amp = brentq(lambda x: 2 * x - 0.1 * T * math.tanh(20.0 * x), 1e-9, 1.0)
+            assert abs(float(r["final_error"]) - amp) < 1e-3 * amp
     committed = REPORTS / "sample-time" / "runs.csv"
     assert committed.read_text() == res.csv(), "reports/campaigns is stale: regenerate it (see README)"

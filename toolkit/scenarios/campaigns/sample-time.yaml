@@ -4,7 +4,9 @@ description: >
   sampled at T from 0.04 to 2 s with the inputs held (exact ZOH). Tracking is counted as achieved when
   the reference reached the end and the final position error is below 1 cm. The breakdown is compared
   with the sample-time bound of the exact discrete-time linearisation (toolkit.sampling), which at rest
-  is T* = 2 / (k_x c_x) = 1 s. Full size: seeds 200 and a grid step of 0.02 s.
+  is T* = 2 / (k_x c_x) = 1 s. Beyond it the error ends on the period-2 orbit of the rest loop,
+  2 x = k_x T tanh(c_x x). settle_time includes the stop at the path's end (about 41 s), where the sampled
+  loop's lag exceeds 5 mm from T = 0.4 s on. Full size: seeds 200 and a grid step of 0.02 s.
 scenario:
   name: one-robot
   robot: {diameter: 0.07, v_max: 0.1, omega_max: 2.0}
