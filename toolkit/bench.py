@@ -9,6 +9,7 @@ memory, and one robot's closed loop against python-control's
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 
@@ -302,7 +303,8 @@ def campaign_benchmark(runs: int = 10000, exp2_runs: int = 1000, serial_sample: 
         fleet.simulate(replace_pose(setup, _initial_pose(sc, setup.initial_pose, spec, k)))
     out["serial_simulate_runs_per_s"] = serial_sample / (time.perf_counter() - t0)
     t0 = time.perf_counter()
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=logging.CRITICAL) as cl, \
             Client(cl) as client:
         out["cluster_start_s"] = time.perf_counter() - t0
         res = run(spec, client=client)
@@ -313,7 +315,8 @@ def campaign_benchmark(runs: int = 10000, exp2_runs: int = 1000, serial_sample: 
     out["single_robot_vs_serial"] = out["single_robot_runs_per_s"] / out["serial_simulate_runs_per_s"]
     spec2 = _bench_campaign(exp2_runs, "paper-exp2", "fleet")
     for w in (1, 2):
-        with LocalCluster(n_workers=w, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
+        with LocalCluster(n_workers=w, threads_per_worker=1, processes=True, dashboard_address=None,
+                          silence_logs=logging.CRITICAL) as cl, \
                 Client(cl) as client:
             r2 = run(spec2, client=client)
             out[f"exp2_{w}_workers_runs_per_s"] = exp2_runs / r2.stats["seconds"]

@@ -563,8 +563,11 @@ def _campaign_client(args):
 
     from distributed import Client, LocalCluster
 
+    import logging
+
+    # Workers' own logs (heartbeats lost while the cluster shuts down) are not the user's business.
     cluster = LocalCluster(n_workers=n or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                           dashboard_address=None)
+                           dashboard_address=None, silence_logs=logging.CRITICAL)
     client = Client(cluster)
 
     def close():
