@@ -586,6 +586,8 @@ def cmd_campaign(args) -> int:
     out_dir = FsPath(args.output)
     if out_dir.exists() and not out_dir.is_dir():
         raise ParameterError(f"-o: {args.output!r} exists and is not a directory")
+    if args.workers is not None and args.workers < 0:
+        raise ParameterError(f"--workers: must be >= 0, got {args.workers}")
     spec = campaign.load_campaign(args.file)
     runs_csv, meta = out_dir / "runs.csv", out_dir / "campaign.json"
     done = []
@@ -600,6 +602,7 @@ def cmd_campaign(args) -> int:
         keep = text[: text.rfind("\n") + 1] if not text.endswith("\n") else text
         if keep != text:
             runs_csv.write_text(keep)  # drop a line cut off when the previous run was killed
+    client, close = _campaign_client(args)  # before writing anything: an unreachable scheduler is bad input
     out_dir.mkdir(parents=True, exist_ok=True)
     meta.write_text(json.dumps({"name": spec.name, "source": spec.source, "digest": spec.digest,
                                 "runs": spec.n_runs}, indent=2, sort_keys=True) + "\n")
@@ -612,7 +615,6 @@ def cmd_campaign(args) -> int:
         fh.flush()
         os.fsync(fh.fileno())
 
-    client, close = _campaign_client(args)
     where = ("in-process" if client is None else
              f"{len(client.scheduler_info()['workers'])} workers at {client.scheduler.address}")
     _out(f"{spec.name}: {spec.n_runs} runs ({len(done)} already done), {where}")
