@@ -46,3 +46,24 @@ def test_missing_compiler_falls_back(tmp_path, refs):
     assert loop.backend == "CasADi VM" and "not found" in loop.fallback_reason
     x, u = loop(np.zeros(3), R)
     assert x.shape == (3, R.shape[1]) and np.all(np.isfinite(x))
+
+
+def test_summary_loop_equals_the_recorded_harness(refs):
+    from toolkit.batched import track_summary
+
+    ctrl = Kostic2009.paper_experiment()
+    _, R = refs
+    n = 64
+    rng = np.random.default_rng(4)
+    p0 = (rng.normal(0, 0.03, n), rng.normal(0, 0.03, n), rng.normal(0, 0.3, n))
+    s = track_summary(ctrl, R, p0, 0.04, tol=0.005)
+    (X, Y, TH), (V, W) = track(ctrl, *(np.repeat(R[i][:, None], n, axis=1) for i in range(5)), p0, 0.04)
+    assert np.array_equal(s.x, X[-1]) and np.array_equal(s.theta, TH[-1])  # the same operations, bit for bit
+    assert np.array_equal(s.max_abs_omega, np.abs(W).max(axis=0)) and np.array_equal(s.max_abs_v, np.abs(V).max(axis=0))
+    err = np.hypot(X[:-1] - R[0][:, None], Y[:-1] - R[1][:, None])
+    assert np.allclose(s.rms_error, np.sqrt(np.mean(err ** 2, axis=0)), rtol=1e-13, atol=0)
+    t = np.arange(R.shape[1]) * 0.04
+    for j in range(n):
+        above = np.flatnonzero(err[:, j] > 0.005)
+        want = np.nan if len(above) and above[-1] == len(t) - 1 else (0.0 if not len(above) else t[above[-1]] + 0.04)
+        assert (np.isnan(want) and np.isnan(s.settle_time[j])) or abs(s.settle_time[j] - want) < 1e-12

@@ -161,7 +161,8 @@ def closed_loop_comparison(batch: int = 1000, repeat: int = 3):
     update in scalar ``math`` (the anchor); the same update in a plain Python loop; python-control
     with the toolkit's NumPy law called on scalars (what earlier figures were measured against);
     the compiled C loop; the CasADi VM loop; the NumPy harness on one robot and on ``batch``
-    robots at once (per trajectory). Every loop's states are compared with the anchor's.
+    robots at once (per trajectory), storing every sample and (``toolkit.batched``) storing summaries
+    only. Every loop's states are compared with the anchor's.
     """
     import control as ct
 
@@ -211,6 +212,9 @@ def closed_loop_comparison(batch: int = 1000, repeat: int = 3):
     p0 = (rng.normal(0.0, 0.03, batch), rng.normal(0.0, 0.03, batch), rng.normal(0.0, 0.2, batch))
     p0[0][0], p0[1][0], p0[2][0] = pose0
     t_batch, ((XB, YB, THB), _) = _best(lambda: track(ctrl, *Rb, p0, T), 1)
+    from .batched import track_summary
+
+    t_summ, summ = _best(lambda: track_summary(ctrl, R, p0, T), max(1, repeat - 1))
     # python-control's states[:, k] is the state at t_k (before the k-th update); the C loop returns after.
     diff = {
         "plain_python": float(np.max(np.abs(x_plain[:, :K] - x_ct))),
@@ -219,6 +223,8 @@ def closed_loop_comparison(batch: int = 1000, repeat: int = 3):
         "casadi_vm": float(np.max(np.abs(x_vm[:, :-1] - x_ct[:, 1:]))),
         "numpy_single": float(np.max(np.abs(np.vstack([X[:, 0], Y[:, 0], TH[:, 0]])[:, :K] - x_ct))),
         "numpy_batch": float(np.max(np.abs(np.vstack([XB[:, 0], YB[:, 0], THB[:, 0]])[:, :K] - x_ct))),
+        # The summary loop keeps only the final pose: compare it with the anchor's last state after one more step.
+        "numpy_summary": float(np.max(np.abs(np.array([summ.x[0], summ.y[0], summ.theta[0]]) - x_c[:, -1]))),
     }
     return {
         "samples": K, "batch": batch,
@@ -226,9 +232,11 @@ def closed_loop_comparison(batch: int = 1000, repeat: int = 3):
         "compiled_s": t_c, "compiled_backend": cl.backend, "compiled_build_s": build,
         "casadi_vm_s": t_vm, "numpy_single_s": t_np1,
         "numpy_batch_s": t_batch, "numpy_batch_per_traj_s": t_batch / batch,
+        "numpy_summary_per_traj_s": t_summ / batch,
         "ratio": {"plain_python": t_fair / t_plain, "python_control_numpy_law": t_fair / t_nplaw,
                   "compiled": t_fair / t_c, "casadi_vm": t_fair / t_vm, "numpy_single": t_fair / t_np1,
-                  "numpy_batch_per_traj": t_fair / (t_batch / batch)},
+                  "numpy_batch_per_traj": t_fair / (t_batch / batch),
+                  "numpy_summary_per_traj": t_fair / (t_summ / batch)},
         "max_state_difference": diff,
     }
 

@@ -445,9 +445,11 @@ def cmd_bench(args) -> int:
                 ("the same loop on CasADi's VM (no compiler)", r["casadi_vm_s"], "casadi_vm"),
                 ("NumPy harness, one robot", r["numpy_single_s"], "numpy_single"),
                 (f"NumPy harness, {r['batch']} robots batched, per trajectory", r["numpy_batch_per_traj_s"],
-                 "numpy_batch_per_traj")]
+                 "numpy_batch_per_traj"),
+                (f"NumPy batched loop, summaries only (toolkit.batched), {r['batch']} runs, per trajectory",
+                 r["numpy_summary_per_traj_s"], "numpy_summary_per_traj")]
         for label, sec, key in rows:
-            diff = d.get(key.replace("_per_traj", ""), float("nan"))
+            diff = d.get(key.replace("_per_traj", ""), float("nan"))  # the anchor's states, same initial pose
             _out(f"  {label:<78} {sec * 1e3:8.3f} ms  {q[key]:7.1f}x  (states differ by {diff:.1e})")
     if args.which == "campaign":
         r = bench.campaign_benchmark(runs=1000 if args.quick else 10000, exp2_runs=40 if args.quick else 1000)
