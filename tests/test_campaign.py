@@ -120,8 +120,9 @@ def test_table_is_records_or_a_dataframe():
     res = C.run(small(vary={"sample_time": [0.5]}, seeds=2))
     tab = res.table
     try:
-        import pandas  # noqa: F401
-        assert list(tab["run"]) == [0, 1]
+        import pandas
+
+        assert isinstance(tab, pandas.DataFrame) and list(tab["run"]) == [0, 1]
     except ImportError:
         assert [r["run"] for r in tab] == ["0", "1"] and tab[0]["status"] == "ok"
 

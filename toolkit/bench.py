@@ -16,7 +16,6 @@ import time
 import numpy as np
 
 from .controllers import Kostic2009
-from .ops import CASADI
 from .paths import Arc, Line, Path
 from .profiles import ProfileLimits, knot_grid
 from .profiles.nlp import PathDomainNLP

@@ -581,7 +581,8 @@ def run(spec: CampaignSpec, client=None, done=None, on_rows=None, progress=None)
 
     Parameters
     ----------
-    spec : CampaignSpec
+    spec : CampaignSpec or str
+        A validated campaign, or a campaign file / built-in name to load.
     client : distributed.Client, optional
         Any client: a ``LocalCluster``'s, a remote scheduler's, or a notebook user's own.
     done : iterable of dict, optional
@@ -597,6 +598,8 @@ def run(spec: CampaignSpec, client=None, done=None, on_rows=None, progress=None)
         Status PARTIAL when interrupted (KeyboardInterrupt is re-raised after ``on_rows`` got
         everything that finished; the caller decides what to keep).
     """
+    if not isinstance(spec, CampaignSpec):
+        spec = load_campaign(str(spec))
     runs = expand(spec)
     have = {int(r["run"]): r for r in (done or [])}
     todo = [r for r in runs if r.index not in have]
@@ -658,7 +661,8 @@ def wilson_interval(successes: int, n: int, z: float = 1.959963984540054):
     return max(0.0, min(mid - half, p)), min(1.0, max(mid + half, p))
 
 
-_RATES = {"collisions": ("collision rate", lambda v: float(v) > 0), "completed": ("completion rate", lambda v: v == "1"),
+_RATES = {"collisions": ("collision rate", lambda v: float(v) > 0),
+          "completed": ("completion rate", lambda v: v == "1"),
           "verdict": ("Theorem 1 holds", lambda v: v == "holds")}
 
 

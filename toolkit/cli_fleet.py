@@ -67,7 +67,8 @@ def add_commands(sub, staging_cls, out):
     k.add_argument("--out", default="reports", help="report directory (default: reports)")
     k.set_defaults(func=cmd_compare)
 
-    cp = sub.add_parser("campaign", help="Monte Carlo runs and parameter sweeps of a scenario, locally or on a Dask cluster",
+    cp = sub.add_parser("campaign",
+                        help="Monte Carlo runs and parameter sweeps of a scenario, locally or on a Dask cluster",
                         description="Run every combination of a campaign file's varied keys times its seeds; stream "
                                     "DIR/runs.csv as runs finish; write DIR/summary.md (means, quantiles, Wilson "
                                     "intervals) and figures. Default: a local Dask cluster of this machine.",
@@ -483,7 +484,8 @@ def _campaign_figures(stage, out_dir, result, mark=None):
                              plotting.campaign_rate_figure(result, metric, mark=mark))
     for metric in ("min_distance", "settle_time", "max_abs_omega", "final_error"):
         if metric in spec.metrics:
-            stage.add_figure(out_dir / f"{metric}_distribution.png", plotting.campaign_distribution_figure(result, metric))
+            stage.add_figure(out_dir / f"{metric}_distribution.png",
+                             plotting.campaign_distribution_figure(result, metric))
 
 
 def _sample_time_note(result):
@@ -598,7 +600,8 @@ def cmd_campaign(args) -> int:
             raise FileFormatError(f"-o: {str(out_dir)!r} already holds runs.csv (use --resume, or another directory)")
         old = json.loads(meta.read_text()).get("digest") if meta.is_file() else None
         if old != spec.digest:
-            raise FileFormatError(f"--resume: {runs_csv} is from another campaign (digest {old}, this file {spec.digest})")
+            raise FileFormatError(f"--resume: {runs_csv} is from another campaign "
+                                  f"(digest {old}, this file {spec.digest})")
         text = runs_csv.read_text()
         done = campaign.parse_rows(spec, text)
         keep = text[: text.rfind("\n") + 1] if not text.endswith("\n") else text

@@ -303,7 +303,8 @@ def campaign_rate_figure(result, metric: str = "collisions", mark=None):
             lo.append(a)
             hi.append(b)
         ps, lo, hi = np.array(ps), np.array(lo), np.array(hi)
-        ax.errorbar(xs, ps, yerr=[np.maximum(ps - lo, 0), np.maximum(hi - ps, 0)], marker="o", capsize=3, label=label[g] or None)
+        ax.errorbar(xs, ps, yerr=[np.maximum(ps - lo, 0), np.maximum(hi - ps, 0)], marker="o", capsize=3,
+                    label=label[g] or None)
     if categorical:
         ax.set_xticks(range(len(first)), [str(v) for v, _ in first])
     if mark is not None:

@@ -193,7 +193,8 @@ def sample_time_bound(controller, v_ref_max: float, omega_ref_max: float, v_ref_
     if not v_ref_min <= v_ref_max:
         raise ParameterError(f"v_ref_min: must be <= v_ref_max = {v_ref_max}, got {v_ref_min}")
     if float(controller.v_max) <= max(abs(v_ref_min), v_ref_max):
-        raise ParameterError(f"v_ref_max: must be < the controller's v_max = {float(controller.v_max)}, got {v_ref_max}")
+        raise ParameterError(f"v_ref_max: must be < the controller's v_max = {float(controller.v_max)}, "
+                             f"got {v_ref_max}")
     if float(controller.omega_max) <= omega_ref_max:
         raise ParameterError(f"omega_ref_max: must be < the controller's omega_max = {float(controller.omega_max)}, "
                              f"got {omega_ref_max}")
