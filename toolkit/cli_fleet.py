@@ -15,7 +15,7 @@ import numpy as np
 
 from .errors import ParameterError
 
-__all__ = ["add_commands", "experiments_summary"]
+__all__ = ["add_commands", "experiments_summary", "run_builtin_studies"]
 
 EXIT_OK, EXIT_CHECK = 0, 1
 
@@ -68,10 +68,26 @@ def add_commands(sub, staging_cls, out):
     k.add_argument("--out", default="reports", help="report directory (default: reports)")
     k.set_defaults(func=cmd_compare)
 
+    cp = sub.add_parser("campaign",
+                        help="Monte Carlo runs and parameter sweeps of a scenario, locally or on a Dask cluster",
+                        description="Run every combination of a campaign file's varied keys times its seeds; stream "
+                                    "DIR/runs.csv as runs finish; write DIR/summary.md (means, quantiles, Wilson "
+                                    "intervals) and figures. Default: a local Dask cluster of this machine.",
+                        epilog="Example: cftc campaign gamma-noise -o out/gn; on a cluster: cftc campaign FILE -o DIR "
+                               "--scheduler tcp://host:8786. Built-ins: sample-time, gamma-noise, gains.")
+    cp.add_argument("file", help="campaign YAML file or built-in name")
+    cp.add_argument("-o", "--output", required=True, help="output directory")
+    wg = cp.add_mutually_exclusive_group()
+    wg.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler (tcp://host:8786)")
+    wg.add_argument("--workers", type=int, metavar="N",
+                    help="worker processes of the local cluster (default: one per core; 0: in this process)")
+    cp.add_argument("--resume", action="store_true", help="keep DIR/runs.csv and run only the missing runs")
+    cp.set_defaults(func=cmd_campaign)
+
     b = sub.add_parser("bench", help="benchmarks with ratios measured side by side in one run",
                        description="profiles: sweep vs CasADi NLP vs toppra; loop: one robot's closed loop vs "
                                    "python-control; fleet: robot-steps/s for random fleets and peak memory.")
-    b.add_argument("which", nargs="?", choices=("all", "profiles", "loop", "fleet", "coordination", "faults"), default="all")
+    b.add_argument("which", nargs="?", choices=("all", "profiles", "loop", "fleet", "coordination", "faults", "campaign"), default="all")
     b.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
     b.add_argument("--figure", help="with 'coordination': also write the six-robot crossroad in both modes "
                                     "(tubes, conflict zones) to this PNG")
@@ -561,17 +577,33 @@ def cmd_bench(args) -> int:
                  f"{r['T_toppra'] - r['T_nlp']:>15.2e}")
     if args.which in ("all", "loop"):
         r = bench.closed_loop_comparison(batch=100 if args.quick else 1000)
-        _out("One robot, 60 s at 25 Hz, the same sampled-data loop (seconds):")
-        _out(f"  python-control nlsys input_output_response: {r['python_control_nlsys_s']:.4f}")
-        _out(f"  toolkit, CasADi-compiled loop:              {r['casadi_loop_s']:.5f}  "
-             f"({r['casadi_vs_nlsys']:.1f}x faster; one-time build {r['casadi_build_s']:.3f} s)")
-        _out(f"  toolkit, NumPy loop, one robot:             {r['numpy_single_s']:.4f}  ({r['numpy_single_vs_nlsys']:.2f}x)")
-        _out(f"  toolkit, track() one robot (compiled stages): {r['track_single_s']:.5f}  "
-             f"({r['track_single_vs_nlsys']:.1f}x faster; first call, with the build, {r['track_first_call_s']:.3f} s)")
-        _out(f"  toolkit, NumPy harness, {r['batch']} robots batched: {r['numpy_batch_s']:.4f} total, "
-             f"{r['numpy_batch_per_traj_s'] * 1e3:.3f} ms per trajectory ({r['batch_per_traj_vs_nlsys']:.0f}x faster per trajectory)")
-        _out(f"  max state difference to python-control: CasADi {r['max_state_difference_casadi']:.1e}, "
-             f"NumPy {r['max_state_difference_numpy']:.1e}, track() {r['max_state_difference_track']:.1e}")
+        q, d = r["ratio"], r["max_state_difference"]
+        _out("One robot, 60 s at 25 Hz, the same sampled-data loop (best of repeats; ratio = fair baseline / this):")
+        _out(f"  fair baseline: python-control nlsys + input_output_response, update in scalar math: "
+             f"{r['fair_python_control_s'] * 1e3:8.3f} ms  1x")
+        rows = [("the same update in a plain Python loop", r["plain_python_s"], "plain_python"),
+                ("python-control with the toolkit's NumPy law on scalars", r["python_control_numpy_law_s"],
+                 "python_control_numpy_law"),
+                (f"compiled loop, {r['compiled_backend']} (build {r['compiled_build_s']:.2f} s, cached)",
+                 r["compiled_s"], "compiled"),
+                ("the same loop on CasADi's VM (no compiler)", r["casadi_vm_s"], "casadi_vm"),
+                ("NumPy harness, one robot", r["numpy_single_s"], "numpy_single"),
+                (f"NumPy harness, {r['batch']} robots batched, per trajectory", r["numpy_batch_per_traj_s"],
+                 "numpy_batch_per_traj"),
+                (f"NumPy batched loop, summaries only (toolkit.batched), {r['batch']} runs, per trajectory",
+                 r["numpy_summary_per_traj_s"], "numpy_summary_per_traj")]
+        for label, sec, key in rows:
+            diff = d.get(key.replace("_per_traj", ""), float("nan"))  # the anchor's states, same initial pose
+            _out(f"  {label:<78} {sec * 1e3:8.3f} ms  {q[key]:7.1f}x  (states differ by {diff:.1e})")
+    if args.which == "campaign":
+        r = bench.campaign_benchmark(runs=1000 if args.quick else 10000, exp2_runs=40 if args.quick else 1000)
+        _out(f"Campaign of {r['single_robot_runs']} single-robot runs of 60 s on a fresh 2-worker LocalCluster "
+             f"(start {r['cluster_start_s']:.2f} s): {r['single_robot_total_s']:.2f} s in all, "
+             f"{r['single_robot_runs_per_s']:.0f} runs/s (batches of {r['single_robot_batch']})")
+        _out(f"  plain serial Python loop over fleet.simulate: {r['serial_simulate_runs_per_s']:.1f} runs/s; "
+             f"campaign / serial = {r['single_robot_vs_serial']:.0f}x")
+        _out(f"{r['exp2_runs']} paper-exp2 runs: 1 worker {r['exp2_1_workers_runs_per_s']:.2f} runs/s, 2 workers "
+             f"{r['exp2_2_workers_runs_per_s']:.2f} runs/s: {r['exp2_scaling']:.2f}x")
     if args.which in ("all", "coordination"):
         from .bench_coordination import coordination_benchmark, format_rows
 
@@ -635,3 +667,188 @@ def _bench_faults(bench, quick):
                  f"{', '.join(r['deadlocked']) or 'nobody'}; completed {', '.join(r['completed']) or 'nobody'}; "
                  f"collisions {', '.join(r['collisions']) or 'none'}; min distance {r['min_distance']:.4f} m; "
                  f"predicted: {pred}")
+
+
+# ---------------------------------------------------------------- campaign
+def _campaign_figures(stage, out_dir, result, mark=None):
+    from . import plotting
+
+    spec = result.spec
+    if not spec.vary:
+        return
+    for metric in ("collisions", "completed"):
+        if metric in spec.metrics:
+            stage.add_figure(out_dir / f"{'collision' if metric == 'collisions' else 'completion'}_rate.png",
+                             plotting.campaign_rate_figure(result, metric, mark=mark))
+    for metric in ("min_distance", "settle_time", "max_abs_omega", "final_error"):
+        if metric in spec.metrics:
+            stage.add_figure(out_dir / f"{metric}_distribution.png",
+                             plotting.campaign_distribution_figure(result, metric))
+
+
+def _sample_time_note(result):
+    from .campaign import breakdown, predicted_sample_time_bound
+
+    b = predicted_sample_time_bound(result.spec)
+    seen = breakdown(result)
+    values = sorted(float(v) for v in dict(result.spec.vary)["sample_time"])
+    step = max(np.diff(values)) if len(values) > 1 else float("nan")
+    text = (f"**Sample-time bound** (`toolkit.sampling.sample_time_bound`, the exact ZOH linearisation over v_ref in "
+            f"[0, {b.v_ref_range[1]:g}] m/s and omega_ref = kappa v_ref, |kappa| <= {b.kappa_max:.4g} 1/m, rest "
+            f"included): T* = {b.t_star:.6g} s, reached at v_ref = {b.v_ref:g} m/s, omega_ref = {b.omega_ref:g} rad/s"
+            f"{' (rest: the x_e loop x_e+ = (1 - T k_x c_x) x_e)' if b.at_rest else ''}; closed form at rest "
+            f"2 / max(k_x c_x, k_theta c_theta) = {b.rest_closed_form:g} s. Observed breakdown (smallest T where a "
+            f"run fails to track): {'none' if seen is None else f'{seen:g} s'}; grid step {step:g} s. "
+            + ("The observed breakdown is within one grid step of T*." if seen is not None and abs(seen - b.t_star)
+               <= step + 1e-9 else "The observed breakdown is NOT within one grid step of T*.")
+            + " The bound is local (linearised, references held constant at grid points): numerical evidence, "
+              "not a proof for time-varying references.")
+    return text, b, seen
+
+
+def run_builtin_studies(out_dir, client=None, stage=None):
+    """Run the built-in campaigns and stage ``OUT/campaigns/<name>/{runs.csv, summary.md, *.png}``.
+
+    Returns the (uncommitted) staging area, for ``cftc reproduce`` to commit with its other files.
+    """
+    from . import campaign
+
+    from .cli import Staging as _Staging
+
+    stage = stage if stage is not None else _Staging()
+    base = FsPath(out_dir) / "campaigns"
+    for name in campaign.builtin_campaigns():
+        spec = campaign.load_campaign(name)
+        res = campaign.run(spec, client=client)
+        extra, mark = "", None
+        if name == "sample-time":
+            extra, b, _ = _sample_time_note(res)
+            mark = (b.t_star, "T* (linearised bound)")
+        stage.add(base / name / "runs.csv", res.csv())
+        stage.add(base / name / "summary.md", campaign.summary_markdown(res, extra=extra))
+        _campaign_figures(stage, base / name, res, mark=mark)
+    return stage
+
+
+def _campaign_progress():
+    if not sys.stderr.isatty():
+        return None
+
+    def show(done, total, elapsed):
+        frac = done / max(total, 1)
+        rate = done / elapsed if elapsed > 0 else 0.0
+        eta = (total - done) / rate if rate > 0 else float("nan")
+        print(f"\r[{'#' * int(30 * frac):<30}] {done}/{total} runs, {rate:.1f} runs/s, ETA {eta:.0f} s ",
+              end="", file=sys.stderr, flush=True)
+        if done >= total:
+            print(file=sys.stderr)
+
+    return show
+
+
+def _campaign_client(args):
+    """``(client, closer)``: None in-process, an existing scheduler, or a fresh local cluster."""
+    if args.scheduler:
+        from distributed import Client
+
+        try:
+            client = Client(args.scheduler, timeout="10s")
+        except (OSError, TimeoutError) as exc:
+            raise ParameterError(f"--scheduler: cannot connect to {args.scheduler!r} ({type(exc).__name__})") from None
+        return client, client.close
+    n = args.workers
+    if n is not None and n < 0:
+        raise ParameterError(f"--workers: must be >= 0, got {n}")
+    if n == 0:
+        return None, lambda: None
+    import os
+
+    from distributed import Client, LocalCluster
+
+    import logging
+
+    # Workers' own logs (heartbeats lost while the cluster shuts down) are not the user's business.
+    cluster = LocalCluster(n_workers=n or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                           dashboard_address=None, silence_logs=logging.CRITICAL)
+    client = Client(cluster)
+
+    def close():
+        client.close()
+        cluster.close()
+
+    return client, close
+
+
+def cmd_campaign(args) -> int:
+    import os
+
+    from . import campaign
+    from .errors import FileFormatError
+
+    out_dir = FsPath(args.output)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise ParameterError(f"-o: {args.output!r} exists and is not a directory")
+    if args.workers is not None and args.workers < 0:
+        raise ParameterError(f"--workers: must be >= 0, got {args.workers}")
+    spec = campaign.load_campaign(args.file)
+    runs_csv, meta = out_dir / "runs.csv", out_dir / "campaign.json"
+    done = []
+    if runs_csv.exists():
+        if not args.resume:
+            raise FileFormatError(f"-o: {str(out_dir)!r} already holds runs.csv (use --resume, or another directory)")
+        old = json.loads(meta.read_text()).get("digest") if meta.is_file() else None
+        if old != spec.digest:
+            raise FileFormatError(f"--resume: {runs_csv} is from another campaign "
+                                  f"(digest {old}, this file {spec.digest})")
+        text = runs_csv.read_text()
+        done = campaign.parse_rows(spec, text)
+        keep = text[: text.rfind("\n") + 1] if not text.endswith("\n") else text
+        if keep != text:
+            runs_csv.write_text(keep)  # drop a line cut off when the previous run was killed
+    client, close = _campaign_client(args)  # before writing anything: an unreachable scheduler is bad input
+    out_dir.mkdir(parents=True, exist_ok=True)
+    meta.write_text(json.dumps({"name": spec.name, "source": spec.source, "digest": spec.digest,
+                                "runs": spec.n_runs}, indent=2, sort_keys=True) + "\n")
+    fh = open(runs_csv, "a", encoding="utf-8")
+    if fh.tell() == 0:
+        fh.write(campaign.format_rows(spec, [], header=True))
+
+    def append(rows):  # streamed as they arrive: a killed campaign keeps every finished batch
+        fh.write(campaign.format_rows(spec, rows, header=False))
+        fh.flush()
+        os.fsync(fh.fileno())
+
+    where = ("in-process" if client is None else
+             f"{len(client.scheduler_info()['workers'])} workers at {client.scheduler.address}")
+    _out(f"{spec.name}: {spec.n_runs} runs ({len(done)} already done), {where}")
+    try:
+        res = campaign.run(spec, client=client, done=done, on_rows=append, progress=_campaign_progress())
+    except KeyboardInterrupt:
+        fh.close()
+        close()
+        kept = len(campaign.parse_rows(spec, runs_csv.read_text()))
+        print(f"cftc: interrupted: {kept} of {spec.n_runs} runs kept in {runs_csv}; "
+              f"`cftc campaign {args.file} -o {args.output} --resume` runs the rest", file=sys.stderr)
+        return 130
+    except Exception as exc:  # a cluster failure (KilledWorker, lost scheduler): what finished is on disk
+        fh.close()
+        close()
+        print(f"cftc: campaign stopped: {type(exc).__name__}: {' '.join(str(exc).split())[:200]}; "
+              f"finished runs are in {runs_csv} (--resume)", file=sys.stderr)
+        return 3
+    fh.close()
+    close()
+    stage = Staging()
+    stage.add(runs_csv, res.csv())  # canonical order: identical bytes for any worker count and across resumes
+    extra, mark = "", None
+    if "sample_time" in dict(spec.vary) and "completed" in spec.metrics:
+        extra, b, _ = _sample_time_note(res)
+        mark = (b.t_star, "T* (linearised bound)")
+    stage.add(out_dir / "summary.md", campaign.summary_markdown(res, extra=extra))
+    _campaign_figures(stage, out_dir, res, mark=mark)
+    stage.commit()
+    st = res.stats
+    _out(f"{spec.name}: {res.status.value}; {st['ran']} runs in {st['seconds']:.2f} s "
+         f"({st['runs_per_s'] or 0:.1f} runs/s, batches of {st['batch']}), {res.errors} raised")
+    _out("wrote " + ", ".join(str(p) for p in stage.files))
+    return EXIT_OK if res.status is campaign.CampaignStatus.COMPLETE else EXIT_CHECK
