@@ -8,7 +8,7 @@ import xml.etree.ElementTree as ET
 SOUND = """\
 name: sound
 robot: {diameter: 0.07, v_max: 0.1, omega_max: 2.0}
-duration: 30
+duration: 40
 robots:
   - name: "1"
     path: {start: [0, 0, 0], segments: [{line: 1.0}, {arc: {radius: 0.3, angle: 90}}]}
@@ -82,7 +82,7 @@ def test_item_ids_are_readable_and_collection_needs_no_conftest(tmp_path):
 
 
 def test_a_broken_design_file_is_one_failing_item_naming_the_field(tmp_path):
-    (tmp_path / "bad.cftc.yaml").write_text(SOUND.replace("duration: 30", "duration: -1"))
+    (tmp_path / "bad.cftc.yaml").write_text(SOUND.replace("duration: 40", "duration: -1"))
     r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rf"], cwd=tmp_path,
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 1

@@ -169,3 +169,17 @@ def test_a_robot_parked_on_a_lane_is_predicted_as_a_deadlock_and_planned_avoids_
     # Planned: robot a ends inside the zone, so it must go last; b passes first and nobody waits for ever.
     pl = analyse(setup, "planned")
     assert pl.verdict is Verdict.CERTIFIED and pl.plan.decisions[0].rule == "robot a ends inside the zone"
+
+
+@pytest.mark.parametrize("T, flagged", [(0.04, False), (0.9, False), (1.2, True), (2.0, True)])
+def test_a_sample_time_beyond_the_zoh_bound_is_a_hazard(T, flagged):
+    # At rest the x_e loop of (32) is x_e+ = (1 - T k_x c_x) x_e with k_x c_x = 0.1 * 20 = 2 /s: it loses
+    # convergence at T = 2 / 2 = 1 s (facts.md measured oscillation at 1.2 s). The check must say so before a run.
+    sc = load_scenario("paper-exp2")
+    setup = sc.setup(sample_time=T)
+    rep = analyse(setup, "feedback")
+    assert rep.sample_time["t_star"] == pytest.approx(1.0, rel=1e-6) and rep.sample_time["worst_at_rest"]
+    kinds = [h.kind for h in rep.hazards]
+    assert (HazardKind.SAMPLE_TIME in kinds) is flagged
+    if flagged:
+        assert rep.verdict is Verdict.FAILS

@@ -1,6 +1,9 @@
 """toolkit.testing: assertions that raise with the failing claim and its counterexample."""
 
 import math
+
+from toolkit.scenarios.schema import load_scenario
+from dataclasses import replace
 import pathlib
 
 import pytest
@@ -37,7 +40,12 @@ def test_assert_theorem1_names_the_failing_claim_and_its_residual():
 
 
 def test_assert_scenario_holds_for_the_paper_and_fails_with_a_counterexample(tmp_path):
-    assert assert_scenario("paper-exp2").ok
+    rep = assert_scenario("warehouse-turns")
+    assert rep.ok and any(c.id == "safety::verdict" for c in rep.checks)
+    # paper-exp2: the hypotheses hold, but its references pass closer than the tracking tubes (19) allow.
+    with pytest.raises(AssertionError) as e:
+        assert_scenario("paper-exp2")
+    assert "hazards::contact::1-2" in str(e.value) and "theorem1::" not in str(e.value)
     from importlib import resources
 
     import yaml
@@ -50,8 +58,12 @@ def test_assert_scenario_holds_for_the_paper_and_fails_with_a_counterexample(tmp
         assert_scenario(f)
     msg = str(e.value)
     assert "theorem1::robot-3::eq18b" in msg and '"robot": "3"' in msg and '"limit": 0.0' in msg
-    with pytest.raises(Exception, match="certified"):
-        assert_scenario("paper-exp2", certified=True)
+    with pytest.raises(AssertionError, match="not certified"):
+        assert_scenario("warehouse-turns", certified=True)  # feedback coordination: holds, never certified
+    sc = load_scenario("crossroad6")
+    planned = replace(sc, method="planned")
+    rep = assert_scenario(planned, certified=True)
+    assert [c.verdict for c in rep.checks if c.id == "safety::verdict"] == ["holds under assumptions"]
 
 
 def test_assert_profile_checks_the_limits_independently():

@@ -42,7 +42,7 @@ from .coordination import NeighbourList, RulePriorities, coordination_penalty, r
 from .unicycle import tracking_error
 
 __all__ = ["Verdict", "HazardKind", "Hazard", "DryRun", "SafetyReport", "tube_radius", "tracking_tubes",
-           "dry_run_feedback", "dry_run_planned", "plan_for", "analyse", "tie_ranks", "HELD"]
+           "dry_run_feedback", "dry_run_planned", "plan_for", "analyse", "tie_ranks", "HELD", "sample_time_validity"]
 
 # A robot whose clock runs below this rate is "held" (the penalty creeps toward 0, never reaches it).
 HELD = 0.05
@@ -66,6 +66,7 @@ class HazardKind(str, Enum):
     HYPOTHESIS = "Theorem 1 hypothesis broken"
     CONFLICT = "unplannable conflict"
     TIE = "tie"
+    SAMPLE_TIME = "sample time too long for the sampled loop"
 
 
 @dataclass(frozen=True)
@@ -139,7 +140,7 @@ class SafetyReport:
     waits: dict = field(default_factory=dict)
     finish_time: dict = field(default_factory=dict)
     seconds: float = 0.0
-    sample_time: object = None  # filled by toolkit.sampling at integration (INTERFACES item 5)
+    sample_time: object = None  # toolkit.sampling.SampleTimeBound.to_dict() of the desired references
 
     @property
     def blocking(self) -> list:
@@ -172,6 +173,11 @@ class SafetyReport:
             out.append(f"  smallest margin |p_ref,i - p_ref,j| - (D + rho_i + rho_j) = {m['margin']:.4f} m "
                        f"(robots {'-'.join(m['robots'])} at t = {m['time']:.2f} s near ({m['where'][0]:.3f}, "
                        f"{m['where'][1]:.3f}), between samples included)")
+        st = self.sample_time
+        if st is not None:
+            out.append(f"  sample time: T* = {st['t_star']:.4g} s (worst at v_ref = {st['worst_v_ref']:g} m/s, omega_ref = "
+                       f"{st['worst_omega_ref']:g} rad/s{', rest' if st['worst_at_rest'] else ''}); checked numerically: "
+                       "spectral radius of the exact ZOH linearisation < 1 below T*")
         for h in self.hazards:
             out.append(("  HAZARD " if h.blocking else "  note: ") + h.describe())
         for why in self.reasons:
@@ -437,6 +443,14 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
         if "tie" in rule:
             hazards.append(Hazard(HazardKind.TIE, (lo, hi), float(tt), None, f"the rules cannot rank them: {rule}",
                                   "explicit priorities or coordination.tie_break", blocking=False))
+    st = sample_time_validity(setup)
+    if st.t_star <= float(setup.sample_time):
+        hazards.append(Hazard(
+            HazardKind.SAMPLE_TIME, tuple(names), None, None,
+            f"T = {float(setup.sample_time):g} s >= T* = {st.t_star:.4g} s, where the exact ZOH linearisation at "
+            f"v_ref = {st.v_ref:g} m/s, omega_ref = {st.omega_ref:g} rad/s"
+            f"{' (rest)' if st.at_rest else ''} loses convergence (spectral radius >= 1)",
+            f"a sample time below {st.t_star:.4g} s, or smaller gains k_x c_x, k_theta c_theta"))
     blocking = [h for h in hazards if h.blocking]
     reasons = []
     if blocking:
@@ -459,7 +473,34 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
     return SafetyReport(method=method if setup.coordination else "no", verdict=verdict, hazards=tuple(hazards),
                         rho=rho, theta_bound=th_b, V0=V0, names=names, smallest_margin=best, reasons=tuple(reasons),
                         desired=desired, coordinated=coordinated, dry=dry, plan=the_plan, waits=waits,
-                        finish_time=finish_time, seconds=time.perf_counter() - t0)
+                        finish_time=finish_time, sample_time=st.to_dict(), seconds=time.perf_counter() - t0)
+
+
+def sample_time_validity(setup):
+    """:func:`toolkit.sampling.sample_time_bound` over the ranges of the desired references of ``setup``.
+
+    ``v_ref`` in [0, max v_des] and ``|omega_ref|`` up to max |omega_des| (kept inside the limits (14)),
+    sampled on each robot's reference clock. Without turns on the spot the grid is restricted to
+    path-following points ``omega_ref = kappa v_ref`` (|kappa| up to the largest ratio seen); with
+    turns the whole box is searched. Numerical evidence (a local, linearised statement).
+    """
+    from .sampling import sample_time_bound
+
+    refs, ctrl = setup.references, setup.controller
+    frac = np.linspace(0.0, 1.0, 401)
+    v_hi = w_hi = kappa = 0.0
+    turns = False
+    for f in frac:
+        _, _, _, _, v, w = refs.state_at(f * refs.duration)
+        av, aw = np.abs(v), np.abs(w)
+        v_hi, w_hi = max(v_hi, float(av.max())), max(w_hi, float(aw.max()))
+        turns = turns or bool(np.any((av < 1e-12) & (aw > 1e-12)))
+        moving = av > 1e-9
+        if moving.any():
+            kappa = max(kappa, float(np.max(aw[moving] / av[moving])))
+    v_hi = min(v_hi, 0.999 * float(ctrl.v_max))
+    w_hi = min(w_hi, 0.999 * float(ctrl.omega_max))
+    return sample_time_bound(ctrl, v_hi, w_hi, kappa_max=None if turns else kappa)
 
 
 def prediction_outcomes(report: SafetyReport, result) -> list:

@@ -207,9 +207,6 @@ def scenario_checks(scenario, certified: bool = False) -> DesignReport:
     from .cli_guard import initial_overlaps
 
     sc = _load(scenario)
-    if certified:
-        raise ParameterError("certified: a collision-freedom certificate needs the fleet safety analysis, which "
-                             "this build does not have; use certified=False (Theorem 1's hypotheses)")
     rep = check_desired_references(sc.references(), sc.controller, sc.sample_time, sc.duration, sc.a_ref_max)
     checks = []
     for r in rep.robots:
@@ -237,7 +234,42 @@ def scenario_checks(scenario, certified: bool = False) -> DesignReport:
                             {"robots": [a, b], "distance": d, "diameter": sc.diameter}))
     else:
         checks.append(Check("hazards::initial-overlap", claim, "holds"))
+        checks += _safety_checks(sc, setup, certified)
     return DesignReport(sc.name, "scenario", tuple(checks), rep)
+
+
+def _safety_checks(sc, setup, certified: bool) -> list:
+    """One item per hazard the safety analysis predicts (:mod:`toolkit.safety`), and its verdict.
+
+    Skipped when robots overlap at t = 0: that one failure is the cause of every other.
+    """
+    from .safety import Verdict, analyse
+
+    saf = analyse(setup, sc.method)
+    out = []
+    seen: dict = {}
+    for h in saf.hazards:
+        slug = f"hazards::{h.kind.name.lower().replace('_', '-')}::{'-'.join(_slug(r) for r in h.robots)}"
+        seen[slug] = seen.get(slug, 0) + 1
+        cid = slug if seen[slug] == 1 else f"{slug}::{seen[slug]}"
+        where = {"robots": list(h.robots), "time": h.time, "where": None if h.where is None else list(h.where)}
+        out.append(Check(cid, h.kind.value, "fails" if h.blocking else "checked numerically",
+                         h.describe() if h.blocking else "", where if h.blocking else None))
+    if not saf.hazards:
+        out.append(Check("hazards::none", "the dry run under perfect tracking predicts no hazard",
+                         "checked numerically"))
+    claim = (f"safety analysis ({saf.method} coordination): certified collision-free" if certified else
+             f"safety analysis ({saf.method} coordination): no hazard predicted")
+    reason = " ".join(saf.reasons)
+    if saf.verdict is Verdict.FAILS:
+        out.append(Check("safety::verdict", claim, "fails", f"verdict fails ({len(saf.hazards)} hazards predicted)"))
+    elif certified and saf.verdict is not Verdict.CERTIFIED:
+        out.append(Check("safety::verdict", claim, "fails", f"verdict {saf.verdict.value}, not certified: {reason}"))
+    elif saf.verdict is Verdict.CERTIFIED:
+        out.append(Check("safety::verdict", claim, "holds under assumptions", reason))
+    else:
+        out.append(Check("safety::verdict", claim, "checked numerically", reason))
+    return out
 
 
 def assert_scenario(scenario_or_file, certified: bool = False) -> DesignReport:
@@ -248,7 +280,8 @@ def assert_scenario(scenario_or_file, certified: bool = False) -> DesignReport:
     scenario_or_file : Scenario, str or os.PathLike
         A scenario, a scenario file or a built-in name.
     certified : bool
-        Also demand a collision-freedom certificate (needs the fleet safety analysis).
+        Also demand the verdict ``certified`` of the safety analysis (planned coordination, every tube margin
+        positive, Theorem 1's hypotheses on the coordinated references).
     """
     return _raise_if_failed(scenario_checks(scenario_or_file, certified))
 
