@@ -167,3 +167,26 @@ def test_online_check_finds_the_first_violation_across_blocks():
     assert hyps["|v_ref| < v_max"] == pytest.approx(130 * 0.04)
     assert hyps["v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)"] == pytest.approx(129 * 0.04)
     assert rep.settings["samples"] == 200
+
+
+def test_theta_ref_follows_the_clock_through_turns_on_the_spot():
+    # On a turn the heading of the reference moves while s stands still: rebuilt from s alone it would lag by
+    # the turn's angle. Recorded clocks give the reference the controller tracked, so the heading error of a
+    # converged robot stays small through every turn.
+    from toolkit.scenarios.schema import load_scenario
+    from toolkit.unicycle import wrap_angle
+
+    sc = load_scenario("warehouse-turns")
+    res = simulate(sc.setup())
+    err = np.abs(wrap_angle(res.theta[: len(res.v)] - res.theta_ref))
+    late = res.t[: len(res.v)] > 5.0
+    s = res.s[: len(res.v)]
+    turning = late[:, None] & (np.abs(res.omega_ref) > 0.1) & (np.abs(np.diff(res.s, axis=0)) < 1e-12)
+    assert turning.any()  # the scenario does turn on the spot
+    assert float(err[late].max()) < 0.2  # transients only: a turn of 90 degrees is 1.57 rad
+    _, _, th_s = res.references.pose(s)  # the heading rebuilt from s alone misses the turn's progress
+    assert float(np.abs(wrap_angle(th_s - res.theta_ref))[turning].max()) > 1.0
+    # and on a turn the reference heading moves while s does not
+    r = int(np.flatnonzero(turning.any(axis=0))[0])
+    k = np.flatnonzero(turning[:, r])
+    assert np.ptp(res.theta_ref[k, r]) > 0.5 and np.ptp(s[k, r]) < 1e-9

@@ -348,21 +348,21 @@ def cmd_reproduce(args) -> int:
     out = core.check_out_dir(args.out)
     exp = out / "experiments"
     stage = Staging()
-    _out("1/5 derivations: every claim of Theorem 1 against the code")
+    _out("1/6 derivations: every claim of Theorem 1 against the code")
     ns = type("A", (), {"controller": None, "name": None, "baselines": False})()
     claims, desc, secs = core._run_claims(ns, quiet=True)
     failed = [c.id for c in claims if c.verdict == "fails"]
     _out(f"    {len(claims)} claims, {len(failed)} failed ({secs:.2f} s)")
     core._stage_theorem1(stage, out, claims, desc)
-    _out("2/5 profiles and scenarios")
+    _out("2/6 profiles and scenarios")
     sc1, sc2 = load_scenario("paper-exp1"), load_scenario("paper-exp2")
     r3 = next(r for r in sc2.robots if r.profile_kind == "optimal")
     stage.add_figure(exp / "profile_robot3.png",
                      profile_figure(r3.profile, r3.path, title=f"paper-exp2, robot {r3.name}: optimal v_des(s) and its caps"))
-    _out("3/5 Theorem 1's hypotheses on the desired references")
+    _out("3/6 Theorem 1's hypotheses on the desired references")
     d1, d2 = _check(sc1), _check(sc2)
     _out(f"    paper-exp1: {'hold' if d1.holds else 'BROKEN'}; paper-exp2: {'hold' if d2.holds else 'BROKEN'}")
-    _out("4/5 experiments at 25 Hz")
+    _out("4/6 experiments at 25 Hz")
     res1 = _run(sc1, label="paper-exp1")
     res2 = _run(sc2, label="paper-exp2")
     for sc, res, d, key in ((sc1, res1, d1, "exp1"), (sc2, res2, d2, "exp2")):
@@ -372,7 +372,7 @@ def cmd_reproduce(args) -> int:
         _out(f"    {sc.name}: collisions " + (", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s"
                                                      for c in res.collisions) or "none")
              + f"; min distance {res.min_distance:.4f} m; completed {sum(res.completed.values())}/{len(res.completed)}")
-    _out("5/5 figures and summary")
+    _out("5/6 figures and summary")
     from . import plotting
 
     stage.add_figure(exp / "fig2_distances_exp1.png", plotting.distances_figure(
@@ -389,6 +389,8 @@ def cmd_reproduce(args) -> int:
     summary, ok = experiments_summary(sc1, res1, d1, sc2, res2, d2, claims)
     stage.add(exp / "summary.md", summary)
     ok = _reproduce_warehouse(stage, out, claims, [("paper-exp1", d1), ("paper-exp2", d2)]) and ok
+    _out("6/6 campaigns (in-process): the built-in studies sample-time, gamma-noise, gains")
+    run_builtin_studies(out, client=None, stage=stage)
     stage.commit()
     _out(f"wrote {len(stage.files)} files under {out}/ (summary: {exp / 'summary.md'})")
     _out("reproduced: " + ("yes" if ok and not failed else "NO (see the summary)"))
@@ -423,6 +425,14 @@ def _reproduce_warehouse(stage, out, claims, checked):
     return d.holds and not res.collisions and all(res.completed.values()) and 2 in cases
 
 
+def _verdict_counts(claims) -> str:
+    """``"26 hold, 10 hold under assumptions, 1 checked numerically, 6 not applicable"`` (none failed)."""
+    order = ("holds", "holds under assumptions", "checked numerically", "not applicable", "fails")
+    names = {"holds": "hold", "holds under assumptions": "hold under assumptions", "fails": "fail"}
+    counts = {v: sum(str(getattr(c.verdict, "value", c.verdict)) == v for c in claims) for v in order}
+    return ", ".join(f"{counts[v]} {names.get(v, v)}" for v in order if counts[v]) + f" ({len(claims)} claims)"
+
+
 def experiments_summary(sc1, res1, d1, sc2, res2, d2, claims):
     """The Markdown summary of the two experiments, and whether they reproduce the paper."""
     c12 = [c for c in res1.collisions if set(c.robots) == {"1", "2"}]
@@ -455,7 +465,7 @@ def experiments_summary(sc1, res1, d1, sc2, res2, d2, claims):
               f"| Theorem 1, desired references | {'hold' if d1.holds else 'BROKEN'} | {'hold' if d2.holds else 'BROKEN'} |",
               f"| Theorem 1, coordinated references | {'hold' if res1.coordinated.holds else 'BROKEN'} | "
               f"{'hold' if res2.coordinated.holds else 'BROKEN'} |",
-              f"| derivations (`reports/theorem1.md`) | {sum(c.verdict != 'fails' for c in claims)}/{len(claims)} hold | |", ""]
+              f"| derivations (`reports/theorem1.md`) | {_verdict_counts(claims)} | |", ""]
     lines += ["## Per robot (experiment 2)", "", "| robot | desired profile | start [s] | finish [s] | max abs(v) | "
               "max abs(omega) | max abs(v_ref) | max abs(omega_ref) | min k_x | min k_theta |",
               "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]

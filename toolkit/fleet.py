@@ -148,7 +148,12 @@ class FleetResult:
 
     @cached_property
     def _ref_pose(self):
-        # Recomputed from the recorded arc lengths on first use: exact, and no memory in the hot loop.
+        # Recomputed on first use: exact, and no memory in the hot loop. Where a path turns on the spot the
+        # heading depends on the clock, not on s alone, so the clocks were recorded.
+        tau = getattr(self.series, "tau", None)
+        if tau is not None:
+            _, x, y, th, _, _ = self.references.state_at(tau)
+            return x, y, th
         return self.references.pose(self.s[: len(self.v)])
 
     @property
@@ -291,7 +296,7 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
     lp, K, st0 = build_loop(setup)
     refs, ctrl, n, T, D = setup.references, setup.controller, lp.n, lp.T, lp.D
     full = setup.record == "full"
-    rec = FullRecorder() if full else SummaryRecorder(ctrl, T, setup.a_ref_max, refs.names)
+    rec = FullRecorder(keep_tau=refs.has_turns) if full else SummaryRecorder(ctrl, T, setup.a_ref_max, refs.names)
     record_pairs = (n <= 32) if setup.record_pairs is None else setup.record_pairs
     recorders = [rec]
     if record_pairs:

@@ -227,6 +227,7 @@ class Sample(NamedTuple):
     va: np.ndarray
     wa: np.ndarray
     factor: np.ndarray
+    tau: np.ndarray  # reference clocks at the sample [s] (a turn on the spot moves the heading, not s)
 
 
 @dataclass
@@ -375,7 +376,8 @@ def step(st: FleetState, lp: Loop):
     x1, y1, th1 = lp.motion(x, y, th, va, wa, T)
     # Positional construction of the named tuples: the same fields, a fraction of the keyword cost per sample.
     nxt = FleetState(k + 1, x1, y1, th1, tau_next, sensing, actuation, coord, contact, held, wait_now, wait_max, finish)
-    return nxt, Sample(k, t, x, y, th, xm, ym, thm, s, xr, yr, v_des, v_ref, w_ref, x_e, y_e, v, w, va, wa, factor)
+    return nxt, Sample(k, t, x, y, th, xm, ym, thm, s, xr, yr, v_des, v_ref, w_ref, x_e, y_e, v, w, va, wa, factor,
+                       tau)
 
 
 def run(lp: Loop, state: FleetState, K: int, recorders=(), progress=None, stop_on_collision: bool = False,

@@ -44,10 +44,20 @@ class Series:
 
 
 class FullRecorder:
-    """Every time series, preallocated for K samples."""
+    """Every time series, preallocated for K samples.
+
+    Parameters
+    ----------
+    keep_tau : bool
+        Also keep the reference clocks (needed to rebuild theta_ref where the paths turn on the spot).
+    """
+
+    def __init__(self, keep_tau: bool = False):
+        self.keep_tau = keep_tau
 
     def start(self, K, n, state):
         self.X, self.Y, self.TH, self.S = (np.empty((K + 1, n)) for _ in range(4))
+        self.TAU = np.empty((K, n)) if self.keep_tau else None
         self.VD, self.VR, self.WR, self.V, self.W = (np.empty((K, n)) for _ in range(5))
         self.meas = self.applied = None
         self.E2 = None
@@ -56,6 +66,8 @@ class FullRecorder:
         k = p.k
         self.X[k], self.Y[k], self.TH[k], self.S[k] = p.x, p.y, p.th, p.s
         self.VD[k], self.VR[k], self.WR[k], self.V[k], self.W[k] = p.v_des, p.v_ref, p.w_ref, p.v, p.w
+        if self.TAU is not None:
+            self.TAU[k] = p.tau
         if p.xm is not p.x:  # a real sensor: keep what it measured too
             if self.meas is None:
                 self.meas = tuple(np.full_like(self.V, np.nan) for _ in range(3))
@@ -74,7 +86,8 @@ class FullRecorder:
         return Series(x=self.X[:R + 1], y=self.Y[:R + 1], theta=self.TH[:R + 1], s=self.S[:R + 1],
                       v_des=self.VD[sl], v_ref=self.VR[sl], omega_ref=self.WR[sl], v=self.V[sl], omega=self.W[sl],
                       x_meas=meas[0], y_meas=meas[1], theta_meas=meas[2], v_applied=app[0], omega_applied=app[1],
-                      online=None, rms_position_error=None, full=True)
+                      online=None, rms_position_error=None, full=True,
+                      tau=None if self.TAU is None else self.TAU[sl])
 
 
 class SummaryRecorder:
