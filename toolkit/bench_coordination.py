@@ -39,7 +39,8 @@ def run_pair(sc) -> dict:
         deadlock = res.status == "deadlock"
         predicted_dl = any(h.kind.name in ("DEADLOCK", "INCOMPLETE") for h in rep.blocking)
         row[method] = {"verdict": rep.verdict.value, "collided": bool(res.collisions),
-                       "collision_flagged": bool(pairs) and (pairs <= flagged or rep.verdict.value == "fails"),
+                       "collision_flagged": bool(pairs) and rep.verdict.value == "fails",
+                       "collision_pair_named": bool(pairs) and pairs <= flagged,
                        "deadlock": deadlock, "deadlock_predicted": predicted_dl,
                        "completed": all(res.completed.values()), "makespan": _makespan(res),
                        "min_distance": float(res.min_distance), "analysis_s": rep.seconds}
@@ -93,6 +94,7 @@ def summarise(rows) -> dict:
         "planned_completed": sum(p["completed"] for p in P),
         "feedback_collisions": sum(f["collided"] for f in F),
         "feedback_collisions_flagged": sum(f["collided"] and f["collision_flagged"] for f in F),
+        "feedback_collisions_pair_named": sum(f["collided"] and f["collision_pair_named"] for f in F),
         "feedback_holds": sum(f["verdict"] == "holds" for f in F),
         "said_safe_but_collided": sum(x["collided"] for _, x in safe_said),
         "makespan_ratio_mean": float(np.mean(ratios)) if ratios else None,
@@ -112,8 +114,9 @@ def format_rows(result) -> list:
            f"  planned:  collisions {s['planned_collisions']}, deadlocks {s['planned_deadlocks']} "
            f"(unpredicted {s['planned_unpredicted_deadlocks']}), certified {s['planned_certified']}/{s['fleets']}, "
            f"completed {s['planned_completed']}/{s['fleets']}, largest max_t V(t) - V(0) {s['max_tube_excursion']:.3g}",
-           f"  feedback: collisions {s['feedback_collisions']}, flagged by check beforehand "
-           f"{s['feedback_collisions_flagged']}/{s['feedback_collisions']}, verdict holds {s['feedback_holds']}",
+           f"  feedback: collisions {s['feedback_collisions']}, flagged by check beforehand (verdict fails) "
+           f"{s['feedback_collisions_flagged']}/{s['feedback_collisions']}, with every colliding pair named in a "
+           f"hazard {s['feedback_collisions_pair_named']}/{s['feedback_collisions']}, verdict holds {s['feedback_holds']}",
            f"  scenarios called certified or holds that collided (both modes): {s['said_safe_but_collided']}",
            f"  makespan planned / feedback on {s['ratio_runs']} non-colliding feedback runs: mean "
            f"{s['makespan_ratio_mean']:.3f}, median {s['makespan_ratio_median']:.3f}, max {s['makespan_ratio_max']:.3f}"

@@ -28,12 +28,16 @@ def add_commands(sub, staging_cls, out):
     s = sub.add_parser("scenarios", help="list the built-in scenarios", description="List the built-in scenarios.")
     s.set_defaults(func=cmd_scenarios)
 
-    c = sub.add_parser("check", help="check Theorem 1's hypotheses on a scenario's desired references (exit 1 if broken)",
+    c = sub.add_parser("check", help="Theorem 1's hypotheses and the safety analysis of a scenario, before any run "
+                                     "(exit 1 if a hypothesis breaks or the verdict is 'fails')",
                        description="Before any run: |v_ref| < v_max, |omega_ref| < omega_max, k_x(t), k_theta(t) > 0 "
                                    "with (18b)-(18c), v_ref uniformly continuous (no jumps), and per time interval "
-                                   "which case of Theorem 1 applies.")
+                                   "which case of Theorem 1 applies. Then the safety analysis: a dry run of the "
+                                   "coordination under perfect tracking, the tracking tubes from (19), one line per "
+                                   "predicted hazard, and the verdict certified / holds / fails.")
     c.add_argument("scenario", help="scenario YAML file or built-in name (see `cftc scenarios`)")
-    c.add_argument("--json", action="store_true", help="print the verdict as JSON")
+    c.add_argument("--json", action="store_true", help="print the safety analysis as one JSON object (verdict, hazards, "
+                                                        "tubes, smallest margin, sample_time)")
     c.set_defaults(func=cmd_check)
 
     m = sub.add_parser("simulate", help="run a fleet scenario at its sampling rate and write metrics, series, figures",
