@@ -193,3 +193,11 @@ def test_coordination_figure_shows_both_modes(cross):
     a, b = fig.axes[:2]
     assert len(a.patches) == len(b.patches) == 6 + 2 * 6  # tube bands, discs and tube circles
     assert len(a.lines) - len(b.lines) == len(zones)  # one thick stroke per conflict-zone interval
+
+
+def test_a_rate_table_of_the_wrong_shape_is_refused(cross):
+    from toolkit.errors import ParameterError
+
+    _, setup, plan = cross
+    with pytest.raises(ParameterError, match=r"clock_rates: must have shape \(2250, 6\)"):
+        simulate(replace(setup, clock_rates=plan.clock_rates[:-1]))

@@ -237,6 +237,8 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
     if K < 1:
         raise ParameterError(f"duration: must hold at least one sample of {T} s, got {setup.duration}")
     t_all = np.arange(K + 1) * T
+    if setup.clock_rates is not None and np.shape(setup.clock_rates) != (K, n):
+        raise ParameterError(f"clock_rates: must have shape ({K}, {n}), got {np.shape(setup.clock_rates)}")
     record_pairs = (n <= 32) if setup.record_pairs is None else setup.record_pairs
     v_max = float(ctrl.v_max)
     reach = D + max(gamma, 2 * v_max * T) + 1e-9
