@@ -201,3 +201,13 @@ def test_a_rate_table_of_the_wrong_shape_is_refused(cross):
     _, setup, plan = cross
     with pytest.raises(ParameterError, match=r"clock_rates: must have shape \(2250, 6\)"):
         simulate(replace(setup, clock_rates=plan.clock_rates[:-1]))
+
+
+def test_explicit_priorities_decide_every_zone_in_planned_mode(cross):
+    sc, setup, _ = cross
+    order = ["S5", "N6", "N4", "W2", "E3", "E1"]
+    ranks = np.array([order.index(n) for n in sc.names])
+    plan = plan_for(replace(setup, clock_rates=None, ranks=ranks))
+    assert all(ranks[d.hi] < ranks[d.lo] and d.rule == "explicit priority" for d in plan.decisions)
+    rep = analyse(replace(setup, ranks=ranks), "planned")
+    assert rep.verdict is Verdict.CERTIFIED

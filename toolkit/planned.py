@@ -274,7 +274,7 @@ def _ends_inside(z: ConflictZone, r: int, length) -> bool:
     return (z.b_i if r == z.i else z.b_j) >= length[r] - 1e-9
 
 
-def order_zones(references, zones, tie_rank, slack: float = 2.0, ramp_length: float = 0.1):
+def order_zones(references, zones, tie_rank, slack: float = 2.0, ramp_length: float = 0.1, ranks=None):
     """Decide every zone by the rules, then remove cycles (module docstring).
 
     Parameters
@@ -288,6 +288,9 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0, ramp_length: fl
     ramp_length : float
         Release ramp ``l`` [m]: a robot has left a zone (for the robot it releases) once it is ``l``
         past its stretch, or at its path's end.
+    ranks : ndarray of int, shape (n,), optional
+        Explicit priorities (0 highest, ``coordination.priorities`` as a list): they replace the rules
+        for every zone that is not forced.
 
     Returns
     -------
@@ -315,6 +318,10 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0, ramp_length: fl
                 conflicts.append((i, j, f"robots {names[i]} and {names[j]}: " + "; ".join(f[2] for f in forced)))
             hi, lo, why = forced[0]
             proposals.append((0, hi, lo, why, q))
+            continue
+        if ranks is not None:
+            hi, lo = (i, j) if ranks[i] < ranks[j] else (j, i)
+            proposals.append((1, hi, lo, "explicit priority", q))
             continue
         tin_i, tout_i = _time_at(references, i, z.a_i) - slack, _time_at(references, i, z.b_i) + slack
         tin_j, tout_j = _time_at(references, j, z.a_j) - slack, _time_at(references, j, z.b_j) + slack
@@ -547,7 +554,7 @@ def planned_clock_rates(references, decisions, gamma_z, ramp, T: float, K: int):
 
 
 def plan(references, diameter: float, rho, sample_time: float, duration: float, gamma: float,
-         a_brake, tie_rank, h: float | None = None) -> Plan:
+         a_brake, tie_rank, h: float | None = None, ranks=None) -> Plan:
     """The planned coordination of a fleet: zones, order, rate table.
 
     Parameters
@@ -566,6 +573,8 @@ def plan(references, diameter: float, rho, sample_time: float, duration: float, 
     tie_rank : ndarray of int, shape (n,)
     h : float, optional
         Path sampling step [m] (default 0.01, 0.025 for very long fleets).
+    ranks : ndarray of int, shape (n,), optional
+        Explicit priorities (0 highest) instead of the rules.
 
     Returns
     -------
@@ -579,7 +588,8 @@ def plan(references, diameter: float, rho, sample_time: float, duration: float, 
     zones = conflict_zones(references, diameter, rho, clearance, h)
     a_brake = np.asarray(a_brake, dtype=float)
     ramp_length = max(gamma, 2 * float(np.max(v_top)) ** 2 / float(np.min(a_brake)))
-    decisions, graph, conflicts = order_zones(references, zones, np.asarray(tie_rank), ramp_length=ramp_length)
+    decisions, graph, conflicts = order_zones(references, zones, np.asarray(tie_rank), ramp_length=ramp_length,
+                                              ranks=ranks)
     lo = np.array([d.lo for d in decisions], dtype=np.intp)
     hi = np.array([d.hi for d in decisions], dtype=np.intp)
     a_brake = np.asarray(a_brake, dtype=float)

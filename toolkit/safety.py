@@ -217,7 +217,8 @@ def plan_for(setup):
     _, rho, _ = tracking_tubes(setup.controller, setup.references, setup.initial_pose)
     return plan(setup.references, float(setup.diameter), rho, float(setup.sample_time), float(setup.duration),
                 float(setup.gamma), _a_brake(setup.references, float(setup.a_ref_max)),
-                tie_ranks(setup.references.names, setup.tie_break))
+                tie_ranks(setup.references.names, setup.tie_break),
+                ranks=None if setup.ranks is None else np.asarray(setup.ranks))
 
 
 def _clock_loop(refs, T, K, rate_of):
