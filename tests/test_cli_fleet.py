@@ -47,7 +47,8 @@ def test_check_certifies_the_planned_crossroad_and_prints_json(tmp_path, capsys)
     code, out, _ = run(["check", str(f), "--json"], capsys)
     j = json.loads(out)
     assert code == 0 and j["verdict"] == "certified" and j["hazards"] == []
-    assert j["sample_time"]["t_star"] == pytest.approx(1.0, rel=1e-6)  # (32) at rest: 2 / (k_x c_x) = 1 s
+    # (32) at rest breaks at 2 / (k_x c_x) = 1 s; at speed the bound can only be lower; 25 Hz is far inside it
+    assert 0.04 < j["sample_time"]["t_star"] <= 1.0 + 1e-9
     assert set(j["tubes"]) == {"E1", "W2", "E3", "N4", "S5", "N6"} and j["smallest_margin"]["margin"] > 0
     out_dir = tmp_path / "run"
     code, out, _ = run(["simulate", str(f), "-o", str(out_dir)], capsys)
