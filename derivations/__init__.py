@@ -10,25 +10,48 @@ from __future__ import annotations
 
 import sympy as sp
 
-from toolkit.ops import SYMPY
 from toolkit.controllers import ConstantGain, Kostic2009
+from toolkit.ops import SYMPY
 from toolkit.shaping import RATIONAL, TANH
 
 from . import backends, bounds, functions, kinematics, lyapunov
 from .claims import ASSUMED, CONDITIONAL, FAILS, HOLDS, NUMERIC, SKIPPED, SYM, Claim, Verdict, exact_controller
 
-__all__ = ["Claim", "run_claims", "default_subjects", "general_controller", "general_complement_controller",
-           "HOLDS", "FAILS", "CONDITIONAL",
-           "ASSUMED", "NUMERIC", "SKIPPED", "Verdict", "controller_claims", "shape_claims"]
+__all__ = [
+    "Claim",
+    "run_claims",
+    "default_subjects",
+    "general_controller",
+    "general_complement_controller",
+    "HOLDS",
+    "FAILS",
+    "CONDITIONAL",
+    "ASSUMED",
+    "NUMERIC",
+    "SKIPPED",
+    "Verdict",
+    "controller_claims",
+    "shape_claims",
+]
 
 
 def general_controller(family=TANH) -> Kostic2009:
     """Controller (15) with every gain a positive symbol and constant k_x, k_theta."""
     k_y, k_xy, c_x, c_th, v_max, w_max, k_x, k_th = sp.symbols(
-        "k_y k_xy c_x c_theta v_max omega_max k_x k_theta", positive=True)
-    return Kostic2009(k_y=k_y, k_xy=k_xy, c_x=c_x, c_theta=c_th, v_max=v_max, omega_max=w_max,
-                      saturation_x=family, saturation_theta=family,
-                      k_x=ConstantGain(k_x), k_theta=ConstantGain(k_th))
+        "k_y k_xy c_x c_theta v_max omega_max k_x k_theta", positive=True
+    )
+    return Kostic2009(
+        k_y=k_y,
+        k_xy=k_xy,
+        c_x=c_x,
+        c_theta=c_th,
+        v_max=v_max,
+        omega_max=w_max,
+        saturation_x=family,
+        saturation_theta=family,
+        k_x=ConstantGain(k_x),
+        k_theta=ConstantGain(k_th),
+    )
 
 
 def general_complement_controller(family=TANH) -> Kostic2009:
@@ -37,9 +60,18 @@ def general_complement_controller(family=TANH) -> Kostic2009:
 
     k_y, k_xy, c_x, c_th, v_max, w_max = sp.symbols("k_y k_xy c_x c_theta v_max omega_max", positive=True)
     m_x, m_th = sp.symbols("m_x m_theta", nonnegative=True)
-    return Kostic2009(k_y=k_y, k_xy=k_xy, c_x=c_x, c_theta=c_th, v_max=v_max, omega_max=w_max,
-                      saturation_x=family, saturation_theta=family,
-                      k_x=ComplementGain(m_x), k_theta=ComplementGain(m_th))
+    return Kostic2009(
+        k_y=k_y,
+        k_xy=k_xy,
+        c_x=c_x,
+        c_theta=c_th,
+        v_max=v_max,
+        omega_max=w_max,
+        saturation_x=family,
+        saturation_theta=family,
+        k_x=ComplementGain(m_x),
+        k_theta=ComplementGain(m_th),
+    )
 
 
 def default_subjects():
@@ -58,7 +90,8 @@ def shape_claims(subjects, seen=None) -> list[Claim]:
     The built-in families keep their equation ids (``eq10a``, ``eq10b``); any other shape gets
     ``S/<label>`` (with a number when two different expressions share a label).
     """
-    from toolkit.shaping import RATIONAL as _R, TANH as _T
+    from toolkit.shaping import RATIONAL as _R
+    from toolkit.shaping import TANH as _T
 
     seen = {} if seen is None else seen
     out = []
@@ -113,9 +146,18 @@ def controller_claims(controller, subject: str, proved_families=None) -> list[Cl
             out.append(fn(controller, subject))
         except Exception as exc:  # noqa: BLE001 - reported as the claim's failure, not swallowed
             msg = " ".join(str(exc).split())[:200]
-            out.append(Claim(id=f"{subject}/{cid}", equation=eq, subject=subject, title=f"{eq} could not be checked",
-                             statement="", verdict=FAILS, counterexample={"raised": f"{type(exc).__name__}: {msg}"},
-                             note="The check raised while evaluating the law or its proof data; the claim fails."))
+            out.append(
+                Claim(
+                    id=f"{subject}/{cid}",
+                    equation=eq,
+                    subject=subject,
+                    title=f"{eq} could not be checked",
+                    statement="",
+                    verdict=FAILS,
+                    counterexample={"raised": f"{type(exc).__name__}: {msg}"},
+                    note="The check raised while evaluating the law or its proof data; the claim fails.",
+                )
+            )
     return out
 
 

@@ -38,7 +38,7 @@ def sample_points(v_max: float, omega_max: float, seed: int = 0):
     m = x.size
     v_r = rng.uniform(-0.95, 0.95, size=m) * v_max
     w_r = rng.uniform(-0.95, 0.95, size=m) * omega_max
-    v_r[n:n + 4] = 0.0
+    v_r[n : n + 4] = 0.0
     return x, y, th, v_r, w_r
 
 
@@ -48,12 +48,20 @@ def claim_backends(controller, subject: str) -> Claim:
     try:
         vm, wm = float(controller.v_max), float(controller.omega_max)
         x, y, th, v_r, w_r = sample_points(vm, wm)
-        v_np, w_np = (np.broadcast_to(np.asarray(a, dtype=float), x.shape)
-                      for a in controller(x, y, th, v_r, w_r, ops=NUMPY))
+        v_np, w_np = (
+            np.broadcast_to(np.asarray(a, dtype=float), x.shape) for a in controller(x, y, th, v_r, w_r, ops=NUMPY)
+        )
     except TypeError:
-        return Claim(id=cid, equation="(15)", subject=subject, title="NumPy, SymPy and CasADi agree",
-                     statement="", verdict=SKIPPED, note="symbolic parameters: the backends are compared on the "
-                     "numeric subjects (a numeric instance runs the same code)")
+        return Claim(
+            id=cid,
+            equation="(15)",
+            subject=subject,
+            title="NumPy, SymPy and CasADi agree",
+            statement="",
+            verdict=SKIPPED,
+            note="symbolic parameters: the backends are compared on the "
+            "numeric subjects (a numeric instance runs the same code)",
+        )
     import casadi as ca
 
     with Stopwatch() as w:
@@ -69,8 +77,10 @@ def claim_backends(controller, subject: str) -> Claim:
         v_ca, w_ca = np.asarray(out[0]).ravel(), np.asarray(out[1]).ravel()
         worst = {}
         bad = None
-        for name, ref, lim, others in (("v", v_np, vm, {"sympy": v_sp, "casadi": v_ca}),
-                                       ("omega", w_np, wm, {"sympy": w_sp, "casadi": w_ca})):
+        for name, ref, lim, others in (
+            ("v", v_np, vm, {"sympy": v_sp, "casadi": v_ca}),
+            ("omega", w_np, wm, {"sympy": w_sp, "casadi": w_ca}),
+        ):
             for bname, val in others.items():
                 scale = np.maximum(np.maximum(np.abs(ref), np.abs(val)), lim)
                 err = np.abs(val - ref) / scale
@@ -78,19 +88,33 @@ def claim_backends(controller, subject: str) -> Claim:
                 i = int(np.argmax(err))
                 worst[f"{name}: numpy vs {bname}"] = float(err[i])
                 if err[i] > RTOL and bad is None:
-                    bad = {"input": name, "backend": bname, "x_e": float(x[i]), "y_e": float(y[i]),
-                           "theta_e": float(th[i]), "v_ref": float(v_r[i]), "omega_ref": float(w_r[i]),
-                           "numpy": float(ref[i]), bname: float(val[i]), "relative_error": float(err[i])}
+                    bad = {
+                        "input": name,
+                        "backend": bname,
+                        "x_e": float(x[i]),
+                        "y_e": float(y[i]),
+                        "theta_e": float(th[i]),
+                        "v_ref": float(v_r[i]),
+                        "omega_ref": float(w_r[i]),
+                        "numpy": float(ref[i]),
+                        bname: float(val[i]),
+                        "relative_error": float(err[i]),
+                    }
     ok = bad is None
     return Claim(
-        id=cid, equation="(15)", subject=subject,
+        id=cid,
+        equation="(15)",
+        subject=subject,
         title="The NumPy law (simulated), the SymPy law (proved) and the CasADi law (optimised) agree",
         statement=r"|u_{\mathrm{numpy}} - u_{\mathrm{sympy}}|,\ |u_{\mathrm{numpy}} - u_{\mathrm{casadi}}| \le "
-                  r"10^{-12} \max(|u|, u_{\max})",
-        verdict=HOLDS if ok else FAILS, counterexample=bad,
+        r"10^{-12} \max(|u|, u_{\max})",
+        verdict=HOLDS if ok else FAILS,
+        counterexample=bad,
         numbers={"n_points": int(x.size), "worst_relative_error": {k: float(f"{v:.3g}") for k, v in worst.items()}},
-        note=(f"{x.size} points (seed 0): random states and admissible references, theta_e = 0 and +-pi, errors of "
-              "1e-9 and 1e3, v_ref = 0. A finite check over these points (the proofs read the SymPy branch: this "
-              "claim ties it to the branch the simulator runs)." + ("" if ok else " The backends disagree.")),
+        note=(
+            f"{x.size} points (seed 0): random states and admissible references, theta_e = 0 and +-pi, errors of "
+            "1e-9 and 1e3, v_ref = 0. A finite check over these points (the proofs read the SymPy branch: this "
+            "claim ties it to the branch the simulator runs)." + ("" if ok else " The backends disagree.")
+        ),
         seconds=w.seconds,
     )

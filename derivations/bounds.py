@@ -30,8 +30,19 @@ from toolkit.controllers.base import Form15, missing_members
 from toolkit.hypotheses import OMEGA_REF, V_REF, theorem1_hypotheses
 from toolkit.ops import CASADI, NUMPY, SYMPY
 
-from .claims import (ASSUMED, FAILS, HOLDS, NUMERIC, SKIPPED, SYM, Claim, Stopwatch, exact, exact_controller,
-                     prove_negative, prove_nonnegative, prove_positive)
+from .claims import (
+    ASSUMED,
+    FAILS,
+    HOLDS,
+    NUMERIC,
+    SKIPPED,
+    SYM,
+    Claim,
+    Stopwatch,
+    exact,
+    exact_controller,
+    prove_nonnegative,
+)
 
 __all__ = ["abs_bound", "claim_input_bounds", "claim_worst_case", "unit_shapes", "Region"]
 
@@ -147,10 +158,16 @@ class Region:
     def __init__(self, v_max, omega_max, domain=()):
         self.v_max, self.omega_max = exact(v_max), exact(omega_max)
         self.domain = tuple(domain)
-        self.numeric = self.v_max.is_number and self.omega_max.is_number and all(
-            not (h.relation.free_symbols - {V_REF, OMEGA_REF}) for h in self.domain)
-        self.cases = [{V_REF: sv * self.v_max * _P / (1 + _P), OMEGA_REF: sw * self.omega_max * _Q / (1 + _Q)}
-                      for sv in (1, -1) for sw in (1, -1)]
+        self.numeric = (
+            self.v_max.is_number
+            and self.omega_max.is_number
+            and all(not (h.relation.free_symbols - {V_REF, OMEGA_REF}) for h in self.domain)
+        )
+        self.cases = [
+            {V_REF: sv * self.v_max * _P / (1 + _P), OMEGA_REF: sw * self.omega_max * _Q / (1 + _Q)}
+            for sv in (1, -1)
+            for sw in (1, -1)
+        ]
         if self.numeric:
             u = np.unique(np.concatenate([np.linspace(0.0, 1.0, 41)[:-1], [1e-9, 1e-3, 0.999, 1 - 1e-6, 1 - 1e-9]]))
             u = np.concatenate([-u[::-1], u[1:]])
@@ -230,15 +247,21 @@ def reached(controller, v_ref, omega_ref, which):
     v, w = controller(X, Y, TH, np.full(X.shape, v_ref), np.full(X.shape, omega_ref), ops=NUMPY)
     val = np.abs(np.broadcast_to(v if which == "v" else w, X.shape))
     i = int(np.nanargmax(val))
-    return {"x_e": float(X[i]), "y_e": float(Y[i]), "theta_e": float(TH[i]), which: float(
-        np.broadcast_to(v if which == "v" else w, X.shape)[i])}
+    return {
+        "x_e": float(X[i]),
+        "y_e": float(Y[i]),
+        "theta_e": float(TH[i]),
+        which: float(np.broadcast_to(v if which == "v" else w, X.shape)[i]),
+    }
 
 
 def _positive_on_D(expr, positives):
     """Replace ``Abs(g)`` by ``g`` for each ``g`` of ``positives`` (schedules positive on D)."""
+
     def is_abs_of_positive(e):
-        return isinstance(e, sp.Abs) and any(sp.expand(e.args[0] - g) == 0 or sp.expand(e.args[0] + g) == 0
-                                             for g in positives)
+        return isinstance(e, sp.Abs) and any(
+            sp.expand(e.args[0] - g) == 0 or sp.expand(e.args[0] + g) == 0 for g in positives
+        )
 
     def rep(e):
         g = next(g for g in positives if sp.expand(e.args[0] - g) == 0 or sp.expand(e.args[0] + g) == 0)
@@ -258,10 +281,18 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
     """
     cid = f"{subject}/eq18-14"
     if not isinstance(controller, Form15):
-        return Claim(id=cid, equation="(18) => (14)", subject=subject, title="(18) => (14)", statement="",
-                     verdict=SKIPPED, note="not of the form (15): the law does not provide "
-                     + ", ".join(missing_members(controller, Form15)) + " (protocol toolkit.controllers.base.Form15), "
-                     "so (18) is not defined for it")
+        return Claim(
+            id=cid,
+            equation="(18) => (14)",
+            subject=subject,
+            title="(18) => (14)",
+            statement="",
+            verdict=SKIPPED,
+            note="not of the form (15): the law does not provide "
+            + ", ".join(missing_members(controller, Form15))
+            + " (protocol toolkit.controllers.base.Form15), "
+            "so (18) is not defined for it",
+        )
     if members is None:
         from .functions import membership as members
     ctrl = exact_controller(controller)
@@ -282,8 +313,9 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                 positives.append(g)
                 continue
             anywhere = region_R.somewhere(g)
-            if anywhere is False or (not region_R.numeric and all(
-                    _fast_sign(-g.xreplace(c), "is_nonnegative") for c in region_R.cases)):
+            if anywhere is False or (
+                not region_R.numeric and all(_fast_sign(-g.xreplace(c), "is_nonnegative") for c in region_R.cases)
+            ):
                 failures.append((h.name, {"reason": f"{h.name} fails for every reference in R", **(cex or {})}))
                 rows.append((h.name, "fails on R"))
                 continue
@@ -301,10 +333,22 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                 continue
             if rel is sp.false:  # SymPy evaluated it to False for every reference
                 status, mn = "refuted", None
-                cex = ({"v_ref": 0.5 * float(v_max), "omega_ref": 0.0} if region.numeric else
-                       {"reason": "false for every reference"})
-                _record(h, status, cex, rows, assumptions, failures, numeric, controller,
-                        "v" if "18b" in h.name else "omega")
+                cex = (
+                    {"v_ref": 0.5 * float(v_max), "omega_ref": 0.0}
+                    if region.numeric
+                    else {"reason": "false for every reference"}
+                )
+                _record(
+                    h,
+                    status,
+                    cex,
+                    rows,
+                    assumptions,
+                    failures,
+                    numeric,
+                    controller,
+                    "v" if "18b" in h.name else "omega",
+                )
                 continue
             gap = rel.gts - rel.lts
             which = "v" if "18b" in h.name else "omega"
@@ -315,8 +359,11 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                 continue
             # Not on all of D: a hypothesis on the references if it holds with room somewhere on D
             # (a constant gain: |v_ref| <= v_max - k_x), a failure if only on a null set (v_ref = 0) or nowhere.
-            room = region.somewhere(gap, on_D=True) if region.numeric else not all(
-                _fast_sign(-gap.xreplace(c), "is_nonnegative") for c in region.cases)
+            room = (
+                region.somewhere(gap, on_D=True)
+                if region.numeric
+                else not all(_fast_sign(-gap.xreplace(c), "is_nonnegative") for c in region.cases)
+            )
             if status == "open" and region.numeric:
                 _record(h, "numeric", None, rows, assumptions, failures, numeric, controller, which)
             elif room:
@@ -347,8 +394,10 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
         B_v, B_w = abs_bound(vs, bounded=bounded), abs_bound(oms, bounded=bounded)
         derived = not (B_v.free_symbols | B_w.free_symbols) & (set(SYM.errors) | set(bounded))
         bounds_txt = {}
-        for name, B, lim, which in (("(14) |v| <= v_max", B_v, v_max, "v"), ("(14) |omega| <= omega_max", B_w, w_max,
-                                                                               "omega")):
+        for name, B, lim, which in (
+            ("(14) |v| <= v_max", B_v, v_max, "v"),
+            ("(14) |omega| <= omega_max", B_w, w_max, "omega"),
+        ):
             if not derived:
                 status, cex = _state_search(controller, region, which, lim)
                 bounds_txt[which] = "not derived (a part of the law is not bounded by the walker)"
@@ -360,34 +409,68 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                     rows.append((name, f"the bound equals that of {same[1]}: follows from it"))
                     continue
                 status, cex, _ = region.decide(slack)
-            _record(_Named(name), status, cex, rows, assumptions, failures, numeric, controller, which,
-                    assume_open=not derived)
+            _record(
+                _Named(name),
+                status,
+                cex,
+                rows,
+                assumptions,
+                failures,
+                numeric,
+                controller,
+                which,
+                assume_open=not derived,
+            )
     verdict = FAILS if failures else NUMERIC if numeric else ASSUMED if assumptions else HOLDS
     cex = None
     if failures:
         cex = {"failed": failures[0][0], **failures[0][1]}
     return Claim(
-        id=cid, equation="(18) => (14)", subject=subject,
+        id=cid,
+        equation="(18) => (14)",
+        subject=subject,
         title="For every admissible reference and state: 0 < k_x <= v_max - |v_ref|, 0 < k_theta <= "
-              "omega_max - |omega_ref| - k_y |v_ref|, |v| <= v_max, |omega| <= omega_max",
-        statement=(r"\forall (v_{\mathrm{ref}}, \omega_{\mathrm{ref}}) \in R = \{|v_{\mathrm{ref}}| < v_{\max},\ "
-                   r"|\omega_{\mathrm{ref}}| < \omega_{\max}\},\ \forall e:\ 0 < k_x \le v_{\max} - |v_{\mathrm{ref}}|,"
-                   r"\ 0 < k_\theta \le \omega_{\max} - |\omega_{\mathrm{ref}}| - k_y|v_{\mathrm{ref}}|,"
-                   r"\ |v| \le v_{\max},"
-                   r"\ |\omega| \le \omega_{\max}"),
-        hypotheses=tuple(h.latex() for h in assumptions), verdict=verdict,
-        formula=sp.Tuple(sp.LessThan(sp.Symbol("|v|"), _positive_on_D(B_v, positives)),
-                         sp.LessThan(sp.Symbol("|omega|"), _positive_on_D(B_w, positives))) if derived else None,
+        "omega_max - |omega_ref| - k_y |v_ref|, |v| <= v_max, |omega| <= omega_max",
+        statement=(
+            r"\forall (v_{\mathrm{ref}}, \omega_{\mathrm{ref}}) \in R = \{|v_{\mathrm{ref}}| < v_{\max},\ "
+            r"|\omega_{\mathrm{ref}}| < \omega_{\max}\},\ \forall e:\ 0 < k_x \le v_{\max} - |v_{\mathrm{ref}}|,"
+            r"\ 0 < k_\theta \le \omega_{\max} - |\omega_{\mathrm{ref}}| - k_y|v_{\mathrm{ref}}|,"
+            r"\ |v| \le v_{\max},"
+            r"\ |\omega| \le \omega_{\max}"
+        ),
+        hypotheses=tuple(h.latex() for h in assumptions),
+        verdict=verdict,
+        formula=sp.Tuple(
+            sp.LessThan(sp.Symbol("|v|"), _positive_on_D(B_v, positives)),
+            sp.LessThan(sp.Symbol("|omega|"), _positive_on_D(B_w, positives)),
+        )
+        if derived
+        else None,
         counterexample=cex,
-        numbers={"steps": [f"{a}: {b}" for a, b in rows], "bound_v": bounds_txt.get("v"),
-                 "bound_omega": bounds_txt.get("omega"),
-                 "assumptions": [h.name for h in assumptions], "numerical": [n for n in numeric]},
-        note=("Decided on R with |v_ref| = v_max p/(1+p), |omega_ref| = omega_max q/(1+q), p, q >= 0. "
-              + "; ".join(f"{a}: {b}" for a, b in rows) + "."
-              + (" Assumed (enforced on the references by the pre-run and online checks): "
-                 + "; ".join(h.name for h in assumptions) + "." if assumptions else "")
-              + (" Numerical evidence only (grid of D, no counterexample): " + "; ".join(numeric) + "."
-                 if numeric else "")),
+        numbers={
+            "steps": [f"{a}: {b}" for a, b in rows],
+            "bound_v": bounds_txt.get("v"),
+            "bound_omega": bounds_txt.get("omega"),
+            "assumptions": [h.name for h in assumptions],
+            "numerical": [n for n in numeric],
+        },
+        note=(
+            "Decided on R with |v_ref| = v_max p/(1+p), |omega_ref| = omega_max q/(1+q), p, q >= 0. "
+            + "; ".join(f"{a}: {b}" for a, b in rows)
+            + "."
+            + (
+                " Assumed (enforced on the references by the pre-run and online checks): "
+                + "; ".join(h.name for h in assumptions)
+                + "."
+                if assumptions
+                else ""
+            )
+            + (
+                " Numerical evidence only (grid of D, no counterexample): " + "; ".join(numeric) + "."
+                if numeric
+                else ""
+            )
+        ),
         seconds=w.seconds,
     )
 
@@ -468,32 +551,53 @@ def claim_worst_case(controller, subject: str, points=None) -> Claim:
     """Numerical evidence for (14): maximise |v|, |omega| over the states with Ipopt at admissible references."""
     cid = f"{subject}/worst-case"
     if not isinstance(controller, Form15):
-        return Claim(id=cid, equation="(14)", subject=subject, title="Worst case of (14)", statement="",
-                     verdict=SKIPPED, note="not of the form (15) (missing " + ", ".join(
-                         missing_members(controller, Form15)) + "): no admissible set of references is defined")
+        return Claim(
+            id=cid,
+            equation="(14)",
+            subject=subject,
+            title="Worst case of (14)",
+            statement="",
+            verdict=SKIPPED,
+            note="not of the form (15) (missing "
+            + ", ".join(missing_members(controller, Form15))
+            + "): no admissible set of references is defined",
+        )
     numeric = all(isinstance(getattr(controller, a, None), (float, int)) for a in ("k_y", "v_max", "omega_max"))
     if not numeric or _has_symbols(controller):
-        return Claim(id=cid, equation="(14)", subject=subject, title="Worst case of (14)", statement="",
-                     verdict=SKIPPED, note="symbolic gains: a numerical search needs numbers")
+        return Claim(
+            id=cid,
+            equation="(14)",
+            subject=subject,
+            title="Worst case of (14)",
+            statement="",
+            verdict=SKIPPED,
+            note="symbolic gains: a numerical search needs numbers",
+        )
     import casadi as ca
 
     with Stopwatch() as w:
         vm, wm, ky = float(controller.v_max), float(controller.omega_max), float(controller.k_y)
         hyps = theorem1_hypotheses(controller, invalid="skip")
         if points is None:
-            points = [(0.5 * vm, 0.0), (0.5 * vm, 0.5 * (wm - ky * 0.5 * vm)), (0.9 * vm, 0.5 * (wm - ky * 0.9 * vm)),
-                      (0.1 * vm, 0.9 * (wm - ky * 0.1 * vm)), (0.0, 0.5 * wm)]
+            points = [
+                (0.5 * vm, 0.0),
+                (0.5 * vm, 0.5 * (wm - ky * 0.5 * vm)),
+                (0.9 * vm, 0.5 * (wm - ky * 0.9 * vm)),
+                (0.1 * vm, 0.9 * (wm - ky * 0.1 * vm)),
+                (0.0, 0.5 * wm),
+            ]
         # only admissible references: R and the sub-domain on which the schedules are positive
-        points = [(a, b) for a, b in points
-                  if all(bool(h.holds_at(a, b)) for h in hyps)]
+        points = [(a, b) for a, b in points if all(bool(h.holds_at(a, b)) for h in hyps)]
         e = ca.SX.sym("e", 3)
         p = ca.SX.sym("p", 2)
         v, om = controller(e[0], e[1], e[2], p[0], p[1], ops=CASADI)
         box = 50.0
         lbx, ubx = [-box, -box, -math.pi], [box, box, math.pi]
         opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": 200}
-        solvers = {name: ca.nlpsol(f"wc_{name}", "ipopt", {"x": e, "p": p, "f": -expr**2}, opts)
-                   for name, expr in (("v", v), ("omega", om))}
+        solvers = {
+            name: ca.nlpsol(f"wc_{name}", "ipopt", {"x": e, "p": p, "f": -(expr**2)}, opts)
+            for name, expr in (("v", v), ("omega", om))
+        }
         fv = ca.Function("f", [e, p], [v, om])
         starts = [np.array([a, b, c]) for a in (-1.0, 0.3) for b in (-0.7, 2.0) for c in (-2.5, 0.4)]
         rows = []
@@ -509,24 +613,37 @@ def claim_worst_case(controller, subject: str, points=None) -> Claim:
                 best[name] = max(vals)
             ratio_v, ratio_w = best["v"] / vm, best["omega"] / wm
             worst_ratio = max(worst_ratio, ratio_v, ratio_w)
-            rows.append({"v_ref": round(v_r, 6), "omega_ref": round(w_r, 6),
-                         "sup_v": round(best["v"], 6), "bound_v": round(vm, 6), "ratio_v": round(ratio_v, 4),
-                         "sup_omega": round(best["omega"], 6), "bound_omega": round(wm, 6),
-                         "ratio_omega": round(ratio_w, 4)})
+            rows.append(
+                {
+                    "v_ref": round(v_r, 6),
+                    "omega_ref": round(w_r, 6),
+                    "sup_v": round(best["v"], 6),
+                    "bound_v": round(vm, 6),
+                    "ratio_v": round(ratio_v, 4),
+                    "sup_omega": round(best["omega"], 6),
+                    "bound_omega": round(wm, 6),
+                    "ratio_omega": round(ratio_w, 4),
+                }
+            )
         ok = worst_ratio <= 1.0 + 1e-9
     c_th = float(controller.c_theta)
     return Claim(
-        id=cid, equation="(14)", subject=subject,
+        id=cid,
+        equation="(14)",
+        subject=subject,
         title="Worst case over the states (numerical evidence): |v| and |omega| against v_max and omega_max",
         statement=r"\sup_{e}|v| \big/ v_{\max},\quad \sup_{e}|\omega| \big/ \omega_{\max}",
         hypotheses=(rf"|x_e|, |y_e| \le {box:g},\ \theta_e \in [-\pi, \pi]",),
-        verdict=NUMERIC if ok else FAILS, numbers={"points": rows, "worst_ratio": round(worst_ratio, 4)},
+        verdict=NUMERIC if ok else FAILS,
+        numbers={"points": rows, "worst_ratio": round(worst_ratio, 4)},
         counterexample=None if ok else {"worst_ratio": round(worst_ratio, 6)},
-        note=(f"Ipopt from {len(starts)} starts per admissible reference on the CasADi form of the law; a search, "
-              "not a proof (the proof is claim eq18-14). " + (
-                  "No point exceeds v_max or omega_max." if ok else "A point exceeds a limit of (14).")
-              + f" With c_theta = {c_th:g} the theta_e term is at most tanh({c_th:g} pi) = "
-              f"{math.tanh(c_th * math.pi):.4f} of k_theta on theta_e in (-pi, pi] (for tanh), so omega stays "
-              "below its bound."),
+        note=(
+            f"Ipopt from {len(starts)} starts per admissible reference on the CasADi form of the law; a search, "
+            "not a proof (the proof is claim eq18-14). "
+            + ("No point exceeds v_max or omega_max." if ok else "A point exceeds a limit of (14).")
+            + f" With c_theta = {c_th:g} the theta_e term is at most tanh({c_th:g} pi) = "
+            f"{math.tanh(c_th * math.pi):.4f} of k_theta on theta_e in (-pi, pi] (for tanh), so omega stays "
+            "below its bound."
+        ),
         seconds=w.seconds,
     )

@@ -23,9 +23,24 @@ from typing import Any
 import sympy as sp
 
 __all__ = [
-    "exact", "exact_controller", "Claim", "Verdict", "HOLDS", "FAILS", "CONDITIONAL", "ASSUMED", "NUMERIC",
-    "SKIPPED", "SYM", "canonical", "is_identically_zero", "prove_positive", "prove_nonnegative", "prove_negative",
-    "Stopwatch", "combine",
+    "exact",
+    "exact_controller",
+    "Claim",
+    "Verdict",
+    "HOLDS",
+    "FAILS",
+    "CONDITIONAL",
+    "ASSUMED",
+    "NUMERIC",
+    "SKIPPED",
+    "SYM",
+    "canonical",
+    "is_identically_zero",
+    "prove_positive",
+    "prove_nonnegative",
+    "prove_negative",
+    "Stopwatch",
+    "combine",
 ]
 
 
@@ -260,8 +275,13 @@ def prove_negative(expr) -> bool:
 
 def _decide(expr, attr) -> bool:
     expr = exact(expr)
-    for form in (lambda e: e, canonical, sp.simplify, lambda e: sp.simplify(e.rewrite(sp.exp)),
-                 lambda e: sp.factor(sp.simplify(canonical(e)))):
+    for form in (
+        lambda e: e,
+        canonical,
+        sp.simplify,
+        lambda e: sp.simplify(e.rewrite(sp.exp)),
+        lambda e: sp.factor(sp.simplify(canonical(e))),
+    ):
         try:
             val = getattr(form(expr), attr)
         except Exception:  # a rewrite that SymPy cannot do: try the next
@@ -285,8 +305,11 @@ def exact_controller(controller):
         if isinstance(val, float):
             changes[f.name] = sp.Rational(repr(val))
         elif dataclasses.is_dataclass(val) and not isinstance(val, type):
-            inner = {g.name: sp.Rational(repr(getattr(val, g.name))) for g in dataclasses.fields(val)
-                     if isinstance(getattr(val, g.name), float)}
+            inner = {
+                g.name: sp.Rational(repr(getattr(val, g.name)))
+                for g in dataclasses.fields(val)
+                if isinstance(getattr(val, g.name), float)
+            }
             if inner:
                 changes[f.name] = dataclasses.replace(val, **inner)
     try:
@@ -306,4 +329,3 @@ class Stopwatch:
     def __exit__(self, *exc):
         self.seconds = time.perf_counter() - self._t0
         return False
-

@@ -14,8 +14,16 @@ from toolkit.shaping import Saturation, penalty
 
 from .claims import FAILS, HOLDS, NUMERIC, Claim, Stopwatch, prove_negative, prove_nonnegative, prove_positive
 
-__all__ = ["claim_sinc_integral", "claim_sinc_limit", "claim_saturation_in_S", "claim_penalty_in_P", "CLAIMS",
-           "membership", "continuous_on_R", "sigma_key"]
+__all__ = [
+    "claim_sinc_integral",
+    "claim_sinc_limit",
+    "claim_saturation_in_S",
+    "claim_penalty_in_P",
+    "CLAIMS",
+    "membership",
+    "continuous_on_R",
+    "sigma_key",
+]
 
 
 def claim_sinc_integral() -> Claim:
@@ -31,13 +39,19 @@ def claim_sinc_integral() -> Claim:
                 ok = ok and sp.simplify(expr - code.subs(t, 0)) == 0  # the t = 0 branch
             else:
                 ok = ok and sp.simplify(expr - code.rewrite(sp.sin).args[0][0]) == 0
-        ok = ok and sp.simplify(integral.subs(t, sp.Rational(7, 3)) - code.rewrite(sp.sin).subs(t, sp.Rational(7, 3))) == 0
+        ok = (
+            ok
+            and sp.simplify(integral.subs(t, sp.Rational(7, 3)) - code.rewrite(sp.sin).subs(t, sp.Rational(7, 3))) == 0
+        )
     return Claim(
-        id="eq16", equation="(16)", title="sin(t)/t is the integral of cos(s t) over [0, 1], smooth in t",
+        id="eq16",
+        equation="(16)",
+        title="sin(t)/t is the integral of cos(s t) over [0, 1], smooth in t",
         statement=r"\frac{\sin\theta_e}{\theta_e} = \int_0^1 \cos(s\,\theta_e)\,ds",
-        verdict=HOLDS if ok else FAILS, formula=sp.Eq(sp.Integral(sp.cos(s * t), (s, 0, 1)), integral),
+        verdict=HOLDS if ok else FAILS,
+        formula=sp.Eq(sp.Integral(sp.cos(s * t), (s, 0, 1)), integral),
         note="The integral of an entire function of t is entire, hence smooth; the code's sinc agrees "
-             "with both branches of SymPy's result.",
+        "with both branches of SymPy's result.",
         seconds=w.seconds,
     )
 
@@ -59,17 +73,31 @@ def claim_sinc_limit() -> Claim:
             "casadi": float(fc(0.0)),
         }
         # both sides, in every backend: sinc(+-1e-8) within 1e-15 of 1 (the Taylor remainder is 1.7e-17)
-        near = {f"{name}({h:+g})": val for h in (1e-8, -1e-8) for name, val in (
-            ("numpy", float(NUMPY.sinc(h))), ("sympy", float(SYMPY.sinc(sp.Float(h)))), ("casadi", float(fc(h))))}
-        ok = (lim_r == 1 and lim_l == 1 and all(v == 1 for v in backends.values())
-              and all(abs(v - 1) <= 1e-15 for v in near.values()))
+        near = {
+            f"{name}({h:+g})": val
+            for h in (1e-8, -1e-8)
+            for name, val in (
+                ("numpy", float(NUMPY.sinc(h))),
+                ("sympy", float(SYMPY.sinc(sp.Float(h)))),
+                ("casadi", float(fc(h))),
+            )
+        }
+        ok = (
+            lim_r == 1
+            and lim_l == 1
+            and all(v == 1 for v in backends.values())
+            and all(abs(v - 1) <= 1e-15 for v in near.values())
+        )
     return Claim(
-        id="eq17", equation="(17)", title="sin(t)/t tends to 1 from both sides, and each backend's sinc is 1 at 0 and near it",
+        id="eq17",
+        equation="(17)",
+        title="sin(t)/t tends to 1 from both sides, and each backend's sinc is 1 at 0 and near it",
         statement=r"\lim_{\theta_e\to 0} \frac{\sin\theta_e}{\theta_e} = 1",
-        verdict=HOLDS if ok else FAILS, formula=sp.Eq(sp.Limit(sp.sin(t) / t, t, 0), lim),
+        verdict=HOLDS if ok else FAILS,
+        formula=sp.Eq(sp.Limit(sp.sin(t) / t, t, 0), lim),
         counterexample=None if ok else {**{k: float(v) for k, v in backends.items()}, **near},
         note="Both one-sided limits are 1 (SymPy, dir = '+' and '-'); each backend gives exactly 1 at 0 and within "
-             "1e-15 of 1 at +-1e-8 (the controller (15) runs at and near theta_e = 0).",
+        "1e-15 of 1 at +-1e-8 (the controller (15) runs at and near theta_e = 0).",
         seconds=w.seconds,
     )
 
@@ -135,17 +163,29 @@ def membership(sigma, z=None, name: str = "sigma", equation: str = "(9)", claim_
         hit = _MEMBERSHIP[key] = _decide_membership(sigma)
     checks, undecided, refuted, verdict, seconds = hit
     return Claim(
-        id=cid, equation=equation, title=f"The unit shape {name} gives r sigma(k x) in S_(r,k) for every r, k > 0",
-        statement=(rf"\phi_{{r,k}}(kx) = r\,\sigma(kx),\quad \sigma(z) = {sp.latex(sigma)},\quad "
-                   r"\phi_{r,k} \in \mathcal{S}_{r,k}"),
-        hypotheses=(r"r > 0,\ k > 0",), verdict=verdict, formula=sp.Eq(sp.Symbol("sigma(z)"), sigma),
+        id=cid,
+        equation=equation,
+        title=f"The unit shape {name} gives r sigma(k x) in S_(r,k) for every r, k > 0",
+        statement=(
+            rf"\phi_{{r,k}}(kx) = r\,\sigma(kx),\quad \sigma(z) = {sp.latex(sigma)},\quad "
+            r"\phi_{r,k} \in \mathcal{S}_{r,k}"
+        ),
+        hypotheses=(r"r > 0,\ k > 0",),
+        verdict=verdict,
+        formula=sp.Eq(sp.Symbol("sigma(z)"), sigma),
         counterexample={"failed": list(refuted)} if refuted else None,
         numbers={"undecided_symbolically": list(undecided)},
-        note=("Decided for this expression (not its name): "
-              + "; ".join(f"{k}: {'proved' if v is True else 'refuted' if v is False else 'sampled'}"
-                          for k, v in checks.items())
-              + (". Conditions SymPy could not decide were checked on a dense sample of the real line only."
-                 if undecided and not refuted else ".")),
+        note=(
+            "Decided for this expression (not its name): "
+            + "; ".join(
+                f"{k}: {'proved' if v is True else 'refuted' if v is False else 'sampled'}" for k, v in checks.items()
+            )
+            + (
+                ". Conditions SymPy could not decide were checked on a dense sample of the real line only."
+                if undecided and not refuted
+                else "."
+            )
+        ),
         seconds=seconds,
     )
 
@@ -167,13 +207,21 @@ def _decide_membership(sigma):
         bound = prove_nonnegative(1 - pos) and prove_nonnegative(1 + neg)
         if not bound:
             d = sp.diff(sigma, z)
-            bound = (prove_nonnegative(d.subs(z, u)) and prove_nonnegative(d.subs(z, -u))
-                     and lim_p is not None and lim_m is not None and bool(lim_p <= 1) and bool(lim_m >= -1)
-                     if (lim_p is not None and lim_m is not None and lim_p.is_number and lim_m.is_number) else False)
+            bound = (
+                prove_nonnegative(d.subs(z, u))
+                and prove_nonnegative(d.subs(z, -u))
+                and lim_p is not None
+                and lim_m is not None
+                and bool(lim_p <= 1)
+                and bool(lim_m >= -1)
+                if (lim_p is not None and lim_m is not None and lim_p.is_number and lim_m.is_number)
+                else False
+            )
         checks["bounded: |sigma| <= 1"] = True if bound else None
-        finite_limits = (lim_p is not None and lim_m is not None and lim_p.is_finite and lim_m.is_finite)
+        finite_limits = lim_p is not None and lim_m is not None and lim_p.is_finite and lim_m.is_finite
         checks["uniformly continuous: continuous on R, finite limits at +-oo"] = (
-            True if (continuous_on_R(sigma, z) and finite_limits) else None)
+            True if (continuous_on_R(sigma, z) and finite_limits) else None
+        )
         undecided = [k for k, v in checks.items() if v is None]
         refuted = [k for k, v in checks.items() if v is False]
         sample = None
@@ -226,8 +274,9 @@ def claim_saturation_in_S(family: Saturation) -> Claim:
     z = _Z
     sigma = family.sigma(z, SYMPY)
     eq = family.equation.strip("()")
-    return membership(sigma, z, name=family.name, equation=family.equation or "(9)",
-                      claim_id=f"eq{eq}" if eq else f"S/{family.name}")
+    return membership(
+        sigma, z, name=family.name, equation=family.equation or "(9)", claim_id=f"eq{eq}" if eq else f"S/{family.name}"
+    )
 
 
 def claim_penalty_in_P() -> Claim:
@@ -250,7 +299,8 @@ def claim_penalty_in_P() -> Claim:
             "delta = 1 for x > gamma": above == 1,
             "continuous at 0: inner(0) = 0": sp.simplify(inner.subs(x, 0)) == 0,
             "continuous at gamma: inner(gamma) = 1": sp.simplify(inner.subs(x, g)) == 1,
-            "C1 at the joins: inner'(0) = inner'(gamma) = 0": sp.simplify(d.subs(x, 0)) == 0 and sp.simplify(d.subs(x, g)) == 0,
+            "C1 at the joins: inner'(0) = inner'(gamma) = 0": sp.simplify(d.subs(x, 0)) == 0
+            and sp.simplify(d.subs(x, g)) == 0,
             "monotone: inner' >= 0": prove_nonnegative(sp.simplify(d)),
             "max slope 2/gamma at gamma/2": sp.simplify(d.subs(x, g / 2) - 2 / g) == 0,
         }
@@ -258,14 +308,17 @@ def claim_penalty_in_P() -> Claim:
         ok = all(checks.values())
     failed = [k for k, v in checks.items() if not v]
     return Claim(
-        id="eq12", equation="(11), (12)", title="The penalty (12) is in P_gamma: C1, monotone, from 0 to 1",
-        statement=r"\delta_\gamma(x) = \tfrac{1}{\gamma}\big(x - \tfrac{\gamma}{2\pi}\sin\tfrac{2\pi x}{\gamma}\big) \text{ on } [0,\gamma] \in \mathcal{P}_\gamma",
+        id="eq12",
+        equation="(11), (12)",
+        title="The penalty (12) is in P_gamma: C1, monotone, from 0 to 1",
+        statement=r"\delta_\gamma(x) = \tfrac{1}{\gamma}\big(x - \tfrac{\gamma}{2\pi}\sin\tfrac{2\pi "
+        r"x}{\gamma}\big) \text{ on } [0,\gamma] \in \mathcal{P}_\gamma",
         hypotheses=(r"\gamma > 0",),
         verdict=HOLDS if ok else FAILS,
         formula=sp.Eq(sp.Symbol("delta'(x)"), sp.simplify(d)),
         counterexample=None if ok else {"failed": failed},
         note="The range [0, 1] follows from monotonicity and the end values; |delta'| <= 2/gamma makes "
-             "v_ref = v_des * delta uniformly continuous, as Section IV needs.",
+        "v_ref = v_des * delta uniformly continuous, as Section IV needs.",
         seconds=w.seconds,
     )
 

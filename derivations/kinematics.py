@@ -29,16 +29,24 @@ def claim_error_dynamics() -> Claim:
         residual = [sp.simplify(sp.expand_trig(sp.expand(d - c))) for d, c in zip(de, claimed)]
         ok = all(r == 0 for r in residual)
     return Claim(
-        id="eq4", equation="(1), (3) => (4)",
+        id="eq4",
+        equation="(1), (3) => (4)",
         title="The error dynamics (4) follow from the kinematics (1) and the error transform (3)",
-        statement=r"\frac{d}{dt}\,T(\theta)\,(p_{\mathrm{ref}} - p) = \text{(4)} \text{ along (1) for robot and reference}",
-        hypotheses=(r"\dot p = (v\cos\theta, v\sin\theta, \omega),\ \dot p_{\mathrm{ref}} = (v_{\mathrm{ref}}\cos\theta_{\mathrm{ref}}, v_{\mathrm{ref}}\sin\theta_{\mathrm{ref}}, \omega_{\mathrm{ref}})",),
+        statement=r"\frac{d}{dt}\,T(\theta)\,(p_{\mathrm{ref}} - p) = \text{(4)} \text{ along (1) for robot "
+        r"and reference}",
+        hypotheses=(
+            r"\dot p = (v\cos\theta, v\sin\theta, \omega),\ \dot p_{\mathrm{ref}} = "
+            r"(v_{\mathrm{ref}}\cos\theta_{\mathrm{ref}}, v_{\mathrm{ref}}\sin\theta_{\mathrm{ref}}, "
+            r"\omega_{\mathrm{ref}})",
+        ),
         verdict=HOLDS if ok else FAILS,
-        formula=sp.Eq(sp.Matrix([sp.Derivative(sp.Function(n)(t), t) for n in ("x_e", "y_e", "theta_e")]),
-                      sp.Matrix(error_dynamics(*sp.symbols("x_e y_e theta_e"), v, omega, v_r, omega_r, ops=SYMPY))),
+        formula=sp.Eq(
+            sp.Matrix([sp.Derivative(sp.Function(n)(t), t) for n in ("x_e", "y_e", "theta_e")]),
+            sp.Matrix(error_dynamics(*sp.symbols("x_e y_e theta_e"), v, omega, v_r, omega_r, ops=SYMPY)),
+        ),
         residual=None if ok else sp.Matrix(residual),
         note="Differentiated symbolically from toolkit.unicycle.tracking_error and compared with "
-             "toolkit.unicycle.error_dynamics; residual simplified to 0 componentwise.",
+        "toolkit.unicycle.error_dynamics; residual simplified to 0 componentwise.",
         seconds=w.seconds,
     )
 
@@ -55,11 +63,14 @@ def claim_skew_property() -> Claim:
         code_S = sp.expand(a * dx + b * dy)
         ok = q == 0 and code_S == 0
     return Claim(
-        id="eq5", equation="(5)", title="The skew-symmetric S has x^T S x = 0",
+        id="eq5",
+        equation="(5)",
+        title="The skew-symmetric S has x^T S x = 0",
         statement=r"x^{T} S x \equiv 0,\quad S = \begin{bmatrix}0 & -1\\ 1 & 0\end{bmatrix}",
         verdict=HOLDS if ok else FAILS,
-        formula=sp.Eq(sp.MatrixSymbol("x", 2, 1).T * sp.MatrixSymbol("S", 2, 2) * sp.MatrixSymbol("x", 2, 1),
-                      sp.ZeroMatrix(1, 1)),
+        formula=sp.Eq(
+            sp.MatrixSymbol("x", 2, 1).T * sp.MatrixSymbol("S", 2, 2) * sp.MatrixSymbol("x", 2, 1), sp.ZeroMatrix(1, 1)
+        ),
         residual=None if ok else sp.Matrix([q, code_S]),
         note="Also checked on the code: the omega terms of (4a) contribute e^T(-omega S e) = 0.",
         seconds=w.seconds,

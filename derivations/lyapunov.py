@@ -8,19 +8,38 @@ derivations work for any object with that protocol (the baselines too).
 
 from __future__ import annotations
 
-import dataclasses
-
 import sympy as sp
 
 from toolkit.controllers.base import ConstantGain
 from toolkit.ops import SYMPY
 from toolkit.unicycle import error_dynamics
 
-from .claims import (ASSUMED, CONDITIONAL, FAILS, HOLDS, SKIPPED, SYM, Claim, Stopwatch, canonical, exact, exact_controller,
-                     is_identically_zero, prove_nonnegative, prove_positive)
+from .claims import (
+    ASSUMED,
+    CONDITIONAL,
+    FAILS,
+    HOLDS,
+    SKIPPED,
+    SYM,
+    Claim,
+    Stopwatch,
+    canonical,
+    exact,
+    exact_controller,
+    is_identically_zero,
+    prove_nonnegative,
+    prove_positive,
+)
 
-__all__ = ["claim_lyapunov_candidate", "claim_dissipation", "claim_dissipation_sign", "claim_theta_equation",
-           "claim_x_equation", "claim_limit_facts", "closed_loop_rates"]
+__all__ = [
+    "claim_lyapunov_candidate",
+    "claim_dissipation",
+    "claim_dissipation_sign",
+    "claim_theta_equation",
+    "claim_x_equation",
+    "claim_limit_facts",
+    "closed_loop_rates",
+]
 
 
 def closed_loop_rates(controller):
@@ -96,24 +115,35 @@ def claim_lyapunov_candidate(controller, subject: str) -> Claim:
         checks = {"V(0) = 0": at0 == 0, "V separates into a part in |e_xy|^2 and a part in theta_e": V_xy is not None}
         if V_xy is not None:
             checks["V_xy(rho) > 0 for rho > 0, = 0 at 0"] = _single_zero_at_origin(
-                V_xy, rho, sp.Interval(0, sp.oo), [sp.Integer(1)])
+                V_xy, rho, sp.Interval(0, sp.oo), [sp.Integer(1)]
+            )
             checks["V_xy -> oo as |e_xy| -> oo (proper)"] = sp.limit(V_xy, rho, sp.oo) == sp.oo
             checks["V_theta > 0 on (-pi, pi] minus 0, = 0 at 0"] = _single_zero_at_origin(
-                V_th, th, sp.Interval.Lopen(-sp.pi, sp.pi), [sp.Integer(-1), sp.Integer(1)])
+                V_th, th, sp.Interval.Lopen(-sp.pi, sp.pi), [sp.Integer(-1), sp.Integer(1)]
+            )
         proper_theta = sp.limit(V_th, th, sp.oo) == sp.oo
         ok = all(checks.values())
     failed = [k for k, v in checks.items() if not v]
     return Claim(
-        id=f"{subject}/eq19", equation="(19)", subject=subject,
+        id=f"{subject}/eq19",
+        equation="(19)",
+        subject=subject,
         title="The Lyapunov candidate V is zero at the origin, positive elsewhere and proper",
-        statement=r"V(0) = 0,\quad V > 0 \text{ for } (e_{xy}, \theta_e) \ne 0,\quad V \to \infty \text{ as } |e_{xy}| \to \infty",
+        statement=r"V(0) = 0,\quad V > 0 \text{ for } (e_{xy}, \theta_e) \ne 0,\quad V \to \infty \text{ as } "
+        r"|e_{xy}| \to \infty",
         hypotheses=(r"\theta_e \in (-\pi, \pi]",),
-        verdict=HOLDS if ok else FAILS, formula=sp.Eq(sp.Symbol("V"), V),
+        verdict=HOLDS if ok else FAILS,
+        formula=sp.Eq(sp.Symbol("V"), V),
         counterexample=None if ok else {"failed": failed},
-        note=("V splits as V_xy(|e_xy|^2) + V_theta(theta_e); each has a single zero at 0 (solveset) and is "
-              "positive at a probe, hence positive away from 0 by continuity. "
-              + ("V_theta is also unbounded in theta_e, so V is proper on R^3."
-                 if proper_theta else "V_theta is bounded, so V is proper only on the wrapped domain theta_e in (-pi, pi].")),
+        note=(
+            "V splits as V_xy(|e_xy|^2) + V_theta(theta_e); each has a single zero at 0 (solveset) and is "
+            "positive at a probe, hence positive away from 0 by continuity. "
+            + (
+                "V_theta is also unbounded in theta_e, so V is proper on R^3."
+                if proper_theta
+                else "V_theta is bounded, so V is proper only on the wrapped domain theta_e in (-pi, pi]."
+            )
+        ),
         seconds=w.seconds,
     )
 
@@ -131,16 +161,22 @@ def claim_dissipation(controller, subject: str) -> Claim:
         claimed = sp.Add(*[t.value() for t in terms])
         ok, residual = is_identically_zero(dV - claimed, at_zero=(th,))
     return Claim(
-        id=f"{subject}/eq20", equation="(20)", subject=subject,
+        id=f"{subject}/eq20",
+        equation="(20)",
+        subject=subject,
         title="dV/dt along the closed loop equals the claimed dissipation, exactly",
-        statement=(r"\dot V = \nabla V \cdot f_{(4)}(e, v^*, \omega^*) = -\frac{k_y k_{xy} x_e \phi_{k_x,c_x}(c_x x_e)}"
-                   r"{\sqrt{1 + (k_{xy}x_e)^2 + (k_{xy}y_e)^2}} - \theta_e \phi_{k_\theta,c_\theta}(c_\theta\theta_e)"),
+        statement=(
+            r"\dot V = \nabla V \cdot f_{(4)}(e, v^*, \omega^*) = -\frac{k_y k_{xy} x_e \phi_{k_x,c_x}(c_x x_e)}"
+            r"{\sqrt{1 + (k_{xy}x_e)^2 + (k_{xy}y_e)^2}} - \theta_e \phi_{k_\theta,c_\theta}(c_\theta\theta_e)"
+        ),
         hypotheses=(r"\text{property (5)}", r"\frac{\sin\theta_e}{\theta_e}\big|_{\theta_e=0} = 1"),
-        verdict=HOLDS if ok else FAILS, formula=sp.Eq(sp.Symbol("dV/dt"), claimed),
+        verdict=HOLDS if ok else FAILS,
+        formula=sp.Eq(sp.Symbol("dV/dt"), claimed),
         residual=None if ok else residual,
         note="Canonical form: each sqrt(A) a positive symbol of expand(A), sinc(t) = sin(t)/t with t = 0 "
-             "checked apart; the residual dV/dt - claim expands to 0." if ok else
-             "The residual dV/dt - claim does not vanish: the control law and the proof disagree.",
+        "checked apart; the residual dV/dt - claim expands to 0."
+        if ok
+        else "The residual dV/dt - claim does not vanish: the control law and the proof disagree.",
         seconds=w.seconds,
     )
 
@@ -204,16 +240,19 @@ def claim_dissipation_sign(controller, subject: str, proved_families=None, membe
         ok = not failed
         verdict = FAILS if not ok else combine(ASSUMED if hyps else HOLDS, *verdicts)
     return Claim(
-        id=f"{subject}/eq20-sign", equation="(20), (9)", subject=subject,
+        id=f"{subject}/eq20-sign",
+        equation="(20), (9)",
+        subject=subject,
         title="Each term of dV/dt is <= 0: a nonnegative weight times z phi(z) of a function in S",
         statement=r"-w\, z\, \phi(z) \le 0 \text{ for } w \ge 0,\ \phi = r\sigma,\ \sigma \in \mathcal{S},\ r > 0",
         hypotheses=tuple(dict.fromkeys(hyps)),
-        verdict=verdict, formula=sp.Tuple(*[exact(t.weight) for t in terms]),
+        verdict=verdict,
+        formula=sp.Tuple(*[exact(t.weight) for t in terms]),
         counterexample=None if ok else {"failed": failed},
         note="Weights decided by SymPy's assumptions (a declared hypothesis must be a relation, consistent with "
-             "R, and is proved from R or listed); sector terms by the S-membership of each unit shape's expression; "
-             "the saturation levels k_x, k_theta positive on R or, where a schedule is positive only on part of R, "
-             "by the hypothesis on the references that the pre-run and online checks enforce.",
+        "R, and is proved from R or listed); sector terms by the S-membership of each unit shape's expression; "
+        "the saturation levels k_x, k_theta positive on R or, where a schedule is positive only on part of R, "
+        "by the hypothesis on the references that the pre-run and online checks enforce.",
         seconds=w.seconds,
     )
 
@@ -267,8 +306,11 @@ def _is_kostic_like(controller) -> bool:
 def _not_form15(controller) -> str:
     from toolkit.controllers.base import Form15, missing_members
 
-    return ("not of the form (15): the law does not provide " + ", ".join(missing_members(controller, Form15))
-            + " (protocol toolkit.controllers.base.Form15)")
+    return (
+        "not of the form (15): the law does not provide "
+        + ", ".join(missing_members(controller, Form15))
+        + " (protocol toolkit.controllers.base.Form15)"
+    )
 
 
 def claim_theta_equation(controller, subject: str) -> Claim:
@@ -288,20 +330,31 @@ def claim_theta_equation(controller, subject: str) -> Claim:
         depends = sp.diff(canonical(rates[2]), w_r) != 0
         constant_k_theta = isinstance(getattr(c, "k_theta", None), ConstantGain)
     verdict = FAILS if not ok else (CONDITIONAL if depends else HOLDS)
-    note = ("(25) holds exactly. " + (
+    note = "(25) holds exactly. " + (
         "It depends on omega_ref through the scheduled k_theta(t) = omega_max - |omega_ref| - k_y|v_ref|: "
         "the paper's remark that (25) does not depend on omega_ref holds for a constant k_theta only. With "
         "this schedule a jump of omega_ref (a line/arc knot) makes k_theta(t), hence phi_theta, jump, so the "
         "uniform continuity used by Lemma 1 and Barbalat's lemma holds piecewise, between the knots."
-        if depends else "It does not depend on omega_ref, so case 1 needs no uniform continuity of omega_ref."))
+        if depends
+        else "It does not depend on omega_ref, so case 1 needs no uniform continuity of omega_ref."
+    )
     return Claim(
-        id=f"{subject}/eq25", equation="(25)", subject=subject,
+        id=f"{subject}/eq25",
+        equation="(25)",
+        subject=subject,
         title="The closed-loop theta_e equation (25), derived from the code",
-        statement=(r"\dot\theta_e = -\phi_{k_\theta,c_\theta}(c_\theta\theta_e) - \frac{k_y k_{xy} y_e v_{\mathrm{ref}}}"
-                   r"{\sqrt{1+(k_{xy}x_e)^2+(k_{xy}y_e)^2}}\frac{\sin\theta_e}{\theta_e}"),
-        hypotheses=() if not depends else (r"k_\theta \text{ constant, or } \omega_{\mathrm{ref}} \text{ uniformly continuous}",),
-        verdict=verdict, formula=sp.Eq(sp.Symbol("dtheta_e/dt"), rates[2]),
-        residual=None if ok else residual, note=note, seconds=w.seconds,
+        statement=(
+            r"\dot\theta_e = -\phi_{k_\theta,c_\theta}(c_\theta\theta_e) - \frac{k_y k_{xy} y_e v_{\mathrm{ref}}}"
+            r"{\sqrt{1+(k_{xy}x_e)^2+(k_{xy}y_e)^2}}\frac{\sin\theta_e}{\theta_e}"
+        ),
+        hypotheses=()
+        if not depends
+        else (r"k_\theta \text{ constant, or } \omega_{\mathrm{ref}} \text{ uniformly continuous}",),
+        verdict=verdict,
+        formula=sp.Eq(sp.Symbol("dtheta_e/dt"), rates[2]),
+        residual=None if ok else residual,
+        note=note,
+        seconds=w.seconds,
         numbers={"depends_on_omega_ref": bool(depends), "constant_k_theta": constant_k_theta},
     )
 
@@ -320,13 +373,17 @@ def claim_x_equation(controller, subject: str) -> Claim:
         paper = -c.saturation_x(k_x, c.c_x * x, SYMPY) + y * (w_r + c.saturation_theta(k_th, c.c_theta * th, SYMPY))
         ok, residual = is_identically_zero(rates[0].subs(v_r, 0) - paper, at_zero=(th,))
     return Claim(
-        id=f"{subject}/eq27", equation="(27)", subject=subject,
+        id=f"{subject}/eq27",
+        equation="(27)",
+        subject=subject,
         title="With v_ref -> 0 the x_e equation is (27), derived from the code",
-        statement=r"\dot x_e\big|_{v_{\mathrm{ref}}=0} = -\phi_{k_x,c_x}(c_x x_e) + y_e\big(\omega_{\mathrm{ref}} + \phi_{k_\theta,c_\theta}(c_\theta\theta_e)\big)",
-        verdict=HOLDS if ok else FAILS, formula=sp.Eq(sp.Symbol("dx_e/dt"), rates[0].subs(v_r, 0)),
+        statement=r"\dot x_e\big|_{v_{\mathrm{ref}}=0} = -\phi_{k_x,c_x}(c_x x_e) + "
+        r"y_e\big(\omega_{\mathrm{ref}} + \phi_{k_\theta,c_\theta}(c_\theta\theta_e)\big)",
+        verdict=HOLDS if ok else FAILS,
+        formula=sp.Eq(sp.Symbol("dx_e/dt"), rates[0].subs(v_r, 0)),
         residual=None if ok else residual,
         note="Lemma 1 applied to (27) with (23) gives y_e omega_ref -> 0; this needs omega_ref uniformly "
-             "continuous and bounded away from 0 (case 2, as the pre-run check classifies it).",
+        "continuous and bounded away from 0 (case 2, as the pre-run check classifies it).",
         seconds=w.seconds,
     )
 
@@ -372,29 +429,47 @@ def claim_limit_facts(controller, subject: str) -> Claim:
         hyps.append(r"\inf_t k_x(t) > 0,\ \inf_t k_\theta(t) > 0 \text{ (for (23))}")
     verdict = FAILS if not ok else (ASSUMED if not constant else HOLDS)
     return Claim(
-        id=f"{subject}/eq22-24", equation="(22)-(24)", subject=subject,
+        id=f"{subject}/eq22-24",
+        equation="(22)-(24)",
+        subject=subject,
         title="The zero sets used by the limit arguments (from the code), and (23)'s uniformly positive levels",
-        statement=(r"x_e\phi_{k_x,c_x}(c_x x_e) = 0 \Leftrightarrow x_e = 0;\quad \theta_e\phi_{k_\theta,c_\theta}"
-                   r"(c_\theta\theta_e) = 0 \Leftrightarrow \theta_e = 0;\quad \omega^*|_{x_e=\theta_e=0} - "
-                   r"\omega_{\mathrm{ref}} = 0,\ v_{\mathrm{ref}} \ne 0 \Leftrightarrow y_e = 0"),
-        hypotheses=tuple(hyps), verdict=verdict,
+        statement=(
+            r"x_e\phi_{k_x,c_x}(c_x x_e) = 0 \Leftrightarrow x_e = 0;\quad \theta_e\phi_{k_\theta,c_\theta}"
+            r"(c_\theta\theta_e) = 0 \Leftrightarrow \theta_e = 0;\quad \omega^*|_{x_e=\theta_e=0} - "
+            r"\omega_{\mathrm{ref}} = 0,\ v_{\mathrm{ref}} \ne 0 \Leftrightarrow y_e = 0"
+        ),
+        hypotheses=tuple(hyps),
+        verdict=verdict,
         formula=sp.Eq(sp.Symbol("omega*(0, y_e, 0) - omega_ref"), term26),
         counterexample=None if ok else {k: str(v) for k, v in zero.items()},
         numbers={"zero_sets": {k: str(v) for k, v in zero.items()}, "constant_gains": constant},
-        note=("The limit steps themselves are analysis, stated here in words. (21): V is nonincreasing and "
-              "bounded below, so the integral of -dV/dt is finite and x_e phi_x, theta_e phi_theta are in L1. "
-              "Barbalat's lemma gives (22) where they are uniformly continuous (between the knots of the references "
-              "if k_theta(t) is scheduled on omega_ref). (23) follows from the x_e and theta_e zero sets only if the "
-              "levels k_x(t), k_theta(t) stay above a positive constant: "
-              + ("they are constants (18a)." if constant else
-                 "with these schedules that is a hypothesis on the references (|v_ref| and |omega_ref| + k_y|v_ref| "
-                 "bounded away from their limits), checked by the pre-run check as min k_x, min k_theta > 0.")
-              + " In case 1, Lemma 1 on (25) gives (26); with (17), (23) and v_ref != 0 the y_e zero set gives (24). "
-              "In case 2, Lemma 1 on (27) gives y_e omega_ref -> 0, and omega_ref bounded away from 0 gives (24)."),
+        note=(
+            "The limit steps themselves are analysis, stated here in words. (21): V is nonincreasing and "
+            "bounded below, so the integral of -dV/dt is finite and x_e phi_x, theta_e phi_theta are in L1. "
+            "Barbalat's lemma gives (22) where they are uniformly continuous (between the knots of the references "
+            "if k_theta(t) is scheduled on omega_ref). (23) follows from the x_e and theta_e zero sets only if the "
+            "levels k_x(t), k_theta(t) stay above a positive constant: "
+            + (
+                "they are constants (18a)."
+                if constant
+                else "with these schedules that is a hypothesis on the references (|v_ref| and |omega_ref| + "
+                "k_y|v_ref| "
+                "bounded away from their limits), checked by the pre-run check as min k_x, min k_theta > 0."
+            )
+            + " In case 1, Lemma 1 on (25) gives (26); with (17), (23) and v_ref != 0 the y_e zero set gives (24). "
+            "In case 2, Lemma 1 on (27) gives y_e omega_ref -> 0, and omega_ref bounded away from 0 gives (24)."
+        ),
         seconds=w.seconds,
     )
 
 
 def _skipped(subject, cid, eq, why) -> Claim:
-    return Claim(id=f"{subject}/{cid}", equation=eq, subject=subject, title=f"{eq} (not applicable)",
-                 statement="", verdict=SKIPPED, note=why)
+    return Claim(
+        id=f"{subject}/{cid}",
+        equation=eq,
+        subject=subject,
+        title=f"{eq} (not applicable)",
+        statement="",
+        verdict=SKIPPED,
+        note=why,
+    )

@@ -4,7 +4,7 @@ The public API, re-exported explicitly. Each law is written once against a
 math namespace (:mod:`toolkit.ops`) and runs with NumPy, SymPy and CasADi.
 """
 
-from .controllers import Clipped, ComplementGain, ConstantGain, JLN2001, Jiang1997, Kanayama1990, Kostic2009, Scaled
+from .controllers import JLN2001, Clipped, ComplementGain, ConstantGain, Jiang1997, Kanayama1990, Kostic2009, Scaled
 from .disturbances import Disturbances
 from .errors import FileFormatError, InfeasibleError, ParameterError, PathError, ScenarioError, ToolkitError
 from .ops import CASADI, NUMPY, SYMPY, Ops
@@ -16,12 +16,45 @@ from .unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, 
 __version__ = "0.1.0"
 
 __all__ = [
-    "Kostic2009", "ConstantGain", "ComplementGain", "Kanayama1990", "Jiang1997", "JLN2001", "Clipped", "Scaled",
+    "Kostic2009",
+    "ConstantGain",
+    "ComplementGain",
+    "Kanayama1990",
+    "Jiang1997",
+    "JLN2001",
+    "Clipped",
+    "Scaled",
     "Disturbances",
-    "ToolkitError", "ParameterError", "PathError", "ScenarioError", "InfeasibleError", "FileFormatError",
-    "Ops", "NUMPY", "SYMPY", "CASADI",
-    "Path", "Line", "Arc", "Clothoid", "Turn", "load_path", "smooth_junctions",
-    "Profile", "ProfileLimits", "plan_profile", "knot_grid",
-    "Saturation", "TANH", "RATIONAL", "penalty", "check_saturation", "check_penalty",
-    "vector_field", "zoh_step", "tracking_error", "error_dynamics", "wrap_angle",
+    "ToolkitError",
+    "ParameterError",
+    "PathError",
+    "ScenarioError",
+    "InfeasibleError",
+    "FileFormatError",
+    "Ops",
+    "NUMPY",
+    "SYMPY",
+    "CASADI",
+    "Path",
+    "Line",
+    "Arc",
+    "Clothoid",
+    "Turn",
+    "load_path",
+    "smooth_junctions",
+    "Profile",
+    "ProfileLimits",
+    "plan_profile",
+    "knot_grid",
+    "Saturation",
+    "TANH",
+    "RATIONAL",
+    "penalty",
+    "check_saturation",
+    "check_penalty",
+    "vector_field",
+    "zoh_step",
+    "tracking_error",
+    "error_dynamics",
+    "wrap_angle",
 ]

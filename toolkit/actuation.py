@@ -116,8 +116,10 @@ class MotorActuator:
             for v in np.atleast_1d(np.asarray(self.wheel_speed_max, dtype=float)):
                 positive("wheel_speed_max", float(v))
             if self.axle is None or self.wheel_radius is None:
-                raise ParameterError("wheel_speed_max: needs robot.axle and robot.wheel_radius, got "
-                                     f"axle {self.axle}, wheel_radius {self.wheel_radius}")
+                raise ParameterError(
+                    "wheel_speed_max: needs robot.axle and robot.wheel_radius, got "
+                    f"axle {self.axle}, wheel_radius {self.wheel_radius}"
+                )
         for f in ("axle", "wheel_radius"):
             if getattr(self, f) is not None:
                 for v in np.atleast_1d(np.asarray(getattr(self, f), dtype=float)):
@@ -126,8 +128,11 @@ class MotorActuator:
     def start(self, n):
         lim = None
         if self.wheel_speed_max is not None:
-            lim = (_arr("axle", self.axle, n, positive), _arr("wheel_radius", self.wheel_radius, n, positive),
-                   _arr("wheel_speed_max", self.wheel_speed_max, n, positive))
+            lim = (
+                _arr("axle", self.axle, n, positive),
+                _arr("wheel_radius", self.wheel_radius, n, positive),
+                _arr("wheel_speed_max", self.wheel_speed_max, n, positive),
+            )
         tau = _arr("lag", self.lag, n, nonnegative)
         d = _arr("deadband", self.deadband, n, nonnegative)
         axle = None if self.axle is None else _arr("axle", self.axle, n, positive)

@@ -22,13 +22,24 @@ import numpy as np
 
 from .hypotheses import theorem1_hypotheses
 
-__all__ = ["Violation", "CaseInterval", "RobotVerdict", "AssumptionReport", "check_references",
-           "check_desired_references", "OnlineCheck", "CASE_1", "CASE_2"]
+__all__ = [
+    "Violation",
+    "CaseInterval",
+    "RobotVerdict",
+    "AssumptionReport",
+    "check_references",
+    "check_desired_references",
+    "OnlineCheck",
+    "CASE_1",
+    "CASE_2",
+]
 
 #: The case hypotheses of Theorem 1 exactly as this module checks them (and the reports state them).
 CASE_1 = "case 1: |v_ref| >= v_eps (v_ref bounded away from 0; v_eps = 1e-3 v_max by default)"
-CASE_2 = ("case 2: |v_ref| < v_eps and |omega_ref| >= omega_eps (v_ref -> 0, omega_ref bounded away from 0; "
-          "omega_eps = 1e-3 omega_max)")
+CASE_2 = (
+    "case 2: |v_ref| < v_eps and |omega_ref| >= omega_eps (v_ref -> 0, omega_ref bounded away from 0; "
+    "omega_eps = 1e-3 omega_max)"
+)
 
 
 @dataclass(frozen=True)
@@ -54,9 +65,11 @@ class CaseInterval:
     case: int | None
 
     def describe(self) -> str:
-        what = {1: CASE_1, 2: CASE_2,
-                None: "neither case (|v_ref| < v_eps, |omega_ref| < omega_eps): x_e, theta_e converge, "
-                      "y_e not guaranteed"}
+        what = {
+            1: CASE_1,
+            2: CASE_2,
+            None: "neither case (|v_ref| < v_eps, |omega_ref| < omega_eps): x_e, theta_e converge, y_e not guaranteed",
+        }
         return f"[{self.start:.2f}, {self.end:.2f}] s: {what[self.case]}"
 
 
@@ -96,16 +109,23 @@ class AssumptionReport:
 
     def __repr__(self) -> str:
         v = self.violations
-        return (f"AssumptionReport({self.label}: {'hold' if self.holds else 'BROKEN'}, {len(self.robots)} robots, "
-                f"{len(v)} violations{': ' + str(v[0]) if v else ''})")
+        return (
+            f"AssumptionReport({self.label}: {'hold' if self.holds else 'BROKEN'}, {len(self.robots)} robots, "
+            f"{len(v)} violations{': ' + str(v[0]) if v else ''})"
+        )
 
     def _repr_markdown_(self) -> str:
-        rows = [f"**Theorem 1's hypotheses on the {self.label}: {'hold' if self.holds else 'BROKEN'}**", "",
-                "| robot | max abs(v_ref) | max abs(omega_ref) | min k_x | min k_theta | violations |",
-                "|---|---:|---:|---:|---:|---|"]
+        rows = [
+            f"**Theorem 1's hypotheses on the {self.label}: {'hold' if self.holds else 'BROKEN'}**",
+            "",
+            "| robot | max abs(v_ref) | max abs(omega_ref) | min k_x | min k_theta | violations |",
+            "|---|---:|---:|---:|---:|---|",
+        ]
         for r in self.robots:
-            rows.append(f"| {r.robot} | {r.max_abs_v_ref:.4g} | {r.max_abs_omega_ref:.4g} | {r.min_k_x:.4g} | "
-                        f"{r.min_k_theta:.4g} | {'; '.join(str(x) for x in r.violations) or 'none'} |")
+            rows.append(
+                f"| {r.robot} | {r.max_abs_v_ref:.4g} | {r.max_abs_omega_ref:.4g} | {r.min_k_x:.4g} | "
+                f"{r.min_k_theta:.4g} | {'; '.join(str(x) for x in r.violations) or 'none'} |"
+            )
         return "\n".join(rows)
 
     def to_dict(self) -> dict:
@@ -114,12 +134,19 @@ class AssumptionReport:
             "holds": self.holds,
             "settings": self.settings,
             "violations": [str(v) for v in self.violations],
-            "robots": [{
-                "robot": r.robot, "holds": r.holds, "max_abs_v_ref": r.max_abs_v_ref,
-                "max_abs_omega_ref": r.max_abs_omega_ref, "min_k_x": r.min_k_x, "min_k_theta": r.min_k_theta,
-                "lipschitz_v_ref": r.lipschitz_v_ref,
-                "intervals": [{"start": c.start, "end": c.end, "case": c.case} for c in r.intervals],
-            } for r in self.robots],
+            "robots": [
+                {
+                    "robot": r.robot,
+                    "holds": r.holds,
+                    "max_abs_v_ref": r.max_abs_v_ref,
+                    "max_abs_omega_ref": r.max_abs_omega_ref,
+                    "min_k_x": r.min_k_x,
+                    "min_k_theta": r.min_k_theta,
+                    "lipschitz_v_ref": r.lipschitz_v_ref,
+                    "intervals": [{"start": c.start, "end": c.end, "case": c.case} for c in r.intervals],
+                }
+                for r in self.robots
+            ],
         }
 
 
@@ -139,8 +166,9 @@ def _intervals(t, cls):
     cut = np.flatnonzero(np.diff(cls)) + 1
     starts = np.concatenate([[0], cut])
     ends = np.concatenate([cut - 1, [len(cls) - 1]])
-    return tuple(CaseInterval(float(t[a]), float(t[b]), None if cls[a] == 0 else int(cls[a]))
-                 for a, b in zip(starts, ends))
+    return tuple(
+        CaseInterval(float(t[a]), float(t[b]), None if cls[a] == 0 else int(cls[a])) for a, b in zip(starts, ends)
+    )
 
 
 def _first(mask, t, values, limit, names, hyp, out):
@@ -155,8 +183,17 @@ def _first(mask, t, values, limit, names, hyp, out):
 _CHUNK = 1024
 
 
-def check_references(t, v_ref, omega_ref, controller, names, label="desired references",
-                     a_ref_max: float = 1.0, v_eps: float | None = None, extra_times=None) -> AssumptionReport:
+def check_references(
+    t,
+    v_ref,
+    omega_ref,
+    controller,
+    names,
+    label="desired references",
+    a_ref_max: float = 1.0,
+    v_eps: float | None = None,
+    extra_times=None,
+) -> AssumptionReport:
     """Check Theorem 1's hypotheses on sampled references (vectorised over robots).
 
     Parameters
@@ -185,9 +222,20 @@ def check_references(t, v_ref, omega_ref, controller, names, label="desired refe
     """
     n = v_ref.shape[1]
     if n > _CHUNK:  # bound the temporaries of big fleets: check in blocks of robots
-        parts = [check_references(t, v_ref[:, a:a + _CHUNK], omega_ref[:, a:a + _CHUNK], controller,
-                                  names[a:a + _CHUNK], label, a_ref_max, v_eps, extra_times)
-                 for a in range(0, n, _CHUNK)]
+        parts = [
+            check_references(
+                t,
+                v_ref[:, a : a + _CHUNK],
+                omega_ref[:, a : a + _CHUNK],
+                controller,
+                names[a : a + _CHUNK],
+                label,
+                a_ref_max,
+                v_eps,
+                extra_times,
+            )
+            for a in range(0, n, _CHUNK)
+        ]
         return AssumptionReport(tuple(r for p in parts for r in p.robots), label=label, settings=parts[0].settings)
     v_max, w_max = float(controller.v_max), float(controller.omega_max)
     v_eps = 1e-3 * v_max if v_eps is None else v_eps
@@ -202,23 +250,37 @@ def check_references(t, v_ref, omega_ref, controller, names, label="desired refe
     if len(t) > 1:
         rate = np.abs(np.diff(v_ref, axis=0)) / np.diff(t)[:, None]
         lip = rate.max(axis=0)
-        _first(rate > a_ref_max, t, rate, a_ref_max, names, "v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)", viol)
+        _first(
+            rate > a_ref_max, t, rate, a_ref_max, names, "v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)", viol
+        )
     else:
         lip = np.zeros(n)
     for r, name in enumerate(names):
-        for (tt, hyp, val, lim) in (extra_times or {}).get(name, []):
+        for tt, hyp, val, lim in (extra_times or {}).get(name, []):
             viol[r].append(Violation(name, hyp, float(tt), float(val), float(lim)))
     cls = np.where(av >= v_eps, 1, np.where(aw >= w_eps, 2, 0))
     vmax_r, wmax_r, kx_min, kth_min = av.max(axis=0), aw.max(axis=0), k_x.min(axis=0), k_th.min(axis=0)
-    robots = tuple(RobotVerdict(
-        robot=name, max_abs_v_ref=float(vmax_r[r]), max_abs_omega_ref=float(wmax_r[r]), min_k_x=float(kx_min[r]),
-        min_k_theta=float(kth_min[r]), lipschitz_v_ref=float(lip[r]), intervals=_intervals(t, cls[:, r]),
-        violations=tuple(sorted(viol[r], key=lambda v: v.time))) for r, name in enumerate(names))
-    return AssumptionReport(robots, label=label, settings={"a_ref_max": a_ref_max, "v_eps": v_eps, "samples": int(len(t))})
+    robots = tuple(
+        RobotVerdict(
+            robot=name,
+            max_abs_v_ref=float(vmax_r[r]),
+            max_abs_omega_ref=float(wmax_r[r]),
+            min_k_x=float(kx_min[r]),
+            min_k_theta=float(kth_min[r]),
+            lipschitz_v_ref=float(lip[r]),
+            intervals=_intervals(t, cls[:, r]),
+            violations=tuple(sorted(viol[r], key=lambda v: v.time)),
+        )
+        for r, name in enumerate(names)
+    )
+    return AssumptionReport(
+        robots, label=label, settings={"a_ref_max": a_ref_max, "v_eps": v_eps, "samples": int(len(t))}
+    )
 
 
-def check_desired_references(references, controller, sample_time: float, duration: float,
-                             a_ref_max: float = 1.0) -> AssumptionReport:
+def check_desired_references(
+    references, controller, sample_time: float, duration: float, a_ref_max: float = 1.0
+) -> AssumptionReport:
     """Theorem 1's hypotheses on a fleet's desired (uncoordinated) references, before any run.
 
     The desired reference of each robot is an exact function of time (its
@@ -230,7 +292,6 @@ def check_desired_references(references, controller, sample_time: float, duratio
     t = np.arange(int(round(duration / sample_time)) + 1) * sample_time
     _, v, w, _, _, _ = references.desired(t)
     extra = {}
-    v_max, w_max = float(controller.v_max), float(controller.omega_max)
     for r in references.robots:
         rows = []
         p = r.profile
@@ -255,8 +316,18 @@ def check_desired_references(references, controller, sample_time: float, duratio
             if vi.hypothesis not in seen:
                 seen.add(vi.hypothesis)
                 keep.append(vi)
-        robots.append(RobotVerdict(rv.robot, rv.max_abs_v_ref, rv.max_abs_omega_ref, rv.min_k_x, rv.min_k_theta,
-                                   rv.lipschitz_v_ref, rv.intervals, tuple(keep)))
+        robots.append(
+            RobotVerdict(
+                rv.robot,
+                rv.max_abs_v_ref,
+                rv.max_abs_omega_ref,
+                rv.min_k_x,
+                rv.min_k_theta,
+                rv.lipschitz_v_ref,
+                rv.intervals,
+                tuple(keep),
+            )
+        )
     return AssumptionReport(tuple(robots), label="desired references", settings=rep.settings)
 
 
@@ -345,10 +416,25 @@ class OnlineCheck:
         self._flush()
         robots = []
         for r, name in enumerate(names):
-            viol = tuple(Violation(name, hyp, float(f[r]), float("nan"), float("nan"))
-                         for hyp, f in self.first.items() if not np.isnan(f[r]))
-            robots.append(RobotVerdict(name, float(self.max_abs_v_ref[r]), float(self.max_abs_w_ref[r]),
-                                       float(self.min_kx[r]), float(self.min_kth[r]), float(self.max_rate[r]),
-                                       (), tuple(sorted(viol, key=lambda v: v.time))))
-        return AssumptionReport(tuple(robots), label="coordinated references (online, no intervals)",
-                                settings={"a_ref_max": self.a_ref_max, "samples": int(self.samples)})
+            viol = tuple(
+                Violation(name, hyp, float(f[r]), float("nan"), float("nan"))
+                for hyp, f in self.first.items()
+                if not np.isnan(f[r])
+            )
+            robots.append(
+                RobotVerdict(
+                    name,
+                    float(self.max_abs_v_ref[r]),
+                    float(self.max_abs_w_ref[r]),
+                    float(self.min_kx[r]),
+                    float(self.min_kth[r]),
+                    float(self.max_rate[r]),
+                    (),
+                    tuple(sorted(viol, key=lambda v: v.time)),
+                )
+            )
+        return AssumptionReport(
+            tuple(robots),
+            label="coordinated references (online, no intervals)",
+            settings={"a_ref_max": self.a_ref_max, "samples": int(self.samples)},
+        )

@@ -22,8 +22,15 @@ from .profiles.nlp import PathDomainNLP
 from .profiles.sweep import sweep
 from .unicycle import tracking_error, zoh_step
 
-__all__ = ["profile_benchmark", "fleet_benchmark", "random_fleet", "closed_loop_comparison", "CompiledLoop",
-           "scalar_update", "campaign_benchmark"]
+__all__ = [
+    "profile_benchmark",
+    "fleet_benchmark",
+    "random_fleet",
+    "closed_loop_comparison",
+    "CompiledLoop",
+    "scalar_update",
+    "campaign_benchmark",
+]
 
 
 def _best(f, repeat):
@@ -60,9 +67,21 @@ def profile_benchmark(sizes=(100, 500, 2000), repeat: int = 5):
         v_nlp = np.sqrt(np.maximum(b, 0))
         T_nlp = float(np.sum(2 * np.diff(g.s) / (v_nlp[:-1] + v_nlp[1:])))
         t_top, (T_top, _, _) = _best(lambda: toppra_profile(g, lim), max(2, repeat // 2))
-        rows.append({"N": g.n, "sweep_s": t_sweep, "nlp_build_s": t_build, "nlp_solve_s": t_solve,
-                     "nlp_warm_solve_s": t_warm, "nlp_jerk_solve_s": t_jerk, "toppra_s": t_top, "T_sweep": prof.traversal_time,
-                     "T_nlp": T_nlp, "T_toppra": T_top, "nlp_status": status})
+        rows.append(
+            {
+                "N": g.n,
+                "sweep_s": t_sweep,
+                "nlp_build_s": t_build,
+                "nlp_solve_s": t_solve,
+                "nlp_warm_solve_s": t_warm,
+                "nlp_jerk_solve_s": t_jerk,
+                "toppra_s": t_top,
+                "T_sweep": prof.traversal_time,
+                "T_nlp": T_nlp,
+                "T_toppra": T_top,
+                "nlp_status": status,
+            }
+        )
     return rows
 
 
@@ -84,9 +103,19 @@ def random_fleet(n: int, seed: int = 0, duration: float = 60.0, speed: float = 0
     prof = plan_profile(Path((0, 0, 0), [Line(length)]), lim, grid=12)  # same shape for every lane
     robots = [RobotReference(str(i), Path((x0[i], y0[i], th0[i]), [Line(length)]), prof, 0.0) for i in range(n)]
     refs = FleetReferences(robots)
-    return FleetSetup(references=refs, controller=Kostic2009.paper_experiment(), diameter=0.07, sample_time=0.04,
-                      duration=duration, initial_pose=(x0 + 0.01, y0 - 0.01, th0 + 0.05), coordination=True,
-                      gamma=0.1, ranks=np.arange(n), record_pairs=False, record=record)
+    return FleetSetup(
+        references=refs,
+        controller=Kostic2009.paper_experiment(),
+        diameter=0.07,
+        sample_time=0.04,
+        duration=duration,
+        initial_pose=(x0 + 0.01, y0 - 0.01, th0 + 0.05),
+        coordination=True,
+        gamma=0.1,
+        ranks=np.arange(n),
+        record_pairs=False,
+        record=record,
+    )
 
 
 class CompiledLoop:
@@ -144,8 +173,11 @@ def scalar_update(ctrl, T):
         k_th = w_max - abs(w_r) - k_y * abs(v_r) - m_th
         v = v_r * cos(th_e) + k_x * tanh(c_x * x_e)
         sinc_e = sin(th_e) / th_e if th_e != 0.0 else 1.0
-        w = (w_r + k_y * k_xy * y_e * v_r / sqrt(1.0 + (k_xy * x_e) ** 2 + (k_xy * y_e) ** 2) * sinc_e
-             + k_th * tanh(c_th * th_e))
+        w = (
+            w_r
+            + k_y * k_xy * y_e * v_r / sqrt(1.0 + (k_xy * x_e) ** 2 + (k_xy * y_e) ** 2) * sinc_e
+            + k_th * tanh(c_th * th_e)
+        )
         half = 0.5 * w * T
         chord = v * T * (sin(half) / half if half != 0.0 else 1.0)
         return [x + chord * cos(th + half), y + chord * sin(th + half), th + w * T]
@@ -204,8 +236,10 @@ def closed_loop_comparison(batch: int = 1000, repeat: int = 3):
     vm = CLoop(ctrl, K, T, compiler=None)
     t_vm, (x_vm, _) = _best(lambda: vm(pose0, R), max(repeat, 5))
 
-    t_np1, ((X, Y, TH), _) = _best(lambda: track(ctrl, *(R[i][:, None] for i in range(5)),
-                                                 tuple(np.array([p]) for p in pose0), T, compiled=False), repeat)
+    t_np1, ((X, Y, TH), _) = _best(
+        lambda: track(ctrl, *(R[i][:, None] for i in range(5)), tuple(np.array([p]) for p in pose0), T, compiled=False),
+        repeat,
+    )
     Rb = [np.repeat(R[i][:, None], batch, axis=1) for i in range(5)]
     rng = np.random.default_rng(1)
     p0 = (rng.normal(0.0, 0.03, batch), rng.normal(0.0, 0.03, batch), rng.normal(0.0, 0.2, batch))
@@ -226,16 +260,28 @@ def closed_loop_comparison(batch: int = 1000, repeat: int = 3):
         "numpy_summary": float(np.max(np.abs(np.array([summ.x[0], summ.y[0], summ.theta[0]]) - x_c[:, -1]))),
     }
     return {
-        "samples": K, "batch": batch,
-        "fair_python_control_s": t_fair, "plain_python_s": t_plain, "python_control_numpy_law_s": t_nplaw,
-        "compiled_s": t_c, "compiled_backend": cl.backend, "compiled_build_s": build,
-        "casadi_vm_s": t_vm, "numpy_single_s": t_np1,
-        "numpy_batch_s": t_batch, "numpy_batch_per_traj_s": t_batch / batch,
+        "samples": K,
+        "batch": batch,
+        "fair_python_control_s": t_fair,
+        "plain_python_s": t_plain,
+        "python_control_numpy_law_s": t_nplaw,
+        "compiled_s": t_c,
+        "compiled_backend": cl.backend,
+        "compiled_build_s": build,
+        "casadi_vm_s": t_vm,
+        "numpy_single_s": t_np1,
+        "numpy_batch_s": t_batch,
+        "numpy_batch_per_traj_s": t_batch / batch,
         "numpy_summary_per_traj_s": t_summ / batch,
-        "ratio": {"plain_python": t_fair / t_plain, "python_control_numpy_law": t_fair / t_nplaw,
-                  "compiled": t_fair / t_c, "casadi_vm": t_fair / t_vm, "numpy_single": t_fair / t_np1,
-                  "numpy_batch_per_traj": t_fair / (t_batch / batch),
-                  "numpy_summary_per_traj": t_fair / (t_summ / batch)},
+        "ratio": {
+            "plain_python": t_fair / t_plain,
+            "python_control_numpy_law": t_fair / t_nplaw,
+            "compiled": t_fair / t_c,
+            "casadi_vm": t_fair / t_vm,
+            "numpy_single": t_fair / t_np1,
+            "numpy_batch_per_traj": t_fair / (t_batch / batch),
+            "numpy_summary_per_traj": t_fair / (t_summ / batch),
+        },
         "max_state_difference": diff,
     }
 
@@ -273,15 +319,22 @@ def peak_memory_mib(n: int, duration: float = 60.0) -> float:
     import subprocess
     import sys
 
-    code = ("import resource; from toolkit.bench import random_fleet; from toolkit.fleet import simulate; "
-            f"r = simulate(random_fleet({n}, duration={duration})); "
-            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+    code = (
+        "import resource; from toolkit.bench import random_fleet; from toolkit.fleet import simulate; "
+        f"r = simulate(random_fleet({n}, duration={duration})); "
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     return int(out.stdout.split()[-1]) / 1024.0  # ru_maxrss is in KiB on Linux
 
 
-def fleet_benchmark(sizes=(10, 100, 1000, 10000), duration: float = 60.0, memory_for: int | None = 10000,
-                    repeat: int = 5, pyrvo: bool = True):
+def fleet_benchmark(
+    sizes=(10, 100, 1000, 10000),
+    duration: float = 60.0,
+    memory_for: int | None = 10000,
+    repeat: int = 5,
+    pyrvo: bool = True,
+):
     """Robot-steps per second with coordination on, real-time factor, and peak memory (own process)."""
     from .fleet import simulate
 
@@ -308,11 +361,23 @@ def fleet_benchmark(sizes=(10, 100, 1000, 10000), duration: float = 60.0, memory
         loop = loop_s
         slowdown = sorted(ratios)[len(ratios) // 2]
         rvo = pyrvo_rate(n, duration=duration if n <= 1000 else 10.0) if pyrvo else None
-        rows.append({"n": n, "steps": steps, "loop_s": loop, "total_s": el, "robot_steps_per_s": n * steps / loop,
-                     "real_time_factor": duration / loop, "real_time_factor_total": duration / el, "peak_memory_MiB": peak,
-                     "collisions": len(res.collisions), "neighbour_rebuilds": res.stats["neighbour_rebuilds"],
-                     "noisy_slowdown": slowdown,
-                     "pyrvo_steps_per_s": rvo, "vs_pyrvo": None if rvo is None else n * steps / loop / rvo})
+        rows.append(
+            {
+                "n": n,
+                "steps": steps,
+                "loop_s": loop,
+                "total_s": el,
+                "robot_steps_per_s": n * steps / loop,
+                "real_time_factor": duration / loop,
+                "real_time_factor_total": duration / el,
+                "peak_memory_MiB": peak,
+                "collisions": len(res.collisions),
+                "neighbour_rebuilds": res.stats["neighbour_rebuilds"],
+                "noisy_slowdown": slowdown,
+                "pyrvo_steps_per_s": rvo,
+                "vs_pyrvo": None if rvo is None else n * steps / loop / rvo,
+            }
+        )
     return rows
 
 
@@ -336,24 +401,54 @@ def clothoid_profile_benchmark(sizes=(100, 500, 2000), repeat: int = 5, alpha_ma
         solve_nlp(g, lim)  # build once per grid size: what follows is the re-solve
         t_nlp, nlp = _best(lambda: solve_nlp(g, lim), max(2, repeat // 2))
         t_top, (T_top, _, _) = _best(lambda: toppra_profile(g, lim), max(2, repeat // 2))
-        rows.append({"N": g.n, "sweep_s": t_sweep, "nlp_resolve_s": t_nlp, "toppra_s": t_top,
-                     "T_sweep": prof.traversal_time, "T_nlp": nlp.traversal_time, "T_toppra": T_top})
+        rows.append(
+            {
+                "N": g.n,
+                "sweep_s": t_sweep,
+                "nlp_resolve_s": t_nlp,
+                "toppra_s": t_top,
+                "T_sweep": prof.traversal_time,
+                "T_nlp": nlp.traversal_time,
+                "T_toppra": T_top,
+            }
+        )
     return rows
 
 
 def _bench_campaign(seeds, scenario, engine):
     from .campaign import campaign_from_dict
 
-    return campaign_from_dict({"name": "bench", "scenario": scenario, "seeds": seeds, "seed": 1, "engine": engine,
-                               "perturb": {"initial_pose": [0.01, 0.01, 5.0]},
-                               "metrics": ["collisions", "min_distance", "completed", "rms_error", "settle_time"]},
-                              source="bench")
+    return campaign_from_dict(
+        {
+            "name": "bench",
+            "scenario": scenario,
+            "seeds": seeds,
+            "seed": 1,
+            "engine": engine,
+            "perturb": {"initial_pose": [0.01, 0.01, 5.0]},
+            "metrics": ["collisions", "min_distance", "completed", "rms_error", "settle_time"],
+        },
+        source="bench",
+    )
 
 
-_BENCH_ROBOT = {"name": "one-robot-60s", "sample_time": 0.04, "duration": 60, "coordination": {"enabled": False},
-                "robots": [{"name": "1", "path": {"start": [0, 0, 0], "segments": [
-                    {"line": 1.0}, {"arc": {"radius": 0.3, "angle": 90}}, {"line": 1.0}]},
-                    "profile": {"constant": 0.05, "a_max": 0.05}, "offset": [0.0, 0.02, 5.0]}]}
+_BENCH_ROBOT = {
+    "name": "one-robot-60s",
+    "sample_time": 0.04,
+    "duration": 60,
+    "coordination": {"enabled": False},
+    "robots": [
+        {
+            "name": "1",
+            "path": {
+                "start": [0, 0, 0],
+                "segments": [{"line": 1.0}, {"arc": {"radius": 0.3, "angle": 90}}, {"line": 1.0}],
+            },
+            "profile": {"constant": 0.05, "a_max": 0.05},
+            "offset": [0.0, 0.02, 5.0],
+        }
+    ],
+}
 
 
 def campaign_benchmark(runs: int = 10000, exp2_runs: int = 1000, serial_sample: int = 20):
@@ -379,9 +474,12 @@ def campaign_benchmark(runs: int = 10000, exp2_runs: int = 1000, serial_sample: 
         fleet.simulate(replace_pose(setup, _initial_pose(sc, setup.initial_pose, spec, k)))
     out["serial_simulate_runs_per_s"] = serial_sample / (time.perf_counter() - t0)
     t0 = time.perf_counter()
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                      silence_logs=logging.CRITICAL) as cl, \
-            Client(cl) as client:
+    with (
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.CRITICAL
+        ) as cl,
+        Client(cl) as client,
+    ):
         out["cluster_start_s"] = time.perf_counter() - t0
         res = run(spec, client=client)
     out["single_robot_runs"] = runs
@@ -391,9 +489,12 @@ def campaign_benchmark(runs: int = 10000, exp2_runs: int = 1000, serial_sample: 
     out["single_robot_vs_serial"] = out["single_robot_runs_per_s"] / out["serial_simulate_runs_per_s"]
     spec2 = _bench_campaign(exp2_runs, "paper-exp2", "fleet")
     for w in (1, 2):
-        with LocalCluster(n_workers=w, threads_per_worker=1, processes=True, dashboard_address=None,
-                          silence_logs=logging.CRITICAL) as cl, \
-                Client(cl) as client:
+        with (
+            LocalCluster(
+                n_workers=w, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.CRITICAL
+            ) as cl,
+            Client(cl) as client,
+        ):
             r2 = run(spec2, client=client)
             out[f"exp2_{w}_workers_runs_per_s"] = exp2_runs / r2.stats["seconds"]
     out["exp2_runs"] = exp2_runs

@@ -38,12 +38,18 @@ def run_pair(sc) -> dict:
         flagged = {frozenset(h.robots) for h in rep.blocking if h.kind.name in ("COLLISION", "CONTACT")}
         deadlock = res.status == "deadlock"
         predicted_dl = any(h.kind.name in ("DEADLOCK", "INCOMPLETE") for h in rep.blocking)
-        row[method] = {"verdict": rep.verdict.value, "collided": bool(res.collisions),
-                       "collision_flagged": bool(pairs) and rep.verdict.value == "fails",
-                       "collision_pair_named": bool(pairs) and pairs <= flagged,
-                       "deadlock": deadlock, "deadlock_predicted": predicted_dl,
-                       "completed": all(res.completed.values()), "makespan": _makespan(res),
-                       "min_distance": float(res.min_distance), "analysis_s": rep.seconds}
+        row[method] = {
+            "verdict": rep.verdict.value,
+            "collided": bool(res.collisions),
+            "collision_flagged": bool(pairs) and rep.verdict.value == "fails",
+            "collision_pair_named": bool(pairs) and pairs <= flagged,
+            "deadlock": deadlock,
+            "deadlock_predicted": predicted_dl,
+            "completed": all(res.completed.values()),
+            "makespan": _makespan(res),
+            "min_distance": float(res.min_distance),
+            "analysis_s": rep.seconds,
+        }
         if method == "planned":
             row[method]["tube_excursion"] = tube_excursion(res, sc.controller, rep)["max_over_fleet"]
     return row
@@ -62,8 +68,17 @@ def analysis_timing(sizes=(10, 100, 1000), duration: float = 60.0) -> list:
         t1 = time.perf_counter()
         pl = analyse(setup, "planned")
         t2 = time.perf_counter()
-        rows.append({"n": n, "duration": duration, "feedback_s": t1 - t0, "planned_s": t2 - t1,
-                     "zones": len(pl.plan.zones), "planned_verdict": pl.verdict.value, "feedback_verdict": fb.verdict.value})
+        rows.append(
+            {
+                "n": n,
+                "duration": duration,
+                "feedback_s": t1 - t0,
+                "planned_s": t2 - t1,
+                "zones": len(pl.plan.zones),
+                "planned_verdict": pl.verdict.value,
+                "feedback_verdict": fb.verdict.value,
+            }
+        )
     return rows
 
 
@@ -72,8 +87,9 @@ def coordination_benchmark(fleets: int = 200, seed0: int = 0, scaling=(10, 100, 
     from .fleetgen import random_fleet
     from .scenarios.schema import load_scenario, scenario_from_dict
 
-    rows = [run_pair(scenario_from_dict(random_fleet(seed0 + k), source=f"random_fleet:{seed0 + k}"))
-            for k in range(fleets)]
+    rows = [
+        run_pair(scenario_from_dict(random_fleet(seed0 + k), source=f"random_fleet:{seed0 + k}")) for k in range(fleets)
+    ]
     cross = run_pair(load_scenario("crossroad6"))
     return {"rows": rows, "crossroad": cross, "timing": analysis_timing(scaling)}
 
@@ -82,8 +98,9 @@ def summarise(rows) -> dict:
     """The counts of a list of rows."""
     P = [r["planned"] for r in rows]
     F = [r["feedback"] for r in rows]
-    ratios = [p["makespan"] / f["makespan"] for p, f in zip(P, F)
-              if not f["collided"] and p["makespan"] and f["makespan"]]
+    ratios = [
+        p["makespan"] / f["makespan"] for p, f in zip(P, F) if not f["collided"] and p["makespan"] and f["makespan"]
+    ]
     safe_said = [(m, r[m]) for r in rows for m in ("feedback", "planned") if r[m]["verdict"] in ("certified", "holds")]
     return {
         "fleets": len(rows),
@@ -110,23 +127,26 @@ def format_rows(result) -> list:
     s = summarise(result["rows"])
     c = result["crossroad"]
     cp, cf = c["planned"], c["feedback"]
-    out = [f"Coordination on {s['fleets']} rule-abiding random fleets (4-10 robots, 2 m square) and the crossroad:",
-           f"  planned:  collisions {s['planned_collisions']}, deadlocks {s['planned_deadlocks']} "
-           f"(unpredicted {s['planned_unpredicted_deadlocks']}), certified {s['planned_certified']}/{s['fleets']}, "
-           f"completed {s['planned_completed']}/{s['fleets']}, largest max_t V(t) - V(0) {s['max_tube_excursion']:.3g}",
-           f"  feedback: collisions {s['feedback_collisions']}, flagged by check beforehand (verdict fails) "
-           f"{s['feedback_collisions_flagged']}/{s['feedback_collisions']}, with every colliding pair named in a "
-           f"hazard {s['feedback_collisions_pair_named']}/{s['feedback_collisions']}, verdict holds {s['feedback_holds']}",
-           f"  scenarios called certified or holds that collided (both modes): {s['said_safe_but_collided']}",
-           f"  makespan planned / feedback on {s['ratio_runs']} non-colliding feedback runs: mean "
-           f"{s['makespan_ratio_mean']:.3f}, median {s['makespan_ratio_median']:.3f}, max {s['makespan_ratio_max']:.3f}"
-           if s["ratio_runs"] else "  makespan ratio: no non-colliding feedback run",
-           f"  crossroad6: planned {cp['verdict']}, collided {cp['collided']}, completed {cp['completed']}, makespan "
-           f"{cp['makespan']}; feedback {cf['verdict']}, collided {cf['collided']} (min distance "
-           f"{cf['min_distance']:.4f} m), makespan {cf['makespan']}"
-           + (f"; ratio {cp['makespan'] / cf['makespan']:.3f}" if cp["makespan"] and cf["makespan"] else ""),
-           "Safety analysis time (random straight-lane fleets, 0.7 robot/m^2, 60 s at 25 Hz):",
-           f"{'n':>6} {'feedback s':>11} {'planned s':>10} {'zones':>7}"]
+    out = [
+        f"Coordination on {s['fleets']} rule-abiding random fleets (4-10 robots, 2 m square) and the crossroad:",
+        f"  planned:  collisions {s['planned_collisions']}, deadlocks {s['planned_deadlocks']} "
+        f"(unpredicted {s['planned_unpredicted_deadlocks']}), certified {s['planned_certified']}/{s['fleets']}, "
+        f"completed {s['planned_completed']}/{s['fleets']}, largest max_t V(t) - V(0) {s['max_tube_excursion']:.3g}",
+        f"  feedback: collisions {s['feedback_collisions']}, flagged by check beforehand (verdict fails) "
+        f"{s['feedback_collisions_flagged']}/{s['feedback_collisions']}, with every colliding pair named in a "
+        f"hazard {s['feedback_collisions_pair_named']}/{s['feedback_collisions']}, verdict holds {s['feedback_holds']}",
+        f"  scenarios called certified or holds that collided (both modes): {s['said_safe_but_collided']}",
+        f"  makespan planned / feedback on {s['ratio_runs']} non-colliding feedback runs: mean "
+        f"{s['makespan_ratio_mean']:.3f}, median {s['makespan_ratio_median']:.3f}, max {s['makespan_ratio_max']:.3f}"
+        if s["ratio_runs"]
+        else "  makespan ratio: no non-colliding feedback run",
+        f"  crossroad6: planned {cp['verdict']}, collided {cp['collided']}, completed {cp['completed']}, makespan "
+        f"{cp['makespan']}; feedback {cf['verdict']}, collided {cf['collided']} (min distance "
+        f"{cf['min_distance']:.4f} m), makespan {cf['makespan']}"
+        + (f"; ratio {cp['makespan'] / cf['makespan']:.3f}" if cp["makespan"] and cf["makespan"] else ""),
+        "Safety analysis time (random straight-lane fleets, 0.7 robot/m^2, 60 s at 25 Hz):",
+        f"{'n':>6} {'feedback s':>11} {'planned s':>10} {'zones':>7}",
+    ]
     for r in result["timing"]:
         out.append(f"{r['n']:>6} {r['feedback_s']:>11.3f} {r['planned_s']:>10.3f} {r['zones']:>7}")
     return out
@@ -152,6 +172,13 @@ def crossroad_panels(name: str = "crossroad6") -> list:
         coll = ", ".join(f"{c.robots[0]}-{c.robots[1]}" for c in res.collisions) or "no collision"
         fin = [v for v in res.finish_time.values()]
         span = "-" if any(v is None for v in fin) else f"{max(fin):.1f} s"
-        panels.append({"title": f"{method}: verdict {rep.verdict.value}, {coll}, makespan {span}", "result": res,
-                       "paths": [r.path for r in sc.robots], "rho": rep.rho, "zones": zones})
+        panels.append(
+            {
+                "title": f"{method}: verdict {rep.verdict.value}, {coll}, makespan {span}",
+                "result": res,
+                "paths": [r.path for r in sc.robots],
+                "rho": rep.rho,
+                "zones": zones,
+            }
+        )
     return panels, sc.diameter

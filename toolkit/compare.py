@@ -22,14 +22,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .controllers import Clipped, JLN2001, Jiang1997, Kanayama1990, Kostic2009, Scaled
+from .controllers import JLN2001, Clipped, Jiang1997, Kanayama1990, Kostic2009, Scaled
 from .disturbances import Disturbances, track_disturbed
 from .paths import Arc, Line, Path
 from .profiles import ProfileLimits, plan_profile
 from .references import RobotReference
 
-__all__ = ["contenders", "lateral_error_experiment", "low_speed_experiment", "blend_experiment",
-           "tuning_experiment", "run_all", "SETTLE_TOL", "T", "DIST"]
+__all__ = [
+    "contenders",
+    "lateral_error_experiment",
+    "low_speed_experiment",
+    "blend_experiment",
+    "tuning_experiment",
+    "run_all",
+    "SETTLE_TOL",
+    "T",
+    "DIST",
+]
 
 T = 0.04
 SETTLE_TOL = 0.01
@@ -54,8 +63,7 @@ def contenders():
 
 
 def _refs(path, speed, duration, a_max=0.05, start_speed=False):
-    lim = ProfileLimits(v_max=speed, omega_max=1e9, a_max=a_max, v_start=speed if start_speed else 0.0,
-                        v_end=0.0)
+    lim = ProfileLimits(v_max=speed, omega_max=1e9, a_max=a_max, v_start=speed if start_speed else 0.0, v_end=0.0)
     prof = plan_profile(path, lim, grid=400)
     t = np.arange(int(round(duration / T))) * T
     s, v, w, x, y, th = RobotReference("r", path, prof).desired_at(t)
@@ -83,7 +91,10 @@ class _Run:
     te: np.ndarray
 
 
-def _simulate(ctrl, refs, initial, dist=Disturbances()):
+_NO_DISTURBANCES = Disturbances()  # frozen: one shared default
+
+
+def _simulate(ctrl, refs, initial, dist=_NO_DISTURBANCES):
     t, s, x, y, th, v, w = refs
     n = len(initial[0])
     cols = [np.repeat(a[:, None], n, axis=1) for a in (x, y, th, v, w)]
@@ -106,12 +117,18 @@ def lateral_error_experiment(y0s=(0.05, 0.2, 0.5, 1.0), speed=0.05, duration=150
         for j, y0 in enumerate(y0s):
             # |y_e| is measured in the robot frame: it can be small while the robot, turned toward the
             # path, is still far away. The settling time is therefore taken on |e_xy|; |y_e| is kept too.
-            rows.append({"controller": label, "saturation": sat, "y0": float(y0),
-                         "settle_s": _settle_time(t, pos[:, j]),
-                         "settle_ye_s": _settle_time(t, run.ye[:, j]),
-                         "peak_abs_omega": float(np.max(np.abs(run.w[:, j]))),
-                         "peak_abs_v": float(np.max(np.abs(run.v[:, j]))),
-                         "saturated_fraction": float(np.mean(at_limit[:, j]))})
+            rows.append(
+                {
+                    "controller": label,
+                    "saturation": sat,
+                    "y0": float(y0),
+                    "settle_s": _settle_time(t, pos[:, j]),
+                    "settle_ye_s": _settle_time(t, run.ye[:, j]),
+                    "peak_abs_omega": float(np.max(np.abs(run.w[:, j]))),
+                    "peak_abs_v": float(np.max(np.abs(run.v[:, j]))),
+                    "saturated_fraction": float(np.mean(at_limit[:, j])),
+                }
+            )
         traces[label] = (t, pos)
     return rows, traces
 
@@ -125,14 +142,19 @@ def low_speed_experiment(speeds=(0.01, 0.03, 0.1), duration=80.0, dist=DIST, rad
         t = refs[0]
         initial = (np.zeros(1), np.zeros(1), np.zeros(1))
         half = t >= duration / 2
-        for label, ctrl, sat in contenders():
+        for label, ctrl, _sat in contenders():
             run = _simulate(ctrl, refs, initial, dist)
             pos = np.hypot(run.xe[:, 0], run.ye[:, 0])
-            rows.append({"controller": label, "v_ref": speed,
-                         "rms_position_mm": float(np.sqrt(np.mean(pos[half] ** 2)) * 1e3),
-                         "peak_position_mm": float(np.max(pos[half]) * 1e3),
-                         "rms_heading_rad": float(np.sqrt(np.mean(run.te[half, 0] ** 2))),
-                         "peak_abs_omega": float(np.max(np.abs(run.w[:, 0])))})
+            rows.append(
+                {
+                    "controller": label,
+                    "v_ref": speed,
+                    "rms_position_mm": float(np.sqrt(np.mean(pos[half] ** 2)) * 1e3),
+                    "peak_position_mm": float(np.max(pos[half]) * 1e3),
+                    "rms_heading_rad": float(np.sqrt(np.mean(run.te[half, 0] ** 2))),
+                    "peak_abs_omega": float(np.max(np.abs(run.w[:, 0]))),
+                }
+            )
             traces[(label, speed)] = (t, pos)
     return rows, traces
 
@@ -147,7 +169,7 @@ def blend_experiment(speed=0.05):
     knots = path.knots[1:-1]
     t_blend = np.array([t[np.argmax(s >= k)] for k in knots])
     rows, traces = [], {}
-    for label, ctrl, sat in contenders():
+    for label, ctrl, _sat in contenders():
         run = _simulate(ctrl, refs, initial)
         pos = np.hypot(run.xe[:, 0], run.ye[:, 0])
         for b, tb in enumerate(t_blend):
@@ -155,10 +177,17 @@ def blend_experiment(speed=0.05):
             k_peak = int(np.argmax(np.where(win, pos, -1)))
             later = (t >= t[k_peak] + 3.0) & (t < t[k_peak] + 3.0 + T)
             after = float(pos[later][0]) if later.any() else float("nan")
-            rows.append({"controller": label, "blend": b + 1, "t_blend": float(tb),
-                         "peak_error_mm": float(pos[k_peak] * 1e3), "error_3s_later_mm": after * 1e3,
-                         "decays": bool(after < 0.5 * pos[k_peak]),
-                         "peak_abs_omega": float(np.max(np.abs(run.w[win, 0])))})
+            rows.append(
+                {
+                    "controller": label,
+                    "blend": b + 1,
+                    "t_blend": float(tb),
+                    "peak_error_mm": float(pos[k_peak] * 1e3),
+                    "error_3s_later_mm": after * 1e3,
+                    "decays": bool(after < 0.5 * pos[k_peak]),
+                    "peak_abs_omega": float(np.max(np.abs(run.w[win, 0]))),
+                }
+            )
         traces[label] = (t, pos, t_blend)
     return rows, traces
 
@@ -171,18 +200,35 @@ def tuning_experiment(y0=0.5):
     for k_xy in (5.0, 20.0, 80.0):
         for c_x in (5.0, 20.0):
             for c_th in (0.25, 0.5, 1.0):
-                grid.append((f"Kostic 2009: k_xy={k_xy:g}, c_x={c_x:g}, c_theta={c_th:g}",
-                             paper.with_gains(k_xy=k_xy, c_x=c_x, c_theta=c_th), "Kostic 2009 (32)"))
+                grid.append(
+                    (
+                        f"Kostic 2009: k_xy={k_xy:g}, c_x={c_x:g}, c_theta={c_th:g}",
+                        paper.with_gains(k_xy=k_xy, c_x=c_x, c_theta=c_th),
+                        "Kostic 2009 (32)",
+                    )
+                )
     for K_th in (5.0, 14.5, 40.0):
         for K_y in (K_th**2 / 4, 220.0, 800.0):
             for K_x in (0.5, 2.0):
-                grid.append((f"Kanayama: K_x={K_x:g}, K_y={K_y:g}, K_theta={K_th:g}",
-                             Clipped(Kanayama1990(K_x, K_y, K_th, V_MAX, W_MAX)), "Kanayama 1990, clipped"))
+                grid.append(
+                    (
+                        f"Kanayama: K_x={K_x:g}, K_y={K_y:g}, K_theta={K_th:g}",
+                        Clipped(Kanayama1990(K_x, K_y, K_th, V_MAX, W_MAX)),
+                        "Kanayama 1990, clipped",
+                    )
+                )
     res, _ = lateral_error_experiment((y0,), controllers=[(g[0], g[1], "") for g in grid])
     for (label, _, family), r in zip(grid, res):
-        rows.append({"family": family, "gains": label.split(": ", 1)[1], "settle_s": r["settle_s"],
-                     "settle_ye_s": r["settle_ye_s"],
-                     "peak_abs_omega": r["peak_abs_omega"], "saturated_fraction": r["saturated_fraction"]})
+        rows.append(
+            {
+                "family": family,
+                "gains": label.split(": ", 1)[1],
+                "settle_s": r["settle_s"],
+                "settle_ye_s": r["settle_ye_s"],
+                "peak_abs_omega": r["peak_abs_omega"],
+                "saturated_fraction": r["saturated_fraction"],
+            }
+        )
     return rows
 
 
@@ -200,14 +246,22 @@ def local_mode_rows():
             continue
         for v_r, w_r in OPERATING_POINTS:
             poles, wn, zeta = local_modes(law, v_r, w_r)
-            rows.append({"controller": label.replace(", clipped", ""), "v_ref": v_r, "omega_ref": w_r,
-                         "poles": [complex(round(p.real, 4), round(p.imag, 4)) for p in poles],
-                         "slowest_wn": float(np.min(wn)), "min_damping": float(np.min(zeta))})
+            rows.append(
+                {
+                    "controller": label.replace(", clipped", ""),
+                    "v_ref": v_r,
+                    "omega_ref": w_r,
+                    "poles": [complex(round(p.real, 4), round(p.imag, 4)) for p in poles],
+                    "slowest_wn": float(np.min(wn)),
+                    "min_damping": float(np.min(zeta)),
+                }
+            )
     return rows
 
 
 def verdicts(lateral, low, blend, tuning):
     """The paper's four claims, each with a verdict and the numbers behind it."""
+
     def by(rows, **kw):
         return [r for r in rows if all(r[k] == v for k, v in kw.items())]
 
@@ -215,27 +269,46 @@ def verdicts(lateral, low, blend, tuning):
     out = []
     big = [0.5, 1.0]
     mine = {y0: by(lateral, controller=ours, y0=y0)[0]["settle_s"] for y0 in big}
-    best = {y0: min((r for r in by(lateral, y0=y0) if r["controller"] != ours), key=lambda r: r["settle_s"])
-            for y0 in big}
+    best = {
+        y0: min((r for r in by(lateral, y0=y0) if r["controller"] != ours), key=lambda r: r["settle_s"]) for y0 in big
+    }
     jln = {y0: by(lateral, controller="JLN 2001 (reconstructed), clipped", y0=y0)[0]["settle_s"] for y0 in big}
     wins = all(mine[y0] <= best[y0]["settle_s"] for y0 in big)
     beats_8 = all(mine[y0] < jln[y0] for y0 in big)
     peak = max(r["peak_abs_omega"] for r in by(lateral, controller=ours))
-    out.append(("(i) fast correction of large y_e errors (against [8])",
-                "confirmed" if wins else ("partly" if beats_8 else "not confirmed"),
-                "; ".join(f"y0 = {y0:g} m: (32) settles in {mine[y0]:.1f} s, [8] (JLN 2001, reconstructed) in "
-                          f"{jln[y0]:.1f} s, the fastest baseline ({best[y0]['controller']}) in "
-                          f"{best[y0]['settle_s']:.1f} s" for y0 in big)
-                + f". (32) keeps |omega| <= {peak:.2f} rad/s, inside its proof; the clipped and scaled baselines "
-                  "reach the 2 rad/s limit and leave their proofs while saturated."))
-    fam = {f: [r["settle_s"] for r in tuning if r["family"] == f] for f in ("Kostic 2009 (32)", "Kanayama 1990, clipped")}
+    out.append(
+        (
+            "(i) fast correction of large y_e errors (against [8])",
+            "confirmed" if wins else ("partly" if beats_8 else "not confirmed"),
+            "; ".join(
+                f"y0 = {y0:g} m: (32) settles in {mine[y0]:.1f} s, [8] (JLN 2001, reconstructed) in "
+                f"{jln[y0]:.1f} s, the fastest baseline ({best[y0]['controller']}) in "
+                f"{best[y0]['settle_s']:.1f} s"
+                for y0 in big
+            )
+            + f". (32) keeps |omega| <= {peak:.2f} rad/s, inside its proof; the clipped and scaled baselines "
+            "reach the 2 rad/s limit and leave their proofs while saturated.",
+        )
+    )
+    fam = {
+        f: [r["settle_s"] for r in tuning if r["family"] == f] for f in ("Kostic 2009 (32)", "Kanayama 1990, clipped")
+    }
     k_lo, k_hi = min(fam["Kostic 2009 (32)"]), max(fam["Kostic 2009 (32)"])
     b_lo, b_hi = min(fam["Kanayama 1990, clipped"]), max(fam["Kanayama 1990, clipped"])
-    v2 = "confirmed" if (k_hi / k_lo >= b_hi / b_lo and k_lo <= b_lo) else ("partly" if k_hi / k_lo >= 2 else "not confirmed")
-    out.append(("(ii) freedom to tune the transient", v2,
-                f"over 18 gain sets (k_xy, c_x, c_theta) the settling time of (32) for y0 = 0.5 m ranges "
-                f"{k_lo:.1f}-{k_hi:.1f} s (x{k_hi / k_lo:.1f}) with every input inside (18); Kanayama's 18 gain sets "
-                f"range {b_lo:.1f}-{b_hi:.1f} s (x{b_hi / b_lo:.1f}), its fast settings with omega clipped at 2 rad/s."))
+    v2 = (
+        "confirmed"
+        if (k_hi / k_lo >= b_hi / b_lo and k_lo <= b_lo)
+        else ("partly" if k_hi / k_lo >= 2 else "not confirmed")
+    )
+    out.append(
+        (
+            "(ii) freedom to tune the transient",
+            v2,
+            f"over 18 gain sets (k_xy, c_x, c_theta) the settling time of (32) for y0 = 0.5 m ranges "
+            f"{k_lo:.1f}-{k_hi:.1f} s (x{k_hi / k_lo:.1f}) with every input inside (18); Kanayama's 18 gain sets "
+            f"range {b_lo:.1f}-{b_hi:.1f} s (x{b_hi / b_lo:.1f}), its fast settings with omega clipped at 2 rad/s.",
+        )
+    )
     low_speeds = sorted({r["v_ref"] for r in low})
     parts, wins = [], []
     for v in low_speeds:
@@ -243,22 +316,40 @@ def verdicts(lateral, low, blend, tuning):
         me = by(rows, controller=ours)[0]["rms_position_mm"]
         other = min((r for r in rows if r["controller"] != ours), key=lambda r: r["rms_position_mm"])
         wins.append(me <= other["rms_position_mm"])
-        parts.append(f"v_ref = {v:g}: (32) {me:.2f} mm RMS, best baseline {other['rms_position_mm']:.2f} mm "
-                     f"({other['controller']})")
+        parts.append(
+            f"v_ref = {v:g}: (32) {me:.2f} mm RMS, best baseline {other['rms_position_mm']:.2f} mm "
+            f"({other['controller']})"
+        )
     slow = [w for v, w in zip(low_speeds, wins) if v < 0.1]
     v3 = "confirmed" if all(wins) else ("partly" if all(slow) else "not confirmed")
-    out.append(("(iii) robustness at low speed (time-varying gains)", v3,
-                "; ".join(parts) + ". At v_ref = v_max the complement gain k_x = v_max - |v_ref| vanishes, "
-                "so (32) has no x_e feedback left; that speed breaks (18b)'s strict inequality."))
+    out.append(
+        (
+            "(iii) robustness at low speed (time-varying gains)",
+            v3,
+            "; ".join(parts) + ". At v_ref = v_max the complement gain k_x = v_max - |v_ref| vanishes, "
+            "so (32) has no x_e feedback left; that speed breaks (18b)'s strict inequality.",
+        )
+    )
     mine = by(blend, controller=ours)
     ok = all(r["decays"] for r in mine)
     peak = max(r["peak_error_mm"] for r in mine)
-    others = sorted({r["controller"] for r in blend if not all(x["decays"] for x in by(blend, controller=r["controller"]))})
-    out.append(("(iv) tracking with a discontinuous omega_ref at constant v_ref", "confirmed" if ok else "not confirmed",
-                f"at every line/arc blend the error of (32) peaks at most {peak:.2f} mm and has halved 3 s later, "
-                "with bounded inputs. The baselines track these blends too"
-                + (f" (except that the error of {', '.join(others)} does not halve within 3 s at every blend)" if others else "")
-                + "; the advantage of (32) is that its proof covers this case, not a smaller error."))
+    others = sorted(
+        {r["controller"] for r in blend if not all(x["decays"] for x in by(blend, controller=r["controller"]))}
+    )
+    out.append(
+        (
+            "(iv) tracking with a discontinuous omega_ref at constant v_ref",
+            "confirmed" if ok else "not confirmed",
+            f"at every line/arc blend the error of (32) peaks at most {peak:.2f} mm and has halved 3 s later, "
+            "with bounded inputs. The baselines track these blends too"
+            + (
+                f" (except that the error of {', '.join(others)} does not halve within 3 s at every blend)"
+                if others
+                else ""
+            )
+            + "; the advantage of (32) is that its proof covers this case, not a smaller error.",
+        )
+    )
     return out
 
 

@@ -56,8 +56,9 @@ class Disturbances:
         """The measure stage, or None when the measurement is exact."""
         if self.sigma_xy == 0 and self.sigma_theta == 0 and self.latency == 0:
             return None
-        return CameraSensor(position_noise=self.sigma_xy, heading_noise=self.sigma_theta, latency=int(self.latency),
-                            seed=self.seed)
+        return CameraSensor(
+            position_noise=self.sigma_xy, heading_noise=self.sigma_theta, latency=int(self.latency), seed=self.seed
+        )
 
     def actuator(self):
         """The actuate stage, or None when the command is applied as it is."""
@@ -66,9 +67,11 @@ class Disturbances:
         return MotorActuator(lag=self.lag, deadband=self.deadband, axle=self.axle)
 
     def describe(self) -> str:
-        return (f"camera noise sigma_xy = {self.sigma_xy * 1e3:g} mm, sigma_theta = {self.sigma_theta:g} rad; "
-                f"actuator lag tau = {self.lag:g} s; wheel deadband {self.deadband * 1e3:g} mm/s (axle {self.axle:g} m)"
-                + (f"; latency {self.latency} samples" if self.latency else ""))
+        return (
+            f"camera noise sigma_xy = {self.sigma_xy * 1e3:g} mm, sigma_theta = {self.sigma_theta:g} rad; "
+            f"actuator lag tau = {self.lag:g} s; wheel deadband {self.deadband * 1e3:g} mm/s (axle {self.axle:g} m)"
+            + (f"; latency {self.latency} samples" if self.latency else "")
+        )
 
 
 def track_disturbed(controller, x_ref, y_ref, theta_ref, v_ref, omega_ref, initial_pose, T, dist: Disturbances):
@@ -82,5 +85,16 @@ def track_disturbed(controller, x_ref, y_ref, theta_ref, v_ref, omega_ref, initi
     """
     from .fleet import track
 
-    return track(controller, x_ref, y_ref, theta_ref, v_ref, omega_ref, initial_pose, T, sensor=dist.sensor(),
-                 actuator=dist.actuator(), errors=True)
+    return track(
+        controller,
+        x_ref,
+        y_ref,
+        theta_ref,
+        v_ref,
+        omega_ref,
+        initial_pose,
+        T,
+        sensor=dist.sensor(),
+        actuator=dist.actuator(),
+        errors=True,
+    )

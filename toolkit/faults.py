@@ -19,7 +19,7 @@ same for the robots held behind that one.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -128,8 +128,12 @@ class Consequence:
         return f"robot {self.robot}: {self.kind}{when}: {self.reason}"
 
     def to_dict(self) -> dict:
-        return {"robot": self.robot, "kind": self.kind, "reason": self.reason,
-                "time": None if math.isnan(self.time) else round(self.time, 6)}
+        return {
+            "robot": self.robot,
+            "kind": self.kind,
+            "reason": self.reason,
+            "time": None if math.isnan(self.time) else round(self.time, 6),
+        }
 
 
 def _desired_pose(ref, t):
@@ -148,8 +152,15 @@ def _first_contact(ref, s_from, px, py, radius, grid=2000):
     return float(s[np.argmax(close)]) if close.any() else None
 
 
-def fault_consequences(references, schedule: FaultSchedule | None, diameter: float, gamma: float,
-                       ranks=None, sensing: bool = False, actuation: bool = False) -> tuple:
+def fault_consequences(
+    references,
+    schedule: FaultSchedule | None,
+    diameter: float,
+    gamma: float,
+    ranks=None,
+    sensing: bool = False,
+    actuation: bool = False,
+) -> tuple:
     """Which guarantees the faults void, and the deadlocks and collisions they predict.
 
     A stopped robot is placed where its uncoordinated reference is at the stop time (its tracking
@@ -178,22 +189,37 @@ def fault_consequences(references, schedule: FaultSchedule | None, diameter: flo
     out = []
     names = references.names
     if sensing:
-        out.append(Consequence("all", "theorem 1 void", "measurement noise or latency: (18) assumes the exact pose; "
-                                                      "tracking is bounded, not asymptotic, and not proved here"))
+        out.append(
+            Consequence(
+                "all",
+                "theorem 1 void",
+                "measurement noise or latency: (18) assumes the exact pose; "
+                "tracking is bounded, not asymptotic, and not proved here",
+            )
+        )
     if actuation:
-        out.append(Consequence("all", "theorem 1 void", "actuator lag, deadband or wheel limits: the commanded "
-                                                      "input is not the applied one"))
+        out.append(
+            Consequence(
+                "all",
+                "theorem 1 void",
+                "actuator lag, deadband or wheel limits: the commanded input is not the applied one",
+            )
+        )
     if schedule is None or not schedule.faults:
         return tuple(out)
     for f in schedule.faults:
-        what = {"stop": "stops for good", "blind": f"pose measurement frozen for {f.duration:g} s",
-                "slow": f"actuators deliver {f.fraction:g} of the command"
-                        + ("" if f.duration == math.inf else f" for {f.duration:g} s")}[f.kind]
+        what = {
+            "stop": "stops for good",
+            "blind": f"pose measurement frozen for {f.duration:g} s",
+            "slow": f"actuators deliver {f.fraction:g} of the command"
+            + ("" if f.duration == math.inf else f" for {f.duration:g} s"),
+        }[f.kind]
         out.append(Consequence(names[f.robot], "theorem 1 void", what, f.at))
     # Obstacles: (robot index, x, y, heading, since, cause)
     refs = references.robots
-    obstacles = [(f.robot, *_desired_pose(refs[f.robot], f.at)[1:], f.at, "stopped")
-                 for f in schedule.faults if f.kind == "stop"]
+    obstacles = [
+        (f.robot, *_desired_pose(refs[f.robot], f.at)[1:], f.at, "stopped") for f in schedule.faults if f.kind == "stop"
+    ]
     blocked = {o[0] for o in obstacles}
     queue = list(obstacles)
     while queue:
@@ -213,9 +239,16 @@ def fault_consequences(references, schedule: FaultSchedule | None, diameter: flo
                 th_c = float(ref.path.pose(np.array([contact]))[2][0])
                 same_lane = abs(math.remainder(th_c - pth, 2 * math.pi)) < math.radians(30)
                 kind = "predicted deadlock" if same_lane else "predicted deadlock or collision"
-            out.append(Consequence(names[j], kind, f"its path passes within D of robot {names[r]} ({cause} at "
-                                                   f"({px:.3f}, {py:.3f}) m from t = {since:.2f} s), "
-                                                   f"{contact - s_j:.3f} m further along its path", since))
+            out.append(
+                Consequence(
+                    names[j],
+                    kind,
+                    f"its path passes within D of robot {names[r]} ({cause} at "
+                    f"({px:.3f}, {py:.3f}) m from t = {since:.2f} s), "
+                    f"{contact - s_j:.3f} m further along its path",
+                    since,
+                )
+            )
             blocked.add(j)
             if kind != "predicted collision":
                 # It waits about gamma short of the contact: an obstacle for the robots behind it.
@@ -228,6 +261,12 @@ def fault_consequences(references, schedule: FaultSchedule | None, diameter: flo
 
 def scenario_consequences(scenario) -> tuple:
     """:func:`fault_consequences` of a :class:`~toolkit.scenarios.schema.Scenario` (its faults, sensing, actuation)."""
-    return fault_consequences(scenario.references(), scenario.fault_schedule(), scenario.diameter, scenario.gamma,
-                              ranks=scenario.ranks(), sensing=scenario.sensor() is not None,
-                              actuation=scenario.actuator() is not None)
+    return fault_consequences(
+        scenario.references(),
+        scenario.fault_schedule(),
+        scenario.diameter,
+        scenario.gamma,
+        ranks=scenario.ranks(),
+        sensing=scenario.sensor() is not None,
+        actuation=scenario.actuator() is not None,
+    )

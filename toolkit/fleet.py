@@ -31,8 +31,16 @@ from .references import FleetReferences
 from .sensing import CameraSensor, PerfectSensor
 from .unicycle import wrap_angle
 
-__all__ = ["FleetSetup", "FleetResult", "simulate", "Collision", "min_distance_between_samples", "track",
-           "Status", "build_loop"]
+__all__ = [
+    "FleetSetup",
+    "FleetResult",
+    "simulate",
+    "Collision",
+    "min_distance_between_samples",
+    "track",
+    "Status",
+    "build_loop",
+]
 
 
 @dataclass(frozen=True)
@@ -132,15 +140,19 @@ class FleetResult:
 
     def __repr__(self) -> str:
         coll = ", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in self.collisions[:3]) or "none"
-        return (f"FleetResult({self.status}: {len(self.names)} robots, {len(self.t)} samples to t = "
-                f"{float(self.t[-1]):.4g} s, collisions: {coll}, min distance {self.min_distance:.4g} m)")
+        return (
+            f"FleetResult({self.status}: {len(self.names)} robots, {len(self.t)} samples to t = "
+            f"{float(self.t[-1]):.4g} s, collisions: {coll}, min distance {self.min_distance:.4g} m)"
+        )
 
     def _repr_markdown_(self) -> str:
         done = sum(bool(v) for v in self.completed.values())
         coll = ", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in self.collisions) or "none"
-        return (f"**Fleet run: {self.status}**, {len(self.names)} robots, {float(self.t[-1]):.4g} s\n\n"
-                f"| collisions | min distance to collision [m] | paths completed |\n|---|---:|---:|\n"
-                f"| {coll} | {self.min_distance:.4g} ({'-'.join(self.min_distance_pair)}) | {done}/{len(self.names)} |")
+        return (
+            f"**Fleet run: {self.status}**, {len(self.names)} robots, {float(self.t[-1]):.4g} s\n\n"
+            f"| collisions | min distance to collision [m] | paths completed |\n|---|---:|---:|\n"
+            f"| {coll} | {self.min_distance:.4g} ({'-'.join(self.min_distance_pair)}) | {done}/{len(self.names)} |"
+        )
 
     @property
     def n(self) -> int:
@@ -190,11 +202,25 @@ class FleetResult:
     def _metrics(self) -> dict:
         if len(self.v) == 0:  # aborted before the first sample
             zero = {n: 0.0 for n in self.names}
-            return {"status": self.status.value, "robots": list(self.names), "collisions": [], "min_distance": None,
-                    "min_distance_pair": [], "min_distance_time": None, "max_abs_v": 0.0, "max_abs_omega": 0.0,
-                    "max_abs_v_per_robot": zero, "max_abs_omega_per_robot": zero, "completed": self.completed,
-                    "finish_time": self.finish_time, "longest_stop_by_penalty_s": self.longest_stop,
-                    "final_position_error": None, "theorem1": None, "priority_decisions": [], "stats": self.stats}
+            return {
+                "status": self.status.value,
+                "robots": list(self.names),
+                "collisions": [],
+                "min_distance": None,
+                "min_distance_pair": [],
+                "min_distance_time": None,
+                "max_abs_v": 0.0,
+                "max_abs_omega": 0.0,
+                "max_abs_v_per_robot": zero,
+                "max_abs_omega_per_robot": zero,
+                "completed": self.completed,
+                "finish_time": self.finish_time,
+                "longest_stop_by_penalty_s": self.longest_stop,
+                "final_position_error": None,
+                "theorem1": None,
+                "priority_decisions": [],
+                "stats": self.stats,
+            }
         return {
             "status": self.status.value,
             "robots": list(self.names),
@@ -204,20 +230,23 @@ class FleetResult:
             "min_distance_time": round(float(self.min_distance_time), 6),
             "max_abs_v": round(float(np.max(np.abs(self.v))), 12),
             "max_abs_omega": round(float(np.max(np.abs(self.omega))), 12),
-            "max_abs_v_per_robot": {n: round(float(np.max(np.abs(self.v[:, i]))), 12) for i, n in enumerate(self.names)},
-            "max_abs_omega_per_robot": {n: round(float(np.max(np.abs(self.omega[:, i]))), 12)
-                                        for i, n in enumerate(self.names)},
+            "max_abs_v_per_robot": {
+                n: round(float(np.max(np.abs(self.v[:, i]))), 12) for i, n in enumerate(self.names)
+            },
+            "max_abs_omega_per_robot": {
+                n: round(float(np.max(np.abs(self.omega[:, i]))), 12) for i, n in enumerate(self.names)
+            },
             "completed": self.completed,
             "finish_time": self.finish_time,
             "longest_stop_by_penalty_s": self.longest_stop,
-            "final_position_error": {n: round(float(np.hypot(self.x[-1, i] - self.x_ref[-1, i],
-                                                             self.y[-1, i] - self.y_ref[-1, i])), 9)
-                                     for i, n in enumerate(self.names)},
+            "final_position_error": {
+                n: round(float(np.hypot(self.x[-1, i] - self.x_ref[-1, i], self.y[-1, i] - self.y_ref[-1, i])), 9)
+                for i, n in enumerate(self.names)
+            },
             "theorem1": None if self.coordinated is None else self.coordinated.to_dict(),
             "priority_decisions": [list(d) for d in self.decisions],
             "stats": self.stats,
         }
-
 
 
 def build_loop(setup: FleetSetup) -> tuple:
@@ -245,8 +274,10 @@ def build_loop(setup: FleetSetup) -> tuple:
         if rates.shape != (K, n):
             raise ParameterError(f"clock_rates: must have shape (K, n) = ({K}, {n}), got {rates.shape}")
         if not np.all((rates >= 0) & (rates <= 1)):
-            raise ParameterError("clock_rates: must lie in [0, 1], got values from "
-                                 f"{float(np.nanmin(rates)):g} to {float(np.nanmax(rates)):g}")
+            raise ParameterError(
+                "clock_rates: must lie in [0, 1], got values from "
+                f"{float(np.nanmin(rates)):g} to {float(np.nanmax(rates)):g}"
+            )
         coordinator = _loop.PlannedCoordinator(rates)
     elif setup.coordination:
         ranks = None if setup.ranks is None else np.asarray(setup.ranks)
@@ -257,11 +288,25 @@ def build_loop(setup: FleetSetup) -> tuple:
         coordinator = _loop.Uncoordinated(n)
     actuator = IdealActuator() if setup.actuator is None else setup.actuator
     meas_nbrs = None if exact else NeighbourList(reach, skin=skin)
-    lp = _loop.Loop(references=_loop.ClockReferences(refs), controller=ctrl, T=T, n=n, names=refs.names,
-                    start_time=refs.start_time, duration=refs.duration, coordinator=coordinator, sensor=sensor,
-                    actuator=actuator, faults=setup.faults, collisions=ArcCollisions(refs.names, D, T),
-                    neighbours=nbrs.update, measured_neighbours=None if meas_nbrs is None else meas_nbrs.update,
-                    pair_margin=margin, neighbour_list=nbrs, D=D)
+    lp = _loop.Loop(
+        references=_loop.ClockReferences(refs),
+        controller=ctrl,
+        T=T,
+        n=n,
+        names=refs.names,
+        start_time=refs.start_time,
+        duration=refs.duration,
+        coordinator=coordinator,
+        sensor=sensor,
+        actuator=actuator,
+        faults=setup.faults,
+        collisions=ArcCollisions(refs.names, D, T),
+        neighbours=nbrs.update,
+        measured_neighbours=None if meas_nbrs is None else meas_nbrs.update,
+        pair_margin=margin,
+        neighbour_list=nbrs,
+        D=D,
+    )
     return lp, K, lp.initial_state(setup.initial_pose)
 
 
@@ -318,15 +363,28 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
     ser.theta = wrap_angle(ser.theta)
     xr_end, yr_end, _ = refs.pose(s_end)
     err_end = np.hypot(x - xr_end, y - yr_end)
-    completed = {nm: bool(tau[r] >= refs.duration[r] and err_end[r] <= setup.completion_tolerance)
-                 for r, nm in enumerate(names)}
-    finish_time = {nm: (None if np.isnan(st.finish[r]) else round(float(st.finish[r]), 6))
-                   for r, nm in enumerate(names)}
+    completed = {
+        nm: bool(tau[r] >= refs.duration[r] and err_end[r] <= setup.completion_tolerance) for r, nm in enumerate(names)
+    }
+    finish_time = {
+        nm: (None if np.isnan(st.finish[r]) else round(float(st.finish[r]), 6)) for r, nm in enumerate(names)
+    }
     t_chk = time.perf_counter()
     t_all = np.arange(K + 1) * T
     if full:
-        coordinated = (check_references(t_all[:K], ser.v_ref, ser.omega_ref, ctrl, names,
-                                        label="coordinated references", a_ref_max=setup.a_ref_max) if K else None)
+        coordinated = (
+            check_references(
+                t_all[:K],
+                ser.v_ref,
+                ser.omega_ref,
+                ctrl,
+                names,
+                label="coordinated references",
+                a_ref_max=setup.a_ref_max,
+            )
+            if K
+            else None
+        )
     else:
         coordinated = ser.online
     check_seconds = time.perf_counter() - t_chk
@@ -341,18 +399,42 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
     rules = getattr(lp.coordinator, "rules", None)
     nbrs = lp.neighbour_list
     return FleetResult(
-        names=names, t=t_all if full else t_all[[0, K]], x=ser.x, y=ser.y, theta=ser.theta, s=ser.s,
-        references=refs, v_des=ser.v_des, v_ref=ser.v_ref, omega_ref=ser.omega_ref, v=ser.v, omega=ser.omega,
-        pairs=tuple((names[a], names[b]) for a, b in zip(all_i, all_j)), pair_distance=PD,
-        min_distance=best[0], min_distance_pair=best[1], min_distance_time=best[2], collisions=tuple(collisions),
-        completed=completed, finish_time=finish_time,
+        names=names,
+        t=t_all if full else t_all[[0, K]],
+        x=ser.x,
+        y=ser.y,
+        theta=ser.theta,
+        s=ser.s,
+        references=refs,
+        v_des=ser.v_des,
+        v_ref=ser.v_ref,
+        omega_ref=ser.omega_ref,
+        v=ser.v,
+        omega=ser.omega,
+        pairs=tuple((names[a], names[b]) for a, b in zip(all_i, all_j)),
+        pair_distance=PD,
+        min_distance=best[0],
+        min_distance_pair=best[1],
+        min_distance_time=best[2],
+        collisions=tuple(collisions),
+        completed=completed,
+        finish_time=finish_time,
         longest_stop={nm: round(float(st.wait_max[r]), 6) for r, nm in enumerate(names)},
-        coordinated=coordinated, status=status,
-        stats={"steps": K, "robots": n, "seconds": round(elapsed, 4), "record": setup.record,
-               "check_seconds": round(check_seconds, 4),
-               "robot_steps_per_s": round(K * n / elapsed, 1) if elapsed > 0 else None,
-               "neighbour_rebuilds": nbrs.rebuilds},
-        decisions=tuple(rules.decisions) if rules is not None else (), reason=reason, series=ser)
+        coordinated=coordinated,
+        status=status,
+        stats={
+            "steps": K,
+            "robots": n,
+            "seconds": round(elapsed, 4),
+            "record": setup.record,
+            "check_seconds": round(check_seconds, 4),
+            "robot_steps_per_s": round(K * n / elapsed, 1) if elapsed > 0 else None,
+            "neighbour_rebuilds": nbrs.rebuilds,
+        },
+        decisions=tuple(rules.decisions) if rules is not None else (),
+        reason=reason,
+        series=ser,
+    )
 
 
 class _PairRecorder:
@@ -370,11 +452,23 @@ class _PairRecorder:
 
     def finish(self, K, x, y):
         self.PD[K] = distances_to_collision(x, y, self.D, self.i, self.j)
-        return self.PD[:K + 1]
+        return self.PD[: K + 1]
 
 
-def track(controller, x_ref, y_ref, theta_ref, v_ref, omega_ref, initial_pose, T, sensor=None, actuator=None,
-          errors=False, compiled=None):
+def track(
+    controller,
+    x_ref,
+    y_ref,
+    theta_ref,
+    v_ref,
+    omega_ref,
+    initial_pose,
+    T,
+    sensor=None,
+    actuator=None,
+    errors=False,
+    compiled=None,
+):
     """Batched uncoordinated tracking of precomputed references: the one loop, without coordination or pairs.
 
     Parameters
@@ -403,8 +497,9 @@ def track(controller, x_ref, y_ref, theta_ref, v_ref, omega_ref, initial_pose, T
     K, n = v_ref.shape
     ideal = sensor is None and actuator is None
     if compiled or (compiled is None and ideal and n <= 4):
-        out = _track_compiled(controller, (x_ref, y_ref, theta_ref, v_ref, omega_ref), initial_pose, T, K, n,
-                              strict=bool(compiled))
+        out = _track_compiled(
+            controller, (x_ref, y_ref, theta_ref, v_ref, omega_ref), initial_pose, T, K, n, strict=bool(compiled)
+        )
         if out is not None:
             if errors:
                 from .unicycle import tracking_error
@@ -413,10 +508,18 @@ def track(controller, x_ref, y_ref, theta_ref, v_ref, omega_ref, initial_pose, T
                 out = out + (tracking_error(X[:K], Y[:K], TH[:K], x_ref, y_ref, theta_ref),)
             return out
     refs = _loop.TableReferences(x_ref, y_ref, theta_ref, v_ref, omega_ref)
-    lp = _loop.Loop(references=refs, controller=controller, T=float(T), n=n, names=tuple(map(str, range(n))),
-                    start_time=np.zeros(n), duration=np.full(n, np.inf), coordinator=_loop.Uncoordinated(n),
-                    sensor=PerfectSensor() if sensor is None else sensor,
-                    actuator=IdealActuator() if actuator is None else actuator)
+    lp = _loop.Loop(
+        references=refs,
+        controller=controller,
+        T=float(T),
+        n=n,
+        names=tuple(map(str, range(n))),
+        start_time=np.zeros(n),
+        duration=np.full(n, np.inf),
+        coordinator=_loop.Uncoordinated(n),
+        sensor=PerfectSensor() if sensor is None else sensor,
+        actuator=IdealActuator() if actuator is None else actuator,
+    )
     rec = FullRecorder()
     st, _, _ = _loop.run(lp, lp.initial_state(initial_pose), K, [rec], catch=False)
     ser = rec.series(st.k, st)

@@ -21,7 +21,7 @@ __all__ = ["random_fleet", "DEPOT_CLEARANCE"]
 
 # Depots keep this far [m] from every other lane: D plus two tubes of ~4 cm plus room to spare.
 DEPOT_CLEARANCE = 0.2
-_SHARED = 0.12   # two lanes closer than this [m] ...
+_SHARED = 0.12  # two lanes closer than this [m] ...
 _MAX_SHARED = 0.5  # ... over more than this length [m] would share a stretch: rejected
 
 
@@ -92,8 +92,17 @@ def _plain(obj):
     return obj
 
 
-def random_fleet(seed: int, robots=(4, 10), side: float = 2.0, method: str = "feedback", gamma: float = 0.1,
-                 speeds=(0.03, 0.08), a_max: float = 0.05, start_times=(0.0, 8.0), max_tries: int = 400) -> dict:
+def random_fleet(
+    seed: int,
+    robots=(4, 10),
+    side: float = 2.0,
+    method: str = "feedback",
+    gamma: float = 0.1,
+    speeds=(0.03, 0.08),
+    a_max: float = 0.05,
+    start_times=(0.0, 8.0),
+    max_tries: int = 400,
+) -> dict:
     """A random rule-abiding fleet as a scenario dict (accepted by ``scenario_from_dict``).
 
     Parameters
@@ -135,15 +144,30 @@ def random_fleet(seed: int, robots=(4, 10), side: float = 2.0, method: str = "fe
     for k, p in enumerate(lanes):
         v = float(np.round(rng.uniform(*speeds), 4))
         t0 = float(np.round(rng.uniform(*start_times), 2))
-        off = [float(np.round(rng.uniform(-0.02, 0.02), 4)), float(np.round(rng.uniform(-0.02, 0.02), 4)),
-               float(np.round(rng.uniform(-10.0, 10.0), 2))]
+        off = [
+            float(np.round(rng.uniform(-0.02, 0.02), 4)),
+            float(np.round(rng.uniform(-0.02, 0.02), 4)),
+            float(np.round(rng.uniform(-10.0, 10.0), 2)),
+        ]
         d = _plain(p.to_dict())
-        items.append({"name": f"r{k + 1}", "path": d, "profile": {"constant": v, "a_max": a_max},
-                      "start_time": t0, "offset": off})
+        items.append(
+            {
+                "name": f"r{k + 1}",
+                "path": d,
+                "profile": {"constant": v, "a_max": a_max},
+                "start_time": t0,
+                "offset": off,
+            }
+        )
         finish.append(t0 + p.length / v + 2 * v / a_max)
     duration = float(math.ceil(1.6 * max(finish) + 10.0))
-    return {"name": f"random-{seed}", "description": f"Rule-abiding random fleet (seed {seed}): {len(items)} robots on "
-            f"one-way crossing lanes in a {side:g} m square, depots off the lanes.",
-            "robot": {"diameter": D, "v_max": 0.1, "omega_max": 2.0}, "sample_time": 0.04, "duration": duration,
-            "coordination": {"enabled": True, "method": method, "gamma": gamma, "priorities": "rules"},
-            "robots": items}
+    return {
+        "name": f"random-{seed}",
+        "description": f"Rule-abiding random fleet (seed {seed}): {len(items)} robots on "
+        f"one-way crossing lanes in a {side:g} m square, depots off the lanes.",
+        "robot": {"diameter": D, "v_max": 0.1, "omega_max": 2.0},
+        "sample_time": 0.04,
+        "duration": duration,
+        "coordination": {"enabled": True, "method": method, "gamma": gamma, "priorities": "rules"},
+        "robots": items,
+    }

@@ -32,8 +32,17 @@ import sympy as sp
 
 from .errors import ParameterError
 
-__all__ = ["V_REF", "OMEGA_REF", "VOCABULARY", "Hypothesis", "as_relation", "theorem1_hypotheses",
-           "violations", "law_hypotheses", "tex"]
+__all__ = [
+    "V_REF",
+    "OMEGA_REF",
+    "VOCABULARY",
+    "Hypothesis",
+    "as_relation",
+    "theorem1_hypotheses",
+    "violations",
+    "law_hypotheses",
+    "tex",
+]
 
 V_REF = sp.Symbol("v_ref", real=True)
 OMEGA_REF = sp.Symbol("omega_ref", real=True)
@@ -68,12 +77,19 @@ def as_relation(h, field: str = "hypothesis"):
     if isinstance(h, Hypothesis):
         return h.relation
     if isinstance(h, str):
-        key = " ".join(h.replace(r"\mathrm{ref}", "ref").replace("{", "").replace("}", "").replace(r"\ge", ">=")
-                       .replace(r"\le", "<=").split())
+        key = " ".join(
+            h.replace(r"\mathrm{ref}", "ref")
+            .replace("{", "")
+            .replace("}", "")
+            .replace(r"\ge", ">=")
+            .replace(r"\le", "<=")
+            .split()
+        )
         if key in VOCABULARY:
             return VOCABULARY[key]
-        raise ParameterError(f"{field}: {h!r} is not a SymPy relation nor one of the vocabulary "
-                             f"{', '.join(repr(k) for k in VOCABULARY)}")
+        raise ParameterError(
+            f"{field}: {h!r} is not a SymPy relation nor one of the vocabulary {', '.join(repr(k) for k in VOCABULARY)}"
+        )
     if isinstance(h, (sp.core.relational.Relational, sp.logic.boolalg.BooleanAtom)):
         return h
     raise ParameterError(f"{field}: must be a SymPy relation or a vocabulary string, got {type(h).__name__}")
@@ -107,8 +123,10 @@ class Hypothesis:
         if rel is sp.false or rel is False:
             return np.zeros(shape, bool)
         if rel.free_symbols - {V_REF, OMEGA_REF}:
-            raise ParameterError(f"hypothesis {self.name}: has symbolic constants "
-                                 f"{sorted(map(str, rel.free_symbols - {V_REF, OMEGA_REF}))}, cannot be evaluated")
+            raise ParameterError(
+                f"hypothesis {self.name}: has symbolic constants "
+                f"{sorted(map(str, rel.free_symbols - {V_REF, OMEGA_REF}))}, cannot be evaluated"
+            )
         key = sp.srepr(rel)
         f = _FUNCS.get(key)
         if f is None:
@@ -145,7 +163,7 @@ def law_hypotheses(controller, invalid: str = "raise") -> tuple:
         h = getattr(t, "hypothesis", "")
         if h is None or (isinstance(h, str) and not h):
             continue
-        for one in (h if isinstance(h, (tuple, list)) else (h,)):
+        for one in h if isinstance(h, (tuple, list)) else (h,):
             try:
                 rel = as_relation(one, f"{t.label}.hypothesis")
             except ParameterError:
@@ -168,16 +186,22 @@ def theorem1_hypotheses(controller, invalid: str = "raise") -> tuple:
     from .ops import SYMPY
 
     v_max, w_max = controller.v_max, controller.omega_max
-    out = [Hypothesis("|v_ref| < v_max", sp.Lt(sp.Abs(V_REF), _exact(v_max))),
-           Hypothesis("|omega_ref| < omega_max", sp.Lt(sp.Abs(OMEGA_REF), _exact(w_max)))]
+    out = [
+        Hypothesis("|v_ref| < v_max", sp.Lt(sp.Abs(V_REF), _exact(v_max))),
+        Hypothesis("|omega_ref| < omega_max", sp.Lt(sp.Abs(OMEGA_REF), _exact(w_max))),
+    ]
     if isinstance(controller, Form15):
         k_x, k_th = (_exact(g) for g in controller.gains(V_REF, OMEGA_REF, ops=SYMPY))
         k_y = _exact(controller.k_y)
-        out += [Hypothesis("k_x(t) > 0 (18b)", sp.Gt(k_x, 0)),
-                Hypothesis("k_theta(t) > 0 (18c)", sp.Gt(k_th, 0)),
-                Hypothesis("|v_ref| + k_x <= v_max (18b)", sp.Le(k_x, _exact(v_max) - sp.Abs(V_REF))),
-                Hypothesis("|omega_ref| + k_y |v_ref| + k_theta <= omega_max (18c)",
-                           sp.Le(k_th, _exact(w_max) - sp.Abs(OMEGA_REF) - k_y * sp.Abs(V_REF)))]
+        out += [
+            Hypothesis("k_x(t) > 0 (18b)", sp.Gt(k_x, 0)),
+            Hypothesis("k_theta(t) > 0 (18c)", sp.Gt(k_th, 0)),
+            Hypothesis("|v_ref| + k_x <= v_max (18b)", sp.Le(k_x, _exact(v_max) - sp.Abs(V_REF))),
+            Hypothesis(
+                "|omega_ref| + k_y |v_ref| + k_theta <= omega_max (18c)",
+                sp.Le(k_th, _exact(w_max) - sp.Abs(OMEGA_REF) - k_y * sp.Abs(V_REF)),
+            ),
+        ]
     out += list(law_hypotheses(controller, invalid))
     return tuple(out)
 

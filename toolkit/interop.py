@@ -40,8 +40,14 @@ def tracking_system(controller, name: str = "tracking"):
         v, w = controller(*e, u[3], u[4])
         return vector_field(t, z, (v, w))
 
-    return ct.nlsys(updfcn, None, inputs=["x_ref", "y_ref", "theta_ref", "v_ref", "omega_ref"],
-                    states=["x", "y", "theta"], outputs=["x", "y", "theta"], name=name)
+    return ct.nlsys(
+        updfcn,
+        None,
+        inputs=["x_ref", "y_ref", "theta_ref", "v_ref", "omega_ref"],
+        states=["x", "y", "theta"],
+        outputs=["x", "y", "theta"],
+        name=name,
+    )
 
 
 def error_system(controller, v_ref: float, omega_ref: float, name: str = "error_dynamics"):
@@ -52,8 +58,14 @@ def error_system(controller, v_ref: float, omega_ref: float, name: str = "error_
         v, w = controller(e[0], e[1], e[2], v_ref, omega_ref)
         return np.array(error_dynamics(e[0], e[1], e[2], v + u[0], w + u[1], v_ref, omega_ref))
 
-    return ct.nlsys(updfcn, None, inputs=["dv", "domega"], states=["x_e", "y_e", "theta_e"],
-                    outputs=["x_e", "y_e", "theta_e"], name=name)
+    return ct.nlsys(
+        updfcn,
+        None,
+        inputs=["dv", "domega"],
+        states=["x_e", "y_e", "theta_e"],
+        outputs=["x_e", "y_e", "theta_e"],
+        name=name,
+    )
 
 
 def linearize_closed_loop(controller, v_ref: float, omega_ref: float):
@@ -82,8 +94,15 @@ def linearize_closed_loop(controller, v_ref: float, omega_ref: float):
     f = ca.vertcat(*error_dynamics(e[0], e[1], e[2], v + u[0], w + u[1], v_ref, omega_ref, ops=CASADI))
     jac = ca.Function("closed_loop_jacobians", [e, u], [ca.jacobian(f, e), ca.jacobian(f, u)])
     A, B = (np.asarray(m, dtype=float) for m in jac(np.zeros(3), np.zeros(2)))
-    return ct.ss(A, B, np.eye(3), np.zeros((3, 2)), inputs=["dv", "domega"], states=["x_e", "y_e", "theta_e"],
-                 outputs=["x_e", "y_e", "theta_e"])
+    return ct.ss(
+        A,
+        B,
+        np.eye(3),
+        np.zeros((3, 2)),
+        inputs=["dv", "domega"],
+        states=["x_e", "y_e", "theta_e"],
+        outputs=["x_e", "y_e", "theta_e"],
+    )
 
 
 def local_modes(controller, v_ref: float, omega_ref: float):

@@ -22,12 +22,12 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
-from .errors import FileFormatError, PathError, fmt
+from .errors import PathError, fmt
 from .segments import Arc, Clothoid, Line, Segment, Turn, affine_curvature_pose, segment_from_dict
 from .unicycle import zoh_step
 
@@ -126,8 +126,9 @@ class Path:
                 x0[i], y0[i], th0[i] = x, y, t + seg.spin
                 x, y, t = seg.end_pose(x, y, t)
             self._end = (x, y, t)
-        self.table = SegmentTable(s0=self.knots[:-1].copy(), x0=x0, y0=y0, th0=th0, kappa0=np.asarray(kappa0, float),
-                                  kappa1=kappa1, spin=spin)
+        self.table = SegmentTable(
+            s0=self.knots[:-1].copy(), x0=x0, y0=y0, th0=th0, kappa0=np.asarray(kappa0, float), kappa1=kappa1, spin=spin
+        )
 
     # -------------------------------------------------------------- geometry
     @property
@@ -218,13 +219,15 @@ class Path:
         return {"start": [x, y, math.degrees(th)], "segments": [seg.to_dict() for seg in self.segments]}
 
     @classmethod
-    def from_dict(cls, data, where: str = "path") -> "Path":
+    def from_dict(cls, data, where: str = "path") -> Path:
         """Build a path from its YAML form; errors name the field path below ``where`` (``""``: the top)."""
         if not isinstance(data, dict):
             raise PathError(f"{where or 'path'}: must be a mapping with 'start' and 'segments', got {fmt(data)}")
         unknown = set(data) - {"start", "segments", "smooth"}
         if unknown:
-            raise PathError(f"{_at(where, sorted(map(str, unknown))[0])}: unknown key (expected 'start', 'segments', 'smooth')")
+            raise PathError(
+                f"{_at(where, sorted(map(str, unknown))[0])}: unknown key (expected 'start', 'segments', 'smooth')"
+            )
         if "start" not in data:
             raise PathError(f"{_at(where, 'start')}: missing (expected [x, y, heading_deg])")
         if "segments" not in data:
@@ -272,7 +275,7 @@ _LINE_RE = re.compile(rf"( *)- +line: +({_NUM}){_END}")
 _ARC_RE = re.compile(rf"( *)- +arc: +\{{ *radius: +({_NUM}) *, *angle: +({_NUM}) *\}}{_END}")
 _START_RE = re.compile(rf"start: +\[ *({_NUM}) *, *({_NUM}) *, *({_NUM}) *\]{_END}")
 _SEGMENTS_RE = re.compile(rf"segments:{_END}")
-_BLANK_RE = re.compile(rf" *(?:#.*)?$")
+_BLANK_RE = re.compile(r" *(?:#.*)?$")
 
 
 def _read_canonical(text: str):
@@ -370,8 +373,10 @@ def smooth_junctions(path: Path, length: float) -> Path:
             cut[i + 1][0] += 0.5 * length
     for i, (h, t) in enumerate(cut):
         if h + t > 0 and segs[i].length <= h + t:
-            raise PathError(f"segments[{i}]: length {segs[i].length:.4g} m is too short for clothoids of "
-                            f"{length:g} m at its junctions (needs > {h + t:.4g} m)")
+            raise PathError(
+                f"segments[{i}]: length {segs[i].length:.4g} m is too short for clothoids of "
+                f"{length:g} m at its junctions (needs > {h + t:.4g} m)"
+            )
     trimmed = [seg.trimmed(*cut[i]) if cut[i] != [0.0, 0.0] else seg for i, seg in enumerate(segs)]
     left = {i for i, _, _ in joins}
     out = []

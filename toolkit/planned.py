@@ -242,10 +242,17 @@ def conflict_zones(references, diameter: float, rho, clearance: float, h: float 
             lo_i, hi_i = min(si[mi]), max(ei[mi])
             lo_j, hi_j = min(sj[mj]), max(ej[mj])
             # The hold point is the last sample outside the zone; -h when the robot starts inside.
-            zones.append(ConflictZone(
-                i, j, a_i=float((lo_i - 1) * step[i]), b_i=float(min(hi_i * step[i], references.length[i])),
-                a_j=float((lo_j - 1) * step[j]), b_j=float(min(hi_j * step[j], references.length[j])),
-                reach=float(base + rho[i] + rho[j])))
+            zones.append(
+                ConflictZone(
+                    i,
+                    j,
+                    a_i=float((lo_i - 1) * step[i]),
+                    b_i=float(min(hi_i * step[i], references.length[i])),
+                    a_j=float((lo_j - 1) * step[j]),
+                    b_j=float(min(hi_j * step[j], references.length[j])),
+                    reach=float(base + rho[i] + rho[j]),
+                )
+            )
     zones.sort(key=lambda z: (z.i, z.j, z.a_i))
     return tuple(zones)
 
@@ -375,8 +382,13 @@ def _event_order(references, zones, proposals, names, ramp_length):
             if graph.would_close_cycle(q, lo, hi):
                 return None, None, None
             if strength == 0:
-                conflicts.append((hi, lo, f"robots {names[hi]} and {names[lo]}: the forced order ({rule}) "
-                                          "contradicts stronger decisions"))
+                conflicts.append(
+                    (
+                        hi,
+                        lo,
+                        f"robots {names[hi]} and {names[lo]}: the forced order ({rule}) contradicts stronger decisions",
+                    )
+                )
             hi, lo, rule = lo, hi, rule + "; reversed to keep the precedence graph acyclic"
         graph.add(q, hi, lo)
         decided[q] = ZoneDecision(zones[q], hi, lo, rule)
@@ -405,8 +417,13 @@ def _robot_order(zones, proposals, n, tie_rank, names):
     for strength, hi, lo, rule, q in proposals:
         if lo not in succ[hi] and reaches(lo, hi):
             if strength == 0:
-                conflicts.append((hi, lo, f"robots {names[hi]} and {names[lo]}: the forced order ({rule}) "
-                                          "contradicts stronger decisions"))
+                conflicts.append(
+                    (
+                        hi,
+                        lo,
+                        f"robots {names[hi]} and {names[lo]}: the forced order ({rule}) contradicts stronger decisions",
+                    )
+                )
             hi, lo, rule = lo, hi, rule + "; reversed to keep the priority order of robots acyclic"
         succ[hi].add(lo)
         decided[q] = (hi, lo, rule)
@@ -554,8 +571,18 @@ def planned_clock_rates(references, decisions, gamma_z, ramp, T: float, K: int):
     return rates, tau, S
 
 
-def plan(references, diameter: float, rho, sample_time: float, duration: float, gamma: float,
-         a_brake, tie_rank, h: float | None = None, ranks=None) -> Plan:
+def plan(
+    references,
+    diameter: float,
+    rho,
+    sample_time: float,
+    duration: float,
+    gamma: float,
+    a_brake,
+    tie_rank,
+    h: float | None = None,
+    ranks=None,
+) -> Plan:
     """The planned coordination of a fleet: zones, order, rate table.
 
     Parameters
@@ -581,7 +608,6 @@ def plan(references, diameter: float, rho, sample_time: float, duration: float, 
     -------
     Plan
     """
-    n = references.n
     v_top = np.array([float(np.max(r.profile.v)) for r in references.robots])
     if h is None:
         h = 0.01 if float(np.sum(references.length)) < 500.0 else 0.025
@@ -589,8 +615,9 @@ def plan(references, diameter: float, rho, sample_time: float, duration: float, 
     zones = conflict_zones(references, diameter, rho, clearance, h)
     a_brake = np.asarray(a_brake, dtype=float)
     ramp_length = max(gamma, 2 * float(np.max(v_top)) ** 2 / float(np.min(a_brake)))
-    decisions, graph, conflicts = order_zones(references, zones, np.asarray(tie_rank), ramp_length=ramp_length,
-                                              ranks=ranks)
+    decisions, graph, conflicts = order_zones(
+        references, zones, np.asarray(tie_rank), ramp_length=ramp_length, ranks=ranks
+    )
     lo = np.array([d.lo for d in decisions], dtype=np.intp)
     hi = np.array([d.hi for d in decisions], dtype=np.intp)
     a_brake = np.asarray(a_brake, dtype=float)

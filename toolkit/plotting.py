@@ -8,11 +8,23 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["profile_figure", "distances_figure", "paths_figure", "linear_velocities_figure",
-           "angular_velocities_figure", "comparison_lateral_figure", "comparison_low_speed_figure",
-           "comparison_blend_figure", "comparison_tuning_figure", "coordination_figure", "fleet_animation",
-           "segment_paths_figure", "omega_cases_figure",
-           "campaign_rate_figure", "campaign_distribution_figure"]
+__all__ = [
+    "profile_figure",
+    "distances_figure",
+    "paths_figure",
+    "linear_velocities_figure",
+    "angular_velocities_figure",
+    "comparison_lateral_figure",
+    "comparison_low_speed_figure",
+    "comparison_blend_figure",
+    "comparison_tuning_figure",
+    "coordination_figure",
+    "fleet_animation",
+    "segment_paths_figure",
+    "omega_cases_figure",
+    "campaign_rate_figure",
+    "campaign_distribution_figure",
+]
 
 
 def _plt():
@@ -21,8 +33,16 @@ def _plt():
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
 
-    plt.rcParams.update({"figure.dpi": 110, "axes.grid": True, "grid.alpha": 0.3, "font.size": 9,
-                         "svg.hashsalt": "cftc", "path.simplify": False})
+    plt.rcParams.update(
+        {
+            "figure.dpi": 110,
+            "axes.grid": True,
+            "grid.alpha": 0.3,
+            "font.size": 9,
+            "svg.hashsalt": "cftc",
+            "path.simplify": False,
+        }
+    )
     return plt
 
 
@@ -62,7 +82,9 @@ def profile_figure(profile, path, title: str = ""):
         label, color = _CAP_STYLE[name]
         cc = np.where(np.isfinite(c), c, np.nan)
         ax1.plot(s_c, cc, "--", color=color, lw=1.2, label=f"cap: {label}")
-    ax1.plot(s_d, v_d, color="tab:blue", lw=2.0, label=f"v_des(s), {profile.solver}: T = {profile.traversal_time:.3f} s")
+    ax1.plot(
+        s_d, v_d, color="tab:blue", lw=2.0, label=f"v_des(s), {profile.solver}: T = {profile.traversal_time:.3f} s"
+    )
     for k in path.knots[1:-1]:
         ax1.axvline(k, color="k", lw=0.6, alpha=0.4)
         ax2.axvline(k, color="k", lw=0.6, alpha=0.4)
@@ -101,8 +123,14 @@ def distances_figure(result, title: str):
     ax.axhline(0.0, color="k", lw=1.0)
     for c in result.collisions:
         ax.axvline(c.time, color="tab:red", ls=":", lw=1.0)
-        ax.annotate(f"collision {c.robots[0]}-{c.robots[1]} at {c.time:.2f} s", (c.time, 0.0),
-                    xytext=(6, 12), textcoords="offset points", color="tab:red", fontsize=8)
+        ax.annotate(
+            f"collision {c.robots[0]}-{c.robots[1]} at {c.time:.2f} s",
+            (c.time, 0.0),
+            xytext=(6, 12),
+            textcoords="offset points",
+            color="tab:red",
+            fontsize=8,
+        )
     ax.set_ylim(min(-0.1, float(np.min(result.pair_distance)) * 1.1), 1.0)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("distance to collision [m]")
@@ -200,11 +228,17 @@ def comparison_low_speed_figure(rows):
     labels = list(dict.fromkeys(r["controller"] for r in rows))
     fig, axes = plt.subplots(1, len(speeds), figsize=(10.0, 4.0), constrained_layout=True)
     for ax, v in zip(np.atleast_1d(axes), speeds):
-        vals = [next(r["rms_position_mm"] for r in rows if r["controller"] == lab and r["v_ref"] == v) for lab in labels]
+        vals = [
+            next(r["rms_position_mm"] for r in rows if r["controller"] == lab and r["v_ref"] == v) for lab in labels
+        ]
         ax.bar(range(len(labels)), vals, color=_ROBOT_COLORS[: len(labels)])
         ax.set_xticks(range(len(labels)))
-        ax.set_xticklabels([lab.replace(" (reconstructed)", "*").replace(", ", "\n") for lab in labels], fontsize=6,
-                           rotation=60, ha="right")
+        ax.set_xticklabels(
+            [lab.replace(" (reconstructed)", "*").replace(", ", "\n") for lab in labels],
+            fontsize=6,
+            rotation=60,
+            ha="right",
+        )
         ax.set_title(f"v_ref = {v:g} m/s", fontsize=9)
         ax.set_ylabel("RMS position error, last half [mm]")
     fig.suptitle("Experiment 2: circle of radius 0.5 m with camera noise, actuator lag and a wheel deadband")
@@ -215,7 +249,7 @@ def comparison_blend_figure(traces):
     """Experiment 3: position error along a path whose omega_ref jumps at every blend."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(8.0, 4.0), constrained_layout=True)
-    for k, (label, (t, pos, tb)) in enumerate(traces.items()):
+    for k, (label, (t, pos, _tb)) in enumerate(traces.items()):
         if "scaled" in label:
             continue
         ax.plot(t, pos * 1e3, lw=1.3, ls="-" if k % 2 == 0 else "--", label=label)
@@ -275,13 +309,15 @@ def coordination_figure(panels, diameter: float, title: str):
             s, px, py, th = pan["paths"][r].sample(300)
             w = diameter / 2 + rho[r]
             nx, ny = -np.sin(th), np.cos(th)
-            band = np.concatenate([np.column_stack([px + w * nx, py + w * ny]),
-                                   np.column_stack([px - w * nx, py - w * ny])[::-1]])
+            band = np.concatenate(
+                [np.column_stack([px + w * nx, py + w * ny]), np.column_stack([px - w * nx, py - w * ny])[::-1]]
+            )
             ax.add_patch(Polygon(band, closed=True, color=col, alpha=0.12, lw=0))
             ax.plot(px, py, "-", color=col, lw=1.0, label=f"{name}")
             ax.plot(res.x[:, r], res.y[:, r], ":", color=col, lw=1.4)
-            ax.annotate("", xy=(px[12], py[12]), xytext=(px[0], py[0]),
-                        arrowprops={"arrowstyle": "->", "color": col, "lw": 1.2})
+            ax.annotate(
+                "", xy=(px[12], py[12]), xytext=(px[0], py[0]), arrowprops={"arrowstyle": "->", "color": col, "lw": 1.2}
+            )
         for r, a, b in pan["zones"]:
             s = np.linspace(max(a, 0.0), b, 40)
             x, y, _ = pan["paths"][r].pose(s)
@@ -291,15 +327,20 @@ def coordination_figure(panels, diameter: float, title: str):
         for r in range(res.n):
             col = _ROBOT_COLORS[r % len(_ROBOT_COLORS)]
             ax.add_patch(Circle((res.x[k, r], res.y[k, r]), diameter / 2, color=col, alpha=0.8))
-            ax.add_patch(Circle((res.x_ref[k, r], res.y_ref[k, r]), diameter / 2 + rho[r], fill=False, color=col,
-                                ls="--", lw=1.0))
+            ax.add_patch(
+                Circle(
+                    (res.x_ref[k, r], res.y_ref[k, r]), diameter / 2 + rho[r], fill=False, color=col, ls="--", lw=1.0
+                )
+            )
         ax.set_aspect("equal")
         ax.set_xlim(-1.05, 1.05)
         ax.set_ylim(-1.05, 1.05)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
-        ax.set_title(f"{pan['title']}\nsnapshot at t = {res.t[k]:.2f} s (closest approach, "
-                     f"gap {res.min_distance:.4f} m)", fontsize=9)
+        ax.set_title(
+            f"{pan['title']}\nsnapshot at t = {res.t[k]:.2f} s (closest approach, gap {res.min_distance:.4f} m)",
+            fontsize=9,
+        )
         ax.plot([], [], "-", color="k", lw=3.2, alpha=0.45, label="conflict zone")
         ax.legend(fontsize=7, loc="upper right")
     fig.suptitle(title)
@@ -358,19 +399,30 @@ def fleet_animation(res, paths, diameter, every=None, fps=10, trail_s=8.0, title
     colors = [_ROBOT_COLORS[r % len(_ROBOT_COLORS)] for r in range(res.n)]
     discs, heads, trails, refs, labels, halos = [], [], [], [], [], []
     for r in range(res.n):
-        h = Circle((res.x[0, r], res.y[0, r]), 0.85 * diameter, facecolor="gold", alpha=0.7, edgecolor="none",
-                   zorder=2.5, visible=False)
+        h = Circle(
+            (res.x[0, r], res.y[0, r]),
+            0.85 * diameter,
+            facecolor="gold",
+            alpha=0.7,
+            edgecolor="none",
+            zorder=2.5,
+            visible=False,
+        )
         ax.add_patch(h)
         halos.append(h)
-        d = Circle((res.x[0, r], res.y[0, r]), diameter / 2, facecolor=colors[r], alpha=0.55, edgecolor="k", lw=0.8,
-                   zorder=3)
+        d = Circle(
+            (res.x[0, r], res.y[0, r]), diameter / 2, facecolor=colors[r], alpha=0.55, edgecolor="k", lw=0.8, zorder=3
+        )
         ax.add_patch(d)
         discs.append(d)
         heads.append(ax.plot([], [], color="k", lw=1.2, zorder=4)[0])
         trails.append(ax.plot([], [], color=colors[r], lw=1.0, alpha=0.8, zorder=2)[0])
         refs.append(ax.plot([], [], marker="+", color=colors[r], ms=8, mew=1.5, ls="none", zorder=5)[0])
-        labels.append(ax.text(res.x[0, r], res.y[0, r] + 0.9 * diameter, res.names[r], fontsize=8, ha="center",
-                              va="bottom", zorder=6))
+        labels.append(
+            ax.text(
+                res.x[0, r], res.y[0, r] + 0.9 * diameter, res.names[r], fontsize=8, ha="center", va="bottom", zorder=6
+            )
+        )
     hits = [ax.plot([], [], marker="x", color="red", ms=12, mew=2.5, ls="none", zorder=7)[0] for _ in res.collisions]
     clock = ax.set_title("")
     penalised = res.v_ref < res.v_des - 1e-9 if K else np.zeros((0, res.n), dtype=bool)
@@ -384,7 +436,7 @@ def fleet_animation(res, paths, diameter, every=None, fps=10, trail_s=8.0, title
             halos[r].set_visible(K > 0 and bool(penalised[kk, r]))
             heads[r].set_data([x, x + 0.5 * diameter * np.cos(th)], [y, y + 0.5 * diameter * np.sin(th)])
             lo = max(0, k - trail)
-            trails[r].set_data(res.x[lo:k + 1, r], res.y[lo:k + 1, r])
+            trails[r].set_data(res.x[lo : k + 1, r], res.y[lo : k + 1, r])
             if K:
                 refs[r].set_data([res.x_ref[kk, r]], [res.y_ref[kk, r]])
             labels[r].set_position((x, y + 0.9 * diameter))
@@ -395,17 +447,21 @@ def fleet_animation(res, paths, diameter, every=None, fps=10, trail_s=8.0, title
                 kc = min(int(round(c.time / T)), K)
                 h.set_data([0.5 * (res.x[kc, a] + res.x[kc, b])], [0.5 * (res.y[kc, a] + res.y[kc, b])])
         n_held = int(penalised[kk].sum()) if K else 0
-        clock.set_text(f"{title}: t = {t:5.1f} s, {n_held} penalised\n"
-                       "+ reference, gold halo: penalised (v_ref < v_des), x: collision")
+        clock.set_text(
+            f"{title}: t = {t:5.1f} s, {n_held} penalised\n"
+            "+ reference, gold halo: penalised (v_ref < v_des), x: collision"
+        )
         return discs + heads + trails + refs + hits + labels + halos
 
     return FuncAnimation(fig, draw, frames=frames, interval=1000 / fps, blit=False)
 
 
 # ---------------------------------------------------------------- turns on the spot, clothoids, Theorem 1's cases
-_CASE_STYLE = {1: ("case 1: v_ref != 0", "tab:green", 0.10),
-               2: ("case 2: v_ref -> 0, omega_ref != 0", "tab:orange", 0.28),
-               None: ("neither: v_ref ~ 0, omega_ref ~ 0", "tab:gray", 0.12)}
+_CASE_STYLE = {
+    1: ("case 1: v_ref != 0", "tab:green", 0.10),
+    2: ("case 2: v_ref -> 0, omega_ref != 0", "tab:orange", 0.28),
+    None: ("neither: v_ref ~ 0, omega_ref ~ 0", "tab:gray", 0.12),
+}
 
 
 def segment_paths_figure(paths, diameter: float, title: str, names=None):
@@ -436,8 +492,14 @@ def segment_paths_figure(paths, diameter: float, title: str, names=None):
             if tb.spin[i] != 0:
                 x, y, th = path.pose(tb.s0[i])
                 ax.add_patch(Circle((float(x), float(y)), diameter / 2, fill=False, color=col, lw=1.2, ls="--"))
-                ax.annotate(f"turn {np.degrees(tb.spin[i]):+.0f} deg", (float(x), float(y)), fontsize=7, color=col,
-                            xytext=(6, -12), textcoords="offset points")
+                ax.annotate(
+                    f"turn {np.degrees(tb.spin[i]):+.0f} deg",
+                    (float(x), float(y)),
+                    fontsize=7,
+                    color=col,
+                    xytext=(6, -12),
+                    textcoords="offset points",
+                )
         x0, y0, _ = path.pose(0.0)
         label = f"robot {names[r]}" if names is not None else f"path {r}"
         ax.plot(float(x0), float(y0), "D", color=col, mfc="none", ms=7, label=label)
@@ -475,7 +537,7 @@ def omega_cases_figure(result, report, title: str):
         tw.set_ylabel("v_ref [m/s]", color="tab:red", fontsize=8)
         tw.grid(False)
         ax.set_title(f"robot {result.names[r]}", fontsize=8, loc="left")
-    for case, (label, col, alpha) in _CASE_STYLE.items():
+    for label, col, alpha in _CASE_STYLE.values():
         axes[0].fill_between([], [], color=col, alpha=max(alpha, 0.25), label=label)
     axes[0].plot([], [], "--", color="tab:red", label="v_ref (right axis)")
     axes[0].legend(fontsize=7, ncol=3, loc="lower left", bbox_to_anchor=(0.0, 1.12), borderaxespad=0.0)
@@ -541,8 +603,9 @@ def campaign_rate_figure(result, metric: str = "collisions", mark=None):
             lo.append(a)
             hi.append(b)
         ps, lo, hi = np.array(ps), np.array(lo), np.array(hi)
-        ax.errorbar(xs, ps, yerr=[np.maximum(ps - lo, 0), np.maximum(hi - ps, 0)], marker="o", capsize=3,
-                    label=label[g] or None)
+        ax.errorbar(
+            xs, ps, yerr=[np.maximum(ps - lo, 0), np.maximum(hi - ps, 0)], marker="o", capsize=3, label=label[g] or None
+        )
     if categorical:
         ax.set_xticks(range(len(first)), [str(v) for v, _ in first])
     if mark is not None:
@@ -571,7 +634,7 @@ def campaign_distribution_figure(result, metric: str):
     ng = len(groups)
     for gi, (g, members) in enumerate(groups.items()):
         color = f"C{gi % 10}"
-        for i, (v, c) in enumerate(members):
+        for i, (_v, c) in enumerate(members):
             vals = np.array(by.get(c, []))
             x = i + (gi - (ng - 1) / 2) * 0.8 / max(ng, 1)
             if len(vals):

@@ -125,9 +125,12 @@ class ControllerTable(pytest.File):
             return
         specs = table.get("controllers", [])
         if not isinstance(specs, list) or not all(isinstance(s, str) for s in specs):
-            yield _LoadError.from_parent(self, name="load",
-                                         error=f"{self.path.name}: tool.cftc.controllers: must be a list of "
-                                               f"'FILE.py:NAME' strings, got {specs!r}")
+            yield _LoadError.from_parent(
+                self,
+                name="load",
+                error=f"{self.path.name}: tool.cftc.controllers: must be a list of "
+                f"'FILE.py:NAME' strings, got {specs!r}",
+            )
             return
         from .cli import _load_controller
 
@@ -145,9 +148,12 @@ class ControllerTable(pytest.File):
             try:
                 report = cache.report()
             except Exception as exc:  # proof data SymPy cannot evaluate: one line, not a traceback
-                yield _LoadError.from_parent(self, name=f"theorem1::{name}::load",
-                                             error=f"{spec}: the proof data cannot be evaluated symbolically "
-                                                   f"({type(exc).__name__}: {' '.join(str(exc).split())[:200]})")
+                yield _LoadError.from_parent(
+                    self,
+                    name=f"theorem1::{name}::load",
+                    error=f"{spec}: the proof data cannot be evaluated symbolically "
+                    f"({type(exc).__name__}: {' '.join(str(exc).split())[:200]})",
+                )
                 continue
             for c in report.checks:
                 yield DesignItem.from_parent(self, name=c.id, check_id=c.id, compute=cache.check)

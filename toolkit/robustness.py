@@ -19,8 +19,9 @@ from .sensing import CameraSensor
 __all__ = ["sensing_sweep", "stop_in_each_lane", "SENSING_GRID"]
 
 # (position noise std [m], heading noise std [rad]) x latency [samples]
-SENSING_GRID = tuple((p, h, d) for p, h in ((0.0, 0.0), (0.001, 0.01), (0.003, 0.03), (0.01, 0.1))
-                     for d in (0, 1, 2, 3))
+SENSING_GRID = tuple(
+    (p, h, d) for p, h in ((0.0, 0.0), (0.001, 0.01), (0.003, 0.03), (0.01, 0.1)) for d in (0, 1, 2, 3)
+)
 
 
 def sensing_sweep(setup, grid=SENSING_GRID, seed: int = 2009):
@@ -34,11 +35,22 @@ def sensing_sweep(setup, grid=SENSING_GRID, seed: int = 2009):
         sensor = None if (p == 0 and h == 0 and d == 0) else CameraSensor(p, h, d, seed)
         res = simulate(dataclasses.replace(setup, sensor=sensor))
         rms = np.array(list(res.rms_position_error().values()))
-        rows.append({"position_noise": p, "heading_noise": h, "latency": d, "status": res.status.value,
-                     "collisions": len(res.collisions), "min_distance": float(res.min_distance),
-                     "completed": int(sum(res.completed.values())), "robots": res.n,
-                     "rms_mm": float(rms.max() * 1e3), "rms_mean_mm": float(rms.mean() * 1e3), "reason": res.reason,
-                     "end_time": float(res.t[-1])})
+        rows.append(
+            {
+                "position_noise": p,
+                "heading_noise": h,
+                "latency": d,
+                "status": res.status.value,
+                "collisions": len(res.collisions),
+                "min_distance": float(res.min_distance),
+                "completed": int(sum(res.completed.values())),
+                "robots": res.n,
+                "rms_mm": float(rms.max() * 1e3),
+                "rms_mean_mm": float(rms.mean() * 1e3),
+                "reason": res.reason,
+                "end_time": float(res.t[-1]),
+            }
+        )
     return rows
 
 
@@ -90,12 +102,22 @@ def stop_in_each_lane(scenario, fraction: float | None = 0.5):
         at = round(at, 2)
         sched = FaultSchedule(refs.n, (Fault(r, "stop", at=at),))
         res = simulate(dataclasses.replace(base, faults=sched))
-        held = [n for n in res.names if not res.completed[n] and n != ref.name
-                and res.longest_stop[n] >= 5.0]
-        pred = {c.robot: c.kind for c in fault_consequences(refs, sched, base.diameter, base.gamma, ranks=base.ranks)
-                if c.robot != ref.name}
-        rows.append({"robot": ref.name, "at": at, "status": res.status.value, "deadlocked": held,
-                     "completed": [n for n in res.names if res.completed[n]],
-                     "collisions": [f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in res.collisions],
-                     "min_distance": float(res.min_distance), "predicted": pred})
+        held = [n for n in res.names if not res.completed[n] and n != ref.name and res.longest_stop[n] >= 5.0]
+        pred = {
+            c.robot: c.kind
+            for c in fault_consequences(refs, sched, base.diameter, base.gamma, ranks=base.ranks)
+            if c.robot != ref.name
+        }
+        rows.append(
+            {
+                "robot": ref.name,
+                "at": at,
+                "status": res.status.value,
+                "deadlocked": held,
+                "completed": [n for n in res.names if res.completed[n]],
+                "collisions": [f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in res.collisions],
+                "min_distance": float(res.min_distance),
+                "predicted": pred,
+            }
+        )
     return rows

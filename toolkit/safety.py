@@ -41,8 +41,22 @@ from .assumptions import check_desired_references, check_references
 from .coordination import NeighbourList, RulePriorities, coordination_penalty, rule_lower
 from .unicycle import tracking_error
 
-__all__ = ["Verdict", "HazardKind", "Hazard", "DryRun", "SafetyReport", "tube_radius", "tracking_tubes",
-           "dry_run_feedback", "dry_run_planned", "plan_for", "analyse", "tie_ranks", "HELD", "sample_time_validity"]
+__all__ = [
+    "Verdict",
+    "HazardKind",
+    "Hazard",
+    "DryRun",
+    "SafetyReport",
+    "tube_radius",
+    "tracking_tubes",
+    "dry_run_feedback",
+    "dry_run_planned",
+    "plan_for",
+    "analyse",
+    "tie_ranks",
+    "HELD",
+    "sample_time_validity",
+]
 
 # A robot whose clock runs below this rate is "held" (the penalty creeps toward 0, never reaches it).
 HELD = 0.05
@@ -89,10 +103,17 @@ class Hazard:
         return f"{self.kind.value}: {who}{when}{at}: {self.detail}; remedy: {self.remedy}"
 
     def to_dict(self) -> dict:
-        return {"kind": self.kind.name.lower(), "what": self.kind.value, "robots": list(self.robots),
-                "time": None if self.time is None else round(self.time, 6),
-                "where": None if self.where is None else [round(float(v), 6) for v in self.where],
-                "detail": self.detail, "remedy": self.remedy, "blocking": self.blocking, "line": self.describe()}
+        return {
+            "kind": self.kind.name.lower(),
+            "what": self.kind.value,
+            "robots": list(self.robots),
+            "time": None if self.time is None else round(self.time, 6),
+            "where": None if self.where is None else [round(float(v), 6) for v in self.where],
+            "detail": self.detail,
+            "remedy": self.remedy,
+            "blocking": self.blocking,
+            "line": self.describe(),
+        }
 
 
 @dataclass(frozen=True)
@@ -148,36 +169,57 @@ class SafetyReport:
 
     def to_dict(self) -> dict:
         return {
-            "method": self.method, "verdict": self.verdict.value,
+            "method": self.method,
+            "verdict": self.verdict.value,
             "hazards": [h.to_dict() for h in self.hazards],
-            "tubes": {n: {"V0": round(float(self.V0[r]), 12), "rho": round(float(self.rho[r]), 9),
-                          "theta_e_bound": round(float(self.theta_bound[r]), 9)} for r, n in enumerate(self.names)},
-            "smallest_margin": self.smallest_margin, "reasons": list(self.reasons),
-            "theorem1_desired": self.desired.to_dict(), "theorem1_coordinated": self.coordinated.to_dict(),
-            "waits": self.waits, "finish_time": self.finish_time,
+            "tubes": {
+                n: {
+                    "V0": round(float(self.V0[r]), 12),
+                    "rho": round(float(self.rho[r]), 9),
+                    "theta_e_bound": round(float(self.theta_bound[r]), 9),
+                }
+                for r, n in enumerate(self.names)
+            },
+            "smallest_margin": self.smallest_margin,
+            "reasons": list(self.reasons),
+            "theorem1_desired": self.desired.to_dict(),
+            "theorem1_coordinated": self.coordinated.to_dict(),
+            "waits": self.waits,
+            "finish_time": self.finish_time,
             "zones": None if self.plan is None else len(self.plan.zones),
-            "decisions": ([[self.names[d.hi], self.names[d.lo], d.rule] for d in self.plan.decisions]
-                          if self.plan is not None else [list(d) for d in self.dry.decisions]),
+            "decisions": (
+                [[self.names[d.hi], self.names[d.lo], d.rule] for d in self.plan.decisions]
+                if self.plan is not None
+                else [list(d) for d in self.dry.decisions]
+            ),
             "sample_time": self.sample_time,
         }
 
     def lines(self) -> list:
         """Readable summary, one line per hazard."""
-        out = [f"safety analysis ({self.method} coordination, dry run under perfect tracking): "
-               f"{self.verdict.value.upper()}"]
+        out = [
+            f"safety analysis ({self.method} coordination, dry run under perfect tracking): "
+            f"{self.verdict.value.upper()}"
+        ]
         for r, n in enumerate(self.names):
-            out.append(f"  tube of robot {n}: V(0) = {self.V0[r]:.3g}, |e_xy| <= rho = {self.rho[r]:.4f} m, "
-                       f"|theta_e| <= {np.degrees(self.theta_bound[r]):.1f} deg")
+            out.append(
+                f"  tube of robot {n}: V(0) = {self.V0[r]:.3g}, |e_xy| <= rho = {self.rho[r]:.4f} m, "
+                f"|theta_e| <= {np.degrees(self.theta_bound[r]):.1f} deg"
+            )
         m = self.smallest_margin
         if m.get("robots"):
-            out.append(f"  smallest margin |p_ref,i - p_ref,j| - (D + rho_i + rho_j) = {m['margin']:.4f} m "
-                       f"(robots {'-'.join(m['robots'])} at t = {m['time']:.2f} s near ({m['where'][0]:.3f}, "
-                       f"{m['where'][1]:.3f}), between samples included)")
+            out.append(
+                f"  smallest margin |p_ref,i - p_ref,j| - (D + rho_i + rho_j) = {m['margin']:.4f} m "
+                f"(robots {'-'.join(m['robots'])} at t = {m['time']:.2f} s near ({m['where'][0]:.3f}, "
+                f"{m['where'][1]:.3f}), between samples included)"
+            )
         st = self.sample_time
         if st is not None:
-            out.append(f"  sample time: T* = {st['t_star']:.4g} s (worst at v_ref = {st['worst_v_ref']:g} m/s, omega_ref = "
-                       f"{st['worst_omega_ref']:g} rad/s{', rest' if st['worst_at_rest'] else ''}); checked numerically: "
-                       "spectral radius of the exact ZOH linearisation < 1 below T*")
+            out.append(
+                f"  sample time: T* = {st['t_star']:.4g} s (worst at v_ref = {st['worst_v_ref']:g} m/s, omega_ref = "
+                f"{st['worst_omega_ref']:g} rad/s{', rest' if st['worst_at_rest'] else ''}); checked numerically: "
+                "spectral radius of the exact ZOH linearisation < 1 below T*"
+            )
         for h in self.hazards:
             out.append(("  HAZARD " if h.blocking else "  note: ") + h.describe())
         for why in self.reasons:
@@ -186,7 +228,10 @@ class SafetyReport:
 
 
 def tube_radius(V0, k_y: float, k_xy: float):
-    """Position tube from (19): ``rho = sqrt((1 + V0 k_xy / k_y)^2 - 1) / k_xy`` [m] (inverse of (19) at theta_e = 0)."""
+    """Position tube from (19): ``rho = sqrt((1 + V0 k_xy / k_y)^2 - 1) / k_xy`` [m].
+
+    The inverse of (19) at theta_e = 0.
+    """
     V0 = np.asarray(V0, dtype=float)
     return np.sqrt((1 + V0 * k_xy / k_y) ** 2 - 1) / k_xy
 
@@ -221,10 +266,17 @@ def plan_for(setup):
     from .planned import plan
 
     _, rho, _ = tracking_tubes(setup.controller, setup.references, setup.initial_pose)
-    return plan(setup.references, float(setup.diameter), rho, float(setup.sample_time), float(setup.duration),
-                float(setup.gamma), _a_brake(setup.references, float(setup.a_ref_max)),
-                tie_ranks(setup.references.names, setup.tie_break),
-                ranks=None if setup.ranks is None else np.asarray(setup.ranks))
+    return plan(
+        setup.references,
+        float(setup.diameter),
+        rho,
+        float(setup.sample_time),
+        float(setup.duration),
+        float(setup.gamma),
+        _a_brake(setup.references, float(setup.a_ref_max)),
+        tie_ranks(setup.references.names, setup.tie_break),
+        ranks=None if setup.ranks is None else np.asarray(setup.ranks),
+    )
 
 
 def _clock_loop(refs, T, K, rate_of):
@@ -260,8 +312,11 @@ def dry_run_feedback(setup) -> DryRun:
         i, j = nbrs.update(x, y)
         if not len(i):
             return np.ones(n)
-        lower = (np.where(ranks[i] > ranks[j], i, j) if ranks is not None
-                 else rule_lower(rules, i, j, x, y, th, refs.length - s, t, D, gamma))
+        lower = (
+            np.where(ranks[i] > ranks[j], i, j)
+            if ranks is not None
+            else rule_lower(rules, i, j, x, y, th, refs.length - s, t, D, gamma)
+        )
         f, delta = coordination_penalty(x, y, D, gamma, i, j, lower, n)
         last.update(i=i, j=j, lower=lower, delta=delta)
         return f
@@ -282,8 +337,13 @@ def dry_run_planned(setup, the_plan) -> DryRun:
     refs, T = setup.references, float(setup.sample_time)
     K = the_plan.clock_rates.shape[0]
     S, TAU, R = _clock_loop(refs, T, K, lambda k, t, s: the_plan.clock_rates[k])
-    wait = [(d.lo, d.hi) for d in the_plan.decisions if R[-1, d.lo] < HELD and TAU[-1, d.lo] < refs.duration[d.lo]
-            and S[-1, d.hi] <= (d.zone.b_i if d.hi == d.zone.i else d.zone.b_j)]
+    wait = [
+        (d.lo, d.hi)
+        for d in the_plan.decisions
+        if R[-1, d.lo] < HELD
+        and TAU[-1, d.lo] < refs.duration[d.lo]
+        and S[-1, d.hi] <= (d.zone.b_i if d.hi == d.zone.i else d.zone.b_j)
+    ]
     return DryRun(np.arange(K + 1) * T, S, TAU, R, (), tuple(wait))
 
 
@@ -329,7 +389,7 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
     """
     t0 = time.perf_counter()
     refs, ctrl = setup.references, setup.controller
-    names, n = refs.names, refs.n
+    names = refs.names
     D, T = float(setup.diameter), float(setup.sample_time)
     V0, rho, th_b = tracking_tubes(ctrl, refs, setup.initial_pose)
     planned = method == "planned" and setup.coordination
@@ -343,8 +403,9 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
     x, y, _, kappa = refs.pose_and_curvature(np.clip(dry.s, 0.0, refs.length))
     w_ref = kappa[:K] * v_ref
     desired = check_desired_references(refs, ctrl, T, setup.duration, setup.a_ref_max)
-    coordinated = check_references(t[:K], v_ref, w_ref, ctrl, names, label=f"coordinated references ({method} dry run)",
-                                   a_ref_max=setup.a_ref_max)
+    coordinated = check_references(
+        t[:K], v_ref, w_ref, ctrl, names, label=f"coordinated references ({method} dry run)", a_ref_max=setup.a_ref_max
+    )
     hazards = []
     for rep in (desired, coordinated):
         seen = set()
@@ -352,14 +413,29 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
             if (v.robot, v.hypothesis) in seen:
                 continue
             seen.add((v.robot, v.hypothesis))
-            hazards.append(Hazard(HazardKind.HYPOTHESIS, (v.robot,), v.time, None,
-                                  f"{v.hypothesis} on the {rep.label} ({v.value:.4g} vs {v.limit:.4g})",
-                                  "a slower or smoother desired profile, or a larger v_max/omega_max margin",
-                                  hypothesis=v.hypothesis))
+            hazards.append(
+                Hazard(
+                    HazardKind.HYPOTHESIS,
+                    (v.robot,),
+                    v.time,
+                    None,
+                    f"{v.hypothesis} on the {rep.label} ({v.value:.4g} vs {v.limit:.4g})",
+                    "a slower or smoother desired profile, or a larger v_max/omega_max margin",
+                    hypothesis=v.hypothesis,
+                )
+            )
     if the_plan is not None:
         for a, b, why in the_plan.conflicts:
-            hazards.append(Hazard(HazardKind.CONFLICT, (names[a], names[b]), None, None, why,
-                                  "move a depot (start or end pose) off the other robot's lane"))
+            hazards.append(
+                Hazard(
+                    HazardKind.CONFLICT,
+                    (names[a], names[b]),
+                    None,
+                    None,
+                    why,
+                    "move a depot (start or end pose) off the other robot's lane",
+                )
+            )
     # Margins of every pair whose paths come within reach (the others are separated by construction).
     v_top = np.array([float(np.max(r.profile.v)) for r in refs.robots])
     clearance = float(np.max(v_top)) * T + 0.002
@@ -380,10 +456,15 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
         m_min = marg[kk, col]
         q = int(np.argmin(m_min))
         k = int(kk[q])
-        best = {"margin": round(float(m_min[q]), 9), "robots": [names[pi[q]], names[pj[q]]],
-                "time": round(float(t[k]), 6),
-                "where": [round(float(0.5 * (x[k, pi[q]] + x[k, pj[q]])), 6),
-                          round(float(0.5 * (y[k, pi[q]] + y[k, pj[q]])), 6)]}
+        best = {
+            "margin": round(float(m_min[q]), 9),
+            "robots": [names[pi[q]], names[pj[q]]],
+            "time": round(float(t[k]), 6),
+            "where": [
+                round(float(0.5 * (x[k, pi[q]] + x[k, pj[q]])), 6),
+                round(float(0.5 * (y[k, pi[q]] + y[k, pj[q]])), 6),
+            ],
+        }
         for c in np.flatnonzero(m_min < 0):
             a, b = int(pi[c]), int(pj[c])
             dc = np.minimum(d[:-1, c], lb[:, c])
@@ -395,8 +476,10 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
             if kind is HazardKind.COLLISION:
                 detail = f"centres {float(dc[k]):.4f} m apart < D = {D:g} m under perfect tracking"
             else:
-                detail = (f"reference gap {float(np.min(d[:, c]) - D):.4f} m < rho_{names[a]} + rho_{names[b]} = "
-                          f"{float(rho[a] + rho[b]):.4f} m (smallest margin {float(m_min[c]):.4f} m)")
+                detail = (
+                    f"reference gap {float(np.min(d[:, c]) - D):.4f} m < rho_{names[a]} + rho_{names[b]} = "
+                    f"{float(rho[a] + rho[b]):.4f} m (smallest margin {float(m_min[c]):.4f} m)"
+                )
             if held:
                 other = names[b] if held[0] == names[a] else names[a]
                 detail += f"; robot {held[0]} is held there by the penalty inside robot {other}'s lane"
@@ -405,11 +488,15 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
             elif planned:
                 remedy = "smaller initial offsets (smaller tubes) or a depot off the other lane"
             elif kind is HazardKind.COLLISION:
-                remedy = (f"coordination.method: planned, or a priority for robot {held[0] if held else names[a]} "
-                          f"over the other, or a larger gamma")
+                remedy = (
+                    f"coordination.method: planned, or a priority for robot {held[0] if held else names[a]} "
+                    f"over the other, or a larger gamma"
+                )
             else:
-                remedy = (f"a margin of {float(-m_min[c]):.4f} m more: smaller initial offsets, a larger gamma, or "
-                          "coordination.method: planned")
+                remedy = (
+                    f"a margin of {float(-m_min[c]):.4f} m more: smaller initial offsets, a larger gamma, or "
+                    "coordination.method: planned"
+                )
             hazards.append(Hazard(kind, (names[a], names[b]), float(t[k]), where, detail, remedy))
     # Completion, deadlocks (wait-for cycles, robots held to the end).
     finished = dry.tau[-1] >= refs.duration - 1e-9
@@ -423,58 +510,115 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
         if spans:
             waits[nm] = spans
     for cyc in _cycles(dry.wait_for):
-        hazards.append(Hazard(HazardKind.DEADLOCK, tuple(names[r] for r in cyc), float(t[-1]), None,
-                              "each waits for the next (a cycle in the wait-for graph)",
-                              "explicit priorities, or coordination.method: planned (acyclic by construction)"))
+        hazards.append(
+            Hazard(
+                HazardKind.DEADLOCK,
+                tuple(names[r] for r in cyc),
+                float(t[-1]),
+                None,
+                "each waits for the next (a cycle in the wait-for graph)",
+                "explicit priorities, or coordination.method: planned (acyclic by construction)",
+            )
+        )
     in_cycle = {r for cyc in _cycles(dry.wait_for) for r in cyc}
     for r in np.flatnonzero(~finished):
         by = sorted({names[b] for a, b in dry.wait_for if a == r})
         if r in in_cycle:
             continue
         if held_now[-1, r]:
-            hazards.append(Hazard(HazardKind.DEADLOCK, (names[r],), float(t[-1]),
-                                  (float(x[-1, r]), float(y[-1, r])),
-                                  "held by the penalty to the end" + (f" (by robot {', '.join(by)})" if by else ""),
-                                  "explicit priorities, a depot off the lane, or coordination.method: planned"))
+            hazards.append(
+                Hazard(
+                    HazardKind.DEADLOCK,
+                    (names[r],),
+                    float(t[-1]),
+                    (float(x[-1, r]), float(y[-1, r])),
+                    "held by the penalty to the end" + (f" (by robot {', '.join(by)})" if by else ""),
+                    "explicit priorities, a depot off the lane, or coordination.method: planned",
+                )
+            )
         else:
-            hazards.append(Hazard(HazardKind.INCOMPLETE, (names[r],), float(t[-1]), None,
-                                  f"reference at {float(dry.s[-1, r]):.3f} of {float(refs.length[r]):.3f} m at the end",
-                                  "a longer duration"))
+            hazards.append(
+                Hazard(
+                    HazardKind.INCOMPLETE,
+                    (names[r],),
+                    float(t[-1]),
+                    None,
+                    f"reference at {float(dry.s[-1, r]):.3f} of {float(refs.length[r]):.3f} m at the end",
+                    "a longer duration",
+                )
+            )
     for tt, lo, hi, rule in dry.decisions:
         if "tie" in rule:
-            hazards.append(Hazard(HazardKind.TIE, (lo, hi), float(tt), None, f"the rules cannot rank them: {rule}",
-                                  "explicit priorities or coordination.tie_break", blocking=False))
+            hazards.append(
+                Hazard(
+                    HazardKind.TIE,
+                    (lo, hi),
+                    float(tt),
+                    None,
+                    f"the rules cannot rank them: {rule}",
+                    "explicit priorities or coordination.tie_break",
+                    blocking=False,
+                )
+            )
     st = sample_time_validity(setup)
     if st.t_star <= float(setup.sample_time):
-        hazards.append(Hazard(
-            HazardKind.SAMPLE_TIME, tuple(names), None, None,
-            f"T = {float(setup.sample_time):g} s >= T* = {st.t_star:.4g} s, where the exact ZOH linearisation at "
-            f"v_ref = {st.v_ref:g} m/s, omega_ref = {st.omega_ref:g} rad/s"
-            f"{' (rest)' if st.at_rest else ''} loses convergence (spectral radius >= 1)",
-            f"a sample time below {st.t_star:.4g} s, or smaller gains k_x c_x, k_theta c_theta"))
+        hazards.append(
+            Hazard(
+                HazardKind.SAMPLE_TIME,
+                tuple(names),
+                None,
+                None,
+                f"T = {float(setup.sample_time):g} s >= T* = {st.t_star:.4g} s, where the exact ZOH linearisation at "
+                f"v_ref = {st.v_ref:g} m/s, omega_ref = {st.omega_ref:g} rad/s"
+                f"{' (rest)' if st.at_rest else ''} loses convergence (spectral radius >= 1)",
+                f"a sample time below {st.t_star:.4g} s, or smaller gains k_x c_x, k_theta c_theta",
+            )
+        )
     blocking = [h for h in hazards if h.blocking]
     reasons = []
     if blocking:
         verdict = Verdict.FAILS
     elif planned:
         verdict = Verdict.CERTIFIED
-        reasons.append("certified: the planned references are fixed before the run, Theorem 1's hypotheses hold on "
-                       "them, and every pair keeps |p_ref,i - p_ref,j| >= D + rho_i + rho_j (between samples too); "
-                       "by (20) V_i(t) <= V_i(0), so the continuous-time loop is collision-free. The sampled-data "
-                       "loop at T is not covered by Theorem 1: measure max_t V_i(t) - V_i(0) after the run.")
+        reasons.append(
+            "certified: the planned references are fixed before the run, Theorem 1's hypotheses hold on "
+            "them, and every pair keeps |p_ref,i - p_ref,j| >= D + rho_i + rho_j (between samples too); "
+            "by (20) V_i(t) <= V_i(0), so the continuous-time loop is collision-free. The sampled-data "
+            "loop at T is not covered by Theorem 1: measure max_t V_i(t) - V_i(0) after the run."
+        )
     else:
         verdict = Verdict.HOLDS
         engaged = bool(np.any(dry.rates < 1.0))
-        reasons.append("holds, not certified: " + (
-            "feedback coordination acts on measured poses, so the coordinated references depend on the tracking "
-            "errors; the dry run under perfect tracking is evidence, not a proof (coordination.method: planned "
-            "can be certified)" if engaged else
-            "the dry run never engages the penalties and keeps every pair outside the tubes; the margin is "
-            "positive, but the run's references are not fixed before it (use coordination.method: planned)"))
-    return SafetyReport(method=method if setup.coordination else "no", verdict=verdict, hazards=tuple(hazards),
-                        rho=rho, theta_bound=th_b, V0=V0, names=names, smallest_margin=best, reasons=tuple(reasons),
-                        desired=desired, coordinated=coordinated, dry=dry, plan=the_plan, waits=waits,
-                        finish_time=finish_time, sample_time=st.to_dict(), seconds=time.perf_counter() - t0)
+        reasons.append(
+            "holds, not certified: "
+            + (
+                "feedback coordination acts on measured poses, so the coordinated references depend on the tracking "
+                "errors; the dry run under perfect tracking is evidence, not a proof (coordination.method: planned "
+                "can be certified)"
+                if engaged
+                else "the dry run never engages the penalties and keeps every pair outside the tubes; the margin is "
+                "positive, but the run's references are not fixed before it (use coordination.method: planned)"
+            )
+        )
+    return SafetyReport(
+        method=method if setup.coordination else "no",
+        verdict=verdict,
+        hazards=tuple(hazards),
+        rho=rho,
+        theta_bound=th_b,
+        V0=V0,
+        names=names,
+        smallest_margin=best,
+        reasons=tuple(reasons),
+        desired=desired,
+        coordinated=coordinated,
+        dry=dry,
+        plan=the_plan,
+        waits=waits,
+        finish_time=finish_time,
+        sample_time=st.to_dict(),
+        seconds=time.perf_counter() - t0,
+    )
 
 
 def sample_time_validity(setup):
@@ -540,7 +684,9 @@ def tube_excursion(result, controller, report: SafetyReport) -> dict:
     V = np.asarray(controller.lyapunov(*e), dtype=float)
     ex = V.max(axis=0) - report.V0
     err = np.hypot(result.x[:K] - result.x_ref, result.y[:K] - result.y_ref).max(axis=0)
-    return {"per_robot": {n: round(float(ex[r]), 12) for r, n in enumerate(result.names)},
-            "max_over_fleet": round(float(ex.max()), 12),
-            "max_position_error": {n: round(float(err[r]), 9) for r, n in enumerate(result.names)},
-            "rho": {n: round(float(report.rho[r]), 9) for r, n in enumerate(result.names)}}
+    return {
+        "per_robot": {n: round(float(ex[r]), 12) for r, n in enumerate(result.names)},
+        "max_over_fleet": round(float(ex.max()), 12),
+        "max_position_error": {n: round(float(err[r]), 9) for r, n in enumerate(result.names)},
+        "rho": {n: round(float(report.rho[r]), 9) for r, n in enumerate(result.names)},
+    }

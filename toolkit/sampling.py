@@ -85,12 +85,20 @@ class SampleTimeBound:
     radius_at: tuple = ()
 
     def to_dict(self) -> dict:
-        return {"status": self.status.value, "t_star": self.t_star, "worst_v_ref": self.v_ref,
-                "worst_omega_ref": self.omega_ref, "worst_at_rest": self.at_rest,
-                "rest_closed_form": self.rest_closed_form, "v_ref_range": list(self.v_ref_range),
-                "omega_ref_range": list(self.omega_ref_range), "grid": list(self.grid), "kappa_max": self.kappa_max,
-                "evidence": "spectral radius of the exact ZOH linearisation on a grid of constant references "
-                            "(checked numerically, local)"}
+        return {
+            "status": self.status.value,
+            "t_star": self.t_star,
+            "worst_v_ref": self.v_ref,
+            "worst_omega_ref": self.omega_ref,
+            "worst_at_rest": self.at_rest,
+            "rest_closed_form": self.rest_closed_form,
+            "v_ref_range": list(self.v_ref_range),
+            "omega_ref_range": list(self.omega_ref_range),
+            "grid": list(self.grid),
+            "kappa_max": self.kappa_max,
+            "evidence": "spectral radius of the exact ZOH linearisation on a grid of constant references "
+            "(checked numerically, local)",
+        }
 
 
 @lru_cache(maxsize=16)
@@ -102,8 +110,8 @@ def _jacobian_function(controller):
     vr, wr, T = ca.SX.sym("v_ref"), ca.SX.sym("omega_ref"), ca.SX.sym("T")
     v, w = controller(e[0], e[1], e[2], vr, wr, ops=CASADI)
     zero = ca.SX(0.0)
-    x1, y1, th1 = zoh_step(zero, zero, zero, v, w, T, ops=CASADI)           # the robot, from the origin
-    xr1, yr1, thr1 = zoh_step(e[0], e[1], e[2], vr, wr, T, ops=CASADI)      # the reference, from pose e
+    x1, y1, th1 = zoh_step(zero, zero, zero, v, w, T, ops=CASADI)  # the robot, from the origin
+    xr1, yr1, thr1 = zoh_step(e[0], e[1], e[2], vr, wr, T, ops=CASADI)  # the reference, from pose e
     e1 = ca.vertcat(*tracking_error(x1, y1, th1, xr1, yr1, thr1, ops=CASADI))
     jac = ca.substitute(ca.jacobian(e1, e), e, ca.DM.zeros(3))
     return ca.Function("A_d", [vr, wr, T], [jac])
@@ -155,9 +163,16 @@ def _operating_points(v_lo, v_hi, w_max, nv, nw, kappa_max=None):
     return V.ravel(), W.ravel()
 
 
-def sample_time_bound(controller, v_ref_max: float, omega_ref_max: float, v_ref_min: float = 0.0,
-                      grid: tuple = (21, 21), t_max: float = 20.0, rtol: float = 1e-9,
-                      kappa_max: float | None = None) -> SampleTimeBound:
+def sample_time_bound(
+    controller,
+    v_ref_max: float,
+    omega_ref_max: float,
+    v_ref_min: float = 0.0,
+    grid: tuple = (21, 21),
+    t_max: float = 20.0,
+    rtol: float = 1e-9,
+    kappa_max: float | None = None,
+) -> SampleTimeBound:
     """The largest T* such that the linearised sampled loop converges at every operating point for T < T*.
 
     Operating points: a grid over ``v_ref in [v_ref_min, v_ref_max]`` and ``omega_ref in
@@ -193,20 +208,28 @@ def sample_time_bound(controller, v_ref_max: float, omega_ref_max: float, v_ref_
     if not v_ref_min <= v_ref_max:
         raise ParameterError(f"v_ref_min: must be <= v_ref_max = {v_ref_max}, got {v_ref_min}")
     if float(controller.v_max) <= max(abs(v_ref_min), v_ref_max):
-        raise ParameterError(f"v_ref_max: must be < the controller's v_max = {float(controller.v_max)}, "
-                             f"got {v_ref_max}")
+        raise ParameterError(
+            f"v_ref_max: must be < the controller's v_max = {float(controller.v_max)}, got {v_ref_max}"
+        )
     if float(controller.omega_max) <= omega_ref_max:
-        raise ParameterError(f"omega_ref_max: must be < the controller's omega_max = {float(controller.omega_max)}, "
-                             f"got {omega_ref_max}")
-    V, W = _operating_points(float(v_ref_min), float(v_ref_max), float(omega_ref_max), int(grid[0]), int(grid[1]),
-                            None if kappa_max is None else float(kappa_max))
+        raise ParameterError(
+            f"omega_ref_max: must be < the controller's omega_max = {float(controller.omega_max)}, got {omega_ref_max}"
+        )
+    V, W = _operating_points(
+        float(v_ref_min),
+        float(v_ref_max),
+        float(omega_ref_max),
+        int(grid[0]),
+        int(grid[1]),
+        None if kappa_max is None else float(kappa_max),
+    )
     rest = (V == 0) & (W == 0)
     f = _jacobian_function(controller).map(len(V))
     visited = []
 
     def worst(T):
         A = np.asarray(f(V[None, :], W[None, :], np.full((1, len(V)), T)), dtype=float)  # (3, 3 N)
-        r = np.array([_radius(A[:, 3 * k: 3 * k + 3], bool(rest[k])) for k in range(len(V))])
+        r = np.array([_radius(A[:, 3 * k : 3 * k + 3], bool(rest[k])) for k in range(len(V))])
         k = int(np.argmax(r))
         visited.append((float(T), float(r[k])))
         return float(r[k]), k
@@ -218,12 +241,17 @@ def sample_time_bound(controller, v_ref_max: float, omega_ref_max: float, v_ref_
     while r < 1.0 and hi < t_max:
         lo, hi = hi, min(hi * 1.25, t_max)
         r, k = worst(hi)
-    common = dict(rest_closed_form=rest_cf, v_ref_range=(float(v_ref_min), float(v_ref_max)),
-                  omega_ref_range=(-float(omega_ref_max), float(omega_ref_max)), grid=tuple(int(g) for g in grid),
-                  kappa_max=kappa_max)
+    common = dict(
+        rest_closed_form=rest_cf,
+        v_ref_range=(float(v_ref_min), float(v_ref_max)),
+        omega_ref_range=(-float(omega_ref_max), float(omega_ref_max)),
+        grid=tuple(int(g) for g in grid),
+        kappa_max=kappa_max,
+    )
     if r < 1.0:
-        return SampleTimeBound(BoundStatus.NOT_FOUND, math.inf, math.nan, math.nan, False,
-                               radius_at=tuple(visited), **common)
+        return SampleTimeBound(
+            BoundStatus.NOT_FOUND, math.inf, math.nan, math.nan, False, radius_at=tuple(visited), **common
+        )
     k_bad = k
     while hi - lo > rtol * hi:
         mid = 0.5 * (lo + hi)
@@ -232,5 +260,6 @@ def sample_time_bound(controller, v_ref_max: float, omega_ref_max: float, v_ref_
             lo = mid
         else:
             hi, k_bad = mid, k
-    return SampleTimeBound(BoundStatus.FOUND, hi, float(V[k_bad]), float(W[k_bad]), bool(rest[k_bad]),
-                           radius_at=tuple(visited), **common)
+    return SampleTimeBound(
+        BoundStatus.FOUND, hi, float(V[k_bad]), float(W[k_bad]), bool(rest[k_bad]), radius_at=tuple(visited), **common
+    )

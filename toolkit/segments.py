@@ -59,7 +59,7 @@ class Segment(Protocol):
     def end_pose(self, x0, y0, th0) -> tuple[float, float, float]:
         """Pose at the end of the segment."""
 
-    def trimmed(self, head: float, tail: float) -> "Segment":
+    def trimmed(self, head: float, tail: float) -> Segment:
         """The same segment without its first ``head`` and last ``tail`` metres."""
 
     def check(self, field: str) -> None:
@@ -141,8 +141,7 @@ def affine_curvature_pose(x0, y0, th0, kappa0, kappa1, s):
     x, y, th = zoh_step(x0, y0, th0, 1.0, kappa0, s)
     if not k1.any():  # lines and arcs only: the hot path of the fleet loop
         return x, y, th
-    x0, y0, th0, k0, k1, s = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
-                                                   (x0, y0, th0, kappa0, k1, s)))
+    x0, y0, th0, k0, k1, s = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x0, y0, th0, kappa0, k1, s)))
     x, y, th = (np.array(np.broadcast_to(v, s.shape), dtype=float) for v in (x, y, th))
     cl = np.flatnonzero(k1 != 0)
     if cl.size:
@@ -264,8 +263,9 @@ class Arc(_Affine):
     @classmethod
     def from_spec(cls, field, val):
         val = _mapping(f"{field}.arc", val, ("radius", "angle"))
-        return cls(_finite(f"{field}.arc.radius", val["radius"]),
-                   math.radians(_finite(f"{field}.arc.angle", val["angle"])))
+        return cls(
+            _finite(f"{field}.arc.radius", val["radius"]), math.radians(_finite(f"{field}.arc.angle", val["angle"]))
+        )
 
 
 @dataclass(frozen=True)
@@ -284,8 +284,9 @@ class Clothoid(_Affine):
         return self.kappa_start, (self.kappa_end - self.kappa_start) / self.length
 
     def trimmed(self, head, tail):
-        return Clothoid(self.length - head - tail, float(self.curvature(head)),
-                        float(self.curvature(self.length - tail)))
+        return Clothoid(
+            self.length - head - tail, float(self.curvature(head)), float(self.curvature(self.length - tail))
+        )
 
     def check(self, field):
         if not (math.isfinite(self.length) and self.length > 0):
@@ -303,8 +304,10 @@ class Clothoid(_Affine):
         k = val["curvature"]
         if not isinstance(k, (list, tuple)) or len(k) != 2:
             raise PathError(f"{field}.clothoid.curvature: must be [kappa_start, kappa_end] in 1/m, got {fmt(k)}")
-        return cls(_finite(f"{field}.clothoid.length", val["length"]),
-                   *(_finite(f"{field}.clothoid.curvature[{j}]", v) for j, v in enumerate(k)))
+        return cls(
+            _finite(f"{field}.clothoid.length", val["length"]),
+            *(_finite(f"{field}.clothoid.curvature[{j}]", v) for j, v in enumerate(k)),
+        )
 
 
 @dataclass(frozen=True)
@@ -352,9 +355,11 @@ KINDS = {"line": Line, "arc": Arc, "clothoid": Clothoid, "turn": Turn}
 def segment_from_dict(field: str, item) -> Segment:
     """One segment from its YAML form; errors name ``field``."""
     if not isinstance(item, dict) or len(item) != 1:
-        raise PathError(f"{field}: must be one of {{line: L}}, {{arc: {{radius: R, angle: A}}}}, "
-                        f"{{clothoid: {{length: L, curvature: [k0, k1]}}}}, {{turn: {{angle: A}}}}; got {fmt(item)}")
-    (kind, val), = item.items()
+        raise PathError(
+            f"{field}: must be one of {{line: L}}, {{arc: {{radius: R, angle: A}}}}, "
+            f"{{clothoid: {{length: L, curvature: [k0, k1]}}}}, {{turn: {{angle: A}}}}; got {fmt(item)}"
+        )
+    ((kind, val),) = item.items()
     if kind not in KINDS:
         raise PathError(f"{field}.{kind}: unknown segment kind (expected one of {', '.join(KINDS)})")
     seg = KINDS[kind].from_spec(field, val)

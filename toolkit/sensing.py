@@ -119,7 +119,7 @@ class CameraSensor:
         if d == 0:
             return (consts, cache, ring), cap
         # The ring holds the captures of samples max(k - d, 0) .. k; before k = d the first capture is repeated.
-        ring = (ring + (cap,))[-(d + 1):] if ring else (cap,) * (d + 1)
+        ring = (ring + (cap,))[-(d + 1) :] if ring else (cap,) * (d + 1)
         if np.all(lat == d):
             return (consts, cache, ring), ring[0]
         stack = np.array(ring)  # (d + 1, 3, n), oldest first

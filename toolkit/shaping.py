@@ -14,8 +14,8 @@ the symbolic membership proofs for (10a), (10b) and (12) are in
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 
@@ -78,9 +78,7 @@ def saturation_family(name: str, field: str = "saturation") -> Saturation:
     try:
         return _FAMILIES[name]
     except (KeyError, TypeError):
-        raise ParameterError(
-            f"{field}: must be one of {', '.join(sorted(_FAMILIES))}, got {name!r}"
-        ) from None
+        raise ParameterError(f"{field}: must be one of {', '.join(sorted(_FAMILIES))}, got {name!r}") from None
 
 
 def penalty(x, gamma, ops: Ops = NUMPY):
@@ -204,24 +202,33 @@ def check_saturation(phi: Callable, r: float, k: float, span: float = 1e6) -> Me
 
     bad = ~np.isfinite(y)
     conds.append(
-        Condition("finite", not bad.any(), float(s[bad][0]) if bad.any() else None,
-                  f"{int(bad.sum())} non-finite values")
+        Condition(
+            "finite", not bad.any(), float(s[bad][0]) if bad.any() else None, f"{int(bad.sum())} non-finite values"
+        )
     )
     yf = np.where(bad, 0.0, y)
     excess = np.abs(yf) - r
     i = int(np.argmax(excess))
     tol = 1e-12 * max(1.0, r)
     conds.append(
-        Condition("bounded by r: |phi(k s)| <= r", bool(excess[i] <= tol),
-                  None if excess[i] <= tol else float(s[i]), f"max |phi| - r = {excess[i]:.3g}")
+        Condition(
+            "bounded by r: |phi(k s)| <= r",
+            bool(excess[i] <= tol),
+            None if excess[i] <= tol else float(s[i]),
+            f"max |phi| - r = {excess[i]:.3g}",
+        )
     )
     y0 = float(f(np.array([0.0]))[0])
     conds.append(Condition("phi(0) = 0", y0 == 0.0, None if y0 == 0.0 else 0.0, f"phi(0) = {y0:.3g}"))
     prod = s * yf
     j = int(np.argmin(prod))
     conds.append(
-        Condition("sector: s phi(k s) > 0 for s != 0", bool(prod[j] > 0),
-                  None if prod[j] > 0 else float(s[j]), f"min s phi(k s) = {prod[j]:.3g}")
+        Condition(
+            "sector: s phi(k s) > 0 for s != 0",
+            bool(prod[j] > 0),
+            None if prod[j] > 0 else float(s[j]),
+            f"min s phi(k s) = {prod[j]:.3g}",
+        )
     )
     conds.append(_uniform_continuity(lambda x: f(k * x), np.linspace(-10.0 / k, 10.0 / k, 200001), scale=r))
     return Membership("S_{r,k} (9)", tuple(conds))
@@ -250,7 +257,9 @@ def _uniform_continuity(f, x, scale: float) -> Condition:
     gap = abs(fb - fa)
     ok = bool(np.isfinite(gap) and gap <= 1e-6 * scale)
     return Condition(
-        "uniformly continuous (no jump under bisection)", ok, None if ok else a,
+        "uniformly continuous (no jump under bisection)",
+        ok,
+        None if ok else a,
         f"largest sample step {d[i]:.3g}, {gap:.3g} across a bracket of {b - a:.3g}",
     )
 
@@ -273,11 +282,13 @@ def check_penalty(delta: Callable, gamma: float) -> Membership:
     """
     gamma = positive("gamma", gamma)
     f = _as_array_function(delta)
-    x = np.concatenate([
-        -np.geomspace(1e6, 1e-12, 2001) * gamma,
-        np.linspace(0.0, gamma, 100001),
-        gamma + np.geomspace(1e-12, 1e6, 2001) * gamma,
-    ])
+    x = np.concatenate(
+        [
+            -np.geomspace(1e6, 1e-12, 2001) * gamma,
+            np.linspace(0.0, gamma, 100001),
+            gamma + np.geomspace(1e-12, 1e6, 2001) * gamma,
+        ]
+    )
     y = f(x)
     conds = []
     neg, mid, big = x < 0, (x >= 0) & (x <= gamma), x > gamma
@@ -294,8 +305,12 @@ def check_penalty(delta: Callable, gamma: float) -> Membership:
     dec = -(np.diff(y))
     i = int(np.argmax(dec))
     conds.append(
-        Condition("monotone (nondecreasing)", bool(dec[i] <= 1e-12), None if dec[i] <= 1e-12 else float(x[i]),
-                  f"largest decrease {dec[i]:.3g}")
+        Condition(
+            "monotone (nondecreasing)",
+            bool(dec[i] <= 1e-12),
+            None if dec[i] <= 1e-12 else float(x[i]),
+            f"largest decrease {dec[i]:.3g}",
+        )
     )
     xs = np.linspace(-gamma, 2 * gamma, 300001)
     conds.append(_uniform_continuity(f, xs, scale=1.0))

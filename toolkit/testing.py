@@ -32,8 +32,16 @@ import numpy as np
 
 from .errors import ParameterError
 
-__all__ = ["Check", "DesignReport", "theorem1_checks", "scenario_checks", "profile_checks", "assert_theorem1",
-           "assert_scenario", "assert_profile"]
+__all__ = [
+    "Check",
+    "DesignReport",
+    "theorem1_checks",
+    "scenario_checks",
+    "profile_checks",
+    "assert_theorem1",
+    "assert_scenario",
+    "assert_profile",
+]
 
 
 @dataclass(frozen=True)
@@ -93,13 +101,19 @@ class DesignReport:
 
     def __repr__(self) -> str:
         bad = len(self.failures)
-        return (f"DesignReport({self.kind} {self.subject!r}: {len(self.checks)} checks, "
-                f"{'all hold' if not bad else f'{bad} FAIL'})")
+        return (
+            f"DesignReport({self.kind} {self.subject!r}: {len(self.checks)} checks, "
+            f"{'all hold' if not bad else f'{bad} FAIL'})"
+        )
 
     def _repr_markdown_(self) -> str:
-        rows = [f"**{self.kind} `{self.subject}`**: {len(self.checks)} checks, "
-                f"{'all hold' if self.ok else f'{len(self.failures)} fail'}", "", "| check | verdict | detail |",
-                "|---|---|---|"]
+        rows = [
+            f"**{self.kind} `{self.subject}`**: {len(self.checks)} checks, "
+            f"{'all hold' if self.ok else f'{len(self.failures)} fail'}",
+            "",
+            "| check | verdict | detail |",
+            "|---|---|---|",
+        ]
         for c in self.checks:
             rows.append(f"| `{c.id}` | {c.verdict} | {c.message.replace('|', '/') or c.claim} |")
         return "\n".join(rows)
@@ -107,18 +121,24 @@ class DesignReport:
     def _repr_html_(self) -> str:
         import html
 
-        body = "".join(f"<tr><td><code>{html.escape(c.id)}</code></td><td>{html.escape(c.verdict)}</td>"
-                       f"<td>{html.escape(c.message or c.claim)}</td></tr>" for c in self.checks)
-        return (f"<p><b>{html.escape(self.kind)} <code>{html.escape(self.subject)}</code></b>: "
-                f"{len(self.checks)} checks, {'all hold' if self.ok else f'{len(self.failures)} fail'}</p>"
-                f"<table><tr><th>check</th><th>verdict</th><th>detail</th></tr>{body}</table>")
+        body = "".join(
+            f"<tr><td><code>{html.escape(c.id)}</code></td><td>{html.escape(c.verdict)}</td>"
+            f"<td>{html.escape(c.message or c.claim)}</td></tr>"
+            for c in self.checks
+        )
+        return (
+            f"<p><b>{html.escape(self.kind)} <code>{html.escape(self.subject)}</code></b>: "
+            f"{len(self.checks)} checks, {'all hold' if self.ok else f'{len(self.failures)} fail'}</p>"
+            f"<table><tr><th>check</th><th>verdict</th><th>detail</th></tr>{body}</table>"
+        )
 
 
 def _raise_if_failed(report: DesignReport) -> DesignReport:
     if not report.ok:
         lines = [c.failure_text() for c in report.failures]
-        raise AssertionError(f"{report.kind} {report.subject!r}: {len(lines)} of {len(report.checks)} checks fail\n"
-                             + "\n".join(lines))
+        raise AssertionError(
+            f"{report.kind} {report.subject!r}: {len(lines)} of {len(report.checks)} checks fail\n" + "\n".join(lines)
+        )
     return report
 
 
@@ -144,8 +164,15 @@ def theorem1_checks(controller, name: str = "user") -> DesignReport:
             msg = f"{c.equation} {c.title}"
             if c.residual is not None:
                 msg += f"; residual {sp.sstr(c.residual)[:300]} (should be 0)"
-        checks.append(Check(f"theorem1::{_slug(subject)}::{_slug(short)}", f"{c.equation} {c.title}", verdict, msg,
-                            c.counterexample if verdict == "fails" else None))
+        checks.append(
+            Check(
+                f"theorem1::{_slug(subject)}::{_slug(short)}",
+                f"{c.equation} {c.title}",
+                verdict,
+                msg,
+                c.counterexample if verdict == "fails" else None,
+            )
+        )
     return DesignReport(name, "controller", tuple(checks), claims)
 
 
@@ -171,10 +198,13 @@ def assert_theorem1(controller, name: str = "user") -> DesignReport:
 
 
 # ---------------------------------------------------------------- scenarios
-_HYPOTHESES = (("eq14-v", "|v_ref| < v_max"), ("eq14-omega", "|omega_ref| < omega_max"),
-               ("eq18b", "k_x(t) > 0 and |v_ref| + k_x <= v_max (18b)"),
-               ("eq18c", "k_theta(t) > 0 and |omega_ref| + k_y |v_ref| + k_theta <= omega_max (18c)"),
-               ("uniform-continuity", "v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)"))
+_HYPOTHESES = (
+    ("eq14-v", "|v_ref| < v_max"),
+    ("eq14-omega", "|omega_ref| < omega_max"),
+    ("eq18b", "k_x(t) > 0 and |v_ref| + k_x <= v_max (18b)"),
+    ("eq18c", "k_theta(t) > 0 and |omega_ref| + k_y |v_ref| + k_theta <= omega_max (18c)"),
+    ("uniform-continuity", "v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)"),
+)
 
 
 def _hypothesis_slug(hyp: str) -> str:
@@ -222,16 +252,29 @@ def scenario_checks(scenario, certified: bool = False) -> DesignReport:
             if v is None:
                 checks.append(Check(cid, claim, "checked numerically"))
             else:
-                checks.append(Check(cid, claim, "fails", str(v),
-                                    {"robot": v.robot, "time": v.time, "value": v.value, "limit": v.limit}))
+                checks.append(
+                    Check(
+                        cid,
+                        claim,
+                        "fails",
+                        str(v),
+                        {"robot": v.robot, "time": v.time, "value": v.value, "limit": v.limit},
+                    )
+                )
     setup = sc.setup()
     hits = initial_overlaps(sc.names, setup.initial_pose[0], setup.initial_pose[1], sc.diameter)
     claim = f"no two robots closer than D = {sc.diameter:g} m at t = 0"
     if hits:
         a, b, d = hits[0]
-        checks.append(Check("hazards::initial-overlap", claim, "fails",
-                            f"robots {', '.join(f'{x}-{y}' for x, y, _ in hits)} overlap at t = 0",
-                            {"robots": [a, b], "distance": d, "diameter": sc.diameter}))
+        checks.append(
+            Check(
+                "hazards::initial-overlap",
+                claim,
+                "fails",
+                f"robots {', '.join(f'{x}-{y}' for x, y, _ in hits)} overlap at t = 0",
+                {"robots": [a, b], "distance": d, "diameter": sc.diameter},
+            )
+        )
     else:
         checks.append(Check("hazards::initial-overlap", claim, "holds"))
         checks += _safety_checks(sc, setup, certified)
@@ -253,13 +296,24 @@ def _safety_checks(sc, setup, certified: bool) -> list:
         seen[slug] = seen.get(slug, 0) + 1
         cid = slug if seen[slug] == 1 else f"{slug}::{seen[slug]}"
         where = {"robots": list(h.robots), "time": h.time, "where": None if h.where is None else list(h.where)}
-        out.append(Check(cid, h.kind.value, "fails" if h.blocking else "checked numerically",
-                         h.describe() if h.blocking else "", where if h.blocking else None))
+        out.append(
+            Check(
+                cid,
+                h.kind.value,
+                "fails" if h.blocking else "checked numerically",
+                h.describe() if h.blocking else "",
+                where if h.blocking else None,
+            )
+        )
     if not saf.hazards:
-        out.append(Check("hazards::none", "the dry run under perfect tracking predicts no hazard",
-                         "checked numerically"))
-    claim = (f"safety analysis ({saf.method} coordination): certified collision-free" if certified else
-             f"safety analysis ({saf.method} coordination): no hazard predicted")
+        out.append(
+            Check("hazards::none", "the dry run under perfect tracking predicts no hazard", "checked numerically")
+        )
+    claim = (
+        f"safety analysis ({saf.method} coordination): certified collision-free"
+        if certified
+        else f"safety analysis ({saf.method} coordination): no hazard predicted"
+    )
     reason = " ".join(saf.reasons)
     if saf.verdict is Verdict.FAILS:
         out.append(Check("safety::verdict", claim, "fails", f"verdict fails ({len(saf.hazards)} hazards predicted)"))
@@ -300,14 +354,24 @@ def profile_checks(path, limits, tol: float = 1e-9, **plan) -> DesignReport:
         prof = plan_profile(p, lim, **plan)
     except InfeasibleError as exc:
         ce = None if exc.s is None else {"s": exc.s}
-        return DesignReport(str(subject), "profile", (Check("profile::feasible", "a profile within the limits exists",
-                                                            "fails", str(exc), ce),), None)
+        return DesignReport(
+            str(subject),
+            "profile",
+            (Check("profile::feasible", "a profile within the limits exists", "fails", str(exc), ce),),
+            None,
+        )
     s, v = prof.s, prof.v
     kappa = p.curvature(s, side="max")
-    caps = [("v-max", "v <= v_max - m_x (18b)", v, lim.v_max - lim.m_x),
-            ("omega-max", "|kappa| v <= omega_max (14)", np.abs(kappa) * v, lim.omega_max),
-            ("eq18c", "(|kappa| + k_y) v <= omega_max - m_theta (18c)", (np.abs(kappa) + lim.k_y) * v,
-             lim.omega_max - lim.m_theta)]
+    caps = [
+        ("v-max", "v <= v_max - m_x (18b)", v, lim.v_max - lim.m_x),
+        ("omega-max", "|kappa| v <= omega_max (14)", np.abs(kappa) * v, lim.omega_max),
+        (
+            "eq18c",
+            "(|kappa| + k_y) v <= omega_max - m_theta (18c)",
+            (np.abs(kappa) + lim.k_y) * v,
+            lim.omega_max - lim.m_theta,
+        ),
+    ]
     if lim.a_max is not None:
         caps.append(("a-max", "|a| <= a_max", np.abs(np.append(prof.a, 0.0)), lim.a_max))
     if lim.a_lat is not None:
@@ -317,15 +381,31 @@ def profile_checks(path, limits, tol: float = 1e-9, **plan) -> DesignReport:
         over = np.flatnonzero(val > limit * (1 + tol) + tol)
         if len(over):
             k = int(over[np.argmax(val[over] - limit)])
-            checks.append(Check(f"profile::{cid}", claim, "fails", f"{val[k]:.6g} > {limit:.6g} at s = {s[k]:.6g} m",
-                                {"s": float(s[k]), "value": float(val[k]), "limit": float(limit)}))
+            checks.append(
+                Check(
+                    f"profile::{cid}",
+                    claim,
+                    "fails",
+                    f"{val[k]:.6g} > {limit:.6g} at s = {s[k]:.6g} m",
+                    {"s": float(s[k]), "value": float(val[k]), "limit": float(limit)},
+                )
+            )
         else:
             checks.append(Check(f"profile::{cid}", claim, "checked numerically"))
-    for cid, claim, got, want in (("v-start", "v(0) = v_start", v[0], lim.v_start),
-                                  ("v-end", "v(L) = v_end", v[-1], lim.v_end)):
+    for cid, claim, got, want in (
+        ("v-start", "v(0) = v_start", v[0], lim.v_start),
+        ("v-end", "v(L) = v_end", v[-1], lim.v_end),
+    ):
         ok = math.isclose(got, want, rel_tol=1e-9, abs_tol=1e-12)
-        checks.append(Check(f"profile::{cid}", claim, "checked numerically" if ok else "fails",
-                            "" if ok else f"{got:.6g} != {want:.6g}", None if ok else {"value": float(got)}))
+        checks.append(
+            Check(
+                f"profile::{cid}",
+                claim,
+                "checked numerically" if ok else "fails",
+                "" if ok else f"{got:.6g} != {want:.6g}",
+                None if ok else {"value": float(got)},
+            )
+        )
     return DesignReport(str(subject), "profile", tuple(checks), prof)
 
 

@@ -99,11 +99,23 @@ class Trajectory:
         psi = np.where(np.append(self.v, 0.0) > 0, 0.0, self.theta - th_path)
         w = np.append(np.where(self.v > 0, 0.0, self.omega), 0.0)
         v = np.append(self.v, 0.0)
-        lim = ProfileLimits(v_max=max(float(np.max(self.v)), 1e-9) * (1 + 1e-12) + 1e-12,
-                            omega_max=max(float(np.max(np.abs(self.omega))), 1e-9) * 2 + 1.0)
-        return Profile(s=s, v=v, a=np.zeros(len(dt)), t=self.t - self.t[0], active=("free",) * len(s), limits=lim,
-                       solver="trajectory", stats={"samples": int(len(self.t)), "pose_residual_m": self.pose_residual},
-                       psi=psi, w=w, alpha=np.zeros(len(dt)))
+        lim = ProfileLimits(
+            v_max=max(float(np.max(self.v)), 1e-9) * (1 + 1e-12) + 1e-12,
+            omega_max=max(float(np.max(np.abs(self.omega))), 1e-9) * 2 + 1.0,
+        )
+        return Profile(
+            s=s,
+            v=v,
+            a=np.zeros(len(dt)),
+            t=self.t - self.t[0],
+            active=("free",) * len(s),
+            limits=lim,
+            solver="trajectory",
+            stats={"samples": int(len(self.t)), "pose_residual_m": self.pose_residual},
+            psi=psi,
+            w=w,
+            alpha=np.zeros(len(dt)),
+        )
 
 
 def _times(t, where):
@@ -134,8 +146,10 @@ def _limits(v, omega, v_max, omega_max, where, what="", row=0):
         bad = np.flatnonzero(np.abs(omega) > omega_max)
         if bad.size:
             k = int(bad[0])
-            raise PathError(f"{where}row {k + row}: a jump: |omega| = {abs(omega[k]):.6g} rad/s exceeds omega_max = "
-                            f"{omega_max:g} rad/s{what}")
+            raise PathError(
+                f"{where}row {k + row}: a jump: |omega| = {abs(omega[k]):.6g} rad/s exceeds omega_max = "
+                f"{omega_max:g} rad/s{what}"
+            )
 
 
 def _integrate(t, v, omega, start):
@@ -183,8 +197,7 @@ def trajectory_from_velocities(t, v, omega, start, v_max=None, omega_max=None, w
     return Trajectory(t=t, v=v, omega=omega, x=x, y=y, theta=th)
 
 
-def trajectory_from_poses(t, x, y, theta, tol: float = 1e-6, v_max=None, omega_max=None,
-                          where: str = "") -> Trajectory:
+def trajectory_from_poses(t, x, y, theta, tol: float = 1e-6, v_max=None, omega_max=None, where: str = "") -> Trajectory:
     """A trajectory through sampled poses, each interval the exact ZOH arc between them.
 
     Parameters
@@ -224,8 +237,10 @@ def trajectory_from_poses(t, x, y, theta, tol: float = 1e-6, v_max=None, omega_m
     if bad.size:
         k = int(bad[0])
         if sideways[k]:
-            raise PathError(f"{where}row {k + 1}: a sideways step: {lateral[k]:+.6g} m across the heading "
-                            f"(the unicycle cannot move sideways; tolerance {tol:g} m)")
+            raise PathError(
+                f"{where}row {k + 1}: a sideways step: {lateral[k]:+.6g} m across the heading "
+                f"(the unicycle cannot move sideways; tolerance {tol:g} m)"
+            )
         raise PathError(f"{where}row {k + 1}: a backward step of {-along[k]:.6g} m (forward references only)")
     v = np.maximum(v, 0.0)  # a backward step within the tolerance is a stop
     _limits(v, omega, v_max, omega_max, where, what=" to reach this pose", row=1)
@@ -262,8 +277,9 @@ def load_trajectory_csv(file, start=None, tol: float = 1e-6, v_max=None, omega_m
     a = np.array(rows)
     where = f"{p}: "
     if header[1] == "x":
-        return trajectory_from_poses(a[:, 0], a[:, 1], a[:, 2], a[:, 3], tol=tol, v_max=v_max, omega_max=omega_max,
-                                     where=where)
+        return trajectory_from_poses(
+            a[:, 0], a[:, 1], a[:, 2], a[:, 3], tol=tol, v_max=v_max, omega_max=omega_max, where=where
+        )
     if start is None:
         raise FileFormatError(f"{p}: a t,v,omega trajectory needs a start pose [x, y, heading]")
     return trajectory_from_velocities(a[:, 0], a[:, 1], a[:, 2], start, v_max=v_max, omega_max=omega_max, where=where)

@@ -96,8 +96,13 @@ def _fast(text: str):
             box[frame[1]] = obj
             frame[1] = _NONE
 
-    Scalar, MStart, MEnd, SStart, SEnd = (yaml.ScalarEvent, yaml.MappingStartEvent, yaml.MappingEndEvent,
-                                          yaml.SequenceStartEvent, yaml.SequenceEndEvent)
+    Scalar, MStart, MEnd, SStart, SEnd = (
+        yaml.ScalarEvent,
+        yaml.MappingStartEvent,
+        yaml.MappingEndEvent,
+        yaml.SequenceStartEvent,
+        yaml.SequenceEndEvent,
+    )
     Alias, DocStart = yaml.AliasEvent, yaml.DocumentStartEvent
     docs = 0
     try:
@@ -182,8 +187,9 @@ def read_text(file, what: str = "file") -> str:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = raw[: exc.start].count(b"\n") + 1
-        raise FileFormatError(f"{p}: not UTF-8 text (byte 0x{raw[exc.start]:02x} at line {line}), "
-                              f"expected a {what}") from None
+        raise FileFormatError(
+            f"{p}: not UTF-8 text (byte 0x{raw[exc.start]:02x} at line {line}), expected a {what}"
+        ) from None
     return text.removeprefix("\ufeff")  # a UTF-8 byte-order mark is not part of the content
 
 

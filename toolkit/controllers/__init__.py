@@ -9,5 +9,15 @@ from .kanayama1990 import Kanayama1990
 from .kostic2009 import Kostic2009
 from .saturated import Clipped, Scaled
 
-__all__ = ["Kostic2009", "Kanayama1990", "Jiang1997", "JLN2001", "Clipped", "Scaled",
-           "ConstantGain", "ComplementGain", "ScheduledGain", "DissipationTerm"]
+__all__ = [
+    "Kostic2009",
+    "Kanayama1990",
+    "Jiang1997",
+    "JLN2001",
+    "Clipped",
+    "Scaled",
+    "ConstantGain",
+    "ComplementGain",
+    "ScheduledGain",
+    "DissipationTerm",
+]

@@ -12,11 +12,19 @@ against the derivative of ``V`` along the closed loop built from the call.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable, Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
-__all__ = ["DissipationTerm", "ScheduledGain", "ConstantGain", "ComplementGain", "TrackingLaw", "Form15",
-           "missing_members"]
+__all__ = [
+    "DissipationTerm",
+    "ScheduledGain",
+    "ConstantGain",
+    "ComplementGain",
+    "TrackingLaw",
+    "Form15",
+    "missing_members",
+]
 
 
 @runtime_checkable

@@ -56,8 +56,11 @@ class JLN2001:
 
     def __call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops: Ops = NUMPY):
         v = v_ref * ops.cos(theta_e) + TANH(self.r_x, self.c_x * x_e, ops)
-        omega = (omega_ref + self.l * v_ref * y_e / (1 + x_e**2 + y_e**2) * ops.sinc(theta_e)
-                 + TANH(self.r_theta, self.c_theta * theta_e, ops))
+        omega = (
+            omega_ref
+            + self.l * v_ref * y_e / (1 + x_e**2 + y_e**2) * ops.sinc(theta_e)
+            + TANH(self.r_theta, self.c_theta * theta_e, ops)
+        )
         return v, omega
 
     def lyapunov(self, x_e, y_e, theta_e, ops: Ops = NUMPY):
@@ -68,10 +71,22 @@ class JLN2001:
 
     def dissipation(self, x_e, y_e, theta_e, v_ref, omega_ref, ops: Ops = NUMPY):
         return (
-            DissipationTerm(1 / (self.c_x * (1 + x_e**2 + y_e**2)), self.c_x * x_e,
-                            lambda z: TANH(self.r_x, z, ops), "x_e term", "tanh", scale=self.r_x),
-            DissipationTerm(1 / (self.c_theta * self.l), self.c_theta * theta_e,
-                            lambda z: TANH(self.r_theta, z, ops), "theta_e term", "tanh", scale=self.r_theta),
+            DissipationTerm(
+                1 / (self.c_x * (1 + x_e**2 + y_e**2)),
+                self.c_x * x_e,
+                lambda z: TANH(self.r_x, z, ops),
+                "x_e term",
+                "tanh",
+                scale=self.r_x,
+            ),
+            DissipationTerm(
+                1 / (self.c_theta * self.l),
+                self.c_theta * theta_e,
+                lambda z: TANH(self.r_theta, z, ops),
+                "theta_e term",
+                "tanh",
+                scale=self.r_theta,
+            ),
         )
 
     def input_bounds(self, v_ref, omega_ref, ops: Ops = NUMPY):
@@ -79,5 +94,12 @@ class JLN2001:
         return ops.abs(v_ref) + self.r_x, ops.abs(omega_ref) + self.l * ops.abs(v_ref) / 2 + self.r_theta
 
     def describe(self) -> dict:
-        return {"controller": self.name, "l": float(self.l), "r_x": float(self.r_x), "c_x": float(self.c_x),
-                "r_theta": float(self.r_theta), "c_theta": float(self.c_theta), "reconstructed": True}
+        return {
+            "controller": self.name,
+            "l": float(self.l),
+            "r_x": float(self.r_x),
+            "c_x": float(self.c_x),
+            "r_theta": float(self.r_theta),
+            "c_theta": float(self.c_theta),
+            "reconstructed": True,
+        }

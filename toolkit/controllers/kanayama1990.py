@@ -57,8 +57,14 @@ class Kanayama1990:
     def dissipation(self, x_e, y_e, theta_e, v_ref, omega_ref, ops: Ops = NUMPY):
         return (
             DissipationTerm(self.K_x, x_e, lambda z: z, "x_e term", "square"),
-            DissipationTerm(v_ref * self.K_theta / self.K_y, ops.sin(theta_e), lambda z: z, "theta_e term", "square",
-                            hypothesis=r"v_{\mathrm{ref}} \ge 0"),
+            DissipationTerm(
+                v_ref * self.K_theta / self.K_y,
+                ops.sin(theta_e),
+                lambda z: z,
+                "theta_e term",
+                "square",
+                hypothesis=r"v_{\mathrm{ref}} \ge 0",
+            ),
         )
 
     def describe(self) -> dict:

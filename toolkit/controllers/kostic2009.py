@@ -87,7 +87,7 @@ class Kostic2009:
 
     # ------------------------------------------------------------------ factories
     @classmethod
-    def paper_experiment(cls) -> "Kostic2009":
+    def paper_experiment(cls) -> Kostic2009:
         """Controller (32) of the paper's experiments.
 
         ``v_max = 0.1`` m/s, ``omega_max = 2`` rad/s, ``c_x = 20``, ``k_xy = 20``,
@@ -96,7 +96,7 @@ class Kostic2009:
         """
         return cls(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0)
 
-    def with_gains(self, **changes) -> "Kostic2009":
+    def with_gains(self, **changes) -> Kostic2009:
         """A copy with some fields changed (validated again)."""
         return replace(self, **changes)
 

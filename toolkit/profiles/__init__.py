@@ -23,12 +23,24 @@ from .result import Profile
 from .sweep import sweep
 from .turns import turn_profile
 
-__all__ = ["Profile", "ProfileLimits", "Grid", "knot_grid", "sweep", "solve_nlp", "PathDomainNLP",
-           "plan_profile", "CAP_NAMES", "turn_profile", "grid_on"]
+__all__ = [
+    "Profile",
+    "ProfileLimits",
+    "Grid",
+    "knot_grid",
+    "sweep",
+    "solve_nlp",
+    "PathDomainNLP",
+    "plan_profile",
+    "CAP_NAMES",
+    "turn_profile",
+    "grid_on",
+]
 
 
-def plan_profile(path: Path, limits: ProfileLimits, solver: str = "auto", grid: int = 500,
-                 smooth: float = 0.0, speeds=None) -> Profile:
+def plan_profile(
+    path: Path, limits: ProfileLimits, solver: str = "auto", grid: int = 500, smooth: float = 0.0, speeds=None
+) -> Profile:
     """The fastest profile along ``path`` within ``limits``.
 
     Parameters
@@ -55,24 +67,28 @@ def plan_profile(path: Path, limits: ProfileLimits, solver: str = "auto", grid: 
     """
     moving = [seg for seg in path.segments if seg.length > 0]
     if speeds is not None and len(speeds) != len(moving):
-        raise ParameterError(f"speeds: must give one speed per line/arc/clothoid ({len(moving)}), "
-                             f"got {fmt(list(speeds))}")
+        raise ParameterError(
+            f"speeds: must give one speed per line/arc/clothoid ({len(moving)}), got {fmt(list(speeds))}"
+        )
     if not path.has_turns:
         return _plan_moving(path, limits, solver, grid, smooth, speeds)
     items = path.stretches()
     if limits.v_start > 0 and items[0][0] == "turn":
-        raise InfeasibleError(f"v_start = {limits.v_start:g} m/s: the path starts with a turn on the spot (needs 0)",
-                              s=0.0)
+        raise InfeasibleError(
+            f"v_start = {limits.v_start:g} m/s: the path starts with a turn on the spot (needs 0)", s=0.0
+        )
     if limits.v_end > 0 and items[-1][0] == "turn":
-        raise InfeasibleError(f"v_end = {limits.v_end:g} m/s: the path ends with a turn on the spot (needs 0)",
-                              s=path.length)
+        raise InfeasibleError(
+            f"v_end = {limits.v_end:g} m/s: the path ends with a turn on the spot (needs 0)", s=path.length
+        )
     pieces, used, solvers, statuses = [], 0, [], []
     for k, (kind, s0, what) in enumerate(items):
         if kind == "move":
-            sub = replace(limits, v_start=limits.v_start if k == 0 else 0.0,
-                          v_end=limits.v_end if k == len(items) - 1 else 0.0)
+            sub = replace(
+                limits, v_start=limits.v_start if k == 0 else 0.0, v_end=limits.v_end if k == len(items) - 1 else 0.0
+            )
             m = len(what.segments)
-            sp = None if speeds is None else list(speeds)[used:used + m]
+            sp = None if speeds is None else list(speeds)[used : used + m]
             used += m
             n_k = max(3, int(round(grid * what.length / path.length)))
             prof = _plan_moving(what, sub, solver, n_k, smooth, sp)
@@ -82,14 +98,13 @@ def plan_profile(path: Path, limits: ProfileLimits, solver: str = "auto", grid: 
         else:
             # The heading of the path at s0 is past every turn there: count the later ones of a run of turns.
             later = 0.0
-            for kind2, _, ang in items[k + 1:]:
+            for kind2, _, ang in items[k + 1 :]:
                 if kind2 != "turn":
                     break
                 later += ang
             t, psi, w, alpha = turn_profile(what, limits.turn_rate, limits.turn_accel, limits.omega_max)
             P = len(t)
-            pieces.append((np.full(P, s0), np.zeros(P), np.zeros(P - 1), t, (psi - later, w, alpha),
-                           ("turn",) * P))
+            pieces.append((np.full(P, s0), np.zeros(P), np.zeros(P - 1), t, (psi - later, w, alpha), ("turn",) * P))
     # The turns are time-optimal in closed form: the whole is as good as its moving stretches.
     status = next((st for st in statuses if st != "optimal"), "optimal")
     return _join(pieces, limits, "+".join(sorted(set(solvers))) + "+turns", status)
@@ -137,5 +152,17 @@ def _join(pieces, limits, solver, status):
         ACT.append(tuple(act))
         t_off += float(t[-1])
     cat = np.concatenate
-    return Profile(s=cat(S), v=cat(V), a=cat(A), t=cat(T), active=tuple(x for a in ACT for x in a), limits=limits,
-                   solver=solver, status=status, stats={"pieces": len(pieces)}, psi=cat(PSI), w=cat(W), alpha=cat(AL))
+    return Profile(
+        s=cat(S),
+        v=cat(V),
+        a=cat(A),
+        t=cat(T),
+        active=tuple(x for a in ACT for x in a),
+        limits=limits,
+        solver=solver,
+        status=status,
+        stats={"pieces": len(pieces)},
+        psi=cat(PSI),
+        w=cat(W),
+        alpha=cat(AL),
+    )

@@ -96,5 +96,11 @@ def grid_on(path: Path, s: np.ndarray) -> Grid:
     big = np.maximum(np.abs(k_start), np.abs(k_end))
     kappa_point = np.maximum(np.append(big, 0.0), np.insert(big, 0, 0.0))
     mid = 0.5 * (s[:-1] + s[1:])
-    return Grid(s=s, kappa_point=kappa_point, kappa_interval=np.asarray(path.curvature(mid), dtype=float),
-                kappa_start=k_start, kappa_end=k_end, dkappa=dk)
+    return Grid(
+        s=s,
+        kappa_point=kappa_point,
+        kappa_interval=np.asarray(path.curvature(mid), dtype=float),
+        kappa_start=k_start,
+        kappa_end=k_end,
+        dkappa=dk,
+    )

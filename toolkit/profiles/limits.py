@@ -100,8 +100,10 @@ class ProfileLimits:
         if self.m_theta >= self.omega_max:
             raise ParameterError(f"m_theta: must be < omega_max = {fmt(self.omega_max)}, got {fmt(self.m_theta)}")
         if self.omega_turn is not None and self.omega_turn > self.omega_max - self.m_theta:
-            raise ParameterError(f"omega_turn: must be <= omega_max - m_theta = {fmt(self.omega_max - self.m_theta)} "
-                                 f"((18c) at v_ref = 0), got {fmt(self.omega_turn)}")
+            raise ParameterError(
+                f"omega_turn: must be <= omega_max - m_theta = {fmt(self.omega_max - self.m_theta)} "
+                f"((18c) at v_ref = 0), got {fmt(self.omega_turn)}"
+            )
         if (self.axle is None) != (self.v_wheel is None):
             missing = "v_wheel" if self.v_wheel is None else "axle"
             raise ParameterError(f"{missing}: the wheel-speed limit needs both axle and v_wheel, got {missing}=None")
@@ -138,8 +140,11 @@ class ProfileLimits:
         with np.errstate(divide="ignore", over="ignore"):
             c_v = np.full_like(k, self.v_max - self.m_x)
             c_w = np.where(k > 0, self.omega_max / k, np.inf)
-            c_h = (self.omega_max - self.m_theta) / (k + self.k_y) if self.k_y > 0 else (
-                np.where(k > 0, (self.omega_max - self.m_theta) / k, np.inf))
+            c_h = (
+                (self.omega_max - self.m_theta) / (k + self.k_y)
+                if self.k_y > 0
+                else (np.where(k > 0, (self.omega_max - self.m_theta) / k, np.inf))
+            )
             c_l = inf if self.a_lat is None else np.where(k > 0, np.sqrt(self.a_lat / np.where(k > 0, k, 1.0)), np.inf)
             c_wh = inf if self.axle is None else self.v_wheel / (1.0 + 0.5 * self.axle * k)
             if dkappa is None or self.alpha_max is None:
@@ -172,6 +177,9 @@ class ProfileLimits:
         return {k: (None if v is None else float(v)) for k, v in asdict(self).items()}
 
     def __str__(self) -> str:
-        parts = [f"{k}={v:g}" for k, v in asdict(self).items() if v is not None and not (k.startswith(("m_", "v_s", "v_e", "v_min", "k_y")) and v == 0)]
+        parts = [
+            f"{k}={v:g}"
+            for k, v in asdict(self).items()
+            if v is not None and not (k.startswith(("m_", "v_s", "v_e", "v_min", "k_y")) and v == 0)
+        ]
         return ", ".join(parts)
-

@@ -71,16 +71,31 @@ class PathDomainNLP:
             half = 0.5 * (dt[:-1] + dt[1:])
             g += [da - jmax * half, -da - jmax * half]
         p = ca.vertcat(ds, b0, bn, jmax, w, ks, ke, dk)
-        opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
-                "ipopt.tol": 1e-10, "calc_lam_p": False, "ipopt.constr_viol_tol": 1e-12,
-                "ipopt.bound_relax_factor": 0.0, "ipopt.acceptable_tol": 1e-8, "ipopt.max_iter": 3000}
+        opts = {
+            "ipopt.print_level": 0,
+            "print_time": False,
+            "ipopt.sb": "yes",
+            "ipopt.tol": 1e-10,
+            "calc_lam_p": False,
+            "ipopt.constr_viol_tol": 1e-12,
+            "ipopt.bound_relax_factor": 0.0,
+            "ipopt.acceptable_tol": 1e-8,
+            "ipopt.max_iter": 3000,
+        }
         if coupled:
-            opts.update({"ipopt.mehrotra_algorithm": "yes", "ipopt.jac_c_constant": "yes",
-                         "ipopt.jac_d_constant": "yes"})
+            opts.update(
+                {"ipopt.mehrotra_algorithm": "yes", "ipopt.jac_c_constant": "yes", "ipopt.jac_d_constant": "yes"}
+            )
         elif warm:
-            opts.update({"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-6,
-                         "ipopt.warm_start_bound_push": 1e-9, "ipopt.warm_start_mult_bound_push": 1e-9,
-                         "ipopt.warm_start_slack_bound_push": 1e-9})
+            opts.update(
+                {
+                    "ipopt.warm_start_init_point": "yes",
+                    "ipopt.mu_init": 1e-6,
+                    "ipopt.warm_start_bound_push": 1e-9,
+                    "ipopt.warm_start_mult_bound_push": 1e-9,
+                    "ipopt.warm_start_slack_bound_push": 1e-9,
+                }
+            )
         self.solver = ca.nlpsol("profile_nlp", "ipopt", {"x": x, "p": p, "f": f, "g": ca.vertcat(*g)}, opts)
         self.build_time = time.perf_counter() - t0
 
@@ -103,9 +118,14 @@ class PathDomainNLP:
             ubg += [np.zeros(m - 1)] * 2
         x0 = np.clip(warm if warm is not None else 0.5 * ubx, lbx, ubx)
         t0 = time.perf_counter()
-        sol = self.solver(x0=x0, p=np.concatenate([ds, [b0, bn, jmax, smooth], grid.kappa_start,
-                                                           grid.kappa_end, grid.dkappa]), lbx=lbx, ubx=ubx,
-                          lbg=np.concatenate(lbg), ubg=np.concatenate(ubg))
+        sol = self.solver(
+            x0=x0,
+            p=np.concatenate([ds, [b0, bn, jmax, smooth], grid.kappa_start, grid.kappa_end, grid.dkappa]),
+            lbx=lbx,
+            ubx=ubx,
+            lbg=np.concatenate(lbg),
+            ubg=np.concatenate(ubg),
+        )
         dt = time.perf_counter() - t0
         status = self.solver.stats()["return_status"]
         self.iterations = int(self.solver.stats().get("iter_count", -1))
@@ -164,7 +184,21 @@ def solve_nlp(grid: Grid, limits: ProfileLimits, smooth: float = 0.0) -> Profile
         for i in np.flatnonzero(np.abs(jerk_val) >= limits.jerk_max * (1 - 1e-5)) + 1:
             if active[i] == "free":
                 active[i] = "jerk"
-    stats = {"build_time_s": nlp.build_time if built else 0.0, "solve_time_s": solve_time,
-             "grid": grid.n, "ipopt_status": status, "ipopt_iterations": nlp.iterations}
-    return Profile(s=grid.s, v=v, a=a, t=t, active=tuple(active), limits=limits, solver="casadi",
-                   status="optimal" if status == "Solve_Succeeded" else status, stats=stats)
+    stats = {
+        "build_time_s": nlp.build_time if built else 0.0,
+        "solve_time_s": solve_time,
+        "grid": grid.n,
+        "ipopt_status": status,
+        "ipopt_iterations": nlp.iterations,
+    }
+    return Profile(
+        s=grid.s,
+        v=v,
+        a=a,
+        t=t,
+        active=tuple(active),
+        limits=limits,
+        solver="casadi",
+        status="optimal" if status == "Solve_Succeeded" else status,
+        stats=stats,
+    )

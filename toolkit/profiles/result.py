@@ -101,18 +101,21 @@ class Profile:
         return float(self.s[-1])
 
     def __repr__(self) -> str:
-        return (f"Profile(traversal_time={self.traversal_time:.6g} s, length={self.length:.6g} m, "
-                f"points={len(self.s)}, peak v={float(np.max(self.v)):.4g} m/s, solver={self.solver!r}, "
-                f"status={self.status!r}, limits: {self.limits})")
+        return (
+            f"Profile(traversal_time={self.traversal_time:.6g} s, length={self.length:.6g} m, "
+            f"points={len(self.s)}, peak v={float(np.max(self.v)):.4g} m/s, solver={self.solver!r}, "
+            f"status={self.status!r}, limits: {self.limits})"
+        )
 
     def _repr_markdown_(self) -> str:
         counts: dict = {}
         for a in self.active:
             counts[a] = counts.get(a, 0) + 1
-        return (f"**Profile** ({self.solver}, {self.status}): traversal time **{self.traversal_time:.6g} s** over "
-                f"{self.length:.6g} m, {len(self.s)} grid points, peak speed {float(np.max(self.v)):.4g} m/s\n\n"
-                f"limits: {self.limits}\n\nactive constraints: "
-                + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
+        return (
+            f"**Profile** ({self.solver}, {self.status}): traversal time **{self.traversal_time:.6g} s** over "
+            f"{self.length:.6g} m, {len(self.s)} grid points, peak speed {float(np.max(self.v)):.4g} m/s\n\n"
+            f"limits: {self.limits}\n\nactive constraints: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
+        )
 
     # ---------------------------------------------------------------- evaluation
     def __call__(self, s):
@@ -148,7 +151,11 @@ class Profile:
         v = self.v[i] + a * dt
         s = self.s[i] + self.v[i] * dt + 0.5 * a * dt * dt
         done = tau >= self.t[-1]
-        return np.where(done, self.s[-1], np.minimum(s, self.s[i + 1])), np.where(done, self.v[-1], v), np.where(done, 0.0, a)
+        return (
+            np.where(done, self.s[-1], np.minimum(s, self.s[i + 1])),
+            np.where(done, self.v[-1], v),
+            np.where(done, 0.0, a),
+        )
 
     def dense(self, per_interval: int = 8):
         """Dense resampling ``(s, v, a)`` with ``per_interval`` points inside each interval."""
@@ -170,8 +177,11 @@ class Profile:
             "t": self.t.tolist(),
             "a": self.a.tolist(),
             "active": list(self.active),
-            **({"psi": self.psi.tolist(), "omega_turn": self.w.tolist(), "alpha_turn": self.alpha.tolist()}
-               if self.w is not None else {}),
+            **(
+                {"psi": self.psi.tolist(), "omega_turn": self.w.tolist(), "alpha_turn": self.alpha.tolist()}
+                if self.w is not None
+                else {}
+            ),
             "stats": {k: (float(v) if isinstance(v, (int, float, np.floating)) else v) for k, v in self.stats.items()},
         }
 

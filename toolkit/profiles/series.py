@@ -40,8 +40,11 @@ def sampled_reference(path, profile, sample_time: float) -> dict:
         Keys :data:`COLUMNS`: time [s], pose [m, m, rad], ``v_ref`` [m/s], ``omega_ref`` [rad/s].
         The last row is at ``t = traversal_time`` with ``path.end_pose`` and the end speed.
     """
-    if isinstance(sample_time, bool) or not isinstance(sample_time, (int, float)) or not (
-            math.isfinite(sample_time) and sample_time > 0):
+    if (
+        isinstance(sample_time, bool)
+        or not isinstance(sample_time, (int, float))
+        or not (math.isfinite(sample_time) and sample_time > 0)
+    ):
         raise ParameterError(f"sample_time: must be a finite number > 0, got {fmt(sample_time)}")
     T_end = float(profile.traversal_time)
     k = np.arange(int(math.floor(T_end / sample_time)) + 1)
@@ -53,8 +56,14 @@ def sampled_reference(path, profile, sample_time: float) -> dict:
     x_e, y_e, th_e = path.end_pose
     v_e = float(profile.v[-1])
     omega_e = float(path.curvature(np.array([path.length]), side="left")[0]) * v_e
-    return {"t": np.append(t, T_end), "x_ref": np.append(x, x_e), "y_ref": np.append(y, y_e),
-            "theta_ref": np.append(th, th_e), "v_ref": np.append(v, v_e), "omega_ref": np.append(omega, omega_e)}
+    return {
+        "t": np.append(t, T_end),
+        "x_ref": np.append(x, x_e),
+        "y_ref": np.append(y, y_e),
+        "theta_ref": np.append(th, th_e),
+        "v_ref": np.append(v, v_e),
+        "omega_ref": np.append(omega, omega_e),
+    }
 
 
 def reference_csv(ref: dict) -> str:

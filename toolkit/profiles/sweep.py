@@ -65,12 +65,15 @@ def _check_caps(grid, limits, cap, which):
         i = int(bad[0])
         raise InfeasibleError(
             f"no positive speed satisfies {CAP_NAMES[which[i]]} at s = {grid.s[i]:.4g} m "
-            f"(cap {cap[i]:.4g} m/s, v_min {limits.v_min:g} m/s)", s=float(grid.s[i]))
+            f"(cap {cap[i]:.4g} m/s, v_min {limits.v_min:g} m/s)",
+            s=float(grid.s[i]),
+        )
     for name, v, i in (("v_start", limits.v_start, 0), ("v_end", limits.v_end, grid.n - 1)):
         if v > cap[i] * (1 + 1e-12):
             raise InfeasibleError(
-                f"{name} = {v:g} m/s exceeds the cap {cap[i]:.4g} m/s ({CAP_NAMES[which[i]]}) "
-                f"at s = {grid.s[i]:.4g} m", s=float(grid.s[i]))
+                f"{name} = {v:g} m/s exceeds the cap {cap[i]:.4g} m/s ({CAP_NAMES[which[i]]}) at s = {grid.s[i]:.4g} m",
+                s=float(grid.s[i]),
+            )
 
 
 def sweep(grid: Grid, limits: ProfileLimits, extra_cap=None) -> Profile:
@@ -113,7 +116,9 @@ def sweep(grid: Grid, limits: ProfileLimits, extra_cap=None) -> Profile:
     if b[-1] < limits.v_end**2 * (1 - 1e-12):
         raise InfeasibleError(
             f"v_end = {limits.v_end:g} m/s cannot be reached at s = {s[-1]:.4g} m "
-            f"(at most {np.sqrt(b[-1]):.4g} m/s with the acceleration limit)", s=float(s[-1]))
+            f"(at most {np.sqrt(b[-1]):.4g} m/s with the acceleration limit)",
+            s=float(s[-1]),
+        )
     for i in range(n - 2, -1, -1):  # brake as late as allowed
         reach = b[i + 1] + two_a_ds[i]
         if reach < b[i]:
@@ -124,7 +129,9 @@ def sweep(grid: Grid, limits: ProfileLimits, extra_cap=None) -> Profile:
         k = int(np.argmax(bf > np.asarray(bcap) * (1 + 1e-12)))
         raise InfeasibleError(
             f"v_start = {limits.v_start:g} m/s cannot brake for the cap {cap[k]:.4g} m/s "
-            f"({CAP_NAMES[which[k]]}) at s = {s[k]:.4g} m", s=float(s[k]))
+            f"({CAP_NAMES[which[k]]}) at s = {s[k]:.4g} m",
+            s=float(s[k]),
+        )
     b = np.asarray(b)
     v = np.sqrt(b)
     a = np.diff(b) / (2.0 * ds)
@@ -133,13 +140,17 @@ def sweep(grid: Grid, limits: ProfileLimits, extra_cap=None) -> Profile:
     active = label_active(grid, limits, v, a, extra_cap=extra_cap)
     # On clothoids the coupled kappa' v^2 + kappa a is bounded conservatively: where that bound binds,
     # the profile is feasible but not proved optimal.
-    status = ("feasible (conservative on clothoids: the NLP is the reference)"
-              if conservative_binds(grid, limits, v, a, extra_cap) else "optimal")
+    status = (
+        "feasible (conservative on clothoids: the NLP is the reference)"
+        if conservative_binds(grid, limits, v, a, extra_cap)
+        else "optimal"
+    )
     return Profile(s=s, v=v, a=a, t=t, active=active, limits=limits, solver="sweep", stats=stats, status=status)
 
 
-def conservative_binds(grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.ndarray, extra_cap=None,
-                       rtol: float = 1e-6) -> bool:
+def conservative_binds(
+    grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.ndarray, extra_cap=None, rtol: float = 1e-6
+) -> bool:
     """Whether the sweep's conservative clothoid bound (see :func:`caps_on_grid`) binds on the profile ``(v, a)``.
 
     It binds where the cap ``alpha_dkappa`` is reached, or where a clothoid interval (whose
@@ -156,8 +167,15 @@ def conservative_binds(grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.n
     return bool(np.any(at_cap) or np.any(at_acc))
 
 
-def label_active(grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.ndarray, rtol: float = 1e-6,
-                 extra_cap=None, coupled: bool = False) -> tuple:
+def label_active(
+    grid: Grid,
+    limits: ProfileLimits,
+    v: np.ndarray,
+    a: np.ndarray,
+    rtol: float = 1e-6,
+    extra_cap=None,
+    coupled: bool = False,
+) -> tuple:
     """Name the binding constraint at each grid point (``coupled``: the NLP's caps, see :func:`caps_on_grid`)."""
     cap, which, acap = caps_on_grid(grid, limits, extra_cap, coupled=coupled)
     labels = []

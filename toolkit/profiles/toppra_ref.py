@@ -59,14 +59,26 @@ def toppra_profile(grid: Grid, limits: ProfileLimits, coupled: bool = True):
         dk_at = np.append(grid.dkappa, grid.dkappa[-1])
 
         def inv_dyn(q, qd, qdd):  # the angular acceleration along the path, at the interval starting at q
-            i = int(np.clip(np.searchsorted(s, float(np.ravel(q)[0]) - 1e-12 * max(1.0, abs(float(np.ravel(q)[0])))),
-                            0, len(s) - 1))
+            i = int(
+                np.clip(
+                    np.searchsorted(s, float(np.ravel(q)[0]) - 1e-12 * max(1.0, abs(float(np.ravel(q)[0])))),
+                    0,
+                    len(s) - 1,
+                )
+            )
             return np.array([k_at[i] * float(np.ravel(qdd)[0]) + dk_at[i] * float(np.ravel(qd)[0]) ** 2])
 
         F = np.array([[1.0], [-1.0]])
         g = np.array([limits.alpha_max, limits.alpha_max])
-        cons.append(constraint.SecondOrderConstraint(inv_dyn, lambda q: F, lambda q: g, dof=1,
-                                                     discretization_scheme=constraint.DiscretizationType.Collocation))
+        cons.append(
+            constraint.SecondOrderConstraint(
+                inv_dyn,
+                lambda q: F,
+                lambda q: g,
+                dof=1,
+                discretization_scheme=constraint.DiscretizationType.Collocation,
+            )
+        )
     inst = algo.TOPPRA(cons, path, gridpoints=s, parametrizer="ParametrizeConstAccel")
     _, sd, _ = inst.compute_parameterization(limits.v_start, limits.v_end)
     elapsed = time.perf_counter() - t0

@@ -51,8 +51,10 @@ def turn_profile(angle: float, omega_turn: float, alpha_max: float, omega_max: f
         ``omega_turn >= omega_max`` (no room for ``k_theta`` in (18c)).
     """
     if not omega_turn < omega_max:
-        raise InfeasibleError(f"omega_turn = {omega_turn:g} rad/s leaves no headroom below omega_max = "
-                              f"{omega_max:g} rad/s for k_theta in (18c) at v_ref = 0; set m_theta > 0")
+        raise InfeasibleError(
+            f"omega_turn = {omega_turn:g} rad/s leaves no headroom below omega_max = "
+            f"{omega_max:g} rad/s for k_theta in (18c) at v_ref = 0; set m_theta > 0"
+        )
     A, sg = abs(angle), math.copysign(1.0, angle)
     W, al = omega_turn, alpha_max
     if A > W * W / al:

@@ -26,7 +26,7 @@ error names the file, the field path and the value. Format::
         faults:                                                    # each takes effect at the first sample >= at
           - {at: 20.0, stop: true}                                 # halts for good, stays an obstacle
           - {at: 12.0, blind: 3.0}                                 # pose measurement frozen for 3 s
-          - {at: 30.0, slow: 0.5, for: 10.0}                       # actuators deliver half (for 10 s; default: to the end)
+          - {at: 30.0, slow: 0.5, for: 10.0}                       # actuators deliver half (for 10 s; default: end)
     sensing: {position_noise: 0.002, heading_noise: 0.01, latency: 2, seed: 7}  # std [m], [rad]; latency [samples]
     actuation: {lag: 0.1, deadband: 0.005, wheel_speed_max: 6.28}               # [s], [m/s] rim speed, [rad/s]
     # deadband needs robot.axle; wheel_speed_max needs robot.axle and robot.wheel_radius [m]
@@ -59,8 +59,19 @@ from ..trajectory import load_trajectory_csv, trajectory_from_poses, trajectory_
 
 __all__ = ["Scenario", "RobotSpec", "load_scenario", "builtin_names", "scenario_from_dict"]
 
-_TOP = {"name", "description", "robot", "controller", "sample_time", "duration", "coordination", "check", "robots",
-        "sensing", "actuation"}
+_TOP = {
+    "name",
+    "description",
+    "robot",
+    "controller",
+    "sample_time",
+    "duration",
+    "coordination",
+    "check",
+    "robots",
+    "sensing",
+    "actuation",
+}
 
 
 @dataclass(frozen=True)
@@ -118,10 +129,12 @@ class Scenario:
             return None
         from ..sensing import CameraSensor
 
-        return CameraSensor(position_noise=self._per_robot("sensing", "position_noise", 0.0),
-                            heading_noise=self._per_robot("sensing", "heading_noise", 0.0),
-                            latency=self._per_robot("sensing", "latency", 0).astype(int),
-                            seed=int(self.sensing.get("seed", 0)))
+        return CameraSensor(
+            position_noise=self._per_robot("sensing", "position_noise", 0.0),
+            heading_noise=self._per_robot("sensing", "heading_noise", 0.0),
+            latency=self._per_robot("sensing", "latency", 0).astype(int),
+            seed=int(self.sensing.get("seed", 0)),
+        )
 
     def actuator(self):
         """The actuate stage of the scenario's ``actuation``, or None."""
@@ -130,10 +143,13 @@ class Scenario:
         from ..actuation import MotorActuator
 
         top = self._per_robot("actuation", "wheel_speed_max", np.inf)
-        return MotorActuator(lag=self._per_robot("actuation", "lag", 0.0),
-                             deadband=self._per_robot("actuation", "deadband", 0.0),
-                             wheel_speed_max=None if np.all(np.isinf(top)) else top,
-                             axle=self.axle, wheel_radius=self.wheel_radius)
+        return MotorActuator(
+            lag=self._per_robot("actuation", "lag", 0.0),
+            deadband=self._per_robot("actuation", "deadband", 0.0),
+            wheel_speed_max=None if np.all(np.isinf(top)) else top,
+            axle=self.axle,
+            wheel_radius=self.wheel_radius,
+        )
 
     def fault_schedule(self):
         """The robots' faults as a :class:`~toolkit.faults.FaultSchedule`, or None."""
@@ -159,12 +175,22 @@ class Scenario:
         if coord and self.priorities != "rules":
             order = {name: k for k, name in enumerate(self.priorities)}
             ranks = np.array([order[n] for n in self.names])
-        args = dict(references=refs, controller=self.controller, diameter=self.diameter,
-                    sample_time=self.sample_time, duration=self.duration,
-                    initial_pose=(x0 + off[:, 0], y0 + off[:, 1], th0 + np.radians(off[:, 2])),
-                    coordination=coord, gamma=self.gamma, ranks=ranks, a_ref_max=self.a_ref_max,
-                    sensor=self.sensor(), actuator=self.actuator(), faults=self.fault_schedule(),
-                    tie_break=self.tie_break)
+        args = dict(
+            references=refs,
+            controller=self.controller,
+            diameter=self.diameter,
+            sample_time=self.sample_time,
+            duration=self.duration,
+            initial_pose=(x0 + off[:, 0], y0 + off[:, 1], th0 + np.radians(off[:, 2])),
+            coordination=coord,
+            gamma=self.gamma,
+            ranks=ranks,
+            a_ref_max=self.a_ref_max,
+            sensor=self.sensor(),
+            actuator=self.actuator(),
+            faults=self.fault_schedule(),
+            tie_break=self.tie_break,
+        )
         args.update(overrides)
         setup = FleetSetup(**args)
         if coord and self.method == "planned" and "clock_rates" not in overrides:
@@ -220,8 +246,10 @@ class _Ctx:
             raise self.err(fieldpath, f"must be a mapping, got {fmt(value)}")
         for k in value:
             if k not in allowed:
-                raise self.err(f"{fieldpath}.{k}" if fieldpath else k,
-                               f"unknown key (expected one of {', '.join(sorted(allowed))})")
+                raise self.err(
+                    f"{fieldpath}.{k}" if fieldpath else k,
+                    f"unknown key (expected one of {', '.join(sorted(allowed))})",
+                )
         for k in required:
             if k not in value:
                 raise self.err(f"{fieldpath}.{k}" if fieldpath else k, "missing")
@@ -246,7 +274,9 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     data = c.mapping(data, "", _TOP, required=("robots",))
     robot = c.mapping(data.get("robot", {}), "robot", {"diameter", "v_max", "omega_max", "axle", "wheel_radius"})
     axle = c.number(robot["axle"], "robot.axle", positive=True) if "axle" in robot else None
-    wheel_radius = c.number(robot["wheel_radius"], "robot.wheel_radius", positive=True) if "wheel_radius" in robot else None
+    wheel_radius = (
+        c.number(robot["wheel_radius"], "robot.wheel_radius", positive=True) if "wheel_radius" in robot else None
+    )
     D = c.number(robot.get("diameter", 0.07), "robot.diameter", positive=True)
     v_max = c.number(robot.get("v_max", 0.1), "robot.v_max", positive=True)
     w_max = c.number(robot.get("omega_max", 2.0), "robot.omega_max", positive=True)
@@ -255,7 +285,9 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     duration = c.number(data.get("duration", 60.0), "duration", positive=True)
     if duration < T:
         raise c.err("duration", f"must be at least one sample_time ({T:g} s), got {duration:g}")
-    co = c.mapping(data.get("coordination", {}), "coordination", {"enabled", "gamma", "priorities", "method", "tie_break"})
+    co = c.mapping(
+        data.get("coordination", {}), "coordination", {"enabled", "gamma", "priorities", "method", "tie_break"}
+    )
     method = co.get("method", "feedback")
     if method not in ("feedback", "planned"):
         raise c.err("coordination.method", f"must be 'feedback' or 'planned', got {fmt(method)}")
@@ -278,19 +310,41 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     pri = co.get("priorities", "rules")
     if pri != "rules":
         if not isinstance(pri, list) or sorted(str(p) for p in pri) != sorted(names):
-            raise c.err("coordination.priorities",
-                        f"must be 'rules' or a list of every robot name once, highest first; got {fmt(pri)}")
+            raise c.err(
+                "coordination.priorities",
+                f"must be 'rules' or a list of every robot name once, highest first; got {fmt(pri)}",
+            )
         pri = tuple(str(p) for p in pri)
     tie = co.get("tie_break")
     if tie is not None:
-        if not isinstance(tie, list) or len({str(p) for p in tie}) != len(tie) or not {str(p) for p in tie} <= set(names):
+        if (
+            not isinstance(tie, list)
+            or len({str(p) for p in tie}) != len(tie)
+            or not {str(p) for p in tie} <= set(names)
+        ):
             raise c.err("coordination.tie_break", f"must be a list of distinct robot names, got {fmt(tie)}")
         tie = tuple(str(p) for p in tie)
     name = data.get("name", FsPath(source).stem)
-    return Scenario(name=str(name), description=str(data.get("description", "")), source=source, diameter=D,
-                    controller=ctrl, sample_time=T, duration=duration, coordination=enabled, gamma=gamma,
-                    priorities=pri, a_ref_max=a_ref_max, robots=tuple(robots), sensing=sensing, actuation=actuation,
-                    axle=axle, wheel_radius=wheel_radius, method=method, tie_break=tie)
+    return Scenario(
+        name=str(name),
+        description=str(data.get("description", "")),
+        source=source,
+        diameter=D,
+        controller=ctrl,
+        sample_time=T,
+        duration=duration,
+        coordination=enabled,
+        gamma=gamma,
+        priorities=pri,
+        a_ref_max=a_ref_max,
+        robots=tuple(robots),
+        sensing=sensing,
+        actuation=actuation,
+        axle=axle,
+        wheel_radius=wheel_radius,
+        method=method,
+        tie_break=tie,
+    )
 
 
 _CTRL = {"law", "k_y", "k_xy", "c_x", "c_theta", "saturation", "k_x", "k_theta", "m_x", "m_theta"}
@@ -315,9 +369,18 @@ def _controller(c, spec, v_max, w_max) -> Kostic2009:
 
     sat = spec.get("saturation", "tanh")
     try:
-        return Kostic2009(k_y=gain("k_y"), k_xy=gain("k_xy"), c_x=gain("c_x"), c_theta=gain("c_theta"),
-                          v_max=v_max, omega_max=w_max, saturation_x=sat, saturation_theta=sat,
-                          k_x=schedule("k_x", "m_x"), k_theta=schedule("k_theta", "m_theta"))
+        return Kostic2009(
+            k_y=gain("k_y"),
+            k_xy=gain("k_xy"),
+            c_x=gain("c_x"),
+            c_theta=gain("c_theta"),
+            v_max=v_max,
+            omega_max=w_max,
+            saturation_x=sat,
+            saturation_theta=sat,
+            k_x=schedule("k_x", "m_x"),
+            k_theta=schedule("k_theta", "m_theta"),
+        )
     except ParameterError as exc:
         raise c.err("controller", str(exc)) from None
 
@@ -357,12 +420,16 @@ def _actuation(c, fp, spec, axle, wheel_radius):
         if key in spec:
             out[key] = c.number(spec[key], f"{fp}.{key}", nonneg=True)
     if out.get("deadband", 0.0) > 0 and axle is None:
-        raise c.err(f"{fp}.deadband", f"needs robot.axle (the rim speeds depend on it), got deadband {out['deadband']:g}")
+        raise c.err(
+            f"{fp}.deadband", f"needs robot.axle (the rim speeds depend on it), got deadband {out['deadband']:g}"
+        )
     if "wheel_speed_max" in spec:
         out["wheel_speed_max"] = c.number(spec["wheel_speed_max"], f"{fp}.wheel_speed_max", positive=True)
         if axle is None or wheel_radius is None:
-            raise c.err(f"{fp}.wheel_speed_max", "needs robot.axle and robot.wheel_radius, got "
-                                                 f"axle {fmt(axle)}, wheel_radius {fmt(wheel_radius)}")
+            raise c.err(
+                f"{fp}.wheel_speed_max",
+                f"needs robot.axle and robot.wheel_radius, got axle {fmt(axle)}, wheel_radius {fmt(wheel_radius)}",
+            )
     return out
 
 
@@ -423,8 +490,9 @@ def _trajectory(c, fp, spec, ctrl, base):
                     raise c.err(f"{fp}.{k}", f"must be a list of numbers, got {fmt(v)}")
                 cols[k] = [c.number(a, f"{fp}.{k}[{j}]") for j, a in enumerate(v)]
             if set(cols) == {"t", "x", "y", "theta"}:
-                tr = trajectory_from_poses(cols["t"], cols["x"], cols["y"], cols["theta"], tol=tol, **lim,
-                                           where=f"{fp}: ")
+                tr = trajectory_from_poses(
+                    cols["t"], cols["x"], cols["y"], cols["theta"], tol=tol, **lim, where=f"{fp}: "
+                )
             elif set(cols) == {"t", "v", "omega"}:
                 if start is None:
                     raise c.err(f"{fp}.start", "missing (a t, v, omega trajectory needs [x, y, heading_deg])")
@@ -439,9 +507,11 @@ def _trajectory(c, fp, spec, ctrl, base):
 
 def _robot_stages(c, fp, item, axle, wheel_radius):
     """A robot's own sensing, actuation and faults (overriding the fleet's)."""
-    return (_sensing(c, f"{fp}.sensing", item.get("sensing", {}), fleet=False),
-            _actuation(c, f"{fp}.actuation", item.get("actuation", {}), axle, wheel_radius),
-            _faults(c, f"{fp}.faults", item.get("faults", [])))
+    return (
+        _sensing(c, f"{fp}.sensing", item.get("sensing", {}), fleet=False),
+        _actuation(c, f"{fp}.actuation", item.get("actuation", {}), axle, wheel_radius),
+        _faults(c, f"{fp}.faults", item.get("faults", [])),
+    )
 
 
 def _robot(c, fp, item, ctrl, base, axle=None, wheel_radius=None) -> RobotSpec:
@@ -474,8 +544,9 @@ def _robot(c, fp, item, ctrl, base, axle=None, wheel_radius=None) -> RobotSpec:
         raise ScenarioError(f"{c.source}: {where}{exc}") from None
     profile, kind = _profile(c, f"{fp}.profile", item["profile"], path, ctrl)
     start = c.number(item.get("start_time", 0.0), f"{fp}.start_time", nonneg=True)
-    return RobotSpec(name, path, profile, kind, start, _offset(c, fp, item),
-                     *_robot_stages(c, fp, item, axle, wheel_radius))
+    return RobotSpec(
+        name, path, profile, kind, start, _offset(c, fp, item), *_robot_stages(c, fp, item, axle, wheel_radius)
+    )
 
 
 def _offset(c, fp, item):
@@ -505,38 +576,50 @@ def _profile(c, fp, spec, path, ctrl):
             m_theta, alpha = _turn_limits(c, fp, spec, ctrl)
             # Only the speed and the ramps: Theorem 1's caps are *checked*, not imposed. Turns on the spot
             # take their rate from the robot, (18c) at v_ref = 0: |omega_ref| <= omega_max - m_theta.
-            lim = ProfileLimits(v_max=speed, omega_max=1e9, a_max=a, alpha_max=alpha,
-                                omega_turn=ctrl.omega_max - m_theta)
+            lim = ProfileLimits(
+                v_max=speed, omega_max=1e9, a_max=a, alpha_max=alpha, omega_turn=ctrl.omega_max - m_theta
+            )
             return plan_profile(path, lim, solver="sweep"), f"constant {speed:g} m/s"
         if "segments" in spec:
             c.mapping(spec, fp, {"segments", "a_max", "m_theta", "alpha_max"})
             sp = spec["segments"]
             moving = [seg for seg in path.segments if seg.length > 0]
             if not isinstance(sp, list) or len(sp) != len(moving):
-                raise c.err(f"{fp}.segments", f"must list one speed per path segment ({len(moving)}) "
-                                              f"(lines, arcs, clothoids; turns take theirs from the limits), "
-                                              f"got {fmt(sp)}")
+                raise c.err(
+                    f"{fp}.segments",
+                    f"must list one speed per path segment ({len(moving)}) "
+                    f"(lines, arcs, clothoids; turns take theirs from the limits), "
+                    f"got {fmt(sp)}",
+                )
             speeds = [c.number(v, f"{fp}.segments[{k}]", positive=True) for k, v in enumerate(sp)]
             a = c.number(spec.get("a_max", 0.05), f"{fp}.a_max", positive=True)
             m_theta, alpha = _turn_limits(c, fp, spec, ctrl)
-            lim = ProfileLimits(v_max=max(speeds), omega_max=1e9, a_max=a, alpha_max=alpha,
-                                omega_turn=ctrl.omega_max - m_theta)
+            lim = ProfileLimits(
+                v_max=max(speeds), omega_max=1e9, a_max=a, alpha_max=alpha, omega_turn=ctrl.omega_max - m_theta
+            )
             prof = plan_profile(path, lim, solver="sweep", speeds=speeds)
             return prof, "per segment " + ", ".join(f"{v:g}" for v in speeds)
-        opt = c.mapping(spec["optimal"] if spec["optimal"] is not None else {}, f"{fp}.optimal",
-                        {"v_max", "a_max", "m_x", "m_theta", "a_lat", "jerk_max", "grid", "alpha_max"})
+        opt = c.mapping(
+            spec["optimal"] if spec["optimal"] is not None else {},
+            f"{fp}.optimal",
+            {"v_max", "a_max", "m_x", "m_theta", "a_lat", "jerk_max", "grid", "alpha_max"},
+        )
         v_cap = c.number(opt.get("v_max", ctrl.v_max), f"{fp}.optimal.v_max", positive=True)
         if v_cap > ctrl.v_max:
             raise c.err(f"{fp}.optimal.v_max", f"must be <= robot.v_max = {ctrl.v_max:g}, got {v_cap:g}")
         m_x = c.number(opt.get("m_x", 0.005), f"{fp}.optimal.m_x", nonneg=True)
         # A lower speed cap is headroom left for k_x: v <= v_max - m_x keeps (18b) strict.
-        lim = ProfileLimits(v_max=ctrl.v_max, omega_max=ctrl.omega_max, k_y=float(ctrl.k_y),
-                            m_x=max(m_x, ctrl.v_max - v_cap),
-                            m_theta=c.number(opt.get("m_theta", 0.05), f"{fp}.optimal.m_theta", nonneg=True),
-                            a_max=c.number(opt.get("a_max", 0.05), f"{fp}.optimal.a_max", positive=True),
-                            a_lat=opt.get("a_lat"), jerk_max=opt.get("jerk_max"),
-                            alpha_max=c.number(opt.get("alpha_max", ALPHA_MAX_DEFAULT), f"{fp}.optimal.alpha_max",
-                                               positive=True))
+        lim = ProfileLimits(
+            v_max=ctrl.v_max,
+            omega_max=ctrl.omega_max,
+            k_y=float(ctrl.k_y),
+            m_x=max(m_x, ctrl.v_max - v_cap),
+            m_theta=c.number(opt.get("m_theta", 0.05), f"{fp}.optimal.m_theta", nonneg=True),
+            a_max=c.number(opt.get("a_max", 0.05), f"{fp}.optimal.a_max", positive=True),
+            a_lat=opt.get("a_lat"),
+            jerk_max=opt.get("jerk_max"),
+            alpha_max=c.number(opt.get("alpha_max", ALPHA_MAX_DEFAULT), f"{fp}.optimal.alpha_max", positive=True),
+        )
         grid = opt.get("grid", 500)
         if isinstance(grid, bool) or not isinstance(grid, int) or grid < 2:
             raise c.err(f"{fp}.optimal.grid", f"must be a whole number >= 2, got {fmt(grid)}")
