@@ -129,7 +129,7 @@ class ArcCollisions:
         # They can meet within the sample only if their gap is below the distance both can cover.
         speed = np.abs(v)
         cand = delta < (speed[i] + speed[j]) * T + 1e-12
-        if cand.any():
+        if np.count_nonzero(cand):
             ci, cj = i[cand], j[cand]
             dmin, when = min_distance_between_samples(x, y, th, v, w, ci, cj, T, h=self.h)
             gap = dmin - D

@@ -34,7 +34,10 @@ from .collisions import ArcCollisions, CollisionDetector
 from .coordination import NeighbourList, distances_to_collision, rule_lower
 from .sensing import PerfectSensor, Sensor
 from .shaping import penalty
+from .fused import fused_law
 from .unicycle import tracking_error, zoh_step
+
+_count = np.count_nonzero  # a C call, several times cheaper than ndarray.any() on small arrays
 
 __all__ = ["Status", "FleetState", "Sample", "Loop", "step", "run", "Coordinator", "ReferenceSource",
            "FeedbackCoordinator", "PlannedCoordinator", "Uncoordinated", "ClockReferences", "TableReferences"]
@@ -129,6 +132,7 @@ class FeedbackCoordinator:
     def __init__(self, D, gamma, n, ranks=None, rules=None, remaining=None):
         self.D, self.gamma, self.n = float(D), float(gamma), n
         self.ranks, self.rules, self.remaining = ranks, rules, remaining
+        self._pairs, self._lower = (None, None), None
 
     def start(self):
         return self.rules
@@ -139,11 +143,14 @@ class FeedbackCoordinator:
             return memory, factor
         near = delta < self.gamma
         if self.ranks is not None:
-            lower = np.where(self.ranks[i] > self.ranks[j], i, j)
+            # The neighbour list hands back the same pair arrays until it is rebuilt: decide once per list.
+            if i is not self._pairs[0] or j is not self._pairs[1]:
+                self._pairs, self._lower = (i, j), np.where(self.ranks[i] > self.ranks[j], i, j)
+            lower = self._lower
         else:
             # Rule decisions latched per encounter, with hysteresis; ties broken deterministically.
             lower = rule_lower(memory, i, j, xm, ym, thm, self.remaining(s), t, self.D, self.gamma)
-        if near.any():
+        if _count(near):
             np.multiply.at(factor, lower[near], penalty(delta[near], self.gamma))
         return memory, factor
 
@@ -290,6 +297,12 @@ class Loop:
         self.no_pairs = np.zeros(0, np.intp)
         self.any_start = bool(np.any(self.start_time > 0))
         self.any_blind = self.faults is not None and self.faults.any_blind
+        # The hot path's helpers: the law evaluated without its Python layers (bit-identical, toolkit.fused),
+        # and shared constant arrays (the state's arrays are never written in place, so sharing is safe).
+        self.law = fused_law(self.controller)
+        self.zeros = np.zeros(self.n)
+        self.zeros.flags.writeable = False
+        self.no_delta = np.zeros(0)
 
     def initial_state(self, pose0) -> FleetState:
         n = self.n
@@ -328,10 +341,10 @@ def step(st: FleetState, lp: Loop):
     # 2. coordinate on the measured poses
     if lp.neighbours is None:
         i = j = lp.no_pairs
-        delta = delta_true = np.zeros(0)
+        delta = delta_true = lp.no_delta
     elif lp.exact_sensing:
         i, j = lp.neighbours(x, y)
-        delta = delta_true = distances_to_collision(x, y, lp.D, i, j) if len(i) else np.zeros(0)
+        delta = delta_true = distances_to_collision(x, y, lp.D, i, j) if len(i) else lp.no_delta
     else:
         # One list of the true positions serves both while every measurement is within pair_margin / 2.
         i, j = i_true, j_true = lp.neighbours(x, y)
@@ -350,17 +363,25 @@ def step(st: FleetState, lp: Loop):
     else:
         v_ref, w_ref = v_des * factor, w_des * factor
         run_ = T
-    holding = (factor < 0.05) & (tau < lp.duration)
-    if lp.any_start:
-        holding &= run_ > 0
-    wait_now = np.where(holding, st.wait_now + T, 0.0)
-    wait_max = np.maximum(st.wait_max, wait_now)
+    holding = factor < 0.05
+    if _count(holding):
+        holding &= tau < lp.duration
+        if lp.any_start:
+            holding &= run_ > 0
+        wait_now = np.where(holding, st.wait_now + T, 0.0)
+        wait_max = np.maximum(st.wait_max, wait_now)
+    else:  # nobody held: wait_now = 0 and max(wait_max, 0) = wait_max (wait_max >= +0)
+        wait_now, wait_max = lp.zeros, st.wait_max
     tau_next = tau + factor * run_
-    newly = np.isnan(st.finish) & (tau_next >= lp.duration)
-    finish = np.where(newly, t + T, st.finish) if newly.any() else st.finish
+    reached = tau_next >= lp.duration
+    finish = st.finish
+    if _count(reached):
+        newly = np.isnan(finish) & reached
+        if _count(newly):
+            finish = np.where(newly, t + T, finish)
     # 4. errors of the measured pose (3), 5. control
     x_e, y_e, th_e = tracking_error(xm, ym, thm, xr, yr, thr)
-    v, w = lp.controller(x_e, y_e, th_e, v_ref, w_ref)
+    v, w = lp.law(x_e, y_e, th_e, v_ref, w_ref)
     # 6. actuate
     actuation, (va, wa) = lp.actuator.apply(st.actuation, k, v, w, T)
     if lp.faults is not None:

@@ -56,8 +56,11 @@ class Ops:
 
 def _np_sinc(x):
     # sin(x)/x where x != 0 and exactly 1 at 0 (for |x| < 1e-8, sin(x)/x rounds to 1 anyway).
-    x = np.asarray(x, dtype=float)
-    return np.divide(np.sin(x), x, out=np.ones_like(x), where=x != 0)
+    # np.ones(shape) rather than ones_like and no asarray for an array already float64: the same values,
+    # fewer Python-level calls (this runs three times per loop step).
+    if type(x) is not np.ndarray or x.dtype != np.float64:
+        x = np.asarray(x, dtype=float)
+    return np.divide(np.sin(x), x, out=np.ones(x.shape), where=x != 0)
 
 
 NUMPY = Ops(

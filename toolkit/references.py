@@ -28,6 +28,12 @@ import numpy as np
 from .paths import Path
 from .profiles import Profile
 from .segments import affine_curvature_pose
+from .unicycle import zoh_step
+
+try:  # the clip ufunc itself: the values of np.clip without its Python dispatch (two wrappers per call)
+    from numpy._core.umath import clip as _clip
+except ImportError:  # pragma: no cover - other NumPy layouts
+    _clip = np.clip
 
 __all__ = ["RobotReference", "FleetReferences"]
 
@@ -118,11 +124,13 @@ class FleetReferences:
                                  per_knot(lambda tb: tb.y0), per_knot(lambda tb: tb.th0),
                                  per_knot(lambda tb: tb.kappa0), per_knot(lambda tb: tb.kappa1)])
         self._k_hi = self._k_start + self._k_len - 2
+        # No clothoid anywhere: affine_curvature_pose is the ZOH step for every row, called directly.
+        self._clothoids = bool(np.any(self._k_tab[5] != 0))
 
     # ------------------------------------------------------------ profiles
     def _profile_rows(self, tau):
         # Clipped on both sides: a clock below 0 would otherwise land in the previous robot's packed block.
-        tau = np.clip(tau, 0.0, self.duration)
+        tau = _clip(tau, 0.0, self.duration)
         i = np.searchsorted(self._pt_keys, tau + self._pt_shift, side="right") - 1
         return tau, np.minimum(i, self._pt_hi)
 
@@ -155,12 +163,12 @@ class FleetReferences:
         """
         tau, i = self._profile_rows(tau)
         t0, s0, v0, a, s1 = self._p_tab[:, i]
-        psi0, w0, alpha = self._p_spin[:, i]
         dt = tau - t0
         s = np.minimum(s0 + (v0 + 0.5 * a * dt) * dt, s1)
         v = v0 + a * dt
-        x, y, th, kappa = self.pose_and_curvature(np.clip(s, 0.0, self.length))
+        x, y, th, kappa = self.pose_and_curvature(_clip(s, 0.0, self.length))
         if self.has_turns:
+            psi0, w0, alpha = self._p_spin[:, i]
             th = th + psi0 + (w0 + 0.5 * alpha * dt) * dt
             w = kappa * v + w0 + alpha * dt
         else:
@@ -173,18 +181,21 @@ class FleetReferences:
 
         During a turn on the spot the reference heading adds the profile's offset: use :meth:`state_at`.
         """
-        return self.pose_and_curvature(np.clip(s, 0.0, self.length))[:3]
+        return self.pose_and_curvature(_clip(s, 0.0, self.length))[:3]
 
     def curvature(self, s):
         """Curvature of every robot's path at ``s`` [1/m] (right-continuous)."""
-        return self.pose_and_curvature(np.clip(s, 0.0, self.length))[3]
+        return self.pose_and_curvature(_clip(s, 0.0, self.length))[3]
 
     def pose_and_curvature(self, s):
         """``(x, y, theta, kappa)`` in one segment lookup; ``s`` of shape (n,) or (K, n), within [0, length]."""
         i = np.minimum(np.searchsorted(self._k_keys, s + self._k_shift, side="right") - 1, self._k_hi)
         k0, x0, y0, th0, kappa0, kappa1 = self._k_tab[:, i]
         ds = s - k0
-        x, y, th = affine_curvature_pose(x0, y0, th0, kappa0, kappa1, ds)
+        if self._clothoids:
+            x, y, th = affine_curvature_pose(x0, y0, th0, kappa0, kappa1, ds)
+        else:
+            x, y, th = zoh_step(x0, y0, th0, 1.0, kappa0, ds)
         return x, y, th, kappa0 + kappa1 * ds
 
     def start_poses(self):

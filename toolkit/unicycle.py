@@ -11,6 +11,8 @@ import numpy as np
 
 from .ops import NUMPY, Ops
 
+_TWO_PI = 2.0 * np.pi
+
 __all__ = [
     "vector_field",
     "zoh_step",
@@ -125,8 +127,12 @@ def wrap_angle(a):
         ``a + 2 pi k`` in ``(-pi, pi]``.
     """
     a = np.asarray(a, dtype=float)
-    w = np.mod(a + np.pi, 2.0 * np.pi) - np.pi  # in [-pi, pi)
-    return np.where(w == -np.pi, np.pi, w)
+    w = np.mod(a + np.pi, _TWO_PI)
+    w -= np.pi  # in [-pi, pi); in place: the same values as ``mod(...) - pi``, one temporary fewer
+    if w.ndim == 0:
+        return np.where(w == -np.pi, np.pi, w)
+    np.copyto(w, np.pi, where=w == -np.pi)
+    return w
 
 
 def tracking_error(x, y, theta, x_ref, y_ref, theta_ref, ops: Ops = NUMPY, wrap: bool = True):
