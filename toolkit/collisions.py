@@ -14,6 +14,11 @@ import numpy as np
 
 from .unicycle import zoh_step
 
+try:  # the clip ufunc itself: np.clip's values without its two Python wrappers
+    from numpy._core.umath import clip as _clip
+except ImportError:  # pragma: no cover - other NumPy layouts
+    _clip = np.clip
+
 __all__ = ["Collision", "CollisionDetector", "ArcCollisions", "min_distance_between_samples", "SUBSTEPS"]
 
 SUBSTEPS = 8
@@ -62,12 +67,12 @@ def min_distance_between_samples(x, y, th, v, w, i, j, T, substeps: int = _SUBST
     k = np.argmin(d2, axis=0)
     cols = np.arange(len(i))
     # Parabola through the neighbours of the best sub-sample (distance^2 is smooth in time).
-    km, kp = np.clip(k - 1, 0, substeps), np.clip(k + 1, 0, substeps)
+    km, kp = _clip(k - 1, 0, substeps), _clip(k + 1, 0, substeps)
     f0, fm, fp = d2[k, cols], d2[km, cols], d2[kp, cols]
     interior = (k > 0) & (k < substeps)
     curv = fm - 2 * f0 + fp
     fit = interior & (curv > 0)
-    off = np.clip(np.where(fit, 0.5 * (fm - fp) / np.where(fit, curv, 1.0), 0.0), -1.0, 1.0)
+    off = _clip(np.where(fit, 0.5 * (fm - fp) / np.where(fit, curv, 1.0), 0.0), -1.0, 1.0)
     best = np.where(fit, f0 - 0.25 * (fm - fp) * off, f0)
     dt = T / substeps
     return np.sqrt(np.maximum(np.minimum(best, f0), 0.0)), (k + off) * dt

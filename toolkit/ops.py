@@ -60,7 +60,16 @@ def _np_sinc(x):
     # fewer Python-level calls (this runs three times per loop step).
     if type(x) is not np.ndarray or x.dtype != np.float64:
         x = np.asarray(x, dtype=float)
-    return np.divide(np.sin(x), x, out=np.ones(x.shape), where=x != 0)
+    ones = _ONES.get(x.shape)
+    if ones is None:
+        if len(_ONES) > 256:  # many shapes (collision candidates vary): keep the table small
+            _ONES.clear()
+        ones = _ONES[x.shape] = np.ones(x.shape)
+        ones.flags.writeable = False
+    return np.divide(np.sin(x), x, out=ones.copy(), where=x != 0)
+
+
+_ONES: dict = {}  # np.ones(shape) templates: a copy is a C call, np.ones two Python-level ones
 
 
 NUMPY = Ops(

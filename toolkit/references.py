@@ -30,6 +30,9 @@ from .profiles import Profile
 from .segments import affine_curvature_pose
 from .unicycle import zoh_step
 
+# From this many robots the row cache of FleetReferences._rows pays (below, the binary search is cheaper).
+_CACHE_ROWS_FROM = 64
+
 try:  # the clip ufunc itself: the values of np.clip without its Python dispatch (two wrappers per call)
     from numpy._core.umath import clip as _clip
 except ImportError:  # pragma: no cover - other NumPy layouts
@@ -126,13 +129,47 @@ class FleetReferences:
         self._k_hi = self._k_start + self._k_len - 2
         # No clothoid anywhere: affine_curvature_pose is the ZOH step for every row, called directly.
         self._clothoids = bool(np.any(self._k_tab[5] != 0))
+        self._row_cache = [None, None]  # (rows, lower keys, upper keys) of the profiles and of the paths
+        self._gathered = [None, None]  # (rows, table[:, rows]) for the cached rows
 
     # ------------------------------------------------------------ profiles
     def _profile_rows(self, tau):
         # Clipped on both sides: a clock below 0 would otherwise land in the previous robot's packed block.
         tau = _clip(tau, 0.0, self.duration)
-        i = np.searchsorted(self._pt_keys, tau + self._pt_shift, side="right") - 1
-        return tau, np.minimum(i, self._pt_hi)
+        return tau, self._rows(0, self._pt_keys, tau + self._pt_shift, self._pt_hi)
+
+    def _gather(self, which, tab, i):
+        """``tab[:, i]``, kept while the rows ``i`` are the cached ones (read-only: shared between calls)."""
+        g = self._gathered[which]
+        if g is not None and g[0] is i:
+            return g[1]
+        rows = tab[:, i]
+        if self._row_cache[which] is not None and self._row_cache[which][0] is i:
+            rows.flags.writeable = False
+            self._gathered[which] = (i, rows)
+        return rows
+
+    def _rows(self, which, keys, q, hi):
+        """``min(searchsorted(keys, q, 'right') - 1, hi)``: the packed row of every query ``q``.
+
+        The loop asks at clocks that move by at most one sample, so the rows rarely change: the last
+        answer is kept with the bounds it is valid for (``keys[i] <= q < keys[i + 1]``, or only
+        ``keys[hi] <= q`` for a row clipped to ``hi``), and checked in two comparisons instead of a
+        binary search per robot. The check accepts exactly the queries the search maps to the same rows.
+        """
+        c = self._row_cache[which]
+        if c is not None and c[0].shape == q.shape:
+            i, lo, up = c
+            ok = lo <= q
+            ok &= q < up
+            if np.count_nonzero(ok) == ok.size:
+                return i
+        i = np.minimum(np.searchsorted(keys, q, side="right") - 1, hi)
+        if q.ndim == 1 and q.size >= _CACHE_ROWS_FROM and q.size and i.min() >= 0:
+            up = keys[i + 1]
+            up[i == hi] = np.inf
+            self._row_cache[which] = (i, keys[i], up)
+        return i
 
     def profile_at(self, tau):
         """Arc length, profile speed and acceleration of every robot at its clock ``tau``, shape (n,)."""
@@ -162,7 +199,7 @@ class FleetReferences:
             ``d(x_ref, y_ref)/dtau = v_des (cos, sin)(theta_ref)``.
         """
         tau, i = self._profile_rows(tau)
-        t0, s0, v0, a, s1 = self._p_tab[:, i]
+        t0, s0, v0, a, s1 = self._gather(0, self._p_tab, i)
         dt = tau - t0
         s = np.minimum(s0 + (v0 + 0.5 * a * dt) * dt, s1)
         v = v0 + a * dt
@@ -189,8 +226,8 @@ class FleetReferences:
 
     def pose_and_curvature(self, s):
         """``(x, y, theta, kappa)`` in one segment lookup; ``s`` of shape (n,) or (K, n), within [0, length]."""
-        i = np.minimum(np.searchsorted(self._k_keys, s + self._k_shift, side="right") - 1, self._k_hi)
-        k0, x0, y0, th0, kappa0, kappa1 = self._k_tab[:, i]
+        i = self._rows(1, self._k_keys, s + self._k_shift, self._k_hi)
+        k0, x0, y0, th0, kappa0, kappa1 = self._gather(1, self._k_tab, i)
         ds = s - k0
         if self._clothoids:
             x, y, th = affine_curvature_pose(x0, y0, th0, kappa0, kappa1, ds)
