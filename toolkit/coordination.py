@@ -96,7 +96,12 @@ class NeighbourList:
             return self.i, self.j
         if self._anchor is not None:
             ax, ay = self._anchor
-            if np.max((x - ax) ** 2 + (y - ay) ** 2) < (0.5 * self.skin) ** 2:
+            d2 = np.subtract(x, ax)
+            d2 *= d2
+            dy = np.subtract(y, ay)
+            dy *= dy
+            d2 += dy  # (x - ax)^2 + (y - ay)^2 in place: the same values, no temporaries
+            if np.maximum.reduce(d2) < (0.5 * self.skin) ** 2:
                 return self.i, self.j
         pts = np.column_stack([x, y])
         pairs = cKDTree(pts).query_pairs(self.reach + self.skin, output_type="ndarray")

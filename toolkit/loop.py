@@ -133,12 +133,13 @@ class FeedbackCoordinator:
         self.D, self.gamma, self.n = float(D), float(gamma), n
         self.ranks, self.rules, self.remaining = ranks, rules, remaining
         self._pairs, self._lower = (None, None), None
+        self._ones = np.ones(n)
 
     def start(self):
         return self.rules
 
     def coordinate(self, memory, k, t, xm, ym, thm, s, i, j, delta):
-        factor = np.ones(self.n)
+        factor = self._ones.copy()
         if not len(i):
             return memory, factor
         near = delta < self.gamma

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .ops import NUMPY, Ops
+from .ops import NUMPY, Ops, _np_sinc
 
 _TWO_PI = 2.0 * np.pi
 
@@ -73,6 +73,13 @@ def zoh_step(x, y, theta, v, omega, T, ops: Ops = NUMPY):
     tuple of arrays
         ``(x, y, theta)`` at the end of the sample (theta not wrapped).
     """
+    if ops is NUMPY and type(omega) is np.ndarray:
+        # omega T once: 0.5 (omega T) equals (0.5 omega) T exactly (scaling by 2 commutes with rounding).
+        turn = omega * T
+        half = 0.5 * turn
+        chord = v * T * _np_sinc(half)
+        heading = theta + half
+        return x + chord * np.cos(heading), y + chord * np.sin(heading), theta + turn
     half = 0.5 * omega * T
     chord = v * T * ops.sinc(half)
     heading = theta + half
@@ -157,8 +164,15 @@ def tracking_error(x, y, theta, x_ref, y_ref, theta_ref, ops: Ops = NUMPY, wrap:
     """
     dx, dy = x_ref - x, y_ref - y
     c, s = ops.cos(theta), ops.sin(theta)
-    x_e = c * dx + s * dy
-    y_e = -s * dx + c * dy
+    if ops is NUMPY and type(dx) is np.ndarray and type(theta) is np.ndarray and dx.shape == theta.shape == dy.shape:
+        # In place, and (-s dx) + c dy as c dy - s dx: the same IEEE result (negation is exact), one call fewer.
+        x_e = c * dx
+        x_e += s * dy
+        y_e = c * dy
+        y_e -= s * dx
+    else:
+        x_e = c * dx + s * dy
+        y_e = -s * dx + c * dy
     theta_e = theta_ref - theta
     if wrap:
         theta_e = wrap_angle(theta_e) if ops is NUMPY else ops.atan2(ops.sin(theta_e), ops.cos(theta_e))
