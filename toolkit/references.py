@@ -129,52 +129,60 @@ class FleetReferences:
         self._k_hi = self._k_start + self._k_len - 2
         # No clothoid anywhere: affine_curvature_pose is the ZOH step for every row, called directly.
         self._clothoids = bool(np.any(self._k_tab[5] != 0))
-        self._row_cache = [None, None]  # (rows, lower keys, upper keys) of the profiles and of the paths
-        self._gathered = [None, None]  # (rows, table[:, rows]) for the cached rows
+        self._row_cache = [None, None]  # (rows, lower keys, upper keys, table[:, rows]): profiles, paths
 
     # ------------------------------------------------------------ profiles
     def _profile_rows(self, tau):
         # Clipped on both sides: a clock below 0 would otherwise land in the previous robot's packed block.
         tau = _clip(tau, 0.0, self.duration)
-        return tau, self._rows(0, self._pt_keys, tau + self._pt_shift, self._pt_hi)
+        return (tau,) + self._rows(0, self._pt_keys, tau + self._pt_shift, self._pt_hi, self._p_tab)
 
-    def _gather(self, which, tab, i):
-        """``tab[:, i]``, kept while the rows ``i`` are the cached ones (read-only: shared between calls)."""
-        g = self._gathered[which]
-        if g is not None and g[0] is i:
-            return g[1]
-        rows = tab[:, i]
-        if self._row_cache[which] is not None and self._row_cache[which][0] is i:
-            rows.flags.writeable = False
-            self._gathered[which] = (i, rows)
-        return rows
-
-    def _rows(self, which, keys, q, hi):
-        """``min(searchsorted(keys, q, 'right') - 1, hi)``: the packed row of every query ``q``.
+    def _rows(self, which, keys, q, hi, tab):
+        """``i = min(searchsorted(keys, q, 'right') - 1, hi)``, the packed row of every query, and ``tab[:, i]``.
 
         The loop asks at clocks that move by at most one sample, so the rows rarely change: the last
         answer is kept with the bounds it is valid for (``keys[i] <= q < keys[i + 1]``, or only
-        ``keys[hi] <= q`` for a row clipped to ``hi``), and checked in two comparisons instead of a
-        binary search per robot. The check accepts exactly the queries the search maps to the same rows.
+        ``keys[hi] <= q`` for a row clipped to ``hi``), which accept exactly the queries the search maps
+        to the same rows. Only the robots whose query left its bounds are searched again, and only their
+        columns of the gathered table are replaced. The gathered table is read-only (shared between calls).
         """
         c = self._row_cache[which]
         if c is not None and c[0].shape == q.shape:
-            i, lo, up = c
+            i, lo, up, g = c
             ok = lo <= q
             ok &= q < up
-            if np.count_nonzero(ok) == ok.size:
-                return i
+            good = np.count_nonzero(ok)
+            if good == ok.size:
+                return i, g
+            if 4 * good >= 3 * ok.size:  # a few robots moved on: search and gather those only
+                bad = np.flatnonzero(~ok)
+                hb = hi[bad]
+                ib = np.minimum(np.searchsorted(keys, q[bad], side="right") - 1, hb)
+                if ib.min() >= 0:
+                    i = i.copy()
+                    i[bad] = ib
+                    lo[bad] = keys[ib]
+                    ub = keys[ib + 1]
+                    ub[ib == hb] = np.inf
+                    up[bad] = ub
+                    g = g.copy()
+                    g[:, bad] = tab[:, ib]
+                    g.flags.writeable = False
+                    self._row_cache[which] = (i, lo, up, g)
+                    return i, g
         i = np.minimum(np.searchsorted(keys, q, side="right") - 1, hi)
-        if q.ndim == 1 and q.size >= _CACHE_ROWS_FROM and q.size and i.min() >= 0:
+        g = tab[:, i]
+        if q.ndim == 1 and q.size >= _CACHE_ROWS_FROM and i.min() >= 0:
             up = keys[i + 1]
             up[i == hi] = np.inf
-            self._row_cache[which] = (i, keys[i], up)
-        return i
+            g.flags.writeable = False
+            self._row_cache[which] = (i, keys[i], up, g)
+        return i, g
 
     def profile_at(self, tau):
         """Arc length, profile speed and acceleration of every robot at its clock ``tau``, shape (n,)."""
-        tau, i = self._profile_rows(tau)
-        t0, s0, v0, a, s1 = self._p_tab[:, i]
+        tau, i, rows = self._profile_rows(tau)
+        t0, s0, v0, a, s1 = rows
         dt = tau - t0
         # Past the end tau is clipped to the duration: dt reaches the last interval's end,
         # so s and v land on the end values without a separate branch.
@@ -198,8 +206,8 @@ class FleetReferences:
             turn's offset ``psi``. Exact: ``d(theta_ref)/dtau = omega_des`` and
             ``d(x_ref, y_ref)/dtau = v_des (cos, sin)(theta_ref)``.
         """
-        tau, i = self._profile_rows(tau)
-        t0, s0, v0, a, s1 = self._gather(0, self._p_tab, i)
+        tau, i, rows = self._profile_rows(tau)
+        t0, s0, v0, a, s1 = rows
         dt = tau - t0
         s = np.minimum(s0 + (v0 + 0.5 * a * dt) * dt, s1)
         v = v0 + a * dt
@@ -226,8 +234,8 @@ class FleetReferences:
 
     def pose_and_curvature(self, s):
         """``(x, y, theta, kappa)`` in one segment lookup; ``s`` of shape (n,) or (K, n), within [0, length]."""
-        i = self._rows(1, self._k_keys, s + self._k_shift, self._k_hi)
-        k0, x0, y0, th0, kappa0, kappa1 = self._gather(1, self._k_tab, i)
+        _, rows = self._rows(1, self._k_keys, s + self._k_shift, self._k_hi, self._k_tab)
+        k0, x0, y0, th0, kappa0, kappa1 = rows
         ds = s - k0
         if self._clothoids:
             x, y, th = affine_curvature_pose(x0, y0, th0, kappa0, kappa1, ds)

@@ -1,0 +1,85 @@
+"""The loop's fast paths give exactly (bit for bit) what the general code gives."""
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from toolkit.bench import random_fleet
+from toolkit.controllers.kostic2009 import Kostic2009
+from toolkit.controllers.base import ConstantGain, ComplementGain
+from toolkit.fused import fused_law
+from toolkit.ops import _np_sinc
+from toolkit.unicycle import tracking_error, wrap_angle, zoh_step
+
+
+def _bits(a):
+    return np.asarray(a, dtype=float).view(np.int64)
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), sat=st.sampled_from(["tanh", "rational"]),
+       const=st.booleans(), margin=st.sampled_from([0.0, 0.01]))
+def test_fused_law_is_bit_identical_to_the_law(seed, sat, const, margin):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 40))
+    kx = ConstantGain(0.03) if const else ComplementGain(margin)
+    c = Kostic2009(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0,
+                   saturation_x=sat, saturation_theta=sat, k_x=kx)
+    args = [rng.normal(0, 0.05, n), rng.normal(0, 0.05, n), rng.uniform(-np.pi, np.pi, n),
+            rng.uniform(-0.1, 0.1, n), rng.uniform(-1, 1, n)]
+    args[2][: n // 3] = 0.0  # theta_e = 0 exercises sinc's exact branch
+    law = fused_law(c)
+    assert law is not c
+    for a, b in zip(c(*args), law(*args)):
+        assert np.array_equal(_bits(a), _bits(b))
+
+
+def test_fused_law_leaves_other_controllers_alone():
+    def ctrl(*a):
+        return a[3], a[4]
+
+    assert fused_law(ctrl) is ctrl
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1))
+def test_numpy_paths_match_their_closed_forms(seed):
+    rng = np.random.default_rng(seed)
+    n = 25
+    x, y, th, v = rng.normal(size=n), rng.normal(size=n), rng.uniform(-9, 9, n), rng.normal(size=n)
+    w = rng.normal(size=n)
+    w[:5] = 0.0
+    T = 0.04
+    # zoh_step, written as in the paper's exact discretisation (chord along the mid heading).
+    half = 0.5 * w * T
+    sinc = np.ones(n)
+    nz = half != 0
+    sinc[nz] = np.sin(half[nz]) / half[nz]
+    chord = v * T * sinc
+    ref = (x + chord * np.cos(th + half), y + chord * np.sin(th + half), th + w * T)
+    for a, b in zip(zoh_step(x, y, th, v, w, T), ref):
+        assert np.array_equal(_bits(a), _bits(b))
+    assert np.array_equal(_bits(_np_sinc(half)), _bits(sinc))
+    # tracking_error (3) against the rotation written out; wrap against the modulo.
+    xr, yr, thr = rng.normal(size=n), rng.normal(size=n), rng.uniform(-20, 20, n)
+    dx, dy = xr - x, yr - y
+    c, s = np.cos(th), np.sin(th)
+    wr = np.mod(thr - th + np.pi, 2 * np.pi) - np.pi
+    wr = np.where(wr == -np.pi, np.pi, wr)
+    for a, b in zip(tracking_error(x, y, th, xr, yr, thr), (c * dx + s * dy, -s * dx + c * dy, wr)):
+        assert np.array_equal(_bits(a), _bits(b))
+    assert float(wrap_angle(-np.pi)) == np.pi and float(wrap_angle(np.float64(3 * np.pi))) == np.pi
+
+
+def test_reference_rows_cache_agrees_with_the_search():
+    """FleetReferences.state_at with its row cache, against a fresh object at every query."""
+    refs = random_fleet(200, duration=20.0).references
+    rng = np.random.default_rng(3)
+    tau = np.zeros(refs.n)
+    for _ in range(300):
+        tau = tau + rng.uniform(0.0, 0.2, refs.n) * (rng.random(refs.n) < 0.3)
+        if rng.random() < 0.05:  # jumps, below 0 and past the end, must miss the cache correctly
+            tau = tau + rng.uniform(-30.0, 30.0, refs.n)
+        fresh = type(refs)(refs.robots)
+        for a, b in zip(refs.state_at(tau), fresh.state_at(tau)):
+            assert np.array_equal(_bits(a), _bits(b))
