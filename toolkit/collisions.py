@@ -61,9 +61,11 @@ def min_distance_between_samples(x, y, th, v, w, i, j, T, substeps: int = _SUBST
     """
     if h is None:
         h = np.linspace(0.0, T, substeps + 1)[:, None]
-    xi, yi, _ = zoh_step(x[i], y[i], th[i], v[i], w[i], h)
-    xj, yj, _ = zoh_step(x[j], y[j], th[j], v[j], w[j], h)
-    d2 = (xi - xj) ** 2 + (yi - yj) ** 2
+    # Both robots of every pair in one ZOH evaluation (elementwise: the same values as two calls).
+    m = len(i)
+    ij = np.concatenate((i, j))
+    xs, ys, _ = zoh_step(x[ij], y[ij], th[ij], v[ij], w[ij], h)
+    d2 = (xs[:, :m] - xs[:, m:]) ** 2 + (ys[:, :m] - ys[:, m:]) ** 2
     k = np.argmin(d2, axis=0)
     cols = np.arange(len(i))
     # Parabola through the neighbours of the best sub-sample (distance^2 is smooth in time).
