@@ -1,6 +1,7 @@
 """The loop's fast paths give exactly (bit for bit) what the general code gives."""
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -71,9 +72,10 @@ def test_numpy_paths_match_their_closed_forms(seed):
     assert float(wrap_angle(-np.pi)) == np.pi and float(wrap_angle(np.float64(3 * np.pi))) == np.pi
 
 
-def test_reference_rows_cache_agrees_with_the_search():
+@pytest.mark.parametrize("n", [1, 7, 200])
+def test_reference_rows_cache_agrees_with_the_search(n):
     """FleetReferences.state_at with its row cache, against a fresh object at every query."""
-    refs = random_fleet(200, duration=20.0).references
+    refs = random_fleet(n, duration=20.0).references
     rng = np.random.default_rng(3)
     tau = np.zeros(refs.n)
     for _ in range(300):

@@ -30,8 +30,9 @@ from .profiles import Profile
 from .segments import affine_curvature_pose
 from .unicycle import zoh_step
 
-# From this many robots the row cache of FleetReferences._rows pays (below, the binary search is cheaper).
-_CACHE_ROWS_FROM = 64
+# From this many robots the row cache of FleetReferences._rows is kept (it pays from one robot on:
+# two comparisons and a count against a search, a minimum and a gather of the table).
+_CACHE_ROWS_FROM = 1
 
 try:  # the clip ufunc itself: the values of np.clip without its Python dispatch (two wrappers per call)
     from numpy._core.umath import clip as _clip
@@ -157,7 +158,7 @@ class FleetReferences:
             if 4 * good >= 3 * ok.size:  # a few robots moved on: search and gather those only
                 bad = np.flatnonzero(~ok)
                 hb = hi[bad]
-                ib = np.minimum(np.searchsorted(keys, q[bad], side="right") - 1, hb)
+                ib = np.minimum(keys.searchsorted(q[bad], side="right") - 1, hb)
                 if ib.min() >= 0:
                     i = i.copy()
                     i[bad] = ib
@@ -170,7 +171,7 @@ class FleetReferences:
                     g.flags.writeable = False
                     self._row_cache[which] = (i, lo, up, g)
                     return i, g
-        i = np.minimum(np.searchsorted(keys, q, side="right") - 1, hi)
+        i = np.minimum(keys.searchsorted(q, side="right") - 1, hi)
         g = tab[:, i]
         if q.ndim == 1 and q.size >= _CACHE_ROWS_FROM and i.min() >= 0:
             up = keys[i + 1]
