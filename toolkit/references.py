@@ -27,8 +27,8 @@ import numpy as np
 
 from .paths import Path
 from .profiles import Profile
+from . import segments as _segments
 from .segments import affine_curvature_pose
-from .unicycle import zoh_step
 
 # From this many robots the row cache of FleetReferences._rows is kept (it pays from one robot on:
 # two comparisons and a count against a search, a minimum and a gather of the table).
@@ -241,7 +241,7 @@ class FleetReferences:
         if self._clothoids:
             x, y, th = affine_curvature_pose(x0, y0, th0, kappa0, kappa1, ds)
         else:
-            x, y, th = zoh_step(x0, y0, th0, 1.0, kappa0, ds)
+            x, y, th = _segments.zoh_step(x0, y0, th0, 1.0, kappa0, ds)  # what affine_curvature_pose calls
         return x, y, th, kappa0 + kappa1 * ds
 
     def start_poses(self):
