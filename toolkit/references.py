@@ -162,6 +162,7 @@ class FleetReferences:
                 if ib.min() >= 0:
                     i = i.copy()
                     i[bad] = ib
+                    lo, up = lo.copy(), up.copy()  # new arrays: a reader of the old entry sees it whole
                     lo[bad] = keys[ib]
                     ub = keys[ib + 1]
                     ub[ib == hb] = np.inf
