@@ -14,6 +14,11 @@ import numpy as np
 
 from .unicycle import zoh_step
 
+try:  # the clip ufunc itself: np.clip's values without its two Python wrappers
+    from numpy._core.umath import clip as _clip
+except ImportError:  # pragma: no cover - other NumPy layouts
+    _clip = np.clip
+
 __all__ = ["Collision", "CollisionDetector", "ArcCollisions", "min_distance_between_samples", "SUBSTEPS"]
 
 SUBSTEPS = 8
@@ -56,18 +61,20 @@ def min_distance_between_samples(x, y, th, v, w, i, j, T, substeps: int = _SUBST
     """
     if h is None:
         h = np.linspace(0.0, T, substeps + 1)[:, None]
-    xi, yi, _ = zoh_step(x[i], y[i], th[i], v[i], w[i], h)
-    xj, yj, _ = zoh_step(x[j], y[j], th[j], v[j], w[j], h)
-    d2 = (xi - xj) ** 2 + (yi - yj) ** 2
+    # Both robots of every pair in one ZOH evaluation (elementwise: the same values as two calls).
+    m = len(i)
+    ij = np.concatenate((i, j))
+    xs, ys, _ = zoh_step(x[ij], y[ij], th[ij], v[ij], w[ij], h)
+    d2 = (xs[:, :m] - xs[:, m:]) ** 2 + (ys[:, :m] - ys[:, m:]) ** 2
     k = np.argmin(d2, axis=0)
     cols = np.arange(len(i))
     # Parabola through the neighbours of the best sub-sample (distance^2 is smooth in time).
-    km, kp = np.clip(k - 1, 0, substeps), np.clip(k + 1, 0, substeps)
+    km, kp = _clip(k - 1, 0, substeps), _clip(k + 1, 0, substeps)
     f0, fm, fp = d2[k, cols], d2[km, cols], d2[kp, cols]
     interior = (k > 0) & (k < substeps)
     curv = fm - 2 * f0 + fp
     fit = interior & (curv > 0)
-    off = np.clip(np.where(fit, 0.5 * (fm - fp) / np.where(fit, curv, 1.0), 0.0), -1.0, 1.0)
+    off = _clip(np.where(fit, 0.5 * (fm - fp) / np.where(fit, curv, 1.0), 0.0), -1.0, 1.0)
     best = np.where(fit, f0 - 0.25 * (fm - fp) * off, f0)
     dt = T / substeps
     return np.sqrt(np.maximum(np.minimum(best, f0), 0.0)), (k + off) * dt
@@ -129,7 +136,7 @@ class ArcCollisions:
         # They can meet within the sample only if their gap is below the distance both can cover.
         speed = np.abs(v)
         cand = delta < (speed[i] + speed[j]) * T + 1e-12
-        if cand.any():
+        if np.count_nonzero(cand):
             ci, cj = i[cand], j[cand]
             dmin, when = min_distance_between_samples(x, y, th, v, w, ci, cj, T, h=self.h)
             gap = dmin - D

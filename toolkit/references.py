@@ -27,7 +27,17 @@ import numpy as np
 
 from .paths import Path
 from .profiles import Profile
+from . import segments as _segments
 from .segments import affine_curvature_pose
+
+# From this many robots the row cache of FleetReferences._rows is kept (it pays from one robot on:
+# two comparisons and a count against a search, a minimum and a gather of the table).
+_CACHE_ROWS_FROM = 1
+
+try:  # the clip ufunc itself: the values of np.clip without its Python dispatch (two wrappers per call)
+    from numpy._core.umath import clip as _clip
+except ImportError:  # pragma: no cover - other NumPy layouts
+    _clip = np.clip
 
 __all__ = ["RobotReference", "FleetReferences"]
 
@@ -118,18 +128,63 @@ class FleetReferences:
                                  per_knot(lambda tb: tb.y0), per_knot(lambda tb: tb.th0),
                                  per_knot(lambda tb: tb.kappa0), per_knot(lambda tb: tb.kappa1)])
         self._k_hi = self._k_start + self._k_len - 2
+        # No clothoid anywhere: affine_curvature_pose is the ZOH step for every row, called directly.
+        self._clothoids = bool(np.any(self._k_tab[5] != 0))
+        self._row_cache = [None, None]  # (rows, lower keys, upper keys, table[:, rows]): profiles, paths
 
     # ------------------------------------------------------------ profiles
     def _profile_rows(self, tau):
         # Clipped on both sides: a clock below 0 would otherwise land in the previous robot's packed block.
-        tau = np.clip(tau, 0.0, self.duration)
-        i = np.searchsorted(self._pt_keys, tau + self._pt_shift, side="right") - 1
-        return tau, np.minimum(i, self._pt_hi)
+        tau = _clip(tau, 0.0, self.duration)
+        return (tau,) + self._rows(0, self._pt_keys, tau + self._pt_shift, self._pt_hi, self._p_tab)
+
+    def _rows(self, which, keys, q, hi, tab):
+        """``i = min(searchsorted(keys, q, 'right') - 1, hi)``, the packed row of every query, and ``tab[:, i]``.
+
+        The loop asks at clocks that move by at most one sample, so the rows rarely change: the last
+        answer is kept with the bounds it is valid for (``keys[i] <= q < keys[i + 1]``, or only
+        ``keys[hi] <= q`` for a row clipped to ``hi``), which accept exactly the queries the search maps
+        to the same rows. Only the robots whose query left its bounds are searched again, and only their
+        columns of the gathered table are replaced. The gathered table is read-only (shared between calls).
+        """
+        c = self._row_cache[which]
+        if c is not None and c[0].shape == q.shape:
+            i, lo, up, g = c
+            ok = lo <= q
+            ok &= q < up
+            good = np.count_nonzero(ok)
+            if good == ok.size:
+                return i, g
+            if 4 * good >= 3 * ok.size:  # a few robots moved on: search and gather those only
+                bad = np.flatnonzero(~ok)
+                hb = hi[bad]
+                ib = np.minimum(keys.searchsorted(q[bad], side="right") - 1, hb)
+                if ib.min() >= 0:
+                    i = i.copy()
+                    i[bad] = ib
+                    lo, up = lo.copy(), up.copy()  # new arrays: a reader of the old entry sees it whole
+                    lo[bad] = keys[ib]
+                    ub = keys[ib + 1]
+                    ub[ib == hb] = np.inf
+                    up[bad] = ub
+                    g = g.copy()
+                    g[:, bad] = tab[:, ib]
+                    g.flags.writeable = False
+                    self._row_cache[which] = (i, lo, up, g)
+                    return i, g
+        i = np.minimum(keys.searchsorted(q, side="right") - 1, hi)
+        g = tab[:, i]
+        if q.ndim == 1 and q.size >= _CACHE_ROWS_FROM and i.min() >= 0:
+            up = keys[i + 1]
+            up[i == hi] = np.inf
+            g.flags.writeable = False
+            self._row_cache[which] = (i, keys[i], up, g)
+        return i, g
 
     def profile_at(self, tau):
         """Arc length, profile speed and acceleration of every robot at its clock ``tau``, shape (n,)."""
-        tau, i = self._profile_rows(tau)
-        t0, s0, v0, a, s1 = self._p_tab[:, i]
+        tau, i, rows = self._profile_rows(tau)
+        t0, s0, v0, a, s1 = rows
         dt = tau - t0
         # Past the end tau is clipped to the duration: dt reaches the last interval's end,
         # so s and v land on the end values without a separate branch.
@@ -153,14 +208,14 @@ class FleetReferences:
             turn's offset ``psi``. Exact: ``d(theta_ref)/dtau = omega_des`` and
             ``d(x_ref, y_ref)/dtau = v_des (cos, sin)(theta_ref)``.
         """
-        tau, i = self._profile_rows(tau)
-        t0, s0, v0, a, s1 = self._p_tab[:, i]
-        psi0, w0, alpha = self._p_spin[:, i]
+        tau, i, rows = self._profile_rows(tau)
+        t0, s0, v0, a, s1 = rows
         dt = tau - t0
         s = np.minimum(s0 + (v0 + 0.5 * a * dt) * dt, s1)
         v = v0 + a * dt
-        x, y, th, kappa = self.pose_and_curvature(np.clip(s, 0.0, self.length))
+        x, y, th, kappa = self.pose_and_curvature(_clip(s, 0.0, self.length))
         if self.has_turns:
+            psi0, w0, alpha = self._p_spin[:, i]
             th = th + psi0 + (w0 + 0.5 * alpha * dt) * dt
             w = kappa * v + w0 + alpha * dt
         else:
@@ -173,18 +228,21 @@ class FleetReferences:
 
         During a turn on the spot the reference heading adds the profile's offset: use :meth:`state_at`.
         """
-        return self.pose_and_curvature(np.clip(s, 0.0, self.length))[:3]
+        return self.pose_and_curvature(_clip(s, 0.0, self.length))[:3]
 
     def curvature(self, s):
         """Curvature of every robot's path at ``s`` [1/m] (right-continuous)."""
-        return self.pose_and_curvature(np.clip(s, 0.0, self.length))[3]
+        return self.pose_and_curvature(_clip(s, 0.0, self.length))[3]
 
     def pose_and_curvature(self, s):
         """``(x, y, theta, kappa)`` in one segment lookup; ``s`` of shape (n,) or (K, n), within [0, length]."""
-        i = np.minimum(np.searchsorted(self._k_keys, s + self._k_shift, side="right") - 1, self._k_hi)
-        k0, x0, y0, th0, kappa0, kappa1 = self._k_tab[:, i]
+        _, rows = self._rows(1, self._k_keys, s + self._k_shift, self._k_hi, self._k_tab)
+        k0, x0, y0, th0, kappa0, kappa1 = rows
         ds = s - k0
-        x, y, th = affine_curvature_pose(x0, y0, th0, kappa0, kappa1, ds)
+        if self._clothoids:
+            x, y, th = affine_curvature_pose(x0, y0, th0, kappa0, kappa1, ds)
+        else:
+            x, y, th = _segments.zoh_step(x0, y0, th0, 1.0, kappa0, ds)  # what affine_curvature_pose calls
         return x, y, th, kappa0 + kappa1 * ds
 
     def start_poses(self):
