@@ -51,6 +51,25 @@ def test_bad_campaign_file_is_one_line_and_exit_2(tmp_path, capsys, patch, field
     assert not out.exists()  # no partial output
 
 
+@pytest.mark.parametrize("d, field", [
+    ({"random_fleet": {"robots": [2, 3], "count": 2}, "scenario": "paper-exp2"}, "scenario: not allowed with random"),
+    ({"random_fleet": {"robots": [2, 3], "count": 2}, "seeds": 3}, "seeds: not allowed with random_fleet"),
+    ({"random_fleet": {"robots": [2, 3], "count": 0}}, "random_fleet.count: must be an integer >= 1, got 0"),
+    ({"random_fleet": {"robots": [3, 2], "count": 1}}, "random_fleet.robots[1]: must be an integer >= 3, got 2"),
+    ({"random_fleet": {"robots": [2, 3], "count": 1, "colour": 1}}, "random_fleet.colour: unknown key"),
+    ({"random_fleet": {"count": 1}}, "random_fleet.robots: missing"),
+    ({"scenario": {**ONE_ROBOT, "sensing": {"position_noise": 0.003}}, "engine": "compiled"},
+     "engine: compiled runs the ideal loop only"),
+])
+def test_bad_random_fleet_or_engine_is_one_line_and_exit_2(tmp_path, capsys, d, field):
+    f = tmp_path / "bad.yaml"
+    f.write_text(yaml.safe_dump({"name": "bad", **d}))
+    assert main(["campaign", str(f), "-o", str(tmp_path / "out"), "--workers", "0"]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and field in err and "Traceback" not in err
+    assert not (tmp_path / "out").exists()
+
+
 def test_dotted_keys_reach_lists_and_every_item(tmp_path):
     spec = C.campaign_from_dict({"scenario": "paper-exp2", "vary": {"robots[*].start_time": [1.0],
                                                                     "robots[1].offset": [[0, 0, 0]]}})
@@ -69,6 +88,86 @@ def test_seeds_are_common_across_combinations_and_distinct_across_replicates():
         by_rep.setdefault(r.replicate, set()).add(r.seed)
     assert all(len(s) == 1 for s in by_rep.values()) and len({next(iter(s)) for s in by_rep.values()}) == 3
     assert [r.seed for r in C.expand(small())] == [r.seed for r in runs]
+
+
+def _simulate_raw(raw, pose=None):
+    """A run simulated from its raw scenario mapping alone, outside the campaign machinery."""
+    from dataclasses import replace
+
+    from toolkit import fleet
+    from toolkit.scenarios.schema import scenario_from_dict
+
+    setup = scenario_from_dict(raw).setup()
+    return fleet.simulate(setup if pose is None else replace(setup, initial_pose=pose))
+
+
+def test_sensing_noise_is_seeded_per_run_and_the_row_is_its_scenario_with_that_seed():
+    spec = small(vary={"sensing.position_noise": [0.0, 0.003]}, perturb=None, seeds=3, task_seconds=1.0,
+                 metrics=["final_error", "rms_error", "max_abs_omega"])
+    res = C.run(spec)
+    noisy = [r for r in res.rows if float(r["sensing.position_noise"]) == 0.003]
+    quiet = [r for r in res.rows if float(r["sensing.position_noise"]) == 0.0]
+    assert len(noisy) == len(quiet) == 3
+    # Without noise and perturbation every replicate is the same run; with noise each seed draws its own.
+    assert len({r["rms_error"] for r in quiet}) == 1
+    assert len({r["rms_error"] for r in noisy}) == 3 and len({r["max_abs_omega"] for r in noisy}) == 3
+    assert C.run(spec).csv() == res.csv()  # same seeds, same bytes
+    for r in C.expand(spec):
+        raw = C.run_scenario_dict(spec, r)
+        assert raw["sensing"]["seed"] == r.seed and spec.scenario.get("sensing") is None
+        # The row is the scenario of run_scenario_dict, validated and simulated independently.
+        m = _simulate_raw(raw).metrics()
+        assert math.isclose(float(res.rows[r.index]["final_error"]), max(m["final_position_error"].values()),
+                            rel_tol=1e-9, abs_tol=1e-12)
+    # A noisy row differs from the noiseless one of the same replicate by a measurement-driven amount only.
+    assert all(float(a["rms_error"]) != float(b["rms_error"]) for a, b in zip(noisy, quiet))
+    # A varied sensing.seed is the file's choice and is kept.
+    fixed = small(vary={"sensing.position_noise": [0.003], "sensing.seed": [11]}, perturb=None, seeds=2,
+                  metrics=["rms_error"])
+    assert [C.run_scenario_dict(fixed, r)["sensing"]["seed"] for r in C.expand(fixed)] == [11, 11]
+    assert len({r["rms_error"] for r in C.run(fixed).rows}) == 1
+
+
+def test_runs_without_sensing_keep_their_scenario_and_auto_engine():
+    spec = small()
+    assert all("sensing" not in C.run_scenario_dict(spec, r) for r in C.expand(spec))
+    assert C._prepared(spec, C.expand(spec)[0])["setup"].sensor is None
+    noisy = small(vary={"sensing.position_noise": [0.003]}, engine="auto")
+    # The compiled loop is the ideal loop: with a sensor, auto must pick the fleet loop.
+    assert C._prepared(noisy, C.expand(noisy)[0])["engine"] == "fleet"
+
+
+def test_random_fleets_run_fleet_k_in_every_combination():
+    from toolkit.fleetgen import random_fleet
+
+    d = {"name": "rf", "random_fleet": {"robots": [2, 3], "count": 2, "seed": 4}, "seed": 9,
+         "vary": {"duration": [12, 16]}, "metrics": ["collisions", "min_distance", "final_error"]}
+    spec = C.campaign_from_dict(d)
+    res = C.run(spec)
+    assert res.errors == 0 and spec.n_runs == 4 and C.columns(spec)[4:6] == ["fleet_seed", "robots"]
+    rows = res.rows
+    # Replicate k is the same fleet in both combinations; the two fleets differ.
+    assert rows[0]["fleet_seed"] == rows[2]["fleet_seed"] != rows[1]["fleet_seed"] == rows[3]["fleet_seed"]
+    seeds = {int(r["fleet_seed"]) for r in rows}
+    assert seeds == {spec.random_fleet.fleet_seed(9, k) for k in (0, 1)} and len(seeds) == 2
+    # Fleet seeds are their own stream: never a run seed (SeedSequence([c, S, 0]) alone would equal the
+    # entropy [c, S] of replicate S's run seed), and distinct across fleets and generator seeds.
+    for S in range(4):
+        fl = {C.RandomFleets((2, 3), 40, S).fleet_seed(9, k) for k in range(40)}
+        assert len(fl) == 40 and fl.isdisjoint({C._replicate_seed(9, k) for k in range(40)})
+    for r in rows:
+        raw = random_fleet(int(r["fleet_seed"]), robots=(2, 3))
+        assert int(r["robots"]) == len(raw["robots"]) and 2 <= len(raw["robots"]) <= 3
+        raw["duration"] = int(r["duration"])
+        m = _simulate_raw(raw).metrics()  # the row is that fleet, generated and simulated independently
+        assert int(r["collisions"]) == len(m["collisions"])
+        assert math.isclose(float(r["min_distance"]), m["min_distance"], rel_tol=1e-9, abs_tol=1e-12)
+        assert math.isclose(float(r["final_error"]), max(m["final_position_error"].values()), rel_tol=1e-9)
+    # A different generator seed gives other fleets; the same file gives the same bytes.
+    other = C.campaign_from_dict({**d, "random_fleet": {**d["random_fleet"], "seed": 5}})
+    assert {r.fleet_seed for r in C.expand(other)}.isdisjoint(seeds)
+    assert C.run(C.campaign_from_dict(d)).csv() == res.csv()
+    assert "random fleets of 2-3 robots" in C.summary_markdown(res)
 
 
 def test_a_run_that_raises_is_recorded_and_the_campaign_goes_on(monkeypatch):
@@ -131,8 +230,11 @@ def test_table_is_records_or_a_dataframe():
 def test_local_cluster_of_two_processes_gives_the_in_process_bytes_even_when_a_worker_dies():
     from distributed import Client, LocalCluster
 
-    spec = small()
+    # With camera noise on: each worker draws a run's noise from its seed alone.
+    spec = small(vary={"sample_time": [0.2, 0.5, 1.2], "sensing.position_noise": [0.003]})
     serial = C.run(spec).csv()
+    quiet = C.run(small()).rows  # the same runs without the camera: every row must differ (the noise is on)
+    assert all(a["rms_error"] != b["rms_error"] for a, b in zip(C.parse_rows(spec, serial), quiet))
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             Client(cluster) as client:
         assert C.run(spec, client=client).csv() == serial

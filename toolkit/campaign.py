@@ -10,7 +10,13 @@ A campaign file (strict YAML; every error names the file, the field path and the
     seeds: 20                       # replicates per combination
     seed: 2009                      # campaign seed; replicate k uses the same derived seed in every
                                     # combination (common random numbers: combinations differ only
-                                    # in the varied values)
+                                    # in the varied values). When the scenario senses (a `sensing`
+                                    # block, or a varied sensing key), that seed is the run's
+                                    # `sensing.seed`, so the noise differs per replicate.
+    random_fleet: {robots: [4, 10], count: 100, seed: 1}   # instead of `scenario` and `seeds`: replicate
+                                    # k runs fleet k of toolkit.fleetgen.random_fleet, seeded from the
+                                    # campaign seed, the generator seed and k (the same fleet in every
+                                    # combination); optional `side` [m] of the floor
     perturb: {initial_pose: [0.01, 0.01, 5.0]}      # per replicate: normal noise on the initial pose
                                                     # [m, m, deg] (std), drawn from the run's seed
     metrics: [collisions, min_distance, completed, makespan, rms_error, settle_time, verdict]
@@ -47,8 +53,9 @@ import numpy as np
 
 from .errors import FileFormatError, ScenarioError, ToolkitError, fmt
 
-__all__ = ["CampaignSpec", "CampaignResult", "CampaignStatus", "Run", "load_campaign", "campaign_from_dict",
-           "builtin_campaigns", "expand", "run", "run_batch", "columns", "format_rows", "parse_rows",
+__all__ = ["CampaignSpec", "CampaignResult", "CampaignStatus", "RandomFleets", "Run", "load_campaign",
+           "campaign_from_dict", "builtin_campaigns", "expand", "run", "run_batch", "run_scenario_dict", "columns",
+           "format_rows", "parse_rows",
            "summary_markdown", "wilson_interval", "aggregate", "breakdown", "predicted_sample_time_bound"]
 
 METRICS = ("collisions", "min_distance", "completed", "makespan", "rms_error", "settle_time", "final_error",
@@ -56,10 +63,49 @@ METRICS = ("collisions", "min_distance", "completed", "makespan", "rms_error", "
 _TOP = {"name", "description", "scenario", "vary", "seeds", "seed", "random_fleet", "metrics", "perturb", "engine",
         "task_seconds", "settle_tolerance"}
 _KEY = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)(?:\[(\d+|\*)\])?$")
+_FLEET_KEYS = {"robots", "count", "seed", "side"}
+_FLEET_STREAM = 0x666C6565  # spawn key of the fleet seeds ("flee"), apart from the run seeds
 
 
 class CampaignError(ScenarioError):
     """A campaign file or specification is malformed; the message names the field path."""
+
+
+@dataclass(frozen=True)
+class RandomFleets:
+    """The ``random_fleet`` block: fleets of :func:`toolkit.fleetgen.random_fleet`, one per replicate.
+
+    Attributes
+    ----------
+    robots : (int, int)
+        Inclusive range of the number of robots of a fleet.
+    count : int
+        Number of fleets (the replicates of every combination).
+    seed : int
+        Generator seed S; fleet k is seeded by ``SeedSequence([campaign seed, S, k], spawn_key=(_FLEET_STREAM,))``.
+    side : float
+        Side of the square floor [m].
+    """
+
+    robots: tuple
+    count: int
+    seed: int
+    side: float = 2.0
+
+    def fleet_seed(self, campaign_seed: int, k: int) -> int:
+        """The ``random_fleet`` seed of fleet ``k`` (a 32-bit integer, independent of the run's seed).
+
+        SeedSequence reads its entropy list as one integer, so ``[c, S, 0]`` is ``[c, S]``, the entropy of
+        the run seed of replicate S: the spawn key puts the fleets in their own stream family.
+        """
+        ss = np.random.SeedSequence([campaign_seed, self.seed, k], spawn_key=(_FLEET_STREAM,))
+        return int(ss.generate_state(1, dtype=np.uint32)[0])
+
+    def scenario(self, campaign_seed: int, k: int) -> dict:
+        """The raw scenario mapping of fleet ``k``."""
+        from .fleetgen import random_fleet
+
+        return random_fleet(self.fleet_seed(campaign_seed, k), robots=self.robots, side=self.side)
 
 
 @dataclass(frozen=True)
@@ -70,7 +116,7 @@ class CampaignSpec:
     ----------
     name, description, source : str
     scenario : dict
-        The raw scenario mapping every run starts from.
+        The raw scenario mapping every run starts from (empty with ``random_fleet``).
     scenario_base : str or None
         Directory that relative path files of the scenario are resolved against.
     vary : tuple of (str, tuple)
@@ -87,6 +133,8 @@ class CampaignSpec:
         Target duration of one task [s].
     settle_tolerance : float
         Position error below which a robot counts as settled [m].
+    random_fleet : RandomFleets or None
+        Generated fleets instead of ``scenario``: replicate k runs fleet k (``seeds`` is the count).
     """
 
     name: str
@@ -102,6 +150,7 @@ class CampaignSpec:
     engine: str = "auto"
     task_seconds: float = 1.0
     settle_tolerance: float = 0.005
+    random_fleet: RandomFleets | None = None
 
     @property
     def combinations(self) -> list:
@@ -115,22 +164,34 @@ class CampaignSpec:
     @cached_property
     def digest(self) -> str:
         """A hash of everything that determines the rows (to refuse resuming a different campaign)."""
-        payload = json.dumps({"scenario": self.scenario, "vary": [[k, list(v)] for k, v in self.vary],
-                              "seeds": self.seeds, "seed": self.seed, "perturb": self.perturb_pose,
-                              "metrics": list(self.metrics), "engine": self.engine,
-                              "settle": self.settle_tolerance}, sort_keys=True, default=str)
+        data = {"scenario": self.scenario, "vary": [[k, list(v)] for k, v in self.vary], "seeds": self.seeds,
+                "seed": self.seed, "perturb": self.perturb_pose, "metrics": list(self.metrics), "engine": self.engine,
+                "settle": self.settle_tolerance}
+        # Keys added only when used, so the digests (and --resume) of campaigns without them are unchanged;
+        # a sensing campaign written before the noise was seeded per run must not be resumed.
+        if self.random_fleet is not None:
+            rf = self.random_fleet
+            data["random_fleet"] = [list(rf.robots), rf.count, rf.seed, rf.side]
+        if _senses(self):
+            data["sensing_seed"] = "per run"
+        payload = json.dumps(data, sort_keys=True, default=str)
         return hashlib.sha256(payload.encode()).hexdigest()[:16]
 
 
 @dataclass(frozen=True)
 class Run:
-    """One run: its index (the row order), combination, replicate, varied values and seed."""
+    """One run: its index (the row order), combination, replicate, varied values, seed, and fleet seed.
+
+    ``fleet_seed`` is the :func:`toolkit.fleetgen.random_fleet` seed of the run's fleet (None without
+    ``random_fleet``).
+    """
 
     index: int
     combination: int
     replicate: int
     values: tuple
     seed: int
+    fleet_seed: int | None = None
 
 
 # ------------------------------------------------------------------ loading
@@ -193,11 +254,23 @@ def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpe
     for k in data:
         if k not in _TOP:
             raise _err(source, k, f"unknown key (expected one of {', '.join(sorted(_TOP))})")
-    if "scenario" not in data:
+    rf = data.get("random_fleet")
+    fleets = None
+    if rf is not None:
+        fleets = _random_fleets(source, rf)
+        for k in ("scenario", "seeds"):
+            if k in data:
+                raise _err(source, k, "not allowed with random_fleet (the fleets are the scenarios and "
+                                      f"random_fleet.count the replicates), got {fmt(data[k])}")
+        if data.get("engine", "auto") == "compiled":
+            raise _err(source, "engine", "compiled runs one fixed single-robot scenario, not random fleets")
+    elif "scenario" not in data:
         raise _err(source, "scenario", "missing")
-    sc_ref = data["scenario"]
+    sc_ref = data.get("scenario")
     scen_base = None
-    if isinstance(sc_ref, dict):
+    if fleets is not None:
+        raw, scen_base = {}, None if base is None else str(base)
+    elif isinstance(sc_ref, dict):
         raw, sc_source = copy.deepcopy(sc_ref), f"{source}: scenario"
         scen_base = None if base is None else str(base)
     elif isinstance(sc_ref, str):
@@ -216,13 +289,8 @@ def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpe
         if not vals:
             raise _err(source, f"vary.{key}", "empty list: the product of the varied values is empty")
         vary.append((key, tuple(vals)))
-    seeds = _int(source, data.get("seeds", 1), "seeds", 1)
+    seeds = fleets.count if fleets is not None else _int(source, data.get("seeds", 1), "seeds", 1)
     seed = _int(source, data.get("seed", 0), "seed", 0)
-    rf = data.get("random_fleet")
-    if rf is not None:
-        # The generator (toolkit.fleetgen, INTERFACES item 6) lands with another branch.
-        raise _err(source, "random_fleet", "random fleets are not available in this build (toolkit.fleetgen), "
-                                            f"got {fmt(rf)}")
     pert = data.get("perturb")
     perturb = None
     if pert is not None:
@@ -246,17 +314,50 @@ def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpe
         source=source, scenario=raw, scenario_base=scen_base, vary=tuple(vary), seeds=seeds, seed=seed,
         perturb_pose=perturb, metrics=tuple(dict.fromkeys(mets)), engine=engine,
         task_seconds=_pos(source, data.get("task_seconds", 1.0), "task_seconds"),
-        settle_tolerance=_pos(source, data.get("settle_tolerance", 0.005), "settle_tolerance"))
-    # Every combination through the schema, before anything runs.
+        settle_tolerance=_pos(source, data.get("settle_tolerance", 0.005), "settle_tolerance"),
+        random_fleet=fleets)
+    # Every combination through the schema, before anything runs (with random fleets: on fleet 0; the
+    # generator's fleets are valid scenarios by construction, and one that is not becomes an error row).
     robots = None
     for values in spec.combinations:
         sc = _scenario(spec, values)
         if robots is not None and len(sc.robots) != robots and spec.engine == "compiled":
             raise _err(source, "engine", "compiled needs the same single robot in every combination")
         robots = len(sc.robots)
+        if spec.engine == "compiled" and not _ideal(sc):
+            # The compiled loop is the paper's ideal loop: it would silently drop the noise or the motors.
+            raise _err(source, "engine", "compiled runs the ideal loop only: the scenario has sensing, actuation or "
+                                         "faults (use engine: fleet)")
     if spec.engine == "compiled" and robots != 1:
         raise _err(source, "engine", f"compiled runs single-robot scenarios only, got {robots} robots")
     return spec
+
+
+def _ideal(sc) -> bool:
+    """No sensor, actuator or fault model: what the compiled single-robot loop simulates."""
+    return sc.sensor() is None and sc.actuator() is None and sc.fault_schedule() is None
+
+
+def _random_fleets(source, rf) -> RandomFleets:
+    if not isinstance(rf, dict):
+        raise _err(source, "random_fleet", f"must be a mapping {{robots: [lo, hi], count: N, seed: S}}, got {fmt(rf)}")
+    for k in rf:
+        if k not in _FLEET_KEYS:
+            raise _err(source, f"random_fleet.{k}", f"unknown key (expected one of {', '.join(sorted(_FLEET_KEYS))})")
+    for k in ("robots", "count"):
+        if k not in rf:
+            raise _err(source, f"random_fleet.{k}", "missing")
+    rb = rf["robots"]
+    if isinstance(rb, list) and len(rb) == 2:
+        lo = _int(source, rb[0], "random_fleet.robots[0]", 1)
+        hi = _int(source, rb[1], "random_fleet.robots[1]", lo)
+    elif isinstance(rb, int) and not isinstance(rb, bool):
+        lo = hi = _int(source, rb, "random_fleet.robots", 1)
+    else:
+        raise _err(source, "random_fleet.robots", f"must be a count or a range [lo, hi], got {fmt(rb)}")
+    return RandomFleets(robots=(lo, hi), count=_int(source, rf["count"], "random_fleet.count", 1),
+                        seed=_int(source, rf.get("seed", 0), "random_fleet.seed", 0),
+                        side=_pos(source, rf.get("side", 2.0), "random_fleet.side"))
 
 
 def _raw_scenario(ref, source, base):
@@ -311,17 +412,50 @@ def _set_key(raw: dict, key: str, value, source: str):
         targets = nxt
 
 
-def _combination_dict(spec: CampaignSpec, values) -> dict:
-    raw = copy.deepcopy(spec.scenario)
+def _combination_dict(spec: CampaignSpec, values, replicate: int = 0) -> dict:
+    """The raw scenario of a combination (with random fleets: on the replicate's fleet), before any seed."""
+    if spec.random_fleet is None:
+        raw = copy.deepcopy(spec.scenario)
+    else:
+        raw = spec.random_fleet.scenario(spec.seed, replicate)
     for (key, _), val in zip(spec.vary, values):
         _set_key(raw, key, val, spec.source)
     return raw
 
 
-def _scenario(spec: CampaignSpec, values):
+def _senses(spec: CampaignSpec) -> bool:
+    """Whether the base scenario or a varied key has a sensing block (the noise seed is then per run)."""
+    base = spec.scenario if isinstance(spec.scenario, dict) else {}
+    robots = base.get("robots") if isinstance(base.get("robots"), list) else []
+    return bool(base.get("sensing")) or any(isinstance(r, dict) and r.get("sensing") for r in robots) \
+        or any("sensing" in re.split(r"[.\[]", k) for k, _ in spec.vary)
+
+
+def _sets_sensing_seed(spec: CampaignSpec) -> bool:
+    """Whether the file chooses the noise seed itself (a varied ``sensing.seed``): then it is not replaced."""
+    return any(k == "sensing.seed" for k, _ in spec.vary)
+
+
+def run_scenario_dict(spec: CampaignSpec, r: Run) -> dict:
+    """The raw scenario mapping that run ``r`` simulates (what :func:`scenario_from_dict` validates).
+
+    The combination's values applied to the base scenario (or to the run's random fleet), and, when
+    that scenario has a measure stage (a non-empty ``sensing``), ``sensing.seed`` set to the run's
+    seed, so every replicate draws its own noise and the same seed gives the same noise. A varied
+    ``sensing.seed`` is kept as given. Runs without sensing get no seed key, so their rows are what
+    they were before noise seeds existed. The initial-pose perturbation is not part of the mapping.
+    """
+    raw = _combination_dict(spec, r.values, r.replicate)
+    if not _sets_sensing_seed(spec) and _prepared(spec, r)["setup"].sensor is not None:
+        sensing = raw.get("sensing")
+        raw["sensing"] = {**(sensing if isinstance(sensing, dict) else {}), "seed": int(r.seed)}
+    return raw
+
+
+def _scenario(spec: CampaignSpec, values, replicate: int = 0):
     from .scenarios.schema import scenario_from_dict
 
-    raw = _combination_dict(spec, values)
+    raw = _combination_dict(spec, values, replicate)
     try:
         return scenario_from_dict(raw, source=f"{spec.source}: scenario", base=None if spec.scenario_base is None
                                   else FsPath(spec.scenario_base))
@@ -338,29 +472,37 @@ def _replicate_seed(campaign_seed: int, replicate: int) -> int:
 def expand(spec: CampaignSpec) -> list[Run]:
     """Every run of the campaign, in row order (combination-major)."""
     seeds = [_replicate_seed(spec.seed, k) for k in range(spec.seeds)]
-    return [Run(c * spec.seeds + k, c, k, values, seeds[k])
+    rf = spec.random_fleet
+    fleets = [None if rf is None else rf.fleet_seed(spec.seed, k) for k in range(spec.seeds)]
+    return [Run(c * spec.seeds + k, c, k, values, seeds[k], fleets[k])
             for c, values in enumerate(spec.combinations) for k in range(spec.seeds)]
 
 
 def columns(spec: CampaignSpec) -> list[str]:
-    """The header of ``runs.csv``."""
-    return ["run", "combination", "replicate", "seed", *[k for k, _ in spec.vary], *spec.metrics, "status", "error"]
+    """The header of ``runs.csv`` (with random fleets also each fleet's generator seed and size)."""
+    fleet = ["fleet_seed", "robots"] if spec.random_fleet is not None else []
+    return ["run", "combination", "replicate", "seed", *fleet, *[k for k, _ in spec.vary], *spec.metrics, "status",
+            "error"]
 
 
 _CACHE: dict = {}
 
 
-def _prepared(spec: CampaignSpec, values):
-    """Per-process cache of a combination's scenario and (compiled engine) references and loop."""
-    key = (spec.digest, json.dumps(list(values), default=str))
+def _prepared(spec: CampaignSpec, r: Run):
+    """Per-process cache of a run's combination (and fleet): scenario, setup, compiled references and loop.
+
+    The noise seed is not part of it: :func:`_run_one` sets it on the cached setup's sensor, which is
+    what validating :func:`run_scenario_dict` would give (``sensing.seed`` only reaches the sensor).
+    """
+    key = (spec.digest, json.dumps(list(r.values), default=str), r.replicate if spec.random_fleet else None)
     hit = _CACHE.get(key)
     if hit is None:
         if len(_CACHE) > 64:
             _CACHE.clear()
-        sc = _scenario(spec, values)
+        sc = _scenario(spec, r.values, r.replicate)
         engine = spec.engine
         if engine == "auto":
-            engine = "compiled" if len(sc.robots) == 1 else "fleet"
+            engine = "compiled" if len(sc.robots) == 1 and _ideal(sc) else "fleet"
         hit = {"scenario": sc, "engine": engine, "setup": sc.setup()}
         if engine == "compiled":
             hit.update(_compiled_prep(sc))
@@ -423,8 +565,10 @@ def _settle(t, err, tol):
 
 
 def _run_one(spec: CampaignSpec, r: Run) -> dict:
-    prep = _prepared(spec, r.values)
+    prep = _prepared(spec, r)
     sc, setup = prep["scenario"], prep["setup"]
+    if setup.sensor is not None and not _sets_sensing_seed(spec):
+        setup = replace(setup, sensor=replace(setup.sensor, seed=int(r.seed)))  # sensing.seed = the run's seed
     pose0 = _initial_pose(sc, setup.initial_pose, spec, r.seed)
     if prep["engine"] == "compiled":
         X, U = prep["loop"](np.array([p[0] for p in pose0]), prep["R"])
@@ -445,11 +589,7 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
     else:
         from . import fleet
 
-        fields = {f for f in getattr(type(setup), "__dataclass_fields__", {})}
-        over = {"initial_pose": pose0}
-        if "seed" in fields:  # the fault model's noise (fleet-loop branch) draws from the run's seed
-            over["seed"] = r.seed
-        res = fleet.simulate(replace(setup, **over))
+        res = fleet.simulate(replace(setup, initial_pose=pose0))
         mt = res.metrics()
         K = len(res.v)
         err = np.hypot(res.x[:K] - res.x_ref, res.y[:K] - res.y_ref)
@@ -461,6 +601,7 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
              "final_error": max(mt["final_position_error"].values()), "max_abs_v": mt["max_abs_v"],
              "max_abs_omega": mt["max_abs_omega"],
              "verdict": "holds" if (mt.get("theorem1") or {}).get("holds") else "fails", "outcome": mt["status"]}
+    m["robots"] = len(sc.robots)
     m["rms_error"] = float(np.sqrt(np.mean(err ** 2)))
     m["settle_time"] = _settle(t, err, spec.settle_tolerance)
     return m
@@ -476,11 +617,13 @@ def run_batch(spec: CampaignSpec, runs: list) -> list[dict]:
     """
     rows = []
     for r in runs:
-        row = {"run": r.index, "combination": r.combination, "replicate": r.replicate, "seed": r.seed}
+        row = {"run": r.index, "combination": r.combination, "replicate": r.replicate, "seed": r.seed,
+               "fleet_seed": r.fleet_seed, "robots": ""}
         row.update({k: v for (k, _), v in zip(spec.vary, r.values)})
         try:
             m = _run_one(spec, r)
             row.update({k: m[k] for k in spec.metrics})
+            row["robots"] = m["robots"]
             row["status"], row["error"] = "ok", ""
         except Exception as exc:  # recorded, not fatal: a campaign must survive one bad run
             row.update({k: "" for k in spec.metrics})
@@ -704,10 +847,16 @@ def summary_markdown(result: CampaignResult, extra: str = "") -> str:
     spec = result.spec
     agg = aggregate(spec, result.rows)
     keys = [k for k, _ in spec.vary]
+    rf = spec.random_fleet
+    where = (f"Scenario: `{spec.scenario.get('name', 'inline')}`" if rf is None else
+             f"Scenarios: {rf.count} random fleets of {rf.robots[0]}-{rf.robots[1]} robots on a {rf.side:g} m floor "
+             f"(`toolkit.fleetgen.random_fleet`, generator seed {rf.seed}; replicate k is fleet k, its seed in "
+             "`fleet_seed`)")
     lines = [f"# Campaign `{spec.name}`", "", spec.description, "",
-             f"Scenario: `{spec.scenario.get('name', 'inline')}`; {len(spec.combinations)} combinations x "
+             f"{where}; {len(spec.combinations)} combinations x "
              f"{spec.seeds} seeds = {spec.n_runs} runs (campaign seed {spec.seed}, the same derived seed for "
-             "replicate k in every combination); "
+             "replicate k in every combination"
+             + ("; with sensing it is the run's `sensing.seed`" if _senses(spec) else "") + "); "
              + (f"initial-pose noise (std) {spec.perturb_pose[0]:g} m, {spec.perturb_pose[1]:g} m, "
                 f"{spec.perturb_pose[2]:g} deg; " if spec.perturb_pose else "no initial-pose noise; ")
              + f"{result.errors} runs raised. Status: {result.status.value}.", ""]
