@@ -7,13 +7,20 @@ import pathlib
 import toolkit
 
 PKG = pathlib.Path(toolkit.__file__).parent
-CLI = {"cli.py", "cli_fleet.py", "__main__.py"}
+CLI_PKG = PKG / "cli"
+# The files of the toolkit/cli package and ``python -m toolkit``, relative to the toolkit package: ``cli/bench.py``
+# may print, ``bench.py`` may not.
+CLI = {p.relative_to(PKG).as_posix() for p in CLI_PKG.glob("*.py")} | {"__main__.py"}
 # Front ends like the CLI: the assertion API and the pytest plugin run the derivations too (they do not print).
 FRONT_ENDS = {"testing.py", "pytest_plugin.py"}
 
 
 def modules():
     return [p for p in PKG.rglob("*.py")]
+
+
+def rel(p):
+    return p.relative_to(PKG).as_posix()
 
 
 def imported_names(path):
@@ -28,23 +35,23 @@ def imported_names(path):
 
 
 def test_only_the_cli_imports_the_derivations():
-    offenders = [p.name for p in modules() if "derivations" in imported_names(p) and p.name not in CLI | FRONT_ENDS]
+    offenders = [rel(p) for p in modules() if "derivations" in imported_names(p) and rel(p) not in CLI | FRONT_ENDS]
     assert offenders == []
 
 
 def test_matplotlib_only_in_the_plotting_module_and_the_cli():
-    offenders = [p.name for p in modules() if "matplotlib" in imported_names(p) and p.name not in CLI | {"plotting.py"}]
+    offenders = [rel(p) for p in modules() if "matplotlib" in imported_names(p) and rel(p) not in CLI | {"plotting.py"}]
     assert offenders == []
 
 
 def test_only_the_cli_prints():
     offenders = []
     for p in modules():
-        if p.name in CLI:
+        if rel(p) in CLI:
             continue
         for node in ast.walk(ast.parse(p.read_text())):
             if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "print":
-                offenders.append(f"{p.name}:{node.lineno}")
+                offenders.append(f"{rel(p)}:{node.lineno}")
     assert offenders == []
 
 
@@ -58,3 +65,74 @@ def test_every_public_name_is_exported_and_documented():
 def test_every_module_has_a_docstring():
     for p in modules():
         assert ast.get_docstring(ast.parse(p.read_text())), f"{p} has no module docstring"
+
+
+def cli_import_graph():
+    """``{module: set of toolkit.cli modules it imports}`` for the files of toolkit/cli, from their ASTs.
+
+    Every import counts, at module level or inside a function: a lazy import is still a dependency.
+    """
+    names = {p.stem for p in CLI_PKG.glob("*.py")}
+    graph = {}
+    for p in CLI_PKG.glob("*.py"):
+        deps = set()
+        for node in ast.walk(ast.parse(p.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                if node.level == 1:  # from .x import ..., from . import x, y
+                    deps |= {node.module.split(".")[0]} if node.module else {a.name for a in node.names}
+                elif node.level == 2 and node.module and node.module.split(".")[0] == "cli":  # from ..cli.x
+                    parts = node.module.split(".")
+                    deps |= {parts[1]} if len(parts) > 1 else {a.name for a in node.names}
+                elif node.level == 0 and node.module and node.module.startswith("toolkit.cli"):
+                    parts = node.module.split(".")
+                    deps |= {parts[2]} if len(parts) > 2 else {a.name for a in node.names}
+            elif isinstance(node, ast.Import):
+                deps |= {a.name.split(".")[2] for a in node.names if a.name.startswith("toolkit.cli.")}
+        graph[p.stem] = deps & names
+    return graph
+
+
+def _cycle(graph):
+    """A cycle of the directed graph as a list of nodes, or None (depth-first search, three colours)."""
+    colour, stack = dict.fromkeys(graph, 0), []
+
+    def visit(u):
+        colour[u] = 1
+        stack.append(u)
+        for v in sorted(graph[u]):
+            if colour[v] == 1:
+                return stack[stack.index(v):] + [v]
+            if colour[v] == 0 and (found := visit(v)):
+                return found
+        colour[u] = 2
+        stack.pop()
+        return None
+
+    for u in sorted(graph):
+        if colour[u] == 0 and (found := visit(u)):
+            return found
+    return None
+
+
+def test_the_cycle_finder_finds_a_cycle_and_accepts_a_dag():
+    assert _cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
+    assert _cycle({"a": {"a"}}) == ["a", "a"]
+    assert _cycle({"a": {"b", "c"}, "b": {"c"}, "c": set()}) is None
+
+
+def test_the_cli_package_has_no_import_cycle():
+    graph = cli_import_graph()
+    assert {"app", "common", "staging", "derive", "fleet"} <= set(graph)
+    assert _cycle(graph) is None
+
+
+def test_the_cli_dependencies_point_one_way():
+    graph = cli_import_graph()
+    assert [m for m, deps in graph.items() if "app" in deps] == ["__init__"]  # only the package imports app
+    assert graph["common"] == set()  # the shared helpers import no command module
+    assert graph["staging"] <= {"common"}
+    commands = {"derive", "profile", "fleet", "reproduce", "compare", "bench", "campaign", "schema"}
+    assert commands <= graph["app"]
+    shared = {"common", "staging", "guard", "claims", "scenario"}
+    for m in shared:
+        assert not graph[m] & (commands | {"app", "__init__"}), (m, graph[m])

@@ -413,7 +413,7 @@ def test_robots_overlapping_at_t0_are_a_failed_check(cmd, ws, capsys):
 
 
 def test_an_internal_error_is_one_line_exit_3_and_debug_shows_the_traceback(monkeypatch, capsys):
-    import toolkit.cli as cli
+    import toolkit.cli.derive as cli
 
     def boom(args):
         raise ZeroDivisionError("division by zero in a helper")

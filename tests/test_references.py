@@ -174,7 +174,7 @@ def test_all_segment_kinds_end_to_end(tmp_path, capsys):
 
     from toolkit import report
     from toolkit.cli import main
-    from toolkit.cli_fleet import _check
+    from toolkit.cli.scenario import _check
     from toolkit.scenarios.schema import load_scenario
 
     path = {"start": [0, 0, 0], "segments": [{"line": 0.3}, {"turn": {"angle": 90}},

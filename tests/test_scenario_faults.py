@@ -129,16 +129,16 @@ def test_progress_bar_on_a_terminal_only(monkeypatch):
     import io
     import sys
 
-    from toolkit import cli_fleet
+    from toolkit.cli import common
 
     class Tty(io.StringIO):
         def isatty(self):
             return True
 
     monkeypatch.setattr(sys, "stderr", io.StringIO())
-    assert cli_fleet._progress("run") is None  # not a terminal: silent
+    assert common._progress("run") is None  # not a terminal: silent
     tty = Tty()
     monkeypatch.setattr(sys, "stderr", tty)
-    show = cli_fleet._progress("run")
+    show = common._progress("run")
     show(500, 1000)
     assert "run [###############               ]  50.0%" in tty.getvalue()

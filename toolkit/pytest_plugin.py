@@ -129,7 +129,7 @@ class ControllerTable(pytest.File):
                                          error=f"{self.path.name}: tool.cftc.controllers: must be a list of "
                                                f"'FILE.py:NAME' strings, got {specs!r}")
             return
-        from .cli import _load_controller
+        from .cli.claims import _load_controller
 
         for spec in specs:
             name = spec.rsplit(":", 1)[-1]

@@ -204,7 +204,7 @@ def _load(scenario):
 def scenario_checks(scenario, certified: bool = False) -> DesignReport:
     """Theorem 1's hypotheses on each robot's desired reference, and the hazard of overlap at t = 0."""
     from .assumptions import check_desired_references
-    from .cli_guard import initial_overlaps
+    from .cli.guard import initial_overlaps
 
     sc = _load(scenario)
     rep = check_desired_references(sc.references(), sc.controller, sc.sample_time, sc.duration, sc.a_ref_max)

@@ -16,7 +16,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path as FsPath
 
-from .errors import FileFormatError, ParameterError, fmt
+from ..errors import FileFormatError, ParameterError, fmt
 
 __all__ = ["check_outputs", "FIGURE_FORMATS", "RunEstimate", "estimate_run", "check_budget", "initial_overlaps",
            "memory_limit_bytes", "TIME_LIMIT_S", "claims_json", "profile_json", "simulate_json",

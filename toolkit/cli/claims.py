@@ -1,0 +1,171 @@
+"""The subjects of the symbolic claims: a user's controller (loaded and checked), the built-in and baseline laws.
+
+Shared by ``derive``, ``report``, ``reproduce`` and ``compare``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import json
+import os
+import sys
+import time
+from pathlib import Path as FsPath
+
+from .. import report
+from ..errors import FileFormatError, ParameterError, ToolkitError
+from .common import _out
+
+__all__ = ["baseline_claims", "baseline_subjects"]
+
+
+def _load_controller(spec: str):
+    """``FILE.py:NAME`` or ``package.module:NAME`` -> a controller (object or zero-argument factory)."""
+    if ":" not in spec:
+        raise ParameterError(f"--controller: expected FILE.py:NAME or module:NAME, got {spec!r}")
+    where, name = spec.rsplit(":", 1)
+    if not where.endswith(".py") and ("/" in where or os.sep in where or FsPath(where).is_file()):
+        raise ParameterError(f"--controller: expected a .py file or a dotted module name, got {where!r}")
+    try:
+        if where.endswith(".py"):
+            p = FsPath(where)
+            if not p.is_file():
+                raise FileFormatError(f"--controller: no such file {where!r}")
+            modname = f"_cftc_user_{p.stem}"
+            mspec = importlib.util.spec_from_file_location(modname, p)
+            mod = importlib.util.module_from_spec(mspec)
+            # registered before it runs: dataclasses under `from __future__ import annotations` look it up
+            sys.modules[modname] = mod
+            try:
+                mspec.loader.exec_module(mod)
+            except BaseException:
+                sys.modules.pop(modname, None)
+                raise
+        else:
+            mod = importlib.import_module(where)
+    except ToolkitError:
+        raise
+    except Exception as exc:  # the user's module failed to import: say so in one line
+        raise ParameterError(f"--controller: cannot import {where!r}: {type(exc).__name__}: {exc}") from None
+    if not hasattr(mod, name):
+        raise ParameterError(f"--controller: {where!r} has no attribute {name!r}")
+    obj = getattr(mod, name)
+
+    from ..controllers.base import TrackingLaw
+
+    def is_controller(o):
+        return isinstance(o, TrackingLaw) and not isinstance(o, type)
+
+    if not is_controller(obj) and callable(obj):
+        try:
+            obj = obj()
+        except ToolkitError:
+            raise
+        except Exception as exc:
+            raise ParameterError(f"--controller: {name}() failed: {type(exc).__name__}: {exc}") from None
+    if not is_controller(obj):
+        raise ParameterError(f"--controller: {name!r} is not a controller (the protocol toolkit.controllers.base.TrackingLaw needs __call__, lyapunov, dissipation, v_max, omega_max), "
+                             f"got {type(obj).__name__}")
+    return obj
+
+
+def _check_proof_data(c, spec):
+    """The law and its proof data must evaluate with the SymPy backend: else one line, exit 2."""
+    import sympy as sp
+
+    from ..hypotheses import OMEGA_REF, V_REF
+    from ..ops import SYMPY
+
+    x, y, th = sp.symbols("x_e y_e theta_e", real=True)
+    what = "the law"
+    try:
+        for e in c(x, y, th, V_REF, OMEGA_REF, ops=SYMPY):
+            sp.sympify(e, strict=True)  # a string or an opaque object is not an expression
+        what = "lyapunov"
+        sp.sympify(c.lyapunov(x, y, th, ops=SYMPY), strict=True)
+        what = "dissipation"
+        for t in c.dissipation(x, y, th, V_REF, OMEGA_REF, ops=SYMPY):
+            sp.sympify(t.weight, strict=True), sp.sympify(t.phi(sp.Symbol("z", real=True)), strict=True)
+    except ToolkitError:
+        raise
+    except Exception as exc:
+        msg = " ".join(str(exc).split())[:160]
+        raise ParameterError(f"--controller: {spec}: SymPy cannot read {what}: {type(exc).__name__}: {msg}") from None
+
+
+def _subjects(args):
+    if getattr(args, "baselines", False):
+        base, desc = _subjects(type("A", (), {"controller": args.controller, "name": args.name})())
+        extra, edesc = baseline_subjects()
+        return base + extra, {**desc, **edesc}
+    if args.controller:
+        c = _load_controller(args.controller)
+        _check_proof_data(c, args.controller)
+        return [(args.name or "user", c)], {args.name or "user": report.user_subject_description(args.controller)}
+    import derivations
+
+    return derivations.default_subjects(), report.subject_descriptions()
+
+
+def _run_claims(args, quiet=False):
+    import derivations
+
+    subjects, desc = _subjects(args)
+    t0 = time.perf_counter()
+
+    def line(c):
+        if not quiet:
+            _out(f"{c.verdict.value.upper() if c.verdict == 'fails' else c.verdict.value:<24} {c.id:<34} "
+                 f"{c.equation:<18} {c.seconds:6.3f} s")
+            if c.verdict == "fails" and c.residual is not None:
+                import sympy as sp
+
+                _out(f"    residual: {sp.sstr(c.residual)[:400]}")
+            if c.verdict == "fails" and c.counterexample:
+                _out(f"    counterexample: {json.dumps(c.counterexample, sort_keys=True)[:400]}")
+            if c.verdict == "not applicable" and c.note:
+                _out(f"    why: {c.note[:200]}")
+            if c.verdict == "holds under assumptions" and c.numbers.get("assumptions"):
+                _out(f"    assumes: {'; '.join(c.numbers['assumptions'])[:300]}")
+
+    claims = derivations.run_claims(subjects, progress=line)
+    return claims, desc, time.perf_counter() - t0
+
+
+def _stage_theorem1(stage, out_dir, claims, desc):
+    from .. import report
+
+    out_dir = FsPath(out_dir)
+    stage.add(out_dir / "theorem1.md", report.theorem1_markdown(claims, desc))
+    stage.add(out_dir / "theorem1.html", report.theorem1_html(claims, desc))
+    stage.add(out_dir / "theorem1.json", report.theorem1_json(claims, desc))
+
+
+def _baseline_laws():
+    from ..controllers import JLN2001, Jiang1997, Kanayama1990
+
+    return [("kanayama1990", Kanayama1990(1.0, 220.0, 14.5)), ("jiang1997", Jiang1997(0.725, 1.0, 220.0)),
+            ("jln2001-reconstructed", JLN2001(22.0, 0.05, 20.0, 1.45, 0.5))]
+
+
+def baseline_subjects():
+    """``(subjects, descriptions)`` of the baseline laws for ``cftc derive --baselines``."""
+    return _baseline_laws(), report.baseline_descriptions()
+
+
+def baseline_claims():
+    """The Lyapunov claims (19), (20) and the sign of (20) for each baseline law."""
+    import derivations
+    from derivations import functions, lyapunov
+
+    laws = _baseline_laws()
+    from ..shaping import TANH
+
+    proved = {"tanh": functions.claim_saturation_in_S(TANH).verdict == derivations.HOLDS}
+    out = []
+    for name, law in laws:
+        out += [lyapunov.claim_lyapunov_candidate(law, name), lyapunov.claim_dissipation(law, name),
+                lyapunov.claim_dissipation_sign(law, name, proved)]
+    return out
+

@@ -1,0 +1,190 @@
+"""``cftc scenarios``, ``cftc check`` and ``cftc simulate``: a fleet scenario checked, then run."""
+
+from __future__ import annotations
+
+import io
+import json
+from pathlib import Path as FsPath
+
+from ..errors import ParameterError
+from .common import EXIT_CHECK, EXIT_OK, _out
+from .scenario import _check, _fault_check, _metrics, _print_check, _print_faults, _run, _safety
+from .staging import Staging, _commit_uninterrupted
+
+__all__ = ["cmd_check", "cmd_scenarios", "cmd_simulate"]
+
+
+def cmd_scenarios(args) -> int:
+    from ..scenarios.schema import builtin_names, load_scenario
+
+    for name in builtin_names():
+        sc = load_scenario(name)
+        _out(f"{name:<14} {len(sc.robots)} robots, {sc.duration:g} s, coordination "
+             f"{'on' if sc.coordination else 'off'}: {sc.description.split('.')[0].strip()}.")
+    return EXIT_OK
+
+
+def cmd_check(args) -> int:
+    from ..scenarios.schema import load_scenario
+
+    sc = load_scenario(args.scenario)
+    rep = _check(sc)
+    saf = _safety(sc)
+    cons = _fault_check(sc)
+    if args.json:
+        d = rep.to_dict()  # Theorem 1 on the desired references: holds, violations, robots
+        d.update(saf.to_dict())  # the safety analysis: verdict, hazards, tubes, sample_time, ...
+        d["scenario"] = sc.name
+        d["analysis_seconds"] = round(saf.seconds, 4)
+        if cons:
+            d["faults_void"] = [c.to_dict() for c in cons]
+        _out(json.dumps(d, indent=2, sort_keys=True))
+    else:
+        _out(f"{sc.name}: {len(sc.robots)} robots, T = {sc.sample_time:g} s, duration {sc.duration:g} s")
+        _print_check(rep, _out)
+        for line in saf.lines():
+            _out(line)
+        _print_faults(cons, _out)
+    # A fault that is predicted to deadlock or collide a robot is a hazard like any other.
+    faulty = any(c.kind.startswith("predicted") for c in cons)
+    return EXIT_OK if rep.holds and saf.verdict.value != "fails" and not faulty else EXIT_CHECK
+
+
+def _timeseries_csv(res) -> str:
+    cols = ["x", "y", "theta", "x_ref", "y_ref", "theta_ref", "s", "v_des", "v_ref", "omega_ref", "v", "omega"]
+    K = len(res.v)
+    lines = ["t,robot," + ",".join(cols)]
+    data = [res.x[:K], res.y[:K], res.theta[:K], res.x_ref, res.y_ref, res.theta_ref, res.s[:K], res.v_des,
+            res.v_ref, res.omega_ref, res.v, res.omega]
+    for k in range(K):
+        for r, name in enumerate(res.names):
+            lines.append(f"{res.t[k]:.6g},{name}," + ",".join(f"{d[k, r]:.9g}" for d in data))
+    return "\n".join(lines) + "\n"
+
+
+def _distances_csv(res) -> str:
+    head = "t," + ",".join(f"delta_{a}_{b}" for a, b in res.pairs)
+    rows = [f"{res.t[k]:.6g}," + ",".join(f"{v:.9g}" for v in res.pair_distance[k]) for k in range(len(res.t))]
+    return head + "\n" + "\n".join(rows) + "\n"
+
+
+def cmd_simulate(args) -> int:
+    from ..scenarios.schema import load_scenario
+
+    out_dir = FsPath(args.output)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise ParameterError(f"-o: {args.output!r} exists and is not a directory")
+    sc = load_scenario(args.scenario)
+    desired = _check(sc)
+    if not desired.holds and not args.force:
+        _print_check(desired, _out)
+        _out(f"refusing to run {sc.name}: the desired references break Theorem 1's hypotheses (use --force)")
+        return EXIT_CHECK
+    if args.animate is not None and FsPath(args.animate).suffix.lower() != ".gif":
+        raise ParameterError(f"--animate: must name a .gif file, got {args.animate!r}")
+    _print_faults(_fault_check(sc), _out)
+    coord = True if args.coordination else (False if args.no_coordination else None)
+    res = _run(sc, coord, args.duration, args.stop_on_collision, label=sc.name)
+    stage = Staging()
+    metrics = _metrics(sc, res, desired)
+    metrics["coordination"] = bool(sc.coordination if coord is None else coord)
+    from dataclasses import replace as _replace
+
+    from ..safety import prediction_outcomes, tube_excursion
+
+    run_sc = sc if coord is None else _replace(sc, coordination=coord)
+    saf = _safety(run_sc)
+    metrics["coordination_method"] = run_sc.method if metrics["coordination"] else None
+    metrics["verdict"] = saf.verdict.value
+    metrics["hazards_predicted"] = prediction_outcomes(saf, res)
+    if metrics["coordination"] and run_sc.method == "planned":
+        metrics["tube_excursion"] = tube_excursion(res, sc.controller, saf)
+    stage.add(out_dir / "metrics.json", json.dumps(metrics, indent=2, sort_keys=True) + "\n")
+    stage.add(out_dir / "timeseries.csv", _timeseries_csv(res))
+    if res.pair_distance is not None:
+        stage.add(out_dir / "distances.csv", _distances_csv(res))
+    if args.plot and len(res.v):
+        _stage_figures(stage, out_dir, sc, res, tag=sc.name)
+    if args.animate is not None and len(res.v):
+        stage.add(FsPath(args.animate), _animation_bytes(res, sc))
+    _commit_uninterrupted(stage)
+    if res.status == "aborted":
+        _out(f"{sc.name}: aborted: {res.reason}")
+        _out("wrote what was computed: " + ", ".join(str(p) for p in stage.files))
+        return 130 if "KeyboardInterrupt" in res.reason else 3
+    _out(f"{sc.name}: {res.status}, {res.stats['steps']} samples of {len(res.names)} robots in "
+         f"{res.stats['seconds']:.2f} s, coordination {'on' if metrics['coordination'] else 'off'}")
+    _out("  collisions: " + (", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in res.collisions) or "none"))
+    _out(f"  min distance to collision {res.min_distance:.4f} m ({'-'.join(res.min_distance_pair)} at "
+         f"{res.min_distance_time:.2f} s); max|v| {metrics['max_abs_v']:.4g} m/s, max|omega| {metrics['max_abs_omega']:.4g} rad/s")
+    _out(f"  Theorem 1 on the coordinated references: {'holds' if res.coordinated.holds else 'BROKEN'}")
+    _out(f"  safety verdict before the run: {saf.verdict.value}; predicted hazards: "
+         + (", ".join(f"{h['what']} ({'-'.join(h['robots'])}: {'came true' if h['came_true'] else 'did not happen'})"
+                      for h in metrics["hazards_predicted"]) or "none"))
+    if "tube_excursion" in metrics:
+        _out(f"  largest tube excursion max_t V_i(t) - V_i(0): {metrics['tube_excursion']['max_over_fleet']:.3g}")
+    _out("wrote " + ", ".join(str(p) for p in stage.files))
+    bad = metrics["coordination"] and (bool(res.collisions) or res.status == "deadlock")
+    if bad:
+        _out(f"coordinated run {'collided' if res.collisions else 'deadlocked'}: exit 1 (all output written)")
+    return EXIT_CHECK if bad else EXIT_OK
+
+
+def _animation_bytes(res, sc) -> bytes:
+    import tempfile
+
+    from matplotlib.animation import PillowWriter
+
+    from .. import plotting
+
+    anim = plotting.fleet_animation(res, [r.path for r in sc.robots], sc.diameter, title=sc.name)
+    with tempfile.TemporaryDirectory() as tmp:
+        f = FsPath(tmp) / "run.gif"
+        anim.save(f, writer=PillowWriter(fps=10))
+        import matplotlib.pyplot as plt
+
+        plt.close(anim._fig)
+        return f.read_bytes()
+
+
+def _stage_figures(stage, out_dir, sc, res, tag, names=None):
+    from .. import plotting
+
+    names = names or {}
+    lim = sc.controller
+    paths = [r.path for r in sc.robots]
+    files = {}
+    if res.pair_distance is not None:
+        files["distances"] = plotting.distances_figure(res, f"{tag}: distances to collision (29)")
+    files["paths"] = plotting.paths_figure(res, paths, sc.diameter,
+                                           f"{tag}: reference (solid) and actual (dotted) paths")
+    files["linear_velocities"] = plotting.linear_velocities_figure(res, float(lim.v_max),
+                                                                   f"{tag}: desired, reference and actual linear velocities")
+    files["angular_velocities"] = plotting.angular_velocities_figure(res, float(lim.omega_max),
+                                                                     f"{tag}: reference and actual angular velocities")
+    for key, fig in files.items():
+        stage.add_figure(out_dir / names.get(key, f"{key}.png"), fig)
+
+
+def _simulate_json(args) -> int:
+    import contextlib
+
+    from .guard import simulate_json
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):  # the human lines are replaced by the JSON document
+        code = args.func(args)
+    out_dir = FsPath(args.output)
+    lines = buf.getvalue().splitlines()
+    written = [p for p in sorted(out_dir.iterdir())] if out_dir.is_dir() else []
+    metrics_file = out_dir / "metrics.json"
+    if code == EXIT_CHECK and not metrics_file.exists():
+        from ..scenarios.schema import load_scenario
+
+        doc = simulate_json(None, code, [], refused=lines[-1] if lines else "refused",
+                            desired=_check(load_scenario(args.scenario)).to_dict())
+    else:
+        doc = simulate_json(json.loads(metrics_file.read_text()), code, written)
+    _out(json.dumps(doc, indent=2, sort_keys=True))
+    return code
+
