@@ -133,14 +133,15 @@ def build_parser() -> argparse.ArgumentParser:
     f.set_defaults(func=profile.cmd_profile)
 
     _add_fleet_commands(sub)
-    _add_ci_options(sub)
+    schema.add_command(sub, _out)
     return p
 
 
 def _add_fleet_commands(sub):
     """Register the fleet subcommands on the CLI's subparsers."""
 
-    s = sub.add_parser("scenarios", help="list the built-in scenarios", description="List the built-in scenarios.")
+    s = sub.add_parser("scenarios", help="list the built-in scenarios", description="List the built-in scenarios.",
+                       epilog="Example: cftc scenarios")
     s.set_defaults(func=fleet.cmd_scenarios)
 
     c = sub.add_parser("check", help="Theorem 1's hypotheses and the safety analysis of a scenario, before any run "
@@ -149,7 +150,10 @@ def _add_fleet_commands(sub):
                                    "with (18b)-(18c), v_ref uniformly continuous (no jumps), and per time interval "
                                    "which case of Theorem 1 applies. Then the safety analysis: a dry run of the "
                                    "coordination under perfect tracking, the tracking tubes from (19), one line per "
-                                   "predicted hazard, and the verdict certified / holds / fails.")
+                                   "predicted hazard, and the verdict certified / holds / fails.",
+                       epilog="Example: cftc check paper-exp2 --json. Scenario format: `cftc schema scenario`; "
+                              "JSON schema: toolkit/schemas/check.json. Exit 0 when the hypotheses hold, 1 when not "
+                              "(or when robots overlap at t = 0).")
     c.add_argument("scenario", help="scenario YAML file or built-in name (see `cftc scenarios`)")
     c.add_argument("--json", action="store_true", help="print the safety analysis as one JSON object (verdict, hazards, "
                                                         "tubes, smallest margin, sample_time)")
@@ -159,7 +163,8 @@ def _add_fleet_commands(sub):
                        description="Check the desired references, run the sampled-data fleet (coordination as in the "
                                    "scenario unless overridden), check the coordinated references, and write "
                                    "DIR/metrics.json, DIR/timeseries.csv, DIR/distances.csv and, with --plot, figures.",
-                       epilog="Example: cftc simulate paper-exp2 -o out/exp2 --plot")
+                       epilog="Example: cftc simulate paper-exp2 -o out/exp2 --plot. Scenario format: `cftc schema "
+                              "scenario`. Robots that overlap at t = 0 are a failed check (exit 1).")
     m.add_argument("scenario", help="scenario YAML file or built-in name")
     m.add_argument("-o", "--output", required=True, help="output directory")
     g = m.add_mutually_exclusive_group()
@@ -168,14 +173,16 @@ def _add_fleet_commands(sub):
     m.add_argument("--plot", action="store_true", help="also write the figures (PNG)")
     m.add_argument("--force", action="store_true", help="run even if the desired references break Theorem 1's hypotheses")
     m.add_argument("--stop-on-collision", action="store_true", help="end the run at the first collision")
-    m.add_argument("--duration", type=float, help="override the scenario's duration [s]")
+    m.add_argument("--duration", type=_number("--duration"), help="override the scenario's duration [s]")
     m.add_argument("--animate", metavar="RUN.gif", help="also write an animation of the fleet (GIF, Pillow)")
+    m.add_argument("--json", action="store_true", help="print a JSON summary on stdout (toolkit/schemas/simulate.json)")
     m.set_defaults(func=fleet.cmd_simulate)
 
     r = sub.add_parser("reproduce", help="the main job: derivations, profiles, checks, the paper's two experiments, reports",
                        description="Run every claim of Theorem 1, build the profiles, check both paper scenarios, run "
                                    "exp1 (no coordination) and exp2 (coordination) and write reports/theorem1.* and "
-                                   "reports/experiments/ (the equivalents of the paper's Figs. 2-6 and a summary).")
+                                   "reports/experiments/ (the equivalents of the paper's Figs. 2-6 and a summary).",
+                       epilog="Example: cftc reproduce --out reports")
     r.add_argument("--out", default="reports", help="report directory (default: reports)")
     r.set_defaults(func=reproduce.cmd_reproduce)
 
@@ -183,7 +190,8 @@ def _add_fleet_commands(sub):
                        description="Four experiments (large lateral errors, low speed under disturbances, a "
                                    "discontinuous omega_ref, tuning freedom), the same loop and limits for every "
                                    "controller, verdicts on the paper's claims, local modes, and the baselines' "
-                                   "symbolic Lyapunov checks.")
+                                   "symbolic Lyapunov checks.",
+                       epilog="Example: cftc compare --out reports")
     k.add_argument("--out", default="reports", help="report directory (default: reports)")
     k.set_defaults(func=compare.cmd_compare)
 
@@ -205,37 +213,13 @@ def _add_fleet_commands(sub):
 
     b = sub.add_parser("bench", help="benchmarks with ratios measured side by side in one run",
                        description="profiles: sweep vs CasADi NLP vs toppra; loop: one robot's closed loop vs "
-                                   "python-control; fleet: robot-steps/s for random fleets and peak memory.")
+                                   "python-control; fleet: robot-steps/s for random fleets and peak memory.",
+                       epilog="Example: cftc bench profiles --quick")
     b.add_argument("which", nargs="?", choices=("all", "profiles", "loop", "fleet", "coordination", "faults", "campaign"), default="all")
     b.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
     b.add_argument("--figure", help="with 'coordination': also write the six-robot crossroad in both modes "
                                     "(tubes, conflict zones) to this PNG")
     b.set_defaults(func=bench.cmd_bench)
-
-
-def _add_ci_options(sub):
-    """Options and help shared by the commands: ``--json`` on simulate, examples, where formats are documented."""
-    schema.add_command(sub, _out)
-    if "simulate" in sub.choices:
-        m = sub.choices["simulate"]
-        if not any("--json" in a.option_strings for a in m._actions):
-            m.add_argument("--json", action="store_true",
-                           help="print a JSON summary on stdout (toolkit/schemas/simulate.json)")
-        for a in m._actions:
-            if "--duration" in a.option_strings:
-                a.type = _number("--duration")
-    if "check" in sub.choices:
-        c = sub.choices["check"]
-        c.epilog = c.epilog or ("Example: cftc check paper-exp2 --json. Scenario format: `cftc schema scenario`; "
-                                "JSON schema: toolkit/schemas/check.json. Exit 0 when the hypotheses hold, 1 when not "
-                                "(or when robots overlap at t = 0).")
-    if "simulate" in sub.choices:
-        sub.choices["simulate"].epilog = (sub.choices["simulate"].epilog or "") + (". Scenario format: `cftc schema scenario`. Robots that overlap at t = 0 "
-                                           "are a failed check (exit 1).")
-    for name, ex in (("reproduce", "cftc reproduce --out reports"), ("compare", "cftc compare --out reports"),
-                     ("bench", "cftc bench profiles --quick"), ("scenarios", "cftc scenarios")):
-        if name in sub.choices and not sub.choices[name].epilog:
-            sub.choices[name].epilog = f"Example: {ex}"
 
 
 def _guard(args):
