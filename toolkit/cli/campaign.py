@@ -128,7 +128,6 @@ def cmd_campaign(args) -> int:
     import os
 
     from .. import campaign
-    from ..errors import FileFormatError
 
     out_dir = FsPath(args.output)
     if out_dir.exists() and not out_dir.is_dir():
@@ -137,19 +136,7 @@ def cmd_campaign(args) -> int:
         raise ParameterError(f"--workers: must be >= 0, got {args.workers}")
     spec = campaign.load_campaign(args.file)
     runs_csv, meta = out_dir / "runs.csv", out_dir / "campaign.json"
-    done = []
-    if runs_csv.exists():
-        if not args.resume:
-            raise FileFormatError(f"-o: {str(out_dir)!r} already holds runs.csv (use --resume, or another directory)")
-        old = json.loads(meta.read_text()).get("digest") if meta.is_file() else None
-        if old != spec.digest:
-            raise FileFormatError(f"--resume: {runs_csv} is from another campaign "
-                                  f"(digest {old}, this file {spec.digest})")
-        text = runs_csv.read_text()
-        done = campaign.parse_rows(spec, text)
-        keep = text[: text.rfind("\n") + 1] if not text.endswith("\n") else text
-        if keep != text:
-            runs_csv.write_text(keep)  # drop a line cut off when the previous run was killed
+    done = _finished_runs(spec, out_dir, args.resume)
     client, close = _campaign_client(args)  # before writing anything: an unreachable scheduler is bad input
     out_dir.mkdir(parents=True, exist_ok=True)
     meta.write_text(json.dumps({"name": spec.name, "source": spec.source, "digest": spec.digest,
@@ -183,14 +170,7 @@ def cmd_campaign(args) -> int:
         return 3
     fh.close()
     close()
-    stage = Staging()
-    stage.add(runs_csv, res.csv())  # canonical order: identical bytes for any worker count and across resumes
-    extra, mark = "", None
-    if "sample_time" in dict(spec.vary) and "completed" in spec.metrics:
-        extra, b, _ = _sample_time_note(res)
-        mark = (b.t_star, "T* (linearised bound)")
-    stage.add(out_dir / "summary.md", campaign.summary_markdown(res, extra=extra))
-    _campaign_figures(stage, out_dir, res, mark=mark)
+    stage = _stage_campaign(out_dir, spec, res)
     stage.commit()
     st = res.stats
     _out(f"{spec.name}: {res.status.value}; {st['ran']} runs in {st['seconds']:.2f} s "
@@ -198,3 +178,40 @@ def cmd_campaign(args) -> int:
     _out("wrote " + ", ".join(str(p) for p in stage.files))
     return EXIT_OK if res.status is campaign.CampaignStatus.COMPLETE else EXIT_CHECK
 
+
+
+def _finished_runs(spec, out_dir, resume):
+    """The rows of ``DIR/runs.csv`` already finished (``--resume``), after checking they are this campaign's."""
+    from .. import campaign
+    from ..errors import FileFormatError
+
+    runs_csv, meta = out_dir / "runs.csv", out_dir / "campaign.json"
+    done = []
+    if runs_csv.exists():
+        if not resume:
+            raise FileFormatError(f"-o: {str(out_dir)!r} already holds runs.csv (use --resume, or another directory)")
+        old = json.loads(meta.read_text()).get("digest") if meta.is_file() else None
+        if old != spec.digest:
+            raise FileFormatError(f"--resume: {runs_csv} is from another campaign "
+                                  f"(digest {old}, this file {spec.digest})")
+        text = runs_csv.read_text()
+        done = campaign.parse_rows(spec, text)
+        keep = text[: text.rfind("\n") + 1] if not text.endswith("\n") else text
+        if keep != text:
+            runs_csv.write_text(keep)  # drop a line cut off when the previous run was killed
+    return done
+
+
+def _stage_campaign(out_dir, spec, res):
+    """Stage a finished campaign's runs.csv (canonical order), summary.md and figures."""
+    from .. import campaign
+
+    stage = Staging()
+    stage.add(out_dir / "runs.csv", res.csv())  # canonical order: identical bytes for any worker count and resumes
+    extra, mark = "", None
+    if "sample_time" in dict(spec.vary) and "completed" in spec.metrics:
+        extra, b, _ = _sample_time_note(res)
+        mark = (b.t_star, "T* (linearised bound)")
+    stage.add(out_dir / "summary.md", campaign.summary_markdown(res, extra=extra))
+    _campaign_figures(stage, out_dir, res, mark=mark)
+    return stage

@@ -85,20 +85,8 @@ def cmd_simulate(args) -> int:
     _print_faults(_fault_check(sc), _out)
     coord = True if args.coordination else (False if args.no_coordination else None)
     res = _run(sc, coord, args.duration, args.stop_on_collision, label=sc.name)
+    metrics, saf = _simulate_metrics(sc, res, desired, coord)
     stage = Staging()
-    metrics = _metrics(sc, res, desired)
-    metrics["coordination"] = bool(sc.coordination if coord is None else coord)
-    from dataclasses import replace as _replace
-
-    from ..safety import prediction_outcomes, tube_excursion
-
-    run_sc = sc if coord is None else _replace(sc, coordination=coord)
-    saf = _safety(run_sc)
-    metrics["coordination_method"] = run_sc.method if metrics["coordination"] else None
-    metrics["verdict"] = saf.verdict.value
-    metrics["hazards_predicted"] = prediction_outcomes(saf, res)
-    if metrics["coordination"] and run_sc.method == "planned":
-        metrics["tube_excursion"] = tube_excursion(res, sc.controller, saf)
     stage.add(out_dir / "metrics.json", json.dumps(metrics, indent=2, sort_keys=True) + "\n")
     stage.add(out_dir / "timeseries.csv", _timeseries_csv(res))
     if res.pair_distance is not None:
@@ -112,6 +100,35 @@ def cmd_simulate(args) -> int:
         _out(f"{sc.name}: aborted: {res.reason}")
         _out("wrote what was computed: " + ", ".join(str(p) for p in stage.files))
         return 130 if "KeyboardInterrupt" in res.reason else 3
+    _print_run(sc, res, metrics, saf)
+    _out("wrote " + ", ".join(str(p) for p in stage.files))
+    bad = metrics["coordination"] and (bool(res.collisions) or res.status == "deadlock")
+    if bad:
+        _out(f"coordinated run {'collided' if res.collisions else 'deadlocked'}: exit 1 (all output written)")
+    return EXIT_CHECK if bad else EXIT_OK
+
+
+def _simulate_metrics(sc, res, desired, coord):
+    """``(metrics, safety analysis)`` of a run: the run's metrics, the verdict and predicted hazards of the
+    scenario as run (``coord`` overrides its coordination), and the tube excursion of a planned run."""
+    metrics = _metrics(sc, res, desired)
+    metrics["coordination"] = bool(sc.coordination if coord is None else coord)
+    from dataclasses import replace as _replace
+
+    from ..safety import prediction_outcomes, tube_excursion
+
+    run_sc = sc if coord is None else _replace(sc, coordination=coord)
+    saf = _safety(run_sc)
+    metrics["coordination_method"] = run_sc.method if metrics["coordination"] else None
+    metrics["verdict"] = saf.verdict.value
+    metrics["hazards_predicted"] = prediction_outcomes(saf, res)
+    if metrics["coordination"] and run_sc.method == "planned":
+        metrics["tube_excursion"] = tube_excursion(res, sc.controller, saf)
+    return metrics, saf
+
+
+def _print_run(sc, res, metrics, saf):
+    """The human summary of a finished run: status, collisions, distances, Theorem 1, predicted hazards."""
     _out(f"{sc.name}: {res.status}, {res.stats['steps']} samples of {len(res.names)} robots in "
          f"{res.stats['seconds']:.2f} s, coordination {'on' if metrics['coordination'] else 'off'}")
     _out("  collisions: " + (", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in res.collisions) or "none"))
@@ -123,11 +140,6 @@ def cmd_simulate(args) -> int:
                       for h in metrics["hazards_predicted"]) or "none"))
     if "tube_excursion" in metrics:
         _out(f"  largest tube excursion max_t V_i(t) - V_i(0): {metrics['tube_excursion']['max_over_fleet']:.3g}")
-    _out("wrote " + ", ".join(str(p) for p in stage.files))
-    bad = metrics["coordination"] and (bool(res.collisions) or res.status == "deadlock")
-    if bad:
-        _out(f"coordinated run {'collided' if res.collisions else 'deadlocked'}: exit 1 (all output written)")
-    return EXIT_CHECK if bad else EXIT_OK
 
 
 def _animation_bytes(res, sc) -> bytes:

@@ -46,19 +46,7 @@ def cmd_reproduce(args) -> int:
                                                      for c in res.collisions) or "none")
              + f"; min distance {res.min_distance:.4f} m; completed {sum(res.completed.values())}/{len(res.completed)}")
     _out("5/6 figures and summary")
-    from .. import plotting
-
-    stage.add_figure(exp / "fig2_distances_exp1.png", plotting.distances_figure(
-        res1, "Fig. 2 equivalent: distances to collision, experiment 1 (no coordination)"))
-    stage.add_figure(exp / "fig3_paths_exp2.png", plotting.paths_figure(
-        res2, [r.path for r in sc2.robots], sc2.diameter,
-        "Fig. 3 equivalent: reference (solid) and actual (dotted) paths, experiment 2"))
-    stage.add_figure(exp / "fig4_distances_exp2.png", plotting.distances_figure(
-        res2, "Fig. 4 equivalent: distances to collision, experiment 2 (coordination)"))
-    stage.add_figure(exp / "fig5_linear_velocities_exp2.png", plotting.linear_velocities_figure(
-        res2, float(sc2.controller.v_max), "Fig. 5 equivalent: desired, reference and actual linear velocities, experiment 2"))
-    stage.add_figure(exp / "fig6_angular_velocities_exp2.png", plotting.angular_velocities_figure(
-        res2, float(sc2.controller.omega_max), "Fig. 6 equivalent: reference and actual angular velocities, experiment 2"))
+    _stage_paper_figures(stage, exp, sc2, res1, res2)
     summary = report.experiments_summary(sc1, res1, d1, sc2, res2, d2, claims)
     ok = report.experiments_reproduced(sc1, res1, d1, sc2, res2, d2)
     stage.add(exp / "summary.md", summary)
@@ -98,3 +86,19 @@ def _reproduce_warehouse(stage, out, claims, checked):
          f"case 2 intervals {'present' if 2 in cases else 'ABSENT'}")
     return d.holds and not res.collisions and all(res.completed.values()) and 2 in cases
 
+
+def _stage_paper_figures(stage, exp, sc2, res1, res2):
+    """The equivalents of the paper's Figs. 2-6 from experiment 1 (``res1``) and experiment 2 (``sc2``, ``res2``)."""
+    from .. import plotting
+
+    stage.add_figure(exp / "fig2_distances_exp1.png", plotting.distances_figure(
+        res1, "Fig. 2 equivalent: distances to collision, experiment 1 (no coordination)"))
+    stage.add_figure(exp / "fig3_paths_exp2.png", plotting.paths_figure(
+        res2, [r.path for r in sc2.robots], sc2.diameter,
+        "Fig. 3 equivalent: reference (solid) and actual (dotted) paths, experiment 2"))
+    stage.add_figure(exp / "fig4_distances_exp2.png", plotting.distances_figure(
+        res2, "Fig. 4 equivalent: distances to collision, experiment 2 (coordination)"))
+    stage.add_figure(exp / "fig5_linear_velocities_exp2.png", plotting.linear_velocities_figure(
+        res2, float(sc2.controller.v_max), "Fig. 5 equivalent: desired, reference and actual linear velocities, experiment 2"))
+    stage.add_figure(exp / "fig6_angular_velocities_exp2.png", plotting.angular_velocities_figure(
+        res2, float(sc2.controller.omega_max), "Fig. 6 equivalent: reference and actual angular velocities, experiment 2"))
