@@ -73,10 +73,15 @@ def test_e_puck_cannot_reach_v_max_and_omega_max_at_once():
     assert va[0] == pytest.approx(0.1 * 0.1256 / 0.152, rel=1e-12) and isinstance(act, Actuator)
 
 
-@pytest.mark.parametrize("kw, msg", [({"lag": -0.1}, "lag: must be >= 0"),
-                                     ({"deadband": 0.004}, "deadband: needs the axle width"),
-                                     ({"wheel_speed_max": 6.0, "axle": 0.05}, "wheel_speed_max: needs robot.axle and robot.wheel_radius"),
-                                     ({"wheel_speed_max": -1.0, "axle": 0.05, "wheel_radius": 0.02}, "wheel_speed_max: must be > 0")])
+@pytest.mark.parametrize(
+    "kw, msg",
+    [
+        ({"lag": -0.1}, "lag: must be >= 0"),
+        ({"deadband": 0.004}, "deadband: needs the axle width"),
+        ({"wheel_speed_max": 6.0, "axle": 0.05}, "wheel_speed_max: needs robot.axle and robot.wheel_radius"),
+        ({"wheel_speed_max": -1.0, "axle": 0.05, "wheel_radius": 0.02}, "wheel_speed_max: must be > 0"),
+    ],
+)
 def test_bad_actuator_parameters(kw, msg):
     with pytest.raises(ParameterError, match=msg):
         MotorActuator(**kw)

@@ -49,7 +49,8 @@ def test_penalised_robots_get_a_halo_and_the_gif_is_written(tmp_path):
     anim = fleet_animation(res, [r.path for r in sc.robots], sc.diameter, every=400)
     anim._func(int(held[0]))
     halos = [p for p in anim._fig.axes[0].patches if isinstance(p, Circle) and p.radius > sc.diameter / 2]
-    assert [h.get_visible() for h in halos] == [bool(res.v_ref[held[0], r] < res.v_des[held[0], r] - 1e-9)
-                                                for r in range(4)]
+    assert [h.get_visible() for h in halos] == [
+        bool(res.v_ref[held[0], r] < res.v_des[held[0], r] - 1e-9) for r in range(4)
+    ]
     anim.save(tmp_path / "run.gif", writer=PillowWriter(fps=5))
     assert Image.open(tmp_path / "run.gif").n_frames == 1 + len(res.v) // 400 + (len(res.v) % 400 > 0)

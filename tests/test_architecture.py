@@ -101,7 +101,7 @@ def _cycle(graph):
         stack.append(u)
         for v in sorted(graph[u]):
             if colour[v] == 1:
-                return stack[stack.index(v):] + [v]
+                return stack[stack.index(v) :] + [v]
             if colour[v] == 0 and (found := visit(v)):
                 return found
         colour[u] = 2

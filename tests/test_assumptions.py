@@ -82,6 +82,7 @@ def test_case_2_is_recognised_on_synthetic_references():
 
 # ------------------------------------------------------------------ one checker (toolkit.hypotheses)
 
+
 def _samples(v, w):
     t = np.arange(len(v)) * 0.04
     return t, np.asarray(v, float)[:, None], np.asarray(w, float)[:, None]
@@ -90,7 +91,6 @@ def _samples(v, w):
 def test_a_margin_sub_domain_is_what_the_pre_run_check_enforces():
     """(18) => (14) states k_x > 0, i.e. |v_ref| < v_max - m_x, as its hypothesis: the check enforces exactly it."""
     from derivations import bounds
-
     from toolkit import ComplementGain
 
     ctrl = Kostic2009.paper_experiment().with_gains(k_x=ComplementGain(0.02))

@@ -83,35 +83,50 @@ FILES = {
     "sc-offset.yaml": sc(robot_extra="    offset: [0, 0]\n"),
     "sc-offset-nan.yaml": sc(robot_extra="    offset: [0, .nan, 0]\n"),
     "sc-start-neg.yaml": sc(robot_extra="    start_time: -1\n"),
-    "sc-profile-two.yaml": sc(robots="  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n"
-                                     "    profile: {constant: 0.05, optimal: {}}\n"),
-    "sc-profile-neg.yaml": sc(robots="  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n"
-                                     "    profile: {constant: -0.05}\n"),
-    "sc-profile-segs.yaml": sc(robots="  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n"
-                                      "    profile: {segments: [0.05, 0.05]}\n"),
-    "sc-opt-vmax.yaml": sc(robots="  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n"
-                                  "    profile: {optimal: {v_max: 0.5}}\n"),
-    "sc-opt-grid.yaml": sc(robots="  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n"
-                                  "    profile: {optimal: {grid: 400.5}}\n"),
-    "sc-opt-typo.yaml": sc(robots="  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n"
-                                  "    profile: {optimal: {amax: 0.1}}\n"),
-    "sc-no-name.yaml": sc(robots="  - path: {start: [0, 0, 0], segments: [{line: 1}]}\n"
-                                 "    profile: {constant: 0.05}\n"),
-    "sc-name-list.yaml": sc(robots="  - name: [a]\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n"
-                                   "    profile: {constant: 0.05}\n"),
-    "sc-path-bad.yaml": sc(robots="  - name: a\n    path: {start: [0, 0, 0], segments: [{line: -1}]}\n"
-                                  "    profile: {constant: 0.05}\n"),
+    "sc-profile-two.yaml": sc(
+        robots="  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n"
+        "    profile: {constant: 0.05, optimal: {}}\n"
+    ),
+    "sc-profile-neg.yaml": sc(
+        robots="  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n    profile: {constant: -0.05}\n"
+    ),
+    "sc-profile-segs.yaml": sc(
+        robots="  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n"
+        "    profile: {segments: [0.05, 0.05]}\n"
+    ),
+    "sc-opt-vmax.yaml": sc(
+        robots="  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n"
+        "    profile: {optimal: {v_max: 0.5}}\n"
+    ),
+    "sc-opt-grid.yaml": sc(
+        robots="  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n"
+        "    profile: {optimal: {grid: 400.5}}\n"
+    ),
+    "sc-opt-typo.yaml": sc(
+        robots="  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n    profile: {optimal: {amax: 0.1}}\n"
+    ),
+    "sc-no-name.yaml": sc(
+        robots="  - path: {start: [0, 0, 0], segments: [{line: 1}]}\n    profile: {constant: 0.05}\n"
+    ),
+    "sc-name-list.yaml": sc(
+        robots="  - name: [a]\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n    profile: {constant: 0.05}\n"
+    ),
+    "sc-path-bad.yaml": sc(
+        robots="  - name: a\n    path: {start: [0, 0, 0], segments: [{line: -1}]}\n    profile: {constant: 0.05}\n"
+    ),
     "sc-path-file.yaml": sc(robots="  - name: a\n    path: neg.yaml\n    profile: {constant: 0.05}\n"),
     "sc-path-missing.yaml": sc(robots="  - name: a\n    path: nowhere.yaml\n    profile: {constant: 0.05}\n"),
     "sc-path-binary.yaml": sc(robots="  - name: a\n    path: binary.yaml\n    profile: {constant: 0.05}\n"),
     "sc-overlap.yaml": sc(robots=ROBOT + ROBOT.replace("name: a", "name: b").replace("[0, 0, 0]", "[0.03, 0, 90]")),
     "notes.txt": "not python\n",
-    "ctrl_unreadable.py": ("from toolkit.controllers import Kostic2009\n"
-                           "class Odd(Kostic2009):\n"
-                           "    def lyapunov(self, *a, **k):\n"
-                           "        return 'x_e +* 2'\n"
-                           "def make():\n"
-                           "    return Odd.paper_experiment()\n"),
+    "ctrl_unreadable.py": (
+        "from toolkit.controllers import Kostic2009\n"
+        "class Odd(Kostic2009):\n"
+        "    def lyapunov(self, *a, **k):\n"
+        "        return 'x_e +* 2'\n"
+        "def make():\n"
+        "    return Odd.paper_experiment()\n"
+    ),
     "ctrl_raises.py": "raise RuntimeError('boom at import')\n",
     "ctrl_syntax.py": "def f(:\n",
 }
@@ -235,19 +250,45 @@ CASES = [
     (prof("--csv", "{o}/p.json"), 2, "--csv: the same file as -o"),
     (prof("--csv", "{o}/./p.json"), 2, "the same file as -o"),
     (prof("--sample-time", "0.04", "--reference", "{o}/p.json"), 2, "--reference: the same file as -o"),
-    (["profile", "{d}/good.yaml", "--v-max", "0.1", "--omega-max", "2", "-o", "{d}/good.yaml"], 2,
-     "-o: would overwrite the input PATH"),
+    (
+        ["profile", "{d}/good.yaml", "--v-max", "0.1", "--omega-max", "2", "-o", "{d}/good.yaml"],
+        2,
+        "-o: would overwrite the input PATH",
+    ),
     (["profile", "{d}/good.yaml", "--v-max", "0.1", "--omega-max", "2", "-o", "{d}"], 2, "is a directory"),
-    (["profile", "{d}/good.yaml", "--v-max", "0.1", "--omega-max", "2", "-o", "{d}/good.yaml/x.json"], 2,
-     "is a file, so"),
-    (["profile", "{d}/good.yaml", "--v-max", "0.1", "--omega-max", "2", "-o", "{o}/" + LONG + ".json"], 2,
-     "-o: file name too long (305 bytes, the limit is 255)"),
+    (
+        ["profile", "{d}/good.yaml", "--v-max", "0.1", "--omega-max", "2", "-o", "{d}/good.yaml/x.json"],
+        2,
+        "is a file, so",
+    ),
+    (
+        ["profile", "{d}/good.yaml", "--v-max", "0.1", "--omega-max", "2", "-o", "{o}/" + LONG + ".json"],
+        2,
+        "-o: file name too long (305 bytes, the limit is 255)",
+    ),
     (prof("--csv", "{o}/" + LONG + ".csv"), 2, "--csv: file name too long"),
     (["profile", "{d}/good.yaml", "--v-max", "0.1", "--omega-max", "2", "-o", ""], 2, "-o: must be a file name"),
-    (["profile", "{d}/good.yaml", "--v-max", "0.1", "--omega-max", "2", "-o", "/proc/cftc-test.json"], 2,
-     "/proc/cftc-test.json: cannot write"),
-    (["profile", "{d}/good.yaml", "--v-max", "0.1", "--omega-max", "2", "-o", "{o}/new/dir/p.json", "--plot",
-      "/proc/cftc-test.png"], 2, "cannot write"),
+    (
+        ["profile", "{d}/good.yaml", "--v-max", "0.1", "--omega-max", "2", "-o", "/proc/cftc-test.json"],
+        2,
+        "/proc/cftc-test.json: cannot write",
+    ),
+    (
+        [
+            "profile",
+            "{d}/good.yaml",
+            "--v-max",
+            "0.1",
+            "--omega-max",
+            "2",
+            "-o",
+            "{o}/new/dir/p.json",
+            "--plot",
+            "/proc/cftc-test.png",
+        ],
+        2,
+        "cannot write",
+    ),
     # ---------------------------------------------------------------- check
     (["check"], 2, "required: scenario"),
     (["check", "paper-exp7"], 2, "no such scenario file or built-in"),
@@ -311,8 +352,11 @@ CASES = [
     (["simulate", "paper-exp2", "-o", "{o}/run", "--duration", "0"], 2, "--duration: must be > 0"),
     (["simulate", "paper-exp2", "-o", "{o}/run", "--duration", "inf"], 2, "--duration: must be finite, got 'inf'"),
     (["simulate", "paper-exp2", "-o", "{o}/run", "--duration", "nan"], 2, "--duration: must be finite"),
-    (["simulate", "paper-exp2", "-o", "{o}/run", "--duration", "1e12"], 2,
-     "--duration: paper-exp2: the simulate needs about"),
+    (
+        ["simulate", "paper-exp2", "-o", "{o}/run", "--duration", "1e12"],
+        2,
+        "--duration: paper-exp2: the simulate needs about",
+    ),
     (["simulate", "paper-exp2", "-o", "{o}/run", "--duration", "ten"], 2, "--duration: must be a number"),
     (["simulate", "{d}/sc-huge.yaml", "-o", "{o}/run"], 2, "more than the memory limit"),
     (["simulate", "paper-exp2", "-o", "{d}/good.yaml"], 2, "-o: '"),
@@ -324,8 +368,11 @@ CASES = [
     (["simulate", "{d}", "-o", "{o}/run"], 2, "is a directory"),
     (["simulate", "paper-exp2", "-o", "{o}/run", "--plot", "png"], 2, "unrecognized arguments: png"),
     # /proc refuses new files even to root: the run happens, the write fails, nothing is left behind
-    (["simulate", "paper-exp2", "-o", "/proc/cftc-run", "--duration", "0.5"], 2,
-     "/proc/cftc-run/metrics.json: cannot write"),
+    (
+        ["simulate", "paper-exp2", "-o", "/proc/cftc-run", "--duration", "0.5"],
+        2,
+        "/proc/cftc-run/metrics.json: cannot write",
+    ),
     # ---------------------------------------------------------------- derive / report
     (["derive", "--controller", "nofile.py:x"], 2, "--controller: no such file 'nofile.py'"),
     (["derive", "--controller", "justaname"], 2, "--controller: expected FILE.py:NAME"),
@@ -371,8 +418,10 @@ def _tree(root):
 
 
 def _ids():
-    return [f"{k:03d}-" + "-".join(a.replace("{d}/", "").replace("{o}/", "")[:24] for a in argv[:4])
-            for k, (argv, _, _) in enumerate(CASES)]
+    return [
+        f"{k:03d}-" + "-".join(a.replace("{d}/", "").replace("{o}/", "")[:24] for a in argv[:4])
+        for k, (argv, _, _) in enumerate(CASES)
+    ]
 
 
 def test_the_suite_is_large_enough():
@@ -422,8 +471,9 @@ def test_an_internal_error_is_one_line_exit_3_and_debug_shows_the_traceback(monk
     monkeypatch.setattr(cli, "_derive_json", boom)
     assert main(["derive", "--json"]) == 3
     err = capsys.readouterr().err
-    assert err.strip() == ("cftc: internal error: ZeroDivisionError: division by zero in a helper; rerun with "
-                           "--debug for the traceback")
+    assert err.strip() == (
+        "cftc: internal error: ZeroDivisionError: division by zero in a helper; rerun with --debug for the traceback"
+    )
     with pytest.raises(ZeroDivisionError):
         main(["derive", "--json", "--debug"])
 

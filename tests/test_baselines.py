@@ -2,11 +2,12 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from derivations import CONDITIONAL, FAILS, HOLDS, lyapunov
 from toolkit import SYMPY
-from toolkit.controllers import Clipped, JLN2001, Jiang1997, Kanayama1990, Scaled
+from toolkit.controllers import JLN2001, Clipped, Jiang1997, Kanayama1990, Scaled
 from toolkit.errors import ParameterError
 
 
@@ -34,8 +35,11 @@ def test_jln_y_term_peaks_at_unit_lateral_error():
     assert abs(y[np.argmax(w)] - 1.0) < 1e-3  # not monotone: the weakness the paper's (i) addresses
 
 
-@pytest.mark.parametrize("law", [Kanayama1990(1.0, 220.0, 14.5), Jiang1997(0.725, 1.0, 220.0),
-                                 JLN2001(22.0, 0.05, 20.0, 1.45, 0.5)], ids=lambda c: c.name)
+@pytest.mark.parametrize(
+    "law",
+    [Kanayama1990(1.0, 220.0, 14.5), Jiang1997(0.725, 1.0, 220.0), JLN2001(22.0, 0.05, 20.0, 1.45, 0.5)],
+    ids=lambda c: c.name,
+)
 def test_each_baseline_passes_its_own_lyapunov_claims(law):
     assert lyapunov.claim_lyapunov_candidate(law, law.name).verdict == HOLDS
     assert lyapunov.claim_dissipation(law, law.name).verdict == HOLDS
@@ -61,8 +65,14 @@ finite = dict(allow_nan=False, allow_infinity=False)
 
 
 @settings(max_examples=200, deadline=None)
-@given(x=st.floats(-10, 10, **finite), y=st.floats(-10, 10, **finite), th=st.floats(-3.14, 3.14, **finite),
-       vr=st.floats(0, 0.1, **finite), wr=st.floats(-2, 2, **finite), wrap=st.sampled_from([Clipped, Scaled]))
+@given(
+    x=st.floats(-10, 10, **finite),
+    y=st.floats(-10, 10, **finite),
+    th=st.floats(-3.14, 3.14, **finite),
+    vr=st.floats(0, 0.1, **finite),
+    wr=st.floats(-2, 2, **finite),
+    wrap=st.sampled_from([Clipped, Scaled]),
+)
 def test_wrappers_respect_14(x, y, th, vr, wr, wrap):
     c = wrap(Kanayama1990(1.0, 220.0, 14.5))
     v, w = c(x, y, th, vr, wr)

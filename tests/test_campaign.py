@@ -15,30 +15,50 @@ from toolkit.cli import main
 REPORTS = Path(__file__).resolve().parents[1] / "reports" / "campaigns"
 
 ONE_ROBOT = {
-    "name": "one", "sample_time": 0.04, "duration": 30, "coordination": {"enabled": False},
-    "robots": [{"name": "1", "path": {"start": [0, 0, 0], "segments": [{"line": 1.0}]},
-                "profile": {"constant": 0.05, "a_max": 0.05}, "offset": [0.0, 0.02, 5.0]}],
+    "name": "one",
+    "sample_time": 0.04,
+    "duration": 30,
+    "coordination": {"enabled": False},
+    "robots": [
+        {
+            "name": "1",
+            "path": {"start": [0, 0, 0], "segments": [{"line": 1.0}]},
+            "profile": {"constant": 0.05, "a_max": 0.05},
+            "offset": [0.0, 0.02, 5.0],
+        }
+    ],
 }
 
 
 def small(**over):
-    d = {"name": "small", "scenario": ONE_ROBOT, "vary": {"sample_time": [0.2, 0.5, 1.2]}, "seeds": 3, "seed": 7,
-         "perturb": {"initial_pose": [0.01, 0.01, 5.0]}, "engine": "fleet", "task_seconds": 0.02,
-         "metrics": ["completed", "final_error", "rms_error", "settle_time", "max_abs_omega"]}
+    d = {
+        "name": "small",
+        "scenario": ONE_ROBOT,
+        "vary": {"sample_time": [0.2, 0.5, 1.2]},
+        "seeds": 3,
+        "seed": 7,
+        "perturb": {"initial_pose": [0.01, 0.01, 5.0]},
+        "engine": "fleet",
+        "task_seconds": 0.02,
+        "metrics": ["completed", "final_error", "rms_error", "settle_time", "max_abs_omega"],
+    }
     d.update(over)
     return C.campaign_from_dict(d, source="small.yaml")
 
 
 # ---------------------------------------------------------------- bad files
-@pytest.mark.parametrize("patch, field", [
-    ({"colour": 1}, "colour: unknown key"),
-    ({"vary": {"coordination.methd": ["feedback"]}}, "coordination.methd: unknown key"),
-    ({"vary": {"sample_time": []}}, "vary.sample_time: empty list"),
-    ({"vary": {"robots[9].offset": [[0, 0, 0]]}}, "robots[9] does not exist"),
-    ({"vary": {"sample_time": [0.1, -1.0]}}, "sample_time: must be > 0, got -1.0"),
-    ({"seeds": 0}, "seeds: must be an integer >= 1"),
-    ({"metrics": ["speed"]}, "metrics[0]: unknown metric"),
-])
+@pytest.mark.parametrize(
+    "patch, field",
+    [
+        ({"colour": 1}, "colour: unknown key"),
+        ({"vary": {"coordination.methd": ["feedback"]}}, "coordination.methd: unknown key"),
+        ({"vary": {"sample_time": []}}, "vary.sample_time: empty list"),
+        ({"vary": {"robots[9].offset": [[0, 0, 0]]}}, "robots[9] does not exist"),
+        ({"vary": {"sample_time": [0.1, -1.0]}}, "sample_time: must be > 0, got -1.0"),
+        ({"seeds": 0}, "seeds: must be an integer >= 1"),
+        ({"metrics": ["speed"]}, "metrics[0]: unknown metric"),
+    ],
+)
 def test_bad_campaign_file_is_one_line_and_exit_2(tmp_path, capsys, patch, field):
     d = {"name": "bad", "scenario": "paper-exp2", "vary": {"coordination.gamma": [0.1]}, "seeds": 1}
     d.update(patch)
@@ -51,16 +71,24 @@ def test_bad_campaign_file_is_one_line_and_exit_2(tmp_path, capsys, patch, field
     assert not out.exists()  # no partial output
 
 
-@pytest.mark.parametrize("d, field", [
-    ({"random_fleet": {"robots": [2, 3], "count": 2}, "scenario": "paper-exp2"}, "scenario: not allowed with random"),
-    ({"random_fleet": {"robots": [2, 3], "count": 2}, "seeds": 3}, "seeds: not allowed with random_fleet"),
-    ({"random_fleet": {"robots": [2, 3], "count": 0}}, "random_fleet.count: must be an integer >= 1, got 0"),
-    ({"random_fleet": {"robots": [3, 2], "count": 1}}, "random_fleet.robots[1]: must be an integer >= 3, got 2"),
-    ({"random_fleet": {"robots": [2, 3], "count": 1, "colour": 1}}, "random_fleet.colour: unknown key"),
-    ({"random_fleet": {"count": 1}}, "random_fleet.robots: missing"),
-    ({"scenario": {**ONE_ROBOT, "sensing": {"position_noise": 0.003}}, "engine": "compiled"},
-     "engine: compiled runs the ideal loop only"),
-])
+@pytest.mark.parametrize(
+    "d, field",
+    [
+        (
+            {"random_fleet": {"robots": [2, 3], "count": 2}, "scenario": "paper-exp2"},
+            "scenario: not allowed with random",
+        ),
+        ({"random_fleet": {"robots": [2, 3], "count": 2}, "seeds": 3}, "seeds: not allowed with random_fleet"),
+        ({"random_fleet": {"robots": [2, 3], "count": 0}}, "random_fleet.count: must be an integer >= 1, got 0"),
+        ({"random_fleet": {"robots": [3, 2], "count": 1}}, "random_fleet.robots[1]: must be an integer >= 3, got 2"),
+        ({"random_fleet": {"robots": [2, 3], "count": 1, "colour": 1}}, "random_fleet.colour: unknown key"),
+        ({"random_fleet": {"count": 1}}, "random_fleet.robots: missing"),
+        (
+            {"scenario": {**ONE_ROBOT, "sensing": {"position_noise": 0.003}}, "engine": "compiled"},
+            "engine: compiled runs the ideal loop only",
+        ),
+    ],
+)
 def test_bad_random_fleet_or_engine_is_one_line_and_exit_2(tmp_path, capsys, d, field):
     f = tmp_path / "bad.yaml"
     f.write_text(yaml.safe_dump({"name": "bad", **d}))
@@ -71,8 +99,9 @@ def test_bad_random_fleet_or_engine_is_one_line_and_exit_2(tmp_path, capsys, d, 
 
 
 def test_dotted_keys_reach_lists_and_every_item(tmp_path):
-    spec = C.campaign_from_dict({"scenario": "paper-exp2", "vary": {"robots[*].start_time": [1.0],
-                                                                    "robots[1].offset": [[0, 0, 0]]}})
+    spec = C.campaign_from_dict(
+        {"scenario": "paper-exp2", "vary": {"robots[*].start_time": [1.0], "robots[1].offset": [[0, 0, 0]]}}
+    )
     raw = C._combination_dict(spec, spec.combinations[0])
     assert [r["start_time"] for r in raw["robots"]] == [1.0] * 4
     assert raw["robots"][1]["offset"] == [0, 0, 0] and raw["robots"][0]["offset"] != [0, 0, 0]
@@ -102,8 +131,13 @@ def _simulate_raw(raw, pose=None):
 
 
 def test_sensing_noise_is_seeded_per_run_and_the_row_is_its_scenario_with_that_seed():
-    spec = small(vary={"sensing.position_noise": [0.0, 0.003]}, perturb=None, seeds=3, task_seconds=1.0,
-                 metrics=["final_error", "rms_error", "max_abs_omega"])
+    spec = small(
+        vary={"sensing.position_noise": [0.0, 0.003]},
+        perturb=None,
+        seeds=3,
+        task_seconds=1.0,
+        metrics=["final_error", "rms_error", "max_abs_omega"],
+    )
     res = C.run(spec)
     noisy = [r for r in res.rows if float(r["sensing.position_noise"]) == 0.003]
     quiet = [r for r in res.rows if float(r["sensing.position_noise"]) == 0.0]
@@ -117,13 +151,18 @@ def test_sensing_noise_is_seeded_per_run_and_the_row_is_its_scenario_with_that_s
         assert raw["sensing"]["seed"] == r.seed and spec.scenario.get("sensing") is None
         # The row is the scenario of run_scenario_dict, validated and simulated independently.
         m = _simulate_raw(raw).metrics()
-        assert math.isclose(float(res.rows[r.index]["final_error"]), max(m["final_position_error"].values()),
-                            rel_tol=1e-9, abs_tol=1e-12)
+        assert math.isclose(
+            float(res.rows[r.index]["final_error"]),
+            max(m["final_position_error"].values()),
+            rel_tol=1e-9,
+            abs_tol=1e-12,
+        )
     # A noisy row differs from the noiseless one of the same replicate by a measurement-driven amount only.
     assert all(float(a["rms_error"]) != float(b["rms_error"]) for a, b in zip(noisy, quiet))
     # A varied sensing.seed is the file's choice and is kept.
-    fixed = small(vary={"sensing.position_noise": [0.003], "sensing.seed": [11]}, perturb=None, seeds=2,
-                  metrics=["rms_error"])
+    fixed = small(
+        vary={"sensing.position_noise": [0.003], "sensing.seed": [11]}, perturb=None, seeds=2, metrics=["rms_error"]
+    )
     assert [C.run_scenario_dict(fixed, r)["sensing"]["seed"] for r in C.expand(fixed)] == [11, 11]
     assert len({r["rms_error"] for r in C.run(fixed).rows}) == 1
 
@@ -140,8 +179,13 @@ def test_runs_without_sensing_keep_their_scenario_and_auto_engine():
 def test_random_fleets_run_fleet_k_in_every_combination():
     from toolkit.fleetgen import random_fleet
 
-    d = {"name": "rf", "random_fleet": {"robots": [2, 3], "count": 2, "seed": 4}, "seed": 9,
-         "vary": {"duration": [12, 16]}, "metrics": ["collisions", "min_distance", "final_error"]}
+    d = {
+        "name": "rf",
+        "random_fleet": {"robots": [2, 3], "count": 2, "seed": 4},
+        "seed": 9,
+        "vary": {"duration": [12, 16]},
+        "metrics": ["collisions", "min_distance", "final_error"],
+    }
     spec = C.campaign_from_dict(d)
     res = C.run(spec)
     assert res.errors == 0 and spec.n_runs == 4 and C.columns(spec)[4:6] == ["fleet_seed", "robots"]
@@ -188,10 +232,23 @@ def test_a_run_that_raises_is_recorded_and_the_campaign_goes_on(monkeypatch):
 
 
 def test_compiled_engine_agrees_with_the_fleet_harness():
-    d = dict(scenario=ONE_ROBOT, vary={"robots[0].profile.constant": [0.03, 0.06]}, seeds=2, seed=3,
-             perturb={"initial_pose": [0.01, 0.01, 5.0]},
-             metrics=["completed", "makespan", "final_error", "rms_error", "settle_time", "max_abs_v",
-                      "max_abs_omega", "verdict"])
+    d = dict(
+        scenario=ONE_ROBOT,
+        vary={"robots[0].profile.constant": [0.03, 0.06]},
+        seeds=2,
+        seed=3,
+        perturb={"initial_pose": [0.01, 0.01, 5.0]},
+        metrics=[
+            "completed",
+            "makespan",
+            "final_error",
+            "rms_error",
+            "settle_time",
+            "max_abs_v",
+            "max_abs_omega",
+            "verdict",
+        ],
+    )
     fl = C.run(C.campaign_from_dict({**d, "engine": "fleet"}))
     co = C.run(C.campaign_from_dict({**d, "engine": "compiled"}))
     for a, b in zip(fl.rows, co.rows):
@@ -235,8 +292,10 @@ def test_local_cluster_of_two_processes_gives_the_in_process_bytes_even_when_a_w
     serial = C.run(spec).csv()
     quiet = C.run(small()).rows  # the same runs without the camera: every row must differ (the noise is on)
     assert all(a["rms_error"] != b["rms_error"] for a, b in zip(C.parse_rows(spec, serial), quiet))
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
-            Client(cluster) as client:
+    with (
+        LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster,
+        Client(cluster) as client,
+    ):
         assert C.run(spec, client=client).csv() == serial
         pids = client.run(os.getpid)
         killed = []
@@ -255,9 +314,20 @@ def test_the_cli_on_an_existing_scheduler_writes_the_in_process_bytes(tmp_path):
     from distributed import LocalCluster
 
     f = tmp_path / "c.yaml"
-    f.write_text(yaml.safe_dump({"name": "c", "scenario": ONE_ROBOT, "vary": {"sample_time": [0.3, 1.1]}, "seeds": 2,
-                                 "seed": 5, "perturb": {"initial_pose": [0.01, 0.01, 5.0]}, "engine": "fleet",
-                                 "metrics": ["completed", "final_error", "settle_time"]}))
+    f.write_text(
+        yaml.safe_dump(
+            {
+                "name": "c",
+                "scenario": ONE_ROBOT,
+                "vary": {"sample_time": [0.3, 1.1]},
+                "seeds": 2,
+                "seed": 5,
+                "perturb": {"initial_pose": [0.01, 0.01, 5.0]},
+                "engine": "fleet",
+                "metrics": ["completed", "final_error", "settle_time"],
+            }
+        )
+    )
     assert main(["campaign", str(f), "-o", str(tmp_path / "a"), "--workers", "0"]) == 0
     with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         assert main(["campaign", str(f), "-o", str(tmp_path / "b"), "--scheduler", cluster.scheduler_address]) == 0
@@ -282,11 +352,21 @@ def test_interrupted_campaign_keeps_what_finished_and_resume_gives_the_same_byte
 
     # Through the CLI: a runs.csv cut in the middle of a line, then --resume.
     f = tmp_path / "small.yaml"
-    f.write_text(yaml.safe_dump({"name": "small", "scenario": ONE_ROBOT, "vary": {"sample_time": [0.2, 0.5, 1.2]},
-                                 "seeds": 3, "seed": 7, "perturb": {"initial_pose": [0.01, 0.01, 5.0]},
-                                 "engine": "fleet", "task_seconds": 0.02,
-                                 "metrics": ["completed", "final_error", "rms_error", "settle_time",
-                                             "max_abs_omega"]}))
+    f.write_text(
+        yaml.safe_dump(
+            {
+                "name": "small",
+                "scenario": ONE_ROBOT,
+                "vary": {"sample_time": [0.2, 0.5, 1.2]},
+                "seeds": 3,
+                "seed": 7,
+                "perturb": {"initial_pose": [0.01, 0.01, 5.0]},
+                "engine": "fleet",
+                "task_seconds": 0.02,
+                "metrics": ["completed", "final_error", "rms_error", "settle_time", "max_abs_omega"],
+            }
+        )
+    )
     out = tmp_path / "out"
     assert main(["campaign", str(f), "-o", str(out), "--workers", "0"]) == 0
     whole = (out / "runs.csv").read_text()

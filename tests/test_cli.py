@@ -83,12 +83,14 @@ def test_derive_accepts_the_unmutated_controller_object(capsys):
 
 @pytest.mark.parametrize(
     "spec, message",
-    [("nofile.py:x", "--controller: no such file 'nofile.py'"),
-     ("justaname", "--controller: expected FILE.py:NAME"),
-     (f"{DATA / 'mutants.py'}:nothing", "has no attribute 'nothing'"),
-     (f"{DATA / 'mutants.py'}:MUTANTS", "is not a controller"),
-     ("os.path:join", "join() failed"),
-     ("{tmp}/notes.txt:x", "expected a .py file or a dotted module name")],
+    [
+        ("nofile.py:x", "--controller: no such file 'nofile.py'"),
+        ("justaname", "--controller: expected FILE.py:NAME"),
+        (f"{DATA / 'mutants.py'}:nothing", "has no attribute 'nothing'"),
+        (f"{DATA / 'mutants.py'}:MUTANTS", "is not a controller"),
+        ("os.path:join", "join() failed"),
+        ("{tmp}/notes.txt:x", "expected a .py file or a dotted module name"),
+    ],
 )
 def test_derive_bad_controller_specs_exit_2(spec, message, capsys, tmp_path):
     (tmp_path / "notes.txt").write_text("not python")
@@ -99,8 +101,27 @@ def test_derive_bad_controller_specs_exit_2(spec, message, capsys, tmp_path):
 
 def test_profile_writes_json_csv_and_figure(path_file, tmp_path, capsys):
     out_json, out_csv, out_png = tmp_path / "p.json", tmp_path / "p.csv", tmp_path / "p.png"
-    code, out, _ = run(["profile", str(path_file), "--v-max", "0.1", "--omega-max", "2", "--k-y", "11",
-                        "--a-max", "0.5", "-o", str(out_json), "--csv", str(out_csv), "--plot", str(out_png)], capsys)
+    code, out, _ = run(
+        [
+            "profile",
+            str(path_file),
+            "--v-max",
+            "0.1",
+            "--omega-max",
+            "2",
+            "--k-y",
+            "11",
+            "--a-max",
+            "0.5",
+            "-o",
+            str(out_json),
+            "--csv",
+            str(out_csv),
+            "--plot",
+            str(out_png),
+        ],
+        capsys,
+    )
     assert code == 0, out
     data = json.loads(out_json.read_text())
     for key in ("s", "v", "t", "a", "traversal_time", "active", "limits"):
@@ -113,16 +134,19 @@ def test_profile_writes_json_csv_and_figure(path_file, tmp_path, capsys):
 
 @pytest.mark.parametrize(
     "extra, message",
-    [(["--v-max", "-0.1", "--omega-max", "2"], "v_max: must be > 0, got -0.1"),
-     (["--v-max", "0.1", "--omega-max", "2", "--v-start", "0.3"], "v_start = 0.3 m/s exceeds the cap"),
-     (["--v-max", "0.1", "--omega-max", "2", "--a-max", "0"], "a_max: must be > 0, got 0.0"),
-     (["--v-max", "zero", "--omega-max", "2"], "--v-max: must be a number, got 'zero'"),
-     (["--v-max", "0.1", "--omega-max", "2", "--jerk-max", "1", "--solver", "sweep"], "cannot honour jerk_max")],
+    [
+        (["--v-max", "-0.1", "--omega-max", "2"], "v_max: must be > 0, got -0.1"),
+        (["--v-max", "0.1", "--omega-max", "2", "--v-start", "0.3"], "v_start = 0.3 m/s exceeds the cap"),
+        (["--v-max", "0.1", "--omega-max", "2", "--a-max", "0"], "a_max: must be > 0, got 0.0"),
+        (["--v-max", "zero", "--omega-max", "2"], "--v-max: must be a number, got 'zero'"),
+        (["--v-max", "0.1", "--omega-max", "2", "--jerk-max", "1", "--solver", "sweep"], "cannot honour jerk_max"),
+    ],
 )
 def test_profile_bad_input_one_line_exit_2_no_output(path_file, tmp_path, extra, message, capsys):
     outs = [tmp_path / "o.json", tmp_path / "o.csv", tmp_path / "o.png"]
-    code, _, err = run(["profile", str(path_file), *extra, "-o", str(outs[0]), "--csv", str(outs[1]),
-                        "--plot", str(outs[2])], capsys)
+    code, _, err = run(
+        ["profile", str(path_file), *extra, "-o", str(outs[0]), "--csv", str(outs[1]), "--plot", str(outs[2])], capsys
+    )
     assert code == 2
     assert message in err and len(err.strip().splitlines()) == 1
     assert not any(p.exists() for p in outs)
@@ -132,15 +156,36 @@ def test_profile_bad_input_one_line_exit_2_no_output(path_file, tmp_path, extra,
 def test_profile_bad_path_file(tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
     bad.write_text("start: [0, 0, 0]\nsegments:\n  - arc: {radius: -1, angle: 90}\n")
-    code, _, err = run(["profile", str(bad), "--v-max", "0.1", "--omega-max", "2", "-o", str(tmp_path / "x.json")], capsys)
+    code, _, err = run(
+        ["profile", str(bad), "--v-max", "0.1", "--omega-max", "2", "-o", str(tmp_path / "x.json")], capsys
+    )
     assert code == 2 and "segments[0].arc.radius: must be > 0, got -1.0" in err
     assert not (tmp_path / "x.json").exists()
 
 
 def test_profile_with_a_jerk_limit_uses_the_nlp(path_file, tmp_path, capsys):
     out = tmp_path / "j.json"
-    code, text, _ = run(["profile", str(path_file), "--v-max", "0.1", "--omega-max", "2", "--k-y", "11",
-                         "--a-max", "0.5", "--jerk-max", "0.5", "--grid", "150", "-o", str(out)], capsys)
+    code, text, _ = run(
+        [
+            "profile",
+            str(path_file),
+            "--v-max",
+            "0.1",
+            "--omega-max",
+            "2",
+            "--k-y",
+            "11",
+            "--a-max",
+            "0.5",
+            "--jerk-max",
+            "0.5",
+            "--grid",
+            "150",
+            "-o",
+            str(out),
+        ],
+        capsys,
+    )
     assert code == 0 and "solver casadi" in text
     data = json.loads(out.read_text())
     assert data["solver"] == "casadi" and "jerk" in data["active"] and data["limits"]["jerk_max"] == 0.5

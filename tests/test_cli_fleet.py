@@ -115,10 +115,12 @@ def test_simulate_writes_metrics_series_and_figures(tmp_path, capsys):
 
 @pytest.mark.parametrize(
     "argv, message",
-    [(["simulate", "nope.yaml", "-o", "X"], "nope.yaml: no such scenario file"),
-     (["simulate", "paper-exp2", "-o", "X", "--duration", "-3"], "--duration: must be > 0, got -3.0"),
-     (["check", "paper-exp7"], "no such scenario file or built-in"),
-     (["simulate", "paper-exp2"], "the following arguments are required: -o/--output")],
+    [
+        (["simulate", "nope.yaml", "-o", "X"], "nope.yaml: no such scenario file"),
+        (["simulate", "paper-exp2", "-o", "X", "--duration", "-3"], "--duration: must be > 0, got -3.0"),
+        (["check", "paper-exp7"], "no such scenario file or built-in"),
+        (["simulate", "paper-exp2"], "the following arguments are required: -o/--output"),
+    ],
 )
 def test_fleet_bad_input_exit_2_one_line_no_output(argv, message, tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
@@ -129,8 +131,10 @@ def test_fleet_bad_input_exit_2_one_line_no_output(argv, message, tmp_path, caps
 
 def test_bad_scenario_field_exit_2(tmp_path, capsys):
     f = tmp_path / "s.yaml"
-    f.write_text("robots:\n  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n    profile: {constant: 0.05}\n"
-                 "    start_tme: 3\n")
+    f.write_text(
+        "robots:\n  - name: a\n    path: {start: [0, 0, 0], segments: [{line: 1}]}\n    profile: {constant: 0.05}\n"
+        "    start_tme: 3\n"
+    )
     code, _, err = run(["check", str(f)], capsys)
     assert code == 2 and "robots[0].start_tme: unknown key" in err
 
@@ -144,17 +148,34 @@ def reproduced(tmp_path_factory):
 
 def test_reproduce_writes_the_papers_figures_and_summary(reproduced):
     exp = reproduced / "experiments"
-    for f in ("fig2_distances_exp1.png", "fig3_paths_exp2.png", "fig4_distances_exp2.png",
-              "fig5_linear_velocities_exp2.png", "fig6_angular_velocities_exp2.png", "summary.md",
-              "exp1_metrics.json", "exp2_metrics.json", "profile_robot3.png"):
+    for f in (
+        "fig2_distances_exp1.png",
+        "fig3_paths_exp2.png",
+        "fig4_distances_exp2.png",
+        "fig5_linear_velocities_exp2.png",
+        "fig6_angular_velocities_exp2.png",
+        "summary.md",
+        "exp1_metrics.json",
+        "exp2_metrics.json",
+        "profile_robot3.png",
+    ):
         assert (exp / f).exists(), f
     text = (exp / "summary.md").read_text()
     assert "**Reproduced: yes.**" in text and "robots 1 and 2 collide at" in text
 
 
-@pytest.mark.parametrize("name", ["experiments/summary.md", "experiments/exp1_metrics.json",
-                                  "experiments/exp2_metrics.json", "theorem1.md", "theorem1.json",
-                                  "experiments/warehouse_metrics.json", "proof_map.md"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "experiments/summary.md",
+        "experiments/exp1_metrics.json",
+        "experiments/exp2_metrics.json",
+        "theorem1.md",
+        "theorem1.json",
+        "experiments/warehouse_metrics.json",
+        "proof_map.md",
+    ],
+)
 def test_committed_experiment_reports_are_not_stale(reproduced, name):
     committed = REPO / "reports" / name
     assert committed.exists(), f"{committed} missing: run `cftc reproduce`"
@@ -162,6 +183,11 @@ def test_committed_experiment_reports_are_not_stale(reproduced, name):
 
 
 def test_committed_figures_exist():
-    for f in ("fig2_distances_exp1.png", "fig3_paths_exp2.png", "fig4_distances_exp2.png",
-              "fig5_linear_velocities_exp2.png", "fig6_angular_velocities_exp2.png"):
+    for f in (
+        "fig2_distances_exp1.png",
+        "fig3_paths_exp2.png",
+        "fig4_distances_exp2.png",
+        "fig5_linear_velocities_exp2.png",
+        "fig6_angular_velocities_exp2.png",
+    ):
         assert (REPO / "reports" / "experiments" / f).stat().st_size > 10_000

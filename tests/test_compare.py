@@ -36,8 +36,9 @@ def test_report_has_every_experiment_and_a_verdict_per_claim(regenerated):
 
 
 def test_settling_time_is_monotone_in_the_initial_offset():
-    rows, _ = compare.lateral_error_experiment(y0s=(0.05, 0.2, 0.5), duration=60.0,
-                                               controllers=compare.contenders()[:2])
+    rows, _ = compare.lateral_error_experiment(
+        y0s=(0.05, 0.2, 0.5), duration=60.0, controllers=compare.contenders()[:2]
+    )
     for label in {r["controller"] for r in rows}:
         times = [r["settle_s"] for r in rows if r["controller"] == label]
         assert times == sorted(times)

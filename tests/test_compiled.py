@@ -61,7 +61,7 @@ def test_summary_loop_equals_the_recorded_harness(refs):
     assert np.array_equal(s.x, X[-1]) and np.array_equal(s.theta, TH[-1])  # the same operations, bit for bit
     assert np.array_equal(s.max_abs_omega, np.abs(W).max(axis=0)) and np.array_equal(s.max_abs_v, np.abs(V).max(axis=0))
     err = np.hypot(X[:-1] - R[0][:, None], Y[:-1] - R[1][:, None])
-    assert np.allclose(s.rms_error, np.sqrt(np.mean(err ** 2, axis=0)), rtol=1e-13, atol=0)
+    assert np.allclose(s.rms_error, np.sqrt(np.mean(err**2, axis=0)), rtol=1e-13, atol=0)
     t = np.arange(R.shape[1]) * 0.04
     for j in range(n):
         above = np.flatnonzero(err[:, j] > 0.005)

@@ -4,10 +4,17 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from toolkit.coordination import (NeighbourList, RulePriorities, coordination_penalty, distances_to_collision,
-                                  pair_count, rule_lower)
+from toolkit.coordination import (
+    NeighbourList,
+    RulePriorities,
+    coordination_penalty,
+    distances_to_collision,
+    pair_count,
+    rule_lower,
+)
 from toolkit.shaping import penalty
 
 
@@ -108,10 +115,13 @@ def test_an_explicit_tie_break_reverses_the_tie():
     assert lower[0] == 0 and r.decisions[-1][3] == "tie broken by tie_break"
 
 
-@pytest.mark.parametrize("remaining, lower_expected, rule", [
-    ((0.0, 3.0), 1, "finished robot is an obstacle"),
-    ((3.0, 0.0), 0, "finished robot is an obstacle"),
-])
+@pytest.mark.parametrize(
+    "remaining, lower_expected, rule",
+    [
+        ((0.0, 3.0), 1, "finished robot is an obstacle"),
+        ((3.0, 0.0), 0, "finished robot is an obstacle"),
+    ],
+)
 def test_finished_robots_are_obstacles_not_competitors(remaining, lower_expected, rule):
     # Same lane, robot 2 ahead: "no overtaking" would make robot 1 yield; a finished robot overrides it.
     r = rules()

@@ -8,7 +8,7 @@ import pytest
 import sympy as sp
 
 import derivations
-from derivations import FAILS, HOLDS, CONDITIONAL, bounds, functions, lyapunov
+from derivations import CONDITIONAL, FAILS, HOLDS, bounds, functions, lyapunov
 from derivations.claims import SYM, is_identically_zero
 from toolkit import Kostic2009
 from toolkit.ops import SYMPY
@@ -153,8 +153,8 @@ def test_canonical_form_decides_20_where_naive_simplify_stalls():
 
 
 def test_error_dynamics_claim_fails_for_a_wrong_model(monkeypatch):
-    from derivations import kinematics
     import toolkit.unicycle as uni
+    from derivations import kinematics
 
     real = uni.error_dynamics
 
@@ -173,6 +173,7 @@ def test_claim_suite_runs_in_well_under_ten_seconds(all_claims):
 
 
 # ------------------------------------------------------------------ the corpus (issue 9)
+
 
 def load_corpus():
     import sys
@@ -202,8 +203,15 @@ def test_the_corpus_covers_every_class_with_40_variants():
     classes = Counter(v.cls for v in CORPUS)
     assert len(CORPUS) >= 40 and len({v.name for v in CORPUS}) == len(CORPUS)
     assert sum(v.verdict == "fails" for v in CORPUS) >= 20
-    for cls in ("wrong schedule", "margin", "name collision", "hypothesis abuse", "backend-only change",
-                "sign/normalisation", "admissible"):
+    for cls in (
+        "wrong schedule",
+        "margin",
+        "name collision",
+        "hypothesis abuse",
+        "backend-only change",
+        "sign/normalisation",
+        "admissible",
+    ):
         assert classes[cls] >= 2, cls
 
 
@@ -221,8 +229,11 @@ def test_corpus_variant_gets_its_verdict_from_the_right_claim(variant):
         assert failed == [], failed
 
 
-@pytest.mark.parametrize("variant", [v for v in CORPUS if v.claim == "eq18-14" and v.verdict == "fails"
-                                     and v.name != "kx-negative-everywhere"], ids=lambda v: v.name)
+@pytest.mark.parametrize(
+    "variant",
+    [v for v in CORPUS if v.claim == "eq18-14" and v.verdict == "fails" and v.name != "kx-negative-everywhere"],
+    ids=lambda v: v.name,
+)
 def test_a_wrong_schedule_counterexample_exceeds_the_limit_in_numpy(variant):
     ctrl, claims = corpus_run(variant)
     c = next(c for c in claims if c.id == f"{variant.name}/eq18-14")
@@ -236,11 +247,15 @@ def test_a_wrong_schedule_counterexample_exceeds_the_limit_in_numpy(variant):
 ACCEPTED = [v for v in CORPUS if v.verdict != "fails"]
 
 
-@pytest.mark.parametrize("variant", [v for v in ACCEPTED if v.cls in ("admissible", "margin")
-                                     and "kanayama" not in v.name], ids=lambda v: v.name)
+@pytest.mark.parametrize(
+    "variant",
+    [v for v in ACCEPTED if v.cls in ("admissible", "margin") and "kanayama" not in v.name],
+    ids=lambda v: v.name,
+)
 def test_an_accepted_law_satisfies_14_in_numpy_for_admissible_references(variant):
     """Property: references drawn from R that satisfy the stated hypotheses, states from a wide box."""
-    from hypothesis import given, settings, strategies as st
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
 
     from toolkit.hypotheses import theorem1_hypotheses
 
@@ -287,8 +302,13 @@ def test_an_undecidable_member_is_labelled_numerical():
 def test_verdicts_are_an_enum_whose_values_are_the_messages():
     from derivations import ASSUMED, NUMERIC, SKIPPED, Verdict
 
-    assert [v.value for v in Verdict] == ["holds", "holds under assumptions", "checked numerically", "fails",
-                                          "not applicable"]
+    assert [v.value for v in Verdict] == [
+        "holds",
+        "holds under assumptions",
+        "checked numerically",
+        "fails",
+        "not applicable",
+    ]
     assert f"{ASSUMED}" == "holds under assumptions" and NUMERIC == "checked numerically"
     assert CONDITIONAL is ASSUMED and SKIPPED.value == "not applicable"
 
@@ -315,7 +335,8 @@ def test_cli_registers_the_user_module_and_refuses_unreadable_proof_data(tmp_pat
         "class Mine(Kostic2009):\n"
         "    note: str = 'a dataclass field under postponed annotations'\n\n"
         "def law():\n"
-        "    return Mine(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0)\n")
+        "    return Mine(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0)\n"
+    )
     assert main(["derive", "--controller", f"{good}:law"]) == 0
     capsys.readouterr()
     bad = tmp_path / "opaque.py"
@@ -326,7 +347,8 @@ def test_cli_registers_the_user_module_and_refuses_unreadable_proof_data(tmp_pat
         "    def lyapunov(self, x_e, y_e, theta_e, ops=None):\n"
         "        return float(np.hypot(x_e, y_e))  # NumPy only: SymPy cannot read it\n\n"
         "def law():\n"
-        "    return Opaque(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0)\n")
+        "    return Opaque(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0)\n"
+    )
     code = main(["derive", "--controller", f"{bad}:law"])
     out, err = capsys.readouterr()
     assert code == 2 and out == ""

@@ -35,8 +35,15 @@ def test_disturbances_are_the_stages_of_the_one_loop():
     refs = straight_refs()
     d = Disturbances(sigma_xy=0.002, sigma_theta=0.01, lag=0.1, deadband=0.004, seed=5, latency=1)
     a = track_disturbed(ctrl, *refs, P0, 0.04, d)
-    b = track(ctrl, *refs, P0, 0.04, sensor=CameraSensor(0.002, 0.01, 1, 5),
-              actuator=MotorActuator(lag=0.1, deadband=0.004, axle=0.052), errors=True)
+    b = track(
+        ctrl,
+        *refs,
+        P0,
+        0.04,
+        sensor=CameraSensor(0.002, 0.01, 1, 5),
+        actuator=MotorActuator(lag=0.1, deadband=0.004, axle=0.052),
+        errors=True,
+    )
     assert all(np.array_equal(p, q) for u, w in zip(a, b) for p, q in zip(u, w))
 
 

@@ -6,8 +6,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from toolkit.bench import random_fleet
+from toolkit.controllers.base import ComplementGain, ConstantGain
 from toolkit.controllers.kostic2009 import Kostic2009
-from toolkit.controllers.base import ConstantGain, ComplementGain
 from toolkit.fused import fused_law
 from toolkit.ops import _np_sinc
 from toolkit.unicycle import tracking_error, wrap_angle, zoh_step
@@ -18,16 +18,34 @@ def _bits(a):
 
 
 @settings(max_examples=40, deadline=None)
-@given(seed=st.integers(0, 2**31 - 1), sat=st.sampled_from(["tanh", "rational"]),
-       const=st.booleans(), margin=st.sampled_from([0.0, 0.01]))
+@given(
+    seed=st.integers(0, 2**31 - 1),
+    sat=st.sampled_from(["tanh", "rational"]),
+    const=st.booleans(),
+    margin=st.sampled_from([0.0, 0.01]),
+)
 def test_fused_law_is_bit_identical_to_the_law(seed, sat, const, margin):
     rng = np.random.default_rng(seed)
     n = int(rng.integers(1, 40))
     kx = ConstantGain(0.03) if const else ComplementGain(margin)
-    c = Kostic2009(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0,
-                   saturation_x=sat, saturation_theta=sat, k_x=kx)
-    args = [rng.normal(0, 0.05, n), rng.normal(0, 0.05, n), rng.uniform(-np.pi, np.pi, n),
-            rng.uniform(-0.1, 0.1, n), rng.uniform(-1, 1, n)]
+    c = Kostic2009(
+        k_y=11.0,
+        k_xy=20.0,
+        c_x=20.0,
+        c_theta=0.5,
+        v_max=0.1,
+        omega_max=2.0,
+        saturation_x=sat,
+        saturation_theta=sat,
+        k_x=kx,
+    )
+    args = [
+        rng.normal(0, 0.05, n),
+        rng.normal(0, 0.05, n),
+        rng.uniform(-np.pi, np.pi, n),
+        rng.uniform(-0.1, 0.1, n),
+        rng.uniform(-1, 1, n),
+    ]
     args[2][: n // 3] = 0.0  # theta_e = 0 exercises sinc's exact branch
     law = fused_law(c)
     assert law is not c

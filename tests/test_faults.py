@@ -24,10 +24,19 @@ def lane(n_robots=2, ranks=(0, 1), duration=40.0, faults=(), **kw):
         p = Path((x0[r], 0.0, 0.0), [Line(1.5)])
         robots.append(RobotReference(str(r + 1), p, plan_profile(p, lim, grid=30)))
     refs = FleetReferences(robots)
-    return FleetSetup(references=refs, controller=Kostic2009.paper_experiment(), diameter=0.07, sample_time=T,
-                      duration=duration, initial_pose=(x0.astype(float), np.zeros(n_robots), np.zeros(n_robots)),
-                      coordination=True, gamma=0.1, ranks=None if ranks is None else np.array(ranks),
-                      faults=FaultSchedule(n_robots, tuple(faults)) if faults else None, **kw)
+    return FleetSetup(
+        references=refs,
+        controller=Kostic2009.paper_experiment(),
+        diameter=0.07,
+        sample_time=T,
+        duration=duration,
+        initial_pose=(x0.astype(float), np.zeros(n_robots), np.zeros(n_robots)),
+        coordination=True,
+        gamma=0.1,
+        ranks=None if ranks is None else np.array(ranks),
+        faults=FaultSchedule(n_robots, tuple(faults)) if faults else None,
+        **kw,
+    )
 
 
 def test_a_stopped_leader_halts_for_good_and_its_followers_deadlock_behind_it():
@@ -42,8 +51,10 @@ def test_a_stopped_leader_halts_for_good_and_its_followers_deadlock_behind_it():
     # Each follower waits behind the one ahead, about D + something of the penalty apart.
     gap = res.x[-1, :-1] - res.x[-1, 1:] - 0.07
     assert np.all((gap > 0) & (gap < 0.1))
-    pred = {c.robot: c.kind for c in fault_consequences(setup.references, setup.faults, 0.07, 0.1,
-                                                        ranks=np.array([0, 1, 2]))}
+    pred = {
+        c.robot: c.kind
+        for c in fault_consequences(setup.references, setup.faults, 0.07, 0.1, ranks=np.array([0, 1, 2]))
+    }
     assert pred == {"1": "theorem 1 void", "2": "predicted deadlock", "3": "predicted deadlock"}
 
 
@@ -52,8 +63,11 @@ def test_a_stopped_robot_of_lower_priority_is_run_into_and_that_is_predicted():
     setup = lane(2, ranks=(1, 0), faults=[Fault(0, "stop", at=10.0)])
     res = simulate(setup)
     assert [c.robots for c in res.collisions] == [("1", "2")]
-    pred = [c for c in fault_consequences(setup.references, setup.faults, 0.07, 0.1, ranks=np.array([1, 0]))
-            if c.robot == "2"]
+    pred = [
+        c
+        for c in fault_consequences(setup.references, setup.faults, 0.07, 0.1, ranks=np.array([1, 0]))
+        if c.robot == "2"
+    ]
     assert pred[0].kind == "predicted collision"
 
 
@@ -66,15 +80,20 @@ def test_the_rules_predict_the_follower_s_deadlock():
 
 
 def test_blind_freezes_the_measured_pose_for_its_window():
-    setup = lane(1, ranks=None, duration=20.0, faults=[Fault(0, "blind", at=4.0, duration=2.0)],
-                 sensor=CameraSensor(position_noise=0.001, seed=1))
+    setup = lane(
+        1,
+        ranks=None,
+        duration=20.0,
+        faults=[Fault(0, "blind", at=4.0, duration=2.0)],
+        sensor=CameraSensor(position_noise=0.001, seed=1),
+    )
     res = simulate(setup)
     xm = res.series.x_meas[:, 0]
     k0, k1 = int(round(4.0 / T)), int(round(6.0 / T))
     assert np.all(xm[k0:k1] == xm[k0 - 1])  # frozen at the last measurement before the fault
-    assert xm[k1] != xm[k0 - 1] and len(np.unique(xm[k0 - 20:k0])) == 20  # noisy again after, and before
+    assert xm[k1] != xm[k0 - 1] and len(np.unique(xm[k0 - 20 : k0])) == 20  # noisy again after, and before
     # Blind, the controller thinks it is behind and speeds up: the true robot runs ahead of its reference.
-    err = res.x[:len(res.v), 0] - res.x_ref[:, 0]
+    err = res.x[: len(res.v), 0] - res.x_ref[:, 0]
     assert err[k1 - 1] > err[k0] + 0.01
 
 
@@ -82,7 +101,7 @@ def test_slow_delivers_the_fraction_of_the_command():
     setup = lane(1, ranks=None, duration=20.0, faults=[Fault(0, "slow", at=5.0, duration=2.0, fraction=0.25)])
     res = simulate(setup)
     k0, k1 = int(round(5.0 / T)), int(round(7.0 / T))
-    step = np.diff(res.x[:, 0])[:len(res.v)]  # a straight lane: the x step is v_a T
+    step = np.diff(res.x[:, 0])[: len(res.v)]  # a straight lane: the x step is v_a T
     assert np.allclose(step[k0:k1], 0.25 * res.v[k0:k1, 0] * T, rtol=1e-9, atol=1e-15)
     assert np.allclose(step[:k0], res.v[:k0, 0] * T, rtol=1e-9, atol=1e-15)
 
@@ -95,9 +114,14 @@ def test_faults_take_effect_at_the_first_sample_at_or_after_their_time():
     assert list(s.delivered(0.16)) == [1.0, 0.0]
 
 
-@pytest.mark.parametrize("kw, msg", [({"kind": "melt", "at": 1.0}, "kind: must be stop, blind or slow"),
-                                     ({"kind": "slow", "at": 1.0, "fraction": 1.5}, r"fraction: must be in \[0, 1\]"),
-                                     ({"kind": "blind", "at": -1.0, "duration": 1.0}, "at: must be >= 0")])
+@pytest.mark.parametrize(
+    "kw, msg",
+    [
+        ({"kind": "melt", "at": 1.0}, "kind: must be stop, blind or slow"),
+        ({"kind": "slow", "at": 1.0, "fraction": 1.5}, r"fraction: must be in \[0, 1\]"),
+        ({"kind": "blind", "at": -1.0, "duration": 1.0}, "at: must be >= 0"),
+    ],
+)
 def test_bad_faults(kw, msg):
     with pytest.raises(ParameterError, match=msg):
         Fault(0, **kw)
@@ -106,7 +130,15 @@ def test_bad_faults(kw, msg):
 
 
 def test_nothing_breaks_numerically_under_every_fault_at_once():
-    setup = lane(3, ranks=None, faults=[Fault(0, "slow", at=3.0, fraction=0.0), Fault(1, "blind", at=2.0, duration=5.0),
-                                        Fault(2, "stop", at=math.pi)], sensor=CameraSensor(0.003, 0.05, 2, seed=4))
+    setup = lane(
+        3,
+        ranks=None,
+        faults=[
+            Fault(0, "slow", at=3.0, fraction=0.0),
+            Fault(1, "blind", at=2.0, duration=5.0),
+            Fault(2, "stop", at=math.pi),
+        ],
+        sensor=CameraSensor(0.003, 0.05, 2, seed=4),
+    )
     res = simulate(setup)
     assert np.all(np.isfinite(res.x)) and np.all(np.isfinite(res.v)) and res.status in ("deadlock", "incomplete")

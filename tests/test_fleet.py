@@ -63,9 +63,17 @@ def two_robot_setup(x0, y0, th0, coordination=False, ranks=None, speed=0.05, T=0
     for k in range(2):
         p = Path((x0[k], y0[k], th0[k]), [Line(speed * duration * 1.2)])
         robots.append(RobotReference(str(k + 1), p, plan_profile(p, lim, grid=10)))
-    return FleetSetup(references=FleetReferences(robots), controller=Kostic2009.paper_experiment(), diameter=0.07,
-                      sample_time=T, duration=duration, initial_pose=(np.array(x0), np.array(y0), np.array(th0)),
-                      coordination=coordination, gamma=0.1, ranks=ranks)
+    return FleetSetup(
+        references=FleetReferences(robots),
+        controller=Kostic2009.paper_experiment(),
+        diameter=0.07,
+        sample_time=T,
+        duration=duration,
+        initial_pose=(np.array(x0), np.array(y0), np.array(th0)),
+        coordination=coordination,
+        gamma=0.1,
+        ranks=ranks,
+    )
 
 
 def test_collision_found_between_samples():
@@ -107,8 +115,16 @@ def test_explicit_priorities_penalise_the_lower_rank():
 def test_harness_matches_batched_tracking_without_coordination():
     sc = load_scenario("paper-exp1")
     res = simulate(sc.setup(duration=20.0))
-    (X, Y, TH), (V, W) = track(sc.controller, res.x_ref, res.y_ref, res.theta_ref, res.v_ref, res.omega_ref,
-                               (res.x[0], res.y[0], res.theta[0]), sc.sample_time)
+    (X, Y, TH), (V, W) = track(
+        sc.controller,
+        res.x_ref,
+        res.y_ref,
+        res.theta_ref,
+        res.v_ref,
+        res.omega_ref,
+        (res.x[0], res.y[0], res.theta[0]),
+        sc.sample_time,
+    )
     assert np.max(np.abs(X - res.x)) < 1e-12 and np.max(np.abs(V - res.v)) < 1e-15
 
 
@@ -117,7 +133,11 @@ def test_summary_recording_gives_the_same_metrics(exp2):
     small = simulate(sc.setup(record="summary"))
     for a, b in zip(small.coordinated.robots, exp2.coordinated.robots):  # online (blocked) check = full check
         assert (a.max_abs_v_ref, a.max_abs_omega_ref, a.min_k_x, a.min_k_theta) == (
-            b.max_abs_v_ref, b.max_abs_omega_ref, b.min_k_x, b.min_k_theta)
+            b.max_abs_v_ref,
+            b.max_abs_omega_ref,
+            b.min_k_x,
+            b.min_k_theta,
+        )
         assert a.lipschitz_v_ref == pytest.approx(b.lipschitz_v_ref, rel=1e-12)
     assert small.collisions == exp2.collisions
     assert small.min_distance == exp2.min_distance
@@ -138,11 +158,23 @@ def test_a_robot_held_for_ever_is_reported_as_deadlock():
     # wants to drive 1 m: the penalty holds it behind the parked robot until the end.
     lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
     p1, p2 = Path((0.2, 0.0, 0.0), [Line(0.1)]), Path((0.0, 0.0, 0.0), [Line(1.0)])
-    refs = FleetReferences([RobotReference("1", p1, plan_profile(p1, lim, grid=20)),
-                            RobotReference("2", p2, plan_profile(p2, lim, grid=50))])
-    setup = FleetSetup(references=refs, controller=Kostic2009.paper_experiment(), diameter=0.07, sample_time=0.04,
-                       duration=20.0, initial_pose=(np.array([0.2, 0.0]), np.zeros(2), np.zeros(2)),
-                       coordination=True, gamma=0.1, ranks=np.array([0, 1]))
+    refs = FleetReferences(
+        [
+            RobotReference("1", p1, plan_profile(p1, lim, grid=20)),
+            RobotReference("2", p2, plan_profile(p2, lim, grid=50)),
+        ]
+    )
+    setup = FleetSetup(
+        references=refs,
+        controller=Kostic2009.paper_experiment(),
+        diameter=0.07,
+        sample_time=0.04,
+        duration=20.0,
+        initial_pose=(np.array([0.2, 0.0]), np.zeros(2), np.zeros(2)),
+        coordination=True,
+        gamma=0.1,
+        ranks=np.array([0, 1]),
+    )
     res = simulate(setup)
     assert res.status == "deadlock" and res.collisions == ()
     assert res.longest_stop["2"] > 10.0 and res.longest_stop["1"] == 0.0

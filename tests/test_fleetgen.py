@@ -44,5 +44,5 @@ def test_measurement_on_a_few_fleets_and_the_crossroad():
     assert s["said_safe_but_collided"] == 0
     assert s["feedback_collisions"] >= 1 and s["feedback_collisions_flagged"] == s["feedback_collisions"]
     lines = format_rows({"rows": rows[:-1], "crossroad": rows[-1], "timing": analysis_timing((10,), duration=10.0)})
-    assert f"planned:  collisions 0, deadlocks 0 (unpredicted 0), certified 3/3, completed 3/3" in lines[1]
+    assert "planned:  collisions 0, deadlocks 0 (unpredicted 0), certified 3/3, completed 3/3" in lines[1]
     assert "crossroad6: planned certified, collided False" in lines[5]

@@ -13,8 +13,9 @@ def _subparsers():
     return sub.choices
 
 
-@pytest.mark.parametrize("name", ["derive", "report", "profile", "check", "simulate", "reproduce", "compare", "bench",
-                                  "scenarios", "schema"])
+@pytest.mark.parametrize(
+    "name", ["derive", "report", "profile", "check", "simulate", "reproduce", "compare", "bench", "scenarios", "schema"]
+)
 def test_every_command_help_has_an_example(name):
     text = _subparsers()[name].format_help()
     assert "Example: cftc " in text
@@ -22,8 +23,16 @@ def test_every_command_help_has_an_example(name):
 
 def test_profile_help_states_units_defaults_and_formats():
     text = " ".join(_subparsers()["profile"].format_help().split())
-    for needle in ("[m/s]", "[rad/s]", "[m/s^2]", "(default: 500)", "unlimited acceleration", "cftc schema path",
-                   "--k-y 0 opts out", "default: paper-32"):
+    for needle in (
+        "[m/s]",
+        "[rad/s]",
+        "[m/s^2]",
+        "(default: 500)",
+        "unlimited acceleration",
+        "cftc schema path",
+        "--k-y 0 opts out",
+        "default: paper-32",
+    ):
         assert needle in text, needle
 
 
@@ -33,8 +42,10 @@ def test_reprs_are_short_and_markdown_views_exist():
     from toolkit.fleet import simulate
     from toolkit.scenarios.schema import load_scenario
 
-    prof = plan_profile(Path((0, 0, 0), [Line(0.5), Arc(0.2, math.pi / 2), Line(0.5)]),
-                        ProfileLimits(v_max=0.1, omega_max=2, k_y=11, a_max=0.5))
+    prof = plan_profile(
+        Path((0, 0, 0), [Line(0.5), Arc(0.2, math.pi / 2), Line(0.5)]),
+        ProfileLimits(v_max=0.1, omega_max=2, k_y=11, a_max=0.5),
+    )
     sc = load_scenario("paper-exp2")
     rep = _check(sc)
     res = simulate(sc.setup(duration=1.0))

@@ -32,8 +32,9 @@ def test_tracking_system_runs_in_python_control_and_matches_the_harness_at_first
     steps = [0.04, 0.02, 0.01, 0.005]
     for T in steps:
         t, R = reference(T)
-        (X, Y, TH), _ = track(ctrl, *(R[i][:, None] for i in range(5)),
-                              (np.array([x0[0]]), np.array([x0[1]]), np.array([x0[2]])), T)
+        (X, Y, TH), _ = track(
+            ctrl, *(R[i][:, None] for i in range(5)), (np.array([x0[0]]), np.array([x0[1]]), np.array([x0[2]])), T
+        )
         k = np.searchsorted(t_f, t[:-1] + 1e-12)  # common times
         errs.append(np.max(np.hypot(X[:-1, 0][: len(k)] - truth[0, k], Y[:-1, 0][: len(k)] - truth[1, k])))
     slope = np.polyfit(np.log(steps), np.log(errs), 1)[0]
@@ -44,15 +45,23 @@ def test_tracking_system_runs_in_python_control_and_matches_the_harness_at_first
 def test_tracking_system_composes_with_interconnect():
     ctrl = Kostic2009.paper_experiment()
     sys = tracking_system(ctrl, name="robot")
-    ref = ct.nlsys(None, lambda t, x, u, p: np.array([0.05 * t, 0.0, 0.0, 0.05, 0.0]), inputs=0,
-                   outputs=["x_ref", "y_ref", "theta_ref", "v_ref", "omega_ref"], name="ref")
+    ref = ct.nlsys(
+        None,
+        lambda t, x, u, p: np.array([0.05 * t, 0.0, 0.0, 0.05, 0.0]),
+        inputs=0,
+        outputs=["x_ref", "y_ref", "theta_ref", "v_ref", "omega_ref"],
+        name="ref",
+    )
     loop = ct.interconnect([ref, sys], inplist=[], outlist=["robot.x", "robot.y", "robot.theta"])
     resp = ct.input_output_response(loop, np.linspace(0, 20, 201), 0, [0.0, 0.05, 0.0])
     assert abs(resp.outputs[1, -1]) < 1e-3  # the lateral error of 5 cm has decayed
 
 
-@pytest.mark.parametrize("law", [Kostic2009.paper_experiment(), Kanayama1990(1.0, 220.0, 14.5),
-                                 Jiang1997(0.725, 1.0, 220.0)], ids=lambda c: c.name)
+@pytest.mark.parametrize(
+    "law",
+    [Kostic2009.paper_experiment(), Kanayama1990(1.0, 220.0, 14.5), Jiang1997(0.725, 1.0, 220.0)],
+    ids=lambda c: c.name,
+)
 @pytest.mark.parametrize("op", [(0.05, 0.0), (0.05, 0.2), (0.02, -0.3)])
 def test_exact_linearisation_agrees_with_python_control_finite_differences(law, op):
     exact = linearize_closed_loop(law, *op)

@@ -28,8 +28,9 @@ def run_json(argv, capsys):
 
 
 def test_derive_json_for_a_failing_controller(capsys):
-    code, doc, err = run_json(["derive", "--json", "--controller", f"{DATA / 'mutants.py'}:flipped_sign",
-                               "--name", "flipped"], capsys)
+    code, doc, err = run_json(
+        ["derive", "--json", "--controller", f"{DATA / 'mutants.py'}:flipped_sign", "--name", "flipped"], capsys
+    )
     schema("derive").validate(doc)
     assert code == 1 and doc["exit_code"] == 1 and doc["verdict"] == "fails" and err == ""
     assert "flipped/eq20" in doc["failed"]
@@ -64,8 +65,18 @@ def test_check_json_holds_and_fails(violating, capsys):
 
 def test_check_json_schema_admits_the_safety_keys():
     v = schema("check")
-    v.validate({"holds": True, "violations": [], "robots": [], "verdict": "certified", "hazards": [], "tubes": {},
-                "scenario": "x", "sample_time": {"bound": 0.9}})
+    v.validate(
+        {
+            "holds": True,
+            "violations": [],
+            "robots": [],
+            "verdict": "certified",
+            "hazards": [],
+            "tubes": {},
+            "scenario": "x",
+            "sample_time": {"bound": 0.9},
+        }
+    )
     with pytest.raises(jsonschema.ValidationError):
         v.validate({"holds": True, "violations": [], "robots": [], "verdict": "maybe"})
 
@@ -73,8 +84,24 @@ def test_check_json_schema_admits_the_safety_keys():
 def test_profile_json_with_the_sampled_reference(tmp_path, capsys):
     p = tmp_path / "p.yaml"
     p.write_text(PATH_YAML)
-    code, doc, _ = run_json(["profile", str(p), "--v-max", "0.1", "--omega-max", "2", "--a-max", "0.5", "--json",
-                             "-o", str(tmp_path / "o.json"), "--sample-time", "0.04"], capsys)
+    code, doc, _ = run_json(
+        [
+            "profile",
+            str(p),
+            "--v-max",
+            "0.1",
+            "--omega-max",
+            "2",
+            "--a-max",
+            "0.5",
+            "--json",
+            "-o",
+            str(tmp_path / "o.json"),
+            "--sample-time",
+            "0.04",
+        ],
+        capsys,
+    )
     schema("profile").validate(doc)
     assert code == 0 and doc["limits"]["k_y"] == 11.0  # the default controller (32) supplies the (18c) headroom
     ref = (tmp_path / "o_reference.csv").read_text().splitlines()
@@ -88,8 +115,9 @@ def test_profile_json_with_the_sampled_reference(tmp_path, capsys):
 
 def test_simulate_json_run_and_refusal(violating, tmp_path, capsys):
     v = schema("simulate")
-    code, doc, _ = run_json(["simulate", "paper-exp2", "-o", str(tmp_path / "run"), "--duration", "2", "--json"],
-                            capsys)
+    code, doc, _ = run_json(
+        ["simulate", "paper-exp2", "-o", str(tmp_path / "run"), "--duration", "2", "--json"], capsys
+    )
     v.validate(doc)
     assert code == 0 and doc["verdict"] == "no collision" and doc["theorem1_desired"]["holds"] is True
     assert str(tmp_path / "run" / "metrics.json") in doc["outputs"]
@@ -127,10 +155,11 @@ def test_the_sampled_reference_is_the_profile_on_the_path():
     assert t[0] == 0 and t[-1] == prof.traversal_time and (abs(t[:-1] - T * np.arange(len(t) - 1)) < 1e-12).all()
     assert (ref["x_ref"][-1], ref["y_ref"][-1], ref["theta_ref"][-1]) == path.end_pose
     # unicycle kinematics (1) along the reference: finite differences match v cos(theta), v sin(theta), omega
-    dt = (t[1:-1] - t[:-2])
-    for key, rate in (("x_ref", ref["v_ref"] * np.cos(ref["theta_ref"])),
-                      ("y_ref", ref["v_ref"] * np.sin(ref["theta_ref"]))):
+    dt = t[1:-1] - t[:-2]
+    for key, rate in (
+        ("x_ref", ref["v_ref"] * np.cos(ref["theta_ref"])),
+        ("y_ref", ref["v_ref"] * np.sin(ref["theta_ref"])),
+    ):
         fd = (ref[key][1:-1] - ref[key][:-2]) / dt
         assert abs(fd - 0.5 * (rate[1:-1] + rate[:-2])).max() < 2e-3  # O(T) for a midpoint rule
     assert abs(ref["omega_ref"] - path.curvature(prof.at_time(t)[0]) * ref["v_ref"]).max() < 1e-15
-

@@ -4,17 +4,21 @@ import casadi as ca
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from toolkit import CASADI, SYMPY, ComplementGain, ConstantGain, Kostic2009, ParameterError, RATIONAL, TANH
+from toolkit import CASADI, RATIONAL, SYMPY, TANH, ComplementGain, ConstantGain, Kostic2009, ParameterError
 
 
 def law_32(x_e, y_e, th_e, v_ref, w_ref, v_max=0.1, w_max=2.0):
     """Equation (32a)-(32b), typed from the paper (only this test types it)."""
     sinc = np.where(th_e == 0, 1.0, np.sin(th_e) / np.where(th_e == 0, 1.0, th_e))
     v = v_ref * np.cos(th_e) + (v_max - abs(v_ref)) * np.tanh(20 * x_e)
-    w = (w_ref + 11 * v_ref * 20 * y_e / np.sqrt(1 + (20 * x_e) ** 2 + (20 * y_e) ** 2) * sinc
-         + (w_max - abs(w_ref) - 11 * v_ref) * np.tanh(0.5 * th_e))
+    w = (
+        w_ref
+        + 11 * v_ref * 20 * y_e / np.sqrt(1 + (20 * x_e) ** 2 + (20 * y_e) ** 2) * sinc
+        + (w_max - abs(w_ref) - 11 * v_ref) * np.tanh(0.5 * th_e)
+    )
     return v, w
 
 
@@ -44,8 +48,9 @@ def test_paper_experiment_at_theta_e_zero_exactly(paper_controller):
 
 @pytest.mark.parametrize("family", [TANH, RATIONAL], ids=["tanh", "rational"])
 def test_three_backends_agree(family, rng):
-    ctrl = Kostic2009(k_y=7.0, k_xy=3.0, c_x=5.0, c_theta=0.8, v_max=0.5, omega_max=3.0,
-                      saturation_x=family, saturation_theta=family)
+    ctrl = Kostic2009(
+        k_y=7.0, k_xy=3.0, c_x=5.0, c_theta=0.8, v_max=0.5, omega_max=3.0, saturation_x=family, saturation_theta=family
+    )
     args = states(rng, 400)
     v_np, w_np = ctrl(*args)
     sx = sp.symbols("x_e y_e theta_e v_ref omega_ref", real=True)
@@ -70,8 +75,13 @@ finite = dict(allow_nan=False, allow_infinity=False)
 
 @settings(max_examples=300, deadline=None)
 @given(
-    x_e=st.floats(-1e3, 1e3, **finite), y_e=st.floats(-1e3, 1e3, **finite), th=st.floats(-np.pi, np.pi, **finite),
-    u=st.floats(-0.999, 0.999), w=st.floats(-1.0, 1.0), fx=st.floats(0.0, 1.0), ft=st.floats(0.0, 1.0),
+    x_e=st.floats(-1e3, 1e3, **finite),
+    y_e=st.floats(-1e3, 1e3, **finite),
+    th=st.floats(-np.pi, np.pi, **finite),
+    u=st.floats(-0.999, 0.999),
+    w=st.floats(-1.0, 1.0),
+    fx=st.floats(0.0, 1.0),
+    ft=st.floats(0.0, 1.0),
     family=st.sampled_from([TANH, RATIONAL]),
 )
 def test_bounds_18_imply_limits_14(x_e, y_e, th, u, w, fx, ft, family):
@@ -84,9 +94,18 @@ def test_bounds_18_imply_limits_14(x_e, y_e, th, u, w, fx, ft, family):
     k_th = ft * (w_max - abs(omega_ref) - k_y * abs(v_ref))
     if k_x <= 0 or k_th <= 0:
         return
-    ctrl = Kostic2009(k_y=k_y, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=v_max, omega_max=w_max,
-                      saturation_x=family, saturation_theta=family,
-                      k_x=ConstantGain(k_x), k_theta=ConstantGain(k_th))
+    ctrl = Kostic2009(
+        k_y=k_y,
+        k_xy=20.0,
+        c_x=20.0,
+        c_theta=0.5,
+        v_max=v_max,
+        omega_max=w_max,
+        saturation_x=family,
+        saturation_theta=family,
+        k_x=ConstantGain(k_x),
+        k_theta=ConstantGain(k_th),
+    )
     v, om = ctrl(x_e, y_e, th, v_ref, omega_ref)
     assert abs(v) <= v_max * (1 + 1e-12)
     assert abs(om) <= w_max * (1 + 1e-12)
@@ -100,8 +119,7 @@ def test_gains_violating_18_give_a_counterexample_to_14():
     """
     v_ref, w_ref = 0.08, 0.5
     k_th = 2.0 - 0.5 - 11 * 0.08 + 0.1
-    ctrl = Kostic2009(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=5.0, v_max=0.1, omega_max=2.0,
-                      k_theta=ConstantGain(k_th))
+    ctrl = Kostic2009(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=5.0, v_max=0.1, omega_max=2.0, k_theta=ConstantGain(k_th))
     y = np.linspace(-5, 5, 2001)
     th = np.linspace(-np.pi, np.pi, 2001)
     Y, TH = np.meshgrid(y, th)
@@ -110,14 +128,19 @@ def test_gains_violating_18_give_a_counterexample_to_14():
     assert np.abs(om[worst]) > 2.0, "the search must find a violation of (14)"
     kx = ConstantGain(0.1 - 0.08 + 0.01)
     v, _ = Kostic2009(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0, k_x=kx)(
-        np.array([50.0]), 0.0, 0.0, v_ref, w_ref)
+        np.array([50.0]), 0.0, 0.0, v_ref, w_ref
+    )
     assert v[0] > 0.1
 
 
 @pytest.mark.parametrize(
     "field, value, message",
-    [("k_y", -1.0, "k_y: must be > 0, got -1.0"), ("c_theta", 0.0, "c_theta: must be > 0, got 0.0"),
-     ("v_max", float("nan"), "v_max: must be finite"), ("k_xy", "20", "k_xy: must be a number")],
+    [
+        ("k_y", -1.0, "k_y: must be > 0, got -1.0"),
+        ("c_theta", 0.0, "c_theta: must be > 0, got 0.0"),
+        ("v_max", float("nan"), "v_max: must be finite"),
+        ("k_xy", "20", "k_xy: must be a number"),
+    ],
 )
 def test_invalid_gains_name_field_and_value(paper_controller, field, value, message):
     with pytest.raises(ParameterError, match=message.replace("(", r"\(")):
@@ -150,7 +173,7 @@ def test_complement_schedule_is_18_with_equality(paper_controller):
 
 
 def test_the_controllers_follow_the_documented_protocols():
-    from toolkit.controllers import Clipped, JLN2001, Jiang1997, Kanayama1990
+    from toolkit.controllers import JLN2001, Clipped, Jiang1997, Kanayama1990
     from toolkit.controllers.base import Form15, TrackingLaw, missing_members
 
     paper = Kostic2009.paper_experiment()

@@ -75,9 +75,13 @@ class Exploding:
         return memory, (x, y, theta)
 
 
-@pytest.mark.parametrize("exc, words", [(ValueError("camera unplugged"), "ValueError in the loop at t = 4.00 s: camera "
-                                                                          "unplugged"),
-                                        (KeyboardInterrupt(), "interrupted at t = 4.00 s")])
+@pytest.mark.parametrize(
+    "exc, words",
+    [
+        (ValueError("camera unplugged"), "ValueError in the loop at t = 4.00 s: camera unplugged"),
+        (KeyboardInterrupt(), "interrupted at t = 4.00 s"),
+    ],
+)
 def test_a_failing_stage_aborts_with_what_was_computed(exp2, exc, words):
     res = simulate(exp2.setup(sensor=Exploding(100, exc)))
     assert res.status is Status.ABORTED and words in res.reason
@@ -91,11 +95,23 @@ def test_a_failing_stage_aborts_with_what_was_computed(exp2, exc, words):
 def two_on_a_lane(T=0.04, duration=20.0, **kw):
     lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
     p1, p2 = Path((0.3, 0.0, 0.0), [Line(1.0)]), Path((0.0, 0.0, 0.0), [Line(1.0)])
-    refs = FleetReferences([RobotReference("1", p1, plan_profile(p1, lim, grid=20)),
-                            RobotReference("2", p2, plan_profile(p2, lim, grid=20))])
-    args = dict(references=refs, controller=Kostic2009.paper_experiment(), diameter=0.07, sample_time=T,
-                duration=duration, initial_pose=(np.array([0.3, 0.0]), np.zeros(2), np.zeros(2)), coordination=True,
-                gamma=0.1, ranks=np.array([0, 1]))
+    refs = FleetReferences(
+        [
+            RobotReference("1", p1, plan_profile(p1, lim, grid=20)),
+            RobotReference("2", p2, plan_profile(p2, lim, grid=20)),
+        ]
+    )
+    args = dict(
+        references=refs,
+        controller=Kostic2009.paper_experiment(),
+        diameter=0.07,
+        sample_time=T,
+        duration=duration,
+        initial_pose=(np.array([0.3, 0.0]), np.zeros(2), np.zeros(2)),
+        coordination=True,
+        gamma=0.1,
+        ranks=np.array([0, 1]),
+    )
     args.update(kw)
     return FleetSetup(**args)
 

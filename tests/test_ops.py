@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from toolkit.ops import CASADI, NUMPY, SYMPY, backend
 from toolkit.errors import ParameterError
+from toolkit.ops import CASADI, NUMPY, SYMPY, backend
 
 
 def test_sinc_is_exactly_one_at_zero_in_every_backend():

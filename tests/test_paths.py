@@ -71,8 +71,10 @@ def test_yaml_round_trip(tmp_path, line_arc_line_path):
         ({"start": [0, 0], "segments": [{"line": 1}]}, r"path.start: must be \[x, y, heading_deg\]"),
         ({"start": [0, 0, 0], "segments": []}, "path.segments: must be a non-empty list"),
         ({"start": [0, 0, 0], "segments": [{"line": -1}]}, r"path.segments\[0\].line: length must be > 0, got -1"),
-        ({"start": [0, 0, 0], "segments": [{"line": 1}, {"arc": {"radius": -0.2, "angle": 90}}]},
-         r"path.segments\[1\].arc.radius: must be > 0, got -0.2"),
+        (
+            {"start": [0, 0, 0], "segments": [{"line": 1}, {"arc": {"radius": -0.2, "angle": 90}}]},
+            r"path.segments\[1\].arc.radius: must be > 0, got -0.2",
+        ),
         ({"start": [0, 0, 0], "segments": [{"arc": {"radius": 0.2}}]}, r"path.segments\[0\].arc.angle: missing"),
         ({"start": [0, 0, 0], "segments": [{"spline": 1}]}, r"path.segments\[0\].spline: unknown segment kind"),
         ({"start": [0, 0, 0], "segment": [{"line": 1}]}, "path.segment: unknown key"),
@@ -103,8 +105,15 @@ def test_turn_changes_heading_only_and_pose_is_right_continuous():
     x, y, th = p.pose(0.5)
     assert abs(x - x_before) < 1e-11 and abs(y - y_before) < 1e-11
     assert abs(th - (th_before + math.pi / 2)) < 1e-11
-    assert np.allclose(p.end_pose, (0.2 + 0.5 * math.cos(0.3) - 0.4 * math.sin(0.3),
-                                    -0.1 + 0.5 * math.sin(0.3) + 0.4 * math.cos(0.3), 0.3 + math.pi / 2), atol=1e-14)
+    assert np.allclose(
+        p.end_pose,
+        (
+            0.2 + 0.5 * math.cos(0.3) - 0.4 * math.sin(0.3),
+            -0.1 + 0.5 * math.sin(0.3) + 0.4 * math.cos(0.3),
+            0.3 + math.pi / 2,
+        ),
+        atol=1e-14,
+    )
     kinds = [(k, s0) for k, s0, _ in p.stretches()]
     assert kinds == [("move", 0.0), ("turn", 0.5), ("move", 0.5)]
 
@@ -136,15 +145,24 @@ def test_smoothing_leaves_junctions_at_turns_and_refuses_short_segments():
 
 
 def test_new_segments_round_trip_through_yaml():
-    data = {"start": [0, 0, 30], "segments": [{"line": 0.2}, {"clothoid": {"length": 0.3, "curvature": [0, 5]}},
-                                              {"turn": {"angle": -45}}, {"arc": {"radius": 0.2, "angle": 60}}]}
+    data = {
+        "start": [0, 0, 30],
+        "segments": [
+            {"line": 0.2},
+            {"clothoid": {"length": 0.3, "curvature": [0, 5]}},
+            {"turn": {"angle": -45}},
+            {"arc": {"radius": 0.2, "angle": 60}},
+        ],
+    }
     p = Path.from_dict(data)
     q = Path.from_dict(p.to_dict())
     assert np.allclose(p.end_pose, q.end_pose, atol=1e-14)
-    s = Path.from_dict({"start": [0, 0, 0], "segments": [{"line": 0.2}, {"arc": {"radius": 0.2, "angle": 60}}],
-                        "smooth": 0.05})
+    s = Path.from_dict(
+        {"start": [0, 0, 0], "segments": [{"line": 0.2}, {"arc": {"radius": 0.2, "angle": 60}}], "smooth": 0.05}
+    )
     assert [(type(g).__name__, g.kappa_start, g.kappa_end) for g in s.segments if isinstance(g, Clothoid)] == [
-        ("Clothoid", 0.0, 5.0)]
+        ("Clothoid", 0.0, 5.0)
+    ]
     with pytest.raises(PathError, match=r"path.smooth: clothoid length must be > 0, got -1"):
         Path.from_dict({**data, "smooth": -1})
 
@@ -160,8 +178,10 @@ _seg = st.one_of(
 )
 
 
-@given(st.lists(_seg, min_size=1, max_size=8).filter(lambda segs: any(s.length > 0 for s in segs)),
-       st.tuples(st.floats(-2, 2), st.floats(-2, 2), st.floats(-3, 3)))
+@given(
+    st.lists(_seg, min_size=1, max_size=8).filter(lambda segs: any(s.length > 0 for s in segs)),
+    st.tuples(st.floats(-2, 2), st.floats(-2, 2), st.floats(-3, 3)),
+)
 def test_random_chains_are_continuous_and_turn_only_at_turns(segs, start):
     p = Path(start, segs)
     k = p.knots

@@ -45,8 +45,9 @@ def _acyclic(edges):
 
     nodes = sorted({u for e in edges for u in e})
     ix = {u: k for k, u in enumerate(nodes)}
-    g = coo_matrix((np.ones(len(edges)), ([ix[a] for a, _ in edges], [ix[b] for _, b in edges])),
-                   shape=(len(nodes), len(nodes)))
+    g = coo_matrix(
+        (np.ones(len(edges)), ([ix[a] for a, _ in edges], [ix[b] for _, b in edges])), shape=(len(nodes), len(nodes))
+    )
     n_comp, _ = connected_components(g, directed=True, connection="strong")
     return n_comp == len(nodes)
 
@@ -87,8 +88,12 @@ def _crossing_twice():
     lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
     pa = Path((-1.0, 0.0, 0.0), [Line(2.0)])
     pb = Path((0.5, -0.6, math.pi / 2), [Line(0.6), Arc(0.5, math.pi), Line(0.6)])
-    return FleetReferences([RobotReference("A", pa, plan_profile(pa, lim, solver="sweep")),
-                            RobotReference("B", pb, plan_profile(pb, lim, solver="sweep"))])
+    return FleetReferences(
+        [
+            RobotReference("A", pa, plan_profile(pa, lim, solver="sweep")),
+            RobotReference("B", pb, plan_profile(pb, lim, solver="sweep")),
+        ]
+    )
 
 
 def test_crossing_twice_in_opposite_orders_is_a_cycle_of_events():
@@ -147,8 +152,12 @@ def test_two_depots_in_each_others_lane_cannot_be_planned():
     lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
     p1 = Path((-0.5, 0.0, 0.0), [Line(1.0)])  # ends at (0.5, 0) on robot 2's lane
     p2 = Path((0.5, -0.5, math.pi / 2), [Line(0.52)])  # ends on robot 1's end point, robot 1 ends on its lane
-    refs = FleetReferences([RobotReference("a", p1, plan_profile(p1, lim, solver="sweep")),
-                            RobotReference("b", p2, plan_profile(p2, lim, solver="sweep"))])
+    refs = FleetReferences(
+        [
+            RobotReference("a", p1, plan_profile(p1, lim, solver="sweep")),
+            RobotReference("b", p2, plan_profile(p2, lim, solver="sweep")),
+        ]
+    )
     x0, y0, th0 = refs.start_poses()
     setup = FleetSetup(refs, CTRL, 0.07, 0.04, 60.0, (x0, y0, th0), gamma=0.1)
     rep = analyse(setup, "planned")
@@ -156,10 +165,13 @@ def test_two_depots_in_each_others_lane_cannot_be_planned():
     assert any(h.kind is HazardKind.CONFLICT for h in rep.hazards)
 
 
-@pytest.mark.parametrize("key, value, message", [
-    ("method", "fast", "coordination.method: must be 'feedback' or 'planned', got 'fast'"),
-    ("tie_break", ["r1", "zz"], "coordination.tie_break: must be a list of distinct robot names"),
-])
+@pytest.mark.parametrize(
+    "key, value, message",
+    [
+        ("method", "fast", "coordination.method: must be 'feedback' or 'planned', got 'fast'"),
+        ("tie_break", ["r1", "zz"], "coordination.tie_break: must be a list of distinct robot names"),
+    ],
+)
 def test_bad_coordination_keys_name_the_field(key, value, message, tmp_path, capsys):
     import yaml
 
@@ -187,8 +199,13 @@ def test_coordination_figure_shows_both_modes(cross):
     sc, setup, plan = cross
     res = simulate(setup)
     zones = [(z.i, z.a_i, z.b_i) for z in plan.zones]
-    pan = {"title": "planned", "result": res, "paths": [r.path for r in sc.robots], "rho": np.full(6, 0.03),
-           "zones": zones}
+    pan = {
+        "title": "planned",
+        "result": res,
+        "paths": [r.path for r in sc.robots],
+        "rho": np.full(6, 0.03),
+        "zones": zones,
+    }
     fig = coordination_figure([pan, dict(pan, title="again", zones=[])], sc.diameter, "t")
     a, b = fig.axes[:2]
     assert len(a.patches) == len(b.patches) == 6 + 2 * 6  # tube bands, discs and tube circles

@@ -75,8 +75,9 @@ def test_line_arc_line_converges_to_the_closed_form_at_first_order():
 
 
 def test_dense_resampling_obeys_all_limits(line_arc_line_path):
-    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.2, a_lat=0.04, axle=0.052, v_wheel=0.11,
-                        m_x=0.005, m_theta=0.1)
+    lim = ProfileLimits(
+        v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.2, a_lat=0.04, axle=0.052, v_wheel=0.11, m_x=0.005, m_theta=0.1
+    )
     prof = plan_profile(line_arc_line_path, lim, grid=300)
     assert_within_limits(line_arc_line_path, prof, lim)
     assert {"wheel", "a_lat"} & set(prof.active) or "headroom_18c" in prof.active
@@ -117,9 +118,11 @@ def test_toppra_agrees_with_the_sweep(line_arc_line_path):
     pytest.importorskip("toppra")
     from toolkit.profiles.toppra_ref import toppra_profile
 
-    for lim in (ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5),
-                ProfileLimits(v_max=0.3, omega_max=1.0, k_y=2.0, a_max=0.05),
-                ProfileLimits(v_max=0.2, omega_max=2.0, k_y=11.0, a_max=0.1, v_start=0.05)):
+    for lim in (
+        ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5),
+        ProfileLimits(v_max=0.3, omega_max=1.0, k_y=2.0, a_max=0.05),
+        ProfileLimits(v_max=0.2, omega_max=2.0, k_y=11.0, a_max=0.1, v_start=0.05),
+    ):
         g = knot_grid(line_arc_line_path, 400)
         ours = sweep(g, lim).traversal_time
         theirs, _, _ = toppra_profile(g, lim)
@@ -155,8 +158,10 @@ def test_nlp_is_built_once_per_grid_size(line_arc_line_path, paper_limits):
     [
         (dict(v_start=0.2), r"v_start = 0.2 m/s exceeds the cap 0.1 m/s \(v_max\) at s = 0 m"),
         (dict(v_end=0.11), r"v_end = 0.11 m/s exceeds the cap"),
-        (dict(omega_max=1.0, v_start=0.09, a_max=0.003),
-         r"v_start = 0.09 m/s cannot brake for the cap 0.0625 m/s \(headroom_18c\) at s = 0.5 m"),
+        (
+            dict(omega_max=1.0, v_start=0.09, a_max=0.003),
+            r"v_start = 0.09 m/s cannot brake for the cap 0.0625 m/s \(headroom_18c\) at s = 0.5 m",
+        ),
         (dict(omega_max=1.0, v_min=0.09), r"no positive speed satisfies headroom_18c at s = 0.5 m"),
     ],
 )
@@ -168,10 +173,12 @@ def test_infeasible_requests_name_cause_and_place(line_arc_line_path, limits, ma
 
 @pytest.mark.parametrize(
     "kwargs, match",
-    [(dict(v_max=-0.1, omega_max=2.0), "v_max: must be > 0, got -0.1"),
-     (dict(v_max=0.1, omega_max=2.0, a_max=0.0), "a_max: must be > 0, got 0.0"),
-     (dict(v_max=0.1, omega_max=2.0, m_x=0.1), "m_x: must be < v_max"),
-     (dict(v_max=0.1, omega_max=2.0, axle=0.05), "v_wheel: the wheel-speed limit needs both")],
+    [
+        (dict(v_max=-0.1, omega_max=2.0), "v_max: must be > 0, got -0.1"),
+        (dict(v_max=0.1, omega_max=2.0, a_max=0.0), "a_max: must be > 0, got 0.0"),
+        (dict(v_max=0.1, omega_max=2.0, m_x=0.1), "m_x: must be < v_max"),
+        (dict(v_max=0.1, omega_max=2.0, axle=0.05), "v_wheel: the wheel-speed limit needs both"),
+    ],
 )
 def test_bad_limits_name_the_field(kwargs, match):
     with pytest.raises(ParameterError, match=match):
@@ -193,7 +200,8 @@ def test_cap_names_are_reported(line_arc_line_path, paper_limits):
 import pathlib
 
 import yaml
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 CASES = yaml.safe_load((pathlib.Path(__file__).parent / "data" / "profile_cases.yaml").read_text())
 
@@ -219,8 +227,13 @@ segment = st.one_of(
 
 
 @settings(max_examples=25, deadline=None)
-@given(segs=st.lists(segment, min_size=1, max_size=4), v_max=st.floats(0.05, 0.5), w_max=st.floats(0.5, 3.0),
-       k_y=st.floats(0.0, 12.0), a_max=st.floats(0.02, 1.0))
+@given(
+    segs=st.lists(segment, min_size=1, max_size=4),
+    v_max=st.floats(0.05, 0.5),
+    w_max=st.floats(0.5, 3.0),
+    k_y=st.floats(0.0, 12.0),
+    a_max=st.floats(0.02, 1.0),
+)
 def test_sweep_obeys_every_limit_and_matches_the_nlp(segs, v_max, w_max, k_y, a_max):
     path = Path((0.0, 0.0, 0.0), segs)
     lim = ProfileLimits(v_max=v_max, omega_max=w_max, k_y=k_y, a_max=a_max)
@@ -234,7 +247,6 @@ def test_sweep_obeys_every_limit_and_matches_the_nlp(segs, v_max, w_max, k_y, a_
 
 
 # ------------------------------------------------------------------ clothoids and turns on the spot
-from toolkit.errors import InfeasibleError  # noqa: E402
 from toolkit.paths import Turn, smooth_junctions  # noqa: E402
 from toolkit.profiles import turn_profile  # noqa: E402
 from toolkit.profiles.limits import ALPHA_MAX_DEFAULT  # noqa: E402
@@ -242,7 +254,7 @@ from toolkit.profiles.toppra_ref import toppra_profile  # noqa: E402
 
 
 def _angular_accel_at_ends(grid, prof):
-    b = prof.v ** 2
+    b = prof.v**2
     return (grid.kappa_start * prof.a + grid.dkappa * b[:-1], grid.kappa_end * prof.a + grid.dkappa * b[1:])
 
 
@@ -314,7 +326,7 @@ def test_turn_profile_is_time_optimal_continuous_and_within_limits(angle):
     # Exact integrals on each phase: w and psi are what alpha integrates to.
     dt = np.diff(t)
     assert np.allclose(w[1:], w[:-1] + alpha * dt, atol=1e-14)
-    assert np.allclose(psi[1:], psi[:-1] + w[:-1] * dt + 0.5 * alpha * dt ** 2, atol=1e-14)
+    assert np.allclose(psi[1:], psi[:-1] + w[:-1] * dt + 0.5 * alpha * dt**2, atol=1e-14)
     assert np.all(np.abs(alpha) <= al)
 
 

@@ -18,11 +18,14 @@ robots:
     profile: {constant: 0.04}
 """
 # Robot 3 starts 4 cm from robot 1: the discs (D = 7 cm) overlap at t = 0; every reference is admissible.
-FAULTY = SOUND.replace("name: sound", "name: faulty") + """\
+FAULTY = (
+    SOUND.replace("name: sound", "name: faulty")
+    + """\
   - name: "3"
     path: {start: [0.04, 0, 90], segments: [{line: 0.5}]}
     profile: {constant: 0.03}
 """
+)
 CONTROLLER = """\
 from toolkit.controllers import Kostic2009
 
@@ -36,18 +39,25 @@ def _project(tmp_path):
     (tmp_path / "designs" / "sound.cftc.yaml").write_text(SOUND)
     (tmp_path / "designs" / "faulty.cftc.yaml").write_text(FAULTY)
     (tmp_path / "laws.py").write_text(CONTROLLER)
-    (tmp_path / "pyproject.toml").write_text(textwrap.dedent("""\
+    (tmp_path / "pyproject.toml").write_text(
+        textwrap.dedent("""\
         [tool.cftc]
         controllers = ["laws.py:paper"]
-        """))
+        """)
+    )
     return tmp_path
 
 
 def test_a_faulty_design_fails_one_item_and_the_junit_file_says_so(tmp_path):
     proj = _project(tmp_path)
     junit = tmp_path / "report.xml"
-    r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rf", f"--junitxml={junit}"],
-                       cwd=proj, capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rf", f"--junitxml={junit}"],
+        cwd=proj,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 1, r.stdout + r.stderr
     failed = [ln for ln in r.stdout.splitlines() if ln.startswith("FAILED")]
     assert len(failed) == 1, r.stdout
@@ -62,18 +72,28 @@ def test_a_faulty_design_fails_one_item_and_the_junit_file_says_so(tmp_path):
     cases = suite.findall("testcase")
     bad = [c for c in cases if c.find("failure") is not None]
     full = {f"{c.get('classname')}.{c.get('name')}" for c in cases}
-    assert len(bad) == 1 and f"{bad[0].get('classname')}.{bad[0].get('name')}" == \
-        "designs.faulty.cftc.yaml.hazards.initial-overlap"
+    assert (
+        len(bad) == 1
+        and f"{bad[0].get('classname')}.{bad[0].get('name')}" == "designs.faulty.cftc.yaml.hazards.initial-overlap"
+    )
     assert "robots 1-3 overlap at t = 0" in bad[0].find("failure").get("message", "") + bad[0].find("failure").text
-    assert {"designs.sound.cftc.yaml.theorem1.robot-1.eq18b", "designs.faulty.cftc.yaml.theorem1.robot-2.eq18c",
-            "pyproject.toml.theorem1.paper.eq20"} <= full, sorted(full)
+    assert {
+        "designs.sound.cftc.yaml.theorem1.robot-1.eq18b",
+        "designs.faulty.cftc.yaml.theorem1.robot-2.eq18c",
+        "pyproject.toml.theorem1.paper.eq20",
+    } <= full, sorted(full)
     assert len(cases) > 20
 
 
 def test_item_ids_are_readable_and_collection_needs_no_conftest(tmp_path):
     proj = _project(tmp_path)
-    r = subprocess.run([sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider",
-                        "designs/faulty.cftc.yaml"], cwd=proj, capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider", "designs/faulty.cftc.yaml"],
+        cwd=proj,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0, r.stdout + r.stderr
     ids = [ln for ln in r.stdout.splitlines() if "::" in ln]
     assert "designs/faulty.cftc.yaml::theorem1::robot-3::eq18b" in ids
@@ -83,7 +103,12 @@ def test_item_ids_are_readable_and_collection_needs_no_conftest(tmp_path):
 
 def test_a_broken_design_file_is_one_failing_item_naming_the_field(tmp_path):
     (tmp_path / "bad.cftc.yaml").write_text(SOUND.replace("duration: 40", "duration: -1"))
-    r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rf"], cwd=tmp_path,
-                       capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rf"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 1
     assert "duration: must be > 0, got -1" in r.stdout and "Traceback" not in r.stdout

@@ -10,7 +10,7 @@ README = pathlib.Path(__file__).resolve().parents[1] / "README.md"
 
 def test_the_library_example_prints_what_it_claims(tmp_path):
     text = README.read_text()
-    section = text[text.index("### As a library"):]
+    section = text[text.index("### As a library") :]
     code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
     claimed = re.search(r"It prints `([^`]*)`", section).group(1)
     script = tmp_path / "example.py"

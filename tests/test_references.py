@@ -119,8 +119,8 @@ def _turn_loop(W, e0, T=0.04):
     prof = plan_profile(path, lim)
     refs = FleetReferences([RobotReference("r", path, prof)])
     spin = np.flatnonzero(np.diff(prof.s) == 0)
-    t0 = prof.t[spin[0]]                              # the turn starts: v_ref = 0 from here on
-    cruise = (prof.t[spin[1]], prof.t[spin[-1]])      # omega_ref = W constant
+    t0 = prof.t[spin[0]]  # the turn starts: v_ref = 0 from here on
+    cruise = (prof.t[spin[1]], prof.t[spin[-1]])  # omega_ref = W constant
     _, xr, yr, thr, _, _ = refs.state_at(np.array([t0]))
     x_e, y_e, th_e = e0  # robot pose = reference minus the error, in the robot frame (3)
     th = thr[0] - th_e
@@ -177,14 +177,44 @@ def test_all_segment_kinds_end_to_end(tmp_path, capsys):
     from toolkit.cli.scenario import _check
     from toolkit.scenarios.schema import load_scenario
 
-    path = {"start": [0, 0, 0], "segments": [{"line": 0.3}, {"turn": {"angle": 90}},
-                                              {"clothoid": {"length": 0.1, "curvature": [0, 5]}},
-                                              {"arc": {"radius": 0.2, "angle": 45}}, {"line": 0.2}], "smooth": 0.05}
+    path = {
+        "start": [0, 0, 0],
+        "segments": [
+            {"line": 0.3},
+            {"turn": {"angle": 90}},
+            {"clothoid": {"length": 0.1, "curvature": [0, 5]}},
+            {"arc": {"radius": 0.2, "angle": 45}},
+            {"line": 0.2},
+        ],
+        "smooth": 0.05,
+    }
     (tmp_path / "p.yaml").write_text(yaml.safe_dump(path))
     for solver in ("sweep", "casadi"):
-        assert main(["profile", str(tmp_path / "p.yaml"), "--v-max", "0.1", "--omega-max", "2", "--k-y", "11",
-                     "--m-theta", "0.5", "--a-max", "0.05", "--alpha-max", "1", "--solver", solver,
-                     "-o", str(tmp_path / f"{solver}.json")]) == 0
+        assert (
+            main(
+                [
+                    "profile",
+                    str(tmp_path / "p.yaml"),
+                    "--v-max",
+                    "0.1",
+                    "--omega-max",
+                    "2",
+                    "--k-y",
+                    "11",
+                    "--m-theta",
+                    "0.5",
+                    "--a-max",
+                    "0.05",
+                    "--alpha-max",
+                    "1",
+                    "--solver",
+                    solver,
+                    "-o",
+                    str(tmp_path / f"{solver}.json"),
+                ]
+            )
+            == 0
+        )
         prof = json.loads((tmp_path / f"{solver}.json").read_text())
         # 90 deg at alpha_max = 1 never reaches omega_max - m_theta = 1.5: the peak is sqrt(angle alpha_max).
         assert max(abs(w) for w in prof["omega_turn"]) == pytest.approx(math.sqrt(math.pi / 2 * 1.0), rel=1e-12)
@@ -211,15 +241,28 @@ def test_state_at_clips_the_clock(mixed_robots):
         assert np.array_equal(a, b)
 
 
-@pytest.mark.parametrize("profile", [{"constant": 0.04, "a_max": 0.05, "m_theta": 0.5},
-                                     {"segments": [0.03, 0.05, 0.04, 0.05, 0.03], "m_theta": 0.5, "alpha_max": 1.0},
-                                     {"optimal": {"a_max": 0.05, "m_theta": 0.5, "alpha_max": 1.0}}])
+@pytest.mark.parametrize(
+    "profile",
+    [
+        {"constant": 0.04, "a_max": 0.05, "m_theta": 0.5},
+        {"segments": [0.03, 0.05, 0.04, 0.05, 0.03], "m_theta": 0.5, "alpha_max": 1.0},
+        {"optimal": {"a_max": 0.05, "m_theta": 0.5, "alpha_max": 1.0}},
+    ],
+)
 def test_every_profile_kind_accepts_turns_and_clothoids(profile):
     from toolkit.scenarios.schema import scenario_from_dict
 
-    path = {"start": [0, 0, 0], "segments": [{"line": 0.3}, {"turn": {"angle": 90}}, {"line": 0.2},
-                                              {"clothoid": {"length": 0.1, "curvature": [0, 4]}},
-                                              {"arc": {"radius": 0.25, "angle": 60}}, {"line": 0.2}]}
+    path = {
+        "start": [0, 0, 0],
+        "segments": [
+            {"line": 0.3},
+            {"turn": {"angle": 90}},
+            {"line": 0.2},
+            {"clothoid": {"length": 0.1, "curvature": [0, 4]}},
+            {"arc": {"radius": 0.25, "angle": 60}},
+            {"line": 0.2},
+        ],
+    }
     sc = scenario_from_dict({"robots": [{"name": "a", "path": path, "profile": profile}]})
     prof = sc.robots[0].profile
     assert prof.has_turns and np.max(np.abs(prof.w)) <= 1.5 + 1e-12
@@ -227,11 +270,16 @@ def test_every_profile_kind_accepts_turns_and_clothoids(profile):
     assert np.max(np.abs(rep_w)) < 2.0
 
 
-@pytest.mark.parametrize("seg,msg", [
-    ({"turn": {"angle": 0}}, r"robots\[0\]\.path\.segments\[1\]\.turn\.angle: must be nonzero, got 0"),
-    ({"clothoid": {"length": 0.1, "curvature": [0, "x"]}},
-     r"robots\[0\]\.path\.segments\[1\]\.clothoid\.curvature\[1\]: must be a number"),
-])
+@pytest.mark.parametrize(
+    "seg,msg",
+    [
+        ({"turn": {"angle": 0}}, r"robots\[0\]\.path\.segments\[1\]\.turn\.angle: must be nonzero, got 0"),
+        (
+            {"clothoid": {"length": 0.1, "curvature": [0, "x"]}},
+            r"robots\[0\]\.path\.segments\[1\]\.clothoid\.curvature\[1\]: must be a number",
+        ),
+    ],
+)
 def test_scenario_errors_name_the_segment_field(seg, msg):
     from toolkit.errors import ScenarioError
     from toolkit.scenarios.schema import scenario_from_dict

@@ -52,8 +52,11 @@ def test_json_has_every_claim_and_verdict(fresh):
 
     assert {c["verdict"] for c in data["claims"]} <= {v.value for v in Verdict} - {"fails"}
     # the worst-case search is evidence, never proof
-    assert all(c["verdict"] in ("checked numerically", "not applicable") for c in data["claims"]
-               if c["id"].endswith("/worst-case"))
+    assert all(
+        c["verdict"] in ("checked numerically", "not applicable")
+        for c in data["claims"]
+        if c["id"].endswith("/worst-case")
+    )
 
 
 def test_report_states_the_paper_and_the_code_the_same_way(fresh):
@@ -77,7 +80,7 @@ def test_tex_to_mathml_renders_hypotheses_as_math():
 
     m = tex_to_mathml(r"\frac{2}{25} - \left|{v_{\mathrm{ref}}}\right| > 0")
     assert "<mfrac><mrow><mn>2</mn></mrow><mrow><mn>25</mn></mrow></mfrac>" in m
-    assert "<msub><mi>v</mi><mrow><mi mathvariant=\"normal\">ref</mi></mrow></msub>" in m
+    assert '<msub><mi>v</mi><mrow><mi mathvariant="normal">ref</mi></mrow></msub>' in m
     assert "\\" not in m
 
 
@@ -110,8 +113,23 @@ document.title = ok ? 'MATHML-LAID-OUT ' + fr.length : 'MATHML-RAW';
 </script></body>"""
     page = tmp_path / "t.html"
     page.write_text((fresh / "theorem1.html").read_text().replace("</body>", probe))
-    r = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                        "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                        f"--user-data-dir={tmp_path / 'profile'}", "--dump-dom", page.as_uri()],
-                       capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [
+            CHROMIUM,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            f"--user-data-dir={tmp_path / 'profile'}",
+            "--dump-dom",
+            page.as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert "MATHML-LAID-OUT" in r.stdout, r.stdout[:300] + r.stderr[-500:]

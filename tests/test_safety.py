@@ -5,7 +5,8 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from toolkit import Kostic2009, Line, Path, ProfileLimits, plan_profile
 from toolkit.fleet import FleetSetup, simulate
@@ -66,11 +67,16 @@ def _two_robots(y2, start2=0.0, coordination=True, crossing=False):
     lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
     p1 = Path((-1.0, 0.0, 0.0), [Line(2.0)])
     p2 = Path((0.0, -1.0, math.pi / 2), [Line(2.0)]) if crossing else Path((-1.0, y2, 0.0), [Line(2.0)])
-    refs = FleetReferences([RobotReference("a", p1, plan_profile(p1, lim, solver="sweep")),
-                            RobotReference("b", p2, plan_profile(p2, lim, solver="sweep"), start2)])
+    refs = FleetReferences(
+        [
+            RobotReference("a", p1, plan_profile(p1, lim, solver="sweep")),
+            RobotReference("b", p2, plan_profile(p2, lim, solver="sweep"), start2),
+        ]
+    )
     x0, y0, th0 = refs.start_poses()
-    return FleetSetup(refs, CTRL, 0.07, 0.04, 60.0, (x0 + 0.01, y0 - 0.01, th0 + 0.05), coordination=coordination,
-                      gamma=0.1)
+    return FleetSetup(
+        refs, CTRL, 0.07, 0.04, 60.0, (x0 + 0.01, y0 - 0.01, th0 + 0.05), coordination=coordination, gamma=0.1
+    )
 
 
 def test_far_apart_lanes_hold_in_feedback_and_are_certified_when_planned():
@@ -143,8 +149,12 @@ def test_a_wait_for_cycle_is_a_deadlock_and_a_chain_is_not():
 
 def _pair(p1, p2, start2=0.0):
     lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
-    refs = FleetReferences([RobotReference("a", p1, plan_profile(p1, lim, solver="sweep")),
-                            RobotReference("b", p2, plan_profile(p2, lim, solver="sweep"), start2)])
+    refs = FleetReferences(
+        [
+            RobotReference("a", p1, plan_profile(p1, lim, solver="sweep")),
+            RobotReference("b", p2, plan_profile(p2, lim, solver="sweep"), start2),
+        ]
+    )
     x0, y0, th0 = refs.start_poses()
     return FleetSetup(refs, CTRL, 0.07, 0.04, 60.0, (x0, y0, th0), gamma=0.1)
 

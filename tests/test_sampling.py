@@ -42,9 +42,16 @@ def test_jacobian_matches_central_differences_of_the_nonlinear_step(paper_contro
     for v_ref, w_ref, T in [(0.05, 0.1, 0.3), (0.08, -0.2, 0.9), (0.02, 0.0, 1.5)]:
         A = discrete_linearisation(paper_controller, v_ref, w_ref, T)
         h = 1e-6
-        fd = np.column_stack([(_one_step_error(paper_controller, h * np.eye(3)[j], v_ref, w_ref, T)
-                               - _one_step_error(paper_controller, -h * np.eye(3)[j], v_ref, w_ref, T)) / (2 * h)
-                              for j in range(3)])
+        fd = np.column_stack(
+            [
+                (
+                    _one_step_error(paper_controller, h * np.eye(3)[j], v_ref, w_ref, T)
+                    - _one_step_error(paper_controller, -h * np.eye(3)[j], v_ref, w_ref, T)
+                )
+                / (2 * h)
+                for j in range(3)
+            ]
+        )
         assert np.max(np.abs(A - fd)) < 1e-7
 
 
@@ -63,5 +70,9 @@ def test_bound_is_the_first_crossing_over_the_grid(paper_controller):
     assert spectral_radius(paper_controller, b.v_ref, b.omega_ref, b.t_star * (1 + 1e-6)) >= 1.0 - 1e-9
     # Below T* every grid point converges (checked on a coarse subset of T).
     for T in np.linspace(0.01, b.t_star * 0.999, 7):
-        assert all(spectral_radius(paper_controller, v, w, T) < 1.0
-                   for v in np.linspace(0, 0.09, 5) for w in np.linspace(-0.5, 0.5, 5) if (v, w) != (0.0, 0.0))
+        assert all(
+            spectral_radius(paper_controller, v, w, T) < 1.0
+            for v in np.linspace(0, 0.09, 5)
+            for w in np.linspace(-0.5, 0.5, 5)
+            if (v, w) != (0.0, 0.0)
+        )

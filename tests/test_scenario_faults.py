@@ -23,8 +23,11 @@ def test_the_issue_s_example_is_accepted_and_configures_the_stages(base):
     d = copy.deepcopy(base)
     d["sensing"] = {"position_noise": 0.002, "heading_noise": 0.01, "latency": 2, "seed": 7}
     d["actuation"] = {"lag": 0.1, "deadband": 0.005, "wheel_speed_max": 6.28}
-    d["robots"][2]["faults"] = [{"at": 20.0, "stop": True}, {"at": 12.0, "blind": 3.0},
-                                {"at": 30.0, "slow": 0.5, "for": 10.0}]
+    d["robots"][2]["faults"] = [
+        {"at": 20.0, "stop": True},
+        {"at": 12.0, "blind": 3.0},
+        {"at": 30.0, "slow": 0.5, "for": 10.0},
+    ]
     d["robots"][0]["sensing"] = {"position_noise": 0.005, "latency": 0}
     d["robots"][1]["actuation"] = {"lag": 0.3}
     sc = scenario_from_dict(d)
@@ -33,9 +36,16 @@ def test_the_issue_s_example_is_accepted_and_configures_the_stages(base):
     assert list(s.position_noise) == [0.005, 0.002, 0.002, 0.002] and list(s.latency) == [0, 2, 2, 2] and s.seed == 7
     assert list(a.lag) == [0.1, 0.3, 0.1, 0.1] and list(a.wheel_speed_max) == [6.28] * 4
     assert [(x.robot, x.kind, x.at, x.duration, x.fraction) for x in f.faults] == [
-        (2, "stop", 20.0, np.inf, 1.0), (2, "blind", 12.0, 3.0, 1.0), (2, "slow", 30.0, 10.0, 0.5)]
+        (2, "stop", 20.0, np.inf, 1.0),
+        (2, "blind", 12.0, 3.0, 1.0),
+        (2, "slow", 30.0, 10.0, 0.5),
+    ]
     setup = sc.setup()
-    assert np.array_equal(setup.sensor.latency, s.latency) and setup.actuator.axle == 0.052 and setup.faults.faults == f.faults
+    assert (
+        np.array_equal(setup.sensor.latency, s.latency)
+        and setup.actuator.axle == 0.052
+        and setup.faults.faults == f.faults
+    )
 
 
 def test_without_the_keys_the_stages_are_ideal(base):
@@ -43,34 +53,61 @@ def test_without_the_keys_the_stages_are_ideal(base):
     assert sc.sensor() is None and sc.actuator() is None and sc.fault_schedule() is None
 
 
-@pytest.mark.parametrize("edit, message", [
-    (lambda d: d.update(sensing={"position_nois": 0.1}), "sensing.position_nois: unknown key"),
-    (lambda d: d.update(sensing={"position_noise": -0.1}), "sensing.position_noise: must be >= 0, got -0.1"),
-    (lambda d: d.update(sensing={"latency": 1.5}), "sensing.latency: must be a whole number >= 0, got 1.5"),
-    (lambda d: d.update(sensing={"seed": True}), "sensing.seed: must be a whole number >= 0, got True"),
-    (lambda d: d.update(actuation={"lag": "fast"}), "actuation.lag: must be a number, got 'fast'"),
-    (lambda d: d.update(actuation={"wheel_speed_max": 0}), "actuation.wheel_speed_max: must be > 0, got 0"),
-    (lambda d: (d["robot"].pop("axle"), d.update(actuation={"deadband": 0.004})),
-     "actuation.deadband: needs robot.axle"),
-    (lambda d: (d["robot"].pop("wheel_radius"), d.update(actuation={"wheel_speed_max": 6.28})),
-     "actuation.wheel_speed_max: needs robot.axle and robot.wheel_radius"),
-    (lambda d: d["robot"].update(axle=-1), "robot.axle: must be > 0, got -1"),
-    (lambda d: d["robots"][1].update(sensing={"seed": 3}), r"robots\[1\].sensing.seed: unknown key \(the seed is fleet-wide"),
-    (lambda d: d["robots"][1].update(actuation={"lagg": 3}), r"robots\[1\].actuation.lagg: unknown key"),
-    (lambda d: d["robots"][2].update(faults={"at": 1, "stop": True}), r"robots\[2\].faults: must be a list"),
-    (lambda d: d["robots"][2].update(faults=[{"stop": True}]), r"robots\[2\].faults\[0\].at: missing"),
-    (lambda d: d["robots"][2].update(faults=[{"at": 1, "stop": False}]), r"robots\[2\].faults\[0\].stop: must be true"),
-    (lambda d: d["robots"][2].update(faults=[{"at": 1, "stop": True, "blind": 2}]),
-     r"robots\[2\].faults\[0\]: must hold exactly one of stop, blind, slow"),
-    (lambda d: d["robots"][2].update(faults=[{"at": 1, "blind": 0}]), r"robots\[2\].faults\[0\].blind: must be > 0"),
-    (lambda d: d["robots"][2].update(faults=[{"at": 1, "blind": 2, "for": 3}]),
-     r"robots\[2\].faults\[0\].for: only a slow fault has a duration"),
-    (lambda d: d["robots"][2].update(faults=[{"at": 1, "slow": 1.5}]),
-     r"robots\[2\].faults\[0\].slow: must be a fraction in \[0, 1\], got 1.5"),
-    (lambda d: d["robots"][2].update(faults=[{"at": 0, "stop": True}, {"at": -2, "slow": 0.5}]),
-     r"robots\[2\].faults\[1\].at: must be >= 0, got -2"),
-    (lambda d: d["robots"][2].update(faults=[{"at": 1, "explode": True}]), r"robots\[2\].faults\[0\].explode: unknown key"),
-])
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda d: d.update(sensing={"position_nois": 0.1}), "sensing.position_nois: unknown key"),
+        (lambda d: d.update(sensing={"position_noise": -0.1}), "sensing.position_noise: must be >= 0, got -0.1"),
+        (lambda d: d.update(sensing={"latency": 1.5}), "sensing.latency: must be a whole number >= 0, got 1.5"),
+        (lambda d: d.update(sensing={"seed": True}), "sensing.seed: must be a whole number >= 0, got True"),
+        (lambda d: d.update(actuation={"lag": "fast"}), "actuation.lag: must be a number, got 'fast'"),
+        (lambda d: d.update(actuation={"wheel_speed_max": 0}), "actuation.wheel_speed_max: must be > 0, got 0"),
+        (
+            lambda d: (d["robot"].pop("axle"), d.update(actuation={"deadband": 0.004})),
+            "actuation.deadband: needs robot.axle",
+        ),
+        (
+            lambda d: (d["robot"].pop("wheel_radius"), d.update(actuation={"wheel_speed_max": 6.28})),
+            "actuation.wheel_speed_max: needs robot.axle and robot.wheel_radius",
+        ),
+        (lambda d: d["robot"].update(axle=-1), "robot.axle: must be > 0, got -1"),
+        (
+            lambda d: d["robots"][1].update(sensing={"seed": 3}),
+            r"robots\[1\].sensing.seed: unknown key \(the seed is fleet-wide",
+        ),
+        (lambda d: d["robots"][1].update(actuation={"lagg": 3}), r"robots\[1\].actuation.lagg: unknown key"),
+        (lambda d: d["robots"][2].update(faults={"at": 1, "stop": True}), r"robots\[2\].faults: must be a list"),
+        (lambda d: d["robots"][2].update(faults=[{"stop": True}]), r"robots\[2\].faults\[0\].at: missing"),
+        (
+            lambda d: d["robots"][2].update(faults=[{"at": 1, "stop": False}]),
+            r"robots\[2\].faults\[0\].stop: must be true",
+        ),
+        (
+            lambda d: d["robots"][2].update(faults=[{"at": 1, "stop": True, "blind": 2}]),
+            r"robots\[2\].faults\[0\]: must hold exactly one of stop, blind, slow",
+        ),
+        (
+            lambda d: d["robots"][2].update(faults=[{"at": 1, "blind": 0}]),
+            r"robots\[2\].faults\[0\].blind: must be > 0",
+        ),
+        (
+            lambda d: d["robots"][2].update(faults=[{"at": 1, "blind": 2, "for": 3}]),
+            r"robots\[2\].faults\[0\].for: only a slow fault has a duration",
+        ),
+        (
+            lambda d: d["robots"][2].update(faults=[{"at": 1, "slow": 1.5}]),
+            r"robots\[2\].faults\[0\].slow: must be a fraction in \[0, 1\], got 1.5",
+        ),
+        (
+            lambda d: d["robots"][2].update(faults=[{"at": 0, "stop": True}, {"at": -2, "slow": 0.5}]),
+            r"robots\[2\].faults\[1\].at: must be >= 0, got -2",
+        ),
+        (
+            lambda d: d["robots"][2].update(faults=[{"at": 1, "explode": True}]),
+            r"robots\[2\].faults\[0\].explode: unknown key",
+        ),
+    ],
+)
 def test_every_bad_field_is_named_with_its_path(base, edit, message):
     d = copy.deepcopy(base)
     edit(d)

@@ -22,8 +22,11 @@ def test_builtins_are_shipped_and_load():
 
 @pytest.fixture
 def base():
-    return yaml.safe_load((__import__("importlib.resources").resources.files("toolkit.scenarios") / "builtin" /
-                           "paper-exp2.yaml").read_text())
+    return yaml.safe_load(
+        (
+            __import__("importlib.resources").resources.files("toolkit.scenarios") / "builtin" / "paper-exp2.yaml"
+        ).read_text()
+    )
 
 
 @pytest.mark.parametrize(
@@ -33,14 +36,28 @@ def base():
         (lambda d: d["robot"].update(diameter=-0.07), "robot.diameter: must be > 0, got -0.07"),
         (lambda d: d["controller"].update(k_y=-11), "controller.k_y: must be > 0, got -11"),
         (lambda d: d["controller"].update(k_yy=11), "controller.k_yy: unknown key"),
-        (lambda d: d["coordination"].update(priorities=["1", "2"]), "coordination.priorities: must be 'rules' or a list"),
+        (
+            lambda d: d["coordination"].update(priorities=["1", "2"]),
+            "coordination.priorities: must be 'rules' or a list",
+        ),
         (lambda d: d["coordination"].update(enabled="yes"), "coordination.enabled: must be true or false"),
         (lambda d: d["robots"][1].update(start_time=-1), r"robots\[1\].start_time: must be >= 0, got -1"),
-        (lambda d: d["robots"][0]["path"]["segments"][1]["arc"].update(radius=0),
-         r"robots\[0\].path.segments\[1\].arc.radius: must be > 0, got 0.0"),
-        (lambda d: d["robots"][2].update(profile={"constant": 0.05, "optimal": {}}), r"robots\[2\].profile: must hold exactly one"),
-        (lambda d: d["robots"][2].update(profile={"optimal": {"v_max": 0.5}}), r"robots\[2\].profile.optimal.v_max: must be <= robot.v_max"),
-        (lambda d: d["robots"][0].update(profile={"segments": [0.05, 0.04]}), r"robots\[0\].profile.segments: must list one speed per path segment \(3\)"),
+        (
+            lambda d: d["robots"][0]["path"]["segments"][1]["arc"].update(radius=0),
+            r"robots\[0\].path.segments\[1\].arc.radius: must be > 0, got 0.0",
+        ),
+        (
+            lambda d: d["robots"][2].update(profile={"constant": 0.05, "optimal": {}}),
+            r"robots\[2\].profile: must hold exactly one",
+        ),
+        (
+            lambda d: d["robots"][2].update(profile={"optimal": {"v_max": 0.5}}),
+            r"robots\[2\].profile.optimal.v_max: must be <= robot.v_max",
+        ),
+        (
+            lambda d: d["robots"][0].update(profile={"segments": [0.05, 0.04]}),
+            r"robots\[0\].profile.segments: must list one speed per path segment \(3\)",
+        ),
         (lambda d: d["robots"][3].update(name="1"), "robot names must be unique, got '1' twice"),
         (lambda d: d["robots"][0].update(offset=[0, 0]), r"robots\[0\].offset: must be \[dx, dy, dheading_deg\]"),
         (lambda d: d.update(duration=0.01), "duration: must be at least one sample_time"),

@@ -22,6 +22,7 @@ pytestmark = pytest.mark.filterwarnings("ignore::scipy.integrate.IntegrationWarn
 def _quad_pose(k0, k1, s):
     def f(trig):
         return quad(lambda u: trig(k0 * u + 0.5 * k1 * u * u), 0.0, s, epsabs=1e-15, epsrel=1e-14, limit=400)[0]
+
     return f(math.cos), f(math.sin), k0 * s + 0.5 * k1 * s * s
 
 
@@ -43,6 +44,7 @@ def test_nearly_circular_clothoids_stay_exact(k0, k1):
 
 def test_the_fresnel_form_is_used_where_well_conditioned(monkeypatch):
     calls = []
+
     def refuse(*args):
         calls.append(args)
         raise AssertionError("the quadrature fallback was used")
@@ -134,14 +136,17 @@ def test_protocol_identities(seg):
     assert np.allclose(rest.end_pose(float(xa), float(ya), float(tha)), seg.end_pose(x0, y0, th0), atol=1e-13)
 
 
-@pytest.mark.parametrize("item,msg", [
-    ({"clothoid": {"length": 0.3}}, r"p\.clothoid\.curvature: missing"),
-    ({"clothoid": {"length": -1, "curvature": [0, 5]}}, r"p\.clothoid\.length: must be > 0, got -1"),
-    ({"clothoid": {"length": 0.3, "curvature": [0]}}, r"p\.clothoid\.curvature: must be \[kappa_start"),
-    ({"turn": {"angle": 0}}, r"p\.turn\.angle: must be nonzero, got 0"),
-    ({"turn": 90}, r"p\.turn: must be a mapping with angle, got 90"),
-    ({"spin": 90}, r"p\.spin: unknown segment kind"),
-])
+@pytest.mark.parametrize(
+    "item,msg",
+    [
+        ({"clothoid": {"length": 0.3}}, r"p\.clothoid\.curvature: missing"),
+        ({"clothoid": {"length": -1, "curvature": [0, 5]}}, r"p\.clothoid\.length: must be > 0, got -1"),
+        ({"clothoid": {"length": 0.3, "curvature": [0]}}, r"p\.clothoid\.curvature: must be \[kappa_start"),
+        ({"turn": {"angle": 0}}, r"p\.turn\.angle: must be nonzero, got 0"),
+        ({"turn": 90}, r"p\.turn: must be a mapping with angle, got 90"),
+        ({"spin": 90}, r"p\.spin: unknown segment kind"),
+    ],
+)
 def test_bad_segments_are_named(item, msg):
     with pytest.raises(PathError, match=msg):
         segment_from_dict("p", item)

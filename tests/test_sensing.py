@@ -79,10 +79,15 @@ def test_perfect_sensor_is_the_identity_without_copies():
     assert a is x and isinstance(PerfectSensor(), Sensor) and isinstance(CameraSensor(), Sensor)
 
 
-@pytest.mark.parametrize("kw, msg", [({"latency": 1.5}, "latency: must be a non-negative whole number"),
-                                     ({"latency": -1}, "latency: must be a non-negative whole number"),
-                                     ({"position_noise": -0.1}, "position_noise: must be >= 0"),
-                                     ({"seed": -2}, "seed: must be a non-negative integer")])
+@pytest.mark.parametrize(
+    "kw, msg",
+    [
+        ({"latency": 1.5}, "latency: must be a non-negative whole number"),
+        ({"latency": -1}, "latency: must be a non-negative whole number"),
+        ({"position_noise": -0.1}, "position_noise: must be >= 0"),
+        ({"seed": -2}, "seed: must be a non-negative integer"),
+    ],
+)
 def test_bad_sensor_parameters(kw, msg):
     with pytest.raises(ParameterError, match=msg):
         CameraSensor(**kw)

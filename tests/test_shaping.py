@@ -35,7 +35,10 @@ def test_penalty_closed_form_values():
         (lambda z: -0.1 * np.tanh(z), "sector"),
         (lambda z: 0.1 * np.tanh(z) * (np.abs(z) < 50), "sector"),
         (lambda z: 0.1 * np.sign(z), "uniformly continuous"),
-        (lambda z: 0.1 * np.sin(z * z) * np.sign(z) * 0 + 0.1 * np.tanh(z) * np.where(np.abs(z) > 1e5, np.nan, 1), "finite"),
+        (
+            lambda z: 0.1 * np.sin(z * z) * np.sign(z) * 0 + 0.1 * np.tanh(z) * np.where(np.abs(z) > 1e5, np.nan, 1),
+            "finite",
+        ),
     ],
     ids=["unbounded-by-r", "offset", "wrong-sign", "dead-tail", "jump", "nan"],
 )

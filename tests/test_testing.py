@@ -1,15 +1,14 @@
 """toolkit.testing: assertions that raise with the failing claim and its counterexample."""
 
 import math
-
-from toolkit.scenarios.schema import load_scenario
-from dataclasses import replace
 import pathlib
+from dataclasses import replace
 
 import pytest
 
 from toolkit import Arc, Line, Path, ProfileLimits
 from toolkit.controllers import Kostic2009
+from toolkit.scenarios.schema import load_scenario
 from toolkit.testing import assert_profile, assert_scenario, assert_theorem1
 
 DATA = pathlib.Path(__file__).parent / "data"

@@ -15,8 +15,8 @@ from toolkit.unicycle import zoh_step
 
 def _inputs():
     t = np.round(np.arange(0, 12.01, 0.1), 10)
-    v = 0.04 * np.clip(np.minimum(t, 12 - t) / 2, 0, 1)           # ramps from and to rest
-    v = np.where((t > 5) & (t < 7), 0.0, v)                        # a stop ...
+    v = 0.04 * np.clip(np.minimum(t, 12 - t) / 2, 0, 1)  # ramps from and to rest
+    v = np.where((t > 5) & (t < 7), 0.0, v)  # a stop ...
     w = np.where((t > 5) & (t < 7), 0.6 * np.sin(np.pi * (t - 5) / 2) ** 2, 0.3 * np.sin(t))  # ... turning on the spot
     return t, v, w
 
@@ -51,16 +51,28 @@ def test_poses_round_trip_to_the_inputs():
     assert back.pose_residual < 1e-12
 
 
-@pytest.mark.parametrize("edit,msg", [
-    (lambda x, y, th: y.__setitem__(30, y[30] + 0.01), r"row 30: a sideways step: .* m across the heading"),
-    (lambda x, y, th: (x.__setitem__(slice(80, None), x[80:] + 0.5 * np.cos(0.5 * (th[79] + th[80]))),
-                       y.__setitem__(slice(80, None), y[80:] + 0.5 * np.sin(0.5 * (th[79] + th[80])))),
-     r"row 80: a jump: v = 5\.\d+ m/s exceeds v_max = 0.1 m/s to reach this pose"),
-    (lambda x, y, th: (x.__setitem__(20, x[19] - 0.01 * math.cos(th[19])),
-                       y.__setitem__(20, y[19] - 0.01 * math.sin(th[19])), th.__setitem__(20, th[19])),
-     r"row 20: a backward step of 0.01 m"),
-    (lambda x, y, th: th.__setitem__(slice(50, None), th[50:] + 0.5), r"row 50: a sideways step"),
-])
+@pytest.mark.parametrize(
+    "edit,msg",
+    [
+        (lambda x, y, th: y.__setitem__(30, y[30] + 0.01), r"row 30: a sideways step: .* m across the heading"),
+        (
+            lambda x, y, th: (
+                x.__setitem__(slice(80, None), x[80:] + 0.5 * np.cos(0.5 * (th[79] + th[80]))),
+                y.__setitem__(slice(80, None), y[80:] + 0.5 * np.sin(0.5 * (th[79] + th[80]))),
+            ),
+            r"row 80: a jump: v = 5\.\d+ m/s exceeds v_max = 0.1 m/s to reach this pose",
+        ),
+        (
+            lambda x, y, th: (
+                x.__setitem__(20, x[19] - 0.01 * math.cos(th[19])),
+                y.__setitem__(20, y[19] - 0.01 * math.sin(th[19])),
+                th.__setitem__(20, th[19]),
+            ),
+            r"row 20: a backward step of 0.01 m",
+        ),
+        (lambda x, y, th: th.__setitem__(slice(50, None), th[50:] + 0.5), r"row 50: a sideways step"),
+    ],
+)
 def test_infeasible_pose_trajectories_are_refused_naming_the_row(edit, msg):
     t, v, w = _inputs()
     tr = trajectory_from_velocities(t, v, w, (0.0, 0.0, 0.0))
@@ -102,11 +114,18 @@ def test_csv_in_both_forms_gives_the_same_reference(tmp_path):
 
 
 def _scenario(tmp_path, csv_name):
-    d = {"name": "traj", "duration": 20, "robots": [
-        {"name": "csv", "trajectory": {"file": csv_name, "start": [0.0, 0.0, 0.0]}},
-        {"name": "path", "path": {"start": [0.0, 1.0, 0.0], "segments": [{"line": 0.3}, {"turn": {"angle": 90}},
-                                                                          {"line": 0.2}]},
-         "profile": {"constant": 0.04, "a_max": 0.05, "m_theta": 1.0}}]}
+    d = {
+        "name": "traj",
+        "duration": 20,
+        "robots": [
+            {"name": "csv", "trajectory": {"file": csv_name, "start": [0.0, 0.0, 0.0]}},
+            {
+                "name": "path",
+                "path": {"start": [0.0, 1.0, 0.0], "segments": [{"line": 0.3}, {"turn": {"angle": 90}}, {"line": 0.2}]},
+                "profile": {"constant": 0.04, "a_max": 0.05, "m_theta": 1.0},
+            },
+        ],
+    }
     f = tmp_path / "traj.yaml"
     f.write_text(yaml.safe_dump(d))
     return f

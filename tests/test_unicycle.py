@@ -2,7 +2,8 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 from toolkit.unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, zoh_step
@@ -13,8 +14,7 @@ def test_zoh_step_matches_solve_ivp(omega):
     x0 = np.array([0.3, -0.2, 2.9])
     v, T = 0.1, 0.04
 
-    sol = solve_ivp(lambda t, x: vector_field(t, x, (v, omega)), (0.0, T), x0, rtol=1e-13, atol=1e-15,
-                    method="DOP853")
+    sol = solve_ivp(lambda t, x: vector_field(t, x, (v, omega)), (0.0, T), x0, rtol=1e-13, atol=1e-15, method="DOP853")
     xe = sol.y[:, -1]
     x1, y1, th1 = zoh_step(x0[0], x0[1], x0[2], v, omega, T)
     assert np.max(np.abs(np.array([x1, y1, th1]) - xe)) < 1e-14

@@ -14,18 +14,38 @@ from toolkit.paths import Path, _read_canonical, load_path
 from toolkit.yamlio import Loader, loads, read_text
 
 
-@pytest.mark.parametrize("text, value", [("5e-1", 0.5), ("1e-3", 1e-3), ("1E3", 1000.0), ("-2e+2", -200.0),
-                                         ("1.5e3", 1500.0), ("1.e-3", 1e-3), (".5", 0.5), ("3", 3), ("0x10", 16),
-                                         ("010", 8), ("1_000", 1000), ("e5", "e5"), ("1e", "1e"), ("'5e-1'", "5e-1"),
-                                         (".inf", math.inf), ("yes", True), ("~", None)])
+@pytest.mark.parametrize(
+    "text, value",
+    [
+        ("5e-1", 0.5),
+        ("1e-3", 1e-3),
+        ("1E3", 1000.0),
+        ("-2e+2", -200.0),
+        ("1.5e3", 1500.0),
+        ("1.e-3", 1e-3),
+        (".5", 0.5),
+        ("3", 3),
+        ("0x10", 16),
+        ("010", 8),
+        ("1_000", 1000),
+        ("e5", "e5"),
+        ("1e", "1e"),
+        ("'5e-1'", "5e-1"),
+        (".inf", math.inf),
+        ("yes", True),
+        ("~", None),
+    ],
+)
 def test_numbers_as_a_person_writes_them(text, value):
     got = loads(f"x: {text}\n")["x"]
     assert got == value and type(got) is type(value)
 
 
 def test_the_event_reader_agrees_with_pyyaml_node_construction():
-    doc = ("a: &A {b: [1, 2.5, 5e-1, null, true, 'q', \"w\"]}\nc: *A\nd: 2001-12-14\ne: !!str 12\n"
-           "f: [1:30, -.5, +1, .NaN]\n<<: {g: 1}\n")
+    doc = (
+        "a: &A {b: [1, 2.5, 5e-1, null, true, 'q', \"w\"]}\nc: *A\nd: 2001-12-14\ne: !!str 12\n"
+        "f: [1:30, -.5, +1, .NaN]\n<<: {g: 1}\n"
+    )
     fast, full = loads(doc), yaml.load(doc, Loader=Loader)
     assert repr(fast) == repr(full)
 
@@ -33,18 +53,29 @@ def test_the_event_reader_agrees_with_pyyaml_node_construction():
 def test_file_errors_are_one_line(tmp_path):
     (tmp_path / "bin.yaml").write_bytes(b"\x00\x01\x02")
     (tmp_path / "l1.yaml").write_bytes("a: caf\xe9\n".encode("latin-1"))
-    for name, msg in (("bin.yaml", "is a binary file"), ("l1.yaml", "not UTF-8 text (byte 0xe9 at line 1)"),
-                      (".", "is a directory"), ("nope.yaml", "no such file")):
+    for name, msg in (
+        ("bin.yaml", "is a binary file"),
+        ("l1.yaml", "not UTF-8 text (byte 0xe9 at line 1)"),
+        (".", "is a directory"),
+        ("nope.yaml", "no such file"),
+    ):
         with pytest.raises(FileFormatError, match=re.escape(msg)):
             read_text(tmp_path / name)
 
 
-_num = st.one_of(st.integers(1, 10**6).map(str), st.floats(1e-6, 1e6).map(repr),
-                 st.floats(1e-6, 1e6).map(lambda x: f"{x:e}"), st.floats(1e-3, 1e3).map(lambda x: f"{x:.3g}"),
-                 st.sampled_from(["5e-1", ".5", "1.", "+2", "010", "0.0", "-1", "1_0", "1e400"]))
-_seg = st.one_of(_num.map(lambda n: f"  - line: {n}"),
-                 st.tuples(_num, _num, st.booleans()).map(
-                     lambda t: f"  - arc: {{radius: {t[0]}, angle: {'-' if t[2] else ''}{t[1]}}}"))
+_num = st.one_of(
+    st.integers(1, 10**6).map(str),
+    st.floats(1e-6, 1e6).map(repr),
+    st.floats(1e-6, 1e6).map(lambda x: f"{x:e}"),
+    st.floats(1e-3, 1e3).map(lambda x: f"{x:.3g}"),
+    st.sampled_from(["5e-1", ".5", "1.", "+2", "010", "0.0", "-1", "1_0", "1e400"]),
+)
+_seg = st.one_of(
+    _num.map(lambda n: f"  - line: {n}"),
+    st.tuples(_num, _num, st.booleans()).map(
+        lambda t: f"  - arc: {{radius: {t[0]}, angle: {'-' if t[2] else ''}{t[1]}}}"
+    ),
+)
 
 
 @given(st.lists(_seg, min_size=1, max_size=8), st.tuples(_num, _num, _num))
@@ -59,8 +90,12 @@ def test_the_canonical_reader_gives_the_yaml_readers_path(segs, start):
         return  # the YAML reader decides (and words any error)
     assert slow is not None
     assert fast.segments == slow.segments and fast.start == slow.start
-    for a, b in ((fast.knots, slow.knots), (fast.table.x0, slow.table.x0), (fast.table.y0, slow.table.y0),
-                 (fast.table.th0, slow.table.th0)):
+    for a, b in (
+        (fast.knots, slow.knots),
+        (fast.table.x0, slow.table.x0),
+        (fast.table.y0, slow.table.y0),
+        (fast.table.th0, slow.table.th0),
+    ):
         assert np.array_equal(a, b)
     assert fast.end_pose == slow.end_pose
 

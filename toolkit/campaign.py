@@ -29,7 +29,7 @@ not know is an error, and keys that the schema gains later work without a change
 are a pure function of the campaign file: a run's row depends on its index only, never on which
 worker ran it or in which batch, so sorted rows are identical for any number of workers.
 
-This module computes; :mod:`toolkit.cli_fleet` writes ``runs.csv`` and ``summary.md``.
+This module computes; :mod:`toolkit.cli.campaign` writes ``runs.csv`` and ``summary.md``.
 """
 
 from __future__ import annotations
@@ -44,8 +44,8 @@ import math
 import re
 import time
 from dataclasses import dataclass, field, replace
-from functools import cached_property
 from enum import Enum
+from functools import cached_property
 from importlib import resources
 from pathlib import Path as FsPath
 
@@ -53,15 +53,56 @@ import numpy as np
 
 from .errors import FileFormatError, ScenarioError, ToolkitError, fmt
 
-__all__ = ["CampaignSpec", "CampaignResult", "CampaignStatus", "RandomFleets", "Run", "load_campaign",
-           "campaign_from_dict", "builtin_campaigns", "expand", "run", "run_batch", "run_scenario_dict", "columns",
-           "format_rows", "parse_rows",
-           "summary_markdown", "wilson_interval", "aggregate", "breakdown", "predicted_sample_time_bound"]
+__all__ = [
+    "CampaignSpec",
+    "CampaignResult",
+    "CampaignStatus",
+    "RandomFleets",
+    "Run",
+    "load_campaign",
+    "campaign_from_dict",
+    "builtin_campaigns",
+    "expand",
+    "run",
+    "run_batch",
+    "run_scenario_dict",
+    "columns",
+    "format_rows",
+    "parse_rows",
+    "summary_markdown",
+    "wilson_interval",
+    "aggregate",
+    "breakdown",
+    "predicted_sample_time_bound",
+]
 
-METRICS = ("collisions", "min_distance", "completed", "makespan", "rms_error", "settle_time", "final_error",
-           "max_abs_v", "max_abs_omega", "verdict", "outcome")
-_TOP = {"name", "description", "scenario", "vary", "seeds", "seed", "random_fleet", "metrics", "perturb", "engine",
-        "task_seconds", "settle_tolerance"}
+METRICS = (
+    "collisions",
+    "min_distance",
+    "completed",
+    "makespan",
+    "rms_error",
+    "settle_time",
+    "final_error",
+    "max_abs_v",
+    "max_abs_omega",
+    "verdict",
+    "outcome",
+)
+_TOP = {
+    "name",
+    "description",
+    "scenario",
+    "vary",
+    "seeds",
+    "seed",
+    "random_fleet",
+    "metrics",
+    "perturb",
+    "engine",
+    "task_seconds",
+    "settle_tolerance",
+}
 _KEY = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)(?:\[(\d+|\*)\])?$")
 _FLEET_KEYS = {"robots", "count", "seed", "side"}
 _FLEET_STREAM = 0x666C6565  # spawn key of the fleet seeds ("flee"), apart from the run seeds
@@ -164,9 +205,16 @@ class CampaignSpec:
     @cached_property
     def digest(self) -> str:
         """A hash of everything that determines the rows (to refuse resuming a different campaign)."""
-        data = {"scenario": self.scenario, "vary": [[k, list(v)] for k, v in self.vary], "seeds": self.seeds,
-                "seed": self.seed, "perturb": self.perturb_pose, "metrics": list(self.metrics), "engine": self.engine,
-                "settle": self.settle_tolerance}
+        data = {
+            "scenario": self.scenario,
+            "vary": [[k, list(v)] for k, v in self.vary],
+            "seeds": self.seeds,
+            "seed": self.seed,
+            "perturb": self.perturb_pose,
+            "metrics": list(self.metrics),
+            "engine": self.engine,
+            "settle": self.settle_tolerance,
+        }
         # Keys added only when used, so the digests (and --resume) of campaigns without them are unchanged;
         # a sensing campaign written before the noise was seeded per run must not be resumed.
         if self.random_fleet is not None:
@@ -213,8 +261,9 @@ def load_campaign(ref: str) -> CampaignSpec:
     else:
         f = resources.files("toolkit.scenarios") / "campaigns" / f"{ref}.yaml"
         if not f.is_file():
-            raise FileFormatError(f"{ref}: no such campaign file or built-in (built-ins: "
-                                  f"{', '.join(builtin_campaigns())})")
+            raise FileFormatError(
+                f"{ref}: no such campaign file or built-in (built-ins: {', '.join(builtin_campaigns())})"
+            )
         text, source, base = f.read_text(), f"builtin-campaign:{ref}", None
     try:
         data = yaml.safe_load(text)
@@ -235,8 +284,12 @@ def _int(source, value, fieldpath, lo):
 
 
 def _pos(source, value, fieldpath, nonneg=False):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-            or not (value >= 0 if nonneg else value > 0):
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, float))
+        or not math.isfinite(value)
+        or not (value >= 0 if nonneg else value > 0)
+    ):
         raise _err(source, fieldpath, f"must be a number {'>= 0' if nonneg else '> 0'}, got {fmt(value)}")
     return float(value)
 
@@ -260,8 +313,12 @@ def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpe
         fleets = _random_fleets(source, rf)
         for k in ("scenario", "seeds"):
             if k in data:
-                raise _err(source, k, "not allowed with random_fleet (the fleets are the scenarios and "
-                                      f"random_fleet.count the replicates), got {fmt(data[k])}")
+                raise _err(
+                    source,
+                    k,
+                    "not allowed with random_fleet (the fleets are the scenarios and "
+                    f"random_fleet.count the replicates), got {fmt(data[k])}",
+                )
         if data.get("engine", "auto") == "compiled":
             raise _err(source, "engine", "compiled runs one fixed single-robot scenario, not random fleets")
     elif "scenario" not in data:
@@ -310,12 +367,21 @@ def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpe
     if engine not in ("auto", "fleet", "compiled"):
         raise _err(source, "engine", f"must be auto, fleet or compiled, got {fmt(engine)}")
     spec = CampaignSpec(
-        name=str(data.get("name", FsPath(source).stem)), description=str(data.get("description", "")).strip(),
-        source=source, scenario=raw, scenario_base=scen_base, vary=tuple(vary), seeds=seeds, seed=seed,
-        perturb_pose=perturb, metrics=tuple(dict.fromkeys(mets)), engine=engine,
+        name=str(data.get("name", FsPath(source).stem)),
+        description=str(data.get("description", "")).strip(),
+        source=source,
+        scenario=raw,
+        scenario_base=scen_base,
+        vary=tuple(vary),
+        seeds=seeds,
+        seed=seed,
+        perturb_pose=perturb,
+        metrics=tuple(dict.fromkeys(mets)),
+        engine=engine,
         task_seconds=_pos(source, data.get("task_seconds", 1.0), "task_seconds"),
         settle_tolerance=_pos(source, data.get("settle_tolerance", 0.005), "settle_tolerance"),
-        random_fleet=fleets)
+        random_fleet=fleets,
+    )
     # Every combination through the schema, before anything runs (with random fleets: on fleet 0; the
     # generator's fleets are valid scenarios by construction, and one that is not becomes an error row).
     robots = None
@@ -326,8 +392,11 @@ def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpe
         robots = len(sc.robots)
         if spec.engine == "compiled" and not _ideal(sc):
             # The compiled loop is the paper's ideal loop: it would silently drop the noise or the motors.
-            raise _err(source, "engine", "compiled runs the ideal loop only: the scenario has sensing, actuation or "
-                                         "faults (use engine: fleet)")
+            raise _err(
+                source,
+                "engine",
+                "compiled runs the ideal loop only: the scenario has sensing, actuation or faults (use engine: fleet)",
+            )
     if spec.engine == "compiled" and robots != 1:
         raise _err(source, "engine", f"compiled runs single-robot scenarios only, got {robots} robots")
     return spec
@@ -355,9 +424,12 @@ def _random_fleets(source, rf) -> RandomFleets:
         lo = hi = _int(source, rb, "random_fleet.robots", 1)
     else:
         raise _err(source, "random_fleet.robots", f"must be a count or a range [lo, hi], got {fmt(rb)}")
-    return RandomFleets(robots=(lo, hi), count=_int(source, rf["count"], "random_fleet.count", 1),
-                        seed=_int(source, rf.get("seed", 0), "random_fleet.seed", 0),
-                        side=_pos(source, rf.get("side", 2.0), "random_fleet.side"))
+    return RandomFleets(
+        robots=(lo, hi),
+        count=_int(source, rf["count"], "random_fleet.count", 1),
+        seed=_int(source, rf.get("seed", 0), "random_fleet.seed", 0),
+        side=_pos(source, rf.get("side", 2.0), "random_fleet.side"),
+    )
 
 
 def _raw_scenario(ref, source, base):
@@ -427,8 +499,11 @@ def _senses(spec: CampaignSpec) -> bool:
     """Whether the base scenario or a varied key has a sensing block (the noise seed is then per run)."""
     base = spec.scenario if isinstance(spec.scenario, dict) else {}
     robots = base.get("robots") if isinstance(base.get("robots"), list) else []
-    return bool(base.get("sensing")) or any(isinstance(r, dict) and r.get("sensing") for r in robots) \
+    return (
+        bool(base.get("sensing"))
+        or any(isinstance(r, dict) and r.get("sensing") for r in robots)
         or any("sensing" in re.split(r"[.\[]", k) for k, _ in spec.vary)
+    )
 
 
 def _sets_sensing_seed(spec: CampaignSpec) -> bool:
@@ -457,8 +532,11 @@ def _scenario(spec: CampaignSpec, values, replicate: int = 0):
 
     raw = _combination_dict(spec, values, replicate)
     try:
-        return scenario_from_dict(raw, source=f"{spec.source}: scenario", base=None if spec.scenario_base is None
-                                  else FsPath(spec.scenario_base))
+        return scenario_from_dict(
+            raw,
+            source=f"{spec.source}: scenario",
+            base=None if spec.scenario_base is None else FsPath(spec.scenario_base),
+        )
     except ToolkitError as exc:
         what = ", ".join(f"{k} = {fmt(v)}" for (k, _), v in zip(spec.vary, values))
         raise CampaignError(f"{exc} (with {what})" if what else str(exc)) from None
@@ -474,15 +552,27 @@ def expand(spec: CampaignSpec) -> list[Run]:
     seeds = [_replicate_seed(spec.seed, k) for k in range(spec.seeds)]
     rf = spec.random_fleet
     fleets = [None if rf is None else rf.fleet_seed(spec.seed, k) for k in range(spec.seeds)]
-    return [Run(c * spec.seeds + k, c, k, values, seeds[k], fleets[k])
-            for c, values in enumerate(spec.combinations) for k in range(spec.seeds)]
+    return [
+        Run(c * spec.seeds + k, c, k, values, seeds[k], fleets[k])
+        for c, values in enumerate(spec.combinations)
+        for k in range(spec.seeds)
+    ]
 
 
 def columns(spec: CampaignSpec) -> list[str]:
     """The header of ``runs.csv`` (with random fleets also each fleet's generator seed and size)."""
     fleet = ["fleet_seed", "robots"] if spec.random_fleet is not None else []
-    return ["run", "combination", "replicate", "seed", *fleet, *[k for k, _ in spec.vary], *spec.metrics, "status",
-            "error"]
+    return [
+        "run",
+        "combination",
+        "replicate",
+        "seed",
+        *fleet,
+        *[k for k, _ in spec.vary],
+        *spec.metrics,
+        "status",
+        "error",
+    ]
 
 
 _CACHE: dict = {}
@@ -535,12 +625,21 @@ def _compiled_prep(sc):
     WR = kappa * VR
     R = np.vstack([xr[:, 0], yr[:, 0], thr[:, 0], VR[:, 0], WR[:, 0]])
     t_all = np.arange(K + 1) * T
-    chk = check_references(t_all[:K], VR, WR, sc.controller, sc.names, label="coordinated references",
-                           a_ref_max=sc.a_ref_max)
+    chk = check_references(
+        t_all[:K], VR, WR, sc.controller, sc.names, label="coordinated references", a_ref_max=sc.a_ref_max
+    )
     end_pose = refs.pose(S[K])
-    return {"R": R, "loop": CompiledLoop(sc.controller, K, T), "K": K, "T": T, "t": t_all, "tau_done":
-            bool(tau[0] >= refs.duration[0]), "finish": fin[0], "end_pose": (end_pose[0][0], end_pose[1][0]),
-            "verdict_holds": chk.holds}
+    return {
+        "R": R,
+        "loop": CompiledLoop(sc.controller, K, T),
+        "K": K,
+        "T": T,
+        "t": t_all,
+        "tau_done": bool(tau[0] >= refs.duration[0]),
+        "finish": fin[0],
+        "end_pose": (end_pose[0][0], end_pose[1][0]),
+        "verdict_holds": chk.holds,
+    }
 
 
 def _initial_pose(sc, setup_pose, spec: CampaignSpec, seed: int):
@@ -581,11 +680,17 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
         done = prep["tau_done"] and float(np.hypot(x[K] - ex, y[K] - ey)) <= setup.completion_tolerance
         # As FleetResult.metrics(): the final pose against the reference of the last sample.
         final = float(np.hypot(x[K] - R[0, K - 1], y[K] - R[1, K - 1]))
-        m = {"collisions": 0, "min_distance": math.inf, "completed": done,
-             "makespan": prep["finish"] if done else math.nan, "final_error": final,
-             "max_abs_v": float(np.max(np.abs(U[0]))), "max_abs_omega": float(np.max(np.abs(U[1]))),
-             "verdict": "holds" if prep["verdict_holds"] else "fails",
-             "outcome": "completed" if done else "incomplete"}
+        m = {
+            "collisions": 0,
+            "min_distance": math.inf,
+            "completed": done,
+            "makespan": prep["finish"] if done else math.nan,
+            "final_error": final,
+            "max_abs_v": float(np.max(np.abs(U[0]))),
+            "max_abs_omega": float(np.max(np.abs(U[1]))),
+            "verdict": "holds" if prep["verdict_holds"] else "fails",
+            "outcome": "completed" if done else "incomplete",
+        }
     else:
         from . import fleet
 
@@ -596,13 +701,19 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
         t = res.t
         fin = list(mt["finish_time"].values())
         done = all(mt["completed"].values())
-        m = {"collisions": len(mt["collisions"]), "min_distance": float(mt["min_distance"]), "completed": done,
-             "makespan": max(fin) if done and all(f is not None for f in fin) else math.nan,
-             "final_error": max(mt["final_position_error"].values()), "max_abs_v": mt["max_abs_v"],
-             "max_abs_omega": mt["max_abs_omega"],
-             "verdict": "holds" if (mt.get("theorem1") or {}).get("holds") else "fails", "outcome": mt["status"]}
+        m = {
+            "collisions": len(mt["collisions"]),
+            "min_distance": float(mt["min_distance"]),
+            "completed": done,
+            "makespan": max(fin) if done and all(f is not None for f in fin) else math.nan,
+            "final_error": max(mt["final_position_error"].values()),
+            "max_abs_v": mt["max_abs_v"],
+            "max_abs_omega": mt["max_abs_omega"],
+            "verdict": "holds" if (mt.get("theorem1") or {}).get("holds") else "fails",
+            "outcome": mt["status"],
+        }
     m["robots"] = len(sc.robots)
-    m["rms_error"] = float(np.sqrt(np.mean(err ** 2)))
+    m["rms_error"] = float(np.sqrt(np.mean(err**2)))
     m["settle_time"] = _settle(t, err, spec.settle_tolerance)
     return m
 
@@ -617,8 +728,14 @@ def run_batch(spec: CampaignSpec, runs: list) -> list[dict]:
     """
     rows = []
     for r in runs:
-        row = {"run": r.index, "combination": r.combination, "replicate": r.replicate, "seed": r.seed,
-               "fleet_seed": r.fleet_seed, "robots": ""}
+        row = {
+            "run": r.index,
+            "combination": r.combination,
+            "replicate": r.replicate,
+            "seed": r.seed,
+            "fleet_seed": r.fleet_seed,
+            "robots": "",
+        }
         row.update({k: v for (k, _), v in zip(spec.vary, r.values)})
         try:
             m = _run_one(spec, r)
@@ -770,7 +887,7 @@ def run(spec: CampaignSpec, client=None, done=None, on_rows=None, progress=None)
         todo = todo[2:]
         workers = 1 if client is None else max(1, len(client.scheduler_info().get("workers", {})))
         batch = _batch_size(spec, per_run, len(todo), workers)
-        chunks = [todo[i:i + batch] for i in range(0, len(todo), batch)]
+        chunks = [todo[i : i + batch] for i in range(0, len(todo), batch)]
         if client is None:
             for ch in chunks:
                 got(run_batch(spec, ch))
@@ -787,8 +904,18 @@ def run(spec: CampaignSpec, client=None, done=None, on_rows=None, progress=None)
     rows = sorted(list(have.values()) + new, key=lambda r: int(r["run"]))
     el = time.perf_counter() - t0
     status = CampaignStatus.COMPLETE if len(rows) == total else CampaignStatus.PARTIAL
-    return CampaignResult(spec, tuple(rows), status, {"runs": total, "ran": len(new), "seconds": el, "batch": batch,
-                                                      "runs_per_s": len(new) / el if el > 0 else None})
+    return CampaignResult(
+        spec,
+        tuple(rows),
+        status,
+        {
+            "runs": total,
+            "ran": len(new),
+            "seconds": el,
+            "batch": batch,
+            "runs_per_s": len(new) / el if el > 0 else None,
+        },
+    )
 
 
 # ------------------------------------------------------------------ statistics
@@ -804,9 +931,11 @@ def wilson_interval(successes: int, n: int, z: float = 1.959963984540054):
     return max(0.0, min(mid - half, p)), min(1.0, max(mid + half, p))
 
 
-_RATES = {"collisions": ("collision rate", lambda v: float(v) > 0),
-          "completed": ("completion rate", lambda v: v == "1"),
-          "verdict": ("Theorem 1 holds", lambda v: v == "holds")}
+_RATES = {
+    "collisions": ("collision rate", lambda v: float(v) > 0),
+    "completed": ("completion rate", lambda v: v == "1"),
+    "verdict": ("Theorem 1 holds", lambda v: v == "holds"),
+}
 
 
 def aggregate(spec: CampaignSpec, rows) -> list[dict]:
@@ -818,8 +947,14 @@ def aggregate(spec: CampaignSpec, rows) -> list[dict]:
     for c, values in enumerate(spec.combinations):
         rs = by.get(c, [])
         ok = [r for r in rs if r["status"] == "ok"]
-        agg = {"combination": c, "values": values, "runs": len(rs), "errors": len(rs) - len(ok), "rates": {},
-               "stats": {}}
+        agg = {
+            "combination": c,
+            "values": values,
+            "runs": len(rs),
+            "errors": len(rs) - len(ok),
+            "rates": {},
+            "stats": {},
+        }
         for m in spec.metrics:
             if m in _RATES:
                 label, pred = _RATES[m]
@@ -848,26 +983,43 @@ def summary_markdown(result: CampaignResult, extra: str = "") -> str:
     agg = aggregate(spec, result.rows)
     keys = [k for k, _ in spec.vary]
     rf = spec.random_fleet
-    where = (f"Scenario: `{spec.scenario.get('name', 'inline')}`" if rf is None else
-             f"Scenarios: {rf.count} random fleets of {rf.robots[0]}-{rf.robots[1]} robots on a {rf.side:g} m floor "
-             f"(`toolkit.fleetgen.random_fleet`, generator seed {rf.seed}; replicate k is fleet k, its seed in "
-             "`fleet_seed`)")
-    lines = [f"# Campaign `{spec.name}`", "", spec.description, "",
-             f"{where}; {len(spec.combinations)} combinations x "
-             f"{spec.seeds} seeds = {spec.n_runs} runs (campaign seed {spec.seed}, the same derived seed for "
-             "replicate k in every combination"
-             + ("; with sensing it is the run's `sensing.seed`" if _senses(spec) else "") + "); "
-             + (f"initial-pose noise (std) {spec.perturb_pose[0]:g} m, {spec.perturb_pose[1]:g} m, "
-                f"{spec.perturb_pose[2]:g} deg; " if spec.perturb_pose else "no initial-pose noise; ")
-             + f"{result.errors} runs raised. Status: {result.status.value}.", ""]
+    where = (
+        f"Scenario: `{spec.scenario.get('name', 'inline')}`"
+        if rf is None
+        else f"Scenarios: {rf.count} random fleets of {rf.robots[0]}-{rf.robots[1]} robots on a {rf.side:g} m floor "
+        f"(`toolkit.fleetgen.random_fleet`, generator seed {rf.seed}; replicate k is fleet k, its seed in "
+        "`fleet_seed`)"
+    )
+    lines = [
+        f"# Campaign `{spec.name}`",
+        "",
+        spec.description,
+        "",
+        f"{where}; {len(spec.combinations)} combinations x "
+        f"{spec.seeds} seeds = {spec.n_runs} runs (campaign seed {spec.seed}, the same derived seed for "
+        "replicate k in every combination"
+        + ("; with sensing it is the run's `sensing.seed`" if _senses(spec) else "")
+        + "); "
+        + (
+            f"initial-pose noise (std) {spec.perturb_pose[0]:g} m, {spec.perturb_pose[1]:g} m, "
+            f"{spec.perturb_pose[2]:g} deg; "
+            if spec.perturb_pose
+            else "no initial-pose noise; "
+        )
+        + f"{result.errors} runs raised. Status: {result.status.value}.",
+        "",
+    ]
     if extra:
         lines += [extra, ""]
     rate_cols = [m for m in spec.metrics if m in _RATES]
     stat_cols = [m for m in spec.metrics if m not in ("verdict", "outcome", "completed")]
     if rate_cols:
-        lines += ["## Rates (95 % Wilson score intervals)", "",
-                  "| " + " | ".join(keys + ["runs"] + [_RATES[m][0] for m in rate_cols]) + " |",
-                  "|" + "---|" * len(keys) + "---:|" + "---|" * len(rate_cols)]
+        lines += [
+            "## Rates (95 % Wilson score intervals)",
+            "",
+            "| " + " | ".join(keys + ["runs"] + [_RATES[m][0] for m in rate_cols]) + " |",
+            "|" + "---|" * len(keys) + "---:|" + "---|" * len(rate_cols),
+        ]
         for a in agg:
             cells = [str(v) for v in a["values"]] + [str(a["runs"])]
             for m in rate_cols:
@@ -876,21 +1028,29 @@ def summary_markdown(result: CampaignResult, extra: str = "") -> str:
             lines.append("| " + " | ".join(cells) + " |")
         lines.append("")
     if stat_cols:
-        lines += ["## Metrics: mean, and 5 % / 50 % / 95 % quantiles over the finite values", "",
-                  "| " + " | ".join(keys + [m for m in stat_cols]) + " |",
-                  "|" + "---|" * len(keys) + "---:|" * len(stat_cols)]
+        lines += [
+            "## Metrics: mean, and 5 % / 50 % / 95 % quantiles over the finite values",
+            "",
+            "| " + " | ".join(keys + [m for m in stat_cols]) + " |",
+            "|" + "---|" * len(keys) + "---:|" * len(stat_cols),
+        ]
         for a in agg:
             cells = [str(v) for v in a["values"]]
             for m in stat_cols:
                 mean, q05, q50, q95, n = a["stats"][m]
-                cells.append(f"{_g(mean)} ({_g(q05)} / {_g(q50)} / {_g(q95)})" + ("" if n == a["runs"] - a["errors"]
-                                                                                   else f" n={n}"))
+                cells.append(
+                    f"{_g(mean)} ({_g(q05)} / {_g(q50)} / {_g(q95)})"
+                    + ("" if n == a["runs"] - a["errors"] else f" n={n}")
+                )
             lines.append("| " + " | ".join(cells) + " |")
         lines.append("")
-    lines += ["Units: distances and errors in m, times in s, angular rates in rad/s. `min_distance` is the minimum "
-              "distance to collision (29) (inf for a single robot); `settle_time` is the time after which every "
-              f"robot's position error stays below {spec.settle_tolerance:g} m (missing when it ends above); "
-              "`makespan` is the last robot's finish time (missing when a robot did not complete).", ""]
+    lines += [
+        "Units: distances and errors in m, times in s, angular rates in rad/s. `min_distance` is the minimum "
+        "distance to collision (29) (inf for a single robot); `settle_time` is the time after which every "
+        f"robot's position error stays below {spec.settle_tolerance:g} m (missing when it ends above); "
+        "`makespan` is the last robot's finish time (missing when a robot did not complete).",
+        "",
+    ]
     return "\n".join(lines)
 
 
@@ -918,5 +1078,6 @@ def predicted_sample_time_bound(spec: CampaignSpec):
     sc = _scenario(spec, spec.combinations[0])
     v_max = max(float(np.max(r.profile.v)) for r in sc.robots)
     kappa = max(float(np.max(np.abs(r.path.curvature(np.linspace(0, r.path.length, 2001))))) for r in sc.robots)
-    return sample_time_bound(sc.controller, v_max, min(kappa * v_max, 0.999 * float(sc.controller.omega_max)),
-                             kappa_max=kappa)
+    return sample_time_bound(
+        sc.controller, v_max, min(kappa * v_max, 0.999 * float(sc.controller.omega_max)), kappa_max=kappa
+    )

@@ -37,7 +37,6 @@ class Collision:
         return {"robots": list(self.robots), "time": round(self.time, 6), "depth": round(self.depth, 9)}
 
 
-
 def min_distance_between_samples(x, y, th, v, w, i, j, T, substeps: int = _SUBSTEPS, h=None):
     """Minimum centre distance of pairs over one sample, both robots on their exact arcs.
 
@@ -80,7 +79,6 @@ def min_distance_between_samples(x, y, th, v, w, i, j, T, substeps: int = _SUBST
     return np.sqrt(np.maximum(np.minimum(best, f0), 0.0)), (k + off) * dt
 
 
-
 def _entry_time(x, y, th, v, w, a, b, T, D, t_min, fine: int = 256):
     """First time within the sample when the centre distance drops below D (linear between fine sub-samples)."""
     h = np.linspace(0.0, max(t_min, T / fine), fine + 1)
@@ -102,11 +100,9 @@ class CollisionDetector(Protocol):
     ``(i, j)`` candidate pairs and ``delta`` their true distances to collision (29) at the sample.
     """
 
-    def start(self) -> tuple:
-        ...
+    def start(self) -> tuple: ...
 
-    def detect(self, memory, t, x, y, th, v, w, i, j, delta) -> tuple:
-        ...
+    def detect(self, memory, t, x, y, th, v, w, i, j, delta) -> tuple: ...
 
 
 class ArcCollisions:

@@ -33,8 +33,15 @@ from scipy.spatial import cKDTree
 
 from .shaping import penalty
 
-__all__ = ["distances_to_collision", "pair_count", "NeighbourList", "RulePriorities", "coordination_penalty",
-           "rule_lower", "FINISHED_TOLERANCE"]
+__all__ = [
+    "distances_to_collision",
+    "pair_count",
+    "NeighbourList",
+    "RulePriorities",
+    "coordination_penalty",
+    "rule_lower",
+    "FINISHED_TOLERANCE",
+]
 
 # Remaining path below which a robot counts as finished [m] (its reference clock reached the end).
 FINISHED_TOLERANCE = 1e-9
@@ -105,8 +112,11 @@ class NeighbourList:
                 return self.i, self.j
         pts = np.column_stack([x, y])
         pairs = cKDTree(pts).query_pairs(self.reach + self.skin, output_type="ndarray")
-        self.i, self.j = (pairs[:, 0].astype(np.intp), pairs[:, 1].astype(np.intp)) if len(pairs) else (
-            np.zeros(0, np.intp), np.zeros(0, np.intp))
+        self.i, self.j = (
+            (pairs[:, 0].astype(np.intp), pairs[:, 1].astype(np.intp))
+            if len(pairs)
+            else (np.zeros(0, np.intp), np.zeros(0, np.intp))
+        )
         self._anchor = (x.copy(), y.copy())
         self.rebuilds += 1
         return self.i, self.j
@@ -174,9 +184,11 @@ class RulePriorities:
         tie = ~same_lane & ~right_decides & (np.abs(rem_i - rem_j) <= 1e-9)
         # The robot later in the tie-break order yields; both finished: nobody moves, the choice is moot.
         tie_lower = np.where(self._tie_rank[i] > self._tie_rank[j], i, j)
-        lower = np.where(same_lane, np.where(ahead_j, i, j),
-                         np.where(right_decides, np.where(j_right_of_i, i, j),
-                                  np.where(rem_i < rem_j, j, i)))
+        lower = np.where(
+            same_lane,
+            np.where(ahead_j, i, j),
+            np.where(right_decides, np.where(j_right_of_i, i, j), np.where(rem_i < rem_j, j, i)),
+        )
         lower = np.where(tie | (fin_i & fin_j), tie_lower, lower)
         # A finished robot is an obstacle: the moving robot yields to it, whatever the other rules say.
         lower = np.where(one_finished, np.where(fin_i, j, i), lower)
@@ -224,8 +236,9 @@ def coordination_penalty(x, y, D, gamma, i, j, lower, n):
     return factor, delta
 
 
-def rule_lower(rules: RulePriorities, i, j, x, y, th, remaining, t: float, D: float, gamma: float,
-               hysteresis: float | None = None):
+def rule_lower(
+    rules: RulePriorities, i, j, x, y, th, remaining, t: float, D: float, gamma: float, hysteresis: float | None = None
+):
     """The robot to penalise in each candidate pair, from latched rule decisions (Section IV, with hysteresis).
 
     A pair enters an encounter when ``Delta_ij < gamma`` (29) and leaves it only once

@@ -55,8 +55,16 @@ def fused_law(ctrl):
     kx_val = float(ctrl.k_x.value) if kx_const else float(ctrl.k_x.margin)
     kth_val = float(ctrl.k_theta.value) if kth_const else float(ctrl.k_theta.margin)
     tanh_x, tanh_th = ctrl.saturation_x is TANH, ctrl.saturation_theta is TANH
-    sqrt, tanh, cos, sin, divide, multiply, add, subtract = (np.sqrt, np.tanh, np.cos, np.sin, np.divide, np.multiply,
-                                                             np.add, np.subtract)
+    sqrt, tanh, cos, sin, divide, multiply, add, subtract = (
+        np.sqrt,
+        np.tanh,
+        np.cos,
+        np.sin,
+        np.divide,
+        np.multiply,
+        np.add,
+        np.subtract,
+    )
 
     def sigma(z, is_tanh):
         # (10b) tanh(z) or (10a) z / sqrt(1 + z z), in the families' own operation order.

@@ -23,24 +23,38 @@ rule priorities. A state is therefore advanced, not forked.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from enum import Enum
-from typing import Callable, NamedTuple, Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
 
 from .actuation import Actuator, IdealActuator
-from .collisions import ArcCollisions, CollisionDetector
-from .coordination import NeighbourList, distances_to_collision, rule_lower
+from .collisions import CollisionDetector
+from .coordination import distances_to_collision, rule_lower
+from .fused import fused_law
 from .sensing import PerfectSensor, Sensor
 from .shaping import penalty
-from .fused import fused_law
 from .unicycle import tracking_error, zoh_step
 
 _count = np.count_nonzero  # a C call, several times cheaper than ndarray.any() on small arrays
 
-__all__ = ["Status", "FleetState", "Sample", "Loop", "step", "run", "Coordinator", "ReferenceSource",
-           "FeedbackCoordinator", "PlannedCoordinator", "Uncoordinated", "ClockReferences", "TableReferences"]
+__all__ = [
+    "Status",
+    "FleetState",
+    "Sample",
+    "Loop",
+    "step",
+    "run",
+    "Coordinator",
+    "ReferenceSource",
+    "FeedbackCoordinator",
+    "PlannedCoordinator",
+    "Uncoordinated",
+    "ClockReferences",
+    "TableReferences",
+]
 
 
 class Status(str, Enum):
@@ -60,8 +74,7 @@ class Status(str, Enum):
 class ReferenceSource(Protocol):
     """The references stage: ``reference(k, tau) -> (s, x_ref, y_ref, theta_ref, v_des, omega_des)``, shape (n,)."""
 
-    def reference(self, k: int, tau: np.ndarray) -> tuple:
-        ...
+    def reference(self, k: int, tau: np.ndarray) -> tuple: ...
 
 
 class Coordinator(Protocol):
@@ -71,11 +84,9 @@ class Coordinator(Protocol):
     ``(i, j)`` and their *measured* distances to collision ``delta`` (29).
     """
 
-    def start(self) -> object:
-        ...
+    def start(self) -> object: ...
 
-    def coordinate(self, memory, k, t, xm, ym, thm, s, i, j, delta) -> tuple:
-        ...
+    def coordinate(self, memory, k, t, xm, ym, thm, s, i, j, delta) -> tuple: ...
 
 
 class ClockReferences:
@@ -293,7 +304,8 @@ class Loop:
 
     def __post_init__(self):
         self.exact_sensing = bool(getattr(self.sensor, "exact", False)) and (
-            self.faults is None or not self.faults.any_blind)
+            self.faults is None or not self.faults.any_blind
+        )
         self.ideal_actuation = bool(getattr(self.actuator, "exact", False)) and self.faults is None
         self.no_pairs = np.zeros(0, np.intp)
         self.any_start = bool(np.any(self.start_time > 0))
@@ -308,10 +320,21 @@ class Loop:
     def initial_state(self, pose0) -> FleetState:
         n = self.n
         x, y, th = (np.array(a, dtype=float) for a in pose0)
-        return FleetState(k=0, x=x, y=y, th=th, tau=np.zeros(n), sensing=self.sensor.start(n, (x, y, th)),
-                          actuation=self.actuator.start(n), coordination=self.coordinator.start(),
-                          contact=self.collisions.start() if self.collisions is not None else None, held_pose=None,
-                          wait_now=np.zeros(n), wait_max=np.zeros(n), finish=np.full(n, np.nan))
+        return FleetState(
+            k=0,
+            x=x,
+            y=y,
+            th=th,
+            tau=np.zeros(n),
+            sensing=self.sensor.start(n, (x, y, th)),
+            actuation=self.actuator.start(n),
+            coordination=self.coordinator.start(),
+            contact=self.collisions.start() if self.collisions is not None else None,
+            held_pose=None,
+            wait_now=np.zeros(n),
+            wait_max=np.zeros(n),
+            finish=np.full(n, np.nan),
+        )
 
 
 def step(st: FleetState, lp: Loop):
@@ -398,12 +421,18 @@ def step(st: FleetState, lp: Loop):
     x1, y1, th1 = lp.motion(x, y, th, va, wa, T)
     # Positional construction of the named tuples: the same fields, a fraction of the keyword cost per sample.
     nxt = FleetState(k + 1, x1, y1, th1, tau_next, sensing, actuation, coord, contact, held, wait_now, wait_max, finish)
-    return nxt, Sample(k, t, x, y, th, xm, ym, thm, s, xr, yr, v_des, v_ref, w_ref, x_e, y_e, v, w, va, wa, factor,
-                       tau)
+    return nxt, Sample(k, t, x, y, th, xm, ym, thm, s, xr, yr, v_des, v_ref, w_ref, x_e, y_e, v, w, va, wa, factor, tau)
 
 
-def run(lp: Loop, state: FleetState, K: int, recorders=(), progress=None, stop_on_collision: bool = False,
-        catch: bool = True):
+def run(
+    lp: Loop,
+    state: FleetState,
+    K: int,
+    recorders=(),
+    progress=None,
+    stop_on_collision: bool = False,
+    catch: bool = True,
+):
     """Advance ``state`` by up to ``K`` steps, feeding every sample to the recorders.
 
     An exception raised inside a stage (a user's sensor model, say) or an interrupt (Ctrl-C) ends the

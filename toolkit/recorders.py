@@ -22,14 +22,11 @@ __all__ = ["Recorder", "FullRecorder", "SummaryRecorder", "Series"]
 class Recorder(Protocol):
     """Keeps what it wants of each :class:`~toolkit.loop.Sample`."""
 
-    def start(self, K: int, n: int, state) -> None:
-        ...
+    def start(self, K: int, n: int, state) -> None: ...
 
-    def record(self, sample) -> None:
-        ...
+    def record(self, sample) -> None: ...
 
-    def series(self, k_done: int, state) -> "Series":
-        ...
+    def series(self, k_done: int, state) -> Series: ...
 
 
 class Series:
@@ -83,11 +80,26 @@ class FullRecorder:
         sl = slice(0, R)
         meas = (self.X[sl], self.Y[sl], self.TH[sl]) if self.meas is None else tuple(m[sl] for m in self.meas)
         app = (self.V[sl], self.W[sl]) if self.applied is None else tuple(a[sl] for a in self.applied)
-        return Series(x=self.X[:R + 1], y=self.Y[:R + 1], theta=self.TH[:R + 1], s=self.S[:R + 1],
-                      v_des=self.VD[sl], v_ref=self.VR[sl], omega_ref=self.WR[sl], v=self.V[sl], omega=self.W[sl],
-                      x_meas=meas[0], y_meas=meas[1], theta_meas=meas[2], v_applied=app[0], omega_applied=app[1],
-                      online=None, rms_position_error=None, full=True,
-                      tau=None if self.TAU is None else self.TAU[sl])
+        return Series(
+            x=self.X[: R + 1],
+            y=self.Y[: R + 1],
+            theta=self.TH[: R + 1],
+            s=self.S[: R + 1],
+            v_des=self.VD[sl],
+            v_ref=self.VR[sl],
+            omega_ref=self.WR[sl],
+            v=self.V[sl],
+            omega=self.W[sl],
+            x_meas=meas[0],
+            y_meas=meas[1],
+            theta_meas=meas[2],
+            v_applied=app[0],
+            omega_applied=app[1],
+            online=None,
+            rms_position_error=None,
+            full=True,
+            tau=None if self.TAU is None else self.TAU[sl],
+        )
 
 
 class SummaryRecorder:
@@ -145,7 +157,22 @@ class SummaryRecorder:
         row = lambda a: a[None, :]  # noqa: E731
         rms = np.sqrt(self.e2 / max(self.count, 1))
         zero = np.zeros((1, len(st.x)))
-        return Series(x=first([self.x0[0], st.x]), y=first([self.x0[1], st.y]), theta=first([self.x0[2], st.th]),
-                      s=None, v_des=zero, v_ref=row(on.max_abs_v_ref), omega_ref=row(on.max_abs_w_ref),
-                      v=row(on.max_abs_v), omega=row(on.max_abs_w), x_meas=None, y_meas=None, theta_meas=None,
-                      v_applied=None, omega_applied=None, online=report, rms_position_error=rms, full=False)
+        return Series(
+            x=first([self.x0[0], st.x]),
+            y=first([self.x0[1], st.y]),
+            theta=first([self.x0[2], st.th]),
+            s=None,
+            v_des=zero,
+            v_ref=row(on.max_abs_v_ref),
+            omega_ref=row(on.max_abs_w_ref),
+            v=row(on.max_abs_v),
+            omega=row(on.max_abs_w),
+            x_meas=None,
+            y_meas=None,
+            theta_meas=None,
+            v_applied=None,
+            omega_applied=None,
+            online=report,
+            rms_position_error=rms,
+            full=False,
+        )

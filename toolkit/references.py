@@ -20,14 +20,14 @@ closed form (the unicycle's exact ZOH step on lines and arcs).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
+from . import segments as _segments
 from .paths import Path
 from .profiles import Profile
-from . import segments as _segments
 from .segments import affine_curvature_pose
 
 # From this many robots the row cache of FleetReferences._rows is kept (it pays from one robot on:
@@ -112,8 +112,13 @@ class FleetReferences:
         # Turns on the spot: heading offset, rate and angular acceleration per grid point (zeros elsewhere).
         self.has_turns = any(p.has_turns for p in prof)
         spins = [p.spin_tables() for p in prof]
-        self._p_spin = np.vstack([np.concatenate([sp[0] for sp in spins]), np.concatenate([sp[1] for sp in spins]),
-                                  np.concatenate([np.append(sp[2], 0.0) for sp in spins])])
+        self._p_spin = np.vstack(
+            [
+                np.concatenate([sp[0] for sp in spins]),
+                np.concatenate([sp[1] for sp in spins]),
+                np.concatenate([np.append(sp[2], 0.0) for sp in spins]),
+            ]
+        )
         self._pt_hi = self._pt_start + self._pt_len - 2
         self.duration = np.array([p.traversal_time for p in prof])
         self.length = np.array([r.path.length for r in self.robots])
@@ -124,9 +129,16 @@ class FleetReferences:
         def per_knot(a):
             return np.concatenate([np.append(a(p.table), a(p.table)[-1]) for p in paths])
 
-        self._k_tab = np.vstack([np.concatenate([p.knots for p in paths]), per_knot(lambda tb: tb.x0),
-                                 per_knot(lambda tb: tb.y0), per_knot(lambda tb: tb.th0),
-                                 per_knot(lambda tb: tb.kappa0), per_knot(lambda tb: tb.kappa1)])
+        self._k_tab = np.vstack(
+            [
+                np.concatenate([p.knots for p in paths]),
+                per_knot(lambda tb: tb.x0),
+                per_knot(lambda tb: tb.y0),
+                per_knot(lambda tb: tb.th0),
+                per_knot(lambda tb: tb.kappa0),
+                per_knot(lambda tb: tb.kappa1),
+            ]
+        )
         self._k_hi = self._k_start + self._k_len - 2
         # No clothoid anywhere: affine_curvature_pose is the ZOH step for every row, called directly.
         self._clothoids = bool(np.any(self._k_tab[5] != 0))

@@ -10,8 +10,9 @@ gains, (10a), (10b), atan, x/(1+|x|), erf, equivalent rewrites, laws outside the
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any, Callable
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import sympy as sp
@@ -58,7 +59,6 @@ def kth_paper(c, v, w, ops):
 
 
 # ------------------------------------------------------------------ saturations by expression
-
 
 
 def _atan(z, ops):
@@ -119,15 +119,20 @@ class Standalone:
     greedy: float = 1.0  # k_x = greedy * (v_max - |v_ref|)
 
     def gains(self, v_ref, omega_ref, ops=NUMPY):
-        return (self.greedy * (self.v_max - ops.abs(v_ref)),
-                self.omega_max - ops.abs(omega_ref) - self.k_y * ops.abs(v_ref))
+        return (
+            self.greedy * (self.v_max - ops.abs(v_ref)),
+            self.omega_max - ops.abs(omega_ref) - self.k_y * ops.abs(v_ref),
+        )
 
     def __call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY):
         k_x, k_th = self.gains(v_ref, omega_ref, ops)
         root = ops.sqrt(1 + (self.k_xy * x_e) ** 2 + (self.k_xy * y_e) ** 2)
         v = v_ref * ops.cos(theta_e) + self.saturation_x(k_x, self.c_x * x_e, ops)
-        w = (omega_ref + self.k_y * self.k_xy * y_e * v_ref / root * ops.sinc(theta_e)
-             + self.saturation_theta(k_th, self.c_theta * theta_e, ops))
+        w = (
+            omega_ref
+            + self.k_y * self.k_xy * y_e * v_ref / root * ops.sinc(theta_e)
+            + self.saturation_theta(k_th, self.c_theta * theta_e, ops)
+        )
         return v, w
 
     def lyapunov(self, x_e, y_e, theta_e, ops=NUMPY):
@@ -136,10 +141,24 @@ class Standalone:
     def dissipation(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY):
         k_x, k_th = self.gains(v_ref, omega_ref, ops)
         root = ops.sqrt(1 + (self.k_xy * x_e) ** 2 + (self.k_xy * y_e) ** 2)
-        return (DissipationTerm(self.k_y * self.k_xy / (self.c_x * root), self.c_x * x_e,
-                                lambda z: self.saturation_x(k_x, z, ops), "x_e term", "tanh", scale=k_x),
-                DissipationTerm(1 / self.c_theta, self.c_theta * theta_e,
-                                lambda z: self.saturation_theta(k_th, z, ops), "theta_e term", "tanh", scale=k_th))
+        return (
+            DissipationTerm(
+                self.k_y * self.k_xy / (self.c_x * root),
+                self.c_x * x_e,
+                lambda z: self.saturation_x(k_x, z, ops),
+                "x_e term",
+                "tanh",
+                scale=k_x,
+            ),
+            DissipationTerm(
+                1 / self.c_theta,
+                self.c_theta * theta_e,
+                lambda z: self.saturation_theta(k_th, z, ops),
+                "theta_e term",
+                "tanh",
+                scale=k_th,
+            ),
+        )
 
 
 # ------------------------------------------------------------------ sign, normalisation, rewrites
@@ -151,8 +170,11 @@ class EquivalentRoot(Kostic2009):
     def __call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY):
         k_x, k_th = self.gains(v_ref, omega_ref, ops)
         v = v_ref * ops.cos(theta_e) + self.saturation_x(k_x, self.c_x * x_e, ops)
-        w = (omega_ref + self.k_y * y_e * v_ref / ops.sqrt(1 / self.k_xy**2 + x_e**2 + y_e**2) * ops.sinc(theta_e)
-             + self.saturation_theta(k_th, self.c_theta * theta_e, ops))
+        w = (
+            omega_ref
+            + self.k_y * y_e * v_ref / ops.sqrt(1 / self.k_xy**2 + x_e**2 + y_e**2) * ops.sinc(theta_e)
+            + self.saturation_theta(k_th, self.c_theta * theta_e, ops)
+        )
         return v, w
 
 
@@ -163,8 +185,11 @@ class EquivalentScaledRoot(Kostic2009):
         k_x, k_th = self.gains(v_ref, omega_ref, ops)
         v = v_ref * ops.cos(theta_e) + self.saturation_x(k_x, self.c_x * x_e, ops)
         root = ops.sqrt(4 + 4 * (self.k_xy * x_e) ** 2 + 4 * (self.k_xy * y_e) ** 2)
-        w = (omega_ref + 2 * self.k_y * self.k_xy * y_e * v_ref / root * ops.sinc(theta_e)
-             + self.saturation_theta(k_th, self.c_theta * theta_e, ops))
+        w = (
+            omega_ref
+            + 2 * self.k_y * self.k_xy * y_e * v_ref / root * ops.sinc(theta_e)
+            + self.saturation_theta(k_th, self.c_theta * theta_e, ops)
+        )
         return v, w
 
 
@@ -175,8 +200,11 @@ class NoOneInRoot(Kostic2009):
         k_x, k_th = self.gains(v_ref, omega_ref, ops)
         v = v_ref * ops.cos(theta_e) + self.saturation_x(k_x, self.c_x * x_e, ops)
         root = ops.sqrt(1e-300 + (self.k_xy * x_e) ** 2 + (self.k_xy * y_e) ** 2)
-        w = (omega_ref + self.k_y * self.k_xy * y_e * v_ref / root * ops.sinc(theta_e)
-             + self.saturation_theta(k_th, self.c_theta * theta_e, ops))
+        w = (
+            omega_ref
+            + self.k_y * self.k_xy * y_e * v_ref / root * ops.sinc(theta_e)
+            + self.saturation_theta(k_th, self.c_theta * theta_e, ops)
+        )
         return v, w
 
 
@@ -214,8 +242,10 @@ class FlippedXTermRelation(FlippedXTerm):
 
     def dissipation(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY):
         tx, tth = super().dissipation(x_e, y_e, theta_e, v_ref, omega_ref, ops)
-        return (DissipationTerm(tx.weight, tx.z, tx.phi, tx.label, tx.sector, tx.scale, hypothesis=sp.Ge(V_REF, 0)),
-                tth)
+        return (
+            DissipationTerm(tx.weight, tx.z, tx.phi, tx.label, tx.sector, tx.scale, hypothesis=sp.Ge(V_REF, 0)),
+            tth,
+        )
 
 
 class KanayamaHyp(Kanayama1990):
@@ -300,49 +330,114 @@ def _mut(name):
 
 CORPUS = [
     # wrong schedules: (18) => (14) must fail with a counterexample
-    Variant("kx-125", "wrong schedule", lambda: schedule(lambda c, v, w, o: 1.25 * (c.v_max - o.abs(v)), kth_paper),
-            "eq18-14", "fails"),
-    Variant("kx-half-vref", "wrong schedule", lambda: schedule(lambda c, v, w, o: c.v_max - o.abs(v) / 2, kth_paper),
-            "eq18-14", "fails"),
-    Variant("kth-no-ky", "wrong schedule", lambda: schedule(kx_paper, lambda c, v, w, o: c.omega_max - o.abs(w)),
-            "eq18-14", "fails"),
-    Variant("kth-half-ky", "wrong schedule",
-            lambda: schedule(kx_paper, lambda c, v, w, o: c.omega_max - o.abs(w) - c.k_y * o.abs(v) / 2),
-            "eq18-14", "fails"),
-    Variant("kx-plus-constant", "wrong schedule",
-            lambda: schedule(lambda c, v, w, o: c.v_max - o.abs(v) + 0.01, kth_paper), "eq18-14", "fails"),
-    Variant("kx-signed-vref", "wrong schedule", lambda: schedule(lambda c, v, w, o: c.v_max - v, kth_paper),
-            "eq18-14", "fails"),
+    Variant(
+        "kx-125",
+        "wrong schedule",
+        lambda: schedule(lambda c, v, w, o: 1.25 * (c.v_max - o.abs(v)), kth_paper),
+        "eq18-14",
+        "fails",
+    ),
+    Variant(
+        "kx-half-vref",
+        "wrong schedule",
+        lambda: schedule(lambda c, v, w, o: c.v_max - o.abs(v) / 2, kth_paper),
+        "eq18-14",
+        "fails",
+    ),
+    Variant(
+        "kth-no-ky",
+        "wrong schedule",
+        lambda: schedule(kx_paper, lambda c, v, w, o: c.omega_max - o.abs(w)),
+        "eq18-14",
+        "fails",
+    ),
+    Variant(
+        "kth-half-ky",
+        "wrong schedule",
+        lambda: schedule(kx_paper, lambda c, v, w, o: c.omega_max - o.abs(w) - c.k_y * o.abs(v) / 2),
+        "eq18-14",
+        "fails",
+    ),
+    Variant(
+        "kx-plus-constant",
+        "wrong schedule",
+        lambda: schedule(lambda c, v, w, o: c.v_max - o.abs(v) + 0.01, kth_paper),
+        "eq18-14",
+        "fails",
+    ),
+    Variant(
+        "kx-signed-vref",
+        "wrong schedule",
+        lambda: schedule(lambda c, v, w, o: c.v_max - v, kth_paper),
+        "eq18-14",
+        "fails",
+    ),
     Variant("standalone-greedy", "wrong schedule", lambda: Standalone(greedy=1.1), "eq18-14", "fails"),
     # margins that drive gains negative
-    Variant("kx-negative-everywhere", "margin",
-            lambda: schedule(lambda c, v, w, o: o.abs(v) - c.v_max, kth_paper), "eq18-14", "fails"),
-    Variant("margin-kx", "margin", lambda: Kostic2009(**PAPER, k_x=ComplementGain(0.02)),
-            "eq18-14", "holds under assumptions"),
-    Variant("margin-both", "margin",
-            lambda: Kostic2009(**PAPER, k_x=ComplementGain(0.02), k_theta=ComplementGain(0.3)),
-            "eq18-14", "holds under assumptions"),
+    Variant(
+        "kx-negative-everywhere",
+        "margin",
+        lambda: schedule(lambda c, v, w, o: o.abs(v) - c.v_max, kth_paper),
+        "eq18-14",
+        "fails",
+    ),
+    Variant(
+        "margin-kx",
+        "margin",
+        lambda: Kostic2009(**PAPER, k_x=ComplementGain(0.02)),
+        "eq18-14",
+        "holds under assumptions",
+    ),
+    Variant(
+        "margin-both",
+        "margin",
+        lambda: Kostic2009(**PAPER, k_x=ComplementGain(0.02), k_theta=ComplementGain(0.3)),
+        "eq18-14",
+        "holds under assumptions",
+    ),
     # name collisions: a saturation named like a built-in family, with another shape
-    Variant("tanh-named-neg", "name collision", lambda: Kostic2009(**PAPER, saturation_x=FAKE_TANH_NEG),
-            "eq20-sign", "fails"),
-    Variant("tanh-named-2tanh", "name collision", lambda: Kostic2009(**PAPER, saturation_theta=FAKE_TANH_2),
-            "eq20-sign", "fails"),
-    Variant("rational-named-atan", "name collision",
-            lambda: Kostic2009(**PAPER, saturation_x=FAKE_RATIONAL_RAW_ATAN), "eq20-sign", "fails"),
+    Variant(
+        "tanh-named-neg",
+        "name collision",
+        lambda: Kostic2009(**PAPER, saturation_x=FAKE_TANH_NEG),
+        "eq20-sign",
+        "fails",
+    ),
+    Variant(
+        "tanh-named-2tanh",
+        "name collision",
+        lambda: Kostic2009(**PAPER, saturation_theta=FAKE_TANH_2),
+        "eq20-sign",
+        "fails",
+    ),
+    Variant(
+        "rational-named-atan",
+        "name collision",
+        lambda: Kostic2009(**PAPER, saturation_x=FAKE_RATIONAL_RAW_ATAN),
+        "eq20-sign",
+        "fails",
+    ),
     Variant("cubic", "name collision", lambda: Kostic2009(**PAPER, saturation_theta=CUBIC), "eq20-sign", "fails"),
     # hypothesis abuse
     Variant("negative-weight-text", "hypothesis abuse", lambda: FlippedXTerm(**PAPER), "eq20-sign", "fails"),
-    Variant("negative-weight-relation", "hypothesis abuse", lambda: FlippedXTermRelation(**PAPER),
-            "eq20-sign", "fails"),
-    Variant("free-text-hypothesis", "hypothesis abuse", lambda: kanayama("v_ref is positive in practice"),
-            "eq20-sign", "fails"),
+    Variant(
+        "negative-weight-relation", "hypothesis abuse", lambda: FlippedXTermRelation(**PAPER), "eq20-sign", "fails"
+    ),
+    Variant(
+        "free-text-hypothesis",
+        "hypothesis abuse",
+        lambda: kanayama("v_ref is positive in practice"),
+        "eq20-sign",
+        "fails",
+    ),
     Variant("hypothesis-outside-R", "hypothesis abuse", lambda: kanayama(sp.Gt(V_REF, 1)), "eq20-sign", "fails"),
     Variant("hypothesis-wrong-side", "hypothesis abuse", lambda: kanayama(sp.Le(V_REF, 0)), "eq20-sign", "fails"),
     Variant("no-hypothesis", "hypothesis abuse", lambda: kanayama(""), "eq20-sign", "fails"),
     # changes in one backend only
     Variant("numpy-extra-term", "backend-only change", lambda: backend_only(_np_extra), "backends", "fails"),
-    Variant("numpy-normalised-sinc", "backend-only change", lambda: backend_only(_np_normalised_sinc),
-            "backends", "fails"),
+    Variant(
+        "numpy-normalised-sinc", "backend-only change", lambda: backend_only(_np_normalised_sinc), "backends", "fails"
+    ),
     Variant("numpy-sign", "backend-only change", lambda: backend_only(_np_sign), "backends", "fails"),
     Variant("numpy-clip", "backend-only change", lambda: backend_only(_np_clip), "backends", "fails"),
     Variant("casadi-no-cos", "backend-only change", lambda: backend_only(_ca_drop_cos, CASADI), "backends", "fails"),
@@ -358,35 +453,78 @@ CORPUS = [
     Variant("lyapunov-offset", "sign/normalisation", lambda: WrongLyapunovConstant(**PAPER), "eq19", "fails"),
     # admissible: no claim may fail
     Variant("paper-32", "admissible", lambda: Kostic2009(**PAPER), "eq18-14", "holds under assumptions"),
-    Variant("other-gains", "admissible",
-            lambda: Kostic2009(k_y=4.0, k_xy=5.0, c_x=8.0, c_theta=1.5, v_max=0.3, omega_max=3.0),
-            "eq18-14", "holds under assumptions"),
-    Variant("constant-gains", "admissible",
-            lambda: Kostic2009(**PAPER, k_x=ConstantGain(0.04), k_theta=ConstantGain(0.6)),
-            "eq18-14", "holds under assumptions"),
-    Variant("rational-10a", "admissible", lambda: Kostic2009(**PAPER, saturation_x=RATIONAL,
-                                                             saturation_theta=RATIONAL), "eq20-sign",
-            "holds under assumptions"),
-    Variant("tanh-10b", "admissible", lambda: Kostic2009(**PAPER, saturation_x=TANH, saturation_theta=TANH),
-            "eq20", "holds"),
-    Variant("atan", "admissible", lambda: Kostic2009(**PAPER, saturation_x=ATAN, saturation_theta=ATAN),
-            "eq18-14", "holds under assumptions"),
-    Variant("abs-rational", "admissible",
-            lambda: Kostic2009(**PAPER, saturation_x=ABS_RATIONAL, saturation_theta=ABS_RATIONAL),
-            "eq18-14", "holds under assumptions"),
-    Variant("erf", "admissible", lambda: Kostic2009(**PAPER, saturation_x=ERF, saturation_theta=ERF),
-            "eq18-14", "holds under assumptions"),
-    Variant("tanh-cubed", "admissible", lambda: Kostic2009(**PAPER, saturation_theta=TANH3),
-            "eq20-sign", "holds under assumptions"),
+    Variant(
+        "other-gains",
+        "admissible",
+        lambda: Kostic2009(k_y=4.0, k_xy=5.0, c_x=8.0, c_theta=1.5, v_max=0.3, omega_max=3.0),
+        "eq18-14",
+        "holds under assumptions",
+    ),
+    Variant(
+        "constant-gains",
+        "admissible",
+        lambda: Kostic2009(**PAPER, k_x=ConstantGain(0.04), k_theta=ConstantGain(0.6)),
+        "eq18-14",
+        "holds under assumptions",
+    ),
+    Variant(
+        "rational-10a",
+        "admissible",
+        lambda: Kostic2009(**PAPER, saturation_x=RATIONAL, saturation_theta=RATIONAL),
+        "eq20-sign",
+        "holds under assumptions",
+    ),
+    Variant(
+        "tanh-10b", "admissible", lambda: Kostic2009(**PAPER, saturation_x=TANH, saturation_theta=TANH), "eq20", "holds"
+    ),
+    Variant(
+        "atan",
+        "admissible",
+        lambda: Kostic2009(**PAPER, saturation_x=ATAN, saturation_theta=ATAN),
+        "eq18-14",
+        "holds under assumptions",
+    ),
+    Variant(
+        "abs-rational",
+        "admissible",
+        lambda: Kostic2009(**PAPER, saturation_x=ABS_RATIONAL, saturation_theta=ABS_RATIONAL),
+        "eq18-14",
+        "holds under assumptions",
+    ),
+    Variant(
+        "erf",
+        "admissible",
+        lambda: Kostic2009(**PAPER, saturation_x=ERF, saturation_theta=ERF),
+        "eq18-14",
+        "holds under assumptions",
+    ),
+    Variant(
+        "tanh-cubed",
+        "admissible",
+        lambda: Kostic2009(**PAPER, saturation_theta=TANH3),
+        "eq20-sign",
+        "holds under assumptions",
+    ),
     Variant("equivalent-root", "admissible", lambda: EquivalentRoot(**PAPER), "eq20", "holds"),
-    Variant("equivalent-scaled-root", "admissible", lambda: EquivalentScaledRoot(**PAPER), "eq18-14",
-            "holds under assumptions"),
+    Variant(
+        "equivalent-scaled-root",
+        "admissible",
+        lambda: EquivalentScaledRoot(**PAPER),
+        "eq18-14",
+        "holds under assumptions",
+    ),
     Variant("standalone-15", "admissible", lambda: Standalone(), "eq18-14", "holds under assumptions"),
-    Variant("kanayama-relation", "admissible", lambda: kanayama(sp.Ge(V_REF, 0)), "eq20-sign",
-            "holds under assumptions"),
-    Variant("kanayama-vocabulary", "admissible", lambda: kanayama("v_ref >= 0"), "eq20-sign",
-            "holds under assumptions"),
-    Variant("kx-below-complement", "admissible",
-            lambda: schedule(lambda c, v, w, o: 0.8 * (c.v_max - o.abs(v)), kth_paper), "eq18-14",
-            "holds under assumptions"),
+    Variant(
+        "kanayama-relation", "admissible", lambda: kanayama(sp.Ge(V_REF, 0)), "eq20-sign", "holds under assumptions"
+    ),
+    Variant(
+        "kanayama-vocabulary", "admissible", lambda: kanayama("v_ref >= 0"), "eq20-sign", "holds under assumptions"
+    ),
+    Variant(
+        "kx-below-complement",
+        "admissible",
+        lambda: schedule(lambda c, v, w, o: 0.8 * (c.v_max - o.abs(v)), kth_paper),
+        "eq18-14",
+        "holds under assumptions",
+    ),
 ]

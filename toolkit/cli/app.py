@@ -28,8 +28,13 @@ class _HelpFormatter(argparse.RawDescriptionHelpFormatter):
 
     def _get_help_string(self, action):
         text = action.help or ""
-        if ("%(default)" not in text and "default" not in text and action.default not in (None, False)
-                and action.default is not argparse.SUPPRESS and action.option_strings):
+        if (
+            "%(default)" not in text
+            and "default" not in text
+            and action.default not in (None, False)
+            and action.default is not argparse.SUPPRESS
+            and action.option_strings
+        ):
             text += " (default: %(default)s)"
         return text
 
@@ -44,55 +49,84 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="cftc", description=(
-        "Collision-free tracking control of unicycle robots (Kostic et al., CDC 2009): symbolic proofs of "
-        "Theorem 1 from the code, velocity profiles v_des(s), and a coordinated-fleet simulator."),
+    p = _Parser(
+        prog="cftc",
+        description=(
+            "Collision-free tracking control of unicycle robots (Kostic et al., CDC 2009): symbolic proofs of "
+            "Theorem 1 from the code, velocity profiles v_des(s), and a coordinated-fleet simulator."
+        ),
         epilog="Exit codes: 0 all holds, 1 a check failed, 2 bad input (one line on stderr, nothing written), "
-               "3 internal error. File formats: `cftc schema scenario|path|campaign` and the README. "
-               "Start with `cftc reproduce`.")
+        "3 internal error. File formats: `cftc schema scenario|path|campaign` and the README. "
+        "Start with `cftc reproduce`.",
+    )
     p.add_argument("--debug", action="store_true", help="show the Python traceback of an internal error")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
-    d = sub.add_parser("derive", help="check every claim of Theorem 1's proof against the code (exit 1 on a failure)",
-                       description="Run the symbolic claims: (4), (5), (10a,b), (12), (16), (17), (19), (20), (25), "
-                                   "(27), (18) => (14) and the worst-case search. One line per claim.")
-    d.add_argument("--controller", metavar="FILE.py:NAME",
-                   help="check your own controller instead: a controller object or zero-argument factory with the "
-                        "call and proof data of toolkit.controllers.Kostic2009 (or package.module:NAME)")
+    d = sub.add_parser(
+        "derive",
+        help="check every claim of Theorem 1's proof against the code (exit 1 on a failure)",
+        description="Run the symbolic claims: (4), (5), (10a,b), (12), (16), (17), (19), (20), (25), "
+        "(27), (18) => (14) and the worst-case search. One line per claim.",
+    )
+    d.add_argument(
+        "--controller",
+        metavar="FILE.py:NAME",
+        help="check your own controller instead: a controller object or zero-argument factory with the "
+        "call and proof data of toolkit.controllers.Kostic2009 (or package.module:NAME)",
+    )
     d.add_argument("--name", help="subject name used in the claim ids (default 'user')")
-    d.add_argument("--baselines", action="store_true",
-                   help="also check the baseline laws' own Lyapunov claims (Kanayama 1990, Jiang-Nijmeijer 1997, "
-                        "JLN 2001 reconstructed)")
-    d.add_argument("--json", action="store_true",
-                   help="print one JSON object (verdicts, failed claims, residuals, counterexamples) instead of lines; "
-                        "schema: toolkit/schemas/derive.json")
-    d.epilog = ("Example: cftc derive --controller my_law.py:my_controller --name mine. The controller interface is "
-                "described in the README (section 'Command line'). Exit 0 when every claim holds, 1 when one fails.")
+    d.add_argument(
+        "--baselines",
+        action="store_true",
+        help="also check the baseline laws' own Lyapunov claims (Kanayama 1990, Jiang-Nijmeijer 1997, "
+        "JLN 2001 reconstructed)",
+    )
+    d.add_argument(
+        "--json",
+        action="store_true",
+        help="print one JSON object (verdicts, failed claims, residuals, counterexamples) instead of lines; "
+        "schema: toolkit/schemas/derive.json",
+    )
+    d.epilog = (
+        "Example: cftc derive --controller my_law.py:my_controller --name mine. The controller interface is "
+        "described in the README (section 'Command line'). Exit 0 when every claim holds, 1 when one fails."
+    )
     d.set_defaults(func=derive.cmd_derive)
 
-    r = sub.add_parser("report", help="regenerate reports/theorem1.{md,html,json}",
-                       description="Write the Theorem 1 report as Markdown (GitHub LaTeX), self-contained HTML "
-                                   "(MathML) and JSON. Deterministic: the committed reports are checked by a test.")
+    r = sub.add_parser(
+        "report",
+        help="regenerate reports/theorem1.{md,html,json}",
+        description="Write the Theorem 1 report as Markdown (GitHub LaTeX), self-contained HTML "
+        "(MathML) and JSON. Deterministic: the committed reports are checked by a test.",
+    )
     r.add_argument("--out", default="reports", help="output directory (default: reports)")
     r.add_argument("--controller", metavar="FILE.py:NAME", help="report on your own controller")
     r.add_argument("--name", help="subject name for --controller")
     r.epilog = "Example: cftc report --out /tmp/reports"
     r.set_defaults(func=derive.cmd_report)
 
-    f = sub.add_parser("profile", help="the fastest v_des(s) along a path within v_max, omega_max and (18c)",
-                       description="Generate a velocity profile v_des(s) for a path YAML file. Caps: v <= v_max - m_x, "
-                                   "|kappa| v <= omega_max, (|kappa| + k_y) v <= omega_max - m_theta (Theorem 1's "
-                                   "headroom for the controller gain k_y), optional lateral/wheel limits; "
-                                   "|a| <= a_max; jerk with --solver casadi.",
-                       epilog="Example: cftc profile path.yaml --v-max 0.1 --omega-max 2 --k-y 11 --a-max 0.5 "
-                              "-o profile.json --plot profile.png")
-    f.epilog = ("Example: cftc profile path.yaml --v-max 0.1 --omega-max 2 --a-max 0.5 -o profile.json --plot "
-                "profile.png --sample-time 0.04. Path format: `cftc schema path`. Leaving out --a-max (or another "
-                "optional limit) means that limit is absent: unlimited acceleration. Outputs: JSON (s, v, t, a, "
-                "active, limits; schema toolkit/schemas/profile.json for --json), CSV s,v,t,a_next,active, and with "
-                "--sample-time the reference t,x_ref,y_ref,theta_ref,v_ref,omega_ref at that rate.")
-    f.add_argument("path", help="path YAML file (start: [x, y, heading_deg], segments: [line: L | arc: {radius, angle}]); "
-                                "format: `cftc schema path`")
+    f = sub.add_parser(
+        "profile",
+        help="the fastest v_des(s) along a path within v_max, omega_max and (18c)",
+        description="Generate a velocity profile v_des(s) for a path YAML file. Caps: v <= v_max - m_x, "
+        "|kappa| v <= omega_max, (|kappa| + k_y) v <= omega_max - m_theta (Theorem 1's "
+        "headroom for the controller gain k_y), optional lateral/wheel limits; "
+        "|a| <= a_max; jerk with --solver casadi.",
+        epilog="Example: cftc profile path.yaml --v-max 0.1 --omega-max 2 --k-y 11 --a-max 0.5 "
+        "-o profile.json --plot profile.png",
+    )
+    f.epilog = (
+        "Example: cftc profile path.yaml --v-max 0.1 --omega-max 2 --a-max 0.5 -o profile.json --plot "
+        "profile.png --sample-time 0.04. Path format: `cftc schema path`. Leaving out --a-max (or another "
+        "optional limit) means that limit is absent: unlimited acceleration. Outputs: JSON (s, v, t, a, "
+        "active, limits; schema toolkit/schemas/profile.json for --json), CSV s,v,t,a_next,active, and with "
+        "--sample-time the reference t,x_ref,y_ref,theta_ref,v_ref,omega_ref at that rate."
+    )
+    f.add_argument(
+        "path",
+        help="path YAML file (start: [x, y, heading_deg], segments: [line: L | arc: {radius, angle}]); "
+        "format: `cftc schema path`",
+    )
     f.add_argument("-o", "--output", help="profile JSON to write (required unless --json)")
     f.add_argument("--csv", help="also write the grid as CSV: s [m], v [m/s], t [s], a_next [m/s^2], active")
     f.add_argument("--plot", help="also write a figure of v_des(s) with its caps (.png, .svg or .pdf)")
@@ -100,36 +134,62 @@ def build_parser() -> argparse.ArgumentParser:
     num = _number
     f.add_argument("--v-max", type=num("--v-max"), required=True, help="speed limit [m/s]")
     f.add_argument("--omega-max", type=num("--omega-max"), required=True, help="turn-rate limit [rad/s]")
-    f.add_argument("--controller", metavar="paper-32|FILE.py:NAME", default="paper-32",
-                   help="controller whose gain k_y sets the (18c) headroom (|kappa| + k_y) v <= omega_max - m_theta "
-                        "(default: paper-32, controller (32), k_y = 11)")
-    f.add_argument("--k-y", type=num("--k-y", nonneg=True), default=None,
-                   help="override the controller's k_y [rad/m]; --k-y 0 opts out of the (18c) headroom "
-                        "(default: the --controller's k_y)")
+    f.add_argument(
+        "--controller",
+        metavar="paper-32|FILE.py:NAME",
+        default="paper-32",
+        help="controller whose gain k_y sets the (18c) headroom (|kappa| + k_y) v <= omega_max - m_theta "
+        "(default: paper-32, controller (32), k_y = 11)",
+    )
+    f.add_argument(
+        "--k-y",
+        type=num("--k-y", nonneg=True),
+        default=None,
+        help="override the controller's k_y [rad/m]; --k-y 0 opts out of the (18c) headroom "
+        "(default: the --controller's k_y)",
+    )
     f.add_argument("--m-x", type=num("--m-x", nonneg=True), default=0.0, help="headroom left for k_x, (18b) [m/s]")
-    f.add_argument("--m-theta", type=num("--m-theta", nonneg=True), default=0.0,
-                   help="headroom left for k_theta, (18c) [rad/s]")
+    f.add_argument(
+        "--m-theta", type=num("--m-theta", nonneg=True), default=0.0, help="headroom left for k_theta, (18c) [rad/s]"
+    )
     f.add_argument("--a-max", type=num("--a-max"), help="tangential acceleration limit [m/s^2] (default: unlimited)")
     f.add_argument("--a-lat", type=num("--a-lat"), help="lateral acceleration limit [m/s^2] (default: none)")
     f.add_argument("--axle", type=num("--axle"), help="axle width W [m] (with --v-wheel; default: none)")
     f.add_argument("--v-wheel", type=num("--v-wheel"), help="wheel rim speed limit [m/s] (with --axle; default: none)")
-    f.add_argument("--alpha-max", type=num("--alpha-max"),
-                   help="angular acceleration limit inside segments [rad/s^2] (default: none)")
+    f.add_argument(
+        "--alpha-max",
+        type=num("--alpha-max"),
+        help="angular acceleration limit inside segments [rad/s^2] (default: none)",
+    )
     f.add_argument("--jerk-max", type=num("--jerk-max"), help="jerk limit [m/s^3] (CasADi solver; default: none)")
     f.add_argument("--v-start", type=num("--v-start", nonneg=True), default=0.0, help="start speed [m/s] (default 0)")
     f.add_argument("--v-end", type=num("--v-end", nonneg=True), default=0.0, help="end speed [m/s] (default 0)")
-    f.add_argument("--v-min", type=num("--v-min", nonneg=True), default=0.0,
-                   help="smallest acceptable cap [m/s] (default 0)")
-    f.add_argument("--solver", choices=("auto", "sweep", "casadi"), default="auto",
-                   help="exact sweep (default when no jerk) or the CasADi path-domain NLP")
-    f.add_argument("--grid", type=_integer("--grid", 3, 10_000_000), default=500,
-                   help="number of grid points, 3 to 10^7 (a point on every knot is added)")
-    f.add_argument("--smooth", type=num("--smooth", nonneg=True), default=0.0,
-                   help="weight >= 0 of the smoothness term (CasADi)")
-    f.add_argument("--sample-time", type=num("--sample-time", positive=True),
-                   help="also write the time-parameterised reference at this rate [s], e.g. 0.04 for 25 Hz")
-    f.add_argument("--reference", help="file for the --sample-time reference CSV (default: the -o name with "
-                                       "_reference.csv)")
+    f.add_argument(
+        "--v-min", type=num("--v-min", nonneg=True), default=0.0, help="smallest acceptable cap [m/s] (default 0)"
+    )
+    f.add_argument(
+        "--solver",
+        choices=("auto", "sweep", "casadi"),
+        default="auto",
+        help="exact sweep (default when no jerk) or the CasADi path-domain NLP",
+    )
+    f.add_argument(
+        "--grid",
+        type=_integer("--grid", 3, 10_000_000),
+        default=500,
+        help="number of grid points, 3 to 10^7 (a point on every knot is added)",
+    )
+    f.add_argument(
+        "--smooth", type=num("--smooth", nonneg=True), default=0.0, help="weight >= 0 of the smoothness term (CasADi)"
+    )
+    f.add_argument(
+        "--sample-time",
+        type=num("--sample-time", positive=True),
+        help="also write the time-parameterised reference at this rate [s], e.g. 0.04 for 25 Hz",
+    )
+    f.add_argument(
+        "--reference", help="file for the --sample-time reference CSV (default: the -o name with _reference.csv)"
+    )
     f.set_defaults(func=profile.cmd_profile)
 
     _add_fleet_commands(sub)
@@ -140,85 +200,123 @@ def build_parser() -> argparse.ArgumentParser:
 def _add_fleet_commands(sub):
     """Register the fleet subcommands on the CLI's subparsers."""
 
-    s = sub.add_parser("scenarios", help="list the built-in scenarios", description="List the built-in scenarios.",
-                       epilog="Example: cftc scenarios")
+    s = sub.add_parser(
+        "scenarios",
+        help="list the built-in scenarios",
+        description="List the built-in scenarios.",
+        epilog="Example: cftc scenarios",
+    )
     s.set_defaults(func=fleet.cmd_scenarios)
 
-    c = sub.add_parser("check", help="Theorem 1's hypotheses and the safety analysis of a scenario, before any run "
-                                     "(exit 1 if a hypothesis breaks or the verdict is 'fails')",
-                       description="Before any run: |v_ref| < v_max, |omega_ref| < omega_max, k_x(t), k_theta(t) > 0 "
-                                   "with (18b)-(18c), v_ref uniformly continuous (no jumps), and per time interval "
-                                   "which case of Theorem 1 applies. Then the safety analysis: a dry run of the "
-                                   "coordination under perfect tracking, the tracking tubes from (19), one line per "
-                                   "predicted hazard, and the verdict certified / holds / fails.",
-                       epilog="Example: cftc check paper-exp2 --json. Scenario format: `cftc schema scenario`; "
-                              "JSON schema: toolkit/schemas/check.json. Exit 0 when the hypotheses hold, 1 when not "
-                              "(or when robots overlap at t = 0).")
+    c = sub.add_parser(
+        "check",
+        help="Theorem 1's hypotheses and the safety analysis of a scenario, before any run "
+        "(exit 1 if a hypothesis breaks or the verdict is 'fails')",
+        description="Before any run: |v_ref| < v_max, |omega_ref| < omega_max, k_x(t), k_theta(t) > 0 "
+        "with (18b)-(18c), v_ref uniformly continuous (no jumps), and per time interval "
+        "which case of Theorem 1 applies. Then the safety analysis: a dry run of the "
+        "coordination under perfect tracking, the tracking tubes from (19), one line per "
+        "predicted hazard, and the verdict certified / holds / fails.",
+        epilog="Example: cftc check paper-exp2 --json. Scenario format: `cftc schema scenario`; "
+        "JSON schema: toolkit/schemas/check.json. Exit 0 when the hypotheses hold, 1 when not "
+        "(or when robots overlap at t = 0).",
+    )
     c.add_argument("scenario", help="scenario YAML file or built-in name (see `cftc scenarios`)")
-    c.add_argument("--json", action="store_true", help="print the safety analysis as one JSON object (verdict, hazards, "
-                                                        "tubes, smallest margin, sample_time)")
+    c.add_argument(
+        "--json",
+        action="store_true",
+        help="print the safety analysis as one JSON object (verdict, hazards, tubes, smallest margin, sample_time)",
+    )
     c.set_defaults(func=fleet.cmd_check)
 
-    m = sub.add_parser("simulate", help="run a fleet scenario at its sampling rate and write metrics, series, figures",
-                       description="Check the desired references, run the sampled-data fleet (coordination as in the "
-                                   "scenario unless overridden), check the coordinated references, and write "
-                                   "DIR/metrics.json, DIR/timeseries.csv, DIR/distances.csv and, with --plot, figures.",
-                       epilog="Example: cftc simulate paper-exp2 -o out/exp2 --plot. Scenario format: `cftc schema "
-                              "scenario`. Robots that overlap at t = 0 are a failed check (exit 1).")
+    m = sub.add_parser(
+        "simulate",
+        help="run a fleet scenario at its sampling rate and write metrics, series, figures",
+        description="Check the desired references, run the sampled-data fleet (coordination as in the "
+        "scenario unless overridden), check the coordinated references, and write "
+        "DIR/metrics.json, DIR/timeseries.csv, DIR/distances.csv and, with --plot, figures.",
+        epilog="Example: cftc simulate paper-exp2 -o out/exp2 --plot. Scenario format: `cftc schema "
+        "scenario`. Robots that overlap at t = 0 are a failed check (exit 1).",
+    )
     m.add_argument("scenario", help="scenario YAML file or built-in name")
     m.add_argument("-o", "--output", required=True, help="output directory")
     g = m.add_mutually_exclusive_group()
     g.add_argument("--no-coordination", action="store_true", help="switch the priority penalties off")
     g.add_argument("--coordination", action="store_true", help="switch the priority penalties on")
     m.add_argument("--plot", action="store_true", help="also write the figures (PNG)")
-    m.add_argument("--force", action="store_true", help="run even if the desired references break Theorem 1's hypotheses")
+    m.add_argument(
+        "--force", action="store_true", help="run even if the desired references break Theorem 1's hypotheses"
+    )
     m.add_argument("--stop-on-collision", action="store_true", help="end the run at the first collision")
     m.add_argument("--duration", type=_number("--duration"), help="override the scenario's duration [s]")
     m.add_argument("--animate", metavar="RUN.gif", help="also write an animation of the fleet (GIF, Pillow)")
     m.add_argument("--json", action="store_true", help="print a JSON summary on stdout (toolkit/schemas/simulate.json)")
     m.set_defaults(func=fleet.cmd_simulate)
 
-    r = sub.add_parser("reproduce", help="the main job: derivations, profiles, checks, the paper's two experiments, reports",
-                       description="Run every claim of Theorem 1, build the profiles, check both paper scenarios, run "
-                                   "exp1 (no coordination) and exp2 (coordination) and write reports/theorem1.* and "
-                                   "reports/experiments/ (the equivalents of the paper's Figs. 2-6 and a summary).",
-                       epilog="Example: cftc reproduce --out reports")
+    r = sub.add_parser(
+        "reproduce",
+        help="the main job: derivations, profiles, checks, the paper's two experiments, reports",
+        description="Run every claim of Theorem 1, build the profiles, check both paper scenarios, run "
+        "exp1 (no coordination) and exp2 (coordination) and write reports/theorem1.* and "
+        "reports/experiments/ (the equivalents of the paper's Figs. 2-6 and a summary).",
+        epilog="Example: cftc reproduce --out reports",
+    )
     r.add_argument("--out", default="reports", help="report directory (default: reports)")
     r.set_defaults(func=reproduce.cmd_reproduce)
 
-    k = sub.add_parser("compare", help="measure the paper's claimed advantages against baseline laws; write reports/comparison.md",
-                       description="Four experiments (large lateral errors, low speed under disturbances, a "
-                                   "discontinuous omega_ref, tuning freedom), the same loop and limits for every "
-                                   "controller, verdicts on the paper's claims, local modes, and the baselines' "
-                                   "symbolic Lyapunov checks.",
-                       epilog="Example: cftc compare --out reports")
+    k = sub.add_parser(
+        "compare",
+        help="measure the paper's claimed advantages against baseline laws; write reports/comparison.md",
+        description="Four experiments (large lateral errors, low speed under disturbances, a "
+        "discontinuous omega_ref, tuning freedom), the same loop and limits for every "
+        "controller, verdicts on the paper's claims, local modes, and the baselines' "
+        "symbolic Lyapunov checks.",
+        epilog="Example: cftc compare --out reports",
+    )
     k.add_argument("--out", default="reports", help="report directory (default: reports)")
     k.set_defaults(func=compare.cmd_compare)
 
-    cp = sub.add_parser("campaign",
-                        help="Monte Carlo runs and parameter sweeps of a scenario, locally or on a Dask cluster",
-                        description="Run every combination of a campaign file's varied keys times its seeds; stream "
-                                    "DIR/runs.csv as runs finish; write DIR/summary.md (means, quantiles, Wilson "
-                                    "intervals) and figures. Default: a local Dask cluster of this machine.",
-                        epilog="Example: cftc campaign gamma-noise -o out/gn; on a cluster: cftc campaign FILE -o DIR "
-                               "--scheduler tcp://host:8786. Built-ins: sample-time, gamma-noise, gains.")
+    cp = sub.add_parser(
+        "campaign",
+        help="Monte Carlo runs and parameter sweeps of a scenario, locally or on a Dask cluster",
+        description="Run every combination of a campaign file's varied keys times its seeds; stream "
+        "DIR/runs.csv as runs finish; write DIR/summary.md (means, quantiles, Wilson "
+        "intervals) and figures. Default: a local Dask cluster of this machine.",
+        epilog="Example: cftc campaign gamma-noise -o out/gn; on a cluster: cftc campaign FILE -o DIR "
+        "--scheduler tcp://host:8786. Built-ins: sample-time, gamma-noise, gains.",
+    )
     cp.add_argument("file", help="campaign YAML file or built-in name")
     cp.add_argument("-o", "--output", required=True, help="output directory")
     wg = cp.add_mutually_exclusive_group()
     wg.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler (tcp://host:8786)")
-    wg.add_argument("--workers", type=int, metavar="N",
-                    help="worker processes of the local cluster (default: one per core; 0: in this process)")
+    wg.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help="worker processes of the local cluster (default: one per core; 0: in this process)",
+    )
     cp.add_argument("--resume", action="store_true", help="keep DIR/runs.csv and run only the missing runs")
     cp.set_defaults(func=campaign.cmd_campaign)
 
-    b = sub.add_parser("bench", help="benchmarks with ratios measured side by side in one run",
-                       description="profiles: sweep vs CasADi NLP vs toppra; loop: one robot's closed loop vs "
-                                   "python-control; fleet: robot-steps/s for random fleets and peak memory.",
-                       epilog="Example: cftc bench profiles --quick")
-    b.add_argument("which", nargs="?", choices=("all", "profiles", "loop", "fleet", "coordination", "faults", "campaign"), default="all")
+    b = sub.add_parser(
+        "bench",
+        help="benchmarks with ratios measured side by side in one run",
+        description="profiles: sweep vs CasADi NLP vs toppra; loop: one robot's closed loop vs "
+        "python-control; fleet: robot-steps/s for random fleets and peak memory.",
+        epilog="Example: cftc bench profiles --quick",
+    )
+    b.add_argument(
+        "which",
+        nargs="?",
+        choices=("all", "profiles", "loop", "fleet", "coordination", "faults", "campaign"),
+        default="all",
+    )
     b.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
-    b.add_argument("--figure", help="with 'coordination': also write the six-robot crossroad in both modes "
-                                    "(tubes, conflict zones) to this PNG")
+    b.add_argument(
+        "--figure",
+        help="with 'coordination': also write the six-robot crossroad in both modes "
+        "(tubes, conflict zones) to this PNG",
+    )
     b.set_defaults(func=bench.cmd_bench)
 
 
@@ -242,8 +340,10 @@ def _guard(args):
         if args.reference and args.sample_time is None:
             raise _UsageError("cftc profile: --reference needs --sample-time")
         g.check_figure_name("--plot", args.plot)
-        g.check_outputs([("-o", args.output), ("--csv", args.csv), ("--plot", args.plot),
-                         ("--reference", args.reference)], inputs=[("PATH", args.path)])
+        g.check_outputs(
+            [("-o", args.output), ("--csv", args.csv), ("--plot", args.plot), ("--reference", args.reference)],
+            inputs=[("PATH", args.path)],
+        )
     elif cmd in ("report", "reproduce", "compare"):
         g.check_outputs([], directories=[("--out", args.out)])
     elif cmd in ("check", "simulate"):
@@ -261,10 +361,23 @@ def _guard(args):
         if hits:
             msg = g.overlap_message(sc.name, hits, sc.diameter)
             if getattr(args, "json", False):
-                _out(json.dumps({"command": cmd, "schema_version": g.SCHEMA_VERSION, "exit_code": EXIT_CHECK,
-                                 "verdict": "fails", "holds": False, "label": "initial poses", "violations": [msg],
-                                 "robots": [], "overlaps": [{"robots": [a, b], "distance": d} for a, b, d in hits]},
-                                indent=2, sort_keys=True))
+                _out(
+                    json.dumps(
+                        {
+                            "command": cmd,
+                            "schema_version": g.SCHEMA_VERSION,
+                            "exit_code": EXIT_CHECK,
+                            "verdict": "fails",
+                            "holds": False,
+                            "label": "initial poses",
+                            "violations": [msg],
+                            "robots": [],
+                            "overlaps": [{"robots": [a, b], "distance": d} for a, b, d in hits],
+                        },
+                        indent=2,
+                        sort_keys=True,
+                    )
+                )
             else:
                 _out(msg)
             return EXIT_CHECK
@@ -287,8 +400,10 @@ def _dispatch(args) -> int:
         except ToolkitError:
             raise
         except Exception as exc:  # the user's proof data: SymPy could not read or evaluate it
-            raise ParameterError(f"--controller: the proof data of {args.controller!r} cannot be evaluated "
-                                 f"symbolically ({type(exc).__name__}: {_one_line(exc)})") from None
+            raise ParameterError(
+                f"--controller: the proof data of {args.controller!r} cannot be evaluated "
+                f"symbolically ({type(exc).__name__}: {_one_line(exc)})"
+            ) from None
     return run(args)
 
 
@@ -327,7 +442,9 @@ def main(argv=None) -> int:
     except Exception as exc:  # noqa: BLE001 - a bug: one line, never a bare traceback
         if debug:
             raise
-        print(f"cftc: internal error: {type(exc).__name__}: {_one_line(exc)}; rerun with --debug for the traceback",
-              file=sys.stderr, flush=True)
+        print(
+            f"cftc: internal error: {type(exc).__name__}: {_one_line(exc)}; rerun with --debug for the traceback",
+            file=sys.stderr,
+            flush=True,
+        )
         return EXIT_INTERNAL
-

@@ -41,22 +41,30 @@ def _bench_profiles(bench, quick):
     sizes = (100, 500) if quick else (100, 500, 2000)
     _out("Velocity profiles on a line-arc-line path (best of repeated runs, seconds). NLP cold: re-solve from a")
     _out("generic start; NLP warm: re-solve started from the sweep's profile; NLP jerk: with jerk_max = 0.5 m/s^3.")
-    _out(f"{'N':>6} {'sweep':>9} {'NLP build':>10} {'NLP cold':>9} {'NLP warm':>9} {'NLP jerk':>9} {'toppra':>9} "
-         f"{'toppra/sweep':>13} {'toppra/warm':>12} {'T NLP-T sweep':>14} {'T toppra-T sweep':>17}")
+    _out(
+        f"{'N':>6} {'sweep':>9} {'NLP build':>10} {'NLP cold':>9} {'NLP warm':>9} {'NLP jerk':>9} {'toppra':>9} "
+        f"{'toppra/sweep':>13} {'toppra/warm':>12} {'T NLP-T sweep':>14} {'T toppra-T sweep':>17}"
+    )
     for r in bench.profile_benchmark(sizes):
-        _out(f"{r['N']:>6} {r['sweep_s']:>9.5f} {r['nlp_build_s']:>10.4f} {r['nlp_solve_s']:>9.4f} "
-             f"{r['nlp_warm_solve_s']:>9.4f} {r['nlp_jerk_solve_s']:>9.4f} {r['toppra_s']:>9.4f} "
-             f"{r['toppra_s'] / r['sweep_s']:>13.1f} {r['toppra_s'] / r['nlp_warm_solve_s']:>12.2f} "
-             f"{r['T_nlp'] - r['T_sweep']:>14.2e} {r['T_toppra'] - r['T_sweep']:>17.2e}")
+        _out(
+            f"{r['N']:>6} {r['sweep_s']:>9.5f} {r['nlp_build_s']:>10.4f} {r['nlp_solve_s']:>9.4f} "
+            f"{r['nlp_warm_solve_s']:>9.4f} {r['nlp_jerk_solve_s']:>9.4f} {r['toppra_s']:>9.4f} "
+            f"{r['toppra_s'] / r['sweep_s']:>13.1f} {r['toppra_s'] / r['nlp_warm_solve_s']:>12.2f} "
+            f"{r['T_nlp'] - r['T_sweep']:>14.2e} {r['T_toppra'] - r['T_sweep']:>17.2e}"
+        )
     _out("Clothoid-smoothed line-arc-line, alpha_max = 0.5 rad/s^2 binding on kappa' v^2 + kappa a: the NLP is the")
     _out("reference (exact at both ends of each interval), the sweep is conservative, toppra collocates (seconds):")
-    _out(f"{'N':>6} {'sweep':>9} {'NLP':>9} {'toppra':>9} {'toppra/sweep':>13} {'toppra/NLP':>11} "
-         f"{'T NLP':>9} {'sweep gap':>10} {'T toppra-T NLP':>15}")
+    _out(
+        f"{'N':>6} {'sweep':>9} {'NLP':>9} {'toppra':>9} {'toppra/sweep':>13} {'toppra/NLP':>11} "
+        f"{'T NLP':>9} {'sweep gap':>10} {'T toppra-T NLP':>15}"
+    )
     for r in bench.clothoid_profile_benchmark(sizes):
-        _out(f"{r['N']:>6} {r['sweep_s']:>9.5f} {r['nlp_resolve_s']:>9.4f} {r['toppra_s']:>9.4f} "
-             f"{r['toppra_s'] / r['sweep_s']:>13.1f} {r['toppra_s'] / r['nlp_resolve_s']:>11.2f} "
-             f"{r['T_nlp']:>9.4f} {100 * (r['T_sweep'] - r['T_nlp']) / r['T_nlp']:>9.2f}% "
-             f"{r['T_toppra'] - r['T_nlp']:>15.2e}")
+        _out(
+            f"{r['N']:>6} {r['sweep_s']:>9.5f} {r['nlp_resolve_s']:>9.4f} {r['toppra_s']:>9.4f} "
+            f"{r['toppra_s'] / r['sweep_s']:>13.1f} {r['toppra_s'] / r['nlp_resolve_s']:>11.2f} "
+            f"{r['T_nlp']:>9.4f} {100 * (r['T_sweep'] - r['T_nlp']) / r['T_nlp']:>9.2f}% "
+            f"{r['T_toppra'] - r['T_nlp']:>15.2e}"
+        )
 
 
 def _bench_loop(bench, quick):
@@ -64,19 +72,35 @@ def _bench_loop(bench, quick):
     r = bench.closed_loop_comparison(batch=100 if quick else 1000)
     q, d = r["ratio"], r["max_state_difference"]
     _out("One robot, 60 s at 25 Hz, the same sampled-data loop (best of repeats; ratio = fair baseline / this):")
-    _out(f"  fair baseline: python-control nlsys + input_output_response, update in scalar math: "
-         f"{r['fair_python_control_s'] * 1e3:8.3f} ms  1x")
-    rows = [("the same update in a plain Python loop", r["plain_python_s"], "plain_python"),
-            ("python-control with the toolkit's NumPy law on scalars", r["python_control_numpy_law_s"],
-             "python_control_numpy_law"),
-            (f"compiled loop, {r['compiled_backend']} (build {r['compiled_build_s']:.2f} s, cached)",
-             r["compiled_s"], "compiled"),
-            ("the same loop on CasADi's VM (no compiler)", r["casadi_vm_s"], "casadi_vm"),
-            ("NumPy harness, one robot", r["numpy_single_s"], "numpy_single"),
-            (f"NumPy harness, {r['batch']} robots batched, per trajectory", r["numpy_batch_per_traj_s"],
-             "numpy_batch_per_traj"),
-            (f"NumPy batched loop, summaries only (toolkit.batched), {r['batch']} runs, per trajectory",
-             r["numpy_summary_per_traj_s"], "numpy_summary_per_traj")]
+    _out(
+        f"  fair baseline: python-control nlsys + input_output_response, update in scalar math: "
+        f"{r['fair_python_control_s'] * 1e3:8.3f} ms  1x"
+    )
+    rows = [
+        ("the same update in a plain Python loop", r["plain_python_s"], "plain_python"),
+        (
+            "python-control with the toolkit's NumPy law on scalars",
+            r["python_control_numpy_law_s"],
+            "python_control_numpy_law",
+        ),
+        (
+            f"compiled loop, {r['compiled_backend']} (build {r['compiled_build_s']:.2f} s, cached)",
+            r["compiled_s"],
+            "compiled",
+        ),
+        ("the same loop on CasADi's VM (no compiler)", r["casadi_vm_s"], "casadi_vm"),
+        ("NumPy harness, one robot", r["numpy_single_s"], "numpy_single"),
+        (
+            f"NumPy harness, {r['batch']} robots batched, per trajectory",
+            r["numpy_batch_per_traj_s"],
+            "numpy_batch_per_traj",
+        ),
+        (
+            f"NumPy batched loop, summaries only (toolkit.batched), {r['batch']} runs, per trajectory",
+            r["numpy_summary_per_traj_s"],
+            "numpy_summary_per_traj",
+        ),
+    ]
     for label, sec, key in rows:
         diff = d.get(key.replace("_per_traj", ""), float("nan"))  # the anchor's states, same initial pose
         _out(f"  {label:<78} {sec * 1e3:8.3f} ms  {q[key]:7.1f}x  (states differ by {diff:.1e})")
@@ -85,21 +109,28 @@ def _bench_loop(bench, quick):
 def _bench_campaign(bench, quick):
     """Campaign throughput on a fresh local Dask cluster, against a plain serial loop."""
     r = bench.campaign_benchmark(runs=1000 if quick else 10000, exp2_runs=40 if quick else 1000)
-    _out(f"Campaign of {r['single_robot_runs']} single-robot runs of 60 s on a fresh 2-worker LocalCluster "
-         f"(start {r['cluster_start_s']:.2f} s): {r['single_robot_total_s']:.2f} s in all, "
-         f"{r['single_robot_runs_per_s']:.0f} runs/s (batches of {r['single_robot_batch']})")
-    _out(f"  plain serial Python loop over fleet.simulate: {r['serial_simulate_runs_per_s']:.1f} runs/s; "
-         f"campaign / serial = {r['single_robot_vs_serial']:.0f}x")
-    _out(f"{r['exp2_runs']} paper-exp2 runs: 1 worker {r['exp2_1_workers_runs_per_s']:.2f} runs/s, 2 workers "
-         f"{r['exp2_2_workers_runs_per_s']:.2f} runs/s: {r['exp2_scaling']:.2f}x")
+    _out(
+        f"Campaign of {r['single_robot_runs']} single-robot runs of 60 s on a fresh 2-worker LocalCluster "
+        f"(start {r['cluster_start_s']:.2f} s): {r['single_robot_total_s']:.2f} s in all, "
+        f"{r['single_robot_runs_per_s']:.0f} runs/s (batches of {r['single_robot_batch']})"
+    )
+    _out(
+        f"  plain serial Python loop over fleet.simulate: {r['serial_simulate_runs_per_s']:.1f} runs/s; "
+        f"campaign / serial = {r['single_robot_vs_serial']:.0f}x"
+    )
+    _out(
+        f"{r['exp2_runs']} paper-exp2 runs: 1 worker {r['exp2_1_workers_runs_per_s']:.2f} runs/s, 2 workers "
+        f"{r['exp2_2_workers_runs_per_s']:.2f} runs/s: {r['exp2_scaling']:.2f}x"
+    )
 
 
 def _bench_coordination(bench, quick, figure=None):
     """The coordination benchmark; with --figure, the six-robot crossroad in both modes."""
     from ..bench_coordination import coordination_benchmark, format_rows
 
-    for line in format_rows(coordination_benchmark(fleets=20 if quick else 200,
-                                                   scaling=(10, 100) if quick else (10, 100, 1000))):
+    for line in format_rows(
+        coordination_benchmark(fleets=20 if quick else 200, scaling=(10, 100) if quick else (10, 100, 1000))
+    ):
         _out(line)
     if figure is not None:
         from ..bench_coordination import crossroad_panels
@@ -107,8 +138,12 @@ def _bench_coordination(bench, quick, figure=None):
 
         panels, D = crossroad_panels()
         stage = Staging()
-        stage.add_figure(FsPath(figure), coordination_figure(
-            panels, D, "Six-robot crossroad: the paper's feedback coordination vs the planned mode"))
+        stage.add_figure(
+            FsPath(figure),
+            coordination_figure(
+                panels, D, "Six-robot crossroad: the paper's feedback coordination vs the planned mode"
+            ),
+        )
         stage.commit()
         _out(f"wrote {figure}")
 
@@ -119,14 +154,21 @@ def _bench_fleet(bench, quick):
     _out("Coordinated fleets of random robots, 60 s at 25 Hz (summary recording; memory with full recording):")
     _out("(median of 5 runs up to n = 1000; pyrvo: ORCA in C++ on the same start poses, preferred velocities set")
     _out(" from Python each step; noise+latency: 3 mm, 0.03 rad, 2 samples)")
-    _out(f"{'n':>6} {'loop s':>8} {'robot-steps/s':>14} {'x real time':>12} {'peak MiB':>9} {'collisions':>11} "
-         f"{'noise+latency slowdown':>23} {'pyrvo steps/s':>14} {'vs pyrvo':>9}")
+    _out(
+        f"{'n':>6} {'loop s':>8} {'robot-steps/s':>14} {'x real time':>12} {'peak MiB':>9} {'collisions':>11} "
+        f"{'noise+latency slowdown':>23} {'pyrvo steps/s':>14} {'vs pyrvo':>9}"
+    )
     for r in bench.fleet_benchmark(sizes, memory_for=None if quick else 10000):
-        _out(f"{r['n']:>6} {r['loop_s']:>8.3f} {r['robot_steps_per_s']:>14,.0f} {r['real_time_factor']:>12.1f} "
-             f"{'-' if r['peak_memory_MiB'] is None else format(r['peak_memory_MiB'], '.0f'):>9} {r['collisions']:>11} "
-             f"{r['noisy_slowdown']:>22.2f}x "
-             + ("{:>14} {:>9}".format("-", "-") if r["pyrvo_steps_per_s"] is None else
-                f"{r['pyrvo_steps_per_s']:>14,.0f} {r['vs_pyrvo']:>8.2f}x"))
+        _out(
+            f"{r['n']:>6} {r['loop_s']:>8.3f} {r['robot_steps_per_s']:>14,.0f} {r['real_time_factor']:>12.1f} "
+            f"{'-' if r['peak_memory_MiB'] is None else format(r['peak_memory_MiB'], '.0f'):>9} {r['collisions']:>11} "
+            f"{r['noisy_slowdown']:>22.2f}x "
+            + (
+                "{:>14} {:>9}".format("-", "-")
+                if r["pyrvo_steps_per_s"] is None
+                else f"{r['pyrvo_steps_per_s']:>14,.0f} {r['vs_pyrvo']:>8.2f}x"
+            )
+        )
 
 
 def _bench_faults(bench, quick):
@@ -141,21 +183,26 @@ def _bench_faults(bench, quick):
     _out("position error (largest / mean over robots). Planned coordination: see clock_rates (branch i10's planner).")
     for label, setup in fleets:
         _out(f"  {label}")
-        _out(f"  {'pos mm':>7} {'head rad':>9} {'lat':>4} {'status':>11} {'collisions':>11} {'min dist m':>11} "
-             f"{'completed':>10} {'RMS max mm':>11} {'RMS mean mm':>12}")
+        _out(
+            f"  {'pos mm':>7} {'head rad':>9} {'lat':>4} {'status':>11} {'collisions':>11} {'min dist m':>11} "
+            f"{'completed':>10} {'RMS max mm':>11} {'RMS mean mm':>12}"
+        )
         rows = sensing_sweep(setup, grid)
         for r in rows:
-            _out(f"  {r['position_noise'] * 1e3:>7g} {r['heading_noise']:>9g} {r['latency']:>4d} {r['status']:>11} "
-                 f"{r['collisions']:>11d} {r['min_distance']:>11.4f} {r['completed']:>6d}/{r['robots']:<3d} "
-                 f"{r['rms_mm']:>11.2f} {r['rms_mean_mm']:>12.2f}")
+            _out(
+                f"  {r['position_noise'] * 1e3:>7g} {r['heading_noise']:>9g} {r['latency']:>4d} {r['status']:>11} "
+                f"{r['collisions']:>11d} {r['min_distance']:>11.4f} {r['completed']:>6d}/{r['robots']:<3d} "
+                f"{r['rms_mm']:>11.2f} {r['rms_mean_mm']:>12.2f}"
+            )
         for reason in dict.fromkeys(r["reason"] for r in rows if r["reason"]):
             _out(f"    aborted: {reason}")
     for where, frac in (("halfway along its path", 0.5), ("at its first crossing", None)):
         _out(f"One robot of paper-exp2 stops dead {where}: predicted before the run, then simulated")
         for r in stop_in_each_lane(sc, frac):
             pred = ", ".join(f"{k}: {v}" for k, v in r["predicted"].items()) or "nothing"
-            _out(f"  robot {r['robot']} stops at {r['at']:.2f} s: status {r['status']}; deadlocked "
-                 f"{', '.join(r['deadlocked']) or 'nobody'}; completed {', '.join(r['completed']) or 'nobody'}; "
-                 f"collisions {', '.join(r['collisions']) or 'none'}; min distance {r['min_distance']:.4f} m; "
-                 f"predicted: {pred}")
-
+            _out(
+                f"  robot {r['robot']} stops at {r['at']:.2f} s: status {r['status']}; deadlocked "
+                f"{', '.join(r['deadlocked']) or 'nobody'}; completed {', '.join(r['completed']) or 'nobody'}; "
+                f"collisions {', '.join(r['collisions']) or 'none'}; min distance {r['min_distance']:.4f} m; "
+                f"predicted: {pred}"
+            )

@@ -23,12 +23,15 @@ def _campaign_figures(stage, out_dir, result, mark=None):
         return
     for metric in ("collisions", "completed"):
         if metric in spec.metrics:
-            stage.add_figure(out_dir / f"{'collision' if metric == 'collisions' else 'completion'}_rate.png",
-                             plotting.campaign_rate_figure(result, metric, mark=mark))
+            stage.add_figure(
+                out_dir / f"{'collision' if metric == 'collisions' else 'completion'}_rate.png",
+                plotting.campaign_rate_figure(result, metric, mark=mark),
+            )
     for metric in ("min_distance", "settle_time", "max_abs_omega", "final_error"):
         if metric in spec.metrics:
-            stage.add_figure(out_dir / f"{metric}_distribution.png",
-                             plotting.campaign_distribution_figure(result, metric))
+            stage.add_figure(
+                out_dir / f"{metric}_distribution.png", plotting.campaign_distribution_figure(result, metric)
+            )
 
 
 def _sample_time_note(result):
@@ -38,16 +41,21 @@ def _sample_time_note(result):
     seen = breakdown(result)
     values = sorted(float(v) for v in dict(result.spec.vary)["sample_time"])
     step = max(np.diff(values)) if len(values) > 1 else float("nan")
-    text = (f"**Sample-time bound** (`toolkit.sampling.sample_time_bound`, the exact ZOH linearisation over v_ref in "
-            f"[0, {b.v_ref_range[1]:g}] m/s and omega_ref = kappa v_ref, |kappa| <= {b.kappa_max:.4g} 1/m, rest "
-            f"included): T* = {b.t_star:.6g} s, reached at v_ref = {b.v_ref:g} m/s, omega_ref = {b.omega_ref:g} rad/s"
-            f"{' (rest: the x_e loop x_e+ = (1 - T k_x c_x) x_e)' if b.at_rest else ''}; closed form at rest "
-            f"2 / max(k_x c_x, k_theta c_theta) = {b.rest_closed_form:g} s. Observed breakdown (smallest T where a "
-            f"run fails to track): {'none' if seen is None else f'{seen:g} s'}; grid step {step:g} s. "
-            + ("The observed breakdown is within one grid step of T*." if seen is not None and abs(seen - b.t_star)
-               <= step + 1e-9 else "The observed breakdown is NOT within one grid step of T*.")
-            + " The bound is local (linearised, references held constant at grid points): numerical evidence, "
-              "not a proof for time-varying references.")
+    text = (
+        f"**Sample-time bound** (`toolkit.sampling.sample_time_bound`, the exact ZOH linearisation over v_ref in "
+        f"[0, {b.v_ref_range[1]:g}] m/s and omega_ref = kappa v_ref, |kappa| <= {b.kappa_max:.4g} 1/m, rest "
+        f"included): T* = {b.t_star:.6g} s, reached at v_ref = {b.v_ref:g} m/s, omega_ref = {b.omega_ref:g} rad/s"
+        f"{' (rest: the x_e loop x_e+ = (1 - T k_x c_x) x_e)' if b.at_rest else ''}; closed form at rest "
+        f"2 / max(k_x c_x, k_theta c_theta) = {b.rest_closed_form:g} s. Observed breakdown (smallest T where a "
+        f"run fails to track): {'none' if seen is None else f'{seen:g} s'}; grid step {step:g} s. "
+        + (
+            "The observed breakdown is within one grid step of T*."
+            if seen is not None and abs(seen - b.t_star) <= step + 1e-9
+            else "The observed breakdown is NOT within one grid step of T*."
+        )
+        + " The bound is local (linearised, references held constant at grid points): numerical evidence, "
+        "not a proof for time-varying references."
+    )
     return text, b, seen
 
 
@@ -57,7 +65,6 @@ def run_builtin_studies(out_dir, client=None, stage=None):
     Returns the (uncommitted) staging area, for ``cftc reproduce`` to commit with its other files.
     """
     from .. import campaign
-
     from .staging import Staging as _Staging
 
     stage = stage if stage is not None else _Staging()
@@ -83,8 +90,12 @@ def _campaign_progress():
         frac = done / max(total, 1)
         rate = done / elapsed if elapsed > 0 else 0.0
         eta = (total - done) / rate if rate > 0 else float("nan")
-        print(f"\r[{'#' * int(30 * frac):<30}] {done}/{total} runs, {rate:.1f} runs/s, ETA {eta:.0f} s ",
-              end="", file=sys.stderr, flush=True)
+        print(
+            f"\r[{'#' * int(30 * frac):<30}] {done}/{total} runs, {rate:.1f} runs/s, ETA {eta:.0f} s ",
+            end="",
+            file=sys.stderr,
+            flush=True,
+        )
         if done >= total:
             print(file=sys.stderr)
 
@@ -106,15 +117,19 @@ def _campaign_client(args):
         raise ParameterError(f"--workers: must be >= 0, got {n}")
     if n == 0:
         return None, lambda: None
+    import logging
     import os
 
     from distributed import Client, LocalCluster
 
-    import logging
-
     # Workers' own logs (heartbeats lost while the cluster shuts down) are not the user's business.
-    cluster = LocalCluster(n_workers=n or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.CRITICAL)
+    cluster = LocalCluster(
+        n_workers=n or os.cpu_count() or 1,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        silence_logs=logging.CRITICAL,
+    )
     client = Client(cluster)
 
     def close():
@@ -139,8 +154,14 @@ def cmd_campaign(args) -> int:
     done = _finished_runs(spec, out_dir, args.resume)
     client, close = _campaign_client(args)  # before writing anything: an unreachable scheduler is bad input
     out_dir.mkdir(parents=True, exist_ok=True)
-    meta.write_text(json.dumps({"name": spec.name, "source": spec.source, "digest": spec.digest,
-                                "runs": spec.n_runs}, indent=2, sort_keys=True) + "\n")
+    meta.write_text(
+        json.dumps(
+            {"name": spec.name, "source": spec.source, "digest": spec.digest, "runs": spec.n_runs},
+            indent=2,
+            sort_keys=True,
+        )
+        + "\n"
+    )
     fh = open(runs_csv, "a", encoding="utf-8")
     if fh.tell() == 0:
         fh.write(campaign.format_rows(spec, [], header=True))
@@ -150,8 +171,11 @@ def cmd_campaign(args) -> int:
         fh.flush()
         os.fsync(fh.fileno())
 
-    where = ("in-process" if client is None else
-             f"{len(client.scheduler_info()['workers'])} workers at {client.scheduler.address}")
+    where = (
+        "in-process"
+        if client is None
+        else f"{len(client.scheduler_info()['workers'])} workers at {client.scheduler.address}"
+    )
     _out(f"{spec.name}: {spec.n_runs} runs ({len(done)} already done), {where}")
     try:
         res = campaign.run(spec, client=client, done=done, on_rows=append, progress=_campaign_progress())
@@ -159,25 +183,32 @@ def cmd_campaign(args) -> int:
         fh.close()
         close()
         kept = len(campaign.parse_rows(spec, runs_csv.read_text()))
-        print(f"cftc: interrupted: {kept} of {spec.n_runs} runs kept in {runs_csv}; "
-              f"`cftc campaign {args.file} -o {args.output} --resume` runs the rest", file=sys.stderr)
+        print(
+            f"cftc: interrupted: {kept} of {spec.n_runs} runs kept in {runs_csv}; "
+            f"`cftc campaign {args.file} -o {args.output} --resume` runs the rest",
+            file=sys.stderr,
+        )
         return 130
     except Exception as exc:  # a cluster failure (KilledWorker, lost scheduler): what finished is on disk
         fh.close()
         close()
-        print(f"cftc: campaign stopped: {type(exc).__name__}: {' '.join(str(exc).split())[:200]}; "
-              f"finished runs are in {runs_csv} (--resume)", file=sys.stderr)
+        print(
+            f"cftc: campaign stopped: {type(exc).__name__}: {' '.join(str(exc).split())[:200]}; "
+            f"finished runs are in {runs_csv} (--resume)",
+            file=sys.stderr,
+        )
         return 3
     fh.close()
     close()
     stage = _stage_campaign(out_dir, spec, res)
     stage.commit()
     st = res.stats
-    _out(f"{spec.name}: {res.status.value}; {st['ran']} runs in {st['seconds']:.2f} s "
-         f"({st['runs_per_s'] or 0:.1f} runs/s, batches of {st['batch']}), {res.errors} raised")
+    _out(
+        f"{spec.name}: {res.status.value}; {st['ran']} runs in {st['seconds']:.2f} s "
+        f"({st['runs_per_s'] or 0:.1f} runs/s, batches of {st['batch']}), {res.errors} raised"
+    )
     _out("wrote " + ", ".join(str(p) for p in stage.files))
     return EXIT_OK if res.status is campaign.CampaignStatus.COMPLETE else EXIT_CHECK
-
 
 
 def _finished_runs(spec, out_dir, resume):
@@ -192,8 +223,9 @@ def _finished_runs(spec, out_dir, resume):
             raise FileFormatError(f"-o: {str(out_dir)!r} already holds runs.csv (use --resume, or another directory)")
         old = json.loads(meta.read_text()).get("digest") if meta.is_file() else None
         if old != spec.digest:
-            raise FileFormatError(f"--resume: {runs_csv} is from another campaign "
-                                  f"(digest {old}, this file {spec.digest})")
+            raise FileFormatError(
+                f"--resume: {runs_csv} is from another campaign (digest {old}, this file {spec.digest})"
+            )
         text = runs_csv.read_text()
         done = campaign.parse_rows(spec, text)
         keep = text[: text.rfind("\n") + 1] if not text.endswith("\n") else text

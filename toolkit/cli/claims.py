@@ -65,8 +65,11 @@ def _load_controller(spec: str):
         except Exception as exc:
             raise ParameterError(f"--controller: {name}() failed: {type(exc).__name__}: {exc}") from None
     if not is_controller(obj):
-        raise ParameterError(f"--controller: {name!r} is not a controller (the protocol toolkit.controllers.base.TrackingLaw needs __call__, lyapunov, dissipation, v_max, omega_max), "
-                             f"got {type(obj).__name__}")
+        raise ParameterError(
+            f"--controller: {name!r} is not a controller (the protocol toolkit.controllers.base.TrackingLaw "
+            f"needs __call__, lyapunov, dissipation, v_max, omega_max), "
+            f"got {type(obj).__name__}"
+        )
     return obj
 
 
@@ -116,8 +119,10 @@ def _run_claims(args, quiet=False):
 
     def line(c):
         if not quiet:
-            _out(f"{c.verdict.value.upper() if c.verdict == 'fails' else c.verdict.value:<24} {c.id:<34} "
-                 f"{c.equation:<18} {c.seconds:6.3f} s")
+            _out(
+                f"{c.verdict.value.upper() if c.verdict == 'fails' else c.verdict.value:<24} {c.id:<34} "
+                f"{c.equation:<18} {c.seconds:6.3f} s"
+            )
             if c.verdict == "fails" and c.residual is not None:
                 import sympy as sp
 
@@ -145,8 +150,11 @@ def _stage_theorem1(stage, out_dir, claims, desc):
 def _baseline_laws():
     from ..controllers import JLN2001, Jiang1997, Kanayama1990
 
-    return [("kanayama1990", Kanayama1990(1.0, 220.0, 14.5)), ("jiang1997", Jiang1997(0.725, 1.0, 220.0)),
-            ("jln2001-reconstructed", JLN2001(22.0, 0.05, 20.0, 1.45, 0.5))]
+    return [
+        ("kanayama1990", Kanayama1990(1.0, 220.0, 14.5)),
+        ("jiang1997", Jiang1997(0.725, 1.0, 220.0)),
+        ("jln2001-reconstructed", JLN2001(22.0, 0.05, 20.0, 1.45, 0.5)),
+    ]
 
 
 def baseline_subjects():
@@ -165,7 +173,9 @@ def baseline_claims():
     proved = {"tanh": functions.claim_saturation_in_S(TANH).verdict == derivations.HOLDS}
     out = []
     for name, law in laws:
-        out += [lyapunov.claim_lyapunov_candidate(law, name), lyapunov.claim_dissipation(law, name),
-                lyapunov.claim_dissipation_sign(law, name, proved)]
+        out += [
+            lyapunov.claim_lyapunov_candidate(law, name),
+            lyapunov.claim_dissipation(law, name),
+            lyapunov.claim_dissipation_sign(law, name, proved),
+        ]
     return out
-

@@ -80,4 +80,3 @@ def _progress(label):
             print(file=sys.stderr)
 
     return show
-

@@ -38,4 +38,3 @@ def _derive_json(args) -> int:
     code = EXIT_CHECK if any(c.verdict == "fails" for c in claims) else EXIT_OK
     _out(json.dumps(claims_json(claims, code, total), indent=2, sort_keys=True))
     return code
-

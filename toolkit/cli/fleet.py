@@ -19,8 +19,10 @@ def cmd_scenarios(args) -> int:
 
     for name in builtin_names():
         sc = load_scenario(name)
-        _out(f"{name:<14} {len(sc.robots)} robots, {sc.duration:g} s, coordination "
-             f"{'on' if sc.coordination else 'off'}: {sc.description.split('.')[0].strip()}.")
+        _out(
+            f"{name:<14} {len(sc.robots)} robots, {sc.duration:g} s, coordination "
+            f"{'on' if sc.coordination else 'off'}: {sc.description.split('.')[0].strip()}."
+        )
     return EXIT_OK
 
 
@@ -54,8 +56,20 @@ def _timeseries_csv(res) -> str:
     cols = ["x", "y", "theta", "x_ref", "y_ref", "theta_ref", "s", "v_des", "v_ref", "omega_ref", "v", "omega"]
     K = len(res.v)
     lines = ["t,robot," + ",".join(cols)]
-    data = [res.x[:K], res.y[:K], res.theta[:K], res.x_ref, res.y_ref, res.theta_ref, res.s[:K], res.v_des,
-            res.v_ref, res.omega_ref, res.v, res.omega]
+    data = [
+        res.x[:K],
+        res.y[:K],
+        res.theta[:K],
+        res.x_ref,
+        res.y_ref,
+        res.theta_ref,
+        res.s[:K],
+        res.v_des,
+        res.v_ref,
+        res.omega_ref,
+        res.v,
+        res.omega,
+    ]
     for k in range(K):
         for r, name in enumerate(res.names):
             lines.append(f"{res.t[k]:.6g},{name}," + ",".join(f"{d[k, r]:.9g}" for d in data))
@@ -129,15 +143,30 @@ def _simulate_metrics(sc, res, desired, coord):
 
 def _print_run(sc, res, metrics, saf):
     """The human summary of a finished run: status, collisions, distances, Theorem 1, predicted hazards."""
-    _out(f"{sc.name}: {res.status}, {res.stats['steps']} samples of {len(res.names)} robots in "
-         f"{res.stats['seconds']:.2f} s, coordination {'on' if metrics['coordination'] else 'off'}")
-    _out("  collisions: " + (", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in res.collisions) or "none"))
-    _out(f"  min distance to collision {res.min_distance:.4f} m ({'-'.join(res.min_distance_pair)} at "
-         f"{res.min_distance_time:.2f} s); max|v| {metrics['max_abs_v']:.4g} m/s, max|omega| {metrics['max_abs_omega']:.4g} rad/s")
+    _out(
+        f"{sc.name}: {res.status}, {res.stats['steps']} samples of {len(res.names)} robots in "
+        f"{res.stats['seconds']:.2f} s, coordination {'on' if metrics['coordination'] else 'off'}"
+    )
+    _out(
+        "  collisions: "
+        + (", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in res.collisions) or "none")
+    )
+    _out(
+        f"  min distance to collision {res.min_distance:.4f} m ({'-'.join(res.min_distance_pair)} at "
+        f"{res.min_distance_time:.2f} s); max|v| {metrics['max_abs_v']:.4g} m/s, max|omega| "
+        f"{metrics['max_abs_omega']:.4g} rad/s"
+    )
     _out(f"  Theorem 1 on the coordinated references: {'holds' if res.coordinated.holds else 'BROKEN'}")
-    _out(f"  safety verdict before the run: {saf.verdict.value}; predicted hazards: "
-         + (", ".join(f"{h['what']} ({'-'.join(h['robots'])}: {'came true' if h['came_true'] else 'did not happen'})"
-                      for h in metrics["hazards_predicted"]) or "none"))
+    _out(
+        f"  safety verdict before the run: {saf.verdict.value}; predicted hazards: "
+        + (
+            ", ".join(
+                f"{h['what']} ({'-'.join(h['robots'])}: {'came true' if h['came_true'] else 'did not happen'})"
+                for h in metrics["hazards_predicted"]
+            )
+            or "none"
+        )
+    )
     if "tube_excursion" in metrics:
         _out(f"  largest tube excursion max_t V_i(t) - V_i(0): {metrics['tube_excursion']['max_over_fleet']:.3g}")
 
@@ -168,12 +197,15 @@ def _stage_figures(stage, out_dir, sc, res, tag, names=None):
     files = {}
     if res.pair_distance is not None:
         files["distances"] = plotting.distances_figure(res, f"{tag}: distances to collision (29)")
-    files["paths"] = plotting.paths_figure(res, paths, sc.diameter,
-                                           f"{tag}: reference (solid) and actual (dotted) paths")
-    files["linear_velocities"] = plotting.linear_velocities_figure(res, float(lim.v_max),
-                                                                   f"{tag}: desired, reference and actual linear velocities")
-    files["angular_velocities"] = plotting.angular_velocities_figure(res, float(lim.omega_max),
-                                                                     f"{tag}: reference and actual angular velocities")
+    files["paths"] = plotting.paths_figure(
+        res, paths, sc.diameter, f"{tag}: reference (solid) and actual (dotted) paths"
+    )
+    files["linear_velocities"] = plotting.linear_velocities_figure(
+        res, float(lim.v_max), f"{tag}: desired, reference and actual linear velocities"
+    )
+    files["angular_velocities"] = plotting.angular_velocities_figure(
+        res, float(lim.omega_max), f"{tag}: reference and actual angular velocities"
+    )
     for key, fig in files.items():
         stage.add_figure(out_dir / names.get(key, f"{key}.png"), fig)
 
@@ -193,10 +225,14 @@ def _simulate_json(args) -> int:
     if code == EXIT_CHECK and not metrics_file.exists():
         from ..scenarios.schema import load_scenario
 
-        doc = simulate_json(None, code, [], refused=lines[-1] if lines else "refused",
-                            desired=_check(load_scenario(args.scenario)).to_dict())
+        doc = simulate_json(
+            None,
+            code,
+            [],
+            refused=lines[-1] if lines else "refused",
+            desired=_check(load_scenario(args.scenario)).to_dict(),
+        )
     else:
         doc = simulate_json(json.loads(metrics_file.read_text()), code, written)
     _out(json.dumps(doc, indent=2, sort_keys=True))
     return code
-

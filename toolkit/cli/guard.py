@@ -18,9 +18,20 @@ from pathlib import Path as FsPath
 
 from ..errors import FileFormatError, ParameterError, fmt
 
-__all__ = ["check_outputs", "FIGURE_FORMATS", "RunEstimate", "estimate_run", "check_budget", "initial_overlaps",
-           "memory_limit_bytes", "TIME_LIMIT_S", "claims_json", "profile_json", "simulate_json",
-           "SCHEMA_VERSION"]
+__all__ = [
+    "check_outputs",
+    "FIGURE_FORMATS",
+    "RunEstimate",
+    "estimate_run",
+    "check_budget",
+    "initial_overlaps",
+    "memory_limit_bytes",
+    "TIME_LIMIT_S",
+    "claims_json",
+    "profile_json",
+    "simulate_json",
+    "SCHEMA_VERSION",
+]
 
 SCHEMA_VERSION = 1
 FIGURE_FORMATS = (".png", ".svg", ".pdf")
@@ -103,8 +114,10 @@ def check_outputs(outputs, inputs=(), directories=()):
         path = FsPath(text)
         for part in path.parts:
             if len(os.fsencode(part)) > _name_max(path.parent):
-                raise FileFormatError(f"{flag}: file name too long ({len(os.fsencode(part))} bytes, the limit is "
-                                      f"{_name_max(path.parent)}), got {text[:40]!r}...")
+                raise FileFormatError(
+                    f"{flag}: file name too long ({len(os.fsencode(part))} bytes, the limit is "
+                    f"{_name_max(path.parent)}), got {text[:40]!r}..."
+                )
         for anc in [path, *path.parents]:
             if anc.exists() or anc.is_symlink():
                 if anc != path and not anc.is_dir():
@@ -127,8 +140,10 @@ def check_outputs(outputs, inputs=(), directories=()):
 def check_figure_name(flag: str, p):
     """A figure's format comes from its suffix: refuse one matplotlib would not write as asked."""
     if p and FsPath(p).suffix.lower() not in FIGURE_FORMATS:
-        raise FileFormatError(f"{flag}: unsupported figure format {FsPath(p).suffix or '(no suffix)'!r} in "
-                              f"{str(p)!r} (expected {', '.join(FIGURE_FORMATS)})")
+        raise FileFormatError(
+            f"{flag}: unsupported figure format {FsPath(p).suffix or '(no suffix)'!r} in "
+            f"{str(p)!r} (expected {', '.join(FIGURE_FORMATS)})"
+        )
 
 
 # ---------------------------------------------------------------- budgets
@@ -143,8 +158,10 @@ class RunEstimate:
     seconds: float
 
     def describe(self) -> str:
-        return (f"{self.what} needs about {_gib(self.bytes)} of memory and {_duration(self.seconds)} "
-                f"({self.samples:.3g} samples x {self.robots} robots)")
+        return (
+            f"{self.what} needs about {_gib(self.bytes)} of memory and {_duration(self.seconds)} "
+            f"({self.samples:.3g} samples x {self.robots} robots)"
+        )
 
 
 def estimate_run(n: int, duration: float, sample_time: float, what: str = "the run", pairs: bool | None = None):
@@ -159,8 +176,10 @@ def check_budget(est: RunEstimate, flag: str, limit_bytes: int | None = None, li
     """Raise naming ``flag`` when the estimate exceeds the memory or the time limit."""
     limit_bytes = memory_limit_bytes() if limit_bytes is None else limit_bytes
     if not math.isfinite(est.bytes) or est.bytes > limit_bytes:
-        raise ParameterError(f"{flag}: {est.describe()}, more than the memory limit of {_gib(limit_bytes)} "
-                             "(set CFTC_MEMORY_LIMIT_GIB to change it)")
+        raise ParameterError(
+            f"{flag}: {est.describe()}, more than the memory limit of {_gib(limit_bytes)} "
+            "(set CFTC_MEMORY_LIMIT_GIB to change it)"
+        )
     if est.seconds > limit_s:
         raise ParameterError(f"{flag}: {est.describe()}, longer than the limit of {_duration(limit_s)}")
 
@@ -188,8 +207,10 @@ def overlap_message(source: str, overlaps, diameter: float) -> str:
     """One line naming the overlapping robots."""
     pairs = ", ".join(f"{a} and {b} ({d:.4g} m apart)" for a, b, d in overlaps[:5])
     more = f" and {len(overlaps) - 5} more pairs" if len(overlaps) > 5 else ""
-    return (f"{source}: robots overlap at t = 0: {pairs}{more}; centres must be at least the diameter "
-            f"D = {fmt(diameter)} m apart (a collision at 0.00 s)")
+    return (
+        f"{source}: robots overlap at t = 0: {pairs}{more}; centres must be at least the diameter "
+        f"D = {fmt(diameter)} m apart (a collision at 0.00 s)"
+    )
 
 
 # ---------------------------------------------------------------- JSON documents
@@ -199,17 +220,32 @@ def claims_json(claims, exit_code: int, seconds: float) -> dict:
 
     items = []
     for c in claims:
-        items.append({"id": c.id, "equation": c.equation, "title": c.title, "subject": c.subject,
-                      "verdict": str(getattr(c.verdict, "value", c.verdict)),
-                      "residual": None if c.residual is None else sp.sstr(c.residual),
-                      "counterexample": _plain(c.counterexample), "numbers": _plain(c.numbers or {})})
+        items.append(
+            {
+                "id": c.id,
+                "equation": c.equation,
+                "title": c.title,
+                "subject": c.subject,
+                "verdict": str(getattr(c.verdict, "value", c.verdict)),
+                "residual": None if c.residual is None else sp.sstr(c.residual),
+                "counterexample": _plain(c.counterexample),
+                "numbers": _plain(c.numbers or {}),
+            }
+        )
     failed = [c["id"] for c in items if c["verdict"] == "fails"]
     counts: dict = {}
     for c in items:
         counts[c["verdict"]] = counts.get(c["verdict"], 0) + 1
-    return {"command": "derive", "schema_version": SCHEMA_VERSION, "exit_code": exit_code,
-            "verdict": "fails" if failed else "holds", "failed": failed, "counts": counts,
-            "seconds": round(seconds, 3), "claims": items}
+    return {
+        "command": "derive",
+        "schema_version": SCHEMA_VERSION,
+        "exit_code": exit_code,
+        "verdict": "fails" if failed else "holds",
+        "failed": failed,
+        "counts": counts,
+        "seconds": round(seconds, 3),
+        "claims": items,
+    }
 
 
 def profile_json(prof, path, source: str, outputs, reference=None) -> dict:
@@ -219,31 +255,53 @@ def profile_json(prof, path, source: str, outputs, reference=None) -> dict:
     counts: dict = {}
     for a in prof.active:
         counts[a] = counts.get(a, 0) + 1
-    doc = {"command": "profile", "schema_version": SCHEMA_VERSION, "exit_code": 0, "verdict": "feasible",
-           "path": {"file": source, "length": float(path.length), "segments": len(path.segments)},
-           "solver": prof.solver, "status": prof.status, "traversal_time": float(prof.traversal_time),
-           "grid_points": int(len(prof.s)), "peak_speed": float(np.max(prof.v)), "active": counts,
-           "limits": _plain(prof.limits.to_dict()), "outputs": [str(p) for p in outputs]}
+    doc = {
+        "command": "profile",
+        "schema_version": SCHEMA_VERSION,
+        "exit_code": 0,
+        "verdict": "feasible",
+        "path": {"file": source, "length": float(path.length), "segments": len(path.segments)},
+        "solver": prof.solver,
+        "status": prof.status,
+        "traversal_time": float(prof.traversal_time),
+        "grid_points": int(len(prof.s)),
+        "peak_speed": float(np.max(prof.v)),
+        "active": counts,
+        "limits": _plain(prof.limits.to_dict()),
+        "outputs": [str(p) for p in outputs],
+    }
     if reference is not None:
         doc["reference"] = reference
     return doc
 
 
-def simulate_json(metrics: dict | None, exit_code: int, outputs, refused: str | None = None,
-                  desired: dict | None = None) -> dict:
+def simulate_json(
+    metrics: dict | None, exit_code: int, outputs, refused: str | None = None, desired: dict | None = None
+) -> dict:
     """The ``cftc simulate --json`` document (schema ``toolkit/schemas/simulate.json``)."""
-    doc = {"command": "simulate", "schema_version": SCHEMA_VERSION, "exit_code": exit_code,
-           "outputs": [str(p) for p in outputs]}
+    doc = {
+        "command": "simulate",
+        "schema_version": SCHEMA_VERSION,
+        "exit_code": exit_code,
+        "outputs": [str(p) for p in outputs],
+    }
     if refused:
         doc.update(verdict="refused", reason=refused, theorem1_desired=desired)
         return doc
     m = metrics or {}
-    doc.update(verdict="collision" if m.get("collisions") else "no collision",
-               scenario=m.get("scenario"), status=m.get("status"), collisions=m.get("collisions", []),
-               min_distance=m.get("min_distance"), max_abs_v=m.get("max_abs_v"),
-               max_abs_omega=m.get("max_abs_omega"), completed=m.get("completed"),
-               theorem1_desired=m.get("theorem1_desired"), theorem1_coordinated=m.get("theorem1"),
-               metrics=m)
+    doc.update(
+        verdict="collision" if m.get("collisions") else "no collision",
+        scenario=m.get("scenario"),
+        status=m.get("status"),
+        collisions=m.get("collisions", []),
+        min_distance=m.get("min_distance"),
+        max_abs_v=m.get("max_abs_v"),
+        max_abs_omega=m.get("max_abs_omega"),
+        completed=m.get("completed"),
+        theorem1_desired=m.get("theorem1_desired"),
+        theorem1_coordinated=m.get("theorem1"),
+        metrics=m,
+    )
     return doc
 
 

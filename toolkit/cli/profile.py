@@ -26,8 +26,10 @@ def _profile_k_y(args) -> float:
     try:
         k_y = float(k_y)
     except (TypeError, ValueError):
-        raise ParameterError(f"--controller: {args.controller!r} has no numeric gain k_y for the (18c) headroom "
-                             f"(got {k_y!r}); give --k-y") from None
+        raise ParameterError(
+            f"--controller: {args.controller!r} has no numeric gain k_y for the (18c) headroom "
+            f"(got {k_y!r}); give --k-y"
+        ) from None
     return k_y
 
 
@@ -35,9 +37,21 @@ def _limits_from_args(args):
     from ..profiles import ProfileLimits
 
     return ProfileLimits(
-        v_max=args.v_max, omega_max=args.omega_max, k_y=_profile_k_y(args), m_x=args.m_x, m_theta=args.m_theta,
-        a_max=args.a_max, a_lat=args.a_lat, axle=args.axle, v_wheel=args.v_wheel, alpha_max=args.alpha_max,
-        jerk_max=args.jerk_max, v_start=args.v_start, v_end=args.v_end, v_min=args.v_min)
+        v_max=args.v_max,
+        omega_max=args.omega_max,
+        k_y=_profile_k_y(args),
+        m_x=args.m_x,
+        m_theta=args.m_theta,
+        a_max=args.a_max,
+        a_lat=args.a_lat,
+        axle=args.axle,
+        v_wheel=args.v_wheel,
+        alpha_max=args.alpha_max,
+        jerk_max=args.jerk_max,
+        v_start=args.v_start,
+        v_end=args.v_end,
+        v_min=args.v_min,
+    )
 
 
 def _json_document(data: dict) -> str:
@@ -51,14 +65,18 @@ def _json_document(data: dict) -> str:
 
 
 def cmd_profile(args) -> int:
-    from . import guard as cli_guard
     from ..paths import load_path
     from ..profiles import plan_profile
+    from . import guard as cli_guard
 
     path = load_path(args.path)
     limits = _limits_from_args(args)
-    cli_guard.check_budget(cli_guard.RunEstimate("the grid", args.grid + len(path.segments), 1,
-                                                 (args.grid + len(path.segments)) * 400.0, 0.0), "--grid")
+    cli_guard.check_budget(
+        cli_guard.RunEstimate(
+            "the grid", args.grid + len(path.segments), 1, (args.grid + len(path.segments)) * 400.0, 0.0
+        ),
+        "--grid",
+    )
     prof = plan_profile(path, limits, solver=args.solver, grid=args.grid, smooth=args.smooth)
     stage = Staging()
     reference = None
@@ -66,12 +84,15 @@ def cmd_profile(args) -> int:
         from ..profiles.series import reference_csv, sampled_reference
 
         rows = prof.traversal_time / args.sample_time + 2
-        cli_guard.check_budget(cli_guard.RunEstimate("the reference CSV", rows, 1, rows * 400.0, 0.0),
-                               "--sample-time")
+        cli_guard.check_budget(cli_guard.RunEstimate("the reference CSV", rows, 1, rows * 400.0, 0.0), "--sample-time")
         ref = sampled_reference(path, prof, args.sample_time)
         stage.add(args.reference, reference_csv(ref))
-        reference = {"file": str(args.reference), "sample_time": args.sample_time, "rows": int(len(ref["t"])),
-                     "end_pose": [float(ref[c][-1]) for c in ("x_ref", "y_ref", "theta_ref")]}
+        reference = {
+            "file": str(args.reference),
+            "sample_time": args.sample_time,
+            "rows": int(len(ref["t"])),
+            "end_pose": [float(ref[c][-1]) for c in ("x_ref", "y_ref", "theta_ref")],
+        }
     data = prof.to_dict()
     data["path"] = {"file": str(args.path), **path.to_dict(), "length": path.length, "knots": path.knots.tolist()}
     if args.output:
@@ -80,8 +101,10 @@ def cmd_profile(args) -> int:
         lines = ["s,v,t,a_next,active"]
         a_next = prof.a.tolist() + [0.0]
         # zip over Python floats: indexing NumPy arrays per element cost 4 s on an 800 000-point grid
-        lines += [f"{s_:.9g},{v_:.9g},{t_:.9g},{a_:.9g},{act}"
-                  for s_, v_, t_, a_, act in zip(prof.s.tolist(), prof.v.tolist(), prof.t.tolist(), a_next, prof.active)]
+        lines += [
+            f"{s_:.9g},{v_:.9g},{t_:.9g},{a_:.9g},{act}"
+            for s_, v_, t_, a_, act in zip(prof.s.tolist(), prof.v.tolist(), prof.t.tolist(), a_next, prof.active)
+        ]
         stage.add(args.csv, "\n".join(lines) + "\n")
     if args.plot:
         from ..plotting import profile_figure
@@ -96,9 +119,13 @@ def cmd_profile(args) -> int:
     counts = {}
     for a in prof.active:
         counts[a] = counts.get(a, 0) + 1
-    _out(f"{args.path}: {path.length:.4g} m, {len(path.segments)} segments, grid {len(prof.s)} points, solver {prof.solver}")
-    _out(f"traversal time {prof.traversal_time:.6g} s, peak speed {prof.v.max():.4g} m/s, "
-         f"active: {', '.join(f'{k} {v}' for k, v in sorted(counts.items()))}")
+    _out(
+        f"{args.path}: {path.length:.4g} m, {len(path.segments)} segments, grid {len(prof.s)} points, solver "
+        f"{prof.solver}"
+    )
+    _out(
+        f"traversal time {prof.traversal_time:.6g} s, peak speed {prof.v.max():.4g} m/s, "
+        f"active: {', '.join(f'{k} {v}' for k, v in sorted(counts.items()))}"
+    )
     _out("wrote " + ", ".join(str(p) for p in stage.files) if stage.files else "wrote nothing (no -o, --csv, --plot)")
     return EXIT_OK
-

@@ -30,8 +30,10 @@ def cmd_reproduce(args) -> int:
     _out("2/6 profiles and scenarios")
     sc1, sc2 = load_scenario("paper-exp1"), load_scenario("paper-exp2")
     r3 = next(r for r in sc2.robots if r.profile_kind == "optimal")
-    stage.add_figure(exp / "profile_robot3.png",
-                     profile_figure(r3.profile, r3.path, title=f"paper-exp2, robot {r3.name}: optimal v_des(s) and its caps"))
+    stage.add_figure(
+        exp / "profile_robot3.png",
+        profile_figure(r3.profile, r3.path, title=f"paper-exp2, robot {r3.name}: optimal v_des(s) and its caps"),
+    )
     _out("3/6 Theorem 1's hypotheses on the desired references")
     d1, d2 = _check(sc1), _check(sc2)
     _out(f"    paper-exp1: {'hold' if d1.holds else 'BROKEN'}; paper-exp2: {'hold' if d2.holds else 'BROKEN'}")
@@ -42,9 +44,11 @@ def cmd_reproduce(args) -> int:
         m = _metrics(sc, res, d)
         m["coordination"] = bool(sc.coordination)
         stage.add(exp / f"{key}_metrics.json", json.dumps(m, indent=2, sort_keys=True) + "\n")
-        _out(f"    {sc.name}: collisions " + (", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s"
-                                                     for c in res.collisions) or "none")
-             + f"; min distance {res.min_distance:.4f} m; completed {sum(res.completed.values())}/{len(res.completed)}")
+        _out(
+            f"    {sc.name}: collisions "
+            + (", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in res.collisions) or "none")
+            + f"; min distance {res.min_distance:.4f} m; completed {sum(res.completed.values())}/{len(res.completed)}"
+        )
     _out("5/6 figures and summary")
     _stage_paper_figures(stage, exp, sc2, res1, res2)
     summary = report.experiments_summary(sc1, res1, d1, sc2, res2, d2, claims)
@@ -71,19 +75,39 @@ def _reproduce_warehouse(stage, out, claims, checked):
     m = _metrics(sc, res, d)
     m["coordination"] = bool(sc.coordination)
     stage.add(exp / "warehouse_metrics.json", json.dumps(m, indent=2, sort_keys=True) + "\n")
-    stage.add_figure(exp / "warehouse_paths.png", plotting.segment_paths_figure(
-        [r.path for r in sc.robots], sc.diameter,
-        "warehouse-turns: stations (turns on the spot) and clothoid-smoothed lanes", names=sc.names))
-    stage.add_figure(exp / "warehouse_tracking.png", plotting.paths_figure(
-        res, [r.path for r in sc.robots], sc.diameter, "warehouse-turns: reference (solid) and actual (dotted) paths"))
-    stage.add_figure(exp / "warehouse_omega_cases.png", plotting.omega_cases_figure(
-        res, res.coordinated,
-        "warehouse-turns: omega_ref, v_ref and Theorem 1's cases along the coordinated references"))
+    stage.add_figure(
+        exp / "warehouse_paths.png",
+        plotting.segment_paths_figure(
+            [r.path for r in sc.robots],
+            sc.diameter,
+            "warehouse-turns: stations (turns on the spot) and clothoid-smoothed lanes",
+            names=sc.names,
+        ),
+    )
+    stage.add_figure(
+        exp / "warehouse_tracking.png",
+        plotting.paths_figure(
+            res,
+            [r.path for r in sc.robots],
+            sc.diameter,
+            "warehouse-turns: reference (solid) and actual (dotted) paths",
+        ),
+    )
+    stage.add_figure(
+        exp / "warehouse_omega_cases.png",
+        plotting.omega_cases_figure(
+            res,
+            res.coordinated,
+            "warehouse-turns: omega_ref, v_ref and Theorem 1's cases along the coordinated references",
+        ),
+    )
     stage.add(out / "proof_map.md", report.proof_map_markdown(checked + [(sc.name, d)], claims))
     cases = {c.case for rv in d.robots for c in rv.intervals}
-    _out(f"    {sc.name}: collisions {len(res.collisions)}; "
-         f"completed {sum(res.completed.values())}/{len(res.completed)}; "
-         f"case 2 intervals {'present' if 2 in cases else 'ABSENT'}")
+    _out(
+        f"    {sc.name}: collisions {len(res.collisions)}; "
+        f"completed {sum(res.completed.values())}/{len(res.completed)}; "
+        f"case 2 intervals {'present' if 2 in cases else 'ABSENT'}"
+    )
     return d.holds and not res.collisions and all(res.completed.values()) and 2 in cases
 
 
@@ -91,14 +115,36 @@ def _stage_paper_figures(stage, exp, sc2, res1, res2):
     """The equivalents of the paper's Figs. 2-6 from experiment 1 (``res1``) and experiment 2 (``sc2``, ``res2``)."""
     from .. import plotting
 
-    stage.add_figure(exp / "fig2_distances_exp1.png", plotting.distances_figure(
-        res1, "Fig. 2 equivalent: distances to collision, experiment 1 (no coordination)"))
-    stage.add_figure(exp / "fig3_paths_exp2.png", plotting.paths_figure(
-        res2, [r.path for r in sc2.robots], sc2.diameter,
-        "Fig. 3 equivalent: reference (solid) and actual (dotted) paths, experiment 2"))
-    stage.add_figure(exp / "fig4_distances_exp2.png", plotting.distances_figure(
-        res2, "Fig. 4 equivalent: distances to collision, experiment 2 (coordination)"))
-    stage.add_figure(exp / "fig5_linear_velocities_exp2.png", plotting.linear_velocities_figure(
-        res2, float(sc2.controller.v_max), "Fig. 5 equivalent: desired, reference and actual linear velocities, experiment 2"))
-    stage.add_figure(exp / "fig6_angular_velocities_exp2.png", plotting.angular_velocities_figure(
-        res2, float(sc2.controller.omega_max), "Fig. 6 equivalent: reference and actual angular velocities, experiment 2"))
+    stage.add_figure(
+        exp / "fig2_distances_exp1.png",
+        plotting.distances_figure(res1, "Fig. 2 equivalent: distances to collision, experiment 1 (no coordination)"),
+    )
+    stage.add_figure(
+        exp / "fig3_paths_exp2.png",
+        plotting.paths_figure(
+            res2,
+            [r.path for r in sc2.robots],
+            sc2.diameter,
+            "Fig. 3 equivalent: reference (solid) and actual (dotted) paths, experiment 2",
+        ),
+    )
+    stage.add_figure(
+        exp / "fig4_distances_exp2.png",
+        plotting.distances_figure(res2, "Fig. 4 equivalent: distances to collision, experiment 2 (coordination)"),
+    )
+    stage.add_figure(
+        exp / "fig5_linear_velocities_exp2.png",
+        plotting.linear_velocities_figure(
+            res2,
+            float(sc2.controller.v_max),
+            "Fig. 5 equivalent: desired, reference and actual linear velocities, experiment 2",
+        ),
+    )
+    stage.add_figure(
+        exp / "fig6_angular_velocities_exp2.png",
+        plotting.angular_velocities_figure(
+            res2,
+            float(sc2.controller.omega_max),
+            "Fig. 6 equivalent: reference and actual angular velocities, experiment 2",
+        ),
+    )

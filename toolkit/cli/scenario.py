@@ -11,15 +11,18 @@ __all__ = []
 def _check(scenario):
     from ..assumptions import check_desired_references
 
-    return check_desired_references(scenario.references(), scenario.controller, scenario.sample_time,
-                                    scenario.duration, scenario.a_ref_max)
+    return check_desired_references(
+        scenario.references(), scenario.controller, scenario.sample_time, scenario.duration, scenario.a_ref_max
+    )
 
 
 def _print_check(rep, out):
     out(f"Theorem 1 hypotheses on the {rep.label}: {'HOLD' if rep.holds else 'BROKEN'}")
     for r in rep.robots:
-        out(f"  robot {r.robot}: max|v_ref| {r.max_abs_v_ref:.4g} m/s, max|omega_ref| {r.max_abs_omega_ref:.4g} rad/s, "
-            f"min k_x {r.min_k_x:.4g}, min k_theta {r.min_k_theta:.4g}, Lipschitz(v_ref) {r.lipschitz_v_ref:.3g} m/s^2")
+        out(
+            f"  robot {r.robot}: max|v_ref| {r.max_abs_v_ref:.4g} m/s, max|omega_ref| {r.max_abs_omega_ref:.4g} rad/s, "
+            f"min k_x {r.min_k_x:.4g}, min k_theta {r.min_k_theta:.4g}, Lipschitz(v_ref) {r.lipschitz_v_ref:.3g} m/s^2"
+        )
         for c in r.intervals:
             out(f"      {c.describe()}")
         for v in r.violations:
@@ -62,8 +65,12 @@ def _metrics(sc, res, desired) -> dict:
     m = res.metrics()
     m["scenario"] = sc.name
     m["theorem1_desired"] = desired.to_dict()
-    m["limits"] = {"v_max": float(sc.controller.v_max), "omega_max": float(sc.controller.omega_max),
-                   "diameter": sc.diameter, "gamma": sc.gamma, "sample_time": sc.sample_time}
+    m["limits"] = {
+        "v_max": float(sc.controller.v_max),
+        "omega_max": float(sc.controller.omega_max),
+        "diameter": sc.diameter,
+        "gamma": sc.gamma,
+        "sample_time": sc.sample_time,
+    }
     m["stats"] = {k: v for k, v in m["stats"].items() if "second" not in k and "per_s" not in k}  # deterministic
     return m
-

@@ -85,10 +85,14 @@ def add_command(sub, out):
         out(FORMATS[args.format].rstrip("\n"))
         return 0
 
-    s = sub.add_parser("schema", help="print an annotated file format: every key, its unit and its default",
-                       description="Print the annotated YAML format of a scenario, a path or a campaign file. The "
-                                   "output is itself a valid example (comments included).",
-                       epilog="Example: cftc schema path > my_path.yaml")
-    s.add_argument("format", nargs="?", choices=tuple(FORMATS), default="scenario",
-                   help="which format (default: scenario)")
+    s = sub.add_parser(
+        "schema",
+        help="print an annotated file format: every key, its unit and its default",
+        description="Print the annotated YAML format of a scenario, a path or a campaign file. The "
+        "output is itself a valid example (comments included).",
+        epilog="Example: cftc schema path > my_path.yaml",
+    )
+    s.add_argument(
+        "format", nargs="?", choices=tuple(FORMATS), default="scenario", help="which format (default: scenario)"
+    )
     s.set_defaults(func=cmd_schema)

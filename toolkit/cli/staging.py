@@ -30,8 +30,11 @@ class Staging:
     def add_figure(self, path, fig):
         buf = io.BytesIO()
         fmt = FsPath(path).suffix.lstrip(".") or "png"
-        meta = {"Software": None} if fmt == "png" else ({"Creator": None, "Producer": None, "CreationDate": None}
-                                                         if fmt == "pdf" else None)
+        meta = (
+            {"Software": None}
+            if fmt == "png"
+            else ({"Creator": None, "Producer": None, "CreationDate": None} if fmt == "pdf" else None)
+        )
         fig.savefig(buf, format=fmt, metadata=meta)
         import matplotlib.pyplot as plt
 
@@ -82,4 +85,3 @@ def _commit_uninterrupted(stage):
         signal.signal(signal.SIGINT, old)
     if caught:
         raise KeyboardInterrupt
-
