@@ -172,3 +172,23 @@ def test_free_text_hypotheses_are_refused_by_the_checks():
     t, v, w = _samples([0.05], [0.0])
     with pytest.raises(ParameterError, match="usually fine"):
         check_references(t, v, w, Vague(1.0, 220.0, 14.5), ["r"])
+
+
+def test_case_2_needs_omega_ref_uniformly_continuous_and_case_1_does_not():
+    # Lemma 1 on (27) needs omega_ref uniformly continuous when v_ref -> 0 (case 2); with v_ref != 0 (case 1)
+    # the proof goes through (25), where a jump of omega_ref is allowed (the paper's advantage (iv)).
+    from toolkit.assumptions import check_references
+    from toolkit.controllers import Kostic2009
+
+    ctrl = Kostic2009.paper_experiment()
+    t = np.arange(200) * 0.04
+    step = np.where(t >= 4.0, 0.8, 0.0)[:, None]  # omega_ref jumps by 0.8 rad/s in one sample: 20 rad/s^2 ...
+    ramp = np.clip((t - 4.0) * 0.5, 0.0, 0.8)[:, None]  # ... against a ramp at 0.5 rad/s^2
+    hyp = "omega_ref uniformly continuous on case 2"
+    still = np.zeros_like(step)
+    turning_step = check_references(t, still, step + 0.01, ctrl, ("r",), a_ref_max=0.1)
+    driving_step = check_references(t, still + 0.05, step, ctrl, ("r",), a_ref_max=0.1)
+    turning_ramp = check_references(t, still, ramp + 0.01, ctrl, ("r",), a_ref_max=0.1)
+    assert any(v.hypothesis.startswith(hyp) and abs(v.time - 3.96) < 1e-9 for v in turning_step.violations)
+    assert not any(v.hypothesis.startswith(hyp) for v in driving_step.violations)
+    assert not any(v.hypothesis.startswith(hyp) for v in turning_ramp.violations)

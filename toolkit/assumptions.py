@@ -255,10 +255,25 @@ def check_references(
         )
     else:
         lip = np.zeros(n)
+    cls = np.where(av >= v_eps, 1, np.where(aw >= w_eps, 2, 0))
+    if len(t) > 1:
+        # Case 2 (v_ref -> 0) needs omega_ref uniformly continuous too (Lemma 1 on (27)); case 1 does not, which is
+        # the paper's advantage (iv). A step between samples that touch a case 2 interval is a jump.
+        alpha_ref_max = a_ref_max * w_max / v_max
+        rate_w = np.abs(np.diff(omega_ref, axis=0)) / np.diff(t)[:, None]
+        in_case2 = (cls[:-1] == 2) | (cls[1:] == 2)
+        _first(
+            in_case2 & (rate_w > alpha_ref_max),
+            t,
+            rate_w,
+            alpha_ref_max,
+            names,
+            "omega_ref uniformly continuous on case 2 (|domega_ref/dt| <= a_ref_max omega_max / v_max)",
+            viol,
+        )
     for r, name in enumerate(names):
         for tt, hyp, val, lim in (extra_times or {}).get(name, []):
             viol[r].append(Violation(name, hyp, float(tt), float(val), float(lim)))
-    cls = np.where(av >= v_eps, 1, np.where(aw >= w_eps, 2, 0))
     vmax_r, wmax_r, kx_min, kth_min = av.max(axis=0), aw.max(axis=0), k_x.min(axis=0), k_th.min(axis=0)
     robots = tuple(
         RobotVerdict(
