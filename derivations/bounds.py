@@ -26,7 +26,7 @@ import math
 import numpy as np
 import sympy as sp
 
-from toolkit.controllers.base import Form15, missing_members
+from toolkit.controllers.base import Form15
 from toolkit.hypotheses import OMEGA_REF, V_REF, theorem1_hypotheses
 from toolkit.ops import CASADI, NUMPY, SYMPY
 
@@ -41,6 +41,8 @@ from .claims import (
     Stopwatch,
     exact,
     exact_controller,
+    not_applicable,
+    not_form15,
     prove_nonnegative,
 )
 
@@ -281,18 +283,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
     """
     cid = f"{subject}/eq18-14"
     if not isinstance(controller, Form15):
-        return Claim(
-            id=cid,
-            equation="(18) => (14)",
-            subject=subject,
-            title="(18) => (14)",
-            statement="",
-            verdict=SKIPPED,
-            note="not of the form (15): the law does not provide "
-            + ", ".join(missing_members(controller, Form15))
-            + " (protocol toolkit.controllers.base.Form15), "
-            "so (18) is not defined for it",
-        )
+        return not_applicable(subject, "eq18-14", "(18) => (14)", not_form15(controller) + ", so (18) is not defined")
     if members is None:
         from .functions import membership as members
     ctrl = exact_controller(controller)
@@ -551,16 +542,8 @@ def claim_worst_case(controller, subject: str, points=None) -> Claim:
     """Numerical evidence for (14): maximise |v|, |omega| over the states with Ipopt at admissible references."""
     cid = f"{subject}/worst-case"
     if not isinstance(controller, Form15):
-        return Claim(
-            id=cid,
-            equation="(14)",
-            subject=subject,
-            title="Worst case of (14)",
-            statement="",
-            verdict=SKIPPED,
-            note="not of the form (15) (missing "
-            + ", ".join(missing_members(controller, Form15))
-            + "): no admissible set of references is defined",
+        return not_applicable(
+            subject, "worst-case", "(14)", not_form15(controller) + ": no admissible set of references is defined"
         )
     numeric = all(isinstance(getattr(controller, a, None), (float, int)) for a in ("k_y", "v_max", "omega_max"))
     if not numeric or _has_symbols(controller):

@@ -25,6 +25,8 @@ import sympy as sp
 __all__ = [
     "exact",
     "exact_controller",
+    "not_applicable",
+    "not_form15",
     "Claim",
     "Verdict",
     "HOLDS",
@@ -329,3 +331,27 @@ class Stopwatch:
     def __exit__(self, *exc):
         self.seconds = time.perf_counter() - self._t0
         return False
+
+
+def not_form15(controller) -> str:
+    """Why a claim about (15) does not apply: the members of :class:`~toolkit.controllers.base.Form15` it lacks."""
+    from toolkit.controllers.base import Form15, missing_members
+
+    return (
+        "not of the form (15): the law does not provide "
+        + ", ".join(missing_members(controller, Form15))
+        + " (protocol toolkit.controllers.base.Form15)"
+    )
+
+
+def not_applicable(subject: str, cid: str, eq: str, why: str) -> Claim:
+    """A claim that does not apply to ``subject``, with the reason in its note."""
+    return Claim(
+        id=f"{subject}/{cid}",
+        equation=eq,
+        subject=subject,
+        title=f"{eq} (not applicable)",
+        statement="",
+        verdict=SKIPPED,
+        note=why,
+    )

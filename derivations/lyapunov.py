@@ -19,7 +19,6 @@ from .claims import (
     CONDITIONAL,
     FAILS,
     HOLDS,
-    SKIPPED,
     SYM,
     Claim,
     Stopwatch,
@@ -27,6 +26,8 @@ from .claims import (
     exact,
     exact_controller,
     is_identically_zero,
+    not_applicable,
+    not_form15,
     prove_nonnegative,
     prove_positive,
 )
@@ -303,21 +304,11 @@ def _is_kostic_like(controller) -> bool:
     return isinstance(controller, Form15)
 
 
-def _not_form15(controller) -> str:
-    from toolkit.controllers.base import Form15, missing_members
-
-    return (
-        "not of the form (15): the law does not provide "
-        + ", ".join(missing_members(controller, Form15))
-        + " (protocol toolkit.controllers.base.Form15)"
-    )
-
-
 def claim_theta_equation(controller, subject: str) -> Claim:
     """(25): the closed-loop theta_e equation, and whether it depends on omega_ref."""
     controller = exact_controller(controller)
     if not _is_kostic_like(controller):
-        return _skipped(subject, "eq25", "(25)", _not_form15(controller))
+        return not_applicable(subject, "eq25", "(25)", not_form15(controller))
     with Stopwatch() as w:
         x, y, th = SYM.errors
         v_r, w_r = SYM.refs
@@ -363,7 +354,7 @@ def claim_x_equation(controller, subject: str) -> Claim:
     """(27): with v_ref = 0 the x_e equation is -phi_x + y_e (omega_ref + phi_theta)."""
     controller = exact_controller(controller)
     if not _is_kostic_like(controller):
-        return _skipped(subject, "eq27", "(27)", _not_form15(controller))
+        return not_applicable(subject, "eq27", "(27)", not_form15(controller))
     with Stopwatch() as w:
         x, y, th = SYM.errors
         v_r, w_r = SYM.refs
@@ -400,7 +391,7 @@ def claim_limit_facts(controller, subject: str) -> Claim:
     """
     controller = exact_controller(controller)
     if not _is_kostic_like(controller):
-        return _skipped(subject, "eq22-24", "(22)-(24)", _not_form15(controller))
+        return not_applicable(subject, "eq22-24", "(22)-(24)", not_form15(controller))
     from toolkit.hypotheses import OMEGA_REF, V_REF
 
     with Stopwatch() as w:
@@ -460,16 +451,4 @@ def claim_limit_facts(controller, subject: str) -> Claim:
             "In case 2, Lemma 1 on (27) gives y_e omega_ref -> 0, and omega_ref bounded away from 0 gives (24)."
         ),
         seconds=w.seconds,
-    )
-
-
-def _skipped(subject, cid, eq, why) -> Claim:
-    return Claim(
-        id=f"{subject}/{cid}",
-        equation=eq,
-        subject=subject,
-        title=f"{eq} (not applicable)",
-        statement="",
-        verdict=SKIPPED,
-        note=why,
     )
