@@ -35,11 +35,9 @@ __all__ = [
 ]
 
 
-def general_controller(family=TANH) -> Kostic2009:
-    """Controller (15) with every gain a positive symbol and constant k_x, k_theta."""
-    k_y, k_xy, c_x, c_th, v_max, w_max, k_x, k_th = sp.symbols(
-        "k_y k_xy c_x c_theta v_max omega_max k_x k_theta", positive=True
-    )
+def _symbolic_15(family, k_x, k_theta) -> Kostic2009:
+    """Controller (15) with k_y, k_xy, c_x, c_theta, v_max, omega_max positive symbols and the given schedules."""
+    k_y, k_xy, c_x, c_th, v_max, w_max = sp.symbols("k_y k_xy c_x c_theta v_max omega_max", positive=True)
     return Kostic2009(
         k_y=k_y,
         k_xy=k_xy,
@@ -49,29 +47,23 @@ def general_controller(family=TANH) -> Kostic2009:
         omega_max=w_max,
         saturation_x=family,
         saturation_theta=family,
-        k_x=ConstantGain(k_x),
-        k_theta=ConstantGain(k_th),
+        k_x=k_x,
+        k_theta=k_theta,
     )
+
+
+def general_controller(family=TANH) -> Kostic2009:
+    """Controller (15) with every gain a positive symbol and constant k_x, k_theta."""
+    k_x, k_th = sp.symbols("k_x k_theta", positive=True)
+    return _symbolic_15(family, ConstantGain(k_x), ConstantGain(k_th))
 
 
 def general_complement_controller(family=TANH) -> Kostic2009:
     """Controller (15) with symbolic gains and the complement schedules of (32) with symbolic margins."""
     from toolkit.controllers import ComplementGain
 
-    k_y, k_xy, c_x, c_th, v_max, w_max = sp.symbols("k_y k_xy c_x c_theta v_max omega_max", positive=True)
     m_x, m_th = sp.symbols("m_x m_theta", nonnegative=True)
-    return Kostic2009(
-        k_y=k_y,
-        k_xy=k_xy,
-        c_x=c_x,
-        c_theta=c_th,
-        v_max=v_max,
-        omega_max=w_max,
-        saturation_x=family,
-        saturation_theta=family,
-        k_x=ComplementGain(m_x),
-        k_theta=ComplementGain(m_th),
-    )
+    return _symbolic_15(family, ComplementGain(m_x), ComplementGain(m_th))
 
 
 def default_subjects():
