@@ -292,6 +292,8 @@ CASES = [
     # ---------------------------------------------------------------- check
     (["check"], 2, "required: scenario"),
     (["check", "paper-exp7"], 2, "no such scenario file or built-in"),
+    # a document that is not a mapping: the file, then the message, no empty field path between them
+    (["check", "{d}/notes.txt"], 2, "notes.txt: must be a mapping"),
     (["check", "{d}/nope.yaml"], 2, "no such scenario file"),
     (["check", "{d}"], 2, "is a directory, expected a scenario file"),
     (["check", "{d}/binary.yaml"], 2, "is a binary file"),
@@ -395,6 +397,9 @@ CASES = [
     (["compare", "--out", "{d}/good.yaml"], 2, "exists and is not a directory"),
     (["compare", "--out", "{d}/good.yaml/x"], 2, "is a file, so"),
     (["bench", "everything"], 2, "invalid choice: 'everything'"),
+    # a figure name is refused before the benchmark runs (it used to fail after it, as an internal error)
+    (["bench", "coordination", "--figure", "{o}/q.xyz"], 2, "--figure: unsupported figure format '.xyz'"),
+    (["bench", "coordination", "--figure", "{o}/q"], 2, "--figure: unsupported figure format '(no suffix)'"),
     (["bench", "--quick", "--slow"], 2, "unrecognized arguments: --slow"),
     (["scenarios", "extra"], 2, "unrecognized arguments: extra"),
     (["schema", "robot"], 2, "invalid choice: 'robot'"),

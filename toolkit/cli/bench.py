@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path as FsPath
 
 from ..errors import ParameterError
+from . import guard
 from .common import EXIT_OK, _out
 from .staging import Staging
 
@@ -20,6 +21,7 @@ def cmd_bench(args) -> int:
         fig_path = FsPath(args.figure)
         if fig_path.exists() and fig_path.is_dir():
             raise ParameterError(f"--figure: {args.figure!r} is a directory")
+        guard.check_figure_name("--figure", args.figure)  # before the benchmark runs, not after
 
     if args.which in ("all", "profiles"):
         _bench_profiles(bench, args.quick)

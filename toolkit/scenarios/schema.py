@@ -239,7 +239,8 @@ class _Ctx:
         self.source = source
 
     def err(self, fieldpath, msg):
-        return ScenarioError(f"{self.source}: {fieldpath}: {msg}")
+        where = f"{self.source}: {fieldpath}" if fieldpath else self.source  # "" is the document itself
+        return ScenarioError(f"{where}: {msg}")
 
     def mapping(self, value, fieldpath, allowed, required=()):
         if not isinstance(value, dict):
