@@ -11,8 +11,8 @@ from __future__ import annotations
 import sympy as sp
 
 from toolkit.controllers import ConstantGain, Kostic2009
-from toolkit.ops import SYMPY
-from toolkit.shaping import RATIONAL, TANH
+from toolkit.model.ops import SYMPY
+from toolkit.model.shaping import RATIONAL, TANH
 
 from . import backends, bounds, functions, kinematics, lyapunov
 from .claims import ASSUMED, CONDITIONAL, FAILS, HOLDS, NUMERIC, SKIPPED, SYM, Claim, Verdict, exact_controller
@@ -82,8 +82,8 @@ def shape_claims(subjects, seen=None) -> list[Claim]:
     The built-in families keep their equation ids (``eq10a``, ``eq10b``); any other shape gets
     ``S/<label>`` (with a number when two different expressions share a label).
     """
-    from toolkit.shaping import RATIONAL as _R
-    from toolkit.shaping import TANH as _T
+    from toolkit.model.shaping import RATIONAL as _R
+    from toolkit.model.shaping import TANH as _T
 
     seen = {} if seen is None else seen
     out = []

@@ -13,8 +13,8 @@ import math
 import numpy as np
 import sympy as sp
 
-from toolkit.hypotheses import OMEGA_REF, V_REF
-from toolkit.ops import CASADI, NUMPY, SYMPY
+from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
+from toolkit.model.ops import CASADI, NUMPY, SYMPY
 
 from .claims import FAILS, HOLDS, SKIPPED, SYM, Claim, Stopwatch
 

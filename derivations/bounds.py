@@ -6,7 +6,7 @@ for the law's own schedules ``k_x(t)``, ``k_theta(t)`` (``Form15.gains``):
 
 - ``k_x > 0`` and ``k_theta > 0``; where a schedule is positive only on part of R
   (a margin), that sub-domain D is stated as a hypothesis on the references
-  (the pre-run and online checks of :mod:`toolkit.hypotheses` enforce exactly it);
+  (the pre-run and online checks of :mod:`toolkit.controllers.hypotheses` enforce exactly it);
 - (18b) ``k_x <= v_max - |v_ref|`` and (18c) ``k_theta <= omega_max - |omega_ref| - k_y |v_ref|`` on D;
 - (14) itself: ``|v| <= v_max``, ``|omega| <= omega_max`` on D and every state, by a bound walked over
   the law's expression (triangle inequality; ``|cos|, |sin|, |sinc| <= 1``; ``|sigma| <= 1`` for every
@@ -27,8 +27,8 @@ import numpy as np
 import sympy as sp
 
 from toolkit.controllers.base import Form15
-from toolkit.hypotheses import OMEGA_REF, V_REF, theorem1_hypotheses
-from toolkit.ops import CASADI, NUMPY, SYMPY
+from toolkit.controllers.hypotheses import OMEGA_REF, V_REF, theorem1_hypotheses
+from toolkit.model.ops import CASADI, NUMPY, SYMPY
 
 from .claims import (
     ASSUMED,

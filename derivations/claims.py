@@ -51,7 +51,7 @@ class Verdict(str, Enum):
 
     ``HOLDS``: proved symbolically from the code and the declared domain, nothing assumed.
     ``ASSUMED``: proved, but using stated assumptions that are not themselves proved; the claim
-    lists them and the pre-run / online checks (``toolkit.hypotheses``) enforce them on the references.
+    lists them and the pre-run / online checks (``toolkit.controllers.hypotheses``) enforce them on the references.
     ``NUMERIC``: supported by numerical evidence only (a sample or an optimiser found no counterexample).
     ``FAILS``: refuted; the claim carries a residual or a counterexample.
     ``SKIPPED``: the claim does not apply to this subject; the note says why.

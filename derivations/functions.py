@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from toolkit.ops import CASADI, NUMPY, SYMPY
-from toolkit.shaping import Saturation, penalty
+from toolkit.model.ops import CASADI, NUMPY, SYMPY
+from toolkit.model.shaping import Saturation, penalty
 
 from .claims import FAILS, HOLDS, NUMERIC, Claim, Stopwatch, prove_negative, prove_nonnegative, prove_positive
 
@@ -151,7 +151,7 @@ def membership(sigma, z=None, name: str = "sigma", equation: str = "(9)", claim_
     ``sigma' >= 0`` on each half-line with limits ``+-1`` at ``+-oo``; uniform continuity from continuity on R
     (structural) and finite limits at ``+-oo`` (a continuous function with finite limits at both ends is
     uniformly continuous). A condition SymPy cannot decide is checked on a dense sample
-    (:func:`toolkit.shaping.check_saturation`): no counterexample gives ``checked numerically``, one gives
+    (:func:`toolkit.model.shaping.check_saturation`): no counterexample gives ``checked numerically``, one gives
     ``fails`` with the point. Results are cached per expression.
     """
     z = _Z if z is None else z
@@ -259,7 +259,7 @@ def _refuted_sector(pos, neg):
 def _numeric_membership(sigma, z):
     import numpy as np
 
-    from toolkit.shaping import check_saturation
+    from toolkit.model.shaping import check_saturation
 
     f = sp.lambdify([z], sigma, ["scipy", "numpy"])
 

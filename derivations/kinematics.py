@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from toolkit.ops import SYMPY
-from toolkit.unicycle import error_dynamics, tracking_error, vector_field
+from toolkit.model.ops import SYMPY
+from toolkit.model.unicycle import error_dynamics, tracking_error, vector_field
 
 from .claims import FAILS, HOLDS, Claim, Stopwatch
 
@@ -45,8 +45,8 @@ def claim_error_dynamics() -> Claim:
             sp.Matrix(error_dynamics(*sp.symbols("x_e y_e theta_e"), v, omega, v_r, omega_r, ops=SYMPY)),
         ),
         residual=None if ok else sp.Matrix(residual),
-        note="Differentiated symbolically from toolkit.unicycle.tracking_error and compared with "
-        "toolkit.unicycle.error_dynamics; residual simplified to 0 componentwise.",
+        note="Differentiated symbolically from toolkit.model.unicycle.tracking_error and compared with "
+        "toolkit.model.unicycle.error_dynamics; residual simplified to 0 componentwise.",
         seconds=w.seconds,
     )
 

@@ -11,8 +11,8 @@ from __future__ import annotations
 import sympy as sp
 
 from toolkit.controllers.base import ConstantGain
-from toolkit.ops import SYMPY
-from toolkit.unicycle import error_dynamics
+from toolkit.model.ops import SYMPY
+from toolkit.model.unicycle import error_dynamics
 
 from .claims import (
     ASSUMED,
@@ -186,14 +186,14 @@ def claim_dissipation_sign(controller, subject: str, proved_families=None, membe
     """(20), last step: each claimed term ``-w z phi(z)`` is <= 0.
 
     ``w >= 0``: proved by SymPy's assumptions, or under the term's declared hypothesis (a SymPy
-    relation or a vocabulary string of :mod:`toolkit.hypotheses`), which must be consistent with the
+    relation or a vocabulary string of :mod:`toolkit.controllers.hypotheses`), which must be consistent with the
     domain R and is either proved from it or listed as an assumption. A weight SymPy finds negative
     fails whatever the hypothesis says. ``z phi(z) >= 0``: ``phi = r sigma`` with ``sigma`` in S,
     decided for the expression of ``sigma`` (``proved_families`` is ignored: names prove nothing),
     and ``r > 0`` proved on R or stated as the hypothesis on the references.
     """
+    from toolkit.controllers.hypotheses import as_relation, tex
     from toolkit.errors import ParameterError
-    from toolkit.hypotheses import as_relation, tex
 
     from .bounds import Region, _fast_sign
     from .claims import combine, prove_negative
@@ -260,7 +260,7 @@ def claim_dissipation_sign(controller, subject: str, proved_families=None, membe
 
 def _weight_under_hypothesis(weight, term, region, hyps, as_relation, ParameterError):
     """``(ok, why)``: is ``weight >= 0`` under the term's declared hypothesis? Appends it to ``hyps`` if assumed."""
-    from toolkit.hypotheses import OMEGA_REF, V_REF, tex
+    from toolkit.controllers.hypotheses import OMEGA_REF, V_REF, tex
 
     h = getattr(term, "hypothesis", "")
     if h is None or (isinstance(h, str) and not h):
@@ -392,7 +392,7 @@ def claim_limit_facts(controller, subject: str) -> Claim:
     controller = exact_controller(controller)
     if not _is_kostic_like(controller):
         return not_applicable(subject, "eq22-24", "(22)-(24)", not_form15(controller))
-    from toolkit.hypotheses import OMEGA_REF, V_REF
+    from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
 
     with Stopwatch() as w:
         x, y, th = SYM.errors

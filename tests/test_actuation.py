@@ -7,9 +7,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from toolkit.actuation import Actuator, MotorActuator, deadband
 from toolkit.errors import ParameterError
-from toolkit.fleet import track
+from toolkit.fleet.actuation import Actuator, MotorActuator, deadband
+from toolkit.fleet.harness import track
 
 
 def open_loop(v_cmd, w_cmd, K, T, actuator):

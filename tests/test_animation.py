@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from matplotlib.patches import Circle
 
-from toolkit.fleet import simulate
-from toolkit.plotting import fleet_animation
+from toolkit.fleet.harness import simulate
+from toolkit.report.animation import fleet_animation
 from toolkit.scenarios.schema import load_scenario
 
 

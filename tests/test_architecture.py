@@ -12,7 +12,9 @@ CLI_PKG = PKG / "cli"
 # may print, ``bench.py`` may not.
 CLI = {p.relative_to(PKG).as_posix() for p in CLI_PKG.glob("*.py")} | {"__main__.py"}
 # Front ends like the CLI: the assertion API and the pytest plugin run the derivations too (they do not print).
-FRONT_ENDS = {"testing.py", "pytest_plugin.py"}
+# The figure modules: the only library modules that may import matplotlib (lazily).
+PLOTTING = {"report/plotting.py", "report/animation.py"}
+FRONT_ENDS = {"testing/assertions.py", "testing/plugin.py"}
 
 
 def modules():
@@ -40,7 +42,7 @@ def test_only_the_cli_imports_the_derivations():
 
 
 def test_matplotlib_only_in_the_plotting_module_and_the_cli():
-    offenders = [rel(p) for p in modules() if "matplotlib" in imported_names(p) and rel(p) not in CLI | {"plotting.py"}]
+    offenders = [rel(p) for p in modules() if "matplotlib" in imported_names(p) and rel(p) not in CLI | PLOTTING]
     assert offenders == []
 
 
@@ -136,3 +138,76 @@ def test_the_cli_dependencies_point_one_way():
     shared = {"common", "staging", "guard", "claims", "scenario"}
     for m in shared:
         assert not graph[m] & (commands | {"app", "__init__"}), (m, graph[m])
+
+
+# The stages of the pipeline, bottom to top: a module may import its own package and the packages below it,
+# never one above. ``errors``, ``_validate`` and ``yamlio`` are the foundation every layer uses. The testing
+# package is a front end beside the CLI: it may use the CLI's loaders (``cli.claims``, ``cli.guard``).
+LAYERS = [
+    {"errors", "_validate", "yamlio"},
+    {"model"},
+    {"controllers"},
+    {"paths"},
+    {"fleet"},
+    {"verify"},
+    {"analysis"},
+    {"scenarios"},
+    {"campaign"},
+    {"report"},
+    {"bench"},
+    {"cli", "__main__"},
+    {"testing"},
+]
+RANK = {name: i for i, layer in enumerate(LAYERS) for name in layer}
+
+
+def package_of(module):
+    """The stage of a dotted toolkit module name (``toolkit.fleet.loop`` -> ``fleet``), or None for ``toolkit``."""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else None
+
+
+def toolkit_imports(path):
+    """The toolkit modules a file imports (absolute names), at module level or inside a function."""
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module and node.module.startswith("toolkit"):
+            if node.module == "toolkit":
+                out |= {f"toolkit.{a.name}" for a in node.names}
+            else:
+                out.add(node.module)
+        elif isinstance(node, ast.Import):
+            out |= {a.name for a in node.names if a.name.startswith("toolkit")}
+    return out
+
+
+def test_every_stage_is_a_package_with_a_docstring():
+    stages = {p.name for p in PKG.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
+    assert stages == set(RANK) - {"errors", "_validate", "yamlio", "__main__"}
+    for name in stages:
+        doc = ast.get_docstring(ast.parse((PKG / name / "__init__.py").read_text()))
+        assert doc and len(doc.split()) >= 12, f"toolkit/{name}/__init__.py: no one-paragraph docstring"
+
+
+def test_the_stages_import_downwards_only():
+    offenders = []
+    for p in modules():
+        r = rel(p)
+        if r == "__init__.py":
+            continue  # the public API re-exports from every stage
+        own = RANK[r.split("/")[0].removesuffix(".py")]
+        for m in toolkit_imports(p):
+            stage = package_of(m)
+            if stage is None or stage not in RANK:
+                # ``from toolkit import Name`` of a re-exported class: the top-level package sits above everything
+                offenders.append(f"{r} imports {m}")
+            elif RANK[stage] > own and not (
+                r.startswith("testing/") and m in {"toolkit.cli.claims", "toolkit.cli.guard"}
+            ):
+                offenders.append(f"{r} imports {m}")
+    assert offenders == []
+
+
+def test_no_module_is_much_over_600_lines():
+    long = [f"{rel(p)}: {n}" for p in modules() if (n := len(p.read_text().splitlines())) > 650]
+    assert long == []

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from toolkit import Arc, Kostic2009, Line, Path, ProfileLimits, plan_profile
-from toolkit.assumptions import check_desired_references, check_references
-from toolkit.references import FleetReferences, RobotReference
+from toolkit.fleet.assumptions import check_desired_references, check_references
+from toolkit.fleet.references import FleetReferences, RobotReference
 
 
 def refs_of(path, profile, start=0.0):
@@ -80,7 +80,7 @@ def test_case_2_is_recognised_on_synthetic_references():
     assert [c.case for c in rep.robots[0].intervals] == [1, 2]
 
 
-# ------------------------------------------------------------------ one checker (toolkit.hypotheses)
+# ------------------------------------------------------------------ one checker (toolkit.controllers.hypotheses)
 
 
 def _samples(v, w):
@@ -108,9 +108,9 @@ def test_a_margin_sub_domain_is_what_the_pre_run_check_enforces():
 def test_a_user_law_hypothesis_is_checked_before_and_during_a_run_without_editing_the_harness():
     import sympy as sp
 
-    from toolkit.assumptions import OnlineCheck
     from toolkit.controllers import DissipationTerm, Kanayama1990
-    from toolkit.hypotheses import V_REF
+    from toolkit.controllers.hypotheses import V_REF
+    from toolkit.fleet.assumptions import OnlineCheck
 
     class Mine(Kanayama1990):  # declares v_ref >= 0 as a SymPy relation
         def dissipation(self, *a, **k):
@@ -133,7 +133,7 @@ def test_a_user_law_hypothesis_is_checked_before_and_during_a_run_without_editin
 
 
 def test_online_and_pre_run_checks_flag_the_same_hypotheses_on_the_same_samples():
-    from toolkit.assumptions import OnlineCheck
+    from toolkit.fleet.assumptions import OnlineCheck
 
     rng = np.random.default_rng(3)
     ctrl = Kostic2009.paper_experiment()
@@ -151,7 +151,7 @@ def test_online_and_pre_run_checks_flag_the_same_hypotheses_on_the_same_samples(
 
 
 def test_case_hypotheses_are_stated_as_they_are_checked():
-    from toolkit.assumptions import CASE_1, CASE_2, CaseInterval
+    from toolkit.fleet.assumptions import CASE_1, CASE_2, CaseInterval
 
     assert CaseInterval(0.0, 1.0, 1).describe().endswith(CASE_1)
     assert CaseInterval(0.0, 1.0, 2).describe().endswith(CASE_2)
@@ -177,8 +177,8 @@ def test_free_text_hypotheses_are_refused_by_the_checks():
 def test_case_2_needs_omega_ref_uniformly_continuous_and_case_1_does_not():
     # Lemma 1 on (27) needs omega_ref uniformly continuous when v_ref -> 0 (case 2); with v_ref != 0 (case 1)
     # the proof goes through (25), where a jump of omega_ref is allowed (the paper's advantage (iv)).
-    from toolkit.assumptions import check_references
     from toolkit.controllers import Kostic2009
+    from toolkit.fleet.assumptions import check_references
 
     ctrl = Kostic2009.paper_experiment()
     t = np.arange(200) * 0.04

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from toolkit import bench
+from toolkit.bench import suite as bench
 
 
 def test_closed_loop_benchmark_compares_the_same_trajectory():
@@ -19,7 +19,7 @@ def test_profile_benchmark_solvers_agree():
 
 
 def test_random_fleet_and_summary_recording():
-    from toolkit.fleet import simulate
+    from toolkit.fleet.harness import simulate
 
     res = simulate(bench.random_fleet(80, duration=2.0, record="summary"))
     assert res.stats["steps"] == 50 and res.x.shape == (2, 80)

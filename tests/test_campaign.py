@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 import yaml
 
-from toolkit import campaign as C
+import toolkit.campaign as C
+from toolkit.campaign import execution
+from toolkit.campaign import spec as campaign_spec
 from toolkit.cli import main
 
 REPORTS = Path(__file__).resolve().parents[1] / "reports" / "campaigns"
@@ -102,7 +104,7 @@ def test_dotted_keys_reach_lists_and_every_item(tmp_path):
     spec = C.campaign_from_dict(
         {"scenario": "paper-exp2", "vary": {"robots[*].start_time": [1.0], "robots[1].offset": [[0, 0, 0]]}}
     )
-    raw = C._combination_dict(spec, spec.combinations[0])
+    raw = campaign_spec._combination_dict(spec, spec.combinations[0])
     assert [r["start_time"] for r in raw["robots"]] == [1.0] * 4
     assert raw["robots"][1]["offset"] == [0, 0, 0] and raw["robots"][0]["offset"] != [0, 0, 0]
     assert spec.scenario["robots"][0]["start_time"] == 0.0  # the base mapping is not touched
@@ -123,7 +125,7 @@ def _simulate_raw(raw, pose=None):
     """A run simulated from its raw scenario mapping alone, outside the campaign machinery."""
     from dataclasses import replace
 
-    from toolkit import fleet
+    from toolkit.fleet import harness as fleet
     from toolkit.scenarios.schema import scenario_from_dict
 
     setup = scenario_from_dict(raw).setup()
@@ -170,14 +172,14 @@ def test_sensing_noise_is_seeded_per_run_and_the_row_is_its_scenario_with_that_s
 def test_runs_without_sensing_keep_their_scenario_and_auto_engine():
     spec = small()
     assert all("sensing" not in C.run_scenario_dict(spec, r) for r in C.expand(spec))
-    assert C._prepared(spec, C.expand(spec)[0])["setup"].sensor is None
+    assert execution._prepared(spec, C.expand(spec)[0])["setup"].sensor is None
     noisy = small(vary={"sensing.position_noise": [0.003]}, engine="auto")
     # The compiled loop is the ideal loop: with a sensor, auto must pick the fleet loop.
-    assert C._prepared(noisy, C.expand(noisy)[0])["engine"] == "fleet"
+    assert execution._prepared(noisy, C.expand(noisy)[0])["engine"] == "fleet"
 
 
 def test_random_fleets_run_fleet_k_in_every_combination():
-    from toolkit.fleetgen import random_fleet
+    from toolkit.fleet.fleetgen import random_fleet
 
     d = {
         "name": "rf",
@@ -198,7 +200,7 @@ def test_random_fleets_run_fleet_k_in_every_combination():
     # entropy [c, S] of replicate S's run seed), and distinct across fleets and generator seeds.
     for S in range(4):
         fl = {C.RandomFleets((2, 3), 40, S).fleet_seed(9, k) for k in range(40)}
-        assert len(fl) == 40 and fl.isdisjoint({C._replicate_seed(9, k) for k in range(40)})
+        assert len(fl) == 40 and fl.isdisjoint({campaign_spec._replicate_seed(9, k) for k in range(40)})
     for r in rows:
         raw = random_fleet(int(r["fleet_seed"]), robots=(2, 3))
         assert int(r["robots"]) == len(raw["robots"]) and 2 <= len(raw["robots"]) <= 3
@@ -216,14 +218,14 @@ def test_random_fleets_run_fleet_k_in_every_combination():
 
 def test_a_run_that_raises_is_recorded_and_the_campaign_goes_on(monkeypatch):
     spec = small()
-    real = C._run_one
+    real = execution._run_one
 
     def flaky(spec_, r):
         if r.index == 4:
             raise FloatingPointError("boom,\nwith a comma")
         return real(spec_, r)
 
-    monkeypatch.setattr(C, "_run_one", flaky)
+    monkeypatch.setattr(execution, "_run_one", flaky)
     res = C.run(spec)
     assert res.status is C.CampaignStatus.COMPLETE and res.errors == 1
     bad = res.rows[4]

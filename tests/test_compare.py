@@ -4,7 +4,7 @@ import pathlib
 
 import pytest
 
-from toolkit import compare
+from toolkit.analysis import compare
 from toolkit.cli import main
 
 REPO = pathlib.Path(__file__).resolve().parents[1]

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from toolkit.coordination import (
+from toolkit.fleet.coordination import (
     NeighbourList,
     RulePriorities,
     coordination_penalty,
@@ -15,7 +15,7 @@ from toolkit.coordination import (
     pair_count,
     rule_lower,
 )
-from toolkit.shaping import penalty
+from toolkit.model.shaping import penalty
 
 
 def test_number_of_distances_is_the_binomial_coefficient_28():

@@ -11,8 +11,8 @@ import derivations
 from derivations import CONDITIONAL, FAILS, HOLDS, bounds, functions, lyapunov
 from derivations.claims import SYM, is_identically_zero
 from toolkit import Kostic2009
-from toolkit.ops import SYMPY
-from toolkit.shaping import Saturation
+from toolkit.model.ops import SYMPY
+from toolkit.model.shaping import Saturation
 
 DATA = pathlib.Path(__file__).parent / "data"
 
@@ -153,7 +153,7 @@ def test_canonical_form_decides_20_where_naive_simplify_stalls():
 
 
 def test_error_dynamics_claim_fails_for_a_wrong_model(monkeypatch):
-    import toolkit.unicycle as uni
+    import toolkit.model.unicycle as uni
     from derivations import kinematics
 
     real = uni.error_dynamics
@@ -257,7 +257,7 @@ def test_an_accepted_law_satisfies_14_in_numpy_for_admissible_references(variant
     from hypothesis import given, settings
     from hypothesis import strategies as st
 
-    from toolkit.hypotheses import theorem1_hypotheses
+    from toolkit.controllers.hypotheses import theorem1_hypotheses
 
     ctrl, _ = corpus_run(variant)
     hyps = theorem1_hypotheses(ctrl)

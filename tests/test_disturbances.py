@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 
 from toolkit import Kostic2009
-from toolkit.actuation import MotorActuator
-from toolkit.disturbances import Disturbances, track_disturbed
 from toolkit.errors import ParameterError
-from toolkit.fleet import track
-from toolkit.sensing import CameraSensor
+from toolkit.fleet.actuation import MotorActuator
+from toolkit.fleet.disturbances import Disturbances, track_disturbed
+from toolkit.fleet.harness import track
+from toolkit.fleet.sensing import CameraSensor
 
 
 def straight_refs(K=300, n=3, v=0.05, T=0.04):

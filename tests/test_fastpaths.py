@@ -5,12 +5,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from toolkit.bench import random_fleet
+from toolkit.bench.suite import random_fleet
 from toolkit.controllers.base import ComplementGain, ConstantGain
+from toolkit.controllers.fused import fused_law
 from toolkit.controllers.kostic2009 import Kostic2009
-from toolkit.fused import fused_law
-from toolkit.ops import _np_sinc
-from toolkit.unicycle import tracking_error, wrap_angle, zoh_step
+from toolkit.model.ops import _np_sinc
+from toolkit.model.unicycle import tracking_error, wrap_angle, zoh_step
 
 
 def _bits(a):

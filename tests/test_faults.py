@@ -7,10 +7,10 @@ import pytest
 
 from toolkit import Kostic2009, Line, Path, ProfileLimits, plan_profile
 from toolkit.errors import ParameterError
-from toolkit.faults import Fault, FaultSchedule, fault_consequences
-from toolkit.fleet import FleetSetup, simulate
-from toolkit.references import FleetReferences, RobotReference
-from toolkit.sensing import CameraSensor
+from toolkit.fleet.faults import Fault, FaultSchedule, fault_consequences
+from toolkit.fleet.harness import FleetSetup, simulate
+from toolkit.fleet.references import FleetReferences, RobotReference
+from toolkit.fleet.sensing import CameraSensor
 
 T = 0.04
 

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from toolkit import Kostic2009, Line, Path, ProfileLimits, plan_profile
-from toolkit.fleet import FleetSetup, min_distance_between_samples, simulate, track
-from toolkit.references import FleetReferences, RobotReference
+from toolkit.fleet.harness import FleetSetup, min_distance_between_samples, simulate, track
+from toolkit.fleet.references import FleetReferences, RobotReference
+from toolkit.model.unicycle import zoh_step
 from toolkit.scenarios.schema import load_scenario
-from toolkit.unicycle import zoh_step
 
 
 @pytest.fixture(scope="module")
@@ -186,7 +186,7 @@ def test_exp2_waits_are_short(exp2):
 
 
 def test_online_check_finds_the_first_violation_across_blocks():
-    from toolkit.assumptions import OnlineCheck as _OnlineCheck
+    from toolkit.fleet.assumptions import OnlineCheck as _OnlineCheck
 
     ctrl = Kostic2009.paper_experiment()
     chk = _OnlineCheck(ctrl, 2, 0.04, a_ref_max=1.0)
@@ -205,8 +205,8 @@ def test_theta_ref_follows_the_clock_through_turns_on_the_spot():
     # On a turn the heading of the reference moves while s stands still: rebuilt from s alone it would lag by
     # the turn's angle. Recorded clocks give the reference the controller tracked, so the heading error of a
     # converged robot stays small through every turn.
+    from toolkit.model.unicycle import wrap_angle
     from toolkit.scenarios.schema import load_scenario
-    from toolkit.unicycle import wrap_angle
 
     sc = load_scenario("warehouse-turns")
     res = simulate(sc.setup())

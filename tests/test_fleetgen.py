@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from toolkit.assumptions import check_desired_references
-from toolkit.bench_coordination import analysis_timing, format_rows, run_pair, summarise
-from toolkit.fleetgen import DEPOT_CLEARANCE, random_fleet
+from toolkit.bench.coordination import analysis_timing, format_rows, run_pair, summarise
+from toolkit.fleet.assumptions import check_desired_references
+from toolkit.fleet.fleetgen import DEPOT_CLEARANCE, random_fleet
 from toolkit.scenarios.schema import load_scenario, scenario_from_dict
 
 

@@ -145,7 +145,7 @@ def test_the_sampled_reference_is_the_profile_on_the_path():
     import math
 
     from toolkit import Arc, Line, Path, ProfileLimits, plan_profile
-    from toolkit.profiles.series import sampled_reference
+    from toolkit.paths.profiles.series import sampled_reference
 
     path = Path((0.3, -0.2, 0.4), [Line(0.5), Arc(0.2, math.pi / 2), Line(0.3), Arc(0.3, -1.0)])
     prof = plan_profile(path, ProfileLimits(v_max=0.1, omega_max=2, k_y=11, a_max=0.5))

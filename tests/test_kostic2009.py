@@ -188,7 +188,7 @@ def test_the_controllers_follow_the_documented_protocols():
 def test_theorem1_hypotheses_of_32_are_relations_on_the_references():
     import sympy as sp
 
-    from toolkit.hypotheses import OMEGA_REF, V_REF, theorem1_hypotheses
+    from toolkit.controllers.hypotheses import OMEGA_REF, V_REF, theorem1_hypotheses
 
     hyps = {h.name: h.relation for h in theorem1_hypotheses(Kostic2009.paper_experiment())}
     assert hyps["|v_ref| < v_max"] == sp.Lt(sp.Abs(V_REF), sp.Rational(1, 10))

@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 from toolkit import Kostic2009, Line, Path, ProfileLimits, plan_profile
-from toolkit.fleet import FleetSetup, build_loop, simulate
-from toolkit.loop import Status, step
-from toolkit.references import FleetReferences, RobotReference
+from toolkit.fleet.harness import FleetSetup, build_loop, simulate
+from toolkit.fleet.loop import Status, step
+from toolkit.fleet.references import FleetReferences, RobotReference
+from toolkit.fleet.sensing import Sensor
 from toolkit.scenarios.schema import load_scenario
-from toolkit.sensing import Sensor
 
 
 @pytest.fixture(scope="module")

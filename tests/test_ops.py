@@ -6,7 +6,7 @@ import pytest
 import sympy as sp
 
 from toolkit.errors import ParameterError
-from toolkit.ops import CASADI, NUMPY, SYMPY, backend
+from toolkit.model.ops import CASADI, NUMPY, SYMPY, backend
 
 
 def test_sinc_is_exactly_one_at_zero_in_every_backend():

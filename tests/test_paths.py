@@ -96,7 +96,7 @@ def test_missing_and_broken_files(tmp_path):
 
 
 # ------------------------------------------------------------------ turns, clothoids, smoothing
-from toolkit.paths import Clothoid, Line, Turn, smooth_junctions  # noqa: E402
+from toolkit.paths.chain import Clothoid, Line, Turn, smooth_junctions  # noqa: E402
 
 
 def test_turn_changes_heading_only_and_pose_is_right_continuous():

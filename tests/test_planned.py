@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from toolkit import Arc, Kostic2009, Line, Path, ProfileLimits, plan_profile
-from toolkit.fleet import FleetSetup, simulate
-from toolkit.fleetgen import random_fleet
-from toolkit.planned import conflict_zones, order_zones, planned_clock_rates
-from toolkit.references import FleetReferences, RobotReference
-from toolkit.safety import HazardKind, Verdict, analyse, plan_for, tracking_tubes
+from toolkit.fleet.fleetgen import random_fleet
+from toolkit.fleet.harness import FleetSetup, simulate
+from toolkit.fleet.planned import conflict_zones, order_zones, planned_clock_rates
+from toolkit.fleet.references import FleetReferences, RobotReference
 from toolkit.scenarios.schema import load_scenario, scenario_from_dict
+from toolkit.verify.safety import HazardKind, Verdict, analyse, plan_for, tracking_tubes
 
 CTRL = Kostic2009.paper_experiment()
 
@@ -97,7 +97,7 @@ def _crossing_twice():
 
 
 def test_crossing_twice_in_opposite_orders_is_a_cycle_of_events():
-    from toolkit.planned import _Precedence
+    from toolkit.fleet.planned import _Precedence
 
     refs = _crossing_twice()
     zones = conflict_zones(refs, 0.07, np.full(2, 0.03), 0.006)
@@ -194,7 +194,7 @@ def test_tie_break_reaches_the_fleet_rules():
 
 
 def test_coordination_figure_shows_both_modes(cross):
-    from toolkit.plotting import coordination_figure
+    from toolkit.report.plotting import coordination_figure
 
     sc, setup, plan = cross
     res = simulate(setup)

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from toolkit import plotting
-from toolkit.fleet import simulate
+from toolkit.fleet.harness import simulate
+from toolkit.report import plotting
 from toolkit.scenarios.schema import load_scenario
 
 

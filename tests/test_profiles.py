@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from toolkit import Arc, InfeasibleError, Line, ParameterError, Path, ProfileLimits, knot_grid, plan_profile
-from toolkit.profiles import solve_nlp, sweep
-from toolkit.profiles.limits import CAP_NAMES
+from toolkit.paths.profiles import solve_nlp, sweep
+from toolkit.paths.profiles.limits import CAP_NAMES
 
 
 def assert_within_limits(path, prof, limits, rtol=1e-9):
@@ -116,7 +116,7 @@ def test_nlp_agrees_with_the_sweep(line_arc_line_path, paper_limits, n):
 
 def test_toppra_agrees_with_the_sweep(line_arc_line_path):
     pytest.importorskip("toppra")
-    from toolkit.profiles.toppra_ref import toppra_profile
+    from toolkit.paths.profiles.toppra_ref import toppra_profile
 
     for lim in (
         ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5),
@@ -247,10 +247,10 @@ def test_sweep_obeys_every_limit_and_matches_the_nlp(segs, v_max, w_max, k_y, a_
 
 
 # ------------------------------------------------------------------ clothoids and turns on the spot
-from toolkit.paths import Turn, smooth_junctions  # noqa: E402
-from toolkit.profiles import turn_profile  # noqa: E402
-from toolkit.profiles.limits import ALPHA_MAX_DEFAULT  # noqa: E402
-from toolkit.profiles.toppra_ref import toppra_profile  # noqa: E402
+from toolkit.paths.chain import Turn, smooth_junctions  # noqa: E402
+from toolkit.paths.profiles import turn_profile  # noqa: E402
+from toolkit.paths.profiles.limits import ALPHA_MAX_DEFAULT  # noqa: E402
+from toolkit.paths.profiles.toppra_ref import toppra_profile  # noqa: E402
 
 
 def _angular_accel_at_ends(grid, prof):
@@ -301,7 +301,7 @@ def test_caps_hold_between_grid_points_on_clothoids(clothoid_path):
 
 def test_kappa_prime_term_is_in_the_cap(clothoid_path):
     # A steep clothoid at high speed: kappa' v^2 alone would exceed alpha_max without the term.
-    from toolkit.paths import Clothoid
+    from toolkit.paths.chain import Clothoid
 
     p = Path((0, 0, 0), [Line(0.3), Clothoid(0.02, 0.0, 2.0), Clothoid(0.02, 2.0, 0.0), Line(0.3)])
     lim = ProfileLimits(v_max=0.1, omega_max=2.0, a_max=1.0, alpha_max=0.3)
@@ -343,7 +343,7 @@ def test_alpha_max_has_a_finite_default():
 
 @pytest.mark.parametrize("solver", ["sweep", "casadi"])
 def test_paths_with_turns_stop_turn_and_go(solver):
-    from toolkit.paths import Clothoid
+    from toolkit.paths.chain import Clothoid
 
     p = Path((0, 0, 0), [Line(0.3), Turn(math.pi / 2), Clothoid(0.1, 0.0, 5.0), Arc(0.2, 1.0), Turn(-1.0), Line(0.2)])
     lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, m_theta=0.5, a_max=0.05, alpha_max=1.0)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from toolkit import Arc, Line, Path, ProfileLimits, plan_profile
-from toolkit.references import FleetReferences, RobotReference
+from toolkit.fleet.references import FleetReferences, RobotReference
 
 
 @pytest.fixture
@@ -58,7 +58,7 @@ def test_desired_reference_waits_for_its_start(three_robots):
 
 
 # ------------------------------------------------------------------ state_at on every segment kind
-from toolkit.paths import Clothoid, Turn, smooth_junctions  # noqa: E402
+from toolkit.paths.chain import Clothoid, Turn, smooth_junctions  # noqa: E402
 
 
 @pytest.fixture
@@ -111,7 +111,7 @@ def test_state_at_matches_each_robot_and_turns_at_rest(mixed_robots):
 def _turn_loop(W, e0, T=0.04):
     """One robot of controller (32) on a long turn on the spot at rate W; returns t, errors, and the reference."""
     from toolkit import Kostic2009
-    from toolkit.unicycle import tracking_error, zoh_step
+    from toolkit.model.unicycle import tracking_error, zoh_step
 
     ctrl = Kostic2009.paper_experiment()
     path = Path((0.0, 0.0, 0.0), [Line(0.05), Turn(6 * math.pi), Line(0.05)])
@@ -172,7 +172,7 @@ def test_all_segment_kinds_end_to_end(tmp_path, capsys):
 
     import yaml
 
-    from toolkit import report
+    import toolkit.report as report
     from toolkit.cli import main
     from toolkit.cli.scenario import _check
     from toolkit.scenarios.schema import load_scenario
@@ -292,8 +292,8 @@ def test_scenario_errors_name_the_segment_field(seg, msg):
 def test_case_figures_shade_exactly_the_reported_intervals():
     from matplotlib.patches import Circle
 
-    from toolkit import plotting
-    from toolkit.fleet import simulate
+    from toolkit.fleet.harness import simulate
+    from toolkit.report import plotting
     from toolkit.scenarios.schema import load_scenario
 
     sc = load_scenario("warehouse-turns")

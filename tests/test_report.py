@@ -61,7 +61,7 @@ def test_json_has_every_claim_and_verdict(fresh):
 
 def test_report_states_the_paper_and_the_code_the_same_way(fresh):
     fresh, _ = fresh
-    from toolkit.assumptions import CASE_1, CASE_2
+    from toolkit.fleet.assumptions import CASE_1, CASE_2
 
     md = (fresh / "theorem1.md").read_text()
     import html

@@ -9,11 +9,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from toolkit import Kostic2009, Line, Path, ProfileLimits, plan_profile
-from toolkit.fleet import FleetSetup, simulate
-from toolkit.references import FleetReferences, RobotReference
-from toolkit.safety import HazardKind, Verdict, analyse, tracking_tubes, tube_excursion, tube_radius
+from toolkit.fleet.harness import FleetSetup, simulate
+from toolkit.fleet.references import FleetReferences, RobotReference
+from toolkit.model.unicycle import tracking_error
 from toolkit.scenarios.schema import load_scenario
-from toolkit.unicycle import tracking_error
+from toolkit.verify.safety import HazardKind, Verdict, analyse, tracking_tubes, tube_excursion, tube_radius
 
 CTRL = Kostic2009.paper_experiment()
 
@@ -116,7 +116,7 @@ def test_pose_noise_of_1_cm_on_exp2_never_aborts_and_never_re_ranks(seed):
     # The paper's feedback coordination on exp2's references seen through 1 cm of position noise: the finished
     # robots tie on remaining distance (0 m = 0 m) and pairs jitter around gamma. No tie may abort, and a pair
     # decided once keeps its order for the whole encounter.
-    from toolkit.coordination import RulePriorities, coordination_penalty, rule_lower
+    from toolkit.fleet.coordination import RulePriorities, coordination_penalty, rule_lower
 
     sc = load_scenario("paper-exp2")
     refs, D, gamma, T = sc.references(), sc.diameter, sc.gamma, sc.sample_time
@@ -140,7 +140,7 @@ def test_pose_noise_of_1_cm_on_exp2_never_aborts_and_never_re_ranks(seed):
 
 
 def test_a_wait_for_cycle_is_a_deadlock_and_a_chain_is_not():
-    from toolkit.safety import _cycles
+    from toolkit.verify.safety import _cycles
 
     assert _cycles([(0, 1), (1, 2), (2, 0), (3, 0)]) == [[0, 1, 2]]
     assert _cycles([(0, 1), (1, 2), (3, 2)]) == []

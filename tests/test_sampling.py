@@ -7,9 +7,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from toolkit import Kostic2009
-from toolkit.interop import linearize_closed_loop
-from toolkit.sampling import BoundStatus, discrete_linearisation, sample_time_bound, spectral_radius
-from toolkit.unicycle import tracking_error, zoh_step
+from toolkit.analysis.interop import linearize_closed_loop
+from toolkit.model.unicycle import tracking_error, zoh_step
+from toolkit.verify.sampling import BoundStatus, discrete_linearisation, sample_time_bound, spectral_radius
 
 
 def test_rest_closed_form_for_the_paper_controller(paper_controller):

@@ -12,7 +12,7 @@ def test_the_annotated_format_loads(kind, tmp_path, capsys):
     f = tmp_path / f"x.{kind}.yaml"
     f.write_text(text)
     if kind == "path":
-        from toolkit.paths import load_path
+        from toolkit.paths.chain import load_path
 
         p = load_path(f)
         assert len(p.segments) == 3 and abs(p.knots[-1] - (0.5 + 0.2 * 3.141592653589793 / 2 + 0.5)) < 1e-15

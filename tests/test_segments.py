@@ -9,11 +9,11 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
-from toolkit import segments
 from toolkit.errors import PathError
-from toolkit.paths import Path
-from toolkit.segments import Arc, Clothoid, Line, Segment, Turn, affine_curvature_pose, segment_from_dict
-from toolkit.unicycle import zoh_inputs, zoh_step
+from toolkit.model.unicycle import zoh_inputs, zoh_step
+from toolkit.paths import segments
+from toolkit.paths.chain import Path
+from toolkit.paths.segments import Arc, Clothoid, Line, Segment, Turn, affine_curvature_pose, segment_from_dict
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.filterwarnings("ignore::scipy.integrate.IntegrationWarning")
@@ -68,8 +68,8 @@ def test_arc_pose_is_the_unicycle_zoh_step(rng):
 
 
 def test_paths_and_references_delegate_to_the_zoh_step(monkeypatch, line_arc_line_path):
-    from toolkit.profiles import ProfileLimits, plan_profile
-    from toolkit.references import FleetReferences, RobotReference
+    from toolkit.fleet.references import FleetReferences, RobotReference
+    from toolkit.paths.profiles import ProfileLimits, plan_profile
 
     calls = []
     real = segments.zoh_step
@@ -88,7 +88,7 @@ def test_the_chord_closed_form_appears_only_in_unicycle():
     offenders = []
     for f in (REPO / "toolkit").rglob("*.py"):
         rel = f.relative_to(REPO / "toolkit").as_posix()
-        if rel.startswith("controllers/") or rel in ("ops.py", "unicycle.py"):
+        if rel.startswith("controllers/") or rel in ("model/ops.py", "model/unicycle.py"):
             continue
         for line in f.read_text().splitlines():
             code = line.split("#")[0]

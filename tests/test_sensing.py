@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from toolkit.errors import ParameterError
-from toolkit.sensing import CameraSensor, PerfectSensor, Sensor
+from toolkit.fleet.sensing import CameraSensor, PerfectSensor, Sensor
 
 
 def measured_series(sensor, X, Y, TH):

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from toolkit.errors import ParameterError
-from toolkit.shaping import RATIONAL, TANH, check_penalty, check_saturation, penalty
+from toolkit.model.shaping import RATIONAL, TANH, check_penalty, check_saturation, penalty
 
 
 @pytest.mark.parametrize("family", [TANH, RATIONAL], ids=["tanh", "rational"])

@@ -1,4 +1,4 @@
-"""toolkit.testing: assertions that raise with the failing claim and its counterexample."""
+"""toolkit.testing.assertions: assertions that raise with the failing claim and its counterexample."""
 
 import math
 import pathlib
@@ -9,7 +9,7 @@ import pytest
 from toolkit import Arc, Line, Path, ProfileLimits
 from toolkit.controllers import Kostic2009
 from toolkit.scenarios.schema import load_scenario
-from toolkit.testing import assert_profile, assert_scenario, assert_theorem1
+from toolkit.testing.assertions import assert_profile, assert_scenario, assert_theorem1
 
 DATA = pathlib.Path(__file__).parent / "data"
 

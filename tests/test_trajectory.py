@@ -8,9 +8,9 @@ import yaml
 
 from toolkit.cli import main
 from toolkit.errors import FileFormatError, PathError
-from toolkit.references import FleetReferences, RobotReference
-from toolkit.trajectory import load_trajectory_csv, trajectory_from_poses, trajectory_from_velocities
-from toolkit.unicycle import zoh_step
+from toolkit.fleet.references import FleetReferences, RobotReference
+from toolkit.model.unicycle import zoh_step
+from toolkit.paths.trajectory import load_trajectory_csv, trajectory_from_poses, trajectory_from_velocities
 
 
 def _inputs():

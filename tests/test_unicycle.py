@@ -6,7 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from toolkit.unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, zoh_step
+from toolkit.model.unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, zoh_step
 
 
 @pytest.mark.parametrize("omega", [0.0, 1e-14, 1e-9, 1e-5, 0.3, -2.0, 7.5])

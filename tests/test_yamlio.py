@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from toolkit.errors import FileFormatError
-from toolkit.paths import Path, _read_canonical, load_path
+from toolkit.paths.chain import Path, _read_canonical, load_path
 from toolkit.yamlio import Loader, loads, read_text
 
 

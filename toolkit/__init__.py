@@ -1,17 +1,26 @@
 """cftc: collision-free tracking control of unicycle robots (Kostic et al., CDC 2009).
 
 The public API, re-exported explicitly. Each law is written once against a
-math namespace (:mod:`toolkit.ops`) and runs with NumPy, SymPy and CasADi.
+math namespace (:mod:`toolkit.model.ops`) and runs with NumPy, SymPy and CasADi.
 """
 
-from .controllers import JLN2001, Clipped, ComplementGain, ConstantGain, Jiang1997, Kanayama1990, Kostic2009, Scaled
-from .disturbances import Disturbances
-from .errors import FileFormatError, InfeasibleError, ParameterError, PathError, ScenarioError, ToolkitError
-from .ops import CASADI, NUMPY, SYMPY, Ops
-from .paths import Arc, Clothoid, Line, Path, Turn, load_path, smooth_junctions
-from .profiles import Profile, ProfileLimits, knot_grid, plan_profile
-from .shaping import RATIONAL, TANH, Saturation, check_penalty, check_saturation, penalty
-from .unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, zoh_step
+from toolkit.controllers import (
+    JLN2001,
+    Clipped,
+    ComplementGain,
+    ConstantGain,
+    Jiang1997,
+    Kanayama1990,
+    Kostic2009,
+    Scaled,
+)
+from toolkit.errors import FileFormatError, InfeasibleError, ParameterError, PathError, ScenarioError, ToolkitError
+from toolkit.fleet.disturbances import Disturbances
+from toolkit.model.ops import CASADI, NUMPY, SYMPY, Ops
+from toolkit.model.shaping import RATIONAL, TANH, Saturation, check_penalty, check_saturation, penalty
+from toolkit.model.unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, zoh_step
+from toolkit.paths.chain import Arc, Clothoid, Line, Path, Turn, load_path, smooth_junctions
+from toolkit.paths.profiles import Profile, ProfileLimits, knot_grid, plan_profile
 
 __version__ = "0.1.0"
 

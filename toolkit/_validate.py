@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from .errors import ParameterError, fmt
+from toolkit.errors import ParameterError, fmt
 
 __all__ = ["positive", "nonnegative", "finite", "is_symbolic"]
 

@@ -23,7 +23,7 @@ from pathlib import Path as FsPath
 
 import yaml
 
-from .errors import FileFormatError
+from toolkit.errors import FileFormatError
 
 __all__ = ["Loader", "loads", "load_file", "read_text", "HAS_LIBYAML"]
 

@@ -19,9 +19,9 @@ import sympy as sp
 
 from toolkit import Kostic2009
 from toolkit.controllers import ComplementGain, ConstantGain, DissipationTerm, Kanayama1990
-from toolkit.hypotheses import V_REF
-from toolkit.ops import CASADI, NUMPY, SYMPY
-from toolkit.shaping import RATIONAL, TANH, Saturation
+from toolkit.controllers.hypotheses import V_REF
+from toolkit.model.ops import CASADI, NUMPY, SYMPY
+from toolkit.model.shaping import RATIONAL, TANH, Saturation
 
 PAPER = dict(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0)
 

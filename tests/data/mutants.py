@@ -1,7 +1,7 @@
 """Mutants of controller (32): each changes the law and must make claim (20) fail."""
 
 from toolkit import Kostic2009
-from toolkit.ops import NUMPY
+from toolkit.model.ops import NUMPY
 
 PAPER = dict(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0)
 

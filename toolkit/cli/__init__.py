@@ -8,8 +8,8 @@ parser from the commands and dispatches; only this module imports ``app``.
 
 from __future__ import annotations
 
-from .app import build_parser, main
-from .common import EXIT_CHECK, EXIT_INPUT, EXIT_INTERNAL, EXIT_OK, check_out_dir
-from .staging import Staging
+from toolkit.cli.app import build_parser, main
+from toolkit.cli.common import EXIT_CHECK, EXIT_INPUT, EXIT_INTERNAL, EXIT_OK, check_out_dir
+from toolkit.cli.staging import Staging
 
 __all__ = ["main", "build_parser", "Staging", "check_out_dir", "EXIT_OK", "EXIT_CHECK", "EXIT_INPUT", "EXIT_INTERNAL"]

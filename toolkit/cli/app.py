@@ -15,10 +15,20 @@ import os
 import sys
 from pathlib import Path as FsPath
 
-from ..errors import ParameterError, ToolkitError
-from . import bench, campaign, compare, derive, fleet, profile, reproduce, schema
-from .claims import _check_proof_data, _load_controller
-from .common import EXIT_CHECK, EXIT_INPUT, EXIT_INTERNAL, EXIT_OK, _integer, _number, _one_line, _out, _UsageError
+from toolkit.cli import bench, campaign, compare, derive, fleet, profile, reproduce, schema
+from toolkit.cli.claims import _check_proof_data, _load_controller
+from toolkit.cli.common import (
+    EXIT_CHECK,
+    EXIT_INPUT,
+    EXIT_INTERNAL,
+    EXIT_OK,
+    _integer,
+    _number,
+    _one_line,
+    _out,
+    _UsageError,
+)
+from toolkit.errors import ParameterError, ToolkitError
 
 __all__ = ["build_parser", "main"]
 
@@ -322,7 +332,7 @@ def _add_fleet_commands(sub):
 
 def _guard(args):
     """Checks before a command does any work; an exit code to stop with, or None to go on."""
-    from . import guard as g
+    from toolkit.cli import guard as g
 
     cmd = args.command
     if cmd in ("derive", "report") and args.controller is not None:
@@ -349,7 +359,7 @@ def _guard(args):
     elif cmd in ("check", "simulate"):
         if cmd == "simulate":
             g.check_outputs([], directories=[("-o", args.output)])
-        from ..scenarios.schema import load_scenario
+        from toolkit.scenarios.schema import load_scenario
 
         sc = load_scenario(args.scenario)
         duration = getattr(args, "duration", None) or sc.duration

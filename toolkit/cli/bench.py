@@ -4,16 +4,16 @@ from __future__ import annotations
 
 from pathlib import Path as FsPath
 
-from ..errors import ParameterError
-from . import guard
-from .common import EXIT_OK, _out
-from .staging import Staging
+from toolkit.cli import guard
+from toolkit.cli.common import EXIT_OK, _out
+from toolkit.cli.staging import Staging
+from toolkit.errors import ParameterError
 
 __all__ = ["cmd_bench"]
 
 
 def cmd_bench(args) -> int:
-    from .. import bench
+    from toolkit.bench import suite as bench
 
     if args.figure is not None:
         if args.which != "coordination":
@@ -98,7 +98,7 @@ def _bench_loop(bench, quick):
             "numpy_batch_per_traj",
         ),
         (
-            f"NumPy batched loop, summaries only (toolkit.batched), {r['batch']} runs, per trajectory",
+            f"NumPy batched loop, summaries only (toolkit.fleet.batched), {r['batch']} runs, per trajectory",
             r["numpy_summary_per_traj_s"],
             "numpy_summary_per_traj",
         ),
@@ -128,15 +128,15 @@ def _bench_campaign(bench, quick):
 
 def _bench_coordination(bench, quick, figure=None):
     """The coordination benchmark; with --figure, the six-robot crossroad in both modes."""
-    from ..bench_coordination import coordination_benchmark, format_rows
+    from toolkit.bench.coordination import coordination_benchmark, format_rows
 
     for line in format_rows(
         coordination_benchmark(fleets=20 if quick else 200, scaling=(10, 100) if quick else (10, 100, 1000))
     ):
         _out(line)
     if figure is not None:
-        from ..bench_coordination import crossroad_panels
-        from ..plotting import coordination_figure
+        from toolkit.bench.coordination import crossroad_panels
+        from toolkit.report.plotting import coordination_figure
 
         panels, D = crossroad_panels()
         stage = Staging()
@@ -174,8 +174,8 @@ def _bench_fleet(bench, quick):
 
 
 def _bench_faults(bench, quick):
-    from ..robustness import SENSING_GRID, sensing_sweep, stop_in_each_lane
-    from ..scenarios.schema import load_scenario
+    from toolkit.scenarios.schema import load_scenario
+    from toolkit.verify.robustness import SENSING_GRID, sensing_sweep, stop_in_each_lane
 
     sc = load_scenario("paper-exp2")
     grid = SENSING_GRID[::4] if quick else SENSING_GRID

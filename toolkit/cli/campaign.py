@@ -8,15 +8,15 @@ from pathlib import Path as FsPath
 
 import numpy as np
 
-from ..errors import ParameterError
-from .common import EXIT_CHECK, EXIT_OK, _out
-from .staging import Staging
+from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out
+from toolkit.cli.staging import Staging
+from toolkit.errors import ParameterError
 
 __all__ = ["cmd_campaign", "run_builtin_studies"]
 
 
 def _campaign_figures(stage, out_dir, result, mark=None):
-    from .. import plotting
+    from toolkit.report import plotting
 
     spec = result.spec
     if not spec.vary:
@@ -35,15 +35,15 @@ def _campaign_figures(stage, out_dir, result, mark=None):
 
 
 def _sample_time_note(result):
-    from ..campaign import breakdown, predicted_sample_time_bound
+    from toolkit.campaign.summary import breakdown, predicted_sample_time_bound
 
     b = predicted_sample_time_bound(result.spec)
     seen = breakdown(result)
     values = sorted(float(v) for v in dict(result.spec.vary)["sample_time"])
     step = max(np.diff(values)) if len(values) > 1 else float("nan")
     text = (
-        f"**Sample-time bound** (`toolkit.sampling.sample_time_bound`, the exact ZOH linearisation over v_ref in "
-        f"[0, {b.v_ref_range[1]:g}] m/s and omega_ref = kappa v_ref, |kappa| <= {b.kappa_max:.4g} 1/m, rest "
+        f"**Sample-time bound** (`toolkit.verify.sampling.sample_time_bound`, the exact ZOH linearisation over v_ref "
+        f"in [0, {b.v_ref_range[1]:g}] m/s and omega_ref = kappa v_ref, |kappa| <= {b.kappa_max:.4g} 1/m, rest "
         f"included): T* = {b.t_star:.6g} s, reached at v_ref = {b.v_ref:g} m/s, omega_ref = {b.omega_ref:g} rad/s"
         f"{' (rest: the x_e loop x_e+ = (1 - T k_x c_x) x_e)' if b.at_rest else ''}; closed form at rest "
         f"2 / max(k_x c_x, k_theta c_theta) = {b.rest_closed_form:g} s. Observed breakdown (smallest T where a "
@@ -64,8 +64,8 @@ def run_builtin_studies(out_dir, client=None, stage=None):
 
     Returns the (uncommitted) staging area, for ``cftc reproduce`` to commit with its other files.
     """
-    from .. import campaign
-    from .staging import Staging as _Staging
+    import toolkit.campaign as campaign
+    from toolkit.cli.staging import Staging as _Staging
 
     stage = stage if stage is not None else _Staging()
     base = FsPath(out_dir) / "campaigns"
@@ -142,7 +142,7 @@ def _campaign_client(args):
 def cmd_campaign(args) -> int:
     import os
 
-    from .. import campaign
+    import toolkit.campaign as campaign
 
     out_dir = FsPath(args.output)
     if out_dir.exists() and not out_dir.is_dir():
@@ -213,8 +213,8 @@ def cmd_campaign(args) -> int:
 
 def _finished_runs(spec, out_dir, resume):
     """The rows of ``DIR/runs.csv`` already finished (``--resume``), after checking they are this campaign's."""
-    from .. import campaign
-    from ..errors import FileFormatError
+    import toolkit.campaign as campaign
+    from toolkit.errors import FileFormatError
 
     runs_csv, meta = out_dir / "runs.csv", out_dir / "campaign.json"
     done = []
@@ -236,7 +236,7 @@ def _finished_runs(spec, out_dir, resume):
 
 def _stage_campaign(out_dir, spec, res):
     """Stage a finished campaign's runs.csv (canonical order), summary.md and figures."""
-    from .. import campaign
+    import toolkit.campaign as campaign
 
     stage = Staging()
     stage.add(out_dir / "runs.csv", res.csv())  # canonical order: identical bytes for any worker count and resumes

@@ -13,9 +13,9 @@ import sys
 import time
 from pathlib import Path as FsPath
 
-from .. import report
-from ..errors import FileFormatError, ParameterError, ToolkitError
-from .common import _out
+import toolkit.report as report
+from toolkit.cli.common import _out
+from toolkit.errors import FileFormatError, ParameterError, ToolkitError
 
 __all__ = ["baseline_claims", "baseline_subjects"]
 
@@ -52,7 +52,7 @@ def _load_controller(spec: str):
         raise ParameterError(f"--controller: {where!r} has no attribute {name!r}")
     obj = getattr(mod, name)
 
-    from ..controllers.base import TrackingLaw
+    from toolkit.controllers.base import TrackingLaw
 
     def is_controller(o):
         return isinstance(o, TrackingLaw) and not isinstance(o, type)
@@ -77,8 +77,8 @@ def _check_proof_data(c, spec):
     """The law and its proof data must evaluate with the SymPy backend: else one line, exit 2."""
     import sympy as sp
 
-    from ..hypotheses import OMEGA_REF, V_REF
-    from ..ops import SYMPY
+    from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
+    from toolkit.model.ops import SYMPY
 
     x, y, th = sp.symbols("x_e y_e theta_e", real=True)
     what = "the law"
@@ -139,7 +139,7 @@ def _run_claims(args, quiet=False):
 
 
 def _stage_theorem1(stage, out_dir, claims, desc):
-    from .. import report
+    import toolkit.report as report
 
     out_dir = FsPath(out_dir)
     stage.add(out_dir / "theorem1.md", report.theorem1_markdown(claims, desc))
@@ -148,7 +148,7 @@ def _stage_theorem1(stage, out_dir, claims, desc):
 
 
 def _baseline_laws():
-    from ..controllers import JLN2001, Jiang1997, Kanayama1990
+    from toolkit.controllers import JLN2001, Jiang1997, Kanayama1990
 
     return [
         ("kanayama1990", Kanayama1990(1.0, 220.0, 14.5)),
@@ -168,7 +168,7 @@ def baseline_claims():
     from derivations import functions, lyapunov
 
     laws = _baseline_laws()
-    from ..shaping import TANH
+    from toolkit.model.shaping import TANH
 
     proved = {"tanh": functions.claim_saturation_in_S(TANH).verdict == derivations.HOLDS}
     out = []

@@ -10,7 +10,7 @@ import math
 import sys
 from pathlib import Path as FsPath
 
-from ..errors import FileFormatError, ToolkitError
+from toolkit.errors import FileFormatError, ToolkitError
 
 __all__ = ["EXIT_OK", "EXIT_CHECK", "EXIT_INPUT", "EXIT_INTERNAL", "check_out_dir"]
 

@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
-from .claims import baseline_claims
-from .common import EXIT_CHECK, EXIT_OK, _out, check_out_dir
-from .staging import Staging
+from toolkit.cli.claims import baseline_claims
+from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, check_out_dir
+from toolkit.cli.staging import Staging
 
 __all__ = ["cmd_compare"]
 
 
 def cmd_compare(args) -> int:
-    from .. import compare, plotting, report
+    import toolkit.report as report
+    from toolkit.analysis import compare
+    from toolkit.report import plotting
 
     out = check_out_dir(args.out)
     _out("running the four experiments (about 10 s)")

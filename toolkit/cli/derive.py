@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import json
 
-from .claims import _run_claims, _stage_theorem1
-from .common import EXIT_CHECK, EXIT_OK, _out, check_out_dir
-from .staging import Staging
+from toolkit.cli.claims import _run_claims, _stage_theorem1
+from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, check_out_dir
+from toolkit.cli.staging import Staging
 
 __all__ = ["cmd_derive", "cmd_report"]
 
@@ -32,7 +32,7 @@ def cmd_report(args) -> int:
 
 
 def _derive_json(args) -> int:
-    from .guard import claims_json
+    from toolkit.cli.guard import claims_json
 
     claims, _, total = _run_claims(args, quiet=True)
     code = EXIT_CHECK if any(c.verdict == "fails" for c in claims) else EXIT_OK

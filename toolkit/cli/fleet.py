@@ -6,16 +6,16 @@ import io
 import json
 from pathlib import Path as FsPath
 
-from ..errors import ParameterError
-from .common import EXIT_CHECK, EXIT_OK, _out
-from .scenario import _check, _fault_check, _metrics, _print_check, _print_faults, _run, _safety
-from .staging import Staging, _commit_uninterrupted
+from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out
+from toolkit.cli.scenario import _check, _fault_check, _metrics, _print_check, _print_faults, _run, _safety
+from toolkit.cli.staging import Staging, _commit_uninterrupted
+from toolkit.errors import ParameterError
 
 __all__ = ["cmd_check", "cmd_scenarios", "cmd_simulate"]
 
 
 def cmd_scenarios(args) -> int:
-    from ..scenarios.schema import builtin_names, load_scenario
+    from toolkit.scenarios.schema import builtin_names, load_scenario
 
     for name in builtin_names():
         sc = load_scenario(name)
@@ -27,7 +27,7 @@ def cmd_scenarios(args) -> int:
 
 
 def cmd_check(args) -> int:
-    from ..scenarios.schema import load_scenario
+    from toolkit.scenarios.schema import load_scenario
 
     sc = load_scenario(args.scenario)
     rep = _check(sc)
@@ -83,7 +83,7 @@ def _distances_csv(res) -> str:
 
 
 def cmd_simulate(args) -> int:
-    from ..scenarios.schema import load_scenario
+    from toolkit.scenarios.schema import load_scenario
 
     out_dir = FsPath(args.output)
     if out_dir.exists() and not out_dir.is_dir():
@@ -129,7 +129,7 @@ def _simulate_metrics(sc, res, desired, coord):
     metrics["coordination"] = bool(sc.coordination if coord is None else coord)
     from dataclasses import replace as _replace
 
-    from ..safety import prediction_outcomes, tube_excursion
+    from toolkit.verify.safety import prediction_outcomes, tube_excursion
 
     run_sc = sc if coord is None else _replace(sc, coordination=coord)
     saf = _safety(run_sc)
@@ -176,9 +176,9 @@ def _animation_bytes(res, sc) -> bytes:
 
     from matplotlib.animation import PillowWriter
 
-    from .. import plotting
+    from toolkit.report import animation
 
-    anim = plotting.fleet_animation(res, [r.path for r in sc.robots], sc.diameter, title=sc.name)
+    anim = animation.fleet_animation(res, [r.path for r in sc.robots], sc.diameter, title=sc.name)
     with tempfile.TemporaryDirectory() as tmp:
         f = FsPath(tmp) / "run.gif"
         anim.save(f, writer=PillowWriter(fps=10))
@@ -189,7 +189,7 @@ def _animation_bytes(res, sc) -> bytes:
 
 
 def _stage_figures(stage, out_dir, sc, res, tag, names=None):
-    from .. import plotting
+    from toolkit.report import plotting
 
     names = names or {}
     lim = sc.controller
@@ -213,7 +213,7 @@ def _stage_figures(stage, out_dir, sc, res, tag, names=None):
 def _simulate_json(args) -> int:
     import contextlib
 
-    from .guard import simulate_json
+    from toolkit.cli.guard import simulate_json
 
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf):  # the human lines are replaced by the JSON document
@@ -223,7 +223,7 @@ def _simulate_json(args) -> int:
     written = [p for p in sorted(out_dir.iterdir())] if out_dir.is_dir() else []
     metrics_file = out_dir / "metrics.json"
     if code == EXIT_CHECK and not metrics_file.exists():
-        from ..scenarios.schema import load_scenario
+        from toolkit.scenarios.schema import load_scenario
 
         doc = simulate_json(
             None,

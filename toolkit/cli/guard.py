@@ -16,7 +16,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path as FsPath
 
-from ..errors import FileFormatError, ParameterError, fmt
+from toolkit.errors import FileFormatError, ParameterError, fmt
 
 __all__ = [
     "check_outputs",

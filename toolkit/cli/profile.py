@@ -5,10 +5,10 @@ from __future__ import annotations
 import json
 from pathlib import Path as FsPath
 
-from ..errors import ParameterError
-from .claims import _load_controller
-from .common import EXIT_OK, _out
-from .staging import Staging
+from toolkit.cli.claims import _load_controller
+from toolkit.cli.common import EXIT_OK, _out
+from toolkit.cli.staging import Staging
+from toolkit.errors import ParameterError
 
 __all__ = ["cmd_profile"]
 
@@ -18,7 +18,7 @@ def _profile_k_y(args) -> float:
     if args.k_y is not None:
         return args.k_y
     if args.controller in (None, "paper-32"):
-        from ..controllers import Kostic2009
+        from toolkit.controllers import Kostic2009
 
         return float(Kostic2009.paper_experiment().k_y)
     ctrl = _load_controller(args.controller)
@@ -34,7 +34,7 @@ def _profile_k_y(args) -> float:
 
 
 def _limits_from_args(args):
-    from ..profiles import ProfileLimits
+    from toolkit.paths.profiles import ProfileLimits
 
     return ProfileLimits(
         v_max=args.v_max,
@@ -65,9 +65,9 @@ def _json_document(data: dict) -> str:
 
 
 def cmd_profile(args) -> int:
-    from ..paths import load_path
-    from ..profiles import plan_profile
-    from . import guard as cli_guard
+    from toolkit.cli import guard as cli_guard
+    from toolkit.paths.chain import load_path
+    from toolkit.paths.profiles import plan_profile
 
     path = load_path(args.path)
     limits = _limits_from_args(args)
@@ -81,7 +81,7 @@ def cmd_profile(args) -> int:
     stage = Staging()
     reference = None
     if args.sample_time is not None:
-        from ..profiles.series import reference_csv, sampled_reference
+        from toolkit.paths.profiles.series import reference_csv, sampled_reference
 
         rows = prof.traversal_time / args.sample_time + 2
         cli_guard.check_budget(cli_guard.RunEstimate("the reference CSV", rows, 1, rows * 400.0, 0.0), "--sample-time")
@@ -107,12 +107,12 @@ def cmd_profile(args) -> int:
         ]
         stage.add(args.csv, "\n".join(lines) + "\n")
     if args.plot:
-        from ..plotting import profile_figure
+        from toolkit.report.plotting import profile_figure
 
         stage.add_figure(args.plot, profile_figure(prof, path, title=f"{FsPath(args.path).name}: v_des(s), {limits}"))
     stage.commit()
     if args.json:
-        from .guard import profile_json
+        from toolkit.cli.guard import profile_json
 
         _out(json.dumps(profile_json(prof, path, str(args.path), list(stage.files), reference), indent=2))
         return EXIT_OK

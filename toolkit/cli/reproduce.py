@@ -4,19 +4,19 @@ from __future__ import annotations
 
 import json
 
-from .. import report
-from .campaign import run_builtin_studies
-from .claims import _run_claims, _stage_theorem1
-from .common import EXIT_CHECK, EXIT_OK, _out, check_out_dir
-from .scenario import _check, _metrics, _run
-from .staging import Staging
+import toolkit.report as report
+from toolkit.cli.campaign import run_builtin_studies
+from toolkit.cli.claims import _run_claims, _stage_theorem1
+from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, check_out_dir
+from toolkit.cli.scenario import _check, _metrics, _run
+from toolkit.cli.staging import Staging
 
 __all__ = ["cmd_reproduce"]
 
 
 def cmd_reproduce(args) -> int:
-    from ..plotting import profile_figure
-    from ..scenarios.schema import load_scenario
+    from toolkit.report.plotting import profile_figure
+    from toolkit.scenarios.schema import load_scenario
 
     out = check_out_dir(args.out)
     exp = out / "experiments"
@@ -65,8 +65,9 @@ def cmd_reproduce(args) -> int:
 
 def _reproduce_warehouse(stage, out, claims, checked):
     """warehouse-turns (turns on the spot: Theorem 1's case 2; clothoid lanes): run, figures, and the proof map."""
-    from .. import plotting, report
-    from ..scenarios.schema import load_scenario
+    import toolkit.report as report
+    from toolkit.report import plotting
+    from toolkit.scenarios.schema import load_scenario
 
     sc = load_scenario("warehouse-turns")
     d = _check(sc)
@@ -113,7 +114,7 @@ def _reproduce_warehouse(stage, out, claims, checked):
 
 def _stage_paper_figures(stage, exp, sc2, res1, res2):
     """The equivalents of the paper's Figs. 2-6 from experiment 1 (``res1``) and experiment 2 (``sc2``, ``res2``)."""
-    from .. import plotting
+    from toolkit.report import plotting
 
     stage.add_figure(
         exp / "fig2_distances_exp1.png",

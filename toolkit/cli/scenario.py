@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-from ..errors import ParameterError
-from .common import _progress
+from toolkit.cli.common import _progress
+from toolkit.errors import ParameterError
 
 __all__ = []
 
 
 def _check(scenario):
-    from ..assumptions import check_desired_references
+    from toolkit.fleet.assumptions import check_desired_references
 
     return check_desired_references(
         scenario.references(), scenario.controller, scenario.sample_time, scenario.duration, scenario.a_ref_max
@@ -30,13 +30,13 @@ def _print_check(rep, out):
 
 
 def _safety(sc):
-    from ..safety import analyse
+    from toolkit.verify.safety import analyse
 
     return analyse(sc.setup(), sc.method)
 
 
 def _fault_check(sc):
-    from ..faults import scenario_consequences
+    from toolkit.fleet.faults import scenario_consequences
 
     return scenario_consequences(sc)
 
@@ -49,7 +49,7 @@ def _print_faults(cons, out):
 
 
 def _run(sc, coordination=None, duration=None, stop=False, label="run"):
-    from ..fleet import simulate
+    from toolkit.fleet.harness import simulate
 
     over = {}
     if duration is not None:

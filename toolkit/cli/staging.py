@@ -10,7 +10,7 @@ import os
 import tempfile
 from pathlib import Path as FsPath
 
-from ..errors import FileFormatError
+from toolkit.errors import FileFormatError
 
 __all__ = ["Staging"]
 

@@ -1,13 +1,18 @@
-"""Tracking controllers, one law per file, all with the call
-``controller(x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY) -> (v, omega)``
-and the proof data ``lyapunov(...)`` and ``dissipation(...)``."""
+"""Tracking controllers, one law per file, and Theorem 1's hypotheses that a law declares.
 
-from .base import ComplementGain, ConstantGain, DissipationTerm, ScheduledGain
-from .jiang1997 import Jiang1997
-from .jln2001 import JLN2001
-from .kanayama1990 import Kanayama1990
-from .kostic2009 import Kostic2009
-from .saturated import Clipped, Scaled
+Every law has the call ``controller(x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY) -> (v, omega)``
+and the proof data ``lyapunov(...)`` and ``dissipation(...)`` (the protocols in
+:mod:`~toolkit.controllers.base`); :mod:`~toolkit.controllers.hypotheses` turns a law into its
+hypotheses on the references, read by the proof, the pre-run check and the online check;
+:mod:`~toolkit.controllers.fused` is the fleet loop's bit-identical fast path of (15).
+"""
+
+from toolkit.controllers.base import ComplementGain, ConstantGain, DissipationTerm, ScheduledGain
+from toolkit.controllers.jiang1997 import Jiang1997
+from toolkit.controllers.jln2001 import JLN2001
+from toolkit.controllers.kanayama1990 import Kanayama1990
+from toolkit.controllers.kostic2009 import Kostic2009
+from toolkit.controllers.saturated import Clipped, Scaled
 
 __all__ = [
     "Kostic2009",

@@ -99,7 +99,7 @@ class DissipationTerm:
     hypothesis : sympy relation, vocabulary string, or tuple of them
         The hypothesis on the references that makes ``weight >= 0`` when SymPy
         cannot decide it alone (e.g. ``sympy.Ge(V_REF, 0)`` or ``"v_ref >= 0"``
-        for Kanayama's law): see :mod:`toolkit.hypotheses`. It is either proved
+        for Kanayama's law): see :mod:`toolkit.controllers.hypotheses`. It is either proved
         from the domain or listed as an assumption; free text is refused, and
         no hypothesis excuses a weight SymPy finds negative.
     """

@@ -11,9 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from .._validate import positive
-from ..ops import NUMPY, Ops
-from .base import DissipationTerm
+from toolkit._validate import positive
+from toolkit.controllers.base import DissipationTerm
+from toolkit.model.ops import NUMPY, Ops
 
 __all__ = ["Jiang1997"]
 

@@ -17,10 +17,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from .._validate import positive
-from ..ops import NUMPY, Ops
-from ..shaping import TANH
-from .base import DissipationTerm
+from toolkit._validate import positive
+from toolkit.controllers.base import DissipationTerm
+from toolkit.model.ops import NUMPY, Ops
+from toolkit.model.shaping import TANH
 
 __all__ = ["JLN2001"]
 
@@ -64,7 +64,7 @@ class JLN2001:
         return v, omega
 
     def lyapunov(self, x_e, y_e, theta_e, ops: Ops = NUMPY):
-        from ..ops import SYMPY
+        from toolkit.model.ops import SYMPY
 
         log = __import__("sympy").log if ops is SYMPY else __import__("numpy").log
         return log(1 + x_e**2 + y_e**2) / 2 + theta_e**2 / (2 * self.l)

@@ -16,11 +16,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from .._validate import nonnegative, positive
-from ..errors import ParameterError, fmt
-from ..ops import NUMPY, Ops
-from ..shaping import TANH, Saturation, saturation_family
-from .base import ComplementGain, ConstantGain, DissipationTerm, ScheduledGain
+from toolkit._validate import nonnegative, positive
+from toolkit.controllers.base import ComplementGain, ConstantGain, DissipationTerm, ScheduledGain
+from toolkit.errors import ParameterError, fmt
+from toolkit.model.ops import NUMPY, Ops
+from toolkit.model.shaping import TANH, Saturation, saturation_family
 
 __all__ = ["Kostic2009"]
 
@@ -196,8 +196,8 @@ class Kostic2009:
 
     @property
     def hypotheses(self) -> tuple[str, ...]:
-        """Theorem 1's hypotheses on the references, as LaTeX: derived from :mod:`toolkit.hypotheses` (one source)."""
-        from ..hypotheses import theorem1_hypotheses
+        """Theorem 1's hypotheses on the references, as LaTeX (one source: :mod:`toolkit.controllers.hypotheses`)."""
+        from toolkit.controllers.hypotheses import theorem1_hypotheses
 
         return tuple(h.latex() for h in theorem1_hypotheses(self))
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..ops import NUMPY, Ops
+from toolkit.model.ops import NUMPY, Ops
 
 __all__ = ["Clipped", "Scaled"]
 

@@ -1,1 +1,8 @@
-"""Scenario files of fleets: schema, validation and the built-in scenarios."""
+"""Scenario files of fleets: the strict schema, validation with field paths, the built-in scenarios.
+
+The entry of the pipeline for a design: :mod:`~toolkit.scenarios.schema` turns a YAML file (or a
+mapping) into a validated scenario (robots with paths, profiles and initial poses, the controller,
+coordination, sensing, actuation and faults); every error names the file, the field path and the
+value. The built-in scenarios (``paper-exp1``, ``paper-exp2``, ``crossroad6``, ``warehouse-turns``)
+and campaign files ship as package data.
+"""

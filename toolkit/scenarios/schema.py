@@ -11,7 +11,7 @@ error names the file, the field path and the value. Format::
     sample_time: 0.04
     duration: 70
     coordination: {enabled: true, gamma: 0.1, priorities: rules,   # or a list of names, highest first
-                   method: feedback,        # the paper's (default) | planned (toolkit.planned)
+                   method: feedback,        # the paper's (default) | planned (toolkit.fleet.planned)
                    tie_break: [names]}      # breaks ties the rules leave (default: file order)
     check: {a_ref_max: 1.0}
     robots:
@@ -48,14 +48,14 @@ from pathlib import Path as FsPath
 
 import numpy as np
 
-from ..controllers import ComplementGain, ConstantGain, Kostic2009
-from ..errors import FileFormatError, ParameterError, PathError, ScenarioError, ToolkitError, fmt
-from ..fleet import FleetSetup
-from ..paths import Path, load_path
-from ..profiles import Profile, ProfileLimits, plan_profile
-from ..profiles.limits import ALPHA_MAX_DEFAULT
-from ..references import FleetReferences, RobotReference
-from ..trajectory import load_trajectory_csv, trajectory_from_poses, trajectory_from_velocities
+from toolkit.controllers import ComplementGain, ConstantGain, Kostic2009
+from toolkit.errors import FileFormatError, ParameterError, PathError, ScenarioError, ToolkitError, fmt
+from toolkit.fleet.harness import FleetSetup
+from toolkit.fleet.references import FleetReferences, RobotReference
+from toolkit.paths.chain import Path, load_path
+from toolkit.paths.profiles import Profile, ProfileLimits, plan_profile
+from toolkit.paths.profiles.limits import ALPHA_MAX_DEFAULT
+from toolkit.paths.trajectory import load_trajectory_csv, trajectory_from_poses, trajectory_from_velocities
 
 __all__ = ["Scenario", "RobotSpec", "load_scenario", "builtin_names", "scenario_from_dict"]
 
@@ -127,7 +127,7 @@ class Scenario:
         """The measure stage of the scenario's ``sensing`` (fleet-wide, per robot overriding), or None."""
         if not (self.sensing or any(r.sensing for r in self.robots)):
             return None
-        from ..sensing import CameraSensor
+        from toolkit.fleet.sensing import CameraSensor
 
         return CameraSensor(
             position_noise=self._per_robot("sensing", "position_noise", 0.0),
@@ -140,7 +140,7 @@ class Scenario:
         """The actuate stage of the scenario's ``actuation``, or None."""
         if not (self.actuation or any(r.actuation for r in self.robots)):
             return None
-        from ..actuation import MotorActuator
+        from toolkit.fleet.actuation import MotorActuator
 
         top = self._per_robot("actuation", "wheel_speed_max", np.inf)
         return MotorActuator(
@@ -152,8 +152,8 @@ class Scenario:
         )
 
     def fault_schedule(self):
-        """The robots' faults as a :class:`~toolkit.faults.FaultSchedule`, or None."""
-        from ..faults import Fault, FaultSchedule
+        """The robots' faults as a :class:`~toolkit.fleet.faults.FaultSchedule`, or None."""
+        from toolkit.fleet.faults import Fault, FaultSchedule
 
         faults = tuple(Fault(k, **f) for k, r in enumerate(self.robots) for f in r.faults)
         return FaultSchedule(len(self.robots), faults) if faults else None
@@ -166,7 +166,7 @@ class Scenario:
         return np.array([order[n] for n in self.names])
 
     def setup(self, coordination: bool | None = None, **overrides) -> FleetSetup:
-        """The :class:`~toolkit.fleet.FleetSetup` of this scenario (coordination may be switched)."""
+        """The :class:`~toolkit.fleet.harness.FleetSetup` of this scenario (coordination may be switched)."""
         refs = self.references()
         x0, y0, th0 = refs.start_poses()
         off = np.array([r.offset for r in self.robots], dtype=float).reshape(-1, 3)
@@ -196,7 +196,7 @@ class Scenario:
         if coord and self.method == "planned" and "clock_rates" not in overrides:
             from dataclasses import replace
 
-            from ..safety import plan_for
+            from toolkit.verify.safety import plan_for
 
             setup = replace(setup, clock_rates=plan_for(setup).clock_rates)
         return setup
@@ -211,7 +211,7 @@ def builtin_names() -> list[str]:
 
 def load_scenario(ref: str) -> Scenario:
     """Load a scenario from a file or by built-in name (``paper-exp1``)."""
-    from ..yamlio import loads, read_text
+    from toolkit.yamlio import loads, read_text
 
     p = FsPath(ref)
     if p.suffix in (".yaml", ".yml") or _exists(p) or "/" in str(ref) or len(str(ref)) > 200:

@@ -1,0 +1,184 @@
+"""Benchmark of the coordination modes: safety counts on generated fleets, makespans, analysis time.
+
+For every rule-abiding random fleet (:mod:`toolkit.fleet.fleetgen`) and the built-in
+six-robot crossroad, both modes are analysed before the run and then run at
+25 Hz: planned collisions, deadlocks (and whether they were predicted),
+certified count, completion; feedback collisions and how many of them the
+analysis flagged beforehand; the makespan ratio planned / feedback on the
+feedback runs that do not collide; and the analysis time against fleet size.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import replace
+
+import numpy as np
+
+__all__ = ["run_pair", "coordination_benchmark", "format_rows", "analysis_timing"]
+
+
+def _makespan(res):
+    ft = [v for v in res.finish_time.values()]
+    return None if any(v is None for v in ft) else max(ft)
+
+
+def run_pair(sc) -> dict:
+    """Analyse and run a scenario in both modes; one row of counts."""
+    from toolkit.fleet.harness import simulate
+    from toolkit.verify.safety import analyse, tube_excursion
+
+    row = {"name": sc.name, "robots": len(sc.robots)}
+    for method in ("feedback", "planned"):
+        s = replace(sc, method=method, coordination=True)
+        setup = s.setup()
+        rep = analyse(setup, method)
+        res = simulate(setup)
+        pairs = {frozenset(c.robots) for c in res.collisions}
+        flagged = {frozenset(h.robots) for h in rep.blocking if h.kind.name in ("COLLISION", "CONTACT")}
+        deadlock = res.status == "deadlock"
+        predicted_dl = any(h.kind.name in ("DEADLOCK", "INCOMPLETE") for h in rep.blocking)
+        row[method] = {
+            "verdict": rep.verdict.value,
+            "collided": bool(res.collisions),
+            "collision_flagged": bool(pairs) and rep.verdict.value == "fails",
+            "collision_pair_named": bool(pairs) and pairs <= flagged,
+            "deadlock": deadlock,
+            "deadlock_predicted": predicted_dl,
+            "completed": all(res.completed.values()),
+            "makespan": _makespan(res),
+            "min_distance": float(res.min_distance),
+            "analysis_s": rep.seconds,
+        }
+        if method == "planned":
+            row[method]["tube_excursion"] = tube_excursion(res, sc.controller, rep)["max_over_fleet"]
+    return row
+
+
+def analysis_timing(sizes=(10, 100, 1000), duration: float = 60.0) -> list:
+    """Seconds of the safety analysis (feedback and planned) for random fleets of the bench's density."""
+    from toolkit.bench.suite import random_fleet
+    from toolkit.verify.safety import analyse
+
+    rows = []
+    for n in sizes:
+        setup = replace(random_fleet(n, seed=1, duration=duration), ranks=None)
+        t0 = time.perf_counter()
+        fb = analyse(setup, "feedback")
+        t1 = time.perf_counter()
+        pl = analyse(setup, "planned")
+        t2 = time.perf_counter()
+        rows.append(
+            {
+                "n": n,
+                "duration": duration,
+                "feedback_s": t1 - t0,
+                "planned_s": t2 - t1,
+                "zones": len(pl.plan.zones),
+                "planned_verdict": pl.verdict.value,
+                "feedback_verdict": fb.verdict.value,
+            }
+        )
+    return rows
+
+
+def coordination_benchmark(fleets: int = 200, seed0: int = 0, scaling=(10, 100, 1000)) -> dict:
+    """Counts over ``fleets`` generated fleets plus the crossroad, and the analysis timing."""
+    from toolkit.fleet.fleetgen import random_fleet
+    from toolkit.scenarios.schema import load_scenario, scenario_from_dict
+
+    rows = [
+        run_pair(scenario_from_dict(random_fleet(seed0 + k), source=f"random_fleet:{seed0 + k}")) for k in range(fleets)
+    ]
+    cross = run_pair(load_scenario("crossroad6"))
+    return {"rows": rows, "crossroad": cross, "timing": analysis_timing(scaling)}
+
+
+def summarise(rows) -> dict:
+    """The counts of a list of rows."""
+    P = [r["planned"] for r in rows]
+    F = [r["feedback"] for r in rows]
+    ratios = [
+        p["makespan"] / f["makespan"] for p, f in zip(P, F) if not f["collided"] and p["makespan"] and f["makespan"]
+    ]
+    safe_said = [(m, r[m]) for r in rows for m in ("feedback", "planned") if r[m]["verdict"] in ("certified", "holds")]
+    return {
+        "fleets": len(rows),
+        "planned_collisions": sum(p["collided"] for p in P),
+        "planned_deadlocks": sum(p["deadlock"] for p in P),
+        "planned_unpredicted_deadlocks": sum(p["deadlock"] and not p["deadlock_predicted"] for p in P),
+        "planned_certified": sum(p["verdict"] == "certified" for p in P),
+        "planned_completed": sum(p["completed"] for p in P),
+        "feedback_collisions": sum(f["collided"] for f in F),
+        "feedback_collisions_flagged": sum(f["collided"] and f["collision_flagged"] for f in F),
+        "feedback_collisions_pair_named": sum(f["collided"] and f["collision_pair_named"] for f in F),
+        "feedback_holds": sum(f["verdict"] == "holds" for f in F),
+        "said_safe_but_collided": sum(x["collided"] for _, x in safe_said),
+        "makespan_ratio_mean": float(np.mean(ratios)) if ratios else None,
+        "makespan_ratio_median": float(np.median(ratios)) if ratios else None,
+        "makespan_ratio_max": float(np.max(ratios)) if ratios else None,
+        "ratio_runs": len(ratios),
+        "max_tube_excursion": float(max(p["tube_excursion"] for p in P)),
+    }
+
+
+def format_rows(result) -> list:
+    """Readable lines for ``cftc bench coordination``."""
+    s = summarise(result["rows"])
+    c = result["crossroad"]
+    cp, cf = c["planned"], c["feedback"]
+    out = [
+        f"Coordination on {s['fleets']} rule-abiding random fleets (4-10 robots, 2 m square) and the crossroad:",
+        f"  planned:  collisions {s['planned_collisions']}, deadlocks {s['planned_deadlocks']} "
+        f"(unpredicted {s['planned_unpredicted_deadlocks']}), certified {s['planned_certified']}/{s['fleets']}, "
+        f"completed {s['planned_completed']}/{s['fleets']}, largest max_t V(t) - V(0) {s['max_tube_excursion']:.3g}",
+        f"  feedback: collisions {s['feedback_collisions']}, flagged by check beforehand (verdict fails) "
+        f"{s['feedback_collisions_flagged']}/{s['feedback_collisions']}, with every colliding pair named in a "
+        f"hazard {s['feedback_collisions_pair_named']}/{s['feedback_collisions']}, verdict holds {s['feedback_holds']}",
+        f"  scenarios called certified or holds that collided (both modes): {s['said_safe_but_collided']}",
+        f"  makespan planned / feedback on {s['ratio_runs']} non-colliding feedback runs: mean "
+        f"{s['makespan_ratio_mean']:.3f}, median {s['makespan_ratio_median']:.3f}, max {s['makespan_ratio_max']:.3f}"
+        if s["ratio_runs"]
+        else "  makespan ratio: no non-colliding feedback run",
+        f"  crossroad6: planned {cp['verdict']}, collided {cp['collided']}, completed {cp['completed']}, makespan "
+        f"{cp['makespan']}; feedback {cf['verdict']}, collided {cf['collided']} (min distance "
+        f"{cf['min_distance']:.4f} m), makespan {cf['makespan']}"
+        + (f"; ratio {cp['makespan'] / cf['makespan']:.3f}" if cp["makespan"] and cf["makespan"] else ""),
+        "Safety analysis time (random straight-lane fleets, 0.7 robot/m^2, 60 s at 25 Hz):",
+        f"{'n':>6} {'feedback s':>11} {'planned s':>10} {'zones':>7}",
+    ]
+    for r in result["timing"]:
+        out.append(f"{r['n']:>6} {r['feedback_s']:>11.3f} {r['planned_s']:>10.3f} {r['zones']:>7}")
+    return out
+
+
+def crossroad_panels(name: str = "crossroad6") -> list:
+    """The crossroad run in both modes, as panels for :func:`toolkit.report.plotting.coordination_figure`."""
+    from toolkit.fleet.harness import simulate
+    from toolkit.scenarios.schema import load_scenario
+    from toolkit.verify.safety import analyse
+
+    sc = load_scenario(name)
+    panels = []
+    for method in ("feedback", "planned"):
+        s = replace(sc, method=method, coordination=True)
+        setup = s.setup()
+        rep = analyse(setup, method)
+        res = simulate(setup)
+        zones = []
+        if rep.plan is not None:
+            for z in rep.plan.zones:
+                zones += [(z.i, z.a_i, z.b_i), (z.j, z.a_j, z.b_j)]
+        coll = ", ".join(f"{c.robots[0]}-{c.robots[1]}" for c in res.collisions) or "no collision"
+        fin = [v for v in res.finish_time.values()]
+        span = "-" if any(v is None for v in fin) else f"{max(fin):.1f} s"
+        panels.append(
+            {
+                "title": f"{method}: verdict {rep.verdict.value}, {coll}, makespan {span}",
+                "result": res,
+                "paths": [r.path for r in sc.robots],
+                "rho": rep.rho,
+                "zones": zones,
+            }
+        )
+    return panels, sc.diameter

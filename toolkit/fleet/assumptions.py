@@ -1,0 +1,455 @@
+"""Theorem 1's hypotheses, checked on references before a run (and on the penalised ones after).
+
+For each robot: the hypotheses the controller declares as data
+(:func:`toolkit.controllers.hypotheses.theorem1_hypotheses`: ``|v_ref| < v_max``,
+``|omega_ref| < omega_max``, the gain schedules strictly positive, (18b)-(18c),
+and the law's own, e.g. ``v_ref >= 0``), the same objects the derivations
+prove or assume; ``v_ref`` bounded and uniformly continuous (no jumps: a Lipschitz
+bound from the samples, compared with ``a_ref_max``); and per time interval,
+which case of Theorem 1 applies, exactly as :data:`CASE_1` and :data:`CASE_2`
+state it: case 1 ``|v_ref| >= v_eps``, case 2 ``|v_ref| < v_eps`` and
+``|omega_ref| >= omega_eps`` (``v_eps = 1e-3 v_max``, ``omega_eps = 1e-3 omega_max``), or neither (the robot waits
+or stops with ``omega_ref = 0``: ``x_e``, ``theta_e`` still converge, ``y_e`` is
+not guaranteed). For path-following references ``omega_ref = kappa v_ref``,
+so case 2 cannot occur: a stopped reference has ``omega_ref = 0``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from toolkit.controllers.hypotheses import theorem1_hypotheses
+
+__all__ = [
+    "Violation",
+    "CaseInterval",
+    "RobotVerdict",
+    "AssumptionReport",
+    "check_references",
+    "check_desired_references",
+    "OnlineCheck",
+    "CASE_1",
+    "CASE_2",
+]
+
+#: The case hypotheses of Theorem 1 exactly as this module checks them (and the reports state them).
+CASE_1 = "case 1: |v_ref| >= v_eps (v_ref bounded away from 0; v_eps = 1e-3 v_max by default)"
+CASE_2 = (
+    "case 2: |v_ref| < v_eps and |omega_ref| >= omega_eps (v_ref -> 0, omega_ref bounded away from 0; "
+    "omega_eps = 1e-3 omega_max)"
+)
+
+
+@dataclass(frozen=True)
+class Violation:
+    """A hypothesis broken by a robot's reference."""
+
+    robot: str
+    hypothesis: str
+    time: float
+    value: float
+    limit: float
+
+    def __str__(self) -> str:
+        return f"robot {self.robot}: {self.hypothesis} at t = {self.time:.3f} s ({self.value:.6g} vs {self.limit:.6g})"
+
+
+@dataclass(frozen=True)
+class CaseInterval:
+    """A time interval and the case of Theorem 1 that covers it (``1``, ``2`` or ``None``)."""
+
+    start: float
+    end: float
+    case: int | None
+
+    def describe(self) -> str:
+        what = {
+            1: CASE_1,
+            2: CASE_2,
+            None: "neither case (|v_ref| < v_eps, |omega_ref| < omega_eps): x_e, theta_e converge, y_e not guaranteed",
+        }
+        return f"[{self.start:.2f}, {self.end:.2f}] s: {what[self.case]}"
+
+
+@dataclass(frozen=True)
+class RobotVerdict:
+    """The assumptions of one robot's reference."""
+
+    robot: str
+    max_abs_v_ref: float
+    max_abs_omega_ref: float
+    min_k_x: float
+    min_k_theta: float
+    lipschitz_v_ref: float
+    intervals: tuple
+    violations: tuple
+
+    @property
+    def holds(self) -> bool:
+        return not self.violations
+
+
+@dataclass(frozen=True)
+class AssumptionReport:
+    """Verdict of Theorem 1's hypotheses over a fleet's references."""
+
+    robots: tuple
+    label: str = "desired references"
+    settings: dict = field(default_factory=dict)
+
+    @property
+    def holds(self) -> bool:
+        return all(r.holds for r in self.robots)
+
+    @property
+    def violations(self) -> list:
+        return [v for r in self.robots for v in r.violations]
+
+    def __repr__(self) -> str:
+        v = self.violations
+        return (
+            f"AssumptionReport({self.label}: {'hold' if self.holds else 'BROKEN'}, {len(self.robots)} robots, "
+            f"{len(v)} violations{': ' + str(v[0]) if v else ''})"
+        )
+
+    def _repr_markdown_(self) -> str:
+        rows = [
+            f"**Theorem 1's hypotheses on the {self.label}: {'hold' if self.holds else 'BROKEN'}**",
+            "",
+            "| robot | max abs(v_ref) | max abs(omega_ref) | min k_x | min k_theta | violations |",
+            "|---|---:|---:|---:|---:|---|",
+        ]
+        for r in self.robots:
+            rows.append(
+                f"| {r.robot} | {r.max_abs_v_ref:.4g} | {r.max_abs_omega_ref:.4g} | {r.min_k_x:.4g} | "
+                f"{r.min_k_theta:.4g} | {'; '.join(str(x) for x in r.violations) or 'none'} |"
+            )
+        return "\n".join(rows)
+
+    def to_dict(self) -> dict:
+        return {
+            "label": self.label,
+            "holds": self.holds,
+            "settings": self.settings,
+            "violations": [str(v) for v in self.violations],
+            "robots": [
+                {
+                    "robot": r.robot,
+                    "holds": r.holds,
+                    "max_abs_v_ref": r.max_abs_v_ref,
+                    "max_abs_omega_ref": r.max_abs_omega_ref,
+                    "min_k_x": r.min_k_x,
+                    "min_k_theta": r.min_k_theta,
+                    "lipschitz_v_ref": r.lipschitz_v_ref,
+                    "intervals": [{"start": c.start, "end": c.end, "case": c.case} for c in r.intervals],
+                }
+                for r in self.robots
+            ],
+        }
+
+
+def _levels(controller, v_ref, omega_ref):
+    """The saturation levels ``k_x(t)``, ``k_theta(t)`` of a law of the form (15), else NaN."""
+    from toolkit.controllers.base import Form15
+
+    if isinstance(controller, Form15):
+        k_x, k_th = controller.gains(v_ref, omega_ref)
+        return np.broadcast_to(k_x, v_ref.shape), np.broadcast_to(k_th, v_ref.shape)
+    nan = np.full(v_ref.shape, np.nan)
+    return nan, nan
+
+
+def _intervals(t, cls):
+    """Maximal runs of equal class (0: neither, 1: case 1, 2: case 2) as CaseIntervals."""
+    cut = np.flatnonzero(np.diff(cls)) + 1
+    starts = np.concatenate([[0], cut])
+    ends = np.concatenate([cut - 1, [len(cls) - 1]])
+    return tuple(
+        CaseInterval(float(t[a]), float(t[b]), None if cls[a] == 0 else int(cls[a])) for a, b in zip(starts, ends)
+    )
+
+
+def _first(mask, t, values, limit, names, hyp, out):
+    """For each robot (column) whose mask holds somewhere, a Violation at the first sample."""
+    any_ = mask.any(axis=0)
+    if any_.any():
+        k = np.argmax(mask, axis=0)
+        for r in np.flatnonzero(any_):
+            out[r].append(Violation(names[r], hyp, float(t[k[r]]), float(values[k[r], r]), float(limit)))
+
+
+_CHUNK = 1024
+
+
+def check_references(
+    t,
+    v_ref,
+    omega_ref,
+    controller,
+    names,
+    label="desired references",
+    a_ref_max: float = 1.0,
+    v_eps: float | None = None,
+    extra_times=None,
+) -> AssumptionReport:
+    """Check Theorem 1's hypotheses on sampled references (vectorised over robots).
+
+    Parameters
+    ----------
+    t : ndarray, shape (K,)
+        Sample times [s].
+    v_ref, omega_ref : ndarray, shape (K, n)
+        Reference velocities.
+    controller : TrackingLaw
+        Its hypotheses come from :func:`toolkit.controllers.hypotheses.theorem1_hypotheses` (R, and for a law of the
+        form (15) the positivity of k_x, k_theta and (18b), (18c); plus the law's declared hypotheses).
+    names : sequence of str
+        Robot names.
+    a_ref_max : float
+        Largest |dv_ref/dt| [m/s^2] accepted as continuous; a larger step between
+        samples is reported as a jump (not uniformly continuous).
+    v_eps : float, optional
+        Speed below which ``v_ref`` counts as 0 (default ``1e-3 v_max``).
+    extra_times : dict, optional
+        ``{robot: [(time, hypothesis, value, limit), ...]}`` found analytically
+        (e.g. a jump of ``v_ref`` at a start time), added as violations.
+
+    Returns
+    -------
+    AssumptionReport
+    """
+    n = v_ref.shape[1]
+    if n > _CHUNK:  # bound the temporaries of big fleets: check in blocks of robots
+        parts = [
+            check_references(
+                t,
+                v_ref[:, a : a + _CHUNK],
+                omega_ref[:, a : a + _CHUNK],
+                controller,
+                names[a : a + _CHUNK],
+                label,
+                a_ref_max,
+                v_eps,
+                extra_times,
+            )
+            for a in range(0, n, _CHUNK)
+        ]
+        return AssumptionReport(tuple(r for p in parts for r in p.robots), label=label, settings=parts[0].settings)
+    v_max, w_max = float(controller.v_max), float(controller.omega_max)
+    v_eps = 1e-3 * v_max if v_eps is None else v_eps
+    w_eps = 1e-3 * w_max
+    av, aw = np.abs(v_ref), np.abs(omega_ref)
+    k_x, k_th = _levels(controller, v_ref, omega_ref)
+    viol = [[] for _ in range(n)]
+    # Theorem 1's hypotheses as the controller declares them (toolkit.controllers.hypotheses): one checker for all
+    for h in theorem1_hypotheses(controller):
+        bad = ~h.holds_at(v_ref, omega_ref)
+        _first(bad, t, -h.margin(v_ref, omega_ref), 0.0, names, h.name, viol)
+    if len(t) > 1:
+        rate = np.abs(np.diff(v_ref, axis=0)) / np.diff(t)[:, None]
+        lip = rate.max(axis=0)
+        _first(
+            rate > a_ref_max, t, rate, a_ref_max, names, "v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)", viol
+        )
+    else:
+        lip = np.zeros(n)
+    cls = np.where(av >= v_eps, 1, np.where(aw >= w_eps, 2, 0))
+    if len(t) > 1:
+        # Case 2 (v_ref -> 0) needs omega_ref uniformly continuous too (Lemma 1 on (27)); case 1 does not, which is
+        # the paper's advantage (iv). A step between samples that touch a case 2 interval is a jump.
+        alpha_ref_max = a_ref_max * w_max / v_max
+        rate_w = np.abs(np.diff(omega_ref, axis=0)) / np.diff(t)[:, None]
+        in_case2 = (cls[:-1] == 2) | (cls[1:] == 2)
+        _first(
+            in_case2 & (rate_w > alpha_ref_max),
+            t,
+            rate_w,
+            alpha_ref_max,
+            names,
+            "omega_ref uniformly continuous on case 2 (|domega_ref/dt| <= a_ref_max omega_max / v_max)",
+            viol,
+        )
+    for r, name in enumerate(names):
+        for tt, hyp, val, lim in (extra_times or {}).get(name, []):
+            viol[r].append(Violation(name, hyp, float(tt), float(val), float(lim)))
+    vmax_r, wmax_r, kx_min, kth_min = av.max(axis=0), aw.max(axis=0), k_x.min(axis=0), k_th.min(axis=0)
+    robots = tuple(
+        RobotVerdict(
+            robot=name,
+            max_abs_v_ref=float(vmax_r[r]),
+            max_abs_omega_ref=float(wmax_r[r]),
+            min_k_x=float(kx_min[r]),
+            min_k_theta=float(kth_min[r]),
+            lipschitz_v_ref=float(lip[r]),
+            intervals=_intervals(t, cls[:, r]),
+            violations=tuple(sorted(viol[r], key=lambda v: v.time)),
+        )
+        for r, name in enumerate(names)
+    )
+    return AssumptionReport(
+        robots, label=label, settings={"a_ref_max": a_ref_max, "v_eps": v_eps, "samples": int(len(t))}
+    )
+
+
+def check_desired_references(
+    references, controller, sample_time: float, duration: float, a_ref_max: float = 1.0
+) -> AssumptionReport:
+    """Theorem 1's hypotheses on a fleet's desired (uncoordinated) references, before any run.
+
+    The desired reference of each robot is an exact function of time (its
+    profile's timing), sampled at ``sample_time`` over ``duration``; the exact
+    maxima over each profile's grid (both sides of every knot) are checked too,
+    so a violation between samples is not missed, and a start from rest with a
+    nonzero desired speed is reported as a jump of ``v_ref``.
+    """
+    t = np.arange(int(round(duration / sample_time)) + 1) * sample_time
+    _, v, w, _, _, _ = references.desired(t)
+    extra = {}
+    for r in references.robots:
+        rows = []
+        p = r.profile
+        if p.v[0] > 0 and r.start_time > 0:
+            rows.append((r.start_time, "v_ref uniformly continuous (jump from rest at the start time)", p.v[0], 0.0))
+        hyps = theorem1_hypotheses(controller)
+        for side in ("left", "right"):  # exact extremes: v is monotone between grid points, kappa constant
+            kap = np.abs(r.path.curvature(p.s, side=side))
+            for h in hyps:
+                bad = ~h.holds_at(p.v, kap * p.v)
+                if bad.any():
+                    i = int(np.argmax(bad))
+                    rows.append((r.start_time + p.t[i], h.name, float(-h.margin(p.v[i], kap[i] * p.v[i])), 0.0))
+        if rows:
+            extra[r.name] = rows
+    rep = check_references(t, v, w, controller, references.names, a_ref_max=a_ref_max, extra_times=extra)
+    # Drop duplicates that the samples also found (same hypothesis): keep the earliest of each.
+    robots = []
+    for rv in rep.robots:
+        seen, keep = set(), []
+        for vi in rv.violations:
+            if vi.hypothesis not in seen:
+                seen.add(vi.hypothesis)
+                keep.append(vi)
+        robots.append(
+            RobotVerdict(
+                rv.robot,
+                rv.max_abs_v_ref,
+                rv.max_abs_omega_ref,
+                rv.min_k_x,
+                rv.min_k_theta,
+                rv.lipschitz_v_ref,
+                rv.intervals,
+                tuple(keep),
+            )
+        )
+    return AssumptionReport(tuple(robots), label="desired references", settings=rep.settings)
+
+
+class OnlineCheck:
+    """Theorem 1's hypotheses accumulated during a run (``record="summary"``): extremes and first violations.
+
+    The same hypotheses as the pre-run check (:func:`toolkit.controllers.hypotheses.theorem1_hypotheses`), plus the
+    uniform continuity of ``v_ref`` (a rate bound between samples). Samples are buffered and checked in
+    blocks, so the per-sample cost is a row copy.
+
+    Parameters
+    ----------
+    ctrl : controller
+    n : int
+        Number of robots.
+    T : float
+        Sample time [s].
+    a_ref_max : float
+        Largest accepted |dv_ref/dt| [m/s^2].
+    """
+
+    BLOCK = 64
+
+    def __init__(self, ctrl, n, T, a_ref_max):
+        self.ctrl, self.T, self.a_ref_max = ctrl, T, a_ref_max
+        import sympy as sp
+
+        # identities (the complement schedule meets (18b), (18c) with equality) need no evaluation per block
+        self.hypotheses = tuple(h for h in theorem1_hypotheses(ctrl) if h.relation is not sp.true)
+        inf = np.full(n, np.inf)
+        self.max_abs_v_ref, self.max_abs_w_ref = np.zeros(n), np.zeros(n)
+        self.max_abs_v, self.max_abs_w = np.zeros(n), np.zeros(n)
+        self.min_kx, self.min_kth, self.max_rate = inf.copy(), inf.copy(), np.zeros(n)
+        self.prev = None
+        self.first = {}
+        self.samples = 0
+        self._buf = np.empty((4, self.BLOCK, n))
+        self._t = np.empty(self.BLOCK)
+        self._k = 0
+
+    def update(self, t, v_ref, w_ref, v, w):
+        """Record one sample: references and inputs, arrays of shape (n,)."""
+        b, k = self._buf, self._k
+        b[0, k], b[1, k], b[2, k], b[3, k] = v_ref, w_ref, v, w
+        self._t[k] = t
+        self._k = k + 1
+        if self._k == self.BLOCK:
+            self._flush()
+
+    def _flag(self, name, mask, t):
+        any_ = mask.any(axis=0)
+        if any_.any():
+            f = self.first.setdefault(name, np.full(mask.shape[1], np.nan))
+            first_t = t[np.argmax(mask, axis=0)]
+            new = any_ & np.isnan(f)
+            f[new] = first_t[new]
+
+    def _flush(self):
+        m = self._k
+        if m == 0:
+            return
+        vr, wr, v, w = (self._buf[q, :m] for q in range(4))
+        t = self._t[:m]
+        av, aw = np.abs(vr), np.abs(wr)
+        np.maximum(self.max_abs_v_ref, av.max(axis=0), out=self.max_abs_v_ref)
+        np.maximum(self.max_abs_w_ref, aw.max(axis=0), out=self.max_abs_w_ref)
+        np.maximum(self.max_abs_v, np.abs(v).max(axis=0), out=self.max_abs_v)
+        np.maximum(self.max_abs_w, np.abs(w).max(axis=0), out=self.max_abs_w)
+        kx, kth = _levels(self.ctrl, vr, wr)
+        np.fmin(self.min_kx, kx.min(axis=0), out=self.min_kx)
+        np.fmin(self.min_kth, kth.min(axis=0), out=self.min_kth)
+        seq = vr if self.prev is None else np.vstack([self.prev[None, :], vr])
+        t_rate = t[:-1] if self.prev is None else t - self.T
+        if len(seq) > 1:
+            rate = np.abs(np.diff(seq, axis=0)) / self.T
+            np.maximum(self.max_rate, rate.max(axis=0), out=self.max_rate)
+            self._flag("v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)", rate > self.a_ref_max, t_rate)
+        self.prev = vr[-1].copy()
+        for h in self.hypotheses:
+            self._flag(h.name, ~h.holds_at(vr, wr), t)
+        self.samples += m
+        self._k = 0
+
+    def report(self, names) -> AssumptionReport:
+        """The accumulated verdict (no case intervals: they need the whole record)."""
+        self._flush()
+        robots = []
+        for r, name in enumerate(names):
+            viol = tuple(
+                Violation(name, hyp, float(f[r]), float("nan"), float("nan"))
+                for hyp, f in self.first.items()
+                if not np.isnan(f[r])
+            )
+            robots.append(
+                RobotVerdict(
+                    name,
+                    float(self.max_abs_v_ref[r]),
+                    float(self.max_abs_w_ref[r]),
+                    float(self.min_kx[r]),
+                    float(self.min_kth[r]),
+                    float(self.max_rate[r]),
+                    (),
+                    tuple(sorted(viol, key=lambda v: v.time)),
+                )
+            )
+        return AssumptionReport(
+            tuple(robots),
+            label="coordinated references (online, no intervals)",
+            settings={"a_ref_max": self.a_ref_max, "samples": int(self.samples)},
+        )

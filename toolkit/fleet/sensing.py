@@ -1,0 +1,127 @@
+"""The measure stage of the loop: what the controller and the coordinator see of the true poses.
+
+A sensor model is any object with the :class:`Sensor` protocol: ``start(n, pose0)`` returns its
+initial memory, ``measure(memory, k, x, y, theta)`` returns the next memory and the measured pose
+at sample ``k``. The loop keeps the memory in its state, so a sensor holds no state of its own.
+
+:class:`CameraSensor` is a camera localisation: Gaussian noise on position and heading, seeded,
+and a latency of ``d`` whole samples. Noise is keyed by ``(seed, capture sample)`` through
+counter-based Philox blocks, so the same seed gives the same bytes, and the measured series with a
+latency of ``d`` is exactly the series without latency shifted by ``d`` samples:
+``measured_d[k] = measured_0[max(k - d, 0)]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from toolkit._validate import nonnegative
+from toolkit.errors import ParameterError
+
+__all__ = ["Sensor", "PerfectSensor", "CameraSensor"]
+
+
+@runtime_checkable
+class Sensor(Protocol):
+    """The measure stage: true poses at sample k -> measured poses (arrays of shape (n,))."""
+
+    def start(self, n: int, pose0: tuple) -> object:
+        """The sensor's memory before the first sample (``pose0``: the true initial pose)."""
+        ...
+
+    def measure(self, memory: object, k: int, x: np.ndarray, y: np.ndarray, theta: np.ndarray) -> tuple:
+        """``(memory', (x_m, y_m, theta_m))`` at sample ``k`` from the true pose ``(x, y, theta)`` [m, m, rad]."""
+        ...
+
+
+class PerfectSensor:
+    """The paper's assumption: the measured pose is the true pose (no copy, no cost)."""
+
+    exact = True
+
+    def start(self, n, pose0):
+        return None
+
+    def measure(self, memory, k, x, y, theta):
+        return None, (x, y, theta)
+
+
+def _per_robot(name, value, n):
+    a = np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
+    for v in a:
+        nonnegative(name, float(v))
+    return a
+
+
+@dataclass(frozen=True)
+class CameraSensor:
+    """Seeded Gaussian pose noise and a latency in whole samples.
+
+    Attributes
+    ----------
+    position_noise : float or ndarray, shape (n,)
+        Standard deviation of each measured coordinate x, y [m].
+    heading_noise : float or ndarray, shape (n,)
+        Standard deviation of the measured heading [rad].
+    latency : int or ndarray of int, shape (n,)
+        The measurement used at sample k was captured at sample ``k - latency`` [samples].
+    seed : int
+        Seed of the noise (a non-negative integer).
+    """
+
+    position_noise: object = 0.0
+    heading_noise: object = 0.0
+    latency: object = 0
+    seed: int = 0
+
+    exact = False
+    BLOCK_VALUES = 1 << 20  # noise values drawn per Philox block (bounded memory for large fleets)
+
+    def __post_init__(self):
+        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
+            raise ParameterError(f"seed: must be a non-negative integer, got {self.seed!r}")
+        lat = np.asarray(self.latency)
+        if lat.dtype.kind not in "iu" or np.any(lat < 0):
+            raise ParameterError(f"latency: must be a non-negative whole number of samples, got {self.latency!r}")
+        for f in ("position_noise", "heading_noise"):
+            for v in np.atleast_1d(np.asarray(getattr(self, f), dtype=float)):
+                nonnegative(f, float(v))
+
+    def start(self, n, pose0):
+        sig_xy = _per_robot("position_noise", self.position_noise, n)
+        sig_th = _per_robot("heading_noise", self.heading_noise, n)
+        lat = np.broadcast_to(np.asarray(self.latency, dtype=np.intp), (n,)).copy()
+        block = max(1, min(256, self.BLOCK_VALUES // (3 * n)))
+        consts = (sig_xy, sig_th, lat, int(lat.max()), block, np.arange(n), bool(np.any(sig_xy) or np.any(sig_th)))
+        # Memory: constants, the cached noise block (index, values), and the last d + 1 captures.
+        return consts, (-1, None), ()
+
+    def _noise(self, cache, k, n, block):
+        b = k // block
+        if cache[0] != b:
+            # Counter-based: block b of the stream is a pure function of (seed, b).
+            gen = np.random.Generator(np.random.Philox(key=int(self.seed), counter=b))
+            cache = (b, gen.standard_normal((block, 3, n)))
+        return cache, cache[1][k - b * block]
+
+    def measure(self, memory, k, x, y, theta):
+        consts, cache, ring = memory
+        sig_xy, sig_th, lat, d, block, cols, noisy = consts
+        n = len(x)
+        if noisy:
+            cache, z = self._noise(cache, k, n, block)
+            cap = (x + sig_xy * z[0], y + sig_xy * z[1], theta + sig_th * z[2])
+        else:
+            cap = (x, y, theta)
+        if d == 0:
+            return (consts, cache, ring), cap
+        # The ring holds the captures of samples max(k - d, 0) .. k; before k = d the first capture is repeated.
+        ring = (ring + (cap,))[-(d + 1) :] if ring else (cap,) * (d + 1)
+        if np.all(lat == d):
+            return (consts, cache, ring), ring[0]
+        stack = np.array(ring)  # (d + 1, 3, n), oldest first
+        pick = stack[d - lat, :, cols]  # (n, 3)
+        return (consts, cache, ring), (pick[:, 0], pick[:, 1], pick[:, 2])

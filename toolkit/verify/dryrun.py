@@ -1,0 +1,203 @@
+"""The dry run of a fleet's coordination under perfect tracking, and the tracking tubes from (19).
+
+Every robot's reference clock is advanced with the coordination penalties computed on the
+references themselves: the paper's feedback penalties (29)-(31) at the reference poses, or the
+planned rate table (:mod:`toolkit.fleet.planned`). No controller is needed; the recurrence is the
+fleet loop's own (``tau_{k+1} = tau_k + P_k run_k``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from toolkit.fleet.coordination import NeighbourList, RulePriorities, coordination_penalty, rule_lower
+from toolkit.model.unicycle import tracking_error
+
+__all__ = [
+    "DryRun",
+    "tube_radius",
+    "tracking_tubes",
+    "dry_run_feedback",
+    "dry_run_planned",
+    "plan_for",
+    "tie_ranks",
+    "HELD",
+]
+
+
+# A robot whose clock runs below this rate is "held" (the penalty creeps toward 0, never reaches it).
+HELD = 0.05
+
+
+@dataclass(frozen=True)
+class DryRun:
+    """Reference clocks under perfect tracking.
+
+    Attributes
+    ----------
+    t : ndarray, shape (K + 1,)
+    s, tau : ndarray, shape (K + 1, n)
+        Arc length and clock of every reference [m, s].
+    rates : ndarray, shape (K, n)
+        Clock rate (penalty product) during each sample.
+    decisions : tuple
+        Priority decisions ``(time, lower, higher, rule)``.
+    wait_for : tuple of (int, int)
+        At the end: ``(i, j)`` when robot i is held by robot j.
+    """
+
+    t: np.ndarray
+    s: np.ndarray
+    tau: np.ndarray
+    rates: np.ndarray
+    decisions: tuple = ()
+    wait_for: tuple = ()
+
+
+def tube_radius(V0, k_y: float, k_xy: float):
+    """Position tube from (19): ``rho = sqrt((1 + V0 k_xy / k_y)^2 - 1) / k_xy`` [m].
+
+    The inverse of (19) at theta_e = 0.
+    """
+    V0 = np.asarray(V0, dtype=float)
+    return np.sqrt((1 + V0 * k_xy / k_y) ** 2 - 1) / k_xy
+
+
+def tracking_tubes(controller, references, initial_pose):
+    """``(V0, rho, theta_bound)`` of every robot, shape (n,) each, from the controller's own ``lyapunov`` (19)."""
+    xr, yr, thr = references.start_poses()
+    x0, y0, th0 = (np.asarray(a, dtype=float) for a in initial_pose)
+    e = tracking_error(x0, y0, th0, xr, yr, thr)
+    V0 = np.asarray(controller.lyapunov(*e), dtype=float)
+    return V0, tube_radius(V0, float(controller.k_y), float(controller.k_xy)), np.sqrt(2 * V0)
+
+
+def tie_ranks(names, tie_break):
+    """Tie-break position of every robot (``tie_break`` names first, then file order)."""
+    order = list(names) if tie_break is None else [str(n) for n in tie_break]
+    pos = {n: k for k, n in enumerate(order)}
+    return np.array([pos.get(n, len(order) + k) for k, n in enumerate(names)])
+
+
+def _a_brake(references, fallback: float):
+    """Largest |a| of each desired profile [m/s^2] (the acceleration its reference may use), else ``fallback``."""
+    out = []
+    for r in references.robots:
+        a = float(np.max(np.abs(r.profile.a))) if len(r.profile.a) else 0.0
+        out.append(a if a > 0 else fallback)
+    return np.array(out)
+
+
+def plan_for(setup):
+    """The :class:`~toolkit.fleet.planned.Plan` of a FleetSetup (tubes from its initial poses)."""
+    from toolkit.fleet.planned import plan
+
+    _, rho, _ = tracking_tubes(setup.controller, setup.references, setup.initial_pose)
+    return plan(
+        setup.references,
+        float(setup.diameter),
+        rho,
+        float(setup.sample_time),
+        float(setup.duration),
+        float(setup.gamma),
+        _a_brake(setup.references, float(setup.a_ref_max)),
+        tie_ranks(setup.references.names, setup.tie_break),
+        ranks=None if setup.ranks is None else np.asarray(setup.ranks),
+    )
+
+
+def _clock_loop(refs, T, K, rate_of):
+    n = refs.n
+    S, TAU, R = np.empty((K + 1, n)), np.empty((K + 1, n)), np.empty((K, n))
+    tau = np.zeros(n)
+    start = refs.start_time
+    for k in range(K):
+        s, _, _ = refs.profile_at(tau)
+        S[k], TAU[k] = s, tau
+        f = rate_of(k, k * T, s)
+        R[k] = f
+        tau = tau + f * np.clip(k * T + T - start, 0.0, T)
+    S[K], TAU[K] = refs.profile_at(tau)[0], tau
+    return S, TAU, R
+
+
+def dry_run_feedback(setup) -> DryRun:
+    """The paper's feedback coordination evaluated on the reference poses (perfect tracking)."""
+    refs, D, gamma, T = setup.references, float(setup.diameter), float(setup.gamma), float(setup.sample_time)
+    K = int(round(setup.duration / T))
+    n = refs.n
+    v_max = float(setup.controller.v_max)
+    nbrs = NeighbourList(D + max(gamma, 2 * v_max * T) + 1e-9, skin=max(20 * v_max * T, 0.05 * D))
+    rules = RulePriorities(refs.names, lane_width=D, tie_break=setup.tie_break) if setup.ranks is None else None
+    ranks = None if setup.ranks is None else np.asarray(setup.ranks)
+    last = {}
+
+    def rate_of(k, t, s):
+        if not setup.coordination:
+            return np.ones(n)
+        x, y, th, _ = refs.pose_and_curvature(s)
+        i, j = nbrs.update(x, y)
+        if not len(i):
+            return np.ones(n)
+        lower = (
+            np.where(ranks[i] > ranks[j], i, j)
+            if ranks is not None
+            else rule_lower(rules, i, j, x, y, th, refs.length - s, t, D, gamma)
+        )
+        f, delta = coordination_penalty(x, y, D, gamma, i, j, lower, n)
+        last.update(i=i, j=j, lower=lower, delta=delta)
+        return f
+
+    S, TAU, R = _clock_loop(refs, T, K, rate_of)
+    wait = []
+    if last:
+        from toolkit.model.shaping import penalty
+
+        held = penalty(last["delta"], gamma) < HELD
+        for a, b, lo in zip(last["i"][held], last["j"][held], last["lower"][held]):
+            wait.append((int(lo), int(b if lo == a else a)))
+    return DryRun(np.arange(K + 1) * T, S, TAU, R, tuple(rules.decisions) if rules is not None else (), tuple(wait))
+
+
+def dry_run_planned(setup, the_plan) -> DryRun:
+    """The planned rate table applied to the reference clocks (exactly the loop's references)."""
+    refs, T = setup.references, float(setup.sample_time)
+    K = the_plan.clock_rates.shape[0]
+    S, TAU, R = _clock_loop(refs, T, K, lambda k, t, s: the_plan.clock_rates[k])
+    wait = [
+        (d.lo, d.hi)
+        for d in the_plan.decisions
+        if R[-1, d.lo] < HELD
+        and TAU[-1, d.lo] < refs.duration[d.lo]
+        and S[-1, d.hi] <= (d.zone.b_i if d.hi == d.zone.i else d.zone.b_j)
+    ]
+    return DryRun(np.arange(K + 1) * T, S, TAU, R, (), tuple(wait))
+
+
+def _candidate_pairs(refs, D, rho, clearance, zones=None):
+    from toolkit.fleet.planned import conflict_zones
+
+    if zones is None:
+        zones = conflict_zones(refs, D, rho, clearance, 0.01 if float(np.sum(refs.length)) < 500 else 0.025)
+    return sorted({(z.i, z.j) for z in zones})
+
+
+def _cycles(edges):
+    """The strongly connected sets (more than one robot) of the wait-for graph: each holds a cycle."""
+    if not edges:
+        return []
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    nodes = sorted({u for e in edges for u in e})
+    idx = {u: k for k, u in enumerate(nodes)}
+    a = np.array([idx[u] for u, _ in edges])
+    b = np.array([idx[w] for _, w in edges])
+    g = coo_matrix((np.ones(len(a)), (a, b)), shape=(len(nodes), len(nodes)))
+    _, label = connected_components(g, directed=True, connection="strong")
+    groups = {}
+    for k, lab in enumerate(label):
+        groups.setdefault(int(lab), []).append(nodes[k])
+    return [sorted(m) for m in groups.values() if len(m) > 1]

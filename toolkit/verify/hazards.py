@@ -1,0 +1,152 @@
+"""The safety analysis's results: hazards, their kinds, the verdict and the report."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+
+import numpy as np
+
+from toolkit.verify.dryrun import DryRun
+
+__all__ = ["Verdict", "HazardKind", "Hazard", "SafetyReport"]
+
+
+class Verdict(str, Enum):
+    """Verdict of the safety analysis (INTERFACES item 1)."""
+
+    CERTIFIED = "certified"
+    HOLDS = "holds"
+    FAILS = "fails"
+
+
+class HazardKind(str, Enum):
+    """What the dry run predicts; the values are the user's words."""
+
+    COLLISION = "references collide"
+    CONTACT = "tubes overlap (contact possible)"
+    DEADLOCK = "deadlock"
+    INCOMPLETE = "does not finish"
+    HYPOTHESIS = "Theorem 1 hypothesis broken"
+    CONFLICT = "unplannable conflict"
+    TIE = "tie"
+    SAMPLE_TIME = "sample time too long for the sampled loop"
+
+
+@dataclass(frozen=True)
+class Hazard:
+    """One predicted hazard: what, which robots, when, where, and what would remove it."""
+
+    kind: HazardKind
+    robots: tuple
+    time: float | None
+    where: tuple | None
+    detail: str
+    remedy: str
+    blocking: bool = True
+    hypothesis: str = ""  # the hypothesis of a HYPOTHESIS hazard, to match it with the run's own check
+
+    def describe(self) -> str:
+        when = "" if self.time is None else f" at t = {self.time:.2f} s"
+        at = "" if self.where is None else f" near ({self.where[0]:.3f}, {self.where[1]:.3f})"
+        who = "robots " + ", ".join(self.robots) if len(self.robots) > 1 else f"robot {self.robots[0]}"
+        return f"{self.kind.value}: {who}{when}{at}: {self.detail}; remedy: {self.remedy}"
+
+    def to_dict(self) -> dict:
+        return {
+            "kind": self.kind.name.lower(),
+            "what": self.kind.value,
+            "robots": list(self.robots),
+            "time": None if self.time is None else round(self.time, 6),
+            "where": None if self.where is None else [round(float(v), 6) for v in self.where],
+            "detail": self.detail,
+            "remedy": self.remedy,
+            "blocking": self.blocking,
+            "line": self.describe(),
+        }
+
+
+@dataclass(frozen=True)
+class SafetyReport:
+    """The safety analysis of a scenario."""
+
+    method: str
+    verdict: Verdict
+    hazards: tuple
+    rho: np.ndarray
+    theta_bound: np.ndarray
+    V0: np.ndarray
+    names: tuple
+    smallest_margin: dict
+    reasons: tuple
+    desired: object
+    coordinated: object
+    dry: DryRun
+    plan: object = None
+    waits: dict = field(default_factory=dict)
+    finish_time: dict = field(default_factory=dict)
+    seconds: float = 0.0
+    sample_time: object = None  # toolkit.verify.sampling.SampleTimeBound.to_dict() of the desired references
+
+    @property
+    def blocking(self) -> list:
+        return [h for h in self.hazards if h.blocking]
+
+    def to_dict(self) -> dict:
+        return {
+            "method": self.method,
+            "verdict": self.verdict.value,
+            "hazards": [h.to_dict() for h in self.hazards],
+            "tubes": {
+                n: {
+                    "V0": round(float(self.V0[r]), 12),
+                    "rho": round(float(self.rho[r]), 9),
+                    "theta_e_bound": round(float(self.theta_bound[r]), 9),
+                }
+                for r, n in enumerate(self.names)
+            },
+            "smallest_margin": self.smallest_margin,
+            "reasons": list(self.reasons),
+            "theorem1_desired": self.desired.to_dict(),
+            "theorem1_coordinated": self.coordinated.to_dict(),
+            "waits": self.waits,
+            "finish_time": self.finish_time,
+            "zones": None if self.plan is None else len(self.plan.zones),
+            "decisions": (
+                [[self.names[d.hi], self.names[d.lo], d.rule] for d in self.plan.decisions]
+                if self.plan is not None
+                else [list(d) for d in self.dry.decisions]
+            ),
+            "sample_time": self.sample_time,
+        }
+
+    def lines(self) -> list:
+        """Readable summary, one line per hazard."""
+        out = [
+            f"safety analysis ({self.method} coordination, dry run under perfect tracking): "
+            f"{self.verdict.value.upper()}"
+        ]
+        for r, n in enumerate(self.names):
+            out.append(
+                f"  tube of robot {n}: V(0) = {self.V0[r]:.3g}, |e_xy| <= rho = {self.rho[r]:.4f} m, "
+                f"|theta_e| <= {np.degrees(self.theta_bound[r]):.1f} deg"
+            )
+        m = self.smallest_margin
+        if m.get("robots"):
+            out.append(
+                f"  smallest margin |p_ref,i - p_ref,j| - (D + rho_i + rho_j) = {m['margin']:.4f} m "
+                f"(robots {'-'.join(m['robots'])} at t = {m['time']:.2f} s near ({m['where'][0]:.3f}, "
+                f"{m['where'][1]:.3f}), between samples included)"
+            )
+        st = self.sample_time
+        if st is not None:
+            out.append(
+                f"  sample time: T* = {st['t_star']:.4g} s (worst at v_ref = {st['worst_v_ref']:g} m/s, omega_ref = "
+                f"{st['worst_omega_ref']:g} rad/s{', rest' if st['worst_at_rest'] else ''}); checked numerically: "
+                "spectral radius of the exact ZOH linearisation < 1 below T*"
+            )
+        for h in self.hazards:
+            out.append(("  HAZARD " if h.blocking else "  note: ") + h.describe())
+        for why in self.reasons:
+            out.append(f"  {why}")
+        return out

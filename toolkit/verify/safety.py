@@ -1,0 +1,387 @@
+"""Safety analysis of a fleet before any run: dry run, tracking tubes, hazards, verdict.
+
+*Dry run.* Every robot's reference clock is advanced with the coordination
+penalties computed on the references themselves (perfect tracking): the paper's
+feedback penalties (29)-(31) evaluated at the reference poses, or the planned
+rate table (:mod:`toolkit.fleet.planned`). No controller is needed; the recurrence is
+the fleet loop's own (``tau_{k+1} = tau_k + P_k run_k``).
+
+*Tracking tube.* By (20), ``dV/dt <= 0`` along the continuous-time closed loop
+(4), (15) whenever (18) holds, whatever ``v_ref`` and ``omega_ref`` do (cases 1 and
+2 of Theorem 1 are only needed for convergence, not for the bound). With ``V``
+from (19), ``V(t) <= V(0)`` gives
+``k_y/k_xy (sqrt(1 + k_xy^2 |e_xy|^2) - 1) <= V(0)``, i.e.
+``|e_xy(t)| <= rho = sqrt((1 + V(0) k_xy / k_y)^2 - 1) / k_xy`` and
+``|theta_e(t)| <= sqrt(2 V(0))``. ``V(0)`` is the controller's own ``lyapunov`` at
+the initial error. Hence: if the coordinated references keep
+``|p_ref,i(t) - p_ref,j(t)| >= D + rho_i + rho_j`` for all t, the robots never
+touch (continuous time). Between samples the references move at most
+``v_i + v_j`` relative to each other, so on ``[t_k, t_k+1]`` the distance is at least
+``(d_k + d_k+1 - (v_i + v_j) T) / 2``; the margin reported uses that bound.
+The sampled-data loop (ZOH at T) is not covered by Theorem 1: its excursion
+``max_k V(t_k) - V(0)`` is measured after a run.
+
+*Verdicts.* ``certified``: planned mode, every margin positive, Theorem 1's
+hypotheses hold on the desired and the coordinated references, every robot
+finishes; that is a proof for the continuous-time loop. ``holds``: hypotheses
+hold and no hazard is predicted, but no proof (feedback coordination acts on
+measured poses, so the coordinated references depend on the tracking errors).
+``fails``: a hazard or a violated hypothesis.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from toolkit.fleet.assumptions import check_desired_references, check_references
+from toolkit.model.unicycle import tracking_error
+from toolkit.verify.dryrun import (
+    HELD,
+    DryRun,
+    _candidate_pairs,
+    _cycles,
+    dry_run_feedback,
+    dry_run_planned,
+    plan_for,
+    tie_ranks,
+    tracking_tubes,
+    tube_radius,
+)
+from toolkit.verify.hazards import Hazard, HazardKind, SafetyReport, Verdict
+
+__all__ = [
+    "Verdict",
+    "HazardKind",
+    "Hazard",
+    "DryRun",
+    "SafetyReport",
+    "tube_radius",
+    "tracking_tubes",
+    "dry_run_feedback",
+    "dry_run_planned",
+    "plan_for",
+    "analyse",
+    "tie_ranks",
+    "HELD",
+    "sample_time_validity",
+]
+
+
+def analyse(setup, method: str = "feedback") -> SafetyReport:
+    """Safety analysis of a fleet before the run.
+
+    Parameters
+    ----------
+    setup : FleetSetup
+        The scenario's setup (``clock_rates`` is ignored: the plan is rebuilt for ``method="planned"``).
+    method : {"feedback", "planned"}
+
+    Returns
+    -------
+    SafetyReport
+    """
+    t0 = time.perf_counter()
+    refs, ctrl = setup.references, setup.controller
+    names = refs.names
+    D, T = float(setup.diameter), float(setup.sample_time)
+    V0, rho, th_b = tracking_tubes(ctrl, refs, setup.initial_pose)
+    planned = method == "planned" and setup.coordination
+    the_plan = plan_for(setup) if planned else None
+    dry = dry_run_planned(setup, the_plan) if planned else dry_run_feedback(setup)
+    K = dry.rates.shape[0]
+    t = dry.t
+    started = t[:K, None] >= refs.start_time[None, :]
+    _, v_prof, _ = refs.profile_at(dry.tau[:K])
+    v_ref = np.where(started, v_prof * dry.rates, 0.0)
+    x, y, _, kappa = refs.pose_and_curvature(np.clip(dry.s, 0.0, refs.length))
+    w_ref = kappa[:K] * v_ref
+    desired = check_desired_references(refs, ctrl, T, setup.duration, setup.a_ref_max)
+    coordinated = check_references(
+        t[:K], v_ref, w_ref, ctrl, names, label=f"coordinated references ({method} dry run)", a_ref_max=setup.a_ref_max
+    )
+    hazards = []
+    for rep in (desired, coordinated):
+        seen = set()
+        for v in rep.violations:
+            if (v.robot, v.hypothesis) in seen:
+                continue
+            seen.add((v.robot, v.hypothesis))
+            hazards.append(
+                Hazard(
+                    HazardKind.HYPOTHESIS,
+                    (v.robot,),
+                    v.time,
+                    None,
+                    f"{v.hypothesis} on the {rep.label} ({v.value:.4g} vs {v.limit:.4g})",
+                    "a slower or smoother desired profile, or a larger v_max/omega_max margin",
+                    hypothesis=v.hypothesis,
+                )
+            )
+    if the_plan is not None:
+        for a, b, why in the_plan.conflicts:
+            hazards.append(
+                Hazard(
+                    HazardKind.CONFLICT,
+                    (names[a], names[b]),
+                    None,
+                    None,
+                    why,
+                    "move a depot (start or end pose) off the other robot's lane",
+                )
+            )
+    # Margins of every pair whose paths come within reach (the others are separated by construction).
+    v_top = np.array([float(np.max(r.profile.v)) for r in refs.robots])
+    clearance = float(np.max(v_top)) * T + 0.002
+    pairs = _candidate_pairs(refs, D, rho, clearance, None if the_plan is None else the_plan.zones)
+    # No pair within reach: the margin is not a number worth reporting (JSON has no infinity).
+    best = {"margin": None, "robots": [], "time": None, "where": None}
+    held_now = (dry.rates < HELD) & started & (dry.tau[:K] < refs.duration)
+    if pairs:
+        pi = np.array([p[0] for p in pairs])
+        pj = np.array([p[1] for p in pairs])
+        d = np.hypot(x[:, pi] - x[:, pj], y[:, pi] - y[:, pj])  # (K + 1, m)
+        speed = dry.rates * v_top[None, :]
+        lb = 0.5 * (d[:-1] + d[1:] - (speed[:, pi] + speed[:, pj]) * T)
+        need = D + rho[pi] + rho[pj]
+        marg = np.minimum(np.minimum(d[:-1], d[1:]), lb) - need
+        kk = np.argmin(marg, axis=0)
+        col = np.arange(len(pairs))
+        m_min = marg[kk, col]
+        q = int(np.argmin(m_min))
+        k = int(kk[q])
+        best = {
+            "margin": round(float(m_min[q]), 9),
+            "robots": [names[pi[q]], names[pj[q]]],
+            "time": round(float(t[k]), 6),
+            "where": [
+                round(float(0.5 * (x[k, pi[q]] + x[k, pj[q]])), 6),
+                round(float(0.5 * (y[k, pi[q]] + y[k, pj[q]])), 6),
+            ],
+        }
+        for c in np.flatnonzero(m_min < 0):
+            a, b = int(pi[c]), int(pj[c])
+            dc = np.minimum(d[:-1, c], lb[:, c])
+            coll = np.flatnonzero(dc < D)
+            kind = HazardKind.COLLISION if len(coll) else HazardKind.CONTACT
+            k = int(coll[0]) if len(coll) else int(np.argmax(marg[:, c] < 0))
+            where = (0.5 * (x[k, a] + x[k, b]), 0.5 * (y[k, a] + y[k, b]))
+            held = [names[r] for r in (a, b) if held_now[k, r]]
+            if kind is HazardKind.COLLISION:
+                detail = f"centres {float(dc[k]):.4f} m apart < D = {D:g} m under perfect tracking"
+            else:
+                detail = (
+                    f"reference gap {float(np.min(d[:, c]) - D):.4f} m < rho_{names[a]} + rho_{names[b]} = "
+                    f"{float(rho[a] + rho[b]):.4f} m (smallest margin {float(m_min[c]):.4f} m)"
+                )
+            if held:
+                other = names[b] if held[0] == names[a] else names[a]
+                detail += f"; robot {held[0]} is held there by the penalty inside robot {other}'s lane"
+            if not setup.coordination:
+                remedy = "enable coordination (coordination.method: planned certifies it)"
+            elif planned:
+                remedy = "smaller initial offsets (smaller tubes) or a depot off the other lane"
+            elif kind is HazardKind.COLLISION:
+                remedy = (
+                    f"coordination.method: planned, or a priority for robot {held[0] if held else names[a]} "
+                    f"over the other, or a larger gamma"
+                )
+            else:
+                remedy = (
+                    f"a margin of {float(-m_min[c]):.4f} m more: smaller initial offsets, a larger gamma, or "
+                    "coordination.method: planned"
+                )
+            hazards.append(Hazard(kind, (names[a], names[b]), float(t[k]), where, detail, remedy))
+    # Completion, deadlocks (wait-for cycles, robots held to the end).
+    finished = dry.tau[-1] >= refs.duration - 1e-9
+    fin_idx = np.argmax(dry.tau >= refs.duration[None, :] - 1e-9, axis=0)
+    finish_time = {nm: (round(float(t[fin_idx[r]]), 6) if finished[r] else None) for r, nm in enumerate(names)}
+    waits = {}
+    for r, nm in enumerate(names):
+        h = held_now[:, r].astype(np.int8)
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], h, [0]])))
+        spans = [(round(float(t[a]), 6), round(float(t[b]), 6)) for a, b in zip(edges[::2], edges[1::2])]
+        if spans:
+            waits[nm] = spans
+    for cyc in _cycles(dry.wait_for):
+        hazards.append(
+            Hazard(
+                HazardKind.DEADLOCK,
+                tuple(names[r] for r in cyc),
+                float(t[-1]),
+                None,
+                "each waits for the next (a cycle in the wait-for graph)",
+                "explicit priorities, or coordination.method: planned (acyclic by construction)",
+            )
+        )
+    in_cycle = {r for cyc in _cycles(dry.wait_for) for r in cyc}
+    for r in np.flatnonzero(~finished):
+        by = sorted({names[b] for a, b in dry.wait_for if a == r})
+        if r in in_cycle:
+            continue
+        if held_now[-1, r]:
+            hazards.append(
+                Hazard(
+                    HazardKind.DEADLOCK,
+                    (names[r],),
+                    float(t[-1]),
+                    (float(x[-1, r]), float(y[-1, r])),
+                    "held by the penalty to the end" + (f" (by robot {', '.join(by)})" if by else ""),
+                    "explicit priorities, a depot off the lane, or coordination.method: planned",
+                )
+            )
+        else:
+            hazards.append(
+                Hazard(
+                    HazardKind.INCOMPLETE,
+                    (names[r],),
+                    float(t[-1]),
+                    None,
+                    f"reference at {float(dry.s[-1, r]):.3f} of {float(refs.length[r]):.3f} m at the end",
+                    "a longer duration",
+                )
+            )
+    for tt, lo, hi, rule in dry.decisions:
+        if "tie" in rule:
+            hazards.append(
+                Hazard(
+                    HazardKind.TIE,
+                    (lo, hi),
+                    float(tt),
+                    None,
+                    f"the rules cannot rank them: {rule}",
+                    "explicit priorities or coordination.tie_break",
+                    blocking=False,
+                )
+            )
+    st = sample_time_validity(setup)
+    if st.t_star <= float(setup.sample_time):
+        hazards.append(
+            Hazard(
+                HazardKind.SAMPLE_TIME,
+                tuple(names),
+                None,
+                None,
+                f"T = {float(setup.sample_time):g} s >= T* = {st.t_star:.4g} s, where the exact ZOH linearisation at "
+                f"v_ref = {st.v_ref:g} m/s, omega_ref = {st.omega_ref:g} rad/s"
+                f"{' (rest)' if st.at_rest else ''} loses convergence (spectral radius >= 1)",
+                f"a sample time below {st.t_star:.4g} s, or smaller gains k_x c_x, k_theta c_theta",
+            )
+        )
+    blocking = [h for h in hazards if h.blocking]
+    reasons = []
+    if blocking:
+        verdict = Verdict.FAILS
+    elif planned:
+        verdict = Verdict.CERTIFIED
+        reasons.append(
+            "certified: the planned references are fixed before the run, Theorem 1's hypotheses hold on "
+            "them, and every pair keeps |p_ref,i - p_ref,j| >= D + rho_i + rho_j (between samples too); "
+            "by (20) V_i(t) <= V_i(0), so the continuous-time loop is collision-free. The sampled-data "
+            "loop at T is not covered by Theorem 1: measure max_t V_i(t) - V_i(0) after the run."
+        )
+    else:
+        verdict = Verdict.HOLDS
+        engaged = bool(np.any(dry.rates < 1.0))
+        reasons.append(
+            "holds, not certified: "
+            + (
+                "feedback coordination acts on measured poses, so the coordinated references depend on the tracking "
+                "errors; the dry run under perfect tracking is evidence, not a proof (coordination.method: planned "
+                "can be certified)"
+                if engaged
+                else "the dry run never engages the penalties and keeps every pair outside the tubes; the margin is "
+                "positive, but the run's references are not fixed before it (use coordination.method: planned)"
+            )
+        )
+    return SafetyReport(
+        method=method if setup.coordination else "no",
+        verdict=verdict,
+        hazards=tuple(hazards),
+        rho=rho,
+        theta_bound=th_b,
+        V0=V0,
+        names=names,
+        smallest_margin=best,
+        reasons=tuple(reasons),
+        desired=desired,
+        coordinated=coordinated,
+        dry=dry,
+        plan=the_plan,
+        waits=waits,
+        finish_time=finish_time,
+        sample_time=st.to_dict(),
+        seconds=time.perf_counter() - t0,
+    )
+
+
+def sample_time_validity(setup):
+    """:func:`toolkit.verify.sampling.sample_time_bound` over the ranges of the desired references of ``setup``.
+
+    ``v_ref`` in [0, max v_des] and ``|omega_ref|`` up to max |omega_des| (kept inside the limits (14)),
+    sampled on each robot's reference clock. Without turns on the spot the grid is restricted to
+    path-following points ``omega_ref = kappa v_ref`` (|kappa| up to the largest ratio seen); with
+    turns the whole box is searched. Numerical evidence (a local, linearised statement).
+    """
+    from toolkit.verify.sampling import sample_time_bound
+
+    refs, ctrl = setup.references, setup.controller
+    frac = np.linspace(0.0, 1.0, 401)
+    v_hi = w_hi = kappa = 0.0
+    turns = False
+    for f in frac:
+        _, _, _, _, v, w = refs.state_at(f * refs.duration)
+        av, aw = np.abs(v), np.abs(w)
+        v_hi, w_hi = max(v_hi, float(av.max())), max(w_hi, float(aw.max()))
+        turns = turns or bool(np.any((av < 1e-12) & (aw > 1e-12)))
+        moving = av > 1e-9
+        if moving.any():
+            kappa = max(kappa, float(np.max(aw[moving] / av[moving])))
+    v_hi = min(v_hi, 0.999 * float(ctrl.v_max))
+    w_hi = min(w_hi, 0.999 * float(ctrl.omega_max))
+    return sample_time_bound(ctrl, v_hi, w_hi, kappa_max=None if turns else kappa)
+
+
+def prediction_outcomes(report: SafetyReport, result) -> list:
+    """Every blocking hazard the analysis predicted, and whether the run made it come true.
+
+    A predicted collision or contact comes true when the run has a collision of the same pair; a
+    deadlock or an incomplete robot when the robot did not complete; a hypothesis when the run's own
+    check of the coordinated references reports it.
+    """
+    pairs = {frozenset(c.robots) for c in result.collisions}
+    run_viol = {(v.robot, v.hypothesis) for v in (result.coordinated.violations if result.coordinated else [])}
+    out = []
+    for h in report.hazards:
+        if not h.blocking:
+            continue
+        if h.kind in (HazardKind.COLLISION, HazardKind.CONTACT):
+            true = frozenset(h.robots) in pairs
+        elif h.kind in (HazardKind.DEADLOCK, HazardKind.INCOMPLETE, HazardKind.CONFLICT):
+            true = any(not result.completed.get(r, True) for r in h.robots)
+        else:
+            true = any((r, h.hypothesis) in run_viol for r in h.robots)
+        d = h.to_dict()
+        d["came_true"] = bool(true)
+        out.append(d)
+    return out
+
+
+def tube_excursion(result, controller, report: SafetyReport) -> dict:
+    """``max_k V_i(t_k) - V_i(0)`` per robot: how far the sampled-data loop leaves the tube of (20).
+
+    Uses the controller's own ``lyapunov`` (19) on the recorded errors; a positive value is the
+    sampled-data effect (Theorem 1 is a continuous-time result).
+    """
+    K = len(result.v)
+    e = tracking_error(result.x[:K], result.y[:K], result.theta[:K], result.x_ref, result.y_ref, result.theta_ref)
+    V = np.asarray(controller.lyapunov(*e), dtype=float)
+    ex = V.max(axis=0) - report.V0
+    err = np.hypot(result.x[:K] - result.x_ref, result.y[:K] - result.y_ref).max(axis=0)
+    return {
+        "per_robot": {n: round(float(ex[r]), 12) for r, n in enumerate(result.names)},
+        "max_over_fleet": round(float(ex.max()), 12),
+        "max_position_error": {n: round(float(err[r]), 9) for r, n in enumerate(result.names)},
+        "rho": {n: round(float(report.rho[r]), 9) for r, n in enumerate(result.names)},
+    }
