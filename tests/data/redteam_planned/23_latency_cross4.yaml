@@ -1,0 +1,33 @@
+name: 23_latency_cross4
+description: >
+  The crossroad of four of 08 with a measurement latency of 3 samples (0.12 s) and no noise. Latency
+  voids the exact-pose hypothesis of Theorem 1.
+robot: {diameter: 0.07, v_max: 0.1, omega_max: 2.0}
+controller: {law: kostic2009, k_y: 11, k_xy: 20, c_x: 20, c_theta: 0.5, saturation: tanh,
+             k_x: complement, k_theta: complement}
+sample_time: 0.04
+duration: 90
+coordination: {enabled: true, method: planned, gamma: 0.1, priorities: rules}
+check: {a_ref_max: 1.0}
+sensing: {position_noise: 0.0, heading_noise: 0.0, latency: 3, seed: 7}
+robots:
+  - name: E
+    path: {start: [-0.9, -0.15, 0.0], segments: [{line: 1.8}]}
+    profile: {constant: 0.06, a_max: 0.05}
+    start_time: 0.0
+    offset: [-0.01, 0.01, 5.0]
+  - name: W
+    path: {start: [0.9, 0.15, 180.0], segments: [{line: 1.8}]}
+    profile: {constant: 0.06, a_max: 0.05}
+    start_time: 0.0
+    offset: [0.01, -0.01, -5.0]
+  - name: N
+    path: {start: [0.15, -0.9, 90.0], segments: [{line: 1.8}]}
+    profile: {constant: 0.06, a_max: 0.05}
+    start_time: 0.0
+    offset: [-0.01, 0.01, 5.0]
+  - name: S
+    path: {start: [-0.15, 0.9, -90.0], segments: [{line: 1.8}]}
+    profile: {constant: 0.06, a_max: 0.05}
+    start_time: 0.0
+    offset: [0.01, -0.01, -5.0]
