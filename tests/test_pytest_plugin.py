@@ -3,7 +3,10 @@
 import subprocess
 import sys
 import textwrap
+import time
 import xml.etree.ElementTree as ET
+
+import pytest
 
 SOUND = """\
 name: sound
@@ -31,6 +34,12 @@ from toolkit.controllers import Kostic2009
 
 def paper():
     return Kostic2009.paper_experiment()
+
+
+def rational():
+    from dataclasses import replace
+
+    return replace(Kostic2009.paper_experiment(), saturation_x="rational", saturation_theta="rational")
 """
 
 
@@ -42,17 +51,24 @@ def _project(tmp_path):
     (tmp_path / "pyproject.toml").write_text(
         textwrap.dedent("""\
         [tool.cftc]
-        controllers = ["laws.py:paper"]
+        controllers = ["laws.py:paper", "laws.py:rational"]
         """)
     )
     return tmp_path
 
 
+def _junit_cases(junit):
+    root = ET.parse(junit).getroot()
+    suite = root if root.tag == "testsuite" else root.find("testsuite")
+    return suite, suite.findall("testcase")
+
+
+@pytest.mark.slow
 def test_a_faulty_design_fails_one_item_and_the_junit_file_says_so(tmp_path):
     proj = _project(tmp_path)
     junit = tmp_path / "report.xml"
     r = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rf", f"--junitxml={junit}"],
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rfs", f"--junitxml={junit}"],
         cwd=proj,
         capture_output=True,
         text=True,
@@ -64,47 +80,82 @@ def test_a_faulty_design_fails_one_item_and_the_junit_file_says_so(tmp_path):
     assert "faulty.cftc.yaml::hazards::initial-overlap" in failed[0]
     assert "Traceback" not in r.stdout and "sympy" not in r.stdout.lower()
     assert "robots 1-3 overlap at t = 0" in r.stdout
-    # every claim of the sound controller and every hypothesis of both scenarios was an item, and passed
-    assert "pyproject.toml::theorem1::paper::eq20" in r.stdout or " passed" in r.stdout
-    root = ET.parse(junit).getroot()
-    suite = root if root.tag == "testsuite" else root.find("testsuite")
+    suite, cases = _junit_cases(junit)
     assert int(suite.get("failures")) == 1 and int(suite.get("errors")) == 0
-    cases = suite.findall("testcase")
+    full = [f"{c.get('classname')}.{c.get('name')}" for c in cases]
+    # Unique ids: the model's claims once for the project, not once per controller.
+    assert len(full) == len(set(full)), sorted(x for x in full if full.count(x) > 1)
+    assert sum(x.endswith(".theorem1.model.eq4") for x in full) == 1
     bad = [c for c in cases if c.find("failure") is not None]
-    full = {f"{c.get('classname')}.{c.get('name')}" for c in cases}
     assert (
         len(bad) == 1
         and f"{bad[0].get('classname')}.{bad[0].get('name')}" == "designs.faulty.cftc.yaml.hazards.initial-overlap"
     )
-    assert "robots 1-3 overlap at t = 0" in bad[0].find("failure").get("message", "") + bad[0].find("failure").text
+    text = bad[0].find("failure").get("message", "") + bad[0].find("failure").text
+    assert "robots 1-3 overlap at t = 0" in text
+    assert text.count("no two robots closer than D") <= 2  # the title once (message attribute and body)
     assert {
         "designs.sound.cftc.yaml.theorem1.robot-1.eq18b",
         "designs.faulty.cftc.yaml.theorem1.robot-2.eq18c",
         "pyproject.toml.theorem1.paper.eq20",
-    } <= full, sorted(full)
-    assert len(cases) > 20
+        "pyproject.toml.theorem1.rational.eq20",
+    } <= set(full), sorted(full)
+    # What does not apply is skipped with its reason, never passed: the faulty fleet's safety analysis
+    # (the robots overlap at t = 0) and the custom-shape claim of laws that use only tanh / rational.
+    skipped = {
+        f"{c.get('classname')}.{c.get('name')}": c.find("skipped") for c in cases if c.find("skipped") is not None
+    }
+    assert set(skipped) == {
+        "designs.faulty.cftc.yaml.hazards.predicted",
+        "designs.faulty.cftc.yaml.safety.verdict",
+        "pyproject.toml.theorem1.paper.shapes",
+        "pyproject.toml.theorem1.rational.shapes",
+    }, sorted(skipped)
+    assert "overlap at t = 0" in skipped["designs.faulty.cftc.yaml.safety.verdict"].get("message")
+    assert "only the built-in shapes" in skipped["pyproject.toml.theorem1.paper.shapes"].get("message")
+    assert len(cases) == 13 + 18 + 7 + 2 * 10
 
 
-def test_item_ids_are_readable_and_collection_needs_no_conftest(tmp_path):
-    proj = _project(tmp_path)
+def _collect(cwd, *args):
+    t0 = time.perf_counter()
     r = subprocess.run(
-        [sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider", "designs/faulty.cftc.yaml"],
-        cwd=proj,
+        [sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider", *args],
+        cwd=cwd,
         capture_output=True,
         text=True,
         timeout=120,
     )
+    return r, time.perf_counter() - t0
+
+
+def test_item_ids_are_readable_and_collection_needs_no_conftest(tmp_path):
+    proj = _project(tmp_path)
+    r, _ = _collect(proj, "designs/faulty.cftc.yaml")
     assert r.returncode == 0, r.stdout + r.stderr
     ids = [ln for ln in r.stdout.splitlines() if "::" in ln]
     assert "designs/faulty.cftc.yaml::theorem1::robot-3::eq18b" in ids
     assert "designs/faulty.cftc.yaml::hazards::initial-overlap" in ids
-    assert len(ids) == 3 * 5 + 1  # five hypotheses per robot, one hazard
+    assert len(ids) == 3 * 5 + 3  # five hypotheses per robot, the overlap, the dry run's hazards, the verdict
+
+
+def test_collection_is_cheap_and_computes_nothing(tmp_path):
+    """``--collect-only`` reads names only: no claim, no dry run (it took 28 s when it computed the reports)."""
+    proj = _project(tmp_path)
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    _, base = _collect(empty)  # pytest's and its plugins' own start-up on this machine, now
+    r, took = _collect(proj)
+    ids = [ln for ln in r.stdout.splitlines() if "::" in ln]
+    assert r.returncode == 0 and len(ids) == len(set(ids)) == 13 + 18 + 7 + 2 * 10, r.stdout
+    # <= 2 s on an idle machine; on a loaded one, what collecting the example adds to pytest's start-up.
+    assert took <= max(2.0, base + 1.0), (took, base)
 
 
 def test_a_broken_design_file_is_one_failing_item_naming_the_field(tmp_path):
     (tmp_path / "bad.cftc.yaml").write_text(SOUND.replace("duration: 40", "duration: -1"))
+    (tmp_path / "unreadable.cftc.yaml").write_text("robots: [1, 2")
     r = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rf"],
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rfs"],
         cwd=tmp_path,
         capture_output=True,
         text=True,
@@ -112,3 +163,30 @@ def test_a_broken_design_file_is_one_failing_item_naming_the_field(tmp_path):
     )
     assert r.returncode == 1
     assert "duration: must be > 0, got -1" in r.stdout and "Traceback" not in r.stdout
+    failed = [ln for ln in r.stdout.splitlines() if ln.startswith("FAILED")]
+    assert len(failed) == 2, r.stdout  # one per file; the bad file's other items are skipped, naming the first
+    assert any("unreadable.cftc.yaml::load" in ln for ln in failed)
+    assert "bad.cftc.yaml does not load (reported by bad.cftc.yaml::" in r.stdout
+    assert "2 failed, 12 skipped" in r.stdout
+
+
+@pytest.mark.slow
+def test_the_collected_ids_are_the_ids_the_checks_produce():
+    """The ids are written down for cheap collection; they must be what the derivations and checks give."""
+    import derivations
+    from toolkit.controllers import Kostic2009
+    from toolkit.testing.assertions import (
+        MODEL_CHECK_IDS,
+        controller_check_ids,
+        scenario_check_ids,
+        scenario_checks,
+        theorem1_checks,
+    )
+
+    assert [c.id for c in derivations.run_claims([], model=True)] == list(MODEL_CHECK_IDS)
+    rep = theorem1_checks(Kostic2009.paper_experiment(), "paper-32")
+    assert [c.id for c in rep.checks] == [f"theorem1::model::{c}" for c in MODEL_CHECK_IDS] + controller_check_ids(
+        "paper-32"
+    )
+    sc = scenario_checks("paper-exp2")
+    assert [c.id for c in sc.checks] == scenario_check_ids(["1", "2", "3", "4"])

@@ -27,7 +27,7 @@ def _mutant(name):
 def test_assert_theorem1_returns_the_report_for_the_paper():
     rep = assert_theorem1(Kostic2009.paper_experiment(), "paper")
     assert rep.ok and any(c.id == "theorem1::paper::eq20" and c.verdict == "holds" for c in rep.checks)
-    assert "\n" not in repr(rep) and "all hold" in repr(rep)
+    assert "\n" not in repr(rep) and "all that apply hold, 1 not applicable" in repr(rep)
     assert "| `theorem1::paper::eq20` | holds |" in rep._repr_markdown_()
 
 
@@ -74,3 +74,56 @@ def test_assert_profile_checks_the_limits_independently():
     assert all(c.ok for c in rep.checks)
     with pytest.raises(AssertionError, match=r"profile::feasible.*v_start"):
         assert_profile(path, {"v_max": 0.1, "omega_max": 2, "v_start": 0.3})
+
+
+def test_a_failure_message_says_each_thing_once_and_counts_in_the_right_number():
+    from importlib import resources
+
+    import yaml
+
+    from toolkit.scenarios.schema import scenario_from_dict
+    from toolkit.testing.assertions import plural
+
+    assert (plural(0, "hazard"), plural(1, "hazard"), plural(2, "hazard")) == ("0 hazards", "1 hazard", "2 hazards")
+    d = yaml.safe_load((resources.files("toolkit.scenarios") / "builtin" / "paper-exp2.yaml").read_text())
+    d["robots"] = [r for r in d["robots"] if str(r["name"]) != "4"]  # only the 1-2 contact is left
+    if "coordination" in d and isinstance(d["coordination"].get("priorities"), list):
+        d["coordination"]["priorities"] = [p for p in d["coordination"]["priorities"] if str(p) != "4"]
+    with pytest.raises(AssertionError) as e:
+        assert_scenario(scenario_from_dict(d, source="three"))
+    msg = str(e.value)
+    assert "1 blocking hazard predicted: hazards::contact::1-2" in msg and "(1 hazard predicted)" in msg
+    assert "1 hazards" not in msg and "1 checks" not in msg
+    for line in msg.splitlines()[1:]:
+        cid, claim = line.split(": ", 2)[:2]
+        assert line.count(claim) == 1, line  # the title is not repeated in the reason
+
+
+def test_a_check_that_does_not_apply_is_not_a_pass(tmp_path):
+    from toolkit.testing.assertions import scenario_checks
+
+    f = tmp_path / "overlap.yaml"
+    f.write_text(
+        "robot: {diameter: 0.07}\nrobots:\n"
+        "  - {name: a, path: {start: [0, 0, 0], segments: [{line: 1}]}, profile: {constant: 0.05}}\n"
+        "  - {name: b, path: {start: [0.03, 0, 90], segments: [{line: 1}]}, profile: {constant: 0.05}}\n"
+    )
+    rep = scenario_checks(f)
+    na = {c.id: c for c in rep.skipped}
+    assert set(na) == {"hazards::predicted", "safety::verdict"} and all(not c.applies and c.ok for c in na.values())
+    assert "overlap at t = 0" in na["safety::verdict"].message
+    assert "1 FAIL, 2 not applicable" in repr(rep) and "all hold" not in repr(rep)
+
+
+def test_the_testing_namespace_exports_its_api_only():
+    import toolkit.testing as t
+    import toolkit.testing.assertions as a
+    import toolkit.testing.plugin as p
+
+    for mod in (t, a, p):
+        assert set(mod.__all__) <= set(dir(mod))
+    assert set(t.__all__) >= {"assert_theorem1", "assert_scenario", "assert_profile", "DesignReport", "Check"}
+    public = {n for n in dir(t) if n[0] not in "_@"} - {"assertions", "plugin"}  # @: pytest's rewriting
+    assert public == set(t.__all__), public - set(t.__all__)
+    for name in ("np", "json", "re", "math", "dataclass"):
+        assert not hasattr(t, name) and name not in a.__all__

@@ -28,8 +28,6 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path as FsPath
 
-import numpy as np
-
 from toolkit.errors import ParameterError
 
 __all__ = [
@@ -38,10 +36,19 @@ __all__ = [
     "theorem1_checks",
     "scenario_checks",
     "profile_checks",
+    "model_checks",
+    "scenario_check_ids",
+    "controller_check_ids",
+    "MODEL_CHECK_IDS",
     "assert_theorem1",
     "assert_scenario",
     "assert_profile",
 ]
+
+
+def plural(n: int, word: str, words: str | None = None) -> str:
+    """``1 hazard``, ``2 hazards``: a count with its noun in the right number."""
+    return f"{n} {word if n == 1 else (words or word + 's')}"
 
 
 @dataclass(frozen=True)
@@ -55,9 +62,9 @@ class Check:
     claim : str
         What is claimed, in words.
     verdict : str
-        ``holds``, ``holds under hypotheses``, ``checked numerically``, ``not applicable`` or ``fails``.
+        ``holds``, ``holds under assumptions``, ``checked numerically``, ``not applicable`` or ``fails``.
     message : str
-        The reason of a failure (empty when it holds).
+        Why it fails, or why it does not apply (empty when it holds); never a repeat of ``claim``.
     counterexample : dict or None
         Where it fails: a point of the error space, or a robot, a time and a value.
     """
@@ -70,12 +77,18 @@ class Check:
 
     @property
     def ok(self) -> bool:
+        """False only for a refuted check (``fails``)."""
         return self.verdict != "fails"
 
-    def failure_text(self) -> str:
-        """The message an assertion shows: the claim, why it fails, the counterexample."""
-        text = f"{self.id}: {self.claim}: FAILS"
-        if self.message:
+    @property
+    def applies(self) -> bool:
+        """False for a check that does not apply to the design (``not applicable``): never counted as a pass."""
+        return self.verdict != "not applicable"
+
+    def failure_text(self, with_id: bool = True) -> str:
+        """The message an assertion shows: the claim, why it fails, the counterexample (each once)."""
+        text = f"{self.id}: {self.claim}: FAILS" if with_id else f"{self.claim}: FAILS"
+        if self.message and self.message != self.claim:
             text += f": {self.message}"
         if self.counterexample:
             text += f"; counterexample: {json.dumps(self.counterexample, sort_keys=True, default=str)[:400]}"
@@ -99,17 +112,26 @@ class DesignReport:
     def failures(self) -> list:
         return [c for c in self.checks if not c.ok]
 
+    @property
+    def skipped(self) -> list:
+        """The checks that do not apply to this design (neither passed nor failed)."""
+        return [c for c in self.checks if not c.applies]
+
+    def _tally(self) -> str:
+        bad, na = len(self.failures), len(self.skipped)
+        if not bad and not na:
+            return "all hold"
+        parts = [f"{bad} FAIL"] if bad else ["all that apply hold"]
+        if na:
+            parts.append(f"{na} not applicable")
+        return ", ".join(parts)
+
     def __repr__(self) -> str:
-        bad = len(self.failures)
-        return (
-            f"DesignReport({self.kind} {self.subject!r}: {len(self.checks)} checks, "
-            f"{'all hold' if not bad else f'{bad} FAIL'})"
-        )
+        return f"DesignReport({self.kind} {self.subject!r}: {plural(len(self.checks), 'check')}, {self._tally()})"
 
     def _repr_markdown_(self) -> str:
         rows = [
-            f"**{self.kind} `{self.subject}`**: {len(self.checks)} checks, "
-            f"{'all hold' if self.ok else f'{len(self.failures)} fail'}",
+            f"**{self.kind} `{self.subject}`**: {plural(len(self.checks), 'check')}, {self._tally()}",
             "",
             "| check | verdict | detail |",
             "|---|---|---|",
@@ -128,7 +150,7 @@ class DesignReport:
         )
         return (
             f"<p><b>{html.escape(self.kind)} <code>{html.escape(self.subject)}</code></b>: "
-            f"{len(self.checks)} checks, {'all hold' if self.ok else f'{len(self.failures)} fail'}</p>"
+            f"{plural(len(self.checks), 'check')}, {html.escape(self._tally())}</p>"
             f"<table><tr><th>check</th><th>verdict</th><th>detail</th></tr>{body}</table>"
         )
 
@@ -137,43 +159,112 @@ def _raise_if_failed(report: DesignReport) -> DesignReport:
     if not report.ok:
         lines = [c.failure_text() for c in report.failures]
         raise AssertionError(
-            f"{report.kind} {report.subject!r}: {len(lines)} of {len(report.checks)} checks fail\n" + "\n".join(lines)
+            f"{report.kind} {report.subject!r}: {len(lines)} of {plural(len(report.checks), 'check')} "
+            f"{'fails' if len(lines) == 1 else 'fail'}\n" + "\n".join(lines)
         )
     return report
 
 
 # ---------------------------------------------------------------- Theorem 1
+# The ids are known before anything is computed (the pytest plugin collects them without SymPy);
+# tests/test_pytest_plugin.py checks them against what the derivations produce.
+MODEL_CHECK_IDS = ("eq4", "eq5", "eq16", "eq17", "eq12", "eq10a", "eq10b")
+_CONTROLLER_CHECK_IDS = ("eq19", "eq20", "eq20-sign", "eq25", "eq27", "eq22-24", "eq18-14", "worst-case", "backends")
+
+
 def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "-", text).strip("-").lower() or "check"
 
 
-def theorem1_checks(controller, name: str = "user") -> DesignReport:
-    """Every claim of Theorem 1's proof for ``controller`` (the derivations run on its own code)."""
+def controller_check_ids(name: str) -> list:
+    """The ids of :func:`theorem1_checks` for one controller (without the model's), computed from nothing."""
+    return [f"theorem1::{_slug(name)}::{c}" for c in (*_CONTROLLER_CHECK_IDS, "shapes")]
+
+
+def _claim_check(c, cid: str) -> Check:
     import sympy as sp
 
+    verdict = str(getattr(c.verdict, "value", c.verdict))
+    claim = f"{c.equation} {c.title}".strip()
+    msg = ""
+    if verdict == "fails":
+        msg = "refuted"
+        if c.residual is not None:
+            msg = f"residual {sp.sstr(c.residual)[:300]} (should be 0)"
+        elif c.note:
+            msg = " ".join(c.note.split())[:300]
+    elif verdict == "not applicable":
+        msg = " ".join((c.note or "the claim does not apply to this law").split())
+    return Check(cid, claim, verdict, msg, c.counterexample if verdict == "fails" else None)
+
+
+_SHAPES_SEEN: dict = {}  # S-membership decided per expression: shared by every controller of a session
+
+
+def model_checks() -> list:
+    """The claims about the model and the built-in shaping functions (the same for every controller)."""
+    import derivations
+    from derivations import functions, kinematics
+
+    claims = [f() for f in kinematics.CLAIMS + functions.CLAIMS]
+    built_in = {}
+    claims += derivations.shape_claims([], built_in)
+    _SHAPES_SEEN.update(built_in)
+    return [_claim_check(c, f"theorem1::model::{_slug(c.id)}") for c in claims]
+
+
+def _controller_checks(controller, name: str) -> list:
     import derivations
 
-    claims = derivations.run_claims([(name, controller)])
-    checks = []
-    for c in claims:
-        verdict = str(getattr(c.verdict, "value", c.verdict))
-        short = c.id.split("/", 1)[1] if "/" in c.id else c.id
-        subject = c.subject or "model"
-        msg = ""
-        if verdict == "fails":
-            msg = f"{c.equation} {c.title}"
-            if c.residual is not None:
-                msg += f"; residual {sp.sstr(c.residual)[:300]} (should be 0)"
-        checks.append(
-            Check(
-                f"theorem1::{_slug(subject)}::{_slug(short)}",
-                f"{c.equation} {c.title}",
-                verdict,
-                msg,
-                c.counterexample if verdict == "fails" else None,
-            )
-        )
-    return DesignReport(name, "controller", tuple(checks), claims)
+    seen = dict(_SHAPES_SEEN)
+    if not seen:
+        derivations.shape_claims([], seen)
+        _SHAPES_SEEN.update(seen)
+    try:
+        from derivations import bounds
+        from derivations.claims import exact_controller
+
+        bounds.unit_shapes(exact_controller(controller))
+        readable = ""
+    except Exception as exc:  # noqa: BLE001 - the shapes cannot be decided: that check fails, with the reason
+        readable = f"the law's unit shapes cannot be read ({type(exc).__name__}: {' '.join(str(exc).split())[:200]})"
+    shapes = derivations.shape_claims([(name, controller)], seen)
+    out = [
+        _claim_check(c, f"theorem1::{_slug(name)}::{_slug(c.id.split('/', 1)[1] if '/' in c.id else c.id)}")
+        for c in derivations.controller_claims(controller, name)
+    ]
+    cid = f"theorem1::{_slug(name)}::shapes"
+    claim = "every other unit shape of the dissipation terms is in S (9)"
+    if readable:
+        out.append(Check(cid, claim, "fails", readable))
+    elif not shapes:
+        out.append(Check(cid, claim, "not applicable", "the law uses only the built-in shapes (10a), (10b)"))
+    else:
+        parts = [_claim_check(c, c.id) for c in shapes]
+        bad = [c for c in parts if not c.ok]
+        from derivations.claims import combine
+
+        verdict = str(combine(*(c.verdict for c in parts)))
+        msg = "; ".join(f"{c.id}: {c.message}" for c in bad) if bad else ", ".join(c.id for c in parts)
+        out.append(Check(cid, claim, verdict, msg, bad[0].counterexample if bad else None))
+    return out
+
+
+def theorem1_checks(controller, name: str = "user", model: bool = True) -> DesignReport:
+    """Every claim of Theorem 1's proof for ``controller`` (the derivations run on its own code).
+
+    Parameters
+    ----------
+    controller : Kostic2009-like
+        The law with its proof data.
+    name : str
+        Subject name in the ids, ``theorem1::<name>::eq20``.
+    model : bool
+        Also the claims about the model and the built-in shapes, ``theorem1::model::eq4`` (the same for
+        every controller: the pytest plugin collects them once).
+    """
+    checks = (model_checks() if model else []) + _controller_checks(controller, name)
+    return DesignReport(name, "controller", tuple(checks), None)
 
 
 def assert_theorem1(controller, name: str = "user") -> DesignReport:
@@ -231,92 +322,128 @@ def _load(scenario):
     raise ParameterError(f"scenario: must be a Scenario, a file or a built-in name, got {type(scenario).__name__}")
 
 
+def scenario_check_ids(names) -> list:
+    """The ids of :func:`scenario_checks` for robots ``names``, computed from the names alone."""
+    ids = [f"theorem1::robot-{_slug(str(n))}::{slug}" for n in names for slug, _ in _HYPOTHESES]
+    return ids + ["hazards::initial-overlap", "hazards::predicted", "safety::verdict"]
+
+
 def scenario_checks(scenario, certified: bool = False) -> DesignReport:
-    """Theorem 1's hypotheses on each robot's desired reference, and the hazard of overlap at t = 0."""
+    """Theorem 1's hypotheses on each robot's desired reference, the overlap at t = 0, and the safety analysis.
+
+    The ids are :func:`scenario_check_ids` of the robots' names: five hypotheses per robot, then
+    ``hazards::initial-overlap``, ``hazards::predicted`` (the dry run's blocking hazards, each named in the
+    message as ``hazards::<kind>::<robots>``) and ``safety::verdict``. When robots overlap at t = 0 the last
+    two are ``not applicable``: that one failure is the cause of every other.
+    """
     from toolkit.cli.guard import initial_overlaps
     from toolkit.fleet.assumptions import check_desired_references
 
     sc = _load(scenario)
     rep = check_desired_references(sc.references(), sc.controller, sc.sample_time, sc.duration, sc.a_ref_max)
     checks = []
+    text = dict(_HYPOTHESES)
     for r in rep.robots:
         by = {}
         for v in r.violations:
-            by.setdefault(_hypothesis_slug(v.hypothesis), v)
-        slugs = [s for s, _ in _HYPOTHESES] + sorted(set(by) - {s for s, _ in _HYPOTHESES})
-        text = dict(_HYPOTHESES)
-        for slug in slugs:
-            v = by.get(slug)
+            by.setdefault(_hypothesis_slug(v.hypothesis), []).append(v)
+        extra = sorted(set(by) - set(text))
+        for slug, _ in _HYPOTHESES:
+            vs = by.get(slug, [])
+            if slug == "eq14-v":  # a hypothesis outside the five (none for the kostic2009 law) is not lost
+                vs = vs + [v for e in extra for v in by[e]]
             cid = f"theorem1::robot-{_slug(r.robot)}::{slug}"
-            claim = text.get(slug, v.hypothesis if v else slug)
-            if v is None:
-                checks.append(Check(cid, claim, "checked numerically"))
-            else:
-                checks.append(
-                    Check(
-                        cid,
-                        claim,
-                        "fails",
-                        str(v),
-                        {"robot": v.robot, "time": v.time, "value": v.value, "limit": v.limit},
-                    )
+            if not vs:
+                checks.append(Check(cid, text[slug], "checked numerically"))
+                continue
+            v = min(vs, key=lambda v: v.time)
+            checks.append(
+                Check(
+                    cid,
+                    text[slug],
+                    "fails",
+                    "; ".join(str(w) for w in vs[:3]) + (f"; and {len(vs) - 3} more" if len(vs) > 3 else ""),
+                    {"robot": v.robot, "time": v.time, "value": v.value, "limit": v.limit},
                 )
+            )
     setup = sc.setup()
     hits = initial_overlaps(sc.names, setup.initial_pose[0], setup.initial_pose[1], sc.diameter)
     claim = f"no two robots closer than D = {sc.diameter:g} m at t = 0"
     if hits:
         a, b, d = hits[0]
+        pairs = ", ".join(f"{x}-{y}" for x, y, _ in hits)
         checks.append(
             Check(
                 "hazards::initial-overlap",
                 claim,
                 "fails",
-                f"robots {', '.join(f'{x}-{y}' for x, y, _ in hits)} overlap at t = 0",
+                f"robots {pairs} overlap at t = 0",
                 {"robots": [a, b], "distance": d, "diameter": sc.diameter},
             )
         )
+        why = f"robots {pairs} overlap at t = 0 (hazards::initial-overlap): the analysis starts from a collision"
+        checks.append(Check("hazards::predicted", _PREDICTED, "not applicable", why))
+        checks.append(Check("safety::verdict", _verdict_claim(sc.method, certified), "not applicable", why))
     else:
         checks.append(Check("hazards::initial-overlap", claim, "holds"))
         checks += _safety_checks(sc, setup, certified)
     return DesignReport(sc.name, "scenario", tuple(checks), rep)
 
 
-def _safety_checks(sc, setup, certified: bool) -> list:
-    """One item per hazard the safety analysis predicts (:mod:`toolkit.verify.safety`), and its verdict.
+_PREDICTED = "the dry run under perfect tracking predicts no blocking hazard"
 
-    Skipped when robots overlap at t = 0: that one failure is the cause of every other.
-    """
+
+def _verdict_claim(method, certified):
+    return (
+        f"safety analysis ({method} coordination): certified collision-free"
+        if certified
+        else f"safety analysis ({method} coordination): no hazard predicted"
+    )
+
+
+def _safety_checks(sc, setup, certified: bool) -> list:
+    """The safety analysis (:mod:`toolkit.verify.safety`): the predicted hazards, and its verdict."""
     from toolkit.verify.safety import Verdict, analyse
 
     saf = analyse(setup, sc.method)
-    out = []
+    named = []
     seen: dict = {}
     for h in saf.hazards:
         slug = f"hazards::{h.kind.name.lower().replace('_', '-')}::{'-'.join(_slug(r) for r in h.robots)}"
         seen[slug] = seen.get(slug, 0) + 1
-        cid = slug if seen[slug] == 1 else f"{slug}::{seen[slug]}"
-        where = {"robots": list(h.robots), "time": h.time, "where": None if h.where is None else list(h.where)}
-        out.append(
+        named.append((slug if seen[slug] == 1 else f"{slug}::{seen[slug]}", h))
+    blocking = [(cid, h) for cid, h in named if h.blocking]
+    if blocking:
+        first = blocking[0][1]
+        out = [
             Check(
-                cid,
-                h.kind.value,
-                "fails" if h.blocking else "checked numerically",
-                h.describe() if h.blocking else "",
-                where if h.blocking else None,
+                "hazards::predicted",
+                _PREDICTED,
+                "fails",
+                f"{plural(len(blocking), 'blocking hazard')} predicted: "
+                + "; ".join(f"{cid}: {h.describe()}" for cid, h in blocking),
+                {
+                    "robots": list(first.robots),
+                    "time": first.time,
+                    "where": None if first.where is None else list(first.where),
+                },
             )
-        )
-    if not saf.hazards:
-        out.append(
-            Check("hazards::none", "the dry run under perfect tracking predicts no hazard", "checked numerically")
-        )
-    claim = (
-        f"safety analysis ({saf.method} coordination): certified collision-free"
-        if certified
-        else f"safety analysis ({saf.method} coordination): no hazard predicted"
-    )
+        ]
+    else:
+        others = ", ".join(cid for cid, _ in named)
+        out = [
+            Check(
+                "hazards::predicted",
+                _PREDICTED,
+                "checked numerically",
+                f"non-blocking: {others}" if others else "",
+            )
+        ]
+    claim = _verdict_claim(saf.method, certified)
     reason = " ".join(saf.reasons)
     if saf.verdict is Verdict.FAILS:
-        out.append(Check("safety::verdict", claim, "fails", f"verdict fails ({len(saf.hazards)} hazards predicted)"))
+        n = len(blocking) or len(saf.hazards)
+        out.append(Check("safety::verdict", claim, "fails", f"verdict fails ({plural(n, 'hazard')} predicted)"))
     elif certified and saf.verdict is not Verdict.CERTIFIED:
         out.append(Check("safety::verdict", claim, "fails", f"verdict {saf.verdict.value}, not certified: {reason}"))
     elif saf.verdict is Verdict.CERTIFIED:
@@ -343,6 +470,8 @@ def assert_scenario(scenario_or_file, certified: bool = False) -> DesignReport:
 # ---------------------------------------------------------------- profiles
 def profile_checks(path, limits, tol: float = 1e-9, **plan) -> DesignReport:
     """Plan the profile and check every limit at every grid point, independently of the planner."""
+    import numpy as np
+
     from toolkit.errors import InfeasibleError
     from toolkit.paths.chain import Path, load_path
     from toolkit.paths.profiles import ProfileLimits, plan_profile

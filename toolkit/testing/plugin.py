@@ -3,8 +3,9 @@
 Installed with the toolkit (entry point ``pytest11``), it collects
 
 - scenario files named ``*.cftc.yaml`` under the test paths: one item per robot
-  and hypothesis of Theorem 1 (``crossroad.cftc.yaml::theorem1::robot-3::eq18b``)
-  and one per hazard (``crossroad.cftc.yaml::hazards::initial-overlap``);
+  and hypothesis of Theorem 1 (``crossroad.cftc.yaml::theorem1::robot-3::eq18b``),
+  the overlap at t = 0 (``::hazards::initial-overlap``), the dry run's blocking
+  hazards (``::hazards::predicted``) and the safety verdict (``::safety::verdict``);
 - controllers named in the ``[tool.cftc]`` table of the project's
   ``pyproject.toml`` (collected when pytest walks the project root, or when the
   file is named on the command line)::
@@ -12,18 +13,32 @@ Installed with the toolkit (entry point ``pytest11``), it collects
       [tool.cftc]
       controllers = ["my_law.py:my_controller", "package.module:NAME"]
 
-  one item per claim of Theorem 1's proof (``pyproject.toml::theorem1::my_controller::eq20``).
+  one item per claim of Theorem 1's proof (``pyproject.toml::theorem1::my_controller::eq20``),
+  and the claims about the model, the same for every law, once (``pyproject.toml::theorem1::model::eq4``).
 
-A failing item shows the claim, its message and its counterexample, never a
-SymPy traceback; ``pytest --junitxml=report.xml`` gives CI its usual report.
-A design file that cannot be loaded is one failing item naming the file and field.
+Collection reads only the file names and the robots' names: the item ids are known
+before anything is computed, so ``--collect-only``, ``-k``, ``-x`` and ``pytest-xdist``
+are cheap. The work happens when an item runs, once per design (its items share it).
+A claim that does not apply to the design is SKIPPED with its reason. A failing item shows
+the claim, its reason and its counterexample, never a SymPy traceback;
+``pytest --junitxml=report.xml`` gives CI its usual report. A design file that cannot be
+loaded fails one item naming the file and field; the design's other items are skipped.
 """
 
 from __future__ import annotations
 
 import pytest
 
-__all__ = ["DesignItem", "ScenarioFile", "ControllerTable"]
+__all__ = ["DesignItem", "ScenarioFile", "ControllerTable", "pytest_collect_file"]
+
+
+def _skip(reason):
+    """Skip the running item; the report names the item (its design file), not this module."""
+    try:
+        exc = pytest.skip.Exception(reason, _use_item_location=True)
+    except TypeError:  # an older pytest
+        exc = pytest.skip.Exception(reason)
+    raise exc
 
 
 class DesignCheckFailed(Exception):
@@ -33,79 +48,138 @@ class DesignCheckFailed(Exception):
 class DesignItem(pytest.Item):
     """One claim, hypothesis or hazard of a design."""
 
-    def __init__(self, *, check_id, compute, **kw):
+    def __init__(self, *, check_id, design, **kw):
         super().__init__(**kw)
         self.check_id = check_id
-        self._compute = compute
+        self._design = design
 
     def runtest(self):
-        check = self._compute(self.check_id)
+        check = self._design.check(self.check_id, self.nodeid)
+        if not check.applies:
+            _skip(f"not applicable: {check.message}" if check.message else "not applicable")
         if not check.ok:
-            raise DesignCheckFailed(check.failure_text())
+            raise DesignCheckFailed(check.failure_text(with_id=False))
 
     def repr_failure(self, excinfo, style=None):
         if isinstance(excinfo.value, DesignCheckFailed):
             return str(excinfo.value)
-        from toolkit.errors import ToolkitError
-
-        if isinstance(excinfo.value, ToolkitError):
-            return f"bad design file: {excinfo.value}"
         return super().repr_failure(excinfo, style)
 
     def reportinfo(self):
-        return self.path, None, f"{self.parent.name}::{self.name}"
+        return self.path, 0, f"{self.parent.name}::{self.name}"
 
 
 class _LoadError(pytest.Item):
-    """A design file that cannot be read: one failing item with the one-line reason."""
+    """A design file whose items cannot even be named: one failing item with the one-line reason."""
 
-    def __init__(self, *, error, **kw):
+    def __init__(self, *, error=None, design=None, **kw):
         super().__init__(**kw)
-        self.error = error
+        self.error, self._design = error, design
 
     def runtest(self):
-        raise DesignCheckFailed(self.error)
+        if self._design is not None:
+            self._design.report()  # raises the loader's one-line error
+        raise DesignCheckFailed(self.error or "the design file cannot be read")
 
     def repr_failure(self, excinfo, style=None):
-        return str(excinfo.value)
+        from toolkit.errors import ToolkitError
+
+        if isinstance(excinfo.value, (DesignCheckFailed, ToolkitError)):
+            return str(excinfo.value)
+        return super().repr_failure(excinfo, style)
 
     def reportinfo(self):
-        return self.path, None, self.name
+        return self.path, 0, self.name
 
 
-class _Cached:
-    """Computes a design's report once, on first use by any of its items."""
+class _Design:
+    """A design's report, computed once, on first use by any of its items.
 
-    def __init__(self, make):
-        self._make, self._report = make, None
+    If computing it raises, the first item fails with the one-line reason and the others are
+    skipped, naming that item. Checks the design produces that were not collected fail the
+    first item too: a gate never passes what it did not show.
+    """
+
+    def __init__(self, make, what, expected=()):
+        self._make, self._what, self._expected = make, what, list(expected)
+        self._report, self._error, self._failed_in, self._extra_reported = None, None, None, False
 
     def report(self):
-        if self._report is None:
-            self._report = self._make()
+        if self._report is None and self._error is None:
+            try:
+                self._report = self._make()
+            except Exception as exc:  # noqa: BLE001 - recorded and reported by the items
+                self._error = exc
+        if self._error is not None:
+            raise self._error
         return self._report
 
-    def check(self, check_id):
-        for c in self.report().checks:
+    def check(self, check_id, nodeid=""):
+        from toolkit.errors import ToolkitError
+
+        try:
+            report = self.report()
+        except ToolkitError as exc:
+            if self._failed_in is None:
+                self._failed_in = nodeid
+                raise DesignCheckFailed(f"bad design file: {exc}") from None
+            _skip(f"{self._what} does not load (reported by {self._failed_in})")
+        except Exception as exc:  # noqa: BLE001 - proof data SymPy cannot evaluate: one line, not a traceback
+            if self._failed_in is None:
+                self._failed_in = nodeid
+                raise DesignCheckFailed(
+                    f"{self._what} cannot be checked ({type(exc).__name__}: {' '.join(str(exc).split())[:200]})"
+                ) from None
+            _skip(f"{self._what} cannot be checked (reported by {self._failed_in})")
+        extra = [c for c in report.checks if c.id not in self._expected and not c.ok]
+        if extra and not self._extra_reported:
+            self._extra_reported = True
+            raise DesignCheckFailed("checks not collected fail: " + "; ".join(c.failure_text() for c in extra))
+        for c in report.checks:
             if c.id == check_id:
                 return c
         raise DesignCheckFailed(f"{check_id}: no longer produced by the design")
+
+
+def _robot_names(path):
+    """The robots' names of a scenario file from its YAML alone, or None when they cannot be read so."""
+    import yaml
+
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError):
+        return None
+    robots = data.get("robots") if isinstance(data, dict) else None
+    if not isinstance(robots, list) or not robots:
+        return None
+    names = []
+    for r in robots:
+        name = r.get("name") if isinstance(r, dict) else None
+        if isinstance(name, bool) or not isinstance(name, (str, int)):
+            return None
+        names.append(str(name))
+    return names if len(set(names)) == len(names) else None
 
 
 class ScenarioFile(pytest.File):
     """A ``*.cftc.yaml`` scenario file."""
 
     def collect(self):
-        from toolkit.errors import ToolkitError
-        from toolkit.testing.assertions import scenario_checks
+        from toolkit.testing.assertions import scenario_check_ids
 
-        cache = _Cached(lambda: scenario_checks(str(self.path)))
-        try:
-            report = cache.report()
-        except ToolkitError as exc:
-            yield _LoadError.from_parent(self, name="load", error=str(exc))
+        def make(p=str(self.path)):
+            from toolkit.testing.assertions import scenario_checks
+
+            return scenario_checks(p)
+
+        names = _robot_names(self.path)
+        if names is None:  # the loader gives the precise reason when the item runs
+            yield _LoadError.from_parent(self, name="load", design=_Design(make, self.path.name))
             return
-        for c in report.checks:
-            yield DesignItem.from_parent(self, name=c.id, check_id=c.id, compute=cache.check)
+        ids = scenario_check_ids(names)
+        design = _Design(make, self.path.name, ids)
+        for cid in ids:
+            yield DesignItem.from_parent(self, name=cid, check_id=cid, design=design)
 
 
 class ControllerTable(pytest.File):
@@ -115,8 +189,7 @@ class ControllerTable(pytest.File):
         import os
         import tomllib
 
-        from toolkit.errors import ToolkitError
-        from toolkit.testing.assertions import theorem1_checks
+        from toolkit.testing.assertions import MODEL_CHECK_IDS, controller_check_ids
 
         try:
             table = tomllib.loads(self.path.read_text(encoding="utf-8")).get("tool", {}).get("cftc", {})
@@ -132,31 +205,33 @@ class ControllerTable(pytest.File):
                 f"'FILE.py:NAME' strings, got {specs!r}",
             )
             return
-        from toolkit.cli.claims import _load_controller
-
+        if specs:  # the model's claims do not depend on the law: once per project
+            ids = [f"theorem1::model::{c}" for c in MODEL_CHECK_IDS]
+            model = _Design(_model_report, "the model's claims", ids)
+            for cid in ids:
+                yield DesignItem.from_parent(self, name=cid, check_id=cid, design=model)
         for spec in specs:
             name = spec.rsplit(":", 1)[-1]
             where = spec.rsplit(":", 1)[0]
             if where.endswith(".py") and not os.path.isabs(where):
                 spec = f"{self.path.parent / where}:{name}"
-            try:
-                ctrl = _load_controller(spec)
-            except ToolkitError as exc:
-                yield _LoadError.from_parent(self, name=f"theorem1::{name}::load", error=f"{self.path.name}: {exc}")
-                continue
-            cache = _Cached(lambda c=ctrl, n=name: theorem1_checks(c, n))
-            try:
-                report = cache.report()
-            except Exception as exc:  # proof data SymPy cannot evaluate: one line, not a traceback
-                yield _LoadError.from_parent(
-                    self,
-                    name=f"theorem1::{name}::load",
-                    error=f"{spec}: the proof data cannot be evaluated symbolically "
-                    f"({type(exc).__name__}: {' '.join(str(exc).split())[:200]})",
-                )
-                continue
-            for c in report.checks:
-                yield DesignItem.from_parent(self, name=c.id, check_id=c.id, compute=cache.check)
+            ids = controller_check_ids(name)
+            design = _Design(lambda s=spec, n=name: _controller_report(s, n), f"{self.path.name}: {spec}", ids)
+            for cid in ids:
+                yield DesignItem.from_parent(self, name=cid, check_id=cid, design=design)
+
+
+def _model_report():
+    from toolkit.testing.assertions import DesignReport, model_checks
+
+    return DesignReport("model", "model", tuple(model_checks()))
+
+
+def _controller_report(spec, name):
+    from toolkit.cli.claims import _load_controller
+    from toolkit.testing.assertions import theorem1_checks
+
+    return theorem1_checks(_load_controller(spec), name, model=False)
 
 
 def _has_cftc_table(path) -> bool:
