@@ -132,6 +132,7 @@ def _simulate_raw(raw, pose=None):
     return fleet.simulate(setup if pose is None else replace(setup, initial_pose=pose))
 
 
+@pytest.mark.slow
 def test_sensing_noise_is_seeded_per_run_and_the_row_is_its_scenario_with_that_seed():
     spec = small(
         vary={"sensing.position_noise": [0.0, 0.003]},
@@ -286,6 +287,7 @@ def test_table_is_records_or_a_dataframe():
 
 
 # ---------------------------------------------------------------- workers, streaming, resume
+@pytest.mark.slow
 def test_local_cluster_of_two_processes_gives_the_in_process_bytes_even_when_a_worker_dies():
     from distributed import Client, LocalCluster
 
@@ -312,6 +314,7 @@ def test_local_cluster_of_two_processes_gives_the_in_process_bytes_even_when_a_w
         assert killed and res.status is C.CampaignStatus.COMPLETE and res.csv() == serial
 
 
+@pytest.mark.slow
 def test_the_cli_on_an_existing_scheduler_writes_the_in_process_bytes(tmp_path):
     from distributed import LocalCluster
 
@@ -337,6 +340,7 @@ def test_the_cli_on_an_existing_scheduler_writes_the_in_process_bytes(tmp_path):
     assert "completion rate" in (tmp_path / "b" / "summary.md").read_text()
 
 
+@pytest.mark.slow
 def test_interrupted_campaign_keeps_what_finished_and_resume_gives_the_same_bytes(tmp_path):
     spec = small()
     full = C.run(spec).csv()
@@ -381,6 +385,7 @@ def test_interrupted_campaign_keeps_what_finished_and_resume_gives_the_same_byte
 
 
 # ---------------------------------------------------------------- the sample-time study
+@pytest.mark.slow
 def test_sample_time_study_breaks_down_where_the_bound_predicts_and_report_is_fresh():
     spec = C.load_campaign("sample-time")
     res = C.run(spec)

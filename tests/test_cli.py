@@ -45,6 +45,7 @@ def test_python_dash_m_toolkit_is_cftc():
     assert r.returncode == 0 and "derive" in r.stdout
 
 
+@pytest.mark.slow
 def test_derive_passes_for_the_paper(capsys):
     code, out, _ = run(["derive"], capsys)
     assert code == 0
@@ -60,6 +61,7 @@ def test_derive_rejects_mutants_with_exit_1_naming_the_claim(name, capsys):
     assert f"failed: {name}/eq20" in out or f"{name}/eq20," in out
 
 
+@pytest.mark.slow
 def test_derive_with_baselines_checks_their_lyapunov_claims(capsys):
     code, out, _ = run(["derive", "--baselines"], capsys)
     assert code == 0

@@ -35,6 +35,7 @@ def test_check_passes_the_paper_scenarios_hypotheses(name, capsys):
         assert "tubes overlap (contact possible): robots 1, 2" in out
 
 
+@pytest.mark.slow
 def test_check_certifies_the_planned_crossroad_and_prints_json(tmp_path, capsys):
     from importlib import resources
 
@@ -57,6 +58,7 @@ def test_check_certifies_the_planned_crossroad_and_prints_json(tmp_path, capsys)
     assert m["coordination_method"] == "planned" and m["tube_excursion"]["max_over_fleet"] <= 1e-9
 
 
+@pytest.mark.slow
 def test_simulate_exits_1_after_a_coordinated_collision_and_writes_everything(tmp_path, capsys):
     from toolkit.fleet.fleetgen import random_fleet
 
@@ -82,12 +84,14 @@ def violating(tmp_path):
     return f
 
 
+@pytest.mark.slow
 def test_check_reports_violations_with_exit_1(violating, capsys):
     code, out, _ = run(["check", str(violating)], capsys)
     assert code == 1
     assert "VIOLATION robot 3: |v_ref| < v_max" in out
 
 
+@pytest.mark.slow
 def test_simulate_refuses_a_violating_scenario_unless_forced(violating, tmp_path, capsys):
     out_dir = tmp_path / "run"
     code, out, _ = run(["simulate", str(violating), "-o", str(out_dir)], capsys)
@@ -96,6 +100,7 @@ def test_simulate_refuses_a_violating_scenario_unless_forced(violating, tmp_path
     assert code == 0 and (out_dir / "metrics.json").exists()
 
 
+@pytest.mark.slow
 def test_simulate_writes_metrics_series_and_figures(tmp_path, capsys):
     out_dir = tmp_path / "exp1"
     code, out, _ = run(["simulate", "paper-exp2", "--no-coordination", "-o", str(out_dir), "--plot"], capsys)
@@ -146,6 +151,7 @@ def reproduced(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_reproduce_writes_the_papers_figures_and_summary(reproduced):
     exp = reproduced / "experiments"
     for f in (
@@ -176,6 +182,7 @@ def test_reproduce_writes_the_papers_figures_and_summary(reproduced):
         "proof_map.md",
     ],
 )
+@pytest.mark.slow
 def test_committed_experiment_reports_are_not_stale(reproduced, name):
     committed = REPO / "reports" / name
     assert committed.exists(), f"{committed} missing: run `cftc reproduce`"

@@ -17,12 +17,14 @@ def regenerated(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_committed_comparison_is_not_stale(regenerated):
     committed = REPO / "reports" / "comparison.md"
     assert committed.exists(), "reports/comparison.md missing: run `cftc compare`"
     assert committed.read_text() == (regenerated / "comparison.md").read_text(), "stale: run `cftc compare`"
 
 
+@pytest.mark.slow
 def test_report_has_every_experiment_and_a_verdict_per_claim(regenerated):
     text = (regenerated / "comparison.md").read_text()
     for head in ("Experiment 1", "Experiment 2", "Experiment 3", "Experiment 4", "Local modes", "Verdicts"):

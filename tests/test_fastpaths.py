@@ -90,6 +90,7 @@ def test_numpy_paths_match_their_closed_forms(seed):
     assert float(wrap_angle(-np.pi)) == np.pi and float(wrap_angle(np.float64(3 * np.pi))) == np.pi
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n", [1, 7, 200])
 def test_reference_rows_cache_agrees_with_the_search(n):
     """FleetReferences.state_at with its row cache, against a fresh object at every query."""

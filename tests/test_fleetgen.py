@@ -35,6 +35,7 @@ def test_fleets_abide_by_the_rules(seed):
     assert check_desired_references(sc.references(), sc.controller, sc.sample_time, sc.duration, sc.a_ref_max).holds
 
 
+@pytest.mark.slow
 def test_measurement_on_a_few_fleets_and_the_crossroad():
     rows = [run_pair(scenario_from_dict(random_fleet(s))) for s in (0, 2, 3)]
     rows.append(run_pair(load_scenario("crossroad6")))

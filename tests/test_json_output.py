@@ -48,6 +48,7 @@ def violating(tmp_path):
     return f
 
 
+@pytest.mark.slow
 def test_check_json_holds_and_fails(violating, capsys):
     v = schema("check")
     code, doc, _ = run_json(["check", "warehouse-turns", "--json"], capsys)
@@ -113,6 +114,7 @@ def test_profile_json_with_the_sampled_reference(tmp_path, capsys):
     assert abs(last[1] - 0.7) < 1e-12 and abs(last[2] - 0.7) < 1e-12 and abs(last[3] - 1.5707963267948966) < 1e-15
 
 
+@pytest.mark.slow
 def test_simulate_json_run_and_refusal(violating, tmp_path, capsys):
     v = schema("simulate")
     code, doc, _ = run_json(

@@ -96,6 +96,7 @@ def _crossing_twice():
     )
 
 
+@pytest.mark.slow
 def test_crossing_twice_in_opposite_orders_is_a_cycle_of_events():
     from toolkit.fleet.planned import _Precedence
 

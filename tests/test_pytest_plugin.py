@@ -138,6 +138,7 @@ def test_item_ids_are_readable_and_collection_needs_no_conftest(tmp_path):
     assert len(ids) == 3 * 5 + 3  # five hypotheses per robot, the overlap, the dry run's hazards, the verdict
 
 
+@pytest.mark.slow
 def test_collection_is_cheap_and_computes_nothing(tmp_path):
     """``--collect-only`` reads names only: no claim, no dry run (it took 28 s when it computed the reports)."""
     proj = _project(tmp_path)
@@ -151,6 +152,7 @@ def test_collection_is_cheap_and_computes_nothing(tmp_path):
     assert took <= max(2.0, base + 1.0), (took, base)
 
 
+@pytest.mark.slow
 def test_a_broken_design_file_is_one_failing_item_naming_the_field(tmp_path):
     (tmp_path / "bad.cftc.yaml").write_text(SOUND.replace("duration: 40", "duration: -1"))
     (tmp_path / "unreadable.cftc.yaml").write_text("robots: [1, 2")

@@ -167,6 +167,7 @@ def test_case_2_y_e_converges_at_the_linearised_rate(W):
 
 
 # ------------------------------------------------------------------ end to end: profile, check, simulate, report
+@pytest.mark.slow
 def test_all_segment_kinds_end_to_end(tmp_path, capsys):
     import json
 

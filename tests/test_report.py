@@ -35,6 +35,7 @@ def test_committed_reports_are_not_stale(fresh, name):
     assert committed.read_text() == (fresh / name).read_text(), f"{name} is stale: run `cftc report`"
 
 
+@pytest.mark.slow
 def test_report_is_deterministic(fresh, tmp_path):
     fresh, _ = fresh
     assert main(["report", "--out", str(tmp_path)]) == 0

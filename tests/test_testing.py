@@ -38,6 +38,7 @@ def test_assert_theorem1_names_the_failing_claim_and_its_residual():
     assert "theorem1::mutant::eq20" in msg and "FAILS" in msg and "residual" in msg and "should be 0" in msg
 
 
+@pytest.mark.slow
 def test_assert_scenario_holds_for_the_paper_and_fails_with_a_counterexample(tmp_path):
     rep = assert_scenario("warehouse-turns")
     assert rep.ok and any(c.id == "safety::verdict" for c in rep.checks)
