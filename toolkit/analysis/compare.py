@@ -137,7 +137,7 @@ def low_speed_experiment(speeds=(0.01, 0.03, 0.1), duration=80.0, dist=DIST, rad
     """Experiment 2: a circle at each speed with camera noise, actuator lag and a wheel deadband."""
     rows, traces = [], {}
     for speed in speeds:
-        path = Path((0.0, 0.0, 0.0), [Arc(radius, 2 * math.pi * 3)])
+        path = Path((0.0, 0.0, 0.0), [Arc(radius, 2 * math.pi * 3, laps=True)])
         refs = _refs(path, speed, duration)
         t = refs[0]
         initial = (np.zeros(1), np.zeros(1), np.zeros(1))

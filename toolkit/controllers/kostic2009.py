@@ -85,6 +85,22 @@ class Kostic2009:
         _check_margin("k_x.margin", self.k_x, self.v_max)
         _check_margin("k_theta.margin", self.k_theta, self.omega_max)
 
+    def __repr__(self) -> str:
+        """The gains with their units and the saturation families by name (no function addresses)."""
+
+        def sat(s):
+            return f"{s.name!r}" + (f" {s.equation}" if getattr(s, "equation", "") else "")
+
+        def num(x, unit):
+            return f"{x:g} {unit}" if isinstance(x, (int, float)) else f"{x} {unit}"
+
+        return (
+            f"Kostic2009(k_y={num(self.k_y, 'rad/m')}, k_xy={num(self.k_xy, '1/m')}, c_x={num(self.c_x, '1/m')}, "
+            f"c_theta={num(self.c_theta, '1/rad')}, v_max={num(self.v_max, 'm/s')}, "
+            f"omega_max={num(self.omega_max, 'rad/s')}, saturation_x={sat(self.saturation_x)}, "
+            f"saturation_theta={sat(self.saturation_theta)}, k_x={self.k_x!r}, k_theta={self.k_theta!r})"
+        )
+
     # ------------------------------------------------------------------ factories
     @classmethod
     def paper_experiment(cls) -> Kostic2009:

@@ -331,7 +331,8 @@ def _read_canonical(text: str):
         angle = np.radians(b)
         lengths = np.where(is_arc, a * np.abs(angle), a)
         kappa = np.where(is_arc, np.copysign(1.0 / a, angle), 0.0)
-    segs = [Arc(r, th) if arc else Line(r) for arc, r, th in zip(is_arc.tolist(), a.tolist(), angle.tolist())]
+    arcs = zip(is_arc.tolist(), a.tolist(), angle.tolist())
+    segs = [Arc(r, th, laps=True) if arc else Line(r) for arc, r, th in arcs]  # a file: degrees, any laps
     path = Path.__new__(Path)
     path._build((start[0], start[1], math.radians(start[2])), tuple(segs), lengths, kappa)
     return path

@@ -20,7 +20,7 @@ curvature is across a knot. The rotation itself is timed by the profile.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -235,10 +235,32 @@ class Line(_Affine):
 
 @dataclass(frozen=True)
 class Arc(_Affine):
-    """A circular arc of radius ``radius`` [m] turning by ``angle`` [rad] (positive: left)."""
+    """A circular arc of radius ``radius`` [m] turning by ``angle`` [rad] (positive: left).
+
+    The angle is in radians (a path file gives it in degrees): ``Arc(0.2, math.radians(90))``.
+    ``|angle| > 2 pi`` is refused, since it is almost always degrees given as radians; an arc of
+    several laps says so with ``laps=True``.
+    """
 
     radius: float
     angle: float
+    laps: bool = field(default=False, kw_only=True, repr=False, compare=False)
+
+    def __post_init__(self):
+        a = self.angle
+        if (
+            not self.laps
+            and isinstance(a, (int, float))
+            and not isinstance(a, bool)
+            and abs(a) > 2 * math.pi * (1 + 1e-12)
+        ):
+            raise PathError(
+                f"Arc: angle is in radians, |angle| <= 2 pi; got {fmt(a)} "
+                f"(degrees? use math.radians({fmt(a)}) = {math.radians(a):.6g}; several laps: laps=True)"
+            )
+
+    def __repr__(self) -> str:
+        return f"Arc(radius={self.radius:g} m, angle={self.angle:.6g} rad = {math.degrees(self.angle):.6g} deg)"
 
     @property
     def length(self) -> float:
@@ -249,7 +271,7 @@ class Arc(_Affine):
         return math.copysign(1.0 / self.radius, self.angle), 0.0
 
     def trimmed(self, head, tail):
-        return Arc(self.radius, math.copysign((self.length - head - tail) / self.radius, self.angle))
+        return Arc(self.radius, math.copysign((self.length - head - tail) / self.radius, self.angle), laps=self.laps)
 
     def check(self, field):
         if not (math.isfinite(self.radius) and self.radius > 0):
@@ -263,9 +285,8 @@ class Arc(_Affine):
     @classmethod
     def from_spec(cls, field, val):
         val = _mapping(f"{field}.arc", val, ("radius", "angle"))
-        return cls(
-            _finite(f"{field}.arc.radius", val["radius"]), math.radians(_finite(f"{field}.arc.angle", val["angle"]))
-        )
+        angle = math.radians(_finite(f"{field}.arc.angle", val["angle"]))  # degrees in a file, any number of laps
+        return cls(_finite(f"{field}.arc.radius", val["radius"]), angle, laps=True)
 
 
 @dataclass(frozen=True)
@@ -338,6 +359,9 @@ class Turn(_Affine):
     def check(self, field):
         if not (math.isfinite(self.angle) and self.angle != 0):
             raise PathError(f"{field}.turn.angle: must be nonzero, got {fmt(math.degrees(self.angle))}")
+
+    def __repr__(self) -> str:
+        return f"Turn(angle={self.angle:.6g} rad = {math.degrees(self.angle):.6g} deg)"
 
     def to_dict(self):
         return {"turn": {"angle": math.degrees(self.angle)}}
