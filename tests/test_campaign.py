@@ -249,14 +249,14 @@ def test_compiled_engine_agrees_with_the_fleet_harness():
             "settle_time",
             "max_abs_v",
             "max_abs_omega",
-            "verdict",
+            "theorem1",
         ],
     )
     fl = C.run(C.campaign_from_dict({**d, "engine": "fleet"}))
     co = C.run(C.campaign_from_dict({**d, "engine": "compiled"}))
     for a, b in zip(fl.rows, co.rows):
         for m in d["metrics"]:
-            if m in ("completed", "verdict"):
+            if m in ("completed", "theorem1"):
                 assert a[m] == b[m]
             else:
                 # metrics() rounds distances to 9 decimals and the rows carry 12 digits.

@@ -19,7 +19,7 @@ A campaign file (strict YAML; every error names the file, the field path and the
                                     # combination); optional `side` [m] of the floor
     perturb: {initial_pose: [0.01, 0.01, 5.0]}      # per replicate: normal noise on the initial pose
                                                     # [m, m, deg] (std), drawn from the run's seed
-    metrics: [collisions, min_distance, completed, makespan, rms_error, settle_time, verdict]
+    metrics: [collisions, min_distance, completed, makespan, rms_error, settle_time, theorem1]
     engine: auto                    # auto | fleet | compiled (single robot: the compiled C loop)
     task_seconds: 1.0               # target length of one task (runs are batched to about this)
 

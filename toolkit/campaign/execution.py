@@ -159,7 +159,7 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
             "final_error": final,
             "max_abs_v": float(np.max(np.abs(U[0]))),
             "max_abs_omega": float(np.max(np.abs(U[1]))),
-            "verdict": "holds" if prep["verdict_holds"] else "fails",
+            "theorem1": "holds" if prep["verdict_holds"] else "fails",
             "outcome": "completed" if done else "incomplete",
         }
     else:
@@ -180,7 +180,7 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
             "final_error": max(mt["final_position_error"].values()),
             "max_abs_v": mt["max_abs_v"],
             "max_abs_omega": mt["max_abs_omega"],
-            "verdict": "holds" if (mt.get("theorem1") or {}).get("holds") else "fails",
+            "theorem1": "holds" if (mt.get("theorem1") or {}).get("holds") else "fails",
             "outcome": mt["status"],
         }
     m["robots"] = len(sc.robots)

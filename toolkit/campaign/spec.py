@@ -21,6 +21,7 @@ from pathlib import Path as FsPath
 import numpy as np
 
 from toolkit.errors import FileFormatError, ScenarioError, ToolkitError, fmt
+from toolkit.scenarios.keys import METRICS, allowed
 
 __all__ = [
     "CampaignSpec",
@@ -34,35 +35,9 @@ __all__ = [
 ]
 
 
-METRICS = (
-    "collisions",
-    "min_distance",
-    "completed",
-    "makespan",
-    "rms_error",
-    "settle_time",
-    "final_error",
-    "max_abs_v",
-    "max_abs_omega",
-    "verdict",
-    "outcome",
-)
-_TOP = {
-    "name",
-    "description",
-    "scenario",
-    "vary",
-    "seeds",
-    "seed",
-    "random_fleet",
-    "metrics",
-    "perturb",
-    "engine",
-    "task_seconds",
-    "settle_tolerance",
-}
+_TOP = allowed("campaign")  # the keys `cftc schema campaign` prints (toolkit.scenarios.keys)
 _KEY = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)(?:\[(\d+|\*)\])?$")
-_FLEET_KEYS = {"robots", "count", "seed", "side"}
+_FLEET_KEYS = allowed("campaign", "random_fleet")
 _FLEET_STREAM = 0x666C6565  # spawn key of the fleet seeds ("flee"), apart from the run seeds
 
 
@@ -309,7 +284,7 @@ def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpe
     pert = data.get("perturb")
     perturb = None
     if pert is not None:
-        if not isinstance(pert, dict) or set(pert) - {"initial_pose"}:
+        if not isinstance(pert, dict) or set(pert) - allowed("campaign", "perturb"):
             raise _err(source, "perturb", f"must be {{initial_pose: [sx, sy, sdeg]}}, got {fmt(pert)}")
         ip = pert.get("initial_pose")
         if not isinstance(ip, list) or len(ip) != 3:
@@ -318,6 +293,8 @@ def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpe
     mets = data.get("metrics", list(METRICS))
     if not isinstance(mets, list) or not mets:
         raise _err(source, "metrics", f"must be a non-empty list, got {fmt(mets)}")
+    # `verdict`, the old name of the theorem1 column (it meant Theorem 1's hypotheses, never what a run did).
+    mets = ["theorem1" if m == "verdict" else m for m in mets]
     for i, m in enumerate(mets):
         if m not in METRICS:
             raise _err(source, f"metrics[{i}]", f"unknown metric {fmt(m)} (expected one of {', '.join(METRICS)})")

@@ -30,7 +30,7 @@ def wilson_interval(successes: int, n: int, z: float = 1.959963984540054):
 _RATES = {
     "collisions": ("collision rate", lambda v: float(v) > 0),
     "completed": ("completion rate", lambda v: v == "1"),
-    "verdict": ("Theorem 1 holds", lambda v: v == "holds"),
+    "theorem1": ("Theorem 1's hypotheses hold", lambda v: v == "holds"),
 }
 
 
@@ -56,7 +56,7 @@ def aggregate(spec: CampaignSpec, rows) -> list[dict]:
                 label, pred = _RATES[m]
                 k = sum(bool(pred(r[m])) for r in ok)
                 agg["rates"][m] = (label, k, len(ok), *wilson_interval(k, len(ok)))
-            if m in ("verdict", "outcome", "completed"):
+            if m in ("theorem1", "outcome", "completed"):
                 continue
             vals = np.array([float(r[m]) for r in ok if r[m] not in ("",)], dtype=float)
             vals = vals[np.isfinite(vals)]
@@ -108,7 +108,7 @@ def summary_markdown(result: CampaignResult, extra: str = "") -> str:
     if extra:
         lines += [extra, ""]
     rate_cols = [m for m in spec.metrics if m in _RATES]
-    stat_cols = [m for m in spec.metrics if m not in ("verdict", "outcome", "completed")]
+    stat_cols = [m for m in spec.metrics if m not in ("theorem1", "outcome", "completed")]
     if rate_cols:
         lines += [
             "## Rates (95 % Wilson score intervals)",

@@ -134,7 +134,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     f.add_argument(
         "path",
-        help="path YAML file (start: [x, y, heading_deg], segments: [line: L | arc: {radius, angle}]); "
+        help="path YAML file (start: [x, y, heading_deg], segments: [line: L | arc: {radius, angle} | "
+        "clothoid: {length, curvature: [k0, k1]} | turn: {angle}], optional smooth: L); angles in degrees; "
+        "a turn on the spot needs --m-theta > 0 (its rate omega_max - m_theta leaves k_theta headroom, (18c)); "
         "format: `cftc schema path`",
     )
     f.add_argument("-o", "--output", help="profile JSON to write (required unless --json)")

@@ -56,22 +56,12 @@ from toolkit.paths.chain import Path, load_path
 from toolkit.paths.profiles import Profile, ProfileLimits, plan_profile
 from toolkit.paths.profiles.limits import ALPHA_MAX_DEFAULT
 from toolkit.paths.trajectory import load_trajectory_csv, trajectory_from_poses, trajectory_from_velocities
+from toolkit.scenarios.keys import allowed
 
 __all__ = ["Scenario", "RobotSpec", "load_scenario", "builtin_names", "scenario_from_dict"]
 
-_TOP = {
-    "name",
-    "description",
-    "robot",
-    "controller",
-    "sample_time",
-    "duration",
-    "coordination",
-    "check",
-    "robots",
-    "sensing",
-    "actuation",
-}
+# Every set of allowed keys comes from toolkit.scenarios.keys, which `cftc schema` prints.
+_TOP = allowed("scenario")
 
 
 @dataclass(frozen=True)
@@ -273,7 +263,7 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     """Validate a scenario mapping and build its paths and profiles."""
     c = _Ctx(source)
     data = c.mapping(data, "", _TOP, required=("robots",))
-    robot = c.mapping(data.get("robot", {}), "robot", {"diameter", "v_max", "omega_max", "axle", "wheel_radius"})
+    robot = c.mapping(data.get("robot", {}), "robot", allowed("scenario", "robot"))
     axle = c.number(robot["axle"], "robot.axle", positive=True) if "axle" in robot else None
     wheel_radius = (
         c.number(robot["wheel_radius"], "robot.wheel_radius", positive=True) if "wheel_radius" in robot else None
@@ -286,9 +276,7 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     duration = c.number(data.get("duration", 60.0), "duration", positive=True)
     if duration < T:
         raise c.err("duration", f"must be at least one sample_time ({T:g} s), got {duration:g}")
-    co = c.mapping(
-        data.get("coordination", {}), "coordination", {"enabled", "gamma", "priorities", "method", "tie_break"}
-    )
+    co = c.mapping(data.get("coordination", {}), "coordination", allowed("scenario", "coordination"))
     method = co.get("method", "feedback")
     if method not in ("feedback", "planned"):
         raise c.err("coordination.method", f"must be 'feedback' or 'planned', got {fmt(method)}")
@@ -296,7 +284,7 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     if not isinstance(enabled, bool):
         raise c.err("coordination.enabled", f"must be true or false, got {fmt(enabled)}")
     gamma = c.number(co.get("gamma", 0.1), "coordination.gamma", positive=True)
-    chk = c.mapping(data.get("check", {}), "check", {"a_ref_max"})
+    chk = c.mapping(data.get("check", {}), "check", allowed("scenario", "check"))
     a_ref_max = c.number(chk.get("a_ref_max", 1.0), "check.a_ref_max", positive=True)
     robots_in = data["robots"]
     if not isinstance(robots_in, list) or not robots_in:
@@ -348,7 +336,7 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     )
 
 
-_CTRL = {"law", "k_y", "k_xy", "c_x", "c_theta", "saturation", "k_x", "k_theta", "m_x", "m_theta"}
+_CTRL = allowed("scenario", "controller")
 
 
 def _controller(c, spec, v_max, w_max) -> Kostic2009:
@@ -386,9 +374,12 @@ def _controller(c, spec, v_max, w_max) -> Kostic2009:
         raise c.err("controller", str(exc)) from None
 
 
-_ROBOT = {"name", "path", "profile", "start_time", "offset", "sensing", "actuation", "faults", "trajectory"}
-_SENSING = {"position_noise", "heading_noise", "latency", "seed"}
-_ACTUATION = {"lag", "deadband", "wheel_speed_max"}
+_ROBOT = allowed("scenario", "robots")
+_SENSING = allowed("scenario", "sensing")  # a robot's own: the same without the fleet-wide seed
+_ACTUATION = allowed("scenario", "actuation")
+_FAULT = allowed("scenario", "robots", "faults")
+_PROFILE = allowed("scenario", "robots", "profile")
+_KINDS = ("constant", "segments", "optimal")
 
 
 def _count(c, value, fieldpath):
@@ -399,10 +390,10 @@ def _count(c, value, fieldpath):
 
 def _sensing(c, fp, spec, fleet):
     """``sensing``: noise std [m], [rad], latency [samples], seed (fleet-wide only)."""
-    allowed = _SENSING if fleet else _SENSING - {"seed"}
+    keys = _SENSING if fleet else allowed("scenario", "robots", "sensing")
     if not fleet and isinstance(spec, dict) and "seed" in spec:
         raise c.err(f"{fp}.seed", "unknown key (the seed is fleet-wide: give it in the top-level sensing)")
-    spec = c.mapping(spec, fp, allowed)
+    spec = c.mapping(spec, fp, keys)
     out = {}
     for key in ("position_noise", "heading_noise"):
         if key in spec:
@@ -440,7 +431,7 @@ def _faults(c, fp, spec):
     out = []
     for k, f in enumerate(spec):
         q = f"{fp}[{k}]"
-        f = c.mapping(f, q, {"at", "stop", "blind", "slow", "for"}, required=("at",))
+        f = c.mapping(f, q, _FAULT, required=("at",))
         kinds = [key for key in ("stop", "blind", "slow") if key in f]
         if len(kinds) != 1:
             raise c.err(q, f"must hold exactly one of stop, blind, slow; got {fmt(f)}")
@@ -463,7 +454,7 @@ def _faults(c, fp, spec):
     return tuple(out)
 
 
-_TRAJ = {"file", "start", "t", "x", "y", "theta", "v", "omega", "tol"}
+_TRAJ = allowed("scenario", "robots", "trajectory")
 
 
 def _trajectory(c, fp, spec, ctrl, base):
@@ -491,13 +482,11 @@ def _trajectory(c, fp, spec, ctrl, base):
                     raise c.err(f"{fp}.{k}", f"must be a list of numbers, got {fmt(v)}")
                 cols[k] = [c.number(a, f"{fp}.{k}[{j}]") for j, a in enumerate(v)]
             if set(cols) == {"t", "x", "y", "theta"}:
-                tr = trajectory_from_poses(
-                    cols["t"], cols["x"], cols["y"], cols["theta"], tol=tol, **lim, where=f"{fp}: "
-                )
+                tr = trajectory_from_poses(cols["t"], cols["x"], cols["y"], cols["theta"], tol=tol, **lim)
             elif set(cols) == {"t", "v", "omega"}:
                 if start is None:
                     raise c.err(f"{fp}.start", "missing (a t, v, omega trajectory needs [x, y, heading_deg])")
-                tr = trajectory_from_velocities(cols["t"], cols["v"], cols["omega"], start, **lim, where=f"{fp}: ")
+                tr = trajectory_from_velocities(cols["t"], cols["v"], cols["omega"], start, **lim)
             else:
                 raise c.err(fp, f"needs file, or lists t, x, y, theta, or t, v, omega; got {', '.join(sorted(cols))}")
     except (PathError, FileFormatError) as exc:
@@ -567,11 +556,11 @@ def _turn_limits(c, fp, spec, ctrl):
 
 
 def _profile(c, fp, spec, path, ctrl):
-    if not isinstance(spec, dict) or len(set(spec) & {"constant", "segments", "optimal"}) != 1:
+    if not isinstance(spec, dict) or len(set(spec) & set(_KINDS)) != 1:
         raise c.err(fp, f"must hold exactly one of constant, segments, optimal; got {fmt(spec)}")
     try:
         if "constant" in spec:
-            c.mapping(spec, fp, {"constant", "a_max", "m_theta", "alpha_max"})
+            c.mapping(spec, fp, _PROFILE - {"segments", "optimal"})
             speed = c.number(spec["constant"], f"{fp}.constant", positive=True)
             a = c.number(spec.get("a_max", 0.05), f"{fp}.a_max", positive=True)
             m_theta, alpha = _turn_limits(c, fp, spec, ctrl)
@@ -582,7 +571,7 @@ def _profile(c, fp, spec, path, ctrl):
             )
             return plan_profile(path, lim, solver="sweep"), f"constant {speed:g} m/s"
         if "segments" in spec:
-            c.mapping(spec, fp, {"segments", "a_max", "m_theta", "alpha_max"})
+            c.mapping(spec, fp, _PROFILE - {"constant", "optimal"})
             sp = spec["segments"]
             moving = [seg for seg in path.segments if seg.length > 0]
             if not isinstance(sp, list) or len(sp) != len(moving):
@@ -600,10 +589,11 @@ def _profile(c, fp, spec, path, ctrl):
             )
             prof = plan_profile(path, lim, solver="sweep", speeds=speeds)
             return prof, "per segment " + ", ".join(f"{v:g}" for v in speeds)
+        c.mapping(spec, fp, {"optimal"})  # its limits are inside: {optimal: {a_max: ...}}
         opt = c.mapping(
             spec["optimal"] if spec["optimal"] is not None else {},
             f"{fp}.optimal",
-            {"v_max", "a_max", "m_x", "m_theta", "a_lat", "jerk_max", "grid", "alpha_max"},
+            allowed("scenario", "robots", "profile", "optimal"),
         )
         v_cap = c.number(opt.get("v_max", ctrl.v_max), f"{fp}.optimal.v_max", positive=True)
         if v_cap > ctrl.v_max:
