@@ -275,15 +275,25 @@ def test_wilson_interval():
         assert 0.0 <= lo <= k / n <= hi <= 1.0
 
 
-def test_table_is_records_or_a_dataframe():
-    res = C.run(small(vary={"sample_time": [0.5]}, seeds=2))
+def test_table_has_typed_columns_and_converts_where_installed():
+    res = C.run(small(vary={"sample_time": [0.5]}, seeds=2, metrics=["collisions", "min_distance", "rms_error"]))
     tab = res.table
-    try:
-        import pandas
-
-        assert isinstance(tab, pandas.DataFrame) and list(tab["run"]) == [0, 1]
-    except ImportError:
-        assert [r["run"] for r in tab] == ["0", "1"] and tab[0]["status"] == "ok"
+    assert [r["run"] for r in tab] == [0, 1] and tab[0]["status"] == "ok" and len(tab) == 2
+    assert tab["min_distance"] == [math.inf, math.inf] and tab["collisions"] == [0, 0]  # one robot: inf
+    assert tab["sample_time"] == [0.5, 0.5] and tab["error"] == ["", ""]
+    for r, row in zip(tab, res.rows):  # the same numbers as runs.csv
+        assert all(str(r[c]) == row[c] or float(r[c]) == float(row[c]) for c in ("rms_error", "seed"))
+    assert "\n" not in repr(tab) and repr(tab).startswith("CampaignTable(2 runs")
+    assert repr(res) == f"CampaignResult({res.spec.name!r}: 2 of 2 runs, 0 raised, complete)"
+    for conv, lib in (("to_pandas", "pandas"), ("to_xarray", "xarray")):
+        try:
+            __import__(lib)
+        except ImportError:
+            with pytest.raises(ImportError, match=f"pip install {lib}"):
+                getattr(tab, conv)()
+            continue
+        out = getattr(tab, conv)()
+        assert list(out["rms_error"].values) == tab["rms_error"]
 
 
 # ---------------------------------------------------------------- workers, streaming, resume

@@ -54,6 +54,7 @@ from toolkit.campaign.spec import (
     load_campaign,
 )
 from toolkit.campaign.summary import (
+    CampaignTable,
     aggregate,
     breakdown,
     predicted_sample_time_bound,
@@ -65,6 +66,7 @@ __all__ = [
     "CampaignSpec",
     "CampaignResult",
     "CampaignStatus",
+    "CampaignTable",
     "RandomFleets",
     "Run",
     "load_campaign",

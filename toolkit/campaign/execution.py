@@ -281,17 +281,16 @@ class CampaignResult:
 
     @property
     def table(self):
-        """A pandas DataFrame when pandas is installed, else the list of row dicts (strings)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            return [dict(r) for r in self.rows]
-        df = pd.DataFrame(list(self.rows), columns=columns(self.spec))
-        for c in df.columns:
-            conv = pd.to_numeric(df[c], errors="coerce")
-            if conv.notna().sum() == (df[c] != "").sum():
-                df[c] = conv
-        return df
+        """The rows with typed columns (:class:`~toolkit.campaign.summary.CampaignTable`; ``.to_pandas()``)."""
+        from toolkit.campaign.summary import CampaignTable
+
+        return CampaignTable(columns(self.spec), self.rows)
+
+    def __repr__(self) -> str:
+        return (
+            f"CampaignResult({self.spec.name!r}: {len(self.rows)} of {self.spec.n_runs} runs, "
+            f"{self.errors} raised, {self.status.name.lower()})"
+        )
 
     @property
     def errors(self) -> int:

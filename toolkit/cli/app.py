@@ -69,7 +69,16 @@ def build_parser() -> argparse.ArgumentParser:
         "3 internal error. File formats: `cftc schema scenario|path|campaign` and the README. "
         "Start with `cftc reproduce`.",
     )
+    from toolkit import __version__
+
+    p.add_argument("--version", action="version", version=f"cftc {__version__}")
     p.add_argument("--debug", action="store_true", help="show the Python traceback of an internal error")
+    p.add_argument(
+        "-q", "--quiet", action="store_true", help="no progress bars (they are shown on a terminal only anyway)"
+    )
+    p.add_argument(
+        "-v", "--verbose", action="count", default=0, help="log each phase of the work and its duration on stderr"
+    )
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
     d = sub.add_parser(
@@ -218,7 +227,7 @@ def _add_fleet_commands(sub):
         description="List the built-in scenarios.",
         epilog="Example: cftc scenarios",
     )
-    s.set_defaults(func=fleet.cmd_scenarios)
+    s.set_defaults(func=schema.cmd_scenarios)
 
     c = sub.add_parser(
         "check",
@@ -230,8 +239,9 @@ def _add_fleet_commands(sub):
         "coordination under perfect tracking, the tracking tubes from (19), one line per "
         "predicted hazard, and the verdict certified / holds / fails.",
         epilog="Example: cftc check paper-exp2 --json. Scenario format: `cftc schema scenario`; "
-        "JSON schema: toolkit/schemas/check.json. Exit 0 when the hypotheses hold, 1 when not "
-        "(or when robots overlap at t = 0).",
+        "JSON schema: toolkit/schemas/check.json. Exit codes: 0 when Theorem 1's hypotheses hold and the "
+        "safety verdict is certified or holds; 1 when a hypothesis breaks, when the safety verdict is "
+        "'fails', or when robots overlap at t = 0; 2 bad input.",
     )
     c.add_argument("scenario", help="scenario YAML file or built-in name (see `cftc scenarios`)")
     c.add_argument(
@@ -307,14 +317,26 @@ def _add_fleet_commands(sub):
         metavar="N",
         help="worker processes of the local cluster (default: one per core; 0: in this process)",
     )
-    cp.add_argument("--resume", action="store_true", help="keep DIR/runs.csv and run only the missing runs")
+    ow = cp.add_mutually_exclusive_group()
+    ow.add_argument("--resume", action="store_true", help="keep DIR/runs.csv and run only the missing runs")
+    ow.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="DIR may hold an earlier campaign: its files (runs.csv, campaign.json, summary.md, figures) are "
+        "removed first; other files stay. Without it a non-empty DIR is refused",
+    )
     cp.set_defaults(func=campaign.cmd_campaign)
 
     b = sub.add_parser(
         "bench",
         help="benchmarks with ratios measured side by side in one run",
-        description="profiles: sweep vs CasADi NLP vs toppra; loop: one robot's closed loop vs "
-        "python-control; fleet: robot-steps/s for random fleets and peak memory.",
+        description="all (default): every benchmark below but campaign. profiles: the exact sweep vs the "
+        "CasADi NLP vs toppra (toppra comes with `pip install cftc[test]`). loop: one robot's closed loop vs "
+        "python-control. fleet: robot-steps/s of coordinated random fleets and peak memory (pyrvo's ORCA "
+        "beside it with `pip install cftc[bench]`). coordination: feedback vs planned coordination on random "
+        "fleets and the six-robot crossroad (--figure draws it). faults: sensing noise and latency, and a robot "
+        "stopping in each lane: collisions, min distance, completion, tracking error. campaign: runs/s of a "
+        "campaign serially, in process and on a local Dask cluster.",
         epilog="Example: cftc bench profiles --quick",
     )
     b.add_argument(
@@ -423,7 +445,13 @@ def main(argv=None) -> int:
     """Entry point of ``cftc``; returns the exit code (0 holds, 1 a check failed, 2 bad input, 3 internal error)."""
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
-    argv = [a for a in argv if a != "--debug"]  # accepted before or after the command
+    quiet = any(a in ("-q", "--quiet") for a in argv)
+    verbose = sum(2 if a == "-vv" else 1 for a in argv if a in ("-v", "-vv", "--verbose"))
+    # accepted before or after the command
+    argv = [a for a in argv if a not in ("--debug", "-q", "--quiet", "-v", "-vv", "--verbose")]
+    from toolkit.cli import progress
+
+    progress.configure(quiet=quiet, verbose=verbose)
     parser = build_parser()
     if not argv:
         parser.print_usage(sys.stderr)

@@ -8,11 +8,15 @@ from pathlib import Path as FsPath
 
 import numpy as np
 
-from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out
+from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, output_dir
+from toolkit.cli.progress import Phase, phase
 from toolkit.cli.staging import Staging
 from toolkit.errors import ParameterError
 
-__all__ = ["cmd_campaign", "run_builtin_studies"]
+__all__ = ["cmd_campaign", "run_builtin_studies", "OWNED"]
+
+#: What ``cftc campaign`` writes in its directory (``--overwrite`` clears these, and nothing else).
+OWNED = ("runs.csv", "campaign.json", "summary.md", "*_rate.png", "*_distribution.png")
 
 
 def _campaign_figures(stage, out_dir, result, mark=None):
@@ -71,35 +75,17 @@ def run_builtin_studies(out_dir, client=None, stage=None):
     base = FsPath(out_dir) / "campaigns"
     for name in campaign.builtin_campaigns():
         spec = campaign.load_campaign(name)
-        res = campaign.run(spec, client=client)
-        extra, mark = "", None
-        if name == "sample-time":
-            extra, b, _ = _sample_time_note(res)
-            mark = (b.t_star, "T* (linearised bound)")
-        stage.add(base / name / "runs.csv", res.csv())
-        stage.add(base / name / "summary.md", campaign.summary_markdown(res, extra=extra))
-        _campaign_figures(stage, base / name, res, mark=mark)
+        with phase(f"campaign {name}", total=spec.n_runs) as bar:
+            res = campaign.run(spec, client=client, on_rows=lambda rows, bar=bar: bar.update(len(rows)))
+        with phase(f"campaign {name}: summary and figures"):
+            extra, mark = "", None
+            if name == "sample-time":
+                extra, b, _ = _sample_time_note(res)
+                mark = (b.t_star, "T* (linearised bound)")
+            stage.add(base / name / "runs.csv", res.csv())
+            stage.add(base / name / "summary.md", campaign.summary_markdown(res, extra=extra))
+            _campaign_figures(stage, base / name, res, mark=mark)
     return stage
-
-
-def _campaign_progress():
-    if not sys.stderr.isatty():
-        return None
-
-    def show(done, total, elapsed):
-        frac = done / max(total, 1)
-        rate = done / elapsed if elapsed > 0 else 0.0
-        eta = (total - done) / rate if rate > 0 else float("nan")
-        print(
-            f"\r[{'#' * int(30 * frac):<30}] {done}/{total} runs, {rate:.1f} runs/s, ETA {eta:.0f} s ",
-            end="",
-            file=sys.stderr,
-            flush=True,
-        )
-        if done >= total:
-            print(file=sys.stderr)
-
-    return show
 
 
 def _campaign_client(args):
@@ -144,15 +130,18 @@ def cmd_campaign(args) -> int:
 
     import toolkit.campaign as campaign
 
-    out_dir = FsPath(args.output)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise ParameterError(f"-o: {args.output!r} exists and is not a directory")
+    overwrite = getattr(args, "overwrite", False)
+    if overwrite and args.resume:
+        raise ParameterError("--overwrite and --resume: choose one (--resume keeps runs.csv, --overwrite clears it)")
+    target = output_dir(args.output, command="campaign", owned=OWNED, overwrite=overwrite, keep=args.resume)
+    out_dir = target.path
     if args.workers is not None and args.workers < 0:
         raise ParameterError(f"--workers: must be >= 0, got {args.workers}")
     spec = campaign.load_campaign(args.file)
     runs_csv, meta = out_dir / "runs.csv", out_dir / "campaign.json"
-    done = _finished_runs(spec, out_dir, args.resume)
+    done = [] if overwrite else _finished_runs(spec, out_dir, args.resume)
     client, close = _campaign_client(args)  # before writing anything: an unreachable scheduler is bad input
+    target.clear()  # --overwrite: the earlier campaign's files go, the user's other files stay
     out_dir.mkdir(parents=True, exist_ok=True)
     meta.write_text(
         json.dumps(
@@ -177,9 +166,17 @@ def cmd_campaign(args) -> int:
         else f"{len(client.scheduler_info()['workers'])} workers at {client.scheduler.address}"
     )
     _out(f"{spec.name}: {spec.n_runs} runs ({len(done)} already done), {where}")
+    running = Phase(f"campaign {spec.name}", spec.n_runs, sys.stderr)
+    running.update(len(done))
+
+    def got(rows):
+        append(rows)
+        running.update(len(rows))
+
     try:
-        res = campaign.run(spec, client=client, done=done, on_rows=append, progress=_campaign_progress())
+        res = campaign.run(spec, client=client, done=done, on_rows=got)
     except KeyboardInterrupt:
+        running.close()
         fh.close()
         close()
         kept = len(campaign.parse_rows(spec, runs_csv.read_text()))
@@ -190,6 +187,7 @@ def cmd_campaign(args) -> int:
         )
         return 130
     except Exception as exc:  # a cluster failure (KilledWorker, lost scheduler): what finished is on disk
+        running.close()
         fh.close()
         close()
         print(
@@ -198,10 +196,12 @@ def cmd_campaign(args) -> int:
             file=sys.stderr,
         )
         return 3
+    running.close()
     fh.close()
     close()
-    stage = _stage_campaign(out_dir, spec, res)
-    stage.commit()
+    with phase(f"campaign {spec.name}: summary and figures"):
+        stage = _stage_campaign(out_dir, spec, res)
+        stage.commit()
     st = res.stats
     _out(
         f"{spec.name}: {res.status.value}; {st['ran']} runs in {st['seconds']:.2f} s "
@@ -220,7 +220,9 @@ def _finished_runs(spec, out_dir, resume):
     done = []
     if runs_csv.exists():
         if not resume:
-            raise FileFormatError(f"-o: {str(out_dir)!r} already holds runs.csv (use --resume, or another directory)")
+            raise FileFormatError(
+                f"-o: {str(out_dir)!r} already holds runs.csv (--resume continues it, --overwrite replaces it)"
+            )
         old = json.loads(meta.read_text()).get("digest") if meta.is_file() else None
         if old != spec.digest:
             raise FileFormatError(

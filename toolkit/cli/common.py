@@ -12,7 +12,7 @@ from pathlib import Path as FsPath
 
 from toolkit.errors import FileFormatError, ToolkitError
 
-__all__ = ["EXIT_OK", "EXIT_CHECK", "EXIT_INPUT", "EXIT_INTERNAL", "check_out_dir"]
+__all__ = ["EXIT_OK", "EXIT_CHECK", "EXIT_INPUT", "EXIT_INTERNAL", "check_out_dir", "OutputDir", "output_dir"]
 
 EXIT_OK, EXIT_CHECK, EXIT_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
@@ -31,6 +31,48 @@ def check_out_dir(path, flag="--out"):
     if p.exists() and not p.is_dir():
         raise FileFormatError(f"{flag}: {str(path)!r} exists and is not a directory")
     return p
+
+
+class OutputDir:
+    """An output directory that passed :func:`output_dir`; :meth:`clear` removes what the command wrote there."""
+
+    def __init__(self, path, owned, overwrite):
+        self.path, self.owned, self.overwrite = FsPath(path), tuple(owned), overwrite
+
+    def stale(self) -> list:
+        """The files in the directory that the command writes (its ``owned`` patterns)."""
+        if not self.path.is_dir():
+            return []
+        return sorted({f for pat in self.owned for f in self.path.glob(pat) if f.is_file() or f.is_symlink()})
+
+    def clear(self) -> list:
+        """With ``--overwrite``: remove the command's earlier files (not the user's others); the removed list."""
+        gone = self.stale() if self.overwrite else []
+        for f in gone:
+            f.unlink()
+        return gone
+
+
+def output_dir(path, *, command: str, owned=(), overwrite=False, keep=False, flag="-o") -> OutputDir:
+    """The one policy of every command that writes a directory, checked before any work.
+
+    A path that is a file is refused; an existing non-empty directory is refused unless ``--overwrite``
+    (then :meth:`OutputDir.clear`, called just before writing, removes what the command writes there:
+    the ``owned`` glob patterns, so no stale figure of an earlier run is left beside the new ones) or
+    ``keep`` (``campaign --resume`` continues what is there).
+
+    Raises
+    ------
+    FileFormatError
+        One line naming the flag, the directory and the way out (exit 2).
+    """
+    p = check_out_dir(path, flag)
+    if p.is_dir() and not overwrite and not keep and any(p.iterdir()):
+        raise FileFormatError(
+            f"{flag}: {str(path)!r} is not empty (--overwrite replaces what `cftc {command}` writes there; "
+            "or choose another directory)"
+        )
+    return OutputDir(p, owned, overwrite)
 
 
 def _number(name, positive=False, nonneg=False):
@@ -69,7 +111,9 @@ def _one_line(exc, limit=200) -> str:
 
 
 def _progress(label):
-    if not sys.stderr.isatty():
+    from toolkit.cli.progress import enabled
+
+    if not enabled():
         return None
 
     def show(k, K):

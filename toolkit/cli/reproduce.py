@@ -8,6 +8,7 @@ import toolkit.report as report
 from toolkit.cli.campaign import run_builtin_studies
 from toolkit.cli.claims import _run_claims, _stage_theorem1
 from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, check_out_dir
+from toolkit.cli.progress import phase
 from toolkit.cli.scenario import _check, _metrics, _run
 from toolkit.cli.staging import Staging
 
@@ -23,23 +24,27 @@ def cmd_reproduce(args) -> int:
     stage = Staging()
     _out("1/6 derivations: every claim of Theorem 1 against the code")
     ns = type("A", (), {"controller": None, "name": None, "baselines": False})()
-    claims, desc, secs = _run_claims(ns, quiet=True)
+    with phase("derivations"):
+        claims, desc, secs = _run_claims(ns, quiet=True)
     failed = [c.id for c in claims if c.verdict == "fails"]
     _out(f"    {len(claims)} claims, {len(failed)} failed ({secs:.2f} s)")
     _stage_theorem1(stage, out, claims, desc)
     _out("2/6 profiles and scenarios")
-    sc1, sc2 = load_scenario("paper-exp1"), load_scenario("paper-exp2")
-    r3 = next(r for r in sc2.robots if r.profile_kind == "optimal")
-    stage.add_figure(
-        exp / "profile_robot3.png",
-        profile_figure(r3.profile, r3.path, title=f"paper-exp2, robot {r3.name}: optimal v_des(s) and its caps"),
-    )
+    with phase("profiles and scenarios"):
+        sc1, sc2 = load_scenario("paper-exp1"), load_scenario("paper-exp2")
+        r3 = next(r for r in sc2.robots if r.profile_kind == "optimal")
+        stage.add_figure(
+            exp / "profile_robot3.png",
+            profile_figure(r3.profile, r3.path, title=f"paper-exp2, robot {r3.name}: optimal v_des(s) and its caps"),
+        )
     _out("3/6 Theorem 1's hypotheses on the desired references")
-    d1, d2 = _check(sc1), _check(sc2)
+    with phase("pre-run check"):
+        d1, d2 = _check(sc1), _check(sc2)
     _out(f"    paper-exp1: {'hold' if d1.holds else 'BROKEN'}; paper-exp2: {'hold' if d2.holds else 'BROKEN'}")
     _out("4/6 experiments at 25 Hz")
-    res1 = _run(sc1, label="paper-exp1")
-    res2 = _run(sc2, label="paper-exp2")
+    with phase("experiments"):
+        res1 = _run(sc1, label="paper-exp1")
+        res2 = _run(sc2, label="paper-exp2")
     for sc, res, d, key in ((sc1, res1, d1, "exp1"), (sc2, res2, d2, "exp2")):
         m = _metrics(sc, res, d)
         m["coordination"] = bool(sc.coordination)
@@ -50,14 +55,17 @@ def cmd_reproduce(args) -> int:
             + f"; min distance {res.min_distance:.4f} m; completed {sum(res.completed.values())}/{len(res.completed)}"
         )
     _out("5/6 figures and summary")
-    _stage_paper_figures(stage, exp, sc2, res1, res2)
-    summary = report.experiments_summary(sc1, res1, d1, sc2, res2, d2, claims)
-    ok = report.experiments_reproduced(sc1, res1, d1, sc2, res2, d2)
-    stage.add(exp / "summary.md", summary)
-    ok = _reproduce_warehouse(stage, out, claims, [("paper-exp1", d1), ("paper-exp2", d2)]) and ok
+    with phase("figures and summary"):
+        _stage_paper_figures(stage, exp, sc2, res1, res2)
+        summary = report.experiments_summary(sc1, res1, d1, sc2, res2, d2, claims)
+        ok = report.experiments_reproduced(sc1, res1, d1, sc2, res2, d2)
+        stage.add(exp / "summary.md", summary)
+    with phase("warehouse-turns"):
+        ok = _reproduce_warehouse(stage, out, claims, [("paper-exp1", d1), ("paper-exp2", d2)]) and ok
     _out("6/6 campaigns (in-process): the built-in studies sample-time, gamma-noise, gains")
     run_builtin_studies(out, client=None, stage=stage)
-    stage.commit()
+    with phase("writing the files"):
+        stage.commit()
     _out(f"wrote {len(stage.files)} files under {out}/ (summary: {exp / 'summary.md'})")
     _out("reproduced: " + ("yes" if ok and not failed else "NO (see the summary)"))
     return EXIT_OK if ok and not failed else EXIT_CHECK

@@ -13,7 +13,7 @@ import json
 
 from toolkit.scenarios import formats, keys
 
-__all__ = ["FORMATS", "add_command", "schema_text", "schema_json"]
+__all__ = ["FORMATS", "add_command", "schema_text", "schema_json", "cmd_scenarios", "first_sentence"]
 
 FORMATS = tuple(keys.FORMATS)
 
@@ -47,3 +47,40 @@ def add_command(sub, out):
     s.add_argument("format", nargs="?", choices=FORMATS, default="scenario", help="which format (default: scenario)")
     s.add_argument("--json", action="store_true", help="print the JSON Schema (draft 2020-12) instead")
     s.set_defaults(func=cmd_schema)
+
+
+def first_sentence(text: str, width: int = 90) -> str:
+    """The first sentence of ``text``, cut at a word (never inside ``0.25`` or ``e.g.``) with an ellipsis."""
+    import re
+
+    words = " ".join(text.split())
+    m = re.search(r"(?<=[a-z0-9)\]])\.(?=\s+[A-Z(]|$)", words)
+    sentence = words[: m.start() + 1] if m else words
+    if len(sentence) <= width:
+        return sentence
+    cut = sentence[: width - 1]
+    cut = cut[: cut.rfind(" ")] if " " in cut else cut
+    return cut.rstrip(",;:") + "..."
+
+
+def cmd_scenarios(args) -> int:
+    """``cftc scenarios``: the built-ins in aligned columns, each with the first sentence of its description."""
+    from toolkit.cli.common import EXIT_OK, _out
+    from toolkit.scenarios.schema import builtin_names, load_scenario
+
+    rows = []
+    for name in builtin_names():
+        sc = load_scenario(name)
+        rows.append(
+            (
+                name,
+                f"{len(sc.robots)} robots",
+                f"{sc.duration:g} s",
+                f"coordination {('off' if not sc.coordination else sc.method)}",
+                first_sentence(sc.description),
+            )
+        )
+    widths = [max(len(r[i]) for r in rows) for i in range(4)]
+    for r in rows:
+        _out(f"{r[0]:<{widths[0]}}  {r[1]:>{widths[1]}}  {r[2]:>{widths[2]}}  {r[3]:<{widths[3]}}  {r[4]}".rstrip())
+    return EXIT_OK
