@@ -416,3 +416,76 @@ def test_sample_time_study_breaks_down_where_the_bound_predicts_and_report_is_fr
             assert abs(float(r["final_error"]) - amp) < 1e-3 * amp
     committed = REPORTS / "sample-time" / "runs.csv"
     assert committed.read_text() == res.csv(), "reports/campaigns is stale: regenerate it (see README)"
+
+
+# ---------------------------------------------------------------- the output directory, progress
+def _small_file(tmp_path):
+    f = tmp_path / "small.yaml"
+    d = {
+        "name": "small",
+        "scenario": ONE_ROBOT,
+        "vary": {"sample_time": [0.5]},
+        "seeds": 2,
+        "engine": "fleet",
+        "metrics": ["completed", "rms_error", "settle_time"],
+    }
+    f.write_text(yaml.safe_dump(d))
+    return f
+
+
+def test_a_non_empty_directory_is_refused_unless_overwrite_which_clears_only_the_campaigns_files(tmp_path, capsys):
+    f = _small_file(tmp_path)
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    assert main(["campaign", str(f), "-o", str(out), "--workers", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "is not empty" in err and "--overwrite" in err and len(err.strip().splitlines()) == 1
+    assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]  # nothing written
+    (out / "old_distribution.png").write_bytes(b"stale figure of an earlier campaign")
+    (out / "runs.csv").write_text("not this campaign's\n")
+    assert main(["campaign", str(f), "-o", str(out), "--workers", "0", "--overwrite"]) == 0
+    names = sorted(p.name for p in out.iterdir())
+    assert "notes.txt" in names and "old_distribution.png" not in names and (out / "notes.txt").read_text() == "mine"
+    first = (out / "runs.csv").read_text()
+    assert first.startswith("run,combination,") and len(first.splitlines()) == 3
+    assert main(["campaign", str(f), "-o", str(out), "--workers", "0", "--overwrite"]) == 0
+    assert (out / "runs.csv").read_text() == first  # replaced, not appended
+    assert main(["campaign", str(f), "-o", str(out), "--overwrite", "--resume"]) == 2  # one or the other
+    assert "not allowed with argument" in capsys.readouterr().err
+    from toolkit.cli.common import output_dir
+
+    assert output_dir(tmp_path / "new", command="x").path == tmp_path / "new"  # a new directory is fine
+
+
+def test_progress_is_quiet_without_a_tty_and_v_logs_each_phase(tmp_path, capsys):
+    f = _small_file(tmp_path)
+    assert main(["campaign", str(f), "-o", str(tmp_path / "a"), "--workers", "0"]) == 0
+    assert capsys.readouterr().err == ""  # stderr is not a terminal here: no bar
+    assert main(["-v", "campaign", str(f), "-o", str(tmp_path / "b"), "--workers", "0"]) == 0
+    err = capsys.readouterr().err.splitlines()
+    assert any(ln.startswith("cftc: campaign small: ") and ln.endswith(" s") for ln in err), err
+    assert any(ln.startswith("cftc: campaign small: summary and figures: ") for ln in err), err
+
+
+def test_progress_bar_on_a_terminal_and_not_with_quiet():
+    import io
+
+    from toolkit.cli import progress
+
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    for quiet in (False, True):
+        progress.configure(quiet=quiet)
+        s = Tty()
+        with progress.phase("work", total=3, stream=s) as p:
+            for _ in range(3):
+                p.update()
+        assert ("work" in s.getvalue()) is (not quiet)
+    progress.configure()
+    plain = io.StringIO()
+    with progress.phase("work", stream=plain):
+        pass
+    assert plain.getvalue() == ""

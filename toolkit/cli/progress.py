@@ -50,7 +50,7 @@ class Phase:
     def __init__(self, label: str, total: int | None, stream):
         self.label, self.total, self.done, self._stream = label, total, 0, stream
         self.t0 = time.perf_counter()
-        self._bar = None
+        self._bar, self._fallback = None, False
         self._last = 0.0
         if enabled(stream):
             try:
@@ -60,24 +60,22 @@ class Phase:
             if tqdm is not None:
                 self._bar = tqdm(total=total, desc=label, file=stream, leave=False, dynamic_ncols=True)
             else:
-                self._bar = "fallback"
+                self._fallback = True
                 self._draw()
 
     def set_total(self, total: int) -> None:
         self.total = total
-        if self._bar not in (None, "fallback"):
+        if self._bar is not None:
             self._bar.total = total
             self._bar.refresh()
 
     def update(self, n: int = 1) -> None:
         self.done += n
-        if self._bar is None:
-            return
-        if self._bar == "fallback":
+        if self._fallback:
             now = time.perf_counter()
             if now - self._last >= 0.2 or (self.total and self.done >= self.total):
                 self._draw()
-        else:
+        elif self._bar is not None:
             self._bar.update(n)
 
     def _draw(self) -> None:
@@ -92,7 +90,7 @@ class Phase:
 
     def close(self) -> float:
         seconds = time.perf_counter() - self.t0
-        if self._bar == "fallback":
+        if self._fallback:
             print("\r\033[K", end="", file=self._stream, flush=True)
         elif self._bar is not None:
             self._bar.close()
