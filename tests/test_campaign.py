@@ -489,3 +489,12 @@ def test_progress_bar_on_a_terminal_and_not_with_quiet():
     with progress.phase("work", stream=plain):
         pass
     assert plain.getvalue() == ""
+
+
+def test_committed_campaign_reports_have_this_codes_columns():
+    """Cheap staleness check of every built-in study (the slow test above reruns sample-time in full)."""
+    for name in C.builtin_campaigns():
+        spec = C.load_campaign(name)
+        header = (REPORTS / name / "runs.csv").read_text().splitlines()[0]
+        assert header == ",".join(C.columns(spec)), f"reports/campaigns/{name} is stale: regenerate it (see README)"
+        assert "verdict" not in header.split(",")
