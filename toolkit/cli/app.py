@@ -58,6 +58,16 @@ class _Parser(argparse.ArgumentParser):
         raise _UsageError(f"{self.prog}: {message}")
 
 
+def _version() -> str:
+    """The installed distribution's version (the package's own ``toolkit.__version__``)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("cftc")
+    except PackageNotFoundError:  # run from a source tree that is not installed
+        return "unknown (not installed)"
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(
         prog="cftc",
@@ -69,9 +79,7 @@ def build_parser() -> argparse.ArgumentParser:
         "3 internal error. File formats: `cftc schema scenario|path|campaign` and the README. "
         "Start with `cftc reproduce`.",
     )
-    from toolkit import __version__
-
-    p.add_argument("--version", action="version", version=f"cftc {__version__}")
+    p.add_argument("--version", action="version", version=f"cftc {_version()}")
     p.add_argument("--debug", action="store_true", help="show the Python traceback of an internal error")
     p.add_argument(
         "-q", "--quiet", action="store_true", help="no progress bars (they are shown on a terminal only anyway)"

@@ -110,10 +110,12 @@ def _one_line(exc, limit=200) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
-def _progress(label):
-    from toolkit.cli.progress import enabled
+#: The progress switches of this process (``--quiet``, ``-v``), set by :func:`toolkit.cli.progress.configure`.
+PROGRESS = {"quiet": False, "verbose": 0}
 
-    if not enabled():
+
+def _progress(label):
+    if PROGRESS["quiet"] or not sys.stderr.isatty():
         return None
 
     def show(k, K):

@@ -24,9 +24,9 @@ import sys
 import time
 from contextlib import contextmanager
 
-__all__ = ["configure", "phase", "enabled", "Phase"]
+from toolkit.cli.common import PROGRESS as _STATE
 
-_STATE = {"quiet": False, "verbose": 0}
+__all__ = ["configure", "phase", "enabled", "Phase"]
 
 
 def configure(quiet: bool = False, verbose: int = 0) -> None:
