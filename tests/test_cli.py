@@ -52,6 +52,7 @@ def test_derive_passes_for_the_paper(capsys):
     assert "0 failed" in out and "paper-32/eq20" in out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["dropped_y_term", "flipped_sign", "extra_term", "no_cosine", "cos_instead_of_sinc"])
 def test_derive_rejects_mutants_with_exit_1_naming_the_claim(name, capsys):
     code, out, _ = run(["derive", "--controller", f"{DATA / 'mutants.py'}:{name}", "--name", name], capsys)

@@ -22,6 +22,7 @@ def test_scenarios_lists_the_builtins(capsys):
     assert code == 0 and "paper-exp1" in out and "paper-exp2" in out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["paper-exp1", "paper-exp2"])
 def test_check_passes_the_paper_scenarios_hypotheses(name, capsys):
     code, out, _ = run(["check", name], capsys)

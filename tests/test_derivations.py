@@ -215,6 +215,7 @@ def test_the_corpus_covers_every_class_with_40_variants():
         assert classes[cls] >= 2, cls
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("variant", CORPUS, ids=lambda v: v.name)
 def test_corpus_variant_gets_its_verdict_from_the_right_claim(variant):
     _, claims = corpus_run(variant)

@@ -181,6 +181,7 @@ def test_a_robot_parked_on_a_lane_is_predicted_as_a_deadlock_and_planned_avoids_
     assert pl.verdict is Verdict.CERTIFIED and pl.plan.decisions[0].rule == "robot a ends inside the zone"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("T, flagged", [(0.04, False), (0.9, False), (1.2, True), (2.0, True)])
 def test_a_sample_time_beyond_the_zoh_bound_is_a_hazard(T, flagged):
     # At rest the x_e loop of (32) is x_e+ = (1 - T k_x c_x) x_e with k_x c_x = 0.1 * 20 = 2 /s: it loses
