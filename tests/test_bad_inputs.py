@@ -404,6 +404,11 @@ CASES = [
     (["scenarios", "extra"], 2, "unrecognized arguments: extra"),
     (["schema", "robot"], 2, "invalid choice: 'robot'"),
     (["schema", "path", "scenario"], 2, "unrecognized arguments"),
+    (["schema", "--yaml"], 2, "unrecognized arguments: --yaml"),
+    # one output-directory policy: a non-empty directory is refused before any work, naming --overwrite
+    (["campaign", "sample-time", "-o", "{d}", "--workers", "0"], 2, "is not empty (--overwrite replaces what"),
+    (["campaign", "sample-time", "-o", "{d}", "--resume", "--overwrite"], 2, "not allowed with argument"),
+    (["campaign", "sample-time", "-o", "{d}/good.yaml"], 2, "exists and is not a directory"),
 ]
 
 

@@ -3,6 +3,10 @@
 The entry of the pipeline for a design: :mod:`~toolkit.scenarios.schema` turns a YAML file (or a
 mapping) into a validated scenario (robots with paths, profiles and initial poses, the controller,
 coordination, sensing, actuation and faults); every error names the file, the field path and the
-value. The built-in scenarios (``paper-exp1``, ``paper-exp2``, ``crossroad6``, ``warehouse-turns``)
-and campaign files ship as package data.
+value. :mod:`~toolkit.scenarios.keys` holds every key of the file formats once (the validators' allowed
+keys), and :mod:`~toolkit.scenarios.formats` generates ``cftc schema``'s annotated examples and JSON
+Schemas from it. The built-in scenarios (``paper-exp1``, ``paper-exp2``, ``crossroad6``,
+``warehouse-turns``) and campaign files ship as package data.
 """
+
+__all__: list[str] = []  # the modules are the API: toolkit.scenarios.schema, .keys, .formats
