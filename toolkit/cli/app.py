@@ -179,7 +179,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     f.add_argument("--m-x", type=num("--m-x", nonneg=True), default=0.0, help="headroom left for k_x, (18b) [m/s]")
     f.add_argument(
-        "--m-theta", type=num("--m-theta", nonneg=True), default=0.0, help="headroom left for k_theta, (18c) [rad/s]"
+        "--m-theta",
+        type=num("--m-theta", nonneg=True),
+        default=0.0,
+        help="headroom left for k_theta, (18c) [rad/s]; a path with a turn on the spot needs it > 0 (the turn "
+        "runs at omega_max - m_theta), e.g. --m-theta 0.05",
     )
     f.add_argument("--a-max", type=num("--a-max"), help="tangential acceleration limit [m/s^2] (default: unlimited)")
     f.add_argument("--a-lat", type=num("--a-lat"), help="lateral acceleration limit [m/s^2] (default: none)")
