@@ -66,7 +66,7 @@ def build_parser() -> argparse.ArgumentParser:
             "Theorem 1 from the code, velocity profiles v_des(s), and a coordinated-fleet simulator."
         ),
         epilog="Exit codes: 0 all holds, 1 a check failed, 2 bad input (one line on stderr, nothing written), "
-        "3 internal error. File formats: `cftc schema scenario|path|campaign` and the README. "
+        "3 internal error. File formats: `cftc schema scenario|path|campaign` and docs/formats/. "
         "Start with `cftc reproduce`.",
     )
     p.add_argument("--debug", action="store_true", help="show the Python traceback of an internal error")
@@ -99,7 +99,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     d.epilog = (
         "Example: cftc derive --controller my_law.py:my_controller --name mine. The controller interface is "
-        "described in the README (section 'Command line'). Exit 0 when every claim holds, 1 when one fails."
+        "described in docs/howto-own-law.md. Exit 0 when every claim holds, 1 when one fails."
     )
     d.set_defaults(func=derive.cmd_derive)
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 __all__ = ["FORMATS", "add_command"]
 
 PATH = """\
-# A path: a start pose and a chain of segments with continuous heading (toolkit/paths.py).
+# A path: a start pose and a chain of segments with continuous heading (toolkit/paths/chain.py).
 # Lengths in metres, angles in degrees. Every key is required; unknown keys are errors.
 start: [0.0, 0.0, 0.0]              # x [m], y [m], heading [deg]                    (required)
 segments:                           # at least one, in order                           (required)
@@ -58,7 +58,7 @@ robots:                              # non-empty list; names unique             
 """
 
 CAMPAIGN = """\
-# A campaign: Monte Carlo runs and sweeps of a scenario (toolkit/campaign.py, `cftc campaign`).
+# A campaign: Monte Carlo runs and sweeps of a scenario (toolkit/campaign/spec.py, `cftc campaign`).
 # Unknown keys are errors. Defaults are shown; `scenario` is required.
 name: my-campaign                    # default: the file name
 description: ""

@@ -1,8 +1,10 @@
 """The saturated tracking controller (15) of Kostic et al. (CDC 2009).
 
-``v = v_ref cos theta_e + phi_{k_x, c_x}(c_x x_e)``                         (15a)
-``omega = omega_ref + k_y k_xy y_e v_ref / sqrt(1 + (k_xy x_e)^2 + (k_xy y_e)^2)
-          * sin(theta_e)/theta_e + phi_{k_theta, c_theta}(c_theta theta_e)``  (15b)
+::
+
+    v = v_ref cos theta_e + phi_{k_x, c_x}(c_x x_e)                         (15a)
+    omega = omega_ref + k_y k_xy y_e v_ref / sqrt(1 + (k_xy x_e)^2 + (k_xy y_e)^2)
+            * sin(theta_e)/theta_e + phi_{k_theta, c_theta}(c_theta theta_e)  (15b)
 
 with ``phi_{r,c}(c z) = r sigma(c z)`` from a saturation family (10a)/(10b).
 Theorem 1: with (18a) ``k_y, k_xy, c_x, c_theta > 0`` constant, (18b)

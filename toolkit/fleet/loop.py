@@ -9,7 +9,8 @@ stages, each an object with a ``typing.Protocol`` that the :class:`Loop` holds a
    ``clock_rates[k]`` (INTERFACES item 3);
 3. **references** (:class:`ReferenceSource`): the reference pose and desired rates at the clocks ``tau``,
    ``v_ref = v_des P``, ``omega_ref = omega_des P``; then **advance the reference clocks** by ``P T``;
-4. **errors** (3) of the measured pose, 5. **control** (the controller, e.g. (32)),
+4. **errors** (3) of the measured pose,
+5. **control** (the controller, e.g. (32)),
 6. **actuate** (:class:`~toolkit.fleet.actuation.Actuator`; stop and slow faults scale what is delivered),
 7. **move** by the exact ZOH arc (:func:`~toolkit.model.unicycle.zoh_step`),
 8. **collisions** between samples on the true poses (:class:`~toolkit.fleet.collisions.CollisionDetector`).

@@ -1,6 +1,6 @@
 """Design checks in CI: assertions for pytest and the pytest plugin.
 
-:mod:`~toolkit.testing.assertions` gives ``assert_scenario``, ``assert_law`` and friends;
+:mod:`~toolkit.testing.assertions` gives ``assert_theorem1``, ``assert_scenario`` and ``assert_profile``;
 :mod:`~toolkit.testing.plugin` is registered as a pytest plugin by the package's entry point, and
 turns ``*.cftc.yaml`` scenarios and the laws listed under ``[tool.cftc]`` into test items.
 """

@@ -4,7 +4,7 @@ Each ``assert_*`` function raises :class:`AssertionError` whose message is the
 failing claim with its counterexample, and returns a :class:`DesignReport`
 when everything holds, so a test reads::
 
-    from toolkit.testing import assert_theorem1, assert_scenario
+    from toolkit.testing.assertions import assert_theorem1, assert_scenario
 
     def test_my_law():
         assert_theorem1(my_controller)          # every claim of the proof, from the code
