@@ -36,24 +36,21 @@ myst_heading_anchors = 3
 
 # The API reference: members in source order; type hints are in the signatures' docstrings
 # (numpydoc "Parameters" sections with units), not repeated from the annotations.
-# (``_ext/cftc_docs.py`` writes ``:members:`` where they belong: modules, not the re-exports of packages.)
+# (``_ext/cftc_docs.py`` writes ``:members:`` where they belong: modules, not the re-exports of packages, which
+# get an autosummary table linking to the module that defines each.)
 autodoc_default_options = {"member-order": "bysource"}
 autodoc_typehints = "none"
 # Document this project's code: a method without a docstring (pytest hooks) does not borrow its base's.
 autodoc_inherit_docstrings = False
-autodoc_mock_imports = []
-autosummary_generate = False
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
-numpydoc_validation_checks = set()
 
+# Cross-references to names the API pages do not document (NumPy, SymPy types in signatures) stay plain text.
 nitpicky = False
-suppress_warnings = []
 
 html_theme = "alabaster"
 html_title = "cftc"
-html_static_path = []
 html_theme_options = {
     "description": "Collision-free tracking control of unicycle fleets, with proofs that check the code",
     "page_width": "1180px",

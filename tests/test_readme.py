@@ -129,7 +129,7 @@ def test_the_transcript_matcher_is_ordered_and_honours_the_ellipsis():
     assert transcript("$ cftc check x.yaml  # exit 1\nline\n") == [("cftc check x.yaml  # exit 1", 1, ["line"])]
 
 
-def test_every_page_has_a_runnable_block_or_none_by_design():
+def test_the_pages_that_teach_commands_carry_runnable_blocks():
     """The pages that teach commands carry transcripts, so that a changed command fails this suite."""
     for name in ("getting-started.md", "tutorial.md", "howto-own-law.md", "ci.md"):
         assert blocks((DOCS / name).read_text()), name

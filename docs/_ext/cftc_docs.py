@@ -149,22 +149,39 @@ def _first_line(module: str) -> str:
     return doc.strip().splitlines()[0] if doc.strip() else ""
 
 
+def _assigns(module: str, name: str) -> bool:
+    """Whether ``module``'s source assigns ``name`` at top level (it defines the value, not imports it)."""
+    source = inspect.getsource(importlib.import_module(module))
+    target = rf"^(?:\w+\s*,\s*)*{re.escape(name)}\s*(?:,\s*\w+\s*)*(?::[^=\n]*)?="  # NAME = / A, NAME = / NAME: T =
+    return re.search(target, source, re.M) is not None
+
+
 def _exports_table(package: str) -> list[str]:
-    """A table of the names a package re-exports (its ``__all__``), each linked to where it is documented."""
+    """An autosummary of the classes and functions a package re-exports (its ``__all__``), and its values.
+
+    The summary links to the one place each object is documented (the module that defines it) and
+    repeats its first docstring line. A value (a constant, an instance) has no docstring of its own:
+    it is named with the module it comes from.
+    """
     pkg = importlib.import_module(package)
-    rows = []
+    names, values = [], []
     for name in getattr(pkg, "__all__", []):
         obj = getattr(pkg, name)
         home = getattr(obj, "__module__", None)
         if home == package:
             continue  # defined (and documented) in the package itself
         if (inspect.isclass(obj) or inspect.isfunction(obj)) and home:
-            rows.append(f"| `{package}.{name}` | {{py:obj}}`{home}.{obj.__qualname__}` |")
+            names.append(f"{home}.{obj.__qualname__}".removeprefix(package + "."))  # relative to the package
         else:
-            rows.append(f"| `{package}.{name}` | a value of {{py:mod}}`{home or package}` |")
-    if not rows:
-        return []
-    return ["| name | defined in |", "|---|---|", *rows, ""]
+            source = next((m for m in _public_modules(package)[1:] if _assigns(m, name)), package)
+            values.append(f"`{name}` (from {{py:mod}}`{source}`)")
+    lines = []
+    if names:
+        lines += [f"Re-exported by `{package}`:", "", "```{eval-rst}", ".. autosummary::", ""]
+        lines += [*(f"   {n}" for n in names), "```", ""]
+    if values:
+        lines += ["Values re-exported: " + ", ".join(values) + ".", ""]
+    return lines
 
 
 def _defined_in_package(package: str) -> list[str]:

@@ -183,7 +183,7 @@ def _md_claim(c) -> list[str]:
 
 
 def theorem1_markdown(claims, subjects_desc: dict) -> str:
-    """The Theorem 1 report in Markdown with LaTeX math (GitHub renders ``$$ ... $$``).
+    """The Theorem 1 report in Markdown with LaTeX math (GitHub renders ``$$...$$``).
 
     Parameters
     ----------
