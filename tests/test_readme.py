@@ -106,6 +106,10 @@ def run_page(page, workdir):
                 assert missing is None, f"{page.name}: `{command}` did not print {missing!r}:\n" + "\n".join(out)
 
 
+def _id(page):
+    return page.relative_to(ROOT).as_posix()
+
+
 def _has_transcript(page):
     return any(kind == "console" for kind, _, _ in blocks(page.read_text()))
 
@@ -113,7 +117,7 @@ def _has_transcript(page):
 @pytest.mark.parametrize(
     "page",
     [
-        pytest.param(p, marks=pytest.mark.slow, id=p.name) if _has_transcript(p) else pytest.param(p, id=p.name)
+        pytest.param(p, marks=pytest.mark.slow, id=_id(p)) if _has_transcript(p) else pytest.param(p, id=_id(p))
         for p in PAGES
     ],
 )
