@@ -15,7 +15,8 @@ from toolkit.scenarios import formats, keys
 
 __all__ = ["FORMATS", "add_command", "schema_text", "schema_json", "cmd_scenarios", "first_sentence"]
 
-FORMATS = tuple(keys.FORMATS)
+#: ``{name: annotated example}``, what ``cftc schema NAME`` prints (the docs' format pages are made from it).
+FORMATS = {name: formats.annotated(name) for name in keys.FORMATS}
 
 
 def schema_text(fmt: str) -> str:
@@ -44,7 +45,9 @@ def add_command(sub, out):
         "lines with their defaults. --json prints the JSON Schema instead (toolkit/schemas/FORMAT.json).",
         epilog="Example: cftc schema path > my_path.yaml; cftc schema scenario --json > scenario.schema.json",
     )
-    s.add_argument("format", nargs="?", choices=FORMATS, default="scenario", help="which format (default: scenario)")
+    s.add_argument(
+        "format", nargs="?", choices=tuple(FORMATS), default="scenario", help="which format (default: scenario)"
+    )
     s.add_argument("--json", action="store_true", help="print the JSON Schema (draft 2020-12) instead")
     s.set_defaults(func=cmd_schema)
 
