@@ -79,7 +79,7 @@ def cmd_scenarios(args) -> int:
                 name,
                 f"{len(sc.robots)} robots",
                 f"{sc.duration:g} s",
-                f"coordination {('off' if not sc.coordination else sc.method)}",
+                f"coordination {'off' if not sc.coordination else ('on' if sc.method == 'feedback' else sc.method)}",
                 first_sentence(sc.description),
             )
         )
