@@ -132,6 +132,7 @@ def _simulate_raw(raw, pose=None):
     return fleet.simulate(setup if pose is None else replace(setup, initial_pose=pose))
 
 
+@pytest.mark.slow
 def test_sensing_noise_is_seeded_per_run_and_the_row_is_its_scenario_with_that_seed():
     spec = small(
         vary={"sensing.position_noise": [0.0, 0.003]},
@@ -248,14 +249,14 @@ def test_compiled_engine_agrees_with_the_fleet_harness():
             "settle_time",
             "max_abs_v",
             "max_abs_omega",
-            "verdict",
+            "theorem1",
         ],
     )
     fl = C.run(C.campaign_from_dict({**d, "engine": "fleet"}))
     co = C.run(C.campaign_from_dict({**d, "engine": "compiled"}))
     for a, b in zip(fl.rows, co.rows):
         for m in d["metrics"]:
-            if m in ("completed", "verdict"):
+            if m in ("completed", "theorem1"):
                 assert a[m] == b[m]
             else:
                 # metrics() rounds distances to 9 decimals and the rows carry 12 digits.
@@ -274,18 +275,29 @@ def test_wilson_interval():
         assert 0.0 <= lo <= k / n <= hi <= 1.0
 
 
-def test_table_is_records_or_a_dataframe():
-    res = C.run(small(vary={"sample_time": [0.5]}, seeds=2))
+def test_table_has_typed_columns_and_converts_where_installed():
+    res = C.run(small(vary={"sample_time": [0.5]}, seeds=2, metrics=["collisions", "min_distance", "rms_error"]))
     tab = res.table
-    try:
-        import pandas
-
-        assert isinstance(tab, pandas.DataFrame) and list(tab["run"]) == [0, 1]
-    except ImportError:
-        assert [r["run"] for r in tab] == ["0", "1"] and tab[0]["status"] == "ok"
+    assert [r["run"] for r in tab] == [0, 1] and tab[0]["status"] == "ok" and len(tab) == 2
+    assert tab["min_distance"] == [math.inf, math.inf] and tab["collisions"] == [0, 0]  # one robot: inf
+    assert tab["sample_time"] == [0.5, 0.5] and tab["error"] == ["", ""]
+    for r, row in zip(tab, res.rows):  # the same numbers as runs.csv
+        assert all(str(r[c]) == row[c] or float(r[c]) == float(row[c]) for c in ("rms_error", "seed"))
+    assert "\n" not in repr(tab) and repr(tab).startswith("CampaignTable(2 runs")
+    assert repr(res) == f"CampaignResult({res.spec.name!r}: 2 of 2 runs, 0 raised, complete)"
+    for conv, lib in (("to_pandas", "pandas"), ("to_xarray", "xarray")):
+        try:
+            __import__(lib)
+        except ImportError:
+            with pytest.raises(ImportError, match=f"pip install {lib}"):
+                getattr(tab, conv)()
+            continue
+        out = getattr(tab, conv)()
+        assert list(out["rms_error"].values) == tab["rms_error"]
 
 
 # ---------------------------------------------------------------- workers, streaming, resume
+@pytest.mark.slow
 def test_local_cluster_of_two_processes_gives_the_in_process_bytes_even_when_a_worker_dies():
     from distributed import Client, LocalCluster
 
@@ -312,6 +324,7 @@ def test_local_cluster_of_two_processes_gives_the_in_process_bytes_even_when_a_w
         assert killed and res.status is C.CampaignStatus.COMPLETE and res.csv() == serial
 
 
+@pytest.mark.slow
 def test_the_cli_on_an_existing_scheduler_writes_the_in_process_bytes(tmp_path):
     from distributed import LocalCluster
 
@@ -337,6 +350,7 @@ def test_the_cli_on_an_existing_scheduler_writes_the_in_process_bytes(tmp_path):
     assert "completion rate" in (tmp_path / "b" / "summary.md").read_text()
 
 
+@pytest.mark.slow
 def test_interrupted_campaign_keeps_what_finished_and_resume_gives_the_same_bytes(tmp_path):
     spec = small()
     full = C.run(spec).csv()
@@ -381,6 +395,7 @@ def test_interrupted_campaign_keeps_what_finished_and_resume_gives_the_same_byte
 
 
 # ---------------------------------------------------------------- the sample-time study
+@pytest.mark.slow
 def test_sample_time_study_breaks_down_where_the_bound_predicts_and_report_is_fresh():
     spec = C.load_campaign("sample-time")
     res = C.run(spec)
@@ -401,3 +416,85 @@ def test_sample_time_study_breaks_down_where_the_bound_predicts_and_report_is_fr
             assert abs(float(r["final_error"]) - amp) < 1e-3 * amp
     committed = REPORTS / "sample-time" / "runs.csv"
     assert committed.read_text() == res.csv(), "reports/campaigns is stale: regenerate it (see README)"
+
+
+# ---------------------------------------------------------------- the output directory, progress
+def _small_file(tmp_path):
+    f = tmp_path / "small.yaml"
+    d = {
+        "name": "small",
+        "scenario": ONE_ROBOT,
+        "vary": {"sample_time": [0.5]},
+        "seeds": 2,
+        "engine": "fleet",
+        "metrics": ["completed", "rms_error", "settle_time"],
+    }
+    f.write_text(yaml.safe_dump(d))
+    return f
+
+
+def test_a_non_empty_directory_is_refused_unless_overwrite_which_clears_only_the_campaigns_files(tmp_path, capsys):
+    f = _small_file(tmp_path)
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    assert main(["campaign", str(f), "-o", str(out), "--workers", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "is not empty" in err and "--overwrite" in err and len(err.strip().splitlines()) == 1
+    assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]  # nothing written
+    (out / "old_distribution.png").write_bytes(b"stale figure of an earlier campaign")
+    (out / "runs.csv").write_text("not this campaign's\n")
+    assert main(["campaign", str(f), "-o", str(out), "--workers", "0", "--overwrite"]) == 0
+    names = sorted(p.name for p in out.iterdir())
+    assert "notes.txt" in names and "old_distribution.png" not in names and (out / "notes.txt").read_text() == "mine"
+    first = (out / "runs.csv").read_text()
+    assert first.startswith("run,combination,") and len(first.splitlines()) == 3
+    assert main(["campaign", str(f), "-o", str(out), "--workers", "0", "--overwrite"]) == 0
+    assert (out / "runs.csv").read_text() == first  # replaced, not appended
+    assert main(["campaign", str(f), "-o", str(out), "--overwrite", "--resume"]) == 2  # one or the other
+    assert "not allowed with argument" in capsys.readouterr().err
+    from toolkit.cli.common import output_dir
+
+    assert output_dir(tmp_path / "new", command="x").path == tmp_path / "new"  # a new directory is fine
+
+
+def test_progress_is_quiet_without_a_tty_and_v_logs_each_phase(tmp_path, capsys):
+    f = _small_file(tmp_path)
+    assert main(["campaign", str(f), "-o", str(tmp_path / "a"), "--workers", "0"]) == 0
+    assert capsys.readouterr().err == ""  # stderr is not a terminal here: no bar
+    assert main(["-v", "campaign", str(f), "-o", str(tmp_path / "b"), "--workers", "0"]) == 0
+    err = capsys.readouterr().err.splitlines()
+    assert any(ln.startswith("cftc: campaign small: ") and ln.endswith(" s") for ln in err), err
+    assert any(ln.startswith("cftc: campaign small: summary and figures: ") for ln in err), err
+
+
+def test_progress_bar_on_a_terminal_and_not_with_quiet():
+    import io
+
+    from toolkit.cli import progress
+
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    for quiet in (False, True):
+        progress.configure(quiet=quiet)
+        s = Tty()
+        with progress.phase("work", total=3, stream=s) as p:
+            for _ in range(3):
+                p.update()
+        assert ("work" in s.getvalue()) is (not quiet)
+    progress.configure()
+    plain = io.StringIO()
+    with progress.phase("work", stream=plain):
+        pass
+    assert plain.getvalue() == ""
+
+
+def test_committed_campaign_reports_have_this_codes_columns():
+    """Cheap staleness check of every built-in study (the slow test above reruns sample-time in full)."""
+    for name in C.builtin_campaigns():
+        spec = C.load_campaign(name)
+        header = (REPORTS / name / "runs.csv").read_text().splitlines()[0]
+        assert header == ",".join(C.columns(spec)), f"reports/campaigns/{name} is stale: regenerate it (see README)"
+        assert "verdict" not in header.split(",")
