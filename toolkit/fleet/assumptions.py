@@ -346,6 +346,25 @@ def check_desired_references(
     return AssumptionReport(tuple(robots), label="desired references", settings=rep.settings)
 
 
+def _holds_evaluator(h):
+    """``h.holds_at`` with its relation lambdified once (values identical to ``holds_at``)."""
+    import sympy as sp
+
+    from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
+
+    rel = h.relation
+    if rel is sp.true or rel is True or rel is sp.false or rel is False or rel.free_symbols - {V_REF, OMEGA_REF}:
+        return h.holds_at  # constants, or symbolic constants (holds_at raises the error)
+    f = sp.lambdify([V_REF, OMEGA_REF], rel, ["scipy", "numpy"])
+
+    def holds(v_ref, omega_ref):
+        v_ref, omega_ref = np.asarray(v_ref, dtype=float), np.asarray(omega_ref, dtype=float)
+        shape = np.broadcast_shapes(v_ref.shape, omega_ref.shape)
+        return np.broadcast_to(np.asarray(f(v_ref, omega_ref), bool), shape)
+
+    return holds
+
+
 class OnlineCheck:
     """Theorem 1's hypotheses accumulated during a run (``record="summary"``): extremes and first violations.
 
@@ -372,6 +391,9 @@ class OnlineCheck:
 
         # identities (the complement schedule meets (18b), (18c) with equality) need no evaluation per block
         self.hypotheses = tuple(h for h in theorem1_hypotheses(ctrl) if h.relation is not sp.true)
+        # Each relation lambdified once here (``Hypothesis.holds_at`` keys its cache by ``sp.srepr`` on every call,
+        # 20-30 us per flush at n = 10): the same NumPy comparison, the same booleans.
+        self._holds = tuple(_holds_evaluator(h) for h in self.hypotheses)
         inf = np.full(n, np.inf)
         self.max_abs_v_ref, self.max_abs_w_ref = np.zeros(n), np.zeros(n)
         self.max_abs_v, self.max_abs_w = np.zeros(n), np.zeros(n)
@@ -391,6 +413,21 @@ class OnlineCheck:
         self._k = k + 1
         if self._k == self.BLOCK:
             self._flush()
+
+    def update_block(self, t, v_ref, w_ref, v, w):
+        """Record ``m`` samples at once (arrays of shape (m,) and (m, n)): the same as ``m`` calls of :meth:`update`."""
+        a, rows = 0, len(t)
+        while a < rows:
+            k = self._k
+            take = min(rows - a, self.BLOCK - k)
+            b = self._buf
+            b[0, k : k + take], b[1, k : k + take] = v_ref[a : a + take], w_ref[a : a + take]
+            b[2, k : k + take], b[3, k : k + take] = v[a : a + take], w[a : a + take]
+            self._t[k : k + take] = t[a : a + take]
+            self._k = k + take
+            a += take
+            if self._k == self.BLOCK:
+                self._flush()
 
     def _flag(self, name, mask, t):
         any_ = mask.any(axis=0)
@@ -421,8 +458,8 @@ class OnlineCheck:
             np.maximum(self.max_rate, rate.max(axis=0), out=self.max_rate)
             self._flag("v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)", rate > self.a_ref_max, t_rate)
         self.prev = vr[-1].copy()
-        for h in self.hypotheses:
-            self._flag(h.name, ~h.holds_at(vr, wr), t)
+        for h, f in zip(self.hypotheses, self._holds):
+            self._flag(h.name, ~f(vr, wr), t)
         self.samples += m
         self._k = 0
 

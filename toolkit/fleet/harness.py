@@ -137,6 +137,8 @@ class FleetResult:
     decisions: tuple = ()
     reason: str = ""
     series: object = None
+    backend: str = "numpy"  # which loop ran: "numpy" (the reference) or "kernel" (toolkit.fleet.kernel)
+    backend_reason: str = ""
 
     def __repr__(self) -> str:
         coll = ", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in self.collisions[:3]) or "none"
@@ -195,6 +197,7 @@ class FleetResult:
     def metrics(self) -> dict:
         """The summary that ``cftc simulate`` writes as metrics.json."""
         m = self._metrics()
+        m["backend"], m["backend_reason"] = self.backend, self.backend_reason
         if self.reason:
             m["reason"] = self.reason
         return m
@@ -323,7 +326,7 @@ def _pair_margin(sensor, v_max, T):
     return 2.0 * (6.0 * math.sqrt(2.0) * float(sig) + lat * v_max * T) + 1e-3
 
 
-def simulate(setup: FleetSetup, progress=None) -> FleetResult:
+def simulate(setup: FleetSetup, progress=None, backend: str | None = None) -> FleetResult:
     """Run the coordinated fleet.
 
     Parameters
@@ -331,6 +334,8 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
     setup : FleetSetup
     progress : callable, optional
         Called as ``progress(k, K)`` every 250 samples.
+    backend : {"auto", "numpy", "kernel"} or None
+        The loop that runs (:func:`toolkit.fleet.kernel.select`; None: ``$CFTC_BACKEND`` or auto).
 
     Returns
     -------
@@ -347,8 +352,11 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
     if record_pairs:
         pairs = _PairRecorder(D)
         recorders.append(pairs)
+    from toolkit.fleet import kernel as _kernel  # backend selection (issue 19): the NumPy loop or the kernel
+
+    runner, backend, backend_reason = _kernel.select(lp, K, recorders, backend)
     t_run = time.perf_counter()
-    st, status, reason = _loop.run(lp, st0, K, recorders, progress, stop_on_collision=setup.stop_on_collision)
+    st, status, reason = runner(lp, st0, K, recorders, progress, stop_on_collision=setup.stop_on_collision)
     elapsed = time.perf_counter() - t_run
     K = st.k
     ser = rec.series(K, st)
@@ -434,6 +442,8 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
         decisions=tuple(rules.decisions) if rules is not None else (),
         reason=reason,
         series=ser,
+        backend=backend,
+        backend_reason=backend_reason,
     )
 
 

@@ -1,0 +1,174 @@
+"""Scalar building blocks of the compiled fleet kernel (numba ``@njit(cache=True)``, no fastmath).
+
+Each function performs the floating-point operations of its NumPy counterpart in the loop, in the
+same order, on one robot (or one pair): :func:`toolkit.model.unicycle.zoh_step` and ``_np_sinc``,
+``wrap_angle`` (NumPy's ``mod``), :func:`toolkit.model.shaping.penalty` (12), the fused law (15)
+of :mod:`toolkit.controllers.fused`, and the packed reference tables of
+:class:`toolkit.fleet.references.FleetReferences`. The only elementary functions are libm's
+(``sin``, ``cos``, ``tanh``, ``hypot``, ``sqrt``, ``fmod``), so the kernel agrees with the NumPy loop
+to the last bit wherever NumPy calls libm too (NumPy's SIMD ``tanh`` differs by 1 ulp on some
+arguments: see ``tests/test_kernel.py``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["sinc", "wrap", "penalty", "row_walk", "ref_state", "law"]
+
+_PI = math.pi
+_TWO_PI = 2.0 * math.pi
+
+
+@njit(cache=True)
+def sinc(h):
+    """``sin(h) / h``, exactly 1 at 0 (``toolkit.model.ops._np_sinc``)."""
+    if h != 0.0:
+        return math.sin(h) / h
+    return 1.0
+
+
+@njit(cache=True)
+def wrap(a):
+    """``wrap_angle``: ``mod(a + pi, 2 pi) - pi`` with NumPy's floored ``mod``, and ``-pi -> pi``."""
+    z = a + _PI
+    m = np.fmod(z, _TWO_PI)  # exact (IEEE remainder of a truncated quotient): NumPy's mod starts from it
+    if m != 0.0:
+        if m < 0.0:
+            m += _TWO_PI
+    else:
+        m = 0.0
+    m -= _PI
+    if m == -_PI:
+        return _PI
+    return m
+
+
+@njit(cache=True)
+def penalty(x, gamma):
+    """The penalty function (12) on a distance to collision ``x`` [m] (``toolkit.model.shaping.penalty``)."""
+    if x < 0.0:
+        return 0.0 * x
+    if x > gamma:
+        return 0.0 * x + 1.0
+    return (x - gamma * math.sin(2.0 * _PI * x / gamma) / (2.0 * _PI)) / gamma
+
+
+@njit(cache=True)
+def row_walk(keys, q, i, lo, hi):
+    """``min(searchsorted(keys, q, 'right') - 1, hi)`` within one packed block ``[lo, hi]``, from the row ``i``."""
+    if i < lo:
+        i = lo
+    if i > hi:
+        i = hi
+    while i < hi and keys[i + 1] <= q:
+        i += 1
+    while i > lo and keys[i] > q:
+        i -= 1
+    return i
+
+
+@njit(cache=True)
+def ref_state(r, tau_r, P, rows):
+    """``FleetReferences.state_at`` for robot ``r``: ``(s, x_ref, y_ref, theta_ref, v_des, omega_des)``.
+
+    ``P`` is the packed reference tuple of :func:`toolkit.fleet.kernel_pack.pack_references`; ``rows``
+    (2, n) caches each robot's profile and segment rows (any start gives the same row).
+    """
+    ptab, pkeys, pshift, pstart, phi, duration, length, ktab, kkeys, kshift, kstart, khi, spin, flags = P
+    d = duration[r]
+    tau = tau_r
+    if tau < 0.0:
+        tau = 0.0
+    if tau > d:
+        tau = d
+    i = row_walk(pkeys, tau + pshift[r], rows[0, r], pstart[r], phi[r])
+    rows[0, r] = i
+    t0, s0, v0, a, s1 = ptab[0, i], ptab[1, i], ptab[2, i], ptab[3, i], ptab[4, i]
+    dt = tau - t0
+    s = s0 + (v0 + 0.5 * a * dt) * dt
+    if s1 < s:
+        s = s1
+    v = v0 + a * dt
+    sc = s
+    if sc < 0.0:
+        sc = 0.0
+    if sc > length[r]:
+        sc = length[r]
+    j = row_walk(kkeys, sc + kshift[r], rows[1, r], kstart[r], khi[r])
+    rows[1, r] = j
+    k0, x0, y0, th0, kap0, kap1 = ktab[0, j], ktab[1, j], ktab[2, j], ktab[3, j], ktab[4, j], ktab[5, j]
+    ds = sc - k0
+    # zoh_step(x0, y0, th0, 1.0, kappa0, ds): turn = omega T, half = turn / 2, chord = (v T) sinc(half)
+    turn = kap0 * ds
+    half = 0.5 * turn
+    chord = (1.0 * ds) * sinc(half)
+    heading = th0 + half
+    x = x0 + chord * math.cos(heading)
+    y = y0 + chord * math.sin(heading)
+    th = th0 + turn
+    kappa = kap0 + kap1 * ds
+    if flags[0]:  # turns on the spot
+        psi0, w0, alpha = spin[0, i], spin[1, i], spin[2, i]
+        th = th + psi0 + (w0 + 0.5 * alpha * dt) * dt
+        w = kappa * v + w0 + alpha * dt
+    else:
+        w = kappa * v
+    return s, x, y, th, v, w
+
+
+@njit(cache=True)
+def law(x_e, y_e, th_e, v_ref, w_ref, L, flags):
+    """The fused law (15) of :func:`toolkit.controllers.fused.fused_law` on one robot: ``(v, omega)``.
+
+    ``L`` = ``(k_y, k_xy, c_x, c_theta, v_max, omega_max, kx_val, kth_val, k_y k_xy)``; ``flags`` =
+    ``(kx_const, kth_const, tanh_x, tanh_theta)``.
+    """
+    k_y, k_xy, c_x, c_th, v_max, w_max, kx_val, kth_val, k_yxy = L[0], L[1], L[2], L[3], L[4], L[5], L[6], L[7], L[8]
+    av = abs(v_ref)
+    if flags[0]:
+        k_x = kx_val + 0.0 * v_ref
+    else:
+        k_x = v_max - av
+        if kx_val != 0.0:
+            k_x -= kx_val
+    if flags[1]:
+        k_th = kth_val + 0.0 * w_ref
+    else:
+        k_th = w_max - abs(w_ref)
+        k_th -= k_y * av
+        if kth_val != 0.0:
+            k_th -= kth_val
+    z = c_x * x_e
+    if flags[2]:
+        sx = math.tanh(z)
+    else:
+        sx = z / math.sqrt(1.0 + z * z)
+    v = v_ref * math.cos(th_e)
+    v += k_x * sx
+    a = k_xy * x_e
+    a = a * a
+    a += 1.0
+    b = k_xy * y_e
+    b = b * b
+    a += b
+    root = math.sqrt(a)
+    g = k_yxy * y_e
+    g *= v_ref
+    g = g / root
+    if th_e != 0.0:
+        sn = math.sin(th_e) / th_e
+    else:
+        sn = 1.0
+    g *= sn
+    w = w_ref + g
+    z = c_th * th_e
+    if flags[3]:
+        st = math.tanh(z)
+    else:
+        st = z / math.sqrt(1.0 + z * z)
+    w += k_th * st
+    return v, w

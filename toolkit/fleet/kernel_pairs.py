@@ -1,0 +1,142 @@
+"""Pair stages of the compiled fleet kernel: rule decisions (Section IV) and collisions between samples.
+
+Scalar ports, in the NumPy loop's operation order, of ``RulePriorities._decide``
+(:mod:`toolkit.fleet.coordination`) and of ``min_distance_between_samples`` / ``_entry_time``
+(:mod:`toolkit.fleet.collisions`).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from toolkit.fleet.kernel_math import sinc
+
+__all__ = ["decide", "pair_min_distance", "entry_time", "RULES"]
+
+# Rule codes of the decisions, in the words of ``RulePriorities._decide``.
+RULES = (
+    "no overtaking",
+    "from the right",
+    "shorter remaining",
+    "tie broken",  # + " by file order" / " by tie_break"
+    "both finished",
+    "finished robot is an obstacle",
+)
+_FINISHED = 1e-9
+
+
+@njit(cache=True)
+def decide(a, b, xm, ym, thm, rem_a, rem_b, tie_rank, cos_lane, lane_width):
+    """``RulePriorities._decide`` for one pair ``(a, b)``: ``(lower, rule code, moot)``."""
+    hx_i, hy_i, hx_j, hy_j = math.cos(thm[a]), math.sin(thm[a]), math.cos(thm[b]), math.sin(thm[b])
+    dx, dy = xm[b] - xm[a], ym[b] - ym[a]
+    cos_rel = hx_i * hx_j + hy_i * hy_j
+    lateral = abs(hx_i * dy - hy_i * dx)
+    ahead_j = hx_i * dx + hy_i * dy > 0
+    same_lane = (cos_rel > cos_lane) and (lateral < lane_width)
+    j_right_of_i = hx_i * dy - hy_i * dx < 0
+    i_right_of_j = hx_j * (-dy) - hy_j * (-dx) < 0
+    right_decides = j_right_of_i != i_right_of_j
+    fin_i, fin_j = rem_a <= _FINISHED, rem_b <= _FINISHED
+    one_finished = fin_i != fin_j
+    tie = (not same_lane) and (not right_decides) and (abs(rem_a - rem_b) <= 1e-9)
+    tie_lower = a if tie_rank[a] > tie_rank[b] else b
+    if same_lane:
+        lower = a if ahead_j else b
+        rule = 0
+    elif right_decides:
+        lower = a if j_right_of_i else b
+        rule = 1
+    else:
+        lower = b if rem_a < rem_b else a
+        rule = 2
+    if tie:
+        rule = 3
+    both = fin_i and fin_j
+    if tie or both:
+        lower = tie_lower
+    if both:
+        rule = 4
+    if one_finished:
+        lower = b if fin_i else a
+        rule = 5
+    return lower, rule, both
+
+
+@njit(cache=True)
+def _arc_point(x, y, th, v, w, h):
+    """Pose on the exact ZOH arc after ``h`` (the vectorised branch of ``zoh_step``: ``turn = omega h``)."""
+    turn = w * h
+    half = 0.5 * turn
+    chord = v * h * sinc(half)
+    heading = th + half
+    return x + chord * math.cos(heading), y + chord * math.sin(heading)
+
+
+@njit(cache=True)
+def pair_min_distance(a, b, x, y, th, va, wa, hsub, T):
+    """``min_distance_between_samples`` for one pair: ``(distance [m], time within the sample [s])``."""
+    m = hsub.shape[0] - 1
+    best_q = 0
+    best = math.inf
+    d2s = hsub.copy()
+    for q in range(m + 1):
+        xa, ya = _arc_point(x[a], y[a], th[a], va[a], wa[a], hsub[q])
+        xb, yb = _arc_point(x[b], y[b], th[b], va[b], wa[b], hsub[q])
+        ddx, ddy = xa - xb, ya - yb
+        d2 = ddx * ddx + ddy * ddy
+        d2s[q] = d2
+        if d2 < best:
+            best, best_q = d2, q
+    k = best_q
+    km = k - 1 if k > 0 else 0
+    kp = k + 1 if k < m else m
+    f0, fm, fp = d2s[k], d2s[km], d2s[kp]
+    interior = k > 0 and k < m
+    curv = fm - 2 * f0 + fp
+    fit = interior and curv > 0
+    off = 0.0
+    if fit:
+        off = 0.5 * (fm - fp) / curv
+    if off < -1.0:
+        off = -1.0
+    if off > 1.0:
+        off = 1.0
+    bst = f0 - 0.25 * (fm - fp) * off if fit else f0
+    if f0 < bst:
+        bst = f0
+    if bst < 0.0:
+        bst = 0.0
+    dt = T / m
+    return math.sqrt(bst), (k + off) * dt
+
+
+@njit(cache=True)
+def entry_time(a, b, x, y, th, va, wa, T, D, t_min):
+    """``_entry_time``: first time in the sample the centre distance drops below ``D`` (256 fine sub-samples)."""
+    fine = 256
+    stop = max(t_min, T / fine)
+    step = stop / fine
+    g_prev = 0.0
+    h_prev = 0.0
+    for q in range(fine + 1):
+        h = q * step + 0.0 if q < fine else stop
+        half_a = 0.5 * wa[a] * h
+        ca = va[a] * h * sinc(half_a)
+        xa = x[a] + ca * math.cos(th[a] + half_a)
+        ya = y[a] + ca * math.sin(th[a] + half_a)
+        half_b = 0.5 * wa[b] * h
+        cb = va[b] * h * sinc(half_b)
+        xb = x[b] + cb * math.cos(th[b] + half_b)
+        yb = y[b] + cb * math.sin(th[b] + half_b)
+        g = math.hypot(xa - xb, ya - yb) - D
+        if g < 0:
+            if q == 0:
+                return 0.0
+            return h_prev + (h - h_prev) * g_prev / (g_prev - g)
+        if q == fine:  # never below D: the loop's k = fine (interpolates the last two)
+            return h_prev + (h - h_prev) * g_prev / (g_prev - g)
+        g_prev, h_prev = g, h
+    return 0.0

@@ -1,0 +1,430 @@
+"""The compiled fleet step: K samples of :func:`toolkit.fleet.loop.step` for the common configuration.
+
+:func:`advance` runs samples ``k0 .. k1 - 1`` of one fleet on packed arrays (built by
+:mod:`toolkit.fleet.kernel_pack`), in the stage order and with the floating-point operations of the
+NumPy loop: measure (perfect, or camera noise supplied per block with a latency ring, blind faults),
+references on the packed tables, distances (29), penalties (31) with explicit ranks, latched rules
+or a planned table, clocks, errors (3), the fused law (15), actuation (ideal, or wheel limits, exact
+lag and deadband; stop and slow faults), collisions between samples on the exact arcs, recording,
+and the exact ZOH move. It returns early, before touching the state of the sample it stops at, when
+Python must act: the neighbour list needs a rebuild (code 1), the measured neighbour list is needed
+(code 2), an event buffer could overflow (code 3). Code 4: stopped at a collision; 0: reached ``k1``.
+
+:func:`advance_many` advances independent fleets of one configuration in parallel (``prange`` over
+fleets; no floating-point reduction crosses fleets, so any thread count gives the same bytes).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from toolkit.fleet.kernel_math import law, penalty, ref_state, sinc, wrap
+from toolkit.fleet.kernel_pairs import decide, entry_time, pair_min_distance
+
+__all__ = ["advance", "advance_many", "DONE", "REBUILD", "MEASURED", "BUFFERS", "STOPPED"]
+
+DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
+
+# Integer settings (``ip``) and float settings (``fp``): indices.
+# ip: 0 n, 1 coordination (0 none, 1 ranks, 2 rules, 3 planned), 2 camera, 3 noisy, 4 d, 5 all latencies d,
+#     6 wheel limit, 7 lag, 8 deadband, 9 any start, 10 faults, 11 any blind, 12 exact sensing,
+#     13 check neighbour anchor, 14 record (1 full, 2 summary), 15 record pairs, 16 keep tau,
+#     17 stop on collision, 18 kx_const, 19 kth_const, 20 tanh_x, 21 tanh_theta, 22 turns
+# fp: 0 T, 1 D, 2 gamma, 3 hysteresis, 4 cos(lane angle), 5 lane width, 6 anchor threshold,
+#     7 sensing margin threshold, 8..16 law constants (kernel_math.law)
+
+
+@njit(cache=True)
+def _bsearch(keys, m, key):
+    lo, hi = 0, m
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if keys[mid] < key:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True)
+def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the loop, stage by stage
+    """Advance one fleet from sample ``k0`` towards ``k1``; returns ``(code, k)`` (``k``: next sample to run).
+
+    Parameters (tuples of arrays, see :mod:`toolkit.fleet.kernel_pack`)
+    ----------
+    ip, fp : int64 and float64 settings.
+    P : packed references.
+    C : constants ``(ranks, tie_rank, start_time, rates, sig_xy, sig_th, lat, lim (3, n), lag (2, n),
+        dead (2, n), stop_m, slow (robot, lo, hi, fraction), blind (robot, lo, hi), hsub, pairs, mpairs)``.
+    S : state ``(pose (7, n): x, y, th, tau, wait_now, wait_max, finish; rows (2, n); ring (d+1, 3, n);
+        held (3, n); lagst (2, n); si: int64 counters; anchor (2, n); noise (block, 3, n); scratch (24, n))``.
+    E : events ``(latch keys, latch lower, contact keys, collisions (ci, cj) int, collisions (t, depth),
+        decisions (lo, hi, rule) int, decision times, best (gap, t), best pair)``.
+    B : recording ``(full: X, Y, TH, S, VD, VR, WR, V, W, TAU, XM, YM, THM, VA, WA (rows), PD; flags (2, K))``.
+    O : summary block ``(t (64,), VR, WR, V, W, EX, EY (64, n))``.
+    """
+    n = ip[0]
+    T, D, gamma, hyst = fp[0], fp[1], fp[2], fp[3]
+    ranks, tie_rank, start_time, rates, sig_xy, sig_th, lat, lim, lag, dead, stop_m, slow_i, slow_f, blind_i, blind_f, hsub, pairs, mpairs = C  # noqa: E501
+    pose, rows, ring, held, lagst, si, anchor, noise, W = S
+    lkeys, llow, ckeys, coll_ij, coll_f, dec_i, dec_t, best_f, best_ij = E
+    full, flags = B
+    L = fp[8:17]
+    lflags = ip[18:22]
+    x, y, th, tau, wait_now, wait_max, finish = pose[0], pose[1], pose[2], pose[3], pose[4], pose[5], pose[6]
+    xm, ym, thm, s, xr, yr, thr, vd, wd = W[0], W[1], W[2], W[3], W[4], W[5], W[6], W[7], W[8]
+    factor, vref, wref, runv, xe, ye, the, v, w, va, wa = (
+        W[9], W[10], W[11], W[12], W[13], W[14], W[15], W[16], W[17], W[18], W[19]
+    )
+    x1, y1, th1, fdel = W[20], W[21], W[22], W[23]
+    npairs = pairs.shape[1]
+    cap = max(npairs, mpairs.shape[1])
+    delta = np.empty(cap)
+    delta_t = np.empty(npairs)
+    lower = np.empty(cap, np.int64)
+    eng = np.zeros(cap, np.bool_)
+    newk = np.empty(cap, np.int64)
+    newl = np.empty(cap, np.int64)
+    d = ip[4]
+    coord = ip[1]
+    for k in range(k0, k1):
+        t = k * T
+        # --- the true neighbour list still valid? (NeighbourList.update: a robot moved skin / 2)
+        if ip[13]:
+            mx = 0.0
+            for r in range(n):
+                dx = x[r] - anchor[0, r]
+                dy = y[r] - anchor[1, r]
+                d2 = dx * dx + dy * dy
+                if d2 > mx or r == 0:
+                    mx = d2
+            if not mx < fp[6]:
+                return REBUILD, k
+        if coll_ij.shape[1] - si[5] < npairs + 1 or dec_i.shape[1] - si[6] < cap + 1:
+            return BUFFERS, k
+        # --- 1. measure
+        meas_is_x = True
+        if ip[2]:
+            slot = k % (d + 1)
+            for r in range(n):
+                if ip[3]:
+                    ring[slot, 0, r] = x[r] + sig_xy[r] * noise[k - si[7], 0, r]
+                    ring[slot, 1, r] = y[r] + sig_xy[r] * noise[k - si[7], 1, r]
+                    ring[slot, 2, r] = th[r] + sig_th[r] * noise[k - si[7], 2, r]
+                else:
+                    ring[slot, 0, r], ring[slot, 1, r], ring[slot, 2, r] = x[r], y[r], th[r]
+            for r in range(n):
+                c = k - lat[r]
+                if c < 0:
+                    c = 0
+                cs = c % (d + 1)
+                xm[r], ym[r], thm[r] = ring[cs, 0, r], ring[cs, 1, r], ring[cs, 2, r]
+            if ip[3] or (d > 0 and not (ip[5] and k == 0)):
+                meas_is_x = False
+        else:
+            for r in range(n):
+                xm[r], ym[r], thm[r] = x[r], y[r], th[r]
+        if ip[11]:
+            nb = blind_i.shape[0]
+            anyb = False
+            for q in range(nb):
+                if blind_f[q, 0] <= t < blind_f[q, 1]:
+                    anyb = True
+            if anyb and si[1]:
+                meas_is_x = False
+                for q in range(nb):
+                    if blind_f[q, 0] <= t < blind_f[q, 1]:
+                        r = blind_i[q]
+                        xm[r], ym[r], thm[r] = held[0, r], held[1, r], held[2, r]
+        # --- 3a. references at the clocks
+        for r in range(n):
+            s[r], xr[r], yr[r], thr[r], vd[r], wd[r] = ref_state(r, tau[r], P, rows)
+        # --- 2. coordinate on the measured poses
+        cp = pairs
+        if not ip[12]:
+            err2 = 0.0
+            for r in range(n):
+                ex_ = xm[r] - x[r]
+                ey_ = ym[r] - y[r]
+                e2 = ex_ * ex_ + ey_ * ey_
+                if e2 > err2 or r == 0:
+                    err2 = e2
+            if not err2 <= fp[7]:
+                if si[8] != k:
+                    return MEASURED, k
+                cp = mpairs
+        m = cp.shape[1]
+        for p in range(m):
+            a, b = cp[0, p], cp[1, p]
+            delta[p] = math.hypot(xm[a] - xm[b], ym[a] - ym[b]) - D
+        if ip[12]:
+            for p in range(npairs):
+                delta_t[p] = delta[p]
+        else:
+            for p in range(npairs):
+                a, b = pairs[0, p], pairs[1, p]
+                delta_t[p] = math.hypot(x[a] - x[b], y[a] - y[b]) - D
+        for r in range(n):
+            factor[r] = 1.0
+        if coord == 3:
+            for r in range(n):
+                factor[r] = rates[k, r]
+        elif coord == 1 and m:
+            for p in range(m):
+                if delta[p] < gamma:
+                    a, b = cp[0, p], cp[1, p]
+                    lo = a if ranks[a] > ranks[b] else b
+                    factor[lo] = factor[lo] * penalty(delta[p], gamma)
+        elif coord == 2 and m:
+            nl = si[3]
+            nn = 0
+            for p in range(m):
+                a, b = cp[0, p], cp[1, p]
+                key = a * n + b
+                q = _bsearch(lkeys, nl, key)
+                latched = q < nl and lkeys[q] == key
+                eng[p] = (delta[p] < gamma) or (latched and delta[p] < gamma + hyst)
+                lower[p] = min(a, b)
+                if eng[p]:
+                    if latched:
+                        lower[p] = llow[q]
+                    else:
+                        ra = P[6][a] - s[a]
+                        rb = P[6][b] - s[b]
+                        lo, rule, moot = decide(a, b, xm, ym, thm, ra, rb, tie_rank, fp[4], fp[5])
+                        lower[p] = lo
+                        if not moot:
+                            nd = si[6]
+                            dec_i[0, nd], dec_i[1, nd], dec_i[2, nd] = lo, b if lo == a else a, rule
+                            dec_t[nd] = t
+                            si[6] = nd + 1
+                    newk[nn], newl[nn] = key, lower[p]
+                    nn += 1
+            order = np.argsort(newk[:nn])
+            for q in range(nn):
+                lkeys[q], llow[q] = newk[order[q]], newl[order[q]]
+            si[3] = nn
+            for p in range(m):
+                if delta[p] < gamma:
+                    lo = lower[p]
+                    factor[lo] = factor[lo] * penalty(delta[p], gamma)
+        # --- 3b. references with the penalty; 3c. the clocks
+        for r in range(n):
+            if ip[9]:
+                started = t >= start_time[r]
+                vref[r] = vd[r] * factor[r] if started else 0.0
+                wref[r] = wd[r] * factor[r] if started else 0.0
+                ru = t + T - start_time[r]
+                if ru < 0.0:
+                    ru = 0.0
+                if ru > T:
+                    ru = T
+                runv[r] = ru
+            else:
+                vref[r] = vd[r] * factor[r]
+                wref[r] = wd[r] * factor[r]
+                runv[r] = T
+        # --- 4. errors (3), 5. control, 6. actuate
+        for r in range(n):
+            dx = xr[r] - xm[r]
+            dy = yr[r] - ym[r]
+            c, sn = math.cos(thm[r]), math.sin(thm[r])
+            e1 = c * dx
+            e1 += sn * dy
+            e2 = c * dy
+            e2 -= sn * dx
+            xe[r], ye[r] = e1, e2
+            the[r] = wrap(thr[r] - thm[r])
+            v[r], w[r] = law(e1, e2, the[r], vref[r], wref[r], L, lflags)
+            vv, ww = v[r], w[r]
+            if ip[6]:
+                bb, rr, top = lim[0, r], lim[1, r], lim[2, r]
+                f1 = abs(vv - 0.5 * bb * ww)
+                f2 = abs(vv + 0.5 * bb * ww)
+                fastest = (f1 if f1 >= f2 else f2) / rr
+                scale = top / fastest if fastest > top else 1.0
+                vv, ww = vv * scale, ww * scale
+            if ip[7]:
+                pv = lagst[0, r] if si[2] else 0.0
+                pw = lagst[1, r] if si[2] else 0.0
+                la, lm = lag[0, r], lag[1, r]
+                x1[r] = vv + (pv - vv) * la  # the lag state after the sample (committed below)
+                y1[r] = ww + (pw - ww) * la
+                vv, ww = vv + (pv - vv) * lm, ww + (pw - ww) * lm
+            if ip[8]:
+                dd, ax = dead[0, r], dead[1, r]
+                left = vv - 0.5 * ax * ww
+                right = vv + 0.5 * ax * ww
+                ml = abs(left) - dd
+                mr = abs(right) - dd
+                left = _sign(left) * (ml if ml > 0.0 else 0.0)
+                right = _sign(right) * (mr if mr > 0.0 else 0.0)
+                vv, ww = 0.5 * (left + right), (right - left) / ax
+            va[r], wa[r] = vv, ww
+        if ip[10]:
+            for r in range(n):
+                fdel[r] = 0.0 if t >= stop_m[r] else 1.0
+            for q in range(slow_i.shape[0]):
+                if slow_f[q, 0] <= t < slow_f[q, 1]:
+                    fdel[slow_i[q]] *= slow_f[q, 2]
+            for r in range(n):
+                va[r], wa[r] = va[r] * fdel[r], wa[r] * fdel[r]
+        # --- 8. collisions between samples (true poses, delivered rates, the true list)
+        if npairs:
+            nc = 0
+            gmin, gw = math.inf, 0.0
+            ga, gb = 0, 0
+            ncont = si[4]
+            newc = 0
+            anyc = False
+            for p in range(npairs):
+                a, b = pairs[0, p], pairs[1, p]
+                if delta_t[p] < (abs(va[a]) + abs(va[b])) * T + 1e-12:
+                    anyc = True
+                    dmin, when = pair_min_distance(a, b, x, y, th, va, wa, hsub, T)
+                    gap = dmin - D
+                    if nc == 0 or gap < gmin:
+                        gmin, ga, gb, gw = gap, a, b, when
+                    nc += 1
+                    if gap < 0:
+                        key = a * n + b
+                        known = False
+                        for q in range(ncont):
+                            if ckeys[q] == key:
+                                known = True
+                        if not known:
+                            t_in = entry_time(a, b, x, y, th, va, wa, T, D, when)
+                            ic = si[5]
+                            coll_ij[0, ic], coll_ij[1, ic] = a, b
+                            coll_f[0, ic], coll_f[1, ic] = t + t_in, -gap
+                            si[5] = ic + 1
+                        newk[newc] = key
+                        newc += 1
+            if anyc:
+                if gmin < best_f[0]:
+                    best_f[0], best_f[1] = gmin, t + gw
+                    best_ij[0], best_ij[1] = ga, gb
+                for q in range(newc):
+                    ckeys[q] = newk[q]
+                si[4] = newc
+            else:
+                si[4] = 0
+            pm = 0
+            for p in range(1, npairs):
+                if delta_t[p] < delta_t[pm]:
+                    pm = p
+            if delta_t[pm] < best_f[0]:
+                best_f[0], best_f[1] = delta_t[pm], t
+                best_ij[0], best_ij[1] = pairs[0, pm], pairs[1, pm]
+        # --- recording
+        if ip[14] == 1:
+            for r in range(n):
+                full[0][k, r], full[1][k, r], full[2][k, r], full[3][k, r] = x[r], y[r], th[r], s[r]
+                full[4][k, r], full[5][k, r], full[6][k, r] = vd[r], vref[r], wref[r]
+                full[7][k, r], full[8][k, r] = v[r], w[r]
+            if ip[16]:
+                for r in range(n):
+                    full[9][k, r] = tau[r]
+            if not meas_is_x:
+                for r in range(n):
+                    full[10][k, r], full[11][k, r], full[12][k, r] = xm[r], ym[r], thm[r]
+                flags[0, k] = 1
+            if ip[6] or ip[7] or ip[8] or ip[10]:
+                for r in range(n):
+                    full[13][k, r], full[14][k, r] = va[r], wa[r]
+                flags[1, k] = 1
+        elif ip[14] == 2:
+            row = k - k0
+            O[0][row, 0] = t
+            for r in range(n):
+                O[1][row, r], O[2][row, r], O[3][row, r], O[4][row, r] = vref[r], wref[r], v[r], w[r]
+                if meas_is_x:
+                    O[5][row, r], O[6][row, r] = xe[r], ye[r]
+                else:
+                    O[5][row, r], O[6][row, r] = xr[r] - x[r], yr[r] - y[r]
+        if ip[15]:
+            q = 0
+            for a in range(n):
+                for b in range(a + 1, n):
+                    full[15][k, q] = math.hypot(x[a] - x[b], y[a] - y[b]) - D
+                    q += 1
+        # --- commit: clocks, waits, finish, held measurement, lag state; 7. move by the exact ZOH arc
+        for r in range(n):
+            holding = factor[r] < 0.05 and tau[r] < P[5][r]
+            if ip[9] and not runv[r] > 0:
+                holding = False
+            wn = wait_now[r] + T if holding else 0.0
+            wait_now[r] = wn
+            if wn > wait_max[r]:
+                wait_max[r] = wn
+            tn = tau[r] + factor[r] * runv[r]
+            if tn >= P[5][r] and finish[r] != finish[r]:
+                finish[r] = t + T
+            tau[r] = tn
+            held[0, r], held[1, r], held[2, r] = xm[r], ym[r], thm[r]
+            if ip[7]:
+                lagst[0, r], lagst[1, r] = x1[r], y1[r]
+            turn = wa[r] * T
+            half = 0.5 * turn
+            chord = va[r] * T * sinc(half)
+            heading = th[r] + half
+            x[r] = x[r] + chord * math.cos(heading)
+            y[r] = y[r] + chord * math.sin(heading)
+            th[r] = th[r] + turn
+        si[1] = 1
+        si[2] = 1
+        si[0] = k + 1
+        if ip[17] and si[5] > 0:
+            return STOPPED, k + 1
+    return DONE, k1
+
+
+@njit(cache=True)
+def _sign(u):
+    if u > 0.0:
+        return 1.0
+    if u < 0.0:
+        return -1.0
+    if u == 0.0:
+        return 0.0
+    return u
+
+
+@njit(cache=True, parallel=True)
+def advance_many(ip, fp, P, C, SS, EE, BB, OO, k0, k1, codes):
+    """:func:`advance` for many fleets of one configuration at once, threads over fleets (``prange``).
+
+    ``SS``, ``EE``, ``BB``, ``OO`` are tuples of arrays with a leading fleet axis; ``codes`` (F, 2) gets
+    each fleet's ``(code, k)``. Fleets never share a floating-point reduction: any thread count, same bytes.
+    """
+    F = codes.shape[0]
+    for f in prange(F):
+        S = (SS[0][f], SS[1][f], SS[2][f], SS[3][f], SS[4][f], SS[5][f], SS[6][f], SS[7][f], SS[8][f])
+        E = (EE[0][f], EE[1][f], EE[2][f], EE[3][f], EE[4][f], EE[5][f], EE[6][f], EE[7][f], EE[8][f])
+        B = (
+            (
+                BB[0][f],
+                BB[1][f],
+                BB[2][f],
+                BB[3][f],
+                BB[4][f],
+                BB[5][f],
+                BB[6][f],
+                BB[7][f],
+                BB[8][f],
+                BB[9][f],
+                BB[10][f],
+                BB[11][f],
+                BB[12][f],
+                BB[13][f],
+                BB[14][f],
+                BB[15][f],
+            ),
+            BB[16][f],
+        )
+        O = (OO[0][f], OO[1][f], OO[2][f], OO[3][f], OO[4][f], OO[5][f], OO[6][f])
+        code, kk = advance(ip, fp, P, C, S, E, B, O, k0, k1)
+        codes[f, 0], codes[f, 1] = code, kk
