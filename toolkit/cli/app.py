@@ -261,6 +261,7 @@ def _add_fleet_commands(sub):
     m.add_argument("--duration", type=_number("--duration"), help="override the scenario's duration [s]")
     m.add_argument("--animate", metavar="RUN.gif", help="also write an animation of the fleet (GIF, Pillow)")
     m.add_argument("--json", action="store_true", help="print a JSON summary on stdout (toolkit/schemas/simulate.json)")
+    m.add_argument("--backend", choices=("auto", "numpy", "kernel"), help=fleet.BACKEND_HELP)
     m.set_defaults(func=fleet.cmd_simulate)
 
     r = sub.add_parser(

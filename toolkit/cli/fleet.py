@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import io
 import json
+import os
 from pathlib import Path as FsPath
 
 from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out
@@ -82,6 +84,30 @@ def _distances_csv(res) -> str:
     return head + "\n" + "\n".join(rows) + "\n"
 
 
+BACKEND_HELP = (
+    "the loop that runs: numpy (the reference), kernel (compiled, numba; compiles once into the cache) or auto "
+    "(default: the kernel when the configuration is supported and the run repays loading or compiling it); "
+    "metrics.json says which ran and why"
+)
+
+
+@contextlib.contextmanager
+def _backend(name):
+    """``--backend``: the default of :func:`toolkit.fleet.kernel.select` (``$CFTC_BACKEND``) during the run."""
+    if name is None:
+        yield
+        return
+    old = os.environ.get("CFTC_BACKEND")
+    os.environ["CFTC_BACKEND"] = name
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop("CFTC_BACKEND", None)
+        else:
+            os.environ["CFTC_BACKEND"] = old
+
+
 def cmd_simulate(args) -> int:
     from toolkit.scenarios.schema import load_scenario
 
@@ -98,7 +124,8 @@ def cmd_simulate(args) -> int:
         raise ParameterError(f"--animate: must name a .gif file, got {args.animate!r}")
     _print_faults(_fault_check(sc), _out)
     coord = True if args.coordination else (False if args.no_coordination else None)
-    res = _run(sc, coord, args.duration, args.stop_on_collision, label=sc.name)
+    with _backend(getattr(args, "backend", None)):
+        res = _run(sc, coord, args.duration, args.stop_on_collision, label=sc.name)
     metrics, saf = _simulate_metrics(sc, res, desired, coord)
     stage = Staging()
     stage.add(out_dir / "metrics.json", json.dumps(metrics, indent=2, sort_keys=True) + "\n")

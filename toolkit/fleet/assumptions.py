@@ -293,6 +293,33 @@ def check_references(
     )
 
 
+def references_hold(t, v_ref, omega_ref, controller, a_ref_max: float = 1.0) -> np.ndarray:
+    """Per column (robot), whether :func:`check_references` would find no violation: ``RobotVerdict.holds``.
+
+    The same tests on the same arrays (Theorem 1's hypotheses, the rate bound of ``v_ref``, and of
+    ``omega_ref`` on case 2), without building the report: for batches of runs (one column per robot).
+
+    Returns
+    -------
+    ndarray of bool, shape (n,)
+    """
+    v_max, w_max = float(controller.v_max), float(controller.omega_max)
+    v_eps, w_eps = 1e-3 * v_max, 1e-3 * w_max
+    bad = np.zeros(v_ref.shape[1], bool)
+    for h in _online_hypotheses(controller):
+        bad |= (~_holds_evaluator(h)(v_ref, omega_ref)).any(axis=0)
+    if len(t) > 1:
+        rate = np.abs(np.diff(v_ref, axis=0)) / np.diff(t)[:, None]
+        bad |= (rate > a_ref_max).any(axis=0)
+        av, aw = np.abs(v_ref), np.abs(omega_ref)
+        cls = np.where(av >= v_eps, 1, np.where(aw >= w_eps, 2, 0))
+        alpha_ref_max = a_ref_max * w_max / v_max
+        rate_w = np.abs(np.diff(omega_ref, axis=0)) / np.diff(t)[:, None]
+        in_case2 = (cls[:-1] == 2) | (cls[1:] == 2)
+        bad |= (in_case2 & (rate_w > alpha_ref_max)).any(axis=0)
+    return ~bad
+
+
 def check_desired_references(
     references, controller, sample_time: float, duration: float, a_ref_max: float = 1.0
 ) -> AssumptionReport:
@@ -346,6 +373,25 @@ def check_desired_references(
     return AssumptionReport(tuple(robots), label="desired references", settings=rep.settings)
 
 
+_LAMBDIFIED: dict = {}  # relation -> its lambdified NumPy function (built once per process, not per flush)
+_HYPOTHESES: dict = {}  # controller -> its non-trivial hypotheses (a frozen controller is a stable key)
+
+
+def _online_hypotheses(ctrl):
+    """``theorem1_hypotheses(ctrl)`` without the identities, cached per (hashable, frozen) controller."""
+    import sympy as sp
+
+    try:
+        hit = _HYPOTHESES.get(ctrl)
+    except TypeError:  # an unhashable controller: no cache
+        return tuple(h for h in theorem1_hypotheses(ctrl) if h.relation is not sp.true)
+    if hit is None:
+        if len(_HYPOTHESES) > 64:
+            _HYPOTHESES.clear()
+        hit = _HYPOTHESES[ctrl] = tuple(h for h in theorem1_hypotheses(ctrl) if h.relation is not sp.true)
+    return hit
+
+
 def _holds_evaluator(h):
     """``h.holds_at`` with its relation lambdified once (values identical to ``holds_at``)."""
     import sympy as sp
@@ -355,7 +401,11 @@ def _holds_evaluator(h):
     rel = h.relation
     if rel is sp.true or rel is True or rel is sp.false or rel is False or rel.free_symbols - {V_REF, OMEGA_REF}:
         return h.holds_at  # constants, or symbolic constants (holds_at raises the error)
-    f = sp.lambdify([V_REF, OMEGA_REF], rel, ["scipy", "numpy"])
+    f = _LAMBDIFIED.get(rel)  # SymPy's structural equality and hash: equal relations share one function
+    if f is None:
+        if len(_LAMBDIFIED) > 256:
+            _LAMBDIFIED.clear()
+        f = _LAMBDIFIED[rel] = sp.lambdify([V_REF, OMEGA_REF], rel, ["scipy", "numpy"])
 
     def holds(v_ref, omega_ref):
         v_ref, omega_ref = np.asarray(v_ref, dtype=float), np.asarray(omega_ref, dtype=float)
@@ -387,10 +437,9 @@ class OnlineCheck:
 
     def __init__(self, ctrl, n, T, a_ref_max):
         self.ctrl, self.T, self.a_ref_max = ctrl, T, a_ref_max
-        import sympy as sp
 
         # identities (the complement schedule meets (18b), (18c) with equality) need no evaluation per block
-        self.hypotheses = tuple(h for h in theorem1_hypotheses(ctrl) if h.relation is not sp.true)
+        self.hypotheses = _online_hypotheses(ctrl)
         # Each relation lambdified once here (``Hypothesis.holds_at`` keys its cache by ``sp.srepr`` on every call,
         # 20-30 us per flush at n = 10): the same NumPy comparison, the same booleans.
         self._holds = tuple(_holds_evaluator(h) for h in self.hypotheses)
@@ -417,6 +466,14 @@ class OnlineCheck:
     def update_block(self, t, v_ref, w_ref, v, w):
         """Record ``m`` samples at once (arrays of shape (m,) and (m, n)): the same as ``m`` calls of :meth:`update`."""
         a, rows = 0, len(t)
+        if self._k == 0 and rows >= self.BLOCK:
+            # A whole block at once: extremes, first violations and rates do not depend on how samples are grouped.
+            self._buf, self._t, self._k = np.stack([v_ref, w_ref, v, w]), np.asarray(t), rows
+            try:
+                self._flush()
+            finally:
+                self._buf, self._t, self._k = np.empty((4, self.BLOCK, v_ref.shape[1])), np.empty(self.BLOCK), 0
+            return
         while a < rows:
             k = self._k
             take = min(rows - a, self.BLOCK - k)

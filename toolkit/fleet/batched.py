@@ -1,4 +1,10 @@
-"""Many uncoordinated single-robot runs at once in NumPy, recording summaries instead of series.
+"""Many runs at once: fleets of one configuration on the compiled kernel, and single robots in NumPy.
+
+:func:`simulate_many` advances many independent fleets of one :class:`~toolkit.fleet.harness.FleetSetup`
+(different initial poses and noise seeds) through :func:`toolkit.fleet.kernel_step.advance_many`, with
+threads over fleets (never a floating-point reduction across fleets: any thread count gives the same
+bytes), and returns per run what a campaign row needs, computed as :func:`toolkit.fleet.harness.simulate`
+computes it. :func:`track_summary` below is the NumPy batch of uncoordinated single-robot loops.
 
 The loop is the harness's own: error transform (3), controller (15), exact ZOH step, called on
 arrays of shape (n,) with n runs side by side. What it does not do is store every sample of every
@@ -9,13 +15,14 @@ errors, the time after which the error stays below a tolerance, and the peak |v|
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from toolkit.model.unicycle import tracking_error, zoh_step
 
-__all__ = ["BatchSummary", "track_summary"]
+__all__ = ["BatchSummary", "track_summary", "RunSummary", "simulate_many", "kernel_batch_reason"]
 
 
 @dataclass(frozen=True)
@@ -81,3 +88,220 @@ def track_summary(controller, refs, initial_pose, T: float, tol: float = 0.005) 
         x, y, th = zoh_step(x, y, th, v, w, T)
     settle = np.where(last_above == K - 1, np.nan, (last_above + 1) * T)
     return BatchSummary(x, y, th, np.sqrt(sq / K), settle, vmax, wmax)
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """One run of :func:`simulate_many`: the metrics of ``FleetResult.metrics()`` a campaign row reads.
+
+    Attributes
+    ----------
+    status : str
+    collisions : int
+    min_distance : float
+        Smallest distance to collision [m] (rounded as in metrics.json).
+    completed : dict
+    finish_time : dict
+        [s] or None.
+    final_position_error : dict
+        [m].
+    max_abs_v, max_abs_omega : float
+        [m/s], [rad/s].
+    theorem1_holds : bool
+        Theorem 1's hypotheses on the coordinated references.
+    t : ndarray, shape (K + 1,)
+        Sample times [s].
+    err : ndarray, shape (K, n)
+        True position error |p - p_ref| at the samples [m].
+    """
+
+    status: str
+    collisions: int
+    min_distance: float
+    completed: dict
+    finish_time: dict
+    final_position_error: dict
+    max_abs_v: float
+    max_abs_omega: float
+    theorem1_holds: bool
+    t: np.ndarray
+    err: np.ndarray
+
+
+def kernel_batch_reason(setup) -> str:
+    """Empty when :func:`simulate_many` runs ``setup`` on the kernel, else why not (the NumPy loop runs it)."""
+    from toolkit.fleet.harness import build_loop
+    from toolkit.fleet.kernel import eligibility
+
+    if setup.record != "full":
+        return "summary recording is run one fleet at a time"
+    lp, _, _ = build_loop(setup)
+    if lp.n >= lp.neighbour_list.brute:
+        return f"{lp.n} robots: a Verlet list per fleet, run one fleet at a time"
+    ok, why = eligibility(lp)
+    return "" if ok else why
+
+
+def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None) -> list:
+    """Run fleets of one setup from several initial poses (and noise seeds) at once on the kernel.
+
+    Parameters
+    ----------
+    setup : FleetSetup
+        Shared by every run (``record="full"``, fewer robots than the neighbour list's brute-force bound);
+        see :func:`kernel_batch_reason`.
+    initial_poses : sequence of (x, y, theta) arrays of shape (n,)
+    seeds : sequence of int or None
+        Noise seed of each run's :class:`~toolkit.fleet.sensing.CameraSensor` (None: the setup's).
+    threads : int or None
+        numba threads over fleets (None: numba's default). The results do not depend on it.
+
+    Returns
+    -------
+    list of RunSummary
+        Equal to what ``simulate(replace(setup, initial_pose=p), backend="kernel")`` gives.
+    """
+    import numba
+
+    from toolkit.fleet import kernel as _kernel
+    from toolkit.fleet.assumptions import references_hold
+    from toolkit.fleet.harness import build_loop
+    from toolkit.fleet.kernel_pack import grow_events, pack
+    from toolkit.fleet.kernel_step import DONE, MEASURED, STOPPED, advance, advance_many
+
+    why = kernel_batch_reason(setup)
+    if why:
+        raise ValueError(f"simulate_many: {why}")
+    if not _kernel._STATE["loaded"]:
+        _kernel.warm()
+    F = len(initial_poses)
+    if F == 0:
+        return []
+    lp, K, _ = build_loop(setup)
+    n, T = lp.n, lp.T
+    pairs = np.array(np.triu_indices(n, k=1), np.int64)
+    packs = []
+    for f in range(F):
+        st0 = lp.initial_state(initial_poses[f])
+        pk = pack(lp, st0, K)
+        pk.pairs = pairs
+        grow_events(pk, pairs.shape[1] + 1024)
+        pk.seed = int(setup.sensor.seed if seeds is None else seeds[f]) if pk.camera else 0
+        packs.append(pk)
+    p0 = packs[0]
+    ip = p0.ip.copy()
+    ip[14], ip[16], ip[17] = 3, int(lp.references.refs.has_turns), int(bool(setup.stop_on_collision))
+    SS = tuple(np.ascontiguousarray(np.stack([pk.S[q] for pk in packs])) for q in range(9))
+    EE = tuple(np.ascontiguousarray(np.stack([pk.E[q] for pk in packs])) for q in range(9))
+    shapes = [(K + 1, n)] * 4 + [(K, n)] * 11
+    BB = tuple(np.full((F,) + sh, np.nan) for sh in shapes) + (np.zeros((F, 0, 0)), np.zeros((F, 2, K + 1), np.int8))
+    OO = tuple(np.zeros((F, 0, c)) for c in (1, n, n, n, n, n, n))
+    consts = p0.C_head + p0.C_tail + (pairs, pairs)
+    codes = np.zeros((F, 2), np.int64)
+    block = p0.block
+    old_threads = numba.get_num_threads()
+    if threads is not None:
+        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+    try:
+        k = 0
+        while k < K:
+            end = K
+            if p0.noisy:
+                b = k // block
+                for f, pk in enumerate(packs):
+                    SS[7][f] = _kernel._noise_block(pk.seed, b, block, n)
+                    SS[5][f, 7] = b * block
+                end = min(end, (b + 1) * block)
+            advance_many(ip, p0.fp, p0.P, consts, SS, EE, BB, OO, k, end, codes)
+            for f in range(F):  # a fleet that stopped early (measured list, buffers) finishes the chunk alone
+                while codes[f, 0] not in (DONE, STOPPED, -1) and codes[f, 1] < end:
+                    _finish_alone(f, codes, ip, p0, consts, SS, EE, BB, OO, end, advance, MEASURED)
+            k = end
+    finally:
+        numba.set_num_threads(old_threads)
+    # Per run: the harness's post-processing, batched where it is a pure function of columns.
+    refs = lp.references.refs
+    steps = SS[5][:, 0].copy()
+    t_all = np.arange(K + 1) * T
+    out = []
+    VR, WR = BB[5], BB[6]
+    # Theorem 1 on the coordinated references of all runs at once (columns are independent robots).
+    verdicts = [None] * F
+    full_runs = [f for f in range(F) if steps[f] == K]
+    if full_runs and K:
+        cols_v = np.concatenate([VR[f] for f in full_runs], axis=1)
+        cols_w = np.concatenate([WR[f] for f in full_runs], axis=1)
+        ok = references_hold(t_all[:K], cols_v, cols_w, setup.controller, a_ref_max=setup.a_ref_max)
+        for q, f in enumerate(full_runs):
+            verdicts[f] = bool(ok[q * n : (q + 1) * n].all())
+    for f in range(F):
+        Kf = int(steps[f])
+        out.append(_summary(setup, refs, lp, SS, EE, BB, f, Kf, t_all, verdicts[f], codes[f, 0] == STOPPED))
+    return out
+
+
+def _finish_alone(f, codes, ip, p0, consts, SS, EE, BB, OO, end, advance, MEASURED):
+    """Advance fleet ``f`` alone to ``end`` after an early return of the batched call."""
+    S = tuple(a[f] for a in SS)
+    E = tuple(a[f] for a in EE)
+    B = (tuple(a[f] for a in BB[:16]), BB[16][f])
+    O = tuple(a[f] for a in OO)
+    k = int(codes[f, 1])
+    if codes[f, 0] != MEASURED:
+        raise RuntimeError("simulate_many: the event buffers of a run overflowed (too many collisions or decisions)")
+    S[5][8] = k  # below the brute-force bound the measured list is every pair, as the true one
+    code, kk = advance(ip, p0.fp, p0.P, consts, S, E, B, O, k, end)
+    codes[f, 0], codes[f, 1] = code, kk
+
+
+def _summary(setup, refs, lp, SS, EE, BB, f, K, t_all, holds, stopped):
+    from toolkit.fleet.loop import Status
+
+    pose = SS[0][f]
+    x, y, tau, wait_now, finish = pose[0], pose[1], pose[3], pose[4], pose[6]
+    names = refs.names
+    n = len(names)
+    s_end = refs.profile_at(tau)[0]
+    xr_end, yr_end, _ = refs.pose(s_end)
+    err_end = np.hypot(x - xr_end, y - yr_end)
+    completed = {
+        nm: bool(tau[r] >= refs.duration[r] and err_end[r] <= setup.completion_tolerance) for r, nm in enumerate(names)
+    }
+    finish_time = {nm: (None if np.isnan(finish[r]) else round(float(finish[r]), 6)) for r, nm in enumerate(names)}
+    if stopped:
+        status = Status.COLLIDED
+    elif all(completed.values()):
+        status = Status.COMPLETED
+    else:
+        status = Status.DEADLOCK if bool(np.any(wait_now > 0)) else Status.INCOMPLETE
+    S = BB[3][f]
+    if K and refs.has_turns:
+        _, xr, yr, _, _, _ = refs.state_at(BB[9][f][K - 1])
+    elif K:
+        xr, yr, _ = refs.pose(S[K - 1])
+    V, W = BB[7][f][:K], BB[8][f][:K]
+    err = BB[4][f][:K]  # |p - p_ref| at the samples, from the kernel (record mode 3)
+    best_f = EE[7][f]
+    ncoll = int(SS[5][f, 5])
+    if K == 0:
+        return RunSummary(str(status), ncoll, math.inf, completed, finish_time, {}, 0.0, 0.0, False, t_all[:1], err)
+    fpe = {nm: round(float(np.hypot(x[i] - xr[i], y[i] - yr[i])), 9) for i, nm in enumerate(names)}
+    return RunSummary(
+        status=str(status),
+        collisions=ncoll,
+        min_distance=round(float(best_f[0]), 9),
+        completed=completed,
+        finish_time=finish_time,
+        final_position_error=fpe,
+        max_abs_v=round(float(np.max(np.abs(V))), 12),
+        max_abs_omega=round(float(np.max(np.abs(W))), 12),
+        theorem1_holds=bool(holds) if holds is not None else _holds_one(setup, t_all, BB, f, K, n),
+        t=t_all[: K + 1],
+        err=err,
+    )
+
+
+def _holds_one(setup, t_all, BB, f, K, n):
+    from toolkit.fleet.assumptions import references_hold
+
+    return bool(references_hold(t_all[:K], BB[5][f][:K], BB[6][f][:K], setup.controller, setup.a_ref_max).all())

@@ -155,17 +155,21 @@ def select(lp, K: int, recorders=(), backend: str | None = None):
     if backend == "kernel":
         return run, "kernel", "requested"
     est = K * (NUMPY_STEP_S + NUMPY_ROBOT_STEP_S * lp.n)
-    if _STATE["loaded"]:
-        return run, "kernel", "eligible, kernel loaded"
-    if _kernel_index_files():
-        if est > LOAD_S:
-            return run, "kernel", f"eligible, cached kernel (NumPy loop estimated {est:.1f} s)"
-        return _loop.run, "numpy", f"short run (NumPy loop estimated {est:.2f} s < {LOAD_S:g} s to load the kernel)"
+    # The choice depends on the run and on whether a compiled kernel exists, never on what this process ran
+    # before: a short run (the paper's experiments, `cftc reproduce`) is always the NumPy loop, bit for bit.
+    if est <= LOAD_S:
+        return _loop.run, "numpy", f"short run: NumPy loop estimated {est:.2f} s, the kernel would not repay loading"
+    if _STATE["loaded"] or _kernel_index_files():
+        return run, "kernel", f"eligible, NumPy loop estimated {est:.1f} s"
     if est > COMPILE_S:
-        return run, "kernel", f"eligible, long run (NumPy loop estimated {est:.0f} s): compiled the kernel"
-    return _loop.run, "numpy", (
-        f"kernel not compiled yet and a cold compile (~{COMPILE_S:g} s) would not pay for this run "
-        f"(NumPy loop estimated {est:.2f} s); `--backend kernel` compiles it once into the cache"
+        return run, "kernel", f"eligible, NumPy loop estimated {est:.0f} s: compiling the kernel (once, cached)"
+    return (
+        _loop.run,
+        "numpy",
+        (
+            f"kernel not compiled yet: a cold compile (~{COMPILE_S:g} s) would not repay this run (NumPy loop "
+            f"estimated {est:.1f} s); `cftc simulate --backend kernel` compiles it once into the cache"
+        ),
     )
 
 
@@ -196,7 +200,7 @@ def _feed_summary(rec, O, rows):
 def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=True):
     """:func:`toolkit.fleet.loop.run` on the compiled kernel (same arguments, same returns)."""
     from toolkit.fleet.collisions import Collision
-    from toolkit.fleet.kernel_pack import SUMMARY_ROWS, grow_events, pack
+    from toolkit.fleet.kernel_pack import grow_events, pack
     from toolkit.fleet.kernel_step import BUFFERS, MEASURED, REBUILD, STOPPED, advance
     from toolkit.fleet.loop import FleetState, Status
     from toolkit.fleet.recorders import FullRecorder, SummaryRecorder
@@ -222,6 +226,8 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
         grow_events(pk, max(pk.pairs.shape[1], pk.mpairs.shape[1]))
 
     set_pairs(*nbrs.update(pose[0].copy(), pose[1].copy()))
+    if pk.ip[22]:  # every pair is a candidate: the measured list is the true one (NeighbourList below brute)
+        pk.mpairs = pk.pairs
     status, reason = None, ""
     k = 0
     block, noise_b = pk.block, -1
@@ -236,7 +242,8 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
                     si[7], noise_b = b * block, b
                 end = min(end, (b + 1) * block)
             if summ is not None:
-                end = min(end, (k // SUMMARY_ROWS + 1) * SUMMARY_ROWS)
+                rows_o = pk.O[1].shape[0]
+                end = min(end, (k // rows_o + 1) * rows_o)
             if progress is not None:
                 end = min(end, next_progress + 1)
             code, kk = advance(pk.ip, pk.fp, pk.P, _consts(pk), pk.S, pk.E, (pk.full, pk.flags), pk.O, k, end)

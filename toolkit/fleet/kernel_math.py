@@ -107,8 +107,12 @@ def ref_state(r, tau_r, P, rows):
     half = 0.5 * turn
     chord = (1.0 * ds) * sinc(half)
     heading = th0 + half
-    x = x0 + chord * math.cos(heading)
-    y = y0 + chord * math.sin(heading)
+    if kap0 == 0.0:  # a line: heading == th0 exactly, its cos and sin (libm's, in the table) are the row's
+        x = x0 + chord * ktab[6, j]
+        y = y0 + chord * ktab[7, j]
+    else:
+        x = x0 + chord * math.cos(heading)
+        y = y0 + chord * math.sin(heading)
     th = th0 + turn
     kappa = kap0 + kap1 * ds
     if flags[0]:  # turns on the spot

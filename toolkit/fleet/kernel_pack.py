@@ -13,9 +13,15 @@ import numpy as np
 
 from toolkit.fleet.collisions import SUBSTEPS
 
-__all__ = ["pack", "Packed", "SUMMARY_ROWS", "grow_events"]
+__all__ = ["pack", "Packed", "SUMMARY_ROWS", "summary_rows", "grow_events"]
 
-SUMMARY_ROWS = 64  # = SummaryRecorder.BLOCK = OnlineCheck.BLOCK: one kernel call per flushed block
+SUMMARY_ROWS = 64  # = SummaryRecorder.BLOCK = OnlineCheck.BLOCK: kernel calls cover whole blocks
+
+
+def summary_rows(n: int) -> int:
+    """Samples per kernel call in summary mode: whole 64-sample blocks, about 2^18 values per buffer."""
+    return int(min(2048, max(SUMMARY_ROWS, SUMMARY_ROWS * ((1 << 18) // (SUMMARY_ROWS * max(n, 1))))))
+
 
 _F = np.float64
 _I = np.int64
@@ -35,7 +41,12 @@ class Packed:
 
 def pack_references(refs):
     """The packed tables of a :class:`~toolkit.fleet.references.FleetReferences` (no clothoids)."""
+    import math
+
     flags = np.array([1 if refs.has_turns else 0], _I)
+    th0 = refs._k_tab[3]
+    # cos and sin of every segment's start heading, from libm (the kernel's own sin and cos): used on lines.
+    cs = np.array([[math.cos(a) for a in th0], [math.sin(a) for a in th0]]).reshape(2, -1)
     return (
         _c(refs._p_tab),
         _c(refs._pt_keys),
@@ -44,7 +55,7 @@ def pack_references(refs):
         _c(refs._pt_hi, _I),
         _c(refs.duration),
         _c(refs.length),
-        _c(refs._k_tab),
+        _c(np.vstack([refs._k_tab, cs])),
         _c(refs._k_keys),
         _c(refs._k_shift),
         _c(refs._k_start, _I),
@@ -162,7 +173,7 @@ def pack(lp, st0, K, full=None, summary=False, pair_rows=None):
     cos_lane = float(np.cos(coord.rules.lane_angle)) if mode == 2 else 0.0
     ip = [n, mode, int(camera), int(bool(noisy)), int(d), int(all_d), int(use_lim), int(use_lag), int(use_dead)]
     ip += [int(lp.any_start), int(faults is not None), int(lp.any_blind), int(lp.exact_sensing), int(check_anchor)]
-    ip += [rec_mode, int(pair_rows is not None), int(keep_tau), 0] + lfl
+    ip += [rec_mode, int(pair_rows is not None), int(keep_tau), 0] + lfl + [int(not check_anchor)]
     pk.ip = np.array(ip, _I)
     fp = [T, float(lp.D), gamma, 0.5 * gamma, cos_lane, lane_width, (0.5 * nbrs.skin) ** 2]
     fp += [(0.5 * lp.pair_margin) ** 2] + L
@@ -206,7 +217,7 @@ def pack(lp, st0, K, full=None, summary=False, pair_rows=None):
         pd_rows = pair_rows if pair_rows is not None else _e2()
         pk.full = tuple(_e2() for _ in range(15)) + (pd_rows,)
     pk.flags = np.zeros((2, K1), np.int8)
-    rows_o = SUMMARY_ROWS if summary else 0
+    rows_o = summary_rows(n) if summary else 0
     pk.O = (np.zeros((rows_o, 1)),) + tuple(np.zeros((rows_o, n)) for _ in range(6))
     return pk
 

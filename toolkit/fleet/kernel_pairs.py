@@ -76,12 +76,14 @@ def _arc_point(x, y, th, v, w, h):
 
 
 @njit(cache=True)
-def pair_min_distance(a, b, x, y, th, va, wa, hsub, T):
-    """``min_distance_between_samples`` for one pair: ``(distance [m], time within the sample [s])``."""
+def pair_min_distance(a, b, x, y, th, va, wa, hsub, T, d2s):
+    """``min_distance_between_samples`` for one pair: ``(distance [m], time within the sample [s])``.
+
+    ``d2s`` is scratch of the shape of ``hsub`` (the squared distances at the sub-samples).
+    """
     m = hsub.shape[0] - 1
     best_q = 0
     best = math.inf
-    d2s = hsub.copy()
     for q in range(m + 1):
         xa, ya = _arc_point(x[a], y[a], th[a], va[a], wa[a], hsub[q])
         xb, yb = _arc_point(x[b], y[b], th[b], va[b], wa[b], hsub[q])

@@ -31,8 +31,10 @@ DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 # Integer settings (``ip``) and float settings (``fp``): indices.
 # ip: 0 n, 1 coordination (0 none, 1 ranks, 2 rules, 3 planned), 2 camera, 3 noisy, 4 d, 5 all latencies d,
 #     6 wheel limit, 7 lag, 8 deadband, 9 any start, 10 faults, 11 any blind, 12 exact sensing,
-#     13 check neighbour anchor, 14 record (1 full, 2 summary), 15 record pairs, 16 keep tau,
-#     17 stop on collision, 18 kx_const, 19 kth_const, 20 tanh_x, 21 tanh_theta, 22 turns
+#     13 check neighbour anchor, 14 record (1 full, 2 summary, 3 full with |p - p_ref| for v_des),
+#     15 record pairs, 16 keep tau,
+#     17 stop on collision, 18 kx_const, 19 kth_const, 20 tanh_x, 21 tanh_theta,
+#     22 the measured list is always ``mpairs`` (fewer robots than the brute-force bound: every pair)
 # fp: 0 T, 1 D, 2 gamma, 3 hysteresis, 4 cos(lane angle), 5 lane width, 6 anchor threshold,
 #     7 sensing margin threshold, 8..16 law constants (kernel_math.law)
 
@@ -68,7 +70,26 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
     """
     n = ip[0]
     T, D, gamma, hyst = fp[0], fp[1], fp[2], fp[3]
-    ranks, tie_rank, start_time, rates, sig_xy, sig_th, lat, lim, lag, dead, stop_m, slow_i, slow_f, blind_i, blind_f, hsub, pairs, mpairs = C  # noqa: E501
+    (
+        ranks,
+        tie_rank,
+        start_time,
+        rates,
+        sig_xy,
+        sig_th,
+        lat,
+        lim,
+        lag,
+        dead,
+        stop_m,
+        slow_i,
+        slow_f,
+        blind_i,
+        blind_f,
+        hsub,
+        pairs,
+        mpairs,
+    ) = C  # noqa: E501
     pose, rows, ring, held, lagst, si, anchor, noise, W = S
     lkeys, llow, ckeys, coll_ij, coll_f, dec_i, dec_t, best_f, best_ij = E
     full, flags = B
@@ -77,9 +98,19 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
     x, y, th, tau, wait_now, wait_max, finish = pose[0], pose[1], pose[2], pose[3], pose[4], pose[5], pose[6]
     xm, ym, thm, s, xr, yr, thr, vd, wd = W[0], W[1], W[2], W[3], W[4], W[5], W[6], W[7], W[8]
     factor, vref, wref, runv, xe, ye, the, v, w, va, wa = (
-        W[9], W[10], W[11], W[12], W[13], W[14], W[15], W[16], W[17], W[18], W[19]
+        W[9],
+        W[10],
+        W[11],
+        W[12],
+        W[13],
+        W[14],
+        W[15],
+        W[16],
+        W[17],
+        W[18],
+        W[19],
     )
-    x1, y1, th1, fdel = W[20], W[21], W[22], W[23]
+    x1, y1, fdel = W[20], W[21], W[23]
     npairs = pairs.shape[1]
     cap = max(npairs, mpairs.shape[1])
     delta = np.empty(cap)
@@ -90,6 +121,7 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
     newl = np.empty(cap, np.int64)
     d = ip[4]
     coord = ip[1]
+    d2s = np.empty(hsub.shape[0])
     for k in range(k0, k1):
         t = k * T
         # --- the true neighbour list still valid? (NeighbourList.update: a robot moved skin / 2)
@@ -153,7 +185,7 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                 if e2 > err2 or r == 0:
                     err2 = e2
             if not err2 <= fp[7]:
-                if si[8] != k:
+                if si[8] != k and not ip[22]:
                     return MEASURED, k
                 cp = mpairs
         m = cp.shape[1]
@@ -203,9 +235,13 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                             si[6] = nd + 1
                     newk[nn], newl[nn] = key, lower[p]
                     nn += 1
-            order = np.argsort(newk[:nn])
-            for q in range(nn):
-                lkeys[q], llow[q] = newk[order[q]], newl[order[q]]
+            for q in range(nn):  # the new latch, sorted by key (insertion sort: a handful of pairs, no allocation)
+                key, lo = newk[q], newl[q]
+                z = q
+                while z > 0 and lkeys[z - 1] > key:
+                    lkeys[z], llow[z] = lkeys[z - 1], llow[z - 1]
+                    z -= 1
+                lkeys[z], llow[z] = key, lo
             si[3] = nn
             for p in range(m):
                 if delta[p] < gamma:
@@ -284,7 +320,7 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                 a, b = pairs[0, p], pairs[1, p]
                 if delta_t[p] < (abs(va[a]) + abs(va[b])) * T + 1e-12:
                     anyc = True
-                    dmin, when = pair_min_distance(a, b, x, y, th, va, wa, hsub, T)
+                    dmin, when = pair_min_distance(a, b, x, y, th, va, wa, hsub, T, d2s)
                     gap = dmin - D
                     if nc == 0 or gap < gmin:
                         gmin, ga, gb, gw = gap, a, b, when
@@ -320,10 +356,14 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                 best_f[0], best_f[1] = delta_t[pm], t
                 best_ij[0], best_ij[1] = pairs[0, pm], pairs[1, pm]
         # --- recording
-        if ip[14] == 1:
+        if ip[14] == 1 or ip[14] == 3:
             for r in range(n):
                 full[0][k, r], full[1][k, r], full[2][k, r], full[3][k, r] = x[r], y[r], th[r], s[r]
-                full[4][k, r], full[5][k, r], full[6][k, r] = vd[r], vref[r], wref[r]
+                full[5][k, r], full[6][k, r] = vref[r], wref[r]
+                if ip[14] == 1:
+                    full[4][k, r] = vd[r]
+                else:  # batched runs: the true position error |p - p_ref| in place of v_des
+                    full[4][k, r] = math.hypot(x[r] - xr[r], y[r] - yr[r])
                 full[7][k, r], full[8][k, r] = v[r], w[r]
             if ip[16]:
                 for r in range(n):
@@ -402,6 +442,8 @@ def advance_many(ip, fp, P, C, SS, EE, BB, OO, k0, k1, codes):
     """
     F = codes.shape[0]
     for f in prange(F):
+        if codes[f, 0] == STOPPED:  # stopped at a collision in an earlier call: stays where it is
+            continue
         S = (SS[0][f], SS[1][f], SS[2][f], SS[3][f], SS[4][f], SS[5][f], SS[6][f], SS[7][f], SS[8][f])
         E = (EE[0][f], EE[1][f], EE[2][f], EE[3][f], EE[4][f], EE[5][f], EE[6][f], EE[7][f], EE[8][f])
         B = (
