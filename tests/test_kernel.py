@@ -1,0 +1,279 @@
+"""The compiled fleet kernel against the NumPy loop (the reference): poses, discrete outcomes, operation order.
+
+The kernel is loaded (or compiled once into numba's cache) by one session fixture. What is asserted:
+agreement to 1e-12 in pose with identical discrete outcomes (collisions with pair and time, the
+minimum-gap pair, finish times, deadlocks, status, priority decisions, neighbour-list rebuilds);
+bit-identity once the NumPy side uses libm's tanh (NumPy's SIMD tanh is the only operation that
+differs), which pins the operation order; bit-identity run to run, process to process and for any
+thread count; and that a configuration the kernel does not cover runs on the NumPy loop and says why.
+"""
+
+import hashlib
+import math
+import subprocess
+import sys
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from toolkit.fleet import kernel
+from toolkit.fleet.actuation import MotorActuator
+from toolkit.fleet.faults import Fault, FaultSchedule
+from toolkit.fleet.fleetgen import random_fleet
+from toolkit.fleet.harness import simulate
+from toolkit.fleet.sensing import CameraSensor, PerfectSensor
+from toolkit.scenarios.schema import builtin_names, load_scenario, scenario_from_dict
+
+POSE_TOL = 1e-12
+
+
+@pytest.fixture(scope="session")
+def compiled():
+    """The kernel, loaded from the cache or compiled once for the whole session."""
+    kernel.warm()
+    return kernel
+
+
+def _pair(setup):
+    a = simulate(setup, backend="numpy")
+    b = simulate(setup, backend="kernel")
+    return a, b
+
+
+def _assert_agree(a, b):
+    assert a.backend == "numpy" and b.backend == "kernel", b.backend_reason
+    for f in ("x", "y", "theta"):
+        u, v = getattr(a, f), getattr(b, f)
+        assert u.shape == v.shape
+        assert np.max(np.abs(u - v)) <= POSE_TOL, f
+    assert a.status == b.status
+    assert a.collisions == b.collisions  # pairs, entry times and depths
+    assert a.min_distance_pair == b.min_distance_pair and a.min_distance_time == b.min_distance_time
+    assert abs(a.min_distance - b.min_distance) <= POSE_TOL
+    assert a.finish_time == b.finish_time and a.completed == b.completed
+    assert a.longest_stop == b.longest_stop
+    assert a.decisions == b.decisions
+    assert a.stats["neighbour_rebuilds"] == b.stats["neighbour_rebuilds"]
+    assert a.stats["steps"] == b.stats["steps"]
+
+
+def test_kernel_agrees_with_the_numpy_loop_on_paper_exp2(compiled):
+    a, b = _pair(load_scenario("paper-exp2").setup())
+    _assert_agree(a, b)
+    assert len(a.decisions) > 0  # the rules were exercised
+    m = b.metrics()
+    assert m["backend"] == "kernel" and m["backend_reason"] == "requested"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", builtin_names())
+def test_kernel_agrees_on_every_builtin_scenario(compiled, name):
+    setup = load_scenario(name).setup()
+    ok, why = kernel.eligibility(kernel_loop(setup))
+    if not ok:  # clothoid lanes (warehouse-turns): the NumPy loop runs, and the result says why
+        res = simulate(setup, backend="kernel")
+        assert res.backend == "numpy" and res.backend_reason == why and "clothoid" in why
+        return
+    _assert_agree(*_pair(setup))
+
+
+def kernel_loop(setup):
+    from toolkit.fleet.harness import build_loop
+
+    return build_loop(setup)[0]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+@pytest.mark.parametrize("method", ["feedback", "planned"])
+def test_kernel_agrees_on_random_fleets(compiled, seed, method):
+    sc = scenario_from_dict(random_fleet(seed, method=method))
+    _assert_agree(*_pair(sc.setup(duration=60.0)))
+
+
+def _crossroad():
+    return load_scenario("crossroad6").setup()
+
+
+VARIANTS = {
+    "noise and latency": dict(sensor=CameraSensor(0.003, 0.02, 2, seed=3)),
+    "per-robot latency": dict(sensor=CameraSensor(0.003, 0.02, np.arange(6) % 3, seed=3)),
+    "large noise (measured list)": dict(sensor=CameraSensor(0.05, 0.1, 0, seed=3)),
+    "motor": dict(actuator=MotorActuator(lag=0.1, deadband=0.002, wheel_speed_max=4.0, axle=0.053, wheel_radius=0.02)),
+    "faults": dict(
+        faults=FaultSchedule(6, (Fault(0, "stop", 5.0), Fault(1, "blind", 3.0, 2.0), Fault(2, "slow", 4.0, 5.0, 0.5)))
+    ),
+    "summary": dict(record="summary", sensor=CameraSensor(0.003, 0.02, 1, seed=3)),
+    "explicit ranks": dict(ranks=np.arange(6)[::-1].copy()),
+    "stop at the first collision": dict(coordination=False, stop_on_collision=True),
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", sorted(VARIANTS))
+def test_kernel_agrees_on_sensing_actuation_faults_and_recording(compiled, variant):
+    a, b = _pair(replace(_crossroad(), **VARIANTS[variant]))
+    _assert_agree(a, b)
+    if variant == "summary":
+        assert a.coordinated.to_dict() == b.coordinated.to_dict()  # the online Theorem 1 check, bit for bit
+        assert np.max(np.abs(a.series.rms_position_error - b.series.rms_position_error)) <= POSE_TOL
+    else:
+        for f in ("x_meas", "v_applied", "v_ref", "omega"):
+            u, v = getattr(a.series, f), getattr(b.series, f)
+            assert np.array_equal(np.isnan(u), np.isnan(v)) and np.nanmax(np.abs(u - v)) <= POSE_TOL, f
+
+
+@pytest.mark.slow
+def test_kernel_agrees_on_a_large_fleet_with_verlet_rebuilds(compiled):
+    from toolkit.bench.suite import random_fleet as dense_fleet
+
+    a, b = _pair(replace(dense_fleet(150, duration=12.0), sensor=CameraSensor(0.003, 0.03, 2, seed=1)))
+    _assert_agree(a, b)
+    assert a.stats["neighbour_rebuilds"] > 1 and len(a.collisions) > 0
+
+
+_NP_TANH = np.tanh
+_LIBM = np.frompyfunc(math.tanh, 1, 1)
+
+
+def _libm_tanh(z, out=None):
+    r = _LIBM(z).astype(float)
+    if out is None:
+        return r
+    out[...] = r
+    return out
+
+
+@pytest.mark.parametrize("which", ["paper-exp2", "noise-motor-faults"])
+def test_kernel_is_bit_identical_to_the_numpy_loop_under_libm_tanh(compiled, which, monkeypatch):
+    """With libm's tanh on the NumPy side every sample is bit-identical: the kernel's operation order is the loop's."""
+    if which == "paper-exp2":
+        setup = load_scenario("paper-exp2").setup()
+    else:
+        setup = replace(
+            _crossroad(),
+            sensor=CameraSensor(0.003, 0.02, 2, seed=5),
+            actuator=MotorActuator(lag=0.1, deadband=0.002, wheel_speed_max=4.0, axle=0.053, wheel_radius=0.02),
+            faults=FaultSchedule(6, (Fault(3, "slow", 2.0, 6.0, 0.4),)),
+            duration=40.0,
+        )
+    monkeypatch.setattr(np, "tanh", _libm_tanh)  # the fused law binds np.tanh when the loop is built
+    a = simulate(setup, backend="numpy")
+    monkeypatch.setattr(np, "tanh", _NP_TANH)
+    b = simulate(setup, backend="kernel")
+    for f in ("x", "y", "theta", "s", "v_ref", "omega_ref", "v", "omega"):
+        assert np.array_equal(getattr(a, f), getattr(b, f)), f
+    assert a.collisions == b.collisions and a.min_distance == b.min_distance and a.decisions == b.decisions
+
+
+def _digest(res):
+    h = hashlib.sha256()
+    for a in (res.x, res.y, res.theta, res.v, res.omega):
+        h.update(np.ascontiguousarray(a).tobytes())
+    return h.hexdigest()
+
+
+_CHILD = """
+import hashlib, numpy as np
+from toolkit.fleet.harness import simulate
+from toolkit.scenarios.schema import load_scenario
+r = simulate(load_scenario("crossroad6").setup(), backend="kernel")
+h = hashlib.sha256()
+for a in (r.x, r.y, r.theta, r.v, r.omega):
+    h.update(np.ascontiguousarray(a).tobytes())
+print(h.hexdigest())
+"""
+
+
+@pytest.mark.slow
+def test_kernel_is_bit_identical_run_to_run_and_process_to_process(compiled):
+    setup = _crossroad()
+    d1, d2 = _digest(simulate(setup, backend="kernel")), _digest(simulate(setup, backend="kernel"))
+    assert d1 == d2
+    out = subprocess.run([sys.executable, "-c", _CHILD], capture_output=True, text=True, check=True)
+    assert out.stdout.split()[-1] == d1
+
+
+def test_batched_runs_equal_single_runs_for_any_thread_count(compiled):
+    from toolkit.fleet.batched import simulate_many
+
+    setup = replace(load_scenario("paper-exp2").setup(), sensor=CameraSensor(0.003, 0.0, 0, seed=0), duration=30.0)
+    rng = np.random.default_rng(4)
+    poses = [tuple(np.asarray(p) + rng.normal(0.0, 0.01, len(p)) for p in setup.initial_pose) for _ in range(5)]
+    seeds = [11, 12, 13, 14, 15]
+    one = simulate_many(setup, poses, seeds=seeds, threads=1)
+    two = simulate_many(setup, poses, seeds=seeds, threads=2)
+    for f in range(5):
+        assert np.array_equal(one[f].err, two[f].err) and one[f] == replace(two[f], t=one[f].t, err=one[f].err)
+        r = simulate(
+            replace(setup, initial_pose=poses[f], sensor=replace(setup.sensor, seed=seeds[f])), backend="kernel"
+        )
+        m = r.metrics()
+        K = len(r.v)
+        assert np.array_equal(one[f].err, np.hypot(r.x[:K] - r.x_ref, r.y[:K] - r.y_ref))
+        assert one[f].status == m["status"] and one[f].min_distance == m["min_distance"]
+        assert one[f].finish_time == m["finish_time"] and one[f].final_position_error == m["final_position_error"]
+        assert (one[f].max_abs_v, one[f].max_abs_omega) == (m["max_abs_v"], m["max_abs_omega"])
+        assert one[f].theorem1_holds == m["theorem1"]["holds"] and one[f].collisions == len(m["collisions"])
+
+
+class _UserSensor(PerfectSensor):
+    """A user's measure stage (a subclass): the kernel must not pretend to run it."""
+
+
+def test_a_user_stage_runs_on_the_numpy_loop_and_says_why():
+    res = simulate(replace(load_scenario("paper-exp2").setup(), sensor=_UserSensor(), duration=2.0), backend="kernel")
+    assert res.backend == "numpy" and "_UserSensor" in res.backend_reason
+    assert res.metrics()["backend"] == "numpy"
+
+
+def test_auto_keeps_short_runs_on_the_numpy_loop():
+    """`cftc reproduce` and short runs: the NumPy loop, whatever this process compiled before (deterministic)."""
+    res = simulate(load_scenario("paper-exp1").setup(), backend="auto")
+    assert res.backend == "numpy" and res.backend_reason.startswith("short run")
+
+
+def test_bad_backend_is_one_line_naming_the_field():
+    from toolkit.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="^backend: must be one of auto, numpy, kernel, got 'gpu'$"):
+        simulate(replace(load_scenario("paper-exp2").setup(), duration=1.0), backend="gpu")
+
+
+def test_online_check_in_blocks_equals_sample_by_sample():
+    from toolkit.controllers import Kostic2009
+    from toolkit.fleet.assumptions import OnlineCheck
+
+    rng = np.random.default_rng(0)
+    m, n, T = 300, 5, 0.04
+    vr, wr = rng.uniform(-0.12, 0.12, (m, n)), rng.uniform(-1.5, 1.5, (m, n))
+    v, w = rng.normal(size=(m, n)), rng.normal(size=(m, n))
+    t = np.arange(m) * T
+    ctrl = Kostic2009.paper_experiment()
+    a, b = OnlineCheck(ctrl, n, T, 1.0), OnlineCheck(ctrl, n, T, 1.0)
+    for k in range(m):
+        a.update(t[k], vr[k], wr[k], v[k], w[k])
+    for lo, hi in ((0, 7), (7, 200), (200, 263), (263, 300)):
+        b.update_block(t[lo:hi], vr[lo:hi], wr[lo:hi], v[lo:hi], w[lo:hi])
+    names = tuple("abcde")
+    assert a.report(names).to_dict() == b.report(names).to_dict()
+    assert not a.report(names).holds  # the random references break (18b)/(18c) somewhere: a real comparison
+
+
+def test_references_hold_equals_the_full_check():
+    from toolkit.controllers import Kostic2009
+    from toolkit.fleet.assumptions import check_references, references_hold
+
+    rng = np.random.default_rng(1)
+    K, n = 400, 12
+    t = np.arange(K) * 0.04
+    vr = np.clip(np.cumsum(rng.normal(0, 0.004, (K, n)), axis=0), -0.095, 0.095)
+    wr = np.cumsum(rng.normal(0, 0.02, (K, n)), axis=0)
+    vr[:, 3] = 0.0
+    wr[100:, 4] = 3.0  # breaks (18c) and jumps on case 2
+    ctrl = Kostic2009.paper_experiment()
+    full = check_references(t, vr, wr, ctrl, tuple(map(str, range(n))))
+    fast = references_hold(t, vr, wr, ctrl)
+    assert [r.holds for r in full.robots] == list(fast)
+    assert fast.any() and not fast.all()
