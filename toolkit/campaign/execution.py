@@ -189,6 +189,57 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
     return m
 
 
+def _kernel_batch(spec: CampaignSpec, runs: list) -> dict:
+    """``{run index: metrics}`` of the fleet runs of ``runs`` that the batched kernel runs (issue 19).
+
+    Only when :func:`toolkit.fleet.kernel.campaign_backend` chooses the kernel for this campaign (a campaign
+    whose NumPy loop would take longer than a cold compile, or ``$CFTC_BACKEND=kernel``); the metrics are those
+    of :func:`_run_one` with the kernel backend. A group that cannot run there is left to :func:`_run_one`.
+    """
+    from toolkit.fleet import kernel as _kernel
+
+    groups = {}
+    for r in runs:
+        prep = _prepared(spec, r)
+        if prep["engine"] == "fleet":
+            groups.setdefault(id(prep), (prep, []))[1].append(r)
+    out = {}
+    for prep, members in groups.values():
+        sc, setup = prep["scenario"], prep["setup"]
+        if not _kernel.campaign_backend(spec.digest, setup, lambda: len(expand(spec))):
+            continue
+        from toolkit.fleet.batched import kernel_batch_reason, simulate_many
+
+        if kernel_batch_reason(setup):
+            continue
+        poses = [_initial_pose(sc, setup.initial_pose, spec, r.seed) for r in members]
+        noisy = setup.sensor is not None and not _sets_sensing_seed(spec)
+        seeds = [int(r.seed) for r in members] if noisy else None
+        try:
+            res = simulate_many(setup, poses, seeds=seeds)
+        except Exception:  # noqa: BLE001 - the runs are left to _run_one, which records any error per run
+            continue
+        for r, o in zip(members, res):
+            fin = list(o.finish_time.values())
+            done = all(o.completed.values())
+            m = {
+                "collisions": o.collisions,
+                "min_distance": float(o.min_distance),
+                "completed": done,
+                "makespan": max(fin) if done and all(f is not None for f in fin) else math.nan,
+                "final_error": max(o.final_position_error.values()) if o.final_position_error else math.nan,
+                "max_abs_v": o.max_abs_v,
+                "max_abs_omega": o.max_abs_omega,
+                "verdict": "holds" if o.theorem1_holds else "fails",
+                "outcome": o.status,
+                "robots": len(sc.robots),
+                "rms_error": float(np.sqrt(np.mean(o.err**2))),
+                "settle_time": _settle(o.t, o.err, spec.settle_tolerance),
+            }
+            out[r.index] = m
+    return out
+
+
 def run_batch(spec: CampaignSpec, runs: list) -> list[dict]:
     """Run a batch (on a worker or in-process); a run that raises becomes a row with its error.
 
@@ -198,6 +249,7 @@ def run_batch(spec: CampaignSpec, runs: list) -> list[dict]:
         One row per run (the columns of :func:`columns`), values already formatted as strings.
     """
     rows = []
+    done = _kernel_batch(spec, runs)  # fleet runs that share a setup, advanced together on the compiled kernel
     for r in runs:
         row = {
             "run": r.index,
@@ -209,7 +261,7 @@ def run_batch(spec: CampaignSpec, runs: list) -> list[dict]:
         }
         row.update({k: v for (k, _), v in zip(spec.vary, r.values)})
         try:
-            m = _run_one(spec, r)
+            m = done[r.index] if r.index in done else _run_one(spec, r)
             row.update({k: m[k] for k in spec.metrics})
             row["robots"] = m["robots"]
             row["status"], row["error"] = "ok", ""

@@ -23,7 +23,7 @@ import time
 
 import numpy as np
 
-__all__ = ["eligibility", "select", "run", "warm", "compiled_state", "BACKENDS"]
+__all__ = ["eligibility", "select", "run", "warm", "compiled_state", "campaign_backend", "BACKENDS"]
 
 BACKENDS = ("auto", "numpy", "kernel")
 # Costs used by ``auto`` [s]: the NumPy loop per sample and per robot-sample, loading numba and the cached
@@ -171,6 +171,35 @@ def select(lp, K: int, recorders=(), backend: str | None = None):
             f"estimated {est:.1f} s); `cftc simulate --backend kernel` compiles it once into the cache"
         ),
     )
+
+
+_CAMPAIGNS: dict = {}
+
+
+def campaign_backend(key, setup, runs) -> bool:
+    """Whether a campaign of ``runs`` runs of ``setup`` runs on the batched kernel (cached per ``key``).
+
+    ``runs`` is a count or a callable returning it (called once per campaign).
+
+    ``$CFTC_BACKEND``: ``kernel`` always (when eligible), ``numpy`` never; ``auto``: when the campaign's NumPy
+    loop would take longer than a cold compile (so the built-in studies of ``cftc reproduce`` keep their bytes).
+    """
+    backend = os.environ.get("CFTC_BACKEND", "auto") or "auto"
+    key = (key, backend)
+    hit = _CAMPAIGNS.get(key)
+    if hit is not None:
+        return hit
+    if backend == "numpy":
+        return False
+    runs = runs() if callable(runs) else int(runs)
+    T = float(setup.sample_time)
+    K = int(round(setup.duration / T)) if T > 0 else 0
+    est = runs * K * (NUMPY_STEP_S + NUMPY_ROBOT_STEP_S * setup.references.n)
+    use = backend == "kernel" or (backend == "auto" and est > COMPILE_S)
+    if len(_CAMPAIGNS) > 64:
+        _CAMPAIGNS.clear()
+    _CAMPAIGNS[key] = use
+    return use
 
 
 def _consts(pk):
