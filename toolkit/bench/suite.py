@@ -286,11 +286,12 @@ def closed_loop_comparison(batch: int = 1000, repeat: int = 3):
     }
 
 
-def pyrvo_rate(n: int, seed: int = 0, duration: float = 60.0, speed: float = 0.05, T: float = 0.04):
+def pyrvo_rate(n: int, seed: int = 0, duration: float = 60.0, speed: float = 0.05, T: float = 0.04, set_once=True):
     """Agent-steps per second of pyrvo (ORCA, C++) on the random fleet's start poses, or None without pyrvo.
 
-    Same density and lanes as :func:`random_fleet`; the preferred velocities (along each lane at ``speed``)
-    are set from Python every step, as a user of pyrvo driving it from a planner would.
+    Same density and lanes as :func:`random_fleet`; ``set_once``: each agent's preferred velocity (along
+    its lane at ``speed``) is set once and the loop calls only ``do_step`` (pyrvo's fastest use); else it is
+    set from Python every step, as a user driving pyrvo from a planner would.
     """
     try:
         import pyrvo
@@ -306,10 +307,14 @@ def pyrvo_rate(n: int, seed: int = 0, duration: float = 60.0, speed: float = 0.0
         sim.add_agent((float(x0[i]), float(y0[i])))
     pref = [(speed * math.cos(a), speed * math.sin(a)) for a in th0]
     K = int(round(duration / T))
-    t0 = time.perf_counter()
-    for _ in range(K):
+    if set_once:
         for i in range(n):
             sim.set_agent_pref_velocity(i, pref[i])
+    t0 = time.perf_counter()
+    for _ in range(K):
+        if not set_once:
+            for i in range(n):
+                sim.set_agent_pref_velocity(i, pref[i])
         sim.do_step()
     return n * K / (time.perf_counter() - t0)
 
@@ -328,54 +333,77 @@ def peak_memory_mib(n: int, duration: float = 60.0) -> float:
     return int(out.stdout.split()[-1]) / 1024.0  # ru_maxrss is in KiB on Linux
 
 
+def _agreement(a, b) -> float:
+    """Largest pose difference [m, rad] between two results of one setup (first and last pose in summary mode)."""
+    return float(max(np.max(np.abs(a.x - b.x)), np.max(np.abs(a.y - b.y)), np.max(np.abs(a.theta - b.theta))))
+
+
+def _same_outcomes(a, b) -> bool:
+    return (
+        a.status == b.status
+        and a.collisions == b.collisions
+        and a.min_distance_pair == b.min_distance_pair
+        and a.finish_time == b.finish_time
+        and a.stats["neighbour_rebuilds"] == b.stats["neighbour_rebuilds"]
+    )
+
+
 def fleet_benchmark(
     sizes=(10, 100, 1000, 10000),
     duration: float = 60.0,
     memory_for: int | None = 10000,
-    repeat: int = 5,
+    repeat: int = 3,
     pyrvo: bool = True,
 ):
-    """Robot-steps per second with coordination on, real-time factor, and peak memory (own process)."""
+    """The compiled kernel, the NumPy loop and pyrvo on random coordinated fleets, side by side in one run.
+
+    Rows per ``n`` (robot-steps per second as ``(min, max)`` over ``repeat`` runs, CPU time of the loop):
+    ``kernel``, ``numpy`` (one run from n = 1000 on), ``pyrvo`` (preferred velocities set once, only
+    ``do_step`` in the loop), their ratios, the kernel's real-time factor, the largest pose difference
+    between the kernel and the NumPy loop, and whether their discrete outcomes are identical. From
+    n = 10 000 on the runs are 10 s long (the NumPy loop would take minutes).
+    """
+    from toolkit.fleet import kernel
     from toolkit.fleet.harness import simulate
 
-    simulate(random_fleet(10, duration=1.0))  # warm imports and caches out of the measurement
+    t0 = time.perf_counter()
+    kernel.warm()
+    load_s = time.perf_counter() - t0
+    simulate(random_fleet(10, duration=1.0), backend="numpy")  # warm imports and caches out of the measurement
     rows = []
     for n in sizes:
-        setup = random_fleet(n, duration=duration, record="summary")
-        from dataclasses import replace
-
-        from toolkit.fleet.sensing import CameraSensor
-
-        noisy_setup = replace(setup, sensor=CameraSensor(0.003, 0.03, 2, seed=1))
-        runs, ratios = [], []
-        # Clean and noisy runs interleaved, so a change of machine load hits both: the median of the ratios.
-        for _ in range(repeat if n <= 1000 else 1):
-            t0 = time.perf_counter()
-            res = simulate(setup)
-            runs.append((res.stats["seconds"], time.perf_counter() - t0))
-            ratios.append(simulate(noisy_setup).stats["seconds"] / res.stats["seconds"])
-        runs.sort()
-        loop_s, el = runs[len(runs) // 2]
+        dur = duration if n < 10000 else min(duration, 10.0)
+        setup = random_fleet(n, duration=dur, record="summary")
+        ks, ns, rv = [], [], []
+        for q in range(repeat):
+            kr = simulate(setup, backend="kernel")
+            ks.append(n * kr.stats["steps"] / kr.stats["seconds"])
+            if q == 0 or n < 1000:
+                nr = simulate(setup, backend="numpy")
+                ns.append(n * nr.stats["steps"] / nr.stats["seconds"])
+            if pyrvo:
+                r = pyrvo_rate(n, duration=dur)
+                if r is not None:
+                    rv.append(r)
         peak = peak_memory_mib(n, duration) if n == memory_for else None
-        steps = res.stats["steps"]
-        loop = loop_s
-        slowdown = sorted(ratios)[len(ratios) // 2]
-        rvo = pyrvo_rate(n, duration=duration if n <= 1000 else 10.0) if pyrvo else None
+        k_lo, k_hi = min(ks), max(ks)
         rows.append(
             {
                 "n": n,
-                "steps": steps,
-                "loop_s": loop,
-                "total_s": el,
-                "robot_steps_per_s": n * steps / loop,
-                "real_time_factor": duration / loop,
-                "real_time_factor_total": duration / el,
+                "duration": dur,
+                "steps": kr.stats["steps"],
+                "kernel_steps_per_s": (k_lo, k_hi),
+                "numpy_steps_per_s": (min(ns), max(ns)),
+                "pyrvo_steps_per_s": (min(rv), max(rv)) if rv else None,
+                "kernel_vs_pyrvo": (k_lo / max(rv), k_hi / min(rv)) if rv else None,
+                "kernel_vs_numpy": (k_lo / max(ns), k_hi / min(ns)),
+                "real_time_factor": (k_lo / n * 0.04, k_hi / n * 0.04),
+                "agreement": _agreement(kr, nr),
+                "same_outcomes": _same_outcomes(kr, nr),
+                "collisions": len(kr.collisions),
+                "neighbour_rebuilds": kr.stats["neighbour_rebuilds"],
                 "peak_memory_MiB": peak,
-                "collisions": len(res.collisions),
-                "neighbour_rebuilds": res.stats["neighbour_rebuilds"],
-                "noisy_slowdown": slowdown,
-                "pyrvo_steps_per_s": rvo,
-                "vs_pyrvo": None if rvo is None else n * steps / loop / rvo,
+                "kernel_load_s": load_s,
             }
         )
     return rows
@@ -487,6 +515,7 @@ def campaign_benchmark(runs: int = 10000, exp2_runs: int = 1000, serial_sample: 
     out["single_robot_runs_per_s"] = runs / out["single_robot_total_s"]
     out["single_robot_batch"] = res.stats["batch"]
     out["single_robot_vs_serial"] = out["single_robot_runs_per_s"] / out["serial_simulate_runs_per_s"]
+    out.update(exp2_in_process(exp2_runs))
     spec2 = _bench_campaign(exp2_runs, "paper-exp2", "fleet")
     for w in (1, 2):
         with (
@@ -500,6 +529,56 @@ def campaign_benchmark(runs: int = 10000, exp2_runs: int = 1000, serial_sample: 
     out["exp2_runs"] = exp2_runs
     out["exp2_scaling"] = out["exp2_2_workers_runs_per_s"] / out["exp2_1_workers_runs_per_s"]
     return out
+
+
+def exp2_in_process(runs: int = 1000, serial_sample: int = 10, seed: int = 1) -> dict:
+    """``runs`` paper-exp2 runs (random initial poses) in process: the batched kernel on one thread against a
+    serial loop over ``simulate`` (the NumPy loop, timed on ``serial_sample`` runs); with the agreement error."""
+    import numba
+
+    from toolkit.fleet import harness as fleet
+    from toolkit.fleet import kernel
+    from toolkit.fleet.batched import simulate_many
+    from toolkit.scenarios.schema import load_scenario
+
+    setup = load_scenario("paper-exp2").setup()
+    rng = np.random.default_rng(seed)
+    sig = (0.01, 0.01, 0.087)  # [m, m, rad] about the scenario's offsets
+    poses = [
+        tuple(np.asarray(p, dtype=float) + rng.normal(0.0, s, len(p)) for p, s in zip(setup.initial_pose, sig))
+        for _ in range(runs)
+    ]
+    kernel.warm()
+    simulate_many(setup, poses[:2], threads=1)  # the batched entry point loaded (or compiled) out of the timing
+    t0 = time.perf_counter()
+    serial = [fleet.simulate(replace_pose(setup, poses[k]), backend="numpy") for k in range(serial_sample)]
+    serial_rate = serial_sample / (time.perf_counter() - t0)
+    threads = numba.get_num_threads()
+    c0 = time.process_time()
+    t0 = time.perf_counter()
+    res = simulate_many(setup, poses, threads=1)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    t0 = time.perf_counter()
+    simulate_many(setup, poses, threads=threads)
+    wall_threads = time.perf_counter() - t0
+    err = 0.0
+    same = True
+    for k, r in enumerate(serial):
+        K = len(r.v)
+        e = np.hypot(r.x[:K] - r.x_ref, r.y[:K] - r.y_ref)
+        err = max(err, float(np.max(np.abs(e - res[k].err))))
+        same = same and res[k].status == r.status.value and res[k].collisions == len(r.collisions)
+    return {
+        "exp2_in_process_runs": runs,
+        "exp2_serial_simulate_runs_per_s": serial_rate,
+        "exp2_kernel_runs_per_s": runs / wall,
+        "exp2_kernel_runs_per_cpu_s": runs / cpu,
+        "exp2_kernel_threads": threads,
+        "exp2_kernel_threads_runs_per_s": runs / wall_threads,
+        "exp2_kernel_vs_serial": (runs / wall) / serial_rate,
+        "exp2_agreement": err,
+        "exp2_same_outcomes": same,
+    }
 
 
 def replace_pose(setup, pose):

@@ -121,6 +121,15 @@ def _bench_campaign(bench, quick):
         f"campaign / serial = {r['single_robot_vs_serial']:.0f}x"
     )
     _out(
+        f"{r['exp2_in_process_runs']} paper-exp2 runs in process: serial loop over simulate (NumPy) "
+        f"{r['exp2_serial_simulate_runs_per_s']:.2f} runs/s; batched kernel, one thread "
+        f"{r['exp2_kernel_runs_per_s']:.0f} runs/s ({r['exp2_kernel_runs_per_cpu_s']:.0f} per CPU second), "
+        f"{r['exp2_kernel_vs_serial']:.0f}x; {r['exp2_kernel_threads']} threads "
+        f"{r['exp2_kernel_threads_runs_per_s']:.0f} runs/s; agreement of |p - p_ref| with the NumPy loop "
+        f"{r['exp2_agreement']:.1e} m, same outcomes: "
+        f"{'yes' if r['exp2_same_outcomes'] else 'NO'}"
+    )
+    _out(
         f"{r['exp2_runs']} paper-exp2 runs: 1 worker {r['exp2_1_workers_runs_per_s']:.2f} runs/s, 2 workers "
         f"{r['exp2_2_workers_runs_per_s']:.2f} runs/s: {r['exp2_scaling']:.2f}x"
     )
@@ -150,26 +159,32 @@ def _bench_coordination(bench, quick, figure=None):
         _out(f"wrote {figure}")
 
 
+def _rng(p, fmt=",.0f"):
+    return "-" if p is None else f"{format(p[0], fmt)}-{format(p[1], fmt)}"
+
+
 def _bench_fleet(bench, quick):
-    """Robot-steps per second of random coordinated fleets, peak memory, and pyrvo side by side."""
+    """The compiled kernel, the NumPy loop and pyrvo on random coordinated fleets, in one table."""
     sizes = (10, 100, 1000) if quick else (10, 100, 1000, 10000)
-    _out("Coordinated fleets of random robots, 60 s at 25 Hz (summary recording; memory with full recording):")
-    _out("(median of 5 runs up to n = 1000; pyrvo: ORCA in C++ on the same start poses, preferred velocities set")
-    _out(" from Python each step; noise+latency: 3 mm, 0.03 rad, 2 samples)")
+    rows = bench.fleet_benchmark(sizes, memory_for=None if quick else 10000, repeat=2 if quick else 3)
+    _out("Coordinated random fleets at 25 Hz, 60 s (10 s from n = 10000), summary recording; robot-steps per second")
+    _out("of the loop, min-max over the repeats. pyrvo: ORCA in C++ on the same start poses, preferred velocities")
+    _out("set once, only do_step in the loop. agreement: largest pose difference kernel - NumPy loop [m, rad];")
     _out(
-        f"{'n':>6} {'loop s':>8} {'robot-steps/s':>14} {'x real time':>12} {'peak MiB':>9} {'collisions':>11} "
-        f"{'noise+latency slowdown':>23} {'pyrvo steps/s':>14} {'vs pyrvo':>9}"
+        "same: identical collisions, min-gap pair, finish times, status, rebuilds. "
+        f"Kernel load {rows[0]['kernel_load_s']:.2f} s."
     )
-    for r in bench.fleet_benchmark(sizes, memory_for=None if quick else 10000):
+    _out(
+        f"{'n':>6} {'kernel':>23} {'NumPy loop':>23} {'pyrvo':>23} {'kernel/pyrvo':>13} {'kernel/NumPy':>13} "
+        f"{'x real time':>13} {'agreement':>10} {'same':>5} {'peak MiB':>9}"
+    )
+    for r in rows:
         _out(
-            f"{r['n']:>6} {r['loop_s']:>8.3f} {r['robot_steps_per_s']:>14,.0f} {r['real_time_factor']:>12.1f} "
-            f"{'-' if r['peak_memory_MiB'] is None else format(r['peak_memory_MiB'], '.0f'):>9} {r['collisions']:>11} "
-            f"{r['noisy_slowdown']:>22.2f}x "
-            + (
-                "{:>14} {:>9}".format("-", "-")
-                if r["pyrvo_steps_per_s"] is None
-                else f"{r['pyrvo_steps_per_s']:>14,.0f} {r['vs_pyrvo']:>8.2f}x"
-            )
+            f"{r['n']:>6} {_rng(r['kernel_steps_per_s']):>23} {_rng(r['numpy_steps_per_s']):>23} "
+            f"{_rng(r['pyrvo_steps_per_s']):>23} {_rng(r['kernel_vs_pyrvo'], '.2f'):>13} "
+            f"{_rng(r['kernel_vs_numpy'], '.1f'):>13} {_rng(r['real_time_factor'], '.1f'):>13} "
+            f"{r['agreement']:>10.1e} {'yes' if r['same_outcomes'] else 'NO':>5} "
+            f"{'-' if r['peak_memory_MiB'] is None else format(r['peak_memory_MiB'], '.0f'):>9}"
         )
 
 
