@@ -71,7 +71,7 @@ def row_walk(keys, q, i, lo, hi):
     return i
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: no copy of the packed tuple per robot and sample
 def ref_state(r, tau_r, P, rows):
     """``FleetReferences.state_at`` for robot ``r``: ``(s, x_ref, y_ref, theta_ref, v_des, omega_des)``.
 
@@ -124,7 +124,7 @@ def ref_state(r, tau_r, P, rows):
     return s, x, y, th, v, w
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def law(x_e, y_e, th_e, v_ref, w_ref, L, flags):
     """The fused law (15) of :func:`toolkit.controllers.fused.fused_law` on one robot: ``(v, omega)``.
 

@@ -122,6 +122,10 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
     d = ip[4]
     coord = ip[1]
     d2s = np.empty(hsub.shape[0])
+    d2t = np.empty(npairs)
+    hk = np.zeros(npairs, np.bool_)
+    thr_c = gamma + hyst if coord == 2 else (gamma if coord == 1 else -1.0)
+    lim_c = ((D + thr_c) * (1.0 + 1e-9)) ** 2 if thr_c >= 0.0 else -1.0
     for k in range(k0, k1):
         t = k * T
         # --- the true neighbour list still valid? (NeighbourList.update: a robot moved skin / 2)
@@ -189,16 +193,23 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                     return MEASURED, k
                 cp = mpairs
         m = cp.shape[1]
+        # Distances (29) are evaluated (hypot, as the loop does) only where a test can hold: a pair whose squared
+        # distance is beyond the test's threshold by a relative 1e-9 fails it for sure (hypot is within an ulp).
         for p in range(m):
             a, b = cp[0, p], cp[1, p]
-            delta[p] = math.hypot(xm[a] - xm[b], ym[a] - ym[b]) - D
-        if ip[12]:
-            for p in range(npairs):
+            ddx, ddy = xm[a] - xm[b], ym[a] - ym[b]
+            dd = ddx * ddx + ddy * ddy
+            delta[p] = math.hypot(ddx, ddy) - D if dd <= lim_c else math.inf  # inf: not below gamma (+ hysteresis)
+            if ip[12] and p < npairs:
+                d2t[p] = dd
+                hk[p] = dd <= lim_c
                 delta_t[p] = delta[p]
-        else:
+        if not ip[12]:
             for p in range(npairs):
                 a, b = pairs[0, p], pairs[1, p]
-                delta_t[p] = math.hypot(x[a] - x[b], y[a] - y[b]) - D
+                ddx, ddy = x[a] - x[b], y[a] - y[b]
+                d2t[p] = ddx * ddx + ddy * ddy
+                hk[p] = False
         for r in range(n):
             factor[r] = 1.0
         if coord == 3:
@@ -318,7 +329,14 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
             anyc = False
             for p in range(npairs):
                 a, b = pairs[0, p], pairs[1, p]
-                if delta_t[p] < (abs(va[a]) + abs(va[b])) * T + 1e-12:
+                reach = (abs(va[a]) + abs(va[b])) * T + 1e-12
+                if not hk[p]:
+                    far = (D + reach) * (1.0 + 1e-9)
+                    if d2t[p] > far * far:
+                        continue
+                    delta_t[p] = math.hypot(x[a] - x[b], y[a] - y[b]) - D
+                    hk[p] = True
+                if delta_t[p] < reach:
                     anyc = True
                     dmin, when = pair_min_distance(a, b, x, y, th, va, wa, hsub, T, d2s)
                     gap = dmin - D
@@ -348,10 +366,21 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                 si[4] = newc
             else:
                 si[4] = 0
-            pm = 0
+            # The smallest distance (29): exact among the pairs within a relative 4e-9 of the smallest square.
+            d2min = d2t[0]
             for p in range(1, npairs):
-                if delta_t[p] < delta_t[pm]:
-                    pm = p
+                if d2t[p] < d2min:
+                    d2min = d2t[p]
+            cut = d2min * (1.0 + 4e-9)
+            pm = -1
+            for p in range(npairs):
+                if d2t[p] <= cut:
+                    if not hk[p]:
+                        a, b = pairs[0, p], pairs[1, p]
+                        delta_t[p] = math.hypot(x[a] - x[b], y[a] - y[b]) - D
+                        hk[p] = True
+                    if pm < 0 or delta_t[p] < delta_t[pm]:
+                        pm = p
             if delta_t[pm] < best_f[0]:
                 best_f[0], best_f[1] = delta_t[pm], t
                 best_ij[0], best_ij[1] = pairs[0, pm], pairs[1, pm]
