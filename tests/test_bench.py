@@ -26,3 +26,18 @@ def test_random_fleet_and_summary_recording():
     full = simulate(bench.random_fleet(80, duration=2.0))
     assert np.array_equal(res.x[-1], full.x[-1])
     assert res.min_distance == full.min_distance
+
+
+def test_fleet_benchmark_compares_the_kernel_with_the_numpy_loop_on_the_same_runs():
+    (a, b) = bench.fleet_benchmark(sizes=(10, 70), duration=4.0, memory_for=None, repeat=1, pyrvo=False)
+    for r in (a, b):
+        assert r["agreement"] <= 1e-12 and r["same_outcomes"]
+        lo, hi = r["kernel_steps_per_s"]
+        assert 0 < lo <= hi and r["pyrvo_steps_per_s"] is None
+    assert b["neighbour_rebuilds"] >= 1  # n = 70: the Verlet list path, not every pair
+
+
+def test_exp2_in_process_benchmark_runs_the_same_runs_on_both_loops():
+    r = bench.exp2_in_process(runs=6, serial_sample=3)
+    assert r["exp2_agreement"] <= 1e-12 and r["exp2_same_outcomes"]
+    assert r["exp2_in_process_runs"] == 6 and r["exp2_kernel_runs_per_s"] > 0
