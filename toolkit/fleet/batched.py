@@ -142,7 +142,7 @@ def kernel_batch_reason(setup) -> str:
     return "" if ok else why
 
 
-def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None) -> list:
+def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, chunk: int = 64) -> list:
     """Run fleets of one setup from several initial poses (and noise seeds) at once on the kernel.
 
     Parameters
@@ -155,6 +155,8 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None) 
         Noise seed of each run's :class:`~toolkit.fleet.sensing.CameraSensor` (None: the setup's).
     threads : int or None
         numba threads over fleets (None: numba's default). The results do not depend on it.
+    chunk : int
+        Fleets advanced per call (bounded memory: their series are kept until summarised).
 
     Returns
     -------
@@ -172,6 +174,12 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None) 
     why = kernel_batch_reason(setup)
     if why:
         raise ValueError(f"simulate_many: {why}")
+    if len(initial_poses) > chunk:
+        out = []
+        for a in range(0, len(initial_poses), chunk):
+            part = None if seeds is None else seeds[a : a + chunk]
+            out += simulate_many(setup, initial_poses[a : a + chunk], part, threads, chunk)
+        return out
     if not _kernel._STATE["loaded"]:
         _kernel.warm()
     F = len(initial_poses)
@@ -180,21 +188,23 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None) 
     lp, K, _ = build_loop(setup)
     n, T = lp.n, lp.T
     pairs = np.array(np.triu_indices(n, k=1), np.int64)
-    packs = []
-    for f in range(F):
-        st0 = lp.initial_state(initial_poses[f])
-        pk = pack(lp, st0, K)
-        pk.pairs = pairs
-        grow_events(pk, pairs.shape[1] + 1024)
-        pk.seed = int(setup.sensor.seed if seeds is None else seeds[f]) if pk.camera else 0
-        packs.append(pk)
-    p0 = packs[0]
+    # One packing serves every fleet: they differ only in the initial pose (and the noise seed).
+    p0 = pack(lp, lp.initial_state(initial_poses[0]), K)
+    p0.pairs = pairs
+    grow_events(p0, pairs.shape[1] + 1024)
+    run_seeds = [int(setup.sensor.seed if seeds is None else seeds[f]) if p0.camera else 0 for f in range(F)]
     ip = p0.ip.copy()
     ip[14], ip[16], ip[17] = 3, int(lp.references.refs.has_turns), int(bool(setup.stop_on_collision))
-    SS = tuple(np.ascontiguousarray(np.stack([pk.S[q] for pk in packs])) for q in range(9))
-    EE = tuple(np.ascontiguousarray(np.stack([pk.E[q] for pk in packs])) for q in range(9))
-    shapes = [(K + 1, n)] * 4 + [(K, n)] * 11
-    BB = tuple(np.full((F,) + sh, np.nan) for sh in shapes) + (np.zeros((F, 0, 0)), np.zeros((F, 2, K + 1), np.int8))
+    SS = tuple(np.ascontiguousarray(np.repeat(p0.S[q][None], F, axis=0)) for q in range(9))
+    for f in range(1, F):
+        for q, a in enumerate(initial_poses[f]):
+            SS[0][f, q] = np.array(a, dtype=float)  # as Loop.initial_state
+    EE = tuple(np.ascontiguousarray(np.repeat(p0.E[q][None], F, axis=0)) for q in range(9))
+    # Only the series the kernel writes for this configuration (mode 3: |p - p_ref| in the v_des slot).
+    writes_meas = bool(ip[2]) or bool(ip[11])
+    writes_app = bool(ip[6] or ip[7] or ip[8] or ip[10])
+    rows = [K + 1] * 4 + [K] * 5 + [K if ip[16] else 0] + [K if writes_meas else 0] * 3 + [K if writes_app else 0] * 2
+    BB = tuple(np.empty((F, r, n if r else 0)) for r in rows) + (np.zeros((F, 0, 0)), np.zeros((F, 2, K + 1), np.int8))
     OO = tuple(np.zeros((F, 0, c)) for c in (1, n, n, n, n, n, n))
     consts = p0.C_head + p0.C_tail + (pairs, pairs)
     codes = np.zeros((F, 2), np.int64)
@@ -208,8 +218,8 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None) 
             end = K
             if p0.noisy:
                 b = k // block
-                for f, pk in enumerate(packs):
-                    SS[7][f] = _kernel._noise_block(pk.seed, b, block, n)
+                for f in range(F):
+                    SS[7][f] = _kernel._noise_block(run_seeds[f], b, block, n)
                     SS[5][f, 7] = b * block
                 end = min(end, (b + 1) * block)
             advance_many(ip, p0.fp, p0.P, consts, SS, EE, BB, OO, k, end, codes)
