@@ -216,7 +216,7 @@ def _kernel_batch(spec: CampaignSpec, runs: list) -> dict:
         noisy = setup.sensor is not None and not _sets_sensing_seed(spec)
         seeds = [int(r.seed) for r in members] if noisy else None
         try:
-            res = simulate_many(setup, poses, seeds=seeds)
+            res = simulate_many(setup, poses, seeds=seeds, threads=1)  # a task is one core: parallel over workers
         except Exception:  # noqa: BLE001 - the runs are left to _run_one, which records any error per run
             continue
         for r, o in zip(members, res):
