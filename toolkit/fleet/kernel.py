@@ -18,7 +18,9 @@ loading numba, or the run is long enough to repay a cold compile). ``$CFTC_BACKE
 from __future__ import annotations
 
 import glob
+import importlib.util
 import os
+import sys
 import time
 
 import numpy as np
@@ -34,8 +36,24 @@ LOAD_S, COMPILE_S = 2.0, 60.0
 _STATE = {"loaded": False, "load_s": None, "cold": None}
 
 
+def _ensure_cache_dir():
+    """numba caches next to the source; where the package is not writable, in the user's cache (``NUMBA_CACHE_DIR``).
+
+    Must run before numba is imported (numba reads the variable once).
+    """
+    here = os.path.dirname(os.path.abspath(__file__))
+    if "NUMBA_CACHE_DIR" in os.environ or "numba" in sys.modules:
+        return
+    probe = os.path.join(here, "__pycache__")
+    if not (os.access(probe, os.W_OK) or (not os.path.exists(probe) and os.access(here, os.W_OK))):
+        from toolkit.fleet.compiled import cache_dir
+
+        os.environ["NUMBA_CACHE_DIR"] = str(cache_dir() / "numba")
+
+
 def _kernel_index_files():
     """numba's cache index files of :func:`kernel_step.advance` (next to the source, or the user-wide cache)."""
+    _ensure_cache_dir()
     here = os.path.dirname(os.path.abspath(__file__))
     pats = [os.path.join(here, "__pycache__", "kernel_step.advance-*.nbi")]
     cache = os.environ.get("NUMBA_CACHE_DIR")
@@ -55,6 +73,7 @@ def compiled_state() -> dict:
 def warm():
     """Import, load or compile the kernel (a tiny fleet through :func:`advance`); returns the seconds it took."""
     t0 = time.perf_counter()
+    _ensure_cache_dir()
     cached = bool(_kernel_index_files())
     from toolkit.fleet.harness import build_loop
     from toolkit.fleet.kernel_pack import pack
@@ -152,17 +171,19 @@ def select(lp, K: int, recorders=(), backend: str | None = None):
     ok, why = eligibility(lp, recorders)
     if not ok:
         return _loop.run, "numpy", why
+    if importlib.util.find_spec("numba") is None:
+        return _loop.run, "numpy", "numba is not installed"
     if backend == "kernel":
-        return run, "kernel", "requested"
+        return _loaded(run, "requested")
     est = K * (NUMPY_STEP_S + NUMPY_ROBOT_STEP_S * lp.n)
     # The choice depends on the run and on whether a compiled kernel exists, never on what this process ran
     # before: a short run (the paper's experiments, `cftc reproduce`) is always the NumPy loop, bit for bit.
     if est <= LOAD_S:
         return _loop.run, "numpy", f"short run: NumPy loop estimated {est:.2f} s, the kernel would not repay loading"
     if _STATE["loaded"] or _kernel_index_files():
-        return run, "kernel", f"eligible, NumPy loop estimated {est:.1f} s"
+        return _loaded(run, f"eligible, NumPy loop estimated {est:.1f} s", fallback=True)
     if est > COMPILE_S:
-        return run, "kernel", f"eligible, NumPy loop estimated {est:.0f} s: compiling the kernel (once, cached)"
+        return _loaded(run, f"eligible, NumPy loop estimated {est:.0f} s: compiled the kernel (once, cached)", True)
     return (
         _loop.run,
         "numpy",
@@ -171,6 +192,20 @@ def select(lp, K: int, recorders=(), backend: str | None = None):
             f"estimated {est:.1f} s); `cftc simulate --backend kernel` compiles it once into the cache"
         ),
     )
+
+
+def _loaded(runner, reason, fallback=False):
+    """``(runner, "kernel", reason)`` once the kernel is loaded; with ``fallback``, the NumPy loop if it cannot be."""
+    from toolkit.fleet import loop as _loop
+
+    if not _STATE["loaded"]:
+        try:
+            warm()
+        except Exception as exc:  # noqa: BLE001 - auto never fails a run because the compiler did
+            if not fallback:
+                raise
+            return _loop.run, "numpy", f"the kernel could not be loaded ({type(exc).__name__}: {exc})"[:300]
+    return runner, "kernel", reason
 
 
 _CAMPAIGNS: dict = {}
