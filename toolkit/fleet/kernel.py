@@ -55,11 +55,14 @@ def _kernel_index_files():
     """numba's cache index files of :func:`kernel_step.advance` (next to the source, or the user-wide cache)."""
     _ensure_cache_dir()
     here = os.path.dirname(os.path.abspath(__file__))
-    pats = [os.path.join(here, "__pycache__", "kernel_step.advance-*.nbi")]
     cache = os.environ.get("NUMBA_CACHE_DIR")
-    if cache:
-        pats.append(os.path.join(cache, "**", "kernel_step.advance-*.nbi"))
-    pats.append(os.path.join(os.path.expanduser("~"), ".cache", "numba", "**", "kernel_step.advance-*.nbi"))
+    if cache:  # numba then caches there only
+        pats = [os.path.join(cache, "**", "kernel_step.advance-*.nbi")]
+    else:
+        pats = [
+            os.path.join(here, "__pycache__", "kernel_step.advance-*.nbi"),
+            os.path.join(os.path.expanduser("~"), ".cache", "numba", "**", "kernel_step.advance-*.nbi"),
+        ]
     src = os.path.join(here, "kernel_step.py")
     stamp = os.path.getmtime(src)
     return [f for p in pats for f in glob.glob(p, recursive=True) if os.path.getmtime(f) >= stamp]
