@@ -17,18 +17,16 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["sinc", "wrap", "penalty", "row_walk", "ref_state", "law"]
+from toolkit.model.unicycle import zoh_step_scalar
+
+__all__ = ["zoh", "wrap", "penalty", "row_walk", "ref_state", "law"]
 
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
 
 
-@njit(cache=True)
-def sinc(h):
-    """``sin(h) / h``, exactly 1 at 0 (``toolkit.model.ops._np_sinc``)."""
-    if h != 0.0:
-        return math.sin(h) / h
-    return 1.0
+# The exact ZOH step, one closed form for the toolkit (toolkit.model.unicycle), compiled here.
+zoh = njit(cache=True)(zoh_step_scalar)
 
 
 @njit(cache=True)
@@ -102,18 +100,14 @@ def ref_state(r, tau_r, P, rows):
     rows[1, r] = j
     k0, x0, y0, th0, kap0, kap1 = ktab[0, j], ktab[1, j], ktab[2, j], ktab[3, j], ktab[4, j], ktab[5, j]
     ds = sc - k0
-    # zoh_step(x0, y0, th0, 1.0, kappa0, ds): turn = omega T, half = turn / 2, chord = (v T) sinc(half)
-    turn = kap0 * ds
-    half = 0.5 * turn
-    chord = (1.0 * ds) * sinc(half)
-    heading = th0 + half
-    if kap0 == 0.0:  # a line: heading == th0 exactly, its cos and sin (libm's, in the table) are the row's
-        x = x0 + chord * ktab[6, j]
-        y = y0 + chord * ktab[7, j]
+    # zoh_step(x0, y0, th0, 1.0, kappa0, ds). On a line the turn is +-0, so the chord is ds and the heading th0
+    # exactly: the row's cos and sin (libm's, in the table) give the same bits without evaluating them.
+    if kap0 == 0.0:
+        x = x0 + ds * ktab[6, j]
+        y = y0 + ds * ktab[7, j]
+        th = th0 + kap0 * ds
     else:
-        x = x0 + chord * math.cos(heading)
-        y = y0 + chord * math.sin(heading)
-    th = th0 + turn
+        x, y, th = zoh(x0, y0, th0, 1.0, kap0, ds)
     kappa = kap0 + kap1 * ds
     if flags[0]:  # turns on the spot
         psi0, w0, alpha = spin[0, i], spin[1, i], spin[2, i]

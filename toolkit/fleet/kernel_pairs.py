@@ -11,7 +11,7 @@ import math
 
 from numba import njit
 
-from toolkit.fleet.kernel_math import sinc
+from toolkit.fleet.kernel_math import zoh
 
 __all__ = ["decide", "pair_min_distance", "entry_time", "RULES"]
 
@@ -67,12 +67,9 @@ def decide(a, b, xm, ym, thm, rem_a, rem_b, tie_rank, cos_lane, lane_width):
 
 @njit(cache=True)
 def _arc_point(x, y, th, v, w, h):
-    """Pose on the exact ZOH arc after ``h`` (the vectorised branch of ``zoh_step``: ``turn = omega h``)."""
-    turn = w * h
-    half = 0.5 * turn
-    chord = v * h * sinc(half)
-    heading = th + half
-    return x + chord * math.cos(heading), y + chord * math.sin(heading)
+    """Position on the exact ZOH arc after ``h`` (``zoh_step``'s array branch: ``turn = omega h``)."""
+    px, py, _ = zoh(x, y, th, v, w, h)
+    return px, py
 
 
 @njit(cache=True)
@@ -125,14 +122,9 @@ def entry_time(a, b, x, y, th, va, wa, T, D, t_min):
     h_prev = 0.0
     for q in range(fine + 1):
         h = q * step + 0.0 if q < fine else stop
-        half_a = 0.5 * wa[a] * h
-        ca = va[a] * h * sinc(half_a)
-        xa = x[a] + ca * math.cos(th[a] + half_a)
-        ya = y[a] + ca * math.sin(th[a] + half_a)
-        half_b = 0.5 * wa[b] * h
-        cb = va[b] * h * sinc(half_b)
-        xb = x[b] + cb * math.cos(th[b] + half_b)
-        yb = y[b] + cb * math.sin(th[b] + half_b)
+        # (0.5 omega) h of zoh_step's scalar branch equals 0.5 (omega h): scaling by 2 commutes with rounding.
+        xa, ya = _arc_point(x[a], y[a], th[a], va[a], wa[a], h)
+        xb, yb = _arc_point(x[b], y[b], th[b], va[b], wa[b], h)
         g = math.hypot(xa - xb, ya - yb) - D
         if g < 0:
             if q == 0:

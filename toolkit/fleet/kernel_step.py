@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from toolkit.fleet.kernel_math import law, penalty, ref_state, sinc, wrap
+from toolkit.fleet.kernel_math import law, penalty, ref_state, wrap, zoh
 from toolkit.fleet.kernel_pairs import decide, entry_time, pair_min_distance
 
 __all__ = ["advance", "advance_many", "DONE", "REBUILD", "MEASURED", "BUFFERS", "STOPPED"]
@@ -436,13 +436,7 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
             held[0, r], held[1, r], held[2, r] = xm[r], ym[r], thm[r]
             if ip[7]:
                 lagst[0, r], lagst[1, r] = x1[r], y1[r]
-            turn = wa[r] * T
-            half = 0.5 * turn
-            chord = va[r] * T * sinc(half)
-            heading = th[r] + half
-            x[r] = x[r] + chord * math.cos(heading)
-            y[r] = y[r] + chord * math.sin(heading)
-            th[r] = th[r] + turn
+            x[r], y[r], th[r] = zoh(x[r], y[r], th[r], va[r], wa[r], T)
         si[1] = 1
         si[2] = 1
         si[0] = k + 1

@@ -7,6 +7,8 @@ passed as separate arrays of shape ``(n,)``. Units: metres, radians, seconds.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from toolkit.model.ops import NUMPY, Ops, _np_sinc
@@ -16,6 +18,7 @@ _TWO_PI = 2.0 * np.pi
 __all__ = [
     "vector_field",
     "zoh_step",
+    "zoh_step_scalar",
     "zoh_inputs",
     "wrap_angle",
     "tracking_error",
@@ -84,6 +87,20 @@ def zoh_step(x, y, theta, v, omega, T, ops: Ops = NUMPY):
     chord = v * T * ops.sinc(half)
     heading = theta + half
     return x + chord * ops.cos(heading), y + chord * ops.sin(heading), theta + omega * T
+
+
+def zoh_step_scalar(x, y, theta, v, omega, T):
+    """:func:`zoh_step` on floats, in the operation order of its array branch (compiled by the fleet kernel).
+
+    ``turn = omega T``, ``half = turn / 2``, ``chord = (v T) sinc(half)``: the same IEEE operations, so the
+    compiled kernel (:mod:`toolkit.fleet.kernel_math`, numba) moves robots exactly as the NumPy loop does.
+    Returns ``(x, y, theta)`` after ``T``.
+    """
+    turn = omega * T
+    half = 0.5 * turn
+    chord = v * T * (math.sin(half) / half if half != 0.0 else 1.0)
+    heading = theta + half
+    return x + chord * math.cos(heading), y + chord * math.sin(heading), theta + turn
 
 
 def zoh_inputs(x, y, theta, x1, y1, dtheta, T):
