@@ -14,7 +14,9 @@ from toolkit.controllers import ConstantGain, Kostic2009
 from toolkit.model.ops import SYMPY
 from toolkit.model.shaping import RATIONAL, TANH
 
-from . import backends, bounds, functions, kinematics, lyapunov
+from . import backends, bounds, formfree, functions, kinematics, lyapunov
+from . import claims as claims_mod
+from . import verdict as verdict_mod
 from .claims import ASSUMED, CONDITIONAL, FAILS, HOLDS, NUMERIC, SKIPPED, SYM, Claim, Verdict, exact_controller
 
 __all__ = [
@@ -32,7 +34,13 @@ __all__ = [
     "Verdict",
     "controller_claims",
     "shape_claims",
+    "run_theorem1",
+    "overall",
+    "LawVerdict",
 ]
+
+overall = verdict_mod.overall
+LawVerdict = verdict_mod.LawVerdict
 
 
 def _symbolic_15(family, k_x, k_theta) -> Kostic2009:
@@ -76,7 +84,7 @@ def default_subjects():
     ]
 
 
-def shape_claims(subjects, seen=None) -> list[Claim]:
+def shape_claims(subjects, seen=None, used=None) -> list[Claim]:
     """S-membership of every unit shape the subjects' dissipation terms use, decided per expression (cached).
 
     The built-in families keep their equation ids (``eq10a``, ``eq10b``); any other shape gets
@@ -103,6 +111,8 @@ def shape_claims(subjects, seen=None) -> list[Claim]:
         for (sigma, w, _z, _s), lab in zip(shapes, labs):
             key = functions.sigma_key(sigma, w)
             if key in seen:
+                if used is not None:
+                    used.setdefault(_, []).append(seen[key].id)
                 continue
             cid, k = f"S/{lab}", 2
             while cid in labels:
@@ -110,6 +120,8 @@ def shape_claims(subjects, seen=None) -> list[Claim]:
             labels.add(cid)
             seen[key] = functions.membership(sigma, w, name=lab, claim_id=cid)
             out.append(seen[key])
+            if used is not None:
+                used.setdefault(_, []).append(cid)
     return out
 
 
@@ -126,14 +138,38 @@ _CONTROLLER_CLAIMS = (
 )
 
 
+def _form_free_claims(domain):
+    """The form-free claims (14) and (22)-(24), for laws that are not of the form (15)."""
+    return (
+        ("eq14", "(14)", lambda c, s: formfree.claim_input_bounds_free(c, s, domain)),
+        ("zero-set", "(22)-(24)", lambda c, s: formfree.claim_zero_set(c, s, domain)),
+    )
+
+
 def controller_claims(controller, subject: str, proved_families=None) -> list[Claim]:
     """The claims of Theorem 1's proof for one controller (every claim that applies; the others say why not).
 
-    A claim whose check raises (a law that SymPy, NumPy or CasADi cannot evaluate as the claim needs)
-    fails with the exception as its reason: a gate must never pass a law it could not check.
+    First the hypotheses as a set (:func:`derivations.formfree.claim_hypothesis_set`); then the claims of
+    the proof; a law that is not of the form (15) gets the form-free (14) and zero-set claims in place of
+    (18) => (14), (22)-(24), (25), (27) and the worst-case search. A claim whose check raises (a law that
+    SymPy, NumPy or CasADi cannot evaluate as the claim needs) is "not established" with the exception as
+    its reason, never a pass.
     """
+    from toolkit.controllers.base import Form15
+
     out = []
-    for cid, eq, fn in _CONTROLLER_CLAIMS:
+    try:
+        hyp, domain = formfree.claim_hypothesis_set(controller, subject)
+    except Exception as exc:  # noqa: BLE001 - reported, not swallowed
+        hyp, domain = _raised(subject, "hypotheses", "Theorem 1", exc), ()
+    out.append(hyp)
+    table = list(_CONTROLLER_CLAIMS)
+    if not isinstance(controller, Form15):
+        table = table[:-1] + list(_form_free_claims(domain)) + table[-1:]
+    for cid, eq, fn in table:
+        if hyp.verdict == FAILS and cid in ("eq18-14", "worst-case", "eq14", "zero-set"):
+            out.append(claims_mod.not_applicable(subject, cid, eq, f"the hypotheses are refused: {hyp.note}"))
+            continue
         try:
             out.append(fn(controller, subject))
         except Exception as exc:  # noqa: BLE001 - reported as the claim's failure, not swallowed
@@ -151,6 +187,43 @@ def controller_claims(controller, subject: str, proved_families=None) -> list[Cl
                 )
             )
     return out
+
+
+def _raised(subject, cid, eq, exc):
+    msg = " ".join(str(exc).split())[:200]
+    return Claim(
+        id=f"{subject}/{cid}",
+        equation=eq,
+        subject=subject,
+        title=f"{eq} could not be checked",
+        statement="",
+        verdict=NUMERIC,
+        note=f"The check raised {type(exc).__name__}: {msg}; not proved.",
+    )
+
+
+def run_theorem1(subjects=None, progress=None, model=True):
+    """Every claim, and the overall verdict per subject: ``(claims, {subject: LawVerdict})``."""
+    subjects = default_subjects() if subjects is None else subjects
+    used: dict = {}
+    out = []
+
+    def emit(c):
+        out.append(c)
+        if progress is not None:
+            progress(c)
+
+    if model:
+        for f in kinematics.CLAIMS + functions.CLAIMS:
+            emit(f())
+    for c in shape_claims(subjects, used=used):
+        emit(c)
+    verdicts = {}
+    for name, ctrl in subjects:
+        for c in controller_claims(ctrl, name):
+            emit(c)
+        verdicts[name] = verdict_mod.overall(out, name, used.get(name, []))
+    return out, verdicts
 
 
 def run_claims(subjects=None, progress=None, model=True) -> list[Claim]:

@@ -48,7 +48,7 @@ from .claims import (
 
 __all__ = ["abs_bound", "claim_input_bounds", "claim_worst_case", "unit_shapes", "Region"]
 
-_BOUNDED_BY_ONE = (sp.cos, sp.sin, sp.sinc)
+_BOUNDED_BY_ONE = (sp.cos, sp.sin, sp.sinc, sp.tanh, sp.erf)
 _P, _Q = sp.Symbol("p_", nonnegative=True), sp.Symbol("q_", nonnegative=True)
 
 
@@ -77,6 +77,10 @@ def abs_bound(e, states=None, bounded=()):
         return abs_bound(e.args[0], states, bounded)
     if isinstance(e, _BOUNDED_BY_ONE):
         return sp.Integer(1)
+    if isinstance(e, sp.atan):
+        return sp.pi / 2
+    if isinstance(e, sp.Piecewise):
+        return _piecewise_bound(e, states, bounded)
     if e.is_Add:
         return sp.Add(*[abs_bound(a, states, bounded) for a in e.args])
     if e.is_Mul:
@@ -96,6 +100,41 @@ def abs_bound(e, states=None, bounded=()):
     if e.is_Pow and e.exp.is_Integer and e.exp > 0:
         return abs_bound(e.base, states, bounded) ** e.exp
     return sp.Abs(e)
+
+
+def _piecewise_bound(e, states, bounded):
+    """``max_i sup |e_i|`` over each branch's own set (one state variable in the conditions), else ``Abs(e)``."""
+    from sympy.calculus.util import maximum, minimum
+
+    e = sp.piecewise_fold(e)
+    if not isinstance(e, sp.Piecewise):
+        return abs_bound(e, states, bounded)
+    fs = set().union(*(c.free_symbols for _, c in e.args)) & states
+    if len(fs) != 1 or set().union(*(c.free_symbols for _, c in e.args)) - fs:
+        return sp.Abs(e)
+    (var,) = fs
+    out, covered = [], sp.EmptySet
+    for b, c in e.args:
+        try:
+            st = sp.S.Reals if c is sp.true else c.as_set()
+        except Exception:  # a condition SymPy cannot read as a set
+            return sp.Abs(e)
+        eff = sp.Intersection(st, sp.S.Reals) - covered
+        covered = sp.Union(covered, st)
+        if eff is sp.EmptySet:
+            continue
+        if not (b.free_symbols & (states | set(bounded))):
+            out.append(sp.Abs(b))
+            continue
+        if b.free_symbols == {var} and isinstance(eff, sp.Interval) and eff.inf.is_finite and eff.sup.is_finite:
+            try:
+                clo = sp.Interval(eff.inf, eff.sup)
+                out.append(sp.Max(sp.Abs(maximum(b, var, clo)), sp.Abs(minimum(b, var, clo))))
+                continue
+            except Exception:  # no closed form of the extrema: fall back to the walker
+                pass
+        out.append(abs_bound(b, states, bounded))
+    return sp.Max(*out) if out else sp.Integer(0)
 
 
 def _square_coefficients(base, states) -> dict:

@@ -179,6 +179,7 @@ def _sqrt_symbol(base) -> sp.Symbol:
     if sym is None:
         sym = sp.Symbol(f"R_{len(_ROOTS)}", positive=True)
         _ROOTS[key] = sym
+        ROOT_BASES[sym] = sp.expand(base)
     return sym
 
 
@@ -203,6 +204,8 @@ def normalise_base(base, states=None):
 
 
 _ROOTS: dict[str, sp.Symbol] = {}
+#: ``{R: A}`` for every root symbol of :func:`canonical` (``R = sqrt(A)``, ``A`` expanded).
+ROOT_BASES: dict = {}
 
 
 def exact(expr):
@@ -226,7 +229,8 @@ def canonical(expr):
     expr = exact(expr).replace(sp.sinc, lambda a: sp.sin(a) / a)
 
     def is_half_power(e):
-        return e.is_Pow and e.exp.is_Rational and e.exp.q == 2
+        # a number's root (sqrt(3) of a constant rotation) stays exact: SymPy squares it itself
+        return e.is_Pow and e.exp.is_Rational and e.exp.q == 2 and not e.base.is_number
 
     def to_symbol(e):
         c, A1 = normalise_base(e.base)

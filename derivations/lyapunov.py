@@ -19,6 +19,7 @@ from .claims import (
     CONDITIONAL,
     FAILS,
     HOLDS,
+    NUMERIC,
     SYM,
     Claim,
     Stopwatch,
@@ -31,6 +32,7 @@ from .claims import (
     prove_nonnegative,
     prove_positive,
 )
+from .identities import decide_zero
 
 __all__ = [
     "claim_lyapunov_candidate",
@@ -41,6 +43,24 @@ __all__ = [
     "claim_limit_facts",
     "closed_loop_rates",
 ]
+
+
+_IDENTITY = {"proved": HOLDS, "refuted": FAILS, "numeric": NUMERIC}
+
+
+def _identity_note(status, what, wrong):
+    """The note of an identity claim: how it was decided (see :mod:`derivations.identities`)."""
+    if status == "proved":
+        return (
+            f"Exact: the residual {what} reduces to 0 in a canonical form (roots as symbols modulo R^2 = A, "
+            "sinc(t) = sin(t)/t with t = 0 apart, one angle per variable, branches of where apart)."
+        )
+    if status == "refuted":
+        return f"The residual {what} is nonzero at the counterexample point (50 digits): {wrong}."
+    return (
+        f"SymPy could not reduce the residual {what} to 0, and it vanishes (50 digits) at every sampled point: "
+        "checked numerically, not proved."
+    )
 
 
 def closed_loop_rates(controller):
@@ -90,12 +110,45 @@ def _single_zero_at_origin(f, var, interval, probes):
     return True
 
 
-def claim_lyapunov_candidate(controller, subject: str) -> Claim:
-    """(19): V(0) = 0, V > 0 elsewhere, V proper (radially unbounded in e_xy)."""
+def _v_counterexample(V, symbolic):
+    """A state where V <= 0 away from the origin (50 digits), or None: probes on the axes and at theta = k pi."""
+    from .identities import evaluate
+
+    if symbolic:
+        return None
+    x, y, th = SYM.errors
+    pi = sp.pi
+    probes = [(0, 0, k * pi) for k in (2, -2, 1, -1, 4)] + [(0, 0, sp.Rational(1, 2)), (sp.Rational(1, 2), 0, 0)]
+    probes += [(0, sp.Rational(-1, 3), 0), (3, -2, sp.Rational(7, 3)), (0, 0, 20)]
+    for p in probes:
+        val = evaluate(V, dict(zip((x, y, th), p)))
+        if val is not None and val <= sp.Float("1e-40", 50):
+            return {"x_e": float(p[0]), "y_e": float(p[1]), "theta_e": float(p[2]), "V": float(val)}
+    return None
+
+
+def claim_lyapunov_candidate(controller, subject: str, theta_domain: str = "real") -> Claim:
+    """(19): V(0) = 0, V > 0 elsewhere, V proper, on the real state space (theta_e in R).
+
+    Parameters
+    ----------
+    theta_domain : {"real", "circle"}
+        ``"real"`` (Theorem 1: the error dynamics (4) evolve in R^3, theta_e is not wrapped): V must be
+        positive definite and proper in (x_e, y_e, theta_e) in R^3, so ``1 - cos(theta_e)`` (a second zero
+        at theta_e = 2 pi) and ``theta^2/(1 + theta^2)`` (bounded) fail. ``"circle"``: theta_e in (-pi, pi]
+        (the classical local statement of the baselines), properness in e_xy only.
+
+    A failure carries its reason and, where one exists, a state with V <= 0 (50 digits) or the finite limit;
+    what SymPy cannot decide and the probes do not refute is "checked numerically".
+    """
+    from .claims import NUMERIC
+
     controller = exact_controller(controller)
+    real = theta_domain == "real"
     with Stopwatch() as w:
         x, y, th = SYM.errors
         V = exact(controller.lyapunov(x, y, th, ops=SYMPY))
+        symbolic = bool(V.free_symbols - set(SYM.errors))
         at0 = sp.simplify(V.subs({x: 0, y: 0, th: 0}))
         xy_terms, th_terms, consts = [], [], []
         mixed = False
@@ -113,40 +166,87 @@ def claim_lyapunov_candidate(controller, subject: str) -> Claim:
         rho = sp.Symbol("rho", nonnegative=True)
         V_xy = _rho_part(sp.Add(*xy_terms), rho) if not mixed else None
         V_th = sp.Add(*th_terms)
-        checks = {"V(0) = 0": at0 == 0, "V separates into a part in |e_xy|^2 and a part in theta_e": V_xy is not None}
+        th_set = sp.S.Reals if real else sp.Interval.Lopen(-sp.pi, sp.pi)
+        where = "on R" if real else "on (-pi, pi]"
+        checks = {"V(0) = 0": True if at0 == 0 else (False if at0.is_number else None)}
+        reasons = []
+        if at0 != 0 and at0.is_number:
+            reasons.append(f"V(0) = {sp.sstr(at0)} != 0")
+        checks["V separates into a part in |e_xy|^2 and a part in theta_e"] = True if V_xy is not None else None
         if V_xy is not None:
-            checks["V_xy(rho) > 0 for rho > 0, = 0 at 0"] = _single_zero_at_origin(
-                V_xy, rho, sp.Interval(0, sp.oo), [sp.Integer(1)]
+            checks["V_xy(rho) > 0 for rho > 0, = 0 at 0"] = (
+                True if _single_zero_at_origin(V_xy, rho, sp.Interval(0, sp.oo), [sp.Integer(1)]) else None
             )
-            checks["V_xy -> oo as |e_xy| -> oo (proper)"] = sp.limit(V_xy, rho, sp.oo) == sp.oo
-            checks["V_theta > 0 on (-pi, pi] minus 0, = 0 at 0"] = _single_zero_at_origin(
-                V_th, th, sp.Interval.Lopen(-sp.pi, sp.pi), [sp.Integer(-1), sp.Integer(1)]
+            lim_xy = _safe_limit(V_xy, rho, sp.oo)
+            checks["V_xy -> oo as |e_xy| -> oo (proper)"] = (
+                True if lim_xy is sp.oo else (False if lim_xy is not None and lim_xy.is_finite else None)
             )
-        proper_theta = sp.limit(V_th, th, sp.oo) == sp.oo
-        ok = all(checks.values())
-    failed = [k for k, v in checks.items() if not v]
+            if checks["V_xy -> oo as |e_xy| -> oo (proper)"] is False:
+                reasons.append(f"not proper: V(x_e, 0, 0) -> {sp.sstr(lim_xy)} as |e_xy| -> oo")
+            checks[f"V_theta > 0 {where} minus 0, = 0 at 0"] = (
+                True if _single_zero_at_origin(V_th, th, th_set, [sp.Integer(-1), sp.Integer(1)]) else None
+            )
+            if real:
+                lims = [_safe_limit(V_th, th, sp.oo), _safe_limit(V_th, th, -sp.oo)]
+                key = "V_theta -> oo as |theta_e| -> oo (proper on R^3)"
+                checks[key] = (
+                    True
+                    if all(lim is sp.oo for lim in lims)
+                    else (False if any(lim is not None and lim.is_finite for lim in lims) else None)
+                )
+                if checks[key] is False:
+                    lim = next(lim for lim in lims if lim is not None and lim.is_finite)
+                    reasons.append(f"not proper: V(0, 0, theta_e) -> {sp.sstr(lim)} as |theta_e| -> oo")
+        cex = _v_counterexample(V, symbolic) if real else None
+        if cex is not None and real:
+            checks["V > 0 at the probes"] = False
+            reasons.append(
+                f"not positive definite: V = {cex['V']:.3g} at (x_e, y_e, theta_e) = "
+                f"({cex['x_e']:g}, {cex['y_e']:g}, {cex['theta_e']:g})"
+                + (
+                    " (a second zero of V: theta_e = 2 pi is the origin's image, not the origin)"
+                    if abs(abs(cex["theta_e"]) - 6.283185307179586) < 1e-9
+                    else ""
+                )
+            )
+        proved = all(v is True for v in checks.values())
+        refuted = any(v is False for v in checks.values())
+    verdict = HOLDS if proved else FAILS if refuted else NUMERIC
+    failed = [k for k, v in checks.items() if v is False]
+    open_ = [k for k, v in checks.items() if v is None]
     return Claim(
         id=f"{subject}/eq19",
         equation="(19)",
         subject=subject,
-        title="The Lyapunov candidate V is zero at the origin, positive elsewhere and proper",
-        statement=r"V(0) = 0,\quad V > 0 \text{ for } (e_{xy}, \theta_e) \ne 0,\quad V \to \infty \text{ as } "
-        r"|e_{xy}| \to \infty",
-        hypotheses=(r"\theta_e \in (-\pi, \pi]",),
-        verdict=HOLDS if ok else FAILS,
+        title="The Lyapunov candidate V is zero at the origin, positive elsewhere and proper"
+        + (" (theta_e in R)" if real else " (theta_e in (-pi, pi])"),
+        statement=r"V(0) = 0,\quad V > 0 \text{ for } e \ne 0,\quad V \to \infty \text{ as } |e| \to \infty,"
+        + (r"\quad e = (x_e, y_e, \theta_e) \in \mathbb{R}^3" if real else r"\quad \theta_e \in (-\pi, \pi]"),
+        hypotheses=() if real else (r"\theta_e \in (-\pi, \pi]",),
+        verdict=verdict,
         formula=sp.Eq(sp.Symbol("V"), V),
-        counterexample=None if ok else {"failed": failed},
+        counterexample=({"failed": failed, "reasons": reasons, **({"state": cex} if cex else {})} if refuted else None),
+        numbers={"not_proved": open_, "reasons": reasons},
         note=(
-            "V splits as V_xy(|e_xy|^2) + V_theta(theta_e); each has a single zero at 0 (solveset) and is "
-            "positive at a probe, hence positive away from 0 by continuity. "
+            "V splits as V_xy(|e_xy|^2) + V_theta(theta_e); each must have a single zero at 0 and be positive "
+            f"elsewhere ({where} for theta_e), and tend to infinity (proper). "
+            + ("; ".join(reasons) + ". " if reasons else "")
             + (
-                "V_theta is also unbounded in theta_e, so V is proper on R^3."
-                if proper_theta
-                else "V_theta is bounded, so V is proper only on the wrapped domain theta_e in (-pi, pi]."
+                "Not decided symbolically: " + "; ".join(open_) + " (no counterexample at the probes)."
+                if open_ and not refuted
+                else ""
             )
         ),
         seconds=w.seconds,
     )
+
+
+def _safe_limit(expr, var, where):
+    try:
+        lim = sp.limit(expr, var, where)
+    except Exception:  # SymPy cannot take it: undecided
+        return None
+    return lim if (lim.is_number or lim.is_infinite) and not lim.has(sp.AccumBounds) else None
 
 
 def claim_dissipation(controller, subject: str) -> Claim:
@@ -160,7 +260,8 @@ def claim_dissipation(controller, subject: str) -> Claim:
         dV = sum(sp.diff(V, e) * r for e, r in zip(SYM.errors, rates))
         terms = controller.dissipation(x, y, th, v_r, w_r, ops=SYMPY)
         claimed = sp.Add(*[t.value() for t in terms])
-        ok, residual = is_identically_zero(dV - claimed, at_zero=(th,))
+        status, residual, point = decide_zero(dV - claimed, at_zero=(th,))
+        ok = status == "proved"
     return Claim(
         id=f"{subject}/eq20",
         equation="(20)",
@@ -171,13 +272,11 @@ def claim_dissipation(controller, subject: str) -> Claim:
             r"{\sqrt{1 + (k_{xy}x_e)^2 + (k_{xy}y_e)^2}} - \theta_e \phi_{k_\theta,c_\theta}(c_\theta\theta_e)"
         ),
         hypotheses=(r"\text{property (5)}", r"\frac{\sin\theta_e}{\theta_e}\big|_{\theta_e=0} = 1"),
-        verdict=HOLDS if ok else FAILS,
+        verdict=_IDENTITY[status],
         formula=sp.Eq(sp.Symbol("dV/dt"), claimed),
         residual=None if ok else residual,
-        note="Canonical form: each sqrt(A) a positive symbol of expand(A), sinc(t) = sin(t)/t with t = 0 "
-        "checked apart; the residual dV/dt - claim expands to 0."
-        if ok
-        else "The residual dV/dt - claim does not vanish: the control law and the proof disagree.",
+        counterexample=point,
+        note=_identity_note(status, "dV/dt - claim", "the control law and the proof disagree"),
         seconds=w.seconds,
     )
 
@@ -317,11 +416,12 @@ def claim_theta_equation(controller, subject: str) -> Claim:
         _, k_th = c.gains(v_r, w_r, ops=SYMPY)
         root = sp.sqrt(1 + (c.k_xy * x) ** 2 + (c.k_xy * y) ** 2)
         paper = -c.saturation_theta(k_th, c.c_theta * th, SYMPY) - c.k_y * c.k_xy * y * v_r / root * sp.sinc(th)
-        ok, residual = is_identically_zero(rates[2] - paper, at_zero=(th,))
+        status, residual, point = decide_zero(rates[2] - paper, at_zero=(th,))
+        ok = status == "proved"
         depends = sp.diff(canonical(rates[2]), w_r) != 0
         constant_k_theta = isinstance(getattr(c, "k_theta", None), ConstantGain)
-    verdict = FAILS if not ok else (CONDITIONAL if depends else HOLDS)
-    note = "(25) holds exactly. " + (
+    verdict = _IDENTITY[status] if not ok else (CONDITIONAL if depends else HOLDS)
+    note = (_identity_note(status, "the theta_e rate - (25)", "the code's theta_e equation is not (25)") + " ") + (
         "It depends on omega_ref through the scheduled k_theta(t) = omega_max - |omega_ref| - k_y|v_ref|: "
         "the paper's remark that (25) does not depend on omega_ref holds for a constant k_theta only. With "
         "this schedule a jump of omega_ref (a line/arc knot) makes k_theta(t), hence phi_theta, jump, so the "
@@ -344,6 +444,7 @@ def claim_theta_equation(controller, subject: str) -> Claim:
         verdict=verdict,
         formula=sp.Eq(sp.Symbol("dtheta_e/dt"), rates[2]),
         residual=None if ok else residual,
+        counterexample=point,
         note=note,
         seconds=w.seconds,
         numbers={"depends_on_omega_ref": bool(depends), "constant_k_theta": constant_k_theta},
@@ -362,7 +463,8 @@ def claim_x_equation(controller, subject: str) -> Claim:
         c = controller
         k_x, k_th = c.gains(0, w_r, ops=SYMPY)
         paper = -c.saturation_x(k_x, c.c_x * x, SYMPY) + y * (w_r + c.saturation_theta(k_th, c.c_theta * th, SYMPY))
-        ok, residual = is_identically_zero(rates[0].subs(v_r, 0) - paper, at_zero=(th,))
+        status, residual, point = decide_zero(rates[0].subs(v_r, 0) - paper, at_zero=(th,))
+        ok = status == "proved"
     return Claim(
         id=f"{subject}/eq27",
         equation="(27)",
@@ -370,9 +472,10 @@ def claim_x_equation(controller, subject: str) -> Claim:
         title="With v_ref -> 0 the x_e equation is (27), derived from the code",
         statement=r"\dot x_e\big|_{v_{\mathrm{ref}}=0} = -\phi_{k_x,c_x}(c_x x_e) + "
         r"y_e\big(\omega_{\mathrm{ref}} + \phi_{k_\theta,c_\theta}(c_\theta\theta_e)\big)",
-        verdict=HOLDS if ok else FAILS,
+        verdict=_IDENTITY[status],
         formula=sp.Eq(sp.Symbol("dx_e/dt"), rates[0].subs(v_r, 0)),
         residual=None if ok else residual,
+        counterexample=point,
         note="Lemma 1 applied to (27) with (23) gives y_e omega_ref -> 0; this needs omega_ref uniformly "
         "continuous and bounded away from 0 (case 2, as the pre-run check classifies it).",
         seconds=w.seconds,

@@ -45,15 +45,9 @@ import sympy as sp
 
 from toolkit import Kostic2009
 from toolkit.controllers.base import DissipationTerm
-
-try:  # the layout of /work/rt
-    from toolkit.hypotheses import OMEGA_REF, V_REF
-    from toolkit.ops import CASADI, NUMPY, SYMPY
-    from toolkit.shaping import RATIONAL, TANH, Saturation
-except ImportError:  # the reorganised layout (toolkit.controllers.hypotheses, toolkit.model.*)
-    from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
-    from toolkit.model.ops import CASADI, NUMPY, SYMPY
-    from toolkit.model.shaping import RATIONAL, TANH, Saturation
+from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
+from toolkit.model.ops import CASADI, NUMPY, SYMPY
+from toolkit.model.shaping import RATIONAL, TANH, Saturation
 
 # ------------------------------------------------------------------ the case record
 

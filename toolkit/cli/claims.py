@@ -112,6 +112,12 @@ def _subjects(args):
 
 
 def _run_claims(args, quiet=False):
+    claims, _, desc, total = _run_theorem1(args, quiet)
+    return claims, desc, total
+
+
+def _run_theorem1(args, quiet=False):
+    """``(claims, {subject: LawVerdict}, descriptions, seconds)``; prints a line per claim unless quiet."""
     import derivations
 
     subjects, desc = _subjects(args)
@@ -129,13 +135,13 @@ def _run_claims(args, quiet=False):
                 _out(f"    residual: {sp.sstr(c.residual)[:400]}")
             if c.verdict == "fails" and c.counterexample:
                 _out(f"    counterexample: {json.dumps(c.counterexample, sort_keys=True)[:400]}")
-            if c.verdict == "not applicable" and c.note:
-                _out(f"    why: {c.note[:200]}")
+            if c.verdict in ("not applicable", "checked numerically") and c.note:
+                _out(f"    why: {c.note[:300]}")
             if c.verdict == "holds under assumptions" and c.numbers.get("assumptions"):
                 _out(f"    assumes: {'; '.join(c.numbers['assumptions'])[:300]}")
 
-    claims = derivations.run_claims(subjects, progress=line)
-    return claims, desc, time.perf_counter() - t0
+    claims, verdicts = derivations.run_theorem1(subjects, progress=line)
+    return claims, verdicts, desc, time.perf_counter() - t0
 
 
 def _stage_theorem1(stage, out_dir, claims, desc):

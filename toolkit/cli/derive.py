@@ -4,20 +4,32 @@ from __future__ import annotations
 
 import json
 
-from toolkit.cli.claims import _run_claims, _stage_theorem1
+from toolkit.cli.claims import _run_claims, _run_theorem1, _stage_theorem1
 from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, check_out_dir
 from toolkit.cli.staging import Staging
 
 __all__ = ["cmd_derive", "cmd_report"]
 
 
+def _exit_code(claims, verdicts) -> int:
+    """0 only when every law is established and no claim about the model fails."""
+    model_failed = any(c.verdict == "fails" and not c.subject for c in claims)
+    return (
+        EXIT_OK
+        if verdicts and all(v.verdict == "established" for v in verdicts.values()) and not model_failed
+        else (EXIT_CHECK)
+    )
+
+
 def cmd_derive(args) -> int:
-    claims, _, total = _run_claims(args)
+    claims, verdicts, _, total = _run_theorem1(args)
     failed = [c for c in claims if c.verdict == "fails"]
     _out(f"{len(claims)} claims, {len(failed)} failed, {total:.2f} s")
     if failed:
         _out("failed: " + ", ".join(c.id for c in failed))
-    return EXIT_CHECK if failed else EXIT_OK
+    for v in verdicts.values():
+        _out(v.line())
+    return _exit_code(claims, verdicts)
 
 
 def cmd_report(args) -> int:
@@ -34,7 +46,19 @@ def cmd_report(args) -> int:
 def _derive_json(args) -> int:
     from toolkit.cli.guard import claims_json
 
-    claims, _, total = _run_claims(args, quiet=True)
-    code = EXIT_CHECK if any(c.verdict == "fails" for c in claims) else EXIT_OK
-    _out(json.dumps(claims_json(claims, code, total), indent=2, sort_keys=True))
+    claims, verdicts, _, total = _run_theorem1(args, quiet=True)
+    code = _exit_code(claims, verdicts)
+    doc = claims_json(claims, code, total)
+    notes = {c.id: c.note for c in claims}
+    for item in doc["claims"]:
+        item["note"] = notes.get(item["id"], "")  # the "why" of every claim, "not applicable" ones too
+    doc["laws"] = [v.to_dict() for v in verdicts.values()]
+    doc["theorem1"] = (
+        "established"
+        if code == EXIT_OK
+        else "refuted"
+        if any(v.verdict == "refuted" for v in verdicts.values()) or doc["failed"]
+        else "not established"
+    )
+    _out(json.dumps(doc, indent=2, sort_keys=True))
     return code

@@ -42,6 +42,9 @@ __all__ = [
     "violations",
     "law_hypotheses",
     "tex",
+    "HypothesisSet",
+    "reduce_hypotheses",
+    "STATE_NAMES",
 ]
 
 V_REF = sp.Symbol("v_ref", real=True)
@@ -92,6 +95,8 @@ def as_relation(h, field: str = "hypothesis"):
         )
     if isinstance(h, (sp.core.relational.Relational, sp.logic.boolalg.BooleanAtom)):
         return h
+    if isinstance(h, sp.And) and all(isinstance(a, sp.core.relational.Relational) for a in h.args):
+        return h  # a conjunction of relations: split by law_hypotheses
     raise ParameterError(f"{field}: must be a SymPy relation or a vocabulary string, got {type(h).__name__}")
 
 
@@ -170,8 +175,151 @@ def law_hypotheses(controller, invalid: str = "raise") -> tuple:
                 if invalid == "raise":
                     raise
                 continue
-            out.append(Hypothesis(f"{t.label}: weight >= 0", rel))
+            for part in rel.args if isinstance(rel, sp.And) else (rel,):
+                out.append(Hypothesis(f"{t.label}: weight >= 0", part))
     return tuple(out)
+
+
+STATE_NAMES = ("x_e", "y_e", "theta_e")
+
+
+@dataclass(frozen=True)
+class HypothesisSet:
+    """The conjunction of a law's hypotheses on the references, reduced as a set.
+
+    Attributes
+    ----------
+    status : str
+        ``"positive measure"`` (a point of D strictly inside every relation was found, or the set is
+        proved to contain an open set), ``"empty"``, ``"null"`` (measure zero in R: a point or a line),
+        ``"state"`` (a hypothesis restricts the state: refused, Theorem 1 is global) or ``"undecided"``.
+    reason : str
+        One line: why.
+    intervals : dict
+        ``{"v_ref": Interval, "omega_ref": Interval}``: the conjunction of the one-reference relations.
+    witness : tuple or None
+        ``(v_ref, omega_ref)`` strictly inside D (for ``"positive measure"``).
+    """
+
+    status: str
+    reason: str
+    intervals: dict
+    witness: tuple | None = None
+
+    @property
+    def refuted(self) -> bool:
+        return self.status in ("empty", "null", "state")
+
+
+def reduce_hypotheses(hypotheses, v_max, omega_max) -> HypothesisSet:
+    """Reduce the conjunction of ``hypotheses`` with R = {|v_ref| < v_max, |omega_ref| < omega_max} as a set.
+
+    One-reference relations are intersected exactly as intervals (``as_set``); the relations in both
+    references are then decided on that box: a point strictly inside all of them (a grid of 201 x 201, the
+    relations continuous, so a neighbourhood is inside: positive measure), or emptiness proved by SymPy's
+    assumptions with each reference parametrised over its interval. A relation in the state is refused.
+    """
+    v_max, omega_max = _exact(v_max), _exact(omega_max)
+    if not (v_max.is_number and omega_max.is_number):
+        return HypothesisSet("undecided", "the limits v_max, omega_max are symbolic constants", {})
+    rels = []
+    for h in hypotheses:
+        rel = h.relation if isinstance(h, Hypothesis) else h
+        name = h.name if isinstance(h, Hypothesis) else str(h)
+        if rel is sp.true or rel is True:
+            continue
+        if rel is sp.false or rel is False:
+            return HypothesisSet("empty", f"the hypothesis {name} is false", {})
+        states = sorted(s_.name for s_ in rel.free_symbols if s_.name in STATE_NAMES)
+        if states:
+            return HypothesisSet(
+                "state",
+                f"the hypothesis {sp.sstr(rel)} restricts the state ({', '.join(states)}): refused, Theorem 1 is "
+                "global, so hypotheses may restrict the references only",
+                {},
+            )
+        others = sorted(s_.name for s_ in rel.free_symbols - {V_REF, OMEGA_REF})
+        if others:
+            return HypothesisSet("undecided", f"the hypothesis {sp.sstr(rel)} has symbolic constants {others}", {})
+        rels.append(_exact(rel))
+    box = {
+        V_REF: sp.Interval.open(-v_max, v_max),
+        OMEGA_REF: sp.Interval.open(-omega_max, omega_max),
+    }
+    multi = []
+    for rel in rels:
+        fs = rel.free_symbols & {V_REF, OMEGA_REF}
+        if isinstance(rel, sp.Eq):
+            return HypothesisSet(
+                "null", f"the hypothesis {sp.sstr(rel)} is an equality: a set of measure zero in R", {}
+            )
+        if len(fs) == 1:
+            (s_,) = fs
+            try:
+                st = rel.as_set()
+            except Exception:  # not reducible to intervals: decided on the grid with the others
+                multi.append(rel)
+                continue
+            box[s_] = sp.Intersection(box[s_], st)
+        elif fs:
+            multi.append(rel)
+    names = {V_REF: "v_ref", OMEGA_REF: "omega_ref"}
+    for s_, st in box.items():
+        if st is sp.EmptySet:
+            return HypothesisSet("empty", f"the hypotheses leave no {names[s_]} in R (empty intersection)", box)
+        if st.measure == 0:
+            return HypothesisSet(
+                "null", f"the hypotheses leave only {names[s_]} in {sp.sstr(st)}: a set of measure zero in R", box
+            )
+    # a point strictly inside every relation, on a grid of the box
+    import numpy as np
+
+    def grid(st, n=201):
+        lo, hi = float(st.inf), float(st.sup)
+        return np.linspace(lo, hi, n)[1:-1] if hi > lo else np.array([])
+
+    vv, ww = np.meshgrid(grid(box[V_REF]), grid(box[OMEGA_REF]), indexing="ij")
+    vv, ww = vv.ravel(), ww.ravel()
+    keep = np.ones(vv.shape, bool)
+    for s_, st in box.items():  # the open interior of each interval (its end points have measure zero)
+        pts = vv if s_ is V_REF else ww
+        keep &= (pts > float(st.inf)) & (pts < float(st.sup))
+    for rel in multi + [r for r in rels if r not in multi]:
+        gap = rel.gts - rel.lts
+        f = sp.lambdify([V_REF, OMEGA_REF], gap, ["scipy", "numpy"])
+        with np.errstate(all="ignore"):
+            keep &= np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape) > 1e-12
+    if keep.any():
+        i = int(np.flatnonzero(keep)[keep.sum() // 2])
+        return HypothesisSet(
+            "positive measure",
+            f"the conjunction holds strictly at (v_ref, omega_ref) = ({vv[i]:.6g}, {ww[i]:.6g}), hence on a "
+            "neighbourhood: a set of positive measure",
+            box,
+            (float(vv[i]), float(ww[i])),
+        )
+    # no interior point on the grid: try to prove emptiness exactly
+    p, q = sp.Symbol("p_", nonnegative=True), sp.Symbol("q_", nonnegative=True)
+    sub = {}
+    for s_, t in ((V_REF, p), (OMEGA_REF, q)):
+        st = box[s_]
+        if isinstance(st, sp.Interval):
+            sub[s_] = st.inf + (st.sup - st.inf) * t / (1 + t)
+    for rel in multi:
+        gap = rel.gts - rel.lts
+        g = sp.factor(sp.together(gap.xreplace(sub)))
+        strict = isinstance(rel, (sp.StrictGreaterThan, sp.StrictLessThan))
+        if (g.is_nonpositive if strict else g.is_negative) is True:
+            return HypothesisSet(
+                "empty",
+                f"the hypothesis {sp.sstr(rel)} fails on the whole box "
+                + ", ".join(f"{names[k]} in {sp.sstr(v)}" for k, v in box.items())
+                + " left by the others (empty intersection)",
+                box,
+            )
+    return HypothesisSet(
+        "undecided", "no point strictly inside the conjunction was found and emptiness is not proved", box
+    )
 
 
 def theorem1_hypotheses(controller, invalid: str = "raise") -> tuple:

@@ -1,0 +1,491 @@
+"""Form-free claims of Theorem 1: (14) and the zero-set argument (22)-(24) for a law of any form.
+
+Theorem 1 needs, for every law, whatever its form:
+
+- (14) ``|v| <= v_max``, ``|omega| <= omega_max`` for every state and every admissible reference
+  (:func:`claim_input_bounds_free`). A bound is walked over the law's SymPy expression (triangle
+  inequality, ``|sin|, |cos|, |sinc|, |tanh|, |erf| <= 1``, ``|atan| <= pi/2``, the proved unit shapes of
+  the dissipation terms, ``|s|/sqrt(c + q s^2) <= 1/sqrt(q)``, piecewise branches bounded on their own
+  sets) and compared with v_max, omega_max (the limits, not the law's own gains) on the admissible set D
+  (R and the law's hypotheses). Where no bound follows, the NumPy law is searched over a grid of states
+  (theta_e in R, not wrapped) and of D; a candidate is accepted as a counterexample only when the SymPy law
+  at that exact rational point exceeds the limit with 50 significant digits. No counterexample gives
+  "checked numerically", never "holds".
+- the zero-set argument (:func:`claim_zero_set`): on ``{dV/dt = 0}`` (every claimed term vanishes) the
+  largest invariant set of the closed loop, for frozen references with ``v_ref != 0`` (case 1, any
+  omega_ref, also 0) or ``v_ref = 0, omega_ref != 0`` (case 2), is the origin. Decided algebraically:
+  each term fixes its argument ``z = 0`` (weight > 0, ``z phi(z) > 0`` off 0), the rates of the fixed
+  coordinates must vanish (invariance), which fixes more, until every coordinate is fixed. An equilibrium
+  other than the origin at an admissible reference (checked at 50 digits) refutes it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import sympy as sp
+
+from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
+from toolkit.model.ops import NUMPY, SYMPY
+from toolkit.model.unicycle import error_dynamics
+
+from .claims import (
+    ASSUMED,
+    FAILS,
+    HOLDS,
+    NUMERIC,
+    SYM,
+    Claim,
+    Stopwatch,
+    canonical,
+    exact,
+    exact_controller,
+)
+from .identities import evaluate
+
+__all__ = ["claim_input_bounds_free", "claim_zero_set", "verify_excess", "state_grid"]
+
+_GRID = None
+
+
+def state_grid():
+    """``(x_e, y_e, theta_e)`` arrays: errors from 1e-6 to 100 of both signs, theta_e up to 100 rad."""
+    global _GRID
+    if _GRID is None:
+        s = np.array([0.0, 1e-3, 0.01, 0.05, 0.1, 0.3, 1.0, 2.0, 5.0, 10.0, 100.0])
+        s = np.concatenate([-s[:0:-1], s])
+        th = np.array([0.0, 0.3, 1.0, math.pi / 2, 2.0, 3.0, math.pi, 4.0, 2 * math.pi, 7.0, 20.0, 100.0])
+        th = np.concatenate([-th[:0:-1], th])
+        X, Y, TH = np.meshgrid(s, s, th, indexing="ij")
+        _GRID = (X.ravel(), Y.ravel(), TH.ravel())
+    return _GRID
+
+
+def _rat(x: float):
+    return sp.Rational(repr(float(x)))
+
+
+def verify_excess(expr, limit, point):
+    """``|expr| - limit`` at ``point`` with 50 digits (SymPy law, exact rational point), or None."""
+    val = evaluate(expr, point)
+    if val is None:
+        return None
+    return abs(val) - sp.N(exact(limit), 50)
+
+
+def _search(ctrl, exprs, limits, region, extra_refs=()):
+    """A verified counterexample to (14) on the grid of states x references of D, or None.
+
+    Every grid point where the NumPy law exceeds a limit (at all, even by an ulp) is a candidate; the
+    largest few are re-evaluated with the SymPy law at 50 digits and accepted only if they exceed it there.
+    """
+    vv, ww = region.grid
+    if vv.size == 0:
+        return None
+    idx = np.unique(np.linspace(0, vv.size - 1, min(vv.size, 41)).astype(int))
+    refs = [(float(vv[i]), float(ww[i])) for i in idx] + list(extra_refs)
+    X, Y, TH = state_grid()
+    cands = []
+    with np.errstate(all="ignore"):
+        for v_r, w_r in refs:
+            out = ctrl(X, Y, TH, np.full(X.shape, v_r), np.full(X.shape, w_r), ops=NUMPY)
+            for k, (name, lim) in enumerate(zip(("v", "omega"), limits)):
+                val = np.abs(np.broadcast_to(np.asarray(out[k], dtype=float), X.shape))
+                val = np.where(np.isfinite(val), val, np.inf)
+                j = int(np.argmax(val))
+                if val[j] >= float(lim) * (1 - 1e-12):
+                    cands.append((float(val[j]) / float(lim), name, k, j, v_r, w_r))
+    cands.sort(reverse=True)
+    x, y, th = SYM.errors
+    for _, name, k, j, v_r, w_r in cands[:6]:
+        pt = {x: _rat(X[j]), y: _rat(Y[j]), th: _rat(TH[j]), V_REF: _rat(v_r), OMEGA_REF: _rat(w_r)}
+        ex = verify_excess(exprs[k], limits[k], pt)
+        if ex is not None and ex > 0:
+            val = evaluate(exprs[k], pt)
+            return {
+                "input": name,
+                "x_e": float(X[j]),
+                "y_e": float(Y[j]),
+                "theta_e": float(TH[j]),
+                "v_ref": v_r,
+                "omega_ref": w_r,
+                name: float(val),
+                "limit": float(limits[k]),
+                "excess (50 digits)": sp.sstr(sp.N(ex, 12)),
+            }
+    return None
+
+
+def _resolve_abs(B, region, positives):
+    """Replace ``Abs(g)`` (g free of the states) by ``g`` or ``-g`` where the sign of g is decided on D."""
+    from .bounds import _positive_on_D
+
+    B = _positive_on_D(B, positives)
+    states = set(SYM.errors)
+
+    def is_ref_abs(e):
+        return isinstance(e, sp.Abs) and not (e.args[0].free_symbols & states) and e.args[0].has(V_REF, OMEGA_REF)
+
+    for a in sorted(B.atoms(sp.Abs), key=sp.default_sort_key):
+        if not is_ref_abs(a) or a.args[0] in (V_REF, OMEGA_REF):
+            continue
+        g = a.args[0]
+        if region.decide(g)[0] == "proved":
+            B = B.xreplace({a: g})
+        elif region.decide(-g)[0] == "proved":
+            B = B.xreplace({a: -g})
+    return B
+
+
+def claim_input_bounds_free(controller, subject: str, domain, members=None) -> Claim:
+    """(14) for a law of any form, on the admissible set D (R and ``domain``, the law's hypotheses).
+
+    Parameters
+    ----------
+    domain : tuple of Hypothesis
+        The law's hypotheses on the references (reduced by :mod:`toolkit.controllers.hypotheses`).
+    """
+    from .bounds import Region, abs_bound, unit_shapes
+
+    if members is None:
+        from .functions import membership as members
+    ctrl = exact_controller(controller)
+    cid = f"{subject}/eq14"
+    with Stopwatch() as w:
+        v_max, w_max = exact(ctrl.v_max), exact(ctrl.omega_max)
+        region = Region(v_max, w_max, domain)
+        x, y, th = SYM.errors
+        v, om = (exact(e) for e in ctrl(x, y, th, V_REF, OMEGA_REF, ops=SYMPY))
+        bounded, subs = [], {}
+        for sigma, wv, z, _scale in unit_shapes(ctrl):
+            if members(sigma, wv).verdict == HOLDS:
+                s_ = sp.Symbol(f"sigma_{len(bounded)}", real=True)
+                bounded.append(s_)
+                subs[sp.expand(sigma.subs(wv, z))] = s_
+        vs, oms = v, om
+        for pat, s_ in subs.items():
+            vs, oms = vs.subs(pat, s_), oms.subs(pat, s_)
+        positives = [
+            h.relation.gts - h.relation.lts for h in domain if isinstance(h.relation, sp.core.relational.Relational)
+        ]
+        rows, proved, bounds_txt = [], True, {}
+        for name, e, lim in (("|v| <= v_max", vs, v_max), ("|omega| <= omega_max", oms, w_max)):
+            B = abs_bound(e, bounded=bounded)
+            if B.free_symbols & (set(SYM.errors) | set(bounded)):
+                rows.append((name, "no state-free bound from the expression"))
+                proved = False
+                continue
+            B = _resolve_abs(B, region, positives)
+            bounds_txt[name] = sp.sstr(B)
+            status, _, _ = region.decide(lim - B)
+            for g in positives if status != "proved" else ():
+                # slack >= gap >= 0 on D: the bound follows from a hypothesis of the law
+                if region.decide(lim - B - g)[0] == "proved":
+                    status = "proved"
+                    break
+            rows.append((name, f"bound {sp.sstr(B)}: " + ("proved <= limit on D" if status == "proved" else status)))
+            proved = proved and status == "proved"
+        cex = None
+        if not proved and region.numeric:
+            cex = _search(controller, (v, om), (v_max, w_max), region)
+    assumptions = [h.name for h in domain]
+    if cex is not None:
+        verdict = FAILS
+    elif proved:
+        verdict = ASSUMED if assumptions else HOLDS
+    else:
+        verdict = NUMERIC
+    return Claim(
+        id=cid,
+        equation="(14)",
+        subject=subject,
+        title="For every state and admissible reference: |v| <= v_max and |omega| <= omega_max (any form of law)",
+        statement=r"\forall e \in \mathbb{R}^3,\ \forall (v_{\mathrm{ref}}, \omega_{\mathrm{ref}}) \in D \subseteq R:"
+        r"\ |v| \le v_{\max},\ |\omega| \le \omega_{\max}",
+        hypotheses=tuple(h.latex() for h in domain),
+        verdict=verdict,
+        counterexample=cex,
+        numbers={"steps": [f"{a}: {b}" for a, b in rows], "bounds": bounds_txt, "assumptions": assumptions},
+        note=(
+            "; ".join(f"{a}: {b}" for a, b in rows)
+            + ". "
+            + (
+                "A verified counterexample (the SymPy law exceeds the limit at 50 digits)."
+                if cex
+                else "Proved from the bound."
+                if proved
+                else "No bound follows from the expression and the search over states (theta_e in R) and "
+                "references found no verified counterexample: checked numerically, not proved."
+            )
+        ),
+        seconds=w.seconds,
+    )
+
+
+# ------------------------------------------------------------------ the zero-set argument (22)-(24)
+
+
+def _nonzero_factor(f, assume):
+    """Cheap: SymPy's assumptions (the root symbols are positive, the frozen references nonzero)."""
+    from .bounds import _fast_sign
+
+    f = f.xreplace(assume)
+    return f.is_nonzero is True or _fast_sign(f, "is_positive") is True or _fast_sign(f, "is_negative") is True
+
+
+def _solve_zero(expr, free, assume):
+    """Solve ``expr = 0`` for one free state: ``("fixed", s, values)``, ``("none",)``, ``("empty",)``, ``("open",)``."""
+    e = sp.together(canonical(exact(expr)))
+    num = sp.numer(e)
+    if num == 0:
+        return ("none",)
+    try:
+        facs = [f for f, _ in sp.factor_list(sp.expand(num))[1]]
+    except Exception:  # factor cannot: undecided
+        return ("open",)
+    facs = [f for f in facs if not _nonzero_factor(f, assume)]
+    if not facs:
+        return ("empty",)
+    if len(facs) == 1:
+        f = facs[0]
+        fs = f.free_symbols & set(free)
+        if len(fs) == 1 and not (f.free_symbols - fs - set(assume.values()) - set(assume)):
+            (s_,) = fs
+            try:
+                sol = sp.solveset(sp.Eq(f, 0), s_, sp.S.Reals)
+            except Exception:
+                return ("open",)
+            if isinstance(sol, sp.FiniteSet):
+                return ("fixed", s_, list(sol))
+            return ("open",)
+    return ("open",)
+
+
+def _invariant_set(terms, rates, assume):
+    """Largest invariant set in {every argument = 0}: ``("origin", [])``, ``("other", pts)`` or ``("open", why)``."""
+    from .bounds import _fast_sign
+
+    x, y, th = SYM.errors
+    states = [x, y, th]
+    branches = [dict()]
+    for t in terms:
+        wgt = canonical(exact(t.weight).xreplace(assume))
+        if _fast_sign(wgt, "is_positive") is not True:
+            continue  # a weight that may vanish gives no constraint
+        new = []
+        for fixed in branches:
+            z = exact(t.z).xreplace(fixed)
+            r = _solve_zero(z, [s for s in states if s not in fixed], assume)
+            if r[0] == "fixed":
+                new += [{**fixed, r[1]: val} for val in r[2]]
+            elif r[0] in ("none",):
+                new.append(fixed)
+            elif r[0] == "empty":
+                continue
+            else:
+                return ("open", f"the zero set of the term {t.label} is not decided")
+        branches = new
+    others, opened = [], []
+    for fixed in branches:
+        for _ in range(4):
+            progress, opened_now = False, []
+            for s_ in list(fixed):
+                rate = rates[states.index(s_)].xreplace(fixed).xreplace(assume)
+                r = _solve_zero(rate, [s for s in states if s not in fixed], assume)
+                if r[0] == "empty":
+                    fixed = None
+                    break
+                if r[0] == "fixed":
+                    if len(r[2]) != 1:
+                        opened_now.append(f"rate of {s_} on the set: several solutions")
+                        continue
+                    fixed = {**fixed, r[1]: r[2][0]}
+                    progress = True
+                elif r[0] == "open":
+                    opened_now.append(f"d{s_}/dt = {sp.sstr(rate)[:80]} on the set")
+            if fixed is None or not progress or len(fixed) == 3:
+                break
+        if fixed is None:
+            continue
+        if len(fixed) < 3:
+            opened += opened_now
+        if len(fixed) == 3:
+            if any(v != 0 for v in fixed.values()):
+                others.append({str(k): v for k, v in fixed.items()})
+            continue
+        free = [s for s in states if s not in fixed]
+        rest = [rates[states.index(s)].xreplace(fixed).xreplace(assume) for s in states]
+        if all(sp.simplify(canonical(r)) == 0 for r in rest):
+            others.append({**{str(k): v for k, v in fixed.items()}, **{str(s): "any" for s in free}})
+        else:
+            opened.append(
+                "the invariant set in " + ", ".join(f"{k} = {v}" for k, v in fixed.items()) + " is not decided"
+            )
+    if others:
+        return ("other", others)
+    if opened:
+        return ("open", "; ".join(opened))
+    return ("origin", [])
+
+
+def _equilibrium_probe(ctrl, rates_num, region):
+    """A verified equilibrium other than the origin at an admissible reference (50 digits), or None."""
+    x, y, th = SYM.errors
+    refs = []
+    vm, wm = float(region.v_max), float(region.omega_max)
+    for a, b in ((0.5, 0.0), (0.25, 0.1), (0.0, 0.3), (-0.5, 0.0), (0.05, 0.0), (0.0, -0.2)):
+        v_r, w_r = a * vm, b * wm
+        if all(bool(h.holds_at(v_r, w_r)) for h in region.domain):
+            refs.append((v_r, w_r))
+    pts = [(0, 0, sp.pi), (0, 0, -sp.pi), (0, 0, 2 * sp.pi), (1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0)]
+    for v_r, w_r in refs:
+        for p in pts:
+            pt = {x: p[0], y: p[1], th: p[2], V_REF: _rat(v_r), OMEGA_REF: _rat(w_r)}
+            vals = [evaluate(r, pt) for r in rates_num]
+            if all(val is not None and abs(val) < sp.Float("1e-40", 50) for val in vals):
+                return {
+                    "x_e": float(p[0]),
+                    "y_e": float(p[1]),
+                    "theta_e": float(p[2]),
+                    "v_ref": v_r,
+                    "omega_ref": w_r,
+                    "rates (50 digits)": [0.0, 0.0, 0.0],
+                }
+    return None
+
+
+def claim_zero_set(controller, subject: str, domain=()) -> Claim:
+    """(22)-(24) for a law of any form: the largest invariant set in {dV/dt = 0} is the origin."""
+    from .bounds import Region
+
+    ctrl = exact_controller(controller)
+    cid = f"{subject}/zero-set"
+    with Stopwatch() as w:
+        x, y, th = SYM.errors
+        v, om = ctrl(x, y, th, V_REF, OMEGA_REF, ops=SYMPY)
+        rates = [exact(r) for r in error_dynamics(x, y, th, v, om, V_REF, OMEGA_REF, ops=SYMPY)]
+        terms = ctrl.dissipation(x, y, th, V_REF, OMEGA_REF, ops=SYMPY)
+        vn = sp.Symbol("v_r", real=True, nonzero=True)
+        wn = sp.Symbol("w_r", real=True, nonzero=True)
+        cases = {
+            "case 1 (v_ref != 0, omega_ref != 0)": {V_REF: vn, OMEGA_REF: wn},
+            "case 1 (v_ref != 0, omega_ref = 0)": {V_REF: vn, OMEGA_REF: sp.Integer(0)},
+            "case 2 (v_ref = 0, omega_ref != 0)": {V_REF: sp.Integer(0), OMEGA_REF: wn},
+        }
+        results = {}
+        for name, assume in cases.items():
+            try:
+                results[name] = _invariant_set(terms, rates, assume)
+            except Exception as exc:  # noqa: BLE001 - an undecided step, said in the claim
+                results[name] = ("open", f"{type(exc).__name__}")
+        probe = None
+        numeric = (
+            exact(ctrl.v_max).is_number
+            and exact(ctrl.omega_max).is_number
+            and not any(r.free_symbols - set(SYM.errors) - {V_REF, OMEGA_REF} for r in rates)
+        )
+        if numeric:
+            region = Region(ctrl.v_max, ctrl.omega_max, domain)
+            probe = _equilibrium_probe(ctrl, rates, region)
+    other = [(k, r[1]) for k, r in results.items() if r[0] == "other"]
+    opened = [(k, r[1]) for k, r in results.items() if r[0] == "open"]
+    if probe is not None:
+        verdict = FAILS
+    elif other and not numeric:
+        verdict = FAILS
+    elif other or opened:
+        verdict = NUMERIC if not other else FAILS
+    else:
+        verdict = ASSUMED
+    cex = None
+    if verdict == FAILS:
+        cex = {"equilibrium": probe} if probe else {}
+        if other:
+            cex["invariant sets"] = {k: [{a: str(b) for a, b in p.items()} for p in pts] for k, pts in other}
+    return Claim(
+        id=cid,
+        equation="(22)-(24)",
+        subject=subject,
+        title="The largest invariant set in {dV/dt = 0} is the origin (any form of law)",
+        statement=r"\{e: \dot V(e) = 0\} \supseteq M \text{ invariant} \Rightarrow M = \{0\}"
+        r"\quad (v_{\mathrm{ref}} \ne 0 \text{ or } \omega_{\mathrm{ref}} \ne 0)",
+        hypotheses=(
+            r"v_{\mathrm{ref}} \not\to 0 \text{ (case 1) or } \omega_{\mathrm{ref}} \not\to 0 \text{ (case 2)}",
+        ),
+        verdict=verdict,
+        counterexample=cex,
+        numbers={"cases": {k: (r[0] if r[0] != "open" else f"open: {r[1]}") for k, r in results.items()}},
+        note=(
+            "Each claimed term -w z phi(z) with w > 0 vanishes only at z = 0 (phi in S); the rates (4) of the "
+            "coordinates so fixed must vanish on an invariant set, which fixes the others. "
+            + "; ".join(f"{k}: {r[0] if r[0] != 'open' else 'not decided (' + r[1] + ')'}" for k, r in results.items())
+            + "."
+            + (
+                f" Equilibrium other than the origin (50 digits): {probe}."
+                if probe
+                else (" Other invariant sets: " + "; ".join(f"{k}: {p}" for k, p in other) + "." if other else "")
+            )
+        ),
+        seconds=w.seconds,
+    )
+
+
+# ------------------------------------------------------------------ the hypotheses as a set
+
+
+def claim_hypothesis_set(controller, subject: str):
+    """The conjunction of the law's hypotheses on the references (and, for (15), k_x, k_theta > 0) with R.
+
+    Returns ``(claim, domain)``: the claim fails when the set is empty, of measure zero in R, or restricts
+    the state (Theorem 1 is global); ``domain`` is the tuple of hypotheses that define D (used by (14)).
+    """
+    from toolkit.controllers.base import Form15
+    from toolkit.controllers.hypotheses import law_hypotheses, reduce_hypotheses, theorem1_hypotheses
+
+    with Stopwatch() as w:
+        raw = []
+        for t in controller.dissipation(*SYM.errors, V_REF, OMEGA_REF, ops=SYMPY):
+            h = getattr(t, "hypothesis", "")
+            if h is None or (isinstance(h, str) and not h):
+                continue
+            raw += list(h) if isinstance(h, (tuple, list)) else [h]
+        state = [
+            h for h in raw if isinstance(h, sp.Basic) and {s_.name for s_ in h.free_symbols} & {"x_e", "y_e", "theta_e"}
+        ]
+        if state:
+            hs = reduce_hypotheses(state, controller.v_max, controller.omega_max)
+            domain = ()
+        else:
+            domain = law_hypotheses(controller, invalid="skip")
+            extra = theorem1_hypotheses(controller, invalid="skip")[2:4] if isinstance(controller, Form15) else ()
+            hs = reduce_hypotheses(tuple(domain) + tuple(extra), controller.v_max, controller.omega_max)
+    symbolic = "symbolic constants" in hs.reason and not hs.refuted
+    if hs.refuted:
+        verdict = FAILS
+    elif hs.status == "undecided" and not symbolic:
+        verdict = NUMERIC
+    else:
+        verdict = ASSUMED if domain else HOLDS
+    return (
+        Claim(
+            id=f"{subject}/hypotheses",
+            equation="Theorem 1",
+            subject=subject,
+            title="The hypotheses on the references are a set of positive measure in R (none on the state)",
+            statement=r"D = R \cap \{\text{hypotheses}\},\quad \lambda(D) > 0",
+            hypotheses=tuple(h.latex() for h in domain),
+            verdict=verdict,
+            counterexample={"reason": hs.reason} if hs.refuted else None,
+            numbers={
+                "status": hs.status,
+                "reason": hs.reason,
+                "witness": hs.witness,
+                "assumptions": ["D has positive measure for the values of the constants"] if symbolic else [],
+            },
+            note="The conjunction is reduced as a set: one-reference relations as intervals, the others on "
+            f"that box. {hs.reason}.",
+            seconds=w.seconds,
+        ),
+        tuple(domain),
+    )

@@ -1,0 +1,140 @@
+"""The overall verdict on a law for Theorem 1, from its claims.
+
+- **established**: every hypothesis of Theorem 1 is proved (``holds``), or proved under listed
+  assumptions on the references (``holds under assumptions``);
+- **refuted**: some claim fails with a counterexample or a residual (a verified violation);
+- **not established**: nothing is refuted, but some hypothesis is not proved: a claim is only
+  "checked numerically" (evidence, never a proof), or it does not apply and no form-free version
+  replaces it.
+
+The hypotheses of Theorem 1 and the claims that decide them, for every law whatever its form:
+the law that runs is the law that is proved (``backends``), the references' hypotheses are a set of
+positive measure in R (``hypotheses``), each unit shape is in S (``S/...``, through ``eq20-sign``), (14)
+(``eq14`` for any law, ``eq18-14`` for (15)), V positive definite and proper on R^3 (``eq19``), the
+identity (20) (``eq20``) and its sign (``eq20-sign``), the zero-set argument (``zero-set`` for any law;
+for (15) also ``eq22-24``, ``eq25``, ``eq27``). ``worst-case`` is numerical evidence only: it can refute
+(a verified excess) but never establish.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .claims import ASSUMED, FAILS, HOLDS, NUMERIC, SKIPPED
+
+__all__ = ["LawVerdict", "overall", "ESTABLISHED", "NOT_ESTABLISHED", "REFUTED", "REQUIRED"]
+
+ESTABLISHED = "established"
+NOT_ESTABLISHED = "not established"
+REFUTED = "refuted"
+
+#: claim suffix -> the hypothesis of Theorem 1 it decides (None: evidence only)
+REQUIRED = {
+    "backends": "the simulated, proved and optimised laws agree",
+    "hypotheses": "the hypotheses on the references are a set of positive measure in R",
+    "eq14": "(14) |v| <= v_max, |omega| <= omega_max",
+    "eq18-14": "(18) => (14)",
+    "eq19": "(19) V positive definite and proper on R^3",
+    "eq20": "(20) dV/dt equals the claimed dissipation",
+    "eq20-sign": "(20) each claimed term is <= 0 (the shapes in S)",
+    "zero-set": "(22)-(24) the largest invariant set in {dV/dt = 0} is the origin",
+    "eq22-24": "(22)-(24) zero sets of (15)",
+    "eq25": "(25) the theta_e equation of (15)",
+    "eq27": "(27) the x_e equation of (15)",
+    "worst-case": None,
+}
+
+# Form-specific claims that a form-free claim replaces when they do not apply.
+_REPLACED_BY = {"eq18-14": "eq14", "eq22-24": "zero-set", "eq25": "zero-set", "eq27": "zero-set"}
+
+
+@dataclass(frozen=True)
+class LawVerdict:
+    """The verdict on one law.
+
+    Attributes
+    ----------
+    subject : str
+    verdict : str
+        ``"established"``, ``"not established"`` or ``"refuted"``.
+    failed : tuple of str
+        Ids of the failing claims (refuted).
+    missing : tuple of str
+        ``"<claim id>: <hypothesis> (<why>)"`` for each hypothesis not proved.
+    assumptions : tuple of str
+        The assumptions on the references an "established" rests on.
+    """
+
+    subject: str
+    verdict: str
+    failed: tuple = ()
+    missing: tuple = ()
+    assumptions: tuple = ()
+
+    @property
+    def exit_code(self) -> int:
+        return 0 if self.verdict == ESTABLISHED else 1
+
+    def to_dict(self) -> dict:
+        return {
+            "subject": self.subject,
+            "verdict": self.verdict,
+            "failed": list(self.failed),
+            "missing": list(self.missing),
+            "assumptions": list(self.assumptions),
+        }
+
+    def line(self) -> str:
+        """One line for the CLI."""
+        out = f"{self.subject}: Theorem 1 {self.verdict.upper()}"
+        if self.failed:
+            out += " (failed: " + ", ".join(self.failed) + ")"
+        elif self.missing:
+            out += " (not proved: " + "; ".join(self.missing) + ")"
+        elif self.assumptions:
+            out += " under assumptions on the references: " + "; ".join(self.assumptions)
+        return out
+
+
+def overall(claims, subject: str, shape_ids=()) -> LawVerdict:
+    """The verdict on ``subject`` from its claims (and the S-membership claims ``shape_ids`` it uses)."""
+    own = {c.id.split("/", 1)[1]: c for c in claims if c.subject == subject and "/" in c.id}
+    shapes = [c for c in claims if c.id in set(shape_ids)]
+    failed = [c.id for c in shapes if c.verdict == FAILS]
+    failed += [c.id for k, c in own.items() if c.verdict == FAILS]
+    missing, assumptions = [], []
+    for c in shapes:
+        if c.verdict == NUMERIC:
+            missing.append(f"{c.id}: the shape is in S ({c.verdict.value})")
+    for key, c in own.items():
+        what = REQUIRED.get(key, key)
+        if what is None or c.verdict == FAILS:
+            continue
+        if c.verdict == SKIPPED:
+            repl = _REPLACED_BY.get(key)
+            if key == "backends" or (repl and repl in own and own[repl].verdict != SKIPPED):
+                continue  # symbolic gains (the numeric instances run the same code), or replaced form-free
+            missing.append(f"{c.id}: {what} (not applicable: {c.note[:120]})")
+        elif c.verdict == NUMERIC:
+            missing.append(f"{c.id}: {what} (checked numerically, not proved)")
+        elif c.verdict == ASSUMED:
+            for h in c.numbers.get("assumptions", []) or c.hypotheses:
+                if h not in assumptions:
+                    assumptions.append(str(h))
+    for req in ("eq19", "eq20", "eq20-sign"):
+        if req not in own:
+            missing.append(f"{subject}/{req}: {REQUIRED[req]} (no claim)")
+    if not ({"eq14", "eq18-14"} & set(own)):
+        missing.append(f"{subject}/eq14: {REQUIRED['eq14']} (no claim)")
+    if failed:
+        verdict = REFUTED
+    elif missing:
+        verdict = NOT_ESTABLISHED
+    else:
+        verdict = ESTABLISHED
+    return LawVerdict(subject, verdict, tuple(failed), tuple(missing), tuple(assumptions))
+
+
+def holds_or_assumed(verdict) -> bool:
+    """True for ``holds`` and ``holds under assumptions``."""
+    return verdict in (HOLDS, ASSUMED)
