@@ -1,7 +1,7 @@
 """Backend agreement: the NumPy law (what the simulator runs), the lambdified SymPy law (what the proofs
 read) and the CasADi law (what the NLPs use) give the same (v, omega).
 
-Checked on a deterministic set of states and admissible references: random ones (seed 0), theta_e = 0
+Checked on a deterministic set of states and admissible references: random ones (seed 0), theta_e = 0, beyond pi,
 and +-pi, tiny (1e-9) and large (1e3) errors, to 1e-12 relative (relative to the larger of the two
 values and the limit v_max or omega_max, so that values near 0 are compared at the limit's scale).
 """
@@ -30,7 +30,8 @@ def sample_points(v_max: float, omega_max: float, seed: int = 0):
     x = rng.normal(scale=0.5, size=n)
     y = rng.normal(scale=0.5, size=n)
     th = rng.uniform(-math.pi, math.pi, size=n)
-    special_th = np.array([0.0, math.pi, -math.pi, 1e-9, -1e-9, 0.0, math.pi, 0.0])
+    # theta_e lives in R (the error is not wrapped): angles beyond pi too, where a wrapped branch differs
+    special_th = np.array([0.0, math.pi, -math.pi, 1e-9, -1e-9, 4.0, -7.0, 20.0])
     special_xy = np.array([1e-9, 1e-9, -1e-9, 1e3, -1e3, 1e3, 0.0, 0.0])
     x = np.concatenate([x, special_xy, -special_xy[::-1]])
     y = np.concatenate([y, special_xy[::-1], special_xy])
@@ -112,7 +113,7 @@ def claim_backends(controller, subject: str) -> Claim:
         counterexample=bad,
         numbers={"n_points": int(x.size), "worst_relative_error": {k: float(f"{v:.3g}") for k, v in worst.items()}},
         note=(
-            f"{x.size} points (seed 0): random states and admissible references, theta_e = 0 and +-pi, errors of "
+            f"{x.size} points (seed 0): random states and admissible references, theta_e = 0, +-pi, 4, -7 and 20, errors of "
             "1e-9 and 1e3, v_ref = 0. A finite check over these points (the proofs read the SymPy branch: this "
             "claim ties it to the branch the simulator runs)." + ("" if ok else " The backends disagree.")
         ),

@@ -258,6 +258,27 @@ class Region:
             return "refuted", cex, float(vals[i])
         return "open", None, float(vals[i])
 
+    def holds_on_open_set(self, expr) -> bool:
+        """True when ``expr >= 0`` (to 1e-12) at a grid point of D and at its 8 neighbours at +-1e-3 of the
+        limits: the relation holds on a set of positive measure (with equality allowed, e.g. v_ref >= 0)."""
+        if not self.numeric or self.grid[0].size == 0:
+            return False
+        vv, ww = self.grid
+        f = sp.lambdify([V_REF, OMEGA_REF], exact(expr), ["scipy", "numpy"])
+        dv, dw = 1e-3 * float(self.v_max), 1e-3 * float(self.omega_max)
+        tol = 1e-12 * max(1.0, float(self.v_max), float(self.omega_max))
+        ok = np.ones(vv.shape, bool)
+        with np.errstate(all="ignore"):
+            for a in (-1, 0, 1):
+                for b in (-1, 0, 1):
+                    pv, pw = vv + a * dv, ww + b * dw
+                    inside = (np.abs(pv) < float(self.v_max)) & (np.abs(pw) < float(self.omega_max))
+                    for h in self.domain:
+                        inside &= h.holds_at(pv, pw)
+                    val = np.broadcast_to(np.asarray(f(pv, pw), dtype=float), vv.shape)
+                    ok &= inside & (val >= -tol)
+        return bool(ok.any())
+
     def somewhere(self, expr, on_D=False):
         """True when ``expr > 0`` (with room, 1e-12) somewhere on R, or on D; None if not numeric."""
         if not self.numeric:
@@ -390,7 +411,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
             # Not on all of D: a hypothesis on the references if it holds with room somewhere on D
             # (a constant gain: |v_ref| <= v_max - k_x), a failure if only on a null set (v_ref = 0) or nowhere.
             room = (
-                region.somewhere(gap, on_D=True)
+                (region.somewhere(gap, on_D=True) or region.holds_on_open_set(gap))
                 if region.numeric
                 else not all(_fast_sign(-gap.xreplace(c), "is_nonnegative") for c in region.cases)
             )
@@ -418,7 +439,9 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                 s = sp.Symbol(f"sigma_{len(bounded)}", real=True)
                 bounded.append(s)
                 subs[sp.expand(sigma.subs(wv, z))] = s
-        vs, oms = v, om
+        # An exact rewrite of (15) (half angles, a rotated norm, sign(v)|v|, a guarded sinc) is bounded through
+        # the (15) it equals: the identity is decided first (derivations.identities), so the bound is the law's.
+        vs, oms = _as_form15(ctrl, v, om)
         for pat, s in subs.items():
             vs, oms = vs.subs(pat, s), oms.subs(pat, s)
         B_v, B_w = abs_bound(vs, bounded=bounded), abs_bound(oms, bounded=bounded)
@@ -429,7 +452,18 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
             ("(14) |omega| <= omega_max", B_w, w_max, "omega"),
         ):
             if not derived:
-                status, cex = _state_search(controller, region, which, lim)
+                from .formfree import _search
+
+                found = _search(controller, (v, om), (v_max, w_max), region) if region.numeric else None
+                found = found if found is not None and found["input"] == which else None
+                status, cex = (
+                    ("verified", found)
+                    if found is not None
+                    else (
+                        "numeric" if region.numeric else "open",
+                        None,
+                    )
+                )
                 bounds_txt[which] = "not derived (a part of the law is not bounded by the walker)"
             else:
                 slack = _positive_on_D(lim - B, positives)
@@ -439,6 +473,14 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                     rows.append((name, f"the bound equals that of {same[1]}: follows from it"))
                     continue
                 status, cex, _ = region.decide(slack)
+            if status != "proved" and region.numeric:
+                # the bound is not the law: only a state where the SymPy law exceeds the limit at 50 digits
+                # refutes (14); none found is numerical evidence
+                from .formfree import _search
+
+                found = _search(controller, (v, om), (v_max, w_max), region)
+                found = found if found is not None and found["input"] == which else None
+                status, cex = ("verified", found) if found is not None else ("numeric", None)
             _record(
                 _Named(name),
                 status,
@@ -505,6 +547,29 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
     )
 
 
+def _as_form15(ctrl, v, om):
+    """``(v, omega)`` of (15) from the law's Form15 data where the law's own expression is proved equal to it."""
+    from .identities import decide_zero
+
+    x, y, th = SYM.errors
+    try:
+        k_x, k_th = (exact(g) for g in ctrl.gains(V_REF, OMEGA_REF, ops=SYMPY))
+        root = sp.sqrt(1 + (ctrl.k_xy * x) ** 2 + (ctrl.k_xy * y) ** 2)
+        v15 = exact(V_REF * sp.cos(th) + ctrl.saturation_x(k_x, ctrl.c_x * x, SYMPY))
+        w15 = exact(
+            OMEGA_REF
+            + ctrl.k_y * ctrl.k_xy * y * V_REF / root * sp.sinc(th)
+            + ctrl.saturation_theta(k_th, ctrl.c_theta * th, SYMPY)
+        )
+    except Exception:  # the Form15 data cannot be evaluated: walk the law's own expression
+        return v, om
+    out = []
+    for e, e15 in ((v, v15), (om, w15)):
+        same = sp.expand(e - e15) == 0 or decide_zero(e - e15, at_zero=(th,), n_points=0)[0] == "proved"
+        out.append(e15 if same else e)
+    return tuple(out)
+
+
 def _any_point(region, gap):
     """A grid point of D where ``gap < 0`` (numeric), else None."""
     if not region.numeric or region.grid[0].size == 0:
@@ -527,6 +592,9 @@ class _Named:
 def _record(h, status, cex, rows, assumptions, failures, numeric, ctrl, which, assume_open=False):
     if status == "proved":
         rows.append((h.name, "proved on D" if assumptions else "proved on R"))
+    elif status == "verified":  # a state and a reference where the law exceeds the limit (50 digits)
+        failures.append((h.name, dict(cex)))
+        rows.append((h.name, "fails (verified counterexample)"))
     elif status == "refuted":
         info = dict(cex or {})
         if "v_ref" in info and isinstance(info["v_ref"], float) and isinstance(info.get("omega_ref"), float):

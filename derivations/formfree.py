@@ -167,7 +167,9 @@ def claim_input_bounds_free(controller, subject: str, domain, members=None) -> C
         for pat, s_ in subs.items():
             vs, oms = vs.subs(pat, s_), oms.subs(pat, s_)
         positives = [
-            h.relation.gts - h.relation.lts for h in domain if isinstance(h.relation, sp.core.relational.Relational)
+            exact(h.relation.gts - h.relation.lts)
+            for h in domain
+            if isinstance(h.relation, sp.core.relational.Relational)
         ]
         rows, proved, bounds_txt = [], True, {}
         for name, e, lim in (("|v| <= v_max", vs, v_max), ("|omega| <= omega_max", oms, w_max)):
@@ -180,8 +182,9 @@ def claim_input_bounds_free(controller, subject: str, domain, members=None) -> C
             bounds_txt[name] = sp.sstr(B)
             status, _, _ = region.decide(lim - B)
             for g in positives if status != "proved" else ():
-                # slack >= gap >= 0 on D: the bound follows from a hypothesis of the law
-                if region.decide(lim - B - g)[0] == "proved":
+                # slack >= lambda gap >= 0 on D (lambda >= 0): the bound follows from a hypothesis of the law
+                ratio = sp.cancel(sp.expand(lim - B) / sp.expand(g))
+                if (ratio.is_number and ratio.is_nonnegative) or region.decide(lim - B - g)[0] == "proved":
                     status = "proved"
                     break
             rows.append((name, f"bound {sp.sstr(B)}: " + ("proved <= limit on D" if status == "proved" else status)))

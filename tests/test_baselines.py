@@ -41,7 +41,8 @@ def test_jln_y_term_peaks_at_unit_lateral_error():
     ids=lambda c: c.name,
 )
 def test_each_baseline_passes_its_own_lyapunov_claims(law):
-    assert lyapunov.claim_lyapunov_candidate(law, law.name).verdict == HOLDS
+    # their own (local) statement: theta_e in (-pi, pi]; on theta_e in R, 1 - cos has a second zero at 2 pi
+    assert lyapunov.claim_lyapunov_candidate(law, law.name, theta_domain="circle").verdict == HOLDS
     assert lyapunov.claim_dissipation(law, law.name).verdict == HOLDS
     sign = lyapunov.claim_dissipation_sign(law, law.name, {"tanh": True})
     assert sign.verdict in (HOLDS, CONDITIONAL)

@@ -222,16 +222,18 @@ def test_corpus_variant_gets_its_verdict_from_the_right_claim(variant):
     target = by_id[f"{variant.name}/{variant.claim}"]
     failed = [c.id for c in claims if c.verdict == FAILS]
     assert target.verdict.value == variant.verdict, (target.verdict, target.note, target.counterexample)
+    law = derivations.overall(claims, variant.name, [c.id for c in claims if c.id.startswith(("S/", "eq10"))])
+    assert law.verdict == variant.expected, law
     if variant.verdict == "fails":
         assert target.id in failed
         assert target.counterexample or target.residual is not None  # a failure always shows why
-    else:
+    elif variant.expected == "established":
         assert failed == [], failed
 
 
 @pytest.mark.parametrize(
     "variant",
-    [v for v in CORPUS if v.claim == "eq18-14" and v.verdict == "fails" and v.name != "kx-negative-everywhere"],
+    [v for v in CORPUS if v.claim == "eq18-14" and v.verdict == "fails"],
     ids=lambda v: v.name,
 )
 def test_a_wrong_schedule_counterexample_exceeds_the_limit_in_numpy(variant):
@@ -244,7 +246,7 @@ def test_a_wrong_schedule_counterexample_exceeds_the_limit_in_numpy(variant):
     assert abs(float(v)) > ctrl.v_max or abs(float(w)) > ctrl.omega_max
 
 
-ACCEPTED = [v for v in CORPUS if v.verdict != "fails"]
+ACCEPTED = [v for v in CORPUS if v.expected == "established"]
 
 
 @pytest.mark.parametrize(
@@ -321,6 +323,12 @@ def test_a_law_outside_form_15_says_which_claims_do_not_apply_and_why():
     assert set(skipped) == {"k/eq25", "k/eq27", "k/eq22-24", "k/eq18-14", "k/worst-case"}
     assert all("gains" in note for note in skipped.values())
     assert next(c for c in claims if c.id == "k/backends").verdict == HOLDS  # the agreement claim applies
+    # the form-free versions replace them: (14) is refuted (v = v_ref cos + K_x x_e is unbounded), with a
+    # state verified at 50 digits, and V = |e|^2/2 + (1 - cos)/K_y has a second zero at theta_e = 2 pi
+    by_id = {c.id: c for c in claims}
+    assert by_id["k/eq14"].verdict == FAILS and by_id["k/eq14"].counterexample["input"] == "v"
+    assert by_id["k/eq19"].verdict == FAILS and "2 pi" in by_id["k/eq19"].note
+    assert derivations.overall(claims, "k").verdict == "refuted"
 
 
 def test_cli_registers_the_user_module_and_refuses_unreadable_proof_data(tmp_path, capsys):

@@ -33,6 +33,11 @@ class Variant:
     factory: Callable
     claim: str
     verdict: str
+    overall: str = ""  # the Theorem 1 verdict on the law; default: refuted for "fails", else established
+
+    @property
+    def expected(self) -> str:
+        return self.overall or ("refuted" if self.verdict == "fails" else "established")
 
 
 # ------------------------------------------------------------------ schedules written by hand
@@ -378,7 +383,7 @@ CORPUS = [
         "kx-negative-everywhere",
         "margin",
         lambda: schedule(lambda c, v, w, o: o.abs(v) - c.v_max, kth_paper),
-        "eq18-14",
+        "hypotheses",  # k_x > 0 holds for no reference of R: the hypothesis set is empty
         "fails",
     ),
     Variant(
@@ -514,11 +519,24 @@ CORPUS = [
         "holds under assumptions",
     ),
     Variant("standalone-15", "admissible", lambda: Standalone(), "eq18-14", "holds under assumptions"),
+    # Kanayama's law with a valid hypothesis: its own sign claim holds, but Theorem 1 is refuted for it:
+    # v = v_ref cos theta_e + K_x x_e is unbounded, so (14) fails (x_e = 100 gives |v| = 100 > v_max), and
+    # V = |e_xy|^2/2 + (1 - cos theta_e)/K_y vanishes at (0, 0, 2 pi): not positive definite on theta_e in R.
     Variant(
-        "kanayama-relation", "admissible", lambda: kanayama(sp.Ge(V_REF, 0)), "eq20-sign", "holds under assumptions"
+        "kanayama-relation",
+        "unsaturated baseline",
+        lambda: kanayama(sp.Ge(V_REF, 0)),
+        "eq20-sign",
+        "holds under assumptions",
+        "refuted",
     ),
     Variant(
-        "kanayama-vocabulary", "admissible", lambda: kanayama("v_ref >= 0"), "eq20-sign", "holds under assumptions"
+        "kanayama-vocabulary",
+        "unsaturated baseline",
+        lambda: kanayama("v_ref >= 0"),
+        "eq20-sign",
+        "holds under assumptions",
+        "refuted",
     ),
     Variant(
         "kx-below-complement",
