@@ -2,8 +2,9 @@
 read) and the CasADi law (what the NLPs use) give the same (v, omega).
 
 Checked on a deterministic set of states and admissible references: random ones (seed 0), theta_e = 0,
-+-pi and beyond pi (4, -7, 20: theta_e is not wrapped), tiny (1e-9) and large (1e3) errors, to 1e-12 relative (relative to the larger of the two
-values and the limit v_max or omega_max, so that values near 0 are compared at the limit's scale).
++-pi and beyond pi (4, -7, 20: theta_e is not wrapped), tiny (1e-9) and large (1e3) errors, to 1e-12
+relative (relative to the larger of the two values and the limit v_max or omega_max, so that values near 0
+are compared at the limit's scale).
 """
 
 from __future__ import annotations
@@ -114,8 +115,8 @@ def claim_backends(controller, subject: str) -> Claim:
         numbers={"n_points": int(x.size), "worst_relative_error": {k: float(f"{v:.3g}") for k, v in worst.items()}},
         note=(
             f"{x.size} points (seed 0): random states and admissible references, theta_e = 0, +-pi, 4, -7 and 20, "
-            "errors of 1e-9 and 1e3, v_ref = 0. A finite check over these points (the proofs read the SymPy branch: this "
-            "claim ties it to the branch the simulator runs)." + ("" if ok else " The backends disagree.")
+            "errors of 1e-9 and 1e3, v_ref = 0. A finite check over these points (the proofs read the SymPy branch: "
+            "this claim ties it to the branch the simulator runs)." + ("" if ok else " The backends disagree.")
         ),
         seconds=w.seconds,
     )
