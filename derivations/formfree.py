@@ -42,7 +42,7 @@ from .claims import (
     exact,
     exact_controller,
 )
-from .identities import evaluate
+from .identities import _expand_zero, evaluate
 
 __all__ = ["claim_input_bounds_free", "claim_zero_set", "verify_excess", "state_grid"]
 
@@ -319,7 +319,7 @@ def _invariant_set(terms, rates, assume):
             continue
         free = [s for s in states if s not in fixed]
         rest = [rates[states.index(s)].xreplace(fixed).xreplace(assume) for s in states]
-        if all(sp.simplify(canonical(r)) == 0 for r in rest):
+        if all(_expand_zero(r) for r in rest):
             others.append({**{str(k): v for k, v in fixed.items()}, **{str(s): "any" for s in free}})
         else:
             opened.append(

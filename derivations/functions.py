@@ -191,44 +191,35 @@ def membership(sigma, z=None, name: str = "sigma", equation: str = "(9)", claim_
 
 
 def _decide_membership(sigma):
-    """``(checks, undecided, refuted, verdict, seconds)`` for a unit shape in the fixed symbol ``z``."""
+    """``(checks, undecided, refuted, verdict, seconds)`` for a unit shape in the fixed symbol ``z``.
+
+    Each condition of (9) is True (proved), False (refuted: a proof, or a point verified at 50 digits) or
+    None (not decided: sampled at 50 digits without a counterexample, "checked numerically").
+    """
+    from .claims import exact
+
     with Stopwatch() as w:
         z = _Z
-        u = sp.Symbol("u", positive=True)
-        pos, neg = sigma.subs(z, u), sigma.subs(z, -u)
-        lim_p, lim_m = _safe_limit(sigma, z, sp.oo), _safe_limit(sigma, z, -sp.oo)
-        checks = {}
-        checks["sigma(0) = 0"] = _tri(sp.simplify(sigma.subs(z, 0)) == 0 if sigma.subs(z, 0).is_number else None)
-        sector = prove_positive(pos) and prove_positive(-neg)
-        if not sector:
-            d = sp.diff(sigma, z)
-            sector = checks["sigma(0) = 0"] is True and prove_positive(d.subs(z, u)) and prove_positive(d.subs(z, -u))
-        checks["sector: z sigma(z) > 0 for z != 0"] = True if sector else _refuted_sector(pos, neg)
-        bound = prove_nonnegative(1 - pos) and prove_nonnegative(1 + neg)
-        if not bound:
-            d = sp.diff(sigma, z)
-            bound = (
-                prove_nonnegative(d.subs(z, u))
-                and prove_nonnegative(d.subs(z, -u))
-                and lim_p is not None
-                and lim_m is not None
-                and bool(lim_p <= 1)
-                and bool(lim_m >= -1)
-                if (lim_p is not None and lim_m is not None and lim_p.is_number and lim_m.is_number)
-                else False
-            )
-        checks["bounded: |sigma| <= 1"] = True if bound else None
-        finite_limits = lim_p is not None and lim_m is not None and lim_p.is_finite and lim_m.is_finite
-        checks["uniformly continuous: continuous on R, finite limits at +-oo"] = (
-            True if (continuous_on_R(sigma, z) and finite_limits) else None
-        )
+        sigma = exact(sigma)
+        quick = _sample_membership(sigma, z)
+        if quick:  # a point verified at 50 digits refutes, whatever the symbolic checks would say
+            checks = {cond: False for cond, _ in quick}
+            refuted = tuple(f"{cond} (at z = {where}, 50 digits)" for cond, where in quick)
+            return checks, (), refuted, FAILS, w.seconds
+        checks = _piecewise_checks(sigma, z) if sigma.has(sp.Piecewise) else None
+        if checks is None:
+            checks = _smooth_checks(sigma, z)
+        if checks["uniformly continuous"] is not True:
+            nuc = _not_uniformly_continuous(sigma, z)
+            if nuc is not None:
+                checks["uniformly continuous"] = False
+                checks["not u.c."] = False
+                _NUC[sp.srepr(sigma)] = nuc
         undecided = [k for k, v in checks.items() if v is None]
         refuted = [k for k, v in checks.items() if v is False]
-        sample = None
-        if undecided or refuted:
-            sample = _numeric_membership(sigma, z)
-            for cond in sample.failed:
-                refuted.append(f"{cond.name} (sample: at {cond.where}, {cond.detail})")
+        if sp.srepr(sigma) in _NUC and "not u.c." in refuted:
+            refuted[refuted.index("not u.c.")] = _NUC[sp.srepr(sigma)]
+            refuted = [r for r in refuted if r != "uniformly continuous"]
         if refuted:
             verdict = FAILS
         elif undecided:
@@ -236,6 +227,212 @@ def _decide_membership(sigma):
         else:
             verdict = HOLDS
     return checks, tuple(undecided), tuple(refuted), verdict, w.seconds
+
+
+_NUC: dict = {}
+
+
+def _positive_rational(expr, p) -> bool:
+    """``expr(p) > 0`` for every ``p > 0``: SymPy's assumptions, else a rational function whose numerator and
+    denominator have no root in (0, oo) (Sturm: ``count_roots``) and are positive at p = 1."""
+    if expr.is_positive:
+        return True
+    try:
+        num, den = sp.fraction(sp.together(sp.expand(expr)))
+        for q in (num, den):
+            poly = sp.Poly(sp.expand(q), p)
+            if poly.free_symbols - {p}:
+                return False
+            if poly.count_roots(0, None) - (1 if poly.eval(0) == 0 else 0) != 0 or not poly.eval(1) > 0:
+                return False
+        return True
+    except Exception:  # not a rational function of p: undecided
+        return False
+
+
+def _tanh_form(sigma, z):
+    """``g`` with ``sigma(z) = g(tanh z)`` (a function of tanh z only), else None."""
+    T = sp.Dummy("T", real=True)
+    g = sigma.xreplace({sp.tanh(z): T})
+    return (g, T) if not g.has(z) and g.has(T) else None
+
+
+def _smooth_checks(sigma, z):
+    u = sp.Symbol("u", positive=True)
+    p = sp.Symbol("p", positive=True)
+    pos, neg = sigma.subs(z, u), sigma.subs(z, -u)
+    lim_p, lim_m = _safe_limit(sigma, z, sp.oo), _safe_limit(sigma, z, -sp.oo)
+    checks = {}
+    s0 = sigma.subs(z, 0)
+    checks["sigma(0) = 0"] = _tri(sp.simplify(s0) == 0) if s0.is_number else None
+    tf = _tanh_form(sigma, z)
+    if tf is not None:  # sigma = g(tanh z): g on T = +-p/(1+p) in (-1, 1)
+        g, T = tf
+        gp, gm = g.subs(T, p / (1 + p)), g.subs(T, -p / (1 + p))
+        sector = _positive_rational(gp, p) and _positive_rational(-gm, p)
+        bound = all(_positive_rational(e, p) for e in (1 - gp, 1 + gp, 1 - gm, 1 + gm))
+        num, den = sp.fraction(sp.together(g))
+        try:
+            dpoly = sp.Poly(den, T)
+            no_pole = dpoly.count_roots(-1, 1) == 0
+        except Exception:  # not rational in T
+            no_pole = False
+        uc = no_pole and continuous_on_R(g.subs(T, z), z) if no_pole else False
+        checks["sector: z sigma(z) > 0 for z != 0"] = True if sector else _refuted_sector(pos, neg)
+        checks["bounded: |sigma| <= 1"] = True if bound else None
+        # g continuous on the compact [-1, 1], hence uniformly; tanh is Lipschitz: the composition is u.c.
+        checks["uniformly continuous"] = True if uc else None
+        return checks
+    sector = prove_positive(pos) and prove_positive(-neg)
+    if not sector:
+        sector = _positive_rational(pos, u) and _positive_rational(-neg, u)
+    if not sector:
+        d = sp.diff(sigma, z)
+        sector = checks["sigma(0) = 0"] is True and prove_positive(d.subs(z, u)) and prove_positive(d.subs(z, -u))
+    checks["sector: z sigma(z) > 0 for z != 0"] = True if sector else _refuted_sector(pos, neg)
+    bound = all(prove_nonnegative(e) or _positive_rational(e, u) for e in (1 - pos, 1 + neg))
+    if bound and not (prove_nonnegative(1 + pos) or prove_positive(pos)):
+        bound = False
+    if not bound:
+        d = sp.diff(sigma, z)
+        bound = (
+            prove_nonnegative(d.subs(z, u))
+            and prove_nonnegative(d.subs(z, -u))
+            and bool(lim_p <= 1)
+            and bool(lim_m >= -1)
+            if (lim_p is not None and lim_m is not None and lim_p.is_number and lim_m.is_number)
+            else False
+        )
+    if not bound:
+        bound = _extrema_bound(sigma, z)
+    checks["bounded: |sigma| <= 1"] = True if bound else None
+    finite_limits = lim_p is not None and lim_m is not None and lim_p.is_finite and lim_m.is_finite
+    # continuous on R with finite limits at +-oo: uniformly continuous
+    checks["uniformly continuous"] = True if (continuous_on_R(sigma, z) and finite_limits) else None
+    return checks
+
+
+def _extrema_bound(sigma, z) -> bool:
+    """``-1 <= min sigma`` and ``max sigma <= 1`` on R from SymPy's calculus (critical points), when it can."""
+    from sympy.calculus.util import maximum, minimum
+
+    if sigma.has(sp.Abs, sp.Piecewise, sp.sign, sp.tanh, sp.atan, sp.erf):
+        return False  # (monotone shapes are decided by the derivative route; critical points of these are slow)
+    try:
+        hi, lo = maximum(sigma, z, sp.S.Reals), minimum(sigma, z, sp.S.Reals)
+    except Exception:  # no closed form of the critical points
+        return False
+    return bool(hi.is_number and lo.is_number and hi <= 1 and lo >= -1)
+
+
+def _branches(sigma, z):
+    from .identities import _branch_sets
+
+    pw = sp.piecewise_fold(sigma)
+    if not isinstance(pw, sp.Piecewise) or pw.has(sp.Piecewise) and any(b.has(sp.Piecewise) for b, _ in pw.args):
+        return None
+    return _branch_sets(pw, z)
+
+
+def _intervals(st):
+    if isinstance(st, sp.FiniteSet):
+        return []  # isolated points: measure zero, their values enter through the continuity at the joins
+    if isinstance(st, sp.Interval):
+        return [st]
+    if isinstance(st, sp.Union) and all(isinstance(a, (sp.Interval, sp.FiniteSet)) for a in st.args):
+        return [a for a in st.args if isinstance(a, sp.Interval)]
+    return None
+
+
+def _piecewise_checks(sigma, z):
+    """(9) for a piecewise shape, branch by branch on its own interval (None when the branches are not intervals)."""
+    br = _branches(sigma, z)
+    if br is None:
+        return None
+    p = sp.Symbol("p", positive=True)
+    pieces = []
+    for e, st in br:
+        iv = _intervals(st)
+        if iv is None:
+            return None
+        pieces += [(e, i) for i in iv]
+    s0 = sp.piecewise_fold(sigma).subs(z, 0)
+    checks = {"sigma(0) = 0": True if s0 == 0 else (False if s0.is_number else None)}
+
+    def param(i, lo_side):
+        """z over the part of the interval i on one side of 0, as a function of p > 0 (or None if empty)."""
+        a, b = (sp.Max(i.inf, 0), i.sup) if lo_side == "pos" else (i.inf, sp.Min(i.sup, 0))
+        if not (a.is_number and b.is_number) or a >= b:
+            return None
+        if b is sp.oo:
+            return a + p
+        if a is sp.S.NegativeInfinity:
+            return b - p
+        return a + (b - a) * p / (1 + p)
+
+    sector, bound, cont = True, True, True
+    for e, i in pieces:
+        for side, sgn in (("pos", 1), ("neg", -1)):
+            zz = param(i, side)
+            if zz is None:
+                continue
+            val = e.subs(z, zz)
+            if not (prove_positive(sgn * val) or _positive_rational(sgn * val, p)):
+                sector = False
+            for b_ in (1 - val, 1 + val):
+                if not (prove_nonnegative(b_) or _positive_rational(b_, p)):
+                    bound = False
+        if not continuous_on_R(e, z):
+            cont = False
+    # continuity at the joins: adjacent branches agree at every finite end point
+    ends = sorted({x for _, i in pieces for x in (i.inf, i.sup) if x.is_finite}, key=float)
+    for x0 in ends:
+        vals = {sp.nsimplify(sp.simplify(e.subs(z, x0))) for e, i in pieces if x0 in sp.Interval(i.inf, i.sup)}
+        if len(vals) > 1:
+            cont = False
+            checks["continuous at the joins"] = False
+    # the limits at +-oo are those of the outermost branches
+    top = [e for e, i in pieces if i.sup is sp.oo]
+    bot = [e for e, i in pieces if i.inf is sp.S.NegativeInfinity]
+    lim_p = _safe_limit(top[0], z, sp.oo) if len(top) == 1 else None
+    lim_m = _safe_limit(bot[0], z, -sp.oo) if len(bot) == 1 else None
+    finite = lim_p is not None and lim_m is not None and lim_p.is_finite and lim_m.is_finite
+    checks["sector: z sigma(z) > 0 for z != 0"] = True if sector else None
+    checks["bounded: |sigma| <= 1"] = True if bound else None
+    checks["uniformly continuous"] = (
+        True if (cont and finite) else (False if "continuous at the joins" in checks else None)
+    )
+    return checks
+
+
+def _not_uniformly_continuous(sigma, z):
+    """A proof that sigma is NOT uniformly continuous, or None.
+
+    If ``sigma = A(z) + B(z) f(P(z))`` with ``f`` = sin or cos, ``P`` a polynomial of degree >= 2 and ``A``,
+    ``B`` with finite limits at +oo, ``lim B != 0``: take ``P(z_n) = 2 pi n`` and ``P(z_n') = 2 pi n + pi``;
+    ``z_n' - z_n -> 0`` (``P' -> oo``) while ``|sigma(z_n) - sigma(z_n')| -> 2 |lim B| > 0``.
+    """
+    e = sp.expand(sigma)
+    for f in e.atoms(sp.sin, sp.cos):
+        P = f.args[0]
+        try:
+            deg = sp.Poly(P, z).degree()
+        except Exception:
+            continue
+        if deg < 2:
+            continue
+        B = e.coeff(f)
+        A = sp.expand(e - B * f)
+        if B == 0 or A.has(f) or B.has(f):
+            continue
+        la, lb = _safe_limit(A, z, sp.oo), _safe_limit(B, z, sp.oo)
+        if la is not None and lb is not None and la.is_finite and lb.is_finite and lb != 0:
+            return (
+                f"not uniformly continuous: sigma = A + B {f.func.__name__}({sp.sstr(P)}) with lim B = {sp.sstr(lb)}; "
+                f"z_n, z_n' with {sp.sstr(P)} = 2 pi n and 2 pi n + pi get arbitrarily close while "
+                f"|sigma(z_n) - sigma(z_n')| -> {sp.sstr(2 * abs(lb))}"
+            )
+    return None
 
 
 def _tri(v):
@@ -247,7 +444,7 @@ def _safe_limit(expr, z, where):
         lim = sp.limit(expr, z, where)
     except Exception:  # SymPy cannot take this limit: undecided
         return None
-    return lim if lim.is_number or lim.is_infinite else None
+    return lim if (lim.is_number or lim.is_infinite) and not lim.has(sp.AccumBounds) else None
 
 
 def _refuted_sector(pos, neg):
@@ -256,17 +453,49 @@ def _refuted_sector(pos, neg):
     return None
 
 
-def _numeric_membership(sigma, z):
-    import numpy as np
+_SAMPLE = sorted({s * m * 10.0**e for s in (1, -1) for m in (1.0, 2.5, 5.0, 7.5, 9.0) for e in range(-4, 4)} | {0.0})
 
-    from toolkit.model.shaping import check_saturation
 
-    f = sp.lambdify([z], sigma, ["scipy", "numpy"])
+def _sample_membership(sigma, z):
+    """``[(condition, z)]`` refuted at a sample point evaluated with 50 digits (a float rounding never counts).
 
-    def g(x):
-        return np.broadcast_to(np.asarray(f(x), dtype=float), np.shape(x))
+    sigma(0) != 0, z sigma(z) < 0 (strictly, beyond 1e-40), |sigma| > 1 + 1e-40; uniform continuity is never
+    decided by samples.
+    """
+    import mpmath
 
-    return check_saturation(g, r=1.0, k=1.0, span=1e6)
+    from .identities import evaluate
+
+    out = []
+    tol = mpmath.mpf("1e-30")
+    try:
+        f = sp.lambdify([z], sigma, "mpmath")
+    except Exception:  # not printable for mpmath: exact evaluation, point by point
+        f = None
+
+    def at(q):
+        try:
+            return mpmath.mpf(f(mpmath.mpf(q))) if f is not None else evaluate(sigma, {z: sp.Rational(repr(q))})
+        except Exception:
+            return None
+
+    with mpmath.workdps(50):
+        s0 = evaluate(sigma, {z: sp.Integer(0)})
+        # 1e-12: a constant the code computed in floating point (tanh(0.5) as a float) is not an offset
+        if s0 is not None and abs(s0) > sp.Float("1e-12", 50):
+            out.append(("sigma(0) = 0", "0"))
+        for x in _SAMPLE:
+            if x == 0:
+                continue
+            q = mpmath.mpf(repr(x))
+            val = at(x)
+            if val is None:
+                continue
+            if q * val < -tol and not any(c[0].startswith("sector") for c in out):
+                out.append(("sector: z sigma(z) > 0 for z != 0", f"{x:g}"))
+            if abs(val) > 1 + tol and not any(c[0].startswith("bounded") for c in out):
+                out.append(("bounded: |sigma| <= 1", f"{x:g}"))
+    return out
 
 
 def claim_saturation_in_S(family: Saturation) -> Claim:

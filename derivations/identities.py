@@ -125,20 +125,23 @@ def trig_canonical(expr):
 def exp_canonical(expr):
     """Hyperbolic functions via exponentials, and ``exp(q t)`` as ``E_t^(q/g)`` with one positive symbol
     ``E_t = exp(g t)`` per variable (``g`` the rational gcd of the coefficients)."""
-    expr = expr.rewrite(sp.exp) if expr.has(sp.tanh, sp.sinh, sp.cosh) else expr
+    orig = expr
+    expr = expr.replace(sp.tanh, lambda a: (sp.exp(2 * a) - 1) / (sp.exp(2 * a) + 1))
+    expr = expr.replace(sp.sinh, lambda a: (sp.exp(a) - sp.exp(-a)) / 2)
+    expr = expr.replace(sp.cosh, lambda a: (sp.exp(a) + sp.exp(-a)) / 2)
     exps = list(expr.atoms(sp.exp))
     if not exps:
-        return expr
+        return orig
     coeffs: dict = {}
     for e in exps:
         arg = sp.expand(e.args[0])
         fs = arg.free_symbols
         if len(fs) != 1:
-            return expr
+            return orig
         (s_,) = fs
         q = arg.coeff(s_)
         if not q.is_Rational or sp.expand(arg - q * s_) != 0:
-            return expr
+            return orig
         coeffs.setdefault(s_, []).append(q)
     rep = {}
     for s_, qs in coeffs.items():

@@ -292,9 +292,11 @@ def test_an_undecidable_member_is_labelled_numerical():
     from derivations import NUMERIC
 
     z = sp.Symbol("z", real=True)
-    # a shape SymPy cannot decide (a piecewise clip) is sampled, and the verdict says so
+    # a piecewise clip is decided branch by branch (in S by (9)); a shape whose bound and uniform continuity
+    # SymPy cannot decide is sampled at 50 digits, and the verdict says so
     clip = sp.Piecewise((-1, z < -1), (1, z > 1), (z, True))
-    c = functions.membership(clip, z, "clip")
+    assert functions.membership(clip, z, "clip").verdict == HOLDS
+    c = functions.membership(sp.tanh(z) * (3 + sp.cos(z)) / 4, z, "wavy")
     assert c.verdict == NUMERIC and c.numbers["undecided_symbolically"]
     # the same sample refutes a clip that overshoots
     over = sp.Piecewise((-1, z < -1), (1, z > 1), (1.5 * z, True))

@@ -144,13 +144,19 @@ def _run_theorem1(args, quiet=False):
     return claims, verdicts, desc, time.perf_counter() - t0
 
 
-def _stage_theorem1(stage, out_dir, claims, desc):
+def _stage_theorem1(stage, out_dir, claims, desc, verdicts=None):
+    import derivations
     import toolkit.report as report
 
+    if verdicts is None:  # the shapes of all subjects: for the built-ins (none fails) the same verdicts
+        shapes = [c.id for c in claims if c.id.startswith(("S/", "eq10"))]
+        subjects = list(dict.fromkeys(c.subject for c in claims if c.subject))
+        verdicts = {s: derivations.overall(claims, s, shapes) for s in subjects}
+    laws = [v.to_dict() for v in verdicts.values()]
     out_dir = FsPath(out_dir)
-    stage.add(out_dir / "theorem1.md", report.theorem1_markdown(claims, desc))
-    stage.add(out_dir / "theorem1.html", report.theorem1_html(claims, desc))
-    stage.add(out_dir / "theorem1.json", report.theorem1_json(claims, desc))
+    stage.add(out_dir / "theorem1.md", report.theorem1_markdown(claims, desc, laws))
+    stage.add(out_dir / "theorem1.html", report.theorem1_html(claims, desc, laws))
+    stage.add(out_dir / "theorem1.json", report.theorem1_json(claims, desc, laws))
 
 
 def _baseline_laws():

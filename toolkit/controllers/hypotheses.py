@@ -215,7 +215,7 @@ def reduce_hypotheses(hypotheses, v_max, omega_max) -> HypothesisSet:
     """Reduce the conjunction of ``hypotheses`` with R = {|v_ref| < v_max, |omega_ref| < omega_max} as a set.
 
     One-reference relations are intersected exactly as intervals (``as_set``); the relations in both
-    references are then decided on that box: a point strictly inside all of them (a grid of 201 x 201, the
+    references are then decided on that box: a point strictly inside all of them (a grid of 81 x 81, the
     relations continuous, so a neighbourhood is inside: positive measure), or emptiness proved by SymPy's
     assumptions with each reference parametrised over its interval. A relation in the state is refused.
     """
@@ -274,7 +274,7 @@ def reduce_hypotheses(hypotheses, v_max, omega_max) -> HypothesisSet:
     # a point strictly inside every relation, on a grid of the box
     import numpy as np
 
-    def grid(st, n=201):
+    def grid(st, n=81):
         lo, hi = float(st.inf), float(st.sup)
         return np.linspace(lo, hi, n)[1:-1] if hi > lo else np.array([])
 

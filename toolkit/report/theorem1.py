@@ -37,8 +37,22 @@ _VERDICTS_TEXT = (
     "(hypotheses on the references are enforced by the pre-run check `cftc check` and the online check of a "
     "run); **checked numerically** means supported by numerical evidence only (a sample or an optimiser found "
     "no counterexample); **FAILS** carries a residual or a counterexample; **n/a** says why the claim does "
-    "not apply."
+    "not apply. Each law then gets one overall verdict: **established** (every hypothesis of Theorem 1 is proved, "
+    "or proved under the listed assumptions on the references), **refuted** (a claim fails with a verified "
+    "counterexample or residual) or **not established** (nothing is refuted, but a hypothesis is only checked "
+    "numerically or not proved); `cftc derive` exits 0 only when every law is established."
 )
+
+
+def _laws_md(laws) -> list[str]:
+    if not laws:
+        return []
+    out = ["## Overall verdict per law", "", "| law | Theorem 1 | failed / not proved / assumed |", "|---|---|---|"]
+    for law in laws:
+        why = law["failed"] or law["missing"] or law["assumptions"]
+        out.append(f"| `{law['subject']}` | **{law['verdict']}** | {len(why)} item(s) |")
+    return out + [""]
+
 
 _INTRO = (
     "Each claim below is a statement of Kostić et al., *Collision-free tracking control of unicycle "
@@ -182,7 +196,7 @@ def _md_claim(c) -> list[str]:
     return out
 
 
-def theorem1_markdown(claims, subjects_desc: dict) -> str:
+def theorem1_markdown(claims, subjects_desc: dict, laws=None) -> str:
     """The Theorem 1 report in Markdown with LaTeX math (GitHub renders ``$$ ... $$``).
 
     Parameters
@@ -190,6 +204,8 @@ def theorem1_markdown(claims, subjects_desc: dict) -> str:
     claims : list of Claim
     subjects_desc : dict
         ``{subject: description}`` of the controllers checked.
+    laws : list of dict, optional
+        The overall verdict per law (``LawVerdict.to_dict()`` of the derivations).
     """
     general, by_subject = _claims_by_subject(claims)
     counts = _counts(claims)
@@ -202,6 +218,9 @@ def theorem1_markdown(claims, subjects_desc: dict) -> str:
         "",
         f"**{len(claims)} claims: {counts}.**",
         "",
+    ]
+    out += _laws_md(laws)
+    out += [
         "## Theorem 1's hypotheses, as the code checks them",
         "",
     ]
@@ -338,13 +357,24 @@ def _html_claim(c) -> str:
     return "\n".join(parts)
 
 
-def theorem1_html(claims, subjects_desc: dict) -> str:
+def theorem1_html(claims, subjects_desc: dict, laws=None) -> str:
     """The Theorem 1 report as one self-contained HTML file (MathML from SymPy, no network)."""
     general, by_subject = _claims_by_subject(claims)
     body = [
         f"<h1>Theorem 1, regenerated from the code</h1><p>{_inline(_INTRO)}</p>",
         f"<p>{_inline(_VERDICTS_TEXT)}</p>",
         f"<p><b>{len(claims)} claims: {html.escape(_counts(claims))}.</b></p>",
+        (
+            "<h2>Overall verdict per law</h2><table><tr><th>law</th><th>Theorem 1</th></tr>"
+            + "".join(
+                f"<tr><td><code>{html.escape(law['subject'])}</code></td><td><b>{html.escape(law['verdict'])}</b>"
+                "</td></tr>"
+                for law in laws
+            )
+            + "</table>"
+        )
+        if laws
+        else "",
         "<h2>Theorem 1's hypotheses, as the code checks them</h2><ul>"
         + "".join(f"<li><b>{html.escape(h)}.</b> {html.escape(t)}</li>" for h, t in _hypotheses_rows())
         + "</ul>",
@@ -373,12 +403,13 @@ def theorem1_html(claims, subjects_desc: dict) -> str:
     )
 
 
-def theorem1_json(claims, subjects_desc: dict) -> str:
-    """Claims and verdicts as JSON (sorted keys, no timings)."""
+def theorem1_json(claims, subjects_desc: dict, laws=None) -> str:
+    """Claims and verdicts as JSON (sorted keys, no timings); ``laws``: the overall verdict per law."""
     data = {
         "report": "theorem1",
         "subjects": subjects_desc,
         "all_hold": all(c.verdict != "fails" for c in claims),
+        "laws": list(laws or []),
         "claims": [c.to_dict() for c in claims],
     }
     return json.dumps(data, indent=2, sort_keys=True) + "\n"
