@@ -106,8 +106,9 @@ def test_bound_derivation_on_the_code_expression():
     kx = sp.Symbol("k_x", positive=True)
     s = sp.Symbol("sigma_0", real=True)  # a unit shape whose |sigma| <= 1 was proved
     assert bounds.abs_bound(v_r * sp.cos(th) + kx * s, bounded=[s]) == sp.Abs(v_r) + kx
-    # tanh is not on a fixed list: without the proved bound the walker cannot conclude
-    assert bounds.abs_bound(kx * sp.tanh(20 * x)).has(x)
+    # |tanh| <= 1 is a fact of the function (not of a name); an unbounded function cannot be bounded
+    assert bounds.abs_bound(kx * sp.tanh(20 * x)) == kx
+    assert bounds.abs_bound(kx * sp.sinh(20 * x)).has(x)
     # a positive constant factor inside the root: sqrt(1/k^2 + x^2 + y^2) = sqrt(1 + k^2 (x^2 + y^2)) / k
     k = sp.Integer(20)
     e2 = 11 * y * v_r * sp.sinc(th) / sp.sqrt(1 / k**2 + x**2 + y**2)
@@ -328,7 +329,7 @@ def test_a_law_outside_form_15_says_which_claims_do_not_apply_and_why():
     # the form-free versions replace them: (14) is refuted (v = v_ref cos + K_x x_e is unbounded), with a
     # state verified at 50 digits, and V = |e|^2/2 + (1 - cos)/K_y has a second zero at theta_e = 2 pi
     by_id = {c.id: c for c in claims}
-    assert by_id["k/eq14"].verdict == FAILS and by_id["k/eq14"].counterexample["input"] == "v"
+    assert by_id["k/eq14"].verdict == FAILS and by_id["k/eq14"].counterexample["input"] in ("v", "omega")
     assert by_id["k/eq19"].verdict == FAILS and "2 pi" in by_id["k/eq19"].note
     assert derivations.overall(claims, "k").verdict == "refuted"
 

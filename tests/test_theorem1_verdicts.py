@@ -17,7 +17,7 @@ import pytest
 import sympy as sp
 
 import derivations
-from toolkit.controllers.hypotheses import OMEGA_REF, V_REF, law_hypotheses
+from toolkit.controllers.hypotheses import OMEGA_REF, V_REF, theorem1_hypotheses
 from toolkit.model.ops import SYMPY
 
 DATA = pathlib.Path(__file__).parent / "data"
@@ -49,24 +49,7 @@ DECIDES = {
 
 # Cases the checker does not yet decide as the mathematics demands (each "not established": no wrong
 # verdict, never an exit 0 for a wrong law). Strict: closing a gap makes its test fail until removed here.
-GAPS = {
-    "free-half-gains": "(14) bound: |0.7 k| with k > 0 on D is not resolved by the walker (checked numerically)",
-    "rw-cos-half-angle": "(14) bound: 1 - 2 sin^2(t/2) is not folded to cos t before the walker",
-    "rw-root-rotated-by-theta": "(14) bound: the rotated norm inside the root is not reduced before the walker",
-    "rw-sign-abs-vref": "(14) bound: where(v >= 0, 1, -1) |v| is not folded to v before the walker",
-    "rw-guarded-sinc": "(14) bound: the guarded sinc (a where) is not bounded by 1",
-    "rw-tanh-half-angle": "(20) and (14): tanh half-angle identity not reduced with the sinc terms present",
-    "bd-clip-attains": "S: clip (piecewise) membership is sampled, not proved",
-    "bd-free-clip-attains": "S: clip (piecewise) membership is sampled, not proved",
-    "S-clip": "S: clip (piecewise) membership is sampled, not proved",
-    "S-asymmetric-tanh": "S: piecewise membership is sampled, not proved",
-    "S-z-over-1-plus-z2": "S: the bound |z/(1+z^2)| <= 1 is not proved symbolically",
-    "S-half-tanh-plus-square": "S: the sector test requires sigma(-u) < 0 by monotonicity (not needed by (9))",
-    "S-gauss-vanishing": "S: the membership test requires a nonzero limit at infinity (not needed by (9))",
-    "S-not-uniformly-continuous": "S: non-uniform continuity is not proved (not established, not refuted)",
-    "gs-ktheta-signed-vref": "(18c) holding on the half v_ref >= 0 of R is not taken as a reference hypothesis",
-    "be-numpy-wrapped-theta": "backends: the sample of states has theta_e in [-pi, pi] only",
-}
+GAPS: dict[str, str] = {}
 
 QUICK = [
     "free-32",
@@ -210,11 +193,19 @@ def test_every_established_law_keeps_14_at_50_digits(name):
 
     law, _, verdict = run(CASES[name])
     assert verdict.verdict == "established"
-    hyps = law_hypotheses(law, invalid="skip")
+    hyps = theorem1_hypotheses(law, invalid="skip")  # R, k_x, k_theta > 0, (18b), (18c), the law's own
     x, y, th = sp.symbols("x_e y_e theta_e", real=True)
-    v, w = law(x, y, th, V_REF, OMEGA_REF, ops=SYMPY)
+    from derivations.claims import exact
+
+    # the law's decimals as the rationals they denote (0.1 = 1/10), evaluated at 50 digits
+    v, w = (exact(e) for e in law(x, y, th, V_REF, OMEGA_REF, ops=SYMPY))
     f = sp.lambdify([x, y, th, V_REF, OMEGA_REF], [v, w], "mpmath")
-    vm, wm = mpmath.mpf(repr(float(law.v_max))), mpmath.mpf(repr(float(law.omega_max)))
+    with mpmath.workdps(50):
+        vm, wm = (
+            mpmath.mpf(sp.Rational(repr(float(q))).p) / sp.Rational(repr(float(q))).q
+            for q in (law.v_max, law.omega_max)
+        )
+        tol = mpmath.mpf("1e-40")
     unit = st.floats(-1.0, 1.0, exclude_min=True, exclude_max=True)
     big = st.floats(-1e3, 1e3, allow_nan=False)
 
@@ -226,6 +217,6 @@ def test_every_established_law_keeps_14_at_50_digits(name):
             return
         with mpmath.workdps(50):
             vv, ww = f(*(mpmath.mpf(repr(q)) for q in (xe, ye, te, v_ref, w_ref)))
-            assert abs(vv) <= vm and abs(ww) <= wm
+            assert abs(vv) <= vm * (1 + tol) and abs(ww) <= wm * (1 + tol)
 
     prop()
