@@ -46,7 +46,10 @@ def sample_points(v_max: float, omega_max: float, seed: int = 0):
 
 def claim_backends(controller, subject: str) -> Claim:
     """NumPy, lambdified SymPy and CasADi evaluations of the law agree to 1e-12 relative."""
+    from toolkit.controllers.base import Form15
+
     cid = f"{subject}/backends"
+    eq = "(15)" if isinstance(controller, Form15) else "the law"  # not (15) for a law of another form
     try:
         vm, wm = float(controller.v_max), float(controller.omega_max)
         x, y, th, v_r, w_r = sample_points(vm, wm)
@@ -56,7 +59,7 @@ def claim_backends(controller, subject: str) -> Claim:
     except TypeError:
         return Claim(
             id=cid,
-            equation="(15)",
+            equation=eq,
             subject=subject,
             title="NumPy, SymPy and CasADi agree",
             statement="",
@@ -105,7 +108,7 @@ def claim_backends(controller, subject: str) -> Claim:
     ok = bad is None
     return Claim(
         id=cid,
-        equation="(15)",
+        equation=eq,
         subject=subject,
         title="The NumPy law (simulated), the SymPy law (proved) and the CasADi law (optimised) agree",
         statement=r"|u_{\mathrm{numpy}} - u_{\mathrm{sympy}}|,\ |u_{\mathrm{numpy}} - u_{\mathrm{casadi}}| \le "

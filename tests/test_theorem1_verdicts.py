@@ -220,3 +220,24 @@ def test_every_established_law_keeps_14_at_50_digits(name):
             assert abs(vv) <= vm * (1 + tol) and abs(ww) <= wm * (1 + tol)
 
     prop()
+
+
+def test_json_keeps_the_why_of_every_claim_and_backends_is_not_labelled_15_for_other_forms(tmp_path, capsys):
+    import json
+
+    from toolkit.cli import main
+
+    law = tmp_path / "freelaw.py"
+    law.write_text(
+        "import importlib.util, pathlib, sys\n"
+        f"spec = importlib.util.spec_from_file_location('rt_free', {str(DATA / 'redteam_theorem1.py')!r})\n"
+        "rt = importlib.util.module_from_spec(spec); sys.modules['rt_free'] = rt; spec.loader.exec_module(rt)\n"
+        "def law():\n    return rt.FreeUnnormalised()\n"
+    )
+    code = main(["derive", "--json", "--controller", f"{law}:law", "--name", "free"])
+    doc = json.loads(capsys.readouterr().out)
+    assert code == 1 and doc["theorem1"] == "refuted" and doc["laws"][0]["verdict"] == "refuted"
+    by_id = {c["id"]: c for c in doc["claims"]}
+    assert by_id["free/eq18-14"]["verdict"] == "not applicable" and "form (15)" in by_id["free/eq18-14"]["note"]
+    assert by_id["free/backends"]["equation"] != "(15)"
+    assert by_id["free/eq14"]["verdict"] == "fails" and by_id["free/eq14"]["counterexample"]["input"] == "omega"
