@@ -341,20 +341,36 @@ def _equilibrium_probe(ctrl, rates_num, region):
         v_r, w_r = a * vm, b * wm
         if all(bool(h.holds_at(v_r, w_r)) for h in region.domain):
             refs.append((v_r, w_r))
+    import mpmath
+
     pts = [(0, 0, sp.pi), (0, 0, -sp.pi), (0, 0, 2 * sp.pi), (1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0)]
-    for v_r, w_r in refs:
-        for p in pts:
-            pt = {x: p[0], y: p[1], th: p[2], V_REF: _rat(v_r), OMEGA_REF: _rat(w_r)}
-            vals = [evaluate(r, pt) for r in rates_num]
-            if all(val is not None and abs(val) < sp.Float("1e-40", 50) for val in vals):
-                return {
-                    "x_e": float(p[0]),
-                    "y_e": float(p[1]),
-                    "theta_e": float(p[2]),
-                    "v_ref": v_r,
-                    "omega_ref": w_r,
-                    "rates (50 digits)": [0.0, 0.0, 0.0],
-                }
+    try:
+        f = sp.lambdify([x, y, th, V_REF, OMEGA_REF], list(rates_num), "mpmath")
+    except Exception:  # not printable for mpmath: exact evaluation point by point
+        f = None
+    tol = sp.Float("1e-40", 50)
+    with mpmath.workdps(50):
+        for v_r, w_r in refs:
+            for p in pts:
+                if f is not None:
+                    try:
+                        args = [mpmath.mpf(sp.N(q, 60)) for q in (*p, _rat(v_r), _rat(w_r))]
+                        vals = [mpmath.mpf(r) for r in f(*args)]
+                    except Exception:
+                        continue
+                    if not all(abs(val) < 1e-40 for val in vals):
+                        continue
+                pt = {x: p[0], y: p[1], th: p[2], V_REF: _rat(v_r), OMEGA_REF: _rat(w_r)}
+                vals = [evaluate(r, pt) for r in rates_num]  # confirmed exactly, with adaptive precision
+                if all(val is not None and abs(val) < tol for val in vals):
+                    return {
+                        "x_e": float(p[0]),
+                        "y_e": float(p[1]),
+                        "theta_e": float(p[2]),
+                        "v_ref": v_r,
+                        "omega_ref": w_r,
+                        "rates (50 digits)": [0.0, 0.0, 0.0],
+                    }
     return None
 
 

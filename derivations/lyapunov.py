@@ -374,6 +374,8 @@ def _weight_under_hypothesis(weight, term, region, hyps, as_relation, ParameterE
             return False, "the hypothesis is false"
         if rel is sp.true:
             continue
+        if {s_.name for s_ in rel.free_symbols} & {"x_e", "y_e", "theta_e"}:
+            return False, f"refused: {sp.sstr(rel)} restricts the state; Theorem 1 is global (references only)"
         gap = rel.gts - rel.lts
         status, _, _ = region.decide(-gap, strict=True)  # -gap > 0 on all of R: the hypothesis never holds
         # never true on R (proved), or nowhere true with room on a grid of R: it contradicts the domain
