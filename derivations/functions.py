@@ -191,6 +191,14 @@ def membership(sigma, z=None, name: str = "sigma", equation: str = "(9)", claim_
 
 
 def _decide_membership(sigma):
+    import time
+
+    t0 = time.perf_counter()
+    checks, undecided, refuted, verdict, _ = _decide_membership_untimed(sigma)
+    return checks, undecided, refuted, verdict, time.perf_counter() - t0
+
+
+def _decide_membership_untimed(sigma):
     """``(checks, undecided, refuted, verdict, seconds)`` for a unit shape in the fixed symbol ``z``.
 
     Each condition of (9) is True (proved), False (refuted: a proof, or a point verified at 50 digits) or
@@ -206,20 +214,14 @@ def _decide_membership(sigma):
             checks = {cond: False for cond, _ in quick}
             refuted = tuple(f"{cond} (at z = {where}, 50 digits)" for cond, where in quick)
             return checks, (), refuted, FAILS, w.seconds
+        nuc = _not_uniformly_continuous(sigma, z)
+        if nuc is not None:  # a proof (a pair of sequences), not a sample
+            return {"uniformly continuous": False}, (), (nuc,), FAILS, w.seconds
         checks = _piecewise_checks(sigma, z) if sigma.has(sp.Piecewise) else None
         if checks is None:
             checks = _smooth_checks(sigma, z)
-        if checks["uniformly continuous"] is not True:
-            nuc = _not_uniformly_continuous(sigma, z)
-            if nuc is not None:
-                checks["uniformly continuous"] = False
-                checks["not u.c."] = False
-                _NUC[sp.srepr(sigma)] = nuc
         undecided = [k for k, v in checks.items() if v is None]
         refuted = [k for k, v in checks.items() if v is False]
-        if sp.srepr(sigma) in _NUC and "not u.c." in refuted:
-            refuted[refuted.index("not u.c.")] = _NUC[sp.srepr(sigma)]
-            refuted = [r for r in refuted if r != "uniformly continuous"]
         if refuted:
             verdict = FAILS
         elif undecided:
@@ -227,9 +229,6 @@ def _decide_membership(sigma):
         else:
             verdict = HOLDS
     return checks, tuple(undecided), tuple(refuted), verdict, w.seconds
-
-
-_NUC: dict = {}
 
 
 def _positive_rational(expr, p) -> bool:
