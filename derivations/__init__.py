@@ -14,7 +14,7 @@ from toolkit.controllers import ConstantGain, Kostic2009
 from toolkit.model.ops import SYMPY
 from toolkit.model.shaping import RATIONAL, TANH
 
-from . import backends, bounds, formfree, functions, kinematics, lyapunov
+from . import backends, bounds, formfree, functions, kinematics, lyapunov, worstcase
 from . import claims as claims_mod
 from . import verdict as verdict_mod
 from .claims import ASSUMED, CONDITIONAL, FAILS, HOLDS, NUMERIC, SKIPPED, SYM, Claim, Verdict, exact_controller
@@ -133,7 +133,7 @@ _CONTROLLER_CLAIMS = (
     ("eq27", "(27)", lyapunov.claim_x_equation),
     ("eq22-24", "(22)-(24)", lyapunov.claim_limit_facts),
     ("eq18-14", "(18) => (14)", bounds.claim_input_bounds),
-    ("worst-case", "(14)", bounds.claim_worst_case),
+    ("worst-case", "(14)", worstcase.claim_worst_case),
     ("backends", "(15)", backends.claim_backends),
 )
 

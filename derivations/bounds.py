@@ -28,14 +28,13 @@ import sympy as sp
 
 from toolkit.controllers.base import Form15
 from toolkit.controllers.hypotheses import OMEGA_REF, V_REF, theorem1_hypotheses
-from toolkit.model.ops import CASADI, NUMPY, SYMPY
+from toolkit.model.ops import NUMPY, SYMPY
 
 from .claims import (
     ASSUMED,
     FAILS,
     HOLDS,
     NUMERIC,
-    SKIPPED,
     SYM,
     Claim,
     Stopwatch,
@@ -46,7 +45,7 @@ from .claims import (
     prove_nonnegative,
 )
 
-__all__ = ["abs_bound", "claim_input_bounds", "claim_worst_case", "unit_shapes", "Region"]
+__all__ = ["abs_bound", "claim_input_bounds", "unit_shapes", "Region"]
 
 _BOUNDED_BY_ONE = (sp.cos, sp.sin, sp.sinc, sp.tanh, sp.erf)
 _P, _Q = sp.Symbol("p_", nonnegative=True), sp.Symbol("q_", nonnegative=True)
@@ -624,116 +623,3 @@ def _has_symbols(ctrl):
         return False
     fs = sp.sympify(k_x).free_symbols | sp.sympify(k_th).free_symbols | sp.sympify(ctrl.k_y).free_symbols
     return bool(fs - {V_REF, OMEGA_REF})
-
-
-def _state_search(ctrl, region, which, lim):
-    """No state-free bound: search the NumPy law over a grid of states at grid references of D."""
-    if not region.numeric:
-        return "open", None
-    vv, ww = region.grid
-    idx = np.linspace(0, vv.size - 1, min(vv.size, 60)).astype(int)
-    X, Y, TH = _state_grid()
-    worst = (-np.inf, None)
-    for i in idx:
-        v, w = ctrl(X, Y, TH, np.full(X.shape, vv[i]), np.full(X.shape, ww[i]), ops=NUMPY)
-        val = np.abs(np.broadcast_to(v if which == "v" else w, X.shape))
-        j = int(np.nanargmax(val))
-        if val[j] > worst[0]:
-            worst = (float(val[j]), (float(vv[i]), float(ww[i])))
-    if worst[0] > float(lim) * (1 + 1e-12):
-        return "refuted", {"v_ref": worst[1][0], "omega_ref": worst[1][1], "value": worst[0]}
-    return "numeric", None
-
-
-def claim_worst_case(controller, subject: str, points=None) -> Claim:
-    """Numerical evidence for (14): maximise |v|, |omega| over the states with Ipopt at admissible references."""
-    cid = f"{subject}/worst-case"
-    if not isinstance(controller, Form15):
-        return not_applicable(
-            subject, "worst-case", "(14)", not_form15(controller) + ": no admissible set of references is defined"
-        )
-    numeric = all(isinstance(getattr(controller, a, None), (float, int)) for a in ("k_y", "v_max", "omega_max"))
-    if not numeric or _has_symbols(controller):
-        return Claim(
-            id=cid,
-            equation="(14)",
-            subject=subject,
-            title="Worst case of (14)",
-            statement="",
-            verdict=SKIPPED,
-            note="symbolic gains: a numerical search needs numbers",
-        )
-    import casadi as ca
-
-    with Stopwatch() as w:
-        vm, wm, ky = float(controller.v_max), float(controller.omega_max), float(controller.k_y)
-        hyps = theorem1_hypotheses(controller, invalid="skip")
-        if points is None:
-            points = [
-                (0.5 * vm, 0.0),
-                (0.5 * vm, 0.5 * (wm - ky * 0.5 * vm)),
-                (0.9 * vm, 0.5 * (wm - ky * 0.9 * vm)),
-                (0.1 * vm, 0.9 * (wm - ky * 0.1 * vm)),
-                (0.0, 0.5 * wm),
-            ]
-        # only admissible references: R and the sub-domain on which the schedules are positive
-        points = [(a, b) for a, b in points if all(bool(h.holds_at(a, b)) for h in hyps)]
-        e = ca.SX.sym("e", 3)
-        p = ca.SX.sym("p", 2)
-        v, om = controller(e[0], e[1], e[2], p[0], p[1], ops=CASADI)
-        box = 50.0
-        lbx, ubx = [-box, -box, -math.pi], [box, box, math.pi]
-        opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": 200}
-        solvers = {
-            name: ca.nlpsol(f"wc_{name}", "ipopt", {"x": e, "p": p, "f": -(expr**2)}, opts)
-            for name, expr in (("v", v), ("omega", om))
-        }
-        fv = ca.Function("f", [e, p], [v, om])
-        starts = [np.array([a, b, c]) for a in (-1.0, 0.3) for b in (-0.7, 2.0) for c in (-2.5, 0.4)]
-        rows = []
-        worst_ratio = 0.0
-        for v_r, w_r in points:
-            best = {}
-            for name, sol in solvers.items():
-                vals = []
-                for x0 in starts:
-                    r = sol(x0=x0, p=[v_r, w_r], lbx=lbx, ubx=ubx)
-                    out = fv(np.asarray(r["x"]).ravel(), [v_r, w_r])
-                    vals.append(abs(float(out[0 if name == "v" else 1])))
-                best[name] = max(vals)
-            ratio_v, ratio_w = best["v"] / vm, best["omega"] / wm
-            worst_ratio = max(worst_ratio, ratio_v, ratio_w)
-            rows.append(
-                {
-                    "v_ref": round(v_r, 6),
-                    "omega_ref": round(w_r, 6),
-                    "sup_v": round(best["v"], 6),
-                    "bound_v": round(vm, 6),
-                    "ratio_v": round(ratio_v, 4),
-                    "sup_omega": round(best["omega"], 6),
-                    "bound_omega": round(wm, 6),
-                    "ratio_omega": round(ratio_w, 4),
-                }
-            )
-        ok = worst_ratio <= 1.0 + 1e-9
-    c_th = float(controller.c_theta)
-    return Claim(
-        id=cid,
-        equation="(14)",
-        subject=subject,
-        title="Worst case over the states (numerical evidence): |v| and |omega| against v_max and omega_max",
-        statement=r"\sup_{e}|v| \big/ v_{\max},\quad \sup_{e}|\omega| \big/ \omega_{\max}",
-        hypotheses=(rf"|x_e|, |y_e| \le {box:g},\ \theta_e \in [-\pi, \pi]",),
-        verdict=NUMERIC if ok else FAILS,
-        numbers={"points": rows, "worst_ratio": round(worst_ratio, 4)},
-        counterexample=None if ok else {"worst_ratio": round(worst_ratio, 6)},
-        note=(
-            f"Ipopt from {len(starts)} starts per admissible reference on the CasADi form of the law; a search, "
-            "not a proof (the proof is claim eq18-14). "
-            + ("No point exceeds v_max or omega_max." if ok else "A point exceeds a limit of (14).")
-            + f" With c_theta = {c_th:g} the theta_e term is at most tanh({c_th:g} pi) = "
-            f"{math.tanh(c_th * math.pi):.4f} of k_theta on theta_e in (-pi, pi] (for tanh), so omega stays "
-            "below its bound."
-        ),
-        seconds=w.seconds,
-    )
