@@ -86,6 +86,12 @@ def _search(ctrl, exprs, limits, region, extra_refs=()):
     idx = np.unique(np.linspace(0, vv.size - 1, min(vv.size, 41)).astype(int))
     refs = [(float(vv[i]), float(ww[i])) for i in idx] + list(extra_refs)
     X, Y, TH = state_grid()
+    with np.errstate(all="ignore"):
+        probe = ctrl(X[:8], Y[:8], TH[:8], np.zeros(8), np.zeros(8), ops=NUMPY)
+    if any(np.asarray(a).dtype == object for a in probe):
+        # the NumPy law computes with Python objects (a SymPy number in a schedule): a coarser grid of states
+        X, Y, TH = X[::13], Y[::13], TH[::13]
+        refs = refs[::4]
     cands = []
     with np.errstate(all="ignore"):
         for v_r, w_r in refs:
