@@ -1,9 +1,10 @@
 """Backend agreement: the NumPy law (what the simulator runs), the lambdified SymPy law (what the proofs
 read) and the CasADi law (what the NLPs use) give the same (v, omega).
 
-Checked on a deterministic set of states and admissible references: random ones (seed 0), theta_e = 0
-and +-pi, tiny (1e-9) and large (1e3) errors, to 1e-12 relative (relative to the larger of the two
-values and the limit v_max or omega_max, so that values near 0 are compared at the limit's scale).
+Checked on a deterministic set of states and admissible references: random ones (seed 0), theta_e = 0,
++-pi and beyond pi (4, -7, 20: theta_e is not wrapped), tiny (1e-9) and large (1e3) errors, to 1e-12
+relative (relative to the larger of the two values and the limit v_max or omega_max, so that values near 0
+are compared at the limit's scale).
 """
 
 from __future__ import annotations
@@ -30,7 +31,8 @@ def sample_points(v_max: float, omega_max: float, seed: int = 0):
     x = rng.normal(scale=0.5, size=n)
     y = rng.normal(scale=0.5, size=n)
     th = rng.uniform(-math.pi, math.pi, size=n)
-    special_th = np.array([0.0, math.pi, -math.pi, 1e-9, -1e-9, 0.0, math.pi, 0.0])
+    # theta_e lives in R (the error is not wrapped): angles beyond pi too, where a wrapped branch differs
+    special_th = np.array([0.0, math.pi, -math.pi, 1e-9, -1e-9, 4.0, -7.0, 20.0])
     special_xy = np.array([1e-9, 1e-9, -1e-9, 1e3, -1e3, 1e3, 0.0, 0.0])
     x = np.concatenate([x, special_xy, -special_xy[::-1]])
     y = np.concatenate([y, special_xy[::-1], special_xy])
@@ -44,7 +46,10 @@ def sample_points(v_max: float, omega_max: float, seed: int = 0):
 
 def claim_backends(controller, subject: str) -> Claim:
     """NumPy, lambdified SymPy and CasADi evaluations of the law agree to 1e-12 relative."""
+    from toolkit.controllers.base import Form15
+
     cid = f"{subject}/backends"
+    eq = "(15)" if isinstance(controller, Form15) else "the law"  # not (15) for a law of another form
     try:
         vm, wm = float(controller.v_max), float(controller.omega_max)
         x, y, th, v_r, w_r = sample_points(vm, wm)
@@ -54,7 +59,7 @@ def claim_backends(controller, subject: str) -> Claim:
     except TypeError:
         return Claim(
             id=cid,
-            equation="(15)",
+            equation=eq,
             subject=subject,
             title="NumPy, SymPy and CasADi agree",
             statement="",
@@ -103,7 +108,7 @@ def claim_backends(controller, subject: str) -> Claim:
     ok = bad is None
     return Claim(
         id=cid,
-        equation="(15)",
+        equation=eq,
         subject=subject,
         title="The NumPy law (simulated), the SymPy law (proved) and the CasADi law (optimised) agree",
         statement=r"|u_{\mathrm{numpy}} - u_{\mathrm{sympy}}|,\ |u_{\mathrm{numpy}} - u_{\mathrm{casadi}}| \le "
@@ -112,9 +117,9 @@ def claim_backends(controller, subject: str) -> Claim:
         counterexample=bad,
         numbers={"n_points": int(x.size), "worst_relative_error": {k: float(f"{v:.3g}") for k, v in worst.items()}},
         note=(
-            f"{x.size} points (seed 0): random states and admissible references, theta_e = 0 and +-pi, errors of "
-            "1e-9 and 1e3, v_ref = 0. A finite check over these points (the proofs read the SymPy branch: this "
-            "claim ties it to the branch the simulator runs)." + ("" if ok else " The backends disagree.")
+            f"{x.size} points (seed 0): random states and admissible references, theta_e = 0, +-pi, 4, -7 and 20, "
+            "errors of 1e-9 and 1e3, v_ref = 0. A finite check over these points (the proofs read the SymPy branch: "
+            "this claim ties it to the branch the simulator runs)." + ("" if ok else " The backends disagree.")
         ),
         seconds=w.seconds,
     )

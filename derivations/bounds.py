@@ -28,14 +28,13 @@ import sympy as sp
 
 from toolkit.controllers.base import Form15
 from toolkit.controllers.hypotheses import OMEGA_REF, V_REF, theorem1_hypotheses
-from toolkit.model.ops import CASADI, NUMPY, SYMPY
+from toolkit.model.ops import NUMPY, SYMPY
 
 from .claims import (
     ASSUMED,
     FAILS,
     HOLDS,
     NUMERIC,
-    SKIPPED,
     SYM,
     Claim,
     Stopwatch,
@@ -46,9 +45,9 @@ from .claims import (
     prove_nonnegative,
 )
 
-__all__ = ["abs_bound", "claim_input_bounds", "claim_worst_case", "unit_shapes", "Region"]
+__all__ = ["abs_bound", "claim_input_bounds", "unit_shapes", "Region"]
 
-_BOUNDED_BY_ONE = (sp.cos, sp.sin, sp.sinc)
+_BOUNDED_BY_ONE = (sp.cos, sp.sin, sp.sinc, sp.tanh, sp.erf)
 _P, _Q = sp.Symbol("p_", nonnegative=True), sp.Symbol("q_", nonnegative=True)
 
 
@@ -77,6 +76,10 @@ def abs_bound(e, states=None, bounded=()):
         return abs_bound(e.args[0], states, bounded)
     if isinstance(e, _BOUNDED_BY_ONE):
         return sp.Integer(1)
+    if isinstance(e, sp.atan):
+        return sp.pi / 2
+    if isinstance(e, sp.Piecewise):
+        return _piecewise_bound(e, states, bounded)
     if e.is_Add:
         return sp.Add(*[abs_bound(a, states, bounded) for a in e.args])
     if e.is_Mul:
@@ -96,6 +99,41 @@ def abs_bound(e, states=None, bounded=()):
     if e.is_Pow and e.exp.is_Integer and e.exp > 0:
         return abs_bound(e.base, states, bounded) ** e.exp
     return sp.Abs(e)
+
+
+def _piecewise_bound(e, states, bounded):
+    """``max_i sup |e_i|`` over each branch's own set (one state variable in the conditions), else ``Abs(e)``."""
+    from sympy.calculus.util import maximum, minimum
+
+    e = sp.piecewise_fold(e)
+    if not isinstance(e, sp.Piecewise):
+        return abs_bound(e, states, bounded)
+    fs = set().union(*(c.free_symbols for _, c in e.args)) & states
+    if len(fs) != 1 or set().union(*(c.free_symbols for _, c in e.args)) - fs:
+        return sp.Abs(e)
+    (var,) = fs
+    out, covered = [], sp.EmptySet
+    for b, c in e.args:
+        try:
+            st = sp.S.Reals if c is sp.true else c.as_set()
+        except Exception:  # a condition SymPy cannot read as a set
+            return sp.Abs(e)
+        eff = sp.Intersection(st, sp.S.Reals) - covered
+        covered = sp.Union(covered, st)
+        if eff is sp.EmptySet:
+            continue
+        if not (b.free_symbols & (states | set(bounded))):
+            out.append(sp.Abs(b))
+            continue
+        if b.free_symbols == {var} and isinstance(eff, sp.Interval) and eff.inf.is_finite and eff.sup.is_finite:
+            try:
+                clo = sp.Interval(eff.inf, eff.sup)
+                out.append(sp.Max(sp.Abs(maximum(b, var, clo)), sp.Abs(minimum(b, var, clo))))
+                continue
+            except Exception:  # no closed form of the extrema: fall back to the walker
+                pass
+        out.append(abs_bound(b, states, bounded))
+    return sp.Max(*out) if out else sp.Integer(0)
 
 
 def _square_coefficients(base, states) -> dict:
@@ -218,6 +256,27 @@ class Region:
             cex = {"v_ref": float(vv[i]), "omega_ref": float(ww[i]), "value": float(vals[i])}
             return "refuted", cex, float(vals[i])
         return "open", None, float(vals[i])
+
+    def holds_on_open_set(self, expr) -> bool:
+        """True when ``expr >= 0`` (to 1e-12) at a grid point of D and at its 8 neighbours at +-1e-3 of the
+        limits: the relation holds on a set of positive measure (with equality allowed, e.g. v_ref >= 0)."""
+        if not self.numeric or self.grid[0].size == 0:
+            return False
+        vv, ww = self.grid
+        f = sp.lambdify([V_REF, OMEGA_REF], exact(expr), ["scipy", "numpy"])
+        dv, dw = 1e-3 * float(self.v_max), 1e-3 * float(self.omega_max)
+        tol = 1e-12 * max(1.0, float(self.v_max), float(self.omega_max))
+        ok = np.ones(vv.shape, bool)
+        with np.errstate(all="ignore"):
+            for a in (-1, 0, 1):
+                for b in (-1, 0, 1):
+                    pv, pw = vv + a * dv, ww + b * dw
+                    inside = (np.abs(pv) < float(self.v_max)) & (np.abs(pw) < float(self.omega_max))
+                    for h in self.domain:
+                        inside &= h.holds_at(pv, pw)
+                    val = np.broadcast_to(np.asarray(f(pv, pw), dtype=float), vv.shape)
+                    ok &= inside & (val >= -tol)
+        return bool(ok.any())
 
     def somewhere(self, expr, on_D=False):
         """True when ``expr > 0`` (with room, 1e-12) somewhere on R, or on D; None if not numeric."""
@@ -351,7 +410,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
             # Not on all of D: a hypothesis on the references if it holds with room somewhere on D
             # (a constant gain: |v_ref| <= v_max - k_x), a failure if only on a null set (v_ref = 0) or nowhere.
             room = (
-                region.somewhere(gap, on_D=True)
+                (region.somewhere(gap, on_D=True) or region.holds_on_open_set(gap))
                 if region.numeric
                 else not all(_fast_sign(-gap.xreplace(c), "is_nonnegative") for c in region.cases)
             )
@@ -379,7 +438,9 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                 s = sp.Symbol(f"sigma_{len(bounded)}", real=True)
                 bounded.append(s)
                 subs[sp.expand(sigma.subs(wv, z))] = s
-        vs, oms = v, om
+        # An exact rewrite of (15) (half angles, a rotated norm, sign(v)|v|, a guarded sinc) is bounded through
+        # the (15) it equals: the identity is decided first (derivations.identities), so the bound is the law's.
+        vs, oms = _as_form15(ctrl, v, om)
         for pat, s in subs.items():
             vs, oms = vs.subs(pat, s), oms.subs(pat, s)
         B_v, B_w = abs_bound(vs, bounded=bounded), abs_bound(oms, bounded=bounded)
@@ -390,7 +451,18 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
             ("(14) |omega| <= omega_max", B_w, w_max, "omega"),
         ):
             if not derived:
-                status, cex = _state_search(controller, region, which, lim)
+                from .formfree import _search
+
+                found = _search(controller, (v, om), (v_max, w_max), region) if region.numeric else None
+                found = found if found is not None and found["input"] == which else None
+                status, cex = (
+                    ("verified", found)
+                    if found is not None
+                    else (
+                        "numeric" if region.numeric else "open",
+                        None,
+                    )
+                )
                 bounds_txt[which] = "not derived (a part of the law is not bounded by the walker)"
             else:
                 slack = _positive_on_D(lim - B, positives)
@@ -400,6 +472,14 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                     rows.append((name, f"the bound equals that of {same[1]}: follows from it"))
                     continue
                 status, cex, _ = region.decide(slack)
+            if status != "proved" and region.numeric:
+                # the bound is not the law: only a state where the SymPy law exceeds the limit at 50 digits
+                # refutes (14); none found is numerical evidence
+                from .formfree import _search
+
+                found = _search(controller, (v, om), (v_max, w_max), region)
+                found = found if found is not None and found["input"] == which else None
+                status, cex = ("verified", found) if found is not None else ("numeric", None)
             _record(
                 _Named(name),
                 status,
@@ -466,6 +546,29 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
     )
 
 
+def _as_form15(ctrl, v, om):
+    """``(v, omega)`` of (15) from the law's Form15 data where the law's own expression is proved equal to it."""
+    from .identities import decide_zero
+
+    x, y, th = SYM.errors
+    try:
+        k_x, k_th = (exact(g) for g in ctrl.gains(V_REF, OMEGA_REF, ops=SYMPY))
+        root = sp.sqrt(1 + (ctrl.k_xy * x) ** 2 + (ctrl.k_xy * y) ** 2)
+        v15 = exact(V_REF * sp.cos(th) + ctrl.saturation_x(k_x, ctrl.c_x * x, SYMPY))
+        w15 = exact(
+            OMEGA_REF
+            + ctrl.k_y * ctrl.k_xy * y * V_REF / root * sp.sinc(th)
+            + ctrl.saturation_theta(k_th, ctrl.c_theta * th, SYMPY)
+        )
+    except Exception:  # the Form15 data cannot be evaluated: walk the law's own expression
+        return v, om
+    out = []
+    for e, e15 in ((v, v15), (om, w15)):
+        same = sp.expand(e - e15) == 0 or decide_zero(e - e15, at_zero=(th,), n_points=0)[0] == "proved"
+        out.append(e15 if same else e)
+    return tuple(out)
+
+
 def _any_point(region, gap):
     """A grid point of D where ``gap < 0`` (numeric), else None."""
     if not region.numeric or region.grid[0].size == 0:
@@ -488,6 +591,9 @@ class _Named:
 def _record(h, status, cex, rows, assumptions, failures, numeric, ctrl, which, assume_open=False):
     if status == "proved":
         rows.append((h.name, "proved on D" if assumptions else "proved on R"))
+    elif status == "verified":  # a state and a reference where the law exceeds the limit (50 digits)
+        failures.append((h.name, dict(cex)))
+        rows.append((h.name, "fails (verified counterexample)"))
     elif status == "refuted":
         info = dict(cex or {})
         if "v_ref" in info and isinstance(info["v_ref"], float) and isinstance(info.get("omega_ref"), float):
@@ -517,116 +623,3 @@ def _has_symbols(ctrl):
         return False
     fs = sp.sympify(k_x).free_symbols | sp.sympify(k_th).free_symbols | sp.sympify(ctrl.k_y).free_symbols
     return bool(fs - {V_REF, OMEGA_REF})
-
-
-def _state_search(ctrl, region, which, lim):
-    """No state-free bound: search the NumPy law over a grid of states at grid references of D."""
-    if not region.numeric:
-        return "open", None
-    vv, ww = region.grid
-    idx = np.linspace(0, vv.size - 1, min(vv.size, 60)).astype(int)
-    X, Y, TH = _state_grid()
-    worst = (-np.inf, None)
-    for i in idx:
-        v, w = ctrl(X, Y, TH, np.full(X.shape, vv[i]), np.full(X.shape, ww[i]), ops=NUMPY)
-        val = np.abs(np.broadcast_to(v if which == "v" else w, X.shape))
-        j = int(np.nanargmax(val))
-        if val[j] > worst[0]:
-            worst = (float(val[j]), (float(vv[i]), float(ww[i])))
-    if worst[0] > float(lim) * (1 + 1e-12):
-        return "refuted", {"v_ref": worst[1][0], "omega_ref": worst[1][1], "value": worst[0]}
-    return "numeric", None
-
-
-def claim_worst_case(controller, subject: str, points=None) -> Claim:
-    """Numerical evidence for (14): maximise |v|, |omega| over the states with Ipopt at admissible references."""
-    cid = f"{subject}/worst-case"
-    if not isinstance(controller, Form15):
-        return not_applicable(
-            subject, "worst-case", "(14)", not_form15(controller) + ": no admissible set of references is defined"
-        )
-    numeric = all(isinstance(getattr(controller, a, None), (float, int)) for a in ("k_y", "v_max", "omega_max"))
-    if not numeric or _has_symbols(controller):
-        return Claim(
-            id=cid,
-            equation="(14)",
-            subject=subject,
-            title="Worst case of (14)",
-            statement="",
-            verdict=SKIPPED,
-            note="symbolic gains: a numerical search needs numbers",
-        )
-    import casadi as ca
-
-    with Stopwatch() as w:
-        vm, wm, ky = float(controller.v_max), float(controller.omega_max), float(controller.k_y)
-        hyps = theorem1_hypotheses(controller, invalid="skip")
-        if points is None:
-            points = [
-                (0.5 * vm, 0.0),
-                (0.5 * vm, 0.5 * (wm - ky * 0.5 * vm)),
-                (0.9 * vm, 0.5 * (wm - ky * 0.9 * vm)),
-                (0.1 * vm, 0.9 * (wm - ky * 0.1 * vm)),
-                (0.0, 0.5 * wm),
-            ]
-        # only admissible references: R and the sub-domain on which the schedules are positive
-        points = [(a, b) for a, b in points if all(bool(h.holds_at(a, b)) for h in hyps)]
-        e = ca.SX.sym("e", 3)
-        p = ca.SX.sym("p", 2)
-        v, om = controller(e[0], e[1], e[2], p[0], p[1], ops=CASADI)
-        box = 50.0
-        lbx, ubx = [-box, -box, -math.pi], [box, box, math.pi]
-        opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": 200}
-        solvers = {
-            name: ca.nlpsol(f"wc_{name}", "ipopt", {"x": e, "p": p, "f": -(expr**2)}, opts)
-            for name, expr in (("v", v), ("omega", om))
-        }
-        fv = ca.Function("f", [e, p], [v, om])
-        starts = [np.array([a, b, c]) for a in (-1.0, 0.3) for b in (-0.7, 2.0) for c in (-2.5, 0.4)]
-        rows = []
-        worst_ratio = 0.0
-        for v_r, w_r in points:
-            best = {}
-            for name, sol in solvers.items():
-                vals = []
-                for x0 in starts:
-                    r = sol(x0=x0, p=[v_r, w_r], lbx=lbx, ubx=ubx)
-                    out = fv(np.asarray(r["x"]).ravel(), [v_r, w_r])
-                    vals.append(abs(float(out[0 if name == "v" else 1])))
-                best[name] = max(vals)
-            ratio_v, ratio_w = best["v"] / vm, best["omega"] / wm
-            worst_ratio = max(worst_ratio, ratio_v, ratio_w)
-            rows.append(
-                {
-                    "v_ref": round(v_r, 6),
-                    "omega_ref": round(w_r, 6),
-                    "sup_v": round(best["v"], 6),
-                    "bound_v": round(vm, 6),
-                    "ratio_v": round(ratio_v, 4),
-                    "sup_omega": round(best["omega"], 6),
-                    "bound_omega": round(wm, 6),
-                    "ratio_omega": round(ratio_w, 4),
-                }
-            )
-        ok = worst_ratio <= 1.0 + 1e-9
-    c_th = float(controller.c_theta)
-    return Claim(
-        id=cid,
-        equation="(14)",
-        subject=subject,
-        title="Worst case over the states (numerical evidence): |v| and |omega| against v_max and omega_max",
-        statement=r"\sup_{e}|v| \big/ v_{\max},\quad \sup_{e}|\omega| \big/ \omega_{\max}",
-        hypotheses=(rf"|x_e|, |y_e| \le {box:g},\ \theta_e \in [-\pi, \pi]",),
-        verdict=NUMERIC if ok else FAILS,
-        numbers={"points": rows, "worst_ratio": round(worst_ratio, 4)},
-        counterexample=None if ok else {"worst_ratio": round(worst_ratio, 6)},
-        note=(
-            f"Ipopt from {len(starts)} starts per admissible reference on the CasADi form of the law; a search, "
-            "not a proof (the proof is claim eq18-14). "
-            + ("No point exceeds v_max or omega_max." if ok else "A point exceeds a limit of (14).")
-            + f" With c_theta = {c_th:g} the theta_e term is at most tanh({c_th:g} pi) = "
-            f"{math.tanh(c_th * math.pi):.4f} of k_theta on theta_e in (-pi, pi] (for tanh), so omega stays "
-            "below its bound."
-        ),
-        seconds=w.seconds,
-    )
