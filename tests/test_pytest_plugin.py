@@ -99,6 +99,8 @@ def test_a_faulty_design_fails_one_item_and_the_junit_file_says_so(tmp_path):
         "designs.faulty.cftc.yaml.theorem1.robot-2.eq18c",
         "pyproject.toml.theorem1.paper.eq20",
         "pyproject.toml.theorem1.rational.eq20",
+        "pyproject.toml.theorem1.paper.verdict",
+        "pyproject.toml.theorem1.rational.verdict",
     } <= set(full), sorted(full)
     # What does not apply is skipped with its reason, never passed: the faulty fleet's safety analysis
     # (the robots overlap at t = 0) and the custom-shape claim of laws that use only tanh / rational.
@@ -110,10 +112,15 @@ def test_a_faulty_design_fails_one_item_and_the_junit_file_says_so(tmp_path):
         "designs.faulty.cftc.yaml.safety.verdict",
         "pyproject.toml.theorem1.paper.shapes",
         "pyproject.toml.theorem1.rational.shapes",
+        # laws of the form (15): the form-free (14) and zero-set claims are decided by eq18-14 and eq22-24
+        "pyproject.toml.theorem1.paper.eq14",
+        "pyproject.toml.theorem1.paper.zero-set",
+        "pyproject.toml.theorem1.rational.eq14",
+        "pyproject.toml.theorem1.rational.zero-set",
     }, sorted(skipped)
     assert "overlap at t = 0" in skipped["designs.faulty.cftc.yaml.safety.verdict"].get("message")
     assert "only the built-in shapes" in skipped["pyproject.toml.theorem1.paper.shapes"].get("message")
-    assert len(cases) == 13 + 18 + 7 + 2 * 10
+    assert len(cases) == 13 + 18 + 7 + 2 * 14  # per controller: 12 claims, the shapes, the overall verdict
 
 
 def _collect(cwd, *args):
@@ -147,7 +154,7 @@ def test_collection_is_cheap_and_computes_nothing(tmp_path):
     _, base = _collect(empty)  # pytest's and its plugins' own start-up on this machine, now
     r, took = _collect(proj)
     ids = [ln for ln in r.stdout.splitlines() if "::" in ln]
-    assert r.returncode == 0 and len(ids) == len(set(ids)) == 13 + 18 + 7 + 2 * 10, r.stdout
+    assert r.returncode == 0 and len(ids) == len(set(ids)) == 13 + 18 + 7 + 2 * 14, r.stdout
     # <= 2 s on an idle machine; on a loaded one, what collecting the example adds to pytest's start-up.
     assert took <= max(2.0, base + 1.0), (took, base)
 

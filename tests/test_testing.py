@@ -27,8 +27,12 @@ def _mutant(name):
 def test_assert_theorem1_returns_the_report_for_the_paper():
     rep = assert_theorem1(Kostic2009.paper_experiment(), "paper")
     assert rep.ok and any(c.id == "theorem1::paper::eq20" and c.verdict == "holds" for c in rep.checks)
-    assert "\n" not in repr(rep) and "all that apply hold, 1 not applicable" in repr(rep)
+    # not applicable: the form-free eq14 and zero-set (decided by eq18-14 and eq22-24 for (15)), and no extra shapes
+    assert "\n" not in repr(rep) and "all that apply hold, 3 not applicable" in repr(rep)
     assert "| `theorem1::paper::eq20` | holds |" in rep._repr_markdown_()
+    (verdict,) = [c for c in rep.checks if c.id == "theorem1::paper::verdict"]
+    # (32) is established under k_theta(t) > 0, an assumption on the references (|omega_ref| + 11 |v_ref| < 2)
+    assert verdict.verdict == "holds under assumptions" and "omega" in verdict.message
 
 
 def test_assert_theorem1_names_the_failing_claim_and_its_residual():
@@ -36,6 +40,8 @@ def test_assert_theorem1_names_the_failing_claim_and_its_residual():
         assert_theorem1(_mutant("dropped_y_term"), "mutant")
     msg = str(e.value)
     assert "theorem1::mutant::eq20" in msg and "FAILS" in msg and "residual" in msg and "should be 0" in msg
+    # the overall item fails too, naming the refuting claim: a CI gate passes only an established law
+    assert "theorem1::mutant::verdict" in msg and "refuted by" in msg and "mutant/eq20" in msg
 
 
 @pytest.mark.slow

@@ -169,7 +169,22 @@ def _raise_if_failed(report: DesignReport) -> DesignReport:
 # The ids are known before anything is computed (the pytest plugin collects them without SymPy);
 # tests/test_pytest_plugin.py checks them against what the derivations produce.
 MODEL_CHECK_IDS = ("eq4", "eq5", "eq16", "eq17", "eq12", "eq10a", "eq10b")
-_CONTROLLER_CHECK_IDS = ("eq19", "eq20", "eq20-sign", "eq25", "eq27", "eq22-24", "eq18-14", "worst-case", "backends")
+_CONTROLLER_CHECK_IDS = (
+    "hypotheses",
+    "eq19",
+    "eq20",
+    "eq20-sign",
+    "eq25",
+    "eq27",
+    "eq22-24",
+    "eq18-14",
+    "worst-case",
+    "eq14",
+    "zero-set",
+    "backends",
+)
+# The form-free claims, and the claim of the form (15) that decides the same hypothesis instead.
+_FORM_FREE = {"eq14": "eq18-14", "zero-set": "eq22-24"}
 
 
 def _slug(text: str) -> str:
@@ -178,7 +193,7 @@ def _slug(text: str) -> str:
 
 def controller_check_ids(name: str) -> list:
     """The ids of :func:`theorem1_checks` for one controller (without the model's), computed from nothing."""
-    return [f"theorem1::{_slug(name)}::{c}" for c in (*_CONTROLLER_CHECK_IDS, "shapes")]
+    return [f"theorem1::{_slug(name)}::{c}" for c in (*_CONTROLLER_CHECK_IDS, "shapes", "verdict")]
 
 
 def _claim_check(c, cid: str) -> Check:
@@ -228,11 +243,20 @@ def _controller_checks(controller, name: str) -> list:
         readable = ""
     except Exception as exc:  # noqa: BLE001 - the shapes cannot be decided: that check fails, with the reason
         readable = f"the law's unit shapes cannot be read ({type(exc).__name__}: {' '.join(str(exc).split())[:200]})"
-    shapes = derivations.shape_claims([(name, controller)], seen)
-    out = [
-        _claim_check(c, f"theorem1::{_slug(name)}::{_slug(c.id.split('/', 1)[1] if '/' in c.id else c.id)}")
-        for c in derivations.controller_claims(controller, name)
-    ]
+    used: dict = {}
+    shapes = derivations.shape_claims([(name, controller)], seen, used=used)
+    claims = derivations.controller_claims(controller, name)
+    by_key = {c.id.split("/", 1)[1] if "/" in c.id else c.id: c for c in claims}
+    out = []
+    for key in _CONTROLLER_CHECK_IDS:
+        cid = f"theorem1::{_slug(name)}::{key}"
+        if key in by_key:
+            out.append(_claim_check(by_key[key], cid))
+        elif key in _FORM_FREE:
+            # a law of the form (15): the hypothesis is decided by its own claim, so this item does not apply
+            out.append(Check(cid, key, "not applicable", f"decided by {_FORM_FREE[key]} for a law of the form (15)"))
+        else:
+            out.append(Check(cid, key, "fails", "the derivations produced no such claim for this law"))
     cid = f"theorem1::{_slug(name)}::shapes"
     claim = "every other unit shape of the dissipation terms is in S (9)"
     if readable:
@@ -247,7 +271,28 @@ def _controller_checks(controller, name: str) -> list:
         verdict = str(combine(*(c.verdict for c in parts)))
         msg = "; ".join(f"{c.id}: {c.message}" for c in bad) if bad else ", ".join(c.id for c in parts)
         out.append(Check(cid, claim, verdict, msg, bad[0].counterexample if bad else None))
+    out.append(_verdict_check(name, claims, list(seen.values()), used.get(name, [])))
     return out
+
+
+def _verdict_check(name: str, claims, shapes, shape_ids) -> Check:
+    """Theorem 1 as a whole for the law: passes only when established (every hypothesis proved).
+
+    A refuted law fails with the failing claims; a law that is not established (some hypothesis only
+    checked numerically, or not applicable with no form-free replacement) fails too, saying that
+    nothing was refuted, so a CI gate never passes what is not proved.
+    """
+    from derivations.verdict import ESTABLISHED, REFUTED, overall
+
+    v = overall([*shapes, *claims], name, shape_ids)
+    cid = f"theorem1::{_slug(name)}::verdict"
+    claim = "Theorem 1 established for the law (every hypothesis proved)"
+    if v.verdict == ESTABLISHED:
+        msg = "under assumptions on the references: " + "; ".join(v.assumptions) if v.assumptions else ""
+        return Check(cid, claim, "holds under assumptions" if v.assumptions else "holds", msg)
+    if v.verdict == REFUTED:
+        return Check(cid, claim, "fails", "refuted by " + ", ".join(v.failed))
+    return Check(cid, claim, "fails", "not established (nothing refuted): " + "; ".join(v.missing)[:600])
 
 
 def theorem1_checks(controller, name: str = "user", model: bool = True) -> DesignReport:
