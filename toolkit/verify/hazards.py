@@ -86,7 +86,7 @@ class SafetyReport:
     waits: dict = field(default_factory=dict)
     finish_time: dict = field(default_factory=dict)
     seconds: float = 0.0
-    sample_time: object = None  # toolkit.verify.sampling.SampleTimeBound.to_dict() of the desired references
+    sample_time: object = None  # toolkit.verify.sampling_fleet.FleetSampleTime.to_dict(): T* per robot
 
     @property
     def blocking(self) -> list:
@@ -140,11 +140,7 @@ class SafetyReport:
             )
         st = self.sample_time
         if st is not None:
-            out.append(
-                f"  sample time: T* = {st['t_star']:.4g} s (worst at v_ref = {st['worst_v_ref']:g} m/s, omega_ref = "
-                f"{st['worst_omega_ref']:g} rad/s{', rest' if st['worst_at_rest'] else ''}); checked numerically: "
-                "spectral radius of the exact ZOH linearisation < 1 below T*"
-            )
+            out += [f"  {line}" for line in st.get("lines", ())]  # toolkit.verify.sampling_fleet.FleetSampleTime
         for h in self.hazards:
             out.append(("  HAZARD " if h.blocking else "  note: ") + h.describe())
         for why in self.reasons:

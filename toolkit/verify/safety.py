@@ -255,20 +255,8 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
                     blocking=False,
                 )
             )
-    st = sample_time_validity(setup)
-    if st.t_star <= float(setup.sample_time):
-        hazards.append(
-            Hazard(
-                HazardKind.SAMPLE_TIME,
-                tuple(names),
-                None,
-                None,
-                f"T = {float(setup.sample_time):g} s >= T* = {st.t_star:.4g} s, where the exact ZOH linearisation at "
-                f"v_ref = {st.v_ref:g} m/s, omega_ref = {st.omega_ref:g} rad/s"
-                f"{' (rest)' if st.at_rest else ''} loses convergence (spectral radius >= 1)",
-                f"a sample time below {st.t_star:.4g} s, or smaller gains k_x c_x, k_theta c_theta",
-            )
-        )
+    st = sample_time_validity(setup, dry)
+    hazards.extend(st.hazards())
     blocking = [h for h in hazards if h.blocking]
     reasons = []
     if blocking:
@@ -316,31 +304,31 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
     )
 
 
-def sample_time_validity(setup):
-    """:func:`toolkit.verify.sampling.sample_time_bound` over the ranges of the desired references of ``setup``.
+def sample_time_validity(setup, dry=None):
+    """:func:`toolkit.verify.sampling_fleet.fleet_sample_time` over the operating points each robot's references visit.
 
-    ``v_ref`` in [0, max v_des] and ``|omega_ref|`` up to max |omega_des| (kept inside the limits (14)),
-    sampled on each robot's reference clock. Without turns on the spot the grid is restricted to
-    path-following points ``omega_ref = kappa v_ref`` (|kappa| up to the largest ratio seen); with
-    turns the whole box is searched. Numerical evidence (a local, linearised statement).
+    The points are ``(v_ref, omega_ref)`` at every sample instant ``k T``: the desired references
+    (turns on the spot carry their ramped ``omega_ref``, before the start the robot is at rest) and,
+    with a dry run ``dry``, the coordinated ones ``(P v_des, P omega_des)`` it produces. Each robot gets
+    its own T*, bound at a point it visits, never a pairing of one robot's speed with another's turn
+    rate. Numerical evidence (a local, linearised statement), see :mod:`toolkit.verify.sampling`.
     """
-    from toolkit.verify.sampling import sample_time_bound
+    from toolkit.verify.sampling_fleet import fleet_sample_time
 
-    refs, ctrl = setup.references, setup.controller
-    frac = np.linspace(0.0, 1.0, 401)
-    v_hi = w_hi = kappa = 0.0
-    turns = False
-    for f in frac:
-        _, _, _, _, v, w = refs.state_at(f * refs.duration)
-        av, aw = np.abs(v), np.abs(w)
-        v_hi, w_hi = max(v_hi, float(av.max())), max(w_hi, float(aw.max()))
-        turns = turns or bool(np.any((av < 1e-12) & (aw > 1e-12)))
-        moving = av > 1e-9
-        if moving.any():
-            kappa = max(kappa, float(np.max(aw[moving] / av[moving])))
-    v_hi = min(v_hi, 0.999 * float(ctrl.v_max))
-    w_hi = min(w_hi, 0.999 * float(ctrl.omega_max))
-    return sample_time_bound(ctrl, v_hi, w_hi, kappa_max=None if turns else kappa)
+    refs, ctrl, T = setup.references, setup.controller, float(setup.sample_time)
+    K = int(round(float(setup.duration) / T))
+    t = np.arange(K + 1) * T
+    _, v, w, _, _, _ = refs.desired(t)
+    source = "desired references"
+    if dry is not None:
+        k = dry.rates.shape[0]
+        _, _, _, _, vd, wd = refs.state_at(dry.tau[:k])
+        started = dry.t[:k, None] >= refs.start_time[None, :]
+        t = np.concatenate([t, dry.t[:k]])
+        v = np.vstack([v, np.where(started, vd * dry.rates, 0.0)])
+        w = np.vstack([w, np.where(started, wd * dry.rates, 0.0)])
+        source = "desired and coordinated (dry run) references"
+    return fleet_sample_time(ctrl, refs.names, t, v, w, T, source=source)
 
 
 def prediction_outcomes(report: SafetyReport, result) -> list:

@@ -16,11 +16,26 @@ At rest (``v_ref = omega_ref = 0``) the ``y_e`` column of ``A_d`` is exactly the
 lateral error is not controlled there (Theorem 1 covers neither case), its eigenvalue is 1 for
 every T, and the bound is taken over the remaining modes. In the linear range of the saturations
 those are ``x_e+ = (1 - T k_x c_x) x_e`` and ``theta_e+ = (1 - T k_theta c_theta) theta_e``, so at
-rest the loop loses convergence at ``T = 2 / max(k_x c_x, k_theta c_theta)`` (1 s for (32)).
+rest the loop loses convergence at ``T = 2 / max(k_x c_x, k_theta c_theta)`` (1 s for (32)). Near
+rest the lateral mode is slow, ``1 - O(T v_ref^2)`` or ``1 - O(T omega_ref^2)``, and rounds to 1:
+an eigenvalue within :data:`SLOW` of 1 at a point where both scheduled gains are positive is such a
+mode, and does not decide T* (with a gain <= 0 it does: that point converges at no T).
 
-What is shown: the spectral radius of the exact linearisation at the operating points of a grid
-over the reference ranges (local exponential stability of the sampled loop for references held
-constant at those points). It is numerical evidence for time-varying references, not a proof.
+*Search.* T walks up a geometric ladder ``t_min q^j`` (q = 1.5, plus the scenario's own sample time
+when given) to the first T where some operating point has spectral radius >= 1; the bracket is then
+bisected to ``rtol`` on the points that failed, and the answer is checked again on every point. At
+most ``len(ladder) + 31`` evaluations (55 for the defaults). T* is the largest T *verified*
+convergent (the bracket's lower end, rounded down by the tolerance): the claim is ``T < T*``, never
+``T <= T*`` (at T = 2/(k_x c_x) exactly the rest mode sits at -1).
+
+*Operating points.* :func:`sample_time_bound` searches a grid over reference ranges (only the points
+where the gains the law schedules stay positive, i.e. (18b)-(18c) hold); :func:`fleet_sample_time`
+the points ``(v_ref, omega_ref)`` each robot's references visit at the sample instants
+(:mod:`toolkit.verify.sampling_fleet`), so that the bound names the robot and the interval that bind.
+
+What is shown: the spectral radius of the exact linearisation at those operating points, at the
+ladder's T and at T* (local exponential stability of the sampled loop for references held constant
+at those points). It is numerical evidence for time-varying references, not a proof.
 """
 
 from __future__ import annotations
@@ -36,7 +51,19 @@ from toolkit.errors import ParameterError
 from toolkit.model.ops import CASADI
 from toolkit.model.unicycle import tracking_error, zoh_step
 
-__all__ = ["BoundStatus", "SampleTimeBound", "discrete_linearisation", "spectral_radius", "sample_time_bound"]
+__all__ = [
+    "BoundStatus",
+    "SampleTimeBound",
+    "discrete_linearisation",
+    "spectral_radius",
+    "sample_time_bound",
+    "SLOW",
+    "LADDER_RATIO",
+]
+
+SLOW = 1e-9  # |lambda - 1| below which an eigenvalue is a slow (near-rest) mode, when the gains are positive
+LADDER_RATIO = 1.5  # ratio of the geometric T ladder
+T_MIN = 1e-3  # smallest T searched [s]
 
 
 class BoundStatus(str, Enum):
@@ -44,6 +71,7 @@ class BoundStatus(str, Enum):
 
     FOUND = "spectral radius reaches 1 at T*"
     NOT_FOUND = "spectral radius stays below 1 up to the largest T searched"
+    NO_CONVERGENCE = "spectral radius >= 1 already at the smallest T searched: no sample time converges"
 
 
 @dataclass(frozen=True)
@@ -54,8 +82,8 @@ class SampleTimeBound:
     ----------
     status : BoundStatus
     t_star : float
-        T* [s]: for every T in (0, T*) the spectral radius is < 1 at every operating point of the grid
-        (``inf`` when NOT_FOUND).
+        T* [s]: at every T of the ladder below T* and at T* itself the spectral radius is < 1 at every
+        operating point; the statement is ``T < T*`` (``inf`` when NOT_FOUND, 0 when NO_CONVERGENCE).
     v_ref, omega_ref : float
         The operating point that first reaches spectral radius 1 [m/s, rad/s].
     at_rest : bool
@@ -69,7 +97,11 @@ class SampleTimeBound:
     kappa_max : float or None
         Curvature bound of path-following references, when the grid was restricted to them [1/m].
     radius_at : tuple of (float, float)
-        ``(T, max spectral radius)`` pairs visited by the scan and the bisection.
+        ``(T, max spectral radius)`` of every evaluation (its length is the number of evaluations).
+    excluded : int
+        Grid points left out because a gain the law schedules is <= 0 there ((18b)-(18c) fail).
+    t_bracket : (float, float)
+        The final bracket: convergent at the first, not at the second [s].
     """
 
     status: BoundStatus
@@ -83,6 +115,8 @@ class SampleTimeBound:
     grid: tuple
     kappa_max: float | None = None
     radius_at: tuple = ()
+    excluded: int = 0
+    t_bracket: tuple = (math.nan, math.nan)
 
     def to_dict(self) -> dict:
         return {
@@ -96,8 +130,10 @@ class SampleTimeBound:
             "omega_ref_range": list(self.omega_ref_range),
             "grid": list(self.grid),
             "kappa_max": self.kappa_max,
+            "excluded": self.excluded,
+            "evaluations": len(self.radius_at),
             "evidence": "spectral radius of the exact ZOH linearisation on a grid of constant references "
-            "(checked numerically, local)",
+            "(checked numerically, local); the statement is T < T*",
         }
 
 
@@ -115,6 +151,11 @@ def _jacobian_function(controller):
     e1 = ca.vertcat(*tracking_error(x1, y1, th1, xr1, yr1, thr1, ops=CASADI))
     jac = ca.substitute(ca.jacobian(e1, e), e, ca.DM.zeros(3))
     return ca.Function("A_d", [vr, wr, T], [jac])
+
+
+@lru_cache(maxsize=64)
+def _mapped(controller, n: int):
+    return _jacobian_function(controller).map(n)
 
 
 def discrete_linearisation(controller, v_ref: float, omega_ref: float, T: float) -> np.ndarray:
@@ -137,17 +178,139 @@ def discrete_linearisation(controller, v_ref: float, omega_ref: float, T: float)
     return np.asarray(_jacobian_function(controller)(v_ref, omega_ref, T), dtype=float)
 
 
-def _radius(A: np.ndarray, rest: bool) -> float:
-    if rest:
-        # y_e column is e_2 exactly at rest: eig(A) = {1} U eig(A without row/column 2).
-        if np.array_equal(A[:, 1], np.array([0.0, 1.0, 0.0])):
-            A = A[np.ix_([0, 2], [0, 2])]
-    return float(np.max(np.abs(np.linalg.eigvals(A))))
+def _gains_positive(controller, V, W) -> np.ndarray:
+    """True where every gain the law schedules is > 0 (all True for a law that schedules none)."""
+    gains = getattr(controller, "sector_gains", None)
+    if gains is None:
+        return np.ones(len(V), dtype=bool)
+    ok = np.ones(len(V), dtype=bool)
+    for g in gains(V, W):
+        ok &= np.broadcast_to(np.asarray(g, dtype=float), ok.shape) > 0
+    return ok
+
+
+def _radii(A: np.ndarray, slow_ok: np.ndarray) -> np.ndarray:
+    """Spectral radii of stacked (N, 3, 3) matrices, slow modes excluded where ``slow_ok``."""
+    ev = np.linalg.eigvals(A)
+    mag = np.abs(ev)
+    mag = np.where((np.abs(ev - 1.0) <= SLOW) & slow_ok[:, None], 0.0, mag)
+    return mag.max(axis=1)
+
+
+def _evaluate(controller, V, W, T, slow_ok) -> np.ndarray:
+    """Spectral radius at every ``(V[k], W[k])`` and sample time ``T[k]`` (arrays of one length)."""
+    n = len(V)
+    if n == 0:
+        return np.zeros(0)
+    raw = np.asarray(_mapped(controller, n)(V[None, :], W[None, :], np.asarray(T, dtype=float)[None, :]))
+    return _radii(raw.reshape(3, n, 3).transpose(1, 0, 2), slow_ok)
 
 
 def spectral_radius(controller, v_ref: float, omega_ref: float, T: float) -> float:
-    """Spectral radius of :func:`discrete_linearisation` (the structural y_e mode excluded at rest)."""
-    return _radius(discrete_linearisation(controller, v_ref, omega_ref, T), v_ref == 0 and omega_ref == 0)
+    """Spectral radius of :func:`discrete_linearisation` (slow near-rest modes excluded, see the module)."""
+    ok = _gains_positive(controller, np.array([float(v_ref)]), np.array([float(omega_ref)]))
+    return float(_radii(discrete_linearisation(controller, v_ref, omega_ref, T)[None], ok)[0])
+
+
+def _ladder(t_min: float, t_max: float, extra=()) -> np.ndarray:
+    n = int(math.ceil(math.log(t_max / t_min) / math.log(LADDER_RATIO)))
+    steps = t_min * LADDER_RATIO ** np.arange(n)
+    extra = [float(t) for t in extra if t_min < t < t_max]
+    return np.unique(np.concatenate([steps[steps < t_max], extra, [t_max]]))
+
+
+@dataclass(frozen=True)
+class _Search:
+    """Per group: status, T* (verified), bracket, the failing points at the bracket's top, evaluations."""
+
+    status: list
+    lo: np.ndarray
+    hi: np.ndarray
+    failing: list  # indices of the group's points that fail at hi
+    worst: np.ndarray  # one failing point per group (-1 when none)
+    radius_at: tuple
+
+
+def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=()) -> _Search:
+    """First crossing of spectral radius 1 per group of operating points (see the module docstring)."""
+    slow_ok = _gains_positive(controller, V, W)
+    ladder = _ladder(t_min, t_max, extra_T)
+    members = [np.flatnonzero(groups == g) for g in range(n_groups)]
+    status = [BoundStatus.NOT_FOUND] * n_groups
+    lo = np.zeros(n_groups)
+    hi = np.full(n_groups, math.inf)
+    failing = [np.zeros(0, dtype=int)] * n_groups
+    open_ = [g for g in range(n_groups) if len(members[g])]
+    visited = []
+    prev = 0.0
+    for T in ladder:  # 1. the ladder, until every group has crossed
+        if not open_:
+            break
+        idx = np.concatenate([members[g] for g in open_])
+        r = _evaluate(controller, V[idx], W[idx], np.full(len(idx), T), slow_ok[idx])
+        visited.append((float(T), float(r.max())))
+        bad = idx[r >= 1.0]
+        still = []
+        for g in open_:
+            fails = bad[groups[bad] == g]
+            if len(fails):
+                lo[g], hi[g], failing[g] = prev, T, fails
+                status[g] = BoundStatus.FOUND if prev > 0 else BoundStatus.NO_CONVERGENCE
+            else:
+                lo[g] = T
+                still.append(g)
+        open_ = still
+        prev = T
+    again = False
+    for _ in range(3):  # 2. bisection on the failing points; 3. check T* on every point, again if needed
+        todo = [g for g in range(n_groups) if status[g] is BoundStatus.FOUND]
+        while True:
+            todo = [g for g in todo if hi[g] - lo[g] > rtol * hi[g]]
+            if not todo:
+                break
+            mids = {g: 0.5 * (lo[g] + hi[g]) for g in todo}
+            idx = np.concatenate([failing[g] for g in todo])
+            Ts = np.concatenate([np.full(len(failing[g]), mids[g]) for g in todo])
+            r = _evaluate(controller, V[idx], W[idx], Ts, slow_ok[idx])
+            visited.append((float(np.min(Ts)), float(r.max())))
+            for g in todo:
+                sel = groups[idx] == g
+                if np.all(r[sel] < 1.0):
+                    lo[g] = mids[g]
+                else:
+                    hi[g], failing[g] = mids[g], idx[sel][r[sel] >= 1.0]
+        found = [g for g in range(n_groups) if status[g] is BoundStatus.FOUND]
+        if not found:
+            break
+        idx = np.concatenate([members[g] for g in found])
+        Ts = np.concatenate([np.full(len(members[g]), lo[g]) for g in found])
+        r = _evaluate(controller, V[idx], W[idx], Ts, slow_ok[idx])
+        visited.append((float(np.min(Ts)), float(r.max())))
+        again = False
+        for g in found:  # a point that fails at the bracket's bottom: a window the ladder stepped over
+            sel = groups[idx] == g
+            if np.any(r[sel] >= 1.0):
+                hi[g], failing[g] = lo[g], idx[sel][r[sel] >= 1.0]
+                lo[g] = max([t for t in ladder if t < hi[g]], default=0.0)
+                again = True
+                if lo[g] == 0.0:
+                    status[g] = BoundStatus.NO_CONVERGENCE
+        if not again:
+            break
+    if again:  # still a window after three rounds: fall back to the last ladder T verified on every point
+        for g in range(n_groups):
+            if status[g] is BoundStatus.FOUND:
+                lo[g] = max([t for t in ladder if t < hi[g]], default=0.0)
+    for g in range(n_groups):
+        if status[g] is BoundStatus.NO_CONVERGENCE:
+            lo[g] = 0.0
+    worst = np.array([int(failing[g][0]) if len(failing[g]) else -1 for g in range(n_groups)])
+    return _Search(status, lo, hi, failing, worst, tuple(visited))
+
+
+def _rest_closed_form(controller) -> float:
+    kx0, kth0 = controller.gains(0.0, 0.0)
+    return 2.0 / max(float(kx0) * float(controller.c_x), float(kth0) * float(controller.c_theta))
 
 
 def _operating_points(v_lo, v_hi, w_max, nv, nw, kappa_max=None):
@@ -163,6 +326,11 @@ def _operating_points(v_lo, v_hi, w_max, nv, nw, kappa_max=None):
     return V.ravel(), W.ravel()
 
 
+def _check_t(name, val, low=0.0):
+    if isinstance(val, bool) or not (isinstance(val, (int, float)) and math.isfinite(val) and val > low):
+        raise ParameterError(f"{name}: must be a finite number > {low:g}, got {val!r}")
+
+
 def sample_time_bound(
     controller,
     v_ref_max: float,
@@ -172,15 +340,16 @@ def sample_time_bound(
     t_max: float = 20.0,
     rtol: float = 1e-9,
     kappa_max: float | None = None,
+    t_min: float = T_MIN,
 ) -> SampleTimeBound:
     """The largest T* such that the linearised sampled loop converges at every operating point for T < T*.
 
     Operating points: a grid over ``v_ref in [v_ref_min, v_ref_max]`` and ``omega_ref in
     [-omega_ref_max, omega_ref_max]``, always including rest ``(0, 0)``; with ``kappa_max`` only the
     path-following points ``omega_ref = kappa v_ref`` with ``|kappa| <= kappa_max`` (a path reference
-    that stops has ``omega_ref = 0``, so turns on the spot are then excluded). The scan walks T upward
-    geometrically from a small value to the first T where the largest spectral radius is >= 1 and
-    bisects between the last convergent and the first non-convergent T.
+    that stops has ``omega_ref = 0``, so turns on the spot are then excluded). Grid points where a gain
+    the law schedules is <= 0 (e.g. ``k_theta = omega_max - |omega_ref| - k_y |v_ref|``, (18c)) are
+    left out and counted: no reference that satisfies Theorem 1's hypotheses visits them.
 
     Parameters
     ----------
@@ -197,6 +366,8 @@ def sample_time_bound(
         Relative width of the final bisection bracket.
     kappa_max : float, optional
         Largest path curvature [1/m]; restricts the grid to path-following references.
+    t_min : float
+        Smallest T searched [s].
 
     Returns
     -------
@@ -205,6 +376,10 @@ def sample_time_bound(
     for name, val in (("v_ref_max", v_ref_max), ("omega_ref_max", omega_ref_max), ("t_max", t_max)):
         if not (isinstance(val, (int, float)) and math.isfinite(val) and val >= 0):
             raise ParameterError(f"{name}: must be a finite number >= 0, got {val!r}")
+    _check_t("t_min", t_min)
+    if not t_min < t_max:
+        raise ParameterError(f"t_max: must be > t_min = {t_min:g} s, got {t_max!r}")
+    _check_t("rtol", rtol)
     if not v_ref_min <= v_ref_max:
         raise ParameterError(f"v_ref_min: must be <= v_ref_max = {v_ref_max}, got {v_ref_min}")
     if float(controller.v_max) <= max(abs(v_ref_min), v_ref_max):
@@ -223,43 +398,22 @@ def sample_time_bound(
         int(grid[1]),
         None if kappa_max is None else float(kappa_max),
     )
-    rest = (V == 0) & (W == 0)
-    f = _jacobian_function(controller).map(len(V))
-    visited = []
-
-    def worst(T):
-        A = np.asarray(f(V[None, :], W[None, :], np.full((1, len(V)), T)), dtype=float)  # (3, 3 N)
-        r = np.array([_radius(A[:, 3 * k : 3 * k + 3], bool(rest[k])) for k in range(len(V))])
-        k = int(np.argmax(r))
-        visited.append((float(T), float(r[k])))
-        return float(r[k]), k
-
-    kx0, kth0 = controller.gains(0.0, 0.0)
-    rest_cf = 2.0 / max(float(kx0) * float(controller.c_x), float(kth0) * float(controller.c_theta))
-    lo, hi = 0.0, 1e-3
-    r, k = worst(hi)
-    while r < 1.0 and hi < t_max:
-        lo, hi = hi, min(hi * 1.25, t_max)
-        r, k = worst(hi)
+    keep = _gains_positive(controller, V, W)
+    V, W = V[keep], W[keep]
+    s = _search(controller, V, W, np.zeros(len(V), dtype=int), 1, float(t_min), float(t_max), float(rtol))
     common = dict(
-        rest_closed_form=rest_cf,
+        rest_closed_form=_rest_closed_form(controller),
         v_ref_range=(float(v_ref_min), float(v_ref_max)),
         omega_ref_range=(-float(omega_ref_max), float(omega_ref_max)),
         grid=tuple(int(g) for g in grid),
         kappa_max=kappa_max,
+        radius_at=s.radius_at,
+        excluded=int(np.count_nonzero(~keep)),
+        t_bracket=(float(s.lo[0]), float(s.hi[0])),
     )
-    if r < 1.0:
-        return SampleTimeBound(
-            BoundStatus.NOT_FOUND, math.inf, math.nan, math.nan, False, radius_at=tuple(visited), **common
-        )
-    k_bad = k
-    while hi - lo > rtol * hi:
-        mid = 0.5 * (lo + hi)
-        r, k = worst(mid)
-        if r < 1.0:
-            lo = mid
-        else:
-            hi, k_bad = mid, k
+    if s.status[0] is BoundStatus.NOT_FOUND:
+        return SampleTimeBound(BoundStatus.NOT_FOUND, math.inf, math.nan, math.nan, False, **common)
+    k = int(s.worst[0])
     return SampleTimeBound(
-        BoundStatus.FOUND, hi, float(V[k_bad]), float(W[k_bad]), bool(rest[k_bad]), radius_at=tuple(visited), **common
+        s.status[0], float(s.lo[0]), float(V[k]), float(W[k]), bool(V[k] == 0 and W[k] == 0), **common
     )
