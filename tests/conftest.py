@@ -31,8 +31,8 @@ def line_arc_line_path() -> Path:
 
 @pytest.fixture
 def paper_limits() -> ProfileLimits:
-    """The paper's limits with the headroom of (18c) for k_y = 11 and a_max 0.5 m/s^2."""
-    return ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5)
+    """The paper's limits with the headroom of (18c) for k_y = 11 and a_max 0.5 m/s^2 (no margins m_x, m_theta)."""
+    return ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5, m_x=0.0, m_theta=0.0)
 
 
 @pytest.fixture

@@ -132,7 +132,26 @@ def test_profile_takes_the_18c_headroom_from_the_controller_and_k_y_0_opts_out(t
     peaks = {}
     for extra in ([], ["--k-y", "0"]):
         out = tmp_path / f"o{len(extra)}.json"
-        assert main(["profile", str(p), "--v-max", "0.1", "--omega-max", "2", "-o", str(out), *extra]) == 0
+        assert (
+            main(
+                [
+                    "profile",
+                    str(p),
+                    "--v-max",
+                    "0.1",
+                    "--omega-max",
+                    "2",
+                    "-o",
+                    str(out),
+                    "--m-x",
+                    "0",
+                    "--m-theta",
+                    "0",
+                    *extra,
+                ]
+            )
+            == 0
+        )
         capsys.readouterr()
         d = json.loads(out.read_text())
         on_arc = [v for s, v in zip(d["s"], d["v"]) if 0.5 + 0.01 < s < 0.5 + 0.1 * 3.14159 - 0.01]

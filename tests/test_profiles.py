@@ -7,7 +7,12 @@ import pytest
 
 from toolkit import Arc, InfeasibleError, Line, ParameterError, Path, ProfileLimits, knot_grid, plan_profile
 from toolkit.paths.profiles import solve_nlp, sweep
-from toolkit.paths.profiles.limits import CAP_NAMES
+from toolkit.paths.profiles.limits import CAP_NAMES, PROFILE_DEFAULTS
+
+
+def Limits(**kw) -> ProfileLimits:
+    """The limits as given, without the default headroom m_x, m_theta (the closed forms below assume none)."""
+    return ProfileLimits(**{"m_x": 0.0, "m_theta": 0.0, **kw})
 
 
 def assert_within_limits(path, prof, limits, rtol=1e-9):
@@ -25,7 +30,7 @@ def assert_within_limits(path, prof, limits, rtol=1e-9):
 
 def test_trapezoid_on_a_line_is_exact_on_an_aligned_grid():
     path = Path((0, 0, 0), [Line(1.0)])
-    lim = ProfileLimits(v_max=0.1, omega_max=2.0, a_max=0.5)
+    lim = Limits(v_max=0.1, omega_max=2.0, a_max=0.5)
     prof = plan_profile(path, lim, grid=101)  # ds = 0.01 m = the ramp length v^2 / (2 a)
     assert abs(prof.traversal_time - (1.0 / 0.1 + 0.1 / 0.5)) < 1e-12
     assert prof.active[1:-1].count("v_max") == 99
@@ -33,16 +38,16 @@ def test_trapezoid_on_a_line_is_exact_on_an_aligned_grid():
 
 def test_triangle_on_a_short_line():
     path = Path((0, 0, 0), [Line(0.004)])
-    lim = ProfileLimits(v_max=0.1, omega_max=2.0, a_max=0.5)
+    lim = Limits(v_max=0.1, omega_max=2.0, a_max=0.5)
     prof = plan_profile(path, lim, grid=3)  # peak at the midpoint: v = sqrt(a L) < v_max
     assert abs(prof.traversal_time - 2 * math.sqrt(0.004 / 0.5)) < 1e-14
 
 
 def test_capped_speed_on_an_arc_is_the_18c_headroom():
     path = Path((0, 0, 0), [Arc(0.1, math.pi / 2)])
-    lim0 = ProfileLimits(v_max=0.1, omega_max=2.0)
+    lim0 = Limits(v_max=0.1, omega_max=2.0)
     cap = 2.0 / (1 / 0.1 + 11.0)  # (|kappa| + k_y) v <= omega_max
-    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, v_start=cap, v_end=cap)
+    lim = Limits(v_max=0.1, omega_max=2.0, k_y=11.0, v_start=cap, v_end=cap)
     prof = plan_profile(path, lim, grid=50)
     assert np.allclose(prof.v, cap, rtol=0, atol=1e-16)
     assert abs(prof.traversal_time - path.length / cap) < 1e-13
@@ -64,7 +69,7 @@ def line_arc_time(L1, R, L2, v_max, a, cap):
 def test_line_arc_line_converges_to_the_closed_form_at_first_order():
     R, a = 0.1, 0.5
     path = Path((0, 0, 0), [Line(0.5), Arc(R, math.pi / 2), Line(0.5)])
-    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=a)
+    lim = Limits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=a)
     exact = line_arc_time(0.5, R, 0.5, 0.1, a, 2.0 / (1 / R + 11.0))
     ns = np.array([100, 200, 400, 800, 1600, 3200])
     err = np.array([plan_profile(path, lim, grid=int(n)).traversal_time - exact for n in ns])
@@ -75,7 +80,7 @@ def test_line_arc_line_converges_to_the_closed_form_at_first_order():
 
 
 def test_dense_resampling_obeys_all_limits(line_arc_line_path):
-    lim = ProfileLimits(
+    lim = Limits(
         v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.2, a_lat=0.04, axle=0.052, v_wheel=0.11, m_x=0.005, m_theta=0.1
     )
     prof = plan_profile(line_arc_line_path, lim, grid=300)
@@ -85,7 +90,7 @@ def test_dense_resampling_obeys_all_limits(line_arc_line_path):
 
 def test_alpha_max_limits_acceleration_inside_arcs():
     path = Path((0, 0, 0), [Arc(0.5, math.pi)])
-    lim = ProfileLimits(v_max=0.1, omega_max=2.0, a_max=0.5, alpha_max=0.2)
+    lim = Limits(v_max=0.1, omega_max=2.0, a_max=0.5, alpha_max=0.2)
     prof = plan_profile(path, lim, grid=200)
     kappa = 2.0
     assert np.max(np.abs(kappa * prof.a)) <= 0.2 * (1 + 1e-12)
@@ -119,9 +124,9 @@ def test_toppra_agrees_with_the_sweep(line_arc_line_path):
     from toolkit.paths.profiles.toppra_ref import toppra_profile
 
     for lim in (
-        ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5),
-        ProfileLimits(v_max=0.3, omega_max=1.0, k_y=2.0, a_max=0.05),
-        ProfileLimits(v_max=0.2, omega_max=2.0, k_y=11.0, a_max=0.1, v_start=0.05),
+        Limits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5),
+        Limits(v_max=0.3, omega_max=1.0, k_y=2.0, a_max=0.05),
+        Limits(v_max=0.2, omega_max=2.0, k_y=11.0, a_max=0.1, v_start=0.05),
     ):
         g = knot_grid(line_arc_line_path, 400)
         ours = sweep(g, lim).traversal_time
@@ -166,7 +171,7 @@ def test_nlp_is_built_once_per_grid_size(line_arc_line_path, paper_limits):
     ],
 )
 def test_infeasible_requests_name_cause_and_place(line_arc_line_path, limits, match):
-    lim = ProfileLimits(**{**dict(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5), **limits})
+    lim = Limits(**{**dict(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5), **limits})
     with pytest.raises(InfeasibleError, match=match):
         plan_profile(line_arc_line_path, lim)
 
@@ -182,7 +187,7 @@ def test_infeasible_requests_name_cause_and_place(line_arc_line_path, limits, ma
 )
 def test_bad_limits_name_the_field(kwargs, match):
     with pytest.raises(ParameterError, match=match):
-        ProfileLimits(**kwargs)
+        Limits(**kwargs)
 
 
 def test_sweep_refuses_jerk(line_arc_line_path, paper_limits):
@@ -209,7 +214,7 @@ CASES = yaml.safe_load((pathlib.Path(__file__).parent / "data" / "profile_cases.
 @pytest.mark.parametrize("case", CASES, ids=[c["name"] for c in CASES])
 def test_nasty_profile_cases(case):
     path = Path.from_dict(case["path"])
-    lim = ProfileLimits(**case["limits"])
+    lim = Limits(**case["limits"])
     if "error" in case:
         with pytest.raises(InfeasibleError, match=case["error"].replace("(", r"\(").replace(")", r"\)")):
             plan_profile(path, lim)
@@ -236,7 +241,7 @@ segment = st.one_of(
 )
 def test_sweep_obeys_every_limit_and_matches_the_nlp(segs, v_max, w_max, k_y, a_max):
     path = Path((0.0, 0.0, 0.0), segs)
-    lim = ProfileLimits(v_max=v_max, omega_max=w_max, k_y=k_y, a_max=a_max)
+    lim = Limits(v_max=v_max, omega_max=w_max, k_y=k_y, a_max=a_max)
     g = knot_grid(path, 80)
     prof = sweep(g, lim)
     assert_within_limits(path, prof, lim)
@@ -265,7 +270,7 @@ def clothoid_path(line_arc_line_path):
 
 @pytest.mark.parametrize("alpha", [0.05, 0.5])
 def test_clothoid_profiles_sweep_feasible_nlp_reference_toppra_agrees(clothoid_path, alpha):
-    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, m_theta=0.05, a_max=0.5, alpha_max=alpha)
+    lim = Limits(v_max=0.1, omega_max=2.0, k_y=11.0, m_theta=0.05, a_max=0.5, alpha_max=alpha)
     g = knot_grid(clothoid_path, 400)
     sw, nlp = sweep(g, lim), solve_nlp(g, lim)
     # Both keep |kappa' v^2 + kappa a| <= alpha_max at both ends of every interval, hence on all of it (affine).
@@ -283,7 +288,7 @@ def test_clothoid_profiles_sweep_feasible_nlp_reference_toppra_agrees(clothoid_p
 
 
 def test_toppra_nlp_gap_on_clothoids_shrinks_with_the_grid(clothoid_path):
-    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5, alpha_max=0.05)
+    lim = Limits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.5, alpha_max=0.05)
     gaps = []
     for n in (100, 400):
         g = knot_grid(clothoid_path, n)
@@ -292,7 +297,7 @@ def test_toppra_nlp_gap_on_clothoids_shrinks_with_the_grid(clothoid_path):
 
 
 def test_caps_hold_between_grid_points_on_clothoids(clothoid_path):
-    lim = ProfileLimits(v_max=0.1, omega_max=0.4, k_y=0.0, a_max=0.5)
+    lim = Limits(v_max=0.1, omega_max=0.4, k_y=0.0, a_max=0.5)
     prof = plan_profile(clothoid_path, lim, grid=120)
     s = np.linspace(0, clothoid_path.length, 20001)
     omega = np.abs(clothoid_path.curvature(s)) * prof(s)
@@ -304,7 +309,7 @@ def test_kappa_prime_term_is_in_the_cap(clothoid_path):
     from toolkit.paths.chain import Clothoid
 
     p = Path((0, 0, 0), [Line(0.3), Clothoid(0.02, 0.0, 2.0), Clothoid(0.02, 2.0, 0.0), Line(0.3)])
-    lim = ProfileLimits(v_max=0.1, omega_max=2.0, a_max=1.0, alpha_max=0.3)
+    lim = Limits(v_max=0.1, omega_max=2.0, a_max=1.0, alpha_max=0.3)
     g = knot_grid(p, 300)
     prof = sweep(g, lim)
     dk = np.abs(g.dkappa)
@@ -336,9 +341,9 @@ def test_turn_needs_headroom_for_k_theta():
 
 
 def test_alpha_max_has_a_finite_default():
-    lim = ProfileLimits(v_max=0.1, omega_max=2.0)
+    lim = Limits(v_max=0.1, omega_max=2.0)
     assert lim.alpha_max == ALPHA_MAX_DEFAULT and math.isfinite(ALPHA_MAX_DEFAULT)
-    assert lim.turn_rate == 2.0 and ProfileLimits(v_max=0.1, omega_max=2.0, m_theta=0.5).turn_rate == 1.5
+    assert lim.turn_rate == 2.0 and Limits(v_max=0.1, omega_max=2.0, m_theta=0.5).turn_rate == 1.5
 
 
 @pytest.mark.parametrize("solver", ["sweep", "casadi"])
@@ -346,7 +351,7 @@ def test_paths_with_turns_stop_turn_and_go(solver):
     from toolkit.paths.chain import Clothoid
 
     p = Path((0, 0, 0), [Line(0.3), Turn(math.pi / 2), Clothoid(0.1, 0.0, 5.0), Arc(0.2, 1.0), Turn(-1.0), Line(0.2)])
-    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, m_theta=0.5, a_max=0.05, alpha_max=1.0)
+    lim = Limits(v_max=0.1, omega_max=2.0, k_y=11.0, m_theta=0.5, a_max=0.05, alpha_max=1.0)
     prof = plan_profile(p, lim, solver=solver, grid=300)
     assert np.all(np.diff(prof.t) > 0)
     on_turn = np.diff(prof.s) == 0
@@ -368,12 +373,12 @@ def test_paths_with_turns_stop_turn_and_go(solver):
 def test_a_start_speed_into_a_turn_is_refused():
     p = Path((0, 0, 0), [Turn(1.0), Line(0.3)])
     with pytest.raises(InfeasibleError, match="v_start = 0.05 m/s: the path starts with a turn"):
-        plan_profile(p, ProfileLimits(v_max=0.1, omega_max=2.0, m_theta=0.1, v_start=0.05))
+        plan_profile(p, Limits(v_max=0.1, omega_max=2.0, m_theta=0.1, v_start=0.05))
 
 
 @pytest.mark.parametrize("alpha,binds", [(0.05, True), (5.0, False)])
 def test_auto_takes_the_nlp_exactly_where_the_conservative_bound_binds(clothoid_path, alpha, binds):
-    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.05, alpha_max=alpha)
+    lim = Limits(v_max=0.1, omega_max=2.0, k_y=11.0, a_max=0.05, alpha_max=alpha)
     g = knot_grid(clothoid_path, 300)
     sw, nlp = sweep(g, lim), solve_nlp(g, lim)
     auto = plan_profile(clothoid_path, lim, grid=300)
@@ -383,3 +388,97 @@ def test_auto_takes_the_nlp_exactly_where_the_conservative_bound_binds(clothoid_
         assert nlp.traversal_time < sw.traversal_time * (1 - 1e-3)
     else:  # nothing conservative binds: the sweep is the exact problem's optimum
         assert abs(nlp.traversal_time - sw.traversal_time) < 1e-6 * sw.traversal_time
+
+
+# ---------------------------------------------------------------- defaults, caps, the sampled reference of a turn
+def test_one_set_of_defaults_keeps_v_ref_below_v_max_and_headroom_for_turns():
+    from toolkit.paths.profiles.series import sampled_reference
+
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0)
+    assert lim.m_x == PROFILE_DEFAULTS.m_x(0.1) == 0.005 and lim.m_theta == PROFILE_DEFAULTS.m_theta(2.0) == 0.5
+    assert lim.alpha_max == PROFILE_DEFAULTS.alpha_max == 2.0 and lim.turn_rate == 1.5
+    prof = plan_profile(Path((0, 0, 0), [Line(1.0)]), lim)
+    # (18b) strict: the peak is v_max - m_x, so k_x = v_max - v_ref >= m_x > 0 everywhere.
+    assert prof.v.max() == pytest.approx(0.1 - 0.005, abs=1e-12) and 0.1 - prof.v.max() >= 0.005 - 1e-12
+    ref = sampled_reference(
+        Path((0, 0, 0), [Line(0.2), Turn(math.pi / 2), Line(0.2)]),
+        plan_profile(Path((0, 0, 0), [Line(0.2), Turn(math.pi / 2), Line(0.2)]), lim),
+        0.04,
+    )
+    assert np.max(np.abs(ref["omega_ref"])) == pytest.approx(2.0 - 0.5)  # k_theta >= m_theta at the turn
+
+
+def test_v_max_minus_m_x_and_the_wheel_cap_in_closed_form():
+    W, vw = 0.053, 0.095
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=0.0, m_x=0.013, m_theta=0.0, axle=W, v_wheel=vw)
+    kappa = np.array([0.0, 1.0, 5.0, -12.5])
+    caps = dict(zip(CAP_NAMES, lim.speed_caps(kappa)))
+    assert np.array_equal(caps["v_max"], np.full(4, 0.1 - 0.013))
+    # |v| + (W/2) |kappa| |v| <= v_wheel, the outer wheel: v <= v_wheel / (1 + W |kappa| / 2)
+    assert np.allclose(caps["wheel"], vw / (1 + 0.5 * W * np.abs(kappa)), rtol=1e-15, atol=0)
+    path = Path((0, 0, 0), [Line(0.3), Arc(0.08, math.pi / 2), Line(0.3)])
+    prof = plan_profile(path, lim, grid=400)
+    k = np.abs(path.curvature(prof.s))
+    assert np.all(prof.v * (1 + 0.5 * W * k) <= vw * (1 + 1e-9))
+    assert np.any(np.isclose(prof.v * (1 + 0.5 * W * k), vw, rtol=1e-9) & (k > 0))  # binding on the arc
+    assert prof.v.max() <= 0.1 - 0.013 + 1e-12 and np.any(np.isclose(prof.v, 0.1 - 0.013, rtol=1e-12))
+
+
+@pytest.mark.parametrize("T", [0.04, 0.1, 0.013])
+def test_the_sampled_reference_carries_the_ramped_turn(T):
+    from toolkit.paths.profiles.series import sampled_reference
+
+    al, m_theta = 2.0, 0.5
+    path = Path((0, 0, 0), [Line(0.3), Turn(-math.pi / 2), Line(0.3)])
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=11.0, m_theta=m_theta, a_max=0.1, alpha_max=al)
+    prof = plan_profile(path, lim)
+    ref = sampled_reference(path, prof, T)
+    t, th, v, w = ref["t"], ref["theta_ref"], ref["v_ref"], ref["omega_ref"]
+    spin = v == 0
+    assert np.min(w) == pytest.approx(-(2.0 - m_theta))  # the turn reaches omega_turn = omega_max - m_theta
+    dt = np.diff(t)
+    # theta_ref is continuous: no jump of -90 deg in one sample; each step is the integral of the ramp.
+    assert np.max(np.abs(np.diff(th))) <= (2.0 - m_theta) * T + 1e-12
+    assert np.all(np.abs(np.diff(th) - 0.5 * (w[1:] + w[:-1]) * dt) <= al * dt**2 / 4 + 1e-12)
+    assert np.all(np.abs(np.diff(w)) <= al * dt + 1e-12)  # omega_ref ramps at alpha_max, never jumps
+    assert th[-1] == pytest.approx(-math.pi / 2, abs=1e-12)
+    # No standstill: between the start and the end, v_ref = omega_ref = 0 at one sample at most per junction.
+    still = np.flatnonzero(spin & (w == 0))[1:-1]
+    assert len(still) <= 2 and np.all(np.diff(still) > 1)
+    # The turn takes its closed-form time: ramps W/alpha and a cruise (A - W^2/alpha)/W.
+    W, A = 2.0 - m_theta, math.pi / 2
+    turning = t[spin & (w != 0)]
+    assert turning[-1] - turning[0] == pytest.approx(2 * W / al + (A - W * W / al) / W, abs=2 * T)
+
+
+def test_cli_profile_uses_the_defaults_and_names_the_flag(tmp_path, capsys):
+    import json
+
+    from toolkit.cli.app import main
+
+    f = tmp_path / "turn.yaml"
+    f.write_text("start: [0, 0, 0]\nsegments:\n  - line: 0.3\n  - turn: {angle: 90}\n  - line: 0.2\n")
+    out = tmp_path / "p.json"
+    assert main(["profile", str(f), "--v-max", "0.1", "--omega-max", "2", "-o", str(out)]) == 0
+    lim = json.loads(out.read_text())["limits"]
+    assert lim["m_x"] == PROFILE_DEFAULTS.m_x(0.1) and lim["m_theta"] == PROFILE_DEFAULTS.m_theta(2.0)
+    assert lim["alpha_max"] == PROFILE_DEFAULTS.alpha_max
+    capsys.readouterr()
+    code = main(["profile", str(f), "--v-max", "0.1", "--omega-max", "2", "--m-theta", "0", "-o", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and "set --m-theta > 0" in err and "Traceback" not in err
+    with pytest.raises(SystemExit):
+        main(["profile", "--help"])
+    assert PROFILE_DEFAULTS.describe() in " ".join(capsys.readouterr().out.split())
+
+
+def test_scenario_profiles_take_the_same_turn_default():
+    from toolkit.scenarios.schema import scenario_from_dict
+
+    robot = {"name": "a", "path": {"start": [0, 0, 0], "segments": [{"line": 0.2}, {"turn": {"angle": 90}}]}}
+    for prof in ({"constant": 0.05}, {"segments": [0.05]}, {"optimal": {}}):
+        sc = scenario_from_dict({"duration": 30, "robots": [{**robot, "profile": prof}]})
+        w = np.max(np.abs(sc.robots[0].profile.w))
+        assert w == pytest.approx(2.0 - PROFILE_DEFAULTS.m_theta(2.0)), prof
+    opt = scenario_from_dict({"duration": 30, "robots": [{**robot, "profile": {"optimal": {}}}]}).robots[0].profile
+    assert opt.limits.m_x == PROFILE_DEFAULTS.m_x(0.1) and opt.v.max() < 0.1

@@ -67,7 +67,7 @@ def test_assert_scenario_holds_for_the_paper_and_fails_with_a_counterexample(tmp
 
 def test_assert_profile_checks_the_limits_independently():
     path = Path((0, 0, 0), [Line(0.5), Arc(0.2, math.pi / 2), Line(0.5)])
-    rep = assert_profile(path, ProfileLimits(v_max=0.1, omega_max=2, k_y=11, a_max=0.5))
+    rep = assert_profile(path, ProfileLimits(v_max=0.1, omega_max=2, k_y=11, a_max=0.5, m_x=0.0, m_theta=0.0))
     prof = rep.result
     # on the arc the (18c) cap binds: (1/0.2 + 11) v <= 2  ->  v <= 0.125, so v_max 0.1 binds there too
     assert abs(prof.traversal_time - 13.3422) < 1e-3

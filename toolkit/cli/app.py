@@ -29,6 +29,7 @@ from toolkit.cli.common import (
     _UsageError,
 )
 from toolkit.errors import ParameterError, ToolkitError
+from toolkit.paths.profiles.limits import PROFILE_DEFAULTS
 
 __all__ = ["build_parser", "main"]
 
@@ -121,7 +122,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Generate a velocity profile v_des(s) for a path YAML file. Caps: v <= v_max - m_x, "
         "|kappa| v <= omega_max, (|kappa| + k_y) v <= omega_max - m_theta (Theorem 1's "
         "headroom for the controller gain k_y), optional lateral/wheel limits; "
-        "|a| <= a_max; jerk with --solver casadi.",
+        "|a| <= a_max; jerk with --solver casadi. Defaults (the API's and scenarios' too): "
+        + PROFILE_DEFAULTS.describe()
+        + ".",
         epilog="Example: cftc profile path.yaml --v-max 0.1 --omega-max 2 --k-y 11 --a-max 0.5 "
         "-o profile.json --plot profile.png",
     )
@@ -158,9 +161,19 @@ def build_parser() -> argparse.ArgumentParser:
         help="override the controller's k_y [rad/m]; --k-y 0 opts out of the (18c) headroom "
         "(default: the --controller's k_y)",
     )
-    f.add_argument("--m-x", type=num("--m-x", nonneg=True), default=0.0, help="headroom left for k_x, (18b) [m/s]")
     f.add_argument(
-        "--m-theta", type=num("--m-theta", nonneg=True), default=0.0, help="headroom left for k_theta, (18c) [rad/s]"
+        "--m-x",
+        type=num("--m-x", nonneg=True),
+        default=None,
+        help=f"headroom left for k_x, (18b): v <= v_max - m_x [m/s] (default: {PROFILE_DEFAULTS.m_x_fraction:g} v_max, "
+        "so v_ref < v_max and k_x > 0; 0 reaches v_max, where k_x = 0)",
+    )
+    f.add_argument(
+        "--m-theta",
+        type=num("--m-theta", nonneg=True),
+        default=None,
+        help=f"headroom left for k_theta, (18c) [rad/s]; turns on the spot peak at omega_max - m_theta (default: "
+        f"{PROFILE_DEFAULTS.m_theta_fraction:g} omega_max)",
     )
     f.add_argument("--a-max", type=num("--a-max"), help="tangential acceleration limit [m/s^2] (default: unlimited)")
     f.add_argument("--a-lat", type=num("--a-lat"), help="lateral acceleration limit [m/s^2] (default: none)")
@@ -169,7 +182,9 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument(
         "--alpha-max",
         type=num("--alpha-max"),
-        help="angular acceleration limit inside segments [rad/s^2] (default: none)",
+        default=PROFILE_DEFAULTS.alpha_max,
+        help="angular acceleration limit inside segments and on the ramps of turns on the spot [rad/s^2] "
+        f"(default: {PROFILE_DEFAULTS.alpha_max:g})",
     )
     f.add_argument("--jerk-max", type=num("--jerk-max"), help="jerk limit [m/s^3] (CasADi solver; default: none)")
     f.add_argument("--v-start", type=num("--v-start", nonneg=True), default=0.0, help="start speed [m/s] (default 0)")

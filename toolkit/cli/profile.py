@@ -33,6 +33,20 @@ def _profile_k_y(args) -> float:
     return k_y
 
 
+_FLAGS = {"m_theta": "--m-theta", "m_x": "--m-x", "alpha_max": "--alpha-max"}
+
+
+def _with_flags(exc):
+    """The same error, its field names (``m_theta``) replaced by the command line's flags (``--m-theta``)."""
+    import re
+
+    msg = re.sub(r"(?<![\w-])(m_theta|m_x|alpha_max)(?![\w])", lambda m: _FLAGS[m.group(1)], str(exc))
+    out = type(exc).__new__(type(exc))
+    out.__dict__.update(exc.__dict__)
+    out.args = (msg,)
+    return out
+
+
 def _limits_from_args(args):
     from toolkit.paths.profiles import ProfileLimits
 
@@ -66,6 +80,7 @@ def _json_document(data: dict) -> str:
 
 def cmd_profile(args) -> int:
     from toolkit.cli import guard as cli_guard
+    from toolkit.errors import InfeasibleError
     from toolkit.paths.chain import load_path
     from toolkit.paths.profiles import plan_profile
 
@@ -77,7 +92,10 @@ def cmd_profile(args) -> int:
         ),
         "--grid",
     )
-    prof = plan_profile(path, limits, solver=args.solver, grid=args.grid, smooth=args.smooth)
+    try:
+        prof = plan_profile(path, limits, solver=args.solver, grid=args.grid, smooth=args.smooth)
+    except InfeasibleError as exc:  # its remedy names the limits' fields: name the flags instead
+        raise _with_flags(exc) from None
     stage = Staging()
     reference = None
     if args.sample_time is not None:

@@ -51,8 +51,12 @@ robots:                              # non-empty list; names unique             
     profile: {constant: 0.05, a_max: 0.05}   # (required) exactly one of:
                                      #   {constant: v [m/s], a_max: [m/s^2] (default 0.05)}
                                      #   {segments: [v1, v2, ...] one speed per path segment [m/s], a_max}
-                                     #   {optimal: {v_max, a_max: 0.05, m_x: 0.005, m_theta: 0.05, a_lat, jerk_max,
+                                     #   {optimal: {v_max, a_max: 0.05, m_x, m_theta, alpha_max, a_lat, jerk_max,
                                      #              grid: 500}}  (v_max default robot.v_max; a_lat, jerk_max none)
+                                     # every kind takes m_theta and alpha_max for its turns on the spot
+                                     # (omega_turn = omega_max - m_theta). Profile defaults (one set, as in
+                                     # `cftc profile --help` and the API's ProfileLimits):
+                                     #   {defaults}
     start_time: 0.0                  # when the reference starts [s], >= 0
     offset: [0.0, 0.0, 0.0]          # initial pose minus the reference start: dx [m], dy [m], dheading [deg]
 """
@@ -75,6 +79,14 @@ task_seconds: 1.0                    # target length of one task [s], > 0
 settle_tolerance: 0.005              # position error below which a robot counts as settled [m], > 0
 """
 
+
+def _with_profile_defaults(text: str) -> str:
+    from toolkit.paths.profiles.limits import PROFILE_DEFAULTS
+
+    return text.replace("{defaults}", PROFILE_DEFAULTS.describe())
+
+
+SCENARIO = _with_profile_defaults(SCENARIO)
 FORMATS = {"scenario": SCENARIO, "path": PATH, "campaign": CAMPAIGN}
 
 

@@ -102,6 +102,8 @@ class Trajectory:
         lim = ProfileLimits(
             v_max=max(float(np.max(self.v)), 1e-9) * (1 + 1e-12) + 1e-12,
             omega_max=max(float(np.max(np.abs(self.omega))), 1e-9) * 2 + 1.0,
+            m_x=0.0,  # a record of the samples' own rates, not limits with headroom
+            m_theta=0.0,
         )
         return Profile(
             s=s,

@@ -54,7 +54,7 @@ from toolkit.fleet.harness import FleetSetup
 from toolkit.fleet.references import FleetReferences, RobotReference
 from toolkit.paths.chain import Path, load_path
 from toolkit.paths.profiles import Profile, ProfileLimits, plan_profile
-from toolkit.paths.profiles.limits import ALPHA_MAX_DEFAULT
+from toolkit.paths.profiles.limits import ALPHA_MAX_DEFAULT, PROFILE_DEFAULTS
 from toolkit.paths.trajectory import load_trajectory_csv, trajectory_from_poses, trajectory_from_velocities
 
 __all__ = ["Scenario", "RobotSpec", "load_scenario", "builtin_names", "scenario_from_dict"]
@@ -559,7 +559,7 @@ def _offset(c, fp, item):
 
 def _turn_limits(c, fp, spec, ctrl):
     """``m_theta`` and ``alpha_max`` of a profile (what a turn on the spot's ramp needs)."""
-    m_theta = c.number(spec.get("m_theta", 0.05), f"{fp}.m_theta", nonneg=True)
+    m_theta = c.number(spec.get("m_theta", PROFILE_DEFAULTS.m_theta(ctrl.omega_max)), f"{fp}.m_theta", nonneg=True)
     if m_theta >= ctrl.omega_max:
         raise c.err(f"{fp}.m_theta", f"must be < robot.omega_max = {ctrl.omega_max:g}, got {m_theta:g}")
     alpha = c.number(spec.get("alpha_max", ALPHA_MAX_DEFAULT), f"{fp}.alpha_max", positive=True)
@@ -578,7 +578,13 @@ def _profile(c, fp, spec, path, ctrl):
             # Only the speed and the ramps: Theorem 1's caps are *checked*, not imposed. Turns on the spot
             # take their rate from the robot, (18c) at v_ref = 0: |omega_ref| <= omega_max - m_theta.
             lim = ProfileLimits(
-                v_max=speed, omega_max=1e9, a_max=a, alpha_max=alpha, omega_turn=ctrl.omega_max - m_theta
+                v_max=speed,
+                omega_max=1e9,
+                m_x=0.0,  # the speed asked for, not a limit: (18b) is checked on it
+                m_theta=0.0,
+                a_max=a,
+                alpha_max=alpha,
+                omega_turn=ctrl.omega_max - m_theta,
             )
             return plan_profile(path, lim, solver="sweep"), f"constant {speed:g} m/s"
         if "segments" in spec:
@@ -596,7 +602,13 @@ def _profile(c, fp, spec, path, ctrl):
             a = c.number(spec.get("a_max", 0.05), f"{fp}.a_max", positive=True)
             m_theta, alpha = _turn_limits(c, fp, spec, ctrl)
             lim = ProfileLimits(
-                v_max=max(speeds), omega_max=1e9, a_max=a, alpha_max=alpha, omega_turn=ctrl.omega_max - m_theta
+                v_max=max(speeds),
+                omega_max=1e9,
+                m_x=0.0,
+                m_theta=0.0,
+                a_max=a,
+                alpha_max=alpha,
+                omega_turn=ctrl.omega_max - m_theta,
             )
             prof = plan_profile(path, lim, solver="sweep", speeds=speeds)
             return prof, "per segment " + ", ".join(f"{v:g}" for v in speeds)
@@ -608,14 +620,16 @@ def _profile(c, fp, spec, path, ctrl):
         v_cap = c.number(opt.get("v_max", ctrl.v_max), f"{fp}.optimal.v_max", positive=True)
         if v_cap > ctrl.v_max:
             raise c.err(f"{fp}.optimal.v_max", f"must be <= robot.v_max = {ctrl.v_max:g}, got {v_cap:g}")
-        m_x = c.number(opt.get("m_x", 0.005), f"{fp}.optimal.m_x", nonneg=True)
+        m_x = c.number(opt.get("m_x", PROFILE_DEFAULTS.m_x(ctrl.v_max)), f"{fp}.optimal.m_x", nonneg=True)
         # A lower speed cap is headroom left for k_x: v <= v_max - m_x keeps (18b) strict.
         lim = ProfileLimits(
             v_max=ctrl.v_max,
             omega_max=ctrl.omega_max,
             k_y=float(ctrl.k_y),
             m_x=max(m_x, ctrl.v_max - v_cap),
-            m_theta=c.number(opt.get("m_theta", 0.05), f"{fp}.optimal.m_theta", nonneg=True),
+            m_theta=c.number(
+                opt.get("m_theta", PROFILE_DEFAULTS.m_theta(ctrl.omega_max)), f"{fp}.optimal.m_theta", nonneg=True
+            ),
             a_max=c.number(opt.get("a_max", 0.05), f"{fp}.optimal.a_max", positive=True),
             a_lat=opt.get("a_lat"),
             jerk_max=opt.get("jerk_max"),

@@ -17,7 +17,7 @@ import numpy as np
 from toolkit.errors import InfeasibleError, ParameterError, fmt
 from toolkit.paths.chain import Path
 from toolkit.paths.profiles.grid import Grid, grid_on, knot_grid
-from toolkit.paths.profiles.limits import CAP_NAMES, ProfileLimits
+from toolkit.paths.profiles.limits import CAP_NAMES, PROFILE_DEFAULTS, ProfileDefaults, ProfileLimits
 from toolkit.paths.profiles.nlp import PathDomainNLP, solve_nlp
 from toolkit.paths.profiles.result import Profile
 from toolkit.paths.profiles.sweep import sweep
@@ -26,6 +26,8 @@ from toolkit.paths.profiles.turns import turn_profile
 __all__ = [
     "Profile",
     "ProfileLimits",
+    "ProfileDefaults",
+    "PROFILE_DEFAULTS",
     "Grid",
     "knot_grid",
     "sweep",

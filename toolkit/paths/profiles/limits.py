@@ -9,6 +9,11 @@ sweep conservatively (half of ``alpha_max`` for each term). The jerk limit
 couples neighbouring intervals and needs the NLP. Turns on the spot take
 their ``omega_ref(t)`` ramp from ``omega_turn`` (default ``omega_max - m_theta``,
 (18c) at ``v_ref = 0``) and ``alpha_max``.
+
+*Defaults*, one place for the API, ``cftc profile`` and a scenario's profiles: :data:`PROFILE_DEFAULTS`
+(``m_x = 0.05 v_max``, so ``v_ref <= 0.95 v_max`` keeps ``k_x >= 0.05 v_max > 0`` in (18b);
+``m_theta = 0.25 omega_max``, so a turn on the spot peaks at ``0.75 omega_max`` and keeps
+``k_theta >= 0.25 omega_max > 0`` in (18c); ``alpha_max = 2 rad/s^2``).
 """
 
 from __future__ import annotations
@@ -20,14 +25,59 @@ import numpy as np
 from toolkit._validate import nonnegative, positive
 from toolkit.errors import ParameterError, fmt
 
-__all__ = ["ProfileLimits", "CAP_NAMES"]
+__all__ = ["ProfileLimits", "ProfileDefaults", "PROFILE_DEFAULTS", "CAP_NAMES"]
 
 #: Names of the speed caps, in the order they are reported.
 CAP_NAMES = ("v_max", "omega_max", "headroom_18c", "a_lat", "wheel", "alpha_dkappa")
 
-#: Default angular acceleration limit [rad/s^2]: finite, so that ``omega_ref`` ramps continuously into and
-#: out of a turn on the spot (Theorem 1's case 2 needs ``omega_ref`` uniformly continuous).
-ALPHA_MAX_DEFAULT = 2.0
+
+@dataclass(frozen=True)
+class ProfileDefaults:
+    """The defaults of every profile front end: :class:`ProfileLimits`, ``cftc profile``, scenario profiles.
+
+    Attributes
+    ----------
+    m_x_fraction : float
+        ``m_x = m_x_fraction v_max``: the profile keeps ``v_ref <= (1 - m_x_fraction) v_max`` strictly
+        below ``v_max``, so ``k_x = v_max - |v_ref| >= m_x > 0`` in (18b).
+    m_theta_fraction : float
+        ``m_theta = m_theta_fraction omega_max``: a turn on the spot peaks at ``omega_turn = omega_max -
+        m_theta`` and keeps ``k_theta >= m_theta > 0`` in (18c); on paths ``(|kappa| + k_y) v <= omega_max -
+        m_theta``. With (32), 1.5 rad/s turns: T* = 0.86 s for the sampled loop (1 s at rest).
+    alpha_max : float
+        Angular acceleration limit [rad/s^2]: finite, so that ``omega_ref`` ramps continuously into and out
+        of a turn on the spot (Theorem 1's case 2 needs ``omega_ref`` uniformly continuous).
+    """
+
+    m_x_fraction: float = 0.05
+    m_theta_fraction: float = 0.25
+    alpha_max: float = 2.0
+
+    def m_x(self, v_max: float) -> float:
+        """Default ``m_x`` [m/s] for a speed limit ``v_max`` [m/s]."""
+        return float(f"{self.m_x_fraction * float(v_max):.15g}")  # 0.005, not 0.005000000000000001
+
+    def m_theta(self, omega_max: float) -> float:
+        """Default ``m_theta`` [rad/s] for a turn-rate limit ``omega_max`` [rad/s]."""
+        return float(f"{self.m_theta_fraction * float(omega_max):.15g}")
+
+    def describe(self) -> str:
+        """One line for ``--help`` and ``cftc schema``."""
+        return (
+            f"m_x = {self.m_x_fraction:g} v_max (v_ref < v_max, k_x > 0), m_theta = {self.m_theta_fraction:g} "
+            f"omega_max (turns on the spot at {1 - self.m_theta_fraction:g} omega_max, k_theta > 0), "
+            f"alpha_max = {self.alpha_max:g} rad/s^2"
+        )
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+#: The one set of profile defaults.
+PROFILE_DEFAULTS = ProfileDefaults()
+
+#: Default angular acceleration limit [rad/s^2] (``PROFILE_DEFAULTS.alpha_max``).
+ALPHA_MAX_DEFAULT = PROFILE_DEFAULTS.alpha_max
 
 
 @dataclass(frozen=True)
@@ -42,10 +92,12 @@ class ProfileLimits:
         Turn-rate limit [rad/s] (14).
     k_y : float
         The controller's gain ``k_y``; (18c) then caps ``(|kappa| + k_y) v <= omega_max - m_theta``.
-    m_x : float
-        Headroom left for ``k_x`` in (18b): ``v <= v_max - m_x`` [m/s].
-    m_theta : float
-        Headroom left for ``k_theta`` in (18c) [rad/s].
+    m_x : float or None
+        Headroom left for ``k_x`` in (18b): ``v <= v_max - m_x`` [m/s]; ``None``: ``PROFILE_DEFAULTS.m_x(v_max)``
+        (0.05 v_max). 0 lets the profile reach ``v_max``, where ``k_x = 0``.
+    m_theta : float or None
+        Headroom left for ``k_theta`` in (18c) [rad/s]; ``None``: ``PROFILE_DEFAULTS.m_theta(omega_max)``
+        (0.25 omega_max).
     a_max : float or None
         Tangential acceleration limit [m/s^2]; ``None`` is unlimited.
     a_lat : float or None
@@ -55,7 +107,7 @@ class ProfileLimits:
     v_wheel : float or None
         Wheel rim speed limit [m/s]: ``|v +- (W/2) kappa v| <= v_wheel``.
     alpha_max : float
-        Angular acceleration limit [rad/s^2], default :data:`ALPHA_MAX_DEFAULT`:
+        Angular acceleration limit [rad/s^2], default ``PROFILE_DEFAULTS.alpha_max`` (2):
         ``|kappa' v^2 + kappa a|`` inside segments (``kappa' = 0`` on lines and
         arcs), and the ramps of a turn on the spot. The jumps of ``omega`` at
         line/arc knots are allowed by Theorem 1 case 1 and are not limited.
@@ -73,8 +125,8 @@ class ProfileLimits:
     v_max: float
     omega_max: float
     k_y: float = 0.0
-    m_x: float = 0.0
-    m_theta: float = 0.0
+    m_x: float | None = None
+    m_theta: float | None = None
     a_max: float | None = None
     a_lat: float | None = None
     axle: float | None = None
@@ -89,6 +141,10 @@ class ProfileLimits:
     def __post_init__(self):
         positive("v_max", self.v_max)
         positive("omega_max", self.omega_max)
+        if self.m_x is None:
+            object.__setattr__(self, "m_x", PROFILE_DEFAULTS.m_x(self.v_max))
+        if self.m_theta is None:
+            object.__setattr__(self, "m_theta", PROFILE_DEFAULTS.m_theta(self.omega_max))
         for name in ("k_y", "m_x", "m_theta", "v_start", "v_end", "v_min"):
             nonnegative(name, getattr(self, name))
         for name in ("a_max", "a_lat", "axle", "v_wheel", "alpha_max", "omega_turn", "jerk_max"):

@@ -2,7 +2,9 @@
 
 A profile ``v_des(s)`` and its path give, at every sample time ``t_k = k T``,
 the reference pose ``(x_ref, y_ref, theta_ref)`` = path pose at ``s(t_k)``,
-``v_ref = v_des(s(t_k))`` and ``omega_ref = kappa(s(t_k)) v_ref`` (1). The
+``v_ref = v_des(s(t_k))`` and ``omega_ref = kappa(s(t_k)) v_ref`` (1); on a turn on the spot
+``v_ref = 0``, ``theta_ref`` = path heading plus the turn's offset ``psi`` and ``omega_ref`` the
+turn's ramp (accelerating at ``alpha_max`` to ``omega_turn`` and back). The
 profile is exact between its grid points (constant acceleration), so ``s(t)``
 is exact too. The last row is at the traversal time with the path's exact end
 pose (the one accumulated segment by segment), not a pose re-evaluated at an
@@ -52,7 +54,11 @@ def sampled_reference(path, profile, sample_time: float) -> dict:
     t = t[t < T_end - 1e-9 * sample_time]  # the end row is added exactly below
     s, v, _ = profile.at_time(t)
     x, y, th = path.pose(s)
-    omega = path.curvature(s) * v
+    # A turn on the spot: the heading offset psi and the ramped rate omega_spin of the turn (v = 0 there),
+    # exactly as the fleet's references (RobotReference.desired_at) consume them.
+    psi, w_spin = profile.turn_at(t)
+    th = th + psi
+    omega = path.curvature(s) * v + w_spin
     x_e, y_e, th_e = path.end_pose
     v_e = float(profile.v[-1])
     omega_e = float(path.curvature(np.array([path.length]), side="left")[0]) * v_e
