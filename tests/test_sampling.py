@@ -3,13 +3,17 @@
 import math
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from toolkit import Kostic2009
 from toolkit.analysis.interop import linearize_closed_loop
+from toolkit.controllers.base import ConstantGain
+from toolkit.errors import ParameterError
 from toolkit.model.unicycle import tracking_error, zoh_step
 from toolkit.verify.sampling import BoundStatus, discrete_linearisation, sample_time_bound, spectral_radius
+from toolkit.verify.sampling_fleet import fleet_sample_time
 
 
 def test_rest_closed_form_for_the_paper_controller(paper_controller):
@@ -76,3 +80,254 @@ def test_bound_is_the_first_crossing_over_the_grid(paper_controller):
             for w in np.linspace(-0.5, 0.5, 5)
             if (v, w) != (0.0, 0.0)
         )
+
+
+# ------------------------------------------------------------ an independent oracle: finite differences + numpy
+def _fd_radius(ctrl, v_ref, w_ref, T, h=1e-6):
+    """Spectral radius of a central-difference Jacobian of the NumPy one-step map, by numpy.linalg.eigvals.
+
+    At rest the y_e mode (eigenvalue exactly 1, the lateral error is not controlled) is left out.
+    """
+    A = np.column_stack(
+        [
+            (
+                _one_step_error(ctrl, h * np.eye(3)[j], v_ref, w_ref, T)
+                - _one_step_error(ctrl, -h * np.eye(3)[j], v_ref, w_ref, T)
+            )
+            / (2 * h)
+            for j in range(3)
+        ]
+    )
+    if v_ref == 0 and w_ref == 0:
+        A = A[np.ix_([0, 2], [0, 2])]
+    return float(np.max(np.abs(np.linalg.eigvals(A))))
+
+
+def _fd_t_star(ctrl, v_ref, w_ref, step=0.01, iters=40):
+    """First T where the finite-difference radius reaches 1: a uniform scan, then bisection."""
+    lo, hi = 0.0, step
+    while _fd_radius(ctrl, v_ref, w_ref, hi) < 1.0:
+        lo, hi = hi, hi + step
+    for _ in range(iters):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if _fd_radius(ctrl, v_ref, w_ref, mid) < 1.0 else (lo, mid)
+    return lo
+
+
+# T* from a 40-digit mpmath finite-difference Jacobian of the exact one-step map (written apart from the toolkit):
+# rest 1 s (closed form 2 / (k_x c_x)), turns on the spot at 0.5 / 1 / 1.5 / 1.7 rad/s, lines at 0.08 / 0.09 m/s.
+MPMATH_T_STAR = {
+    (0.0, 0.0): 1.0,
+    (0.0, 0.5): 0.9799146525,
+    (0.0, 1.0): 0.927295218,
+    (0.0, 1.5): 0.8580014784,
+    (0.0, 1.7): 0.8288165462,
+    (0.08, 0.0): 0.7954545455,
+    (0.09, 0.0): 0.5667789001,
+}
+
+
+@pytest.mark.parametrize("point", sorted(MPMATH_T_STAR))
+def test_t_star_agrees_with_an_independent_eigenvalue_computation(paper_controller, point):
+    v, w = point
+    b = sample_time_bound(paper_controller, v, w, grid=(2, 1)) if w == 0 else None
+    got = fleet_sample_time(paper_controller, ["r"], [0.0, 0.04], [[0.0], [v]], [[0.0], [w]], 0.04).robots[0]
+    if (v, w) != (0.0, 0.0):
+        assert (got.v_ref, got.omega_ref) == (v, w)  # the moving point binds, not rest
+    assert got.t_star == pytest.approx(MPMATH_T_STAR[point], rel=1e-8)
+    assert got.t_star == pytest.approx(_fd_t_star(paper_controller, v, w), rel=1e-6)
+    assert got.t_star <= MPMATH_T_STAR[point] * (1 + 1e-9)  # rounded down, never up
+    if b is not None:
+        assert b.t_star == pytest.approx(MPMATH_T_STAR[point], rel=1e-8)
+    # Below T* the independent radius is < 1, just above it is >= 1.
+    assert _fd_radius(paper_controller, v, w, got.t_star * (1 - 1e-6)) < 1.0
+    assert _fd_radius(paper_controller, v, w, got.t_star * (1 + 1e-5)) >= 1.0
+
+
+def test_spectral_radius_matches_numpy_on_the_finite_difference_jacobian(paper_controller):
+    for v, w, T in [(0.0, 1.2, 0.3), (0.05, 0.4, 0.7), (0.09, -0.3, 0.2), (0.0, 0.0, 0.6), (0.03, 1.0, 1.1)]:
+        assert spectral_radius(paper_controller, v, w, T) == pytest.approx(
+            _fd_radius(paper_controller, v, w, T), abs=1e-8
+        )
+
+
+def test_at_two_over_kx_cx_exactly_the_rest_mode_is_at_minus_one_and_t_star_is_below(paper_controller):
+    A = discrete_linearisation(paper_controller, 0.0, 0.0, 1.0)
+    assert A[0, 0] == -1.0  # 1 - T k_x c_x at T = 1 s
+    b = sample_time_bound(paper_controller, 0.0, 0.0)
+    lo, hi = b.t_bracket
+    assert b.t_star == lo < 1.0 <= hi and hi - lo <= 1e-9 * hi
+    assert spectral_radius(paper_controller, 0.0, 0.0, b.t_star) < 1.0  # T* itself is verified convergent
+    f = fleet_sample_time(paper_controller, ["a"], [0.0, 1.0], [[0.0], [0.0]], [[0.0], [0.0]], 1.0)
+    assert [h.robots for h in f.hazards()] == [("a",)]  # T = 1 s must not pass: the claim is T < T*
+
+
+def test_the_search_ends_in_at_most_60_evaluations(paper_controller):
+    for args, kw in [((0.0, 0.0), {}), ((0.09, 0.5), {}), ((0.05, 1.7), {}), ((0.09, 0.0), {"kappa_max": 5.0})]:
+        for t_max in (20.0, 2.0, 100.0):
+            b = sample_time_bound(paper_controller, *args, t_max=t_max, **kw)
+            assert 0 < len(b.radius_at) <= 60, (args, t_max, len(b.radius_at))
+    c = Kostic2009(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0, k_x=ConstantGain(1e-4))
+    b = sample_time_bound(c, 0.0, 0.0, t_max=50.0)  # slow gains: no crossing up to t_max
+    assert b.status is BoundStatus.FOUND or b.status is BoundStatus.NOT_FOUND
+    assert len(b.radius_at) <= 60
+
+
+def test_the_box_never_pairs_a_speed_with_a_turn_rate_that_breaks_18c(paper_controller):
+    # (0.05, 1.7) has k_theta = 2 - 1.7 - 11 * 0.05 < 0: no reference satisfying (18c) visits it.
+    b = sample_time_bound(paper_controller, 0.05, 1.7)
+    assert b.status is BoundStatus.FOUND and b.t_star == pytest.approx(MPMATH_T_STAR[(0.0, 1.7)], rel=1e-8)
+    V, W = np.meshgrid(np.linspace(0, 0.05, 21), np.linspace(-1.7, 1.7, 21), indexing="ij")
+    assert b.excluded == int(np.count_nonzero(2.0 - np.abs(W) - 11.0 * V <= 0))
+
+
+def test_the_kappa_grid_keeps_omega_ref_nonzero(paper_controller):
+    lines = sample_time_bound(paper_controller, 0.09, 1.0, kappa_max=0.0)
+    arcs = sample_time_bound(paper_controller, 0.09, 1.0, kappa_max=5.0)
+    assert lines.t_star == pytest.approx(MPMATH_T_STAR[(0.09, 0.0)], rel=1e-8) and lines.omega_ref == 0.0
+    # The arcs bind at the largest curvature and speed: omega_ref = kappa_max v_ref_max = 0.45 rad/s.
+    assert abs(arcs.omega_ref) == pytest.approx(0.45) and arcs.v_ref == pytest.approx(0.09)
+    assert arcs.t_star < lines.t_star - 0.1
+    assert arcs.t_star == pytest.approx(_fd_t_star(paper_controller, 0.09, 0.45), rel=1e-6)
+    capped = sample_time_bound(paper_controller, 0.09, 0.2, kappa_max=5.0)  # omega_ref capped at 0.2, not 0
+    assert abs(capped.omega_ref) == pytest.approx(0.2)
+
+
+@pytest.mark.parametrize(
+    "kw, field",
+    [
+        (dict(v_ref_max=0.1, omega_ref_max=0.0), "v_ref_max"),
+        (dict(v_ref_max=0.05, omega_ref_max=0.0, v_ref_min=-0.1), "v_ref_max"),
+        (dict(v_ref_max=0.05, omega_ref_max=2.0), "omega_ref_max"),
+        (dict(v_ref_max=0.05, omega_ref_max=0.0, v_ref_min=0.06), "v_ref_min"),
+        (dict(v_ref_max=-0.01, omega_ref_max=0.0), "v_ref_max"),
+    ],
+)
+def test_the_v_max_and_v_ref_min_guards(paper_controller, kw, field):
+    with pytest.raises(ParameterError, match=f"^{field}:"):
+        sample_time_bound(paper_controller, **kw)
+
+
+def test_just_inside_the_limits_is_accepted(paper_controller):
+    for kw in (dict(v_ref_max=0.0999, omega_ref_max=0.0), dict(v_ref_max=0.0, omega_ref_max=0.0, v_ref_min=-0.0999)):
+        assert sample_time_bound(paper_controller, grid=(3, 3), **kw).t_star > 0
+
+
+@pytest.mark.parametrize("point", [(0.0, 0.0), (0.0, 1.0), (0.0, 1.5), (0.05, 0.3), (0.09, 0.0)])
+def test_convergence_is_monotone_in_T_below_t_star(paper_controller, point):
+    # The radius itself is not monotone in T (at rest it falls to a deadbeat minimum at T = 0.5 s and rises),
+    # but the set where it is < 1 is the interval (0, T*): every T below converges, T* (1 + 1e-6) does not.
+    b = fleet_sample_time(paper_controller, ["r"], [0.0], [[point[0]]], [[point[1]]], 0.04).robots[0]
+    Ts = np.linspace(1e-3, b.t_star, 60)
+    assert all(spectral_radius(paper_controller, *point, T) < 1.0 for T in Ts)
+    assert spectral_radius(paper_controller, *point, b.t_star * (1 + 1e-6)) >= 1.0
+
+
+def test_t_star_falls_as_the_turn_rate_rises(paper_controller):
+    ts = [
+        fleet_sample_time(paper_controller, ["r"], [0.0], [[0.0]], [[w]], 0.04).robots[0].t_star
+        for w in (0.0, 0.5, 1.0, 1.5, 1.9)
+    ]
+    assert all(a > b for a, b in zip(ts, ts[1:]))
+
+
+# ------------------------------------------------------------ fleets: per robot, over the points they visit
+def _fleet():
+    t = np.arange(6) * 0.04
+    V = np.zeros((6, 4))
+    W = np.zeros((6, 4))
+    V[1:5, 0] = 0.09  # A: a line at 0.09 m/s from 0.04 to 0.16 s
+    W[1:4, 1] = [0.5, 1.5, 0.5]  # B: a turn on the spot peaking at 1.5 rad/s at t = 0.08 s
+    V[:, 2] = [0, 1e-7, 1e-9, 1e-11, 0, -1e-17]  # C: near rest (round-off and crawling), never a false alarm
+    W[2:4, 3] = 2.0  # D: a turn at omega_max: k_theta = 0, no T converges
+    return t, V, W
+
+
+def test_each_robot_gets_its_own_bound_at_the_points_it_visits(paper_controller):
+    t, V, W = _fleet()
+    f = fleet_sample_time(paper_controller, list("ABC"), t, V[:, :3], W[:, :3], 0.04)
+    a, b, c = f.robots
+    assert a.t_star == pytest.approx(MPMATH_T_STAR[(0.09, 0.0)], rel=1e-8) and a.binding == ((0.04, 0.16),)
+    assert b.t_star == pytest.approx(MPMATH_T_STAR[(0.0, 1.5)], rel=1e-8) and b.binding == ((0.08, 0.08),)
+    assert c.t_star == pytest.approx(1.0, rel=1e-8) and c.status is BoundStatus.FOUND
+    assert f.binding is a and f.hazards() == [] and f.evaluations <= 60
+    # (0.09, 1.5) would have k_theta < 0; no robot visits it, so nothing collapses.
+    assert f.t_star > 0.5
+
+
+def test_the_hazard_names_the_robot_and_the_interval_that_binds(paper_controller):
+    t, V, W = _fleet()
+    f = fleet_sample_time(paper_controller, list("ABC"), t, V[:, :3], W[:, :3], 0.6)
+    (h,) = f.hazards()
+    assert h.robots == ("A",) and h.time == pytest.approx(0.04) and "[0.04, 0.16] s" in h.detail
+    assert "below 0.5668 s" in h.remedy
+    f = fleet_sample_time(paper_controller, list("ABC"), t, V[:, :3], W[:, :3], 0.9)
+    assert sorted(h.robots[0] for h in f.hazards()) == ["A", "B"]
+    assert "--m-theta" in [h for h in f.hazards() if h.robots == ("B",)][0].remedy
+
+
+def test_no_sample_time_converges_is_a_clean_hazard_with_a_remedy(paper_controller):
+    t, V, W = _fleet()
+    f = fleet_sample_time(paper_controller, list("ABCD"), t, V, W, 0.04)
+    d = f.robots[3]
+    assert d.status is BoundStatus.NO_CONVERGENCE and d.t_star == 0.0 and d.k_theta == 0.0
+    (h,) = f.hazards()
+    assert h.robots == ("D",) and "no sample time converges" in h.detail and "[0.08, 0.12] s" in h.detail
+    assert "omega_turn" in h.remedy and "--m-theta" in h.remedy
+    assert f.to_dict()["per_robot"]["D"]["status"] == "no_convergence"
+
+
+# ------------------------------------------------------------ scenarios with turns on the spot
+def _turns_file(tmp_path, m_theta, method="planned", sample_time=0.04):
+    import pathlib
+
+    import toolkit
+
+    text = (
+        (pathlib.Path(toolkit.__file__).parent / "scenarios" / "builtin" / "warehouse-turns.yaml")
+        .read_text()
+        .replace("m_theta: 1.0", f"m_theta: {m_theta}")
+    )
+    text = text.replace("priorities: rules}", f"priorities: rules, method: {method}}}")
+    text = text.replace("sample_time: 0.04", f"sample_time: {sample_time}")
+    f = tmp_path / f"turns-{m_theta}.cftc.yaml"
+    f.write_text(text)
+    return f
+
+
+@pytest.mark.parametrize("m_theta, omega_turn", [(1.0, 1.0), (0.5, 1.5)])
+def test_check_with_turns_gives_t_star_per_robot_and_no_hazard(tmp_path, m_theta, omega_turn):
+    from toolkit.scenarios.schema import load_scenario
+    from toolkit.testing.assertions import scenario_checks
+    from toolkit.verify.safety import analyse
+
+    f = _turns_file(tmp_path, m_theta)
+    sc = load_scenario(str(f))
+    rep = analyse(sc.setup(), sc.method)
+    st = rep.sample_time
+    assert not [h for h in rep.hazards if h.kind.name == "SAMPLE_TIME"]
+    assert set(st["per_robot"]) == {"1", "2", "3"} and st["evaluations"] <= 60
+    for name, r in st["per_robot"].items():  # every robot's bound is set by its own turn at omega_turn
+        assert r["t_star"] == pytest.approx(MPMATH_T_STAR[(0.0, omega_turn)], rel=1e-8), name
+        assert (r["v_ref"], abs(r["omega_ref"])) == (0.0, omega_turn) and r["binding"]
+    assert sum(line.startswith("  robot ") for line in st["lines"]) == 3
+    checks = scenario_checks(str(f)).checks
+    assert not [c.id for c in checks if c.id.startswith("hazards::sample-time")]
+
+
+def test_a_turn_sampled_too_slowly_gives_one_hazard_per_robot_with_its_own_interval(tmp_path):
+    from toolkit.scenarios.schema import load_scenario
+    from toolkit.verify.safety import analyse
+
+    # T = 0.9 s: the turns at 1.5 rad/s (T* = 0.858 s) break, the lines at <= 0.06 m/s and rest (T* = 1 s) do not.
+    sc = load_scenario(str(_turns_file(tmp_path, 0.5, method="feedback", sample_time=0.9)))
+    rep = analyse(sc.setup(), sc.method)
+    hz = [h for h in rep.hazards if h.kind.name == "SAMPLE_TIME"]
+    per = rep.sample_time["per_robot"]
+    # The points are those visited at the sample instants k T: a robot whose samples miss the turn's peak
+    # is bound at a lower rate (robot 3 here: 1.2 rad/s, T* = 0.9008 s > T); only robots with T* <= T are named.
+    assert sorted(h.robots[0] for h in hz) == sorted(n for n, r in per.items() if not 0.9 < r["t_star"])
+    assert {"1", "2"} <= {h.robots[0] for h in hz} and per["3"]["t_star"] > 0.9
+    assert all("omega_ref = " in h.detail and "during [" in h.detail and "--m-theta" in h.remedy for h in hz)
+    assert len({h.detail.split("during ")[1] for h in hz}) == len(hz)  # each robot's own turn, at its own time
+    assert all(rep.sample_time["per_robot"][h.robots[0]]["failing"] for h in hz)

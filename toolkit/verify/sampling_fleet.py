@@ -159,10 +159,17 @@ class FleetSampleTime:
                     f"no sample time converges: the exact ZOH linearisation has spectral radius >= 1 down to "
                     f"T = {T_MIN:g} s at {r.where()}, where k_x = {r.k_x:.4g} m/s, k_theta = {r.k_theta:.4g} rad/s"
                 )
+                fixes = []
+                if not r.k_theta > 0:
+                    fixes.append(
+                        "a lower omega_turn (a larger m_theta: --m-theta on the command line) so that k_theta = "
+                        "omega_max - |omega_ref| - k_y |v_ref| > 0"
+                    )
+                if not r.k_x > 0:
+                    fixes.append("a lower speed (a larger m_x: --m-x on the command line) so that k_x > 0")
                 remedy = (
-                    "a lower omega_turn (m_theta > 0: --m-theta on the command line) so that k_theta = omega_max - "
-                    "|omega_ref| - k_y |v_ref| stays > 0, a lower speed (m_x > 0) so that k_x > 0"
-                    if not (r.k_x > 0 and r.k_theta > 0)
+                    ", or ".join(fixes)
+                    if fixes
                     else f"a sample time below {T_MIN:g} s, or smaller gains k_x c_x, k_theta c_theta"
                 )
             else:
