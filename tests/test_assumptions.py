@@ -20,7 +20,7 @@ def check(path, profile, start=0.0, ctrl=None, duration=40.0, **kw):
 
 
 def free_profile(path, speed, a=0.05, **kw):
-    return plan_profile(path, ProfileLimits(v_max=speed, omega_max=1e9, a_max=a, **kw), grid=300)
+    return plan_profile(path, ProfileLimits(v_max=speed, omega_max=1e9, m_x=0.0, a_max=a, **kw), grid=300)
 
 
 def hyps(rep):

@@ -17,7 +17,7 @@ T = 0.04
 
 def lane(n_robots=2, ranks=(0, 1), duration=40.0, faults=(), **kw):
     """Robots one behind the other on the x axis, 0.3 m apart, the first one in front."""
-    lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
     x0 = 0.3 * np.arange(n_robots)[::-1]
     robots = []
     for r in range(n_robots):

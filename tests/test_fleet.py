@@ -58,7 +58,7 @@ def test_reference_poses_lie_on_the_paths(exp2):
 
 
 def two_robot_setup(x0, y0, th0, coordination=False, ranks=None, speed=0.05, T=0.04, duration=6.0):
-    lim = ProfileLimits(v_max=speed, omega_max=1e9, a_max=10.0, v_start=speed, v_end=speed)
+    lim = ProfileLimits(v_max=speed, omega_max=1e9, m_x=0.0, a_max=10.0, v_start=speed, v_end=speed)
     robots = []
     for k in range(2):
         p = Path((x0[k], y0[k], th0[k]), [Line(speed * duration * 1.2)])
@@ -156,7 +156,7 @@ def test_stop_on_collision_ends_the_run():
 def test_a_robot_held_for_ever_is_reported_as_deadlock():
     # Robot 1 (higher priority) parks on the lane after 0.1 m; robot 2 follows it on the same lane and
     # wants to drive 1 m: the penalty holds it behind the parked robot until the end.
-    lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
     p1, p2 = Path((0.2, 0.0, 0.0), [Line(0.1)]), Path((0.0, 0.0, 0.0), [Line(1.0)])
     refs = FleetReferences(
         [

@@ -15,7 +15,7 @@ from toolkit.fleet.references import RobotReference
 
 def reference(dt, duration=12.0):
     path = Path((0.0, 0.0, 0.0), [Line(0.3), Arc(0.3, math.pi / 2), Line(0.5)])
-    prof = plan_profile(path, ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05))
+    prof = plan_profile(path, ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05))
     t = np.arange(int(round(duration / dt)) + 1) * dt
     s, v, w, x, y, th = RobotReference("r", path, prof).desired_at(t)
     return t, np.vstack([x, y, th, v, w])

@@ -93,7 +93,7 @@ def test_a_failing_stage_aborts_with_what_was_computed(exp2, exc, words):
 
 
 def two_on_a_lane(T=0.04, duration=20.0, **kw):
-    lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
     p1, p2 = Path((0.3, 0.0, 0.0), [Line(1.0)]), Path((0.0, 0.0, 0.0), [Line(1.0)])
     refs = FleetReferences(
         [

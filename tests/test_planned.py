@@ -65,7 +65,7 @@ def test_cyclic_rules_over_robots_need_no_reversal_in_the_event_graph():
     # Three lanes around a triangle; with a slack longer than the run every arrival counts as simultaneous,
     # so rule (iii) decides every crossing: over robots, "from the right" is cyclic (1 > 0 > 2 > 1), but each
     # robot leaves its first crossing before it reaches its second, so the events are consistent.
-    lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
     robots = []
     for k in range(3):
         a = 2 * math.pi * k / 3
@@ -85,7 +85,7 @@ def test_cyclic_rules_over_robots_need_no_reversal_in_the_event_graph():
 def _crossing_twice():
     # A drives east along y = 0; B crosses it at x = 0.5 early on its path, loops over and crosses again at
     # x = -0.5 late on its path. A meets x = -0.5 early and x = 0.5 late.
-    lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
     pa = Path((-1.0, 0.0, 0.0), [Line(2.0)])
     pb = Path((0.5, -0.6, math.pi / 2), [Line(0.6), Arc(0.5, math.pi), Line(0.6)])
     return FleetReferences(
@@ -149,7 +149,7 @@ def test_the_loop_follows_the_planned_references_exactly(cross):
 
 
 def test_two_depots_in_each_others_lane_cannot_be_planned():
-    lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
     p1 = Path((-0.5, 0.0, 0.0), [Line(1.0)])  # ends at (0.5, 0) on robot 2's lane
     p2 = Path((0.5, -0.5, math.pi / 2), [Line(0.52)])  # ends on robot 1's end point, robot 1 ends on its lane
     refs = FleetReferences(

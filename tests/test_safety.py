@@ -64,7 +64,7 @@ def test_exp1_collision_is_predicted_before_the_run(exp):
 
 
 def _two_robots(y2, start2=0.0, coordination=True, crossing=False):
-    lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
     p1 = Path((-1.0, 0.0, 0.0), [Line(2.0)])
     p2 = Path((0.0, -1.0, math.pi / 2), [Line(2.0)]) if crossing else Path((-1.0, y2, 0.0), [Line(2.0)])
     refs = FleetReferences(
@@ -148,7 +148,7 @@ def test_a_wait_for_cycle_is_a_deadlock_and_a_chain_is_not():
 
 
 def _pair(p1, p2, start2=0.0):
-    lim = ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05)
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
     refs = FleetReferences(
         [
             RobotReference("a", p1, plan_profile(p1, lim, solver="sweep")),

@@ -63,7 +63,9 @@ def contenders():
 
 
 def _refs(path, speed, duration, a_max=0.05, start_speed=False):
-    lim = ProfileLimits(v_max=speed, omega_max=1e9, a_max=a_max, v_start=speed if start_speed else 0.0, v_end=0.0)
+    lim = ProfileLimits(
+        v_max=speed, omega_max=1e9, m_x=0.0, a_max=a_max, v_start=speed if start_speed else 0.0, v_end=0.0
+    )
     prof = plan_profile(path, lim, grid=400)
     t = np.arange(int(round(duration / T))) * T
     s, v, w, x, y, th = RobotReference("r", path, prof).desired_at(t)

@@ -99,7 +99,7 @@ def random_fleet(n: int, seed: int = 0, duration: float = 60.0, speed: float = 0
     x0, y0 = rng.uniform(0, side, n), rng.uniform(0, side, n)
     th0 = rng.uniform(-math.pi, math.pi, n)
     length = speed * duration * 1.1
-    lim = ProfileLimits(v_max=speed, omega_max=1e9, a_max=0.05)
+    lim = ProfileLimits(v_max=speed, omega_max=1e9, m_x=0.0, a_max=0.05)
     prof = plan_profile(Path((0, 0, 0), [Line(length)]), lim, grid=12)  # same shape for every lane
     robots = [RobotReference(str(i), Path((x0[i], y0[i], th0[i]), [Line(length)]), prof, 0.0) for i in range(n)]
     refs = FleetReferences(robots)
@@ -143,7 +143,7 @@ def _one_robot_refs(T=0.04, duration=60.0):
     from toolkit.paths.profiles import plan_profile
 
     path = Path((0.0, 0.0, 0.0), [Line(1.0), Arc(0.3, math.pi / 2), Line(1.0), Arc(0.3, math.pi), Line(0.5)])
-    prof = plan_profile(path, ProfileLimits(v_max=0.05, omega_max=1e9, a_max=0.05))
+    prof = plan_profile(path, ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05))
     ref = RobotReference("1", path, prof, 0.0)
     t = np.arange(int(round(duration / T))) * T
     s, v, w, x, y, th = ref.desired_at(t)
