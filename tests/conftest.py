@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import os
+import pathlib
 
 import numpy as np
 import pytest
@@ -15,6 +16,27 @@ settings.register_profile("dev", deadline=None)
 settings.load_profile("ci" if os.environ.get("CI") else "dev")
 
 from toolkit import Arc, Kostic2009, Line, Path, ProfileLimits
+
+#: The root of the tree under test (the folder holding ``toolkit/``).
+TREE = pathlib.Path(__file__).resolve().parents[1]
+
+
+def tree_environment(base=None) -> dict:
+    """``os.environ`` (or ``base``) with the tree under test first on ``PYTHONPATH``.
+
+    A test that starts a new Python process must run this tree's code, not the installed package's (a
+    mutation run works on a copy of the tree; an editable install points elsewhere).
+    """
+    env = dict(os.environ if base is None else base)
+    rest = env.get("PYTHONPATH", "")
+    env["PYTHONPATH"] = str(TREE) + (os.pathsep + rest if rest else "")
+    return env
+
+
+@pytest.fixture
+def tree_env() -> dict:
+    """The environment for ``subprocess.run(..., env=tree_env)``: see :func:`tree_environment`."""
+    return tree_environment()
 
 
 @pytest.fixture

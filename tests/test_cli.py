@@ -40,8 +40,8 @@ def test_help_lists_the_subcommands(capsys):
         assert cmd in out
 
 
-def test_python_dash_m_toolkit_is_cftc():
-    r = subprocess.run([sys.executable, "-m", "toolkit", "--help"], capture_output=True, text=True)
+def test_python_dash_m_toolkit_is_cftc(tree_env):
+    r = subprocess.run([sys.executable, "-m", "toolkit", "--help"], capture_output=True, text=True, env=tree_env)
     assert r.returncode == 0 and "derive" in r.stdout
 
 

@@ -48,7 +48,7 @@ def _project(tmp_path):
     return tmp_path
 
 
-def test_a_faulty_design_fails_one_item_and_the_junit_file_says_so(tmp_path):
+def test_a_faulty_design_fails_one_item_and_the_junit_file_says_so(tmp_path, tree_env):
     proj = _project(tmp_path)
     junit = tmp_path / "report.xml"
     r = subprocess.run(
@@ -56,6 +56,7 @@ def test_a_faulty_design_fails_one_item_and_the_junit_file_says_so(tmp_path):
         cwd=proj,
         capture_output=True,
         text=True,
+        env=tree_env,
         timeout=300,
     )
     assert r.returncode == 1, r.stdout + r.stderr
@@ -85,13 +86,14 @@ def test_a_faulty_design_fails_one_item_and_the_junit_file_says_so(tmp_path):
     assert len(cases) > 20
 
 
-def test_item_ids_are_readable_and_collection_needs_no_conftest(tmp_path):
+def test_item_ids_are_readable_and_collection_needs_no_conftest(tmp_path, tree_env):
     proj = _project(tmp_path)
     r = subprocess.run(
         [sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider", "designs/faulty.cftc.yaml"],
         cwd=proj,
         capture_output=True,
         text=True,
+        env=tree_env,
         timeout=120,
     )
     assert r.returncode == 0, r.stdout + r.stderr
@@ -101,13 +103,14 @@ def test_item_ids_are_readable_and_collection_needs_no_conftest(tmp_path):
     assert len(ids) == 3 * 5 + 1  # five hypotheses per robot, one hazard
 
 
-def test_a_broken_design_file_is_one_failing_item_naming_the_field(tmp_path):
+def test_a_broken_design_file_is_one_failing_item_naming_the_field(tmp_path, tree_env):
     (tmp_path / "bad.cftc.yaml").write_text(SOUND.replace("duration: 40", "duration: -1"))
     r = subprocess.run(
         [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rf"],
         cwd=tmp_path,
         capture_output=True,
         text=True,
+        env=tree_env,
         timeout=120,
     )
     assert r.returncode == 1

@@ -8,14 +8,14 @@ import sys
 README = pathlib.Path(__file__).resolve().parents[1] / "README.md"
 
 
-def test_the_library_example_prints_what_it_claims(tmp_path):
+def test_the_library_example_prints_what_it_claims(tmp_path, tree_env):
     text = README.read_text()
     section = text[text.index("### As a library") :]
     code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
     claimed = re.search(r"It prints `([^`]*)`", section).group(1)
     script = tmp_path / "example.py"
     script.write_text(code)
-    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120)
+    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120, env=tree_env)
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     assert lines[0] == claimed
