@@ -88,11 +88,11 @@ def test_min_distance_between_samples_is_exact_on_lines_inside_the_sample():
 def test_the_candidate_filter_uses_both_speeds(mover):
     # One robot stands still, the other passes it fast, grazing: the overlap (chord about 2.4 mm at 1 m/s)
     # lasts a fraction of one sample. A filter on the standing robot's speed alone never looks at the pair.
-    graze = D - 1e-5
+    graze, y0 = D - 1e-5, 0.37  # off the axes: every coordinate of both robots counts
     if mover == 0:
-        x, y, th, v = (-0.3, 0.0), (graze, 0.0), (0.0, 0.0), (1.0, 0.0)
+        x, y, th, v = (-0.3, 0.0), (y0 + graze, y0), (0.0, 0.0), (1.0, 0.0)
     else:
-        x, y, th, v = (0.0, -0.3), (0.0, graze), (0.0, 0.0), (0.0, 1.0)
+        x, y, th, v = (0.0, -0.3), (y0, y0 + graze), (0.0, 0.0), (0.0, 1.0)
     (_, cols, _) = drive(x, y, th, v, K=20)
     assert len(cols) == 1
     t_in = 0.3 - math.sqrt(D * D - graze * graze)
@@ -128,3 +128,41 @@ def test_the_smallest_gap_is_tracked_with_its_pair_and_time():
     (best, cols, _) = drive((-0.2, 0.2), (0.0, 0.1), (0.0, math.pi), (0.05, 0.05), K=200)
     assert cols == () and best[0] == pytest.approx(0.1 - D, abs=1e-12) and best[1] == ("a", "b")
     assert best[2] == pytest.approx(0.4 / 0.1, abs=1e-9)
+
+
+def test_min_distance_of_several_pairs_is_per_pair_and_refined_next_to_the_first_sub_sample():
+    # Three pairs in one call; the third has its closest approach at t = 0.16 s, inside the first of the
+    # eight sub-samples of 0.125 s (the refinement needs both neighbours: k = 1 is interior).
+    x = np.array([0.0, 0.04, 1.0, 1.3, 2.0, 2.0])
+    y = np.array([0.0, -0.05, 1.0, 1.0, 2.0, 2.0 + 0.08])
+    th = np.array([0.0, math.pi / 2, 0.0, math.pi, 0.0, -math.pi / 2])
+    v = np.array([0.09, 0.07, 0.05, 0.1, 0.2, 0.1])
+    i, j = np.array([0, 2, 4]), np.array([1, 3, 5])
+    d, when = min_distance_between_samples(x, y, th, v, np.zeros(6), i, j, 1.0)
+    for k, (a, b) in enumerate(zip(i, j)):
+        p = np.array([x[a] - x[b], y[a] - y[b]])
+        u = v[a] * np.array([math.cos(th[a]), math.sin(th[a])]) - v[b] * np.array([math.cos(th[b]), math.sin(th[b])])
+        t_star = min(max(-(p @ u) / (u @ u), 0.0), 1.0)
+        assert when[k] == pytest.approx(t_star, abs=1e-12), k
+        assert d[k] == pytest.approx(np.linalg.norm(p + u * t_star), abs=1e-13), k
+    assert 0.0625 < when[2] < 0.1875  # nearest sub-sample k = 1
+
+
+def test_robots_in_contact_at_the_first_sample_collide_at_its_start():
+    (_, cols, _) = drive((0.3, 0.3 + 0.05), (-0.2, -0.2), (0.0, 0.0), (0.01, 0.0), K=5)
+    assert len(cols) == 1 and cols[0].time == 0.0 and cols[0].depth == pytest.approx(D - 0.05 + 0.01 * T, abs=1e-12)
+
+
+def test_no_pairs_leave_the_memory_as_it_started():
+    det = ArcCollisions(("a", "b"), D, T)
+    mem = det.start()
+    assert mem == ((math.inf, (), 0.0), (), frozenset())
+    e = np.array([], dtype=int)
+    assert det.detect(mem, 1.0, *(np.zeros(2),) * 5, e, e, np.zeros(0)) == mem
+
+
+def test_a_collision_as_data():
+    from toolkit.fleet.collisions import Collision
+
+    c = Collision(("a", "b"), 1.23456789, 0.0012345678912)
+    assert c.to_dict() == {"robots": ["a", "b"], "time": 1.234568, "depth": 0.001234568}

@@ -82,9 +82,9 @@ def min_distance_between_samples(x, y, th, v, w, i, j, T, substeps: int = _SUBST
 def _entry_time(x, y, th, v, w, a, b, T, D, t_min, fine: int = 256, iters: int = 40):
     """First time within the sample when the centre distance drops below D.
 
-    The first fine sub-sample below D brackets the entry; linear interpolation in that bracket, then
-    regula falsi (Illinois) on the exact arcs narrows it to round-off (a grazing contact bends the
-    distance sharply, where one interpolation is off by microseconds).
+    The first of ``fine`` sub-samples up to ``t_min`` that is below D brackets the entry; bisection on
+    the exact arcs narrows the bracket ``iters`` times (to ``T / fine / 2^iters``, round-off): a grazing
+    contact bends the distance sharply, where an interpolation is off by microseconds.
     """
     h = np.linspace(0.0, max(t_min, T / fine), fine + 1)
     xa, ya, _ = zoh_step(x[a], y[a], th[a], v[a], w[a], h)
@@ -93,34 +93,16 @@ def _entry_time(x, y, th, v, w, a, b, T, D, t_min, fine: int = 256, iters: int =
     k = int(np.argmax(g < 0)) if (g < 0).any() else fine
     if k == 0:
         return 0.0
-
-    def gap(t):
-        pa = zoh_step(x[a], y[a], th[a], v[a], w[a], t)
-        pb = zoh_step(x[b], y[b], th[b], v[b], w[b], t)
-        return float(np.hypot(pa[0] - pb[0], pa[1] - pb[1])) - D
-
-    lo, hi, g_lo, g_hi = float(h[k - 1]), float(h[k]), float(g[k - 1]), float(g[k])
-    if not (g_lo > 0 > g_hi):  # the last sub-sample never went below D: the linear estimate is all there is
-        return float(lo + (hi - lo) * g_lo / (g_lo - g_hi))
-    side = 0
+    lo, hi = float(h[k - 1]), float(h[k])
     for _ in range(iters):
-        t = lo + (hi - lo) * g_lo / (g_lo - g_hi)
-        if not lo < t < hi or hi - lo <= 1e-15 * max(hi, 1.0):
-            break
-        gt = gap(t)
-        if gt > 0:
-            lo, g_lo = t, gt
-            if side == 1:
-                g_hi *= 0.5
-            side = 1
-        elif gt < 0:
-            hi, g_hi = t, gt
-            if side == -1:
-                g_lo *= 0.5
-            side = -1
+        mid = 0.5 * (lo + hi)
+        pa = zoh_step(x[a], y[a], th[a], v[a], w[a], mid)
+        pb = zoh_step(x[b], y[b], th[b], v[b], w[b], mid)
+        if float(np.hypot(pa[0] - pb[0], pa[1] - pb[1])) < D:
+            hi = mid
         else:
-            return t
-    return float(lo + (hi - lo) * g_lo / (g_lo - g_hi))
+            lo = mid
+    return hi
 
 
 class CollisionDetector(Protocol):
