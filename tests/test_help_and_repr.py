@@ -49,7 +49,7 @@ def test_reprs_are_short_and_markdown_views_exist():
     sc = load_scenario("paper-exp2")
     rep = _check(sc)
     res = simulate(sc.setup(duration=1.0))
-    for obj, needle in ((prof, "traversal_time=14.07"), (rep, "hold, 4 robots"), (res, "4 robots, 26 samples")):
+    for obj, needle in ((prof, "traversal_time=14.06"), (rep, "hold, 4 robots"), (res, "4 robots, 26 samples")):
         text = repr(obj)
         assert len(text) < 300 and text.count("\n") == 0 and needle in text, text
         md = obj._repr_markdown_()

@@ -52,6 +52,7 @@ table = (
 )
 open(path, "w").write(head + table)
 PY
+  mkdir -p "$work/mutants"  # before mutmut starts: a PYTHONPATH entry missing at start-up is cached as absent
   echo "== $mod ($tests) in $work"
   start=$(date +%s)
   (cd "$work" && PYTHONPATH="$work/mutants" "$MUTMUT" run --max-children "$JOBS" >"$work/run.log" 2>&1) || {
