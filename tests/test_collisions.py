@@ -124,10 +124,44 @@ def test_a_contact_that_lasts_is_reported_once():
 
 
 def test_the_smallest_gap_is_tracked_with_its_pair_and_time():
-    # Parallel lanes 0.1 m apart: never in contact, the smallest gap is 0.1 - D at the moment of passing.
-    (best, cols, _) = drive((-0.2, 0.2), (0.0, 0.1), (0.0, math.pi), (0.05, 0.05), K=200)
-    assert cols == () and best[0] == pytest.approx(0.1 - D, abs=1e-12) and best[1] == ("a", "b")
-    assert best[2] == pytest.approx(0.4 / 0.1, abs=1e-9)
+    # Parallel lanes 3 mm wider than D: never in contact (the gap is within a sample's travel, 4 mm, so the pair
+    # is a candidate), the smallest gap is 3 mm at the moment of passing, 4.013 s: between two samples, so the
+    # gap and its time come from the refined minimum within the sample.
+    (best, cols, _) = drive((-0.2, 0.2013), (0.0, D + 0.003), (0.0, math.pi), (0.05, 0.05), K=200)
+    assert cols == () and best[0] == pytest.approx(0.003, abs=1e-12) and best[1] == ("a", "b")
+    assert best[2] == pytest.approx(0.4013 / 0.1, abs=1e-9)
+
+
+def drive_fleet(x, y, th, v, K, names):
+    """As :func:`drive`, every pair of ``len(names)`` robots a candidate of the stage."""
+    det = ArcCollisions(names, D, T)
+    mem = det.start()
+    x, y, th, v = (np.array(a, dtype=float) for a in (x, y, th, v))
+    i, j = np.triu_indices(len(names), k=1)
+    for k in range(K):
+        delta = np.hypot(x[i] - x[j], y[i] - y[j]) - D
+        mem = det.detect(mem, k * T, x, y, th, v, np.zeros(len(x)), i, j, delta)
+        x, y, th = zoh_step(x, y, th, v, np.zeros(len(x)), T)
+    return mem
+
+
+def test_the_smallest_gap_of_several_pairs_names_the_closest_pair():
+    # a and b far apart and still; c passes b 2 mm outside contact at 2.013 s: the closest pair is b-c, not the
+    # first pair a-b, and its gap is the refined one between samples.
+    (best, cols, _) = drive_fleet((-3.0, 0.0, -0.2013), (0.0, 0.0, D + 0.002), (0, 0, 0), (0.0, 0.0, 0.1), 60, "abc")
+    assert cols == () and best[1] == ("b", "c") and best[0] == pytest.approx(0.002, abs=1e-12)
+    assert best[2] == pytest.approx(2.013, abs=1e-9)
+    # Nobody moves: no pair is a candidate, the smallest distance at a sample decides (c-a here, the last pair).
+    (best, _, _) = drive_fleet((0.0, 1.0, 0.0), (0.0, 0.0, 0.3), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 3, "abc")
+    assert best[1] == ("a", "c") and best[0] == pytest.approx(0.3 - D, abs=1e-15) and best[2] == 0.0
+
+
+def test_an_entry_just_after_a_sample_instant():
+    # Head-on at a closing speed of 0.1 m/s, the contact begins 10 microseconds after t = 1 s: within the first
+    # of the fine sub-samples of the entry search.
+    gap = 0.1 * (1.0 + 1e-5)
+    (_, cols, _) = drive((0.0, D + gap), (0.0, 0.0), (0.0, math.pi), (0.05, 0.05), K=40)
+    assert len(cols) == 1 and cols[0].time == pytest.approx(1.0 + 1e-5, abs=1e-9)
 
 
 def test_min_distance_of_several_pairs_is_per_pair_and_refined_next_to_the_first_sub_sample():
