@@ -151,6 +151,13 @@ def test_the_smallest_gap_of_several_pairs_names_the_closest_pair():
     (best, cols, _) = drive_fleet((-3.0, 0.0, -0.2013), (0.0, 0.0, D + 0.002), (0, 0, 0), (0.0, 0.0, 0.1), 60, "abc")
     assert cols == () and best[1] == ("b", "c") and best[0] == pytest.approx(0.002, abs=1e-12)
     assert best[2] == pytest.approx(2.013, abs=1e-9)
+    # Two candidate pairs at once: b passes a 3 mm outside contact, c on the other side 1 mm outside, both at
+    # 4.013 s; the closest is the second candidate, a-c (b-c, 2 D + 4 mm apart, is never a candidate).
+    (best, cols, _) = drive_fleet(
+        (-0.2, 0.2013, 0.2013), (0.0, D + 0.003, -(D + 0.001)), (0.0, math.pi, math.pi), (0.05, 0.05, 0.05), 200, "abc"
+    )
+    assert cols == () and best[1] == ("a", "c") and best[0] == pytest.approx(0.001, abs=1e-12)
+    assert best[2] == pytest.approx(4.013, abs=1e-9)
     # Nobody moves: no pair is a candidate, the smallest distance at a sample decides (c-a here, the last pair).
     (best, _, _) = drive_fleet((0.0, 1.0, 0.0), (0.0, 0.0, 0.3), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 3, "abc")
     assert best[1] == ("a", "c") and best[0] == pytest.approx(0.3 - D, abs=1e-15) and best[2] == 0.0

@@ -24,7 +24,7 @@ declare -A TESTS=(
   [toolkit/fleet/coordination.py]="tests/test_coordination.py tests/test_fleet.py"
   [derivations/claims.py]="tests/test_derivations.py"
   [derivations/lyapunov.py]="tests/test_derivations.py"
-  [toolkit/paths/profiles/limits.py]="tests/test_profiles.py tests/test_guards.py"
+  [toolkit/paths/profiles/limits.py]="tests/test_profiles.py"
 )
 ORDER=(toolkit/paths/profiles/limits.py toolkit/fleet/collisions.py toolkit/verify/sampling.py
        toolkit/verify/sampling_fleet.py toolkit/fleet/coordination.py derivations/claims.py derivations/lyapunov.py
