@@ -45,12 +45,14 @@ def test_python_dash_m_toolkit_is_cftc(tree_env):
     assert r.returncode == 0 and "derive" in r.stdout
 
 
+@pytest.mark.slow
 def test_derive_passes_for_the_paper(capsys):
     code, out, _ = run(["derive"], capsys)
     assert code == 0
     assert "0 failed" in out and "paper-32/eq20" in out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["dropped_y_term", "flipped_sign", "extra_term", "no_cosine", "cos_instead_of_sinc"])
 def test_derive_rejects_mutants_with_exit_1_naming_the_claim(name, capsys):
     code, out, _ = run(["derive", "--controller", f"{DATA / 'mutants.py'}:{name}", "--name", name], capsys)
@@ -60,6 +62,7 @@ def test_derive_rejects_mutants_with_exit_1_naming_the_claim(name, capsys):
     assert f"failed: {name}/eq20" in out or f"{name}/eq20," in out
 
 
+@pytest.mark.slow
 def test_derive_with_baselines_checks_their_lyapunov_claims(capsys):
     code, out, _ = run(["derive", "--baselines"], capsys)
     assert code == 0

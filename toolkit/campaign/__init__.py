@@ -19,7 +19,7 @@ A campaign file (strict YAML; every error names the file, the field path and the
                                     # combination); optional `side` [m] of the floor
     perturb: {initial_pose: [0.01, 0.01, 5.0]}      # per replicate: normal noise on the initial pose
                                                     # [m, m, deg] (std), drawn from the run's seed
-    metrics: [collisions, min_distance, completed, makespan, rms_error, settle_time, verdict]
+    metrics: [collisions, min_distance, completed, makespan, rms_error, settle_time, theorem1]
     engine: auto                    # auto | fleet | compiled (single robot: the compiled C loop)
     task_seconds: 1.0               # target length of one task (runs are batched to about this)
 
@@ -54,6 +54,7 @@ from toolkit.campaign.spec import (
     load_campaign,
 )
 from toolkit.campaign.summary import (
+    CampaignTable,
     aggregate,
     breakdown,
     predicted_sample_time_bound,
@@ -65,6 +66,7 @@ __all__ = [
     "CampaignSpec",
     "CampaignResult",
     "CampaignStatus",
+    "CampaignTable",
     "RandomFleets",
     "Run",
     "load_campaign",

@@ -159,7 +159,7 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
             "final_error": final,
             "max_abs_v": float(np.max(np.abs(U[0]))),
             "max_abs_omega": float(np.max(np.abs(U[1]))),
-            "verdict": "holds" if prep["verdict_holds"] else "fails",
+            "theorem1": "holds" if prep["verdict_holds"] else "fails",
             "outcome": "completed" if done else "incomplete",
         }
     else:
@@ -180,7 +180,7 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
             "final_error": max(mt["final_position_error"].values()),
             "max_abs_v": mt["max_abs_v"],
             "max_abs_omega": mt["max_abs_omega"],
-            "verdict": "holds" if (mt.get("theorem1") or {}).get("holds") else "fails",
+            "theorem1": "holds" if (mt.get("theorem1") or {}).get("holds") else "fails",
             "outcome": mt["status"],
         }
     m["robots"] = len(sc.robots)
@@ -281,17 +281,16 @@ class CampaignResult:
 
     @property
     def table(self):
-        """A pandas DataFrame when pandas is installed, else the list of row dicts (strings)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            return [dict(r) for r in self.rows]
-        df = pd.DataFrame(list(self.rows), columns=columns(self.spec))
-        for c in df.columns:
-            conv = pd.to_numeric(df[c], errors="coerce")
-            if conv.notna().sum() == (df[c] != "").sum():
-                df[c] = conv
-        return df
+        """The rows with typed columns (:class:`~toolkit.campaign.summary.CampaignTable`; ``.to_pandas()``)."""
+        from toolkit.campaign.summary import CampaignTable
+
+        return CampaignTable(columns(self.spec), self.rows)
+
+    def __repr__(self) -> str:
+        return (
+            f"CampaignResult({self.spec.name!r}: {len(self.rows)} of {self.spec.n_runs} runs, "
+            f"{self.errors} raised, {self.status.name.lower()})"
+        )
 
     @property
     def errors(self) -> int:

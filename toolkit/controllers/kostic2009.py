@@ -1,8 +1,10 @@
 """The saturated tracking controller (15) of Kostic et al. (CDC 2009).
 
-``v = v_ref cos theta_e + phi_{k_x, c_x}(c_x x_e)``                         (15a)
-``omega = omega_ref + k_y k_xy y_e v_ref / sqrt(1 + (k_xy x_e)^2 + (k_xy y_e)^2)
-          * sin(theta_e)/theta_e + phi_{k_theta, c_theta}(c_theta theta_e)``  (15b)
+::
+
+    v = v_ref cos theta_e + phi_{k_x, c_x}(c_x x_e)                         (15a)
+    omega = omega_ref + k_y k_xy y_e v_ref / sqrt(1 + (k_xy x_e)^2 + (k_xy y_e)^2)
+            * sin(theta_e)/theta_e + phi_{k_theta, c_theta}(c_theta theta_e)  (15b)
 
 with ``phi_{r,c}(c z) = r sigma(c z)`` from a saturation family (10a)/(10b).
 Theorem 1: with (18a) ``k_y, k_xy, c_x, c_theta > 0`` constant, (18b)
@@ -84,6 +86,22 @@ class Kostic2009:
                 raise ParameterError(f"{name}: must be ConstantGain or ComplementGain, got {fmt(g)}")
         _check_margin("k_x.margin", self.k_x, self.v_max)
         _check_margin("k_theta.margin", self.k_theta, self.omega_max)
+
+    def __repr__(self) -> str:
+        """The gains with their units and the saturation families by name (no function addresses)."""
+
+        def sat(s):
+            return f"{s.name!r}" + (f" {s.equation}" if getattr(s, "equation", "") else "")
+
+        def num(x, unit):
+            return f"{x:g} {unit}" if isinstance(x, (int, float)) else f"{x} {unit}"
+
+        return (
+            f"Kostic2009(k_y={num(self.k_y, 'rad/m')}, k_xy={num(self.k_xy, '1/m')}, c_x={num(self.c_x, '1/m')}, "
+            f"c_theta={num(self.c_theta, '1/rad')}, v_max={num(self.v_max, 'm/s')}, "
+            f"omega_max={num(self.omega_max, 'rad/s')}, saturation_x={sat(self.saturation_x)}, "
+            f"saturation_theta={sat(self.saturation_theta)}, k_x={self.k_x!r}, k_theta={self.k_theta!r})"
+        )
 
     # ------------------------------------------------------------------ factories
     @classmethod
