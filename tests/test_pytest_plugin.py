@@ -7,6 +7,7 @@ import time
 import xml.etree.ElementTree as ET
 
 import pytest
+from conftest import tree_environment
 
 SOUND = """\
 name: sound
@@ -72,6 +73,7 @@ def test_a_faulty_design_fails_one_item_and_the_junit_file_says_so(tmp_path):
         cwd=proj,
         capture_output=True,
         text=True,
+        env=tree_environment(),  # the tree under test, not the installed package
         timeout=300,
     )
     assert r.returncode == 1, r.stdout + r.stderr
@@ -130,6 +132,7 @@ def _collect(cwd, *args):
         cwd=cwd,
         capture_output=True,
         text=True,
+        env=tree_environment(),  # the tree under test, not the installed package
         timeout=120,
     )
     return r, time.perf_counter() - t0
@@ -168,6 +171,7 @@ def test_a_broken_design_file_is_one_failing_item_naming_the_field(tmp_path):
         cwd=tmp_path,
         capture_output=True,
         text=True,
+        env=tree_environment(),  # the tree under test, not the installed package
         timeout=120,
     )
     assert r.returncode == 1

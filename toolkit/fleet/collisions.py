@@ -79,8 +79,13 @@ def min_distance_between_samples(x, y, th, v, w, i, j, T, substeps: int = _SUBST
     return np.sqrt(np.maximum(np.minimum(best, f0), 0.0)), (k + off) * dt
 
 
-def _entry_time(x, y, th, v, w, a, b, T, D, t_min, fine: int = 256):
-    """First time within the sample when the centre distance drops below D (linear between fine sub-samples)."""
+def _entry_time(x, y, th, v, w, a, b, T, D, t_min, fine: int = 256, iters: int = 40):
+    """First time within the sample when the centre distance drops below D.
+
+    The first of ``fine`` sub-samples up to ``t_min`` that is below D brackets the entry; bisection on
+    the exact arcs narrows the bracket ``iters`` times (to ``T / fine / 2^iters``, round-off): a grazing
+    contact bends the distance sharply, where an interpolation is off by microseconds.
+    """
     h = np.linspace(0.0, max(t_min, T / fine), fine + 1)
     xa, ya, _ = zoh_step(x[a], y[a], th[a], v[a], w[a], h)
     xb, yb, _ = zoh_step(x[b], y[b], th[b], v[b], w[b], h)
@@ -88,7 +93,16 @@ def _entry_time(x, y, th, v, w, a, b, T, D, t_min, fine: int = 256):
     k = int(np.argmax(g < 0)) if (g < 0).any() else fine
     if k == 0:
         return 0.0
-    return float(h[k - 1] + (h[k] - h[k - 1]) * g[k - 1] / (g[k - 1] - g[k]))
+    lo, hi = float(h[k - 1]), float(h[k])
+    for _ in range(iters):
+        mid = 0.5 * (lo + hi)
+        pa = zoh_step(x[a], y[a], th[a], v[a], w[a], mid)
+        pb = zoh_step(x[b], y[b], th[b], v[b], w[b], mid)
+        if float(np.hypot(pa[0] - pb[0], pa[1] - pb[1])) < D:
+            hi = mid
+        else:
+            lo = mid
+    return hi
 
 
 class CollisionDetector(Protocol):

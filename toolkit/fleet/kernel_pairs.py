@@ -114,23 +114,30 @@ def pair_min_distance(a, b, x, y, th, va, wa, hsub, T, d2s):
 
 @njit(cache=True)
 def entry_time(a, b, x, y, th, va, wa, T, D, t_min):
-    """``_entry_time``: first time in the sample the centre distance drops below ``D`` (256 fine sub-samples)."""
+    """``_entry_time``: the first of 256 fine sub-samples below ``D`` brackets the entry, 40 bisections narrow it."""
     fine = 256
     stop = max(t_min, T / fine)
     step = stop / fine
-    g_prev = 0.0
     h_prev = 0.0
+    lo, hi = 0.0, 0.0
     for q in range(fine + 1):
         h = q * step + 0.0 if q < fine else stop
         # (0.5 omega) h of zoh_step's scalar branch equals 0.5 (omega h): scaling by 2 commutes with rounding.
         xa, ya = _arc_point(x[a], y[a], th[a], va[a], wa[a], h)
         xb, yb = _arc_point(x[b], y[b], th[b], va[b], wa[b], h)
         g = math.hypot(xa - xb, ya - yb) - D
-        if g < 0:
-            if q == 0:
+        if g < 0 or q == fine:  # below D, or never (the loop's k = fine: the last two sub-samples)
+            if g < 0 and q == 0:
                 return 0.0
-            return h_prev + (h - h_prev) * g_prev / (g_prev - g)
-        if q == fine:  # never below D: the loop's k = fine (interpolates the last two)
-            return h_prev + (h - h_prev) * g_prev / (g_prev - g)
-        g_prev, h_prev = g, h
-    return 0.0
+            lo, hi = h_prev, h
+            break
+        h_prev = h
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        xa, ya = _arc_point(x[a], y[a], th[a], va[a], wa[a], mid)
+        xb, yb = _arc_point(x[b], y[b], th[b], va[b], wa[b], mid)
+        if math.hypot(xa - xb, ya - yb) < D:
+            hi = mid
+        else:
+            lo = mid
+    return hi

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from toolkit.paths.profiles.limits import PROFILE_DEFAULTS
+
 __all__ = ["Key", "PATH", "SCENARIO", "CAMPAIGN", "FORMATS", "METRICS", "NO_DEFAULT", "allowed"]
 
 _NONE = NO_DEFAULT = object()
@@ -152,8 +154,19 @@ _ACTUATION = (
     _pos("wheel_speed_max", "wheel speed limit (needs robot.axle and robot.wheel_radius)", "rad/s", None),
 )
 _TURN_LIMITS = (
-    _nonneg("m_theta", "headroom below omega_max of a turn on the spot's rate, < robot.omega_max", "rad/s", 0.05),
-    _pos("alpha_max", "angular acceleration of a turn on the spot's omega_ref ramp", "rad/s^2", 2.0),
+    _nonneg(
+        "m_theta",
+        "headroom below omega_max of a turn on the spot's rate, < robot.omega_max; default "
+        f"{PROFILE_DEFAULTS.m_theta_fraction:g} robot.omega_max (shown for the default robot)",
+        "rad/s",
+        PROFILE_DEFAULTS.m_theta(2.0),
+    ),
+    _pos(
+        "alpha_max",
+        "angular acceleration of a turn on the spot's omega_ref ramp",
+        "rad/s^2",
+        PROFILE_DEFAULTS.alpha_max,
+    ),
 )
 _PROFILE = Key(
     "profile",
@@ -176,12 +189,22 @@ _PROFILE = Key(
             keys=(
                 _pos("v_max", "speed cap, <= robot.v_max (default robot.v_max)", "m/s", None),
                 _pos("a_max", "tangential acceleration limit", "m/s^2", 0.05),
-                _nonneg("m_x", "headroom left for k_x, (18b)", "m/s", 0.005),
-                _nonneg("m_theta", "headroom left for k_theta, (18c)", "rad/s", 0.05),
+                _nonneg(
+                    "m_x",
+                    f"headroom left for k_x, (18b); default {PROFILE_DEFAULTS.m_x_fraction:g} robot.v_max",
+                    "m/s",
+                    PROFILE_DEFAULTS.m_x(0.1),
+                ),
+                _nonneg(
+                    "m_theta",
+                    f"headroom left for k_theta, (18c); default {PROFILE_DEFAULTS.m_theta_fraction:g} robot.omega_max",
+                    "rad/s",
+                    PROFILE_DEFAULTS.m_theta(2.0),
+                ),
                 _pos("a_lat", "lateral acceleration limit", "m/s^2", None),
                 _pos("jerk_max", "jerk limit (CasADi solver)", "m/s^3", None),
                 _count("grid", "grid points", "", 500, lo=2),
-                _pos("alpha_max", "angular acceleration limit", "rad/s^2", 2.0),
+                _pos("alpha_max", "angular acceleration limit", "rad/s^2", PROFILE_DEFAULTS.alpha_max),
             ),
         ),
         _pos("a_max", "acceleration of the ramps (constant, segments)", "m/s^2", 0.05),
