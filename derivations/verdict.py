@@ -92,7 +92,9 @@ class LawVerdict:
         elif self.missing:
             out += " (not proved: " + "; ".join(self.missing) + ")"
         elif self.assumptions:
-            out += " under assumptions on the references: " + "; ".join(self.assumptions)
+            from toolkit.report.mathml import tex_to_text  # the assumptions are LaTeX for the reports
+
+            out += " under assumptions on the references: " + "; ".join(tex_to_text(a) for a in self.assumptions)
         return out
 
 

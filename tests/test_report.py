@@ -134,3 +134,13 @@ document.title = ok ? 'MATHML-LAID-OUT ' + fr.length : 'MATHML-RAW';
         timeout=120,
     )
     assert "MATHML-LAID-OUT" in r.stdout, r.stdout[:300] + r.stderr[-500:]
+
+
+def test_the_hypotheses_latex_reads_as_plain_text_on_a_terminal():
+    from toolkit.report import tex_to_text
+
+    assert tex_to_text(r"\frac{9}{100} - \left|{v_{\mathrm{ref}}}\right| > 0") == "9/100 - |v_ref| > 0"
+    assert tex_to_text(r"v_{\mathrm{ref}} \ne 0 \text{ (case 1, for (26))}") == "v_ref != 0 (case 1, for (26))"
+    assert tex_to_text(r"\inf_t k_\theta(t) > 0") == "inf_t k_theta(t) > 0"
+    assert tex_to_text(r"\frac{a+b}{\sqrt{1+x^{2}}}") == "(a+b)/(sqrt(1+x^2))"
+    assert tex_to_text("k_x(t) > 0 (18b)") == "k_x(t) > 0 (18b)"  # plain text is left as it is

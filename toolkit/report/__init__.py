@@ -9,7 +9,7 @@ result objects into deterministic text (:mod:`~toolkit.report.theorem1` the proo
 
 from toolkit.report.comparison import comparison_markdown
 from toolkit.report.experiments import PROOF_MAP_CLAIMS, experiments_reproduced, experiments_summary, proof_map_markdown
-from toolkit.report.mathml import tex_to_mathml
+from toolkit.report.mathml import tex_to_mathml, tex_to_text
 from toolkit.report.theorem1 import (
     VERDICT_MARK,
     baseline_descriptions,
@@ -33,5 +33,6 @@ __all__ = [
     "comparison_markdown",
     "proof_map_markdown",
     "tex_to_mathml",
+    "tex_to_text",
     "PROOF_MAP_CLAIMS",
 ]

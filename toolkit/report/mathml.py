@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import html
+import re
 
-__all__ = ["tex_to_mathml"]
+__all__ = ["tex_to_mathml", "tex_to_text"]
 
 
 # ------------------------------------------------------------------ LaTeX subset -> MathML (hypotheses)
@@ -171,3 +172,32 @@ def tex_to_mathml(tex: str) -> str:
 
     body = parse(tex)
     return f'<math xmlns="http://www.w3.org/1998/Math/MathML" display="block"><mrow>{body}</mrow></math>'
+
+
+_TEXT_WORDS = {"ne": "!=", "neq": "!=", "le": "<=", "leq": "<=", "ge": ">=", "geq": ">=", "cdot": "*", "infty": "inf"}
+
+
+def tex_to_text(tex: str) -> str:
+    """The same LaTeX subset as plain text for a terminal (``\\left|{v_{\\mathrm{ref}}}\\right|`` -> ``|v_ref|``).
+
+    ``\\frac{a}{b}`` becomes ``a/b`` (parenthesised unless ``a`` and ``b`` are single tokens),
+    ``\\sqrt{x}`` ``sqrt(x)``, ``\\text{}``/``\\mathrm{}`` their content, Greek letters and ``\\max``,
+    ``\\inf`` their names, relations ``<=``, ``>=``, ``!=``; spacing commands become one space.
+    """
+    s = tex
+    s = re.sub(r"\\(?:text|mathrm|operatorname|mathit)\{([^{}]*)\}", r"\1", s)
+    s = s.replace(r"\left", "").replace(r"\right", "")
+    for _ in range(8):  # innermost first: a group without braces inside
+        new = re.sub(r"\\sqrt\{([^{}]*)\}", r"sqrt(\1)", s)
+        new = re.sub(
+            r"\\frac\{([^{}]*)\}\{([^{}]*)\}",
+            lambda m: "/".join(x if re.fullmatch(r"[\w.]+", x.strip()) else f"({x.strip()})" for x in m.groups()),
+            new,
+        )
+        new = re.sub(r"(?<!\\frac)(?<!\\sqrt)(?<!\})\{([^{}]*)\}", r"\1", new)  # not an argument of frac/sqrt
+        if new == s:
+            break
+        s = new
+    s = re.sub(r"\\[,;:! ]", " ", s)
+    s = re.sub(r"\\([A-Za-z]+)", lambda m: _TEXT_WORDS.get(m.group(1), m.group(1)), s)
+    return " ".join(s.split())
