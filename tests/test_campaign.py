@@ -403,7 +403,8 @@ def test_sample_time_study_breaks_down_where_the_bound_predicts_and_report_is_fr
     seen = C.breakdown(res)
     grid = sorted(float(v) for v in dict(spec.vary)["sample_time"])
     step = max(np.diff(grid))
-    assert seen is not None and abs(seen - bound.t_star) <= step
+    # T* is rounded down by the bisection's relative tolerance (the claim is T < T*), hence the 1e-6 slack
+    assert seen is not None and abs(seen - bound.t_star) <= step * (1 + 1e-6)
     assert abs(bound.t_star - 1.0) < 1e-6  # rest decides for this path: 2 / (k_x c_x)
     # Beyond T* the rest loop x_e+ = x_e - T k_x tanh(c_x x_e) settles on its period-2 orbit x -> -x, whose
     # amplitude solves 2 x = k_x T tanh(c_x x) (a nonzero root exists iff T k_x c_x / 2 > 1, i.e. T > 1 s).
