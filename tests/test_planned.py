@@ -119,7 +119,7 @@ def test_hold_points_are_never_crossed_and_release_is_continuous(cross):
     sc, setup, plan = cross
     refs = setup.references
     K = plan.clock_rates.shape[0]
-    rates, tau, s = planned_clock_rates(refs, plan.decisions, plan.gamma_z, plan.ramp, setup.sample_time, K)
+    rates, tau, s, _ = planned_clock_rates(refs, plan.decisions, plan.gamma_z, plan.ramp, setup.sample_time, K)
     assert np.array_equal(rates, plan.clock_rates) and rates.min() >= 0 and rates.max() <= 1
     for d, gz, ramp in zip(plan.decisions, plan.gamma_z, plan.ramp):
         a_lo = d.zone.a_i if d.lo == d.zone.i else d.zone.a_j

@@ -96,10 +96,23 @@ def cmd_simulate(args) -> int:
         return EXIT_CHECK
     if args.animate is not None and FsPath(args.animate).suffix.lower() != ".gif":
         raise ParameterError(f"--animate: must name a .gif file, got {args.animate!r}")
-    _print_faults(_fault_check(sc), _out)
+    if args.duration is not None and not args.duration > 0:
+        raise ParameterError(f"--duration: must be > 0, got {args.duration}")
     coord = True if args.coordination else (False if args.no_coordination else None)
+    run_sc = _as_run(sc, coord, args.duration)
+    saf = _safety(run_sc)
+    conflicts = [h for h in saf.hazards if h.kind.name == "CONFLICT"]
+    if conflicts and not args.force:
+        for h in conflicts:
+            _out(f"HAZARD {h.describe()}")
+        _out(
+            f"refusing to run {sc.name}: the planned coordination has an unplannable conflict (use --force: the "
+            "robots involved are then held at their hold points, and the run ends in a reported deadlock)"
+        )
+        return EXIT_CHECK
+    _print_faults(_fault_check(sc), _out)
     res = _run(sc, coord, args.duration, args.stop_on_collision, label=sc.name)
-    metrics, saf = _simulate_metrics(sc, res, desired, coord)
+    metrics = _simulate_metrics(sc, res, desired, coord, saf)
     stage = Staging()
     stage.add(out_dir / "metrics.json", json.dumps(metrics, indent=2, sort_keys=True) + "\n")
     stage.add(out_dir / "timeseries.csv", _timeseries_csv(res))
@@ -115,6 +128,10 @@ def cmd_simulate(args) -> int:
         _out("wrote what was computed: " + ", ".join(str(p) for p in stage.files))
         return 130 if "KeyboardInterrupt" in res.reason else 3
     _print_run(sc, res, metrics, saf)
+    if res.status == "incomplete" and saf.suggested_duration is not None:
+        _out(f"  incomplete, not a deadlock: a duration of at least {saf.suggested_duration:g} s would let it finish")
+    elif res.status == "deadlock":
+        _out(f"  deadlock: robot(s) {', '.join(res.deadlocked)} wait for good")
     _out("wrote " + ", ".join(str(p) for p in stage.files))
     bad = metrics["coordination"] and (bool(res.collisions) or res.status == "deadlock")
     if bad:
@@ -122,23 +139,34 @@ def cmd_simulate(args) -> int:
     return EXIT_CHECK if bad else EXIT_OK
 
 
-def _simulate_metrics(sc, res, desired, coord):
-    """``(metrics, safety analysis)`` of a run: the run's metrics, the verdict and predicted hazards of the
-    scenario as run (``coord`` overrides its coordination), and the tube excursion of a planned run."""
-    metrics = _metrics(sc, res, desired)
-    metrics["coordination"] = bool(sc.coordination if coord is None else coord)
+def _as_run(sc, coord, duration=None):
+    """The scenario as run: ``coord`` overrides its coordination, ``duration`` its duration."""
     from dataclasses import replace as _replace
 
+    over = {}
+    if coord is not None:
+        over["coordination"] = coord
+    if duration is not None and duration > 0:
+        over["duration"] = float(duration)
+    return _replace(sc, **over) if over else sc
+
+
+def _simulate_metrics(sc, res, desired, coord, saf):
+    """The metrics of a run: the run's own, the verdict and predicted hazards of the scenario as run
+    (``saf``, its safety analysis), and the tube excursion of a planned run."""
+    metrics = _metrics(sc, res, desired)
+    metrics["coordination"] = bool(sc.coordination if coord is None else coord)
     from toolkit.verify.safety import prediction_outcomes, tube_excursion
 
-    run_sc = sc if coord is None else _replace(sc, coordination=coord)
-    saf = _safety(run_sc)
+    run_sc = _as_run(sc, coord)
     metrics["coordination_method"] = run_sc.method if metrics["coordination"] else None
     metrics["verdict"] = saf.verdict.value
     metrics["hazards_predicted"] = prediction_outcomes(saf, res)
     if metrics["coordination"] and run_sc.method == "planned":
         metrics["tube_excursion"] = tube_excursion(res, sc.controller, saf)
-    return metrics, saf
+    if res.status == "incomplete":
+        metrics["suggested_duration"] = saf.suggested_duration
+    return metrics
 
 
 def _print_run(sc, res, metrics, saf):

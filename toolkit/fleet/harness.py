@@ -83,6 +83,10 @@ class FleetSetup:
     clock_rates : ndarray, shape (K, n), or None
         Planned coordination: the clock rate of robot i during sample k, in [0, 1], instead of the
         feedback penalty (INTERFACES item 3). None: the paper's feedback coordination.
+    held_for_good : tuple of int
+        Planned coordination: the robots the plan holds at a hold point for ever
+        (:attr:`toolkit.fleet.planned.Plan.held_for_good`); a run in which one of them has not completed
+        ended in a deadlock, any other unfinished run is incomplete.
     """
 
     references: FleetReferences
@@ -104,6 +108,7 @@ class FleetSetup:
     faults: object = None
     clock_rates: np.ndarray | None = None
     tie_break: tuple | None = None
+    held_for_good: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -137,6 +142,7 @@ class FleetResult:
     decisions: tuple = ()
     reason: str = ""
     series: object = None
+    deadlocked: tuple = ()  # names of the robots waiting for good at the end (a deadlock)
 
     def __repr__(self) -> str:
         coll = ", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in self.collisions[:3]) or "none"
@@ -245,6 +251,7 @@ class FleetResult:
             },
             "theorem1": None if self.coordinated is None else self.coordinated.to_dict(),
             "priority_decisions": [list(d) for d in self.decisions],
+            "deadlocked": list(self.deadlocked),
             "stats": self.stats,
         }
 
@@ -388,11 +395,13 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
     else:
         coordinated = ser.online
     check_seconds = time.perf_counter() - t_chk
+    deadlocked = _deadlocked(setup, st, completed, names, K * T)
     if status is None:
         status = Status.COMPLETED
         if not all(completed.values()):
-            # A robot still held by the penalty at the end is waiting for ever: a deadlock of priorities.
-            status = Status.DEADLOCK if bool(np.any(st.wait_now > 0)) else Status.INCOMPLETE
+            # Waiting for good (a wait-for cycle, or for a robot that cannot move) is a deadlock; a run that
+            # merely ended while robots were still waiting for moving ones is incomplete.
+            status = Status.DEADLOCK if deadlocked else Status.INCOMPLETE
     best, collisions, _ = st.contact
     all_i, all_j = np.triu_indices(n, k=1) if record_pairs else (np.zeros(0, np.intp), np.zeros(0, np.intp))
     PD = pairs.finish(K, x, y) if record_pairs else None
@@ -434,7 +443,31 @@ def simulate(setup: FleetSetup, progress=None) -> FleetResult:
         decisions=tuple(rules.decisions) if rules is not None else (),
         reason=reason,
         series=ser,
+        deadlocked=deadlocked,
     )
+
+
+def _deadlocked(setup, st, completed, names, t_end):
+    """Names of the robots waiting for good at the end of a run.
+
+    Planned: the robots the plan holds for ever (``setup.held_for_good``) that did not complete. Feedback:
+    a robot held by the penalty (``wait_now > 0``) waits for good when every robot within the penalty's
+    reach of it cannot move either: it has finished, stopped for good (a fault) or is itself held.
+    """
+    if setup.clock_rates is not None:
+        return tuple(names[r] for r in setup.held_for_good if not completed[names[r]])
+    held = (st.wait_now > 0) & ~np.array([completed[nm] for nm in names])
+    if not held.any():
+        return ()
+    n = len(names)
+    stopped = setup.faults.stopped(t_end) if setup.faults is not None else np.zeros(n, dtype=bool)
+    done = st.tau >= setup.references.duration
+    immobile = held | stopped | done
+    reach = float(setup.diameter) + float(setup.gamma) + 2 * float(setup.controller.v_max) * float(setup.sample_time)
+    d = np.hypot(st.x[:, None] - st.x[None, :], st.y[:, None] - st.y[None, :])
+    near = (d < reach) & ~np.eye(n, dtype=bool)
+    out = [names[r] for r in np.flatnonzero(held) if near[r].any() and np.all(immobile[near[r]])]
+    return tuple(out)
 
 
 class _PairRecorder:

@@ -75,9 +75,19 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial import cKDTree
 
-from toolkit.model.shaping import penalty
+from toolkit.fleet.planclock import fault_multipliers, held_for_good, planned_clock_rates
 
-__all__ = ["ConflictZone", "ZoneDecision", "Plan", "conflict_zones", "order_zones", "plan", "planned_clock_rates"]
+__all__ = [
+    "ConflictZone",
+    "ZoneDecision",
+    "Plan",
+    "conflict_zones",
+    "order_zones",
+    "plan",
+    "planned_clock_rates",
+    "zone_clearance",
+    "stopping_length",
+]
 
 
 @dataclass(frozen=True)
@@ -112,6 +122,7 @@ class ZoneDecision:
     hi: int
     lo: int
     rule: str
+    hold: tuple = ()  # robots held at their hold points for good (a conflict no order resolves)
 
 
 @dataclass(frozen=True)
@@ -132,6 +143,14 @@ class Plan:
         Stopping length ``gamma_Z`` and release ramp ``l_Z`` of every decided zone [m].
     conflicts : tuple of (int, int, str)
         Forced decisions that contradict each other (cannot be planned safely): the robots and why.
+    held_for_good : tuple of int
+        Robots the plan holds at a hold point for ever (a conflict, a stopped robot in their next zone,
+        or a robot ahead that is held for good): a deadlock, predicted before the run.
+    finish_time : ndarray, shape (n,)
+        When each reference reaches its end under the plan, continued past the duration until every robot
+        that is not held for good has finished [s]; NaN for robots held for good or stopped by a fault.
+    blocked_by : dict
+        For every robot held for good, the robots it waits for.
     """
 
     zones: tuple
@@ -141,6 +160,9 @@ class Plan:
     gamma_z: np.ndarray
     ramp: np.ndarray
     conflicts: tuple = field(default_factory=tuple)
+    held_for_good: tuple = ()
+    finish_time: np.ndarray | None = None
+    blocked_by: dict = field(default_factory=dict)
 
 
 def _sample_paths(references, h: float):
@@ -322,7 +344,19 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0, ramp_length: fl
         if forced:
             his = {f[0] for f in forced}
             if len(his) > 1:
-                conflicts.append((i, j, f"robots {names[i]} and {names[j]}: " + "; ".join(f[2] for f in forced)))
+                why = f"robots {names[i]} and {names[j]}: " + "; ".join(f[2] for f in forced)
+                conflicts.append((i, j, why))
+                # No order is safe for both. A robot may still go first when the other does not start inside
+                # the zone (the other then waits at its hold point for good: the first one parks inside);
+                # when both start inside, neither may move: both are held where they are.
+                ok = [r for r, o in ((i, j), (j, i)) if not _starts_inside(z, o)]
+                if not ok:
+                    proposals.append((0, i, j, why + "; both held at their hold points", q, (i, j)))
+                    continue
+                hi = ok[0] if len(ok) == 1 else (i if tie_rank[i] <= tie_rank[j] else j)
+                lo = j if hi == i else i
+                proposals.append((0, hi, lo, why + f"; robot {names[lo]} held at its hold point", q, (lo,)))
+                continue
             hi, lo, why = forced[0]
             proposals.append((0, hi, lo, why, q))
             continue
@@ -360,6 +394,7 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0, ramp_length: fl
             else:
                 hi, lo = (i, j) if tie_rank[i] < tie_rank[j] else (j, i)
                 proposals.append((5, hi, lo, "tie broken by the tie-break order", q))
+    proposals = [p if len(p) == 6 else p + ((),) for p in proposals]
     proposals.sort(key=lambda p: (p[0], p[4]))
     decided, graph, more = _event_order(references, zones, proposals, names, ramp_length)
     if decided is None:
@@ -368,7 +403,8 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0, ramp_length: fl
         decided, more = _robot_order(zones, proposals, n, tie_rank, names)
         graph = _Precedence(references, zones, ramp_length)
         for q, d in enumerate(decided):
-            graph.add(q, d.hi, d.lo)
+            if not d.hold:
+                graph.add(q, d.hi, d.lo)
     return tuple(decided), graph, tuple(conflicts + more)
 
 
@@ -377,7 +413,10 @@ def _event_order(references, zones, proposals, names, ramp_length):
     graph = _Precedence(references, zones, ramp_length)
     decided = [None] * len(zones)
     conflicts = []
-    for strength, hi, lo, rule, q in proposals:
+    for strength, hi, lo, rule, q, hold in proposals:
+        if hold:  # held for good: no event of this zone ever completes for the held robots
+            decided[q] = ZoneDecision(zones[q], hi, lo, rule, hold)
+            continue
         if graph.would_close_cycle(q, hi, lo):
             if graph.would_close_cycle(q, lo, hi):
                 return None, None, None
@@ -414,7 +453,10 @@ def _robot_order(zones, proposals, n, tie_rank, names):
         return False
 
     conflicts, decided = [], [None] * len(zones)
-    for strength, hi, lo, rule, q in proposals:
+    for strength, hi, lo, rule, q, hold in proposals:
+        if hold:
+            decided[q] = (hi, lo, rule, hold)
+            continue
         if lo not in succ[hi] and reaches(lo, hi):
             if strength == 0:
                 conflicts.append(
@@ -426,7 +468,7 @@ def _robot_order(zones, proposals, n, tie_rank, names):
                 )
             hi, lo, rule = lo, hi, rule + "; reversed to keep the priority order of robots acyclic"
         succ[hi].add(lo)
-        decided[q] = (hi, lo, rule)
+        decided[q] = (hi, lo, rule, ())
     indeg = np.zeros(n, dtype=int)
     for u in range(n):
         for w in succ[u]:
@@ -442,10 +484,10 @@ def _robot_order(zones, proposals, n, tie_rank, names):
             if indeg[w] == 0:
                 heapq.heappush(heap, (int(tie_rank[w]), w))
     out = []
-    for q, (hi, lo, rule) in enumerate(decided):
-        if rank[hi] > rank[lo]:
+    for q, (hi, lo, rule, hold) in enumerate(decided):
+        if rank[hi] > rank[lo] and not hold:
             hi, lo, rule = lo, hi, rule + "; reversed by the total order"
-        out.append(ZoneDecision(zones[q], hi, lo, rule + " (total order of robots)"))
+        out.append(ZoneDecision(zones[q], hi, lo, rule + " (total order of robots)", hold))
     return out, conflicts
 
 
@@ -531,46 +573,6 @@ class _Precedence:
         return self.zones[q]
 
 
-def planned_clock_rates(references, decisions, gamma_z, ramp, T: float, K: int):
-    """Dry run of the planned penalties on the reference clocks: the rate table and the clocks.
-
-    The recurrence is the fleet loop's own: ``tau_{k+1} = tau_k + rate_k * run_k`` with
-    ``run_k = clip(t_k + T - start, 0, T)``, so the loop's references are exactly these.
-
-    Returns
-    -------
-    rates : ndarray, shape (K, n)
-    tau : ndarray, shape (K + 1, n)
-    s : ndarray, shape (K + 1, n)
-    """
-    n = references.n
-    lo = np.array([d.lo for d in decisions], dtype=np.intp)
-    hi = np.array([d.hi for d in decisions], dtype=np.intp)
-    a_lo = np.array([d.zone.a_i if d.lo == d.zone.i else d.zone.a_j for d in decisions])
-    b_hi = np.array([d.zone.b_i if d.hi == d.zone.i else d.zone.b_j for d in decisions])
-    start = references.start_time
-    rates = np.empty((K, n))
-    tau = np.empty((K + 1, n))
-    S = np.empty((K + 1, n))
-    tk = np.zeros(n)
-    for k in range(K):
-        s, _, _ = references.profile_at(tk)
-        tau[k], S[k] = tk, s
-        f = np.ones(n)
-        if len(lo):
-            release = gamma_z * np.clip((s[hi] - b_hi) / ramp, 0.0, 1.0)
-            delta = np.maximum(a_lo - s[lo], 0.0) + release
-            act = delta < gamma_z  # elsewhere delta_gamma = 1: skip the sines
-            if act.any():
-                np.multiply.at(f, lo[act], penalty(delta[act], gamma_z[act]))
-        np.clip(f, 0.0, 1.0, out=f)  # (12) can round to 1 + 1 ulp near x = gamma
-        rates[k] = f
-        run = np.clip(k * T + T - start, 0.0, T)
-        tk = tk + f * run
-    tau[K], S[K] = tk, references.profile_at(tk)[0]
-    return rates, tau, S
-
-
 def plan(
     references,
     diameter: float,
@@ -582,6 +584,7 @@ def plan(
     tie_rank,
     h: float | None = None,
     ranks=None,
+    faults=None,
 ) -> Plan:
     """The planned coordination of a fleet: zones, order, rate table.
 
@@ -603,6 +606,9 @@ def plan(
         Path sampling step [m] (default 0.01, 0.025 for very long fleets).
     ranks : ndarray of int, shape (n,), optional
         Explicit priorities (0 highest) instead of the rules.
+    faults : FaultSchedule, optional
+        Declared faults: a stopped robot's clock stops with it (it stays an obstacle in its zones), a slowed
+        robot's clock runs at the delivered fraction (:func:`toolkit.fleet.planclock.fault_multipliers`).
 
     Returns
     -------
@@ -611,24 +617,46 @@ def plan(
     v_top = np.array([float(np.max(r.profile.v)) for r in references.robots])
     if h is None:
         h = 0.01 if float(np.sum(references.length)) < 500.0 else 0.025
-    clearance = float(np.max(v_top)) * sample_time + 0.002
+    clearance = zone_clearance(v_top, sample_time)
     zones = conflict_zones(references, diameter, rho, clearance, h)
     a_brake = np.asarray(a_brake, dtype=float)
     ramp_length = max(gamma, 2 * float(np.max(v_top)) ** 2 / float(np.min(a_brake)))
     decisions, graph, conflicts = order_zones(
         references, zones, np.asarray(tie_rank), ramp_length=ramp_length, ranks=ranks
     )
-    lo = np.array([d.lo for d in decisions], dtype=np.intp)
-    hi = np.array([d.hi for d in decisions], dtype=np.intp)
-    a_brake = np.asarray(a_brake, dtype=float)
     if len(decisions):
+        lo = np.array([d.lo for d in decisions], dtype=np.intp)
+        hi = np.array([d.hi for d in decisions], dtype=np.intp)
         b_hi = np.array([d.zone.b_i if d.hi == d.zone.i else d.zone.b_j for d in decisions])
-        gamma_z = np.maximum(gamma, 2 * v_top[lo] ** 2 / a_brake[lo])
+        gamma_z = stopping_length(gamma, v_top[lo], a_brake[lo])
         # One ramp length for the fleet (the precedence graph's "has left"), so the release never
         # exceeds a_brake: 2 v_lo v_hi / l <= a.
         ramp = np.maximum(np.minimum(ramp_length, references.length[hi] - b_hi), 1e-6)
     else:
         gamma_z = ramp = np.zeros(0)
     K = int(round(duration / sample_time))
-    rates, _, _ = planned_clock_rates(references, decisions, gamma_z, ramp, sample_time, K)
-    return Plan(zones, decisions, tuple(graph.path_edges + graph.decision_edges), rates, gamma_z, ramp, conflicts)
+    mult = fault_multipliers(faults, references.n, sample_time)
+    rates, tau, S, extra = planned_clock_rates(references, decisions, gamma_z, ramp, sample_time, K, mult, extend=True)
+    held, finish, blocked_by = held_for_good(references, decisions, extra, sample_time, mult)
+    return Plan(
+        zones,
+        decisions,
+        tuple(graph.path_edges + graph.decision_edges),
+        rates,
+        gamma_z,
+        ramp,
+        conflicts,
+        held,
+        finish,
+        blocked_by,
+    )
+
+
+def zone_clearance(v_top, sample_time: float) -> float:
+    """The clearance ``c = max v T + 2 mm`` added to the reach of every zone [m] (module docstring)."""
+    return float(np.max(v_top)) * sample_time + 0.002
+
+
+def stopping_length(gamma: float, v_lo, a_lo):
+    """``gamma_Z = max(gamma, 2 v_lo^2 / a_lo)`` [m]: braking to the hold point within the robot's acceleration."""
+    return np.maximum(gamma, 2 * np.asarray(v_lo) ** 2 / np.asarray(a_lo))

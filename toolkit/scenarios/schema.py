@@ -198,7 +198,8 @@ class Scenario:
 
             from toolkit.verify.safety import plan_for
 
-            setup = replace(setup, clock_rates=plan_for(setup).clock_rates)
+            p = plan_for(setup)
+            setup = replace(setup, clock_rates=p.clock_rates, held_for_good=p.held_for_good)
         return setup
 
 

@@ -105,6 +105,7 @@ def plan_for(setup):
         _a_brake(setup.references, float(setup.a_ref_max)),
         tie_ranks(setup.references.names, setup.tie_break),
         ranks=None if setup.ranks is None else np.asarray(setup.ranks),
+        faults=setup.faults,
     )
 
 
@@ -166,13 +167,8 @@ def dry_run_planned(setup, the_plan) -> DryRun:
     refs, T = setup.references, float(setup.sample_time)
     K = the_plan.clock_rates.shape[0]
     S, TAU, R = _clock_loop(refs, T, K, lambda k, t, s: the_plan.clock_rates[k])
-    wait = [
-        (d.lo, d.hi)
-        for d in the_plan.decisions
-        if R[-1, d.lo] < HELD
-        and TAU[-1, d.lo] < refs.duration[d.lo]
-        and S[-1, d.hi] <= (d.zone.b_i if d.hi == d.zone.i else d.zone.b_j)
-    ]
+    # Who waits for whom for good (the plan's table continued until nobody can move any more).
+    wait = [(r, b) for r, by in the_plan.blocked_by.items() for b in by]
     return DryRun(np.arange(K + 1) * T, S, TAU, R, (), tuple(wait))
 
 

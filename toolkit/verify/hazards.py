@@ -87,6 +87,8 @@ class SafetyReport:
     finish_time: dict = field(default_factory=dict)
     seconds: float = 0.0
     sample_time: object = None  # toolkit.verify.sampling.SampleTimeBound.to_dict() of the desired references
+    voided: tuple = ()  # (hypothesis, why): hypotheses of the certificate voided by declared faults and models
+    suggested_duration: float | None = None  # a duration that lets every robot that is not held for good finish
 
     @property
     def blocking(self) -> list:
@@ -118,6 +120,8 @@ class SafetyReport:
                 else [list(d) for d in self.dry.decisions]
             ),
             "sample_time": self.sample_time,
+            "voided_hypotheses": [{"hypothesis": h, "why": w} for h, w in self.voided],
+            "suggested_duration": self.suggested_duration,
         }
 
     def lines(self) -> list:
@@ -143,7 +147,7 @@ class SafetyReport:
             out.append(
                 f"  sample time: T* = {st['t_star']:.4g} s (worst at v_ref = {st['worst_v_ref']:g} m/s, omega_ref = "
                 f"{st['worst_omega_ref']:g} rad/s{', rest' if st['worst_at_rest'] else ''}); checked numerically: "
-                "spectral radius of the exact ZOH linearisation < 1 below T*"
+                "spectral radius of the exact ZOH linearisation < 1 for T < T* (rounded down by the bisection's tolerance)"
             )
         for h in self.hazards:
             out.append(("  HAZARD " if h.blocking else "  note: ") + h.describe())

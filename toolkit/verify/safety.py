@@ -216,30 +216,65 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
             )
         )
     in_cycle = {r for cyc in _cycles(dry.wait_for) for r in cyc}
+    stopped = _stopped_robots(setup)
+    suggested = None
+    if planned:
+        held_good = set(the_plan.held_for_good)
+        late = [r for r in np.flatnonzero(~finished) if r not in held_good and r not in stopped]
+        fin = the_plan.finish_time
+        if late and fin is not None and np.all(np.isfinite(fin[late])):
+            suggested = float(np.ceil(float(np.max(fin[late])) + 2.0))
+    else:
+        # A held robot waits for good when what it waits for cannot move either (finished, stopped, held).
+        immobile = set(np.flatnonzero(finished)) | set(stopped) | {int(r) for r in np.flatnonzero(held_now[-1])}
+        held_good = {
+            int(r)
+            for r in np.flatnonzero(~finished & held_now[-1])
+            if all(b in immobile for a, b in dry.wait_for if a == r)
+        }
     for r in np.flatnonzero(~finished):
+        r = int(r)
         by = sorted({names[b] for a, b in dry.wait_for if a == r})
         if r in in_cycle:
             continue
-        if held_now[-1, r]:
+        if r in stopped:
+            hazards.append(
+                Hazard(
+                    HazardKind.INCOMPLETE,
+                    (names[r],),
+                    float(stopped[r]),
+                    None,
+                    "stops for good (a declared fault): its path is not completed",
+                    "remove the fault",
+                    blocking=False,
+                )
+            )
+        elif r in held_good:
+            why = "held at its hold point for good" if planned else "held by the penalty for good"
             hazards.append(
                 Hazard(
                     HazardKind.DEADLOCK,
                     (names[r],),
                     float(t[-1]),
                     (float(x[-1, r]), float(y[-1, r])),
-                    "held by the penalty to the end" + (f" (by robot {', '.join(by)})" if by else ""),
-                    "explicit priorities, a depot off the lane, or coordination.method: planned",
+                    why + (f" (waits for robot {', '.join(by)})" if by else ""),
+                    "explicit priorities, a depot off the lane, or coordination.method: planned"
+                    if not planned
+                    else "move the depot or the stopped robot off the lane, or another route",
                 )
             )
         else:
+            more = f"a duration of at least {suggested:g} s" if suggested is not None else "a longer duration"
             hazards.append(
                 Hazard(
                     HazardKind.INCOMPLETE,
                     (names[r],),
                     float(t[-1]),
                     None,
-                    f"reference at {float(dry.s[-1, r]):.3f} of {float(refs.length[r]):.3f} m at the end",
-                    "a longer duration",
+                    f"reference at {float(dry.s[-1, r]):.3f} of {float(refs.length[r]):.3f} m at the end"
+                    + (f" (still waiting for robot {', '.join(by)})" if held_now[-1, r] and by else "")
+                    + ": the run is too short, not a deadlock",
+                    more,
                 )
             )
     for tt, lo, hi, rule in dry.decisions:
@@ -256,23 +291,35 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
                 )
             )
     st = sample_time_validity(setup)
-    if st.t_star <= float(setup.sample_time):
+    st_dict, t_star = _rounded_t_star(st)
+    if not float(setup.sample_time) < t_star:
         hazards.append(
             Hazard(
                 HazardKind.SAMPLE_TIME,
                 tuple(names),
                 None,
                 None,
-                f"T = {float(setup.sample_time):g} s >= T* = {st.t_star:.4g} s, where the exact ZOH linearisation at "
+                f"T = {float(setup.sample_time):g} s is not < T* = {t_star:.10g} s (rounded down by the bisection's "
+                "tolerance), where the exact ZOH linearisation at "
                 f"v_ref = {st.v_ref:g} m/s, omega_ref = {st.omega_ref:g} rad/s"
                 f"{' (rest)' if st.at_rest else ''} loses convergence (spectral radius >= 1)",
-                f"a sample time below {st.t_star:.4g} s, or smaller gains k_x c_x, k_theta c_theta",
+                f"a sample time below {t_star:.4g} s, or smaller gains k_x c_x, k_theta c_theta",
             )
         )
+    if not planned:
+        hazards += _fault_hazards(setup)
+    voided = voided_hypotheses(setup)
     blocking = [h for h in hazards if h.blocking]
     reasons = []
     if blocking:
         verdict = Verdict.FAILS
+    elif planned and voided:
+        verdict = Verdict.HOLDS
+        reasons.append(
+            "holds, not certified: the certificate assumes "
+            + "; ".join(f"{hyp} (voided by {why})" for hyp, why in voided)
+            + ". The planned references keep every margin positive, but the proof does not cover this run"
+        )
     elif planned:
         verdict = Verdict.CERTIFIED
         reasons.append(
@@ -311,9 +358,76 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
         plan=the_plan,
         waits=waits,
         finish_time=finish_time,
-        sample_time=st.to_dict(),
+        sample_time=st_dict,
         seconds=time.perf_counter() - t0,
+        voided=tuple(voided),
+        suggested_duration=suggested,
     )
+
+
+def _rounded_t_star(st):
+    """``(dict, T*)`` with T* rounded down by the bisection's relative tolerance: the claim is ``T < T*``.
+
+    At ``T = 2 / (k_x c_x)`` the rest mode has eigenvalue exactly -1 and the bisection returns T* a
+    few tolerances above T; rounding down makes that T fail, as it must.
+    """
+    rtol = float(getattr(st, "rtol", 1e-9) or 1e-9)
+    d = dict(st.to_dict())
+    raw = float(d["t_star"])
+    safe = raw * (1.0 - 2.0 * rtol) if np.isfinite(raw) else raw
+    d["t_star_unrounded"] = raw
+    d["t_star"] = safe
+    return d, safe
+
+
+def _stopped_robots(setup) -> dict:
+    """``{robot: stop time [s]}`` of the declared stop faults."""
+    f = setup.faults
+    if f is None:
+        return {}
+    out = {}
+    for x in f.faults:
+        if x.kind == "stop":
+            out[x.robot] = min(out.get(x.robot, np.inf), float(x.at))
+    return out
+
+
+def voided_hypotheses(setup) -> list:
+    """``[(hypothesis, why)]``: the hypotheses of the certificate that the setup's declared models void.
+
+    Theorem 1 and the tube (20) assume the exact pose is measured and the commanded input is applied,
+    for every robot and all the time; a fault (stop, blind, slow), sensing noise or latency, or an
+    actuator model breaks that for the robots it concerns.
+    """
+    out = []
+    sensor, act, faults = setup.sensor, setup.actuator, setup.faults
+    names = setup.references.names
+    if sensor is not None and not getattr(sensor, "exact", False):
+        out.append(("exact pose measurement (18), (20)", "sensing noise or latency of every robot"))
+    if act is not None and not getattr(act, "exact", False):
+        out.append(("the commanded input is the applied one (4)", "the actuator model of every robot"))
+    if faults is not None:
+        words = {"stop": "stops for good", "blind": "pose measurement frozen", "slow": "actuators deliver a fraction"}
+        for f in faults.faults:
+            hyp = "exact pose measurement (18), (20)" if f.kind == "blind" else "the commanded input is the applied one (4)"
+            out.append((hyp, f"robot {names[f.robot]}: {words[f.kind]} from t = {f.at:g} s"))
+    return out
+
+
+def _fault_hazards(setup) -> list:
+    """Feedback mode: the deadlocks and collisions that the declared stop faults predict (:mod:`toolkit.fleet.faults`)."""
+    from toolkit.fleet.faults import fault_consequences
+
+    if setup.faults is None or not setup.faults.faults:
+        return []
+    cons = fault_consequences(setup.references, setup.faults, float(setup.diameter), float(setup.gamma), setup.ranks)
+    out = []
+    for c in cons:
+        if not c.kind.startswith("predicted"):
+            continue
+        kind = HazardKind.DEADLOCK if c.kind == "predicted deadlock" else HazardKind.COLLISION
+        out.append(Hazard(kind, (c.robot,), c.time, None, f"{c.kind}: {c.reason}", "remove the fault or reroute"))
+    return out
 
 
 def sample_time_validity(setup):
