@@ -147,7 +147,8 @@ class SafetyReport:
             out.append(
                 f"  sample time: T* = {st['t_star']:.4g} s (worst at v_ref = {st['worst_v_ref']:g} m/s, omega_ref = "
                 f"{st['worst_omega_ref']:g} rad/s{', rest' if st['worst_at_rest'] else ''}); checked numerically: "
-                "spectral radius of the exact ZOH linearisation < 1 for T < T* (rounded down by the bisection's tolerance)"
+                "spectral radius of the exact ZOH linearisation < 1 for T < T* (T* rounded down by the bisection's "
+                "tolerance)"
             )
         for h in self.hazards:
             out.append(("  HAZARD " if h.blocking else "  note: ") + h.describe())

@@ -409,13 +409,13 @@ def voided_hypotheses(setup) -> list:
     if faults is not None:
         words = {"stop": "stops for good", "blind": "pose measurement frozen", "slow": "actuators deliver a fraction"}
         for f in faults.faults:
-            hyp = "exact pose measurement (18), (20)" if f.kind == "blind" else "the commanded input is the applied one (4)"
+            hyp = "exact pose measurement (18), (20)" if f.kind == "blind" else "the commanded input is applied (4)"
             out.append((hyp, f"robot {names[f.robot]}: {words[f.kind]} from t = {f.at:g} s"))
     return out
 
 
 def _fault_hazards(setup) -> list:
-    """Feedback mode: the deadlocks and collisions that the declared stop faults predict (:mod:`toolkit.fleet.faults`)."""
+    """Feedback mode: the deadlocks and collisions the declared stop faults predict (:mod:`toolkit.fleet.faults`)."""
     from toolkit.fleet.faults import fault_consequences
 
     if setup.faults is None or not setup.faults.faults:
