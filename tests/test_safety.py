@@ -173,7 +173,7 @@ def test_a_robot_parked_on_a_lane_is_predicted_as_a_deadlock_and_planned_avoids_
     rep = analyse(setup, "feedback")
     dl = [h for h in rep.blocking if h.kind is HazardKind.DEADLOCK]
     assert rep.verdict is Verdict.FAILS and [h.robots for h in dl] == [("b",)]
-    assert "held by the penalty to the end (by robot a)" in dl[0].detail
+    assert "held by the penalty for good (waits for robot a)" in dl[0].detail
     res = simulate(setup)
     assert res.status == "deadlock"  # the prediction comes true
     # Planned: robot a ends inside the zone, so it must go last; b passes first and nobody waits for ever.

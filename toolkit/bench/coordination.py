@@ -182,3 +182,55 @@ def crossroad_panels(name: str = "crossroad6") -> list:
             }
         )
     return panels, sc.diameter
+
+
+def planned_stress(fleets: int = 200, seed0: int = 0, robots=(4, 8)) -> dict:
+    """Planned mode on generated fleets with head-on and shared-lane conflicts, turns and faults.
+
+    For every fleet: the verdict of ``check``, whether ``simulate`` would refuse it (an unplannable
+    conflict), and the run as under ``--force``: collisions, status, the deadlocked robots and whether
+    ``check`` named each of them in a deadlock hazard; and whether a ``certified`` verdict was given
+    although a declared fault or model voids a hypothesis.
+    """
+    from toolkit.fleet.fleetgen import random_fleet
+    from toolkit.fleet.harness import simulate
+    from toolkit.scenarios.schema import scenario_from_dict
+    from toolkit.verify.safety import analyse, voided_hypotheses
+
+    rows = []
+    for k in range(fleets):
+        d = random_fleet(seed0 + k, robots=robots, method="planned", conflicts=True, turns=True, faults=True)
+        sc = scenario_from_dict(d, source=f"random_fleet:{seed0 + k}")
+        setup = sc.setup()
+        t0 = time.perf_counter()
+        rep = analyse(setup, "planned")
+        t_check = time.perf_counter() - t0
+        res = simulate(setup)
+        dl_named = {r for h in rep.blocking if h.kind.name == "DEADLOCK" for r in h.robots}
+        rows.append(
+            {
+                "seed": seed0 + k,
+                "robots": len(sc.robots),
+                "verdict": rep.verdict.value,
+                "refused": any(h.kind.name == "CONFLICT" for h in rep.hazards),
+                "faulty": bool(voided_hypotheses(setup)),
+                "collisions": len(res.collisions),
+                "status": str(res.status),
+                "deadlocked": list(res.deadlocked),
+                "deadlock_predicted": set(res.deadlocked) <= dl_named,
+                "check_s": t_check,
+            }
+        )
+    return {
+        "rows": rows,
+        "fleets": len(rows),
+        "collisions": sum(r["collisions"] for r in rows),
+        "fleets_with_collisions": sum(r["collisions"] > 0 for r in rows),
+        "deadlocks": sum(r["status"] == "deadlock" for r in rows),
+        "unpredicted_deadlocks": sum(not r["deadlock_predicted"] for r in rows),
+        "refused": sum(r["refused"] for r in rows),
+        "certified_with_voided_hypothesis": sum(r["verdict"] == "certified" and r["faulty"] for r in rows),
+        "verdicts": {v: sum(r["verdict"] == v for r in rows) for v in ("certified", "holds", "fails")},
+        "status": {s: sum(r["status"] == s for r in rows) for s in ("completed", "deadlock", "incomplete", "collided")},
+        "check_s_max": max(r["check_s"] for r in rows) if rows else None,
+    }

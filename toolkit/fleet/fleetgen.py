@@ -7,6 +7,15 @@ head-on lane and no overtaking); depots (start and end poses) lie outside the
 square and off every other lane; profiles are feasible for Theorem 1 (constant
 speed below ``v_max`` with an acceleration limit, arc radii large enough for
 (18c)). Same seed, same fleet (``numpy.random.default_rng``).
+
+Options break the rules on purpose, to test the planned mode where it is hard:
+``conflicts`` adds pairs of lanes that share a stretch head-on (each entering and
+leaving it from its own side, depots off the other lane: plannable), pairs on one
+lane in the same direction (a follower that stops short of the leader's end:
+plannable, no overtaking), and now and then a lane driven the whole way both ways
+(depots on each other's lane: unplannable, refused by ``simulate``); ``turns`` puts a
+turn on the spot (up to 180 degrees) in the middle of some lanes; ``faults`` gives
+some robots a declared stop, blind or slow fault.
 """
 
 from __future__ import annotations
@@ -15,7 +24,7 @@ import math
 
 import numpy as np
 
-from toolkit.paths.chain import Arc, Line, Path
+from toolkit.paths.chain import Arc, Line, Path, Turn
 
 __all__ = ["random_fleet", "DEPOT_CLEARANCE"]
 
@@ -53,6 +62,61 @@ def _lane(rng, side: float, margin: float):
         x, y, th = Path((x0, y0, th0), segs).end_pose
     segs.append(Line(max(_exit_length(x, y, th, -margin, side + margin), 0.05)))
     return Path((x0, y0, th0), segs)
+
+
+def _rotate(pose, phi, c):
+    """``pose`` (x, y, theta) rotated by ``phi`` about the point ``c``."""
+    x, y, th = pose
+    cs, sn = math.cos(phi), math.sin(phi)
+    return (c[0] + cs * x - sn * y, c[1] + sn * x + cs * y, th + phi)
+
+
+def _headon_pair(rng, side):
+    """Two lanes sharing a straight stretch head-on, each entering and leaving it from its own side.
+
+    In a local frame the stretch is ``[-w/2, w/2] x {0}``; lane A comes from the lower left and leaves
+    to the upper right, lane B is its mirror image about the y axis (so it drives the stretch westward,
+    from the lower right to the upper left). The pair is rotated and placed at random.
+    """
+    w = rng.uniform(0.2, 0.5)
+    ang = math.radians(rng.uniform(35.0, 60.0))
+    r = rng.uniform(0.15, 0.3)
+    l0 = rng.uniform(0.3, 0.5)
+    # A's start: back from the stretch's west end through the arc and the first line.
+    ex, ey = -w / 2 - r * math.sin(ang), -r * (1 - math.cos(ang))
+    sx, sy = ex - l0 * math.cos(ang), ey - l0 * math.sin(ang)
+    seg_a = [Line(l0), Arc(r, -ang), Line(w), Arc(r, ang), Line(l0)]
+    seg_b = [Line(l0), Arc(r, ang), Line(w), Arc(r, -ang), Line(l0)]
+    phi = rng.uniform(-math.pi, math.pi)
+    c = (rng.uniform(0.35, 0.65) * side, rng.uniform(0.35, 0.65) * side)
+    a = Path(_rotate((sx, sy, ang), phi, c), seg_a)
+    b = Path(_rotate((-sx, sy, math.pi - ang), phi, c), seg_b)
+    return [a, b]
+
+
+def _follow_pair(rng, p):
+    """A second lane on ``p`` in the same direction: starting 0.25-0.4 m behind, ending 0.25-0.4 m short."""
+    back, short = rng.uniform(0.25, 0.4), rng.uniform(0.25, 0.4)
+    x0, y0, th0 = p.start_pose if hasattr(p, "start_pose") else p.pose(np.array([0.0]))
+    segs = list(p.segments)
+    if not isinstance(segs[0], Line) or not isinstance(segs[-1], Line) or segs[-1].length <= short + 0.05:
+        return None
+    segs[0] = Line(segs[0].length + back)
+    segs[-1] = Line(segs[-1].length - short)
+    x0, y0, th0 = (float(np.ravel(v)[0]) for v in (x0, y0, th0))
+    return Path((x0 - back * math.cos(th0), y0 - back * math.sin(th0), th0), segs)
+
+
+def _with_turn(rng, p):
+    """``p`` with a turn on the spot (45-180 degrees, either way) at a point of its first line, then on."""
+    segs = list(p.segments)
+    if not isinstance(segs[0], Line) or segs[0].length < 0.4:
+        return p
+    cut = rng.uniform(0.2, segs[0].length - 0.1)
+    ang = math.radians(rng.choice([45.0, 90.0, 180.0])) * (1 if rng.random() < 0.5 else -1)
+    x0, y0, th0 = (float(np.ravel(v)[0]) for v in p.pose(np.array([0.0])))
+    back = Turn(-ang)
+    return Path((x0, y0, th0), [Line(cut), Turn(ang), back, Line(segs[0].length - cut)] + segs[1:])
 
 
 def _samples(path, h=0.02):
@@ -102,6 +166,9 @@ def random_fleet(
     a_max: float = 0.05,
     start_times=(0.0, 8.0),
     max_tries: int = 400,
+    conflicts: bool = False,
+    turns: bool = False,
+    faults: bool = False,
 ) -> dict:
     """A random rule-abiding fleet as a scenario dict (accepted by ``scenario_from_dict``).
 
@@ -125,6 +192,9 @@ def random_fleet(
         Range of the start times [s].
     max_tries : int
         Lane draws before giving up on a robot (the fleet is then smaller).
+    conflicts, turns, faults : bool
+        Head-on and shared-lane conflicts, turns on the spot, declared faults (module docstring). Each
+        option draws from its own seeded stream, so the fleet without it is unchanged.
 
     Returns
     -------
@@ -135,12 +205,34 @@ def random_fleet(
     D = 0.07
     lanes = []
     tries = 0
+    # Conflict groups are drawn first (their members are exempt from the rules among themselves).
+    if conflicts:
+        extra = np.random.default_rng([seed, 1])
+        while len(lanes) + 2 <= n and extra.random() < 0.7 and tries < max_tries:
+            tries += 1
+            kind = extra.random()
+            if kind < 0.5:
+                group = _headon_pair(extra, side)
+            else:
+                base = _lane(extra, side, margin=0.3)
+                if kind < 0.85:
+                    second = _follow_pair(extra, base)
+                else:  # the whole lane both ways: depots on each other's lane (unplannable)
+                    (x1, y1, th1) = (float(np.ravel(v)[0]) for v in base.pose(np.array([base.length])))
+                    second = Path((x1, y1, th1 + math.pi), [Line(base.length)]) if len(base.segments) == 2 else None
+                group = None if second is None else [base, second]
+            if group is not None and all(_compatible(p, lanes, D) for p in group):
+                lanes += group
     while len(lanes) < n and tries < max_tries:
         tries += 1
         p = _lane(rng, side, margin=0.3)
         if _compatible(p, lanes, D):
             lanes.append(p)
+    if turns:
+        extra = np.random.default_rng([seed, 2])
+        lanes = [_with_turn(extra, p) if extra.random() < 0.4 else p for p in lanes]
     items, finish = [], []
+    fault_rng = np.random.default_rng([seed, 3])
     for k, p in enumerate(lanes):
         v = float(np.round(rng.uniform(*speeds), 4))
         t0 = float(np.round(rng.uniform(*start_times), 2))
@@ -150,16 +242,27 @@ def random_fleet(
             float(np.round(rng.uniform(-10.0, 10.0), 2)),
         ]
         d = _plain(p.to_dict())
-        items.append(
-            {
-                "name": f"r{k + 1}",
-                "path": d,
-                "profile": {"constant": v, "a_max": a_max},
-                "start_time": t0,
-                "offset": off,
-            }
-        )
-        finish.append(t0 + p.length / v + 2 * v / a_max)
+        item = {
+            "name": f"r{k + 1}",
+            "path": d,
+            "profile": {"constant": v, "a_max": a_max},
+            "start_time": t0,
+            "offset": off,
+        }
+        if turns:
+            item["profile"].update(m_theta=0.5, alpha_max=2.0)
+        if faults and fault_rng.random() < 0.25:
+            kind = fault_rng.choice(["stop", "blind", "slow"])
+            at = float(np.round(t0 + fault_rng.uniform(0.2, 0.9) * p.length / v, 2))
+            if kind == "stop":
+                item["faults"] = [{"at": at, "stop": True}]
+            elif kind == "blind":
+                item["faults"] = [{"at": at, "blind": float(np.round(fault_rng.uniform(0.5, 3.0), 2))}]
+            else:
+                frac = float(np.round(fault_rng.uniform(0.3, 0.7), 2))
+                item["faults"] = [{"at": at, "slow": frac, "for": float(np.round(fault_rng.uniform(3.0, 12.0), 2))}]
+        items.append(item)
+        finish.append(t0 + p.length / v + 2 * v / a_max + (8.0 if turns else 0.0))
     duration = float(math.ceil(1.6 * max(finish) + 10.0))
     return {
         "name": f"random-{seed}",

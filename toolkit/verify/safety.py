@@ -102,11 +102,14 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
         t[:K], v_ref, w_ref, ctrl, names, label=f"coordinated references ({method} dry run)", a_ref_max=setup.a_ref_max
     )
     hazards = []
+    windows = _fault_windows(setup, T)
     for rep in (desired, coordinated):
         seen = set()
         for v in rep.violations:
             if (v.robot, v.hypothesis) in seen:
                 continue
+            if rep is coordinated and any(a <= v.time <= b for a, b in windows.get(v.robot, ())):
+                continue  # the plan follows a declared stop or slow-down there: voided, and said so below
             seen.add((v.robot, v.hypothesis))
             hazards.append(
                 Hazard(
@@ -378,6 +381,18 @@ def _rounded_t_star(st):
     d["t_star_unrounded"] = raw
     d["t_star"] = safe
     return d, safe
+
+
+def _fault_windows(setup, T: float) -> dict:
+    """``{robot name: [(from, to)]}`` [s]: where a declared stop or slow-down shapes the planned clock."""
+    out = {}
+    if setup.faults is None:
+        return out
+    names = setup.references.names
+    for f in setup.faults.faults:
+        if f.kind in ("stop", "slow"):
+            out.setdefault(names[f.robot], []).append((f.at - 2 * T, f.end + 2 * T))
+    return out
 
 
 def _stopped_robots(setup) -> dict:
