@@ -86,6 +86,8 @@ __all__ = [
     "plan",
     "planned_clock_rates",
     "zone_clearance",
+    "zone_reach",
+    "hold_point",
     "stopping_length",
 ]
 
@@ -209,7 +211,7 @@ def conflict_zones(references, diameter: float, rho, clearance: float, h: float 
     rid, s, x, y, first, counts = _sample_paths(references, h)
     step = references.length / (counts - 1)
     hh = float(np.max(step))
-    base = diameter + 2 * hh + clearance
+    base = zone_reach(diameter, hh, clearance)
     tree = cKDTree(np.column_stack([x, y]))
     pairs = tree.query_pairs(base + 2 * float(rho.max()), output_type="ndarray")
     if len(pairs) == 0:
@@ -268,9 +270,9 @@ def conflict_zones(references, diameter: float, rho, clearance: float, h: float 
                 ConflictZone(
                     i,
                     j,
-                    a_i=float((lo_i - 1) * step[i]),
+                    a_i=hold_point(lo_i, step[i]),
                     b_i=float(min(hi_i * step[i], references.length[i])),
-                    a_j=float((lo_j - 1) * step[j]),
+                    a_j=hold_point(lo_j, step[j]),
                     b_j=float(min(hi_j * step[j], references.length[j])),
                     reach=float(base + rho[i] + rho[j]),
                 )
@@ -650,6 +652,16 @@ def plan(
         finish,
         blocked_by,
     )
+
+
+def zone_reach(diameter: float, h: float, clearance: float) -> float:
+    """``D + 2 h + c`` [m]: the reach of a zone before the tubes (``R_ij`` minus ``rho_i + rho_j``)."""
+    return diameter + 2 * h + clearance
+
+
+def hold_point(first: int, step: float) -> float:
+    """The hold point [m]: the last path sample before the zone's first sample ``first`` (``-step`` at the start)."""
+    return float((first - 1) * step)
 
 
 def zone_clearance(v_top, sample_time: float) -> float:

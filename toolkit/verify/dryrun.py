@@ -19,6 +19,7 @@ __all__ = [
     "DryRun",
     "tube_radius",
     "tracking_tubes",
+    "theta_tube",
     "dry_run_feedback",
     "dry_run_planned",
     "plan_for",
@@ -59,10 +60,12 @@ class DryRun:
 def tube_radius(V0, k_y: float, k_xy: float):
     """Position tube from (19): ``rho = sqrt((1 + V0 k_xy / k_y)^2 - 1) / k_xy`` [m].
 
-    The inverse of (19) at theta_e = 0.
+    The inverse of (19) at theta_e = 0, written ``sqrt(u (2 + u)) / k_xy`` with ``u = V0 k_xy / k_y`` so that
+    a small ``V0`` keeps its digits (the oracle of tests/test_certificate_oracle.py found the loss).
     """
     V0 = np.asarray(V0, dtype=float)
-    return np.sqrt((1 + V0 * k_xy / k_y) ** 2 - 1) / k_xy
+    u = V0 * k_xy / k_y
+    return np.sqrt(u * (2 + u)) / k_xy  # (1 + u)^2 - 1 without the cancellation at small V0
 
 
 def tracking_tubes(controller, references, initial_pose):
@@ -71,7 +74,12 @@ def tracking_tubes(controller, references, initial_pose):
     x0, y0, th0 = (np.asarray(a, dtype=float) for a in initial_pose)
     e = tracking_error(x0, y0, th0, xr, yr, thr)
     V0 = np.asarray(controller.lyapunov(*e), dtype=float)
-    return V0, tube_radius(V0, float(controller.k_y), float(controller.k_xy)), np.sqrt(2 * V0)
+    return V0, tube_radius(V0, float(controller.k_y), float(controller.k_xy)), theta_tube(V0)
+
+
+def theta_tube(V0):
+    """``|theta_e| <= sqrt(2 V0)`` [rad]: (19) at ``e_xy = 0`` with ``V <= V0``."""
+    return np.sqrt(2 * np.asarray(V0, dtype=float))
 
 
 def tie_ranks(names, tie_break):

@@ -36,6 +36,7 @@ import time
 import numpy as np
 
 from toolkit.fleet.assumptions import check_desired_references, check_references
+from toolkit.fleet.planned import zone_clearance
 from toolkit.model.unicycle import tracking_error
 from toolkit.verify.dryrun import (
     HELD,
@@ -66,6 +67,8 @@ __all__ = [
     "tie_ranks",
     "HELD",
     "sample_time_validity",
+    "between_samples",
+    "voided_hypotheses",
 ]
 
 
@@ -136,7 +139,7 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
             )
     # Margins of every pair whose paths come within reach (the others are separated by construction).
     v_top = np.array([float(np.max(r.profile.v)) for r in refs.robots])
-    clearance = float(np.max(v_top)) * T + 0.002
+    clearance = zone_clearance(v_top, T)
     pairs = _candidate_pairs(refs, D, rho, clearance, None if the_plan is None else the_plan.zones)
     # No pair within reach: the margin is not a number worth reporting (JSON has no infinity).
     best = {"margin": None, "robots": [], "time": None, "where": None}
@@ -146,7 +149,7 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
         pj = np.array([p[1] for p in pairs])
         d = np.hypot(x[:, pi] - x[:, pj], y[:, pi] - y[:, pj])  # (K + 1, m)
         speed = dry.rates * v_top[None, :]
-        lb = 0.5 * (d[:-1] + d[1:] - (speed[:, pi] + speed[:, pj]) * T)
+        lb = 0.5 * (d[:-1] + d[1:] - between_samples(speed[:, pi], speed[:, pj], T))
         need = D + rho[pi] + rho[pj]
         marg = np.minimum(np.minimum(d[:-1], d[1:]), lb) - need
         kk = np.argmin(marg, axis=0)
@@ -366,6 +369,14 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
         voided=tuple(voided),
         suggested_duration=suggested,
     )
+
+
+def between_samples(v_i, v_j, T: float):
+    """``(v_i + v_j) T`` [m]: how much closer two references can come within one sample than at its ends (x2).
+
+    On ``[t_k, t_k+1]`` the distance is at least ``(d_k + d_k+1 - (v_i + v_j) T) / 2``.
+    """
+    return (np.asarray(v_i) + np.asarray(v_j)) * T
 
 
 def _rounded_t_star(st):
