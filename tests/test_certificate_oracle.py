@@ -250,7 +250,7 @@ def fleets(draw):
 
 
 @pytest.mark.slow
-@settings(max_examples=25, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=25, deadline=None, derandomize=True, database=None, suppress_health_check=[HealthCheck.too_slow])
 @given(fleets())
 def test_oracle_on_drawn_planned_fleets(sc):
     assert oracle(sc) == []

@@ -170,3 +170,77 @@ def test_two_finished_robots_are_not_ranked_and_do_not_raise():
     x, y, th = np.array([0.0, 0.12]), np.array([0.0, 0.0]), np.array([0.0, 0.0])
     lower = r.lower_of(np.array([0]), np.array([1]), x, y, th, np.array([0.0, 0.0]), 2.0)
     assert lower[0] in (0, 1) and r.decisions == []
+
+
+# ---------------------------------------------------------------- 22.6: lane rules and the Verlet list, pinned
+def _decide(xj, yj, thj, rem_i=0.5, rem_j=1.0):
+    """Robot 0 at the origin heading east, robot 1 at (xj, yj) heading thj: (lower robot, rule)."""
+    from toolkit.fleet.coordination import RulePriorities
+
+    rules = RulePriorities(("a", "b"), lane_width=0.07)
+    i, j = np.array([0]), np.array([1])
+    x, y, th = np.array([0.0, xj]), np.array([0.0, yj]), np.array([0.0, thj])
+    lower = rules.lower_of(i, j, x, y, th, np.array([rem_i, rem_j]), 0.0)
+    return int(lower[0]), rules.decisions[-1][3]
+
+
+def test_a_follower_on_the_same_lane_yields_to_the_robot_ahead():
+    # b is 5 cm ahead on a's lane: a (behind) yields, although a has less to go (that rule would pick b).
+    assert _decide(0.05, 0.0, 0.0) == (0, "no overtaking")
+
+
+def test_a_head_on_pair_is_not_one_lane():
+    # Same line, opposite headings: not "the leader first" (which would make a, the one behind b's front, yield);
+    # no robot comes from the right of the other, so the shorter remaining path goes first: b yields.
+    assert _decide(0.05, 0.0, math.pi) == (1, "shorter remaining")
+
+
+@pytest.mark.parametrize("deg, same", [(25.0, True), (29.0, True), (31.0, False), (35.0, False)])
+def test_the_same_lane_angle_is_30_degrees(deg, same):
+    lower, rule = _decide(0.05, 0.0, math.radians(deg))
+    assert (rule == "no overtaking") is same
+
+
+@pytest.mark.parametrize("lateral, same", [(0.06, True), (0.069, True), (0.071, False), (0.08, False)])
+def test_the_lane_width_is_D(lateral, same):
+    # Parallel headings, b ahead and to the left: the same lane (a yields) below D, else a crossing where a
+    # comes from b's right, so b yields.
+    lower, rule = _decide(0.05, lateral, 0.0)
+    assert (lower, rule == "no overtaking") == ((0, True) if same else (1, False))
+
+
+def test_planned_head_on_stretch_is_not_decided_as_one_lane():
+    from pathlib import Path as FsPath
+
+    from toolkit.scenarios.schema import load_scenario
+    from toolkit.verify.safety import plan_for
+
+    sc = load_scenario(str(FsPath(__file__).parent / "data" / "redteam_planned" / "02_headon_shared_stretch.yaml"))
+    p = plan_for(sc.setup())
+    assert p.decisions and all("no overtaking" not in d.rule for d in p.decisions)
+
+
+def _brute_pairs(x, y, reach):
+    i, j = np.triu_indices(len(x), k=1)
+    keep = np.hypot(x[i] - x[j], y[i] - y[j]) < reach
+    return set(zip(i[keep].tolist(), j[keep].tolist()))
+
+
+def test_the_verlet_list_rebuilds_and_always_equals_the_brute_force_pairs():
+    rng = np.random.default_rng(7)
+    n, reach, skin = 120, 0.1, 0.04
+    nb = NeighbourList(reach, skin, brute_force_below=0)  # always the tree
+    x, y = rng.uniform(0, 1, n), rng.uniform(0, 1, n)
+    # Each robot moves 0.0095 per step (just below skin / 4), straight, bouncing off the walls: pairs approach
+    # at up to skin / 2 per step, so a list that waits for a displacement of skin (not skin / 2) misses pairs.
+    ang = rng.uniform(0, 2 * np.pi, n)
+    vx, vy = 0.0095 * np.cos(ang), 0.0095 * np.sin(ang)
+    for _ in range(400):
+        i, j = nb.update(x, y)
+        cand = set(zip(i.tolist(), j.tolist()))
+        near = {(a, b) for a, b in cand if math.hypot(x[a] - x[b], y[a] - y[b]) < reach}
+        assert near == _brute_pairs(x, y, reach)
+        x, y = x + vx, y + vy
+        vx = np.where((x < 0) | (x > 1), -vx, vx)
+        vy = np.where((y < 0) | (y > 1), -vy, vy)
+    assert nb.rebuilds > 50  # robots moved far: the list was rebuilt many times

@@ -102,7 +102,8 @@ class ConflictZone:
         Robot indices, ``i < j``.
     a_i, b_i, a_j, b_j : float
         Arc-length intervals [m] on each robot's path; ``a`` is the hold point
-        (the last sample before the zone; negative when the robot starts inside).
+        (the last sample before the zone; negative when the robot starts inside), ``b`` the first sample
+        after it (or the path's end).
     reach : float
         ``R_ij`` [m] used to build the zone.
     """
@@ -265,15 +266,16 @@ def conflict_zones(references, diameter: float, rho, clearance: float, h: float 
                 continue
             lo_i, hi_i = min(si[mi]), max(ei[mi])
             lo_j, hi_j = min(sj[mj]), max(ej[mj])
-            # The hold point is the last sample outside the zone; -h when the robot starts inside.
+            # The hold point is the last sample outside the zone (-h when the robot starts inside), the exit the
+            # first sample after it: every point outside [a, b] is then at least R - h from the other path.
             zones.append(
                 ConflictZone(
                     i,
                     j,
                     a_i=hold_point(lo_i, step[i]),
-                    b_i=float(min(hi_i * step[i], references.length[i])),
+                    b_i=float(min((hi_i + 1) * step[i], references.length[i])),
                     a_j=hold_point(lo_j, step[j]),
-                    b_j=float(min(hi_j * step[j], references.length[j])),
+                    b_j=float(min((hi_j + 1) * step[j], references.length[j])),
                     reach=float(base + rho[i] + rho[j]),
                 )
             )
