@@ -179,3 +179,38 @@ def test_progress_bar_on_a_terminal_only(monkeypatch):
     show = common._progress("run")
     show(500, 1000)
     assert "run [###############               ]  50.0%" in tty.getvalue()
+
+
+def test_timeseries_writes_the_delivered_rates_and_replays_the_run(tmp_path):
+    """After A stops for good its delivered v and omega are 0, and every true pose of the
+    file follows from the previous row by the exact ZOH arc of the written (delivered) rates."""
+    import csv
+    from pathlib import Path as FsPath
+
+    from toolkit.cli.app import main
+    from toolkit.model.unicycle import zoh_step
+
+    f = FsPath(__file__).parent / "data" / "redteam_planned" / "18_stop_in_crossing.yaml"
+    out = tmp_path / "run"
+    assert main(["simulate", str(f), "-o", str(out), "--force"]) == 1  # B waits for the stopped A: a deadlock
+    rows = list(csv.DictReader((out / "timeseries.csv").open()))
+    a = [r for r in rows if r["robot"] == "A"]
+    late = [r for r in a if float(r["t"]) >= 20.0]
+    assert late and all(float(r["v"]) == 0.0 and float(r["omega"]) == 0.0 for r in late)
+    assert all("v_cmd" in r for r in late)  # the command is written beside (planned: A's clock stops with it)
+    T = 0.04
+    for r0, r1 in zip(a[:-1], a[1:]):
+        x, y, th = zoh_step(float(r0["x"]), float(r0["y"]), float(r0["theta"]), float(r0["v"]), float(r0["omega"]), T)
+        assert abs(x - float(r1["x"])) < 1e-8 and abs(y - float(r1["y"])) < 1e-8
+
+
+def test_timeseries_writes_the_measured_pose_where_sensing_is_not_exact(tmp_path):
+    from pathlib import Path as FsPath
+
+    from toolkit.cli.app import main
+
+    f = FsPath(__file__).parent / "data" / "redteam_planned" / "22_noise_10mm_cross4.yaml"
+    out = tmp_path / "run"
+    main(["simulate", str(f), "-o", str(out), "--duration", "2"])
+    head = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
+    assert {"x_meas", "y_meas", "theta_meas", "v_cmd", "omega_cmd"} <= set(head)

@@ -6,6 +6,8 @@ import io
 import json
 from pathlib import Path as FsPath
 
+import numpy as np
+
 from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out
 from toolkit.cli.scenario import _check, _fault_check, _metrics, _print_check, _print_faults, _run, _safety
 from toolkit.cli.staging import Staging, _commit_uninterrupted
@@ -53,9 +55,16 @@ def cmd_check(args) -> int:
 
 
 def _timeseries_csv(res) -> str:
-    cols = ["x", "y", "theta", "x_ref", "y_ref", "theta_ref", "s", "v_des", "v_ref", "omega_ref", "v", "omega"]
+    """One row per sample and robot: true pose, reference, the *delivered* rates ``v, omega`` (what moved the
+    robot: a stopped robot shows 0), the commanded ``v_cmd, omega_cmd``, and the measured pose where sensing
+    is not exact, so that a run can be replayed from its own files."""
+    ser = res.series
     K = len(res.v)
-    lines = ["t,robot," + ",".join(cols)]
+    v_del = getattr(ser, "v_applied", None)
+    w_del = getattr(ser, "omega_applied", None)
+    v_del = res.v if v_del is None else v_del
+    w_del = res.omega if w_del is None else w_del
+    cols = ["x", "y", "theta", "x_ref", "y_ref", "theta_ref", "s", "v_des", "v_ref", "omega_ref", "v", "omega"]
     data = [
         res.x[:K],
         res.y[:K],
@@ -67,9 +76,16 @@ def _timeseries_csv(res) -> str:
         res.v_des,
         res.v_ref,
         res.omega_ref,
-        res.v,
-        res.omega,
+        v_del,
+        w_del,
     ]
+    cols += ["v_cmd", "omega_cmd"]
+    data += [res.v, res.omega]
+    xm = getattr(ser, "x_meas", None)
+    if xm is not None and xm is not ser.x[:K] and not np.shares_memory(xm, ser.x):
+        cols += ["x_meas", "y_meas", "theta_meas"]
+        data += [xm, ser.y_meas, ser.theta_meas]
+    lines = ["t,robot," + ",".join(cols)]
     for k in range(K):
         for r, name in enumerate(res.names):
             lines.append(f"{res.t[k]:.6g},{name}," + ",".join(f"{d[k, r]:.9g}" for d in data))
