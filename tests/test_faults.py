@@ -142,3 +142,30 @@ def test_nothing_breaks_numerically_under_every_fault_at_once():
     )
     res = simulate(setup)
     assert np.all(np.isfinite(res.x)) and np.all(np.isfinite(res.v)) and res.status in ("deadlock", "incomplete")
+
+
+def test_the_stop_prediction_of_a_planned_fleet_uses_the_planned_timing():
+    """B stops at 18.5 s while the plan holds it short of the crossing for A. On B's uncoordinated reference it
+    would stand in the crossing (A predicted to meet it); on the planned one it stands at its hold point,
+    off A's path: no prediction for A, and the stop is placed where the plan's dry run has B."""
+    import copy
+    from pathlib import Path as FsPath
+
+    from toolkit.fleet.faults import scenario_consequences
+    from toolkit.scenarios.schema import scenario_from_dict
+    from toolkit.verify.safety import analyse
+    from toolkit.yamlio import loads
+
+    f = FsPath(__file__).parent / "data" / "redteam_planned" / "18_stop_in_crossing.yaml"
+    d = copy.deepcopy(loads(f.read_text()))
+    d["robots"][0].pop("faults")
+    d["robots"][1]["faults"] = [{"at": 18.5, "stop": True}]
+    sc = scenario_from_dict(d, source="x")
+    rep = analyse(sc.setup(), "planned")
+    plain = scenario_consequences(sc)
+    planned = scenario_consequences(sc, rep.dry)
+    assert any(c.robot == "A" and c.kind.startswith("predicted") for c in plain)
+    assert not any(c.robot == "A" and c.kind.startswith("predicted") for c in planned)
+    k = int(round(18.5 / sc.sample_time))
+    s_b = float(rep.dry.s[k, 1])
+    assert s_b < rep.plan.zones[0].a_j + 1e-9  # B at (or short of) its hold point when it stops

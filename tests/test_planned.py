@@ -228,3 +228,37 @@ def test_explicit_priorities_decide_every_zone_in_planned_mode(cross):
     assert all(ranks[d.hi] < ranks[d.lo] and d.rule == "explicit priority" for d in plan.decisions)
     rep = analyse(replace(setup, ranks=ranks), "planned")
     assert rep.verdict is Verdict.CERTIFIED
+
+
+def _rt(name):
+    from pathlib import Path as FsPath
+
+    from toolkit.scenarios.schema import load_scenario
+
+    return load_scenario(str(FsPath(__file__).parent / "data" / "redteam_planned" / name))
+
+
+def test_an_unplannable_conflict_holds_the_robots_that_cannot_go_first():
+    from toolkit.fleet.harness import simulate
+    from toolkit.verify.safety import plan_for
+
+    # 01: each starts and ends on the other's lane: neither may go first, both held where they start.
+    p = plan_for(_rt("01_headon_one_lane_blocked.yaml").setup())
+    assert p.conflicts and set(p.held_for_good) == {0, 1}
+    assert np.all(p.clock_rates == 0.0)
+    # 06: A (ahead) may go first and parks on B's lane; B is held at its hold point for good.
+    sc = _rt("06_same_lane_overtake_blocked.yaml")
+    p = plan_for(sc.setup())
+    assert p.conflicts and p.held_for_good == (1,) and p.blocked_by == {1: (0,)}
+    res = simulate(sc.setup())
+    assert not res.collisions and res.status == "deadlock" and res.deadlocked == ("B",) and res.completed["A"]
+
+
+def test_a_stopped_robot_freezes_its_clock_and_holds_the_robots_behind():
+    from toolkit.verify.safety import plan_for
+
+    sc = _rt("19_stop_in_crossing_queue.yaml")
+    p = plan_for(sc.setup())
+    k = int(round(20.0 / sc.sample_time))
+    assert np.all(p.clock_rates[k + 1 :, 0] == 0.0)  # A's reference stops with A
+    assert set(p.held_for_good) == {1, 2} and np.isnan(p.finish_time[[0, 1, 2]]).all()

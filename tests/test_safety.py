@@ -193,3 +193,50 @@ def test_a_sample_time_beyond_the_zoh_bound_is_a_hazard(T, flagged):
     assert (HazardKind.SAMPLE_TIME in kinds) is flagged
     if flagged:
         assert rep.verdict is Verdict.FAILS
+
+
+# ---------------------------------------------------------------- issue 21 items 2 and 4
+def _redteam(name, **edit):
+    import copy
+    from pathlib import Path as FsPath
+
+    from toolkit.scenarios.schema import scenario_from_dict
+    from toolkit.yamlio import loads
+
+    f = FsPath(__file__).parent / "data" / "redteam_planned" / name
+    d = copy.deepcopy(loads(f.read_text()))
+    d.update(edit)
+    d = {k: v for k, v in d.items() if v is not None}
+    return scenario_from_dict(d, source=str(f))
+
+
+def test_a_voided_hypothesis_caps_the_planned_verdict_and_is_named():
+    sc = _redteam("22_noise_10mm_cross4.yaml")
+    rep = analyse(sc.setup(), "planned")
+    assert rep.verdict is Verdict.HOLDS
+    assert any("exact pose measurement" in h for h, _ in rep.voided)
+    assert "not certified" in rep.reasons[0] and "exact pose measurement" in rep.reasons[0]
+    clean = _redteam("22_noise_10mm_cross4.yaml", sensing=None)
+    assert analyse(clean.setup(), "planned").verdict is Verdict.CERTIFIED  # the same fleet without the noise
+
+
+def test_running_out_of_time_is_incomplete_and_the_suggested_duration_finishes():
+    from toolkit.fleet.harness import simulate
+
+    sc = _redteam("24_incomplete_waiting.yaml")
+    rep = analyse(sc.setup(), "planned")
+    kinds = {h.kind for h in rep.blocking}
+    assert HazardKind.DEADLOCK not in kinds and HazardKind.INCOMPLETE in kinds
+    T_end = rep.suggested_duration
+    assert T_end is not None and T_end > 20.0
+    assert all(f"{T_end:g} s" in h.remedy for h in rep.blocking if h.kind is HazardKind.INCOMPLETE)
+    res = simulate(sc.setup(duration=T_end))
+    assert res.status == "completed" and all(res.completed.values()) and not res.collisions
+
+
+def test_T_star_is_rounded_down_so_T_equal_to_2_over_kx_cx_fails():
+    sc = _redteam("25_sample_time_1s.yaml")
+    rep = analyse(sc.setup(), "planned")
+    assert rep.sample_time["t_star"] <= 1.0 < rep.sample_time["t_star_unrounded"]
+    assert rep.verdict is Verdict.FAILS and any(h.kind is HazardKind.SAMPLE_TIME for h in rep.blocking)
+    assert any("is not < T*" in h.detail for h in rep.blocking)

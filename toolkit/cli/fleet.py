@@ -34,7 +34,7 @@ def cmd_check(args) -> int:
     sc = load_scenario(args.scenario)
     rep = _check(sc)
     saf = _safety(sc)
-    cons = _fault_check(sc)
+    cons = _fault_check(sc, saf)
     if args.json:
         d = rep.to_dict()  # Theorem 1 on the desired references: holds, violations, robots
         d.update(saf.to_dict())  # the safety analysis: verdict, hazards, tubes, sample_time, ...
@@ -49,9 +49,9 @@ def cmd_check(args) -> int:
         for line in saf.lines():
             _out(line)
         _print_faults(cons, _out)
-    # A fault that is predicted to deadlock or collide a robot is a hazard like any other.
-    faulty = any(c.kind.startswith("predicted") for c in cons)
-    return EXIT_OK if rep.holds and saf.verdict.value != "fails" and not faulty else EXIT_CHECK
+    # A fault predicted to deadlock or collide a robot is a hazard of the analysis (feedback: from the faults'
+    # consequences; planned: from the plan's dry run, which includes the declared faults): the verdict says it.
+    return EXIT_OK if rep.holds and saf.verdict.value != "fails" else EXIT_CHECK
 
 
 def _timeseries_csv(res) -> str:
@@ -126,7 +126,7 @@ def cmd_simulate(args) -> int:
             "robots involved are then held at their hold points, and the run ends in a reported deadlock)"
         )
         return EXIT_CHECK
-    _print_faults(_fault_check(sc), _out)
+    _print_faults(_fault_check(sc, saf), _out)
     res = _run(sc, coord, args.duration, args.stop_on_collision, label=sc.name)
     metrics = _simulate_metrics(sc, res, desired, coord, saf)
     stage = Staging()

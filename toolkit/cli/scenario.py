@@ -35,10 +35,12 @@ def _safety(sc):
     return analyse(sc.setup(), sc.method)
 
 
-def _fault_check(sc):
+def _fault_check(sc, saf=None):
+    """The guarantees the scenario's faults and models void; with ``saf`` (a planned analysis) on the planned timing."""
     from toolkit.fleet.faults import scenario_consequences
 
-    return scenario_consequences(sc)
+    planned = saf is not None and saf.plan is not None
+    return scenario_consequences(sc, saf.dry if planned else None)
 
 
 def _print_faults(cons, out):

@@ -160,6 +160,7 @@ def fault_consequences(
     ranks=None,
     sensing: bool = False,
     actuation: bool = False,
+    planned_clock=None,
 ) -> tuple:
     """Which guarantees the faults void, and the deadlocks and collisions they predict.
 
@@ -181,6 +182,11 @@ def fault_consequences(
     sensing, actuation : bool
         Whether sensing noise or latency, or an actuator model, is configured (both void Theorem 1,
         which assumes exact measurements and inputs).
+    planned_clock : (ndarray (K + 1,), ndarray (K + 1, n)), optional
+        Planned coordination: the sample times [s] and the planned arc lengths [m] of every reference
+        (the plan's dry run). The stopped robot is then placed where its *planned* reference is at the stop
+        time, and a robot whose remaining path passes it waits at its hold point (the plan holds it): a
+        predicted deadlock, never a collision.
 
     Returns
     -------
@@ -217,9 +223,16 @@ def fault_consequences(
         out.append(Consequence(names[f.robot], "theorem 1 void", what, f.at))
     # Obstacles: (robot index, x, y, heading, since, cause)
     refs = references.robots
-    obstacles = [
-        (f.robot, *_desired_pose(refs[f.robot], f.at)[1:], f.at, "stopped") for f in schedule.faults if f.kind == "stop"
-    ]
+
+    def pose_at(r, t):
+        if planned_clock is None:
+            return _desired_pose(refs[r], t)
+        tt, ss = planned_clock
+        s = float(np.interp(t, tt, ss[:, r]))
+        x, y, th = refs[r].path.pose(np.array([s]))
+        return s, float(x[0]), float(y[0]), float(th[0])
+
+    obstacles = [(f.robot, *pose_at(f.robot, f.at)[1:], f.at, "stopped") for f in schedule.faults if f.kind == "stop"]
     blocked = {o[0] for o in obstacles}
     queue = list(obstacles)
     while queue:
@@ -227,11 +240,13 @@ def fault_consequences(
         for j, ref in enumerate(refs):
             if j in blocked:
                 continue
-            s_j = _desired_pose(ref, since)[0]
+            s_j = pose_at(j, since)[0]
             contact = _first_contact(ref, s_j, px, py, diameter)
             if contact is None:
                 continue
-            if ranks is not None:
+            if planned_clock is not None:
+                kind = "predicted deadlock"  # the plan holds it at its hold point before the stopped robot
+            elif ranks is not None:
                 kind = "predicted deadlock" if ranks[j] > ranks[r] else "predicted collision"
             else:
                 # The rules: a robot arriving behind the obstacle on its lane (headings within the lane angle)
@@ -259,8 +274,12 @@ def fault_consequences(
     return tuple(out)
 
 
-def scenario_consequences(scenario) -> tuple:
-    """:func:`fault_consequences` of a :class:`~toolkit.scenarios.schema.Scenario` (its faults, sensing, actuation)."""
+def scenario_consequences(scenario, dry=None) -> tuple:
+    """:func:`fault_consequences` of a :class:`~toolkit.scenarios.schema.Scenario` (its faults, sensing, actuation).
+
+    ``dry``: the planned dry run (:class:`~toolkit.verify.dryrun.DryRun`) of a planned scenario, for the
+    planned timing.
+    """
     return fault_consequences(
         scenario.references(),
         scenario.fault_schedule(),
@@ -269,4 +288,5 @@ def scenario_consequences(scenario) -> tuple:
         ranks=scenario.ranks(),
         sensing=scenario.sensor() is not None,
         actuation=scenario.actuator() is not None,
+        planned_clock=None if dry is None else (dry.t, dry.s),
     )
