@@ -31,7 +31,9 @@ def run_pair(sc) -> dict:
     row = {"name": sc.name, "robots": len(sc.robots)}
     for method in ("feedback", "planned"):
         s = replace(sc, method=method, coordination=True)
-        setup = s.setup()
+        t0 = time.perf_counter()
+        setup = s.setup()  # planned: builds the plan (zones, order, clock table)
+        t_plan = time.perf_counter() - t0
         rep = analyse(setup, method)
         res = simulate(setup)
         pairs = {frozenset(c.robots) for c in res.collisions}
@@ -49,6 +51,7 @@ def run_pair(sc) -> dict:
             "makespan": _makespan(res),
             "min_distance": float(res.min_distance),
             "analysis_s": rep.seconds,
+            "planning_s": t_plan if method == "planned" else None,
         }
         if method == "planned":
             row[method]["tube_excursion"] = tube_excursion(res, sc.controller, rep)["max_over_fleet"]
@@ -101,6 +104,9 @@ def summarise(rows) -> dict:
     ratios = [
         p["makespan"] / f["makespan"] for p, f in zip(P, F) if not f["collided"] and p["makespan"] and f["makespan"]
     ]
+    every = [p["makespan"] / f["makespan"] for p, f in zip(P, F) if p["makespan"] and f["makespan"]]
+    q = np.quantile(every, [0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0]).tolist() if every else None
+    plan_s = [p["planning_s"] for p in P if p.get("planning_s") is not None]
     safe_said = [(m, r[m]) for r in rows for m in ("feedback", "planned") if r[m]["verdict"] in ("certified", "holds")]
     return {
         "fleets": len(rows),
@@ -118,6 +124,11 @@ def summarise(rows) -> dict:
         "makespan_ratio_median": float(np.median(ratios)) if ratios else None,
         "makespan_ratio_max": float(np.max(ratios)) if ratios else None,
         "ratio_runs": len(ratios),
+        "makespan_ratio_all_mean": float(np.mean(every)) if every else None,
+        "makespan_ratio_all_quantiles": q,
+        "ratio_runs_all": len(every),
+        "planning_s_max": max(plan_s) if plan_s else None,
+        "planning_s_mean": float(np.mean(plan_s)) if plan_s else None,
         "max_tube_excursion": float(max(p["tube_excursion"] for p in P)),
     }
 
@@ -140,6 +151,19 @@ def format_rows(result) -> list:
         f"{s['makespan_ratio_mean']:.3f}, median {s['makespan_ratio_median']:.3f}, max {s['makespan_ratio_max']:.3f}"
         if s["ratio_runs"]
         else "  makespan ratio: no non-colliding feedback run",
+        (
+            f"  makespan planned / feedback on every fleet where both finish ({s['ratio_runs_all']}, colliding "
+            f"feedback runs included): mean {s['makespan_ratio_all_mean']:.3f}; min/p10/p25/median/p75/p90/max "
+            + "/".join(f"{v:.3f}" for v in s["makespan_ratio_all_quantiles"])
+            if s["ratio_runs_all"]
+            else "  makespan ratio: no fleet where both modes finish"
+        ),
+        (
+            f"  planning time (zones, order, clock table): mean {s['planning_s_mean']:.3f} s, max "
+            f"{s['planning_s_max']:.3f} s"
+            if s["planning_s_max"] is not None
+            else "  planning time: -"
+        ),
         f"  crossroad6: planned {cp['verdict']}, collided {cp['collided']}, completed {cp['completed']}, makespan "
         f"{cp['makespan']}; feedback {cf['verdict']}, collided {cf['collided']} (min distance "
         f"{cf['min_distance']:.4f} m), makespan {cf['makespan']}"
