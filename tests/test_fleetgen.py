@@ -46,3 +46,57 @@ def test_measurement_on_a_few_fleets_and_the_crossroad():
     lines = format_rows({"rows": rows[:-1], "crossroad": rows[-1], "timing": analysis_timing((10,), duration=10.0)})
     assert "planned:  collisions 0, deadlocks 0 (unpredicted 0), certified 3/3, completed 3/3" in lines[1]
     assert "crossroad6: planned certified, collided False" in lines[5]
+
+
+# ---------------------------------------------------------------- conflicts, turns and faults (issue 21.2)
+def _hard(seed, **kw):
+    from toolkit.fleet.fleetgen import random_fleet
+
+    return random_fleet(seed, robots=(4, 8), method="planned", conflicts=True, turns=True, faults=True, **kw)
+
+
+def test_the_options_leave_the_rule_abiding_fleet_alone():
+    from toolkit.fleet.fleetgen import random_fleet
+
+    assert random_fleet(3) == random_fleet(3, conflicts=False, turns=False, faults=False)
+    assert _hard(3) == _hard(3)  # seeded
+
+
+def test_conflicts_turns_and_faults_are_generated():
+    from toolkit.fleet.fleetgen import _headon_pair
+
+    fleets = [_hard(k) for k in range(12)]
+    segs = [s for d in fleets for r in d["robots"] for s in r["path"]["segments"]]
+    assert any("turn" in s for s in segs)
+    kinds = {
+        next(k for k in f if k in ("stop", "blind", "slow"))
+        for d in fleets
+        for r in d["robots"]
+        for f in r.get("faults", [])
+    }
+    assert kinds == {"stop", "blind", "slow"}
+    # A head-on pair drives its shared stretch in opposite directions, from depots off the other lane.
+    a, b = _headon_pair(np.random.default_rng(0), 2.0)
+    s = np.linspace(0, a.length, 400)
+    xa, ya, tha = a.pose(s)
+    xb, yb, thb = b.pose(np.linspace(0, b.length, 400))
+    d = np.hypot(xa[:, None] - xb[None, :], ya[:, None] - yb[None, :])
+    ia, ib = np.nonzero(d < 0.005)
+    assert len(ia) > 20 and np.all(np.cos(tha[ia] - thb[ib]) < -0.9)
+    assert np.min(np.hypot(xb - xa[0], yb - ya[0])) > 0.1 and np.min(np.hypot(xa - xb[0], ya - yb[0])) > 0.1
+
+
+@pytest.mark.parametrize("seed", [0, 4, 7])
+def test_planned_mode_on_hard_fleets_never_collides_and_every_deadlock_is_predicted(seed):
+    from toolkit.fleet.harness import simulate
+    from toolkit.scenarios.schema import scenario_from_dict
+    from toolkit.verify.safety import analyse, voided_hypotheses
+
+    sc = scenario_from_dict(_hard(seed), source=f"hard:{seed}")
+    setup = sc.setup()
+    rep = analyse(setup, "planned")
+    res = simulate(setup)
+    assert not res.collisions
+    named = {r for h in rep.blocking if h.kind.name == "DEADLOCK" for r in h.robots}
+    assert set(res.deadlocked) <= named
+    assert not (voided_hypotheses(setup) and rep.verdict.value == "certified")
