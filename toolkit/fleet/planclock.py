@@ -69,7 +69,9 @@ def _entries(decisions, gamma_z, ramp):
     cols = list(zip(*rows))
     lo, hi = (np.array(c, dtype=np.intp) for c in cols[:2])
     a_lo, b_hi, a_hi, gz, rp = (np.array(c, dtype=float) for c in cols[2:7])
-    return lo, hi, a_lo, b_hi, a_hi, gz, rp, np.array(cols[7], dtype=bool)
+    norel = np.array(cols[7], dtype=bool)
+    # The release ramp is gz * min(max((s_hi - b_hi) / l, 0), 1); a robot held for good has no release (top 0).
+    return lo, hi, a_lo, b_hi, a_hi, gz, rp, norel, np.where(norel, 0.0, gz)
 
 
 def _rate(references, ent, s, k, faults):
@@ -77,8 +79,8 @@ def _rate(references, ent, s, k, faults):
     f = np.ones(n)
     delta = None
     if ent is not None:
-        lo, hi, a_lo, b_hi, a_hi, gz, rp, norel = ent
-        release = np.where(norel, 0.0, gz * np.clip((s[hi] - b_hi) / rp, 0.0, 1.0))
+        lo, hi, a_lo, b_hi, a_hi, gz, rp, norel, top = ent
+        release = top * np.minimum(np.maximum((s[hi] - b_hi) / rp, 0.0), 1.0)
         if faults.any_stop:
             stopped = faults.stopped(k)
             gone = stopped[hi] & (s[hi] <= a_hi) & ~norel  # the other stopped before its stretch: it never comes
@@ -89,7 +91,8 @@ def _rate(references, ent, s, k, faults):
             np.multiply.at(f, lo[act], penalty(delta[act], gz[act]))
     if faults.any_scale:
         f = f * faults.multiplier(k)
-    np.clip(f, 0.0, 1.0, out=f)  # (12) can round to 1 + 1 ulp near x = gamma
+    np.minimum(f, 1.0, out=f)  # (12) can round to 1 + 1 ulp near x = gamma
+    np.maximum(f, 0.0, out=f)
     return f, delta
 
 
@@ -127,12 +130,13 @@ def planned_clock_rates(references, decisions, gamma_z, ramp, T: float, K: int, 
     S = np.empty((K + 1, n))
     tk = np.zeros(n)
     finish = np.full(n, np.nan)
+    runs = np.minimum(np.maximum(np.arange(K)[:, None] * T + T - start[None, :], 0.0), T)
     for k in range(K):
         s, _, _ = references.profile_at(tk)
         tau[k], S[k] = tk, s
         f, _ = _rate(references, ent, s, k, faults)
         rates[k] = f
-        tk = tk + f * np.clip(k * T + T - start, 0.0, T)
+        tk = tk + f * runs[k]
         newly = np.isnan(finish) & (tk >= dur)
         finish[newly] = (k + 1) * T
     tau[K], S[K] = tk, references.profile_at(tk)[0]
@@ -164,7 +168,7 @@ def planned_clock_rates(references, decisions, gamma_z, ramp, T: float, K: int, 
     if held.any() and ent is not None:
         if delta is None:
             _, delta = _rate(references, ent, s, k, faults)
-        lo, hi, _, _, _, gz, _, _ = ent
+        lo, hi, gz = ent[0], ent[1], ent[5]
         for r in np.flatnonzero(held):
             m = (lo == r) & (delta < gz)
             blocked_by[int(r)] = tuple(sorted({int(h) for h in hi[m]}))
