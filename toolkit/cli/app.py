@@ -255,7 +255,10 @@ def _add_fleet_commands(sub):
     g.add_argument("--coordination", action="store_true", help="switch the priority penalties on")
     m.add_argument("--plot", action="store_true", help="also write the figures (PNG)")
     m.add_argument(
-        "--force", action="store_true", help="run even if the desired references break Theorem 1's hypotheses"
+        "--force",
+        action="store_true",
+        help="run even if the desired references break Theorem 1's hypotheses, or the planned coordination has an "
+        "unplannable conflict (its robots are then held at their hold points: a reported deadlock)",
     )
     m.add_argument("--stop-on-collision", action="store_true", help="end the run at the first collision")
     m.add_argument("--duration", type=_number("--duration"), help="override the scenario's duration [s]")
