@@ -45,7 +45,12 @@ def test_measurement_on_a_few_fleets_and_the_crossroad():
     assert s["feedback_collisions"] >= 1 and s["feedback_collisions_flagged"] == s["feedback_collisions"]
     lines = format_rows({"rows": rows[:-1], "crossroad": rows[-1], "timing": analysis_timing((10,), duration=10.0)})
     assert "planned:  collisions 0, deadlocks 0 (unpredicted 0), certified 3/3, completed 3/3" in lines[1]
-    assert "crossroad6: planned certified, collided False" in lines[5]
+    assert "crossroad6: planned certified, collided False" in lines[7]
+    # The ratio over every fleet (the colliding feedback runs included), its quantiles, the planning time.
+    assert lines[5].startswith("  makespan planned / feedback on every fleet where both finish")
+    q = s["makespan_ratio_all_quantiles"]
+    assert q == sorted(q) and q[0] <= s["makespan_ratio_all_mean"] <= q[-1]
+    assert lines[6].startswith("  planning time") and 0 < s["planning_s_max"] < 5.0
 
 
 # ---------------------------------------------------------------- conflicts, turns and faults (issue 21.2)
