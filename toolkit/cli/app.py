@@ -294,7 +294,9 @@ def _add_fleet_commands(sub):
         "--force",
         dest="force",
         action="store_true",
-        help="run even if the desired references break Theorem 1's hypotheses (--force: the old spelling)",
+        help="run even if the desired references break Theorem 1's hypotheses, or the planned coordination has an "
+        "unplannable conflict (its robots are then held at their hold points: a reported deadlock); --force is the "
+        "old spelling",
     )
     m.add_argument("--stop-on-collision", action="store_true", help="end the run at the first collision")
     m.add_argument("--duration", type=_number("--duration"), help="override the scenario's duration [s]")

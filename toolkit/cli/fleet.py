@@ -8,6 +8,8 @@ import json
 import os
 from pathlib import Path as FsPath
 
+import numpy as np
+
 from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out
 from toolkit.cli.scenario import _check, _fault_check, _metrics, _print_check, _print_faults, _run, _safety
 from toolkit.cli.staging import Staging, _commit_uninterrupted
@@ -34,7 +36,7 @@ def cmd_check(args) -> int:
     sc = load_scenario(args.scenario)
     rep = _check(sc)
     saf = _safety(sc)
-    cons = _fault_check(sc)
+    cons = _fault_check(sc, saf)
     if args.json:
         d = rep.to_dict()  # Theorem 1 on the desired references: holds, violations, robots
         d.update(saf.to_dict())  # the safety analysis: verdict, hazards, tubes, sample_time, ...
@@ -49,15 +51,22 @@ def cmd_check(args) -> int:
         for line in saf.lines():
             _out(line)
         _print_faults(cons, _out)
-    # A fault that is predicted to deadlock or collide a robot is a hazard like any other.
-    faulty = any(c.kind.startswith("predicted") for c in cons)
-    return EXIT_OK if rep.holds and saf.verdict.value != "fails" and not faulty else EXIT_CHECK
+    # A fault predicted to deadlock or collide a robot is a hazard of the analysis (feedback: from the faults'
+    # consequences; planned: from the plan's dry run, which includes the declared faults): the verdict says it.
+    return EXIT_OK if rep.holds and saf.verdict.value != "fails" else EXIT_CHECK
 
 
 def _timeseries_csv(res) -> str:
-    cols = ["x", "y", "theta", "x_ref", "y_ref", "theta_ref", "s", "v_des", "v_ref", "omega_ref", "v", "omega"]
+    """One row per sample and robot: true pose, reference, the *delivered* rates ``v, omega`` (what moved the
+    robot: a stopped robot shows 0), the commanded ``v_cmd, omega_cmd``, and the measured pose where sensing
+    is not exact, so that a run can be replayed from its own files."""
+    ser = res.series
     K = len(res.v)
-    lines = ["t,robot," + ",".join(cols)]
+    v_del = getattr(ser, "v_applied", None)
+    w_del = getattr(ser, "omega_applied", None)
+    v_del = res.v if v_del is None else v_del
+    w_del = res.omega if w_del is None else w_del
+    cols = ["x", "y", "theta", "x_ref", "y_ref", "theta_ref", "s", "v_des", "v_ref", "omega_ref", "v", "omega"]
     data = [
         res.x[:K],
         res.y[:K],
@@ -69,9 +78,16 @@ def _timeseries_csv(res) -> str:
         res.v_des,
         res.v_ref,
         res.omega_ref,
-        res.v,
-        res.omega,
+        v_del,
+        w_del,
     ]
+    cols += ["v_cmd", "omega_cmd"]
+    data += [res.v, res.omega]
+    xm = getattr(ser, "x_meas", None)
+    if xm is not None and xm is not ser.x[:K] and not np.shares_memory(xm, ser.x):
+        cols += ["x_meas", "y_meas", "theta_meas"]
+        data += [xm, ser.y_meas, ser.theta_meas]
+    lines = ["t,robot," + ",".join(cols)]
     for k in range(K):
         for r, name in enumerate(res.names):
             lines.append(f"{res.t[k]:.6g},{name}," + ",".join(f"{d[k, r]:.9g}" for d in data))
@@ -122,11 +138,24 @@ def cmd_simulate(args) -> int:
         return EXIT_CHECK
     if args.animate is not None and FsPath(args.animate).suffix.lower() != ".gif":
         raise ParameterError(f"--animate: must name a .gif file, got {args.animate!r}")
-    _print_faults(_fault_check(sc), _out)
+    if args.duration is not None and not args.duration > 0:
+        raise ParameterError(f"--duration: must be > 0, got {args.duration}")
     coord = True if args.coordination else (False if args.no_coordination else None)
+    run_sc = _as_run(sc, coord, args.duration)
+    saf = _safety(run_sc)
+    conflicts = [h for h in saf.hazards if h.kind.name == "CONFLICT"]
+    if conflicts and not args.force:
+        for h in conflicts:
+            _out(f"HAZARD {h.describe()}")
+        _out(
+            f"refusing to run {sc.name}: the planned coordination has an unplannable conflict (use --force: the "
+            "robots involved are then held at their hold points, and the run ends in a reported deadlock)"
+        )
+        return EXIT_CHECK
+    _print_faults(_fault_check(sc, saf), _out)
     with _backend(getattr(args, "backend", None)):
         res = _run(sc, coord, args.duration, args.stop_on_collision, label=sc.name)
-    metrics, saf = _simulate_metrics(sc, res, desired, coord)
+    metrics = _simulate_metrics(sc, res, desired, coord, saf)
     stage = Staging()
     stage.add(out_dir / "metrics.json", json.dumps(metrics, indent=2, sort_keys=True) + "\n")
     stage.add(out_dir / "timeseries.csv", _timeseries_csv(res))
@@ -142,6 +171,10 @@ def cmd_simulate(args) -> int:
         _out("wrote what was computed: " + ", ".join(str(p) for p in stage.files))
         return 130 if "KeyboardInterrupt" in res.reason else 3
     _print_run(sc, res, metrics, saf)
+    if res.status == "incomplete" and saf.suggested_duration is not None:
+        _out(f"  incomplete, not a deadlock: a duration of at least {saf.suggested_duration:g} s would let it finish")
+    elif res.status == "deadlock":
+        _out(f"  deadlock: robot(s) {', '.join(res.deadlocked)} wait for good")
     _out("wrote " + ", ".join(str(p) for p in stage.files))
     bad = metrics["coordination"] and (bool(res.collisions) or res.status == "deadlock")
     if bad:
@@ -149,23 +182,34 @@ def cmd_simulate(args) -> int:
     return EXIT_CHECK if bad else EXIT_OK
 
 
-def _simulate_metrics(sc, res, desired, coord):
-    """``(metrics, safety analysis)`` of a run: the run's metrics, the verdict and predicted hazards of the
-    scenario as run (``coord`` overrides its coordination), and the tube excursion of a planned run."""
-    metrics = _metrics(sc, res, desired)
-    metrics["coordination"] = bool(sc.coordination if coord is None else coord)
+def _as_run(sc, coord, duration=None):
+    """The scenario as run: ``coord`` overrides its coordination, ``duration`` its duration."""
     from dataclasses import replace as _replace
 
+    over = {}
+    if coord is not None:
+        over["coordination"] = coord
+    if duration is not None and duration > 0:
+        over["duration"] = float(duration)
+    return _replace(sc, **over) if over else sc
+
+
+def _simulate_metrics(sc, res, desired, coord, saf):
+    """The metrics of a run: the run's own, the verdict and predicted hazards of the scenario as run
+    (``saf``, its safety analysis), and the tube excursion of a planned run."""
+    metrics = _metrics(sc, res, desired)
+    metrics["coordination"] = bool(sc.coordination if coord is None else coord)
     from toolkit.verify.safety import prediction_outcomes, tube_excursion
 
-    run_sc = sc if coord is None else _replace(sc, coordination=coord)
-    saf = _safety(run_sc)
+    run_sc = _as_run(sc, coord)
     metrics["coordination_method"] = run_sc.method if metrics["coordination"] else None
     metrics["verdict"] = saf.verdict.value
     metrics["hazards_predicted"] = prediction_outcomes(saf, res)
     if metrics["coordination"] and run_sc.method == "planned":
         metrics["tube_excursion"] = tube_excursion(res, sc.controller, saf)
-    return metrics, saf
+    if res.status == "incomplete":
+        metrics["suggested_duration"] = saf.suggested_duration
+    return metrics
 
 
 def _print_run(sc, res, metrics, saf):

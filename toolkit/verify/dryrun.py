@@ -19,6 +19,7 @@ __all__ = [
     "DryRun",
     "tube_radius",
     "tracking_tubes",
+    "theta_tube",
     "dry_run_feedback",
     "dry_run_planned",
     "plan_for",
@@ -59,10 +60,12 @@ class DryRun:
 def tube_radius(V0, k_y: float, k_xy: float):
     """Position tube from (19): ``rho = sqrt((1 + V0 k_xy / k_y)^2 - 1) / k_xy`` [m].
 
-    The inverse of (19) at theta_e = 0.
+    The inverse of (19) at theta_e = 0, written ``sqrt(u (2 + u)) / k_xy`` with ``u = V0 k_xy / k_y`` so that
+    a small ``V0`` keeps its digits (the oracle of tests/test_certificate_oracle.py found the loss).
     """
     V0 = np.asarray(V0, dtype=float)
-    return np.sqrt((1 + V0 * k_xy / k_y) ** 2 - 1) / k_xy
+    u = V0 * k_xy / k_y
+    return np.sqrt(u * (2 + u)) / k_xy  # (1 + u)^2 - 1 without the cancellation at small V0
 
 
 def tracking_tubes(controller, references, initial_pose):
@@ -71,7 +74,12 @@ def tracking_tubes(controller, references, initial_pose):
     x0, y0, th0 = (np.asarray(a, dtype=float) for a in initial_pose)
     e = tracking_error(x0, y0, th0, xr, yr, thr)
     V0 = np.asarray(controller.lyapunov(*e), dtype=float)
-    return V0, tube_radius(V0, float(controller.k_y), float(controller.k_xy)), np.sqrt(2 * V0)
+    return V0, tube_radius(V0, float(controller.k_y), float(controller.k_xy)), theta_tube(V0)
+
+
+def theta_tube(V0):
+    """``|theta_e| <= sqrt(2 V0)`` [rad]: (19) at ``e_xy = 0`` with ``V <= V0``."""
+    return np.sqrt(2 * np.asarray(V0, dtype=float))
 
 
 def tie_ranks(names, tie_break):
@@ -105,6 +113,7 @@ def plan_for(setup):
         _a_brake(setup.references, float(setup.a_ref_max)),
         tie_ranks(setup.references.names, setup.tie_break),
         ranks=None if setup.ranks is None else np.asarray(setup.ranks),
+        faults=setup.faults,
     )
 
 
@@ -166,13 +175,8 @@ def dry_run_planned(setup, the_plan) -> DryRun:
     refs, T = setup.references, float(setup.sample_time)
     K = the_plan.clock_rates.shape[0]
     S, TAU, R = _clock_loop(refs, T, K, lambda k, t, s: the_plan.clock_rates[k])
-    wait = [
-        (d.lo, d.hi)
-        for d in the_plan.decisions
-        if R[-1, d.lo] < HELD
-        and TAU[-1, d.lo] < refs.duration[d.lo]
-        and S[-1, d.hi] <= (d.zone.b_i if d.hi == d.zone.i else d.zone.b_j)
-    ]
+    # Who waits for whom for good (the plan's table continued until nobody can move any more).
+    wait = [(r, b) for r, by in the_plan.blocked_by.items() for b in by]
     return DryRun(np.arange(K + 1) * T, S, TAU, R, (), tuple(wait))
 
 

@@ -87,6 +87,8 @@ class SafetyReport:
     finish_time: dict = field(default_factory=dict)
     seconds: float = 0.0
     sample_time: object = None  # toolkit.verify.sampling_fleet.FleetSampleTime.to_dict(): T* per robot
+    voided: tuple = ()  # (hypothesis, why): hypotheses of the certificate voided by declared faults and models
+    suggested_duration: float | None = None  # a duration that lets every robot that is not held for good finish
 
     @property
     def blocking(self) -> list:
@@ -118,6 +120,8 @@ class SafetyReport:
                 else [list(d) for d in self.dry.decisions]
             ),
             "sample_time": self.sample_time,
+            "voided_hypotheses": [{"hypothesis": h, "why": w} for h, w in self.voided],
+            "suggested_duration": self.suggested_duration,
         }
 
     def lines(self) -> list:

@@ -36,6 +36,7 @@ import time
 import numpy as np
 
 from toolkit.fleet.assumptions import check_desired_references, check_references
+from toolkit.fleet.planned import zone_clearance
 from toolkit.model.unicycle import tracking_error
 from toolkit.verify.dryrun import (
     HELD,
@@ -66,6 +67,8 @@ __all__ = [
     "tie_ranks",
     "HELD",
     "sample_time_validity",
+    "between_samples",
+    "voided_hypotheses",
 ]
 
 
@@ -102,11 +105,14 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
         t[:K], v_ref, w_ref, ctrl, names, label=f"coordinated references ({method} dry run)", a_ref_max=setup.a_ref_max
     )
     hazards = []
+    windows = _fault_windows(setup, T)
     for rep in (desired, coordinated):
         seen = set()
         for v in rep.violations:
             if (v.robot, v.hypothesis) in seen:
                 continue
+            if rep is coordinated and any(a <= v.time <= b for a, b in windows.get(v.robot, ())):
+                continue  # the plan follows a declared stop or slow-down there: voided, and said so below
             seen.add((v.robot, v.hypothesis))
             hazards.append(
                 Hazard(
@@ -133,7 +139,7 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
             )
     # Margins of every pair whose paths come within reach (the others are separated by construction).
     v_top = np.array([float(np.max(r.profile.v)) for r in refs.robots])
-    clearance = float(np.max(v_top)) * T + 0.002
+    clearance = zone_clearance(v_top, T)
     pairs = _candidate_pairs(refs, D, rho, clearance, None if the_plan is None else the_plan.zones)
     # No pair within reach: the margin is not a number worth reporting (JSON has no infinity).
     best = {"margin": None, "robots": [], "time": None, "where": None}
@@ -143,7 +149,7 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
         pj = np.array([p[1] for p in pairs])
         d = np.hypot(x[:, pi] - x[:, pj], y[:, pi] - y[:, pj])  # (K + 1, m)
         speed = dry.rates * v_top[None, :]
-        lb = 0.5 * (d[:-1] + d[1:] - (speed[:, pi] + speed[:, pj]) * T)
+        lb = 0.5 * (d[:-1] + d[1:] - between_samples(speed[:, pi], speed[:, pj], T))
         need = D + rho[pi] + rho[pj]
         marg = np.minimum(np.minimum(d[:-1], d[1:]), lb) - need
         kk = np.argmin(marg, axis=0)
@@ -216,30 +222,65 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
             )
         )
     in_cycle = {r for cyc in _cycles(dry.wait_for) for r in cyc}
+    stopped = _stopped_robots(setup)
+    suggested = None
+    if planned:
+        held_good = set(the_plan.held_for_good)
+        late = [r for r in np.flatnonzero(~finished) if r not in held_good and r not in stopped]
+        fin = the_plan.finish_time
+        if late and fin is not None and np.all(np.isfinite(fin[late])):
+            suggested = float(np.ceil(float(np.max(fin[late])) + 2.0))
+    else:
+        # A held robot waits for good when what it waits for cannot move either (finished, stopped, held).
+        immobile = set(np.flatnonzero(finished)) | set(stopped) | {int(r) for r in np.flatnonzero(held_now[-1])}
+        held_good = {
+            int(r)
+            for r in np.flatnonzero(~finished & held_now[-1])
+            if all(b in immobile for a, b in dry.wait_for if a == r)
+        }
     for r in np.flatnonzero(~finished):
+        r = int(r)
         by = sorted({names[b] for a, b in dry.wait_for if a == r})
         if r in in_cycle:
             continue
-        if held_now[-1, r]:
+        if r in stopped:
+            hazards.append(
+                Hazard(
+                    HazardKind.INCOMPLETE,
+                    (names[r],),
+                    float(stopped[r]),
+                    None,
+                    "stops for good (a declared fault): its path is not completed",
+                    "remove the fault",
+                    blocking=False,
+                )
+            )
+        elif r in held_good:
+            why = "held at its hold point for good" if planned else "held by the penalty for good"
             hazards.append(
                 Hazard(
                     HazardKind.DEADLOCK,
                     (names[r],),
                     float(t[-1]),
                     (float(x[-1, r]), float(y[-1, r])),
-                    "held by the penalty to the end" + (f" (by robot {', '.join(by)})" if by else ""),
-                    "explicit priorities, a depot off the lane, or coordination.method: planned",
+                    why + (f" (waits for robot {', '.join(by)})" if by else ""),
+                    "explicit priorities, a depot off the lane, or coordination.method: planned"
+                    if not planned
+                    else "move the depot or the stopped robot off the lane, or another route",
                 )
             )
         else:
+            more = f"a duration of at least {suggested:g} s" if suggested is not None else "a longer duration"
             hazards.append(
                 Hazard(
                     HazardKind.INCOMPLETE,
                     (names[r],),
                     float(t[-1]),
                     None,
-                    f"reference at {float(dry.s[-1, r]):.3f} of {float(refs.length[r]):.3f} m at the end",
-                    "a longer duration",
+                    f"reference at {float(dry.s[-1, r]):.3f} of {float(refs.length[r]):.3f} m at the end"
+                    + (f" (still waiting for robot {', '.join(by)})" if held_now[-1, r] and by else "")
+                    + ": the run is too short, not a deadlock",
+                    more,
                 )
             )
     for tt, lo, hi, rule in dry.decisions:
@@ -257,10 +298,20 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
             )
     st = sample_time_validity(setup, dry)
     hazards.extend(st.hazards())
+    if not planned:
+        hazards += _fault_hazards(setup)
+    voided = voided_hypotheses(setup)
     blocking = [h for h in hazards if h.blocking]
     reasons = []
     if blocking:
         verdict = Verdict.FAILS
+    elif planned and voided:
+        verdict = Verdict.HOLDS
+        reasons.append(
+            "holds, not certified: the certificate assumes "
+            + "; ".join(f"{hyp} (voided by {why})" for hyp, why in voided)
+            + ". The planned references keep every margin positive, but the proof does not cover this run"
+        )
     elif planned:
         verdict = Verdict.CERTIFIED
         reasons.append(
@@ -301,7 +352,79 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
         finish_time=finish_time,
         sample_time=st.to_dict(),
         seconds=time.perf_counter() - t0,
+        voided=tuple(voided),
+        suggested_duration=suggested,
     )
+
+
+def between_samples(v_i, v_j, T: float):
+    """``(v_i + v_j) T`` [m]: how much closer two references can come within one sample than at its ends (x2).
+
+    On ``[t_k, t_k+1]`` the distance is at least ``(d_k + d_k+1 - (v_i + v_j) T) / 2``.
+    """
+    return (np.asarray(v_i) + np.asarray(v_j)) * T
+
+
+def _fault_windows(setup, T: float) -> dict:
+    """``{robot name: [(from, to)]}`` [s]: where a declared stop or slow-down shapes the planned clock."""
+    out = {}
+    if setup.faults is None:
+        return out
+    names = setup.references.names
+    for f in setup.faults.faults:
+        if f.kind in ("stop", "slow"):
+            out.setdefault(names[f.robot], []).append((f.at - 2 * T, f.end + 2 * T))
+    return out
+
+
+def _stopped_robots(setup) -> dict:
+    """``{robot: stop time [s]}`` of the declared stop faults."""
+    f = setup.faults
+    if f is None:
+        return {}
+    out = {}
+    for x in f.faults:
+        if x.kind == "stop":
+            out[x.robot] = min(out.get(x.robot, np.inf), float(x.at))
+    return out
+
+
+def voided_hypotheses(setup) -> list:
+    """``[(hypothesis, why)]``: the hypotheses of the certificate that the setup's declared models void.
+
+    Theorem 1 and the tube (20) assume the exact pose is measured and the commanded input is applied,
+    for every robot and all the time; a fault (stop, blind, slow), sensing noise or latency, or an
+    actuator model breaks that for the robots it concerns.
+    """
+    out = []
+    sensor, act, faults = setup.sensor, setup.actuator, setup.faults
+    names = setup.references.names
+    if sensor is not None and not getattr(sensor, "exact", False):
+        out.append(("exact pose measurement (18), (20)", "sensing noise or latency of every robot"))
+    if act is not None and not getattr(act, "exact", False):
+        out.append(("the commanded input is the applied one (4)", "the actuator model of every robot"))
+    if faults is not None:
+        words = {"stop": "stops for good", "blind": "pose measurement frozen", "slow": "actuators deliver a fraction"}
+        for f in faults.faults:
+            hyp = "exact pose measurement (18), (20)" if f.kind == "blind" else "the commanded input is applied (4)"
+            out.append((hyp, f"robot {names[f.robot]}: {words[f.kind]} from t = {f.at:g} s"))
+    return out
+
+
+def _fault_hazards(setup) -> list:
+    """Feedback mode: the deadlocks and collisions the declared stop faults predict (:mod:`toolkit.fleet.faults`)."""
+    from toolkit.fleet.faults import fault_consequences
+
+    if setup.faults is None or not setup.faults.faults:
+        return []
+    cons = fault_consequences(setup.references, setup.faults, float(setup.diameter), float(setup.gamma), setup.ranks)
+    out = []
+    for c in cons:
+        if not c.kind.startswith("predicted"):
+            continue
+        kind = HazardKind.DEADLOCK if c.kind == "predicted deadlock" else HazardKind.COLLISION
+        out.append(Hazard(kind, (c.robot,), c.time, None, f"{c.kind}: {c.reason}", "remove the fault or reroute"))
+    return out
 
 
 def sample_time_validity(setup, dry=None):
