@@ -238,6 +238,7 @@ def test_running_out_of_time_is_incomplete_and_the_suggested_duration_finishes()
 def test_T_star_is_rounded_down_so_T_equal_to_2_over_kx_cx_fails():
     sc = _redteam("25_sample_time_1s.yaml")
     rep = analyse(sc.setup(), "planned")
-    assert rep.sample_time["t_star"] <= 1.0 < rep.sample_time["t_star_unrounded"]
+    # T* is the largest T shown to converge (the bisection's lower end): strictly below 2 / (k_x c_x) = 1 s
+    assert 1.0 - 1e-6 < rep.sample_time["t_star"] < 1.0
     assert rep.verdict is Verdict.FAILS and any(h.kind is HazardKind.SAMPLE_TIME for h in rep.blocking)
-    assert any("is not < T*" in h.detail for h in rep.blocking)
+    assert any("not below T*" in h.detail for h in rep.blocking)
