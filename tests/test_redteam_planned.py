@@ -121,15 +121,8 @@ def check_case(entry, tmp: Path) -> list:
     return bad
 
 
-# The sample-time bound over the operating points the references visit is issue 21 item 1, owned by
-# toolkit/verify/sampling.py (another branch); until it lands T* collapses to 0 with turns plus fast lines.
-SAMPLING = {"31_turn_fastest_lines_w15.yaml"}
-
-
 def _param(entry):
     marks = () if entry["file"] in QUICK else (pytest.mark.slow,)
-    if entry["file"] in SAMPLING:
-        marks += (pytest.mark.xfail(reason="T* over the visited operating points: sampling.py (issue 21.1)"),)
     return pytest.param(entry, id=entry["file"].removesuffix(".yaml"), marks=marks)
 
 
