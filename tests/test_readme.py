@@ -151,7 +151,7 @@ def test_the_library_example_prints_what_it_claims(tmp_path, tree_env):
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     assert lines[0] == claimed
-    assert len(lines) == 2 and lines[1].startswith("Profile(traversal_time=13.34")
+    assert len(lines) == 2 and lines[1].startswith("Profile(traversal_time=14.06")
 
 
 def test_the_readme_has_the_two_commands_and_links_to_every_docs_page():

@@ -175,7 +175,12 @@ def baseline_subjects():
 
 
 def baseline_claims():
-    """The Lyapunov claims (19), (20) and the sign of (20) for each baseline law."""
+    """The Lyapunov claims (19), (20) and the sign of (20) for each baseline law, on its own terms.
+
+    The baselines' papers state their V on the wrapped heading error theta_e in (-pi, pi] (Kanayama's
+    ``1 - cos theta_e`` is positive definite and proper only there), so (19) is checked on that domain
+    here; on theta_e in R, as Theorem 1 needs, ``cftc derive --baselines`` refutes it.
+    """
     import derivations
     from derivations import functions, lyapunov
 
@@ -186,7 +191,7 @@ def baseline_claims():
     out = []
     for name, law in laws:
         out += [
-            lyapunov.claim_lyapunov_candidate(law, name),
+            lyapunov.claim_lyapunov_candidate(law, name, theta_domain="circle"),
             lyapunov.claim_dissipation(law, name),
             lyapunov.claim_dissipation_sign(law, name, proved),
         ]
