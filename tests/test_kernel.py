@@ -277,3 +277,38 @@ def test_references_hold_equals_the_full_check():
     fast = references_hold(t, vr, wr, ctrl)
     assert [r.holds for r in full.robots] == list(fast)
     assert fast.any() and not fast.all()
+
+
+def test_online_check_at_block_maxima_equals_the_full_evaluation():
+    """The bounds and levels (18b), (18c) are checked at each robot's block maxima first: same first violations."""
+    from toolkit.controllers import Kostic2009
+    from toolkit.controllers.base import ConstantGain
+    from toolkit.fleet.assumptions import OnlineCheck
+
+    rng = np.random.default_rng(3)
+    m, n, T = 500, 7, 0.04
+    vr = rng.uniform(-0.08, 0.08, (m, n))
+    wr = rng.uniform(-0.5, 0.5, (m, n))
+    vr[130:140, 1] = 0.1  # |v_ref| = v_max exactly: (18b) and the bound fail, not before
+    vr[300, 2] = -0.1000000000000001
+    wr[70:, 3] = 2.0 - 11.0 * np.abs(vr[70:, 3])  # k_theta = 0 to the last bit (or +-1 ulp) from t = 2.8 s
+    wr[450, 4] = np.nan  # NaN: every comparison fails, checked in full
+    v, w = rng.normal(size=(m, n)), rng.normal(size=(m, n))
+    t = np.arange(m) * T
+    names = tuple("abcdefg")
+    ctrls = (
+        Kostic2009.paper_experiment(),
+        Kostic2009.paper_experiment().with_gains(k_theta=ConstantGain(0.5)),
+    )
+    for ctrl in ctrls:
+        fast, full = OnlineCheck(ctrl, n, T, 1.0), OnlineCheck(ctrl, n, T, 1.0)
+        assert any(fast._monotone)
+        full._monotone = (False,) * len(full.hypotheses)
+        for lo, hi in ((0, 64), (64, 100), (100, 300), (300, 500)):
+            fast.update_block(t[lo:hi], vr[lo:hi], wr[lo:hi], v[lo:hi], w[lo:hi])
+            full.update_block(t[lo:hi], vr[lo:hi], wr[lo:hi], v[lo:hi], w[lo:hi])
+        a, b = fast.report(names).to_dict(), full.report(names).to_dict()
+        assert repr(a) == repr(b)  # NaN (robot e) compares by its repr
+        assert set(fast.first) == set(full.first) and len(fast.first) >= 2
+        for key in full.first:
+            np.testing.assert_array_equal(fast.first[key], full.first[key])

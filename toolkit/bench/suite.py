@@ -370,6 +370,8 @@ def fleet_benchmark(
     kernel.warm()
     load_s = time.perf_counter() - t0
     simulate(random_fleet(10, duration=1.0), backend="numpy")  # warm imports and caches out of the measurement
+    # ... and the summary path's once-per-process work (Theorem 1's hypotheses lambdified and analysed)
+    simulate(random_fleet(10, duration=1.0, record="summary"), backend="kernel")
     rows = []
     for n in sizes:
         dur = duration if n < 10000 else min(duration, 10.0)

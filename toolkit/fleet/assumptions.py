@@ -392,6 +392,63 @@ def _online_hypotheses(ctrl):
     return hit
 
 
+def _downward_closed(rel) -> bool:
+    """Whether ``rel`` holding at ``(|v_ref|, |omega_ref|) = (a, b)`` implies it at every smaller pair, in floating point.
+
+    True for a strict or non-strict inequality whose sides are affine in ``|v_ref|`` and ``|omega_ref|``, each of
+    which occurs at most once, with signs that make the relation harder to meet as they grow (the bounds
+    ``|v_ref| < v_max``, ``|omega_ref| < omega_max`` and the levels (18b), (18c) of the schedules of form (15)).
+    Each elementary operation on the path from an occurrence to the comparison is monotone (rounding is), so
+    the evaluated relation is monotone too. Anything else (or NaN: every comparison fails) is checked in full.
+    """
+    try:
+        hit = _MONOTONE.get(rel)
+    except TypeError:  # unhashable: no cache
+        return _downward_closed_uncached(rel)
+    if hit is None:
+        if len(_MONOTONE) > 256:
+            _MONOTONE.clear()
+        hit = _MONOTONE[rel] = _downward_closed_uncached(rel)
+    return hit
+
+
+_MONOTONE: dict = {}  # relation -> whether it is downward closed (a SymPy analysis, once per process)
+
+
+def _downward_closed_uncached(rel) -> bool:
+    import sympy as sp
+
+    from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
+
+    if not isinstance(rel, (sp.StrictLessThan, sp.LessThan, sp.StrictGreaterThan, sp.GreaterThan)):
+        return False
+    atoms = (sp.Abs(V_REF), sp.Abs(OMEGA_REF))
+    a, b = sp.Dummy("a"), sp.Dummy("b")
+    g = rel.lhs - rel.rhs
+    sub = g.subs({atoms[0]: a, atoms[1]: b})
+    if sub.free_symbols - {a, b}:
+        return False  # v_ref or omega_ref outside an absolute value, or another symbol
+    for atom in atoms:
+        if rel.lhs.count(atom) + rel.rhs.count(atom) > 1:
+            return False
+    for side in (rel.lhs, rel.rhs):  # each side a sum of constants and constant multiples of the atoms
+        for term in sp.Add.make_args(side):
+            if not (
+                term.is_Number
+                or term in atoms
+                or (term.is_Mul and len(term.args) == 2 and term.args[0].is_Number and term.args[1] in atoms)
+            ):
+                return False
+    grows = isinstance(rel, (sp.StrictLessThan, sp.LessThan))  # lhs - rhs must not decrease (< side) / increase
+    for d in (a, b):
+        c = sp.diff(sub, d)
+        if not c.is_Number:
+            return False
+        if (c < 0) if grows else (c > 0):
+            return False
+    return True
+
+
 def _holds_evaluator(h):
     """``h.holds_at`` with its relation lambdified once (values identical to ``holds_at``)."""
     import sympy as sp
@@ -443,6 +500,10 @@ class OnlineCheck:
         # Each relation lambdified once here (``Hypothesis.holds_at`` keys its cache by ``sp.srepr`` on every call,
         # 20-30 us per flush at n = 10): the same NumPy comparison, the same booleans.
         self._holds = tuple(_holds_evaluator(h) for h in self.hypotheses)
+        # Relations whose truth shrinks as |v_ref| and |omega_ref| grow (each enters once, linearly): checked at each
+        # robot's largest |v_ref|, |omega_ref| of a block first; only the robots failing there are checked sample by
+        # sample (floating-point evaluation is monotone there too, so the first violations are the same).
+        self._monotone = tuple(_downward_closed(h.relation) for h in self.hypotheses)
         inf = np.full(n, np.inf)
         self.max_abs_v_ref, self.max_abs_w_ref = np.zeros(n), np.zeros(n)
         self.max_abs_v, self.max_abs_w = np.zeros(n), np.zeros(n)
@@ -486,13 +547,17 @@ class OnlineCheck:
             if self._k == self.BLOCK:
                 self._flush()
 
-    def _flag(self, name, mask, t):
+    def _flag(self, name, mask, t, cols=None):
         any_ = mask.any(axis=0)
         if any_.any():
-            f = self.first.setdefault(name, np.full(mask.shape[1], np.nan))
+            f = self.first.setdefault(name, np.full(self.max_abs_v.shape[0], np.nan))
             first_t = t[np.argmax(mask, axis=0)]
-            new = any_ & np.isnan(f)
-            f[new] = first_t[new]
+            if cols is None:
+                new = any_ & np.isnan(f)
+                f[new] = first_t[new]
+            else:  # mask holds the columns ``cols`` only
+                new = any_ & np.isnan(f[cols])
+                f[cols[new]] = first_t[new]
 
     def _flush(self):
         m = self._k
@@ -501,8 +566,9 @@ class OnlineCheck:
         vr, wr, v, w = (self._buf[q, :m] for q in range(4))
         t = self._t[:m]
         av, aw = np.abs(vr), np.abs(wr)
-        np.maximum(self.max_abs_v_ref, av.max(axis=0), out=self.max_abs_v_ref)
-        np.maximum(self.max_abs_w_ref, aw.max(axis=0), out=self.max_abs_w_ref)
+        top_v, top_w = av.max(axis=0), aw.max(axis=0)  # NaN where a column holds NaN (then checked in full)
+        np.maximum(self.max_abs_v_ref, top_v, out=self.max_abs_v_ref)
+        np.maximum(self.max_abs_w_ref, top_w, out=self.max_abs_w_ref)
         np.maximum(self.max_abs_v, np.abs(v).max(axis=0), out=self.max_abs_v)
         np.maximum(self.max_abs_w, np.abs(w).max(axis=0), out=self.max_abs_w)
         kx, kth = _levels(self.ctrl, vr, wr)
@@ -515,8 +581,13 @@ class OnlineCheck:
             np.maximum(self.max_rate, rate.max(axis=0), out=self.max_rate)
             self._flag("v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)", rate > self.a_ref_max, t_rate)
         self.prev = vr[-1].copy()
-        for h, f in zip(self.hypotheses, self._holds):
-            self._flag(h.name, ~f(vr, wr), t)
+        for h, f, mono in zip(self.hypotheses, self._holds, self._monotone):
+            if not mono:
+                self._flag(h.name, ~f(vr, wr), t)
+                continue
+            cols = np.flatnonzero(~np.asarray(f(top_v, top_w), bool))
+            if len(cols):
+                self._flag(h.name, ~f(vr[:, cols], wr[:, cols]), t, cols)
         self.samples += m
         self._k = 0
 

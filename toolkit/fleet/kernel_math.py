@@ -33,7 +33,10 @@ zoh = njit(cache=True)(zoh_step_scalar)
 def wrap(a):
     """``wrap_angle``: ``mod(a + pi, 2 pi) - pi`` with NumPy's floored ``mod``, and ``-pi -> pi``."""
     z = a + _PI
-    m = np.fmod(z, _TWO_PI)  # exact (IEEE remainder of a truncated quotient): NumPy's mod starts from it
+    if -_TWO_PI < z < _TWO_PI:
+        m = z  # fmod(z, 2 pi) is z itself for |z| < 2 pi (IEEE): the same bits without the libm call
+    else:
+        m = np.fmod(z, _TWO_PI)  # exact (IEEE remainder of a truncated quotient): NumPy's mod starts from it
     if m != 0.0:
         if m < 0.0:
             m += _TWO_PI

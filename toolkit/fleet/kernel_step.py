@@ -28,6 +28,10 @@ __all__ = ["advance", "advance_many", "DONE", "REBUILD", "MEASURED", "BUFFERS", 
 
 DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 
+# numba's cache of ``advance`` is keyed by this file's bytes only: bump this when a callee in kernel_math.py or
+# kernel_pairs.py changes, or a stale compiled kernel is loaded. Revision 2: ``wrap`` skips fmod for |z| < 2 pi.
+KERNEL_REVISION = 2
+
 # Integer settings (``ip``) and float settings (``fp``): indices.
 # ip: 0 n, 1 coordination (0 none, 1 ranks, 2 rules, 3 planned), 2 camera, 3 noisy, 4 d, 5 all latencies d,
 #     6 wheel limit, 7 lag, 8 deadband, 9 any start, 10 faults, 11 any blind, 12 exact sensing,
