@@ -393,7 +393,7 @@ def _online_hypotheses(ctrl):
 
 
 def _downward_closed(rel) -> bool:
-    """Whether ``rel`` holding at ``(|v_ref|, |omega_ref|) = (a, b)`` implies it at every smaller pair, in floating point.
+    """Whether ``rel`` holding at ``(|v_ref|, |omega_ref|) = (a, b)`` implies it at every smaller pair (in floats).
 
     True for a strict or non-strict inequality whose sides are affine in ``|v_ref|`` and ``|omega_ref|``, each of
     which occurs at most once, with signs that make the relation harder to meet as they grow (the bounds
