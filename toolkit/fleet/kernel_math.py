@@ -19,7 +19,7 @@ from numba import njit
 
 from toolkit.model.unicycle import zoh_step_scalar
 
-__all__ = ["zoh", "wrap", "penalty", "row_walk", "ref_state", "law"]
+__all__ = ["zoh", "wrap", "penalty", "row_walk", "ref_state", "ref_states", "law", "law_scalar"]
 
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
@@ -58,7 +58,7 @@ def penalty(x, gamma):
     return (x - gamma * math.sin(2.0 * _PI * x / gamma) / (2.0 * _PI)) / gamma
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: no reference counting of ``keys`` per robot and sample
 def row_walk(keys, q, i, lo, hi):
     """``min(searchsorted(keys, q, 'right') - 1, hi)`` within one packed block ``[lo, hi]``, from the row ``i``."""
     if i < lo:
@@ -119,6 +119,106 @@ def ref_state(r, tau_r, P, rows):
     else:
         w = kappa * v
     return s, x, y, th, v, w
+
+
+@njit(cache=True)
+def ref_states(n, tau, P, rows, s, xr, yr, thr, vd, wd):
+    """:func:`ref_state` for robots ``0 .. n - 1`` into ``s, xr, yr, thr, vd, wd`` (the packed tuple unpacked once).
+
+    Unpacking ``P`` per robot costs a reference count per array and robot (atomic operations on numba's
+    meminfos: a quarter of the kernel's time at n = 1000); the arithmetic is :func:`ref_state`'s, line by line.
+    """
+    ptab, pkeys, pshift, pstart, phi, duration, length, ktab, kkeys, kshift, kstart, khi, spin, flags = P
+    turns = flags[0]
+    for r in range(n):
+        d = duration[r]
+        tau_r = tau[r]
+        if tau_r < 0.0:
+            tau_r = 0.0
+        if tau_r > d:
+            tau_r = d
+        i = row_walk(pkeys, tau_r + pshift[r], rows[0, r], pstart[r], phi[r])
+        rows[0, r] = i
+        t0, s0, v0, a, s1 = ptab[0, i], ptab[1, i], ptab[2, i], ptab[3, i], ptab[4, i]
+        dt = tau_r - t0
+        sr = s0 + (v0 + 0.5 * a * dt) * dt
+        if s1 < sr:
+            sr = s1
+        v = v0 + a * dt
+        sc = sr
+        if sc < 0.0:
+            sc = 0.0
+        if sc > length[r]:
+            sc = length[r]
+        j = row_walk(kkeys, sc + kshift[r], rows[1, r], kstart[r], khi[r])
+        rows[1, r] = j
+        k0, x0, y0, th0, kap0, kap1 = ktab[0, j], ktab[1, j], ktab[2, j], ktab[3, j], ktab[4, j], ktab[5, j]
+        ds = sc - k0
+        if kap0 == 0.0:
+            x = x0 + ds * ktab[6, j]
+            y = y0 + ds * ktab[7, j]
+            th = th0 + kap0 * ds
+        else:
+            x, y, th = zoh(x0, y0, th0, 1.0, kap0, ds)
+        kappa = kap0 + kap1 * ds
+        if turns:
+            psi0, w0, alpha = spin[0, i], spin[1, i], spin[2, i]
+            th = th + psi0 + (w0 + 0.5 * alpha * dt) * dt
+            w = kappa * v + w0 + alpha * dt
+        else:
+            w = kappa * v
+        s[r], xr[r], yr[r], thr[r], vd[r], wd[r] = sr, x, y, th, v, w
+
+
+@njit(cache=True, inline="always")
+def law_scalar(
+    x_e, y_e, th_e, v_ref, w_ref, k_y, k_xy, c_x, c_th, v_max, w_max, kx_val, kth_val, k_yxy, f0, f1, f2, f3
+):
+    """:func:`law` with its constants and flags as scalars (no arrays in the per-robot call: no reference counts)."""
+    av = abs(v_ref)
+    if f0:
+        k_x = kx_val + 0.0 * v_ref
+    else:
+        k_x = v_max - av
+        if kx_val != 0.0:
+            k_x -= kx_val
+    if f1:
+        k_th = kth_val + 0.0 * w_ref
+    else:
+        k_th = w_max - abs(w_ref)
+        k_th -= k_y * av
+        if kth_val != 0.0:
+            k_th -= kth_val
+    z = c_x * x_e
+    if f2:
+        sx = math.tanh(z)
+    else:
+        sx = z / math.sqrt(1.0 + z * z)
+    v = v_ref * math.cos(th_e)
+    v += k_x * sx
+    a = k_xy * x_e
+    a = a * a
+    a += 1.0
+    b = k_xy * y_e
+    b = b * b
+    a += b
+    root = math.sqrt(a)
+    g = k_yxy * y_e
+    g *= v_ref
+    g = g / root
+    if th_e != 0.0:
+        sn = math.sin(th_e) / th_e
+    else:
+        sn = 1.0
+    g *= sn
+    w = w_ref + g
+    z = c_th * th_e
+    if f3:
+        st = math.tanh(z)
+    else:
+        st = z / math.sqrt(1.0 + z * z)
+    w += k_th * st
+    return v, w
 
 
 @njit(cache=True, inline="always")

@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from toolkit.fleet.kernel_math import law, penalty, ref_state, wrap, zoh
+from toolkit.fleet.kernel_math import law_scalar, penalty, ref_states, wrap, zoh
 from toolkit.fleet.kernel_pairs import decide, entry_time, pair_min_distance
 
 __all__ = ["advance", "advance_many", "DONE", "REBUILD", "MEASURED", "BUFFERS", "STOPPED"]
@@ -29,8 +29,9 @@ __all__ = ["advance", "advance_many", "DONE", "REBUILD", "MEASURED", "BUFFERS", 
 DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 
 # numba's cache of ``advance`` is keyed by this file's bytes only: bump this when a callee in kernel_math.py or
-# kernel_pairs.py changes, or a stale compiled kernel is loaded. Revision 2: ``wrap`` skips fmod for |z| < 2 pi.
-KERNEL_REVISION = 2
+# kernel_pairs.py changes, or a stale compiled kernel is loaded. Revision 2: ``wrap`` skips fmod for |z| < 2 pi;
+# 3: references and the law without arrays per robot (numba reference-counted them: a quarter of the time).
+KERNEL_REVISION = 3
 
 # Integer settings (``ip``) and float settings (``fp``): indices.
 # ip: 0 n, 1 coordination (0 none, 1 ranks, 2 rules, 3 planned), 2 camera, 3 noisy, 4 d, 5 all latencies d,
@@ -97,8 +98,9 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
     pose, rows, ring, held, lagst, si, anchor, noise, W = S
     lkeys, llow, ckeys, coll_ij, coll_f, dec_i, dec_t, best_f, best_ij = E
     full, flags = B
-    L = fp[8:17]
-    lflags = ip[18:22]
+    k_y, k_xy, c_x, c_th, v_max, w_max = fp[8], fp[9], fp[10], fp[11], fp[12], fp[13]
+    kx_v, kth_v, k_yxy = fp[14], fp[15], fp[16]
+    lf0, lf1, lf2, lf3 = ip[18], ip[19], ip[20], ip[21]
     x, y, th, tau, wait_now, wait_max, finish = pose[0], pose[1], pose[2], pose[3], pose[4], pose[5], pose[6]
     xm, ym, thm, s, xr, yr, thr, vd, wd = W[0], W[1], W[2], W[3], W[4], W[5], W[6], W[7], W[8]
     factor, vref, wref, runv, xe, ye, the, v, w, va, wa = (
@@ -180,8 +182,7 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                         r = blind_i[q]
                         xm[r], ym[r], thm[r] = held[0, r], held[1, r], held[2, r]
         # --- 3a. references at the clocks
-        for r in range(n):
-            s[r], xr[r], yr[r], thr[r], vd[r], wd[r] = ref_state(r, tau[r], P, rows)
+        ref_states(n, tau, P, rows, s, xr, yr, thr, vd, wd)
         # --- 2. coordinate on the measured poses
         cp = pairs
         if not ip[12]:
@@ -289,7 +290,26 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
             e2 -= sn * dx
             xe[r], ye[r] = e1, e2
             the[r] = wrap(thr[r] - thm[r])
-            v[r], w[r] = law(e1, e2, the[r], vref[r], wref[r], L, lflags)
+            v[r], w[r] = law_scalar(
+                e1,
+                e2,
+                the[r],
+                vref[r],
+                wref[r],
+                k_y,
+                k_xy,
+                c_x,
+                c_th,
+                v_max,
+                w_max,
+                kx_v,
+                kth_v,
+                k_yxy,
+                lf0,
+                lf1,
+                lf2,
+                lf3,
+            )
             vv, ww = v[r], w[r]
             if ip[6]:
                 bb, rr, top = lim[0, r], lim[1, r], lim[2, r]
