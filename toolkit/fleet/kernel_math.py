@@ -19,7 +19,7 @@ from numba import njit
 
 from toolkit.model.unicycle import zoh_step_scalar
 
-__all__ = ["zoh", "wrap", "penalty", "row_walk", "ref_state", "ref_states", "law", "law_scalar"]
+__all__ = ["zoh", "wrap", "penalty", "row_walk", "ref_states", "law"]
 
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
@@ -72,61 +72,15 @@ def row_walk(keys, q, i, lo, hi):
     return i
 
 
-@njit(cache=True, inline="always")  # inlined: no copy of the packed tuple per robot and sample
-def ref_state(r, tau_r, P, rows):
-    """``FleetReferences.state_at`` for robot ``r``: ``(s, x_ref, y_ref, theta_ref, v_des, omega_des)``.
-
-    ``P`` is the packed reference tuple of :func:`toolkit.fleet.kernel_pack.pack_references`; ``rows``
-    (2, n) caches each robot's profile and segment rows (any start gives the same row).
-    """
-    ptab, pkeys, pshift, pstart, phi, duration, length, ktab, kkeys, kshift, kstart, khi, spin, flags = P
-    d = duration[r]
-    tau = tau_r
-    if tau < 0.0:
-        tau = 0.0
-    if tau > d:
-        tau = d
-    i = row_walk(pkeys, tau + pshift[r], rows[0, r], pstart[r], phi[r])
-    rows[0, r] = i
-    t0, s0, v0, a, s1 = ptab[0, i], ptab[1, i], ptab[2, i], ptab[3, i], ptab[4, i]
-    dt = tau - t0
-    s = s0 + (v0 + 0.5 * a * dt) * dt
-    if s1 < s:
-        s = s1
-    v = v0 + a * dt
-    sc = s
-    if sc < 0.0:
-        sc = 0.0
-    if sc > length[r]:
-        sc = length[r]
-    j = row_walk(kkeys, sc + kshift[r], rows[1, r], kstart[r], khi[r])
-    rows[1, r] = j
-    k0, x0, y0, th0, kap0, kap1 = ktab[0, j], ktab[1, j], ktab[2, j], ktab[3, j], ktab[4, j], ktab[5, j]
-    ds = sc - k0
-    # zoh_step(x0, y0, th0, 1.0, kappa0, ds). On a line the turn is +-0, so the chord is ds and the heading th0
-    # exactly: the row's cos and sin (libm's, in the table) give the same bits without evaluating them.
-    if kap0 == 0.0:
-        x = x0 + ds * ktab[6, j]
-        y = y0 + ds * ktab[7, j]
-        th = th0 + kap0 * ds
-    else:
-        x, y, th = zoh(x0, y0, th0, 1.0, kap0, ds)
-    kappa = kap0 + kap1 * ds
-    if flags[0]:  # turns on the spot
-        psi0, w0, alpha = spin[0, i], spin[1, i], spin[2, i]
-        th = th + psi0 + (w0 + 0.5 * alpha * dt) * dt
-        w = kappa * v + w0 + alpha * dt
-    else:
-        w = kappa * v
-    return s, x, y, th, v, w
-
-
 @njit(cache=True)
 def ref_states(n, tau, P, rows, s, xr, yr, thr, vd, wd):
-    """:func:`ref_state` for robots ``0 .. n - 1`` into ``s, xr, yr, thr, vd, wd`` (the packed tuple unpacked once).
+    """``FleetReferences.state_at`` for robots ``0 .. n - 1``: ``s, x_ref, y_ref, theta_ref, v_des, omega_des``.
 
-    Unpacking ``P`` per robot costs a reference count per array and robot (atomic operations on numba's
-    meminfos: a quarter of the kernel's time at n = 1000); the arithmetic is :func:`ref_state`'s, line by line.
+    ``P`` is the packed reference tuple of :func:`toolkit.fleet.kernel_pack.pack_references`, unpacked once per
+    call (unpacking it per robot reference-counts every array per robot and sample: atomic operations that took a
+    quarter of the kernel's time at n = 1000); ``rows`` (2, n) caches each robot's profile and segment rows (any
+    start gives the same row). On a line the turn is +-0, so the chord is ``ds`` and the heading ``th0`` exactly:
+    the row's cos and sin (libm's, in the table) give the same bits as ``zoh_step(x0, y0, th0, 1, kappa0, ds)``.
     """
     ptab, pkeys, pshift, pstart, phi, duration, length, ktab, kkeys, kshift, kstart, khi, spin, flags = P
     turns = flags[0]
@@ -171,10 +125,12 @@ def ref_states(n, tau, P, rows, s, xr, yr, thr, vd, wd):
 
 
 @njit(cache=True, inline="always")
-def law_scalar(
-    x_e, y_e, th_e, v_ref, w_ref, k_y, k_xy, c_x, c_th, v_max, w_max, kx_val, kth_val, k_yxy, f0, f1, f2, f3
-):
-    """:func:`law` with its constants and flags as scalars (no arrays in the per-robot call: no reference counts)."""
+def law(x_e, y_e, th_e, v_ref, w_ref, k_y, k_xy, c_x, c_th, v_max, w_max, kx_val, kth_val, k_yxy, f0, f1, f2, f3):
+    """The fused law (15) of :func:`toolkit.controllers.fused.fused_law` on one robot: ``(v, omega)``.
+
+    Constants ``k_y, k_xy, c_x, c_theta, v_max, omega_max, kx_val, kth_val, k_y k_xy`` and flags ``kx_const,
+    kth_const, tanh_x, tanh_theta`` as scalars: an array argument would be reference-counted per robot and sample.
+    """
     av = abs(v_ref)
     if f0:
         k_x = kx_val + 0.0 * v_ref
@@ -214,60 +170,6 @@ def law_scalar(
     w = w_ref + g
     z = c_th * th_e
     if f3:
-        st = math.tanh(z)
-    else:
-        st = z / math.sqrt(1.0 + z * z)
-    w += k_th * st
-    return v, w
-
-
-@njit(cache=True, inline="always")
-def law(x_e, y_e, th_e, v_ref, w_ref, L, flags):
-    """The fused law (15) of :func:`toolkit.controllers.fused.fused_law` on one robot: ``(v, omega)``.
-
-    ``L`` = ``(k_y, k_xy, c_x, c_theta, v_max, omega_max, kx_val, kth_val, k_y k_xy)``; ``flags`` =
-    ``(kx_const, kth_const, tanh_x, tanh_theta)``.
-    """
-    k_y, k_xy, c_x, c_th, v_max, w_max, kx_val, kth_val, k_yxy = L[0], L[1], L[2], L[3], L[4], L[5], L[6], L[7], L[8]
-    av = abs(v_ref)
-    if flags[0]:
-        k_x = kx_val + 0.0 * v_ref
-    else:
-        k_x = v_max - av
-        if kx_val != 0.0:
-            k_x -= kx_val
-    if flags[1]:
-        k_th = kth_val + 0.0 * w_ref
-    else:
-        k_th = w_max - abs(w_ref)
-        k_th -= k_y * av
-        if kth_val != 0.0:
-            k_th -= kth_val
-    z = c_x * x_e
-    if flags[2]:
-        sx = math.tanh(z)
-    else:
-        sx = z / math.sqrt(1.0 + z * z)
-    v = v_ref * math.cos(th_e)
-    v += k_x * sx
-    a = k_xy * x_e
-    a = a * a
-    a += 1.0
-    b = k_xy * y_e
-    b = b * b
-    a += b
-    root = math.sqrt(a)
-    g = k_yxy * y_e
-    g *= v_ref
-    g = g / root
-    if th_e != 0.0:
-        sn = math.sin(th_e) / th_e
-    else:
-        sn = 1.0
-    g *= sn
-    w = w_ref + g
-    z = c_th * th_e
-    if flags[3]:
         st = math.tanh(z)
     else:
         st = z / math.sqrt(1.0 + z * z)

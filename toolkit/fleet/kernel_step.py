@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from toolkit.fleet.kernel_math import law_scalar, penalty, ref_states, wrap, zoh
+from toolkit.fleet.kernel_math import law, penalty, ref_states, wrap, zoh
 from toolkit.fleet.kernel_pairs import decide, entry_time, pair_min_distance
 
 __all__ = ["advance", "advance_many", "DONE", "REBUILD", "MEASURED", "BUFFERS", "STOPPED"]
@@ -290,7 +290,7 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
             e2 -= sn * dx
             xe[r], ye[r] = e1, e2
             the[r] = wrap(thr[r] - thm[r])
-            v[r], w[r] = law_scalar(
+            v[r], w[r] = law(
                 e1,
                 e2,
                 the[r],
