@@ -312,3 +312,18 @@ def test_online_check_at_block_maxima_equals_the_full_evaluation():
         assert set(fast.first) == set(full.first) and len(fast.first) >= 2
         for key in full.first:
             np.testing.assert_array_equal(fast.first[key], full.first[key])
+
+
+@pytest.mark.parametrize("n", [12, 70])
+def test_online_theorem1_report_is_the_numpy_loops(compiled, n):
+    """Summary recording: the kernel's online Theorem 1 report equals the NumPy loop's, violations included."""
+    from toolkit.bench.suite import random_fleet as bench_fleet
+
+    setup = bench_fleet(n, duration=8.0, speed=0.12, record="summary")  # |v_ref| > v_max = 0.1 once it has sped up
+    a, b = _pair(setup)
+    _assert_agree(a, b)
+    ra, rb = a.coordinated.to_dict(), b.coordinated.to_dict()
+    assert repr(ra) == repr(rb)
+    assert not a.coordinated.holds and any(r.violations for r in b.coordinated.robots)
+    if n >= 64:
+        assert b.stats["neighbour_rebuilds"] >= 1  # kernel chunks split by rebuilds: partial blocks fed
