@@ -30,8 +30,9 @@ DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 
 # numba's cache of ``advance`` is keyed by this file's bytes only: bump this when a callee in kernel_math.py or
 # kernel_pairs.py changes, or a stale compiled kernel is loaded. Revision 2: ``wrap`` skips fmod for |z| < 2 pi;
-# 3: references and the law without arrays per robot (numba reference-counted them: a quarter of the time).
-KERNEL_REVISION = 3
+# 3: references and the law without arrays per robot (numba reference-counted them: a quarter of the time);
+# 4: the latch search inlined.
+KERNEL_REVISION = 4
 
 # Integer settings (``ip``) and float settings (``fp``): indices.
 # ip: 0 n, 1 coordination (0 none, 1 ranks, 2 rules, 3 planned), 2 camera, 3 noisy, 4 d, 5 all latencies d,
@@ -44,7 +45,7 @@ KERNEL_REVISION = 3
 #     7 sensing margin threshold, 8..16 law constants (kernel_math.law)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: no reference count of ``keys`` per pair and sample
 def _bsearch(keys, m, key):
     lo, hi = 0, m
     while lo < hi:
