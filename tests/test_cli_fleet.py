@@ -48,14 +48,14 @@ def test_check_certifies_the_planned_crossroad_and_prints_json(tmp_path, capsys)
     assert code == 0 and "CERTIFIED" in out and "tube of robot S5" in out
     code, out, _ = run(["check", str(f), "--json"], capsys)
     j = json.loads(out)
-    assert code == 0 and j["verdict"] == "certified" and j["hazards"] == []
+    assert code == 0 and j["safety"] == "certified" and j["theorem1"] == "holds" and j["hazards"] == []
     # (32) at rest breaks at 2 / (k_x c_x) = 1 s; at speed the bound can only be lower; 25 Hz is far inside it
     assert 0.04 < j["sample_time"]["t_star"] <= 1.0 + 1e-9
     assert set(j["tubes"]) == {"E1", "W2", "E3", "N4", "S5", "N6"} and j["smallest_margin"]["margin"] > 0
     out_dir = tmp_path / "run"
     code, out, _ = run(["simulate", str(f), "-o", str(out_dir)], capsys)
     m = json.loads((out_dir / "metrics.json").read_text())
-    assert code == 0 and m["verdict"] == "certified" and m["collisions"] == [] and m["hazards_predicted"] == []
+    assert code == 0 and m["safety"] == "certified" and m["collisions"] == [] and m["hazards_predicted"] == []
     assert m["coordination_method"] == "planned" and m["tube_excursion"]["max_over_fleet"] <= 1e-9
 
 
@@ -69,7 +69,7 @@ def test_simulate_exits_1_after_a_coordinated_collision_and_writes_everything(tm
     code, out, _ = run(["simulate", str(f), "-o", str(out_dir)], capsys)
     m = json.loads((out_dir / "metrics.json").read_text())
     assert code == 1 and "coordinated run collided" in out and m["collisions"]
-    assert (out_dir / "timeseries.csv").exists() and m["verdict"] == "fails"
+    assert (out_dir / "timeseries.csv").exists() and m["safety"] == "fails"
     came = {frozenset(h["robots"]) for h in m["hazards_predicted"] if h["came_true"]}
     assert {frozenset(c["robots"]) for c in m["collisions"]} <= came
 

@@ -61,17 +61,17 @@ def test_check_json_holds_and_fails(violating, capsys):
     assert any(h["kind"] == "contact" for h in doc["hazards"])
     code, doc, _ = run_json(["check", str(violating), "--json"], capsys)
     v.validate(doc)
-    assert code == 1 and doc["holds"] is False and any("robot 3" in s for s in doc["violations"])
+    assert code == 1 and doc["theorem1"] == "fails" and any("robot 3" in s for s in doc["violations"])
 
 
 def test_check_json_schema_admits_the_safety_keys():
     v = schema("check")
     v.validate(
         {
-            "holds": True,
+            "theorem1": "holds",
             "violations": [],
             "robots": [],
-            "verdict": "certified",
+            "safety": "certified",
             "hazards": [],
             "tubes": {},
             "scenario": "x",
@@ -79,7 +79,10 @@ def test_check_json_schema_admits_the_safety_keys():
         }
     )
     with pytest.raises(jsonschema.ValidationError):
-        v.validate({"holds": True, "violations": [], "robots": [], "verdict": "maybe"})
+        v.validate({"theorem1": "holds", "violations": [], "robots": [], "safety": "maybe"})
+    # one word for one thing: the Theorem 1 hypotheses and the safety verdict have their own keys
+    with pytest.raises(jsonschema.ValidationError):
+        v.validate({"theorem1": True, "violations": [], "robots": [], "safety": "fails", "hazards": [], "tubes": {}})
 
 
 def test_profile_json_with_the_sampled_reference(tmp_path, capsys):

@@ -52,7 +52,7 @@ def check_case(entry, tmp: Path) -> list:
     bad = []
     code, doc = _cli("check", f, "--json")
     exp = entry.get("check", {})
-    v = doc["verdict"]
+    v = doc["safety"]
     if "verdict" in exp and v != exp["verdict"]:
         bad.append(f"check verdict {v} (want {exp['verdict']})")
     if "verdict_in" in exp and v not in exp["verdict_in"]:
@@ -91,7 +91,7 @@ def check_case(entry, tmp: Path) -> list:
             bad.append(f"{key} exit {code} (want {want['exit_code']})")
         if "exit_code_in" in want and code not in want["exit_code_in"]:
             bad.append(f"{key} exit {code} (want one of {want['exit_code_in']})")
-        refused = sim.get("verdict") == "refused"
+        refused = sim.get("outcome") == "refused"
         if want.get("ran") is False and not refused:
             bad.append(f"{key} ran (want refused before running)")
         if "verdict" in want and want["verdict"] == "refused" and not refused:

@@ -38,8 +38,9 @@ def cmd_check(args) -> int:
     saf = _safety(sc)
     cons = _fault_check(sc, saf)
     if args.json:
-        d = rep.to_dict()  # Theorem 1 on the desired references: holds, violations, robots
-        d.update(saf.to_dict())  # the safety analysis: verdict, hazards, tubes, sample_time, ...
+        d = rep.to_dict()  # Theorem 1 on the desired references: violations, robots
+        d["theorem1"] = "holds" if d.pop("holds") else "fails"  # one word for one thing: not "holds" beside "safety"
+        d.update(saf.to_dict())  # the safety analysis: safety (certified/holds/fails), hazards, tubes, sample_time
         d["scenario"] = sc.name
         d["analysis_seconds"] = round(saf.seconds, 4)
         if cons:
@@ -203,7 +204,7 @@ def _simulate_metrics(sc, res, desired, coord, saf):
 
     run_sc = _as_run(sc, coord)
     metrics["coordination_method"] = run_sc.method if metrics["coordination"] else None
-    metrics["verdict"] = saf.verdict.value
+    metrics["safety"] = saf.verdict.value  # the pre-run safety verdict of the scenario as run
     metrics["hazards_predicted"] = prediction_outcomes(saf, res)
     if metrics["coordination"] and run_sc.method == "planned":
         metrics["tube_excursion"] = tube_excursion(res, sc.controller, saf)

@@ -33,7 +33,7 @@ __all__ = [
     "SCHEMA_VERSION",
 ]
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2  # 2: check says theorem1/safety, simulate outcome, derive laws/theorem1
 FIGURE_FORMATS = (".png", ".svg", ".pdf")
 #: Longest run a command accepts [s] of estimated wall time.
 TIME_LIMIT_S = 6 * 3600.0
@@ -286,11 +286,11 @@ def simulate_json(
         "outputs": [str(p) for p in outputs],
     }
     if refused:
-        doc.update(verdict="refused", reason=refused, theorem1_desired=desired)
+        doc.update(outcome="refused", reason=refused, theorem1_desired=desired)
         return doc
     m = metrics or {}
     doc.update(
-        verdict="collision" if m.get("collisions") else "no collision",
+        outcome="collision" if m.get("collisions") else "no collision",
         scenario=m.get("scenario"),
         status=m.get("status"),
         collisions=m.get("collisions", []),

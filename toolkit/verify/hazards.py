@@ -97,7 +97,7 @@ class SafetyReport:
     def to_dict(self) -> dict:
         return {
             "method": self.method,
-            "verdict": self.verdict.value,
+            "safety": self.verdict.value,
             "hazards": [h.to_dict() for h in self.hazards],
             "tubes": {
                 n: {
