@@ -192,3 +192,13 @@ def test_profile_with_a_jerk_limit_uses_the_nlp(path_file, tmp_path, capsys):
     assert code == 0 and "solver casadi" in text
     data = json.loads(out.read_text())
     assert data["solver"] == "casadi" and "jerk" in data["active"] and data["limits"]["jerk_max"] == 0.5
+
+
+def test_bench_profiles_without_toppra_names_the_install_and_exits_2(monkeypatch, capsys):
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "toppra" else real(name, *a))
+    assert main(["bench", "profiles", "--quick"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "pip install 'cftc[bench]'" in err[0] and "Traceback" not in err[0]

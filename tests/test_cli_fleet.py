@@ -117,6 +117,16 @@ def test_simulate_writes_metrics_series_and_figures(tmp_path, capsys):
     assert (out_dir / "distances.csv").exists()
     for fig in ("distances.png", "paths.png", "linear_velocities.png", "angular_velocities.png"):
         assert (out_dir / fig).read_bytes()[:4] == b"\x89PNG"
+    # One policy for output directories: a non-empty DIR is refused (exit 2, one line, nothing written) ...
+    (out_dir / "notes.txt").write_text("mine")
+    before = {p.name: p.stat().st_mtime_ns for p in out_dir.iterdir()}
+    code, out, err = run(["simulate", "paper-exp2", "--duration", "2", "-o", str(out_dir)], capsys)
+    assert code == 2 and "is not empty" in err and "--overwrite" in err and len(err.strip().splitlines()) == 1
+    assert {p.name: p.stat().st_mtime_ns for p in out_dir.iterdir()} == before
+    # ... and --overwrite removes what simulate wrote before (no stale figure of the earlier --plot), not the rest
+    code, out, _ = run(["simulate", "paper-exp2", "--duration", "2", "-o", str(out_dir), "--overwrite"], capsys)
+    assert code == 0 and not (out_dir / "paths.png").exists() and (out_dir / "notes.txt").read_text() == "mine"
+    assert json.loads((out_dir / "metrics.json").read_text())["stats"]["steps"] == 50  # the new 2 s run at 25 Hz
 
 
 @pytest.mark.parametrize(

@@ -299,6 +299,12 @@ def _add_fleet_commands(sub):
         "old spelling",
     )
     m.add_argument("--stop-on-collision", action="store_true", help="end the run at the first collision")
+    m.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="write into a non-empty DIR: first remove what simulate writes there (metrics, series, figures), "
+        "keep other files; without it a non-empty DIR is refused",
+    )
     m.add_argument("--duration", type=_number("--duration"), help="override the scenario's duration [s]")
     m.add_argument("--animate", metavar="RUN.gif", help="also write an animation of the fleet (GIF, Pillow)")
     m.add_argument("--json", action="store_true", help="print a JSON summary on stdout (toolkit/schemas/simulate.json)")

@@ -22,6 +22,14 @@ def cmd_bench(args) -> int:
         if fig_path.exists() and fig_path.is_dir():
             raise ParameterError(f"--figure: {args.figure!r} is a directory")
         guard.check_figure_name("--figure", args.figure)  # before the benchmark runs, not after
+    if args.which in ("all", "profiles"):
+        import importlib.util
+
+        if importlib.util.find_spec("toppra") is None:  # the profile benchmark compares with toppra side by side
+            raise ParameterError(
+                f"bench {args.which}: the profile benchmark needs toppra beside the sweep and the NLP; "
+                "install it with pip install 'cftc[bench]' (or choose loop, fleet, coordination, faults, campaign)"
+            )
 
     if args.which in ("all", "profiles"):
         _bench_profiles(bench, args.quick)

@@ -10,24 +10,13 @@ from pathlib import Path as FsPath
 
 import numpy as np
 
-from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out
+from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, output_dir
+from toolkit.cli.progress import phase
 from toolkit.cli.scenario import _check, _fault_check, _metrics, _print_check, _print_faults, _run, _safety
 from toolkit.cli.staging import Staging, _commit_uninterrupted
 from toolkit.errors import ParameterError
 
-__all__ = ["cmd_check", "cmd_scenarios", "cmd_simulate"]
-
-
-def cmd_scenarios(args) -> int:
-    from toolkit.scenarios.schema import builtin_names, load_scenario
-
-    for name in builtin_names():
-        sc = load_scenario(name)
-        _out(
-            f"{name:<14} {len(sc.robots)} robots, {sc.duration:g} s, coordination "
-            f"{'on' if sc.coordination else 'off'}: {sc.description.split('.')[0].strip()}."
-        )
-    return EXIT_OK
+__all__ = ["cmd_check", "cmd_simulate"]
 
 
 def cmd_check(args) -> int:
@@ -125,14 +114,28 @@ def _backend(name):
             os.environ["CFTC_BACKEND"] = old
 
 
+# What `cftc simulate -o DIR` writes into DIR (the animation goes where --animate says).
+SIMULATE_OUTPUTS = (
+    "metrics.json",
+    "timeseries.csv",
+    "distances.csv",
+    "distances.png",
+    "paths.png",
+    "linear_velocities.png",
+    "angular_velocities.png",
+)
+
+
 def cmd_simulate(args) -> int:
     from toolkit.scenarios.schema import load_scenario
 
-    out_dir = FsPath(args.output)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise ParameterError(f"-o: {args.output!r} exists and is not a directory")
+    # One policy for every command that writes a directory: a non-empty one is refused unless --overwrite,
+    # which removes only what simulate writes there (no stale figure of an earlier --plot is left).
+    target = output_dir(args.output, command="simulate", owned=SIMULATE_OUTPUTS, overwrite=args.overwrite)
+    out_dir = target.path
     sc = load_scenario(args.scenario)
-    desired = _check(sc)
+    with phase("Theorem 1 on the desired references"):
+        desired = _check(sc)
     if not desired.holds and not args.force:
         _print_check(desired, _out)
         _out(f"refusing to run {sc.name}: the desired references break Theorem 1's hypotheses (use --force)")
@@ -143,7 +146,8 @@ def cmd_simulate(args) -> int:
         raise ParameterError(f"--duration: must be > 0, got {args.duration}")
     coord = True if args.coordination else (False if args.no_coordination else None)
     run_sc = _as_run(sc, coord, args.duration)
-    saf = _safety(run_sc)
+    with phase("pre-run safety analysis"):
+        saf = _safety(run_sc)
     conflicts = [h for h in saf.hazards if h.kind.name == "CONFLICT"]
     if conflicts and not args.force:
         for h in conflicts:
@@ -163,9 +167,12 @@ def cmd_simulate(args) -> int:
     if res.pair_distance is not None:
         stage.add(out_dir / "distances.csv", _distances_csv(res))
     if args.plot and len(res.v):
-        _stage_figures(stage, out_dir, sc, res, tag=sc.name)
+        with phase("figures"):
+            _stage_figures(stage, out_dir, sc, res, tag=sc.name)
     if args.animate is not None and len(res.v):
-        stage.add(FsPath(args.animate), _animation_bytes(res, sc))
+        with phase("animation"):
+            stage.add(FsPath(args.animate), _animation_bytes(res, sc))
+    target.clear()
     _commit_uninterrupted(stage)
     if res.status == "aborted":
         _out(f"{sc.name}: aborted: {res.reason}")

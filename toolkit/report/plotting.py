@@ -134,7 +134,7 @@ def distances_figure(result, title: str):
     ax.set_xlabel("time [s]")
     ax.set_ylabel("distance to collision [m]")
     ax.set_title(title)
-    ax.legend(ncol=3, fontsize=8, loc="upper right")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     return fig
 
 
@@ -153,10 +153,27 @@ def paths_figure(result, paths, diameter: float, title: str):
         ax.plot(px[0], py[0], "D", color=col, mfc="none", ms=7)
         ax.plot(result.x[0, r], result.y[0, r], "x", color=col, ms=8, mew=1.8)
         ax.add_patch(Circle((result.x[-1, r], result.y[-1, r]), diameter / 2, fill=False, color=col, lw=1.5))
+    names = list(result.names)
+    t = np.asarray(result.t)[: len(result.x)]
+    for c in result.collisions:
+        k = min(int(np.searchsorted(t, c.time)), len(t) - 1)
+        i, j = names.index(c.robots[0]), names.index(c.robots[1])
+        cx, cy = (result.x[k, i] + result.x[k, j]) / 2, (result.y[k, i] + result.y[k, j]) / 2
+        ax.plot(cx, cy, "X", color="tab:red", ms=13, mec="k", mew=0.8, zorder=5)
+        ax.annotate(
+            f"collision {c.robots[0]}-{c.robots[1]}\nat {c.time:.2f} s",
+            (cx, cy),
+            xytext=(8, 8),
+            textcoords="offset points",
+            color="tab:red",
+            fontsize=8,
+        )
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title(title)
+    if result.collisions:
+        ax.plot([], [], "X", color="tab:red", mec="k", mew=0.8, ms=9, ls="none", label="collision")
     ax.plot([], [], "kD", mfc="none", label="initial reference position")
     ax.plot([], [], "kx", mew=1.8, label="initial actual position")
     ax.plot([], [], "ko", mfc="none", ms=9, label="final actual position (diameter D)")
@@ -184,10 +201,10 @@ def linear_velocities_figure(result, v_max: float, title: str):
         ax.plot(t, result.v_des[:, r], "--", color="tab:gray", lw=1.3, label="desired v_des(s)")
         ax.plot(t, result.v_ref[:, r], "-", color="tab:blue", lw=1.4, label="reference v_ref")
         ax.plot(t, result.v[:, r], ":", color="tab:red", lw=1.4, label="actual v (control)")
-        ax.axhline(v_max, color="k", lw=0.8, ls="-.")
+        ax.axhline(v_max, color="k", lw=0.8, ls="-.", label=f"v_max = {v_max:g} m/s")
         ax.set_title(f"robot {result.names[r]}", fontsize=8, loc="left")
         ax.set_ylim(-0.03, v_max * 1.12)
-    axes[0].legend(fontsize=7, ncol=4, loc="upper right")
+    axes[0].legend(fontsize=7, ncol=4, loc="lower right")
     return fig
 
 
@@ -200,7 +217,12 @@ def angular_velocities_figure(result, omega_max: float, title: str):
         ax.plot(t, result.omega[:, r], ":", color="tab:red", lw=1.4, label="actual omega (control)")
         lim = max(float(np.max(np.abs(result.omega[:, r]))), float(np.max(np.abs(result.omega_ref[:, r])))) * 1.2 + 0.05
         ax.set_ylim(-lim, lim)
-        ax.set_title(f"robot {result.names[r]}   (limit +-{omega_max:g} rad/s, off scale)", fontsize=8, loc="left")
+        if lim > omega_max:  # the limits are inside the axis: draw them
+            ax.axhline(omega_max, color="k", lw=0.8, ls="-.", label=f"+-omega_max = {omega_max:g} rad/s")
+            ax.axhline(-omega_max, color="k", lw=0.8, ls="-.")
+            ax.set_title(f"robot {result.names[r]}", fontsize=8, loc="left")
+        else:
+            ax.set_title(f"robot {result.names[r]}   (limits +-{omega_max:g} rad/s, off scale)", fontsize=8, loc="left")
     axes[0].legend(fontsize=7, ncol=3, loc="upper right")
     return fig
 
@@ -537,7 +559,9 @@ def campaign_distribution_figure(result, metric: str):
     ax.set_xlabel(xkey)
     units = {"min_distance": "[m]", "settle_time": "[s]", "max_abs_omega": "[rad/s]", "final_error": "[m]"}
     ax.set_ylabel(f"{metric} {units.get(metric, '')}")
+    if metric == "min_distance":  # distance to collision: below 0 the discs overlapped
+        ax.axhline(0.0, color="tab:red", lw=1.0, ls="--", label="0: collision below")
     ax.set_title(f"{spec.name}: {metric} per combination\n(dots: runs; bar: 5-95 % quantiles; tick: median)")
-    if any(label.values()):
+    if any(label.values()) or metric == "min_distance":
         ax.legend(fontsize=7)
     return fig
