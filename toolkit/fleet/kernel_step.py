@@ -61,18 +61,30 @@ def _bsearch(keys, m, key):
 def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the loop, stage by stage
     """Advance one fleet from sample ``k0`` towards ``k1``; returns ``(code, k)`` (``k``: next sample to run).
 
-    Parameters (tuples of arrays, see :mod:`toolkit.fleet.kernel_pack`)
+    The arguments are tuples of arrays packed by :mod:`toolkit.fleet.kernel_pack`.
+
+    Parameters
     ----------
-    ip, fp : int64 and float64 settings.
-    P : packed references.
-    C : constants ``(ranks, tie_rank, start_time, rates, sig_xy, sig_th, lat, lim (3, n), lag (2, n),
-        dead (2, n), stop_m, slow (robot, lo, hi, fraction), blind (robot, lo, hi), hsub, pairs, mpairs)``.
-    S : state ``(pose (7, n): x, y, th, tau, wait_now, wait_max, finish; rows (2, n); ring (d+1, 3, n);
-        held (3, n); lagst (2, n); si: int64 counters; anchor (2, n); noise (block, 3, n); scratch (24, n))``.
-    E : events ``(latch keys, latch lower, contact keys, collisions (ci, cj) int, collisions (t, depth),
-        decisions (lo, hi, rule) int, decision times, best (gap, t), best pair)``.
-    B : recording ``(full: X, Y, TH, S, VD, VR, WR, V, W, TAU, XM, YM, THM, VA, WA (rows), PD; flags (2, K))``.
-    O : summary block ``(t (64,), VR, WR, V, W, EX, EY (64, n))``.
+    ip, fp : ndarray
+        The int64 and float64 settings.
+    P : tuple
+        The packed references.
+    C : tuple
+        Constants: ranks, tie_rank, start_time, rates, sig_xy, sig_th, lat, lim (3, n), lag (2, n),
+        dead (2, n), stop_m, slow (robot, lo, hi, fraction), blind (robot, lo, hi), hsub, pairs, mpairs.
+    S : tuple
+        State: pose (7, n) (x, y, th, tau, wait_now, wait_max, finish), rows (2, n), ring (d+1, 3, n),
+        held (3, n), lagst (2, n), the int64 counters, anchor (2, n), noise (block, 3, n), scratch (24, n).
+    E : tuple
+        Events: latch keys, latch lower, contact keys, collisions (ci, cj) and (t, depth), decisions
+        (lo, hi, rule) and their times, the best gap (gap, t) and its pair.
+    B : tuple
+        Recording: the full series (X, Y, TH, S, VD, VR, WR, V, W, TAU, XM, YM, THM, VA, WA, PD by rows)
+        and flags (2, K).
+    O : tuple
+        The summary block: t (64,), VR, WR, V, W, EX, EY (64, n).
+    k0, k1 : int
+        The first sample to run and the sample to stop before.
     """
     n = ip[0]
     T, D, gamma, hyst = fp[0], fp[1], fp[2], fp[3]
