@@ -474,7 +474,9 @@ def _campaign_groups(result):
         rest = tuple(v for i, v in enumerate(values) if i != xi)
         groups.setdefault(rest, []).append((values[xi], c))
     others = [k for i, k in enumerate(keys) if i != xi]
-    label = {g: ", ".join(f"{k} = {v}" for k, v in zip(others, g)) for g in groups}
+    # a key varied over one value tells the groups nothing: it stays out of the labels
+    shown = [j for j, k in enumerate(others) if len(dict(spec.vary)[k]) > 1]
+    label = {g: ", ".join(f"{others[j].split('.')[-1]} = {g[j]}" for j in shown) for g in groups}
     return keys[xi], groups, label
 
 
@@ -563,5 +565,5 @@ def campaign_distribution_figure(result, metric: str):
         ax.axhline(0.0, color="tab:red", lw=1.0, ls="--", label="0: collision below")
     ax.set_title(f"{spec.name}: {metric} per combination\n(dots: runs; bar: 5-95 % quantiles; tick: median)")
     if any(label.values()) or metric == "min_distance":
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)  # never over the runs
     return fig
