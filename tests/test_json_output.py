@@ -53,11 +53,11 @@ def test_check_json_holds_and_fails(violating, capsys):
     v = schema("check")
     code, doc, _ = run_json(["check", "warehouse-turns", "--json"], capsys)
     v.validate(doc)
-    assert code == 0 and doc["holds"] is True and doc["violations"] == [] and doc["verdict"] == "holds"
+    assert code == 0 and doc["theorem1"] == "holds" and doc["violations"] == [] and doc["safety"] == "holds"
     # paper-exp2: the hypotheses hold, but the references pass closer than the tracking tubes allow
     code, doc, _ = run_json(["check", "paper-exp2", "--json"], capsys)
     v.validate(doc)
-    assert code == 1 and doc["holds"] is True and doc["verdict"] == "fails"
+    assert code == 1 and doc["theorem1"] == "holds" and doc["safety"] == "fails"
     assert any(h["kind"] == "contact" for h in doc["hazards"])
     code, doc, _ = run_json(["check", str(violating), "--json"], capsys)
     v.validate(doc)
@@ -111,7 +111,8 @@ def test_profile_json_with_the_sampled_reference(tmp_path, capsys):
     ref = (tmp_path / "o_reference.csv").read_text().splitlines()
     assert ref[0] == "t,x_ref,y_ref,theta_ref,v_ref,omega_ref"
     last = [float(x) for x in ref[-1].split(",")]
-    assert last[0] == doc["traversal_time"] and last[4] == 0.0
+    assert last[0] == doc["traversal_time"] and last[4] == 0.0  # shortest exact digits: the floats round-trip
+    assert "0.040000000000000001" not in "\n".join(ref) and ref[2].startswith("0.04,")  # no 17-digit noise
     assert last[1:4] == doc["reference"]["end_pose"]
     # the end pose is the path's, (0.7, 0.7, pi/2) up to the rounding of the chord sums
     assert abs(last[1] - 0.7) < 1e-12 and abs(last[2] - 0.7) < 1e-12 and abs(last[3] - 1.5707963267948966) < 1e-15
@@ -124,11 +125,11 @@ def test_simulate_json_run_and_refusal(violating, tmp_path, capsys):
         ["simulate", "paper-exp2", "-o", str(tmp_path / "run"), "--duration", "2", "--json"], capsys
     )
     v.validate(doc)
-    assert code == 0 and doc["verdict"] == "no collision" and doc["theorem1_desired"]["holds"] is True
+    assert code == 0 and doc["outcome"] == "no collision" and doc["theorem1_desired"]["holds"] is True
     assert str(tmp_path / "run" / "metrics.json") in doc["outputs"]
     code, doc, _ = run_json(["simulate", str(violating), "-o", str(tmp_path / "r2"), "--json"], capsys)
     v.validate(doc)
-    assert code == 1 and doc["verdict"] == "refused" and not (tmp_path / "r2").exists()
+    assert code == 1 and doc["outcome"] == "refused" and not (tmp_path / "r2").exists()
 
 
 def test_profile_takes_the_18c_headroom_from_the_controller_and_k_y_0_opts_out(tmp_path, capsys):

@@ -76,5 +76,5 @@ def reference_csv(ref: dict) -> str:
     """CSV text of :func:`sampled_reference` (header ``t,x_ref,y_ref,theta_ref,v_ref,omega_ref``)."""
     cols = [ref[c] for c in COLUMNS]
     rows = [",".join(COLUMNS)]
-    rows += [",".join(f"{c[i]:.9g}" for c in cols) for i in range(len(cols[0]))]
+    rows += [",".join(repr(float(c[i])) for c in cols) for i in range(len(cols[0]))]  # shortest exact digits
     return "\n".join(rows) + "\n"
