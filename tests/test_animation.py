@@ -38,6 +38,7 @@ def test_discs_sit_on_the_robots_and_the_collision_is_marked(exp1):
     plt.close(anim._fig)
 
 
+@pytest.mark.slow
 def test_penalised_robots_get_a_halo_and_the_gif_is_written(tmp_path):
     from matplotlib.animation import PillowWriter
     from PIL import Image

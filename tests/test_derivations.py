@@ -290,6 +290,7 @@ def test_membership_is_decided_per_expression_not_per_name():
     assert functions.membership(sp.atan(z), z, "atan-unscaled").verdict == FAILS  # |atan| reaches pi/2 > 1
 
 
+@pytest.mark.slow
 def test_an_undecidable_member_is_labelled_numerical():
     from derivations import NUMERIC
 

@@ -23,15 +23,12 @@ DATA = Path(__file__).parent / "data" / "redteam_planned"
 EXPECTED = yaml.safe_load((DATA / "expected.yaml").read_text())["scenarios"]
 ORDER = {"certified": 2, "holds": 1, "fails": 0}
 # The quick subset: one case of every clause of the contract, each a few seconds.
-QUICK = {
+QUICK = {  # one case per clause of the contract in the quick subset; the rest run in the full suite
     "01_headon_one_lane_blocked.yaml",
-    "07_cross2.yaml",
-    "12_start_inside_zone_mutual.yaml",
     "18_stop_in_crossing.yaml",
     "20_blind_robot.yaml",
     "24_incomplete_waiting.yaml",
     "25_sample_time_1s.yaml",
-    "28_feedback_sample_time_1s.yaml",
 }
 
 
