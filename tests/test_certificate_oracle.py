@@ -33,6 +33,7 @@ from scipy.optimize import brentq
 from scipy.spatial import cKDTree
 
 from toolkit.fleet import planned as planned_mod
+from toolkit.fleet import zones as zones_mod
 from toolkit.scenarios.schema import scenario_from_dict
 from toolkit.verify import dryrun as dryrun_mod
 from toolkit.verify import safety as safety_mod
@@ -213,6 +214,9 @@ def start_inside():
 
 
 FLEETS = {
+    # B arrives while the slow A is in the crossing: B must brake to its hold point and wait (the search
+    # keeps that order, since A, the last to finish, would lose more by waiting for B).
+    "cross90_wait": lambda: crossing(T=0.04, v=(0.03, 0.09), t0=(0.0, 19.0)),
     "cross90_T025": lambda: crossing(),
     "cross60_T025": lambda: crossing(angle=60.0, shift=0.013),
     "cross90_T004": lambda: crossing(T=0.04, v=(0.05, 0.08)),
@@ -264,10 +268,10 @@ def _zero_between(v_i, v_j, T):
 DELETIONS = {
     # term: (module, attribute, replacement, fleets where the oracle must fail, the claim that fails)
     "between-sample (v_i + v_j) T": (safety_mod, "between_samples", _zero_between, ["cross90_T025"], "B"),
-    "v T clearance of the zones": (planned_mod, "zone_clearance", lambda v, T: 0.0, ["cross90_T025"], "E"),
-    "2 h reach of the zones": (planned_mod, "zone_reach", lambda D, h, c: D + c, ["cross90_T004"], "E"),
+    "v T clearance of the zones": (zones_mod, "zone_clearance", lambda v, T: 0.0, ["cross90_T025"], "E"),
+    "2 h reach of the zones": (zones_mod, "zone_reach", lambda D, h, c: D + c, ["cross90_T004"], "E"),
     "hold point one sample inward": (
-        planned_mod,
+        zones_mod,
         "hold_point",
         lambda first, step: float(first * step),
         ["cross90_T004", "cross60_T025"],
@@ -276,8 +280,8 @@ DELETIONS = {
     "gamma_Z stopping distance": (
         planned_mod,
         "stopping_length",
-        lambda g, v, a: np.maximum(g, 2 * np.asarray(v) ** 2 / np.asarray(a)) / 4,
-        ["cross90_T004"],
+        lambda g, v, a: np.maximum(g, planned_mod.PENALTY_BRAKE * np.asarray(v) ** 2 / np.asarray(a)) / 4,
+        ["cross90_wait"],
         "F",
     ),
     "_starts_inside": (planned_mod, "_starts_inside", lambda z, r: False, ["start_inside"], "C"),
@@ -289,7 +293,8 @@ DELETIONS = {
 def test_deleting_a_term_of_the_margin_fails_the_oracle(term, monkeypatch):
     module, attr, replacement, names, claim = DELETIONS[term]
     monkeypatch.setattr(module, attr, replacement)
-    if attr == "zone_clearance":
+    if attr == "zone_clearance":  # imported by name where it is used
         monkeypatch.setattr(safety_mod, "zone_clearance", replacement)
+        monkeypatch.setattr(planned_mod, "zone_clearance", replacement)
     failures = [f for name in names for f in oracle(FLEETS[name]())]
     assert any(f.startswith(claim + ":") for f in failures), failures

@@ -10,8 +10,9 @@
 # Environment: PYTHON (default: python), JOBS (mutmut --max-children, default 1), KEEP=1 keeps the scratch copy.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-PYTHON="${PYTHON:-python}"
-MUTMUT="$(dirname "$(command -v "$PYTHON")")/mutmut"
+PYTHON="$(command -v "${PYTHON:-python}")"  # absolute: the runs below cd into a scratch copy
+PYTHON="$(cd "$(dirname "$PYTHON")" && pwd)/$(basename "$PYTHON")"
+MUTMUT="$(dirname "$PYTHON")/mutmut"
 [ -x "$MUTMUT" ] || MUTMUT="mutmut"
 JOBS="${JOBS:-1}"
 
@@ -62,14 +63,17 @@ PY
 import collections, sys
 lines = [l.strip() for l in open(sys.argv[1]) if ":" in l]
 status = collections.Counter(l.rsplit(":", 1)[1].strip() for l in lines)
-killed, survived = status.get("killed", 0), status.get("survived", 0)
-scored = killed + survived
+killed = status.get("killed", 0) + status.get("timeout", 0)
+alive = {"survived", "no tests", "suspicious"}  # a mutant no test runs is not killed
+missed = sum(status.get(s, 0) for s in alive)
+scored = killed + missed
 score = 100.0 * killed / scored if scored else float("nan")
-print(f"{sys.argv[2]}: {killed} killed, {survived} survived of {sum(status.values())} mutants "
-      f"({dict(status)}); score {score:.1f} % of killed + survived; {sys.argv[3]} s")
+print(f"{sys.argv[2]}: {killed} killed, {missed} not killed (survived or no test) of {sum(status.values())} "
+      f"mutants ({dict(status)}); score {score:.1f} %; {sys.argv[3]} s")
 for l in lines:
-    if l.rsplit(":", 1)[1].strip() == "survived":
-        print("  survived:", l.rsplit(":", 1)[0])
+    name, st = l.rsplit(":", 1)
+    if st.strip() in alive:
+        print(f"  {st.strip()}: {name}")
 PY
   [ "${KEEP:-0}" = 1 ] || rm -rf "$work"
 done

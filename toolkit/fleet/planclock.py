@@ -52,8 +52,13 @@ def fault_multipliers(schedule, n: int, T: float) -> FaultClock:
 
 
 def _entries(decisions, gamma_z, ramp):
-    """Hold entries ``(lo, hi, a_lo, b_hi, a_hi, gamma_Z, l_Z, no_release)``: one per decision, one per held robot."""
-    rows = []
+    """Hold entries ``(lo, hi, H, b_hi, a_hi, gamma_Z, l_Z, no_release, top)``: one per decision, one per held robot.
+
+    ``H`` is the hold point table: ``(s0, step, nodes, off, count)`` with every entry's nodes flattened
+    (:func:`toolkit.fleet.planned.moving_hold`; a single node, the fixed hold point ``a_lo``, where the
+    decision has no moving hold or holds its robot for good).
+    """
+    rows, tables = [], []
     for q, d in enumerate(decisions):
         z = d.zone
         a = {z.i: z.a_i, z.j: z.a_j}
@@ -61,17 +66,35 @@ def _entries(decisions, gamma_z, ramp):
         if d.hold:
             for r in d.hold:
                 o = z.j if r == z.i else z.i
-                rows.append((r, o, a[r], b[o], a[o], gamma_z[q], ramp[q], True))
+                rows.append((r, o, b[o], a[o], gamma_z[q], ramp[q], True))
+                tables.append((0.0, 1.0, np.array([a[r]])))
         else:
-            rows.append((d.lo, d.hi, a[d.lo], b[d.hi], a[d.hi], gamma_z[q], ramp[q], False))
+            rows.append((d.lo, d.hi, b[d.hi], a[d.hi], gamma_z[q], ramp[q], False))
+            tables.append(d.advance if d.advance is not None else (0.0, 1.0, np.array([a[d.lo]])))
     if not rows:
         return None
     cols = list(zip(*rows))
     lo, hi = (np.array(c, dtype=np.intp) for c in cols[:2])
-    a_lo, b_hi, a_hi, gz, rp = (np.array(c, dtype=float) for c in cols[2:7])
-    norel = np.array(cols[7], dtype=bool)
+    b_hi, a_hi, gz, rp = (np.array(c, dtype=float) for c in cols[2:6])
+    norel = np.array(cols[6], dtype=bool)
+    s0 = np.array([tb[0] for tb in tables])
+    step = np.array([tb[1] for tb in tables])
+    count = np.array([len(tb[2]) for tb in tables], dtype=np.intp)
+    # Each table padded with a copy of its last node, so that node u + 1 exists for every u < count.
+    flat = np.concatenate([np.append(tb[2], tb[2][-1]) for tb in tables]).astype(float)
+    off = np.concatenate([[0], np.cumsum(count + 1)[:-1]]).astype(np.intp)
+    H = (s0, step, flat, off, count)
     # The release ramp is gz * min(max((s_hi - b_hi) / l, 0), 1); a robot held for good has no release (top 0).
-    return lo, hi, a_lo, b_hi, a_hi, gz, rp, norel, np.where(norel, 0.0, gz)
+    return lo, hi, H, b_hi, a_hi, gz, rp, norel, np.where(norel, 0.0, gz)
+
+
+def _hold_point(H, s_hi):
+    """The hold points of all entries at hi's arc lengths ``s_hi`` (linear between the nodes) [m]."""
+    s0, step, flat, off, count = H
+    u = np.clip((s_hi - s0) / step, 0.0, count - 1.0)
+    i0 = np.minimum(np.floor(u).astype(np.intp), count - 1)
+    lo_node = flat[off + i0]
+    return lo_node + (u - i0) * (flat[off + i0 + 1] - lo_node)
 
 
 def _rate(references, ent, s, k, faults):
@@ -79,13 +102,13 @@ def _rate(references, ent, s, k, faults):
     f = np.ones(n)
     delta = None
     if ent is not None:
-        lo, hi, a_lo, b_hi, a_hi, gz, rp, norel, top = ent
+        lo, hi, H, b_hi, a_hi, gz, rp, norel, top = ent
         release = top * np.minimum(np.maximum((s[hi] - b_hi) / rp, 0.0), 1.0)
         if faults.any_stop:
             stopped = faults.stopped(k)
             gone = stopped[hi] & (s[hi] <= a_hi) & ~norel  # the other stopped before its stretch: it never comes
             release = np.where(gone, gz, release)
-        delta = np.maximum(a_lo - s[lo], 0.0) + release
+        delta = np.maximum(_hold_point(H, s[hi]) - s[lo], 0.0) + release
         act = delta < gz  # elsewhere delta_gamma = 1: skip the sines
         if act.any():
             np.multiply.at(f, lo[act], penalty(delta[act], gz[act]))

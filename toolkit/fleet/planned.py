@@ -20,30 +20,38 @@ a robot's reference is at least ``R_ij - h`` from every point of the other's pat
 of a sample), so a pair can only come within ``D + rho_i + rho_j + h + c`` when
 both references are inside their intervals of the same zone.
 
-*Mutual exclusion.* In every zone the robot of lower priority (``lo``) must not
-enter ``[a_lo, b_lo]`` before the higher robot (``hi``) has left ``[a_hi, b_hi]``.
-Its clock rate is multiplied by ``delta_gamma(Delta_Z)`` (the penalty (12), a
-member of ``P_gamma``) with the argument
+*Mutual exclusion, with a hold point that moves.* In every zone the robot of lower
+priority (``lo``) must stay out of the zone's close pairs while the higher robot
+(``hi``) is in them. Its clock rate is multiplied by ``delta_gamma(Delta_Z)`` (the
+penalty (12), a member of ``P_gamma``) with the argument
 
-    ``Delta_Z(t) = max(a_lo - s_lo(t), 0) + gamma_Z min(1, max(0, s_hi(t) - b_hi) / l_Z)``.
+    ``Delta_Z(t) = max(H_Z(s_hi(t)) - s_lo(t), 0) + gamma_Z min(1, max(0, s_hi(t) - b_hi) / l_Z)``.
 
-While hi has not left its interval the second term is 0 and ``Delta_Z`` is the
-distance to the hold point ``a_lo``; ``delta_gamma`` vanishes like ``Delta^3`` there,
-so the reference approaches the hold point and never reaches it (a sampled clock
-cannot jump over it either: one sample advances at most ``2 v T Delta / gamma_Z <
-Delta`` when ``2 v T < gamma_Z``). Once hi is out the second term grows
-*continuously* from 0 to ``gamma_Z`` over ``l_Z`` metres of hi's progress, so the
-release is continuous in time (no jump of the argument from ~0 to large) and,
-after it, ``Delta_Z >= gamma_Z`` for ever (the first term is >= 0): the zone is
-cleared.
+``H_Z`` is lo's hold point as a function of hi's progress
+(:func:`toolkit.fleet.zones.moving_hold`): ``a_lo`` while hi is short of its stretch,
+then, as hi moves through it, the last sample of lo short of every sample of lo that
+is within ``R_ij`` of hi's current or any later sample (the lower edge of the zone in
+the pair's coordination diagram), grown at most ``slope`` metres per metre of hi.
+So lo may already move into its stretch behind a hi that is leaving it, and a
+reference of lo short of ``H_Z`` is at least ``R_ij - h`` from hi, as one outside the
+zone is. While hi has not left its interval the second term is 0 and ``Delta_Z`` is
+the distance to the hold point; ``delta_gamma`` vanishes like ``Delta^3`` there, so
+the reference approaches the hold point and never reaches it (a sampled clock cannot
+jump over it either: one sample advances at most ``2 v T Delta / gamma_Z < Delta``
+when ``2 v T < gamma_Z``). Once hi is out the second term grows *continuously* from 0
+to ``gamma_Z`` over ``l_Z`` metres of hi's progress, so the release is continuous in
+time and, after it, ``Delta_Z >= gamma_Z`` for ever: the zone is cleared.
 
-*Stopping distance under a_max.* ``v_ref = v_des delta_gamma(Delta)``; the slope of
-``delta_gamma`` is at most ``2 / gamma`` (12), so braking toward a hold point changes
-``v_ref`` at most at ``2 v_des^2 / gamma_Z`` and the release at ``2 v_lo v_hi / l_Z``.
-``gamma_Z = max(gamma, 2 v_lo^2 / a_lo)`` and ``l_Z = min(l, L_hi - b_hi)`` with one
-fleet-wide ``l = max(gamma, 2 v_max^2 / a_min)`` keep both within the robots'
-accelerations (their profiles' largest |a|) whenever hi's path is long enough after
-the zone; the coordinated references are checked against ``a_ref_max`` anyway.
+*Stopping distance and release under a_max.* ``v_ref = v_des delta_gamma(Delta)``.
+Braking toward a fixed hold point (``dDelta/dt = -v_ref``) decelerates at
+``v_des^2 delta delta' <= 1.2606 v_des^2 / gamma_Z`` (the largest value of
+``gamma delta delta'`` for (12), :data:`PENALTY_BRAKE`), the release accelerates at
+most at ``2 v_lo v_hi / l_Z`` and the moving hold point at ``2 slope v_lo v_hi /
+gamma_Z``. ``gamma_Z = max(gamma, 1.2606 v_lo^2 / a_lo)``, ``l_Z = min(2 v_lo v_hi /
+a_lo, l, L_hi - b_hi)`` and ``slope = min(1, a_lo gamma_Z / (2 v_lo v_hi))`` keep all
+three within lo's acceleration (its profile's largest |a|) whenever hi's path is long
+enough after the zone; the coordinated references are checked against ``a_ref_max``
+anyway.
 
 *An order that makes cycles impossible.* Each zone's priority is decided once,
 by the paper's rules on the desired references: a robot that starts inside the
@@ -65,18 +73,28 @@ its predecessors done, so its robot is not held and moves: the wait-for relation
 has no cycle, and no deadlock can occur (robots that end inside a zone go last,
 so no "leave" event is pending for ever). Decisions by arrival time never close
 a cycle among themselves (they point forward in desired time, like path order);
-only simultaneous arrivals can, and those are the ones reversed.
+only simultaneous arrivals can, and those are the ones reversed. The event "hi
+leaves" sits at ``b_hi + l`` with one fleet-wide ``l = max(gamma, 2 v_max^2 / a_min)
+>= l_Z``, so a release never ends later than the graph says; a robot held behind a
+moving hold point is at or past its "enter" event and waits for a "leave" event that
+is not done, so a wait-for cycle would again be a cycle of the graph.
+
+*A faster order.* For fleets of up to :data:`SEARCH_MAX_ROBOTS` robots without
+explicit priorities, :func:`toolkit.fleet.ordering.improve_order` then reverses the
+decisions that no rule forces, while the planned makespan shrinks and the graph
+stays acyclic (a bounded, deterministic local search).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.spatial import cKDTree
 
+from toolkit.fleet.ordering import improve_order
 from toolkit.fleet.planclock import fault_multipliers, held_for_good, planned_clock_rates
 from toolkit.fleet.precedence import _Precedence
+from toolkit.fleet.zones import ConflictZone, conflict_zones, hold_point, moving_hold, zone_clearance, zone_reach
 
 __all__ = [
     "ConflictZone",
@@ -90,32 +108,8 @@ __all__ = [
     "zone_reach",
     "hold_point",
     "stopping_length",
+    "moving_hold",
 ]
-
-
-@dataclass(frozen=True)
-class ConflictZone:
-    """A stretch of two paths where the robots' discs plus tubes can meet.
-
-    Attributes
-    ----------
-    i, j : int
-        Robot indices, ``i < j``.
-    a_i, b_i, a_j, b_j : float
-        Arc-length intervals [m] on each robot's path; ``a`` is the hold point
-        (the last sample before the zone; negative when the robot starts inside), ``b`` the first sample
-        after it (or the path's end).
-    reach : float
-        ``R_ij`` [m] used to build the zone.
-    """
-
-    i: int
-    j: int
-    a_i: float
-    b_i: float
-    a_j: float
-    b_j: float
-    reach: float
 
 
 @dataclass(frozen=True)
@@ -127,6 +121,8 @@ class ZoneDecision:
     lo: int
     rule: str
     hold: tuple = ()  # robots held at their hold points for good (a conflict no order resolves)
+    # lo's moving hold point as a function of hi's arc length (:func:`moving_hold`): (s0, step, nodes)
+    advance: tuple | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -167,121 +163,6 @@ class Plan:
     held_for_good: tuple = ()
     finish_time: np.ndarray | None = None
     blocked_by: dict = field(default_factory=dict)
-
-
-def _sample_paths(references, h: float):
-    """Uniform arc-length samples of every path: (robot id, s, x, y) of all points."""
-    counts = np.maximum(np.ceil(references.length / h).astype(int), 1) + 1
-    rid = np.repeat(np.arange(references.n), counts)
-    first = np.concatenate([[0], np.cumsum(counts)[:-1]])
-    k = np.arange(len(rid)) - first[rid]
-    s = np.minimum(k * (references.length[rid] / (counts[rid] - 1)), references.length[rid])
-    # FleetReferences.pose works on (K, n) arrays; evaluate robot by robot column through a padded grid.
-    x, y = np.empty(len(rid)), np.empty(len(rid))
-    for r in range(references.n):
-        sl = slice(first[r], first[r] + counts[r])
-        x[sl], y[sl], _ = references.robots[r].path.pose(s[sl])
-    return rid, s, x, y, first, counts
-
-
-def _runs(idx):
-    """Maximal runs of consecutive integers in a sorted unique array: (starts, ends) inclusive."""
-    cut = np.flatnonzero(np.diff(idx) > 1)
-    return np.concatenate([[idx[0]], idx[cut + 1]]), np.concatenate([idx[cut], [idx[-1]]])
-
-
-def conflict_zones(references, diameter: float, rho, clearance: float, h: float = 0.01):
-    """Conflict zones of every pair of paths (see the module docstring).
-
-    Parameters
-    ----------
-    references : FleetReferences
-    diameter : float
-        D [m].
-    rho : ndarray, shape (n,)
-        Tube radii [m].
-    clearance : float
-        ``c`` [m] added to the reach.
-    h : float
-        Path sampling step [m].
-
-    Returns
-    -------
-    tuple of ConflictZone
-    """
-    rho = np.asarray(rho, dtype=float)
-    rid, s, x, y, first, counts = _sample_paths(references, h)
-    step = references.length / (counts - 1)
-    hh = float(np.max(step))
-    base = zone_reach(diameter, hh, clearance)
-    tree = cKDTree(np.column_stack([x, y]))
-    pairs = tree.query_pairs(base + 2 * float(rho.max()), output_type="ndarray")
-    if len(pairs) == 0:
-        return ()
-    p, q = pairs[:, 0], pairs[:, 1]
-    rp, rq = rid[p], rid[q]
-    keep = rp != rq
-    p, q, rp, rq = p[keep], q[keep], rp[keep], rq[keep]
-    d = np.hypot(x[p] - x[q], y[p] - y[q])
-    keep = d < base + rho[rp] + rho[rq]
-    p, q, rp, rq = p[keep], q[keep], rp[keep], rq[keep]
-    if len(p) == 0:
-        return ()
-    swap = rp > rq
-    p, q = np.where(swap, q, p), np.where(swap, p, q)
-    rp, rq = np.minimum(rp, rq), np.maximum(rp, rq)
-    order = np.lexsort((q, p, rq, rp))
-    p, q, rp, rq = p[order], q[order], rp[order], rq[order]
-    key = rp.astype(np.int64) * references.n + rq
-    bounds = np.flatnonzero(np.diff(key)) + 1
-    zones = []
-    for a, b in zip(np.concatenate([[0], bounds]), np.concatenate([bounds, [len(key)]])):
-        i, j = int(rp[a]), int(rq[a])
-        pi, qj = p[a:b] - first[i], q[a:b] - first[j]
-        ui, uj = np.unique(pi), np.unique(qj)
-        si, ei = _runs(ui)
-        sj, ej = _runs(uj)
-        run_i = np.searchsorted(si, pi, side="right") - 1
-        run_j = np.searchsorted(sj, qj, side="right") - 1
-        # Union-find over runs of i (0..m-1) and runs of j (m..): linked by a close sample pair.
-        m = len(si)
-        parent = list(range(m + len(sj)))
-
-        def find(u):
-            while parent[u] != u:
-                parent[u] = parent[parent[u]]
-                u = parent[u]
-            return u
-
-        for u, w in set(zip(run_i.tolist(), (run_j + m).tolist())):
-            ru, rw = find(u), find(w)
-            if ru != rw:
-                parent[ru] = rw
-        comps = {}
-        for u in range(m + len(sj)):
-            comps.setdefault(find(u), []).append(u)
-        for members in comps.values():
-            mi = [u for u in members if u < m]
-            mj = [u - m for u in members if u >= m]
-            if not mi or not mj:
-                continue
-            lo_i, hi_i = min(si[mi]), max(ei[mi])
-            lo_j, hi_j = min(sj[mj]), max(ej[mj])
-            # The hold point is the last sample outside the zone (-h when the robot starts inside), the exit the
-            # first sample after it: every point outside [a, b] is then at least R - h from the other path.
-            zones.append(
-                ConflictZone(
-                    i,
-                    j,
-                    a_i=hold_point(lo_i, step[i]),
-                    b_i=float(min((hi_i + 1) * step[i], references.length[i])),
-                    a_j=hold_point(lo_j, step[j]),
-                    b_j=float(min((hi_j + 1) * step[j], references.length[j])),
-                    reach=float(base + rho[i] + rho[j]),
-                )
-            )
-    zones.sort(key=lambda z: (z.i, z.j, z.a_i))
-    return tuple(zones)
 
 
 def _time_at(references, r: int, s: float) -> float:
@@ -486,6 +367,40 @@ def _robot_order(zones, proposals, n, tie_rank, names):
     return out, conflicts
 
 
+SEARCH_STEP = 0.25  # time step [s] of the clock tables the order search compares (the plan is timed at T)
+SEARCH_MAX_ROBOTS = 32  # larger fleets keep the rules' order (each evaluation is a whole clock table)
+
+
+class _Timing:
+    """Stopping lengths, release ramps and moving hold points of a set of decisions (see :func:`plan`)."""
+
+    def __init__(self, references, v_top, a_brake, gamma, ramp_length):
+        self.refs, self.v_top, self.a, self.gamma, self.l = references, v_top, a_brake, gamma, ramp_length
+
+    def __call__(self, decisions):
+        if not len(decisions):
+            return tuple(decisions), np.zeros(0), np.zeros(0)
+        v_top, a_brake = self.v_top, self.a
+        lo = np.array([d.lo for d in decisions], dtype=np.intp)
+        hi = np.array([d.hi for d in decisions], dtype=np.intp)
+        b_hi = np.array([d.zone.b_i if d.hi == d.zone.i else d.zone.b_j for d in decisions])
+        gamma_z = stopping_length(self.gamma, v_top[lo], a_brake[lo])
+        # The release of each zone within lo's acceleration: 2 v_lo v_hi / l_Z <= a_lo. The precedence graph's
+        # "has left" keeps the fleet-wide ramp_length >= l_Z, so a release never ends later than the graph says.
+        ramp = np.maximum(
+            np.minimum(np.minimum(self.l, 2.0 * v_top[lo] * v_top[hi] / a_brake[lo]), self.refs.length[hi] - b_hi),
+            1e-6,
+        )
+        # lo's hold point follows hi through the zone (moving_hold) at a slope that keeps the release within
+        # lo's acceleration: d v_lo / dt <= v_lo (2 / gamma_Z) slope v_hi <= a_lo.
+        slope = np.minimum(1.0, a_brake[lo] * gamma_z / (2.0 * v_top[lo] * np.maximum(v_top[hi], 1e-12)))
+        decisions = tuple(
+            d if d.hold or d.zone.near_i is None else replace(d, advance=moving_hold(d.zone, d.hi, float(c)))
+            for d, c in zip(decisions, slope)
+        )
+        return decisions, gamma_z, ramp
+
+
 def plan(
     references,
     diameter: float,
@@ -498,6 +413,7 @@ def plan(
     h: float | None = None,
     ranks=None,
     faults=None,
+    search: bool = True,
 ) -> Plan:
     """The planned coordination of a fleet: zones, order, rate table.
 
@@ -522,6 +438,8 @@ def plan(
     faults : FaultSchedule, optional
         Declared faults: a stopped robot's clock stops with it (it stays an obstacle in its zones), a slowed
         robot's clock runs at the delivered fraction (:func:`toolkit.fleet.planclock.fault_multipliers`).
+    search : bool
+        Improve the rules' order for a shorter makespan (:mod:`toolkit.fleet.ordering`); never with ``ranks``.
 
     Returns
     -------
@@ -537,16 +455,37 @@ def plan(
     decisions, graph, conflicts = order_zones(
         references, zones, np.asarray(tie_rank), ramp_length=ramp_length, ranks=ranks
     )
-    if len(decisions):
-        lo = np.array([d.lo for d in decisions], dtype=np.intp)
-        hi = np.array([d.hi for d in decisions], dtype=np.intp)
-        b_hi = np.array([d.zone.b_i if d.hi == d.zone.i else d.zone.b_j for d in decisions])
-        gamma_z = stopping_length(gamma, v_top[lo], a_brake[lo])
-        # One ramp length for the fleet (the precedence graph's "has left"), so the release never
-        # exceeds a_brake: 2 v_lo v_hi / l <= a.
-        ramp = np.maximum(np.minimum(ramp_length, references.length[hi] - b_hi), 1e-6)
-    else:
-        gamma_z = ramp = np.zeros(0)
+    timing = _Timing(references, v_top, a_brake, gamma, ramp_length)
+    if ranks is None and search and len(decisions) and references.n <= SEARCH_MAX_ROBOTS:
+        length = references.length
+        flippable = [
+            not d.hold
+            and not any(_starts_inside(d.zone, r) or _ends_inside(d.zone, r, length) for r in (d.zone.i, d.zone.j))
+            for d in decisions
+        ]
+        T_c = max(float(sample_time), SEARCH_STEP)
+        K_c = int(round(duration / T_c))
+        mult_c = fault_multipliers(faults, references.n, T_c)
+
+        def evaluate(ds):
+            ds, gz, rp = timing(ds)
+            return planned_clock_rates(references, ds, gz, rp, T_c, K_c, mult_c, extend=True)[3]["finish"]
+
+        def acyclic(ds):
+            g = _Precedence(references, zones, ramp_length)
+            for q, d in enumerate(ds):
+                if not d.hold:
+                    if g.would_close_cycle(q, d.hi, d.lo):
+                        return False
+                    g.add(q, d.hi, d.lo)
+            return True
+
+        decisions, _ = improve_order(decisions, flippable, evaluate, acyclic)
+        graph = _Precedence(references, zones, ramp_length)
+        for q, d in enumerate(decisions):
+            if not d.hold:
+                graph.add(q, d.hi, d.lo)
+    decisions, gamma_z, ramp = timing(decisions)
     K = int(round(duration / sample_time))
     mult = fault_multipliers(faults, references.n, sample_time)
     rates, tau, S, extra = planned_clock_rates(references, decisions, gamma_z, ramp, sample_time, K, mult, extend=True)
@@ -565,21 +504,12 @@ def plan(
     )
 
 
-def zone_reach(diameter: float, h: float, clearance: float) -> float:
-    """``D + 2 h + c`` [m]: the reach of a zone before the tubes (``R_ij`` minus ``rho_i + rho_j``)."""
-    return diameter + 2 * h + clearance
-
-
-def hold_point(first: int, step: float) -> float:
-    """The hold point [m]: the last path sample before the zone's first sample ``first`` (``-step`` at the start)."""
-    return float((first - 1) * step)
-
-
-def zone_clearance(v_top, sample_time: float) -> float:
-    """The clearance ``c = max v T + 2 mm`` added to the reach of every zone [m] (module docstring)."""
-    return float(np.max(v_top)) * sample_time + 0.002
+# max over x of gamma delta_gamma(x) delta_gamma'(x) for the penalty (12): 1.26057633 at x = 0.6166 gamma, rounded up.
+# A reference slowed by delta_gamma(Delta) toward a hold point (d Delta / dt = -v) decelerates at
+# v_des^2 delta delta' <= PENALTY_BRAKE v_des^2 / gamma.
+PENALTY_BRAKE = 1.2606
 
 
 def stopping_length(gamma: float, v_lo, a_lo):
-    """``gamma_Z = max(gamma, 2 v_lo^2 / a_lo)`` [m]: braking to the hold point within the robot's acceleration."""
-    return np.maximum(gamma, 2 * np.asarray(v_lo) ** 2 / np.asarray(a_lo))
+    """``gamma_Z = max(gamma, PENALTY_BRAKE v_lo^2 / a_lo)`` [m]: braking to the hold point within ``a_lo``."""
+    return np.maximum(gamma, PENALTY_BRAKE * np.asarray(v_lo) ** 2 / np.asarray(a_lo))
