@@ -17,8 +17,10 @@ MUTMUT="$(dirname "$PYTHON")/mutmut"
 JOBS="${JOBS:-1}"
 
 declare -A TESTS=(
-  [toolkit/verify/safety.py]="tests/test_safety.py tests/test_planned.py tests/test_sampling.py"
-  [toolkit/fleet/planned.py]="tests/test_planned.py tests/test_safety.py"
+  [toolkit/verify/safety.py]="tests/test_safety.py tests/test_planned.py tests/test_sampling.py tests/test_certificate_oracle.py"
+  [toolkit/fleet/planned.py]="tests/test_planned.py tests/test_safety.py tests/test_ordering.py tests/test_certificate_oracle.py"
+  [toolkit/fleet/zones.py]="tests/test_zones.py tests/test_planned.py tests/test_certificate_oracle.py"
+  [toolkit/fleet/ordering.py]="tests/test_ordering.py"
   [toolkit/fleet/collisions.py]="tests/test_collisions.py tests/test_fleet.py tests/test_loop.py"
   [toolkit/verify/sampling.py]="tests/test_sampling.py"
   [toolkit/verify/sampling_fleet.py]="tests/test_sampling.py"
@@ -29,7 +31,7 @@ declare -A TESTS=(
 )
 ORDER=(toolkit/paths/profiles/limits.py toolkit/fleet/collisions.py toolkit/verify/sampling.py
        toolkit/verify/sampling_fleet.py toolkit/fleet/coordination.py derivations/claims.py derivations/lyapunov.py
-       toolkit/verify/safety.py toolkit/fleet/planned.py)
+       toolkit/verify/safety.py toolkit/fleet/planned.py toolkit/fleet/zones.py toolkit/fleet/ordering.py)
 MODULES=("$@")
 [ ${#MODULES[@]} -eq 0 ] && MODULES=("${ORDER[@]}")
 
