@@ -244,3 +244,14 @@ def test_the_verlet_list_rebuilds_and_always_equals_the_brute_force_pairs():
         vx = np.where((x < 0) | (x > 1), -vx, vx)
         vy = np.where((y < 0) | (y > 1), -vy, vy)
     assert nb.rebuilds > 50  # robots moved far: the list was rebuilt many times
+
+
+def test_sorted_membership_is_isin():
+    """The binary-search membership the rules use every step equals np.isin on random sorted key sets."""
+    from toolkit.fleet.coordination import _member
+
+    rng = np.random.default_rng(7)
+    for size in (0, 1, 5, 40):
+        table = np.unique(rng.integers(0, 60, size)).astype(np.int64)
+        keys = rng.integers(-3, 65, 50).astype(np.int64)
+        assert np.array_equal(_member(keys, table), np.isin(keys, table))

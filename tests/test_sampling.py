@@ -331,3 +331,16 @@ def test_a_turn_sampled_too_slowly_gives_one_hazard_per_robot_with_its_own_inter
     assert all("omega_ref = " in h.detail and "during [" in h.detail and "--m-theta" in h.remedy for h in hz)
     assert len({h.detail.split("during ")[1] for h in hz}) == len(hz)  # each robot's own turn, at its own time
     assert all(rep.sample_time["per_robot"][h.robots[0]]["failing"] for h in hz)
+
+
+def test_the_deduplicated_evaluation_is_the_pointwise_one(paper_controller):
+    """_evaluate's dedup of (v_ref, omega_ref, T) points (a lexsort) gives the radii of one point at a time."""
+    from toolkit.verify.sampling import _evaluate, _gains_positive, spectral_radius
+
+    rng = np.random.default_rng(5)
+    V = rng.choice([0.0, -0.0, 0.05, 0.1], 40)
+    W = rng.choice([0.0, 0.5, -0.5], 40)
+    T = rng.choice([0.04, 0.5], 40)
+    got = _evaluate(paper_controller, V, W, T, _gains_positive(paper_controller, V, W))
+    want = [spectral_radius(paper_controller, v, w, tt) for v, w, tt in zip(V, W, T)]
+    assert np.array_equal(got, np.array(want))

@@ -155,7 +155,7 @@ class RulePriorities:
         """For each pair ``(i, j)`` in reach, the index of the robot to penalise."""
         n = len(x)
         keys = i.astype(np.int64) * n + j
-        known = np.isin(keys, self._keys)
+        known = _member(keys, self._keys)
         lower = np.empty(len(i), dtype=np.intp)
         if known.any():
             pos = np.searchsorted(self._keys, keys[known])
@@ -203,6 +203,14 @@ class RulePriorities:
             hi = b if lo == a else a
             self.decisions.append((round(float(t), 6), self.names[lo], self.names[hi], str(r)))
         return lower
+
+
+def _member(keys, sorted_keys):
+    """``np.isin(keys, sorted_keys)`` for a sorted ``sorted_keys``, by binary search (isin sorts both, every step)."""
+    if len(sorted_keys) == 0:
+        return np.zeros(len(keys), dtype=bool)
+    pos = np.minimum(np.searchsorted(sorted_keys, keys), len(sorted_keys) - 1)
+    return sorted_keys[pos] == keys
 
 
 def coordination_penalty(x, y, D, gamma, i, j, lower, n):
@@ -269,7 +277,7 @@ def rule_lower(
     lower = np.minimum(i, j)
     delta = distances_to_collision(x, y, D, i, j)
     keys = i.astype(np.int64) * len(x) + j
-    latched = np.isin(keys, rules._keys)
+    latched = _member(keys, rules._keys)
     engaged = (delta < gamma) | (latched & (delta < gamma + h))
     if engaged.any():
         lower[engaged] = rules.lower_of(i[engaged], j[engaged], x, y, th, remaining, t)

@@ -60,7 +60,7 @@ def _better(a, b, tol=1e-9):
     return abs(a[0] - b[0]) <= tol and a[1] < b[1] - tol
 
 
-def improve_order(decisions, flippable, evaluate, acyclic, max_evals: int = 12):
+def improve_order(decisions, flippable, evaluate, acyclic, max_evals: int = 8):
     """Reverse single decisions while the planned makespan shrinks.
 
     Parameters

@@ -367,7 +367,7 @@ def _robot_order(zones, proposals, n, tie_rank, names):
     return out, conflicts
 
 
-SEARCH_STEP = 0.25  # time step [s] of the clock tables the order search compares (the plan is timed at T)
+SEARCH_STEP = 0.5  # time step [s] of the clock tables the order search compares (the plan is timed at T)
 SEARCH_MAX_ROBOTS = 32  # larger fleets keep the rules' order (each evaluation is a whole clock table)
 
 

@@ -208,9 +208,15 @@ def _evaluate(controller, V, W, T, slow_ok) -> np.ndarray:
     if n == 0:
         return np.zeros(0)
     T = np.broadcast_to(np.asarray(T, dtype=float), (n,))
-    keys, first, inverse = np.unique(
-        np.column_stack([V, W, T]) + 0.0, axis=0, return_index=True, return_inverse=True
-    )  # + 0.0: -0.0 and 0.0 are one point
+    cols = [np.asarray(c, dtype=float) + 0.0 for c in (V, W, T)]  # + 0.0: -0.0 and 0.0 are one point
+    order = np.lexsort(cols[::-1])  # stable: the first of equal rows comes first (np.unique(axis=0) is 5x slower)
+    srt = [c[order] for c in cols]
+    new = np.ones(n, dtype=bool)
+    new[1:] = (srt[0][1:] != srt[0][:-1]) | (srt[1][1:] != srt[1][:-1]) | (srt[2][1:] != srt[2][:-1])
+    first = order[new]
+    inverse = np.empty(n, dtype=np.intp)
+    inverse[order] = np.cumsum(new) - 1
+    keys = np.column_stack([c[first] for c in cols])
     m = len(keys)
     raw = np.asarray(_mapped(controller, m)(keys[None, :, 0], keys[None, :, 1], keys[None, :, 2]))
     radii = _radii(raw.reshape(3, m, 3).transpose(1, 0, 2), np.asarray(slow_ok)[first])
