@@ -61,6 +61,7 @@ def run_pair(sc) -> dict:
 def analysis_timing(sizes=(10, 100, 1000), duration: float = 60.0) -> list:
     """Seconds of the safety analysis (feedback and planned) for random fleets of the bench's density."""
     from toolkit.bench.suite import random_fleet
+    from toolkit.verify.dryrun import plan_for
     from toolkit.verify.safety import analyse
 
     rows = []
@@ -71,12 +72,15 @@ def analysis_timing(sizes=(10, 100, 1000), duration: float = 60.0) -> list:
         t1 = time.perf_counter()
         pl = analyse(setup, "planned")
         t2 = time.perf_counter()
+        plan_for(setup)  # the planning alone (zones, order search, clock table), also inside "planned"
+        t3 = time.perf_counter()
         rows.append(
             {
                 "n": n,
                 "duration": duration,
                 "feedback_s": t1 - t0,
                 "planned_s": t2 - t1,
+                "planning_s": t3 - t2,
                 "zones": len(pl.plan.zones),
                 "planned_verdict": pl.verdict.value,
                 "feedback_verdict": fb.verdict.value,
@@ -169,10 +173,12 @@ def format_rows(result) -> list:
         f"{cf['min_distance']:.4f} m), makespan {cf['makespan']}"
         + (f"; ratio {cp['makespan'] / cf['makespan']:.3f}" if cp["makespan"] and cf["makespan"] else ""),
         "Safety analysis time (random straight-lane fleets, 0.7 robot/m^2, 60 s at 25 Hz):",
-        f"{'n':>6} {'feedback s':>11} {'planned s':>10} {'zones':>7}",
+        f"{'n':>6} {'feedback s':>11} {'planned s':>10} {'of it planning s':>17} {'zones':>7}",
     ]
     for r in result["timing"]:
-        out.append(f"{r['n']:>6} {r['feedback_s']:>11.3f} {r['planned_s']:>10.3f} {r['zones']:>7}")
+        out.append(
+            f"{r['n']:>6} {r['feedback_s']:>11.3f} {r['planned_s']:>10.3f} {r['planning_s']:>17.3f} {r['zones']:>7}"
+        )
     return out
 
 
