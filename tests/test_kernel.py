@@ -327,3 +327,54 @@ def test_online_theorem1_report_is_the_numpy_loops(compiled, n):
     assert not a.coordinated.holds and any(r.violations for r in b.coordinated.robots)
     if n >= 64:
         assert b.stats["neighbour_rebuilds"] >= 1  # kernel chunks split by rebuilds: partial blocks fed
+
+
+def test_compiled_chunk_reductions_equal_the_sample_by_sample_check(compiled):
+    """``chunk_stats`` + ``update_reduced`` over uneven chunks: the report of per-sample ``update``, to the bit.
+
+    The references jump (rate violations inside and across the 64-sample blocks, stamped as the blocks stamp
+    them) and break (18b), (18c) and the bounds; the RMS sum agrees to rounding.
+    """
+    from toolkit.controllers import Kostic2009
+    from toolkit.controllers.base import ConstantGain
+    from toolkit.fleet.assumptions import OnlineCheck
+    from toolkit.fleet.kernel import _feed_summary, _gain_table
+    from toolkit.fleet.recorders import SummaryRecorder
+
+    rng = np.random.default_rng(5)
+    m, n, T = 700, 6, 0.04
+    vr = np.cumsum(rng.normal(0.0, 0.003, (m, n)), axis=0)
+    wr = rng.uniform(-0.5, 0.5, (m, n))
+    vr[63:, 1] += 0.2  # a jump at the first block boundary: pair (62, 63) stamped t_62
+    vr[64:, 2] += 0.2  # pair (63, 64): the second block's stamp t_64 - T
+    vr[300:, 3] += 0.09  # |v_ref| grows past v_max there: the bound and (18b)
+    wr[500:, 4] = 2.5  # |omega_ref| > omega_max: (18c)
+    v, w = rng.normal(size=(m, n)), rng.normal(size=(m, n))
+    ex, ey = rng.normal(0, 0.01, (m, n)), rng.normal(0, 0.01, (m, n))
+    t = np.arange(m) * T
+    names = tuple("abcdef")
+    state = type("S", (), {"x": np.zeros(n), "y": np.zeros(n), "th": np.zeros(n)})()
+    for ctrl in (Kostic2009.paper_experiment(), Kostic2009.paper_experiment().with_gains(k_x=ConstantGain(0.05))):
+        ref = SummaryRecorder(ctrl, T, 1.0, names)
+        fast = SummaryRecorder(ctrl, T, 1.0, names)
+        ref.start(m, n, state)
+        fast.start(m, n, state)
+        for k in range(m):
+            ref.online.update(t[k], vr[k], wr[k], v[k], w[k])
+            ref._ex[ref._m], ref._ey[ref._m] = ex[k], ey[k]
+            ref._m += 1
+            if ref._m == ref.BLOCK:
+                ref._flush()
+        gains = _gain_table(ctrl)
+        for lo, hi in ((0, 40), (40, 63), (63, 64), (64, 65), (65, 400), (400, 700)):
+            O = (t[lo:hi, None], vr[lo:hi], wr[lo:hi], v[lo:hi], w[lo:hi], ex[lo:hi], ey[lo:hi])
+            _feed_summary(fast, O, hi - lo, lo, gains)
+        a, b = ref.online.report(names), fast.online.report(names)
+        assert repr(a.to_dict()) == repr(b.to_dict())
+        assert list(ref.online.first) == list(fast.online.first)
+        rate = OnlineCheck.RATE
+        assert fast.online.first[rate][1] == t[62] and fast.online.first[rate][2] == t[64] - T
+        assert len(fast.online.first) >= 3 and not b.holds
+        ref._flush()
+        assert ref.count == fast.count == m
+        np.testing.assert_allclose(fast.e2, ref.e2, rtol=1e-13, atol=0)

@@ -392,6 +392,34 @@ def _online_hypotheses(ctrl):
     return hit
 
 
+_EVALUATORS: dict = {}  # controller -> (hypotheses, evaluators, monotone flags): built once per process
+
+
+def _online_evaluators(ctrl):
+    """The non-trivial hypotheses of ``ctrl``, their evaluators and whether each is downward closed (cached).
+
+    Each relation is lambdified once (``Hypothesis.holds_at`` keys its cache by ``sp.srepr`` on every call, 20-30 us
+    per flush at n = 10): the same NumPy comparison, the same booleans. Relations whose truth shrinks as |v_ref|
+    and |omega_ref| grow (each enters once, linearly) are checked at each robot's largest |v_ref|, |omega_ref| of
+    a block first; only the robots failing there are checked sample by sample (floating-point evaluation is
+    monotone there too, so the first violations are the same).
+    """
+
+    def build():
+        hyps = _online_hypotheses(ctrl)
+        return hyps, tuple(_holds_evaluator(h) for h in hyps), tuple(_downward_closed(h.relation) for h in hyps)
+
+    try:
+        hit = _EVALUATORS.get(ctrl)
+    except TypeError:  # an unhashable controller: no cache
+        return build()
+    if hit is None:
+        if len(_EVALUATORS) > 64:
+            _EVALUATORS.clear()
+        hit = _EVALUATORS[ctrl] = build()
+    return hit
+
+
 def _downward_closed(rel) -> bool:
     """Whether ``rel`` holding at ``(|v_ref|, |omega_ref|) = (a, b)`` implies it at every smaller pair (in floats).
 
@@ -496,14 +524,7 @@ class OnlineCheck:
         self.ctrl, self.T, self.a_ref_max = ctrl, T, a_ref_max
 
         # identities (the complement schedule meets (18b), (18c) with equality) need no evaluation per block
-        self.hypotheses = _online_hypotheses(ctrl)
-        # Each relation lambdified once here (``Hypothesis.holds_at`` keys its cache by ``sp.srepr`` on every call,
-        # 20-30 us per flush at n = 10): the same NumPy comparison, the same booleans.
-        self._holds = tuple(_holds_evaluator(h) for h in self.hypotheses)
-        # Relations whose truth shrinks as |v_ref| and |omega_ref| grow (each enters once, linearly): checked at each
-        # robot's largest |v_ref|, |omega_ref| of a block first; only the robots failing there are checked sample by
-        # sample (floating-point evaluation is monotone there too, so the first violations are the same).
-        self._monotone = tuple(_downward_closed(h.relation) for h in self.hypotheses)
+        self.hypotheses, self._holds, self._monotone = _online_evaluators(ctrl)
         inf = np.full(n, np.inf)
         self.max_abs_v_ref, self.max_abs_w_ref = np.zeros(n), np.zeros(n)
         self.max_abs_v, self.max_abs_w = np.zeros(n), np.zeros(n)
@@ -546,6 +567,66 @@ class OnlineCheck:
             a += take
             if self._k == self.BLOCK:
                 self._flush()
+
+    RATE = "v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)"
+
+    def update_reduced(self, t, v_ref, w_ref, stats, k0):
+        """Record ``m`` samples whose per-robot reductions are already made (the compiled kernel's chunks).
+
+        The same as ``m`` calls of :meth:`update` from sample ``k0`` on (after the last block is flushed).
+
+        Parameters
+        ----------
+        t : ndarray (m,)
+            Sample times [s].
+        v_ref, w_ref : ndarray (m, n)
+            The references [m/s, rad/s] (evaluated only for the robots a relation fails for at their maxima).
+        stats : ndarray (9, n)
+            :func:`toolkit.fleet.kernel_summary.chunk_stats` of the samples (no NaN among them).
+        k0 : int
+            Global index of the first sample (the first violations enter :attr:`first` in the order the
+            loop's 64-sample blocks would enter them).
+        """
+        self._flush()
+        m = len(t)
+        top_v, top_w = stats[0], stats[1]
+        np.maximum(self.max_abs_v_ref, top_v, out=self.max_abs_v_ref)
+        np.maximum(self.max_abs_w_ref, top_w, out=self.max_abs_w_ref)
+        np.maximum(self.max_abs_v, stats[2], out=self.max_abs_v)
+        np.maximum(self.max_abs_w, stats[3], out=self.max_abs_w)
+        np.fmin(self.min_kx, stats[4], out=self.min_kx)
+        np.fmin(self.min_kth, stats[5], out=self.min_kth)
+        np.maximum(self.max_rate, stats[6], out=self.max_rate)
+        found = []  # (block of the first violation, order within a block, name, first times)
+        rate_t = stats[8]
+        if not np.isnan(rate_t).all():
+            # the block of a rate stamped t_(j) (first block) or t_(j+1) - T: the block holding sample j + 1
+            blk = np.nanmin(np.floor(rate_t / self.T + 1.5)) // self.BLOCK
+            found.append((blk, 0, self.RATE, rate_t))
+        for q, (h, f, mono) in enumerate(zip(self.hypotheses, self._holds, self._monotone)):
+            cols = None
+            if mono:
+                cols = np.flatnonzero(~np.asarray(f(top_v, top_w), bool))
+                if not len(cols):
+                    continue
+                mask = ~f(v_ref[:, cols], w_ref[:, cols])
+            else:
+                mask = ~f(v_ref, w_ref)
+            any_ = mask.any(axis=0)
+            if not any_.any():
+                continue
+            first = np.argmax(mask, axis=0)
+            ft = np.where(any_, t[first], np.nan)
+            full = np.full(self.max_abs_v.shape[0], np.nan)
+            full[slice(None) if cols is None else cols] = ft
+            found.append(((k0 + int(first[any_].min())) // self.BLOCK, q + 1, h.name, full))
+        for _, _, name, ft in sorted(found, key=lambda e: (e[0], e[1])):
+            new = ~np.isnan(ft)
+            f = self.first.setdefault(name, np.full(self.max_abs_v.shape[0], np.nan))
+            new &= np.isnan(f)
+            f[new] = ft[new]
+        self.prev = v_ref[m - 1].copy()
+        self.samples += m
 
     def _flag(self, name, mask, t, cols=None):
         any_ = mask.any(axis=0)

@@ -87,6 +87,12 @@ def warm():
     pk = pack(lp, st0, K)
     pk.pairs = np.array(np.triu_indices(lp.n, k=1), np.int64)
     advance(pk.ip, pk.fp, pk.P, _consts(pk), pk.S, pk.E, (pk.full, pk.flags), pk.O, 0, 1)
+    from toolkit.fleet.kernel_summary import STATS_ROWS, chunk_stats
+
+    z = np.zeros((1, lp.n))
+    chunk_stats(
+        z, z, z, z, z, z, 1, 0, z[0], False, 0.04, 1.0, _gain_table(lp.controller), 64, np.empty((STATS_ROWS, lp.n))
+    )
     dt = time.perf_counter() - t0
     if not _STATE["loaded"]:
         _STATE.update(loaded=True, load_s=dt, cold=not cached)
@@ -249,9 +255,55 @@ def _noise_block(seed, b, block, n):
     return gen.standard_normal((block, 3, n))
 
 
-def _feed_summary(rec, O, rows):
-    """Give ``rows`` kernel rows to a SummaryRecorder exactly as ``rows`` calls of ``record`` would."""
-    rec.online.update_block(O[0][:rows, 0], O[1][:rows], O[2][:rows], O[3][:rows], O[4][:rows])
+def _gain_table(ctrl):
+    """``chunk_stats``'s gain constants of a Kostic2009 (``Kostic2009.gains``' operands)."""
+    from toolkit.controllers.base import ConstantGain
+
+    kx_c, kth_c = isinstance(ctrl.k_x, ConstantGain), isinstance(ctrl.k_theta, ConstantGain)
+    kx = float(ctrl.k_x.value) if kx_c else float(ctrl.k_x.margin)
+    kth = float(ctrl.k_theta.value) if kth_c else float(ctrl.k_theta.margin)
+    vals = (float(kx_c), kx, float(kth_c), kth, float(ctrl.v_max), float(ctrl.omega_max), float(ctrl.k_y))
+    return np.array(vals)
+
+
+def _feed_summary(rec, O, rows, k0, gains=None):
+    """Give ``rows`` kernel rows (samples ``k0 ..``) to a SummaryRecorder exactly as ``rows`` calls of ``record`` would.
+
+    With ``gains`` (:func:`_gain_table`), the reductions are compiled (:func:`kernel_summary.chunk_stats`, one pass
+    and a few NumPy calls per chunk, not per 64-sample block); a chunk holding a NaN is reduced by NumPy.
+    """
+    on = rec.online
+    if gains is not None:
+        from toolkit.fleet.kernel_summary import STATS_ROWS, chunk_stats
+
+        on._flush()
+        n = O[1].shape[1]
+        prev = on.prev if on.prev is not None else np.zeros(n)
+        out = np.empty((STATS_ROWS, n))
+        ok = chunk_stats(
+            O[1],
+            O[2],
+            O[3],
+            O[4],
+            O[5],
+            O[6],
+            rows,
+            k0,
+            prev,
+            on.prev is not None,
+            on.T,
+            on.a_ref_max,
+            gains,
+            on.BLOCK,
+            out,
+        )
+        if ok:
+            on.update_reduced(O[0][:rows, 0], O[1][:rows], O[2][:rows], out, k0)
+            rec._flush()
+            rec.e2 += out[7]
+            rec.count += rows
+            return
+    on.update_block(O[0][:rows, 0], O[1][:rows], O[2][:rows], O[3][:rows], O[4][:rows])
     a = 0
     while a < rows:
         m = rec._m
@@ -279,6 +331,7 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
     full = next((r for r in recorders if type(r) is FullRecorder), None)
     summ = next((r for r in recorders if type(r) is SummaryRecorder), None)
     pr = next((r for r in recorders if type(r).__name__ == "_PairRecorder"), None)
+    gains = _gain_table(lp.controller) if summ is not None else None
     pk = pack(lp, st0, K, full=full, summary=summ is not None, pair_rows=None if pr is None else pr.PD)
     pk.ip[17] = int(bool(stop_on_collision))
     n = lp.n
@@ -315,7 +368,7 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
                 end = min(end, next_progress + 1)
             code, kk = advance(pk.ip, pk.fp, pk.P, _consts(pk), pk.S, pk.E, (pk.full, pk.flags), pk.O, k, end)
             if summ is not None and kk > k:
-                _feed_summary(summ, pk.O, kk - k)
+                _feed_summary(summ, pk.O, kk - k, k, gains)
             k = kk
             if progress is not None and k > next_progress:
                 progress(next_progress, K)

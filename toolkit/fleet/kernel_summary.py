@@ -1,0 +1,115 @@
+"""The summary recorder's reductions over a kernel chunk, compiled (numba ``@njit(cache=True)``, no fastmath).
+
+In summary mode the kernel writes each sample's ``v_ref, omega_ref, v, omega`` and the true position
+error into row buffers (:mod:`toolkit.fleet.kernel_step`); :class:`~toolkit.fleet.assumptions.OnlineCheck`
+and :class:`~toolkit.fleet.recorders.SummaryRecorder` reduce them. Reducing a (rows, n) buffer along
+its rows with NumPy costs tens of microseconds per call at n = 10 (a strided reduction over few
+columns), which was a third of a 60 s run. :func:`chunk_stats` makes every reduction in one pass:
+per robot the largest ``|v_ref|``, ``|omega_ref|``, ``|v|``, ``|omega|`` and ``|dv_ref/dt|``, the
+smallest saturation levels ``k_x``, ``k_theta`` of law (15) (the operations of
+:meth:`toolkit.controllers.kostic2009.Kostic2009.gains`), the first sample where the rate bound breaks
+(stamped as the NumPy loop's 64-sample blocks stamp it), and the sum of squared position errors.
+Maxima and minima do not depend on the order of evaluation, so the online report is the NumPy
+loop's to the bit; the error sum differs from the loop's blocked ``einsum`` by rounding only.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+__all__ = ["chunk_stats", "STATS_ROWS"]
+
+# Rows of the ``out`` array of :func:`chunk_stats`.
+STATS_ROWS = 9  # top |v_ref|, top |omega_ref|, top |v|, top |omega|, min k_x, min k_theta, max rate, e2, rate t
+
+
+@njit(cache=True)
+def chunk_stats(vr, wr, v, w, ex, ey, rows, k0, prev, has_prev, T, a_ref_max, g, block, out):  # noqa: C901
+    """Per-robot reductions of ``rows`` samples starting at the global sample ``k0``; False on any NaN.
+
+    Parameters
+    ----------
+    vr, wr, v, w : ndarray (>= rows, n)
+        ``v_ref`` [m/s], ``omega_ref`` [rad/s], ``v`` [m/s], ``omega`` [rad/s] at the samples.
+    ex, ey : ndarray (>= rows, n)
+        The true position error ``p_ref - p`` [m].
+    rows, k0 : int
+        Samples in the chunk, and the global index of its first.
+    prev : ndarray (n,)
+        ``v_ref`` at sample ``k0 - 1`` (used when ``has_prev``).
+    T, a_ref_max : float
+        Sample time [s] and the rate bound [m/s^2].
+    g : ndarray (7,)
+        ``kx_const, kx_value_or_margin, kth_const, kth_value_or_margin, v_max, omega_max, k_y``.
+    block : int
+        The NumPy loop's block length (64): rates up to sample ``block - 1`` are stamped ``t_(j)``, later ones
+        ``t_(j+1) - T`` (the loop prepends the previous block's last row).
+    out : ndarray (9, n)
+        Receives the rows named by :data:`STATS_ROWS` (rate t: the first violation's stamp [s], NaN if none).
+
+    Returns
+    -------
+    bool
+        True when no reference, input or saturation level is NaN (else ``out`` is incomplete: reduce in NumPy).
+    """
+    n = vr.shape[1]
+    kx_const, kx_val, kth_const, kth_val = g[0] != 0.0, g[1], g[2] != 0.0, g[3]
+    v_max, w_max, k_y = g[4], g[5], g[6]
+    for r in range(n):
+        top_v = top_w = top_a = top_b = -math.inf
+        min_kx = min_kth = math.inf
+        max_rate = -math.inf
+        e2x = 0.0
+        e2y = 0.0
+        rate_t = math.nan
+        p = prev[r]
+        for j in range(rows):
+            a = vr[j, r]
+            b = wr[j, r]
+            av = abs(a)
+            aw = abs(b)
+            if kx_const:
+                kx = kx_val + 0.0 * a
+            else:
+                kx = v_max - av
+                kx -= kx_val
+            if kth_const:
+                kth = kth_val + 0.0 * b
+            else:
+                kth = w_max - aw
+                kth -= k_y * av
+                kth -= kth_val
+            c = abs(v[j, r])
+            d = abs(w[j, r])
+            if a != a or b != b or c != c or d != d or kx != kx or kth != kth:
+                return False
+            if av > top_v:
+                top_v = av
+            if aw > top_w:
+                top_w = aw
+            if c > top_a:
+                top_a = c
+            if d > top_b:
+                top_b = d
+            if kx < min_kx:
+                min_kx = kx
+            if kth < min_kth:
+                min_kth = kth
+            if j > 0 or has_prev:
+                rate = abs(a - p) / T
+                if rate > max_rate:
+                    max_rate = rate
+                if rate > a_ref_max and rate_t != rate_t:
+                    gk = k0 + j  # the pair (gk - 1, gk)
+                    rate_t = (gk - 1) * T if gk < block else gk * T - T
+            p = a
+            q = ex[j, r]
+            e2x += q * q
+            q = ey[j, r]
+            e2y += q * q
+        out[0, r], out[1, r], out[2, r], out[3, r] = top_v, top_w, top_a, top_b
+        out[4, r], out[5, r], out[6, r] = min_kx, min_kth, max_rate
+        out[7, r], out[8, r] = e2x + e2y, rate_t
+    return True
