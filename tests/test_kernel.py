@@ -330,7 +330,7 @@ def test_online_theorem1_report_is_the_numpy_loops(compiled, n):
 
 
 def test_compiled_chunk_reductions_equal_the_sample_by_sample_check(compiled):
-    """``chunk_stats`` + ``update_reduced`` over uneven chunks: the report of per-sample ``update``, to the bit.
+    """``chunk_stats`` + ``merge_chunk`` over uneven chunks: the report of per-sample ``update``, to the bit.
 
     The references jump (rate violations inside and across the 64-sample blocks, stamped as the blocks stamp
     them) and break (18b), (18c) and the bounds; the RMS sum agrees to rounding.

@@ -570,64 +570,6 @@ class OnlineCheck:
 
     RATE = "v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)"
 
-    def update_reduced(self, t, v_ref, w_ref, stats, k0):
-        """Record ``m`` samples whose per-robot reductions are already made (the compiled kernel's chunks).
-
-        The same as ``m`` calls of :meth:`update` from sample ``k0`` on (after the last block is flushed).
-
-        Parameters
-        ----------
-        t : ndarray (m,)
-            Sample times [s].
-        v_ref, w_ref : ndarray (m, n)
-            The references [m/s, rad/s] (evaluated only for the robots a relation fails for at their maxima).
-        stats : ndarray (9, n)
-            :func:`toolkit.fleet.kernel_summary.chunk_stats` of the samples (no NaN among them).
-        k0 : int
-            Global index of the first sample (the first violations enter :attr:`first` in the order the
-            loop's 64-sample blocks would enter them).
-        """
-        self._flush()
-        m = len(t)
-        top_v, top_w = stats[0], stats[1]
-        np.maximum(self.max_abs_v_ref, top_v, out=self.max_abs_v_ref)
-        np.maximum(self.max_abs_w_ref, top_w, out=self.max_abs_w_ref)
-        np.maximum(self.max_abs_v, stats[2], out=self.max_abs_v)
-        np.maximum(self.max_abs_w, stats[3], out=self.max_abs_w)
-        np.fmin(self.min_kx, stats[4], out=self.min_kx)
-        np.fmin(self.min_kth, stats[5], out=self.min_kth)
-        np.maximum(self.max_rate, stats[6], out=self.max_rate)
-        found = []  # (block of the first violation, order within a block, name, first times)
-        rate_t = stats[8]
-        if not np.isnan(rate_t).all():
-            # the block of a rate stamped t_(j) (first block) or t_(j+1) - T: the block holding sample j + 1
-            blk = np.nanmin(np.floor(rate_t / self.T + 1.5)) // self.BLOCK
-            found.append((blk, 0, self.RATE, rate_t))
-        for q, (h, f, mono) in enumerate(zip(self.hypotheses, self._holds, self._monotone)):
-            cols = None
-            if mono:
-                cols = np.flatnonzero(~np.asarray(f(top_v, top_w), bool))
-                if not len(cols):
-                    continue
-                mask = ~f(v_ref[:, cols], w_ref[:, cols])
-            else:
-                mask = ~f(v_ref, w_ref)
-            any_ = mask.any(axis=0)
-            if not any_.any():
-                continue
-            first = np.argmax(mask, axis=0)
-            ft = np.where(any_, t[first], np.nan)
-            full = np.full(self.max_abs_v.shape[0], np.nan)
-            full[slice(None) if cols is None else cols] = ft
-            found.append(((k0 + int(first[any_].min())) // self.BLOCK, q + 1, h.name, full))
-        for _, _, name, ft in sorted(found, key=lambda e: (e[0], e[1])):
-            new = ~np.isnan(ft)
-            f = self.first.setdefault(name, np.full(self.max_abs_v.shape[0], np.nan))
-            new &= np.isnan(f)
-            f[new] = ft[new]
-        self.prev = v_ref[m - 1].copy()
-        self.samples += m
-
     def _flag(self, name, mask, t, cols=None):
         any_ = mask.any(axis=0)
         if any_.any():
@@ -660,7 +602,7 @@ class OnlineCheck:
         if len(seq) > 1:
             rate = np.abs(np.diff(seq, axis=0)) / self.T
             np.maximum(self.max_rate, rate.max(axis=0), out=self.max_rate)
-            self._flag("v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)", rate > self.a_ref_max, t_rate)
+            self._flag(self.RATE, rate > self.a_ref_max, t_rate)
         self.prev = vr[-1].copy()
         for h, f, mono in zip(self.hypotheses, self._holds, self._monotone):
             if not mono:

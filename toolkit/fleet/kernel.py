@@ -274,7 +274,7 @@ def _feed_summary(rec, O, rows, k0, gains=None):
     """
     on = rec.online
     if gains is not None:
-        from toolkit.fleet.kernel_summary import STATS_ROWS, chunk_stats
+        from toolkit.fleet.kernel_summary import STATS_ROWS, chunk_stats, merge_chunk
 
         on._flush()
         n = O[1].shape[1]
@@ -298,7 +298,7 @@ def _feed_summary(rec, O, rows, k0, gains=None):
             out,
         )
         if ok:
-            on.update_reduced(O[0][:rows, 0], O[1][:rows], O[2][:rows], out, k0)
+            merge_chunk(on, O[0][:rows, 0], O[1][:rows], O[2][:rows], out, k0)
             rec._flush()
             rec.e2 += out[7]
             rec.count += rows

@@ -17,9 +17,10 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
-__all__ = ["chunk_stats", "STATS_ROWS"]
+__all__ = ["chunk_stats", "merge_chunk", "STATS_ROWS"]
 
 # Rows of the ``out`` array of :func:`chunk_stats`.
 STATS_ROWS = 9  # top |v_ref|, top |omega_ref|, top |v|, top |omega|, min k_x, min k_theta, max rate, e2, rate t
@@ -113,3 +114,60 @@ def chunk_stats(vr, wr, v, w, ex, ey, rows, k0, prev, has_prev, T, a_ref_max, g,
         out[4, r], out[5, r], out[6, r] = min_kx, min_kth, max_rate
         out[7, r], out[8, r] = e2x + e2y, rate_t
     return True
+
+
+def merge_chunk(on, t, v_ref, w_ref, stats, k0):
+    """Record ``m`` samples of :func:`chunk_stats` into an :class:`~toolkit.fleet.assumptions.OnlineCheck` ``on``.
+
+    The same as ``m`` calls of ``on.update`` from sample ``k0`` on (after its last block is flushed): the
+    extremes from ``stats``, the hypotheses evaluated at each robot's maxima (downward-closed relations) and
+    sample by sample only for the robots failing there, and the first violations entered into ``on.first`` in
+    the order the loop's 64-sample blocks would enter them.
+
+    Parameters
+    ----------
+    on : OnlineCheck
+    t : ndarray (m,)
+        Sample times [s].
+    v_ref, w_ref : ndarray (m, n)
+        The references [m/s, rad/s].
+    stats : ndarray (9, n)
+        :func:`chunk_stats` of the samples (no NaN among them).
+    k0 : int
+        Global index of the first sample.
+    """
+    on._flush()
+    m, n = len(t), on.max_abs_v.shape[0]
+    top_v, top_w = stats[0], stats[1]
+    np.maximum(on.max_abs_v_ref, top_v, out=on.max_abs_v_ref)
+    np.maximum(on.max_abs_w_ref, top_w, out=on.max_abs_w_ref)
+    np.maximum(on.max_abs_v, stats[2], out=on.max_abs_v)
+    np.maximum(on.max_abs_w, stats[3], out=on.max_abs_w)
+    np.fmin(on.min_kx, stats[4], out=on.min_kx)
+    np.fmin(on.min_kth, stats[5], out=on.min_kth)
+    np.maximum(on.max_rate, stats[6], out=on.max_rate)
+    found = []  # (block of the first violation, order within a block, name, first times)
+    rate_t = stats[8]
+    if not np.isnan(rate_t).all():
+        # a rate stamped t_(j) (first block) or t_(j+1) - T is flagged by the block holding sample j + 1
+        found.append((np.nanmin(np.floor(rate_t / on.T + 1.5)) // on.BLOCK, 0, on.RATE, rate_t))
+    for q, (h, f, mono) in enumerate(zip(on.hypotheses, on._holds, on._monotone)):
+        cols = slice(None)
+        if mono:
+            cols = np.flatnonzero(~np.asarray(f(top_v, top_w), bool))
+            if not len(cols):
+                continue
+        mask = ~f(v_ref[:, cols], w_ref[:, cols])
+        any_ = mask.any(axis=0)
+        if not any_.any():
+            continue
+        first = np.argmax(mask, axis=0)
+        ft = np.full(n, np.nan)
+        ft[cols] = np.where(any_, t[first], np.nan)
+        found.append(((k0 + int(first[any_].min())) // on.BLOCK, q + 1, h.name, ft))
+    for _, _, name, ft in sorted(found, key=lambda e: (e[0], e[1])):
+        f = on.first.setdefault(name, np.full(n, np.nan))
+        new = ~np.isnan(ft) & np.isnan(f)
+        f[new] = ft[new]
+    on.prev = v_ref[m - 1].copy()
+    on.samples += m
