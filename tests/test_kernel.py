@@ -378,3 +378,39 @@ def test_compiled_chunk_reductions_equal_the_sample_by_sample_check(compiled):
         ref._flush()
         assert ref.count == fast.count == m
         np.testing.assert_allclose(fast.e2, ref.e2, rtol=1e-13, atol=0)
+
+
+@pytest.mark.parametrize("case", ["uniform", "sparse", "clustered", "on the radius", "one line"])
+def test_grid_pairs_are_the_kd_trees_in_the_same_order(compiled, case):
+    """The kernel's cell grid finds the kd-tree's pairs (``d^2 <= r^2`` as the tree tests it), sorted by (i, j)."""
+    from scipy.spatial import cKDTree
+
+    from toolkit.fleet.coordination import NeighbourList
+    from toolkit.fleet.kernel_grid import grid_pairs
+
+    rng = np.random.default_rng(11)
+    n, r = 700, 0.33
+    if case == "uniform":
+        x, y = rng.uniform(0, 30, n), rng.uniform(0, 30, n)
+    elif case == "sparse":
+        x, y = rng.uniform(-1e4, 1e4, n), rng.uniform(0, 5, n)  # a coarser grid than r
+        x[:20] = x[20] + rng.uniform(0, 0.3, 20)
+    elif case == "clustered":
+        x, y = rng.normal(0, 0.5, n), rng.normal(0, 0.5, n)
+        x[::7] = x[1::7][: len(x[::7])]  # duplicated positions: distance 0
+        y[::7] = y[1::7][: len(y[::7])]
+    elif case == "on the radius":
+        x, y = np.arange(n) * r, np.zeros(n)  # neighbours exactly r apart (as rounded), and 2 r
+    else:
+        x, y = rng.uniform(0, 100, n), np.full(n, 2.0)
+    want = cKDTree(np.column_stack([x, y])).query_pairs(r, output_type="ndarray")
+    want = want[np.lexsort((want[:, 1], want[:, 0]))].T
+    got = grid_pairs(x, y, r)
+    assert got.shape[1] > 0
+    np.testing.assert_array_equal(got, want)
+    a = NeighbourList(r - 0.1, 0.1, brute_force_below=0)
+    b = NeighbourList(r - 0.1, 0.1, brute_force_below=0)
+    ia, ja = a.update(x, y)
+    ib, jb = b.update(x, y, grid_pairs)
+    np.testing.assert_array_equal(ia, ib)
+    np.testing.assert_array_equal(ja, jb)

@@ -93,8 +93,12 @@ class NeighbourList:
         self.i = self.j = np.zeros(0, dtype=np.intp)
         self.rebuilds = 0
 
-    def update(self, x, y):
-        """Candidate pairs ``(i, j)``, ``i < j``, valid for the current positions."""
+    def update(self, x, y, find_pairs=None):
+        """Candidate pairs ``(i, j)``, ``i < j``, sorted by ``(i, j)``, valid for the current positions.
+
+        ``find_pairs(x, y, r)``, if given, returns the pairs at most ``r`` apart as a (2, E) array sorted by
+        ``(i, j)`` in place of the kd-tree (the compiled kernel's grid, :mod:`toolkit.fleet.kernel_grid`).
+        """
         n = len(x)
         if n < self.brute:
             if self._anchor is None:
@@ -110,13 +114,18 @@ class NeighbourList:
             d2 += dy  # (x - ax)^2 + (y - ay)^2 in place: the same values, no temporaries
             if np.maximum.reduce(d2) < (0.5 * self.skin) ** 2:
                 return self.i, self.j
-        pts = np.column_stack([x, y])
-        pairs = cKDTree(pts).query_pairs(self.reach + self.skin, output_type="ndarray")
-        self.i, self.j = (
-            (pairs[:, 0].astype(np.intp), pairs[:, 1].astype(np.intp))
-            if len(pairs)
-            else (np.zeros(0, np.intp), np.zeros(0, np.intp))
-        )
+        r = self.reach + self.skin
+        if find_pairs is not None:
+            pairs = find_pairs(x, y, r)
+            self.i, self.j = pairs[0].astype(np.intp), pairs[1].astype(np.intp)
+        else:
+            pairs = cKDTree(np.column_stack([x, y])).query_pairs(r, output_type="ndarray")
+            if len(pairs):
+                # sorted by (i, j): the order does not depend on the tree (the kernel's grid gives the same list)
+                pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
+                self.i, self.j = pairs[:, 0].astype(np.intp), pairs[:, 1].astype(np.intp)
+            else:
+                self.i, self.j = np.zeros(0, np.intp), np.zeros(0, np.intp)
         self._anchor = (x.copy(), y.copy())
         self.rebuilds += 1
         return self.i, self.j

@@ -87,8 +87,10 @@ def warm():
     pk = pack(lp, st0, K)
     pk.pairs = np.array(np.triu_indices(lp.n, k=1), np.int64)
     advance(pk.ip, pk.fp, pk.P, _consts(pk), pk.S, pk.E, (pk.full, pk.flags), pk.O, 0, 1)
+    from toolkit.fleet.kernel_grid import grid_pairs
     from toolkit.fleet.kernel_summary import STATS_ROWS, chunk_stats
 
+    grid_pairs(np.arange(3.0), np.zeros(3), 1.5)
     z = np.zeros((1, lp.n))
     chunk_stats(
         z, z, z, z, z, z, 1, 0, z[0], False, 0.04, 1.0, _gain_table(lp.controller), 64, np.empty((STATS_ROWS, lp.n))
@@ -319,6 +321,7 @@ def _feed_summary(rec, O, rows, k0, gains=None):
 def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=True):
     """:func:`toolkit.fleet.loop.run` on the compiled kernel (same arguments, same returns)."""
     from toolkit.fleet.collisions import Collision
+    from toolkit.fleet.kernel_grid import grid_pairs
     from toolkit.fleet.kernel_pack import grow_events, pack
     from toolkit.fleet.kernel_step import BUFFERS, MEASURED, REBUILD, STOPPED, advance
     from toolkit.fleet.loop import FleetState, Status
@@ -345,7 +348,12 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
         pk.S[6][0], pk.S[6][1] = pose[0], pose[1]
         grow_events(pk, max(pk.pairs.shape[1], pk.mpairs.shape[1]))
 
-    set_pairs(*nbrs.update(pose[0].copy(), pose[1].copy()))
+    def rebuild():  # the true list: the compiled grid (the kd-tree's pairs in the same order) on finite positions
+        x, y = pose[0].copy(), pose[1].copy()
+        finite = bool(np.isfinite(x).all() and np.isfinite(y).all())
+        set_pairs(*nbrs.update(x, y, grid_pairs if finite else None))
+
+    rebuild()
     if pk.ip[22]:  # every pair is a candidate: the measured list is the true one (NeighbourList below brute)
         pk.mpairs = pk.pairs
     status, reason = None, ""
@@ -361,20 +369,20 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
                     pk.S[7][:] = _noise_block(pk.seed, b, block, n)
                     si[7], noise_b = b * block, b
                 end = min(end, (b + 1) * block)
-            if summ is not None:
-                rows_o = pk.O[1].shape[0]
-                end = min(end, (k // rows_o + 1) * rows_o)
+            if summ is not None:  # the summary buffer fills across calls (rebuilds): reduced once it is full
+                end = min(end, int(si[9]) + pk.O[1].shape[0])
             if progress is not None:
                 end = min(end, next_progress + 1)
             code, kk = advance(pk.ip, pk.fp, pk.P, _consts(pk), pk.S, pk.E, (pk.full, pk.flags), pk.O, k, end)
-            if summ is not None and kk > k:
-                _feed_summary(summ, pk.O, kk - k, k, gains)
             k = kk
+            if summ is not None and k - si[9] == pk.O[1].shape[0]:
+                _feed_summary(summ, pk.O, k - int(si[9]), int(si[9]), gains)
+                si[9] = k
             if progress is not None and k > next_progress:
                 progress(next_progress, K)
                 next_progress += 250
             if code == REBUILD:
-                set_pairs(*nbrs.update(pose[0].copy(), pose[1].copy()))
+                rebuild()
             elif code == MEASURED:
                 W = pk.S[8]
                 i, j = lp.measured_neighbours(W[0].copy(), W[1].copy())
@@ -390,6 +398,9 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
         if not catch:
             raise
         status, reason = Status.ABORTED, f"interrupted at t = {k * lp.T:.2f} s (KeyboardInterrupt)"
+    if summ is not None and k > si[9]:  # the last rows (and those of a stopped or interrupted run)
+        _feed_summary(summ, pk.O, k - int(si[9]), int(si[9]), gains)
+        si[9] = k
     # The loop's memories, rebuilt from the kernel's arrays.
     lkeys, llow, ckeys, coll_ij, coll_f, dec_i, dec_t, best_f, best_ij = pk.E
     best = (np.inf, (), 0.0)

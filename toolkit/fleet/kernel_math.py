@@ -150,6 +150,7 @@ def law(x_e, y_e, th_e, v_ref, w_ref, k_y, k_xy, c_x, c_th, v_max, w_max, kx_val
         sx = math.tanh(z)
     else:
         sx = z / math.sqrt(1.0 + z * z)
+    sin_th = math.sin(th_e)  # unconditional, next to the cosine: one libm sincos call (the same two values)
     v = v_ref * math.cos(th_e)
     v += k_x * sx
     a = k_xy * x_e
@@ -163,7 +164,7 @@ def law(x_e, y_e, th_e, v_ref, w_ref, k_y, k_xy, c_x, c_th, v_max, w_max, kx_val
     g *= v_ref
     g = g / root
     if th_e != 0.0:
-        sn = math.sin(th_e) / th_e
+        sn = sin_th / th_e
     else:
         sn = 1.0
     g *= sn

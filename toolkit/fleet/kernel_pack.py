@@ -194,7 +194,7 @@ def pack(lp, st0, K, full=None, summary=False, pair_rows=None):
         np.zeros((d + 1, 3, n)),
         np.zeros((3, n)),
         np.zeros((2, n)),
-        np.array([0, 0, 0, 0, 0, 0, 0, 0, -1], _I),
+        np.array([0, 0, 0, 0, 0, 0, 0, 0, -1, 0], _I),
         np.zeros((2, n)),
         np.zeros((block if noisy else 1, 3, n)),
         np.zeros((24, n)),

@@ -31,8 +31,9 @@ DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 # numba's cache of ``advance`` is keyed by this file's bytes only: bump this when a callee in kernel_math.py or
 # kernel_pairs.py changes, or a stale compiled kernel is loaded. Revision 2: ``wrap`` skips fmod for |z| < 2 pi;
 # 3: references and the law without arrays per robot (numba reference-counted them: a quarter of the time);
-# 4: the latch search inlined.
-KERNEL_REVISION = 4
+# 4: the latch search inlined; 5: the summary rows from the counter si[9] (a buffer spans calls); 6: the law's
+# sin and cos of theta_e side by side (one sincos).
+KERNEL_REVISION = 6
 
 # Integer settings (``ip``) and float settings (``fp``): indices.
 # ip: 0 n, 1 coordination (0 none, 1 ranks, 2 rules, 3 planned), 2 camera, 3 noisy, 4 d, 5 all latencies d,
@@ -74,7 +75,8 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
         dead (2, n), stop_m, slow (robot, lo, hi, fraction), blind (robot, lo, hi), hsub, pairs, mpairs.
     S : tuple
         State: pose (7, n) (x, y, th, tau, wait_now, wait_max, finish), rows (2, n), ring (d+1, 3, n),
-        held (3, n), lagst (2, n), the int64 counters, anchor (2, n), noise (block, 3, n), scratch (24, n).
+        held (3, n), lagst (2, n), the int64 counters (si[9]: the sample of summary row 0), anchor (2, n),
+        noise (block, 3, n), scratch (24, n).
     E : tuple
         Events: latch keys, latch lower, contact keys, collisions (ci, cj) and (t, depth), decisions
         (lo, hi, rule) and their times, the best gap (gap, t) and its pair.
@@ -443,7 +445,7 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                     full[13][k, r], full[14][k, r] = va[r], wa[r]
                 flags[1, k] = 1
         elif ip[14] == 2:
-            row = k - k0
+            row = k - si[9]  # the summary buffer holds the samples from si[9] on (across calls)
             O[0][row, 0] = t
             for r in range(n):
                 O[1][row, r], O[2][row, r], O[3][row, r], O[4][row, r] = vref[r], wref[r], v[r], w[r]

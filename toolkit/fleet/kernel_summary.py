@@ -58,15 +58,19 @@ def chunk_stats(vr, wr, v, w, ex, ey, rows, k0, prev, has_prev, T, a_ref_max, g,
     n = vr.shape[1]
     kx_const, kx_val, kth_const, kth_val = g[0] != 0.0, g[1], g[2] != 0.0, g[3]
     v_max, w_max, k_y = g[4], g[5], g[6]
-    for r in range(n):
-        top_v = top_w = top_a = top_b = -math.inf
-        min_kx = min_kth = math.inf
-        max_rate = -math.inf
-        e2x = 0.0
-        e2y = 0.0
-        rate_t = math.nan
-        p = prev[r]
-        for j in range(rows):
+    top_v, top_w, top_a, top_b = out[0], out[1], out[2], out[3]
+    min_kx, min_kth, max_rate, e2x, rate_t = out[4], out[5], out[6], out[7], out[8]
+    e2y = np.zeros(n)
+    for r in range(n):  # sample by sample, robots inner: the buffers are read along their rows
+        top_v[r] = top_w[r] = top_a[r] = top_b[r] = max_rate[r] = -math.inf
+        min_kx[r] = min_kth[r] = math.inf
+        e2x[r] = 0.0
+        rate_t[r] = math.nan
+    for j in range(rows):
+        gk = k0 + j  # a rate of the pair (gk - 1, gk), stamped as the loop's blocks stamp it
+        stamp = (gk - 1) * T if gk < block else gk * T - T
+        rated = j > 0 or has_prev
+        for r in range(n):
             a = vr[j, r]
             b = wr[j, r]
             av = abs(a)
@@ -86,33 +90,31 @@ def chunk_stats(vr, wr, v, w, ex, ey, rows, k0, prev, has_prev, T, a_ref_max, g,
             d = abs(w[j, r])
             if a != a or b != b or c != c or d != d or kx != kx or kth != kth:
                 return False
-            if av > top_v:
-                top_v = av
-            if aw > top_w:
-                top_w = aw
-            if c > top_a:
-                top_a = c
-            if d > top_b:
-                top_b = d
-            if kx < min_kx:
-                min_kx = kx
-            if kth < min_kth:
-                min_kth = kth
-            if j > 0 or has_prev:
+            if av > top_v[r]:
+                top_v[r] = av
+            if aw > top_w[r]:
+                top_w[r] = aw
+            if c > top_a[r]:
+                top_a[r] = c
+            if d > top_b[r]:
+                top_b[r] = d
+            if kx < min_kx[r]:
+                min_kx[r] = kx
+            if kth < min_kth[r]:
+                min_kth[r] = kth
+            if rated:
+                p = vr[j - 1, r] if j > 0 else prev[r]
                 rate = abs(a - p) / T
-                if rate > max_rate:
-                    max_rate = rate
-                if rate > a_ref_max and rate_t != rate_t:
-                    gk = k0 + j  # the pair (gk - 1, gk)
-                    rate_t = (gk - 1) * T if gk < block else gk * T - T
-            p = a
+                if rate > max_rate[r]:
+                    max_rate[r] = rate
+                if rate > a_ref_max and rate_t[r] != rate_t[r]:
+                    rate_t[r] = stamp
             q = ex[j, r]
-            e2x += q * q
+            e2x[r] += q * q
             q = ey[j, r]
-            e2y += q * q
-        out[0, r], out[1, r], out[2, r], out[3, r] = top_v, top_w, top_a, top_b
-        out[4, r], out[5, r], out[6, r] = min_kx, min_kth, max_rate
-        out[7, r], out[8, r] = e2x + e2y, rate_t
+            e2y[r] += q * q
+    for r in range(n):
+        e2x[r] += e2y[r]
     return True
 
 
