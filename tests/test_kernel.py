@@ -414,3 +414,31 @@ def test_grid_pairs_are_the_kd_trees_in_the_same_order(compiled, case):
     ib, jb = b.update(x, y, grid_pairs)
     np.testing.assert_array_equal(ia, ib)
     np.testing.assert_array_equal(ja, jb)
+
+
+def test_batched_theorem1_verdicts_equal_references_hold(compiled):
+    """The batched check (compiled rates and maxima, hypotheses at the maxima first): references_hold's verdicts."""
+    from toolkit.controllers import Kostic2009
+    from toolkit.fleet.assumptions import references_hold
+    from toolkit.fleet.kernel_summary import batch_references_hold
+
+    rng = np.random.default_rng(2)
+    F, K, n, T = 40, 300, 4, 0.04
+    t = np.arange(K + 1) * T
+    VR = np.clip(np.cumsum(rng.normal(0, 0.003, (F, K, n)), axis=1), -0.099, 0.099)
+    WR = np.cumsum(rng.normal(0, 0.002, (F, K, n)), axis=1)
+    VR[1, 100:, 2] += 0.01  # a jump: the rate bound
+    VR[2, 50:60, 0] = 0.0
+    WR[2, 50:60, 0] = 0.5 + np.arange(10) * 0.1  # case 2 with |d omega_ref / dt| = 2.5 rad/s^2
+    WR[3, 200, 1] = 2.5  # |omega_ref| > omega_max, and (18c)
+    VR[4, 10, 3] = np.nan
+    VR[5, :, :] = 0.0999  # (18c) fails where |omega_ref| > 2 - 11 * 0.0999 only
+    VR[6, :, 0] = 0.0
+    WR[6, :, 0] = 1e-3 * np.arange(K)  # case 2 from sample 2 on, |d omega_ref / dt| = 0.025: holds
+    for ctrl in (Kostic2009.paper_experiment(), Kostic2009.paper_experiment().with_gains(omega_max=3.0)):
+        for a_ref_max in (1.0, 0.1):
+            runs = np.arange(F)
+            got = batch_references_hold(t, VR, WR, runs, K, ctrl, a_ref_max)
+            want = [bool(references_hold(t[:K], VR[f], WR[f], ctrl, a_ref_max).all()) for f in runs]
+            assert list(got) == want
+            assert any(want) and not all(want)

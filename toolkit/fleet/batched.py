@@ -166,10 +166,10 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, 
     import numba
 
     from toolkit.fleet import kernel as _kernel
-    from toolkit.fleet.assumptions import references_hold
     from toolkit.fleet.harness import build_loop
     from toolkit.fleet.kernel_pack import grow_events, pack
     from toolkit.fleet.kernel_step import DONE, MEASURED, STOPPED, advance, advance_many
+    from toolkit.fleet.kernel_summary import batch_references_hold
 
     why = kernel_batch_reason(setup)
     if why:
@@ -239,11 +239,9 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, 
     verdicts = [None] * F
     full_runs = [f for f in range(F) if steps[f] == K]
     if full_runs and K:
-        cols_v = np.concatenate([VR[f] for f in full_runs], axis=1)
-        cols_w = np.concatenate([WR[f] for f in full_runs], axis=1)
-        ok = references_hold(t_all[:K], cols_v, cols_w, setup.controller, a_ref_max=setup.a_ref_max)
+        ok = batch_references_hold(t_all, VR, WR, full_runs, K, setup.controller, setup.a_ref_max)
         for q, f in enumerate(full_runs):
-            verdicts[f] = bool(ok[q * n : (q + 1) * n].all())
+            verdicts[f] = bool(ok[q])
     for f in range(F):
         Kf = int(steps[f])
         out.append(_summary(setup, refs, lp, SS, EE, BB, f, Kf, t_all, verdicts[f], codes[f, 0] == STOPPED))

@@ -40,7 +40,23 @@ class Packed:
 
 
 def pack_references(refs):
-    """The packed tables of a :class:`~toolkit.fleet.references.FleetReferences` (no clothoids)."""
+    """The packed tables of a :class:`~toolkit.fleet.references.FleetReferences` (no clothoids).
+
+    Built once per references object (kept on it: the tables are read-only for the kernel) and reused by
+    every run of a setup (campaigns, benchmarks) as long as the tables it was built from are the same objects.
+    """
+    hit = getattr(refs, "_kernel_tables", None)
+    if hit is not None and hit[0] is refs._p_tab and hit[1] is refs._k_tab:
+        return hit[2]
+    P = _pack_references(refs)
+    try:
+        refs._kernel_tables = (refs._p_tab, refs._k_tab, P)
+    except AttributeError:  # a references object without a __dict__: no cache
+        pass
+    return P
+
+
+def _pack_references(refs):
     import math
 
     flags = np.array([1 if refs.has_turns else 0], _I)
@@ -217,8 +233,8 @@ def pack(lp, st0, K, full=None, summary=False, pair_rows=None):
         pd_rows = pair_rows if pair_rows is not None else _e2()
         pk.full = tuple(_e2() for _ in range(15)) + (pd_rows,)
     pk.flags = np.zeros((2, K1), np.int8)
-    rows_o = summary_rows(n) if summary else 0
-    pk.O = (np.zeros((rows_o, 1)),) + tuple(np.zeros((rows_o, n)) for _ in range(6))
+    rows_o = min(summary_rows(n), K) if summary else 0  # every row is written before it is read: no zeroing
+    pk.O = (np.empty((rows_o, 1)),) + tuple(np.empty((rows_o, n)) for _ in range(6))
     return pk
 
 

@@ -20,7 +20,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["chunk_stats", "merge_chunk", "STATS_ROWS"]
+__all__ = ["chunk_stats", "merge_chunk", "STATS_ROWS", "reference_stats", "batch_references_hold"]
 
 # Rows of the ``out`` array of :func:`chunk_stats`.
 STATS_ROWS = 9  # top |v_ref|, top |omega_ref|, top |v|, top |omega|, min k_x, min k_theta, max rate, e2, rate t
@@ -173,3 +173,77 @@ def merge_chunk(on, t, v_ref, w_ref, stats, k0):
         f[new] = ft[new]
     on.prev = v_ref[m - 1].copy()
     on.samples += m
+
+
+@njit(cache=True)
+def reference_stats(t, VR, WR, runs, K, a_ref_max, alpha_ref_max, v_eps, w_eps, out):
+    """Per run and robot: the largest ``|v_ref|``, ``|omega_ref|`` and whether a rate bound of Theorem 1 breaks.
+
+    The operations of :func:`toolkit.fleet.assumptions.references_hold` on the columns of ``VR[f, :K]``:
+    ``|v_(k+1) - v_k| / (t_(k+1) - t_k) > a_ref_max``, and on case 2 (``|v_ref| < v_eps``, ``|omega_ref| >=
+    omega_eps`` at either end) ``|omega_(k+1) - omega_k| / (t_(k+1) - t_k) > alpha_ref_max``. A NaN makes the
+    maximum NaN (as NumPy's ``max``).
+
+    Parameters
+    ----------
+    t : ndarray (>= K,)
+        Sample times [s].
+    VR, WR : ndarray (F, >= K, n)
+        ``v_ref`` [m/s], ``omega_ref`` [rad/s] of every run.
+    runs : ndarray of int64
+        The runs to check.
+    K : int
+        Samples.
+    a_ref_max, alpha_ref_max, v_eps, w_eps : float
+        [m/s^2], [rad/s^2], [m/s], [rad/s].
+    out : ndarray (len(runs), 3, n)
+        Receives ``top |v_ref|``, ``top |omega_ref|`` and 1.0 where a rate bound breaks (else 0.0).
+    """
+    n = VR.shape[2]
+    for q in range(runs.shape[0]):
+        f = runs[q]
+        for r in range(n):
+            top_v = top_w = -math.inf
+            bad = 0.0
+            prev_v = prev_w = 0.0
+            prev_c2 = False
+            for k in range(K):
+                v = VR[f, k, r]
+                w = WR[f, k, r]
+                av = abs(v)
+                aw = abs(w)
+                if top_v == top_v and (av > top_v or av != av):  # a NaN stays
+                    top_v = av
+                if top_w == top_w and (aw > top_w or aw != aw):
+                    top_w = aw
+                c2 = not (av >= v_eps) and aw >= w_eps
+                if k > 0:
+                    dt = t[k] - t[k - 1]
+                    if abs(v - prev_v) / dt > a_ref_max:
+                        bad = 1.0
+                    if (prev_c2 or c2) and abs(w - prev_w) / dt > alpha_ref_max:
+                        bad = 1.0
+                prev_v, prev_w, prev_c2 = v, w, c2
+            out[q, 0, r], out[q, 1, r], out[q, 2, r] = top_v, top_w, bad
+
+
+def batch_references_hold(t, VR, WR, runs, K, controller, a_ref_max):
+    """:func:`toolkit.fleet.assumptions.references_hold` of each run in ``runs``, all robots: a bool per run.
+
+    Theorem 1's downward-closed hypotheses (all those of law (15)) are evaluated at each robot's largest
+    ``|v_ref|``, ``|omega_ref|`` first, and sample by sample only for the robots failing there; another
+    hypothesis on the whole series. The same verdicts as the NumPy check, without its (K, F n) temporaries.
+    """
+    from toolkit.fleet.assumptions import _online_evaluators
+
+    runs = np.asarray(runs, np.int64)
+    n = VR.shape[2]
+    v_max, w_max = float(controller.v_max), float(controller.omega_max)
+    out = np.empty((len(runs), 3, n))
+    reference_stats(t, VR, WR, runs, K, a_ref_max, a_ref_max * w_max / v_max, 1e-3 * v_max, 1e-3 * w_max, out)
+    bad = out[:, 2] != 0.0  # (runs, n)
+    for _h, f, mono in zip(*_online_evaluators(controller)):
+        top_ok = np.asarray(f(out[:, 0], out[:, 1]), bool) if mono else np.zeros(bad.shape, bool)
+        for q, r in zip(*np.nonzero(~top_ok & ~bad)):  # robots to check sample by sample
+            bad[q, r] = bool((~np.asarray(f(VR[runs[q], :K, r], WR[runs[q], :K, r]), bool)).any())
+    return ~bad.any(axis=1)
