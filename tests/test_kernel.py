@@ -442,3 +442,24 @@ def test_batched_theorem1_verdicts_equal_references_hold(compiled):
             want = [bool(references_hold(t[:K], VR[f], WR[f], ctrl, a_ref_max).all()) for f in runs]
             assert list(got) == want
             assert any(want) and not all(want)
+
+
+def test_batched_runs_stopped_at_a_collision_equal_single_runs(compiled):
+    """Runs that stop early (their end-of-run values computed run by run) next to runs that do not."""
+    from toolkit.fleet.batched import simulate_many
+
+    base = load_scenario("paper-exp2").setup()
+    setup = replace(base, coordination=False, stop_on_collision=True, duration=40.0)
+    rng = np.random.default_rng(6)
+    poses = [tuple(np.asarray(p) + rng.normal(0.0, 0.01, len(p)) for p in setup.initial_pose) for _ in range(3)]
+    poses.append(tuple(np.asarray(p) + np.array([0.0, 0.0, 0.0, 3.0][: len(p)]) for p in setup.initial_pose))
+    got = simulate_many(setup, poses, threads=1)
+    stopped = 0
+    for f, pose in enumerate(poses):
+        m = simulate(replace(setup, initial_pose=pose), backend="kernel").metrics()
+        stopped += m["status"] == "collided"
+        assert got[f].status == m["status"] and got[f].collisions == len(m["collisions"])
+        assert got[f].final_position_error == m["final_position_error"]
+        assert (got[f].max_abs_v, got[f].max_abs_omega) == (m["max_abs_v"], m["max_abs_omega"])
+        assert got[f].theorem1_holds == m["theorem1"]["holds"] and got[f].completed == m["completed"]
+    assert stopped >= 1

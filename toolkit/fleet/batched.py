@@ -242,10 +242,37 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, 
         ok = batch_references_hold(t_all, VR, WR, full_runs, K, setup.controller, setup.a_ref_max)
         for q, f in enumerate(full_runs):
             verdicts[f] = bool(ok[q])
+    ends = _ends(refs, SS, BB, steps, K)
     for f in range(F):
         Kf = int(steps[f])
-        out.append(_summary(setup, refs, lp, SS, EE, BB, f, Kf, t_all, verdicts[f], codes[f, 0] == STOPPED))
+        out.append(_summary(setup, refs, SS, EE, BB, f, Kf, t_all, verdicts[f], codes[f, 0] == STOPPED, ends))
     return out
+
+
+def _ends(refs, SS, BB, steps, K):
+    """The end-of-run quantities of every run at once (elementwise NumPy, the same values run by run).
+
+    ``(err_end (F, n), xr (F, n), yr (F, n), peak |v| (F,), peak |omega| (F,))``: the final position error to
+    the reference at the final clock, the reference position at the last sample, and the peak inputs; the
+    last three of the runs that ran all ``K`` samples (others: NaN, computed run by run).
+    """
+    pose = SS[0]
+    x, y, tau = pose[:, 0], pose[:, 1], pose[:, 3]
+    s_end = refs.profile_at(tau)[0]
+    xr_end, yr_end, _ = refs.pose(s_end)
+    err_end = np.hypot(x - xr_end, y - yr_end)
+    F, n = x.shape
+    xr, yr = np.full((F, n), np.nan), np.full((F, n), np.nan)
+    vmax, wmax = np.full(F, np.nan), np.full(F, np.nan)
+    full = np.flatnonzero(steps == K)
+    if K and len(full):
+        if refs.has_turns:
+            _, xr[full], yr[full], _, _, _ = refs.state_at(BB[9][full, K - 1])
+        else:
+            xr[full], yr[full], _ = refs.pose(BB[3][full, K - 1])
+        vmax[full] = np.max(np.abs(BB[7][full, :K]), axis=(1, 2))
+        wmax[full] = np.max(np.abs(BB[8][full, :K]), axis=(1, 2))
+    return err_end, xr, yr, vmax, wmax
 
 
 def _finish_alone(f, codes, ip, p0, consts, SS, EE, BB, OO, end, advance, MEASURED):
@@ -262,16 +289,14 @@ def _finish_alone(f, codes, ip, p0, consts, SS, EE, BB, OO, end, advance, MEASUR
     codes[f, 0], codes[f, 1] = code, kk
 
 
-def _summary(setup, refs, lp, SS, EE, BB, f, K, t_all, holds, stopped):
+def _summary(setup, refs, SS, EE, BB, f, K, t_all, holds, stopped, ends):
     from toolkit.fleet.loop import Status
 
     pose = SS[0][f]
     x, y, tau, wait_now, finish = pose[0], pose[1], pose[3], pose[4], pose[6]
     names = refs.names
     n = len(names)
-    s_end = refs.profile_at(tau)[0]
-    xr_end, yr_end, _ = refs.pose(s_end)
-    err_end = np.hypot(x - xr_end, y - yr_end)
+    err_end = ends[0][f]
     completed = {
         nm: bool(tau[r] >= refs.duration[r] and err_end[r] <= setup.completion_tolerance) for r, nm in enumerate(names)
     }
@@ -283,17 +308,20 @@ def _summary(setup, refs, lp, SS, EE, BB, f, K, t_all, holds, stopped):
     else:
         status = Status.DEADLOCK if bool(np.any(wait_now > 0)) else Status.INCOMPLETE
     S = BB[3][f]
-    if K and refs.has_turns:
-        _, xr, yr, _, _, _ = refs.state_at(BB[9][f][K - 1])
-    elif K:
-        xr, yr, _ = refs.pose(S[K - 1])
-    V, W = BB[7][f][:K], BB[8][f][:K]
+    xr, yr, vmax, wmax = ends[1][f], ends[2][f], ends[3][f], ends[4][f]
+    if K and np.isnan(vmax):  # stopped early: run by run
+        if refs.has_turns:
+            _, xr, yr, _, _, _ = refs.state_at(BB[9][f][K - 1])
+        else:
+            xr, yr, _ = refs.pose(S[K - 1])
+        vmax, wmax = np.max(np.abs(BB[7][f][:K])), np.max(np.abs(BB[8][f][:K]))
     err = BB[4][f][:K]  # |p - p_ref| at the samples, from the kernel (record mode 3)
     best_f = EE[7][f]
     ncoll = int(SS[5][f, 5])
     if K == 0:
         return RunSummary(str(status), ncoll, math.inf, completed, finish_time, {}, 0.0, 0.0, False, t_all[:1], err)
-    fpe = {nm: round(float(np.hypot(x[i] - xr[i], y[i] - yr[i])), 9) for i, nm in enumerate(names)}
+    e = np.hypot(x - xr, y - yr)
+    fpe = {nm: round(float(e[i]), 9) for i, nm in enumerate(names)}
     return RunSummary(
         status=str(status),
         collisions=ncoll,
@@ -301,8 +329,8 @@ def _summary(setup, refs, lp, SS, EE, BB, f, K, t_all, holds, stopped):
         completed=completed,
         finish_time=finish_time,
         final_position_error=fpe,
-        max_abs_v=round(float(np.max(np.abs(V))), 12),
-        max_abs_omega=round(float(np.max(np.abs(W))), 12),
+        max_abs_v=round(float(vmax), 12),
+        max_abs_omega=round(float(wmax), 12),
         theorem1_holds=bool(holds) if holds is not None else _holds_one(setup, t_all, BB, f, K, n),
         t=t_all[: K + 1],
         err=err,
