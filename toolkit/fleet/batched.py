@@ -270,8 +270,12 @@ def _ends(refs, SS, BB, steps, K):
             _, xr[full], yr[full], _, _, _ = refs.state_at(BB[9][full, K - 1])
         else:
             xr[full], yr[full], _ = refs.pose(BB[3][full, K - 1])
-        vmax[full] = np.max(np.abs(BB[7][full, :K]), axis=(1, 2))
-        wmax[full] = np.max(np.abs(BB[8][full, :K]), axis=(1, 2))
+        from toolkit.fleet.kernel_summary import peak_abs
+
+        vw = np.empty((2, len(full)))
+        peak_abs(BB[7], full.astype(np.int64), K, vw[0])  # one compiled pass, no (F, K, n) temporaries
+        peak_abs(BB[8], full.astype(np.int64), K, vw[1])
+        vmax[full], wmax[full] = vw
     return err_end, xr, yr, vmax, wmax
 
 
