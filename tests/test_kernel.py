@@ -405,7 +405,7 @@ def test_grid_pairs_are_the_kd_trees_in_the_same_order(compiled, case):
         x, y = rng.uniform(0, 100, n), np.full(n, 2.0)
     want = cKDTree(np.column_stack([x, y])).query_pairs(r, output_type="ndarray")
     want = want[np.lexsort((want[:, 1], want[:, 0]))].T
-    got = grid_pairs(x, y, r)
+    got = np.vstack(grid_pairs(x, y, r))
     assert got.shape[1] > 0
     np.testing.assert_array_equal(got, want)
     a = NeighbourList(r - 0.1, 0.1, brute_force_below=0)

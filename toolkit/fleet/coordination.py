@@ -96,7 +96,7 @@ class NeighbourList:
     def update(self, x, y, find_pairs=None):
         """Candidate pairs ``(i, j)``, ``i < j``, sorted by ``(i, j)``, valid for the current positions.
 
-        ``find_pairs(x, y, r)``, if given, returns the pairs at most ``r`` apart as a (2, E) array sorted by
+        ``find_pairs(x, y, r)``, if given, returns the pairs at most ``r`` apart as arrays ``(i, j)`` sorted by
         ``(i, j)`` in place of the kd-tree (the compiled kernel's grid, :mod:`toolkit.fleet.kernel_grid`).
         """
         n = len(x)
@@ -116,8 +116,8 @@ class NeighbourList:
                 return self.i, self.j
         r = self.reach + self.skin
         if find_pairs is not None:
-            pairs = find_pairs(x, y, r)
-            self.i, self.j = pairs[0].astype(np.intp), pairs[1].astype(np.intp)
+            i, j = find_pairs(x, y, r)
+            self.i, self.j = i.astype(np.intp), j.astype(np.intp)
         else:
             pairs = cKDTree(np.column_stack([x, y])).query_pairs(r, output_type="ndarray")
             if len(pairs):

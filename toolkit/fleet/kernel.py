@@ -87,10 +87,8 @@ def warm():
     pk = pack(lp, st0, K)
     pk.pairs = np.array(np.triu_indices(lp.n, k=1), np.int64)
     advance(pk.ip, pk.fp, pk.P, _consts(pk), pk.S, pk.E, (pk.full, pk.flags), pk.O, 0, 1)
-    from toolkit.fleet.kernel_grid import grid_pairs
-    from toolkit.fleet.kernel_summary import STATS_ROWS, chunk_stats
+    from toolkit.fleet.kernel_summary import STATS_ROWS, chunk_stats  # (the grid compiles at a first large fleet)
 
-    grid_pairs(np.arange(3.0), np.zeros(3), 1.5)
     z = np.zeros((1, lp.n))
     chunk_stats(
         z, z, z, z, z, z, 1, 0, z[0], False, 0.04, 1.0, _gain_table(lp.controller), 64, np.empty((STATS_ROWS, lp.n))

@@ -32,12 +32,13 @@ def grid_pairs(x, y, r):  # noqa: C901 - one pass: cells, candidates, sorted out
 
     Returns
     -------
-    ndarray (2, E) of int64
+    tuple of ndarray (E,) of int64
+        ``(i, j)``.
     """
     n = x.shape[0]
     r2 = r * r
     if n < 2:
-        return np.zeros((2, 0), np.int64)
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
     x0, y0 = x[0], y[0]
     x1, y1 = x[0], y[0]
     for q in range(n):
@@ -68,12 +69,15 @@ def grid_pairs(x, y, r):  # noqa: C901 - one pass: cells, candidates, sorted out
     for c in range(nx * ny):
         count[c + 1] += count[c]
     order = np.empty(n, np.int64)
-    fill = count[:-1].copy()
+    fill = np.empty(nx * ny, np.int64)
+    for c in range(nx * ny):
+        fill[c] = count[c]
     for q in range(n):  # robots by cell, increasing index within a cell
         order[fill[cell[q]]] = q
         fill[cell[q]] += 1
     cap = 4 * n + 16
-    out = np.empty((2, cap), np.int64)
+    oi = np.empty(cap, np.int64)
+    oj = np.empty(cap, np.int64)
     m = 0
     found = np.empty(n, np.int64)
     for i in range(n):
@@ -91,18 +95,27 @@ def grid_pairs(x, y, r):  # noqa: C901 - one pass: cells, candidates, sorted out
                     dy = y[i] - y[j]
                     d = 0.0 + dx * dx  # the kd-tree's sum: 0, then each coordinate's square in turn
                     d += dy * dy
-                    if d <= r2:
-                        found[nf] = j
+                    if d <= r2:  # insertion into the sorted neighbours of i (a handful: no sort routine)
+                        z = nf
+                        while z > 0 and found[z - 1] > j:
+                            found[z] = found[z - 1]
+                            z -= 1
+                        found[z] = j
                         nf += 1
         if nf:
-            js = np.sort(found[:nf])
             if m + nf > cap:
                 cap = 2 * (m + nf)
-                bigger = np.empty((2, cap), np.int64)
-                bigger[:, :m] = out[:, :m]
-                out = bigger
+                bi = np.empty(cap, np.int64)
+                bj = np.empty(cap, np.int64)
+                for q in range(m):
+                    bi[q], bj[q] = oi[q], oj[q]
+                oi, oj = bi, bj
             for q in range(nf):
-                out[0, m + q] = i
-                out[1, m + q] = js[q]
+                oi[m + q] = i
+                oj[m + q] = found[q]
             m += nf
-    return out[:, :m].copy()
+    ri = np.empty(m, np.int64)
+    rj = np.empty(m, np.int64)
+    for q in range(m):
+        ri[q], rj[q] = oi[q], oj[q]
+    return ri, rj
