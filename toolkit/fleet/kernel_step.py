@@ -32,8 +32,8 @@ DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 # kernel_pairs.py changes, or a stale compiled kernel is loaded. Revision 2: ``wrap`` skips fmod for |z| < 2 pi;
 # 3: references and the law without arrays per robot (numba reference-counted them: a quarter of the time);
 # 4: the latch search inlined; 5: the summary rows from the counter si[9] (a buffer spans calls); 6: the law's
-# sin and cos of theta_e side by side (one sincos).
-KERNEL_REVISION = 6
+# sin and cos of theta_e side by side (one sincos); 7: pairs beyond the two fastest robots' reach skipped first.
+KERNEL_REVISION = 7
 
 # Integer settings (``ip``) and float settings (``fp``): indices.
 # ip: 0 n, 1 coordination (0 none, 1 ranks, 2 rules, 3 planned), 2 camera, 3 noisy, 4 d, 5 all latencies d,
@@ -366,7 +366,18 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
             ncont = si[4]
             newc = 0
             anyc = False
+            # A pair beyond the reach of the two fastest robots is beyond its own (each operation below is
+            # monotone, so the bound holds in floats too): skipped before its own reach is computed.
+            vtop = 0.0
+            for r in range(n):
+                av_ = abs(va[r])
+                if av_ > vtop or av_ != av_:
+                    vtop = av_ if av_ == av_ else math.inf
+            far_all = (D + (vtop + vtop) * T + 1e-12) * (1.0 + 1e-9)
+            far_all *= far_all
             for p in range(npairs):
+                if not hk[p] and d2t[p] > far_all:
+                    continue
                 a, b = pairs[0, p], pairs[1, p]
                 reach = (abs(va[a]) + abs(va[b])) * T + 1e-12
                 if not hk[p]:
