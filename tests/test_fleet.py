@@ -222,3 +222,21 @@ def test_theta_ref_follows_the_clock_through_turns_on_the_spot():
     r = int(np.flatnonzero(turning.any(axis=0))[0])
     k = np.flatnonzero(turning[:, r])
     assert np.ptp(res.theta_ref[k, r]) > 0.5 and np.ptp(s[k, r]) < 1e-9
+
+
+def test_waiting_for_good_on_a_tree_equals_the_dense_test():
+    """Deadlock detection of large fleets (candidates from a tree) keeps the dense ``hypot < reach`` test's answer."""
+    from toolkit.fleet.harness import _waiting_for_good
+
+    rng = np.random.default_rng(3)
+    n, reach = 3000, 0.25
+    x, y = rng.uniform(0, 20, n), rng.uniform(0, 20, n)
+    x[1::50], y[1::50] = x[::50] + reach, y[::50]  # neighbours at exactly the reach (as rounded): not near
+    x[2::50], y[2::50] = x[::50] + 0.5 * reach, y[::50]
+    held = rng.uniform(size=n) < 0.3
+    immobile = held | (rng.uniform(size=n) < 0.5)
+    got = _waiting_for_good(x, y, held, immobile, reach)
+    d = np.hypot(x[:, None] - x[None, :], y[:, None] - y[None, :])
+    near = (d < reach) & ~np.eye(n, dtype=bool)
+    want = [r for r in np.flatnonzero(held) if near[r].any() and np.all(immobile[near[r]])]
+    assert got == want and len(want) >= 10

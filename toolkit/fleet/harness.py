@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from toolkit.errors import ParameterError
 from toolkit.fleet import loop as _loop
@@ -474,10 +475,27 @@ def _deadlocked(setup, st, completed, names, t_end):
     done = st.tau >= setup.references.duration
     immobile = held | stopped | done
     reach = float(setup.diameter) + float(setup.gamma) + 2 * float(setup.controller.v_max) * float(setup.sample_time)
-    d = np.hypot(st.x[:, None] - st.x[None, :], st.y[:, None] - st.y[None, :])
-    near = (d < reach) & ~np.eye(n, dtype=bool)
-    out = [names[r] for r in np.flatnonzero(held) if near[r].any() and np.all(immobile[near[r]])]
-    return tuple(out)
+    return tuple(names[r] for r in _waiting_for_good(st.x, st.y, held, immobile, reach))
+
+
+def _waiting_for_good(x, y, held, immobile, reach):
+    """Held robots ``r`` with a robot nearer than ``reach`` (``hypot < reach``) and only immobile ones there."""
+    n = len(x)
+    if n <= 512 or not (np.isfinite(x).all() and np.isfinite(y).all()):
+        d = np.hypot(x[:, None] - x[None, :], y[:, None] - y[None, :])
+        near = (d < reach) & ~np.eye(n, dtype=bool)
+        return [r for r in np.flatnonzero(held) if near[r].any() and np.all(immobile[near[r]])]
+    # Large fleets: candidates from a tree (a radius widened past any rounding), then the same hypot test per row.
+    hr = np.flatnonzero(held)
+    cands = cKDTree(np.column_stack([x, y])).query_ball_point(np.column_stack([x[hr], y[hr]]), reach * (1 + 1e-9))
+    out = []
+    for r, c in zip(hr, cands):
+        c = np.asarray(c, dtype=np.intp)
+        c = c[c != r]
+        nb = c[np.hypot(x[r] - x[c], y[r] - y[c]) < reach]
+        if len(nb) and np.all(immobile[nb]):
+            out.append(r)
+    return out
 
 
 class _PairRecorder:
