@@ -58,18 +58,14 @@ def chunk_stats(vr, wr, v, w, ex, ey, rows, k0, prev, has_prev, T, a_ref_max, g,
     n = vr.shape[1]
     kx_const, kx_val, kth_const, kth_val = g[0] != 0.0, g[1], g[2] != 0.0, g[3]
     v_max, w_max, k_y = g[4], g[5], g[6]
-    top_v, top_w, top_a, top_b = out[0], out[1], out[2], out[3]
-    min_kx, min_kth, max_rate, e2x, rate_t = out[4], out[5], out[6], out[7], out[8]
-    e2y = np.zeros(n)
-    for r in range(n):  # sample by sample, robots inner: the buffers are read along their rows
-        top_v[r] = top_w[r] = top_a[r] = top_b[r] = max_rate[r] = -math.inf
-        min_kx[r] = min_kth[r] = math.inf
-        e2x[r] = 0.0
-        rate_t[r] = math.nan
+    # Fresh accumulators (no aliasing with the inputs), copied into ``out`` at the end; robots inner: the
+    # buffers are read along their rows. NaN (or inf * 0 of a constant gain) is detected by a running sum of
+    # ``value * 0``, branch free; the reduction is then left to NumPy.
+    tv, tw, ta, tb = np.full(n, -math.inf), np.full(n, -math.inf), np.full(n, -math.inf), np.full(n, -math.inf)
+    mx, mth, mr = np.full(n, math.inf), np.full(n, math.inf), np.full(n, -math.inf)
+    sx, sy, rt = np.zeros(n), np.zeros(n), np.full(n, math.nan)
+    nan = 0.0
     for j in range(rows):
-        gk = k0 + j  # a rate of the pair (gk - 1, gk), stamped as the loop's blocks stamp it
-        stamp = (gk - 1) * T if gk < block else gk * T - T
-        rated = j > 0 or has_prev
         for r in range(n):
             a = vr[j, r]
             b = wr[j, r]
@@ -88,33 +84,31 @@ def chunk_stats(vr, wr, v, w, ex, ey, rows, k0, prev, has_prev, T, a_ref_max, g,
                 kth -= kth_val
             c = abs(v[j, r])
             d = abs(w[j, r])
-            if a != a or b != b or c != c or d != d or kx != kx or kth != kth:
-                return False
-            if av > top_v[r]:
-                top_v[r] = av
-            if aw > top_w[r]:
-                top_w[r] = aw
-            if c > top_a[r]:
-                top_a[r] = c
-            if d > top_b[r]:
-                top_b[r] = d
-            if kx < min_kx[r]:
-                min_kx[r] = kx
-            if kth < min_kth[r]:
-                min_kth[r] = kth
-            if rated:
-                p = vr[j - 1, r] if j > 0 else prev[r]
-                rate = abs(a - p) / T
-                if rate > max_rate[r]:
-                    max_rate[r] = rate
-                if rate > a_ref_max and rate_t[r] != rate_t[r]:
-                    rate_t[r] = stamp
+            nan += (av + aw + c + d + kx + kth) * 0.0
+            tv[r] = av if av > tv[r] else tv[r]
+            tw[r] = aw if aw > tw[r] else tw[r]
+            ta[r] = c if c > ta[r] else ta[r]
+            tb[r] = d if d > tb[r] else tb[r]
+            mx[r] = kx if kx < mx[r] else mx[r]
+            mth[r] = kth if kth < mth[r] else mth[r]
             q = ex[j, r]
-            e2x[r] += q * q
+            sx[r] += q * q
             q = ey[j, r]
-            e2y[r] += q * q
+            sy[r] += q * q
+        if j > 0 or has_prev:
+            gk = k0 + j  # the rates of the pairs (gk - 1, gk), stamped as the loop's blocks stamp them
+            for r in range(n):
+                p = vr[j - 1, r] if j > 0 else prev[r]
+                rate = abs(vr[j, r] - p) / T
+                mr[r] = rate if rate > mr[r] else mr[r]
+                if rate > a_ref_max and rt[r] != rt[r]:
+                    rt[r] = (gk - 1) * T if gk < block else gk * T - T
+    if nan != 0.0:
+        return False
     for r in range(n):
-        e2x[r] += e2y[r]
+        out[0, r], out[1, r], out[2, r], out[3, r] = tv[r], tw[r], ta[r], tb[r]
+        out[4, r], out[5, r], out[6, r] = mx[r], mth[r], mr[r]
+        out[7, r], out[8, r] = sx[r] + sy[r], rt[r]
     return True
 
 
