@@ -19,8 +19,13 @@ SUMMARY_ROWS = 64  # = SummaryRecorder.BLOCK = OnlineCheck.BLOCK: kernel calls c
 
 
 def summary_rows(n: int) -> int:
-    """Samples per kernel call in summary mode: whole 64-sample blocks, about 2^18 values per buffer."""
-    return int(min(2048, max(SUMMARY_ROWS, SUMMARY_ROWS * ((1 << 18) // (SUMMARY_ROWS * max(n, 1))))))
+    """Samples per summary buffer: whole 64-sample blocks, about 2^15 values per row buffer.
+
+    Small enough that the six row buffers stay in cache between the kernel writing them and their reduction
+    (2048 rows at n = 100, 10 MB, made the run 15 % slower than 320 rows); at n = 10 a 60 s run still fits
+    one buffer, so it is reduced once.
+    """
+    return int(min(2048, max(SUMMARY_ROWS, SUMMARY_ROWS * ((1 << 15) // (SUMMARY_ROWS * max(n, 1))))))
 
 
 _F = np.float64
