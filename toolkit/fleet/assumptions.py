@@ -392,6 +392,34 @@ def _online_hypotheses(ctrl):
     return hit
 
 
+_EVALUATORS: dict = {}  # controller -> (hypotheses, evaluators, monotone flags): built once per process
+
+
+def _online_evaluators(ctrl):
+    """The non-trivial hypotheses of ``ctrl``, their evaluators and whether each is downward closed (cached).
+
+    Each relation is lambdified once (``Hypothesis.holds_at`` keys its cache by ``sp.srepr`` on every call, 20-30 us
+    per flush at n = 10): the same NumPy comparison, the same booleans. Relations whose truth shrinks as |v_ref|
+    and |omega_ref| grow (each enters once, linearly) are checked at each robot's largest |v_ref|, |omega_ref| of
+    a block first; only the robots failing there are checked sample by sample (floating-point evaluation is
+    monotone there too, so the first violations are the same).
+    """
+
+    def build():
+        hyps = _online_hypotheses(ctrl)
+        return hyps, tuple(_holds_evaluator(h) for h in hyps), tuple(_downward_closed(h.relation) for h in hyps)
+
+    try:
+        hit = _EVALUATORS.get(ctrl)
+    except TypeError:  # an unhashable controller: no cache
+        return build()
+    if hit is None:
+        if len(_EVALUATORS) > 64:
+            _EVALUATORS.clear()
+        hit = _EVALUATORS[ctrl] = build()
+    return hit
+
+
 def _downward_closed(rel) -> bool:
     """Whether ``rel`` holding at ``(|v_ref|, |omega_ref|) = (a, b)`` implies it at every smaller pair (in floats).
 
@@ -496,14 +524,7 @@ class OnlineCheck:
         self.ctrl, self.T, self.a_ref_max = ctrl, T, a_ref_max
 
         # identities (the complement schedule meets (18b), (18c) with equality) need no evaluation per block
-        self.hypotheses = _online_hypotheses(ctrl)
-        # Each relation lambdified once here (``Hypothesis.holds_at`` keys its cache by ``sp.srepr`` on every call,
-        # 20-30 us per flush at n = 10): the same NumPy comparison, the same booleans.
-        self._holds = tuple(_holds_evaluator(h) for h in self.hypotheses)
-        # Relations whose truth shrinks as |v_ref| and |omega_ref| grow (each enters once, linearly): checked at each
-        # robot's largest |v_ref|, |omega_ref| of a block first; only the robots failing there are checked sample by
-        # sample (floating-point evaluation is monotone there too, so the first violations are the same).
-        self._monotone = tuple(_downward_closed(h.relation) for h in self.hypotheses)
+        self.hypotheses, self._holds, self._monotone = _online_evaluators(ctrl)
         inf = np.full(n, np.inf)
         self.max_abs_v_ref, self.max_abs_w_ref = np.zeros(n), np.zeros(n)
         self.max_abs_v, self.max_abs_w = np.zeros(n), np.zeros(n)
@@ -547,6 +568,8 @@ class OnlineCheck:
             if self._k == self.BLOCK:
                 self._flush()
 
+    RATE = "v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)"
+
     def _flag(self, name, mask, t, cols=None):
         any_ = mask.any(axis=0)
         if any_.any():
@@ -579,7 +602,7 @@ class OnlineCheck:
         if len(seq) > 1:
             rate = np.abs(np.diff(seq, axis=0)) / self.T
             np.maximum(self.max_rate, rate.max(axis=0), out=self.max_rate)
-            self._flag("v_ref uniformly continuous (|dv_ref/dt| <= a_ref_max)", rate > self.a_ref_max, t_rate)
+            self._flag(self.RATE, rate > self.a_ref_max, t_rate)
         self.prev = vr[-1].copy()
         for h, f, mono in zip(self.hypotheses, self._holds, self._monotone):
             if not mono:

@@ -87,6 +87,12 @@ def warm():
     pk = pack(lp, st0, K)
     pk.pairs = np.array(np.triu_indices(lp.n, k=1), np.int64)
     advance(pk.ip, pk.fp, pk.P, _consts(pk), pk.S, pk.E, (pk.full, pk.flags), pk.O, 0, 1)
+    from toolkit.fleet.kernel_summary import STATS_ROWS, chunk_stats  # (the grid compiles at a first large fleet)
+
+    z = np.zeros((1, lp.n))
+    chunk_stats(
+        z, z, z, z, z, z, 1, 0, z[0], False, 0.04, 1.0, _gain_table(lp.controller), 64, np.empty((STATS_ROWS, lp.n))
+    )
     dt = time.perf_counter() - t0
     if not _STATE["loaded"]:
         _STATE.update(loaded=True, load_s=dt, cold=not cached)
@@ -249,9 +255,55 @@ def _noise_block(seed, b, block, n):
     return gen.standard_normal((block, 3, n))
 
 
-def _feed_summary(rec, O, rows):
-    """Give ``rows`` kernel rows to a SummaryRecorder exactly as ``rows`` calls of ``record`` would."""
-    rec.online.update_block(O[0][:rows, 0], O[1][:rows], O[2][:rows], O[3][:rows], O[4][:rows])
+def _gain_table(ctrl):
+    """``chunk_stats``'s gain constants of a Kostic2009 (``Kostic2009.gains``' operands)."""
+    from toolkit.controllers.base import ConstantGain
+
+    kx_c, kth_c = isinstance(ctrl.k_x, ConstantGain), isinstance(ctrl.k_theta, ConstantGain)
+    kx = float(ctrl.k_x.value) if kx_c else float(ctrl.k_x.margin)
+    kth = float(ctrl.k_theta.value) if kth_c else float(ctrl.k_theta.margin)
+    vals = (float(kx_c), kx, float(kth_c), kth, float(ctrl.v_max), float(ctrl.omega_max), float(ctrl.k_y))
+    return np.array(vals)
+
+
+def _feed_summary(rec, O, rows, k0, gains=None):
+    """Give ``rows`` kernel rows (samples ``k0 ..``) to a SummaryRecorder exactly as ``rows`` calls of ``record`` would.
+
+    With ``gains`` (:func:`_gain_table`), the reductions are compiled (:func:`kernel_summary.chunk_stats`, one pass
+    and a few NumPy calls per chunk, not per 64-sample block); a chunk holding a NaN is reduced by NumPy.
+    """
+    on = rec.online
+    if gains is not None:
+        from toolkit.fleet.kernel_summary import STATS_ROWS, chunk_stats, merge_chunk
+
+        on._flush()
+        n = O[1].shape[1]
+        prev = on.prev if on.prev is not None else np.zeros(n)
+        out = np.empty((STATS_ROWS, n))
+        ok = chunk_stats(
+            O[1],
+            O[2],
+            O[3],
+            O[4],
+            O[5],
+            O[6],
+            rows,
+            k0,
+            prev,
+            on.prev is not None,
+            on.T,
+            on.a_ref_max,
+            gains,
+            on.BLOCK,
+            out,
+        )
+        if ok:
+            merge_chunk(on, O[0][:rows, 0], O[1][:rows], O[2][:rows], out, k0)
+            rec._flush()
+            rec.e2 += out[7]
+            rec.count += rows
+            return
+    on.update_block(O[0][:rows, 0], O[1][:rows], O[2][:rows], O[3][:rows], O[4][:rows])
     a = 0
     while a < rows:
         m = rec._m
@@ -267,6 +319,7 @@ def _feed_summary(rec, O, rows):
 def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=True):
     """:func:`toolkit.fleet.loop.run` on the compiled kernel (same arguments, same returns)."""
     from toolkit.fleet.collisions import Collision
+    from toolkit.fleet.kernel_grid import grid_pairs
     from toolkit.fleet.kernel_pack import grow_events, pack
     from toolkit.fleet.kernel_step import BUFFERS, MEASURED, REBUILD, STOPPED, advance
     from toolkit.fleet.loop import FleetState, Status
@@ -279,6 +332,7 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
     full = next((r for r in recorders if type(r) is FullRecorder), None)
     summ = next((r for r in recorders if type(r) is SummaryRecorder), None)
     pr = next((r for r in recorders if type(r).__name__ == "_PairRecorder"), None)
+    gains = _gain_table(lp.controller) if summ is not None else None
     pk = pack(lp, st0, K, full=full, summary=summ is not None, pair_rows=None if pr is None else pr.PD)
     pk.ip[17] = int(bool(stop_on_collision))
     n = lp.n
@@ -292,7 +346,12 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
         pk.S[6][0], pk.S[6][1] = pose[0], pose[1]
         grow_events(pk, max(pk.pairs.shape[1], pk.mpairs.shape[1]))
 
-    set_pairs(*nbrs.update(pose[0].copy(), pose[1].copy()))
+    def rebuild():  # the true list: the compiled grid (the kd-tree's pairs in the same order) on finite positions
+        x, y = pose[0].copy(), pose[1].copy()
+        finite = bool(np.isfinite(x).all() and np.isfinite(y).all())
+        set_pairs(*nbrs.update(x, y, grid_pairs if finite else None))
+
+    rebuild()
     if pk.ip[22]:  # every pair is a candidate: the measured list is the true one (NeighbourList below brute)
         pk.mpairs = pk.pairs
     status, reason = None, ""
@@ -308,20 +367,20 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
                     pk.S[7][:] = _noise_block(pk.seed, b, block, n)
                     si[7], noise_b = b * block, b
                 end = min(end, (b + 1) * block)
-            if summ is not None:
-                rows_o = pk.O[1].shape[0]
-                end = min(end, (k // rows_o + 1) * rows_o)
+            if summ is not None:  # the summary buffer fills across calls (rebuilds): reduced once it is full
+                end = min(end, int(si[9]) + pk.O[1].shape[0])
             if progress is not None:
                 end = min(end, next_progress + 1)
             code, kk = advance(pk.ip, pk.fp, pk.P, _consts(pk), pk.S, pk.E, (pk.full, pk.flags), pk.O, k, end)
-            if summ is not None and kk > k:
-                _feed_summary(summ, pk.O, kk - k)
             k = kk
+            if summ is not None and k - si[9] == pk.O[1].shape[0]:
+                _feed_summary(summ, pk.O, k - int(si[9]), int(si[9]), gains)
+                si[9] = k
             if progress is not None and k > next_progress:
                 progress(next_progress, K)
                 next_progress += 250
             if code == REBUILD:
-                set_pairs(*nbrs.update(pose[0].copy(), pose[1].copy()))
+                rebuild()
             elif code == MEASURED:
                 W = pk.S[8]
                 i, j = lp.measured_neighbours(W[0].copy(), W[1].copy())
@@ -337,6 +396,9 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
         if not catch:
             raise
         status, reason = Status.ABORTED, f"interrupted at t = {k * lp.T:.2f} s (KeyboardInterrupt)"
+    if summ is not None and k > si[9]:  # the last rows (and those of a stopped or interrupted run)
+        _feed_summary(summ, pk.O, k - int(si[9]), int(si[9]), gains)
+        si[9] = k
     # The loop's memories, rebuilt from the kernel's arrays.
     lkeys, llow, ckeys, coll_ij, coll_f, dec_i, dec_t, best_f, best_ij = pk.E
     best = (np.inf, (), 0.0)
