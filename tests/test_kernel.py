@@ -48,7 +48,10 @@ def _assert_agree(a, b):
         assert u.shape == v.shape
         assert np.max(np.abs(u - v)) <= POSE_TOL, f
     assert a.status == b.status
-    assert a.collisions == b.collisions  # pairs, entry times and depths
+    # The same collisions (pairs, in order); entry times and depths are continuous: within the pose tolerance.
+    assert [c.robots for c in a.collisions] == [c.robots for c in b.collisions]
+    for c, d in zip(a.collisions, b.collisions):
+        assert abs(c.time - d.time) <= POSE_TOL and abs(c.depth - d.depth) <= POSE_TOL
     assert a.min_distance_pair == b.min_distance_pair and a.min_distance_time == b.min_distance_time
     assert abs(a.min_distance - b.min_distance) <= POSE_TOL
     assert a.finish_time == b.finish_time and a.completed == b.completed

@@ -91,3 +91,14 @@ def test_perfect_sensor_is_the_identity_without_copies():
 def test_bad_sensor_parameters(kw, msg):
     with pytest.raises(ParameterError, match=msg):
         CameraSensor(**kw)
+
+
+def test_noise_blocks_are_independent_streams():
+    """Consecutive noise blocks share no values (with counter=b, block b + 1 was block b shifted by four draws)."""
+    from toolkit.fleet.sensing import noise_generator
+
+    for seed in (0, 5, 2009):
+        blocks = [noise_generator(seed, b).standard_normal(1024) for b in range(4)]
+        for a, c in zip(blocks, blocks[1:]):
+            assert not np.intersect1d(a, c).size
+        assert np.array_equal(blocks[2], noise_generator(seed, 2).standard_normal(1024))  # a pure function of (seed, b)

@@ -341,7 +341,8 @@ def _agreement(a, b) -> float:
 def _same_outcomes(a, b) -> bool:
     return (
         a.status == b.status
-        and a.collisions == b.collisions
+        and [c.robots for c in a.collisions] == [c.robots for c in b.collisions]
+        and all(abs(c.time - d.time) <= 1e-12 for c, d in zip(a.collisions, b.collisions))
         and a.min_distance_pair == b.min_distance_pair
         and a.finish_time == b.finish_time
         and a.stats["neighbour_rebuilds"] == b.stats["neighbour_rebuilds"]

@@ -251,8 +251,9 @@ def _consts(pk):
 
 
 def _noise_block(seed, b, block, n):
-    gen = np.random.Generator(np.random.Philox(key=int(seed), counter=b))
-    return gen.standard_normal((block, 3, n))
+    from toolkit.fleet.sensing import noise_generator
+
+    return noise_generator(seed, b).standard_normal((block, 3, n))
 
 
 def _gain_table(ctrl):

@@ -21,7 +21,17 @@ import numpy as np
 from toolkit._validate import nonnegative
 from toolkit.errors import ParameterError
 
-__all__ = ["Sensor", "PerfectSensor", "CameraSensor"]
+__all__ = ["Sensor", "PerfectSensor", "CameraSensor", "noise_generator"]
+
+
+def noise_generator(seed: int, block: int) -> np.random.Generator:
+    """The generator of noise block ``block`` of stream ``seed``: Philox keyed by the seed, the block in word 1.
+
+    Philox advances word 0 of its 256-bit counter once per four draws, so ``counter=b`` would start
+    block ``b + 1`` four values into block ``b`` (consecutive blocks would repeat one sequence, shifted).
+    With the block in word 1 the blocks are 2^66 values apart: independent streams.
+    """
+    return np.random.Generator(np.random.Philox(key=int(seed), counter=[0, int(block), 0, 0]))
 
 
 @runtime_checkable
@@ -103,8 +113,7 @@ class CameraSensor:
         b = k // block
         if cache[0] != b:
             # Counter-based: block b of the stream is a pure function of (seed, b).
-            gen = np.random.Generator(np.random.Philox(key=int(self.seed), counter=b))
-            cache = (b, gen.standard_normal((block, 3, n)))
+            cache = (b, noise_generator(self.seed, b).standard_normal((block, 3, n)))
         return cache, cache[1][k - b * block]
 
     def measure(self, memory, k, x, y, theta):
