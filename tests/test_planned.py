@@ -263,3 +263,35 @@ def test_a_stopped_robot_freezes_its_clock_and_holds_the_robots_behind():
     k = int(round(20.0 / sc.sample_time))
     assert np.all(p.clock_rates[k + 1 :, 0] == 0.0)  # A's reference stops with A
     assert set(p.held_for_good) == {1, 2} and np.isnan(p.finish_time[[0, 1, 2]]).all()
+
+
+def _crossing_dict(faults=None):
+    robots = []
+    for k, (x0, y0, th) in enumerate(((-0.8, 0.0, 0.0), (0.0, -0.8, 90.0))):
+        r = {
+            "name": "AB"[k],
+            "path": {"start": [x0, y0, th], "segments": [{"line": 1.6}]},
+            "profile": {"constant": 0.08, "a_max": 0.05},
+        }
+        if faults and k == 0:
+            r["faults"] = faults
+        robots.append(r)
+    return {
+        "name": "crossing",
+        "robot": {"diameter": 0.07, "v_max": 0.1, "omega_max": 2.0},
+        "sample_time": 0.04,
+        "duration": 60.0,
+        "coordination": {"enabled": True, "method": "planned"},
+        "robots": robots,
+    }
+
+
+def test_a_blind_robot_keeps_fixed_hold_points_and_the_wider_margins():
+    """A robot with a declared blind fault may leave its tube, so its zones get no moving hold point and the
+    fixed hold point's braking (2 v^2 / a) and fleet-wide release ramp; without the fault the zone moves."""
+    plain = plan_for(scenario_from_dict(_crossing_dict(), source="x").setup())
+    blind = plan_for(scenario_from_dict(_crossing_dict([{"at": 5.0, "blind": 2.0}]), source="x").setup())
+    assert [d.advance is not None for d in plain.decisions] == [True]
+    assert [d.advance for d in blind.decisions] == [None]
+    assert np.all(blind.gamma_z >= 2 * 0.08**2 / 0.05 - 1e-12) and np.all(blind.gamma_z > plain.gamma_z)
+    assert np.all(blind.ramp >= plain.ramp)

@@ -374,8 +374,9 @@ SEARCH_MAX_ROBOTS = 32  # larger fleets keep the rules' order (each evaluation i
 class _Timing:
     """Stopping lengths, release ramps and moving hold points of a set of decisions (see :func:`plan`)."""
 
-    def __init__(self, references, v_top, a_brake, gamma, ramp_length):
+    def __init__(self, references, v_top, a_brake, gamma, ramp_length, fixed=frozenset()):
         self.refs, self.v_top, self.a, self.gamma, self.l = references, v_top, a_brake, gamma, ramp_length
+        self.fixed = fixed  # robots whose zones keep the fixed hold point
 
     def __call__(self, decisions):
         if not len(decisions):
@@ -391,12 +392,20 @@ class _Timing:
             np.minimum(np.minimum(self.l, 2.0 * v_top[lo] * v_top[hi] / a_brake[lo]), self.refs.length[hi] - b_hi),
             1e-6,
         )
+        fixed = np.array([d.hi in self.fixed or d.lo in self.fixed for d in decisions], dtype=bool)
+        if fixed.any():
+            # A robot that may leave its tube: the wider margins of a fixed hold point, braking over 2 v^2 / a
+            # and the fleet-wide release ramp (room for a robot that lags its reference, not a proof).
+            gamma_z = np.where(fixed, np.maximum(gamma_z, 2.0 * v_top[lo] ** 2 / a_brake[lo]), gamma_z)
+            ramp = np.where(fixed, np.maximum(np.minimum(self.l, self.refs.length[hi] - b_hi), 1e-6), ramp)
         # lo's hold point follows hi through the zone (moving_hold) at a slope that keeps the release within
         # lo's acceleration: d v_lo / dt <= v_lo (2 / gamma_Z) slope v_hi <= a_lo.
         slope = np.minimum(1.0, a_brake[lo] * gamma_z / (2.0 * v_top[lo] * np.maximum(v_top[hi], 1e-12)))
         decisions = tuple(
-            d if d.hold or d.zone.near_i is None else replace(d, advance=moving_hold(d.zone, d.hi, float(c)))
-            for d, c in zip(decisions, slope)
+            d
+            if d.hold or d.zone.near_i is None or f
+            else replace(d, advance=moving_hold(d.zone, d.hi, float(c)))
+            for d, c, f in zip(decisions, slope, fixed)
         )
         return decisions, gamma_z, ramp
 
@@ -455,7 +464,10 @@ def plan(
     decisions, graph, conflicts = order_zones(
         references, zones, np.asarray(tie_rank), ramp_length=ramp_length, ranks=ranks
     )
-    timing = _Timing(references, v_top, a_brake, gamma, ramp_length)
+    # A robot with a declared blind fault may leave its tube (it drives on stale measurements): its zones keep
+    # the fixed hold point, which keeps the zone's whole stretch between the two, not only the tubes' margin.
+    blind = frozenset(f.robot for f in faults.faults if f.kind == "blind") if faults is not None else frozenset()
+    timing = _Timing(references, v_top, a_brake, gamma, ramp_length, blind)
     if ranks is None and search and len(decisions) and references.n <= SEARCH_MAX_ROBOTS:
         length = references.length
         flippable = [
