@@ -92,3 +92,16 @@ def test_the_searched_plan_of_the_crossroad_is_acyclic_and_not_slower():
             if indeg[v] == 0:
                 ready.append(v)
     assert seen == len(nodes)
+
+
+def test_the_search_stops_at_the_bound():
+    """Once the makespan reaches a bound no order can beat, no further table is evaluated."""
+    ds = (_D(0, 1), _D(2, 1), _D(3, 1))
+    calls = []
+
+    def evaluate(d):
+        calls.append(1)
+        return _finish_of([3.0, 2.0, 1.0])(d)
+
+    _, rep = improve_order(ds, [True] * 3, evaluate, lambda t: True, bound=16.0)
+    assert rep.evaluations == 1 and len(calls) == 1 and rep.makespan == 16.0

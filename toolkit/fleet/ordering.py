@@ -60,7 +60,7 @@ def _better(a, b, tol=1e-9):
     return abs(a[0] - b[0]) <= tol and a[1] < b[1] - tol
 
 
-def improve_order(decisions, flippable, evaluate, acyclic, max_evals: int = 8):
+def improve_order(decisions, flippable, evaluate, acyclic, max_evals: int = 8, bound: float = -np.inf):
     """Reverse single decisions while the planned makespan shrinks.
 
     Parameters
@@ -75,6 +75,8 @@ def improve_order(decisions, flippable, evaluate, acyclic, max_evals: int = 8):
         ``acyclic(decisions) -> bool``: does the event precedence graph stay acyclic?
     max_evals : int
         Most clock tables to evaluate (the rules' own included).
+    bound : float
+        A makespan no order can beat [s] (the uncoordinated one): the search stops once it is reached.
 
     Returns
     -------
@@ -88,7 +90,7 @@ def improve_order(decisions, flippable, evaluate, acyclic, max_evals: int = 8):
     score, evals, flips = _score(finish), 1, 0
     first = score
     improved = bool(cand)
-    while improved and evals < max_evals:
+    while improved and evals < max_evals and score[0] > bound:
         improved = False
         last = int(np.argmax(np.where(np.isfinite(finish), finish, -np.inf)))
         # Moves: first the robot that finishes last goes first through every zone where it waits (one move),

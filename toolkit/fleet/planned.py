@@ -492,7 +492,9 @@ def plan(
                     g.add(q, d.hi, d.lo)
             return True
 
-        decisions, _ = improve_order(decisions, flippable, evaluate, acyclic)
+        # No order finishes before the uncoordinated references do (on the search's grid, one step late at most).
+        bound = float(np.max(references.start_time + references.duration)) + T_c + 1e-9
+        decisions, _ = improve_order(decisions, flippable, evaluate, acyclic, bound=bound)
         graph = _Precedence(references, zones, ramp_length)
         for q, d in enumerate(decisions):
             if not d.hold:
