@@ -295,3 +295,18 @@ def test_a_blind_robot_keeps_fixed_hold_points_and_the_wider_margins():
     assert [d.advance for d in blind.decisions] == [None]
     assert np.all(blind.gamma_z >= 2 * 0.08**2 / 0.05 - 1e-12) and np.all(blind.gamma_z > plain.gamma_z)
     assert np.all(blind.ramp >= plain.ramp)
+
+
+@pytest.mark.slow
+def test_the_planned_crossroad_finishes_within_1_2_of_feedback_and_ahead_of_barrier_certificates():
+    """Issue 21, item 3: behind fixed hold points the planned crossroad6 took 37.1-37.5 s (1.26-1.28x the
+    feedback run's 29.4 s; the Robotarium's barrier certificates 40.9 s). Moving hold points and the order search
+    bring it within 1.2x, certified and collision-free."""
+    sc = load_scenario("crossroad6")
+    fb = simulate(replace(sc, method="feedback").setup())
+    setup = replace(sc, method="planned").setup()
+    pl = simulate(setup)
+    m_fb, m_pl = max(fb.finish_time.values()), max(pl.finish_time.values())
+    assert not pl.collisions and all(pl.completed.values())
+    assert m_pl <= 1.2 * m_fb and m_pl < 40.9
+    assert analyse(setup, "planned").verdict is Verdict.CERTIFIED
