@@ -47,7 +47,7 @@ def test_penalty_is_a_product_over_all_higher_robots():
     assert factor[1] == 1.0 and factor[2] == 1.0  # the 1-2 pair is out of reach
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=30, deadline=None, derandomize=True)
 @given(st.integers(70, 400), st.integers(0, 10**6))
 def test_neighbour_list_finds_every_pair_in_reach(n, seed):
     rng = np.random.default_rng(seed)
@@ -130,7 +130,7 @@ def test_finished_robots_are_obstacles_not_competitors(remaining, lower_expected
     assert lower[0] == lower_expected and r.decisions[-1][3] == rule
 
 
-@settings(max_examples=15, deadline=None)
+@settings(max_examples=15, deadline=None, derandomize=True)
 @given(st.lists(st.floats(-0.02, 0.02), min_size=20, max_size=60), st.integers(0, 10**6))
 def test_noise_around_gamma_cannot_re_rank_a_pair(noise, seed):
     # A pair jitters around Delta = gamma with pose noise up to 2 cm, and the rule inputs flip every sample:
@@ -255,3 +255,236 @@ def test_sorted_membership_is_isin():
         table = np.unique(rng.integers(0, 60, size)).astype(np.int64)
         keys = rng.integers(-3, 65, 50).astype(np.int64)
         assert np.array_equal(_member(keys, table), np.isin(keys, table))
+
+
+# ---------------------------------------------------------------- the Verlet rebuild threshold, exactly at skin / 2
+def test_the_list_is_rebuilt_exactly_when_a_robot_has_moved_skin_over_2():
+    # skin / 2 = 5/16 and a (3/16, 4/16) step is 5/16 long: all values dyadic, so the comparison is exact.
+    nb = NeighbourList(reach=1.0, skin=0.625, brute_force_below=0)
+    x, y = np.array([0.0, 4.0, 8.0]), np.array([0.0, 0.0, 0.0])
+    nb.update(x, y)
+    assert nb.rebuilds == 1
+    step = np.array([0.0, 0.1875, 0.0]), np.array([0.0, 0.25, 0.0])  # only robot 1 (not the first) moves
+    below = np.nextafter(0.25, 0.0)
+    nb.update(x + step[0], y + np.array([0.0, below, 0.0]))  # just under 5/16: the list is still valid
+    assert nb.rebuilds == 1
+    nb.update(x + step[0], y)  # 3/16 alone (the x part): no rebuild either
+    assert nb.rebuilds == 1
+    nb.update(x + step[0], y + step[1])  # exactly 5/16: a pair may have closed by skin, rebuild
+    assert nb.rebuilds == 2
+    # the anchor moved with the rebuild: the same positions again are 0 away from it
+    nb.update(x + step[0], y + step[1])
+    assert nb.rebuilds == 2
+
+
+def test_a_robot_that_moves_far_is_listed_once_within_reach():
+    # Robot 1 approaches robot 0 from beyond reach + skin in steps of skin / 4: each pair inside reach is listed
+    # at every step (the invariant of the Verlet list), and the list is rebuilt every second step.
+    reach, skin = 0.5, 0.2
+    nb = NeighbourList(reach, skin, brute_force_below=0)
+    y = np.zeros(2)
+    rebuilt_at = []
+    for k in range(12):
+        x = np.array([0.0, 1.0 - k * skin / 4])
+        before = nb.rebuilds
+        i, j = nb.update(x, y)
+        if nb.rebuilds > before:
+            rebuilt_at.append(k)
+        if abs(x[1] - x[0]) < reach:
+            assert (0, 1) in set(zip(i.tolist(), j.tolist())), k
+        assert i.dtype == np.intp and j.dtype == np.intp
+    # displacement since the last anchor reaches skin / 2 every second step (k * skin / 4, float rounding aside)
+    assert rebuilt_at[0] == 0 and len(rebuilt_at) >= 5
+    assert all(b - a <= 3 for a, b in zip(rebuilt_at, rebuilt_at[1:]))
+
+
+def test_positions_updated_in_place_still_trigger_the_rebuild():
+    # The loop may move robots in place: the list must compare with a copy of the old positions.
+    nb = NeighbourList(reach=0.3, skin=0.1, brute_force_below=0)
+    x, y = np.array([0.0, 2.0]), np.array([0.0, 0.0])
+    i, j = nb.update(x, y)
+    assert len(i) == 0 and nb.rebuilds == 1  # no pair within reach + skin: empty, integer arrays
+    x += np.array([1.85, 0.0])  # robot 0 ends 0.15 from robot 1
+    i, j = nb.update(x, y)
+    assert nb.rebuilds == 2 and list(zip(i.tolist(), j.tolist())) == [(0, 1)]
+
+
+def test_below_the_brute_force_size_every_pair_is_a_candidate_without_a_tree():
+    rng = np.random.default_rng(3)
+    for n, brute in ((5, 6), (6, 6)):
+        nb = NeighbourList(reach=0.01, skin=0.01, brute_force_below=brute)
+        x, y = rng.uniform(0, 10, n), rng.uniform(0, 10, n)  # all pairs far apart
+        for k in range(2):
+            i, j = nb.update(x, y)
+            if n < brute:  # every pair, once, and the tree is never built
+                assert sorted(zip(i.tolist(), j.tolist())) == [(a, b) for a in range(n) for b in range(a + 1, n)]
+                assert nb.rebuilds == 0
+            else:  # n = brute: the tree, which finds no pair within 0.02, rebuilt after the 1 m move
+                assert len(i) == 0 and nb.rebuilds == k + 1
+            x = x + 1.0
+
+
+# ---------------------------------------------------------------- rules: an independent oracle and invariances
+def _oracle(p, th, rem, lane_angle, lane_width):
+    """Rules (i)-(iii) of Section IV from angles and complex numbers (not the code's dot products).
+
+    Returns (lower, rule) or None when the pair is within 1e-6 of a threshold (the rules flip there)."""
+    pi_, pj = complex(*p[0]), complex(*p[1])
+    hi, hj = np.exp(1j * th[0]), np.exp(1j * th[1])
+    rel = (pj - pi_) / hi  # p_j in robot i's frame: real part ahead, imaginary part to the left
+    rel_j = (pi_ - pj) / hj  # p_i in robot j's frame
+    dth = abs((th[1] - th[0] + math.pi) % (2 * math.pi) - math.pi)  # heading difference in [0, pi]
+    near = (
+        abs(dth - lane_angle) < 1e-6
+        or abs(abs(rel.imag) - lane_width) < 1e-6
+        or abs(rel.real) < 1e-6
+        or abs(rel.imag) < 1e-6
+        or abs(rel_j.imag) < 1e-6
+        or abs(rem[0] - rem[1]) < 1e-6
+    )
+    if near:
+        return None
+    if dth < lane_angle and abs(rel.imag) < lane_width:
+        return (0 if rel.real > 0 else 1), "no overtaking"  # (ii): the one behind yields
+    j_right, i_right = rel.imag < 0, rel_j.imag < 0
+    if j_right != i_right:  # (iii): the robot coming from the right goes first
+        return (0 if j_right else 1), "from the right"
+    return (1 if rem[0] < rem[1] else 0), "shorter remaining"
+
+
+pose = st.tuples(st.floats(-0.3, 0.3), st.floats(-0.3, 0.3), st.floats(-math.pi, math.pi))
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(pose, pose, st.floats(0.1, 5.0), st.floats(0.1, 5.0), st.floats(-math.pi, math.pi), st.floats(-2, 2))
+def test_rule_decisions_agree_with_an_oracle_and_are_invariant(a, b, rem_a, rem_b, rot, shift):
+    lane_angle, lane_width = math.radians(30.0), 0.07
+    p = [(a[0], a[1]), (b[0], b[1])]
+    th = [a[2], b[2]]
+    want = _oracle(p, th, (rem_a, rem_b), lane_angle, lane_width)
+    if want is None or math.hypot(a[0] - b[0], a[1] - b[1]) < 1e-3:
+        return
+
+    def decide(p, th, rem):
+        r = RulePriorities(("a", "b"), lane_angle=lane_angle, lane_width=lane_width)
+        x, y = np.array([q[0] for q in p]), np.array([q[1] for q in p])
+        lo = r.lower_of(np.array([0]), np.array([1]), x, y, np.array(th), np.array(rem), 0.0)
+        return int(lo[0]), r.decisions[-1][3]
+
+    assert decide(p, th, (rem_a, rem_b)) == want
+    # a rigid motion of the whole scene changes nothing
+    c, s = math.cos(rot), math.sin(rot)
+    moved = [(c * q[0] - s * q[1] + shift, s * q[0] + c * q[1] - shift) for q in p]
+    assert decide(moved, [t + rot for t in th], (rem_a, rem_b)) == want
+    # swapping the labels swaps the index of the robot that yields, and the rule stays (where the lateral offset
+    # is below the lane width from both robots' frames: see the xfail below for the asymmetric remainder)
+    swapped = _oracle(p[::-1], th[::-1], (rem_b, rem_a), lane_angle, lane_width)
+    if swapped is not None and (swapped[1] == "no overtaking") == (want[1] == "no overtaking"):
+        lo, rule = decide(p[::-1], th[::-1], (rem_b, rem_a))
+        assert (1 - lo, rule) == want
+
+
+@pytest.mark.parametrize("deg", [30.0, -30.0])
+def test_the_same_lane_angle_is_strict(deg):
+    # exactly 30 degrees apart is a crossing, not a lane (cos_rel > cos 30 deg fails at equality)
+    lower, rule = _decide(0.05, 0.0, math.radians(deg))
+    assert rule != "no overtaking"
+
+
+@pytest.mark.parametrize("deg", [-25.0, -29.0])
+def test_the_same_lane_angle_holds_on_both_sides(deg):
+    assert _decide(0.05, 0.0, math.radians(deg)) == (0, "no overtaking")
+
+
+def test_a_follower_ahead_of_the_other_makes_the_other_yield():
+    # b is behind a on a's lane: b yields, although b has more to go
+    assert _decide(-0.05, 0.01, 0.0, rem_i=2.0, rem_j=0.5) == (1, "no overtaking")
+
+
+def test_the_lane_width_holds_on_the_right_too():
+    # b 8 cm to the right of a's lane (beyond D): a crossing where b comes from a's right, so a yields
+    assert _decide(0.05, -0.08, 0.0) == (0, "from the right")
+    assert _decide(0.05, -0.06, 0.0) == (0, "no overtaking")
+
+
+def test_a_partial_tie_break_ranks_listed_robots_first_then_file_order():
+    r = RulePriorities(("a", "b", "c"), lane_width=0.07, tie_break=("c",))
+    # ranks: c (listed) first, then a, b in file order. Each pair head-on with equal remaining paths: a tie.
+    got = []
+    for i, j in ((0, 1), (0, 2), (1, 2)):
+        x, y, th = np.zeros(3), np.zeros(3), np.zeros(3)
+        x[j], th[j] = 0.15, math.pi
+        got.append(int(r.lower_of(np.array([i]), np.array([j]), x, y, th, np.full(3, 2.0), 0.0)[0]))
+    assert got == [1, 0, 1]  # a-b: b yields; a-c: a yields; b-c: b yields
+    assert [d[3] for d in r.decisions] == ["tie broken by tie_break"] * 3
+
+
+def test_latched_decisions_map_to_their_own_pairs_whatever_the_order():
+    # Four robots; pairs (0, 3) and (1, 2) would share a key under i + j: each keeps its own decision.
+    r = RulePriorities(("a", "b", "c", "d"), lane_width=0.07)
+    x, y = np.array([0.0, 1.0, 1.15, 0.15]), np.array([0.0, 0.0, 0.0, 0.0])
+    th = np.array([0.0, 0.0, math.pi, math.pi])  # both pairs head-on
+    first = r.lower_of(np.array([0]), np.array([3]), x, y, th, np.array([1.0, 1.0, 2.0, 3.0]), 0.0)
+    assert first.tolist() == [3]  # a has less to go: d yields
+    # now both pairs, given in the reverse key order, with the remaining distances of (0, 3) flipped
+    lower = r.lower_of(np.array([1, 0]), np.array([2, 3]), x, y, th, np.array([3.0, 1.0, 2.0, 1.0]), 0.04)
+    assert lower.tolist() == [2, 3]  # (1, 2) decided now (b has less to go: c yields); (0, 3) latched
+    assert [(d[1], d[2]) for d in r.decisions] == [("d", "a"), ("c", "b")]
+    again = r.lower_of(np.array([0, 1]), np.array([3, 2]), x, y, th, np.array([9.0, 9.0, 1.0, 1.0]), 0.08)
+    assert again.tolist() == [3, 2] and len(r.decisions) == 2
+
+
+def test_a_pair_that_left_the_encounter_is_decided_afresh_on_its_return():
+    # D = 1/16, gamma = 1/8, hysteresis gamma / 2 = 1/16: centre distances are dyadic, Delta exact.
+    r = rules()
+    i, j = np.array([0]), np.array([1])
+    th = np.array([0.0, math.pi])
+    D, gamma = 0.0625, 0.125
+
+    def step(gap, rem):
+        return int(rule_lower(r, i, j, np.array([0.0, gap]), np.zeros(2), th, np.array(rem), 0.0, D, gamma)[0])
+
+    step(0.125, (3.0, 1.0))  # Delta = 1/16 < gamma: decided, robot 1 (less to go) first
+    assert [d[1] for d in r.decisions] == ["1"]
+    step(0.25 - 2**-20, (1.0, 3.0))  # Delta just under gamma + h: still the same encounter
+    assert len(r.decisions) == 1
+    step(0.25, (1.0, 3.0))  # Delta = gamma + h exactly: the encounter ends, the decision is forgotten
+    step(0.22, (1.0, 3.0))  # back inside gamma + h but not inside gamma: not an encounter yet
+    assert len(r.decisions) == 1
+    step(0.125, (1.0, 3.0))  # a new encounter, decided on the new inputs
+    assert [d[1] for d in r.decisions] == ["1", "2"]
+
+
+def test_the_default_hysteresis_is_half_gamma():
+    # the same walk with hysteresis given explicitly as gamma / 2 and as 0 (which ends the encounter at gamma)
+    th = np.array([0.0, math.pi])
+    i, j = np.array([0]), np.array([1])
+    for h, n in ((None, 1), (0.0625, 1), (0.0, 2)):
+        r = rules()
+        for gap, rem in ((0.125, (3.0, 1.0)), (0.19, (1.0, 3.0)), (0.125, (1.0, 3.0))):
+            rule_lower(r, i, j, np.array([0.0, gap]), np.zeros(2), th, np.array(rem), 0.0, 0.0625, 0.125, h)
+        assert len(r.decisions) == n, h
+
+
+def test_penalty_factor_is_one_out_of_reach_and_zero_in_contact():
+    x, y = np.array([0.0, 0.05, 3.0, 3.2]), np.zeros(4)
+    i, j = np.array([0, 2]), np.array([1, 3])
+    factor, delta = coordination_penalty(x, y, 0.07, 0.1, i, j, np.array([1, 3]), 4)
+    assert delta[0] == pytest.approx(-0.02) and factor[1] == 0.0  # overlapping: delta_gamma = 0, stop
+    assert delta[1] == pytest.approx(0.13) and factor[3] == 1.0  # beyond gamma: not penalised
+    assert factor[0] == factor[2] == 1.0  # the higher robots of the pairs never are
+
+
+@pytest.mark.xfail(strict=True, reason="the lateral offset is measured across robot i's heading only (finding)")
+def test_same_lane_does_not_depend_on_which_robot_is_i():
+    # a at the origin heading 1.5 rad, b 0.25 m north heading 1.0 rad (0.5 rad < 30 deg apart): across a's heading
+    # b is 1.8 cm off (a lane), across b's heading a is 13.5 cm off (not a lane). The pair's rule then depends on
+    # the order of the pair, i.e. on the robots' file order.
+    def rule(p, th):
+        r = RulePriorities(("a", "b"), lane_width=0.07)
+        x, y = np.array([q[0] for q in p]), np.array([q[1] for q in p])
+        r.lower_of(np.array([0]), np.array([1]), x, y, np.array(th), np.array([1.0, 2.0]), 0.0)
+        return r.decisions[-1][3]
+
+    p, th = [(0.0, 0.0), (0.0, 0.25)], [1.5, 1.0]
+    assert rule(p, th) == rule(p[::-1], th[::-1])

@@ -1,0 +1,225 @@
+"""Side conditions of the proof claims (issue 22, item 4): each negative case violates exactly one of them.
+
+The cases and the verdicts the mathematics demands are in tests/data/side_conditions.py. Each is run through
+the one claim that decides its side condition (fast: no whole Theorem 1 run). Soundness is asserted for
+every case: a claim whose condition is violated is never "holds", and the named check is never proved.
+Where the checker is weaker than the mathematics (it says "checked numerically" where a counterexample
+exists), the exact verdict is a strict xfail listed in the case's ``gap``.
+
+Below the corpus: the side conditions inside the deciding functions themselves (the ``t = 0`` substitution
+of :func:`derivations.claims.is_identically_zero`, both sides of the single-zero proof of (19)).
+"""
+
+import importlib.util
+import pathlib
+import sys
+
+import pytest
+import sympy as sp
+
+from derivations import lyapunov
+from derivations.claims import SYM, is_identically_zero
+
+DATA = pathlib.Path(__file__).parent / "data"
+
+
+def _load():
+    spec = importlib.util.spec_from_file_location("cftc_side_conditions", DATA / "side_conditions.py")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules["cftc_side_conditions"] = mod  # dataclasses look their module up
+    spec.loader.exec_module(mod)
+    return mod
+
+
+SC = _load()
+CASES = {c.name: c for c in SC.CASES}
+
+CLAIM = {
+    "eq19": lambda law, name: lyapunov.claim_lyapunov_candidate(law, name),
+    "eq19-circle": lambda law, name: lyapunov.claim_lyapunov_candidate(law, name, theta_domain="circle"),
+    "eq20": lyapunov.claim_dissipation,
+    "eq25": lyapunov.claim_theta_equation,
+    "eq22-24": lyapunov.claim_limit_facts,
+}
+
+# The quick subset (well under a second each); the rest is slow.
+QUICK = {
+    "v-offset-half",
+    "v-offset-symbolic",
+    "v-theta-double-zero-left",
+    "v-theta-improper-right",
+    "v-xy-bounded",
+    "v-xy-log-control",
+    "v-theta-one-minus-cos-circle",
+    "sinc-zero-at-zero-25",
+    "sinc-zero-at-zero-24",
+}
+
+_RUNS: dict = {}
+
+
+def run(name):
+    if name not in _RUNS:
+        case = CASES[name]
+        _RUNS[name] = CLAIM[case.claim](case.factory(), name)
+    return _RUNS[name]
+
+
+def _params(names, gaps=False):
+    out = []
+    for n in names:
+        marks = [] if n in QUICK else [pytest.mark.slow]
+        if gaps and CASES[n].gap:
+            marks.append(pytest.mark.xfail(strict=True, reason=f"checker gives {CASES[n].gap!r}"))
+        out.append(pytest.param(n, marks=marks, id=n))
+    return out
+
+
+def test_the_corpus_violates_every_side_condition_once_and_has_controls():
+    conditions = {c.condition for c in SC.CASES if c.verdict == "fails"}
+    for needed in (
+        "V(0) = 0",
+        "V_theta > 0 for theta_e < 0",
+        "V_xy > 0 for rho > 0",
+        "V_theta -> oo as theta_e -> -oo",
+        "V_theta -> oo as theta_e -> +oo",
+        "V_xy -> oo",
+        "sinc(0) = 1 (the law is defined at theta_e = 0)",
+        "sinc(0) = 1 in (25)",
+    ):
+        assert needed in conditions, needed
+    assert len(CASES) == len(SC.CASES)
+    assert {c.verdict for c in SC.CASES} <= {"fails", "holds", "holds under assumptions"}
+    assert sum(c.verdict == "holds" for c in SC.CASES) >= 3  # controls: the side condition is not over-applied
+    # a gap is only ever a weaker verdict than the demanded one, never a stronger
+    assert all(c.gap in ("", "checked numerically") for c in SC.CASES)
+
+
+@pytest.mark.parametrize("name", _params(CASES))
+def test_a_violated_side_condition_is_never_proved(name):
+    case = CASES[name]
+    c = run(name)
+    if case.verdict == "fails":
+        assert c.verdict.value != "holds", (c.verdict, c.note)
+        if case.check:
+            assert case.check in c.numbers["not_proved"] or case.check in (c.counterexample or {}).get("failed", ())
+    else:  # a control: what it shows is right, though a gap may leave it unproved
+        assert c.verdict.value in (case.verdict, case.gap), (c.verdict, c.note)
+        assert c.verdict.value != "fails"
+
+
+@pytest.mark.parametrize("name", _params(CASES, gaps=True))
+def test_a_side_condition_case_gets_the_verdict_the_mathematics_demands(name):
+    case = CASES[name]
+    c = run(name)
+    assert c.verdict.value == case.verdict, (c.verdict, c.note, case.why)
+    if case.verdict == "fails":
+        assert c.counterexample or c.residual is not None  # a failure shows why
+        if case.check:
+            assert case.check in c.counterexample["failed"]
+
+
+# ------------------------------------------------------------------ what the failures say
+
+
+def test_v_at_the_origin_is_reported_with_its_value():
+    c = run("v-offset-half")
+    assert c.counterexample["failed"] == ["V(0) = 0"]
+    assert c.counterexample["reasons"] == ["V(0) = 1/2 != 0"]
+
+
+def test_v_not_proper_names_the_finite_limit():
+    c = run("v-xy-bounded")
+    assert c.counterexample["failed"] == [SC.XY_PROPER]
+    assert "V(x_e, 0, 0) -> 1 as |e_xy| -> oo" in c.counterexample["reasons"][0]
+    c = run("v-theta-improper-right")
+    assert c.counterexample["failed"] == [SC.TH_PROPER]
+    assert "V(0, 0, theta_e) -> 0 as |theta_e| -> oo" in c.counterexample["reasons"][0]
+
+
+def test_a_control_proves_every_check():
+    c = run("v-xy-log-control")
+    assert c.verdict.value == "holds" and c.numbers["not_proved"] == [] and c.counterexample is None
+
+
+def test_a_sinc_with_the_wrong_value_at_zero_is_refuted_on_the_plane_theta_e_0():
+    c = run("sinc-zero-at-zero-25")
+    assert c.counterexample["theta_e"] == 0.0  # the only place where the law differs from (15b)
+    # the residual at theta_e = 0 is the missing coupling k_y k_xy y_e v_ref / root (sinc(0) = 1)
+    p = c.counterexample
+    root = (1 + 400 * (p["x_e"] ** 2 + p["y_e"] ** 2)) ** 0.5
+    assert abs(p["value"]) == pytest.approx(abs(11 * 20 * p["y_e"] * p["v_ref"] / root), rel=1e-9)
+    facts = run("sinc-zero-at-zero-24")
+    assert facts.counterexample["y_e (26)"] == "Reals"  # every y_e: the lateral error never decays
+    assert facts.counterexample["x_e"] == facts.counterexample["theta_e"] == "{0}"
+
+
+# ------------------------------------------------------------------ the t = 0 point of the sinc rewrite
+
+
+def test_an_expression_undefined_at_theta_0_is_not_identically_zero():
+    t = SYM.theta_e
+    # sinc(t) = sin(t)/t for t != 0: the rewrite cannot tell them apart, the point t = 0 can (0/0 there)
+    ok, residual = is_identically_zero(sp.sinc(t) - sp.sin(t) / t, at_zero=(t,))
+    assert not ok and residual is sp.nan
+    # without the point the rewrite alone says 0
+    assert is_identically_zero(sp.sinc(t) - sp.sin(t) / t) == (True, 0)
+    # a removable singularity is still a singularity of the expression: (t^2 + t)/t is 0/0 at t = 0
+    assert not is_identically_zero((t**2 + t) / t - t - 1, at_zero=(t,))[0]
+    # defined at 0 and zero there: proved, with residual 0
+    assert is_identically_zero(t * sp.sinc(t) - sp.sin(t), at_zero=(t,)) == (True, 0)
+    assert is_identically_zero(sp.sinc(t) ** 2 * t**2 - sp.sin(t) ** 2, at_zero=(t,)) == (True, 0)
+
+
+def test_every_excluded_point_is_checked_not_only_the_last():
+    x, t = SYM.x_e, SYM.theta_e
+    bad_at_t = sp.sinc(t) - sp.sin(t) / t  # 0/0 at t = 0, fine at x = 0
+    for order in ((t, x), (x, t)):
+        ok, residual = is_identically_zero(bad_at_t, at_zero=order)
+        assert not ok and residual is sp.nan
+
+
+def test_a_nonzero_identity_keeps_its_generic_residual():
+    x, t = SYM.x_e, SYM.theta_e
+    ok, residual = is_identically_zero(t * sp.sinc(t) - sp.sin(t) + x, at_zero=(t,))
+    assert not ok and sp.expand(residual - x) == 0  # the generic residual, not the one at t = 0 (also x)
+    ok, residual = is_identically_zero(sp.sinc(t) - 1 + x * t, at_zero=(t,))
+    assert not ok and residual != 0
+    # sinc(t) - 1 vanishes at t = 0 but not identically: the generic residual is reported
+    assert sp.simplify(residual - (sp.sin(t) / t - 1 + x * t)) == 0
+
+
+# ------------------------------------------------------------------ both sides of the single-zero proof of (19)
+
+
+def test_the_single_zero_proof_asks_the_left_side_on_the_real_line():
+    th = SYM.theta_e
+    a = sp.Rational(3, 10)
+    f = th**2 * (th + a) ** 2  # increasing right of 0, a second zero at -a on the left
+    assert not lyapunov._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    mirror = th**2 * (th - a) ** 2  # the same on the right: route A fails on the right, route B finds +a
+    assert not lyapunov._single_zero_at_origin(mirror, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    # a genuine single zero on both sides
+    assert lyapunov._single_zero_at_origin(th**2 / 2, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    assert lyapunov._single_zero_at_origin(th**2 * (1 + th**2), th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    # f(0) != 0 is refused first
+    assert not lyapunov._single_zero_at_origin(th**2 + 1, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+
+
+def test_the_single_zero_proof_on_a_half_line_does_not_ask_the_left_side():
+    rho = sp.Symbol("rho", nonnegative=True)
+    # increasing on [0, oo), with a log whose zero set solveset does not reduce on the left: route A only
+    f = rho + sp.log(1 + rho)
+    assert lyapunov._single_zero_at_origin(f, rho, sp.Interval(0, sp.oo), [sp.Integer(1)])
+    # the left side of 0 is outside the interval: rho (rho - 1/5)^2 is still refused on the right
+    g = rho * (rho - sp.Rational(1, 5)) ** 2
+    assert not lyapunov._single_zero_at_origin(g, rho, sp.Interval(0, sp.oo), [sp.Integer(1)])
+
+
+def test_the_single_zero_proof_needs_each_probe_positive():
+    th = SYM.theta_e
+    # route A fails (f' changes sign on both sides), solveset finds only 0, and the probes decide:
+    f = th**2 * (2 + sp.cos(3 * th))  # > 0 away from 0
+    assert lyapunov._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    # -th^2 has the single zero 0 but is negative at the probes
+    assert not lyapunov._single_zero_at_origin(-(th**2), th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
