@@ -366,3 +366,224 @@ def test_cli_registers_the_user_module_and_refuses_unreadable_proof_data(tmp_pat
     out, err = capsys.readouterr()
     assert code == 2 and out == ""
     assert err.count("\n") == 1 and "SymPy cannot read lyapunov" in err and "Traceback" not in err
+
+
+# ------------------------------------------------------------------ claims.py: verdict lattice, records, forms
+
+
+def test_combine_is_the_weakest_verdict_in_the_order_of_the_lattice():
+    import itertools
+
+    from derivations import ASSUMED, NUMERIC, SKIPPED
+    from derivations.claims import combine
+
+    order = [HOLDS, ASSUMED, NUMERIC, FAILS]  # strongest to weakest
+    assert combine() is HOLDS and combine(SKIPPED) is HOLDS and combine(SKIPPED, SKIPPED) is HOLDS
+    for a, b in itertools.product(order, repeat=2):
+        want = order[max(order.index(a), order.index(b))]
+        assert combine(a, b) is want and combine(b, a) is want  # commutative, the weaker wins
+        assert combine(a, SKIPPED, b) is want  # "not applicable" never weakens nor strengthens
+    for k in range(1, 5):
+        for vs in itertools.permutations(order, k):
+            assert combine(*vs) is order[max(order.index(v) for v in vs)]
+    assert combine("holds", "checked numerically") is NUMERIC  # the messages are accepted as verdicts
+    assert combine(SKIPPED, ASSUMED) is ASSUMED and combine(SKIPPED, FAILS) is FAILS
+
+
+def test_verdict_formats_as_its_message():
+    from derivations import ASSUMED
+
+    assert str(ASSUMED) == "holds under assumptions"
+    assert f"{HOLDS:>7}|{FAILS:<6}|" == "  holds|fails |"
+    assert format(ASSUMED, "") == "holds under assumptions"
+
+
+def test_claim_to_dict_is_json_ready_and_deterministic():
+    import json
+
+    from derivations.claims import Claim
+
+    x = SYM.x_e
+    kw = dict(
+        id="s/eq0",
+        equation="(0)",
+        title="t",
+        statement=r"V = x^2",
+        verdict="fails",
+        hypotheses=(r"x > 0",),
+        formula=sp.Eq(sp.Symbol("V"), x**2),
+        residual=x / 2,
+        counterexample={"x_e": 1.0},
+        note="n",
+        subject="s",
+        numbers={"k": 1},
+    )
+    a, b = Claim(**kw, seconds=0.5), Claim(**kw, seconds=7.0)
+    d = a.to_dict()
+    assert d == b.to_dict()  # no timing: reports are deterministic
+    assert a.verdict is FAILS and not a.ok and Claim(**{**kw, "verdict": "holds"}).ok
+    assert d == {
+        "id": "s/eq0",
+        "equation": "(0)",
+        "title": "t",
+        "subject": "s",
+        "statement": r"V = x^2",
+        "hypotheses": [r"x > 0"],
+        "verdict": "fails",
+        "formula": sp.latex(sp.Eq(sp.Symbol("V"), x**2)),
+        "residual": sp.latex(x / 2),
+        "counterexample": {"x_e": 1.0},
+        "numbers": {"k": 1},
+        "note": "n",
+    }
+    assert json.loads(json.dumps(d)) == d
+    empty = Claim(id="i", equation="e", title="t", statement="s", verdict=HOLDS).to_dict()
+    assert empty["formula"] is None and empty["residual"] is None and empty["hypotheses"] == []
+
+
+def test_the_error_symbols_are_real_and_the_references_are_those_of_the_hypotheses():
+    from derivations.claims import _Symbols
+    from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
+
+    s = _Symbols()
+    assert [e.name for e in s.errors] == ["x_e", "y_e", "theta_e"] and s.errors == SYM.errors
+    assert s.refs == (V_REF, OMEGA_REF) and (s.v_ref, s.omega_ref) == (V_REF, OMEGA_REF)
+    assert (s.x_e, s.y_e, s.theta_e) == s.errors
+    assert all(v.is_real and v.is_positive is None for v in s.errors + s.refs)  # real, of either sign
+    assert sp.sqrt(s.x_e**2) == sp.Abs(s.x_e)  # what real buys: |x_e|, not a branch of the root
+
+
+def test_exact_reads_decimals_as_the_rationals_they_denote():
+    from derivations.claims import exact
+
+    x = SYM.x_e
+    assert exact(sp.Float(0.55) * x) == sp.Rational(11, 20) * x
+    assert exact(sp.Float(0.8 * 0.1)) == sp.Rational(2, 25)  # 0.08000000000000002 is the 0.08 meant
+    assert exact(sp.Float(1 / 3)) == sp.Rational(333333333333333, 10**15)  # 15 significant digits
+    assert exact(x + 1) == x + 1 and exact(2) == 2
+
+
+def test_exact_controller_makes_every_float_field_and_schedule_rational():
+    from dataclasses import dataclass
+
+    from derivations.claims import exact_controller
+    from toolkit.controllers import ComplementGain, ConstantGain
+
+    c = exact_controller(Kostic2009.paper_experiment())
+    assert (c.k_y, c.k_xy, c.c_x, c.c_theta) == (11, 20, 20, sp.Rational(1, 2))
+    assert (c.v_max, c.omega_max) == (sp.Rational(1, 10), 2)
+    assert all(isinstance(getattr(c, n), sp.Rational) for n in ("k_y", "c_theta", "v_max"))
+    assert c.k_x == ComplementGain(sp.Integer(0)) and isinstance(c.k_x.margin, sp.Rational)
+    k = exact_controller(Kostic2009.paper_experiment().with_gains(k_x=ConstantGain(0.05)))
+    assert k.k_x.value == sp.Rational(1, 20) and isinstance(k.k_x.value, sp.Rational)
+    plain = object()
+    assert exact_controller(plain) is plain  # not a dataclass: unchanged
+
+    @dataclass(frozen=True)
+    class Picky:
+        a: float = 0.5
+
+        def __post_init__(self):
+            if not isinstance(self.a, float):
+                raise TypeError("floats only")
+
+    p = Picky()
+    assert exact_controller(p) is p  # refuses exact numbers: kept as it is
+
+    @dataclass(frozen=True)
+    class NoFloats:
+        n: int = 3
+        g: ConstantGain = ConstantGain(2)
+
+    q = NoFloats()
+    assert exact_controller(q) is q  # nothing to change: the same object
+
+
+def test_normalise_base_factors_a_positive_constant_out_of_a_root():
+    from derivations.claims import normalise_base
+
+    x, y, _ = SYM.errors
+    k = sp.Symbol("k", positive=True)
+    c, A1 = normalise_base(sp.Rational(1, 400) + x**2 + y**2)
+    assert c == sp.Rational(1, 400) and sp.expand(A1 - (1 + 400 * x**2 + 400 * y**2)) == 0
+    c, A1 = normalise_base(1 / k**2 + x**2)  # the docstring's example: shares A1 with sqrt(1 + k^2 x^2)
+    assert c == 1 / k**2 and sp.expand(A1 - (1 + k**2 * x**2)) == 0
+    assert normalise_base(1 + k**2 * x**2) == (1, sp.expand(1 + k**2 * x**2))
+    c, A1 = normalise_base(2 + 2 * x**2)
+    assert c == 2 and sp.expand(A1 - (1 + x**2)) == 0
+    c, A1 = normalise_base(4 * x**2 + 4 * y**2)  # no constant term: the first monomial's coefficient
+    assert c == 4 and sp.expand(A1 - (x**2 + y**2)) == 0
+    assert normalise_base(x**2 - 1) == (1, x**2 - 1)  # a negative constant is not factored out
+    m = sp.Symbol("m", real=True)
+    assert normalise_base(m + x**2) == (1, m + x**2)  # nor one of unknown sign
+    # the states can be chosen: with k a state, k^2 is no constant
+    assert normalise_base(k**2 + x**2, states=[x, k])[0] == 1
+
+
+def test_canonical_maps_equal_roots_to_one_symbol_and_keeps_numbers_exact():
+    from derivations.claims import ROOT_BASES, canonical
+
+    x, y, th = SYM.errors
+    R = canonical(sp.sqrt(1 + x**2))
+    assert R.is_Symbol and R.is_positive and ROOT_BASES[R] == 1 + x**2
+    assert canonical(sp.sqrt(4 + 4 * x**2)) == 2 * R  # sqrt(4 (1 + x^2)) = 2 R
+    assert canonical(1 / sp.sqrt(1 + x**2)) == 1 / R
+    assert canonical((1 + x**2) ** sp.Rational(3, 2)) == R**3
+    assert canonical(sp.sqrt(3) * x) == sp.sqrt(3) * x  # a number's root stays
+    assert canonical(sp.sinc(th)) == sp.sin(th) / th
+    assert canonical(sp.Float(0.5) * sp.sqrt(1 + x**2)) == R / 2
+    assert canonical(x**2 + y) == x**2 + y
+    # different radicands, different symbols: sqrt(1 + x^2) - sqrt(1 + y^2) is not identically zero
+    Ry = canonical(sp.sqrt(1 + y**2))
+    assert Ry != R and ROOT_BASES[Ry] == 1 + y**2
+    assert not is_identically_zero(sp.sqrt(1 + x**2) - sp.sqrt(1 + y**2))[0]
+    assert canonical(sp.sqrt(1 + x**2)) == R  # and the same radicand the same symbol, every time
+
+
+def test_identically_zero_cancels_rational_functions():
+    x, y, _ = SYM.errors
+    assert is_identically_zero((x**2 - y**2) / (x - y) - x - y) == (True, 0)  # expand alone leaves a fraction
+    ok, residual = is_identically_zero((x**2 - y**2) / (x - y) - x)
+    assert not ok and residual == y
+
+
+def test_sign_decisions_are_true_only_when_proved():
+    from derivations.claims import prove_negative, prove_nonnegative, prove_positive
+
+    x = SYM.x_e
+    u = sp.Symbol("u", positive=True)
+    assert prove_positive(1 + x**2) and prove_positive(sp.Float(0.5) + x**2)
+    assert not prove_positive(x**2) and prove_nonnegative(x**2)  # zero at 0
+    assert not prove_positive(-1 - x**2) and not prove_nonnegative(-1 - x**2) and prove_negative(-1 - x**2)
+    assert not prove_negative(1 + x**2) and not prove_positive(x) and not prove_negative(x)
+    # decided only after a rewrite: (e^u - e^-u)/2 - sinh(u) + 1 = 1
+    assert prove_positive((sp.exp(u) - sp.exp(-u)) / 2 - sp.sinh(u) + 1)
+
+
+def test_stopwatch_times_the_block_and_lets_exceptions_through():
+    import time
+
+    from derivations.claims import Stopwatch
+
+    with Stopwatch() as w:
+        assert w.seconds == 0.0
+        time.sleep(0.02)
+    assert 0.02 <= w.seconds < 5.0
+    with pytest.raises(ValueError), Stopwatch():
+        raise ValueError("not swallowed")
+
+
+def test_a_not_applicable_claim_says_why_and_never_fails():
+    from derivations import SKIPPED
+    from derivations.claims import not_applicable, not_form15
+    from toolkit.controllers import Kanayama1990
+    from toolkit.controllers.base import Form15, missing_members
+
+    c = not_applicable("subj", "eq25", "(25)", "because")
+    assert (c.id, c.equation, c.subject, c.verdict, c.note) == ("subj/eq25", "(25)", "subj", SKIPPED, "because")
+    assert c.ok and c.title == "(25) (not applicable)"
+    law = Kanayama1990(1.0, 220.0, 14.5)
+    why = not_form15(law)
+    assert why.startswith("not of the form (15): the law does not provide ")
+    assert why.endswith(" (protocol toolkit.controllers.base.Form15)")
+    assert ", ".join(missing_members(law, Form15)) in why and "gains" in why

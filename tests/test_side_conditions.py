@@ -216,6 +216,7 @@ def test_the_single_zero_proof_on_a_half_line_does_not_ask_the_left_side():
     assert not lyapunov._single_zero_at_origin(g, rho, sp.Interval(0, sp.oo), [sp.Integer(1)])
 
 
+@pytest.mark.slow
 def test_the_single_zero_proof_needs_each_probe_positive():
     th = SYM.theta_e
     # route A fails (f' changes sign on both sides), solveset finds only 0, and the probes decide:
@@ -223,3 +224,33 @@ def test_the_single_zero_proof_needs_each_probe_positive():
     assert lyapunov._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
     # -th^2 has the single zero 0 but is negative at the probes
     assert not lyapunov._single_zero_at_origin(-(th**2), th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="unsound: canonical() makes every root a positive symbol, also sqrt((z-1)^2)")
+def test_a_sector_that_vanishes_away_from_0_is_not_proved():
+    """(9) needs s sigma(s) > 0 for every s != 0. sigma = tanh(z) |z - 1| / sqrt(1 + (z - 1)^2), with |z - 1|
+    written sqrt(z^2 - 2z + 1), is 0 at z = 1: the sector condition is false there, so it must not be 'proved'."""
+    from derivations import functions
+
+    z = sp.Symbol("z", real=True)
+    sigma = sp.tanh(z) * sp.sqrt(z**2 - 2 * z + 1) / sp.sqrt(z**2 - 2 * z + 2)
+    assert sigma.subs(z, 1) == 0
+    m = functions.membership(sigma, z, "notch")
+    assert "sector: z sigma(z) > 0 for z != 0: proved" not in m.note
+
+
+def test_a_root_that_vanishes_somewhere_is_not_proved_positive():
+    from derivations.claims import prove_nonnegative, prove_positive
+
+    x, y = SYM.x_e, SYM.y_e
+    assert prove_nonnegative(sp.sqrt(x**4 + y**2))  # a root is >= 0: true
+    assert not prove_positive(sp.sqrt(x**2))  # |x| = 0 at 0, which SymPy sees
+
+
+@pytest.mark.xfail(strict=True, reason="unsound: canonical() makes every root a positive symbol")
+def test_a_root_that_vanishes_at_the_origin_is_not_proved_positive():
+    from derivations.claims import prove_positive
+
+    x, y = SYM.x_e, SYM.y_e
+    assert not prove_positive(sp.sqrt(x**4 + y**2))  # 0 at x = y = 0
