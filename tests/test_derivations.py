@@ -511,8 +511,12 @@ def test_normalise_base_factors_a_positive_constant_out_of_a_root():
     assert normalise_base(1 + k**2 * x**2) == (1, sp.expand(1 + k**2 * x**2))
     c, A1 = normalise_base(2 + 2 * x**2)
     assert c == 2 and sp.expand(A1 - (1 + x**2)) == 0
+    c, A1 = normalise_base(1 + k + x**2)  # the whole constant part, not its first term
+    assert c == 1 + k and sp.simplify(A1 - (1 + x**2 / (1 + k))) == 0
     c, A1 = normalise_base(4 * x**2 + 4 * y**2)  # no constant term: the first monomial's coefficient
     assert c == 4 and sp.expand(A1 - (x**2 + y**2)) == 0
+    c, A1 = normalise_base(4 * x**2 + 8 * y**2)
+    assert c == 4 and sp.expand(A1 - (x**2 + 2 * y**2)) == 0
     assert normalise_base(x**2 - 1) == (1, x**2 - 1)  # a negative constant is not factored out
     m = sp.Symbol("m", real=True)
     assert normalise_base(m + x**2) == (1, m + x**2)  # nor one of unknown sign
@@ -558,6 +562,10 @@ def test_sign_decisions_are_true_only_when_proved():
     assert not prove_negative(1 + x**2) and not prove_positive(x) and not prove_negative(x)
     # decided only after a rewrite: (e^u - e^-u)/2 - sinh(u) + 1 = 1
     assert prove_positive((sp.exp(u) - sp.exp(-u)) / 2 - sp.sinh(u) + 1)
+    assert prove_positive(1 - sp.tanh(u))  # decided in exponentials only: 2 / (e^(2u) + 1)
+    # a root of (x - 1)^2 + 1 > 0, decided as a positive root symbol; the sum only once simplified in that form
+    r = sp.sqrt(x**2 - 2 * x + 2)
+    assert prove_positive(r) and prove_positive((x**2 + 1) * r - x**2 * r)
 
 
 def test_stopwatch_times_the_block_and_lets_exceptions_through():

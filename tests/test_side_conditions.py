@@ -14,6 +14,7 @@ import importlib.util
 import pathlib
 import sys
 
+import numpy as np
 import pytest
 import sympy as sp
 
@@ -254,3 +255,56 @@ def test_a_root_that_vanishes_at_the_origin_is_not_proved_positive():
 
     x, y = SYM.x_e, SYM.y_e
     assert not prove_positive(sp.sqrt(x**4 + y**2))  # 0 at x = y = 0
+
+
+# ------------------------------------------------------------------ (19): V > 0 away from 0, at every probe
+
+PROBES = [
+    (0, 0, 2 * sp.pi),
+    (0, 0, -2 * sp.pi),
+    (0, 0, sp.pi),
+    (0, 0, -sp.pi),
+    (0, 0, 4 * sp.pi),
+    (0, 0, sp.Rational(1, 2)),
+    (sp.Rational(1, 2), 0, 0),
+    (0, sp.Rational(-1, 3), 0),
+    (3, -2, sp.Rational(7, 3)),
+    (0, 0, 20),
+]
+
+
+@pytest.mark.parametrize("p", PROBES, ids=lambda p: "({}, {}, {})".format(*p))
+def test_a_second_zero_of_v_at_a_probe_refutes_19_with_that_state(p):
+    # V = |e|^2 |e - p|^2: zero at the origin and at p only. V > 0 elsewhere fails at p, so (19) fails there.
+    x, y, th = SYM.errors
+    a, b, c = p
+    law = SC.VOnly(lambda x_, y_, t_, ops: (x_**2 + y_**2 + t_**2) * ((x_ - a) ** 2 + (y_ - b) ** 2 + (t_ - c) ** 2))
+    claim = lyapunov.claim_lyapunov_candidate(law, "probe")
+    assert claim.verdict.value == "fails"
+    state = claim.counterexample["state"]
+    assert (state["x_e"], state["y_e"], state["theta_e"]) == pytest.approx(tuple(float(v) for v in p), abs=1e-12)
+    assert state["V"] == pytest.approx(0.0, abs=1e-30)
+    assert claim.counterexample["failed"] == ["V > 0 at the probes"]
+    (reason,) = claim.counterexample["reasons"]
+    assert reason.startswith("not positive definite: V = ")
+    assert reason.endswith(f"at (x_e, y_e, theta_e) = ({float(a):g}, {float(b):g}, {float(c):g})") or "2 pi" in reason
+    second_image = abs(abs(float(c)) - 2 * np.pi) < 1e-9
+    assert ("theta_e = 2 pi is the origin's image" in reason) is second_image
+    assert "not positive definite" in claim.note and claim.numbers["reasons"] == [reason]
+
+
+def test_a_negative_v_is_refuted_at_the_first_probe_where_it_is_not_positive():
+    # V = x^2 + y^2 + theta^2 (theta^2 - 1/2) < 0 for 0 < |theta| < 1/sqrt 2: among the probes only at
+    # theta = 1/2 (V = -1/16), positive at the theta = k pi probes that come first
+    law = SC.VOnly(lambda x_, y_, t_, ops: x_**2 + y_**2 + t_**2 * (t_**2 - sp.Rational(1, 2)))
+    claim = lyapunov.claim_lyapunov_candidate(law, "neg")
+    assert claim.verdict.value == "fails"
+    s = claim.counterexample["state"]
+    assert (s["x_e"], s["y_e"], s["theta_e"]) == (0.0, 0.0, 0.5) and s["V"] == pytest.approx(1 / 16 - 1 / 8)
+
+
+def test_a_symbolic_v_is_not_probed_numerically():
+    k = sp.Symbol("k", positive=True)
+    law = SC.VOnly(lambda x_, y_, t_, ops: k * (x_**2 + y_**2) + t_**2 / 2)
+    claim = lyapunov.claim_lyapunov_candidate(law, "sym")
+    assert claim.verdict.value == "holds" and claim.counterexample is None
