@@ -488,3 +488,55 @@ def test_same_lane_does_not_depend_on_which_robot_is_i():
 
     p, th = [(0.0, 0.0), (0.0, 0.25)], [1.5, 1.0]
     assert rule(p, th) == rule(p[::-1], th[::-1])
+
+
+def test_the_number_of_pairs_is_an_exact_integer():
+    n = 10**9  # n (n - 1) / 2 = 499999999500000000 > 2^53: a float would round it
+    assert pair_count(n) == 499999999500000000 and isinstance(pair_count(n), int)
+    assert pair_count(0) == pair_count(1) == 0
+
+
+def test_the_lane_width_is_strict():
+    # exactly D to the side is not "below lane_width": a crossing (b ahead-left: a comes from b's right)
+    assert _decide(0.05, 0.07, 0.0) == (1, "from the right")
+
+
+def test_a_robot_heading_straight_at_the_other_from_its_right_goes_first():
+    # a heads north at the origin; b at (0.1, 0) heads west, straight at a: b comes from a's right, and a lies on
+    # b's heading line (on neither side of b). Rule (iii): b goes first, a yields, whatever the remaining paths.
+    r = rules()
+    x, y, th = np.array([0.0, 0.1]), np.array([0.0, 0.0]), np.array([math.pi / 2, math.pi])
+    lower = r.lower_of(np.array([0]), np.array([1]), x, y, th, np.array([0.5, 3.0]), 0.0)
+    assert lower[0] == 0 and r.decisions[-1][3] == "from the right"
+
+
+@pytest.mark.parametrize("which", [0, 1])
+def test_a_robot_exactly_at_the_finished_tolerance_is_finished(which):
+    from toolkit.fleet.coordination import FINISHED_TOLERANCE
+
+    r = rules()
+    x, y, th = np.array([0.0, 0.12]), np.array([0.0, 0.0]), np.array([0.0, 0.0])
+    rem = np.array([3.0, 3.0])
+    rem[which] = FINISHED_TOLERANCE  # "<= FINISHED_TOLERANCE means finished"
+    lower = r.lower_of(np.array([0]), np.array([1]), x, y, th, rem, 0.0)
+    assert lower[0] == 1 - which and r.decisions[-1][3] == "finished robot is an obstacle"
+
+
+def test_remaining_paths_exactly_1e_9_apart_are_a_tie():
+    # 1e-9 + 2 ulp and twice that: both above the finished tolerance, and their difference is exactly 1e-9
+    b = np.nextafter(np.nextafter(1e-9, 1.0), 1.0)
+    a = b + 1e-9
+    assert a - b == 1e-9
+    r = rules()
+    x, y, th = np.array([0.0, 0.15]), np.array([0.0, 0.02]), np.array([0.0, math.pi])
+    lower = r.lower_of(np.array([0]), np.array([1]), x, y, th, np.array([b, a]), 0.0)
+    assert lower[0] == 1 and r.decisions[-1][3] == "tie broken by file order"
+
+
+def test_a_pair_exactly_at_gamma_is_not_penalised():
+    # delta_gamma(gamma) = 1 by (12); the code's inner formula at x = gamma rounds to 1 - 2^-52 for this gamma,
+    # so a pair at exactly Delta = gamma must be left out of the product, not multiplied in.
+    gamma = 0.010198019801980198
+    assert float(penalty(np.array([gamma]), gamma)[0]) != 1.0  # the rounding the strict test avoids
+    factor, delta = coordination_penalty(np.array([0.0, gamma]), np.zeros(2), 0.0, gamma, [0], [1], np.array([1]), 2)
+    assert delta[0] == gamma and factor.tolist() == [1.0, 1.0]

@@ -51,6 +51,7 @@ QUICK = {
     "v-theta-improper-right",
     "v-xy-bounded",
     "v-xy-log-control",
+    "v-theta-log-control",
     "v-theta-one-minus-cos-circle",
     "sinc-zero-at-zero-25",
     "sinc-zero-at-zero-24",
@@ -200,6 +201,8 @@ def test_the_single_zero_proof_asks_the_left_side_on_the_real_line():
     assert not lyapunov._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
     mirror = th**2 * (th - a) ** 2  # the same on the right: route A fails on the right, route B finds +a
     assert not lyapunov._single_zero_at_origin(mirror, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    # both sides proved from f' (route A): solveset cannot reduce theta^2 + log(1 + theta^2) = 0 (route B fails)
+    assert lyapunov._single_zero_at_origin(th**2 + sp.log(1 + th**2), th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
     # a genuine single zero on both sides
     assert lyapunov._single_zero_at_origin(th**2 / 2, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
     assert lyapunov._single_zero_at_origin(th**2 * (1 + th**2), th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])

@@ -181,6 +181,15 @@ CASES19 = [
         "nothing to the left of rho = 0 exists, so the left-side test must not be asked there.",
     ),
     Case(
+        "v-theta-log-control",
+        "eq19",
+        lambda: VOnly(_v(theta_part=lambda t, ops: t**2 + sp.log(1 + t**2))),
+        "holds",
+        "none",
+        "Control: V_theta = theta^2 + log(1 + theta^2) is 0 only at 0, V_theta' = 2 theta (1 + 1/(1 + theta^2)) has "
+        "the sign of theta on both sides, and V_theta -> oo both ways: both sides of the single-zero proof hold.",
+    ),
+    Case(
         "v-theta-one-minus-cos-circle",
         "eq19-circle",
         lambda: VOnly(_v(theta_part=lambda t, ops: 1 - ops.cos(t), xy_part=lambda x, y, ops: x**2 + y**2)),
