@@ -195,7 +195,6 @@ class RulePriorities:
         tie_rule = "tie broken by file order" if self.tie_break is None else "tie broken by tie_break"
         rule = np.where(same_lane, "no overtaking", np.where(right_decides, "from the right", "shorter remaining"))
         rule = np.where(tie, tie_rule, rule)
-        rule = np.where(fin_i & fin_j, "both finished (" + tie_rule + ")", rule)
         rule = np.where(one_finished, "finished robot is an obstacle", rule)
         for a, b, lo, r, moot in zip(i, j, lower, rule, fin_i & fin_j):
             if moot:  # two finished robots: nobody moves, there is nothing to decide or report
