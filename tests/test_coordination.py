@@ -540,3 +540,13 @@ def test_a_pair_exactly_at_gamma_is_not_penalised():
     assert float(penalty(np.array([gamma]), gamma)[0]) != 1.0  # the rounding the strict test avoids
     factor, delta = coordination_penalty(np.array([0.0, gamma]), np.zeros(2), 0.0, gamma, [0], [1], np.array([1]), 2)
     assert delta[0] == gamma and factor.tolist() == [1.0, 1.0]
+
+
+def test_rule_lower_ranks_only_the_candidate_pairs_it_is_given():
+    # three robots, one candidate pair (1, 2) in an encounter; the far pair (0, 1) and (0, 2) are not candidates
+    r = RulePriorities(("a", "b", "c"), lane_width=0.07)
+    x, y = np.array([-5.0, 0.0, 0.15]), np.array([0.0, 0.0, 0.02])
+    th = np.array([0.0, 0.0, math.pi])
+    lower = rule_lower(r, np.array([1]), np.array([2]), x, y, th, np.array([1.0, 3.0, 1.0]), 0.1234567, 0.07, 0.1)
+    # the decision is recorded at the time rounded to the microsecond
+    assert lower.tolist() == [1] and r.decisions == [(0.123457, "b", "c", "shorter remaining")]
