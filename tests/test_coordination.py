@@ -550,3 +550,20 @@ def test_rule_lower_ranks_only_the_candidate_pairs_it_is_given():
     lower = rule_lower(r, np.array([1]), np.array([2]), x, y, th, np.array([1.0, 3.0, 1.0]), 0.1234567, 0.07, 0.1)
     # the decision is recorded at the time rounded to the microsecond
     assert lower.tolist() == [1] and r.decisions == [(0.123457, "b", "c", "shorter remaining")]
+
+
+def test_a_new_list_holds_no_pair_and_decisions_are_robot_indices():
+    nb = NeighbourList(reach=0.3, skin=0.1)
+    assert len(nb.i) == len(nb.j) == 0 and nb.rebuilds == 0
+    r = rules()
+    x, y, th = np.array([0.0, 0.15]), np.array([0.0, 0.02]), np.array([0.0, math.pi])
+    lower = r.lower_of(np.array([0]), np.array([1]), x, y, th, np.array([3.0, 1.0]), 0.0)
+    assert lower.dtype == np.intp  # an index into the fleet, usable by the penalty product
+
+
+def test_the_default_tree_threshold_is_64_robots():
+    for n, tree in ((63, False), (64, True)):
+        nb = NeighbourList(reach=0.01, skin=0.01)
+        x = np.arange(n, dtype=float)  # 1 m apart: no pair within reach + skin
+        i, _ = nb.update(x, np.zeros(n))
+        assert (nb.rebuilds, len(i)) == ((1, 0) if tree else (0, n * (n - 1) // 2))
