@@ -311,3 +311,29 @@ def test_a_symbolic_v_is_not_probed_numerically():
     law = SC.VOnly(lambda x_, y_, t_, ops: k * (x_**2 + y_**2) + t_**2 / 2)
     claim = lyapunov.claim_lyapunov_candidate(law, "sym")
     assert claim.verdict.value == "holds" and claim.counterexample is None
+
+
+# ------------------------------------------------------------------ (19): the split V = V_xy(|e_xy|^2) + V_theta
+
+
+def test_a_function_of_the_position_is_read_as_a_function_of_rho_only_when_it_is_radial():
+    x, y = SYM.x_e, SYM.y_e
+    rho = sp.Symbol("rho", nonnegative=True)
+    assert lyapunov._rho_part(x**2 + y**2, rho) == rho
+    assert lyapunov._rho_part((x**2 + y**2) ** 2 + 3, rho) == rho**2 + 3
+    got = lyapunov._rho_part(sp.Rational(11, 20) * (sp.sqrt(1 + 400 * (x**2 + y**2)) - 1), rho)
+    assert sp.simplify(got - sp.Rational(11, 20) * (sp.sqrt(1 + 400 * rho) - 1)) == 0
+    assert lyapunov._rho_part(x**2 + 2 * y**2, rho) is None  # not a function of |e_xy| alone
+    assert lyapunov._rho_part(x, rho) is None  # odd in x_e: V(x, 0) != V(-x, 0)
+    assert lyapunov._rho_part(y**2, rho) is None
+
+
+def test_limits_that_do_not_exist_or_are_not_numbers_are_undecided():
+    x = SYM.x_e
+    k = sp.Symbol("k", real=True)
+    assert lyapunov._safe_limit(x**2, x, sp.oo) is sp.oo
+    assert lyapunov._safe_limit(x**2 / (1 + x**2), x, sp.oo) == 1
+    assert lyapunov._safe_limit(x * sp.exp(x), x, -sp.oo) == 0
+    assert lyapunov._safe_limit(sp.sin(x), x, sp.oo) is None  # no limit (SymPy: AccumBounds(-1, 1))
+    assert lyapunov._safe_limit(k * x**2, x, sp.oo) is None  # the sign of k decides: not a number
+    assert lyapunov._safe_limit(-(x**2), x, sp.oo) is -sp.oo
