@@ -567,3 +567,12 @@ def test_the_default_tree_threshold_is_64_robots():
         x = np.arange(n, dtype=float)  # 1 m apart: no pair within reach + skin
         i, _ = nb.update(x, np.zeros(n))
         assert (nb.rebuilds, len(i)) == ((1, 0) if tree else (0, n * (n - 1) // 2))
+
+
+def test_a_moot_pair_does_not_hide_the_decisions_after_it():
+    # pairs (0, 1): both finished (moot, not reported) and (2, 3): a head-on pair decided by remaining path
+    r = RulePriorities(("a", "b", "c", "d"), lane_width=0.07)
+    x, y = np.array([0.0, 0.12, 5.0, 5.15]), np.array([0.0, 0.0, 0.0, 0.02])
+    th = np.array([0.0, 0.0, 0.0, math.pi])
+    lower = r.lower_of(np.array([0, 2]), np.array([1, 3]), x, y, th, np.array([0.0, 0.0, 3.0, 1.0]), 0.5)
+    assert lower[1] == 2 and r.decisions == [(0.5, "c", "d", "shorter remaining")]
