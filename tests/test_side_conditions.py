@@ -52,6 +52,7 @@ QUICK = {
     "v-xy-bounded",
     "v-xy-log-control",
     "v-theta-log-control",
+    "v-mixed-indefinite",
     "v-theta-one-minus-cos-circle",
     "sinc-zero-at-zero-25",
     "sinc-zero-at-zero-24",

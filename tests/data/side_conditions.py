@@ -210,6 +210,34 @@ CASES19 = [
         gap="checked numerically",
     ),
     Case(
+        "v-theta-improper-left-circle",
+        "eq19-circle",
+        lambda: VOnly(_v(theta_part=lambda t, ops: t**2 * ops.exp(t))),
+        "holds",
+        "none",
+        "Control: on (-pi, pi] properness in theta_e is not part of the local statement, and theta^2 e^theta has its "
+        "single zero at 0 there.",
+    ),
+    Case(
+        "v-mixed-positive-definite",
+        "eq19",
+        lambda: VOnly(lambda x, y, t, ops: x**2 + y**2 + t**2 + x * t),
+        "holds",
+        "none",
+        "V = y^2 + (x + theta/2)^2 + 3 theta^2/4: positive definite and proper, but it does not split into a part in "
+        "|e_xy|^2 and a part in theta_e, so the split proof does not apply.",
+        gap="checked numerically",
+    ),
+    Case(
+        "v-mixed-indefinite",
+        "eq19",
+        lambda: VOnly(lambda x, y, t, ops: x**2 + y**2 + t**2 - 3 * x * t),
+        "fails",
+        "V > 0 for e != 0",
+        "V = x^2 + y^2 + theta^2 - 3 x theta is indefinite: V(3, -2, 7/3) = 9 + 4 + 49/9 - 21 = -23/9 < 0.",
+        check="V > 0 at the probes",
+    ),
+    Case(
         "v-theta-double-zero-left-circle",
         "eq19-circle",
         lambda: VOnly(_v(theta_part=lambda t, ops: t**2 * (t + A) ** 2)),
