@@ -563,6 +563,9 @@ def test_sign_decisions_are_true_only_when_proved():
     # decided only after a rewrite: (e^u - e^-u)/2 - sinh(u) + 1 = 1
     assert prove_positive((sp.exp(u) - sp.exp(-u)) / 2 - sp.sinh(u) + 1)
     assert prove_positive(1 - sp.tanh(u))  # decided in exponentials only: 2 / (e^(2u) + 1)
+    # sqrt(-1 - x^2) = i sqrt(1 + x^2) is not a positive number: the first form says so, and that answer stands
+    # (the root-symbol form, which takes every root as positive, must not be asked after a False)
+    assert not prove_positive(sp.sqrt(-1 - x**2)) and not prove_nonnegative(sp.sqrt(-1 - x**2))
     # a root of (x - 1)^2 + 1 > 0, decided as a positive root symbol; the sum only once simplified in that form
     r = sp.sqrt(x**2 - 2 * x + 2)
     assert prove_positive(r) and prove_positive((x**2 + 1) * r - x**2 * r)
