@@ -551,6 +551,7 @@ def test_identically_zero_cancels_rational_functions():
     assert not ok and residual == y
 
 
+@pytest.mark.slow  # SymPy simplify: about 2.5 s
 def test_sign_decisions_are_true_only_when_proved():
     from derivations.claims import prove_negative, prove_nonnegative, prove_positive
 

@@ -277,7 +277,13 @@ PROBES = [
 ]
 
 
-@pytest.mark.parametrize("p", PROBES, ids=lambda p: "({}, {}, {})".format(*p))
+@pytest.mark.parametrize(
+    "p",
+    [
+        pytest.param(p, marks=[] if k in (0, 6) else [pytest.mark.slow], id="({}, {}, {})".format(*p))
+        for k, p in enumerate(PROBES)
+    ],
+)
 def test_a_second_zero_of_v_at_a_probe_refutes_19_with_that_state(p):
     # V = |e|^2 |e - p|^2: zero at the origin and at p only. V > 0 elsewhere fails at p, so (19) fails there.
     x, y, th = SYM.errors
