@@ -544,6 +544,21 @@ def test_canonical_maps_equal_roots_to_one_symbol_and_keeps_numbers_exact():
     assert canonical(sp.sqrt(1 + x**2)) == R  # and the same radicand the same symbol, every time
 
 
+def test_a_new_radicand_gets_a_new_positive_root_symbol():
+    import uuid
+
+    from derivations import claims
+
+    # a variable no earlier test used, so the radicand is new to the cache whatever ran before
+    t = sp.Symbol(f"t_{uuid.uuid4().hex}", real=True)
+    n = len(claims._ROOTS)
+    R = claims.canonical(sp.sqrt(2 + 2 * t**2))  # = sqrt(2) sqrt(1 + t^2)
+    (sym,) = R.free_symbols
+    assert R == sp.sqrt(2) * sym and sym.name == f"R_{n}" and sym.is_positive
+    assert claims.ROOT_BASES[sym] == 1 + t**2 and len(claims._ROOTS) == n + 1
+    assert claims.canonical(sp.sqrt(1 + t**2)) == sym and len(claims._ROOTS) == n + 1  # found, not created again
+
+
 def test_identically_zero_cancels_rational_functions():
     x, y, _ = SYM.errors
     assert is_identically_zero((x**2 - y**2) / (x - y) - x - y) == (True, 0)  # expand alone leaves a fraction
@@ -593,7 +608,7 @@ def test_a_not_applicable_claim_says_why_and_never_fails():
 
     c = not_applicable("subj", "eq25", "(25)", "because")
     assert (c.id, c.equation, c.subject, c.verdict, c.note) == ("subj/eq25", "(25)", "subj", SKIPPED, "because")
-    assert c.ok and c.title == "(25) (not applicable)"
+    assert c.ok and c.title == "(25) (not applicable)" and c.statement == ""  # it states nothing
     law = Kanayama1990(1.0, 220.0, 14.5)
     why = not_form15(law)
     assert why.startswith("not of the form (15): the law does not provide ")
