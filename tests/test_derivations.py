@@ -549,14 +549,15 @@ def test_a_new_radicand_gets_a_new_positive_root_symbol():
 
     from derivations import claims
 
-    # a variable no earlier test used, so the radicand is new to the cache whatever ran before
-    t = sp.Symbol(f"t_{uuid.uuid4().hex}", real=True)
+    # a coefficient no earlier test used, so the radicand is new to the cache whatever ran before
+    t = sp.Symbol(f"t_{uuid.uuid4().hex}", positive=True)
+    x = SYM.x_e
     n = len(claims._ROOTS)
-    R = claims.canonical(sp.sqrt(2 + 2 * t**2))  # = sqrt(2) sqrt(1 + t^2)
+    R = claims.canonical(sp.sqrt(4 + 4 * t * x**2))  # = 2 sqrt(1 + t x_e^2)
     (sym,) = R.free_symbols
-    assert R == sp.sqrt(2) * sym and sym.name == f"R_{n}" and sym.is_positive
-    assert claims.ROOT_BASES[sym] == 1 + t**2 and len(claims._ROOTS) == n + 1
-    assert claims.canonical(sp.sqrt(1 + t**2)) == sym and len(claims._ROOTS) == n + 1  # found, not created again
+    assert R == 2 * sym and sym.name == f"R_{n}" and sym.is_positive
+    assert claims.ROOT_BASES[sym] == 1 + t * x**2 and len(claims._ROOTS) == n + 1
+    assert claims.canonical(sp.sqrt(1 + t * x**2)) == sym and len(claims._ROOTS) == n + 1  # found, not created
 
 
 def test_identically_zero_cancels_rational_functions():
