@@ -565,6 +565,11 @@ def test_identically_zero_cancels_rational_functions():
     assert is_identically_zero((x**2 - y**2) / (x - y) - x - y) == (True, 0)  # expand alone leaves a fraction
     ok, residual = is_identically_zero((x**2 - y**2) / (x - y) - x)
     assert not ok and residual == y
+    # the value at theta_e = 0 is cancelled too: it is 0 there
+    t = SYM.theta_e
+    assert is_identically_zero((x**2 - y**2) / (x - y) - x - y + t * sp.sinc(t) - sp.sin(t), at_zero=(t,)) == (True, 0)
+    # a nonzero generic residual is the one reported, not the value at theta_e = 0
+    assert is_identically_zero(x + t, at_zero=(t,)) == (False, x + t)
 
 
 @pytest.mark.slow  # SymPy simplify: about 2.5 s
