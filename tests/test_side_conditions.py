@@ -41,6 +41,7 @@ CLAIM = {
     "eq20": lyapunov.claim_dissipation,
     "eq25": lyapunov.claim_theta_equation,
     "eq22-24": lyapunov.claim_limit_facts,
+    "eq20-sign": lambda law, name: lyapunov.claim_dissipation_sign(law, name),
 }
 
 # The quick subset (well under a second each); the rest is slow.
@@ -56,6 +57,7 @@ QUICK = {
     "v-theta-one-minus-cos-circle",
     "sinc-zero-at-zero-25",
     "sinc-zero-at-zero-24",
+    *(c.name for c in SC.CASES_SIGN),
 }
 
 _RUNS: dict = {}
@@ -95,7 +97,10 @@ def test_the_corpus_violates_every_side_condition_once_and_has_controls():
     assert {c.verdict for c in SC.CASES} <= {"fails", "holds", "holds under assumptions"}
     assert sum(c.verdict == "holds" for c in SC.CASES) >= 3  # controls: the side condition is not over-applied
     # a gap is only ever a weaker verdict than the demanded one, never a stronger
-    assert all(c.gap in ("", "checked numerically") for c in SC.CASES)
+    assert all(
+        c.gap in ("", "checked numerically") or (c.gap, c.verdict) == ("fails", "holds under assumptions")
+        for c in SC.CASES
+    )
 
 
 @pytest.mark.parametrize("name", _params(CASES))
@@ -108,7 +113,7 @@ def test_a_violated_side_condition_is_never_proved(name):
             assert case.check in c.numbers["not_proved"] or case.check in (c.counterexample or {}).get("failed", ())
     else:  # a control: what it shows is right, though a gap may leave it unproved
         assert c.verdict.value in (case.verdict, case.gap), (c.verdict, c.note)
-        assert c.verdict.value != "fails"
+        assert c.verdict.value != "fails" or case.gap == "fails"
 
 
 @pytest.mark.parametrize("name", _params(CASES, gaps=True))
@@ -344,3 +349,30 @@ def test_limits_that_do_not_exist_or_are_not_numbers_are_undecided():
     assert lyapunov._safe_limit(sp.sin(x), x, sp.oo) is None  # no limit (SymPy: AccumBounds(-1, 1))
     assert lyapunov._safe_limit(k * x**2, x, sp.oo) is None  # the sign of k decides: not a number
     assert lyapunov._safe_limit(-(x**2), x, sp.oo) is -sp.oo
+
+
+@pytest.mark.parametrize(
+    "name, reason",
+    [
+        ("w-hyp-none", "no hypothesis declared"),
+        ("w-hyp-false", "the hypothesis is false"),
+        ("w-hyp-state", "restricts the state; Theorem 1 is global"),
+        ("w-hyp-outside-R", "contradicts the domain R"),
+        ("w-hyp-wrong-side", "weight not proved >= 0 under the declared hypothesis"),
+        ("w-hyp-too-weak", "weight not proved >= 0 under the declared hypothesis"),
+        ("w-hyp-not-affine", "is not affine in v_ref"),
+        ("w-hyp-two-refs", "is not a bound on one reference"),
+    ],
+)
+def test_a_refused_weight_hypothesis_says_why(name, reason):
+    c = run(name)
+    (failed,) = c.counterexample["failed"]
+    assert failed.startswith("theta_e term (Kanayama-type): ") and reason in failed
+
+
+def test_an_accepted_weight_hypothesis_is_listed_unless_r_implies_it():
+    c = run("w-hyp-declared")
+    assert any(r"v_{\mathrm{ref}} > 0" in h for h in c.hypotheses)  # assumed, not proved from R
+    c = run("w-hyp-two-reversed")
+    assert any(r"v_{\mathrm{ref}} > 0" in h for h in c.hypotheses)
+    assert any(r"v_{\mathrm{ref}} < \frac{3}{10}" in h for h in c.hypotheses)

@@ -14,9 +14,10 @@ Each :class:`Case` satisfies everything else (in particular the identity (20) wh
 and violates exactly ``condition``. ``claim`` names the claim that decides the condition, ``verdict`` the
 verdict of that claim the mathematics demands (``"fails"``, ``"holds"``, ``"holds under assumptions"``),
 ``check`` (for (19)) the named check of that claim that must not be proved, and ``why`` the
-mathematics. Where the checker today gives a weaker verdict than the mathematics demands (never a
-stronger one), ``gap`` says what it gives; those verdicts are strict xfails in the tests, and the
-soundness half (the claim is never proved) is asserted unconditionally.
+mathematics. Where the checker today gives another verdict than the mathematics demands (never a stronger
+one: "checked numerically" where a counterexample exists, or "fails" for a valid weight hypothesis it
+cannot combine), ``gap`` says what it gives; those verdicts are strict xfails in the tests, and the
+soundness half (a violated condition is never proved) is asserted unconditionally.
 
 The verdicts were derived by hand from the paper's (8), (9), (15), (19), (20), (24)-(26), not from the
 checker's output.
@@ -329,3 +330,83 @@ CASES_SINC = [
 ]
 
 CASES = CASES19 + CASES_SINC
+
+
+# ------------------------------------------------------------------ (20), sign step: the hypothesis on a weight
+
+
+def _kanayama_type():
+    """``FreeKanayamaSat`` of the red-team corpus: a consistent law whose theta-term weight v_ref / c needs
+    v_ref >= 0 (declared as ``"v_ref > 0"``); (20) holds exactly."""
+    import importlib.util
+    import pathlib
+    import sys
+
+    name = "cftc_redteam_theorem1"
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, pathlib.Path(__file__).parent / "redteam_theorem1.py")
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[name] = mod
+        spec.loader.exec_module(mod)
+    return sys.modules[name].FreeKanayamaSat
+
+
+def _with_theta_hypothesis(hypothesis):
+    import dataclasses
+
+    base = _kanayama_type()
+
+    @dataclass(frozen=True)
+    class Variant(base):
+        def dissipation(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY):
+            tx, th = super().dissipation(x_e, y_e, theta_e, v_ref, omega_ref, ops)
+            return tx, dataclasses.replace(th, hypothesis=hypothesis)
+
+    return Variant(y_gain=5.0, xy_gain=2.0, x_slope=2.0, th_slope=1.0, v_max=0.4, omega_max=3.0)
+
+
+_V = sp.Symbol("v_ref", real=True)
+_W = sp.Symbol("omega_ref", real=True)
+_X = sp.Symbol("x_e", real=True)
+
+# (name, hypothesis, demanded verdict, why). The weight v_ref / c_theta is >= 0 exactly where v_ref >= 0, so a
+# hypothesis H establishes the sign iff it is a legitimate hypothesis on the references (consistent with R,
+# a bound on one reference) and H implies v_ref >= 0.
+_SIGN = [
+    ("w-hyp-declared", "v_ref > 0", "holds under assumptions", "v_ref > 0 implies v_ref / c >= 0."),
+    ("w-hyp-nonstrict", sp.Ge(_V, 0), "holds under assumptions", "v_ref >= 0 is exactly what the weight needs."),
+    ("w-hyp-two", ("v_ref > 0", sp.Lt(_V, sp.Rational(3, 10))), "holds under assumptions", "0 < v_ref < 0.3."),
+    ("w-hyp-two-reversed", (sp.Lt(_V, sp.Rational(3, 10)), "v_ref > 0"), "holds under assumptions", "The same."),
+    ("w-hyp-none", "", "fails", "No hypothesis: v_ref / c < 0 for v_ref < 0 in R."),
+    ("w-hyp-false", sp.false, "fails", "A false hypothesis holds nowhere: no reference satisfies it."),
+    (
+        "w-hyp-state",
+        sp.Gt(_X, 0),
+        "fails",
+        "x_e > 0 restricts the state (Theorem 1 is global) and says nothing of v_ref.",
+    ),
+    ("w-hyp-outside-R", sp.Gt(_V, 1), "fails", "v_ref > 1 contradicts |v_ref| < v_max = 0.4: it holds nowhere in R."),
+    ("w-hyp-wrong-side", sp.Lt(_V, 0), "fails", "Under v_ref < 0 the weight is negative."),
+    ("w-hyp-too-weak", sp.Gt(_V, -1), "fails", "v_ref > -1 is all of R: it admits v_ref < 0."),
+    ("w-hyp-not-affine", sp.Gt(_V**2, 0), "fails", "v_ref^2 > 0 is v_ref != 0: it admits v_ref < 0."),
+    ("w-hyp-two-refs", sp.Gt(_V + _W, 0), "fails", "v_ref + omega_ref > 0 admits v_ref < 0 (omega_ref = 1)."),
+]
+
+# Two hypotheses on the same reference: the checker substitutes the boundary of the last one only, so with
+# v_ref < 0.3 last it tests v_ref = 0.3 - t and refutes a weight that is >= 0 on 0 < v_ref < 0.3.
+_SIGN_GAPS = {"w-hyp-two": "fails"}
+
+CASES_SIGN = [
+    Case(
+        name,
+        "eq20-sign",
+        (lambda h=h: _with_theta_hypothesis(h)),
+        verdict,
+        "the hypothesis of a weight",
+        why,
+        gap=_SIGN_GAPS.get(name, ""),
+    )
+    for name, h, verdict, why in _SIGN
+]
+
+CASES = CASES + CASES_SIGN
