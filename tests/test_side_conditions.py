@@ -376,3 +376,18 @@ def test_an_accepted_weight_hypothesis_is_listed_unless_r_implies_it():
     c = run("w-hyp-two-reversed")
     assert any(r"v_{\mathrm{ref}} > 0" in h for h in c.hypotheses)
     assert any(r"v_{\mathrm{ref}} < \frac{3}{10}" in h for h in c.hypotheses)
+
+
+def test_claim_19_states_its_domain_and_what_it_could_not_decide():
+    real, circle = run("v-xy-log-control"), run("v-theta-one-minus-cos-circle")
+    assert (real.id, real.equation, real.subject) == ("v-xy-log-control/eq19", "(19)", "v-xy-log-control")
+    assert real.hypotheses == () and real.title.endswith("(theta_e in R)") and r"\mathbb{R}^3" in real.statement
+    assert circle.hypotheses == (r"\theta_e \in (-\pi, \pi]",) and circle.title.endswith("(theta_e in (-pi, pi])")
+    assert r"\theta_e \in (-\pi, \pi]" in circle.statement and r"\mathbb{R}^3" not in circle.statement
+    x, y, th = SYM.errors
+    assert real.formula == sp.Eq(sp.Symbol("V"), x**2 + y**2 + sp.log(1 + x**2 + y**2) + th**2 / 2)
+    assert "on R for theta_e" in real.note and "on (-pi, pi] for theta_e" in circle.note
+    open_ = run("v-theta-double-zero-left")  # undecided, not refuted: the note says which check
+    assert open_.note.endswith(f"Not decided symbolically: {SC.TH_SINGLE_ZERO_R} (no counterexample at the probes).")
+    refuted = run("v-offset-half")  # refuted: the reason, and no "not decided" sentence
+    assert "V(0) = 1/2 != 0. " in refuted.note and "Not decided symbolically" not in refuted.note
