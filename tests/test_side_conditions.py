@@ -391,3 +391,14 @@ def test_claim_19_states_its_domain_and_what_it_could_not_decide():
     assert open_.note.endswith(f"Not decided symbolically: {SC.TH_SINGLE_ZERO_R} (no counterexample at the probes).")
     refuted = run("v-offset-half")  # refuted: the reason, and no "not decided" sentence
     assert "V(0) = 1/2 != 0. " in refuted.note and "Not decided symbolically" not in refuted.note
+
+
+def test_claim_20_names_the_sinc_value_it_uses_and_keeps_an_undecided_residual():
+    ok, undecided = run("sinc-zero-at-zero-20"), run("sinc-literal-20")
+    for c in (ok, undecided):
+        assert (c.equation, c.id.rsplit("/", 1)[1]) == ("(20)", "eq20")
+        assert any(r"\big|_{\theta_e=0} = 1" in h for h in c.hypotheses)  # the side condition, stated
+    assert ok.residual is None and ok.counterexample is None and "reduces to 0" in ok.note
+    assert undecided.residual is sp.nan  # 0/0 at theta_e = 0, kept for the report
+    assert "checked numerically, not proved" in undecided.note
+    assert ok.formula.lhs == sp.Symbol("dV/dt") and ok.formula.rhs != 0
