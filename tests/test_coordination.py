@@ -502,10 +502,11 @@ def test_the_lane_width_is_strict():
 
 
 def test_a_robot_heading_straight_at_the_other_from_its_right_goes_first():
-    # a heads north at the origin; b at (0.1, 0) heads west, straight at a: b comes from a's right, and a lies on
-    # b's heading line (on neither side of b). Rule (iii): b goes first, a yields, whatever the remaining paths.
+    # a heads south at the origin; b at (-0.1, 0) heads east (heading 0: sin = 0 exactly), straight at a: b comes
+    # from a's right, and a lies exactly on b's heading line (on neither side of b). Rule (iii): b goes first,
+    # a yields, whatever the remaining paths.
     r = rules()
-    x, y, th = np.array([0.0, 0.1]), np.array([0.0, 0.0]), np.array([math.pi / 2, math.pi])
+    x, y, th = np.array([0.0, -0.1]), np.array([0.0, 0.0]), np.array([-math.pi / 2, 0.0])
     lower = r.lower_of(np.array([0]), np.array([1]), x, y, th, np.array([0.5, 3.0]), 0.0)
     assert lower[0] == 0 and r.decisions[-1][3] == "from the right"
 
@@ -576,3 +577,16 @@ def test_a_moot_pair_does_not_hide_the_decisions_after_it():
     th = np.array([0.0, 0.0, 0.0, math.pi])
     lower = r.lower_of(np.array([0, 2]), np.array([1, 3]), x, y, th, np.array([0.0, 0.0, 3.0, 1.0]), 0.5)
     assert lower[1] == 2 and r.decisions == [(0.5, "c", "d", "shorter remaining")]
+
+
+def test_a_latched_pair_of_later_robots_keeps_its_decision_within_the_hysteresis():
+    # the pair (1, 2) of three robots (its key 1 * 3 + 2 is not its index sum): entered at Delta = 1/16, kept at
+    # Delta just under gamma + h with the rule inputs flipped, so one decision only
+    r = RulePriorities(("a", "b", "c"), lane_width=0.07)
+    i, j = np.array([1]), np.array([2])
+    th = np.array([0.0, 0.0, math.pi])
+    for gap, rem in ((0.125, (9.0, 3.0, 1.0)), (0.25 - 2**-20, (9.0, 1.0, 3.0))):
+        x = np.array([-5.0, 0.0, gap])
+        lower = rule_lower(r, i, j, x, np.zeros(3), th, np.array(rem), 0.0, 0.0625, 0.125)
+        assert lower.tolist() == [1]
+    assert r.decisions == [(0.0, "b", "c", "shorter remaining")]
