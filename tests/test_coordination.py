@@ -585,8 +585,8 @@ def test_a_latched_pair_of_later_robots_keeps_its_decision_within_the_hysteresis
     r = RulePriorities(("a", "b", "c"), lane_width=0.07)
     i, j = np.array([1]), np.array([2])
     th = np.array([0.0, 0.0, math.pi])
-    for gap, rem in ((0.125, (9.0, 3.0, 1.0)), (0.25 - 2**-20, (9.0, 1.0, 3.0))):
+    for gap, rem in ((0.125, (9.0, 1.0, 3.0)), (0.25 - 2**-20, (9.0, 3.0, 1.0))):
         x = np.array([-5.0, 0.0, gap])
         lower = rule_lower(r, i, j, x, np.zeros(3), th, np.array(rem), 0.0, 0.0625, 0.125)
-        assert lower.tolist() == [1]
-    assert r.decisions == [(0.0, "b", "c", "shorter remaining")]
+        assert lower.tolist() == [2]  # c (more to go) yields, and keeps yielding (not the placeholder min(i, j))
+    assert r.decisions == [(0.0, "c", "b", "shorter remaining")]
