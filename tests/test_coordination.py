@@ -303,7 +303,7 @@ def test_positions_updated_in_place_still_trigger_the_rebuild():
     nb = NeighbourList(reach=0.3, skin=0.1, brute_force_below=0)
     x, y = np.array([0.0, 2.0]), np.array([0.0, 0.0])
     i, j = nb.update(x, y)
-    assert len(i) == 0 and nb.rebuilds == 1  # no pair within reach + skin: empty, integer arrays
+    assert len(i) == len(j) == 0 and nb.rebuilds == 1  # no pair within reach + skin: both lists empty
     x += np.array([1.85, 0.0])  # robot 0 ends 0.15 from robot 1
     i, j = nb.update(x, y)
     assert nb.rebuilds == 2 and list(zip(i.tolist(), j.tolist())) == [(0, 1)]
