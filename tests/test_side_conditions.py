@@ -63,6 +63,14 @@ QUICK = {
 _RUNS: dict = {}
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _fresh_runs():
+    """Each pytest session computes the claims again: a mutation run calls pytest again in a process whose
+    module globals survive, and a cached claim would hide the mutant from every test that reads it."""
+    _RUNS.clear()
+    yield
+
+
 def run(name):
     if name not in _RUNS:
         case = CASES[name]
