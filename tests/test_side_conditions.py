@@ -60,22 +60,11 @@ QUICK = {
     *(c.name for c in SC.CASES_SIGN),
 }
 
-_RUNS: dict = {}
-
-
-@pytest.fixture(scope="session", autouse=True)
-def _fresh_runs():
-    """Each pytest session computes the claims again: a mutation run calls pytest again in a process whose
-    module globals survive, and a cached claim would hide the mutant from every test that reads it."""
-    _RUNS.clear()
-    yield
-
-
 def run(name):
-    if name not in _RUNS:
-        case = CASES[name]
-        _RUNS[name] = CLAIM[case.claim](case.factory(), name)
-    return _RUNS[name]
+    """The claim that decides the case, computed afresh: a cache would hide a mutant from every test but the
+    first that reads it (a mutation run selects the tests that reach the mutated function)."""
+    case = CASES[name]
+    return CLAIM[case.claim](case.factory(), name)
 
 
 def _params(names, gaps=False):
