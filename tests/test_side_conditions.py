@@ -60,6 +60,7 @@ QUICK = {
     *(c.name for c in SC.CASES_SIGN),
 }
 
+
 def run(name):
     """The claim that decides the case, computed afresh: a cache would hide a mutant from every test but the
     first that reads it (a mutation run selects the tests that reach the mutated function)."""
@@ -353,12 +354,15 @@ def test_limits_that_do_not_exist_or_are_not_numbers_are_undecided():
     [
         ("w-hyp-none", "no hypothesis declared"),
         ("w-hyp-false", "the hypothesis is false"),
-        ("w-hyp-state", "restricts the state; Theorem 1 is global"),
-        ("w-hyp-outside-R", "contradicts the domain R"),
+        ("w-hyp-state", "x_e > 0 restricts the state; Theorem 1 is global"),
+        ("w-hyp-state-y", "y_e > 0 restricts the state"),
+        ("w-hyp-state-theta", "theta_e < 1 restricts the state"),
+        ("w-hyp-outside-R", "the hypothesis v_ref > 1 contradicts the domain R"),
         ("w-hyp-wrong-side", "weight not proved >= 0 under the declared hypothesis"),
         ("w-hyp-too-weak", "weight not proved >= 0 under the declared hypothesis"),
-        ("w-hyp-not-affine", "is not affine in v_ref"),
-        ("w-hyp-two-refs", "is not a bound on one reference"),
+        ("w-hyp-not-affine", "the hypothesis v_ref**2 > 0 is not affine in v_ref"),
+        ("w-hyp-two-refs", "the hypothesis omega_ref + v_ref > 0 is not a bound on one reference"),
+        ("w-hyp-unreadable", "refused: "),
     ],
 )
 def test_a_refused_weight_hypothesis_says_why(name, reason):

@@ -390,6 +390,10 @@ _SIGN = [
     ("w-hyp-too-weak", sp.Gt(_V, -1), "fails", "v_ref > -1 is all of R: it admits v_ref < 0."),
     ("w-hyp-not-affine", sp.Gt(_V**2, 0), "fails", "v_ref^2 > 0 is v_ref != 0: it admits v_ref < 0."),
     ("w-hyp-two-refs", sp.Gt(_V + _W, 0), "fails", "v_ref + omega_ref > 0 admits v_ref < 0 (omega_ref = 1)."),
+    ("w-hyp-unreadable", "v_ref is positive", "fails", "Not a relation: nothing is declared that could be checked."),
+    ("w-hyp-true-first", (sp.true, "v_ref > 0"), "holds under assumptions", "True and v_ref > 0 is v_ref > 0."),
+    ("w-hyp-state-y", sp.Gt(sp.Symbol("y_e", real=True), 0), "fails", "y_e > 0 restricts the state."),
+    ("w-hyp-state-theta", sp.Lt(sp.Symbol("theta_e", real=True), 1), "fails", "theta_e < 1 restricts the state."),
 ]
 
 # Two hypotheses on the same reference: the checker substitutes the boundary of the last one only, so with
