@@ -130,8 +130,8 @@ def test_a_side_condition_case_gets_the_verdict_the_mathematics_demands(name):
 
 def test_v_at_the_origin_is_reported_with_its_value():
     c = run("v-offset-half")
-    assert c.counterexample["failed"] == ["V(0) = 0"]
-    assert c.counterexample["reasons"] == ["V(0) = 1/2 != 0"]
+    assert c.counterexample == {"failed": ["V(0) = 0"], "reasons": ["V(0) = 1/2 != 0"]}  # no probe state
+    assert c.seconds > 0
 
 
 def test_v_not_proper_names_the_finite_limit():
@@ -403,3 +403,9 @@ def test_claim_20_names_the_sinc_value_it_uses_and_keeps_an_undecided_residual()
     assert undecided.residual is sp.nan  # 0/0 at theta_e = 0, kept for the report
     assert "checked numerically, not proved" in undecided.note
     assert ok.formula.lhs == sp.Symbol("dV/dt") and ok.formula.rhs != 0
+
+
+def test_a_single_zero_that_only_the_zero_set_proves_is_proved():
+    # rho^2 (2 + cos 3 rho): V_xy' changes sign, so only the zero set {0} on [0, oo) and the probe rho = 1 prove it
+    c = run("v-xy-wavy-control")
+    assert SC.XY_SINGLE_ZERO not in c.numbers["not_proved"] and c.numbers["not_proved"] == [SC.XY_PROPER]

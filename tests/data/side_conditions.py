@@ -122,6 +122,27 @@ CASES19 = [
         gap="checked numerically",
     ),
     Case(
+        "v-theta-double-zero-beyond-pi",
+        "eq19",
+        lambda: VOnly(_v(theta_part=lambda t, ops: t**2 * (t - 4) ** 2)),
+        "fails",
+        "V_theta > 0 for theta_e > pi",
+        "V_theta = theta^2 (theta - 4)^2: V(0, 0, 4) = 0, a second zero outside (-pi, pi] and at none of the probes; "
+        "on R (theta_e is not wrapped) it refutes positive definiteness.",
+        check=TH_SINGLE_ZERO_R,
+        gap="checked numerically",
+    ),
+    Case(
+        "v-xy-wavy-control",
+        "eq19",
+        lambda: VOnly(_v(xy_part=lambda x, y, ops: (x**2 + y**2) ** 2 * (2 + ops.cos(3 * (x**2 + y**2))))),
+        "holds",
+        "none",
+        "Control: V_xy = rho^2 (2 + cos 3 rho) >= rho^2 > 0 for rho > 0 (not monotone: V_xy' changes sign), -> oo "
+        "(SymPy cannot take the limit of the oscillating factor).",
+        gap="checked numerically",
+    ),
+    Case(
         "v-theta-negative-left",
         "eq19",
         lambda: VOnly(_v(theta_part=lambda t, ops: t**2 * (t**2 + t / 2 + sp.Rational(1, 20)))),
