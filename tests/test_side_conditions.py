@@ -1,0 +1,411 @@
+"""Side conditions of the proof claims (issue 22, item 4): each negative case violates exactly one of them.
+
+The cases and the verdicts the mathematics demands are in tests/data/side_conditions.py. Each is run through
+the one claim that decides its side condition (fast: no whole Theorem 1 run). Soundness is asserted for
+every case: a claim whose condition is violated is never "holds", and the named check is never proved.
+Where the checker is weaker than the mathematics (it says "checked numerically" where a counterexample
+exists), the exact verdict is a strict xfail listed in the case's ``gap``.
+
+Below the corpus: the side conditions inside the deciding functions themselves (the ``t = 0`` substitution
+of :func:`derivations.claims.is_identically_zero`, both sides of the single-zero proof of (19)).
+"""
+
+import importlib.util
+import pathlib
+import sys
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from derivations import lyapunov
+from derivations.claims import SYM, is_identically_zero
+
+DATA = pathlib.Path(__file__).parent / "data"
+
+
+def _load():
+    spec = importlib.util.spec_from_file_location("cftc_side_conditions", DATA / "side_conditions.py")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules["cftc_side_conditions"] = mod  # dataclasses look their module up
+    spec.loader.exec_module(mod)
+    return mod
+
+
+SC = _load()
+CASES = {c.name: c for c in SC.CASES}
+
+CLAIM = {
+    "eq19": lambda law, name: lyapunov.claim_lyapunov_candidate(law, name),
+    "eq19-circle": lambda law, name: lyapunov.claim_lyapunov_candidate(law, name, theta_domain="circle"),
+    "eq20": lyapunov.claim_dissipation,
+    "eq25": lyapunov.claim_theta_equation,
+    "eq22-24": lyapunov.claim_limit_facts,
+    "eq20-sign": lambda law, name: lyapunov.claim_dissipation_sign(law, name),
+}
+
+# The quick subset (well under a second each); the rest is slow.
+QUICK = {
+    "v-offset-half",
+    "v-offset-symbolic",
+    "v-theta-double-zero-left",
+    "v-theta-improper-right",
+    "v-xy-bounded",
+    "v-xy-log-control",
+    "v-theta-log-control",
+    "v-mixed-indefinite",
+    "v-theta-one-minus-cos-circle",
+    "sinc-zero-at-zero-25",
+    "sinc-zero-at-zero-24",
+    *(c.name for c in SC.CASES_SIGN),
+}
+
+
+def run(name):
+    """The claim that decides the case, computed afresh: a cache would hide a mutant from every test but the
+    first that reads it (a mutation run selects the tests that reach the mutated function)."""
+    case = CASES[name]
+    return CLAIM[case.claim](case.factory(), name)
+
+
+def _params(names, gaps=False):
+    out = []
+    for n in names:
+        marks = [] if n in QUICK else [pytest.mark.slow]
+        if gaps and CASES[n].gap:
+            marks.append(pytest.mark.xfail(strict=True, reason=f"checker gives {CASES[n].gap!r}"))
+        out.append(pytest.param(n, marks=marks, id=n))
+    return out
+
+
+def test_the_corpus_violates_every_side_condition_once_and_has_controls():
+    conditions = {c.condition for c in SC.CASES if c.verdict == "fails"}
+    for needed in (
+        "V(0) = 0",
+        "V_theta > 0 for theta_e < 0",
+        "V_xy > 0 for rho > 0",
+        "V_theta -> oo as theta_e -> -oo",
+        "V_theta -> oo as theta_e -> +oo",
+        "V_xy -> oo",
+        "sinc(0) = 1 (the law is defined at theta_e = 0)",
+        "sinc(0) = 1 in (25)",
+    ):
+        assert needed in conditions, needed
+    assert len(CASES) == len(SC.CASES)
+    assert {c.verdict for c in SC.CASES} <= {"fails", "holds", "holds under assumptions"}
+    assert sum(c.verdict == "holds" for c in SC.CASES) >= 3  # controls: the side condition is not over-applied
+    # a gap is only ever a weaker verdict than the demanded one, never a stronger
+    assert all(
+        c.gap in ("", "checked numerically") or (c.gap, c.verdict) == ("fails", "holds under assumptions")
+        for c in SC.CASES
+    )
+
+
+@pytest.mark.parametrize("name", _params(CASES))
+def test_a_violated_side_condition_is_never_proved(name):
+    case = CASES[name]
+    c = run(name)
+    if case.verdict == "fails":
+        assert c.verdict.value != "holds", (c.verdict, c.note)
+        if case.check:
+            assert case.check in c.numbers["not_proved"] or case.check in (c.counterexample or {}).get("failed", ())
+    else:  # a control: what it shows is right, though a gap may leave it unproved
+        assert c.verdict.value in (case.verdict, case.gap), (c.verdict, c.note)
+        assert c.verdict.value != "fails" or case.gap == "fails"
+
+
+@pytest.mark.parametrize("name", _params(CASES, gaps=True))
+def test_a_side_condition_case_gets_the_verdict_the_mathematics_demands(name):
+    case = CASES[name]
+    c = run(name)
+    assert c.verdict.value == case.verdict, (c.verdict, c.note, case.why)
+    if case.verdict == "fails":
+        assert c.counterexample or c.residual is not None  # a failure shows why
+        if case.check:
+            assert case.check in c.counterexample["failed"]
+
+
+# ------------------------------------------------------------------ what the failures say
+
+
+def test_v_at_the_origin_is_reported_with_its_value():
+    c = run("v-offset-half")
+    assert c.counterexample == {"failed": ["V(0) = 0"], "reasons": ["V(0) = 1/2 != 0"]}  # no probe state
+    assert c.seconds > 0
+
+
+def test_v_not_proper_names_the_finite_limit():
+    c = run("v-xy-bounded")
+    assert c.counterexample["failed"] == [SC.XY_PROPER]
+    assert "V(x_e, 0, 0) -> 1 as |e_xy| -> oo" in c.counterexample["reasons"][0]
+    c = run("v-theta-improper-right")
+    assert c.counterexample["failed"] == [SC.TH_PROPER]
+    assert "V(0, 0, theta_e) -> 0 as |theta_e| -> oo" in c.counterexample["reasons"][0]
+
+
+def test_a_control_proves_every_check():
+    c = run("v-xy-log-control")
+    assert c.verdict.value == "holds" and c.numbers["not_proved"] == [] and c.counterexample is None
+
+
+def test_a_sinc_with_the_wrong_value_at_zero_is_refuted_on_the_plane_theta_e_0():
+    c = run("sinc-zero-at-zero-25")
+    assert c.counterexample["theta_e"] == 0.0  # the only place where the law differs from (15b)
+    # the residual at theta_e = 0 is the missing coupling k_y k_xy y_e v_ref / root (sinc(0) = 1)
+    p = c.counterexample
+    root = (1 + 400 * (p["x_e"] ** 2 + p["y_e"] ** 2)) ** 0.5
+    assert abs(p["value"]) == pytest.approx(abs(11 * 20 * p["y_e"] * p["v_ref"] / root), rel=1e-9)
+    facts = run("sinc-zero-at-zero-24")
+    assert facts.counterexample["y_e (26)"] == "Reals"  # every y_e: the lateral error never decays
+    assert facts.counterexample["x_e"] == facts.counterexample["theta_e"] == "{0}"
+
+
+# ------------------------------------------------------------------ the t = 0 point of the sinc rewrite
+
+
+def test_an_expression_undefined_at_theta_0_is_not_identically_zero():
+    t = SYM.theta_e
+    # sinc(t) = sin(t)/t for t != 0: the rewrite cannot tell them apart, the point t = 0 can (0/0 there)
+    ok, residual = is_identically_zero(sp.sinc(t) - sp.sin(t) / t, at_zero=(t,))
+    assert not ok and residual is sp.nan
+    # without the point the rewrite alone says 0
+    assert is_identically_zero(sp.sinc(t) - sp.sin(t) / t) == (True, 0)
+    # a removable singularity is still a singularity of the expression: (t^2 + t)/t is 0/0 at t = 0
+    assert not is_identically_zero((t**2 + t) / t - t - 1, at_zero=(t,))[0]
+    # defined at 0 and zero there: proved, with residual 0
+    assert is_identically_zero(t * sp.sinc(t) - sp.sin(t), at_zero=(t,)) == (True, 0)
+    assert is_identically_zero(sp.sinc(t) ** 2 * t**2 - sp.sin(t) ** 2, at_zero=(t,)) == (True, 0)
+
+
+def test_every_excluded_point_is_checked_not_only_the_last():
+    x, t = SYM.x_e, SYM.theta_e
+    bad_at_t = sp.sinc(t) - sp.sin(t) / t  # 0/0 at t = 0, fine at x = 0
+    for order in ((t, x), (x, t)):
+        ok, residual = is_identically_zero(bad_at_t, at_zero=order)
+        assert not ok and residual is sp.nan
+
+
+def test_a_nonzero_identity_keeps_its_generic_residual():
+    x, t = SYM.x_e, SYM.theta_e
+    ok, residual = is_identically_zero(t * sp.sinc(t) - sp.sin(t) + x, at_zero=(t,))
+    assert not ok and sp.expand(residual - x) == 0  # the generic residual, not the one at t = 0 (also x)
+    ok, residual = is_identically_zero(sp.sinc(t) - 1 + x * t, at_zero=(t,))
+    assert not ok and residual != 0
+    # sinc(t) - 1 vanishes at t = 0 but not identically: the generic residual is reported
+    assert sp.simplify(residual - (sp.sin(t) / t - 1 + x * t)) == 0
+
+
+# ------------------------------------------------------------------ both sides of the single-zero proof of (19)
+
+
+def test_the_single_zero_proof_asks_the_left_side_on_the_real_line():
+    th = SYM.theta_e
+    a = sp.Rational(3, 10)
+    f = th**2 * (th + a) ** 2  # increasing right of 0, a second zero at -a on the left
+    assert not lyapunov._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    mirror = th**2 * (th - a) ** 2  # the same on the right: route A fails on the right, route B finds +a
+    assert not lyapunov._single_zero_at_origin(mirror, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    # both sides proved from f' (route A): solveset cannot reduce theta^2 + log(1 + theta^2) = 0 (route B fails)
+    assert lyapunov._single_zero_at_origin(th**2 + sp.log(1 + th**2), th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    # a genuine single zero on both sides
+    assert lyapunov._single_zero_at_origin(th**2 / 2, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    assert lyapunov._single_zero_at_origin(th**2 * (1 + th**2), th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    # f(0) != 0 is refused first
+    assert not lyapunov._single_zero_at_origin(th**2 + 1, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+
+
+def test_the_single_zero_proof_on_a_half_line_does_not_ask_the_left_side():
+    rho = sp.Symbol("rho", nonnegative=True)
+    # increasing on [0, oo), with a log whose zero set solveset does not reduce on the left: route A only
+    f = rho + sp.log(1 + rho)
+    assert lyapunov._single_zero_at_origin(f, rho, sp.Interval(0, sp.oo), [sp.Integer(1)])
+    # the left side of 0 is outside the interval: rho (rho - 1/5)^2 is still refused on the right
+    g = rho * (rho - sp.Rational(1, 5)) ** 2
+    assert not lyapunov._single_zero_at_origin(g, rho, sp.Interval(0, sp.oo), [sp.Integer(1)])
+
+
+@pytest.mark.slow
+def test_the_single_zero_proof_needs_each_probe_positive():
+    th = SYM.theta_e
+    # route A fails (f' changes sign on both sides), solveset finds only 0, and the probes decide:
+    f = th**2 * (2 + sp.cos(3 * th))  # > 0 away from 0
+    assert lyapunov._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    # -th^2 has the single zero 0 but is negative at the probes
+    assert not lyapunov._single_zero_at_origin(-(th**2), th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="unsound: canonical() makes every root a positive symbol, also sqrt((z-1)^2)")
+def test_a_sector_that_vanishes_away_from_0_is_not_proved():
+    """(9) needs s sigma(s) > 0 for every s != 0. sigma = tanh(z) |z - 1| / sqrt(1 + (z - 1)^2), with |z - 1|
+    written sqrt(z^2 - 2z + 1), is 0 at z = 1: the sector condition is false there, so it must not be 'proved'."""
+    from derivations import functions
+
+    z = sp.Symbol("z", real=True)
+    sigma = sp.tanh(z) * sp.sqrt(z**2 - 2 * z + 1) / sp.sqrt(z**2 - 2 * z + 2)
+    assert sigma.subs(z, 1) == 0
+    m = functions.membership(sigma, z, "notch")
+    assert "sector: z sigma(z) > 0 for z != 0: proved" not in m.note
+
+
+def test_a_root_that_vanishes_somewhere_is_not_proved_positive():
+    from derivations.claims import prove_nonnegative, prove_positive
+
+    x, y = SYM.x_e, SYM.y_e
+    assert prove_nonnegative(sp.sqrt(x**4 + y**2))  # a root is >= 0: true
+    assert not prove_positive(sp.sqrt(x**2))  # |x| = 0 at 0, which SymPy sees
+
+
+@pytest.mark.xfail(strict=True, reason="unsound: canonical() makes every root a positive symbol")
+def test_a_root_that_vanishes_at_the_origin_is_not_proved_positive():
+    from derivations.claims import prove_positive
+
+    x, y = SYM.x_e, SYM.y_e
+    assert not prove_positive(sp.sqrt(x**4 + y**2))  # 0 at x = y = 0
+
+
+# ------------------------------------------------------------------ (19): V > 0 away from 0, at every probe
+
+PROBES = [
+    (0, 0, 2 * sp.pi),
+    (0, 0, -2 * sp.pi),
+    (0, 0, sp.pi),
+    (0, 0, -sp.pi),
+    (0, 0, 4 * sp.pi),
+    (0, 0, sp.Rational(1, 2)),
+    (sp.Rational(1, 2), 0, 0),
+    (0, sp.Rational(-1, 3), 0),
+    (3, -2, sp.Rational(7, 3)),
+    (0, 0, 20),
+]
+
+
+@pytest.mark.parametrize(
+    "p",
+    [
+        pytest.param(p, marks=[] if k in (0, 6) else [pytest.mark.slow], id="({}, {}, {})".format(*p))
+        for k, p in enumerate(PROBES)
+    ],
+)
+def test_a_second_zero_of_v_at_a_probe_refutes_19_with_that_state(p):
+    # V = |e|^2 |e - p|^2: zero at the origin and at p only. V > 0 elsewhere fails at p, so (19) fails there.
+    x, y, th = SYM.errors
+    a, b, c = p
+    law = SC.VOnly(lambda x_, y_, t_, ops: (x_**2 + y_**2 + t_**2) * ((x_ - a) ** 2 + (y_ - b) ** 2 + (t_ - c) ** 2))
+    claim = lyapunov.claim_lyapunov_candidate(law, "probe")
+    assert claim.verdict.value == "fails"
+    state = claim.counterexample["state"]
+    assert (state["x_e"], state["y_e"], state["theta_e"]) == pytest.approx(tuple(float(v) for v in p), abs=1e-12)
+    assert state["V"] == pytest.approx(0.0, abs=1e-30)
+    assert claim.counterexample["failed"] == ["V > 0 at the probes"]
+    (reason,) = claim.counterexample["reasons"]
+    assert reason.startswith("not positive definite: V = ")
+    assert reason.endswith(f"at (x_e, y_e, theta_e) = ({float(a):g}, {float(b):g}, {float(c):g})") or "2 pi" in reason
+    second_image = abs(abs(float(c)) - 2 * np.pi) < 1e-9
+    assert ("theta_e = 2 pi is the origin's image" in reason) is second_image
+    assert "not positive definite" in claim.note and claim.numbers["reasons"] == [reason]
+
+
+def test_a_negative_v_is_refuted_at_the_first_probe_where_it_is_not_positive():
+    # V = x^2 + y^2 + theta^2 (theta^2 - 1/2) < 0 for 0 < |theta| < 1/sqrt 2: among the probes only at
+    # theta = 1/2 (V = -1/16), positive at the theta = k pi probes that come first
+    law = SC.VOnly(lambda x_, y_, t_, ops: x_**2 + y_**2 + t_**2 * (t_**2 - sp.Rational(1, 2)))
+    claim = lyapunov.claim_lyapunov_candidate(law, "neg")
+    assert claim.verdict.value == "fails"
+    s = claim.counterexample["state"]
+    assert (s["x_e"], s["y_e"], s["theta_e"]) == (0.0, 0.0, 0.5) and s["V"] == pytest.approx(1 / 16 - 1 / 8)
+
+
+def test_a_symbolic_v_is_not_probed_numerically():
+    k = sp.Symbol("k", positive=True)
+    law = SC.VOnly(lambda x_, y_, t_, ops: k * (x_**2 + y_**2) + t_**2 / 2)
+    claim = lyapunov.claim_lyapunov_candidate(law, "sym")
+    assert claim.verdict.value == "holds" and claim.counterexample is None
+
+
+# ------------------------------------------------------------------ (19): the split V = V_xy(|e_xy|^2) + V_theta
+
+
+def test_a_function_of_the_position_is_read_as_a_function_of_rho_only_when_it_is_radial():
+    x, y = SYM.x_e, SYM.y_e
+    rho = sp.Symbol("rho", nonnegative=True)
+    assert lyapunov._rho_part(x**2 + y**2, rho) == rho
+    assert lyapunov._rho_part((x**2 + y**2) ** 2 + 3, rho) == rho**2 + 3
+    got = lyapunov._rho_part(sp.Rational(11, 20) * (sp.sqrt(1 + 400 * (x**2 + y**2)) - 1), rho)
+    assert sp.simplify(got - sp.Rational(11, 20) * (sp.sqrt(1 + 400 * rho) - 1)) == 0
+    assert lyapunov._rho_part(x**2 + 2 * y**2, rho) is None  # not a function of |e_xy| alone
+    assert lyapunov._rho_part(x, rho) is None  # odd in x_e: V(x, 0) != V(-x, 0)
+    assert lyapunov._rho_part(y**2, rho) is None
+
+
+def test_limits_that_do_not_exist_or_are_not_numbers_are_undecided():
+    x = SYM.x_e
+    k = sp.Symbol("k", real=True)
+    assert lyapunov._safe_limit(x**2, x, sp.oo) is sp.oo
+    assert lyapunov._safe_limit(x**2 / (1 + x**2), x, sp.oo) == 1
+    assert lyapunov._safe_limit(x * sp.exp(x), x, -sp.oo) == 0
+    assert lyapunov._safe_limit(sp.sin(x), x, sp.oo) is None  # no limit (SymPy: AccumBounds(-1, 1))
+    assert lyapunov._safe_limit(k * x**2, x, sp.oo) is None  # the sign of k decides: not a number
+    assert lyapunov._safe_limit(-(x**2), x, sp.oo) is -sp.oo
+
+
+@pytest.mark.parametrize(
+    "name, reason",
+    [
+        ("w-hyp-none", "no hypothesis declared"),
+        ("w-hyp-false", "the hypothesis is false"),
+        ("w-hyp-state", "x_e > 0 restricts the state; Theorem 1 is global"),
+        ("w-hyp-state-y", "y_e > 0 restricts the state"),
+        ("w-hyp-state-theta", "theta_e < 1 restricts the state"),
+        ("w-hyp-outside-R", "the hypothesis v_ref > 1 contradicts the domain R"),
+        ("w-hyp-wrong-side", "weight not proved >= 0 under the declared hypothesis"),
+        ("w-hyp-too-weak", "weight not proved >= 0 under the declared hypothesis"),
+        ("w-hyp-not-affine", "the hypothesis v_ref**2 > 0 is not affine in v_ref"),
+        ("w-hyp-two-refs", "the hypothesis omega_ref + v_ref > 0 is not a bound on one reference"),
+        ("w-hyp-unreadable", "refused: "),
+    ],
+)
+def test_a_refused_weight_hypothesis_says_why(name, reason):
+    c = run(name)
+    (failed,) = c.counterexample["failed"]
+    assert failed.startswith("theta_e term (Kanayama-type): ") and reason in failed
+
+
+def test_an_accepted_weight_hypothesis_is_listed_unless_r_implies_it():
+    c = run("w-hyp-declared")
+    assert any(r"v_{\mathrm{ref}} > 0" in h for h in c.hypotheses)  # assumed, not proved from R
+    c = run("w-hyp-two-reversed")
+    assert any(r"v_{\mathrm{ref}} > 0" in h for h in c.hypotheses)
+    assert any(r"v_{\mathrm{ref}} < \frac{3}{10}" in h for h in c.hypotheses)
+
+
+def test_claim_19_states_its_domain_and_what_it_could_not_decide():
+    real, circle = run("v-xy-log-control"), run("v-theta-one-minus-cos-circle")
+    assert (real.id, real.equation, real.subject) == ("v-xy-log-control/eq19", "(19)", "v-xy-log-control")
+    assert real.hypotheses == () and real.title.endswith("(theta_e in R)") and r"\mathbb{R}^3" in real.statement
+    assert circle.hypotheses == (r"\theta_e \in (-\pi, \pi]",) and circle.title.endswith("(theta_e in (-pi, pi])")
+    assert r"\theta_e \in (-\pi, \pi]" in circle.statement and r"\mathbb{R}^3" not in circle.statement
+    x, y, th = SYM.errors
+    assert real.formula == sp.Eq(sp.Symbol("V"), x**2 + y**2 + sp.log(1 + x**2 + y**2) + th**2 / 2)
+    assert "on R for theta_e" in real.note and "on (-pi, pi] for theta_e" in circle.note
+    open_ = run("v-theta-double-zero-left")  # undecided, not refuted: the note says which check
+    assert open_.note.endswith(f"Not decided symbolically: {SC.TH_SINGLE_ZERO_R} (no counterexample at the probes).")
+    refuted = run("v-offset-half")  # refuted: the reason, and no "not decided" sentence
+    assert "V(0) = 1/2 != 0. " in refuted.note and "Not decided symbolically" not in refuted.note
+
+
+def test_claim_20_names_the_sinc_value_it_uses_and_keeps_an_undecided_residual():
+    ok, undecided = run("sinc-zero-at-zero-20"), run("sinc-literal-20")
+    for c in (ok, undecided):
+        assert (c.equation, c.id.rsplit("/", 1)[1]) == ("(20)", "eq20")
+        assert any(r"\big|_{\theta_e=0} = 1" in h for h in c.hypotheses)  # the side condition, stated
+    assert ok.residual is None and ok.counterexample is None and "reduces to 0" in ok.note
+    assert undecided.residual is sp.nan  # 0/0 at theta_e = 0, kept for the report
+    assert "checked numerically, not proved" in undecided.note
+    assert ok.formula.lhs == sp.Symbol("dV/dt") and ok.formula.rhs != 0
+
+
+def test_a_single_zero_that_only_the_zero_set_proves_is_proved():
+    # rho^2 (2 + cos 3 rho): V_xy' changes sign, so only the zero set {0} on [0, oo) and the probe rho = 1 prove it
+    c = run("v-xy-wavy-control")
+    assert SC.XY_SINGLE_ZERO not in c.numbers["not_proved"] and c.numbers["not_proved"] == [SC.XY_PROPER]
