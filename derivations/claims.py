@@ -177,7 +177,13 @@ def _sqrt_symbol(base) -> sp.Symbol:
     key = sp.srepr(sp.expand(base))
     sym = _ROOTS.get(key)
     if sym is None:
-        sym = sp.Symbol(f"R_{len(_ROOTS)}", positive=True)
+        # sqrt(A) > 0 only where SymPy proves A > 0 (the A = 1 + ... of the laws); else only sqrt(A) >= 0, so a root
+        # that vanishes somewhere (sqrt(x^4 + y^2) at 0, |z - 1| as sqrt((z - 1)^2)) is never "proved" positive.
+        sym = (
+            sp.Symbol(f"R_{len(_ROOTS)}", positive=True)
+            if sp.expand(base).is_positive
+            else sp.Symbol(f"R_{len(_ROOTS)}", nonnegative=True)
+        )
         _ROOTS[key] = sym
         ROOT_BASES[sym] = sp.expand(base)
     return sym
@@ -223,8 +229,8 @@ def exact(expr):
 def canonical(expr):
     """Canonical form: ``sinc(t) -> sin(t)/t``, each ``sqrt(A)`` -> a positive symbol of ``expand(A)``.
 
-    Valid wherever ``t != 0`` (the caller checks ``t = 0`` apart) and
-    exact because ``sqrt(A) > 0`` for the ``A = 1 + ...`` of the laws.
+    Valid wherever ``t != 0`` (the caller checks ``t = 0`` apart); the symbol of ``sqrt(A)`` is positive
+    where SymPy proves ``A > 0`` (the ``A = 1 + ...`` of the laws) and only nonnegative elsewhere.
     """
     expr = exact(expr).replace(sp.sinc, lambda a: sp.sin(a) / a)
 

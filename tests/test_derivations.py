@@ -588,9 +588,14 @@ def test_sign_decisions_are_true_only_when_proved():
     # sqrt(-1 - x^2) = i sqrt(1 + x^2) is not a positive number: the first form says so, and that answer stands
     # (the root-symbol form, which takes every root as positive, must not be asked after a False)
     assert not prove_positive(sp.sqrt(-1 - x**2)) and not prove_nonnegative(sp.sqrt(-1 - x**2))
-    # a root of (x - 1)^2 + 1 > 0, decided as a positive root symbol; the sum only once simplified in that form
+    # a root is a positive symbol only where SymPy proves its base positive (1 + x^2), else a nonnegative one:
+    # sqrt(x^2 - 2x + 2) = sqrt((x - 1)^2 + 1) > 0 is true but not proved (SymPy does not complete the square),
+    # which is a sound "not established"; the sum of root terms is decided only once simplified in that form
+    q = sp.sqrt(1 + x**2)
+    assert prove_positive(q) and prove_positive((x**2 + 1) * q - x**2 * q)
     r = sp.sqrt(x**2 - 2 * x + 2)
-    assert prove_positive(r) and prove_positive((x**2 + 1) * r - x**2 * r)
+    assert prove_nonnegative(r) and not prove_positive(r)
+    assert not prove_positive(sp.sqrt(x**4 + x**2))  # 0 at x = 0: never "proved" positive
 
 
 def test_stopwatch_times_the_block_and_lets_exceptions_through():

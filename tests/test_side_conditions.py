@@ -235,7 +235,6 @@ def test_the_single_zero_proof_needs_each_probe_positive():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="unsound: canonical() makes every root a positive symbol, also sqrt((z-1)^2)")
 def test_a_sector_that_vanishes_away_from_0_is_not_proved():
     """(9) needs s sigma(s) > 0 for every s != 0. sigma = tanh(z) |z - 1| / sqrt(1 + (z - 1)^2), with |z - 1|
     written sqrt(z^2 - 2z + 1), is 0 at z = 1: the sector condition is false there, so it must not be 'proved'."""
@@ -256,7 +255,6 @@ def test_a_root_that_vanishes_somewhere_is_not_proved_positive():
     assert not prove_positive(sp.sqrt(x**2))  # |x| = 0 at 0, which SymPy sees
 
 
-@pytest.mark.xfail(strict=True, reason="unsound: canonical() makes every root a positive symbol")
 def test_a_root_that_vanishes_at_the_origin_is_not_proved_positive():
     from derivations.claims import prove_positive
 

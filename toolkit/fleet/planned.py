@@ -402,9 +402,7 @@ class _Timing:
         # lo's acceleration: d v_lo / dt <= v_lo (2 / gamma_Z) slope v_hi <= a_lo.
         slope = np.minimum(1.0, a_brake[lo] * gamma_z / (2.0 * v_top[lo] * np.maximum(v_top[hi], 1e-12)))
         decisions = tuple(
-            d
-            if d.hold or d.zone.near_i is None or f
-            else replace(d, advance=moving_hold(d.zone, d.hi, float(c)))
+            d if d.hold or d.zone.near_i is None or f else replace(d, advance=moving_hold(d.zone, d.hi, float(c)))
             for d, c, f in zip(decisions, slope, fixed)
         )
         return decisions, gamma_z, ramp
