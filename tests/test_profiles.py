@@ -482,3 +482,159 @@ def test_scenario_profiles_take_the_same_turn_default():
         assert w == pytest.approx(2.0 - PROFILE_DEFAULTS.m_theta(2.0)), prof
     opt = scenario_from_dict({"duration": 30, "robots": [{**robot, "profile": {"optimal": {}}}]}).robots[0].profile
     assert opt.limits.m_x == PROFILE_DEFAULTS.m_x(0.1) and opt.v.max() < 0.1
+
+
+# ---------------------------------------------------------------- the caps of profiles/limits.py, term by term
+# Each cap is the largest |v| that meets its constraint, so at v = cap the constraint holds with equality, and a
+# constraint that is vacuous (kappa = 0, kappa' = 0, kappa + k_y = 0) gives the cap +inf. The curvatures include
+# values in (0, 1], where 1/kappa and kappa differ in the direction of the inequality.
+_KAPPA = np.array([0.0, 0.25, 0.8, 1.0, 3.0, -2.0, -0.5])
+_DKAPPA = np.array([0.0, 0.5, 0.9, 2.0, 0.0, -4.0, 1.0])
+
+
+@pytest.mark.parametrize("k_y", [0.0, 0.5, 11.0])
+@pytest.mark.parametrize("m_theta", [0.0, 0.3])
+def test_every_speed_cap_meets_its_constraint_with_equality(k_y, m_theta):
+    W, vw, a_lat, alpha, v_max, m_x, omega_max = 0.05, 0.09, 0.05, 1.5, 0.1, 0.01, 2.0
+    lim = ProfileLimits(
+        v_max=v_max, omega_max=omega_max, k_y=k_y, m_x=m_x, m_theta=m_theta, a_lat=a_lat, axle=W, v_wheel=vw,
+        alpha_max=alpha,
+    )  # fmt: skip
+    caps = dict(zip(CAP_NAMES, lim.speed_caps(_KAPPA, _DKAPPA)))
+    assert set(caps) == set(CAP_NAMES) and all(c.shape == _KAPPA.shape for c in caps.values())
+    k, dk = np.abs(_KAPPA), np.abs(_DKAPPA)
+    curved, bent = k > 0, dk > 0
+
+    def binds(name, coeff, power, rhs, where):  # coeff v^power == rhs at v = cap where active, cap = inf elsewhere
+        cap = caps[name]
+        assert np.allclose(coeff[where] * cap[where] ** power, rhs, rtol=1e-14, atol=0), name
+        assert np.all(np.isposinf(cap[~where])), name
+
+    assert np.array_equal(caps["v_max"], np.full(k.shape, v_max - m_x))  # (18b): k_x = v_max - v >= m_x
+    binds("omega_max", k, 1, omega_max, curved)  # (14): |omega_ref| = |kappa| v <= omega_max
+    binds("headroom_18c", k + k_y, 1, omega_max - m_theta, (k + k_y) > 0)  # (18c): (|kappa| + k_y) v <= ...
+    binds("a_lat", k, 2, a_lat, curved)  # |kappa| v^2 <= a_lat
+    binds("wheel", 1 + 0.5 * W * k, 1, vw, np.ones(k.shape, bool))  # the outer wheel at v_wheel
+    binds("alpha_dkappa", dk, 2, alpha / 2, bent)  # |kappa'| v^2 <= alpha_max / 2
+
+
+def test_absent_limits_give_no_cap():
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, alpha_max=None)
+    caps = dict(zip(CAP_NAMES, lim.speed_caps(_KAPPA, _DKAPPA)))
+    for name in ("a_lat", "wheel", "alpha_dkappa"):
+        assert np.all(np.isposinf(caps[name])), name
+    # with alpha_max but no kappa' given, the clothoid cap is absent too
+    caps = dict(zip(CAP_NAMES, ProfileLimits(v_max=0.1, omega_max=2.0).speed_caps(_KAPPA)))
+    assert np.all(np.isposinf(caps["alpha_dkappa"]))
+    # no k_y and no curvature: (18c) is vacuous; a tiny k_y overflows to +inf, which is right and not warned about
+    import warnings
+
+    for k_y in (0.0, 5e-324):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            c = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=k_y).speed_caps(np.zeros(2))
+        assert np.all(np.isposinf(c[CAP_NAMES.index("headroom_18c")])), k_y
+
+
+def test_caps_are_computed_in_double_precision_whatever_the_input_dtype():
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=0.5, a_max=0.5, a_lat=0.05, axle=0.05, v_wheel=0.09)
+    # integers are curvatures like any other
+    ints = [0, 1, 3]
+    assert np.array_equal(lim.speed_caps(ints, ints), lim.speed_caps(np.array(ints, float), np.array(ints, float)))
+    assert np.array_equal(lim.accel_caps(ints, ints), lim.accel_caps(np.array(ints, float), np.array(ints, float)))
+    # a float32 input gives the caps of its (exact) float64 values, not float32 arithmetic
+    k32 = np.array([0.3, 0.7, 1.9], dtype=np.float32)
+    k64 = k32.astype(np.float64)
+    assert np.array_equal(lim.speed_caps(k32, k32), lim.speed_caps(k64, k64))
+    assert np.array_equal(lim.accel_caps(k32, k32), lim.accel_caps(k64, k64))
+    alpha_only = ProfileLimits(v_max=0.1, omega_max=2.0)  # the room alpha_max - dkappa_b, not cut by a_max
+    assert np.array_equal(alpha_only.accel_caps(k64, k32), alpha_only.accel_caps(k64, k64))
+
+
+def test_accel_caps_leave_exactly_alpha_max_for_kappa_a():
+    # |kappa' v^2 + kappa a| <= alpha_max with kappa' v^2 <= dkappa_b: a = (alpha_max - dkappa_b) / |kappa| binds.
+    kappa = np.array([0.0, 0.5, 1.0, -4.0, 2.0, 0.25])
+    dkb = np.array([0.7, 0.3, 0.5, 3.0, 2.5, 0.0])
+    alpha = 2.0
+    cap = ProfileLimits(v_max=0.1, omega_max=2.0, alpha_max=alpha).accel_caps(kappa, dkb)
+    k = np.abs(kappa)
+    room = dkb < alpha
+    assert np.all(np.isposinf(cap[k == 0]))  # a line: no angular acceleration from a
+    act = (k > 0) & room
+    assert np.allclose(k[act] * cap[act] + dkb[act], alpha, rtol=1e-15, atol=0)
+    assert np.all(cap[(k > 0) & ~room] == 0.0)  # kappa' v^2 alone exceeds alpha_max: no room left for a
+    # lines and arcs (no dkappa_b): a <= alpha_max / |kappa|
+    cap0 = ProfileLimits(v_max=0.1, omega_max=2.0, alpha_max=alpha).accel_caps(kappa)
+    assert np.allclose(k[k > 0] * cap0[k > 0], alpha, rtol=1e-15, atol=0) and np.all(np.isposinf(cap0[k == 0]))
+    # the tangential limit caps every interval, and is the cap where alpha_max leaves more
+    capa = ProfileLimits(v_max=0.1, omega_max=2.0, alpha_max=alpha, a_max=0.6).accel_caps(kappa, dkb)
+    assert np.array_equal(capa, np.minimum(cap, 0.6)) and np.all(capa <= 0.6)
+    # nothing limits a: inf everywhere
+    free = ProfileLimits(v_max=0.1, omega_max=2.0, alpha_max=None).accel_caps(kappa, dkb)
+    assert np.all(np.isposinf(free))
+    assert np.array_equal(ProfileLimits(v_max=0.1, omega_max=2.0, alpha_max=None, a_max=0.6).accel_caps(kappa),
+                          np.full(k.shape, 0.6))  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(omega_max=0.0), r"^omega_max: must be > 0, got 0\.0$"),
+        (dict(k_y=-1.0), r"^k_y: must be >= 0, got -1\.0$"),
+        (dict(v_start=-0.5), r"^v_start: must be >= 0, got -0\.5$"),
+        (dict(m_x=0.2), r"^m_x: must be < v_max = 0\.1, got 0\.2$"),
+        (dict(m_x=0.1), r"^m_x: must be < v_max = 0\.1, got 0\.1$"),  # m_x = v_max leaves k_x = 0
+        (dict(m_theta=2.0), r"^m_theta: must be < omega_max = 2\.0, got 2\.0$"),  # k_theta = 0 at the limit
+        (dict(m_theta=2.5), r"^m_theta: must be < omega_max = 2\.0, got 2\.5$"),
+        (
+            dict(m_theta=0.5, omega_turn=1.75),  # above omega_max - m_theta, below omega_max + m_theta
+            r"^omega_turn: must be <= omega_max - m_theta = 1\.5 \(\(18c\) at v_ref = 0\), got 1\.75$",
+        ),
+        (dict(v_wheel=0.09), r"^axle: the wheel-speed limit needs both axle and v_wheel, got axle=None$"),
+        (dict(axle=0.05), r"^v_wheel: the wheel-speed limit needs both axle and v_wheel, got v_wheel=None$"),
+    ],
+)
+def test_refused_limits_say_which_bound_and_by_how_much(kwargs, match):
+    with pytest.raises(ParameterError, match=match):
+        ProfileLimits(**{"v_max": 0.1, "omega_max": 2.0, **kwargs})
+
+
+def test_turn_rate_may_equal_its_18c_bound_and_not_exceed_it():
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, m_theta=0.5, omega_turn=1.5)  # exactly omega_max - m_theta
+    assert lim.turn_rate == 1.5 and lim.omega_max - lim.turn_rate == lim.m_theta  # k_theta = m_theta at the peak
+    with pytest.raises(ParameterError, match="omega_turn"):
+        ProfileLimits(v_max=0.1, omega_max=2.0, m_theta=0.5, omega_turn=math.nextafter(1.5, 2.0))
+    assert ProfileLimits(v_max=0.1, omega_max=2.0, m_theta=math.nextafter(2.0, 0.0)).m_theta < 2.0
+
+
+def test_defaults_round_trip_and_describe_the_turn_they_give():
+    import re
+
+    from toolkit.paths.profiles.limits import ProfileDefaults
+
+    d = ProfileDefaults(m_x_fraction=0.1, m_theta_fraction=0.4, alpha_max=3.0)
+    assert d.to_dict() == {"m_x_fraction": 0.1, "m_theta_fraction": 0.4, "alpha_max": 3.0}
+    assert ProfileDefaults(**PROFILE_DEFAULTS.to_dict()) == PROFILE_DEFAULTS
+    for defaults in (PROFILE_DEFAULTS, d):
+        text = defaults.describe()
+        frac = float(re.search(r"turns on the spot at ([0-9.]+) omega_max", text).group(1))
+        assert frac == pytest.approx(1 - defaults.m_theta_fraction, abs=1e-12)  # omega_turn = omega_max - m_theta
+        assert float(re.search(r"m_x = ([0-9.]+) v_max", text).group(1)) == defaults.m_x_fraction
+    # the global defaults describe the turn ProfileLimits actually makes
+    lim = ProfileLimits(v_max=1.0, omega_max=4.0)
+    frac = float(re.search(r"turns on the spot at ([0-9.]+) omega_max", PROFILE_DEFAULTS.describe()).group(1))
+    assert lim.turn_rate == pytest.approx(frac * lim.omega_max, abs=1e-12)
+
+
+def test_str_lists_every_given_limit_and_omits_zero_headroom_and_boundaries():
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, k_y=1.0, m_x=0.0, m_theta=0.5, a_max=0.2, alpha_max=None)
+    assert str(lim) == "v_max=0.1, omega_max=2, k_y=1, m_theta=0.5, a_max=0.2"
+    lim = ProfileLimits(
+        v_max=0.1, omega_max=2.0, k_y=0.0, m_x=0.01, m_theta=0.0, axle=0.05, v_wheel=0.09, v_start=0.02,
+        v_end=0.0, v_min=0.001,
+    )  # fmt: skip
+    assert (
+        str(lim) == "v_max=0.1, omega_max=2, m_x=0.01, axle=0.05, v_wheel=0.09, alpha_max=2, v_start=0.02, v_min=0.001"
+    )
+    lim = ProfileLimits(v_max=0.1, omega_max=2.0, m_x=0.0, m_theta=0.0, v_end=1.0, alpha_max=None)
+    assert str(lim) == "v_max=0.1, omega_max=2, v_end=1"
