@@ -12,7 +12,7 @@ from toolkit.analysis.interop import linearize_closed_loop
 from toolkit.controllers.base import ConstantGain
 from toolkit.errors import ParameterError
 from toolkit.model.unicycle import tracking_error, zoh_step
-from toolkit.verify.sampling import BoundStatus, discrete_linearisation, sample_time_bound, spectral_radius
+from toolkit.verify.sampling import T_MIN, BoundStatus, discrete_linearisation, sample_time_bound, spectral_radius
 from toolkit.verify.sampling_fleet import fleet_sample_time
 
 
@@ -331,3 +331,270 @@ def test_a_turn_sampled_too_slowly_gives_one_hazard_per_robot_with_its_own_inter
     assert all("omega_ref = " in h.detail and "during [" in h.detail and "--m-theta" in h.remedy for h in hz)
     assert len({h.detail.split("during ")[1] for h in hz}) == len(hz)  # each robot's own turn, at its own time
     assert all(rep.sample_time["per_robot"][h.robots[0]]["failing"] for h in hz)
+
+
+# ------------------------------------------------------------ an exact oracle: the ZOH discretisation by expm
+# For constant references the error (3) obeys e' = A e + B du with A = [[0, w_r, 0], [-w_r, 0, v_r], [0, 0, 0]],
+# B = [[-1, 0], [0, 0], [0, -1]] (du = u - u_ref), and (15) linearised at e = 0 is du = K e with
+# K = [[k_x c_x, 0, 0], [0, k_y k_xy v_r, k_theta c_theta]] (tanh: phi'(0) = k c). The inputs held over [0, T]
+# give e_{k+1} = (Phi + Gamma K) e_k, [[Phi, Gamma], [0, I]] = expm([[A, B], [0, 0]] T): scipy, not CasADi.
+def _zoh_oracle(ctrl, v_ref, w_ref, T):
+    """A_d at one T (a float) or at every T of an array (shape (..., 3, 3))."""
+    from scipy.linalg import expm
+
+    kx, kth = (float(g) for g in ctrl.gains(v_ref, w_ref))
+    M = np.zeros((5, 5))
+    M[:3, :3] = [[0.0, w_ref, 0.0], [-w_ref, 0.0, v_ref], [0.0, 0.0, 0.0]]
+    M[:3, 3:] = [[-1.0, 0.0], [0.0, 0.0], [0.0, -1.0]]
+    K = np.array([[kx * ctrl.c_x, 0.0, 0.0], [0.0, ctrl.k_y * ctrl.k_xy * v_ref, kth * ctrl.c_theta]])
+    E = expm(M * np.asarray(T, dtype=float)[..., None, None])
+    return E[..., :3, :3] + E[..., :3, 3:] @ K
+
+
+def _oracle_radius(ctrl, v_ref, w_ref, T):
+    ev = np.linalg.eigvals(_zoh_oracle(ctrl, v_ref, w_ref, T))
+    if v_ref == 0 and w_ref == 0:  # the lateral mode at rest: eigenvalue 1, not controlled (left out)
+        d = np.abs(ev - 1.0)
+        ev = np.where(d == np.min(d, axis=-1, keepdims=True), 0.0, ev)
+    return np.max(np.abs(ev), axis=-1)
+
+
+def _oracle_t_star(ctrl, points, t_hi, dt=0.05):
+    """First T where some point's oracle radius reaches 1: a uniform scan by dt, then 8-section, batched."""
+
+    def first_bad(Ts):
+        bad = np.any([_oracle_radius(ctrl, v, w, Ts) >= 1.0 for v, w in points], axis=0)
+        assert bad.any() and not bad[0], "no crossing in the scan"
+        return int(np.argmax(bad))
+
+    Ts = np.arange(1e-3, t_hi, dt)
+    k = first_bad(Ts)
+    lo, hi = Ts[k - 1], Ts[k]
+    for _ in range(13):  # the bracket shrinks 7-fold per pass: 0.05 s / 7^13 ~ 5e-13 s
+        Ts = np.linspace(lo, hi, 8)
+        k = first_bad(Ts)
+        lo, hi = Ts[k - 1], Ts[k]
+    return lo
+
+
+@settings(derandomize=True, max_examples=25, deadline=None)
+@given(v=st.floats(-0.099, 0.099), w=st.floats(-1.99, 1.99), T=st.floats(1e-3, 3.0))
+def test_the_linearisation_is_the_exact_zoh_discretisation_of_the_error_dynamics(v, w, T):
+    c = Kostic2009.paper_experiment()
+    A = discrete_linearisation(c, v, w, T)
+    assert A.shape == (3, 3) and A.dtype == np.float64
+    assert np.allclose(A, _zoh_oracle(c, v, w, T), rtol=0, atol=1e-12)
+    kx, kth = c.gains(v, w)
+    if kx > 0 and kth > 0 and (abs(v) > 1e-3 or abs(w) > 1e-2):  # away from the slow near-rest modes
+        assert spectral_radius(c, v, w, T) == pytest.approx(_oracle_radius(c, v, w, T), abs=1e-10)
+
+
+def test_on_a_line_the_x_mode_is_one_minus_T_kx_cx(paper_controller):
+    # w_r = 0: x_e decouples, x_e+ = (1 - T k_x c_x) x_e with k_x = v_max - |v_ref|; for |v_ref| <= 0.05 m/s it binds,
+    # so T* = 2 / ((v_max - |v_ref|) c_x) on both sides of rest; rest itself is 2 / (v_max c_x) = 1 s.
+    for v in (0.02, -0.03, 0.05):
+        T = 0.3
+        ev = np.linalg.eigvals(discrete_linearisation(paper_controller, v, 0.0, T))
+        assert np.min(np.abs(ev - (1 - T * (0.1 - abs(v)) * 20.0))) < 1e-12
+    # Range [-0.03, 0.02] with 2 points: the grid holds -0.03 and 0.02 only, and rest is added (it binds, 1 s).
+    b = sample_time_bound(paper_controller, 0.02, 0.0, v_ref_min=-0.03, grid=(2, 1))
+    assert b.at_rest and (b.v_ref, b.omega_ref) == (0.0, 0.0) and b.t_star == pytest.approx(1.0, rel=1e-8)
+    # A range that excludes rest: the slowest speed binds, 2 / ((0.1 - 0.03) 20) = 1/0.7 s, rest is not searched.
+    b = sample_time_bound(paper_controller, 0.05, 0.0, v_ref_min=0.03, grid=(3, 1))
+    assert not b.at_rest and b.v_ref == 0.03 and b.t_star == pytest.approx(1 / 0.7, rel=1e-8)
+    assert b.v_ref_range == (0.03, 0.05) and b.omega_ref_range == (-0.0, 0.0) and b.grid == (3, 1)
+
+
+def test_rest_closed_form_takes_the_faster_of_the_two_rest_modes():
+    # c_theta = 3: k_theta c_theta = 2 * 3 = 6 /s beats k_x c_x = 2 /s; the theta mode 1 - 6 T breaks at 1/3 s.
+    c = Kostic2009(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=3.0, v_max=0.1, omega_max=2.0)
+    b = sample_time_bound(c, 0.0, 0.0)
+    assert b.rest_closed_form == pytest.approx(1 / 3, rel=1e-15)
+    assert b.t_star == pytest.approx(1 / 3, rel=1e-8) and b.at_rest
+
+
+def test_a_zero_gain_converges_at_no_T_and_is_never_a_slow_mode(paper_controller):
+    # k_theta = 0 at (0, omega_max): theta_e+ = theta_e exactly; k_x = 0 at (v_max, 0): x_e+ = x_e exactly.
+    for v, w in ((0.0, 2.0), (0.1, 0.0)):
+        for T in (0.01, 0.3):
+            assert spectral_radius(paper_controller, v, w, T) >= 1.0
+    f = fleet_sample_time(paper_controller, ["x"], [0.0, 0.04, 0.08], [[0.0], [0.1], [0.0]], [[0.0]] * 3, 0.04)
+    (r,) = f.robots
+    assert r.status is BoundStatus.NO_CONVERGENCE and r.t_star == 0.0 and r.k_x == 0.0 and r.k_theta > 0
+    assert (r.v_ref, r.omega_ref) == (0.1, 0.0) and r.binding == ((0.04, 0.04),)
+    assert f.evaluations <= 27 + 31  # the documented bound: len(ladder) + 31, no bisection towards T = 0
+    (h,) = f.hazards()
+    assert "--m-x" in h.remedy and "--m-theta" not in h.remedy and h.time == 0.04
+
+
+def test_a_law_without_scheduled_gains_is_searched_on_every_point(paper_controller):
+    from dataclasses import dataclass
+
+    @dataclass(frozen=True)
+    class Unscheduled:  # the paper's law with no sector_gains: nothing to leave out
+        inner: Kostic2009
+
+        def __call__(self, *args, **kw):
+            return self.inner(*args, **kw)
+
+        def gains(self, *args, **kw):
+            return self.inner.gains(*args, **kw)
+
+        c_x = property(lambda self: self.inner.c_x)
+        c_theta = property(lambda self: self.inner.c_theta)
+        v_max = property(lambda self: self.inner.v_max)
+        omega_max = property(lambda self: self.inner.omega_max)
+
+    u = Unscheduled(paper_controller)
+    a, b = sample_time_bound(u, 0.05, 0.5, grid=(3, 3)), sample_time_bound(paper_controller, 0.05, 0.5, grid=(3, 3))
+    assert a.excluded == 0 == b.excluded and a.t_star == b.t_star and (a.v_ref, a.omega_ref) == (b.v_ref, b.omega_ref)
+    assert spectral_radius(u, 0.0, 0.0, 0.37) == pytest.approx(max(abs(1 - 0.74), abs(1 - 0.37)), abs=1e-14)
+    # (0.05, 1.7) breaks (18c); the law that schedules nothing keeps it, and it does not converge
+    assert sample_time_bound(paper_controller, 0.05, 1.7, grid=(3, 3)).excluded > 0
+    assert sample_time_bound(u, 0.05, 1.7, grid=(3, 3)).excluded == 0
+
+
+# ------------------------------------------------------------ the search: ladder, bisection, windows, reports
+def _rest_radius(T):  # at rest, the x and theta modes 1 - 2T and 1 - T of (32)
+    return max(abs(1 - 2 * T), abs(1 - T))
+
+
+def test_every_recorded_evaluation_is_the_radius_at_its_T(paper_controller):
+    b = sample_time_bound(paper_controller, 0.0, 0.0)
+    assert 0 < len(b.radius_at) <= 55  # len(ladder) + 31 for the defaults
+    for T, r in b.radius_at:
+        assert T_MIN <= T <= 20.0 and r == pytest.approx(_rest_radius(T), abs=1e-12)
+    assert b.to_dict()["evaluations"] == len(b.radius_at)
+
+
+def test_a_bracket_already_within_rtol_is_not_bisected(paper_controller):
+    # Ladder 0.5, 0.75, 1.0 (t_max): the rest mode is at -1 at T = 1 exactly; [0.75, 1] has width 0.25 = rtol * 1.
+    b = sample_time_bound(paper_controller, 0.0, 0.0, t_min=0.5, t_max=1.0, rtol=0.25)
+    assert b.status is BoundStatus.FOUND and b.t_bracket == (0.75, 1.0) and b.t_star == 0.75
+    assert [T for T, _ in b.radius_at] == [0.5, 0.75, 1.0, 0.75]  # three rungs and the check at T*
+    assert [r for _, r in b.radius_at] == pytest.approx([_rest_radius(T) for T in (0.5, 0.75, 1.0, 0.75)], abs=1e-14)
+
+
+def test_bisection_stops_at_the_first_bracket_within_rtol(paper_controller):
+    rtol = 1e-3
+    b = sample_time_bound(paper_controller, 0.09, 0.0, grid=(2, 1), rtol=rtol)  # binds at 0.5668 s, not near 1
+    lo, hi = b.t_bracket
+    assert rtol * hi / 2 < hi - lo <= rtol * hi and b.t_star == lo
+    assert lo < MPMATH_T_STAR[(0.09, 0.0)] < hi
+
+
+def test_a_midpoint_at_radius_exactly_one_fails(paper_controller):
+    # Ladder 0.8, 1.2: the first midpoint is T = 1 exactly, where the rest mode is at -1: it is not convergent.
+    b = sample_time_bound(paper_controller, 0.0, 0.0, t_min=0.8, t_max=1.2)
+    assert b.t_bracket[1] <= 1.0 and b.t_star == pytest.approx(1.0, rel=1e-9) and b.t_star < 1.0
+    assert len(b.radius_at) <= 2 + 31  # len(ladder) + 31: one pass of bisection
+    assert spectral_radius(paper_controller, 0.0, 0.0, b.t_star) < 1.0
+
+
+def test_no_crossing_up_to_t_max_reports_not_found(paper_controller):
+    b = sample_time_bound(paper_controller, 0.0, 0.0, t_max=0.9)  # rest breaks at 1 s only
+    assert b.status is BoundStatus.NOT_FOUND and b.t_star == math.inf and b.t_bracket == (0.9, math.inf)
+    assert math.isnan(b.v_ref) and math.isnan(b.omega_ref) and b.at_rest is False
+    d = b.to_dict()
+    assert d["status"] == BoundStatus.NOT_FOUND.value and d["t_star"] == math.inf and d["worst_at_rest"] is False
+    # default t_max = 20 s: slow gains put rest at 2 / max(0.1 * 0.1, 2 * 0.04) = 25 s, beyond it
+    slow = Kostic2009(k_y=11.0, k_xy=20.0, c_x=0.1, c_theta=0.04, v_max=0.1, omega_max=2.0)
+    b = sample_time_bound(slow, 0.0, 0.0)
+    assert b.status is BoundStatus.NOT_FOUND and b.t_bracket == (20.0, math.inf)
+    assert b.rest_closed_form == pytest.approx(25.0, rel=1e-14)
+
+
+def test_the_report_names_what_was_searched(paper_controller):
+    b = sample_time_bound(paper_controller, 0.09, 1.0, grid=(3, 5), kappa_max=5.0, rtol=1e-6)
+    assert b.v_ref_range == (0.0, 0.09) and b.omega_ref_range == (-1.0, 1.0) and b.grid == (3, 5)
+    assert b.kappa_max == 5.0 and not b.at_rest
+    d = b.to_dict()
+    assert d == {
+        "status": BoundStatus.FOUND.value,
+        "t_star": b.t_star,
+        "worst_v_ref": b.v_ref,
+        "worst_omega_ref": b.omega_ref,
+        "worst_at_rest": False,
+        "rest_closed_form": 1.0,
+        "v_ref_range": [0.0, 0.09],
+        "omega_ref_range": [-1.0, 1.0],
+        "grid": [3, 5],
+        "kappa_max": 5.0,
+        "excluded": b.excluded,
+        "evaluations": len(b.radius_at),
+        "evidence": d["evidence"],
+    }
+    assert d["evidence"].startswith("spectral radius of the exact ZOH linearisation") and d["evidence"].endswith(
+        "the statement is T < T*"
+    )
+    # a turn on the spot binds: not at rest (omega_ref != 0)
+    t = sample_time_bound(paper_controller, 0.0, 1.5, grid=(1, 3))
+    assert (t.v_ref, abs(t.omega_ref)) == (0.0, 1.5) and t.at_rest is False
+    assert t.t_star == pytest.approx(MPMATH_T_STAR[(0.0, 1.5)], rel=1e-8)
+
+
+def test_the_kappa_grid_has_the_documented_points(paper_controller):
+    # v in linspace(0, 0.09, 5), kappa in linspace(-30, 30, 4) and 0, omega_ref = clip(kappa v, -1.9, 1.9):
+    # the excluded points are those where k_theta = 2 - |omega_ref| - 11 v_ref <= 0.
+    b = sample_time_bound(paper_controller, 0.09, 1.9, grid=(5, 4), kappa_max=30.0)
+    V, K = np.meshgrid(np.linspace(0, 0.09, 5), [-30.0, -10.0, 0.0, 10.0, 30.0], indexing="ij")
+    W = np.clip(K * V, -1.9, 1.9)
+    assert b.excluded == int(np.count_nonzero(2.0 - np.abs(W) - 11.0 * V <= 0)) > 0
+    # Only rest (omega_ref = kappa * 0): the report says +0.0, never -0.0.
+    r = sample_time_bound(paper_controller, 0.0, 1.0, kappa_max=5.0)
+    assert r.at_rest and math.copysign(1.0, r.omega_ref) == 1.0 and r.t_star == pytest.approx(1.0, rel=1e-8)
+
+
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        (dict(omega_ref_max=-1.0), r"^omega_ref_max: must be a finite number >= 0, got -1\.0$"),
+        (dict(t_max=math.inf), r"^t_max: must be a finite number >= 0, got inf$"),
+        (dict(t_min=0.0), r"^t_min: must be a finite number > 0, got 0\.0$"),
+        (dict(t_min=-1e-3), r"^t_min: must be a finite number > 0, got -0\.001$"),
+        (dict(t_min=True), r"^t_min: must be a finite number > 0, got True$"),
+        (dict(t_min=1.0, t_max=1.0), r"^t_max: must be > t_min = 1 s, got 1\.0$"),
+        (dict(rtol=0), r"^rtol: must be a finite number > 0, got 0$"),
+        (dict(rtol=math.inf), r"^rtol: must be a finite number > 0, got inf$"),
+        (dict(rtol="1e-9"), r"^rtol: must be a finite number > 0, got '1e-9'$"),
+    ],
+)
+def test_search_parameters_are_checked_by_name(paper_controller, kw, match):
+    with pytest.raises(ParameterError, match=match):
+        sample_time_bound(paper_controller, **{"v_ref_max": 0.05, "omega_ref_max": 0.5, **kw})
+
+
+def test_no_points_no_radii(paper_controller):
+    from toolkit.verify.sampling import _evaluate
+
+    r = _evaluate(paper_controller, np.zeros(0), np.zeros(0), 0.1, np.zeros(0, dtype=bool))
+    assert r.shape == (0,)
+
+
+# A window: (v_ref, omega_ref) = (-0.063, 0.796) loses convergence on (1.3597, 1.7414) s, converges again up to
+# 2.0649 s, then not. The line at 0.04 m/s breaks at 2 / ((0.1 - 0.04) 20) = 5/3 s, inside the window. With the
+# ladder's rungs at 1.25 and 1.875 s (t_min = 1.25 / 1.5^10) no rung falls in the window.
+_WINDOW, _LINE, _T_MIN_W = (-0.063, 0.796), (0.04, 0.0), 1.25 / 1.5**10
+
+
+def test_a_window_found_at_the_bisected_bound_moves_the_bound_down(paper_controller):
+    t = [0.0, 0.04]
+    f = fleet_sample_time(
+        paper_controller, ["r"], t, [[_LINE[0]], [_WINDOW[0]]], [[_LINE[1]], [_WINDOW[1]]], 0.04, t_min=_T_MIN_W
+    )
+    (r,) = f.robots
+    truth = _oracle_t_star(paper_controller, [_LINE, _WINDOW], t_hi=2.0)
+    assert truth == pytest.approx(1.3597126602850, rel=1e-10)  # the window's start, below the line's 5/3 s
+    assert r.status is BoundStatus.FOUND and r.t_star == pytest.approx(truth, rel=1e-8) and r.t_star <= truth
+    assert (r.v_ref, r.omega_ref) == _WINDOW and r.binding == ((0.04, 0.04),)
+    for p in (_LINE, _WINDOW):  # T* itself is verified on every point
+        assert _oracle_radius(paper_controller, *p, r.t_star) < 1.0
+
+
+def test_a_window_at_the_scenario_sample_time_is_never_stepped_over(paper_controller):
+    # One point, the window only. The scenario's T = 1.5 s is inside it: the loop at T does not converge.
+    assert _oracle_radius(paper_controller, *_WINDOW, 1.5) >= 1.0
+    f = fleet_sample_time(paper_controller, ["w"], [0.0], [[_WINDOW[0]]], [[_WINDOW[1]]], 1.5, t_min=_T_MIN_W)
+    (r,) = f.robots
+    assert r.t_star == pytest.approx(1.3597126602850, rel=1e-8) and r.t_star < 1.5
+    assert r.failing == ((0.0, 0.0),) and [h.robots for h in f.hazards()] == [("w",)]
