@@ -578,11 +578,13 @@ _WINDOW, _LINE, _T_MIN_W = (-0.063, 0.796), (0.04, 0.0), 1.25 / 1.5**10
 
 
 def test_a_window_found_at_the_bisected_bound_moves_the_bound_down(paper_controller):
+    # Robot r visits the line and the window point; robot s only the line: the window is r's alone.
     t = [0.0, 0.04]
-    f = fleet_sample_time(
-        paper_controller, ["r"], t, [[_LINE[0]], [_WINDOW[0]]], [[_LINE[1]], [_WINDOW[1]]], 0.04, t_min=_T_MIN_W
-    )
-    (r,) = f.robots
+    V, W = [[_LINE[0], _LINE[0]], [_WINDOW[0], _LINE[0]]], [[_LINE[1], _LINE[1]], [_WINDOW[1], _LINE[1]]]
+    f = fleet_sample_time(paper_controller, ["r", "s"], t, V, W, 0.04, t_min=_T_MIN_W)
+    r, s = f.robots
+    assert s.t_star == pytest.approx(5 / 3, rel=1e-8) and (s.v_ref, s.omega_ref) == _LINE
+    assert s.binding == ((0.0, 0.04),) and f.binding is r
     truth = _oracle_t_star(paper_controller, [_LINE, _WINDOW], t_hi=2.0)
     assert truth == pytest.approx(1.3597126602850, rel=1e-10)  # the window's start, below the line's 5/3 s
     assert r.status is BoundStatus.FOUND and r.t_star == pytest.approx(truth, rel=1e-8) and r.t_star <= truth
@@ -598,3 +600,226 @@ def test_a_window_at_the_scenario_sample_time_is_never_stepped_over(paper_contro
     (r,) = f.robots
     assert r.t_star == pytest.approx(1.3597126602850, rel=1e-8) and r.t_star < 1.5
     assert r.failing == ((0.0, 0.0),) and [h.robots for h in f.hazards()] == [("w",)]
+
+
+def test_a_robot_without_a_crossing_has_no_binding_point(paper_controller):
+    # t_max = 0.9 s: robot a (rest only, T* = 1 s) has no crossing; robot b (a line at 0.09 m/s) crosses at 0.5668 s.
+    f = fleet_sample_time(paper_controller, ["a", "b"], [0.0, 0.04], [[0.0, 0.0], [0.0, 0.09]], np.zeros((2, 2)), 0.04,
+                          t_max=0.9)  # fmt: skip
+    a, b = f.robots
+    assert a.status is BoundStatus.NOT_FOUND and a.t_star == math.inf and a.t_max == 0.9
+    assert math.isnan(a.v_ref) and math.isnan(a.omega_ref) and math.isnan(a.k_x) and math.isnan(a.k_theta)
+    assert a.binding == () and a.failing == () and a.points == 1
+    assert a.line() == "robot a: T* > 0.9 s (no crossing; 1 operating points)"
+    assert a.where() == "no operating point loses convergence"
+    assert a.to_dict()["t_star"] is None and a.to_dict()["v_ref"] is None and a.to_dict()["status"] == "not_found"
+    assert b.t_star == pytest.approx(MPMATH_T_STAR[(0.09, 0.0)], rel=1e-8) and b.binding == ((0.04, 0.04),)
+    assert f.binding is b and f.t_star == b.t_star and f.hazards() == []
+
+
+# ------------------------------------------------------------ sampling_fleet: per-robot reports, hazards, guards
+def test_a_verified_sample_time_is_a_rung_and_t_star_equal_to_it_is_still_flagged(paper_controller):
+    # rtol = 0.3 leaves the bracket coarse: rest breaks at 1 s, the rungs below are 0.985 s and the scenario's 0.995 s.
+    # T = 0.995 s is verified convergent, so T* >= T; the claim is strict (T < T*), so T* = T is a hazard.
+    f = fleet_sample_time(paper_controller, ["a"], [0.0, 0.04], [[0.0], [0.0]], [[0.0], [0.0]], 0.995, rtol=0.3)
+    (r,) = f.robots
+    assert r.t_star == 0.995 and r.failing == () and spectral_radius(paper_controller, 0.0, 0.0, 0.995) < 1.0
+    assert f.violated() == (r,) and [h.robots for h in f.hazards()] == [("a",)]
+    assert (r.v_ref, r.omega_ref, r.k_x, r.k_theta) == (0.0, 0.0, 0.1, 2.0)  # its only point, rest
+    (h,) = f.hazards()
+    assert h.time == 0.0 and h.remedy == (
+        "a sample time below 0.995 s, or smaller gains k_x c_x, k_theta c_theta (at rest T* = 2 / max(k_x c_x, "
+        "k_theta c_theta))"
+    )
+
+
+def test_the_late_check_at_the_sample_time_is_one_evaluation(paper_controller):
+    # T = 1.6 s is above the first failing rung (1.478 s), so it changes nothing in the search; T = 0.04 s adds a
+    # rung that passes. The late check at T = 1.6 s (T >= T*) is one more evaluation: the totals agree.
+    one = lambda T: fleet_sample_time(paper_controller, ["a"], [0.0], [[0.0]], [[0.0]], T)  # noqa: E731
+    early, late = one(0.04), one(1.6)
+    assert early.robots[0].t_star == late.robots[0].t_star and late.violated() and not early.violated()
+    assert late.evaluations == early.evaluations and late.robots[0].failing == ((0.0, 0.0),)
+
+
+def test_each_late_robot_gets_the_instants_where_the_loop_at_T_fails(paper_controller):
+    t, V, W = _fleet()
+    f = fleet_sample_time(paper_controller, list("ABCD"), t, V, W, 0.9)
+    a, b, c, d = f.robots
+    assert a.failing == ((0.04, 0.16),)  # 0.09 m/s: T* = 0.5668 s < 0.9 s
+    assert b.failing == ((0.08, 0.08),)  # 1.5 rad/s: T* = 0.858 s < 0.9 s; 0.5 rad/s (0.98 s) converges at 0.9 s
+    assert c.failing == () and c.t_star > 0.9
+    assert d.failing == ((0.08, 0.12),) and d.binding == ((0.08, 0.12),)  # k_theta = 0: radius exactly 1
+    assert a.points == 2 and b.points == 3 and c.points == 4 and d.points == 2  # -1e-17 m/s is rest
+    assert a.where() == "v_ref = 0.09 m/s, omega_ref = 0 rad/s during [0.04, 0.16] s"
+    assert b.where() == "v_ref = 0 m/s, omega_ref = 1.5 rad/s during [0.08, 0.08] s"
+    assert a.line() == f"robot A: T < T* = {a.t_star:.6g} s, bound by {a.where()}"
+    assert d.line() == f"robot D: no T converges at {d.where()}"
+    assert d.to_dict() == {
+        "status": "no_convergence",
+        "t_star": 0.0,
+        "v_ref": 0.0,
+        "omega_ref": 2.0,
+        "k_x": 0.1,
+        "k_theta": 0.0,
+        "binding": [[0.08, 0.12]],
+        "failing": [[0.08, 0.12]],
+        "points": 2,
+        "line": d.line(),
+    }
+    hz = {h.robots[0]: h for h in f.hazards()}
+    assert sorted(hz) == ["A", "B", "D"]
+    assert hz["A"].remedy == (
+        "a sample time below 0.5668 s, or a lower speed there (a larger m_x: --m-x on the command line), or smaller "
+        "gains"
+    )
+    assert (
+        hz["B"].remedy
+        == "a sample time below 0.858 s, or a lower omega_turn there (a larger m_theta: --m-theta on the command line)"
+    )
+    assert hz["D"].remedy == (
+        "a lower omega_turn (a larger m_theta: --m-theta on the command line) so that k_theta = omega_max - "
+        "|omega_ref| - k_y |v_ref| > 0"
+    )
+    assert hz["A"].time == 0.04 and hz["B"].time == 0.08 and hz["D"].time == 0.08
+
+
+def test_no_convergence_remedies_name_each_gain_that_is_not_positive():
+    c = Kostic2009.paper_experiment()
+    # (v_max, 1 rad/s): k_x = 0 and k_theta = 2 - 1 - 1.1 < 0: both fixes, joined
+    f = fleet_sample_time(c, ["b"], [0.0], [[0.1]], [[1.0]], 0.04)
+    (h,) = f.hazards()
+    assert h.remedy == (
+        "a lower omega_turn (a larger m_theta: --m-theta on the command line) so that k_theta = omega_max - "
+        "|omega_ref| - k_y |v_ref| > 0, or a lower speed (a larger m_x: --m-x on the command line) so that k_x > 0"
+    )
+    # both gains positive, but k_x c_x = 0.1 * 20000 = 2000 /s: the rest mode 1 - 2000 T is at -1 already at 1 ms
+    fast = Kostic2009(k_y=11.0, k_xy=20.0, c_x=20000.0, c_theta=0.5, v_max=0.1, omega_max=2.0)
+    f = fleet_sample_time(fast, ["z"], [0.0], [[0.0]], [[0.0]], 0.04)
+    (r,) = f.robots
+    assert (
+        r.status is BoundStatus.NO_CONVERGENCE
+        and r.k_x > 0
+        and r.k_theta > 0
+        and r.line().endswith("(rest) during [0.00, 0.00] s")
+    )
+    (h,) = f.hazards()
+    assert h.remedy == "a sample time below 0.001 s, or smaller gains k_x c_x, k_theta c_theta"
+    assert h.detail.startswith(
+        "no sample time converges: the exact ZOH linearisation has spectral radius >= 1 down to T = 0.001 s"
+    )
+
+
+def test_a_hazard_is_dated_by_the_first_failure_at_T_else_by_the_binding_instant(paper_controller):
+    # Rest at 0 and 0.08 s, a line at 0.09 m/s at 0.04 s (it binds, T* = 0.5668 s). At T = 1.2 s rest fails too
+    # (T* = 1 s there), first at t = 0: the hazard starts there, before the binding instant.
+    f = fleet_sample_time(paper_controller, ["a"], [0.0, 0.04, 0.08], [[0.0], [0.09], [0.0]], np.zeros((3, 1)), 1.2)
+    (r,) = f.robots
+    assert r.binding == ((0.04, 0.04),) and r.failing[0][0] == 0.0
+    assert [h.time for h in f.hazards()] == [0.0]
+    # The window point alone: T* = 1.3597 s (the default ladder has a rung, 1.478 s, in the window). At T = 1.8 s
+    # the loop converges again, so nothing fails at T, but T >= T*: the hazard is dated by the binding instant.
+    g = fleet_sample_time(paper_controller, ["w"], [0.04], [[_WINDOW[0]]], [[_WINDOW[1]]], 1.8)
+    (w,) = g.robots
+    assert w.t_star == pytest.approx(1.3597126602850, rel=1e-8) and w.failing == () and w.binding == ((0.04, 0.04),)
+    assert [h.time for h in g.hazards()] == [0.04]
+
+
+def test_runs_of_instants_are_cut_at_a_missing_sample_only(paper_controller):
+    # A line at 0.09 m/s binds; it is visited at 0.04, 0.08, then (0.12 at rest) 0.16, 0.20: two runs.
+    t = np.arange(7) * 0.04
+    v = np.array([0.0, 0.09, 0.09, 0.0, 0.09, 0.09, 0.0])
+    f = fleet_sample_time(paper_controller, ["a"], t, v[:, None], np.zeros((7, 1)), 0.04)
+    (r,) = f.robots
+    assert r.binding == ((0.04, 0.08), (0.16, 0.2))
+    assert r.where() == "v_ref = 0.09 m/s, omega_ref = 0 rad/s during [0.04, 0.08] s (and 1 more)"
+    # References sampled more coarsely than T (every 0.5 s): runs are counted in the instants given.
+    f = fleet_sample_time(paper_controller, ["a"], [0.0, 0.5, 1.0], [[0.09]] * 3, [[0.0]] * 3, 0.04)
+    assert f.robots[0].binding == ((0.0, 1.0),)
+    f = fleet_sample_time(paper_controller, ["a"], [0.0, 1.0], [[0.09]] * 2, [[0.0]] * 2, 0.04)
+    assert f.robots[0].binding == ((0.0, 1.0),)
+    # Irregular instants 0, 1, 2.5 s: no instant lies between 1 and 2.5, so they are consecutive.
+    f = fleet_sample_time(paper_controller, ["a"], [0.0, 1.0, 2.5], [[0.09]] * 3, [[0.0]] * 3, 0.04)
+    assert f.robots[0].binding == ((0.0, 2.5),)
+
+
+def test_round_off_of_zero_is_rest_and_nothing_else(paper_controller):
+    tol_v, tol_w = 1e-12 * 0.1, 1e-12 * 2.0  # 1e-12 of v_max and of omega_max
+    V = np.array([[0.0], [tol_v], [-tol_v], [1e-11], [0.0]])
+    W = np.array([[0.0], [0.0], [tol_w], [0.0], [-1e-17]])
+    (r,) = fleet_sample_time(paper_controller, ["c"], np.arange(5) * 0.04, V, W, 0.04).robots
+    assert r.points == 2  # rest (four samples) and the crawl at 1e-11 m/s
+    assert r.t_star == pytest.approx(1.0, rel=1e-8) and (r.v_ref, r.omega_ref) == (0.0, 0.0)
+    assert math.copysign(1.0, r.v_ref) == 1.0 and math.copysign(1.0, r.omega_ref) == 1.0
+
+
+def test_fleet_inputs_are_checked(paper_controller):
+    with pytest.raises(ParameterError, match=r"^sample_time: must be a finite number > 0, got 0$"):
+        fleet_sample_time(paper_controller, ["a"], [0.0], [[0.0]], [[0.0]], 0)
+    with pytest.raises(ParameterError, match=r"^v_ref, omega_ref: must have shape \(K, 2\), got \(1, 2\)$"):
+        fleet_sample_time(paper_controller, ["a", "b"], [0.0], [[0.0, 0.0]], [[0.0]], 0.04)
+    with pytest.raises(ParameterError, match=r"^v_ref, omega_ref: must have shape \(K, 1\), got \(1, 2\)$"):
+        fleet_sample_time(paper_controller, ["a"], [0.0], [[0.0, 0.0]], [[0.0, 0.0]], 0.04)
+    for bad in ([[math.nan]], [[math.inf]]):
+        with pytest.raises(ParameterError, match=r"^v_ref, omega_ref: must be finite$"):
+            fleet_sample_time(paper_controller, ["a"], [0.0], [[0.0]], bad, 0.04)
+        with pytest.raises(ParameterError, match=r"^v_ref, omega_ref: must be finite$"):
+            fleet_sample_time(paper_controller, ["a"], [0.0], bad, [[0.0]], 0.04)
+
+
+def test_the_fleet_report_as_data(paper_controller):
+    t, V, W = _fleet()
+    f = fleet_sample_time(paper_controller, list("ABC"), t, V[:, :3], W[:, :3], 0.6)
+    a = f.robots[0]
+    assert f.source == "references" and f.rest_closed_form == 1.0 and f.binding is a and not f.at_rest
+    assert f.lines()[0].startswith(
+        "sample time: T = 0.6 s; T* per robot over the (v_ref, omega_ref) its references visit"
+    )
+    d = f.to_dict()
+    assert d == {
+        "status": BoundStatus.FOUND.value,
+        "t_star": a.t_star,
+        "robot": "A",
+        "worst_v_ref": 0.09,
+        "worst_omega_ref": 0.0,
+        "worst_at_rest": False,
+        "binding": [[0.04, 0.16]],
+        "rest_closed_form": 1.0,
+        "sample_time": 0.6,
+        "per_robot": {r.robot: r.to_dict() for r in f.robots},
+        "source": "references",
+        "evaluations": f.evaluations,
+        "lines": f.lines(),
+        "evidence": d["evidence"],
+    }
+    assert d["evidence"] == (
+        "spectral radius of the exact ZOH linearisation at the operating points each robot's references visit "
+        "(checked numerically, local); the statement is T < T*"
+    )
+    # No robot: nothing binds.
+    from toolkit.verify.sampling_fleet import FleetSampleTime
+
+    e = FleetSampleTime((), 0.04, 1.0, "references", 0)
+    assert e.t_star == math.inf and e.to_dict() == {
+        "status": None,
+        "t_star": None,
+        "robot": None,
+        "worst_v_ref": None,
+        "worst_omega_ref": None,
+        "worst_at_rest": False,
+        "binding": [],
+        "rest_closed_form": 1.0,
+        "sample_time": 0.04,
+        "per_robot": {},
+        "source": "references",
+        "evaluations": 0,
+        "lines": e.lines(),
+        "evidence": d["evidence"],
+    }
+    # Every robot without a crossing (default t_max = 20 s; slow gains put rest at 25 s): T* = inf is None in JSON.
+    slow = Kostic2009(k_y=11.0, k_xy=20.0, c_x=0.1, c_theta=0.04, v_max=0.1, omega_max=2.0)
+    g = fleet_sample_time(slow, ["s"], [0.0], [[0.0]], [[0.0]], 0.04)
+    assert g.robots[0].t_max == 20.0 and g.robots[0].line() == "robot s: T* > 20 s (no crossing; 1 operating points)"
+    gd = g.to_dict()
+    assert gd["t_star"] is None and gd["worst_v_ref"] is None and gd["worst_omega_ref"] is None
+    assert gd["status"] == BoundStatus.NOT_FOUND.value and gd["robot"] == "s" and gd["worst_at_rest"] is False
