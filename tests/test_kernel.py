@@ -48,7 +48,10 @@ def _assert_agree(a, b):
         assert u.shape == v.shape
         assert np.max(np.abs(u - v)) <= POSE_TOL, f
     assert a.status == b.status
-    assert a.collisions == b.collisions  # pairs, entry times and depths
+    # The same collisions (pairs, in order); entry times and depths are continuous: within the pose tolerance.
+    assert [c.robots for c in a.collisions] == [c.robots for c in b.collisions]
+    for c, d in zip(a.collisions, b.collisions):
+        assert abs(c.time - d.time) <= POSE_TOL and abs(c.depth - d.depth) <= POSE_TOL
     assert a.min_distance_pair == b.min_distance_pair and a.min_distance_time == b.min_distance_time
     assert abs(a.min_distance - b.min_distance) <= POSE_TOL
     assert a.finish_time == b.finish_time and a.completed == b.completed
@@ -327,3 +330,139 @@ def test_online_theorem1_report_is_the_numpy_loops(compiled, n):
     assert not a.coordinated.holds and any(r.violations for r in b.coordinated.robots)
     if n >= 64:
         assert b.stats["neighbour_rebuilds"] >= 1  # kernel chunks split by rebuilds: partial blocks fed
+
+
+def test_compiled_chunk_reductions_equal_the_sample_by_sample_check(compiled):
+    """``chunk_stats`` + ``merge_chunk`` over uneven chunks: the report of per-sample ``update``, to the bit.
+
+    The references jump (rate violations inside and across the 64-sample blocks, stamped as the blocks stamp
+    them) and break (18b), (18c) and the bounds; the RMS sum agrees to rounding.
+    """
+    from toolkit.controllers import Kostic2009
+    from toolkit.controllers.base import ConstantGain
+    from toolkit.fleet.assumptions import OnlineCheck
+    from toolkit.fleet.kernel import _feed_summary, _gain_table
+    from toolkit.fleet.recorders import SummaryRecorder
+
+    rng = np.random.default_rng(5)
+    m, n, T = 700, 6, 0.04
+    vr = np.cumsum(rng.normal(0.0, 0.003, (m, n)), axis=0)
+    wr = rng.uniform(-0.5, 0.5, (m, n))
+    vr[63:, 1] += 0.2  # a jump at the first block boundary: pair (62, 63) stamped t_62
+    vr[64:, 2] += 0.2  # pair (63, 64): the second block's stamp t_64 - T
+    vr[300:, 3] += 0.09  # |v_ref| grows past v_max there: the bound and (18b)
+    wr[500:, 4] = 2.5  # |omega_ref| > omega_max: (18c)
+    v, w = rng.normal(size=(m, n)), rng.normal(size=(m, n))
+    ex, ey = rng.normal(0, 0.01, (m, n)), rng.normal(0, 0.01, (m, n))
+    t = np.arange(m) * T
+    names = tuple("abcdef")
+    state = type("S", (), {"x": np.zeros(n), "y": np.zeros(n), "th": np.zeros(n)})()
+    for ctrl in (Kostic2009.paper_experiment(), Kostic2009.paper_experiment().with_gains(k_x=ConstantGain(0.05))):
+        ref = SummaryRecorder(ctrl, T, 1.0, names)
+        fast = SummaryRecorder(ctrl, T, 1.0, names)
+        ref.start(m, n, state)
+        fast.start(m, n, state)
+        for k in range(m):
+            ref.online.update(t[k], vr[k], wr[k], v[k], w[k])
+            ref._ex[ref._m], ref._ey[ref._m] = ex[k], ey[k]
+            ref._m += 1
+            if ref._m == ref.BLOCK:
+                ref._flush()
+        gains = _gain_table(ctrl)
+        for lo, hi in ((0, 40), (40, 63), (63, 64), (64, 65), (65, 400), (400, 700)):
+            O = (t[lo:hi, None], vr[lo:hi], wr[lo:hi], v[lo:hi], w[lo:hi], ex[lo:hi], ey[lo:hi])
+            _feed_summary(fast, O, hi - lo, lo, gains)
+        a, b = ref.online.report(names), fast.online.report(names)
+        assert repr(a.to_dict()) == repr(b.to_dict())
+        assert list(ref.online.first) == list(fast.online.first)
+        rate = OnlineCheck.RATE
+        assert fast.online.first[rate][1] == t[62] and fast.online.first[rate][2] == t[64] - T
+        assert len(fast.online.first) >= 3 and not b.holds
+        ref._flush()
+        assert ref.count == fast.count == m
+        np.testing.assert_allclose(fast.e2, ref.e2, rtol=1e-13, atol=0)
+
+
+@pytest.mark.parametrize("case", ["uniform", "sparse", "clustered", "on the radius", "one line"])
+def test_grid_pairs_are_the_kd_trees_in_the_same_order(compiled, case):
+    """The kernel's cell grid finds the kd-tree's pairs (``d^2 <= r^2`` as the tree tests it), sorted by (i, j)."""
+    from scipy.spatial import cKDTree
+
+    from toolkit.fleet.coordination import NeighbourList
+    from toolkit.fleet.kernel_grid import grid_pairs
+
+    rng = np.random.default_rng(11)
+    n, r = 700, 0.33
+    if case == "uniform":
+        x, y = rng.uniform(0, 30, n), rng.uniform(0, 30, n)
+    elif case == "sparse":
+        x, y = rng.uniform(-1e4, 1e4, n), rng.uniform(0, 5, n)  # a coarser grid than r
+        x[:20] = x[20] + rng.uniform(0, 0.3, 20)
+    elif case == "clustered":
+        x, y = rng.normal(0, 0.5, n), rng.normal(0, 0.5, n)
+        x[::7] = x[1::7][: len(x[::7])]  # duplicated positions: distance 0
+        y[::7] = y[1::7][: len(y[::7])]
+    elif case == "on the radius":
+        x, y = np.arange(n) * r, np.zeros(n)  # neighbours exactly r apart (as rounded), and 2 r
+    else:
+        x, y = rng.uniform(0, 100, n), np.full(n, 2.0)
+    want = cKDTree(np.column_stack([x, y])).query_pairs(r, output_type="ndarray")
+    want = want[np.lexsort((want[:, 1], want[:, 0]))].T
+    got = np.vstack(grid_pairs(x, y, r))
+    assert got.shape[1] > 0
+    np.testing.assert_array_equal(got, want)
+    a = NeighbourList(r - 0.1, 0.1, brute_force_below=0)
+    b = NeighbourList(r - 0.1, 0.1, brute_force_below=0)
+    ia, ja = a.update(x, y)
+    ib, jb = b.update(x, y, grid_pairs)
+    np.testing.assert_array_equal(ia, ib)
+    np.testing.assert_array_equal(ja, jb)
+
+
+def test_batched_theorem1_verdicts_equal_references_hold(compiled):
+    """The batched check (compiled rates and maxima, hypotheses at the maxima first): references_hold's verdicts."""
+    from toolkit.controllers import Kostic2009
+    from toolkit.fleet.assumptions import references_hold
+    from toolkit.fleet.kernel_summary import batch_references_hold
+
+    rng = np.random.default_rng(2)
+    F, K, n, T = 40, 300, 4, 0.04
+    t = np.arange(K + 1) * T
+    VR = np.clip(np.cumsum(rng.normal(0, 0.003, (F, K, n)), axis=1), -0.099, 0.099)
+    WR = np.cumsum(rng.normal(0, 0.002, (F, K, n)), axis=1)
+    VR[1, 100:, 2] += 0.01  # a jump: the rate bound
+    VR[2, 50:60, 0] = 0.0
+    WR[2, 50:60, 0] = 0.5 + np.arange(10) * 0.1  # case 2 with |d omega_ref / dt| = 2.5 rad/s^2
+    WR[3, 200, 1] = 2.5  # |omega_ref| > omega_max, and (18c)
+    VR[4, 10, 3] = np.nan
+    VR[5, :, :] = 0.0999  # (18c) fails where |omega_ref| > 2 - 11 * 0.0999 only
+    VR[6, :, 0] = 0.0
+    WR[6, :, 0] = 1e-3 * np.arange(K)  # case 2 from sample 2 on, |d omega_ref / dt| = 0.025: holds
+    for ctrl in (Kostic2009.paper_experiment(), Kostic2009.paper_experiment().with_gains(omega_max=3.0)):
+        for a_ref_max in (1.0, 0.1):
+            runs = np.arange(F)
+            got = batch_references_hold(t, VR, WR, runs, K, ctrl, a_ref_max)
+            want = [bool(references_hold(t[:K], VR[f], WR[f], ctrl, a_ref_max).all()) for f in runs]
+            assert list(got) == want
+            assert any(want) and not all(want)
+
+
+def test_batched_runs_stopped_at_a_collision_equal_single_runs(compiled):
+    """Runs that stop early (their end-of-run values computed run by run) next to runs that do not."""
+    from toolkit.fleet.batched import simulate_many
+
+    base = load_scenario("paper-exp2").setup()
+    setup = replace(base, coordination=False, stop_on_collision=True, duration=40.0)
+    rng = np.random.default_rng(6)
+    poses = [tuple(np.asarray(p) + rng.normal(0.0, 0.01, len(p)) for p in setup.initial_pose) for _ in range(3)]
+    poses.append(tuple(np.asarray(p) + np.array([0.0, 0.0, 0.0, 3.0][: len(p)]) for p in setup.initial_pose))
+    got = simulate_many(setup, poses, threads=1)
+    stopped = 0
+    for f, pose in enumerate(poses):
+        m = simulate(replace(setup, initial_pose=pose), backend="kernel").metrics()
+        stopped += m["status"] == "collided"
+        assert got[f].status == m["status"] and got[f].collisions == len(m["collisions"])
+        assert got[f].final_position_error == m["final_position_error"]
+        assert (got[f].max_abs_v, got[f].max_abs_omega) == (m["max_abs_v"], m["max_abs_omega"])
+        assert got[f].theorem1_holds == m["theorem1"]["holds"] and got[f].completed == m["completed"]
+    assert stopped >= 1

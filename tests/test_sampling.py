@@ -823,3 +823,16 @@ def test_the_fleet_report_as_data(paper_controller):
     gd = g.to_dict()
     assert gd["t_star"] is None and gd["worst_v_ref"] is None and gd["worst_omega_ref"] is None
     assert gd["status"] == BoundStatus.NOT_FOUND.value and gd["robot"] == "s" and gd["worst_at_rest"] is False
+
+
+def test_the_deduplicated_evaluation_is_the_pointwise_one(paper_controller):
+    """_evaluate's dedup of (v_ref, omega_ref, T) points (a lexsort) gives the radii of one point at a time."""
+    from toolkit.verify.sampling import _evaluate, _gains_positive, spectral_radius
+
+    rng = np.random.default_rng(5)
+    V = rng.choice([0.0, -0.0, 0.05, 0.1], 40)
+    W = rng.choice([0.0, 0.5, -0.5], 40)
+    T = rng.choice([0.04, 0.5], 40)
+    got = _evaluate(paper_controller, V, W, T, _gains_positive(paper_controller, V, W))
+    want = [spectral_radius(paper_controller, v, w, tt) for v, w, tt in zip(V, W, T)]
+    assert np.array_equal(got, np.array(want))

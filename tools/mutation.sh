@@ -10,14 +10,17 @@
 # Environment: PYTHON (default: python), JOBS (mutmut --max-children, default 1), KEEP=1 keeps the scratch copy.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-PYTHON="${PYTHON:-python}"
-MUTMUT="$(dirname "$(command -v "$PYTHON")")/mutmut"
+PYTHON="$(command -v "${PYTHON:-python}")"  # absolute: the runs below cd into a scratch copy
+PYTHON="$(cd "$(dirname "$PYTHON")" && pwd)/$(basename "$PYTHON")"
+MUTMUT="$(dirname "$PYTHON")/mutmut"
 [ -x "$MUTMUT" ] || MUTMUT="mutmut"
 JOBS="${JOBS:-1}"
 
 declare -A TESTS=(
-  [toolkit/verify/safety.py]="tests/test_safety.py tests/test_planned.py tests/test_sampling.py"
-  [toolkit/fleet/planned.py]="tests/test_planned.py tests/test_safety.py"
+  [toolkit/verify/safety.py]="tests/test_safety.py tests/test_planned.py tests/test_sampling.py tests/test_certificate_oracle.py"
+  [toolkit/fleet/planned.py]="tests/test_planned.py tests/test_safety.py tests/test_ordering.py tests/test_certificate_oracle.py"
+  [toolkit/fleet/zones.py]="tests/test_zones.py tests/test_planned.py tests/test_certificate_oracle.py"
+  [toolkit/fleet/ordering.py]="tests/test_ordering.py"
   [toolkit/fleet/collisions.py]="tests/test_collisions.py tests/test_fleet.py tests/test_loop.py"
   [toolkit/verify/sampling.py]="tests/test_sampling.py"
   [toolkit/verify/sampling_fleet.py]="tests/test_sampling.py"
@@ -28,7 +31,7 @@ declare -A TESTS=(
 )
 ORDER=(toolkit/paths/profiles/limits.py toolkit/fleet/collisions.py toolkit/verify/sampling.py
        toolkit/verify/sampling_fleet.py toolkit/fleet/coordination.py derivations/claims.py derivations/lyapunov.py
-       toolkit/verify/safety.py toolkit/fleet/planned.py)
+       toolkit/verify/safety.py toolkit/fleet/planned.py toolkit/fleet/zones.py toolkit/fleet/ordering.py)
 MODULES=("$@")
 [ ${#MODULES[@]} -eq 0 ] && MODULES=("${ORDER[@]}")
 
@@ -62,14 +65,17 @@ PY
 import collections, sys
 lines = [l.strip() for l in open(sys.argv[1]) if ":" in l]
 status = collections.Counter(l.rsplit(":", 1)[1].strip() for l in lines)
-killed, survived = status.get("killed", 0), status.get("survived", 0)
-scored = killed + survived
+killed = status.get("killed", 0) + status.get("timeout", 0)
+alive = {"survived", "no tests", "suspicious"}  # a mutant no test runs is not killed
+missed = sum(status.get(s, 0) for s in alive)
+scored = killed + missed
 score = 100.0 * killed / scored if scored else float("nan")
-print(f"{sys.argv[2]}: {killed} killed, {survived} survived of {sum(status.values())} mutants "
-      f"({dict(status)}); score {score:.1f} % of killed + survived; {sys.argv[3]} s")
+print(f"{sys.argv[2]}: {killed} killed, {missed} not killed (survived or no test) of {sum(status.values())} "
+      f"mutants ({dict(status)}); score {score:.1f} %; {sys.argv[3]} s")
 for l in lines:
-    if l.rsplit(":", 1)[1].strip() == "survived":
-        print("  survived:", l.rsplit(":", 1)[0])
+    name, st = l.rsplit(":", 1)
+    if st.strip() in alive:
+        print(f"  {st.strip()}: {name}")
 PY
   [ "${KEEP:-0}" = 1 ] || rm -rf "$work"
 done

@@ -19,8 +19,13 @@ SUMMARY_ROWS = 64  # = SummaryRecorder.BLOCK = OnlineCheck.BLOCK: kernel calls c
 
 
 def summary_rows(n: int) -> int:
-    """Samples per kernel call in summary mode: whole 64-sample blocks, about 2^18 values per buffer."""
-    return int(min(2048, max(SUMMARY_ROWS, SUMMARY_ROWS * ((1 << 18) // (SUMMARY_ROWS * max(n, 1))))))
+    """Samples per summary buffer: whole 64-sample blocks, about 2^15 values per row buffer.
+
+    Small enough that the six row buffers stay in cache between the kernel writing them and their reduction
+    (2048 rows at n = 100, 10 MB, made the run 15 % slower than 320 rows); at n = 10 a 60 s run still fits
+    one buffer, so it is reduced once.
+    """
+    return int(min(2048, max(SUMMARY_ROWS, SUMMARY_ROWS * ((1 << 15) // (SUMMARY_ROWS * max(n, 1))))))
 
 
 _F = np.float64
@@ -40,7 +45,23 @@ class Packed:
 
 
 def pack_references(refs):
-    """The packed tables of a :class:`~toolkit.fleet.references.FleetReferences` (no clothoids)."""
+    """The packed tables of a :class:`~toolkit.fleet.references.FleetReferences` (no clothoids).
+
+    Built once per references object (kept on it: the tables are read-only for the kernel) and reused by
+    every run of a setup (campaigns, benchmarks) as long as the tables it was built from are the same objects.
+    """
+    hit = getattr(refs, "_kernel_tables", None)
+    if hit is not None and hit[0] is refs._p_tab and hit[1] is refs._k_tab:
+        return hit[2]
+    P = _pack_references(refs)
+    try:
+        refs._kernel_tables = (refs._p_tab, refs._k_tab, P)
+    except AttributeError:  # a references object without a __dict__: no cache
+        pass
+    return P
+
+
+def _pack_references(refs):
     import math
 
     flags = np.array([1 if refs.has_turns else 0], _I)
@@ -194,7 +215,7 @@ def pack(lp, st0, K, full=None, summary=False, pair_rows=None):
         np.zeros((d + 1, 3, n)),
         np.zeros((3, n)),
         np.zeros((2, n)),
-        np.array([0, 0, 0, 0, 0, 0, 0, 0, -1], _I),
+        np.array([0, 0, 0, 0, 0, 0, 0, 0, -1, 0], _I),
         np.zeros((2, n)),
         np.zeros((block if noisy else 1, 3, n)),
         np.zeros((24, n)),
@@ -217,8 +238,8 @@ def pack(lp, st0, K, full=None, summary=False, pair_rows=None):
         pd_rows = pair_rows if pair_rows is not None else _e2()
         pk.full = tuple(_e2() for _ in range(15)) + (pd_rows,)
     pk.flags = np.zeros((2, K1), np.int8)
-    rows_o = summary_rows(n) if summary else 0
-    pk.O = (np.zeros((rows_o, 1)),) + tuple(np.zeros((rows_o, n)) for _ in range(6))
+    rows_o = min(summary_rows(n), K) if summary else 0  # every row is written before it is read: no zeroing
+    pk.O = (np.empty((rows_o, 1)),) + tuple(np.empty((rows_o, n)) for _ in range(6))
     return pk
 
 
