@@ -836,3 +836,22 @@ def test_the_deduplicated_evaluation_is_the_pointwise_one(paper_controller):
     got = _evaluate(paper_controller, V, W, T, _gains_positive(paper_controller, V, W))
     want = [spectral_radius(paper_controller, v, w, tt) for v, w, tt in zip(V, W, T)]
     assert np.array_equal(got, np.array(want))
+
+
+@pytest.mark.parametrize(
+    "rows",
+    [
+        [(0.05, 0.04, 0.04), (0.05, 0.5, 0.04)],  # a turn rate equal to the previous row's T
+        [(0.05, 0.0, 0.5), (0.05, 0.5, 0.5)],  # a turn rate equal to the previous row's T, the other way
+        [(0.0, 0.5, 0.3), (0.05, 0.0, 0.3), (0.05, 0.5, 0.3)],  # a turn rate equal to the first row's
+        [(0.0, 0.2, 0.5), (0.05, 0.2, 0.3), (0.05, 0.2, 0.5)],  # a T equal to the first row's
+    ],
+)
+def test_points_that_share_some_coordinates_are_not_merged(paper_controller, rows):
+    from toolkit.verify.sampling import _evaluate, _gains_positive
+
+    V, W, T = (np.array(c) for c in zip(*rows))
+    got = _evaluate(paper_controller, V, W, T, _gains_positive(paper_controller, V, W))
+    want = [_oracle_radius(paper_controller, v, w, t) for v, w, t in rows]
+    assert np.allclose(got, want, rtol=0, atol=1e-10)
+    assert len(set(np.round(want, 6))) == len(rows)  # the rows really differ
