@@ -422,6 +422,7 @@ def test_a_zero_gain_converges_at_no_T_and_is_never_a_slow_mode(paper_controller
     (r,) = f.robots
     assert r.status is BoundStatus.NO_CONVERGENCE and r.t_star == 0.0 and r.k_x == 0.0 and r.k_theta > 0
     assert (r.v_ref, r.omega_ref) == (0.1, 0.0) and r.binding == ((0.04, 0.04),)
+    assert r.failing == ((0.04, 0.04),)  # at T itself: the x mode is exactly 1, not a slow mode to leave out
     assert f.evaluations <= 27 + 31  # the documented bound: len(ladder) + 31, no bisection towards T = 0
     (h,) = f.hazards()
     assert "--m-x" in h.remedy and "--m-theta" not in h.remedy and h.time == 0.04
@@ -626,6 +627,7 @@ def test_a_verified_sample_time_is_a_rung_and_t_star_equal_to_it_is_still_flagge
     assert r.t_star == 0.995 and r.failing == () and spectral_radius(paper_controller, 0.0, 0.0, 0.995) < 1.0
     assert f.violated() == (r,) and [h.robots for h in f.hazards()] == [("a",)]
     assert (r.v_ref, r.omega_ref, r.k_x, r.k_theta) == (0.0, 0.0, 0.1, 2.0)  # its only point, rest
+    assert f.at_rest and f.to_dict()["worst_at_rest"] is True
     (h,) = f.hazards()
     assert h.time == 0.0 and h.remedy == (
         "a sample time below 0.995 s, or smaller gains k_x c_x, k_theta c_theta (at rest T* = 2 / max(k_x c_x, "
@@ -682,6 +684,9 @@ def test_each_late_robot_gets_the_instants_where_the_loop_at_T_fails(paper_contr
         "|omega_ref| - k_y |v_ref| > 0"
     )
     assert hz["A"].time == 0.04 and hz["B"].time == 0.08 and hz["D"].time == 0.08
+    # The same robots in another order: a robot that is not late (C) first changes nothing for the others.
+    g = fleet_sample_time(paper_controller, list("CABD"), t, V[:, [2, 0, 1, 3]], W[:, [2, 0, 1, 3]], 0.9)
+    assert [r.failing for r in g.robots] == [(), a.failing, b.failing, d.failing]
 
 
 def test_no_convergence_remedies_name_each_gain_that_is_not_positive():
