@@ -1,6 +1,7 @@
 """Benchmarks are not timed here; what is tested is that they compare like with like."""
 
 import numpy as np
+import pytest
 
 from toolkit.bench import suite as bench
 
@@ -37,6 +38,7 @@ def test_fleet_benchmark_compares_the_kernel_with_the_numpy_loop_on_the_same_run
     assert b["neighbour_rebuilds"] >= 1  # n = 70: the Verlet list path, not every pair
 
 
+@pytest.mark.slow
 def test_exp2_in_process_benchmark_runs_the_same_runs_on_both_loops():
     r = bench.exp2_in_process(runs=6, serial_sample=3)
     assert r["exp2_agreement"] <= 1e-12 and r["exp2_same_outcomes"]

@@ -92,7 +92,8 @@ def test_conflicts_turns_and_faults_are_generated():
     assert np.min(np.hypot(xb - xa[0], yb - ya[0])) > 0.1 and np.min(np.hypot(xa - xb[0], ya - yb[0])) > 0.1
 
 
-@pytest.mark.parametrize("seed", [0, pytest.param(4, marks=pytest.mark.slow), pytest.param(7, marks=pytest.mark.slow)])
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 4, 7])
 def test_planned_mode_on_hard_fleets_never_collides_and_every_deadlock_is_predicted(seed):
     from toolkit.fleet.harness import simulate
     from toolkit.scenarios.schema import scenario_from_dict

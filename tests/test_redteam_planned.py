@@ -25,7 +25,6 @@ ORDER = {"certified": 2, "holds": 1, "fails": 0}
 # The quick subset: one case of every clause of the contract, each a few seconds.
 QUICK = {  # one case per clause of the contract in the quick subset; the rest run in the full suite
     "01_headon_one_lane_blocked.yaml",
-    "18_stop_in_crossing.yaml",
     "20_blind_robot.yaml",
     "24_incomplete_waiting.yaml",
     "25_sample_time_1s.yaml",
