@@ -103,12 +103,13 @@ def _rate(references, ent, s, k, faults):
     delta = None
     if ent is not None:
         lo, hi, H, b_hi, a_hi, gz, rp, norel, top = ent
-        release = top * np.minimum(np.maximum((s[hi] - b_hi) / rp, 0.0), 1.0)
+        s_hi = s[hi]
+        release = top * np.minimum(np.maximum((s_hi - b_hi) / rp, 0.0), 1.0)
         if faults.any_stop:
             stopped = faults.stopped(k)
-            gone = stopped[hi] & (s[hi] <= a_hi) & ~norel  # the other stopped before its stretch: it never comes
+            gone = stopped[hi] & (s_hi <= a_hi) & ~norel  # the other stopped before its stretch: it never comes
             release = np.where(gone, gz, release)
-        delta = np.maximum(_hold_point(H, s[hi]) - s[lo], 0.0) + release
+        delta = np.maximum(_hold_point(H, s_hi) - s[lo], 0.0) + release
         act = delta < gz  # elsewhere delta_gamma = 1: skip the sines
         if act.any():
             np.multiply.at(f, lo[act], penalty(delta[act], gz[act]))

@@ -277,11 +277,21 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0, ramp_length: fl
         # The greedy event order painted itself into a corner (a zone where both orders close a cycle):
         # fall back to one total order of robots, which always exists and is also acyclic.
         decided, more = _robot_order(zones, proposals, n, tie_rank, names)
-        graph = _Precedence(references, zones, ramp_length)
-        for q, d in enumerate(decided):
-            if not d.hold:
-                graph.add(q, d.hi, d.lo)
+        graph = _graph_of(references, zones, ramp_length, decided)
     return tuple(decided), graph, tuple(conflicts + more)
+
+
+def _graph_of(references, zones, ramp_length, decisions, check: bool = False):
+    """The event precedence graph of ``decisions`` (held-for-good zones add no edge); with ``check``, ``None``
+    as soon as a decision would close a cycle."""
+    graph = _Precedence(references, zones, ramp_length)
+    for q, d in enumerate(decisions):
+        if d.hold:
+            continue
+        if check and graph.would_close_cycle(q, d.hi, d.lo):
+            return None
+        graph.add(q, d.hi, d.lo)
+    return graph
 
 
 def _event_order(references, zones, proposals, names, ramp_length):
@@ -482,21 +492,12 @@ def plan(
             return planned_clock_rates(references, ds, gz, rp, T_c, K_c, mult_c, extend=True)[3]["finish"]
 
         def acyclic(ds):
-            g = _Precedence(references, zones, ramp_length)
-            for q, d in enumerate(ds):
-                if not d.hold:
-                    if g.would_close_cycle(q, d.hi, d.lo):
-                        return False
-                    g.add(q, d.hi, d.lo)
-            return True
+            return _graph_of(references, zones, ramp_length, ds, check=True) is not None
 
         # No order finishes before the uncoordinated references do (on the search's grid, one step late at most).
         bound = float(np.max(references.start_time + references.duration)) + T_c + 1e-9
         decisions, _ = improve_order(decisions, flippable, evaluate, acyclic, bound=bound)
-        graph = _Precedence(references, zones, ramp_length)
-        for q, d in enumerate(decisions):
-            if not d.hold:
-                graph.add(q, d.hi, d.lo)
+        graph = _graph_of(references, zones, ramp_length, decisions)
     decisions, gamma_z, ramp = timing(decisions)
     K = int(round(duration / sample_time))
     mult = fault_multipliers(faults, references.n, sample_time)
