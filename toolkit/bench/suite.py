@@ -310,13 +310,13 @@ def pyrvo_rate(n: int, seed: int = 0, duration: float = 60.0, speed: float = 0.0
     if set_once:
         for i in range(n):
             sim.set_agent_pref_velocity(i, pref[i])
-    t0 = time.perf_counter()
+    t0 = time.process_time()  # CPU time, as the kernel's and the NumPy loop's (a shared machine's load cancels)
     for _ in range(K):
         if not set_once:
             for i in range(n):
                 sim.set_agent_pref_velocity(i, pref[i])
         sim.do_step()
-    return n * K / (time.perf_counter() - t0)
+    return n * K / (time.process_time() - t0)
 
 
 def peak_memory_mib(n: int, duration: float = 60.0) -> float:
@@ -380,10 +380,10 @@ def fleet_benchmark(
         ks, ns, rv = [], [], []
         for q in range(repeat):
             kr = simulate(setup, backend="kernel")
-            ks.append(n * kr.stats["steps"] / kr.stats["seconds"])
+            ks.append(n * kr.stats["steps"] / kr.stats["cpu_seconds"])
             if q == 0 or n < 1000:
                 nr = simulate(setup, backend="numpy")
-                ns.append(n * nr.stats["steps"] / nr.stats["seconds"])
+                ns.append(n * nr.stats["steps"] / nr.stats["cpu_seconds"])
             if pyrvo:
                 r = pyrvo_rate(n, duration=dur)
                 if r is not None:
@@ -553,9 +553,9 @@ def exp2_in_process(runs: int = 1000, serial_sample: int = 10, seed: int = 1) ->
     ]
     kernel.warm()
     simulate_many(setup, poses[:2], threads=1)  # the batched entry point loaded (or compiled) out of the timing
-    t0 = time.perf_counter()
+    c0 = time.process_time()  # CPU time throughout: on a shared machine the load cancels in the ratios
     serial = [fleet.simulate(replace_pose(setup, poses[k]), backend="numpy") for k in range(serial_sample)]
-    serial_rate = serial_sample / (time.perf_counter() - t0)
+    serial_rate = serial_sample / (time.process_time() - c0)
     threads = numba.get_num_threads()
     c0 = time.process_time()
     t0 = time.perf_counter()
@@ -578,7 +578,7 @@ def exp2_in_process(runs: int = 1000, serial_sample: int = 10, seed: int = 1) ->
         "exp2_kernel_runs_per_cpu_s": runs / cpu,
         "exp2_kernel_threads": threads,
         "exp2_kernel_threads_runs_per_s": runs / wall_threads,
-        "exp2_kernel_vs_serial": (runs / wall) / serial_rate,
+        "exp2_kernel_vs_serial": (runs / cpu) / serial_rate,
         "exp2_agreement": err,
         "exp2_same_outcomes": same,
     }

@@ -130,9 +130,9 @@ def _bench_campaign(bench, quick):
     )
     _out(
         f"{r['exp2_in_process_runs']} paper-exp2 runs in process: serial loop over simulate (NumPy) "
-        f"{r['exp2_serial_simulate_runs_per_s']:.2f} runs/s; batched kernel, one thread "
-        f"{r['exp2_kernel_runs_per_s']:.0f} runs/s ({r['exp2_kernel_runs_per_cpu_s']:.0f} per CPU second), "
-        f"{r['exp2_kernel_vs_serial']:.0f}x; {r['exp2_kernel_threads']} threads "
+        f"{r['exp2_serial_simulate_runs_per_s']:.2f} runs per CPU second; batched kernel, one thread "
+        f"{r['exp2_kernel_runs_per_cpu_s']:.0f} runs per CPU second ({r['exp2_kernel_runs_per_s']:.0f} runs/s wall), "
+        f"{r['exp2_kernel_vs_serial']:.0f}x the serial loop (CPU time); {r['exp2_kernel_threads']} threads "
         f"{r['exp2_kernel_threads_runs_per_s']:.0f} runs/s; agreement of |p - p_ref| with the NumPy loop "
         f"{r['exp2_agreement']:.1e} m, same outcomes: "
         f"{'yes' if r['exp2_same_outcomes'] else 'NO'}"
@@ -176,8 +176,9 @@ def _bench_fleet(bench, quick):
     sizes = (10, 100, 1000) if quick else (10, 100, 1000, 10000)
     rows = bench.fleet_benchmark(sizes, memory_for=None if quick else 10000, repeat=2 if quick else 3)
     _out("Coordinated random fleets at 25 Hz, 60 s (10 s from n = 10000), summary recording; robot-steps per second")
-    _out("of the loop, min-max over the repeats. pyrvo: ORCA in C++ on the same start poses, preferred velocities")
-    _out("set once, only do_step in the loop. agreement: largest pose difference kernel - NumPy loop [m, rad];")
+    _out("of the loop per CPU second, min-max over the repeats. pyrvo: ORCA in C++ on the same start poses,")
+    _out("preferred velocities set once, only do_step in the loop. agreement: largest pose difference kernel - NumPy")
+    _out("loop [m, rad];")
     _out(
         "same: identical collisions, min-gap pair, finish times, status, rebuilds. "
         f"Kernel load {rows[0]['kernel_load_s']:.2f} s."

@@ -142,7 +142,7 @@ def kernel_batch_reason(setup) -> str:
     return "" if ok else why
 
 
-def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, chunk: int = 64) -> list:
+def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, chunk: int = 64, _series=None) -> list:
     """Run fleets of one setup from several initial poses (and noise seeds) at once on the kernel.
 
     Parameters
@@ -176,9 +176,10 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, 
         raise ValueError(f"simulate_many: {why}")
     if len(initial_poses) > chunk:
         out = []
+        series: dict = {}  # the chunks' series buffers, reused: fresh (F, K, n) pages cost a page fault each
         for a in range(0, len(initial_poses), chunk):
             part = None if seeds is None else seeds[a : a + chunk]
-            out += simulate_many(setup, initial_poses[a : a + chunk], part, threads, chunk)
+            out += simulate_many(setup, initial_poses[a : a + chunk], part, threads, chunk, series)
         return out
     if not _kernel._STATE["loaded"]:
         _kernel.warm()
@@ -204,7 +205,8 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, 
     writes_meas = bool(ip[2]) or bool(ip[11])
     writes_app = bool(ip[6] or ip[7] or ip[8] or ip[10])
     rows = [K + 1] * 4 + [K] * 5 + [K if ip[16] else 0] + [K if writes_meas else 0] * 3 + [K if writes_app else 0] * 2
-    BB = tuple(np.empty((F, r, n if r else 0)) for r in rows) + (np.zeros((F, 0, 0)), np.zeros((F, 2, K + 1), np.int8))
+    BB = tuple(_buffer(_series, q, F, (r, n if r else 0)) for q, r in enumerate(rows))
+    BB += (np.zeros((F, 0, 0)), np.zeros((F, 2, K + 1), np.int8))
     OO = tuple(np.zeros((F, 0, c)) for c in (1, n, n, n, n, n, n))
     consts = p0.C_head + p0.C_tail + (pairs, pairs)
     codes = np.zeros((F, 2), np.int64)
@@ -247,6 +249,17 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, 
         Kf = int(steps[f])
         out.append(_summary(setup, refs, SS, EE, BB, f, Kf, t_all, verdicts[f], codes[f, 0] == STOPPED, ends))
     return out
+
+
+def _buffer(series, q, F, shape):
+    """Series buffer ``q`` of shape ``(F,) + shape``: a fresh array, or the leading ``F`` fleets of the one kept
+    in ``series`` (every sample a run reads is written by the kernel first, so stale values are never read)."""
+    if series is None:
+        return np.empty((F,) + shape)
+    buf = series.get(q)
+    if buf is None or buf.shape[1:] != shape or buf.shape[0] < F:
+        buf = series[q] = np.empty((F,) + shape)
+    return buf[:F]
 
 
 def _ends(refs, SS, BB, steps, K):
@@ -319,7 +332,7 @@ def _summary(setup, refs, SS, EE, BB, f, K, t_all, holds, stopped, ends):
         else:
             xr, yr, _ = refs.pose(S[K - 1])
         vmax, wmax = np.max(np.abs(BB[7][f][:K])), np.max(np.abs(BB[8][f][:K]))
-    err = BB[4][f][:K]  # |p - p_ref| at the samples, from the kernel (record mode 3)
+    err = BB[4][f][:K].copy()  # |p - p_ref| at the samples, from the kernel (record mode 3); the buffer is reused
     best_f = EE[7][f]
     ncoll = int(SS[5][f, 5])
     if K == 0:

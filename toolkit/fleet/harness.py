@@ -363,9 +363,9 @@ def simulate(setup: FleetSetup, progress=None, backend: str | None = None) -> Fl
     from toolkit.fleet import kernel as _kernel  # backend selection (issue 19): the NumPy loop or the kernel
 
     runner, backend, backend_reason = _kernel.select(lp, K, recorders, backend)
-    t_run = time.perf_counter()
+    t_run, c_run = time.perf_counter(), time.process_time()
     st, status, reason = runner(lp, st0, K, recorders, progress, stop_on_collision=setup.stop_on_collision)
-    elapsed = time.perf_counter() - t_run
+    elapsed, cpu = time.perf_counter() - t_run, time.process_time() - c_run
     K = st.k
     ser = rec.series(K, st)
     names = refs.names
@@ -444,6 +444,7 @@ def simulate(setup: FleetSetup, progress=None, backend: str | None = None) -> Fl
             "steps": K,
             "robots": n,
             "seconds": round(elapsed, 4),
+            "cpu_seconds": round(cpu, 6),  # the process's CPU time in the loop (benchmarks on a shared machine)
             "record": setup.record,
             "check_seconds": round(check_seconds, 4),
             "robot_steps_per_s": round(K * n / elapsed, 1) if elapsed > 0 else None,

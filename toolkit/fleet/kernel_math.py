@@ -124,7 +124,7 @@ def ref_states(n, tau, P, rows, s, xr, yr, thr, vd, wd):
         s[r], xr[r], yr[r], thr[r], vd[r], wd[r] = sr, x, y, th, v, w
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")  # x / 0 is inf or NaN, as in NumPy (no zero check)
 def law(x_e, y_e, th_e, v_ref, w_ref, k_y, k_xy, c_x, c_th, v_max, w_max, kx_val, kth_val, k_yxy, f0, f1, f2, f3):
     """The fused law (15) of :func:`toolkit.controllers.fused.fused_law` on one robot: ``(v, omega)``.
 
@@ -150,7 +150,7 @@ def law(x_e, y_e, th_e, v_ref, w_ref, k_y, k_xy, c_x, c_th, v_max, w_max, kx_val
         sx = math.tanh(z)
     else:
         sx = z / math.sqrt(1.0 + z * z)
-    sin_th = math.sin(th_e)  # unconditional, next to the cosine: one libm sincos call (the same two values)
+    sin_th = math.sin(th_e)
     v = v_ref * math.cos(th_e)
     v += k_x * sx
     a = k_xy * x_e
@@ -163,10 +163,11 @@ def law(x_e, y_e, th_e, v_ref, w_ref, k_y, k_xy, c_x, c_th, v_max, w_max, kx_val
     g = k_yxy * y_e
     g *= v_ref
     g = g / root
-    if th_e != 0.0:
-        sn = sin_th / th_e
-    else:
-        sn = 1.0
+    # sin(theta_e) / theta_e unconditionally (NaN at 0 under the caller's NumPy error model), then the select: a
+    # sine used only behind the branch is sunk into it by LLVM, away from the cosine, and the pair is then two libm
+    # calls instead of one sincos (the same two values either way).
+    q = sin_th / th_e
+    sn = q if th_e != 0.0 else 1.0
     g *= sn
     w = w_ref + g
     z = c_th * th_e

@@ -32,8 +32,10 @@ DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 # kernel_pairs.py changes, or a stale compiled kernel is loaded. Revision 2: ``wrap`` skips fmod for |z| < 2 pi;
 # 3: references and the law without arrays per robot (numba reference-counted them: a quarter of the time);
 # 4: the latch search inlined; 5: the summary rows from the counter si[9] (a buffer spans calls); 6: the law's
-# sin and cos of theta_e side by side (one sincos); 7: pairs beyond the two fastest robots' reach skipped first.
-KERNEL_REVISION = 7
+# sin and cos of theta_e side by side (one sincos); 7: pairs beyond the two fastest robots' reach skipped first;
+# 8: the heading of the error transform loaded once; 9: NumPy's error model, and the law's sin(theta_e) / theta_e
+# unconditional (its sine is no longer sunk away from the cosine: one sincos).
+KERNEL_REVISION = 9
 
 # Integer settings (``ip``) and float settings (``fp``): indices.
 # ip: 0 n, 1 coordination (0 none, 1 ranks, 2 rules, 3 planned), 2 camera, 3 noisy, 4 d, 5 all latencies d,
@@ -58,7 +60,7 @@ def _bsearch(keys, m, key):
     return lo
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")  # division as NumPy divides (inf, NaN), no zero checks: the loop's semantics
 def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the loop, stage by stage
     """Advance one fleet from sample ``k0`` towards ``k1``; returns ``(code, k)`` (``k``: next sample to run).
 
@@ -298,7 +300,8 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
         for r in range(n):
             dx = xr[r] - xm[r]
             dy = yr[r] - ym[r]
-            c, sn = math.cos(thm[r]), math.sin(thm[r])
+            hd = thm[r]  # one load: the cosine and sine of one value in one basic block are one libm sincos call
+            c, sn = math.cos(hd), math.sin(hd)
             e1 = c * dx
             e1 += sn * dy
             e2 = c * dy
