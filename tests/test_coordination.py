@@ -334,18 +334,21 @@ def _oracle(p, th, rem, lane_angle, lane_width):
     rel = (pj - pi_) / hi  # p_j in robot i's frame: real part ahead, imaginary part to the left
     rel_j = (pi_ - pj) / hj  # p_i in robot j's frame
     dth = abs((th[1] - th[0] + math.pi) % (2 * math.pi) - math.pi)  # heading difference in [0, pi]
+    # a lane's direction: the mean heading (the bisector), so that neither robot's frame is preferred
+    lane = np.exp(1j * (th[0] + ((th[1] - th[0] + math.pi) % (2 * math.pi) - math.pi) / 2))
+    rel_l = (pj - pi_) / lane
     near = (
         abs(dth - lane_angle) < 1e-6
-        or abs(abs(rel.imag) - lane_width) < 1e-6
-        or abs(rel.real) < 1e-6
+        or abs(abs(rel_l.imag) - lane_width) < 1e-6
+        or abs(rel_l.real) < 1e-6
         or abs(rel.imag) < 1e-6
         or abs(rel_j.imag) < 1e-6
         or abs(rem[0] - rem[1]) < 1e-6
     )
     if near:
         return None
-    if dth < lane_angle and abs(rel.imag) < lane_width:
-        return (0 if rel.real > 0 else 1), "no overtaking"  # (ii): the one behind yields
+    if dth < lane_angle and abs(rel_l.imag) < lane_width:
+        return (0 if rel_l.real > 0 else 1), "no overtaking"  # (ii): the one behind yields
     j_right, i_right = rel.imag < 0, rel_j.imag < 0
     if j_right != i_right:  # (iii): the robot coming from the right goes first
         return (0 if j_right else 1), "from the right"
@@ -376,12 +379,9 @@ def test_rule_decisions_agree_with_an_oracle_and_are_invariant(a, b, rem_a, rem_
     c, s = math.cos(rot), math.sin(rot)
     moved = [(c * q[0] - s * q[1] + shift, s * q[0] + c * q[1] - shift) for q in p]
     assert decide(moved, [t + rot for t in th], (rem_a, rem_b)) == want
-    # swapping the labels swaps the index of the robot that yields, and the rule stays (where the lateral offset
-    # is below the lane width from both robots' frames: see the xfail below for the asymmetric remainder)
-    swapped = _oracle(p[::-1], th[::-1], (rem_b, rem_a), lane_angle, lane_width)
-    if swapped is not None and (swapped[1] == "no overtaking") == (want[1] == "no overtaking"):
-        lo, rule = decide(p[::-1], th[::-1], (rem_b, rem_a))
-        assert (1 - lo, rule) == want
+    # swapping the labels swaps the index of the robot that yields, and the rule stays
+    lo, rule = decide(p[::-1], th[::-1], (rem_b, rem_a))
+    assert (1 - lo, rule) == want
 
 
 @pytest.mark.parametrize("deg", [30.0, -30.0])
@@ -475,11 +475,11 @@ def test_penalty_factor_is_one_out_of_reach_and_zero_in_contact():
     assert factor[0] == factor[2] == 1.0  # the higher robots of the pairs never are
 
 
-@pytest.mark.xfail(strict=True, reason="the lateral offset is measured across robot i's heading only (finding)")
 def test_same_lane_does_not_depend_on_which_robot_is_i():
     # a at the origin heading 1.5 rad, b 0.25 m north heading 1.0 rad (0.5 rad < 30 deg apart): across a's heading
-    # b is 1.8 cm off (a lane), across b's heading a is 13.5 cm off (not a lane). The pair's rule then depends on
-    # the order of the pair, i.e. on the robots' file order.
+    # b is 1.8 cm off (a lane), across b's heading a is 13.5 cm off (not a lane). Measured across one robot's
+    # heading the pair's rule would depend on the order of the pair, i.e. on the robots' file order; across the
+    # bisector (heading 1.25 rad) b is 0.25 sin(1.57 - 1.25) = 7.9 cm off either way: a crossing in both orders.
     def rule(p, th):
         r = RulePriorities(("a", "b"), lane_width=0.07)
         x, y = np.array([q[0] for q in p]), np.array([q[1] for q in p])
@@ -487,7 +487,10 @@ def test_same_lane_does_not_depend_on_which_robot_is_i():
         return r.decisions[-1][3]
 
     p, th = [(0.0, 0.0), (0.0, 0.25)], [1.5, 1.0]
-    assert rule(p, th) == rule(p[::-1], th[::-1])
+    assert rule(p, th) == rule(p[::-1], th[::-1]) != "no overtaking"
+    # 6.9 cm across the bisector (b 0.219 m north of a): a lane in both orders
+    p = [(0.0, 0.0), (0.0, 0.069 / math.cos(1.25))]
+    assert rule(p, th) == rule(p[::-1], th[::-1]) == "no overtaking"
 
 
 def test_the_number_of_pairs_is_an_exact_integer():

@@ -140,8 +140,9 @@ class RulePriorities:
     names : tuple of str
         Robot names, for the decisions.
     lane_angle : float
-        Headings within this angle [rad] and a lateral offset below ``lane_width``
-        make two robots "on the same lane".
+        Headings within this angle [rad] and a lateral offset below ``lane_width``, measured across
+        the bisector of the two headings (the same whichever robot comes first), make two robots
+        "on the same lane"; the one behind along the bisector yields.
     lane_width : float
         [m].
     """
@@ -180,9 +181,14 @@ class RulePriorities:
         hx_i, hy_i, hx_j, hy_j = np.cos(th[i]), np.sin(th[i]), np.cos(th[j]), np.sin(th[j])
         dx, dy = x[j] - x[i], y[j] - y[i]
         cos_rel = hx_i * hx_j + hy_i * hy_j
-        lateral = np.abs(hx_i * dy - hy_i * dx)
-        ahead_j = hx_i * dx + hy_i * dy > 0  # j is ahead of i along i's heading
-        same_lane = (cos_rel > np.cos(self.lane_angle)) & (lateral < self.lane_width)
+        # The lane's direction is the bisector of the two headings (u = h_i + h_j, nonzero wherever the headings
+        # are within the lane angle): the lateral offset and who is ahead are then the same whichever robot is
+        # called i (the sums commute and d changes sign exactly), so the rule never depends on the file order.
+        ux, uy = hx_i + hx_j, hy_i + hy_j
+        norm = np.hypot(ux, uy)
+        lateral = np.abs(ux * dy - uy * dx) / np.where(norm > 0, norm, 1.0)
+        ahead_j = ux * dx + uy * dy > 0  # j is ahead of i along the lane
+        same_lane = (cos_rel > np.cos(self.lane_angle)) & (norm > 0) & (lateral < self.lane_width)
         # Crossing: j on i's right means cross(h_i, p_j - p_i) < 0.
         j_right_of_i = hx_i * dy - hy_i * dx < 0
         i_right_of_j = hx_j * (-dy) - hy_j * (-dx) < 0

@@ -33,9 +33,11 @@ def decide(a, b, xm, ym, thm, rem_a, rem_b, tie_rank, cos_lane, lane_width):
     hx_i, hy_i, hx_j, hy_j = math.cos(thm[a]), math.sin(thm[a]), math.cos(thm[b]), math.sin(thm[b])
     dx, dy = xm[b] - xm[a], ym[b] - ym[a]
     cos_rel = hx_i * hx_j + hy_i * hy_j
-    lateral = abs(hx_i * dy - hy_i * dx)
-    ahead_j = hx_i * dx + hy_i * dy > 0
-    same_lane = (cos_rel > cos_lane) and (lateral < lane_width)
+    ux, uy = hx_i + hx_j, hy_i + hy_j  # the lane's direction: the bisector of the headings (symmetric in a, b)
+    norm = math.hypot(ux, uy)
+    lateral = abs(ux * dy - uy * dx) / (norm if norm > 0 else 1.0)
+    ahead_j = ux * dx + uy * dy > 0
+    same_lane = (cos_rel > cos_lane) and (norm > 0) and (lateral < lane_width)
     j_right_of_i = hx_i * dy - hy_i * dx < 0
     i_right_of_j = hx_j * (-dy) - hy_j * (-dx) < 0
     right_decides = j_right_of_i != i_right_of_j
