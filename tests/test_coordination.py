@@ -246,6 +246,45 @@ def test_the_verlet_list_rebuilds_and_always_equals_the_brute_force_pairs():
     assert nb.rebuilds > 50  # robots moved far: the list was rebuilt many times
 
 
+def test_the_compiled_grid_and_the_tree_give_one_sorted_list():
+    """``update(x, y, find_pairs)`` (the kernel's grid) and the kd-tree: the same pairs, sorted by (i, j), as intp."""
+    from toolkit.fleet.kernel_grid import grid_pairs
+
+    rng = np.random.default_rng(11)
+    n, reach, skin = 150, 0.08, 0.04
+    x, y = rng.uniform(0, 1, n), rng.uniform(0, 1.5, n)  # a non-square field: x and y are not interchangeable
+    grid = NeighbourList(reach, skin, brute_force_below=0).update(x, y, grid_pairs)
+    tree = NeighbourList(reach, skin, brute_force_below=0).update(x, y)
+    want = sorted(_brute_pairs(x, y, reach + skin))
+    assert len(want) > 20
+    for i, j in (grid, tree):
+        assert i.dtype == j.dtype == np.intp
+        assert list(zip(i.tolist(), j.tolist())) == want  # every pair within reach + skin, in (i, j) order
+
+
+def test_robots_abreast_on_one_lane_are_a_tie_whatever_their_order():
+    # a and b side by side (b 5 cm to a's left, both heading east): neither is ahead, so the tie-break decides,
+    # and the same robot (b, last in the tie-break) yields whichever of the two is called i.
+    from toolkit.fleet.coordination import RulePriorities
+
+    def decide(order):
+        i, j = order
+        r = RulePriorities((i, j), lane_width=0.07)
+        p = {"a": (0.0, 0.0), "b": (0.0, 0.05)}
+        x, y = np.array([p[i][0], p[j][0]]), np.array([p[i][1], p[j][1]])
+        ranked = RulePriorities((i, j), lane_width=0.07, tie_break=("a", "b"))
+        ranked.lower_of(np.array([0]), np.array([1]), x, y, np.zeros(2), np.array([1.0, 2.0]), 0.0)
+        r.lower_of(np.array([0]), np.array([1]), x, y, np.zeros(2), np.array([1.0, 2.0]), 0.0)
+        return r.decisions[-1][1:], ranked.decisions[-1][1:]
+
+    plain, ranked = decide(("a", "b"))
+    assert plain == ("b", "a", "tie broken by file order") and ranked == ("b", "a", "tie broken by tie_break")
+    # swapped: the explicit tie-break still picks b; the file order (only ever asked in a tie) now picks a
+    assert decide(("b", "a")) == (("a", "b", "tie broken by file order"), ("b", "a", "tie broken by tie_break"))
+    # a hair ahead is no longer abreast: the one behind yields
+    assert _decide(1e-12, 0.05, 0.0) == (0, "no overtaking") and _decide(-1e-12, 0.05, 0.0) == (1, "no overtaking")
+
+
 def test_sorted_membership_is_isin():
     """The binary-search membership the rules use every step equals np.isin on random sorted key sets."""
     from toolkit.fleet.coordination import _member

@@ -181,14 +181,16 @@ class RulePriorities:
         hx_i, hy_i, hx_j, hy_j = np.cos(th[i]), np.sin(th[i]), np.cos(th[j]), np.sin(th[j])
         dx, dy = x[j] - x[i], y[j] - y[i]
         cos_rel = hx_i * hx_j + hy_i * hy_j
-        # The lane's direction is the bisector of the two headings (u = h_i + h_j, nonzero wherever the headings
-        # are within the lane angle): the lateral offset and who is ahead are then the same whichever robot is
-        # called i (the sums commute and d changes sign exactly), so the rule never depends on the file order.
+        # The lane's direction is the bisector of the two headings, u = h_i + h_j: the lateral offset
+        # |u x d| / |u| and who is ahead (the sign of u . d) are then the same whichever robot is called i (the
+        # sums commute and d changes sign exactly), so the rule never depends on the file order. The offset is
+        # compared as |u x d| < w |u| (no division: |u| = 0 only for opposite headings, which share no lane).
         ux, uy = hx_i + hx_j, hy_i + hy_j
-        norm = np.hypot(ux, uy)
-        lateral = np.abs(ux * dy - uy * dx) / np.where(norm > 0, norm, 1.0)
-        ahead_j = ux * dx + uy * dy > 0  # j is ahead of i along the lane
-        same_lane = (cos_rel > np.cos(self.lane_angle)) & (norm > 0) & (lateral < self.lane_width)
+        along = ux * dx + uy * dy
+        ahead_j = along > 0  # j is ahead of i along the lane
+        same_lane = (cos_rel > np.cos(self.lane_angle)) & (
+            np.abs(ux * dy - uy * dx) < self.lane_width * np.hypot(ux, uy)
+        )
         # Crossing: j on i's right means cross(h_i, p_j - p_i) < 0.
         j_right_of_i = hx_i * dy - hy_i * dx < 0
         i_right_of_j = hx_j * (-dy) - hy_j * (-dx) < 0
@@ -196,7 +198,8 @@ class RulePriorities:
         rem_i, rem_j = remaining[i], remaining[j]
         fin_i, fin_j = rem_i <= FINISHED_TOLERANCE, rem_j <= FINISHED_TOLERANCE
         one_finished = fin_i != fin_j
-        tie = ~same_lane & ~right_decides & (np.abs(rem_i - rem_j) <= 1e-9)
+        # A tie: abreast on one lane (neither is ahead), or a meeting no rule decides with equal remaining paths.
+        tie = (same_lane & (along == 0)) | (~same_lane & ~right_decides & (np.abs(rem_i - rem_j) <= 1e-9))
         # The robot later in the tie-break order yields; both finished: nobody moves, the choice is moot.
         tie_lower = np.where(self._tie_rank[i] > self._tie_rank[j], i, j)
         lower = np.where(

@@ -34,16 +34,15 @@ def decide(a, b, xm, ym, thm, rem_a, rem_b, tie_rank, cos_lane, lane_width):
     dx, dy = xm[b] - xm[a], ym[b] - ym[a]
     cos_rel = hx_i * hx_j + hy_i * hy_j
     ux, uy = hx_i + hx_j, hy_i + hy_j  # the lane's direction: the bisector of the headings (symmetric in a, b)
-    norm = math.hypot(ux, uy)
-    lateral = abs(ux * dy - uy * dx) / (norm if norm > 0 else 1.0)
-    ahead_j = ux * dx + uy * dy > 0
-    same_lane = (cos_rel > cos_lane) and (norm > 0) and (lateral < lane_width)
+    along = ux * dx + uy * dy
+    ahead_j = along > 0
+    same_lane = (cos_rel > cos_lane) and (abs(ux * dy - uy * dx) < lane_width * math.hypot(ux, uy))
     j_right_of_i = hx_i * dy - hy_i * dx < 0
     i_right_of_j = hx_j * (-dy) - hy_j * (-dx) < 0
     right_decides = j_right_of_i != i_right_of_j
     fin_i, fin_j = rem_a <= _FINISHED, rem_b <= _FINISHED
     one_finished = fin_i != fin_j
-    tie = (not same_lane) and (not right_decides) and (abs(rem_a - rem_b) <= 1e-9)
+    tie = (same_lane and along == 0) or ((not same_lane) and (not right_decides) and (abs(rem_a - rem_b) <= 1e-9))
     tie_lower = a if tie_rank[a] > tie_rank[b] else b
     if same_lane:
         lower = a if ahead_j else b
