@@ -43,3 +43,17 @@ def test_exp2_in_process_benchmark_runs_the_same_runs_on_both_loops():
     r = bench.exp2_in_process(runs=6, serial_sample=3)
     assert r["exp2_agreement"] <= 1e-12 and r["exp2_same_outcomes"]
     assert r["exp2_in_process_runs"] == 6 and r["exp2_kernel_runs_per_s"] > 0
+
+
+@pytest.mark.slow
+def test_the_noisy_campaign_bench_runs_cftc_campaign_and_hashes_its_rows(tmp_path):
+    """``cftc bench campaign``'s noisy paper-exp2 campaign: the CLI's own runs.csv, the same bytes in process and on
+    a one-worker cluster (the hash is of the file the command wrote, one row per run)."""
+    import hashlib
+
+    from toolkit.cli.bench import noisy_campaign
+
+    a, b = noisy_campaign(6, 0, tmp_path), noisy_campaign(6, 1, tmp_path)
+    assert a["rows"] == b["rows"] == 6 and a["sha256"] == b["sha256"]
+    data = (tmp_path / "out-6-0" / "runs.csv").read_bytes()
+    assert hashlib.sha256(data).hexdigest() == a["sha256"] and len(data.splitlines()) == 7  # the header and 6 runs

@@ -116,8 +116,69 @@ def _bench_loop(bench, quick):
         _out(f"  {label:<78} {sec * 1e3:8.3f} ms  {q[key]:7.1f}x  (states differ by {diff:.1e})")
 
 
+#: The noisy paper-exp2 campaign of ``cftc bench campaign``: camera noise of 3 mm per coordinate, random initial
+#: poses about the scenario's offsets; the collision rate is what such a campaign estimates.
+NOISY_EXP2 = """name: noisy-exp2
+description: paper-exp2 under 3 mm camera noise and random initial poses (cftc bench campaign)
+scenario: paper-exp2
+vary:
+  sensing.position_noise: [0.003]
+seeds: {runs}
+seed: 2009
+perturb: {{initial_pose: [0.01, 0.01, 5.0]}}
+metrics: [collisions, min_distance, completed, makespan, rms_error, settle_time]
+"""
+
+
+def noisy_campaign(runs: int, workers: int, tmp) -> dict:
+    """``cftc campaign`` on :data:`NOISY_EXP2` with ``runs`` runs and ``--workers workers``, in a fresh process.
+
+    Returns the wall time of the whole command [s] (start-up and cluster included), the SHA-256 of runs.csv and
+    its number of rows. The files live in ``tmp`` (a scratch directory the caller removes).
+    """
+    import hashlib
+    import subprocess
+    import sys
+    import time
+
+    tmp = FsPath(tmp)
+    spec = tmp / f"noisy-exp2-{runs}.yaml"
+    spec.write_text(NOISY_EXP2.format(runs=runs))
+    out = tmp / f"out-{runs}-{workers}"
+    cmd = [sys.executable, "-m", "toolkit", "campaign", str(spec), "-o", str(out), "--workers", str(workers)]
+    t0 = time.perf_counter()
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if done.returncode != 0:
+        raise RuntimeError(f"bench campaign: `cftc campaign` exited {done.returncode}: {done.stderr.strip()[-300:]}")
+    data = (out / "runs.csv").read_bytes()
+    return {"seconds": wall, "sha256": hashlib.sha256(data).hexdigest(), "rows": data.count(b"\n") - 1}
+
+
+def _bench_noisy_campaign(quick):
+    """The noisy paper-exp2 campaign: 10^5 runs on 2 workers, and the same runs.csv bytes on 0, 1 and 2 workers."""
+    import tempfile
+
+    big, small = (2000, 200) if quick else (100_000, 2000)
+    with tempfile.TemporaryDirectory(prefix="cftc-bench-") as tmp:
+        same = [noisy_campaign(small, w, tmp) for w in (0, 1, 2)]
+        r = noisy_campaign(big, 2, tmp)
+    ok = len({x["sha256"] for x in same}) == 1
+    times = ", ".join(format(x["seconds"], ".1f") for x in same)
+    _out(
+        f"{r['rows']} runs of a noisy paper-exp2 campaign (3 mm camera noise, random initial poses), `cftc campaign "
+        f"--workers 2`: {r['seconds']:.1f} s for the whole command ({r['rows'] / r['seconds']:.0f} runs/s), target "
+        f"< 600 s: {'yes' if r['seconds'] < 600 else 'NO'}"
+    )
+    _out(
+        f"  runs.csv of {small} runs on 0, 1 and 2 workers: {'the same bytes' if ok else 'DIFFERENT bytes'} "
+        f"(sha256 {same[0]['sha256'][:16]}...; {times} s)"
+    )
+
+
 def _bench_campaign(bench, quick):
     """Campaign throughput on a fresh local Dask cluster, against a plain serial loop."""
+    _bench_noisy_campaign(quick)
     r = bench.campaign_benchmark(runs=1000 if quick else 10000, exp2_runs=40 if quick else 1000)
     _out(
         f"Campaign of {r['single_robot_runs']} single-robot runs of 60 s on a fresh 2-worker LocalCluster "
