@@ -371,8 +371,9 @@ def _add_fleet_commands(sub):
         "python-control. fleet: robot-steps/s of coordinated random fleets and peak memory (pyrvo's ORCA "
         "beside it with `pip install cftc[bench]`). coordination: feedback vs planned coordination on random "
         "fleets and the six-robot crossroad (--figure draws it). faults: sensing noise and latency, and a robot "
-        "stopping in each lane: collisions, min distance, completion, tracking error. campaign: runs/s of a "
-        "campaign serially, in process and on a local Dask cluster.",
+        "stopping in each lane: collisions, min distance, completion, tracking error. campaign: 10^5 runs of a "
+        "noisy paper-exp2 campaign through `cftc campaign --workers 2` (and the same runs.csv bytes on 0, 1 and 2 "
+        "workers), then runs/s of campaigns serially, in process and on a local Dask cluster (10-20 min).",
         epilog="Example: cftc bench profiles --quick",
     )
     b.add_argument(
