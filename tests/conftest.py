@@ -33,6 +33,37 @@ def tree_environment(base=None) -> dict:
     return env
 
 
+#: Pure memo caches of the library (a value computed from its key only), as ``(module, name)``: a dict is
+#: cleared, an ``lru_cache`` function has its cache cleared. Not the symbol registries (``derivations.claims
+#: ._ROOTS``, ``ROOT_BASES``): their symbols live in expressions built at import, which must keep meaning them.
+MEMO_CACHES = (
+    ("derivations.functions", "_MEMBERSHIP"),
+    ("toolkit.controllers.hypotheses", "_FUNCS"),
+    ("toolkit.verify.sampling", "_jacobian_function"),
+    ("toolkit.verify.sampling", "_mapped"),
+    ("toolkit.fleet.compiled", "_CACHE"),
+    ("toolkit.fleet.kernel", "_CAMPAIGNS"),
+    ("toolkit.paths.profiles.nlp", "_CACHE"),
+)
+
+
+def pytest_sessionstart(session):
+    """Every session starts with empty memo caches.
+
+    A mutation run (mutmut 3) runs the clean suite in its parent process and forks each mutant's run from it:
+    a memo filled by the clean run would answer a mutant with the clean value. In an ordinary run nothing is
+    cached yet at session start, so this costs nothing there. Only modules already imported are touched.
+    """
+    import sys
+
+    for module, name in MEMO_CACHES:
+        cache = getattr(sys.modules.get(module), name, None)
+        if isinstance(cache, dict):
+            cache.clear()
+        elif hasattr(cache, "cache_clear"):
+            cache.cache_clear()
+
+
 @pytest.fixture
 def tree_env() -> dict:
     """The environment for ``subprocess.run(..., env=tree_env)``: see :func:`tree_environment`."""

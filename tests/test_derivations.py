@@ -187,15 +187,25 @@ def load_corpus():
 
 
 CORPUS = load_corpus().CORPUS
-_RUNS: dict = {}
 
 
-def corpus_run(variant):
-    """One run of every claim per variant, shared by the tests below (S-membership is cached per expression)."""
-    if variant.name not in _RUNS:
-        ctrl = variant.factory()
-        _RUNS[variant.name] = (ctrl, derivations.run_claims([(variant.name, ctrl)], model=False))
-    return _RUNS[variant.name]
+@pytest.fixture(scope="session")
+def corpus_run():
+    """``corpus_run(variant)``: one run of every claim per variant, shared by the tests below.
+
+    Session-scoped, not a module-level dict: a mutation run (mutmut 3) runs the clean suite in its parent
+    process and forks each mutant's run from it; a module global filled by the clean run would hand every
+    mutant the clean verdicts. pytest builds a session fixture afresh in every session.
+    """
+    runs: dict = {}
+
+    def run(variant):
+        if variant.name not in runs:
+            ctrl = variant.factory()
+            runs[variant.name] = (ctrl, derivations.run_claims([(variant.name, ctrl)], model=False))
+        return runs[variant.name]
+
+    return run
 
 
 def test_the_corpus_covers_every_class_with_40_variants():
@@ -218,7 +228,7 @@ def test_the_corpus_covers_every_class_with_40_variants():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("variant", CORPUS, ids=lambda v: v.name)
-def test_corpus_variant_gets_its_verdict_from_the_right_claim(variant):
+def test_corpus_variant_gets_its_verdict_from_the_right_claim(variant, corpus_run):
     _, claims = corpus_run(variant)
     by_id = {c.id: c for c in claims}
     target = by_id[f"{variant.name}/{variant.claim}"]
@@ -238,7 +248,7 @@ def test_corpus_variant_gets_its_verdict_from_the_right_claim(variant):
     [v for v in CORPUS if v.claim == "eq18-14" and v.verdict == "fails"],
     ids=lambda v: v.name,
 )
-def test_a_wrong_schedule_counterexample_exceeds_the_limit_in_numpy(variant):
+def test_a_wrong_schedule_counterexample_exceeds_the_limit_in_numpy(variant, corpus_run):
     ctrl, claims = corpus_run(variant)
     c = next(c for c in claims if c.id == f"{variant.name}/eq18-14")
     cex = c.counterexample
@@ -256,7 +266,7 @@ ACCEPTED = [v for v in CORPUS if v.expected == "established"]
     [v for v in ACCEPTED if v.cls in ("admissible", "margin") and "kanayama" not in v.name],
     ids=lambda v: v.name,
 )
-def test_an_accepted_law_satisfies_14_in_numpy_for_admissible_references(variant):
+def test_an_accepted_law_satisfies_14_in_numpy_for_admissible_references(variant, corpus_run):
     """Property: references drawn from R that satisfy the stated hypotheses, states from a wide box."""
     from hypothesis import given, settings
     from hypothesis import strategies as st
