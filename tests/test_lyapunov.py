@@ -1,0 +1,436 @@
+"""The identity and sign claims of :mod:`derivations.lyapunov`: (20), its sign step, (25), (27), (22)-(24).
+
+Each test compares a claim with an independent computation written here from the paper: the error dynamics
+(4) with the law (15) substituted by hand, the closed forms of (20), (25), (27) and of the y_e term of (26),
+and the value a wrong law's residual must take at the reported point. Fast (no whole Theorem 1 run), so
+that a mutation run of the module can afford them (tools/mutation.sh).
+"""
+
+import dataclasses
+
+import pytest
+import sympy as sp
+
+from derivations import ASSUMED, FAILS, HOLDS, NUMERIC, SKIPPED, general_controller, lyapunov
+from derivations.claims import SYM, Claim, exact_controller, is_identically_zero
+from toolkit import Kostic2009
+from toolkit.controllers.base import ConstantGain, DissipationTerm
+from toolkit.controllers.hypotheses import tex
+from toolkit.model.ops import NUMPY
+from toolkit.model.shaping import Saturation
+
+x, y, th = SYM.errors
+v_r, w_r = SYM.refs
+PAPER = dict(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0)
+R = sp.Rational
+ROOT = sp.sqrt(1 + 400 * x**2 + 400 * y**2)  # sqrt(1 + (k_xy x_e)^2 + (k_xy y_e)^2) of (32)
+K_X = R(1, 10) - sp.Abs(v_r)  # k_x(t) of (32)
+K_TH = 2 - sp.Abs(w_r) - 11 * sp.Abs(v_r)  # k_theta(t) of (32)
+V32 = R(11, 20) * (sp.sqrt(1 + 400 * (x**2 + y**2)) - 1) + th**2 / 2  # (19) for (32)
+V_LAW = v_r * sp.cos(th) + K_X * sp.tanh(20 * x)  # (15a) for (32)
+W_LAW = w_r + 220 * y * v_r / ROOT * sp.sinc(th) + K_TH * sp.tanh(th / 2)  # (15b) for (32)
+
+
+def zero(expr, at_zero=(th,)):
+    return is_identically_zero(expr, at_zero=at_zero)[0]
+
+
+def at(expr, point):
+    """``expr`` at a reported counterexample point (its keys are the symbol names)."""
+    subs = {s: sp.Rational(repr(point[s.name])) for s in expr.free_symbols}
+    return float(sp.N(expr.subs(subs), 30))
+
+
+def paper():
+    return Kostic2009(**PAPER)
+
+
+# ------------------------------------------------------------------ laws that break one identity
+
+
+@dataclasses.dataclass(frozen=True)
+class DoubleXFeedback(Kostic2009):
+    """(15a) with 2 phi_x: the x_e rate is off by -phi_x(c_x x_e), at v_ref = 0 too; (15b) untouched."""
+
+    def __call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY):
+        v, w = super().__call__(x_e, y_e, theta_e, v_ref, omega_ref, ops)
+        k_x, _ = self.gains(v_ref, omega_ref, ops)
+        return v + self.saturation_x(k_x, self.c_x * x_e, ops), w
+
+
+@dataclasses.dataclass(frozen=True)
+class DoubleCoupling(Kostic2009):
+    """(15b) with twice the coupling: the theta_e rate is off by -k_y k_xy y_e v_ref / root sinc(theta_e)."""
+
+    def __call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY):
+        v, w = super().__call__(x_e, y_e, theta_e, v_ref, omega_ref, ops)
+        root = ops.sqrt(1 + (self.k_xy * x_e) ** 2 + (self.k_xy * y_e) ** 2)
+        return v, w + self.k_y * self.k_xy * y_e * v_ref / root * ops.sinc(theta_e)
+
+
+@dataclasses.dataclass(frozen=True)
+class ForgetsThetaTerm(Kostic2009):
+    """The right law, a claimed dV/dt without the theta_e term: (20) misses -theta_e phi_theta(c_theta theta_e)."""
+
+    def dissipation(self, *args, ops=NUMPY):
+        return super().dissipation(*args, ops=ops)[:1]
+
+
+class VOnly:
+    """A subject with a Lyapunov function and nothing of (15)."""
+
+    def lyapunov(self, x_e, y_e, theta_e, ops=NUMPY):
+        return x_e**2 + y_e**2 + theta_e**2
+
+
+class Terms:
+    """A subject of the sign step only: ``v_max``, ``omega_max`` and the claimed terms of dV/dt."""
+
+    def __init__(self, *terms, v_max=0.1, omega_max=2):
+        self.terms, self.v_max, self.omega_max = terms, v_max, omega_max
+
+    def dissipation(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY):
+        return self.terms
+
+
+def term(label, weight=1, phi=sp.tanh, scale=None, hypothesis="", sector="tanh"):
+    return DissipationTerm(
+        weight=weight,
+        z=th,
+        phi=(lambda z: phi(z)) if scale is None else (lambda z: scale * phi(z)),
+        label=label,
+        sector=sector,
+        scale=scale,
+        hypothesis=hypothesis,
+    )
+
+
+# ------------------------------------------------------------------ (4) under the law
+
+
+def test_closed_loop_rates_are_the_law_in_the_error_dynamics_4():
+    (v, w), (dx, dy, dth) = lyapunov.closed_loop_rates(exact_controller(paper()))
+    assert zero(v - V_LAW) and zero(w - W_LAW)
+    # (4): d e_xy/dt = -omega S e_xy + (v_ref cos theta_e - v, v_ref sin theta_e), theta_e' = omega_ref - omega
+    assert zero(dx - (W_LAW * y + v_r * sp.cos(th) - V_LAW))
+    assert zero(dy - (-W_LAW * x + v_r * sp.sin(th)))
+    assert zero(dth - (w_r - W_LAW))
+    assert (dx.free_symbols | dy.free_symbols | dth.free_symbols) == {x, y, th, v_r, w_r}
+
+
+# ------------------------------------------------------------------ (20): the identity
+
+
+def test_claim_20_for_32_is_the_closed_form_dissipation_and_proved():
+    c = lyapunov.claim_dissipation(paper(), "p")
+    assert (c.id, c.equation, c.subject, c.verdict) == ("p/eq20", "(20)", "p", HOLDS)
+    assert c.residual is None and c.counterexample is None and c.seconds > 0
+    # (20): dV/dt = -k_y k_xy x_e phi_x(c_x x_e) / root - theta_e phi_theta(c_theta theta_e)
+    closed = -220 * x * K_X * sp.tanh(20 * x) / ROOT - th * K_TH * sp.tanh(th / 2)
+    assert c.formula.lhs == sp.Symbol("dV/dt") and zero(c.formula.rhs - closed)
+    # and the same from grad V . (4) computed here
+    rates = (W_LAW * y + v_r * sp.cos(th) - V_LAW, -W_LAW * x + v_r * sp.sin(th), w_r - W_LAW)
+    dV = sum(sp.diff(V32, e) * r for e, r in zip((x, y, th), rates))
+    assert zero(dV - closed)
+    assert "reduces to 0" in c.note and "dV/dt - claim" in c.note
+    assert "\\dot V" in c.statement and "\\phi_{k_x,c_x}(c_x x_e)" in c.statement
+    assert "\\theta_e \\phi_{k_\\theta,c_\\theta}(c_\\theta\\theta_e)" in c.statement
+    assert c.hypotheses[0] == r"\text{property (5)}" and "dV/dt" in c.title and "claimed dissipation" in c.title
+
+
+def test_claim_20_refutes_a_missing_term_with_its_value_at_the_point():
+    c = lyapunov.claim_dissipation(ForgetsThetaTerm(**PAPER), "f")
+    assert c.verdict == FAILS and c.residual is not None and c.residual != 0
+    p = c.counterexample
+    # the residual dV/dt - claim is exactly the forgotten term -theta_e k_theta tanh(theta_e / 2)
+    assert p["value"] == pytest.approx(at(-th * K_TH * sp.tanh(th / 2), p), rel=1e-9, abs=1e-12)
+    assert p["value"] != 0
+    assert "nonzero at the counterexample point" in c.note and "the control law and the proof disagree" in c.note
+
+
+def test_claim_20_of_a_wrong_law_is_refuted_where_its_extra_term_is_not_zero():
+    c = lyapunov.claim_dissipation(DoubleXFeedback(**PAPER), "dx")
+    assert c.verdict == FAILS
+    # dV/dt gains dV/dx_e * (-phi_x): -11/20 * 400 x_e / root * k_x tanh(20 x_e)
+    extra = -220 * x / ROOT * K_X * sp.tanh(20 * x)
+    assert c.counterexample["value"] == pytest.approx(at(extra, c.counterexample), rel=1e-9)
+
+
+# ------------------------------------------------------------------ the note of an identity claim
+
+
+def test_the_identity_note_says_how_the_residual_was_decided():
+    proved = lyapunov._identity_note("proved", "RES", "WRONG")
+    refuted = lyapunov._identity_note("refuted", "RES", "WRONG")
+    numeric = lyapunov._identity_note("numeric", "RES", "WRONG")
+    assert "the residual RES reduces to 0 in a canonical form" in proved and "WRONG" not in proved
+    assert "sinc(t) = sin(t)/t with t = 0 apart" in proved and "roots as symbols" in proved
+    assert refuted == "The residual RES is nonzero at the counterexample point (50 digits): WRONG."
+    assert "could not reduce the residual RES to 0" in numeric and "WRONG" not in numeric
+    assert "vanishes (50 digits) at every sampled point" in numeric and "checked numerically, not proved" in numeric
+    assert lyapunov._IDENTITY == {"proved": HOLDS, "refuted": FAILS, "numeric": NUMERIC}
+
+
+# ------------------------------------------------------------------ (25)
+
+
+def test_claim_25_for_32_is_proved_and_depends_on_omega_ref_through_k_theta():
+    c = lyapunov.claim_theta_equation(paper(), "p")
+    assert (c.id, c.equation, c.subject) == ("p/eq25", "(25)", "p")
+    assert c.verdict == ASSUMED and c.residual is None and c.counterexample is None and c.seconds > 0
+    # (25): theta_e' = -phi_theta(c_theta theta_e) - k_y k_xy y_e v_ref / root * sinc(theta_e)
+    assert c.formula.lhs == sp.Symbol("dtheta_e/dt")
+    assert zero(c.formula.rhs - (-K_TH * sp.tanh(th / 2) - 220 * y * v_r / ROOT * sp.sinc(th)))
+    assert sp.diff(c.formula.rhs, w_r) != 0  # through |omega_ref| in k_theta(t)
+    assert c.numbers == {"depends_on_omega_ref": True, "constant_k_theta": False}
+    (h,) = c.hypotheses
+    assert "constant" in h and "uniformly continuous" in h
+    assert "It depends on omega_ref through the scheduled k_theta(t)" in c.note and "reduces to 0" in c.note
+    assert "piecewise, between the knots" in c.note and "holds for a constant k_theta only" in c.note
+    assert "\\dot\\theta_e = -\\phi_{k_\\theta,c_\\theta}(c_\\theta\\theta_e)" in c.statement
+    assert "\\frac{\\sin\\theta_e}{\\theta_e}" in c.statement and "(25)" in c.title
+
+
+def test_claim_25_with_constant_gains_does_not_depend_on_omega_ref():
+    c = lyapunov.claim_theta_equation(general_controller(), "g")
+    assert c.verdict == HOLDS and c.hypotheses == ()
+    assert c.numbers == {"depends_on_omega_ref": False, "constant_k_theta": True}
+    assert sp.diff(c.formula.rhs, w_r) == 0
+    assert "It does not depend on omega_ref, so case 1 needs no uniform continuity" in c.note
+
+
+def test_claim_25_with_only_k_theta_constant_is_independent_of_omega_ref():
+    law = Kostic2009(**PAPER, k_theta=ConstantGain(1.0))
+    c = lyapunov.claim_theta_equation(law, "kt")
+    assert c.verdict == HOLDS and c.numbers == {"depends_on_omega_ref": False, "constant_k_theta": True}
+
+
+def test_claim_25_refutes_a_doubled_coupling_with_its_value():
+    c = lyapunov.claim_theta_equation(DoubleCoupling(**PAPER), "dc")
+    assert c.verdict == FAILS and c.residual is not None
+    p = c.counterexample
+    extra = -220 * y * v_r / ROOT * sp.sinc(th)  # the rate minus (25)
+    assert p["value"] == pytest.approx(at(extra, p), rel=1e-9) and p["value"] != 0
+    assert "the code's theta_e equation is not (25)" in c.note
+
+
+@pytest.mark.parametrize(
+    "claim, cid, eq",
+    [
+        (lyapunov.claim_theta_equation, "eq25", "(25)"),
+        (lyapunov.claim_x_equation, "eq27", "(27)"),
+        (lyapunov.claim_limit_facts, "eq22-24", "(22)-(24)"),
+    ],
+)
+def test_the_claims_on_form_15_do_not_apply_to_another_law(claim, cid, eq):
+    c = claim(VOnly(), "v")
+    assert (c.id, c.equation, c.verdict) == (f"v/{cid}", eq, SKIPPED)
+    assert "not of the form (15)" in c.note and "gains" in c.note
+
+
+# ------------------------------------------------------------------ (27)
+
+
+def test_claim_27_for_32_is_proved():
+    c = lyapunov.claim_x_equation(paper(), "p")
+    assert (c.id, c.equation, c.subject, c.verdict) == ("p/eq27", "(27)", "p", HOLDS)
+    assert c.residual is None and c.counterexample is None and c.seconds > 0
+    # (27): at v_ref = 0, x_e' = -phi_x(c_x x_e) + y_e (omega_ref + phi_theta(c_theta theta_e)), k_x = v_max,
+    # k_theta = omega_max - |omega_ref|
+    k_th0 = 2 - sp.Abs(w_r)
+    closed = -R(1, 10) * sp.tanh(20 * x) + y * (w_r + k_th0 * sp.tanh(th / 2))
+    assert c.formula.lhs == sp.Symbol("dx_e/dt") and zero(c.formula.rhs - closed)
+    assert v_r not in c.formula.rhs.free_symbols
+    assert "y_e omega_ref -> 0" in c.note and "uniformly continuous and bounded away from 0" in c.note
+    assert "v_{\\mathrm{ref}}=0" in c.statement and "\\phi_{k_x,c_x}(c_x x_e)" in c.statement
+    assert "\\omega_{\\mathrm{ref}} + \\phi_{k_\\theta,c_\\theta}(c_\\theta\\theta_e)" in c.statement
+    assert "(27)" in c.title and "v_ref -> 0" in c.title
+
+
+def test_claim_27_with_constant_gains_is_proved():
+    c = lyapunov.claim_x_equation(general_controller(), "g")
+    k_x, k_th = sp.symbols("k_x k_theta", positive=True)
+    c_x, c_th = sp.symbols("c_x c_theta", positive=True)
+    assert c.verdict == HOLDS
+    assert zero(c.formula.rhs - (-k_x * sp.tanh(c_x * x) + y * (w_r + k_th * sp.tanh(c_th * th))))
+
+
+def test_claim_27_refutes_a_law_whose_x_rate_at_v_ref_0_is_not_27():
+    c = lyapunov.claim_x_equation(DoubleXFeedback(**PAPER), "dx")
+    assert c.verdict == FAILS and c.residual is not None
+    p = c.counterexample
+    assert "v_ref" not in p  # v_ref = 0 was substituted: the residual does not have it
+    assert p["value"] == pytest.approx(at(-R(1, 10) * sp.tanh(20 * x), p), rel=1e-9) and p["value"] != 0
+
+
+# ------------------------------------------------------------------ (22)-(24)
+
+
+def test_the_limit_facts_of_32_hold_under_the_uniform_positivity_of_the_schedules():
+    c = lyapunov.claim_limit_facts(paper(), "p")
+    assert (c.id, c.equation, c.subject, c.verdict) == ("p/eq22-24", "(22)-(24)", "p", ASSUMED)
+    assert c.numbers == {"zero_sets": {"x_e": "{0}", "theta_e": "{0}", "y_e (26)": "{0}"}, "constant_gains": False}
+    assert c.counterexample is None and c.seconds > 0
+    # the y_e term of (26): omega(0, y_e, 0) - omega_ref = k_y k_xy y_e v_ref / sqrt(1 + (k_xy y_e)^2), v_ref > 0
+    v = sp.Symbol("v_ref", positive=True)
+    assert c.formula.lhs == sp.Symbol("omega*(0, y_e, 0) - omega_ref")
+    assert sp.simplify(c.formula.rhs - 220 * y * v / sp.sqrt(1 + 400 * y**2)) == 0
+    assert len(c.hypotheses) == 2 and "v_{\\mathrm{ref}} \\ne 0" in c.hypotheses[0]
+    assert "\\inf_t k_x(t) > 0" in c.hypotheses[1] and "\\inf_t k_\\theta(t) > 0" in c.hypotheses[1]
+    assert "that is a hypothesis on the references" in c.note and "min k_x, min k_theta > 0" in c.note
+    assert "Barbalat's lemma gives (22)" in c.note and "they are constants (18a)" not in c.note
+    assert "In case 2, Lemma 1 on (27)" in c.note and "with (17), (23) and v_ref != 0" in c.note
+    assert "x_e\\phi_{k_x,c_x}(c_x x_e) = 0 \\Leftrightarrow x_e = 0" in c.statement
+    assert "\\Leftrightarrow y_e = 0" in c.statement and "(23)" in c.title
+
+
+def test_the_limit_facts_with_constant_gains_hold_without_the_uniform_positivity_hypothesis():
+    c = lyapunov.claim_limit_facts(general_controller(), "g")
+    assert c.verdict == HOLDS and c.numbers["constant_gains"] is True
+    assert c.hypotheses == (r"v_{\mathrm{ref}} \ne 0 \text{ (case 1, for (26))}",)
+    assert "they are constants (18a)." in c.note and "hypothesis on the references" not in c.note
+
+
+@pytest.mark.parametrize("which", ["k_x", "k_theta"])
+def test_one_scheduled_gain_is_enough_to_need_the_hypothesis(which):
+    law = Kostic2009(**PAPER, **{which: ConstantGain(R(1, 20) if which == "k_x" else 1)})
+    c = lyapunov.claim_limit_facts(law, "one")
+    assert c.verdict == ASSUMED and c.numbers["constant_gains"] is False and len(c.hypotheses) == 2
+
+
+SIN = Saturation("sin", lambda z, ops: ops.sin(z))  # z sin z = 0 at every z = k pi: not a sector
+
+
+@pytest.mark.parametrize("field, key", [("saturation_x", "x_e"), ("saturation_theta", "theta_e")])
+def test_the_limit_facts_refuse_a_dissipation_term_with_more_zeros(field, key):
+    c = lyapunov.claim_limit_facts(Kostic2009(**PAPER, **{field: SIN}), "sin")
+    assert c.verdict == FAILS
+    zeros = c.counterexample
+    assert zeros == c.numbers["zero_sets"] and zeros[key] != "{0}"
+    # x_e sin(20 x_e) = 0 at x_e = pi/20; theta_e sin(theta_e / 2) = 0 at theta_e = 2 pi
+    var = x if key == "x_e" else th
+    other = sp.pi / 20 if key == "x_e" else 2 * sp.pi
+    prod = var * sp.sin((20 if key == "x_e" else R(1, 2)) * var)
+    assert prod.subs(var, other) == 0
+    assert all(v == "{0}" for k, v in zeros.items() if k != key)  # the other zero sets are still {0}
+
+
+# ------------------------------------------------------------------ (20), sign step
+
+
+def test_the_sign_step_of_32_lists_exactly_the_k_theta_hypothesis():
+    c = lyapunov.claim_dissipation_sign(paper(), "p")
+    assert (c.id, c.equation, c.subject, c.verdict) == ("p/eq20-sign", "(20), (9)", "p", ASSUMED)
+    # k_x = v_max - |v_ref| > 0 on all of R (proved, not listed); k_theta = 2 - |omega_ref| - 11 |v_ref| is not
+    assert c.hypotheses == (tex(sp.StrictGreaterThan(K_TH, 0)),)
+    assert c.counterexample is None and c.seconds > 0
+    assert c.formula == sp.Tuple(220 / (20 * ROOT), 2)  # the weights k_y k_xy / (c_x root), 1 / c_theta
+    assert "\\sigma \\in \\mathcal{S}" in c.statement and "r > 0" in c.statement and "<= 0" in c.title
+
+
+def test_the_sign_step_with_positive_constant_gains_holds_without_hypotheses():
+    c = lyapunov.claim_dissipation_sign(general_controller(), "g")
+    assert c.verdict == HOLDS and c.hypotheses == () and c.counterexample is None
+
+
+def _member(verdict, names=None):
+    def members(sigma, w, name):
+        if names is not None:
+            names.append((name, sp.simplify(sigma - sp.tanh(w)) == 0))
+        return Claim(id="S/x", equation="(9)", title="", statement="", verdict=verdict)
+
+    return members
+
+
+def test_the_sign_step_asks_membership_of_each_unit_shape_by_its_family_name():
+    names = []
+    c = lyapunov.claim_dissipation_sign(general_controller(), "g", members=_member(HOLDS, names))
+    assert c.verdict == HOLDS
+    assert names == [("tanh", True), ("tanh", True)]  # sigma = phi / r = tanh, for both terms
+
+
+@pytest.mark.parametrize("verdict", [NUMERIC, FAILS])
+def test_the_sign_step_is_no_stronger_than_the_membership_of_its_shapes(verdict):
+    c = lyapunov.claim_dissipation_sign(general_controller(), "g", members=_member(verdict))
+    assert c.verdict == verdict
+    if verdict == FAILS:
+        assert c.counterexample == {
+            "failed": [
+                "x_e term of (20): its unit shape tanh(z) is not in S",
+                "theta_e term of (20): its unit shape tanh(z) is not in S",
+            ]
+        }
+
+
+def test_a_unit_shape_outside_S_fails_the_sign_step_with_its_expression():
+    cubic = Saturation("cubic", lambda z, ops: z - z**3 / 3)  # z sigma(z) < 0 for |z| > sqrt 3
+    c = lyapunov.claim_dissipation_sign(Kostic2009(**PAPER, saturation_theta=cubic), "cubic")
+    assert c.verdict == FAILS
+    (failed,) = c.counterexample["failed"]
+    label, shape = failed.split(": its unit shape ")
+    assert label == "theta_e term of (20)" and shape.endswith(" is not in S")
+    z = sp.Symbol("z")
+    assert sp.expand(sp.sympify(shape[: -len(" is not in S")]) - (z - z**3 / 3)) == 0
+
+
+def test_a_negative_weight_fails_whatever_the_hypothesis():
+    c = lyapunov.claim_dissipation_sign(Terms(term("neg", weight=-2, hypothesis="v_ref > 0")), "n")
+    assert c.verdict == FAILS
+    assert c.counterexample == {"failed": ["neg: weight < 0 (SymPy's sign analysis), whatever the hypothesis"]}
+    assert c.formula == sp.Tuple(-2)
+
+
+@pytest.mark.parametrize("weight", [-(1 + v_r**2), (v_r - 1) * (v_r + 1) - v_r**2])
+def test_a_weight_negative_on_all_of_R_is_refused(weight):
+    # -(1 + v_ref^2) < 0 by SymPy's assumptions; (v_ref - 1)(v_ref + 1) - v_ref^2 = -1 only once expanded
+    c = lyapunov.claim_dissipation_sign(Terms(term("neg", weight=weight, hypothesis="v_ref > 0")), "n")
+    assert c.counterexample == {"failed": ["neg: weight < 0 (SymPy's sign analysis), whatever the hypothesis"]}
+
+
+def test_a_saturation_level_negative_on_all_of_R_fails_the_sign_step():
+    level = -(1 + v_r**2)  # r < 0 for every reference
+    c = lyapunov.claim_dissipation_sign(Terms(term("lvl", scale=level)), "l")
+    assert c.verdict == FAILS
+    assert c.counterexample == {"failed": ["lvl: its saturation level r is <= 0 for every reference in R"]}
+
+
+def test_a_saturation_level_positive_on_part_of_R_is_listed_once_as_a_hypothesis():
+    level = R(1, 20) - v_r  # > 0 for v_ref < 1/20 only: a hypothesis, shared by the two terms
+    c = lyapunov.claim_dissipation_sign(Terms(term("a", scale=level), term("b", scale=level)), "l")
+    assert c.verdict == ASSUMED and c.hypotheses == (tex(sp.StrictGreaterThan(level, 0)),)
+
+
+def test_a_saturation_level_positive_on_all_of_R_needs_no_hypothesis():
+    c = lyapunov.claim_dissipation_sign(Terms(term("a", scale=R(1, 5) - v_r)), "l")  # > 1/10 on R
+    assert c.verdict == HOLDS and c.hypotheses == ()
+
+
+def test_a_term_without_a_scale_has_the_unit_level():
+    seen = []
+
+    def members(sigma, w, name):
+        seen.append(sigma.subs(w, 1))
+        return Claim(id="S/x", equation="(9)", title="", statement="", verdict=HOLDS)
+
+    c = lyapunov.claim_dissipation_sign(Terms(term("u", phi=lambda z: 3 * sp.tanh(z))), "u", members=members)
+    assert c.verdict == HOLDS and seen == [3 * sp.tanh(1)]  # sigma = phi / 1, not phi / something else
+
+
+def test_a_square_term_needs_no_membership():
+    def members(*args, **kwargs):
+        raise AssertionError("z phi(z) = z^2 >= 0: no S-membership to decide")
+
+    c = lyapunov.claim_dissipation_sign(Terms(term("sq", phi=lambda z: z, sector="square")), "sq", members=members)
+    assert c.verdict == HOLDS and c.hypotheses == ()
+
+
+def test_a_square_term_with_a_negative_weight_still_fails():
+    c = lyapunov.claim_dissipation_sign(Terms(term("sq", weight=-1, phi=lambda z: z)), "sq")
+    assert c.counterexample == {"failed": ["sq: weight < 0 (SymPy's sign analysis), whatever the hypothesis"]}
+
+
+def test_a_failed_weight_keeps_its_reason_before_the_sector_reason():
+    cubic = lambda z: z - z**3 / 3  # noqa: E731
+    c = lyapunov.claim_dissipation_sign(Terms(term("both", weight=-1, phi=cubic)), "b")
+    (failed,) = c.counterexample["failed"]
+    assert failed == "both: weight < 0 (SymPy's sign analysis), whatever the hypothesis"
