@@ -16,7 +16,7 @@ from derivations.claims import SYM, Claim, exact_controller, is_identically_zero
 from toolkit import Kostic2009
 from toolkit.controllers.base import ConstantGain, DissipationTerm
 from toolkit.controllers.hypotheses import tex
-from toolkit.model.ops import NUMPY
+from toolkit.model.ops import NUMPY, SYMPY
 from toolkit.model.shaping import Saturation
 
 x, y, th = SYM.errors
@@ -145,7 +145,10 @@ def test_claim_20_refutes_a_missing_term_with_its_value_at_the_point():
     # the residual dV/dt - claim is exactly the forgotten term -theta_e k_theta tanh(theta_e / 2)
     assert p["value"] == pytest.approx(at(-th * K_TH * sp.tanh(th / 2), p), rel=1e-9, abs=1e-12)
     assert p["value"] != 0
-    assert "nonzero at the counterexample point" in c.note and "the control law and the proof disagree" in c.note
+    assert c.note == (
+        "The residual dV/dt - claim is nonzero at the counterexample point (50 digits): "
+        "the control law and the proof disagree."
+    )
 
 
 def test_claim_20_of_a_wrong_law_is_refuted_where_its_extra_term_is_not_zero():
@@ -211,7 +214,10 @@ def test_claim_25_refutes_a_doubled_coupling_with_its_value():
     p = c.counterexample
     extra = -220 * y * v_r / ROOT * sp.sinc(th)  # the rate minus (25)
     assert p["value"] == pytest.approx(at(extra, p), rel=1e-9) and p["value"] != 0
-    assert "the code's theta_e equation is not (25)" in c.note
+    assert c.note.startswith(
+        "The residual the theta_e rate - (25) is nonzero at the counterexample point (50 digits): "
+        "the code's theta_e equation is not (25). It depends on omega_ref"
+    )
 
 
 @pytest.mark.parametrize(
@@ -434,3 +440,272 @@ def test_a_failed_weight_keeps_its_reason_before_the_sector_reason():
     c = lyapunov.claim_dissipation_sign(Terms(term("both", weight=-1, phi=cubic)), "b")
     (failed,) = c.counterexample["failed"]
     assert failed == "both: weight < 0 (SymPy's sign analysis), whatever the hypothesis"
+
+
+# ------------------------------------------------------------------ schedules written with the backend's functions
+
+
+@dataclasses.dataclass(frozen=True)
+class SqrtSchedule(Kostic2009):
+    """(32) with |r| written sqrt(r^2): the same law (SymPy writes sqrt(v_ref^2) = |v_ref|), but its schedule
+    needs the backend it is given: NumPy's sqrt cannot take a SymPy expression."""
+
+    def gains(self, v_ref, omega_ref, ops=NUMPY):
+        av, aw = ops.sqrt(v_ref**2), ops.sqrt(omega_ref**2)
+        return self.v_max - av, self.omega_max - aw - self.k_y * av
+
+
+@pytest.mark.parametrize(
+    "claim, verdict",
+    [
+        (lyapunov.claim_theta_equation, ASSUMED),
+        (lyapunov.claim_x_equation, HOLDS),
+        (lyapunov.claim_limit_facts, ASSUMED),
+        (lyapunov.claim_dissipation, HOLDS),
+    ],
+)
+def test_the_schedule_is_evaluated_with_the_sympy_backend(claim, verdict):
+    assert exact_controller(SqrtSchedule(**PAPER)).gains(v_r, w_r, ops=SYMPY) == (K_X, K_TH)
+    assert claim(SqrtSchedule(**PAPER), "sqrt").verdict == verdict  # as for (32) itself
+
+
+def _scheduled(k_x, k_theta):
+    """(15) with the schedules ``k_x(v_ref, omega_ref)``, ``k_theta(v_ref, omega_ref)`` (SymPy only)."""
+
+    @dataclasses.dataclass(frozen=True)
+    class Law(Kostic2009):
+        def gains(self, v_ref, omega_ref, ops=NUMPY):
+            return k_x(v_ref, omega_ref) + 0 * v_ref, k_theta(v_ref, omega_ref) + 0 * omega_ref
+
+    return Law(**PAPER)
+
+
+@pytest.mark.parametrize(
+    "k_x, k_theta, constant",
+    [
+        (lambda v, w: R(1, 20), lambda v, w: 1, True),
+        (lambda v, w: R(1, 20) - sp.Abs(w) / 100, lambda v, w: 1, False),  # k_x(omega_ref) only
+        (lambda v, w: R(1, 10) - sp.Abs(v), lambda v, w: 1, False),  # k_x(v_ref) only
+        (lambda v, w: R(1, 20), lambda v, w: 1 - 5 * sp.Abs(v), False),  # k_theta(v_ref) only
+        (lambda v, w: R(1, 20), lambda v, w: 2 - sp.Abs(w), False),  # k_theta(omega_ref) only
+    ],
+    ids=["constant", "k_x(omega_ref)", "k_x(v_ref)", "k_theta(v_ref)", "k_theta(omega_ref)"],
+)
+def test_a_level_that_varies_with_either_reference_needs_the_uniform_positivity_hypothesis(k_x, k_theta, constant):
+    # (23) needs inf_t k_x(t) > 0 and inf_t k_theta(t) > 0: automatic for constants, a hypothesis as soon as a
+    # level varies with a reference, whichever one
+    c = lyapunov.claim_limit_facts(_scheduled(k_x, k_theta), "s")
+    assert c.numbers["constant_gains"] is constant
+    assert c.verdict == (HOLDS if constant else ASSUMED) and len(c.hypotheses) == (1 if constant else 2)
+
+
+def test_an_undecided_zero_set_is_not_a_proof(monkeypatch):
+    def cannot(*args, **kwargs):
+        raise NotImplementedError("solveset gives up")
+
+    monkeypatch.setattr(sp, "solveset", cannot)
+    c = lyapunov.claim_limit_facts(paper(), "u")
+    assert c.verdict == FAILS
+    assert c.counterexample == {"x_e": "None", "theta_e": "None", "y_e (26)": "None"}  # undecided, each named
+
+
+# ------------------------------------------------------------------ the report text of each claim
+# The title, statement (the paper's equation in LaTeX), hypotheses and note are what the report prints as the
+# proof: pinned here as reviewed text (against the paper's (20), (25), (27), (21)-(24)), so that a change to
+# the proof's wording is deliberate. "paper" is (32) (scheduled gains), "general" (15) with constant gains.
+
+TEXT = {
+    ("eq20", "paper"): dict(
+        title=("dV/dt along the closed loop equals the claimed dissipation, exactly"),
+        statement=(
+            "\\dot V = \\nabla V \\cdot f_{(4)}(e, v^*, \\omega^*) = -\\frac{k_y k_{xy} x_e \\phi_{k_x,c_x}(c_x "
+            "x_e)}{\\sqrt{1 + (k_{xy}x_e)^2 + (k_{xy}y_e)^2}} - \\theta_e "
+            "\\phi_{k_\\theta,c_\\theta}(c_\\theta\\theta_e)"
+        ),
+        hypotheses=("\\text{property (5)}", "\\frac{\\sin\\theta_e}{\\theta_e}\\big|_{\\theta_e=0} = 1"),
+        note=(
+            "Exact: the residual dV/dt - claim reduces to 0 in a canonical form (roots as symbols modulo R^2 = "
+            "A, sinc(t) = sin(t)/t with t = 0 apart, one angle per variable, branches of where apart)."
+        ),
+    ),
+    ("eq20", "general"): dict(
+        title=("dV/dt along the closed loop equals the claimed dissipation, exactly"),
+        statement=(
+            "\\dot V = \\nabla V \\cdot f_{(4)}(e, v^*, \\omega^*) = -\\frac{k_y k_{xy} x_e \\phi_{k_x,c_x}(c_x "
+            "x_e)}{\\sqrt{1 + (k_{xy}x_e)^2 + (k_{xy}y_e)^2}} - \\theta_e "
+            "\\phi_{k_\\theta,c_\\theta}(c_\\theta\\theta_e)"
+        ),
+        hypotheses=("\\text{property (5)}", "\\frac{\\sin\\theta_e}{\\theta_e}\\big|_{\\theta_e=0} = 1"),
+        note=(
+            "Exact: the residual dV/dt - claim reduces to 0 in a canonical form (roots as symbols modulo R^2 = "
+            "A, sinc(t) = sin(t)/t with t = 0 apart, one angle per variable, branches of where apart)."
+        ),
+    ),
+    ("eq20-sign", "paper"): dict(
+        title=("Each term of dV/dt is <= 0: a nonnegative weight times z phi(z) of a function in S"),
+        statement=(
+            "-w\\, z\\, \\phi(z) \\le 0 \\text{ for } w \\ge 0,\\ \\phi = r\\sigma,\\ \\sigma \\in "
+            "\\mathcal{S},\\ r > 0"
+        ),
+        hypotheses=("- \\left|{\\omega_{\\mathrm{ref}}}\\right| - 11 \\left|{v_{\\mathrm{ref}}}\\right| + 2 > 0",),
+        note=(
+            "Weights decided by SymPy's assumptions (a declared hypothesis must be a relation, consistent with "
+            "R, and is proved from R or listed); sector terms by the S-membership of each unit shape's "
+            "expression; the saturation levels k_x, k_theta positive on R or, where a schedule is positive only "
+            "on part of R, by the hypothesis on the references that the pre-run and online checks enforce."
+        ),
+    ),
+    ("eq20-sign", "general"): dict(
+        title=("Each term of dV/dt is <= 0: a nonnegative weight times z phi(z) of a function in S"),
+        statement=(
+            "-w\\, z\\, \\phi(z) \\le 0 \\text{ for } w \\ge 0,\\ \\phi = r\\sigma,\\ \\sigma \\in "
+            "\\mathcal{S},\\ r > 0"
+        ),
+        hypotheses=(),
+        note=(
+            "Weights decided by SymPy's assumptions (a declared hypothesis must be a relation, consistent with "
+            "R, and is proved from R or listed); sector terms by the S-membership of each unit shape's "
+            "expression; the saturation levels k_x, k_theta positive on R or, where a schedule is positive only "
+            "on part of R, by the hypothesis on the references that the pre-run and online checks enforce."
+        ),
+    ),
+    ("eq25", "paper"): dict(
+        title=("The closed-loop theta_e equation (25), derived from the code"),
+        statement=(
+            "\\dot\\theta_e = -\\phi_{k_\\theta,c_\\theta}(c_\\theta\\theta_e) - \\frac{k_y k_{xy} y_e "
+            "v_{\\mathrm{ref}}}{\\sqrt{1+(k_{xy}x_e)^2+(k_{xy}y_e)^2}}\\frac{\\sin\\theta_e}{\\theta_e}"
+        ),
+        hypotheses=("k_\\theta \\text{ constant, or } \\omega_{\\mathrm{ref}} \\text{ uniformly continuous}",),
+        note=(
+            "Exact: the residual the theta_e rate - (25) reduces to 0 in a canonical form (roots as symbols "
+            "modulo R^2 = A, sinc(t) = sin(t)/t with t = 0 apart, one angle per variable, branches of where "
+            "apart). It depends on omega_ref through the scheduled k_theta(t) = omega_max - |omega_ref| - "
+            "k_y|v_ref|: the paper's remark that (25) does not depend on omega_ref holds for a constant k_theta "
+            "only. With this schedule a jump of omega_ref (a line/arc knot) makes k_theta(t), hence phi_theta, "
+            "jump, so the uniform continuity used by Lemma 1 and Barbalat's lemma holds piecewise, between the "
+            "knots."
+        ),
+    ),
+    ("eq25", "general"): dict(
+        title=("The closed-loop theta_e equation (25), derived from the code"),
+        statement=(
+            "\\dot\\theta_e = -\\phi_{k_\\theta,c_\\theta}(c_\\theta\\theta_e) - \\frac{k_y k_{xy} y_e "
+            "v_{\\mathrm{ref}}}{\\sqrt{1+(k_{xy}x_e)^2+(k_{xy}y_e)^2}}\\frac{\\sin\\theta_e}{\\theta_e}"
+        ),
+        hypotheses=(),
+        note=(
+            "Exact: the residual the theta_e rate - (25) reduces to 0 in a canonical form (roots as symbols "
+            "modulo R^2 = A, sinc(t) = sin(t)/t with t = 0 apart, one angle per variable, branches of where "
+            "apart). It does not depend on omega_ref, so case 1 needs no uniform continuity of omega_ref."
+        ),
+    ),
+    ("eq27", "paper"): dict(
+        title=("With v_ref -> 0 the x_e equation is (27), derived from the code"),
+        statement=(
+            "\\dot x_e\\big|_{v_{\\mathrm{ref}}=0} = -\\phi_{k_x,c_x}(c_x x_e) + "
+            "y_e\\big(\\omega_{\\mathrm{ref}} + \\phi_{k_\\theta,c_\\theta}(c_\\theta\\theta_e)\\big)"
+        ),
+        hypotheses=(),
+        note=(
+            "Lemma 1 applied to (27) with (23) gives y_e omega_ref -> 0; this needs omega_ref uniformly "
+            "continuous and bounded away from 0 (case 2, as the pre-run check classifies it)."
+        ),
+    ),
+    ("eq27", "general"): dict(
+        title=("With v_ref -> 0 the x_e equation is (27), derived from the code"),
+        statement=(
+            "\\dot x_e\\big|_{v_{\\mathrm{ref}}=0} = -\\phi_{k_x,c_x}(c_x x_e) + "
+            "y_e\\big(\\omega_{\\mathrm{ref}} + \\phi_{k_\\theta,c_\\theta}(c_\\theta\\theta_e)\\big)"
+        ),
+        hypotheses=(),
+        note=(
+            "Lemma 1 applied to (27) with (23) gives y_e omega_ref -> 0; this needs omega_ref uniformly "
+            "continuous and bounded away from 0 (case 2, as the pre-run check classifies it)."
+        ),
+    ),
+    ("eq22-24", "paper"): dict(
+        title=("The zero sets used by the limit arguments (from the code), and (23)'s uniformly positive levels"),
+        statement=(
+            "x_e\\phi_{k_x,c_x}(c_x x_e) = 0 \\Leftrightarrow x_e = 0;\\quad "
+            "\\theta_e\\phi_{k_\\theta,c_\\theta}(c_\\theta\\theta_e) = 0 \\Leftrightarrow \\theta_e = 0;\\quad "
+            "\\omega^*|_{x_e=\\theta_e=0} - \\omega_{\\mathrm{ref}} = 0,\\ v_{\\mathrm{ref}} \\ne 0 "
+            "\\Leftrightarrow y_e = 0"
+        ),
+        hypotheses=(
+            "v_{\\mathrm{ref}} \\ne 0 \\text{ (case 1, for (26))}",
+            "\\inf_t k_x(t) > 0,\\ \\inf_t k_\\theta(t) > 0 \\text{ (for (23))}",
+        ),
+        note=(
+            "The limit steps themselves are analysis, stated here in words. (21): V is nonincreasing and "
+            "bounded below, so the integral of -dV/dt is finite and x_e phi_x, theta_e phi_theta are in L1. "
+            "Barbalat's lemma gives (22) where they are uniformly continuous (between the knots of the "
+            "references if k_theta(t) is scheduled on omega_ref). (23) follows from the x_e and theta_e zero "
+            "sets only if the levels k_x(t), k_theta(t) stay above a positive constant: with these schedules "
+            "that is a hypothesis on the references (|v_ref| and |omega_ref| + k_y|v_ref| bounded away from "
+            "their limits), checked by the pre-run check as min k_x, min k_theta > 0. In case 1, Lemma 1 on "
+            "(25) gives (26); with (17), (23) and v_ref != 0 the y_e zero set gives (24). In case 2, Lemma 1 on "
+            "(27) gives y_e omega_ref -> 0, and omega_ref bounded away from 0 gives (24)."
+        ),
+    ),
+    ("eq22-24", "general"): dict(
+        title=("The zero sets used by the limit arguments (from the code), and (23)'s uniformly positive levels"),
+        statement=(
+            "x_e\\phi_{k_x,c_x}(c_x x_e) = 0 \\Leftrightarrow x_e = 0;\\quad "
+            "\\theta_e\\phi_{k_\\theta,c_\\theta}(c_\\theta\\theta_e) = 0 \\Leftrightarrow \\theta_e = 0;\\quad "
+            "\\omega^*|_{x_e=\\theta_e=0} - \\omega_{\\mathrm{ref}} = 0,\\ v_{\\mathrm{ref}} \\ne 0 "
+            "\\Leftrightarrow y_e = 0"
+        ),
+        hypotheses=("v_{\\mathrm{ref}} \\ne 0 \\text{ (case 1, for (26))}",),
+        note=(
+            "The limit steps themselves are analysis, stated here in words. (21): V is nonincreasing and "
+            "bounded below, so the integral of -dV/dt is finite and x_e phi_x, theta_e phi_theta are in L1. "
+            "Barbalat's lemma gives (22) where they are uniformly continuous (between the knots of the "
+            "references if k_theta(t) is scheduled on omega_ref). (23) follows from the x_e and theta_e zero "
+            "sets only if the levels k_x(t), k_theta(t) stay above a positive constant: they are constants "
+            "(18a). In case 1, Lemma 1 on (25) gives (26); with (17), (23) and v_ref != 0 the y_e zero set "
+            "gives (24). In case 2, Lemma 1 on (27) gives y_e omega_ref -> 0, and omega_ref bounded away from 0 "
+            "gives (24)."
+        ),
+    ),
+}
+
+CLAIMS = {
+    "eq20": lyapunov.claim_dissipation,
+    "eq20-sign": lyapunov.claim_dissipation_sign,
+    "eq25": lyapunov.claim_theta_equation,
+    "eq27": lyapunov.claim_x_equation,
+    "eq22-24": lyapunov.claim_limit_facts,
+}
+
+
+@pytest.mark.parametrize("key", list(TEXT), ids=lambda k: "-".join(k))
+def test_the_report_text_of_each_claim(key):
+    eq, which = key
+    c = CLAIMS[eq](paper() if which == "paper" else general_controller(), "s")
+    got = {f: getattr(c, f) for f in ("title", "statement", "hypotheses", "note")}
+    assert got == TEXT[key]
+
+
+def test_a_level_that_vanishes_inside_R_is_a_hypothesis_not_a_proof():
+    # r = v_ref^2 >= 0 on R but r = 0 at v_ref = 0: phi = r sigma needs r > 0, which R does not give
+    c = lyapunov.claim_dissipation_sign(Terms(term("sq", scale=v_r**2)), "z")
+    assert c.verdict == ASSUMED and c.hypotheses == (tex(sp.StrictGreaterThan(v_r**2, 0)),)
+
+
+def test_the_complement_schedules_with_symbolic_limits_are_listed_as_hypotheses():
+    from derivations import general_complement_controller
+
+    c = lyapunov.claim_dissipation_sign(general_complement_controller(), "gc")
+    # k_x = v_max - |v_ref| - m_x, k_theta = omega_max - |omega_ref| - k_y |v_ref| - m_theta: not positive for
+    # every symbolic margin, so both are hypotheses
+    assert c.verdict == ASSUMED and len(c.hypotheses) == 2
+    assert all("m_{x}" in h or "m_{\\theta}" in h for h in c.hypotheses)
+
+
+def test_a_term_without_a_family_label_is_decided_as_sigma():
+    import types
+
+    names = []
+    bare = types.SimpleNamespace(weight=1, z=th, phi=lambda z: sp.tanh(z), label="bare", scale=None, hypothesis="")
+    c = lyapunov.claim_dissipation_sign(Terms(bare), "b", members=_member(HOLDS, names))
+    assert c.verdict == HOLDS and names == [("sigma", True)]
