@@ -170,7 +170,7 @@ def test_the_identity_note_says_how_the_residual_was_decided():
     assert "sinc(t) = sin(t)/t with t = 0 apart" in proved and "roots as symbols" in proved
     assert refuted == "The residual RES is nonzero at the counterexample point (50 digits): WRONG."
     assert "could not reduce the residual RES to 0" in numeric and "WRONG" not in numeric
-    assert "vanishes (50 digits) at every sampled point" in numeric and "checked numerically, not proved" in numeric
+    assert numeric.endswith("vanishes (50 digits) at every sampled point: checked numerically, not proved.")
     assert lyapunov._IDENTITY == {"proved": HOLDS, "refuted": FAILS, "numeric": NUMERIC}
 
 
@@ -232,6 +232,7 @@ def test_the_claims_on_form_15_do_not_apply_to_another_law(claim, cid, eq):
     c = claim(VOnly(), "v")
     assert (c.id, c.equation, c.verdict) == (f"v/{cid}", eq, SKIPPED)
     assert "not of the form (15)" in c.note and "gains" in c.note
+    assert "lyapunov" not in c.note  # the members this law lacks, not those it has
 
 
 # ------------------------------------------------------------------ (27)
@@ -709,3 +710,104 @@ def test_a_term_without_a_family_label_is_decided_as_sigma():
     bare = types.SimpleNamespace(weight=1, z=th, phi=lambda z: sp.tanh(z), label="bare", scale=None, hypothesis="")
     c = lyapunov.claim_dissipation_sign(Terms(bare), "b", members=_member(HOLDS, names))
     assert c.verdict == HOLDS and names == [("sigma", True)]
+
+
+# ------------------------------------------------------------------ (19): what the report says
+
+
+class VOnlyLaw:
+    """``V = f(x_e, y_e, theta_e)`` and nothing else (all that claim (19) reads)."""
+
+    def __init__(self, f):
+        self.f = f
+
+    def lyapunov(self, x_e, y_e, theta_e, ops=NUMPY):
+        return self.f(x_e, y_e, theta_e, ops)
+
+
+TITLE19 = "The Lyapunov candidate V is zero at the origin, positive elsewhere and proper"
+STATEMENT19 = r"V(0) = 0,\quad V > 0 \text{ for } e \ne 0,\quad V \to \infty \text{ as } |e| \to \infty,"
+NOTE19 = (
+    "V splits as V_xy(|e_xy|^2) + V_theta(theta_e); each must have a single zero at 0 and be positive "
+    "elsewhere ({} for theta_e), and tend to infinity (proper). "
+)
+
+
+def test_claim_19_reports_every_violated_condition_with_its_reason():
+    # V = rho/(1 + rho) + theta^2 e^theta + 1/2: V(0) = 1/2, V_xy -> 1 + 1/2 (the constant goes with V_xy, as
+    # V_theta(0) + 1/2 != 0), V_theta -> 0 as theta -> -oo; positive at every probe
+    f = lambda x_, y_, t, ops: (x_**2 + y_**2) / (1 + x_**2 + y_**2) + t**2 * ops.exp(t) + R(1, 2)  # noqa: E731
+    c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "three")
+    reasons = [
+        "V(0) = 1/2 != 0",
+        "not proper: V(x_e, 0, 0) -> 3/2 as |e_xy| -> oo",
+        "not proper: V(0, 0, theta_e) -> 0 as |theta_e| -> oo",
+    ]
+    assert c.verdict == FAILS and c.counterexample == {
+        "failed": [
+            "V(0) = 0",
+            "V_xy -> oo as |e_xy| -> oo (proper)",
+            "V_theta -> oo as |theta_e| -> oo (proper on R^3)",
+        ],
+        "reasons": reasons,
+    }
+    assert c.note == NOTE19.format("on R") + "; ".join(reasons) + ". "
+    assert (c.title, c.statement, c.hypotheses) == (
+        TITLE19 + " (theta_e in R)",
+        STATEMENT19 + r"\quad e = (x_e, y_e, \theta_e) \in \mathbb{R}^3",
+        (),
+    )
+    assert c.seconds > 0 and c.id == "three/eq19" and c.equation == "(19)"
+
+
+def test_claim_19_lists_every_check_it_could_not_decide():
+    # rho (rho - 1/5)^2 + theta^2 (theta + 3/10)^2: second zeros at rho = 1/5 and theta = -3/10, at no probe
+    f = lambda x_, y_, t, ops: (x_**2 + y_**2) * (x_**2 + y_**2 - R(1, 5)) ** 2 + t**2 * (t + R(3, 10)) ** 2  # noqa: E731
+    c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "two")
+    open_ = ["V_xy(rho) > 0 for rho > 0, = 0 at 0", "V_theta > 0 on R minus 0, = 0 at 0"]
+    assert c.verdict == NUMERIC and c.numbers == {"not_proved": open_, "reasons": []} and c.counterexample is None
+    assert c.note == (
+        NOTE19.format("on R") + "Not decided symbolically: " + "; ".join(open_) + " (no counterexample at the probes)."
+    )
+
+
+def test_claim_19_on_the_circle_states_its_domain_and_says_nothing_more_when_proved():
+    f = lambda x_, y_, t, ops: x_**2 + y_**2 + 1 - ops.cos(t)  # noqa: E731
+    c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "c", theta_domain="circle")
+    assert c.verdict == HOLDS and c.note == NOTE19.format("on (-pi, pi]")
+    assert (c.title, c.statement, c.hypotheses) == (
+        TITLE19 + " (theta_e in (-pi, pi])",
+        STATEMENT19 + r"\quad \theta_e \in (-\pi, \pi]",
+        (r"\theta_e \in (-\pi, \pi]",),
+    )
+    # on R the same V has the second zero theta_e = 2 pi: the reason says it is the origin's image
+    c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "r")
+    (reason,) = c.counterexample["reasons"]
+    assert reason.startswith("not positive definite: V = ")
+    assert reason.endswith(
+        "at (x_e, y_e, theta_e) = (0, 0, 6.28319) (a second zero of V: theta_e = 2 pi is the origin's image, "
+        "not the origin)"
+    )
+    assert c.note == NOTE19.format("on R") + reason + ". "
+
+
+def test_claim_19_names_the_split_it_could_not_make():
+    f = lambda x_, y_, t, ops: x_**2 + y_**2 + t**2 + x_ * t  # noqa: E731  positive definite, not split
+    c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "m")
+    assert c.numbers["not_proved"] == ["V separates into a part in |e_xy|^2 and a part in theta_e"]
+
+
+@pytest.mark.parametrize(
+    "hypothesis, reason",
+    [
+        ("", "weight not proved >= 0 and no hypothesis declared"),
+        (sp.false, "the hypothesis is false"),
+        (sp.Lt(v_r, 0), "weight not proved >= 0 under the declared hypothesis"),
+        ("v_ref is positive", "refused: w.hypothesis: "),
+    ],
+)
+def test_a_refused_weight_hypothesis_gives_its_reason_after_the_term(hypothesis, reason):
+    # weight v_ref >= 0 only for v_ref >= 0: each hypothesis here fails to establish it
+    c = lyapunov.claim_dissipation_sign(Terms(term("w", weight=v_r, phi=lambda z: z, hypothesis=hypothesis)), "h")
+    (failed,) = c.counterexample["failed"]
+    assert failed.startswith("w: " + reason) and (failed == "w: " + reason or reason.startswith("refused"))
