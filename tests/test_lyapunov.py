@@ -811,3 +811,35 @@ def test_a_refused_weight_hypothesis_gives_its_reason_after_the_term(hypothesis,
     c = lyapunov.claim_dissipation_sign(Terms(term("w", weight=v_r, phi=lambda z: z, hypothesis=hypothesis)), "h")
     (failed,) = c.counterexample["failed"]
     assert failed.startswith("w: " + reason) and (failed == "w: " + reason or reason.startswith("refused"))
+
+
+def test_a_hypothesis_that_contradicts_a_symbolic_domain_is_refused():
+    # R = {|v_ref| < v_max, |omega_ref| < omega_max} with symbolic limits: v_ref > v_max holds nowhere in R,
+    # which only the symbolic proof (no grid) can show
+    vm, wm = sp.Symbol("v_max", positive=True), sp.Symbol("omega_max", positive=True)
+    law = Terms(term("w", weight=v_r, phi=lambda z: z, hypothesis=sp.Gt(v_r, vm)), v_max=vm, omega_max=wm)
+    c = lyapunov.claim_dissipation_sign(law, "s")
+    assert c.counterexample == {"failed": ["w: the hypothesis v_ref > v_max contradicts the domain R"]}
+
+
+def test_a_hypothesis_that_R_implies_is_not_listed():
+    # the weight v_ref + 1 >= 0 under v_ref > -1/2, which every reference of R (|v_ref| < 1/10) satisfies
+    law = Terms(term("w", weight=v_r + 1, phi=lambda z: z, hypothesis=sp.Gt(v_r, -R(1, 2))))
+    c = lyapunov.claim_dissipation_sign(law, "s")
+    assert c.verdict == HOLDS and c.hypotheses == ()
+
+
+def test_claim_19_probes_the_left_of_theta_0_on_the_circle():
+    # V_theta = theta^3 has the single zero 0 but V(0, 0, -1) = -1: the left probe must see it
+    f = lambda x_, y_, t, ops: x_**2 + y_**2 + t**3  # noqa: E731
+    c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "cube", theta_domain="circle")
+    assert c.verdict != HOLDS and c.numbers["not_proved"] == ["V_theta > 0 on (-pi, pi] minus 0, = 0 at 0"]
+
+
+def test_the_single_zero_proof_without_the_zero_set_is_not_a_proof(monkeypatch):
+    def cannot(*args, **kwargs):
+        raise NotImplementedError("solveset gives up")
+
+    f = th**2 * (2 + sp.cos(3 * th))  # > 0 away from 0, but f' changes sign: only the zero set proves it
+    monkeypatch.setattr(sp, "solveset", cannot)
+    assert not lyapunov._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
