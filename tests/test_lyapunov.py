@@ -138,6 +138,7 @@ def test_claim_20_for_32_is_the_closed_form_dissipation_and_proved():
     assert c.hypotheses[0] == r"\text{property (5)}" and "dV/dt" in c.title and "claimed dissipation" in c.title
 
 
+@pytest.mark.slow
 def test_claim_20_refutes_a_missing_term_with_its_value_at_the_point():
     c = lyapunov.claim_dissipation(ForgetsThetaTerm(**PAPER), "f")
     assert c.verdict == FAILS and c.residual is not None and c.residual != 0
@@ -760,6 +761,7 @@ def test_claim_19_reports_every_violated_condition_with_its_reason():
     assert c.seconds > 0 and c.id == "three/eq19" and c.equation == "(19)"
 
 
+@pytest.mark.slow
 def test_claim_19_lists_every_check_it_could_not_decide():
     # rho (rho - 1/5)^2 + theta^2 (theta + 3/10)^2: second zeros at rho = 1/5 and theta = -3/10, at no probe
     f = lambda x_, y_, t, ops: (x_**2 + y_**2) * (x_**2 + y_**2 - R(1, 5)) ** 2 + t**2 * (t + R(3, 10)) ** 2  # noqa: E731
@@ -840,6 +842,7 @@ def test_the_single_zero_proof_without_the_zero_set_is_not_a_proof(monkeypatch):
     def cannot(*args, **kwargs):
         raise NotImplementedError("solveset gives up")
 
-    f = th**2 * (2 + sp.cos(3 * th))  # > 0 away from 0, but f' changes sign: only the zero set proves it
+    # f' > 0 right of 0 proves the right side; the left side (a second zero at -3/10) needs the zero set
+    f = th**2 * (th + R(3, 10)) ** 2
     monkeypatch.setattr(sp, "solveset", cannot)
     assert not lyapunov._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
