@@ -846,3 +846,12 @@ def test_the_single_zero_proof_without_the_zero_set_is_not_a_proof(monkeypatch):
     f = th**2 * (th + R(3, 10)) ** 2
     monkeypatch.setattr(sp, "solveset", cannot)
     assert not lyapunov._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+
+
+def test_a_hypothesis_that_holds_at_one_reference_of_R_does_not_contradict_it():
+    # v_ref^2 <= 0 holds at v_ref = 0, inside R: it is refused as no bound on v_ref, not as contradicting R
+    # (-gap = v_ref^2 >= 0 on R, but not > 0: the contradiction test must be strict)
+    vm, wm = sp.Symbol("v_max", positive=True), sp.Symbol("omega_max", positive=True)
+    law = Terms(term("w", weight=v_r, phi=lambda z: z, hypothesis=sp.Le(v_r**2, 0)), v_max=vm, omega_max=wm)
+    c = lyapunov.claim_dissipation_sign(law, "s")
+    assert c.counterexample == {"failed": ["w: the hypothesis v_ref**2 <= 0 is not affine in v_ref"]}
