@@ -205,7 +205,8 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, 
     writes_meas = bool(ip[2]) or bool(ip[11])
     writes_app = bool(ip[6] or ip[7] or ip[8] or ip[10])
     rows = [K + 1] * 4 + [K] * 5 + [K if ip[16] else 0] + [K if writes_meas else 0] * 3 + [K if writes_app else 0] * 2
-    BB = tuple(_buffer(_series, q, F, (r, n if r else 0)) for q, r in enumerate(rows))
+    # The error series (slot 4) is handed out with the results: fresh per chunk, the others reused across chunks.
+    BB = tuple(_buffer(None if q == 4 else _series, q, F, (r, n if r else 0)) for q, r in enumerate(rows))
     BB += (np.zeros((F, 0, 0)), np.zeros((F, 2, K + 1), np.int8))
     OO = tuple(np.zeros((F, 0, c)) for c in (1, n, n, n, n, n, n))
     consts = p0.C_head + p0.C_tail + (pairs, pairs)
@@ -332,7 +333,7 @@ def _summary(setup, refs, SS, EE, BB, f, K, t_all, holds, stopped, ends):
         else:
             xr, yr, _ = refs.pose(S[K - 1])
         vmax, wmax = np.max(np.abs(BB[7][f][:K])), np.max(np.abs(BB[8][f][:K]))
-    err = BB[4][f][:K].copy()  # |p - p_ref| at the samples, from the kernel (record mode 3); the buffer is reused
+    err = BB[4][f][:K]  # |p - p_ref| at the samples, from the kernel (record mode 3): this chunk's own array
     best_f = EE[7][f]
     ncoll = int(SS[5][f, 5])
     if K == 0:
