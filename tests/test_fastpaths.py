@@ -69,16 +69,20 @@ def test_numpy_paths_match_their_closed_forms(seed):
     w = rng.normal(size=n)
     w[:5] = 0.0
     T = 0.04
-    # zoh_step, written as in the paper's exact discretisation (chord along the mid heading).
+    # zoh_step, written as in the paper's exact discretisation (chord along the mid heading); the chord's sinc is
+    # sin(h)/h, or below 1/16 its Taylor polynomial to h^8 in Horner form (checked against mpmath below).
     half = 0.5 * w * T
     sinc = np.ones(n)
     nz = half != 0
     sinc[nz] = np.sin(half[nz]) / half[nz]
+    assert np.array_equal(_bits(_np_sinc(half)), _bits(sinc))
+    u = half * half
+    small = np.abs(half) < 0.0625
+    sinc[small] = (1.0 + u * (-1.0 / 6.0 + u * (1.0 / 120.0 + u * (-1.0 / 5040.0 + u * (1.0 / 362880.0)))))[small]
     chord = v * T * sinc
     ref = (x + chord * np.cos(th + half), y + chord * np.sin(th + half), th + w * T)
     for a, b in zip(zoh_step(x, y, th, v, w, T), ref):
         assert np.array_equal(_bits(a), _bits(b))
-    assert np.array_equal(_bits(_np_sinc(half)), _bits(sinc))
     # tracking_error (3) against the rotation written out; wrap against the modulo.
     xr, yr, thr = rng.normal(size=n), rng.normal(size=n), rng.uniform(-20, 20, n)
     dx, dy = xr - x, yr - y

@@ -25,7 +25,8 @@ _PI = math.pi
 _TWO_PI = 2.0 * math.pi
 
 
-# The exact ZOH step, one closed form for the toolkit (toolkit.model.unicycle), compiled here.
+# The exact ZOH step, one closed form for the toolkit (toolkit.model.unicycle), compiled here. numba's cache of the
+# functions below is keyed by this file's bytes: ZOH revision 2 (the chord's sinc polynomial, ZOH_SINC_SWITCH).
 zoh = njit(cache=True)(zoh_step_scalar)
 
 

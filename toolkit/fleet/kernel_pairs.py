@@ -66,7 +66,7 @@ def decide(a, b, xm, ym, thm, rem_a, rem_b, tie_rank, cos_lane, lane_width):
     return lower, rule, both
 
 
-@njit(cache=True)
+@njit(cache=True)  # calls kernel_math.zoh: its ZOH revision 2 (the chord's sinc polynomial) is compiled in here
 def _arc_point(x, y, th, v, w, h):
     """Position on the exact ZOH arc after ``h`` (``zoh_step``'s array branch: ``turn = omega h``)."""
     px, py, _ = zoh(x, y, th, v, w, h)

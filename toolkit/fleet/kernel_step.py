@@ -35,8 +35,9 @@ DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 # sin and cos of theta_e side by side (one sincos); 7: pairs beyond the two fastest robots' reach skipped first;
 # 8: the heading of the error transform loaded once; 9: NumPy's error model, and the law's sin(theta_e) / theta_e
 # unconditional (its sine is no longer sunk away from the cosine: one sincos); 10: the same-lane rule on the
-# bisector of the two headings (kernel_pairs.decide); 11: abreast on one lane is a tie, the offset without a division.
-KERNEL_REVISION = 11
+# bisector of the two headings (kernel_pairs.decide); 11: abreast on one lane is a tie, the offset without a division;
+# 12: the ZOH chord's sinc polynomial (toolkit.model.unicycle.ZOH_SINC_SWITCH).
+KERNEL_REVISION = 12
 
 # Integer settings (``ip``) and float settings (``fp``): indices.
 # ip: 0 n, 1 coordination (0 none, 1 ranks, 2 rules, 3 planned), 2 camera, 3 noisy, 4 d, 5 all latencies d,

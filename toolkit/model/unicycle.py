@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from toolkit.model.ops import NUMPY, Ops, _np_sinc
+from toolkit.model.ops import NUMPY, Ops
 
 _TWO_PI = 2.0 * np.pi
 
@@ -19,6 +19,8 @@ __all__ = [
     "vector_field",
     "zoh_step",
     "zoh_step_scalar",
+    "zoh_sinc",
+    "ZOH_SINC_SWITCH",
     "zoh_inputs",
     "wrap_angle",
     "tracking_error",
@@ -53,6 +55,28 @@ def vector_field(t, x, u, params=None, ops: Ops = NUMPY):
     return np.array(f) if ops is NUMPY else f
 
 
+#: Below this |h| the sinc of the ZOH chord is its Taylor polynomial in ``u = h^2`` to ``h^8``: the truncation,
+#: below ``h^10 / 11! < 2.4e-20``, is far under one ulp of 1, and the polynomial replaces a libm sine per robot and
+#: sample (``omega T / 2`` stays below it up to |omega| = 3.1 rad/s at 25 Hz). NumPy and the compiled kernel evaluate
+#: the same expression (:func:`zoh_sinc` and :func:`zoh_step_scalar`), so they agree to the bit.
+ZOH_SINC_SWITCH = 0.0625
+_S1, _S2, _S3, _S4 = -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0
+
+
+def zoh_sinc(h):
+    """``sin(h) / h`` (1 at 0) for the ZOH chord, elementwise: the polynomial below :data:`ZOH_SINC_SWITCH`."""
+    h = np.asarray(h, dtype=float)
+    u = h * h
+    p = 1.0 + u * (_S1 + u * (_S2 + u * (_S3 + u * _S4)))
+    big = np.abs(h) >= ZOH_SINC_SWITCH
+    if big.any():
+        if p.ndim == 0:
+            return np.sin(h) / h
+        hb = h[big]
+        p[big] = np.sin(hb) / hb
+    return p
+
+
 def zoh_step(x, y, theta, v, omega, T, ops: Ops = NUMPY):
     """Exact motion of (1) over a sample of length ``T`` with ``(v, omega)`` held.
 
@@ -80,11 +104,11 @@ def zoh_step(x, y, theta, v, omega, T, ops: Ops = NUMPY):
         # omega T once: 0.5 (omega T) equals (0.5 omega) T exactly (scaling by 2 commutes with rounding).
         turn = omega * T
         half = 0.5 * turn
-        chord = v * T * _np_sinc(half)
+        chord = v * T * zoh_sinc(half)
         heading = theta + half
         return x + chord * np.cos(heading), y + chord * np.sin(heading), theta + turn
     half = 0.5 * omega * T
-    chord = v * T * ops.sinc(half)
+    chord = v * T * (zoh_sinc(half) if ops is NUMPY else ops.sinc(half))
     heading = theta + half
     return x + chord * ops.cos(heading), y + chord * ops.sin(heading), theta + omega * T
 
@@ -98,7 +122,12 @@ def zoh_step_scalar(x, y, theta, v, omega, T):
     """
     turn = omega * T
     half = 0.5 * turn
-    chord = v * T * (math.sin(half) / half if half != 0.0 else 1.0)
+    if abs(half) < ZOH_SINC_SWITCH:  # zoh_sinc's polynomial, the same operations (inline: numba compiles this)
+        u = half * half
+        sinc = 1.0 + u * (_S1 + u * (_S2 + u * (_S3 + u * _S4)))
+    else:
+        sinc = math.sin(half) / half
+    chord = v * T * sinc
     heading = theta + half
     return x + chord * math.cos(heading), y + chord * math.sin(heading), theta + turn
 
