@@ -310,3 +310,296 @@ def test_the_planned_crossroad_finishes_within_1_2_of_feedback_and_ahead_of_barr
     assert not pl.collisions and all(pl.completed.values())
     assert m_pl <= 1.2 * m_fb and m_pl < 40.9
     assert analyse(setup, "planned").verdict is Verdict.CERTIFIED
+
+
+# ---------------------------------------------------------------- the planned mode's terms, one by one
+
+
+def _zone(a_i, b_i, a_j, b_j):
+    from toolkit.fleet.zones import ConflictZone
+
+    return ConflictZone(0, 1, a_i=a_i, b_i=b_i, a_j=a_j, b_j=b_j, reach=0.1, h_i=0.01, h_j=0.01)
+
+
+def test_a_robot_starts_inside_exactly_when_its_hold_point_is_before_its_start():
+    """The hold point is the last sample outside the zone: at s = 0 the start itself is outside (it is the hold
+    point); at -h the first sample is already close."""
+    from toolkit.fleet.planned import _starts_inside
+
+    z = _zone(0.0, 0.5, -0.01, 0.3)
+    assert not _starts_inside(z, 0) and _starts_inside(z, 1)
+    z = _zone(-0.01, 0.5, 0.0, 0.3)
+    assert _starts_inside(z, 0) and not _starts_inside(z, 1)
+    assert not _starts_inside(_zone(0.01, 0.5, 0.2, 0.3), 0)
+
+
+def test_a_robot_ends_inside_exactly_when_its_exit_is_its_path_end_within_1e_9():
+    from toolkit.fleet.planned import _ends_inside
+
+    length = np.array([1.0, 2.0])
+    z = _zone(0.1, 0.7, 0.2, 2.0)  # j's exit is its end, i's is not
+    assert _ends_inside(z, 1, length) and not _ends_inside(z, 0, length)
+    z = _zone(0.1, 1.0, 0.2, 1.5)
+    assert _ends_inside(z, 0, length) and not _ends_inside(z, 1, length)
+    # the tolerance: an exit computed as N h, 1e-9 short of the end, is the end; further short it is not
+    assert _ends_inside(_zone(0.1, 1.0 - 1e-9, 0.2, 0.5), 0, length)
+    assert not _ends_inside(_zone(0.1, 1.0 - 3e-9, 0.2, 0.5), 0, length)
+
+
+def _decision(z, hi, lo, hold=()):
+    from toolkit.fleet.planned import ZoneDecision
+
+    return ZoneDecision(z, hi, lo, "rule", hold)
+
+
+def test_the_checked_graph_of_decisions_is_none_exactly_for_the_cyclic_choice():
+    """Two robots crossing twice in opposite orders: of the four choices only 'A first where A is late, B first
+    where B is late' is a cycle; every other choice gives the same graph checked or not, and a held zone adds no
+    edge while the zones after it still do."""
+    from toolkit.fleet.planned import _graph_of
+
+    refs = _crossing_twice()
+    zones = conflict_zones(refs, 0.07, np.full(2, 0.03), 0.006)
+    late_for_a = max(range(2), key=lambda q: zones[q].a_i)
+    for first in ((0, 0), (0, 1), (1, 0), (1, 1)):  # who goes first in zones 0 and 1
+        ds = [_decision(zones[q], first[q], 1 - first[q]) for q in range(2)]
+        cyclic = first[late_for_a] == 0 and first[1 - late_for_a] == 1
+        g = _graph_of(refs, zones, 0.1, ds, check=True)
+        assert (g is None) == cyclic, first
+        if not cyclic:
+            want = _graph_of(refs, zones, 0.1, ds)
+            assert g.decision_edges == want.decision_edges and g.path_edges == want.path_edges
+            # "hi leaves q before lo enters q": node 4 q + 2 side + (0 enter, 1 leave)
+            assert g.decision_edges == [(4 * q + 2 * first[q] + 1, 4 * q + 2 * (1 - first[q])) for q in range(2)]
+    ds = [_decision(zones[0], 0, 1, hold=(1,)), _decision(zones[1], 1, 0)]
+    assert _graph_of(refs, zones, 0.1, ds).decision_edges == [(4 + 3, 4 + 0)]
+
+
+def test_a_fleet_without_zones_has_empty_margins_and_free_clocks():
+    from toolkit.fleet.planned import plan
+
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
+    paths = [Path((0.0, 0.0, 0.0), [Line(1.0)]), Path((0.0, 1.0, 0.0), [Line(1.0)])]
+    refs = FleetReferences(
+        [RobotReference(str(k), p, plan_profile(p, lim, solver="sweep")) for k, p in enumerate(paths)]
+    )
+    p = plan(refs, 0.07, np.full(2, 0.03), 0.04, 30.0, 0.1, np.full(2, 0.05), np.arange(2))
+    assert p.zones == () and p.decisions == () and p.conflicts == () and p.held_for_good == ()
+    assert p.gamma_z.shape == (0,) and p.ramp.shape == (0,)
+    assert p.clock_rates.shape == (750, 2) and np.all(p.clock_rates == 1.0)
+
+
+def _greedy_robot_order(proposals):
+    """The fallback's documented greedy, independently: take the proposals in order, reverse one exactly when the
+    kept "hi before lo" relation already leads from lo to hi (keeping it would close a cycle of robots)."""
+    kept = set()
+
+    def leads(a, b):
+        frontier, seen = {a}, {a}
+        while frontier:
+            frontier = {w for u, w in kept if u in frontier} - seen
+            seen |= frontier
+        return b in seen
+
+    out, forced = [], []
+    for strength, hi, lo, rule, q, hold in proposals:
+        rev = not hold and leads(lo, hi) and (hi, lo) not in kept
+        if rev:
+            if strength == 0:
+                forced.append((hi, lo, rule))
+            hi, lo = lo, hi
+        if not hold:
+            kept.add((hi, lo))
+        out.append((q, hi, lo, rule, hold, rev))
+    return out, forced, kept
+
+
+def _acyclic_relation(kept, n):
+    indeg = {u: sum(1 for a, b in kept if b == u) for u in range(n)}
+    done, free = 0, [u for u in range(n) if indeg[u] == 0]
+    while free:
+        u = free.pop()
+        done += 1
+        for a, b in kept:
+            if a == u:
+                indeg[b] -= 1
+                if indeg[b] == 0:
+                    free.append(b)
+    return done == n
+
+
+def _check_robot_order(proposals, n, tie_rank):
+    from toolkit.fleet.planned import _robot_order
+
+    names = tuple(f"r{k}" for k in range(n))
+    zones = [f"zone{q}" for q in range(len(proposals))]
+    decided, conflicts = _robot_order(zones, proposals, n, tie_rank, names)
+    want, forced, kept = _greedy_robot_order(proposals)
+    assert len(decided) == len(proposals)
+    for q, hi, lo, rule, hold, rev in want:
+        d = decided[q]
+        assert (d.zone, d.hi, d.lo, d.hold) == (zones[q], hi, lo, hold)
+        suffix = "; reversed to keep the priority order of robots acyclic" if rev else ""
+        assert d.rule == rule + suffix + " (total order of robots)"
+    assert [c[:2] for c in conflicts] == [f[:2] for f in forced]
+    for (hi, lo, rule), c in zip(forced, conflicts):
+        assert c[2] == f"robots {names[hi]} and {names[lo]}: the forced order ({rule}) contradicts stronger decisions"
+    assert _acyclic_relation(kept, n)  # a total order of the robots exists
+    return want, forced
+
+
+def test_the_fallback_total_order_reverses_exactly_the_proposals_that_close_a_cycle():
+    """toolkit.fleet.planned._robot_order (used when the event order paints itself into a corner): every decision
+    is its proposal or, when keeping it would close a cycle of robots, the reverse; the kept relation is a total
+    order's (acyclic); held zones keep their robots as proposed; a reversed forced decision is a conflict."""
+    seen = {"reversed": 0, "forced": 0, "hold": 0}
+    for seed in range(12):
+        rng = np.random.default_rng(seed)
+        n, m = int(rng.integers(3, 6)), int(rng.integers(4, 11))
+        proposals = []
+        for q in range(m):
+            hi, lo = (int(v) for v in rng.choice(n, 2, replace=False))
+            hold = (lo,) if rng.random() < 0.15 else ()
+            proposals.append((int(rng.integers(0, 4)), hi, lo, f"rule{q}", q, hold))
+        proposals.sort(key=lambda p: (p[0], p[4]))
+        want, forced = _check_robot_order(proposals, n, rng.permutation(n))
+        seen["reversed"] += sum(w[5] for w in want)
+        seen["forced"] += len(forced)
+        seen["hold"] += sum(bool(w[4]) for w in want)
+    assert min(seen.values()) >= 2  # the draws reach every branch
+    # A held zone against the order of the others keeps its robots: 1 before 0 twice, then 0 held behind... 1.
+    held = [(1, 1, 0, "a", 0, ()), (1, 1, 0, "b", 1, ()), (0, 0, 1, "c", 2, (1,)), (0, 2, 1, "d", 3, ())]
+    want, _ = _check_robot_order(held, 3, np.array([0, 1, 2]))
+    assert [w[1:3] for w in want] == [(1, 0), (1, 0), (0, 1), (2, 1)]
+
+
+def _t_fleet():
+    """A crosses B and C; B crosses early on its path, A late, and B ends 0.25 m after the crossing (its release ramp is cut by its path's end), C ends on
+    A's lane (inside its zone)."""
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
+    paths = [
+        Path((-0.8, 0.0, 0.0), [Line(1.6)]),
+        Path((0.0, -0.5, math.pi / 2), [Line(0.75)]),
+        Path((0.4, -0.8, math.pi / 2), [Line(0.8)]),
+    ]
+    return FleetReferences(
+        [RobotReference("ABC"[k], p, plan_profile(p, lim, solver="sweep")) for k, p in enumerate(paths)]
+    )
+
+
+def test_stopping_lengths_release_ramps_and_hold_slopes_follow_their_closed_forms():
+    """_Timing, term by term (module docstring): gamma_Z = max(gamma, 1.2606 v_lo^2 / a_lo), l_Z = max(min(l,
+    2 v_lo v_hi / a_lo, L_hi - b_hi), 1e-6), the moving hold point at slope min(1, a_lo gamma_Z / (2 v_lo v_hi));
+    with a robot of the fixed set: gamma_Z at least 2 v_lo^2 / a_lo, l_Z = max(min(l, L_hi - b_hi), 1e-6), no
+    moving hold point; a held zone or one without its close pairs keeps the fixed hold point."""
+    from toolkit.fleet.planned import PENALTY_BRAKE, ZoneDecision, _Timing
+    from toolkit.fleet.zones import moving_hold
+
+    refs = _t_fleet()
+    zones = conflict_zones(refs, 0.07, np.full(3, 0.03), 0.006)
+    assert [(z.i, z.j) for z in zones] == [(0, 1), (0, 2)]
+    v = np.array([0.08, 0.05, 0.03])
+    a = np.array([0.05, 0.05, 0.1])
+    gamma, l = 0.05, 0.3
+    seen = set()
+    for fixed in (frozenset(), frozenset({2})):
+        timing = _Timing(refs, v, a, gamma, l, fixed)
+        for flip in ((0, 0), (0, 1), (1, 0), (1, 1)):
+            ds = []
+            for z, f in zip(zones, flip):
+                hi, lo = (z.i, z.j) if f == 0 else (z.j, z.i)
+                ds.append(ZoneDecision(z, hi, lo, "rule"))
+            out, gz, ramp = timing(ds)
+            for d, g, r in zip(out, gz, ramp):
+                z, hi, lo = d.zone, d.hi, d.lo
+                b_hi = z.b_i if hi == z.i else z.b_j
+                is_fixed = hi in fixed or lo in fixed
+                g_want = max(gamma, PENALTY_BRAKE * v[lo] ** 2 / a[lo])
+                r_want = max(min(l, 2 * v[lo] * v[hi] / a[lo], refs.length[hi] - b_hi), 1e-6)
+                if is_fixed:
+                    g_want = max(g_want, 2 * v[lo] ** 2 / a[lo])
+                    r_want = max(min(l, refs.length[hi] - b_hi), 1e-6)
+                assert g == pytest.approx(g_want, rel=1e-12) and r == pytest.approx(r_want, rel=1e-12)
+                if is_fixed:
+                    assert d.advance is None
+                else:
+                    slope = min(1.0, a[lo] * g_want / (2 * v[lo] * v[hi]))
+                    s0, step, nodes = moving_hold(z, hi, slope)
+                    assert d.advance[0] == s0 and d.advance[1] == step and np.array_equal(d.advance[2], nodes)
+                    seen.add("slope<1" if slope < 1 else "slope=1")
+                seen.add(("gamma" if g_want == gamma else "brake", int(np.argmin([l, 2 * v[lo] * v[hi] / a[lo],
+                         refs.length[hi] - b_hi])) if r_want > 1e-6 else "floor"))  # fmt: skip
+    # every term binds somewhere
+    assert {"slope<1", "slope=1", ("gamma", 1), ("brake", 1), ("brake", 2)} <= seen
+    assert any(s[1] == "floor" for s in seen if isinstance(s, tuple))
+    # a held zone and a zone without its close pairs: the fixed hold point
+    z0 = zones[0]
+    ds = [ZoneDecision(z0, 0, 1, "held", (1,)), ZoneDecision(replace(z0, near_i=None), 0, 1, "no pairs")]
+    out, _, _ = _Timing(refs, v, a, gamma, l)(ds)
+    assert [d.advance for d in out] == [None, None]
+    # a hi at rest: the slope's guard gives 1 (no division by zero)
+    out, gz, _ = _Timing(refs, np.array([0.08, 0.0, 0.03]), a, gamma, l)([ZoneDecision(z0, 1, 0, "r")])
+    assert np.array_equal(out[0].advance[2], moving_hold(z0, 1, 1.0)[2])
+
+
+def _v_fleet(lengths=(1.6, 0.75, 0.8), v_max=(0.05, 0.04, 0.03)):
+    paths = [
+        Path((-0.8, 0.0, 0.0), [Line(lengths[0])]),
+        Path((0.0, -0.5, math.pi / 2), [Line(lengths[1])]),
+        Path((0.4, -0.8, math.pi / 2), [Line(lengths[2])]),
+    ]
+    lims = [ProfileLimits(v_max=v, omega_max=1e9, m_x=0.0, a_max=0.05) for v in v_max]
+    return FleetReferences(
+        [
+            RobotReference("ABC"[k], p, plan_profile(p, lim, solver="sweep"))
+            for k, (p, lim) in enumerate(zip(paths, lims))
+        ]
+    )
+
+
+def test_the_plan_uses_the_v_t_clearance_the_stopping_length_and_the_fleet_wide_ramp():
+    """plan(): zones of reach D + 2 h + (max v T + 2 mm) + rho_i + rho_j with v the profiles' top speeds, h = 0.01
+    on a short fleet; gamma_Z = max(gamma, 1.2606 v_lo^2 / a_lo); a blind robot's zones release over the
+    fleet-wide ramp l = max(gamma, 2 max v^2 / min a) (cut by hi's path end)."""
+    from toolkit.fleet.faults import Fault, FaultSchedule
+    from toolkit.fleet.planned import PENALTY_BRAKE, plan
+
+    refs = _v_fleet()
+    v = np.array([0.05, 0.04, 0.03])
+    assert np.allclose([np.max(r.profile.v) for r in refs.robots], v, rtol=0, atol=1e-12)
+    rho, T, gamma, a = np.array([0.02, 0.03, 0.025]), 0.04, 0.05, np.array([0.05, 0.08, 0.1])
+    for faults in (None, FaultSchedule(3, (Fault(0, "blind", 1.0, 2.0),))):
+        p = plan(refs, 0.07, rho, T, 60.0, gamma, a, np.arange(3), faults=faults, search=False)
+        assert len(p.zones) == 2
+        hh = max(L / math.ceil(L / 0.01) for L in refs.length)
+        for z, d, g, r in zip(p.zones, p.decisions, p.gamma_z, p.ramp):
+            assert z.h_i == pytest.approx(refs.length[z.i] / math.ceil(refs.length[z.i] / 0.01), abs=1e-15)
+            assert z.reach == pytest.approx(0.07 + 2 * hh + (0.05 * T + 0.002) + rho[z.i] + rho[z.j], abs=1e-12)
+            b_hi = z.b_i if d.hi == z.i else z.b_j
+            g_want = max(gamma, PENALTY_BRAKE * v[d.lo] ** 2 / a[d.lo])
+            if faults is None:
+                assert g == pytest.approx(g_want, rel=1e-9)
+                assert r == pytest.approx(
+                    max(min(0.3, 2 * v[d.lo] * v[d.hi] / a[d.lo], refs.length[d.hi] - b_hi), 1e-6)
+                )
+            else:  # robot 0 is in both zones
+                l = max(gamma, 2 * 0.05**2 / 0.05)
+                assert g == pytest.approx(max(g_want, 2 * v[d.lo] ** 2 / a[d.lo]), rel=1e-9)
+                assert r == pytest.approx(max(min(l, refs.length[d.hi] - b_hi), 1e-6), rel=1e-9)
+                assert d.advance is None
+    assert any(max(min(0.1, refs.length[d.hi] - (z.b_i if d.hi == z.i else z.b_j)), 1e-6) == pytest.approx(0.1)
+               for z, d in zip(p.zones, p.decisions))  # fmt: skip
+
+
+@pytest.mark.slow
+def test_the_sampling_step_is_coarser_from_500_m_of_paths():
+    """h = 0.01 below 500 m of paths in all, 0.025 from 500 m (both sides of the boundary; about 40 s)."""
+    from toolkit.fleet.planned import plan
+
+    for total, h in ((499.99, 0.01), (500.0, 0.025)):
+        refs = _v_fleet(lengths=(total - 250.0 - 0.8, 250.0, 0.8))
+        assert float(np.sum(refs.length)) == pytest.approx(total, abs=1e-9)
+        p = plan(refs, 0.07, np.full(3, 0.02), 0.04, 1.0, 0.05, np.full(3, 0.05), np.arange(3), search=False)
+        assert p.zones
+        for z in p.zones:
+            assert z.h_i == pytest.approx(refs.length[z.i] / math.ceil(refs.length[z.i] / h - 1e-9), abs=1e-12)
