@@ -474,8 +474,8 @@ def test_the_fallback_total_order_reverses_exactly_the_proposals_that_close_a_cy
 
 
 def _t_fleet():
-    """A crosses B and C; B crosses early on its path, A late, and B ends 0.25 m after the crossing (its release ramp is cut by its path's end), C ends on
-    A's lane (inside its zone)."""
+    """A crosses B and C; B crosses early on its path, A late, and B ends 0.25 m after the crossing (its release
+    ramp is cut by its path's end); C ends on A's lane (inside its zone)."""
     lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
     paths = [
         Path((-0.8, 0.0, 0.0), [Line(1.6)]),
