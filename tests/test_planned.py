@@ -460,7 +460,7 @@ def test_the_fallback_total_order_reverses_exactly_the_proposals_that_close_a_cy
         for q in range(m):
             hi, lo = (int(v) for v in rng.choice(n, 2, replace=False))
             hold = (lo,) if rng.random() < 0.15 else ()
-            proposals.append((int(rng.integers(0, 4)), hi, lo, f"rule{q}", q, hold))
+            proposals.append((int(rng.integers(0, 2)), hi, lo, f"rule{q}", q, hold))
         proposals.sort(key=lambda p: (p[0], p[4]))
         want, forced = _check_robot_order(proposals, n, rng.permutation(n))
         seen["reversed"] += sum(w[5] for w in want)
@@ -589,6 +589,13 @@ def test_the_plan_uses_the_v_t_clearance_the_stopping_length_and_the_fleet_wide_
                 assert d.advance is None
     assert any(max(min(0.1, refs.length[d.hi] - (z.b_i if d.hi == z.i else z.b_j)), 1e-6) == pytest.approx(0.1)
                for z, d in zip(p.zones, p.decisions))  # fmt: skip
+    # gamma above 2 max v^2 / min a: the ramp is gamma (where hi's path is long enough after the zone)
+    faults = FaultSchedule(3, (Fault(0, "blind", 1.0, 2.0),))
+    p = plan(refs, 0.07, rho, T, 60.0, 0.2, a, np.arange(3), faults=faults, search=False)
+    want = [
+        max(min(0.2, refs.length[d.hi] - (z.b_i if d.hi == z.i else z.b_j)), 1e-6) for z, d in zip(p.zones, p.decisions)
+    ]
+    assert np.allclose(p.ramp, want, rtol=1e-12, atol=0) and 0.2 in want
 
 
 @pytest.mark.slow
