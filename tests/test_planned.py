@@ -610,3 +610,57 @@ def test_the_sampling_step_is_coarser_from_500_m_of_paths():
         assert p.zones
         for z in p.zones:
             assert z.h_i == pytest.approx(refs.length[z.i] / math.ceil(refs.length[z.i] / h - 1e-9), abs=1e-12)
+
+
+def _pair(angle_deg, t_b=0.0, len_a=1.6, len_b=1.6):
+    """A east along y = 0 from x = -0.8; B through the origin at ``angle_deg``, 0.8 m before it, starting at t_b."""
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
+    th = math.radians(angle_deg)
+    pa = Path((-0.8, 0.0, 0.0), [Line(len_a)])
+    pb = Path((-0.8 * math.cos(th), -0.8 * math.sin(th), th), [Line(len_b)])
+    return FleetReferences(
+        [
+            RobotReference("A", pa, plan_profile(pa, lim, solver="sweep")),
+            RobotReference("B", pb, plan_profile(pb, lim, solver="sweep"), start_time=t_b),
+        ]
+    )
+
+
+@pytest.mark.parametrize(
+    "angle, t_b, lens, tie, first, rule",
+    [
+        (90.0, 100.0, (1.6, 1.6), (0, 1), 0, "arrives first (the desired passages do not overlap)"),
+        (90.0, -100.0, (1.6, 1.6), (0, 1), 1, "arrives first (the desired passages do not overlap)"),
+        (90.0, 5.0, (1.6, 1.6), (0, 1), 0, "first in the zone (arrivals more than the slack apart)"),
+        (90.0, -5.0, (1.6, 1.6), (0, 1), 1, "first in the zone (arrivals more than the slack apart)"),
+        (29.5, 0.5, (1.6, 1.6), (1, 0), 0, "no overtaking (the leader on the shared lane first)"),
+        (29.5, -0.5, (1.6, 1.6), (0, 1), 1, "no overtaking (the leader on the shared lane first)"),
+        (30.5, 0.5, (1.6, 1.6), (0, 1), 1, "from the right"),  # B comes from A's right: B first
+        (90.0, 0.5, (1.6, 1.6), (0, 1), 1, "from the right"),
+        (-90.0, -0.5, (1.6, 1.6), (1, 0), 0, "from the right"),  # B from A's left: A first
+        (159.5, 0.0, (1.6, 1.6), (0, 1), 1, "from the right"),
+        (160.5, 0.0, (1.6, 2.0), (1, 0), 0, "shorter remaining"),
+        (165.0, 0.0, (2.0, 1.6), (0, 1), 1, "shorter remaining"),
+        (165.0, 0.0, (1.6, 1.6), (0, 1), 0, "tie broken by the tie-break order"),
+        (165.0, 0.0, (1.6, 1.6), (1, 0), 1, "tie broken by the tie-break order"),
+    ],
+)
+def test_each_rule_decides_its_zone_on_its_side_of_every_threshold(angle, t_b, lens, tie, first, rule):
+    """The rules of the module docstring on one crossing, each threshold from both sides: the desired windows
+    (with a 2 s slack) apart; arrivals more than the slack apart; headings within 30 degrees (a shared lane, the
+    leader first); more than 20 degrees off head-on (from the right first); else the shorter remaining path, then
+    the tie-break order."""
+    refs = _pair(angle, t_b, *lens)
+    zones = conflict_zones(refs, 0.07, np.full(2, 0.03), 0.006)
+    assert len(zones) == 1
+    z = zones[0]
+    assert z.a_i >= 0 and z.a_j >= 0 and z.b_i < refs.length[0] and z.b_j < refs.length[1]  # nothing forced
+    (d,), _, conflicts = order_zones(refs, zones, np.array(tie))
+    assert (d.hi, d.lo, d.rule) == (first, 1 - first, rule) and conflicts == ()
+    # the rule's own premise, computed independently from the desired times and the headings
+    t = [refs.start_time[r] + np.interp([a, b], refs.robots[r].profile.s, refs.robots[r].profile.t)
+         for r, a, b in ((0, z.a_i, z.b_i), (1, z.a_j, z.b_j))]  # fmt: skip
+    apart = t[0][1] + 2 < t[1][0] - 2 or t[1][1] + 2 < t[0][0] - 2
+    assert apart == rule.startswith("arrives first")
+    if not apart:
+        assert (abs(t[0][0] - t[1][0]) > 2) == rule.startswith("first in the zone")
