@@ -664,3 +664,23 @@ def test_each_rule_decides_its_zone_on_its_side_of_every_threshold(angle, t_b, l
     assert apart == rule.startswith("arrives first")
     if not apart:
         assert (abs(t[0][0] - t[1][0]) > 2) == rule.startswith("first in the zone")
+
+
+def test_the_precedence_graph_orders_each_path_s_events_with_the_fleet_wide_ramp():
+    """Along a path the events sit at the hold point (enter) and at b + l (leave, the end of the release), with
+    the fleet-wide l = max(gamma, 2 max v^2 / min a): with l = 0.05 A leaves its first zone (b = 0.96) before it
+    enters its second (a = 1.04); with 0.1 it would not."""
+    from toolkit.fleet.planned import plan
+
+    refs = _v_fleet(v_max=(0.05, 0.05, 0.05))
+    p = plan(refs, 0.07, np.full(3, 0.03), 0.04, 60.0, 0.03, np.full(3, 0.1), np.arange(3), search=False)
+    l = max(0.03, 2 * 0.05**2 / 0.1)
+    events = []  # robot A's events: (position, node)
+    for q, z in enumerate(p.zones):
+        if z.i == 0:
+            events += [(max(z.a_i, 0.0), 4 * q), (min(z.b_i + l, refs.length[0]), 4 * q + 1)]
+    events.sort()
+    assert len(events) == 4 and events[1][0] < events[2][0]  # the leave of zone 0 before the enter of zone 1
+    nodes = {n for _, n in events}
+    chain = [(u, v) for u, v in p.precedence if u in nodes and v in nodes]
+    assert sorted(chain) == sorted((events[k][1], events[k + 1][1]) for k in range(3))
