@@ -684,3 +684,30 @@ def test_the_precedence_graph_orders_each_path_s_events_with_the_fleet_wide_ramp
     nodes = {n for _, n in events}
     chain = [(u, v) for u, v in p.precedence if u in nodes and v in nodes]
     assert sorted(chain) == sorted((events[k][1], events[k + 1][1]) for k in range(3))
+
+
+def test_the_event_order_reverses_a_decision_that_would_close_a_cycle():
+    """_event_order inserts the proposals in order; the one that closes a cycle of events is reversed (and, if it
+    was forced, reported as a conflict); the graph stays acyclic."""
+    from toolkit.fleet.planned import _event_order
+
+    refs = _crossing_twice()
+    zones = conflict_zones(refs, 0.07, np.full(2, 0.03), 0.006)
+    late, early = max(range(2), key=lambda q: zones[q].a_i), min(range(2), key=lambda q: zones[q].a_i)
+    names = refs.names
+    for strength in (0, 1):
+        proposals = [(0, 0, 1, "first", late, ()), (strength, 1, 0, "second", early, ())]
+        decided, graph, conflicts = _event_order(refs, zones, proposals, names, 0.1)
+        d_late, d_early = decided[late], decided[early]
+        assert (d_late.hi, d_late.lo, d_late.rule) == (0, 1, "first")
+        assert (d_early.hi, d_early.lo) == (0, 1)
+        assert d_early.rule == "second; reversed to keep the precedence graph acyclic"
+        assert d_early.zone is zones[early] and d_late.zone is zones[late] and d_early.hold == ()
+        assert _acyclic(graph.path_edges + graph.decision_edges)
+        want = [(1, 0, "robots B and A: the forced order (second) contradicts stronger decisions")]
+        assert conflicts == (want if strength == 0 else [])
+    # without the contradiction nothing is reversed
+    proposals = [(0, 0, 1, "first", late, ()), (1, 0, 1, "second", early, ())]
+    decided, graph, conflicts = _event_order(refs, zones, proposals, names, 0.1)
+    assert [d.rule for d in decided if d.zone is zones[early]] == ["second"] and conflicts == []
+    assert len(graph.decision_edges) == 2
