@@ -711,3 +711,22 @@ def test_the_event_order_reverses_a_decision_that_would_close_a_cycle():
     decided, graph, conflicts = _event_order(refs, zones, proposals, names, 0.1)
     assert [d.rule for d in decided if d.zone is zones[early]] == ["second"] and conflicts == []
     assert len(graph.decision_edges) == 2
+
+
+def test_the_search_reaches_the_uncoordinated_makespan_where_the_rules_do_not():
+    """A long path crossing a short one that comes from its right: the rules send the short one first and the long
+    one finishes late; the search (on by default, off with search=False) reverses the zone, and the makespan
+    falls to its lower bound, the long reference's own desired finish (on the plan's grid T, within one step)."""
+    from toolkit.fleet.planned import plan
+
+    refs = _pair(90.0, 0.0, 3.0, 1.0)
+    args = (refs, 0.07, np.full(2, 0.03), 0.04, 120.0, 0.05, np.full(2, 0.05), np.arange(2))
+    rules, searched = plan(*args, search=False), plan(*args)
+    assert [(d.hi, d.lo, d.rule) for d in rules.decisions] == [(1, 0, "from the right")]
+    assert [(d.hi, d.lo) for d in searched.decisions] == [(0, 1)]
+    bound = float(np.max(refs.start_time + refs.duration))
+    assert np.max(rules.finish_time) > bound + 1.0
+    assert bound - 1e-9 <= np.max(searched.finish_time) <= bound + 0.04 + 1e-9
+    # explicit priorities are never searched
+    ranked = plan(*args, ranks=np.array([1, 0]))
+    assert [(d.hi, d.lo, d.rule) for d in ranked.decisions] == [(1, 0, "explicit priority")]
