@@ -633,6 +633,8 @@ def _pair(angle_deg, t_b=0.0, len_a=1.6, len_b=1.6):
         (90.0, -100.0, (1.6, 1.6), (0, 1), 1, "arrives first (the desired passages do not overlap)"),
         (90.0, 5.0, (1.6, 1.6), (0, 1), 0, "first in the zone (arrivals more than the slack apart)"),
         (90.0, -5.0, (1.6, 1.6), (0, 1), 1, "first in the zone (arrivals more than the slack apart)"),
+        (90.0, 2.5, (1.6, 1.6), (0, 1), 0, "first in the zone (arrivals more than the slack apart)"),
+        (90.0, 1.5, (1.6, 1.6), (0, 1), 1, "from the right"),
         (29.5, 0.5, (1.6, 1.6), (1, 0), 0, "no overtaking (the leader on the shared lane first)"),
         (29.5, -0.5, (1.6, 1.6), (0, 1), 1, "no overtaking (the leader on the shared lane first)"),
         (30.5, 0.5, (1.6, 1.6), (0, 1), 1, "from the right"),  # B comes from A's right: B first
