@@ -242,3 +242,391 @@ def test_T_star_is_rounded_down_so_T_equal_to_2_over_kx_cx_fails():
     assert 1.0 - 1e-6 < rep.sample_time["t_star"] < 1.0
     assert rep.verdict is Verdict.FAILS and any(h.kind is HazardKind.SAMPLE_TIME for h in rep.blocking)
     assert any("not below T*" in h.detail for h in rep.blocking)
+
+
+# ---------------------------------------------------------------- issue 22 class 1: every term of the certificate
+def _lanes(p1, p2, coordination=True, start2=0.0, duration=60.0, **kw):
+    """Two robots at 0.05 m/s (a = 0.05 m/s^2) on the paths ``p1``, ``p2``, with a 1 cm / 0.05 rad offset."""
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
+    refs = FleetReferences(
+        [
+            RobotReference("a", p1, plan_profile(p1, lim, solver="sweep")),
+            RobotReference("b", p2, plan_profile(p2, lim, solver="sweep"), start2),
+        ]
+    )
+    x0, y0, th0 = refs.start_poses()
+    pose = (x0 + 0.01, y0 - 0.01, th0 + 0.05)
+    return FleetSetup(refs, CTRL, 0.07, 0.04, duration, pose, coordination=coordination, gamma=0.1, **kw)
+
+
+def _crossing_at_half(coordination=False, **kw):
+    # a: y = 0.5 eastwards from x = -0.5; b: x = 0.5 northwards from y = -0.5; both reach (0.5, 0.5) at s = 1 m.
+    return _lanes(Path((-0.5, 0.5, 0.0), [Line(2.0)]), Path((0.5, -0.5, math.pi / 2), [Line(2.0)]), coordination, **kw)
+
+
+def test_between_samples_is_the_relative_travel_in_one_sample():
+    from toolkit.verify.safety import between_samples
+
+    vi, vj = np.array([0.05, 0.02, 0.0]), np.array([0.03, 0.0, 0.0])
+    # Two references moving at most v_i and v_j close their distance by at most (v_i + v_j) T in a sample.
+    assert np.allclose(between_samples(vi, vj, 0.25), [0.02, 0.005, 0.0], rtol=0, atol=1e-15)
+    assert between_samples(0.05, 0.05, 0.04) == pytest.approx(0.004, rel=1e-12)
+
+
+def test_the_margin_of_a_symmetric_crossing_is_the_between_sample_bound_in_closed_form():
+    # Uncoordinated, same profile: d(s) = sqrt(2) |1 - s|. The samples straddling s = 1 (cruise, v T = 2 mm apart)
+    # have d_k + d_k+1 = sqrt(2) v T whatever the phase, so the lower bound is (sqrt(2) v T - 2 v T) / 2.
+    setup = _crossing_at_half()
+    rep = analyse(setup, "feedback")
+    v, T = 0.05, 0.04
+    need = 0.07 + float(rep.rho.sum())
+    m = rep.smallest_margin
+    assert m["margin"] == pytest.approx((math.sqrt(2) - 2) * v * T / 2 - need, abs=2e-9)
+    assert m["robots"] == ["a", "b"]
+    # At the straddling sample: s_k in (1 - v T, 1], t_k = 1 s (ramp) + (s_k - 0.025) / v.
+    t_meet = 1.0 + (1.0 - 0.025) / v
+    assert t_meet - T - 1e-3 <= m["time"] <= t_meet + 1e-3
+    # "where" is the midpoint of the two references, (s_k / 2, s_k / 2) here.
+    s_k = 0.025 + v * (m["time"] - 1.0)
+    assert m["where"] == pytest.approx([s_k / 2, s_k / 2], abs=2e-4)
+
+
+def test_a_collision_is_dated_at_the_first_sample_whose_lower_bound_is_below_D():
+    setup = _crossing_at_half()
+    rep = analyse(setup, "feedback")
+    refs, D, T, v = setup.references, 0.07, 0.04, 0.05
+    t = np.arange(int(round(60.0 / T)) + 1) * T
+    _, _, _, x, y, _ = refs.desired(t)
+    d = np.hypot(x[:, 0] - x[:, 1], y[:, 0] - y[:, 1])
+    lb = 0.5 * (d[:-1] + d[1:] - 2 * v * T)
+    k = int(np.argmax(np.minimum(d[:-1], lb) < D))
+    hit = [h for h in rep.hazards if h.kind is HazardKind.COLLISION]
+    assert len(hit) == 1 and set(hit[0].robots) == {"a", "b"} and hit[0].blocking
+    assert hit[0].time == pytest.approx(t[k], abs=1e-9)
+    assert lb[k] < D <= lb[k - 1]  # the bound, not the sampled distance, crosses first
+    assert d[k] > D
+    assert hit[0].where == pytest.approx((0.5 * (x[k, 0] + x[k, 1]), 0.5 * (y[k, 0] + y[k, 1])), abs=1e-9)
+    assert f"centres {lb[k]:.4f} m apart < D = 0.07 m" in hit[0].detail
+    assert "enable coordination" in hit[0].remedy and rep.verdict is Verdict.FAILS
+
+
+def test_a_parallel_lane_gives_the_exact_contact_margin_and_the_gap_in_the_detail():
+    # Side by side at 0.09 m for the whole run (same profile): every sample has d = 0.09, and the bound
+    # subtracts (v_a + v_b) T / 2 = 2 mm: margin = 0.088 - (D + rho_a + rho_b), first reached at t = 0.
+    setup = _lanes(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((-1.0, 0.09, 0.0), [Line(2.0)]), coordination=False)
+    rep = analyse(setup, "feedback")
+    rs = float(rep.rho.sum())
+    m = rep.smallest_margin
+    assert m["margin"] == pytest.approx(0.09 - 0.002 - 0.07 - rs, abs=2e-9)
+    assert m["time"] == 0.0 and m["where"] == pytest.approx([-1.0, 0.045], abs=1e-9)
+    (h,) = [h for h in rep.hazards if h.kind is HazardKind.CONTACT]
+    assert h.time == 0.0 and h.where == pytest.approx((-1.0, 0.045), abs=1e-9)
+    assert f"reference gap {0.09 - 0.07:.4f} m < rho_a + rho_b = {rs:.4f} m" in h.detail
+    assert f"(smallest margin {m['margin']:.4f} m)" in h.detail
+    assert "held there" not in h.detail and "enable coordination" in h.remedy
+
+
+def _held_at(rep, name, t):
+    from toolkit.verify.safety import HELD
+
+    k = int(round(t / float(rep.dry.t[1])))
+    return bool(rep.dry.rates[k, list(rep.names).index(name)] < HELD)
+
+
+def test_the_held_robot_named_in_a_hazard_is_the_one_whose_clock_is_held_and_the_remedy_fits_the_mode():
+    head_on = analyse(_pair(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((1.0, 0.0, math.pi), [Line(2.0)])), "feedback")
+    (hit,) = [h for h in head_on.blocking if h.kind is HazardKind.COLLISION]
+    held = "b" if _held_at(head_on, "b", hit.time) else "a"
+    other = "a" if held == "b" else "b"
+    assert _held_at(head_on, held, hit.time) and not _held_at(head_on, other, hit.time)
+    assert f"robot {held} is held there by the penalty inside robot {other}'s lane" in hit.detail
+    assert f"coordination.method: planned, or a priority for robot {held} over the other" in hit.remedy
+    # Feedback coordination on a lane 9 cm away: the tubes overlap from t = 0 (a contact, not a collision).
+    side = _lanes(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((-1.0, 0.09, 0.0), [Line(2.0)]))
+    fb = analyse(side, "feedback")
+    (c,) = [h for h in fb.blocking if h.kind is HazardKind.CONTACT]
+    m = fb.smallest_margin["margin"]
+    assert m < 0 and c.remedy.startswith(f"a margin of {-m:.4f} m more")
+    assert "coordination.method: planned" in c.remedy
+    # Planned, the same lanes are an unplannable conflict (each depot on the other's lane) and the contact's remedy
+    # is about the tubes and the depots; the robot named as held is held (by the plan) and the other is named too.
+    pl = analyse(side, "planned")
+    (c,) = [h for h in pl.blocking if h.kind is HazardKind.CONTACT]
+    assert any(h.kind is HazardKind.CONFLICT and set(h.robots) == {"a", "b"} for h in pl.blocking)
+    assert c.remedy == "smaller initial offsets (smaller tubes) or a depot off the other lane"
+    held = [n for n in "ab" if f"robot {n} is held there" in c.detail]
+    assert len(held) == 1 and _held_at(pl, held[0], c.time)
+    other = "b" if held[0] == "a" else "a"
+    assert f"inside robot {other}'s lane" in c.detail
+    # Both held by the plan for good: a wait-for cycle, one deadlock hazard naming both.
+    (dl,) = [h for h in pl.blocking if h.kind is HazardKind.DEADLOCK]
+    assert set(dl.robots) == {"a", "b"} and "each waits for the next" in dl.detail and dl.time == 60.0
+
+
+def test_a_robot_held_for_good_behind_a_finished_one_is_a_deadlock_where_its_reference_stops():
+    side = _lanes(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((-1.0, 0.09, 0.0), [Line(2.0)]))
+    rep = analyse(side, "feedback")
+    assert rep.finish_time["a"] is not None and rep.finish_time["b"] is None
+    (dl,) = [h for h in rep.blocking if h.kind is HazardKind.DEADLOCK]
+    assert dl.robots == ("b",) and dl.time == 60.0
+    assert dl.detail == "held by the penalty for good (waits for robot a)"
+    # where: b's reference at the end, on its lane y = 0.09 at x = -1 + s.
+    s_end = float(rep.dry.s[-1, 1])
+    assert dl.where == pytest.approx((-1.0 + s_end, 0.09), abs=1e-9) and s_end < 2.0
+    assert "explicit priorities" in dl.remedy
+    # The waits are the maximal runs of held samples (clock rate < HELD) of the started, unfinished robot.
+    from toolkit.verify.safety import HELD
+
+    held = rep.dry.rates[:, 1] < HELD
+    for a, b in rep.waits["b"]:
+        ka, kb = int(round(a / 0.04)), int(round(b / 0.04))
+        assert held[ka:kb].all() and (ka == 0 or not held[ka - 1]) and (kb == len(held) or not held[kb])
+    assert sum(int(round((b - a) / 0.04)) for a, b in rep.waits["b"]) == int(held.sum())
+    assert rep.waits["b"][-1][1] == 60.0 and "a" not in rep.waits
+
+
+def test_a_robot_held_at_the_end_by_a_moving_one_is_incomplete_not_deadlocked():
+    # Coordinated crossing cut at 20.4 s: a is held, waiting for b, which still moves (not finished, not held).
+    rep = analyse(_crossing_at_half(True, duration=20.4), "feedback")
+    assert rep.waits["a"][-1][1] == pytest.approx(20.4) and "b" not in rep.waits
+    kinds = {h.robots: h for h in rep.blocking if h.kind in (HazardKind.DEADLOCK, HazardKind.INCOMPLETE)}
+    assert set(kinds) == {("a",), ("b",)} and all(h.kind is HazardKind.INCOMPLETE for h in kinds.values())
+    assert "(still waiting for robot b)" in kinds[("a",)].detail
+    assert "still waiting" not in kinds[("b",)].detail
+    assert kinds[("a",)].time == pytest.approx(20.4) and kinds[("a",)].remedy == "a longer duration"
+
+
+def test_an_incomplete_robot_reports_its_reference_at_the_end_in_closed_form():
+    # Uncoordinated b: s(t) = 0.025 + 0.05 (t - 1) after the 1 s ramp: 1.475 m of 2 m at 30 s.
+    fb = analyse(_crossing_at_half(True, duration=30.0), "feedback")
+    (inc,) = [h for h in fb.blocking if h.kind is HazardKind.INCOMPLETE and h.robots == ("b",)]
+    assert inc.detail == "reference at 1.475 of 2.000 m at the end: the run is too short, not a deadlock"
+    assert inc.time == 30.0 and fb.finish_time == {"a": None, "b": None} and fb.suggested_duration is None
+    # Planned: the remedy names a duration that covers the plan's last finish plus 2 s, rounded up to a second.
+    pl = analyse(_crossing_at_half(True, duration=30.0), "planned")
+    fin = float(np.max(pl.plan.finish_time))
+    T_end = pl.suggested_duration
+    assert T_end == int(T_end) and fin + 2.0 <= T_end < fin + 3.0
+    for h in pl.blocking:
+        assert h.kind is HazardKind.INCOMPLETE and h.remedy == f"a duration of at least {T_end:g} s"
+
+
+def test_finish_times_are_the_first_sample_at_or_after_each_profile_ends():
+    setup = _lanes(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((-1.0, 1.0, 0.0), [Line(2.0)]), start2=10.0)
+    rep = analyse(setup, "feedback")
+    T, dur = 0.04, setup.references.duration
+    # 2 m at 0.05 m/s with a 1 s ramp at each end: 41 s (plus the planned profile's round-off); b starts at 10 s.
+    assert np.allclose(dur, 41.0, atol=2e-3)
+    for r, (nm, t0) in enumerate((("a", 0.0), ("b", 10.0))):
+        assert t0 + dur[r] <= rep.finish_time[nm] < t0 + dur[r] + T
+        k = int(round(rep.finish_time[nm] / T))
+        assert rep.dry.tau[k, r] >= dur[r] - 1e-9 > rep.dry.tau[k - 1, r]
+    assert "never engages the penalties" in rep.reasons[0] and rep.verdict is Verdict.HOLDS
+    short = analyse(replace(setup, duration=45.0), "feedback")
+    assert short.finish_time["a"] == rep.finish_time["a"] and short.finish_time["b"] is None
+
+
+def test_tube_excursion_is_the_largest_lyapunov_value_over_the_recorded_errors_minus_V0():
+    from types import SimpleNamespace
+
+    k_y, k_xy = float(CTRL.k_y), float(CTRL.k_xy)
+
+    def V(e, th):  # (19) in closed form
+        return k_y / k_xy * (math.sqrt(1 + k_xy**2 * e**2) - 1) + th**2 / 2
+
+    K = 4
+    e0 = np.array([0.0, 0.01, 0.03, 0.02])  # robot p: position error along the reference's heading (0 rad)
+    th1 = np.array([0.1, 0.2, -0.3, 0.0])  # robot q: heading error only
+    x_ref = np.array([[0.0, 1.0]] * K) + np.arange(K)[:, None] * 0.01
+    y_ref = np.array([[0.0, -1.0]] * K)
+    th_ref = np.zeros((K, 2))
+    # One more recorded pose than inputs (the final sample) with a huge error: not part of the excursion.
+    x = np.vstack([x_ref + np.column_stack([e0, np.zeros(K)]), [[5.0, 5.0]]])
+    y = np.vstack([y_ref, [[5.0, 5.0]]])
+    th = np.vstack([th_ref + np.column_stack([np.zeros(K), th1]), [[3.0, 3.0]]])
+    res = SimpleNamespace(
+        v=np.zeros((K, 2)), x=x, y=y, theta=th, x_ref=x_ref, y_ref=y_ref, theta_ref=th_ref, names=("p", "q")
+    )
+    V0 = np.array([1.0 / 3.0, 0.01])
+    rep = SimpleNamespace(V0=V0, rho=np.array([0.0123456789123, 0.2]))
+    out = tube_excursion(res, CTRL, rep)
+    ex = [max(V(e, 0.0) for e in e0) - V0[0], max(V(0.0, a) for a in th1) - V0[1]]
+    assert out["per_robot"]["p"] == pytest.approx(ex[0], abs=1e-12) and out["per_robot"]["q"] == pytest.approx(
+        ex[1], abs=1e-12
+    )
+    assert out["per_robot"] == {"p": round(ex[0], 12), "q": round(ex[1], 12)}  # reported to 1e-12
+    assert out["max_over_fleet"] == round(max(ex), 12) and ex[1] > ex[0]
+    assert out["max_position_error"] == {"p": 0.03, "q": 0.0}
+    assert out["rho"] == {"p": round(0.0123456789123, 9), "q": 0.2}
+
+
+def test_a_predicted_hazard_comes_true_by_its_own_kind_of_evidence():
+    from types import SimpleNamespace
+
+    from toolkit.verify.safety import Hazard, prediction_outcomes
+
+    def hz(kind, robots, blocking=True, hypothesis=""):
+        return Hazard(kind, robots, 1.0, None, "d", "r", blocking=blocking, hypothesis=hypothesis)
+
+    hazards = (
+        hz(HazardKind.COLLISION, ("a", "b")),  # the run's collision is (b, a): the same pair
+        hz(HazardKind.COLLISION, ("a", "c")),
+        hz(HazardKind.CONTACT, ("b", "a")),
+        hz(HazardKind.DEADLOCK, ("c",)),  # c did not complete
+        hz(HazardKind.INCOMPLETE, ("a",)),  # a completed
+        hz(HazardKind.CONFLICT, ("a", "c")),
+        hz(HazardKind.INCOMPLETE, ("z",)),  # a robot the run does not know counts as completed
+        hz(HazardKind.HYPOTHESIS, ("a",), hypothesis="h1"),  # the run's check found h1 for a
+        hz(HazardKind.HYPOTHESIS, ("b",), hypothesis="h1"),
+        hz(HazardKind.HYPOTHESIS, ("a",), hypothesis="h2"),
+        hz(HazardKind.TIE, ("a", "b"), blocking=False),  # a note: not a prediction
+        hz(HazardKind.SAMPLE_TIME, ("a",)),  # no hypothesis of the run matches ("", a)
+    )
+    viol = (SimpleNamespace(robot="a", hypothesis="h1"), SimpleNamespace(robot="c", hypothesis="h2"))
+    result = SimpleNamespace(
+        collisions=(SimpleNamespace(robots=("b", "a")),),
+        completed={"a": True, "b": True, "c": False},
+        coordinated=SimpleNamespace(violations=viol),
+    )
+    out = prediction_outcomes(SimpleNamespace(hazards=hazards), result)
+    assert [d["came_true"] for d in out] == [True, False, True, True, False, True, False, True, False, False, False]
+    assert all(type(d["came_true"]) is bool for d in out)
+    blocking = [h for h in hazards if h.blocking]
+    assert [{k: v for k, v in d.items() if k != "came_true"} for d in out] == [h.to_dict() for h in blocking]
+    # Without the run's own check of the coordinated references, no hypothesis hazard can be confirmed.
+    result.coordinated = None
+    out = prediction_outcomes(SimpleNamespace(hazards=hazards), result)
+    assert [d["came_true"] for d in out][7:] == [False, False, False, False]
+
+
+def _stop(robot, at, n=2, *more):
+    from toolkit.fleet.faults import Fault, FaultSchedule
+
+    return FaultSchedule(n, (Fault(robot, "stop", at), *more))
+
+
+def test_a_declared_stop_predicts_a_deadlock_for_the_lower_robot_and_a_collision_for_the_higher():
+    from toolkit.verify.safety import _fault_hazards
+
+    # a stops for good at 19.5 s, 2.5 cm short of the crossing at (0.5, 0.5): b's path passes within D of it.
+    for ranks, kind in (([0, 1], HazardKind.DEADLOCK), ([1, 0], HazardKind.COLLISION)):
+        setup = _crossing_at_half(True, faults=_stop(0, 19.5), ranks=np.array(ranks))
+        (h,) = _fault_hazards(setup)  # the "theorem 1 void" consequence of a's stop is not a hazard
+        assert h.kind is kind and h.robots == ("b",) and h.time == 19.5 and h.blocking
+        assert h.detail.startswith("predicted deadlock: " if kind is HazardKind.DEADLOCK else "predicted collision: ")
+        assert "robot a (stopped at" in h.detail and h.remedy == "remove the fault or reroute"
+        rep = analyse(setup, "feedback")
+        assert h in rep.hazards and rep.verdict is Verdict.FAILS
+    assert _fault_hazards(_crossing_at_half(True)) == []
+    # Planned: the plan freezes a's clock at its stop. a is then incomplete, a note dated at its stop (not a
+    # deadlock, not blocking); the predictions of the feedback rules are not added (the plan holds b instead).
+    pl = analyse(_crossing_at_half(True, faults=_stop(0, 19.5)), "planned")
+    (inc,) = [x for x in pl.hazards if x.robots == ("a",)]
+    assert inc.kind is HazardKind.INCOMPLETE and not inc.blocking and inc.time == 19.5
+    assert inc.detail.startswith("stops for good") and pl.finish_time["a"] is None
+    assert not [x for x in pl.hazards if x.detail.startswith("predicted")]
+
+
+def test_the_stop_time_of_a_robot_is_its_earliest_declared_stop():
+    from toolkit.fleet.faults import Fault
+    from toolkit.verify.safety import _stopped_robots
+
+    setup = _crossing_at_half(faults=_stop(1, 30.0, 2, Fault(1, "stop", 12.5), Fault(0, "blind", 1.0, 2.0)))
+    assert _stopped_robots(setup) == {1: 12.5}
+    assert _stopped_robots(_crossing_at_half()) == {}
+
+
+def test_fault_windows_span_two_samples_either_side_of_a_stop_or_slow_down():
+    from toolkit.fleet.faults import Fault
+    from toolkit.verify.safety import _fault_windows
+
+    faults = _stop(1, 30.0, 2, Fault(0, "slow", 5.0, 10.0, 0.5), Fault(0, "blind", 1.0, 2.0), Fault(0, "slow", 40.0))
+    w = _fault_windows(_crossing_at_half(faults=faults), 0.25)
+    assert w == {"b": [(29.5, math.inf)], "a": [(4.5, 15.5), (39.5, math.inf)]}  # a blind robot's clock is not shaped
+    assert _fault_windows(_crossing_at_half(), 0.25) == {}
+
+
+def test_a_slow_down_voids_the_coordinated_jump_inside_its_window_only():
+    # 21: A's plan follows its declared slow-down (7 s to 22 s): the coordinated references jump there, and the
+    # jump is said to be voided (verdict holds, the hypothesis named), not a hazard.
+    sc = _redteam("21_slow_robot_crossing.yaml")
+    rep = analyse(sc.setup(), "planned")
+    (v,) = rep.coordinated.violations
+    assert v.robot == "A" and 7.0 - 2 * 0.04 <= v.time <= 7.0
+    assert not [h for h in rep.hazards if h.kind is HazardKind.HYPOTHESIS]
+    assert rep.verdict is Verdict.HOLDS
+    assert rep.voided == (("the commanded input is applied (4)", "robot A: actuators deliver a fraction from t = 7 s"),)
+    assert "(voided by robot A: actuators deliver a fraction from t = 7 s)" in rep.reasons[0]
+
+
+def test_a_broken_hypothesis_is_one_hazard_per_robot_and_reference_set_with_its_value_and_limit():
+    # a_ref_max = 0.01 m/s^2 below the profiles' 0.05 m/s^2 ramp: v_ref is "not uniformly continuous" on the desired
+    # and on the coordinated references of both robots; each (robot, hypothesis) once per set, at the first sample.
+    setup = _lanes(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((-1.0, 1.0, 0.0), [Line(2.0)]), a_ref_max=0.01)
+    rep = analyse(setup, "feedback")
+    hyp = [h for h in rep.hazards if h.kind is HazardKind.HYPOTHESIS]
+    labels = ("desired references", "coordinated references (feedback dry run)")
+    assert sorted((h.robots, lab) for h in hyp for lab in labels if f"on the {lab} (" in h.detail) == sorted(
+        ((r,), lab) for r in "ab" for lab in labels
+    )
+    for h in hyp:
+        assert h.hypothesis.startswith("v_ref uniformly continuous") and h.blocking and h.time < 1.0
+        assert h.detail.startswith(h.hypothesis + " on the ") and h.detail.endswith("(0.05 vs 0.01)")
+        assert h.remedy.startswith("a slower or smoother desired profile")
+    assert rep.verdict is Verdict.FAILS
+
+
+def test_voided_hypotheses_name_each_declared_model_and_fault():
+    from toolkit.fleet.actuation import IdealActuator
+    from toolkit.fleet.faults import Fault
+    from toolkit.fleet.sensing import CameraSensor, PerfectSensor
+    from toolkit.verify.safety import voided_hypotheses
+
+    assert voided_hypotheses(_crossing_at_half(sensor=PerfectSensor(), actuator=IdealActuator())) == []
+    faults = _stop(1, 30.0, 2, Fault(0, "blind", 1.5, 2.0), Fault(0, "slow", 5.0, 10.0, 0.5))
+    out = voided_hypotheses(
+        _crossing_at_half(sensor=CameraSensor(position_noise=0.01), actuator=_Lagging(), faults=faults)
+    )
+    assert out == [
+        ("exact pose measurement (18), (20)", "sensing noise or latency of every robot"),
+        ("the commanded input is the applied one (4)", "the actuator model of every robot"),
+        ("the commanded input is applied (4)", "robot b: stops for good from t = 30 s"),
+        ("exact pose measurement (18), (20)", "robot a: pose measurement frozen from t = 1.5 s"),
+        ("the commanded input is applied (4)", "robot a: actuators deliver a fraction from t = 5 s"),
+    ]
+
+
+class _Lagging:
+    exact = False
+
+
+def test_sample_time_validity_visits_the_desired_and_the_coordinated_operating_points(monkeypatch):
+    import toolkit.verify.sampling_fleet as sf
+    from toolkit.verify.safety import sample_time_validity
+
+    seen = {}
+
+    def spy(ctrl, names, t, v, w, T, source):
+        seen.update(t=t, v=v, w=w, T=T, source=source, names=names)
+        return "report"
+
+    setup = _crossing_at_half(True, start2=1.0, duration=30.0)
+    rep = analyse(setup, "feedback")
+    monkeypatch.setattr(sf, "fleet_sample_time", spy)
+    assert sample_time_validity(setup) == "report"
+    K, T = 750, 0.04
+    assert seen["source"] == "desired references" and seen["T"] == T and tuple(seen["names"]) == ("a", "b")
+    assert np.allclose(seen["t"], np.arange(K + 1) * T, rtol=0, atol=1e-12)
+    _, v, w, _, _, _ = setup.references.desired(np.arange(K + 1) * T)
+    assert np.array_equal(seen["v"], v) and np.array_equal(seen["w"], w)
+    assert sample_time_validity(setup, rep.dry) == "report"
+    assert seen["source"] == "desired and coordinated (dry run) references"
+    assert seen["t"].shape == (2 * K + 1,) and np.allclose(seen["t"][K + 1 :], np.arange(K) * T, atol=1e-12)
+    # Coordinated: (P v_des, P omega_des) at the dry run's clocks; b is at rest (0) before its start at 1 s.
+    vc = seen["v"][K + 1 :]
+    _, v_prof, _ = setup.references.profile_at(rep.dry.tau[:K])
+    started = np.arange(K)[:, None] * T >= np.array([0.0, 1.0])[None, :]
+    assert np.allclose(vc, np.where(started, v_prof * rep.dry.rates, 0.0), rtol=0, atol=1e-15)
+    assert np.all(vc[: int(1.0 / T), 1] == 0.0) and vc[int(1.0 / T) + 5, 1] > 0
+    assert np.all(seen["w"][K + 1 :] == 0.0)  # straight lanes
+    assert rep.dry.rates.min() < 0.05  # the dry run's penalty did act (the coordinated points are not the desired)
