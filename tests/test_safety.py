@@ -630,3 +630,109 @@ def test_sample_time_validity_visits_the_desired_and_the_coordinated_operating_p
     assert np.all(vc[: int(1.0 / T), 1] == 0.0) and vc[int(1.0 / T) + 5, 1] > 0
     assert np.all(seen["w"][K + 1 :] == 0.0)  # straight lanes
     assert rep.dry.rates.min() < 0.05  # the dry run's penalty did act (the coordinated points are not the desired)
+
+
+def _gap_at_D(setup):
+    """The lane gap g (a float) at which the between-sample bound g - (v_a + v_b) T / 2 is D exactly."""
+    from toolkit.verify.safety import between_samples
+
+    v = [float(np.max(r.profile.v)) for r in setup.references.robots]
+    c, D = float(between_samples(v[0], v[1], 0.04)), 0.07
+    g = D + c / 2
+    for _ in range(64):  # a few ulps away at most
+        lb = 0.5 * ((g + g) - c)
+        if lb == D:
+            return g
+        g = np.nextafter(g, np.inf if lb < D else -np.inf)
+    raise AssertionError("no float gap with the bound exactly D")
+
+
+def test_references_exactly_D_apart_between_samples_touch_and_one_ulp_closer_collide():
+    # Zero initial error (rho = 0): the margin is the bound minus D. At the gap where the bound is D exactly the
+    # margin is 0 (no hazard); one ulp closer the references collide. With tubes (rho > 0) the same gap is a
+    # contact, not a collision: the centres are not closer than D.
+    base = _lanes(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((-1.0, 0.5, 0.0), [Line(2.0)]), coordination=False)
+    g = _gap_at_D(base)
+    exact = replace(base, initial_pose=base.references.start_poses())
+
+    def at(gap, setup):
+        p2 = Path((-1.0, gap, 0.0), [Line(2.0)])
+        refs = FleetReferences([setup.references.robots[0], replace(setup.references.robots[1], path=p2)])
+        x0, y0, th0 = refs.start_poses()
+        dx, dy, dth = (np.asarray(a) - np.asarray(b) for a, b in zip(setup.initial_pose, base.references.start_poses()))
+        return analyse(replace(setup, references=refs, initial_pose=(x0 + dx, y0 + dy, th0 + dth)), "feedback")
+
+    touch = at(g, exact)
+    assert touch.rho.sum() == 0.0 and touch.smallest_margin["margin"] == 0.0
+    assert not [h for h in touch.hazards if h.kind in (HazardKind.COLLISION, HazardKind.CONTACT)]
+    hit = at(float(np.nextafter(g, 0.0)), exact)
+    assert hit.smallest_margin["margin"] == 0.0  # -1 ulp, reported to 1e-9 m
+    assert [h.kind for h in hit.hazards if h.kind in (HazardKind.COLLISION, HazardKind.CONTACT)] == [
+        HazardKind.COLLISION
+    ]
+    tubes = at(g, base)
+    assert tubes.smallest_margin["margin"] == pytest.approx(-float(tubes.rho.sum()), abs=1e-9)
+    assert [h.kind for h in tubes.hazards if h.kind in (HazardKind.COLLISION, HazardKind.CONTACT)] == [
+        HazardKind.CONTACT
+    ]
+
+
+def test_the_reported_margin_and_place_are_rounded_to_1e_9_m_and_1e_6():
+    setup = _crossing_at_half()
+    rep = analyse(setup, "feedback")
+    v, T = 0.05, 0.04
+    exact = (math.sqrt(2) - 2) * v * T / 2 - 0.07 - float(rep.rho.sum())
+    assert rep.smallest_margin["margin"] == round(exact, 9)
+    t_k = rep.smallest_margin["time"]
+    _, _, _, x, y, _ = setup.references.desired(np.array([t_k]))
+    mid = [round(float(0.5 * (x[0, 0] + x[0, 1])), 6), round(float(0.5 * (y[0, 0] + y[0, 1])), 6)]
+    assert rep.smallest_margin["where"] == mid and mid[0] != round(float(0.5 * (x[0, 0] + x[0, 1])), 7)
+
+
+def test_a_contact_is_dated_at_the_first_negative_margin_of_the_coordinated_references():
+    # Feedback coordination on the crossing: a slows down, so the references never come within D; the tubes
+    # (2.9 cm) still overlap for a while. The contact is dated at the first sample whose bound is below
+    # D + rho_a + rho_b.
+    setup = _crossing_at_half(True)
+    rep = analyse(setup, "feedback")
+    (c,) = [h for h in rep.hazards if h.kind is HazardKind.CONTACT]
+    x, y, _ = (
+        np.column_stack(z) for z in zip(*(r.path.pose(rep.dry.s[:, k]) for k, r in enumerate(setup.references.robots)))
+    )
+    d = np.hypot(x[:, 0] - x[:, 1], y[:, 0] - y[:, 1])
+    lb = 0.5 * (d[:-1] + d[1:] - 0.04 * 0.05 * (rep.dry.rates[:, 0] + rep.dry.rates[:, 1]))
+    need = 0.07 + float(rep.rho.sum())
+    k = int(np.argmax(np.minimum(d[:-1], lb) < need))
+    assert k > 0 and c.time == pytest.approx(k * 0.04, abs=1e-9) and d.min() > 0.07
+    assert rep.smallest_margin["margin"] == pytest.approx(float(np.min(np.minimum(d[:-1], lb)) - need), abs=1e-9)
+    assert rep.verdict is Verdict.FAILS and rep.reasons == ()
+    # With exact initial poses (no tubes) the same coordinated crossing holds; the penalties engaged, so it is evidence.
+    exact = analyse(replace(setup, initial_pose=setup.references.start_poses()), "feedback")
+    assert exact.verdict is Verdict.HOLDS and exact.smallest_margin["margin"] > 0
+    assert exact.reasons[0].startswith("holds, not certified: feedback coordination acts on measured poses")
+    assert "the dry run under perfect tracking is evidence, not a proof" in exact.reasons[0]
+
+
+def test_far_apart_lanes_report_no_pair_no_wait_and_the_certificates_statement():
+    pl = analyse(_two_robots(1.0), "planned")
+    assert pl.smallest_margin == {"margin": None, "robots": [], "time": None, "where": None}
+    assert pl.waits == {} and pl.verdict is Verdict.CERTIFIED and pl.hazards == ()
+    (why,) = pl.reasons
+    for claim in (
+        "certified: the planned references are fixed before the run, Theorem 1's hypotheses hold on ",
+        "them, and every pair keeps |p_ref,i - p_ref,j| >= D + rho_i + rho_j (between samples too); ",
+        "by (20) V_i(t) <= V_i(0), so the continuous-time loop is collision-free. The sampled-data ",
+        "loop at T is not covered by Theorem 1: measure max_t V_i(t) - V_i(0) after the run.",
+    ):
+        assert claim in why
+
+
+def test_an_unbreakable_tie_is_a_note_at_the_time_of_the_decision():
+    rep = analyse(_pair(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((1.0, 0.0, math.pi), [Line(2.0)])), "feedback")
+    ties = [d for d in rep.dry.decisions if "tie" in d[3]]
+    notes = [h for h in rep.hazards if h.kind is HazardKind.TIE]
+    assert len(ties) == len(notes) == 1 and len(rep.dry.decisions) >= 1
+    (tt, lo, hi, rule), (h,) = ties[0], notes
+    assert h.robots == (lo, hi) and h.time == tt and not h.blocking and h.where is None
+    assert h.detail == f"the rules cannot rank them: {rule}" and rule == "tie broken by file order"
+    assert h.remedy == "explicit priorities or coordination.tie_break"
