@@ -105,3 +105,116 @@ def test_the_search_stops_at_the_bound():
 
     _, rep = improve_order(ds, [True] * 3, evaluate, lambda t: True, bound=16.0)
     assert rep.evaluations == 1 and len(calls) == 1 and rep.makespan == 16.0
+
+
+# ---------------------------------------------------------------- issue 22: every term of the search
+def test_the_score_counts_only_robots_that_finish():
+    from toolkit.fleet.ordering import _score
+
+    assert _score(np.array([3.0, np.inf, 5.0, 1.0])) == (5.0, 9.0, 1)
+    assert _score(np.array([np.inf, np.inf])) == (0.0, 0.0, 2)  # nobody finishes: the same in every order
+    s = _score(np.array([2.5]))
+    assert s == (2.5, 2.5, 0) and type(s[0]) is float and type(s[1]) is float and type(s[2]) is int
+
+
+def test_better_is_lexicographic_with_the_tolerance_on_both_sides():
+    from toolkit.fleet.ordering import _better
+
+    tol = 1e-3
+    # Fewer robots that never finish wins whatever the times.
+    assert _better((100.0, 100.0, 0), (1.0, 1.0, 1), tol) and not _better((1.0, 1.0, 1), (100.0, 100.0, 0), tol)
+    # A makespan shorter by more than tol wins; by exactly tol it is a tie, decided by the sum.
+    assert _better((9.0, 50.0, 0), (10.0, 1.0, 0), tol)
+    assert _better((10.0 - 2 * tol, 50.0, 0), (10.0, 1.0, 0), tol)
+    assert not _better((10.0 - tol / 2, 50.0, 0), (10.0, 1.0, 0), tol)
+    assert not _better((10.0, 1.0, 0), (10.0 - 2 * tol, 50.0, 0), tol)
+    # Equal makespans (within tol, either side): a smaller sum by more than tol wins.
+    assert _better((10.0, 5.0, 0), (10.0, 6.0, 0), tol)
+    assert _better((10.0 + tol / 2, 5.0, 0), (10.0, 6.0, 0), tol)
+    assert _better((10.0 - tol / 2, 5.0, 0), (10.0, 6.0, 0), tol)
+    assert not _better((10.0, 6.0 - tol / 2, 0), (10.0, 6.0, 0), tol)
+    assert not _better((10.0, 6.0, 0), (10.0, 6.0, 0), tol)
+    assert not _better((10.0 + 2 * tol, 5.0, 0), (10.0, 6.0, 0), tol)
+    # The default tolerance is 1e-9 s.
+    assert _better((10.0 - 2e-9, 6.0, 0), (10.0, 6.0, 0)) and not _better((10.0 - 5e-10, 6.0, 0), (10.0, 6.0, 0))
+    assert _better((10.0, 6.0 - 2e-9, 0), (10.0, 6.0, 0)) and not _better((10.0, 6.0 - 5e-10, 0), (10.0, 6.0, 0))
+    assert _better((10.0 + 5e-10, 5.0, 0), (10.0, 6.0, 0)) and not _better((10.0 + 2e-9, 5.0, 0), (10.0, 6.0, 0))
+
+
+def _trace(delays, n=4):
+    """The closed-form fleet of _finish_of, recording the decisions of every evaluation."""
+    seen = []
+
+    def evaluate(ds):
+        seen.append(tuple((d.hi, d.lo) for d in ds))
+        f = np.full(n, 10.0)
+        for q, d in enumerate(ds):
+            f[d.lo] += delays[q]
+        return f
+
+    return evaluate, seen
+
+
+def test_the_last_robot_first_goes_through_all_its_zones_in_one_move_and_the_report_counts_it():
+    # Robot 1 waits in three zones (10 + 6 = 16 s); the others finish at 10 s. The first move reverses all three
+    # at once: 1 finishes at 10 s, 0, 2 and 3 at 13, 12, 11 s: makespan 13 s, one flip. The next moves (robot 0
+    # is last now, its zone first) would each put robot 1 back behind: no improvement, and the budget ends.
+    ds = (_D(0, 1), _D(2, 1), _D(3, 1))
+    evaluate, seen = _trace([3.0, 2.0, 1.0])
+    out, rep = improve_order(ds, [True] * 3, evaluate, lambda t: True, max_evals=8)
+    assert seen[0] == ((0, 1), (2, 1), (3, 1)) and seen[1] == ((1, 0), (1, 2), (1, 3))
+    assert [(d.hi, d.lo) for d in out] == [(1, 0), (1, 2), (1, 3)]
+    assert all(d.rule == "rule; reversed for a shorter makespan" for d in out)
+    # Then single flips, the zone where the last robot (0, at 13 s) waits first, then the others in order.
+    assert seen[2:] == [((0, 1), (1, 2), (1, 3)), ((1, 0), (2, 1), (1, 3)), ((1, 0), (1, 2), (3, 1))]
+    assert rep == type(rep)(evaluations=5, flips=1, makespan_rules=16.0, makespan=13.0)
+
+
+def test_single_flips_start_with_the_zones_where_the_last_robot_waits():
+    # Robot 2 finishes last (10 + 5) and waits in zone 1 only (a single zone: no combined move); zone 0 is robot 3's.
+    ds = (_D(0, 3), _D(0, 2), _D(1, 0))
+    evaluate, seen = _trace([1.0, 5.0, 0.5])
+    out, rep = improve_order(ds, [True] * 3, evaluate, lambda t: True, max_evals=2)
+    assert seen == [((0, 3), (0, 2), (1, 0)), ((0, 3), (2, 0), (1, 0))]
+    # That flip makes robot 0 wait 5 + 0.5 s (15.5 s > 15 s): not kept.
+    assert rep.evaluations == 2 and rep.flips == 0 and rep.makespan_rules == rep.makespan == 15.0 and out == ds
+
+
+def test_a_rejected_cyclic_trial_costs_no_evaluation_and_no_candidates_means_one():
+    ds = (_D(0, 1), _D(2, 1), _D(3, 1))
+    evaluate, seen = _trace([3.0, 2.0, 1.0])
+    out, rep = improve_order(ds, [True] * 3, evaluate, lambda t: False, max_evals=8)
+    assert out == ds and rep.evaluations == 1 and rep.flips == 0 and len(seen) == 1
+    assert rep.makespan == rep.makespan_rules == 16.0
+    evaluate, seen = _trace([3.0, 2.0, 1.0])
+    out, rep = improve_order(ds, [False] * 3, evaluate, lambda t: True)
+    assert out == ds and rep.evaluations == 1 and len(seen) == 1
+
+
+def test_a_robot_that_never_finishes_is_not_the_last_one_and_nan_means_never():
+    # Robot 3 never finishes (NaN): it is not "the last robot"; robot 1 is (10 + 3 + 2), and the search helps it.
+    ds = (_D(0, 1), _D(2, 1))
+
+    def evaluate(d):
+        f = np.array([10.0, 10.0, 10.0, np.nan])
+        for q, z in enumerate(d):
+            f[z.lo] += (3.0, 2.0)[q]
+        return f
+
+    out, rep = improve_order(ds, [True, True], evaluate, lambda t: True, max_evals=2)
+    assert [(d.hi, d.lo) for d in out] == [(1, 0), (1, 2)]
+    assert rep.makespan_rules == 15.0 and rep.makespan == 13.0 and rep.flips == 1
+
+
+def test_the_budget_includes_the_rules_own_evaluation():
+    ds = (_D(0, 1), _D(2, 1), _D(3, 1))
+    for m in (1, 2, 3):
+        evaluate, seen = _trace([3.0, 2.0, 1.0])
+        _, rep = improve_order(ds, [True] * 3, evaluate, lambda t: True, max_evals=m)
+        assert rep.evaluations == len(seen) == m
+    # The default budget is 8 evaluations.
+    evaluate, seen = _trace(np.linspace(0.1, 1.2, 12))
+    rng = np.random.default_rng(0)
+    many = tuple(_D(*rng.choice(4, 2, replace=False)) for _ in range(12))
+    _, rep = improve_order(many, [True] * 12, evaluate, lambda t: True)
+    assert rep.evaluations == len(seen) == 8
