@@ -422,8 +422,10 @@ def test_finish_times_are_the_first_sample_at_or_after_each_profile_ends():
         k = int(round(rep.finish_time[nm] / T))
         assert rep.dry.tau[k, r] >= dur[r] - 1e-9 > rep.dry.tau[k - 1, r]
     assert "never engages the penalties" in rep.reasons[0] and rep.verdict is Verdict.HOLDS
-    short = analyse(replace(setup, duration=45.0), "feedback")
+    # Cut 0.4 s before b's reference ends: b has not finished (its clock is 0.4 s short, not within 1e-9 s).
+    short = analyse(replace(setup, duration=50.6), "feedback")
     assert short.finish_time["a"] == rep.finish_time["a"] and short.finish_time["b"] is None
+    assert rep.waits == {} and short.waits == {}
 
 
 def test_tube_excursion_is_the_largest_lyapunov_value_over_the_recorded_errors_minus_V0():
@@ -522,7 +524,7 @@ def test_a_declared_stop_predicts_a_deadlock_for_the_lower_robot_and_a_collision
     # deadlock, not blocking); the predictions of the feedback rules are not added (the plan holds b instead).
     pl = analyse(_crossing_at_half(True, faults=_stop(0, 19.5)), "planned")
     (inc,) = [x for x in pl.hazards if x.robots == ("a",)]
-    assert inc.kind is HazardKind.INCOMPLETE and not inc.blocking and inc.time == 19.5
+    assert inc.kind is HazardKind.INCOMPLETE and inc.blocking is False and inc.time == 19.5
     assert inc.detail.startswith("stops for good") and pl.finish_time["a"] is None
     assert not [x for x in pl.hazards if x.detail.startswith("predicted")]
 
@@ -607,7 +609,7 @@ def test_sample_time_validity_visits_the_desired_and_the_coordinated_operating_p
     seen = {}
 
     def spy(ctrl, names, t, v, w, T, source):
-        seen.update(t=t, v=v, w=w, T=T, source=source, names=names)
+        seen.update(ctrl=ctrl, t=t, v=v, w=w, T=T, source=source, names=names)
         return "report"
 
     setup = _crossing_at_half(True, start2=1.0, duration=30.0)
@@ -616,6 +618,7 @@ def test_sample_time_validity_visits_the_desired_and_the_coordinated_operating_p
     assert sample_time_validity(setup) == "report"
     K, T = 750, 0.04
     assert seen["source"] == "desired references" and seen["T"] == T and tuple(seen["names"]) == ("a", "b")
+    assert seen["ctrl"] is setup.controller
     assert np.allclose(seen["t"], np.arange(K + 1) * T, rtol=0, atol=1e-12)
     _, v, w, _, _, _ = setup.references.desired(np.arange(K + 1) * T)
     assert np.array_equal(seen["v"], v) and np.array_equal(seen["w"], w)
@@ -733,6 +736,96 @@ def test_an_unbreakable_tie_is_a_note_at_the_time_of_the_decision():
     notes = [h for h in rep.hazards if h.kind is HazardKind.TIE]
     assert len(ties) == len(notes) == 1 and len(rep.dry.decisions) >= 1
     (tt, lo, hi, rule), (h,) = ties[0], notes
-    assert h.robots == (lo, hi) and h.time == tt and not h.blocking and h.where is None
+    assert h.robots == (lo, hi) and h.time == tt and h.blocking is False and h.where is None
     assert h.detail == f"the rules cannot rank them: {rule}" and rule == "tie broken by file order"
     assert h.remedy == "explicit priorities or coordination.tie_break"
+
+
+def test_the_report_names_its_method_its_reference_sets_and_its_own_duration():
+    import time
+
+    setup = _crossing_at_half(True)
+    t0 = time.perf_counter()
+    rep = analyse(setup)  # feedback by default
+    wall = time.perf_counter() - t0
+    assert rep.method == "feedback" and 0.0 < rep.seconds <= wall
+    assert rep.desired.label == "desired references"
+    assert rep.coordinated.label == "coordinated references (feedback dry run)"
+    assert "desired and coordinated (dry run) references" in rep.sample_time["lines"][0]
+    assert analyse(_crossing_at_half(False)).method == "no"  # no coordination: neither method
+
+
+def test_times_are_reported_to_the_microsecond():
+    # T = 1/35 s: sample instants have more than 6 decimals, and every reported time is rounded to 1e-6 s.
+    setup = replace(_crossing_at_half(), sample_time=1.0 / 35.0)
+    rep = analyse(setup, "feedback")
+    t = rep.dry.t
+    k = int(round(rep.smallest_margin["time"] * 35))
+    assert rep.smallest_margin["time"] == round(float(t[k]), 6) != round(float(t[k]), 7)
+    for nm in "ab":
+        k = int(round(rep.finish_time[nm] * 35))
+        assert rep.finish_time[nm] == round(float(t[k]), 6) != round(float(t[k]), 7)
+    side = replace(
+        _lanes(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((-1.0, 0.09, 0.0), [Line(2.0)])), sample_time=1.0 / 35.0
+    )
+    spans = analyse(side, "feedback").waits["b"]
+    a, b = spans[0][1], spans[-1][0]
+    ka, kb = int(round(a * 35)), int(round(b * 35))
+    assert (a, b) == (round(ka / 35, 6), round(kb / 35, 6)) and round(ka / 35, 7) != a and round(kb / 35, 7) != b
+
+
+def test_a_robot_parked_on_a_lane_leaves_the_other_held_at_its_hold_point_and_a_late_one_gets_a_duration():
+    # 06: A parks on B's lane and B is held for good at its hold point. Cut at 20 s, A is also late: the suggested
+    # duration covers A's planned finish (B never finishes: it does not count).
+    sc = _redteam("06_same_lane_overtake_blocked.yaml")
+    rep = analyse(sc.setup(duration=20.0), "planned")
+    fin = float(rep.plan.finish_time[0])
+    assert np.isfinite(fin) and rep.plan.held_for_good == (1,)
+    assert rep.suggested_duration == math.ceil(fin + 2.0)
+    (dl,) = [h for h in rep.blocking if h.kind is HazardKind.DEADLOCK]
+    assert dl.robots == ("B",) and dl.detail == "held at its hold point for good (waits for robot A)"
+    assert dl.remedy == "move the depot or the stopped robot off the lane, or another route"
+    s_end = float(rep.dry.s[-1, 1])
+    x, y, _ = sc.setup().references.robots[1].path.pose(np.array([s_end]))
+    assert dl.where == pytest.approx((float(x[0]), float(y[0])), abs=1e-12) and dl.time == 20.0
+    (inc,) = [h for h in rep.blocking if h.kind is HazardKind.INCOMPLETE]
+    assert inc.robots == ("A",) and inc.remedy == f"a duration of at least {rep.suggested_duration:g} s"
+
+
+def test_a_robot_held_behind_a_stopped_one_is_deadlocked_in_feedback():
+    # The east-bound robot b yields at the crossing to the north-bound a; a is declared stopped at 20 s. At the
+    # end (20.4 s) b is held waiting for a robot that cannot move (not finished, but stopped): a deadlock.
+    setup = _lanes(
+        Path((0.5, -0.5, math.pi / 2), [Line(2.0)]),
+        Path((-0.5, 0.5, 0.0), [Line(2.0)]),
+        duration=20.4,
+        faults=_stop(0, 20.0),
+    )
+    rep = analyse(setup, "feedback")
+    assert rep.finish_time == {"a": None, "b": None} and rep.waits["b"][-1][1] == pytest.approx(20.4)
+    (dl,) = [h for h in rep.blocking if h.kind is HazardKind.DEADLOCK and h.robots == ("b",)]
+    assert dl.detail == "held by the penalty for good (waits for robot a)"
+    assert dl.where == pytest.approx((-0.5 + float(rep.dry.s[-1, 1]), 0.5), abs=1e-12)
+    (st,) = [h for h in rep.hazards if h.robots == ("a",) and h.kind is HazardKind.INCOMPLETE]
+    assert st.blocking is False and st.time == 20.0
+    # Without the stop, a still moves at the end: b is only late.
+    free = analyse(replace(setup, faults=None), "feedback")
+    assert [h.kind for h in free.blocking if h.robots == ("b",)] == [HazardKind.INCOMPLETE]
+
+
+def test_voided_hypotheses_are_all_named_in_the_planned_reason_and_never_in_the_feedback_one():
+    from toolkit.fleet.sensing import CameraSensor
+
+    setup = replace(_two_robots(1.0), sensor=CameraSensor(position_noise=0.01), actuator=_Lagging())
+    pl = analyse(setup, "planned")
+    assert pl.verdict is Verdict.HOLDS
+    assert pl.reasons[0] == (
+        "holds, not certified: the certificate assumes exact pose measurement (18), (20) (voided by sensing noise or "
+        "latency of every robot); the commanded input is the applied one (4) (voided by the actuator model of every "
+        "robot). The planned references keep every margin positive, but the proof does not cover this run"
+    )
+    fb = analyse(setup, "feedback")
+    assert fb.verdict is Verdict.HOLDS and fb.reasons[0].startswith("holds, not certified: the dry run never engages")
+    assert (
+        "positive, but the run's references are not fixed before it (use coordination.method: planned)" in fb.reasons[0]
+    )
