@@ -333,6 +333,7 @@ def _held_at(rep, name, t):
     return bool(rep.dry.rates[k, list(rep.names).index(name)] < HELD)
 
 
+@pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_the_held_robot_named_in_a_hazard_is_the_one_whose_clock_is_held_and_the_remedy_fits_the_mode():
     head_on = analyse(_pair(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((1.0, 0.0, math.pi), [Line(2.0)])), "feedback")
     (hit,) = [h for h in head_on.blocking if h.kind is HazardKind.COLLISION]
@@ -363,6 +364,7 @@ def test_the_held_robot_named_in_a_hazard_is_the_one_whose_clock_is_held_and_the
     assert set(dl.robots) == {"a", "b"} and "each waits for the next" in dl.detail and dl.time == 60.0
 
 
+@pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_a_robot_held_for_good_behind_a_finished_one_is_a_deadlock_where_its_reference_stops():
     side = _lanes(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((-1.0, 0.09, 0.0), [Line(2.0)]))
     rep = analyse(side, "feedback")
@@ -396,6 +398,7 @@ def test_a_robot_held_at_the_end_by_a_moving_one_is_incomplete_not_deadlocked():
     assert kinds[("a",)].time == pytest.approx(20.4) and kinds[("a",)].remedy == "a longer duration"
 
 
+@pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_an_incomplete_robot_reports_its_reference_at_the_end_in_closed_form():
     # Uncoordinated b: s(t) = 0.025 + 0.05 (t - 1) after the 1 s ramp: 1.475 m of 2 m at 30 s.
     fb = analyse(_crossing_at_half(True, duration=30.0), "feedback")
@@ -411,6 +414,7 @@ def test_an_incomplete_robot_reports_its_reference_at_the_end_in_closed_form():
         assert h.kind is HazardKind.INCOMPLETE and h.remedy == f"a duration of at least {T_end:g} s"
 
 
+@pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_finish_times_are_the_first_sample_at_or_after_each_profile_ends():
     setup = _lanes(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((-1.0, 1.0, 0.0), [Line(2.0)]), start2=10.0)
     rep = analyse(setup, "feedback")
@@ -507,6 +511,7 @@ def _stop(robot, at, n=2, *more):
     return FaultSchedule(n, (Fault(robot, "stop", at), *more))
 
 
+@pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_a_declared_stop_predicts_a_deadlock_for_the_lower_robot_and_a_collision_for_the_higher():
     from toolkit.verify.safety import _fault_hazards
 
@@ -548,6 +553,7 @@ def test_fault_windows_span_two_samples_either_side_of_a_stop_or_slow_down():
     assert _fault_windows(_crossing_at_half(), 0.25) == {}
 
 
+@pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_a_slow_down_voids_the_coordinated_jump_inside_its_window_only():
     # 21: A's plan follows its declared slow-down (7 s to 22 s): the coordinated references jump there, and the
     # jump is said to be voided (verdict holds, the hypothesis named), not a hazard.
@@ -692,6 +698,7 @@ def test_the_reported_margin_and_place_are_rounded_to_1e_9_m_and_1e_6():
     assert rep.smallest_margin["where"] == mid and mid[0] != round(float(0.5 * (x[0, 0] + x[0, 1])), 7)
 
 
+@pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_a_contact_is_dated_at_the_first_negative_margin_of_the_coordinated_references():
     # Feedback coordination on the crossing: a slows down, so the references never come within D; the tubes
     # (2.9 cm) still overlap for a while. The contact is dated at the first sample whose bound is below
@@ -730,6 +737,7 @@ def test_far_apart_lanes_report_no_pair_no_wait_and_the_certificates_statement()
         assert claim in why
 
 
+@pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_an_unbreakable_tie_is_a_note_at_the_time_of_the_decision():
     rep = analyse(_pair(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((1.0, 0.0, math.pi), [Line(2.0)])), "feedback")
     ties = [d for d in rep.dry.decisions if "tie" in d[3]]
@@ -741,6 +749,7 @@ def test_an_unbreakable_tie_is_a_note_at_the_time_of_the_decision():
     assert h.remedy == "explicit priorities or coordination.tie_break"
 
 
+@pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_the_report_names_its_method_its_reference_sets_and_its_own_duration():
     import time
 
@@ -755,6 +764,7 @@ def test_the_report_names_its_method_its_reference_sets_and_its_own_duration():
     assert analyse(_crossing_at_half(False)).method == "no"  # no coordination: neither method
 
 
+@pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_times_are_reported_to_the_microsecond():
     # T = 1/35 s: sample instants have more than 6 decimals, and every reported time is rounded to 1e-6 s.
     setup = replace(_crossing_at_half(), sample_time=1.0 / 35.0)
@@ -774,6 +784,7 @@ def test_times_are_reported_to_the_microsecond():
     assert (a, b) == (round(ka / 35, 6), round(kb / 35, 6)) and round(ka / 35, 7) != a and round(kb / 35, 7) != b
 
 
+@pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_a_robot_parked_on_a_lane_leaves_the_other_held_at_its_hold_point_and_a_late_one_gets_a_duration():
     # 06: A parks on B's lane and B is held for good at its hold point. Cut at 20 s, A is also late: the suggested
     # duration covers A's planned finish (B never finishes: it does not count).
@@ -792,6 +803,7 @@ def test_a_robot_parked_on_a_lane_leaves_the_other_held_at_its_hold_point_and_a_
     assert inc.robots == ("A",) and inc.remedy == f"a duration of at least {rep.suggested_duration:g} s"
 
 
+@pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_a_robot_held_behind_a_stopped_one_is_deadlocked_in_feedback():
     # The east-bound robot b yields at the crossing to the north-bound a; a is declared stopped at 20 s. At the
     # end (20.4 s) b is held waiting for a robot that cannot move (not finished, but stopped): a deadlock.
@@ -813,6 +825,7 @@ def test_a_robot_held_behind_a_stopped_one_is_deadlocked_in_feedback():
     assert [h.kind for h in free.blocking if h.robots == ("b",)] == [HazardKind.INCOMPLETE]
 
 
+@pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_voided_hypotheses_are_all_named_in_the_planned_reason_and_never_in_the_feedback_one():
     from toolkit.fleet.sensing import CameraSensor
 
