@@ -842,3 +842,29 @@ def test_voided_hypotheses_are_all_named_in_the_planned_reason_and_never_in_the_
     assert (
         "positive, but the run's references are not fixed before it (use coordination.method: planned)" in fb.reasons[0]
     )
+
+
+def test_a_robot_that_starts_at_speed_at_t_0_has_no_jump_in_its_coordinated_references(monkeypatch):
+    # v_start = v_max: the reference moves from the first instant. At t = 0 the robot has started (t >= start),
+    # so v_ref(0) = v_start: no step from rest, no broken continuity, and (v_start, 0) is a visited operating point.
+    import toolkit.verify.sampling_fleet as sf
+    from toolkit.verify.safety import sample_time_validity
+
+    fast = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05, v_start=0.05)
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
+    p1, p2 = Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((-1.0, 1.0, 0.0), [Line(2.0)])
+    refs = FleetReferences(
+        [
+            RobotReference("a", p1, plan_profile(p1, fast, solver="sweep")),
+            RobotReference("b", p2, plan_profile(p2, lim, solver="sweep")),
+        ]
+    )
+    setup = FleetSetup(refs, CTRL, 0.07, 0.04, 60.0, refs.start_poses(), gamma=0.1)
+    rep = analyse(setup, "feedback")
+    assert list(rep.coordinated.violations) == [] and rep.verdict is Verdict.HOLDS
+    assert rep.coordinated.robots[0].max_abs_v_ref == pytest.approx(0.05)
+    seen = {}
+    monkeypatch.setattr(sf, "fleet_sample_time", lambda *a, source: seen.update(v=a[3]))
+    sample_time_validity(setup, rep.dry)
+    K = rep.dry.rates.shape[0]
+    assert seen["v"][K + 1, 0] == pytest.approx(0.05)  # the coordinated point at t = 0
