@@ -178,6 +178,12 @@ def test_single_flips_start_with_the_zones_where_the_last_robot_waits():
     assert seen == [((0, 3), (0, 2), (1, 0)), ((0, 3), (2, 0), (1, 0))]
     # That flip makes robot 0 wait 5 + 0.5 s (15.5 s > 15 s): not kept.
     assert rep.evaluations == 2 and rep.flips == 0 and rep.makespan_rules == rep.makespan == 15.0 and out == ds
+    # With the default budget: zone 1, then 0 and 2 (each keeps the makespan and the sum of finishes): three trials,
+    # each move once, no improvement, the search ends.
+    evaluate, seen = _trace([1.0, 5.0, 0.5])
+    out, rep = improve_order(ds, [True] * 3, evaluate, lambda t: True)
+    assert seen[1:] == [((0, 3), (2, 0), (1, 0)), ((3, 0), (0, 2), (1, 0)), ((0, 3), (0, 2), (0, 1))]
+    assert rep.evaluations == 4 and rep.flips == 0 and out == ds
 
 
 def test_a_rejected_cyclic_trial_costs_no_evaluation_and_no_candidates_means_one():
@@ -218,3 +224,21 @@ def test_the_budget_includes_the_rules_own_evaluation():
     many = tuple(_D(*rng.choice(4, 2, replace=False)) for _ in range(12))
     _, rep = improve_order(many, [True] * 12, evaluate, lambda t: True)
     assert rep.evaluations == len(seen) == 8
+
+
+def test_a_cyclic_move_is_skipped_and_the_next_one_is_still_tried():
+    # Zone 1 may not be reversed (it would close a cycle): the combined move is skipped, the single flip of zone 0
+    # is then taken (robot 1: 16 -> 13 s); no later flip improves on 13 s.
+    ds = (_D(0, 1), _D(2, 1), _D(3, 1))
+    evaluate, seen = _trace([3.0, 2.0, 1.0])
+    out, rep = improve_order(ds, [True] * 3, evaluate, lambda t: t[1].hi == 2)
+    assert [(d.hi, d.lo) for d in out] == [(1, 0), (2, 1), (3, 1)]
+    assert seen[1] == ((1, 0), (2, 1), (3, 1)) and all(z[1] == (2, 1) for z in seen)
+    assert rep.flips == 1 and rep.makespan == 13.0 and rep.evaluations == len(seen)
+
+
+def test_an_order_search_report_without_a_search_has_no_makespans():
+    from toolkit.fleet.ordering import OrderSearch
+
+    r = OrderSearch()
+    assert r.evaluations == 0 and r.flips == 0 and np.isnan(r.makespan_rules) and np.isnan(r.makespan)
