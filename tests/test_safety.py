@@ -441,7 +441,7 @@ def test_tube_excursion_is_the_largest_lyapunov_value_over_the_recorded_errors_m
         return k_y / k_xy * (math.sqrt(1 + k_xy**2 * e**2) - 1) + th**2 / 2
 
     K = 4
-    e0 = np.array([0.0, 0.01, 0.03, 0.02])  # robot p: position error along the reference's heading (0 rad)
+    e0 = np.array([0.0, 0.01, 0.0312345678912, 0.02])  # robot p: position error along the reference's heading (0 rad)
     th1 = np.array([0.1, 0.2, -0.3, 0.0])  # robot q: heading error only
     x_ref = np.array([[0.0, 1.0]] * K) + np.arange(K)[:, None] * 0.01
     y_ref = np.array([[0.0, -1.0]] * K)
@@ -453,7 +453,7 @@ def test_tube_excursion_is_the_largest_lyapunov_value_over_the_recorded_errors_m
     res = SimpleNamespace(
         v=np.zeros((K, 2)), x=x, y=y, theta=th, x_ref=x_ref, y_ref=y_ref, theta_ref=th_ref, names=("p", "q")
     )
-    V0 = np.array([1.0 / 3.0, 0.01])
+    V0 = np.array([1.0 / 3.0, 0.01 / 3.0])
     rep = SimpleNamespace(V0=V0, rho=np.array([0.0123456789123, 0.2]))
     out = tube_excursion(res, CTRL, rep)
     ex = [max(V(e, 0.0) for e in e0) - V0[0], max(V(0.0, a) for a in th1) - V0[1]]
@@ -462,7 +462,7 @@ def test_tube_excursion_is_the_largest_lyapunov_value_over_the_recorded_errors_m
     )
     assert out["per_robot"] == {"p": round(ex[0], 12), "q": round(ex[1], 12)}  # reported to 1e-12
     assert out["max_over_fleet"] == round(max(ex), 12) and ex[1] > ex[0]
-    assert out["max_position_error"] == {"p": 0.03, "q": 0.0}
+    assert out["max_position_error"] == {"p": round(0.0312345678912, 9), "q": 0.0}
     assert out["rho"] == {"p": round(0.0123456789123, 9), "q": 0.2}
 
 
