@@ -348,6 +348,7 @@ def test_the_held_robot_named_in_a_hazard_is_the_one_whose_clock_is_held_and_the
     (c,) = [h for h in fb.blocking if h.kind is HazardKind.CONTACT]
     m = fb.smallest_margin["margin"]
     assert m < 0 and c.remedy.startswith(f"a margin of {-m:.4f} m more")
+    assert fb.plan is None and not [h for h in fb.hazards if h.kind is HazardKind.CONFLICT]  # no plan in feedback
     assert "coordination.method: planned" in c.remedy
     # Planned, the same lanes are an unplannable conflict (each depot on the other's lane) and the contact's remedy
     # is about the tubes and the depots; the robot named as held is held (by the plan) and the other is named too.
