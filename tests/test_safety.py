@@ -354,7 +354,10 @@ def test_the_held_robot_named_in_a_hazard_is_the_one_whose_clock_is_held_and_the
     # is about the tubes and the depots; the robot named as held is held (by the plan) and the other is named too.
     pl = analyse(side, "planned")
     (c,) = [h for h in pl.blocking if h.kind is HazardKind.CONTACT]
-    assert any(h.kind is HazardKind.CONFLICT and set(h.robots) == {"a", "b"} for h in pl.blocking)
+    (cf,) = [h for h in pl.blocking if h.kind is HazardKind.CONFLICT]
+    assert cf.robots == ("a", "b") and cf.time is None and cf.where is None
+    assert [(pl.names[a], pl.names[b], why) for a, b, why in pl.plan.conflicts] == [("a", "b", cf.detail)]
+    assert cf.remedy == "move a depot (start or end pose) off the other robot's lane"
     assert c.remedy == "smaller initial offsets (smaller tubes) or a depot off the other lane"
     held = [n for n in "ab" if f"robot {n} is held there" in c.detail]
     assert len(held) == 1 and _held_at(pl, held[0], c.time)
