@@ -872,3 +872,20 @@ def test_a_robot_that_starts_at_speed_at_t_0_has_no_jump_in_its_coordinated_refe
     sample_time_validity(setup, rep.dry)
     K = rep.dry.rates.shape[0]
     assert seen["v"][K + 1, 0] == pytest.approx(0.05)  # the coordinated point at t = 0
+
+
+@pytest.mark.slow  # issue 22 class 1: a planned dry run
+def test_a_voided_jump_of_one_robot_does_not_hide_the_broken_hypothesis_of_another():
+    # 21 with B starting at speed at 3 s: its coordinated references jump from rest (0.05 m/s in one sample,
+    # 1.25 m/s^2 > a_ref_max = 1), which no declared fault explains; A's jump inside its slow-down window is voided.
+    from toolkit.fleet.references import FleetReferences
+
+    setup = _redteam("21_slow_robot_crossing.yaml").setup()
+    a, b = setup.references.robots
+    fast = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05, v_start=0.05)
+    b = replace(b, profile=plan_profile(b.path, fast, solver="sweep"), start_time=3.0)
+    rep = analyse(replace(setup, references=FleetReferences([a, b])), "planned")
+    assert [v.robot for v in rep.coordinated.violations] == ["A", "B"]
+    coord = [h for h in rep.hazards if h.kind is HazardKind.HYPOTHESIS and "coordinated" in h.detail]
+    assert [(h.robots, h.time) for h in coord] == [(("B",), pytest.approx(3.0 - 0.04))]
+    assert rep.verdict is Verdict.FAILS
