@@ -889,3 +889,20 @@ def test_a_voided_jump_of_one_robot_does_not_hide_the_broken_hypothesis_of_anoth
     coord = [h for h in rep.hazards if h.kind is HazardKind.HYPOTHESIS and "coordinated" in h.detail]
     assert [(h.robots, h.time) for h in coord] == [(("B",), pytest.approx(3.0 - 0.04))]
     assert rep.verdict is Verdict.FAILS
+
+
+@pytest.mark.slow  # issue 22 class 1: two dry runs
+def test_a_clock_that_reaches_the_end_up_to_round_off_has_finished_at_that_sample():
+    # 2 m at a constant 0.05 m/s (starting and ending at speed): the profile lasts 40 s, i.e. 1000 samples of 0.04 s;
+    # the clock's sum of 1000 steps misses 40 s by round-off only (1e-12 s): finished at t = 40 s, not one sample later.
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05, v_start=0.05, v_end=0.05)
+    p1, p2 = Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((-1.0, 1.0, 0.0), [Line(2.0)])
+    refs = FleetReferences(
+        [RobotReference(n, p, plan_profile(p, lim, solver="sweep")) for n, p in (("a", p1), ("b", p2))]
+    )
+    assert np.allclose(refs.duration, 40.0, rtol=0, atol=1e-9)
+    for duration in (60.0, 40.0):  # the run may end exactly there
+        setup = FleetSetup(refs, CTRL, 0.07, 0.04, duration, refs.start_poses(), coordination=False)
+        rep = analyse(setup, "feedback")
+        assert rep.finish_time == {"a": 40.0, "b": 40.0}
+        assert not [h for h in rep.hazards if h.kind is HazardKind.INCOMPLETE]
