@@ -809,19 +809,19 @@ def test_a_robot_parked_on_a_lane_leaves_the_other_held_at_its_hold_point_and_a_
 
 @pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_a_robot_held_behind_a_stopped_one_is_deadlocked_in_feedback():
-    # The east-bound robot b yields at the crossing to the north-bound a; a is declared stopped at 20 s. At the
-    # end (20.4 s) b is held waiting for a robot that cannot move (not finished, but stopped): a deadlock.
-    setup = _lanes(
-        Path((0.5, -0.5, math.pi / 2), [Line(2.0)]),
-        Path((-0.5, 0.5, 0.0), [Line(2.0)]),
-        duration=20.4,
-        faults=_stop(0, 20.0),
-    )
+    # The crossing of the lanes x = 0.5 (a, northwards) and y = 0.5 (b, eastwards), turned by 30 degrees: b yields to
+    # a, which is declared stopped at 20 s. At the end (20.4 s) b is held waiting for a robot that cannot move (not
+    # finished, but stopped): a deadlock, placed where b's reference stops.
+    c, s = math.cos(math.radians(30.0)), math.sin(math.radians(30.0))
+    pa = Path((0.5 * c + 0.5 * s, 0.5 * s - 0.5 * c, math.radians(120.0)), [Line(2.0)])
+    pb = Path((-0.5 * c - 0.5 * s, 0.5 * c - 0.5 * s, math.radians(30.0)), [Line(2.0)])
+    setup = _lanes(pa, pb, duration=20.4, faults=_stop(0, 20.0))
     rep = analyse(setup, "feedback")
     assert rep.finish_time == {"a": None, "b": None} and rep.waits["b"][-1][1] == pytest.approx(20.4)
     (dl,) = [h for h in rep.blocking if h.kind is HazardKind.DEADLOCK and h.robots == ("b",)]
     assert dl.detail == "held by the penalty for good (waits for robot a)"
-    assert dl.where == pytest.approx((-0.5 + float(rep.dry.s[-1, 1]), 0.5), abs=1e-12)
+    x, y, _ = pb.pose(np.array([float(rep.dry.s[-1, 1])]))
+    assert dl.where == pytest.approx((float(x[0]), float(y[0])), abs=1e-12) and dl.time == pytest.approx(20.4)
     (st,) = [h for h in rep.hazards if h.robots == ("a",) and h.kind is HazardKind.INCOMPLETE]
     assert st.blocking is False and st.time == 20.0
     # Without the stop, a still moves at the end: b is only late.
