@@ -341,6 +341,7 @@ def test_the_held_robot_named_in_a_hazard_is_the_one_whose_clock_is_held_and_the
     other = "a" if held == "b" else "b"
     assert _held_at(head_on, held, hit.time) and not _held_at(head_on, other, hit.time)
     assert f"robot {held} is held there by the penalty inside robot {other}'s lane" in hit.detail
+    assert hit.detail.startswith("centres ")  # the hold is said after the distance
     assert f"coordination.method: planned, or a priority for robot {held} over the other" in hit.remedy
     # Feedback coordination on a lane 9 cm away: the tubes overlap from t = 0 (a contact, not a collision).
     side = _lanes(Path((-1.0, 0.0, 0.0), [Line(2.0)]), Path((-1.0, 0.09, 0.0), [Line(2.0)]))
@@ -362,7 +363,7 @@ def test_the_held_robot_named_in_a_hazard_is_the_one_whose_clock_is_held_and_the
     held = [n for n in "ab" if f"robot {n} is held there" in c.detail]
     assert len(held) == 1 and _held_at(pl, held[0], c.time)
     other = "b" if held[0] == "a" else "a"
-    assert f"inside robot {other}'s lane" in c.detail
+    assert f"inside robot {other}'s lane" in c.detail and c.detail.startswith("reference gap ")
     # Both held by the plan for good: a wait-for cycle, one deadlock hazard naming both.
     (dl,) = [h for h in pl.blocking if h.kind is HazardKind.DEADLOCK]
     assert set(dl.robots) == {"a", "b"} and "each waits for the next" in dl.detail and dl.time == 60.0
@@ -723,8 +724,11 @@ def test_a_contact_is_dated_at_the_first_negative_margin_of_the_coordinated_refe
     # With exact initial poses (no tubes) the same coordinated crossing holds; the penalties engaged, so it is evidence.
     exact = analyse(replace(setup, initial_pose=setup.references.start_poses()), "feedback")
     assert exact.verdict is Verdict.HOLDS and exact.smallest_margin["margin"] > 0
-    assert exact.reasons[0].startswith("holds, not certified: feedback coordination acts on measured poses")
-    assert "the dry run under perfect tracking is evidence, not a proof" in exact.reasons[0]
+    assert exact.reasons == (
+        "holds, not certified: feedback coordination acts on measured poses, so the coordinated references depend on "
+        "the tracking errors; the dry run under perfect tracking is evidence, not a proof (coordination.method: "
+        "planned can be certified)",
+    )
 
 
 def test_far_apart_lanes_report_no_pair_no_wait_and_the_certificates_statement():
@@ -842,9 +846,9 @@ def test_voided_hypotheses_are_all_named_in_the_planned_reason_and_never_in_the_
         "robot). The planned references keep every margin positive, but the proof does not cover this run"
     )
     fb = analyse(setup, "feedback")
-    assert fb.verdict is Verdict.HOLDS and fb.reasons[0].startswith("holds, not certified: the dry run never engages")
-    assert (
-        "positive, but the run's references are not fixed before it (use coordination.method: planned)" in fb.reasons[0]
+    assert fb.verdict is Verdict.HOLDS and fb.reasons == (
+        "holds, not certified: the dry run never engages the penalties and keeps every pair outside the tubes; the "
+        "margin is positive, but the run's references are not fixed before it (use coordination.method: planned)",
     )
 
 
