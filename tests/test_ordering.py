@@ -242,3 +242,16 @@ def test_an_order_search_report_without_a_search_has_no_makespans():
 
     r = OrderSearch()
     assert r.evaluations == 0 and r.flips == 0 and np.isnan(r.makespan_rules) and np.isnan(r.makespan)
+
+
+def test_better_at_exactly_the_tolerance():
+    # tol = 0.5 and the times are exact binary fractions: the comparisons meet their limits exactly.
+    from toolkit.fleet.ordering import _better
+
+    # A makespan shorter by exactly tol is not "shorter": the sum decides (here: larger, so not better).
+    assert not _better((9.5, 7.0, 0), (10.0, 6.0, 0), 0.5)
+    assert _better((9.5, 5.0, 0), (10.0, 6.0, 0), 0.5)
+    # A makespan longer by exactly tol still counts as equal: a smaller sum (by more than tol) wins.
+    assert _better((10.5, 5.0, 0), (10.0, 6.0, 0), 0.5)
+    # A sum smaller by exactly tol is not smaller.
+    assert not _better((10.0, 5.5, 0), (10.0, 6.0, 0), 0.5)
