@@ -543,8 +543,9 @@ def test_the_stop_time_of_a_robot_is_its_earliest_declared_stop():
     from toolkit.fleet.faults import Fault
     from toolkit.verify.safety import _stopped_robots
 
-    setup = _crossing_at_half(faults=_stop(1, 30.0, 2, Fault(1, "stop", 12.5), Fault(0, "blind", 1.0, 2.0)))
-    assert _stopped_robots(setup) == {1: 12.5}
+    for first, then in ((30.0, 12.5), (12.5, 30.0)):  # the earliest, in either order
+        setup = _crossing_at_half(faults=_stop(1, first, 2, Fault(1, "stop", then), Fault(0, "blind", 1.0, 2.0)))
+        assert _stopped_robots(setup) == {1: 12.5}
     assert _stopped_robots(_crossing_at_half()) == {}
 
 
@@ -611,6 +612,13 @@ def test_voided_hypotheses_name_each_declared_model_and_fault():
 
 class _Lagging:
     exact = False
+
+
+def test_a_sensing_or_actuation_model_that_does_not_say_it_is_exact_voids_the_certificate():
+    from toolkit.verify.safety import voided_hypotheses
+
+    out = voided_hypotheses(_crossing_at_half(sensor=object(), actuator=object()))
+    assert [h for h, _ in out] == ["exact pose measurement (18), (20)", "the commanded input is the applied one (4)"]
 
 
 def test_sample_time_validity_visits_the_desired_and_the_coordinated_operating_points(monkeypatch):
@@ -910,3 +918,23 @@ def test_a_clock_that_reaches_the_end_up_to_round_off_has_finished_at_that_sampl
         rep = analyse(setup, "feedback")
         assert rep.finish_time == {"a": 40.0, "b": 40.0}
         assert not [h for h in rep.hazards if h.kind is HazardKind.INCOMPLETE]
+
+
+def test_the_coordinated_turn_rates_are_the_desired_ones_times_the_clock_rate(monkeypatch):
+    # A robot on a quarter circle (omega_des = v / 0.5 m) near a straight lane: the coordinated operating points are
+    # (P v_des, P omega_des) at the dry run's clocks, zero before the start.
+    import toolkit.verify.sampling_fleet as sf
+    from toolkit import Arc
+    from toolkit.verify.safety import sample_time_validity
+
+    setup = _lanes(
+        Path((-1.0, 0.0, 0.0), [Line(0.5), Arc(0.5, math.pi / 2)]), Path((0.5, -1.0, math.pi / 2), [Line(2.0)])
+    )
+    rep = analyse(setup, "feedback")
+    seen = {}
+    monkeypatch.setattr(sf, "fleet_sample_time", lambda *a, source: seen.update(w=a[4]))
+    sample_time_validity(setup, rep.dry)
+    K = rep.dry.rates.shape[0]
+    _, _, _, _, _, wd = setup.references.state_at(rep.dry.tau[:K])
+    assert np.abs(wd[:, 0]).max() == pytest.approx(0.05 / 0.5, rel=1e-6)
+    assert np.array_equal(seen["w"][K + 1 :], wd * rep.dry.rates)
