@@ -261,9 +261,18 @@ def test_a_wrong_schedule_counterexample_exceeds_the_limit_in_numpy(variant, cor
 ACCEPTED = [v for v in CORPUS if v.expected == "established"]
 
 
+# Three representatives in the quick subset (the paper's law, a rational saturation, a margin schedule), the
+# rest of the accepted corpus in the slow suite: each case runs the whole claim suite on its law first.
+_QUICK_14 = ("paper-32", "rational-10a", "margin-kx")
+
+
 @pytest.mark.parametrize(
     "variant",
-    [v for v in ACCEPTED if v.cls in ("admissible", "margin") and "kanayama" not in v.name],
+    [
+        pytest.param(v, marks=() if v.name in _QUICK_14 else pytest.mark.slow)
+        for v in ACCEPTED
+        if v.cls in ("admissible", "margin") and "kanayama" not in v.name
+    ],
     ids=lambda v: v.name,
 )
 def test_an_accepted_law_satisfies_14_in_numpy_for_admissible_references(variant, corpus_run):
