@@ -598,18 +598,17 @@ def test_the_plan_uses_the_v_t_clearance_the_stopping_length_and_the_fleet_wide_
     assert np.allclose(p.ramp, want, rtol=1e-12, atol=0) and 0.2 in want
 
 
-@pytest.mark.slow
 def test_the_sampling_step_is_coarser_from_500_m_of_paths():
-    """h = 0.01 below 500 m of paths in all, 0.025 from 500 m (both sides of the boundary; about 40 s)."""
-    from toolkit.fleet.planned import plan
+    """h = 0.01 below 500 m of paths in all, 0.025 from 500 m (both sides of the boundary), and plan() uses it."""
+    from toolkit.fleet.planned import plan, sampling_step
 
-    for total, h in ((499.99, 0.01), (500.0, 0.025)):
-        refs = _v_fleet(lengths=(total - 250.0 - 0.8, 250.0, 0.8))
-        assert float(np.sum(refs.length)) == pytest.approx(total, abs=1e-9)
-        p = plan(refs, 0.07, np.full(3, 0.02), 0.04, 1.0, 0.05, np.full(3, 0.05), np.arange(3), search=False)
-        assert p.zones
-        for z in p.zones:
-            assert z.h_i == pytest.approx(refs.length[z.i] / math.ceil(refs.length[z.i] / h - 1e-9), abs=1e-12)
+    assert sampling_step(499.99) == 0.01 and sampling_step(np.nextafter(500.0, 0)) == 0.01
+    assert sampling_step(500.0) == 0.025 and sampling_step(1e4) == 0.025
+    refs = _v_fleet(lengths=(3.0, 2.0, 0.8))
+    p = plan(refs, 0.07, np.full(3, 0.02), 0.04, 1.0, 0.05, np.full(3, 0.05), np.arange(3), search=False)
+    assert p.zones
+    for z in p.zones:  # the step of a short fleet: each path cut into ceil(L / 0.01) equal pieces
+        assert z.h_i == pytest.approx(refs.length[z.i] / math.ceil(refs.length[z.i] / 0.01 - 1e-9), abs=1e-12)
 
 
 def _pair(angle_deg, t_b=0.0, len_a=1.6, len_b=1.6):

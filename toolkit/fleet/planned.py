@@ -418,6 +418,12 @@ class _Timing:
         return decisions, gamma_z, ramp
 
 
+def sampling_step(total_length: float) -> float:
+    """The path sampling step of :func:`plan` [m]: 0.01 below 500 m of paths in all, 0.025 from 500 m on (the
+    zones' sample count, and so the planning time, stays bounded for very long fleets)."""
+    return 0.01 if total_length < 500.0 else 0.025
+
+
 def plan(
     references,
     diameter: float,
@@ -464,7 +470,7 @@ def plan(
     """
     v_top = np.array([float(np.max(r.profile.v)) for r in references.robots])
     if h is None:
-        h = 0.01 if float(np.sum(references.length)) < 500.0 else 0.025
+        h = sampling_step(float(np.sum(references.length)))
     clearance = zone_clearance(v_top, sample_time)
     zones = conflict_zones(references, diameter, rho, clearance, h)
     a_brake = np.asarray(a_brake, dtype=float)
