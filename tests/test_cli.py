@@ -79,6 +79,7 @@ def test_outputs_refuse_an_existing_file_before_any_work(tmp_path, capsys):
     assert f.read_text() == "x"
 
 
+@pytest.mark.slow  # a whole claim suite (10 s): the quick subset keeps the derive tests that do not run one
 def test_derive_accepts_the_unmutated_controller_object(capsys):
     code, out, _ = run(["derive", "--controller", f"{DATA / 'mutants.py'}:paper"], capsys)
     assert code == 0, out

@@ -119,6 +119,7 @@ def test_bound_derivation_on_the_code_expression():
     assert sp.simplify(bounds.abs_bound(kx * 5 * x / sp.sqrt(1 + 25 * x**2)) - kx) == 0
 
 
+@pytest.mark.slow  # a whole claim suite on a new law
 def test_a_gain_schedule_breaking_18b_fails_the_bound_claim():
     class Greedy(Kostic2009):
         def gains(self, v_ref, omega_ref, ops=SYMPY):
@@ -339,6 +340,7 @@ def test_verdicts_are_an_enum_whose_values_are_the_messages():
     assert CONDITIONAL is ASSUMED and SKIPPED.value == "not applicable"
 
 
+@pytest.mark.slow  # a whole claim suite on a new law
 def test_a_law_outside_form_15_says_which_claims_do_not_apply_and_why():
     from toolkit.controllers import Kanayama1990
 

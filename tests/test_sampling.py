@@ -578,6 +578,7 @@ def test_no_points_no_radii(paper_controller):
 _WINDOW, _LINE, _T_MIN_W = (-0.063, 0.796), (0.04, 0.0), 1.25 / 1.5**10
 
 
+@pytest.mark.slow  # many exact radii on a fine bracket (7 s under load)
 def test_a_window_found_at_the_bisected_bound_moves_the_bound_down(paper_controller):
     # Robot r visits the line and the window point; robot s only the line: the window is r's alone.
     t = [0.0, 0.04]

@@ -56,7 +56,6 @@ QUICK = [
     "free-double-kx",
     "free-unnormalised-omega",
     "free-one-minus-cos",
-    "free-bounded-theta-V",
     "rw-sinc-half-angle",
     "rw-root-rotated-const",
     "bd-free-v-exceeds-1e-9",
@@ -64,7 +63,6 @@ QUICK = [
     "hyp-single-point",
     "hyp-state-x",
     "hyp-two-sided-split",
-    "ly-rationalised",
     "zs-free-no-x-feedback",
     "be-numpy-sinc-over-pi",
 ]
