@@ -29,6 +29,7 @@ from .claims import (
     is_identically_zero,
     not_applicable,
     not_form15,
+    prove_negative,
     prove_nonnegative,
     prove_positive,
 )
@@ -82,32 +83,95 @@ def _rho_part(expr, rho):
 
 
 def _single_zero_at_origin(f, var, interval, probes):
-    """True when f(0) = 0 and f > 0 on ``interval`` minus 0.
+    """Decide "f(0) = 0 and f > 0 on ``interval`` minus 0": ``(True, None)``, ``(False, z)`` or ``(None, None)``.
 
     Route A: f' > 0 right of 0 and f' < 0 left of 0 (decided with a positive
     symbol u standing for |var|). Route B: the only zero in ``interval`` is 0
     (solveset) and f is positive at one probe on each side (continuity).
+    A refutation ``(False, z)`` carries a point z != 0 of ``interval`` where f(z) <= 0 was decided exactly:
+    a second zero (from solveset, then f(z) = 0 simplified) or a probe where f < 0. A nonzero f(0) proves
+    nothing here (the caller splits V, and decides V(0) = 0 on the whole): undecided.
     """
     f = sp.sympify(f)
     if sp.simplify(f.subs(var, 0)) != 0:
-        return False
+        return None, None
     u = sp.Symbol("u_", positive=True)
     d = sp.diff(f, var)
     right = prove_positive(d.subs(var, u))
     left = interval.inf >= 0 or prove_positive(-d.subs(var, -u))
     if right and left:
-        return True
+        return True, None
     try:
         zeros = sp.solveset(sp.Eq(f, 0), var, interval)
     except Exception:
-        return False
+        zeros = None
+    for z in _some_points(zeros):
+        if z != 0 and interval.contains(z) is sp.true and sp.simplify(f.subs(var, z)) == 0:
+            return False, z
+    for p in probes:
+        if prove_negative(f.subs(var, p)):
+            return False, p
     if zeros != sp.FiniteSet(0):
-        return False
+        return None, None
     for p in probes:
         val = f.subs(var, p)
         if not (prove_positive(val) or (not val.free_symbols and bool(val.evalf() > 0))):
-            return False
-    return True
+            return None, None
+    return True, None
+
+
+def _part_witness(f, var, interval, probes, parameters):
+    """:func:`_single_zero_at_origin`, then, if undecided and f has parameters, the same for admissible values
+    of them: ``(status, z, values)`` (``values`` is None unless a parameter value is part of the witness)."""
+    ok, z = _single_zero_at_origin(f, var, interval, probes)
+    if ok is None and parameters & f.free_symbols:
+        for inst in _admissible_instances(parameters & f.free_symbols):
+            ok_i, z_i = _single_zero_at_origin(f.subs(inst), var, interval, probes)
+            if ok_i is False:
+                return False, z_i, inst
+    return ok, z, None
+
+
+def _some_points(points, n: int = 8):
+    """Up to ``n`` numeric elements of a SymPy set (finite, or an image set such as {2 k pi}), smallest first."""
+    if isinstance(points, sp.FiniteSet):
+        out = [z for z in points if not z.free_symbols and z.is_real]
+        return sorted(out, key=lambda z: abs(float(z)))[:n]
+    if isinstance(points, sp.Interval) and points.measure > 0:  # f = 0 on a whole interval
+        lo, hi = points.inf, points.sup
+        return [lo + 1 if hi is sp.oo else hi - 1 if lo is -sp.oo else (lo + hi) / 2]
+    if isinstance(points, (sp.ImageSet, sp.Union)):
+        out = []
+        try:
+            for z in points:
+                if len(out) >= n:
+                    break
+                if not z.free_symbols and z.is_real:
+                    out.append(z)
+        except Exception:  # a set SymPy cannot enumerate
+            return []
+        return sorted(out, key=lambda z: abs(float(z)))
+    return []
+
+
+def _admissible_instances(symbols, n: int = 8):
+    """Up to ``n`` assignments of small exact values to ``symbols`` that satisfy each symbol's assumptions."""
+    import itertools
+
+    values = [sp.Integer(v) for v in (1, 2, 3, 0, -1, -2)] + [sp.Rational(1, 2)]
+    symbols = sorted(symbols, key=str)
+
+    def admissible(s, c):
+        for key, want in s.assumptions0.items():
+            have = getattr(c, f"is_{key}", None)
+            if want is not None and have is not want:
+                return False
+        return True
+
+    choices = [[c for c in values if admissible(s, c)] for s in symbols]
+    if any(not c for c in choices):
+        return []
+    return [dict(zip(symbols, combo)) for combo in itertools.islice(itertools.product(*choices), n)]
 
 
 def _v_counterexample(V, symbolic):
@@ -148,7 +212,8 @@ def claim_lyapunov_candidate(controller, subject: str, theta_domain: str = "real
     with Stopwatch() as w:
         x, y, th = SYM.errors
         V = exact(controller.lyapunov(x, y, th, ops=SYMPY))
-        symbolic = bool(V.free_symbols - set(SYM.errors))
+        parameters = V.free_symbols - set(SYM.errors)
+        symbolic = bool(parameters)
         at0 = sp.simplify(V.subs({x: 0, y: 0, th: 0}))
         xy_terms, th_terms, consts = [], [], []
         mixed = False
@@ -163,6 +228,12 @@ def claim_lyapunov_candidate(controller, subject: str, theta_domain: str = "real
             th_terms += consts
         else:
             xy_terms += consts
+        # V = (V_xy - a) + (V_theta + a) with a = V_xy(0): both parts vanish at 0 whenever V(0) = 0, so a second
+        # zero or a negative value of one part, with the other at its zero, is one of V.
+        a = sp.simplify(sp.Add(*xy_terms).subs({x: 0, y: 0}))
+        if a != 0 and a.is_finite and not mixed:
+            xy_terms.append(-a)
+            th_terms.append(a)
         rho = sp.Symbol("rho", nonnegative=True)
         V_xy = _rho_part(sp.Add(*xy_terms), rho) if not mixed else None
         V_th = sp.Add(*th_terms)
@@ -170,22 +241,42 @@ def claim_lyapunov_candidate(controller, subject: str, theta_domain: str = "real
         where = "on R" if real else "on (-pi, pi]"
         checks = {"V(0) = 0": True if at0 == 0 else (False if at0.is_number else None)}
         reasons = []
+        params = None
         if at0 != 0 and at0.is_number:
             reasons.append(f"V(0) = {sp.sstr(at0)} != 0")
+        elif at0 != 0 and at0.is_zero is False:  # nonzero for every admissible value of the parameters
+            checks["V(0) = 0"] = False
+            reasons.append(f"V(0) = {sp.sstr(at0)} != 0 for every admissible parameter value")
+        elif at0 != 0:  # nonzero for some admissible value: that value is the counterexample
+            for inst in _admissible_instances(at0.free_symbols):
+                val = sp.simplify(at0.subs(inst))
+                if val.is_number and val != 0:
+                    checks["V(0) = 0"] = False
+                    params = {str(k): float(v) for k, v in inst.items()}
+                    where_ = ", ".join(f"{k} = {sp.sstr(v)}" for k, v in inst.items())
+                    reasons.append(f"V(0) = {sp.sstr(at0)} = {sp.sstr(val)} != 0 at {where_}")
+                    break
+        witnesses = []  # (check, state): a verified V <= 0 away from the origin
         checks["V separates into a part in |e_xy|^2 and a part in theta_e"] = True if V_xy is not None else None
         if V_xy is not None:
-            checks["V_xy(rho) > 0 for rho > 0, = 0 at 0"] = (
-                True if _single_zero_at_origin(V_xy, rho, sp.Interval(0, sp.oo), [sp.Integer(1)]) else None
-            )
+            key = "V_xy(rho) > 0 for rho > 0, = 0 at 0"
+            ok, z, inst = _part_witness(V_xy, rho, sp.Interval(0, sp.oo), [sp.Integer(1)], parameters)
+            checks[key] = ok
+            if z is not None:
+                witnesses.append((key, (sp.sqrt(z), sp.Integer(0), sp.Integer(0)), inst))
             lim_xy = _safe_limit(V_xy, rho, sp.oo)
             checks["V_xy -> oo as |e_xy| -> oo (proper)"] = (
                 True if lim_xy is sp.oo else (False if lim_xy is not None and lim_xy.is_finite else None)
             )
             if checks["V_xy -> oo as |e_xy| -> oo (proper)"] is False:
-                reasons.append(f"not proper: V(x_e, 0, 0) -> {sp.sstr(lim_xy)} as |e_xy| -> oo")
-            checks[f"V_theta > 0 {where} minus 0, = 0 at 0"] = (
-                True if _single_zero_at_origin(V_th, th, th_set, [sp.Integer(-1), sp.Integer(1)]) else None
-            )
+                # V along the x_e axis is V_xy + V_theta(0) (nonzero only when V(0) is)
+                along = sp.simplify(lim_xy + V_th.subs(th, 0))
+                reasons.append(f"not proper: V(x_e, 0, 0) -> {sp.sstr(along)} as |e_xy| -> oo")
+            key = f"V_theta > 0 {where} minus 0, = 0 at 0"
+            ok, z, inst = _part_witness(V_th, th, th_set, [sp.Integer(-1), sp.Integer(1)], parameters)
+            checks[key] = ok
+            if z is not None:
+                witnesses.append((key, (sp.Integer(0), sp.Integer(0), z), inst))
             if real:
                 lims = [_safe_limit(V_th, th, sp.oo), _safe_limit(V_th, th, -sp.oo)]
                 key = "V_theta -> oo as |theta_e| -> oo (proper on R^3)"
@@ -196,9 +287,28 @@ def claim_lyapunov_candidate(controller, subject: str, theta_domain: str = "real
                 )
                 if checks[key] is False:
                     lim = next(lim for lim in lims if lim is not None and lim.is_finite)
-                    reasons.append(f"not proper: V(0, 0, theta_e) -> {sp.sstr(lim)} as |theta_e| -> oo")
-        cex = _v_counterexample(V, symbolic) if real else None
-        if cex is not None and real:
+                    along = sp.simplify(lim + V_xy.subs(rho, 0))
+                    reasons.append(f"not proper: V(0, 0, theta_e) -> {sp.sstr(along)} as |theta_e| -> oo")
+        cex = None
+        for key, point, inst in witnesses:  # verified on V itself, exactly, before it refutes
+            val = sp.simplify(V.subs(inst or {}).subs(dict(zip((x, y, th), point))))
+            if not (val == 0 or prove_negative(val)):
+                checks[key] = None
+                continue
+            what = "a second zero of V" if val == 0 else f"V = {sp.sstr(val)} < 0"
+            image = point[2] != 0 and (point[2] / (2 * sp.pi)).is_integer
+            reasons.append(
+                f"{what} at (x_e, y_e, theta_e) = ({', '.join(sp.sstr(c) for c in point)}), exactly"
+                + (" (a multiple of 2 pi: the origin's image on the circle, not the origin)" if image else "")
+                + (" with " + ", ".join(f"{k} = {sp.sstr(v)}" for k, v in inst.items()) if inst else "")
+            )
+            if cex is None:
+                cex = {"x_e": float(point[0]), "y_e": float(point[1]), "theta_e": float(point[2]), "V": float(val)}
+                if inst and params is None:
+                    params = {str(k): float(v) for k, v in inst.items()}
+        probed = _v_counterexample(V, symbolic) if cex is None and real else None
+        if probed is not None:
+            cex = probed
             checks["V > 0 at the probes"] = False
             reasons.append(
                 f"not positive definite: V = {cex['V']:.3g} at (x_e, y_e, theta_e) = "
@@ -225,7 +335,16 @@ def claim_lyapunov_candidate(controller, subject: str, theta_domain: str = "real
         hypotheses=() if real else (r"\theta_e \in (-\pi, \pi]",),
         verdict=verdict,
         formula=sp.Eq(sp.Symbol("V"), V),
-        counterexample=({"failed": failed, "reasons": reasons, **({"state": cex} if cex else {})} if refuted else None),
+        counterexample=(
+            {
+                "failed": failed,
+                "reasons": reasons,
+                **({"state": cex} if cex else {}),
+                **({"parameters": params} if params else {}),
+            }
+            if refuted
+            else None
+        ),
         numbers={"not_proved": open_, "reasons": reasons},
         note=(
             "V splits as V_xy(|e_xy|^2) + V_theta(theta_e); each must have a single zero at 0 and be positive "
@@ -249,9 +368,57 @@ def _safe_limit(expr, var, where):
     return lim if (lim.is_number or lim.is_infinite) and not lim.has(sp.AccumBounds) else None
 
 
+def _undefined_when_aligned(law, exact_law):
+    """A state on the plane theta_e = 0 where the law that runs is undefined, or None.
+
+    The sinc rewrite excludes theta_e = 0; a law written ``sin(theta_e)/theta_e`` is 0/0 there, so the closed
+    loop, dV/dt and (25) do not exist for an aligned robot (the paper's sinc(0) = 1 is a side condition of
+    (20)). Refuted only when both the exact law (SymPy: NaN or a pole at theta_e = 0) and the NumPy law (a
+    non-finite output at the point) say so.
+    """
+    import numpy as np
+
+    from toolkit.model.ops import NUMPY
+
+    x, y, th = SYM.errors
+    v_r, w_r = SYM.refs
+    point = {
+        x: sp.Rational(1, 10),
+        y: sp.Rational(1, 10),
+        th: sp.Integer(0),
+        v_r: sp.Rational(1, 20),
+        w_r: sp.Rational(1, 10),
+    }
+    try:
+        exact_out = exact_law(x, y, th, v_r, w_r, ops=SYMPY)
+        bad = [
+            k for k, e in zip(("v", "omega"), exact_out) if sp.sympify(e).subs(point).has(sp.nan, sp.zoo, sp.oo, -sp.oo)
+        ]
+    except Exception:  # the exact law cannot be evaluated there: nothing shown
+        return None
+    if not bad:
+        return None
+    with np.errstate(all="ignore"):
+        try:
+            out = law(*(np.float64(float(point[s])) for s in (x, y, th, v_r, w_r)), ops=NUMPY)
+        except (ZeroDivisionError, FloatingPointError):
+            out = (np.nan, np.nan)
+    if all(np.isfinite(np.asarray(o, dtype=float)).all() for o in out):
+        return None
+    return {**{str(s): float(v) for s, v in point.items()}, "undefined": bad}
+
+
+def _undefined_note(point, what):
+    return (
+        f"The law is undefined at theta_e = 0: {' and '.join(point['undefined'])} is 0/0 (NaN) at (x_e, y_e, "
+        f"theta_e) = ({point['x_e']:g}, {point['y_e']:g}, 0), in the exact law and in the NumPy law that runs, so "
+        f"{what} fails for every aligned robot. Write sinc(theta_e) (value 1 at 0, (15b)), not sin(theta_e)/theta_e."
+    )
+
+
 def claim_dissipation(controller, subject: str) -> Claim:
     """(20): dV/dt along (4) + the controller equals the claimed sum of sector terms, exactly."""
-    controller = exact_controller(controller)
+    law, controller = controller, exact_controller(controller)
     with Stopwatch() as w:
         x, y, th = SYM.errors
         v_r, w_r = SYM.refs
@@ -261,6 +428,9 @@ def claim_dissipation(controller, subject: str) -> Claim:
         terms = controller.dissipation(x, y, th, v_r, w_r, ops=SYMPY)
         claimed = sp.Add(*[t.value() for t in terms])
         status, residual, point = decide_zero(dV - claimed, at_zero=(th,))
+        undefined = _undefined_when_aligned(law, controller) if status == "numeric" else None
+        if undefined is not None:
+            status, point = "refuted", undefined
         ok = status == "proved"
     return Claim(
         id=f"{subject}/eq20",
@@ -276,7 +446,11 @@ def claim_dissipation(controller, subject: str) -> Claim:
         formula=sp.Eq(sp.Symbol("dV/dt"), claimed),
         residual=None if ok else residual,
         counterexample=point,
-        note=_identity_note(status, "dV/dt - claim", "the control law and the proof disagree"),
+        note=(
+            _undefined_note(undefined, "(20)")
+            if undefined is not None
+            else _identity_note(status, "dV/dt - claim", "the control law and the proof disagree")
+        ),
         seconds=w.seconds,
     )
 
@@ -407,7 +581,7 @@ def _is_kostic_like(controller) -> bool:
 
 def claim_theta_equation(controller, subject: str) -> Claim:
     """(25): the closed-loop theta_e equation, and whether it depends on omega_ref."""
-    controller = exact_controller(controller)
+    law, controller = controller, exact_controller(controller)
     if not _is_kostic_like(controller):
         return not_applicable(subject, "eq25", "(25)", not_form15(controller))
     with Stopwatch() as w:
@@ -419,11 +593,19 @@ def claim_theta_equation(controller, subject: str) -> Claim:
         root = sp.sqrt(1 + (c.k_xy * x) ** 2 + (c.k_xy * y) ** 2)
         paper = -c.saturation_theta(k_th, c.c_theta * th, SYMPY) - c.k_y * c.k_xy * y * v_r / root * sp.sinc(th)
         status, residual, point = decide_zero(rates[2] - paper, at_zero=(th,))
+        undefined = _undefined_when_aligned(law, controller) if status == "numeric" else None
+        if undefined is not None:
+            status, point = "refuted", undefined
         ok = status == "proved"
         depends = sp.diff(canonical(rates[2]), w_r) != 0
         constant_k_theta = isinstance(getattr(c, "k_theta", None), ConstantGain)
     verdict = _IDENTITY[status] if not ok else (CONDITIONAL if depends else HOLDS)
-    note = (_identity_note(status, "the theta_e rate - (25)", "the code's theta_e equation is not (25)") + " ") + (
+    first = (
+        _undefined_note(undefined, "(25)")
+        if undefined is not None
+        else _identity_note(status, "the theta_e rate - (25)", "the code's theta_e equation is not (25)")
+    )
+    note = (first + " ") + (
         "It depends on omega_ref through the scheduled k_theta(t) = omega_max - |omega_ref| - k_y|v_ref|: "
         "the paper's remark that (25) does not depend on omega_ref holds for a constant k_theta only. With "
         "this schedule a jump of omega_ref (a line/arc knot) makes k_theta(t), hence phi_theta, jump, so the "

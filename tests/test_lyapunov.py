@@ -7,6 +7,7 @@ that a mutation run of the module can afford them (tools/mutation.sh).
 """
 
 import dataclasses
+import math
 
 import pytest
 import sympy as sp
@@ -735,14 +736,14 @@ NOTE19 = (
 
 
 def test_claim_19_reports_every_violated_condition_with_its_reason():
-    # V = rho/(1 + rho) + theta^2 e^theta + 1/2: V(0) = 1/2, V_xy -> 1 + 1/2 (the constant goes with V_xy, as
-    # V_theta(0) + 1/2 != 0), V_theta -> 0 as theta -> -oo; positive at every probe
+    # V = rho/(1 + rho) + theta^2 e^theta + 1/2: V(0) = 1/2; along the axes V(x_e, 0, 0) -> 1 + 1/2 and
+    # V(0, 0, theta_e) -> 0 + 1/2 as theta -> -oo (the limits of V itself, wherever the split puts the 1/2)
     f = lambda x_, y_, t, ops: (x_**2 + y_**2) / (1 + x_**2 + y_**2) + t**2 * ops.exp(t) + R(1, 2)  # noqa: E731
     c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "three")
     reasons = [
         "V(0) = 1/2 != 0",
         "not proper: V(x_e, 0, 0) -> 3/2 as |e_xy| -> oo",
-        "not proper: V(0, 0, theta_e) -> 0 as |theta_e| -> oo",
+        "not proper: V(0, 0, theta_e) -> 1/2 as |theta_e| -> oo",
     ]
     assert c.verdict == FAILS and c.counterexample == {
         "failed": [
@@ -763,14 +764,32 @@ def test_claim_19_reports_every_violated_condition_with_its_reason():
 
 @pytest.mark.slow
 def test_claim_19_lists_every_check_it_could_not_decide():
-    # rho (rho - 1/5)^2 + theta^2 (theta + 3/10)^2: second zeros at rho = 1/5 and theta = -3/10, at no probe
-    f = lambda x_, y_, t, ops: (x_**2 + y_**2) * (x_**2 + y_**2 - R(1, 5)) ** 2 + t**2 * (t + R(3, 10)) ** 2  # noqa: E731
+    # rho^2 (2 + cos 3 rho) + theta^2 - sin^2 theta: positive definite and proper, but SymPy can take neither the
+    # limit of the oscillating factor nor the sign of (theta^2 - sin^2 theta)' = 2 theta - sin 2 theta
+    f = lambda x_, y_, t, ops: (x_**2 + y_**2) ** 2 * (2 + ops.cos(3 * (x_**2 + y_**2))) + t**2 - ops.sin(t) ** 2  # noqa: E731
     c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "two")
-    open_ = ["V_xy(rho) > 0 for rho > 0, = 0 at 0", "V_theta > 0 on R minus 0, = 0 at 0"]
+    open_ = ["V_xy -> oo as |e_xy| -> oo (proper)", "V_theta > 0 on R minus 0, = 0 at 0"]
     assert c.verdict == NUMERIC and c.numbers == {"not_proved": open_, "reasons": []} and c.counterexample is None
     assert c.note == (
         NOTE19.format("on R") + "Not decided symbolically: " + "; ".join(open_) + " (no counterexample at the probes)."
     )
+
+
+def test_claim_19_refutes_every_second_zero_it_finds_exactly():
+    # rho (rho - 1/5)^2 + theta^2 (theta + 3/10)^2: second zeros at rho = 1/5 and theta = -3/10, at no probe;
+    # solveset finds both, and V is exactly 0 at each state
+    f = lambda x_, y_, t, ops: (x_**2 + y_**2) * (x_**2 + y_**2 - R(1, 5)) ** 2 + t**2 * (t + R(3, 10)) ** 2  # noqa: E731
+    c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "two")
+    reasons = [
+        "a second zero of V at (x_e, y_e, theta_e) = (sqrt(5)/5, 0, 0), exactly",
+        "a second zero of V at (x_e, y_e, theta_e) = (0, 0, -3/10), exactly",
+    ]
+    assert c.verdict == FAILS and c.counterexample == {
+        "failed": ["V_xy(rho) > 0 for rho > 0, = 0 at 0", "V_theta > 0 on R minus 0, = 0 at 0"],
+        "reasons": reasons,
+        "state": {"x_e": 5**-0.5, "y_e": 0.0, "theta_e": 0.0, "V": 0.0},
+    }
+    assert c.note == NOTE19.format("on R") + "; ".join(reasons) + ". "
 
 
 def test_claim_19_on_the_circle_states_its_domain_and_says_nothing_more_when_proved():
@@ -782,14 +801,15 @@ def test_claim_19_on_the_circle_states_its_domain_and_says_nothing_more_when_pro
         STATEMENT19 + r"\quad \theta_e \in (-\pi, \pi]",
         (r"\theta_e \in (-\pi, \pi]",),
     )
-    # on R the same V has the second zero theta_e = 2 pi: the reason says it is the origin's image
+    # on R the same V has the second zero theta_e = 2 pi (solveset's image set): the reason says it is the
+    # origin's image
     c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "r")
     (reason,) = c.counterexample["reasons"]
-    assert reason.startswith("not positive definite: V = ")
-    assert reason.endswith(
-        "at (x_e, y_e, theta_e) = (0, 0, 6.28319) (a second zero of V: theta_e = 2 pi is the origin's image, "
-        "not the origin)"
+    assert reason == (
+        "a second zero of V at (x_e, y_e, theta_e) = (0, 0, 2*pi), exactly (a multiple of 2 pi: the origin's image "
+        "on the circle, not the origin)"
     )
+    assert c.counterexample["state"] == {"x_e": 0.0, "y_e": 0.0, "theta_e": 2 * math.pi, "V": 0.0}
     assert c.note == NOTE19.format("on R") + reason + ". "
 
 
@@ -832,10 +852,15 @@ def test_a_hypothesis_that_R_implies_is_not_listed():
 
 
 def test_claim_19_probes_the_left_of_theta_0_on_the_circle():
-    # V_theta = theta^3 has the single zero 0 but V(0, 0, -1) = -1: the left probe must see it
+    # V_theta = theta^3 has the single zero 0 but V(0, 0, -1) = -1: the left probe must see it, exactly
     f = lambda x_, y_, t, ops: x_**2 + y_**2 + t**3  # noqa: E731
     c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "cube", theta_domain="circle")
-    assert c.verdict != HOLDS and c.numbers["not_proved"] == ["V_theta > 0 on (-pi, pi] minus 0, = 0 at 0"]
+    assert c.verdict == FAILS and c.numbers["not_proved"] == []
+    assert c.counterexample == {
+        "failed": ["V_theta > 0 on (-pi, pi] minus 0, = 0 at 0"],
+        "reasons": ["V = -1 < 0 at (x_e, y_e, theta_e) = (0, 0, -1), exactly"],
+        "state": {"x_e": 0.0, "y_e": 0.0, "theta_e": -1.0, "V": -1.0},
+    }
 
 
 def test_the_single_zero_proof_without_the_zero_set_is_not_a_proof(monkeypatch):
@@ -845,7 +870,8 @@ def test_the_single_zero_proof_without_the_zero_set_is_not_a_proof(monkeypatch):
     # f' > 0 right of 0 proves the right side; the left side (a second zero at -3/10) needs the zero set
     f = th**2 * (th + R(3, 10)) ** 2
     monkeypatch.setattr(sp, "solveset", cannot)
-    assert not lyapunov._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    # undecided (no zero set, the probes -1 and 1 are positive): neither proved nor refuted
+    assert lyapunov._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)]) == (None, None)
 
 
 def test_a_hypothesis_that_holds_at_one_reference_of_R_does_not_contradict_it():

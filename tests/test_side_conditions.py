@@ -13,6 +13,7 @@ of :func:`derivations.claims.is_identically_zero`, both sides of the single-zero
 import importlib.util
 import pathlib
 import sys
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
@@ -20,6 +21,7 @@ import sympy as sp
 
 from derivations import lyapunov
 from derivations.claims import SYM, is_identically_zero
+from toolkit.model.ops import NUMPY
 
 DATA = pathlib.Path(__file__).parent / "data"
 
@@ -201,37 +203,59 @@ def test_a_nonzero_identity_keeps_its_generic_residual():
 def test_the_single_zero_proof_asks_the_left_side_on_the_real_line():
     th = SYM.theta_e
     a = sp.Rational(3, 10)
+    probes = [sp.Integer(-1), sp.Integer(1)]
     f = th**2 * (th + a) ** 2  # increasing right of 0, a second zero at -a on the left
-    assert not lyapunov._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    assert lyapunov._single_zero_at_origin(f, th, sp.S.Reals, probes) == (False, -a)  # the zero is the witness
     mirror = th**2 * (th - a) ** 2  # the same on the right: route A fails on the right, route B finds +a
-    assert not lyapunov._single_zero_at_origin(mirror, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    assert lyapunov._single_zero_at_origin(mirror, th, sp.S.Reals, probes) == (False, a)
+    # a second zero at an irrational point: theta^2 (theta^2 - 2)^2, the witness is exact (sqrt 2, not 1.414)
+    ok, z = lyapunov._single_zero_at_origin(th**2 * (th**2 - 2) ** 2, th, sp.S.Reals, probes)
+    assert ok is False and z**2 == 2
     # both sides proved from f' (route A): solveset cannot reduce theta^2 + log(1 + theta^2) = 0 (route B fails)
-    assert lyapunov._single_zero_at_origin(th**2 + sp.log(1 + th**2), th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    assert lyapunov._single_zero_at_origin(th**2 + sp.log(1 + th**2), th, sp.S.Reals, probes) == (True, None)
     # a genuine single zero on both sides
-    assert lyapunov._single_zero_at_origin(th**2 / 2, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
-    assert lyapunov._single_zero_at_origin(th**2 * (1 + th**2), th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
-    # f(0) != 0 is refused first
-    assert not lyapunov._single_zero_at_origin(th**2 + 1, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    assert lyapunov._single_zero_at_origin(th**2 / 2, th, sp.S.Reals, probes) == (True, None)
+    assert lyapunov._single_zero_at_origin(th**2 * (1 + th**2), th, sp.S.Reals, probes) == (True, None)
+    # f(0) != 0 is undecided here (the part of a split V; claim (19) decides V(0) = 0 on the whole V)
+    assert lyapunov._single_zero_at_origin(th**2 + 1, th, sp.S.Reals, probes) == (None, None)
 
 
 def test_the_single_zero_proof_on_a_half_line_does_not_ask_the_left_side():
     rho = sp.Symbol("rho", nonnegative=True)
     # increasing on [0, oo), with a log whose zero set solveset does not reduce on the left: route A only
     f = rho + sp.log(1 + rho)
-    assert lyapunov._single_zero_at_origin(f, rho, sp.Interval(0, sp.oo), [sp.Integer(1)])
-    # the left side of 0 is outside the interval: rho (rho - 1/5)^2 is still refused on the right
+    assert lyapunov._single_zero_at_origin(f, rho, sp.Interval(0, sp.oo), [sp.Integer(1)]) == (True, None)
+    # the left side of 0 is outside the interval: rho (rho - 1/5)^2 is still refused on the right, at 1/5
     g = rho * (rho - sp.Rational(1, 5)) ** 2
-    assert not lyapunov._single_zero_at_origin(g, rho, sp.Interval(0, sp.oo), [sp.Integer(1)])
+    assert lyapunov._single_zero_at_origin(g, rho, sp.Interval(0, sp.oo), [sp.Integer(1)]) == (False, sp.Rational(1, 5))
+    # a zero left of the interval is no witness: rho (rho + 1)^2 > 0 on (0, oo)
+    h = rho * (rho + 1) ** 2
+    assert lyapunov._single_zero_at_origin(h, rho, sp.Interval(0, sp.oo), [sp.Integer(1)]) == (True, None)
+
+
+def test_a_second_zero_on_a_circle_only_refutes_inside_it():
+    th = SYM.theta_e
+    circle = sp.Interval.Lopen(-sp.pi, sp.pi)
+    probes = [sp.Integer(-1), sp.Integer(1)]
+    # 1 - cos: zeros 2 k pi, only 0 in (-pi, pi]: no witness there; on R the image set gives +-2 pi
+    assert lyapunov._single_zero_at_origin(1 - sp.cos(th), th, circle, probes)[0] is not False
+    ok, z = lyapunov._single_zero_at_origin(1 - sp.cos(th), th, sp.S.Reals, probes)
+    assert ok is False and abs(z) == 2 * sp.pi
+    # a second zero at 4 > pi: outside the circle
+    f = th**2 * (th - 4) ** 2
+    assert lyapunov._single_zero_at_origin(f, th, circle, probes)[0] is not False
+    assert lyapunov._single_zero_at_origin(f, th, sp.S.Reals, probes) == (False, 4)
 
 
 @pytest.mark.slow
 def test_the_single_zero_proof_needs_each_probe_positive():
     th = SYM.theta_e
+    probes = [sp.Integer(-1), sp.Integer(1)]
     # route A fails (f' changes sign on both sides), solveset finds only 0, and the probes decide:
     f = th**2 * (2 + sp.cos(3 * th))  # > 0 away from 0
-    assert lyapunov._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
-    # -th^2 has the single zero 0 but is negative at the probes
-    assert not lyapunov._single_zero_at_origin(-(th**2), th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)])
+    assert lyapunov._single_zero_at_origin(f, th, sp.S.Reals, probes) == (True, None)
+    # -th^2 has the single zero 0 but is negative at the probes: refuted at the first probe
+    assert lyapunov._single_zero_at_origin(-(th**2), th, sp.S.Reals, probes) == (False, -1)
 
 
 @pytest.mark.slow
@@ -304,14 +328,29 @@ def test_a_second_zero_of_v_at_a_probe_refutes_19_with_that_state(p):
     assert "not positive definite" in claim.note and claim.numbers["reasons"] == [reason]
 
 
-def test_a_negative_v_is_refuted_at_the_first_probe_where_it_is_not_positive():
-    # V = x^2 + y^2 + theta^2 (theta^2 - 1/2) < 0 for 0 < |theta| < 1/sqrt 2: among the probes only at
-    # theta = 1/2 (V = -1/16), positive at the theta = k pi probes that come first
+def test_a_negative_v_is_refuted_at_an_exact_second_zero_before_any_probe():
+    # V = x^2 + y^2 + theta^2 (theta^2 - 1/2) < 0 for 0 < |theta| < 1/sqrt 2: the split finds the zeros
+    # theta = +-1/sqrt 2 of V_theta (solveset), and V there is exactly 0 (a second zero), which refutes (19)
     law = SC.VOnly(lambda x_, y_, t_, ops: x_**2 + y_**2 + t_**2 * (t_**2 - sp.Rational(1, 2)))
     claim = lyapunov.claim_lyapunov_candidate(law, "neg")
     assert claim.verdict.value == "fails"
+    assert claim.counterexample["failed"] == [SC.TH_SINGLE_ZERO_R]
     s = claim.counterexample["state"]
-    assert (s["x_e"], s["y_e"], s["theta_e"]) == (0.0, 0.0, 0.5) and s["V"] == pytest.approx(1 / 16 - 1 / 8)
+    assert (s["x_e"], s["y_e"]) == (0.0, 0.0) and abs(s["theta_e"]) == pytest.approx(2**-0.5, rel=1e-15)
+    assert s["V"] == 0.0
+    (reason,) = claim.counterexample["reasons"]
+    assert reason.startswith("a second zero of V at (x_e, y_e, theta_e) = (0, 0, ") and "sqrt(2)/2" in reason
+
+
+def test_a_negative_value_at_a_probe_refutes_when_no_zero_is_found():
+    # V_theta = theta^2 (cos theta - 2) < 0 away from 0: solveset cannot list the zeros of cos theta - 2 = 0
+    # in closed form on R as a finite set, the probes theta = -1 decides, exactly: V(0, 0, -1) = cos 1 - 2 < 0
+    law = SC.VOnly(lambda x_, y_, t_, ops: x_**2 + y_**2 + t_**2 * (ops.cos(t_) - 2))
+    claim = lyapunov.claim_lyapunov_candidate(law, "neg-probe")
+    assert claim.verdict.value == "fails"
+    assert SC.TH_SINGLE_ZERO_R in claim.counterexample["failed"]
+    s = claim.counterexample["state"]
+    assert s["V"] < 0 and s["V"] == pytest.approx(float(sp.cos(1) - 2), rel=1e-15) and s["theta_e"] == -1.0
 
 
 def test_a_symbolic_v_is_not_probed_numerically():
@@ -386,21 +425,47 @@ def test_claim_19_states_its_domain_and_what_it_could_not_decide():
     x, y, th = SYM.errors
     assert real.formula == sp.Eq(sp.Symbol("V"), x**2 + y**2 + sp.log(1 + x**2 + y**2) + th**2 / 2)
     assert "on R for theta_e" in real.note and "on (-pi, pi] for theta_e" in circle.note
-    open_ = run("v-theta-double-zero-left")  # undecided, not refuted: the note says which check
-    assert open_.note.endswith(f"Not decided symbolically: {SC.TH_SINGLE_ZERO_R} (no counterexample at the probes).")
+    open_ = run("v-xy-wavy-control")  # undecided, not refuted: the note says which check
+    assert open_.note.endswith(f"Not decided symbolically: {SC.XY_PROPER} (no counterexample at the probes).")
     refuted = run("v-offset-half")  # refuted: the reason, and no "not decided" sentence
     assert "V(0) = 1/2 != 0. " in refuted.note and "Not decided symbolically" not in refuted.note
 
 
-def test_claim_20_names_the_sinc_value_it_uses_and_keeps_an_undecided_residual():
-    ok, undecided = run("sinc-zero-at-zero-20"), run("sinc-literal-20")
-    for c in (ok, undecided):
+def test_claim_20_names_the_sinc_value_it_uses_and_refutes_a_law_undefined_when_aligned():
+    ok, undefined = run("sinc-zero-at-zero-20"), run("sinc-literal-20")
+    for c in (ok, undefined):
         assert (c.equation, c.id.rsplit("/", 1)[1]) == ("(20)", "eq20")
         assert any(r"\big|_{\theta_e=0} = 1" in h for h in c.hypotheses)  # the side condition, stated
     assert ok.residual is None and ok.counterexample is None and "reduces to 0" in ok.note
-    assert undecided.residual is sp.nan  # 0/0 at theta_e = 0, kept for the report
-    assert "checked numerically, not proved" in undecided.note
+    assert undefined.residual is sp.nan  # 0/0 at theta_e = 0, kept for the report
+    p = undefined.counterexample  # the state where the law that runs computes NaN
+    assert p["theta_e"] == 0.0 and p["undefined"] == ["omega"] and p["y_e"] != 0
+    law = SC.SincLiteral(**SC.PAPER)
+    with np.errstate(all="ignore"):
+        v, w = law(p["x_e"], p["y_e"], p["theta_e"], p["v_ref"], p["omega_ref"])
+    assert np.isfinite(v) and np.isnan(w)  # verified on the NumPy law, independently of the claim
+    assert undefined.note.startswith("The law is undefined at theta_e = 0: omega is 0/0 (NaN)")
     assert ok.formula.lhs == sp.Symbol("dV/dt") and ok.formula.rhs != 0
+    # (25) is refuted at the same state, for the same reason
+    th = run("sinc-literal-25")
+    assert th.verdict.value == "fails" and th.counterexample == p
+
+
+def test_a_law_defined_at_theta_0_by_a_branch_is_not_called_undefined():
+    # sin(theta)/theta with the value 1 at 0 by a Piecewise (the NumPy law: where): the sinc side condition holds
+    @dataclass(frozen=True)
+    class Branch(SC.Kostic2009):
+        def __call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY):
+            k_x, k_theta = self.gains(v_ref, omega_ref, ops)
+            v = v_ref * ops.cos(theta_e) + self.saturation_x(k_x, self.c_x * x_e, ops)
+            root = ops.sqrt(1 + (self.k_xy * x_e) ** 2 + (self.k_xy * y_e) ** 2)
+            s = ops.where(ops.abs(theta_e) > 0, ops.sin(theta_e) / ops.where(ops.abs(theta_e) > 0, theta_e, 1), 1)
+            coupling = self.k_y * self.k_xy * y_e * v_ref / root * s
+            return v, omega_ref + coupling + self.saturation_theta(k_theta, self.c_theta * theta_e, ops)
+
+    c = lyapunov.claim_dissipation(Branch(**SC.PAPER), "branch")
+    assert c.verdict.value != "fails", c.note
+    assert lyapunov._undefined_when_aligned(Branch(**SC.PAPER), Branch(**SC.PAPER)) is None
 
 
 def test_a_single_zero_that_only_the_zero_set_proves_is_proved():

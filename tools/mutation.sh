@@ -26,7 +26,7 @@ declare -A TESTS=(
   [toolkit/verify/sampling_fleet.py]="tests/test_sampling.py"
   [toolkit/fleet/coordination.py]="tests/test_coordination.py tests/test_fleet.py"
   [derivations/claims.py]="tests/test_derivations.py tests/test_side_conditions.py"
-  [derivations/lyapunov.py]="tests/test_side_conditions.py tests/test_lyapunov.py"
+  [derivations/lyapunov.py]="tests/test_side_conditions.py tests/test_lyapunov.py tests/test_redteam_v19.py"
   [toolkit/paths/profiles/limits.py]="tests/test_profiles.py"
 )
 ORDER=(toolkit/paths/profiles/limits.py toolkit/fleet/collisions.py toolkit/verify/sampling.py

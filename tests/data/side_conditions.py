@@ -108,7 +108,6 @@ CASES19 = [
         "V(0) = 0",
         "V = (19) + k_y with k_y > 0 declared positive: V(0) = k_y > 0, so V(0) != 0 for every admissible k_y.",
         check=V0,
-        gap="checked numerically",
     ),
     Case(
         "v-theta-double-zero-left",
@@ -119,7 +118,6 @@ CASES19 = [
         "V_theta = theta^2 (theta + 3/10)^2: V(0, 0, -3/10) = 0 exactly, a second zero (and a second equilibrium "
         "set of V). On the right of 0, V_theta' = 2 theta (theta + a)(2 theta + a) > 0: only the left side fails.",
         check=TH_SINGLE_ZERO_R,
-        gap="checked numerically",
     ),
     Case(
         "v-theta-double-zero-beyond-pi",
@@ -130,7 +128,6 @@ CASES19 = [
         "V_theta = theta^2 (theta - 4)^2: V(0, 0, 4) = 0, a second zero outside (-pi, pi] and at none of the probes; "
         "on R (theta_e is not wrapped) it refutes positive definiteness.",
         check=TH_SINGLE_ZERO_R,
-        gap="checked numerically",
     ),
     Case(
         "v-xy-wavy-control",
@@ -152,7 +149,6 @@ CASES19 = [
         "= (-0.362, -0.138): V(0, 0, -1/4) = -1/1280. V_theta' = 4 theta^3 + 3 theta^2/2 + theta/10 > 0 "
         "for theta > 0 and V_theta -> oo both ways.",
         check=TH_SINGLE_ZERO_R,
-        gap="checked numerically",
     ),
     Case(
         "v-xy-double-zero",
@@ -163,7 +159,6 @@ CASES19 = [
         "V_xy = rho (rho - 1/5)^2 with rho = |e_xy|^2: V(1/sqrt 5, 0, 0) = 0, a circle of second zeros; "
         "V_xy(0) = 0 and V_xy -> oo, V_theta = theta^2/2 is (19).",
         check=XY_SINGLE_ZERO,
-        gap="checked numerically",
     ),
     Case(
         "v-theta-improper-left",
@@ -229,7 +224,6 @@ CASES19 = [
         "none",
         "The same V with the V_xy of (19), whose constant -k_y/k_xy sits beside the 1 of 1 - cos: V is the sum of "
         "two functions with a single zero at 0 each, so (19) on the circle holds.",
-        gap="checked numerically",
     ),
     Case(
         "v-theta-improper-left-circle",
@@ -267,7 +261,6 @@ CASES19 = [
         "V_theta > 0 for theta_e in (-pi, 0)",
         "The left second zero theta = -3/10 lies inside (-pi, pi]: the local statement fails too.",
         check=TH_SINGLE_ZERO_CIRCLE,
-        gap="checked numerically",
     ),
 ]
 
@@ -309,7 +302,6 @@ CASES_SINC = [
         "sinc(0) = 1 (the law is defined at theta_e = 0)",
         "omega contains sin(theta_e)/theta_e: 0/0 at theta_e = 0, so the closed loop and dV/dt are undefined on "
         "the plane theta_e = 0 (every aligned robot); (20) holds only for theta_e != 0.",
-        gap="checked numerically",
     ),
     Case(
         "sinc-literal-25",
@@ -318,7 +310,6 @@ CASES_SINC = [
         "fails",
         "sinc(0) = 1 (the law is defined at theta_e = 0)",
         "The theta_e rate omega_ref - omega is 0/0 at theta_e = 0, (25) is not (its sinc(0) = 1).",
-        gap="checked numerically",
     ),
     Case(
         "sinc-zero-at-zero-20",
