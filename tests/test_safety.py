@@ -348,7 +348,9 @@ def test_the_held_robot_named_in_a_hazard_is_the_one_whose_clock_is_held_and_the
     fb = analyse(side, "feedback")
     (c,) = [h for h in fb.blocking if h.kind is HazardKind.CONTACT]
     m = fb.smallest_margin["margin"]
-    assert m < 0 and c.remedy.startswith(f"a margin of {-m:.4f} m more")
+    assert m < 0 and c.remedy == (
+        f"a margin of {-m:.4f} m more: smaller initial offsets, a larger gamma, or coordination.method: planned"
+    )
     assert fb.plan is None and not [h for h in fb.hazards if h.kind is HazardKind.CONFLICT]  # no plan in feedback
     assert "coordination.method: planned" in c.remedy
     # Planned, the same lanes are an unplannable conflict (each depot on the other's lane) and the contact's remedy
@@ -366,7 +368,9 @@ def test_the_held_robot_named_in_a_hazard_is_the_one_whose_clock_is_held_and_the
     assert f"inside robot {other}'s lane" in c.detail and c.detail.startswith("reference gap ")
     # Both held by the plan for good: a wait-for cycle, one deadlock hazard naming both.
     (dl,) = [h for h in pl.blocking if h.kind is HazardKind.DEADLOCK]
-    assert set(dl.robots) == {"a", "b"} and "each waits for the next" in dl.detail and dl.time == 60.0
+    assert set(dl.robots) == {"a", "b"} and dl.time == 60.0
+    assert dl.detail == "each waits for the next (a cycle in the wait-for graph)"
+    assert dl.remedy == "explicit priorities, or coordination.method: planned (acyclic by construction)"
 
 
 @pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
@@ -380,7 +384,7 @@ def test_a_robot_held_for_good_behind_a_finished_one_is_a_deadlock_where_its_ref
     # where: b's reference at the end, on its lane y = 0.09 at x = -1 + s.
     s_end = float(rep.dry.s[-1, 1])
     assert dl.where == pytest.approx((-1.0 + s_end, 0.09), abs=1e-9) and s_end < 2.0
-    assert "explicit priorities" in dl.remedy
+    assert dl.remedy == "explicit priorities, a depot off the lane, or coordination.method: planned"
     # The waits are the maximal runs of held samples (clock rate < HELD) of the started, unfinished robot.
     from toolkit.verify.safety import HELD
 
@@ -401,6 +405,11 @@ def test_a_robot_held_at_the_end_by_a_moving_one_is_incomplete_not_deadlocked():
     assert "(still waiting for robot b)" in kinds[("a",)].detail
     assert "still waiting" not in kinds[("b",)].detail
     assert kinds[("a",)].time == pytest.approx(20.4) and kinds[("a",)].remedy == "a longer duration"
+    # Cut at 30 s instead: a waited for b earlier but moves again at the end, so it is late, not "still waiting".
+    later = analyse(_crossing_at_half(True, duration=30.0), "feedback")
+    assert later.waits["a"][-1][1] < 30.0 and later.finish_time == {"a": None, "b": None}
+    late = {h.robots: h for h in later.blocking if h.kind is HazardKind.INCOMPLETE}
+    assert set(late) == {("a",), ("b",)} and not any("still waiting" in h.detail for h in late.values())
 
 
 @pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
@@ -743,14 +752,12 @@ def test_far_apart_lanes_report_no_pair_no_wait_and_the_certificates_statement()
     pl = analyse(_two_robots(1.0), "planned")
     assert pl.smallest_margin == {"margin": None, "robots": [], "time": None, "where": None}
     assert pl.waits == {} and pl.verdict is Verdict.CERTIFIED and pl.hazards == ()
-    (why,) = pl.reasons
-    for claim in (
-        "certified: the planned references are fixed before the run, Theorem 1's hypotheses hold on ",
-        "them, and every pair keeps |p_ref,i - p_ref,j| >= D + rho_i + rho_j (between samples too); ",
-        "by (20) V_i(t) <= V_i(0), so the continuous-time loop is collision-free. The sampled-data ",
+    assert pl.reasons == (
+        "certified: the planned references are fixed before the run, Theorem 1's hypotheses hold on "
+        "them, and every pair keeps |p_ref,i - p_ref,j| >= D + rho_i + rho_j (between samples too); "
+        "by (20) V_i(t) <= V_i(0), so the continuous-time loop is collision-free. The sampled-data "
         "loop at T is not covered by Theorem 1: measure max_t V_i(t) - V_i(0) after the run.",
-    ):
-        assert claim in why
+    )
 
 
 @pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
@@ -836,6 +843,10 @@ def test_a_robot_held_behind_a_stopped_one_is_deadlocked_in_feedback():
     assert dl.where == pytest.approx((float(x[0]), float(y[0])), abs=1e-12) and dl.time == pytest.approx(20.4)
     (st,) = [h for h in rep.hazards if h.robots == ("a",) and h.kind is HazardKind.INCOMPLETE]
     assert st.blocking is False and st.time == 20.0
+    assert (st.detail, st.remedy) == (
+        "stops for good (a declared fault): its path is not completed",
+        "remove the fault",
+    )
     # Without the stop, a still moves at the end: b is only late.
     free = analyse(replace(setup, faults=None), "feedback")
     assert [h.kind for h in free.blocking if h.robots == ("b",)] == [HazardKind.INCOMPLETE]
@@ -938,3 +949,32 @@ def test_the_coordinated_turn_rates_are_the_desired_ones_times_the_clock_rate(mo
     _, _, _, _, _, wd = setup.references.state_at(rep.dry.tau[:K])
     assert np.abs(wd[:, 0]).max() == pytest.approx(0.05 / 0.5, rel=1e-6)
     assert np.array_equal(seen["w"][K + 1 :], wd * rep.dry.rates)
+
+
+def _three(paths, duration, **kw):
+    """Three robots a, b, c at 0.05 m/s (a = 0.05 m/s^2) on ``paths``, with the 1 cm / 0.05 rad offset of _lanes."""
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
+    refs = FleetReferences([RobotReference(n, p, plan_profile(p, lim, solver="sweep")) for n, p in zip("abc", paths)])
+    x0, y0, th0 = refs.start_poses()
+    return FleetSetup(refs, CTRL, 0.07, 0.04, duration, (x0 + 0.01, y0 - 0.01, th0 + 0.05), gamma=0.1, **kw)
+
+
+@pytest.mark.slow  # issue 22 class 1: a dry run; the mutation run includes the slow tests
+def test_a_late_robot_after_a_wait_for_cycle_still_gets_its_hazard():
+    # a and b: the unplannable side lanes (each depot on the other's lane, a wait-for cycle); c: a 4 m lane far
+    # away, which needs about 82 s at 0.05 m/s and is cut at 60 s. The cycle is one hazard; c, listed after the
+    # robots of the cycle, is still reported late.
+    paths = [
+        Path((-1.0, 0.0, 0.0), [Line(2.0)]),
+        Path((-1.0, 0.09, 0.0), [Line(2.0)]),
+        Path((-1.0, 5.0, 0.0), [Line(4.0)]),
+    ]
+    rep = analyse(_three(paths, 60.0), "planned")
+    (dl,) = [h for h in rep.blocking if h.kind is HazardKind.DEADLOCK]
+    assert set(dl.robots) == {"a", "b"} and dl.time == 60.0 and dl.where is None
+    assert dl.detail == "each waits for the next (a cycle in the wait-for graph)"
+    assert dl.remedy == "explicit priorities, or coordination.method: planned (acyclic by construction)"
+    (late,) = [h for h in rep.blocking if h.kind is HazardKind.INCOMPLETE]
+    assert late.robots == ("c",) and late.time == 60.0
+    assert rep.finish_time["c"] is None and rep.suggested_duration is not None and rep.suggested_duration > 60.0
+    assert late.remedy == f"a duration of at least {rep.suggested_duration:g} s"
