@@ -8,6 +8,8 @@ derivations work for any object with that protocol (the baselines too).
 
 from __future__ import annotations
 
+import itertools
+
 import sympy as sp
 
 from toolkit.controllers.base import ConstantGain
@@ -142,12 +144,12 @@ def _some_points(points, n: int = 8):
         return [lo + 1 if hi is sp.oo else hi - 1 if lo is -sp.oo else (lo + hi) / 2]
     if isinstance(points, (sp.ImageSet, sp.Union)):
         out = []
-        try:
-            for z in points:
-                if len(out) >= n:
-                    break
+        try:  # at most 4 n elements looked at: a parametric image set has no numeric one and never ends
+            for z in itertools.islice(points, 4 * n):
                 if not z.free_symbols and z.is_real:
                     out.append(z)
+                    if len(out) == n:
+                        break
         except Exception:  # a set SymPy cannot enumerate
             return []
         return sorted(out, key=lambda z: abs(float(z)))
@@ -156,8 +158,6 @@ def _some_points(points, n: int = 8):
 
 def _admissible_instances(symbols, n: int = 8):
     """Up to ``n`` assignments of small exact values to ``symbols`` that satisfy each symbol's assumptions."""
-    import itertools
-
     values = [sp.Integer(v) for v in (1, 2, 3, 0, -1, -2)] + [sp.Rational(1, 2)]
     symbols = sorted(symbols, key=str)
 

@@ -731,3 +731,165 @@ def test_the_search_reaches_the_uncoordinated_makespan_where_the_rules_do_not():
     # explicit priorities are never searched
     ranked = plan(*args, ranks=np.array([1, 0]))
     assert [(d.hi, d.lo, d.rule) for d in ranked.decisions] == [(1, 0, "explicit priority")]
+
+
+@pytest.fixture
+def search_spy(monkeypatch):
+    """What ``plan`` hands to the order search: the rules' decisions, the flippable flags, the evaluation, the
+    acyclicity test and the bound (the real search still runs)."""
+    from toolkit.fleet import planned as P
+
+    seen = {}
+    real = P.improve_order
+
+    def spy(decisions, flippable, evaluate, acyclic, **kw):
+        seen.update(decisions=tuple(decisions), flippable=list(flippable), evaluate=evaluate, acyclic=acyclic, **kw)
+        return real(decisions, flippable, evaluate, acyclic, **kw)
+
+    monkeypatch.setattr(P, "improve_order", spy)
+    return seen
+
+
+def _plan_args(refs, duration=120.0):
+    return (refs, 0.07, np.full(refs.n, 0.03), 0.04, duration, 0.05, np.full(refs.n, 0.05), np.arange(refs.n))
+
+
+def test_the_order_search_is_bounded_by_the_uncoordinated_makespan_and_sees_the_declared_faults(search_spy):
+    from toolkit.fleet.faults import Fault, FaultSchedule
+    from toolkit.fleet.planned import SEARCH_STEP, plan
+
+    refs = _pair(90.0, 0.0, 3.0, 1.0)
+    free = plan(*_plan_args(refs))
+    # The bound: no order finishes before the last uncoordinated reference, plus one step of the search's grid.
+    T_c = max(0.04, SEARCH_STEP)
+    assert search_spy["bound"] == float(np.max(refs.start_time + refs.duration)) + T_c + 1e-9
+    # The search's evaluation is the plan's clock table on the coarse grid: each finish within one coarse step.
+    ev = np.asarray(search_spy["evaluate"](free.decisions), dtype=float)
+    assert np.all(np.isfinite(ev)) and np.all(np.abs(ev - free.finish_time) <= T_c + 1e-9)
+    # With B (robot 1) stopped for good at 5 s, the evaluation sees the stop: B never finishes, on any order.
+    stopped = plan(*_plan_args(refs), faults=FaultSchedule(2, (Fault(1, "stop", 5.0),)))
+    for ds in (stopped.decisions, search_spy["decisions"]):
+        ev = np.asarray(search_spy["evaluate"](ds), dtype=float)
+        assert not np.isfinite(ev[1]) and np.isfinite(ev[0])
+    assert not np.isfinite(stopped.finish_time[1])
+    # A slowed robot is slower in the search's table too: A at half speed from t = 0 finishes later.
+    slow = plan(*_plan_args(refs), faults=FaultSchedule(2, (Fault(0, "slow", 0.0, fraction=0.5),)))
+    ev_slow = np.asarray(search_spy["evaluate"](slow.decisions), dtype=float)
+    assert ev_slow[0] > ev[0] + 10.0 and np.isfinite(ev_slow).all()
+
+
+def test_the_order_search_may_only_try_acyclic_orders(search_spy):
+    from toolkit.fleet.planned import plan
+
+    refs = _crossing_twice()
+    p = plan(*_plan_args(refs))
+    assert len(p.decisions) == 2 and search_spy["acyclic"](p.decisions)
+    # The same robot first at both crossings is acyclic; opposite orders at the two crossings are a cycle.
+    d0, d1 = search_spy["decisions"]
+    for q in (0, 1):
+        d = (d0, d1)[q]
+        flipped = replace(d, hi=d.lo, lo=d.hi)
+        trial = (flipped, d1) if q == 0 else (d0, flipped)
+        same = len({x.hi for x in trial}) == 1
+        assert search_spy["acyclic"](trial) is same, (q, [(x.hi, x.lo) for x in trial])
+    assert search_spy["acyclic"]((replace(d0, hi=d0.lo, lo=d0.hi), replace(d1, hi=d1.lo, lo=d1.hi))) is (
+        len({d0.hi, d1.hi}) == 1
+    )
+
+
+def test_the_order_search_never_flips_a_zone_a_robot_starts_or_ends_inside(search_spy):
+    from toolkit.fleet.planned import _ends_inside, _starts_inside, plan
+
+    lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
+
+    def fleet(a_start, a_len):
+        pa = Path((a_start, 0.0, 0.0), [Line(a_len)])
+        pb = Path((0.0, -0.8, math.pi / 2), [Line(1.6)])
+        return FleetReferences(
+            [
+                RobotReference("A", pa, plan_profile(pa, lim, solver="sweep")),
+                RobotReference("B", pb, plan_profile(pb, lim, solver="sweep")),
+            ]
+        )
+
+    # A starts 2 cm before the crossing (inside the zone), ends far beyond it: the zone is forced, not searched.
+    # A starts far before it and ends 1 cm past it (inside): forced as well. Far on both sides: free.
+    for a_start, a_len, inside in ((-0.02, 1.0, "start"), (-0.8, 0.81, "end"), (-0.8, 1.6, None)):
+        refs = fleet(a_start, a_len)
+        plan(*_plan_args(refs))
+        (d,) = search_spy["decisions"]
+        z = d.zone
+        starts = any(_starts_inside(z, r) for r in (z.i, z.j))
+        ends = any(_ends_inside(z, r, refs.length) for r in (z.i, z.j))
+        assert (starts, ends) == (inside == "start", inside == "end")
+        assert not d.hold and search_spy["flippable"] == [inside is None]
+    # A held zone (06: A parks on B's lane, B held for good) is never flipped either.
+    sc = _rt("06_same_lane_overtake_blocked.yaml")
+    plan_for(sc.setup())
+    assert search_spy["flippable"] and not any(search_spy["flippable"])
+
+
+@pytest.mark.parametrize("tie", [(0, 1), (1, 0)])
+def test_a_forced_conflict_holds_exactly_the_robots_that_cannot_go_first(tie):
+    """A zone two rules force in opposite directions (a start or an end inside it) is a conflict. Both held
+    when both start inside; otherwise the one whose partner does not start inside goes first, and the partner
+    waits at its hold point for good; when both may, the tie-break chooses. The rule says all of it."""
+    refs = _pair(90.0)  # A and B, 1.6 m each: only the names and the lengths are read for a forced zone
+    tie_rank = np.array(tie)
+    cases = [
+        # (a_i, b_i, a_j, b_j), hi, lo, rule suffix, hold, reasons
+        ((-0.01, 0.5, -0.02, 0.5), 0, 1, "both held at their hold points", (0, 1), ["A starts", "B starts"]),
+        # B starts and ends inside: A may not go first (B is already there), B may (A does not start inside)
+        ((0.1, 0.5, -0.01, 1.6), 1, 0, "robot A held at its hold point", (0,), ["B starts", "B ends"]),
+        ((-0.01, 1.6, 0.1, 0.5), 0, 1, "robot B held at its hold point", (1,), ["A starts", "A ends"]),
+        # both end inside, neither starts inside: either may go first, the tie-break decides
+        ((0.1, 1.6, 0.1, 1.6), tie.index(0), 1 - tie.index(0), None, None, ["A ends", "B ends"]),
+    ]
+    for (a_i, b_i, a_j, b_j), hi, lo, suffix, hold, reasons in cases:
+        z = _zone(a_i, b_i, a_j, b_j)
+        (d,), _, conflicts = order_zones(refs, [z], tie_rank)
+        said = "; ".join(f"robot {r.split()[0]} {r.split()[1]} inside the zone" for r in reasons)
+        why = f"robots A and B: {said}"
+        if suffix is None:
+            suffix = f"robot {'AB'[lo]} held at its hold point"
+            hold = (lo,)
+        assert (d.hi, d.lo, d.hold) == (hi, lo, hold), (a_i, b_i, a_j, b_j)
+        assert d.rule == f"{why}; {suffix}"
+        assert conflicts == ((0, 1, why),)
+    # A single forced direction is no conflict: A starts inside, B ends inside, both say A first.
+    (d,), _, conflicts = order_zones(refs, [_zone(-0.01, 0.5, 0.1, 1.6)], tie_rank)
+    assert (d.hi, d.lo, d.hold, d.rule) == (0, 1, (), "robot A starts inside the zone") and conflicts == ()
+
+
+def test_when_the_event_order_paints_itself_into_a_corner_the_robot_order_decides_every_zone(monkeypatch):
+    """order_zones falls back to one total order of robots (``_robot_order``) when ``_event_order`` finds a zone
+    that admits neither order; the fallback gets the same proposals and tie-break, and its graph is acyclic."""
+    from toolkit.fleet import planned as P
+
+    refs = _crossing_twice()
+    zones = conflict_zones(refs, 0.07, np.full(2, 0.03), 0.006)
+    tie = np.array([1, 0])
+    normal, _, _ = order_zones(refs, zones, tie)
+    seen = {}
+    real = P._robot_order
+
+    def spy(zones_, proposals, n, tie_rank, names):
+        seen.update(zones=zones_, proposals=list(proposals), n=n, tie_rank=tie_rank, names=names)
+        return real(zones_, proposals, n, tie_rank, names)
+
+    monkeypatch.setattr(P, "_event_order", lambda *a: (None, None, []))
+    monkeypatch.setattr(P, "_robot_order", spy)
+    decided, graph, conflicts = order_zones(refs, zones, tie)
+    assert seen["zones"] is zones and seen["n"] == 2 and list(seen["tie_rank"]) == [1, 0]
+    assert seen["names"] == refs.names and len(seen["proposals"]) == len(zones)
+    # The event order lets A go first at one crossing and B at the other; one total order of robots puts the same
+    # robot first at both, so it keeps the stronger proposal and reverses the other, and says so in the rule.
+    assert len({d.hi for d in decided}) == 1 and {d.hi for d in normal} == {0, 1}
+    first = "arrives first (the desired passages do not overlap)"
+    assert [d.rule for d in normal] == [first, first]
+    assert [d.rule for d in decided] == [
+        f"{first} (total order of robots)",
+        f"{first}; reversed to keep the priority order of robots acyclic (total order of robots)",
+    ]
+    assert [(d.zone, d.hi) for d in decided] == [(zones[0], normal[0].hi), (zones[1], normal[0].hi)]
+    assert conflicts == () and _acyclic(graph.path_edges + graph.decision_edges)

@@ -9,7 +9,7 @@ For every case:
 3. the corpus itself: the counterexample written in the case is verified with SymPy, independently of the claim.
 
 Where the checker is weaker than the mathematics (it says "checked numerically" where the mathematics decides),
-the exact verdict is a strict xfail listed in ``GAPS``; the soundness tests hold for every case.
+the case is listed in ``GAPS`` and that weaker verdict is pinned; soundness is asserted for every case.
 """
 
 import importlib.util
@@ -129,14 +129,8 @@ QUICK = {
 }
 
 
-def _params(names, gaps=False):
-    out = []
-    for n in names:
-        marks = [] if n in QUICK else [pytest.mark.slow]
-        if gaps and n in GAPS:
-            marks.append(pytest.mark.xfail(strict=True, reason=GAPS[n]))
-        out.append(pytest.param(n, id=n, marks=marks))
-    return out
+def _params(names):
+    return [pytest.param(n, id=n, marks=[] if n in QUICK else [pytest.mark.slow]) for n in names]
 
 
 # ------------------------------------------------------------------ the corpus
@@ -206,9 +200,11 @@ def test_the_corpus_counterexample_is_exact(name):
 
 
 @pytest.mark.parametrize("name", _params(NAMES))
-def test_soundness(name):
+def test_the_claim_is_sound_and_gets_the_verdict_the_mathematics_demands(name):
     """(1) Never the opposite verdict: a violated (19) is never 'holds', a valid one never 'fails', and a named
-    check that is false is never reported proved."""
+    check that is false is never reported proved. (2) The exact verdict; a failure names the check and a
+    reported state is a verified counterexample. Where the checker is weaker (``GAPS``), its weaker verdict is
+    pinned instead, so that an improvement shows. One claim per case, computed once."""
     case = CASES[name]
     c = run(name)
     if case.verdict == "fails":
@@ -219,13 +215,9 @@ def test_soundness(name):
         not_proved = list((c.numbers or {}).get("not_proved", ()))
         failed = list((c.counterexample or {}).get("failed", ()))
         assert case.check in not_proved or case.check in failed, (c.verdict.value, c.numbers, c.note, case.why)
-
-
-@pytest.mark.parametrize("name", _params(NAMES, gaps=True))
-def test_the_verdict_the_mathematics_demands(name):
-    """(2) The exact verdict; a failure names the check and a reported state is a verified counterexample."""
-    case = CASES[name]
-    c = run(name)
+    if name in GAPS:
+        assert c.verdict.value == "checked numerically", (c.verdict.value, c.note, GAPS[name])
+        return
     assert c.verdict.value == case.verdict, (c.verdict.value, c.note, case.why)
     if case.verdict == "holds":
         return
@@ -234,5 +226,5 @@ def test_the_verdict_the_mathematics_demands(name):
         assert case.check in c.counterexample["failed"], (c.counterexample, case.why)
     state = c.counterexample.get("state")
     if state is not None:
-        params = c.counterexample.get("params") or case.params
+        params = c.counterexample.get("parameters") or case.params
         assert_a_true_counterexample_state(case, state, params)

@@ -472,3 +472,91 @@ def test_a_single_zero_that_only_the_zero_set_proves_is_proved():
     # rho^2 (2 + cos 3 rho): V_xy' changes sign, so only the zero set {0} on [0, oo) and the probe rho = 1 prove it
     c = run("v-xy-wavy-control")
     assert SC.XY_SINGLE_ZERO not in c.numbers["not_proved"] and c.numbers["not_proved"] == [SC.XY_PROPER]
+
+
+def test_the_parameter_values_tried_satisfy_each_symbols_assumptions_in_a_fixed_order():
+    I, half = sp.Integer, sp.Rational(1, 2)
+    inst = lyapunov._admissible_instances
+    k = {a: sp.Symbol("k", **{a: True}) for a in ("positive", "negative", "nonzero", "real", "nonnegative")}
+    assert inst({k["positive"]}) == [{k["positive"]: v} for v in (I(1), I(2), I(3), half)]
+    assert inst({k["negative"]}) == [{k["negative"]: v} for v in (I(-1), I(-2))]
+    assert inst({k["nonzero"]}) == [{k["nonzero"]: v} for v in (I(1), I(2), I(3), I(-1), I(-2), half)]
+    assert inst({k["real"]}) == [{k["real"]: v} for v in (I(1), I(2), I(3), I(0), I(-1), I(-2), half)]
+    assert inst({k["nonnegative"]}) == [{k["nonnegative"]: v} for v in (I(1), I(2), I(3), I(0), half)]
+    n = sp.Symbol("n", positive=True, integer=True)
+    assert inst({n}) == [{n: I(1)}, {n: I(2)}, {n: I(3)}]  # 1/2 is not an integer
+    # two symbols: the product, sorted by name, at most n assignments
+    a, b = sp.Symbol("a", positive=True), sp.Symbol("b", negative=True)
+    got = inst({b, a}, n=3)
+    assert got == [{a: I(1), b: I(-1)}, {a: I(1), b: I(-2)}, {a: I(2), b: I(-1)}]
+    assert len(inst({b, a})) == 8 and len(inst({k["real"], a}, n=100)) == 7 * 4
+    # no admissible value among the candidates: nothing is tried
+    assert inst({sp.Symbol("p", prime=True, even=False, positive=True)}) == [
+        {sp.Symbol("p", prime=True, even=False, positive=True): I(3)}
+    ]
+    assert inst({sp.Symbol("big", integer=True, positive=True, even=True, prime=False)}) == []
+
+
+def test_a_law_undefined_when_aligned_reports_the_state_and_claim_25_keeps_its_residual():
+    th25 = run("sinc-literal-25")
+    point = {"x_e": 0.1, "y_e": 0.1, "theta_e": 0.0, "v_ref": 0.05, "omega_ref": 0.1, "undefined": ["omega"]}
+    assert th25.counterexample == point and th25.residual is sp.nan
+    assert th25.note.startswith(
+        "The law is undefined at theta_e = 0: omega is 0/0 (NaN) at (x_e, y_e, theta_e) = (0.1, 0.1, 0), in the exact "
+        "law and in the NumPy law that runs, so (25) fails for every aligned robot. Write sinc(theta_e) (value 1 at 0, "
+        "(15b)), not sin(theta_e)/theta_e. "
+    )
+    th20 = run("sinc-literal-20")
+    assert th20.counterexample == point and "so (20) fails for every aligned robot" in th20.note
+
+
+def test_a_law_with_a_wrong_term_is_refuted_by_its_residual_even_if_undefined_when_aligned():
+    # sin(theta)/theta (0/0 at 0) and an extra + x_e in omega: (25)'s residual is nonzero at generic states, and
+    # that residual (with its point and value), not the undefined plane, is the counterexample
+    @dataclass(frozen=True)
+    class Worse(SC.SincLiteral):
+        def __call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY):
+            v, w = super().__call__(x_e, y_e, theta_e, v_ref, omega_ref, ops)
+            return v, w + x_e
+
+    c = lyapunov.claim_theta_equation(Worse(**SC.PAPER), "worse")
+    assert c.verdict.value == "fails" and "value" in c.counterexample and "undefined" not in c.counterexample
+    assert c.note.startswith("The residual the theta_e rate - (25) is nonzero at the counterexample point")
+
+
+def test_the_candidate_zeros_are_the_smallest_numeric_real_points_of_the_set():
+    pts = lyapunov._some_points
+    k = sp.Symbol("k", positive=True)
+    n = sp.Symbol("n", integer=True)
+    # a finite set: numeric real elements only, smallest magnitude first, at most n
+    assert pts(sp.FiniteSet(3, -1, 2, k, sp.I)) == [-1, 2, 3]
+    assert pts(sp.FiniteSet(3, -1, 2), n=2) == [-1, 2]
+    # f = 0 on a whole interval: one interior point (1 past a finite end, else the middle)
+    assert pts(sp.Interval(0, sp.oo)) == [1]
+    assert pts(sp.Interval(-sp.oo, 5)) == [4]
+    assert pts(sp.Interval(1, 3)) == [2]
+    assert pts(sp.Interval(0, sp.Rational(1, 2))) == [sp.Rational(1, 4)]  # an interval shorter than 1 too
+    # an image set (the zeros 2 k pi of 1 - cos): enumerated, smallest first, exactly n of them
+    zeros = sp.ImageSet(sp.Lambda(n, 2 * n * sp.pi), sp.S.Integers)
+    got = pts(zeros, n=3)
+    assert len(got) == 3 and got[0] == 0 and sorted(abs(z) for z in got[1:]) == [2 * sp.pi, 2 * sp.pi]
+    assert len(pts(zeros)) == 8
+    # a parametric image set has no numeric point; a set SymPy does not enumerate gives nothing
+    assert pts(sp.ImageSet(sp.Lambda(n, k * (2 * n + 1)), sp.S.Integers)) == []  # odd multiples of k: never numeric
+    assert pts(sp.ConditionSet(n, sp.Eq(sp.sin(n) + n**3, 1), sp.S.Reals)) == []
+    assert pts(None) == [] and pts(sp.S.EmptySet) == []
+
+
+def test_a_parametric_second_zero_is_refuted_at_an_admissible_parameter_value():
+    # V_theta = 1 - cos(k theta), k > 0: the zeros 2 n pi / k form a parametric image set (no numeric element,
+    # and never-ending: enumerating it must stop). At k = 1 the second zero is 2 pi on R; on the circle it is
+    # outside (-pi, pi] for k = 1 but pi is a zero for k = 2: (19) fails on the circle too, for k = 2.
+    k = sp.Symbol("k", positive=True)
+    law = SC.VOnly(lambda x_, y_, t_, ops: x_**2 + y_**2 + 1 - sp.cos(k * t_))
+    real = lyapunov.claim_lyapunov_candidate(law, "kcos")
+    assert real.verdict.value == "fails" and real.counterexample["parameters"] == {"k": 1.0}
+    assert real.counterexample["state"] == {"x_e": 0.0, "y_e": 0.0, "theta_e": 2 * np.pi, "V": 0.0}
+    assert real.counterexample["reasons"][0].endswith(" with k = 1")
+    circle = lyapunov.claim_lyapunov_candidate(law, "kcos", theta_domain="circle")
+    assert circle.verdict.value == "fails" and circle.counterexample["parameters"] == {"k": 2.0}
+    assert circle.counterexample["state"]["theta_e"] == np.pi
