@@ -215,23 +215,18 @@ def claim_lyapunov_candidate(controller, subject: str, theta_domain: str = "real
         parameters = V.free_symbols - set(SYM.errors)
         symbolic = bool(parameters)
         at0 = sp.simplify(V.subs({x: 0, y: 0, th: 0}))
-        xy_terms, th_terms, consts = [], [], []
+        xy_terms, th_terms = [], []
         mixed = False
         for term in sp.Add.make_args(sp.expand(V, deep=False)):
             fs = term.free_symbols & {x, y, th}
             if th in fs and fs & {x, y}:
                 mixed = True
-            (consts if not fs else th_terms if th in fs else xy_terms).append(term)
-        # A constant belongs to the part it cancels at the origin, e.g. 1/K_y in (1 - cos theta)/K_y.
-        c = sp.Add(*consts)
-        if sp.simplify(sp.Add(*th_terms).subs(th, 0) + c) == 0 and consts:
-            th_terms += consts
-        else:
-            xy_terms += consts
-        # V = (V_xy - a) + (V_theta + a) with a = V_xy(0): both parts vanish at 0 whenever V(0) = 0, so a second
-        # zero or a negative value of one part, with the other at its zero, is one of V.
+            (th_terms if th in fs or not fs else xy_terms).append(term)
+        # V = (V_xy - a) + (V_theta + a), a = V_xy(0), the constants with V_theta: both parts vanish at 0 whenever
+        # V(0) = 0 (the 1/K_y of (1 - cos theta)/K_y, the -k_y/k_xy of (19)), so a second zero or a negative
+        # value of one part, with the other at its zero, is one of V.
         a = sp.simplify(sp.Add(*xy_terms).subs({x: 0, y: 0}))
-        if a != 0 and a.is_finite and not mixed:
+        if a != 0 and a.is_finite:
             xy_terms.append(-a)
             th_terms.append(a)
         rho = sp.Symbol("rho", nonnegative=True)

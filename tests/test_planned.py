@@ -665,6 +665,18 @@ def test_each_rule_decides_its_zone_on_its_side_of_every_threshold(angle, t_b, l
     assert apart == rule.startswith("arrives first")
     if not apart:
         assert (abs(t[0][0] - t[1][0]) > 2) == rule.startswith("first in the zone")
+    # The rules are invariant under a rotation of the whole fleet (they read relative headings only).
+    for rot in (37.0, -121.0):
+        c, sn, th = math.cos(math.radians(rot)), math.sin(math.radians(rot)), math.radians(rot)
+        lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
+        turned = []
+        for r in refs.robots:
+            (x0, y0, h0) = r.path.start
+            p = Path((c * x0 - sn * y0, sn * x0 + c * y0, h0 + th), list(r.path.segments))
+            turned.append(RobotReference(r.name, p, plan_profile(p, lim, solver="sweep"), start_time=r.start_time))
+        refs_r = FleetReferences(turned)
+        (dr,), _, _ = order_zones(refs_r, conflict_zones(refs_r, 0.07, np.full(2, 0.03), 0.006), np.array(tie))
+        assert (dr.hi, dr.lo, dr.rule) == (d.hi, d.lo, d.rule), rot
 
 
 def test_the_precedence_graph_orders_each_path_s_events_with_the_fleet_wide_ramp():

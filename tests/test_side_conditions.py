@@ -21,6 +21,7 @@ import sympy as sp
 
 from derivations import lyapunov
 from derivations.claims import SYM, is_identically_zero
+from toolkit import Kostic2009
 from toolkit.model.ops import NUMPY
 
 DATA = pathlib.Path(__file__).parent / "data"
@@ -490,6 +491,7 @@ def test_the_parameter_values_tried_satisfy_each_symbols_assumptions_in_a_fixed_
     got = inst({b, a}, n=3)
     assert got == [{a: I(1), b: I(-1)}, {a: I(1), b: I(-2)}, {a: I(2), b: I(-1)}]
     assert len(inst({b, a})) == 8 and len(inst({k["real"], a}, n=100)) == 7 * 4
+    assert len(inst({k["real"], a})) == 8  # at most 8 by default
     # no admissible value among the candidates: nothing is tried
     assert inst({sp.Symbol("p", prime=True, even=False, positive=True)}) == [
         {sp.Symbol("p", prime=True, even=False, positive=True): I(3)}
@@ -522,6 +524,44 @@ def test_a_law_with_a_wrong_term_is_refuted_by_its_residual_even_if_undefined_wh
     c = lyapunov.claim_theta_equation(Worse(**SC.PAPER), "worse")
     assert c.verdict.value == "fails" and "value" in c.counterexample and "undefined" not in c.counterexample
     assert c.note.startswith("The residual the theta_e rate - (25) is nonzero at the counterexample point")
+    d = lyapunov.claim_dissipation(Worse(**SC.PAPER), "worse")
+    assert d.verdict.value == "fails" and "value" in d.counterexample and "undefined" not in d.counterexample
+    assert d.note.startswith("The residual dV/dt - claim is nonzero at the counterexample point")
+
+
+def test_a_pole_or_an_undefined_v_at_theta_0_is_named_and_a_numpy_law_defined_there_is_not_refuted():
+    # v = v_ref sin(theta)/theta cos... (0/0, NaN) and omega with a pole 1/theta (zoo): both named
+    @dataclass(frozen=True)
+    class Both(SC.SincLiteral):
+        def __call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY):
+            v, w = super().__call__(x_e, y_e, theta_e, v_ref, omega_ref, ops)
+            return v * ops.sin(theta_e) / theta_e, w + y_e**2 / theta_e
+
+    law = Both(**SC.PAPER)
+    with np.errstate(all="ignore"):
+        point = lyapunov._undefined_when_aligned(law, law)
+    assert point["undefined"] == ["v", "omega"] and point["theta_e"] == 0.0
+    assert lyapunov._undefined_note(point, "(20)").startswith("The law is undefined at theta_e = 0: v and omega is 0/0")
+
+    # a pole alone (zoo, not NaN) is undefined too
+    @dataclass(frozen=True)
+    class Pole(SC.SincZeroAtZero):
+        def __call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY):
+            v, w = super().__call__(x_e, y_e, theta_e, v_ref, omega_ref, ops)
+            return v, w + y_e**2 / theta_e
+
+    with np.errstate(all="ignore"):
+        assert lyapunov._undefined_when_aligned(Pole(**SC.PAPER), Pole(**SC.PAPER))["undefined"] == ["omega"]
+
+    # undefined in the exact law only: the NumPy law that runs is defined at theta_e = 0, so nothing is shown
+    @dataclass(frozen=True)
+    class NumpyDefined(SC.SincLiteral):
+        def __call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=NUMPY):
+            if ops is NUMPY:
+                return Kostic2009.__call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops)
+            return super().__call__(x_e, y_e, theta_e, v_ref, omega_ref, ops)
+
+    assert lyapunov._undefined_when_aligned(NumpyDefined(**SC.PAPER), NumpyDefined(**SC.PAPER)) is None
 
 
 def test_the_candidate_zeros_are_the_smallest_numeric_real_points_of_the_set():
