@@ -569,8 +569,8 @@ def test_the_candidate_zeros_are_the_smallest_numeric_real_points_of_the_set():
     k = sp.Symbol("k", positive=True)
     n = sp.Symbol("n", integer=True)
     # a finite set: numeric real elements only, smallest magnitude first, at most n
-    assert pts(sp.FiniteSet(3, -1, 2, k, sp.I)) == [-1, 2, 3]
-    assert pts(sp.FiniteSet(3, -1, 2), n=2) == [-1, 2]
+    assert pts(sp.FiniteSet(3, -4, 2, k, sp.I)) == [2, 3, -4]  # by magnitude, not by value
+    assert pts(sp.FiniteSet(3, -4, 2), n=2) == [2, 3]
     # f = 0 on a whole interval: one interior point (1 past a finite end, else the middle)
     assert pts(sp.Interval(0, sp.oo)) == [1]
     assert pts(sp.Interval(-sp.oo, 5)) == [4]
@@ -600,3 +600,44 @@ def test_a_parametric_second_zero_is_refuted_at_an_admissible_parameter_value():
     circle = lyapunov.claim_lyapunov_candidate(law, "kcos", theta_domain="circle")
     assert circle.verdict.value == "fails" and circle.counterexample["parameters"] == {"k": 2.0}
     assert circle.counterexample["state"]["theta_e"] == np.pi
+
+
+def test_v_at_the_origin_with_parameters_is_refuted_for_every_or_for_one_admissible_value_and_else_undecided():
+    k, a, b = (sp.Symbol(s, positive=True) for s in ("k", "a", "b"))
+    base = lambda x_, y_, t_: x_**2 + y_**2 + t_**2  # noqa: E731
+
+    def claim(extra):
+        return lyapunov.claim_lyapunov_candidate(SC.VOnly(lambda x_, y_, t_, ops: base(x_, y_, t_) + extra), "p")
+
+    c = claim(k)  # k > 0: V(0) = k != 0 for every admissible k
+    assert c.verdict.value == "fails" and c.counterexample == {
+        "failed": ["V(0) = 0"],
+        "reasons": ["V(0) = k != 0 for every admissible parameter value"],
+    }
+    c = claim((k - 1) ** 2)  # zero at k = 1 (the first value tried), 1 at k = 2
+    assert c.verdict.value == "fails" and c.counterexample == {
+        "failed": ["V(0) = 0"],
+        "reasons": ["V(0) = (k - 1)**2 = 1 != 0 at k = 2"],
+        "parameters": {"k": 2.0},
+    }
+    c = claim((a - 1) ** 2 + (b - 1) ** 2)  # two parameters: the product of their values, by name
+    assert c.counterexample["reasons"] == ["V(0) = (a - 1)**2 + (b - 1)**2 = 1 != 0 at a = 1, b = 2"]
+    assert c.counterexample["parameters"] == {"a": 1.0, "b": 2.0}
+    # zero at every value tried (1, 2, 3, 1/2) but not identically: undecided, never refuted (nor proved)
+    c = claim((k - 1) * (k - 2) * (k - 3) * (2 * k - 1))
+    assert c.verdict.value == "checked numerically" and c.counterexample is None
+    assert "V(0) = 0" in c.numbers["not_proved"] and c.numbers["reasons"] == []
+
+
+def test_a_v_that_does_not_split_is_refuted_at_the_2_pi_probe_with_the_remark():
+    # V = x^2 + y^2 + 1 - cos theta + x^2 theta^2: the mixed term stops the split; the probe (0, 0, 2 pi) finds V = 0
+    law = SC.VOnly(lambda x_, y_, t_, ops: x_**2 + y_**2 + 1 - ops.cos(t_) + x_**2 * t_**2)
+    c = lyapunov.claim_lyapunov_candidate(law, "mixed")
+    assert c.verdict.value == "fails" and c.counterexample["failed"] == ["V > 0 at the probes"]
+    (reason,) = c.counterexample["reasons"]
+    assert reason.startswith("not positive definite: V = ")  # at 50 digits: 1 - cos(2 pi) is 0 to 1e-40
+    assert reason.endswith(
+        "at (x_e, y_e, theta_e) = (0, 0, 6.28319) (a second zero of V: theta_e = 2 pi is the origin's image, not the "
+        "origin)"
+    )
+    assert abs(c.counterexample["state"]["theta_e"] - 2 * np.pi) < 1e-12 and abs(c.counterexample["state"]["V"]) < 1e-40
