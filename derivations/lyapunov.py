@@ -156,6 +156,11 @@ def _some_points(points, n: int = 8):
     return []
 
 
+def _assignment(inst):
+    """A parameter assignment as reported: ``({name: float}, "k = 1, m = 2")``."""
+    return {str(k): float(v) for k, v in inst.items()}, ", ".join(f"{k} = {sp.sstr(v)}" for k, v in inst.items())
+
+
 def _admissible_instances(symbols, n: int = 8):
     """Up to ``n`` assignments of small exact values to ``symbols`` that satisfy each symbol's assumptions."""
     values = [sp.Integer(v) for v in (1, 2, 3, 0, -1, -2)] + [sp.Rational(1, 2)]
@@ -247,8 +252,7 @@ def claim_lyapunov_candidate(controller, subject: str, theta_domain: str = "real
                 val = sp.simplify(at0.subs(inst))
                 if val.is_number and val != 0:
                     checks["V(0) = 0"] = False
-                    params = {str(k): float(v) for k, v in inst.items()}
-                    where_ = ", ".join(f"{k} = {sp.sstr(v)}" for k, v in inst.items())
+                    params, where_ = _assignment(inst)
                     reasons.append(f"V(0) = {sp.sstr(at0)} = {sp.sstr(val)} != 0 at {where_}")
                     break
         witnesses = []  # (check, state): a verified V <= 0 away from the origin
@@ -295,12 +299,12 @@ def claim_lyapunov_candidate(controller, subject: str, theta_domain: str = "real
             reasons.append(
                 f"{what} at (x_e, y_e, theta_e) = ({', '.join(sp.sstr(c) for c in point)}), exactly"
                 + (" (a multiple of 2 pi: the origin's image on the circle, not the origin)" if image else "")
-                + (" with " + ", ".join(f"{k} = {sp.sstr(v)}" for k, v in inst.items()) if inst else "")
+                + (" with " + _assignment(inst)[1] if inst else "")
             )
             if cex is None:
                 cex = {"x_e": float(point[0]), "y_e": float(point[1]), "theta_e": float(point[2]), "V": float(val)}
                 if inst and params is None:
-                    params = {str(k): float(v) for k, v in inst.items()}
+                    params = _assignment(inst)[0]
         probed = _v_counterexample(V, symbolic) if cex is None and real else None
         if probed is not None:
             cex = probed
@@ -403,11 +407,25 @@ def _undefined_when_aligned(law, exact_law):
     return {**{str(s): float(v) for s, v in point.items()}, "undefined": bad}
 
 
-def _undefined_note(point, what):
+def _decide_law_identity(expr, law, exact_law):
+    """:func:`decide_zero` with theta_e = 0 checked, then, where that stays numeric, the law itself on the plane
+    theta_e = 0: ``(status, residual, point, undefined)``. A law undefined there refutes, ``point`` its state."""
+    status, residual, point = decide_zero(expr, at_zero=(SYM.theta_e,))
+    undefined = _undefined_when_aligned(law, exact_law) if status == "numeric" else None
+    if undefined is not None:
+        status, point = "refuted", undefined
+    return status, residual, point, undefined
+
+
+def _law_identity_note(status, undefined, claim, what, wrong):
+    """The note of (20) or (25): the law undefined at theta_e = 0, or how the identity was decided."""
+    if undefined is None:
+        return _identity_note(status, what, wrong)
     return (
-        f"The law is undefined at theta_e = 0: {' and '.join(point['undefined'])} is 0/0 (NaN) at (x_e, y_e, "
-        f"theta_e) = ({point['x_e']:g}, {point['y_e']:g}, 0), in the exact law and in the NumPy law that runs, so "
-        f"{what} fails for every aligned robot. Write sinc(theta_e) (value 1 at 0, (15b)), not sin(theta_e)/theta_e."
+        f"The law is undefined at theta_e = 0: {' and '.join(undefined['undefined'])} is 0/0 (NaN) at (x_e, y_e, "
+        f"theta_e) = ({undefined['x_e']:g}, {undefined['y_e']:g}, 0), in the exact law and in the NumPy law that "
+        f"runs, so {claim} fails for every aligned robot. Write sinc(theta_e) (value 1 at 0, (15b)), not "
+        "sin(theta_e)/theta_e."
     )
 
 
@@ -422,10 +440,7 @@ def claim_dissipation(controller, subject: str) -> Claim:
         dV = sum(sp.diff(V, e) * r for e, r in zip(SYM.errors, rates))
         terms = controller.dissipation(x, y, th, v_r, w_r, ops=SYMPY)
         claimed = sp.Add(*[t.value() for t in terms])
-        status, residual, point = decide_zero(dV - claimed, at_zero=(th,))
-        undefined = _undefined_when_aligned(law, controller) if status == "numeric" else None
-        if undefined is not None:
-            status, point = "refuted", undefined
+        status, residual, point, undefined = _decide_law_identity(dV - claimed, law, controller)
         ok = status == "proved"
     return Claim(
         id=f"{subject}/eq20",
@@ -441,11 +456,7 @@ def claim_dissipation(controller, subject: str) -> Claim:
         formula=sp.Eq(sp.Symbol("dV/dt"), claimed),
         residual=None if ok else residual,
         counterexample=point,
-        note=(
-            _undefined_note(undefined, "(20)")
-            if undefined is not None
-            else _identity_note(status, "dV/dt - claim", "the control law and the proof disagree")
-        ),
+        note=_law_identity_note(status, undefined, "(20)", "dV/dt - claim", "the control law and the proof disagree"),
         seconds=w.seconds,
     )
 
@@ -587,18 +598,13 @@ def claim_theta_equation(controller, subject: str) -> Claim:
         _, k_th = c.gains(v_r, w_r, ops=SYMPY)
         root = sp.sqrt(1 + (c.k_xy * x) ** 2 + (c.k_xy * y) ** 2)
         paper = -c.saturation_theta(k_th, c.c_theta * th, SYMPY) - c.k_y * c.k_xy * y * v_r / root * sp.sinc(th)
-        status, residual, point = decide_zero(rates[2] - paper, at_zero=(th,))
-        undefined = _undefined_when_aligned(law, controller) if status == "numeric" else None
-        if undefined is not None:
-            status, point = "refuted", undefined
+        status, residual, point, undefined = _decide_law_identity(rates[2] - paper, law, controller)
         ok = status == "proved"
         depends = sp.diff(canonical(rates[2]), w_r) != 0
         constant_k_theta = isinstance(getattr(c, "k_theta", None), ConstantGain)
     verdict = _IDENTITY[status] if not ok else (CONDITIONAL if depends else HOLDS)
-    first = (
-        _undefined_note(undefined, "(25)")
-        if undefined is not None
-        else _identity_note(status, "the theta_e rate - (25)", "the code's theta_e equation is not (25)")
+    first = _law_identity_note(
+        status, undefined, "(25)", "the theta_e rate - (25)", "the code's theta_e equation is not (25)"
     )
     note = (first + " ") + (
         "It depends on omega_ref through the scheduled k_theta(t) = omega_max - |omega_ref| - k_y|v_ref|: "

@@ -541,7 +541,9 @@ def test_a_pole_or_an_undefined_v_at_theta_0_is_named_and_a_numpy_law_defined_th
     with np.errstate(all="ignore"):
         point = lyapunov._undefined_when_aligned(law, law)
     assert point["undefined"] == ["v", "omega"] and point["theta_e"] == 0.0
-    assert lyapunov._undefined_note(point, "(20)").startswith("The law is undefined at theta_e = 0: v and omega is 0/0")
+    assert lyapunov._law_identity_note("refuted", point, "(20)", "", "").startswith(
+        "The law is undefined at theta_e = 0: v and omega is 0/0"
+    )
 
     # a pole alone (zoo, not NaN) is undefined too
     @dataclass(frozen=True)
