@@ -9,7 +9,6 @@ thread count; and that a configuration the kernel does not cover runs on the Num
 """
 
 import hashlib
-import math
 import subprocess
 import sys
 from dataclasses import replace
@@ -136,21 +135,23 @@ def test_kernel_agrees_on_a_large_fleet_with_verlet_rebuilds(compiled):
     assert a.stats["neighbour_rebuilds"] > 1 and len(a.collisions) > 0
 
 
-_NP_TANH = np.tanh
-_LIBM = np.frompyfunc(math.tanh, 1, 1)
+_NP = {"sin": np.sin, "cos": np.cos, "tanh": np.tanh}
 
 
-def _libm_tanh(z, out=None):
-    r = _LIBM(z).astype(float)
-    if out is None:
-        return r
-    out[...] = r
-    return out
+@pytest.fixture(scope="module")
+def kernel_functions():
+    """The kernel's sin, cos and tanh (toolkit.fleet.kernel_trig) as NumPy ufuncs: the same bits as in the kernel."""
+    from toolkit.fleet.kernel_trig import numpy_ufuncs
+
+    return numpy_ufuncs()
 
 
 @pytest.mark.parametrize("which", ["paper-exp2", "noise-motor-faults"])
-def test_kernel_is_bit_identical_to_the_numpy_loop_under_libm_tanh(compiled, which, monkeypatch):
-    """With libm's tanh on the NumPy side every sample is bit-identical: the kernel's operation order is the loop's."""
+def test_kernel_is_bit_identical_to_the_numpy_loop_under_its_own_elementary_functions(
+    compiled, kernel_functions, which, monkeypatch
+):
+    """With the kernel's sin, cos and tanh on the NumPy side every sample is bit-identical: the kernel's operation
+    order is the loop's (any reordering, a fused or a split operation shows as a difference in the last bit)."""
     if which == "paper-exp2":
         setup = load_scenario("paper-exp2").setup()
     else:
@@ -161,12 +162,23 @@ def test_kernel_is_bit_identical_to_the_numpy_loop_under_libm_tanh(compiled, whi
             faults=FaultSchedule(6, (Fault(3, "slow", 2.0, 6.0, 0.4),)),
             duration=40.0,
         )
-    monkeypatch.setattr(np, "tanh", _libm_tanh)  # the fused law binds np.tanh when the loop is built
-    a = simulate(setup, backend="numpy")
-    monkeypatch.setattr(np, "tanh", _NP_TANH)
+    from toolkit.model.ops import NUMPY
+
     b = simulate(setup, backend="kernel")
+    with monkeypatch.context() as m:  # the fused law binds np.tanh, np.sin and np.cos when the loop is built
+        for name, f in kernel_functions.items():
+            m.setattr(np, name, f)
+            object.__setattr__(NUMPY, name, f)  # and toolkit.model.ops' NumPy namespace (a frozen dataclass)
+        try:
+            a = simulate(setup, backend="numpy")
+        finally:
+            for name, f in _NP.items():
+                object.__setattr__(NUMPY, name, f)
+    c = simulate(setup, backend="numpy")  # NumPy's own functions: about an ulp per call from the kernel's
     for f in ("x", "y", "theta", "s", "v_ref", "omega_ref", "v", "omega"):
         assert np.array_equal(getattr(a, f), getattr(b, f)), f
+        assert np.max(np.abs(getattr(c, f) - getattr(b, f))) <= POSE_TOL, f
+    assert not all(np.array_equal(getattr(c, f), getattr(b, f)) for f in ("x", "y", "theta"))  # the swap mattered
     assert a.collisions == b.collisions and a.min_distance == b.min_distance and a.decisions == b.decisions
 
 
@@ -214,7 +226,8 @@ def test_batched_runs_equal_single_runs_for_any_thread_count(compiled):
         )
         m = r.metrics()
         K = len(r.v)
-        assert np.array_equal(one[f].err, np.hypot(r.x[:K] - r.x_ref, r.y[:K] - r.y_ref))
+        # |p - p_ref| as sqrt(dx^2 + dy^2) on the kernel's references: hypot's on NumPy's to a few ulps of a metre
+        assert np.max(np.abs(one[f].err - np.hypot(r.x[:K] - r.x_ref, r.y[:K] - r.y_ref))) <= 1e-15
         assert one[f].status == m["status"] and one[f].min_distance == m["min_distance"]
         assert one[f].finish_time == m["finish_time"] and one[f].final_position_error == m["final_position_error"]
         assert (one[f].max_abs_v, one[f].max_abs_omega) == (m["max_abs_v"], m["max_abs_omega"])
@@ -466,3 +479,26 @@ def test_batched_runs_stopped_at_a_collision_equal_single_runs(compiled):
         assert (got[f].max_abs_v, got[f].max_abs_omega) == (m["max_abs_v"], m["max_abs_omega"])
         assert got[f].theorem1_holds == m["theorem1"]["holds"] and got[f].completed == m["completed"]
     assert stopped >= 1
+
+
+def _source_digest(name):
+    import hashlib
+    import pathlib
+
+    if name == "ZOH constants":  # numba freezes globals into the compiled code
+        from toolkit.model.unicycle import ZOH_SINC_COEFFS, ZOH_SINC_SWITCH
+
+        data = repr((ZOH_SINC_SWITCH, ZOH_SINC_COEFFS)).encode()
+    else:
+        data = (pathlib.Path(kernel.__file__).parent / name).read_bytes()
+    return hashlib.sha256(data).hexdigest()[:16]
+
+
+@pytest.mark.parametrize("module", ["kernel_math", "kernel_pairs", "kernel_step"])
+def test_each_cached_kernel_module_carries_its_callees_digests(module):
+    """numba keys a cached function by its own file only: a callee changed without this digest would load stale code."""
+    import importlib
+
+    mod = importlib.import_module(f"toolkit.fleet.{module}")
+    want = {name: _source_digest(name) for name in mod.CALLEES}
+    assert mod.CALLEES == want, f"set CALLEES in toolkit/fleet/{module}.py to {want}"

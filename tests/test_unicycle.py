@@ -90,12 +90,14 @@ def test_tracking_error_is_zero_on_the_reference_and_wraps():
 
 def test_the_chord_sinc_is_sin_h_over_h_to_within_an_ulp_and_one_expression_in_both_forms():
     """zoh_sinc against mpmath's sin(h)/h at 50 digits, on both sides of the polynomial's switch; the scalar form
-    compiled by the kernel (zoh_step_scalar) and the array form give the same bits."""
+    compiled by the kernel (kernel_math.zoh, with the kernel's cosine) and the array form give the same bits."""
     import math
 
     import mpmath
 
-    from toolkit.model.unicycle import ZOH_SINC_SWITCH, zoh_sinc, zoh_step_scalar
+    from toolkit.fleet.kernel_math import zoh
+    from toolkit.fleet.kernel_trig import cos as kernel_cos
+    from toolkit.model.unicycle import ZOH_SINC_SWITCH, zoh_sinc
 
     mpmath.mp.dps = 50
     rng = np.random.default_rng(3)
@@ -105,6 +107,6 @@ def test_the_chord_sinc_is_sin_h_over_h_to_within_an_ulp_and_one_expression_in_b
     for hk, gk in zip(h, got):
         exact = mpmath.mpf(1) if hk == 0 else mpmath.sin(mpmath.mpf(hk)) / mpmath.mpf(hk)
         assert abs(mpmath.mpf(gk) - exact) <= 2.3e-16 * abs(exact)  # within one ulp of the exact value
-        assert zoh_step_scalar(0.0, 0.0, 0.0, 1.0, 2.0 * hk, 1.0)[0] == math.cos(hk) * float(gk)  # v T sinc cos(h)
+        assert zoh(0.0, 0.0, 0.0, 1.0, 2.0 * hk, 1.0)[0] == kernel_cos(hk) * float(gk)  # v T sinc cos(h)
     assert zoh_sinc(0.0) == 1.0 and float(zoh_sinc(np.float64(0.5))) == math.sin(0.5) / 0.5
     assert np.isnan(zoh_sinc(np.array([np.nan, 0.01]))[0])

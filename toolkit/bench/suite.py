@@ -371,13 +371,15 @@ def fleet_benchmark(
     kernel.warm()
     load_s = time.perf_counter() - t0
     simulate(random_fleet(10, duration=1.0), backend="numpy")  # warm imports and caches out of the measurement
-    # ... and the summary path's once-per-process work (Theorem 1's hypotheses lambdified and analysed)
-    simulate(random_fleet(10, duration=1.0, record="summary"), backend="kernel")
+    # ... and the summary path's once-per-process work (Theorem 1's hypotheses lambdified and analysed), above the
+    # neighbour list's brute-force bound (the grid's compiled rebuild loaded too)
+    simulate(random_fleet(70, duration=1.0, record="summary"), backend="kernel")
     rows = []
     for n in sizes:
         dur = duration if n < 10000 else min(duration, 10.0)
         setup = random_fleet(n, duration=dur, record="summary")
         ks, ns, rv = [], [], []
+        simulate(setup, backend="kernel")  # untimed: the first run of a size touches fresh pages (10 % at n = 10)
         for q in range(repeat):
             kr = simulate(setup, backend="kernel")
             ks.append(n * kr.stats["steps"] / kr.stats["cpu_seconds"])

@@ -192,6 +192,7 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, 
     # One packing serves every fleet: they differ only in the initial pose (and the noise seed).
     p0 = pack(lp, lp.initial_state(initial_poses[0]), K)
     p0.pairs = pairs
+    p0.S[5][10] = pairs.shape[1]  # every pair (below the brute-force bound: never rebuilt)
     grow_events(p0, pairs.shape[1] + 1024)
     run_seeds = [int(setup.sensor.seed if seeds is None else seeds[f]) if p0.camera else 0 for f in range(F)]
     ip = p0.ip.copy()
@@ -201,10 +202,8 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, 
         for q, a in enumerate(initial_poses[f]):
             SS[0][f, q] = np.array(a, dtype=float)  # as Loop.initial_state
     EE = tuple(np.ascontiguousarray(np.repeat(p0.E[q][None], F, axis=0)) for q in range(9))
-    # Only the series the kernel writes for this configuration (mode 3: |p - p_ref| in the v_des slot).
-    writes_meas = bool(ip[2]) or bool(ip[11])
-    writes_app = bool(ip[6] or ip[7] or ip[8] or ip[10])
-    rows = [K + 1] * 4 + [K] * 5 + [K if ip[16] else 0] + [K if writes_meas else 0] * 3 + [K if writes_app else 0] * 2
+    # Only the series that record mode 3 writes: |p - p_ref| (in the v_des slot), v_ref and omega_ref.
+    rows = [0] * 4 + [K] * 3 + [0] * 9
     # The error series (slot 4) is handed out with the results: fresh per chunk, the others reused across chunks.
     BB = tuple(_buffer(None if q == 4 else _series, q, F, (r, n if r else 0)) for q, r in enumerate(rows))
     BB += (np.zeros((F, 0, 0)), np.zeros((F, 2, K + 1), np.int8))
@@ -245,7 +244,7 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, 
         ok = batch_references_hold(t_all, VR, WR, full_runs, K, setup.controller, setup.a_ref_max)
         for q, f in enumerate(full_runs):
             verdicts[f] = bool(ok[q])
-    ends = _ends(refs, SS, BB, steps, K)
+    ends = _ends(refs, SS, steps)
     for f in range(F):
         Kf = int(steps[f])
         out.append(_summary(setup, refs, SS, EE, BB, f, Kf, t_all, verdicts[f], codes[f, 0] == STOPPED, ends))
@@ -263,33 +262,25 @@ def _buffer(series, q, F, shape):
     return buf[:F]
 
 
-def _ends(refs, SS, BB, steps, K):
+def _ends(refs, SS, steps):
     """The end-of-run quantities of every run at once (elementwise NumPy, the same values run by run).
 
     ``(err_end (F, n), xr (F, n), yr (F, n), peak |v| (F,), peak |omega| (F,))``: the final position error to
-    the reference at the final clock, the reference position at the last sample, and the peak inputs; the
-    last three of the runs that ran all ``K`` samples (others: NaN, computed run by run).
+    the reference at the final clock, the reference position at the last sample run, and the peak inputs (NaN
+    once any input is NaN, as NumPy's ``max``), from the kernel's scratch rows (record mode 3).
     """
-    pose = SS[0]
+    pose, W = SS[0], SS[8]
     x, y, tau = pose[:, 0], pose[:, 1], pose[:, 3]
     s_end = refs.profile_at(tau)[0]
     xr_end, yr_end, _ = refs.pose(s_end)
     err_end = np.hypot(x - xr_end, y - yr_end)
-    F, n = x.shape
-    xr, yr = np.full((F, n), np.nan), np.full((F, n), np.nan)
-    vmax, wmax = np.full(F, np.nan), np.full(F, np.nan)
-    full = np.flatnonzero(steps == K)
-    if K and len(full):
-        if refs.has_turns:
-            _, xr[full], yr[full], _, _, _ = refs.state_at(BB[9][full, K - 1])
-        else:
-            xr[full], yr[full], _ = refs.pose(BB[3][full, K - 1])
-        from toolkit.fleet.kernel_summary import peak_abs
-
-        vw = np.empty((2, len(full)))
-        peak_abs(BB[7], full.astype(np.int64), K, vw[0])  # one compiled pass, no (F, K, n) temporaries
-        peak_abs(BB[8], full.astype(np.int64), K, vw[1])
-        vmax[full], wmax[full] = vw
+    if refs.has_turns:
+        _, xr, yr, _, _, _ = refs.state_at(W[:, 26])
+    else:
+        xr, yr, _ = refs.pose(W[:, 3])
+    ran = steps > 0
+    vmax = np.where(ran, np.max(W[:, 24], axis=1), np.nan)
+    wmax = np.where(ran, np.max(W[:, 25], axis=1), np.nan)
     return err_end, xr, yr, vmax, wmax
 
 
@@ -325,14 +316,7 @@ def _summary(setup, refs, SS, EE, BB, f, K, t_all, holds, stopped, ends):
         status = Status.COMPLETED
     else:
         status = Status.DEADLOCK if bool(np.any(wait_now > 0)) else Status.INCOMPLETE
-    S = BB[3][f]
     xr, yr, vmax, wmax = ends[1][f], ends[2][f], ends[3][f], ends[4][f]
-    if K and np.isnan(vmax):  # stopped early: run by run
-        if refs.has_turns:
-            _, xr, yr, _, _, _ = refs.state_at(BB[9][f][K - 1])
-        else:
-            xr, yr, _ = refs.pose(S[K - 1])
-        vmax, wmax = np.max(np.abs(BB[7][f][:K])), np.max(np.abs(BB[8][f][:K]))
     err = BB[4][f][:K]  # |p - p_ref| at the samples, from the kernel (record mode 3): this chunk's own array
     best_f = EE[7][f]
     ncoll = int(SS[5][f, 5])

@@ -86,8 +86,9 @@ def warm():
     lp, K, st0 = build_loop(setup)
     pk = pack(lp, st0, K)
     pk.pairs = np.array(np.triu_indices(lp.n, k=1), np.int64)
+    pk.S[5][10] = pk.pairs.shape[1]
     advance(pk.ip, pk.fp, pk.P, _consts(pk), pk.S, pk.E, (pk.full, pk.flags), pk.O, 0, 1)
-    from toolkit.fleet.kernel_summary import STATS_ROWS, chunk_stats  # (the grid compiles at a first large fleet)
+    from toolkit.fleet.kernel_summary import STATS_ROWS, chunk_stats
 
     z = np.zeros((1, lp.n))
     chunk_stats(
@@ -342,19 +343,32 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
     pose = pk.S[0]
     si = pk.S[5]
 
-    def set_pairs(i, j):
-        pk.pairs = np.ascontiguousarray(np.vstack([i, j]).astype(np.int64))
+    def set_pairs(i, j):  # into the buffer ``pk.pairs`` (grown with room: the kernel rebuilds into it too)
+        m = len(i)
+        if pk.pairs.shape[1] < m:
+            pk.pairs = np.zeros((2, 2 * m + 64), np.int64)
+        pk.pairs[0, :m], pk.pairs[1, :m] = i, j
+        si[10] = m
         pk.S[6][0], pk.S[6][1] = pose[0], pose[1]
-        grow_events(pk, max(pk.pairs.shape[1], pk.mpairs.shape[1]))
+        grow_events(pk, max(m, pk.mpairs.shape[1]))
+
+    def sync():  # the list's memory after the kernel's own rebuilds (its pairs, anchor and count)
+        m = int(si[10])
+        nbrs.i, nbrs.j = pk.pairs[0, :m].astype(np.intp), pk.pairs[1, :m].astype(np.intp)
+        if nbrs._anchor is not None and nbrs._anchor is not True:
+            nbrs._anchor = (pk.S[6][0].copy(), pk.S[6][1].copy())
+        nbrs.rebuilds += int(si[11])
+        si[11] = 0
 
     def rebuild():  # the true list: the compiled grid (the kd-tree's pairs in the same order) on finite positions
+        sync()
         x, y = pose[0].copy(), pose[1].copy()
         finite = bool(np.isfinite(x).all() and np.isfinite(y).all())
         set_pairs(*nbrs.update(x, y, grid_pairs if finite else None))
 
     rebuild()
     if pk.ip[22]:  # every pair is a candidate: the measured list is the true one (NeighbourList below brute)
-        pk.mpairs = pk.pairs
+        pk.mpairs = np.ascontiguousarray(pk.pairs[:, : int(si[10])])
     status, reason = None, ""
     k = 0
     block, noise_b = pk.block, -1
@@ -389,7 +403,7 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
                 si[8] = k
                 grow_events(pk, max(pk.pairs.shape[1], pk.mpairs.shape[1]))
             elif code == BUFFERS:
-                grow_events(pk, 2 * max(pk.pairs.shape[1], pk.mpairs.shape[1]) + 64)
+                grow_events(pk, 2 * max(int(si[10]), pk.mpairs.shape[1]) + 64)
             elif code == STOPPED:
                 status = Status.COLLIDED
                 break
@@ -397,6 +411,7 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
         if not catch:
             raise
         status, reason = Status.ABORTED, f"interrupted at t = {k * lp.T:.2f} s (KeyboardInterrupt)"
+    sync()
     if summ is not None and k > si[9]:  # the last rows (and those of a stopped or interrupted run)
         _feed_summary(summ, pk.O, k - int(si[9]), int(si[9]), gains)
         si[9] = k

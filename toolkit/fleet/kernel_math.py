@@ -5,9 +5,10 @@ same order, on one robot (or one pair): :func:`toolkit.model.unicycle.zoh_step` 
 ``wrap_angle`` (NumPy's ``mod``), :func:`toolkit.model.shaping.penalty` (12), the fused law (15)
 of :mod:`toolkit.controllers.fused`, and the packed reference tables of
 :class:`toolkit.fleet.references.FleetReferences`. The only elementary functions are libm's
-(``sin``, ``cos``, ``tanh``, ``hypot``, ``sqrt``, ``fmod``), so the kernel agrees with the NumPy loop
-to the last bit wherever NumPy calls libm too (NumPy's SIMD ``tanh`` differs by 1 ulp on some
-arguments: see ``tests/test_kernel.py``).
+are the kernel's inlined ``sincos`` and ``tanh`` (:mod:`toolkit.fleet.kernel_trig`, about an ulp from
+libm's) and libm's ``exp``, ``hypot``, ``sqrt`` and ``fmod``: the kernel agrees with the NumPy loop to
+about an ulp per elementary call, and to the bit once NumPy evaluates the same ``sin``, ``cos`` and
+``tanh`` (see ``tests/test_kernel.py``).
 """
 
 from __future__ import annotations
@@ -17,17 +18,39 @@ import math
 import numpy as np
 from numba import njit
 
-from toolkit.model.unicycle import zoh_step_scalar
+from toolkit.fleet.kernel_trig import sin, sincos, tanh
+from toolkit.model.unicycle import ZOH_SINC_COEFFS, ZOH_SINC_SWITCH
 
 __all__ = ["zoh", "wrap", "penalty", "row_walk", "ref_states", "law"]
 
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
+_S1, _S2, _S3, _S4 = ZOH_SINC_COEFFS
 
 
-# The exact ZOH step, one closed form for the toolkit (toolkit.model.unicycle), compiled here. numba's cache of the
-# functions below is keyed by this file's bytes: ZOH revision 2 (the chord's sinc polynomial, ZOH_SINC_SWITCH).
-zoh = njit(cache=True)(zoh_step_scalar)
+# numba's cache of the functions below is keyed by this file's bytes only, not by what they inline or call: the
+# digests of their callees' sources are written here so that a callee's change changes this file (and numba
+# recompiles). ``tests/test_kernel.py`` checks them and prints the new values.
+CALLEES = {"kernel_trig.py": "a74cda16d4abd1bb", "ZOH constants": "1435ab63e5dedd40"}
+
+
+@njit(cache=True)
+def zoh(x, y, theta, v, omega, T):
+    """:func:`toolkit.model.unicycle.zoh_step` on floats, in the operation order of its array branch.
+
+    ``turn = omega T``, ``half = turn / 2``, ``chord = (v T) sinc(half)`` with ``zoh_sinc``'s polynomial below
+    ``ZOH_SINC_SWITCH``, the chord along ``theta + half``. Returns ``(x, y, theta)`` after ``T`` [m, m, rad].
+    """
+    turn = omega * T
+    half = 0.5 * turn
+    if abs(half) < ZOH_SINC_SWITCH:
+        u = half * half
+        sinc = 1.0 + u * (_S1 + u * (_S2 + u * (_S3 + u * _S4)))
+    else:
+        sinc = sin(half) / half
+    chord = v * T * sinc
+    sh, ch = sincos(theta + half)
+    return x + chord * ch, y + chord * sh, theta + turn
 
 
 @njit(cache=True)
@@ -56,7 +79,7 @@ def penalty(x, gamma):
         return 0.0 * x
     if x > gamma:
         return 0.0 * x + 1.0
-    return (x - gamma * math.sin(2.0 * _PI * x / gamma) / (2.0 * _PI)) / gamma
+    return (x - gamma * sin(2.0 * _PI * x / gamma) / (2.0 * _PI)) / gamma
 
 
 @njit(cache=True, inline="always")  # inlined: no reference counting of ``keys`` per robot and sample
@@ -148,11 +171,11 @@ def law(x_e, y_e, th_e, v_ref, w_ref, k_y, k_xy, c_x, c_th, v_max, w_max, kx_val
             k_th -= kth_val
     z = c_x * x_e
     if f2:
-        sx = math.tanh(z)
+        sx = tanh(z)
     else:
         sx = z / math.sqrt(1.0 + z * z)
-    sin_th = math.sin(th_e)
-    v = v_ref * math.cos(th_e)
+    sin_th, cos_th = sincos(th_e)
+    v = v_ref * cos_th
     v += k_x * sx
     a = k_xy * x_e
     a = a * a
@@ -164,16 +187,14 @@ def law(x_e, y_e, th_e, v_ref, w_ref, k_y, k_xy, c_x, c_th, v_max, w_max, kx_val
     g = k_yxy * y_e
     g *= v_ref
     g = g / root
-    # sin(theta_e) / theta_e unconditionally (NaN at 0 under the caller's NumPy error model), then the select: a
-    # sine used only behind the branch is sunk into it by LLVM, away from the cosine, and the pair is then two libm
-    # calls instead of one sincos (the same two values either way).
+    # sin(theta_e) / theta_e unconditionally (NaN at 0 under the caller's NumPy error model), then the select.
     q = sin_th / th_e
     sn = q if th_e != 0.0 else 1.0
     g *= sn
     w = w_ref + g
     z = c_th * th_e
     if f3:
-        st = math.tanh(z)
+        st = tanh(z)
     else:
         st = z / math.sqrt(1.0 + z * z)
     w += k_th * st

@@ -22,8 +22,8 @@ def summary_rows(n: int) -> int:
     """Samples per summary buffer: whole 64-sample blocks, about 2^15 values per row buffer.
 
     Small enough that the six row buffers stay in cache between the kernel writing them and their reduction
-    (2048 rows at n = 100, 10 MB, made the run 15 % slower than 320 rows); at n = 10 a 60 s run still fits
-    one buffer, so it is reduced once.
+    (2048 rows at n = 100, 10 MB, made the run 15 % slower than 320 rows; 1280 rows 20 % slower in the fleet
+    benchmark, after the inlined trigonometry); at n = 10 a 60 s run still fits one buffer, so it is reduced once.
     """
     return int(min(2048, max(SUMMARY_ROWS, SUMMARY_ROWS * ((1 << 15) // (SUMMARY_ROWS * max(n, 1))))))
 
@@ -62,12 +62,13 @@ def pack_references(refs):
 
 
 def _pack_references(refs):
-    import math
+    from toolkit.fleet.kernel_trig import sincos_array
 
     flags = np.array([1 if refs.has_turns else 0], _I)
     th0 = refs._k_tab[3]
-    # cos and sin of every segment's start heading, from libm (the kernel's own sin and cos): used on lines.
-    cs = np.array([[math.cos(a) for a in th0], [math.sin(a) for a in th0]]).reshape(2, -1)
+    # cos and sin of every segment's start heading, the kernel's own (kernel_trig): used on lines.
+    sn, cn = sincos_array(np.ascontiguousarray(th0, dtype=float).ravel())
+    cs = np.array([cn, sn]).reshape(2, -1)
     return (
         _c(refs._p_tab),
         _c(refs._pt_keys),
@@ -119,6 +120,7 @@ def pack(lp, st0, K, full=None, summary=False, pair_rows=None):
     -------
     Packed
     """
+    from toolkit.fleet.kernel_trig import cos as kernel_cos
     from toolkit.fleet.loop import FeedbackCoordinator, PlannedCoordinator
     from toolkit.fleet.sensing import CameraSensor
 
@@ -191,13 +193,13 @@ def pack(lp, st0, K, full=None, summary=False, pair_rows=None):
     L, lfl = _law_constants(ctrl)
     gamma = float(getattr(coord, "gamma", 0.0))
     lane_width = float(coord.rules.lane_width) if mode == 2 else 0.0
-    cos_lane = float(np.cos(coord.rules.lane_angle)) if mode == 2 else 0.0
+    cos_lane = float(kernel_cos(float(coord.rules.lane_angle))) if mode == 2 else 0.0
     ip = [n, mode, int(camera), int(bool(noisy)), int(d), int(all_d), int(use_lim), int(use_lag), int(use_dead)]
     ip += [int(lp.any_start), int(faults is not None), int(lp.any_blind), int(lp.exact_sensing), int(check_anchor)]
     ip += [rec_mode, int(pair_rows is not None), int(keep_tau), 0] + lfl + [int(not check_anchor)]
     pk.ip = np.array(ip, _I)
     fp = [T, float(lp.D), gamma, 0.5 * gamma, cos_lane, lane_width, (0.5 * nbrs.skin) ** 2]
-    fp += [(0.5 * lp.pair_margin) ** 2] + L
+    fp += [(0.5 * lp.pair_margin) ** 2] + L + [nbrs.reach + nbrs.skin]  # the radius of NeighbourList.update
     pk.fp = np.array(fp, _F)
     pk.P = pack_references(refs)
     pk.C_head = (ranks, tie, _c(lp.start_time), rates, sig_xy, sig_th, lat, lim, lag, dead, stop_m)
@@ -215,10 +217,10 @@ def pack(lp, st0, K, full=None, summary=False, pair_rows=None):
         np.zeros((d + 1, 3, n)),
         np.zeros((3, n)),
         np.zeros((2, n)),
-        np.array([0, 0, 0, 0, 0, 0, 0, 0, -1, 0], _I),
+        np.array([0, 0, 0, 0, 0, 0, 0, 0, -1, 0, 0, 0], _I),
         np.zeros((2, n)),
         np.zeros((block if noisy else 1, 3, n)),
-        np.zeros((24, n)),
+        np.zeros((27, n)),
     )
     pk.E = None
     grow_events(pk, 0)

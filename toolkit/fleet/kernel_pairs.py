@@ -12,8 +12,12 @@ import math
 from numba import njit
 
 from toolkit.fleet.kernel_math import zoh
+from toolkit.fleet.kernel_trig import sincos
 
 __all__ = ["decide", "pair_min_distance", "entry_time", "RULES"]
+
+# numba's cache is keyed by this file's bytes only: the digests of the callees' sources (tests/test_kernel.py).
+CALLEES = {"kernel_math.py": "e1d488b76759c94f", "kernel_trig.py": "a74cda16d4abd1bb"}
 
 # Rule codes of the decisions, in the words of ``RulePriorities._decide``.
 RULES = (
@@ -30,7 +34,8 @@ _FINISHED = 1e-9
 @njit(cache=True)
 def decide(a, b, xm, ym, thm, rem_a, rem_b, tie_rank, cos_lane, lane_width):
     """``RulePriorities._decide`` for one pair ``(a, b)``: ``(lower, rule code, moot)``."""
-    hx_i, hy_i, hx_j, hy_j = math.cos(thm[a]), math.sin(thm[a]), math.cos(thm[b]), math.sin(thm[b])
+    hy_i, hx_i = sincos(thm[a])
+    hy_j, hx_j = sincos(thm[b])
     dx, dy = xm[b] - xm[a], ym[b] - ym[a]
     cos_rel = hx_i * hx_j + hy_i * hy_j
     ux, uy = hx_i + hx_j, hy_i + hy_j  # the lane's direction: the bisector of the headings (symmetric in a, b)
@@ -66,7 +71,7 @@ def decide(a, b, xm, ym, thm, rem_a, rem_b, tie_rank, cos_lane, lane_width):
     return lower, rule, both
 
 
-@njit(cache=True)  # calls kernel_math.zoh: its ZOH revision 2 (the chord's sinc polynomial) is compiled in here
+@njit(cache=True)  # calls kernel_math.zoh (compiled in here: see CALLEES)
 def _arc_point(x, y, th, v, w, h):
     """Position on the exact ZOH arc after ``h`` (``zoh_step``'s array branch: ``turn = omega h``)."""
     px, py, _ = zoh(x, y, th, v, w, h)

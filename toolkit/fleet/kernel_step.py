@@ -21,33 +21,41 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from toolkit.fleet.kernel_grid import grid_pairs
 from toolkit.fleet.kernel_math import law, penalty, ref_states, wrap, zoh
 from toolkit.fleet.kernel_pairs import decide, entry_time, pair_min_distance
+from toolkit.fleet.kernel_trig import sincos
 
 __all__ = ["advance", "advance_many", "DONE", "REBUILD", "MEASURED", "BUFFERS", "STOPPED"]
 
 DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 
-# numba's cache of ``advance`` is keyed by this file's bytes only: bump this when a callee in kernel_math.py or
-# kernel_pairs.py changes, or a stale compiled kernel is loaded. Revision 2: ``wrap`` skips fmod for |z| < 2 pi;
-# 3: references and the law without arrays per robot (numba reference-counted them: a quarter of the time);
-# 4: the latch search inlined; 5: the summary rows from the counter si[9] (a buffer spans calls); 6: the law's
-# sin and cos of theta_e side by side (one sincos); 7: pairs beyond the two fastest robots' reach skipped first;
-# 8: the heading of the error transform loaded once; 9: NumPy's error model, and the law's sin(theta_e) / theta_e
-# unconditional (its sine is no longer sunk away from the cosine: one sincos); 10: the same-lane rule on the
-# bisector of the two headings (kernel_pairs.decide); 11: abreast on one lane is a tie, the offset without a division;
-# 12: the ZOH chord's sinc polynomial (toolkit.model.unicycle.ZOH_SINC_SWITCH).
-KERNEL_REVISION = 12
+# numba's cache of ``advance`` is keyed by this file's bytes only, not by its callees: their sources' digests are
+# written here (``tests/test_kernel.py`` checks them), so that a callee's change changes this file. The revisions:
+# 2: ``wrap`` skips fmod for |z| < 2 pi; 3: references and the law without arrays per robot (numba reference-counted
+# them: a quarter of the time); 4: the latch search inlined; 5: the summary rows from the counter si[9]; 6: the law's
+# sin and cos of theta_e side by side; 7: pairs beyond the two fastest robots' reach skipped first; 8: the heading of
+# the error transform loaded once; 9: NumPy's error model; 10: the same-lane rule on the bisector of the headings;
+# 11: abreast on one lane is a tie; 12: the ZOH chord's sinc polynomial; 13: kernel_trig's inlined sincos and tanh
+# in place of libm's, the neighbour list rebuilt in the kernel (kernel_grid.grid_pairs), record mode 3 reduced to
+# what batched summaries read.
+CALLEES = {
+    "kernel_grid.py": "3ff73737cfbddabc",
+    "kernel_math.py": "e1d488b76759c94f",
+    "kernel_pairs.py": "d11b33ed391b2172",
+    "kernel_trig.py": "a74cda16d4abd1bb",
+}
+KERNEL_REVISION = 13
 
 # Integer settings (``ip``) and float settings (``fp``): indices.
 # ip: 0 n, 1 coordination (0 none, 1 ranks, 2 rules, 3 planned), 2 camera, 3 noisy, 4 d, 5 all latencies d,
 #     6 wheel limit, 7 lag, 8 deadband, 9 any start, 10 faults, 11 any blind, 12 exact sensing,
-#     13 check neighbour anchor, 14 record (1 full, 2 summary, 3 full with |p - p_ref| for v_des),
+#     13 check neighbour anchor, 14 record (1 full, 2 summary, 3 batched: v_ref, omega_ref, |p - p_ref|, peaks),
 #     15 record pairs, 16 keep tau,
 #     17 stop on collision, 18 kx_const, 19 kth_const, 20 tanh_x, 21 tanh_theta,
 #     22 the measured list is always ``mpairs`` (fewer robots than the brute-force bound: every pair)
 # fp: 0 T, 1 D, 2 gamma, 3 hysteresis, 4 cos(lane angle), 5 lane width, 6 anchor threshold,
-#     7 sensing margin threshold, 8..16 law constants (kernel_math.law)
+#     7 sensing margin threshold, 8..16 law constants (kernel_math.law), 17 the list's radius reach + skin
 
 
 @njit(cache=True, inline="always")  # inlined: no reference count of ``keys`` per pair and sample
@@ -79,8 +87,9 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
         dead (2, n), stop_m, slow (robot, lo, hi, fraction), blind (robot, lo, hi), hsub, pairs, mpairs.
     S : tuple
         State: pose (7, n) (x, y, th, tau, wait_now, wait_max, finish), rows (2, n), ring (d+1, 3, n),
-        held (3, n), lagst (2, n), the int64 counters (si[9]: the sample of summary row 0), anchor (2, n),
-        noise (block, 3, n), scratch (24, n).
+        held (3, n), lagst (2, n), the int64 counters (si[9]: the sample of summary row 0; si[10]: the true pairs in
+        ``pairs``; si[11]: the rebuilds made here), anchor (2, n),
+        noise (block, 3, n), scratch (27, n): rows 24-26 the batched peaks |v|, |omega| and the last clock.
     E : tuple
         Events: latch keys, latch lower, contact keys, collisions (ci, cj) and (t, depth), decisions
         (lo, hi, rule) and their times, the best gap (gap, t) and its pair.
@@ -136,19 +145,20 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
         W[19],
     )
     x1, y1, fdel = W[20], W[21], W[23]
-    npairs = pairs.shape[1]
+    npairs = si[10]  # the true list: the first si[10] columns of the ``pairs`` buffer
     cap = max(npairs, mpairs.shape[1])
-    delta = np.empty(cap)
-    delta_t = np.empty(npairs)
-    lower = np.empty(cap, np.int64)
-    eng = np.zeros(cap, np.bool_)
-    newk = np.empty(cap, np.int64)
-    newl = np.empty(cap, np.int64)
+    room = max(pairs.shape[1], mpairs.shape[1])  # scratch for a full buffer: a rebuild here never reallocates
+    delta = np.empty(room)
+    delta_t = np.empty(pairs.shape[1])
+    lower = np.empty(room, np.int64)
+    eng = np.zeros(room, np.bool_)
+    newk = np.empty(room, np.int64)
+    newl = np.empty(room, np.int64)
     d = ip[4]
     coord = ip[1]
     d2s = np.empty(hsub.shape[0])
-    d2t = np.empty(npairs)
-    hk = np.zeros(npairs, np.bool_)
+    d2t = np.empty(pairs.shape[1])
+    hk = np.zeros(pairs.shape[1], np.bool_)
     thr_c = gamma + hyst if coord == 2 else (gamma if coord == 1 else -1.0)
     lim_c = ((D + thr_c) * (1.0 + 1e-9)) ** 2 if thr_c >= 0.0 else -1.0
     for k in range(k0, k1):
@@ -162,9 +172,15 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                 d2 = dx * dx + dy * dy
                 if d2 > mx or r == 0:
                     mx = d2
-            if not mx < fp[6]:
-                return REBUILD, k
-        if coll_ij.shape[1] - si[5] < npairs + 1 or dec_i.shape[1] - si[6] < cap + 1:
+            if not mx < fp[6]:  # rebuilt here on the grid (the kd-tree's pairs); by Python if it cannot be
+                got = _rebuild(n, x, y, fp[17], pairs, anchor)
+                if got < 0:
+                    return REBUILD, k
+                npairs = got
+                si[10] = npairs
+                si[11] += 1
+                cap = max(npairs, mpairs.shape[1])
+        if coll_ij.shape[1] - si[5] < npairs + 1 or dec_i.shape[1] - si[6] < cap + 1 or lkeys.shape[0] < cap + 1:
             return BUFFERS, k
         # --- 1. measure
         meas_is_x = True
@@ -204,6 +220,7 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
         ref_states(n, tau, P, rows, s, xr, yr, thr, vd, wd)
         # --- 2. coordinate on the measured poses
         cp = pairs
+        m = npairs
         if not ip[12]:
             err2 = 0.0
             for r in range(n):
@@ -216,7 +233,7 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                 if si[8] != k and not ip[22]:
                     return MEASURED, k
                 cp = mpairs
-        m = cp.shape[1]
+                m = mpairs.shape[1]
         # Distances (29) are evaluated (hypot, as the loop does) only where a test can hold: a pair whose squared
         # distance is beyond the test's threshold by a relative 1e-9 fails it for sure (hypot is within an ulp).
         for p in range(m):
@@ -302,8 +319,7 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
         for r in range(n):
             dx = xr[r] - xm[r]
             dy = yr[r] - ym[r]
-            hd = thm[r]  # one load: the cosine and sine of one value in one basic block are one libm sincos call
-            c, sn = math.cos(hd), math.sin(hd)
+            sn, c = sincos(thm[r])
             e1 = c * dx
             e1 += sn * dy
             e2 = c * dy
@@ -421,33 +437,32 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                 si[4] = newc
             else:
                 si[4] = 0
-            # The smallest distance (29): exact among the pairs within a relative 4e-9 of the smallest square.
+            # The smallest distance (29): exact among the pairs within a relative 4e-9 of the smallest square, and
+            # only when that square can beat the best gap so far (hypot is within an ulp of the square's root).
             d2min = d2t[0]
             for p in range(1, npairs):
                 if d2t[p] < d2min:
                     d2min = d2t[p]
-            cut = d2min * (1.0 + 4e-9)
-            pm = -1
-            for p in range(npairs):
-                if d2t[p] <= cut:
-                    if not hk[p]:
-                        a, b = pairs[0, p], pairs[1, p]
-                        delta_t[p] = math.hypot(x[a] - x[b], y[a] - y[b]) - D
-                        hk[p] = True
-                    if pm < 0 or delta_t[p] < delta_t[pm]:
-                        pm = p
-            if delta_t[pm] < best_f[0]:
-                best_f[0], best_f[1] = delta_t[pm], t
-                best_ij[0], best_ij[1] = pairs[0, pm], pairs[1, pm]
+            bar = (best_f[0] + D) * (1.0 + 1e-9)
+            if not (best_f[0] + D > 0.0 and d2min > bar * bar):
+                cut = d2min * (1.0 + 4e-9)
+                pm = -1
+                for p in range(npairs):
+                    if d2t[p] <= cut:
+                        if not hk[p]:
+                            a, b = pairs[0, p], pairs[1, p]
+                            delta_t[p] = math.hypot(x[a] - x[b], y[a] - y[b]) - D
+                            hk[p] = True
+                        if pm < 0 or delta_t[p] < delta_t[pm]:
+                            pm = p
+                if delta_t[pm] < best_f[0]:
+                    best_f[0], best_f[1] = delta_t[pm], t
+                    best_ij[0], best_ij[1] = pairs[0, pm], pairs[1, pm]
         # --- recording
-        if ip[14] == 1 or ip[14] == 3:
+        if ip[14] == 1:
             for r in range(n):
                 full[0][k, r], full[1][k, r], full[2][k, r], full[3][k, r] = x[r], y[r], th[r], s[r]
-                full[5][k, r], full[6][k, r] = vref[r], wref[r]
-                if ip[14] == 1:
-                    full[4][k, r] = vd[r]
-                else:  # batched runs: the true position error |p - p_ref| in place of v_des
-                    full[4][k, r] = math.hypot(x[r] - xr[r], y[r] - yr[r])
+                full[4][k, r], full[5][k, r], full[6][k, r] = vd[r], vref[r], wref[r]
                 full[7][k, r], full[8][k, r] = v[r], w[r]
             if ip[16]:
                 for r in range(n):
@@ -460,6 +475,20 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                 for r in range(n):
                     full[13][k, r], full[14][k, r] = va[r], wa[r]
                 flags[1, k] = 1
+        elif ip[14] == 3:  # batched runs: only what their summaries read (toolkit.fleet.batched)
+            for r in range(n):
+                full[5][k, r], full[6][k, r] = vref[r], wref[r]
+                ex_ = x[r] - xr[r]
+                ey_ = y[r] - yr[r]
+                full[4][k, r] = math.sqrt(ex_ * ex_ + ey_ * ey_)  # |p - p_ref|: hypot's to an ulp, 1/5 the cost
+                av, aw = abs(v[r]), abs(w[r])  # the peaks as NumPy's max: NaN once any is NaN
+                if av > W[24, r] or av != av:
+                    if W[24, r] == W[24, r]:
+                        W[24, r] = av
+                if aw > W[25, r] or aw != aw:
+                    if W[25, r] == W[25, r]:
+                        W[25, r] = aw
+                W[26, r] = tau[r]  # the clock of the last sample run (s is W[3])
         elif ip[14] == 2:
             row = k - si[9]  # the summary buffer holds the samples from si[9] on (across calls)
             O[0][row, 0] = t
@@ -498,6 +527,24 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
         if ip[17] and si[5] > 0:
             return STOPPED, k + 1
     return DONE, k1
+
+
+@njit(cache=True)
+def _rebuild(n, x, y, radius, pairs, anchor):
+    """``NeighbourList.update``'s rebuild into the buffer ``pairs`` (2, capacity) on the grid: the pair count, or -1
+    (a position not finite, or more pairs than the buffer holds: Python rebuilds)."""
+    for r in range(n):
+        if not (math.isfinite(x[r]) and math.isfinite(y[r])):
+            return -1
+    gi, gj = grid_pairs(x, y, radius)
+    m = gi.shape[0]
+    if m > pairs.shape[1]:
+        return -1
+    for q in range(m):
+        pairs[0, q], pairs[1, q] = gi[q], gj[q]
+    for r in range(n):
+        anchor[0, r], anchor[1, r] = x[r], y[r]
+    return m
 
 
 @njit(cache=True)

@@ -20,7 +20,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["chunk_stats", "merge_chunk", "STATS_ROWS", "reference_stats", "batch_references_hold", "peak_abs"]
+__all__ = ["chunk_stats", "merge_chunk", "STATS_ROWS", "reference_stats", "batch_references_hold"]
 
 # Rows of the ``out`` array of :func:`chunk_stats`.
 STATS_ROWS = 9  # top |v_ref|, top |omega_ref|, top |v|, top |omega|, min k_x, min k_theta, max rate, e2, rate t
@@ -241,22 +241,3 @@ def batch_references_hold(t, VR, WR, runs, K, controller, a_ref_max):
         for q, r in zip(*np.nonzero(~top_ok & ~bad)):  # robots to check sample by sample
             bad[q, r] = bool((~np.asarray(f(VR[runs[q], :K, r], WR[runs[q], :K, r]), bool)).any())
     return ~bad.any(axis=1)
-
-
-@njit(cache=True)
-def peak_abs(A, runs, K, out):
-    """``out[q] = max |A[runs[q], :K]|`` (NaN if any is NaN, as NumPy's ``max``): peak inputs of batched runs."""
-    for q in range(runs.shape[0]):
-        f = runs[q]
-        m = -math.inf
-        for k in range(K):
-            for r in range(A.shape[2]):
-                a = abs(A[f, k, r])
-                if a != a:
-                    m = a
-                    break
-                if a > m:
-                    m = a
-            if m != m:
-                break
-        out[q] = m

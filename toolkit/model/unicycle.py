@@ -7,8 +7,6 @@ passed as separate arrays of shape ``(n,)``. Units: metres, radians, seconds.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from toolkit.model.ops import NUMPY, Ops
@@ -18,9 +16,9 @@ _TWO_PI = 2.0 * np.pi
 __all__ = [
     "vector_field",
     "zoh_step",
-    "zoh_step_scalar",
     "zoh_sinc",
     "ZOH_SINC_SWITCH",
+    "ZOH_SINC_COEFFS",
     "zoh_inputs",
     "wrap_angle",
     "tracking_error",
@@ -58,9 +56,11 @@ def vector_field(t, x, u, params=None, ops: Ops = NUMPY):
 #: Below this |h| the sinc of the ZOH chord is its Taylor polynomial in ``u = h^2`` to ``h^8``: the truncation,
 #: below ``h^10 / 11! < 2.4e-20``, is far under one ulp of 1, and the polynomial replaces a libm sine per robot and
 #: sample (``omega T / 2`` stays below it up to |omega| = 3.1 rad/s at 25 Hz). NumPy and the compiled kernel evaluate
-#: the same expression (:func:`zoh_sinc` and :func:`zoh_step_scalar`), so they agree to the bit.
+#: the same expression (:func:`zoh_sinc` and :func:`toolkit.fleet.kernel_math.zoh`), so they agree to the bit there.
 ZOH_SINC_SWITCH = 0.0625
-_S1, _S2, _S3, _S4 = -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0
+#: The polynomial's coefficients of ``u``, ``u^2``, ``u^3``, ``u^4``: ``-1/3!, 1/5!, -1/7!, 1/9!``.
+ZOH_SINC_COEFFS = (-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0)
+_S1, _S2, _S3, _S4 = ZOH_SINC_COEFFS
 
 
 def zoh_sinc(h):
@@ -111,25 +111,6 @@ def zoh_step(x, y, theta, v, omega, T, ops: Ops = NUMPY):
     chord = v * T * (zoh_sinc(half) if ops is NUMPY else ops.sinc(half))
     heading = theta + half
     return x + chord * ops.cos(heading), y + chord * ops.sin(heading), theta + omega * T
-
-
-def zoh_step_scalar(x, y, theta, v, omega, T):
-    """:func:`zoh_step` on floats, in the operation order of its array branch (compiled by the fleet kernel).
-
-    ``turn = omega T``, ``half = turn / 2``, ``chord = (v T) sinc(half)``: the same IEEE operations, so the
-    compiled kernel (:mod:`toolkit.fleet.kernel_math`, numba) moves robots exactly as the NumPy loop does.
-    Returns ``(x, y, theta)`` after ``T``.
-    """
-    turn = omega * T
-    half = 0.5 * turn
-    if abs(half) < ZOH_SINC_SWITCH:  # zoh_sinc's polynomial, the same operations (inline: numba compiles this)
-        u = half * half
-        sinc = 1.0 + u * (_S1 + u * (_S2 + u * (_S3 + u * _S4)))
-    else:
-        sinc = math.sin(half) / half
-    chord = v * T * sinc
-    heading = theta + half
-    return x + chord * math.cos(heading), y + chord * math.sin(heading), theta + turn
 
 
 def zoh_inputs(x, y, theta, x1, y1, dtheta, T):
