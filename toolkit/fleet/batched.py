@@ -197,11 +197,11 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, 
     run_seeds = [int(setup.sensor.seed if seeds is None else seeds[f]) if p0.camera else 0 for f in range(F)]
     ip = p0.ip.copy()
     ip[14], ip[16], ip[17] = 3, int(lp.references.refs.has_turns), int(bool(setup.stop_on_collision))
-    SS = tuple(np.ascontiguousarray(np.repeat(p0.S[q][None], F, axis=0)) for q in range(9))
+    SS = tuple(_replicate(p0.S[q], F) for q in range(9))
     for f in range(1, F):
         for q, a in enumerate(initial_poses[f]):
             SS[0][f, q] = np.array(a, dtype=float)  # as Loop.initial_state
-    EE = tuple(np.ascontiguousarray(np.repeat(p0.E[q][None], F, axis=0)) for q in range(9))
+    EE = tuple(_replicate(p0.E[q], F) for q in range(9))
     # Only the series that record mode 3 writes: |p - p_ref| (in the v_des slot), v_ref and omega_ref.
     rows = [0] * 4 + [K] * 3 + [0] * 9
     # The error series (slot 4) is handed out with the results: fresh per chunk, the others reused across chunks.
@@ -248,6 +248,13 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, 
     for f in range(F):
         Kf = int(steps[f])
         out.append(_summary(setup, refs, SS, EE, BB, f, Kf, t_all, verdicts[f], codes[f, 0] == STOPPED, ends))
+    return out
+
+
+def _replicate(a, F):
+    """``F`` stacked copies of ``a`` (``(F,) + a.shape``, C order): one fleet's packed state for every fleet."""
+    out = np.empty((F,) + a.shape, a.dtype)
+    out[...] = a
     return out
 
 

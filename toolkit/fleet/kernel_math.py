@@ -96,18 +96,41 @@ def row_walk(keys, q, i, lo, hi):
     return i
 
 
-@njit(cache=True)
-def ref_states(n, tau, P, rows, s, xr, yr, thr, vd, wd):
+@njit(cache=True, inline="always")  # inlined: its tables unpacked once per call of the kernel, not per sample
+def ref_states(
+    n,
+    tau,
+    ptab,
+    pkeys,
+    pshift,
+    pstart,
+    phi,
+    duration,
+    length,
+    ktab,
+    kkeys,
+    kshift,
+    kstart,
+    khi,
+    spin,
+    turns,
+    rows,
+    s,
+    xr,
+    yr,
+    thr,
+    vd,
+    wd,
+):
     """``FleetReferences.state_at`` for robots ``0 .. n - 1``: ``s, x_ref, y_ref, theta_ref, v_des, omega_des``.
 
-    ``P`` is the packed reference tuple of :func:`toolkit.fleet.kernel_pack.pack_references`, unpacked once per
-    call (unpacking it per robot reference-counts every array per robot and sample: atomic operations that took a
-    quarter of the kernel's time at n = 1000); ``rows`` (2, n) caches each robot's profile and segment rows (any
-    start gives the same row). On a line the turn is +-0, so the chord is ``ds`` and the heading ``th0`` exactly:
-    the row's cos and sin (libm's, in the table) give the same bits as ``zoh_step(x0, y0, th0, 1, kappa0, ds)``.
+    The tables are the elements of :func:`toolkit.fleet.kernel_pack.pack_references`' tuple, unpacked by the
+    caller once per kernel call and inlined into it: a tuple element read inside the sample loop is reference-
+    counted there (atomic operations that took a quarter of the kernel's time at n = 1000 when unpacked per robot,
+    and a tenth of a 4-robot run when unpacked per sample). ``rows`` (2, n) caches each robot's profile and segment
+    rows (any start gives the same row). On a line the turn is +-0, so the chord is ``ds`` and the heading ``th0``
+    exactly: the row's cos and sin (the kernel's, in the table) give the same bits as ``zoh(x0, y0, th0, 1, 0, ds)``.
     """
-    ptab, pkeys, pshift, pstart, phi, duration, length, ktab, kkeys, kshift, kstart, khi, spin, flags = P
-    turns = flags[0]
     for r in range(n):
         d = duration[r]
         tau_r = tau[r]

@@ -41,8 +41,8 @@ DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 # what batched summaries read.
 CALLEES = {
     "kernel_grid.py": "3ff73737cfbddabc",
-    "kernel_math.py": "e1d488b76759c94f",
-    "kernel_pairs.py": "d11b33ed391b2172",
+    "kernel_math.py": "fa661867800a325a",
+    "kernel_pairs.py": "53419c74d7ee2e34",
     "kernel_trig.py": "a74cda16d4abd1bb",
 }
 KERNEL_REVISION = 13
@@ -126,6 +126,12 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
     pose, rows, ring, held, lagst, si, anchor, noise, W = S
     lkeys, llow, ckeys, coll_ij, coll_f, dec_i, dec_t, best_f, best_ij = E
     full, flags = B
+    # The recording arrays unpacked once (a tuple element read per robot and sample is reference-counted there).
+    fX, fY, fTH, fS, fVD, fVR, fWR, fV, fW, fTAU, fXM, fYM, fTHM, fVA, fWA, fPD = full
+    oT, oVR, oWR, oV, oW, oEX, oEY = O
+    # The packed references, unpacked once: a tuple element read inside the sample loop is reference-counted there.
+    ptab, pkeys, pshift, pstart, phi, duration, length, ktab, kkeys, kshift, kstart, khi, spin, rflags = P
+    turns = rflags[0]
     k_y, k_xy, c_x, c_th, v_max, w_max = fp[8], fp[9], fp[10], fp[11], fp[12], fp[13]
     kx_v, kth_v, k_yxy = fp[14], fp[15], fp[16]
     lf0, lf1, lf2, lf3 = ip[18], ip[19], ip[20], ip[21]
@@ -217,7 +223,31 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                         r = blind_i[q]
                         xm[r], ym[r], thm[r] = held[0, r], held[1, r], held[2, r]
         # --- 3a. references at the clocks
-        ref_states(n, tau, P, rows, s, xr, yr, thr, vd, wd)
+        ref_states(
+            n,
+            tau,
+            ptab,
+            pkeys,
+            pshift,
+            pstart,
+            phi,
+            duration,
+            length,
+            ktab,
+            kkeys,
+            kshift,
+            kstart,
+            khi,
+            spin,
+            turns,
+            rows,
+            s,
+            xr,
+            yr,
+            thr,
+            vd,
+            wd,
+        )
         # --- 2. coordinate on the measured poses
         cp = pairs
         m = npairs
@@ -276,8 +306,8 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                     if latched:
                         lower[p] = llow[q]
                     else:
-                        ra = P[6][a] - s[a]
-                        rb = P[6][b] - s[b]
+                        ra = length[a] - s[a]
+                        rb = length[b] - s[b]
                         lo, rule, moot = decide(a, b, xm, ym, thm, ra, rb, tie_rank, fp[4], fp[5])
                         lower[p] = lo
                         if not moot:
@@ -461,26 +491,26 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
         # --- recording
         if ip[14] == 1:
             for r in range(n):
-                full[0][k, r], full[1][k, r], full[2][k, r], full[3][k, r] = x[r], y[r], th[r], s[r]
-                full[4][k, r], full[5][k, r], full[6][k, r] = vd[r], vref[r], wref[r]
-                full[7][k, r], full[8][k, r] = v[r], w[r]
+                fX[k, r], fY[k, r], fTH[k, r], fS[k, r] = x[r], y[r], th[r], s[r]
+                fVD[k, r], fVR[k, r], fWR[k, r] = vd[r], vref[r], wref[r]
+                fV[k, r], fW[k, r] = v[r], w[r]
             if ip[16]:
                 for r in range(n):
-                    full[9][k, r] = tau[r]
+                    fTAU[k, r] = tau[r]
             if not meas_is_x:
                 for r in range(n):
-                    full[10][k, r], full[11][k, r], full[12][k, r] = xm[r], ym[r], thm[r]
+                    fXM[k, r], fYM[k, r], fTHM[k, r] = xm[r], ym[r], thm[r]
                 flags[0, k] = 1
             if ip[6] or ip[7] or ip[8] or ip[10]:
                 for r in range(n):
-                    full[13][k, r], full[14][k, r] = va[r], wa[r]
+                    fVA[k, r], fWA[k, r] = va[r], wa[r]
                 flags[1, k] = 1
         elif ip[14] == 3:  # batched runs: only what their summaries read (toolkit.fleet.batched)
             for r in range(n):
-                full[5][k, r], full[6][k, r] = vref[r], wref[r]
+                fVR[k, r], fWR[k, r] = vref[r], wref[r]
                 ex_ = x[r] - xr[r]
                 ey_ = y[r] - yr[r]
-                full[4][k, r] = math.sqrt(ex_ * ex_ + ey_ * ey_)  # |p - p_ref|: hypot's to an ulp, 1/5 the cost
+                fVD[k, r] = math.sqrt(ex_ * ex_ + ey_ * ey_)  # |p - p_ref|: hypot's to an ulp, 1/5 the cost
                 av, aw = abs(v[r]), abs(w[r])  # the peaks as NumPy's max: NaN once any is NaN
                 if av > W[24, r] or av != av:
                     if W[24, r] == W[24, r]:
@@ -491,22 +521,22 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                 W[26, r] = tau[r]  # the clock of the last sample run (s is W[3])
         elif ip[14] == 2:
             row = k - si[9]  # the summary buffer holds the samples from si[9] on (across calls)
-            O[0][row, 0] = t
+            oT[row, 0] = t
             for r in range(n):
-                O[1][row, r], O[2][row, r], O[3][row, r], O[4][row, r] = vref[r], wref[r], v[r], w[r]
+                oVR[row, r], oWR[row, r], oV[row, r], oW[row, r] = vref[r], wref[r], v[r], w[r]
                 if meas_is_x:
-                    O[5][row, r], O[6][row, r] = xe[r], ye[r]
+                    oEX[row, r], oEY[row, r] = xe[r], ye[r]
                 else:
-                    O[5][row, r], O[6][row, r] = xr[r] - x[r], yr[r] - y[r]
+                    oEX[row, r], oEY[row, r] = xr[r] - x[r], yr[r] - y[r]
         if ip[15]:
             q = 0
             for a in range(n):
                 for b in range(a + 1, n):
-                    full[15][k, q] = math.hypot(x[a] - x[b], y[a] - y[b]) - D
+                    fPD[k, q] = math.hypot(x[a] - x[b], y[a] - y[b]) - D
                     q += 1
         # --- commit: clocks, waits, finish, held measurement, lag state; 7. move by the exact ZOH arc
         for r in range(n):
-            holding = factor[r] < 0.05 and tau[r] < P[5][r]
+            holding = factor[r] < 0.05 and tau[r] < duration[r]
             if ip[9] and not runv[r] > 0:
                 holding = False
             wn = wait_now[r] + T if holding else 0.0
@@ -514,7 +544,7 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
             if wn > wait_max[r]:
                 wait_max[r] = wn
             tn = tau[r] + factor[r] * runv[r]
-            if tn >= P[5][r] and finish[r] != finish[r]:
+            if tn >= duration[r] and finish[r] != finish[r]:
                 finish[r] = t + T
             tau[r] = tn
             held[0, r], held[1, r], held[2, r] = xm[r], ym[r], thm[r]
