@@ -536,9 +536,13 @@ def campaign_benchmark(runs: int = 10000, exp2_runs: int = 1000, serial_sample: 
     return out
 
 
-def exp2_in_process(runs: int = 1000, serial_sample: int = 10, seed: int = 1) -> dict:
+def exp2_in_process(runs: int = 1000, serial_sample: int = 10, seed: int = 1, repeat: int = 3) -> dict:
     """``runs`` paper-exp2 runs (random initial poses) in process: the batched kernel on one thread against a
-    serial loop over ``simulate`` (the NumPy loop, timed on ``serial_sample`` runs); with the agreement error."""
+    serial loop over ``simulate`` (the NumPy loop, timed on ``serial_sample`` runs); with the agreement error.
+
+    Both are timed ``repeat`` times, alternately, in CPU time; the rates are the best of the repeats (the least
+    disturbed, as ``timeit`` reports) and the ratio is the ratio of the two best rates.
+    """
     import numba
 
     from toolkit.fleet import harness as fleet
@@ -555,14 +559,17 @@ def exp2_in_process(runs: int = 1000, serial_sample: int = 10, seed: int = 1) ->
     ]
     kernel.warm()
     simulate_many(setup, poses[:2], threads=1)  # the batched entry point loaded (or compiled) out of the timing
-    c0 = time.process_time()  # CPU time throughout: on a shared machine the load cancels in the ratios
-    serial = [fleet.simulate(replace_pose(setup, poses[k]), backend="numpy") for k in range(serial_sample)]
-    serial_rate = serial_sample / (time.process_time() - c0)
+    serial_rate, cpu_rate, wall_rate = 0.0, 0.0, 0.0
+    for _ in range(max(1, repeat)):
+        c0 = time.process_time()  # CPU time throughout: on a shared machine the load cancels in the ratios
+        serial = [fleet.simulate(replace_pose(setup, poses[k]), backend="numpy") for k in range(serial_sample)]
+        serial_rate = max(serial_rate, serial_sample / (time.process_time() - c0))
+        c0 = time.process_time()
+        t0 = time.perf_counter()
+        res = simulate_many(setup, poses, threads=1)
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        cpu_rate, wall_rate = max(cpu_rate, runs / cpu), max(wall_rate, runs / wall)
     threads = numba.get_num_threads()
-    c0 = time.process_time()
-    t0 = time.perf_counter()
-    res = simulate_many(setup, poses, threads=1)
-    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     t0 = time.perf_counter()
     simulate_many(setup, poses, threads=threads)
     wall_threads = time.perf_counter() - t0
@@ -576,11 +583,11 @@ def exp2_in_process(runs: int = 1000, serial_sample: int = 10, seed: int = 1) ->
     return {
         "exp2_in_process_runs": runs,
         "exp2_serial_simulate_runs_per_s": serial_rate,
-        "exp2_kernel_runs_per_s": runs / wall,
-        "exp2_kernel_runs_per_cpu_s": runs / cpu,
+        "exp2_kernel_runs_per_s": wall_rate,
+        "exp2_kernel_runs_per_cpu_s": cpu_rate,
         "exp2_kernel_threads": threads,
         "exp2_kernel_threads_runs_per_s": runs / wall_threads,
-        "exp2_kernel_vs_serial": (runs / cpu) / serial_rate,
+        "exp2_kernel_vs_serial": cpu_rate / serial_rate,
         "exp2_agreement": err,
         "exp2_same_outcomes": same,
     }

@@ -34,7 +34,7 @@ _S1, _S2, _S3, _S4 = ZOH_SINC_COEFFS
 CALLEES = {"kernel_trig.py": "a74cda16d4abd1bb", "ZOH constants": "1435ab63e5dedd40"}
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined, as wrap and penalty: a call per robot and sample cost a fifth at n = 4
 def zoh(x, y, theta, v, omega, T):
     """:func:`toolkit.model.unicycle.zoh_step` on floats, in the operation order of its array branch.
 
@@ -53,7 +53,7 @@ def zoh(x, y, theta, v, omega, T):
     return x + chord * ch, y + chord * sh, theta + turn
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def wrap(a):
     """``wrap_angle``: ``mod(a + pi, 2 pi) - pi`` with NumPy's floored ``mod``, and ``-pi -> pi``."""
     z = a + _PI
@@ -72,7 +72,7 @@ def wrap(a):
     return m
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def penalty(x, gamma):
     """The penalty function (12) on a distance to collision ``x`` [m] (``toolkit.model.shaping.penalty``)."""
     if x < 0.0:

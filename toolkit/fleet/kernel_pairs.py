@@ -17,7 +17,7 @@ from toolkit.fleet.kernel_trig import sincos
 __all__ = ["decide", "pair_min_distance", "entry_time", "RULES"]
 
 # numba's cache is keyed by this file's bytes only: the digests of the callees' sources (tests/test_kernel.py).
-CALLEES = {"kernel_math.py": "fa661867800a325a", "kernel_trig.py": "a74cda16d4abd1bb"}
+CALLEES = {"kernel_math.py": "42d92d4b07505b05", "kernel_trig.py": "a74cda16d4abd1bb"}
 
 # Rule codes of the decisions, in the words of ``RulePriorities._decide``.
 RULES = (
@@ -71,7 +71,7 @@ def decide(a, b, xm, ym, thm, rem_a, rem_b, tie_rank, cos_lane, lane_width):
     return lower, rule, both
 
 
-@njit(cache=True)  # calls kernel_math.zoh (compiled in here: see CALLEES)
+@njit(cache=True, inline="always")  # kernel_math.zoh inlined here (see CALLEES)
 def _arc_point(x, y, th, v, w, h):
     """Position on the exact ZOH arc after ``h`` (``zoh_step``'s array branch: ``turn = omega h``)."""
     px, py, _ = zoh(x, y, th, v, w, h)
