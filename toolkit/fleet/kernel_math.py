@@ -124,7 +124,8 @@ def ref_states(
 ):
     """``FleetReferences.state_at`` for robots ``0 .. n - 1``: ``s, x_ref, y_ref, theta_ref, v_des, omega_des``.
 
-    The tables are the elements of :func:`toolkit.fleet.kernel_pack.pack_references`' tuple, unpacked by the
+    The tables (row-major: ``ptab[i, :]`` is a profile piece, ``ktab[j, :]`` a segment) are the elements of
+    :func:`toolkit.fleet.kernel_pack.pack_references`' tuple, unpacked by the
     caller once per kernel call and inlined into it: a tuple element read inside the sample loop is reference-
     counted there (atomic operations that took a quarter of the kernel's time at n = 1000 when unpacked per robot,
     and a tenth of a 4-robot run when unpacked per sample). ``rows`` (2, n) caches each robot's profile and segment
@@ -140,7 +141,7 @@ def ref_states(
             tau_r = d
         i = row_walk(pkeys, tau_r + pshift[r], rows[0, r], pstart[r], phi[r])
         rows[0, r] = i
-        t0, s0, v0, a, s1 = ptab[0, i], ptab[1, i], ptab[2, i], ptab[3, i], ptab[4, i]
+        t0, s0, v0, a, s1 = ptab[i, 0], ptab[i, 1], ptab[i, 2], ptab[i, 3], ptab[i, 4]
         dt = tau_r - t0
         sr = s0 + (v0 + 0.5 * a * dt) * dt
         if s1 < sr:
@@ -153,17 +154,17 @@ def ref_states(
             sc = length[r]
         j = row_walk(kkeys, sc + kshift[r], rows[1, r], kstart[r], khi[r])
         rows[1, r] = j
-        k0, x0, y0, th0, kap0, kap1 = ktab[0, j], ktab[1, j], ktab[2, j], ktab[3, j], ktab[4, j], ktab[5, j]
+        k0, x0, y0, th0, kap0, kap1 = ktab[j, 0], ktab[j, 1], ktab[j, 2], ktab[j, 3], ktab[j, 4], ktab[j, 5]
         ds = sc - k0
         if kap0 == 0.0:
-            x = x0 + ds * ktab[6, j]
-            y = y0 + ds * ktab[7, j]
+            x = x0 + ds * ktab[j, 6]
+            y = y0 + ds * ktab[j, 7]
             th = th0 + kap0 * ds
         else:
             x, y, th = zoh(x0, y0, th0, 1.0, kap0, ds)
         kappa = kap0 + kap1 * ds
         if turns:
-            psi0, w0, alpha = spin[0, i], spin[1, i], spin[2, i]
+            psi0, w0, alpha = spin[i, 0], spin[i, 1], spin[i, 2]
             th = th + psi0 + (w0 + 0.5 * alpha * dt) * dt
             w = kappa * v + w0 + alpha * dt
         else:

@@ -69,20 +69,22 @@ def _pack_references(refs):
     # cos and sin of every segment's start heading, the kernel's own (kernel_trig): used on lines.
     sn, cn = sincos_array(np.ascontiguousarray(th0, dtype=float).ravel())
     cs = np.array([cn, sn]).reshape(2, -1)
+    # The tables row-major (a row per profile piece / segment): a robot's row is one or two cache lines, not one
+    # line per column (at n = 10 000 the column-major tables cost 13 L3 reads per robot and sample).
     return (
-        _c(refs._p_tab),
+        _c(refs._p_tab.T),
         _c(refs._pt_keys),
         _c(refs._pt_shift),
         _c(refs._pt_start, _I),
         _c(refs._pt_hi, _I),
         _c(refs.duration),
         _c(refs.length),
-        _c(np.vstack([refs._k_tab, cs])),
+        _c(np.vstack([refs._k_tab, cs]).T),
         _c(refs._k_keys),
         _c(refs._k_shift),
         _c(refs._k_start, _I),
         _c(refs._k_hi, _I),
-        _c(refs._p_spin),
+        _c(refs._p_spin.T),
         flags,
     )
 

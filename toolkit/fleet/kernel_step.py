@@ -41,8 +41,8 @@ DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 # what batched summaries read.
 CALLEES = {
     "kernel_grid.py": "3ff73737cfbddabc",
-    "kernel_math.py": "42d92d4b07505b05",
-    "kernel_pairs.py": "bb98d297f047d0ff",
+    "kernel_math.py": "fe53dfaa5d494b5b",
+    "kernel_pairs.py": "8b081e97298a9582",
     "kernel_trig.py": "a74cda16d4abd1bb",
 }
 KERNEL_REVISION = 13
