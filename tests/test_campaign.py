@@ -499,3 +499,25 @@ def test_committed_campaign_reports_have_this_codes_columns():
         header = (REPORTS / name / "runs.csv").read_text().splitlines()[0]
         assert header == ",".join(C.columns(spec)), f"reports/campaigns/{name} is stale: regenerate it (see README)"
         assert "verdict" not in header.split(",")
+
+
+def test_a_fleet_campaign_on_the_batched_kernel_writes_the_numpy_loops_bytes(monkeypatch):
+    """Every metric a fleet campaign can ask for, Theorem 1's verdict included, on both backends: the same rows."""
+    spec = C.campaign_from_dict(
+        {
+            "name": "exp2-both-loops",
+            "scenario": "paper-exp2",
+            "vary": {"sensing.position_noise": [0.0, 0.003], "duration": [20]},
+            "seeds": 3,
+            "seed": 5,
+            "perturb": {"initial_pose": [0.01, 0.01, 5.0]},
+            "metrics": list(campaign_spec.METRICS),
+        },
+        source="exp2-both-loops.yaml",
+    )
+    out = {}
+    for backend in ("numpy", "kernel"):
+        monkeypatch.setenv("CFTC_BACKEND", backend)
+        out[backend] = C.run(spec)
+    assert all(r["outcome"] not in ("", "error") and r["theorem1"] in ("holds", "fails") for r in out["kernel"].rows)
+    assert out["kernel"].csv() == out["numpy"].csv()

@@ -230,7 +230,7 @@ def _kernel_batch(spec: CampaignSpec, runs: list) -> dict:
                 "final_error": max(o.final_position_error.values()) if o.final_position_error else math.nan,
                 "max_abs_v": o.max_abs_v,
                 "max_abs_omega": o.max_abs_omega,
-                "verdict": "holds" if o.theorem1_holds else "fails",
+                "theorem1": "holds" if o.theorem1_holds else "fails",
                 "outcome": o.status,
                 "robots": len(sc.robots),
                 "rms_error": float(np.sqrt(np.mean(o.err**2))),
