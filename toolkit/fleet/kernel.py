@@ -2,7 +2,9 @@
 
 The NumPy loop (:func:`toolkit.fleet.loop.step`) is the reference and the oracle. The kernel
 (:mod:`toolkit.fleet.kernel_step`, numba ``@njit(cache=True)``, no fastmath) runs the same stages with
-the same floating-point operations for the configurations :func:`eligibility` accepts: the built-in
+the same floating-point operations, its own inlined ``sin``, ``cos`` and ``tanh`` aside
+(:mod:`toolkit.fleet.kernel_trig`, about an ulp from NumPy's), for the configurations :func:`eligibility`
+accepts: the built-in
 law (15) (:class:`~toolkit.controllers.Kostic2009` with tanh or rational saturations, constant or
 complement gains), perfect or camera sensing (noise and latency), ideal or motor actuation (wheel
 limits, exact lag, deadband), explicit priorities, the paper's latched rules, a planned clock table or
