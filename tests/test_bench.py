@@ -54,6 +54,6 @@ def test_the_noisy_campaign_bench_runs_cftc_campaign_and_hashes_its_rows(tmp_pat
     from toolkit.cli.bench import noisy_campaign
 
     a, b = noisy_campaign(6, 0, tmp_path), noisy_campaign(6, 1, tmp_path)
-    assert a["rows"] == b["rows"] == 6 and a["sha256"] == b["sha256"]
+    assert a["rows"] == b["rows"] == 6 and a["sha256"] == b["sha256"] and a["errors"] == b["errors"] == 0
     data = (tmp_path / "out-6-0" / "runs.csv").read_bytes()
     assert hashlib.sha256(data).hexdigest() == a["sha256"] and len(data.splitlines()) == 7  # the header and 6 runs

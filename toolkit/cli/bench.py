@@ -133,10 +133,13 @@ metrics: [collisions, min_distance, completed, makespan, rms_error, settle_time]
 def noisy_campaign(runs: int, workers: int, tmp) -> dict:
     """``cftc campaign`` on :data:`NOISY_EXP2` with ``runs`` runs and ``--workers workers``, in a fresh process.
 
-    Returns the wall time of the whole command [s] (start-up and cluster included), the SHA-256 of runs.csv and
-    its number of rows. The files live in ``tmp`` (a scratch directory the caller removes).
+    Returns the wall time of the whole command [s] (start-up and cluster included), the SHA-256 of runs.csv, its
+    number of rows and of rows recording an error (a run that raised: a timing of errors would be no timing).
+    The files live in ``tmp`` (a scratch directory the caller removes).
     """
+    import csv
     import hashlib
+    import io
     import subprocess
     import sys
     import time
@@ -152,7 +155,9 @@ def noisy_campaign(runs: int, workers: int, tmp) -> dict:
     if done.returncode != 0:
         raise RuntimeError(f"bench campaign: `cftc campaign` exited {done.returncode}: {done.stderr.strip()[-300:]}")
     data = (out / "runs.csv").read_bytes()
-    return {"seconds": wall, "sha256": hashlib.sha256(data).hexdigest(), "rows": data.count(b"\n") - 1}
+    rows = list(csv.DictReader(io.StringIO(data.decode())))
+    errors = sum(1 for row in rows if row["status"] != "ok")  # "ok", or "error" with the message
+    return {"seconds": wall, "sha256": hashlib.sha256(data).hexdigest(), "rows": len(rows), "errors": errors}
 
 
 def _bench_noisy_campaign(quick):
@@ -167,8 +172,8 @@ def _bench_noisy_campaign(quick):
     times = ", ".join(format(x["seconds"], ".1f") for x in same)
     _out(
         f"{r['rows']} runs of a noisy paper-exp2 campaign (3 mm camera noise, random initial poses), `cftc campaign "
-        f"--workers 2`: {r['seconds']:.1f} s for the whole command ({r['rows'] / r['seconds']:.0f} runs/s), target "
-        f"< 600 s: {'yes' if r['seconds'] < 600 else 'NO'}"
+        f"--workers 2`: {r['seconds']:.1f} s for the whole command ({r['rows'] / r['seconds']:.0f} runs/s), "
+        f"{r['errors']} runs in error, target < 600 s: {'yes' if r['seconds'] < 600 and not r['errors'] else 'NO'}"
     )
     _out(
         f"  runs.csv of {small} runs on 0, 1 and 2 workers: {'the same bytes' if ok else 'DIFFERENT bytes'} "
