@@ -17,7 +17,7 @@ from toolkit.fleet.kernel_trig import sincos
 __all__ = ["decide", "pair_min_distance", "entry_time", "RULES"]
 
 # numba's cache is keyed by this file's bytes only: the digests of the callees' sources (tests/test_kernel.py).
-CALLEES = {"kernel_math.py": "fe53dfaa5d494b5b", "kernel_trig.py": "a74cda16d4abd1bb"}
+CALLEES = {"kernel_math.py": "18a9e5e095aa795c", "kernel_trig.py": "643682be8584d0ae"}
 
 # Rule codes of the decisions, in the words of ``RulePriorities._decide``.
 RULES = (

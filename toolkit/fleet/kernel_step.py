@@ -41,9 +41,9 @@ DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 # what batched summaries read.
 CALLEES = {
     "kernel_grid.py": "3ff73737cfbddabc",
-    "kernel_math.py": "fe53dfaa5d494b5b",
-    "kernel_pairs.py": "8b081e97298a9582",
-    "kernel_trig.py": "a74cda16d4abd1bb",
+    "kernel_math.py": "18a9e5e095aa795c",
+    "kernel_pairs.py": "c571631c470cf022",
+    "kernel_trig.py": "643682be8584d0ae",
 }
 KERNEL_REVISION = 13
 

@@ -9,13 +9,16 @@ no FMA contraction, so the same bits on every call site, thread and process):
   14 minimax polynomials on ``[-pi/4, pi/4]``, error below 1 ulp) after a Cody-Waite reduction by
   ``pi/2`` in three parts with fdlibm's constants (the medium branch of ``__ieee754_rem_pio2``, exact
   for ``|x| < 2^20 pi/2``); the quadrant is selected without a branch (headings are in random quadrants
-  across robots). ``|x| >= 2^20 pi/2``, infinities and NaN go to libm.
+  across robots). ``|x| >= 2^20 pi/2``, infinities and NaN go to libm (its own bits there: glibc is 8 ulp off at the
+  hardest double of all for the reduction, 0x1.6ac5b262ca1ffp+849).
 - :func:`tanh`: Cephes' rational form ``x + x^3 P(x^2) / Q(x^2)`` for ``|x| < 0.625`` (the law's
   arguments ``c_x x_e`` and ``c_theta theta_e`` are small near the reference) and ``1 - 2 / (e^{2|x|} + 1)``
   with libm's ``exp`` beyond; 1 above ``|x| > 22`` as in fdlibm.
 
-Measured against mpmath at 50 digits (``tests/test_kernel_trig.py``): ``sin`` and ``cos`` within 0.70 ulp
-(glibc: 0.51), ``tanh`` within 1.3 ulp (glibc's own ``tanh``: 1.98). The kernel therefore agrees with
+Measured against mpmath (``tests/test_kernel_trig.py``, and the red-team cases of
+``tests/test_kernel_trig_redteam.py``: about 230 000 arguments at the reduction's hardest points, the quadrant
+and branch switches, subnormals and huge values): ``sin`` and ``cos`` within 0.78 ulp (glibc: 0.51), ``tanh``
+within 1.3 ulp (glibc's own ``tanh``: 1.98). The kernel therefore agrees with
 the NumPy loop (NumPy's ``sin``, ``cos``, ``tanh``) to about an ulp per call, not to the bit; with these
 functions swapped into NumPy (:func:`numpy_ufuncs`) the two loops are bit-identical, which pins the
 kernel's operation order (``tests/test_kernel.py``).
