@@ -31,7 +31,7 @@ _S1, _S2, _S3, _S4 = ZOH_SINC_COEFFS
 # numba's cache of the functions below is keyed by this file's bytes only, not by what they inline or call: the
 # digests of their callees' sources are written here so that a callee's change changes this file (and numba
 # recompiles). ``tests/test_kernel.py`` checks them and prints the new values.
-CALLEES = {"kernel_trig.py": "643682be8584d0ae", "ZOH constants": "1435ab63e5dedd40"}
+CALLEES = {"kernel_trig.py": "e18ca4f0e141c8bc", "ZOH constants": "1435ab63e5dedd40"}
 
 
 @njit(cache=True, inline="always")  # inlined, as wrap and penalty: a call per robot and sample cost a fifth at n = 4

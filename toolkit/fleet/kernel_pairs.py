@@ -12,12 +12,12 @@ import math
 from numba import njit
 
 from toolkit.fleet.kernel_math import zoh
-from toolkit.fleet.kernel_trig import sincos
+from toolkit.fleet.kernel_trig import sincos_called
 
 __all__ = ["decide", "pair_min_distance", "entry_time", "RULES"]
 
 # numba's cache is keyed by this file's bytes only: the digests of the callees' sources (tests/test_kernel.py).
-CALLEES = {"kernel_math.py": "18a9e5e095aa795c", "kernel_trig.py": "643682be8584d0ae"}
+CALLEES = {"kernel_math.py": "c48166f62787832d", "kernel_trig.py": "e18ca4f0e141c8bc"}
 
 # Rule codes of the decisions, in the words of ``RulePriorities._decide``.
 RULES = (
@@ -34,8 +34,8 @@ _FINISHED = 1e-9
 @njit(cache=True)
 def decide(a, b, xm, ym, thm, rem_a, rem_b, tie_rank, cos_lane, lane_width):
     """``RulePriorities._decide`` for one pair ``(a, b)``: ``(lower, rule code, moot)``."""
-    hy_i, hx_i = sincos(thm[a])
-    hy_j, hx_j = sincos(thm[b])
+    hy_i, hx_i = sincos_called(thm[a])  # a new encounter: rare, calls
+    hy_j, hx_j = sincos_called(thm[b])
     dx, dy = xm[b] - xm[a], ym[b] - ym[a]
     cos_rel = hx_i * hx_j + hy_i * hy_j
     ux, uy = hx_i + hx_j, hy_i + hy_j  # the lane's direction: the bisector of the headings (symmetric in a, b)
@@ -71,7 +71,7 @@ def decide(a, b, xm, ym, thm, rem_a, rem_b, tie_rank, cos_lane, lane_width):
     return lower, rule, both
 
 
-@njit(cache=True, inline="always")  # kernel_math.zoh inlined here (see CALLEES)
+@njit(cache=True)  # kernel_math.zoh inlined here (see CALLEES); called only for pairs within reach
 def _arc_point(x, y, th, v, w, h):
     """Position on the exact ZOH arc after ``h`` (``zoh_step``'s array branch: ``turn = omega h``)."""
     px, py, _ = zoh(x, y, th, v, w, h)

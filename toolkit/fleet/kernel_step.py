@@ -41,9 +41,9 @@ DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 # what batched summaries read.
 CALLEES = {
     "kernel_grid.py": "3ff73737cfbddabc",
-    "kernel_math.py": "18a9e5e095aa795c",
-    "kernel_pairs.py": "c571631c470cf022",
-    "kernel_trig.py": "643682be8584d0ae",
+    "kernel_math.py": "c48166f62787832d",
+    "kernel_pairs.py": "eb99dd4f193376f1",
+    "kernel_trig.py": "e18ca4f0e141c8bc",
 }
 KERNEL_REVISION = 13
 

@@ -31,7 +31,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["sincos", "sin", "cos", "tanh", "sincos_array", "numpy_ufuncs"]
+__all__ = ["sincos", "sin", "cos", "tanh", "sincos_called", "sincos_array", "numpy_ufuncs"]
 
 # fdlibm k_sin.c and k_cos.c (FreeBSD msun): the minimax coefficients of sin and cos on [-pi/4, pi/4].
 _S1, _S2, _S3 = -1.66666666666666324348e-01, 8.33333333332248946124e-03, -1.98412698298579493134e-04
@@ -120,6 +120,14 @@ def sin(x):
 def cos(x):
     """``cos x`` of :func:`sincos`."""
     return sincos(x)[1]
+
+
+@njit(cache=True)
+def sincos_called(x):
+    """:func:`sincos` as a call, not inlined: for rare branches (a new encounter's headings, the arcs between
+    samples of pairs within reach). Every inlined copy lengthens the compile: inlined everywhere the kernel took
+    40 s to compile, with these two sites as calls 19 s, at the same speed."""
+    return sincos(x)
 
 
 @njit(cache=True, inline="always")
