@@ -196,7 +196,7 @@ def simulate_many(setup, initial_poses, seeds=None, threads: int | None = None, 
     grow_events(p0, pairs.shape[1] + 1024)
     run_seeds = [int(setup.sensor.seed if seeds is None else seeds[f]) if p0.camera else 0 for f in range(F)]
     ip = p0.ip.copy()
-    ip[14], ip[16], ip[17] = 3, int(lp.references.refs.has_turns), int(bool(setup.stop_on_collision))
+    ip[14], ip[17] = 3, int(bool(setup.stop_on_collision))  # record mode 3 keeps the last clock itself
     SS = tuple(_replicate(p0.S[q], F) for q in range(9))
     for f in range(1, F):
         for q, a in enumerate(initial_poses[f]):

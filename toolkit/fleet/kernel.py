@@ -403,7 +403,7 @@ def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=
                 i, j = lp.measured_neighbours(W[0].copy(), W[1].copy())
                 pk.mpairs = np.ascontiguousarray(np.vstack([i, j]).astype(np.int64))
                 si[8] = k
-                grow_events(pk, max(pk.pairs.shape[1], pk.mpairs.shape[1]))
+                grow_events(pk, max(int(si[10]), pk.mpairs.shape[1]))
             elif code == BUFFERS:
                 grow_events(pk, 2 * max(int(si[10]), pk.mpairs.shape[1]) + 64)
             elif code == STOPPED:

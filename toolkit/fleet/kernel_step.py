@@ -31,7 +31,8 @@ __all__ = ["advance", "advance_many", "DONE", "REBUILD", "MEASURED", "BUFFERS", 
 DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 
 # numba's cache of ``advance`` is keyed by this file's bytes only, not by its callees: their sources' digests are
-# written here (``tests/test_kernel.py`` checks them), so that a callee's change changes this file. The revisions:
+# written here (``tests/test_kernel.py`` checks them), so that a callee's change changes this file. The kernel's
+# revisions so far:
 # 2: ``wrap`` skips fmod for |z| < 2 pi; 3: references and the law without arrays per robot (numba reference-counted
 # them: a quarter of the time); 4: the latch search inlined; 5: the summary rows from the counter si[9]; 6: the law's
 # sin and cos of theta_e side by side; 7: pairs beyond the two fastest robots' reach skipped first; 8: the heading of
@@ -45,7 +46,6 @@ CALLEES = {
     "kernel_pairs.py": "eb99dd4f193376f1",
     "kernel_trig.py": "e18ca4f0e141c8bc",
 }
-KERNEL_REVISION = 13
 
 # Integer settings (``ip``) and float settings (``fp``): indices.
 # ip: 0 n, 1 coordination (0 none, 1 ranks, 2 rules, 3 planned), 2 camera, 3 noisy, 4 d, 5 all latencies d,
