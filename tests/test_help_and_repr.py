@@ -38,9 +38,9 @@ def test_profile_help_states_units_defaults_and_formats():
 
 def test_reprs_are_short_and_markdown_views_exist():
     from toolkit import Arc, Line, Path, ProfileLimits, plan_profile
-    from toolkit.cli.scenario import _check
     from toolkit.fleet.harness import simulate
     from toolkit.scenarios.schema import load_scenario
+    from toolkit.verify.check import desired_check as _check
 
     prof = plan_profile(
         Path((0, 0, 0), [Line(0.5), Arc(0.2, math.pi / 2), Line(0.5)]),

@@ -175,8 +175,8 @@ def test_all_segment_kinds_end_to_end(tmp_path, capsys):
 
     import toolkit.report as report
     from toolkit.cli import main
-    from toolkit.cli.scenario import _check
     from toolkit.scenarios.schema import load_scenario
+    from toolkit.verify.check import desired_check as _check
 
     path = {
         "start": [0, 0, 0],

@@ -5,72 +5,16 @@ Shared by ``derive``, ``report``, ``reproduce`` and ``compare``.
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import json
-import os
-import sys
 import time
 from pathlib import Path as FsPath
 
 import toolkit.report as report
 from toolkit.cli.common import _out
-from toolkit.errors import FileFormatError, ParameterError, ToolkitError
+from toolkit.controllers.loading import load_law as _load_controller
+from toolkit.errors import ParameterError, ToolkitError
 
 __all__ = ["baseline_claims", "baseline_subjects"]
-
-
-def _load_controller(spec: str):
-    """``FILE.py:NAME`` or ``package.module:NAME`` -> a controller (object or zero-argument factory)."""
-    if ":" not in spec:
-        raise ParameterError(f"--controller: expected FILE.py:NAME or module:NAME, got {spec!r}")
-    where, name = spec.rsplit(":", 1)
-    if not where.endswith(".py") and ("/" in where or os.sep in where or FsPath(where).is_file()):
-        raise ParameterError(f"--controller: expected a .py file or a dotted module name, got {where!r}")
-    try:
-        if where.endswith(".py"):
-            p = FsPath(where)
-            if not p.is_file():
-                raise FileFormatError(f"--controller: no such file {where!r}")
-            modname = f"_cftc_user_{p.stem}"
-            mspec = importlib.util.spec_from_file_location(modname, p)
-            mod = importlib.util.module_from_spec(mspec)
-            # registered before it runs: dataclasses under `from __future__ import annotations` look it up
-            sys.modules[modname] = mod
-            try:
-                mspec.loader.exec_module(mod)
-            except BaseException:
-                sys.modules.pop(modname, None)
-                raise
-        else:
-            mod = importlib.import_module(where)
-    except ToolkitError:
-        raise
-    except Exception as exc:  # the user's module failed to import: say so in one line
-        raise ParameterError(f"--controller: cannot import {where!r}: {type(exc).__name__}: {exc}") from None
-    if not hasattr(mod, name):
-        raise ParameterError(f"--controller: {where!r} has no attribute {name!r}")
-    obj = getattr(mod, name)
-
-    from toolkit.controllers.base import TrackingLaw
-
-    def is_controller(o):
-        return isinstance(o, TrackingLaw) and not isinstance(o, type)
-
-    if not is_controller(obj) and callable(obj):
-        try:
-            obj = obj()
-        except ToolkitError:
-            raise
-        except Exception as exc:
-            raise ParameterError(f"--controller: {name}() failed: {type(exc).__name__}: {exc}") from None
-    if not is_controller(obj):
-        raise ParameterError(
-            f"--controller: {name!r} is not a controller (the protocol toolkit.controllers.base.TrackingLaw "
-            f"needs __call__, lyapunov, dissipation, v_max, omega_max), "
-            f"got {type(obj).__name__}"
-        )
-    return obj
 
 
 def _check_proof_data(c, spec):

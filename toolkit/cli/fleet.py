@@ -12,9 +12,17 @@ import numpy as np
 
 from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, output_dir
 from toolkit.cli.progress import phase
-from toolkit.cli.scenario import _check, _fault_check, _metrics, _print_check, _print_faults, _run, _safety
+from toolkit.cli.scenario import _metrics, _run
 from toolkit.cli.staging import Staging, _commit_uninterrupted
 from toolkit.errors import ParameterError
+from toolkit.verify.check import (
+    check,
+    desired_check,
+    fault_consequences,
+    fault_lines,
+    safety_analysis,
+    theorem1_lines,
+)
 
 __all__ = ["cmd_check", "cmd_simulate"]
 
@@ -22,28 +30,13 @@ __all__ = ["cmd_check", "cmd_simulate"]
 def cmd_check(args) -> int:
     from toolkit.scenarios.schema import load_scenario
 
-    sc = load_scenario(args.scenario)
-    rep = _check(sc)
-    saf = _safety(sc)
-    cons = _fault_check(sc, saf)
+    report = check(load_scenario(args.scenario))
     if args.json:
-        d = rep.to_dict()  # Theorem 1 on the desired references: violations, robots
-        d["theorem1"] = "holds" if d.pop("holds") else "fails"  # one word for one thing: not "holds" beside "safety"
-        d.update(saf.to_dict())  # the safety analysis: safety (certified/holds/fails), hazards, tubes, sample_time
-        d["scenario"] = sc.name
-        d["analysis_seconds"] = round(saf.seconds, 4)
-        if cons:
-            d["faults_void"] = [c.to_dict() for c in cons]
-        _out(json.dumps(d, indent=2, sort_keys=True))
+        _out(json.dumps(report.to_dict(), indent=2, sort_keys=True))
     else:
-        _out(f"{sc.name}: {len(sc.robots)} robots, T = {sc.sample_time:g} s, duration {sc.duration:g} s")
-        _print_check(rep, _out)
-        for line in saf.lines():
+        for line in report.lines():
             _out(line)
-        _print_faults(cons, _out)
-    # A fault predicted to deadlock or collide a robot is a hazard of the analysis (feedback: from the faults'
-    # consequences; planned: from the plan's dry run, which includes the declared faults): the verdict says it.
-    return EXIT_OK if rep.holds and saf.verdict.value != "fails" else EXIT_CHECK
+    return EXIT_OK if report.ok else EXIT_CHECK
 
 
 def _timeseries_csv(res) -> str:
@@ -135,9 +128,10 @@ def cmd_simulate(args) -> int:
     out_dir = target.path
     sc = load_scenario(args.scenario)
     with phase("Theorem 1 on the desired references"):
-        desired = _check(sc)
+        desired = desired_check(sc)
     if not desired.holds and not args.force:
-        _print_check(desired, _out)
+        for line in theorem1_lines(desired):
+            _out(line)
         _out(f"refusing to run {sc.name}: the desired references break Theorem 1's hypotheses (use --force)")
         return EXIT_CHECK
     if args.animate is not None and FsPath(args.animate).suffix.lower() != ".gif":
@@ -147,7 +141,7 @@ def cmd_simulate(args) -> int:
     coord = True if args.coordination else (False if args.no_coordination else None)
     run_sc = _as_run(sc, coord, args.duration)
     with phase("pre-run safety analysis"):
-        saf = _safety(run_sc)
+        saf = safety_analysis(run_sc)
     conflicts = [h for h in saf.hazards if h.kind.name == "CONFLICT"]
     if conflicts and not args.force:
         for h in conflicts:
@@ -157,7 +151,8 @@ def cmd_simulate(args) -> int:
             "robots involved are then held at their hold points, and the run ends in a reported deadlock)"
         )
         return EXIT_CHECK
-    _print_faults(_fault_check(sc, saf), _out)
+    for line in fault_lines(fault_consequences(sc, saf)):
+        _out(line)
     with _backend(getattr(args, "backend", None)):
         res = _run(sc, coord, args.duration, args.stop_on_collision, label=sc.name)
     metrics = _simulate_metrics(sc, res, desired, coord, saf)
@@ -309,7 +304,7 @@ def _simulate_json(args) -> int:
             code,
             [],
             refused=lines[-1] if lines else "refused",
-            desired=_check(load_scenario(args.scenario)).to_dict(),
+            desired=desired_check(load_scenario(args.scenario)).to_dict(),
         )
     else:
         doc = simulate_json(json.loads(metrics_file.read_text()), code, written)

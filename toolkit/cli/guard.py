@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path as FsPath
 
 from toolkit.errors import FileFormatError, ParameterError, fmt
+from toolkit.verify.check import initial_overlaps  # the check's own; re-exported for the CLI's guards
 
 __all__ = [
     "check_outputs",
@@ -185,24 +186,6 @@ def check_budget(est: RunEstimate, flag: str, limit_bytes: int | None = None, li
 
 
 # ---------------------------------------------------------------- t = 0
-def initial_overlaps(names, x, y, diameter: float):
-    """Pairs of robots whose discs (diameter D) overlap at t = 0: ``[(a, b, centre distance)]``.
-
-    Two discs of diameter D overlap when their centres are closer than D: the
-    distance to collision (29) is already negative before the first sample.
-    """
-    import numpy as np
-
-    x, y = np.asarray(x, float), np.asarray(y, float)
-    n = len(names)
-    if n < 2:
-        return []
-    i, j = np.triu_indices(n, k=1)
-    d = np.hypot(x[i] - x[j], y[i] - y[j])
-    hit = np.flatnonzero(d < diameter)
-    return [(str(names[i[k]]), str(names[j[k]]), float(d[k])) for k in hit]
-
-
 def overlap_message(source: str, overlaps, diameter: float) -> str:
     """One line naming the overlapping robots."""
     pairs = ", ".join(f"{a} and {b} ({d:.4g} m apart)" for a, b, d in overlaps[:5])

@@ -9,8 +9,9 @@ from toolkit.cli.campaign import run_builtin_studies
 from toolkit.cli.claims import _run_claims, _stage_theorem1
 from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, check_out_dir
 from toolkit.cli.progress import phase
-from toolkit.cli.scenario import _check, _metrics, _run
+from toolkit.cli.scenario import _metrics, _run
 from toolkit.cli.staging import Staging
+from toolkit.verify.check import desired_check
 
 __all__ = ["cmd_reproduce"]
 
@@ -39,7 +40,7 @@ def cmd_reproduce(args) -> int:
         )
     _out("3/6 Theorem 1's hypotheses on the desired references")
     with phase("pre-run check"):
-        d1, d2 = _check(sc1), _check(sc2)
+        d1, d2 = desired_check(sc1), desired_check(sc2)
     _out(f"    paper-exp1: {'hold' if d1.holds else 'BROKEN'}; paper-exp2: {'hold' if d2.holds else 'BROKEN'}")
     _out("4/6 experiments at 25 Hz")
     with phase("experiments"):
@@ -78,7 +79,7 @@ def _reproduce_warehouse(stage, out, claims, checked):
     from toolkit.scenarios.schema import load_scenario
 
     sc = load_scenario("warehouse-turns")
-    d = _check(sc)
+    d = desired_check(sc)
     res = _run(sc, label=sc.name)
     exp = out / "experiments"
     m = _metrics(sc, res, d)

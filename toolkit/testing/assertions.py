@@ -381,11 +381,10 @@ def scenario_checks(scenario, certified: bool = False) -> DesignReport:
     message as ``hazards::<kind>::<robots>``) and ``safety::verdict``. When robots overlap at t = 0 the last
     two are ``not applicable``: that one failure is the cause of every other.
     """
-    from toolkit.cli.guard import initial_overlaps
-    from toolkit.fleet.assumptions import check_desired_references
+    from toolkit.verify.check import desired_check, initial_overlaps
 
     sc = _load(scenario)
-    rep = check_desired_references(sc.references(), sc.controller, sc.sample_time, sc.duration, sc.a_ref_max)
+    rep = desired_check(sc)
     checks = []
     text = dict(_HYPOTHESES)
     for r in rep.robots:
@@ -450,7 +449,7 @@ def _safety_checks(sc, setup, certified: bool) -> list:
     """The safety analysis (:mod:`toolkit.verify.safety`): the predicted hazards, and its verdict."""
     from toolkit.verify.safety import Verdict, analyse
 
-    saf = analyse(setup, sc.method)
+    saf = analyse(setup, sc.method)  # the same analysis as toolkit.verify.check.safety_analysis, on this setup
     named = []
     seen: dict = {}
     for h in saf.hazards:

@@ -228,10 +228,10 @@ def _model_report():
 
 
 def _controller_report(spec, name):
-    from toolkit.cli.claims import _load_controller
+    from toolkit.controllers.loading import load_law
     from toolkit.testing.assertions import theorem1_checks
 
-    return theorem1_checks(_load_controller(spec), name, model=False)
+    return theorem1_checks(load_law(spec), name, model=False)
 
 
 def _has_cftc_table(path) -> bool:

@@ -1,0 +1,88 @@
+"""A user's control law loaded by name: ``FILE.py:NAME`` or ``package.module:NAME``.
+
+One loader for every front end (``cftc derive --controller``, ``cftc profile``, the pytest plugin's
+``[tool.cftc]`` table), so a law is found, built and refused the same way wherever it is named.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import os
+import sys
+from pathlib import Path as FsPath
+
+from toolkit.controllers.base import TrackingLaw
+from toolkit.errors import FileFormatError, ParameterError, ToolkitError
+
+__all__ = ["load_law"]
+
+
+def load_law(spec: str):
+    """Load a user's control law from ``FILE.py:NAME`` or ``package.module:NAME``.
+
+    The file is executed (it is the user's code: see the trust boundary in the docs). ``NAME`` may be a
+    controller object or a zero-argument factory of one.
+
+    Parameters
+    ----------
+    spec : str
+        ``FILE.py:NAME`` or ``package.module:NAME``.
+
+    Returns
+    -------
+    toolkit.controllers.base.TrackingLaw
+        The controller.
+
+    Raises
+    ------
+    toolkit.errors.ParameterError, toolkit.errors.FileFormatError
+        One line naming ``--controller`` and the value, for a spec that does not name a controller.
+    """
+    if ":" not in spec:
+        raise ParameterError(f"--controller: expected FILE.py:NAME or module:NAME, got {spec!r}")
+    where, name = spec.rsplit(":", 1)
+    if not where.endswith(".py") and ("/" in where or os.sep in where or FsPath(where).is_file()):
+        raise ParameterError(f"--controller: expected a .py file or a dotted module name, got {where!r}")
+    try:
+        if where.endswith(".py"):
+            p = FsPath(where)
+            if not p.is_file():
+                raise FileFormatError(f"--controller: no such file {where!r}")
+            modname = f"_cftc_user_{p.stem}"
+            mspec = importlib.util.spec_from_file_location(modname, p)
+            mod = importlib.util.module_from_spec(mspec)
+            # registered before it runs: dataclasses under `from __future__ import annotations` look it up
+            sys.modules[modname] = mod
+            try:
+                mspec.loader.exec_module(mod)
+            except BaseException:
+                sys.modules.pop(modname, None)
+                raise
+        else:
+            mod = importlib.import_module(where)
+    except ToolkitError:
+        raise
+    except Exception as exc:  # the user's module failed to import: say so in one line
+        raise ParameterError(f"--controller: cannot import {where!r}: {type(exc).__name__}: {exc}") from None
+    if not hasattr(mod, name):
+        raise ParameterError(f"--controller: {where!r} has no attribute {name!r}")
+    obj = getattr(mod, name)
+
+    def is_controller(o):
+        return isinstance(o, TrackingLaw) and not isinstance(o, type)
+
+    if not is_controller(obj) and callable(obj):
+        try:
+            obj = obj()
+        except ToolkitError:
+            raise
+        except Exception as exc:
+            raise ParameterError(f"--controller: {name}() failed: {type(exc).__name__}: {exc}") from None
+    if not is_controller(obj):
+        raise ParameterError(
+            f"--controller: {name!r} is not a controller (the protocol toolkit.controllers.base.TrackingLaw "
+            f"needs __call__, lyapunov, dissipation, v_max, omega_max), "
+            f"got {type(obj).__name__}"
+        )
+    return obj
