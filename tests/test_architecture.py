@@ -211,3 +211,228 @@ def test_the_stages_import_downwards_only():
 def test_no_module_is_much_over_600_lines():
     long = [f"{rel(p)}: {n}" for p in modules() if (n := len(p.read_text().splitlines())) > 650]
     assert long == []
+
+
+# ---------------------------------------------------------------- the import graph of toolkit/ and derivations/
+ROOT = PKG.parent
+TOPS = ("toolkit", "derivations")
+
+
+def _module_files():
+    """``{dotted module name: file}`` of every module of ``toolkit`` and ``derivations`` (a package by its name)."""
+    out = {}
+    for top in TOPS:
+        for p in (ROOT / top).rglob("*.py"):
+            parts = list(p.relative_to(ROOT).with_suffix("").parts)
+            if parts[-1] == "__init__":
+                parts = parts[:-1]
+            out[".".join(parts)] = p
+    return out
+
+
+def import_graph():
+    """``{module: set of modules it imports}`` over toolkit/ and derivations/, from their ASTs.
+
+    Every import counts, at module level or inside a function, absolute or relative: a lazy import is still a
+    dependency, and hiding a circle in a function does not remove it. ``from pkg import name`` is an edge to the
+    submodule ``pkg.name`` when there is one, else to the package's ``__init__`` (its face).
+    """
+    files = _module_files()
+    graph = {}
+    for mod, p in files.items():
+        is_pkg = p.name == "__init__.py"
+        deps = set()
+        for node in ast.walk(ast.parse(p.read_text())):
+            if isinstance(node, ast.Import):
+                deps |= {a.name for a in node.names if a.name.split(".")[0] in TOPS}
+            elif isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = mod.split(".") if is_pkg else mod.split(".")[:-1]
+                    base = base[: len(base) - (node.level - 1)]
+                    target = ".".join(base + ([node.module] if node.module else []))
+                else:
+                    target = node.module
+                if not target or target.split(".")[0] not in TOPS:
+                    continue
+                for a in node.names:
+                    sub = f"{target}.{a.name}"
+                    deps.add(sub if sub in files else target)
+        graph[mod] = {d for d in deps if d in files and d != mod}
+    return graph
+
+
+def _strongly_connected(graph):
+    """The strongly connected components with more than one module (Tarjan), each sorted: the import circles."""
+    index, low, stack, on, out = {}, {}, [], set(), []
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in sorted(graph[v]):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_the_component_finder_finds_circles_and_accepts_a_dag():
+    assert _strongly_connected({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+    assert _strongly_connected({"a": {"b", "c"}, "b": {"c"}, "c": set()}) == []
+
+
+def test_no_import_circle_in_toolkit_or_derivations():
+    graph = import_graph()
+    assert {"toolkit.fleet", "derivations", "toolkit.cli.app"} <= set(graph)
+    assert _strongly_connected(graph) == []
+
+
+def test_no_module_imports_the_face_of_its_own_package():
+    """A module imports the module that defines a name, never an ancestor package's ``__init__``: the face
+    re-exports the package, so importing it from inside would be a climb back up (and a circle)."""
+    climbs = [f"{m} -> {d}" for m, deps in import_graph().items() for d in deps if m.startswith(d + ".")]
+    assert climbs == []
+
+
+def test_no_module_over_600_lines():
+    long = [
+        f"{p.relative_to(ROOT)}: {n}"
+        for p in _module_files().values()
+        if (n := len(p.read_text().splitlines())) > 600
+    ]
+    assert long == []
+
+
+def test_the_fleet_package_has_at_most_12_modules_at_its_top_level():
+    top = sorted(p.name for p in (PKG / "fleet").glob("*.py"))
+    assert len(top) <= 12, top
+
+
+def test_the_derivations_face_is_short():
+    init = ROOT / "derivations" / "__init__.py"
+    assert len(init.read_text().splitlines()) < 60
+
+
+def _faces():
+    return [p for p in _module_files().values() if p.name == "__init__.py" and p.parent.name != "cli"]
+
+
+def test_every_package_init_is_a_face():
+    """``__init__.py``: a docstring, ``__all__``, imports; no function, class or other statement (no logic)."""
+    offenders = []
+    for p in _faces():
+        tree = ast.parse(p.read_text())
+        names = set()
+        for node in tree.body[1:] if ast.get_docstring(tree) else tree.body:
+            if isinstance(node, ast.Import | ast.ImportFrom):
+                continue
+            if isinstance(node, ast.Assign) and len(node.targets) == 1 and isinstance(node.targets[0], ast.Name):
+                names.add(node.targets[0].id)
+                if node.targets[0].id in {"__all__", "__version__"}:
+                    continue
+            offenders.append(f"{p.relative_to(ROOT)}:{node.lineno}")
+        if "__all__" not in names:
+            offenders.append(f"{p.relative_to(ROOT)}: no __all__")
+    assert offenders == []
+
+
+# ---------------------------------------------------------------- numpydoc of every public name of every package
+def _section(doc: str, *names) -> bool:
+    lines = doc.splitlines()
+    return any(
+        lines[i].strip() in names and set(lines[i + 1].strip()) == {"-"} and len(lines[i + 1].strip()) >= 3
+        for i in range(len(lines) - 1)
+    )
+
+
+def _signature_params(obj):
+    try:
+        sig = inspect.signature(obj)
+    except (TypeError, ValueError):
+        return []
+    return [p for n, p in sig.parameters.items() if n not in {"self", "cls"}]
+
+
+def numpydoc_defects(obj, name: str) -> list:
+    """What a public function or class lacks of a numpydoc docstring: the docstring itself, a Parameters
+    section when it takes arguments, a Returns (or Yields) section when a function returns something."""
+    import enum
+    import typing
+
+    doc = inspect.getdoc(obj) or ""
+    if not doc:
+        return [f"{name}: no docstring"]
+    out = []
+    if inspect.isclass(obj):
+        if issubclass(obj, enum.Enum) or getattr(obj, "_is_protocol", False) or issubclass(obj, BaseException):
+            return out
+        init = obj.__dict__.get("__init__") or (obj.__init__ if "__dataclass_fields__" in obj.__dict__ else None)
+        if init is not None and _signature_params(obj) and not _section(doc, "Parameters", "Attributes"):
+            out.append(f"{name}: no Parameters or Attributes section")
+        return out
+    if not callable(obj) or isinstance(obj, typing.TypeVar):
+        return out
+    if _signature_params(obj) and not _section(doc, "Parameters"):
+        out.append(f"{name}: no Parameters section")
+    ret = inspect.signature(obj).return_annotation if _signature_params(obj) is not None else None
+    returns_none = ret in (None, "None") or ret is type(None)
+    if not returns_none and not _section(doc, "Returns", "Yields"):
+        out.append(f"{name}: no Returns section")
+    return out
+
+
+def _public_callables():
+    import importlib
+
+    for p in _faces():
+        mod_name = ".".join(p.parent.relative_to(ROOT).parts)
+        mod = importlib.import_module(mod_name)
+        for n in getattr(mod, "__all__", ()):
+            obj = getattr(mod, n)
+            if (inspect.isclass(obj) or inspect.isfunction(obj)) and obj.__module__.split(".")[0] in TOPS:
+                yield f"{mod_name}.{n}", obj
+
+
+def test_the_numpydoc_checker_sees_missing_sections():
+    def documented(x: float) -> float:
+        """Twice x.
+
+        Parameters
+        ----------
+        x : float
+            A length (m).
+
+        Returns
+        -------
+        float
+            2 x (m).
+        """
+        return 2 * x
+
+    def bare(x):
+        """Twice x."""
+        return 2 * x
+
+    assert numpydoc_defects(documented, "documented") == []
+    assert numpydoc_defects(bare, "bare") == ["bare: no Parameters section", "bare: no Returns section"]
+
+
+def test_every_public_name_of_every_package_has_a_numpydoc_docstring():
+    defects = [d for name, obj in _public_callables() for d in numpydoc_defects(obj, name)]
+    assert defects == []

@@ -4,3 +4,15 @@
 neighbour in the ecosystem (toppra, python-control, pyrvo); :mod:`~toolkit.bench.coordination` runs
 both coordination modes on generated fleets.
 """
+
+from toolkit.bench.coordination import analysis_timing, coordination_benchmark
+from toolkit.bench.suite import campaign_benchmark, closed_loop_comparison, fleet_benchmark, profile_benchmark
+
+__all__ = [
+    "profile_benchmark",
+    "fleet_benchmark",
+    "closed_loop_comparison",
+    "campaign_benchmark",
+    "coordination_benchmark",
+    "analysis_timing",
+]

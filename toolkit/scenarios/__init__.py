@@ -9,4 +9,12 @@ Schemas from it. The built-in scenarios (``paper-exp1``, ``paper-exp2``, ``cross
 ``warehouse-turns``) and campaign files ship as package data.
 """
 
-__all__: list[str] = []  # the modules are the API: toolkit.scenarios.schema, .keys, .formats
+from toolkit.scenarios.schema import RobotSpec, Scenario, builtin_names, load_scenario, scenario_from_dict
+
+__all__ = [
+    "Scenario",
+    "RobotSpec",
+    "load_scenario",
+    "scenario_from_dict",
+    "builtin_names",
+]
