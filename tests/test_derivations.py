@@ -174,7 +174,7 @@ def test_claim_suite_runs_in_well_under_ten_seconds(all_claims):
     assert sum(c.seconds for c in all_claims) < 30.0
 
 
-# ------------------------------------------------------------------ the corpus (issue 9)
+# ------------------------------------------------------------------ the corpus of laws (tests/data/corpus.py)
 
 
 def load_corpus():

@@ -3,7 +3,7 @@
 Every entry of :data:`CORPUS` is ``Variant(name, cls, factory, claim, verdict)``: running the claims of
 ``cftc derive`` on ``factory()`` must give ``verdict`` for the claim ``<name>/<claim>`` (for a wrong law:
 ``"fails"``, and that claim must be among the failing ones; for an admissible law no claim may fail).
-The classes are those of issue 9: wrong schedules, margins, name collisions, hypothesis abuse,
+The classes are wrong schedules, margins, name collisions, hypothesis abuse,
 NumPy-only changes, sign and normalisation changes, and admissible variants (other gains, constant
 gains, (10a), (10b), atan, x/(1+|x|), erf, equivalent rewrites, laws outside the Kostic2009 class).
 """

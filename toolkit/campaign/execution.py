@@ -190,7 +190,7 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
 
 
 def _kernel_batch(spec: CampaignSpec, runs: list) -> dict:
-    """``{run index: metrics}`` of the fleet runs of ``runs`` that the batched kernel runs (issue 19).
+    """``{run index: metrics}`` of the fleet runs of ``runs`` that the batched kernel runs (many fleets per call).
 
     Only when :func:`toolkit.fleet.kernel.campaign_backend` chooses the kernel for this campaign (a campaign
     whose NumPy loop would take longer than a cold compile, or ``$CFTC_BACKEND=kernel``); the metrics are those

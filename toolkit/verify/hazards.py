@@ -13,7 +13,8 @@ __all__ = ["Verdict", "HazardKind", "Hazard", "SafetyReport"]
 
 
 class Verdict(str, Enum):
-    """Verdict of the safety analysis (INTERFACES item 1)."""
+    """Verdict of the safety analysis: certified (a proof, under the stated assumptions), holds (no hazard predicted by
+    the dry run, not a proof) or fails (a hazard predicted). The values are the words the CLI and JSON print."""
 
     CERTIFIED = "certified"
     HOLDS = "holds"
