@@ -124,7 +124,13 @@ class ScheduledGain:
 
 @dataclass(frozen=True)
 class ConstantGain(ScheduledGain):
-    """A constant gain ``k``; must be positive, and (18b)/(18c) must hold for the references."""
+    """A constant gain ``k``; must be positive, and (18b)/(18c) must hold for the references.
+
+    Parameters
+    ----------
+    value : float or sympy expression
+        The gain: ``k_x`` [m/s] or ``k_theta`` [rad/s], > 0 (checked by the controller that holds it).
+    """
 
     value: Any
 
@@ -139,6 +145,12 @@ class ComplementGain(ScheduledGain):
     ``k_x = v_max - |v_ref| - margin`` or
     ``k_theta = omega_max - |omega_ref| - k_y |v_ref| - margin``: (18b)/(18c)
     with equality minus a margin ``>= 0``.
+
+    Parameters
+    ----------
+    margin : float or sympy expression
+        Headroom left under the limit, ``>= 0`` and below it: [m/s] for ``k_x``, [rad/s] for
+        ``k_theta`` (checked by the controller that holds it).
     """
 
     margin: Any = 0.0

@@ -24,7 +24,14 @@ def _clip(u, lim, ops):
 
 @dataclass(frozen=True)
 class Clipped:
-    """``law`` with each input clipped to its limit."""
+    """``law`` with each input clipped to its limit.
+
+    Parameters
+    ----------
+    law : controller
+        The unsaturated law ``law(x_e, y_e, theta_e, v_ref, omega_ref, ops) -> (v, omega)``, with
+        ``v_max`` [m/s] and ``omega_max`` [rad/s]; its ``lyapunov`` and ``dissipation`` are delegated to.
+    """
 
     law: object
 
@@ -63,7 +70,14 @@ class Clipped:
 
 @dataclass(frozen=True)
 class Scaled(Clipped):
-    """``law`` with both inputs scaled by the same factor (curvature-preserving)."""
+    """``law`` with both inputs scaled by the same factor (curvature-preserving).
+
+    Parameters
+    ----------
+    law : controller
+        The unsaturated law, as for :class:`Clipped`; ``(v, omega)`` is divided by
+        ``max(1, |v| / v_max, |omega| / omega_max)``.
+    """
 
     @property
     def name(self):

@@ -165,7 +165,23 @@ CASADI: Ops = _Lazy(_make_casadi)  # type: ignore[assignment]
 
 
 def backend(name: str) -> Ops:
-    """Return the namespace called ``name`` (``numpy``, ``sympy`` or ``casadi``)."""
+    """Return the namespace called ``name`` (``numpy``, ``sympy`` or ``casadi``).
+
+    Parameters
+    ----------
+    name : str
+        ``"numpy"``, ``"sympy"`` or ``"casadi"``.
+
+    Returns
+    -------
+    Ops
+        The math namespace; SymPy and CasADi are imported on first use.
+
+    Raises
+    ------
+    ParameterError
+        When ``name`` is none of the three.
+    """
     table = {"numpy": NUMPY, "sympy": SYMPY, "casadi": CASADI}
     try:
         return table[name]

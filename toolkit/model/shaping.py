@@ -74,7 +74,25 @@ _FAMILIES = {"rational": RATIONAL, "tanh": TANH}
 
 
 def saturation_family(name: str, field: str = "saturation") -> Saturation:
-    """Look up a built-in family by name (``tanh`` or ``rational``)."""
+    """Look up a built-in family by name (``tanh`` or ``rational``).
+
+    Parameters
+    ----------
+    name : str
+        ``"tanh"`` (10b) or ``"rational"`` (10a).
+    field : str
+        The input field named in the error message.
+
+    Returns
+    -------
+    Saturation
+        :data:`TANH` or :data:`RATIONAL`.
+
+    Raises
+    ------
+    ParameterError
+        When ``name`` is not a built-in family.
+    """
     try:
         return _FAMILIES[name]
     except (KeyError, TypeError):
@@ -96,6 +114,11 @@ def penalty(x, gamma, ops: Ops = NUMPY):
         Threshold [m], > 0.
     ops : Ops
         Math namespace.
+
+    Returns
+    -------
+    array_like, shape like ``x``
+        ``delta_gamma(x)``, dimensionless, in ``[0, 1]``.
     """
     inner = (x - gamma * ops.sin(2 * ops.pi * x / gamma) / (2 * ops.pi)) / gamma
     return ops.where(x < 0, 0 * x, ops.where(x > gamma, 0 * x + 1, inner))
@@ -128,7 +151,15 @@ class Condition:
 
 @dataclass(frozen=True)
 class Membership:
-    """Result of a membership check: a verdict per defining condition."""
+    """Result of a membership check: a verdict per defining condition.
+
+    Attributes
+    ----------
+    set_name : str
+        The function set checked, e.g. ``"S_{r,k} (9)"`` or ``"P_gamma (11)"``.
+    conditions : tuple of Condition
+        One verdict per defining condition of the set, in the order checked.
+    """
 
     set_name: str
     conditions: tuple[Condition, ...] = field(default_factory=tuple)

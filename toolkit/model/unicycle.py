@@ -212,10 +212,23 @@ def error_dynamics(x_e, y_e, theta_e, v, omega, v_ref, omega_ref, ops: Ops = NUM
     ``de_xy/dt = -omega S e_xy + (v_ref cos theta_e - v, v_ref sin theta_e)``,
     ``dtheta_e/dt = omega_ref - omega``, with ``S = [[0, -1], [1, 0]]``.
 
+    Parameters
+    ----------
+    x_e, y_e : array_like, shape (n,) or scalar
+        Position error (3) in the robot's frame [m].
+    theta_e : array_like, shape (n,) or scalar
+        Heading error ``theta_ref - theta`` [rad].
+    v, omega : array_like, shape (n,) or scalar
+        The robot's inputs: linear [m/s] and angular [rad/s] velocity.
+    v_ref, omega_ref : array_like, shape (n,) or scalar
+        The reference's linear [m/s] and angular [rad/s] velocity.
+    ops : Ops
+        Math namespace (NumPy, SymPy or CasADi).
+
     Returns
     -------
     tuple
-        ``(dx_e/dt, dy_e/dt, dtheta_e/dt)``.
+        ``(dx_e/dt, dy_e/dt, dtheta_e/dt)`` [m/s, m/s, rad/s], each broadcast like the arguments.
     """
     dx_e = omega * y_e + v_ref * ops.cos(theta_e) - v
     dy_e = -omega * x_e + v_ref * ops.sin(theta_e)

@@ -253,7 +253,24 @@ class Path:
 
 
 def load_path(file) -> Path:
-    """Read a path YAML file; errors read ``file: field.path: message``."""
+    """Read a path YAML file; errors read ``file: field.path: message``.
+
+    Parameters
+    ----------
+    file : str or os.PathLike
+        The path file: ``start: [x, y, heading_deg]`` [m, m, deg], ``segments`` and an optional
+        ``smooth`` clothoid length [m].
+
+    Returns
+    -------
+    Path
+        The path, smoothed by :func:`smooth_junctions` when the file asks for it.
+
+    Raises
+    ------
+    PathError, FileFormatError
+        One line naming the file, the field and the value.
+    """
     from toolkit.yamlio import loads, read_text
 
     text = read_text(file, what="path file")
@@ -351,6 +368,18 @@ def smooth_junctions(path: Path, length: float) -> Path:
     the position shifts by ``O(length^2 |kappa_b - kappa_a|)``. Junctions next
     to a turn on the spot are left as they are: the robot is at rest there, so
     ``omega_ref = kappa v_ref = 0`` is continuous already.
+
+    Parameters
+    ----------
+    path : Path
+        The path to smooth.
+    length : float
+        Length of each inserted clothoid [m], > 0.
+
+    Returns
+    -------
+    Path
+        A new path from the same start pose; ``path`` is unchanged.
 
     Raises
     ------

@@ -210,7 +210,13 @@ def _mapping(field, val, keys):
 
 @dataclass(frozen=True)
 class Line(_Affine):
-    """A straight segment of length ``length`` [m]."""
+    """A straight segment of length ``length`` [m].
+
+    Parameters
+    ----------
+    length : float
+        Length [m], > 0 (checked by :meth:`check`).
+    """
 
     length: float
 
@@ -240,6 +246,15 @@ class Arc(_Affine):
     The angle is in radians (a path file gives it in degrees): ``Arc(0.2, math.radians(90))``.
     ``|angle| > 2 pi`` is refused, since it is almost always degrees given as radians; an arc of
     several laps says so with ``laps=True``.
+
+    Parameters
+    ----------
+    radius : float
+        Radius [m], > 0 (checked by :meth:`check`).
+    angle : float
+        Heading turned [rad], nonzero; positive turns left. Its length is ``radius |angle|`` [m].
+    laps : bool, keyword-only
+        Accept ``|angle| > 2 pi`` (several laps); without it such an angle raises :class:`PathError`.
     """
 
     radius: float
@@ -294,6 +309,15 @@ class Clothoid(_Affine):
     """A clothoid (Euler spiral) of length ``length`` [m].
 
     Its curvature runs linearly from ``kappa_start`` to ``kappa_end`` [1/m].
+
+    Parameters
+    ----------
+    length : float
+        Arc length [m], > 0 (checked by :meth:`check`).
+    kappa_start : float
+        Curvature at the start [1/m] (positive: turning left).
+    kappa_end : float
+        Curvature at the end [1/m]; the slope is ``(kappa_end - kappa_start) / length`` [1/m^2].
     """
 
     length: float
@@ -337,6 +361,11 @@ class Turn(_Affine):
 
     Its pose is the pose after the rotation (right-continuous); the profile
     times the rotation with an ``omega_ref(t)`` ramp at ``v_ref = 0``.
+
+    Parameters
+    ----------
+    angle : float
+        Heading turned on the spot [rad], nonzero (checked by :meth:`check`); positive turns left.
     """
 
     angle: float
@@ -377,7 +406,27 @@ KINDS = {"line": Line, "arc": Arc, "clothoid": Clothoid, "turn": Turn}
 
 
 def segment_from_dict(field: str, item) -> Segment:
-    """One segment from its YAML form; errors name ``field``."""
+    """One segment from its YAML form; errors name ``field``.
+
+    Parameters
+    ----------
+    field : str
+        Where the entry sits in its file (e.g. ``"segments[3]"``), for the error messages.
+    item : dict
+        A one-key mapping: ``{line: L}``, ``{arc: {radius: R, angle: A}}``,
+        ``{clothoid: {length: L, curvature: [k0, k1]}}`` or ``{turn: {angle: A}}``; lengths in
+        metres, curvatures in 1/m, angles in degrees.
+
+    Returns
+    -------
+    Segment
+        A checked :class:`Line`, :class:`Arc`, :class:`Clothoid` or :class:`Turn` (angles in radians).
+
+    Raises
+    ------
+    PathError
+        Naming ``field`` and the offending key or value.
+    """
     if not isinstance(item, dict) or len(item) != 1:
         raise PathError(
             f"{field}: must be one of {{line: L}}, {{arc: {{radius: R, angle: A}}}}, "

@@ -175,9 +175,20 @@ def trajectory_from_velocities(t, v, omega, start, v_max=None, omega_max=None, w
     start : sequence of 3 floats
         Pose at ``t_0`` [m, m, rad].
     v_max, omega_max : float, optional
-        Input limits (14); an input beyond them is refused.
+        Input limits (14) [m/s, rad/s]; an input beyond them is refused.
     where : str
         Prefix of error messages (a file name).
+
+    Returns
+    -------
+    Trajectory
+        The inputs on the ``K`` intervals and the poses integrated from ``start`` by the exact ZOH step.
+
+    Raises
+    ------
+    PathError
+        Naming the row or field: times not increasing, a non-finite value, an input beyond the limits,
+        a bad start pose, or ``v = 0`` throughout.
     """
     t = _times(t, where)
     K = len(t) - 1
@@ -211,7 +222,15 @@ def trajectory_from_poses(t, x, y, theta, tol: float = 1e-6, v_max=None, omega_m
     tol : float
         Largest lateral offset [m] of a chord from the arc's chord heading ``theta_k + dtheta / 2``.
     v_max, omega_max : float, optional
-        Input limits (14).
+        Input limits (14) [m/s, rad/s].
+    where : str
+        Prefix of error messages (a file name).
+
+    Returns
+    -------
+    Trajectory
+        The inverse ZOH inputs of each interval and the poses re-integrated from them; ``pose_residual``
+        [m] is the largest distance between those and the given poses.
 
     Raises
     ------
@@ -254,7 +273,29 @@ def trajectory_from_poses(t, x, y, theta, tol: float = 1e-6, v_max=None, omega_m
 
 
 def load_trajectory_csv(file, start=None, tol: float = 1e-6, v_max=None, omega_max=None) -> Trajectory:
-    """Read a trajectory CSV (``t,x,y,theta`` or ``t,v,omega``; the latter needs ``start``)."""
+    """Read a trajectory CSV (``t,x,y,theta`` or ``t,v,omega``; the latter needs ``start``).
+
+    Parameters
+    ----------
+    file : str or os.PathLike
+        The CSV file (format in the module's docstring; SI units, heading in radians).
+    start : sequence of 3 floats, optional
+        Pose at the first sample [m, m, rad]; required for ``t,v,omega``, unused for ``t,x,y,theta``.
+    tol : float
+        Largest sideways offset of a pose step [m] (``t,x,y,theta`` only), see :func:`trajectory_from_poses`.
+    v_max, omega_max : float, optional
+        Input limits (14) [m/s, rad/s].
+
+    Returns
+    -------
+    Trajectory
+        From :func:`trajectory_from_poses` or :func:`trajectory_from_velocities`.
+
+    Raises
+    ------
+    FileFormatError, PathError
+        One line naming the file and the row or field.
+    """
     p = _FsPath(file)
     if not p.is_file():
         raise FileFormatError(f"{p}: no such file")

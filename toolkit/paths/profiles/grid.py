@@ -88,7 +88,21 @@ def knot_grid(path: Path, n: int = 500) -> Grid:
 
 
 def grid_on(path: Path, s: np.ndarray) -> Grid:
-    """The :class:`Grid` of ``path`` on given points ``s`` (strictly increasing, holding every knot)."""
+    """The :class:`Grid` of ``path`` on given points ``s`` (strictly increasing, holding every knot).
+
+    Parameters
+    ----------
+    path : Path
+        The path.
+    s : array_like, shape (N,)
+        Arc lengths [m] from 0 to ``path.length``, strictly increasing, with a point on every knot
+        (not checked here: :func:`knot_grid` builds such points).
+
+    Returns
+    -------
+    Grid
+        The points with their caps' curvatures [1/m] and the curvature slope of each interval [1/m^2].
+    """
     s = np.asarray(s, dtype=float)
     k_start = np.asarray(path.curvature(s[:-1], side="right"), dtype=float)
     k_end = np.asarray(path.curvature(s[1:], side="left"), dtype=float)
