@@ -356,7 +356,17 @@ def verdicts(lateral, low, blend, tuning):
 
 
 def run_all():
-    """All four experiments: ``{name: (rows, traces)}`` (traces for the figures)."""
+    """All four experiments and the local modes: ``{name: (rows, traces)}`` (traces for the figures).
+
+    Returns
+    -------
+    dict
+        ``"lateral"``, ``"low_speed"``, ``"blend"``: ``(rows, traces)`` of
+        :func:`lateral_error_experiment`, :func:`low_speed_experiment`, :func:`blend_experiment`;
+        ``"tuning"``, ``"modes"``: ``(rows, None)`` of :func:`tuning_experiment` and the exact
+        linearisations' poles. ``rows`` is a list of dicts, one per run, with units in the keys
+        (``settle_s`` [s], ``peak_error_mm`` [mm], ``peak_abs_omega`` [rad/s] ...).
+    """
     return {
         "lateral": lateral_error_experiment(),
         "low_speed": low_speed_experiment(),

@@ -51,7 +51,22 @@ def tracking_system(controller, name: str = "tracking"):
 
 
 def error_system(controller, v_ref: float, omega_ref: float, name: str = "error_dynamics"):
-    """Closed-loop error dynamics (4) under ``controller``, inputs ``(dv, domega)`` added to its output."""
+    """Closed-loop error dynamics (4) under ``controller``, inputs ``(dv, domega)`` added to its output.
+
+    Parameters
+    ----------
+    controller : callable
+        ``controller(x_e, y_e, theta_e, v_ref, omega_ref) -> (v, omega)``.
+    v_ref, omega_ref : float
+        The reference's constant velocities [m/s, rad/s], fixed when the system is built.
+    name : str
+        The system's name in python-control.
+
+    Returns
+    -------
+    control.NonlinearIOSystem
+        Inputs ``dv`` [m/s] and ``domega`` [rad/s]; states and outputs ``x_e, y_e, theta_e`` [m, m, rad].
+    """
     import control as ct
 
     def updfcn(t, e, u, params=None):
@@ -106,7 +121,24 @@ def linearize_closed_loop(controller, v_ref: float, omega_ref: float):
 
 
 def local_modes(controller, v_ref: float, omega_ref: float):
-    """Poles, natural frequencies and damping ratios of the linearised closed loop, sorted by frequency."""
+    """Poles, natural frequencies and damping ratios of the linearised closed loop, sorted by frequency.
+
+    Parameters
+    ----------
+    controller : controller with a CasADi-capable call
+        As for :func:`linearize_closed_loop`.
+    v_ref, omega_ref : float
+        Operating point [m/s, rad/s].
+
+    Returns
+    -------
+    poles : ndarray of complex, shape (3,)
+        Eigenvalues of ``A`` [1/s].
+    wn : ndarray, shape (3,)
+        Natural frequencies ``|pole|`` [rad/s], increasing (ties by the poles' imaginary parts).
+    zeta : ndarray, shape (3,)
+        Damping ratios ``-Re(pole) / |pole|`` (dimensionless).
+    """
     import control as ct
 
     sys = linearize_closed_loop(controller, v_ref, omega_ref)

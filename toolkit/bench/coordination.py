@@ -59,7 +59,21 @@ def run_pair(sc) -> dict:
 
 
 def analysis_timing(sizes=(10, 100, 1000), duration: float = 60.0) -> list:
-    """Seconds of the safety analysis (feedback and planned) for random fleets of the bench's density."""
+    """Seconds of the safety analysis (feedback and planned) for random fleets of the bench's density.
+
+    Parameters
+    ----------
+    sizes : sequence of int
+        Fleet sizes ``n`` (robots of :func:`toolkit.bench.suite.random_fleet`, seed 1, no priorities).
+    duration : float
+        Simulated time of each fleet [s].
+
+    Returns
+    -------
+    list of dict
+        One row per ``n``: wall times ``feedback_s``, ``planned_s`` and ``planning_s`` (the plan alone, also
+        inside ``planned_s``) [s], the plan's ``zones`` and both verdicts.
+    """
     from toolkit.bench.suite import random_fleet
     from toolkit.verify.dryrun import plan_for
     from toolkit.verify.safety import analyse
@@ -90,7 +104,24 @@ def analysis_timing(sizes=(10, 100, 1000), duration: float = 60.0) -> list:
 
 
 def coordination_benchmark(fleets: int = 200, seed0: int = 0, scaling=(10, 100, 1000)) -> dict:
-    """Counts over ``fleets`` generated fleets plus the crossroad, and the analysis timing."""
+    """Counts over ``fleets`` generated fleets plus the crossroad, and the analysis timing.
+
+    Parameters
+    ----------
+    fleets : int
+        Rule-abiding random fleets (:func:`toolkit.fleet.fleetgen.random_fleet`) to analyse and run.
+    seed0 : int
+        Seed of the first fleet; fleet ``k`` uses ``seed0 + k``.
+    scaling : sequence of int
+        Fleet sizes of :func:`analysis_timing`.
+
+    Returns
+    -------
+    dict
+        ``rows``: one :func:`run_pair` row per fleet (both modes' verdicts, collisions, deadlocks,
+        makespans [s], analysis times [s]); ``crossroad``: the row of ``crossroad6``; ``timing``: the rows
+        of :func:`analysis_timing`.
+    """
     from toolkit.fleet.fleetgen import random_fleet
     from toolkit.scenarios.schema import load_scenario, scenario_from_dict
 

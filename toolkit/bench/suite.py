@@ -1,11 +1,5 @@
-"""Benchmarks that print ratios measured side by side in one run (not timed tests).
-
-``profile_benchmark``: the exact sweep, the CasADi NLP (build and re-solve) and
-toppra on a line-arc path at several grid sizes. ``fleet_benchmark``:
-robot-steps per second of the coordinated harness for random fleets, peak
-memory, and one robot's closed loop against python-control's
-``input_output_response`` of the same sampled-data loop.
-"""
+"""Benchmarks that print ratios measured side by side in one run (not timed tests): the profile solvers, the fleet
+loops against pyrvo, one robot's closed loop against python-control's ``input_output_response``, campaigns."""
 
 from __future__ import annotations
 
@@ -44,7 +38,22 @@ def _best(f, repeat):
 
 
 def profile_benchmark(sizes=(100, 500, 2000), repeat: int = 5):
-    """Rows ``{N, sweep_s, nlp_build_s, nlp_solve_s, toppra_s, T_*}`` on a line-arc-line path."""
+    """The exact sweep, the CasADi NLP (build, cold, warm and jerk-limited solves) and toppra on a line-arc-line path.
+
+    Parameters
+    ----------
+    sizes : sequence of int
+        Target grid sizes (points of :func:`~toolkit.paths.profiles.knot_grid`).
+    repeat : int
+        Each time is the best of ``repeat`` runs (of ``max(2, repeat // 2)`` for the NLP solves and toppra).
+
+    Returns
+    -------
+    list of dict
+        One row per size: ``N``, the times ``sweep_s``, ``nlp_build_s``, ``nlp_solve_s``, ``nlp_warm_solve_s``,
+        ``nlp_jerk_solve_s``, ``toppra_s`` [s], the traversal times ``T_sweep``, ``T_nlp``, ``T_toppra`` [s] and
+        ``nlp_status``.
+    """
     from toolkit.paths.profiles.toppra_ref import toppra_profile
 
     path = Path((0.0, 0.0, 0.0), [Line(0.5), Arc(0.2, math.pi / 2), Line(0.5)])
@@ -188,12 +197,22 @@ def scalar_update(ctrl, T):
 def closed_loop_comparison(batch: int = 1000, repeat: int = 3):
     """One robot, 60 s at 25 Hz: the fair python-control baseline first, then the toolkit's loops as ratios.
 
-    Rows (seconds, best of ``repeat``): python-control ``nlsys`` + ``input_output_response`` with the
-    update in scalar ``math`` (the anchor); the same update in a plain Python loop; python-control
-    with the toolkit's NumPy law called on scalars (what earlier figures were measured against);
-    the compiled C loop; the CasADi VM loop; the NumPy harness on one robot and on ``batch``
-    robots at once (per trajectory), storing every sample and (``toolkit.fleet.batched``) storing summaries
-    only. Every loop's states are compared with the anchor's.
+    Parameters
+    ----------
+    batch : int
+        Robots run at once by the batched NumPy loops (one of them the anchor's start pose).
+    repeat : int
+        Each time is the best of about ``repeat`` runs.
+
+    Returns
+    -------
+    dict
+        Times [s], best of ``repeat``: python-control ``nlsys`` + ``input_output_response`` with the update in
+        scalar ``math`` (``fair_python_control_s``, the anchor); the same update in a plain Python loop; python-control
+        with the toolkit's NumPy law called on scalars; the compiled C loop (``compiled_build_s`` to build it);
+        the CasADi VM loop; the NumPy harness on one robot and on ``batch`` robots at once (per trajectory),
+        storing every sample and (``toolkit.fleet.batched``) summaries only. ``ratio``: the anchor's time over
+        each; ``max_state_difference``: each loop's largest state difference from the anchor [m, rad].
     """
     import control as ct
 
@@ -358,11 +377,26 @@ def fleet_benchmark(
 ):
     """The compiled kernel, the NumPy loop and pyrvo on random coordinated fleets, side by side in one run.
 
-    Rows per ``n`` (robot-steps per second as ``(min, max)`` over ``repeat`` runs, CPU time of the loop):
-    ``kernel``, ``numpy`` (one run from n = 1000 on), ``pyrvo`` (preferred velocities set once, only
-    ``do_step`` in the loop), their ratios, the kernel's real-time factor, the largest pose difference
-    between the kernel and the NumPy loop, and whether their discrete outcomes are identical. From
-    n = 10 000 on the runs are 10 s long (the NumPy loop would take minutes).
+    Parameters
+    ----------
+    sizes : sequence of int
+        Fleet sizes ``n`` (robots of :func:`random_fleet`).
+    duration : float
+        Simulated time per run [s]; from n = 10 000 on at most 10 s (the NumPy loop would take minutes).
+    memory_for : int or None
+        The size whose peak resident memory is measured in a fresh process; None for none.
+    repeat : int
+        Runs per size of the kernel (and of pyrvo, and of the NumPy loop below n = 1000; one run above).
+    pyrvo : bool
+        Also time pyrvo (ORCA), when it is installed.
+
+    Returns
+    -------
+    list of dict
+        One row per ``n``: robot-steps per second as ``(min, max)`` over the runs, CPU time of the loop, of the
+        kernel, the NumPy loop and pyrvo (preferred velocities set once, only ``do_step`` in the loop), their
+        ratios, the kernel's real-time factor, ``agreement`` (largest pose difference between the kernel and the
+        NumPy loop [m, rad]), ``same_outcomes``, ``peak_memory_MiB`` and ``kernel_load_s`` [s].
     """
     from toolkit.fleet import kernel
     from toolkit.fleet.harness import simulate
@@ -487,10 +521,23 @@ _BENCH_ROBOT = {
 def campaign_benchmark(runs: int = 10000, exp2_runs: int = 1000, serial_sample: int = 20):
     """Campaign throughput, measured side by side in one run.
 
-    1. ``runs`` single-robot runs of 60 s at 25 Hz on a fresh 2-worker LocalCluster, wall time
-       including the cluster's start, against a plain serial Python loop over ``fleet.simulate``
-       (timed on ``serial_sample`` runs).
-    2. ``exp2_runs`` paper-exp2 runs (random initial poses) on 1 worker and on 2 workers.
+    Parameters
+    ----------
+    runs : int
+        Single-robot runs of 60 s at 25 Hz on a fresh 2-worker LocalCluster, wall time including the cluster's
+        start, against a plain serial Python loop over ``fleet.simulate``.
+    exp2_runs : int
+        Paper-exp2 runs (random initial poses) on 1 worker and on 2 workers, and in process
+        (:func:`exp2_in_process`).
+    serial_sample : int
+        Runs of the serial loop that are timed.
+
+    Returns
+    -------
+    dict
+        Rates [runs/s] (``serial_simulate_runs_per_s``, ``single_robot_runs_per_s``, ``exp2_1_workers_runs_per_s``
+        ...), their ratios (``single_robot_vs_serial``, ``exp2_scaling``), ``cluster_start_s`` and
+        ``single_robot_total_s`` [s], and the entries of :func:`exp2_in_process`.
     """
     from distributed import Client, LocalCluster
 

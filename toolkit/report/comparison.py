@@ -12,7 +12,24 @@ def _fmt_s(x: float) -> str:
 
 
 def comparison_markdown(results: dict, verdicts, baseline_claims, disturbances: str) -> str:
-    """``reports/comparison.md``: one table per experiment, the verdicts, local modes, baseline proofs."""
+    """``reports/comparison.md``: one table per experiment, the verdicts, local modes, baseline proofs.
+
+    Parameters
+    ----------
+    results : dict
+        :func:`toolkit.analysis.compare.run_all`'s ``{name: (rows, traces)}``; only the rows are read.
+    verdicts : list of tuple of str
+        ``(claim, verdict, numbers)`` per claimed advantage, as :func:`toolkit.analysis.compare.verdicts` gives.
+    baseline_claims : sequence of derivations.claims.Claim
+        The baselines' Lyapunov claims, checked symbolically.
+    disturbances : str
+        The disturbances of experiment 2 in words (camera noise, actuator lag, deadband).
+
+    Returns
+    -------
+    str
+        The Markdown document.
+    """
     lat, low, blend, tuning, modes = (
         results["lateral"][0],
         results["low_speed"][0],

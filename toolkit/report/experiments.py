@@ -90,13 +90,42 @@ def experiments_reproduced(sc1, res1, d1, sc2, res2, d2) -> bool:
 
     Robots 1 and 2 collide without coordination; with it nobody collides, every path is completed, and
     Theorem 1's hypotheses hold on both scenarios' desired references.
+
+    Parameters
+    ----------
+    sc1, sc2 : toolkit.scenarios.schema.Scenario
+        ``paper-exp1`` (no coordination) and ``paper-exp2`` (coordination); ``sc1`` is not read.
+    res1, res2 : toolkit.fleet.harness.FleetResult
+        Their runs.
+    d1, d2 : toolkit.fleet.assumptions.AssumptionReport
+        Theorem 1's hypotheses on their desired references.
+
+    Returns
+    -------
+    bool
+        True when all of the above holds.
     """
     c12 = [c for c in res1.collisions if set(c.robots) == {"1", "2"}]
     return bool(c12) and not res2.collisions and all(res2.completed.values()) and d1.holds and d2.holds
 
 
 def experiments_summary(sc1, res1, d1, sc2, res2, d2, claims) -> str:
-    """The Markdown summary of the two experiments (``reports/experiments/summary.md``)."""
+    """The Markdown summary of the two experiments (``reports/experiments/summary.md``).
+
+    Parameters
+    ----------
+    sc1, sc2, res1, res2, d1, d2
+        As for :func:`experiments_reproduced`.
+    claims : sequence of derivations.claims.Claim
+        The derivations' claims, counted by verdict.
+
+    Returns
+    -------
+    str
+        The Markdown document: the verdict, a table of both experiments (collisions with their times [s],
+        minimum distance to collision [m], peak inputs [m/s, rad/s]), per-robot rows, priority decisions,
+        Theorem 1's cases and the figures.
+    """
     import numpy as np
 
     c12 = [c for c in res1.collisions if set(c.robots) == {"1", "2"}]

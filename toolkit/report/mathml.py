@@ -45,6 +45,16 @@ def tex_to_mathml(tex: str) -> str:
     Supports letters, digits, operators, ``\\text{}``, ``\\mathrm{}``, ``_`` and ``^`` (braced or one token),
     ``\\frac{}{}``, ``\\sqrt{}``, ``\\left|``/``\\right|``, Greek letters and relations; spacing commands are
     dropped. Anything else is shown as text, never as raw LaTeX source.
+
+    Parameters
+    ----------
+    tex : str
+        LaTeX source of one formula, without ``$`` delimiters.
+
+    Returns
+    -------
+    str
+        A ``<math display="block">`` element in the MathML namespace.
     """
     pos = 0
 
@@ -183,6 +193,16 @@ def tex_to_text(tex: str) -> str:
     ``\\frac{a}{b}`` becomes ``a/b`` (parenthesised unless ``a`` and ``b`` are single tokens),
     ``\\sqrt{x}`` ``sqrt(x)``, ``\\text{}``/``\\mathrm{}`` their content, Greek letters and ``\\max``,
     ``\\inf`` their names, relations ``<=``, ``>=``, ``!=``; spacing commands become one space.
+
+    Parameters
+    ----------
+    tex : str
+        LaTeX source of one formula, without ``$`` delimiters.
+
+    Returns
+    -------
+    str
+        One line of plain text, runs of whitespace collapsed to one space.
     """
     s = tex
     s = re.sub(r"\\(?:text|mathrm|operatorname|mathit)\{([^{}]*)\}", r"\1", s)

@@ -202,10 +202,16 @@ def theorem1_markdown(claims, subjects_desc: dict, laws=None) -> str:
     Parameters
     ----------
     claims : list of Claim
+        The derivations' claims, in report order.
     subjects_desc : dict
         ``{subject: description}`` of the controllers checked.
     laws : list of dict, optional
         The overall verdict per law (``LawVerdict.to_dict()`` of the derivations).
+
+    Returns
+    -------
+    str
+        The Markdown document, deterministic (no timings, no dates).
     """
     general, by_subject = _claims_by_subject(claims)
     counts = _counts(claims)
@@ -358,7 +364,18 @@ def _html_claim(c) -> str:
 
 
 def theorem1_html(claims, subjects_desc: dict, laws=None) -> str:
-    """The Theorem 1 report as one self-contained HTML file (MathML from SymPy, no network)."""
+    """The Theorem 1 report as one self-contained HTML file (MathML from SymPy, no network).
+
+    Parameters
+    ----------
+    claims, subjects_desc, laws
+        As for :func:`theorem1_markdown`.
+
+    Returns
+    -------
+    str
+        The HTML document, deterministic (no timings, no dates).
+    """
     general, by_subject = _claims_by_subject(claims)
     body = [
         f"<h1>Theorem 1, regenerated from the code</h1><p>{_inline(_INTRO)}</p>",
@@ -404,7 +421,19 @@ def theorem1_html(claims, subjects_desc: dict, laws=None) -> str:
 
 
 def theorem1_json(claims, subjects_desc: dict, laws=None) -> str:
-    """Claims and verdicts as JSON (sorted keys, no timings); ``laws``: the overall verdict per law."""
+    """Claims and verdicts as JSON (sorted keys, no timings); ``laws``: the overall verdict per law.
+
+    Parameters
+    ----------
+    claims, subjects_desc, laws
+        As for :func:`theorem1_markdown`.
+
+    Returns
+    -------
+    str
+        A JSON object with ``report``, ``subjects``, ``all_hold`` (no claim fails), ``laws`` and ``claims``
+        (each ``Claim.to_dict()``), indented, keys sorted, ending with a newline.
+    """
     data = {
         "report": "theorem1",
         "subjects": subjects_desc,
@@ -416,7 +445,13 @@ def theorem1_json(claims, subjects_desc: dict, laws=None) -> str:
 
 
 def subject_descriptions() -> dict[str, str]:
-    """The built-in subjects of the claims (``derivations.default_subjects()``), by name: what each one is."""
+    """The built-in subjects of the claims (``derivations.default_subjects()``), by name: what each one is.
+
+    Returns
+    -------
+    dict of str to str
+        ``{subject: description}``, gains and limits in the paper's units (m/s, rad/s).
+    """
     return {
         "paper-32": "controller (32) of the experiments: k_y = 11, k_xy = c_x = 20, c_theta = 0.5, tanh, "
         "k_x = v_max - |v_ref|, k_theta = omega_max - |omega_ref| - 11 |v_ref| (the paper prints 11 v_ref), "
@@ -432,7 +467,13 @@ def subject_descriptions() -> dict[str, str]:
 
 
 def baseline_descriptions() -> dict[str, str]:
-    """The baseline laws of ``cftc derive --baselines`` and ``cftc compare``, by name, with their gains."""
+    """The baseline laws of ``cftc derive --baselines`` and ``cftc compare``, by name, with their gains.
+
+    Returns
+    -------
+    dict of str to str
+        ``{law: description}``.
+    """
     return {
         "kanayama1990": "Kanayama et al. 1990, K_x = 1, K_y = 220, K_theta = 14.5",
         "jiang1997": "Jiang & Nijmeijer 1997, c_1 = 0.725, c_2 = 1, gamma = 220",
@@ -441,5 +482,16 @@ def baseline_descriptions() -> dict[str, str]:
 
 
 def user_subject_description(spec: str) -> str:
-    """The description of a user's controller given as ``FILE.py:NAME`` or ``module:NAME``."""
+    """The description of a user's controller given as ``FILE.py:NAME`` or ``module:NAME``.
+
+    Parameters
+    ----------
+    spec : str
+        The controller's ``FILE.py:NAME`` or ``module:NAME``.
+
+    Returns
+    -------
+    str
+        ``"user controller <spec>"``.
+    """
     return f"user controller {spec}"
