@@ -1,8 +1,7 @@
 """Design checks as assertions: Theorem 1 for a controller, a scenario's hypotheses, a profile's limits.
 
-Each ``assert_*`` function raises :class:`AssertionError` whose message is the
-failing claim with its counterexample, and returns a :class:`DesignReport`
-when everything holds, so a test reads::
+Each ``assert_*`` function raises :class:`AssertionError` whose message is the failing claim with its
+counterexample, and returns a :class:`DesignReport` when everything holds, so a test reads::
 
     from toolkit.testing.assertions import assert_theorem1, assert_scenario
 
@@ -12,12 +11,10 @@ when everything holds, so a test reads::
     def test_layout():
         assert_scenario("crossroad.cftc.yaml")  # Theorem 1's hypotheses on every robot's reference
 
-A verdict says exactly what was shown: a claim ``holds`` when it is proved
-symbolically, ``holds under hypotheses`` when it is proved under a stated
-hypothesis; hypotheses of a scenario are *checked* on the sampled references
-(and on the profiles' exact grids), which is numerical evidence, labelled so.
-The pytest plugin (:mod:`toolkit.testing.plugin`) runs the same checks, one
-test item per claim.
+A verdict says exactly what was shown: a claim ``holds`` when it is proved symbolically,
+``holds under hypotheses`` when it is proved under a stated hypothesis; hypotheses of a scenario are *checked* on
+the sampled references (and on the profiles' exact grids), which is numerical evidence, labelled so. The pytest
+plugin (:mod:`toolkit.testing.plugin`) runs the same checks, one test item per claim.
 """
 
 from __future__ import annotations
@@ -97,7 +94,17 @@ class Check:
 
 @dataclass(frozen=True)
 class DesignReport:
-    """The checks of one design (a controller, a scenario, a profile) and the object checked."""
+    """The checks of one design (a controller, a scenario, a profile) and the object checked.
+
+    Attributes
+    ----------
+    subject, kind : str
+        The design's name and ``"controller"``, ``"scenario"`` or ``"profile"``.
+    checks : tuple of Check
+        Every check, in order; ``ok`` when none fails.
+    result : object
+        What was computed: the scenario's ``AssumptionReport``, the planned ``Profile``, or None.
+    """
 
     subject: str
     kind: str
@@ -307,6 +314,11 @@ def theorem1_checks(controller, name: str = "user", model: bool = True) -> Desig
     model : bool
         Also the claims about the model and the built-in shapes, ``theorem1::model::eq4`` (the same for
         every controller: the pytest plugin collects them once).
+
+    Returns
+    -------
+    DesignReport
+        Kind ``"controller"``, one check per claim; ``result`` is None.
     """
     checks = (model_checks() if model else []) + _controller_checks(controller, name)
     return DesignReport(name, "controller", tuple(checks), None)
@@ -322,6 +334,11 @@ def assert_theorem1(controller, name: str = "user") -> DesignReport:
         or a zero-argument factory of one.
     name : str
         Subject name in the claim ids.
+
+    Returns
+    -------
+    DesignReport
+        The report of :func:`theorem1_checks` (model claims included), when no check fails.
 
     Raises
     ------
@@ -376,10 +393,21 @@ def scenario_check_ids(names) -> list:
 def scenario_checks(scenario, certified: bool = False) -> DesignReport:
     """Theorem 1's hypotheses on each robot's desired reference, the overlap at t = 0, and the safety analysis.
 
-    The ids are :func:`scenario_check_ids` of the robots' names: five hypotheses per robot, then
-    ``hazards::initial-overlap``, ``hazards::predicted`` (the dry run's blocking hazards, each named in the
-    message as ``hazards::<kind>::<robots>``) and ``safety::verdict``. When robots overlap at t = 0 the last
-    two are ``not applicable``: that one failure is the cause of every other.
+    Parameters
+    ----------
+    scenario : Scenario, str or os.PathLike
+        A scenario, a scenario file or a built-in name.
+    certified : bool
+        Demand the safety analysis's verdict ``certified``, not only no predicted hazard.
+
+    Returns
+    -------
+    DesignReport
+        Checks with the ids :func:`scenario_check_ids` of the robots' names: five hypotheses per robot, then
+        ``hazards::initial-overlap``, ``hazards::predicted`` (the dry run's blocking hazards, each named in the
+        message as ``hazards::<kind>::<robots>``) and ``safety::verdict``. When robots overlap at t = 0 the last
+        two are ``not applicable``: that one failure is the cause of every other. ``result``: the
+        ``AssumptionReport`` of the desired references (violations with their times [s]).
     """
     from toolkit.verify.check import desired_check, initial_overlaps
 
@@ -507,13 +535,33 @@ def assert_scenario(scenario_or_file, certified: bool = False) -> DesignReport:
     certified : bool
         Also demand the verdict ``certified`` of the safety analysis (planned coordination, every tube margin
         positive, Theorem 1's hypotheses on the coordinated references).
+
+    Returns
+    -------
+    DesignReport
+        The report of :func:`scenario_checks`, when no check fails.
     """
     return _raise_if_failed(scenario_checks(scenario_or_file, certified))
 
 
 # ---------------------------------------------------------------- profiles
 def profile_checks(path, limits, tol: float = 1e-9, **plan) -> DesignReport:
-    """Plan the profile and check every limit at every grid point, independently of the planner."""
+    """Plan the profile and check every limit at every grid point, independently of the planner.
+
+    Parameters
+    ----------
+    path, limits, **plan
+        As for :func:`assert_profile`.
+    tol : float
+        Relative and absolute slack of each limit (a value fails above ``limit (1 + tol) + tol``).
+
+    Returns
+    -------
+    DesignReport
+        Kind ``"profile"``: ``profile::feasible``, then ``v-max`` [m/s], ``omega-max`` and ``eq18c`` [rad/s],
+        ``a-max`` and ``a-lat`` [m/s^2] when limited, ``v-start`` and ``v-end``; a failure names ``s`` [m].
+        ``result``: the planned ``Profile`` (None when infeasible).
+    """
     import numpy as np
 
     from toolkit.errors import InfeasibleError
@@ -593,5 +641,10 @@ def assert_profile(path, limits, **plan) -> DesignReport:
         The limits (a mapping is passed to :class:`~toolkit.paths.profiles.ProfileLimits`).
     **plan
         ``solver``, ``grid``, ``smooth`` of :func:`~toolkit.paths.profiles.plan_profile`.
+
+    Returns
+    -------
+    DesignReport
+        The report of :func:`profile_checks`, when no check fails.
     """
     return _raise_if_failed(profile_checks(path, limits, **plan))

@@ -62,6 +62,21 @@ def tube_radius(V0, k_y: float, k_xy: float):
 
     The inverse of (19) at theta_e = 0, written ``sqrt(u (2 + u)) / k_xy`` with ``u = V0 k_xy / k_y`` so that
     a small ``V0`` keeps its digits (the oracle of tests/test_certificate_oracle.py found the loss).
+
+    Parameters
+    ----------
+    V0 : array_like
+        Level of the Lyapunov function (19), ``>= 0`` (dimensionless: ``k_y / k_xy`` [rad] times a number,
+        plus ``theta_e^2 / 2`` [rad^2]).
+    k_y : float
+        Gain of (15) [rad/m], > 0.
+    k_xy : float
+        Gain of (15) [1/m], > 0.
+
+    Returns
+    -------
+    ndarray, shape like ``V0``
+        Largest ``|e_xy|`` [m] on the level set ``V <= V0``.
     """
     V0 = np.asarray(V0, dtype=float)
     u = V0 * k_xy / k_y
@@ -69,7 +84,26 @@ def tube_radius(V0, k_y: float, k_xy: float):
 
 
 def tracking_tubes(controller, references, initial_pose):
-    """``(V0, rho, theta_bound)`` of every robot, shape (n,) each, from the controller's own ``lyapunov`` (19)."""
+    """``(V0, rho, theta_bound)`` of every robot, shape (n,) each, from the controller's own ``lyapunov`` (19).
+
+    Parameters
+    ----------
+    controller : Kostic2009-like
+        A law with ``lyapunov(x_e, y_e, theta_e)`` and the gains ``k_y`` [rad/m], ``k_xy`` [1/m].
+    references : toolkit.fleet.references.FleetReferences
+        The robots' references; their start poses are used.
+    initial_pose : tuple of 3 array_like, shape (n,) each
+        The robots' poses ``(x, y, theta)`` at t = 0 [m, m, rad].
+
+    Returns
+    -------
+    V0 : ndarray, shape (n,)
+        The Lyapunov function (19) at the initial tracking error.
+    rho : ndarray, shape (n,)
+        Position tube radius :func:`tube_radius` [m]: ``|e_xy(t)| <= rho`` while ``V`` does not grow.
+    theta_bound : ndarray, shape (n,)
+        Heading tube :func:`theta_tube` [rad].
+    """
     xr, yr, thr = references.start_poses()
     x0, y0, th0 = (np.asarray(a, dtype=float) for a in initial_pose)
     e = tracking_error(x0, y0, th0, xr, yr, thr)

@@ -35,7 +35,27 @@ class HazardKind(str, Enum):
 
 @dataclass(frozen=True)
 class Hazard:
-    """One predicted hazard: what, which robots, when, where, and what would remove it."""
+    """One predicted hazard: what, which robots, when, where, and what would remove it.
+
+    Attributes
+    ----------
+    kind : HazardKind
+        What is predicted.
+    robots : tuple of str
+        The robots concerned (one, a pair, or a deadlock's cycle).
+    time : float or None
+        When, on the run's clock [s]; None for a hazard of the layout (a conflict).
+    where : tuple of 2 floats or None
+        Near which point [m, m] (the middle of a pair, a held robot's position), when known.
+    detail : str
+        The measured values behind it, in words with units.
+    remedy : str
+        What would remove it.
+    blocking : bool
+        Whether it makes the verdict ``fails``; a non-blocking one (a tie, a late finish) is a note.
+    hypothesis : str
+        The broken hypothesis of a ``HYPOTHESIS`` hazard, to match it with the run's own check; else empty.
+    """
 
     kind: HazardKind
     robots: tuple
@@ -68,7 +88,46 @@ class Hazard:
 
 @dataclass(frozen=True)
 class SafetyReport:
-    """The safety analysis of a scenario."""
+    """The safety analysis of a scenario.
+
+    Attributes
+    ----------
+    method : str
+        ``"feedback"``, ``"planned"`` or ``"no"`` (coordination off).
+    verdict : Verdict
+        ``certified``, ``holds`` or ``fails`` (a blocking hazard).
+    hazards : tuple of Hazard
+        Every predicted hazard, blocking or not.
+    rho, theta_bound, V0 : ndarray, shape (n,)
+        Tracking tubes of the robots (:func:`~toolkit.verify.dryrun.tracking_tubes`): ``|e_xy| <= rho`` [m],
+        ``|theta_e| <= theta_bound`` [rad], from the Lyapunov function (19) at t = 0, ``V0``.
+    names : tuple of str
+        The robots, in the order of the arrays.
+    smallest_margin : dict
+        ``margin`` = ``min |p_ref,i - p_ref,j| - (D + rho_i + rho_j)`` [m] (between samples included),
+        ``robots``, ``time`` [s] and ``where`` [m, m]; ``margin`` None when no pair comes within reach.
+    reasons : tuple of str
+        Why the verdict is what it is, in words.
+    desired, coordinated : toolkit.fleet.assumptions.AssumptionReport
+        Theorem 1's hypotheses on the desired references and on the dry run's coordinated ones.
+    dry : DryRun
+        The dry run under perfect tracking.
+    plan : toolkit.fleet.planned.Plan or None
+        The coordination plan (``method="planned"``), else None.
+    waits : dict
+        ``{robot: [(start, end), ...]}``: when each robot is held by the penalty [s].
+    finish_time : dict
+        ``{robot: time [s] or None}``: when its reference ends, None when not within the duration.
+    seconds : float
+        Wall time of the analysis [s].
+    sample_time : dict or None
+        ``FleetSampleTime.to_dict()`` of :mod:`toolkit.verify.sampling_fleet`: per robot the bound ``T*`` [s]
+        below which the exact ZOH linearisation converges, checked numerically.
+    voided : tuple of (str, str)
+        ``(hypothesis, why)``: the certificate's hypotheses voided by declared faults and models.
+    suggested_duration : float or None
+        A duration [s] that lets every robot that is not held for good finish.
+    """
 
     method: str
     verdict: Verdict
