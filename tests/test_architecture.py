@@ -312,9 +312,7 @@ def test_no_module_imports_the_face_of_its_own_package():
 
 def test_no_module_over_600_lines():
     long = [
-        f"{p.relative_to(ROOT)}: {n}"
-        for p in _module_files().values()
-        if (n := len(p.read_text().splitlines())) > 600
+        f"{p.relative_to(ROOT)}: {n}" for p in _module_files().values() if (n := len(p.read_text().splitlines())) > 600
     ]
     assert long == []
 
