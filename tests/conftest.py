@@ -34,10 +34,11 @@ def tree_environment(base=None) -> dict:
 
 
 #: Pure memo caches of the library (a value computed from its key only), as ``(module, name)``: a dict is
-#: cleared, an ``lru_cache`` function has its cache cleared. Not the symbol registries (``derivations.claims
-#: ._ROOTS``, ``ROOT_BASES``): their symbols live in expressions built at import, which must keep meaning them.
+#: cleared, an ``lru_cache`` function has its cache cleared. Not the symbol registries (``derivations.engine.
+#: canonical._ROOTS``, ``ROOT_BASES``): their symbols live in expressions built at import, which must keep meaning
+#: them.
 MEMO_CACHES = (
-    ("derivations.functions", "_MEMBERSHIP"),
+    ("derivations.theorem1.functions", "_MEMBERSHIP"),
     ("toolkit.controllers.hypotheses", "_FUNCS"),
     ("toolkit.verify.sampling", "_jacobian_function"),
     ("toolkit.verify.sampling", "_mapped"),

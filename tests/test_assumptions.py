@@ -90,7 +90,7 @@ def _samples(v, w):
 
 def test_a_margin_sub_domain_is_what_the_pre_run_check_enforces():
     """(18) => (14) states k_x > 0, i.e. |v_ref| < v_max - m_x, as its hypothesis: the check enforces exactly it."""
-    from derivations import bounds
+    from derivations.theorem1 import bounds
     from toolkit import ComplementGain
 
     ctrl = Kostic2009.paper_experiment().with_gains(k_x=ComplementGain(0.02))

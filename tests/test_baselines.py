@@ -5,7 +5,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from derivations import CONDITIONAL, FAILS, HOLDS, lyapunov
+from derivations import CONDITIONAL, FAILS, HOLDS
+from derivations.theorem1 import candidate, dissipation
 from toolkit import SYMPY
 from toolkit.controllers import JLN2001, Clipped, Jiang1997, Kanayama1990, Scaled
 from toolkit.errors import ParameterError
@@ -42,14 +43,14 @@ def test_jln_y_term_peaks_at_unit_lateral_error():
 )
 def test_each_baseline_passes_its_own_lyapunov_claims(law):
     # their own (local) statement: theta_e in (-pi, pi]; on theta_e in R, 1 - cos has a second zero at 2 pi
-    assert lyapunov.claim_lyapunov_candidate(law, law.name, theta_domain="circle").verdict == HOLDS
-    assert lyapunov.claim_dissipation(law, law.name).verdict == HOLDS
-    sign = lyapunov.claim_dissipation_sign(law, law.name, {"tanh": True})
+    assert candidate.claim_lyapunov_candidate(law, law.name, theta_domain="circle").verdict == HOLDS
+    assert dissipation.claim_dissipation(law, law.name).verdict == HOLDS
+    sign = dissipation.claim_dissipation_sign(law, law.name, {"tanh": True})
     assert sign.verdict in (HOLDS, CONDITIONAL)
 
 
 def test_kanayama_needs_v_ref_nonnegative(kanayama):
-    sign = lyapunov.claim_dissipation_sign(kanayama, "k", {})
+    sign = dissipation.claim_dissipation_sign(kanayama, "k", {})
     assert sign.verdict == CONDITIONAL and any("v_{\\mathrm{ref}} \\ge 0" in h for h in sign.hypotheses)
 
 
@@ -59,7 +60,7 @@ def test_a_baseline_with_a_wrong_term_fails_its_claim():
             v, w = super().__call__(x_e, y_e, theta_e, v_ref, omega_ref, ops)
             return v, w + 0.1 * y_e  # an extra term Kanayama's V does not dissipate
 
-    assert lyapunov.claim_dissipation(Wrong(1.0, 220.0, 14.5), "wrong").verdict == FAILS
+    assert dissipation.claim_dissipation(Wrong(1.0, 220.0, 14.5), "wrong").verdict == FAILS
 
 
 finite = dict(allow_nan=False, allow_infinity=False)

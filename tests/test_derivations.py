@@ -8,8 +8,9 @@ import pytest
 import sympy as sp
 
 import derivations
-from derivations import CONDITIONAL, FAILS, HOLDS, bounds, functions, lyapunov
-from derivations.claims import SYM, is_identically_zero
+from derivations import CONDITIONAL, FAILS, HOLDS
+from derivations.engine.forms import SYM, is_identically_zero
+from derivations.theorem1 import bounds, dissipation, functions
 from toolkit import Kostic2009
 from toolkit.model.ops import SYMPY
 from toolkit.model.shaping import Saturation
@@ -75,7 +76,7 @@ def test_worst_case_ratios_are_at_most_one_and_v_bound_is_tight(all_claims):
 @pytest.mark.parametrize("name", load_mutants().MUTANTS)
 def test_mutants_of_the_law_are_killed_by_claim_20(name):
     ctrl = getattr(load_mutants(), name)()
-    c = lyapunov.claim_dissipation(ctrl, name)
+    c = dissipation.claim_dissipation(ctrl, name)
     assert c.verdict == FAILS
     assert c.residual is not None and c.residual != 0
 
@@ -87,7 +88,7 @@ def test_a_wrong_lyapunov_claim_is_caught():
             return terms[:1]  # forgets the theta_e term
 
     ctrl = WrongClaim(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0)
-    assert lyapunov.claim_dissipation(ctrl, "wrong").verdict == FAILS
+    assert dissipation.claim_dissipation(ctrl, "wrong").verdict == FAILS
 
 
 def test_a_family_outside_S_fails_its_membership_and_the_sign_claim():
@@ -95,8 +96,8 @@ def test_a_family_outside_S_fails_its_membership_and_the_sign_claim():
     m = functions.claim_saturation_in_S(bad)
     assert m.verdict == FAILS
     ctrl = Kostic2009(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0, saturation_theta=bad)
-    assert lyapunov.claim_dissipation(ctrl, "cubic").verdict == HOLDS  # the identity does not care ...
-    sign = lyapunov.claim_dissipation_sign(ctrl, "cubic", {"tanh": True, "cubic": False})
+    assert dissipation.claim_dissipation(ctrl, "cubic").verdict == HOLDS  # the identity does not care ...
+    sign = dissipation.claim_dissipation_sign(ctrl, "cubic", {"tanh": True, "cubic": False})
     assert sign.verdict == FAILS  # ... the sign does
 
 
@@ -156,7 +157,7 @@ def test_canonical_form_decides_20_where_naive_simplify_stalls():
 
 def test_error_dynamics_claim_fails_for_a_wrong_model(monkeypatch):
     import toolkit.model.unicycle as uni
-    from derivations import kinematics
+    from derivations.theorem1 import kinematics
 
     real = uni.error_dynamics
 
@@ -389,14 +390,14 @@ def test_cli_registers_the_user_module_and_refuses_unreadable_proof_data(tmp_pat
     assert err.count("\n") == 1 and "SymPy cannot read lyapunov" in err and "Traceback" not in err
 
 
-# ------------------------------------------------------------------ claims.py: verdict lattice, records, forms
+# -------------------------------------------------- engine/claim.py, engine/forms.py: verdict lattice, records, forms
 
 
 def test_combine_is_the_weakest_verdict_in_the_order_of_the_lattice():
     import itertools
 
     from derivations import ASSUMED, NUMERIC, SKIPPED
-    from derivations.claims import combine
+    from derivations.engine.claim import combine
 
     order = [HOLDS, ASSUMED, NUMERIC, FAILS]  # strongest to weakest
     assert combine() is HOLDS and combine(SKIPPED) is HOLDS and combine(SKIPPED, SKIPPED) is HOLDS
@@ -422,7 +423,7 @@ def test_verdict_formats_as_its_message():
 def test_claim_to_dict_is_json_ready_and_deterministic():
     import json
 
-    from derivations.claims import Claim
+    from derivations.engine.claim import Claim
 
     x = SYM.x_e
     kw = dict(
@@ -463,7 +464,7 @@ def test_claim_to_dict_is_json_ready_and_deterministic():
 
 
 def test_the_error_symbols_are_real_and_the_references_are_those_of_the_hypotheses():
-    from derivations.claims import _Symbols
+    from derivations.engine.forms import _Symbols
     from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
 
     s = _Symbols()
@@ -475,7 +476,7 @@ def test_the_error_symbols_are_real_and_the_references_are_those_of_the_hypothes
 
 
 def test_exact_reads_decimals_as_the_rationals_they_denote():
-    from derivations.claims import exact
+    from derivations.engine.forms import exact
 
     x = SYM.x_e
     assert exact(sp.Float(0.55) * x) == sp.Rational(11, 20) * x
@@ -487,7 +488,7 @@ def test_exact_reads_decimals_as_the_rationals_they_denote():
 def test_exact_controller_makes_every_float_field_and_schedule_rational():
     from dataclasses import dataclass
 
-    from derivations.claims import exact_controller
+    from derivations.engine.forms import exact_controller
     from toolkit.controllers import ComplementGain, ConstantGain
 
     c = exact_controller(Kostic2009.paper_experiment())
@@ -521,7 +522,7 @@ def test_exact_controller_makes_every_float_field_and_schedule_rational():
 
 
 def test_normalise_base_factors_a_positive_constant_out_of_a_root():
-    from derivations.claims import normalise_base
+    from derivations.engine.forms import normalise_base
 
     x, y, _ = SYM.errors
     k = sp.Symbol("k", positive=True)
@@ -546,7 +547,7 @@ def test_normalise_base_factors_a_positive_constant_out_of_a_root():
 
 
 def test_canonical_maps_equal_roots_to_one_symbol_and_keeps_numbers_exact():
-    from derivations.claims import ROOT_BASES, canonical
+    from derivations.engine.forms import ROOT_BASES, canonical
 
     x, y, th = SYM.errors
     R = canonical(sp.sqrt(1 + x**2))
@@ -568,17 +569,17 @@ def test_canonical_maps_equal_roots_to_one_symbol_and_keeps_numbers_exact():
 def test_a_new_radicand_gets_a_new_positive_root_symbol():
     import uuid
 
-    from derivations import claims
+    from derivations.engine import forms
 
     # a coefficient no earlier test used, so the radicand is new to the cache whatever ran before
     t = sp.Symbol(f"t_{uuid.uuid4().hex}", positive=True)
     x = SYM.x_e
-    n = len(claims._ROOTS)
-    R = claims.canonical(sp.sqrt(4 + 4 * t * x**2))  # = 2 sqrt(1 + t x_e^2)
+    n = len(forms._ROOTS)
+    R = forms.canonical(sp.sqrt(4 + 4 * t * x**2))  # = 2 sqrt(1 + t x_e^2)
     (sym,) = R.free_symbols
     assert R == 2 * sym and sym.name == f"R_{n}" and sym.is_positive
-    assert claims.ROOT_BASES[sym] == 1 + t * x**2 and len(claims._ROOTS) == n + 1
-    assert claims.canonical(sp.sqrt(1 + t * x**2)) == sym and len(claims._ROOTS) == n + 1  # found, not created
+    assert forms.ROOT_BASES[sym] == 1 + t * x**2 and len(forms._ROOTS) == n + 1
+    assert forms.canonical(sp.sqrt(1 + t * x**2)) == sym and len(forms._ROOTS) == n + 1  # found, not created
 
 
 def test_identically_zero_cancels_rational_functions():
@@ -595,7 +596,7 @@ def test_identically_zero_cancels_rational_functions():
 
 @pytest.mark.slow  # SymPy simplify: about 2.5 s
 def test_sign_decisions_are_true_only_when_proved():
-    from derivations.claims import prove_negative, prove_nonnegative, prove_positive
+    from derivations.engine.forms import prove_negative, prove_nonnegative, prove_positive
 
     x = SYM.x_e
     u = sp.Symbol("u", positive=True)
@@ -622,7 +623,7 @@ def test_sign_decisions_are_true_only_when_proved():
 def test_stopwatch_times_the_block_and_lets_exceptions_through():
     import time
 
-    from derivations.claims import Stopwatch
+    from derivations.engine.claim import Stopwatch
 
     with Stopwatch() as w:
         assert w.seconds == 0.0
@@ -634,7 +635,7 @@ def test_stopwatch_times_the_block_and_lets_exceptions_through():
 
 def test_a_not_applicable_claim_says_why_and_never_fails():
     from derivations import SKIPPED
-    from derivations.claims import not_applicable, not_form15
+    from derivations.engine.claim import not_applicable, not_form15
     from toolkit.controllers import Kanayama1990
     from toolkit.controllers.base import Form15, missing_members
 

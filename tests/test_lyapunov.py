@@ -12,8 +12,10 @@ import math
 import pytest
 import sympy as sp
 
-from derivations import ASSUMED, FAILS, HOLDS, NUMERIC, SKIPPED, general_controller, lyapunov
-from derivations.claims import SYM, Claim, exact_controller, is_identically_zero
+from derivations import ASSUMED, FAILS, HOLDS, NUMERIC, SKIPPED, general_controller
+from derivations.engine.claim import Claim
+from derivations.engine.forms import SYM, exact_controller, is_identically_zero
+from derivations.theorem1 import candidate, closed_loop, convergence, dissipation
 from toolkit import Kostic2009
 from toolkit.controllers.base import ConstantGain, DissipationTerm
 from toolkit.controllers.hypotheses import tex
@@ -110,7 +112,7 @@ def term(label, weight=1, phi=sp.tanh, scale=None, hypothesis="", sector="tanh")
 
 
 def test_closed_loop_rates_are_the_law_in_the_error_dynamics_4():
-    (v, w), (dx, dy, dth) = lyapunov.closed_loop_rates(exact_controller(paper()))
+    (v, w), (dx, dy, dth) = closed_loop.closed_loop_rates(exact_controller(paper()))
     assert zero(v - V_LAW) and zero(w - W_LAW)
     # (4): d e_xy/dt = -omega S e_xy + (v_ref cos theta_e - v, v_ref sin theta_e), theta_e' = omega_ref - omega
     assert zero(dx - (W_LAW * y + v_r * sp.cos(th) - V_LAW))
@@ -123,7 +125,7 @@ def test_closed_loop_rates_are_the_law_in_the_error_dynamics_4():
 
 
 def test_claim_20_for_32_is_the_closed_form_dissipation_and_proved():
-    c = lyapunov.claim_dissipation(paper(), "p")
+    c = dissipation.claim_dissipation(paper(), "p")
     assert (c.id, c.equation, c.subject, c.verdict) == ("p/eq20", "(20)", "p", HOLDS)
     assert c.residual is None and c.counterexample is None and c.seconds > 0
     # (20): dV/dt = -k_y k_xy x_e phi_x(c_x x_e) / root - theta_e phi_theta(c_theta theta_e)
@@ -141,7 +143,7 @@ def test_claim_20_for_32_is_the_closed_form_dissipation_and_proved():
 
 @pytest.mark.slow
 def test_claim_20_refutes_a_missing_term_with_its_value_at_the_point():
-    c = lyapunov.claim_dissipation(ForgetsThetaTerm(**PAPER), "f")
+    c = dissipation.claim_dissipation(ForgetsThetaTerm(**PAPER), "f")
     assert c.verdict == FAILS and c.residual is not None and c.residual != 0
     p = c.counterexample
     # the residual dV/dt - claim is exactly the forgotten term -theta_e k_theta tanh(theta_e / 2)
@@ -154,7 +156,7 @@ def test_claim_20_refutes_a_missing_term_with_its_value_at_the_point():
 
 
 def test_claim_20_of_a_wrong_law_is_refuted_where_its_extra_term_is_not_zero():
-    c = lyapunov.claim_dissipation(DoubleXFeedback(**PAPER), "dx")
+    c = dissipation.claim_dissipation(DoubleXFeedback(**PAPER), "dx")
     assert c.verdict == FAILS
     # dV/dt gains dV/dx_e * (-phi_x): -11/20 * 400 x_e / root * k_x tanh(20 x_e)
     extra = -220 * x / ROOT * K_X * sp.tanh(20 * x)
@@ -165,22 +167,22 @@ def test_claim_20_of_a_wrong_law_is_refuted_where_its_extra_term_is_not_zero():
 
 
 def test_the_identity_note_says_how_the_residual_was_decided():
-    proved = lyapunov._identity_note("proved", "RES", "WRONG")
-    refuted = lyapunov._identity_note("refuted", "RES", "WRONG")
-    numeric = lyapunov._identity_note("numeric", "RES", "WRONG")
+    proved = closed_loop.identity_note("proved", "RES", "WRONG")
+    refuted = closed_loop.identity_note("refuted", "RES", "WRONG")
+    numeric = closed_loop.identity_note("numeric", "RES", "WRONG")
     assert "the residual RES reduces to 0 in a canonical form" in proved and "WRONG" not in proved
     assert "sinc(t) = sin(t)/t with t = 0 apart" in proved and "roots as symbols" in proved
     assert refuted == "The residual RES is nonzero at the counterexample point (50 digits): WRONG."
     assert "could not reduce the residual RES to 0" in numeric and "WRONG" not in numeric
     assert numeric.endswith("vanishes (50 digits) at every sampled point: checked numerically, not proved.")
-    assert lyapunov._IDENTITY == {"proved": HOLDS, "refuted": FAILS, "numeric": NUMERIC}
+    assert closed_loop.IDENTITY == {"proved": HOLDS, "refuted": FAILS, "numeric": NUMERIC}
 
 
 # ------------------------------------------------------------------ (25)
 
 
 def test_claim_25_for_32_is_proved_and_depends_on_omega_ref_through_k_theta():
-    c = lyapunov.claim_theta_equation(paper(), "p")
+    c = dissipation.claim_theta_equation(paper(), "p")
     assert (c.id, c.equation, c.subject) == ("p/eq25", "(25)", "p")
     assert c.verdict == ASSUMED and c.residual is None and c.counterexample is None and c.seconds > 0
     # (25): theta_e' = -phi_theta(c_theta theta_e) - k_y k_xy y_e v_ref / root * sinc(theta_e)
@@ -197,7 +199,7 @@ def test_claim_25_for_32_is_proved_and_depends_on_omega_ref_through_k_theta():
 
 
 def test_claim_25_with_constant_gains_does_not_depend_on_omega_ref():
-    c = lyapunov.claim_theta_equation(general_controller(), "g")
+    c = dissipation.claim_theta_equation(general_controller(), "g")
     assert c.verdict == HOLDS and c.hypotheses == ()
     assert c.numbers == {"depends_on_omega_ref": False, "constant_k_theta": True}
     assert sp.diff(c.formula.rhs, w_r) == 0
@@ -206,12 +208,12 @@ def test_claim_25_with_constant_gains_does_not_depend_on_omega_ref():
 
 def test_claim_25_with_only_k_theta_constant_is_independent_of_omega_ref():
     law = Kostic2009(**PAPER, k_theta=ConstantGain(1.0))
-    c = lyapunov.claim_theta_equation(law, "kt")
+    c = dissipation.claim_theta_equation(law, "kt")
     assert c.verdict == HOLDS and c.numbers == {"depends_on_omega_ref": False, "constant_k_theta": True}
 
 
 def test_claim_25_refutes_a_doubled_coupling_with_its_value():
-    c = lyapunov.claim_theta_equation(DoubleCoupling(**PAPER), "dc")
+    c = dissipation.claim_theta_equation(DoubleCoupling(**PAPER), "dc")
     assert c.verdict == FAILS and c.residual is not None
     p = c.counterexample
     extra = -220 * y * v_r / ROOT * sp.sinc(th)  # the rate minus (25)
@@ -225,9 +227,9 @@ def test_claim_25_refutes_a_doubled_coupling_with_its_value():
 @pytest.mark.parametrize(
     "claim, cid, eq",
     [
-        (lyapunov.claim_theta_equation, "eq25", "(25)"),
-        (lyapunov.claim_x_equation, "eq27", "(27)"),
-        (lyapunov.claim_limit_facts, "eq22-24", "(22)-(24)"),
+        (dissipation.claim_theta_equation, "eq25", "(25)"),
+        (convergence.claim_x_equation, "eq27", "(27)"),
+        (convergence.claim_limit_facts, "eq22-24", "(22)-(24)"),
     ],
 )
 def test_the_claims_on_form_15_do_not_apply_to_another_law(claim, cid, eq):
@@ -241,7 +243,7 @@ def test_the_claims_on_form_15_do_not_apply_to_another_law(claim, cid, eq):
 
 
 def test_claim_27_for_32_is_proved():
-    c = lyapunov.claim_x_equation(paper(), "p")
+    c = convergence.claim_x_equation(paper(), "p")
     assert (c.id, c.equation, c.subject, c.verdict) == ("p/eq27", "(27)", "p", HOLDS)
     assert c.residual is None and c.counterexample is None and c.seconds > 0
     # (27): at v_ref = 0, x_e' = -phi_x(c_x x_e) + y_e (omega_ref + phi_theta(c_theta theta_e)), k_x = v_max,
@@ -257,7 +259,7 @@ def test_claim_27_for_32_is_proved():
 
 
 def test_claim_27_with_constant_gains_is_proved():
-    c = lyapunov.claim_x_equation(general_controller(), "g")
+    c = convergence.claim_x_equation(general_controller(), "g")
     k_x, k_th = sp.symbols("k_x k_theta", positive=True)
     c_x, c_th = sp.symbols("c_x c_theta", positive=True)
     assert c.verdict == HOLDS
@@ -265,7 +267,7 @@ def test_claim_27_with_constant_gains_is_proved():
 
 
 def test_claim_27_refutes_a_law_whose_x_rate_at_v_ref_0_is_not_27():
-    c = lyapunov.claim_x_equation(DoubleXFeedback(**PAPER), "dx")
+    c = convergence.claim_x_equation(DoubleXFeedback(**PAPER), "dx")
     assert c.verdict == FAILS and c.residual is not None
     p = c.counterexample
     assert "v_ref" not in p  # v_ref = 0 was substituted: the residual does not have it
@@ -276,7 +278,7 @@ def test_claim_27_refutes_a_law_whose_x_rate_at_v_ref_0_is_not_27():
 
 
 def test_the_limit_facts_of_32_hold_under_the_uniform_positivity_of_the_schedules():
-    c = lyapunov.claim_limit_facts(paper(), "p")
+    c = convergence.claim_limit_facts(paper(), "p")
     assert (c.id, c.equation, c.subject, c.verdict) == ("p/eq22-24", "(22)-(24)", "p", ASSUMED)
     assert c.numbers == {"zero_sets": {"x_e": "{0}", "theta_e": "{0}", "y_e (26)": "{0}"}, "constant_gains": False}
     assert c.counterexample is None and c.seconds > 0
@@ -294,7 +296,7 @@ def test_the_limit_facts_of_32_hold_under_the_uniform_positivity_of_the_schedule
 
 
 def test_the_limit_facts_with_constant_gains_hold_without_the_uniform_positivity_hypothesis():
-    c = lyapunov.claim_limit_facts(general_controller(), "g")
+    c = convergence.claim_limit_facts(general_controller(), "g")
     assert c.verdict == HOLDS and c.numbers["constant_gains"] is True
     assert c.hypotheses == (r"v_{\mathrm{ref}} \ne 0 \text{ (case 1, for (26))}",)
     assert "they are constants (18a)." in c.note and "hypothesis on the references" not in c.note
@@ -303,7 +305,7 @@ def test_the_limit_facts_with_constant_gains_hold_without_the_uniform_positivity
 @pytest.mark.parametrize("which", ["k_x", "k_theta"])
 def test_one_scheduled_gain_is_enough_to_need_the_hypothesis(which):
     law = Kostic2009(**PAPER, **{which: ConstantGain(R(1, 20) if which == "k_x" else 1)})
-    c = lyapunov.claim_limit_facts(law, "one")
+    c = convergence.claim_limit_facts(law, "one")
     assert c.verdict == ASSUMED and c.numbers["constant_gains"] is False and len(c.hypotheses) == 2
 
 
@@ -312,7 +314,7 @@ SIN = Saturation("sin", lambda z, ops: ops.sin(z))  # z sin z = 0 at every z = k
 
 @pytest.mark.parametrize("field, key", [("saturation_x", "x_e"), ("saturation_theta", "theta_e")])
 def test_the_limit_facts_refuse_a_dissipation_term_with_more_zeros(field, key):
-    c = lyapunov.claim_limit_facts(Kostic2009(**PAPER, **{field: SIN}), "sin")
+    c = convergence.claim_limit_facts(Kostic2009(**PAPER, **{field: SIN}), "sin")
     assert c.verdict == FAILS
     zeros = c.counterexample
     assert zeros == c.numbers["zero_sets"] and zeros[key] != "{0}"
@@ -328,7 +330,7 @@ def test_the_limit_facts_refuse_a_dissipation_term_with_more_zeros(field, key):
 
 
 def test_the_sign_step_of_32_lists_exactly_the_k_theta_hypothesis():
-    c = lyapunov.claim_dissipation_sign(paper(), "p")
+    c = dissipation.claim_dissipation_sign(paper(), "p")
     assert (c.id, c.equation, c.subject, c.verdict) == ("p/eq20-sign", "(20), (9)", "p", ASSUMED)
     # k_x = v_max - |v_ref| > 0 on all of R (proved, not listed); k_theta = 2 - |omega_ref| - 11 |v_ref| is not
     assert c.hypotheses == (tex(sp.StrictGreaterThan(K_TH, 0)),)
@@ -338,7 +340,7 @@ def test_the_sign_step_of_32_lists_exactly_the_k_theta_hypothesis():
 
 
 def test_the_sign_step_with_positive_constant_gains_holds_without_hypotheses():
-    c = lyapunov.claim_dissipation_sign(general_controller(), "g")
+    c = dissipation.claim_dissipation_sign(general_controller(), "g")
     assert c.verdict == HOLDS and c.hypotheses == () and c.counterexample is None
 
 
@@ -353,14 +355,14 @@ def _member(verdict, names=None):
 
 def test_the_sign_step_asks_membership_of_each_unit_shape_by_its_family_name():
     names = []
-    c = lyapunov.claim_dissipation_sign(general_controller(), "g", members=_member(HOLDS, names))
+    c = dissipation.claim_dissipation_sign(general_controller(), "g", members=_member(HOLDS, names))
     assert c.verdict == HOLDS
     assert names == [("tanh", True), ("tanh", True)]  # sigma = phi / r = tanh, for both terms
 
 
 @pytest.mark.parametrize("verdict", [NUMERIC, FAILS])
 def test_the_sign_step_is_no_stronger_than_the_membership_of_its_shapes(verdict):
-    c = lyapunov.claim_dissipation_sign(general_controller(), "g", members=_member(verdict))
+    c = dissipation.claim_dissipation_sign(general_controller(), "g", members=_member(verdict))
     assert c.verdict == verdict
     if verdict == FAILS:
         assert c.counterexample == {
@@ -373,7 +375,7 @@ def test_the_sign_step_is_no_stronger_than_the_membership_of_its_shapes(verdict)
 
 def test_a_unit_shape_outside_S_fails_the_sign_step_with_its_expression():
     cubic = Saturation("cubic", lambda z, ops: z - z**3 / 3)  # z sigma(z) < 0 for |z| > sqrt 3
-    c = lyapunov.claim_dissipation_sign(Kostic2009(**PAPER, saturation_theta=cubic), "cubic")
+    c = dissipation.claim_dissipation_sign(Kostic2009(**PAPER, saturation_theta=cubic), "cubic")
     assert c.verdict == FAILS
     (failed,) = c.counterexample["failed"]
     label, shape = failed.split(": its unit shape ")
@@ -383,7 +385,7 @@ def test_a_unit_shape_outside_S_fails_the_sign_step_with_its_expression():
 
 
 def test_a_negative_weight_fails_whatever_the_hypothesis():
-    c = lyapunov.claim_dissipation_sign(Terms(term("neg", weight=-2, hypothesis="v_ref > 0")), "n")
+    c = dissipation.claim_dissipation_sign(Terms(term("neg", weight=-2, hypothesis="v_ref > 0")), "n")
     assert c.verdict == FAILS
     assert c.counterexample == {"failed": ["neg: weight < 0 (SymPy's sign analysis), whatever the hypothesis"]}
     assert c.formula == sp.Tuple(-2)
@@ -392,25 +394,25 @@ def test_a_negative_weight_fails_whatever_the_hypothesis():
 @pytest.mark.parametrize("weight", [-(1 + v_r**2), (v_r - 1) * (v_r + 1) - v_r**2])
 def test_a_weight_negative_on_all_of_R_is_refused(weight):
     # -(1 + v_ref^2) < 0 by SymPy's assumptions; (v_ref - 1)(v_ref + 1) - v_ref^2 = -1 only once expanded
-    c = lyapunov.claim_dissipation_sign(Terms(term("neg", weight=weight, hypothesis="v_ref > 0")), "n")
+    c = dissipation.claim_dissipation_sign(Terms(term("neg", weight=weight, hypothesis="v_ref > 0")), "n")
     assert c.counterexample == {"failed": ["neg: weight < 0 (SymPy's sign analysis), whatever the hypothesis"]}
 
 
 def test_a_saturation_level_negative_on_all_of_R_fails_the_sign_step():
     level = -(1 + v_r**2)  # r < 0 for every reference
-    c = lyapunov.claim_dissipation_sign(Terms(term("lvl", scale=level)), "l")
+    c = dissipation.claim_dissipation_sign(Terms(term("lvl", scale=level)), "l")
     assert c.verdict == FAILS
     assert c.counterexample == {"failed": ["lvl: its saturation level r is <= 0 for every reference in R"]}
 
 
 def test_a_saturation_level_positive_on_part_of_R_is_listed_once_as_a_hypothesis():
     level = R(1, 20) - v_r  # > 0 for v_ref < 1/20 only: a hypothesis, shared by the two terms
-    c = lyapunov.claim_dissipation_sign(Terms(term("a", scale=level), term("b", scale=level)), "l")
+    c = dissipation.claim_dissipation_sign(Terms(term("a", scale=level), term("b", scale=level)), "l")
     assert c.verdict == ASSUMED and c.hypotheses == (tex(sp.StrictGreaterThan(level, 0)),)
 
 
 def test_a_saturation_level_positive_on_all_of_R_needs_no_hypothesis():
-    c = lyapunov.claim_dissipation_sign(Terms(term("a", scale=R(1, 5) - v_r)), "l")  # > 1/10 on R
+    c = dissipation.claim_dissipation_sign(Terms(term("a", scale=R(1, 5) - v_r)), "l")  # > 1/10 on R
     assert c.verdict == HOLDS and c.hypotheses == ()
 
 
@@ -421,7 +423,7 @@ def test_a_term_without_a_scale_has_the_unit_level():
         seen.append(sigma.subs(w, 1))
         return Claim(id="S/x", equation="(9)", title="", statement="", verdict=HOLDS)
 
-    c = lyapunov.claim_dissipation_sign(Terms(term("u", phi=lambda z: 3 * sp.tanh(z))), "u", members=members)
+    c = dissipation.claim_dissipation_sign(Terms(term("u", phi=lambda z: 3 * sp.tanh(z))), "u", members=members)
     assert c.verdict == HOLDS and seen == [3 * sp.tanh(1)]  # sigma = phi / 1, not phi / something else
 
 
@@ -429,18 +431,18 @@ def test_a_square_term_needs_no_membership():
     def members(*args, **kwargs):
         raise AssertionError("z phi(z) = z^2 >= 0: no S-membership to decide")
 
-    c = lyapunov.claim_dissipation_sign(Terms(term("sq", phi=lambda z: z, sector="square")), "sq", members=members)
+    c = dissipation.claim_dissipation_sign(Terms(term("sq", phi=lambda z: z, sector="square")), "sq", members=members)
     assert c.verdict == HOLDS and c.hypotheses == ()
 
 
 def test_a_square_term_with_a_negative_weight_still_fails():
-    c = lyapunov.claim_dissipation_sign(Terms(term("sq", weight=-1, phi=lambda z: z)), "sq")
+    c = dissipation.claim_dissipation_sign(Terms(term("sq", weight=-1, phi=lambda z: z)), "sq")
     assert c.counterexample == {"failed": ["sq: weight < 0 (SymPy's sign analysis), whatever the hypothesis"]}
 
 
 def test_a_failed_weight_keeps_its_reason_before_the_sector_reason():
     cubic = lambda z: z - z**3 / 3  # noqa: E731
-    c = lyapunov.claim_dissipation_sign(Terms(term("both", weight=-1, phi=cubic)), "b")
+    c = dissipation.claim_dissipation_sign(Terms(term("both", weight=-1, phi=cubic)), "b")
     (failed,) = c.counterexample["failed"]
     assert failed == "both: weight < 0 (SymPy's sign analysis), whatever the hypothesis"
 
@@ -461,10 +463,10 @@ class SqrtSchedule(Kostic2009):
 @pytest.mark.parametrize(
     "claim, verdict",
     [
-        (lyapunov.claim_theta_equation, ASSUMED),
-        (lyapunov.claim_x_equation, HOLDS),
-        (lyapunov.claim_limit_facts, ASSUMED),
-        (lyapunov.claim_dissipation, HOLDS),
+        (dissipation.claim_theta_equation, ASSUMED),
+        (convergence.claim_x_equation, HOLDS),
+        (convergence.claim_limit_facts, ASSUMED),
+        (dissipation.claim_dissipation, HOLDS),
     ],
 )
 def test_the_schedule_is_evaluated_with_the_sympy_backend(claim, verdict):
@@ -497,7 +499,7 @@ def _scheduled(k_x, k_theta):
 def test_a_level_that_varies_with_either_reference_needs_the_uniform_positivity_hypothesis(k_x, k_theta, constant):
     # (23) needs inf_t k_x(t) > 0 and inf_t k_theta(t) > 0: automatic for constants, a hypothesis as soon as a
     # level varies with a reference, whichever one
-    c = lyapunov.claim_limit_facts(_scheduled(k_x, k_theta), "s")
+    c = convergence.claim_limit_facts(_scheduled(k_x, k_theta), "s")
     assert c.numbers["constant_gains"] is constant
     assert c.verdict == (HOLDS if constant else ASSUMED) and len(c.hypotheses) == (1 if constant else 2)
 
@@ -507,7 +509,7 @@ def test_an_undecided_zero_set_is_not_a_proof(monkeypatch):
         raise NotImplementedError("solveset gives up")
 
     monkeypatch.setattr(sp, "solveset", cannot)
-    c = lyapunov.claim_limit_facts(paper(), "u")
+    c = convergence.claim_limit_facts(paper(), "u")
     assert c.verdict == FAILS
     assert c.counterexample == {"x_e": "None", "theta_e": "None", "y_e (26)": "None"}  # undecided, each named
 
@@ -673,11 +675,11 @@ TEXT = {
 }
 
 CLAIMS = {
-    "eq20": lyapunov.claim_dissipation,
-    "eq20-sign": lyapunov.claim_dissipation_sign,
-    "eq25": lyapunov.claim_theta_equation,
-    "eq27": lyapunov.claim_x_equation,
-    "eq22-24": lyapunov.claim_limit_facts,
+    "eq20": dissipation.claim_dissipation,
+    "eq20-sign": dissipation.claim_dissipation_sign,
+    "eq25": dissipation.claim_theta_equation,
+    "eq27": convergence.claim_x_equation,
+    "eq22-24": convergence.claim_limit_facts,
 }
 
 
@@ -691,14 +693,14 @@ def test_the_report_text_of_each_claim(key):
 
 def test_a_level_that_vanishes_inside_R_is_a_hypothesis_not_a_proof():
     # r = v_ref^2 >= 0 on R but r = 0 at v_ref = 0: phi = r sigma needs r > 0, which R does not give
-    c = lyapunov.claim_dissipation_sign(Terms(term("sq", scale=v_r**2)), "z")
+    c = dissipation.claim_dissipation_sign(Terms(term("sq", scale=v_r**2)), "z")
     assert c.verdict == ASSUMED and c.hypotheses == (tex(sp.StrictGreaterThan(v_r**2, 0)),)
 
 
 def test_the_complement_schedules_with_symbolic_limits_are_listed_as_hypotheses():
     from derivations import general_complement_controller
 
-    c = lyapunov.claim_dissipation_sign(general_complement_controller(), "gc")
+    c = dissipation.claim_dissipation_sign(general_complement_controller(), "gc")
     # k_x = v_max - |v_ref| - m_x, k_theta = omega_max - |omega_ref| - k_y |v_ref| - m_theta: not positive for
     # every symbolic margin, so both are hypotheses
     assert c.verdict == ASSUMED and len(c.hypotheses) == 2
@@ -710,7 +712,7 @@ def test_a_term_without_a_family_label_is_decided_as_sigma():
 
     names = []
     bare = types.SimpleNamespace(weight=1, z=th, phi=lambda z: sp.tanh(z), label="bare", scale=None, hypothesis="")
-    c = lyapunov.claim_dissipation_sign(Terms(bare), "b", members=_member(HOLDS, names))
+    c = dissipation.claim_dissipation_sign(Terms(bare), "b", members=_member(HOLDS, names))
     assert c.verdict == HOLDS and names == [("sigma", True)]
 
 
@@ -739,7 +741,7 @@ def test_claim_19_reports_every_violated_condition_with_its_reason():
     # V = rho/(1 + rho) + theta^2 e^theta + 1/2: V(0) = 1/2; along the axes V(x_e, 0, 0) -> 1 + 1/2 and
     # V(0, 0, theta_e) -> 0 + 1/2 as theta -> -oo (the limits of V itself, wherever the split puts the 1/2)
     f = lambda x_, y_, t, ops: (x_**2 + y_**2) / (1 + x_**2 + y_**2) + t**2 * ops.exp(t) + R(1, 2)  # noqa: E731
-    c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "three")
+    c = candidate.claim_lyapunov_candidate(VOnlyLaw(f), "three")
     reasons = [
         "V(0) = 1/2 != 0",
         "not proper: V(x_e, 0, 0) -> 3/2 as |e_xy| -> oo",
@@ -767,7 +769,7 @@ def test_claim_19_lists_every_check_it_could_not_decide():
     # rho^2 (2 + cos 3 rho) + theta^2 - sin^2 theta: positive definite and proper, but SymPy can take neither the
     # limit of the oscillating factor nor the sign of (theta^2 - sin^2 theta)' = 2 theta - sin 2 theta
     f = lambda x_, y_, t, ops: (x_**2 + y_**2) ** 2 * (2 + ops.cos(3 * (x_**2 + y_**2))) + t**2 - ops.sin(t) ** 2  # noqa: E731
-    c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "two")
+    c = candidate.claim_lyapunov_candidate(VOnlyLaw(f), "two")
     open_ = ["V_xy -> oo as |e_xy| -> oo (proper)", "V_theta > 0 on R minus 0, = 0 at 0"]
     assert c.verdict == NUMERIC and c.numbers == {"not_proved": open_, "reasons": []} and c.counterexample is None
     assert c.note == (
@@ -779,7 +781,7 @@ def test_claim_19_refutes_every_second_zero_it_finds_exactly():
     # rho (rho - 1/5)^2 + theta^2 (theta + 3/10)^2: second zeros at rho = 1/5 and theta = -3/10, at no probe;
     # solveset finds both, and V is exactly 0 at each state
     f = lambda x_, y_, t, ops: (x_**2 + y_**2) * (x_**2 + y_**2 - R(1, 5)) ** 2 + t**2 * (t + R(3, 10)) ** 2  # noqa: E731
-    c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "two")
+    c = candidate.claim_lyapunov_candidate(VOnlyLaw(f), "two")
     reasons = [
         "a second zero of V at (x_e, y_e, theta_e) = (sqrt(5)/5, 0, 0), exactly",
         "a second zero of V at (x_e, y_e, theta_e) = (0, 0, -3/10), exactly",
@@ -794,7 +796,7 @@ def test_claim_19_refutes_every_second_zero_it_finds_exactly():
 
 def test_claim_19_on_the_circle_states_its_domain_and_says_nothing_more_when_proved():
     f = lambda x_, y_, t, ops: x_**2 + y_**2 + 1 - ops.cos(t)  # noqa: E731
-    c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "c", theta_domain="circle")
+    c = candidate.claim_lyapunov_candidate(VOnlyLaw(f), "c", theta_domain="circle")
     assert c.verdict == HOLDS and c.note == NOTE19.format("on (-pi, pi]")
     assert (c.title, c.statement, c.hypotheses) == (
         TITLE19 + " (theta_e in (-pi, pi])",
@@ -803,7 +805,7 @@ def test_claim_19_on_the_circle_states_its_domain_and_says_nothing_more_when_pro
     )
     # on R the same V has the second zero theta_e = 2 pi (solveset's image set): the reason says it is the
     # origin's image
-    c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "r")
+    c = candidate.claim_lyapunov_candidate(VOnlyLaw(f), "r")
     (reason,) = c.counterexample["reasons"]
     assert reason == (
         "a second zero of V at (x_e, y_e, theta_e) = (0, 0, 2*pi), exactly (a multiple of 2 pi: the origin's image "
@@ -815,7 +817,7 @@ def test_claim_19_on_the_circle_states_its_domain_and_says_nothing_more_when_pro
 
 def test_claim_19_names_the_split_it_could_not_make():
     f = lambda x_, y_, t, ops: x_**2 + y_**2 + t**2 + x_ * t  # noqa: E731  positive definite, not split
-    c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "m")
+    c = candidate.claim_lyapunov_candidate(VOnlyLaw(f), "m")
     assert c.numbers["not_proved"] == ["V separates into a part in |e_xy|^2 and a part in theta_e"]
 
 
@@ -830,7 +832,7 @@ def test_claim_19_names_the_split_it_could_not_make():
 )
 def test_a_refused_weight_hypothesis_gives_its_reason_after_the_term(hypothesis, reason):
     # weight v_ref >= 0 only for v_ref >= 0: each hypothesis here fails to establish it
-    c = lyapunov.claim_dissipation_sign(Terms(term("w", weight=v_r, phi=lambda z: z, hypothesis=hypothesis)), "h")
+    c = dissipation.claim_dissipation_sign(Terms(term("w", weight=v_r, phi=lambda z: z, hypothesis=hypothesis)), "h")
     (failed,) = c.counterexample["failed"]
     assert failed.startswith("w: " + reason) and (failed == "w: " + reason or reason.startswith("refused"))
 
@@ -840,21 +842,21 @@ def test_a_hypothesis_that_contradicts_a_symbolic_domain_is_refused():
     # which only the symbolic proof (no grid) can show
     vm, wm = sp.Symbol("v_max", positive=True), sp.Symbol("omega_max", positive=True)
     law = Terms(term("w", weight=v_r, phi=lambda z: z, hypothesis=sp.Gt(v_r, vm)), v_max=vm, omega_max=wm)
-    c = lyapunov.claim_dissipation_sign(law, "s")
+    c = dissipation.claim_dissipation_sign(law, "s")
     assert c.counterexample == {"failed": ["w: the hypothesis v_ref > v_max contradicts the domain R"]}
 
 
 def test_a_hypothesis_that_R_implies_is_not_listed():
     # the weight v_ref + 1 >= 0 under v_ref > -1/2, which every reference of R (|v_ref| < 1/10) satisfies
     law = Terms(term("w", weight=v_r + 1, phi=lambda z: z, hypothesis=sp.Gt(v_r, -R(1, 2))))
-    c = lyapunov.claim_dissipation_sign(law, "s")
+    c = dissipation.claim_dissipation_sign(law, "s")
     assert c.verdict == HOLDS and c.hypotheses == ()
 
 
 def test_claim_19_probes_the_left_of_theta_0_on_the_circle():
     # V_theta = theta^3 has the single zero 0 but V(0, 0, -1) = -1: the left probe must see it, exactly
     f = lambda x_, y_, t, ops: x_**2 + y_**2 + t**3  # noqa: E731
-    c = lyapunov.claim_lyapunov_candidate(VOnlyLaw(f), "cube", theta_domain="circle")
+    c = candidate.claim_lyapunov_candidate(VOnlyLaw(f), "cube", theta_domain="circle")
     assert c.verdict == FAILS and c.numbers["not_proved"] == []
     assert c.counterexample == {
         "failed": ["V_theta > 0 on (-pi, pi] minus 0, = 0 at 0"],
@@ -871,7 +873,7 @@ def test_the_single_zero_proof_without_the_zero_set_is_not_a_proof(monkeypatch):
     f = th**2 * (th + R(3, 10)) ** 2
     monkeypatch.setattr(sp, "solveset", cannot)
     # undecided (no zero set, the probes -1 and 1 are positive): neither proved nor refuted
-    assert lyapunov._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)]) == (None, None)
+    assert candidate._single_zero_at_origin(f, th, sp.S.Reals, [sp.Integer(-1), sp.Integer(1)]) == (None, None)
 
 
 def test_a_hypothesis_that_holds_at_one_reference_of_R_does_not_contradict_it():
@@ -879,5 +881,5 @@ def test_a_hypothesis_that_holds_at_one_reference_of_R_does_not_contradict_it():
     # (-gap = v_ref^2 >= 0 on R, but not > 0: the contradiction test must be strict)
     vm, wm = sp.Symbol("v_max", positive=True), sp.Symbol("omega_max", positive=True)
     law = Terms(term("w", weight=v_r, phi=lambda z: z, hypothesis=sp.Le(v_r**2, 0)), v_max=vm, omega_max=wm)
-    c = lyapunov.claim_dissipation_sign(law, "s")
+    c = dissipation.claim_dissipation_sign(law, "s")
     assert c.counterexample == {"failed": ["w: the hypothesis v_ref**2 <= 0 is not affine in v_ref"]}

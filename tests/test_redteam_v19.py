@@ -22,7 +22,7 @@ import types
 import pytest
 import sympy as sp
 
-from derivations import lyapunov
+from derivations.theorem1 import candidate
 
 DATA = pathlib.Path(__file__).parent / "data"
 
@@ -51,7 +51,7 @@ ASSUMPTIONS = ("real", "positive", "negative", "nonzero", "nonnegative", "nonpos
 def run(name):
     case = CASES[name]
     start = time.perf_counter()
-    claim = lyapunov.claim_lyapunov_candidate(case.factory(), name, theta_domain=case.domain)
+    claim = candidate.claim_lyapunov_candidate(case.factory(), name, theta_domain=case.domain)
     elapsed = time.perf_counter() - start
     assert elapsed < 10, f"{name}: {elapsed:.1f} s"
     return claim

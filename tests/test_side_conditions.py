@@ -19,8 +19,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derivations import lyapunov
-from derivations.claims import SYM, is_identically_zero
+from derivations.engine.forms import SYM, is_identically_zero
+from derivations.theorem1 import candidate, closed_loop, convergence, dissipation
 from toolkit import Kostic2009
 from toolkit.model.ops import NUMPY
 
@@ -39,12 +39,12 @@ SC = _load()
 CASES = {c.name: c for c in SC.CASES}
 
 CLAIM = {
-    "eq19": lambda law, name: lyapunov.claim_lyapunov_candidate(law, name),
-    "eq19-circle": lambda law, name: lyapunov.claim_lyapunov_candidate(law, name, theta_domain="circle"),
-    "eq20": lyapunov.claim_dissipation,
-    "eq25": lyapunov.claim_theta_equation,
-    "eq22-24": lyapunov.claim_limit_facts,
-    "eq20-sign": lambda law, name: lyapunov.claim_dissipation_sign(law, name),
+    "eq19": lambda law, name: candidate.claim_lyapunov_candidate(law, name),
+    "eq19-circle": lambda law, name: candidate.claim_lyapunov_candidate(law, name, theta_domain="circle"),
+    "eq20": dissipation.claim_dissipation,
+    "eq25": dissipation.claim_theta_equation,
+    "eq22-24": convergence.claim_limit_facts,
+    "eq20-sign": lambda law, name: dissipation.claim_dissipation_sign(law, name),
 }
 
 # The quick subset (well under a second each); the rest is slow.
@@ -206,32 +206,35 @@ def test_the_single_zero_proof_asks_the_left_side_on_the_real_line():
     a = sp.Rational(3, 10)
     probes = [sp.Integer(-1), sp.Integer(1)]
     f = th**2 * (th + a) ** 2  # increasing right of 0, a second zero at -a on the left
-    assert lyapunov._single_zero_at_origin(f, th, sp.S.Reals, probes) == (False, -a)  # the zero is the witness
+    assert candidate._single_zero_at_origin(f, th, sp.S.Reals, probes) == (False, -a)  # the zero is the witness
     mirror = th**2 * (th - a) ** 2  # the same on the right: route A fails on the right, route B finds +a
-    assert lyapunov._single_zero_at_origin(mirror, th, sp.S.Reals, probes) == (False, a)
+    assert candidate._single_zero_at_origin(mirror, th, sp.S.Reals, probes) == (False, a)
     # a second zero at an irrational point: theta^2 (theta^2 - 2)^2, the witness is exact (sqrt 2, not 1.414)
-    ok, z = lyapunov._single_zero_at_origin(th**2 * (th**2 - 2) ** 2, th, sp.S.Reals, probes)
+    ok, z = candidate._single_zero_at_origin(th**2 * (th**2 - 2) ** 2, th, sp.S.Reals, probes)
     assert ok is False and z**2 == 2
     # both sides proved from f' (route A): solveset cannot reduce theta^2 + log(1 + theta^2) = 0 (route B fails)
-    assert lyapunov._single_zero_at_origin(th**2 + sp.log(1 + th**2), th, sp.S.Reals, probes) == (True, None)
+    assert candidate._single_zero_at_origin(th**2 + sp.log(1 + th**2), th, sp.S.Reals, probes) == (True, None)
     # a genuine single zero on both sides
-    assert lyapunov._single_zero_at_origin(th**2 / 2, th, sp.S.Reals, probes) == (True, None)
-    assert lyapunov._single_zero_at_origin(th**2 * (1 + th**2), th, sp.S.Reals, probes) == (True, None)
+    assert candidate._single_zero_at_origin(th**2 / 2, th, sp.S.Reals, probes) == (True, None)
+    assert candidate._single_zero_at_origin(th**2 * (1 + th**2), th, sp.S.Reals, probes) == (True, None)
     # f(0) != 0 is undecided here (the part of a split V; claim (19) decides V(0) = 0 on the whole V)
-    assert lyapunov._single_zero_at_origin(th**2 + 1, th, sp.S.Reals, probes) == (None, None)
+    assert candidate._single_zero_at_origin(th**2 + 1, th, sp.S.Reals, probes) == (None, None)
 
 
 def test_the_single_zero_proof_on_a_half_line_does_not_ask_the_left_side():
     rho = sp.Symbol("rho", nonnegative=True)
     # increasing on [0, oo), with a log whose zero set solveset does not reduce on the left: route A only
     f = rho + sp.log(1 + rho)
-    assert lyapunov._single_zero_at_origin(f, rho, sp.Interval(0, sp.oo), [sp.Integer(1)]) == (True, None)
+    assert candidate._single_zero_at_origin(f, rho, sp.Interval(0, sp.oo), [sp.Integer(1)]) == (True, None)
     # the left side of 0 is outside the interval: rho (rho - 1/5)^2 is still refused on the right, at 1/5
     g = rho * (rho - sp.Rational(1, 5)) ** 2
-    assert lyapunov._single_zero_at_origin(g, rho, sp.Interval(0, sp.oo), [sp.Integer(1)]) == (False, sp.Rational(1, 5))
+    assert candidate._single_zero_at_origin(g, rho, sp.Interval(0, sp.oo), [sp.Integer(1)]) == (
+        False,
+        sp.Rational(1, 5),
+    )
     # a zero left of the interval is no witness: rho (rho + 1)^2 > 0 on (0, oo)
     h = rho * (rho + 1) ** 2
-    assert lyapunov._single_zero_at_origin(h, rho, sp.Interval(0, sp.oo), [sp.Integer(1)]) == (True, None)
+    assert candidate._single_zero_at_origin(h, rho, sp.Interval(0, sp.oo), [sp.Integer(1)]) == (True, None)
 
 
 def test_a_second_zero_on_a_circle_only_refutes_inside_it():
@@ -239,13 +242,13 @@ def test_a_second_zero_on_a_circle_only_refutes_inside_it():
     circle = sp.Interval.Lopen(-sp.pi, sp.pi)
     probes = [sp.Integer(-1), sp.Integer(1)]
     # 1 - cos: zeros 2 k pi, only 0 in (-pi, pi]: no witness there; on R the image set gives +-2 pi
-    assert lyapunov._single_zero_at_origin(1 - sp.cos(th), th, circle, probes)[0] is not False
-    ok, z = lyapunov._single_zero_at_origin(1 - sp.cos(th), th, sp.S.Reals, probes)
+    assert candidate._single_zero_at_origin(1 - sp.cos(th), th, circle, probes)[0] is not False
+    ok, z = candidate._single_zero_at_origin(1 - sp.cos(th), th, sp.S.Reals, probes)
     assert ok is False and abs(z) == 2 * sp.pi
     # a second zero at 4 > pi: outside the circle
     f = th**2 * (th - 4) ** 2
-    assert lyapunov._single_zero_at_origin(f, th, circle, probes)[0] is not False
-    assert lyapunov._single_zero_at_origin(f, th, sp.S.Reals, probes) == (False, 4)
+    assert candidate._single_zero_at_origin(f, th, circle, probes)[0] is not False
+    assert candidate._single_zero_at_origin(f, th, sp.S.Reals, probes) == (False, 4)
 
 
 @pytest.mark.slow
@@ -254,16 +257,16 @@ def test_the_single_zero_proof_needs_each_probe_positive():
     probes = [sp.Integer(-1), sp.Integer(1)]
     # route A fails (f' changes sign on both sides), solveset finds only 0, and the probes decide:
     f = th**2 * (2 + sp.cos(3 * th))  # > 0 away from 0
-    assert lyapunov._single_zero_at_origin(f, th, sp.S.Reals, probes) == (True, None)
+    assert candidate._single_zero_at_origin(f, th, sp.S.Reals, probes) == (True, None)
     # -th^2 has the single zero 0 but is negative at the probes: refuted at the first probe
-    assert lyapunov._single_zero_at_origin(-(th**2), th, sp.S.Reals, probes) == (False, -1)
+    assert candidate._single_zero_at_origin(-(th**2), th, sp.S.Reals, probes) == (False, -1)
 
 
 @pytest.mark.slow
 def test_a_sector_that_vanishes_away_from_0_is_not_proved():
     """(9) needs s sigma(s) > 0 for every s != 0. sigma = tanh(z) |z - 1| / sqrt(1 + (z - 1)^2), with |z - 1|
     written sqrt(z^2 - 2z + 1), is 0 at z = 1: the sector condition is false there, so it must not be 'proved'."""
-    from derivations import functions
+    from derivations.theorem1 import functions
 
     z = sp.Symbol("z", real=True)
     sigma = sp.tanh(z) * sp.sqrt(z**2 - 2 * z + 1) / sp.sqrt(z**2 - 2 * z + 2)
@@ -273,7 +276,7 @@ def test_a_sector_that_vanishes_away_from_0_is_not_proved():
 
 
 def test_a_root_that_vanishes_somewhere_is_not_proved_positive():
-    from derivations.claims import prove_nonnegative, prove_positive
+    from derivations.engine.forms import prove_nonnegative, prove_positive
 
     x, y = SYM.x_e, SYM.y_e
     assert prove_nonnegative(sp.sqrt(x**4 + y**2))  # a root is >= 0: true
@@ -281,7 +284,7 @@ def test_a_root_that_vanishes_somewhere_is_not_proved_positive():
 
 
 def test_a_root_that_vanishes_at_the_origin_is_not_proved_positive():
-    from derivations.claims import prove_positive
+    from derivations.engine.forms import prove_positive
 
     x, y = SYM.x_e, SYM.y_e
     assert not prove_positive(sp.sqrt(x**4 + y**2))  # 0 at x = y = 0
@@ -315,7 +318,7 @@ def test_a_second_zero_of_v_at_a_probe_refutes_19_with_that_state(p):
     x, y, th = SYM.errors
     a, b, c = p
     law = SC.VOnly(lambda x_, y_, t_, ops: (x_**2 + y_**2 + t_**2) * ((x_ - a) ** 2 + (y_ - b) ** 2 + (t_ - c) ** 2))
-    claim = lyapunov.claim_lyapunov_candidate(law, "probe")
+    claim = candidate.claim_lyapunov_candidate(law, "probe")
     assert claim.verdict.value == "fails"
     state = claim.counterexample["state"]
     assert (state["x_e"], state["y_e"], state["theta_e"]) == pytest.approx(tuple(float(v) for v in p), abs=1e-12)
@@ -333,7 +336,7 @@ def test_a_negative_v_is_refuted_at_an_exact_second_zero_before_any_probe():
     # V = x^2 + y^2 + theta^2 (theta^2 - 1/2) < 0 for 0 < |theta| < 1/sqrt 2: the split finds the zeros
     # theta = +-1/sqrt 2 of V_theta (solveset), and V there is exactly 0 (a second zero), which refutes (19)
     law = SC.VOnly(lambda x_, y_, t_, ops: x_**2 + y_**2 + t_**2 * (t_**2 - sp.Rational(1, 2)))
-    claim = lyapunov.claim_lyapunov_candidate(law, "neg")
+    claim = candidate.claim_lyapunov_candidate(law, "neg")
     assert claim.verdict.value == "fails"
     assert claim.counterexample["failed"] == [SC.TH_SINGLE_ZERO_R]
     s = claim.counterexample["state"]
@@ -347,7 +350,7 @@ def test_a_negative_value_at_a_probe_refutes_when_no_zero_is_found():
     # V_theta = theta^2 (cos theta - 2) < 0 away from 0: solveset cannot list the zeros of cos theta - 2 = 0
     # in closed form on R as a finite set, the probes theta = -1 decides, exactly: V(0, 0, -1) = cos 1 - 2 < 0
     law = SC.VOnly(lambda x_, y_, t_, ops: x_**2 + y_**2 + t_**2 * (ops.cos(t_) - 2))
-    claim = lyapunov.claim_lyapunov_candidate(law, "neg-probe")
+    claim = candidate.claim_lyapunov_candidate(law, "neg-probe")
     assert claim.verdict.value == "fails"
     assert SC.TH_SINGLE_ZERO_R in claim.counterexample["failed"]
     s = claim.counterexample["state"]
@@ -357,7 +360,7 @@ def test_a_negative_value_at_a_probe_refutes_when_no_zero_is_found():
 def test_a_symbolic_v_is_not_probed_numerically():
     k = sp.Symbol("k", positive=True)
     law = SC.VOnly(lambda x_, y_, t_, ops: k * (x_**2 + y_**2) + t_**2 / 2)
-    claim = lyapunov.claim_lyapunov_candidate(law, "sym")
+    claim = candidate.claim_lyapunov_candidate(law, "sym")
     assert claim.verdict.value == "holds" and claim.counterexample is None
 
 
@@ -367,24 +370,24 @@ def test_a_symbolic_v_is_not_probed_numerically():
 def test_a_function_of_the_position_is_read_as_a_function_of_rho_only_when_it_is_radial():
     x, y = SYM.x_e, SYM.y_e
     rho = sp.Symbol("rho", nonnegative=True)
-    assert lyapunov._rho_part(x**2 + y**2, rho) == rho
-    assert lyapunov._rho_part((x**2 + y**2) ** 2 + 3, rho) == rho**2 + 3
-    got = lyapunov._rho_part(sp.Rational(11, 20) * (sp.sqrt(1 + 400 * (x**2 + y**2)) - 1), rho)
+    assert candidate._rho_part(x**2 + y**2, rho) == rho
+    assert candidate._rho_part((x**2 + y**2) ** 2 + 3, rho) == rho**2 + 3
+    got = candidate._rho_part(sp.Rational(11, 20) * (sp.sqrt(1 + 400 * (x**2 + y**2)) - 1), rho)
     assert sp.simplify(got - sp.Rational(11, 20) * (sp.sqrt(1 + 400 * rho) - 1)) == 0
-    assert lyapunov._rho_part(x**2 + 2 * y**2, rho) is None  # not a function of |e_xy| alone
-    assert lyapunov._rho_part(x, rho) is None  # odd in x_e: V(x, 0) != V(-x, 0)
-    assert lyapunov._rho_part(y**2, rho) is None
+    assert candidate._rho_part(x**2 + 2 * y**2, rho) is None  # not a function of |e_xy| alone
+    assert candidate._rho_part(x, rho) is None  # odd in x_e: V(x, 0) != V(-x, 0)
+    assert candidate._rho_part(y**2, rho) is None
 
 
 def test_limits_that_do_not_exist_or_are_not_numbers_are_undecided():
     x = SYM.x_e
     k = sp.Symbol("k", real=True)
-    assert lyapunov._safe_limit(x**2, x, sp.oo) is sp.oo
-    assert lyapunov._safe_limit(x**2 / (1 + x**2), x, sp.oo) == 1
-    assert lyapunov._safe_limit(x * sp.exp(x), x, -sp.oo) == 0
-    assert lyapunov._safe_limit(sp.sin(x), x, sp.oo) is None  # no limit (SymPy: AccumBounds(-1, 1))
-    assert lyapunov._safe_limit(k * x**2, x, sp.oo) is None  # the sign of k decides: not a number
-    assert lyapunov._safe_limit(-(x**2), x, sp.oo) is -sp.oo
+    assert candidate._safe_limit(x**2, x, sp.oo) is sp.oo
+    assert candidate._safe_limit(x**2 / (1 + x**2), x, sp.oo) == 1
+    assert candidate._safe_limit(x * sp.exp(x), x, -sp.oo) == 0
+    assert candidate._safe_limit(sp.sin(x), x, sp.oo) is None  # no limit (SymPy: AccumBounds(-1, 1))
+    assert candidate._safe_limit(k * x**2, x, sp.oo) is None  # the sign of k decides: not a number
+    assert candidate._safe_limit(-(x**2), x, sp.oo) is -sp.oo
 
 
 @pytest.mark.parametrize(
@@ -464,9 +467,9 @@ def test_a_law_defined_at_theta_0_by_a_branch_is_not_called_undefined():
             coupling = self.k_y * self.k_xy * y_e * v_ref / root * s
             return v, omega_ref + coupling + self.saturation_theta(k_theta, self.c_theta * theta_e, ops)
 
-    c = lyapunov.claim_dissipation(Branch(**SC.PAPER), "branch")
+    c = dissipation.claim_dissipation(Branch(**SC.PAPER), "branch")
     assert c.verdict.value != "fails", c.note
-    assert lyapunov._undefined_when_aligned(Branch(**SC.PAPER), Branch(**SC.PAPER)) is None
+    assert closed_loop._undefined_when_aligned(Branch(**SC.PAPER), Branch(**SC.PAPER)) is None
 
 
 def test_a_single_zero_that_only_the_zero_set_proves_is_proved():
@@ -477,7 +480,7 @@ def test_a_single_zero_that_only_the_zero_set_proves_is_proved():
 
 def test_the_parameter_values_tried_satisfy_each_symbols_assumptions_in_a_fixed_order():
     I, half = sp.Integer, sp.Rational(1, 2)
-    inst = lyapunov._admissible_instances
+    inst = candidate._admissible_instances
     k = {a: sp.Symbol("k", **{a: True}) for a in ("positive", "negative", "nonzero", "real", "nonnegative")}
     assert inst({k["positive"]}) == [{k["positive"]: v} for v in (I(1), I(2), I(3), half)]
     assert inst({k["negative"]}) == [{k["negative"]: v} for v in (I(-1), I(-2))]
@@ -521,10 +524,10 @@ def test_a_law_with_a_wrong_term_is_refuted_by_its_residual_even_if_undefined_wh
             v, w = super().__call__(x_e, y_e, theta_e, v_ref, omega_ref, ops)
             return v, w + x_e
 
-    c = lyapunov.claim_theta_equation(Worse(**SC.PAPER), "worse")
+    c = dissipation.claim_theta_equation(Worse(**SC.PAPER), "worse")
     assert c.verdict.value == "fails" and "value" in c.counterexample and "undefined" not in c.counterexample
     assert c.note.startswith("The residual the theta_e rate - (25) is nonzero at the counterexample point")
-    d = lyapunov.claim_dissipation(Worse(**SC.PAPER), "worse")
+    d = dissipation.claim_dissipation(Worse(**SC.PAPER), "worse")
     assert d.verdict.value == "fails" and "value" in d.counterexample and "undefined" not in d.counterexample
     assert d.note.startswith("The residual dV/dt - claim is nonzero at the counterexample point")
 
@@ -539,9 +542,9 @@ def test_a_pole_or_an_undefined_v_at_theta_0_is_named_and_a_numpy_law_defined_th
 
     law = Both(**SC.PAPER)
     with np.errstate(all="ignore"):
-        point = lyapunov._undefined_when_aligned(law, law)
+        point = closed_loop._undefined_when_aligned(law, law)
     assert point["undefined"] == ["v", "omega"] and point["theta_e"] == 0.0
-    assert lyapunov._law_identity_note("refuted", point, "(20)", "", "").startswith(
+    assert closed_loop.law_identity_note("refuted", point, "(20)", "", "").startswith(
         "The law is undefined at theta_e = 0: v and omega is 0/0"
     )
 
@@ -553,7 +556,7 @@ def test_a_pole_or_an_undefined_v_at_theta_0_is_named_and_a_numpy_law_defined_th
             return v, w + y_e**2 / theta_e
 
     with np.errstate(all="ignore"):
-        assert lyapunov._undefined_when_aligned(Pole(**SC.PAPER), Pole(**SC.PAPER))["undefined"] == ["omega"]
+        assert closed_loop._undefined_when_aligned(Pole(**SC.PAPER), Pole(**SC.PAPER))["undefined"] == ["omega"]
 
     # undefined in the exact law only: the NumPy law that runs is defined at theta_e = 0, so nothing is shown
     @dataclass(frozen=True)
@@ -563,11 +566,11 @@ def test_a_pole_or_an_undefined_v_at_theta_0_is_named_and_a_numpy_law_defined_th
                 return Kostic2009.__call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops)
             return super().__call__(x_e, y_e, theta_e, v_ref, omega_ref, ops)
 
-    assert lyapunov._undefined_when_aligned(NumpyDefined(**SC.PAPER), NumpyDefined(**SC.PAPER)) is None
+    assert closed_loop._undefined_when_aligned(NumpyDefined(**SC.PAPER), NumpyDefined(**SC.PAPER)) is None
 
 
 def test_the_candidate_zeros_are_the_smallest_numeric_real_points_of_the_set():
-    pts = lyapunov._some_points
+    pts = candidate._some_points
     k = sp.Symbol("k", positive=True)
     n = sp.Symbol("n", integer=True)
     # a finite set: numeric real elements only, smallest magnitude first, at most n
@@ -595,11 +598,11 @@ def test_a_parametric_second_zero_is_refuted_at_an_admissible_parameter_value():
     # outside (-pi, pi] for k = 1 but pi is a zero for k = 2: (19) fails on the circle too, for k = 2.
     k = sp.Symbol("k", positive=True)
     law = SC.VOnly(lambda x_, y_, t_, ops: x_**2 + y_**2 + 1 - sp.cos(k * t_))
-    real = lyapunov.claim_lyapunov_candidate(law, "kcos")
+    real = candidate.claim_lyapunov_candidate(law, "kcos")
     assert real.verdict.value == "fails" and real.counterexample["parameters"] == {"k": 1.0}
     assert real.counterexample["state"] == {"x_e": 0.0, "y_e": 0.0, "theta_e": 2 * np.pi, "V": 0.0}
     assert real.counterexample["reasons"][0].endswith(" with k = 1")
-    circle = lyapunov.claim_lyapunov_candidate(law, "kcos", theta_domain="circle")
+    circle = candidate.claim_lyapunov_candidate(law, "kcos", theta_domain="circle")
     assert circle.verdict.value == "fails" and circle.counterexample["parameters"] == {"k": 2.0}
     assert circle.counterexample["state"]["theta_e"] == np.pi
 
@@ -609,7 +612,7 @@ def test_v_at_the_origin_with_parameters_is_refuted_for_every_or_for_one_admissi
     base = lambda x_, y_, t_: x_**2 + y_**2 + t_**2  # noqa: E731
 
     def claim(extra):
-        return lyapunov.claim_lyapunov_candidate(SC.VOnly(lambda x_, y_, t_, ops: base(x_, y_, t_) + extra), "p")
+        return candidate.claim_lyapunov_candidate(SC.VOnly(lambda x_, y_, t_, ops: base(x_, y_, t_) + extra), "p")
 
     c = claim(k)  # k > 0: V(0) = k != 0 for every admissible k
     assert c.verdict.value == "fails" and c.counterexample == {
@@ -634,7 +637,7 @@ def test_v_at_the_origin_with_parameters_is_refuted_for_every_or_for_one_admissi
 def test_a_v_that_does_not_split_is_refuted_at_the_2_pi_probe_with_the_remark():
     # V = x^2 + y^2 + 1 - cos theta + x^2 theta^2: the mixed term stops the split; the probe (0, 0, 2 pi) finds V = 0
     law = SC.VOnly(lambda x_, y_, t_, ops: x_**2 + y_**2 + 1 - ops.cos(t_) + x_**2 * t_**2)
-    c = lyapunov.claim_lyapunov_candidate(law, "mixed")
+    c = candidate.claim_lyapunov_candidate(law, "mixed")
     assert c.verdict.value == "fails" and c.counterexample["failed"] == ["V > 0 at the probes"]
     (reason,) = c.counterexample["reasons"]
     assert reason.startswith("not positive definite: V = ")  # at 50 digits: 1 - cos(2 pi) is 0 to 1e-40

@@ -167,7 +167,7 @@ def test_a_hypothesis_on_the_state_is_refused_in_one_line():
 
 
 def test_identities_sympy_cannot_reduce_are_refuted_at_a_point_or_checked_numerically():
-    from derivations.identities import decide_zero
+    from derivations.engine.identities import decide_zero
 
     t = sp.Symbol("theta_e", real=True)
     assert decide_zero(sp.sinc(t / 2) * sp.cos(t / 2) - sp.sinc(t), at_zero=(t,))[0] == "proved"
@@ -193,7 +193,7 @@ def test_every_established_law_keeps_14_at_50_digits(name):
     assert verdict.verdict == "established"
     hyps = theorem1_hypotheses(law, invalid="skip")  # R, k_x, k_theta > 0, (18b), (18c), the law's own
     x, y, th = sp.symbols("x_e y_e theta_e", real=True)
-    from derivations.claims import exact
+    from derivations.engine.forms import exact
 
     # the law's decimals as the rationals they denote (0.1 = 1/10), evaluated at 50 digits
     v, w = (exact(e) for e in law(x, y, th, V_REF, OMEGA_REF, ops=SYMPY))

@@ -182,7 +182,7 @@ def baseline_claims():
     here; on theta_e in R, as Theorem 1 needs, ``cftc derive --baselines`` refutes it.
     """
     import derivations
-    from derivations import functions, lyapunov
+    from derivations.theorem1 import claim_dissipation, claim_dissipation_sign, claim_lyapunov_candidate, functions
 
     laws = _baseline_laws()
     from toolkit.model.shaping import TANH
@@ -191,8 +191,8 @@ def baseline_claims():
     out = []
     for name, law in laws:
         out += [
-            lyapunov.claim_lyapunov_candidate(law, name, theta_domain="circle"),
-            lyapunov.claim_dissipation(law, name),
-            lyapunov.claim_dissipation_sign(law, name, proved),
+            claim_lyapunov_candidate(law, name, theta_domain="circle"),
+            claim_dissipation(law, name),
+            claim_dissipation_sign(law, name, proved),
         ]
     return out

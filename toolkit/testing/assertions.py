@@ -219,7 +219,7 @@ _SHAPES_SEEN: dict = {}  # S-membership decided per expression: shared by every 
 def model_checks() -> list:
     """The claims about the model and the built-in shaping functions (the same for every controller)."""
     import derivations
-    from derivations import functions, kinematics
+    from derivations.theorem1 import functions, kinematics
 
     claims = [f() for f in kinematics.CLAIMS + functions.CLAIMS]
     built_in = {}
@@ -236,8 +236,8 @@ def _controller_checks(controller, name: str) -> list:
         derivations.shape_claims([], seen)
         _SHAPES_SEEN.update(seen)
     try:
-        from derivations import bounds
-        from derivations.claims import exact_controller
+        from derivations.engine.forms import exact_controller
+        from derivations.theorem1 import bounds
 
         bounds.unit_shapes(exact_controller(controller))
         readable = ""
@@ -266,7 +266,7 @@ def _controller_checks(controller, name: str) -> list:
     else:
         parts = [_claim_check(c, c.id) for c in shapes]
         bad = [c for c in parts if not c.ok]
-        from derivations.claims import combine
+        from derivations.engine.claim import combine
 
         verdict = str(combine(*(c.verdict for c in parts)))
         msg = "; ".join(f"{c.id}: {c.message}" for c in bad) if bad else ", ".join(c.id for c in parts)
@@ -282,7 +282,7 @@ def _verdict_check(name: str, claims, shapes, shape_ids) -> Check:
     checked numerically, or not applicable with no form-free replacement) fails too, saying that
     nothing was refuted, so a CI gate never passes what is not proved.
     """
-    from derivations.verdict import ESTABLISHED, REFUTED, overall
+    from derivations.theorem1.verdict import ESTABLISHED, REFUTED, overall
 
     v = overall([*shapes, *claims], name, shape_ids)
     cid = f"theorem1::{_slug(name)}::verdict"

@@ -23,7 +23,7 @@ import random
 import mpmath
 import sympy as sp
 
-from .claims import ROOT_BASES, SYM, canonical, exact, is_identically_zero
+from .forms import ROOT_BASES, SYM, canonical, exact, is_identically_zero
 
 __all__ = ["decide_zero", "trig_canonical", "exp_canonical", "reduce_roots", "evaluate", "sample_point"]
 

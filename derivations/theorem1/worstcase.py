@@ -14,8 +14,8 @@ from toolkit.controllers.base import Form15
 from toolkit.controllers.hypotheses import theorem1_hypotheses
 from toolkit.model.ops import CASADI
 
+from ..engine.claim import FAILS, NUMERIC, SKIPPED, Claim, Stopwatch, not_applicable, not_form15
 from .bounds import _has_symbols
-from .claims import FAILS, NUMERIC, SKIPPED, Claim, Stopwatch, not_applicable, not_form15
 
 __all__ = ["claim_worst_case"]
 

@@ -21,113 +21,25 @@ Theorem 1 needs, for every law, whatever its form:
 
 from __future__ import annotations
 
-import math
-
-import numpy as np
 import sympy as sp
 
 from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
-from toolkit.model.ops import NUMPY, SYMPY
+from toolkit.model.ops import SYMPY
 from toolkit.model.unicycle import error_dynamics
 
-from .claims import (
-    ASSUMED,
-    FAILS,
-    HOLDS,
-    NUMERIC,
-    SYM,
-    Claim,
-    Stopwatch,
-    canonical,
-    exact,
-    exact_controller,
-)
-from .identities import _expand_zero, evaluate
+from ..engine.claim import ASSUMED, FAILS, HOLDS, NUMERIC, Claim, Stopwatch
+from ..engine.forms import SYM, canonical, exact, exact_controller
+from ..engine.identities import _expand_zero, evaluate
+from ..engine.regions import Region, fast_sign, positive_on_D, rational, search_excess
+from .bounds import abs_bound, unit_shapes
+from .functions import membership
 
-__all__ = ["claim_input_bounds_free", "claim_zero_set", "verify_excess", "state_grid"]
-
-_GRID = None
-
-
-def state_grid():
-    """``(x_e, y_e, theta_e)`` arrays: errors from 1e-6 to 100 of both signs, theta_e up to 100 rad."""
-    global _GRID
-    if _GRID is None:
-        s = np.array([0.0, 1e-3, 0.01, 0.05, 0.1, 0.3, 1.0, 2.0, 5.0, 10.0, 100.0])
-        s = np.concatenate([-s[:0:-1], s])
-        th = np.array([0.0, 0.3, 1.0, math.pi / 2, 2.0, 3.0, math.pi, 4.0, 2 * math.pi, 7.0, 20.0, 100.0])
-        th = np.concatenate([-th[:0:-1], th])
-        X, Y, TH = np.meshgrid(s, s, th, indexing="ij")
-        _GRID = (X.ravel(), Y.ravel(), TH.ravel())
-    return _GRID
-
-
-def _rat(x: float):
-    return sp.Rational(repr(float(x)))
-
-
-def verify_excess(expr, limit, point):
-    """``|expr| - limit`` at ``point`` with 50 digits (SymPy law, exact rational point), or None."""
-    val = evaluate(expr, point)
-    if val is None:
-        return None
-    return abs(val) - sp.N(exact(limit), 50)
-
-
-def _search(ctrl, exprs, limits, region, extra_refs=()):
-    """A verified counterexample to (14) on the grid of states x references of D, or None.
-
-    Every grid point where the NumPy law exceeds a limit (at all, even by an ulp) is a candidate; the
-    largest few are re-evaluated with the SymPy law at 50 digits and accepted only if they exceed it there.
-    """
-    vv, ww = region.grid
-    if vv.size == 0:
-        return None
-    idx = np.unique(np.linspace(0, vv.size - 1, min(vv.size, 41)).astype(int))
-    refs = [(float(vv[i]), float(ww[i])) for i in idx] + list(extra_refs)
-    X, Y, TH = state_grid()
-    with np.errstate(all="ignore"):
-        probe = ctrl(X[:8], Y[:8], TH[:8], np.zeros(8), np.zeros(8), ops=NUMPY)
-    if any(np.asarray(a).dtype == object for a in probe):
-        # the NumPy law computes with Python objects (a SymPy number in a schedule): a coarser grid of states
-        X, Y, TH = X[::13], Y[::13], TH[::13]
-        refs = refs[::4]
-    cands = []
-    with np.errstate(all="ignore"):
-        for v_r, w_r in refs:
-            out = ctrl(X, Y, TH, np.full(X.shape, v_r), np.full(X.shape, w_r), ops=NUMPY)
-            for k, (name, lim) in enumerate(zip(("v", "omega"), limits)):
-                val = np.abs(np.broadcast_to(np.asarray(out[k], dtype=float), X.shape))
-                val = np.where(np.isfinite(val), val, np.inf)
-                j = int(np.argmax(val))
-                if val[j] >= float(lim) * (1 - 1e-12):
-                    cands.append((float(val[j]) / float(lim), name, k, j, v_r, w_r))
-    cands.sort(reverse=True)
-    x, y, th = SYM.errors
-    for _, name, k, j, v_r, w_r in cands[:6]:
-        pt = {x: _rat(X[j]), y: _rat(Y[j]), th: _rat(TH[j]), V_REF: _rat(v_r), OMEGA_REF: _rat(w_r)}
-        ex = verify_excess(exprs[k], limits[k], pt)
-        if ex is not None and ex > 0:
-            val = evaluate(exprs[k], pt)
-            return {
-                "input": name,
-                "x_e": float(X[j]),
-                "y_e": float(Y[j]),
-                "theta_e": float(TH[j]),
-                "v_ref": v_r,
-                "omega_ref": w_r,
-                name: float(val),
-                "limit": float(limits[k]),
-                "excess (50 digits)": sp.sstr(sp.N(ex, 12)),
-            }
-    return None
+__all__ = ["claim_input_bounds_free", "claim_zero_set", "claim_hypothesis_set"]
 
 
 def _resolve_abs(B, region, positives):
     """Replace ``Abs(g)`` (g free of the states) by ``g`` or ``-g`` where the sign of g is decided on D."""
-    from .bounds import _positive_on_D
-
-    B = _positive_on_D(B, positives)
+    B = positive_on_D(B, positives)
     states = set(SYM.errors)
 
     def is_ref_abs(e):
@@ -152,10 +64,8 @@ def claim_input_bounds_free(controller, subject: str, domain, members=None) -> C
     domain : tuple of Hypothesis
         The law's hypotheses on the references (reduced by :mod:`toolkit.controllers.hypotheses`).
     """
-    from .bounds import Region, abs_bound, unit_shapes
-
     if members is None:
-        from .functions import membership as members
+        members = membership
     ctrl = exact_controller(controller)
     cid = f"{subject}/eq14"
     with Stopwatch() as w:
@@ -197,7 +107,7 @@ def claim_input_bounds_free(controller, subject: str, domain, members=None) -> C
             proved = proved and status == "proved"
         cex = None
         if not proved and region.numeric:
-            cex = _search(controller, (v, om), (v_max, w_max), region)
+            cex = search_excess(controller, (v, om), (v_max, w_max), region)
     assumptions = [h.name for h in domain]
     if cex is not None:
         verdict = FAILS
@@ -237,10 +147,8 @@ def claim_input_bounds_free(controller, subject: str, domain, members=None) -> C
 
 def _nonzero_factor(f, assume):
     """Cheap: SymPy's assumptions (the root symbols are positive, the frozen references nonzero)."""
-    from .bounds import _fast_sign
-
     f = f.xreplace(assume)
-    return f.is_nonzero is True or _fast_sign(f, "is_positive") is True or _fast_sign(f, "is_negative") is True
+    return f.is_nonzero is True or fast_sign(f, "is_positive") is True or fast_sign(f, "is_negative") is True
 
 
 def _solve_zero(expr, free, assume):
@@ -273,14 +181,12 @@ def _solve_zero(expr, free, assume):
 
 def _invariant_set(terms, rates, assume):
     """Largest invariant set in {every argument = 0}: ``("origin", [])``, ``("other", pts)`` or ``("open", why)``."""
-    from .bounds import _fast_sign
-
     x, y, th = SYM.errors
     states = [x, y, th]
     branches = [dict()]
     for t in terms:
         wgt = canonical(exact(t.weight).xreplace(assume))
-        if _fast_sign(wgt, "is_positive") is not True:
+        if fast_sign(wgt, "is_positive") is not True:
             continue  # a weight that may vanish gives no constraint
         new = []
         for fixed in branches:
@@ -360,13 +266,13 @@ def _equilibrium_probe(ctrl, rates_num, region):
             for p in pts:
                 if f is not None:
                     try:
-                        args = [mpmath.mpf(sp.N(q, 60)) for q in (*p, _rat(v_r), _rat(w_r))]
+                        args = [mpmath.mpf(sp.N(q, 60)) for q in (*p, rational(v_r), rational(w_r))]
                         vals = [mpmath.mpf(r) for r in f(*args)]
                     except Exception:
                         continue
                     if not all(abs(val) < 1e-40 for val in vals):
                         continue
-                pt = {x: p[0], y: p[1], th: p[2], V_REF: _rat(v_r), OMEGA_REF: _rat(w_r)}
+                pt = {x: p[0], y: p[1], th: p[2], V_REF: rational(v_r), OMEGA_REF: rational(w_r)}
                 vals = [evaluate(r, pt) for r in rates_num]  # confirmed exactly, with adaptive precision
                 if all(val is not None and abs(val) < tol for val in vals):
                     return {
@@ -382,8 +288,6 @@ def _equilibrium_probe(ctrl, rates_num, region):
 
 def claim_zero_set(controller, subject: str, domain=()) -> Claim:
     """(22)-(24) for a law of any form: the largest invariant set in {dV/dt = 0} is the origin."""
-    from .bounds import Region
-
     ctrl = exact_controller(controller)
     cid = f"{subject}/zero-set"
     with Stopwatch() as w:

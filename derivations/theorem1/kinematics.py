@@ -7,7 +7,7 @@ import sympy as sp
 from toolkit.model.ops import SYMPY
 from toolkit.model.unicycle import error_dynamics, tracking_error, vector_field
 
-from .claims import FAILS, HOLDS, Claim, Stopwatch
+from ..engine.claim import FAILS, HOLDS, Claim, Stopwatch
 
 __all__ = ["claim_error_dynamics", "claim_skew_property", "CLAIMS"]
 

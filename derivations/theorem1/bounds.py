@@ -30,25 +30,15 @@ from toolkit.controllers.base import Form15
 from toolkit.controllers.hypotheses import OMEGA_REF, V_REF, theorem1_hypotheses
 from toolkit.model.ops import NUMPY, SYMPY
 
-from .claims import (
-    ASSUMED,
-    FAILS,
-    HOLDS,
-    NUMERIC,
-    SYM,
-    Claim,
-    Stopwatch,
-    exact,
-    exact_controller,
-    not_applicable,
-    not_form15,
-    prove_nonnegative,
-)
+from ..engine.claim import ASSUMED, FAILS, HOLDS, NUMERIC, Claim, Stopwatch, not_applicable, not_form15
+from ..engine.forms import SYM, exact, exact_controller, prove_nonnegative
+from ..engine.identities import decide_zero
+from ..engine.regions import Region, fast_sign, positive_on_D, search_excess
+from .functions import membership
 
-__all__ = ["abs_bound", "claim_input_bounds", "unit_shapes", "Region"]
+__all__ = ["abs_bound", "claim_input_bounds", "unit_shape", "unit_shapes"]
 
 _BOUNDED_BY_ONE = (sp.cos, sp.sin, sp.sinc, sp.tanh, sp.erf)
-_P, _Q = sp.Symbol("p_", nonnegative=True), sp.Symbol("q_", nonnegative=True)
 
 
 def abs_bound(e, states=None, bounded=()):
@@ -181,112 +171,6 @@ def unit_shapes(controller):
     return out
 
 
-def _fast_sign(e, attr):
-    """SymPy's assumptions on ``e``, then on ``factor(together(e))``: no ``simplify`` (too slow here)."""
-    val = getattr(e, attr)
-    if val is not None:
-        return val
-    try:
-        return getattr(sp.factor(sp.together(e)), attr)
-    except Exception:  # a form factor cannot handle: undecided
-        return None
-
-
-class Region:
-    """The admissible references R (and a sub-domain D of it given by hypotheses), symbolic and sampled."""
-
-    def __init__(self, v_max, omega_max, domain=()):
-        self.v_max, self.omega_max = exact(v_max), exact(omega_max)
-        self.domain = tuple(domain)
-        self.numeric = (
-            self.v_max.is_number
-            and self.omega_max.is_number
-            and all(not (h.relation.free_symbols - {V_REF, OMEGA_REF}) for h in self.domain)
-        )
-        self.cases = [
-            {V_REF: sv * self.v_max * _P / (1 + _P), OMEGA_REF: sw * self.omega_max * _Q / (1 + _Q)}
-            for sv in (1, -1)
-            for sw in (1, -1)
-        ]
-        if self.numeric:
-            u = np.unique(np.concatenate([np.linspace(0.0, 1.0, 41)[:-1], [1e-9, 1e-3, 0.999, 1 - 1e-6, 1 - 1e-9]]))
-            u = np.concatenate([-u[::-1], u[1:]])
-            vv, ww = np.meshgrid(u * float(self.v_max), u * float(self.omega_max), indexing="ij")
-            vv, ww = vv.ravel(), ww.ravel()
-            keep = np.ones(vv.shape, bool)
-            for h in self.domain:
-                keep &= h.holds_at(vv, ww)
-            self.grid = (vv[keep], ww[keep])
-            self.full_grid = (vv, ww)
-
-    def decide(self, expr, strict=False):
-        """Sign of ``expr(v_ref, omega_ref) >= 0`` on R: ``"proved"``, ``"refuted"`` (with a point) or ``"open"``.
-
-        Returns
-        -------
-        (str, dict or None, float or None)
-            The status, a counterexample reference, and (numeric) the minimum found on the grid of D.
-        """
-        expr = exact(expr)
-        ok = True
-        attr = "is_positive" if strict else "is_nonnegative"
-        seen = set()
-        for case in self.cases:
-            e = expr.xreplace(case)
-            if e in seen:  # a function of |v_ref|, |omega_ref| only: the four sign cases coincide
-                continue
-            seen.add(e)
-            if _fast_sign(e, attr) is not True:
-                ok = False
-                if _fast_sign(e, "is_negative") is True:
-                    pt = {str(k): v.xreplace({_P: 1, _Q: 1}) for k, v in case.items()}
-                    return "refuted", {k: (float(v) if v.is_number else str(v)) for k, v in pt.items()}, None
-        if ok:
-            return "proved", None, None
-        if not self.numeric:
-            return "open", None, None
-        vv, ww = self.grid
-        if vv.size == 0:
-            return "refuted", {"reason": "the sub-domain D of R is empty"}, None
-        f = sp.lambdify([V_REF, OMEGA_REF], expr, ["scipy", "numpy"])
-        vals = np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape)
-        i = int(np.nanargmin(vals))
-        tol = 1e-12 * max(1.0, float(self.v_max), float(self.omega_max))
-        if vals[i] < -tol or not np.all(np.isfinite(vals)):
-            cex = {"v_ref": float(vv[i]), "omega_ref": float(ww[i]), "value": float(vals[i])}
-            return "refuted", cex, float(vals[i])
-        return "open", None, float(vals[i])
-
-    def holds_on_open_set(self, expr) -> bool:
-        """True when ``expr >= 0`` (to 1e-12) at a grid point of D and at its 8 neighbours at +-1e-3 of the
-        limits: the relation holds on a set of positive measure (with equality allowed, e.g. v_ref >= 0)."""
-        if not self.numeric or self.grid[0].size == 0:
-            return False
-        vv, ww = self.grid
-        f = sp.lambdify([V_REF, OMEGA_REF], exact(expr), ["scipy", "numpy"])
-        dv, dw = 1e-3 * float(self.v_max), 1e-3 * float(self.omega_max)
-        tol = 1e-12 * max(1.0, float(self.v_max), float(self.omega_max))
-        ok = np.ones(vv.shape, bool)
-        with np.errstate(all="ignore"):
-            for a in (-1, 0, 1):
-                for b in (-1, 0, 1):
-                    pv, pw = vv + a * dv, ww + b * dw
-                    inside = (np.abs(pv) < float(self.v_max)) & (np.abs(pw) < float(self.omega_max))
-                    for h in self.domain:
-                        inside &= h.holds_at(pv, pw)
-                    val = np.broadcast_to(np.asarray(f(pv, pw), dtype=float), vv.shape)
-                    ok &= inside & (val >= -tol)
-        return bool(ok.any())
-
-    def somewhere(self, expr, on_D=False):
-        """True when ``expr > 0`` (with room, 1e-12) somewhere on R, or on D; None if not numeric."""
-        if not self.numeric:
-            return None
-        vv, ww = self.grid if on_D else self.full_grid
-        f = sp.lambdify([V_REF, OMEGA_REF], exact(expr), ["scipy", "numpy"])
-        return bool(np.any(np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape) > 1e-12))
-
-
 _STATES = None
 
 
@@ -316,21 +200,6 @@ def reached(controller, v_ref, omega_ref, which):
     }
 
 
-def _positive_on_D(expr, positives):
-    """Replace ``Abs(g)`` by ``g`` for each ``g`` of ``positives`` (schedules positive on D)."""
-
-    def is_abs_of_positive(e):
-        return isinstance(e, sp.Abs) and any(
-            sp.expand(e.args[0] - g) == 0 or sp.expand(e.args[0] + g) == 0 for g in positives
-        )
-
-    def rep(e):
-        g = next(g for g in positives if sp.expand(e.args[0] - g) == 0 or sp.expand(e.args[0] + g) == 0)
-        return g
-
-    return expr.replace(is_abs_of_positive, rep)
-
-
 def claim_input_bounds(controller, subject: str, members=None) -> Claim:
     """(18) => (14) on the admissible references R, for a law of the form (15).
 
@@ -344,7 +213,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
     if not isinstance(controller, Form15):
         return not_applicable(subject, "eq18-14", "(18) => (14)", not_form15(controller) + ", so (18) is not defined")
     if members is None:
-        from .functions import membership as members
+        members = membership
     ctrl = exact_controller(controller)
     with Stopwatch() as w:
         hyps = theorem1_hypotheses(ctrl, invalid="skip")
@@ -364,7 +233,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                 continue
             anywhere = region_R.somewhere(g)
             if anywhere is False or (
-                not region_R.numeric and all(_fast_sign(-g.xreplace(c), "is_nonnegative") for c in region_R.cases)
+                not region_R.numeric and all(fast_sign(-g.xreplace(c), "is_nonnegative") for c in region_R.cases)
             ):
                 failures.append((h.name, {"reason": f"{h.name} fails for every reference in R", **(cex or {})}))
                 rows.append((h.name, "fails on R"))
@@ -412,7 +281,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
             room = (
                 (region.somewhere(gap, on_D=True) or region.holds_on_open_set(gap))
                 if region.numeric
-                else not all(_fast_sign(-gap.xreplace(c), "is_nonnegative") for c in region.cases)
+                else not all(fast_sign(-gap.xreplace(c), "is_nonnegative") for c in region.cases)
             )
             if status == "open" and region.numeric:
                 _record(h, "numeric", None, rows, assumptions, failures, numeric, controller, which)
@@ -451,9 +320,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
             ("(14) |omega| <= omega_max", B_w, w_max, "omega"),
         ):
             if not derived:
-                from .formfree import _search
-
-                found = _search(controller, (v, om), (v_max, w_max), region) if region.numeric else None
+                found = search_excess(controller, (v, om), (v_max, w_max), region) if region.numeric else None
                 found = found if found is not None and found["input"] == which else None
                 status, cex = (
                     ("verified", found)
@@ -465,8 +332,8 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                 )
                 bounds_txt[which] = "not derived (a part of the law is not bounded by the walker)"
             else:
-                slack = _positive_on_D(lim - B, positives)
-                bounds_txt[which] = sp.sstr(_positive_on_D(B, positives))
+                slack = positive_on_D(lim - B, positives)
+                bounds_txt[which] = sp.sstr(positive_on_D(B, positives))
                 same = gaps.get(which)
                 if same is not None and sp.expand(slack - same[0]) == 0:
                     rows.append((name, f"the bound equals that of {same[1]}: follows from it"))
@@ -475,9 +342,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
             if status != "proved" and region.numeric:
                 # the bound is not the law: only a state where the SymPy law exceeds the limit at 50 digits
                 # refutes (14); none found is numerical evidence
-                from .formfree import _search
-
-                found = _search(controller, (v, om), (v_max, w_max), region)
+                found = search_excess(controller, (v, om), (v_max, w_max), region)
                 found = found if found is not None and found["input"] == which else None
                 status, cex = ("verified", found) if found is not None else ("numeric", None)
             _record(
@@ -512,8 +377,8 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
         hypotheses=tuple(h.latex() for h in assumptions),
         verdict=verdict,
         formula=sp.Tuple(
-            sp.LessThan(sp.Symbol("|v|"), _positive_on_D(B_v, positives)),
-            sp.LessThan(sp.Symbol("|omega|"), _positive_on_D(B_w, positives)),
+            sp.LessThan(sp.Symbol("|v|"), positive_on_D(B_v, positives)),
+            sp.LessThan(sp.Symbol("|omega|"), positive_on_D(B_w, positives)),
         )
         if derived
         else None,
@@ -548,8 +413,6 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
 
 def _as_form15(ctrl, v, om):
     """``(v, omega)`` of (15) from the law's Form15 data where the law's own expression is proved equal to it."""
-    from .identities import decide_zero
-
     x, y, th = SYM.errors
     try:
         k_x, k_th = (exact(g) for g in ctrl.gains(V_REF, OMEGA_REF, ops=SYMPY))

@@ -17,7 +17,8 @@ import sympy as sp
 from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
 from toolkit.model.ops import CASADI, NUMPY, SYMPY
 
-from .claims import FAILS, HOLDS, SKIPPED, SYM, Claim, Stopwatch
+from ..engine.claim import FAILS, HOLDS, SKIPPED, Claim, Stopwatch
+from ..engine.forms import SYM
 
 __all__ = ["claim_backends", "sample_points", "RTOL"]
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .claims import ASSUMED, FAILS, HOLDS, NUMERIC, SKIPPED
+from ..engine.claim import ASSUMED, FAILS, HOLDS, NUMERIC, SKIPPED
 
 __all__ = ["LawVerdict", "overall", "ESTABLISHED", "NOT_ESTABLISHED", "REFUTED", "REQUIRED"]
 

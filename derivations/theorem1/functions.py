@@ -12,7 +12,9 @@ import sympy as sp
 from toolkit.model.ops import CASADI, NUMPY, SYMPY
 from toolkit.model.shaping import Saturation, penalty
 
-from .claims import FAILS, HOLDS, NUMERIC, Claim, Stopwatch, prove_negative, prove_nonnegative, prove_positive
+from ..engine.claim import FAILS, HOLDS, NUMERIC, Claim, Stopwatch
+from ..engine.forms import exact, prove_negative, prove_nonnegative, prove_positive
+from ..engine.identities import _branch_sets, evaluate
 
 __all__ = [
     "claim_sinc_integral",
@@ -204,8 +206,6 @@ def _decide_membership_untimed(sigma):
     Each condition of (9) is True (proved), False (refuted: a proof, or a point verified at 50 digits) or
     None (not decided: sampled at 50 digits without a counterexample, "checked numerically").
     """
-    from .claims import exact
-
     with Stopwatch() as w:
         z = _Z
         sigma = exact(sigma)
@@ -325,8 +325,6 @@ def _extrema_bound(sigma, z) -> bool:
 
 
 def _branches(sigma, z):
-    from .identities import _branch_sets
-
     pw = sp.piecewise_fold(sigma)
     if not isinstance(pw, sp.Piecewise) or pw.has(sp.Piecewise) and any(b.has(sp.Piecewise) for b, _ in pw.args):
         return None
@@ -462,8 +460,6 @@ def _sample_membership(sigma, z):
     decided by samples.
     """
     import mpmath
-
-    from .identities import evaluate
 
     out = []
     tol = mpmath.mpf("1e-30")

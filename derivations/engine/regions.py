@@ -1,0 +1,227 @@
+"""The admissible references R and a sub-domain D of it: signs decided on them, and (14) searched on them.
+
+Shared by the claims (18) => (14) and the form-free (14), and by the sign step of (20):
+
+- :class:`Region`: R = {|v_ref| < v_max, |omega_ref| < omega_max} (and D, cut by hypotheses on the
+  references), symbolically through ``|v_ref| = v_max p/(1+p)``, ``|omega_ref| = omega_max q/(1+q)``,
+  ``p, q >= 0``, and on a grid (near its boundary too) when the limits are numbers;
+- :func:`fast_sign`: SymPy's assumptions on an expression, then on its factored form;
+- :func:`positive_on_D`: ``Abs(g)`` replaced by ``g`` for the schedules proved or assumed positive on D;
+- :func:`search_excess`: a counterexample to (14) on a grid of states x references of D, accepted only
+  where the SymPy law exceeds the limit at 50 significant digits (:func:`verify_excess`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import sympy as sp
+
+from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
+from toolkit.model.ops import NUMPY
+
+from .forms import SYM, exact
+from .identities import evaluate
+
+__all__ = ["Region", "fast_sign", "positive_on_D", "search_excess", "state_grid", "verify_excess", "rational"]
+
+_P, _Q = sp.Symbol("p_", nonnegative=True), sp.Symbol("q_", nonnegative=True)
+
+
+def fast_sign(e, attr):
+    """SymPy's assumptions on ``e``, then on ``factor(together(e))``: no ``simplify`` (too slow here)."""
+    val = getattr(e, attr)
+    if val is not None:
+        return val
+    try:
+        return getattr(sp.factor(sp.together(e)), attr)
+    except Exception:  # a form factor cannot handle: undecided
+        return None
+
+
+class Region:
+    """The admissible references R (and a sub-domain D of it given by hypotheses), symbolic and sampled."""
+
+    def __init__(self, v_max, omega_max, domain=()):
+        self.v_max, self.omega_max = exact(v_max), exact(omega_max)
+        self.domain = tuple(domain)
+        self.numeric = (
+            self.v_max.is_number
+            and self.omega_max.is_number
+            and all(not (h.relation.free_symbols - {V_REF, OMEGA_REF}) for h in self.domain)
+        )
+        self.cases = [
+            {V_REF: sv * self.v_max * _P / (1 + _P), OMEGA_REF: sw * self.omega_max * _Q / (1 + _Q)}
+            for sv in (1, -1)
+            for sw in (1, -1)
+        ]
+        if self.numeric:
+            u = np.unique(np.concatenate([np.linspace(0.0, 1.0, 41)[:-1], [1e-9, 1e-3, 0.999, 1 - 1e-6, 1 - 1e-9]]))
+            u = np.concatenate([-u[::-1], u[1:]])
+            vv, ww = np.meshgrid(u * float(self.v_max), u * float(self.omega_max), indexing="ij")
+            vv, ww = vv.ravel(), ww.ravel()
+            keep = np.ones(vv.shape, bool)
+            for h in self.domain:
+                keep &= h.holds_at(vv, ww)
+            self.grid = (vv[keep], ww[keep])
+            self.full_grid = (vv, ww)
+
+    def decide(self, expr, strict=False):
+        """Sign of ``expr(v_ref, omega_ref) >= 0`` on R: ``"proved"``, ``"refuted"`` (with a point) or ``"open"``.
+
+        Returns
+        -------
+        (str, dict or None, float or None)
+            The status, a counterexample reference, and (numeric) the minimum found on the grid of D.
+        """
+        expr = exact(expr)
+        ok = True
+        attr = "is_positive" if strict else "is_nonnegative"
+        seen = set()
+        for case in self.cases:
+            e = expr.xreplace(case)
+            if e in seen:  # a function of |v_ref|, |omega_ref| only: the four sign cases coincide
+                continue
+            seen.add(e)
+            if fast_sign(e, attr) is not True:
+                ok = False
+                if fast_sign(e, "is_negative") is True:
+                    pt = {str(k): v.xreplace({_P: 1, _Q: 1}) for k, v in case.items()}
+                    return "refuted", {k: (float(v) if v.is_number else str(v)) for k, v in pt.items()}, None
+        if ok:
+            return "proved", None, None
+        if not self.numeric:
+            return "open", None, None
+        vv, ww = self.grid
+        if vv.size == 0:
+            return "refuted", {"reason": "the sub-domain D of R is empty"}, None
+        f = sp.lambdify([V_REF, OMEGA_REF], expr, ["scipy", "numpy"])
+        vals = np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape)
+        i = int(np.nanargmin(vals))
+        tol = 1e-12 * max(1.0, float(self.v_max), float(self.omega_max))
+        if vals[i] < -tol or not np.all(np.isfinite(vals)):
+            cex = {"v_ref": float(vv[i]), "omega_ref": float(ww[i]), "value": float(vals[i])}
+            return "refuted", cex, float(vals[i])
+        return "open", None, float(vals[i])
+
+    def holds_on_open_set(self, expr) -> bool:
+        """True when ``expr >= 0`` (to 1e-12) at a grid point of D and at its 8 neighbours at +-1e-3 of the
+        limits: the relation holds on a set of positive measure (with equality allowed, e.g. v_ref >= 0)."""
+        if not self.numeric or self.grid[0].size == 0:
+            return False
+        vv, ww = self.grid
+        f = sp.lambdify([V_REF, OMEGA_REF], exact(expr), ["scipy", "numpy"])
+        dv, dw = 1e-3 * float(self.v_max), 1e-3 * float(self.omega_max)
+        tol = 1e-12 * max(1.0, float(self.v_max), float(self.omega_max))
+        ok = np.ones(vv.shape, bool)
+        with np.errstate(all="ignore"):
+            for a in (-1, 0, 1):
+                for b in (-1, 0, 1):
+                    pv, pw = vv + a * dv, ww + b * dw
+                    inside = (np.abs(pv) < float(self.v_max)) & (np.abs(pw) < float(self.omega_max))
+                    for h in self.domain:
+                        inside &= h.holds_at(pv, pw)
+                    val = np.broadcast_to(np.asarray(f(pv, pw), dtype=float), vv.shape)
+                    ok &= inside & (val >= -tol)
+        return bool(ok.any())
+
+    def somewhere(self, expr, on_D=False):
+        """True when ``expr > 0`` (with room, 1e-12) somewhere on R, or on D; None if not numeric."""
+        if not self.numeric:
+            return None
+        vv, ww = self.grid if on_D else self.full_grid
+        f = sp.lambdify([V_REF, OMEGA_REF], exact(expr), ["scipy", "numpy"])
+        return bool(np.any(np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape) > 1e-12))
+
+
+def positive_on_D(expr, positives):
+    """Replace ``Abs(g)`` by ``g`` for each ``g`` of ``positives`` (schedules positive on D)."""
+
+    def is_abs_of_positive(e):
+        return isinstance(e, sp.Abs) and any(
+            sp.expand(e.args[0] - g) == 0 or sp.expand(e.args[0] + g) == 0 for g in positives
+        )
+
+    def rep(e):
+        g = next(g for g in positives if sp.expand(e.args[0] - g) == 0 or sp.expand(e.args[0] + g) == 0)
+        return g
+
+    return expr.replace(is_abs_of_positive, rep)
+
+
+_GRID = None
+
+
+def state_grid():
+    """``(x_e, y_e, theta_e)`` arrays: errors from 1e-6 to 100 of both signs, theta_e up to 100 rad."""
+    global _GRID
+    if _GRID is None:
+        s = np.array([0.0, 1e-3, 0.01, 0.05, 0.1, 0.3, 1.0, 2.0, 5.0, 10.0, 100.0])
+        s = np.concatenate([-s[:0:-1], s])
+        th = np.array([0.0, 0.3, 1.0, math.pi / 2, 2.0, 3.0, math.pi, 4.0, 2 * math.pi, 7.0, 20.0, 100.0])
+        th = np.concatenate([-th[:0:-1], th])
+        X, Y, TH = np.meshgrid(s, s, th, indexing="ij")
+        _GRID = (X.ravel(), Y.ravel(), TH.ravel())
+    return _GRID
+
+
+def rational(x: float):
+    return sp.Rational(repr(float(x)))
+
+
+def verify_excess(expr, limit, point):
+    """``|expr| - limit`` at ``point`` with 50 digits (SymPy law, exact rational point), or None."""
+    val = evaluate(expr, point)
+    if val is None:
+        return None
+    return abs(val) - sp.N(exact(limit), 50)
+
+
+def search_excess(ctrl, exprs, limits, region, extra_refs=()):
+    """A verified counterexample to (14) on the grid of states x references of D, or None.
+
+    Every grid point where the NumPy law exceeds a limit (at all, even by an ulp) is a candidate; the
+    largest few are re-evaluated with the SymPy law at 50 digits and accepted only if they exceed it there.
+    """
+    vv, ww = region.grid
+    if vv.size == 0:
+        return None
+    idx = np.unique(np.linspace(0, vv.size - 1, min(vv.size, 41)).astype(int))
+    refs = [(float(vv[i]), float(ww[i])) for i in idx] + list(extra_refs)
+    X, Y, TH = state_grid()
+    with np.errstate(all="ignore"):
+        probe = ctrl(X[:8], Y[:8], TH[:8], np.zeros(8), np.zeros(8), ops=NUMPY)
+    if any(np.asarray(a).dtype == object for a in probe):
+        # the NumPy law computes with Python objects (a SymPy number in a schedule): a coarser grid of states
+        X, Y, TH = X[::13], Y[::13], TH[::13]
+        refs = refs[::4]
+    cands = []
+    with np.errstate(all="ignore"):
+        for v_r, w_r in refs:
+            out = ctrl(X, Y, TH, np.full(X.shape, v_r), np.full(X.shape, w_r), ops=NUMPY)
+            for k, (name, lim) in enumerate(zip(("v", "omega"), limits)):
+                val = np.abs(np.broadcast_to(np.asarray(out[k], dtype=float), X.shape))
+                val = np.where(np.isfinite(val), val, np.inf)
+                j = int(np.argmax(val))
+                if val[j] >= float(lim) * (1 - 1e-12):
+                    cands.append((float(val[j]) / float(lim), name, k, j, v_r, w_r))
+    cands.sort(reverse=True)
+    x, y, th = SYM.errors
+    for _, name, k, j, v_r, w_r in cands[:6]:
+        pt = {x: rational(X[j]), y: rational(Y[j]), th: rational(TH[j]), V_REF: rational(v_r), OMEGA_REF: rational(w_r)}
+        ex = verify_excess(exprs[k], limits[k], pt)
+        if ex is not None and ex > 0:
+            val = evaluate(exprs[k], pt)
+            return {
+                "input": name,
+                "x_e": float(X[j]),
+                "y_e": float(Y[j]),
+                "theta_e": float(TH[j]),
+                "v_ref": v_r,
+                "omega_ref": w_r,
+                name: float(val),
+                "limit": float(limits[k]),
+                "excess (50 digits)": sp.sstr(sp.N(ex, 12)),
+            }
+    return None
