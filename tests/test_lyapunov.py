@@ -1,4 +1,4 @@
-"""The identity and sign claims of :mod:`derivations.lyapunov`: (20), its sign step, (25), (27), (22)-(24).
+"""The identity and sign claims of :mod:`derivations.theorem1`: (20), its sign step, (25), (27), (22)-(24).
 
 Each test compares a claim with an independent computation written here from the paper: the error dynamics
 (4) with the law (15) substituted by hand, the closed forms of (20), (25), (27) and of the y_e term of (26),

@@ -7,7 +7,7 @@ Where the checker is weaker than the mathematics (it says "checked numerically" 
 exists), the exact verdict is a strict xfail listed in the case's ``gap``.
 
 Below the corpus: the side conditions inside the deciding functions themselves (the ``t = 0`` substitution
-of :func:`derivations.claims.is_identically_zero`, both sides of the single-zero proof of (19)).
+of :func:`derivations.engine.forms.is_identically_zero`, both sides of the single-zero proof of (19)).
 """
 
 import importlib.util

@@ -25,12 +25,18 @@ declare -A TESTS=(
   [toolkit/verify/sampling.py]="tests/test_sampling.py"
   [toolkit/verify/sampling_fleet.py]="tests/test_sampling.py"
   [toolkit/fleet/coordination.py]="tests/test_coordination.py tests/test_fleet.py"
-  [derivations/claims.py]="tests/test_derivations.py tests/test_side_conditions.py"
-  [derivations/lyapunov.py]="tests/test_side_conditions.py tests/test_lyapunov.py tests/test_redteam_v19.py"
+  [derivations/engine/claim.py]="tests/test_derivations.py tests/test_side_conditions.py"
+  [derivations/engine/forms.py]="tests/test_derivations.py tests/test_side_conditions.py"
+  [derivations/theorem1/candidate.py]="tests/test_side_conditions.py tests/test_lyapunov.py tests/test_redteam_v19.py"
+  [derivations/theorem1/closed_loop.py]="tests/test_side_conditions.py tests/test_lyapunov.py tests/test_redteam_v19.py"
+  [derivations/theorem1/dissipation.py]="tests/test_side_conditions.py tests/test_lyapunov.py tests/test_redteam_v19.py"
+  [derivations/theorem1/convergence.py]="tests/test_side_conditions.py tests/test_lyapunov.py tests/test_redteam_v19.py"
   [toolkit/paths/profiles/limits.py]="tests/test_profiles.py"
 )
 ORDER=(toolkit/paths/profiles/limits.py toolkit/fleet/collisions.py toolkit/verify/sampling.py
-       toolkit/verify/sampling_fleet.py toolkit/fleet/coordination.py derivations/claims.py derivations/lyapunov.py
+       toolkit/verify/sampling_fleet.py toolkit/fleet/coordination.py derivations/engine/claim.py derivations/engine/forms.py
+       derivations/theorem1/candidate.py derivations/theorem1/closed_loop.py derivations/theorem1/dissipation.py
+       derivations/theorem1/convergence.py
        toolkit/verify/safety.py toolkit/fleet/planned.py toolkit/fleet/zones.py toolkit/fleet/ordering.py)
 MODULES=("$@")
 [ ${#MODULES[@]} -eq 0 ] && MODULES=("${ORDER[@]}")

@@ -3,7 +3,7 @@
 :func:`decide_zero` returns one of three statuses:
 
 - ``"proved"``: a canonical form of the residual expands to 0. The forms tried, in order: the fast one of
-  :func:`derivations.claims.is_identically_zero` (roots as positive symbols, ``sinc(t) = sin(t)/t``);
+  :func:`derivations.engine.forms.is_identically_zero` (roots as positive symbols, ``sinc(t) = sin(t)/t``);
   the same with each root symbol ``R`` reduced modulo ``R^2 = A`` (rationalised roots); trigonometric
   arguments ``q t`` brought to one angle ``t/d`` and expanded (``sin(2u) = 2 sin u cos u``), with
   ``cos^2 = 1 - sin^2`` (half angles, products, rotated norms); hyperbolic functions as powers of one
@@ -32,7 +32,7 @@ _TOL = sp.Float("1e-40", _DPS)
 
 
 def _root_relations():
-    """``{R: A1}`` for the root symbols of :func:`derivations.claims.canonical` (``R = sqrt(A1)``)."""
+    """``{R: A1}`` for the root symbols of :func:`derivations.engine.forms.canonical` (``R = sqrt(A1)``)."""
     return ROOT_BASES
 
 

@@ -207,7 +207,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
     ----------
     members : callable, optional
         ``members(sigma, w) -> Claim``: S-membership of a unit shape (cached); default
-        :func:`derivations.functions.membership`.
+        :func:`derivations.theorem1.functions.membership`.
     """
     cid = f"{subject}/eq18-14"
     if not isinstance(controller, Form15):
@@ -308,7 +308,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                 bounded.append(s)
                 subs[sp.expand(sigma.subs(wv, z))] = s
         # An exact rewrite of (15) (half angles, a rotated norm, sign(v)|v|, a guarded sinc) is bounded through
-        # the (15) it equals: the identity is decided first (derivations.identities), so the bound is the law's.
+        # the (15) it equals: the identity is decided first (derivations.engine.identities), so the bound is the law's.
         vs, oms = _as_form15(ctrl, v, om)
         for pat, s in subs.items():
             vs, oms = vs.subs(pat, s), oms.subs(pat, s)

@@ -31,7 +31,7 @@ IDENTITY = {"proved": HOLDS, "refuted": FAILS, "numeric": NUMERIC}
 
 
 def identity_note(status, what, wrong):
-    """The note of an identity claim: how it was decided (see :mod:`derivations.identities`)."""
+    """The note of an identity claim: how it was decided (see :mod:`derivations.engine.identities`)."""
     if status == "proved":
         return (
             f"Exact: the residual {what} reduces to 0 in a canonical form (roots as symbols modulo R^2 = A, "

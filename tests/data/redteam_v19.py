@@ -1,8 +1,8 @@
 """Red-team corpus for claim (19): V(0) = 0, V > 0 for e != 0, V -> oo as |e| -> oo.
 
 Kostic et al. (CDC 2009), proof of Theorem 1: V of (19) is "positive definite and proper". Claim (19)
-(``derivations.lyapunov.claim_lyapunov_candidate``) checks that for any subject with a ``lyapunov`` method,
-on e = (x_e, y_e, theta_e) in R^3 (``theta_domain="real"``, theta_e not wrapped) or on theta_e in (-pi, pi]
+(``derivations.theorem1.candidate.claim_lyapunov_candidate``) checks that for any subject with a ``lyapunov``
+method, on e = (x_e, y_e, theta_e) in R^3 (``theta_domain="real"``, theta_e not wrapped) or on theta_e in (-pi, pi]
 with properness asked in e_xy only (``theta_domain="circle"``).
 
 This corpus complements ``side_conditions.py`` (none of its cases is repeated here). Each :class:`Case`

@@ -38,7 +38,7 @@ PAPER = dict(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.
 # V of (19) for (32): (k_y/k_xy)(root - 1), k_y/k_xy = 11/20, with root = sqrt(1 + 400 (x_e^2 + y_e^2)).
 KY_OVER_KXY = sp.Rational(11, 20)
 
-#: The named checks of claim (19) (``derivations.lyapunov.claim_lyapunov_candidate``).
+#: The named checks of claim (19) (``derivations.theorem1.candidate.claim_lyapunov_candidate``).
 V0 = "V(0) = 0"
 XY_SINGLE_ZERO = "V_xy(rho) > 0 for rho > 0, = 0 at 0"
 XY_PROPER = "V_xy -> oo as |e_xy| -> oo (proper)"

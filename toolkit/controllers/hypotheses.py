@@ -2,7 +2,7 @@
 
 A controller's hypotheses are SymPy relations in the reference velocities
 ``v_ref``, ``omega_ref`` (and its own constants). The same objects serve three
-readers: the derivations (``derivations/bounds.py`` proves each one from the
+readers: the derivations (``derivations/theorem1/bounds.py`` proves each one from the
 declared domain or lists it as an unproved assumption), the pre-run check
 (:func:`toolkit.fleet.assumptions.check_references`) and the online check
 (:class:`toolkit.fleet.assumptions.OnlineCheck`), which evaluate them on sampled

@@ -9,7 +9,7 @@ The membership checks accept any user callable and test the defining
 conditions on a dense, deterministic sample of the real line. A sampled check
 can refute membership exactly (it gives the point) but can only support it;
 the symbolic membership proofs for (10a), (10b) and (12) are in
-``derivations/functions.py``.
+``derivations/theorem1/functions.py``.
 """
 
 from __future__ import annotations
