@@ -40,6 +40,19 @@ class Verdict(str, Enum):
     ``NUMERIC``: supported by numerical evidence only (a sample or an optimiser found no counterexample).
     ``FAILS``: refuted; the claim carries a residual or a counterexample.
     ``SKIPPED``: the claim does not apply to this subject; the note says why.
+
+    Attributes
+    ----------
+    HOLDS : str
+        ``"holds"``.
+    ASSUMED : str
+        ``"holds under assumptions"`` (``CONDITIONAL`` is its old name).
+    NUMERIC : str
+        ``"checked numerically"``.
+    FAILS : str
+        ``"fails"``.
+    SKIPPED : str
+        ``"not applicable"``.
     """
 
     HOLDS = "holds"
@@ -66,7 +79,18 @@ _RANK = {HOLDS: 0, ASSUMED: 1, NUMERIC: 2, FAILS: 3}
 
 
 def combine(*verdicts) -> Verdict:
-    """The weakest of several verdicts (fails < checked numerically < holds under assumptions < holds)."""
+    """The weakest of several verdicts (fails < checked numerically < holds under assumptions < holds).
+
+    Parameters
+    ----------
+    *verdicts : Verdict or str
+        Verdicts or their values; ``not applicable`` ones are left out.
+
+    Returns
+    -------
+    Verdict
+        The weakest; ``HOLDS`` when none is left.
+    """
     vs = [Verdict(v) for v in verdicts if Verdict(v) is not SKIPPED]
     return max(vs, key=_RANK.__getitem__) if vs else HOLDS
 
@@ -144,7 +168,13 @@ class Claim:
 
 
 class Stopwatch:
-    """Times a claim: ``with Stopwatch() as w: ...; w.seconds``."""
+    """Times a claim: ``with Stopwatch() as w: ...; w.seconds``.
+
+    Attributes
+    ----------
+    seconds : float
+        Wall-clock seconds from entering the block to leaving it (0.0 inside the block).
+    """
 
     def __enter__(self):
         self._t0 = time.perf_counter()
@@ -157,7 +187,19 @@ class Stopwatch:
 
 
 def not_form15(controller) -> str:
-    """Why a claim about (15) does not apply: the members of :class:`~toolkit.controllers.base.Form15` it lacks."""
+    """Why a claim about (15) does not apply: the members of :class:`~toolkit.controllers.base.Form15` it lacks.
+
+    Parameters
+    ----------
+    controller : controller
+        The law: any object with the controller protocol (``__call__``, ``lyapunov``, ``dissipation``,
+        ``v_max``, ``omega_max``), with numbers or SymPy symbols for its gains.
+
+    Returns
+    -------
+    str
+        ``"not of the form (15): the law does not provide ..."`` with the missing members.
+    """
     from toolkit.controllers.base import Form15, missing_members
 
     return (
@@ -168,7 +210,24 @@ def not_form15(controller) -> str:
 
 
 def not_applicable(subject: str, cid: str, eq: str, why: str) -> Claim:
-    """A claim that does not apply to ``subject``, with the reason in its note."""
+    """A claim that does not apply to ``subject``, with the reason in its note.
+
+    Parameters
+    ----------
+    subject : str
+        The name the claim's id starts with.
+    cid : str
+        The claim's id within the subject (``"eq25"``).
+    eq : str
+        The paper's equation number(s), e.g. ``"(25)"``.
+    why : str
+        The reason, kept as the claim's note.
+
+    Returns
+    -------
+    Claim
+        Id ``"<subject>/<cid>"``, verdict ``not applicable``.
+    """
     return Claim(
         id=f"{subject}/{cid}",
         equation=eq,

@@ -28,7 +28,19 @@ __all__ = [
 
 
 class _Symbols:
-    """The error coordinates and references, with the assumptions the proof uses."""
+    """The error coordinates and references, with the assumptions the proof uses.
+
+    Attributes
+    ----------
+    x_e, y_e, theta_e : sympy.Symbol
+        The error coordinates (3), real (theta_e in R, not wrapped).
+    v_ref, omega_ref : sympy.Symbol
+        The reference velocities, real.
+    errors : tuple of sympy.Symbol
+        ``(x_e, y_e, theta_e)``.
+    refs : tuple of sympy.Symbol
+        ``(v_ref, omega_ref)``.
+    """
 
     def __init__(self):
         self.x_e, self.y_e = sp.symbols("x_e y_e", real=True)
@@ -88,6 +100,15 @@ def exact(expr):
 
     Gains typed as decimals (0.1, 0.5, 11.0) then enter the identities exactly; a decimal is read to 15
     significant digits, so products of decimals computed in floating point keep their intended value.
+
+    Parameters
+    ----------
+    expr : sympy expression or number
+
+    Returns
+    -------
+    sympy expression
+        ``expr`` with every Float replaced by a Rational.
     """
     expr = sp.sympify(expr)
     floats = expr.atoms(sp.Float)
@@ -100,6 +121,15 @@ def canonical(expr):
 
     Valid wherever ``t != 0`` (the caller checks ``t = 0`` apart); the symbol of ``sqrt(A)`` is positive
     where SymPy proves ``A > 0`` (the ``A = 1 + ...`` of the laws) and only nonnegative elsewhere.
+
+    Parameters
+    ----------
+    expr : sympy expression
+
+    Returns
+    -------
+    sympy expression
+        The canonical form (floats exact, ``sinc`` rewritten, roots as symbols; see :data:`ROOT_BASES`).
     """
     expr = exact(expr).replace(sp.sinc, lambda a: sp.sin(a) / a)
 
@@ -124,6 +154,13 @@ def is_identically_zero(expr, at_zero=()) -> tuple[bool, Any]:
     at_zero : iterable of symbols
         Symbols ``t`` whose value ``t = 0`` is excluded by the ``sinc`` rewrite;
         the expression is also checked with each set to 0 (``sinc(0) = 1``).
+
+    Returns
+    -------
+    ok : bool
+        True when the canonical residual (and each value at ``t = 0``) reduces to 0.
+    residual : sympy expression
+        The canonical residual (0 when ``ok``; else the generic residual, or the one at ``t = 0``).
     """
     residual = sp.expand(canonical(expr))
     if residual != 0:
@@ -140,17 +177,50 @@ def is_identically_zero(expr, at_zero=()) -> tuple[bool, Any]:
 
 
 def prove_positive(expr) -> bool:
-    """True when SymPy's assumptions decide ``expr > 0`` (after rewrites that keep the value)."""
+    """True when SymPy's assumptions decide ``expr > 0`` (after rewrites that keep the value).
+
+    Parameters
+    ----------
+    expr : sympy expression
+        The expression whose sign is asked (floats are read as the rationals they denote).
+
+    Returns
+    -------
+    bool
+        True only when decided; False when refuted or undecided.
+    """
     return _decide(expr, "is_positive")
 
 
 def prove_nonnegative(expr) -> bool:
-    """True when SymPy's assumptions decide ``expr >= 0``."""
+    """True when SymPy's assumptions decide ``expr >= 0``.
+
+    Parameters
+    ----------
+    expr : sympy expression
+        The expression whose sign is asked (floats are read as the rationals they denote).
+
+    Returns
+    -------
+    bool
+        True only when decided; False when refuted or undecided.
+    """
     return _decide(expr, "is_nonnegative")
 
 
 def prove_negative(expr) -> bool:
-    """True when SymPy's assumptions decide ``expr < 0``."""
+    """True when SymPy's assumptions decide ``expr < 0``.
+
+    Parameters
+    ----------
+    expr : sympy expression
+        The expression whose sign is asked (floats are read as the rationals they denote).
+
+    Returns
+    -------
+    bool
+        True only when decided; False when refuted or undecided.
+    """
     return _decide(expr, "is_negative")
 
 
@@ -175,7 +245,20 @@ def _decide(expr, attr) -> bool:
 
 
 def exact_controller(controller):
-    """A copy of a dataclass controller with float fields (and gain schedules) as exact rationals."""
+    """A copy of a dataclass controller with float fields (and gain schedules) as exact rationals.
+
+    Parameters
+    ----------
+    controller : controller
+        The law: any object with the controller protocol (``__call__``, ``lyapunov``, ``dissipation``,
+        ``v_max``, ``omega_max``), with numbers or SymPy symbols for its gains.
+
+    Returns
+    -------
+    controller
+        A copy (``dataclasses.replace``) with exact fields, or ``controller`` itself when it is not a dataclass
+        or refuses them.
+    """
     import dataclasses
 
     if not dataclasses.is_dataclass(controller):

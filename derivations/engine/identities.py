@@ -261,7 +261,19 @@ def sample_point(symbols, rng, refs=None):
 
 
 def evaluate(expr, point):
-    """``expr`` at ``point`` with 50 significant digits (a SymPy Float, or None where undefined)."""
+    """``expr`` at ``point`` with 50 significant digits (a SymPy Float, or None where undefined).
+
+    Parameters
+    ----------
+    expr : sympy expression
+    point : dict
+        ``{symbol: exact number}`` for every free symbol of ``expr``.
+
+    Returns
+    -------
+    sympy.Float or None
+        The value, None where ``expr`` is undefined or not finite at ``point``.
+    """
     try:
         val = sp.sympify(expr).evalf(_DPS, subs=point)
         val = sp.N(val, _DPS)
@@ -283,6 +295,19 @@ def decide_zero(expr, at_zero=(), n_points: int = 8, seed: int = 0, refs=None):
         Symbols whose value 0 is excluded by the ``sinc`` rewrite; also checked at 0.
     refs : dict, optional
         ``{symbol: scale}``: sample these in ``(-scale, scale)`` (the references in R).
+    n_points : int
+        Sampled points for the numerical route (0: none; the identity is then proved or left numeric).
+    seed : int
+        Seed of the sample.
+
+    Returns
+    -------
+    status : str
+        ``"proved"``, ``"refuted"`` or ``"numeric"``.
+    residual : sympy expression or None
+        The canonical residual (None when proved).
+    point : dict or None
+        Where ``"refuted"``: the point (and the value there, 50 digits).
     """
     expr = exact(expr)
     ok, residual = is_identically_zero(expr, at_zero)

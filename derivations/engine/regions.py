@@ -30,7 +30,19 @@ _P, _Q = sp.Symbol("p_", nonnegative=True), sp.Symbol("q_", nonnegative=True)
 
 
 def fast_sign(e, attr):
-    """SymPy's assumptions on ``e``, then on ``factor(together(e))``: no ``simplify`` (too slow here)."""
+    """SymPy's assumptions on ``e``, then on ``factor(together(e))``: no ``simplify`` (too slow here).
+
+    Parameters
+    ----------
+    e : sympy expression
+    attr : str
+        The assumption asked: ``"is_positive"``, ``"is_nonnegative"``, ``"is_negative"``, ...
+
+    Returns
+    -------
+    bool or None
+        SymPy's answer; None when undecided.
+    """
     val = getattr(e, attr)
     if val is not None:
         return val
@@ -41,7 +53,24 @@ def fast_sign(e, attr):
 
 
 class Region:
-    """The admissible references R (and a sub-domain D of it given by hypotheses), symbolic and sampled."""
+    """The admissible references R (and a sub-domain D of it given by hypotheses), symbolic and sampled.
+
+    Parameters
+    ----------
+    v_max, omega_max : number or sympy expression
+        The input limits (14) [m/s, rad/s].
+    domain : iterable of Hypothesis
+        Hypotheses on the references (:mod:`toolkit.controllers.hypotheses`) that cut D out of R.
+
+    Attributes
+    ----------
+    numeric : bool
+        True when the limits and the hypotheses are numbers: D is then also sampled.
+    cases : list of dict
+        The four sign cases ``{v_ref: +-v_max p/(1+p), omega_ref: +-omega_max q/(1+q)}``, ``p, q >= 0``.
+    grid, full_grid : (ndarray, ndarray)
+        Numeric only: ``(v_ref, omega_ref)`` samples of D and of R, shape (n,) each.
+    """
 
     def __init__(self, v_max, omega_max, domain=()):
         self.v_max, self.omega_max = exact(v_max), exact(omega_max)
@@ -136,7 +165,19 @@ class Region:
 
 
 def positive_on_D(expr, positives):
-    """Replace ``Abs(g)`` by ``g`` for each ``g`` of ``positives`` (schedules positive on D)."""
+    """Replace ``Abs(g)`` by ``g`` for each ``g`` of ``positives`` (schedules positive on D).
+
+    Parameters
+    ----------
+    expr : sympy expression
+    positives : list of sympy expression
+        Expressions (the schedules k_x, k_theta) proved or assumed positive on D.
+
+    Returns
+    -------
+    sympy expression
+        ``expr`` with each ``Abs(g)`` or ``Abs(-g)`` of a ``g`` in ``positives`` replaced by ``g``.
+    """
 
     def is_abs_of_positive(e):
         return isinstance(e, sp.Abs) and any(
@@ -183,6 +224,26 @@ def search_excess(ctrl, exprs, limits, region, extra_refs=()):
 
     Every grid point where the NumPy law exceeds a limit (at all, even by an ulp) is a candidate; the
     largest few are re-evaluated with the SymPy law at 50 digits and accepted only if they exceed it there.
+
+    Parameters
+    ----------
+    ctrl : controller
+        The law: any object with the controller protocol (``__call__``, ``lyapunov``, ``dissipation``,
+        ``v_max``, ``omega_max``), with numbers or SymPy symbols for its gains.
+    exprs : (sympy expression, sympy expression)
+        The SymPy law ``(v, omega)`` in the error coordinates and the references.
+    limits : (number, number)
+        ``(v_max, omega_max)``.
+    region : Region
+        The admissible set D (numeric).
+    extra_refs : iterable of (float, float)
+        More references ``(v_ref, omega_ref)`` to search at.
+
+    Returns
+    -------
+    dict or None
+        ``{"input", "x_e", "y_e", "theta_e", "v_ref", "omega_ref", <input>, "limit", "excess (50 digits)"}`` for
+        the verified excess, or None.
     """
     vv, ww = region.grid
     if vv.size == 0:

@@ -46,7 +46,22 @@ def sample_points(v_max: float, omega_max: float, seed: int = 0):
 
 
 def claim_backends(controller, subject: str) -> Claim:
-    """NumPy, lambdified SymPy and CasADi evaluations of the law agree to 1e-12 relative."""
+    """NumPy, lambdified SymPy and CasADi evaluations of the law agree to 1e-12 relative.
+
+    Parameters
+    ----------
+    controller : controller
+        The law: any object with the controller protocol (``__call__``, ``lyapunov``, ``dissipation``,
+        ``v_max``, ``omega_max``), with numbers or SymPy symbols for its gains.
+    subject : str
+        The name the claim's id starts with.
+
+    Returns
+    -------
+    Claim
+        Id ``"<subject>/backends"``; verdict ``holds``, ``fails`` (with the first point beyond 1e-12) or
+        ``not applicable`` (symbolic gains: the numeric subjects run the same code).
+    """
     from toolkit.controllers.base import Form15
 
     cid = f"{subject}/backends"

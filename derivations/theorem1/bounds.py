@@ -54,6 +54,11 @@ def abs_bound(e, states=None, bounded=()):
 
     A factor free of the states is kept exact, as ``Abs(factor)``. Returns ``Abs(e)`` for a
     part it cannot bound (the caller then cannot conclude).
+
+    Returns
+    -------
+    sympy expression
+        The bound, free of the states and of ``bounded`` when every part could be bounded.
     """
     states = set(SYM.errors) if states is None else set(states)
     bounded = set(bounded)
@@ -158,7 +163,19 @@ def unit_shape(val, scale, w):
 
 
 def unit_shapes(controller):
-    """``[(sigma(w), w, z, scale)]`` of the law's saturated dissipation terms: the unit shape of each."""
+    """``[(sigma(w), w, z, scale)]`` of the law's saturated dissipation terms: the unit shape of each.
+
+    Parameters
+    ----------
+    controller : controller
+        The law: any object with the controller protocol (``__call__``, ``lyapunov``, ``dissipation``,
+        ``v_max``, ``omega_max``), with numbers or SymPy symbols for its gains.
+
+    Returns
+    -------
+    list of (sympy expression, sympy.Dummy, sympy expression, sympy expression)
+        ``(sigma(w), w, z, scale)`` per saturated term; the identity terms (``z phi(z) = z^2``) are left out.
+    """
     x, y, th = SYM.errors
     out = []
     for t in controller.dissipation(x, y, th, V_REF, OMEGA_REF, ops=SYMPY):
@@ -205,9 +222,21 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
 
     Parameters
     ----------
+    controller : Form15
+        The law; a law that is not of the form (15) (:class:`~toolkit.controllers.base.Form15`) gets a
+        ``not applicable`` claim.
+    subject : str
+        The name the claim's id starts with.
     members : callable, optional
         ``members(sigma, w) -> Claim``: S-membership of a unit shape (cached); default
         :func:`derivations.theorem1.functions.membership`.
+
+    Returns
+    -------
+    Claim
+        Id ``"<subject>/eq18-14"``; verdict ``not applicable`` for a law that is not of the form (15); else ``holds``,
+        ``holds under assumptions`` (hypotheses on the references), ``checked numerically`` or ``fails`` (with a
+        counterexample).
     """
     cid = f"{subject}/eq18-14"
     if not isinstance(controller, Form15):

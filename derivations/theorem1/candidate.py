@@ -145,6 +145,11 @@ def claim_lyapunov_candidate(controller, subject: str, theta_domain: str = "real
 
     Parameters
     ----------
+    controller : controller
+        The law: any object with the controller protocol (``__call__``, ``lyapunov``, ``dissipation``,
+        ``v_max``, ``omega_max``), with numbers or SymPy symbols for its gains.
+    subject : str
+        The name the claim's id starts with.
     theta_domain : {"real", "circle"}
         ``"real"`` (Theorem 1: the error dynamics (4) evolve in R^3, theta_e is not wrapped): V must be
         positive definite and proper in (x_e, y_e, theta_e) in R^3, so ``1 - cos(theta_e)`` (a second zero
@@ -153,6 +158,11 @@ def claim_lyapunov_candidate(controller, subject: str, theta_domain: str = "real
 
     A failure carries its reason and, where one exists, a state with V <= 0 (50 digits) or the finite limit;
     what SymPy cannot decide and the probes do not refute is "checked numerically".
+
+    Returns
+    -------
+    Claim
+        Id ``"<subject>/eq19"``; verdict ``holds``, ``fails`` or ``checked numerically``.
     """
     controller = exact_controller(controller)
     real = theta_domain == "real"

@@ -46,7 +46,21 @@ def identity_note(status, what, wrong):
 
 
 def closed_loop_rates(controller):
-    """``(v, omega)`` and the error rates (4) under ``controller``, symbolically."""
+    """``(v, omega)`` and the error rates (4) under ``controller``, symbolically.
+
+    Parameters
+    ----------
+    controller : controller
+        The law: any object with the controller protocol (``__call__``, ``lyapunov``, ``dissipation``,
+        ``v_max``, ``omega_max``), with numbers or SymPy symbols for its gains.
+
+    Returns
+    -------
+    (v, omega) : (sympy expression, sympy expression)
+        The law at ``(x_e, y_e, theta_e, v_ref, omega_ref)`` of :data:`~derivations.engine.forms.SYM`.
+    rates : tuple of sympy expression
+        ``(dx_e/dt, dy_e/dt, dtheta_e/dt)`` of (4) under the law.
+    """
     x, y, th = SYM.errors
     v_r, w_r = SYM.refs
     v, w = controller(x, y, th, v_r, w_r, ops=SYMPY)

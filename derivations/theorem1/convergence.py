@@ -20,7 +20,22 @@ __all__ = ["claim_x_equation", "claim_limit_facts"]
 
 
 def claim_x_equation(controller, subject: str) -> Claim:
-    """(27): with v_ref = 0 the x_e equation is -phi_x + y_e (omega_ref + phi_theta)."""
+    """(27): with v_ref = 0 the x_e equation is -phi_x + y_e (omega_ref + phi_theta).
+
+    Parameters
+    ----------
+    controller : Form15
+        The law; a law that is not of the form (15) (:class:`~toolkit.controllers.base.Form15`) gets a
+        ``not applicable`` claim.
+    subject : str
+        The name the claim's id starts with.
+
+    Returns
+    -------
+    Claim
+        Id ``"<subject>/eq27"``; verdict ``not applicable`` for a law that is not of the form (15); else ``holds``,
+        ``checked numerically`` or ``fails``.
+    """
     controller = exact_controller(controller)
     if not is_kostic_like(controller):
         return not_applicable(subject, "eq27", "(27)", not_form15(controller))
@@ -59,6 +74,20 @@ def claim_limit_facts(controller, subject: str) -> Claim:
       only at ``y_e = 0`` when ``v_ref != 0``;
     - (23) needs ``k_x(t)`` and ``k_theta(t)`` uniformly positive (``inf_t > 0``): for constant gains this is
       (18a); for schedules it is a hypothesis on the references, checked before and during a run.
+
+    Parameters
+    ----------
+    controller : Form15
+        The law; a law that is not of the form (15) (:class:`~toolkit.controllers.base.Form15`) gets a
+        ``not applicable`` claim.
+    subject : str
+        The name the claim's id starts with.
+
+    Returns
+    -------
+    Claim
+        Id ``"<subject>/eq22-24"``; verdict ``not applicable`` for a law that is not of the form (15); else ``holds``,
+        ``holds under assumptions`` (scheduled gains) or ``fails`` (with the zero sets).
     """
     controller = exact_controller(controller)
     if not is_kostic_like(controller):

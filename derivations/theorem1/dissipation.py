@@ -23,7 +23,22 @@ __all__ = ["claim_dissipation", "claim_dissipation_sign", "claim_theta_equation"
 
 
 def claim_dissipation(controller, subject: str) -> Claim:
-    """(20): dV/dt along (4) + the controller equals the claimed sum of sector terms, exactly."""
+    """(20): dV/dt along (4) + the controller equals the claimed sum of sector terms, exactly.
+
+    Parameters
+    ----------
+    controller : controller
+        The law: any object with the controller protocol (``__call__``, ``lyapunov``, ``dissipation``,
+        ``v_max``, ``omega_max``), with numbers or SymPy symbols for its gains.
+    subject : str
+        The name the claim's id starts with.
+
+    Returns
+    -------
+    Claim
+        Id ``"<subject>/eq20"``; verdict ``holds``, ``fails`` (with the residual or the state where the law is
+        undefined) or ``checked numerically``.
+    """
     law, controller = controller, exact_controller(controller)
     with Stopwatch() as w:
         x, y, th = SYM.errors
@@ -63,6 +78,25 @@ def claim_dissipation_sign(controller, subject: str, proved_families=None, membe
     fails whatever the hypothesis says. ``z phi(z) >= 0``: ``phi = r sigma`` with ``sigma`` in S,
     decided for the expression of ``sigma`` (``proved_families`` is ignored: names prove nothing),
     and ``r > 0`` proved on R or stated as the hypothesis on the references.
+
+    Parameters
+    ----------
+    controller : controller
+        The law: any object with the controller protocol (``__call__``, ``lyapunov``, ``dissipation``,
+        ``v_max``, ``omega_max``), with numbers or SymPy symbols for its gains.
+    subject : str
+        The name the claim's id starts with.
+    proved_families : optional
+        Ignored (names prove nothing); kept for callers.
+    members : callable, optional
+        ``members(sigma, w, name=...) -> Claim``: S-membership of a unit shape; default
+        :func:`~derivations.theorem1.functions.membership`.
+
+    Returns
+    -------
+    Claim
+        Id ``"<subject>/eq20-sign"``; verdict ``holds``, ``holds under assumptions``, ``checked numerically`` or
+        ``fails`` (with the failed terms).
     """
     from toolkit.controllers.hypotheses import as_relation, tex
     from toolkit.errors import ParameterError
@@ -168,7 +202,22 @@ def _weight_under_hypothesis(weight, term, region, hyps, as_relation, ParameterE
 
 
 def claim_theta_equation(controller, subject: str) -> Claim:
-    """(25): the closed-loop theta_e equation, and whether it depends on omega_ref."""
+    """(25): the closed-loop theta_e equation, and whether it depends on omega_ref.
+
+    Parameters
+    ----------
+    controller : Form15
+        The law; a law that is not of the form (15) (:class:`~toolkit.controllers.base.Form15`) gets a
+        ``not applicable`` claim.
+    subject : str
+        The name the claim's id starts with.
+
+    Returns
+    -------
+    Claim
+        Id ``"<subject>/eq25"``; verdict ``not applicable`` for a law that is not of the form (15); else ``holds``,
+        ``holds under assumptions`` (the rate depends on omega_ref), ``checked numerically`` or ``fails``.
+    """
     law, controller = controller, exact_controller(controller)
     if not is_kostic_like(controller):
         return not_applicable(subject, "eq25", "(25)", not_form15(controller))

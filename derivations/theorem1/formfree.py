@@ -61,8 +61,19 @@ def claim_input_bounds_free(controller, subject: str, domain, members=None) -> C
 
     Parameters
     ----------
+    controller : controller
+        The law: any object with the controller protocol (``__call__``, ``lyapunov``, ``dissipation``,
+        ``v_max``, ``omega_max``), with numbers or SymPy symbols for its gains.
+    subject : str
+        The name the claim's id starts with.
     domain : tuple of Hypothesis
         The law's hypotheses on the references (reduced by :mod:`toolkit.controllers.hypotheses`).
+
+    Returns
+    -------
+    Claim
+        Id ``"<subject>/eq14"``; verdict ``holds``, ``holds under assumptions`` (the law's hypotheses), ``checked
+        numerically`` or ``fails`` (with a verified excess).
     """
     if members is None:
         members = membership
@@ -287,7 +298,24 @@ def _equilibrium_probe(ctrl, rates_num, region):
 
 
 def claim_zero_set(controller, subject: str, domain=()) -> Claim:
-    """(22)-(24) for a law of any form: the largest invariant set in {dV/dt = 0} is the origin."""
+    """(22)-(24) for a law of any form: the largest invariant set in {dV/dt = 0} is the origin.
+
+    Parameters
+    ----------
+    controller : controller
+        The law: any object with the controller protocol (``__call__``, ``lyapunov``, ``dissipation``,
+        ``v_max``, ``omega_max``), with numbers or SymPy symbols for its gains.
+    subject : str
+        The name the claim's id starts with.
+    domain : tuple of Hypothesis
+        The law's hypotheses on the references (D).
+
+    Returns
+    -------
+    Claim
+        Id ``"<subject>/zero-set"``; verdict ``holds under assumptions`` (the cases of frozen references), ``checked
+        numerically`` or ``fails`` (with an equilibrium or invariant set).
+    """
     ctrl = exact_controller(controller)
     cid = f"{subject}/zero-set"
     with Stopwatch() as w:
@@ -368,6 +396,22 @@ def claim_hypothesis_set(controller, subject: str):
 
     Returns ``(claim, domain)``: the claim fails when the set is empty, of measure zero in R, or restricts
     the state (Theorem 1 is global); ``domain`` is the tuple of hypotheses that define D (used by (14)).
+
+    Parameters
+    ----------
+    controller : controller
+        The law: any object with the controller protocol (``__call__``, ``lyapunov``, ``dissipation``,
+        ``v_max``, ``omega_max``), with numbers or SymPy symbols for its gains.
+    subject : str
+        The name the claim's id starts with.
+
+    Returns
+    -------
+    claim : Claim
+        Id ``"<subject>/hypotheses"``; verdict ``holds``, ``holds under assumptions``, ``checked numerically`` or
+        ``fails``.
+    domain : tuple of Hypothesis
+        The hypotheses that define D.
     """
     from toolkit.controllers.base import Form15
     from toolkit.controllers.hypotheses import law_hypotheses, reduce_hypotheses, theorem1_hypotheses

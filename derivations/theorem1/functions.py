@@ -29,7 +29,13 @@ __all__ = [
 
 
 def claim_sinc_integral() -> Claim:
-    """(16): sin(t)/t is the integral of cos(s t) over s in [0, 1]."""
+    """(16): sin(t)/t is the integral of cos(s t) over s in [0, 1].
+
+    Returns
+    -------
+    Claim
+        Id ``"eq16"``; verdict ``holds`` or ``fails``.
+    """
     with Stopwatch() as w:
         t, s = sp.Symbol("theta_e", real=True), sp.Symbol("s", real=True)
         integral = sp.integrate(sp.cos(s * t), (s, 0, 1))
@@ -59,7 +65,13 @@ def claim_sinc_integral() -> Claim:
 
 
 def claim_sinc_limit() -> Claim:
-    """(17): lim sin(t)/t = 1, and every backend's sinc(0) is exactly 1."""
+    """(17): lim sin(t)/t = 1, and every backend's sinc(0) is exactly 1.
+
+    Returns
+    -------
+    Claim
+        A claim about the model (no subject); verdict ``holds`` or ``fails``.
+    """
     import casadi as ca
 
     with Stopwatch() as w:
@@ -155,6 +167,25 @@ def membership(sigma, z=None, name: str = "sigma", equation: str = "(9)", claim_
     uniformly continuous). A condition SymPy cannot decide is checked on a dense sample
     (:func:`toolkit.model.shaping.check_saturation`): no counterexample gives ``checked numerically``, one gives
     ``fails`` with the point. Results are cached per expression.
+
+    Parameters
+    ----------
+    sigma : sympy expression
+        The unit shape ``sigma(z)``.
+    z : sympy.Symbol, optional
+        Its variable (default: the only free symbol of ``sigma``).
+    name : str
+        The shape's label in the claim's title.
+    equation : str
+        The equation number(s) the claim states.
+    claim_id : str, optional
+        The claim's id (default ``"S/<name>"``).
+
+    Returns
+    -------
+    Claim
+        Verdict ``holds`` (proved), ``checked numerically`` (a sampled condition, no counterexample) or ``fails``
+        (with the point).
     """
     z = _Z if z is None else z
     sigma = sp.sympify(sigma).xreplace({z: _Z})
@@ -494,7 +525,19 @@ def _sample_membership(sigma, z):
 
 
 def claim_saturation_in_S(family: Saturation) -> Claim:
-    """A saturation family r sigma(z) is in S_{r,k} (9), decided for its expression (SymPy backend)."""
+    """A saturation family r sigma(z) is in S_{r,k} (9), decided for its expression (SymPy backend).
+
+    Parameters
+    ----------
+    family : Saturation
+        A saturation family of :mod:`toolkit.model.shaping` (``TANH``, ``RATIONAL``, or a user's).
+
+    Returns
+    -------
+    Claim
+        The membership claim of its unit shape (:func:`membership`), with the family's equation id for the
+        built-in ones (``eq10a``, ``eq10b``).
+    """
     z = _Z
     sigma = family.sigma(z, SYMPY)
     eq = family.equation.strip("()")
@@ -504,7 +547,13 @@ def claim_saturation_in_S(family: Saturation) -> Claim:
 
 
 def claim_penalty_in_P() -> Claim:
-    """(12) is in P_gamma (11): values and slopes at the joins, monotone, range [0, 1]."""
+    """(12) is in P_gamma (11): values and slopes at the joins, monotone, range [0, 1].
+
+    Returns
+    -------
+    Claim
+        A claim about the model (no subject); verdict ``holds`` or ``fails``.
+    """
     with Stopwatch() as w:
         x = sp.Symbol("x", real=True)
         g = sp.Symbol("gamma", positive=True)

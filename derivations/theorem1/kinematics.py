@@ -13,7 +13,13 @@ __all__ = ["claim_error_dynamics", "claim_skew_property", "CLAIMS"]
 
 
 def claim_error_dynamics() -> Claim:
-    """(4) follows from (1) and (3): differentiate (3) along two unicycles and compare."""
+    """(4) follows from (1) and (3): differentiate (3) along two unicycles and compare.
+
+    Returns
+    -------
+    Claim
+        Id ``"eq4"``; verdict ``holds`` or ``fails`` (with the residual).
+    """
     with Stopwatch() as w:
         t = sp.Symbol("t", real=True)
         v, omega, v_r, omega_r = sp.symbols("v omega v_ref omega_ref", real=True)
@@ -52,7 +58,13 @@ def claim_error_dynamics() -> Claim:
 
 
 def claim_skew_property() -> Claim:
-    """(5): x^T S x = 0 for the S of (4b)."""
+    """(5): x^T S x = 0 for the S of (4b).
+
+    Returns
+    -------
+    Claim
+        Id ``"eq5"``; verdict ``holds`` or ``fails``.
+    """
     with Stopwatch() as w:
         a, b = sp.symbols("a b", real=True)
         S = sp.Matrix([[0, -1], [1, 0]])

@@ -99,7 +99,21 @@ class LawVerdict:
 
 
 def overall(claims, subject: str, shape_ids=()) -> LawVerdict:
-    """The verdict on ``subject`` from its claims (and the S-membership claims ``shape_ids`` it uses)."""
+    """The verdict on ``subject`` from its claims (and the S-membership claims ``shape_ids`` it uses).
+
+    Parameters
+    ----------
+    claims : iterable of Claim
+        Every claim (those of other subjects are ignored).
+    subject : str
+    shape_ids : iterable of str
+        Ids of the S-membership claims the subject's dissipation terms use.
+
+    Returns
+    -------
+    LawVerdict
+        ``established``, ``not established`` (with what is missing) or ``refuted`` (with the failed claims).
+    """
     own = {c.id.split("/", 1)[1]: c for c in claims if c.subject == subject and "/" in c.id}
     shapes = [c for c in claims if c.id in set(shape_ids)]
     failed = [c.id for c in shapes if c.verdict == FAILS]

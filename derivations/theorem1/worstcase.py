@@ -21,7 +21,24 @@ __all__ = ["claim_worst_case"]
 
 
 def claim_worst_case(controller, subject: str, points=None) -> Claim:
-    """Numerical evidence for (14): maximise |v|, |omega| over the states with Ipopt at admissible references."""
+    """Numerical evidence for (14): maximise |v|, |omega| over the states with Ipopt at admissible references.
+
+    Parameters
+    ----------
+    controller : Form15
+        The law; a law that is not of the form (15) (:class:`~toolkit.controllers.base.Form15`) gets a
+        ``not applicable`` claim.
+    subject : str
+        The name the claim's id starts with.
+    points : list of (float, float), optional
+        References ``(v_ref, omega_ref)`` to search at (default: five points of R); those outside D are dropped.
+
+    Returns
+    -------
+    Claim
+        Id ``"<subject>/worst-case"``; verdict ``checked numerically`` (no excess found; evidence, never proof),
+        ``fails`` or ``not applicable`` (symbolic gains).
+    """
     cid = f"{subject}/worst-case"
     if not isinstance(controller, Form15):
         return not_applicable(
