@@ -3,7 +3,7 @@
 :func:`decide_zero` returns one of three statuses:
 
 - ``"proved"``: a canonical form of the residual expands to 0. The forms tried, in order: the fast one of
-  :func:`derivations.claims.is_identically_zero` (roots as positive symbols, ``sinc(t) = sin(t)/t``);
+  :func:`derivations.engine.forms.is_identically_zero` (roots as positive symbols, ``sinc(t) = sin(t)/t``);
   the same with each root symbol ``R`` reduced modulo ``R^2 = A`` (rationalised roots); trigonometric
   arguments ``q t`` brought to one angle ``t/d`` and expanded (``sin(2u) = 2 sin u cos u``), with
   ``cos^2 = 1 - sin^2`` (half angles, products, rotated norms); hyperbolic functions as powers of one
@@ -23,7 +23,7 @@ import random
 import mpmath
 import sympy as sp
 
-from .claims import ROOT_BASES, SYM, canonical, exact, is_identically_zero
+from .forms import ROOT_BASES, SYM, canonical, exact, is_identically_zero
 
 __all__ = ["decide_zero", "trig_canonical", "exp_canonical", "reduce_roots", "evaluate", "sample_point"]
 
@@ -32,7 +32,7 @@ _TOL = sp.Float("1e-40", _DPS)
 
 
 def _root_relations():
-    """``{R: A1}`` for the root symbols of :func:`derivations.claims.canonical` (``R = sqrt(A1)``)."""
+    """``{R: A1}`` for the root symbols of :func:`derivations.engine.forms.canonical` (``R = sqrt(A1)``)."""
     return ROOT_BASES
 
 
@@ -261,7 +261,19 @@ def sample_point(symbols, rng, refs=None):
 
 
 def evaluate(expr, point):
-    """``expr`` at ``point`` with 50 significant digits (a SymPy Float, or None where undefined)."""
+    """``expr`` at ``point`` with 50 significant digits (a SymPy Float, or None where undefined).
+
+    Parameters
+    ----------
+    expr : sympy expression
+    point : dict
+        ``{symbol: exact number}`` for every free symbol of ``expr``.
+
+    Returns
+    -------
+    sympy.Float or None
+        The value, None where ``expr`` is undefined or not finite at ``point``.
+    """
     try:
         val = sp.sympify(expr).evalf(_DPS, subs=point)
         val = sp.N(val, _DPS)
@@ -283,6 +295,19 @@ def decide_zero(expr, at_zero=(), n_points: int = 8, seed: int = 0, refs=None):
         Symbols whose value 0 is excluded by the ``sinc`` rewrite; also checked at 0.
     refs : dict, optional
         ``{symbol: scale}``: sample these in ``(-scale, scale)`` (the references in R).
+    n_points : int
+        Sampled points for the numerical route (0: none; the identity is then proved or left numeric).
+    seed : int
+        Seed of the sample.
+
+    Returns
+    -------
+    status : str
+        ``"proved"``, ``"refuted"`` or ``"numeric"``.
+    residual : sympy expression or None
+        The canonical residual (None when proved).
+    point : dict or None
+        Where ``"refuted"``: the point (and the value there, 50 digits).
     """
     expr = exact(expr)
     ok, residual = is_identically_zero(expr, at_zero)
