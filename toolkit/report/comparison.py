@@ -20,7 +20,7 @@ def comparison_markdown(results: dict, verdicts, baseline_claims, disturbances: 
         :func:`toolkit.analysis.compare.run_all`'s ``{name: (rows, traces)}``; only the rows are read.
     verdicts : list of tuple of str
         ``(claim, verdict, numbers)`` per claimed advantage, as :func:`toolkit.analysis.compare.verdicts` gives.
-    baseline_claims : sequence of derivations.claims.Claim
+    baseline_claims : sequence of derivations.engine.claim.Claim
         The baselines' Lyapunov claims, checked symbolically.
     disturbances : str
         The disturbances of experiment 2 in words (camera noise, actuator lag, deadband).
@@ -151,7 +151,7 @@ def comparison_markdown(results: dict, verdicts, baseline_claims, disturbances: 
         "",
         "## The baselines' own Lyapunov claims, checked symbolically",
         "",
-        "The same derivation machinery as for (15) (`derivations/lyapunov.py`), applied to each baseline's code.",
+        "The same derivation machinery as for (15) (`derivations/theorem1/`), applied to each baseline's code.",
         "",
         "| claim | equation | verdict | hypotheses | note |",
         "|---|---|---|---|---|",

@@ -116,7 +116,7 @@ def experiments_summary(sc1, res1, d1, sc2, res2, d2, claims) -> str:
     ----------
     sc1, sc2, res1, res2, d1, d2
         As for :func:`experiments_reproduced`.
-    claims : sequence of derivations.claims.Claim
+    claims : sequence of derivations.engine.claim.Claim
         The derivations' claims, counted by verdict.
 
     Returns
