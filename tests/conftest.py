@@ -41,8 +41,8 @@ MEMO_CACHES = (
     ("toolkit.controllers.hypotheses", "_FUNCS"),
     ("toolkit.verify.sampling", "_jacobian_function"),
     ("toolkit.verify.sampling", "_mapped"),
-    ("toolkit.fleet.compiled", "_CACHE"),
-    ("toolkit.fleet.kernel", "_CAMPAIGNS"),
+    ("toolkit.fleet.tracking.compiled", "_CACHE"),
+    ("toolkit.fleet.backends", "_CAMPAIGNS"),
     ("toolkit.paths.profiles.nlp", "_CACHE"),
 )
 

@@ -8,8 +8,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from toolkit.errors import ParameterError
-from toolkit.fleet.actuation import Actuator, MotorActuator, deadband
-from toolkit.fleet.harness import track
+from toolkit.fleet import track
+from toolkit.fleet.stages.actuation import Actuator, MotorActuator, deadband
 
 
 def open_loop(v_cmd, w_cmd, K, T, actuator):

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from matplotlib.patches import Circle
 
-from toolkit.fleet.harness import simulate
+from toolkit.fleet import simulate
 from toolkit.report.animation import fleet_animation
 from toolkit.scenarios.schema import load_scenario
 

@@ -110,7 +110,7 @@ def test_a_user_law_hypothesis_is_checked_before_and_during_a_run_without_editin
 
     from toolkit.controllers import DissipationTerm, Kanayama1990
     from toolkit.controllers.hypotheses import V_REF
-    from toolkit.fleet.assumptions import OnlineCheck
+    from toolkit.fleet.online import OnlineCheck
 
     class Mine(Kanayama1990):  # declares v_ref >= 0 as a SymPy relation
         def dissipation(self, *a, **k):
@@ -133,7 +133,7 @@ def test_a_user_law_hypothesis_is_checked_before_and_during_a_run_without_editin
 
 
 def test_online_and_pre_run_checks_flag_the_same_hypotheses_on_the_same_samples():
-    from toolkit.fleet.assumptions import OnlineCheck
+    from toolkit.fleet.online import OnlineCheck
 
     rng = np.random.default_rng(3)
     ctrl = Kostic2009.paper_experiment()

@@ -20,7 +20,7 @@ def test_profile_benchmark_solvers_agree():
 
 
 def test_random_fleet_and_summary_recording():
-    from toolkit.fleet.harness import simulate
+    from toolkit.fleet import simulate
 
     res = simulate(bench.random_fleet(80, duration=2.0, record="summary"))
     assert res.stats["steps"] == 50 and res.x.shape == (2, 80)

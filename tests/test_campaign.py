@@ -125,7 +125,7 @@ def _simulate_raw(raw, pose=None):
     """A run simulated from its raw scenario mapping alone, outside the campaign machinery."""
     from dataclasses import replace
 
-    from toolkit.fleet import harness as fleet
+    from toolkit import fleet
     from toolkit.scenarios.schema import scenario_from_dict
 
     setup = scenario_from_dict(raw).setup()
@@ -180,7 +180,7 @@ def test_runs_without_sensing_keep_their_scenario_and_auto_engine():
 
 
 def test_random_fleets_run_fleet_k_in_every_combination():
-    from toolkit.fleet.fleetgen import random_fleet
+    from toolkit.scenarios.fleetgen import random_fleet
 
     d = {
         "name": "rf",

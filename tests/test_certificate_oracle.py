@@ -32,8 +32,8 @@ from hypothesis import strategies as st
 from scipy.optimize import brentq
 from scipy.spatial import cKDTree
 
-from toolkit.fleet import planned as planned_mod
-from toolkit.fleet import zones as zones_mod
+from toolkit.fleet.planning import planned as planned_mod
+from toolkit.fleet.planning import zones as zones_mod
 from toolkit.scenarios.schema import scenario_from_dict
 from toolkit.verify import dryrun as dryrun_mod
 from toolkit.verify import safety as safety_mod

@@ -61,7 +61,7 @@ def test_check_certifies_the_planned_crossroad_and_prints_json(tmp_path, capsys)
 
 @pytest.mark.slow
 def test_simulate_exits_1_after_a_coordinated_collision_and_writes_everything(tmp_path, capsys):
-    from toolkit.fleet.fleetgen import random_fleet
+    from toolkit.scenarios.fleetgen import random_fleet
 
     f = tmp_path / "fleet.yaml"
     f.write_text(yaml.safe_dump(random_fleet(2)))  # a fleet where the paper's feedback coordination collides

@@ -1,4 +1,4 @@
-"""The collision stage (toolkit/fleet/collisions.py) against closed forms on straight lines.
+"""The collision stage (toolkit/fleet/stages/collisions.py) against closed forms on straight lines.
 
 Two robots on straight lines at constant speeds have ``|p_i(t) - p_j(t)|^2 = a t^2 + 2 b t + c``
 exactly, so the entry time into contact solves ``a t^2 + 2 b t + c = D^2`` and the smallest distance
@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from toolkit.fleet.collisions import ArcCollisions, min_distance_between_samples
+from toolkit.fleet.stages.collisions import ArcCollisions, min_distance_between_samples
 from toolkit.model.unicycle import zoh_step
 
 D, T = 0.07, 0.04
@@ -203,7 +203,7 @@ def test_no_pairs_leave_the_memory_as_it_started():
 
 
 def test_a_collision_as_data():
-    from toolkit.fleet.collisions import Collision
+    from toolkit.fleet.stages.collisions import Collision
 
     c = Collision(("a", "b"), 1.23456789, 0.0012345678912)
     assert c.to_dict() == {"robots": ["a", "b"], "time": 1.234568, "depth": 0.001234568}

@@ -7,8 +7,8 @@ import pytest
 
 from toolkit import Kostic2009
 from toolkit.bench.suite import _one_robot_refs
-from toolkit.fleet.compiled import CompiledLoop
-from toolkit.fleet.harness import track
+from toolkit.fleet import track
+from toolkit.fleet.tracking.compiled import CompiledLoop
 
 
 @pytest.fixture(scope="module")
@@ -49,7 +49,7 @@ def test_missing_compiler_falls_back(tmp_path, refs):
 
 
 def test_summary_loop_equals_the_recorded_harness(refs):
-    from toolkit.fleet.batched import track_summary
+    from toolkit.fleet import track_summary
 
     ctrl = Kostic2009.paper_experiment()
     _, R = refs

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from toolkit.fleet.coordination import (
+from toolkit.fleet.stages.coordination import (
     NeighbourList,
     RulePriorities,
     coordination_penalty,
@@ -175,7 +175,7 @@ def test_two_finished_robots_are_not_ranked_and_do_not_raise():
 # ---------------------------------------------------------------- 22.6: lane rules and the Verlet list, pinned
 def _decide(xj, yj, thj, rem_i=0.5, rem_j=1.0):
     """Robot 0 at the origin heading east, robot 1 at (xj, yj) heading thj: (lower robot, rule)."""
-    from toolkit.fleet.coordination import RulePriorities
+    from toolkit.fleet.stages.coordination import RulePriorities
 
     rules = RulePriorities(("a", "b"), lane_width=0.07)
     i, j = np.array([0]), np.array([1])
@@ -248,7 +248,7 @@ def test_the_verlet_list_rebuilds_and_always_equals_the_brute_force_pairs():
 
 def test_the_compiled_grid_and_the_tree_give_one_sorted_list():
     """``update(x, y, find_pairs)`` (the kernel's grid) and the kd-tree: the same pairs, sorted by (i, j), as intp."""
-    from toolkit.fleet.kernel_grid import grid_pairs
+    from toolkit.fleet.kernel.grid import grid_pairs
 
     rng = np.random.default_rng(11)
     n, reach, skin = 150, 0.08, 0.04
@@ -265,7 +265,7 @@ def test_the_compiled_grid_and_the_tree_give_one_sorted_list():
 def test_robots_abreast_on_one_lane_are_a_tie_whatever_their_order():
     # a and b side by side (b 5 cm to a's left, both heading east): neither is ahead, so the tie-break decides,
     # and the same robot (b, last in the tie-break) yields whichever of the two is called i.
-    from toolkit.fleet.coordination import RulePriorities
+    from toolkit.fleet.stages.coordination import RulePriorities
 
     def decide(order):
         i, j = order
@@ -287,7 +287,7 @@ def test_robots_abreast_on_one_lane_are_a_tie_whatever_their_order():
 
 def test_sorted_membership_is_isin():
     """The binary-search membership the rules use every step equals np.isin on random sorted key sets."""
-    from toolkit.fleet.coordination import _member
+    from toolkit.fleet.stages.coordination import _member
 
     rng = np.random.default_rng(7)
     for size in (0, 1, 5, 40):
@@ -555,7 +555,7 @@ def test_a_robot_heading_straight_at_the_other_from_its_right_goes_first():
 
 @pytest.mark.parametrize("which", [0, 1])
 def test_a_robot_exactly_at_the_finished_tolerance_is_finished(which):
-    from toolkit.fleet.coordination import FINISHED_TOLERANCE
+    from toolkit.fleet.stages.coordination import FINISHED_TOLERANCE
 
     r = rules()
     x, y, th = np.array([0.0, 0.12]), np.array([0.0, 0.0]), np.array([0.0, 0.0])

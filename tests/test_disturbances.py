@@ -5,10 +5,11 @@ import pytest
 
 from toolkit import Kostic2009
 from toolkit.errors import ParameterError
-from toolkit.fleet.actuation import MotorActuator
-from toolkit.fleet.disturbances import Disturbances, track_disturbed
-from toolkit.fleet.harness import track
-from toolkit.fleet.sensing import CameraSensor
+from toolkit.fleet import track
+from toolkit.fleet.stages.actuation import MotorActuator
+from toolkit.fleet.stages.disturbances import Disturbances
+from toolkit.fleet.stages.sensing import CameraSensor
+from toolkit.fleet.tracking.precomputed import track_disturbed
 
 
 def straight_refs(K=300, n=3, v=0.05, T=0.04):

@@ -7,8 +7,8 @@ from hypothesis import strategies as st
 
 from toolkit.bench.suite import random_fleet
 from toolkit.controllers.base import ComplementGain, ConstantGain
-from toolkit.controllers.fused import fused_law
 from toolkit.controllers.kostic2009 import Kostic2009
+from toolkit.fleet.loop.fused import fused_law
 from toolkit.model.ops import _np_sinc
 from toolkit.model.unicycle import tracking_error, wrap_angle, zoh_step
 

@@ -7,10 +7,10 @@ import pytest
 
 from toolkit import Kostic2009, Line, Path, ProfileLimits, plan_profile
 from toolkit.errors import ParameterError
-from toolkit.fleet.faults import Fault, FaultSchedule, fault_consequences
-from toolkit.fleet.harness import FleetSetup, simulate
+from toolkit.fleet import FleetSetup, simulate
 from toolkit.fleet.references import FleetReferences, RobotReference
-from toolkit.fleet.sensing import CameraSensor
+from toolkit.fleet.stages.faults import Fault, FaultSchedule, fault_consequences
+from toolkit.fleet.stages.sensing import CameraSensor
 
 T = 0.04
 
@@ -151,7 +151,7 @@ def test_the_stop_prediction_of_a_planned_fleet_uses_the_planned_timing():
     import copy
     from pathlib import Path as FsPath
 
-    from toolkit.fleet.faults import scenario_consequences
+    from toolkit.fleet.stages.faults import scenario_consequences
     from toolkit.scenarios.schema import scenario_from_dict
     from toolkit.verify.safety import analyse
     from toolkit.yamlio import loads

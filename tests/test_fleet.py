@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from toolkit import Kostic2009, Line, Path, ProfileLimits, plan_profile
-from toolkit.fleet.harness import FleetSetup, min_distance_between_samples, simulate, track
+from toolkit.fleet import FleetSetup, simulate, track
 from toolkit.fleet.references import FleetReferences, RobotReference
+from toolkit.fleet.stages.collisions import min_distance_between_samples
 from toolkit.model.unicycle import zoh_step
 from toolkit.scenarios.schema import load_scenario
 
@@ -186,7 +187,7 @@ def test_exp2_waits_are_short(exp2):
 
 
 def test_online_check_finds_the_first_violation_across_blocks():
-    from toolkit.fleet.assumptions import OnlineCheck as _OnlineCheck
+    from toolkit.fleet.online import OnlineCheck as _OnlineCheck
 
     ctrl = Kostic2009.paper_experiment()
     chk = _OnlineCheck(ctrl, 2, 0.04, a_ref_max=1.0)
@@ -226,7 +227,7 @@ def test_theta_ref_follows_the_clock_through_turns_on_the_spot():
 
 def test_waiting_for_good_on_a_tree_equals_the_dense_test():
     """Deadlock detection of large fleets (candidates from a tree) keeps the dense ``hypot < reach`` test's answer."""
-    from toolkit.fleet.harness import _waiting_for_good
+    from toolkit.fleet.simulation import _waiting_for_good
 
     rng = np.random.default_rng(3)
     n, reach = 3000, 0.25

@@ -5,7 +5,7 @@ import pytest
 
 from toolkit.bench.coordination import analysis_timing, format_rows, run_pair, summarise
 from toolkit.fleet.assumptions import check_desired_references
-from toolkit.fleet.fleetgen import DEPOT_CLEARANCE, random_fleet
+from toolkit.scenarios.fleetgen import DEPOT_CLEARANCE, random_fleet
 from toolkit.scenarios.schema import load_scenario, scenario_from_dict
 
 
@@ -56,20 +56,20 @@ def test_measurement_on_a_few_fleets_and_the_crossroad():
 
 # ---------------------------------------------------------------- conflicts, turns and faults (issue 21.2)
 def _hard(seed, **kw):
-    from toolkit.fleet.fleetgen import random_fleet
+    from toolkit.scenarios.fleetgen import random_fleet
 
     return random_fleet(seed, robots=(4, 8), method="planned", conflicts=True, turns=True, faults=True, **kw)
 
 
 def test_the_options_leave_the_rule_abiding_fleet_alone():
-    from toolkit.fleet.fleetgen import random_fleet
+    from toolkit.scenarios.fleetgen import random_fleet
 
     assert random_fleet(3) == random_fleet(3, conflicts=False, turns=False, faults=False)
     assert _hard(3) == _hard(3)  # seeded
 
 
 def test_conflicts_turns_and_faults_are_generated():
-    from toolkit.fleet.fleetgen import _headon_pair
+    from toolkit.scenarios.fleetgen import _headon_pair
 
     fleets = [_hard(k) for k in range(12)]
     segs = [s for d in fleets for r in d["robots"] for s in r["path"]["segments"]]
@@ -95,7 +95,7 @@ def test_conflicts_turns_and_faults_are_generated():
 @pytest.mark.slow
 @pytest.mark.parametrize("seed", [0, 4, 7])
 def test_planned_mode_on_hard_fleets_never_collides_and_every_deadlock_is_predicted(seed):
-    from toolkit.fleet.harness import simulate
+    from toolkit.fleet import simulate
     from toolkit.scenarios.schema import scenario_from_dict
     from toolkit.verify.safety import analyse, voided_hypotheses
 

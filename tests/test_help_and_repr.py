@@ -39,7 +39,7 @@ def test_profile_help_states_units_defaults_and_formats():
 def test_reprs_are_short_and_markdown_views_exist():
     from toolkit import Arc, Line, Path, ProfileLimits, plan_profile
     from toolkit.cli.scenario import _check
-    from toolkit.fleet.harness import simulate
+    from toolkit.fleet import simulate
     from toolkit.scenarios.schema import load_scenario
 
     prof = plan_profile(

@@ -9,7 +9,7 @@ import pytest
 from toolkit import Arc, Kostic2009, Line, Path, ProfileLimits, plan_profile
 from toolkit.analysis.interop import error_system, linearize_closed_loop, local_modes, tracking_system
 from toolkit.controllers import Jiang1997, Kanayama1990
-from toolkit.fleet.harness import track
+from toolkit.fleet import track
 from toolkit.fleet.references import RobotReference
 
 

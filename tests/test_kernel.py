@@ -16,12 +16,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from toolkit.fleet import kernel
-from toolkit.fleet.actuation import MotorActuator
-from toolkit.fleet.faults import Fault, FaultSchedule
-from toolkit.fleet.fleetgen import random_fleet
-from toolkit.fleet.harness import simulate
-from toolkit.fleet.sensing import CameraSensor, PerfectSensor
+from toolkit.fleet import kernel, simulate
+from toolkit.fleet.stages.actuation import MotorActuator
+from toolkit.fleet.stages.faults import Fault, FaultSchedule
+from toolkit.fleet.stages.sensing import CameraSensor, PerfectSensor
+from toolkit.scenarios.fleetgen import random_fleet
 from toolkit.scenarios.schema import builtin_names, load_scenario, scenario_from_dict
 
 POSE_TOL = 1e-12
@@ -81,7 +80,7 @@ def test_kernel_agrees_on_every_builtin_scenario(compiled, name):
 
 
 def kernel_loop(setup):
-    from toolkit.fleet.harness import build_loop
+    from toolkit.fleet import build_loop
 
     return build_loop(setup)[0]
 
@@ -140,8 +139,8 @@ _NP = {"sin": np.sin, "cos": np.cos, "tanh": np.tanh}
 
 @pytest.fixture(scope="module")
 def kernel_functions():
-    """The kernel's sin, cos and tanh (toolkit.fleet.kernel_trig) as NumPy ufuncs: the same bits as in the kernel."""
-    from toolkit.fleet.kernel_trig import numpy_ufuncs
+    """The kernel's sin, cos and tanh (toolkit.fleet.kernel.trig) as NumPy ufuncs: the same bits as in the kernel."""
+    from toolkit.fleet.kernel.trig import numpy_ufuncs
 
     return numpy_ufuncs()
 
@@ -191,7 +190,7 @@ def _digest(res):
 
 _CHILD = """
 import hashlib, numpy as np
-from toolkit.fleet.harness import simulate
+from toolkit.fleet import simulate
 from toolkit.scenarios.schema import load_scenario
 r = simulate(load_scenario("crossroad6").setup(), backend="kernel")
 h = hashlib.sha256()
@@ -211,7 +210,7 @@ def test_kernel_is_bit_identical_run_to_run_and_process_to_process(compiled):
 
 
 def test_batched_runs_equal_single_runs_for_any_thread_count(compiled):
-    from toolkit.fleet.batched import simulate_many
+    from toolkit.fleet import simulate_many
 
     setup = replace(load_scenario("paper-exp2").setup(), sensor=CameraSensor(0.003, 0.0, 0, seed=0), duration=30.0)
     rng = np.random.default_rng(4)
@@ -259,7 +258,7 @@ def test_bad_backend_is_one_line_naming_the_field():
 
 def test_online_check_in_blocks_equals_sample_by_sample():
     from toolkit.controllers import Kostic2009
-    from toolkit.fleet.assumptions import OnlineCheck
+    from toolkit.fleet.online import OnlineCheck
 
     rng = np.random.default_rng(0)
     m, n, T = 300, 5, 0.04
@@ -299,7 +298,7 @@ def test_online_check_at_block_maxima_equals_the_full_evaluation():
     """The bounds and levels (18b), (18c) are checked at each robot's block maxima first: same first violations."""
     from toolkit.controllers import Kostic2009
     from toolkit.controllers.base import ConstantGain
-    from toolkit.fleet.assumptions import OnlineCheck
+    from toolkit.fleet.online import OnlineCheck
 
     rng = np.random.default_rng(3)
     m, n, T = 500, 7, 0.04
@@ -353,9 +352,9 @@ def test_compiled_chunk_reductions_equal_the_sample_by_sample_check(compiled):
     """
     from toolkit.controllers import Kostic2009
     from toolkit.controllers.base import ConstantGain
-    from toolkit.fleet.assumptions import OnlineCheck
-    from toolkit.fleet.kernel import _feed_summary, _gain_table
-    from toolkit.fleet.recorders import SummaryRecorder
+    from toolkit.fleet.kernel.driver import _feed_summary, _gain_table
+    from toolkit.fleet.loop.recorders import SummaryRecorder
+    from toolkit.fleet.online import OnlineCheck
 
     rng = np.random.default_rng(5)
     m, n, T = 700, 6, 0.04
@@ -401,8 +400,8 @@ def test_grid_pairs_are_the_kd_trees_in_the_same_order(compiled, case):
     """The kernel's cell grid finds the kd-tree's pairs (``d^2 <= r^2`` as the tree tests it), sorted by (i, j)."""
     from scipy.spatial import cKDTree
 
-    from toolkit.fleet.coordination import NeighbourList
-    from toolkit.fleet.kernel_grid import grid_pairs
+    from toolkit.fleet.kernel.grid import grid_pairs
+    from toolkit.fleet.stages.coordination import NeighbourList
 
     rng = np.random.default_rng(11)
     n, r = 700, 0.33
@@ -436,7 +435,7 @@ def test_batched_theorem1_verdicts_equal_references_hold(compiled):
     """The batched check (compiled rates and maxima, hypotheses at the maxima first): references_hold's verdicts."""
     from toolkit.controllers import Kostic2009
     from toolkit.fleet.assumptions import references_hold
-    from toolkit.fleet.kernel_summary import batch_references_hold
+    from toolkit.fleet.kernel.summary import batch_references_hold
 
     rng = np.random.default_rng(2)
     F, K, n, T = 40, 300, 4, 0.04
@@ -462,7 +461,7 @@ def test_batched_theorem1_verdicts_equal_references_hold(compiled):
 
 def test_batched_runs_stopped_at_a_collision_equal_single_runs(compiled):
     """Runs that stop early (their end-of-run values computed run by run) next to runs that do not."""
-    from toolkit.fleet.batched import simulate_many
+    from toolkit.fleet import simulate_many
 
     base = load_scenario("paper-exp2").setup()
     setup = replace(base, coordination=False, stop_on_collision=True, duration=40.0)
@@ -494,11 +493,11 @@ def _source_digest(name):
     return hashlib.sha256(data).hexdigest()[:16]
 
 
-@pytest.mark.parametrize("module", ["kernel_math", "kernel_pairs", "kernel_step"])
+@pytest.mark.parametrize("module", ["formulas", "pairs", "step", "many"])
 def test_each_cached_kernel_module_carries_its_callees_digests(module):
     """numba keys a cached function by its own file only: a callee changed without this digest would load stale code."""
     import importlib
 
-    mod = importlib.import_module(f"toolkit.fleet.{module}")
+    mod = importlib.import_module(f"toolkit.fleet.kernel.{module}")
     want = {name: _source_digest(name) for name in mod.CALLEES}
-    assert mod.CALLEES == want, f"set CALLEES in toolkit/fleet/{module}.py to {want}"
+    assert mod.CALLEES == want, f"set CALLEES in toolkit/fleet/kernel/{module}.py to {want}"

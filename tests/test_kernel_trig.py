@@ -1,4 +1,4 @@
-"""The kernel's sin, cos and tanh (toolkit.fleet.kernel_trig) against mpmath at 40 digits, and at the edges.
+"""The kernel's sin, cos and tanh (toolkit.fleet.kernel.trig) against mpmath at 40 digits, and at the edges.
 
 fdlibm's kernels are documented below 1 ulp and Cephes' tanh about an ulp: asserted here against the
 exactly rounded value on the ranges the fleet loop evaluates (headings, accumulated headings, small
@@ -11,7 +11,7 @@ import mpmath
 import numpy as np
 import pytest
 
-from toolkit.fleet.kernel_trig import cos, numpy_ufuncs, sin, sincos, sincos_array, tanh
+from toolkit.fleet.kernel.trig import cos, numpy_ufuncs, sin, sincos, sincos_array, tanh
 
 mpmath.mp.dps = 40
 

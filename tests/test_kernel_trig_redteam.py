@@ -1,4 +1,4 @@
-"""Red-team cases for toolkit.fleet.kernel_trig: the reduction, the quadrants, the branch switches, the special values.
+"""Red-team cases for toolkit.fleet.kernel.trig: the reduction, the quadrants, the branch switches, the special values.
 
 Every expected value comes from mpmath at 60 digits (``mpmath.mpf(float(x))`` is the exact double), never from
 the module or from libm. The error is measured in ulps of the exact value, ``|got - exact| / spacing(|exact|)``,
@@ -12,7 +12,7 @@ import mpmath
 import numpy as np
 import pytest
 
-from toolkit.fleet.kernel_trig import cos, sin, sincos, sincos_array, tanh
+from toolkit.fleet.kernel.trig import cos, sin, sincos, sincos_array, tanh
 
 mpmath.mp.dps = 60
 

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from toolkit import Kostic2009, Line, Path, ProfileLimits, plan_profile
-from toolkit.fleet.harness import FleetSetup, build_loop, simulate
+from toolkit.fleet import FleetSetup, build_loop, simulate
 from toolkit.fleet.loop import Status, step
 from toolkit.fleet.references import FleetReferences, RobotReference
-from toolkit.fleet.sensing import Sensor
+from toolkit.fleet.stages.sensing import Sensor
 from toolkit.scenarios.schema import load_scenario
 
 

@@ -1,4 +1,4 @@
-"""The order search of a plan (toolkit/fleet/ordering.py)."""
+"""The order search of a plan (toolkit/fleet/planning/ordering.py)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pytest
 
-from toolkit.fleet.ordering import improve_order
+from toolkit.fleet.planning.ordering import improve_order
 
 
 @dataclass(frozen=True)
@@ -60,7 +60,7 @@ def test_the_search_is_bounded_and_deterministic():
 def test_the_searched_plan_of_the_crossroad_is_acyclic_and_not_slower():
     """On the six-robot crossroad: the searched order's precedence graph has a topological order (checked by
     Kahn's algorithm on the plan's own edges) and its planned makespan is at most the rules' one."""
-    from toolkit.fleet.planned import plan
+    from toolkit.fleet.planning.planned import plan
     from toolkit.scenarios.schema import load_scenario
     from toolkit.verify.dryrun import _a_brake, tie_ranks, tracking_tubes
 
@@ -109,7 +109,7 @@ def test_the_search_stops_at_the_bound():
 
 # ---------------------------------------------------------------- issue 22: every term of the search
 def test_the_score_counts_only_robots_that_finish():
-    from toolkit.fleet.ordering import _score
+    from toolkit.fleet.planning.ordering import _score
 
     assert _score(np.array([3.0, np.inf, 5.0, 1.0])) == (5.0, 9.0, 1)
     assert _score(np.array([np.inf, np.inf])) == (0.0, 0.0, 2)  # nobody finishes: the same in every order
@@ -118,7 +118,7 @@ def test_the_score_counts_only_robots_that_finish():
 
 
 def test_better_is_lexicographic_with_the_tolerance_on_both_sides():
-    from toolkit.fleet.ordering import _better
+    from toolkit.fleet.planning.ordering import _better
 
     tol = 1e-3
     # Fewer robots that never finish wins whatever the times.
@@ -238,7 +238,7 @@ def test_a_cyclic_move_is_skipped_and_the_next_one_is_still_tried():
 
 
 def test_an_order_search_report_without_a_search_has_no_makespans():
-    from toolkit.fleet.ordering import OrderSearch
+    from toolkit.fleet.planning.ordering import OrderSearch
 
     r = OrderSearch()
     assert r.evaluations == 0 and r.flips == 0 and np.isnan(r.makespan_rules) and np.isnan(r.makespan)
@@ -246,7 +246,7 @@ def test_an_order_search_report_without_a_search_has_no_makespans():
 
 def test_better_at_exactly_the_tolerance():
     # tol = 0.5 and the times are exact binary fractions: the comparisons meet their limits exactly.
-    from toolkit.fleet.ordering import _better
+    from toolkit.fleet.planning.ordering import _better
 
     # A makespan shorter by exactly tol is not "shorter": the sum decides (here: larger, so not better).
     assert not _better((9.5, 7.0, 0), (10.0, 6.0, 0), 0.5)

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from toolkit import Arc, Kostic2009, Line, Path, ProfileLimits, plan_profile
-from toolkit.fleet.fleetgen import random_fleet
-from toolkit.fleet.harness import FleetSetup, simulate
-from toolkit.fleet.planned import conflict_zones, order_zones, planned_clock_rates
+from toolkit.fleet import FleetSetup, simulate
+from toolkit.fleet.planning.planned import conflict_zones, order_zones, planned_clock_rates
 from toolkit.fleet.references import FleetReferences, RobotReference
+from toolkit.scenarios.fleetgen import random_fleet
 from toolkit.scenarios.schema import load_scenario, scenario_from_dict
 from toolkit.verify.safety import HazardKind, Verdict, analyse, plan_for, tracking_tubes
 
@@ -98,7 +98,7 @@ def _crossing_twice():
 
 @pytest.mark.slow
 def test_crossing_twice_in_opposite_orders_is_a_cycle_of_events():
-    from toolkit.fleet.planned import _Precedence
+    from toolkit.fleet.planning.planned import _Precedence
 
     refs = _crossing_twice()
     zones = conflict_zones(refs, 0.07, np.full(2, 0.03), 0.006)
@@ -240,7 +240,7 @@ def _rt(name):
 
 
 def test_an_unplannable_conflict_holds_the_robots_that_cannot_go_first():
-    from toolkit.fleet.harness import simulate
+    from toolkit.fleet import simulate
     from toolkit.verify.safety import plan_for
 
     # 01: each starts and ends on the other's lane: neither may go first, both held where they start.
@@ -316,7 +316,7 @@ def test_the_planned_crossroad_finishes_within_1_2_of_feedback_and_ahead_of_barr
 
 
 def _zone(a_i, b_i, a_j, b_j):
-    from toolkit.fleet.zones import ConflictZone
+    from toolkit.fleet.planning.zones import ConflictZone
 
     return ConflictZone(0, 1, a_i=a_i, b_i=b_i, a_j=a_j, b_j=b_j, reach=0.1, h_i=0.01, h_j=0.01)
 
@@ -324,7 +324,7 @@ def _zone(a_i, b_i, a_j, b_j):
 def test_a_robot_starts_inside_exactly_when_its_hold_point_is_before_its_start():
     """The hold point is the last sample outside the zone: at s = 0 the start itself is outside (it is the hold
     point); at -h the first sample is already close."""
-    from toolkit.fleet.planned import _starts_inside
+    from toolkit.fleet.planning.planned import _starts_inside
 
     z = _zone(0.0, 0.5, -0.01, 0.3)
     assert not _starts_inside(z, 0) and _starts_inside(z, 1)
@@ -334,7 +334,7 @@ def test_a_robot_starts_inside_exactly_when_its_hold_point_is_before_its_start()
 
 
 def test_a_robot_ends_inside_exactly_when_its_exit_is_its_path_end_within_1e_9():
-    from toolkit.fleet.planned import _ends_inside
+    from toolkit.fleet.planning.planned import _ends_inside
 
     length = np.array([1.0, 2.0])
     z = _zone(0.1, 0.7, 0.2, 2.0)  # j's exit is its end, i's is not
@@ -347,7 +347,7 @@ def test_a_robot_ends_inside_exactly_when_its_exit_is_its_path_end_within_1e_9()
 
 
 def _decision(z, hi, lo, hold=()):
-    from toolkit.fleet.planned import ZoneDecision
+    from toolkit.fleet.planning.planned import ZoneDecision
 
     return ZoneDecision(z, hi, lo, "rule", hold)
 
@@ -356,7 +356,7 @@ def test_the_checked_graph_of_decisions_is_none_exactly_for_the_cyclic_choice():
     """Two robots crossing twice in opposite orders: of the four choices only 'A first where A is late, B first
     where B is late' is a cycle; every other choice gives the same graph checked or not, and a held zone adds no
     edge while the zones after it still do."""
-    from toolkit.fleet.planned import _graph_of
+    from toolkit.fleet.planning.planned import _graph_of
 
     refs = _crossing_twice()
     zones = conflict_zones(refs, 0.07, np.full(2, 0.03), 0.006)
@@ -376,7 +376,7 @@ def test_the_checked_graph_of_decisions_is_none_exactly_for_the_cyclic_choice():
 
 
 def test_a_fleet_without_zones_has_empty_margins_and_free_clocks():
-    from toolkit.fleet.planned import plan
+    from toolkit.fleet.planning.planned import plan
 
     lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
     paths = [Path((0.0, 0.0, 0.0), [Line(1.0)]), Path((0.0, 1.0, 0.0), [Line(1.0)])]
@@ -429,7 +429,7 @@ def _acyclic_relation(kept, n):
 
 
 def _check_robot_order(proposals, n, tie_rank):
-    from toolkit.fleet.planned import _robot_order
+    from toolkit.fleet.planning.planned import _robot_order
 
     names = tuple(f"r{k}" for k in range(n))
     zones = [f"zone{q}" for q in range(len(proposals))]
@@ -449,9 +449,9 @@ def _check_robot_order(proposals, n, tie_rank):
 
 
 def test_the_fallback_total_order_reverses_exactly_the_proposals_that_close_a_cycle():
-    """toolkit.fleet.planned._robot_order (used when the event order paints itself into a corner): every decision
-    is its proposal or, when keeping it would close a cycle of robots, the reverse; the kept relation is a total
-    order's (acyclic); held zones keep their robots as proposed; a reversed forced decision is a conflict."""
+    """toolkit.fleet.planning.planned._robot_order (used when the event order paints itself into a corner): every
+    decision is its proposal or, when keeping it would close a cycle of robots, the reverse; the kept relation is a
+    total order's (acyclic); held zones keep their robots as proposed; a reversed forced decision is a conflict."""
     seen = {"reversed": 0, "forced": 0, "hold": 0}
     for seed in range(12):
         rng = np.random.default_rng(seed)
@@ -492,8 +492,8 @@ def test_stopping_lengths_release_ramps_and_hold_slopes_follow_their_closed_form
     2 v_lo v_hi / a_lo, L_hi - b_hi), 1e-6), the moving hold point at slope min(1, a_lo gamma_Z / (2 v_lo v_hi));
     with a robot of the fixed set: gamma_Z at least 2 v_lo^2 / a_lo, l_Z = max(min(l, L_hi - b_hi), 1e-6), no
     moving hold point; a held zone or one without its close pairs keeps the fixed hold point."""
-    from toolkit.fleet.planned import PENALTY_BRAKE, ZoneDecision, _Timing
-    from toolkit.fleet.zones import moving_hold
+    from toolkit.fleet.planning.planned import PENALTY_BRAKE, ZoneDecision, _Timing
+    from toolkit.fleet.planning.zones import moving_hold
 
     refs = _t_fleet()
     zones = conflict_zones(refs, 0.07, np.full(3, 0.03), 0.006)
@@ -561,8 +561,8 @@ def test_the_plan_uses_the_v_t_clearance_the_stopping_length_and_the_fleet_wide_
     """plan(): zones of reach D + 2 h + (max v T + 2 mm) + rho_i + rho_j with v the profiles' top speeds, h = 0.01
     on a short fleet; gamma_Z = max(gamma, 1.2606 v_lo^2 / a_lo); a blind robot's zones release over the
     fleet-wide ramp l = max(gamma, 2 max v^2 / min a) (cut by hi's path end)."""
-    from toolkit.fleet.faults import Fault, FaultSchedule
-    from toolkit.fleet.planned import PENALTY_BRAKE, plan
+    from toolkit.fleet.planning.planned import PENALTY_BRAKE, plan
+    from toolkit.fleet.stages.faults import Fault, FaultSchedule
 
     refs = _v_fleet()
     v = np.array([0.05, 0.04, 0.03])
@@ -600,7 +600,7 @@ def test_the_plan_uses_the_v_t_clearance_the_stopping_length_and_the_fleet_wide_
 
 def test_the_sampling_step_is_coarser_from_500_m_of_paths():
     """h = 0.01 below 500 m of paths in all, 0.025 from 500 m (both sides of the boundary), and plan() uses it."""
-    from toolkit.fleet.planned import plan, sampling_step
+    from toolkit.fleet.planning.planned import plan, sampling_step
 
     assert sampling_step(499.99) == 0.01 and sampling_step(np.nextafter(500.0, 0)) == 0.01
     assert sampling_step(500.0) == 0.025 and sampling_step(1e4) == 0.025
@@ -683,7 +683,7 @@ def test_the_precedence_graph_orders_each_path_s_events_with_the_fleet_wide_ramp
     """Along a path the events sit at the hold point (enter) and at b + l (leave, the end of the release), with
     the fleet-wide l = max(gamma, 2 max v^2 / min a): with l = 0.05 A leaves its first zone (b = 0.96) before it
     enters its second (a = 1.04); with 0.1 it would not."""
-    from toolkit.fleet.planned import plan
+    from toolkit.fleet.planning.planned import plan
 
     refs = _v_fleet(v_max=(0.05, 0.05, 0.05))
     p = plan(refs, 0.07, np.full(3, 0.03), 0.04, 60.0, 0.03, np.full(3, 0.1), np.arange(3), search=False)
@@ -702,7 +702,7 @@ def test_the_precedence_graph_orders_each_path_s_events_with_the_fleet_wide_ramp
 def test_the_event_order_reverses_a_decision_that_would_close_a_cycle():
     """_event_order inserts the proposals in order; the one that closes a cycle of events is reversed (and, if it
     was forced, reported as a conflict); the graph stays acyclic."""
-    from toolkit.fleet.planned import _event_order
+    from toolkit.fleet.planning.planned import _event_order
 
     refs = _crossing_twice()
     zones = conflict_zones(refs, 0.07, np.full(2, 0.03), 0.006)
@@ -730,7 +730,7 @@ def test_the_search_reaches_the_uncoordinated_makespan_where_the_rules_do_not():
     """A long path crossing a short one that comes from its right: the rules send the short one first and the long
     one finishes late; the search (on by default, off with search=False) reverses the zone, and the makespan
     falls to its lower bound, the long reference's own desired finish (on the plan's grid T, within one step)."""
-    from toolkit.fleet.planned import plan
+    from toolkit.fleet.planning.planned import plan
 
     refs = _pair(90.0, 0.0, 3.0, 1.0)
     args = (refs, 0.07, np.full(2, 0.03), 0.04, 120.0, 0.05, np.full(2, 0.05), np.arange(2))
@@ -749,7 +749,7 @@ def test_the_search_reaches_the_uncoordinated_makespan_where_the_rules_do_not():
 def search_spy(monkeypatch):
     """What ``plan`` hands to the order search: the rules' decisions, the flippable flags, the evaluation, the
     acyclicity test and the bound (the real search still runs)."""
-    from toolkit.fleet import planned as P
+    from toolkit.fleet.planning import planned as P
 
     seen = {}
     real = P.improve_order
@@ -767,8 +767,8 @@ def _plan_args(refs, duration=120.0):
 
 
 def test_the_order_search_is_bounded_by_the_uncoordinated_makespan_and_sees_the_declared_faults(search_spy):
-    from toolkit.fleet.faults import Fault, FaultSchedule
-    from toolkit.fleet.planned import SEARCH_STEP, plan
+    from toolkit.fleet.planning.planned import SEARCH_STEP, plan
+    from toolkit.fleet.stages.faults import Fault, FaultSchedule
 
     refs = _pair(90.0, 0.0, 3.0, 1.0)
     free = plan(*_plan_args(refs))
@@ -791,7 +791,7 @@ def test_the_order_search_is_bounded_by_the_uncoordinated_makespan_and_sees_the_
 
 
 def test_the_order_search_may_only_try_acyclic_orders(search_spy):
-    from toolkit.fleet.planned import plan
+    from toolkit.fleet.planning.planned import plan
 
     refs = _crossing_twice()
     p = plan(*_plan_args(refs))
@@ -810,7 +810,7 @@ def test_the_order_search_may_only_try_acyclic_orders(search_spy):
 
 
 def test_the_order_search_never_flips_a_zone_a_robot_starts_or_ends_inside(search_spy):
-    from toolkit.fleet.planned import _ends_inside, _starts_inside, plan
+    from toolkit.fleet.planning.planned import _ends_inside, _starts_inside, plan
 
     lim = ProfileLimits(v_max=0.05, omega_max=1e9, m_x=0.0, a_max=0.05)
 
@@ -876,7 +876,7 @@ def test_a_forced_conflict_holds_exactly_the_robots_that_cannot_go_first(tie):
 def test_when_the_event_order_paints_itself_into_a_corner_the_robot_order_decides_every_zone(monkeypatch):
     """order_zones falls back to one total order of robots (``_robot_order``) when ``_event_order`` finds a zone
     that admits neither order; the fallback gets the same proposals and tie-break, and its graph is acyclic."""
-    from toolkit.fleet import planned as P
+    from toolkit.fleet.planning import planned as P
 
     refs = _crossing_twice()
     zones = conflict_zones(refs, 0.07, np.full(2, 0.03), 0.006)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from toolkit.fleet.harness import simulate
+from toolkit.fleet import simulate
 from toolkit.report import plotting
 from toolkit.scenarios.schema import load_scenario
 

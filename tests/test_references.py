@@ -293,7 +293,7 @@ def test_scenario_errors_name_the_segment_field(seg, msg):
 def test_case_figures_shade_exactly_the_reported_intervals():
     from matplotlib.patches import Circle
 
-    from toolkit.fleet.harness import simulate
+    from toolkit.fleet import simulate
     from toolkit.report import plotting
     from toolkit.scenarios.schema import load_scenario
 

@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from toolkit import Kostic2009, Line, Path, ProfileLimits, plan_profile
-from toolkit.fleet.harness import FleetSetup, simulate
+from toolkit.fleet import FleetSetup, simulate
 from toolkit.fleet.references import FleetReferences, RobotReference
 from toolkit.model.unicycle import tracking_error
 from toolkit.scenarios.schema import load_scenario
@@ -116,7 +116,7 @@ def test_pose_noise_of_1_cm_on_exp2_never_aborts_and_never_re_ranks(seed):
     # The paper's feedback coordination on exp2's references seen through 1 cm of position noise: the finished
     # robots tie on remaining distance (0 m = 0 m) and pairs jitter around gamma. No tie may abort, and a pair
     # decided once keeps its order for the whole encounter.
-    from toolkit.fleet.coordination import RulePriorities, coordination_penalty, rule_lower
+    from toolkit.fleet.stages.coordination import RulePriorities, coordination_penalty, rule_lower
 
     sc = load_scenario("paper-exp2")
     refs, D, gamma, T = sc.references(), sc.diameter, sc.gamma, sc.sample_time
@@ -222,7 +222,7 @@ def test_a_voided_hypothesis_caps_the_planned_verdict_and_is_named():
 
 
 def test_running_out_of_time_is_incomplete_and_the_suggested_duration_finishes():
-    from toolkit.fleet.harness import simulate
+    from toolkit.fleet import simulate
 
     sc = _redteam("24_incomplete_waiting.yaml")
     rep = analyse(sc.setup(), "planned")
@@ -520,7 +520,7 @@ def test_a_predicted_hazard_comes_true_by_its_own_kind_of_evidence():
 
 
 def _stop(robot, at, n=2, *more):
-    from toolkit.fleet.faults import Fault, FaultSchedule
+    from toolkit.fleet.stages.faults import Fault, FaultSchedule
 
     return FaultSchedule(n, (Fault(robot, "stop", at), *more))
 
@@ -549,7 +549,7 @@ def test_a_declared_stop_predicts_a_deadlock_for_the_lower_robot_and_a_collision
 
 
 def test_the_stop_time_of_a_robot_is_its_earliest_declared_stop():
-    from toolkit.fleet.faults import Fault
+    from toolkit.fleet.stages.faults import Fault
     from toolkit.verify.safety import _stopped_robots
 
     for first, then in ((30.0, 12.5), (12.5, 30.0)):  # the earliest, in either order
@@ -559,7 +559,7 @@ def test_the_stop_time_of_a_robot_is_its_earliest_declared_stop():
 
 
 def test_fault_windows_span_two_samples_either_side_of_a_stop_or_slow_down():
-    from toolkit.fleet.faults import Fault
+    from toolkit.fleet.stages.faults import Fault
     from toolkit.verify.safety import _fault_windows
 
     faults = _stop(1, 30.0, 2, Fault(0, "slow", 5.0, 10.0, 0.5), Fault(0, "blind", 1.0, 2.0), Fault(0, "slow", 40.0))
@@ -600,9 +600,9 @@ def test_a_broken_hypothesis_is_one_hazard_per_robot_and_reference_set_with_its_
 
 
 def test_voided_hypotheses_name_each_declared_model_and_fault():
-    from toolkit.fleet.actuation import IdealActuator
-    from toolkit.fleet.faults import Fault
-    from toolkit.fleet.sensing import CameraSensor, PerfectSensor
+    from toolkit.fleet.stages.actuation import IdealActuator
+    from toolkit.fleet.stages.faults import Fault
+    from toolkit.fleet.stages.sensing import CameraSensor, PerfectSensor
     from toolkit.verify.safety import voided_hypotheses
 
     assert voided_hypotheses(_crossing_at_half(sensor=PerfectSensor(), actuator=IdealActuator())) == []
@@ -854,7 +854,7 @@ def test_a_robot_held_behind_a_stopped_one_is_deadlocked_in_feedback():
 
 @pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_voided_hypotheses_are_all_named_in_the_planned_reason_and_never_in_the_feedback_one():
-    from toolkit.fleet.sensing import CameraSensor
+    from toolkit.fleet.stages.sensing import CameraSensor
 
     setup = replace(_two_robots(1.0), sensor=CameraSensor(position_noise=0.01), actuator=_Lagging())
     pl = analyse(setup, "planned")

@@ -141,7 +141,7 @@ def test_bad_keys_exit_2_with_one_line(base, tmp_path, capsys):
 
 
 def test_an_interrupted_run_writes_what_it_has_with_status_aborted(base, tmp_path, capsys, monkeypatch):
-    from toolkit.fleet import sensing
+    from toolkit.fleet.stages import sensing
 
     def interrupt(self, memory, k, x, y, theta):
         if k == 200:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from toolkit.errors import ParameterError
-from toolkit.fleet.sensing import CameraSensor, PerfectSensor, Sensor
+from toolkit.fleet.stages.sensing import CameraSensor, PerfectSensor, Sensor
 
 
 def measured_series(sensor, X, Y, TH):
@@ -95,7 +95,7 @@ def test_bad_sensor_parameters(kw, msg):
 
 def test_noise_blocks_are_independent_streams():
     """Consecutive noise blocks share no values (with counter=b, block b + 1 was block b shifted by four draws)."""
-    from toolkit.fleet.sensing import noise_generator
+    from toolkit.fleet.stages.sensing import noise_generator
 
     for seed in (0, 5, 2009):
         blocks = [noise_generator(seed, b).standard_normal(1024) for b in range(4)]

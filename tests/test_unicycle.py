@@ -90,13 +90,13 @@ def test_tracking_error_is_zero_on_the_reference_and_wraps():
 
 def test_the_chord_sinc_is_sin_h_over_h_to_within_an_ulp_and_one_expression_in_both_forms():
     """zoh_sinc against mpmath's sin(h)/h at 50 digits, on both sides of the polynomial's switch; the scalar form
-    compiled by the kernel (kernel_math.zoh, with the kernel's cosine) and the array form give the same bits."""
+    compiled by the kernel (kernel.formulas.zoh, with the kernel's cosine) and the array form give the same bits."""
     import math
 
     import mpmath
 
-    from toolkit.fleet.kernel_math import zoh
-    from toolkit.fleet.kernel_trig import cos as kernel_cos
+    from toolkit.fleet.kernel.formulas import zoh
+    from toolkit.fleet.kernel.trig import cos as kernel_cos
     from toolkit.model.unicycle import ZOH_SINC_SWITCH, zoh_sinc
 
     mpmath.mp.dps = 50

@@ -1,4 +1,4 @@
-"""Conflict zones and the moving hold point (toolkit/fleet/zones.py), checked against the geometry itself."""
+"""Conflict zones and the moving hold point (toolkit/fleet/planning/zones.py), checked against the geometry itself."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from toolkit.fleet import planned
-from toolkit.fleet.zones import conflict_zones, moving_hold
+from toolkit.fleet.planning import planned
+from toolkit.fleet.planning.zones import conflict_zones, moving_hold
 
 D, H = 0.07, 0.01
 
@@ -247,14 +247,14 @@ def test_close_means_strictly_closer_than_the_reach():
 
 
 def test_runs_are_the_maximal_runs_of_consecutive_integers():
-    from toolkit.fleet.zones import _runs
+    from toolkit.fleet.planning.zones import _runs
 
     starts, ends = _runs(np.array([1, 2, 4, 5, 6, 9, 11]))
     assert starts.tolist() == [1, 4, 9, 11] and ends.tolist() == [2, 6, 9, 11]
 
 
 def test_reach_clearance_and_hold_point_closed_forms():
-    from toolkit.fleet.zones import hold_point, zone_clearance, zone_reach
+    from toolkit.fleet.planning.zones import hold_point, zone_clearance, zone_reach
 
     # c = max v T + 2 mm: the fastest reference's advance over one sample, plus 2 mm
     assert zone_clearance(np.array([0.05, 0.12, 0.08]), 0.04) == pytest.approx(0.12 * 0.04 + 0.002, abs=1e-15)

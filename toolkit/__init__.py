@@ -15,7 +15,7 @@ from toolkit.controllers import (
     Scaled,
 )
 from toolkit.errors import FileFormatError, InfeasibleError, ParameterError, PathError, ScenarioError, ToolkitError
-from toolkit.fleet.disturbances import Disturbances
+from toolkit.fleet.stages.disturbances import Disturbances
 from toolkit.model.ops import CASADI, NUMPY, SYMPY, Ops
 from toolkit.model.shaping import RATIONAL, TANH, Saturation, check_penalty, check_saturation, penalty
 from toolkit.model.unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, zoh_step

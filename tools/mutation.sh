@@ -4,7 +4,7 @@
 # never touched). Prints the score per module and lists the surviving mutants.
 #
 #   tools/mutation.sh                                  # every module below (hours on two cores)
-#   tools/mutation.sh toolkit/fleet/collisions.py      # one module (collisions: about 5 minutes)
+#   tools/mutation.sh toolkit/fleet/stages/collisions.py      # one module (collisions: about 5 minutes)
 #   JOBS=2 PYTHON=.venv/bin/python tools/mutation.sh toolkit/paths/profiles/limits.py
 #
 # Environment: PYTHON (default: python), JOBS (mutmut --max-children, default 1), KEEP=1 keeps the scratch copy.
@@ -18,20 +18,20 @@ JOBS="${JOBS:-1}"
 
 declare -A TESTS=(
   [toolkit/verify/safety.py]="tests/test_safety.py tests/test_planned.py tests/test_sampling.py tests/test_certificate_oracle.py"
-  [toolkit/fleet/planned.py]="tests/test_planned.py tests/test_safety.py tests/test_ordering.py tests/test_certificate_oracle.py"
-  [toolkit/fleet/zones.py]="tests/test_zones.py tests/test_planned.py tests/test_certificate_oracle.py"
-  [toolkit/fleet/ordering.py]="tests/test_ordering.py"
-  [toolkit/fleet/collisions.py]="tests/test_collisions.py tests/test_fleet.py tests/test_loop.py"
+  [toolkit/fleet/planning/planned.py]="tests/test_planned.py tests/test_safety.py tests/test_ordering.py tests/test_certificate_oracle.py"
+  [toolkit/fleet/planning/zones.py]="tests/test_zones.py tests/test_planned.py tests/test_certificate_oracle.py"
+  [toolkit/fleet/planning/ordering.py]="tests/test_ordering.py"
+  [toolkit/fleet/stages/collisions.py]="tests/test_collisions.py tests/test_fleet.py tests/test_loop.py"
   [toolkit/verify/sampling.py]="tests/test_sampling.py"
   [toolkit/verify/sampling_fleet.py]="tests/test_sampling.py"
-  [toolkit/fleet/coordination.py]="tests/test_coordination.py tests/test_fleet.py"
+  [toolkit/fleet/stages/coordination.py]="tests/test_coordination.py tests/test_fleet.py"
   [derivations/claims.py]="tests/test_derivations.py tests/test_side_conditions.py"
   [derivations/lyapunov.py]="tests/test_side_conditions.py tests/test_lyapunov.py tests/test_redteam_v19.py"
   [toolkit/paths/profiles/limits.py]="tests/test_profiles.py"
 )
-ORDER=(toolkit/paths/profiles/limits.py toolkit/fleet/collisions.py toolkit/verify/sampling.py
-       toolkit/verify/sampling_fleet.py toolkit/fleet/coordination.py derivations/claims.py derivations/lyapunov.py
-       toolkit/verify/safety.py toolkit/fleet/planned.py toolkit/fleet/zones.py toolkit/fleet/ordering.py)
+ORDER=(toolkit/paths/profiles/limits.py toolkit/fleet/stages/collisions.py toolkit/verify/sampling.py
+       toolkit/verify/sampling_fleet.py toolkit/fleet/stages/coordination.py derivations/claims.py derivations/lyapunov.py
+       toolkit/verify/safety.py toolkit/fleet/planning/planned.py toolkit/fleet/planning/zones.py toolkit/fleet/planning/ordering.py)
 MODULES=("$@")
 [ ${#MODULES[@]} -eq 0 ] && MODULES=("${ORDER[@]}")
 

@@ -23,8 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from toolkit.controllers import JLN2001, Clipped, Jiang1997, Kanayama1990, Kostic2009, Scaled
-from toolkit.fleet.disturbances import Disturbances, track_disturbed
 from toolkit.fleet.references import RobotReference
+from toolkit.fleet.stages.disturbances import Disturbances
+from toolkit.fleet.tracking.precomputed import track_disturbed
 from toolkit.paths.chain import Arc, Line, Path
 from toolkit.paths.profiles import ProfileLimits, plan_profile
 

@@ -1,6 +1,6 @@
 """Benchmark of the coordination modes: safety counts on generated fleets, makespans, analysis time.
 
-For every rule-abiding random fleet (:mod:`toolkit.fleet.fleetgen`) and the built-in
+For every rule-abiding random fleet (:mod:`toolkit.scenarios.fleetgen`) and the built-in
 six-robot crossroad, both modes are analysed before the run and then run at
 25 Hz: planned collisions, deadlocks (and whether they were predicted),
 certified count, completion; feedback collisions and how many of them the
@@ -25,7 +25,7 @@ def _makespan(res):
 
 def run_pair(sc) -> dict:
     """Analyse and run a scenario in both modes; one row of counts."""
-    from toolkit.fleet.harness import simulate
+    from toolkit.fleet import simulate
     from toolkit.verify.safety import analyse, tube_excursion
 
     row = {"name": sc.name, "robots": len(sc.robots)}
@@ -91,7 +91,7 @@ def analysis_timing(sizes=(10, 100, 1000), duration: float = 60.0) -> list:
 
 def coordination_benchmark(fleets: int = 200, seed0: int = 0, scaling=(10, 100, 1000)) -> dict:
     """Counts over ``fleets`` generated fleets plus the crossroad, and the analysis timing."""
-    from toolkit.fleet.fleetgen import random_fleet
+    from toolkit.scenarios.fleetgen import random_fleet
     from toolkit.scenarios.schema import load_scenario, scenario_from_dict
 
     rows = [
@@ -184,7 +184,7 @@ def format_rows(result) -> list:
 
 def crossroad_panels(name: str = "crossroad6") -> list:
     """The crossroad run in both modes, as panels for :func:`toolkit.report.plotting.coordination_figure`."""
-    from toolkit.fleet.harness import simulate
+    from toolkit.fleet import simulate
     from toolkit.scenarios.schema import load_scenario
     from toolkit.verify.safety import analyse
 
@@ -222,8 +222,8 @@ def planned_stress(fleets: int = 200, seed0: int = 0, robots=(4, 8)) -> dict:
     ``check`` named each of them in a deadlock hazard; and whether a ``certified`` verdict was given
     although a declared fault or model voids a hypothesis.
     """
-    from toolkit.fleet.fleetgen import random_fleet
-    from toolkit.fleet.harness import simulate
+    from toolkit.fleet import simulate
+    from toolkit.scenarios.fleetgen import random_fleet
     from toolkit.scenarios.schema import scenario_from_dict
     from toolkit.verify.safety import analyse, voided_hypotheses
 

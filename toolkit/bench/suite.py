@@ -88,9 +88,9 @@ def profile_benchmark(sizes=(100, 500, 2000), repeat: int = 5):
 def random_fleet(n: int, seed: int = 0, duration: float = 60.0, speed: float = 0.05, record: str = "full"):
     """A random fleet of ``n`` robots on straight lanes in a square of density ~0.7 robot/m^2.
 
-    Returns a :class:`~toolkit.fleet.harness.FleetSetup` with explicit priorities (robot index).
+    Returns a :class:`~toolkit.fleet.setup.FleetSetup` with explicit priorities (robot index).
     """
-    from toolkit.fleet.harness import FleetSetup
+    from toolkit.fleet import FleetSetup
     from toolkit.fleet.references import FleetReferences, RobotReference
     from toolkit.paths.profiles import plan_profile
 
@@ -121,12 +121,12 @@ def random_fleet(n: int, seed: int = 0, duration: float = 60.0, speed: float = 0
 class CompiledLoop:
     """One robot's sampled-data closed loop over K samples as a CasADi ``mapaccum`` on CasADi's VM.
 
-    Kept for callers of the earlier API; :class:`toolkit.fleet.compiled.CompiledLoop` is the same loop
+    Kept for callers of the earlier API; :class:`toolkit.fleet.tracking.compiled.CompiledLoop` is the same loop
     compiled to C (and falls back to this VM when no compiler is present).
     """
 
     def __init__(self, controller, K: int, T: float):
-        from toolkit.fleet.compiled import CompiledLoop as _Loop
+        from toolkit.fleet.tracking.compiled import CompiledLoop as _Loop
 
         t0 = time.perf_counter()
         self._impl = _Loop(controller, K, T, compiler=None)
@@ -197,8 +197,8 @@ def closed_loop_comparison(batch: int = 1000, repeat: int = 3):
     """
     import control as ct
 
-    from toolkit.fleet.compiled import CompiledLoop as CLoop
-    from toolkit.fleet.harness import track
+    from toolkit.fleet import track
+    from toolkit.fleet.tracking.compiled import CompiledLoop as CLoop
 
     T = 0.04
     ctrl = Kostic2009.paper_experiment()
@@ -245,7 +245,7 @@ def closed_loop_comparison(batch: int = 1000, repeat: int = 3):
     p0 = (rng.normal(0.0, 0.03, batch), rng.normal(0.0, 0.03, batch), rng.normal(0.0, 0.2, batch))
     p0[0][0], p0[1][0], p0[2][0] = pose0
     t_batch, ((XB, YB, THB), _) = _best(lambda: track(ctrl, *Rb, p0, T, compiled=False), 1)
-    from toolkit.fleet.batched import track_summary
+    from toolkit.fleet import track_summary
 
     t_summ, summ = _best(lambda: track_summary(ctrl, R, p0, T), max(1, repeat - 1))
     # python-control's states[:, k] is the state at t_k (before the k-th update); the C loop returns after.
@@ -325,7 +325,7 @@ def peak_memory_mib(n: int, duration: float = 60.0) -> float:
     import sys
 
     code = (
-        "import resource; from toolkit.bench.suite import random_fleet; from toolkit.fleet.harness import simulate; "
+        "import resource; from toolkit.bench.suite import random_fleet; from toolkit.fleet import simulate; "
         f"r = simulate(random_fleet({n}, duration={duration})); "
         "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
     )
@@ -364,8 +364,7 @@ def fleet_benchmark(
     between the kernel and the NumPy loop, and whether their discrete outcomes are identical. From
     n = 10 000 on the runs are 10 s long (the NumPy loop would take minutes).
     """
-    from toolkit.fleet import kernel
-    from toolkit.fleet.harness import simulate
+    from toolkit.fleet import kernel, simulate
 
     t0 = time.perf_counter()
     kernel.warm()
@@ -494,8 +493,8 @@ def campaign_benchmark(runs: int = 10000, exp2_runs: int = 1000, serial_sample: 
     """
     from distributed import Client, LocalCluster
 
+    from toolkit import fleet
     from toolkit.campaign.execution import _initial_pose, run
-    from toolkit.fleet import harness as fleet
     from toolkit.scenarios.schema import scenario_from_dict
 
     out = {}
@@ -545,9 +544,8 @@ def exp2_in_process(runs: int = 1000, serial_sample: int = 10, seed: int = 1, re
     """
     import numba
 
-    from toolkit.fleet import harness as fleet
-    from toolkit.fleet import kernel
-    from toolkit.fleet.batched import simulate_many
+    from toolkit import fleet
+    from toolkit.fleet import kernel, simulate_many
     from toolkit.scenarios.schema import load_scenario
 
     setup = load_scenario("paper-exp2").setup()

@@ -14,7 +14,7 @@ A campaign file (strict YAML; every error names the file, the field path and the
                                     # block, or a varied sensing key), that seed is the run's
                                     # `sensing.seed`, so the noise differs per replicate.
     random_fleet: {robots: [4, 10], count: 100, seed: 1}   # instead of `scenario` and `seeds`: replicate
-                                    # k runs fleet k of toolkit.fleet.fleetgen.random_fleet, seeded from the
+                                    # k runs fleet k of toolkit.scenarios.fleetgen.random_fleet, seeded from the
                                     # campaign seed, the generator seed and k (the same fleet in every
                                     # combination); optional `side` [m] of the floor
     perturb: {initial_pose: [0.01, 0.01, 5.0]}      # per replicate: normal noise on the initial pose

@@ -74,7 +74,7 @@ def _prepared(spec: CampaignSpec, r: Run):
 def _compiled_prep(sc):
     """References of a single uncoordinated robot exactly as the fleet loop computes them (factor 1)."""
     from toolkit.fleet.assumptions import check_references
-    from toolkit.fleet.compiled import CompiledLoop
+    from toolkit.fleet.tracking.compiled import CompiledLoop
 
     refs = sc.references()
     T, K = float(sc.sample_time), int(round(sc.duration / sc.sample_time))
@@ -163,7 +163,7 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
             "outcome": "completed" if done else "incomplete",
         }
     else:
-        from toolkit.fleet import harness as fleet
+        from toolkit import fleet
 
         res = fleet.simulate(replace(setup, initial_pose=pose0))
         mt = res.metrics()
@@ -192,11 +192,11 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
 def _kernel_batch(spec: CampaignSpec, runs: list) -> dict:
     """``{run index: metrics}`` of the fleet runs of ``runs`` that the batched kernel runs (issue 19).
 
-    Only when :func:`toolkit.fleet.kernel.campaign_backend` chooses the kernel for this campaign (a campaign
+    Only when :func:`toolkit.fleet.backends.campaign_backend` chooses the kernel for this campaign (a campaign
     whose NumPy loop would take longer than a cold compile, or ``$CFTC_BACKEND=kernel``); the metrics are those
     of :func:`_run_one` with the kernel backend. A group that cannot run there is left to :func:`_run_one`.
     """
-    from toolkit.fleet import kernel as _kernel
+    from toolkit.fleet import backends as _kernel
 
     groups = {}
     for r in runs:
@@ -208,7 +208,7 @@ def _kernel_batch(spec: CampaignSpec, runs: list) -> dict:
         sc, setup = prep["scenario"], prep["setup"]
         if not _kernel.campaign_backend(spec.digest, setup, lambda: len(expand(spec))):
             continue
-        from toolkit.fleet.batched import kernel_batch_reason, simulate_many
+        from toolkit.fleet.kernel.batched import kernel_batch_reason, simulate_many
 
         if kernel_batch_reason(setup):
             continue

@@ -47,7 +47,7 @@ class CampaignError(ScenarioError):
 
 @dataclass(frozen=True)
 class RandomFleets:
-    """The ``random_fleet`` block: fleets of :func:`toolkit.fleet.fleetgen.random_fleet`, one per replicate.
+    """The ``random_fleet`` block: fleets of :func:`toolkit.scenarios.fleetgen.random_fleet`, one per replicate.
 
     Attributes
     ----------
@@ -77,7 +77,7 @@ class RandomFleets:
 
     def scenario(self, campaign_seed: int, k: int) -> dict:
         """The raw scenario mapping of fleet ``k``."""
-        from toolkit.fleet.fleetgen import random_fleet
+        from toolkit.scenarios.fleetgen import random_fleet
 
         return random_fleet(self.fleet_seed(campaign_seed, k), robots=self.robots, side=self.side)
 
@@ -163,7 +163,7 @@ class CampaignSpec:
 class Run:
     """One run: its index (the row order), combination, replicate, varied values, seed, and fleet seed.
 
-    ``fleet_seed`` is the :func:`toolkit.fleet.fleetgen.random_fleet` seed of the run's fleet (None without
+    ``fleet_seed`` is the :func:`toolkit.scenarios.fleetgen.random_fleet` seed of the run's fleet (None without
     ``random_fleet``).
     """
 

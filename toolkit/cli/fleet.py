@@ -99,7 +99,7 @@ BACKEND_HELP = (
 
 @contextlib.contextmanager
 def _backend(name):
-    """``--backend``: the default of :func:`toolkit.fleet.kernel.select` (``$CFTC_BACKEND``) during the run."""
+    """``--backend``: the default of :func:`toolkit.fleet.backends.select` (``$CFTC_BACKEND``) during the run."""
     if name is None:
         yield
         return

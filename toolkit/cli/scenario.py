@@ -37,7 +37,7 @@ def _safety(sc):
 
 def _fault_check(sc, saf=None):
     """The guarantees the scenario's faults and models void; with ``saf`` (a planned analysis) on the planned timing."""
-    from toolkit.fleet.faults import scenario_consequences
+    from toolkit.fleet.stages.faults import scenario_consequences
 
     planned = saf is not None and saf.plan is not None
     return scenario_consequences(sc, saf.dry if planned else None)
@@ -51,7 +51,7 @@ def _print_faults(cons, out):
 
 
 def _run(sc, coordination=None, duration=None, stop=False, label="run"):
-    from toolkit.fleet.harness import simulate
+    from toolkit.fleet import simulate
 
     over = {}
     if duration is not None:

@@ -4,7 +4,7 @@ Every law has the call ``controller(x_e, y_e, theta_e, v_ref, omega_ref, ops=NUM
 and the proof data ``lyapunov(...)`` and ``dissipation(...)`` (the protocols in
 :mod:`~toolkit.controllers.base`); :mod:`~toolkit.controllers.hypotheses` turns a law into its
 hypotheses on the references, read by the proof, the pre-run check and the online check;
-:mod:`~toolkit.controllers.fused` is the fleet loop's bit-identical fast path of (15).
+:mod:`~toolkit.fleet.loop.fused` is the fleet loop's bit-identical fast path of (15).
 """
 
 from toolkit.controllers.base import ComplementGain, ConstantGain, DissipationTerm, ScheduledGain

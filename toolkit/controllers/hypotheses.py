@@ -5,7 +5,7 @@ A controller's hypotheses are SymPy relations in the reference velocities
 readers: the derivations (``derivations/bounds.py`` proves each one from the
 declared domain or lists it as an unproved assumption), the pre-run check
 (:func:`toolkit.fleet.assumptions.check_references`) and the online check
-(:class:`toolkit.fleet.assumptions.OnlineCheck`), which evaluate them on sampled
+(:class:`toolkit.fleet.online.OnlineCheck`), which evaluate them on sampled
 references. A user law with other hypotheses is then checked in a fleet
 without editing the harness.
 

@@ -203,7 +203,7 @@ class FleetReferences:
         return np.minimum(s0 + (v0 + 0.5 * a * dt) * dt, s1), v0 + a * dt, a
 
     def state_at(self, tau):
-        """The reference of every robot at its clock ``tau`` (INTERFACES item 4), before any penalty.
+        """The reference of every robot at its clock ``tau``, before any penalty (the penalty slows the clock).
 
         Parameters
         ----------

@@ -56,7 +56,7 @@ def vector_field(t, x, u, params=None, ops: Ops = NUMPY):
 #: Below this |h| the sinc of the ZOH chord is its Taylor polynomial in ``u = h^2`` to ``h^8``: the truncation,
 #: below ``h^10 / 11! < 2.4e-20``, is far under one ulp of 1, and the polynomial replaces a libm sine per robot and
 #: sample (``omega T / 2`` stays below it up to |omega| = 3.1 rad/s at 25 Hz). NumPy and the compiled kernel evaluate
-#: the same expression (:func:`zoh_sinc` and :func:`toolkit.fleet.kernel_math.zoh`), so they agree to the bit there.
+#: the same expression (:func:`zoh_sinc` and :func:`toolkit.fleet.kernel.formulas.zoh`), so they agree to the bit there.
 ZOH_SINC_SWITCH = 0.0625
 #: The polynomial's coefficients of ``u``, ``u^2``, ``u^3``, ``u^4``: ``-1/3!, 1/5!, -1/7!, 1/9!``.
 ZOH_SINC_COEFFS = (-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0)

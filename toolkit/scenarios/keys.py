@@ -335,7 +335,7 @@ _SCENARIO_KEYS = (
             Key(
                 "method",
                 "string",
-                "feedback (the paper's penalties) or planned (toolkit.fleet.planned: a schedule from the dry run)",
+                "feedback (the paper's penalties) or planned (toolkit.fleet.planning: a schedule from the dry run)",
                 default="feedback",
                 enum=("feedback", "planned"),
             ),
@@ -401,7 +401,7 @@ _CAMPAIGN_KEYS = (
     Key(
         "random_fleet",
         "mapping",
-        "instead of scenario and seeds: replicate k runs fleet k of toolkit.fleet.fleetgen.random_fleet",
+        "instead of scenario and seeds: replicate k runs fleet k of toolkit.scenarios.fleetgen.random_fleet",
         default=None,
         keys=(
             Key(

@@ -11,7 +11,7 @@ error names the file, the field path and the value. Format::
     sample_time: 0.04
     duration: 70
     coordination: {enabled: true, gamma: 0.1, priorities: rules,   # or a list of names, highest first
-                   method: feedback,        # the paper's (default) | planned (toolkit.fleet.planned)
+                   method: feedback,        # the paper's (default) | planned (toolkit.fleet.planning.planned)
                    tie_break: [names]}      # breaks ties the rules leave (default: file order)
     check: {a_ref_max: 1.0}
     robots:
@@ -50,7 +50,7 @@ import numpy as np
 
 from toolkit.controllers import ComplementGain, ConstantGain, Kostic2009
 from toolkit.errors import FileFormatError, ParameterError, PathError, ScenarioError, ToolkitError, fmt
-from toolkit.fleet.harness import FleetSetup
+from toolkit.fleet import FleetSetup
 from toolkit.fleet.references import FleetReferences, RobotReference
 from toolkit.paths.chain import Path, load_path
 from toolkit.paths.profiles import Profile, ProfileLimits, plan_profile
@@ -117,7 +117,7 @@ class Scenario:
         """The measure stage of the scenario's ``sensing`` (fleet-wide, per robot overriding), or None."""
         if not (self.sensing or any(r.sensing for r in self.robots)):
             return None
-        from toolkit.fleet.sensing import CameraSensor
+        from toolkit.fleet.stages.sensing import CameraSensor
 
         return CameraSensor(
             position_noise=self._per_robot("sensing", "position_noise", 0.0),
@@ -130,7 +130,7 @@ class Scenario:
         """The actuate stage of the scenario's ``actuation``, or None."""
         if not (self.actuation or any(r.actuation for r in self.robots)):
             return None
-        from toolkit.fleet.actuation import MotorActuator
+        from toolkit.fleet.stages.actuation import MotorActuator
 
         top = self._per_robot("actuation", "wheel_speed_max", np.inf)
         return MotorActuator(
@@ -142,8 +142,8 @@ class Scenario:
         )
 
     def fault_schedule(self):
-        """The robots' faults as a :class:`~toolkit.fleet.faults.FaultSchedule`, or None."""
-        from toolkit.fleet.faults import Fault, FaultSchedule
+        """The robots' faults as a :class:`~toolkit.fleet.stages.faults.FaultSchedule`, or None."""
+        from toolkit.fleet.stages.faults import Fault, FaultSchedule
 
         faults = tuple(Fault(k, **f) for k, r in enumerate(self.robots) for f in r.faults)
         return FaultSchedule(len(self.robots), faults) if faults else None
@@ -156,7 +156,7 @@ class Scenario:
         return np.array([order[n] for n in self.names])
 
     def setup(self, coordination: bool | None = None, **overrides) -> FleetSetup:
-        """The :class:`~toolkit.fleet.harness.FleetSetup` of this scenario (coordination may be switched)."""
+        """The :class:`~toolkit.fleet.setup.FleetSetup` of this scenario (coordination may be switched)."""
         refs = self.references()
         x0, y0, th0 = refs.start_poses()
         off = np.array([r.offset for r in self.robots], dtype=float).reshape(-1, 3)

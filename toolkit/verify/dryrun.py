@@ -2,7 +2,7 @@
 
 Every robot's reference clock is advanced with the coordination penalties computed on the
 references themselves: the paper's feedback penalties (29)-(31) at the reference poses, or the
-planned rate table (:mod:`toolkit.fleet.planned`). No controller is needed; the recurrence is the
+planned rate table (:mod:`toolkit.fleet.planning.planned`). No controller is needed; the recurrence is the
 fleet loop's own (``tau_{k+1} = tau_k + P_k run_k``).
 """
 
@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from toolkit.fleet.coordination import NeighbourList, RulePriorities, coordination_penalty, rule_lower
+from toolkit.fleet.stages.coordination import NeighbourList, RulePriorities, coordination_penalty, rule_lower
 from toolkit.model.unicycle import tracking_error
 
 __all__ = [
@@ -99,8 +99,8 @@ def _a_brake(references, fallback: float):
 
 
 def plan_for(setup):
-    """The :class:`~toolkit.fleet.planned.Plan` of a FleetSetup (tubes from its initial poses)."""
-    from toolkit.fleet.planned import plan
+    """The :class:`~toolkit.fleet.planning.planned.Plan` of a FleetSetup (tubes from its initial poses)."""
+    from toolkit.fleet.planning.planned import plan
 
     _, rho, _ = tracking_tubes(setup.controller, setup.references, setup.initial_pose)
     return plan(
@@ -181,7 +181,7 @@ def dry_run_planned(setup, the_plan) -> DryRun:
 
 
 def _candidate_pairs(refs, D, rho, clearance, zones=None):
-    from toolkit.fleet.planned import conflict_zones
+    from toolkit.fleet.planning.planned import conflict_zones
 
     if zones is None:
         zones = conflict_zones(refs, D, rho, clearance, 0.01 if float(np.sum(refs.length)) < 500 else 0.025)

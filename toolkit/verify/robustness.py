@@ -3,7 +3,7 @@
 :func:`sensing_sweep` runs a setup under camera noise and latency and reports collisions, the minimum
 distance, completion and the RMS tracking error (true poses). :func:`stop_in_each_lane` stops each
 robot dead halfway along its path, in turn, and reports who deadlocks, what the run reports, whether
-anyone collides, and what :func:`~toolkit.fleet.faults.fault_consequences` predicted before the run.
+anyone collides, and what :func:`~toolkit.fleet.stages.faults.fault_consequences` predicted before the run.
 """
 
 from __future__ import annotations
@@ -12,9 +12,9 @@ import dataclasses
 
 import numpy as np
 
-from toolkit.fleet.faults import Fault, FaultSchedule, fault_consequences
-from toolkit.fleet.harness import simulate
-from toolkit.fleet.sensing import CameraSensor
+from toolkit.fleet import simulate
+from toolkit.fleet.stages.faults import Fault, FaultSchedule, fault_consequences
+from toolkit.fleet.stages.sensing import CameraSensor
 
 __all__ = ["sensing_sweep", "stop_in_each_lane", "SENSING_GRID"]
 
@@ -90,7 +90,7 @@ def stop_in_each_lane(scenario, fraction: float | None = 0.5):
     list of dict
         ``{robot, at, status, deadlocked, completed, collisions, predicted}``: the robots held by the
         penalty at the end (deadlocked), the robots that completed, the collisions, and the predictions of
-        :func:`~toolkit.fleet.faults.fault_consequences` (robot -> kind).
+        :func:`~toolkit.fleet.stages.faults.fault_consequences` (robot -> kind).
     """
     base = scenario.setup()
     refs = base.references

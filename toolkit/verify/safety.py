@@ -3,7 +3,7 @@
 *Dry run.* Every robot's reference clock is advanced with the coordination
 penalties computed on the references themselves (perfect tracking): the paper's
 feedback penalties (29)-(31) evaluated at the reference poses, or the planned
-rate table (:mod:`toolkit.fleet.planned`). No controller is needed; the recurrence is
+rate table (:mod:`toolkit.fleet.planning.planned`). No controller is needed; the recurrence is
 the fleet loop's own (``tau_{k+1} = tau_k + P_k run_k``).
 
 *Tracking tube.* By (20), ``dV/dt <= 0`` along the continuous-time closed loop
@@ -36,7 +36,7 @@ import time
 import numpy as np
 
 from toolkit.fleet.assumptions import check_desired_references, check_references
-from toolkit.fleet.planned import zone_clearance
+from toolkit.fleet.planning.planned import zone_clearance
 from toolkit.model.unicycle import tracking_error
 from toolkit.verify.dryrun import (
     HELD,
@@ -412,8 +412,8 @@ def voided_hypotheses(setup) -> list:
 
 
 def _fault_hazards(setup) -> list:
-    """Feedback mode: the deadlocks and collisions the declared stop faults predict (:mod:`toolkit.fleet.faults`)."""
-    from toolkit.fleet.faults import fault_consequences
+    """Feedback mode: the deadlocks and collisions the declared stop faults predict (:mod:`toolkit.fleet.stages`)."""
+    from toolkit.fleet.stages.faults import fault_consequences
 
     if setup.faults is None or not setup.faults.faults:
         return []

@@ -1,4 +1,4 @@
-"""Conflict zones of a fleet's paths (:mod:`toolkit.fleet.planned`): where two robots' discs plus tubes can meet.
+"""Conflict zones of a fleet's paths (for :mod:`~toolkit.fleet.planning.planned`): where robots' discs and tubes meet.
 
 Robot i's path is sampled every ``h`` metres. For a pair (i, j) with tube radii ``rho_i``, ``rho_j`` the
 *reach* is ``R_ij = D + rho_i + rho_j + 2 h + c`` with a clearance ``c = max v T + 2 mm``. The samples of i

@@ -1,9 +1,10 @@
 """Disturbances of a real robot (camera noise, actuator lag, wheel deadband) as one parameter set.
 
 There is no loop here: :class:`Disturbances` configures the measure stage
-(:class:`~toolkit.fleet.sensing.CameraSensor`) and the actuate stage
-(:class:`~toolkit.fleet.actuation.MotorActuator`) of the one loop, and :func:`track_disturbed` is
-:func:`toolkit.fleet.harness.track` with those stages.
+(:class:`~toolkit.fleet.stages.sensing.CameraSensor`) and the actuate stage
+(:class:`~toolkit.fleet.stages.actuation.MotorActuator`) of the one loop, and
+:func:`toolkit.fleet.tracking.precomputed.track_disturbed` is :func:`~toolkit.fleet.tracking.precomputed.track`
+with those stages.
 """
 
 from __future__ import annotations
@@ -11,10 +12,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from toolkit._validate import nonnegative, positive
-from toolkit.fleet.actuation import MotorActuator, deadband
-from toolkit.fleet.sensing import CameraSensor
+from toolkit.fleet.stages.actuation import MotorActuator
+from toolkit.fleet.stages.sensing import CameraSensor
 
-__all__ = ["Disturbances", "track_disturbed", "deadband"]
+__all__ = ["Disturbances"]
 
 
 @dataclass(frozen=True)
@@ -72,29 +73,3 @@ class Disturbances:
             f"actuator lag tau = {self.lag:g} s; wheel deadband {self.deadband * 1e3:g} mm/s (axle {self.axle:g} m)"
             + (f"; latency {self.latency} samples" if self.latency else "")
         )
-
-
-def track_disturbed(controller, x_ref, y_ref, theta_ref, v_ref, omega_ref, initial_pose, T, dist: Disturbances):
-    """:func:`toolkit.fleet.harness.track` with the measure and actuate stages of ``dist``.
-
-    Returns
-    -------
-    tuple
-        ``(x, y, theta)`` of shape (K + 1, n) (true poses), ``(v, omega)`` commands (K, n), and the
-        errors ``(x_e, y_e, theta_e)`` of the true pose (K, n).
-    """
-    from toolkit.fleet.harness import track
-
-    return track(
-        controller,
-        x_ref,
-        y_ref,
-        theta_ref,
-        v_ref,
-        omega_ref,
-        initial_pose,
-        T,
-        sensor=dist.sensor(),
-        actuator=dist.actuator(),
-        errors=True,
-    )

@@ -1,6 +1,6 @@
-"""Packing a fleet loop into the arrays of the compiled kernel (:mod:`toolkit.fleet.kernel_step`).
+"""Packing a fleet loop into the arrays of the compiled kernel (:mod:`toolkit.fleet.kernel.step`).
 
-:func:`pack` reads a :class:`~toolkit.fleet.loop.Loop` built by :func:`toolkit.fleet.harness.build_loop`
+:func:`pack` reads a :class:`~toolkit.fleet.loop.state.Loop` built by :func:`toolkit.fleet.loop.build.build_loop`
 (its packed references, coordinator, sensor, actuator and faults) and its initial state, and returns
 the settings, constants, state, event buffers and recording arrays that :func:`advance` takes. Every
 constant that the NumPy loop derives with a NumPy call (``exp`` of the lag, ``stop - eps`` of the
@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from toolkit.fleet.collisions import SUBSTEPS
+from toolkit.fleet.stages.collisions import SUBSTEPS
 
 __all__ = ["pack", "Packed", "SUMMARY_ROWS", "summary_rows", "grow_events"]
 
@@ -41,7 +41,7 @@ def _e2(dtype=_F):
 
 
 class Packed:
-    """The kernel's arrays for one fleet (attributes named after :func:`~toolkit.fleet.kernel_step.advance`)."""
+    """The kernel's arrays for one fleet (attributes named after :func:`~toolkit.fleet.kernel.step.advance`)."""
 
 
 def pack_references(refs):
@@ -62,11 +62,11 @@ def pack_references(refs):
 
 
 def _pack_references(refs):
-    from toolkit.fleet.kernel_trig import sincos_array
+    from toolkit.fleet.kernel.trig import sincos_array
 
     flags = np.array([1 if refs.has_turns else 0], _I)
     th0 = refs._k_tab[3]
-    # cos and sin of every segment's start heading, the kernel's own (kernel_trig): used on lines.
+    # cos and sin of every segment's start heading, the kernel's own (trig): used on lines.
     sn, cn = sincos_array(np.ascontiguousarray(th0, dtype=float).ravel())
     cs = np.array([cn, sn]).reshape(2, -1)
     # The tables row-major (a row per profile piece / segment): a robot's row is one or two cache lines, not one
@@ -122,9 +122,9 @@ def pack(lp, st0, K, full=None, summary=False, pair_rows=None):
     -------
     Packed
     """
-    from toolkit.fleet.kernel_trig import cos as kernel_cos
-    from toolkit.fleet.loop import FeedbackCoordinator, PlannedCoordinator
-    from toolkit.fleet.sensing import CameraSensor
+    from toolkit.fleet.kernel.trig import cos as kernel_cos
+    from toolkit.fleet.stages.coordination import FeedbackCoordinator, PlannedCoordinator
+    from toolkit.fleet.stages.sensing import CameraSensor
 
     n, T = lp.n, float(lp.T)
     refs = lp.references.refs
@@ -177,7 +177,7 @@ def pack(lp, st0, K, full=None, summary=False, pair_rows=None):
     slow_i, slow_f = np.zeros(0, _I), np.zeros((0, 3))
     blind_i, blind_f = np.zeros(0, _I), np.zeros((0, 2))
     if faults is not None:
-        from toolkit.fleet.faults import _EPS_T
+        from toolkit.fleet.stages.faults import _EPS_T
 
         stop_m = _c(faults._stop - _EPS_T)
         sl = faults._slow

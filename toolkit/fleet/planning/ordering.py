@@ -1,10 +1,10 @@
-"""The passage order of a plan chosen for a short makespan (:mod:`toolkit.fleet.planned`).
+"""The passage order of a plan chosen for a short makespan (:mod:`toolkit.fleet.planning.planned`).
 
 The rules decide every zone on the desired references alone; a robot that loses several
 simultaneous arrivals can then finish long after the others. This search flips, one at a time,
 the decisions that no rule forces (a robot starting or ending inside a zone, explicit priorities,
 conflicts held for good are never touched) and keeps a flip when it shortens the planned makespan,
-evaluated by the plan's own clock table (:func:`toolkit.fleet.planclock.planned_clock_rates`) on a
+evaluated by the plan's own clock table (:func:`toolkit.fleet.planning.clock.planned_clock_rates`) on a
 coarser time grid. A flip that would close a cycle in the event precedence graph is never tried, so
 every order the search visits keeps the plan's deadlock argument; the plan it returns is then timed
 at the run's sample time and certified (or not) by the analysis like any other: the search only

@@ -1,7 +1,7 @@
-"""The compiled fleet step: K samples of :func:`toolkit.fleet.loop.step` for the common configuration.
+"""The compiled fleet step: K samples of :func:`toolkit.fleet.loop.sampled` for the common configuration.
 
 :func:`advance` runs samples ``k0 .. k1 - 1`` of one fleet on packed arrays (built by
-:mod:`toolkit.fleet.kernel_pack`), in the stage order and with the floating-point operations of the
+:mod:`toolkit.fleet.kernel.pack`), in the stage order and with the floating-point operations of the
 NumPy loop: measure (perfect, or camera noise supplied per block with a latency ring, blind faults),
 references on the packed tables, distances (29), penalties (31) with explicit ranks, latched rules
 or a planned table, clocks, errors (3), the fused law (15), actuation (ideal, or wheel limits, exact
@@ -10,8 +10,7 @@ and the exact ZOH move. It returns early, before touching the state of the sampl
 Python must act: the neighbour list needs a rebuild (code 1), the measured neighbour list is needed
 (code 2), an event buffer could overflow (code 3). Code 4: stopped at a collision; 0: reached ``k1``.
 
-:func:`advance_many` advances independent fleets of one configuration in parallel (``prange`` over
-fleets; no floating-point reduction crosses fleets, so any thread count gives the same bytes).
+:func:`toolkit.fleet.kernel.many.advance_many` runs :func:`advance` for many fleets at once.
 """
 
 from __future__ import annotations
@@ -19,14 +18,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
-from toolkit.fleet.kernel_grid import grid_pairs
-from toolkit.fleet.kernel_math import law, penalty, ref_states, wrap, zoh
-from toolkit.fleet.kernel_pairs import decide, entry_time, pair_min_distance
-from toolkit.fleet.kernel_trig import sincos
+from toolkit.fleet.kernel.formulas import law, penalty, ref_states, wrap, zoh
+from toolkit.fleet.kernel.grid import grid_pairs
+from toolkit.fleet.kernel.pairs import decide, entry_time, pair_min_distance
+from toolkit.fleet.kernel.trig import sincos
 
-__all__ = ["advance", "advance_many", "DONE", "REBUILD", "MEASURED", "BUFFERS", "STOPPED"]
+__all__ = ["advance", "DONE", "REBUILD", "MEASURED", "BUFFERS", "STOPPED"]
 
 DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 
@@ -37,14 +36,14 @@ DONE, REBUILD, MEASURED, BUFFERS, STOPPED = 0, 1, 2, 3, 4
 # them: a quarter of the time); 4: the latch search inlined; 5: the summary rows from the counter si[9]; 6: the law's
 # sin and cos of theta_e side by side; 7: pairs beyond the two fastest robots' reach skipped first; 8: the heading of
 # the error transform loaded once; 9: NumPy's error model; 10: the same-lane rule on the bisector of the headings;
-# 11: abreast on one lane is a tie; 12: the ZOH chord's sinc polynomial; 13: kernel_trig's inlined sincos and tanh
-# in place of libm's, the neighbour list rebuilt in the kernel (kernel_grid.grid_pairs), record mode 3 reduced to
+# 11: abreast on one lane is a tie; 12: the ZOH chord's sinc polynomial; 13: the inlined sincos and tanh of trig.py
+# in place of libm's, the neighbour list rebuilt in the kernel (grid.grid_pairs), record mode 3 reduced to
 # what batched summaries read.
 CALLEES = {
-    "kernel_grid.py": "3ff73737cfbddabc",
-    "kernel_math.py": "c48166f62787832d",
-    "kernel_pairs.py": "eb99dd4f193376f1",
-    "kernel_trig.py": "e18ca4f0e141c8bc",
+    "grid.py": "7bdd690f2c4b1a4d",
+    "formulas.py": "57db4657a82df083",
+    "pairs.py": "a30c3dcd20472cbb",
+    "trig.py": "e18ca4f0e141c8bc",
 }
 
 # Integer settings (``ip``) and float settings (``fp``): indices.
@@ -55,7 +54,7 @@ CALLEES = {
 #     17 stop on collision, 18 kx_const, 19 kth_const, 20 tanh_x, 21 tanh_theta,
 #     22 the measured list is always ``mpairs`` (fewer robots than the brute-force bound: every pair)
 # fp: 0 T, 1 D, 2 gamma, 3 hysteresis, 4 cos(lane angle), 5 lane width, 6 anchor threshold,
-#     7 sensing margin threshold, 8..16 law constants (kernel_math.law), 17 the list's radius reach + skin
+#     7 sensing margin threshold, 8..16 law constants (formulas.law), 17 the list's radius reach + skin
 
 
 @njit(cache=True, inline="always")  # inlined: no reference count of ``keys`` per pair and sample
@@ -74,7 +73,7 @@ def _bsearch(keys, m, key):
 def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the loop, stage by stage
     """Advance one fleet from sample ``k0`` towards ``k1``; returns ``(code, k)`` (``k``: next sample to run).
 
-    The arguments are tuples of arrays packed by :mod:`toolkit.fleet.kernel_pack`.
+    The arguments are tuples of arrays packed by :mod:`toolkit.fleet.kernel.pack`.
 
     Parameters
     ----------
@@ -505,7 +504,7 @@ def advance(ip, fp, P, C, S, E, B, O, k0, k1):  # noqa: C901 - one sample of the
                 for r in range(n):
                     fVA[k, r], fWA[k, r] = va[r], wa[r]
                 flags[1, k] = 1
-        elif ip[14] == 3:  # batched runs: only what their summaries read (toolkit.fleet.batched)
+        elif ip[14] == 3:  # batched runs: only what their summaries read (toolkit.fleet.kernel.batched)
             for r in range(n):
                 fVR[k, r], fWR[k, r] = vref[r], wref[r]
                 ex_ = x[r] - xr[r]
@@ -586,42 +585,3 @@ def _sign(u):
     if u == 0.0:
         return 0.0
     return u
-
-
-@njit(cache=True, parallel=True)
-def advance_many(ip, fp, P, C, SS, EE, BB, OO, k0, k1, codes):
-    """:func:`advance` for many fleets of one configuration at once, threads over fleets (``prange``).
-
-    ``SS``, ``EE``, ``BB``, ``OO`` are tuples of arrays with a leading fleet axis; ``codes`` (F, 2) gets
-    each fleet's ``(code, k)``. Fleets never share a floating-point reduction: any thread count, same bytes.
-    """
-    F = codes.shape[0]
-    for f in prange(F):
-        if codes[f, 0] == STOPPED:  # stopped at a collision in an earlier call: stays where it is
-            continue
-        S = (SS[0][f], SS[1][f], SS[2][f], SS[3][f], SS[4][f], SS[5][f], SS[6][f], SS[7][f], SS[8][f])
-        E = (EE[0][f], EE[1][f], EE[2][f], EE[3][f], EE[4][f], EE[5][f], EE[6][f], EE[7][f], EE[8][f])
-        B = (
-            (
-                BB[0][f],
-                BB[1][f],
-                BB[2][f],
-                BB[3][f],
-                BB[4][f],
-                BB[5][f],
-                BB[6][f],
-                BB[7][f],
-                BB[8][f],
-                BB[9][f],
-                BB[10][f],
-                BB[11][f],
-                BB[12][f],
-                BB[13][f],
-                BB[14][f],
-                BB[15][f],
-            ),
-            BB[16][f],
-        )
-        O = (OO[0][f], OO[1][f], OO[2][f], OO[3][f], OO[4][f], OO[5][f], OO[6][f])
-        code, kk = advance(ip, fp, P, C, S, E, B, O, k0, k1)
-        codes[f, 0], codes[f, 1] = code, kk

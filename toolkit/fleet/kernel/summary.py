@@ -1,8 +1,8 @@
 """The summary recorder's reductions over a kernel chunk, compiled (numba ``@njit(cache=True)``, no fastmath).
 
 In summary mode the kernel writes each sample's ``v_ref, omega_ref, v, omega`` and the true position
-error into row buffers (:mod:`toolkit.fleet.kernel_step`); :class:`~toolkit.fleet.assumptions.OnlineCheck`
-and :class:`~toolkit.fleet.recorders.SummaryRecorder` reduce them. Reducing a (rows, n) buffer along
+error into row buffers (:mod:`toolkit.fleet.kernel.step`); :class:`~toolkit.fleet.online.OnlineCheck`
+and :class:`~toolkit.fleet.loop.recorders.SummaryRecorder` reduce them. Reducing a (rows, n) buffer along
 its rows with NumPy costs tens of microseconds per call at n = 10 (a strided reduction over few
 columns), which was a third of a 60 s run. :func:`chunk_stats` makes every reduction in one pass:
 per robot the largest ``|v_ref|``, ``|omega_ref|``, ``|v|``, ``|omega|`` and ``|dv_ref/dt|``, the
@@ -113,7 +113,7 @@ def chunk_stats(vr, wr, v, w, ex, ey, rows, k0, prev, has_prev, T, a_ref_max, g,
 
 
 def merge_chunk(on, t, v_ref, w_ref, stats, k0):
-    """Record ``m`` samples of :func:`chunk_stats` into an :class:`~toolkit.fleet.assumptions.OnlineCheck` ``on``.
+    """Record ``m`` samples of :func:`chunk_stats` into an :class:`~toolkit.fleet.online.OnlineCheck` ``on``.
 
     The same as ``m`` calls of ``on.update`` from sample ``k0`` on (after its last block is flushed): the
     extremes from ``stats``, the hypotheses evaluated at each robot's maxima (downward-closed relations) and

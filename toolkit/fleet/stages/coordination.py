@@ -27,6 +27,7 @@ k-d tree, rebuilt only when some robot may have moved ``skin / 2``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -41,10 +42,16 @@ __all__ = [
     "coordination_penalty",
     "rule_lower",
     "FINISHED_TOLERANCE",
+    "Coordinator",
+    "Uncoordinated",
+    "FeedbackCoordinator",
+    "PlannedCoordinator",
 ]
 
 # Remaining path below which a robot counts as finished [m] (its reference clock reached the end).
 FINISHED_TOLERANCE = 1e-9
+
+_count = np.count_nonzero  # a C call, several times cheaper than ndarray.any() on small arrays
 
 
 def pair_count(n: int) -> int:
@@ -97,7 +104,7 @@ class NeighbourList:
         """Candidate pairs ``(i, j)``, ``i < j``, sorted by ``(i, j)``, valid for the current positions.
 
         ``find_pairs(x, y, r)``, if given, returns the pairs at most ``r`` apart as arrays ``(i, j)`` sorted by
-        ``(i, j)`` in place of the kd-tree (the compiled kernel's grid, :mod:`toolkit.fleet.kernel_grid`).
+        ``(i, j)`` in place of the kd-tree (the compiled kernel's grid, :mod:`toolkit.fleet.kernel.grid`).
         """
         n = len(x)
         if n < self.brute:
@@ -301,3 +308,85 @@ def rule_lower(
     else:
         rules.lower_of(i[:0], j[:0], x, y, th, remaining, t)
     return lower
+
+
+# ---------------------------------------------------------------- the coordinate stage of the loop
+class Coordinator(Protocol):
+    """The coordinate stage: measured poses -> clock rates ``P`` of shape (n,) in [0, 1].
+
+    ``coordinate(memory, k, t, xm, ym, thm, s, i, j, delta) -> (memory', P)`` with the candidate pairs
+    ``(i, j)`` and their *measured* distances to collision ``delta`` (29).
+    """
+
+    def start(self) -> object: ...
+
+    def coordinate(self, memory, k, t, xm, ym, thm, s, i, j, delta) -> tuple: ...
+
+
+class Uncoordinated:
+    """Every clock runs at rate 1 (no penalties)."""
+
+    def __init__(self, n):
+        self.ones = np.ones(n)
+
+    def start(self):
+        return None
+
+    def coordinate(self, memory, k, t, xm, ym, thm, s, i, j, delta):
+        return None, self.ones
+
+
+class FeedbackCoordinator:
+    """The paper's feedback coordination: the penalty product (31) over the robots of higher priority.
+
+    Parameters
+    ----------
+    D, gamma : float
+        Diameter and penalty threshold [m].
+    n : int
+    ranks : ndarray of int, shape (n,), or None
+        Explicit priorities (0 highest).
+    rules : RulePriorities or None
+        The paper's rules (used when ``ranks`` is None), latched per encounter.
+    remaining : callable
+        ``remaining(s) -> path length left`` [m], for the rules.
+    """
+
+    def __init__(self, D, gamma, n, ranks=None, rules=None, remaining=None):
+        self.D, self.gamma, self.n = float(D), float(gamma), n
+        self.ranks, self.rules, self.remaining = ranks, rules, remaining
+        self._pairs, self._lower = (None, None), None
+        self._ones = np.ones(n)
+
+    def start(self):
+        return self.rules
+
+    def coordinate(self, memory, k, t, xm, ym, thm, s, i, j, delta):
+        factor = self._ones.copy()
+        if not len(i):
+            return memory, factor
+        near = delta < self.gamma
+        if self.ranks is not None:
+            # The neighbour list hands back the same pair arrays until it is rebuilt: decide once per list.
+            if i is not self._pairs[0] or j is not self._pairs[1]:
+                self._pairs, self._lower = (i, j), np.where(self.ranks[i] > self.ranks[j], i, j)
+            lower = self._lower
+        else:
+            # Rule decisions latched per encounter, with hysteresis; ties broken deterministically.
+            lower = rule_lower(memory, i, j, xm, ym, thm, self.remaining(s), t, self.D, self.gamma)
+        if _count(near):
+            np.multiply.at(factor, lower[near], penalty(delta[near], self.gamma))
+        return memory, factor
+
+
+class PlannedCoordinator:
+    """Planned coordination: the clock rates ``clock_rates[k]`` of a table of shape (K, n), computed before the run."""
+
+    def __init__(self, clock_rates):
+        self.rates = np.asarray(clock_rates, dtype=float)
+
+    def start(self):
+        return None
+
+    def coordinate(self, memory, k, t, xm, ym, thm, s, i, j, delta):
+        return None, self.rates[k]

@@ -1,4 +1,4 @@
-"""The planned clock table: the penalties of :mod:`toolkit.fleet.planned` run on the reference clocks.
+"""The planned clock table: the penalties of :mod:`toolkit.fleet.planning.planned` run on the reference clocks.
 
 The recurrence is the fleet loop's own, ``tau_{k+1} = tau_k + rate_k run_k`` with
 ``run_k = clip(t_k + T - start, 0, T)``, so the loop's references are exactly these. Declared faults
@@ -47,7 +47,7 @@ class FaultClock:
 
 
 def fault_multipliers(schedule, n: int, T: float) -> FaultClock:
-    """The :class:`FaultClock` of a :class:`~toolkit.fleet.faults.FaultSchedule` (None: no faults)."""
+    """The :class:`FaultClock` of a :class:`~toolkit.fleet.stages.faults.FaultSchedule` (None: no faults)."""
     return FaultClock(schedule, n, T)
 
 
@@ -55,7 +55,7 @@ def _entries(decisions, gamma_z, ramp):
     """Hold entries ``(lo, hi, H, b_hi, a_hi, gamma_Z, l_Z, no_release, top)``: one per decision, one per held robot.
 
     ``H`` is the hold point table: ``(s0, step, nodes, off, count)`` with every entry's nodes flattened
-    (:func:`toolkit.fleet.planned.moving_hold`; a single node, the fixed hold point ``a_lo``, where the
+    (:func:`toolkit.fleet.planning.planned.moving_hold`; a single node, the fixed hold point ``a_lo``, where the
     decision has no moving hold or holds its robot for good).
     """
     rows, tables = [], []

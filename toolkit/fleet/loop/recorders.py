@@ -14,13 +14,14 @@ from typing import Protocol
 
 import numpy as np
 
-from toolkit.fleet.assumptions import OnlineCheck
+from toolkit.fleet.online import OnlineCheck
+from toolkit.fleet.stages.coordination import distances_to_collision
 
-__all__ = ["Recorder", "FullRecorder", "SummaryRecorder", "Series"]
+__all__ = ["Recorder", "FullRecorder", "SummaryRecorder", "PairRecorder", "Series"]
 
 
 class Recorder(Protocol):
-    """Keeps what it wants of each :class:`~toolkit.fleet.loop.Sample`."""
+    """Keeps what it wants of each :class:`~toolkit.fleet.loop.state.Sample`."""
 
     def start(self, K: int, n: int, state) -> None: ...
 
@@ -176,3 +177,21 @@ class SummaryRecorder:
             rms_position_error=rms,
             full=False,
         )
+
+
+class PairRecorder:
+    """Every pair's true distance to collision (29) at every sample (small fleets)."""
+
+    def __init__(self, D):
+        self.D = D
+
+    def start(self, K, n, state):
+        self.i, self.j = np.triu_indices(n, k=1)
+        self.PD = np.empty((K + 1, len(self.i)))
+
+    def record(self, p):
+        self.PD[p.k] = distances_to_collision(p.x, p.y, self.D, self.i, self.j)
+
+    def finish(self, K, x, y):
+        self.PD[K] = distances_to_collision(x, y, self.D, self.i, self.j)
+        return self.PD[: K + 1]

@@ -1,4 +1,4 @@
-"""Seeded generator of rule-abiding random fleets (INTERFACES item 6).
+"""Seeded generator of rule-abiding random fleets (the benchmarks' and campaigns' fleets).
 
 Warehouse rules, as a new user would design a fleet: every robot drives its own
 one-way lane (a line, or line-arc-line) across a square floor; lanes may cross

@@ -1,8 +1,8 @@
 """Pair stages of the compiled fleet kernel: rule decisions (Section IV) and collisions between samples.
 
 Scalar ports, in the NumPy loop's operation order, of ``RulePriorities._decide``
-(:mod:`toolkit.fleet.coordination`) and of ``min_distance_between_samples`` / ``_entry_time``
-(:mod:`toolkit.fleet.collisions`).
+(:mod:`toolkit.fleet.stages.coordination`) and of ``min_distance_between_samples`` / ``_entry_time``
+(:mod:`toolkit.fleet.stages.collisions`).
 """
 
 from __future__ import annotations
@@ -11,13 +11,13 @@ import math
 
 from numba import njit
 
-from toolkit.fleet.kernel_math import zoh
-from toolkit.fleet.kernel_trig import sincos_called
+from toolkit.fleet.kernel.formulas import zoh
+from toolkit.fleet.kernel.trig import sincos_called
 
 __all__ = ["decide", "pair_min_distance", "entry_time", "RULES"]
 
 # numba's cache is keyed by this file's bytes only: the digests of the callees' sources (tests/test_kernel.py).
-CALLEES = {"kernel_math.py": "c48166f62787832d", "kernel_trig.py": "e18ca4f0e141c8bc"}
+CALLEES = {"formulas.py": "57db4657a82df083", "trig.py": "e18ca4f0e141c8bc"}
 
 # Rule codes of the decisions, in the words of ``RulePriorities._decide``.
 RULES = (
@@ -71,7 +71,7 @@ def decide(a, b, xm, ym, thm, rem_a, rem_b, tie_rank, cos_lane, lane_width):
     return lower, rule, both
 
 
-@njit(cache=True)  # kernel_math.zoh inlined here (see CALLEES); called only for pairs within reach
+@njit(cache=True)  # formulas.zoh inlined here (see CALLEES); called only for pairs within reach
 def _arc_point(x, y, th, v, w, h):
     """Position on the exact ZOH arc after ``h`` (``zoh_step``'s array branch: ``turn = omega h``)."""
     px, py, _ = zoh(x, y, th, v, w, h)

@@ -1,4 +1,4 @@
-"""The event precedence graph of a plan (:mod:`toolkit.fleet.planned`).
+"""The event precedence graph of a plan (:mod:`toolkit.fleet.planning.planned`).
 
 Nodes are "robot r enters / leaves its interval of zone q", ordered along each path by arc length; a
 zone decision adds "hi leaves before lo enters". An acyclic graph means no deadlock (the planned

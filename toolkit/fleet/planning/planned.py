@@ -4,7 +4,7 @@ The paper's penalties (30)-(31) act on *measured* distances, so the coordinated
 references depend on the tracking errors and are only known after the run. Here
 the penalty acts on the reference clocks, computed from the references
 themselves, so the coordinated references are a table fixed before the fleet
-moves (``FleetSetup.clock_rates``, INTERFACES item 3) and Theorem 1's hypotheses
+moves (``FleetSetup.clock_rates``, which the loop reads in place of the penalty) and Theorem 1's hypotheses
 are checked on them beforehand.
 
 Design
@@ -28,7 +28,7 @@ penalty (12), a member of ``P_gamma``) with the argument
     ``Delta_Z(t) = max(H_Z(s_hi(t)) - s_lo(t), 0) + gamma_Z min(1, max(0, s_hi(t) - b_hi) / l_Z)``.
 
 ``H_Z`` is lo's hold point as a function of hi's progress
-(:func:`toolkit.fleet.zones.moving_hold`): ``a_lo`` while hi is short of its stretch,
+(:func:`toolkit.fleet.planning.zones.moving_hold`): ``a_lo`` while hi is short of its stretch,
 then, as hi moves through it, the last sample of lo short of every sample of lo that
 is within ``R_ij`` of hi's current or any later sample (the lower edge of the zone in
 the pair's coordination diagram), grown at most ``slope`` metres per metre of hi.
@@ -80,7 +80,7 @@ moving hold point is at or past its "enter" event and waits for a "leave" event 
 is not done, so a wait-for cycle would again be a cycle of the graph.
 
 *A faster order.* For fleets of up to :data:`SEARCH_MAX_ROBOTS` robots without
-explicit priorities, :func:`toolkit.fleet.ordering.improve_order` then reverses the
+explicit priorities, :func:`toolkit.fleet.planning.ordering.improve_order` then reverses the
 decisions that no rule forces, while the planned makespan shrinks and the graph
 stays acyclic (a bounded, deterministic local search).
 """
@@ -91,10 +91,17 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from toolkit.fleet.ordering import improve_order
-from toolkit.fleet.planclock import fault_multipliers, held_for_good, planned_clock_rates
-from toolkit.fleet.precedence import _Precedence
-from toolkit.fleet.zones import ConflictZone, conflict_zones, hold_point, moving_hold, zone_clearance, zone_reach
+from toolkit.fleet.planning.clock import fault_multipliers, held_for_good, planned_clock_rates
+from toolkit.fleet.planning.ordering import improve_order
+from toolkit.fleet.planning.precedence import _Precedence
+from toolkit.fleet.planning.zones import (
+    ConflictZone,
+    conflict_zones,
+    hold_point,
+    moving_hold,
+    zone_clearance,
+    zone_reach,
+)
 
 __all__ = [
     "ConflictZone",
@@ -460,9 +467,9 @@ def plan(
         Explicit priorities (0 highest) instead of the rules.
     faults : FaultSchedule, optional
         Declared faults: a stopped robot's clock stops with it (it stays an obstacle in its zones), a slowed
-        robot's clock runs at the delivered fraction (:func:`toolkit.fleet.planclock.fault_multipliers`).
+        robot's clock runs at the delivered fraction (:func:`toolkit.fleet.planning.clock.fault_multipliers`).
     search : bool
-        Improve the rules' order for a shorter makespan (:mod:`toolkit.fleet.ordering`); never with ``ranks``.
+        Improve the rules' order for a shorter makespan (:mod:`toolkit.fleet.planning.ordering`); never with ``ranks``.
 
     Returns
     -------

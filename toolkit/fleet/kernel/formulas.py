@@ -3,9 +3,9 @@
 Each function performs the floating-point operations of its NumPy counterpart in the loop, in the
 same order, on one robot (or one pair): :func:`toolkit.model.unicycle.zoh_step` and ``_np_sinc``,
 ``wrap_angle`` (NumPy's ``mod``), :func:`toolkit.model.shaping.penalty` (12), the fused law (15)
-of :mod:`toolkit.controllers.fused`, and the packed reference tables of
+of :mod:`toolkit.fleet.loop.fused`, and the packed reference tables of
 :class:`toolkit.fleet.references.FleetReferences`. The only elementary functions are libm's
-are the kernel's inlined ``sincos`` and ``tanh`` (:mod:`toolkit.fleet.kernel_trig`, about an ulp from
+are the kernel's inlined ``sincos`` and ``tanh`` (:mod:`toolkit.fleet.kernel.trig`, about an ulp from
 libm's) and libm's ``exp``, ``hypot``, ``sqrt`` and ``fmod``: the kernel agrees with the NumPy loop to
 about an ulp per elementary call, and to the bit once NumPy evaluates the same ``sin``, ``cos`` and
 ``tanh`` (see ``tests/test_kernel.py``).
@@ -18,7 +18,7 @@ import math
 import numpy as np
 from numba import njit
 
-from toolkit.fleet.kernel_trig import sin, sincos, tanh
+from toolkit.fleet.kernel.trig import sin, sincos, tanh
 from toolkit.model.unicycle import ZOH_SINC_COEFFS, ZOH_SINC_SWITCH
 
 __all__ = ["zoh", "wrap", "penalty", "row_walk", "ref_states", "law"]
@@ -31,7 +31,7 @@ _S1, _S2, _S3, _S4 = ZOH_SINC_COEFFS
 # numba's cache of the functions below is keyed by this file's bytes only, not by what they inline or call: the
 # digests of their callees' sources are written here so that a callee's change changes this file (and numba
 # recompiles). ``tests/test_kernel.py`` checks them and prints the new values.
-CALLEES = {"kernel_trig.py": "e18ca4f0e141c8bc", "ZOH constants": "1435ab63e5dedd40"}
+CALLEES = {"trig.py": "e18ca4f0e141c8bc", "ZOH constants": "1435ab63e5dedd40"}
 
 
 @njit(cache=True, inline="always")  # inlined, as wrap and penalty: a call per robot and sample cost a fifth at n = 4
@@ -125,7 +125,7 @@ def ref_states(
     """``FleetReferences.state_at`` for robots ``0 .. n - 1``: ``s, x_ref, y_ref, theta_ref, v_des, omega_des``.
 
     The tables (row-major: ``ptab[i, :]`` is a profile piece, ``ktab[j, :]`` a segment) are the elements of
-    :func:`toolkit.fleet.kernel_pack.pack_references`' tuple, unpacked by the
+    :func:`toolkit.fleet.kernel.pack.pack_references`' tuple, unpacked by the
     caller once per kernel call and inlined into it: a tuple element read inside the sample loop is reference-
     counted there (atomic operations that took a quarter of the kernel's time at n = 1000 when unpacked per robot,
     and a tenth of a 4-robot run when unpacked per sample). ``rows`` (2, n) caches each robot's profile and segment
@@ -174,7 +174,7 @@ def ref_states(
 
 @njit(cache=True, inline="always", error_model="numpy")  # x / 0 is inf or NaN, as in NumPy (no zero check)
 def law(x_e, y_e, th_e, v_ref, w_ref, k_y, k_xy, c_x, c_th, v_max, w_max, kx_val, kth_val, k_yxy, f0, f1, f2, f3):
-    """The fused law (15) of :func:`toolkit.controllers.fused.fused_law` on one robot: ``(v, omega)``.
+    """The fused law (15) of :func:`toolkit.fleet.loop.fused.fused_law` on one robot: ``(v, omega)``.
 
     Constants ``k_y, k_xy, c_x, c_theta, v_max, omega_max, kx_val, kth_val, k_y k_xy`` and flags ``kx_const,
     kth_const, tanh_x, tanh_theta`` as scalars: an array argument would be reference-counted per robot and sample.

@@ -1,6 +1,6 @@
 """The neighbour list's pairs on a cell grid, compiled (numba ``@njit(cache=True)``, no fastmath).
 
-:meth:`toolkit.fleet.coordination.NeighbourList.update` finds the pairs whose centres are at most
+:meth:`toolkit.fleet.stages.coordination.NeighbourList.update` finds the pairs whose centres are at most
 ``r = reach + skin`` apart with SciPy's kd-tree and returns them sorted by ``(i, j)``. Building a
 tree for every rebuild costs about 0.1 ms at n = 100 and 0.45 ms at n = 1000 (a tenth to a fifth of a
 compiled run). :func:`grid_pairs` finds the same pairs, in the same order, on a grid of cells of side

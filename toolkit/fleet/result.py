@@ -1,0 +1,162 @@
+"""A fleet run's outcome: :class:`FleetResult`, its series, its verdicts and the metrics ``cftc simulate`` writes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from toolkit.fleet.assumptions import AssumptionReport
+from toolkit.fleet.loop.state import Status
+from toolkit.fleet.references import FleetReferences
+
+__all__ = ["FleetResult"]
+
+
+@dataclass(frozen=True)
+class FleetResult:
+    """A fleet run. Arrays have one row per sample time ``t`` (shape (K+1, n) or (K, n) for inputs)."""
+
+    names: tuple
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    theta: np.ndarray
+    s: np.ndarray
+    references: FleetReferences
+    v_des: np.ndarray
+    v_ref: np.ndarray
+    omega_ref: np.ndarray
+    v: np.ndarray
+    omega: np.ndarray
+    pairs: tuple
+    pair_distance: np.ndarray | None
+    min_distance: float
+    min_distance_pair: tuple
+    min_distance_time: float
+    collisions: tuple
+    completed: dict
+    finish_time: dict
+    longest_stop: dict
+    coordinated: AssumptionReport | None
+    status: Status
+    stats: dict = field(default_factory=dict)
+    decisions: tuple = ()
+    reason: str = ""
+    series: object = None
+    backend: str = "numpy"  # which loop ran: "numpy" (the reference) or "kernel" (toolkit.fleet.kernel)
+    backend_reason: str = ""
+    deadlocked: tuple = ()  # names of the robots waiting for good at the end (a deadlock)
+
+    def __repr__(self) -> str:
+        coll = ", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in self.collisions[:3]) or "none"
+        return (
+            f"FleetResult({self.status}: {len(self.names)} robots, {len(self.t)} samples to t = "
+            f"{float(self.t[-1]):.4g} s, collisions: {coll}, min distance {self.min_distance:.4g} m)"
+        )
+
+    def _repr_markdown_(self) -> str:
+        done = sum(bool(v) for v in self.completed.values())
+        coll = ", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in self.collisions) or "none"
+        return (
+            f"**Fleet run: {self.status}**, {len(self.names)} robots, {float(self.t[-1]):.4g} s\n\n"
+            f"| collisions | min distance to collision [m] | paths completed |\n|---|---:|---:|\n"
+            f"| {coll} | {self.min_distance:.4g} ({'-'.join(self.min_distance_pair)}) | {done}/{len(self.names)} |"
+        )
+
+    @property
+    def n(self) -> int:
+        return len(self.names)
+
+    @cached_property
+    def _ref_pose(self):
+        # Recomputed on first use: exact, and no memory in the hot loop. Where a path turns on the spot the
+        # heading depends on the clock, not on s alone, so the clocks were recorded.
+        tau = getattr(self.series, "tau", None)
+        if tau is not None:
+            _, x, y, th, _, _ = self.references.state_at(tau)
+            return x, y, th
+        return self.references.pose(self.s[: len(self.v)])
+
+    @property
+    def x_ref(self) -> np.ndarray:
+        """Reference x at the samples, shape (K, n) [m]."""
+        return self._ref_pose[0]
+
+    @property
+    def y_ref(self) -> np.ndarray:
+        """Reference y at the samples, shape (K, n) [m]."""
+        return self._ref_pose[1]
+
+    @property
+    def theta_ref(self) -> np.ndarray:
+        """Reference heading at the samples, shape (K, n) [rad]."""
+        return self._ref_pose[2]
+
+    def rms_position_error(self) -> dict:
+        """RMS over the samples of each robot's true position error |p - p_ref| [m]."""
+        if self.series is not None and self.series.rms_position_error is not None:
+            rms = self.series.rms_position_error
+        else:
+            K = len(self.v)
+            rms = np.sqrt(np.mean((self.x[:K] - self.x_ref) ** 2 + (self.y[:K] - self.y_ref) ** 2, axis=0))
+        return {n: float(rms[i]) for i, n in enumerate(self.names)}
+
+    def metrics(self) -> dict:
+        """The summary that ``cftc simulate`` writes as metrics.json."""
+        m = self._metrics()
+        m["backend"], m["backend_reason"] = self.backend, self.backend_reason
+        if self.reason:
+            m["reason"] = self.reason
+        return m
+
+    def _metrics(self) -> dict:
+        if len(self.v) == 0:  # aborted before the first sample
+            zero = {n: 0.0 for n in self.names}
+            return {
+                "status": self.status.value,
+                "robots": list(self.names),
+                "collisions": [],
+                "min_distance": None,
+                "min_distance_pair": [],
+                "min_distance_time": None,
+                "max_abs_v": 0.0,
+                "max_abs_omega": 0.0,
+                "max_abs_v_per_robot": zero,
+                "max_abs_omega_per_robot": zero,
+                "completed": self.completed,
+                "finish_time": self.finish_time,
+                "longest_stop_by_penalty_s": self.longest_stop,
+                "final_position_error": None,
+                "theorem1": None,
+                "priority_decisions": [],
+                "stats": self.stats,
+            }
+        return {
+            "status": self.status.value,
+            "robots": list(self.names),
+            "collisions": [c.to_dict() for c in self.collisions],
+            "min_distance": round(float(self.min_distance), 9),
+            "min_distance_pair": list(self.min_distance_pair),
+            "min_distance_time": round(float(self.min_distance_time), 6),
+            "max_abs_v": round(float(np.max(np.abs(self.v))), 12),
+            "max_abs_omega": round(float(np.max(np.abs(self.omega))), 12),
+            "max_abs_v_per_robot": {
+                n: round(float(np.max(np.abs(self.v[:, i]))), 12) for i, n in enumerate(self.names)
+            },
+            "max_abs_omega_per_robot": {
+                n: round(float(np.max(np.abs(self.omega[:, i]))), 12) for i, n in enumerate(self.names)
+            },
+            "completed": self.completed,
+            "finish_time": self.finish_time,
+            "longest_stop_by_penalty_s": self.longest_stop,
+            "final_position_error": {
+                n: round(float(np.hypot(self.x[-1, i] - self.x_ref[-1, i], self.y[-1, i] - self.y_ref[-1, i])), 9)
+                for i, n in enumerate(self.names)
+            },
+            "theorem1": None if self.coordinated is None else self.coordinated.to_dict(),
+            "priority_decisions": [list(d) for d in self.decisions],
+            "deadlocked": list(self.deadlocked),
+            "stats": self.stats,
+        }
