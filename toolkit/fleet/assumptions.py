@@ -92,7 +92,17 @@ class RobotVerdict:
 
 @dataclass(frozen=True)
 class AssumptionReport:
-    """Verdict of Theorem 1's hypotheses over a fleet's references."""
+    """Verdict of Theorem 1's hypotheses over a fleet's references.
+
+    Parameters
+    ----------
+    robots : tuple of RobotVerdict
+        One verdict per robot, in fleet order.
+    label : str
+        Which references were checked (``desired references``, ``coordinated references``, ...).
+    settings : dict
+        The thresholds of the check (``a_ref_max`` [m/s^2], ``v_eps`` [m/s], ...), as reported.
+    """
 
     robots: tuple
     label: str = "desired references"
@@ -206,6 +216,8 @@ def check_references(
         form (15) the positivity of k_x, k_theta and (18b), (18c); plus the law's declared hypotheses).
     names : sequence of str
         Robot names.
+    label : str
+        What the references are, for the report.
     a_ref_max : float
         Largest |dv_ref/dt| [m/s^2] accepted as continuous; a larger step between
         samples is reported as a jump (not uniformly continuous).
@@ -329,6 +341,23 @@ def check_desired_references(
     maxima over each profile's grid (both sides of every knot) are checked too,
     so a violation between samples is not missed, and a start from rest with a
     nonzero desired speed is reported as a jump of ``v_ref``.
+
+    Parameters
+    ----------
+    references : FleetReferences
+        The fleet's desired references.
+    controller : TrackingLaw
+        Whose hypotheses are checked.
+    sample_time : float
+        T [s].
+    duration : float
+        Checked interval from 0 [s].
+    a_ref_max : float
+        Largest |dv_ref/dt| [m/s^2] accepted as continuous.
+
+    Returns
+    -------
+    AssumptionReport
     """
     t = np.arange(int(round(duration / sample_time)) + 1) * sample_time
     _, v, w, _, _, _ = references.desired(t)

@@ -46,7 +46,7 @@ __all__ = ["RobotReference", "FleetReferences"]
 class RobotReference:
     """One robot's desired reference.
 
-    Attributes
+    Parameters
     ----------
     name : str
     path : Path

@@ -16,7 +16,60 @@ __all__ = ["FleetResult"]
 
 @dataclass(frozen=True)
 class FleetResult:
-    """A fleet run. Arrays have one row per sample time ``t`` (shape (K+1, n) or (K, n) for inputs)."""
+    """A fleet run. Arrays have one row per sample time ``t`` (shape (K+1, n) or (K, n) for inputs).
+
+    Built by :func:`~toolkit.fleet.simulation.simulate`; with ``record="summary"`` the series hold the first
+    and last rows only (poses) or the peaks (inputs).
+
+    Parameters
+    ----------
+    names : tuple of str
+        Robot names, the column order of every array.
+    t : ndarray, shape (K + 1,)
+        Sample times [s].
+    x, y, theta : ndarray, shape (K + 1, n)
+        True poses [m, m, rad] (theta wrapped to (-pi, pi]).
+    s : ndarray, shape (K + 1, n)
+        Arc length of each reference [m].
+    references : FleetReferences
+    v_des, v_ref, omega_ref : ndarray, shape (K, n)
+        Desired speed and the coordinated reference rates [m/s, m/s, rad/s].
+    v, omega : ndarray, shape (K, n)
+        Commanded rates [m/s, rad/s].
+    pairs : tuple of (str, str)
+        The pairs of ``pair_distance``'s columns.
+    pair_distance : ndarray, shape (K + 1, m), or None
+        Every pair's distance to collision (29) at every sample [m] (small fleets, ``record_pairs``).
+    min_distance : float
+        Smallest distance to collision over the run [m].
+    min_distance_pair : tuple of str
+    min_distance_time : float
+        [s].
+    collisions : tuple of Collision
+    completed : dict
+        ``{name: bool}``: the reference reached its end and the robot is within the completion tolerance.
+    finish_time : dict
+        ``{name: seconds or None}``: when each reference reached its end.
+    longest_stop : dict
+        ``{name: seconds}``: the longest time held by the penalty below 5 % of the desired speed.
+    coordinated : AssumptionReport or None
+        Theorem 1's hypotheses on the coordinated references.
+    status : Status
+    stats : dict
+        Steps, robots, wall and CPU seconds of the loop, neighbour list rebuilds.
+    decisions : tuple
+        The rule decisions ``(time, lower, higher, rule)`` of the paper's priorities.
+    reason : str
+        Why an aborted run ended.
+    series : object
+        The recorder's series (measured poses, delivered rates, clocks where recorded).
+    backend : str
+        Which loop ran: ``numpy`` (the reference) or ``kernel``.
+    backend_reason : str
+        Why that backend ran.
+    deadlocked : tuple of str
+        The robots waiting for good at the end (a deadlock).
+    """
 
     names: tuple
     t: np.ndarray

@@ -15,7 +15,7 @@ __all__ = ["FleetSetup"]
 class FleetSetup:
     """What a fleet run needs (built from a scenario by :mod:`toolkit.scenarios`).
 
-    Attributes
+    Parameters
     ----------
     references : FleetReferences
     controller : Kostic2009-like
@@ -51,6 +51,8 @@ class FleetSetup:
     clock_rates : ndarray, shape (K, n), or None
         Planned coordination: the clock rate of robot i during sample k, in [0, 1], instead of the
         feedback penalty (INTERFACES item 3). None: the paper's feedback coordination.
+    tie_break : tuple of str or None
+        The paper's rules: the order that breaks a tie they cannot (first wins); None: file order.
     held_for_good : tuple of int
         Planned coordination: the robots the plan holds at a hold point for ever
         (:attr:`toolkit.fleet.planning.planned.Plan.held_for_good`); a run in which one of them has not completed

@@ -27,7 +27,7 @@ __all__ = ["RunSummary", "simulate_many", "kernel_batch_reason"]
 class RunSummary:
     """One run of :func:`simulate_many`: the metrics of ``FleetResult.metrics()`` a campaign row reads.
 
-    Attributes
+    Parameters
     ----------
     status : str
     collisions : int
@@ -62,7 +62,17 @@ class RunSummary:
 
 
 def kernel_batch_reason(setup) -> str:
-    """Empty when :func:`simulate_many` runs ``setup`` on the kernel, else why not (the NumPy loop runs it)."""
+    """Why :func:`simulate_many` cannot run ``setup`` on the kernel (the NumPy loop runs it then).
+
+    Parameters
+    ----------
+    setup : FleetSetup
+
+    Returns
+    -------
+    str
+        Empty when the kernel runs it, else the reason in words.
+    """
     if setup.record != "full":
         return "summary recording is run one fleet at a time"
     lp, _, _ = build_loop(setup)

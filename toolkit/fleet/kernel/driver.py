@@ -23,12 +23,25 @@ STATE = {"loaded": False, "load_s": None, "cold": None}
 
 
 def compiled_state() -> dict:
-    """``{"loaded": bool, "cached": bool, "load_s": seconds or None, "cold": bool or None}``."""
+    """Whether the kernel is loaded in this process and whether a compiled kernel is cached on disk.
+
+    Returns
+    -------
+    dict
+        ``{"loaded": bool, "cached": bool, "load_s": seconds or None, "cold": bool or None}``: ``load_s`` is
+        how long loading took [s] and ``cold`` whether it compiled (both None before the kernel is loaded).
+    """
     return {**STATE, "cached": bool(kernel_index_files())}
 
 
 def warm():
-    """Import, load or compile the kernel (a tiny fleet through :func:`advance`); returns the seconds it took."""
+    """Import, load or compile the kernel (a tiny fleet through :func:`~toolkit.fleet.kernel.step.advance`).
+
+    Returns
+    -------
+    float
+        The seconds it took (wall clock).
+    """
     t0 = time.perf_counter()
     ensure_cache_dir()
     cached = bool(kernel_index_files())
@@ -151,7 +164,33 @@ def _feed_summary(rec, O, rows, k0, gains=None):
 
 
 def run(lp, st0, K, recorders=(), progress=None, stop_on_collision=False, catch=True):
-    """:func:`toolkit.fleet.loop.sampled.run` on the compiled kernel (same arguments, same returns)."""
+    """:func:`toolkit.fleet.loop.sampled.run` on the compiled kernel (same arguments, same returns).
+
+    Parameters
+    ----------
+    lp : Loop
+        A loop :func:`~toolkit.fleet.kernel.eligible.eligibility` accepts.
+    st0 : FleetState
+        The state to advance.
+    K : int
+        Number of samples to run.
+    recorders : sequence of Recorder
+        Full, summary and pair recorders (fed from the kernel's arrays).
+    progress : callable, optional
+        Called as ``progress(k, K)`` every 250 samples.
+    stop_on_collision : bool
+        End the run at the first collision.
+    catch : bool
+        End the run on an interrupt with status ``ABORTED`` (False: let it propagate).
+
+    Returns
+    -------
+    state : FleetState
+        After the last completed step.
+    status : Status or None
+        ``COLLIDED`` when stopped at a collision, ``ABORTED`` on an interrupt, else None.
+    reason : str
+    """
     from toolkit.fleet.kernel.grid import grid_pairs
     from toolkit.fleet.kernel.pack import grow_events, pack
     from toolkit.fleet.kernel.step import BUFFERS, MEASURED, REBUILD, STOPPED, advance

@@ -40,7 +40,21 @@ __all__ = ["eligibility"]
 
 
 def eligibility(lp, recorders=()) -> tuple[bool, str]:
-    """Whether the kernel runs this loop exactly as the NumPy loop would: ``(ok, reason)``."""
+    """Whether the kernel runs this loop exactly as the NumPy loop would.
+
+    Parameters
+    ----------
+    lp : Loop
+        The assembled loop (its stages are compared by type with the built-in ones).
+    recorders : sequence of Recorder
+        The run's recorders (full, summary and pair recorders are supported).
+
+    Returns
+    -------
+    ok : bool
+    reason : str
+        ``"eligible"``, or the first stage the kernel does not cover, in words.
+    """
     ctrl = lp.controller
     if type(ctrl) is not Kostic2009 or fused_law(ctrl) is ctrl:
         return False, f"controller {type(ctrl).__name__} has no compiled form (only the built-in law (15))"

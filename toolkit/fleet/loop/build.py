@@ -29,7 +29,27 @@ __all__ = ["build_loop"]
 
 
 def build_loop(setup: FleetSetup) -> tuple:
-    """The :class:`~toolkit.fleet.loop.state.Loop` of a setup, its number of samples K and its initial state."""
+    """The :class:`~toolkit.fleet.loop.state.Loop` of a setup, its number of samples K and its initial state.
+
+    Parameters
+    ----------
+    setup : FleetSetup
+        The run to assemble (its sample time, duration, record mode and clock table are validated here).
+
+    Returns
+    -------
+    lp : Loop
+        The stages and constants of the run.
+    K : int
+        Number of samples, ``round(duration / sample_time)``.
+    state : FleetState
+        The state at ``t = 0`` (the setup's initial poses).
+
+    Raises
+    ------
+    ParameterError
+        On a sample time, duration, record mode or clock table out of range (naming the field).
+    """
     refs, ctrl = setup.references, setup.controller
     n, T, D, gamma = refs.n, float(setup.sample_time), float(setup.diameter), float(setup.gamma)
     if not (T > 0):

@@ -143,6 +143,23 @@ def run(
     An exception raised inside a stage (a user's sensor model, say) or an interrupt (Ctrl-C) ends the
     run with what it has: the state of the last completed sample and the reason.
 
+    Parameters
+    ----------
+    lp : Loop
+        The stages and constants of the run.
+    state : FleetState
+        The state to advance (at sample ``state.k``).
+    K : int
+        Number of samples to run.
+    recorders : sequence of Recorder
+        Each gets ``start(K, n, state)`` once and ``record(sample)`` every sample.
+    progress : callable, optional
+        Called as ``progress(k, K)`` every 250 samples.
+    stop_on_collision : bool
+        End the run at the first collision (status ``COLLIDED``).
+    catch : bool
+        End the run on an exception or an interrupt with status ``ABORTED`` (False: let it propagate).
+
     Returns
     -------
     state : FleetState
@@ -178,5 +195,18 @@ def run(
 
 
 def with_stages(lp: Loop, **stages) -> Loop:
-    """A copy of ``lp`` with some stages replaced (``sensor=..., actuator=...``)."""
+    """A copy of ``lp`` with some stages replaced (``sensor=..., actuator=...``).
+
+    Parameters
+    ----------
+    lp : Loop
+        The loop to copy.
+    **stages
+        The stages to replace, by field name of :class:`~toolkit.fleet.loop.state.Loop`.
+
+    Returns
+    -------
+    Loop
+        A new loop; ``lp`` is unchanged.
+    """
     return replace(lp, **stages)

@@ -78,7 +78,7 @@ class TableReferences:
 class FleetState(NamedTuple):
     """Everything that changes from one sample to the next (arrays of shape (n,)); immutable (a named tuple).
 
-    Attributes
+    Parameters
     ----------
     k : int
         Sample index; the state is at time ``k T``.
@@ -114,9 +114,32 @@ class FleetState(NamedTuple):
 class Sample(NamedTuple):
     """What one step produced, for the recorders: sample index and time [s], then arrays of shape (n,).
 
-    True pose ``x, y, th`` at the sample, measured ``xm, ym, thm``, arc length ``s``, reference position,
-    ``v_des``, ``v_ref``, ``w_ref``, the errors ``x_e, y_e`` of the measured pose, the commands ``v, w``,
-    the delivered rates ``va, wa`` and the clock rates ``factor``.
+    Parameters
+    ----------
+    k : int
+        Sample index.
+    t : float
+        Sample time ``k T`` [s].
+    x, y, th : ndarray
+        True pose at the sample [m, m, rad].
+    xm, ym, thm : ndarray
+        Measured pose [m, m, rad].
+    s : ndarray
+        Arc length of the reference [m].
+    x_ref, y_ref : ndarray
+        Reference position [m].
+    v_des, v_ref, w_ref : ndarray
+        Desired speed, reference speed and reference turn rate [m/s, m/s, rad/s].
+    x_e, y_e : ndarray
+        The errors (3) of the measured pose [m].
+    v, w : ndarray
+        The commands [m/s, rad/s].
+    va, wa : ndarray
+        The delivered rates [m/s, rad/s].
+    factor : ndarray
+        The clock rates (penalty products or planned rates), in [0, 1].
+    tau : ndarray
+        Reference clocks at the sample [s].
     """
 
     k: int
@@ -147,7 +170,7 @@ class Sample(NamedTuple):
 class Loop:
     """The stages and constants of a run.
 
-    Attributes
+    Parameters
     ----------
     references : ReferenceSource
     controller : callable
@@ -171,6 +194,8 @@ class Loop:
         more than ``pair_margin / 2`` (the true list's reach is widened by ``pair_margin``).
     pair_margin : float
         [m]; a pair whose measured distance is within reach is within reach + 2 err of the true one.
+    neighbour_list : NeighbourList or None
+        The list behind ``neighbours`` (for its statistics and the kernel).
     D : float
         Diameter [m].
     motion : callable

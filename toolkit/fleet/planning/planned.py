@@ -121,7 +121,20 @@ __all__ = [
 
 @dataclass(frozen=True)
 class ZoneDecision:
-    """Who goes first through a zone, and why."""
+    """Who goes first through a zone, and why.
+
+    Parameters
+    ----------
+    zone : ConflictZone
+    hi, lo : int
+        The robot that goes first and the one that waits (fleet indices).
+    rule : str
+        The rule that decided, in words.
+    hold : tuple of int
+        Robots held at their hold points for good (a conflict no order resolves).
+    advance : tuple or None
+        ``lo``'s moving hold point as a function of ``hi``'s arc length (:func:`moving_hold`): ``(s0, step, nodes)``.
+    """
 
     zone: ConflictZone
     hi: int
@@ -136,7 +149,7 @@ class ZoneDecision:
 class Plan:
     """The planned coordination of a fleet.
 
-    Attributes
+    Parameters
     ----------
     zones : tuple of ConflictZone
     decisions : tuple of ZoneDecision

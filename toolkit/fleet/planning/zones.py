@@ -24,7 +24,7 @@ _FAR = 2**62  # "no sample of the other path is close": a sentinel index above e
 class ConflictZone:
     """A stretch of two paths where the robots' discs plus tubes can meet.
 
-    Attributes
+    Parameters
     ----------
     i, j : int
         Robot indices, ``i < j``.

@@ -65,6 +65,11 @@ def deadband(v, omega, d, axle):
         Deadband of the rim speed [m/s].
     axle : float or ndarray, shape (n,)
         Distance between the wheels [m].
+
+    Returns
+    -------
+    v, omega : ndarray, shape (n,)
+        The rates the wheels deliver [m/s, rad/s].
     """
     left, right = v - 0.5 * axle * omega, v + 0.5 * axle * omega
     left = np.sign(left) * np.maximum(np.abs(left) - d, 0.0)
@@ -83,7 +88,7 @@ def _arr(name, value, n, check):
 class MotorActuator:
     """Wheel speed limits, first-order lag (exact), wheel deadband; scalars or per-robot arrays of shape (n,).
 
-    Attributes
+    Parameters
     ----------
     lag : float or ndarray
         Time constant tau of the first-order lag [s] (0: none).

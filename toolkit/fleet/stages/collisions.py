@@ -27,7 +27,17 @@ _SUBSTEPS = SUBSTEPS
 
 @dataclass(frozen=True)
 class Collision:
-    """Two robots closer than their diameter: ``Delta_ij < 0`` first at ``time``."""
+    """Two robots closer than their diameter: ``Delta_ij < 0`` first at ``time``.
+
+    Parameters
+    ----------
+    robots : tuple of str
+        The names of the two robots.
+    time : float
+        When the distance to collision (29) first went below 0 [s].
+    depth : float
+        The deepest penetration ``-min Delta_ij`` of the contact [m].
+    """
 
     robots: tuple
     time: float
@@ -48,6 +58,8 @@ def min_distance_between_samples(x, y, th, v, w, i, j, T, substeps: int = _SUBST
         Pairs.
     T : float
         Sample length [s].
+    substeps : int
+        Sub-samples of the sample at which the distance is evaluated before the minimum is refined.
     h : ndarray, shape (substeps + 1, 1), optional
         The sub-sample times (precomputed by the harness).
 

@@ -152,6 +152,8 @@ class RulePriorities:
         "on the same lane"; the one behind along the bisector yields.
     lane_width : float
         [m].
+    tie_break : tuple of str or None
+        The order that breaks a tie the rules cannot (first wins); None: the file order of ``names``.
     """
 
     names: tuple
@@ -324,7 +326,13 @@ class Coordinator(Protocol):
 
 
 class Uncoordinated:
-    """Every clock runs at rate 1 (no penalties)."""
+    """Every clock runs at rate 1 (no penalties).
+
+    Parameters
+    ----------
+    n : int
+        Number of robots.
+    """
 
     def __init__(self, n):
         self.ones = np.ones(n)
@@ -380,7 +388,13 @@ class FeedbackCoordinator:
 
 
 class PlannedCoordinator:
-    """Planned coordination: the clock rates ``clock_rates[k]`` of a table of shape (K, n), computed before the run."""
+    """Planned coordination: the clock rates ``clock_rates[k]`` of a table of shape (K, n), computed before the run.
+
+    Parameters
+    ----------
+    clock_rates : ndarray, shape (K, n)
+        The clock rate of robot i during sample k, in [0, 1] (in place of the feedback penalty).
+    """
 
     def __init__(self, clock_rates):
         self.rates = np.asarray(clock_rates, dtype=float)

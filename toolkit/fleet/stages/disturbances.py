@@ -22,7 +22,7 @@ __all__ = ["Disturbances"]
 class Disturbances:
     """Parameters of the disturbances (all zero: the ideal robot).
 
-    Attributes
+    Parameters
     ----------
     sigma_xy : float
         Standard deviation of the measured position [m].

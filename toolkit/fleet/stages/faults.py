@@ -35,7 +35,7 @@ _EPS_T = 1e-9  # a fault "at t" applies at sample t_k when t_k >= t - _EPS_T (sa
 class Fault:
     """One fault of one robot.
 
-    Attributes
+    Parameters
     ----------
     robot : int
         Index of the robot in the fleet.
@@ -70,7 +70,15 @@ class Fault:
 
 @dataclass(frozen=True)
 class FaultSchedule:
-    """The faults of a fleet of ``n`` robots, evaluated for all robots at once."""
+    """The faults of a fleet of ``n`` robots, evaluated for all robots at once.
+
+    Parameters
+    ----------
+    n : int
+        Number of robots.
+    faults : tuple of Fault
+        The faults (robot indices below ``n``).
+    """
 
     n: int
     faults: tuple = ()

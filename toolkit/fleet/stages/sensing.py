@@ -70,7 +70,7 @@ def _per_robot(name, value, n):
 class CameraSensor:
     """Seeded Gaussian pose noise and a latency in whole samples.
 
-    Attributes
+    Parameters
     ----------
     position_noise : float or ndarray, shape (n,)
         Standard deviation of each measured coordinate x, y [m].

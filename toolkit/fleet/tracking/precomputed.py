@@ -120,6 +120,17 @@ def _track_compiled(controller, rows, initial_pose, T, K, n, strict):
 def track_disturbed(controller, x_ref, y_ref, theta_ref, v_ref, omega_ref, initial_pose, T, dist: Disturbances):
     """:func:`track` with the measure and actuate stages of ``dist``.
 
+    Parameters
+    ----------
+    controller : Kostic2009-like
+    x_ref, y_ref, theta_ref, v_ref, omega_ref : ndarray, shape (K, n)
+        References at the samples [m, m, rad, m/s, rad/s].
+    initial_pose : tuple of 3 arrays, shape (n,)
+    T : float
+        Sample time [s].
+    dist : Disturbances
+        Camera noise, latency, actuator lag and deadband.
+
     Returns
     -------
     tuple

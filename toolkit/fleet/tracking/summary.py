@@ -22,7 +22,7 @@ __all__ = ["BatchSummary", "track_summary"]
 class BatchSummary:
     """Per-run summaries of :func:`track_summary`, arrays of shape (n,).
 
-    Attributes
+    Parameters
     ----------
     x, y, theta : ndarray
         Final pose after K samples [m, m, rad] (theta not wrapped).
