@@ -10,7 +10,7 @@ __all__ = []
 
 
 def _run(sc, coordination=None, duration=None, stop=False, label="run"):
-    from toolkit.fleet.harness import simulate
+    from toolkit.fleet import simulate
 
     over = {}
     if duration is not None:
