@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from toolkit.bench import campaign as bench_campaign
 from toolkit.bench import suite as bench
 
 
@@ -40,7 +41,7 @@ def test_fleet_benchmark_compares_the_kernel_with_the_numpy_loop_on_the_same_run
 
 @pytest.mark.slow
 def test_exp2_in_process_benchmark_runs_the_same_runs_on_both_loops():
-    r = bench.exp2_in_process(runs=6, serial_sample=3, repeat=1)
+    r = bench_campaign.exp2_in_process(runs=6, serial_sample=3, repeat=1)
     assert r["exp2_agreement"] <= 1e-12 and r["exp2_same_outcomes"]
     assert r["exp2_in_process_runs"] == 6 and r["exp2_kernel_runs_per_s"] > 0
 

@@ -5,8 +5,9 @@ neighbour in the ecosystem (toppra, python-control, pyrvo); :mod:`~toolkit.bench
 both coordination modes on generated fleets.
 """
 
+from toolkit.bench.campaign import campaign_benchmark
 from toolkit.bench.coordination import analysis_timing, coordination_benchmark
-from toolkit.bench.suite import campaign_benchmark, closed_loop_comparison, fleet_benchmark, profile_benchmark
+from toolkit.bench.suite import closed_loop_comparison, fleet_benchmark, profile_benchmark
 
 __all__ = [
     "profile_benchmark",

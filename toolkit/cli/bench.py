@@ -13,6 +13,7 @@ __all__ = ["cmd_bench"]
 
 
 def cmd_bench(args) -> int:
+    from toolkit.bench import campaign as campaign_bench
     from toolkit.bench import suite as bench
 
     if args.figure is not None:
@@ -36,7 +37,7 @@ def cmd_bench(args) -> int:
     if args.which in ("all", "loop"):
         _bench_loop(bench, args.quick)
     if args.which == "campaign":
-        _bench_campaign(bench, args.quick)
+        _bench_campaign(campaign_bench, args.quick)
     if args.which in ("all", "coordination"):
         _bench_coordination(bench, args.quick, args.figure)
     if args.which in ("all", "faults"):
