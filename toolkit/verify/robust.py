@@ -200,7 +200,7 @@ class ReferenceIntervals:
             raise ParameterError(f"sample_time: must be a positive number, got {self.T!r}")
         shapes = {np.shape(getattr(self, f)) for f in ("v_ref", "omega_ref", "dv_ref", "domega_ref")}
         if len(shapes) != 1 or len(next(iter(shapes))) != 2:
-            raise ParameterError(f"references: v_ref, omega_ref, dv_ref, domega_ref must share one shape (K, n): {shapes}")
+            raise ParameterError(f"references: v_ref, omega_ref, dv_ref, domega_ref: one shape (K, n), got {shapes}")
 
     @classmethod
     def held(cls, T, v_ref, omega_ref) -> ReferenceIntervals:
