@@ -202,3 +202,23 @@ def test_identity_claim_fails_when_the_law_and_V_disagree():
             return PAPER.dissipation(*a, **k)
 
     assert claim_identity(Mixed(), "mixed").verdict.value == "fails"
+
+
+# ------------------------------------------------------------------ the fleet certificate on a plan
+def test_fleet_certificate_of_paper_exp2_on_its_plan():
+    from toolkit.scenarios.schema import load_scenario
+    from toolkit.verify.robust_fleet import RobustStatus, robust_certificate
+    from toolkit.verify.safety import analyse
+
+    sc = dataclasses.replace(load_scenario("paper-exp2"), method="planned")
+    aligned = dataclasses.replace(sc, robots=tuple(dataclasses.replace(r, offset=(0.0, 0.0, 0.0)) for r in sc.robots))
+    setup = aligned.setup()
+    rep = analyse(setup, "planned")
+    exact = robust_certificate(setup, rep.dry, MeasurementBound(0.0, 0.0, 0))
+    assert exact.status is RobustStatus.CERTIFIED and exact.smallest_margin > 0
+    assert 0 < exact.margins["eps_p"] < 0.002 and exact.margins["delay"] == 0
+    camera = robust_certificate(setup, rep.dry, MeasurementBound(0.002, 0.01, 1), steps=4)
+    assert camera.status is RobustStatus.NOT_CERTIFIED and "robot" in camera.reason
+    # the scenario's own 3 cm offsets: V (19) is not strict, the comparison has no bound on 75 s
+    rep3 = analyse(sc.setup(), "planned")
+    assert robust_certificate(sc.setup(), rep3.dry, MeasurementBound(), steps=2).status is RobustStatus.NOT_CERTIFIED
