@@ -25,7 +25,7 @@ import sympy as sp
 from toolkit.model.ops import SYMPY
 from toolkit.model.unicycle import error_dynamics
 
-from .claims import ASSUMED, FAILS, HOLDS, SYM, Claim, Stopwatch, exact_controller, is_identically_zero
+from .engine import ASSUMED, FAILS, HOLDS, SYM, Claim, Stopwatch, exact_controller, is_identically_zero
 
 __all__ = ["robust_claims", "claim_identity", "claim_saturation", "claim_G", "claim_sinc", "claim_measurement"]
 
