@@ -304,7 +304,7 @@ def measurement_error(meas: MeasurementBound, T: float, v_bound, w_bound, rho):
     return meas_x, meas_y, meas.eps_p + M + rot, meas_th
 
 
-def deviation_bounds(law: LawBounds, meas: MeasurementBound, refs: ReferenceIntervals, C):
+def deviation_bounds(law: LawBounds, meas: MeasurementBound, refs: ReferenceIntervals, C, region=None):
     """``(dv_bar, dw_bar)``, shape (K, n): bounds of ``|u*(e_hat_k, r_k) - u*(e(t), r(t))|`` on each sample.
 
     Parameters
@@ -313,7 +313,10 @@ def deviation_bounds(law: LawBounds, meas: MeasurementBound, refs: ReferenceInte
     meas : MeasurementBound
     refs : ReferenceIntervals
     C : ndarray, shape (K, n)
-        An upper bound of V on each sample interval (the tube ``{V <= C_k}`` holds there).
+        An upper bound of V on each sample interval (the tube ``{V <= C_k}`` holds there); ignored with ``region``.
+    region : tuple of ndarray, optional
+        ``(rho, theta_bar)``, each broadcastable to (K, n): the error is in ``{|e_xy| <= rho, |theta_e| <= theta_bar}``
+        on each sample (a box instead of a sublevel set of V) [m, rad].
 
     Returns
     -------
@@ -327,7 +330,10 @@ def deviation_bounds(law: LawBounds, meas: MeasurementBound, refs: ReferenceInte
     dv, dw = refs.dv_ref, refs.domega_ref
     k_x, k_t = law.gains(refs.v_ref, refs.omega_ref)
     k_x, k_t = np.maximum(k_x, 0.0), np.maximum(k_t, 0.0)
-    rho, th = rho_of(C, law.k_y, law.k_xy), np.sqrt(2.0 * np.asarray(C, dtype=float))
+    if region is None:
+        rho, th = rho_of(C, law.k_y, law.k_xy), np.sqrt(2.0 * np.asarray(C, dtype=float))
+    else:
+        rho, th = (np.broadcast_to(np.asarray(a, dtype=float), v.shape) for a in region)
     # (a) measurement error: the robot's motion over the last min(k, d) samples, from the law's input bounds
     vb, wb = law.input_bounds(refs.v_ref, refs.omega_ref)
     meas_x, meas_y, meas_xy, meas_th = measurement_error(meas, T, vb, wb, rho)
@@ -382,18 +388,22 @@ def sup_sector(delta, k, c, sat: str, cap):
     return np.where(delta > 0, np.maximum(out, 0.0), 0.0)
 
 
-def growth_rate(law: LawBounds, meas: MeasurementBound, refs: ReferenceIntervals, C):
+def growth_rate(law: LawBounds, meas: MeasurementBound, refs: ReferenceIntervals, C, region=None):
     """``g_k(C_k)`` [1/s], shape (K, n): an upper bound of dV/dt on each sample while ``V <= C_k``.
 
     ``g = A + B``, ``A`` from the x_e channel (``k_y k_xy x / root <= min(k_y k_xy x, k_y)``), ``B`` from the
     theta_e channel, each by :func:`sup_sector`; the gains of W at ``r(t)`` are bounded below over the sample
-    (``k_x(t) >= k_x,k - |dk_x|``).
+    (``k_x(t) >= k_x,k - |dk_x|``). With ``region = (rho, theta_bar)`` the sup is over that box instead of
+    ``{V <= C}`` (see :func:`deviation_bounds`).
     """
-    dev = deviation_bounds(law, meas, refs, C)
+    dev = deviation_bounds(law, meas, refs, C, region)
     k_x, k_t = law.gains(refs.v_ref, refs.omega_ref)
     dkx, dkt = law.gain_changes(refs.dv_ref, refs.domega_ref)
     kx_lo, kt_lo = np.maximum(k_x - dkx, 0.0), np.maximum(k_t - dkt, 0.0)
-    rho, th = rho_of(C, law.k_y, law.k_xy), np.sqrt(2.0 * np.asarray(C, dtype=float))
+    if region is None:
+        rho, th = rho_of(C, law.k_y, law.k_xy), np.sqrt(2.0 * np.asarray(C, dtype=float))
+    else:
+        rho, th = (np.broadcast_to(np.asarray(a, dtype=float), kx_lo.shape) for a in region)
     A_lin = law.k_y * law.k_xy * sup_sector(dev["dv_bar"], kx_lo, law.c_x, law.sat_x, rho)
     A_sat = law.k_y * dev["dv_bar"]  # (k_y k_xy x / root) <= k_y and the bracket <= dv_bar
     A = np.minimum(A_lin, A_sat)
