@@ -321,4 +321,6 @@ def robust_claims(controller, subject: str) -> list:
     out = [claim_identity(controller, subject), claim_drift(controller, subject), claim_lipschitz(controller, subject)]
     out += [claim_saturation(f) for f in (TANH, RATIONAL) if f.name in fams]
     out += [claim_G(), claim_sinc(), claim_measurement(), claim_comparison()]
-    return out
+    from .robust_strict import strict_claims  # the strict U (toolkit.verify.robust_strict)
+
+    return out + strict_claims(controller, subject)

@@ -180,7 +180,9 @@ def test_robust_claims_hold_for_the_paper_law():
     from derivations.robust import robust_claims
 
     cl = robust_claims(PAPER, "paper-32")
-    assert [c.verdict.value for c in cl if c.id != "robust-comparison"] == ["holds"] * (len(cl) - 1)
+    stated = ("robust-comparison", "robust-strict-comparison")  # statements with their float64 assumption
+    assert [c.verdict.value for c in cl if c.id not in stated] == ["holds"] * (len(cl) - len(stated))
+    assert {c.id for c in cl} >= {"paper-32/robust-strict-identity", "robust-strict-terms", "robust-strict-matrix"}
 
 
 def test_identity_claim_fails_when_the_law_and_V_disagree():

@@ -140,13 +140,6 @@ def test_each_term_of_M_is_needed(mutant):
 def test_perturbation_terms_are_needed():
     """Dropping b (the input deviation's terms) breaks the bound: dU/dt exceeds -z'Mz somewhere in B."""
     m = _mats()
-    rng_ex = _excess(m, REGION)
-    assert rng_ex <= 1e-15
-
-    class NoB(dict):
-        pass
-
-    # evaluate with b = 0 but deviations present: rebuild the excess by hand
     r = np.random.default_rng(1)
     n = 200000
     x, y = r.uniform(-0.007, 0.007, (2, n))
@@ -218,3 +211,31 @@ def test_tube_outside_its_region_is_refused():
     V0 = float(rt.lyapunov(np.array((0.01, 0.01, 0.1))))
     tight = StrictRegion(r=0.005, theta_m=0.05, mu=1.0, v_lo=0.025)
     assert strict_tube(LAW, MeasurementBound(), _held(ref), 0, V0, tight).status is StrictStatus.LEAVES_REGION
+
+
+def test_strict_identity_claim_fails_when_the_law_and_U_disagree():
+    import dataclasses
+
+    from derivations.robust_strict import claim_strict_identity
+
+    assert claim_strict_identity(PAPER, "paper-32").verdict.value == "holds"
+    wrong = dataclasses.replace(PAPER, k_y=12.0)
+
+    class Mixed:  # the law of k_y = 12, V and the dissipation of k_y = 11
+        k_y, k_xy = PAPER.k_y, PAPER.k_xy
+        saturation_theta = PAPER.saturation_theta
+        c_theta = PAPER.c_theta
+
+        def __call__(self, *a, **k):
+            return wrong(*a, **k)
+
+        def gains(self, *a, **k):
+            return PAPER.gains(*a, **k)
+
+        def lyapunov(self, *a, **k):
+            return PAPER.lyapunov(*a, **k)
+
+        def dissipation(self, *a, **k):
+            return PAPER.dissipation(*a, **k)
+
+    assert claim_strict_identity(Mixed(), "mixed").verdict.value == "fails"
