@@ -438,7 +438,8 @@ def robust_tube(law: LawBounds, meas: MeasurementBound, refs: ReferenceIntervals
     ones = np.ones((K, 1))
 
     def integrate(Ck):
-        g, dev = growth_rate(law, meas, refs, Ck)
+        with np.errstate(over="ignore", invalid="ignore"):  # a level that overflows is no bound: inf, refused below
+            g, dev = growth_rate(law, meas, refs, Ck)
         return np.vstack([V0[None, :], V0[None, :] + T * np.cumsum(g, axis=0)]), g, dev
 
     C = np.maximum(V0, 1e-9) * 1.05 + 1e-9

@@ -23,6 +23,7 @@ from enum import Enum
 import numpy as np
 
 from toolkit.verify.robust import LawBounds, MeasurementBound, ReferenceIntervals, rho_of, robust_tube
+from toolkit.verify.robust_strict import best_strict_tube
 
 __all__ = ["RobustStatus", "RobustCertificate", "fleet_intervals", "robust_certificate"]
 
@@ -161,7 +162,7 @@ def _pair_data(setup, dry, rho_cap):
     return pairs, np.minimum(np.minimum(d[:-1], d[1:]), lb), (pi, pj)
 
 
-def robust_certificate(setup, dry, bound: MeasurementBound, rho_cap: float = 0.25, steps: int = 12):
+def robust_certificate(setup, dry, bound: MeasurementBound, rho_cap: float = 0.25, steps: int = 12, strict=False):
     """The robust certificate of a planned fleet's dry run (module docstring).
 
     Parameters
@@ -176,6 +177,10 @@ def robust_certificate(setup, dry, bound: MeasurementBound, rho_cap: float = 0.2
         Pairs are those within reach with tubes of ``rho_cap`` [m]; a larger robust tube is not certified.
     steps : int
         Bisection steps per margin.
+    strict : bool
+        Also compute the strict tube of each robot (:func:`toolkit.verify.robust_strict.best_strict_tube`) and
+        keep, per interval, the smaller of the two bounds (off by default: on paper-exp2 it changes no verdict
+        or margin and costs 7x the time, see docs/coordination.md).
 
     Returns
     -------
@@ -194,8 +199,16 @@ def robust_certificate(setup, dry, bound: MeasurementBound, rho_cap: float = 0.2
     def evaluate(b: MeasurementBound):
         tube = robust_tube(law, b, refs, V0)
         rho = np.where(np.isfinite(tube.rho), tube.rho, np.inf)
-        if not tube.bounded:
-            bad = [f"robot {names[r]}: {s}" for r, s in enumerate(tube.status) if s.name != "BOUNDED"]
+        rho = np.vstack([rho[:1], rho[1:]])
+        ok = np.array([s.name == "BOUNDED" for s in tube.status])
+        if strict:  # the strict U tube (toolkit.verify.robust_strict): both are bounds, keep the smaller
+            for r in range(len(names)):
+                st = best_strict_tube(law, b, refs, r, float(V0[r]))
+                if st.bounded:
+                    rho[1:, r] = np.where(ok[r], np.minimum(rho[1:, r], st.rho), st.rho)
+                    ok[r] = True
+        if not ok.all():
+            bad = [f"robot {names[r]}: {s}" for r, s in enumerate(tube.status) if not ok[r]]
             return tube, None, "; ".join(bad)
         if np.max(rho) > rho_cap:
             r = int(np.argmax(np.max(rho, axis=0)))
