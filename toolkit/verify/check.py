@@ -82,10 +82,10 @@ def fault_consequences(scenario, safety=None) -> list:
 
     Returns
     -------
-    list of toolkit.fleet.faults.Consequence
+    list of toolkit.fleet.stages.faults.Consequence
         One entry per voided guarantee (empty when nothing is voided).
     """
-    from toolkit.fleet.faults import scenario_consequences
+    from toolkit.fleet.stages.faults import scenario_consequences
 
     planned = safety is not None and safety.plan is not None
     return scenario_consequences(scenario, safety.dry if planned else None)
@@ -126,7 +126,7 @@ def fault_lines(consequences) -> list:
 
     Parameters
     ----------
-    consequences : sequence of toolkit.fleet.faults.Consequence
+    consequences : sequence of toolkit.fleet.stages.faults.Consequence
         The result of :func:`fault_consequences`.
 
     Returns
@@ -180,7 +180,7 @@ class CheckReport:
         Theorem 1's hypotheses on the desired references.
     safety : toolkit.verify.safety.SafetyAnalysis
         The pre-run safety analysis of the coordination.
-    faults_void : tuple of toolkit.fleet.faults.Consequence
+    faults_void : tuple of toolkit.fleet.stages.faults.Consequence
         The guarantees the scenario's sensing, actuation and faults void.
     """
 

@@ -113,7 +113,7 @@ class SafetyReport:
         Theorem 1's hypotheses on the desired references and on the dry run's coordinated ones.
     dry : DryRun
         The dry run under perfect tracking.
-    plan : toolkit.fleet.planned.Plan or None
+    plan : toolkit.fleet.planning.planned.Plan or None
         The coordination plan (``method="planned"``), else None.
     waits : dict
         ``{robot: [(start, end), ...]}``: when each robot is held by the penalty [s].
