@@ -145,7 +145,7 @@ def fleet_intervals(setup, dry) -> ReferenceIntervals:
 
 def _pair_data(setup, dry, rho_cap):
     """Pairs within reach at the tube ``rho_cap`` (n,), their distances (K + 1, m) and between-samples drop (K, m)."""
-    from toolkit.fleet.planned import zone_clearance
+    from toolkit.fleet.planning.planned import zone_clearance
     from toolkit.verify.dryrun import _candidate_pairs
     from toolkit.verify.safety import between_samples
 
