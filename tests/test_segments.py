@@ -85,14 +85,30 @@ def test_paths_and_references_delegate_to_the_zoh_step(monkeypatch, line_arc_lin
 
 def test_the_chord_closed_form_appears_only_in_unicycle():
     # sinc(...) outside the controllers (where it is (16)'s sin(theta_e)/theta_e) and the math namespaces.
+    import ast
+
     offenders = []
     for f in (REPO / "toolkit").rglob("*.py"):
         rel = f.relative_to(REPO / "toolkit").as_posix()
         if rel.startswith("controllers/") or rel in ("model/ops.py", "model/unicycle.py"):
             continue
-        for line in f.read_text().splitlines():
+        text = f.read_text()
+        prose = set()  # the lines of docstrings: formulas written in words, not code
+        for node in ast.walk(ast.parse(text)):
+            if (
+                isinstance(node, ast.Expr)
+                and isinstance(node.value, ast.Constant)
+                and isinstance(node.value.value, str)
+            ):
+                prose |= set(range(node.lineno, node.end_lineno + 1))
+        for i, line in enumerate(text.splitlines(), 1):
             code = line.split("#")[0]
-            if "sinc(" in code and not code.strip().startswith(("``", '"', "'")) and "``" not in code:
+            if (
+                i not in prose
+                and "sinc(" in code
+                and not code.strip().startswith(("``", '"', "'"))
+                and "``" not in code
+            ):
                 offenders.append(f"{rel}: {line.strip()}")
     assert not offenders, offenders
 
