@@ -112,6 +112,10 @@ def claim_strict_terms() -> Claim:
         note=(
             "With them, on B and the moving samples' ranges: dU/dt <= -z'Mz + b'z, z = (|x_e|, |y_e|, |theta_e|), "
             "b = (k_y k_xy dv_bar, mu dw_bar, dw_bar); (1 - kappa) V <= U <= (1 + kappa) V and U <= z'P_hi z. "
+            "The applied |omega| in the term mu omega x_e theta_e is bounded on B, not by (14): "
+            "|omega_k| <= |omega_ref,k| + k_y |v_ref,k| min(1, k_xy (r + meas_y)) + k_theta min(1, c_theta (theta_m + "
+            "meas_theta)) (|k_xy y / root| <= min(1, k_xy |y|), |sinc| <= 1, |sigma(z)| <= min(1, |z|)); the ranges "
+            "are taken per speed band of the moving samples (one U, a matrix M, lambda and Q per band). "
             "tests/test_robust_strict.py checks the inequality by brute force and breaks it with each term dropped."
         ),
         seconds=w.seconds,
@@ -165,8 +169,9 @@ def claim_strict_comparison() -> Claim:
         title="comparison with the strict U: bounded, forgetting the initial error while the reference moves",
         statement=(
             r"\dot U \le -\lambda U + \gamma_k \Rightarrow U(t) \le U_k e^{-\lambda(t-t_k)} + "
-            r"\frac{\gamma_k}{\lambda}(1 - e^{-\lambda(t-t_k)});\ \dot V \le g_k \text{ at rest};\ "
-            r"V \le \frac{U}{1-\kappa},\ U \le (1+\kappa)V"
+            r"\frac{\gamma_k}{\lambda}(1 - e^{-\lambda(t-t_k)});\ \dot V \le g_k \text{ on every sample};\ "
+            r"\bar V_{k+1} = \min(\bar V_k + T g_k, \bar U_{k+1}/(1-\kappa)),\ "
+            r"\bar U_{k+1} = \min(\bar U_{k+1}, (1+\kappa)\bar V_{k+1})"
         ),
         hypotheses=(
             r"e(t) \in B \text{ while the bounds are used (checked: the tube stays strictly inside } B)",
@@ -176,7 +181,12 @@ def claim_strict_comparison() -> Claim:
         note=(
             "First exit: if e left B at a first time t*, every bound held on [0, t*], so V(t*) is below the tube, "
             "which lies strictly inside B: a contradiction. Between samples the U-bound is monotone from U_k "
-            "towards gamma_k/lambda, so max(U_k, U_k+1) bounds it on the sample."
+            "towards gamma_k/lambda, so max(U_k, U_k+1) bounds it on the sample. Both bounds are carried on every "
+            "sample (g_k bounds dV/dt on the box whether the reference moves or not; the U-bound where it moves), "
+            "each the smaller of its own and the other's converted with kappa, both valid on B. Refinement: the "
+            "deviation bounds of sample k are taken again on the box of the previous pass's tube at k (a bound "
+            "already shown on [0, t*]), and the per-interval minimum of the passes is kept; only the final tube "
+            "needs to lie inside B for the first-exit argument."
         ),
     )
 

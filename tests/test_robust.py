@@ -118,7 +118,12 @@ ADV = ("greedy", "random_boundary", "constant", "delay_flip", "rest_zigzag")
 @pytest.mark.parametrize(
     ("ref", "e0", "eps"),
     [
-        (rt.line_arc_line(T=T, v=0.05, radius=0.2, line=0.05, rest=0.5), (0.01, 0.01, 0.1), (0.0005, 0.002, 0)),
+        pytest.param(
+            rt.line_arc_line(T=T, v=0.05, radius=0.2, line=0.05, rest=0.5),
+            (0.01, 0.01, 0.1),
+            (0.0005, 0.002, 0),
+            marks=pytest.mark.slow,
+        ),
         (rt.at_rest(T, 3.0), (0.002, 0.002, 0.02), (0.001, 0.005, 1)),
         (rt.at_rest(T, 3.0), (0.01, 0.01, 0.1), (0.002, 0.01, 2)),
     ],
@@ -135,7 +140,7 @@ def test_adversary_never_pushes_V_above_the_robust_tube(ref, e0, eps):
     assert not rt.breaks(float(Vb[-1]), res)
 
 
-@pytest.mark.parametrize(("delay", "factor"), [(0, 1.0), (1, 0.5)])
+@pytest.mark.parametrize(("delay", "factor"), [(0, 1.0), pytest.param(1, 0.5, marks=pytest.mark.slow)])
 def test_adversary_breaks_a_wrong_bound(delay, factor):
     """The delay ignored, or the noise term halved: the adversary finds a sequence above the claimed level."""
     ref = rt.line_arc_line(T=T, v=0.05, radius=0.2, line=0.05, rest=0.5)
@@ -176,6 +181,7 @@ def test_bad_inputs_name_the_field():
 
 
 # ------------------------------------------------------------------ the claims
+@pytest.mark.slow
 def test_robust_claims_hold_for_the_paper_law():
     from derivations.robust import robust_claims
 
@@ -207,6 +213,7 @@ def test_identity_claim_fails_when_the_law_and_V_disagree():
 
 
 # ------------------------------------------------------------------ the fleet certificate on a plan
+@pytest.mark.slow
 def test_fleet_certificate_of_paper_exp2_on_its_plan():
     from toolkit.scenarios.schema import load_scenario
     from toolkit.verify.robust_fleet import RobustStatus, robust_certificate

@@ -3,6 +3,7 @@ matrix decision, the tube against the red team's adversary (samples and between)
 
 from __future__ import annotations
 
+import functools
 import sys
 from pathlib import Path
 
@@ -29,6 +30,14 @@ PAPER = Kostic2009.paper_experiment()
 LAW = LawBounds.from_controller(PAPER)
 T = 0.04
 ADV = ("greedy", "random_boundary", "constant", "delay_flip", "rest_zigzag")
+
+
+@functools.lru_cache(maxsize=8)
+def _attack(e0, eps):
+    """The red team's adversary on the line-arc-line reference (cached: two tests attack the same loop)."""
+    ref = rt.line_arc_line(T=T, v=0.05, radius=0.2, line=0.3, rest=0.5)
+    res = rt.adversary(ref, rt.Gains.from_toolkit(PAPER), T, eps[0], eps[1], eps[2], e0, strategies=ADV)
+    return ref, rt.replay(res)
 
 
 def _held(ref):
@@ -169,20 +178,47 @@ def test_rate_is_decided_exactly_and_refused_beyond_lambda_max():
 @pytest.mark.parametrize(
     ("e0", "eps"),
     [
-        ((0.005, 0.005, 0.05), (0.0002, 0.001, 0)),
-        ((0.01, 0.01, 0.1), (0.0005, 0.002, 0)),
+        pytest.param((0.005, 0.005, 0.05), (0.0002, 0.001, 0), marks=pytest.mark.slow),
+        pytest.param((0.01, 0.01, 0.1), (0.0005, 0.002, 0), marks=pytest.mark.slow),
         ((0.0, 0.0, 0.0), (0.0005, 0.002, 0)),
     ],
 )
 def test_adversary_never_leaves_the_strict_tube(e0, eps):
-    ref = rt.line_arc_line(T=T, v=0.05, radius=0.2, line=0.3, rest=0.5)
+    ref, traj = _attack(e0, eps)
     V0 = float(rt.lyapunov(np.array(e0)))
     tube = best_strict_tube(LAW, MeasurementBound(*eps), _held(ref), 0, V0)
     assert tube.status is StrictStatus.BOUNDED and tube.moving.any() and tube.lam > 0
-    res = rt.adversary(ref, rt.Gains.from_toolkit(PAPER), T, eps[0], eps[1], eps[2], e0, strategies=ADV)
-    traj = rt.replay(res)
     assert np.all(traj.V[1:] <= tube.V_eq * (1 + 1e-12))
     assert np.all(traj.V_between.max(axis=1) <= tube.V_eq * (1 + 1e-12))
+
+
+def test_adversary_breaks_a_strict_tube_with_half_the_noise():
+    """A deliberately wrong strict tube (computed for half the declared noise) is broken by the adversary."""
+    eps = (0.0005, 0.002, 0)
+    ref, traj = _attack((0.0, 0.0, 0.0), eps)
+    seen = np.maximum(traj.V[1:], traj.V_between.max(axis=1))
+    wrong = best_strict_tube(LAW, MeasurementBound(0.5 * eps[0], 0.5 * eps[1], 0), _held(ref), 0, 0.0)
+    assert wrong.bounded and np.any(seen > wrong.V_eq)
+    right = best_strict_tube(LAW, MeasurementBound(*eps), _held(ref), 0, 0.0)
+    assert right.bounded and np.all(seen <= right.V_eq * (1 + 1e-12))
+
+
+def test_applied_omega_is_bounded_on_B():
+    """|omega_k| <= omega_held (the bound of the term mu omega x_e theta_e on B) by brute force on the measured error
+    within the box grown by the measurement error, attained within 10 % (root and tanh); (14) is far looser."""
+    from toolkit.verify.robust import deviation_bounds
+
+    r, tm, eps = 0.02, 0.3, MeasurementBound(0.002, 0.02, 0)
+    refs = ReferenceIntervals.held(T, np.array([[0.05]]), np.array([[0.2]]))
+    dev = deviation_bounds(LAW, eps, refs, None, (r, tm))
+    rng = np.random.default_rng(5)
+    n = 200000
+    ang, mag = rng.uniform(0, 2 * np.pi, n), (r + eps.eps_p) * np.sqrt(rng.uniform(0, 1, n))
+    th = (tm + eps.eps_theta) * rng.uniform(-1, 1, n)
+    _, w = PAPER(mag * np.cos(ang), mag * np.sin(ang), th, 0.05, 0.2)
+    bound = float(dev["omega_held"][0, 0])
+    assert np.max(np.abs(w)) <= bound and np.max(np.abs(w)) > 0.9 * bound
+    assert bound < 0.6 * float(LAW.input_bounds(0.05, 0.2)[1])
 
 
 def test_strict_tube_forgets_the_initial_error():

@@ -323,7 +323,7 @@ def deviation_bounds(law: LawBounds, meas: MeasurementBound, refs: ReferenceInte
     dict
         ``dv_bar`` [m/s], ``dw_bar`` [rad/s] and the error bounds they come from: ``dx, dy, dxy, dth`` (total,
         [m, m, m, rad]), ``meas_x, meas_y, meas_th`` (measurement error) and ``drift_x, drift_y, drift_th``
-        (within the sample), each shape (K, n).
+        (within the sample), ``omega_held`` (a bound of the applied ``|omega_k|`` [rad/s]), each shape (K, n).
     """
     T = refs.T
     v, w = np.abs(refs.v_ref), np.abs(refs.omega_ref)
@@ -368,6 +368,7 @@ def deviation_bounds(law: LawBounds, meas: MeasurementBound, refs: ReferenceInte
         "drift_x": drift_x,
         "drift_y": drift_y,
         "drift_th": drift_th,
+        "omega_held": w_held,
     }
 
 

@@ -109,25 +109,37 @@ class StrictRegion:
     frac: float = 0.5
 
 
-def moving_ranges(law: LawBounds, refs: ReferenceIntervals, col: int, v_lo: float):
+def moving_ranges(law: LawBounds, refs: ReferenceIntervals, col: int, v_lo: float, omega_held=None, mask=None):
     """The moving samples of robot ``col`` and the ranges of the references and gains over them.
+
+    Parameters
+    ----------
+    law, refs, col, v_lo
+        The law, the references, the robot and the lowest speed of a moving sample [m/s].
+    omega_held : ndarray, shape (K,), optional
+        A bound of the applied ``|omega_k|`` on each sample while the error is in B (``omega_held`` of
+        :func:`toolkit.verify.robust.deviation_bounds` on B) [rad/s]; the law's bound (14) without it.
+    mask : ndarray of bool, shape (K,), optional
+        Restrict the ranges to these moving samples (a speed band).
 
     Returns
     -------
     tuple
         ``(mask (K,), ranges dict)``; ranges: ``v_lo, v_hi`` [m/s], ``kx_lo`` [m/s], ``kt_lo, kt_hi`` [rad/s],
-        ``omega_bar`` [rad/s] (the applied |omega|, law (15)); None when no sample moves.
+        ``omega_bar`` [rad/s] (the applied |omega|); None when no sample moves.
     """
     v, w = refs.v_ref[:, col], refs.omega_ref[:, col]
     dv, dw = refs.dv_ref[:, col], refs.domega_ref[:, col]
-    mask = v - dv >= v_lo
-    if not mask.any():
-        return mask, None
+    moving = v - dv >= v_lo
+    m = moving if mask is None else moving & mask
+    if not m.any():
+        return moving, None
     k_x, k_t = law.gains(v, w)
     dkx, dkt = law.gain_changes(dv, dw)
     _, w_bar = law.input_bounds(v, w)
-    m = mask
-    return mask, {
+    if omega_held is not None:
+        w_bar = np.minimum(w_bar, omega_held)
+    return moving, {
         "v_lo": float(np.min(v[m] - dv[m])),
         "v_hi": float(np.max(v[m] + dv[m])),
         "kx_lo": float(np.min(k_x[m] - dkx[m])),
@@ -239,25 +251,28 @@ def strict_rate(mats: dict, frac: float, exact: bool = True):
 
 @dataclass(frozen=True)
 class StrictTube:
-    """The robust tube of one robot from U (moving) and V (slow), on the horizon.
+    """The robust tube of one robot from U (moving) and V (every sample), on the horizon.
 
     Attributes
     ----------
     status : StrictStatus
     region : StrictRegion
     moving : ndarray of bool, shape (K,)
-        The samples where U is used.
+        The samples where U is used (a band whose matrix condition failed is slow).
     bound : ndarray, shape (K + 1,)
-        At each sample: the bound of U (moving samples start there) or of V (slow), as the phase of the sample
-        that starts there says; use ``V_eq`` for a V bound everywhere.
+        At each sample: the bound of U where a moving sample starts, of V elsewhere (``U_bar``, ``V_bar``).
     V_eq : ndarray, shape (K,)
         A bound of V (19) on each sample interval, between samples too [1].
     rho, theta_bar : ndarray, shape (K,)
-        ``|e_xy| <= rho(V_eq)`` [m] and ``|theta_e| <= sqrt(2 V_eq)`` [rad] on each interval.
+        ``|e_xy| <= rho`` [m] and ``|theta_e| <= theta_bar`` [rad] on each interval.
     lam, kappa : float
-        The rate of U [1/s] and the U-V conversion constant.
+        The smallest rate of U over the bands [1/s] and the U-V conversion constant.
     gamma : ndarray, shape (K,)
         ``gamma_k`` on the moving samples, ``g_k`` (the V growth [1/s]) on the slow ones.
+    U_bar, V_bar : ndarray, shape (K + 1,)
+        The two bounds at the samples (U: inf where no U bound is carried).
+    lams : tuple of float
+        The rate of each speed band [1/s] (0: not strict there).
     """
 
     status: StrictStatus
@@ -270,6 +285,9 @@ class StrictTube:
     lam: float
     kappa: float
     gamma: np.ndarray
+    U_bar: np.ndarray | None = None
+    V_bar: np.ndarray | None = None
+    lams: tuple = ()
 
     @property
     def bounded(self) -> bool:
@@ -277,42 +295,64 @@ class StrictTube:
         return self.status is StrictStatus.BOUNDED
 
 
-def _integrate(V0, moving, gamma, g, lam, kappa, T):
-    """The comparison of the two phases, sample by sample (U on the moving samples, V on the slow ones)."""
+def _integrate(V0, moving, lam, gamma, g, kappa, T):
+    """Both comparisons, sample by sample, each feeding the other (module docstring, step 4).
+
+    V: ``V_{k+1} <= V_k + T g_k`` on every sample (g_k >= 0 bounds dV/dt on the box). U on a moving sample:
+    ``U_{k+1} <= a_k U_k + (1 - a_k) gamma_k / lambda_k``, ``a_k = exp(-lambda_k T)``, monotone in between.
+    On B, ``U <= (1 + kappa) V`` and ``V <= U / (1 - kappa)`` at every instant, so each bound is the smaller of
+    its own and the other's converted.
+    """
     K = len(moving)
-    out = np.empty(K + 1)
-    Veq = np.empty(K)
-    a = float(np.exp(-lam * T)) if lam > 0 else 1.0
-    # per sample: moving U_{k+1} = a U_k + (1 - a) gamma_k / lam; slow V_{k+1} = V_k + T g_k
-    cur = (1.0 + kappa) * V0 if (K and moving[0]) else V0
-    out[0] = cur
-    prev_moving = bool(K and moving[0])
+    Ub, Vb, Veq = np.full(K + 1, np.inf), np.empty(K + 1), np.empty(K)
+    Vb[0] = V0
+    Ub[0] = (1.0 + kappa) * V0
     for k in range(K):
-        m = bool(moving[k])
-        if m != prev_moving:  # switch at t_k: convert the bound
-            cur = (1.0 + kappa) * cur if m else cur / (1.0 - kappa)
-            out[k] = cur
-        if m:
-            nxt = a * cur + (1.0 - a) * gamma[k] / lam
-            Veq[k] = max(cur, nxt) / (1.0 - kappa)  # between samples: monotone from U_k towards gamma/lam
+        v_next = Vb[k] + T * g[k]  # V_bar non-decreasing over the sample: bounds V on all of it
+        if moving[k]:
+            a = float(np.exp(-lam[k] * T))
+            u_next = a * Ub[k] + (1.0 - a) * gamma[k] / lam[k]
+            Veq[k] = min(v_next, max(Ub[k], u_next) / (1.0 - kappa))
+            Vb[k + 1] = min(v_next, u_next / (1.0 - kappa))
+            Ub[k + 1] = min(u_next, (1.0 + kappa) * Vb[k + 1])
         else:
-            nxt = cur + T * g[k]
-            Veq[k] = nxt
-        cur = nxt
-        prev_moving = m
-        out[k + 1] = cur
-    return out, Veq
+            Veq[k] = v_next
+            Vb[k + 1] = v_next
+            Ub[k + 1] = (1.0 + kappa) * v_next
+    return Ub, Vb, Veq
 
 
-def strict_tube(law, meas, refs, col, V0, region: StrictRegion, exact: bool = True) -> StrictTube:
-    """The robust tube of robot ``col`` with U on its moving samples and V on the slow ones (module docstring).
+def _column(refs: ReferenceIntervals, col: int) -> ReferenceIntervals:
+    """The references of one robot (every bound of the argument is per robot)."""
+    sl = slice(col, col + 1)
+    v, w, dv, dw = (a[:, sl] for a in (refs.v_ref, refs.omega_ref, refs.dv_ref, refs.domega_ref))
+    return ReferenceIntervals(refs.T, v, w, dv, dw)
+
+
+def _bands(refs1: ReferenceIntervals, moving, bands: int):
+    """Speed bands of the moving samples (by the lowest speed within the sample), index per sample (-1: slow)."""
+    vlow = refs1.v_ref[:, 0] - refs1.dv_ref[:, 0]
+    idx = np.full(len(moving), -1)
+    if not moving.any():
+        return idx, 0
+    lo, hi = float(np.min(vlow[moving])), float(np.max(vlow[moving]))
+    edges = np.geomspace(lo, hi, bands + 1) if hi > lo * (1 + 1e-9) else np.array([lo])
+    if len(edges) < 2:
+        idx[moving] = 0
+        return idx, 1
+    idx[moving] = np.clip(np.searchsorted(edges, vlow[moving], side="right") - 1, 0, len(edges) - 2)
+    return idx, len(edges) - 1
+
+
+def strict_tube(law, meas, refs, col, V0, region: StrictRegion, exact: bool = True, bands: int = 3, passes: int = 3):
+    """The robust tube of robot ``col`` with U on its moving samples and V on every sample (module docstring).
 
     Parameters
     ----------
     law : LawBounds
     meas : MeasurementBound
     refs : ReferenceIntervals
-        The fleet's references (all robots: the measurement error uses the whole history).
+        The fleet's references (only column ``col`` is used).
     col : int
         The robot.
     V0 : float
@@ -320,45 +360,86 @@ def strict_tube(law, meas, refs, col, V0, region: StrictRegion, exact: bool = Tr
     region : StrictRegion
     exact : bool
         Decide the matrix condition exactly (False only inside a search; the chosen tube is decided again).
+    bands : int
+        Speed bands of the moving samples, each with its own ``M``, ``lambda`` and ``Q`` (one U).
+    passes : int
+        Refinements: after the first pass on B, the deviation bounds of sample k are taken on the box of the
+        previous pass's tube at k (a bound already shown), so the drift within a sample shrinks with the tube.
 
     Returns
     -------
     StrictTube
     """
-    K = refs.v_ref.shape[0]
-    T = refs.T
-    moving, ranges = moving_ranges(law, refs, col, region.v_lo)
+    refs1 = _column(refs, col)
+    K = refs1.v_ref.shape[0]
+    T = refs1.T
     box = (region.r, region.theta_m)
     with np.errstate(over="ignore", invalid="ignore"):
-        g, dev = growth_rate(law, meas, refs, None, box)
-    g, dvb, dwb, mth = g[:, col], dev["dv_bar"][:, col], dev["dw_bar"][:, col], dev["meas_th"][:, col]
-    lam, kappa, Q = 0.0, 0.0, None
+        g, dev = growth_rate(law, meas, refs1, None, box)
+    moving, _ = moving_ranges(law, refs1, 0, region.v_lo)
+    band, nb = _bands(refs1, moving, bands)
+    lam_k, Q_k = np.zeros(K), np.zeros((K, 3, 3))
+    kappa, lams = 0.0, []
     status = StrictStatus.BOUNDED
-    if ranges is not None:
+    for b in range(nb):
+        sel = band == b
+        _, ranges = moving_ranges(law, refs1, 0, region.v_lo, dev["omega_held"][:, 0], sel)
         mats = strict_matrices(law, region, ranges)
         kappa = mats["kappa"]
         lam, Q = strict_rate(mats, region.frac, exact) if kappa < 1.0 else (0.0, None)
+        lams.append(lam)
         if Q is None:
-            status, moving = StrictStatus.NOT_STRICT, np.zeros(K, dtype=bool)
-    gamma = np.zeros(K)
-    if Q is not None:
-        b = np.stack([law.k_y * law.k_xy * dvb, region.mu * dwb, dwb], axis=1)
-        gamma = 0.25 * np.einsum("ki,ij,kj->k", b, Q, b) * (1.0 + 1e-12)
-    bound, Veq = _integrate(float(V0), moving, gamma, g, lam, kappa, T)
-    with np.errstate(over="ignore", invalid="ignore"):
-        Veq = np.where(np.isfinite(Veq), Veq, np.inf)
-        rho = np.where(np.isfinite(Veq), rho_of(np.where(np.isfinite(Veq), Veq, 0.0), law.k_y, law.k_xy), np.inf)
-        th = np.sqrt(2.0 * Veq)
+            moving = moving & ~sel
+        else:
+            lam_k[sel], Q_k[sel] = lam, Q
+    if nb and not moving.any():
+        status = StrictStatus.NOT_STRICT
+    if not moving.any():
+        kappa = 0.0
+    Veq_best, rho, th = np.full(K, np.inf), np.full(K, np.inf), np.full(K, np.inf)
+    for p in range(max(1, passes)):
+        if p:
+            rho_p, th_p = np.minimum(region.r, rho)[:, None], np.minimum(region.theta_m, th)[:, None]
+            with np.errstate(over="ignore", invalid="ignore"):
+                g, dev = growth_rate(law, meas, refs1, None, (rho_p, th_p))
+        g1, dvb, dwb = g[:, 0], dev["dv_bar"][:, 0], dev["dw_bar"][:, 0]
+        bvec = np.stack([law.k_y * law.k_xy * dvb, region.mu * dwb, dwb], axis=1)
+        gamma = np.where(moving, 0.25 * np.einsum("ki,kij,kj->k", bvec, Q_k, bvec) * (1.0 + 1e-12), 0.0)
+        Ub, Vb, Veq = _integrate(float(V0), moving, lam_k, gamma, g1, kappa, T)
+        Veq_best = np.minimum(Veq_best, np.where(np.isfinite(Veq), Veq, np.inf))  # each pass is a bound
+        with np.errstate(over="ignore", invalid="ignore"):
+            fin = np.isfinite(Veq_best)
+            rho = np.where(fin, rho_of(np.where(fin, Veq_best, 0.0), law.k_y, law.k_xy), np.inf)
+            th = np.sqrt(2.0 * Veq_best)
+    mth = dev["meas_th"][:, 0]
     if status is StrictStatus.BOUNDED:
         V0_in = rho_of(V0, law.k_y, law.k_xy) < region.r and np.sqrt(2 * V0) < region.theta_m
         if not (V0_in and np.all(rho < region.r) and np.all(th < region.theta_m)):
             status = StrictStatus.LEAVES_REGION
         elif np.any(th + mth >= np.pi) or region.theta_m >= np.pi:
             status = StrictStatus.WRAPS
-    return StrictTube(status, region, moving, bound, Veq, rho, th, lam, kappa, np.where(moving, gamma, g))
+    bound = np.where(np.append(moving, False), Ub, Vb)
+    lam_min = float(min((x for x in lams if x > 0), default=0.0))
+    return StrictTube(
+        status,
+        region,
+        moving,
+        bound,
+        Veq_best,
+        rho,
+        th,
+        lam_min,
+        kappa,
+        np.where(moving, gamma, g1),
+        Ub,
+        Vb,
+        tuple(lams),
+    )
 
 
-def best_strict_tube(law, meas, refs, col, V0, v_lo=None, mus=None, fracs=(0.5, 0.8), grow=1.1, iters=6):
+def best_strict_tube(
+    law, meas, refs, col, V0, v_lo=None, mus=None, fracs=(0.5, 0.8), grow=1.1, iters=6, bands=3, passes=3
+):
     """The smallest bounded strict tube of robot ``col`` over a small search of ``mu``, ``frac`` and B.
 
     B starts at the tube of V0 and is refitted to the tube it gives (``r = grow max rho``, the same for
@@ -371,24 +452,25 @@ def best_strict_tube(law, meas, refs, col, V0, v_lo=None, mus=None, fracs=(0.5, 
     StrictTube
         The tube with the smallest largest ``rho``; a refused one (its status says why) when none is bounded.
     """
-    vmax_ref = float(np.max(refs.v_ref[:, col])) if refs.v_ref.size else 0.0
-    v_lo = 0.5 * vmax_ref if v_lo is None else v_lo
+    refs1 = _column(refs, col)
+    vmax_ref = float(np.max(refs1.v_ref)) if refs1.v_ref.size else 0.0
+    v_lo = 0.3 * vmax_ref if v_lo is None else v_lo
     r0 = float(rho_of(V0, law.k_y, law.k_xy))
     t0 = float(np.sqrt(2 * V0))
     best, fallback = None, None
-    _, ranges = moving_ranges(law, refs, col, v_lo) if v_lo > 0 else (None, None)
+    _, ranges = moving_ranges(law, refs1, 0, v_lo) if v_lo > 0 else (None, None)
     if ranges is None:
         mus_try = [0.0]
     else:
         R = np.sqrt(1 + (law.k_xy * max(r0, 1e-3) * grow) ** 2)
         cap = min(np.sqrt(2 * law.k_y * law.k_xy / (R + 1)), ranges["kt_lo"] * law.c_theta / ranges["v_hi"])
-        mus_try = list(cap * np.array(mus if mus is not None else (0.1, 0.2, 0.35, 0.5, 0.7)))
+        mus_try = list(cap * np.array(mus if mus is not None else (0.1, 0.2, 0.3, 0.45)))
     for mu in mus_try:
         for frac in fracs if mu > 0 else (0.5,):
             r, tm = max(r0, 1e-4) * grow, min(max(t0, 1e-3) * grow, 3.0)
             for _ in range(iters):
                 reg = StrictRegion(r, tm, float(mu), v_lo if mu > 0 else np.inf, frac)
-                tube = strict_tube(law, meas, refs, col, V0, reg, exact=False)
+                tube = strict_tube(law, meas, refs1, 0, V0, reg, exact=False, bands=bands, passes=passes)
                 fallback = fallback or tube
                 r2, t2 = grow * max(np.max(tube.rho), r0), grow * max(np.max(tube.theta_bar), t0)
                 if tube.status is StrictStatus.BOUNDED:
@@ -403,4 +485,4 @@ def best_strict_tube(law, meas, refs, col, V0, v_lo=None, mus=None, fracs=(0.5, 
                 r, tm = r2, t2
     if best is None:
         return fallback
-    return strict_tube(law, meas, refs, col, V0, best.region, exact=True)
+    return strict_tube(law, meas, refs1, 0, V0, best.region, exact=True, bands=bands, passes=passes)
