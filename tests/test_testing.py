@@ -130,7 +130,7 @@ def test_the_testing_namespace_exports_its_api_only():
     for mod in (t, a, p):
         assert set(mod.__all__) <= set(dir(mod))
     assert set(t.__all__) >= {"assert_theorem1", "assert_scenario", "assert_profile", "DesignReport", "Check"}
-    public = {n for n in dir(t) if n[0] not in "_@"} - {"assertions", "plugin"}  # @: pytest's rewriting
+    public = {n for n in dir(t) if n[0] not in "_@"} - {"assertions", "plugin", "design", "profiles"}  # @: pytest rewriting
     assert public == set(t.__all__), public - set(t.__all__)
     for name in ("np", "json", "re", "math", "dataclass"):
         assert not hasattr(t, name) and name not in a.__all__
