@@ -7,6 +7,7 @@ A page is read top to bottom in a fresh working directory of its own:
 - a ``console`` block is a transcript: each ``$ COMMAND`` line runs (``cftc`` is ``python -m toolkit``), must
   exit with the code its trailing comment ``# exit N`` names (0 without one), and the lines shown under it
   must appear in its output in that order (runs of spaces count as one; ``...`` stands for any text);
+- a ``python`` block whose first line is ``# not run: REASON`` is shown, not run;
 - ``bash`` blocks (installation, a cluster) are shown, not run.
 
 The pages whose transcripts run simulations are marked slow.
@@ -93,6 +94,8 @@ def run_page(page, workdir):
             target.parent.mkdir(parents=True, exist_ok=True)
             target.write_text(body)
         elif kind == "python":
+            if body.startswith("# not run: "):  # shown, not run (tests/test_doc_python.py counts these)
+                continue
             script = workdir / f"_block{i}.py"
             script.write_text(body)
             r = run_command(f"python {script.name}", workdir)

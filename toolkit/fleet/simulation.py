@@ -16,7 +16,6 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from toolkit.fleet.assumptions import check_references
 from toolkit.fleet.backends import select
@@ -184,6 +183,8 @@ def _waiting_for_good(x, y, held, immobile, reach):
         return [r for r in np.flatnonzero(held) if near[r].any() and np.all(immobile[near[r]])]
     # Large fleets: candidates from a tree (a radius widened past any rounding), then the same hypot test per row.
     hr = np.flatnonzero(held)
+    from scipy.spatial import cKDTree  # here, not at import: scipy.spatial costs 0.5-1 s
+
     cands = cKDTree(np.column_stack([x, y])).query_ball_point(np.column_stack([x[hr], y[hr]]), reach * (1 + 1e-9))
     out = []
     for r, c in zip(hr, cands):

@@ -164,7 +164,7 @@ def theorem1_lines(report) -> list:
     return out
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class CheckReport:
     """The design check of one scenario (what ``cftc check`` prints and ``--json`` writes).
 
@@ -200,6 +200,13 @@ class CheckReport:
         consequences; planned: from the plan's dry run, which includes the declared faults): the verdict says it.
         """
         return bool(self.theorem1.holds) and self.safety.verdict.value != "fails"
+
+    def __repr__(self) -> str:
+        hyp = "hold" if self.theorem1.holds else "fail"
+        return (
+            f"CheckReport({self.scenario!r}: {self.robots} robots, Theorem 1's hypotheses {hyp}, "
+            f"safety {self.safety.verdict.value}, ok={self.ok})"
+        )
 
     def to_dict(self) -> dict:
         """The ``cftc check --json`` document (schema ``toolkit/schemas/check.json``)."""

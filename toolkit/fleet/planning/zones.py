@@ -13,7 +13,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 __all__ = ["ConflictZone", "conflict_zones", "zone_reach", "hold_point", "zone_clearance", "moving_hold"]
 
@@ -105,6 +104,8 @@ def conflict_zones(references, diameter: float, rho, clearance: float, h: float 
     step = references.length / (counts - 1)
     hh = float(np.max(step))
     base = zone_reach(diameter, hh, clearance)
+    from scipy.spatial import cKDTree  # here, not at import: scipy.spatial costs 0.5-1 s
+
     tree = cKDTree(np.column_stack([x, y]))
     pairs = tree.query_pairs(base + 2 * float(rho.max()), output_type="ndarray")
     if len(pairs) == 0:

@@ -30,7 +30,6 @@ from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from toolkit.model.shaping import penalty
 
@@ -126,6 +125,8 @@ class NeighbourList:
             i, j = find_pairs(x, y, r)
             self.i, self.j = i.astype(np.intp), j.astype(np.intp)
         else:
+            from scipy.spatial import cKDTree  # here, not at import: scipy.spatial costs 0.5-1 s
+
             pairs = cKDTree(np.column_stack([x, y])).query_pairs(r, output_type="ndarray")
             if len(pairs):
                 # sorted by (i, j): the order does not depend on the tree (the kernel's grid gives the same list)
