@@ -15,7 +15,7 @@ import os
 import sys
 from pathlib import Path as FsPath
 
-from toolkit.cli import bench, campaign, compare, derive, fleet, profile, reproduce, schema
+from toolkit.cli import bench, campaign, compare, derive, fleet, profile, reproduce, ros2, schema
 from toolkit.cli.claims import _check_proof_data, _load_controller
 from toolkit.cli.common import (
     EXIT_CHECK,
@@ -309,7 +309,13 @@ def _add_fleet_commands(sub):
     m.add_argument("--animate", metavar="RUN.gif", help="also write an animation of the fleet (GIF, Pillow)")
     m.add_argument("--json", action="store_true", help="print a JSON summary on stdout (toolkit/schemas/simulate.json)")
     m.add_argument("--backend", choices=("auto", "numpy", "kernel"), help=fleet.BACKEND_HELP)
+    m.add_argument(
+        "--mcap",
+        action="store_true",
+        help="also write DIR/run.mcap: the run as ROS 2 messages (docs/ros2.md; needs the extra ros2)",
+    )
     m.set_defaults(func=fleet.cmd_simulate)
+    ros2.add_parsers(sub)
 
     r = sub.add_parser(
         "reproduce",

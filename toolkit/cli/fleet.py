@@ -116,6 +116,7 @@ SIMULATE_OUTPUTS = (
     "paths.png",
     "linear_velocities.png",
     "angular_velocities.png",
+    "run.mcap",
 )
 
 
@@ -124,6 +125,10 @@ def cmd_simulate(args) -> int:
 
     # One policy for every command that writes a directory: a non-empty one is refused unless --overwrite,
     # which removes only what simulate writes there (no stale figure of an earlier --plot is left).
+    if getattr(args, "mcap", False):
+        from toolkit.report.ros2 import require_ros2
+
+        require_ros2("--mcap")
     target = output_dir(args.output, command="simulate", owned=SIMULATE_OUTPUTS, overwrite=args.overwrite)
     out_dir = target.path
     sc = load_scenario(args.scenario)
@@ -158,7 +163,14 @@ def cmd_simulate(args) -> int:
     metrics = _simulate_metrics(sc, res, desired, coord, saf)
     stage = Staging()
     stage.add(out_dir / "metrics.json", json.dumps(metrics, indent=2, sort_keys=True) + "\n")
-    stage.add(out_dir / "timeseries.csv", _timeseries_csv(res))
+    timeseries = _timeseries_csv(res)
+    stage.add(out_dir / "timeseries.csv", timeseries)
+    if getattr(args, "mcap", False) and len(res.v):
+        from toolkit.cli.ros2 import run_mcap_bytes
+
+        with phase("MCAP (ROS 2 messages)"):
+            tubes = {nm: float(r) for nm, r in zip(saf.names, saf.rho)}
+            stage.add(out_dir / "run.mcap", run_mcap_bytes(timeseries, metrics, tubes))
     if res.pair_distance is not None:
         stage.add(out_dir / "distances.csv", _distances_csv(res))
     if args.plot and len(res.v):

@@ -201,7 +201,18 @@ def builtin_names() -> list[str]:
 
 
 def load_scenario(ref: str) -> Scenario:
-    """Load a scenario from a file or by built-in name (``paper-exp1``)."""
+    """Load a scenario from a file or by built-in name (``paper-exp1``).
+
+    Parameters
+    ----------
+    ref : str
+        A YAML file, or a built-in name (``cftc scenarios`` lists them).
+
+    Returns
+    -------
+    Scenario
+        Validated; ``scenario.setup()`` is the :class:`~toolkit.fleet.setup.FleetSetup` of a run.
+    """
     from toolkit.yamlio import loads, read_text
 
     p = FsPath(ref)
