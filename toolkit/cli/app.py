@@ -367,6 +367,13 @@ def _add_fleet_commands(sub):
         help="DIR may hold an earlier campaign: its files (runs.csv, campaign.json, summary.md, figures) are "
         "removed first; other files stay. Without it a non-empty DIR is refused",
     )
+    cp.add_argument(
+        "--format",
+        choices=("csv", "parquet"),
+        default="csv",
+        help="parquet: also write DIR/runs.parquet, the rows of runs.csv with their types and units in the schema's "
+        "metadata (needs the extra parquet: pyarrow)",
+    )
     cp.set_defaults(func=campaign.cmd_campaign)
 
     b = sub.add_parser(

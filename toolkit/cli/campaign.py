@@ -16,7 +16,7 @@ from toolkit.errors import ParameterError
 __all__ = ["cmd_campaign", "run_builtin_studies", "OWNED"]
 
 #: What ``cftc campaign`` writes in its directory (``--overwrite`` clears these, and nothing else).
-OWNED = ("runs.csv", "campaign.json", "summary.md", "*_rate.png", "*_distribution.png")
+OWNED = ("runs.csv", "runs.parquet", "campaign.json", "summary.md", "*_rate.png", "*_distribution.png")
 
 
 def _campaign_figures(stage, out_dir, result, mark=None):
@@ -133,6 +133,13 @@ def cmd_campaign(args) -> int:
     overwrite = getattr(args, "overwrite", False)
     if overwrite and args.resume:
         raise ParameterError("--overwrite and --resume: choose one (--resume keeps runs.csv, --overwrite clears it)")
+    if getattr(args, "format", "csv") == "parquet":
+        from toolkit.campaign.columnar import parquet_available
+
+        if not parquet_available():
+            raise ParameterError(
+                "--format parquet: needs the optional extra parquet: pip install 'cftc[parquet]' (pyarrow)"
+            )
     target = output_dir(args.output, command="campaign", owned=OWNED, overwrite=overwrite, keep=args.resume)
     out_dir = target.path
     if args.workers is not None and args.workers < 0:
@@ -201,6 +208,10 @@ def cmd_campaign(args) -> int:
     close()
     with phase(f"campaign {spec.name}: summary and figures"):
         stage = _stage_campaign(out_dir, spec, res)
+        if getattr(args, "format", "csv") == "parquet":  # the finished runs.csv rows, converted (same rows)
+            from toolkit.campaign.columnar import runs_parquet
+
+            stage.add(out_dir / "runs.parquet", runs_parquet(spec, stage.files[out_dir / "runs.csv"].decode()))
         stage.commit()
     st = res.stats
     _out(

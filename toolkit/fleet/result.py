@@ -122,6 +122,35 @@ class FleetResult:
     def n(self) -> int:
         return len(self.names)
 
+    def to_timeresponse(self):
+        """The run as python-control's :class:`control.TimeResponseData` (states, inputs and outputs per robot).
+
+        Returns
+        -------
+        control.TimeResponseData
+            ``time`` the sample times (K,) [s]; ``states`` and ``outputs`` the true poses ``x[r], y[r], theta[r]``
+            of every robot r (3n, K) [m, m, rad]; ``inputs`` the commanded ``v[r], omega[r]`` (2n, K) [m/s, rad/s],
+            held over each sample (the zero-order hold), so that ``control.input_output_response`` of a model of
+            one robot can be compared sample for sample. Only the samples with a command (K = len(v)) are kept.
+        """
+        import control
+
+        K = len(self.v)
+        states = np.vstack([np.vstack([self.x[:K, r], self.y[:K, r], self.theta[:K, r]]) for r in range(self.n)])
+        inputs = np.vstack([np.vstack([self.v[:, r], self.omega[:, r]]) for r in range(self.n)])
+        labels = [f"{q}[{nm}]" for nm in self.names for q in ("x", "y", "theta")]
+        return control.TimeResponseData(
+            np.asarray(self.t[:K], float),
+            states,
+            states,
+            inputs,
+            output_labels=labels,
+            state_labels=labels,
+            input_labels=[f"{q}[{nm}]" for nm in self.names for q in ("v", "omega")],
+            title=f"fleet run: {self.n} robots",
+            sysname="cftc fleet",
+        )
+
     @cached_property
     def _ref_pose(self):
         # Recomputed on first use: exact, and no memory in the hot loop. Where a path turns on the spot the
