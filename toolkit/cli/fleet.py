@@ -30,13 +30,30 @@ __all__ = ["cmd_check", "cmd_simulate"]
 def cmd_check(args) -> int:
     from toolkit.scenarios.schema import load_scenario
 
-    report = check(load_scenario(args.scenario))
+    sc = load_scenario(args.scenario)
+    report = check(sc)
+    law = _own_law_verdict(sc) if sc.law != "kostic2009" else None
     if args.json:
-        _out(json.dumps(report.to_dict(), indent=2, sort_keys=True))
+        doc = report.to_dict()
+        if law is not None:
+            doc["law"] = {"name": sc.law, **law.to_dict()}
+        _out(json.dumps(doc, indent=2, sort_keys=True))
     else:
         for line in report.lines():
             _out(line)
-    return EXIT_OK if report.ok else EXIT_CHECK
+        if law is not None:
+            _out(f"proof of the law {sc.law} (cftc derive): {law.line()}")
+    law_ok = law is None or law.exit_code == 0
+    return EXIT_OK if report.ok and law_ok else EXIT_CHECK
+
+
+def _own_law_verdict(sc):
+    """The overall verdict of the derivations on a scenario's own law (what ``cftc derive --controller`` prints):
+    a check certifies with an own law only when its proof is established."""
+    import derivations
+
+    _, verdicts = derivations.run_theorem1([("law", sc.controller)])
+    return verdicts["law"]
 
 
 def _timeseries_csv(res) -> str:

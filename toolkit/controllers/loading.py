@@ -15,7 +15,10 @@ from pathlib import Path as FsPath
 from toolkit.controllers.base import TrackingLaw
 from toolkit.errors import FileFormatError, ParameterError, ToolkitError
 
-__all__ = ["load_law"]
+__all__ = ["load_law", "resolve_law", "LAW_GROUP"]
+
+# The entry-point group of installed packages of laws: `[project.entry-points."cftc.laws"] mylaw = "pkg.mod:LAW"`.
+LAW_GROUP = "cftc.laws"
 
 
 def load_law(spec: str):
@@ -86,3 +89,45 @@ def load_law(spec: str):
             f"got {type(obj).__name__}"
         )
     return obj
+
+
+def resolve_law(name: str, base=None, field: str = "controller.law"):
+    """A law named in a scenario: ``FILE.py:NAME`` (relative to the scenario's directory), ``module:NAME``, or the
+    name of an installed law (the entry-point group ``cftc.laws``).
+
+    Parameters
+    ----------
+    name : str
+        The value of ``controller.law`` (not ``kostic2009``, which the scenario schema builds itself).
+    base : pathlib.Path or None
+        The scenario file's directory (None: the working directory).
+    field : str
+        The field named in messages.
+
+    Returns
+    -------
+    toolkit.controllers.base.TrackingLaw
+        The controller.
+
+    Raises
+    ------
+    toolkit.errors.ParameterError
+        One line naming ``field`` and the value.
+    """
+    from importlib.metadata import entry_points
+
+    if ":" not in name:
+        eps = {ep.name: ep for ep in entry_points(group=LAW_GROUP)}
+        if name not in eps:
+            known = ", ".join(sorted(eps)) or "none installed"
+            raise ParameterError(
+                f"{field}: expected 'kostic2009', FILE.py:NAME, module:NAME or an installed law ({known}), got {name!r}"
+            )
+        name = eps[name].value
+    where, attr = name.rsplit(":", 1)
+    if where.endswith(".py") and base is not None and not FsPath(where).is_absolute():
+        where = str(FsPath(base) / where)
+    try:
+        return load_law(f"{where}:{attr}")
+    except ToolkitError as exc:
+        raise ParameterError(f"{field}: {str(exc).removeprefix('--controller: ')}") from None

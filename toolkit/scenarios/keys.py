@@ -290,7 +290,13 @@ _SCENARIO_KEYS = (
         "mapping",
         "controller (15); the default is the paper's (32)",
         keys=(
-            Key("law", "string", "the control law", default="kostic2009", enum=("kostic2009",)),
+            Key(
+                "law",
+                "string",
+                "kostic2009 (the law (15) with the gains below), or an own law: FILE.py:NAME (relative to this "
+                "file), module:NAME, or an installed law's name (entry points cftc.laws); an own law has its own gains",
+                default="kostic2009",
+            ),
             _pos("k_y", "gain of (15)", "rad/m", 11.0),
             _pos("k_xy", "gain of (15)", "1/m", 20.0),
             _pos("c_x", "gain of (15)", "1/m", 20.0),

@@ -101,6 +101,7 @@ class Scenario:
     actuation: dict = field(default_factory=dict)
     axle: float | None = None
     wheel_radius: float | None = None
+    law: str = "kostic2009"  # controller.law as written: an own law's proof is run by `cftc check`
 
     @property
     def names(self) -> tuple:
@@ -283,7 +284,7 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     D = c.number(robot.get("diameter", 0.07), "robot.diameter", positive=True)
     v_max = c.number(robot.get("v_max", 0.1), "robot.v_max", positive=True)
     w_max = c.number(robot.get("omega_max", 2.0), "robot.omega_max", positive=True)
-    ctrl = _controller(c, data.get("controller", {}), v_max, w_max)
+    ctrl = _controller(c, data.get("controller", {}), v_max, w_max, base)
     T = c.number(data.get("sample_time", 0.04), "sample_time", positive=True)
     duration = c.number(data.get("duration", 60.0), "duration", positive=True)
     if duration < T:
@@ -327,6 +328,7 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
         tie = tuple(str(p) for p in tie)
     name = data.get("name", FsPath(source).stem)
     return Scenario(
+        law=str((data.get("controller") or {}).get("law", "kostic2009")),
         name=str(name),
         description=str(data.get("description", "")),
         source=source,
@@ -351,11 +353,11 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
 _CTRL = allowed("scenario", "controller")
 
 
-def _controller(c, spec, v_max, w_max) -> Kostic2009:
+def _controller(c, spec, v_max, w_max, base=None) -> Kostic2009:
     spec = c.mapping(spec, "controller", _CTRL)
     law = spec.get("law", "kostic2009")
-    if law != "kostic2009":
-        raise c.err("controller.law", f"must be 'kostic2009', got {fmt(law)}")
+    if law != "kostic2009":  # an own law (FILE.py:NAME, module:NAME, an installed cftc.laws name): gains are its own
+        return _own_law(c, spec, law, v_max, w_max, base)
     paper = Kostic2009.paper_experiment()
 
     def gain(key):
@@ -384,6 +386,22 @@ def _controller(c, spec, v_max, w_max) -> Kostic2009:
         )
     except ParameterError as exc:
         raise c.err("controller", str(exc)) from None
+
+
+def _own_law(c, spec, law, v_max, w_max, base):
+    from toolkit.controllers.loading import resolve_law
+
+    if not isinstance(law, str):
+        raise c.err("controller.law", f"expected a string, got {fmt(law)}")
+    if extra := sorted(set(spec) - {"law"}):
+        raise c.err(f"controller.{extra[0]}", f"an own law ({law}) carries its own gains: remove this key")
+    try:
+        ctrl = resolve_law(law, base, field="")
+    except ParameterError as exc:
+        raise c.err("controller.law", str(exc).removeprefix(": ")) from None
+    if abs(float(ctrl.v_max) - v_max) > 1e-12 or abs(float(ctrl.omega_max) - w_max) > 1e-12:
+        raise c.err("controller.law", f"{law}: v_max, omega_max {ctrl.v_max:g}, {ctrl.omega_max:g} differ from robot's")
+    return ctrl
 
 
 _ROBOT = allowed("scenario", "robots")
