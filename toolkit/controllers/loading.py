@@ -15,7 +15,7 @@ from pathlib import Path as FsPath
 from toolkit.controllers.base import TrackingLaw
 from toolkit.errors import FileFormatError, ParameterError, ToolkitError
 
-__all__ = ["load_law", "resolve_law", "LAW_GROUP"]
+__all__ = ["load_law", "resolve_law", "scenario_law", "LAW_GROUP"]
 
 # The entry-point group of installed packages of laws: `[project.entry-points."cftc.laws"] mylaw = "pkg.mod:LAW"`.
 LAW_GROUP = "cftc.laws"
@@ -131,3 +131,39 @@ def resolve_law(name: str, base=None, field: str = "controller.law"):
         return load_law(f"{where}:{attr}")
     except ToolkitError as exc:
         raise ParameterError(f"{field}: {str(exc).removeprefix('--controller: ')}") from None
+
+
+def scenario_law(law, other_keys, v_max: float, omega_max: float, base=None):
+    """The controller of a scenario whose ``controller.law`` names an own law (:func:`resolve_law`).
+
+    Parameters
+    ----------
+    law : str
+        The value of ``controller.law``.
+    other_keys : list of str
+        The other keys of the ``controller`` mapping: an own law carries its own gains, so none is accepted.
+    v_max, omega_max : float
+        The robots' limits [m/s, rad/s]; the law's must be the same.
+    base : pathlib.Path or None
+        The scenario file's directory.
+
+    Returns
+    -------
+    toolkit.controllers.base.TrackingLaw
+
+    Raises
+    ------
+    toolkit.errors.ParameterError
+        One line naming the field (``controller.law`` or ``controller.KEY``) and the value.
+    """
+    if not isinstance(law, str):
+        raise ParameterError(f"controller.law: expected a string, got {law!r}")
+    if other_keys:
+        raise ParameterError(f"controller.{other_keys[0]}: an own law ({law}) carries its own gains: remove this key")
+    ctrl = resolve_law(law, base)
+    if abs(float(ctrl.v_max) - v_max) > 1e-12 or abs(float(ctrl.omega_max) - omega_max) > 1e-12:
+        raise ParameterError(
+            f"controller.law: {law} has v_max, omega_max = {float(ctrl.v_max):g}, {float(ctrl.omega_max):g}; "
+            f"the robots' are {v_max:g}, {omega_max:g}"
+        )
+    return ctrl

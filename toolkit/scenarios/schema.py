@@ -202,18 +202,7 @@ def builtin_names() -> list[str]:
 
 
 def load_scenario(ref: str) -> Scenario:
-    """Load a scenario from a file or by built-in name (``paper-exp1``).
-
-    Parameters
-    ----------
-    ref : str
-        A YAML file, or a built-in name (``cftc scenarios`` lists them).
-
-    Returns
-    -------
-    Scenario
-        Validated; ``scenario.setup()`` is the :class:`~toolkit.fleet.setup.FleetSetup` of a run.
-    """
+    """Load a scenario from a file or by built-in name (``paper-exp1``)."""
     from toolkit.yamlio import loads, read_text
 
     p = FsPath(ref)
@@ -356,8 +345,13 @@ _CTRL = allowed("scenario", "controller")
 def _controller(c, spec, v_max, w_max, base=None) -> Kostic2009:
     spec = c.mapping(spec, "controller", _CTRL)
     law = spec.get("law", "kostic2009")
-    if law != "kostic2009":  # an own law (FILE.py:NAME, module:NAME, an installed cftc.laws name): gains are its own
-        return _own_law(c, spec, law, v_max, w_max, base)
+    if law != "kostic2009":
+        from toolkit.controllers.loading import scenario_law
+
+        try:  # FILE.py:NAME, module:NAME or an installed law: the gains and limits are the law's own
+            return scenario_law(law, sorted(set(spec) - {"law"}), v_max, w_max, base)
+        except ParameterError as exc:
+            raise c.err("", str(exc)) from None
     paper = Kostic2009.paper_experiment()
 
     def gain(key):
@@ -386,22 +380,6 @@ def _controller(c, spec, v_max, w_max, base=None) -> Kostic2009:
         )
     except ParameterError as exc:
         raise c.err("controller", str(exc)) from None
-
-
-def _own_law(c, spec, law, v_max, w_max, base):
-    from toolkit.controllers.loading import resolve_law
-
-    if not isinstance(law, str):
-        raise c.err("controller.law", f"expected a string, got {fmt(law)}")
-    if extra := sorted(set(spec) - {"law"}):
-        raise c.err(f"controller.{extra[0]}", f"an own law ({law}) carries its own gains: remove this key")
-    try:
-        ctrl = resolve_law(law, base, field="")
-    except ParameterError as exc:
-        raise c.err("controller.law", str(exc).removeprefix(": ")) from None
-    if abs(float(ctrl.v_max) - v_max) > 1e-12 or abs(float(ctrl.omega_max) - w_max) > 1e-12:
-        raise c.err("controller.law", f"{law}: v_max, omega_max {ctrl.v_max:g}, {ctrl.omega_max:g} differ from robot's")
-    return ctrl
 
 
 _ROBOT = allowed("scenario", "robots")
