@@ -30,13 +30,30 @@ __all__ = ["cmd_check", "cmd_simulate"]
 def cmd_check(args) -> int:
     from toolkit.scenarios.schema import load_scenario
 
-    report = check(load_scenario(args.scenario))
+    sc = load_scenario(args.scenario)
+    report = check(sc)
+    law = _own_law_verdict(sc) if sc.law != "kostic2009" else None
     if args.json:
-        _out(json.dumps(report.to_dict(), indent=2, sort_keys=True))
+        doc = report.to_dict()
+        if law is not None:
+            doc["law"] = {"name": sc.law, **law.to_dict()}
+        _out(json.dumps(doc, indent=2, sort_keys=True))
     else:
         for line in report.lines():
             _out(line)
-    return EXIT_OK if report.ok else EXIT_CHECK
+        if law is not None:
+            _out(f"proof of the law {sc.law} (cftc derive): {law.line()}")
+    law_ok = law is None or law.exit_code == 0
+    return EXIT_OK if report.ok and law_ok else EXIT_CHECK
+
+
+def _own_law_verdict(sc):
+    """The overall verdict of the derivations on a scenario's own law (what ``cftc derive --controller`` prints):
+    a check certifies with an own law only when its proof is established."""
+    import derivations
+
+    _, verdicts = derivations.run_theorem1([("law", sc.controller)])
+    return verdicts["law"]
 
 
 def _timeseries_csv(res) -> str:
@@ -116,6 +133,7 @@ SIMULATE_OUTPUTS = (
     "paths.png",
     "linear_velocities.png",
     "angular_velocities.png",
+    "run.mcap",
 )
 
 
@@ -124,6 +142,10 @@ def cmd_simulate(args) -> int:
 
     # One policy for every command that writes a directory: a non-empty one is refused unless --overwrite,
     # which removes only what simulate writes there (no stale figure of an earlier --plot is left).
+    if getattr(args, "mcap", False):
+        from toolkit.report.ros2 import require_ros2
+
+        require_ros2("--mcap")
     target = output_dir(args.output, command="simulate", owned=SIMULATE_OUTPUTS, overwrite=args.overwrite)
     out_dir = target.path
     sc = load_scenario(args.scenario)
@@ -158,7 +180,14 @@ def cmd_simulate(args) -> int:
     metrics = _simulate_metrics(sc, res, desired, coord, saf)
     stage = Staging()
     stage.add(out_dir / "metrics.json", json.dumps(metrics, indent=2, sort_keys=True) + "\n")
-    stage.add(out_dir / "timeseries.csv", _timeseries_csv(res))
+    timeseries = _timeseries_csv(res)
+    stage.add(out_dir / "timeseries.csv", timeseries)
+    if getattr(args, "mcap", False) and len(res.v):
+        from toolkit.cli.ros2 import run_mcap_bytes
+
+        with phase("MCAP (ROS 2 messages)"):
+            tubes = {nm: float(r) for nm, r in zip(saf.names, saf.rho)}
+            stage.add(out_dir / "run.mcap", run_mcap_bytes(timeseries, metrics, tubes))
     if res.pair_distance is not None:
         stage.add(out_dir / "distances.csv", _distances_csv(res))
     if args.plot and len(res.v):

@@ -101,6 +101,7 @@ class Scenario:
     actuation: dict = field(default_factory=dict)
     axle: float | None = None
     wheel_radius: float | None = None
+    law: str = "kostic2009"  # controller.law as written: an own law's proof is run by `cftc check`
 
     @property
     def names(self) -> tuple:
@@ -272,7 +273,7 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     D = c.number(robot.get("diameter", 0.07), "robot.diameter", positive=True)
     v_max = c.number(robot.get("v_max", 0.1), "robot.v_max", positive=True)
     w_max = c.number(robot.get("omega_max", 2.0), "robot.omega_max", positive=True)
-    ctrl = _controller(c, data.get("controller", {}), v_max, w_max)
+    ctrl = _controller(c, data.get("controller", {}), v_max, w_max, base)
     T = c.number(data.get("sample_time", 0.04), "sample_time", positive=True)
     duration = c.number(data.get("duration", 60.0), "duration", positive=True)
     if duration < T:
@@ -316,6 +317,7 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
         tie = tuple(str(p) for p in tie)
     name = data.get("name", FsPath(source).stem)
     return Scenario(
+        law=str((data.get("controller") or {}).get("law", "kostic2009")),
         name=str(name),
         description=str(data.get("description", "")),
         source=source,
@@ -340,11 +342,16 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
 _CTRL = allowed("scenario", "controller")
 
 
-def _controller(c, spec, v_max, w_max) -> Kostic2009:
+def _controller(c, spec, v_max, w_max, base=None) -> Kostic2009:
     spec = c.mapping(spec, "controller", _CTRL)
     law = spec.get("law", "kostic2009")
     if law != "kostic2009":
-        raise c.err("controller.law", f"must be 'kostic2009', got {fmt(law)}")
+        from toolkit.controllers.loading import scenario_law
+
+        try:  # FILE.py:NAME, module:NAME or an installed law: the gains and limits are the law's own
+            return scenario_law(law, sorted(set(spec) - {"law"}), v_max, w_max, base)
+        except ParameterError as exc:
+            raise c.err("", str(exc)) from None
     paper = Kostic2009.paper_experiment()
 
     def gain(key):
