@@ -153,6 +153,7 @@ LAYERS = [
     {"analysis"},
     {"scenarios"},
     {"campaign"},
+    {"falsify"},
     {"report"},
     {"bench"},
     {"cli", "__main__"},

@@ -4,6 +4,7 @@ The public API, re-exported explicitly. Each law is written once against a
 math namespace (:mod:`toolkit.model.ops`) and runs with NumPy, SymPy and CasADi.
 """
 
+import toolkit.falsify as falsify  # a callable package: toolkit.falsify(...) is toolkit.falsify.search.falsify(...)
 from toolkit.controllers import (
     JLN2001,
     Clipped,
@@ -15,6 +16,7 @@ from toolkit.controllers import (
     Scaled,
 )
 from toolkit.errors import FileFormatError, InfeasibleError, ParameterError, PathError, ScenarioError, ToolkitError
+from toolkit.falsify.risk import risk
 from toolkit.fleet.disturbances import Disturbances
 from toolkit.model.ops import CASADI, NUMPY, SYMPY, Ops
 from toolkit.model.shaping import RATIONAL, TANH, Saturation, check_penalty, check_saturation, penalty
@@ -66,4 +68,6 @@ __all__ = [
     "tracking_error",
     "error_dynamics",
     "wrap_angle",
+    "falsify",
+    "risk",
 ]

@@ -237,6 +237,9 @@ def build_parser() -> argparse.ArgumentParser:
     f.set_defaults(func=profile.cmd_profile)
 
     _add_fleet_commands(sub)
+    from toolkit.cli import falsify as _falsify  # cftc falsify, cftc risk (issue 31)
+
+    _falsify.add_commands(sub)
     schema.add_command(sub, _out)
     return p
 

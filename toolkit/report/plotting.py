@@ -23,6 +23,7 @@ __all__ = [
     "omega_cases_figure",
     "campaign_rate_figure",
     "campaign_distribution_figure",
+    "falsification_figure",
 ]
 
 
@@ -566,4 +567,20 @@ def campaign_distribution_figure(result, metric: str):
     ax.set_title(f"{spec.name}: {metric} per combination\n(dots: runs; bar: 5-95 % quantiles; tick: median)")
     if any(label.values()) or metric == "min_distance":
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)  # never over the runs
+    return fig
+
+
+def falsification_figure(result, title: str = ""):
+    """Best robustness so far against the number of simulations (:class:`~toolkit.falsify.FalsifyResult`)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6, 3.2))
+    h = np.array(result.history, dtype=float).reshape(-1, 2)
+    y = np.where(np.isfinite(h[:, 1]), h[:, 1], np.nan)
+    ax.step(h[:, 0], y, where="post", color="tab:blue", label="best robustness so far")
+    ax.axhline(0.0, color="tab:red", lw=0.8, label="violation below 0")
+    ax.set_xlabel("simulations")
+    ax.set_ylabel(f"robustness of '{result.property}'")
+    ax.set_title(title or f"{result.method}: {result.status.value}")
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
     return fig
