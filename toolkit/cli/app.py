@@ -376,13 +376,15 @@ def _add_fleet_commands(sub):
         "fleets and the six-robot crossroad (--figure draws it). faults: sensing noise and latency, and a robot "
         "stopping in each lane: collisions, min distance, completion, tracking error. campaign: 10^5 runs of a "
         "noisy paper-exp2 campaign through `cftc campaign --workers 2` (and the same runs.csv bytes on 0, 1 and 2 "
-        "workers), then runs/s of campaigns serially, in process and on a local Dask cluster (10-20 min).",
+        "workers), then runs/s of campaigns serially, in process and on a local Dask cluster (10-20 min). falsify: "
+        "cftc falsify beside uniform sampling and psy-taliro (UniformRandom, DualAnnealing; `pip install cftc[bench]`) "
+        "on crossroad6 problems, and cftc risk beside crude Monte Carlo (not in all; 15-30 min).",
         epilog="Example: cftc bench profiles --quick",
     )
     b.add_argument(
         "which",
         nargs="?",
-        choices=("all", "profiles", "loop", "fleet", "coordination", "faults", "campaign"),
+        choices=("all", "profiles", "loop", "fleet", "coordination", "faults", "campaign", "falsify"),
         default="all",
     )
     b.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")

@@ -37,6 +37,8 @@ def cmd_bench(args) -> int:
         _bench_loop(bench, args.quick)
     if args.which == "campaign":
         _bench_campaign(bench, args.quick)
+    if args.which == "falsify":
+        _bench_falsify(args.quick)
     if args.which in ("all", "coordination"):
         _bench_coordination(bench, args.quick, args.figure)
     if args.which in ("all", "faults"):
@@ -298,3 +300,87 @@ def _bench_faults(bench, quick):
                 f"collisions {', '.join(r['collisions']) or 'none'}; min distance {r['min_distance']:.4f} m; "
                 f"predicted: {pred}"
             )
+
+
+def _reproduces(res, tmp) -> bool:
+    """Whether ``cftc simulate`` on the counterexample file gives the search's first collision (pair and time)."""
+    import contextlib
+    import io
+    import json
+
+    import yaml
+
+    from toolkit.cli.app import main
+
+    c = res.counterexample
+    f = FsPath(tmp) / f"cex{id(res)}.yaml"
+    f.write_text(yaml.safe_dump(c.scenario, sort_keys=False))
+    out = FsPath(tmp) / f"sim{id(res)}"
+    with contextlib.redirect_stdout(io.StringIO()):
+        main(["-q", "simulate", str(f), "-o", str(out)])
+    got = json.loads((out / "metrics.json").read_text())["collisions"]
+    first = min(got, key=lambda x: x["time"]) if got else None
+    return first is not None and tuple(first["robots"]) == tuple(c.robots) and abs(first["time"] - c.time) < 1e-6
+
+
+def _bench_falsify(quick):
+    """cftc falsify beside uniform sampling and psy-taliro on the same problems; crude MC beside cftc risk."""
+    import importlib.util
+    import tempfile
+
+    from toolkit.bench import falsify as fb
+
+    if importlib.util.find_spec("staliro") is None:
+        raise ParameterError("bench falsify: needs psy-taliro beside the toolkit; pip install 'cftc[bench]'")
+    seeds = (1, 2, 3) if quick else (1, 2, 3, 4, 5)
+    budget, ubudget = (500, 3000) if quick else (3000, 20000)
+    _out(f"Simulations to the first violation of 'no collision' (seeds {', '.join(map(str, seeds))}; psy-taliro and")
+    _out(f"CMA-ES at most {budget}, uniform sampling at most {ubudget}; '>' : not found within that many).")
+    rows = fb.falsify_benchmark(seeds, budget, ubudget)
+    _out("| problem | method | per seed | median | found |")
+    _out("|---|---|---|---:|---:|")
+    for r in rows:
+        per = ", ".join(f">{r['budget']}" if c is None else str(c) for c in r["counts"])
+        med = f">{r['budget']}" if r["censored"] else f"{r['median']:g}"
+        _out(f"| {r['problem']} | {r['method']} | {per} | {med} | {r['found']}/{r['seeds']} |")
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in fb.PROBLEMS:
+            by = {r["method"]: r for r in rows if r["problem"] == name}
+            ours = by["cftc falsify (CMA-ES)"]
+            psy = [by[m] for m in by if m.startswith("psy")]
+            best = min(psy, key=lambda r: r["median"]) if psy else None
+            ok = [_reproduces(x, tmp) for x in ours["results"] if x.falsified]
+            ratio = (best["median"] / ours["median"]) if best and not ours["censored"] else float("nan")
+            _out(
+                f"{name}: {fb.PROBLEMS[name][0]}; uniform median "
+                f"{'>' if by['uniform (batched)']['censored'] else ''}{by['uniform (batched)']['median']:g}; "
+                f"better psy-taliro median {'>' if best and best['censored'] else ''}{best['median'] if best else 0:g}"
+                f" / cftc falsify median {ours['median']:g} = {'>=' if best and best['censored'] else ''}{ratio:.1f}x; "
+                f"counterexamples reproduced by cftc simulate: {sum(ok)}/{len(ok)}"
+            )
+    r = fb.risk_benchmark(
+        mc_runs=20_000 if quick else 100_000, seeds=seeds, rare_box=None if quick else (0.0234, 0.0234, 11.7)
+    )
+    mc = r["mc"]
+    _out(
+        f"crossroad6 +-{r['box'][0] * 100:g} cm, +-{r['box'][2]:g} deg: crude MC {mc.probability:.3g} "
+        f"[{mc.ci95[0]:.3g}, {mc.ci95[1]:.3g}] in {mc.simulations} runs ({mc.seconds:.0f} s)"
+    )
+    for s, x in zip(seeds, r["subset"]):
+        cover = x.ci95[0] <= mc.probability <= x.ci95[1]
+        overlap = x.ci95[0] <= mc.ci95[1] and mc.ci95[0] <= x.ci95[1]
+        _out(
+            f"  cftc risk seed {s}: {x.probability:.3g} [{x.ci95[0]:.3g}, {x.ci95[1]:.3g}], c.o.v. {x.cov:.2f}, "
+            f"{x.simulations} simulations; covers the MC value: {'yes' if cover else 'NO'}, intervals overlap: "
+            f"{'yes' if overlap else 'NO'}"
+        )
+    if "rare" in r:
+        import numpy as np
+
+        ps = np.array([x.probability for x in r["rare"]])
+        _out(
+            f"crossroad6 +-{r['rare_box'][0] * 100:g} cm, +-{r['rare_box'][2]:g} deg (no crude MC: 10^7 runs): "
+            f"cftc risk per seed {', '.join(f'{p:.3g}' for p in ps)}; mean {ps.mean():.3g}, c.o.v. over seeds "
+            f"{ps.std(ddof=1) / ps.mean():.2f}, estimated c.o.v. {np.mean([x.cov for x in r['rare']]):.2f}, at most "
+            f"{max(x.simulations for x in r['rare'])} simulations per estimate"
+        )
