@@ -247,6 +247,7 @@ def cmd_risk(args) -> int:
             "ci95": [_finite(v) for v in res.ci95],
             "simulations": res.simulations,
             "cov": _finite(res.cov),
+            "cov_bound": _finite(res.cov_bound),
             "method": res.method,
             "levels": [{k: _finite(v) for k, v in lv.items()} for lv in res.levels],
         }
