@@ -14,7 +14,21 @@ def _subparsers():
 
 
 @pytest.mark.parametrize(
-    "name", ["derive", "report", "profile", "check", "simulate", "reproduce", "compare", "bench", "scenarios", "schema"]
+    "name",
+    [
+        "derive",
+        "report",
+        "profile",
+        "check",
+        "simulate",
+        "reproduce",
+        "compare",
+        "bench",
+        "scenarios",
+        "schema",
+        "falsify",
+        "risk",
+    ],
 )
 def test_every_command_help_has_an_example(name):
     text = _subparsers()[name].format_help()

@@ -32,6 +32,7 @@ STAGES = [
     "analysis",
     "scenarios",
     "campaign",
+    "falsify",
     "report",
     "bench",
     "cli",
