@@ -6,7 +6,8 @@ Three properties, each a pure function of a run's :class:`Outcome`:
   distance along both exact arcs of every pair that can meet within a sample; the outcome carries that value,
   it is not recomputed here). A collided run has a value <= 0.
 - "stays in its tube": ``min over i, k of rho_i - |p_i(t_k) - p_ref,i(t_k)|`` at the samples, with rho_i the
-  tracking tube (19) of the scenario's own initial poses (what ``cftc check`` certifies).
+  tracking tube (19) of the run's own initial pose (the tube ``cftc check`` would use for it): Theorem 1 keeps
+  the error inside it in continuous time, so a violation is an effect of sampling, delays or faults.
 - "finishes by t": ``t - max_i finish_time_i`` [s]; a robot that has not finished gives ``-inf``.
 """
 

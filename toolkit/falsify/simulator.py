@@ -116,19 +116,17 @@ def _prepared(problem: Problem) -> dict:
     hit = _CACHE.get(key)
     if hit is None:
         from toolkit.fleet.batched import kernel_batch_reason
-        from toolkit.verify.dryrun import tracking_tubes
 
         if len(_CACHE) > 8:
             _CACHE.clear()
         sc = _validate(problem.raw, problem.source, problem.base)
         setup = _search_setup(sc, problem.objective)
         refs = setup.references
-        _, rho, _ = tracking_tubes(setup.controller, refs, setup.initial_pose)
         why = kernel_batch_reason(setup)
         if why:
             raise ScenarioError(f"{problem.source}: cannot be searched on the compiled kernel: {why}")
         per_point = problem.space.changes_setup or (sc.coordination and sc.method == "planned")
-        hit = {"scenario": sc, "setup": setup, "start": refs.start_poses(), "rho": rho, "per_point": per_point}
+        hit = {"scenario": sc, "setup": setup, "start": refs.start_poses(), "per_point": per_point}
         _CACHE[key] = hit
     return hit
 
@@ -177,16 +175,14 @@ def evaluate(problem: Problem, Z, seeds=None) -> np.ndarray:
         setup = prep["setup"]
         poses = [_pose(prep["start"], _offsets(problem.raw, problem.dims, v)) for v in V]
         runs = simulate_many(setup, poses, seeds=seeds, threads=problem.threads)
-        rho = [prep["rho"]] * m
+        rho = [_tube(problem, setup, p) for p in poses]
     else:
         runs, rho = [], []
-        from toolkit.verify.dryrun import tracking_tubes
-
         for q, v in enumerate(V):
             raw = InputSpace.apply(problem.raw, problem.dims, v)
             setup = _search_setup(_validate(raw, problem.source, problem.base), problem.objective)
             runs += simulate_many(setup, [setup.initial_pose], seeds=None if seeds is None else [seeds[q]], threads=1)
-            rho.append(tracking_tubes(setup.controller, setup.references, prep["setup"].initial_pose)[1])
+            rho.append(_tube(problem, setup, setup.initial_pose))
     names = prep["scenario"].names
     out = np.empty(m)
     for q, r in enumerate(runs):
@@ -194,6 +190,15 @@ def evaluate(problem: Problem, Z, seeds=None) -> np.ndarray:
         outcome = Outcome(float(r.min_distance), int(r.collisions), r.err, fin)
         out[q] = robustness(problem.objective, outcome, rho[q])
     return out
+
+
+def _tube(problem, setup, pose):
+    """Tube radii rho (19) of the run's own initial pose [m], shape (n,) ("stays in its tube" only, else None)."""
+    if problem.objective.prop is not Property.TUBE:
+        return None
+    from toolkit.verify.dryrun import tracking_tubes
+
+    return tracking_tubes(setup.controller, setup.references, pose)[1]
 
 
 def _evaluate_chunk(problem, Z, seeds):
@@ -258,9 +263,9 @@ def replay(problem: Problem, z, seed=None) -> Replay:
     name = raw.get("name", "scenario")
     raw["name"] = f"{name}-counterexample"
     sc = _validate(raw, problem.source, problem.base)
-    res = simulate(sc.setup())
+    setup = sc.setup()
+    res = simulate(setup)
     first = min(res.collisions, key=lambda c: c.time) if res.collisions else None
-    prep = _prepared(problem)
     K = len(res.v)
     err = np.hypot(res.x[:K] - res.x_ref, res.y[:K] - res.y_ref)
     fin = np.array([np.nan if res.finish_time[n] is None else res.finish_time[n] for n in res.names], dtype=float)
@@ -271,5 +276,5 @@ def replay(problem: Problem, z, seed=None) -> Replay:
         robots=tuple(first.robots) if first else (),
         time=float(first.time) if first else None,
         min_distance=float(res.min_distance),
-        robustness=robustness(problem.objective, outcome, prep["rho"]),
+        robustness=robustness(problem.objective, outcome, _tube(problem, setup, setup.initial_pose)),
     )
