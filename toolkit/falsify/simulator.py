@@ -122,11 +122,9 @@ def _prepared(problem: Problem) -> dict:
         sc = _validate(problem.raw, problem.source, problem.base)
         setup = _search_setup(sc, problem.objective)
         refs = setup.references
-        why = kernel_batch_reason(setup)
-        if why:
-            raise ScenarioError(f"{problem.source}: cannot be searched on the compiled kernel: {why}")
+        why = kernel_batch_reason(setup)  # not empty: every point runs alone on the NumPy loop (slower, same values)
         per_point = problem.space.changes_setup or (sc.coordination and sc.method == "planned")
-        hit = {"scenario": sc, "setup": setup, "start": refs.start_poses(), "per_point": per_point}
+        hit = {"scenario": sc, "setup": setup, "start": refs.start_poses(), "per_point": per_point, "numpy": why}
         _CACHE[key] = hit
     return hit
 
@@ -161,35 +159,59 @@ def evaluate(problem: Problem, Z, seeds=None) -> np.ndarray:
     """Robustness of every point of a batch, shape (m, d) in the unit cube -> (m,).
 
     One call of the compiled kernel for the whole batch when the points share a setup; otherwise one
-    scenario (and one kernel call) per point.
+    scenario (and one kernel call) per point. A scenario the batched kernel does not run (see
+    :func:`toolkit.fleet.batched.kernel_batch_reason`) runs point by point through the harness.
     """
     Z = np.atleast_2d(np.asarray(Z, dtype=float))
     m = Z.shape[0]
     if m == 0:
         return np.zeros(0)
-    from toolkit.fleet.batched import simulate_many
+    from toolkit.fleet.batched import kernel_batch_reason, simulate_many
 
     prep = _prepared(problem)
     V = InputSpace.values(problem.dims, Z) if problem.d else np.zeros((m, 0))
-    if not prep["per_point"]:
+    names = prep["scenario"].names
+    if not prep["per_point"] and not prep["numpy"]:
         setup = prep["setup"]
         poses = [_pose(prep["start"], _offsets(problem.raw, problem.dims, v)) for v in V]
         runs = simulate_many(setup, poses, seeds=seeds, threads=problem.threads)
+        outs = [_summary_outcome(r, names) for r in runs]
         rho = [_tube(problem, setup, p) for p in poses]
     else:
-        runs, rho = [], []
+        outs, rho = [], []
         for q, v in enumerate(V):
-            raw = InputSpace.apply(problem.raw, problem.dims, v)
-            setup = _search_setup(_validate(raw, problem.source, problem.base), problem.objective)
-            runs += simulate_many(setup, [setup.initial_pose], seeds=None if seeds is None else [seeds[q]], threads=1)
+            if prep["per_point"]:
+                raw = InputSpace.apply(problem.raw, problem.dims, v)
+                setup = _search_setup(_validate(raw, problem.source, problem.base), problem.objective)
+            else:
+                pose = _pose(prep["start"], _offsets(problem.raw, problem.dims, v))
+                setup = replace(prep["setup"], initial_pose=pose)
+            seed = None if seeds is None else [seeds[q]]
+            if prep["numpy"] or kernel_batch_reason(setup):
+                from toolkit.fleet.harness import simulate
+
+                if seed is not None:
+                    setup = replace(setup, sensor=replace(setup.sensor, seed=seed[0]))
+                outs.append(_result_outcome(simulate(setup)))
+            else:
+                run = simulate_many(setup, [setup.initial_pose], seeds=seed, threads=1)[0]
+                outs.append(_summary_outcome(run, names))
             rho.append(_tube(problem, setup, setup.initial_pose))
-    names = prep["scenario"].names
-    out = np.empty(m)
-    for q, r in enumerate(runs):
-        fin = np.array([np.nan if r.finish_time[n] is None else r.finish_time[n] for n in names], dtype=float)
-        outcome = Outcome(float(r.min_distance), int(r.collisions), r.err, fin)
-        out[q] = robustness(problem.objective, outcome, rho[q])
-    return out
+    return np.array([robustness(problem.objective, o, r) for o, r in zip(outs, rho)], dtype=float)
+
+
+def _summary_outcome(r, names) -> Outcome:
+    """The :class:`Outcome` of a batched run (:class:`toolkit.fleet.batched.RunSummary`)."""
+    fin = np.array([np.nan if r.finish_time[n] is None else r.finish_time[n] for n in names], dtype=float)
+    return Outcome(float(r.min_distance), int(r.collisions), r.err, fin)
+
+
+def _result_outcome(res) -> Outcome:
+    """The :class:`Outcome` of a harness run (:class:`toolkit.fleet.harness.FleetResult`)."""
+    K = len(res.v)
+    err = np.hypot(res.x[:K] - res.x_ref, res.y[:K] - res.y_ref)
+    fin = np.array([np.nan if res.finish_time[n] is None else res.finish_time[n] for n in res.names], dtype=float)
+    return Outcome(float(res.min_distance), len(res.collisions), err, fin)
 
 
 def _tube(problem, setup, pose):
@@ -266,10 +288,7 @@ def replay(problem: Problem, z, seed=None) -> Replay:
     setup = sc.setup()
     res = simulate(setup)
     first = min(res.collisions, key=lambda c: c.time) if res.collisions else None
-    K = len(res.v)
-    err = np.hypot(res.x[:K] - res.x_ref, res.y[:K] - res.y_ref)
-    fin = np.array([np.nan if res.finish_time[n] is None else res.finish_time[n] for n in res.names], dtype=float)
-    outcome = Outcome(float(res.min_distance), len(res.collisions), err, fin)
+    outcome = _result_outcome(res)
     return Replay(
         scenario=raw,
         collided=first is not None,
