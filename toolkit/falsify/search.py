@@ -2,7 +2,8 @@
 
 The search runs in the unit cube of :mod:`toolkit.falsify.inputs`. ``method="cma"`` is CMA-ES (the ``cma``
 package) started at the centre of the box (the scenario as written) with step ``sigma0``, restarted with a
-doubled population from a uniform random point whenever it stalls (IPOP); ``"ce"`` is the cross-entropy
+doubled population from a uniform random point whenever it stalls (IPOP: its own stopping rules, or
+``STALL`` generations without a 1 % improvement of its best robustness); ``"ce"`` is the cross-entropy
 method (a Gaussian refitted to the best tenth of each generation); ``"uniform"`` is uniform random sampling,
 the baseline. Each generation is one batched call of the simulator (:func:`toolkit.falsify.simulator.evaluate`).
 
@@ -28,6 +29,8 @@ from toolkit.falsify.simulator import Problem, Replay, evaluate_on, make_problem
 __all__ = ["FalsifyStatus", "FalsifyResult", "falsify", "problem_of", "METHODS"]
 
 METHODS = ("cma", "ce", "uniform")
+#: CMA-ES restarts after this many generations without a 1 % improvement of the run's best robustness.
+STALL = 15
 
 
 class FalsifyStatus(str, Enum):
@@ -213,12 +216,14 @@ def _search(problem, budget, seed, method, population, sigma0, client, progress)
     es = _cma(dd, rng, seed, population, sigma0, np.full(dd, 0.5)) if method == "cma" else None
     pop = population or (es.popsize if es is not None else 50)
     mu, sd = np.full(dd, 0.5), np.full(dd, 0.3)  # the cross-entropy method's Gaussian
+    run_best, stalled = math.inf, 0  # the current CMA-ES run's best, and generations since it improved by 1 %
     try:
         while sims < budget and found is None:
             if method == "cma":
-                if es.stop():
+                if es.stop() or stalled >= STALL:
                     restarts += 1
                     es = _cma(dd, rng, seed + restarts, 2 * es.popsize, sigma0, rng.uniform(0, 1, dd))
+                    run_best, stalled = math.inf, 0
                 Xs = es.ask()
                 X = np.clip(np.array(Xs), 0.0, 1.0)
             elif method == "ce":
@@ -247,6 +252,9 @@ def _search(problem, budget, seed, method, population, sigma0, client, progress)
                 sims += m
                 if method == "cma" and m == len(X):
                     es.tell(Xs, [float(v) if math.isfinite(v) else -1e300 for v in f])
+                    low = float(np.min(f))
+                    improved = low < run_best - 0.01 * abs(run_best) if math.isfinite(run_best) else True
+                    run_best, stalled = min(run_best, low), (0 if improved else stalled + 1)
                 elif method == "ce":
                     elite = X[np.argsort(f)[: max(2, m // 10)]]
                     mu, sd = elite.mean(axis=0), np.maximum(elite.std(axis=0), 1e-3)
