@@ -303,21 +303,18 @@ def _bench_faults(bench, quick):
 
 
 def _reproduces(res, tmp) -> bool:
-    """Whether ``cftc simulate`` on the counterexample file gives the search's first collision (pair and time)."""
-    import contextlib
-    import io
+    """Whether ``cftc simulate`` (a new process) on the counterexample file gives the search's first collision."""
     import json
+    import subprocess
+    import sys
 
     import yaml
-
-    from toolkit.cli.app import main
 
     c = res.counterexample
     f = FsPath(tmp) / f"cex{id(res)}.yaml"
     f.write_text(yaml.safe_dump(c.scenario, sort_keys=False))
     out = FsPath(tmp) / f"sim{id(res)}"
-    with contextlib.redirect_stdout(io.StringIO()):
-        main(["-q", "simulate", str(f), "-o", str(out)])
+    subprocess.run([sys.executable, "-m", "toolkit", "-q", "simulate", str(f), "-o", str(out)], capture_output=True)
     got = json.loads((out / "metrics.json").read_text())["collisions"]
     first = min(got, key=lambda x: x["time"]) if got else None
     return first is not None and tuple(first["robots"]) == tuple(c.robots) and abs(first["time"] - c.time) < 1e-6
