@@ -106,13 +106,20 @@ def test_a_certified_fleet_gives_nothing(capsys, tmp_path):
     f.write_text(yaml.safe_dump(raw))
     assert main(["check", str(f)]) == 0 and "certified" in capsys.readouterr().out
     code = main(
-        ["falsify", str(f), "--initial-pose", "0.005", "0.005", "2", "--budget", "8", "-o", str(tmp_path / "o")]
+        ["falsify", str(f), "--initial-pose", "0.005", "0.005", "2", "--budget", "4", "-o", str(tmp_path / "o")]
     )
     out = capsys.readouterr().out
-    assert code == 0 and "no violation found in 8 simulations (not a proof)" in out
+    assert code == 0 and "no violation found in 4 simulations (not a proof)" in out
     doc = json.loads((tmp_path / "o" / "falsify.json").read_text())
     assert not doc["falsified"] and doc["best_robustness"] > 0 and doc["counterexample"] is None
     assert (tmp_path / "o" / "closest.yaml").is_file()
+
+
+@pytest.mark.slow
+def test_a_certified_fleet_survives_a_longer_search():
+    raw = crossroad(coordination={"enabled": True, "method": "planned", "gamma": 0.1, "priorities": "rules"})
+    res = toolkit.falsify(raw, initial_pose=(0.005, 0.005, 2.0), budget=60, seed=1)
+    assert res.status is FalsifyStatus.NOT_FOUND and res.simulations == 60 and res.best_robustness > 0
 
 
 def test_ctrl_c_keeps_what_was_found(monkeypatch, tmp_path, capsys):
