@@ -153,6 +153,7 @@ LAYERS = [
     {"analysis"},
     {"scenarios"},
     {"campaign"},
+    {"falsification"},
     {"report"},
     {"bench"},
     {"cli", "__main__"},

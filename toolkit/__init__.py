@@ -6,8 +6,8 @@ math namespace (:mod:`toolkit.model.ops`) and runs with NumPy, SymPy and CasADi.
 A script needs only these names: :func:`load_scenario` (a built-in name or a YAML file),
 :func:`check` (what ``cftc check`` prints, as a :class:`CheckReport`) and :func:`simulate`
 (a :class:`FleetSetup`, from ``scenario.setup()``, run into a :class:`FleetResult`);
-:func:`simulate_many` runs many fleets for their summaries. (``falsify`` and ``risk`` join
-them with the issues that build them.)
+:func:`simulate_many` runs many fleets for their summaries. :func:`falsify` searches the uncertain inputs of a
+fleet for a violation and :func:`risk` estimates its probability.
 """
 
 from toolkit.controllers import (
@@ -21,6 +21,7 @@ from toolkit.controllers import (
     Scaled,
 )
 from toolkit.errors import FileFormatError, InfeasibleError, ParameterError, PathError, ScenarioError, ToolkitError
+from toolkit.falsification import falsify, risk
 from toolkit.fleet import FleetResult, FleetSetup, RunSummary, simulate, simulate_many
 from toolkit.fleet.stages.disturbances import Disturbances
 from toolkit.model.ops import CASADI, NUMPY, SYMPY, Ops
@@ -84,4 +85,6 @@ __all__ = [
     "tracking_error",
     "error_dynamics",
     "wrap_angle",
+    "falsify",
+    "risk",
 ]

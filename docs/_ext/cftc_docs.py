@@ -32,6 +32,7 @@ STAGES = [
     "analysis",
     "scenarios",
     "campaign",
+    "falsification",
     "report",
     "bench",
     "cli",
