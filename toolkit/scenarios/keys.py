@@ -147,6 +147,9 @@ _SENSING = (
     _nonneg("position_noise", "std of the measured position (camera noise)", "m", 0.0),
     _nonneg("heading_noise", "std of the measured heading", "rad", 0.0),
     _count("latency", "measurement delay", "samples", 0),
+    # bounded noise (issue 35): what the robust certificate (toolkit.verify.robust_check) is computed for
+    _nonneg("position_bound", "bound of the measured position's error: uniform in the disc of this radius", "m", 0.0),
+    _nonneg("heading_bound", "bound of the measured heading's error: uniform in [-bound, bound]", "rad", 0.0),
 )
 _ACTUATION = (
     _nonneg("lag", "first-order motor lag", "s", 0.0),

@@ -28,6 +28,7 @@ error names the file, the field path and the value. Format::
           - {at: 12.0, blind: 3.0}                                 # pose measurement frozen for 3 s
           - {at: 30.0, slow: 0.5, for: 10.0}                       # actuators deliver half (for 10 s; default: end)
     sensing: {position_noise: 0.002, heading_noise: 0.01, latency: 2, seed: 7}  # std [m], [rad]; latency [samples]
+    # or bounded noise, uniform in |dp| <= position_bound [m], |dtheta| <= heading_bound [rad] (adds to any std)
     actuation: {lag: 0.1, deadband: 0.005, wheel_speed_max: 6.28}               # [s], [m/s] rim speed, [rad/s]
     # deadband needs robot.axle; wheel_speed_max needs robot.axle and robot.wheel_radius [m]
       - name: "2"                                                  # a time-stamped trajectory instead
@@ -117,14 +118,19 @@ class Scenario:
         """The measure stage of the scenario's ``sensing`` (fleet-wide, per robot overriding), or None."""
         if not (self.sensing or any(r.sensing for r in self.robots)):
             return None
-        from toolkit.fleet.stages.sensing import CameraSensor
+        from toolkit.fleet.stages.sensing import BoundedSensor, CameraSensor
 
-        return CameraSensor(
+        kw = dict(
             position_noise=self._per_robot("sensing", "position_noise", 0.0),
             heading_noise=self._per_robot("sensing", "heading_noise", 0.0),
             latency=self._per_robot("sensing", "latency", 0).astype(int),
             seed=int(self.sensing.get("seed", 0)),
         )
+        # bounded noise (issue 35): a declared bound > 0 draws uniform noise in it, on the NumPy loop
+        p_b, h_b = self._per_robot("sensing", "position_bound", 0.0), self._per_robot("sensing", "heading_bound", 0.0)
+        if np.any(p_b > 0) or np.any(h_b > 0):
+            return BoundedSensor(position_bound=p_b, heading_bound=h_b, **kw)
+        return CameraSensor(**kw)
 
     def actuator(self):
         """The actuate stage of the scenario's ``actuation``, or None."""
@@ -390,13 +396,13 @@ def _count(c, value, fieldpath):
 
 
 def _sensing(c, fp, spec, fleet):
-    """``sensing``: noise std [m], [rad], latency [samples], seed (fleet-wide only)."""
+    """``sensing``: noise std [m], [rad], noise bounds [m], [rad], latency [samples], seed (fleet-wide only)."""
     keys = _SENSING if fleet else allowed("scenario", "robots", "sensing")
     if not fleet and isinstance(spec, dict) and "seed" in spec:
         raise c.err(f"{fp}.seed", "unknown key (the seed is fleet-wide: give it in the top-level sensing)")
     spec = c.mapping(spec, fp, keys)
     out = {}
-    for key in ("position_noise", "heading_noise"):
+    for key in ("position_noise", "heading_noise", "position_bound", "heading_bound"):
         if key in spec:
             out[key] = c.number(spec[key], f"{fp}.{key}", nonneg=True)
     for key in ("latency", "seed"):

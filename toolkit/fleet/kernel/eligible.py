@@ -6,9 +6,9 @@ the same floating-point operations, its own inlined ``sin``, ``cos`` and ``tanh`
 (:mod:`toolkit.fleet.kernel.trig`, about an ulp from NumPy's), for the configurations :func:`eligibility`
 accepts: the built-in
 law (15) (:class:`~toolkit.controllers.Kostic2009` with tanh or rational saturations, constant or
-complement gains), perfect or camera sensing (noise and latency), ideal or motor actuation (wheel
-limits, exact lag, deadband), explicit priorities, the paper's latched rules, a planned clock table or
-no coordination, lines, arcs and turns on the spot from the packed tables, stop, blind and slow
+complement gains), perfect or camera sensing (Gaussian noise and latency; not the bounded sensor), ideal
+or motor actuation (wheel limits, exact lag, deadband), explicit priorities, the paper's latched rules,
+a planned clock table or no coordination, lines, arcs and turns on the spot from the packed tables, stop, blind and slow
 faults, full or summary recording. Anything else (a user's own stage, clothoids) runs on the NumPy
 loop, and the result says which backend ran and why.
 
@@ -33,7 +33,7 @@ from toolkit.fleet.stages.coordination import (
     Uncoordinated,
 )
 from toolkit.fleet.stages.faults import FaultSchedule
-from toolkit.fleet.stages.sensing import CameraSensor, PerfectSensor
+from toolkit.fleet.stages.sensing import BoundedSensor, CameraSensor, PerfectSensor
 from toolkit.model.unicycle import zoh_step
 
 __all__ = ["eligibility"]
@@ -67,6 +67,8 @@ def eligibility(lp, recorders=()) -> tuple[bool, str]:
         return False, f"coordinator {type(c).__name__} is a user stage"
     if type(c) is FeedbackCoordinator and c.ranks is None and type(c.rules) is not RulePriorities:
         return False, "rule priorities replaced by a user object"
+    if type(lp.sensor) is BoundedSensor:
+        return False, "bounded (uniform) sensing noise is drawn by the NumPy loop only"
     if type(lp.sensor) not in (PerfectSensor, CameraSensor):
         return False, f"sensor {type(lp.sensor).__name__} is a user stage"
     if type(lp.actuator) not in (IdealActuator, MotorActuator):

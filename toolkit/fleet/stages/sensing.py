@@ -9,6 +9,12 @@ and a latency of ``d`` whole samples. Noise is keyed by ``(seed, capture sample)
 counter-based Philox blocks, so the same seed gives the same bytes, and the measured series with a
 latency of ``d`` is exactly the series without latency shifted by ``d`` samples:
 ``measured_d[k] = measured_0[max(k - d, 0)]``.
+
+:class:`BoundedSensor` is a camera whose error is bounded (issue 35): uniform in the disc
+``|delta_p| <= position_bound`` and in ``|delta_theta| <= heading_bound``, seeded like the camera (its own
+Philox stream), plus the camera's Gaussian noise if one is declared, with the same latency. The robust
+certificate (:mod:`toolkit.verify.robust_check`) is computed for these bounds. The compiled kernel does not
+draw it: such a run is on the NumPy loop (:mod:`toolkit.fleet.kernel.eligible`).
 """
 
 from __future__ import annotations
@@ -21,7 +27,7 @@ import numpy as np
 from toolkit._validate import nonnegative
 from toolkit.errors import ParameterError
 
-__all__ = ["Sensor", "PerfectSensor", "CameraSensor", "noise_generator"]
+__all__ = ["Sensor", "PerfectSensor", "CameraSensor", "BoundedSensor", "noise_generator"]
 
 
 def noise_generator(seed: int, block: int) -> np.random.Generator:
@@ -125,12 +131,90 @@ class CameraSensor:
             cap = (x + sig_xy * z[0], y + sig_xy * z[1], theta + sig_th * z[2])
         else:
             cap = (x, y, theta)
-        if d == 0:
-            return (consts, cache, ring), cap
-        # The ring holds the captures of samples max(k - d, 0) .. k; before k = d the first capture is repeated.
-        ring = (ring + (cap,))[-(d + 1) :] if ring else (cap,) * (d + 1)
-        if np.all(lat == d):
-            return (consts, cache, ring), ring[0]
-        stack = np.array(ring)  # (d + 1, 3, n), oldest first
-        pick = stack[d - lat, :, cols]  # (n, 3)
-        return (consts, cache, ring), (pick[:, 0], pick[:, 1], pick[:, 2])
+        ring, out = _delayed(ring, cap, lat, d, cols)
+        return (consts, cache, ring), out
+
+
+def _delayed(ring, cap, lat, d, cols):
+    """``(ring', measured)``: the capture of sample ``max(k - lat, 0)`` of each robot, ``cap`` the one of sample k."""
+    if d == 0:
+        return ring, cap
+    # The ring holds the captures of samples max(k - d, 0) .. k; before k = d the first capture is repeated.
+    ring = (ring + (cap,))[-(d + 1) :] if ring else (cap,) * (d + 1)
+    if np.all(lat == d):
+        return ring, ring[0]
+    stack = np.array(ring)  # (d + 1, 3, n), oldest first
+    pick = stack[d - lat, :, cols]  # (n, 3)
+    return ring, (pick[:, 0], pick[:, 1], pick[:, 2])
+
+
+def bounded_generator(seed: int, block: int) -> np.random.Generator:
+    """The generator of bounded-noise block ``block`` of stream ``seed``: Philox, the block in word 1, 1 in word 2.
+
+    Word 2 set apart from :func:`noise_generator`'s streams: the uniform draws are independent of the Gaussian ones.
+    """
+    return np.random.Generator(np.random.Philox(key=int(seed), counter=[0, int(block), 1, 0]))
+
+
+@dataclass(frozen=True)
+class BoundedSensor:
+    """Seeded bounded pose noise (uniform in the bound), optional Gaussian noise, and a latency in whole samples.
+
+    Parameters
+    ----------
+    position_bound : float or ndarray, shape (n,)
+        The position error is uniform in the disc ``|delta_p| <= position_bound`` [m] (Euclidean).
+    heading_bound : float or ndarray, shape (n,)
+        The heading error is uniform in ``[-heading_bound, heading_bound]`` [rad].
+    position_noise, heading_noise : float or ndarray, shape (n,)
+        Standard deviations of a Gaussian error added to the bounded one [m], [rad] (as :class:`CameraSensor`).
+    latency : int or ndarray of int, shape (n,)
+        The measurement used at sample k was captured at sample ``k - latency`` [samples].
+    seed : int
+        Seed of the noise (a non-negative integer).
+    """
+
+    position_bound: object = 0.0
+    heading_bound: object = 0.0
+    position_noise: object = 0.0
+    heading_noise: object = 0.0
+    latency: object = 0
+    seed: int = 0
+
+    exact = False
+
+    def __post_init__(self):
+        CameraSensor(self.position_noise, self.heading_noise, self.latency, self.seed)  # the same checks
+        for f in ("position_bound", "heading_bound"):
+            for v in np.atleast_1d(np.asarray(getattr(self, f), dtype=float)):
+                nonnegative(f, float(v))
+
+    @property
+    def camera(self) -> CameraSensor:
+        """The Gaussian part with the latency (the bounded part removed)."""
+        return CameraSensor(self.position_noise, self.heading_noise, self.latency, self.seed)
+
+    def start(self, n, pose0):
+        cam = self.camera.start(n, pose0)
+        bounds = (
+            _per_robot("position_bound", self.position_bound, n),
+            _per_robot("heading_bound", self.heading_bound, n),
+        )
+        return cam, bounds, (-1, None)
+
+    def measure(self, memory, k, x, y, theta):
+        cam, (b_p, b_th), cache = memory
+        consts, g_cache, ring = cam
+        sig_xy, sig_th, lat, d, block, cols, noisy = consts
+        n = len(x)
+        if noisy:
+            g_cache, z = self.camera._noise(g_cache, k, n, block)
+            x, y, theta = x + sig_xy * z[0], y + sig_xy * z[1], theta + sig_th * z[2]
+        b = k // block
+        if cache[0] != b:
+            cache = (b, bounded_generator(self.seed, b).random((block, 3, n)))
+        u = cache[1][k - b * block]
+        r, phi = b_p * np.sqrt(u[0]), 2.0 * np.pi * u[1]  # uniform in the disc of radius b_p
+        cap = (x + r * np.cos(phi), y + r * np.sin(phi), theta + b_th * (2.0 * u[2] - 1.0))
+        ring, out = _delayed(ring, cap, lat, d, cols)
+        return ((consts, g_cache, ring), (b_p, b_th), cache), out
