@@ -37,7 +37,7 @@ def test_check_passes_the_paper_scenarios_hypotheses(name, capsys):
 
 
 @pytest.mark.slow
-def test_check_certifies_the_planned_crossroad_and_prints_json(tmp_path, capsys):
+def test_check_on_the_planned_crossroad_is_no_proof_and_says_why(tmp_path, capsys):
     from importlib import resources
 
     d = yaml.safe_load((resources.files("toolkit.scenarios") / "builtin" / "crossroad6.yaml").read_text())
@@ -45,18 +45,91 @@ def test_check_certifies_the_planned_crossroad_and_prints_json(tmp_path, capsys)
     f = tmp_path / "planned.yaml"
     f.write_text(yaml.safe_dump(d))
     code, out, _ = run(["check", str(f)], capsys)
-    assert code == 0 and "CERTIFIED" in out and "tube of robot S5" in out
+    # the continuous-time certificate holds; the sampled-data one does not (V (19) has no robust bound on 90 s)
+    assert code == 0 and "NO HAZARD PREDICTED (NOT A PROOF)" in out and "tube of robot S5" in out
+    assert "robust certificate (sampled-data loop at T = 0.04 s): NOT CERTIFIED" in out and "no proof covers" in out
     code, out, _ = run(["check", str(f), "--json"], capsys)
     j = json.loads(out)
-    assert code == 0 and j["safety"] == "certified" and j["theorem1"] == "holds" and j["hazards"] == []
+    assert code == 0 and j["safety"] == "unproven" and j["theorem1"] == "holds" and j["hazards"] == []
+    assert j["continuous_time_certified"] and not j["robust"]["certified"] and "robot E1: no bound" in j["reasons"][0]
+    assert run(["check", str(f), "--require", "certified"], capsys)[0] == 1
     # (32) at rest breaks at 2 / (k_x c_x) = 1 s; at speed the bound can only be lower; 25 Hz is far inside it
     assert 0.04 < j["sample_time"]["t_star"] <= 1.0 + 1e-9
     assert set(j["tubes"]) == {"E1", "W2", "E3", "N4", "S5", "N6"} and j["smallest_margin"]["margin"] > 0
     out_dir = tmp_path / "run"
     code, out, _ = run(["simulate", str(f), "-o", str(out_dir)], capsys)
     m = json.loads((out_dir / "metrics.json").read_text())
-    assert code == 0 and m["safety"] == "certified" and m["collisions"] == [] and m["hazards_predicted"] == []
+    assert code == 0 and m["safety"] == "unproven" and m["collisions"] == [] and m["hazards_predicted"] == []
+    assert m["safety_message"] == "no hazard predicted (not a proof)"
     assert m["coordination_method"] == "planned" and m["tube_excursion"]["max_over_fleet"] <= 1e-9
+
+
+CROSS2 = """name: cross2
+robot: {diameter: 0.07, v_max: 0.1, omega_max: 2.0}
+controller: {law: kostic2009, k_y: 11, k_xy: 20, c_x: 20, c_theta: 0.5, saturation: tanh, k_x: complement,
+             k_theta: complement}
+sample_time: 0.04
+duration: 50
+coordination: {enabled: true, method: planned, gamma: 0.1, priorities: rules}
+%s
+robots:
+  - name: a
+    path: {start: [-1.0, 0.0, 0.0], segments: [{line: 2.0}]}
+    profile: {constant: 0.05, a_max: 0.05}
+  - name: b
+    path: {start: [0.0, -1.0, 90.0], segments: [{line: 2.0}]}
+    profile: {constant: 0.05, a_max: 0.05}
+%s"""
+
+
+def _cross2(tmp_path, sensing="", faults=""):
+    f = tmp_path / "cross2.yaml"
+    f.write_text(CROSS2 % (sensing, faults))
+    return str(f)
+
+
+def test_check_certifies_a_planned_crossing_on_its_references_and_states_its_margins(tmp_path, capsys):
+    jsonschema = pytest.importorskip("jsonschema")
+    schema = json.loads((REPO / "toolkit" / "schemas" / "check.json").read_text())
+    f = _cross2(tmp_path)
+    code, out, _ = run(["check", f, "--require", "certified"], capsys)
+    assert code == 0 and "): CERTIFIED" in out and "margins (largest still certified" in out
+    code, out, _ = run(["check", f, "--json"], capsys)
+    j = json.loads(out)
+    jsonschema.validate(j, schema)
+    r = j["robust"]
+    assert j["safety"] == "certified" and r["certified"] and r["sensing"]["eps_p"] == 0 and r["sample_time"] == 0.04
+    # no noise declared: still the margins, and each robot's robust tube (the sampled-data loop's, > 0)
+    assert 0 < r["margins"]["eps_p"] < 0.01 and 0 < r["margins"]["eps_theta"] < 0.1 and r["margins"]["delay"] == 0
+    assert set(r["tubes"]["rho_max"]) == {"a", "b"} and all(0 < v < 0.01 for v in r["tubes"]["rho_max"].values())
+    # a bound inside the margins: certified; Gaussian std at 6 sigma on the same bound: certified, conditional
+    eps_p, eps_th = r["margins"]["eps_p"], r["margins"]["eps_theta"]
+    half = f"sensing: {{position_bound: {0.5 * eps_p}, heading_bound: {0.5 * eps_th}}}"
+    code, out, _ = run(["check", _cross2(tmp_path, half), "--json", "--require", "certified"], capsys)
+    assert code == 0 and json.loads(out)["robust"]["sensing"]["conditional"] is False
+    gauss = f"sensing: {{position_noise: {0.5 * eps_p / 6}, heading_noise: {0.5 * eps_th / 6}, seed: 3}}"
+    code, out, _ = run(["check", _cross2(tmp_path, gauss), "--json", "--require", "certified"], capsys)
+    s = json.loads(out)["robust"]["sensing"]
+    assert code == 0 and s["conditional"] and s["k_sigma"] == 6 and 0.9999 < s["probability"] < 1
+    assert s["eps_p"] == pytest.approx(0.5 * eps_p) and s["eps_theta"] == pytest.approx(0.5 * eps_th)
+
+
+def test_check_with_centimetres_of_noise_or_a_fault_is_not_certified_and_says_which_margin_or_fault(tmp_path, capsys):
+    f = _cross2(tmp_path, "sensing: {position_bound: 0.03}")
+    code, out, _ = run(["check", f], capsys)
+    assert code == 0 and "NO HAZARD PREDICTED (NOT A PROOF)" in out and "(--require certified makes it exit 1)" in out
+    assert "the robust tubes at eps_p = 30 mm, eps_theta = 0 mrad, latency 0 samples break: robot a: no bound" in out
+    assert run(["check", f, "--require", "certified"], capsys)[0] == 1
+    for fault, words in (
+        ("{at: 5.0, slow: 0.5, for: 5.0}", "robot b: actuators deliver 0.5 of the input from t = 5 s (a slow fault"),
+        ("{at: 5.0, blind: 1.0}", "robot b: pose measurement frozen from t = 5 s for 1 s (a blind fault"),
+        ("{at: 45.0, stop: true}", "robot b: stops for good from t = 45 s (a stop fault"),
+    ):
+        f = _cross2(tmp_path, faults=f"    faults: [{fault}]\n")
+        code, out, _ = run(["check", f, "--json"], capsys)
+        j = json.loads(out)
+        assert j["safety"] != "certified" and any(words in w for w in j["robust"]["not_covered"]), (fault, j["reasons"])
+        assert words in j["reasons"][0] and run(["check", f, "--require", "certified"], capsys)[0] == 1
 
 
 @pytest.mark.slow

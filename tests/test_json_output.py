@@ -53,7 +53,8 @@ def test_check_json_holds_and_fails(violating, capsys):
     v = schema("check")
     code, doc, _ = run_json(["check", "warehouse-turns", "--json"], capsys)
     v.validate(doc)
-    assert code == 0 and doc["theorem1"] == "holds" and doc["violations"] == [] and doc["safety"] == "holds"
+    assert code == 0 and doc["theorem1"] == "holds" and doc["violations"] == [] and doc["safety"] == "unproven"
+    assert doc["safety_message"] == "no hazard predicted (not a proof)" and doc["robust"] is None  # feedback mode
     # paper-exp2: the hypotheses hold, but the references pass closer than the tracking tubes allow
     code, doc, _ = run_json(["check", "paper-exp2", "--json"], capsys)
     v.validate(doc)
@@ -78,8 +79,9 @@ def test_check_json_schema_admits_the_safety_keys():
             "sample_time": {"bound": 0.9},
         }
     )
-    with pytest.raises(jsonschema.ValidationError):
-        v.validate({"theorem1": "holds", "violations": [], "robots": [], "safety": "maybe"})
+    for old in ("maybe", "holds"):  # "holds" was the verdict that read as safe: it is "unproven" now
+        with pytest.raises(jsonschema.ValidationError):
+            v.validate({"theorem1": "holds", "violations": [], "robots": [], "safety": old})
     # one word for one thing: the Theorem 1 hypotheses and the safety verdict have their own keys
     with pytest.raises(jsonschema.ValidationError):
         v.validate({"theorem1": True, "violations": [], "robots": [], "safety": "fails", "hazards": [], "tubes": {}})

@@ -82,8 +82,12 @@ def _two_robots(y2, start2=0.0, coordination=True, crossing=False):
 def test_far_apart_lanes_hold_in_feedback_and_are_certified_when_planned():
     fb = analyse(_two_robots(1.0), "feedback")
     pl = analyse(_two_robots(1.0), "planned")
-    assert fb.verdict is Verdict.HOLDS and "not certified" in fb.reasons[0]
-    assert pl.verdict is Verdict.CERTIFIED and pl.smallest_margin["margin"] is None  # no pair within reach
+    assert fb.verdict is Verdict.UNPROVEN and "not a proof" in fb.reasons[0] and fb.robust is None
+    assert pl.continuous_time_certified and pl.smallest_margin["margin"] is None  # no pair within reach
+    # The 1 cm offsets: V (19) is not strict, the robust comparison has no bound on 60 s: not certified, and why.
+    assert pl.verdict is Verdict.UNPROVEN and "robot a: no bound" in pl.reasons[0]
+    on = analyse(replace(_two_robots(1.0), initial_pose=_two_robots(1.0).references.start_poses()), "planned")
+    assert on.verdict is Verdict.CERTIFIED and on.robust.certified
     assert fb.blocking == [] and pl.blocking == []
 
 
@@ -100,7 +104,7 @@ def test_a_close_parallel_lane_is_a_contact_hazard_with_the_shortfall():
 def test_planned_crossing_is_certified_and_the_run_stays_in_the_tubes():
     setup = _two_robots(0.0, crossing=True)
     rep = analyse(setup, "planned")
-    assert rep.verdict is Verdict.CERTIFIED
+    assert rep.continuous_time_certified and rep.verdict is Verdict.UNPROVEN  # offsets: no robust bound on 60 s
     res = simulate(replace(setup, clock_rates=rep.plan.clock_rates))
     assert res.collisions == () and all(res.completed.values())
     ex = tube_excursion(res, CTRL, rep)
@@ -178,7 +182,7 @@ def test_a_robot_parked_on_a_lane_is_predicted_as_a_deadlock_and_planned_avoids_
     assert res.status == "deadlock"  # the prediction comes true
     # Planned: robot a ends inside the zone, so it must go last; b passes first and nobody waits for ever.
     pl = analyse(setup, "planned")
-    assert pl.verdict is Verdict.CERTIFIED and pl.plan.decisions[0].rule == "robot a ends inside the zone"
+    assert pl.continuous_time_certified and pl.plan.decisions[0].rule == "robot a ends inside the zone"
 
 
 @pytest.mark.slow
@@ -214,11 +218,14 @@ def _redteam(name, **edit):
 def test_a_voided_hypothesis_caps_the_planned_verdict_and_is_named():
     sc = _redteam("22_noise_10mm_cross4.yaml")
     rep = analyse(sc.setup(), "planned")
-    assert rep.verdict is Verdict.HOLDS
+    assert rep.verdict is Verdict.UNPROVEN
     assert any("exact pose measurement" in h for h, _ in rep.voided)
-    assert "not certified" in rep.reasons[0] and "exact pose measurement" in rep.reasons[0]
+    # the camera (10 mm, 0.05 rad std) is covered at 6 sigma, and the robust tubes break there: said with the bound
+    assert "not a proof" in rep.reasons[0]
+    assert "the robust tubes at eps_p = 60 mm, eps_theta = 300 mrad, latency 0 samples break" in rep.reasons[0]
+    assert rep.robust.sensing.conditional and 0.999 < rep.robust.sensing.probability < 1
     clean = _redteam("22_noise_10mm_cross4.yaml", sensing=None)
-    assert analyse(clean.setup(), "planned").verdict is Verdict.CERTIFIED  # the same fleet without the noise
+    assert analyse(clean.setup(), "planned").continuous_time_certified  # the same fleet without the noise
 
 
 def test_running_out_of_time_is_incomplete_and_the_suggested_duration_finishes():
@@ -439,7 +446,7 @@ def test_finish_times_are_the_first_sample_at_or_after_each_profile_ends():
         assert t0 + dur[r] <= rep.finish_time[nm] < t0 + dur[r] + T
         k = int(round(rep.finish_time[nm] / T))
         assert rep.dry.tau[k, r] >= dur[r] - 1e-9 > rep.dry.tau[k - 1, r]
-    assert "never engages the penalties" in rep.reasons[0] and rep.verdict is Verdict.HOLDS
+    assert "never engages the penalties" in rep.reasons[0] and rep.verdict is Verdict.UNPROVEN
     # Cut 0.4 s before b's reference ends: b has not finished (its clock is 0.4 s short, not within 1e-9 s).
     short = analyse(replace(setup, duration=50.6), "feedback")
     assert short.finish_time["a"] == rep.finish_time["a"] and short.finish_time["b"] is None
@@ -571,15 +578,16 @@ def test_fault_windows_span_two_samples_either_side_of_a_stop_or_slow_down():
 @pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
 def test_a_slow_down_voids_the_coordinated_jump_inside_its_window_only():
     # 21: A's plan follows its declared slow-down (7 s to 22 s): the coordinated references jump there, and the
-    # jump is said to be voided (verdict holds, the hypothesis named), not a hazard.
+    # jump is said to be voided (no hazard, not a proof, the fault named), not a hazard.
     sc = _redteam("21_slow_robot_crossing.yaml")
     rep = analyse(sc.setup(), "planned")
     (v,) = rep.coordinated.violations
     assert v.robot == "A" and 7.0 - 2 * 0.04 <= v.time <= 7.0
     assert not [h for h in rep.hazards if h.kind is HazardKind.HYPOTHESIS]
-    assert rep.verdict is Verdict.HOLDS
+    assert rep.verdict is Verdict.UNPROVEN
     assert rep.voided == (("the commanded input is applied (4)", "robot A: actuators deliver a fraction from t = 7 s"),)
-    assert "(voided by robot A: actuators deliver a fraction from t = 7 s)" in rep.reasons[0]
+    words = "the robust certificate does not cover robot A: actuators deliver 0.25 of the input from t = 7 s (a slow "
+    assert words in rep.reasons[0]
 
 
 def test_a_broken_hypothesis_is_one_hazard_per_robot_and_reference_set_with_its_value_and_limit():
@@ -740,23 +748,25 @@ def test_a_contact_is_dated_at_the_first_negative_margin_of_the_coordinated_refe
     assert rep.verdict is Verdict.FAILS and rep.reasons == ()
     # With exact initial poses (no tubes) the same coordinated crossing holds; the penalties engaged, so it is evidence.
     exact = analyse(replace(setup, initial_pose=setup.references.start_poses()), "feedback")
-    assert exact.verdict is Verdict.HOLDS and exact.smallest_margin["margin"] > 0
+    assert exact.verdict is Verdict.UNPROVEN and exact.smallest_margin["margin"] > 0
     assert exact.reasons == (
-        "holds, not certified: feedback coordination acts on measured poses, so the coordinated references depend on "
-        "the tracking errors; the dry run under perfect tracking is evidence, not a proof (coordination.method: "
-        "planned can be certified)",
+        "no hazard predicted, not a proof: feedback coordination acts on measured poses, so the coordinated references "
+        "depend on the tracking errors; the dry run under perfect tracking is evidence, not a proof "
+        "(coordination.method: planned can be certified)",
     )
 
 
 def test_far_apart_lanes_report_no_pair_no_wait_and_the_certificates_statement():
-    pl = analyse(_two_robots(1.0), "planned")
+    base = _two_robots(1.0)
+    pl = analyse(replace(base, initial_pose=base.references.start_poses()), "planned")
     assert pl.smallest_margin == {"margin": None, "robots": [], "time": None, "where": None}
     assert pl.waits == {} and pl.verdict is Verdict.CERTIFIED and pl.hazards == ()
     assert pl.reasons == (
-        "certified: the planned references are fixed before the run, Theorem 1's hypotheses hold on "
-        "them, and every pair keeps |p_ref,i - p_ref,j| >= D + rho_i + rho_j (between samples too); "
-        "by (20) V_i(t) <= V_i(0), so the continuous-time loop is collision-free. The sampled-data "
-        "loop at T is not covered by Theorem 1: measure max_t V_i(t) - V_i(0) after the run.",
+        "certified: the planned references are fixed before the run, Theorem 1's hypotheses hold on them, and every "
+        "pair keeps |p_ref,i - p_ref,j| >= D + rho_i + rho_j (between samples too), so by (20) the continuous-time "
+        "loop with the exact pose is collision-free; and the robust tubes of the sampled-data loop at T = 0.04 s with "
+        "|dp| <= 0 mm, |dtheta| <= 0 mrad, latency 0 samples (no sensing declared: exact pose, no latency) never "
+        "meet (D + rho_i(t) + rho_j(t), between samples too)",
     )
 
 
@@ -853,21 +863,32 @@ def test_a_robot_held_behind_a_stopped_one_is_deadlocked_in_feedback():
 
 
 @pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
-def test_voided_hypotheses_are_all_named_in_the_planned_reason_and_never_in_the_feedback_one():
+def test_what_the_robust_certificate_does_not_cover_is_named_in_the_planned_reason_and_never_in_the_feedback_one():
     from toolkit.fleet.stages.sensing import CameraSensor
 
-    setup = replace(_two_robots(1.0), sensor=CameraSensor(position_noise=0.01), actuator=_Lagging())
+    base = _two_robots(1.0)
+    setup = replace(
+        base, initial_pose=base.references.start_poses(), sensor=CameraSensor(position_noise=1e-6), actuator=_Lagging()
+    )
     pl = analyse(setup, "planned")
-    assert pl.verdict is Verdict.HOLDS
-    assert pl.reasons[0] == (
-        "holds, not certified: the certificate assumes exact pose measurement (18), (20) (voided by sensing noise or "
-        "latency of every robot); the commanded input is the applied one (4) (voided by the actuator model of every "
-        "robot). The planned references keep every margin positive, but the proof does not cover this run"
+    assert pl.verdict is Verdict.UNPROVEN and pl.robust.certificate.status.name == "CERTIFIED"  # the noise: covered
+    assert pl.reasons[0].endswith(
+        "but the robust certificate does not cover the actuator model (lag, deadband, wheel limits) of every robot: "
+        "the tube takes the input applied"
+    )
+    assert pl.robust.not_covered == (
+        "the actuator model (lag, deadband, wheel limits) of every robot: the tube takes the input applied",
     )
     fb = analyse(setup, "feedback")
-    assert fb.verdict is Verdict.HOLDS and fb.reasons == (
-        "holds, not certified: the dry run never engages the penalties and keeps every pair outside the tubes; the "
-        "margin is positive, but the run's references are not fixed before it (use coordination.method: planned)",
+    assert (
+        fb.verdict is Verdict.UNPROVEN
+        and fb.robust is None
+        and fb.reasons
+        == (
+            "no hazard predicted, not a proof: the dry run never engages the penalties and keeps every pair outside the "
+            "tubes; the margin is positive, but the run's references are not fixed before it (use coordination.method: "
+            "planned)",
+        )
     )
 
 
@@ -888,7 +909,7 @@ def test_a_robot_that_starts_at_speed_at_t_0_has_no_jump_in_its_coordinated_refe
     )
     setup = FleetSetup(refs, CTRL, 0.07, 0.04, 60.0, refs.start_poses(), gamma=0.1)
     rep = analyse(setup, "feedback")
-    assert list(rep.coordinated.violations) == [] and rep.verdict is Verdict.HOLDS
+    assert list(rep.coordinated.violations) == [] and rep.verdict is Verdict.UNPROVEN
     assert rep.coordinated.robots[0].max_abs_v_ref == pytest.approx(0.05)
     seen = {}
     monkeypatch.setattr(sf, "fleet_sample_time", lambda *a, source: seen.update(v=a[3]))

@@ -260,13 +260,22 @@ def _add_fleet_commands(sub):
         "with (18b)-(18c), v_ref uniformly continuous (no jumps), and per time interval "
         "which case of Theorem 1 applies. Then the safety analysis: a dry run of the "
         "coordination under perfect tracking, the tracking tubes from (19), one line per "
-        "predicted hazard, and the verdict certified / holds / fails.",
+        "predicted hazard; in planned mode the robust certificate of the sampled-data loop at T with the declared "
+        "sensing bounds and latency, its tubes and margins; and the verdict certified / no hazard predicted (not a "
+        "proof) / fails (JSON: certified / unproven / fails).",
         epilog="Example: cftc check paper-exp2 --json. Scenario format: `cftc schema scenario`; "
         "JSON schema: toolkit/schemas/check.json. Exit codes: 0 when Theorem 1's hypotheses hold and the "
-        "safety verdict is certified or holds; 1 when a hypothesis breaks, when the safety verdict is "
-        "'fails', or when robots overlap at t = 0; 2 bad input.",
+        "safety verdict is certified or 'no hazard predicted (not a proof)' (with --require certified: only "
+        "certified); 1 when a hypothesis breaks, when the safety verdict is 'fails', or when robots overlap at "
+        "t = 0; 2 bad input.",
     )
     c.add_argument("scenario", help="scenario YAML file or built-in name (see `cftc scenarios`)")
+    c.add_argument(
+        "--require",
+        choices=["certified"],
+        default=None,
+        help="exit 1 unless the verdict is certified (for CI: 'no hazard predicted (not a proof)' then fails)",
+    )
     c.add_argument(
         "--json",
         action="store_true",

@@ -31,12 +31,24 @@ def cmd_check(args) -> int:
     from toolkit.scenarios.schema import load_scenario
 
     report = check(load_scenario(args.scenario))
+    need = getattr(args, "require", None)
     if args.json:
         _out(json.dumps(report.to_dict(), indent=2, sort_keys=True))
     else:
         for line in report.lines():
             _out(line)
-    return EXIT_OK if report.ok else EXIT_CHECK
+        if report.ok and not report.certified:
+            _out(
+                f"verdict: {report.safety.verdict.value}: exit 0, but no proof covers this run"
+                + (
+                    " (--require certified: exit 1)"
+                    if need == "certified"
+                    else " (--require certified makes it exit 1)"
+                )
+            )
+    if not report.ok or (need == "certified" and not report.certified):
+        return EXIT_CHECK
+    return EXIT_OK
 
 
 def _timeseries_csv(res) -> str:
@@ -206,7 +218,8 @@ def _simulate_metrics(sc, res, desired, coord, saf):
 
     run_sc = _as_run(sc, coord)
     metrics["coordination_method"] = run_sc.method if metrics["coordination"] else None
-    metrics["safety"] = saf.verdict.value  # the pre-run safety verdict of the scenario as run
+    metrics["safety"] = saf.verdict.code  # the pre-run safety verdict of the scenario as run: its JSON word
+    metrics["safety_message"] = saf.verdict.value
     metrics["hazards_predicted"] = prediction_outcomes(saf, res)
     if metrics["coordination"] and run_sc.method == "planned":
         metrics["tube_excursion"] = tube_excursion(res, sc.controller, saf)

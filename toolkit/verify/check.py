@@ -7,7 +7,9 @@ a Python user's script), so a check gives the same verdict wherever it runs:
    profiles' exact extremes;
 2. the overlap of the robots' discs at t = 0 (:func:`initial_overlaps`): a fleet that starts in a collision is
    not analysed further;
-3. the pre-run safety analysis of the coordination (:func:`safety_analysis`, :mod:`toolkit.verify.safety`);
+3. the pre-run safety analysis of the coordination (:func:`safety_analysis`, :mod:`toolkit.verify.safety`); in
+   planned mode, after the continuous-time certificate, the robust certificate for the sampled-data loop at T with
+   the declared sensing (:mod:`toolkit.verify.robust_check`): ``certified`` only when it holds;
 4. the guarantees that the scenario's sensing, actuation and faults void (:func:`fault_consequences`).
 
 Nothing here prints or writes: :meth:`CheckReport.lines` and :meth:`CheckReport.to_dict` are what the CLI shows.
@@ -63,7 +65,8 @@ def safety_analysis(scenario):
     Returns
     -------
     toolkit.verify.safety.SafetyAnalysis
-        The dry run, the tubes from (19), the hazards and the verdict certified / holds / fails.
+        The dry run, the tubes from (19), the hazards, the robust step (planned) and the verdict certified /
+        no hazard predicted (not a proof) / fails.
     """
     from toolkit.verify.safety import analyse
 
@@ -85,10 +88,19 @@ def fault_consequences(scenario, safety=None) -> list:
     list of toolkit.fleet.stages.faults.Consequence
         One entry per voided guarantee (empty when nothing is voided).
     """
+    from dataclasses import replace
+
     from toolkit.fleet.stages.faults import scenario_consequences
 
     planned = safety is not None and safety.plan is not None
-    return scenario_consequences(scenario, safety.dry if planned else None)
+    out = list(scenario_consequences(scenario, safety.dry if planned else None))
+    robust = None if safety is None else getattr(safety, "robust", None)
+    if robust is not None and robust.certified:  # the robust tube proves the bound the consequence says is not proved
+        out = [
+            replace(c, reason=c.reason.replace("and not proved here", "and bounded by the robust tubes (certified)"))
+            for c in out
+        ]
+    return out
 
 
 def initial_overlaps(names, x, y, diameter: float) -> list:
@@ -199,7 +211,12 @@ class CheckReport:
         A fault predicted to deadlock or collide a robot is a hazard of the analysis (feedback: from the faults'
         consequences; planned: from the plan's dry run, which includes the declared faults): the verdict says it.
         """
-        return bool(self.theorem1.holds) and self.safety.verdict.value != "fails"
+        return bool(self.theorem1.holds) and self.safety.verdict.code != "fails"
+
+    @property
+    def certified(self) -> bool:
+        """True when the hypotheses hold and the safety verdict is ``certified`` (what ``--require certified`` asks)."""
+        return bool(self.theorem1.holds) and self.safety.verdict.code == "certified"
 
     def to_dict(self) -> dict:
         """The ``cftc check --json`` document (schema ``toolkit/schemas/check.json``)."""

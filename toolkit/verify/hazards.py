@@ -13,12 +13,25 @@ __all__ = ["Verdict", "HazardKind", "Hazard", "SafetyReport"]
 
 
 class Verdict(str, Enum):
-    """Verdict of the safety analysis: certified (a proof, under the stated assumptions), holds (no hazard predicted by
-    the dry run, not a proof) or fails (a hazard predicted). The values are the words the CLI and JSON print."""
+    """Verdict of the safety analysis; the values are the user's messages, :attr:`code` the JSON word.
+
+    ``certified`` (code ``certified``): a proof, under the stated assumptions, for the sampled-data loop at T with
+    the declared measurement bounds and latency (:mod:`toolkit.verify.robust_check`); ``no hazard predicted (not a
+    proof)`` (code ``unproven``): the dry run predicts no hazard, but nothing is proved; ``fails`` (code
+    ``fails``): a hazard is predicted.
+    """
 
     CERTIFIED = "certified"
-    HOLDS = "holds"
+    UNPROVEN = "no hazard predicted (not a proof)"
     FAILS = "fails"
+
+    @property
+    def code(self) -> str:
+        """The JSON code word: ``certified``, ``unproven`` or ``fails``."""
+        return self.name.lower()
+
+    def __str__(self) -> str:
+        return self.value
 
 
 class HazardKind(str, Enum):
@@ -96,7 +109,7 @@ class SafetyReport:
     method : str
         ``"feedback"``, ``"planned"`` or ``"no"`` (coordination off).
     verdict : Verdict
-        ``certified``, ``holds`` or ``fails`` (a blocking hazard).
+        ``certified``, ``no hazard predicted (not a proof)`` or ``fails`` (a blocking hazard).
     hazards : tuple of Hazard
         Every predicted hazard, blocking or not.
     rho, theta_bound, V0 : ndarray, shape (n,)
@@ -128,6 +141,9 @@ class SafetyReport:
         ``(hypothesis, why)``: the certificate's hypotheses voided by declared faults and models.
     suggested_duration : float or None
         A duration [s] that lets every robot that is not held for good finish.
+    robust : toolkit.verify.robust_check.RobustStep or None
+        The robust certificate for the sampled-data loop with the declared sensing (planned mode, when the
+        continuous-time certificate holds), else None.
     """
 
     method: str
@@ -149,15 +165,26 @@ class SafetyReport:
     sample_time: object = None  # toolkit.verify.sampling_fleet.FleetSampleTime.to_dict(): T* per robot
     voided: tuple = ()  # (hypothesis, why): hypotheses of the certificate voided by declared faults and models
     suggested_duration: float | None = None  # a duration that lets every robot that is not held for good finish
+    robust: object = None  # toolkit.verify.robust_check.RobustStep: the sampled-data certificate (planned mode)
 
     @property
     def blocking(self) -> list:
         return [h for h in self.hazards if h.blocking]
 
+    @property
+    def continuous_time_certified(self) -> bool:
+        """The continuous-time certificate (20) with the exact pose holds (planned, no blocking hazard).
+
+        Not the verdict: ``certified`` also needs the robust certificate of the sampled-data loop (:attr:`robust`).
+        """
+        return self.robust is not None
+
     def to_dict(self) -> dict:
         return {
             "method": self.method,
-            "safety": self.verdict.value,
+            "safety": self.verdict.code,
+            "safety_message": self.verdict.value,
+            "continuous_time_certified": self.continuous_time_certified,
             "hazards": [h.to_dict() for h in self.hazards],
             "tubes": {
                 n: {
@@ -182,6 +209,7 @@ class SafetyReport:
             "sample_time": self.sample_time,
             "voided_hypotheses": [{"hypothesis": h, "why": w} for h, w in self.voided],
             "suggested_duration": self.suggested_duration,
+            "robust": None if self.robust is None else self.robust.to_dict(),
         }
 
     def lines(self) -> list:
@@ -205,6 +233,8 @@ class SafetyReport:
         st = self.sample_time
         if st is not None:
             out += [f"  {line}" for line in st.get("lines", ())]  # toolkit.verify.sampling_fleet.FleetSampleTime
+        if self.robust is not None:
+            out += [f"  {line}" for line in self.robust.lines()]
         for h in self.hazards:
             out.append(("  HAZARD " if h.blocking else "  note: ") + h.describe())
         for why in self.reasons:

@@ -18,14 +18,18 @@ the initial error. Hence: if the coordinated references keep
 touch (continuous time). Between samples the references move at most
 ``v_i + v_j`` relative to each other, so on ``[t_k, t_k+1]`` the distance is at least
 ``(d_k + d_k+1 - (v_i + v_j) T) / 2``; the margin reported uses that bound.
-The sampled-data loop (ZOH at T) is not covered by Theorem 1: its excursion
-``max_k V(t_k) - V(0)`` is measured after a run.
+The sampled-data loop (ZOH at T) is not covered by Theorem 1: the robust step
+(:mod:`toolkit.verify.robust_check`) covers it, with the declared measurement
+bounds and latency.
 
 *Verdicts.* ``certified``: planned mode, every margin positive, Theorem 1's
 hypotheses hold on the desired and the coordinated references, every robot
-finishes; that is a proof for the continuous-time loop. ``holds``: hypotheses
-hold and no hazard is predicted, but no proof (feedback coordination acts on
-measured poses, so the coordinated references depend on the tracking errors).
+finishes (a proof for the continuous-time loop), *and* the robust certificate
+holds for the sampled-data loop at T with the declared sensing and covers every
+declared fault and model. ``no hazard predicted (not a proof)`` (JSON
+``unproven``): no hazard is predicted, but nothing is proved (feedback
+coordination acts on measured poses; or the robust certificate breaks, and the
+reason names the margin; or a fault it does not cover is declared).
 ``fails``: a hazard or a violated hypothesis.
 """
 
@@ -303,28 +307,32 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
     voided = voided_hypotheses(setup)
     blocking = [h for h in hazards if h.blocking]
     reasons = []
+    robust = None
     if blocking:
         verdict = Verdict.FAILS
-    elif planned and voided:
-        verdict = Verdict.HOLDS
-        reasons.append(
-            "holds, not certified: the certificate assumes "
-            + "; ".join(f"{hyp} (voided by {why})" for hyp, why in voided)
-            + ". The planned references keep every margin positive, but the proof does not cover this run"
-        )
     elif planned:
-        verdict = Verdict.CERTIFIED
-        reasons.append(
-            "certified: the planned references are fixed before the run, Theorem 1's hypotheses hold on "
-            "them, and every pair keeps |p_ref,i - p_ref,j| >= D + rho_i + rho_j (between samples too); "
-            "by (20) V_i(t) <= V_i(0), so the continuous-time loop is collision-free. The sampled-data "
-            "loop at T is not covered by Theorem 1: measure max_t V_i(t) - V_i(0) after the run."
+        from toolkit.verify.robust_check import robust_step
+
+        robust = robust_step(setup, dry)
+        nominal = (
+            "the planned references are fixed before the run, Theorem 1's hypotheses hold on them, and every pair "
+            "keeps |p_ref,i - p_ref,j| >= D + rho_i + rho_j (between samples too), so by (20) the continuous-time "
+            "loop with the exact pose is collision-free"
         )
+        if robust.certified:
+            verdict = Verdict.CERTIFIED
+            reasons.append(
+                f"certified: {nominal}; and the robust tubes of the sampled-data loop at T = {T:g} s with "
+                f"{robust.sensing.describe()} never meet (D + rho_i(t) + rho_j(t), between samples too)"
+            )
+        else:
+            verdict = Verdict.UNPROVEN
+            reasons.append(f"no hazard predicted, not a proof: {nominal}, but {robust.reason}")
     else:
-        verdict = Verdict.HOLDS
+        verdict = Verdict.UNPROVEN
         engaged = bool(np.any(dry.rates < 1.0))
         reasons.append(
-            "holds, not certified: "
+            "no hazard predicted, not a proof: "
             + (
                 "feedback coordination acts on measured poses, so the coordinated references depend on the tracking "
                 "errors; the dry run under perfect tracking is evidence, not a proof (coordination.method: planned "
@@ -354,6 +362,7 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
         seconds=time.perf_counter() - t0,
         voided=tuple(voided),
         suggested_duration=suggested,
+        robust=robust,
     )
 
 
