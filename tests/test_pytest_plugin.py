@@ -203,3 +203,27 @@ def test_the_collected_ids_are_the_ids_the_checks_produce():
     )
     sc = scenario_checks("paper-exp2")
     assert [c.id for c in sc.checks] == scenario_check_ids(["1", "2", "3", "4"])
+
+
+def test_the_safety_item_passes_on_no_proof_unless_certified_is_required(tmp_path):
+    # "sound" has no coordination: its verdict is "no hazard predicted (not a proof)"; the item passes, labelled so,
+    # and fails with --cftc-require certified (and with the ini option), naming the verdict.
+    (tmp_path / "sound.cftc.yaml").write_text(SOUND)
+
+    def run(*args):
+        return subprocess.run(
+            [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rf", "-k", "verdict", *args],
+            cwd=tmp_path,
+            capture_output=True,
+            text=True,
+            env=tree_environment(),
+            timeout=300,
+        )
+
+    r = run()
+    assert r.returncode == 0 and "1 passed" in r.stdout, r.stdout + r.stderr
+    r = run("--cftc-require", "certified")
+    assert r.returncode == 1 and "no hazard predicted (not a proof), not certified" in r.stdout, r.stdout
+    (tmp_path / "pytest.ini").write_text("[pytest]\ncftc_require = certified\n")
+    r = run()
+    assert r.returncode == 1 and "not certified" in r.stdout, r.stdout

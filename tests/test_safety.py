@@ -880,15 +880,11 @@ def test_what_the_robust_certificate_does_not_cover_is_named_in_the_planned_reas
         "the actuator model (lag, deadband, wheel limits) of every robot: the tube takes the input applied",
     )
     fb = analyse(setup, "feedback")
-    assert (
-        fb.verdict is Verdict.UNPROVEN
-        and fb.robust is None
-        and fb.reasons
-        == (
-            "no hazard predicted, not a proof: the dry run never engages the penalties and keeps every pair outside the "
-            "tubes; the margin is positive, but the run's references are not fixed before it (use coordination.method: "
-            "planned)",
-        )
+    assert fb.verdict is Verdict.UNPROVEN and fb.robust is None
+    assert fb.reasons == (
+        "no hazard predicted, not a proof: the dry run never engages the penalties and keeps every pair outside "
+        "the tubes; the margin is positive, but the run's references are not fixed before it (use "
+        "coordination.method: planned)",
     )
 
 

@@ -64,12 +64,29 @@ def test_assert_scenario_holds_for_the_paper_and_fails_with_a_counterexample(tmp
         assert_scenario(f)
     msg = str(e.value)
     assert "theorem1::robot-3::eq18b" in msg and '"robot": "3"' in msg and '"limit": 0.0' in msg
-    with pytest.raises(AssertionError, match="not certified"):
-        assert_scenario("warehouse-turns", certified=True)  # feedback coordination: holds, never certified
+    with pytest.raises(AssertionError, match=r"no hazard predicted \(not a proof\), not certified"):
+        assert_scenario("warehouse-turns", certified=True)  # feedback coordination: never certified
     sc = load_scenario("crossroad6")
     planned = replace(sc, method="planned")
-    rep = assert_scenario(planned, certified=True)
-    assert [c.verdict for c in rep.checks if c.id == "safety::verdict"] == ["holds under assumptions"]
+    # the continuous-time certificate holds, the sampled-data one breaks (the initial offsets): said, with the term
+    with pytest.raises(AssertionError, match="robot E1: no bound"):
+        assert_scenario(planned, certified=True)
+    rep = assert_scenario(planned)
+    (v,) = [c for c in rep.checks if c.id == "safety::verdict"]
+    assert v.verdict == "checked numerically" and v.message.startswith("no hazard predicted (not a proof): ")
+    cross = tmp_path / "cross2.yaml"  # two robots crossing, planned, started on their references: certified
+    cross.write_text(
+        "name: cross2\nsample_time: 0.04\nduration: 50\n"
+        "robot: {diameter: 0.07, v_max: 0.1, omega_max: 2.0}\n"
+        "coordination: {enabled: true, method: planned, gamma: 0.1, priorities: rules}\nrobots:\n"
+        "  - {name: a, path: {start: [-1.0, 0.0, 0.0], segments: [{line: 2.0}]},\n"
+        "     profile: {constant: 0.05, a_max: 0.05}}\n"
+        "  - {name: b, path: {start: [0.0, -1.0, 90.0], segments: [{line: 2.0}]},\n"
+        "     profile: {constant: 0.05, a_max: 0.05}}\n"
+    )
+    rep = assert_scenario(cross, certified=True)
+    (v,) = [c for c in rep.checks if c.id == "safety::verdict"]
+    assert v.verdict == "holds under assumptions" and "robust tubes of the sampled-data loop" in v.message
 
 
 def test_assert_profile_checks_the_limits_independently():

@@ -338,9 +338,10 @@ _PREDICTED = "the dry run under perfect tracking predicts no blocking hazard"
 
 def _verdict_claim(method, certified):
     return (
-        f"safety analysis ({method} coordination): certified collision-free"
+        f"safety analysis ({method} coordination): certified collision-free (the sampled-data loop at T with the "
+        "declared measurement bounds and latency)"
         if certified
-        else f"safety analysis ({method} coordination): no hazard predicted"
+        else f"safety analysis ({method} coordination): no hazard predicted (not a proof unless certified)"
     )
 
 
@@ -391,8 +392,8 @@ def _safety_checks(sc, setup, certified: bool) -> list:
         out.append(Check("safety::verdict", claim, "fails", f"verdict {saf.verdict.value}, not certified: {reason}"))
     elif saf.verdict is Verdict.CERTIFIED:
         out.append(Check("safety::verdict", claim, "holds under assumptions", reason))
-    else:
-        out.append(Check("safety::verdict", claim, "checked numerically", reason))
+    else:  # no hazard predicted (not a proof): numerical evidence, and the reason says why it is no proof
+        out.append(Check("safety::verdict", claim, "checked numerically", f"{saf.verdict.value}: {reason}"))
     return out
 
 
@@ -405,7 +406,9 @@ def assert_scenario(scenario_or_file, certified: bool = False) -> DesignReport:
         A scenario, a scenario file or a built-in name.
     certified : bool
         Also demand the verdict ``certified`` of the safety analysis (planned coordination, every tube margin
-        positive, Theorem 1's hypotheses on the coordinated references).
+        positive, Theorem 1's hypotheses on the coordinated references, and the robust certificate of the
+        sampled-data loop at T with the declared sensing bounds and latency, covering every declared fault and
+        model); ``no hazard predicted (not a proof)`` then fails, with the margin or the fault that broke it.
 
     Returns
     -------

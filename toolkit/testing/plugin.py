@@ -5,7 +5,9 @@ Installed with the toolkit (entry point ``pytest11``), it collects
 - scenario files named ``*.cftc.yaml`` under the test paths: one item per robot
   and hypothesis of Theorem 1 (``crossroad.cftc.yaml::theorem1::robot-3::eq18b``),
   the overlap at t = 0 (``::hazards::initial-overlap``), the dry run's blocking
-  hazards (``::hazards::predicted``) and the safety verdict (``::safety::verdict``);
+  hazards (``::hazards::predicted``) and the safety verdict (``::safety::verdict``: passes on ``no hazard
+  predicted (not a proof)``, labelled numerical evidence; with ``--cftc-require certified`` or the ini option
+  ``cftc_require = certified`` it passes only on ``certified``);
 - controllers named in the ``[tool.cftc]`` table of the project's
   ``pyproject.toml`` (collected when pytest walks the project root, or when the
   file is named on the command line)::
@@ -29,7 +31,22 @@ from __future__ import annotations
 
 import pytest
 
-__all__ = ["DesignItem", "ScenarioFile", "ControllerTable", "pytest_collect_file"]
+__all__ = ["DesignItem", "ScenarioFile", "ControllerTable", "pytest_addoption", "pytest_collect_file"]
+
+
+def pytest_addoption(parser):
+    """``--cftc-require certified`` (and the ini option ``cftc_require``): the safety items demand ``certified``."""
+    parser.addoption(
+        "--cftc-require",
+        choices=["certified"],
+        default=None,
+        help="cftc: a scenario's ::safety::verdict item passes only when the verdict is certified",
+    )
+    parser.addini("cftc_require", "cftc: 'certified' makes every ::safety::verdict item demand certified", default="")
+
+
+def _require_certified(config) -> bool:
+    return config.getoption("cftc_require", None) == "certified" or config.getini("cftc_require") == "certified"
 
 
 def _skip(reason):
@@ -167,10 +184,12 @@ class ScenarioFile(pytest.File):
     def collect(self):
         from toolkit.testing.assertions import scenario_check_ids
 
+        certified = _require_certified(self.config)
+
         def make(p=str(self.path)):
             from toolkit.testing.assertions import scenario_checks
 
-            return scenario_checks(p)
+            return scenario_checks(p, certified)
 
         names = _robot_names(self.path)
         if names is None:  # the loader gives the precise reason when the item runs
