@@ -289,6 +289,7 @@ def _bench_faults(bench, quick):
             )
         for reason in dict.fromkeys(r["reason"] for r in rows if r["reason"]):
             _out(f"    aborted: {reason}")
+    _robust_attack_rows()
     for where, frac in (("halfway along its path", 0.5), ("at its first crossing", None)):
         _out(f"One robot of paper-exp2 stops dead {where}: predicted before the run, then simulated")
         for r in stop_in_each_lane(sc, frac):
@@ -299,3 +300,47 @@ def _bench_faults(bench, quick):
                 f"collisions {', '.join(r['collisions']) or 'none'}; min distance {r['min_distance']:.4f} m; "
                 f"predicted: {pred}"
             )
+
+
+ROBUST_FLEETS = {  # certified for the sampled-data loop with their declared bounds (issue 35)
+    "lanes, bounded 0.7 mm / 5 mrad": ({"position_bound": 0.0007, "heading_bound": 0.005}, 0.1),
+    "lanes, Gaussian 0.1 mm / 1 mrad (6 sigma)": ({"position_noise": 0.0001, "heading_noise": 0.001}, 0.1),
+}
+
+
+def _robust_attack_rows():
+    from toolkit.scenarios.schema import scenario_from_dict
+    from toolkit.verify.robustness import robust_tube_attack
+    from toolkit.verify.safety import analyse
+
+    _out(
+        "Robust tubes under attack: certified planned fleets run with errors on the bound (constant body-frame biases,"
+    )
+    _out("latency at its maximum) and uniform in it; V (19) of the true error against the robust tube V_bar")
+    for label, (sensing, gap) in ROBUST_FLEETS.items():
+        robots = [
+            {
+                "name": n,
+                "path": {"start": [-0.5, y, 0.0], "segments": [{"line": 1.0}]},
+                "profile": {"constant": 0.05, "a_max": 0.05},
+            }
+            for n, y in (("a", 0.0), ("b", gap))
+        ]
+        d = {
+            "name": "robust-lanes",
+            "duration": 30,
+            "sample_time": 0.04,
+            "sensing": sensing,
+            "robots": robots,
+            "coordination": {"enabled": True, "method": "planned", "gamma": 0.1},
+        }
+        setup = scenario_from_dict(d, source="bench").setup()
+        rep = analyse(setup, "planned")
+        if rep.verdict.code != "certified":
+            _out(f"  {label}: not certified ({rep.reasons[0] if rep.reasons else rep.verdict.value}): not attacked")
+            continue
+        a = robust_tube_attack(setup, rep)
+        _out(
+            f"  {label}: {a['attacks']} attacks, samples above the tube {a['breaches']}, collisions {a['collisions']}, "
+            f"largest V / V_bar {a['worst_ratio']:.3f} ({a['worst']})"
+        )

@@ -4,6 +4,9 @@
 distance, completion and the RMS tracking error (true poses). :func:`stop_in_each_lane` stops each
 robot dead halfway along its path, in turn, and reports who deadlocks, what the run reports, whether
 anyone collides, and what :func:`~toolkit.fleet.stages.faults.fault_consequences` predicted before the run.
+:func:`robust_tube_attack` runs a certified fleet's loop under measurement errors on the boundary of its declared
+bound (constant biases in the body frame, with the latency at its maximum) and uniform in it, and compares V (19)
+of each robot's true error with its robust tube V_bar (:mod:`toolkit.verify.robust_check`) at every sample.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ from toolkit.fleet import simulate
 from toolkit.fleet.stages.faults import Fault, FaultSchedule, fault_consequences
 from toolkit.fleet.stages.sensing import CameraSensor
 
-__all__ = ["sensing_sweep", "stop_in_each_lane", "SENSING_GRID"]
+__all__ = ["sensing_sweep", "stop_in_each_lane", "robust_tube_attack", "BiasSensor", "SENSING_GRID"]
 
 # (position noise std [m], heading noise std [rad]) x latency [samples]
 SENSING_GRID = tuple(
@@ -121,3 +124,82 @@ def stop_in_each_lane(scenario, fraction: float | None = 0.5):
             }
         )
     return rows
+
+
+@dataclasses.dataclass(frozen=True)
+class BiasSensor:
+    """A measure stage with a constant error in each robot's body frame, and a latency (an attack, not a camera).
+
+    ``(dx, dy)`` [m] along and across the true heading, ``dtheta`` [rad]; the capture of sample
+    ``max(k - latency, 0)`` is used at sample k.
+    """
+
+    dx: float
+    dy: float
+    dtheta: float
+    latency: int = 0
+
+    exact = False
+
+    def start(self, n, pose0):
+        return ()
+
+    def measure(self, memory, k, x, y, theta):
+        c, s = np.cos(theta), np.sin(theta)
+        cap = (x + c * self.dx - s * self.dy, y + s * self.dx + c * self.dy, theta + self.dtheta)
+        d = int(self.latency)
+        ring = (memory + (cap,))[-(d + 1) :] if memory else (cap,) * (d + 1)
+        return ring, ring[0]
+
+
+def robust_tube_attack(setup, report, n_dirs: int = 8, seeds=(0, 1)):
+    """The fleet's loop under errors on and in its declared bound, against its robust tubes.
+
+    Parameters
+    ----------
+    setup : FleetSetup
+        A planned fleet whose analysis ``report`` (:func:`toolkit.verify.safety.analyse`) ran the robust step.
+    n_dirs : int
+        Directions of the constant position bias on the circle ``|delta_p| = eps_p`` (each with
+        ``delta_theta = +-eps_theta``).
+    seeds : sequence of int
+        Seeds of the uniform errors in the bound (:class:`~toolkit.fleet.stages.sensing.BoundedSensor`).
+
+    Returns
+    -------
+    dict
+        ``attacks`` (runs), ``worst_ratio`` (the largest ``V / V_bar`` over robots and samples where
+        ``V_bar > 0``), ``breaches`` (samples above the tube), ``collisions``, ``worst`` (its attack, in words).
+    """
+    from toolkit.fleet.stages.sensing import BoundedSensor
+    from toolkit.model.unicycle import tracking_error
+    from toolkit.verify.dryrun import tracking_tubes
+    from toolkit.verify.robust import LawBounds, robust_tube
+    from toolkit.verify.robust_fleet import fleet_intervals
+
+    b = report.robust.sensing.bound
+    V0, _, _ = tracking_tubes(setup.controller, setup.references, setup.initial_pose)
+    tube = robust_tube(LawBounds.from_controller(setup.controller), b, fleet_intervals(setup, report.dry), V0)
+    runs = [
+        (
+            f"bias {np.degrees(a):.0f} deg, {sg:+g} eps_theta",
+            BiasSensor(b.eps_p * np.cos(a), b.eps_p * np.sin(a), sg * b.eps_theta, b.delay),
+        )
+        for a in np.linspace(0, 2 * np.pi, n_dirs, endpoint=False)
+        for sg in (-1.0, 1.0)
+    ]
+    runs += [(f"uniform, seed {s}", BoundedSensor(b.eps_p, b.eps_theta, latency=int(b.delay), seed=s)) for s in seeds]
+    plan = dataclasses.replace(setup, clock_rates=report.plan.clock_rates)
+    worst, breaches, collisions, name = 0.0, 0, 0, ""
+    for label, sensor in runs:
+        res = simulate(dataclasses.replace(plan, sensor=sensor))
+        K = len(res.v)
+        e = tracking_error(res.x[:K], res.y[:K], res.theta[:K], res.x_ref, res.y_ref, res.theta_ref)
+        V = np.asarray(setup.controller.lyapunov(*e), dtype=float)
+        Vb = tube.V_bar[:K]
+        breaches += int(np.sum(V > Vb * (1 + 1e-12)))
+        collisions += len(res.collisions)
+        ratio = float(np.max(np.where(Vb > 0, V / np.where(Vb > 0, Vb, 1.0), 0.0)))
+        if ratio > worst:
+            worst, name = ratio, label
+    return {"attacks": len(runs), "worst_ratio": worst, "breaches": breaches, "collisions": collisions, "worst": name}

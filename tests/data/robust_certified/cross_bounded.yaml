@@ -1,0 +1,16 @@
+name: cross_bounded
+description: >
+  Two robots crossing at right angles, planned, started on their references, with bounded measurement noise
+  inside the robust certificate's margins: certified for the sampled-data loop (issue 35).
+robot: {diameter: 0.07, v_max: 0.1, omega_max: 2.0}
+sample_time: 0.04
+duration: 50
+coordination: {enabled: true, method: planned, gamma: 0.1, priorities: rules}
+sensing: {position_bound: 0.0003, heading_bound: 0.003, seed: 3}
+robots:
+  - name: a
+    path: {start: [-1.0, 0.0, 0.0], segments: [{line: 2.0}]}
+    profile: {constant: 0.05, a_max: 0.05}
+  - name: b
+    path: {start: [0.0, -1.0, 90.0], segments: [{line: 2.0}]}
+    profile: {constant: 0.05, a_max: 0.05}
