@@ -33,6 +33,7 @@ def cmd_check(args) -> int:
     sc = load_scenario(args.scenario)
     report = check(sc)
     law = _own_law_verdict(sc) if sc.law != "kostic2009" else None
+    need = getattr(args, "require", None)
     if args.json:
         doc = report.to_dict()
         if law is not None:
@@ -43,8 +44,19 @@ def cmd_check(args) -> int:
             _out(line)
         if law is not None:
             _out(f"proof of the law {sc.law} (cftc derive): {law.line()}")
+        if report.ok and not report.certified:
+            _out(
+                f"verdict: {report.safety.verdict.value}: exit 0, but no proof covers this run"
+                + (
+                    " (--require certified: exit 1)"
+                    if need == "certified"
+                    else " (--require certified makes it exit 1)"
+                )
+            )
     law_ok = law is None or law.exit_code == 0
-    return EXIT_OK if report.ok and law_ok else EXIT_CHECK
+    if not report.ok or not law_ok or (need == "certified" and not report.certified):
+        return EXIT_CHECK
+    return EXIT_OK
 
 
 def _own_law_verdict(sc):
@@ -235,7 +247,8 @@ def _simulate_metrics(sc, res, desired, coord, saf):
 
     run_sc = _as_run(sc, coord)
     metrics["coordination_method"] = run_sc.method if metrics["coordination"] else None
-    metrics["safety"] = saf.verdict.value  # the pre-run safety verdict of the scenario as run
+    metrics["safety"] = saf.verdict.code  # the pre-run safety verdict of the scenario as run: its JSON word
+    metrics["safety_message"] = saf.verdict.value
     metrics["hazards_predicted"] = prediction_outcomes(saf, res)
     if metrics["coordination"] and run_sc.method == "planned":
         metrics["tube_excursion"] = tube_excursion(res, sc.controller, saf)
