@@ -233,17 +233,45 @@ def test_hold_point_and_exit_are_the_samples_just_outside_the_zone():
 
 
 def test_close_means_strictly_closer_than_the_reach():
-    """Two parallel lines exactly R apart (all numbers dyadic, so exact) make no zone; an ulp closer, one zone."""
+    """Two parallel lines exactly R apart (all numbers dyadic, so exact) make no zone; an ulp closer, one zone.
+
+    The second line reaches 0.5 m past both ends of the first, so that no depot is within reach of the other's
+    depot (that would cap the reach: tests/test_zones.py::test_depots_closer_than_the_reach_cap_it)."""
     from toolkit import Line, Path
 
     d, h, c, rho = 0.0625, 0.015625, 0.0078125, np.array([0.03125, 0.015625])
     reach = d + 2 * h + c + rho.sum()
     for offset, count in ((reach, 0), (np.nextafter(reach, 0.0), 1)):
-        refs = _fleet([Path((0.0, 0.0, 0.0), [Line(1.0)]), Path((0.0, offset, 0.0), [Line(1.0)])])
+        refs = _fleet([Path((0.0, 0.0, 0.0), [Line(1.0)]), Path((-0.5, offset, 0.0), [Line(2.0)])])
         zs = conflict_zones(refs, d, rho, clearance=c, h=h)
         assert len(zs) == count
         if count:
             assert zs[0].reach == reach and zs[0].a_i == -h and zs[0].b_i == 1.0
+
+
+def test_depots_closer_than_the_reach_cap_it():
+    """Starts (or ends) closer than R cap the pair's reach at their distance - h - 1 mm, down to D + h + c."""
+    from toolkit import Line, Path
+    from toolkit.fleet.planning.zones import depot_caps
+
+    D, h, c, rho = 0.07, 0.01, 0.006, np.array([0.008, 0.008])
+    reach = D + 2 * h + c + rho.sum()  # 0.112
+    # Side by side, 0.1 m apart, both ways parallel: capped at 0.089 < 0.1, so the pair has no zone at all.
+    refs = _fleet([Path((0.0, 0.0, 0.0), [Line(1.0)]), Path((0.0, 0.1, 0.0), [Line(1.0)])])
+    caps = depot_caps(refs, D, rho, c, h)
+    assert caps == {1: pytest.approx(0.1 - h - 0.001, abs=1e-12)}
+    assert conflict_zones(refs, D, rho, clearance=c, h=h) == ()
+    # A convoy: B 0.1 m behind A on A's lane, both 1 m long. Capped at 0.089: A starts inside (B drives
+    # through A's start), B ends inside (A drives through B's end), neither starts nor ends inside the other.
+    refs = _fleet([Path((0.0, 0.0, 0.0), [Line(1.0)]), Path((-0.1, 0.0, 0.0), [Line(1.0)])])
+    (z,) = conflict_zones(refs, D, rho, clearance=c, h=h)
+    assert z.reach == pytest.approx(0.089, abs=1e-12) and 0.089 < reach
+    assert z.a_i < 0 and z.b_i < 1.0 and z.a_j >= 0 and z.b_j == 1.0
+    # Depots closer than D + h + c (= 0.086) keep the full reach: both robots start inside (a conflict).
+    refs = _fleet([Path((0.0, 0.0, 0.0), [Line(1.0)]), Path((-0.09, 0.0, 0.0), [Line(1.0)])])
+    assert depot_caps(refs, D, rho, c, h) == {}
+    (z,) = conflict_zones(refs, D, rho, clearance=c, h=h)
+    assert z.reach == pytest.approx(reach) and z.a_i < 0 and z.a_j < 0
 
 
 def test_runs_are_the_maximal_runs_of_consecutive_integers():

@@ -103,8 +103,10 @@ def analysis_timing(sizes=(10, 100, 1000), duration: float = 60.0) -> list:
     return rows
 
 
-def coordination_benchmark(fleets: int = 200, seed0: int = 0, scaling=(10, 100, 1000)) -> dict:
-    """Counts over ``fleets`` generated fleets plus the crossroad, and the analysis timing.
+def coordination_benchmark(
+    fleets: int = 200, seed0: int = 0, scaling=(10, 100, 1000), convoys: int = 10, dense: int = 10
+) -> dict:
+    """Counts over ``fleets`` generated fleets plus the crossroad, convoys and dense fleets, and the analysis timing.
 
     Parameters
     ----------
@@ -114,22 +116,43 @@ def coordination_benchmark(fleets: int = 200, seed0: int = 0, scaling=(10, 100, 
         Seed of the first fleet; fleet ``k`` uses ``seed0 + k``.
     scaling : sequence of int
         Fleet sizes of :func:`analysis_timing`.
+    convoys, dense : int
+        Convoys (:func:`toolkit.scenarios.fleetgen.convoy_fleet`, six robots 10 cm apart on one lane) and dense
+        fleets (:func:`toolkit.scenarios.fleetgen.dense_fleet`, 15-25 robots from slots 10 cm apart), seeds from 0.
 
     Returns
     -------
     dict
         ``rows``: one :func:`run_pair` row per fleet (both modes' verdicts, collisions, deadlocks,
         makespans [s], analysis times [s]); ``crossroad``: the row of ``crossroad6``; ``timing``: the rows
-        of :func:`analysis_timing`.
+        of :func:`analysis_timing`; ``convoys`` and ``dense``: their rows.
     """
-    from toolkit.scenarios.fleetgen import random_fleet
+    from toolkit.scenarios.fleetgen import convoy_fleet, dense_fleet, random_fleet
     from toolkit.scenarios.schema import load_scenario, scenario_from_dict
 
     rows = [
         run_pair(scenario_from_dict(random_fleet(seed0 + k), source=f"random_fleet:{seed0 + k}")) for k in range(fleets)
     ]
     cross = run_pair(load_scenario("crossroad6"))
-    return {"rows": rows, "crossroad": cross, "timing": analysis_timing(scaling)}
+    conv = [run_pair(scenario_from_dict(convoy_fleet(k), source=f"convoy_fleet:{k}")) for k in range(convoys)]
+    dens = [run_pair(scenario_from_dict(dense_fleet(k), source=f"dense_fleet:{k}")) for k in range(dense)]
+    return {"rows": rows, "crossroad": cross, "timing": analysis_timing(scaling), "convoys": conv, "dense": dens}
+
+
+def _group_line(label, rows) -> str:
+    """One line of counts and makespan ratios for a group of rows (convoys, dense fleets, all the bench's)."""
+    s = summarise(rows)
+    ratio = (
+        f"makespan planned / feedback on {s['ratio_runs']} non-colliding feedback runs: mean "
+        f"{s['makespan_ratio_mean']:.3f}, max {s['makespan_ratio_max']:.3f}"
+        if s["ratio_runs"]
+        else "no non-colliding feedback run"
+    )
+    return (
+        f"  {label} ({s['fleets']}): planned collisions {s['planned_collisions']}, deadlocks "
+        f"{s['planned_deadlocks']}, completed {s['planned_completed']}/{s['fleets']}, certified "
+        f"{s['planned_certified']}; feedback collisions {s['feedback_collisions']}; {ratio}"
+    )
 
 
 def summarise(rows) -> dict:
@@ -203,6 +226,14 @@ def format_rows(result) -> list:
         f"{cp['makespan']}; feedback {cf['verdict']}, collided {cf['collided']} (min distance "
         f"{cf['min_distance']:.4f} m), makespan {cf['makespan']}"
         + (f"; ratio {cp['makespan'] / cf['makespan']:.3f}" if cp["makespan"] and cf["makespan"] else ""),
+    ]
+    more = [("convoys", "convoys, six robots 10 cm apart on one lane"), ("dense", "dense fleets, slots 10 cm apart")]
+    for key, label in more:
+        if result.get(key):
+            out.append(_group_line(label, result[key]))
+    every = result["rows"] + [c] + [r for key, _ in more for r in result.get(key, [])]
+    out.append(_group_line("all the bench's fleets", every))
+    out += [
         "Safety analysis time (random straight-lane fleets, 0.7 robot/m^2, 60 s at 25 Hz):",
         f"{'n':>6} {'feedback s':>11} {'planned s':>10} {'of it planning s':>17} {'zones':>7}",
     ]

@@ -215,7 +215,12 @@ def _bench_coordination(bench, quick, figure=None):
     from toolkit.bench.coordination import coordination_benchmark, format_rows
 
     for line in format_rows(
-        coordination_benchmark(fleets=20 if quick else 200, scaling=(10, 100) if quick else (10, 100, 1000))
+        coordination_benchmark(
+            fleets=20 if quick else 200,
+            scaling=(10, 100) if quick else (10, 100, 1000),
+            convoys=2 if quick else 10,
+            dense=1 if quick else 10,
+        )
     ):
         _out(line)
     if figure is not None:

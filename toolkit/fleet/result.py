@@ -49,7 +49,8 @@ class FleetResult:
     completed : dict
         ``{name: bool}``: the reference reached its end and the robot is within the completion tolerance.
     finish_time : dict
-        ``{name: seconds or None}``: when each reference reached its end.
+        ``{name: seconds or None}``: when each reference reached its end, for the robots that completed; None for a
+        robot that did not (stopped by a fault, held for good, away from its end, or cut short by the run's end).
     longest_stop : dict
         ``{name: seconds}``: the longest time held by the penalty below 5 % of the desired speed.
     coordinated : AssumptionReport or None
@@ -69,6 +70,8 @@ class FleetResult:
         Why that backend ran.
     deadlocked : tuple of str
         The robots waiting for good at the end (a deadlock).
+    unfinished : dict
+        ``{name: reason}`` for every robot without a finish time (in metrics.json when not empty).
     """
 
     names: tuple
@@ -101,6 +104,7 @@ class FleetResult:
     backend: str = "numpy"  # which loop ran: "numpy" (the reference) or "kernel" (toolkit.fleet.kernel)
     backend_reason: str = ""
     deadlocked: tuple = ()  # names of the robots waiting for good at the end (a deadlock)
+    unfinished: dict = field(default_factory=dict)  # {name: why it has no finish time} for robots that did not finish
 
     def __repr__(self) -> str:
         coll = ", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in self.collisions[:3]) or "none"
@@ -211,5 +215,6 @@ class FleetResult:
             "theorem1": None if self.coordinated is None else self.coordinated.to_dict(),
             "priority_decisions": [list(d) for d in self.decisions],
             "deadlocked": list(self.deadlocked),
+            **({"unfinished": dict(self.unfinished)} if self.unfinished else {}),
             "stats": self.stats,
         }

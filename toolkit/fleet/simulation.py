@@ -78,9 +78,24 @@ def simulate(setup: FleetSetup, progress=None, backend: str | None = None) -> Fl
     completed = {
         nm: bool(tau[r] >= refs.duration[r] and err_end[r] <= setup.completion_tolerance) for r, nm in enumerate(names)
     }
-    finish_time = {
-        nm: (None if np.isnan(st.finish[r]) else round(float(st.finish[r]), 6)) for r, nm in enumerate(names)
-    }
+    # A finish time is when the reference reached its end, for a robot that completed: a robot stopped by a fault,
+    # held for good or still away from its end has none (null), and the reason says why.
+    stopped_end = setup.faults.stopped(K * T) if setup.faults is not None else np.zeros(n, dtype=bool)
+    finish_time, unfinished = {}, {}
+    for r, nm in enumerate(names):
+        done = completed[nm] and not np.isnan(st.finish[r])
+        finish_time[nm] = round(float(st.finish[r]), 6) if done else None
+        if done:
+            continue
+        if stopped_end[r]:
+            unfinished[nm] = "stopped for good by a declared fault"
+        elif tau[r] >= refs.duration[r]:
+            unfinished[nm] = (
+                f"its reference reached the end, the robot did not: {float(err_end[r]):.4f} m from it at the end "
+                f"(completion tolerance {float(setup.completion_tolerance):g} m)"
+            )
+        else:
+            unfinished[nm] = f"its reference is at {float(s_end[r]):.3f} of {float(refs.length[r]):.3f} m at the end"
     t_chk = time.perf_counter()
     t_all = np.arange(K + 1) * T
     if full:
@@ -101,6 +116,8 @@ def simulate(setup: FleetSetup, progress=None, backend: str | None = None) -> Fl
         coordinated = ser.online
     check_seconds = time.perf_counter() - t_chk
     deadlocked = _deadlocked(setup, st, completed, names, K * T)
+    for nm in deadlocked:
+        unfinished[nm] = "waits for good (a deadlock): " + unfinished.get(nm, "")
     if status is None:
         status = Status.COMPLETED
         if not all(completed.values()):
@@ -152,6 +169,7 @@ def simulate(setup: FleetSetup, progress=None, backend: str | None = None) -> Fl
         backend=backend,
         backend_reason=backend_reason,
         deadlocked=deadlocked,
+        unfinished=unfinished,
     )
 
 

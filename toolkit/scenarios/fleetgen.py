@@ -16,6 +16,12 @@ plannable, no overtaking), and now and then a lane driven the whole way both way
 (depots on each other's lane: unplannable, refused by ``simulate``); ``turns`` puts a
 turn on the spot (up to 180 degrees) in the middle of some lanes; ``faults`` gives
 some robots a declared stop, blind or slow fault.
+
+Two fleets break the depot rule as users' fleets do: :func:`convoy_fleet` (robots one behind the other
+on one lane, each driving the same length, so their goals keep the start spacing: following, faster
+robots behind slower ones) and :func:`dense_fleet` (a row of parking slots 10 cm apart, each robot leaving
+its slot straight, turning on the spot toward its goal slot in a second row 10 cm apart, driving there
+and entering straight: every lane passes close to other robots' depots).
 """
 
 from __future__ import annotations
@@ -26,7 +32,7 @@ import numpy as np
 
 from toolkit.paths.chain import Arc, Line, Path, Turn
 
-__all__ = ["random_fleet", "DEPOT_CLEARANCE"]
+__all__ = ["random_fleet", "convoy_fleet", "dense_fleet", "DEPOT_CLEARANCE"]
 
 # Depots keep this far [m] from every other lane: D plus two tubes of ~4 cm plus room to spare.
 DEPOT_CLEARANCE = 0.2
@@ -274,3 +280,137 @@ def random_fleet(
         "coordination": {"enabled": True, "method": method, "gamma": gamma, "priorities": "rules"},
         "robots": items,
     }
+
+
+def _scenario(name, description, items, duration, method, gamma):
+    return {
+        "name": name,
+        "description": description,
+        "robot": {"diameter": 0.07, "v_max": 0.1, "omega_max": 2.0},
+        "sample_time": 0.04,
+        "duration": float(duration),
+        "coordination": {"enabled": True, "method": method, "gamma": gamma, "priorities": "rules"},
+        "robots": items,
+    }
+
+
+def _offset(rng, scale=1.0):
+    return [
+        float(np.round(rng.uniform(-0.005, 0.005) * scale, 4)),
+        float(np.round(rng.uniform(-0.005, 0.005) * scale, 4)),
+        float(np.round(rng.uniform(-3.0, 3.0) * scale, 2)),
+    ]
+
+
+def convoy_fleet(
+    seed: int, robots: int = 6, gap: float = 0.10, length: float = 2.0, method: str = "planned", gamma: float = 0.1
+) -> dict:
+    """Robots one behind the other on one lane (a line, or line-arc-line), each driving ``length`` metres.
+
+    Parameters
+    ----------
+    seed : int
+    robots : int
+        Robots in the convoy.
+    gap : float
+        Centre spacing of the starts, and so of the goals [m].
+    length : float
+        Length of every robot's path [m].
+    method : {"feedback", "planned"}
+    gamma : float
+        Penalty threshold [m].
+
+    Returns
+    -------
+    dict
+        A scenario (``scenario_from_dict``): speeds 0.03-0.09 m/s in random order (faster robots behind slower
+        ones), start times 0-2 s, offsets of a few millimetres and degrees.
+    """
+    rng = np.random.default_rng([seed, 10])
+    th = float(rng.uniform(-math.pi, math.pi))
+    bend = rng.random() < 0.5
+    items, finish = [], []
+    for k in range(robots):
+        x0, y0 = -(gap * k) * math.cos(th), -(gap * k) * math.sin(th)
+        first = 0.3 + gap * k
+        if bend:
+            rest = length - first - 0.5 * math.pi * 0.6
+            segs = [Line(first), Arc(0.6, 0.5 * math.pi), Line(max(rest, 0.05))]
+        else:
+            segs = [Line(length)]
+        p = Path((x0, y0, th), segs)
+        v = float(np.round(rng.uniform(0.03, 0.09), 4))
+        t0 = float(np.round(rng.uniform(0.0, 2.0), 2))
+        items.append(
+            {
+                "name": f"c{k + 1}",
+                "path": _plain(p.to_dict()),
+                "profile": {"constant": v, "a_max": 0.05},
+                "start_time": t0,
+                "offset": _offset(rng),
+            }
+        )
+        finish.append(t0 + p.length / v)
+    desc = f"Convoy (seed {seed}): {robots} robots {gap:g} m apart on one lane, {length:g} m each."
+    return _scenario(f"convoy-{seed}", desc, items, math.ceil(1.6 * max(finish) + 10.0), method, gamma)
+
+
+def dense_fleet(
+    seed: int, robots=(15, 25), spacing: float = 0.10, depth: float = 1.2, method: str = "planned", gamma: float = 0.1
+) -> dict:
+    """Parking slots ``spacing`` apart in two rows ``depth`` apart; each robot drives from its slot to a goal slot.
+
+    A robot leaves its slot straight (0.2 m), turns on the spot toward the approach point of its goal, drives
+    there, turns back and enters its goal slot straight (0.2 m). Goal slots are a seeded permutation of a row
+    shifted sideways at random, so lanes cross each other and pass close to other robots' slots.
+
+    Parameters
+    ----------
+    seed : int
+    robots : int or (int, int)
+        Number of robots, or the inclusive range it is drawn from.
+    spacing : float
+        Distance between neighbouring slots in a row [m].
+    depth : float
+        Distance between the rows [m].
+    method : {"feedback", "planned"}
+    gamma : float
+        Penalty threshold [m].
+
+    Returns
+    -------
+    dict
+        A scenario (``scenario_from_dict``).
+    """
+    rng = np.random.default_rng([seed, 11])
+    n = int(robots) if np.isscalar(robots) else int(rng.integers(robots[0], robots[1] + 1))
+    shift = float(rng.uniform(-0.3, 0.3))
+    goal_slot = rng.permutation(n)
+    l0 = 0.2
+    items, finish = [], []
+    for k in range(n):
+        x0, xg = spacing * k, spacing * float(goal_slot[k]) + shift
+        dx, dy = xg - x0, depth - 2 * l0
+        phi = math.atan2(dy, dx) - 0.5 * math.pi
+        segs = [Line(l0)]
+        if abs(phi) > 1e-9:
+            segs.append(Turn(phi))
+        segs.append(Line(math.hypot(dx, dy)))
+        if abs(phi) > 1e-9:
+            segs.append(Turn(-phi))
+        segs.append(Line(l0))
+        p = Path((x0, 0.0, 0.5 * math.pi), segs)
+        v = float(np.round(rng.uniform(0.03, 0.08), 4))
+        t0 = float(np.round(rng.uniform(0.0, 4.0), 2))
+        items.append(
+            {
+                "name": f"d{k + 1}",
+                "path": _plain(p.to_dict()),
+                "profile": {"constant": v, "a_max": 0.05, "m_theta": 0.5, "alpha_max": 2.0},
+                "start_time": t0,
+                "offset": _offset(rng),
+            }
+        )
+        finish.append(t0 + p.length / v + 8.0)
+    desc = f"Dense fleet (seed {seed}): {n} robots from slots {spacing:g} m apart to slots {depth:g} m away."
+    return _scenario(f"dense-{seed}", desc, items, math.ceil(1.6 * max(finish) + 10.0), method, gamma)

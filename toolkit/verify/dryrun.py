@@ -215,11 +215,18 @@ def dry_run_planned(setup, the_plan) -> DryRun:
 
 
 def _candidate_pairs(refs, D, rho, clearance, zones=None):
-    from toolkit.fleet.planning.planned import conflict_zones
+    """The pairs whose margins the analysis checks: every pair with a conflict zone, and every pair whose reach
+    was capped at its depots' distance (:func:`toolkit.fleet.planning.zones.depot_caps`: not separated by
+    construction)."""
+    from toolkit.fleet.planning.planned import conflict_zones, sampling_step
+    from toolkit.fleet.planning.zones import depot_caps
 
+    h = sampling_step(float(np.sum(refs.length)))
     if zones is None:
-        zones = conflict_zones(refs, D, rho, clearance, 0.01 if float(np.sum(refs.length)) < 500 else 0.025)
-    return sorted({(z.i, z.j) for z in zones})
+        zones = conflict_zones(refs, D, rho, clearance, h)
+    n = refs.n
+    capped = {(k // n, k % n) for k in depot_caps(refs, D, rho, clearance, h)}
+    return sorted({(z.i, z.j) for z in zones} | capped)
 
 
 def _cycles(edges):

@@ -218,7 +218,9 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
                 float(t[-1]),
                 None,
                 "each waits for the next (a cycle in the wait-for graph)",
-                "explicit priorities, or coordination.method: planned (acyclic by construction)",
+                "move a depot or the stopped robot off the other robots' lanes, or another route"
+                if planned
+                else "explicit priorities, or coordination.method: planned (acyclic by construction)",
             )
         )
     in_cycle = {r for cyc in _cycles(dry.wait_for) for r in cyc}

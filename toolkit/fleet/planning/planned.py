@@ -116,6 +116,7 @@ __all__ = [
     "hold_point",
     "stopping_length",
     "moving_hold",
+    "same_direction",
 ]
 
 
@@ -183,6 +184,14 @@ class Plan:
     held_for_good: tuple = ()
     finish_time: np.ndarray | None = None
     blocked_by: dict = field(default_factory=dict)
+
+
+def same_direction(references, z: ConflictZone) -> bool:
+    """Do the two robots drive their stretches of zone ``z`` in the same direction (within 30 degrees, at their
+    middles)? A shared lane driven one behind the other: following, not crossing."""
+    _, _, th_i = references.robots[z.i].path.pose(np.array(0.5 * (max(z.a_i, 0.0) + z.b_i)))
+    _, _, th_j = references.robots[z.j].path.pose(np.array(0.5 * (max(z.a_j, 0.0) + z.b_j)))
+    return bool(np.cos(float(th_i) - float(th_j)) > np.cos(np.radians(30.0)))
 
 
 def _time_at(references, r: int, s: float) -> float:
@@ -297,8 +306,33 @@ def order_zones(references, zones, tie_rank, slack: float = 2.0, ramp_length: fl
         # The greedy event order painted itself into a corner (a zone where both orders close a cycle):
         # fall back to one total order of robots, which always exists and is also acyclic.
         decided, more = _robot_order(zones, proposals, n, tie_rank, names)
+    decided, parked = _no_passing(decided, names)
+    if parked or graph is None:
         graph = _graph_of(references, zones, ramp_length, decided)
-    return tuple(decided), graph, tuple(conflicts + more)
+    return tuple(decided), graph, tuple(conflicts + more + parked)
+
+
+def _no_passing(decisions, names):
+    """Hold both robots of every decision whose waiting robot starts inside the zone (in the other's lane).
+
+    A robot that starts inside a zone cannot wait outside it: only a decision reversed to keep the graph acyclic
+    (or by the fallback order) can make it wait, and the robot going first would then drive past it. Both are
+    held for good instead, the first one at its hold point, outside the zone (outside the other's lane), the
+    other where it stands: a conflict reported before the run, and a forced run that ends in a deadlock, not a
+    collision.
+    """
+    out, parked = [], []
+    for d in decisions:
+        z = d.zone
+        if not d.hold and _starts_inside(z, d.lo):
+            why = (
+                f"robots {names[d.hi]} and {names[d.lo]}: robot {names[d.lo]} starts inside robot {names[d.hi]}'s "
+                f"lane and may not wait there ({d.rule})"
+            )
+            parked.append((d.hi, d.lo, why))
+            d = replace(d, rule=why + "; both held at their hold points", hold=(d.hi, d.lo))
+        out.append(d)
+    return out, parked
 
 
 def _graph_of(references, zones, ramp_length, decisions, check: bool = False):
@@ -431,6 +465,11 @@ class _Timing:
         # lo's hold point follows hi through the zone (moving_hold) at a slope that keeps the release within
         # lo's acceleration: d v_lo / dt <= v_lo (2 / gamma_Z) slope v_hi <= a_lo.
         slope = np.minimum(1.0, a_brake[lo] * gamma_z / (2.0 * v_top[lo] * np.maximum(v_top[hi], 1e-12)))
+        # Following on a shared lane: a hold point that grows slower than hi moves falls behind for good (the lag
+        # grows with the lane's length), so lo follows at slope 1; its acceleration is then at most
+        # v_lo max(delta') v_hi, which the check of the coordinated references bounds by a_ref_max.
+        follow = np.array([same_direction(self.refs, d.zone) for d in decisions], dtype=bool)
+        slope = np.where(follow, 1.0, slope)
         decisions = tuple(
             d if d.hold or d.zone.near_i is None or f else replace(d, advance=moving_hold(d.zone, d.hi, float(c)))
             for d, c, f in zip(decisions, slope, fixed)

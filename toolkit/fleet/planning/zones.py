@@ -6,6 +6,16 @@ within ``R_ij`` of a sample of j form runs; runs of i and of j linked by a close
 ``Z = ([a_i, b_i], [a_j, b_j])``. Outside its interval a robot's reference is at least ``R_ij - h`` from
 every point of the other's path. The close pairs themselves (the zone's shape in the pair's coordination
 diagram) give the moving hold point of :func:`moving_hold`.
+
+*Depots closer than the reach.* Two robots whose start poses (or end poses) are closer than ``R_ij`` (a
+convoy on one lane, robots parked side by side; closer than ``R_ij + h + 1 mm``, so that the samples next to
+the depots are apart too) would start (end) inside each other's zone: no order of
+the zone is possible, although the robots stand apart. For such a pair the reach is capped just below
+the depots' distance, ``R'_ij = min(R_ij, d_start - h - 1 mm, d_end - h - 1 mm)`` (:func:`depot_caps`), as long as
+``R'_ij >= D + h + c`` (perfect tracking then keeps the references ``D + c`` apart): the follower of a convoy
+then follows its leader at the headway ``R'_ij`` instead of waiting for it to leave the lane, and robots
+parked side by side need no zone. The smaller separation is not "by construction" any more: the safety
+analysis checks every capped pair's margin (:func:`toolkit.verify.dryrun._candidate_pairs`).
 """
 
 from __future__ import annotations
@@ -15,7 +25,15 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial import cKDTree
 
-__all__ = ["ConflictZone", "conflict_zones", "zone_reach", "hold_point", "zone_clearance", "moving_hold"]
+__all__ = [
+    "ConflictZone",
+    "conflict_zones",
+    "depot_caps",
+    "zone_reach",
+    "hold_point",
+    "zone_clearance",
+    "moving_hold",
+]
 
 _FAR = 2**62  # "no sample of the other path is close": a sentinel index above every real one
 
@@ -114,7 +132,15 @@ def conflict_zones(references, diameter: float, rho, clearance: float, h: float 
     keep = rp != rq
     p, q, rp, rq = p[keep], q[keep], rp[keep], rq[keep]
     d = np.hypot(x[p] - x[q], y[p] - y[q])
-    keep = d < base + rho[rp] + rho[rq]
+    thr = base + rho[rp] + rho[rq]
+    caps = depot_caps(references, diameter, rho, clearance, hh)
+    if caps:
+        ck = np.array(sorted(caps), dtype=np.int64)
+        cv = np.array([caps[int(k)] for k in ck])
+        key = np.minimum(rp, rq).astype(np.int64) * references.n + np.maximum(rp, rq)
+        at = np.minimum(np.searchsorted(ck, key), len(ck) - 1)
+        thr = np.where(ck[at] == key, np.minimum(thr, cv[at]), thr)
+    keep = d < thr
     p, q, rp, rq = p[keep], q[keep], rp[keep], rq[keep]
     if len(p) == 0:
         return ()
@@ -175,7 +201,7 @@ def conflict_zones(references, diameter: float, rho, clearance: float, h: float 
                     b_i=float(min((hi_i + 1) * step[i], references.length[i])),
                     a_j=hold_point(lo_j, step[j]),
                     b_j=float(min((hi_j + 1) * step[j], references.length[j])),
-                    reach=float(base + rho[i] + rho[j]),
+                    reach=float(min(base + rho[i] + rho[j], caps.get(i * references.n + j, np.inf))),
                     k_i=int(lo_i),
                     k_j=int(lo_j),
                     h_i=float(step[i]),
@@ -186,6 +212,51 @@ def conflict_zones(references, diameter: float, rho, clearance: float, h: float 
             )
     zones.sort(key=lambda z: (z.i, z.j, z.a_i))
     return tuple(zones)
+
+
+def depot_caps(references, diameter: float, rho, clearance: float, h: float) -> dict:
+    """The capped reach of every pair whose start (or end) poses are closer than its reach (module docstring).
+
+    Parameters
+    ----------
+    references : FleetReferences
+    diameter : float
+        D [m].
+    rho : ndarray, shape (n,)
+        Tube radii [m].
+    clearance : float
+        ``c`` [m].
+    h : float
+        Path sampling step [m].
+
+    Returns
+    -------
+    dict
+        ``{i n + j: R'_ij}`` (``i < j``) [m]: only pairs whose cap is below ``R_ij`` and at least ``D + h + c``.
+    """
+    rho = np.asarray(rho, dtype=float)
+    n = references.n
+    if n < 2:
+        return {}
+    base = zone_reach(diameter, h, clearance)
+    floor = diameter + h + clearance
+    caps = {}
+    for s in (np.zeros(n), np.asarray(references.length, dtype=float)):
+        if hasattr(references, "pose"):
+            px, py, _ = references.pose(s)
+        else:  # any object with ``robots[r].path`` and ``length`` (the tests' stand-ins)
+            pts = [references.robots[r].path.pose(np.array([s[r]])) for r in range(n)]
+            px, py = (np.array([float(np.ravel(q[c])[0]) for q in pts]) for c in (0, 1))
+        xy = np.column_stack([px, py])
+        pairs = cKDTree(xy).query_pairs(base + 2 * float(rho.max()) + h + 0.001, output_type="ndarray")
+        for i, j in pairs.tolist():
+            i, j = min(i, j), max(i, j)
+            d = float(np.hypot(*(xy[i] - xy[j])))
+            cap = d - h - 0.001  # the neighbouring samples of the depots stay apart too
+            if cap < base + rho[i] + rho[j] and cap >= floor:
+                k = i * n + j
+                caps[k] = min(caps.get(k, np.inf), cap)
+    return caps
 
 
 def zone_reach(diameter: float, h: float, clearance: float) -> float:
