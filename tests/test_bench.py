@@ -58,3 +58,27 @@ def test_the_noisy_campaign_bench_runs_cftc_campaign_and_hashes_its_rows(tmp_pat
     assert a["rows"] == b["rows"] == 6 and a["sha256"] == b["sha256"] and a["errors"] == b["errors"] == 0
     data = (tmp_path / "out-6-0" / "runs.csv").read_bytes()
     assert hashlib.sha256(data).hexdigest() == a["sha256"] and len(data.splitlines()) == 7  # the header and 6 runs
+
+
+def test_the_check_bench_tiles_fleetgen_cells_and_convoys_to_the_size_asked():
+    """``cftc bench check``'s fleets: exactly n robots, unique names, every fourth cell a convoy, valid scenarios."""
+    from toolkit.bench.check import PITCH, tiled_fleet
+    from toolkit.scenarios.schema import scenario_from_dict
+
+    for n in (10, 37):
+        doc = tiled_fleet(n)
+        names = [r["name"] for r in doc["robots"]]
+        assert len(names) == n == len(set(names))
+        sc = scenario_from_dict(doc, source="tiled")
+        assert len(sc.robots) == n
+    doc = tiled_fleet(40)
+    cells = {r["name"].split(".")[0] for r in doc["robots"]}
+    convoy = [r for r in doc["robots"] if r["name"].startswith("3.")]
+    assert len(cells) >= 4 and len(convoy) == 6 and all(r["name"].endswith(f"c{k + 1}") for k, r in enumerate(convoy))
+    # Cells do not interact: starts of different cells are at least a pitch minus the 2.6 m fleetgen span apart.
+    import numpy as np
+
+    xy = np.array([r["path"]["start"][:2] for r in doc["robots"]])
+    cell = np.array([int(r["name"].split(".")[0]) for r in doc["robots"]])
+    d = np.hypot(xy[:, None, 0] - xy[None, :, 0], xy[:, None, 1] - xy[None, :, 1])
+    assert d[cell[:, None] != cell[None, :]].min() > PITCH - 2.7

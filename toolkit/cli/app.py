@@ -373,13 +373,15 @@ def _add_fleet_commands(sub):
         "fleets and the six-robot crossroad (--figure draws it). faults: sensing noise and latency, and a robot "
         "stopping in each lane: collisions, min distance, completion, tracking error. campaign: 10^5 runs of a "
         "noisy paper-exp2 campaign through `cftc campaign --workers 2` (and the same runs.csv bytes on 0, 1 and 2 "
-        "workers), then runs/s of campaigns serially, in process and on a local Dask cluster (10-20 min).",
+        "workers), then runs/s of campaigns serially, in process and on a local Dask cluster (10-20 min). check: "
+        "`cftc check`, the compiled loop alone and `cftc simulate` end to end on the same tiled fleets (n = 10 to "
+        "10^4; not in all): seconds, ratios to the loop and peak memory.",
         epilog="Example: cftc bench profiles --quick",
     )
     b.add_argument(
         "which",
         nargs="?",
-        choices=("all", "profiles", "loop", "fleet", "coordination", "faults", "campaign"),
+        choices=("all", "profiles", "loop", "fleet", "coordination", "faults", "campaign", "check"),
         default="all",
     )
     b.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")

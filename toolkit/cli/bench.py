@@ -38,6 +38,8 @@ def cmd_bench(args) -> int:
         _bench_loop(bench, args.quick)
     if args.which == "campaign":
         _bench_campaign(campaign_bench, args.quick)
+    if args.which == "check":
+        _bench_check(args.quick)
     if args.which in ("all", "coordination"):
         _bench_coordination(bench, args.quick, args.figure)
     if args.which in ("all", "faults"):
@@ -304,3 +306,91 @@ def _bench_faults(bench, quick):
                 f"collisions {', '.join(r['collisions']) or 'none'}; min distance {r['min_distance']:.4f} m; "
                 f"predicted: {pred}"
             )
+
+
+CHECK_TIMEOUT = 900.0  # seconds a child command of `cftc bench check` may take before it is reported as such
+
+_CHILD = (
+    "import resource, sys\n"
+    "from toolkit.cli import main\n"
+    "try:\n"
+    "    code = main(sys.argv[1:])\n"
+    "except SystemExit as e:\n"
+    "    code = e.code\n"
+    "sys.stderr.write('\\nMAXRSS_KB %d\\n' % resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n"
+    "sys.exit(code if isinstance(code, int) else 0)\n"
+)
+
+
+def _child(argv, cwd):
+    """Run ``cftc ARGV`` in a new interpreter: (wall seconds, exit code, peak resident MiB), or a timeout."""
+    import os
+    import subprocess
+    import sys
+    import time
+
+    env = dict(os.environ)
+    t0 = time.perf_counter()
+    try:
+        p = subprocess.run(
+            [sys.executable, "-c", _CHILD, *argv],
+            cwd=cwd,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=CHECK_TIMEOUT,
+        )
+    except subprocess.TimeoutExpired:
+        return None, None, None
+    wall = time.perf_counter() - t0
+    kb = [int(line.split()[1]) for line in p.stderr.splitlines() if line.startswith("MAXRSS_KB ")]
+    return wall, p.returncode, (kb[-1] / 1024.0 if kb else None)
+
+
+def _bench_check(quick):
+    """`cftc check`, the compiled loop alone and `cftc simulate` end to end, side by side on the same fleets."""
+    import subprocess
+    import sys
+    import tempfile
+    import time
+
+    import yaml
+
+    from toolkit.bench.check import loop_seconds, tiled_fleet
+    from toolkit.scenarios.schema import scenario_from_dict
+
+    sizes = (10, 100) if quick else (10, 100, 1000, 10000)
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "pass"], check=True)
+    startup = time.perf_counter() - t0
+    _out(
+        "Analysis against the run it protects: tiled fleets (fleetgen lanes with crossings and turns, convoys), "
+        "feedback coordination, 25 Hz."
+    )
+    _out(
+        "check and simulate run as `cftc` in a new interpreter (seconds include its start-up); the loop is the "
+        f"compiled kernel alone, warmed. Interpreter start-up: {startup:.2f} s."
+    )
+    _out(
+        f"{'n':>6} {'sim s':>7} {'check s':>9} {'loop s':>8} {'simulate s':>11} {'check/loop':>11} "
+        f"{'simulate/loop':>14} {'check MiB':>10} {'simulate MiB':>13} {'loop ran':>8}"
+    )
+
+    def fmt(v, spec):
+        return "-" if v is None else format(v, spec)
+
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in sizes:
+            doc = tiled_fleet(n, seed=0)
+            f = FsPath(tmp) / f"tiled-{n}.yaml"
+            f.write_text(yaml.safe_dump(doc, sort_keys=False))
+            lp = loop_seconds(scenario_from_dict(doc, source=str(f)), repeat=2)
+            loop = lp["loop_s"]
+            chk, _, chk_mib = _child(["check", str(f)], tmp)
+            sim, _, sim_mib = _child(["simulate", str(f), "-o", str(FsPath(tmp) / f"out-{n}")], tmp)
+            _out(
+                f"{n:>6} {doc['duration']:>7.0f} {fmt(chk, '.2f'):>9} {loop:>8.3f} {fmt(sim, '.2f'):>11} "
+                f"{fmt(chk and chk / loop, '.1f'):>11} {fmt(sim and sim / loop, '.1f'):>14} "
+                f"{fmt(chk_mib, '.0f'):>10} {fmt(sim_mib, '.0f'):>13} {lp['backend']:>8}"
+            )
+    _out(f"(a child command not done within {CHECK_TIMEOUT:g} s is shown as '-')")
