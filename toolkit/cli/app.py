@@ -400,13 +400,16 @@ def _add_fleet_commands(sub):
         "noisy paper-exp2 campaign through `cftc campaign --workers 2` (and the same runs.csv bytes on 0, 1 and 2 "
         "workers), then runs/s of campaigns serially, in process and on a local Dask cluster (10-20 min). falsify: "
         "cftc falsify beside uniform sampling and psy-taliro (UniformRandom, DualAnnealing; `pip install cftc[bench]`) "
-        "on crossroad6 problems, and cftc risk beside crude Monte Carlo (not in all; 15-30 min).",
+        "on crossroad6 problems, and cftc risk beside crude Monte Carlo (not in all; 15-30 min). "
+        "check: "
+        "`cftc check`, the compiled loop alone and `cftc simulate` end to end on the same tiled fleets (n = 10 to "
+        "10^4; not in all): seconds, ratios to the loop and peak memory.",
         epilog="Example: cftc bench profiles --quick",
     )
     b.add_argument(
         "which",
         nargs="?",
-        choices=("all", "profiles", "loop", "fleet", "coordination", "faults", "campaign", "falsify"),
+        choices=("all", "profiles", "loop", "fleet", "coordination", "faults", "campaign", "falsify", "check"),
         default="all",
     )
     b.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
