@@ -315,7 +315,11 @@ CASES = [
     (["check", "{d}/sc-empty-robots.yaml"], 2, "robots: must be a non-empty list"),
     (["check", "{d}/sc-robots-map.yaml"], 2, "robots: must be a non-empty list"),
     (["check", "{d}/sc-dup.yaml"], 2, "robot names must be unique, got 'a' twice"),
-    (["check", "{d}/sc-bad-law.yaml"], 2, "controller.law: must be 'kostic2009', got 'pid'"),
+    (
+        ["check", "{d}/sc-bad-law.yaml"],
+        2,
+        "controller.law: expected 'kostic2009', FILE.py:NAME, module:NAME or an installed law (none installed), got 'pid'",
+    ),
     (["check", "{d}/sc-neg-gain.yaml"], 2, "controller.k_y: must be > 0, got -11"),
     (["check", "{d}/sc-bad-sat.yaml"], 2, "controller: "),
     (["check", "{d}/sc-ctrl-typo.yaml"], 2, "controller.kxy: unknown key"),
