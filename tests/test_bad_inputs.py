@@ -318,7 +318,8 @@ CASES = [
     (
         ["check", "{d}/sc-bad-law.yaml"],
         2,
-        "controller.law: expected 'kostic2009', FILE.py:NAME, module:NAME or an installed law (none installed), got 'pid'",
+        "controller.law: expected 'kostic2009', FILE.py:NAME, module:NAME or an installed law (none installed), "
+        "got 'pid'",
     ),
     (["check", "{d}/sc-neg-gain.yaml"], 2, "controller.k_y: must be > 0, got -11"),
     (["check", "{d}/sc-bad-sat.yaml"], 2, "controller: "),
