@@ -6,19 +6,16 @@ which worker ran it or in which batch, so sorted rows are identical for any numb
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 import math
 import time
-from dataclasses import dataclass, field, replace
-from enum import Enum
+from dataclasses import replace
 
 import numpy as np
 
+from toolkit.campaign.rows import CampaignResult, CampaignStatus, _cell, format_rows, parse_rows
 from toolkit.campaign.spec import (
     _CACHE,
-    CampaignError,
     CampaignSpec,
     Run,
     _combination_dict,
@@ -273,85 +270,7 @@ def run_batch(spec: CampaignSpec, runs: list) -> list[dict]:
     return rows
 
 
-def _cell(v) -> str:
-    if isinstance(v, bool):
-        return "1" if v else "0"
-    if isinstance(v, (int, np.integer)):
-        return str(int(v))
-    if isinstance(v, (float, np.floating)):
-        v = float(v)
-        if math.isnan(v):
-            return ""
-        if math.isinf(v):
-            return "inf" if v > 0 else "-inf"
-        # 12 significant digits: identical on every worker, and robust to last-bit libm differences across machines.
-        return format(v, ".12g")
-    if isinstance(v, (list, dict)):
-        return json.dumps(v, sort_keys=True)
-    return str(v)
-
-
-def format_rows(spec: CampaignSpec, rows, header: bool = True) -> str:
-    """Rows as CSV text (``\\n`` line ends), in the given order."""
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=columns(spec), lineterminator="\n")
-    if header:
-        w.writeheader()
-    w.writerows(rows)
-    return buf.getvalue()
-
-
-def parse_rows(spec: CampaignSpec, text: str) -> list[dict]:
-    """Rows of a (possibly cut-off) ``runs.csv``; raises if its header is not this campaign's."""
-    if not text.endswith("\n"):
-        text = text[: text.rfind("\n") + 1]  # a line cut by a killed writer is not a row
-    lines = list(csv.reader(io.StringIO(text)))
-    if not lines:
-        return []
-    cols = columns(spec)
-    if lines[0] != cols:
-        raise CampaignError(f"runs.csv: header {','.join(lines[0])!r} is not this campaign's")
-    return [dict(zip(cols, ln)) for ln in lines[1:] if len(ln) == len(cols)]
-
-
 # ------------------------------------------------------------------ running
-class CampaignStatus(str, Enum):
-    """Whether every run finished; the value is the user's message."""
-
-    COMPLETE = "every run finished"
-    PARTIAL = "interrupted: some runs are missing (run again with --resume)"
-
-
-@dataclass(frozen=True)
-class CampaignResult:
-    """The rows of a campaign (sorted by run index) and how it ran."""
-
-    spec: CampaignSpec
-    rows: tuple
-    status: CampaignStatus
-    stats: dict = field(default_factory=dict)
-
-    @property
-    def table(self):
-        """The rows with typed columns (:class:`~toolkit.campaign.summary.CampaignTable`; ``.to_pandas()``)."""
-        from toolkit.campaign.summary import CampaignTable
-
-        return CampaignTable(columns(self.spec), self.rows)
-
-    def __repr__(self) -> str:
-        return (
-            f"CampaignResult({self.spec.name!r}: {len(self.rows)} of {self.spec.n_runs} runs, "
-            f"{self.errors} raised, {self.status.name.lower()})"
-        )
-
-    @property
-    def errors(self) -> int:
-        return sum(r["status"] == "error" for r in self.rows)
-
-    def csv(self) -> str:
-        return format_rows(self.spec, self.rows)
-
-
 def _batch_size(spec, seconds_per_run, remaining, workers):
     per_task = max(1, int(spec.task_seconds / max(seconds_per_run, 1e-6)))
     # At least two tasks per worker, so a slow task does not leave a worker idle at the end.

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from toolkit.campaign.execution import CampaignResult
+from toolkit.campaign.rows import CampaignResult, CampaignTable
 from toolkit.campaign.spec import CampaignSpec, _scenario, _senses
 
 __all__ = [
@@ -19,70 +19,6 @@ __all__ = [
     "breakdown",
     "predicted_sample_time_bound",
 ]
-
-
-# ------------------------------------------------------------------ the typed table
-def _typed(values: list):
-    """A column of runs.csv strings as numbers where every value is one: ints, else floats (empty: NaN)."""
-    present = [v for v in values if v != ""]
-    try:
-        if present and all(str(int(v)) == v for v in present) and len(present) == len(values):
-            return [int(v) for v in values]
-    except ValueError:
-        pass
-    try:
-        if present:
-            return [float(v) if v != "" else math.nan for v in values]
-    except ValueError:
-        pass
-    return list(values)
-
-
-class CampaignTable:
-    """The rows of a campaign with typed columns: numbers as numbers (NaN where a value is missing).
-
-    ``table["min_distance"]`` is a column (a list), ``table[0]`` a row (a dict), iteration gives the rows;
-    :meth:`to_pandas` and :meth:`to_xarray` convert where those libraries are installed.
-    """
-
-    def __init__(self, columns, rows):
-        self.columns = tuple(columns)
-        self._data = {c: _typed([r[c] for r in rows]) for c in self.columns}
-        self._n = len(rows)
-
-    def __len__(self) -> int:
-        return self._n
-
-    def __getitem__(self, key):
-        if isinstance(key, str):
-            return list(self._data[key])
-        return {c: self._data[c][key] for c in self.columns}
-
-    def __iter__(self):
-        return (self[i] for i in range(self._n))
-
-    def __repr__(self) -> str:
-        return f"CampaignTable({self._n} runs x {len(self.columns)} columns: {', '.join(self.columns[:8])}" + (
-            ", ...)" if len(self.columns) > 8 else ")"
-        )
-
-    def to_pandas(self):
-        """A pandas DataFrame (``pip install pandas``)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            raise ImportError("CampaignTable.to_pandas needs pandas: pip install pandas") from None
-        return pd.DataFrame({c: self._data[c] for c in self.columns}, columns=list(self.columns))
-
-    def to_xarray(self):
-        """An xarray Dataset with dimension ``run`` (``pip install xarray``)."""
-        try:
-            import xarray as xr
-        except ImportError:
-            raise ImportError("CampaignTable.to_xarray needs xarray: pip install xarray") from None
-        run = self._data.get("run", list(range(self._n)))
-        data = {c: ("run", np.asarray(self._data[c])) for c in self.columns if c != "run"}
-        return xr.Dataset(data, coords={"run": run})
 
 
 # ------------------------------------------------------------------ statistics
