@@ -31,7 +31,8 @@ worker ran it or in which batch, so sorted rows are identical for any number of 
 
 The package computes (:mod:`~toolkit.campaign.spec` reads and expands a campaign file,
 :mod:`~toolkit.campaign.execution` runs it in process or on Dask, :mod:`~toolkit.campaign.rows` holds the
-rows and the result below both, :mod:`~toolkit.campaign.summary` turns rows into statistics); :mod:`toolkit.cli.campaign` writes ``runs.csv`` and ``summary.md``.
+rows and the result below both, :mod:`~toolkit.campaign.summary` turns rows into statistics);
+:mod:`toolkit.cli.campaign` writes ``runs.csv`` and ``summary.md``.
 """
 
 from toolkit.campaign.execution import (
