@@ -24,6 +24,8 @@ def _number(field: str, value, error=ParameterError) -> float:
         raise error(f"{field}: must be a number, got {fmt(value)}")
     try:
         x = float(value)
+    except OverflowError:  # an integer beyond 1.8e308
+        raise error(f"{field}: must be finite, got {fmt(value)}") from None
     except (TypeError, ValueError):
         raise error(f"{field}: must be a number, got {fmt(value)}") from None
     if not math.isfinite(x):

@@ -184,26 +184,21 @@ def builtin_campaigns() -> list[str]:
 
 def load_campaign(ref: str) -> CampaignSpec:
     """Load a campaign from a file or by built-in name (``sample-time``, ``gamma-noise``, ``gains``)."""
-    import yaml
+    from toolkit.yamlio import loads, read_text
 
     p = FsPath(ref)
     if p.suffix in (".yaml", ".yml") or p.exists():
-        if not p.is_file():
-            raise FileFormatError(f"{ref}: no such campaign file (built-ins: {', '.join(builtin_campaigns())})")
-        text, source, base = p.read_text(), str(p), p.parent
+        if not p.exists():
+            raise FileFormatError(f"{fmt(ref)}: no such campaign file (built-ins: {', '.join(builtin_campaigns())})")
+        text, source, base = read_text(p, "campaign file"), str(p), p.parent
     else:
         f = resources.files("toolkit.scenarios") / "campaigns" / f"{ref}.yaml"
         if not f.is_file():
             raise FileFormatError(
-                f"{ref}: no such campaign file or built-in (built-ins: {', '.join(builtin_campaigns())})"
+                f"{fmt(ref)}: no such campaign file or built-in (built-ins: {', '.join(builtin_campaigns())})"
             )
         text, source, base = f.read_text(), f"builtin-campaign:{ref}", None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        raise FileFormatError(f"{source}: not valid YAML" + (f" (line {mark.line + 1})" if mark else "")) from None
-    return campaign_from_dict(data, source=source, base=base)
+    return campaign_from_dict(loads(text, source=source), source=source, base=base)
 
 
 def _err(source, fieldpath, msg):
@@ -368,24 +363,27 @@ def _random_fleets(source, rf) -> RandomFleets:
 
 
 def _raw_scenario(ref, source, base):
-    import yaml
-
     from toolkit.scenarios.schema import builtin_names
+    from toolkit.yamlio import loads, read_text
 
     p = FsPath(ref) if base is None or FsPath(ref).is_absolute() else FsPath(base) / ref
     if p.suffix in (".yaml", ".yml"):
-        if not p.is_file():
-            raise _err(source, "scenario", f"no such scenario file {str(p)!r}")
-        text, src, sbase = p.read_text(), str(p), str(p.parent)
+        if not p.exists():
+            raise _err(source, "scenario", f"no such scenario file {fmt(str(p))}")
+        try:
+            text = read_text(p, "scenario file")
+        except FileFormatError as exc:
+            raise _err(source, "scenario", str(exc)) from None
+        src, sbase = str(p), str(p.parent)
     else:
         f = resources.files("toolkit.scenarios") / "builtin" / f"{ref}.yaml"
         if not f.is_file():
-            raise _err(source, "scenario", f"no such built-in {ref!r} (built-ins: {', '.join(builtin_names())})")
+            raise _err(source, "scenario", f"no such built-in {fmt(ref)} (built-ins: {', '.join(builtin_names())})")
         text, src, sbase = f.read_text(), f"builtin:{ref}", None
     try:
-        return yaml.safe_load(text), src, sbase
-    except yaml.YAMLError:
-        raise _err(source, "scenario", f"{src} is not valid YAML") from None
+        return loads(text, source=src), src, sbase
+    except FileFormatError as exc:
+        raise _err(source, "scenario", str(exc)) from None
 
 
 def _set_key(raw: dict, key: str, value, source: str):

@@ -107,6 +107,7 @@ class Path:
             kappa1, spin = np.zeros(n), np.zeros(n)
         if not np.any(lengths > 0):
             raise PathError("segments: need at least one line, arc or clothoid (turns alone have no length)")
+        _check_scale(start, lengths, kappa0, kappa1, spin)
         self.knots = np.concatenate([[0.0], np.cumsum(lengths)])
         self.length = float(self.knots[-1])
         if not kappa1.any() and not spin.any():
@@ -334,7 +335,10 @@ def _read_canonical(text: str):
     arcs = zip(is_arc.tolist(), a.tolist(), angle.tolist())
     segs = [Arc(r, th, laps=True) if arc else Line(r) for arc, r, th in arcs]  # a file: degrees, any laps
     path = Path.__new__(Path)
-    path._build((start[0], start[1], math.radians(start[2])), tuple(segs), lengths, kappa)
+    try:
+        path._build((start[0], start[1], math.radians(start[2])), tuple(segs), lengths, kappa)
+    except PathError:
+        return None  # out of scale: the YAML reader words the error with its field
     return path
 
 
@@ -390,6 +394,45 @@ def smooth_junctions(path: Path, length: float) -> Path:
 
 
 # ------------------------------------------------------------------ helpers
+#: Largest coordinate and total length of a path [m], and largest |curvature| [1/m] (smallest radius 1 um):
+#: beyond them the float arithmetic of poses, profiles and the sampled loop overflows or keeps no digit of
+#: the geometry (a radius of 1e-300 m turns into curvatures of 1e300, a length of 1e308 m overflows the sum).
+MAX_COORDINATE = 1e6
+MAX_CURVATURE = 1e6
+#: Largest turn on the spot or heading [rad] (about 160 000 laps).
+MAX_ANGLE = 1e6
+
+
+def _check_scale(start, lengths, kappa0, kappa1, spin):
+    """Refuse a path whose sizes leave the range where its arithmetic holds, naming the first offender."""
+    for name, v, lim in (
+        ("x", start[0], MAX_COORDINATE),
+        ("y", start[1], MAX_COORDINATE),
+        ("heading", start[2], MAX_ANGLE),
+    ):
+        if abs(v) > lim:
+            raise PathError(f"start: {name} must be within +-{lim:g}, got {fmt(v)}")
+    lengths = np.asarray(lengths, float)
+    k0 = np.abs(np.asarray(kappa0, float))
+    k1 = np.abs(np.asarray(kappa1, float)) * lengths
+    total = np.cumsum(lengths)
+    for what, bad, lim, unit in (
+        ("the path is longer than", total > MAX_COORDINATE, MAX_COORDINATE, "m"),
+        (
+            "|curvature| exceeds",
+            (k0 > MAX_CURVATURE) | (k0 + k1 > MAX_CURVATURE),
+            MAX_CURVATURE,
+            "1/m (a radius below 1e-06 m)",
+        ),
+        ("the turn exceeds", np.abs(np.asarray(spin, float)) > MAX_ANGLE, MAX_ANGLE, "rad"),
+    ):
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            raise PathError(f"segments[{i}]: {what} {lim:g} {unit} (sizes where the float arithmetic holds)")
+    if not np.all(np.isfinite(total)):  # pragma: no cover - excluded by the bounds above
+        raise PathError("segments: the total length is not finite")
+
+
 def _finite_number(field, v):
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise PathError(f"{field}: must be a number, got {fmt(v)}")

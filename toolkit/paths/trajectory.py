@@ -255,25 +255,25 @@ def trajectory_from_poses(t, x, y, theta, tol: float = 1e-6, v_max=None, omega_m
 
 def load_trajectory_csv(file, start=None, tol: float = 1e-6, v_max=None, omega_max=None) -> Trajectory:
     """Read a trajectory CSV (``t,x,y,theta`` or ``t,v,omega``; the latter needs ``start``)."""
+    from toolkit.yamlio import read_text
+
     p = _FsPath(file)
-    if not p.is_file():
-        raise FileFormatError(f"{p}: no such file")
-    lines = [ln.strip() for ln in p.read_text().splitlines()]
+    lines = [ln.strip() for ln in read_text(p, "trajectory file (CSV)").splitlines()]
     lines = [ln for ln in lines if ln and not ln.startswith("#")]
     if not lines:
         raise FileFormatError(f"{p}: empty (expected a header t,x,y,theta or t,v,omega)")
     header = [h.strip() for h in lines[0].split(",")]
     if header not in (["t", "x", "y", "theta"], ["t", "v", "omega"]):
-        raise FileFormatError(f"{p}: header must be t,x,y,theta or t,v,omega, got {lines[0]!r}")
+        raise FileFormatError(f"{p}: header must be t,x,y,theta or t,v,omega, got {fmt(lines[0])}")
     rows = []
     for k, ln in enumerate(lines[1:]):
         cells = ln.split(",")
         if len(cells) != len(header):
-            raise FileFormatError(f"{p}: row {k}: expected {len(header)} values, got {len(cells)}: {ln!r}")
+            raise FileFormatError(f"{p}: row {k}: expected {len(header)} values, got {len(cells)}: {fmt(ln)}")
         try:
             rows.append([float(c) for c in cells])
         except ValueError:
-            raise FileFormatError(f"{p}: row {k}: not numbers: {ln!r}") from None
+            raise FileFormatError(f"{p}: row {k}: not numbers: {fmt(ln)}") from None
     if len(rows) < 2:
         raise FileFormatError(f"{p}: needs at least 2 rows, got {len(rows)}")
     a = np.array(rows)

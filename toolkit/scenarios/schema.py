@@ -42,6 +42,7 @@ keys of every kind), since a speed along the path means nothing there. The
 from __future__ import annotations
 
 import math
+from collections import Counter
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path as FsPath
@@ -56,6 +57,7 @@ from toolkit.paths.chain import Path, load_path
 from toolkit.paths.profiles import Profile, ProfileLimits, plan_profile
 from toolkit.paths.profiles.limits import ALPHA_MAX_DEFAULT, PROFILE_DEFAULTS
 from toolkit.paths.trajectory import load_trajectory_csv, trajectory_from_poses, trajectory_from_velocities
+from toolkit.scenarios.budget import MAX_MAGNITUDE, check_budget, estimate_scenario
 from toolkit.scenarios.keys import allowed
 
 __all__ = ["Scenario", "RobotSpec", "load_scenario", "builtin_names", "scenario_from_dict"]
@@ -250,9 +252,14 @@ class _Ctx:
     def number(self, value, fieldpath, positive=False, nonneg=False):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.err(fieldpath, f"must be a number, got {fmt(value)}")
-        x = float(value)
+        x = math.inf if isinstance(value, int) and abs(value) > 10**300 else float(value)  # float(10**400) raises
         if not math.isfinite(x):
             raise self.err(fieldpath, f"must be finite, got {fmt(value)}")
+        if abs(x) > MAX_MAGNITUDE:
+            raise self.err(
+                fieldpath,
+                f"must be within +-{MAX_MAGNITUDE:g} (beyond, the arithmetic of the run overflows), got {fmt(value)}",
+            )
         if positive and not x > 0:
             raise self.err(fieldpath, f"must be > 0, got {fmt(value)}")
         if nonneg and not x >= 0:
@@ -290,13 +297,16 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     robots_in = data["robots"]
     if not isinstance(robots_in, list) or not robots_in:
         raise c.err("robots", f"must be a non-empty list, got {fmt(robots_in)}")
+    # Before a profile is planned (100 000 robots take minutes to plan and a run of them far more memory).
+    n = len(robots_in)
+    check_budget(estimate_scenario(n, duration, T, f"a run of {n} robots"), f"{source}: robots x duration/sample_time")
     sensing = _sensing(c, "sensing", data.get("sensing", {}), fleet=True)
     actuation = _actuation(c, "actuation", data.get("actuation", {}), axle, wheel_radius)
     robots = [_robot(c, f"robots[{k}]", item, ctrl, base, axle, wheel_radius) for k, item in enumerate(robots_in)]
     names = [r.name for r in robots]
-    dup = sorted({n for n in names if names.count(n) > 1})
+    dup = sorted(n for n, k in Counter(names).items() if k > 1)
     if dup:
-        raise c.err("robots", f"robot names must be unique, got {dup[0]!r} twice")
+        raise c.err("robots", f"robot names must be unique, got {fmt(dup[0])} twice")
     pri = co.get("priorities", "rules")
     if pri != "rules":
         if not isinstance(pri, list) or sorted(str(p) for p in pri) != sorted(names):

@@ -143,11 +143,12 @@ class _Design:
 
 def _robot_names(path):
     """The robots' names of a scenario file from its YAML alone, or None when they cannot be read so."""
-    import yaml
+    from toolkit.errors import FileFormatError
+    from toolkit.yamlio import loads, read_text
 
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, yaml.YAMLError):
+    try:  # a FIFO, a device or a huge file is refused before it is read (it would block or fill memory)
+        data = loads(read_text(path, "scenario file"), source=str(path))
+    except FileFormatError:
         return None
     robots = data.get("robots") if isinstance(data, dict) else None
     if not isinstance(robots, list) or not robots:
@@ -235,9 +236,12 @@ def _controller_report(spec, name):
 
 
 def _has_cftc_table(path) -> bool:
+    from toolkit.errors import FileFormatError
+    from toolkit.yamlio import read_text
+
     try:
-        return "[tool.cftc]" in path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
+        return "[tool.cftc]" in read_text(path, "pyproject.toml")
+    except FileFormatError:
         return False
 
 
