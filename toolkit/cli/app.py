@@ -10,7 +10,6 @@ only :mod:`toolkit.cli` imports this module.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from pathlib import Path as FsPath
@@ -22,11 +21,14 @@ from toolkit.cli.common import (
     EXIT_INPUT,
     EXIT_INTERNAL,
     EXIT_OK,
+    PROGRESS,
+    OutputError,
     _integer,
     _number,
     _one_line,
     _out,
     _UsageError,
+    dumps,
 )
 from toolkit.errors import ParameterError, ToolkitError
 from toolkit.paths.profiles.limits import PROFILE_DEFAULTS
@@ -420,10 +422,17 @@ def _guard(args):
     elif cmd in ("check", "simulate"):
         if cmd == "simulate":
             g.check_outputs([], directories=[("-o", args.output)])
+        from toolkit.cli.progress import phase
         from toolkit.scenarios.schema import load_scenario
 
-        sc = load_scenario(args.scenario)
-        duration = getattr(args, "duration", None) or sc.duration
+        with phase("reading the scenario"):
+            sc = load_scenario(args.scenario)
+        over = getattr(args, "duration", None)
+        if over is not None and over > 0 and over < sc.sample_time:  # <= 0 is refused by the command itself
+            raise ParameterError(
+                f"--duration: must be at least one sample_time ({sc.sample_time:g} s) of {sc.name}, got {over:g}"
+            )
+        duration = over or sc.duration
         est = g.estimate_run(len(sc.robots), duration, sc.sample_time, what=f"{sc.name}: the {cmd}")
         g.check_budget(est, "--duration" if getattr(args, "duration", None) else "duration/sample_time")
         setup = sc.setup()
@@ -433,7 +442,7 @@ def _guard(args):
             msg = g.overlap_message(sc.name, hits, sc.diameter)
             if getattr(args, "json", False):
                 _out(
-                    json.dumps(
+                    dumps(
                         {
                             "command": cmd,
                             "schema_version": g.SCHEMA_VERSION,
@@ -489,6 +498,7 @@ def main(argv=None) -> int:
     from toolkit.cli import progress
 
     progress.configure(quiet=quiet, verbose=verbose)
+    PROGRESS.update(phase=None, written=0)
     parser = build_parser()
     if not argv:
         parser.print_usage(sys.stderr)
@@ -500,17 +510,36 @@ def main(argv=None) -> int:
         if not getattr(args, "command", None):
             parser.print_usage(sys.stderr)
             return EXIT_INPUT
-        return _dispatch(args)
+        code = _dispatch(args)
+        sys.stdout.flush()  # a full stdout (`> /dev/full`) fails here at the latest, inside the handlers below
+        return code
     except ToolkitError as exc:
-        msg = " ".join(str(exc).splitlines())
+        if isinstance(exc, OutputError):
+            _silence_stdout()
+        msg = _one_line(exc, limit=_MESSAGE_CHARS)
         print(msg if msg.startswith("cftc") else f"cftc: error: {msg}", file=sys.stderr, flush=True)
         return EXIT_INPUT
     except KeyboardInterrupt:
-        print("cftc: interrupted", file=sys.stderr)
+        where = PROGRESS.get("phase")
+        wrote = PROGRESS.get("written", 0)
+        print(
+            "cftc: interrupted"
+            + (f" during {where}" if where else "")
+            + (f" after writing {wrote} files" if wrote else ": nothing was written"),
+            file=sys.stderr,
+        )
         return 130
     except BrokenPipeError:  # `cftc ... | head`: the reader left; not an error of ours
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_OK
+    except OSError as exc:
+        if not _stdout_broken():
+            if debug:
+                raise
+            return _internal(exc)
+        _silence_stdout()
+        print(f"cftc: error: standard output: cannot write ({exc.strerror or exc})", file=sys.stderr, flush=True)
+        return EXIT_INPUT
     except MemoryError:
         if debug:
             raise
@@ -519,9 +548,35 @@ def main(argv=None) -> int:
     except Exception as exc:  # noqa: BLE001 - a bug: one line, never a bare traceback
         if debug:
             raise
-        print(
-            f"cftc: internal error: {type(exc).__name__}: {_one_line(exc)}; rerun with --debug for the traceback",
-            file=sys.stderr,
-            flush=True,
-        )
-        return EXIT_INTERNAL
+        return _internal(exc)
+
+
+#: Longest error line [characters]: every echoed value is already cut (toolkit.errors.fmt); this is the last net.
+_MESSAGE_CHARS = 1000
+
+
+def _internal(exc) -> int:
+    print(
+        f"cftc: internal error: {type(exc).__name__}: {_one_line(exc)}; rerun with --debug for the traceback",
+        file=sys.stderr,
+        flush=True,
+    )
+    return EXIT_INTERNAL
+
+
+def _stdout_broken() -> bool:
+    """Whether standard output is what failed (a full disk behind ``>``, a closed descriptor)."""
+    try:
+        sys.stdout.flush()
+        os.fstat(sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        return True
+    return False
+
+
+def _silence_stdout():
+    """Point the broken stdout at /dev/null, so the interpreter's last flush does not fail again (exit 120)."""
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass

@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
-import json
-
 from toolkit.cli.claims import _run_theorem1, _stage_theorem1
-from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, check_out_dir
+from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, check_out_dir, dumps
 from toolkit.cli.staging import Staging
 
 __all__ = ["cmd_derive", "cmd_report"]
@@ -70,5 +68,5 @@ def _derive_json(args) -> int:
         if any(v.verdict == "refuted" for v in verdicts.values()) or doc["failed"]
         else "not established"
     )
-    _out(json.dumps(doc, indent=2, sort_keys=True))
+    _out(dumps(doc, indent=2, sort_keys=True))
     return code

@@ -10,7 +10,7 @@ from pathlib import Path as FsPath
 
 import numpy as np
 
-from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, output_dir
+from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, dumps, output_dir
 from toolkit.cli.progress import phase
 from toolkit.cli.scenario import _check, _fault_check, _metrics, _print_check, _print_faults, _run, _safety
 from toolkit.cli.staging import Staging, _commit_uninterrupted
@@ -34,7 +34,7 @@ def cmd_check(args) -> int:
         d["analysis_seconds"] = round(saf.seconds, 4)
         if cons:
             d["faults_void"] = [c.to_dict() for c in cons]
-        _out(json.dumps(d, indent=2, sort_keys=True))
+        _out(dumps(d, indent=2, sort_keys=True))
     else:
         _out(f"{sc.name}: {len(sc.robots)} robots, T = {sc.sample_time:g} s, duration {sc.duration:g} s")
         _print_check(rep, _out)
@@ -132,8 +132,12 @@ def cmd_simulate(args) -> int:
     # One policy for every command that writes a directory: a non-empty one is refused unless --overwrite,
     # which removes only what simulate writes there (no stale figure of an earlier --plot is left).
     target = output_dir(args.output, command="simulate", owned=SIMULATE_OUTPUTS, overwrite=args.overwrite)
+    with target:  # a lock: a second `simulate -o DIR` at the same time is refused, not mixed in
+        return _simulate(args, target, load_scenario(args.scenario))
+
+
+def _simulate(args, target, sc) -> int:
     out_dir = target.path
-    sc = load_scenario(args.scenario)
     with phase("Theorem 1 on the desired references"):
         desired = _check(sc)
     if not desired.holds and not args.force:
@@ -161,14 +165,18 @@ def cmd_simulate(args) -> int:
     with _backend(getattr(args, "backend", None)):
         res = _run(sc, coord, args.duration, args.stop_on_collision, label=sc.name)
     metrics = _simulate_metrics(sc, res, desired, coord, saf)
+    series = _timeseries_csv(res)
+    dist = _distances_csv(res) if res.pair_distance is not None else None
+    run_id = _run_id(metrics, series, dist)
+    metrics["run_id"] = run_id
     stage = Staging()
-    stage.add(out_dir / "metrics.json", json.dumps(metrics, indent=2, sort_keys=True) + "\n")
-    stage.add(out_dir / "timeseries.csv", _timeseries_csv(res))
-    if res.pair_distance is not None:
-        stage.add(out_dir / "distances.csv", _distances_csv(res))
+    stage.add(out_dir / "metrics.json", dumps(metrics, indent=2, sort_keys=True) + "\n")
+    stage.add(out_dir / "timeseries.csv", _with_run_id(series, run_id))
+    if dist is not None:
+        stage.add(out_dir / "distances.csv", _with_run_id(dist, run_id))
     if args.plot and len(res.v):
         with phase("figures"):
-            _stage_figures(stage, out_dir, sc, res, tag=sc.name)
+            _stage_figures(stage, out_dir, sc, res, tag=sc.name, run_id=run_id)
     if args.animate is not None and len(res.v):
         with phase("animation"):
             stage.add(FsPath(args.animate), _animation_bytes(res, sc))
@@ -267,7 +275,29 @@ def _animation_bytes(res, sc) -> bytes:
         return f.read_bytes()
 
 
-def _stage_figures(stage, out_dir, sc, res, tag, names=None):
+def _run_id(metrics: dict, *texts) -> str:
+    """The run id written into every file of a run: a hash of what the run computed (deterministic).
+
+    Two runs of the same inputs compute the same files and get the same id; files of different runs in
+    one directory (a mix left by hand or by a crash) carry different ids. No clock and no random number
+    goes in, so committed outputs (reports/) stay byte-identical from run to run.
+    """
+    import hashlib
+
+    h = hashlib.sha256(dumps(metrics, sort_keys=True).encode())
+    for t in texts:
+        h.update(b"\0" if t is None else t.encode())
+    return h.hexdigest()[:16]
+
+
+def _with_run_id(csv_text: str, run_id: str) -> str:
+    """The CSV with a last column ``run_id`` (the same value on every row)."""
+    head, _, body = csv_text.partition("\n")
+    rows = body.split("\n")[:-1]
+    return "\n".join([head + ",run_id", *(r + "," + run_id for r in rows)]) + "\n"
+
+
+def _stage_figures(stage, out_dir, sc, res, tag, names=None, run_id=None):
     from toolkit.report import plotting
 
     names = names or {}
@@ -286,7 +316,7 @@ def _stage_figures(stage, out_dir, sc, res, tag, names=None):
         res, float(lim.omega_max), f"{tag}: reference and actual angular velocities"
     )
     for key, fig in files.items():
-        stage.add_figure(out_dir / names.get(key, f"{key}.png"), fig)
+        stage.add_figure(out_dir / names.get(key, f"{key}.png"), fig, run_id=run_id)
 
 
 def _simulate_json(args) -> int:
@@ -313,5 +343,5 @@ def _simulate_json(args) -> int:
         )
     else:
         doc = simulate_json(json.loads(metrics_file.read_text()), code, written)
-    _out(json.dumps(doc, indent=2, sort_keys=True))
+    _out(dumps(doc, indent=2, sort_keys=True))
     return code

@@ -237,6 +237,8 @@ def simulate_json(
         theorem1_coordinated=m.get("theorem1"),
         metrics=m,
     )
+    if m.get("min_distance_reason"):  # metrics.json carries no Infinity: null and the reason
+        doc["min_distance_reason"] = m["min_distance_reason"]
     return doc
 
 

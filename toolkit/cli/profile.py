@@ -6,7 +6,7 @@ import json
 from pathlib import Path as FsPath
 
 from toolkit.cli.claims import _load_controller
-from toolkit.cli.common import EXIT_OK, _out
+from toolkit.cli.common import EXIT_OK, _out, dumps, finite_json
 from toolkit.cli.staging import Staging
 from toolkit.errors import ParameterError
 
@@ -74,7 +74,8 @@ def _json_document(data: dict) -> str:
     ``json.dumps(indent=2)`` runs the pure-Python encoder: 38 s for the 800 000-point profile of a
     10 MB path file. Each value through the C encoder takes about 1 s and reads the same to a parser.
     """
-    items = [f"  {json.dumps(str(k))}: {json.dumps(v)}" for k, v in data.items()]
+    data = finite_json(data)  # no Infinity/NaN: JSON has none
+    items = [f"  {json.dumps(str(k))}: {json.dumps(v, allow_nan=False)}" for k, v in data.items()]
     return "{\n" + ",\n".join(items) + "\n}\n"
 
 
@@ -132,7 +133,7 @@ def cmd_profile(args) -> int:
     if args.json:
         from toolkit.cli.guard import profile_json
 
-        _out(json.dumps(profile_json(prof, path, str(args.path), list(stage.files), reference), indent=2))
+        _out(dumps(profile_json(prof, path, str(args.path), list(stage.files), reference), indent=2))
         return EXIT_OK
     counts = {}
     for a in prof.active:

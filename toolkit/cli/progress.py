@@ -103,7 +103,13 @@ class Phase:
 def phase(label: str, total: int | None = None, stream=None):
     """A phase of a command's work: a bar on a TTY (unless ``--quiet``), its duration logged with ``-v``."""
     p = Phase(label, total, sys.stderr if stream is None else stream)
+    outer = _STATE.get("phase")
+    _STATE["phase"] = label  # what `cftc: interrupted during ...` names on Ctrl-C
     try:
         yield p
-    finally:
+    except KeyboardInterrupt:
         p.close()
+        raise  # the phase stays named for the message
+    else:
+        p.close()
+    _STATE["phase"] = outer

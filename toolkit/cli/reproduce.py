@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import json
-
 import toolkit.report as report
 from toolkit.cli.campaign import run_builtin_studies
 from toolkit.cli.claims import _run_claims, _stage_theorem1
-from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, check_out_dir
+from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, check_out_dir, dumps
 from toolkit.cli.progress import phase
 from toolkit.cli.scenario import _check, _metrics, _run
 from toolkit.cli.staging import Staging
@@ -48,7 +46,7 @@ def cmd_reproduce(args) -> int:
     for sc, res, d, key in ((sc1, res1, d1, "exp1"), (sc2, res2, d2, "exp2")):
         m = _metrics(sc, res, d)
         m["coordination"] = bool(sc.coordination)
-        stage.add(exp / f"{key}_metrics.json", json.dumps(m, indent=2, sort_keys=True) + "\n")
+        stage.add(exp / f"{key}_metrics.json", dumps(m, indent=2, sort_keys=True) + "\n")
         _out(
             f"    {sc.name}: collisions "
             + (", ".join(f"{c.robots[0]}-{c.robots[1]} at {c.time:.2f} s" for c in res.collisions) or "none")
@@ -83,7 +81,7 @@ def _reproduce_warehouse(stage, out, claims, checked):
     exp = out / "experiments"
     m = _metrics(sc, res, d)
     m["coordination"] = bool(sc.coordination)
-    stage.add(exp / "warehouse_metrics.json", json.dumps(m, indent=2, sort_keys=True) + "\n")
+    stage.add(exp / "warehouse_metrics.json", dumps(m, indent=2, sort_keys=True) + "\n")
     stage.add_figure(
         exp / "warehouse_paths.png",
         plotting.segment_paths_figure(
