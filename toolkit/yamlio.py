@@ -293,7 +293,14 @@ def read_bytes(file, what: str = "file", limit: int | None = None) -> bytes:
                 raise FileFormatError(f"{p}: is not a regular file (expected a {what})")
             if st.st_size > limit:
                 raise FileFormatError(f"{p}: {_size(st.st_size)}, larger than the limit of {_size(limit)} for a {what}")
-            raw = fh.read(limit + 1)
+            parts, n = [], 0
+            while n <= limit:  # st_size first (one read), then 1 MiB at a time: a file may grow (or be /proc)
+                part = fh.read(min(limit + 1 - n, st.st_size + 1 if not parts else 2**20))
+                if not part:
+                    break
+                parts.append(part)
+                n += len(part)
+            raw = b"".join(parts)
     except FileFormatError:
         raise
     except IsADirectoryError:

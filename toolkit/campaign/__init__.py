@@ -52,6 +52,7 @@ from toolkit.campaign.spec import (
     campaign_from_dict,
     columns,
     expand,
+    iter_runs,
     load_campaign,
 )
 from toolkit.campaign.summary import (
@@ -74,6 +75,7 @@ __all__ = [
     "campaign_from_dict",
     "builtin_campaigns",
     "expand",
+    "iter_runs",
     "run",
     "run_batch",
     "run_scenario_dict",

@@ -6,6 +6,7 @@ which worker ran it or in which batch, so sorted rows are identical for any numb
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import time
@@ -23,7 +24,7 @@ from toolkit.campaign.spec import (
     _scenario,
     _sets_sensing_seed,
     columns,
-    expand,
+    iter_runs,
     load_campaign,
 )
 
@@ -163,6 +164,8 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
         from toolkit.fleet import harness as fleet
 
         res = fleet.simulate(replace(setup, initial_pose=pose0))
+        if res.status.value == "aborted" and "KeyboardInterrupt" in res.reason:
+            raise KeyboardInterrupt  # the loop caught Ctrl-C to save a single run; a campaign must stop, not store it
         mt = res.metrics()
         K = len(res.v)
         err = np.hypot(res.x[:K] - res.x_ref, res.y[:K] - res.y_ref)
@@ -203,7 +206,7 @@ def _kernel_batch(spec: CampaignSpec, runs: list) -> dict:
     out = {}
     for prep, members in groups.values():
         sc, setup = prep["scenario"], prep["setup"]
-        if not _kernel.campaign_backend(spec.digest, setup, lambda: len(expand(spec))):
+        if not _kernel.campaign_backend(spec.digest, setup, lambda: spec.n_runs):
             continue
         from toolkit.fleet.batched import kernel_batch_reason, simulate_many
 
@@ -246,35 +249,62 @@ def run_batch(spec: CampaignSpec, runs: list) -> list[dict]:
         One row per run (the columns of :func:`columns`), values already formatted as strings.
     """
     rows = []
-    done = _kernel_batch(spec, runs)  # fleet runs that share a setup, advanced together on the compiled kernel
-    for r in runs:
-        row = {
-            "run": r.index,
-            "combination": r.combination,
-            "replicate": r.replicate,
-            "seed": r.seed,
-            "fleet_seed": r.fleet_seed,
-            "robots": "",
-        }
-        row.update({k: v for (k, _), v in zip(spec.vary, r.values)})
-        try:
-            m = done[r.index] if r.index in done else _run_one(spec, r)
-            row.update({k: m[k] for k in spec.metrics})
-            row["robots"] = m["robots"]
-            row["status"], row["error"] = "ok", ""
-        except Exception as exc:  # recorded, not fatal: a campaign must survive one bad run
-            row.update({k: "" for k in spec.metrics})
-            msg = " ".join(str(exc).split())[:300]
-            row["status"], row["error"] = "error", f"{type(exc).__name__}: {msg}"
-        rows.append({c: _cell(row[c]) for c in columns(spec)})
+    try:
+        done = _kernel_batch(spec, runs)  # fleet runs that share a setup, advanced together on the compiled kernel
+        for r in runs:
+            rows.append(_row(spec, r, done))
+    except KeyboardInterrupt:
+        raise Interrupted(rows) from None  # the finished rows of the batch go with it; the interrupted run does not
     return rows
 
 
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C inside :func:`run_batch`: ``rows`` are the runs of the batch that finished before it."""
+
+    def __init__(self, rows):
+        super().__init__()
+        self.rows = rows
+
+
+def _row(spec: CampaignSpec, r: Run, done: dict) -> dict:
+    """The runs.csv row of run ``r`` (from ``done`` when the batched kernel ran it)."""
+    row = {
+        "run": r.index,
+        "combination": r.combination,
+        "replicate": r.replicate,
+        "seed": r.seed,
+        "fleet_seed": r.fleet_seed,
+        "robots": "",
+    }
+    row.update({k: v for (k, _), v in zip(spec.vary, r.values)})
+    try:
+        m = done[r.index] if r.index in done else _run_one(spec, r)
+        row.update({k: m[k] for k in spec.metrics})
+        row["robots"] = m["robots"]
+        row["status"], row["error"] = "ok", ""
+    except Exception as exc:  # recorded, not fatal: a campaign must survive one bad run
+        row.update({k: "" for k in spec.metrics})
+        msg = " ".join(str(exc).split())[:300]
+        row["status"], row["error"] = "error", f"{type(exc).__name__}: {msg}"
+    return {c: _cell(row[c]) for c in columns(spec)}
+
+
 # ------------------------------------------------------------------ running
-def _batch_size(spec, seconds_per_run, remaining, workers):
+def _batch_size(spec, seconds_per_run, remaining, workers, in_process=False):
     per_task = max(1, int(spec.task_seconds / max(seconds_per_run, 1e-6)))
+    if in_process:  # rows reach runs.csv after each batch: about task_seconds of work is all a kill can lose
+        return per_task
     # At least two tasks per worker, so a slow task does not leave a worker idle at the end.
     return max(1, min(per_task, math.ceil(remaining / max(2 * workers, 1))))
+
+
+def _chunks(runs, size):
+    """Lists of ``size`` runs from an iterator of runs, made as they are asked for."""
+    while True:
+        chunk = list(itertools.islice(runs, size))
+        if not chunk:
+            return
+        yield chunk
 
 
 def run(spec: CampaignSpec, client=None, done=None, on_rows=None, progress=None) -> CampaignResult:
@@ -296,15 +326,22 @@ def run(spec: CampaignSpec, client=None, done=None, on_rows=None, progress=None)
     Returns
     -------
     CampaignResult
-        Status PARTIAL when interrupted (KeyboardInterrupt is re-raised after ``on_rows`` got
-        everything that finished; the caller decides what to keep).
+        Status PARTIAL when interrupted.
+
+    Raises
+    ------
+    KeyboardInterrupt
+        Ctrl-C, re-raised after ``on_rows`` got every run that finished (in process also those of the
+        interrupted batch); the run it interrupted is not among them, never stored as a result.
+
+    The runs are listed lazily (:func:`~toolkit.campaign.spec.iter_runs`) and at most a few tasks per
+    worker are submitted at a time, so the memory does not grow with the number of runs.
     """
     if not isinstance(spec, CampaignSpec):
         spec = load_campaign(str(spec))
-    runs = expand(spec)
     have = {int(r["run"]): r for r in (done or [])}
-    todo = [r for r in runs if r.index not in have]
-    total = len(runs)
+    todo = (r for r in iter_runs(spec) if r.index not in have)
+    total = spec.n_runs
     t0 = time.perf_counter()
     new = []
 
@@ -315,32 +352,45 @@ def run(spec: CampaignSpec, client=None, done=None, on_rows=None, progress=None)
         if progress is not None:
             progress(len(have) + len(new), total, time.perf_counter() - t0)
 
+    def local(runs):
+        try:
+            got(run_batch(spec, runs))
+        except Interrupted as exc:
+            got(exc.rows)
+            raise KeyboardInterrupt from None
+
     batch = 1
-    if todo:
+    pilot = list(itertools.islice(todo, 2))
+    if pilot:
         # A pilot run in this process: it sizes the batches (and compiles what the workers will load from the cache).
         tp = time.perf_counter()
-        got(run_batch(spec, todo[:1]))
+        local(pilot[:1])
         per_run = time.perf_counter() - tp
-        if len(todo) > 1:
+        if len(pilot) > 1:
             tp = time.perf_counter()
-            got(run_batch(spec, todo[1:2]))
+            local(pilot[1:])
             per_run = time.perf_counter() - tp  # the second run has warm caches: the steady cost
-        todo = todo[2:]
+        remaining = total - len(have) - len(pilot)
         workers = 1 if client is None else max(1, len(client.scheduler_info().get("workers", {})))
-        batch = _batch_size(spec, per_run, len(todo), workers)
-        chunks = [todo[i : i + batch] for i in range(0, len(todo), batch)]
+        batch = _batch_size(spec, per_run, remaining, workers, in_process=client is None)
+        chunks = _chunks(todo, batch)
         if client is None:
             for ch in chunks:
-                got(run_batch(spec, ch))
+                local(ch)
         else:
             from distributed import as_completed
 
-            futs = client.map(run_batch, [spec] * len(chunks), chunks, pure=False)
+            futs = as_completed()
+            for ch in itertools.islice(chunks, 4 * workers):  # a bounded window of tasks in flight
+                futs.add(client.submit(run_batch, spec, ch, pure=False))
             try:
-                for fut in as_completed(futs):
+                for fut in futs:
                     got(fut.result())
+                    nxt = next(chunks, None)
+                    if nxt is not None:
+                        futs.add(client.submit(run_batch, spec, nxt, pure=False))
             except BaseException:
-                client.cancel(futs)
+                client.cancel(list(futs.futures))
                 raise
     rows = sorted(list(have.values()) + new, key=lambda r: int(r["run"]))
     el = time.perf_counter() - t0

@@ -31,7 +31,9 @@ __all__ = [
     "campaign_from_dict",
     "builtin_campaigns",
     "expand",
+    "iter_runs",
     "columns",
+    "MAX_RUNS",
 ]
 
 
@@ -132,8 +134,13 @@ class CampaignSpec:
         return list(itertools.product(*(vals for _, vals in self.vary)))
 
     @property
+    def n_combinations(self) -> int:
+        """The number of combinations, without listing them."""
+        return math.prod(len(vals) for _, vals in self.vary)
+
+    @property
     def n_runs(self) -> int:
-        return len(self.combinations) * self.seeds
+        return self.n_combinations * self.seeds
 
     @cached_property
     def digest(self) -> str:
@@ -296,6 +303,9 @@ def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpe
     engine = data.get("engine", "auto")
     if engine not in ("auto", "fleet", "compiled"):
         raise _err(source, "engine", f"must be auto, fleet or compiled, got {fmt(engine)}")
+    for k in ("name", "description"):
+        if k in data and not isinstance(data[k], str):
+            raise _err(source, k, f"must be a string, got {fmt(data[k])}")
     spec = CampaignSpec(
         name=str(data.get("name", FsPath(source).stem)),
         description=str(data.get("description", "")).strip(),
@@ -312,6 +322,7 @@ def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpe
         settle_tolerance=_pos(source, data.get("settle_tolerance", 0.005), "settle_tolerance"),
         random_fleet=fleets,
     )
+    _check_size(spec)
     # Every combination through the schema, before anything runs (with random fleets: on fleet 0; the
     # generator's fleets are valid scenarios by construction, and one that is not becomes an error row).
     robots = None
@@ -330,6 +341,30 @@ def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpe
     if spec.engine == "compiled" and robots != 1:
         raise _err(source, "engine", f"compiled runs single-robot scenarios only, got {robots} robots")
     return spec
+
+
+#: Most runs a campaign may hold (runs.csv of about 1 GB) and most combinations (each is validated first).
+MAX_RUNS = 10**7
+MAX_COMBINATIONS = 10**5
+
+
+def _check_size(spec: CampaignSpec):
+    """Refuse an absurd campaign from its counts alone, before a combination is listed or validated."""
+    n_c, n = spec.n_combinations, spec.n_runs
+    if n_c > MAX_COMBINATIONS:
+        raise _err(
+            spec.source,
+            "vary",
+            f"{n_c:.3g} combinations, more than the limit of {MAX_COMBINATIONS:.0e} (each is validated before a run)",
+        )
+    if n > MAX_RUNS:
+        days = n * 0.01 / 86400  # at 100 runs/s, about the fastest a 2-core machine runs a small scenario
+        raise _err(
+            spec.source,
+            "seeds" if spec.random_fleet is None else "random_fleet.count",
+            f"{n_c} combinations x {spec.seeds} seeds = {n:.3g} runs, more than the limit of {MAX_RUNS:.0e} "
+            f"(a runs.csv of about {n * 100 / 2**30:.3g} GiB and {days:.3g} days at 100 runs/s)",
+        )
 
 
 def _ideal(sc) -> bool:
@@ -464,16 +499,22 @@ def _replicate_seed(campaign_seed: int, replicate: int) -> int:
     return int(np.random.SeedSequence([campaign_seed, replicate]).generate_state(1, dtype=np.uint32)[0])
 
 
-def expand(spec: CampaignSpec) -> list[Run]:
-    """Every run of the campaign, in row order (combination-major)."""
-    seeds = [_replicate_seed(spec.seed, k) for k in range(spec.seeds)]
+def iter_runs(spec: CampaignSpec):
+    """Every run of the campaign, in row order (combination-major), one at a time: nothing is listed ahead."""
     rf = spec.random_fleet
-    fleets = [None if rf is None else rf.fleet_seed(spec.seed, k) for k in range(spec.seeds)]
-    return [
-        Run(c * spec.seeds + k, c, k, values, seeds[k], fleets[k])
-        for c, values in enumerate(spec.combinations)
-        for k in range(spec.seeds)
-    ]
+
+    def derive(k):
+        return _replicate_seed(spec.seed, k), None if rf is None else rf.fleet_seed(spec.seed, k)
+
+    memo = [derive(k) for k in range(spec.seeds)] if spec.seeds <= 10**5 else None  # shared by every combination
+    for c, values in enumerate(itertools.product(*(vals for _, vals in spec.vary))):
+        for k in range(spec.seeds):
+            yield Run(c * spec.seeds + k, c, k, values, *(memo[k] if memo is not None else derive(k)))
+
+
+def expand(spec: CampaignSpec) -> list[Run]:
+    """Every run of the campaign as a list (:func:`iter_runs` streams them)."""
+    return list(iter_runs(spec))
 
 
 def columns(spec: CampaignSpec) -> list[str]:

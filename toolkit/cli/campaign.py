@@ -2,15 +2,16 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import sys
 from pathlib import Path as FsPath
 
 import numpy as np
 
-from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, output_dir
+from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, dumps, output_dir
 from toolkit.cli.progress import Phase, phase
-from toolkit.cli.staging import Staging
+from toolkit.cli.staging import Staging, _commit_uninterrupted
 from toolkit.errors import ParameterError
 
 __all__ = ["cmd_campaign", "run_builtin_studies", "OWNED"]
@@ -69,7 +70,7 @@ def run_builtin_studies(out_dir, client=None, stage=None):
     Returns the (uncommitted) staging area, for ``cftc reproduce`` to commit with its other files.
     """
     import toolkit.campaign as campaign
-    from toolkit.cli.staging import Staging as _Staging
+    from toolkit.cli.staging import _commit_uninterrupted as _Staging
 
     stage = stage if stage is not None else _Staging()
     base = FsPath(out_dir) / "campaigns"
@@ -142,23 +143,21 @@ def cmd_campaign(args) -> int:
     done = [] if overwrite else _finished_runs(spec, out_dir, args.resume)
     client, close = _campaign_client(args)  # before writing anything: an unreachable scheduler is bad input
     target.clear()  # --overwrite: the earlier campaign's files go, the user's other files stay
-    out_dir.mkdir(parents=True, exist_ok=True)
-    meta.write_text(
-        json.dumps(
-            {"name": spec.name, "source": spec.source, "digest": spec.digest, "runs": spec.n_runs},
-            indent=2,
-            sort_keys=True,
-        )
-        + "\n"
-    )
+    # campaign.json first and atomically (runs.csv never exists without it); "status": "running" marks a
+    # runs.csv that is still partial, until the final commit writes "complete" (or Ctrl-C "interrupted").
+    _commit_uninterrupted(_meta_stage(meta, spec, "running"))
     fh = open(runs_csv, "a", encoding="utf-8")
     if fh.tell() == 0:
-        fh.write(campaign.format_rows(spec, [], header=True))
+        with _deferred_sigint():
+            fh.write(campaign.format_rows(spec, [], header=True))
+            fh.flush()  # at once: a campaign killed before its first batch leaves the header, not 0 bytes
+            os.fsync(fh.fileno())
 
     def append(rows):  # streamed as they arrive: a killed campaign keeps every finished batch
-        fh.write(campaign.format_rows(spec, rows, header=False))
-        fh.flush()
-        os.fsync(fh.fileno())
+        with _deferred_sigint():  # a Ctrl-C never cuts a row in half
+            fh.write(campaign.format_rows(spec, rows, header=False))
+            fh.flush()
+            os.fsync(fh.fileno())
 
     where = (
         "in-process"
@@ -180,6 +179,7 @@ def cmd_campaign(args) -> int:
         fh.close()
         close()
         kept = len(campaign.parse_rows(spec, runs_csv.read_text()))
+        _commit_uninterrupted(_meta_stage(meta, spec, "interrupted", kept))
         print(
             f"cftc: interrupted: {kept} of {spec.n_runs} runs kept in {runs_csv}; "
             f"`cftc campaign {args.file} -o {args.output} --resume` runs the rest",
@@ -201,7 +201,10 @@ def cmd_campaign(args) -> int:
     close()
     with phase(f"campaign {spec.name}: summary and figures"):
         stage = _stage_campaign(out_dir, spec, res)
-        stage.commit()
+        _meta_stage(
+            meta, spec, "complete" if res.status is campaign.CampaignStatus.COMPLETE else "partial", stage=stage
+        )
+        _commit_uninterrupted(stage)
     st = res.stats
     _out(
         f"{spec.name}: {res.status.value}; {st['ran']} runs in {st['seconds']:.2f} s "
@@ -209,6 +212,35 @@ def cmd_campaign(args) -> int:
     )
     _out("wrote " + ", ".join(str(p) for p in stage.files))
     return EXIT_OK if res.status is campaign.CampaignStatus.COMPLETE else EXIT_CHECK
+
+
+def _meta_stage(meta, spec, status, kept=None, stage=None):
+    """Stage campaign.json: the campaign's identity and whether runs.csv is complete (``status``)."""
+    doc = {"name": spec.name, "source": spec.source, "digest": spec.digest, "runs": spec.n_runs, "status": status}
+    if kept is not None:
+        doc["kept"] = kept
+    stage = stage if stage is not None else Staging()
+    stage.add(meta, dumps(doc, indent=2, sort_keys=True) + "\n")
+    return stage
+
+
+@contextlib.contextmanager
+def _deferred_sigint():
+    """Ctrl-C waits until the block is done (then raises): a row is written whole or not at all."""
+    import signal
+
+    caught = []
+    try:
+        old = signal.signal(signal.SIGINT, lambda *a: caught.append(a))
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
+    if caught:
+        raise KeyboardInterrupt
 
 
 def _finished_runs(spec, out_dir, resume):
@@ -223,12 +255,17 @@ def _finished_runs(spec, out_dir, resume):
             raise FileFormatError(
                 f"-o: {str(out_dir)!r} already holds runs.csv (--resume continues it, --overwrite replaces it)"
             )
-        old = json.loads(meta.read_text()).get("digest") if meta.is_file() else None
+        try:
+            old = json.loads(meta.read_text()).get("digest") if meta.is_file() else None
+        except (ValueError, AttributeError, OSError):
+            old = None  # unreadable: treated as another campaign's
         if old != spec.digest:
             raise FileFormatError(
                 f"--resume: {runs_csv} is from another campaign (digest {old}, this file {spec.digest})"
             )
-        text = runs_csv.read_text()
+        from toolkit.yamlio import read_bytes
+
+        text = read_bytes(runs_csv, "runs.csv", limit=2**36).decode("utf-8", errors="replace")  # no FIFO, no device
         done = campaign.parse_rows(spec, text)
         keep = text[: text.rfind("\n") + 1] if not text.endswith("\n") else text
         if keep != text:
