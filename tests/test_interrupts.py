@@ -29,7 +29,11 @@ CAMPAIGN = {
         "duration": 12,
         "robots": [
             {"name": "a", "path": {"start": [0, 0, 0], "segments": [{"line": 0.6}]}, "profile": {"constant": 0.05}},
-            {"name": "b", "path": {"start": [0.3, -0.3, 90], "segments": [{"line": 0.6}]}, "profile": {"constant": 0.05}},
+            {
+                "name": "b",
+                "path": {"start": [0.3, -0.3, 90], "segments": [{"line": 0.6}]},
+                "profile": {"constant": 0.05},
+            },
         ],
     },
     "vary": {"coordination.gamma": [0.05, 0.1, 0.2]},

@@ -352,6 +352,14 @@ def read_text(file, what: str = "file") -> str:
     return text.removeprefix("\ufeff")  # a UTF-8 byte-order mark is not part of the content
 
 
+def exists(p) -> bool:
+    """Whether a name exists (a dangling symbolic link too); a name the OS refuses counts, for the reader to report."""
+    try:
+        return p.exists() or p.is_symlink()
+    except OSError:  # a name the OS refuses (too long): let the reader report it
+        return True
+
+
 def load_file(file, what: str = "YAML file"):
     """Read and parse a YAML file (see :func:`read_text` and :func:`loads`)."""
     return loads(read_text(file, what), source=str(file))

@@ -222,6 +222,7 @@ def _pos(source, value, fieldpath, nonneg=False):
     if (
         isinstance(value, bool)
         or not isinstance(value, (int, float))
+        or not abs(value) < 1e300  # before isfinite: a 400-digit int does not convert
         or not math.isfinite(value)
         or not (value >= 0 if nonneg else value > 0)
     ):

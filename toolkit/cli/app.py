@@ -10,6 +10,7 @@ only :mod:`toolkit.cli` imports this module.
 from __future__ import annotations
 
 import argparse
+import errno
 import os
 import sys
 from pathlib import Path as FsPath
@@ -533,7 +534,7 @@ def main(argv=None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_OK
     except OSError as exc:
-        if not _stdout_broken():
+        if exc.errno not in (errno.ENOSPC, errno.EIO, errno.EBADF, errno.EDQUOT) or not _stdout_broken():
             if debug:
                 raise
             return _internal(exc)
@@ -567,9 +568,8 @@ def _internal(exc) -> int:
 def _stdout_broken() -> bool:
     """Whether standard output is what failed (a full disk behind ``>``, a closed descriptor)."""
     try:
-        sys.stdout.flush()
-        os.fstat(sys.stdout.fileno())
-    except (OSError, ValueError, AttributeError):
+        sys.stdout.flush()  # what failed to reach it is still buffered: the flush fails again
+    except (OSError, ValueError):
         return True
     return False
 

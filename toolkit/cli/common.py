@@ -89,6 +89,10 @@ def check_out_dir(path, flag="--out"):
     return p
 
 
+#: Marks the temporary files of :mod:`toolkit.cli.staging` (``.NAME.cftc.XXXXXXXX``), which ``--overwrite`` removes.
+TEMP_MARK = ".cftc."
+
+
 class OutputDir:
     """An output directory that passed :func:`output_dir`; :meth:`clear` removes what the command wrote there."""
 
@@ -101,8 +105,6 @@ class OutputDir:
         ``.NAME.cftc.*`` files that a killed process left behind)."""
         if not self.path.is_dir():
             return []
-        from toolkit.cli.staging import TEMP_MARK
-
         pats = [*self.owned, *(f".{pat}{TEMP_MARK}*" for pat in self.owned)]
         return sorted({f for pat in pats for f in self.path.glob(pat) if f.is_file() or f.is_symlink()})
 
@@ -118,7 +120,11 @@ class OutputDir:
         import os
 
         created = not self.path.exists()
-        self.path.mkdir(parents=True, exist_ok=True)
+        try:
+            self.path.mkdir(parents=True, exist_ok=True)
+        except OSError:  # cannot be created (read-only, /proc): the write at the end says so with its file name
+            self._created, self._fd = False, None
+            return self
         self._created = created
         fd = os.open(self.path, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0) | getattr(os, "O_CLOEXEC", 0))
         try:

@@ -13,7 +13,7 @@ import stat
 import tempfile
 from pathlib import Path as FsPath
 
-from toolkit.cli.common import PROGRESS
+from toolkit.cli.common import PROGRESS, TEMP_MARK
 from toolkit.errors import FileFormatError
 
 __all__ = ["Staging", "TEMP_MARK"]
@@ -80,7 +80,7 @@ class Staging:
             for tmp, path in done:
                 os.replace(tmp, path)
             PROGRESS["written"] += len(self.files)
-        except OSError as exc:
+        except (OSError, FileFormatError) as exc:
             for tmp in temps:
                 if os.path.exists(tmp):
                     os.unlink(tmp)
@@ -89,11 +89,9 @@ class Staging:
                     d.rmdir()
                 except OSError:
                     pass
+            if isinstance(exc, FileFormatError):
+                raise
             raise FileFormatError(f"{path or exc.filename or 'output'}: cannot write ({exc.strerror})") from None
-
-
-#: Marks this module's temporary files (``.NAME.cftc.XXXXXXXX``), which ``--overwrite`` may remove.
-TEMP_MARK = ".cftc."
 
 
 def _kind(path):

@@ -170,6 +170,6 @@ def backend(name: str) -> Ops:
     try:
         return table[name]
     except KeyError:
-        from toolkit.errors import ParameterError
+        from toolkit.errors import ParameterError, fmt
 
-        raise ParameterError(f"backend: must be one of numpy, sympy, casadi, got {name!r}") from None
+        raise ParameterError(f"backend: must be one of numpy, sympy, casadi, got {fmt(name)}") from None

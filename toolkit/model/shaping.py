@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from toolkit._validate import positive
-from toolkit.errors import ParameterError
+from toolkit.errors import ParameterError, fmt
 from toolkit.model.ops import NUMPY, Ops
 
 __all__ = [
@@ -78,7 +78,7 @@ def saturation_family(name: str, field: str = "saturation") -> Saturation:
     try:
         return _FAMILIES[name]
     except (KeyError, TypeError):
-        raise ParameterError(f"{field}: must be one of {', '.join(sorted(_FAMILIES))}, got {name!r}") from None
+        raise ParameterError(f"{field}: must be one of {', '.join(sorted(_FAMILIES))}, got {fmt(name)}") from None
 
 
 def penalty(x, gamma, ops: Ops = NUMPY):

@@ -174,7 +174,7 @@ class Path:
             return self.table.kappa0[i] + self.table.kappa1[i] * (s - self.table.s0[i])
         if side == "max":
             return np.maximum(np.abs(self.curvature(s, "left")), np.abs(self.curvature(s, "right")))
-        raise PathError(f"side: must be 'left', 'right' or 'max', got {side!r}")
+        raise PathError(f"side: must be 'left', 'right' or 'max', got {fmt(side)}")
 
     def dcurvature(self, s, side: str = "right"):
         """``dkappa/ds`` [1/m^2] (0 on lines and arcs); at a knot ``side`` picks the segment."""
@@ -361,7 +361,11 @@ def smooth_junctions(path: Path, length: float) -> Path:
     PathError
         ``length`` not positive, or a segment too short to give up its share.
     """
-    if isinstance(length, bool) or not isinstance(length, (int, float)) or not (math.isfinite(length) and length > 0):
+    if (
+        isinstance(length, bool)
+        or not isinstance(length, (int, float))
+        or not (abs(length) < 1e300 and math.isfinite(length) and length > 0)
+    ):
         raise PathError(f"smooth: clothoid length must be > 0, got {fmt(length)}")
     segs = list(path.segments)
     m = len(segs)
@@ -436,6 +440,6 @@ def _check_scale(start, lengths, kappa0, kappa1, spin):
 def _finite_number(field, v):
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise PathError(f"{field}: must be a number, got {fmt(v)}")
-    if not math.isfinite(v):
+    if isinstance(v, int) and abs(v) > 10**300 or not math.isfinite(v):  # float(10**400) would raise
         raise PathError(f"{field}: must be finite, got {fmt(v)}")
     return float(v)

@@ -184,14 +184,14 @@ class _Affine:
 
 
 def _positive(field, v):
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not (abs(v) < 1e300 and math.isfinite(v) and v > 0):
         raise PathError(f"{field}: must be > 0, got {fmt(v)}")
 
 
 def _finite(field, v):
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise PathError(f"{field}: must be a number, got {fmt(v)}")
-    if not math.isfinite(v):
+    if isinstance(v, int) and abs(v) > 10**300 or not math.isfinite(v):  # float(10**400) would raise
         raise PathError(f"{field}: must be finite, got {fmt(v)}")
     return float(v)
 

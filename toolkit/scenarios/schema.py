@@ -204,6 +204,7 @@ def builtin_names() -> list[str]:
 
 def load_scenario(ref: str) -> Scenario:
     """Load a scenario from a file or by built-in name (``paper-exp1``)."""
+    from toolkit.yamlio import exists as _exists
     from toolkit.yamlio import loads, read_text
 
     p = FsPath(ref)
@@ -218,13 +219,6 @@ def load_scenario(ref: str) -> Scenario:
         text, source, base = f.read_text(), f"builtin:{ref}", None
     data = loads(text, source=source)
     return scenario_from_dict(data, source=source, base=base)
-
-
-def _exists(p) -> bool:
-    try:
-        return p.exists() or p.is_symlink()
-    except OSError:  # a name the OS refuses (too long): let the reader report it
-        return True
 
 
 class _Ctx:
@@ -297,8 +291,7 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     robots_in = data["robots"]
     if not isinstance(robots_in, list) or not robots_in:
         raise c.err("robots", f"must be a non-empty list, got {fmt(robots_in)}")
-    # Before a profile is planned (100 000 robots take minutes to plan and a run of them far more memory).
-    n = len(robots_in)
+    n = len(robots_in)  # the budget before a profile is planned (100 000 robots: minutes, and far more memory)
     check_budget(estimate_scenario(n, duration, T, f"a run of {n} robots"), f"{source}: robots x duration/sample_time")
     sensing = _sensing(c, "sensing", data.get("sensing", {}), fleet=True)
     actuation = _actuation(c, "actuation", data.get("actuation", {}), axle, wheel_radius)
@@ -309,7 +302,8 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
         raise c.err("robots", f"robot names must be unique, got {fmt(dup[0])} twice")
     pri = co.get("priorities", "rules")
     if pri != "rules":
-        if not isinstance(pri, list) or sorted(str(p) for p in pri) != sorted(names):
+        scalar = isinstance(pri, list) and all(isinstance(p, str | int) and not isinstance(p, bool) for p in pri)
+        if not scalar or sorted(str(p) for p in pri) != sorted(names):  # scalars first: str() of any is short
             raise c.err(
                 "coordination.priorities",
                 f"must be 'rules' or a list of every robot name once, highest first; got {fmt(pri)}",
@@ -319,12 +313,16 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     if tie is not None:
         if (
             not isinstance(tie, list)
+            or not all(isinstance(p, str | int) and not isinstance(p, bool) for p in tie)  # str() of a scalar only
             or len({str(p) for p in tie}) != len(tie)
             or not {str(p) for p in tie} <= set(names)
         ):
             raise c.err("coordination.tie_break", f"must be a list of distinct robot names, got {fmt(tie)}")
         tie = tuple(str(p) for p in tie)
     name = data.get("name", FsPath(source).stem)
+    for key, val in (("name", name), ("description", data.get("description", ""))):
+        if not isinstance(val, str):  # str() of a string only
+            raise c.err(key, f"must be a string, got {fmt(val)}")
     return Scenario(
         name=str(name),
         description=str(data.get("description", "")),
@@ -518,7 +516,7 @@ def _robot_stages(c, fp, item, axle, wheel_radius):
 def _robot(c, fp, item, ctrl, base, axle=None, wheel_radius=None) -> RobotSpec:
     item = c.mapping(item, fp, _ROBOT, required=("name",))
     name = item["name"]
-    if not isinstance(name, (str, int)) or isinstance(name, bool):
+    if not isinstance(name, (str, int)) or isinstance(name, bool) or (isinstance(name, int) and abs(name) > 10**18):
         raise c.err(f"{fp}.name", f"must be a string, got {fmt(name)}")
     name = str(name)
     if "trajectory" in item:

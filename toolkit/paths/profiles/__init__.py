@@ -120,7 +120,7 @@ def _plan_moving(path, limits, solver, grid, smooth, speeds):
         solver = "casadi" if needs_nlp else "sweep"
     if speeds is not None:
         if solver != "sweep" or needs_nlp:
-            raise ParameterError(f"solver: per-segment speeds need the sweep, got {solver!r}")
+            raise ParameterError(f"solver: per-segment speeds need the sweep, got {fmt(solver)}")
         seg = path.segment_index(g.s)
         sp = np.asarray(speeds, dtype=float)
         cap = sp[seg]
@@ -137,7 +137,7 @@ def _plan_moving(path, limits, solver, grid, smooth, speeds):
         return prof
     if solver == "casadi":
         return solve_nlp(g, limits, smooth=smooth)
-    raise ParameterError(f"solver: must be 'auto', 'sweep' or 'casadi', got {solver!r}")
+    raise ParameterError(f"solver: must be 'auto', 'sweep' or 'casadi', got {fmt(solver)}")
 
 
 def _join(pieces, limits, solver, status):
