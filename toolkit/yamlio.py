@@ -258,6 +258,11 @@ def loads(text: str, source: str = "<string>"):
         where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark is not None else ""
         why = f": {problem}" if problem else ""
         raise FileFormatError(f"{source}: not valid YAML{where}{why}") from None
+    except (IndexError, TypeError, KeyError, AttributeError, OverflowError) as exc:  # PyYAML's constructors on
+        # values their tag cannot hold (`!!float ''` raises IndexError, `!!timestamp x` others): not YAML we read
+        raise FileFormatError(
+            f"{source}: not valid YAML (a tagged value that cannot be built: {type(exc).__name__})"
+        ) from None
     except RecursionError:  # pathological nesting ([[[[...]]]]) exhausts the constructor's stack
         raise FileFormatError(f"{source}: not valid YAML (nested too deeply)") from None
 
