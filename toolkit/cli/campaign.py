@@ -70,9 +70,8 @@ def run_builtin_studies(out_dir, client=None, stage=None):
     Returns the (uncommitted) staging area, for ``cftc reproduce`` to commit with its other files.
     """
     import toolkit.campaign as campaign
-    from toolkit.cli.staging import _commit_uninterrupted as _Staging
 
-    stage = stage if stage is not None else _Staging()
+    stage = stage if stage is not None else Staging()
     base = FsPath(out_dir) / "campaigns"
     for name in campaign.builtin_campaigns():
         spec = campaign.load_campaign(name)
