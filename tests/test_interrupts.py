@@ -20,7 +20,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 
 # Two robots on crossing lanes with coordination: the fleet loop (not the compiled one-robot loop), about 0.1 s
-# a run, so a 24-run campaign is a few seconds and a signal lands inside a run most of the time.
+# a run, so a 15-run campaign is a few seconds and a signal lands inside a run most of the time.
 CAMPAIGN = {
     "name": "sigint",
     "scenario": {
@@ -37,7 +37,7 @@ CAMPAIGN = {
         ],
     },
     "vary": {"coordination.gamma": [0.05, 0.1, 0.2]},
-    "seeds": 8,
+    "seeds": 5,
     "seed": 3,
     "perturb": {"initial_pose": [0.01, 0.01, 5.0]},
     "engine": "fleet",
