@@ -145,9 +145,9 @@ def cmd_campaign(args) -> int:
     # campaign.json first and atomically (runs.csv never exists without it); "status": "running" marks a
     # runs.csv that is still partial, until the final commit writes "complete" (or Ctrl-C "interrupted").
     _commit_uninterrupted(_meta_stage(meta, spec, "running"))
-    fh = open(runs_csv, "a", encoding="utf-8")
-    if fh.tell() == 0:
-        with _deferred_sigint():
+    with _deferred_sigint():  # created with its header, or not at all
+        fh = open(runs_csv, "a", encoding="utf-8")
+        if fh.tell() == 0:
             fh.write(campaign.format_rows(spec, [], header=True))
             fh.flush()  # at once: a campaign killed before its first batch leaves the header, not 0 bytes
             os.fsync(fh.fileno())
