@@ -500,12 +500,12 @@ def main(argv=None) -> int:
 
     progress.configure(quiet=quiet, verbose=verbose)
     PROGRESS.update(phase=None, written=0)
-    parser = build_parser()
-    if not argv:
-        parser.print_usage(sys.stderr)
-        print("cftc: error: a command is required (cftc --help lists them)", file=sys.stderr, flush=True)
-        return EXIT_INPUT
     try:
+        parser = build_parser()
+        if not argv:
+            parser.print_usage(sys.stderr)
+            print("cftc: error: a command is required (cftc --help lists them)", file=sys.stderr, flush=True)
+            return EXIT_INPUT
         args = parser.parse_args(argv)
         args.debug = debug
         if not getattr(args, "command", None):
