@@ -31,7 +31,9 @@ __all__ = [
     "campaign_from_dict",
     "builtin_campaigns",
     "expand",
+    "iter_runs",
     "columns",
+    "MAX_RUNS",
 ]
 
 
@@ -132,8 +134,13 @@ class CampaignSpec:
         return list(itertools.product(*(vals for _, vals in self.vary)))
 
     @property
+    def n_combinations(self) -> int:
+        """The number of combinations, without listing them."""
+        return math.prod(len(vals) for _, vals in self.vary)
+
+    @property
     def n_runs(self) -> int:
-        return len(self.combinations) * self.seeds
+        return self.n_combinations * self.seeds
 
     @cached_property
     def digest(self) -> str:
@@ -184,26 +191,21 @@ def builtin_campaigns() -> list[str]:
 
 def load_campaign(ref: str) -> CampaignSpec:
     """Load a campaign from a file or by built-in name (``sample-time``, ``gamma-noise``, ``gains``)."""
-    import yaml
+    from toolkit.yamlio import loads, read_text
 
     p = FsPath(ref)
     if p.suffix in (".yaml", ".yml") or p.exists():
-        if not p.is_file():
-            raise FileFormatError(f"{ref}: no such campaign file (built-ins: {', '.join(builtin_campaigns())})")
-        text, source, base = p.read_text(), str(p), p.parent
+        if not p.exists():
+            raise FileFormatError(f"{fmt(ref)}: no such campaign file (built-ins: {', '.join(builtin_campaigns())})")
+        text, source, base = read_text(p, "campaign file"), str(p), p.parent
     else:
         f = resources.files("toolkit.scenarios") / "campaigns" / f"{ref}.yaml"
         if not f.is_file():
             raise FileFormatError(
-                f"{ref}: no such campaign file or built-in (built-ins: {', '.join(builtin_campaigns())})"
+                f"{fmt(ref)}: no such campaign file or built-in (built-ins: {', '.join(builtin_campaigns())})"
             )
         text, source, base = f.read_text(), f"builtin-campaign:{ref}", None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        raise FileFormatError(f"{source}: not valid YAML" + (f" (line {mark.line + 1})" if mark else "")) from None
-    return campaign_from_dict(data, source=source, base=base)
+    return campaign_from_dict(loads(text, source=source), source=source, base=base)
 
 
 def _err(source, fieldpath, msg):
@@ -220,6 +222,7 @@ def _pos(source, value, fieldpath, nonneg=False):
     if (
         isinstance(value, bool)
         or not isinstance(value, (int, float))
+        or not abs(value) < 1e300  # before isfinite: a 400-digit int does not convert
         or not math.isfinite(value)
         or not (value >= 0 if nonneg else value > 0)
     ):
@@ -301,6 +304,9 @@ def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpe
     engine = data.get("engine", "auto")
     if engine not in ("auto", "fleet", "compiled"):
         raise _err(source, "engine", f"must be auto, fleet or compiled, got {fmt(engine)}")
+    for k in ("name", "description"):
+        if k in data and not isinstance(data[k], str):
+            raise _err(source, k, f"must be a string, got {fmt(data[k])}")
     spec = CampaignSpec(
         name=str(data.get("name", FsPath(source).stem)),
         description=str(data.get("description", "")).strip(),
@@ -317,6 +323,7 @@ def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpe
         settle_tolerance=_pos(source, data.get("settle_tolerance", 0.005), "settle_tolerance"),
         random_fleet=fleets,
     )
+    _check_size(spec)
     # Every combination through the schema, before anything runs (with random fleets: on fleet 0; the
     # generator's fleets are valid scenarios by construction, and one that is not becomes an error row).
     robots = None
@@ -335,6 +342,30 @@ def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpe
     if spec.engine == "compiled" and robots != 1:
         raise _err(source, "engine", f"compiled runs single-robot scenarios only, got {robots} robots")
     return spec
+
+
+#: Most runs a campaign may hold (runs.csv of about 1 GB) and most combinations (each is validated first).
+MAX_RUNS = 10**7
+MAX_COMBINATIONS = 10**5
+
+
+def _check_size(spec: CampaignSpec):
+    """Refuse an absurd campaign from its counts alone, before a combination is listed or validated."""
+    n_c, n = spec.n_combinations, spec.n_runs
+    if n_c > MAX_COMBINATIONS:
+        raise _err(
+            spec.source,
+            "vary",
+            f"{n_c:.3g} combinations, more than the limit of {MAX_COMBINATIONS:.0e} (each is validated before a run)",
+        )
+    if n > MAX_RUNS:
+        days = n * 0.01 / 86400  # at 100 runs/s, about the fastest a 2-core machine runs a small scenario
+        raise _err(
+            spec.source,
+            "seeds" if spec.random_fleet is None else "random_fleet.count",
+            f"{n_c} combinations x {spec.seeds} seeds = {n:.3g} runs, more than the limit of {MAX_RUNS:.0e} "
+            f"(a runs.csv of about {n * 100 / 2**30:.3g} GiB and {days:.3g} days at 100 runs/s)",
+        )
 
 
 def _ideal(sc) -> bool:
@@ -368,24 +399,27 @@ def _random_fleets(source, rf) -> RandomFleets:
 
 
 def _raw_scenario(ref, source, base):
-    import yaml
-
     from toolkit.scenarios.schema import builtin_names
+    from toolkit.yamlio import loads, read_text
 
     p = FsPath(ref) if base is None or FsPath(ref).is_absolute() else FsPath(base) / ref
     if p.suffix in (".yaml", ".yml"):
-        if not p.is_file():
-            raise _err(source, "scenario", f"no such scenario file {str(p)!r}")
-        text, src, sbase = p.read_text(), str(p), str(p.parent)
+        if not p.exists():
+            raise _err(source, "scenario", f"no such scenario file {fmt(str(p))}")
+        try:
+            text = read_text(p, "scenario file")
+        except FileFormatError as exc:
+            raise _err(source, "scenario", str(exc)) from None
+        src, sbase = str(p), str(p.parent)
     else:
         f = resources.files("toolkit.scenarios") / "builtin" / f"{ref}.yaml"
         if not f.is_file():
-            raise _err(source, "scenario", f"no such built-in {ref!r} (built-ins: {', '.join(builtin_names())})")
+            raise _err(source, "scenario", f"no such built-in {fmt(ref)} (built-ins: {', '.join(builtin_names())})")
         text, src, sbase = f.read_text(), f"builtin:{ref}", None
     try:
-        return yaml.safe_load(text), src, sbase
-    except yaml.YAMLError:
-        raise _err(source, "scenario", f"{src} is not valid YAML") from None
+        return loads(text, source=src), src, sbase
+    except FileFormatError as exc:
+        raise _err(source, "scenario", str(exc)) from None
 
 
 def _set_key(raw: dict, key: str, value, source: str):
@@ -466,16 +500,22 @@ def _replicate_seed(campaign_seed: int, replicate: int) -> int:
     return int(np.random.SeedSequence([campaign_seed, replicate]).generate_state(1, dtype=np.uint32)[0])
 
 
-def expand(spec: CampaignSpec) -> list[Run]:
-    """Every run of the campaign, in row order (combination-major)."""
-    seeds = [_replicate_seed(spec.seed, k) for k in range(spec.seeds)]
+def iter_runs(spec: CampaignSpec):
+    """Every run of the campaign, in row order (combination-major), one at a time: nothing is listed ahead."""
     rf = spec.random_fleet
-    fleets = [None if rf is None else rf.fleet_seed(spec.seed, k) for k in range(spec.seeds)]
-    return [
-        Run(c * spec.seeds + k, c, k, values, seeds[k], fleets[k])
-        for c, values in enumerate(spec.combinations)
-        for k in range(spec.seeds)
-    ]
+
+    def derive(k):
+        return _replicate_seed(spec.seed, k), None if rf is None else rf.fleet_seed(spec.seed, k)
+
+    memo = [derive(k) for k in range(spec.seeds)] if spec.seeds <= 10**5 else None  # shared by every combination
+    for c, values in enumerate(itertools.product(*(vals for _, vals in spec.vary))):
+        for k in range(spec.seeds):
+            yield Run(c * spec.seeds + k, c, k, values, *(memo[k] if memo is not None else derive(k)))
+
+
+def expand(spec: CampaignSpec) -> list[Run]:
+    """Every run of the campaign as a list (:func:`iter_runs` streams them)."""
+    return list(iter_runs(spec))
 
 
 def columns(spec: CampaignSpec) -> list[str]:

@@ -43,6 +43,7 @@ keys of every kind), since a speed along the path means nothing there. The
 from __future__ import annotations
 
 import math
+from collections import Counter
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path as FsPath
@@ -57,6 +58,7 @@ from toolkit.paths.chain import Path, load_path
 from toolkit.paths.profiles import Profile, ProfileLimits, plan_profile
 from toolkit.paths.profiles.limits import ALPHA_MAX_DEFAULT, PROFILE_DEFAULTS
 from toolkit.paths.trajectory import load_trajectory_csv, trajectory_from_poses, trajectory_from_velocities
+from toolkit.scenarios.budget import MAX_MAGNITUDE, check_budget, estimate_scenario
 from toolkit.scenarios.keys import allowed
 
 __all__ = ["Scenario", "RobotSpec", "load_scenario", "builtin_names", "scenario_from_dict"]
@@ -209,6 +211,7 @@ def builtin_names() -> list[str]:
 
 def load_scenario(ref: str) -> Scenario:
     """Load a scenario from a file or by built-in name (``paper-exp1``)."""
+    from toolkit.yamlio import exists as _exists
     from toolkit.yamlio import loads, read_text
 
     p = FsPath(ref)
@@ -223,13 +226,6 @@ def load_scenario(ref: str) -> Scenario:
         text, source, base = f.read_text(), f"builtin:{ref}", None
     data = loads(text, source=source)
     return scenario_from_dict(data, source=source, base=base)
-
-
-def _exists(p) -> bool:
-    try:
-        return p.exists() or p.is_symlink()
-    except OSError:  # a name the OS refuses (too long): let the reader report it
-        return True
 
 
 class _Ctx:
@@ -257,9 +253,14 @@ class _Ctx:
     def number(self, value, fieldpath, positive=False, nonneg=False):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.err(fieldpath, f"must be a number, got {fmt(value)}")
-        x = float(value)
+        x = math.inf if isinstance(value, int) and abs(value) > 10**300 else float(value)  # float(10**400) raises
         if not math.isfinite(x):
             raise self.err(fieldpath, f"must be finite, got {fmt(value)}")
+        if abs(x) > MAX_MAGNITUDE:
+            raise self.err(
+                fieldpath,
+                f"must be within +-{MAX_MAGNITUDE:g} (beyond, the arithmetic of the run overflows), got {fmt(value)}",
+            )
         if positive and not x > 0:
             raise self.err(fieldpath, f"must be > 0, got {fmt(value)}")
         if nonneg and not x >= 0:
@@ -297,16 +298,19 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     robots_in = data["robots"]
     if not isinstance(robots_in, list) or not robots_in:
         raise c.err("robots", f"must be a non-empty list, got {fmt(robots_in)}")
+    n = len(robots_in)  # the budget before a profile is planned (100 000 robots: minutes, and far more memory)
+    check_budget(estimate_scenario(n, duration, T, f"a run of {n} robots"), f"{source}: robots x duration/sample_time")
     sensing = _sensing(c, "sensing", data.get("sensing", {}), fleet=True)
     actuation = _actuation(c, "actuation", data.get("actuation", {}), axle, wheel_radius)
     robots = [_robot(c, f"robots[{k}]", item, ctrl, base, axle, wheel_radius) for k, item in enumerate(robots_in)]
     names = [r.name for r in robots]
-    dup = sorted({n for n in names if names.count(n) > 1})
+    dup = sorted(n for n, k in Counter(names).items() if k > 1)
     if dup:
-        raise c.err("robots", f"robot names must be unique, got {dup[0]!r} twice")
+        raise c.err("robots", f"robot names must be unique, got {fmt(dup[0])} twice")
     pri = co.get("priorities", "rules")
     if pri != "rules":
-        if not isinstance(pri, list) or sorted(str(p) for p in pri) != sorted(names):
+        scalar = isinstance(pri, list) and all(isinstance(p, str | int) and not isinstance(p, bool) for p in pri)
+        if not scalar or sorted(str(p) for p in pri) != sorted(names):  # scalars first: str() of any is short
             raise c.err(
                 "coordination.priorities",
                 f"must be 'rules' or a list of every robot name once, highest first; got {fmt(pri)}",
@@ -316,12 +320,16 @@ def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
     if tie is not None:
         if (
             not isinstance(tie, list)
+            or not all(isinstance(p, str | int) and not isinstance(p, bool) for p in tie)  # str() of a scalar only
             or len({str(p) for p in tie}) != len(tie)
             or not {str(p) for p in tie} <= set(names)
         ):
             raise c.err("coordination.tie_break", f"must be a list of distinct robot names, got {fmt(tie)}")
         tie = tuple(str(p) for p in tie)
     name = data.get("name", FsPath(source).stem)
+    for key, val in (("name", name), ("description", data.get("description", ""))):
+        if not isinstance(val, str):  # str() of a string only
+            raise c.err(key, f"must be a string, got {fmt(val)}")
     return Scenario(
         law=str((data.get("controller") or {}).get("law", "kostic2009")),
         name=str(name),
@@ -521,7 +529,7 @@ def _robot_stages(c, fp, item, axle, wheel_radius):
 def _robot(c, fp, item, ctrl, base, axle=None, wheel_radius=None) -> RobotSpec:
     item = c.mapping(item, fp, _ROBOT, required=("name",))
     name = item["name"]
-    if not isinstance(name, (str, int)) or isinstance(name, bool):
+    if not isinstance(name, (str, int)) or isinstance(name, bool) or (isinstance(name, int) and abs(name) > 10**18):
         raise c.err(f"{fp}.name", f"must be a string, got {fmt(name)}")
     name = str(name)
     if "trajectory" in item:

@@ -16,6 +16,7 @@ from toolkit.fleet.stages.coordination import NeighbourList, RulePriorities, coo
 from toolkit.model.unicycle import tracking_error
 
 __all__ = [
+    "between_samples",
     "DryRun",
     "tube_radius",
     "tracking_tubes",
@@ -55,6 +56,27 @@ class DryRun:
     rates: np.ndarray
     decisions: tuple = ()
     wait_for: tuple = ()
+
+
+def between_samples(v_i, v_j, T: float):
+    """``(v_i + v_j) T`` [m]: how much closer two references can come within one sample than at its ends (x2).
+
+    On ``[t_k, t_k+1]`` the distance is at least ``(d_k + d_k+1 - (v_i + v_j) T) / 2``: each reference moves at
+    most its speed times T. The safety analysis and the robust certificate both use this one term.
+
+    Parameters
+    ----------
+    v_i, v_j : array_like
+        The two references' speeds over the sample [m/s].
+    T : float
+        The sample time [s].
+
+    Returns
+    -------
+    ndarray
+        ``(v_i + v_j) T`` [m], broadcast over the inputs.
+    """
+    return (np.asarray(v_i) + np.asarray(v_j)) * T
 
 
 def tube_radius(V0, k_y: float, k_xy: float):

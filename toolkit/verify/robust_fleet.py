@@ -3,7 +3,7 @@
 Planned mode fixes every reference before the run, so the robust tube of each robot is a function of its own
 reference only. The certificate: every pair keeps ``|p_ref,i - p_ref,j| >= D + rho_i(t) + rho_j(t)`` on every
 sample interval (the distance at both ends and the between-samples bound ``(d_k + d_k+1 - (v_i + v_j) T) / 2``
-of :func:`toolkit.verify.safety.between_samples`), with ``rho_i`` the robust tube at the interval's end.
+of :func:`toolkit.verify.dryrun.between_samples`), with ``rho_i`` the robust tube at the interval's end.
 
 The pairs are those whose paths come within reach with the *largest* robust tube of the horizon (the plan's zones
 are built with the nominal tubes; a pair outside the robust reach cannot meet). The plan itself is the nominal one:
@@ -146,8 +146,7 @@ def fleet_intervals(setup, dry) -> ReferenceIntervals:
 def _pair_data(setup, dry, rho_cap):
     """Pairs within reach at the tube ``rho_cap`` (n,), their distances (K + 1, m) and between-samples drop (K, m)."""
     from toolkit.fleet.planning.planned import zone_clearance
-    from toolkit.verify.dryrun import _candidate_pairs
-    from toolkit.verify.safety import between_samples
+    from toolkit.verify.dryrun import _candidate_pairs, between_samples
 
     refs, D, T = setup.references, float(setup.diameter), float(setup.sample_time)
     v_top = np.array([float(np.max(r.profile.v)) for r in refs.robots])

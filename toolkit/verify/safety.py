@@ -47,6 +47,7 @@ from toolkit.verify.dryrun import (
     DryRun,
     _candidate_pairs,
     _cycles,
+    between_samples,
     dry_run_feedback,
     dry_run_planned,
     plan_for,
@@ -366,14 +367,6 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
         suggested_duration=suggested,
         robust=robust,
     )
-
-
-def between_samples(v_i, v_j, T: float):
-    """``(v_i + v_j) T`` [m]: how much closer two references can come within one sample than at its ends (x2).
-
-    On ``[t_k, t_k+1]`` the distance is at least ``(d_k + d_k+1 - (v_i + v_j) T) / 2``.
-    """
-    return (np.asarray(v_i) + np.asarray(v_j)) * T
 
 
 def _fault_windows(setup, T: float) -> dict:
