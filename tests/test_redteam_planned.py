@@ -22,6 +22,17 @@ from toolkit.cli.app import main
 DATA = Path(__file__).parent / "data" / "redteam_planned"
 EXPECTED = yaml.safe_load((DATA / "expected.yaml").read_text())["scenarios"]
 ORDER = {"certified": 2, "holds": 1, "fails": 0}
+# The corpus was written when ``certified`` meant the continuous-time certificate of (20) and ``holds`` meant "no
+# hazard predicted". The check now says ``unproven`` for the latter and reserves ``certified`` for the robust
+# certificate of the sampled-data loop, and reports the continuous-time one as ``continuous_time_certified``: the
+# corpus's words are read in their original meaning.
+
+
+def _corpus_word(doc) -> str:
+    v = doc["safety"]
+    if v == "unproven":
+        return "certified" if doc.get("continuous_time_certified") else "holds"
+    return v
 # The quick subset: one case of every clause of the contract, each a few seconds.
 QUICK = {  # one case per clause of the contract in the quick subset; the rest run in the full suite
     "01_headon_one_lane_blocked.yaml",
@@ -48,7 +59,7 @@ def check_case(entry, tmp: Path) -> list:
     bad = []
     code, doc = _cli("check", f, "--json")
     exp = entry.get("check", {})
-    v = doc["safety"]
+    v = _corpus_word(doc)
     if "verdict" in exp and v != exp["verdict"]:
         bad.append(f"check verdict {v} (want {exp['verdict']})")
     if "verdict_in" in exp and v not in exp["verdict_in"]:
