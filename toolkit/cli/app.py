@@ -24,7 +24,6 @@ from toolkit.cli.common import (
     EXIT_OK,
     PROGRESS,
     OutputError,
-    _integer,
     _number,
     _one_line,
     _out,
@@ -32,7 +31,6 @@ from toolkit.cli.common import (
     dumps,
 )
 from toolkit.errors import ParameterError, ToolkitError
-from toolkit.paths.profiles.limits import PROFILE_DEFAULTS
 
 __all__ = ["build_parser", "main"]
 
@@ -136,108 +134,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.epilog = "Example: cftc report --out /tmp/reports"
     r.set_defaults(func=derive.cmd_report)
 
-    f = sub.add_parser(
-        "profile",
-        help="the fastest v_des(s) along a path within v_max, omega_max and (18c)",
-        description="Generate a velocity profile v_des(s) for a path YAML file. Caps: v <= v_max - m_x, "
-        "|kappa| v <= omega_max, (|kappa| + k_y) v <= omega_max - m_theta (Theorem 1's "
-        "headroom for the controller gain k_y), optional lateral/wheel limits; "
-        "|a| <= a_max; jerk with --solver casadi. Defaults (the API's and scenarios' too): "
-        + PROFILE_DEFAULTS.describe()
-        + ".",
-        epilog="Example: cftc profile path.yaml --v-max 0.1 --omega-max 2 --k-y 11 --a-max 0.5 "
-        "-o profile.json --plot profile.png",
-    )
-    f.epilog = (
-        "Example: cftc profile path.yaml --v-max 0.1 --omega-max 2 --a-max 0.5 -o profile.json --plot "
-        "profile.png --sample-time 0.04. Path format: `cftc schema path`. Leaving out --a-max (or another "
-        "optional limit) means that limit is absent: unlimited acceleration. Outputs: JSON (s, v, t, a, "
-        "active, limits; schema toolkit/schemas/profile.json for --json), CSV s,v,t,a_next,active, and with "
-        "--sample-time the reference t,x_ref,y_ref,theta_ref,v_ref,omega_ref at that rate."
-    )
-    f.add_argument(
-        "path",
-        help="path YAML file (start: [x, y, heading_deg], segments: [line: L | arc: {radius, angle} | "
-        "clothoid: {length, curvature: [k0, k1]} | turn: {angle}], optional smooth: L); angles in degrees; "
-        "a turn on the spot needs --m-theta > 0 (its rate omega_max - m_theta leaves k_theta headroom, (18c)); "
-        "format: `cftc schema path`",
-    )
-    f.add_argument("-o", "--output", help="profile JSON to write (required unless --json)")
-    f.add_argument("--csv", help="also write the grid as CSV: s [m], v [m/s], t [s], a_next [m/s^2], active")
-    f.add_argument("--plot", help="also write a figure of v_des(s) with its caps (.png, .svg or .pdf)")
-    f.add_argument("--json", action="store_true", help="print a JSON summary on stdout (toolkit/schemas/profile.json)")
-    num = _number
-    f.add_argument("--v-max", type=num("--v-max"), required=True, help="speed limit [m/s]")
-    f.add_argument("--omega-max", type=num("--omega-max"), required=True, help="turn-rate limit [rad/s]")
-    f.add_argument(
-        "--controller",
-        metavar="paper-32|FILE.py:NAME",
-        default="paper-32",
-        help="controller whose gain k_y sets the (18c) headroom (|kappa| + k_y) v <= omega_max - m_theta "
-        "(default: paper-32, controller (32), k_y = 11)",
-    )
-    f.add_argument(
-        "--k-y",
-        type=num("--k-y", nonneg=True),
-        default=None,
-        help="override the controller's k_y [rad/m]; --k-y 0 opts out of the (18c) headroom "
-        "(default: the --controller's k_y)",
-    )
-    f.add_argument(
-        "--m-x",
-        type=num("--m-x", nonneg=True),
-        default=None,
-        help=f"headroom left for k_x, (18b): v <= v_max - m_x [m/s] (default: {PROFILE_DEFAULTS.m_x_fraction:g} v_max, "
-        "so v_ref < v_max and k_x > 0; 0 reaches v_max, where k_x = 0)",
-    )
-    f.add_argument(
-        "--m-theta",
-        type=num("--m-theta", nonneg=True),
-        default=None,
-        help=f"headroom left for k_theta, (18c) [rad/s]; turns on the spot peak at omega_max - m_theta (default: "
-        f"{PROFILE_DEFAULTS.m_theta_fraction:g} omega_max)",
-    )
-    f.add_argument("--a-max", type=num("--a-max"), help="tangential acceleration limit [m/s^2] (default: unlimited)")
-    f.add_argument("--a-lat", type=num("--a-lat"), help="lateral acceleration limit [m/s^2] (default: none)")
-    f.add_argument("--axle", type=num("--axle"), help="axle width W [m] (with --v-wheel; default: none)")
-    f.add_argument("--v-wheel", type=num("--v-wheel"), help="wheel rim speed limit [m/s] (with --axle; default: none)")
-    f.add_argument(
-        "--alpha-max",
-        type=num("--alpha-max"),
-        default=PROFILE_DEFAULTS.alpha_max,
-        help="angular acceleration limit inside segments and on the ramps of turns on the spot [rad/s^2] "
-        f"(default: {PROFILE_DEFAULTS.alpha_max:g})",
-    )
-    f.add_argument("--jerk-max", type=num("--jerk-max"), help="jerk limit [m/s^3] (CasADi solver; default: none)")
-    f.add_argument("--v-start", type=num("--v-start", nonneg=True), default=0.0, help="start speed [m/s] (default 0)")
-    f.add_argument("--v-end", type=num("--v-end", nonneg=True), default=0.0, help="end speed [m/s] (default 0)")
-    f.add_argument(
-        "--v-min", type=num("--v-min", nonneg=True), default=0.0, help="smallest acceptable cap [m/s] (default 0)"
-    )
-    f.add_argument(
-        "--solver",
-        choices=("auto", "sweep", "casadi"),
-        default="auto",
-        help="exact sweep (default when no jerk) or the CasADi path-domain NLP",
-    )
-    f.add_argument(
-        "--grid",
-        type=_integer("--grid", 3, 10_000_000),
-        default=500,
-        help="number of grid points, 3 to 10^7 (a point on every knot is added)",
-    )
-    f.add_argument(
-        "--smooth", type=num("--smooth", nonneg=True), default=0.0, help="weight >= 0 of the smoothness term (CasADi)"
-    )
-    f.add_argument(
-        "--sample-time",
-        type=num("--sample-time", positive=True),
-        help="also write the time-parameterised reference at this rate [s], e.g. 0.04 for 25 Hz",
-    )
-    f.add_argument(
-        "--reference", help="file for the --sample-time reference CSV (default: the -o name with _reference.csv)"
-    )
-    f.set_defaults(func=profile.cmd_profile)
+    profile.add_command(sub)
 
     _add_fleet_commands(sub)
     from toolkit.cli import falsify as _falsify  # cftc falsify, cftc risk (issue 31)
@@ -355,41 +252,7 @@ def _add_fleet_commands(sub):
     k.add_argument("--out", default="reports", help="report directory (default: reports)")
     k.set_defaults(func=compare.cmd_compare)
 
-    cp = sub.add_parser(
-        "campaign",
-        help="Monte Carlo runs and parameter sweeps of a scenario, locally or on a Dask cluster",
-        description="Run every combination of a campaign file's varied keys times its seeds; stream "
-        "DIR/runs.csv as runs finish; write DIR/summary.md (means, quantiles, Wilson "
-        "intervals) and figures. Default: a local Dask cluster of this machine.",
-        epilog="Example: cftc campaign gamma-noise -o out/gn; on a cluster: cftc campaign FILE -o DIR "
-        "--scheduler tcp://host:8786. Built-ins: sample-time, gamma-noise, gains.",
-    )
-    cp.add_argument("file", help="campaign YAML file or built-in name")
-    cp.add_argument("-o", "--output", required=True, help="output directory")
-    wg = cp.add_mutually_exclusive_group()
-    wg.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler (tcp://host:8786)")
-    wg.add_argument(
-        "--workers",
-        type=int,
-        metavar="N",
-        help="worker processes of the local cluster (default: one per core; 0: in this process)",
-    )
-    ow = cp.add_mutually_exclusive_group()
-    ow.add_argument("--resume", action="store_true", help="keep DIR/runs.csv and run only the missing runs")
-    ow.add_argument(
-        "--overwrite",
-        action="store_true",
-        help="DIR may hold an earlier campaign: its files (runs.csv, campaign.json, summary.md, figures) are "
-        "removed first; other files stay. Without it a non-empty DIR is refused",
-    )
-    cp.add_argument(
-        "--format",
-        choices=("csv", "parquet"),
-        default="csv",
-        help="parquet: also write DIR/runs.parquet, the rows of runs.csv with their types and units in the schema's "
-        "metadata (needs the extra parquet: pyarrow)",
-    )
-    cp.set_defaults(func=campaign.cmd_campaign)
+    campaign.add_command(sub)
 
     b = sub.add_parser(
         "bench",

@@ -14,7 +14,7 @@ from toolkit.cli.progress import Phase, phase
 from toolkit.cli.staging import Staging, _commit_uninterrupted
 from toolkit.errors import ParameterError
 
-__all__ = ["cmd_campaign", "run_builtin_studies", "OWNED"]
+__all__ = ["cmd_campaign", "run_builtin_studies", "OWNED", "add_command"]
 
 #: What ``cftc campaign`` writes in its directory (``--overwrite`` clears these, and nothing else).
 OWNED = ("runs.csv", "runs.parquet", "campaign.json", "summary.md", "*_rate.png", "*_distribution.png")
@@ -296,3 +296,43 @@ def _stage_campaign(out_dir, spec, res):
     stage.add(out_dir / "summary.md", campaign.summary_markdown(res, extra=extra))
     _campaign_figures(stage, out_dir, res, mark=mark)
     return stage
+
+
+def add_command(sub):
+    """Register ``cftc campaign`` on the CLI's subparsers."""
+
+    cp = sub.add_parser(
+        "campaign",
+        help="Monte Carlo runs and parameter sweeps of a scenario, locally or on a Dask cluster",
+        description="Run every combination of a campaign file's varied keys times its seeds; stream "
+        "DIR/runs.csv as runs finish; write DIR/summary.md (means, quantiles, Wilson "
+        "intervals) and figures. Default: a local Dask cluster of this machine.",
+        epilog="Example: cftc campaign gamma-noise -o out/gn; on a cluster: cftc campaign FILE -o DIR "
+        "--scheduler tcp://host:8786. Built-ins: sample-time, gamma-noise, gains.",
+    )
+    cp.add_argument("file", help="campaign YAML file or built-in name")
+    cp.add_argument("-o", "--output", required=True, help="output directory")
+    wg = cp.add_mutually_exclusive_group()
+    wg.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler (tcp://host:8786)")
+    wg.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help="worker processes of the local cluster (default: one per core; 0: in this process)",
+    )
+    ow = cp.add_mutually_exclusive_group()
+    ow.add_argument("--resume", action="store_true", help="keep DIR/runs.csv and run only the missing runs")
+    ow.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="DIR may hold an earlier campaign: its files (runs.csv, campaign.json, summary.md, figures) are "
+        "removed first; other files stay. Without it a non-empty DIR is refused",
+    )
+    cp.add_argument(
+        "--format",
+        choices=("csv", "parquet"),
+        default="csv",
+        help="parquet: also write DIR/runs.parquet, the rows of runs.csv with their types and units in the schema's "
+        "metadata (needs the extra parquet: pyarrow)",
+    )
+    cp.set_defaults(func=cmd_campaign)

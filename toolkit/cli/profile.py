@@ -6,11 +6,12 @@ import json
 from pathlib import Path as FsPath
 
 from toolkit.cli.claims import _load_controller
-from toolkit.cli.common import EXIT_OK, _out, dumps, finite_json
+from toolkit.cli.common import EXIT_OK, _integer, _number, _out, dumps, finite_json
 from toolkit.cli.staging import Staging
 from toolkit.errors import ParameterError
+from toolkit.paths.profiles.limits import PROFILE_DEFAULTS
 
-__all__ = ["cmd_profile"]
+__all__ = ["cmd_profile", "add_command"]
 
 
 def _profile_k_y(args) -> float:
@@ -148,3 +149,110 @@ def cmd_profile(args) -> int:
     )
     _out("wrote " + ", ".join(str(p) for p in stage.files) if stage.files else "wrote nothing (no -o, --csv, --plot)")
     return EXIT_OK
+
+
+def add_command(sub):
+    """Register ``cftc profile`` on the CLI's subparsers."""
+
+    f = sub.add_parser(
+        "profile",
+        help="the fastest v_des(s) along a path within v_max, omega_max and (18c)",
+        description="Generate a velocity profile v_des(s) for a path YAML file. Caps: v <= v_max - m_x, "
+        "|kappa| v <= omega_max, (|kappa| + k_y) v <= omega_max - m_theta (Theorem 1's "
+        "headroom for the controller gain k_y), optional lateral/wheel limits; "
+        "|a| <= a_max; jerk with --solver casadi. Defaults (the API's and scenarios' too): "
+        + PROFILE_DEFAULTS.describe()
+        + ".",
+        epilog="Example: cftc profile path.yaml --v-max 0.1 --omega-max 2 --k-y 11 --a-max 0.5 "
+        "-o profile.json --plot profile.png",
+    )
+    f.epilog = (
+        "Example: cftc profile path.yaml --v-max 0.1 --omega-max 2 --a-max 0.5 -o profile.json --plot "
+        "profile.png --sample-time 0.04. Path format: `cftc schema path`. Leaving out --a-max (or another "
+        "optional limit) means that limit is absent: unlimited acceleration. Outputs: JSON (s, v, t, a, "
+        "active, limits; schema toolkit/schemas/profile.json for --json), CSV s,v,t,a_next,active, and with "
+        "--sample-time the reference t,x_ref,y_ref,theta_ref,v_ref,omega_ref at that rate."
+    )
+    f.add_argument(
+        "path",
+        help="path YAML file (start: [x, y, heading_deg], segments: [line: L | arc: {radius, angle} | "
+        "clothoid: {length, curvature: [k0, k1]} | turn: {angle}], optional smooth: L); angles in degrees; "
+        "a turn on the spot needs --m-theta > 0 (its rate omega_max - m_theta leaves k_theta headroom, (18c)); "
+        "format: `cftc schema path`",
+    )
+    f.add_argument("-o", "--output", help="profile JSON to write (required unless --json)")
+    f.add_argument("--csv", help="also write the grid as CSV: s [m], v [m/s], t [s], a_next [m/s^2], active")
+    f.add_argument("--plot", help="also write a figure of v_des(s) with its caps (.png, .svg or .pdf)")
+    f.add_argument("--json", action="store_true", help="print a JSON summary on stdout (toolkit/schemas/profile.json)")
+    num = _number
+    f.add_argument("--v-max", type=num("--v-max"), required=True, help="speed limit [m/s]")
+    f.add_argument("--omega-max", type=num("--omega-max"), required=True, help="turn-rate limit [rad/s]")
+    f.add_argument(
+        "--controller",
+        metavar="paper-32|FILE.py:NAME",
+        default="paper-32",
+        help="controller whose gain k_y sets the (18c) headroom (|kappa| + k_y) v <= omega_max - m_theta "
+        "(default: paper-32, controller (32), k_y = 11)",
+    )
+    f.add_argument(
+        "--k-y",
+        type=num("--k-y", nonneg=True),
+        default=None,
+        help="override the controller's k_y [rad/m]; --k-y 0 opts out of the (18c) headroom "
+        "(default: the --controller's k_y)",
+    )
+    f.add_argument(
+        "--m-x",
+        type=num("--m-x", nonneg=True),
+        default=None,
+        help=f"headroom left for k_x, (18b): v <= v_max - m_x [m/s] (default: {PROFILE_DEFAULTS.m_x_fraction:g} v_max, "
+        "so v_ref < v_max and k_x > 0; 0 reaches v_max, where k_x = 0)",
+    )
+    f.add_argument(
+        "--m-theta",
+        type=num("--m-theta", nonneg=True),
+        default=None,
+        help=f"headroom left for k_theta, (18c) [rad/s]; turns on the spot peak at omega_max - m_theta (default: "
+        f"{PROFILE_DEFAULTS.m_theta_fraction:g} omega_max)",
+    )
+    f.add_argument("--a-max", type=num("--a-max"), help="tangential acceleration limit [m/s^2] (default: unlimited)")
+    f.add_argument("--a-lat", type=num("--a-lat"), help="lateral acceleration limit [m/s^2] (default: none)")
+    f.add_argument("--axle", type=num("--axle"), help="axle width W [m] (with --v-wheel; default: none)")
+    f.add_argument("--v-wheel", type=num("--v-wheel"), help="wheel rim speed limit [m/s] (with --axle; default: none)")
+    f.add_argument(
+        "--alpha-max",
+        type=num("--alpha-max"),
+        default=PROFILE_DEFAULTS.alpha_max,
+        help="angular acceleration limit inside segments and on the ramps of turns on the spot [rad/s^2] "
+        f"(default: {PROFILE_DEFAULTS.alpha_max:g})",
+    )
+    f.add_argument("--jerk-max", type=num("--jerk-max"), help="jerk limit [m/s^3] (CasADi solver; default: none)")
+    f.add_argument("--v-start", type=num("--v-start", nonneg=True), default=0.0, help="start speed [m/s] (default 0)")
+    f.add_argument("--v-end", type=num("--v-end", nonneg=True), default=0.0, help="end speed [m/s] (default 0)")
+    f.add_argument(
+        "--v-min", type=num("--v-min", nonneg=True), default=0.0, help="smallest acceptable cap [m/s] (default 0)"
+    )
+    f.add_argument(
+        "--solver",
+        choices=("auto", "sweep", "casadi"),
+        default="auto",
+        help="exact sweep (default when no jerk) or the CasADi path-domain NLP",
+    )
+    f.add_argument(
+        "--grid",
+        type=_integer("--grid", 3, 10_000_000),
+        default=500,
+        help="number of grid points, 3 to 10^7 (a point on every knot is added)",
+    )
+    f.add_argument(
+        "--smooth", type=num("--smooth", nonneg=True), default=0.0, help="weight >= 0 of the smoothness term (CasADi)"
+    )
+    f.add_argument(
+        "--sample-time",
+        type=num("--sample-time", positive=True),
+        help="also write the time-parameterised reference at this rate [s], e.g. 0.04 for 25 Hz",
+    )
+    f.add_argument(
+        "--reference", help="file for the --sample-time reference CSV (default: the -o name with _reference.csv)"
+    )
+    f.set_defaults(func=cmd_profile)
