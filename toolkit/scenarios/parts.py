@@ -24,7 +24,33 @@ __all__ = ["RobotSpec"]
 
 @dataclass(frozen=True)
 class RobotSpec:
-    """One robot of a scenario."""
+    """One robot of a scenario, validated: its reference, its start and its own stages.
+
+    Attributes
+    ----------
+    name : str
+        The robot's name, unique in the scenario.
+    path : Path
+        The reference path (:class:`~toolkit.paths.chain.Path`); lengths [m], headings [rad].
+    profile : Profile
+        The desired speed along the path, v_des(s) [m/s], and its timing t(s) [s].
+    profile_kind : str
+        How the profile was given, for reports: ``"constant 0.05 m/s"``, ``"per segment ..."``,
+        ``"optimal"`` or ``"trajectory"``.
+    start_time : float
+        Time at which the robot's reference starts moving [s], >= 0.
+    offset : tuple of 3 float
+        Initial pose minus the reference's start pose: (dx [m], dy [m], dheading [deg]).
+    sensing : dict
+        The robot's own ``sensing`` keys (override the fleet's): ``position_noise`` [m], ``heading_noise``
+        [rad] (standard deviations), ``position_bound`` [m], ``heading_bound`` [rad], ``latency`` [samples].
+    actuation : dict
+        The robot's own ``actuation`` keys: ``lag`` [s], ``deadband`` [m/s], ``wheel_speed_max`` [rad/s].
+    faults : tuple of dict
+        The robot's faults, each ``{"kind": "stop", "at"}``, ``{"kind": "blind", "at", "duration"}`` or
+        ``{"kind": "slow", "at", "fraction", "duration"}``; times [s], ``fraction`` in [0, 1],
+        ``duration`` ``inf`` for the rest of the run.
+    """
 
     name: str
     path: Path

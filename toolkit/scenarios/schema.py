@@ -65,7 +65,51 @@ _TOP = allowed("scenario")
 
 @dataclass(frozen=True)
 class Scenario:
-    """A validated scenario."""
+    """A validated scenario: a fleet, its controller, coordination, timing and stages.
+
+    Built by :func:`scenario_from_dict` (or :func:`load_scenario`); :meth:`setup` turns it into the
+    :class:`~toolkit.fleet.setup.FleetSetup` of a run.
+
+    Attributes
+    ----------
+    name, description : str
+        The scenario's name (default: the file's stem) and its description.
+    source : str
+        Where it came from: a file path or ``builtin:NAME``; error messages start with it.
+    diameter : float
+        Robot diameter D [m].
+    controller : Kostic2009-like
+        The tracking law with its gains and limits v_max [m/s], omega_max [rad/s].
+    sample_time : float
+        Sampling period T [s].
+    duration : float
+        Simulated time [s], >= sample_time.
+    coordination : bool
+        Whether the priority coordination is on.
+    gamma : float
+        Penalty threshold of the coordination [m].
+    priorities : tuple of str or "rules"
+        Explicit priorities (robot names, highest first), or ``"rules"`` for the paper's rules.
+    a_ref_max : float
+        Largest |dv_ref/dt| [m/s^2] the assumption check accepts as continuous.
+    robots : tuple of RobotSpec
+        The robots, in file order.
+    method : {"feedback", "planned"}
+        The coordination: the paper's feedback penalty, or planned clock rates.
+    tie_break : tuple of str or None
+        The order that breaks ties the rules leave (first wins); None: file order.
+    sensing : dict
+        Fleet-wide ``sensing``: noise standard deviations ``position_noise`` [m], ``heading_noise`` [rad],
+        bounds ``position_bound`` [m], ``heading_bound`` [rad], ``latency`` [samples], ``seed``.
+    actuation : dict
+        Fleet-wide ``actuation``: ``lag`` [s], ``deadband`` [m/s], ``wheel_speed_max`` [rad/s].
+    axle : float or None
+        Axle width W [m] (needed by a deadband or a wheel-speed limit).
+    wheel_radius : float or None
+        Wheel radius [m] (needed by a wheel-speed limit).
+    law : str
+        ``controller.law`` as written: ``"kostic2009"`` or an own law's ``FILE.py:NAME`` / ``module:NAME``.
+    """
 
     name: str
     description: str
@@ -185,13 +229,40 @@ class Scenario:
 
 # ------------------------------------------------------------------ loading
 def builtin_names() -> list[str]:
-    """Names of the scenarios shipped with the toolkit."""
+    """Names of the scenarios shipped with the toolkit.
+
+    Returns
+    -------
+    list of str
+        The built-in names (``paper-exp1``, ``paper-exp2``, ...), sorted; each is a valid
+        :func:`load_scenario` argument.
+    """
     folder = resources.files("toolkit.scenarios") / "builtin"
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
 
 
 def load_scenario(ref: str) -> Scenario:
-    """Load a scenario from a file or by built-in name (``paper-exp1``)."""
+    """Load a scenario from a file or by built-in name (``paper-exp1``).
+
+    Parameters
+    ----------
+    ref : str
+        A YAML file path (``.yaml``/``.yml``, or any existing file or a name with ``/``), else the name of a
+        built-in scenario (:func:`builtin_names`). Relative path and trajectory files of a scenario file are
+        resolved against its directory.
+
+    Returns
+    -------
+    Scenario
+        The validated scenario, its paths and profiles built.
+
+    Raises
+    ------
+    FileFormatError
+        No such file or built-in, or the file is not valid YAML.
+    ScenarioError
+        A key or value the schema refuses (the message names the file, the field path and the value).
+    """
     from toolkit.yamlio import exists as _exists
     from toolkit.yamlio import loads, read_text
 
@@ -210,7 +281,30 @@ def load_scenario(ref: str) -> Scenario:
 
 
 def scenario_from_dict(data, source: str = "scenario", base=None) -> Scenario:
-    """Validate a scenario mapping and build its paths and profiles."""
+    """Validate a scenario mapping and build its paths and profiles.
+
+    Parameters
+    ----------
+    data : dict
+        The scenario mapping, as read from YAML (format: the module docstring, ``cftc schema scenario``);
+        lengths [m], angles in the file [deg], speeds [m/s], rates [rad/s], times [s].
+    source : str
+        Name of the mapping's origin, which starts every error message.
+    base : pathlib.Path or None
+        Directory that relative path and trajectory files are resolved against; None (a built-in or an
+        inline mapping) refuses such files.
+
+    Returns
+    -------
+    Scenario
+        The validated scenario.
+
+    Raises
+    ------
+    ScenarioError
+        An unknown key, a missing or bad value, duplicate robot names, or a run beyond the budget; the
+        message names the source, the field path and the value.
+    """
     c = _Ctx(source)
     data = c.mapping(data, "", _TOP, required=("robots",))
     robot = c.mapping(data.get("robot", {}), "robot", allowed("scenario", "robot"))
