@@ -39,6 +39,18 @@ def run_scenario_dict(spec: CampaignSpec, r: Run) -> dict:
     seed, so every replicate draws its own noise and the same seed gives the same noise. A varied
     ``sensing.seed`` is kept as given. Runs without sensing get no seed key, so their rows are what
     they were before noise seeds existed. The initial-pose perturbation is not part of the mapping.
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        The campaign.
+    r : Run
+        One of its runs (:func:`~toolkit.campaign.spec.iter_runs`).
+
+    Returns
+    -------
+    dict
+        A fresh raw scenario mapping (the caller may change it); units as in the scenario file.
     """
     raw = _combination_dict(spec, r.values, r.replicate)
     if not _sets_sensing_seed(spec) and _prepared(spec, r)["setup"].sensor is not None:
@@ -242,6 +254,13 @@ def _kernel_batch(spec: CampaignSpec, runs: list) -> dict:
 
 def run_batch(spec: CampaignSpec, runs: list) -> list[dict]:
     """Run a batch (on a worker or in-process); a run that raises becomes a row with its error.
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        The campaign.
+    runs : list of Run
+        The runs of the batch; fleet runs that share a setup are advanced together on the compiled kernel.
 
     Returns
     -------

@@ -39,7 +39,22 @@ def _cell(v) -> str:
 
 
 def format_rows(spec: CampaignSpec, rows, header: bool = True) -> str:
-    """Rows as CSV text (``\\n`` line ends), in the given order."""
+    """Rows as CSV text (``\\n`` line ends), in the given order.
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        The validated campaign.
+    rows : iterable of dict
+        Rows keyed by the columns of :func:`~toolkit.campaign.spec.columns` (as :func:`run_batch` returns them).
+    header : bool
+        Whether to start with the header line (False: lines to append to an existing ``runs.csv``).
+
+    Returns
+    -------
+    str
+        The CSV text, one line per row.
+    """
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=columns(spec), lineterminator="\n")
     if header:
@@ -49,7 +64,26 @@ def format_rows(spec: CampaignSpec, rows, header: bool = True) -> str:
 
 
 def parse_rows(spec: CampaignSpec, text: str) -> list[dict]:
-    """Rows of a (possibly cut-off) ``runs.csv``; raises if its header is not this campaign's."""
+    """Rows of a (possibly cut-off) ``runs.csv``; raises if its header is not this campaign's.
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        The validated campaign.
+    text : str
+        The file's text; a last line without its line end (a writer killed mid-line) is dropped, as is any
+        line with the wrong number of cells.
+
+    Returns
+    -------
+    list of dict
+        One row per complete line, column name to cell (str); empty for an empty file.
+
+    Raises
+    ------
+    CampaignError
+        The header is not ``columns(spec)``.
+    """
     if not text.endswith("\n"):
         text = text[: text.rfind("\n") + 1]  # a line cut by a killed writer is not a row
     lines = list(csv.reader(io.StringIO(text)))
@@ -83,6 +117,15 @@ class CampaignTable:
 
     ``table["min_distance"]`` is a column (a list), ``table[0]`` a row (a dict), iteration gives the rows;
     :meth:`to_pandas` and :meth:`to_xarray` convert where those libraries are installed.
+
+    Parameters
+    ----------
+    columns : sequence of str
+        The column names, in order (``runs.csv``'s header).
+    rows : sequence of dict
+        The rows, column name to cell (str, as in ``runs.csv``); a column whose every cell is a number
+        becomes ints, else floats (an empty cell: NaN), else it stays strings. Units are those of the
+        metrics (``cftc campaign``'s summary.md): distances and errors [m], times [s].
     """
 
     def __init__(self, columns, rows):
@@ -135,7 +178,20 @@ class CampaignStatus(str, Enum):
 
 @dataclass(frozen=True)
 class CampaignResult:
-    """The rows of a campaign (sorted by run index) and how it ran."""
+    """The rows of a campaign (sorted by run index) and how it ran.
+
+    Attributes
+    ----------
+    spec : CampaignSpec
+        The campaign that ran.
+    rows : tuple of dict
+        The ``runs.csv`` rows, column name to cell (str), sorted by ``run``; those of ``--resume`` included.
+    status : CampaignStatus
+        COMPLETE when every run has a row, PARTIAL when interrupted.
+    stats : dict
+        How it ran: ``runs`` (total), ``ran`` (this call), ``seconds`` [s] (wall clock), ``batch`` (runs per
+        task), ``runs_per_s`` [1/s] (None when no time passed).
+    """
 
     spec: CampaignSpec
     rows: tuple

@@ -172,6 +172,22 @@ class Run:
 
     ``fleet_seed`` is the :func:`toolkit.scenarios.fleetgen.random_fleet` seed of the run's fleet (None without
     ``random_fleet``).
+
+    Attributes
+    ----------
+    index : int
+        The run's row: ``combination * seeds + replicate``.
+    combination : int
+        Index into :attr:`CampaignSpec.combinations`.
+    replicate : int
+        0 to ``seeds - 1``.
+    values : tuple
+        The varied keys' values, in the order of :attr:`CampaignSpec.vary`.
+    seed : int
+        The run's seed in [0, 2^32), derived from the campaign seed and the replicate (the same in every
+        combination): the initial-pose noise's and, with sensing, ``sensing.seed``.
+    fleet_seed : int or None
+        The seed of the run's random fleet, or None.
     """
 
     index: int
@@ -184,13 +200,39 @@ class Run:
 
 # ------------------------------------------------------------------ loading
 def builtin_campaigns() -> list[str]:
-    """Names of the campaign files shipped with the toolkit."""
+    """Names of the campaign files shipped with the toolkit.
+
+    Returns
+    -------
+    list of str
+        The built-in names (``sample-time``, ``gamma-noise``, ``gains``, ...), sorted; each is a valid
+        :func:`load_campaign` argument.
+    """
     folder = resources.files("toolkit.scenarios") / "campaigns"
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
 
 
 def load_campaign(ref: str) -> CampaignSpec:
-    """Load a campaign from a file or by built-in name (``sample-time``, ``gamma-noise``, ``gains``)."""
+    """Load a campaign from a file or by built-in name (``sample-time``, ``gamma-noise``, ``gains``).
+
+    Parameters
+    ----------
+    ref : str
+        A YAML file path (``.yaml``/``.yml`` or any existing file), else a built-in name
+        (:func:`builtin_campaigns`); a file's relative scenario file is resolved against its directory.
+
+    Returns
+    -------
+    CampaignSpec
+        The validated campaign.
+
+    Raises
+    ------
+    FileFormatError
+        No such file or built-in, or the file is not valid YAML.
+    CampaignError
+        A key or value the campaign schema (or the scenario schema, for a combination) refuses.
+    """
     from toolkit.yamlio import loads, read_text
 
     p = FsPath(ref)
@@ -232,6 +274,20 @@ def _pos(source, value, fieldpath, nonneg=False):
 
 def campaign_from_dict(data, source: str = "campaign", base=None) -> CampaignSpec:
     """Validate a campaign mapping; every combination is re-validated by the scenario schema.
+
+    Parameters
+    ----------
+    data : dict
+        The campaign mapping as read from YAML (format: ``cftc schema campaign``).
+    source : str
+        Name of the mapping's origin, which starts every error message.
+    base : pathlib.Path or None
+        Directory that a relative scenario file is resolved against; None: the working directory.
+
+    Returns
+    -------
+    CampaignSpec
+        The validated campaign.
 
     Raises
     ------
@@ -501,7 +557,18 @@ def _replicate_seed(campaign_seed: int, replicate: int) -> int:
 
 
 def iter_runs(spec: CampaignSpec):
-    """Every run of the campaign, in row order (combination-major), one at a time: nothing is listed ahead."""
+    """Every run of the campaign, in row order (combination-major), one at a time: nothing is listed ahead.
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        The validated campaign.
+
+    Yields
+    ------
+    Run
+        Run ``index`` 0 to ``spec.n_runs - 1``, in order.
+    """
     rf = spec.random_fleet
 
     def derive(k):
@@ -514,12 +581,35 @@ def iter_runs(spec: CampaignSpec):
 
 
 def expand(spec: CampaignSpec) -> list[Run]:
-    """Every run of the campaign as a list (:func:`iter_runs` streams them)."""
+    """Every run of the campaign as a list (:func:`iter_runs` streams them).
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        The validated campaign.
+
+    Returns
+    -------
+    list of Run
+        ``spec.n_runs`` runs, in row order.
+    """
     return list(iter_runs(spec))
 
 
 def columns(spec: CampaignSpec) -> list[str]:
-    """The header of ``runs.csv`` (with random fleets also each fleet's generator seed and size)."""
+    """The header of ``runs.csv`` (with random fleets also each fleet's generator seed and size).
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        The validated campaign.
+
+    Returns
+    -------
+    list of str
+        ``run, combination, replicate, seed``, with random fleets ``fleet_seed, robots``, then the varied keys,
+        the metrics, ``status`` and ``error``.
+    """
     fleet = ["fleet_seed", "robots"] if spec.random_fleet is not None else []
     return [
         "run",

@@ -23,7 +23,22 @@ __all__ = [
 
 # ------------------------------------------------------------------ statistics
 def wilson_interval(successes: int, n: int, z: float = 1.959963984540054):
-    """Wilson score interval of a binomial rate (95 % by default); ``(nan, nan)`` for n = 0."""
+    """Wilson score interval of a binomial rate (95 % by default); ``(nan, nan)`` for n = 0.
+
+    Parameters
+    ----------
+    successes : int
+        Number of successes k, 0 <= k <= n.
+    n : int
+        Number of trials.
+    z : float
+        Standard-normal quantile of the confidence level (1.96: 95 %).
+
+    Returns
+    -------
+    tuple of 2 float
+        ``(lo, hi)`` in [0, 1], with ``lo <= k/n <= hi``.
+    """
     if n == 0:
         return math.nan, math.nan
     p = successes / n
@@ -42,7 +57,23 @@ _RATES = {
 
 
 def aggregate(spec: CampaignSpec, rows) -> list[dict]:
-    """Per combination: runs, errors, rates with Wilson intervals, and mean/quantiles of numeric metrics."""
+    """Per combination: runs, errors, rates with Wilson intervals, and mean/quantiles of numeric metrics.
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        The campaign.
+    rows : iterable of dict
+        ``runs.csv`` rows (cells as str); only rows with status ``ok`` enter the rates and statistics.
+
+    Returns
+    -------
+    list of dict
+        One per combination, in order: ``combination``, ``values``, ``runs``, ``errors``; ``rates[m] = (label,
+        k, n, lo, hi)`` for the rate metrics (collisions, completed, theorem1) with the 95 % Wilson interval;
+        ``stats[m] = (mean, q05, q50, q95, count)`` over the finite values of each numeric metric, in the
+        metric's unit (distances and errors [m], times [s]); NaN and count 0 when there is none.
+    """
     out = []
     by = {}
     for r in rows:
@@ -81,7 +112,20 @@ def _g(x, digits=4):
 
 
 def summary_markdown(result: CampaignResult, extra: str = "") -> str:
-    """The campaign's ``summary.md``: per combination, rates with 95 % Wilson intervals and quantiles."""
+    """The campaign's ``summary.md``: per combination, rates with 95 % Wilson intervals and quantiles.
+
+    Parameters
+    ----------
+    result : CampaignResult
+        The campaign's rows and status.
+    extra : str
+        Markdown inserted after the introduction (empty: none).
+
+    Returns
+    -------
+    str
+        The Markdown text.
+    """
     spec = result.spec
     agg = aggregate(spec, result.rows)
     keys = [k for k, _ in spec.vary]
@@ -159,7 +203,24 @@ def summary_markdown(result: CampaignResult, extra: str = "") -> str:
 
 # ------------------------------------------------------------------ sample-time study
 def breakdown(result: CampaignResult, key: str = "sample_time", metric: str = "completed"):
-    """The smallest varied value of ``key`` at which not every run achieves ``metric`` (None if none)."""
+    """The smallest varied value of ``key`` at which not every run achieves ``metric`` (None if none).
+
+    Parameters
+    ----------
+    result : CampaignResult
+        A campaign that varies ``key``.
+    key : str
+        The varied key (e.g. ``sample_time`` [s]).
+    metric : str
+        A rate metric of the campaign: ``completed``, ``collisions`` (a run with a collision counts) or
+        ``theorem1``.
+
+    Returns
+    -------
+    float or None
+        The smallest value of ``key`` whose combination has a run without ``metric`` (or no finished run),
+        in the key's unit; None when every combination has it in every run.
+    """
     spec = result.spec
     idx = [k for k, _ in spec.vary].index(key)
     agg = aggregate(spec, result.rows)
@@ -175,6 +236,18 @@ def predicted_sample_time_bound(spec: CampaignSpec):
 
     The ranges are taken from the base scenario (combination 0): ``v_ref`` in [0, max v_des], and
     ``omega_ref = kappa v_ref`` with ``|kappa|`` up to the largest path curvature; rest included.
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        The campaign (a sample-time study: its combination 0 is the base scenario).
+
+    Returns
+    -------
+    SampleTimeBound
+        The predicted largest sampling period T* [s] of the linearised loop over those references, with
+        ``v_ref`` up to max v_des [m/s] and ``|omega_ref|`` up to ``min(kappa_max v_max, 0.999 omega_max)``
+        [rad/s].
     """
     from toolkit.verify.sampling import sample_time_bound
 

@@ -61,7 +61,22 @@ class Dimension:
 
 @dataclass(frozen=True)
 class FaultOnset:
-    """The onset ``at`` of fault ``fault`` of robot ``robot`` is uncertain within ``[lo, hi]`` [s]."""
+    """The onset ``at`` of fault ``fault`` of robot ``robot`` is uncertain within ``[lo, hi]`` [s].
+
+    Attributes
+    ----------
+    robot : str
+        The robot's name in the scenario.
+    fault : int
+        Index of the fault in that robot's ``faults`` list (0: the first).
+    lo, hi : float
+        The range of the onset time [s], ``0 <= lo < hi``, both finite.
+
+    Raises
+    ------
+    ParameterError
+        ``lo``, ``hi`` not finite or not ``0 <= lo < hi``.
+    """
 
     robot: str
     fault: int
@@ -212,7 +227,27 @@ def _num(value, field):
 
 
 def input_space_from_dict(data, where: str = "uncertain") -> InputSpace:
-    """Validate a spec mapping (see the module docstring); errors name ``where.field`` and the value."""
+    """Validate a spec mapping (see the module docstring); errors name ``where.field`` and the value.
+
+    Parameters
+    ----------
+    data : dict
+        The spec: ``initial_pose`` half-widths [m, m, deg], ``robots``, ``start_time`` jitter [s],
+        ``speed_factor`` [lo, hi] [-], ``fault_onset`` (each ``{robot, fault, range: [lo, hi]}`` [s]),
+        ``noise_seed`` (bool).
+    where : str
+        The field path of the mapping in its file, which starts every error message.
+
+    Returns
+    -------
+    InputSpace
+        The validated input space.
+
+    Raises
+    ------
+    ParameterError
+        Not a mapping, an unknown key, a bad value, or no uncertain input at all.
+    """
     if not isinstance(data, dict):
         raise ParameterError(f"{where}: must be a mapping of uncertain inputs, got {fmt(data)}")
     for k in data:
