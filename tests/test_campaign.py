@@ -11,6 +11,7 @@ import yaml
 
 import toolkit.campaign as C
 from toolkit.campaign import execution
+from toolkit.campaign import runs as campaign_runs
 from toolkit.campaign import spec as campaign_spec
 from toolkit.cli import main
 
@@ -201,7 +202,7 @@ def test_random_fleets_run_fleet_k_in_every_combination():
     # entropy [c, S] of replicate S's run seed), and distinct across fleets and generator seeds.
     for S in range(4):
         fl = {C.RandomFleets((2, 3), 40, S).fleet_seed(9, k) for k in range(40)}
-        assert len(fl) == 40 and fl.isdisjoint({campaign_spec._replicate_seed(9, k) for k in range(40)})
+        assert len(fl) == 40 and fl.isdisjoint({campaign_runs._replicate_seed(9, k) for k in range(40)})
     for r in rows:
         raw = random_fleet(int(r["fleet_seed"]), robots=(2, 3))
         assert int(r["robots"]) == len(raw["robots"]) and 2 <= len(raw["robots"]) <= 3

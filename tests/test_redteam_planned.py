@@ -33,6 +33,8 @@ def _corpus_word(doc) -> str:
     if v == "unproven":
         return "certified" if doc.get("continuous_time_certified") else "holds"
     return v
+
+
 # The quick subset: one case of every clause of the contract, each a few seconds.
 QUICK = {  # one case per clause of the contract in the quick subset; the rest run in the full suite
     "01_headon_one_lane_blocked.yaml",

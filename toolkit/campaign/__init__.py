@@ -44,15 +44,12 @@ from toolkit.campaign.execution import (
     run_batch,
     run_scenario_dict,
 )
+from toolkit.campaign.runs import Run, columns, expand, iter_runs
 from toolkit.campaign.spec import (
     CampaignSpec,
     RandomFleets,
-    Run,
     builtin_campaigns,
     campaign_from_dict,
-    columns,
-    expand,
-    iter_runs,
     load_campaign,
 )
 from toolkit.campaign.summary import (

@@ -16,7 +16,7 @@ import json
 import math
 
 from toolkit.campaign.execution import parse_rows
-from toolkit.campaign.spec import columns
+from toolkit.campaign.runs import columns
 from toolkit.campaign.summary import CampaignTable
 from toolkit.errors import ParameterError
 

@@ -15,16 +15,14 @@ from dataclasses import replace
 import numpy as np
 
 from toolkit.campaign.rows import CampaignResult, CampaignStatus, _cell, format_rows, parse_rows
+from toolkit.campaign.runs import Run, columns, iter_runs
 from toolkit.campaign.spec import (
     _CACHE,
     CampaignSpec,
-    Run,
     _combination_dict,
     _ideal,
     _scenario,
     _sets_sensing_seed,
-    columns,
-    iter_runs,
     load_campaign,
 )
 
@@ -45,7 +43,7 @@ def run_scenario_dict(spec: CampaignSpec, r: Run) -> dict:
     spec : CampaignSpec
         The campaign.
     r : Run
-        One of its runs (:func:`~toolkit.campaign.spec.iter_runs`).
+        One of its runs (:func:`~toolkit.campaign.runs.iter_runs`).
 
     Returns
     -------
@@ -353,7 +351,7 @@ def run(spec: CampaignSpec, client=None, done=None, on_rows=None, progress=None)
         Ctrl-C, re-raised after ``on_rows`` got every run that finished (in process also those of the
         interrupted batch); the run it interrupted is not among them, never stored as a result.
 
-    The runs are listed lazily (:func:`~toolkit.campaign.spec.iter_runs`) and at most a few tasks per
+    The runs are listed lazily (:func:`~toolkit.campaign.runs.iter_runs`) and at most a few tasks per
     worker are submitted at a time, so the memory does not grow with the number of runs.
     """
     if not isinstance(spec, CampaignSpec):

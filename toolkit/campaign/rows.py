@@ -15,7 +15,8 @@ from enum import Enum
 
 import numpy as np
 
-from toolkit.campaign.spec import CampaignError, CampaignSpec, columns
+from toolkit.campaign.runs import columns
+from toolkit.campaign.spec import CampaignError, CampaignSpec
 
 __all__ = ["CampaignResult", "CampaignStatus", "CampaignTable", "format_rows", "parse_rows"]
 

@@ -26,13 +26,9 @@ from toolkit.scenarios.keys import METRICS, allowed
 __all__ = [
     "CampaignSpec",
     "RandomFleets",
-    "Run",
     "load_campaign",
     "campaign_from_dict",
     "builtin_campaigns",
-    "expand",
-    "iter_runs",
-    "columns",
     "MAX_RUNS",
 ]
 
@@ -164,38 +160,6 @@ class CampaignSpec:
             data["sensing_seed"] = "per run"
         payload = json.dumps(data, sort_keys=True, default=str)
         return hashlib.sha256(payload.encode()).hexdigest()[:16]
-
-
-@dataclass(frozen=True)
-class Run:
-    """One run: its index (the row order), combination, replicate, varied values, seed, and fleet seed.
-
-    ``fleet_seed`` is the :func:`toolkit.scenarios.fleetgen.random_fleet` seed of the run's fleet (None without
-    ``random_fleet``).
-
-    Attributes
-    ----------
-    index : int
-        The run's row: ``combination * seeds + replicate``.
-    combination : int
-        Index into :attr:`CampaignSpec.combinations`.
-    replicate : int
-        0 to ``seeds - 1``.
-    values : tuple
-        The varied keys' values, in the order of :attr:`CampaignSpec.vary`.
-    seed : int
-        The run's seed in [0, 2^32), derived from the campaign seed and the replicate (the same in every
-        combination): the initial-pose noise's and, with sensing, ``sensing.seed``.
-    fleet_seed : int or None
-        The seed of the run's random fleet, or None.
-    """
-
-    index: int
-    combination: int
-    replicate: int
-    values: tuple
-    seed: int
-    fleet_seed: int | None = None
 
 
 # ------------------------------------------------------------------ loading
@@ -549,79 +513,6 @@ def _scenario(spec: CampaignSpec, values, replicate: int = 0):
     except ToolkitError as exc:
         what = ", ".join(f"{k} = {fmt(v)}" for (k, _), v in zip(spec.vary, values))
         raise CampaignError(f"{exc} (with {what})" if what else str(exc)) from None
-
-
-# ------------------------------------------------------------------ runs
-def _replicate_seed(campaign_seed: int, replicate: int) -> int:
-    return int(np.random.SeedSequence([campaign_seed, replicate]).generate_state(1, dtype=np.uint32)[0])
-
-
-def iter_runs(spec: CampaignSpec):
-    """Every run of the campaign, in row order (combination-major), one at a time: nothing is listed ahead.
-
-    Parameters
-    ----------
-    spec : CampaignSpec
-        The validated campaign.
-
-    Yields
-    ------
-    Run
-        Run ``index`` 0 to ``spec.n_runs - 1``, in order.
-    """
-    rf = spec.random_fleet
-
-    def derive(k):
-        return _replicate_seed(spec.seed, k), None if rf is None else rf.fleet_seed(spec.seed, k)
-
-    memo = [derive(k) for k in range(spec.seeds)] if spec.seeds <= 10**5 else None  # shared by every combination
-    for c, values in enumerate(itertools.product(*(vals for _, vals in spec.vary))):
-        for k in range(spec.seeds):
-            yield Run(c * spec.seeds + k, c, k, values, *(memo[k] if memo is not None else derive(k)))
-
-
-def expand(spec: CampaignSpec) -> list[Run]:
-    """Every run of the campaign as a list (:func:`iter_runs` streams them).
-
-    Parameters
-    ----------
-    spec : CampaignSpec
-        The validated campaign.
-
-    Returns
-    -------
-    list of Run
-        ``spec.n_runs`` runs, in row order.
-    """
-    return list(iter_runs(spec))
-
-
-def columns(spec: CampaignSpec) -> list[str]:
-    """The header of ``runs.csv`` (with random fleets also each fleet's generator seed and size).
-
-    Parameters
-    ----------
-    spec : CampaignSpec
-        The validated campaign.
-
-    Returns
-    -------
-    list of str
-        ``run, combination, replicate, seed``, with random fleets ``fleet_seed, robots``, then the varied keys,
-        the metrics, ``status`` and ``error``.
-    """
-    fleet = ["fleet_seed", "robots"] if spec.random_fleet is not None else []
-    return [
-        "run",
-        "combination",
-        "replicate",
-        "seed",
-        *fleet,
-        *[k for k, _ in spec.vary],
-        *spec.metrics,
-        "status",
-        "error",
-    ]
 
 
 _CACHE: dict = {}
