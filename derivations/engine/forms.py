@@ -15,7 +15,9 @@ import sympy as sp
 
 __all__ = [
     "exact",
+    "exact_number",
     "exact_controller",
+    "settle",
     "SYM",
     "canonical",
     "normalise_base",
@@ -96,10 +98,11 @@ ROOT_BASES: dict = {}
 
 
 def exact(expr):
-    """Replace every Float by the rational its shortest repr denotes (0.55 -> 11/20).
+    """Replace every Float by the exact binary value it holds (0.5 -> 1/2, 0.1 -> 3602879701896397/2**55).
 
-    Gains typed as decimals (0.1, 0.5, 11.0) then enter the identities exactly; a decimal is read to 15
-    significant digits, so products of decimals computed in floating point keep their intended value.
+    A float in a law means the double it is: no claim is then decided on a value the code does not hold (the
+    15-digit reading of earlier versions made 0.7615941559557649, the double just below tanh(1), equal to a
+    decimal above it). A Float of higher precision keeps all its bits.
 
     Parameters
     ----------
@@ -112,8 +115,14 @@ def exact(expr):
     """
     expr = sp.sympify(expr)
     floats = expr.atoms(sp.Float)
-    # 15 significant digits: 0.8 * 0.1 computed in floating point (0.08000000000000002) is the 0.08 meant
-    return expr.xreplace({f: sp.Rational(f"{float(f):.15g}") for f in floats}) if floats else expr
+    return expr.xreplace({f: exact_number(f) for f in floats}) if floats else expr
+
+
+def exact_number(f):
+    """The exact rational value of a float or SymPy Float (its binary value, every bit)."""
+    if isinstance(f, float):
+        return sp.Rational(f) if f == f and abs(f) != float("inf") else sp.sympify(f)
+    return sp.Rational(f) if f.is_finite else f
 
 
 def canonical(expr):
@@ -245,7 +254,17 @@ def _decide(expr, attr) -> bool:
 
 
 def exact_controller(controller):
-    """A copy of a dataclass controller with float fields (and gain schedules) as exact rationals.
+    """The law with every float meaning its exact binary value, in its fields and in the literals of its code.
+
+    The fields (gains, limits, schedules' margins) are replaced by their exact values, and the SymPy evaluations
+    of the law, ``gains``, ``lyapunov`` and ``dissipation`` (and each term's ``phi``) are built unevaluated
+    (``sympy.evaluate(False)``), their Floats made exact, and only then evaluated: ``tanh(tanh z)/0.76159...``
+    is divided by that double exactly, not multiplied by a rounded reciprocal. NumPy and CasADi calls are the
+    law's own, unchanged.
+
+    Attributes set on the instance outside the dataclass fields (hypotheses a user attached to one law) are
+    carried over to the copy: ``dataclasses.replace`` alone would drop them. When a copy cannot be made, the
+    law is used as it is (its floats are then made exact where they enter the expressions, :func:`exact`).
 
     Parameters
     ----------
@@ -256,27 +275,116 @@ def exact_controller(controller):
     Returns
     -------
     controller
-        A copy (``dataclasses.replace``) with exact fields, or ``controller`` itself when it is not a dataclass
-        or refuses them.
+        The exact view (an instance of a subclass of the law's class), or ``controller`` itself.
     """
+    import copy as _copy
     import dataclasses
 
-    if not dataclasses.is_dataclass(controller):
+    if getattr(controller, "__exact_view__", False):
         return controller
     changes = {}
-    for f in dataclasses.fields(controller):
-        val = getattr(controller, f.name)
-        if isinstance(val, float):
-            changes[f.name] = sp.Rational(repr(val))
-        elif dataclasses.is_dataclass(val) and not isinstance(val, type):
-            inner = {
-                g.name: sp.Rational(repr(getattr(val, g.name)))
-                for g in dataclasses.fields(val)
-                if isinstance(getattr(val, g.name), float)
-            }
-            if inner:
-                changes[f.name] = dataclasses.replace(val, **inner)
+    if dataclasses.is_dataclass(controller):
+        for f in dataclasses.fields(controller):
+            val = getattr(controller, f.name)
+            if isinstance(val, float):
+                changes[f.name] = exact_number(val)
+            elif dataclasses.is_dataclass(val) and not isinstance(val, type):
+                inner = {
+                    g.name: exact_number(getattr(val, g.name))
+                    for g in dataclasses.fields(val)
+                    if isinstance(getattr(val, g.name), float)
+                }
+                if inner:
+                    try:
+                        changes[f.name] = dataclasses.replace(val, **inner)
+                    except Exception:  # a schedule that refuses exact numbers: keep it, exact() still helps
+                        pass
     try:
-        return dataclasses.replace(controller, **changes) if changes else controller
-    except Exception:  # a user dataclass that refuses exact numbers: keep it, exact() still helps
+        view = dataclasses.replace(controller, **changes) if changes else _copy.copy(controller)
+        names = {f.name for f in dataclasses.fields(controller)} if dataclasses.is_dataclass(controller) else set()
+        for k, v in getattr(controller, "__dict__", {}).items():
+            if k not in names:  # the instance's own attributes (dataclasses.replace drops them)
+                object.__setattr__(view, k, v)
+        object.__setattr__(view, "__class__", _exact_class(type(controller)))
+    except Exception:  # a law that cannot be copied or retyped: used as it is, exact() still helps
         return controller
+    return view
+
+
+_EXACT_CLASSES: dict = {}
+
+
+def _exact_class(cls):
+    sub = _EXACT_CLASSES.get(cls)
+    if sub is None:
+        ns = {"__exact_view__": True, "__module__": cls.__module__, "__qualname__": cls.__qualname__}
+        for name in ("__call__", "lyapunov", "dissipation", "gains"):
+            fn = getattr(cls, name, None)
+            if fn is not None:
+                ns[name] = _exact_method(fn)
+        sub = _EXACT_CLASSES[cls] = type(cls.__name__, (cls,), ns)
+    return sub
+
+
+def _is_sympy_ops(ops) -> bool:
+    return getattr(ops, "name", None) == "sympy"
+
+
+def _exact_method(fn):
+    import functools
+
+    @functools.wraps(fn)
+    def wrapper(self, *args, **kw):
+        ops = kw.get("ops", args[-1] if args and hasattr(args[-1], "where") else None)
+        if not _is_sympy_ops(ops):
+            return fn(self, *args, **kw)
+        try:
+            with sp.evaluate(False):
+                out = fn(self, *args, **kw)
+            return settle(out)
+        except Exception:  # code that needs evaluated arithmetic: evaluated, then made exact
+            return settle(fn(self, *args, **kw))
+
+    return wrapper
+
+
+def _exact_phi(phi):
+    def wrapped(z):
+        try:
+            with sp.evaluate(False):
+                out = phi(z)
+            return settle(out)
+        except Exception:  # needs evaluated arithmetic
+            return settle(phi(z))
+
+    return wrapped
+
+
+def settle(out):
+    """An unevaluated SymPy result (or a tuple of them, or DissipationTerms) with exact floats, then evaluated."""
+    import dataclasses
+
+    if isinstance(out, tuple):
+        return tuple(settle(o) for o in out)
+    if isinstance(out, list):
+        return [settle(o) for o in out]
+    if isinstance(out, float):
+        return exact_number(out)
+    if isinstance(out, sp.Basic):
+        e = exact(out)
+        try:
+            return e.doit()
+        except Exception:  # doit cannot: the exact form as it is
+            return e
+    if dataclasses.is_dataclass(out) and hasattr(out, "phi") and hasattr(out, "weight"):
+        try:
+            return dataclasses.replace(
+                out,
+                weight=settle(out.weight),
+                z=settle(out.z),
+                scale=settle(out.scale) if out.scale is not None else None,
+                phi=_exact_phi(out.phi),
+            )
+        except Exception:  # a term type that refuses: as it is
+            return out
+    return out

@@ -208,7 +208,8 @@ def state_grid():
 
 
 def rational(x: float):
-    return sp.Rational(repr(float(x)))
+    """The exact rational value of the double ``x`` (the point NumPy evaluates)."""
+    return sp.Rational(float(x))
 
 
 def verify_excess(expr, limit, point):

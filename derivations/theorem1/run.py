@@ -18,6 +18,7 @@ from .backends import claim_backends
 from .bounds import claim_input_bounds, unit_shapes
 from .candidate import claim_lyapunov_candidate
 from .convergence import claim_limit_facts, claim_x_equation
+from .domain import claim_domain
 from .dissipation import claim_dissipation, claim_dissipation_sign, claim_theta_equation
 from .formfree import claim_hypothesis_set, claim_input_bounds_free, claim_zero_set
 from .functions import _Z, claim_saturation_in_S, membership, sigma_key
@@ -133,6 +134,10 @@ def controller_claims(controller, subject: str, proved_families=None) -> list[Cl
     except Exception as exc:  # noqa: BLE001 - reported, not swallowed
         hyp, domain = _raised(subject, "hypotheses", "Theorem 1", exc), ()
     out.append(hyp)
+    try:
+        out.append(claim_domain(controller, subject, domain))
+    except Exception as exc:  # noqa: BLE001 - reported, not swallowed
+        out.append(_raised(subject, "domain", "(13)", exc))
     table = list(_CONTROLLER_CLAIMS)
     if not isinstance(controller, Form15):
         table = table[:-1] + list(_form_free_claims(domain)) + table[-1:]

@@ -31,6 +31,7 @@ REFUTED = "refuted"
 #: claim suffix -> the hypothesis of Theorem 1 it decides (None: evidence only)
 REQUIRED = {
     "backends": "the simulated, proved and optimised laws agree",
+    "domain": "the law is defined and finite on R x R^3 as NumPy and CasADi evaluate it",
     "hypotheses": "the hypotheses on the references are a set of positive measure in R",
     "eq14": "(14) |v| <= v_max, |omega| <= omega_max",
     "eq18-14": "(18) => (14)",
@@ -128,7 +129,7 @@ def overall(claims, subject: str, shape_ids=()) -> LawVerdict:
             continue
         if c.verdict == SKIPPED:
             repl = _REPLACED_BY.get(key)
-            if key == "backends" or (repl and repl in own and own[repl].verdict != SKIPPED):
+            if key in ("backends", "domain") or (repl and repl in own and own[repl].verdict != SKIPPED):
                 continue  # symbolic gains (the numeric instances run the same code), or replaced form-free
             missing.append(f"{c.id}: {what} (not applicable: {c.note[:120]})")
         elif c.verdict == NUMERIC:

@@ -12,6 +12,7 @@ against the derivative of ``V`` along the closed loop built from the call.
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
@@ -24,15 +25,25 @@ __all__ = [
     "TrackingLaw",
     "Form15",
     "missing_members",
+    "law_arguments",
+    "EXTRA_ARGUMENTS",
 ]
+
+#: The optional keyword arguments a law may take beyond the state and the references (issue 30): the time
+#: ``t`` [s] and the reference accelerations ``v_ref_dot`` [m/s^2], ``omega_ref_dot`` [rad/s^2].
+EXTRA_ARGUMENTS = ("t", "v_ref_dot", "omega_ref_dot")
 
 
 @runtime_checkable
 class TrackingLaw(Protocol):
     """What a user supplies for ``cftc derive --controller FILE.py:NAME`` (and for a fleet).
 
-    ``__call__(x_e, y_e, theta_e, v_ref, omega_ref, ops) -> (v, omega)``: the law, written against the
-    math namespace ``ops`` (NumPy, SymPy and CasADi must give the same values: claim ``backends``).
+    ``__call__(x_e, y_e, theta_e, v_ref, omega_ref, ops, *, t, v_ref_dot, omega_ref_dot) -> (v, omega)``: the
+    law, written against the math namespace ``ops`` (NumPy, SymPy and CasADi must give the same values: claim
+    ``backends``). The keyword arguments ``t`` [s], ``v_ref_dot`` [m/s^2] and ``omega_ref_dot`` [rad/s^2] are
+    optional: a law that does not name them in its signature is called without them (:func:`law_arguments`);
+    one that does is checked for every ``t >= 0`` and every reference acceleration (the same keywords on
+    ``gains`` and ``dissipation``).
     ``lyapunov(x_e, y_e, theta_e, ops) -> V``: the Lyapunov function (19).
     ``dissipation(x_e, y_e, theta_e, v_ref, omega_ref, ops) -> tuple of DissipationTerm``: the claimed
     right-hand side of (20). ``v_max``, ``omega_max``: the limits (14).
@@ -41,7 +52,7 @@ class TrackingLaw(Protocol):
     v_max: Any
     omega_max: Any
 
-    def __call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=...): ...
+    def __call__(self, x_e, y_e, theta_e, v_ref, omega_ref, ops=..., *, t=..., v_ref_dot=..., omega_ref_dot=...): ...
 
     def lyapunov(self, x_e, y_e, theta_e, ops=...): ...
 
@@ -65,6 +76,34 @@ class Form15(TrackingLaw, Protocol):
     saturation_theta: Any
 
     def gains(self, v_ref, omega_ref, ops=...): ...
+
+
+def law_arguments(obj, method: str = "__call__") -> frozenset:
+    """The optional arguments of :data:`EXTRA_ARGUMENTS` that ``obj.<method>`` takes, read from its signature.
+
+    A ``**kwargs`` catch-all takes all of them. A signature that cannot be read (a builtin) takes none.
+
+    Parameters
+    ----------
+    obj : object
+        The law.
+    method : str
+        ``"__call__"``, ``"gains"`` or ``"dissipation"``.
+
+    Returns
+    -------
+    frozenset of str
+    """
+    fn = getattr(type(obj), method, None)
+    if fn is None:
+        return frozenset()
+    try:
+        params = inspect.signature(fn).parameters
+    except (TypeError, ValueError):
+        return frozenset()
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
+        return frozenset(EXTRA_ARGUMENTS)
+    return frozenset(n for n in EXTRA_ARGUMENTS if n in params and params[n].kind is not inspect.Parameter.POSITIONAL_ONLY)
 
 
 def missing_members(obj, proto) -> list[str]:

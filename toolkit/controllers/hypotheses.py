@@ -35,6 +35,10 @@ from toolkit.errors import ParameterError
 __all__ = [
     "V_REF",
     "OMEGA_REF",
+    "T",
+    "V_REF_DOT",
+    "OMEGA_REF_DOT",
+    "EXTRA_SYMBOLS",
     "VOCABULARY",
     "Hypothesis",
     "as_relation",
@@ -49,6 +53,11 @@ __all__ = [
 
 V_REF = sp.Symbol("v_ref", real=True)
 OMEGA_REF = sp.Symbol("omega_ref", real=True)
+#: The time [s] and the reference accelerations [m/s^2, rad/s^2], for laws that take them (issue 30).
+T = sp.Symbol("t", nonnegative=True)
+V_REF_DOT = sp.Symbol("v_ref_dot", real=True)
+OMEGA_REF_DOT = sp.Symbol("omega_ref_dot", real=True)
+EXTRA_SYMBOLS = {"t": T, "v_ref_dot": V_REF_DOT, "omega_ref_dot": OMEGA_REF_DOT}
 
 #: The closed vocabulary of hypotheses that may be written as strings.
 VOCABULARY = {
@@ -357,7 +366,8 @@ def theorem1_hypotheses(controller, invalid: str = "raise") -> tuple:
 def _exact(x):
     x = sp.sympify(x)
     floats = x.atoms(sp.Float)
-    return x.xreplace({f: sp.Rational(f"{float(f):.15g}") for f in floats}) if floats else x
+    # the exact binary value of each double (a float in a law means the double it holds)
+    return x.xreplace({f: sp.Rational(f) for f in floats if f.is_finite}) if floats else x
 
 
 def violations(hypotheses, v_ref, omega_ref):
