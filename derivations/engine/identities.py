@@ -230,17 +230,23 @@ def _on_set(expr, var, st, depth):
 
 
 def _piecewise_zero(expr, depth) -> bool:
-    pws = [p for p in expr.atoms(sp.Piecewise)]
+    pws = sorted(expr.atoms(sp.Piecewise), key=sp.default_sort_key)
     p = pws[0]
     fs = set().union(*(c.free_symbols for _, c in p.args))
-    if len(fs) != 1:
-        return False
-    (var,) = fs
-    sets = _branch_sets(p, var)
-    if sets is None:
-        return False
-    for e, st in sets:
-        if not _on_set(expr.xreplace({p: e}), var, st, depth):
+    if len(fs) == 1:
+        (var,) = fs
+        sets = _branch_sets(p, var)
+        if sets is not None and all(_on_set(expr.xreplace({p: e}), var, st, depth) for e, st in sets):
+            return True
+    # any conditions: zero for every choice of the branch (the others of the same condition resolved alike)
+    for k, (e, c) in enumerate(p.args):
+        sub = expr.xreplace({p: e})
+        for q in sub.atoms(sp.Piecewise):
+            for e2, c2 in q.args:
+                if c2 == c:
+                    sub = sub.xreplace({q: e2})
+                    break
+        if not _symbolic_zero(sub, depth + 1):
             return False
     return True
 
@@ -284,7 +290,7 @@ def evaluate(expr, point):
     return val
 
 
-def decide_zero(expr, at_zero=(), n_points: int = 8, seed: int = 0, refs=None):
+def decide_zero(expr, at_zero=(), n_points: int = 8, seed: int = 0, refs=None, cases=(), accept=None):
     """``(status, residual, point)``: ``"proved"``, ``"refuted"`` (with the point and value) or ``"numeric"``.
 
     Parameters
@@ -295,6 +301,12 @@ def decide_zero(expr, at_zero=(), n_points: int = 8, seed: int = 0, refs=None):
         Symbols whose value 0 is excluded by the ``sinc`` rewrite; also checked at 0.
     refs : dict, optional
         ``{symbol: scale}``: sample these in ``(-scale, scale)`` (the references in R).
+    cases : iterable of dict, optional
+        Substitutions covering the domain (the sign cases of D's references): proved when proved in each.
+    accept : callable, optional
+        ``accept(point) -> bool``: a sampled point counts only where it holds (inside R and the hypotheses).
+        Far points (states and theta_e up to 300) are sampled too, so that a branch active only far away
+        (``|x_e| > 5``, ``|theta_e| > 3 pi``) is reached.
     n_points : int
         Sampled points for the numerical route (0: none; the identity is then proved or left numeric).
     seed : int
@@ -315,12 +327,28 @@ def decide_zero(expr, at_zero=(), n_points: int = 8, seed: int = 0, refs=None):
         return "proved", None, None
     if _symbolic_zero(expr) and all(_symbolic_zero(exact(expr.subs(t, 0))) for t in at_zero):
         return "proved", None, None
+    if cases and all(
+        is_identically_zero(expr.xreplace(c), at_zero)[0]
+        or (
+            _symbolic_zero(expr.xreplace(c))
+            and all(_symbolic_zero(exact(expr.xreplace(c).subs(t, 0))) for t in at_zero)
+        )
+        for c in cases
+    ):
+        return "proved", None, None
     rng = random.Random(seed)
     syms = expr.free_symbols
     scale = None
     with mpmath.workdps(_DPS):
-        for k in range(n_points):
+        for k in range(n_points + (3 * n_points if accept is not None else 0)):
             pt = sample_point(syms, rng, refs)
+            if k >= n_points:  # far points: a branch that is active only far away
+                far = 10 ** (1 + (k - n_points) % 3)
+                for s_ in pt:
+                    if s_ in SYM.errors:
+                        pt[s_] = pt[s_] * far / 3
+            if accept is not None and not accept(pt):
+                continue
             if k == 0:
                 for t in at_zero:  # the point t = 0 that the sinc rewrite excludes
                     if t in pt:

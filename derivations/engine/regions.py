@@ -85,6 +85,7 @@ class Region:
             for sv in (1, -1)
             for sw in (1, -1)
         ]
+        self.d_cases = self._d_cases()
         if self.numeric:
             u = np.unique(np.concatenate([np.linspace(0.0, 1.0, 41)[:-1], [1e-9, 1e-3, 0.999, 1 - 1e-6, 1 - 1e-9]]))
             u = np.concatenate([-u[::-1], u[1:]])
@@ -95,6 +96,52 @@ class Region:
                 keep &= h.holds_at(vv, ww)
             self.grid = (vv[keep], ww[keep])
             self.full_grid = (vv, ww)
+
+    def intervals(self):
+        """``{v_ref: Interval, omega_ref: Interval}``: R's intervals cut by the one-reference hypotheses of D."""
+        box = {
+            V_REF: sp.Interval.open(-self.v_max, self.v_max),
+            OMEGA_REF: sp.Interval.open(-self.omega_max, self.omega_max),
+        }
+        for h in self.domain:
+            rel = exact(h.relation)
+            fs = getattr(rel, "free_symbols", set())
+            if len(fs) != 1 or not fs <= {V_REF, OMEGA_REF}:
+                continue
+            (s_,) = fs
+            try:
+                box[s_] = sp.Intersection(box[s_], rel.as_set())
+            except Exception:  # not reducible to intervals: the cases cover more than D (still sound)
+                continue
+        return box
+
+    def _d_cases(self):
+        """Sign cases of D: each reference over each piece of its interval on one side of 0, parametrised by
+        ``p, q >= 0`` (``a + (b - a) p/(1+p)``): on them ``|v_ref|`` resolves and the range is D's."""
+        if not self.domain:
+            return self.cases
+        try:
+            box = self.intervals()
+        except Exception:  # undecidable intervals: R's own cases
+            return self.cases
+        pieces = {}
+        for s_, par in ((V_REF, _P), (OMEGA_REF, _Q)):
+            st = box[s_]
+            parts = []
+            for half in (sp.Interval(0, sp.oo), sp.Interval(-sp.oo, 0)):
+                iv = sp.Intersection(st, half)
+                if isinstance(iv, sp.FiniteSet) or iv is sp.EmptySet:
+                    continue
+                if not isinstance(iv, sp.Interval) or not (iv.inf.is_finite and iv.sup.is_finite):
+                    return self.cases
+                if iv.measure == 0:
+                    continue
+                a, b = (iv.inf, iv.sup) if half.inf == 0 else (iv.sup, iv.inf)  # from 0 outwards
+                parts.append(a + (b - a) * par / (1 + par))
+            if not parts:
+                return self.cases
+            pieces[s_] = parts
+        return [{V_REF: a, OMEGA_REF: b} for a in pieces[V_REF] for b in pieces[OMEGA_REF]]
 
     def decide(self, expr, strict=False):
         """Sign of ``expr(v_ref, omega_ref) >= 0`` on R: ``"proved"``, ``"refuted"`` (with a point) or ``"open"``.
@@ -108,12 +155,12 @@ class Region:
         ok = True
         attr = "is_positive" if strict else "is_nonnegative"
         seen = set()
-        for case in self.cases:
+        for case in self.d_cases:
             e = expr.xreplace(case)
             if e in seen:  # a function of |v_ref|, |omega_ref| only: the four sign cases coincide
                 continue
             seen.add(e)
-            if fast_sign(e, attr) is not True:
+            if fast_sign(e, attr) is not True and not _sturm_sign(e, strict):
                 ok = False
                 if fast_sign(e, "is_negative") is True:
                     pt = {str(k): v.xreplace({_P: 1, _Q: 1}) for k, v in case.items()}
@@ -162,6 +209,27 @@ class Region:
         vv, ww = self.grid if on_D else self.full_grid
         f = sp.lambdify([V_REF, OMEGA_REF], exact(expr), ["scipy", "numpy"])
         return bool(np.any(np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape) > 1e-12))
+
+
+def _sturm_sign(e, strict) -> bool:
+    """``e(p) > 0`` (``>= 0``) for every ``p >= 0``, ``e`` a rational function of one parameter: no root of the
+    numerator and the denominator in ``(0, oo)`` (Sturm), and the sign at ``p = 1``; ends checked apart."""
+    fs = e.free_symbols
+    if len(fs) != 1 or not fs <= {_P, _Q} or e.has(sp.Abs, sp.Piecewise):
+        return False
+    (p,) = fs
+    try:
+        num, den = sp.fraction(sp.together(sp.expand(e)))
+        polys = [sp.Poly(sp.expand(q), p) for q in (num, den)]
+        for poly in polys:
+            if poly.count_roots(0, None) - (1 if poly.eval(0) == 0 else 0) != 0:
+                return False
+        val = e.subs(p, 1)
+        at0 = e.subs(p, 0)
+        ok0 = (at0 > 0) if strict else (at0 >= 0)
+        return bool(val > 0) and bool(ok0) and all(poly.eval(0) != 0 for poly in polys[1:])
+    except Exception:  # not a rational function of p: undecided
+        return False
 
 
 def positive_on_D(expr, positives):

@@ -249,7 +249,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
         law_h = hyps[6:]
         v_max, w_max = exact(ctrl.v_max), exact(ctrl.omega_max)
         k_x, k_th = (exact(g) for g in ctrl.gains(V_REF, OMEGA_REF, ops=SYMPY))
-        rows, assumptions, failures, numeric = [], [], [], []
+        rows, assumptions, failures, numeric, parts = [], [], [], [], []
         # 1. positivity of the saturation levels: proved on R, else the sub-domain D is a hypothesis
         region_R = Region(v_max, w_max, law_h)
         domain = list(law_h)
@@ -315,9 +315,12 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
             if status == "open" and region.numeric:
                 _record(h, "numeric", None, rows, assumptions, failures, numeric, controller, which)
             elif room:
+                # holds on a part of R of positive measure only: the law is not established on R (the user asked
+                # about R), and the part is stated in terms of the references
                 gaps[which] = (gap, h.name)
-                rows.append((h.name, "hypothesis on the references (sub-domain of R)"))
-                assumptions.append(h)
+                part = part_of_R(gap, region)
+                parts.append(part)
+                rows.append((h.name, f"holds only on the part of R where {part}"))
                 domain.append(h)
             else:
                 if cex is None or "v_ref" not in cex:
@@ -418,6 +421,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
             "bound_omega": bounds_txt.get("omega"),
             "assumptions": [h.name for h in assumptions],
             "numerical": [n for n in numeric],
+            "part_of_R": list(dict.fromkeys(parts)),
         },
         note=(
             "Decided on R with |v_ref| = v_max p/(1+p), |omega_ref| = omega_max q/(1+q), p, q >= 0. "
@@ -435,9 +439,37 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                 if numeric
                 else ""
             )
+            + (" Established on part of R only: where " + " and ".join(dict.fromkeys(parts)) + "." if parts else "")
         ),
         seconds=w.seconds,
     )
+
+
+def part_of_R(gap, region) -> str:
+    """The part of R where ``gap >= 0``, in terms of the references (``"omega_ref >= 0"``), decided by sign quadrant.
+
+    Each of the four quadrants ``sign(v_ref), sign(omega_ref)`` (``|v_ref| = v_max p/(1+p)``, ...) on which the
+    gap is proved >= 0 belongs to the part; the union is named by the half-planes it makes, else the relation.
+    """
+    names = {(1, 1): (1, 1), (1, -1): (1, -1), (-1, 1): (-1, 1), (-1, -1): (-1, -1)}
+    signs = list(names)
+    ok = []
+    for (sv, sw), case in zip(signs, region.cases):
+        if fast_sign(sp.expand(exact(gap).xreplace(case)), "is_nonnegative") is True:
+            ok.append((sv, sw))
+    ok = set(ok)
+    if ok == {(1, 1), (1, -1)}:
+        return "v_ref >= 0"
+    if ok == {(-1, 1), (-1, -1)}:
+        return "v_ref <= 0"
+    if ok == {(1, 1), (-1, 1)}:
+        return "omega_ref >= 0"
+    if ok == {(1, -1), (-1, -1)}:
+        return "omega_ref <= 0"
+    if len(ok) == 1:
+        (sv, sw) = next(iter(ok))
+        return f"v_ref {'>=' if sv > 0 else '<='} 0 and omega_ref {'>=' if sw > 0 else '<='} 0"
+    return f"{sp.sstr(sp.factor(exact(gap)))} >= 0"
 
 
 def _as_form15(ctrl, v, om):

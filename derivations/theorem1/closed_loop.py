@@ -107,10 +107,37 @@ def _undefined_when_aligned(law, exact_law):
     return {**{str(s): float(v) for s, v in point.items()}, "undefined": bad}
 
 
+def domain_of(law):
+    """The law's declared hypotheses (D) and the Region they cut from R (for identities decided on D)."""
+    from toolkit.controllers.hypotheses import law_hypotheses
+
+    from ..engine.regions import Region
+
+    try:
+        dom = law_hypotheses(law, invalid="skip")
+        return Region(law.v_max, law.omega_max, dom)
+    except Exception:  # symbolic or unreadable hypotheses: R's own cases
+        return None
+
+
 def decide_law_identity(expr, law, exact_law):
-    """:func:`decide_zero` with theta_e = 0 checked, then, where that stays numeric, the law itself on the plane
+    """:func:`decide_zero` on D (each sign case of its references; samples inside R and the hypotheses, far
+    states too), with theta_e = 0 checked, then, where that stays numeric, the law itself on the plane
     theta_e = 0: ``(status, residual, point, undefined)``. A law undefined there refutes, ``point`` its state."""
-    status, residual, point = decide_zero(expr, at_zero=(SYM.theta_e,))
+    region = domain_of(law)
+    kw = {}
+    if region is not None:
+        kw["cases"] = region.d_cases
+        if region.numeric:
+            vm, wm = float(region.v_max), float(region.omega_max)
+            kw["refs"] = {SYM.v_ref: sp.Rational(vm), SYM.omega_ref: sp.Rational(wm)}
+
+            def accept(pt):
+                v, w = float(pt.get(SYM.v_ref, 0)), float(pt.get(SYM.omega_ref, 0))
+                return abs(v) < vm and abs(w) < wm and all(bool(h.holds_at(v, w)) for h in region.domain)
+
+            kw["accept"] = accept
+    status, residual, point = decide_zero(expr, at_zero=(SYM.theta_e,), **kw)
     undefined = _undefined_when_aligned(law, exact_law) if status == "numeric" else None
     if undefined is not None:
         status, point = "refuted", undefined

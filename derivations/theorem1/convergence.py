@@ -11,7 +11,7 @@ import sympy as sp
 
 from toolkit.model.ops import SYMPY
 
-from ..engine.claim import ASSUMED, FAILS, HOLDS, Claim, Stopwatch, not_applicable, not_form15
+from ..engine.claim import ASSUMED, FAILS, HOLDS, NUMERIC, Claim, Stopwatch, not_applicable, not_form15
 from ..engine.forms import SYM, exact, exact_controller
 from ..engine.identities import decide_zero
 from .closed_loop import IDENTITY, closed_loop_rates, is_kostic_like
@@ -106,6 +106,18 @@ def claim_limit_facts(controller, subject: str) -> Claim:
                 zero[str(var)] = sp.solveset(sp.Eq(prod, 0), var, sp.S.Reals)
             except Exception:  # solveset cannot: undecided, not proved
                 zero[str(var)] = None
+            if not isinstance(zero[str(var)], (sp.FiniteSet, sp.Interval, sp.Union)) or zero[str(var)] is None:
+                # solveset leaves it open: the sector condition of a proved member of S gives {0}
+                from .bounds import unit_shape
+                from .functions import membership
+
+                wv = sp.Dummy("w", real=True)
+                try:
+                    m = membership(unit_shape(sat(r_, wv, SYMPY), r_, wv), wv)
+                    if m.verdict == HOLDS:
+                        zero[str(var)] = sp.FiniteSet(0)
+                except Exception:  # noqa: BLE001 - undecided
+                    pass
         _, om = c(x, y, th, V_REF, OMEGA_REF, ops=SYMPY)
         term26 = exact(sp.sympify(om).subs({x: 0, th: 0}) - OMEGA_REF).subs(V_REF, v_pos)
         try:
@@ -115,10 +127,14 @@ def claim_limit_facts(controller, subject: str) -> Claim:
         k_x, k_th = c.gains(V_REF, OMEGA_REF, ops=SYMPY)
         constant = not (sp.sympify(k_x).has(V_REF, OMEGA_REF) or sp.sympify(k_th).has(V_REF, OMEGA_REF))
         ok = all(z == sp.FiniteSet(0) for z in zero.values())
+        # a zero set SymPy leaves as a ConditionSet (or cannot solve) is undecided, not a counterexample
+        undecided = not ok and all(
+            z == sp.FiniteSet(0) or z is None or isinstance(z, sp.ConditionSet) for z in zero.values()
+        )
     hyps = [r"v_{\mathrm{ref}} \ne 0 \text{ (case 1, for (26))}"]
     if not constant:
         hyps.append(r"\inf_t k_x(t) > 0,\ \inf_t k_\theta(t) > 0 \text{ (for (23))}")
-    verdict = FAILS if not ok else (ASSUMED if not constant else HOLDS)
+    verdict = (NUMERIC if undecided else FAILS) if not ok else (ASSUMED if not constant else HOLDS)
     return Claim(
         id=f"{subject}/eq22-24",
         equation="(22)-(24)",
@@ -132,7 +148,7 @@ def claim_limit_facts(controller, subject: str) -> Claim:
         hypotheses=tuple(hyps),
         verdict=verdict,
         formula=sp.Eq(sp.Symbol("omega*(0, y_e, 0) - omega_ref"), term26),
-        counterexample=None if ok else {k: str(v) for k, v in zero.items()},
+        counterexample=None if ok or undecided else {k: str(v) for k, v in zero.items()},
         numbers={"zero_sets": {k: str(v) for k, v in zero.items()}, "constant_gains": constant},
         note=(
             "The limit steps themselves are analysis, stated here in words. (21): V is nonincreasing and "

@@ -183,22 +183,32 @@ def _weight_under_hypothesis(weight, term, region, hyps, as_relation, ParameterE
         # never true on R (proved), or nowhere true with room on a grid of R: it contradicts the domain
         if status == "proved" or (region.numeric and region.somewhere(gap) is False):
             return False, f"the hypothesis {sp.sstr(rel)} contradicts the domain R"
-        syms = [s_ for s_ in (V_REF, OMEGA_REF) if rel.has(s_)]
-        if len(syms) != 1:
-            return False, f"the hypothesis {sp.sstr(rel)} is not a bound on one reference"
-        s_ = syms[0]
-        sol = sp.solve(sp.Eq(gap, 0), s_)
-        if len(sol) != 1 or sp.diff(gap, s_).is_number is False or sp.diff(gap, s_) == 0:
-            return False, f"the hypothesis {sp.sstr(rel)} is not affine in {s_}"
-        d = sp.diff(gap, s_)
-        t_ = sp.Symbol("t_", nonnegative=True)
-        sub[s_] = sol[0] + (t_ if d.is_positive else -t_)
+        if not (rel.free_symbols & {V_REF, OMEGA_REF}):
+            return False, f"the hypothesis {sp.sstr(rel)} is not a relation on the references"
         status, _, _ = region.decide(gap)
         if status != "proved":
             hyps.append(tex(rel))
-    if prove_nonnegative(weight.xreplace(sub)):
+    from toolkit.controllers.hypotheses import Hypothesis
+
+    parts = [p for r in rels if r is not sp.true for p in (r.args if isinstance(r, sp.And) else (r,))]
+    sub_region = Region(region.v_max, region.omega_max, [Hypothesis(term.label, p) for p in parts])
+    if _nonnegative_on(weight, sub_region):
         return True, ""
     return False, "weight not proved >= 0 under the declared hypothesis"
+
+
+def _nonnegative_on(weight, region) -> bool:
+    """``weight >= 0`` on D (the region's references): the state factor by SymPy's signs, the reference factor
+    on each sign case of D (an interval of each reference, parametrised) by :meth:`Region.decide`."""
+    w = canonical(exact(weight))
+    ref_part, state_part = sp.factor(w).as_independent(*SYM.errors, as_Add=False)
+    if state_part != 1 and not (fast_sign(state_part, "is_nonnegative") is True or prove_nonnegative(state_part)):
+        return False
+    from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
+
+    if not (ref_part.free_symbols - {V_REF, OMEGA_REF}) or not ref_part.free_symbols:
+        return region.decide(ref_part)[0] == "proved"
+    return all(prove_nonnegative(w.xreplace(c)) for c in region.d_cases)
 
 
 def claim_theta_equation(controller, subject: str) -> Claim:

@@ -210,8 +210,12 @@ def _dyadic(x: float, bits: int = 6) -> float:
 
 def _anchors(vm, wm):
     """Values of each variable at which the others are held while one is solved for (dyadic, inside R)."""
-    refs_v = sorted({0.0, *(s * _dyadic(vm * f, b) for f in (0.5, 0.75, 0.9, 0.95, 0.99) for b in (3, 6) for s in (1, -1))})
-    refs_w = sorted({0.0, *(s * _dyadic(wm * f, b) for f in (0.5, 0.75, 0.9, 0.95, 0.99) for b in (3, 6) for s in (1, -1))})
+    refs_v = sorted(
+        {0.0, *(s * _dyadic(vm * f, b) for f in (0.5, 0.75, 0.9, 0.95, 0.99) for b in (3, 6) for s in (1, -1))}
+    )
+    refs_w = sorted(
+        {0.0, *(s * _dyadic(wm * f, b) for f in (0.5, 0.75, 0.9, 0.95, 0.99) for b in (3, 6) for s in (1, -1))}
+    )
     refs_v = [v for v in refs_v if abs(v) < vm]
     refs_w = [w for w in refs_w if abs(w) < wm]
     states = [0.0, 1.0, -1.0, 0.5]
@@ -417,7 +421,9 @@ def claim_domain(controller, subject: str, domain=()) -> Claim:
             X, Y, TH = state_grid()
             for v in (0.0, refs_v[-1] if refs_v else 0.0):
                 for wr in (0.0, refs_w[0] if refs_w else 0.0):
-                    grid = np.column_stack([X, Y, TH, np.full(X.size, v), np.full(X.size, wr)] + [np.zeros(X.size)] * n_extra)
+                    grid = np.column_stack(
+                        [X, Y, TH, np.full(X.size, v), np.full(X.size, wr)] + [np.zeros(X.size)] * n_extra
+                    )
                     if not _inside(tuple(grid[0]), region, list(extra)):
                         continue
                     vn, wn = ev.numpy(grid)

@@ -287,6 +287,62 @@ def _tanh_form(sigma, z):
     return (g, T) if not g.has(z) and g.has(T) else None
 
 
+def _number_sign(c):
+    """The sign of a real constant, decided at 50 digits (a gap of 1e-16, a double's last bit, is seen)."""
+    c = sp.sympify(c)
+    if c.is_Rational:
+        return int(sp.sign(c))
+    val = sp.N(c, 50)
+    if not val.is_real:
+        return None
+    if abs(val) < sp.Float("1e-40", 50):
+        return 0 if sp.simplify(c) == 0 else None
+    return 1 if val > 0 else -1
+
+
+def _monotone_on_unit(g, T) -> bool:
+    """``g`` strictly increasing on ``(-1, 1)`` (``g' > 0`` at ``T = +-p/(1+p)``, ``p > 0``, proved), ``g(0) = 0``,
+    ``g(1) <= 1`` and ``g(-1) >= -1`` (decided at 50 digits): then ``g(tanh z)`` is in S."""
+    p = sp.Symbol("p", positive=True)
+    try:
+        if _number_sign(g.subs(T, 0)) != 0:
+            return False
+        d = sp.diff(g, T)
+        for t_ in (p / (1 + p), -p / (1 + p)):
+            dd = d.subs(T, t_)
+            if not (prove_positive(dd) or _positive_rational(dd, p) or _positive_trig(dd, p)):
+                return False
+        hi, lo = _number_sign(1 - g.subs(T, 1)), _number_sign(1 + g.subs(T, -1))
+        return hi is not None and lo is not None and hi >= 0 and lo >= 0
+    except Exception:  # noqa: BLE001 - undecided
+        return False
+
+
+def _positive_trig(e, p) -> bool:
+    """Each factor positive: ``cos(a)`` with ``|a| < 1 < pi/2`` (the derivative of sin(T) on (-1, 1)), ``cosh``,
+    even powers, or what SymPy's signs decide."""
+    for f in sp.Mul.make_args(sp.factor(e)):
+        base, ex = f.as_base_exp()
+        if prove_positive(f):
+            continue
+        if ex.is_integer and ex.is_even and prove_positive(base**2):
+            continue
+        if isinstance(base, sp.cos) and ex.is_integer:
+            a = base.args[0]
+            if ex.is_even or (prove_positive(1 - a) and prove_positive(1 + a)):
+                continue
+        if isinstance(base, sp.cosh) and ex.is_integer:
+            continue
+        return False
+    return True
+
+
+def _continuous_on_unit(g, T) -> bool:
+    """``g`` continuous on [-1, 1]: structurally, with ``asin(T)``, ``acos(T)`` continuous there."""
+    h = g.replace(lambda e: isinstance(e, (sp.asin, sp.acos)) and e.args[0] == T, lambda e: sp.sin(e.args[0]))
+    return bool(continuous_on_R(h.subs(T, sp.tanh(_Z)), _Z))
+
+
 def _smooth_checks(sigma, z):
     u = sp.Symbol("u", positive=True)
     p = sp.Symbol("p", positive=True)
@@ -308,6 +364,10 @@ def _smooth_checks(sigma, z):
         except Exception:  # not rational in T
             no_pole = False
         uc = no_pole and continuous_on_R(g.subs(T, z), z) if no_pole else False
+        if not (sector and bound and uc) and _monotone_on_unit(g, T):
+            # g increasing on [-1, 1] with g(0) = 0, g(-1) >= -1, g(1) <= 1 (composition with tanh, a member)
+            sector = bound = True
+            uc = uc or continuous_on_R(g.subs(T, z), z) or _continuous_on_unit(g, T)
         checks["sector: z sigma(z) > 0 for z != 0"] = True if sector else _refuted_sector(pos, neg)
         checks["bounded: |sigma| <= 1"] = True if bound else None
         # g continuous on the compact [-1, 1], hence uniformly; tanh is Lipschitz: the composition is u.c.

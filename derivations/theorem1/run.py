@@ -18,8 +18,8 @@ from .backends import claim_backends
 from .bounds import claim_input_bounds, unit_shapes
 from .candidate import claim_lyapunov_candidate
 from .convergence import claim_limit_facts, claim_x_equation
-from .domain import claim_domain
 from .dissipation import claim_dissipation, claim_dissipation_sign, claim_theta_equation
+from .domain import claim_domain
 from .formfree import claim_hypothesis_set, claim_input_bounds_free, claim_zero_set
 from .functions import _Z, claim_saturation_in_S, membership, sigma_key
 from .functions import CLAIMS as SHAPING_CLAIMS

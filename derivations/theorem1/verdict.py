@@ -5,7 +5,10 @@
 - **refuted**: some claim fails with a counterexample or a residual (a verified violation);
 - **not established**: nothing is refuted, but some hypothesis is not proved: a claim is only
   "checked numerically" (evidence, never a proof), or it does not apply and no form-free version
-  replaces it.
+  replaces it;
+- **not established on R**: everything is proved, but on a part of R only (a schedule that meets (18) only
+  where ``omega_ref >= 0``, say): the user asked about R, so half of it is gone; the part is stated in terms
+  of the references (:attr:`LawVerdict.part_of_R`).
 
 The hypotheses of Theorem 1 and the claims that decide them, for every law whatever its form:
 the law that runs is the law that is proved (``backends``), the references' hypotheses are a set of
@@ -22,10 +25,11 @@ from dataclasses import dataclass
 
 from ..engine.claim import ASSUMED, FAILS, HOLDS, NUMERIC, SKIPPED
 
-__all__ = ["LawVerdict", "overall", "ESTABLISHED", "NOT_ESTABLISHED", "REFUTED", "REQUIRED"]
+__all__ = ["LawVerdict", "overall", "ESTABLISHED", "NOT_ESTABLISHED", "NOT_ON_R", "REFUTED", "REQUIRED"]
 
 ESTABLISHED = "established"
 NOT_ESTABLISHED = "not established"
+NOT_ON_R = "not established on R"
 REFUTED = "refuted"
 
 #: claim suffix -> the hypothesis of Theorem 1 it decides (None: evidence only)
@@ -57,13 +61,15 @@ class LawVerdict:
     ----------
     subject : str
     verdict : str
-        ``"established"``, ``"not established"`` or ``"refuted"``.
+        ``"established"``, ``"not established"``, ``"not established on R"`` or ``"refuted"``.
     failed : tuple of str
         Ids of the failing claims (refuted).
     missing : tuple of str
         ``"<claim id>: <hypothesis> (<why>)"`` for each hypothesis not proved.
     assumptions : tuple of str
         The assumptions on the references an "established" rests on.
+    part_of_R : tuple of str
+        For "not established on R": the part of R, in the references, on which everything is proved.
     """
 
     subject: str
@@ -71,6 +77,7 @@ class LawVerdict:
     failed: tuple = ()
     missing: tuple = ()
     assumptions: tuple = ()
+    part_of_R: tuple = ()
 
     @property
     def exit_code(self) -> int:
@@ -83,6 +90,7 @@ class LawVerdict:
             "failed": list(self.failed),
             "missing": list(self.missing),
             "assumptions": list(self.assumptions),
+            "part_of_R": list(self.part_of_R),
         }
 
     def line(self) -> str:
@@ -92,6 +100,8 @@ class LawVerdict:
             out += " (failed: " + ", ".join(self.failed) + ")"
         elif self.missing:
             out += " (not proved: " + "; ".join(self.missing) + ")"
+        elif self.part_of_R:
+            out += " (proved only on the part of R where " + " and ".join(self.part_of_R) + ")"
         elif self.assumptions:
             from toolkit.report.mathml import tex_to_text  # the assumptions are LaTeX for the reports
 
@@ -119,11 +129,14 @@ def overall(claims, subject: str, shape_ids=()) -> LawVerdict:
     shapes = [c for c in claims if c.id in set(shape_ids)]
     failed = [c.id for c in shapes if c.verdict == FAILS]
     failed += [c.id for k, c in own.items() if c.verdict == FAILS]
-    missing, assumptions = [], []
+    missing, assumptions, parts = [], [], []
     for c in shapes:
         if c.verdict == NUMERIC:
             missing.append(f"{c.id}: the shape is in S ({c.verdict.value})")
     for key, c in own.items():
+        for p in c.numbers.get("part_of_R", []) if c.verdict != FAILS else ():
+            if p not in parts:
+                parts.append(p)
         what = REQUIRED.get(key, key)
         if what is None or c.verdict == FAILS:
             continue
@@ -147,9 +160,11 @@ def overall(claims, subject: str, shape_ids=()) -> LawVerdict:
         verdict = REFUTED
     elif missing:
         verdict = NOT_ESTABLISHED
+    elif parts:
+        verdict = NOT_ON_R
     else:
         verdict = ESTABLISHED
-    return LawVerdict(subject, verdict, tuple(failed), tuple(missing), tuple(assumptions))
+    return LawVerdict(subject, verdict, tuple(failed), tuple(missing), tuple(assumptions), tuple(parts))
 
 
 def holds_or_assumed(verdict) -> bool:

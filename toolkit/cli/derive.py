@@ -69,6 +69,10 @@ def _derive_json(args) -> int:
         else "refuted"
         if any(v.verdict == "refuted" for v in verdicts.values()) or doc["failed"]
         else "not established"
+        if any(v.verdict == "not established" for v in verdicts.values())
+        else "not established on R"
+        if any(v.verdict == "not established on R" for v in verdicts.values())
+        else "not established"
     )
     _out(json.dumps(doc, indent=2, sort_keys=True))
     return code

@@ -103,7 +103,9 @@ def law_arguments(obj, method: str = "__call__") -> frozenset:
         return frozenset()
     if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
         return frozenset(EXTRA_ARGUMENTS)
-    return frozenset(n for n in EXTRA_ARGUMENTS if n in params and params[n].kind is not inspect.Parameter.POSITIONAL_ONLY)
+    return frozenset(
+        n for n in EXTRA_ARGUMENTS if n in params and params[n].kind is not inspect.Parameter.POSITIONAL_ONLY
+    )
 
 
 def missing_members(obj, proto) -> list[str]:
