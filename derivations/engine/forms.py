@@ -306,6 +306,10 @@ def exact_controller(controller):
             if k not in names:  # the instance's own attributes (dataclasses.replace drops them)
                 object.__setattr__(view, k, v)
         object.__setattr__(view, "__class__", _exact_class(type(controller)))
+        for name in ("saturation_x", "saturation_theta"):
+            sat = getattr(view, name, None)
+            if sat is not None and dataclasses.is_dataclass(sat) and hasattr(sat, "sigma"):
+                object.__setattr__(view, name, dataclasses.replace(sat, sigma=_exact_sigma(sat.sigma)))
     except Exception:  # a law that cannot be copied or retyped: used as it is, exact() still helps
         return controller
     return view
@@ -346,6 +350,23 @@ def _exact_method(fn):
             return settle(fn(self, *args, **kw))
 
     return wrapper
+
+
+def _exact_sigma(sigma):
+    """A unit shape ``sigma(z, ops)`` whose SymPy value is built unevaluated, made exact, then evaluated."""
+
+    def wrapped(z, ops):
+        if not _is_sympy_ops(ops):
+            return sigma(z, ops)
+        try:
+            with sp.evaluate(False):
+                out = sigma(z, ops)
+            return settle(out)
+        except Exception:  # needs evaluated arithmetic
+            return settle(sigma(z, ops))
+
+    wrapped.__name__ = getattr(sigma, "__name__", "sigma")
+    return wrapped
 
 
 def _exact_phi(phi):

@@ -239,7 +239,7 @@ def _piecewise_zero(expr, depth) -> bool:
         if sets is not None and all(_on_set(expr.xreplace({p: e}), var, st, depth) for e, st in sets):
             return True
     # any conditions: zero for every choice of the branch (the others of the same condition resolved alike)
-    for k, (e, c) in enumerate(p.args):
+    for e, c in p.args:
         sub = expr.xreplace({p: e})
         for q in sub.atoms(sp.Piecewise):
             for e2, c2 in q.args:
@@ -288,6 +288,12 @@ def evaluate(expr, point):
     if not val.is_number or val.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
         return None
     return val
+
+
+def _zero_in_case(e, at_zero) -> bool:
+    if is_identically_zero(e, at_zero)[0]:
+        return True
+    return _symbolic_zero(e) and all(_symbolic_zero(exact(e.subs(t, 0))) for t in at_zero)
 
 
 def decide_zero(expr, at_zero=(), n_points: int = 8, seed: int = 0, refs=None, cases=(), accept=None):

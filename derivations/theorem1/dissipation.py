@@ -170,7 +170,6 @@ def _weight_under_hypothesis(weight, term, region, hyps, as_relation, ParameterE
         rels = [as_relation(one, f"{term.label}.hypothesis") for one in (h if isinstance(h, (tuple, list)) else (h,))]
     except ParameterError as exc:
         return False, f"refused: {exc}"
-    sub = {}
     for rel in rels:
         if rel is sp.false:
             return False, "the hypothesis is false"
