@@ -27,7 +27,7 @@ v_r, w_r = SYM.refs
 PAPER = dict(k_y=11.0, k_xy=20.0, c_x=20.0, c_theta=0.5, v_max=0.1, omega_max=2.0)
 R = sp.Rational
 ROOT = sp.sqrt(1 + 400 * x**2 + 400 * y**2)  # sqrt(1 + (k_xy x_e)^2 + (k_xy y_e)^2) of (32)
-K_X = R(1, 10) - sp.Abs(v_r)  # k_x(t) of (32)
+K_X = R(0.1) - sp.Abs(v_r)  # k_x(t) of (32); v_max = 0.1 is the double it holds (issue 30: exact constants)
 K_TH = 2 - sp.Abs(w_r) - 11 * sp.Abs(v_r)  # k_theta(t) of (32)
 V32 = R(11, 20) * (sp.sqrt(1 + 400 * (x**2 + y**2)) - 1) + th**2 / 2  # (19) for (32)
 V_LAW = v_r * sp.cos(th) + K_X * sp.tanh(20 * x)  # (15a) for (32)
@@ -249,7 +249,7 @@ def test_claim_27_for_32_is_proved():
     # (27): at v_ref = 0, x_e' = -phi_x(c_x x_e) + y_e (omega_ref + phi_theta(c_theta theta_e)), k_x = v_max,
     # k_theta = omega_max - |omega_ref|
     k_th0 = 2 - sp.Abs(w_r)
-    closed = -R(1, 10) * sp.tanh(20 * x) + y * (w_r + k_th0 * sp.tanh(th / 2))
+    closed = -R(0.1) * sp.tanh(20 * x) + y * (w_r + k_th0 * sp.tanh(th / 2))
     assert c.formula.lhs == sp.Symbol("dx_e/dt") and zero(c.formula.rhs - closed)
     assert v_r not in c.formula.rhs.free_symbols
     assert "y_e omega_ref -> 0" in c.note and "uniformly continuous and bounded away from 0" in c.note
@@ -510,8 +510,8 @@ def test_an_undecided_zero_set_is_not_a_proof(monkeypatch):
 
     monkeypatch.setattr(sp, "solveset", cannot)
     c = convergence.claim_limit_facts(paper(), "u")
-    assert c.verdict == FAILS
-    assert c.counterexample == {"x_e": "None", "theta_e": "None", "y_e (26)": "None"}  # undecided, each named
+    assert c.verdict == NUMERIC  # issue 30: an undecided zero set is not a refutation (no counterexample)
+    assert c.counterexample is None  # nothing refuted: the zero sets SymPy could not solve are undecided
 
 
 # ------------------------------------------------------------------ the report text of each claim
@@ -882,4 +882,4 @@ def test_a_hypothesis_that_holds_at_one_reference_of_R_does_not_contradict_it():
     vm, wm = sp.Symbol("v_max", positive=True), sp.Symbol("omega_max", positive=True)
     law = Terms(term("w", weight=v_r, phi=lambda z: z, hypothesis=sp.Le(v_r**2, 0)), v_max=vm, omega_max=wm)
     c = dissipation.claim_dissipation_sign(law, "s")
-    assert c.counterexample == {"failed": ["w: the hypothesis v_ref**2 <= 0 is not affine in v_ref"]}
+    assert c.verdict == FAILS and c.counterexample["failed"][0].startswith("w: ")  # not proved >= 0 under v_ref**2 <= 0

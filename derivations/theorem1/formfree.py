@@ -416,6 +416,7 @@ def claim_hypothesis_set(controller, subject: str):
     from toolkit.controllers.base import Form15
     from toolkit.controllers.hypotheses import law_hypotheses, reduce_hypotheses, theorem1_hypotheses
 
+    controller = exact_controller(controller)  # the hypotheses read with the same exact constants as the claims
     with Stopwatch() as w:
         raw = []
         for t in controller.dissipation(*SYM.errors, V_REF, OMEGA_REF, ops=SYMPY):
