@@ -314,6 +314,11 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
             )
             if status == "open" and region.numeric:
                 _record(h, "numeric", None, rows, assumptions, failures, numeric, controller, which)
+            elif room and not region.numeric:  # symbolic limits and gains: (18) is the theorem's hypothesis
+                gaps[which] = (gap, h.name)
+                rows.append((h.name, "hypothesis on the references (sub-domain of R)"))
+                assumptions.append(h)
+                domain.append(h)
             elif room:
                 # holds on a part of R of positive measure only: the law is not established on R (the user asked
                 # about R), and the part is stated in terms of the references
