@@ -475,13 +475,15 @@ def test_the_error_symbols_are_real_and_the_references_are_those_of_the_hypothes
     assert sp.sqrt(s.x_e**2) == sp.Abs(s.x_e)  # what real buys: |x_e|, not a branch of the root
 
 
-def test_exact_reads_decimals_as_the_rationals_they_denote():
+def test_exact_reads_floats_as_the_binary_values_they_hold():
+    # issue 30: a float means the double it is (no 15-digit decimal reading); the oracle is float.as_integer_ratio
     from derivations.engine.forms import exact
 
     x = SYM.x_e
-    assert exact(sp.Float(0.55) * x) == sp.Rational(11, 20) * x
-    assert exact(sp.Float(0.8 * 0.1)) == sp.Rational(2, 25)  # 0.08000000000000002 is the 0.08 meant
-    assert exact(sp.Float(1 / 3)) == sp.Rational(333333333333333, 10**15)  # 15 significant digits
+    assert exact(sp.Float(0.55) * x) == sp.Rational(*(0.55).as_integer_ratio()) * x != sp.Rational(11, 20) * x
+    assert exact(sp.Float(0.8 * 0.1)) == sp.Rational(*(0.8 * 0.1).as_integer_ratio()) != sp.Rational(2, 25)
+    assert exact(sp.Float(1 / 3)) == sp.Rational(*(1 / 3).as_integer_ratio())
+    assert exact(sp.Float(0.5)) == sp.Rational(1, 2)  # a dyadic double is its decimal
     assert exact(x + 1) == x + 1 and exact(2) == 2
 
 
@@ -493,11 +495,11 @@ def test_exact_controller_makes_every_float_field_and_schedule_rational():
 
     c = exact_controller(Kostic2009.paper_experiment())
     assert (c.k_y, c.k_xy, c.c_x, c.c_theta) == (11, 20, 20, sp.Rational(1, 2))
-    assert (c.v_max, c.omega_max) == (sp.Rational(1, 10), 2)
+    assert (c.v_max, c.omega_max) == (sp.Rational(*(0.1).as_integer_ratio()), 2)  # the double 0.1 (issue 30)
     assert all(isinstance(getattr(c, n), sp.Rational) for n in ("k_y", "c_theta", "v_max"))
     assert c.k_x == ComplementGain(sp.Integer(0)) and isinstance(c.k_x.margin, sp.Rational)
     k = exact_controller(Kostic2009.paper_experiment().with_gains(k_x=ConstantGain(0.05)))
-    assert k.k_x.value == sp.Rational(1, 20) and isinstance(k.k_x.value, sp.Rational)
+    assert k.k_x.value == sp.Rational(*(0.05).as_integer_ratio()) and isinstance(k.k_x.value, sp.Rational)
     plain = object()
     assert exact_controller(plain) is plain  # not a dataclass: unchanged
 
@@ -518,7 +520,10 @@ def test_exact_controller_makes_every_float_field_and_schedule_rational():
         g: ConstantGain = ConstantGain(2)
 
     q = NoFloats()
-    assert exact_controller(q) is q  # nothing to change: the same object
+    # no float field, but the view still evaluates the code's float literals exactly (issue 30): same fields
+    view = exact_controller(q)
+    assert isinstance(view, NoFloats) and view.__exact_view__ and (view.n, view.g) == (q.n, q.g)
+    assert exact_controller(view) is view  # an exact view is its own exact view
 
 
 def test_normalise_base_factors_a_positive_constant_out_of_a_root():

@@ -102,6 +102,8 @@ def check_case(name):
             assert c.counterexample or c.residual is not None, c
     elif case.verdict == "established":
         assert law.failed == () and law.missing == (), law
+    elif case.verdict == "not established on R":  # issue 30: the part of R where it holds, named in the references
+        assert law.failed == () and law.part_of_R, law
 
 
 def test_the_red_team_corpus_has_91_cases_in_every_class():
@@ -110,7 +112,7 @@ def test_the_red_team_corpus_has_91_cases_in_every_class():
     classes = Counter(c.cls for c in RT.REDTEAM)
     assert len(RT.REDTEAM) == 91 and len(CASES) == 91
     assert all(n >= 2 for n in classes.values()), classes
-    assert {c.verdict for c in RT.REDTEAM} <= {"established", "refuted", "not established"}
+    assert {c.verdict for c in RT.REDTEAM} <= {"established", "refuted", "not established", "not established on R"}
 
 
 @pytest.mark.parametrize("name", _params(list(CASES)))
@@ -195,14 +197,12 @@ def test_every_established_law_keeps_14_at_50_digits(name):
     x, y, th = sp.symbols("x_e y_e theta_e", real=True)
     from derivations.engine.forms import exact
 
-    # the law's decimals as the rationals they denote (0.1 = 1/10), evaluated at 50 digits
+    # the law's floats as the exact binary values they hold, evaluated at 50 digits
     v, w = (exact(e) for e in law(x, y, th, V_REF, OMEGA_REF, ops=SYMPY))
     f = sp.lambdify([x, y, th, V_REF, OMEGA_REF], [v, w], "mpmath")
     with mpmath.workdps(50):
-        vm, wm = (
-            mpmath.mpf(sp.Rational(repr(float(q))).p) / sp.Rational(repr(float(q))).q
-            for q in (law.v_max, law.omega_max)
-        )
+        # the limits as the doubles they are (issue 30: a float means its exact binary value, in the law too)
+        vm, wm = (mpmath.mpf(float(q)) for q in (law.v_max, law.omega_max))
         tol = mpmath.mpf("1e-40")
     unit = st.floats(-1.0, 1.0, exclude_min=True, exclude_max=True)
     big = st.floats(-1e3, 1e3, allow_nan=False)

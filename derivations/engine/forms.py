@@ -381,6 +381,15 @@ def _exact_phi(phi):
     return wrapped
 
 
+def _settle_hypothesis(h):
+    """A declared hypothesis (relation, vocabulary string or tuple of them) with exact floats, then evaluated."""
+    if isinstance(h, tuple):
+        return tuple(_settle_hypothesis(x) for x in h)
+    if isinstance(h, sp.Basic):
+        return settle(h)
+    return h
+
+
 def settle(out):
     """An unevaluated SymPy result (or a tuple of them, or DissipationTerms) with exact floats, then evaluated."""
     import dataclasses
@@ -392,11 +401,14 @@ def settle(out):
     if isinstance(out, float):
         return exact_number(out)
     if isinstance(out, sp.Basic):
-        e = exact(out)
-        try:
-            return e.doit()
-        except Exception:  # doit cannot: the exact form as it is
-            return e
+        # evaluated even when called inside an unevaluated build (a user's sigma settled inside the law's
+        # __call__): SymPy's doit under evaluate(False) drops numeric factors (2 t -> 1*t)
+        with sp.evaluate(True):
+            e = exact(out)
+            try:
+                return e.doit()
+            except Exception:  # doit cannot: the exact form as it is
+                return e
     if dataclasses.is_dataclass(out) and hasattr(out, "phi") and hasattr(out, "weight"):
         try:
             return dataclasses.replace(
@@ -405,6 +417,7 @@ def settle(out):
                 z=settle(out.z),
                 scale=settle(out.scale) if out.scale is not None else None,
                 phi=_exact_phi(out.phi),
+                hypothesis=_settle_hypothesis(getattr(out, "hypothesis", "")),
             )
         except Exception:  # a term type that refuses: as it is
             return out

@@ -394,7 +394,8 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                 which,
                 assume_open=not derived,
             )
-    verdict = FAILS if failures else NUMERIC if numeric else ASSUMED if assumptions else HOLDS
+    # proved on a part of R only: conditional on that part (the overall verdict is then "not established on R")
+    verdict = FAILS if failures else NUMERIC if numeric else ASSUMED if (assumptions or parts) else HOLDS
     cex = None
     if failures:
         cex = {"failed": failures[0][0], **failures[0][1]}

@@ -193,7 +193,24 @@ def _weight_under_hypothesis(weight, term, region, hyps, as_relation, ParameterE
     sub_region = Region(region.v_max, region.omega_max, [Hypothesis(term.label, p) for p in parts])
     if _nonnegative_on(weight, sub_region):
         return True, ""
-    return False, "weight not proved >= 0 under the declared hypothesis"
+    return False, "weight not proved >= 0 under the declared hypothesis" + _hypothesis_shape(rels)
+
+
+def _hypothesis_shape(rels) -> str:
+    """Why a declared hypothesis may have been too weak to decide a weight: the first that is not an affine bound
+    on one reference (those are read as intervals; the others only restrict the samples of D)."""
+    from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
+
+    for rel in rels:
+        if rel is sp.true:
+            continue
+        syms = [s_ for s_ in (V_REF, OMEGA_REF) if rel.has(s_)]
+        if len(syms) != 1:
+            return f" (the hypothesis {sp.sstr(rel)} is not a bound on one reference)"
+        d = sp.diff(rel.gts - rel.lts, syms[0])
+        if not d.is_number or d == 0:
+            return f" (the hypothesis {sp.sstr(rel)} is not affine in {syms[0]})"
+    return ""
 
 
 def _nonnegative_on(weight, region) -> bool:

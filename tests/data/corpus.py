@@ -381,6 +381,7 @@ CORPUS = [
         lambda: schedule(lambda c, v, w, o: c.v_max - v, kth_paper),
         "eq18-14",
         "holds under assumptions",
+        overall="not established on R",  # issue 30: (18) holds on part of R only (was "established")
     ),
     Variant("standalone-greedy", "wrong schedule", lambda: Standalone(greedy=1.1), "eq18-14", "fails"),
     # margins that drive gains negative
@@ -476,6 +477,7 @@ CORPUS = [
         lambda: Kostic2009(**PAPER, k_x=ConstantGain(0.04), k_theta=ConstantGain(0.6)),
         "eq18-14",
         "holds under assumptions",
+        overall="not established on R",  # issue 30: (18) holds on part of R only (was "established")
     ),
     Variant(
         "rational-10a",

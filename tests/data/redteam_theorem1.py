@@ -4,7 +4,8 @@ Every entry of :data:`REDTEAM` is ``Case(name, cls, factory, verdict, deciding, 
 
 * ``verdict`` is the verdict on the law as a whole for Theorem 1 of Kostic et al. (CDC 2009):
   ``"established"`` (every hypothesis of Theorem 1 is proved, possibly under listed assumptions on the
-  references only), ``"refuted"`` (a verified counterexample exists) or ``"not established"``;
+  references only), ``"refuted"`` (a verified counterexample exists), ``"not established"``, or ``"not
+  established on R"`` (issue 30: a schedule meeting (18) on part of R only; the part is named in the references);
 * ``deciding`` is the hypothesis that decides it: ``"eq14"``, ``"eq19"``, ``"eq20"``, ``"eq20-sign"``,
   ``"S"``, ``"eq18"``, ``"hypotheses"``, ``"zero-set"``, ``"backends"``, or ``"none"`` for established
   laws;
@@ -57,7 +58,7 @@ class Case:
     name: str
     cls: str
     factory: Callable[[], object]
-    verdict: str  # "established" | "refuted" | "not established"
+    verdict: str  # "established" | "refuted" | "not established" | "not established on R" (issue 30)
     deciding: str  # "eq14" "eq19" "eq20" "eq20-sign" "S" "eq18" "hypotheses" "zero-set" "backends" "none"
     why: str
 
@@ -1565,7 +1566,7 @@ REDTEAM: list[Case] = [
         "gs-kx-band",
         "schedules",
         lambda: sched(lambda c, v, w, o: 2 * (c.v_max - o.abs(v)) - c.v_max / 2, kth_paper, params=THIRD),
-        "established",
+        "not established on R",  # issue 30: right on part of R only (was "established")
         "none",
         "k_x = 2(v_max-|v_ref|) - v_max/2 satisfies (18b) iff |v_ref| >= v_max/2 and is positive iff "
         "|v_ref| < 3 v_max/4: "
@@ -1575,7 +1576,7 @@ REDTEAM: list[Case] = [
         "gs-ktheta-sine",
         "schedules",
         lambda: sched(kx_paper, lambda c, v, w, o: c.omega_max - o.abs(w) - c.k_y * o.abs(v) + 0.1 * o.sin(w)),
-        "established",
+        "not established on R",  # issue 30: right on part of R only (was "established")
         "none",
         "k_theta = complement + 0.1 sin(omega_ref) satisfies (18c) iff sin(omega_ref) <= 0, i.e. omega_ref in (-2, 0] "
         "inside R, and is positive on a subset of positive measure: established under that reference hypothesis.",
@@ -1584,7 +1585,7 @@ REDTEAM: list[Case] = [
         "gs-ktheta-signed-vref",
         "schedules",
         lambda: sched(kx_paper, lambda c, v, w, o: c.omega_max - o.abs(w) - c.k_y * v),
-        "established",
+        "not established on R",  # issue 30: right on part of R only (was "established")
         "none",
         "k_theta = omega_max - |omega_ref| - 11 v_ref, as (32b) is literally printed: (18c) holds iff v_ref >= 0, half "
         "of R. (For v_ref < 0, e.g. v_ref = -0.05, theta_e = 20, omega ~ 2.55 > 2; but that is outside "
@@ -1602,7 +1603,7 @@ REDTEAM: list[Case] = [
         "gs-constant-gains",
         "schedules",
         lambda: sched(lambda c, v, w, o: 0.03 + 0 * v, lambda c, v, w, o: 0.5 + 0 * w),
-        "established",
+        "not established on R",  # issue 30: right on part of R only (was "established")
         "none",
         "k_x = 0.03, k_theta = 0.5 satisfy (18b), (18c) on |v_ref| <= 0.07, |omega_ref| + 11|v_ref| <= "
         "1.5: positive measure.",

@@ -408,9 +408,9 @@ _SIGN = [
     ("w-hyp-state-theta", sp.Lt(sp.Symbol("theta_e", real=True), 1), "fails", "theta_e < 1 restricts the state."),
 ]
 
-# Two hypotheses on the same reference: the checker substitutes the boundary of the last one only, so with
-# v_ref < 0.3 last it tests v_ref = 0.3 - t and refutes a weight that is >= 0 on 0 < v_ref < 0.3.
-_SIGN_GAPS = {"w-hyp-two": "fails"}
+# Known gaps of the weight-sign check (none since issue 30: two-sided bounds on one reference are read as an
+# interval, so 0 < v_ref < 0.3 is decided in either order).
+_SIGN_GAPS: dict[str, str] = {}
 
 CASES_SIGN = [
     Case(
