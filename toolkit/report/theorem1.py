@@ -39,8 +39,9 @@ _VERDICTS_TEXT = (
     "no counterexample); **FAILS** carries a residual or a counterexample; **n/a** says why the claim does "
     "not apply. Each law then gets one overall verdict: **established** (every hypothesis of Theorem 1 is proved, "
     "or proved under the listed assumptions on the references), **refuted** (a claim fails with a verified "
-    "counterexample or residual) or **not established** (nothing is refuted, but a hypothesis is only checked "
-    "numerically or not proved); `cftc derive` exits 0 only when every law is established."
+    "counterexample or residual), **not established** (nothing is refuted, but a hypothesis is only checked "
+    "numerically or not proved) or **not established on R** (everything is proved, but on a part of R only, "
+    "named in terms of the references); `cftc derive` exits 0 only when every law is established."
 )
 
 
