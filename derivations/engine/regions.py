@@ -165,7 +165,7 @@ class Region:
                 if fast_sign(e, "is_negative") is True:
                     pt = {str(k): v.xreplace({_P: 1, _Q: 1}) for k, v in case.items()}
                     return "refuted", {k: (float(v) if v.is_number else str(v)) for k, v in pt.items()}, None
-        if ok:
+        if ok or self._multiple_of_hypothesis(expr, strict):
             return "proved", None, None
         if not self.numeric:
             return "open", None, None
@@ -180,6 +180,26 @@ class Region:
             cex = {"v_ref": float(vv[i]), "omega_ref": float(ww[i]), "value": float(vals[i])}
             return "refuted", cex, float(vals[i])
         return "open", None, float(vals[i])
+
+    def _multiple_of_hypothesis(self, expr, strict) -> bool:
+        """``expr = q G`` with ``G > 0`` a strict hypothesis of D and ``q >= 0`` (``> 0``) on all of R: then
+        ``expr >= 0`` (``> 0``) on D. A gap ``(1 - 2^-54) C`` under the hypothesis ``C > 0`` is decided so.
+        Only strict hypotheses: where ``G = 0`` the quotient says nothing."""
+        for h in self.domain:
+            rel = exact(h.relation)
+            if not isinstance(rel, (sp.StrictGreaterThan, sp.StrictLessThan)):
+                continue
+            g = rel.gts - rel.lts
+            if g == 0:
+                continue
+            try:
+                q = sp.cancel(sp.together(expr / g))
+            except Exception:  # not a quotient SymPy can form: no decision by this rule
+                continue
+            attr = "is_positive" if strict else "is_nonnegative"
+            if all(fast_sign(q.xreplace(c), attr) is True for c in self.cases):
+                return True
+        return False
 
     def holds_on_open_set(self, expr) -> bool:
         """True when ``expr >= 0`` (to 1e-12) at a grid point of D and at its 8 neighbours at +-1e-3 of the
