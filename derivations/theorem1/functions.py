@@ -15,6 +15,7 @@ from toolkit.model.shaping import Saturation, penalty
 from ..engine.claim import FAILS, HOLDS, NUMERIC, Claim, Stopwatch
 from ..engine.forms import exact, prove_negative, prove_nonnegative, prove_positive
 from ..engine.identities import _branch_sets, evaluate
+from .shape_signs import _Z, _continuous_on_unit, _monotone_on_unit, _positive_rational, continuous_on_R
 
 __all__ = [
     "claim_sinc_integral",
@@ -116,35 +117,6 @@ def claim_sinc_limit() -> Claim:
     )
 
 
-_CONTINUOUS = (sp.tanh, sp.atan, sp.erf, sp.exp, sp.sin, sp.cos, sp.Abs, sp.sinc, sp.asinh, sp.erfc)
-
-
-def continuous_on_R(expr, z) -> bool:
-    """Structural proof that ``expr`` is continuous on the real line.
-
-    Sums, products and compositions of functions continuous on R are continuous; a power with a
-    negative or fractional exponent is continuous where its base is proved positive for every real z.
-    """
-    expr = sp.sympify(expr)
-    if not expr.has(z):
-        return bool(expr.is_finite is not False)
-    if expr == z:
-        return True
-    if expr.is_Add or expr.is_Mul:
-        return all(continuous_on_R(a, z) for a in expr.args)
-    if expr.is_Pow:
-        b, e = expr.args
-        if e.has(z):
-            return False
-        if e.is_Integer and e >= 0:
-            return continuous_on_R(b, z)
-        u = sp.Symbol("u_", real=True)
-        return continuous_on_R(b, z) and prove_positive(b.subs(z, u))
-    if isinstance(expr, _CONTINUOUS):
-        return all(continuous_on_R(a, z) for a in expr.args)
-    return False
-
-
 _MEMBERSHIP: dict = {}
 BUILTIN_IDS = {}
 
@@ -152,9 +124,6 @@ BUILTIN_IDS = {}
 def sigma_key(sigma, z) -> str:
     """Cache key of a unit shape: its expression in a fixed symbol."""
     return sp.srepr(sp.sympify(sigma).xreplace({z: _Z}))
-
-
-_Z = sp.Symbol("z", real=True)
 
 
 def membership(sigma, z=None, name: str = "sigma", equation: str = "(9)", claim_id: str | None = None) -> Claim:
@@ -262,24 +231,6 @@ def _decide_membership_untimed(sigma):
     return checks, tuple(undecided), tuple(refuted), verdict, w.seconds
 
 
-def _positive_rational(expr, p) -> bool:
-    """``expr(p) > 0`` for every ``p > 0``: SymPy's assumptions, else a rational function whose numerator and
-    denominator have no root in (0, oo) (Sturm: ``count_roots``) and are positive at p = 1."""
-    if expr.is_positive:
-        return True
-    try:
-        num, den = sp.fraction(sp.together(sp.expand(expr)))
-        for q in (num, den):
-            poly = sp.Poly(sp.expand(q), p)
-            if poly.free_symbols - {p}:
-                return False
-            if poly.count_roots(0, None) - (1 if poly.eval(0) == 0 else 0) != 0 or not poly.eval(1) > 0:
-                return False
-        return True
-    except Exception:  # not a rational function of p: undecided
-        return False
-
-
 def _tanh_form(sigma, z):
     """``g`` with ``sigma(z) = g(tanh z)`` (a function of tanh z only), else None."""
     T = sp.Dummy("T", real=True)
@@ -308,6 +259,10 @@ def _smooth_checks(sigma, z):
         except Exception:  # not rational in T
             no_pole = False
         uc = no_pole and continuous_on_R(g.subs(T, z), z) if no_pole else False
+        if not (sector and bound and uc) and _monotone_on_unit(g, T):
+            # g increasing on [-1, 1] with g(0) = 0, g(-1) >= -1, g(1) <= 1 (composition with tanh, a member)
+            sector = bound = True
+            uc = uc or continuous_on_R(g.subs(T, z), z) or _continuous_on_unit(g, T)
         checks["sector: z sigma(z) > 0 for z != 0"] = True if sector else _refuted_sector(pos, neg)
         checks["bounded: |sigma| <= 1"] = True if bound else None
         # g continuous on the compact [-1, 1], hence uniformly; tanh is Lipschitz: the composition is u.c.
