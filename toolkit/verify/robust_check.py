@@ -160,6 +160,9 @@ class RobustStep:
         The bound certified against (None: the sensor is not modelled).
     certificate : toolkit.verify.robust_fleet.RobustCertificate or None
         The certificate (None when it could not be computed: a law other than (15), a sensor not modelled).
+    funnel : toolkit.verify.funnel_fleet.FunnelCertificate or None
+        The second tier, the funnels around the nominal run (computed when the tubes do not certify and the
+        setup is covered).
     not_covered : tuple of str
         :func:`uncovered`.
     sample_time : float
@@ -175,6 +178,14 @@ class RobustStep:
     not_covered: tuple
     sample_time: float
     seconds: float = 0.0
+    funnel: object = None
+
+    @property
+    def by(self) -> str:
+        """Which certificate proved it: ``"tubes"`` (Lyapunov tubes around the references), ``"funnel"``, or ``""``."""
+        if not self.certified:
+            return ""
+        return "funnel" if self.funnel is not None and self.funnel.certified else "tubes"
 
     def to_dict(self) -> dict:
         c = self.certificate
@@ -190,6 +201,11 @@ class RobustStep:
             cd = c.to_dict()
             d.update(status=cd["status"], message=cd["message"], horizon=cd["horizon"])
             d.update(tubes=cd["tubes"], smallest_margin=cd["smallest_margin"], margins=cd["margins"])
+        if self.funnel is not None:
+            d["funnel"] = self.funnel.to_dict()
+            if self.funnel.certified:
+                d.update(smallest_margin=self.funnel.smallest_margin, margins=self.funnel.margins)
+        d["certified_by"] = self.by
         return d
 
     def lines(self) -> list:
@@ -222,6 +238,31 @@ class RobustStep:
                 out.append(
                     f"  smallest pair margin |p_ref,i - p_ref,j| - (D + rho_i + rho_j) = {c.smallest_margin:.4f} m"
                 )
+        f = self.funnel
+        if f is not None:
+            out.append(
+                "  funnel around the nominal run (second tier): "
+                + ("CERTIFIED" if f.certified else f"NOT CERTIFIED: {f.reason}")
+            )
+            for n in f.radius_max:
+                r, th = f.radius_max[n], f.heading_max[n]
+                if np.isfinite(r):
+                    out.append(
+                        f"    funnel of robot {n}: |p - p*| <= {r * 1e3:.3f} mm, |theta - theta*| <= {th:.4f} rad"
+                    )
+            if f.certified:
+                m = f.margins
+
+                def fm(v, scale, unit):
+                    return "none" if v is None else f"{v * scale:.4g} {unit}"
+
+                out.append(
+                    "    funnel margins (largest certified, the plan and the other two fixed): eps_p "
+                    f"{fm(m['eps_p'], 1e3, 'mm')}, eps_theta {fm(m['eps_theta'], 1e3, 'mrad')}, latency "
+                    f"{'none' if m['delay'] is None else str(m['delay']) + ' samples'}"
+                )
+                if f.smallest_margin is not None:
+                    out.append(f"    smallest pair margin |p*_i - p*_j| - (D + r_i + r_j) = {f.smallest_margin:.4f} m")
         out += [f"  not covered: {w}" for w in self.not_covered]
         return out
 
@@ -252,13 +293,28 @@ def robust_step(setup, dry) -> RobustStep:
             if not gaps:
                 gaps = (str(exc),)
     ok = cert is not None and cert.status is RobustStatus.CERTIFIED
+    funnel = None
+    if cert is not None and not ok and not gaps:  # the second tier: funnels around the nominal run
+        from toolkit.verify.funnel_fleet import funnel_certificate
+
+        funnel = funnel_certificate(setup, dry, sb.bound)
     why = []
     if cert is not None and not ok:
         b = sb.bound
-        why.append(
-            f"the robust tubes at eps_p = {b.eps_p * 1e3:.4g} mm, eps_theta = {b.eps_theta * 1e3:.4g} mrad, "
-            f"latency {b.delay} sample{'' if b.delay == 1 else 's'} break: {cert.reason}"
+        at = (
+            f"eps_p = {b.eps_p * 1e3:.4g} mm, eps_theta = {b.eps_theta * 1e3:.4g} mrad, "
+            f"latency {b.delay} sample{'' if b.delay == 1 else 's'}"
         )
+        if funnel is not None and funnel.certified:
+            why.append(
+                f"certified by the funnel around the nominal run at {at} (the robust tubes around the references "
+                f"break: {cert.reason})"
+            )
+        else:
+            why.append(f"the robust tubes at {at} break: {cert.reason}")
+            if funnel is not None:
+                why.append(f"the funnel around the nominal run breaks: {funnel.reason}")
     if gaps:
         why.append("the robust certificate does not cover " + "; ".join(gaps))
-    return RobustStep(ok and not gaps, "; ".join(why), sb, cert, gaps, T, time.perf_counter() - t0)
+    ok = ok or (funnel is not None and funnel.certified)
+    return RobustStep(ok and not gaps, "; ".join(why), sb, cert, gaps, T, time.perf_counter() - t0, funnel)

@@ -324,10 +324,17 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
         )
         if robust.certified:
             verdict = Verdict.CERTIFIED
-            reasons.append(
-                f"certified: {nominal}; and the robust tubes of the sampled-data loop at T = {T:g} s with "
-                f"{robust.sensing.describe()} never meet (D + rho_i(t) + rho_j(t), between samples too)"
-            )
+            if robust.by == "funnel":
+                reasons.append(
+                    f"certified: {nominal}; and the funnels around the nominal run of the sampled-data loop at "
+                    f"T = {T:g} s with {robust.sensing.describe()} never meet (D + r_i + r_j around the nominal "
+                    "positions, between samples too)"
+                )
+            else:
+                reasons.append(
+                    f"certified: {nominal}; and the robust tubes of the sampled-data loop at T = {T:g} s with "
+                    f"{robust.sensing.describe()} never meet (D + rho_i(t) + rho_j(t), between samples too)"
+                )
         else:
             verdict = Verdict.UNPROVEN
             reasons.append(f"no hazard predicted, not a proof: {nominal}, but {robust.reason}")

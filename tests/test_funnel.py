@@ -1,0 +1,115 @@
+"""The funnel around the nominal run (toolkit.verify.funnel, issue 35): enclosures, the certificate, an attack."""
+
+from __future__ import annotations
+
+import dataclasses
+from functools import cache
+
+import numpy as np
+import pytest
+
+from toolkit.controllers.kostic2009 import Kostic2009
+from toolkit.model.interval import INTERVAL, seed
+from toolkit.model.ops import NUMPY
+from toolkit.model.unicycle import zoh_step
+
+PAPER = Kostic2009.paper_experiment()
+
+
+def _map(e, vr, wr, ops):
+    v, w = PAPER(e[0], e[1], e[2], vr, wr, ops=ops)
+    return zoh_step(0.1, 0.2, e[2], v, w, 0.04, ops=ops)
+
+
+def test_interval_enclosures_contain_the_law_the_map_and_their_derivatives():
+    rng = np.random.default_rng(0)
+    S = 500
+    c = rng.normal(0, 0.05, (3, S))
+    c[2] *= 10
+    r = rng.uniform(0, 0.02, (3, S))
+    r[2] *= 10
+    vr, wr = rng.uniform(0, 0.06, S), rng.uniform(-0.2, 0.2, S)
+    out = _map([seed(c[i] - r[i], c[i] + r[i], i, 3) for i in range(3)], vr, wr, INTERVAL)
+    h = 1e-6
+    for _ in range(10):
+        e = c + rng.uniform(-1, 1, (3, S)) * r
+        for o, val in zip(out, _map(e, vr, wr, NUMPY)):
+            assert np.all((o.lo <= val) & (val <= o.hi))
+        for i in range(3):
+            ep, em = e.copy(), e.copy()
+            ep[i] += h
+            em[i] -= h
+            for o, a, b in zip(out, _map(ep, vr, wr, NUMPY), _map(em, vr, wr, NUMPY)):
+                fd = (a - b) / (2 * h)
+                assert np.all((o.glo[i] - 1e-6 <= fd) & (fd <= o.ghi[i] + 1e-6))
+
+
+def test_interval_refuses_what_is_not_smooth():
+    x = seed(np.array([-1.0]), np.array([1.0]), 0, 1)
+    with pytest.raises(TypeError):
+        INTERVAL.abs(x)
+    assert float(INTERVAL.abs(np.array([-2.0]))[0]) == 2.0
+
+
+@cache
+def _exp2():
+    from toolkit.scenarios.schema import load_scenario
+    from toolkit.verify.safety import analyse
+
+    sc = dataclasses.replace(load_scenario("paper-exp2"), method="planned")
+    setup = sc.setup()
+    return setup, analyse(setup, "planned").dry
+
+
+@pytest.mark.slow
+def test_paper_exp2_planned_is_certified_by_the_funnel_at_half_a_millimetre_and_not_at_5_cm():
+    from toolkit.verify.funnel_fleet import funnel_certificate
+    from toolkit.verify.robust import MeasurementBound
+
+    setup, dry = _exp2()
+    ok = funnel_certificate(setup, dry, MeasurementBound(0.0005, 0.002, 1), margins=False)
+    assert ok.certified and ok.smallest_margin > 0, ok.reason
+    assert all(0 < r < 0.01 for r in ok.radius_max.values())
+    bad = funnel_certificate(setup, dry, MeasurementBound(0.05, 0.01, 1), margins=False)
+    assert not bad.certified and "robot" in bad.reason
+
+
+def _real_run(setup, dry, sensor):
+    from toolkit.fleet.loop.build import build_loop
+    from toolkit.fleet.loop.sampled import step
+
+    lp, K, st = build_loop(dataclasses.replace(setup, clock_rates=dry.rates, sensor=sensor))
+    pose = np.empty((K + 1, 3, lp.n))
+    collided = False
+    for k in range(K):
+        st, s = step(st, lp)
+        pose[k] = s.x, s.y, s.th
+        collided |= bool(st.contact is not None and st.contact[1])
+    pose[K] = st.x, st.y, st.th
+    return pose, collided
+
+
+@pytest.mark.slow
+def test_attacks_within_the_bound_never_leave_the_funnel_and_the_funnel_is_not_absurdly_loose():
+    from toolkit.fleet.stages.sensing import BoundedSensor
+    from toolkit.verify.funnel import funnel_tube, nominal_run
+    from toolkit.verify.robustness import BiasSensor
+
+    setup, dry = _exp2()
+    eps_p, eps_th = 0.0005, 0.002
+    nom = nominal_run(setup, dry.rates, 1)
+    tube = funnel_tube(setup.controller, nom, eps_p, eps_th)
+    assert tube.ok
+    c = 1.0 / np.sqrt(2.0)
+    sensors = [BoundedSensor(eps_p, eps_th, latency=1, seed=s) for s in range(2)]
+    sensors += [BiasSensor(a * eps_p * c, b * eps_p * c, t * eps_th, latency=1) for a, b, t in ((1, 1, 1), (-1, 1, -1))]
+    worst = 0.0
+    for sensor in sensors:
+        pose, collided = _real_run(setup, dry, sensor)
+        dev = np.hypot(pose[:, 0] - nom.pose[:, 0], pose[:, 1] - nom.pose[:, 1])
+        assert np.all(dev <= tube.radius), float(np.max(dev - tube.radius))
+        assert np.all(np.abs(pose[:, 2] - nom.pose[:, 2]) <= tube.heading + 1e-9)
+        assert not collided
+        worst = max(worst, float(np.max(dev)))
+    ratio = float(np.max(tube.radius)) / worst
+    assert 1.0 <= ratio < 50.0, ratio  # sound, and within a factor 50 of the attacks' largest deviation
