@@ -84,8 +84,12 @@ def test_far_apart_lanes_hold_in_feedback_and_are_certified_when_planned():
     pl = analyse(_two_robots(1.0), "planned")
     assert fb.verdict is Verdict.UNPROVEN and "not a proof" in fb.reasons[0] and fb.robust is None
     assert pl.continuous_time_certified and pl.smallest_margin["margin"] is None  # no pair within reach
-    # The 1 cm offsets: V (19) is not strict, the robust comparison has no bound on 60 s: not certified, and why.
-    assert pl.verdict is Verdict.UNPROVEN and "robot a: no bound" in pl.reasons[0]
+    # The 1 cm offsets: V (19) is not strict, the robust comparison around the references has no bound on 60 s;
+    # the funnel around the nominal run (exact sensing, d = 0: only the floating point) proves it, and says so.
+    assert pl.robust.certificate.status.name == "NOT_CERTIFIED" and "robot a: no bound" in pl.robust.reason
+    assert (
+        pl.verdict is Verdict.CERTIFIED and pl.robust.by == "funnel" and "funnels around the nominal" in pl.reasons[0]
+    )
     on = analyse(replace(_two_robots(1.0), initial_pose=_two_robots(1.0).references.start_poses()), "planned")
     assert on.verdict is Verdict.CERTIFIED and on.robust.certified
     assert fb.blocking == [] and pl.blocking == []
@@ -104,7 +108,8 @@ def test_a_close_parallel_lane_is_a_contact_hazard_with_the_shortfall():
 def test_planned_crossing_is_certified_and_the_run_stays_in_the_tubes():
     setup = _two_robots(0.0, crossing=True)
     rep = analyse(setup, "planned")
-    assert rep.continuous_time_certified and rep.verdict is Verdict.UNPROVEN  # offsets: no robust bound on 60 s
+    # offsets: no robust tube on 60 s, but the funnel around the nominal run proves the sampled loop
+    assert rep.continuous_time_certified and rep.verdict is Verdict.CERTIFIED and rep.robust.by == "funnel"
     res = simulate(replace(setup, clock_rates=rep.plan.clock_rates))
     assert res.collisions == () and all(res.completed.values())
     ex = tube_excursion(res, CTRL, rep)
