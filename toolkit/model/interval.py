@@ -7,11 +7,12 @@ law and of its gradient lie in the returned intervals. The robust funnel (:mod:`
 Jacobian of the loop's one-sample map this way (forward mode: each :class:`IDual` carries the intervals of its
 ``p`` partial derivatives, shape ``(p, ...)``).
 
-Rounding is outward. ``+ - * /`` and ``sqrt`` are correctly rounded in IEEE 754, so each result is widened by one
-ulp (``np.nextafter``). ``sin``, ``cos``, ``tanh``, ``exp`` come from the platform's libm, which is not correctly
-rounded: each is widened by :data:`LIBM_ULPS` ulps (glibc documents at most 1-2 ulp for these on x86-64; an
-assumption of the enclosure, stated here). The ranges of ``sin``/``cos`` over an interval include their extrema
-when the interval may contain one (the test errs towards including it).
+Rounding is outward. ``+ - * /`` and ``sqrt`` are correctly rounded in IEEE 754, so each result is widened by at
+least one ulp (``x -+ (|x| 2^-51 + 2^-1022)``; an infinite bound becomes NaN, which the funnel refuses). ``sin``,
+``cos``, ``tanh``, ``exp`` come from the platform's libm, which is not correctly rounded: each is widened by
+:data:`LIBM_ULPS` ulps (glibc documents at most 1-2 ulp for these on x86-64; an assumption of the enclosure, stated
+here). The ranges of ``sin``/``cos`` over an interval include their extrema when the interval may contain one (the
+test errs towards including it).
 
 Operators and functions that are not smooth (``abs``, ``where``, ``atan2`` on an :class:`IDual`) are refused with
 ``TypeError``: the mean-value argument that uses the Jacobian needs a smooth map. On plain arrays (the references,
@@ -34,12 +35,18 @@ _SINC_MIN = -0.21723362821122166  # min of sin(x)/x, at x = 4.4934...; -0.2173 b
 _DSINC_BOUND = 0.4362  # max |d/dx sin(x)/x| (at x = 2.0816...: 0.43616...)
 
 
+_REL = 2.0**-51  # |x| 2^-51 >= 2 ulp(x) for a normal x: x - |x| 2^-51, rounded to nearest, is below x
+_TINY = 2.0**-1022  # the smallest normal: above every subnormal's ulp (and exact in the sum for |x| < 2^-1021)
+
+
 def _dn(x):
-    return np.nextafter(x, -_INF)
+    """A float below ``x`` (at least one ulp; a multiply-add, several times cheaper than ``np.nextafter``)."""
+    return x - (np.abs(x) * _REL + _TINY)
 
 
 def _up(x):
-    return np.nextafter(x, _INF)
+    """A float above ``x`` (at least one ulp)."""
+    return x + (np.abs(x) * _REL + _TINY)
 
 
 def _libm(lo, hi):

@@ -20,9 +20,12 @@ rad per sample) on top of the verified bound (the same for ``delta_0``).
 **The induction.** Guess half-widths ``B_k`` (boxes around ``e*_k``; :func:`funnel_tube` starts from the linear
 propagation times 1.25). On ``X_k = [e*_k +- B_k] x [e*_j +- B_j] x W`` enclose the Jacobian of ``g_k`` in interval
 arithmetic (:mod:`toolkit.model.interval`, outward rounding), all k at once: ``[J_k] = J_c,k + [-R_k, R_k]``.
-If ``delta_k in B_k`` and ``delta_j in B_j``, the mean-value theorem (each row of ``g_k`` is smooth on the convex
-box ``X_k``: the law's heading error stays inside ``(-pi, pi)``, checked, so the wrap of (3) is a constant shift)
-gives ``delta_{k+1} = Jbar xi_k + phi_k`` with ``xi_k = (delta_k, delta_j, w_k)`` and ``Jbar in [J_k]``, hence
+If ``delta_k in B_k`` and ``delta_j in B_j``, the mean-value theorem in integral form (each row of ``g_k`` is
+smooth on the convex box ``X_k``: the law's heading error stays inside ``(-pi, pi)``, checked, so the wrap of (3) is
+a constant shift) gives ``delta_{k+1} = Jbar xi_k + phi_k`` with ``xi_k = (delta_k, delta_j, w_k)`` and
+``Jbar = int_0^1 J(x* + s xi) ds``; on ``s in [(i-1)/m, i/m]`` the point lies in ``x* + (i/m) X_k``, so ``Jbar``
+lies in the mean of the enclosures over the :data:`PIECES` scaled boxes, ``[J_k]`` (:func:`_averaged`: its radius
+is about ``(m + 1) / 2m`` of the one-box enclosure's, the second-order term's 1/2 as m grows), hence
 
     delta_{k+1} in J_c,k xi_k + [-E_k, E_k],   E_k = R_k |xi|_max + |phi_k|,
 
@@ -32,7 +35,8 @@ the oldest generators are boxed, which keeps the interval hull), with the roundi
 the box. If every hull satisfies ``Z_k subset B_k`` (k = 1..K), induction on k proves ``delta_k in Z_k subset B_k``
 for every k and every admissible error sequence: ``delta_0 in Z_0``; if it holds up to k, the step above holds with
 the guessed boxes, so ``delta_{k+1} in Z_{k+1} subset B_{k+1}``. Otherwise the guess is enlarged
-(``max(B, 1.25 hull)``) and tried again, :data:`PASSES` times; if it never closes, no funnel (the first sample and
+(``max(B, 1.25 hull)``) and tried again, at most :data:`PASSES` times, and given up earlier when the largest ratio
+hull / guess stops decreasing or stays above 1.5 (diverging); if it never closes, no funnel (the first sample and
 robot that broke).
 
 The result per robot: ``|p_k - p*_k| <= |delta e_xy| + |delta theta_e| |e*_xy| <= r_k`` (``p = p_r - R(theta) e_xy``;
@@ -43,21 +47,25 @@ distance between samples.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from toolkit.model.interval import INTERVAL, interval_of_two_pi, seed
 from toolkit.model.unicycle import tracking_error, wrap_angle
 
-__all__ = ["FP_ALLOWANCE", "PASSES", "NominalRun", "FunnelTube", "nominal_run", "step_jacobian", "propagate"]
+__all__ = ["FP_ALLOWANCE", "PASSES", "PIECES", "NominalRun", "FunnelTube", "nominal_run", "step_jacobian", "propagate"]
 __all__ += ["funnel_tube"]
 
 #: Floating-point allowance for the nominal run, per sample and coordinate [m, m, rad], added to the verified bound.
 FP_ALLOWANCE = 1e-9
 #: Passes of the induction's guess before it gives up.
 PASSES = 6
+#: Pieces of the segment from the nominal on which the mean Jacobian is enclosed (:func:`_averaged`).
+PIECES = 2
 _GROW = 1.25
+_FIRST = 1.25  # the first guess: the linear propagation times this
+_DIVERGES = 1.5  # from the second pass on, a hull this many times its guess: the induction is given up
 _KEEP = 160  # samples whose zonotope generators are kept exactly (older ones are boxed, see propagate)
 _OCT = 4  # the noise disc as a zonotope of _OCT segments (a regular 2 _OCT-gon circumscribing it)
 
@@ -80,6 +88,9 @@ class NominalRun:
         ``r(t_k)``: the reference pose [m, m, rad].
     v_ref, omega_ref : ndarray, shape (K, n)
         The references the law uses on each sample [m/s, rad/s].
+    cache : dict
+        What every funnel around this run shares (its error, the verified floating point of its steps): computed
+        once, by the first :func:`funnel_tube`.
     """
 
     T: float
@@ -89,6 +100,18 @@ class NominalRun:
     reference: np.ndarray
     v_ref: np.ndarray
     omega_ref: np.ndarray
+    cache: dict = field(default_factory=dict, compare=False, repr=False)
+
+
+class _Recorded:
+    """A references stage that keeps the last reference it gave (the same values: it calls the loop's own)."""
+
+    def __init__(self, inner):
+        self.inner, self.last = inner, None
+
+    def reference(self, k, tau):
+        self.last = self.inner.reference(k, tau)
+        return self.last
 
 
 def nominal_run(setup, rates, delay: int) -> NominalRun:
@@ -113,16 +136,16 @@ def nominal_run(setup, rates, delay: int) -> NominalRun:
 
     sensor = CameraSensor(0.0, 0.0, latency=int(delay)) if delay else None
     lp, K, st = build_loop(replace(setup, clock_rates=np.asarray(rates, dtype=float), sensor=sensor))
-    lp = with_stages(lp, collisions=None, neighbours=None)  # neither moves a robot (planned: the clock is a table)
+    seen = _Recorded(lp.references)  # the step's own reference call, kept (not computed twice)
+    lp = with_stages(lp, collisions=None, neighbours=None, references=seen)  # no robot moves by these (planned)
     n = lp.n
     pose, meas, ref = np.empty((K + 1, 3, n)), np.empty((K, 3, n)), np.empty((K + 1, 3, n))
     vw = np.empty((K, 2, n))
     for k in range(K):
-        _, xr, yr, thr, _, _ = lp.references.reference(k, st.tau)
         st, s = step(st, lp)
         pose[k] = s.x, s.y, s.th
         meas[k] = s.xm, s.ym, s.thm
-        ref[k] = xr, yr, thr
+        ref[k] = seen.last[1:4]
         vw[k] = s.v_ref, s.w_ref
     pose[K] = st.x, st.y, st.th
     ref[K] = lp.references.reference(K, st.tau)[1:4]
@@ -261,13 +284,27 @@ def propagate(A, Bd, NG, E, start, d: int):
     step_gens = np.concatenate([NG, E[..., None] * np.eye(3)], axis=3)
     per = step_gens.shape[3]
     cap = N + per * _KEEP
+    # G: the zonotope of the stacked (delta_k, ..., delta_k-d), one column = one generator, columns >= g zero. The
+    # row blocks rotate: delta_k-i is block (k - i) mod (d + 1), so a step writes delta_k+1 over delta_k-d in place.
+    # M[k]: delta_k+1 = A delta_k + Bd delta_k-d as a (5, N) matrix on G, with two more rows, x +- y, for the support
+    # function at 45 and 135 degrees (the octagon of the radius).
+    P = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 0], [1, -1, 0]], dtype=float)
+    M = np.zeros((K, n, 3, N))
+    ks = np.arange(K)
+    for b in range(d + 1):
+        at = ks % (d + 1) == b
+        M[at, :, :, 3 * b : 3 * b + 3] += A[at]
+        nb = (b + 1) % (d + 1)
+        M[at, :, :, 3 * nb : 3 * nb + 3] += Bd[at]
+    M = P @ M  # (K, n, 5, N); exact: sums of two floats are rounded, covered by the 1e-12 below with the 1e-14
+    gens_abs = np.abs(P @ step_gens).sum(axis=3)  # (K, n, 5)
     G = np.zeros((n, N, cap))
     for b in range(d + 1):
         G[:, 3 * b : 3 * b + 3, :3] = start[:, :, None] * np.eye(3)
     g = N  # columns [0, N): the accumulated box; then the kept generators, oldest first
-    hull, diag = np.zeros((K + 1, n, 3)), np.zeros((K + 1, n))
-    hull[0] = start
-    c = 1.0 / np.sqrt(2.0)
+    h5 = np.zeros((K + 1, n, 5))
+    h5[0, :, :3] = start
+    h5[0, :, 3] = h5[0, :, 4] = start[:, 0] + start[:, 1]
     for k in range(K):
         if g + per > cap:  # box the accumulated box and the older half of the kept generators
             cut = N + per * (_KEEP // 2)
@@ -275,19 +312,19 @@ def propagate(A, Bd, NG, E, start, d: int):
             rest = G[:, :, cut:g].copy()
             G[:, :, :N] = box[:, :, None] * np.eye(N)
             G[:, :, N : N + rest.shape[2]] = rest
+            G[:, :, N + rest.shape[2] : g] = 0.0
             g = N + rest.shape[2]
-        act = G[:, :, :g]
-        top = A[k] @ act[:, :3] + Bd[k] @ act[:, 3 * d : 3 * d + 3]
-        if d:
-            act[:, 3:] = act[:, : 3 * d].copy()
-        act[:, :3] = top
-        G[:, :3, g : g + per] = step_gens[k]
-        G[:, 3:, g : g + per] = 0.0
+        top = M[k] @ G[:, :, :g]
+        h5[k + 1] = np.abs(top).sum(axis=2) + gens_abs[k]
+        nb = 3 * ((k + 1) % (d + 1))
+        G[:, nb : nb + 3, :g] = top[:, :3]
+        G[:, nb : nb + 3, g : g + per] = step_gens[k]
         g += per
-        a = np.abs(G[:, :, :g])
-        h = a.sum(axis=2) * (1.0 + 1e-12)
-        hull[k + 1] = h[:, :3]
-        diag[k + 1] = np.maximum(np.abs(G[:, 0, :g] + G[:, 1, :g]), np.abs(G[:, 0, :g] - G[:, 1, :g])).sum(axis=1) * c
+    c = 1.0 / np.sqrt(2.0)
+    hull = h5[:, :, :3].copy()
+    diag = np.maximum(h5[:, :, 3], h5[:, :, 4])
+    hull *= 1.0 + 1e-12
+    diag *= c * (1.0 + 1e-12)
     radius = np.maximum(np.maximum(hull[:, :, 0], hull[:, :, 1]), diag) * ((1.0 + 1e-12) / np.cos(np.pi / 8))
     return hull, radius
 
@@ -312,6 +349,9 @@ class FunnelTube:
         The largest verified floating-point error of one nominal step [m or rad] (before the allowance).
     passes : int
         Passes the induction took.
+    boxes : ndarray, shape (K + 1, 3, n) or None
+        The hulls of the error's deviation ``delta_k`` [m, m, rad] (None when ``not ok``): a warm start for the
+        funnel of a nearby bound.
     """
 
     ok: bool
@@ -321,6 +361,7 @@ class FunnelTube:
     speed: np.ndarray
     fp_step: float
     passes: int
+    boxes: np.ndarray | None = None
 
 
 def _start_box(nom: NominalRun, e0):
@@ -332,7 +373,49 @@ def _start_box(nom: NominalRun, e0):
     return np.stack([np.maximum(o.hi - c, c - o.lo) for o, c in zip(ex, e0)], axis=1) + FP_ALLOWANCE
 
 
-def funnel_tube(ctrl, nom: NominalRun, eps_p: float, eps_theta: float, names=None, guess=None) -> FunnelTube:
+def _base(ctrl, nom: NominalRun):
+    """What every funnel around ``nom`` shares, computed once (``nom.cache``): the error, the verified fp, delta_0."""
+    key = ("base", id(ctrl))
+    if key not in nom.cache:
+        K, _, n = nom.measured.shape
+        j = np.maximum(np.arange(K) - nom.delay, 0)
+        es = error_of(nom)
+        zero = np.zeros((K, 3, n))
+        point = step_jacobian(ctrl, nom, es[:-1], zero, es[j], zero, 0.0, 0.0)
+        x1 = es[1:]
+        phi = np.maximum(x1 - point["F_lo"], point["F_hi"] - x1)  # verified |g_k(e*_k, ...) - e*_{k+1}|
+        fp = float(np.max(phi)) if phi.size else 0.0
+        phi = np.transpose(phi, (0, 2, 1)) * (1.0 + 1e-12) + FP_ALLOWANCE  # (K, n, 3)
+        nom.cache[key] = (j, es, phi, fp, _start_box(nom, es[0]))
+    return nom.cache[key]
+
+
+def _averaged(ctrl, nom, es, j, Bx, eps_p, eps_theta, pieces, split):
+    """``(J_c, R, enclosure over the whole box)``: the segment's mean Jacobian enclosed piece by piece.
+
+    ``g(x* + xi) - g(x*) = (int_0^1 J(x* + s xi) ds) xi``; the piece ``s in [(i - 1) / m, i / m]`` lies in the box
+    ``x* + (i / m) X`` (``X`` symmetric), so the integral lies in the mean of the m enclosures over the scaled boxes:
+    its radius tends to half of the one-box enclosure's as m grows (the second-order term's 1/2).
+    """
+    Jc = R = enc = None
+    for i in range(1, pieces + 1):
+        f = i / pieces
+        enc = step_jacobian(ctrl, nom, es[:-1], f * Bx[:-1], es[j], f * Bx[j], f * eps_p, f * eps_theta)
+        c, r = split(enc)
+        Jc, R = (c, r) if Jc is None else (Jc + c, R + r)
+    return Jc / pieces, R * ((1.0 + 1e-12) / pieces), enc
+
+
+def funnel_tube(
+    ctrl,
+    nom: NominalRun,
+    eps_p: float,
+    eps_theta: float,
+    names=None,
+    guess=None,
+    passes: int = PASSES,
+    pieces: int = PIECES,
+) -> FunnelTube:
     """The funnel around ``nom`` for measurement errors ``|w_p| <= eps_p``, ``|w_theta| <= eps_theta`` (docstring).
 
     Parameters
@@ -346,8 +429,13 @@ def funnel_tube(ctrl, nom: NominalRun, eps_p: float, eps_theta: float, names=Non
     names : sequence of str, optional
         Robot names for the reason.
     guess : ndarray, shape (K + 1, 3, n), optional
-        A first guess of the boxes of the error's deviation (e.g. the funnel of a nearby bound); the linear
+        A first guess of the boxes of the error's deviation (e.g. the funnel of a nearby bound, scaled); the linear
         propagation otherwise.
+    passes : int
+        Passes of the induction before it gives up.
+    pieces : int
+        Pieces of the segment on which the mean Jacobian is enclosed (:func:`_averaged`; 1: one box, the plain
+        mean-value form).
 
     Returns
     -------
@@ -356,17 +444,10 @@ def funnel_tube(ctrl, nom: NominalRun, eps_p: float, eps_theta: float, names=Non
     K, _, n = nom.measured.shape
     d = nom.delay
     names = list(names) if names is not None else [str(r) for r in range(n)]
-    j = np.maximum(np.arange(K) - d, 0)
-    es = error_of(nom)
+    j, es, phi, fp, start = _base(ctrl, nom)
     W = np.array([eps_p, eps_p, eps_theta])[None, None, :]
     noise = _noise_generators(eps_p, eps_theta)
     zero = np.zeros((K, 3, n))
-    point = step_jacobian(ctrl, nom, es[:-1], zero, es[j], zero, 0.0, 0.0)
-    x1 = es[1:]
-    phi = np.maximum(x1 - point["F_lo"], point["F_hi"] - x1)  # verified |g_k(e*_k, ...) - e*_{k+1}|
-    fp = float(np.max(phi)) if phi.size else 0.0
-    phi = np.transpose(phi, (0, 2, 1)) * (1.0 + 1e-12) + FP_ALLOWANCE  # (K, n, 3)
-    start = _start_box(nom, es[0])
 
     def split(enc):
         lo, hi = enc["J_lo"], enc["J_hi"]
@@ -379,13 +460,12 @@ def funnel_tube(ctrl, nom: NominalRun, eps_p: float, eps_theta: float, names=Non
     if guess is None:
         lin = step_jacobian(ctrl, nom, es[:-1], zero, es[j], zero, eps_p, eps_theta)
         hull, _ = run(split(lin)[0], phi)
-        Bx = _GROW * np.transpose(hull, (0, 2, 1)) + 1e-9
+        Bx = _FIRST * np.transpose(hull, (0, 2, 1)) + 1e-9
     else:
         Bx = np.array(guess, dtype=float)
-    why = ""
-    for it in range(1, PASSES + 1):
-        enc = step_jacobian(ctrl, nom, es[:-1], Bx[:-1], es[j], Bx[j], eps_p, eps_theta)
-        Jc, R = split(enc)
+    why, last = "", np.inf
+    for it in range(1, passes + 1):
+        Jc, R, enc = _averaged(ctrl, nom, es, j, Bx, eps_p, eps_theta, pieces, split)
         if enc["wraps"].any():
             k, r = np.argwhere(enc["wraps"])[0]
             why = f"robot {names[r]} at t = {k * nom.T:.2f} s: the heading error's box reaches +-pi, where (3) wraps"
@@ -397,15 +477,20 @@ def funnel_tube(ctrl, nom: NominalRun, eps_p: float, eps_theta: float, names=Non
             [np.transpose(Bx[:-1], (0, 2, 1)), np.transpose(Bx[j], (0, 2, 1)), np.broadcast_to(W, (K, n, 3))], axis=2
         )
         # the remainder, the nominal's floating point, and the rounding of propagate's float products
-        # (|fl(J G) - J G| <= 6 u |J| |G| per entry; |G| summed is the hull, inside the guess while the induction holds)
+        # (|fl(J G) - J G| <= 6 u |J| |G| per entry; |G| summed is the hull, inside the guess while the induction holds;
+        # the float mean of the pieces' centres errs by <= PIECES u |J_c|: 1e-14 covers both)
         E = np.einsum("knij,knj->kni", R + 1e-14 * np.abs(Jc), xi) * (1.0 + 1e-12) + phi
         hull, radius = run(Jc, E)
         hullT = np.transpose(hull, (0, 2, 1))
+        if not (np.isfinite(hull).all() and np.isfinite(radius).all()):
+            why = "the propagated set is unbounded"
+            break
         over = hullT[1:] > Bx[1:]
         if not over.any():
             # |p - p*| <= |delta e_xy| + |delta theta| |e*_xy| (p = p_r - R(theta) e_xy)
             rad = radius + hull[:, :, 2] * np.hypot(es[:, 0], es[:, 1]) * (1.0 + 1e-12)
-            return FunnelTube(True, "", rad, hull[:, :, 2], np.minimum(enc["speed"], ctrl.v_max), fp, it)
+            speed = np.minimum(enc["speed"], ctrl.v_max)
+            return FunnelTube(True, "", rad, hull[:, :, 2], speed, fp, it, hullT)
         k, c, r = np.argwhere(over)[0]
         coord = ("x_e", "y_e", "theta_e")[c]
         why = (
@@ -413,8 +498,10 @@ def funnel_tube(ctrl, nom: NominalRun, eps_p: float, eps_theta: float, names=Non
             f"deviation bound {float(hullT[k + 1, c, r]):.3g} exceeds the guess {float(Bx[k + 1, c, r]):.3g} after "
             f"{it} passes)"
         )
-        if not np.isfinite(hull).all() or np.max(hull[:, :, :2]) > 1.0:
-            break
+        worst = float(np.max(hullT[1:] / Bx[1:]))
+        if np.max(hull[:, :, :2]) > 1.0 or (it >= 2 and worst > _DIVERGES) or worst > 0.98 * last:
+            break  # diverging (or not converging): more passes would only cost time
+        last = worst
         Bx = np.maximum(Bx, _GROW * hullT)
     inf = np.full((K + 1, n), np.inf)
-    return FunnelTube(False, why, inf, inf, np.full((K, n), float(ctrl.v_max)), fp, PASSES)
+    return FunnelTube(False, why, inf, inf, np.full((K, n), float(ctrl.v_max)), fp, passes)

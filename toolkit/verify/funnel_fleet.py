@@ -7,9 +7,12 @@ Every robot's funnel must close (the induction of :mod:`toolkit.verify.funnel`) 
 ``(g_k + g_k+1 - (s_i + s_j) T) / 2`` with ``g = |p*_i - p*_j| - r_i - r_j`` and ``s`` the funnel's bound of the
 applied speed on the sample (at most v_max by (14)): :func:`toolkit.verify.dryrun.between_samples`.
 
-Margins (the plan fixed): the largest ``eps_p`` at the declared ``eps_theta`` and delay and the largest
-``eps_theta`` at the declared ``eps_p`` and delay, by bisection (:data:`STEPS` steps: each evaluation is a funnel),
-the largest delay among the declared one and the next. Each margin is a value that was certified.
+Margins (the plan fixed): lower ends, each a value that was certified. For ``eps_p`` (at the declared ``eps_theta``
+and delay) and ``eps_theta`` (at the declared ``eps_p`` and delay) a geometric search of :data:`STEPS` funnels: from
+the declared bound ``b``, ``2 b``, then on success ``4 b``, on failure ``sqrt(2) b``, and so on; each funnel is
+warm-started from the last certified one's boxes scaled with the bound (the induction still decides, from scratch of
+its hypotheses: a guess is only a guess). The largest certified value is reported as "at least". The delay: the
+declared one and the next (one more nominal run and a funnel).
 """
 
 from __future__ import annotations
@@ -20,10 +23,12 @@ import numpy as np
 
 from toolkit.verify.funnel import funnel_tube, nominal_run
 
-__all__ = ["STEPS", "FunnelCertificate", "funnel_certificate", "pair_margin"]
+__all__ = ["STEPS", "MARGIN_PASSES", "FunnelCertificate", "funnel_certificate", "pair_margin"]
 
-#: Bisection steps per noise margin.
-STEPS = 2
+#: Funnels per noise margin (the geometric search of the module docstring).
+STEPS = 1
+#: Passes of the induction for a margin's funnel (warm-started: a bound that does not close in these is not claimed).
+MARGIN_PASSES = 2
 
 
 @dataclass(frozen=True)
@@ -41,8 +46,8 @@ class FunnelCertificate:
     smallest_margin : float or None
         ``min (distance - D - r_i - r_j)`` over the pairs and intervals [m].
     margins : dict
-        ``eps_p`` [m], ``eps_theta`` [rad], ``delay`` [samples]: the largest values certified (None: not even the
-        declared bound).
+        ``eps_p`` [m], ``eps_theta`` [rad], ``delay`` [samples]: the largest values certified by the search (lower
+        ends of the true margins: "at least"; None: not even the declared bound).
     fp_step : float
         The largest verified floating-point error of one nominal step [m or rad].
     """
@@ -132,9 +137,10 @@ def funnel_certificate(setup, dry, bound, margins: bool = True) -> FunnelCertifi
             noms[d] = nominal_run(setup, dry.rates, d)
         return noms[d]
 
-    def evaluate(eps_p, eps_theta, d):
+    def evaluate(eps_p, eps_theta, d, guess=None, passes=None):
         nom = nominal(d)
-        tube = funnel_tube(ctrl, nom, eps_p, eps_theta, names)
+        kw = {} if passes is None else {"passes": passes}
+        tube = funnel_tube(ctrl, nom, eps_p, eps_theta, names, guess=guess, **kw)
         if not tube.ok:
             return tube, None, tube.reason
         m, why = pair_margin(nom, tube, D, names)
@@ -146,18 +152,34 @@ def funnel_certificate(setup, dry, bound, margins: bool = True) -> FunnelCertifi
     if ok and margins:
 
         def largest(f, at):
-            lo, hi = at, 2.0 * at if at > 0 else 1e-4
-            while not f(hi)[2] and hi < 1.0:
-                lo, hi = hi, 2.0 * hi
+            """The largest certified of ``at``, ``2 at``, ``4 at`` / ``sqrt(2) at`` (``at`` 0: from 0.1 mm or mrad)."""
+            best, boxes, base = at, tube.boxes, at
+            if at <= 0:  # no declared error of this kind: try a small one from the linear guess
+                base, boxes = 1e-4, None
+                t, _, w = f(base, None)
+                if w:
+                    return round(float(at), 9)
+                best, boxes = base, t.boxes
+            step = 2.0
             for _ in range(STEPS):
-                mid = 0.5 * (lo + hi)
-                lo, hi = (lo, mid) if f(mid)[2] else (mid, hi)
-            return round(float(lo), 9)
+                trial = best * step if best > 0 else base
+                guess = None if boxes is None else boxes * (step * 1.1)
+                t, _, w = f(trial, guess)
+                if not w:
+                    best, boxes = trial, t.boxes
+                    step = 2.0
+                else:
+                    step = np.sqrt(step)
+            return round(float(best), 9)
 
-        out["eps_p"] = largest(lambda e: evaluate(e, bound.eps_theta, int(bound.delay)), bound.eps_p)
-        out["eps_theta"] = largest(lambda e: evaluate(bound.eps_p, e, int(bound.delay)), bound.eps_theta)
+        out["eps_p"] = largest(
+            lambda e, g: evaluate(e, bound.eps_theta, int(bound.delay), g, MARGIN_PASSES), bound.eps_p
+        )
+        out["eps_theta"] = largest(
+            lambda e, g: evaluate(bound.eps_p, e, int(bound.delay), g, MARGIN_PASSES), bound.eps_theta
+        )
         d = int(bound.delay)
-        while d < int(bound.delay) + 1 and not evaluate(bound.eps_p, bound.eps_theta, d + 1)[2]:
+        if not evaluate(bound.eps_p, bound.eps_theta, d + 1, tube.boxes * 1.5, MARGIN_PASSES)[2]:
             d += 1
         out["delay"] = d
     fin = np.isfinite(tube.radius).all(axis=0)

@@ -257,8 +257,8 @@ class RobustStep:
                     return "none" if v is None else f"{v * scale:.4g} {unit}"
 
                 out.append(
-                    "    funnel margins (largest certified, the plan and the other two fixed): eps_p "
-                    f"{fm(m['eps_p'], 1e3, 'mm')}, eps_theta {fm(m['eps_theta'], 1e3, 'mrad')}, latency "
+                    "    funnel margins (certified, so at least these; the plan and the other two fixed): eps_p >= "
+                    f"{fm(m['eps_p'], 1e3, 'mm')}, eps_theta >= {fm(m['eps_theta'], 1e3, 'mrad')}, latency >= "
                     f"{'none' if m['delay'] is None else str(m['delay']) + ' samples'}"
                 )
                 if f.smallest_margin is not None:
