@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import dataclasses
+import sys
 from functools import cache
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -74,42 +76,33 @@ def test_paper_exp2_planned_is_certified_by_the_funnel_at_half_a_millimetre_and_
     assert not bad.certified and "robot" in bad.reason
 
 
-def _real_run(setup, dry, sensor):
-    from toolkit.fleet.loop.build import build_loop
-    from toolkit.fleet.loop.sampled import step
+def _attacks():
+    sys.path.insert(0, str(Path(__file__).parent / "data"))
+    import funnel_adversary
 
-    lp, K, st = build_loop(dataclasses.replace(setup, clock_rates=dry.rates, sensor=sensor))
-    pose = np.empty((K + 1, 3, lp.n))
-    collided = False
-    for k in range(K):
-        st, s = step(st, lp)
-        pose[k] = s.x, s.y, s.th
-        collided |= bool(st.contact is not None and st.contact[1])
-    pose[K] = st.x, st.y, st.th
-    return pose, collided
+    return funnel_adversary
+
+
+def test_the_greedy_adversary_in_the_real_loop_stays_inside_the_funnel():
+    """paper-exp2 planned at 0.5 mm / 2 mrad / 1 sample: the greedy sign adversary (tests/data/funnel_adversary.py)
+    reaches 0.74 mm; the funnel's largest radius is 3.1 mm (ratio 4.1)."""
+    from toolkit.verify.robust import MeasurementBound
+
+    setup, dry = _exp2()
+    res = _attacks().attack(setup, dry, MeasurementBound(0.0005, 0.002, 1), kinds=("greedy",))
+    assert all(out == 0 and not hit for _, _, out, hit in res["runs"]), res["runs"]
+    assert 1.0 <= res["ratio"] < 20.0, res["ratio"]
 
 
 @pytest.mark.slow
 def test_attacks_within_the_bound_never_leave_the_funnel_and_the_funnel_is_not_absurdly_loose():
-    from toolkit.fleet.stages.sensing import BoundedSensor
-    from toolkit.verify.funnel import funnel_tube, nominal_run
-    from toolkit.verify.robustness import BiasSensor
+    """Constant corner biases, square waves with the latency and the greedy sign adversary on paper-exp2 planned at
+    0.5 mm / 2 mrad / 1 sample, in the real loop: none leaves the funnel, none collides. Measured: the worst is a
+    constant bias, 0.81 mm and 8.4 mrad, against the funnel's 3.1 mm and 25 mrad: ratio 3.8 (asserted < 20)."""
+    from toolkit.verify.robust import MeasurementBound
 
     setup, dry = _exp2()
-    eps_p, eps_th = 0.0005, 0.002
-    nom = nominal_run(setup, dry.rates, 1)
-    tube = funnel_tube(setup.controller, nom, eps_p, eps_th)
-    assert tube.ok
-    c = 1.0 / np.sqrt(2.0)
-    sensors = [BoundedSensor(eps_p, eps_th, latency=1, seed=s) for s in range(2)]
-    sensors += [BiasSensor(a * eps_p * c, b * eps_p * c, t * eps_th, latency=1) for a, b, t in ((1, 1, 1), (-1, 1, -1))]
-    worst = 0.0
-    for sensor in sensors:
-        pose, collided = _real_run(setup, dry, sensor)
-        dev = np.hypot(pose[:, 0] - nom.pose[:, 0], pose[:, 1] - nom.pose[:, 1])
-        assert np.all(dev <= tube.radius), float(np.max(dev - tube.radius))
-        assert np.all(np.abs(pose[:, 2] - nom.pose[:, 2]) <= tube.heading + 1e-9)
-        assert not collided
-        worst = max(worst, float(np.max(dev)))
-    ratio = float(np.max(tube.radius)) / worst
-    assert 1.0 <= ratio < 50.0, ratio  # sound, and within a factor 50 of the attacks' largest deviation
+    res = _attacks().attack(setup, dry, MeasurementBound(0.0005, 0.002, 1))
+    assert len(res["runs"]) == 21
+    assert all(out == 0 and not hit for _, _, out, hit in res["runs"]), res["runs"]
+    assert 1.0 <= res["ratio"] < 20.0, res["ratio"]

@@ -8,11 +8,19 @@ the plan's sampled (v_ref, omega_ref), from the robot's initial error, within th
 Gaussian std: the certificate's event). V (19) of the true error must stay below the robust tube V_bar, at the
 samples and between them. The tube's reference-change bounds cover the held reference the adversary drives (its
 change within a sample is 0). Each fleet that is not certified must say why.
+
+The fleets the funnel around the nominal run certified (the second tier, ``robust.by == "funnel"``) are attacked in
+the real loop by tests/data/funnel_adversary.py (constant corner biases, square waves with the latency, the greedy
+sign adversary along the nominal Jacobian): no sample leaves the funnel, no collision, and the funnel is within a
+factor 20 of the largest deviation seen (measured: 23_latency_cross4.yaml has no noise, only a latency of 3: the
+attack is the exact run and stays at 0; paper-exp2 planned at 0.5 mm / 2 mrad / 1 sample: ratio 3.8,
+tests/test_funnel.py).
 """
 
 from __future__ import annotations
 
 import sys
+from functools import cache
 from importlib import resources
 from pathlib import Path
 
@@ -24,6 +32,7 @@ from toolkit.verify.robust import LawBounds, MeasurementBound, robust_tube
 from toolkit.verify.robust_fleet import fleet_intervals
 
 sys.path.insert(0, str(Path(__file__).parent / "data"))
+import funnel_adversary as fa  # noqa: E402
 import redteam_robust as rt  # noqa: E402
 
 ROOT = Path(__file__).parent
@@ -46,6 +55,7 @@ def _candidates():
 CANDIDATES = _candidates()
 
 
+@cache
 def _checked(f):
     from toolkit.errors import ToolkitError
     from toolkit.scenarios.schema import load_scenario
@@ -97,6 +107,27 @@ def test_no_certified_fleet_leaves_a_robust_tube_under_the_adversary(f):
     for name, V, V_between, V_bar in _attack(setup, rep, rep.robust.sensing.bound):
         assert np.all(V <= V_bar * (1 + 1e-12)), (f.name, name, float(np.max(V - V_bar)))
         assert np.all(V_between.max(axis=1) <= V_bar[1:] * (1 + 1e-12)), (f.name, name)
+
+
+def test_the_suite_has_a_funnel_certified_fleet_to_attack():
+    reps = [(f.name, _checked(f)[2]) for f in CANDIDATES]
+    by = [name for name, rep in reps if rep is not None and rep.robust and rep.robust.by == "funnel"]
+    assert "23_latency_cross4.yaml" in by, by
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("f", CANDIDATES, ids=[f.name for f in CANDIDATES])
+def test_no_funnel_certified_fleet_leaves_its_funnel_under_attack_in_the_real_loop(f):
+    sc, setup, rep = _checked(f)
+    if rep is None or rep.robust is None or rep.robust.by != "funnel":
+        pytest.skip("not certified by the funnel")
+    res = fa.attack(setup, rep.dry, rep.robust.sensing.bound)
+    assert all(out == 0 and not hit for _, _, out, hit in res["runs"]), (f.name, res["runs"])
+    b = rep.robust.sensing.bound
+    if b.eps_p > 0 or b.eps_theta > 0:
+        assert res["ratio"] < 20.0, (f.name, res["ratio"])  # sound (no sample outside) and not absurdly loose
+    else:
+        assert res["worst"] <= float(np.max(res["tube"].radius)), f.name  # only the floating point separates them
 
 
 def test_the_bias_sensor_errs_by_its_bias_in_the_body_frame_with_its_latency():
