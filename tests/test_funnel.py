@@ -85,7 +85,7 @@ def _attacks():
 
 def test_the_greedy_adversary_in_the_real_loop_stays_inside_the_funnel():
     """paper-exp2 planned at 0.5 mm / 2 mrad / 1 sample: the greedy sign adversary (tests/data/funnel_adversary.py)
-    reaches 0.74 mm; the funnel's largest radius is 3.1 mm (ratio 4.1)."""
+    reaches 0.74 mm; the funnel's largest radius is 1.8 mm (ratio 2.4)."""
     from toolkit.verify.robust import MeasurementBound
 
     setup, dry = _exp2()
@@ -98,7 +98,7 @@ def test_the_greedy_adversary_in_the_real_loop_stays_inside_the_funnel():
 def test_attacks_within_the_bound_never_leave_the_funnel_and_the_funnel_is_not_absurdly_loose():
     """Constant corner biases, square waves with the latency and the greedy sign adversary on paper-exp2 planned at
     0.5 mm / 2 mrad / 1 sample, in the real loop: none leaves the funnel, none collides. Measured: the worst is a
-    constant bias, 0.81 mm and 8.4 mrad, against the funnel's 3.1 mm and 25 mrad: ratio 3.8 (asserted < 20)."""
+    constant bias, 0.81 mm and 8.5 mrad, against the funnel's 1.8 mm and 20 mrad: ratio 2.2 (asserted < 20)."""
     from toolkit.verify.robust import MeasurementBound
 
     setup, dry = _exp2()
@@ -106,3 +106,18 @@ def test_attacks_within_the_bound_never_leave_the_funnel_and_the_funnel_is_not_a
     assert len(res["runs"]) == 21
     assert all(out == 0 and not hit for _, _, out, hit in res["runs"]), res["runs"]
     assert 1.0 <= res["ratio"] < 20.0, res["ratio"]
+
+
+@pytest.mark.slow
+def test_the_largest_bound_certified_and_the_papers_camera_which_is_not():
+    """1.25 mm / 5 mrad / 1 sample closes (the largest tried); the paper's camera, 2 mm / 10 mrad / 1 sample, does
+    not: the linear propagation alone is 7-9 mm and 75-90 mrad there, and the second-order remainder over boxes of
+    that size is as large as the linear part (the reason names the robot, the time and the coordinate)."""
+    from toolkit.verify.funnel_fleet import funnel_certificate
+    from toolkit.verify.robust import MeasurementBound
+
+    setup, dry = _exp2()
+    ok = funnel_certificate(setup, dry, MeasurementBound(0.00125, 0.005, 1), margins=False)
+    assert ok.certified and ok.smallest_margin > 0, ok.reason
+    cam = funnel_certificate(setup, dry, MeasurementBound(0.002, 0.01, 1), margins=False)
+    assert not cam.certified and "robot" in cam.reason and "does not close" in cam.reason, cam.reason

@@ -13,7 +13,7 @@ The fleets the funnel around the nominal run certified (the second tier, ``robus
 the real loop by tests/data/funnel_adversary.py (constant corner biases, square waves with the latency, the greedy
 sign adversary along the nominal Jacobian): no sample leaves the funnel, no collision, and the funnel is within a
 factor 20 of the largest deviation seen (measured: 23_latency_cross4.yaml has no noise, only a latency of 3: the
-attack is the exact run and stays at 0; paper-exp2 planned at 0.5 mm / 2 mrad / 1 sample: ratio 3.8,
+attack is the exact run and stays at 0; paper-exp2 planned at 0.5 mm / 2 mrad / 1 sample: ratio 2.2,
 tests/test_funnel.py).
 """
 

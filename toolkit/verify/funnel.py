@@ -31,7 +31,8 @@ is about ``(m + 1) / 2m`` of the one-box enclosure's, the second-order term's 1/
 
 a linear map of the previous set plus a box. :func:`propagate` carries the set of ``(delta_k, ..., delta_k-d)`` as a
 zonotope (exact linear images; the noise as the octagon circumscribing the disc; every :data:`_KEEP` / 2 samples
-the oldest generators are boxed, which keeps the interval hull), with the rounding of its float products added to
+the oldest generators are replaced by a box in their principal axes that contains them), with the rounding of its
+float products added to
 the box. If every hull satisfies ``Z_k subset B_k`` (k = 1..K), induction on k proves ``delta_k in Z_k subset B_k``
 for every k and every admissible error sequence: ``delta_0 in Z_0``; if it holds up to k, the step above holds with
 the guessed boxes, so ``delta_{k+1} in Z_{k+1} subset B_{k+1}``. Otherwise the guess is enlarged
@@ -62,11 +63,11 @@ FP_ALLOWANCE = 1e-9
 #: Passes of the induction's guess before it gives up.
 PASSES = 6
 #: Pieces of the segment from the nominal on which the mean Jacobian is enclosed (:func:`_averaged`).
-PIECES = 2
+PIECES = 4
 _GROW = 1.25
 _FIRST = 1.25  # the first guess: the linear propagation times this
 _DIVERGES = 1.5  # from the second pass on, a hull this many times its guess: the induction is given up
-_KEEP = 160  # samples whose zonotope generators are kept exactly (older ones are boxed, see propagate)
+_KEEP = 320  # samples whose zonotope generators are kept exactly (older ones are reduced, see propagate)
 _OCT = 4  # the noise disc as a zonotope of _OCT segments (a regular 2 _OCT-gon circumscribing it)
 
 
@@ -250,12 +251,37 @@ def _noise_generators(eps_p: float, eps_theta: float):
     return G
 
 
+def _reduce(Gc):
+    """``2 N`` generators (n, N, 2 N) whose zonotope contains the one of ``Gc`` (n, N, c): a box in principal axes.
+
+    ``U`` the left singular vectors of ``Gc`` (any float matrix: only what is computed below is used), ``Z = U^T Gc``
+    and the residual ``Rs = Gc - U Z`` (float). ``Gc b = U Z b + Rs b``, ``|Z b| <= sum |Z|`` and ``|Rs b| <=
+    sum |Rs|``, each sum and product rounded up by the allowance ``(c + N + 4) u`` of their magnitudes: the generators
+    ``U diag(sum |Z|)`` and ``diag(sum |Rs| + allowance)``. For the elongated sets of a contracting loop this is much
+    tighter than the axis-aligned box (the wrapping effect).
+    """
+    n, N, c = Gc.shape
+    U = np.linalg.svd(Gc, full_matrices=False)[0]  # (n, N, N)
+    Ut = np.transpose(U, (0, 2, 1))
+    Z = Ut @ Gc
+    Rs = Gc - U @ Z
+    u = (c + N + 4) * np.finfo(float).eps
+    aZ = np.abs(Z).sum(axis=2) * (1.0 + u) + u * (np.abs(Ut) @ np.abs(Gc)).sum(axis=2)
+    aR = np.abs(Rs).sum(axis=2) + u * (np.abs(Gc) + np.abs(U) @ np.abs(Z)).sum(axis=2)
+    out = np.concatenate([U * aZ[:, None, :], aR[:, :, None] * np.eye(N)], axis=2)
+    # the float product U * aZ is rounded: enlarge the residual box by its bound
+    out[:, :, N:] += (u * np.abs(U) @ aZ[:, :, None])[..., 0][:, :, None] * np.eye(N)
+    return out
+
+
 def propagate(A, Bd, NG, E, start, d: int):
     """Zonotope of ``(delta_k, ..., delta_k-d)`` of every robot: ``delta_{k+1} = A delta_k + B (delta_j(k) + w) + box``.
 
     The generators of the last :data:`_KEEP` samples are kept exactly; every :data:`_KEEP` / 2 samples the older half
-    and the accumulated box are replaced by their interval hull (N axis generators: the hull is unchanged). Boxing
-    only generators that the closed loop has contracted for many samples keeps the wrapping effect small.
+    and the accumulated part are replaced by ``2 N`` generators that contain them (:func:`_reduce`: a box in their
+    principal axes plus the residual's axis box). Reducing only generators that the closed loop has contracted for
+    many samples, and in their own axes, keeps the wrapping effect small (at 0.5 mm / 2 mrad on paper-exp2 the
+    radius is 1.8 mm; 3.1 mm with axis boxes every 80 samples).
 
     Parameters
     ----------
@@ -283,7 +309,8 @@ def propagate(A, Bd, NG, E, start, d: int):
     # noise and box generators of every step at once: (K, n, 3, q + 3)
     step_gens = np.concatenate([NG, E[..., None] * np.eye(3)], axis=3)
     per = step_gens.shape[3]
-    cap = N + per * _KEEP
+    L = 2 * N  # columns [0, L): the accumulated part (see _reduce)
+    cap = L + per * _KEEP
     # G: the zonotope of the stacked (delta_k, ..., delta_k-d), one column = one generator, columns >= g zero. The
     # row blocks rotate: delta_k-i is block (k - i) mod (d + 1), so a step writes delta_k+1 over delta_k-d in place.
     # M[k]: delta_k+1 = A delta_k + Bd delta_k-d as a (5, N) matrix on G, with two more rows, x +- y, for the support
@@ -301,19 +328,19 @@ def propagate(A, Bd, NG, E, start, d: int):
     G = np.zeros((n, N, cap))
     for b in range(d + 1):
         G[:, 3 * b : 3 * b + 3, :3] = start[:, :, None] * np.eye(3)
-    g = N  # columns [0, N): the accumulated box; then the kept generators, oldest first
+    g = L  # columns [0, L): the accumulated part; then the kept generators, oldest first
     h5 = np.zeros((K + 1, n, 5))
     h5[0, :, :3] = start
     h5[0, :, 3] = h5[0, :, 4] = start[:, 0] + start[:, 1]
     for k in range(K):
-        if g + per > cap:  # box the accumulated box and the older half of the kept generators
-            cut = N + per * (_KEEP // 2)
-            box = np.abs(G[:, :, :cut]).sum(axis=2)
+        if g + per > cap:  # reduce the accumulated part and the older half of the kept generators to 2 N columns
+            cut = L + per * (_KEEP // 2)
+            red = _reduce(G[:, :, :cut])
             rest = G[:, :, cut:g].copy()
-            G[:, :, :N] = box[:, :, None] * np.eye(N)
-            G[:, :, N : N + rest.shape[2]] = rest
-            G[:, :, N + rest.shape[2] : g] = 0.0
-            g = N + rest.shape[2]
+            G[:, :, :L] = red
+            G[:, :, L : L + rest.shape[2]] = rest
+            G[:, :, L + rest.shape[2] : g] = 0.0
+            g = L + rest.shape[2]
         top = M[k] @ G[:, :, :g]
         h5[k + 1] = np.abs(top).sum(axis=2) + gens_abs[k]
         nb = 3 * ((k + 1) % (d + 1))

@@ -7,12 +7,13 @@ Every robot's funnel must close (the induction of :mod:`toolkit.verify.funnel`) 
 ``(g_k + g_k+1 - (s_i + s_j) T) / 2`` with ``g = |p*_i - p*_j| - r_i - r_j`` and ``s`` the funnel's bound of the
 applied speed on the sample (at most v_max by (14)): :func:`toolkit.verify.dryrun.between_samples`.
 
-Margins (the plan fixed): lower ends, each a value that was certified. For ``eps_p`` (at the declared ``eps_theta``
-and delay) and ``eps_theta`` (at the declared ``eps_p`` and delay) a geometric search of :data:`STEPS` funnels: from
-the declared bound ``b``, ``2 b``, then on success ``4 b``, on failure ``sqrt(2) b``, and so on; each funnel is
-warm-started from the last certified one's boxes scaled with the bound (the induction still decides, from scratch of
-its hypotheses: a guess is only a guess). The largest certified value is reported as "at least". The delay: the
-declared one and the next (one more nominal run and a funnel).
+Margins (the plan fixed): lower ends, each a value that was certified. The noise margins by one geometric search on
+a common scale ``lam`` of both bounds, :data:`STEPS` funnels: from the declared ``b = (eps_p, eps_theta)`` (0.1 mm and
+1 mrad where one is 0), ``lam = 2``, then on success ``4``, on failure ``sqrt(2)``, and so on. A funnel at ``lam b``
+certifies every error sequence within ``(lam eps_p, eps_theta)`` and within ``(eps_p, lam eps_theta)`` (subsets of
+its bound), so the largest certified ``lam`` gives both margins at once, reported as "at least". Each funnel is
+warm-started from the last certified one's boxes scaled with the bound (the induction decides; a guess is only a
+guess). The delay: the declared one and the next (one more nominal run and a funnel).
 """
 
 from __future__ import annotations
@@ -23,12 +24,14 @@ import numpy as np
 
 from toolkit.verify.funnel import funnel_tube, nominal_run
 
-__all__ = ["STEPS", "MARGIN_PASSES", "FunnelCertificate", "funnel_certificate", "pair_margin"]
+__all__ = ["STEPS", "MARGIN_PASSES", "MARGIN_PIECES", "FunnelCertificate", "funnel_certificate", "pair_margin"]
 
-#: Funnels per noise margin (the geometric search of the module docstring).
+#: Funnels of the noise margins' search (the module docstring).
 STEPS = 1
 #: Passes of the induction for a margin's funnel (warm-started: a bound that does not close in these is not claimed).
 MARGIN_PASSES = 2
+#: Pieces of the mean Jacobian's enclosure for a margin's funnel (cheaper than the declared bound's PIECES).
+MARGIN_PIECES = 2
 
 
 @dataclass(frozen=True)
@@ -139,7 +142,7 @@ def funnel_certificate(setup, dry, bound, margins: bool = True) -> FunnelCertifi
 
     def evaluate(eps_p, eps_theta, d, guess=None, passes=None):
         nom = nominal(d)
-        kw = {} if passes is None else {"passes": passes}
+        kw = {} if passes is None else {"passes": passes, "pieces": MARGIN_PIECES}
         tube = funnel_tube(ctrl, nom, eps_p, eps_theta, names, guess=guess, **kw)
         if not tube.ok:
             return tube, None, tube.reason
@@ -150,34 +153,20 @@ def funnel_certificate(setup, dry, bound, margins: bool = True) -> FunnelCertifi
     ok = why == ""
     out = {"eps_p": None, "eps_theta": None, "delay": None, "sample_time": None}
     if ok and margins:
-
-        def largest(f, at):
-            """The largest certified of ``at``, ``2 at``, ``4 at`` / ``sqrt(2) at`` (``at`` 0: from 0.1 mm or mrad)."""
-            best, boxes, base = at, tube.boxes, at
-            if at <= 0:  # no declared error of this kind: try a small one from the linear guess
-                base, boxes = 1e-4, None
-                t, _, w = f(base, None)
-                if w:
-                    return round(float(at), 9)
-                best, boxes = base, t.boxes
-            step = 2.0
-            for _ in range(STEPS):
-                trial = best * step if best > 0 else base
-                guess = None if boxes is None else boxes * (step * 1.1)
-                t, _, w = f(trial, guess)
-                if not w:
-                    best, boxes = trial, t.boxes
-                    step = 2.0
-                else:
-                    step = np.sqrt(step)
-            return round(float(best), 9)
-
-        out["eps_p"] = largest(
-            lambda e, g: evaluate(e, bound.eps_theta, int(bound.delay), g, MARGIN_PASSES), bound.eps_p
-        )
-        out["eps_theta"] = largest(
-            lambda e, g: evaluate(bound.eps_p, e, int(bound.delay), g, MARGIN_PASSES), bound.eps_theta
-        )
+        e0 = np.array([bound.eps_p, bound.eps_theta], dtype=float)
+        b = np.where(e0 > 0, e0, (1e-4, 1e-3))  # a zero bound: search from 0.1 mm / 1 mrad (lam = 1 first)
+        best, boxes, lam, step = (1.0, tube.boxes, 1.0, 2.0) if np.all(e0 > 0) else (0.0, None, 1.0, 1.0)
+        for _ in range(STEPS):
+            trial = lam * step
+            guess = None if boxes is None else boxes * (step * 1.1)
+            t, _, w = evaluate(trial * b[0], trial * b[1], int(bound.delay), guess, MARGIN_PASSES)
+            if not w:
+                best, boxes, lam, step = trial, t.boxes, trial, 2.0
+            else:
+                step = np.sqrt(step) if step > 1.0 else 0.5
+        # best * b >= the declared bound componentwise (b replaces only zeros); best = 0: only the declared one
+        m_p, m_th = (best * b) if best > 0 else e0
+        out["eps_p"], out["eps_theta"] = round(float(m_p), 9), round(float(m_th), 9)
         d = int(bound.delay)
         if not evaluate(bound.eps_p, bound.eps_theta, d + 1, tube.boxes * 1.5, MARGIN_PASSES)[2]:
             d += 1
