@@ -95,9 +95,10 @@ def fault_consequences(scenario, safety=None) -> list:
     planned = safety is not None and safety.plan is not None
     out = list(scenario_consequences(scenario, safety.dry if planned else None))
     robust = None if safety is None else getattr(safety, "robust", None)
-    if robust is not None and robust.certified:  # the robust tube proves the bound the consequence says is not proved
+    if robust is not None and robust.certified:  # the robust certificate proves what the consequence says is not
+        which = "the funnels around the nominal run" if robust.by == "funnel" else "the robust tubes"
         out = [
-            replace(c, reason=c.reason.replace("and not proved here", "and bounded by the robust tubes (certified)"))
+            replace(c, reason=c.reason.replace("and not proved here", f"and bounded by {which} (certified)"))
             for c in out
         ]
     return out
