@@ -13,7 +13,9 @@
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import replace
+from pathlib import Path as FilePath
 
 import numpy as np
 import pytest
@@ -75,11 +77,22 @@ def test_the_robust_tube_not_the_nominal_one_is_in_the_robust_pair_margin():
     assert c.smallest_margin == pytest.approx(0.1 - 0.07 - 0.002 - c.rho_max["a"] - c.rho_max["b"], abs=1e-6)
     # Noise 1.2 times its margin: the tubes stay bounded but meet; the nominal tubes (0) would still certify.
     noisy = analyse(replace(base, sensor=BoundedSensor(1.2 * c.margins["eps_p"])), "planned")
-    assert noisy.continuous_time_certified and noisy.verdict is Verdict.UNPROVEN
+    # (the continuous-time certificate is void with noise, c947950: the exact pose is its hypothesis)
+    assert [h for h, _ in noisy.voided] == ["exact pose measurement (18), (20)"] and not noisy.blocking
+    assert noisy.robust.certificate.status.name == "NOT_CERTIFIED"
     assert (
-        "break: robots a and b at t = " in noisy.reasons[0]
-        and "reference gap 0.0280 m < rho + rho = " in (noisy.reasons[0])
+        "break: robots a and b at t = " in noisy.robust.reason
+        and "reference gap 0.0280 m < rho + rho = " in noisy.robust.reason
     )
+    # The funnel around the nominal run (the second tier) proves this bound; the greedy adversary in the real loop
+    # (tests/data/funnel_adversary.py) stays inside it and does not collide.
+    assert noisy.verdict is Verdict.CERTIFIED and noisy.robust.by == "funnel"
+    sys.path.insert(0, str(FilePath(__file__).parent / "data"))
+    import funnel_adversary
+
+    setup = replace(base, sensor=BoundedSensor(1.2 * c.margins["eps_p"]))
+    res = funnel_adversary.attack(setup, noisy.dry, noisy.robust.sensing.bound, kinds=("greedy",))
+    assert all(out == 0 and not hit for _, _, out, hit in res["runs"]), res["runs"]
 
 
 def test_the_declared_bound_is_passed_whole_a_std_at_6_sigma_and_the_largest_latency():
@@ -106,9 +119,14 @@ def test_a_halved_noise_term_or_an_ignored_delay_changes_the_verdict():
     assert m["eps_p"] > 0 and m["delay"] == 0
     inside = analyse(replace(base, sensor=BoundedSensor(0.9 * m["eps_p"])), "planned")
     outside = analyse(replace(base, sensor=BoundedSensor(1.9 * m["eps_p"])), "planned")  # halved: 0.95 < 1
-    assert inside.verdict is Verdict.CERTIFIED and outside.verdict is Verdict.UNPROVEN
+    assert inside.verdict is Verdict.CERTIFIED and inside.robust.by == "tubes"
+    assert outside.robust.certificate.status.name == "NOT_CERTIFIED"
     late = analyse(replace(base, sensor=BoundedSensor(0.0, latency=1)), "planned")
-    assert late.verdict is Verdict.UNPROVEN and "latency 1 sample break" in late.reasons[0]
+    assert late.robust.certificate.status.name == "NOT_CERTIFIED" and "latency 1 sample" in late.robust.reason
+    # The second tier, the funnel around the nominal run, does not prove the noisy one (and says why); the latency
+    # alone it proves (the exact sensor one sample late: its own bound, not the tubes' terms), and says so.
+    assert outside.verdict is Verdict.UNPROVEN and "the funnel around the nominal run breaks" in outside.robust.reason
+    assert late.verdict is Verdict.CERTIFIED and late.robust.by == "funnel" and "funnels around" in late.reasons[0]
 
 
 @pytest.mark.parametrize("kind", ["stop", "blind", "slow"])
