@@ -516,7 +516,7 @@ def funnel_tube(
         if not over.any():
             # |p - p*| <= |delta e_xy| + |delta theta| |e*_xy| (p = p_r - R(theta) e_xy)
             rad = radius + hull[:, :, 2] * np.hypot(es[:, 0], es[:, 1]) * (1.0 + 1e-12)
-            speed = np.minimum(enc["speed"], ctrl.v_max)
+            speed = np.fmin(enc["speed"], ctrl.v_max)  # |v| <= v_max by (14); fmin: a NaN bound gives v_max
             return FunnelTube(True, "", rad, hull[:, :, 2], speed, fp, it, hullT)
         k, c, r = np.argwhere(over)[0]
         coord = ("x_e", "y_e", "theta_e")[c]
