@@ -218,7 +218,12 @@ def _add_fleet_commands(sub):
         "keep other files; without it a non-empty DIR is refused",
     )
     m.add_argument("--duration", type=_number("--duration"), help="override the scenario's duration [s]")
-    m.add_argument("--animate", metavar="RUN.gif", help="also write an animation of the fleet (GIF, Pillow)")
+    m.add_argument(
+        "--animate",
+        metavar="RUN.gif|RUN.mp4",
+        help="also write an animation of the fleet: GIF (Pillow) or MP4 (needs ffmpeg on the PATH); a bar per frame "
+        "on a terminal",
+    )
     m.add_argument("--json", action="store_true", help="print a JSON summary on stdout (toolkit/schemas/simulate.json)")
     m.add_argument("--backend", choices=("auto", "numpy", "kernel"), help=fleet.BACKEND_HELP)
     m.add_argument(

@@ -6,6 +6,7 @@ import contextlib
 import io
 import json
 import os
+import shutil
 from pathlib import Path as FsPath
 
 import numpy as np
@@ -172,8 +173,10 @@ def _simulate(args, target, sc) -> int:
             _out(line)
         _out(f"refusing to run {sc.name}: the desired references break Theorem 1's hypotheses (use --force)")
         return EXIT_CHECK
-    if args.animate is not None and FsPath(args.animate).suffix.lower() != ".gif":
-        raise ParameterError(f"--animate: must name a .gif file, got {args.animate!r}")
+    if args.animate is not None and FsPath(args.animate).suffix.lower() not in (".gif", ".mp4"):
+        raise ParameterError(f"--animate: must name a .gif or an .mp4 file, got {args.animate!r}")
+    if args.animate is not None and FsPath(args.animate).suffix.lower() == ".mp4" and not shutil.which("ffmpeg"):
+        raise ParameterError("--animate: an .mp4 file needs ffmpeg on the PATH (a .gif needs only Pillow)")
     if args.duration is not None and not args.duration > 0:
         raise ParameterError(f"--duration: must be > 0, got {args.duration}")
     coord = True if args.coordination else (False if args.no_coordination else None)
@@ -213,8 +216,7 @@ def _simulate(args, target, sc) -> int:
         with phase("figures"):
             _stage_figures(stage, out_dir, sc, res, tag=sc.name, run_id=run_id)
     if args.animate is not None and len(res.v):
-        with phase("animation"):
-            stage.add(FsPath(args.animate), _animation_bytes(res, sc))
+        stage.add(FsPath(args.animate), _animation_bytes(res, sc, FsPath(args.animate).suffix.lower()))
     target.clear()
     _commit_uninterrupted(stage)
     if res.status == "aborted":
@@ -294,20 +296,16 @@ def _print_run(sc, res, metrics, saf):
         _out(f"  largest tube excursion max_t V_i(t) - V_i(0): {metrics['tube_excursion']['max_over_fleet']:.3g}")
 
 
-def _animation_bytes(res, sc) -> bytes:
+def _animation_bytes(res, sc, suffix=".gif") -> bytes:
+    """The animation file's bytes (GIF or MP4), a bar per frame on a terminal."""
     import tempfile
-
-    from matplotlib.animation import PillowWriter
 
     from toolkit.report import animation
 
-    anim = animation.fleet_animation(res, [r.path for r in sc.robots], sc.diameter, title=sc.name)
-    with tempfile.TemporaryDirectory() as tmp:
-        f = FsPath(tmp) / "run.gif"
-        anim.save(f, writer=PillowWriter(fps=10))
-        import matplotlib.pyplot as plt
-
-        plt.close(anim._fig)
+    n = len(animation.frame_indices(res))
+    with tempfile.TemporaryDirectory() as tmp, phase(f"animation ({n} frames)", total=n) as bar:
+        f = FsPath(tmp) / f"run{suffix}"
+        animation.write_animation(res, [r.path for r in sc.robots], sc.diameter, f, title=sc.name, progress=bar.update)
         return f.read_bytes()
 
 
