@@ -13,7 +13,7 @@ CLI_PKG = PKG / "cli"
 CLI = {p.relative_to(PKG).as_posix() for p in CLI_PKG.glob("*.py")} | {"__main__.py"}
 # Front ends like the CLI: the assertion API and the pytest plugin run the derivations too (they do not print).
 # The figure modules: the only library modules that may import matplotlib (lazily).
-PLOTTING = {"report/plotting.py", "report/animation.py"}
+PLOTTING = {"report/plotting.py", "report/animation.py", "report/campaign_figures.py"}
 FRONT_ENDS = {"testing/assertions.py", "testing/plugin.py"}
 
 

@@ -21,7 +21,7 @@ OWNED = ("runs.csv", "runs.parquet", "campaign.json", "summary.md", "*_rate.png"
 
 
 def _campaign_figures(stage, out_dir, result, mark=None):
-    from toolkit.report import plotting
+    from toolkit.report import campaign_figures as plotting
 
     spec = result.spec
     if not spec.vary:

@@ -1,4 +1,5 @@
-"""Figures of result objects. matplotlib is imported here only (and by the animation), and lazily.
+"""Figures of result objects. matplotlib is imported here only (and by the animation and the campaign figures,
+:mod:`toolkit.report.campaign_figures`), and lazily.
 
 Every function takes result objects and returns a ``matplotlib.figure.Figure``;
 the CLI saves it. The Agg backend is used, so no display is needed.
@@ -21,8 +22,6 @@ __all__ = [
     "coordination_figure",
     "segment_paths_figure",
     "omega_cases_figure",
-    "campaign_rate_figure",
-    "campaign_distribution_figure",
     "falsification_figure",
 ]
 
@@ -113,7 +112,11 @@ _ROBOT_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple",
 
 
 def distances_figure(result, title: str):
-    """Distances to collision (29) of every pair over time (the paper's Figs. 2 and 4)."""
+    """Distances to collision (29) of every pair over time (the paper's Figs. 2 and 4).
+
+    The run's closest approach (:attr:`FleetResult.min_distance`, with its pair and time) is marked
+    with a dot and labelled; collisions with a dotted vertical line each.
+    """
     plt = _plt()
     fig, ax = plt.subplots(figsize=(8.0, 4.2), constrained_layout=True)
     if result.pair_distance is None:
@@ -131,7 +134,22 @@ def distances_figure(result, title: str):
             color="tab:red",
             fontsize=8,
         )
-    ax.set_ylim(min(-0.1, float(np.min(result.pair_distance)) * 1.1), 1.0)
+    lo = min(float(np.min(result.pair_distance)), float(result.min_distance)) if result.pair_distance.size else 0.0
+    ax.set_ylim(min(-0.1, lo * 1.1), 1.0)
+    if np.isfinite(result.min_distance):  # the closest approach of the run (FleetResult.min_distance, its pair, time)
+        a, b = result.min_distance_pair
+        ax.plot([result.min_distance_time], [result.min_distance], "o", color="k", ms=5, zorder=5)
+        ax.annotate(
+            f"closest approach {a}-{b}: {result.min_distance:.4f} m at {result.min_distance_time:.2f} s"
+            + (" (discs overlap)" if result.min_distance < 0 else ""),
+            (result.min_distance_time, result.min_distance),
+            xytext=(40, 4) if result.collisions else (12, 14),
+            va="center" if result.collisions else "baseline",
+            textcoords="offset points",
+            fontsize=8,
+            arrowprops={"arrowstyle": "-", "color": "k", "lw": 0.6},
+            bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "0.6", "alpha": 0.9},
+        )
     ax.set_xlabel("time [s]")
     ax.set_ylabel("distance to collision [m]")
     ax.set_title(title)
@@ -454,119 +472,6 @@ def omega_cases_figure(result, report, title: str):
         axes[0].fill_between([], [], color=col, alpha=max(alpha, 0.25), label=label)
     axes[0].plot([], [], "--", color="tab:red", label="v_ref (right axis)")
     axes[0].legend(fontsize=7, ncol=3, loc="lower left", bbox_to_anchor=(0.0, 1.12), borderaxespad=0.0)
-    return fig
-
-
-# ---------------------------------------------------------------- campaigns
-def _campaign_groups(result):
-    """The x key (the first numeric varied key, else the first) and one group per value of the others.
-
-    Returns ``(x_key, groups, labels)``; ``groups[g]`` lists ``(x value, combination index)``.
-    """
-    spec = result.spec
-    keys = [k for k, _ in spec.vary]
-
-    def numeric(vals):
-        return all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals)
-
-    xi = next((i for i, (_, vals) in enumerate(spec.vary) if numeric(vals)), 0)
-    groups = {}
-    for c, values in enumerate(spec.combinations):
-        rest = tuple(v for i, v in enumerate(values) if i != xi)
-        groups.setdefault(rest, []).append((values[xi], c))
-    others = [k for i, k in enumerate(keys) if i != xi]
-    # a key varied over one value tells the groups nothing: it stays out of the labels
-    shown = [j for j, k in enumerate(others) if len(dict(spec.vary)[k]) > 1]
-    label = {g: ", ".join(f"{others[j].split('.')[-1]} = {g[j]}" for j in shown) for g in groups}
-    return keys[xi], groups, label
-
-
-def _x(v, i):
-    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else float(i)
-
-
-def campaign_rate_figure(result, metric: str = "collisions", mark=None):
-    """A rate (collision or completion) against the first varied key, with 95 % Wilson intervals.
-
-    Parameters
-    ----------
-    result : CampaignResult
-    metric : {"collisions", "completed"}
-    mark : (float, str), optional
-        A vertical line (e.g. the predicted sample-time bound) and its label.
-    """
-    from toolkit.campaign.summary import aggregate
-
-    plt = _plt()
-    agg = aggregate(result.spec, result.rows)
-    xkey, groups, label = _campaign_groups(result)
-    fig, ax = plt.subplots(figsize=(7.0, 4.0), constrained_layout=True)
-    name = "collision rate" if metric == "collisions" else "completion rate"
-    categorical = False
-    first = list(groups.values())[0]
-    xs0 = sorted({_x(v, i) for i, (v, _) in enumerate(first)})
-    gap = min(np.diff(xs0)) if len(xs0) > 1 else 1.0
-    ng = len(groups)
-    for gi, (g, members) in enumerate(groups.items()):
-        xs, ps, lo, hi = [], [], [], []
-        dodge = (gi - (ng - 1) / 2) * 0.12 * gap / max(ng, 1)  # overlapping groups stay visible
-        for i, (v, c) in enumerate(members):
-            _, k, n, a, b = agg[c]["rates"][metric]
-            categorical |= not (isinstance(v, (int, float)) and not isinstance(v, bool))
-            xs.append(_x(v, i) + dodge)
-            ps.append(k / n if n else np.nan)
-            lo.append(a)
-            hi.append(b)
-        ps, lo, hi = np.array(ps), np.array(lo), np.array(hi)
-        ax.errorbar(
-            xs, ps, yerr=[np.maximum(ps - lo, 0), np.maximum(hi - ps, 0)], marker="o", capsize=3, label=label[g] or None
-        )
-    if categorical:
-        ax.set_xticks(range(len(first)), [str(v) for v, _ in first])
-    if mark is not None:
-        ax.axvline(mark[0], color="tab:red", ls="--", label=mark[1])
-    ax.set_ylim(-0.05, 1.05)
-    ax.set_xlabel(xkey)
-    ax.set_ylabel(f"{name} (95 % Wilson interval)")
-    ax.set_title(f"{result.spec.name}: {name} over {xkey} ({result.spec.seeds} seeds per point)")
-    if any(label.values()) or mark is not None:
-        ax.legend(fontsize=7)
-    return fig
-
-
-def campaign_distribution_figure(result, metric: str):
-    """Per combination, every run's value of ``metric`` (dots) and its 5/50/95 % quantiles (bars)."""
-    plt = _plt()
-    spec = result.spec
-    xkey, groups, label = _campaign_groups(result)
-    by = {}
-    for r in result.rows:
-        if r["status"] == "ok" and r[metric] not in ("",):
-            v = float(r[metric])
-            if np.isfinite(v):
-                by.setdefault(int(r["combination"]), []).append(v)
-    fig, ax = plt.subplots(figsize=(7.0, 4.0), constrained_layout=True)
-    ng = len(groups)
-    for gi, (g, members) in enumerate(groups.items()):
-        color = f"C{gi % 10}"
-        for i, (_v, c) in enumerate(members):
-            vals = np.array(by.get(c, []))
-            x = i + (gi - (ng - 1) / 2) * 0.8 / max(ng, 1)
-            if len(vals):
-                ax.plot(np.full(len(vals), x), vals, ".", color=color, alpha=0.5, ms=4)
-                q = np.quantile(vals, [0.05, 0.5, 0.95])
-                ax.plot([x, x], [q[0], q[2]], color=color, lw=2)
-                ax.plot([x], [q[1]], "_", color=color, ms=12, mew=2, label=(label[g] or None) if i == 0 else None)
-    first = list(groups.values())[0]
-    ax.set_xticks(range(len(first)), [str(v) for v, _ in first])
-    ax.set_xlabel(xkey)
-    units = {"min_distance": "[m]", "settle_time": "[s]", "max_abs_omega": "[rad/s]", "final_error": "[m]"}
-    ax.set_ylabel(f"{metric} {units.get(metric, '')}")
-    if metric == "min_distance":  # distance to collision: below 0 the discs overlapped
-        ax.axhline(0.0, color="tab:red", lw=1.0, ls="--", label="0: collision below")
-    ax.set_title(f"{spec.name}: {metric} per combination\n(dots: runs; bar: 5-95 % quantiles; tick: median)")
-    if any(label.values()) or metric == "min_distance":
-        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)  # never over the runs
     return fig
 
 
