@@ -41,6 +41,7 @@ UNITS = {
     "max_abs_omega": "rad/s",
     "theorem1": "",
     "outcome": "",
+    "run_status": "",
     "status": "",
     "error": "",
 }

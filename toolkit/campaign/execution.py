@@ -143,6 +143,8 @@ def _settle(t, err, tol):
 
 
 def _run_one(spec: CampaignSpec, r: Run) -> dict:
+    from toolkit.fleet.outcome import Outcome
+
     prep = _prepared(spec, r)
     sc, setup = prep["scenario"], prep["setup"]
     if setup.sensor is not None and not _sets_sensing_seed(spec):
@@ -168,7 +170,8 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
             "max_abs_v": float(np.max(np.abs(U[0]))),
             "max_abs_omega": float(np.max(np.abs(U[1]))),
             "theorem1": "holds" if prep["verdict_holds"] else "fails",
-            "outcome": "completed" if done else "incomplete",
+            "outcome": Outcome.NO_COLLISION.value,  # one robot: no pair
+            "run_status": "completed" if done else "incomplete",
         }
     else:
         from toolkit import fleet
@@ -191,7 +194,8 @@ def _run_one(spec: CampaignSpec, r: Run) -> dict:
             "max_abs_v": mt["max_abs_v"],
             "max_abs_omega": mt["max_abs_omega"],
             "theorem1": "holds" if (mt.get("theorem1") or {}).get("holds") else "fails",
-            "outcome": mt["status"],
+            "outcome": mt["outcome"],
+            "run_status": mt["status"],
         }
     m["robots"] = len(sc.robots)
     m["rms_error"] = float(np.sqrt(np.mean(err**2)))
@@ -207,6 +211,7 @@ def _kernel_batch(spec: CampaignSpec, runs: list) -> dict:
     of :func:`_run_one` with the kernel backend. A group that cannot run there is left to :func:`_run_one`.
     """
     from toolkit.fleet import backends as _kernel
+    from toolkit.fleet.outcome import run_outcome
 
     groups = {}
     for r in runs:
@@ -241,7 +246,8 @@ def _kernel_batch(spec: CampaignSpec, runs: list) -> dict:
                 "max_abs_v": o.max_abs_v,
                 "max_abs_omega": o.max_abs_omega,
                 "theorem1": "holds" if o.theorem1_holds else "fails",
-                "outcome": o.status,
+                "outcome": run_outcome(o.collisions, o.status).value,
+                "run_status": o.status,
                 "robots": len(sc.robots),
                 "rms_error": float(np.sqrt(np.mean(o.err**2))),
                 "settle_time": _settle(o.t, o.err, spec.settle_tolerance),

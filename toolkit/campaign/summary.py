@@ -94,7 +94,7 @@ def aggregate(spec: CampaignSpec, rows) -> list[dict]:
                 label, pred = _RATES[m]
                 k = sum(bool(pred(r[m])) for r in ok)
                 agg["rates"][m] = (label, k, len(ok), *wilson_interval(k, len(ok)))
-            if m in ("theorem1", "outcome", "completed"):
+            if m in ("theorem1", "outcome", "run_status", "completed"):
                 continue
             vals = np.array([float(r[m]) for r in ok if r[m] not in ("",)], dtype=float)
             vals = vals[np.isfinite(vals)]
@@ -159,7 +159,7 @@ def summary_markdown(result: CampaignResult, extra: str = "") -> str:
     if extra:
         lines += [extra, ""]
     rate_cols = [m for m in spec.metrics if m in _RATES]
-    stat_cols = [m for m in spec.metrics if m not in ("theorem1", "outcome", "completed")]
+    stat_cols = [m for m in spec.metrics if m not in ("theorem1", "outcome", "run_status", "completed")]
     if rate_cols:
         lines += [
             "## Rates (95 % Wilson score intervals)",

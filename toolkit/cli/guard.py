@@ -197,6 +197,8 @@ def simulate_json(
     metrics: dict | None, exit_code: int, outputs, refused: str | None = None, desired: dict | None = None
 ) -> dict:
     """The ``cftc simulate --json`` document (schema ``toolkit/schemas/simulate.json``)."""
+    from toolkit.fleet.outcome import Outcome, run_outcome
+
     doc = {
         "command": "simulate",
         "schema_version": SCHEMA_VERSION,
@@ -204,11 +206,11 @@ def simulate_json(
         "outputs": [str(p) for p in outputs],
     }
     if refused:
-        doc.update(outcome="refused", reason=refused, theorem1_desired=desired)
+        doc.update(outcome=Outcome.REFUSED.value, reason=refused, theorem1_desired=desired)
         return doc
     m = metrics or {}
     doc.update(
-        outcome="collision" if m.get("collisions") else "no collision",
+        outcome=m.get("outcome") or run_outcome(len(m.get("collisions") or []), m.get("status")).value,
         scenario=m.get("scenario"),
         status=m.get("status"),
         collisions=m.get("collisions", []),

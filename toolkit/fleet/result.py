@@ -190,8 +190,11 @@ class FleetResult:
         return {n: float(rms[i]) for i, n in enumerate(self.names)}
 
     def metrics(self) -> dict:
-        """The summary that ``cftc simulate`` writes as metrics.json."""
+        """The summary that ``cftc simulate`` writes as metrics.json (``outcome``: :mod:`toolkit.fleet.outcome`)."""
+        from toolkit.fleet.outcome import run_outcome
+
         m = self._metrics()
+        m["outcome"] = run_outcome(len(self.collisions), self.status.value).value
         m["backend"], m["backend_reason"] = self.backend, self.backend_reason
         if self.reason:
             m["reason"] = self.reason

@@ -387,6 +387,7 @@ METRICS = (
     "max_abs_omega",
     "theorem1",
     "outcome",
+    "run_status",
 )
 _CAMPAIGN_KEYS = (
     Key("name", "string", "the campaign's name (default: the file name)"),
@@ -436,7 +437,9 @@ _CAMPAIGN_KEYS = (
         "metrics",
         "list",
         "columns of runs.csv: theorem1 is Theorem 1's hypotheses on the coordinated references "
-        "(holds/fails), outcome what the run did",
+        "(holds/fails), outcome what the run did (collision, no collision, aborted: toolkit.fleet.outcome), "
+        "run_status how it ended (completed, incomplete, deadlock, collided, aborted); verdict is accepted as the "
+        "old name of theorem1 and written as theorem1 (not in this schema: new files say theorem1)",
         default=list(METRICS),
         schema={"type": "array", "items": {"enum": list(METRICS)}, "minItems": 1},
     ),

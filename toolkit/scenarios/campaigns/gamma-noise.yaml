@@ -18,4 +18,4 @@ vary:
 seeds: 2
 seed: 2009
 perturb: {initial_pose: [0.01, 0.01, 5.0]}
-metrics: [collisions, min_distance, completed, makespan, rms_error, settle_time, theorem1, outcome]
+metrics: [collisions, min_distance, completed, makespan, rms_error, settle_time, theorem1, outcome, run_status]
