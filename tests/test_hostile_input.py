@@ -436,7 +436,8 @@ def test_a_stdout_that_cannot_be_written_is_one_line_and_exit_2(tmp_path):
 
 
 @pytest.mark.parametrize(
-    "where, label", [("_check", "Theorem 1 on the desired references"), ("_safety", "pre-run safety analysis")]
+    "where, label",
+    [("desired_check", "Theorem 1 on the desired references"), ("safety_analysis", "pre-run safety analysis")],
 )
 def test_ctrl_c_before_the_loop_names_the_phase_and_writes_nothing(tmp_path, capsys, monkeypatch, where, label):
     from toolkit.cli import fleet

@@ -191,7 +191,8 @@ def test_theorem1_hypotheses_of_32_are_relations_on_the_references():
     from toolkit.controllers.hypotheses import OMEGA_REF, V_REF, theorem1_hypotheses
 
     hyps = {h.name: h.relation for h in theorem1_hypotheses(Kostic2009.paper_experiment())}
-    assert hyps["|v_ref| < v_max"] == sp.Lt(sp.Abs(V_REF), sp.Rational(1, 10))
+    # v_max = 0.1 is the double it holds (3602879701896397 / 2^55), not the decimal 1/10
+    assert hyps["|v_ref| < v_max"] == sp.Lt(sp.Abs(V_REF), sp.Rational(0.1))
     assert hyps["k_theta(t) > 0 (18c)"] == sp.Gt(2 - sp.Abs(OMEGA_REF) - 11 * sp.Abs(V_REF), 0)
     assert hyps["|v_ref| + k_x <= v_max (18b)"] is sp.true  # the complement schedule meets (18b) with equality
     h = next(h for h in theorem1_hypotheses(Kostic2009.paper_experiment()) if h.name == "k_theta(t) > 0 (18c)")

@@ -25,13 +25,14 @@ ORDER = {"certified": 2, "holds": 1, "fails": 0}
 # The corpus was written when ``certified`` meant the continuous-time certificate of (20) and ``holds`` meant "no
 # hazard predicted". The check now says ``unproven`` for the latter and reserves ``certified`` for the robust
 # certificate of the sampled-data loop, and reports the continuous-time one as ``continuous_time_certified``: the
-# corpus's words are read in their original meaning.
+# corpus's words are read in their original meaning: ``certified`` is the continuous-time certificate with no
+# hypothesis voided by a declared fault or model (a blind robot voids the exact pose).
 
 
 def _corpus_word(doc) -> str:
     v = doc["safety"]
     if v == "unproven":
-        return "certified" if doc.get("continuous_time_certified") else "holds"
+        return "certified" if doc.get("continuous_time_certified") and not doc.get("voided_hypotheses") else "holds"
     return v
 
 

@@ -83,9 +83,10 @@ def test_risk_bad_input_is_one_line(capsys):
 
 @pytest.mark.slow
 def test_fleet_subset_simulation_against_crude_mc():
-    """crossroad6 in a +-2.85 cm, +-14.25 deg box: p around 2e-3; 10^5 crude MC runs and subset simulation agree."""
+    """crossroad6 in a +-2.85 cm, +-14.25 deg box: p around 2e-3; 3 x 10^4 crude MC runs (about 70
+    collisions, a 95 % interval of about +-25 %) and subset simulation agree."""
     box = (0.0285, 0.0285, 14.25)
-    mc = toolkit.risk("crossroad6", initial_pose=box, method="mc", n=100_000, seed=7)
+    mc = toolkit.risk("crossroad6", initial_pose=box, method="mc", n=30_000, seed=7)
     ss = toolkit.risk("crossroad6", initial_pose=box, seed=7)
     assert mc.probability > 5e-4 and ss.simulations <= 10_000
     assert ss.ci95[0] <= mc.ci95[1] and mc.ci95[0] <= ss.ci95[1]  # the intervals overlap

@@ -13,7 +13,7 @@ import sys
 from pathlib import Path as FsPath
 
 from toolkit.controllers.base import TrackingLaw
-from toolkit.errors import FileFormatError, ParameterError, ToolkitError
+from toolkit.errors import FileFormatError, ParameterError, ToolkitError, fmt
 
 __all__ = ["load_law", "resolve_law", "scenario_law", "LAW_GROUP"]
 
@@ -43,15 +43,15 @@ def load_law(spec: str):
         One line naming ``--controller`` and the value, for a spec that does not name a controller.
     """
     if ":" not in spec:
-        raise ParameterError(f"--controller: expected FILE.py:NAME or module:NAME, got {spec!r}")
+        raise ParameterError(f"--controller: expected FILE.py:NAME or module:NAME, got {fmt(spec)}")
     where, name = spec.rsplit(":", 1)
     if not where.endswith(".py") and ("/" in where or os.sep in where or FsPath(where).is_file()):
-        raise ParameterError(f"--controller: expected a .py file or a dotted module name, got {where!r}")
+        raise ParameterError(f"--controller: expected a .py file or a dotted module name, got {fmt(where)}")
     try:
         if where.endswith(".py"):
             p = FsPath(where)
             if not p.is_file():
-                raise FileFormatError(f"--controller: no such file {where!r}")
+                raise FileFormatError(f"--controller: no such file {fmt(where)}")
             modname = f"_cftc_user_{p.stem}"
             mspec = importlib.util.spec_from_file_location(modname, p)
             mod = importlib.util.module_from_spec(mspec)
@@ -67,9 +67,9 @@ def load_law(spec: str):
     except ToolkitError:
         raise
     except Exception as exc:  # the user's module failed to import: say so in one line
-        raise ParameterError(f"--controller: cannot import {where!r}: {type(exc).__name__}: {exc}") from None
+        raise ParameterError(f"--controller: cannot import {fmt(where)}: {type(exc).__name__}: {exc}") from None
     if not hasattr(mod, name):
-        raise ParameterError(f"--controller: {where!r} has no attribute {name!r}")
+        raise ParameterError(f"--controller: {fmt(where)} has no attribute {fmt(name)}")
     obj = getattr(mod, name)
 
     def is_controller(o):
@@ -84,7 +84,7 @@ def load_law(spec: str):
             raise ParameterError(f"--controller: {name}() failed: {type(exc).__name__}: {exc}") from None
     if not is_controller(obj):
         raise ParameterError(
-            f"--controller: {name!r} is not a controller (the protocol toolkit.controllers.base.TrackingLaw "
+            f"--controller: {fmt(name)} is not a controller (the protocol toolkit.controllers.base.TrackingLaw "
             f"needs __call__, lyapunov, dissipation, v_max, omega_max), "
             f"got {type(obj).__name__}"
         )
@@ -121,7 +121,8 @@ def resolve_law(name: str, base=None, field: str = "controller.law"):
         if name not in eps:
             known = ", ".join(sorted(eps)) or "none installed"
             raise ParameterError(
-                f"{field}: expected 'kostic2009', FILE.py:NAME, module:NAME or an installed law ({known}), got {name!r}"
+                f"{field}: expected 'kostic2009', FILE.py:NAME, module:NAME or an installed law ({known}), "
+                f"got {fmt(name)}"
             )
         name = eps[name].value
     where, attr = name.rsplit(":", 1)
@@ -157,13 +158,14 @@ def scenario_law(law, other_keys, v_max: float, omega_max: float, base=None):
         One line naming the field (``controller.law`` or ``controller.KEY``) and the value.
     """
     if not isinstance(law, str):
-        raise ParameterError(f"controller.law: expected a string, got {law!r}")
+        raise ParameterError(f"controller.law: expected a string, got {fmt(law)}")
     if other_keys:
-        raise ParameterError(f"controller.{other_keys[0]}: an own law ({law}) carries its own gains: remove this key")
+        key = other_keys[0] if isinstance(other_keys[0], str) and len(other_keys[0]) <= 40 else fmt(other_keys[0])
+        raise ParameterError(f"controller.{key}: an own law ({fmt(law)}) carries its own gains: remove this key")
     ctrl = resolve_law(law, base)
     if abs(float(ctrl.v_max) - v_max) > 1e-12 or abs(float(ctrl.omega_max) - omega_max) > 1e-12:
         raise ParameterError(
-            f"controller.law: {law} has v_max, omega_max = {float(ctrl.v_max):g}, {float(ctrl.omega_max):g}; "
+            f"controller.law: {fmt(law)} has v_max, omega_max = {float(ctrl.v_max):g}, {float(ctrl.omega_max):g}; "
             f"the robots' are {v_max:g}, {omega_max:g}"
         )
     return ctrl

@@ -50,7 +50,7 @@ class FleetSetup:
         Robot faults (:mod:`toolkit.fleet.stages.faults`).
     clock_rates : ndarray, shape (K, n), or None
         Planned coordination: the clock rate of robot i during sample k, in [0, 1], instead of the
-        feedback penalty (INTERFACES item 3). None: the paper's feedback coordination.
+        feedback penalty (31) (:mod:`toolkit.fleet.planning`). None: the paper's feedback coordination.
     tie_break : tuple of str or None
         The paper's rules: the order that breaks a tie they cannot (first wins); None: file order.
     held_for_good : tuple of int

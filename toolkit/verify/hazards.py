@@ -176,9 +176,8 @@ class SafetyReport:
         """The continuous-time certificate (20) with the exact pose holds (planned, no blocking hazard).
 
         Not the verdict: ``certified`` also needs the robust certificate of the sampled-data loop (:attr:`robust`).
-        A hypothesis voided by a declared fault or model (:attr:`voided`) voids it too.
         """
-        return self.robust is not None and not self.voided
+        return self.robust is not None
 
     def to_dict(self) -> dict:
         return {
