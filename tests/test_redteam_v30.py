@@ -62,10 +62,6 @@ TOOL_GAPS = {
     "own-wobble-in": "issue 30 open: 'not established' (S, (20) sign, (22)-(24) and (18) => (14) only checked "
     "numerically) instead of 'established'",
     "r-kth-where-abs": f"issue 30 open: 'not established' ({_NUMERIC_18}) instead of 'established'",
-    # false proofs: the claims do not yet quantify over t and the reference accelerations
-    "t-kth-sin-over": "issue 30 open: 'established' instead of 'refuted' ((18) fails for some t)",
-    "t-ff-omega-dot": "issue 30 open: 'established' instead of 'refuted' ((20) fails for some omega_ref_dot)",
-    "t-acc-kx-plus-tanh": "issue 30 open: 'established' instead of 'refuted' ((18) fails for some v_ref_dot)",
 }
 
 

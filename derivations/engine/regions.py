@@ -9,6 +9,12 @@ Shared by the claims (18) => (14) and the form-free (14), and by the sign step o
 - :func:`positive_on_D`: ``Abs(g)`` replaced by ``g`` for the schedules proved or assumed positive on D;
 - :func:`search_excess`: a counterexample to (14) on a grid of states x references of D, accepted only
   where the SymPy law exceeds the limit at 50 significant digits (:func:`verify_excess`).
+
+An expression that holds the law's extra arguments (``t``, ``v_ref_dot``, ``omega_ref_dot``,
+:mod:`derivations.engine.extras`) is decided for every value of them: its signs on the bounded forms of
+:func:`~derivations.engine.extras.bounded_forms`, its grid crossed with the samples of the extras (a
+counterexample then names their values), and a relation holds at a reference only if it holds at every
+sampled value of the extras there.
 """
 
 from __future__ import annotations
@@ -21,6 +27,7 @@ import sympy as sp
 from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
 from toolkit.model.ops import NUMPY
 
+from .extras import bounded_forms, call_law, extras_in, sample_tuples
 from .forms import SYM, exact
 from .identities import evaluate
 
@@ -155,31 +162,59 @@ class Region:
         ok = True
         attr = "is_positive" if strict else "is_nonnegative"
         seen = set()
+        extra = extras_in(expr)
         for case in self.d_cases:
             e = expr.xreplace(case)
             if e in seen:  # a function of |v_ref|, |omega_ref| only: the four sign cases coincide
                 continue
             seen.add(e)
+            if extra:  # every value of the extras: each bounded form proved, else not proved here
+                forms = bounded_forms(e)
+                if forms is None or not all(fast_sign(f, attr) is True or _sturm_sign(f, strict) for f in forms):
+                    ok = False
+                continue
             if fast_sign(e, attr) is not True and not _sturm_sign(e, strict):
                 ok = False
                 if fast_sign(e, "is_negative") is True:
                     pt = {str(k): v.xreplace({_P: 1, _Q: 1}) for k, v in case.items()}
                     return "refuted", {k: (float(v) if v.is_number else str(v)) for k, v in pt.items()}, None
-        if ok or self._multiple_of_hypothesis(expr, strict):
+        if ok or (not extra and self._multiple_of_hypothesis(expr, strict)):
             return "proved", None, None
         if not self.numeric:
             return "open", None, None
         vv, ww = self.grid
         if vv.size == 0:
             return "refuted", {"reason": "the sub-domain D of R is empty"}, None
-        f = sp.lambdify([V_REF, OMEGA_REF], expr, ["scipy", "numpy"])
-        vals = np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape)
-        i = int(np.nanargmin(vals))
+        vals, tuples = grid_values(expr, vv, ww)
+        k, i = np.unravel_index(int(np.nanargmin(vals)), vals.shape)
         tol = 1e-12 * max(1.0, float(self.v_max), float(self.omega_max))
-        if vals[i] < -tol or not np.all(np.isfinite(vals)):
-            cex = {"v_ref": float(vv[i]), "omega_ref": float(ww[i]), "value": float(vals[i])}
-            return "refuted", cex, float(vals[i])
-        return "open", None, float(vals[i])
+        if vals[k, i] < -tol or not np.all(np.isfinite(vals)):
+            cex = {"v_ref": float(vv[i]), "omega_ref": float(ww[i]), "value": float(vals[k, i])}
+            cex.update({str(s_): float(x) for s_, x in zip(extra, tuples[k])})
+            return "refuted", cex, float(vals[k, i])
+        return "open", None, float(np.nanmin(vals))
+
+    def free_of_extras(self, g):
+        """``g0``, free of the extras, with the sign of ``g`` at every value of them; or None.
+
+        ``g0`` is ``g`` with the extras at their defaults (0), and ``g = g0 q`` with ``q > 0`` proved on R for
+        every value of the extras (``C (1 + sin(t)/5)`` has the sign of ``C``). A hypothesis ``g > 0`` is then
+        the hypothesis ``g0 > 0`` on the references. ``g`` itself when it holds no extra.
+        """
+        g = exact(g)
+        extra = extras_in(g)
+        if not extra:
+            return g
+        g0 = g.xreplace({s_: sp.Integer(0) for s_ in extra})
+        if g0 == 0 or g0.has(sp.nan, sp.zoo, sp.oo, -sp.oo) or extras_in(g0):
+            return None
+        try:
+            q = sp.cancel(sp.together(g / g0))
+        except Exception:  # not a quotient SymPy can form
+            return None
+        if q.has(sp.nan, sp.zoo) or not extras_in(q):
+            return None
+        return g0 if self.decide(q, strict=True)[0] == "proved" else None
 
     def _multiple_of_hypothesis(self, expr, strict) -> bool:
         """``expr = q G`` with ``G > 0`` a strict hypothesis of D and ``q >= 0`` (``> 0``) on all of R: then
@@ -207,7 +242,10 @@ class Region:
         if not self.numeric or self.grid[0].size == 0:
             return False
         vv, ww = self.grid
-        f = sp.lambdify([V_REF, OMEGA_REF], exact(expr), ["scipy", "numpy"])
+
+        def f(a, b):  # the least value over the sampled extras (the relation must hold for each)
+            return np.min(grid_values(expr, a, b)[0], axis=0)
+
         dv, dw = 1e-3 * float(self.v_max), 1e-3 * float(self.omega_max)
         tol = 1e-12 * max(1.0, float(self.v_max), float(self.omega_max))
         ok = np.ones(vv.shape, bool)
@@ -218,7 +256,7 @@ class Region:
                     inside = (np.abs(pv) < float(self.v_max)) & (np.abs(pw) < float(self.omega_max))
                     for h in self.domain:
                         inside &= h.holds_at(pv, pw)
-                    val = np.broadcast_to(np.asarray(f(pv, pw), dtype=float), vv.shape)
+                    val = f(pv, pw)
                     ok &= inside & (val >= -tol)
         return bool(ok.any())
 
@@ -227,8 +265,36 @@ class Region:
         if not self.numeric:
             return None
         vv, ww = self.grid if on_D else self.full_grid
-        f = sp.lambdify([V_REF, OMEGA_REF], exact(expr), ["scipy", "numpy"])
-        return bool(np.any(np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape) > 1e-12))
+        vals = grid_values(expr, vv, ww)[0]  # > 0 at a reference for every sampled value of the extras
+        return bool(np.any(np.min(vals, axis=0) > 1e-12))
+
+
+def grid_values(expr, vv, ww):
+    """``(values, tuples)``: ``expr`` at the references ``(vv, ww)`` for each sample of its extras.
+
+    Parameters
+    ----------
+    expr : sympy expression
+        In ``v_ref``, ``omega_ref`` and possibly the extras (``t``, ``v_ref_dot``, ``omega_ref_dot``).
+    vv, ww : ndarray
+        The references, shape (n,).
+
+    Returns
+    -------
+    values : ndarray, shape (k, n)
+        One row per sample of the extras (one row when ``expr`` holds none).
+    tuples : list of tuple
+        The samples (:func:`~derivations.engine.extras.sample_tuples`), in the order of the rows.
+    """
+    expr = exact(expr)
+    extra = extras_in(expr)
+    tuples = sample_tuples(extra)
+    f = sp.lambdify([V_REF, OMEGA_REF, *extra], expr, ["scipy", "numpy"])
+    rows = []
+    with np.errstate(all="ignore"):
+        for tup in tuples:
+            rows.append(np.broadcast_to(np.asarray(f(vv, ww, *tup), dtype=float), np.shape(vv)))
+    return np.array(rows), tuples
 
 
 def _sturm_sign(e, strict) -> bool:
@@ -340,26 +406,35 @@ def search_excess(ctrl, exprs, limits, region, extra_refs=()):
     idx = np.unique(np.linspace(0, vv.size - 1, min(vv.size, 41)).astype(int))
     refs = [(float(vv[i]), float(ww[i])) for i in idx] + list(extra_refs)
     X, Y, TH = state_grid()
+    extra = tuple(dict.fromkeys(extras_in(exprs[0]) + extras_in(exprs[1])))
+    tuples = sample_tuples(extra)
+    names = [str(s_) for s_ in extra]
     with np.errstate(all="ignore"):
-        probe = ctrl(X[:8], Y[:8], TH[:8], np.zeros(8), np.zeros(8), ops=NUMPY)
+        probe = call_law(ctrl, X[:8], Y[:8], TH[:8], np.zeros(8), np.zeros(8), ops=NUMPY)
     if any(np.asarray(a).dtype == object for a in probe):
         # the NumPy law computes with Python objects (a SymPy number in a schedule): a coarser grid of states
         X, Y, TH = X[::13], Y[::13], TH[::13]
         refs = refs[::4]
     cands = []
     with np.errstate(all="ignore"):
-        for v_r, w_r in refs:
-            out = ctrl(X, Y, TH, np.full(X.shape, v_r), np.full(X.shape, w_r), ops=NUMPY)
-            for k, (name, lim) in enumerate(zip(("v", "omega"), limits)):
-                val = np.abs(np.broadcast_to(np.asarray(out[k], dtype=float), X.shape))
-                val = np.where(np.isfinite(val), val, np.inf)
-                j = int(np.argmax(val))
-                if val[j] >= float(lim) * (1 - 1e-12):
-                    cands.append((float(val[j]) / float(lim), name, k, j, v_r, w_r))
+        for i, (v_r, w_r) in enumerate(refs):
+            # the extras at their defaults and at two samples per reference (cycled)
+            n = len(tuples) - 1
+            picks = [0] if n == 0 else dict.fromkeys([0, 1 + i % n, 1 + (7 * i + 3) % n])
+            for m in picks:
+                vals = dict(zip(names, tuples[m]))
+                out = call_law(ctrl, X, Y, TH, np.full(X.shape, v_r), np.full(X.shape, w_r), ops=NUMPY, values=vals)
+                for k, (name, lim) in enumerate(zip(("v", "omega"), limits)):
+                    val = np.abs(np.broadcast_to(np.asarray(out[k], dtype=float), X.shape))
+                    val = np.where(np.isfinite(val), val, np.inf)
+                    j = int(np.argmax(val))
+                    if val[j] >= float(lim) * (1 - 1e-12):
+                        cands.append((float(val[j]) / float(lim), name, k, j, v_r, w_r, m))
     cands.sort(reverse=True)
     x, y, th = SYM.errors
-    for _, name, k, j, v_r, w_r in cands[:6]:
+    for _, name, k, j, v_r, w_r, m in cands[:6]:
         pt = {x: rational(X[j]), y: rational(Y[j]), th: rational(TH[j]), V_REF: rational(v_r), OMEGA_REF: rational(w_r)}
+        pt.update({s_: rational(val) for s_, val in zip(extra, tuples[m])})
         ex = verify_excess(exprs[k], limits[k], pt)
         if ex is not None and ex > 0:
             val = evaluate(exprs[k], pt)
@@ -370,6 +445,7 @@ def search_excess(ctrl, exprs, limits, region, extra_refs=()):
                 "theta_e": float(TH[j]),
                 "v_ref": v_r,
                 "omega_ref": w_r,
+                **{n: float(val_) for n, val_ in zip(names, tuples[m])},
                 name: float(val),
                 "limit": float(limits[k]),
                 "excess (50 digits)": sp.sstr(sp.N(ex, 12)),

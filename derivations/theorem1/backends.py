@@ -4,7 +4,8 @@ read) and the CasADi law (what the NLPs use) give the same (v, omega).
 Checked on a deterministic set of states and admissible references: random ones (seed 0), theta_e = 0,
 +-pi and beyond pi (4, -7, 20: theta_e is not wrapped), tiny (1e-9) and large (1e3) errors, to 1e-12
 relative (relative to the larger of the two values and the limit v_max or omega_max, so that values near 0
-are compared at the limit's scale).
+are compared at the limit's scale). A law that takes ``t``, ``v_ref_dot`` or ``omega_ref_dot`` gets the same
+sampled values of them in the three backends (:func:`derivations.engine.extras.sample_arrays`).
 """
 
 from __future__ import annotations
@@ -14,10 +15,12 @@ import math
 import numpy as np
 import sympy as sp
 
-from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
+from toolkit.controllers.base import law_arguments
+from toolkit.controllers.hypotheses import EXTRA_SYMBOLS, OMEGA_REF, V_REF
 from toolkit.model.ops import CASADI, NUMPY, SYMPY
 
 from ..engine.claim import FAILS, HOLDS, SKIPPED, Claim, Stopwatch
+from ..engine.extras import sample_arrays
 from ..engine.forms import SYM
 
 __all__ = ["claim_backends", "sample_points", "RTOL"]
@@ -66,11 +69,14 @@ def claim_backends(controller, subject: str) -> Claim:
 
     cid = f"{subject}/backends"
     eq = "(15)" if isinstance(controller, Form15) else "the law"  # not (15) for a law of another form
+    names = [n for n in ("t", "v_ref_dot", "omega_ref_dot") if n in law_arguments(controller)]
     try:
         vm, wm = float(controller.v_max), float(controller.omega_max)
         x, y, th, v_r, w_r = sample_points(vm, wm)
+        extra = sample_arrays(names, x.shape)  # the same values for the three backends
         v_np, w_np = (
-            np.broadcast_to(np.asarray(a, dtype=float), x.shape) for a in controller(x, y, th, v_r, w_r, ops=NUMPY)
+            np.broadcast_to(np.asarray(a, dtype=float), x.shape)
+            for a in controller(x, y, th, v_r, w_r, ops=NUMPY, **extra)
         )
     except TypeError:
         return Claim(
@@ -87,14 +93,16 @@ def claim_backends(controller, subject: str) -> Claim:
 
     with Stopwatch() as w:
         xs, ys, ts = SYM.errors
-        v_s, w_s = controller(xs, ys, ts, V_REF, OMEGA_REF, ops=SYMPY)
-        f = sp.lambdify([xs, ys, ts, V_REF, OMEGA_REF], [v_s, w_s], ["scipy", "numpy"])
+        syms = [EXTRA_SYMBOLS[n] for n in names]
+        v_s, w_s = controller(xs, ys, ts, V_REF, OMEGA_REF, ops=SYMPY, **dict(zip(names, syms)))
+        f = sp.lambdify([xs, ys, ts, V_REF, OMEGA_REF, *syms], [v_s, w_s], ["scipy", "numpy"])
+        cols = [extra[n] for n in names]
         with np.errstate(all="ignore"):
-            v_sp, w_sp = (np.broadcast_to(np.asarray(a, dtype=float), x.shape) for a in f(x, y, th, v_r, w_r))
-        e = ca.SX.sym("e", 5)
-        v_c, w_c = controller(e[0], e[1], e[2], e[3], e[4], ops=CASADI)
+            v_sp, w_sp = (np.broadcast_to(np.asarray(a, dtype=float), x.shape) for a in f(x, y, th, v_r, w_r, *cols))
+        e = ca.SX.sym("e", 5 + len(names))
+        v_c, w_c = controller(e[0], e[1], e[2], e[3], e[4], ops=CASADI, **{n: e[5 + i] for i, n in enumerate(names)})
         F = ca.Function("law", [e], [v_c, w_c])
-        out = F.map(x.size)(np.vstack([x, y, th, v_r, w_r]))
+        out = F.map(x.size)(np.vstack([x, y, th, v_r, w_r, *cols]))
         v_ca, w_ca = np.asarray(out[0]).ravel(), np.asarray(out[1]).ravel()
         worst = {}
         bad = None
@@ -117,6 +125,7 @@ def claim_backends(controller, subject: str) -> Claim:
                         "theta_e": float(th[i]),
                         "v_ref": float(v_r[i]),
                         "omega_ref": float(w_r[i]),
+                        **{n: float(extra[n][i]) for n in names},
                         "numpy": float(ref[i]),
                         bname: float(val[i]),
                         "relative_error": float(err[i]),

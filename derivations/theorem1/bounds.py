@@ -27,13 +27,14 @@ import numpy as np
 import sympy as sp
 
 from toolkit.controllers.base import Form15
-from toolkit.controllers.hypotheses import OMEGA_REF, V_REF, theorem1_hypotheses
+from toolkit.controllers.hypotheses import OMEGA_REF, V_REF, Hypothesis, theorem1_hypotheses
 from toolkit.model.ops import NUMPY, SYMPY
 
 from ..engine.claim import ASSUMED, FAILS, HOLDS, NUMERIC, Claim, Stopwatch, not_applicable, not_form15
+from ..engine.extras import EXTRAS, call_law, extras_in
 from ..engine.forms import SYM, exact, exact_controller, prove_nonnegative
 from ..engine.identities import decide_zero
-from ..engine.regions import Region, fast_sign, positive_on_D, search_excess
+from ..engine.regions import Region, fast_sign, grid_values, positive_on_D, search_excess
 from .functions import membership
 
 __all__ = ["abs_bound", "claim_input_bounds", "unit_shape", "unit_shapes"]
@@ -203,10 +204,14 @@ def _state_grid():
     return _STATES
 
 
-def reached(controller, v_ref, omega_ref, which):
-    """The state of a grid where the NumPy law gives the largest ``|v|`` (``which="v"``) or ``|omega|``."""
+def reached(controller, v_ref, omega_ref, which, extra=None):
+    """The state of a grid where the NumPy law gives the largest ``|v|`` (``which="v"``) or ``|omega|``.
+
+    ``extra`` holds the values of ``t``, ``v_ref_dot``, ``omega_ref_dot`` at the point (default 0).
+    """
     X, Y, TH = _state_grid()
-    v, w = controller(X, Y, TH, np.full(X.shape, v_ref), np.full(X.shape, omega_ref), ops=NUMPY)
+    vals = {k: float(val) for k, val in (extra or {}).items() if k in ("t", "v_ref_dot", "omega_ref_dot")}
+    v, w = call_law(controller, X, Y, TH, np.full(X.shape, v_ref), np.full(X.shape, omega_ref), ops=NUMPY, values=vals)
     val = np.abs(np.broadcast_to(v if which == "v" else w, X.shape))
     i = int(np.nanargmax(val))
     return {
@@ -260,6 +265,23 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                 rows.append((h.name, "proved on R"))
                 positives.append(g)
                 continue
+            if extras_in(g):  # for every t and acceleration: through the same sign free of them, else numeric
+                g0 = region_R.free_of_extras(g)
+                if g0 is None:
+                    if status == "refuted" and region_R.somewhere(g) is False:
+                        failures.append((h.name, {"reason": f"{h.name} fails at every reference in R", **cex}))
+                        rows.append((h.name, "fails on R (at some t or acceleration for each reference)"))
+                    else:
+                        _record(h, "numeric", None, rows, assumptions, failures, numeric, controller, "v")
+                        positives.append(g)
+                    continue
+                positives.append(g)
+                g, h = g0, Hypothesis(h.name, sp.Gt(g0, 0))
+                status, cex, _ = region_R.decide(g, strict=True)
+                if status == "proved":
+                    rows.append((h.name, "proved on R"))
+                    continue
+                positives.pop()
             anywhere = region_R.somewhere(g)
             if anywhere is False or (
                 not region_R.numeric and all(fast_sign(-g.xreplace(c), "is_nonnegative") for c in region_R.cases)
@@ -304,6 +326,11 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
             if status == "proved":
                 gaps[which] = (gap, h.name)
                 _record(h, status, cex, rows, assumptions, failures, numeric, controller, which)
+                continue
+            if extras_in(gap) and status != "refuted" or extras_in(gap) and region.somewhere(gap, on_D=True):
+                # not proved for every t and acceleration, or holds for all sampled ones on part of D only
+                # (a part that cannot be named by the references alone): checked numerically, never assumed
+                _record(h, "numeric", None, rows, assumptions, failures, numeric, controller, which)
                 continue
             # Not on all of D: a hypothesis on the references if it holds with room somewhere on D
             # (a constant gain: |v_ref| <= v_max - k_x), a failure if only on a null set (v_ref = 0) or nowhere.
@@ -504,10 +531,16 @@ def _any_point(region, gap):
     if not region.numeric or region.grid[0].size == 0:
         return None
     vv, ww = region.grid
-    f = sp.lambdify([V_REF, OMEGA_REF], gap, ["scipy", "numpy"])
-    vals = np.broadcast_to(np.asarray(f(vv, ww), dtype=float), vv.shape)
-    i = int(np.argmin(vals))
-    return {"v_ref": float(vv[i]), "omega_ref": float(ww[i]), "value": float(vals[i])} if vals[i] < 0 else None
+    vals, tuples = grid_values(gap, vv, ww)
+    k, i = np.unravel_index(int(np.argmin(vals)), vals.shape)
+    if not vals[k, i] < 0:
+        return None
+    return {
+        "v_ref": float(vv[i]),
+        "omega_ref": float(ww[i]),
+        **{str(s_): float(x) for s_, x in zip(extras_in(gap), tuples[k])},
+        "value": float(vals[k, i]),
+    }
 
 
 class _Named:
@@ -528,7 +561,7 @@ def _record(h, status, cex, rows, assumptions, failures, numeric, ctrl, which, a
         info = dict(cex or {})
         if "v_ref" in info and isinstance(info["v_ref"], float) and isinstance(info.get("omega_ref"), float):
             try:
-                info["state"] = reached(ctrl, info["v_ref"], info["omega_ref"], which)
+                info["state"] = reached(ctrl, info["v_ref"], info["omega_ref"], which, info)
                 info["limit"] = float(ctrl.v_max if which == "v" else ctrl.omega_max)
             except Exception as exc:  # the NumPy law fails at that point: say so in the counterexample
                 info["state"] = f"NumPy law raised {type(exc).__name__}"
@@ -552,4 +585,4 @@ def _has_symbols(ctrl):
     except Exception:
         return False
     fs = sp.sympify(k_x).free_symbols | sp.sympify(k_th).free_symbols | sp.sympify(ctrl.k_y).free_symbols
-    return bool(fs - {V_REF, OMEGA_REF})
+    return bool(fs - {V_REF, OMEGA_REF} - set(EXTRAS))

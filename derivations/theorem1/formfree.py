@@ -21,6 +21,8 @@ Theorem 1 needs, for every law, whatever its form:
 
 from __future__ import annotations
 
+import dataclasses
+
 import sympy as sp
 
 from toolkit.controllers.hypotheses import OMEGA_REF, V_REF
@@ -391,6 +393,33 @@ def claim_zero_set(controller, subject: str, domain=()) -> Claim:
 # ------------------------------------------------------------------ the hypotheses as a set
 
 
+def _free_of_extras(hyps, controller, domain):
+    """``(hypotheses, unsettled)``: each positivity hypothesis ``g > 0`` holding ``t`` or an acceleration,
+    replaced by ``g0 > 0`` free of them with the same sign (:meth:`~derivations.engine.regions.Region.free_of_extras`),
+    dropped when proved on R for all of them; the names of those neither (``unsettled``) are left out."""
+    from toolkit.controllers.hypotheses import Hypothesis
+
+    from ..engine.extras import extras_in
+
+    out, unsettled = [], []
+    region = None
+    for h in hyps:
+        rel = h.relation
+        if not extras_in(rel):
+            out.append(h)
+            continue
+        region = region or Region(controller.v_max, controller.omega_max, domain)
+        g = rel.gts - rel.lts if isinstance(rel, sp.StrictGreaterThan | sp.StrictLessThan) else None
+        g0 = region.free_of_extras(g) if g is not None else None
+        if g0 is not None:
+            out.append(Hypothesis(h.name, sp.Gt(g0, 0)))
+        elif g is not None and region.decide(g, strict=True)[0] == "proved":
+            continue
+        else:
+            unsettled.append(h.name)
+    return tuple(out), unsettled
+
+
 def claim_hypothesis_set(controller, subject: str):
     """The conjunction of the law's hypotheses on the references (and, for (15), k_x, k_theta > 0) with R.
 
@@ -427,16 +456,23 @@ def claim_hypothesis_set(controller, subject: str):
         state = [
             h for h in raw if isinstance(h, sp.Basic) and {s_.name for s_ in h.free_symbols} & {"x_e", "y_e", "theta_e"}
         ]
+        unsettled = []
         if state:
             hs = reduce_hypotheses(state, controller.v_max, controller.omega_max)
             domain = ()
         else:
             domain = law_hypotheses(controller, invalid="skip")
             extra = theorem1_hypotheses(controller, invalid="skip")[2:4] if isinstance(controller, Form15) else ()
+            extra, unsettled = _free_of_extras(extra, controller, domain)
             hs = reduce_hypotheses(tuple(domain) + tuple(extra), controller.v_max, controller.omega_max)
-    symbolic = "symbolic constants" in hs.reason and not hs.refuted
+    symbolic = "symbolic constants" in hs.reason and not hs.refuted and not unsettled
     if hs.refuted:
         verdict = FAILS
+    elif unsettled:
+        verdict = NUMERIC
+        hs = dataclasses.replace(
+            hs, reason=hs.reason + "; not reduced for every t and acceleration: " + ", ".join(unsettled)
+        )
     elif hs.status == "undecided" and not symbolic:
         verdict = NUMERIC
     else:

@@ -4,6 +4,12 @@ The claims about the model and the shaping functions come once; then the S-membe
 shape the subjects' dissipation terms use (decided per expression, cached); then, per subject, the
 hypotheses as a set and the claims of the proof (:func:`controller_claims`). A claim whose check raises
 is "not established" (the hypotheses) or fails (the others), with the exception as its reason, never a pass.
+
+A law that takes ``t``, ``v_ref_dot`` or ``omega_ref_dot`` enters every claim through
+:func:`derivations.theorem1.signature.quantified` (symbols for SymPy, samples for NumPy), so each claim
+quantifies over them; a claim that held after a call with the extras at fixed values (a scalar NumPy or a
+CasADi call the claim did not fill itself), or a law that cannot be viewed so, is "checked numerically",
+never a proof (:func:`guard_extras`).
 """
 
 from __future__ import annotations
@@ -24,11 +30,12 @@ from .formfree import claim_hypothesis_set, claim_input_bounds_free, claim_zero_
 from .functions import _Z, claim_saturation_in_S, membership, sigma_key
 from .functions import CLAIMS as SHAPING_CLAIMS
 from .kinematics import CLAIMS as MODEL_CLAIMS
+from .signature import fixed_calls, quantified, reset_log, takes_extras
 from .subjects import default_subjects
 from .verdict import overall
 from .worstcase import claim_worst_case
 
-__all__ = ["shape_claims", "controller_claims", "run_theorem1", "run_claims"]
+__all__ = ["shape_claims", "controller_claims", "run_theorem1", "run_claims", "guard_extras"]
 
 
 def shape_claims(subjects, seen=None, used=None) -> list[Claim]:
@@ -52,6 +59,7 @@ def shape_claims(subjects, seen=None, used=None) -> list[Claim]:
         The claims decided by this call (not those already in ``seen``).
     """
     seen = {} if seen is None else seen
+    subjects = [(name, _view(ctrl)) for name, ctrl in subjects]
     out = []
     for fam in (RATIONAL, TANH):
         key = sigma_key(fam.sigma(_Z, SYMPY), _Z)
@@ -129,13 +137,17 @@ def controller_claims(controller, subject: str, proved_families=None) -> list[Cl
         The hypotheses claim first, then the claims of the proof in the reports' order.
     """
     out = []
+    law, controller = controller, _view(controller)
+    reset_log(controller)
     try:
         hyp, domain = claim_hypothesis_set(controller, subject)
     except Exception as exc:  # noqa: BLE001 - reported, not swallowed
         hyp, domain = _raised(subject, "hypotheses", "Theorem 1", exc), ()
+    hyp = guard_extras(hyp, law, controller)
     out.append(hyp)
+    reset_log(controller)
     try:
-        out.append(claim_domain(controller, subject, domain))
+        out.append(guard_extras(claim_domain(controller, subject, domain), law, controller))
     except Exception as exc:  # noqa: BLE001 - reported, not swallowed
         out.append(_raised(subject, "domain", "(13)", exc))
     table = list(_CONTROLLER_CLAIMS)
@@ -145,8 +157,9 @@ def controller_claims(controller, subject: str, proved_families=None) -> list[Cl
         if hyp.verdict == FAILS and cid in ("eq18-14", "worst-case", "eq14", "zero-set"):
             out.append(not_applicable(subject, cid, eq, f"the hypotheses are refused: {hyp.note}"))
             continue
+        reset_log(controller)
         try:
-            out.append(fn(controller, subject))
+            out.append(guard_extras(fn(controller, subject), law, controller))
         except Exception as exc:  # noqa: BLE001 - reported as the claim's failure, not swallowed
             msg = " ".join(str(exc).split())[:200]
             out.append(
@@ -162,6 +175,54 @@ def controller_claims(controller, subject: str, proved_families=None) -> list[Cl
                 )
             )
     return out
+
+
+def _view(controller):
+    """The law as the claims see it (:func:`~derivations.theorem1.signature.quantified`), or the law itself."""
+    try:
+        return quantified(controller)
+    except Exception:  # noqa: BLE001 - not copyable: the guard makes every claim "checked numerically"
+        return controller
+
+
+def guard_extras(claim, law, view):
+    """``claim``, or the same claim "checked numerically" when it did not quantify over the law's extras.
+
+    A law that takes ``t``, ``v_ref_dot`` or ``omega_ref_dot`` is established only on claims that quantified
+    over them: a claim that holds (or holds under assumptions) is kept only when the law entered it through
+    the view of :func:`~derivations.theorem1.signature.quantified` and no call held the extras at fixed
+    values (:func:`~derivations.theorem1.signature.fixed_calls`). Failures and other verdicts are kept.
+
+    Parameters
+    ----------
+    claim : Claim
+        The claim as decided.
+    law : controller
+        The law as given.
+    view : controller
+        The law the claim was run on.
+
+    Returns
+    -------
+    Claim
+    """
+    import dataclasses
+
+    from ..engine.claim import ASSUMED, HOLDS
+
+    if claim.verdict not in (HOLDS, ASSUMED) or not takes_extras(law):
+        return claim
+    if view is law:
+        why = "the law could not be viewed with its extra arguments quantified"
+    elif fixed_calls(view):
+        why = "a call held them at their defaults (" + ", ".join(sorted({m for m, _ in fixed_calls(view)})) + ")"
+    else:
+        return claim
+    return dataclasses.replace(
+        claim,
+        verdict=NUMERIC,
+        note=claim.note + f" Not proved for every t >= 0 and every reference acceleration: {why}.",
+    )
 
 
 def _raised(subject, cid, eq, exc):
