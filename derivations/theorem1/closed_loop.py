@@ -14,6 +14,7 @@ from toolkit.model.ops import SYMPY
 from toolkit.model.unicycle import error_dynamics
 
 from ..engine.claim import FAILS, HOLDS, NUMERIC
+from ..engine.extras import extras_in
 from ..engine.forms import SYM
 from ..engine.identities import decide_zero
 
@@ -137,7 +138,8 @@ def decide_law_identity(expr, law, exact_law):
                 return abs(v) < vm and abs(w) < wm and all(bool(h.holds_at(v, w)) for h in region.domain)
 
             kw["accept"] = accept
-    status, residual, point = decide_zero(expr, at_zero=(SYM.theta_e,), **kw)
+    # sinc(t) = sin(t)/t excludes t = 0: theta_e, and the law's time t (and accelerations), are checked at 0 apart
+    status, residual, point = decide_zero(expr, at_zero=(SYM.theta_e, *extras_in(expr)), **kw)
     undefined = _undefined_when_aligned(law, exact_law) if status == "numeric" else None
     if undefined is not None:
         status, point = "refuted", undefined
