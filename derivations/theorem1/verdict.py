@@ -21,7 +21,9 @@ for (15) also ``eq22-24``, ``eq25``, ``eq27``). ``worst-case`` is numerical evid
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
+from fractions import Fraction
 
 from ..engine.claim import ASSUMED, FAILS, HOLDS, NUMERIC, SKIPPED
 
@@ -94,7 +96,10 @@ class LawVerdict:
         }
 
     def line(self) -> str:
-        """One line for the CLI."""
+        """One line for the CLI (a constant that is a double is shown as the double's shortest decimal)."""
+        return _as_doubles(self._line())
+
+    def _line(self) -> str:
         out = f"{self.subject}: Theorem 1 {self.verdict.upper()}"
         if self.failed:
             out += " (failed: " + ", ".join(self.failed) + ")"
@@ -107,6 +112,30 @@ class LawVerdict:
 
             out += " under assumptions on the references: " + "; ".join(tex_to_text(a) for a in self.assumptions)
         return out
+
+
+_FRACTION = re.compile(r"(?<![\w.])(\d+)/(\d+)(?![\w.])")
+
+
+def _as_doubles(text: str) -> str:
+    """``p/q`` with ``q >= 2^10`` a power of 2 and ``p/q`` a double, as the double's shortest decimal (``repr``).
+
+    The claims keep a float's exact binary value (``v_max = 0.1`` is 3602879701896397/2^55); the human line
+    prints it as the double it is (``0.1``), which reads back to the same value. Other fractions stay as they are.
+    """
+
+    def one(m):
+        p, q = int(m.group(1)), int(m.group(2))
+        if q < 1024 or q & (q - 1) or q.bit_length() > 1100:  # 1/2, 3/4 stay fractions
+            return m.group(0)
+        f = Fraction(p, q)
+        try:
+            d = float(f)
+        except OverflowError:
+            return m.group(0)
+        return repr(d) if Fraction(d) == f else m.group(0)
+
+    return _FRACTION.sub(one, text)
 
 
 def overall(claims, subject: str, shape_ids=()) -> LawVerdict:
