@@ -377,7 +377,9 @@ def test_the_held_robot_named_in_a_hazard_is_the_one_whose_clock_is_held_and_the
     (dl,) = [h for h in pl.blocking if h.kind is HazardKind.DEADLOCK]
     assert set(dl.robots) == {"a", "b"} and dl.time == 60.0
     assert dl.detail == "each waits for the next (a cycle in the wait-for graph)"
-    assert dl.remedy == "explicit priorities, or coordination.method: planned (acyclic by construction)"
+    assert (
+        dl.remedy == "move a depot or the stopped robot off the other robots' lanes, or another route"
+    )  # planned already
 
 
 @pytest.mark.slow  # issue 22 class 1: a dry run or two each; the mutation run includes the slow tests
@@ -990,7 +992,9 @@ def test_a_late_robot_after_a_wait_for_cycle_still_gets_its_hazard():
     (dl,) = [h for h in rep.blocking if h.kind is HazardKind.DEADLOCK]
     assert set(dl.robots) == {"a", "b"} and dl.time == 60.0 and dl.where is None
     assert dl.detail == "each waits for the next (a cycle in the wait-for graph)"
-    assert dl.remedy == "explicit priorities, or coordination.method: planned (acyclic by construction)"
+    assert (
+        dl.remedy == "move a depot or the stopped robot off the other robots' lanes, or another route"
+    )  # planned already
     (late,) = [h for h in rep.blocking if h.kind is HazardKind.INCOMPLETE]
     assert late.robots == ("c",) and late.time == 60.0
     assert rep.finish_time["c"] is None and rep.suggested_duration is not None and rep.suggested_duration > 60.0

@@ -41,9 +41,10 @@ def run_pair(sc) -> dict:
         deadlock = res.status == "deadlock"
         predicted_dl = any(h.kind.name in ("DEADLOCK", "INCOMPLETE") for h in rep.blocking)
         row[method] = {
-            "verdict": rep.verdict.value,
+            "verdict": rep.verdict.code,
+            "continuous_time_certified": rep.continuous_time_certified,
             "collided": bool(res.collisions),
-            "collision_flagged": bool(pairs) and rep.verdict.value == "fails",
+            "collision_flagged": bool(pairs) and rep.verdict.code == "fails",
             "collision_pair_named": bool(pairs) and pairs <= flagged,
             "deadlock": deadlock,
             "deadlock_predicted": predicted_dl,
@@ -165,7 +166,9 @@ def summarise(rows) -> dict:
     every = [p["makespan"] / f["makespan"] for p, f in zip(P, F) if p["makespan"] and f["makespan"]]
     q = np.quantile(every, [0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0]).tolist() if every else None
     plan_s = [p["planning_s"] for p in P if p.get("planning_s") is not None]
-    safe_said = [(m, r[m]) for r in rows for m in ("feedback", "planned") if r[m]["verdict"] in ("certified", "holds")]
+    safe_said = [
+        (m, r[m]) for r in rows for m in ("feedback", "planned") if r[m]["verdict"] in ("certified", "unproven")
+    ]
     return {
         "fleets": len(rows),
         "planned_collisions": sum(p["collided"] for p in P),
@@ -176,7 +179,9 @@ def summarise(rows) -> dict:
         "feedback_collisions": sum(f["collided"] for f in F),
         "feedback_collisions_flagged": sum(f["collided"] and f["collision_flagged"] for f in F),
         "feedback_collisions_pair_named": sum(f["collided"] and f["collision_pair_named"] for f in F),
-        "feedback_holds": sum(f["verdict"] == "holds" for f in F),
+        "planned_unproven": sum(p["verdict"] == "unproven" for p in P),
+        "planned_continuous_time_certified": sum(p["continuous_time_certified"] for p in P),
+        "feedback_unproven": sum(f["verdict"] == "unproven" for f in F),
         "said_safe_but_collided": sum(x["collided"] for _, x in safe_said),
         "makespan_ratio_mean": float(np.mean(ratios)) if ratios else None,
         "makespan_ratio_median": float(np.median(ratios)) if ratios else None,
@@ -203,8 +208,10 @@ def format_rows(result) -> list:
         f"completed {s['planned_completed']}/{s['fleets']}, largest max_t V(t) - V(0) {s['max_tube_excursion']:.3g}",
         f"  feedback: collisions {s['feedback_collisions']}, flagged by check beforehand (verdict fails) "
         f"{s['feedback_collisions_flagged']}/{s['feedback_collisions']}, with every colliding pair named in a "
-        f"hazard {s['feedback_collisions_pair_named']}/{s['feedback_collisions']}, verdict holds {s['feedback_holds']}",
-        f"  scenarios called certified or holds that collided (both modes): {s['said_safe_but_collided']}",
+        f"hazard {s['feedback_collisions_pair_named']}/{s['feedback_collisions']}, "
+        f"verdict unproven {s['feedback_unproven']}",
+        "  scenarios called certified or unproven (no hazard predicted) that collided (both modes): "
+        f"{s['said_safe_but_collided']}",
         f"  makespan planned / feedback on {s['ratio_runs']} non-colliding feedback runs: mean "
         f"{s['makespan_ratio_mean']:.3f}, median {s['makespan_ratio_median']:.3f}, max {s['makespan_ratio_max']:.3f}"
         if s["ratio_runs"]
@@ -303,7 +310,7 @@ def planned_stress(fleets: int = 200, seed0: int = 0, robots=(4, 8)) -> dict:
             {
                 "seed": seed0 + k,
                 "robots": len(sc.robots),
-                "verdict": rep.verdict.value,
+                "verdict": rep.verdict.code,
                 "refused": any(h.kind.name == "CONFLICT" for h in rep.hazards),
                 "faulty": bool(voided_hypotheses(setup)),
                 "collisions": len(res.collisions),
@@ -322,7 +329,7 @@ def planned_stress(fleets: int = 200, seed0: int = 0, robots=(4, 8)) -> dict:
         "unpredicted_deadlocks": sum(not r["deadlock_predicted"] for r in rows),
         "refused": sum(r["refused"] for r in rows),
         "certified_with_voided_hypothesis": sum(r["verdict"] == "certified" and r["faulty"] for r in rows),
-        "verdicts": {v: sum(r["verdict"] == v for r in rows) for v in ("certified", "holds", "fails")},
+        "verdicts": {v: sum(r["verdict"] == v for r in rows) for v in ("certified", "unproven", "fails")},
         "status": {s: sum(r["status"] == s for r in rows) for s in ("completed", "deadlock", "incomplete", "collided")},
         "check_s_max": max(r["check_s"] for r in rows) if rows else None,
     }
