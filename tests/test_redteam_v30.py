@@ -55,8 +55,6 @@ TOOL_GAPS = {
     "instead of 'established'",
     "hyp-weight-declared": f"issue 30 open: 'not established' ({_NUMERIC_18}) instead of 'established'",
     "hyp-two-sided-declared": f"issue 30 open: 'not established' ({_NUMERIC_18}) instead of 'established'",
-    "own-kth-c-over-1p-abs-c": f"issue 30 open: 'not established' ({_NUMERIC_18}) instead of 'established'",
-    "own-kth-c-over-1p-c-ky5": f"issue 30 open: 'not established' ({_NUMERIC_18}) instead of 'established'",
     "own-clip-min-max": f"issue 30 open: 'not established' (S and (20) sign only sampled; {_NUMERIC_18}) "
     "instead of 'established'",
     "own-wobble-in": "issue 30 open: 'not established' (S, (20) sign, (22)-(24) and (18) => (14) only checked "

@@ -330,19 +330,31 @@ def positive_on_D(expr, positives):
     Returns
     -------
     sympy expression
-        ``expr`` with each ``Abs(g)`` or ``Abs(-g)`` of a ``g`` in ``positives`` replaced by ``g``.
+        ``expr`` with each ``Abs(g)`` or ``Abs(-g)`` of a ``g`` in ``positives`` replaced by ``g``: matched as the
+        same rational function (``Abs(-C/(C - 1))`` is ``Abs`` of ``C/(1 + C)`` written otherwise), and also in the
+        form SymPy evaluates ``Abs(g)`` to (``Abs(C/(1 + |C|))`` is the product ``|C|/(1 + |C|)``).
     """
 
+    def same(a, g):
+        if sp.expand(a - g) == 0 or sp.expand(a + g) == 0:
+            return True
+        try:
+            return sp.cancel(sp.together(a - g)) == 0 or sp.cancel(sp.together(a + g)) == 0
+        except Exception:  # not a quotient SymPy can form: not matched (the bound keeps its Abs)
+            return False
+
     def is_abs_of_positive(e):
-        return isinstance(e, sp.Abs) and any(
-            sp.expand(e.args[0] - g) == 0 or sp.expand(e.args[0] + g) == 0 for g in positives
-        )
+        return isinstance(e, sp.Abs) and any(same(e.args[0], g) for g in positives)
 
     def rep(e):
-        g = next(g for g in positives if sp.expand(e.args[0] - g) == 0 or sp.expand(e.args[0] + g) == 0)
-        return g
+        return next(g for g in positives if same(e.args[0], g))
 
-    return expr.replace(is_abs_of_positive, rep)
+    out = expr.replace(is_abs_of_positive, rep)
+    for g in positives:
+        ev = sp.Abs(g)
+        if not isinstance(ev, sp.Abs):  # SymPy split it (|a b| = |a| |b|): the evaluated form stands for |g|
+            out = out.xreplace({ev: g}).subs(ev, g)
+    return out
 
 
 _GRID = None
