@@ -59,7 +59,6 @@ TOOL_GAPS = {
     "instead of 'established'",
     "own-wobble-in": "issue 30 open: 'not established' (S, (20) sign, (22)-(24) and (18) => (14) only checked "
     "numerically) instead of 'established'",
-    "r-kth-where-abs": f"issue 30 open: 'not established' ({_NUMERIC_18}) instead of 'established'",
 }
 
 

@@ -173,7 +173,7 @@ class Region:
                 if forms is None or not all(fast_sign(f, attr) is True or _sturm_sign(f, strict) for f in forms):
                     ok = False
                 continue
-            if fast_sign(e, attr) is not True and not _sturm_sign(e, strict):
+            if fast_sign(e, attr) is not True and not _sturm_sign(e, strict) and not _on_faces(expr, case, strict):
                 ok = False
                 if fast_sign(e, "is_negative") is True:
                     pt = {str(k): v.xreplace({_P: 1, _Q: 1}) for k, v in case.items()}
@@ -316,6 +316,30 @@ def _sturm_sign(e, strict) -> bool:
         return bool(val > 0) and bool(ok0) and all(poly.eval(0) != 0 for poly in polys[1:])
     except Exception:  # not a rational function of p: undecided
         return False
+
+
+_P_OPEN, _Q_OPEN = sp.Symbol("p_open", positive=True), sp.Symbol("q_open", positive=True)
+
+
+def _on_faces(expr, case, strict) -> bool:
+    """``expr >= 0`` (``> 0``) on a sign case, decided face by face: ``p = 0`` or ``p > 0``, ``q = 0`` or ``q > 0``.
+
+    On each face the sign of every reference is fixed (``v_ref = -v_max p/(1+p)`` is negative for ``p > 0``), so
+    a branch condition (``Piecewise``, ``Heaviside``, ``sign``) on the references evaluates exactly; the open face
+    is then decided over ``p >= 0`` (which contains it). The four faces cover the case: a proof on each is a proof
+    on the case. Only for expressions with branches (otherwise the case's own decision is the same).
+    """
+    if not expr.has(sp.Piecewise, sp.Heaviside, sp.sign):
+        return False
+    attr = "is_positive" if strict else "is_nonnegative"
+    back = {_P_OPEN: _P, _Q_OPEN: _Q}
+    for pf in (sp.Integer(0), _P_OPEN):
+        for qf in (sp.Integer(0), _Q_OPEN):
+            face = {k: sp.sympify(val).xreplace({_P: pf, _Q: qf}) for k, val in case.items()}
+            e = expr.xreplace(face).xreplace(back)
+            if fast_sign(e, attr) is not True and not _sturm_sign(e, strict):
+                return False
+    return True
 
 
 def positive_on_D(expr, positives):
