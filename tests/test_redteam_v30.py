@@ -53,8 +53,6 @@ _NUMERIC_18 = "(18) => (14) checked numerically, not proved"
 TOOL_GAPS = {
     "br-heaviside-far": f"issue 30 open: 'not established' (S and (20) sign only sampled; {_NUMERIC_18}) "
     "instead of 'established'",
-    "hyp-weight-declared": f"issue 30 open: 'not established' ({_NUMERIC_18}) instead of 'established'",
-    "hyp-two-sided-declared": f"issue 30 open: 'not established' ({_NUMERIC_18}) instead of 'established'",
     "own-clip-min-max": f"issue 30 open: 'not established' (S and (20) sign only sampled; {_NUMERIC_18}) "
     "instead of 'established'",
     "own-wobble-in": "issue 30 open: 'not established' (S, (20) sign, (22)-(24) and (18) => (14) only checked "

@@ -173,6 +173,8 @@ class Region:
                 if forms is None or not all(fast_sign(f, attr) is True or _sturm_sign(f, strict) for f in forms):
                     ok = False
                 continue
+            if e.has(sp.Abs):
+                e = _resolve_abs(e)
             if fast_sign(e, attr) is not True and not _sturm_sign(e, strict) and not _on_faces(expr, case, strict):
                 ok = False
                 if fast_sign(e, "is_negative") is True:
@@ -295,6 +297,30 @@ def grid_values(expr, vv, ww):
         for tup in tuples:
             rows.append(np.broadcast_to(np.asarray(f(vv, ww, *tup), dtype=float), np.shape(vv)))
     return np.array(rows), tuples
+
+
+def _resolve_abs(e):
+    """``e`` with each ``Abs(a)`` of a rational ``a(p)`` of one parameter replaced by ``a`` or ``-a`` where Sturm
+    proves ``a >= 0`` or ``a <= 0`` on all of ``p >= 0`` (then ``|a|`` is that branch at every point of the case);
+    an ``Abs`` it cannot decide is kept. Innermost first."""
+
+    def rep(a):
+        arg = a.args[0]
+        if _sturm_sign(arg, False):
+            return arg
+        if _sturm_sign(-arg, False):
+            return -arg
+        return a
+
+    def one_param(a):
+        return isinstance(a, sp.Abs) and len(a.args[0].free_symbols) == 1 and not a.args[0].has(sp.Abs)
+
+    for _ in range(4):  # nested Abs: resolve from the inside out
+        new = e.replace(one_param, rep)
+        if new == e:
+            break
+        e = new
+    return e
 
 
 def _sturm_sign(e, strict) -> bool:

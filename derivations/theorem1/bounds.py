@@ -77,7 +77,18 @@ def abs_bound(e, states=None, bounded=()):
     if isinstance(e, sp.Piecewise):
         return _piecewise_bound(e, states, bounded)
     if e.is_Add:
-        return sp.Add(*[abs_bound(a, states, bounded) for a in e.args])
+        groups = {}  # terms with the same state part collected first: |a m + b m| = |a + b| |m|
+        for a in e.args:
+            const, rest = a.as_independent(*(states | bounded), as_Add=False)
+            groups.setdefault(rest, []).append((const, a))
+        out = []
+        for r, members in groups.items():
+            term = sp.Add(*[c for c, _ in members]) * r
+            if len(members) > 1 and not term.is_Add:  # a number times a sum would be distributed again
+                out.append(abs_bound(term, states, bounded))
+            else:
+                out += [abs_bound(a, states, bounded) for _, a in members]
+        return sp.Add(*out)
     if e.is_Mul:
         const, rest = e.as_independent(*(states | bounded), as_Add=False)
         factors = list(sp.Mul.make_args(rest))
