@@ -51,10 +51,6 @@ SAMPLED = [n for n, c in ALL.items() if c.verdict in ("established", "not establ
 # The expected verdicts are the mathematics' (tests/data/redteam_v30.py), never the tool's output.
 _NUMERIC_18 = "(18) => (14) checked numerically, not proved"
 TOOL_GAPS = {
-    "br-heaviside-far": f"issue 30 open: 'not established' (S and (20) sign only sampled; {_NUMERIC_18}) "
-    "instead of 'established'",
-    "own-clip-min-max": f"issue 30 open: 'not established' (S and (20) sign only sampled; {_NUMERIC_18}) "
-    "instead of 'established'",
     "own-wobble-in": "issue 30 open: 'not established' (S, (20) sign, (22)-(24) and (18) => (14) only checked "
     "numerically) instead of 'established'",
 }

@@ -382,6 +382,7 @@ def claim_input_bounds(controller, subject: str, members=None) -> Claim:
                 s = sp.Symbol(f"sigma_{len(bounded)}", real=True)
                 bounded.append(s)
                 subs[sp.expand(sigma.subs(wv, z))] = s
+                subs.setdefault(sigma.subs(wv, z), s)  # the law may hold it unexpanded
         # An exact rewrite of (15) (half angles, a rotated norm, sign(v)|v|, a guarded sinc) is bounded through
         # the (15) it equals: the identity is decided first (derivations.engine.identities), so the bound is the law's.
         vs, oms = _as_form15(ctrl, v, om)

@@ -15,6 +15,7 @@ from toolkit.model.shaping import Saturation, penalty
 from ..engine.claim import FAILS, HOLDS, NUMERIC, Claim, Stopwatch
 from ..engine.forms import exact, prove_negative, prove_nonnegative, prove_positive
 from ..engine.identities import _branch_sets, evaluate
+from .shape_branches import switch_checks
 from .shape_signs import _Z, _continuous_on_unit, _monotone_on_unit, _positive_rational, continuous_on_R
 
 __all__ = [
@@ -217,7 +218,11 @@ def _decide_membership_untimed(sigma):
         nuc = _not_uniformly_continuous(sigma, z)
         if nuc is not None:  # a proof (a pair of sequences), not a sample
             return {"uniformly continuous": False}, (), (nuc,), FAILS, w.seconds
-        checks = _piecewise_checks(sigma, z) if sigma.has(sp.Piecewise) else None
+        checks = switch_checks(sigma, z)  # Heaviside, sign, Min, Max, Piecewise: branch by branch over R
+        if checks is not None and any(v is not True for v in checks.values()):
+            checks = None  # not all proved that way: the other routes decide (or sample)
+        if checks is None and sigma.has(sp.Piecewise):
+            checks = _piecewise_checks(sigma, z)
         if checks is None:
             checks = _smooth_checks(sigma, z)
         undecided = [k for k, v in checks.items() if v is None]
