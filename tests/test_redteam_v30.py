@@ -49,11 +49,7 @@ SAMPLED = [n for n, c in ALL.items() if c.verdict in ("established", "not establ
 
 # Cases the tool still gets wrong (issue 30 open). Strict: a fix makes its test fail until the mark is removed.
 # The expected verdicts are the mathematics' (tests/data/redteam_v30.py), never the tool's output.
-_NUMERIC_18 = "(18) => (14) checked numerically, not proved"
-TOOL_GAPS = {
-    "own-wobble-in": "issue 30 open: 'not established' (S, (20) sign, (22)-(24) and (18) => (14) only checked "
-    "numerically) instead of 'established'",
-}
+TOOL_GAPS: dict = {}
 
 
 def _params(names):

@@ -16,7 +16,16 @@ from ..engine.claim import FAILS, HOLDS, NUMERIC, Claim, Stopwatch
 from ..engine.forms import exact, prove_negative, prove_nonnegative, prove_positive
 from ..engine.identities import _branch_sets, evaluate
 from .shape_branches import switch_checks
-from .shape_signs import _Z, _continuous_on_unit, _monotone_on_unit, _positive_rational, continuous_on_R
+from .shape_signs import (
+    _Z,
+    _continuous_on_unit,
+    _dominant_sector,
+    _lipschitz,
+    _monotone_on_unit,
+    _positive_rational,
+    _triangle_bound,
+    continuous_on_R,
+)
 
 __all__ = [
     "claim_sinc_integral",
@@ -273,16 +282,20 @@ def _smooth_checks(sigma, z):
         # g continuous on the compact [-1, 1], hence uniformly; tanh is Lipschitz: the composition is u.c.
         checks["uniformly continuous"] = True if uc else None
         return checks
-    sector = prove_positive(pos) and prove_positive(-neg)
+    sector = _dominant_sector(sigma, z)  # cheap: a sum of bounded atoms, decided at one number
+    if not sector:
+        sector = prove_positive(pos) and prove_positive(-neg)
     if not sector:
         sector = _positive_rational(pos, u) and _positive_rational(-neg, u)
     if not sector:
         d = sp.diff(sigma, z)
         sector = checks["sigma(0) = 0"] is True and prove_positive(d.subs(z, u)) and prove_positive(d.subs(z, -u))
     checks["sector: z sigma(z) > 0 for z != 0"] = True if sector else _refuted_sector(pos, neg)
-    bound = all(prove_nonnegative(e) or _positive_rational(e, u) for e in (1 - pos, 1 + neg))
-    if bound and not (prove_nonnegative(1 + pos) or prove_positive(pos)):
-        bound = False
+    bound = _triangle_bound(sigma, z)  # cheap: |sigma| <= sum |c_i| sup |f_i|
+    if not bound:
+        bound = all(prove_nonnegative(e) or _positive_rational(e, u) for e in (1 - pos, 1 + neg))
+        if bound and not (prove_nonnegative(1 + pos) or prove_positive(pos)):
+            bound = False
     if not bound:
         d = sp.diff(sigma, z)
         bound = (
@@ -298,7 +311,10 @@ def _smooth_checks(sigma, z):
     checks["bounded: |sigma| <= 1"] = True if bound else None
     finite_limits = lim_p is not None and lim_m is not None and lim_p.is_finite and lim_m.is_finite
     # continuous on R with finite limits at +-oo: uniformly continuous
-    checks["uniformly continuous"] = True if (continuous_on_R(sigma, z) and finite_limits) else None
+    # or structurally Lipschitz (a bounded wobble sin(k z) has no limit at +-oo)
+    checks["uniformly continuous"] = (
+        True if (continuous_on_R(sigma, z) and finite_limits) or _lipschitz(sigma, z) else None
+    )
     return checks
 
 

@@ -117,3 +117,73 @@ def _continuous_on_unit(g, T) -> bool:
     """``g`` continuous on [-1, 1]: structurally, with ``asin(T)``, ``acos(T)`` continuous there."""
     h = g.replace(lambda e: isinstance(e, (sp.asin, sp.acos)) and e.args[0] == T, lambda e: sp.sin(e.args[0]))
     return bool(continuous_on_R(h.subs(T, sp.tanh(_Z)), _Z))
+
+
+_SUP = {sp.tanh: 1, sp.sin: 1, sp.cos: 1, sp.erf: 1, sp.atan: sp.pi / 2}
+_INCREASING = (sp.tanh, sp.atan, sp.erf)  # odd, increasing, positive for a positive argument
+_LIPSCHITZ = (sp.tanh, sp.sin, sp.cos, sp.atan, sp.erf)  # bounded derivative on R
+
+
+def _linear_terms(sigma, z):
+    """``[(c, f, k)]`` with ``sigma = sum c f(k z)``, ``c``, ``k`` real numbers, ``f`` in the bounded atoms; or None."""
+    out = []
+    for t in sp.Add.make_args(sp.expand(sigma)):
+        c, rest = t.as_independent(z, as_Add=False)
+        if not (c.is_number and c.is_real) or not isinstance(rest, tuple(_SUP)):
+            return None
+        k = sp.expand(rest.args[0] / z)
+        if not (k.is_number and k.is_real and k != 0):
+            return None
+        out.append((c, rest.func, k))
+    return out
+
+
+def _triangle_bound(sigma, z) -> bool:
+    """``|sigma| <= sum |c_i| sup |f_i| <= 1`` for ``sigma = sum c_i f_i(k_i z)`` (the sum decided exactly)."""
+    terms = _linear_terms(sigma, z)
+    if not terms:
+        return False
+    total = sp.Add(*[abs(c) * _SUP[f] for c, f, _ in terms])
+    return _number_sign(1 - total) in (0, 1)
+
+
+def _dominant_sector(sigma, z) -> bool:
+    """``z sigma(z) > 0`` for ``z != 0``, ``sigma`` odd, ``sigma = M(z) + sum_j c_j sin(k_j z)``.
+
+    ``M = sum c_i f_i(k_i z)`` with ``f_i`` odd and increasing (tanh, atan, erf) and ``c_i k_i > 0``: M is
+    increasing and positive on ``z > 0``; each ``c_j sin(k_j z)`` with ``c_j k_j > 0`` is positive on
+    ``0 < z < Z = min_j pi/|k_j|``. So sigma > 0 on (0, Z), and on [Z, oo) sigma >= M(Z) - sum_j |c_j| > 0 when
+    that number is positive (decided at 50 digits). Oddness gives z < 0.
+    """
+    terms = _linear_terms(sigma, z)
+    if not terms or sp.expand(sigma.subs(z, -z) + sigma) != 0:
+        return False
+    mono = [(c, f, k) for c, f, k in terms if f in _INCREASING]
+    waves = [(c, f, k) for c, f, k in terms if f is sp.sin]
+    if not mono or not waves or len(mono) + len(waves) != len(terms):
+        return False
+    if not all(_number_sign(c * k) == 1 for c, _, k in terms):
+        return False
+    Z = sp.Min(*[sp.pi / abs(k) for _, _, k in waves])
+    margin = sp.Add(*[c * f(k * Z) for c, f, k in mono]) - sp.Add(*[abs(c) for c, _, _ in waves])
+    return _number_sign(margin) == 1
+
+
+def _lipschitz(sigma, z) -> bool:
+    """Structurally Lipschitz on R (hence uniformly continuous): sums and constant multiples of tanh, sin, cos,
+    atan, erf of an affine argument, and constants."""
+    sigma = sp.sympify(sigma)
+    if not sigma.has(z):
+        return bool(sigma.is_finite)
+    if sigma.is_Add:
+        return all(_lipschitz(a, z) for a in sigma.args)
+    if sigma.is_Mul:
+        c, rest = sigma.as_independent(z, as_Add=False)
+        return bool(c.is_finite) and rest != sigma and _lipschitz(rest, z)
+    if sigma == z:
+        return True
+    if isinstance(sigma, _LIPSCHITZ):
+        a = sp.expand(sigma.args[0])
+        k = a.coeff(z)
+        return bool(k.is_number and sp.expand(a - k * z).is_number)
+    return False
