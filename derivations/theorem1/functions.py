@@ -143,7 +143,10 @@ def membership(sigma, z=None, name: str = "sigma", equation: str = "(9)", claim_
     bound ``|sigma| <= 1`` from ``1 - sigma(u) >= 0`` and ``1 + sigma(-u) >= 0`` directly, or from
     ``sigma' >= 0`` on each half-line with limits ``+-1`` at ``+-oo``; uniform continuity from continuity on R
     (structural) and finite limits at ``+-oo`` (a continuous function with finite limits at both ends is
-    uniformly continuous). A condition SymPy cannot decide is checked on a dense sample
+    uniformly continuous). A shape with switches (Heaviside, sign, Min, Max, Piecewise) is decided branch by branch
+    over R (:func:`~derivations.theorem1.shape_branches.switch_checks`); a sum ``sum c_i f_i(k_i z)`` of bounded
+    atoms by the triangle inequality, the dominant-term sector and structural Lipschitz continuity
+    (:mod:`.shape_signs`). A condition SymPy cannot decide is checked on a dense sample
     (:func:`toolkit.model.shaping.check_saturation`): no counterexample gives ``checked numerically``, one gives
     ``fails`` with the point. Results are cached per expression.
 
