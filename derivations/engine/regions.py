@@ -173,7 +173,9 @@ class Region:
                 if forms is None or not all(fast_sign(f, attr) is True or _sturm_sign(f, strict) for f in forms):
                     ok = False
                 continue
-            if fast_sign(e, attr) is not True and not _sturm_sign(e, strict):
+            if e.has(sp.Abs):
+                e = _resolve_abs(e)
+            if fast_sign(e, attr) is not True and not _sturm_sign(e, strict) and not _on_faces(expr, case, strict):
                 ok = False
                 if fast_sign(e, "is_negative") is True:
                     pt = {str(k): v.xreplace({_P: 1, _Q: 1}) for k, v in case.items()}
@@ -297,6 +299,30 @@ def grid_values(expr, vv, ww):
     return np.array(rows), tuples
 
 
+def _resolve_abs(e):
+    """``e`` with each ``Abs(a)`` of a rational ``a(p)`` of one parameter replaced by ``a`` or ``-a`` where Sturm
+    proves ``a >= 0`` or ``a <= 0`` on all of ``p >= 0`` (then ``|a|`` is that branch at every point of the case);
+    an ``Abs`` it cannot decide is kept. Innermost first."""
+
+    def rep(a):
+        arg = a.args[0]
+        if _sturm_sign(arg, False):
+            return arg
+        if _sturm_sign(-arg, False):
+            return -arg
+        return a
+
+    def one_param(a):
+        return isinstance(a, sp.Abs) and len(a.args[0].free_symbols) == 1 and not a.args[0].has(sp.Abs)
+
+    for _ in range(4):  # nested Abs: resolve from the inside out
+        new = e.replace(one_param, rep)
+        if new == e:
+            break
+        e = new
+    return e
+
+
 def _sturm_sign(e, strict) -> bool:
     """``e(p) > 0`` (``>= 0``) for every ``p >= 0``, ``e`` a rational function of one parameter: no root of the
     numerator and the denominator in ``(0, oo)`` (Sturm), and the sign at ``p = 1``; ends checked apart."""
@@ -318,6 +344,30 @@ def _sturm_sign(e, strict) -> bool:
         return False
 
 
+_P_OPEN, _Q_OPEN = sp.Symbol("p_open", positive=True), sp.Symbol("q_open", positive=True)
+
+
+def _on_faces(expr, case, strict) -> bool:
+    """``expr >= 0`` (``> 0``) on a sign case, decided face by face: ``p = 0`` or ``p > 0``, ``q = 0`` or ``q > 0``.
+
+    On each face the sign of every reference is fixed (``v_ref = -v_max p/(1+p)`` is negative for ``p > 0``), so
+    a branch condition (``Piecewise``, ``Heaviside``, ``sign``) on the references evaluates exactly; the open face
+    is then decided over ``p >= 0`` (which contains it). The four faces cover the case: a proof on each is a proof
+    on the case. Only for expressions with branches (otherwise the case's own decision is the same).
+    """
+    if not expr.has(sp.Piecewise, sp.Heaviside, sp.sign):
+        return False
+    attr = "is_positive" if strict else "is_nonnegative"
+    back = {_P_OPEN: _P, _Q_OPEN: _Q}
+    for pf in (sp.Integer(0), _P_OPEN):
+        for qf in (sp.Integer(0), _Q_OPEN):
+            face = {k: sp.sympify(val).xreplace({_P: pf, _Q: qf}) for k, val in case.items()}
+            e = expr.xreplace(face).xreplace(back)
+            if fast_sign(e, attr) is not True and not _sturm_sign(e, strict):
+                return False
+    return True
+
+
 def positive_on_D(expr, positives):
     """Replace ``Abs(g)`` by ``g`` for each ``g`` of ``positives`` (schedules positive on D).
 
@@ -330,19 +380,31 @@ def positive_on_D(expr, positives):
     Returns
     -------
     sympy expression
-        ``expr`` with each ``Abs(g)`` or ``Abs(-g)`` of a ``g`` in ``positives`` replaced by ``g``.
+        ``expr`` with each ``Abs(g)`` or ``Abs(-g)`` of a ``g`` in ``positives`` replaced by ``g``: matched as the
+        same rational function (``Abs(-C/(C - 1))`` is ``Abs`` of ``C/(1 + C)`` written otherwise), and also in the
+        form SymPy evaluates ``Abs(g)`` to (``Abs(C/(1 + |C|))`` is the product ``|C|/(1 + |C|)``).
     """
 
+    def same(a, g):
+        if sp.expand(a - g) == 0 or sp.expand(a + g) == 0:
+            return True
+        try:
+            return sp.cancel(sp.together(a - g)) == 0 or sp.cancel(sp.together(a + g)) == 0
+        except Exception:  # not a quotient SymPy can form: not matched (the bound keeps its Abs)
+            return False
+
     def is_abs_of_positive(e):
-        return isinstance(e, sp.Abs) and any(
-            sp.expand(e.args[0] - g) == 0 or sp.expand(e.args[0] + g) == 0 for g in positives
-        )
+        return isinstance(e, sp.Abs) and any(same(e.args[0], g) for g in positives)
 
     def rep(e):
-        g = next(g for g in positives if sp.expand(e.args[0] - g) == 0 or sp.expand(e.args[0] + g) == 0)
-        return g
+        return next(g for g in positives if same(e.args[0], g))
 
-    return expr.replace(is_abs_of_positive, rep)
+    out = expr.replace(is_abs_of_positive, rep)
+    for g in positives:
+        ev = sp.Abs(g)
+        if not isinstance(ev, sp.Abs):  # SymPy split it (|a b| = |a| |b|): the evaluated form stands for |g|
+            out = out.xreplace({ev: g}).subs(ev, g)
+    return out
 
 
 _GRID = None
