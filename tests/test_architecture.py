@@ -142,9 +142,10 @@ def test_the_cli_dependencies_point_one_way():
 
 # The stages of the pipeline, bottom to top: a module may import its own package and the packages below it,
 # never one above. ``errors``, ``_validate`` and ``yamlio`` are the foundation every layer uses. The testing
-# package is a front end beside the CLI: it may use the CLI's loaders (``cli.claims``, ``cli.guard``).
+# package is a front end beside the CLI: it may use the CLI's loaders (``cli.claims``, ``cli.guard``). ``startup``
+# (the Ctrl-C held during the toolkit's import) is below everything: it imports nothing of the toolkit.
 LAYERS = [
-    {"errors", "_validate", "yamlio"},
+    {"errors", "_validate", "yamlio", "startup"},
     {"model"},
     {"controllers"},
     {"paths"},
@@ -184,7 +185,7 @@ def toolkit_imports(path):
 
 def test_every_stage_is_a_package_with_a_docstring():
     stages = {p.name for p in PKG.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
-    assert stages == set(RANK) - {"errors", "_validate", "yamlio", "__main__"}
+    assert stages == set(RANK) - {"errors", "_validate", "yamlio", "startup", "__main__"}
     for name in stages:
         doc = ast.get_docstring(ast.parse((PKG / name / "__init__.py").read_text()))
         assert doc and len(doc.split()) >= 12, f"toolkit/{name}/__init__.py: no one-paragraph docstring"
@@ -333,13 +334,22 @@ def _faces():
 
 
 def test_every_package_init_is_a_face():
-    """``__init__.py``: a docstring, ``__all__``, imports; no function, class or other statement (no logic)."""
+    """``__init__.py``: a docstring, ``__all__``, imports; no function, class or other statement (no logic).
+
+    The one form allowed besides: ``with sigint_deferred():`` holding imports only (toolkit.startup).
+    """
     offenders = []
     for p in _faces():
         tree = ast.parse(p.read_text())
         names = set()
         for node in tree.body[1:] if ast.get_docstring(tree) else tree.body:
             if isinstance(node, ast.Import | ast.ImportFrom):
+                continue
+            if (
+                isinstance(node, ast.With)
+                and [ast.unparse(i.context_expr) for i in node.items] == ["sigint_deferred()"]
+                and all(isinstance(b, ast.Import | ast.ImportFrom) for b in node.body)
+            ):
                 continue
             if isinstance(node, ast.Assign) and len(node.targets) == 1 and isinstance(node.targets[0], ast.Name):
                 names.add(node.targets[0].id)

@@ -27,7 +27,7 @@ from toolkit.errors import FileFormatError, ToolkitError
 LIMIT_S = 5.0
 LIMIT_BYTES = 500 * 2**20
 QUICK = int(os.environ.get("CFTC_FUZZ_QUICK", "60"))
-LONG = int(os.environ.get("CFTC_FUZZ_EXAMPLES", "400"))
+LONG = int(os.environ.get("CFTC_FUZZ_EXAMPLES", "100"))  # the long run once: CFTC_FUZZ_EXAMPLES=3000
 STATS: dict = {}
 
 

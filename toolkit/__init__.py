@@ -10,27 +10,32 @@ A script needs only these names: :func:`load_scenario` (a built-in name or a YAM
 fleet for a violation and :func:`risk` estimates its probability.
 """
 
-from toolkit.controllers import (
-    JLN2001,
-    Clipped,
-    ComplementGain,
-    ConstantGain,
-    Jiang1997,
-    Kanayama1990,
-    Kostic2009,
-    Scaled,
-)
-from toolkit.errors import FileFormatError, InfeasibleError, ParameterError, PathError, ScenarioError, ToolkitError
-from toolkit.falsification import falsify, risk
-from toolkit.fleet import FleetResult, FleetSetup, RunSummary, simulate, simulate_many
-from toolkit.fleet.stages.disturbances import Disturbances
-from toolkit.model.ops import CASADI, NUMPY, SYMPY, Ops
-from toolkit.model.shaping import RATIONAL, TANH, Saturation, check_penalty, check_saturation, penalty
-from toolkit.model.unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, zoh_step
-from toolkit.paths.chain import Arc, Clothoid, Line, Path, Turn, load_path, smooth_junctions
-from toolkit.paths.profiles import Profile, ProfileLimits, knot_grid, plan_profile
-from toolkit.scenarios.schema import Scenario, load_scenario
-from toolkit.verify.check import CheckReport, check
+from toolkit.startup import sigint_deferred
+
+# A Ctrl-C during the imports below is held and raised after them (toolkit.startup: CPython loses one that lands
+# in an import lock's callback).
+with sigint_deferred():
+    from toolkit.controllers import (
+        JLN2001,
+        Clipped,
+        ComplementGain,
+        ConstantGain,
+        Jiang1997,
+        Kanayama1990,
+        Kostic2009,
+        Scaled,
+    )
+    from toolkit.errors import FileFormatError, InfeasibleError, ParameterError, PathError, ScenarioError, ToolkitError
+    from toolkit.falsification import falsify, risk
+    from toolkit.fleet import FleetResult, FleetSetup, RunSummary, simulate, simulate_many
+    from toolkit.fleet.stages.disturbances import Disturbances
+    from toolkit.model.ops import CASADI, NUMPY, SYMPY, Ops
+    from toolkit.model.shaping import RATIONAL, TANH, Saturation, check_penalty, check_saturation, penalty
+    from toolkit.model.unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, zoh_step
+    from toolkit.paths.chain import Arc, Clothoid, Line, Path, Turn, load_path, smooth_junctions
+    from toolkit.paths.profiles import Profile, ProfileLimits, knot_grid, plan_profile
+    from toolkit.scenarios.schema import Scenario, load_scenario
+    from toolkit.verify.check import CheckReport, check
 
 __version__ = "0.1.0"
 

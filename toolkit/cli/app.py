@@ -388,6 +388,13 @@ def _dispatch(args) -> int:
 
 def main(argv=None) -> int:
     """Entry point of ``cftc``; returns the exit code (0 holds, 1 a check failed, 2 bad input, 3 internal error)."""
+    from toolkit.startup import sigint_outside_imports
+
+    with sigint_outside_imports():  # a Ctrl-C in a lazy import is not lost (toolkit.startup)
+        return _main(argv)
+
+
+def _main(argv) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
     quiet = any(a in ("-q", "--quiet") for a in argv)

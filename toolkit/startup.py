@@ -1,0 +1,96 @@
+"""A Ctrl-C that lands while the toolkit's modules are being imported: held, then raised once they are.
+
+CPython runs callbacks of its import locks while modules load; a ``KeyboardInterrupt`` raised inside one is
+"ignored" (a traceback on stderr, then the interrupt is lost and the command goes on as if nothing happened).
+:func:`sigint_deferred` holds a SIGINT for the duration of the toolkit's own import and raises it after, in
+ordinary code, so an interrupt during start-up always stops the command. It changes nothing when SIGINT is not
+Python's default handler (an embedding application, a notebook, a thread other than the main one).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+import threading
+
+__all__ = ["sigint_deferred", "sigint_outside_imports"]
+
+
+@contextlib.contextmanager
+def sigint_deferred():
+    """Hold SIGINT inside the ``with`` block and raise ``KeyboardInterrupt`` at its end if one came.
+
+    Yields
+    ------
+    None
+
+    Raises
+    ------
+    KeyboardInterrupt
+        At the end of the block, when a SIGINT arrived inside it.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.getsignal(signal.SIGINT)
+    if previous is not signal.default_int_handler:
+        yield
+        return
+    held = []
+    signal.signal(signal.SIGINT, lambda signum, frame: held.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if held:
+        raise KeyboardInterrupt
+
+
+def _in_import(frame) -> bool:
+    while frame is not None:
+        if frame.f_code.co_filename.startswith("<frozen importlib"):
+            return True
+        frame = frame.f_back
+    return False
+
+
+@contextlib.contextmanager
+def sigint_outside_imports(retry_s: float = 0.05):
+    """Inside the block, a SIGINT that lands in the import machinery is sent again ``retry_s`` later.
+
+    A command imports modules lazily (CasADi, SciPy, Matplotlib on first use); a ``KeyboardInterrupt`` raised in
+    an import lock's callback would be lost (see the module's docstring). Elsewhere the handler raises
+    ``KeyboardInterrupt`` as Python's default one does. Nothing changes when SIGINT is not the default handler or
+    the thread is not the main one.
+
+    Parameters
+    ----------
+    retry_s : float
+        Delay before the signal is sent again [s].
+
+    Yields
+    ------
+    None
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.getsignal(signal.SIGINT)
+    if previous is not signal.default_int_handler:
+        yield
+        return
+
+    def handler(signum, frame):
+        if _in_import(frame):
+            timer = threading.Timer(retry_s, os.kill, (os.getpid(), signal.SIGINT))
+            timer.daemon = True
+            timer.start()
+            return
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
