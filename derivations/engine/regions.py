@@ -385,7 +385,18 @@ def positive_on_D(expr, positives):
         form SymPy evaluates ``Abs(g)`` to (``Abs(C/(1 + |C|))`` is the product ``|C|/(1 + |C|)``).
     """
 
+    memo = {}
+
     def same(a, g):
+        if (a, g) not in memo:
+            memo[(a, g)] = _same(a, g)
+        return memo[(a, g)]
+
+    def _same(a, g):
+        if a == g or a == -g:
+            return True
+        if a.free_symbols != g.free_symbols:  # not matched (at worst the bound keeps its Abs: sound, and cheap)
+            return False
         if sp.expand(a - g) == 0 or sp.expand(a + g) == 0:
             return True
         try:
