@@ -1,0 +1,534 @@
+"""The funnel around the nominal run: a robust certificate of the sampled-data loop of one planned fleet.
+
+In planned mode every reference is fixed before the run and the initial poses are declared, so the noise-free
+sampled run is one deterministic sequence ``x*_k`` (:func:`nominal_run`: the loop's own ``step`` with an exact
+sensor of the declared latency). The real run differs from it only through the measurement error. The state is the
+tracking error (3) of the true pose, ``e_k = (x_e, y_e, theta_e)`` (theta_e unwrapped), a bijection of the pose at
+the fixed reference ``r(t_k)``; in these coordinates the frame rotation does not multiply the deviations (the world
+frame's ``delta theta x delta p`` terms are what made a world-frame funnel loose). Per robot, with
+``delta_k = e_k - e*_k`` and ``g_k`` the exact one-sample map (:func:`step_jacobian`: the measured error of the
+capture ``j(k) = max(k - d, 0)`` against ``r(t_k)``, law (15) at it, the exact ZOH arc)::
+
+    delta_{k+1} = g_k(e*_k + delta_k, e*_j + delta_j, w_k) - g_k(e*_k, e*_j, 0) + phi_k
+
+``w_k`` the measurement error (the position part in the robot's frame: the same disc ``|w_p| <= eps_p``;
+``|w_theta| <= eps_theta``; before ``k = d`` the first capture's error is reused, here taken as a fresh one: a
+superset), ``phi_k = g_k(e*_k, e*_j, 0) - e*_{k+1}`` the floating-point error of the nominal step, enclosed by
+evaluating ``g_k`` at the float nominal in interval arithmetic, plus an allowance :data:`FP_ALLOWANCE` (1e-9 m and
+rad per sample) on top of the verified bound (the same for ``delta_0``).
+
+**The induction.** Guess half-widths ``B_k`` (boxes around ``e*_k``; :func:`funnel_tube` starts from the linear
+propagation times 1.25). On ``X_k = [e*_k +- B_k] x [e*_j +- B_j] x W`` enclose the Jacobian of ``g_k`` in interval
+arithmetic (:mod:`toolkit.model.interval`, outward rounding), all k at once: ``[J_k] = J_c,k + [-R_k, R_k]``.
+If ``delta_k in B_k`` and ``delta_j in B_j``, the mean-value theorem in integral form (each row of ``g_k`` is
+smooth on the convex box ``X_k``: the law's heading error stays inside ``(-pi, pi)``, checked, so the wrap of (3) is
+a constant shift) gives ``delta_{k+1} = Jbar xi_k + phi_k`` with ``xi_k = (delta_k, delta_j, w_k)`` and
+``Jbar = int_0^1 J(x* + s xi) ds``; on ``s in [(i-1)/m, i/m]`` the point lies in ``x* + (i/m) X_k``, so ``Jbar``
+lies in the mean of the enclosures over the :data:`PIECES` scaled boxes, ``[J_k]`` (:func:`_averaged`: its radius
+is about ``(m + 1) / 2m`` of the one-box enclosure's, the second-order term's 1/2 as m grows), hence
+
+    delta_{k+1} in J_c,k xi_k + [-E_k, E_k],   E_k = R_k |xi|_max + |phi_k|,
+
+a linear map of the previous set plus a box. :func:`propagate` carries the set of ``(delta_k, ..., delta_k-d)`` as a
+zonotope (exact linear images; the noise as the octagon circumscribing the disc; every :data:`_KEEP` / 2 samples
+the oldest generators are replaced by a box in their principal axes that contains them), with the rounding of its
+float products added to
+the box. If every hull satisfies ``Z_k subset B_k`` (k = 1..K), induction on k proves ``delta_k in Z_k subset B_k``
+for every k and every admissible error sequence: ``delta_0 in Z_0``; if it holds up to k, the step above holds with
+the guessed boxes, so ``delta_{k+1} in Z_{k+1} subset B_{k+1}``. Otherwise the guess is enlarged
+(``max(B, 1.25 hull)``) and tried again, at most :data:`PASSES` times, and given up earlier when the largest ratio
+hull / guess stops decreasing or stays above 1.5 (diverging); if it never closes, no funnel (the first sample and
+robot that broke).
+
+The result per robot: ``|p_k - p*_k| <= |delta e_xy| + |delta theta_e| |e*_xy| <= r_k`` (``p = p_r - R(theta) e_xy``;
+the zonotope's support function in 4 directions divided by ``cos(pi / 8)``), ``|theta_k - theta*_k| <= th_k``, and
+a bound of the applied speed on each sample (the enclosure of v over ``X_k``, at most ``v_max`` by (14)) for the
+distance between samples.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from toolkit.model.interval import INTERVAL, interval_of_two_pi, seed
+from toolkit.model.unicycle import tracking_error, wrap_angle
+
+__all__ = ["FP_ALLOWANCE", "PASSES", "PIECES", "NominalRun", "FunnelTube", "nominal_run", "step_jacobian", "propagate"]
+__all__ += ["funnel_tube"]
+
+#: Floating-point allowance for the nominal run, per sample and coordinate [m, m, rad], added to the verified bound.
+FP_ALLOWANCE = 1e-9
+#: Passes of the induction's guess before it gives up.
+PASSES = 6
+#: Pieces of the segment from the nominal on which the mean Jacobian is enclosed (:func:`_averaged`).
+PIECES = 4
+_GROW = 1.25
+_FIRST = 1.25  # the first guess: the linear propagation times this
+_DIVERGES = 1.5  # from the second pass on, a hull this many times its guess: the induction is given up
+_KEEP = 320  # samples whose zonotope generators are kept exactly (older ones are reduced, see propagate)
+_OCT = 4  # the noise disc as a zonotope of _OCT segments (a regular 2 _OCT-gon circumscribing it)
+
+
+@dataclass(frozen=True)
+class NominalRun:
+    """The noise-free sampled run of a planned fleet, as the loop computes it.
+
+    Attributes
+    ----------
+    T : float
+        Sample time [s].
+    delay : int
+        Latency of the measurement [samples].
+    pose : ndarray, shape (K + 1, 3, n)
+        ``x*_k``: ``(x, y, theta)`` at the samples [m, m, rad].
+    measured : ndarray, shape (K, 3, n)
+        ``m*_k = x*_{max(k - d, 0)}``: the pose the law sees [m, m, rad].
+    reference : ndarray, shape (K + 1, 3, n)
+        ``r(t_k)``: the reference pose [m, m, rad].
+    v_ref, omega_ref : ndarray, shape (K, n)
+        The references the law uses on each sample [m/s, rad/s].
+    cache : dict
+        What every funnel around this run shares (its error, the verified floating point of its steps): computed
+        once, by the first :func:`funnel_tube`.
+    """
+
+    T: float
+    delay: int
+    pose: np.ndarray
+    measured: np.ndarray
+    reference: np.ndarray
+    v_ref: np.ndarray
+    omega_ref: np.ndarray
+    cache: dict = field(default_factory=dict, compare=False, repr=False)
+
+
+class _Recorded:
+    """A references stage that keeps the last reference it gave (the same values: it calls the loop's own)."""
+
+    def __init__(self, inner):
+        self.inner, self.last = inner, None
+
+    def reference(self, k, tau):
+        self.last = self.inner.reference(k, tau)
+        return self.last
+
+
+def nominal_run(setup, rates, delay: int) -> NominalRun:
+    """The noise-free run of ``setup`` with the planned clock ``rates`` and a measurement latency of ``delay``.
+
+    Parameters
+    ----------
+    setup : FleetSetup
+        A planned fleet (law (15), ideal actuators, no faults: the funnel's scope).
+    rates : ndarray, shape (K, n)
+        The plan's clock rates (the dry run's).
+    delay : int
+        Latency [samples]: the sensor is exact and delivers the capture of sample ``max(k - delay, 0)``.
+
+    Returns
+    -------
+    NominalRun
+    """
+    from toolkit.fleet.loop.build import build_loop
+    from toolkit.fleet.loop.sampled import step, with_stages
+    from toolkit.fleet.stages.sensing import CameraSensor
+
+    sensor = CameraSensor(0.0, 0.0, latency=int(delay)) if delay else None
+    lp, K, st = build_loop(replace(setup, clock_rates=np.asarray(rates, dtype=float), sensor=sensor))
+    seen = _Recorded(lp.references)  # the step's own reference call, kept (not computed twice)
+    lp = with_stages(lp, collisions=None, neighbours=None, references=seen)  # no robot moves by these (planned)
+    n = lp.n
+    pose, meas, ref = np.empty((K + 1, 3, n)), np.empty((K, 3, n)), np.empty((K + 1, 3, n))
+    vw = np.empty((K, 2, n))
+    for k in range(K):
+        st, s = step(st, lp)
+        pose[k] = s.x, s.y, s.th
+        meas[k] = s.xm, s.ym, s.thm
+        ref[k] = seen.last[1:4]
+        vw[k] = s.v_ref, s.w_ref
+    pose[K] = st.x, st.y, st.th
+    ref[K] = lp.references.reference(K, st.tau)[1:4]
+    return NominalRun(float(setup.sample_time), int(delay), pose, meas, ref, vw[:, 0], vw[:, 1])
+
+
+def error_of(nom: NominalRun):
+    """The nominal tracking error (3) at the samples, theta_e unwrapped (``theta_ref - theta``): shape (K + 1, 3, n)."""
+    x, r = nom.pose, nom.reference
+    e = np.stack(tracking_error(x[:, 0], x[:, 1], x[:, 2], r[:, 0], r[:, 1], r[:, 2], wrap=False), axis=1)
+    return e
+
+
+def _rot(c, s, a, b):
+    """``R(phi) (a, b)`` with ``c = cos phi``, ``s = sin phi``."""
+    return c * a - s * b, s * a + c * b
+
+
+def step_jacobian(ctrl, nom: NominalRun, e_now, B_now, e_cap, B_cap, eps_p: float, eps_theta: float):
+    """Enclosures of the one-sample map in error coordinates and of its Jacobian over the boxes, all k at once.
+
+    The map (module docstring): ``e_{k+1} = g_k(e_k, u(e_hat_k))`` with the measured error
+    ``e_hat_k = (R(-w_theta) (R(e_theta,j) D_jk + e_xy,j - w_b), e_theta,j + theta_r,k - theta_r,j - w_theta)``
+    (``j = j(k)``, ``D_jk = R(-theta_r,j) (p_r,k - p_r,j)``, ``w_b = R(-theta_j) w_p`` the position error in the
+    robot's frame: the same disc) and ``g_k(e, v, omega) = (R(-omega T) (R(e_theta) D_k,k+1 + e_xy - c (cos h,
+    sin h)), e_theta + theta_r,k+1 - theta_r,k - omega T)``, ``c = v T sinc(h)``, ``h = omega T / 2``.
+
+    Parameters
+    ----------
+    ctrl : Kostic2009
+        The law (called with :data:`~toolkit.model.interval.INTERVAL`).
+    nom : NominalRun
+    e_now, e_cap : ndarray, shape (K, 3, n)
+        Centres: the error at sample k and at the capture ``j(k)``.
+    B_now, B_cap : ndarray, shape (K, 3, n)
+        Half-widths of their boxes [m, m, rad].
+    eps_p, eps_theta : float
+        The measurement bound (the position error's box ``[-eps_p, eps_p]^2`` in the robot frame) [m, rad].
+
+    Returns
+    -------
+    dict
+        ``J_lo, J_hi`` (K, n, 3, 9): w.r.t. ``(e_k, e_j, w_b, w_theta)``; ``F_lo, F_hi`` (K, 3, n); ``speed``
+        (K, n) ``sup |v|`` [m/s]; ``wraps`` (K, n): the law's heading error may reach +-pi on the box.
+    """
+    from toolkit.model.interval import constant
+
+    K = e_now.shape[0]
+    r = nom.reference
+    j = np.maximum(np.arange(K) - nom.delay, 0)
+    E = [seed(e_now[:, i] - B_now[:, i], e_now[:, i] + B_now[:, i], i, 9) for i in range(3)]
+    C = [seed(e_cap[:, i] - B_cap[:, i], e_cap[:, i] + B_cap[:, i], 3 + i, 9) for i in range(3)]
+    z = np.zeros_like(e_now[:, 0])
+    wx, wy = seed(z - eps_p, z + eps_p, 6, 9), seed(z - eps_p, z + eps_p, 7, 9)
+    wt = seed(z - eps_theta, z + eps_theta, 8, 9)
+
+    def frame_shift(a, b):  # R(-theta_r,a) (p_r,b - p_r,a) and theta_r,b - theta_r,a, enclosed (the float refs exact)
+        ca, sa = INTERVAL.cos(constant(r[a, 2])), INTERVAL.sin(constant(r[a, 2]))
+        dx, dy = constant(r[b, 0]) - r[a, 0], constant(r[b, 1]) - r[a, 1]
+        return ca * dx + sa * dy, ca * dy - sa * dx, constant(r[b, 2]) - r[a, 2]
+
+    kk = np.arange(K)
+    Dx, Dy, Dth = frame_shift(j, kk)
+    cw, sw = INTERVAL.cos(wt), INTERVAL.sin(wt)
+    c, s = INTERVAL.cos(C[2]), INTERVAL.sin(C[2])
+    ax, ay = _rot(c, s, Dx, Dy)
+    hx, hy = _rot(cw, -sw, ax + C[0] - wx, ay + C[1] - wy)
+    th_raw = C[2] + Dth - wt
+    mid = 0.5 * (th_raw.lo + th_raw.hi)
+    turns = np.round((mid - wrap_angle(mid)) / (2.0 * np.pi))
+    th_hat = th_raw - interval_of_two_pi(turns)
+    wraps = ~((th_hat.lo > -np.pi) & (th_hat.hi < np.pi))
+    v, w = ctrl(hx, hy, th_hat, nom.v_ref, nom.omega_ref, ops=INTERVAL)
+    T = nom.T
+    half = 0.5 * w * T
+    chord = v * T * INTERVAL.sinc(half)
+    Nx, Ny, Nth = frame_shift(kk, kk + 1)
+    c0, s0 = INTERVAL.cos(E[2]), INTERVAL.sin(E[2])
+    bx, by = _rot(c0, s0, Nx, Ny)
+    qx = bx + E[0] - chord * INTERVAL.cos(half)
+    qy = by + E[1] - chord * INTERVAL.sin(half)
+    turn = w * T
+    out = (*_rot(INTERVAL.cos(turn), -INTERVAL.sin(turn), qx, qy), E[2] + Nth - turn)
+    J_lo = np.stack([o.glo for o in out], axis=0)  # (3, 9, K, n)
+    J_hi = np.stack([o.ghi for o in out], axis=0)
+    return {
+        "J_lo": np.transpose(J_lo, (2, 3, 0, 1)),
+        "J_hi": np.transpose(J_hi, (2, 3, 0, 1)),
+        "F_lo": np.stack([o.lo for o in out], axis=1),
+        "F_hi": np.stack([o.hi for o in out], axis=1),
+        "speed": np.maximum(np.abs(v.lo), np.abs(v.hi)),
+        "wraps": wraps,
+    }
+
+
+def _noise_generators(eps_p: float, eps_theta: float):
+    """The measurement error as zonotope generators, shape (3, _OCT + 1): a 2 _OCT-gon around the disc, a segment."""
+    a = np.pi * np.arange(_OCT) / _OCT
+    half = eps_p * np.tan(np.pi / (2 * _OCT)) * (1.0 + 1e-12)  # side of the circumscribed regular polygon / 2
+    G = np.zeros((3, _OCT + 1))
+    G[0, :_OCT], G[1, :_OCT], G[2, _OCT] = half * np.cos(a), half * np.sin(a), eps_theta
+    return G
+
+
+def _reduce(Gc):
+    """``2 N`` generators (n, N, 2 N) whose zonotope contains the one of ``Gc`` (n, N, c): a box in principal axes.
+
+    ``U`` the left singular vectors of ``Gc`` (any float matrix: only what is computed below is used), ``Z = U^T Gc``
+    and the residual ``Rs = Gc - U Z`` (float). ``Gc b = U Z b + Rs b``, ``|Z b| <= sum |Z|`` and ``|Rs b| <=
+    sum |Rs|``, each sum and product rounded up by the allowance ``(c + N + 4) u`` of their magnitudes: the generators
+    ``U diag(sum |Z|)`` and ``diag(sum |Rs| + allowance)``. For the elongated sets of a contracting loop this is much
+    tighter than the axis-aligned box (the wrapping effect).
+    """
+    n, N, c = Gc.shape
+    U = np.linalg.svd(Gc, full_matrices=False)[0]  # (n, N, N)
+    Ut = np.transpose(U, (0, 2, 1))
+    Z = Ut @ Gc
+    Rs = Gc - U @ Z
+    u = (c + N + 4) * np.finfo(float).eps
+    aZ = np.abs(Z).sum(axis=2) * (1.0 + u) + u * (np.abs(Ut) @ np.abs(Gc)).sum(axis=2)
+    aR = np.abs(Rs).sum(axis=2) + u * (np.abs(Gc) + np.abs(U) @ np.abs(Z)).sum(axis=2)
+    out = np.concatenate([U * aZ[:, None, :], aR[:, :, None] * np.eye(N)], axis=2)
+    # the float product U * aZ is rounded: enlarge the residual box by its bound
+    out[:, :, N:] += (u * np.abs(U) @ aZ[:, :, None])[..., 0][:, :, None] * np.eye(N)
+    return out
+
+
+def propagate(A, Bd, NG, E, start, d: int):
+    """Zonotope of ``(delta_k, ..., delta_k-d)`` of every robot: ``delta_{k+1} = A delta_k + B (delta_j(k) + w) + box``.
+
+    The generators of the last :data:`_KEEP` samples are kept exactly; every :data:`_KEEP` / 2 samples the older half
+    and the accumulated part are replaced by ``2 N`` generators that contain them (:func:`_reduce`: a box in their
+    principal axes plus the residual's axis box). Reducing only generators that the closed loop has contracted for
+    many samples, and in their own axes, keeps the wrapping effect small (at 0.5 mm / 2 mrad on paper-exp2 the
+    radius is 1.8 mm; 3.1 mm with axis boxes every 80 samples).
+
+    Parameters
+    ----------
+    A, Bd : ndarray, shape (K, n, 3, 3)
+        The Jacobians' midpoints w.r.t. ``delta_k`` and ``delta_j(k)``.
+    NG : ndarray, shape (K, n, 3, q)
+        The measurement error's generators mapped by the Jacobian's midpoint.
+    E : ndarray, shape (K, n, 3)
+        Half-widths of the box added at each step (remainder and floating point) [m, m, rad].
+    start : ndarray, shape (n, 3)
+        Half-widths of the box of ``delta_0`` (every delayed copy is ``delta_0`` too).
+    d : int
+        Latency [samples].
+
+    Returns
+    -------
+    hull : ndarray, shape (K + 1, n, 3)
+        Half-widths of the interval hull of ``delta_k`` [m, m, rad] (rounded up).
+    radius : ndarray, shape (K + 1, n)
+        An upper bound of the Euclidean norm of the position part [m]: the support function in the directions
+        0, 45, 90, 135 degrees divided by ``cos(pi / 8)``.
+    """
+    K, n = A.shape[:2]
+    N = 3 * (d + 1)
+    # noise and box generators of every step at once: (K, n, 3, q + 3)
+    step_gens = np.concatenate([NG, E[..., None] * np.eye(3)], axis=3)
+    per = step_gens.shape[3]
+    L = 2 * N  # columns [0, L): the accumulated part (see _reduce)
+    cap = L + per * _KEEP
+    # G: the zonotope of the stacked (delta_k, ..., delta_k-d), one column = one generator, columns >= g zero. The
+    # row blocks rotate: delta_k-i is block (k - i) mod (d + 1), so a step writes delta_k+1 over delta_k-d in place.
+    # M[k]: delta_k+1 = A delta_k + Bd delta_k-d as a (5, N) matrix on G, with two more rows, x +- y, for the support
+    # function at 45 and 135 degrees (the octagon of the radius).
+    P = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 0], [1, -1, 0]], dtype=float)
+    M = np.zeros((K, n, 3, N))
+    ks = np.arange(K)
+    for b in range(d + 1):
+        at = ks % (d + 1) == b
+        M[at, :, :, 3 * b : 3 * b + 3] += A[at]
+        nb = (b + 1) % (d + 1)
+        M[at, :, :, 3 * nb : 3 * nb + 3] += Bd[at]
+    M = P @ M  # (K, n, 5, N); exact: sums of two floats are rounded, covered by the 1e-12 below with the 1e-14
+    gens_abs = np.abs(P @ step_gens).sum(axis=3)  # (K, n, 5)
+    G = np.zeros((n, N, cap))
+    for b in range(d + 1):
+        G[:, 3 * b : 3 * b + 3, :3] = start[:, :, None] * np.eye(3)
+    g = L  # columns [0, L): the accumulated part; then the kept generators, oldest first
+    h5 = np.zeros((K + 1, n, 5))
+    h5[0, :, :3] = start
+    h5[0, :, 3] = h5[0, :, 4] = start[:, 0] + start[:, 1]
+    for k in range(K):
+        if g + per > cap:  # reduce the accumulated part and the older half of the kept generators to 2 N columns
+            cut = L + per * (_KEEP // 2)
+            red = _reduce(G[:, :, :cut])
+            rest = G[:, :, cut:g].copy()
+            G[:, :, :L] = red
+            G[:, :, L : L + rest.shape[2]] = rest
+            G[:, :, L + rest.shape[2] : g] = 0.0
+            g = L + rest.shape[2]
+        top = M[k] @ G[:, :, :g]
+        h5[k + 1] = np.abs(top).sum(axis=2) + gens_abs[k]
+        nb = 3 * ((k + 1) % (d + 1))
+        G[:, nb : nb + 3, :g] = top[:, :3]
+        G[:, nb : nb + 3, g : g + per] = step_gens[k]
+        g += per
+    c = 1.0 / np.sqrt(2.0)
+    hull = h5[:, :, :3].copy()
+    diag = np.maximum(h5[:, :, 3], h5[:, :, 4])
+    hull *= 1.0 + 1e-12
+    diag *= c * (1.0 + 1e-12)
+    radius = np.maximum(np.maximum(hull[:, :, 0], hull[:, :, 1]), diag) * ((1.0 + 1e-12) / np.cos(np.pi / 8))
+    return hull, radius
+
+
+@dataclass(frozen=True)
+class FunnelTube:
+    """The funnel of every robot around its nominal run (module docstring), or why there is none.
+
+    Attributes
+    ----------
+    ok : bool
+        The induction closed: every bound below holds for every admissible measurement sequence.
+    reason : str
+        Why not (the robot, the sample, what broke); empty when ``ok``.
+    radius : ndarray, shape (K + 1, n)
+        ``|p_k - p*_k| <= radius`` [m].
+    heading : ndarray, shape (K + 1, n)
+        ``|theta_k - theta*_k| <= heading`` [rad].
+    speed : ndarray, shape (K, n)
+        ``|v_k| <=`` this on sample k [m/s] (at most v_max).
+    fp_step : float
+        The largest verified floating-point error of one nominal step [m or rad] (before the allowance).
+    passes : int
+        Passes the induction took.
+    boxes : ndarray, shape (K + 1, 3, n) or None
+        The hulls of the error's deviation ``delta_k`` [m, m, rad] (None when ``not ok``): a warm start for the
+        funnel of a nearby bound.
+    """
+
+    ok: bool
+    reason: str
+    radius: np.ndarray
+    heading: np.ndarray
+    speed: np.ndarray
+    fp_step: float
+    passes: int
+    boxes: np.ndarray | None = None
+
+
+def _start_box(nom: NominalRun, e0):
+    """Half-widths (n, 3) enclosing ``e(x_0; r_0) - e*_0``: the float error of the nominal initial error, verified."""
+    from toolkit.model.interval import constant
+
+    x, r = nom.pose[0], nom.reference[0]
+    ex = tracking_error(*(constant(a) for a in x), *(constant(a) for a in r), ops=INTERVAL, wrap=False)
+    return np.stack([np.maximum(o.hi - c, c - o.lo) for o, c in zip(ex, e0)], axis=1) + FP_ALLOWANCE
+
+
+def _base(ctrl, nom: NominalRun):
+    """What every funnel around ``nom`` shares, computed once (``nom.cache``): the error, the verified fp, delta_0."""
+    key = ("base", id(ctrl))
+    if key not in nom.cache:
+        K, _, n = nom.measured.shape
+        j = np.maximum(np.arange(K) - nom.delay, 0)
+        es = error_of(nom)
+        zero = np.zeros((K, 3, n))
+        point = step_jacobian(ctrl, nom, es[:-1], zero, es[j], zero, 0.0, 0.0)
+        x1 = es[1:]
+        phi = np.maximum(x1 - point["F_lo"], point["F_hi"] - x1)  # verified |g_k(e*_k, ...) - e*_{k+1}|
+        fp = float(np.max(phi)) if phi.size else 0.0
+        phi = np.transpose(phi, (0, 2, 1)) * (1.0 + 1e-12) + FP_ALLOWANCE  # (K, n, 3)
+        nom.cache[key] = (j, es, phi, fp, _start_box(nom, es[0]))
+    return nom.cache[key]
+
+
+def _averaged(ctrl, nom, es, j, Bx, eps_p, eps_theta, pieces, split):
+    """``(J_c, R, enclosure over the whole box)``: the segment's mean Jacobian enclosed piece by piece.
+
+    ``g(x* + xi) - g(x*) = (int_0^1 J(x* + s xi) ds) xi``; the piece ``s in [(i - 1) / m, i / m]`` lies in the box
+    ``x* + (i / m) X`` (``X`` symmetric), so the integral lies in the mean of the m enclosures over the scaled boxes:
+    its radius tends to half of the one-box enclosure's as m grows (the second-order term's 1/2).
+    """
+    Jc = R = enc = None
+    for i in range(1, pieces + 1):
+        f = i / pieces
+        enc = step_jacobian(ctrl, nom, es[:-1], f * Bx[:-1], es[j], f * Bx[j], f * eps_p, f * eps_theta)
+        c, r = split(enc)
+        Jc, R = (c, r) if Jc is None else (Jc + c, R + r)
+    return Jc / pieces, R * ((1.0 + 1e-12) / pieces), enc
+
+
+def funnel_tube(
+    ctrl,
+    nom: NominalRun,
+    eps_p: float,
+    eps_theta: float,
+    names=None,
+    guess=None,
+    passes: int = PASSES,
+    pieces: int = PIECES,
+) -> FunnelTube:
+    """The funnel around ``nom`` for measurement errors ``|w_p| <= eps_p``, ``|w_theta| <= eps_theta`` (docstring).
+
+    Parameters
+    ----------
+    ctrl : Kostic2009
+        The law.
+    nom : NominalRun
+        The nominal run (its ``delay`` is the latency certified).
+    eps_p, eps_theta : float
+        The measurement bound [m, rad].
+    names : sequence of str, optional
+        Robot names for the reason.
+    guess : ndarray, shape (K + 1, 3, n), optional
+        A first guess of the boxes of the error's deviation (e.g. the funnel of a nearby bound, scaled); the linear
+        propagation otherwise.
+    passes : int
+        Passes of the induction before it gives up.
+    pieces : int
+        Pieces of the segment on which the mean Jacobian is enclosed (:func:`_averaged`; 1: one box, the plain
+        mean-value form).
+
+    Returns
+    -------
+    FunnelTube
+    """
+    K, _, n = nom.measured.shape
+    d = nom.delay
+    names = list(names) if names is not None else [str(r) for r in range(n)]
+    j, es, phi, fp, start = _base(ctrl, nom)
+    W = np.array([eps_p, eps_p, eps_theta])[None, None, :]
+    noise = _noise_generators(eps_p, eps_theta)
+    zero = np.zeros((K, 3, n))
+
+    def split(enc):
+        lo, hi = enc["J_lo"], enc["J_hi"]
+        mid = 0.5 * (lo + hi)
+        return mid, np.maximum(hi - mid, mid - lo) * (1.0 + 1e-12)
+
+    def run(Jc, E):
+        return propagate(Jc[..., :3], Jc[..., 3:6], Jc[..., 6:] @ noise, E, start, d)
+
+    if guess is None:
+        lin = step_jacobian(ctrl, nom, es[:-1], zero, es[j], zero, eps_p, eps_theta)
+        hull, _ = run(split(lin)[0], phi)
+        Bx = _FIRST * np.transpose(hull, (0, 2, 1)) + 1e-9
+    else:
+        Bx = np.array(guess, dtype=float)
+    why, last = "", np.inf
+    for it in range(1, passes + 1):
+        Jc, R, enc = _averaged(ctrl, nom, es, j, Bx, eps_p, eps_theta, pieces, split)
+        if enc["wraps"].any():
+            k, r = np.argwhere(enc["wraps"])[0]
+            why = f"robot {names[r]} at t = {k * nom.T:.2f} s: the heading error's box reaches +-pi, where (3) wraps"
+            break
+        if not (np.isfinite(Jc).all() and np.isfinite(R).all()):
+            why = "the Jacobian's enclosure is unbounded (the box is too large)"
+            break
+        xi = np.concatenate(
+            [np.transpose(Bx[:-1], (0, 2, 1)), np.transpose(Bx[j], (0, 2, 1)), np.broadcast_to(W, (K, n, 3))], axis=2
+        )
+        # the remainder, the nominal's floating point, and the rounding of propagate's float products
+        # (|fl(J G) - J G| <= 6 u |J| |G| per entry; |G| summed is the hull, inside the guess while the induction holds;
+        # the float mean of the pieces' centres errs by <= PIECES u |J_c|: 1e-14 covers both)
+        E = np.einsum("knij,knj->kni", R + 1e-14 * np.abs(Jc), xi) * (1.0 + 1e-12) + phi
+        hull, radius = run(Jc, E)
+        hullT = np.transpose(hull, (0, 2, 1))
+        if not (np.isfinite(hull).all() and np.isfinite(radius).all()):
+            why = "the propagated set is unbounded"
+            break
+        over = hullT[1:] > Bx[1:]
+        if not over.any():
+            # |p - p*| <= |delta e_xy| + |delta theta| |e*_xy| (p = p_r - R(theta) e_xy)
+            rad = radius + hull[:, :, 2] * np.hypot(es[:, 0], es[:, 1]) * (1.0 + 1e-12)
+            speed = np.fmin(enc["speed"], ctrl.v_max)  # |v| <= v_max by (14); fmin: a NaN bound gives v_max
+            return FunnelTube(True, "", rad, hull[:, :, 2], speed, fp, it, hullT)
+        k, c, r = np.argwhere(over)[0]
+        coord = ("x_e", "y_e", "theta_e")[c]
+        why = (
+            f"robot {names[r]}: the funnel's induction does not close (at t = {(k + 1) * nom.T:.2f} s the {coord} "
+            f"deviation bound {float(hullT[k + 1, c, r]):.3g} exceeds the guess {float(Bx[k + 1, c, r]):.3g} after "
+            f"{it} passes)"
+        )
+        worst = float(np.max(hullT[1:] / Bx[1:]))
+        if np.max(hull[:, :, :2]) > 1.0 or (it >= 2 and worst > _DIVERGES) or worst > 0.98 * last:
+            break  # diverging (or not converging): more passes would only cost time
+        last = worst
+        Bx = np.maximum(Bx, _GROW * hullT)
+    inf = np.full((K + 1, n), np.inf)
+    return FunnelTube(False, why, inf, inf, np.full((K, n), float(ctrl.v_max)), fp, passes)

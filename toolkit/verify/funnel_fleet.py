@@ -1,0 +1,185 @@
+"""The funnel certificate of a planned fleet: funnels around the nominal run (:mod:`toolkit.verify.funnel`), pairs.
+
+Meant as the second tier of the robust certificate (:mod:`toolkit.verify.robust_check`): when the Lyapunov tubes
+around the references (:mod:`toolkit.verify.robust_fleet`) do not prove it, the funnels around the nominal
+closed-loop run may. Not yet wired into ``cftc check`` (issue 35): it costs 4-11x the check's own time and still
+misses the paper's camera bound; it is called from Python (:func:`funnel_certificate`) and by its tests.
+Every robot's funnel must close (the induction of :mod:`toolkit.verify.funnel`) and every pair must keep
+``|p*_i - p*_j| >= D + r_i + r_j`` at the samples and between them: on ``[t_k, t_k+1]`` the true distance is at least
+``(g_k + g_k+1 - (s_i + s_j) T) / 2`` with ``g = |p*_i - p*_j| - r_i - r_j`` and ``s`` the funnel's bound of the
+applied speed on the sample (at most v_max by (14)): :func:`toolkit.verify.dryrun.between_samples`.
+
+Margins (the plan fixed): lower ends, each a value that was certified. The noise margins by one geometric search on
+a common scale ``lam`` of both bounds, :data:`STEPS` funnels: from the declared ``b = (eps_p, eps_theta)`` (0.1 mm and
+1 mrad where one is 0), ``lam = 2``, then on success ``4``, on failure ``sqrt(2)``, and so on. A funnel at ``lam b``
+certifies every error sequence within ``(lam eps_p, eps_theta)`` and within ``(eps_p, lam eps_theta)`` (subsets of
+its bound), so the largest certified ``lam`` gives both margins at once, reported as "at least". Each funnel is
+warm-started from the last certified one's boxes scaled with the bound (the induction decides; a guess is only a
+guess). The delay: the declared one and the next (one more nominal run and a funnel).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from toolkit.verify.funnel import funnel_tube, nominal_run
+
+__all__ = ["STEPS", "MARGIN_PASSES", "MARGIN_PIECES", "FunnelCertificate", "funnel_certificate", "pair_margin"]
+
+#: Funnels of the noise margins' search (the module docstring).
+STEPS = 1
+#: Passes of the induction for a margin's funnel (warm-started: a bound that does not close in these is not claimed).
+MARGIN_PASSES = 2
+#: Pieces of the mean Jacobian's enclosure for a margin's funnel (cheaper than the declared bound's PIECES).
+MARGIN_PIECES = 2
+
+
+@dataclass(frozen=True)
+class FunnelCertificate:
+    """The funnel certificate of a planned fleet.
+
+    Attributes
+    ----------
+    certified : bool
+        Every funnel closed and every pair keeps its distance.
+    reason : str
+        What broke (the robot's induction, the pair and time), empty when certified.
+    radius_max, heading_max : dict
+        Per robot: the funnel's largest position radius [m] and heading bound [rad].
+    smallest_margin : float or None
+        ``min (distance - D - r_i - r_j)`` over the pairs and intervals [m].
+    margins : dict
+        ``eps_p`` [m], ``eps_theta`` [rad], ``delay`` [samples]: the largest values certified by the search (lower
+        ends of the true margins: "at least"; None: not even the declared bound).
+    fp_step : float
+        The largest verified floating-point error of one nominal step [m or rad].
+    """
+
+    certified: bool
+    reason: str
+    radius_max: dict
+    heading_max: dict
+    smallest_margin: float | None
+    margins: dict
+    fp_step: float
+
+    def to_dict(self) -> dict:
+        """JSON-ready form."""
+
+        def r(d):
+            return {k: (None if not np.isfinite(v) else round(float(v), 9)) for k, v in d.items()}
+
+        return {
+            "certified": self.certified,
+            "reason": self.reason,
+            "radius_max": r(self.radius_max),
+            "heading_max": r(self.heading_max),
+            "smallest_margin": self.smallest_margin,
+            "margins": self.margins,
+            "fp_step": self.fp_step,
+        }
+
+
+def pair_margin(nom, tube, D: float, names):
+    """``(smallest margin [m] or None, reason)`` of the pairs of robots around their nominal runs (module docstring)."""
+    n = nom.pose.shape[2]
+    if n < 2:
+        return None, ""
+    x, y = nom.pose[:, 0], nom.pose[:, 1]
+    pad = np.max(tube.radius, axis=0) + 0.5 * D + float(np.max(tube.speed)) * nom.T
+    lo_x, hi_x, lo_y, hi_y = x.min(0) - pad, x.max(0) + pad, y.min(0) - pad, y.max(0) + pad
+    from toolkit.verify.dryrun import between_samples
+
+    best, why = np.inf, ""
+    for i in range(n - 1):
+        js = [j for j in range(i + 1, n) if lo_x[j] <= hi_x[i] and lo_x[i] <= hi_x[j]]
+        js = np.array([j for j in js if lo_y[j] <= hi_y[i] and lo_y[i] <= hi_y[j]], dtype=int)
+        if not len(js):
+            continue
+        g = np.hypot(x[:, [i]] - x[:, js], y[:, [i]] - y[:, js]) - tube.radius[:, [i]] - tube.radius[:, js]
+        lb = 0.5 * (g[:-1] + g[1:] - between_samples(tube.speed[:, [i]], tube.speed[:, js], nom.T))
+        marg = np.minimum(np.minimum(g[:-1], g[1:]), lb) - D
+        m = float(np.min(marg))
+        if m < best:
+            best = m
+            if m < 0:
+                k, c = np.unravel_index(int(np.argmin(marg)), marg.shape)
+                j = js[c]
+                why = (
+                    f"robots {names[i]} and {names[j]} at t = {k * nom.T:.2f} s: nominal gap "
+                    f"{float(np.hypot(x[k, i] - x[k, j], y[k, i] - y[k, j]) - D):.4f} m < r + r = "
+                    f"{float(tube.radius[k, i] + tube.radius[k, j]):.4f} m (funnels around the nominal run)"
+                )
+    return (None if not np.isfinite(best) else best), (why if best < 0 else "")
+
+
+def funnel_certificate(setup, dry, bound, margins: bool = True) -> FunnelCertificate:
+    """The funnel certificate of a planned setup for ``bound`` (module docstring).
+
+    Parameters
+    ----------
+    setup : FleetSetup
+        A planned fleet the robust certificate covers (law (15), ideal actuators, no faults).
+    dry : DryRun
+        Its planned dry run (the clock table).
+    bound : MeasurementBound
+        The measurement bound.
+    margins : bool
+        Also compute the margins (each a few more funnels).
+
+    Returns
+    -------
+    FunnelCertificate
+    """
+    names = setup.references.names
+    D, ctrl = float(setup.diameter), setup.controller
+    noms = {}
+
+    def nominal(d):
+        if d not in noms:
+            noms[d] = nominal_run(setup, dry.rates, d)
+        return noms[d]
+
+    def evaluate(eps_p, eps_theta, d, guess=None, passes=None):
+        nom = nominal(d)
+        kw = {} if passes is None else {"passes": passes, "pieces": MARGIN_PIECES}
+        tube = funnel_tube(ctrl, nom, eps_p, eps_theta, names, guess=guess, **kw)
+        if not tube.ok:
+            return tube, None, tube.reason
+        m, why = pair_margin(nom, tube, D, names)
+        return tube, m, why
+
+    tube, m, why = evaluate(bound.eps_p, bound.eps_theta, int(bound.delay))
+    ok = why == ""
+    out = {"eps_p": None, "eps_theta": None, "delay": None, "sample_time": None}
+    if ok and margins:
+        e0 = np.array([bound.eps_p, bound.eps_theta], dtype=float)
+        b = np.where(e0 > 0, e0, (1e-4, 1e-3))  # a zero bound: search from 0.1 mm / 1 mrad (lam = 1 first)
+        best, boxes, lam, step = (1.0, tube.boxes, 1.0, 2.0) if np.all(e0 > 0) else (0.0, None, 1.0, 1.0)
+        for _ in range(STEPS):
+            trial = lam * step
+            guess = None if boxes is None else boxes * (step * 1.1)
+            t, _, w = evaluate(trial * b[0], trial * b[1], int(bound.delay), guess, MARGIN_PASSES)
+            if not w:
+                best, boxes, lam, step = trial, t.boxes, trial, 2.0
+            else:
+                step = np.sqrt(step) if step > 1.0 else 0.5
+        # best * b >= the declared bound componentwise (b replaces only zeros); best = 0: only the declared one
+        m_p, m_th = (best * b) if best > 0 else e0
+        out["eps_p"], out["eps_theta"] = round(float(m_p), 9), round(float(m_th), 9)
+        d = int(bound.delay)
+        if not evaluate(bound.eps_p, bound.eps_theta, d + 1, tube.boxes * 1.5, MARGIN_PASSES)[2]:
+            d += 1
+        out["delay"] = d
+    fin = np.isfinite(tube.radius).all(axis=0)
+    return FunnelCertificate(
+        ok,
+        why,
+        {nm: float(np.max(tube.radius[:, r])) if fin[r] else np.inf for r, nm in enumerate(names)},
+        {nm: float(np.max(tube.heading[:, r])) if fin[r] else np.inf for r, nm in enumerate(names)},
+        None if m is None else round(m, 9),
+        out,
+        tube.fp_step,
+    )
