@@ -95,7 +95,6 @@ def test_the_greedy_adversary_in_the_real_loop_stays_inside_the_funnel():
 
 
 @pytest.mark.slow
-@pytest.mark.slow
 def test_attacks_within_the_bound_never_leave_the_funnel_and_the_funnel_is_not_absurdly_loose():
     """Constant corner biases, square waves with the latency and the greedy sign adversary on paper-exp2 planned at
     0.5 mm / 2 mrad / 1 sample, in the real loop: none leaves the funnel, none collides. Measured: the worst is a
