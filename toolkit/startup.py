@@ -17,6 +17,14 @@ import threading
 __all__ = ["sigint_deferred", "sigint_outside_imports"]
 
 
+def _default_handler():
+    """Python's default SIGINT handler when it is the one installed and this is the main thread, else None."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    previous = signal.getsignal(signal.SIGINT)
+    return previous if previous is signal.default_int_handler else None
+
+
 @contextlib.contextmanager
 def sigint_deferred():
     """Hold SIGINT inside the ``with`` block and raise ``KeyboardInterrupt`` at its end if one came.
@@ -30,11 +38,8 @@ def sigint_deferred():
     KeyboardInterrupt
         At the end of the block, when a SIGINT arrived inside it.
     """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = signal.getsignal(signal.SIGINT)
-    if previous is not signal.default_int_handler:
+    previous = _default_handler()
+    if previous is None:
         yield
         return
     held = []
@@ -73,11 +78,8 @@ def sigint_outside_imports(retry_s: float = 0.05):
     ------
     None
     """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = signal.getsignal(signal.SIGINT)
-    if previous is not signal.default_int_handler:
+    previous = _default_handler()
+    if previous is None:
         yield
         return
 
