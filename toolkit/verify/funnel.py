@@ -53,7 +53,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from toolkit.model.interval import INTERVAL, interval_of_two_pi, seed
-from toolkit.model.unicycle import tracking_error, wrap_angle
+from toolkit.model.unicycle import tracking_error, wrap_angle, zoh_step
 
 __all__ = ["FP_ALLOWANCE", "PASSES", "PIECES", "NominalRun", "FunnelTube", "nominal_run", "step_jacobian", "propagate"]
 __all__ += ["funnel_tube"]
@@ -221,14 +221,13 @@ def step_jacobian(ctrl, nom: NominalRun, e_now, B_now, e_cap, B_cap, eps_p: floa
     wraps = ~((th_hat.lo > -np.pi) & (th_hat.hi < np.pi))
     v, w = ctrl(hx, hy, th_hat, nom.v_ref, nom.omega_ref, ops=INTERVAL)
     T = nom.T
-    half = 0.5 * w * T
-    chord = v * T * INTERVAL.sinc(half)
+    # (1) over one held sample from the robot's own pose: the one chord formula, on intervals
+    mx, my, turn = zoh_step(0.0, 0.0, 0.0, v, w, T, ops=INTERVAL)
     Nx, Ny, Nth = frame_shift(kk, kk + 1)
     c0, s0 = INTERVAL.cos(E[2]), INTERVAL.sin(E[2])
     bx, by = _rot(c0, s0, Nx, Ny)
-    qx = bx + E[0] - chord * INTERVAL.cos(half)
-    qy = by + E[1] - chord * INTERVAL.sin(half)
-    turn = w * T
+    qx = bx + E[0] - mx
+    qy = by + E[1] - my
     out = (*_rot(INTERVAL.cos(turn), -INTERVAL.sin(turn), qx, qy), E[2] + Nth - turn)
     J_lo = np.stack([o.glo for o in out], axis=0)  # (3, 9, K, n)
     J_hi = np.stack([o.ghi for o in out], axis=0)
