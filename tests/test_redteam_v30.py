@@ -49,20 +49,7 @@ SAMPLED = [n for n, c in ALL.items() if c.verdict in ("established", "not establ
 
 # Cases the tool still gets wrong (issue 30 open). Strict: a fix makes its test fail until the mark is removed.
 # The expected verdicts are the mathematics' (tests/data/redteam_v30.py), never the tool's output.
-_NUMERIC_18 = "(18) => (14) checked numerically, not proved"
-TOOL_GAPS = {
-    "br-heaviside-far": f"issue 30 open: 'not established' (S and (20) sign only sampled; {_NUMERIC_18}) "
-    "instead of 'established'",
-    "hyp-weight-declared": f"issue 30 open: 'not established' ({_NUMERIC_18}) instead of 'established'",
-    "hyp-two-sided-declared": f"issue 30 open: 'not established' ({_NUMERIC_18}) instead of 'established'",
-    "own-kth-c-over-1p-abs-c": f"issue 30 open: 'not established' ({_NUMERIC_18}) instead of 'established'",
-    "own-kth-c-over-1p-c-ky5": f"issue 30 open: 'not established' ({_NUMERIC_18}) instead of 'established'",
-    "own-clip-min-max": f"issue 30 open: 'not established' (S and (20) sign only sampled; {_NUMERIC_18}) "
-    "instead of 'established'",
-    "own-wobble-in": "issue 30 open: 'not established' (S, (20) sign, (22)-(24) and (18) => (14) only checked "
-    "numerically) instead of 'established'",
-    "r-kth-where-abs": f"issue 30 open: 'not established' ({_NUMERIC_18}) instead of 'established'",
-}
+TOOL_GAPS: dict = {}
 
 
 def _params(names):

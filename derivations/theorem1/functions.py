@@ -15,7 +15,17 @@ from toolkit.model.shaping import Saturation, penalty
 from ..engine.claim import FAILS, HOLDS, NUMERIC, Claim, Stopwatch
 from ..engine.forms import exact, prove_negative, prove_nonnegative, prove_positive
 from ..engine.identities import _branch_sets, evaluate
-from .shape_signs import _Z, _continuous_on_unit, _monotone_on_unit, _positive_rational, continuous_on_R
+from .shape_branches import switch_checks
+from .shape_signs import (
+    _Z,
+    _continuous_on_unit,
+    _dominant_sector,
+    _lipschitz,
+    _monotone_on_unit,
+    _positive_rational,
+    _triangle_bound,
+    continuous_on_R,
+)
 
 __all__ = [
     "claim_sinc_integral",
@@ -133,7 +143,10 @@ def membership(sigma, z=None, name: str = "sigma", equation: str = "(9)", claim_
     bound ``|sigma| <= 1`` from ``1 - sigma(u) >= 0`` and ``1 + sigma(-u) >= 0`` directly, or from
     ``sigma' >= 0`` on each half-line with limits ``+-1`` at ``+-oo``; uniform continuity from continuity on R
     (structural) and finite limits at ``+-oo`` (a continuous function with finite limits at both ends is
-    uniformly continuous). A condition SymPy cannot decide is checked on a dense sample
+    uniformly continuous). A shape with switches (Heaviside, sign, Min, Max, Piecewise) is decided branch by branch
+    over R (:func:`~derivations.theorem1.shape_branches.switch_checks`); a sum ``sum c_i f_i(k_i z)`` of bounded
+    atoms by the triangle inequality, the dominant-term sector and structural Lipschitz continuity
+    (:mod:`.shape_signs`). A condition SymPy cannot decide is checked on a dense sample
     (:func:`toolkit.model.shaping.check_saturation`): no counterexample gives ``checked numerically``, one gives
     ``fails`` with the point. Results are cached per expression.
 
@@ -217,7 +230,11 @@ def _decide_membership_untimed(sigma):
         nuc = _not_uniformly_continuous(sigma, z)
         if nuc is not None:  # a proof (a pair of sequences), not a sample
             return {"uniformly continuous": False}, (), (nuc,), FAILS, w.seconds
-        checks = _piecewise_checks(sigma, z) if sigma.has(sp.Piecewise) else None
+        checks = switch_checks(sigma, z)  # Heaviside, sign, Min, Max, Piecewise: branch by branch over R
+        if checks is not None and any(v is not True for v in checks.values()):
+            checks = None  # not all proved that way: the other routes decide (or sample)
+        if checks is None and sigma.has(sp.Piecewise):
+            checks = _piecewise_checks(sigma, z)
         if checks is None:
             checks = _smooth_checks(sigma, z)
         undecided = [k for k, v in checks.items() if v is None]
@@ -268,16 +285,20 @@ def _smooth_checks(sigma, z):
         # g continuous on the compact [-1, 1], hence uniformly; tanh is Lipschitz: the composition is u.c.
         checks["uniformly continuous"] = True if uc else None
         return checks
-    sector = prove_positive(pos) and prove_positive(-neg)
+    sector = _dominant_sector(sigma, z)  # cheap: a sum of bounded atoms, decided at one number
+    if not sector:
+        sector = prove_positive(pos) and prove_positive(-neg)
     if not sector:
         sector = _positive_rational(pos, u) and _positive_rational(-neg, u)
     if not sector:
         d = sp.diff(sigma, z)
         sector = checks["sigma(0) = 0"] is True and prove_positive(d.subs(z, u)) and prove_positive(d.subs(z, -u))
     checks["sector: z sigma(z) > 0 for z != 0"] = True if sector else _refuted_sector(pos, neg)
-    bound = all(prove_nonnegative(e) or _positive_rational(e, u) for e in (1 - pos, 1 + neg))
-    if bound and not (prove_nonnegative(1 + pos) or prove_positive(pos)):
-        bound = False
+    bound = _triangle_bound(sigma, z)  # cheap: |sigma| <= sum |c_i| sup |f_i|
+    if not bound:
+        bound = all(prove_nonnegative(e) or _positive_rational(e, u) for e in (1 - pos, 1 + neg))
+        if bound and not (prove_nonnegative(1 + pos) or prove_positive(pos)):
+            bound = False
     if not bound:
         d = sp.diff(sigma, z)
         bound = (
@@ -293,7 +314,10 @@ def _smooth_checks(sigma, z):
     checks["bounded: |sigma| <= 1"] = True if bound else None
     finite_limits = lim_p is not None and lim_m is not None and lim_p.is_finite and lim_m.is_finite
     # continuous on R with finite limits at +-oo: uniformly continuous
-    checks["uniformly continuous"] = True if (continuous_on_R(sigma, z) and finite_limits) else None
+    # or structurally Lipschitz (a bounded wobble sin(k z) has no limit at +-oo)
+    checks["uniformly continuous"] = (
+        True if (continuous_on_R(sigma, z) and finite_limits) or _lipschitz(sigma, z) else None
+    )
     return checks
 
 
