@@ -105,17 +105,26 @@ class NominalRun:
 
 
 class _Recorded:
-    """A references stage that keeps the last reference it gave (the same values: it calls the loop's own)."""
+    """A references stage that keeps the last reference it gave (the same values: it calls the loop's own).
 
-    def __init__(self, inner):
-        self.inner, self.last = inner, None
+    ``memo`` (a dict shared by the nominal runs of one setup and plan) holds ``k -> (tau, value)``: a call with the
+    same ``k`` and the same ``tau`` (compared exactly) returns the value the loop's stage gave for them.
+    """
+
+    def __init__(self, inner, memo=None):
+        self.inner, self.last, self.memo = inner, None, {} if memo is None else memo
 
     def reference(self, k, tau):
-        self.last = self.inner.reference(k, tau)
+        hit = self.memo.get(k)
+        if hit is not None and np.array_equal(hit[0], tau):
+            self.last = hit[1]
+        else:
+            self.last = self.inner.reference(k, tau)
+            self.memo[k] = (np.array(tau, copy=True), self.last)
         return self.last
 
 
-def nominal_run(setup, rates, delay: int) -> NominalRun:
+def nominal_run(setup, rates, delay: int, memo=None) -> NominalRun:
     """The noise-free run of ``setup`` with the planned clock ``rates`` and a measurement latency of ``delay``.
 
     Parameters
@@ -126,6 +135,8 @@ def nominal_run(setup, rates, delay: int) -> NominalRun:
         The plan's clock rates (the dry run's).
     delay : int
         Latency [samples]: the sensor is exact and delivers the capture of sample ``max(k - delay, 0)``.
+    memo : dict, optional
+        Shared by the nominal runs of one setup and plan: the references already computed (see ``_Recorded``).
 
     Returns
     -------
@@ -137,7 +148,7 @@ def nominal_run(setup, rates, delay: int) -> NominalRun:
 
     sensor = CameraSensor(0.0, 0.0, latency=int(delay)) if delay else None
     lp, K, st = build_loop(replace(setup, clock_rates=np.asarray(rates, dtype=float), sensor=sensor))
-    seen = _Recorded(lp.references)  # the step's own reference call, kept (not computed twice)
+    seen = _Recorded(lp.references, memo)  # the step's own reference call, kept (not computed twice)
     lp = with_stages(lp, collisions=None, neighbours=None, references=seen)  # no robot moves by these (planned)
     n = lp.n
     pose, meas, ref = np.empty((K + 1, 3, n)), np.empty((K, 3, n)), np.empty((K + 1, 3, n))
@@ -209,7 +220,9 @@ def step_jacobian(ctrl, nom: NominalRun, e_now, B_now, e_cap, B_cap, eps_p: floa
         return ca * dx + sa * dy, ca * dy - sa * dx, constant(r[b, 2]) - r[a, 2]
 
     kk = np.arange(K)
-    Dx, Dy, Dth = frame_shift(j, kk)
+    if ("shifts", K) not in nom.cache:  # constants of the references: the same for every box
+        nom.cache["shifts", K] = (frame_shift(j, kk), frame_shift(kk, kk + 1))
+    (Dx, Dy, Dth), (Nx, Ny, Nth) = nom.cache["shifts", K]
     cw, sw = INTERVAL.cos(wt), INTERVAL.sin(wt)
     c, s = INTERVAL.cos(C[2]), INTERVAL.sin(C[2])
     ax, ay = _rot(c, s, Dx, Dy)
@@ -223,7 +236,6 @@ def step_jacobian(ctrl, nom: NominalRun, e_now, B_now, e_cap, B_cap, eps_p: floa
     T = nom.T
     # (1) over one held sample from the robot's own pose: the one chord formula, on intervals
     mx, my, turn = zoh_step(0.0, 0.0, 0.0, v, w, T, ops=INTERVAL)
-    Nx, Ny, Nth = frame_shift(kk, kk + 1)
     c0, s0 = INTERVAL.cos(E[2]), INTERVAL.sin(E[2])
     bx, by = _rot(c0, s0, Nx, Ny)
     qx = bx + E[0] - mx
@@ -253,14 +265,21 @@ def _noise_generators(eps_p: float, eps_theta: float):
 def _reduce(Gc):
     """``2 N`` generators (n, N, 2 N) whose zonotope contains the one of ``Gc`` (n, N, c): a box in principal axes.
 
-    ``U`` the left singular vectors of ``Gc`` (any float matrix: only what is computed below is used), ``Z = U^T Gc``
+    ``U`` the left singular vectors of ``Gc`` (the eigenvectors of ``Gc Gc^T``; any float matrix would do: only what is
+    computed below is used), ``Z = U^T Gc``
     and the residual ``Rs = Gc - U Z`` (float). ``Gc b = U Z b + Rs b``, ``|Z b| <= sum |Z|`` and ``|Rs b| <=
     sum |Rs|``, each sum and product rounded up by the allowance ``(c + N + 4) u`` of their magnitudes: the generators
     ``U diag(sum |Z|)`` and ``diag(sum |Rs| + allowance)``. For the elongated sets of a contracting loop this is much
     tighter than the axis-aligned box (the wrapping effect).
     """
     n, N, c = Gc.shape
-    U = np.linalg.svd(Gc, full_matrices=False)[0]  # (n, N, N)
+    # the principal axes from the N x N Gram matrix (its eigenvectors are the left singular vectors of Gc, at a
+    # fraction of the SVD's cost on N x c); NaN/inf entries (an unbounded set) give the identity
+    gram = Gc @ np.transpose(Gc, (0, 2, 1))
+    ok = np.isfinite(gram).all(axis=(1, 2))
+    U = np.broadcast_to(np.eye(N), (n, N, N)).copy()
+    if ok.any():
+        U[ok] = np.linalg.eigh(gram[ok])[1]
     Ut = np.transpose(U, (0, 2, 1))
     Z = Ut @ Gc
     Rs = Gc - U @ Z
@@ -408,6 +427,7 @@ def _base(ctrl, nom: NominalRun):
         es = error_of(nom)
         zero = np.zeros((K, 3, n))
         point = step_jacobian(ctrl, nom, es[:-1], zero, es[j], zero, 0.0, 0.0)
+        nom.cache["point", id(ctrl)] = 0.5 * (point["J_lo"] + point["J_hi"])  # the Jacobian at the nominal
         x1 = es[1:]
         phi = np.maximum(x1 - point["F_lo"], point["F_hi"] - x1)  # verified |g_k(e*_k, ...) - e*_{k+1}|
         fp = float(np.max(phi)) if phi.size else 0.0
@@ -473,7 +493,6 @@ def funnel_tube(
     j, es, phi, fp, start = _base(ctrl, nom)
     W = np.array([eps_p, eps_p, eps_theta])[None, None, :]
     noise = _noise_generators(eps_p, eps_theta)
-    zero = np.zeros((K, 3, n))
 
     def split(enc):
         lo, hi = enc["J_lo"], enc["J_hi"]
@@ -484,8 +503,7 @@ def funnel_tube(
         return propagate(Jc[..., :3], Jc[..., 3:6], Jc[..., 6:] @ noise, E, start, d)
 
     if guess is None:
-        lin = step_jacobian(ctrl, nom, es[:-1], zero, es[j], zero, eps_p, eps_theta)
-        hull, _ = run(split(lin)[0], phi)
+        hull, _ = run(nom.cache["point", id(ctrl)], phi)  # the linear propagation at the nominal (only a guess)
         Bx = _FIRST * np.transpose(hull, (0, 2, 1)) + 1e-9
     else:
         Bx = np.array(guess, dtype=float)

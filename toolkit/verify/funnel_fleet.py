@@ -133,11 +133,11 @@ def funnel_certificate(setup, dry, bound, margins: bool = True) -> FunnelCertifi
     """
     names = setup.references.names
     D, ctrl = float(setup.diameter), setup.controller
-    noms = {}
+    noms, memo = {}, {}
 
     def nominal(d):
         if d not in noms:
-            noms[d] = nominal_run(setup, dry.rates, d)
+            noms[d] = nominal_run(setup, dry.rates, d, memo)
         return noms[d]
 
     def evaluate(eps_p, eps_theta, d, guess=None, passes=None):
