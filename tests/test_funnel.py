@@ -63,6 +63,19 @@ def _exp2():
     return setup, analyse(setup, "planned").dry
 
 
+def test_the_nominal_at_another_latency_is_the_loops_own_run_bit_for_bit():
+    """nominal_with_delay (the one-sample map on the recorded references) gives the loop's nominal run exactly."""
+    from toolkit.verify.funnel import nominal_run, nominal_with_delay
+
+    setup, dry = _exp2()
+    base = nominal_run(setup, dry.rates, 1)
+    for d in (0, 2):
+        loop, fast = nominal_run(setup, dry.rates, d), nominal_with_delay(base, setup.controller, d)
+        for f in ("pose", "measured", "reference", "v_ref", "omega_ref"):
+            assert np.array_equal(getattr(loop, f), getattr(fast, f)), (d, f)
+        assert fast.delay == d
+
+
 @pytest.mark.slow
 def test_paper_exp2_planned_is_certified_by_the_funnel_at_half_a_millimetre_and_not_at_5_cm():
     from toolkit.verify.funnel_fleet import funnel_certificate

@@ -56,7 +56,7 @@ from toolkit.model.interval import INTERVAL, interval_of_two_pi, seed
 from toolkit.model.unicycle import tracking_error, wrap_angle, zoh_step
 
 __all__ = ["FP_ALLOWANCE", "PASSES", "PIECES", "NominalRun", "FunnelTube", "nominal_run", "step_jacobian", "propagate"]
-__all__ += ["funnel_tube"]
+__all__ += ["funnel_tube", "nominal_with_delay"]
 
 #: Floating-point allowance for the nominal run, per sample and coordinate [m, m, rad], added to the verified bound.
 FP_ALLOWANCE = 1e-9
@@ -105,26 +105,17 @@ class NominalRun:
 
 
 class _Recorded:
-    """A references stage that keeps the last reference it gave (the same values: it calls the loop's own).
+    """A references stage that keeps the last reference it gave (the same values: it calls the loop's own)."""
 
-    ``memo`` (a dict shared by the nominal runs of one setup and plan) holds ``k -> (tau, value)``: a call with the
-    same ``k`` and the same ``tau`` (compared exactly) returns the value the loop's stage gave for them.
-    """
-
-    def __init__(self, inner, memo=None):
-        self.inner, self.last, self.memo = inner, None, {} if memo is None else memo
+    def __init__(self, inner):
+        self.inner, self.last = inner, None
 
     def reference(self, k, tau):
-        hit = self.memo.get(k)
-        if hit is not None and np.array_equal(hit[0], tau):
-            self.last = hit[1]
-        else:
-            self.last = self.inner.reference(k, tau)
-            self.memo[k] = (np.array(tau, copy=True), self.last)
+        self.last = self.inner.reference(k, tau)
         return self.last
 
 
-def nominal_run(setup, rates, delay: int, memo=None) -> NominalRun:
+def nominal_run(setup, rates, delay: int) -> NominalRun:
     """The noise-free run of ``setup`` with the planned clock ``rates`` and a measurement latency of ``delay``.
 
     Parameters
@@ -135,8 +126,6 @@ def nominal_run(setup, rates, delay: int, memo=None) -> NominalRun:
         The plan's clock rates (the dry run's).
     delay : int
         Latency [samples]: the sensor is exact and delivers the capture of sample ``max(k - delay, 0)``.
-    memo : dict, optional
-        Shared by the nominal runs of one setup and plan: the references already computed (see ``_Recorded``).
 
     Returns
     -------
@@ -148,7 +137,7 @@ def nominal_run(setup, rates, delay: int, memo=None) -> NominalRun:
 
     sensor = CameraSensor(0.0, 0.0, latency=int(delay)) if delay else None
     lp, K, st = build_loop(replace(setup, clock_rates=np.asarray(rates, dtype=float), sensor=sensor))
-    seen = _Recorded(lp.references, memo)  # the step's own reference call, kept (not computed twice)
+    seen = _Recorded(lp.references)  # the step's own reference call, kept (not computed twice)
     lp = with_stages(lp, collisions=None, neighbours=None, references=seen)  # no robot moves by these (planned)
     n = lp.n
     pose, meas, ref = np.empty((K + 1, 3, n)), np.empty((K, 3, n)), np.empty((K + 1, 3, n))
@@ -162,6 +151,39 @@ def nominal_run(setup, rates, delay: int, memo=None) -> NominalRun:
     pose[K] = st.x, st.y, st.th
     ref[K] = lp.references.reference(K, st.tau)[1:4]
     return NominalRun(float(setup.sample_time), int(delay), pose, meas, ref, vw[:, 0], vw[:, 1])
+
+
+def nominal_with_delay(nom: NominalRun, ctrl, delay: int) -> NominalRun:
+    """The noise-free run on the same references as ``nom`` with another latency, by the one-sample map itself.
+
+    Each sample: the tracking error (3) of the capture ``max(k - delay, 0)`` against ``r(t_k)``, law (15) at the
+    references ``nom`` recorded, the exact ZOH arc (:func:`~toolkit.model.unicycle.zoh_step`), in NumPy: the map
+    ``g_k`` of :func:`step_jacobian` (whose floating point is verified, so any float sequence is a sound nominal),
+    at a fraction of the loop's cost (its stages are not needed once the planned references are recorded).
+
+    Parameters
+    ----------
+    nom : NominalRun
+        A nominal run of the plan (from :func:`nominal_run`).
+    ctrl : Kostic2009
+        The law.
+    delay : int
+        Latency [samples].
+
+    Returns
+    -------
+    NominalRun
+    """
+    K = nom.v_ref.shape[0]
+    r = nom.reference
+    pose, meas = np.empty_like(nom.pose), np.empty_like(nom.measured)
+    pose[0] = nom.pose[0]
+    for k in range(K):
+        m = pose[max(k - int(delay), 0)]
+        meas[k] = m
+        v, w = ctrl(*tracking_error(m[0], m[1], m[2], r[k, 0], r[k, 1], r[k, 2]), nom.v_ref[k], nom.omega_ref[k])
+        pose[k + 1] = zoh_step(pose[k, 0], pose[k, 1], pose[k, 2], v, w, nom.T)
+    return NominalRun(nom.T, int(delay), pose, meas, r, nom.v_ref, nom.omega_ref)
 
 
 def error_of(nom: NominalRun):

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from toolkit.verify.funnel import funnel_tube, nominal_run
+from toolkit.verify.funnel import funnel_tube, nominal_run, nominal_with_delay
 
 __all__ = ["STEPS", "MARGIN_PASSES", "MARGIN_PIECES", "FunnelCertificate", "funnel_certificate", "pair_margin"]
 
@@ -133,11 +133,12 @@ def funnel_certificate(setup, dry, bound, margins: bool = True) -> FunnelCertifi
     """
     names = setup.references.names
     D, ctrl = float(setup.diameter), setup.controller
-    noms, memo = {}, {}
+    noms = {}
 
-    def nominal(d):
+    def nominal(d):  # the loop's own run once; another latency on its recorded references (bit-identical, faster)
         if d not in noms:
-            noms[d] = nominal_run(setup, dry.rates, d, memo)
+            first = next(iter(noms.values()), None)
+            noms[d] = nominal_run(setup, dry.rates, d) if first is None else nominal_with_delay(first, ctrl, d)
         return noms[d]
 
     def evaluate(eps_p, eps_theta, d, guess=None, passes=None):
