@@ -54,13 +54,36 @@ def _libm(lo, hi):
     return lo - LIBM_ULPS * np.abs(np.spacing(lo)), hi + LIBM_ULPS * np.abs(np.spacing(hi))
 
 
+def _widen(lo, hi):
+    """``_dn(lo), _up(hi)`` in place on fresh arrays of one shape (the same floats, fewer temporaries)."""
+    t = np.abs(lo)
+    t *= _REL
+    t += _TINY
+    lo -= t
+    np.abs(hi, out=t)
+    t *= _REL
+    t += _TINY
+    hi += t
+    return lo, hi
+
+
 def _add(a0, a1, b0, b1):
-    return _dn(a0 + b0), _up(a1 + b1)
+    lo, hi = a0 + b0, a1 + b1
+    if type(lo) is np.ndarray and type(hi) is np.ndarray and lo.shape == hi.shape:
+        return _widen(lo, hi)
+    return _dn(lo), _up(hi)
 
 
 def _mul(a0, a1, b0, b1):
     p, q, r, s = a0 * b0, a0 * b1, a1 * b0, a1 * b1
-    return _dn(np.minimum(np.minimum(p, q), np.minimum(r, s))), _up(np.maximum(np.maximum(p, q), np.maximum(r, s)))
+    if not all(type(z) is np.ndarray and z.shape == p.shape for z in (p, q, r, s)):
+        return _dn(np.minimum(np.minimum(p, q), np.minimum(r, s))), _up(np.maximum(np.maximum(p, q), np.maximum(r, s)))
+    hi = np.maximum(p, q)
+    np.minimum(p, q, out=p)
+    np.maximum(hi, np.maximum(r, s, out=q), out=hi)
+    np.minimum(r, s, out=r)
+    np.minimum(p, r, out=p)
+    return _widen(p, hi)
 
 
 def _square(a0, a1):
