@@ -381,11 +381,11 @@ def propagate(A, Bd, NG, E, start, d: int):
             G[:, :, L : L + rest.shape[2]] = rest
             G[:, :, L + rest.shape[2] : g] = 0.0
             g = L + rest.shape[2]
-        top = M[k] @ G[:, :, :g]
-        h5[k + 1] = np.abs(top).sum(axis=2) + gens_abs[k]
+        top = np.matmul(M[k], G[:, :, :g])
         nb = 3 * ((k + 1) % (d + 1))
         G[:, nb : nb + 3, :g] = top[:, :3]
         G[:, nb : nb + 3, g : g + per] = step_gens[k]
+        h5[k + 1] = np.abs(top, out=top).sum(axis=2) + gens_abs[k]
         g += per
     c = 1.0 / np.sqrt(2.0)
     hull = h5[:, :, :3].copy()
