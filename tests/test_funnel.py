@@ -86,7 +86,7 @@ def test_paper_exp2_planned_is_certified_by_the_funnel_at_half_a_millimetre_and_
     assert ok.certified and ok.smallest_margin > 0, ok.reason
     assert all(0 < r < 0.01 for r in ok.radius_max.values())
     bad = funnel_certificate(setup, dry, MeasurementBound(0.05, 0.01, 1), margins=False)
-    assert not bad.certified and "robot" in bad.reason
+    assert not bad.certified and "robot" in bad.reason and "does not close" in bad.reason, bad.reason
 
 
 def _attacks():
@@ -134,3 +134,30 @@ def test_the_largest_bound_certified_and_the_papers_camera_which_is_not():
     assert ok.certified and ok.smallest_margin > 0, ok.reason
     cam = funnel_certificate(setup, dry, MeasurementBound(0.002, 0.01, 1), margins=False)
     assert not cam.certified and "robot" in cam.reason and "does not close" in cam.reason, cam.reason
+
+
+@pytest.mark.slow
+def test_cftc_check_of_paper_exp2_planned_with_5_cm_of_bounded_noise_is_not_certified_and_says_what_broke(tmp_path):
+    """The check itself (scenario file, sensing.position_bound 5 cm): the verdict is not certified, the robust step
+    names both tiers' broken terms, the funnel's with the robot, time and coordinate, and no margin is claimed."""
+    from importlib import resources
+
+    from toolkit.scenarios.schema import load_scenario
+    from toolkit.verify.safety import analyse
+
+    text = (resources.files("toolkit.scenarios") / "builtin" / "paper-exp2.yaml").read_text(encoding="utf-8")
+    old = "coordination: {enabled: true, gamma: 0.1, priorities: rules}"
+    assert old in text
+    text = text.replace(
+        old,
+        "coordination: {enabled: true, method: planned, gamma: 0.1, priorities: rules}\n"
+        "sensing: {position_bound: 0.05, heading_bound: 0.01, latency: 1}",
+    )
+    f = tmp_path / "exp2_5cm.yaml"
+    f.write_text(text, encoding="utf-8")
+    rep = analyse(load_scenario(str(f)).setup(), "planned")
+    r = rep.robust
+    assert rep.verdict.code == "unproven" and not r.certified
+    assert "the robust tubes at eps_p = 50 mm" in r.reason and "the funnel around the nominal run breaks" in r.reason
+    assert "does not close" in r.funnel.reason and "at t = " in r.funnel.reason, r.funnel.reason
+    assert r.funnel.margins["eps_p"] is None and r.funnel.smallest_margin is None
