@@ -184,8 +184,8 @@ def _reasons(doc) -> list:
 
 
 def _variants():
-    out = [f"{b}@eps_p" for b in MARGIN_BASES] + [f"{b}@eps_theta" for b in MARGIN_BASES[:2]]
-    return out + ["cross90-T0.01-lat1@delay"]
+    out = [f"{b}@eps_p" for b in MARGIN_BASES] + [f"{MARGIN_BASES[0]}@eps_theta"]
+    return out + ["cross90-T0.01-lat1@eps_p", "cross90-T0.01-lat1@delay"]
 
 
 def _param(name):

@@ -290,6 +290,12 @@ FLEETS = (
     _f("cross90-1mm", _X90, duration=36, sensing={"position_bound": 0.001, "heading_bound": 0.01}),
     _f("cross90-cm", _X90, duration=36, sensing={"position_bound": 0.03, "heading_bound": 0.05, "latency": 1}),
     _f("cross90-gauss", _X90, duration=36, sensing={"position_noise": 0.00004, "heading_noise": 0.0004, "seed": 3}),
+    _f(  # both declared: covered at the bound plus 6 sigma (0.2 + 0.24 mm, 2 + 2.4 mrad)
+        "cross90-bound+gauss",
+        _X90,
+        duration=36,
+        sensing=dict(_TINY, position_noise=0.00004, heading_noise=0.0004, seed=5),
+    ),
     _f(
         "cross90-per-robot",  # robot b declares its own, larger bound and latency
         [_X90[0], dict(_X90[1], sensing={"position_bound": 0.0006, "heading_bound": 0.004, "latency": 1})],
