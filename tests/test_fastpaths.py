@@ -53,6 +53,24 @@ def test_fused_law_is_bit_identical_to_the_law(seed, sat, const, margin):
         assert np.array_equal(_bits(a), _bits(b))
 
 
+@pytest.mark.parametrize("copy_of", ["deepcopy", "pickle"])
+def test_a_copied_controller_keeps_its_saturation_in_the_fast_paths(copy_of):
+    # A copied or unpickled controller holds saturations equal to TANH, not the object itself: the fused law and
+    # the kernel's flags must still run tanh (10b), not the rational (10a) (they differ by 5e-3 m/s at x_e = 5 cm).
+    import copy
+    import pickle
+
+    from toolkit.fleet.kernel.pack import _law_constants
+
+    paper = Kostic2009.paper_experiment()
+    c = copy.deepcopy(paper) if copy_of == "deepcopy" else pickle.loads(pickle.dumps(paper))
+    args = [np.array([0.05, -0.02]), np.array([0.01, 0.03]), np.array([0.2, 0.0]), np.array([0.08, 0.05])]
+    args.append(np.array([0.3, -0.4]))
+    for a, b in zip(paper(*args), fused_law(c)(*args)):
+        assert np.array_equal(_bits(a), _bits(b))
+    assert _law_constants(c)[1] == _law_constants(paper)[1] == [0, 0, 1, 1]
+
+
 def test_fused_law_leaves_other_controllers_alone():
     def ctrl(*a):
         return a[3], a[4]

@@ -98,7 +98,7 @@ def _law_constants(ctrl):
     kth_const = isinstance(ctrl.k_theta, ConstantGain)
     kx_val = float(ctrl.k_x.value) if kx_const else float(ctrl.k_x.margin)
     kth_val = float(ctrl.k_theta.value) if kth_const else float(ctrl.k_theta.margin)
-    fl = [int(kx_const), int(kth_const), int(ctrl.saturation_x is TANH), int(ctrl.saturation_theta is TANH)]
+    fl = [int(kx_const), int(kth_const), int(ctrl.saturation_x == TANH), int(ctrl.saturation_theta == TANH)]
     L = [k_y, k_xy, c_x, c_th, float(ctrl.v_max), float(ctrl.omega_max), kx_val, kth_val, k_y * k_xy]
     return L, fl
 

@@ -54,7 +54,8 @@ def fused_law(ctrl):
     kth_const = isinstance(ctrl.k_theta, ConstantGain)
     kx_val = float(ctrl.k_x.value) if kx_const else float(ctrl.k_x.margin)
     kth_val = float(ctrl.k_theta.value) if kth_const else float(ctrl.k_theta.margin)
-    tanh_x, tanh_th = ctrl.saturation_x is TANH, ctrl.saturation_theta is TANH
+    # By equality, as the eligibility test above: a copied or unpickled controller holds equal, not identical, ones
+    tanh_x, tanh_th = ctrl.saturation_x == TANH, ctrl.saturation_theta == TANH
     sqrt, tanh, cos, sin, divide, multiply, add, subtract = (
         np.sqrt,
         np.tanh,
