@@ -114,8 +114,9 @@ def test_a_few_interrupts_at_random_times_keep_only_true_rows_and_resume_to_the_
 
 
 @pytest.mark.slow
-def test_twenty_interrupts_at_random_times(reference, tmp_path):
+def test_a_dozen_interrupts_at_random_times(reference, tmp_path):
+    # Twelve, not twenty: each is a campaign and its resume in child processes (about 14 s on two cores).
     rng = random.Random(2009)
-    codes = [_interrupt_once(reference, tmp_path, rng) for _ in range(20)]
-    print(f"\nexit codes of 20 interrupted campaigns: {sorted(codes)}")
-    assert sum(c == 130 for c in codes) >= 5  # the rest landed in the interpreter's start-up (-2) or after the end
+    codes = [_interrupt_once(reference, tmp_path, rng) for _ in range(12)]
+    print(f"\nexit codes of 12 interrupted campaigns: {sorted(codes)}")
+    assert sum(c == 130 for c in codes) >= 3  # the rest landed in the interpreter's start-up (-2) or after the end
