@@ -90,7 +90,7 @@ class RunRecord:
     worst: tuple = ()
 
 
-def run(setup, adversary, tubes=None) -> RunRecord:
+def run(setup, adversary, tubes=None, poses=None) -> RunRecord:
     """Run ``setup`` with ``adversary`` as its sensor on the NumPy loop; distances and tubes on the true poses.
 
     Parameters
@@ -100,6 +100,8 @@ def run(setup, adversary, tubes=None) -> RunRecord:
     adversary : Adversary
     tubes : dict or None
         ``check --json``'s ``robust.tubes`` (``rho_max``, ``theta_bar_max``, ``V_bar_max`` by robot name).
+    poses : list or None
+        When given, the true poses ``(x, y, theta)`` at every sample are appended to it.
     """
     setup = replace(setup, sensor=adversary)
     lp, K, st = build_loop(setup)
@@ -116,6 +118,8 @@ def run(setup, adversary, tubes=None) -> RunRecord:
     for _ in range(K):
         adversary.tau = st.tau
         st, smp = step(st, lp)
+        if poses is not None:
+            poses.append((smp.x.copy(), smp.y.copy(), smp.th.copy()))
         if len(ii):
             # Within a sample a pair's distance drops by at most (|v_i| + |v_j|) T: only the pairs that could beat
             # the record are minimised along their exact arcs.
@@ -204,9 +208,14 @@ def test_verdict_is_certified_or_names_its_reason(name):
     rb = doc["robust"]
     assert rb["certified"] and not rb["not_covered"], f"{name}: certified while robust says {rb}"
     assert doc["method"] == "planned", f"{name}: certified in {doc['method']} coordination"
-    for key in ("rho_max", "theta_bar_max", "V_bar_max"):
-        tubes = rb["tubes"][key]
-        assert all(tubes[r.name] is not None and tubes[r.name] >= 0 for r in sc.robots), f"{name}: {key} {tubes}"
+    if rb.get("certified_by") == "funnel":  # the funnel around the nominal run (docs/coordination.md) proved it
+        for key in ("radius_max", "heading_max"):
+            fun = rb["funnel"][key]
+            assert all(fun[r.name] is not None and fun[r.name] >= 0 for r in sc.robots), f"{name}: {key} {fun}"
+    else:
+        for key in ("rho_max", "theta_bar_max", "V_bar_max"):
+            tubes = rb["tubes"][key]
+            assert all(tubes[r.name] is not None and tubes[r.name] >= 0 for r in sc.robots), f"{name}: {key} {tubes}"
     eps_p, eps_th, lat = RC.declared_bound(sc)
     s = rb["sensing"]  # the certificate covers at least what is declared
     assert s["eps_p"] >= eps_p.max() - 1e-12 and s["eps_theta"] >= eps_th.max() - 1e-12 and s["delay"] >= lat.max()
@@ -262,9 +271,27 @@ def _attack(name, level):
     setup, D = sc.setup(), sc.diameter
     margin = rb.get("smallest_margin")
     bad, records = [], []
+    funnel = rb["funnel"] if rb.get("certified_by") == "funnel" else None
+    if funnel is not None:
+        # The funnel's claim (docs/coordination.md): |p_k - p*_k| <= r and |theta_k - theta*_k| <= the heading bound
+        # at every sample, p* the noise-free run with the declared latency; that run is the zero-error adversary.
+        eps_p, eps_th, lat = RC.declared_bound(sc)
+        zero = RC.Adversary(
+            "nominal", lambda adv, k, cap, now: (0.0 * cap[0], 0.0 * cap[0], 0.0 * cap[0]), eps_p, eps_th, lat
+        )
+        nominal = []
+        run(setup, zero, None, nominal)
+        names = setup.references.names
+        r_max = np.array([funnel["radius_max"][m] for m in names], float)
+        h_max = np.array([funnel["heading_max"][m] for m in names], float)
     for adv in RC.adversaries(sc, level):
-        r = run(setup, adv, rb["tubes"])
+        got = [] if funnel is not None else None
+        r = run(setup, adv, None if funnel is not None else rb["tubes"], got)
         records.append(r)
+        if funnel is not None:
+            dp = max(float(np.max(np.hypot(a[0] - b[0], a[1] - b[1]) / (r_max + 1e-12))) for a, b in zip(got, nominal))
+            dth = max(float(np.max(np.abs(a[2] - b[2]) / (h_max + 1e-12))) for a, b in zip(got, nominal))
+            r.ratio_rho, r.ratio_theta, r.ratio_V = dp, dth, 0.0
         where = f"{name} / {adv.name}: {r.pair} at t = {r.time:.2f} s, distance {r.min_distance:.5f} m"
         if r.min_distance < D:
             bad.append(f"FALSE CERTIFICATE (collision, D = {D}): {where}")
