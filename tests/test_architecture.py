@@ -143,9 +143,10 @@ def test_the_cli_dependencies_point_one_way():
 # The stages of the pipeline, bottom to top: a module may import its own package and the packages below it,
 # never one above. ``errors``, ``_validate`` and ``yamlio`` are the foundation every layer uses. The testing
 # package is a front end beside the CLI: it may use the CLI's loaders (``cli.claims``, ``cli.guard``). ``startup``
-# (the Ctrl-C held during the toolkit's import) is below everything: it imports nothing of the toolkit.
+# (the Ctrl-C held during the toolkit's import) is below everything: it imports nothing of the toolkit; ``faces``
+# (the lazy package faces) imports only ``startup``.
 LAYERS = [
-    {"errors", "_validate", "yamlio", "startup"},
+    {"errors", "_validate", "yamlio", "startup", "faces"},
     {"model"},
     {"controllers"},
     {"paths"},
@@ -169,10 +170,28 @@ def package_of(module):
     return parts[1] if len(parts) > 1 else None
 
 
+def lazy_face_modules(tree) -> dict:
+    """``{name: module}`` of a lazy package face: the table of its ``lazy_exports(__name__, {...})`` (toolkit.faces).
+
+    A lazy face imports each module on first use of one of its names; the table is its import list all the same.
+    """
+    out = {}
+    for node in ast.walk(tree):
+        if (
+            isinstance(node, ast.Call)
+            and getattr(node.func, "id", None) == "lazy_exports"
+            and len(node.args) == 2
+            and isinstance(node.args[1], ast.Dict)
+        ):
+            out |= {ast.literal_eval(k): ast.literal_eval(v) for k, v in zip(node.args[1].keys, node.args[1].values)}
+    return out
+
+
 def toolkit_imports(path):
-    """The toolkit modules a file imports (absolute names), at module level or inside a function."""
-    out = set()
-    for node in ast.walk(ast.parse(path.read_text())):
+    """The toolkit modules a file imports (absolute names), at module level or inside a function (or lazily)."""
+    tree = ast.parse(path.read_text())
+    out = {m for m in lazy_face_modules(tree).values() if m.startswith("toolkit")}
+    for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module and node.module.startswith("toolkit"):
             if node.module == "toolkit":
                 out |= {f"toolkit.{a.name}" for a in node.names}
@@ -185,7 +204,7 @@ def toolkit_imports(path):
 
 def test_every_stage_is_a_package_with_a_docstring():
     stages = {p.name for p in PKG.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
-    assert stages == set(RANK) - {"errors", "_validate", "yamlio", "startup", "__main__"}
+    assert stages == set(RANK) - {"errors", "_validate", "yamlio", "startup", "faces", "__main__"}
     for name in stages:
         doc = ast.get_docstring(ast.parse((PKG / name / "__init__.py").read_text()))
         assert doc and len(doc.split()) >= 12, f"toolkit/{name}/__init__.py: no one-paragraph docstring"
@@ -243,8 +262,9 @@ def import_graph():
     graph = {}
     for mod, p in files.items():
         is_pkg = p.name == "__init__.py"
-        deps = set()
-        for node in ast.walk(ast.parse(p.read_text())):
+        tree = ast.parse(p.read_text())
+        deps = set(lazy_face_modules(tree).values())  # a lazy face's table: an import on first use
+        for node in ast.walk(tree):
             if isinstance(node, ast.Import):
                 deps |= {a.name for a in node.names if a.name.split(".")[0] in TOPS}
             elif isinstance(node, ast.ImportFrom):
@@ -329,6 +349,10 @@ def test_the_derivations_face_is_short():
     assert len(init.read_text().splitlines()) < 60
 
 
+def _assigns(node, name) -> bool:
+    return isinstance(node, ast.Assign) and [ast.unparse(t) for t in node.targets] == [name]
+
+
 def _faces():
     return [p for p in _module_files().values() if p.name == "__init__.py" and p.parent.name != "cli"]
 
@@ -336,7 +360,9 @@ def _faces():
 def test_every_package_init_is_a_face():
     """``__init__.py``: a docstring, ``__all__``, imports; no function, class or other statement (no logic).
 
-    The one form allowed besides: ``with sigint_deferred():`` holding imports only (toolkit.startup).
+    The forms allowed besides: ``with sigint_deferred():`` holding imports only (toolkit.startup), and a lazy
+    face's ``__getattr__, __dir__ = lazy_exports(__name__, {name: module})`` (toolkit.faces), whose table names
+    every ``__all__`` entry not imported above it.
     """
     offenders = []
     for p in _faces():
@@ -350,6 +376,17 @@ def test_every_package_init_is_a_face():
                 and [ast.unparse(i.context_expr) for i in node.items] == ["sigint_deferred()"]
                 and all(isinstance(b, ast.Import | ast.ImportFrom) for b in node.body)
             ):
+                continue
+            if (
+                isinstance(node, ast.Assign)
+                and ast.unparse(node.targets[0]) == "(__getattr__, __dir__)"
+                and getattr(node.value.func, "id", None) == "lazy_exports"
+            ):
+                imported = {
+                    a.asname or a.name for n in tree.body if isinstance(n, ast.ImportFrom) for a in n.names
+                } | set(lazy_face_modules(tree))
+                if set(ast.literal_eval(next(a for a in tree.body if _assigns(a, "__all__")).value)) - imported:
+                    offenders.append(f"{p.relative_to(ROOT)}: a name of __all__ neither imported nor lazy")
                 continue
             if isinstance(node, ast.Assign) and len(node.targets) == 1 and isinstance(node.targets[0], ast.Name):
                 names.add(node.targets[0].id)

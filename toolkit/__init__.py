@@ -10,32 +10,7 @@ A script needs only these names: :func:`load_scenario` (a built-in name or a YAM
 fleet for a violation and :func:`risk` estimates its probability.
 """
 
-from toolkit.startup import sigint_deferred
-
-# A Ctrl-C during the imports below is held and raised after them (toolkit.startup: CPython loses one that lands
-# in an import lock's callback).
-with sigint_deferred():
-    from toolkit.controllers import (
-        JLN2001,
-        Clipped,
-        ComplementGain,
-        ConstantGain,
-        Jiang1997,
-        Kanayama1990,
-        Kostic2009,
-        Scaled,
-    )
-    from toolkit.errors import FileFormatError, InfeasibleError, ParameterError, PathError, ScenarioError, ToolkitError
-    from toolkit.falsification import falsify, risk
-    from toolkit.fleet import FleetResult, FleetSetup, RunSummary, simulate, simulate_many
-    from toolkit.fleet.stages.disturbances import Disturbances
-    from toolkit.model.ops import CASADI, NUMPY, SYMPY, Ops
-    from toolkit.model.shaping import RATIONAL, TANH, Saturation, check_penalty, check_saturation, penalty
-    from toolkit.model.unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, zoh_step
-    from toolkit.paths.chain import Arc, Clothoid, Line, Path, Turn, load_path, smooth_junctions
-    from toolkit.paths.profiles import Profile, ProfileLimits, knot_grid, plan_profile
-    from toolkit.scenarios.schema import Scenario, load_scenario
-    from toolkit.verify.check import CheckReport, check
+from toolkit.faces import lazy_exports
 
 __version__ = "0.1.0"
 
@@ -93,3 +68,62 @@ __all__ = [
     "falsify",
     "risk",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "sigint_deferred": "toolkit.startup",
+        "JLN2001": "toolkit.controllers",
+        "Clipped": "toolkit.controllers",
+        "ComplementGain": "toolkit.controllers",
+        "ConstantGain": "toolkit.controllers",
+        "Jiang1997": "toolkit.controllers",
+        "Kanayama1990": "toolkit.controllers",
+        "Kostic2009": "toolkit.controllers",
+        "Scaled": "toolkit.controllers",
+        "FileFormatError": "toolkit.errors",
+        "InfeasibleError": "toolkit.errors",
+        "ParameterError": "toolkit.errors",
+        "PathError": "toolkit.errors",
+        "ScenarioError": "toolkit.errors",
+        "ToolkitError": "toolkit.errors",
+        "falsify": "toolkit.falsification",
+        "risk": "toolkit.falsification",
+        "FleetResult": "toolkit.fleet",
+        "FleetSetup": "toolkit.fleet",
+        "RunSummary": "toolkit.fleet",
+        "simulate": "toolkit.fleet",
+        "simulate_many": "toolkit.fleet",
+        "Disturbances": "toolkit.fleet.stages.disturbances",
+        "CASADI": "toolkit.model.ops",
+        "NUMPY": "toolkit.model.ops",
+        "SYMPY": "toolkit.model.ops",
+        "Ops": "toolkit.model.ops",
+        "RATIONAL": "toolkit.model.shaping",
+        "TANH": "toolkit.model.shaping",
+        "Saturation": "toolkit.model.shaping",
+        "check_penalty": "toolkit.model.shaping",
+        "check_saturation": "toolkit.model.shaping",
+        "penalty": "toolkit.model.shaping",
+        "error_dynamics": "toolkit.model.unicycle",
+        "tracking_error": "toolkit.model.unicycle",
+        "vector_field": "toolkit.model.unicycle",
+        "wrap_angle": "toolkit.model.unicycle",
+        "zoh_step": "toolkit.model.unicycle",
+        "Arc": "toolkit.paths.chain",
+        "Clothoid": "toolkit.paths.chain",
+        "Line": "toolkit.paths.chain",
+        "Path": "toolkit.paths.chain",
+        "Turn": "toolkit.paths.chain",
+        "load_path": "toolkit.paths.chain",
+        "smooth_junctions": "toolkit.paths.chain",
+        "Profile": "toolkit.paths.profiles",
+        "ProfileLimits": "toolkit.paths.profiles",
+        "knot_grid": "toolkit.paths.profiles",
+        "plan_profile": "toolkit.paths.profiles",
+        "Scenario": "toolkit.scenarios.schema",
+        "load_scenario": "toolkit.scenarios.schema",
+        "CheckReport": "toolkit.verify.check",
+        "check": "toolkit.verify.check",
+    },
+)

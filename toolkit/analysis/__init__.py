@@ -5,8 +5,7 @@ its exact linearisation; :mod:`~toolkit.analysis.compare` runs the paper's claim
 against Kanayama 1990, Jiang-Nijmeijer 1997 and JLN 2001 (reconstructed).
 """
 
-from toolkit.analysis.compare import run_all
-from toolkit.analysis.interop import error_system, linearize_closed_loop, local_modes, tracking_system
+from toolkit.faces import lazy_exports
 
 __all__ = [
     "tracking_system",
@@ -15,3 +14,14 @@ __all__ = [
     "local_modes",
     "run_all",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "run_all": "toolkit.analysis.compare",
+        "error_system": "toolkit.analysis.interop",
+        "linearize_closed_loop": "toolkit.analysis.interop",
+        "local_modes": "toolkit.analysis.interop",
+        "tracking_system": "toolkit.analysis.interop",
+    },
+)

@@ -6,10 +6,7 @@ both coordination modes on generated fleets; :mod:`~toolkit.bench.check` times `
 ``cftc simulate`` against the compiled loop alone on the same tiled fleets.
 """
 
-from toolkit.bench.campaign import campaign_benchmark
-from toolkit.bench.check import loop_seconds, tiled_fleet
-from toolkit.bench.coordination import analysis_timing, coordination_benchmark
-from toolkit.bench.suite import closed_loop_comparison, fleet_benchmark, profile_benchmark
+from toolkit.faces import lazy_exports
 
 __all__ = [
     "profile_benchmark",
@@ -21,3 +18,17 @@ __all__ = [
     "tiled_fleet",
     "loop_seconds",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "campaign_benchmark": "toolkit.bench.campaign",
+        "loop_seconds": "toolkit.bench.check",
+        "tiled_fleet": "toolkit.bench.check",
+        "analysis_timing": "toolkit.bench.coordination",
+        "coordination_benchmark": "toolkit.bench.coordination",
+        "closed_loop_comparison": "toolkit.bench.suite",
+        "fleet_benchmark": "toolkit.bench.suite",
+        "profile_benchmark": "toolkit.bench.suite",
+    },
+)

@@ -35,31 +35,7 @@ rows and the result below both, :mod:`~toolkit.campaign.summary` turns rows into
 :mod:`toolkit.cli.campaign` writes ``runs.csv`` and ``summary.md``.
 """
 
-from toolkit.campaign.execution import (
-    CampaignResult,
-    CampaignStatus,
-    format_rows,
-    parse_rows,
-    run,
-    run_batch,
-    run_scenario_dict,
-)
-from toolkit.campaign.runs import Run, columns, expand, iter_runs
-from toolkit.campaign.spec import (
-    CampaignSpec,
-    RandomFleets,
-    builtin_campaigns,
-    campaign_from_dict,
-    load_campaign,
-)
-from toolkit.campaign.summary import (
-    CampaignTable,
-    aggregate,
-    breakdown,
-    predicted_sample_time_bound,
-    summary_markdown,
-    wilson_interval,
-)
+from toolkit.faces import lazy_exports
 
 __all__ = [
     "CampaignSpec",
@@ -85,3 +61,31 @@ __all__ = [
     "breakdown",
     "predicted_sample_time_bound",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "CampaignResult": "toolkit.campaign.execution",
+        "CampaignStatus": "toolkit.campaign.execution",
+        "format_rows": "toolkit.campaign.execution",
+        "parse_rows": "toolkit.campaign.execution",
+        "run": "toolkit.campaign.execution",
+        "run_batch": "toolkit.campaign.execution",
+        "run_scenario_dict": "toolkit.campaign.execution",
+        "Run": "toolkit.campaign.runs",
+        "columns": "toolkit.campaign.runs",
+        "expand": "toolkit.campaign.runs",
+        "iter_runs": "toolkit.campaign.runs",
+        "CampaignSpec": "toolkit.campaign.spec",
+        "RandomFleets": "toolkit.campaign.spec",
+        "builtin_campaigns": "toolkit.campaign.spec",
+        "campaign_from_dict": "toolkit.campaign.spec",
+        "load_campaign": "toolkit.campaign.spec",
+        "CampaignTable": "toolkit.campaign.summary",
+        "aggregate": "toolkit.campaign.summary",
+        "breakdown": "toolkit.campaign.summary",
+        "predicted_sample_time_bound": "toolkit.campaign.summary",
+        "summary_markdown": "toolkit.campaign.summary",
+        "wilson_interval": "toolkit.campaign.summary",
+    },
+)

@@ -7,12 +7,7 @@ hypotheses on the references, read by the proof, the pre-run check and the onlin
 :mod:`~toolkit.fleet.loop.fused` is the fleet loop's bit-identical fast path of (15).
 """
 
-from toolkit.controllers.base import ComplementGain, ConstantGain, DissipationTerm, ScheduledGain
-from toolkit.controllers.jiang1997 import Jiang1997
-from toolkit.controllers.jln2001 import JLN2001
-from toolkit.controllers.kanayama1990 import Kanayama1990
-from toolkit.controllers.kostic2009 import Kostic2009
-from toolkit.controllers.saturated import Clipped, Scaled
+from toolkit.faces import lazy_exports
 
 __all__ = [
     "Kostic2009",
@@ -26,3 +21,19 @@ __all__ = [
     "ScheduledGain",
     "DissipationTerm",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "ComplementGain": "toolkit.controllers.base",
+        "ConstantGain": "toolkit.controllers.base",
+        "DissipationTerm": "toolkit.controllers.base",
+        "ScheduledGain": "toolkit.controllers.base",
+        "Jiang1997": "toolkit.controllers.jiang1997",
+        "JLN2001": "toolkit.controllers.jln2001",
+        "Kanayama1990": "toolkit.controllers.kanayama1990",
+        "Kostic2009": "toolkit.controllers.kostic2009",
+        "Clipped": "toolkit.controllers.saturated",
+        "Scaled": "toolkit.controllers.saturated",
+    },
+)

@@ -13,10 +13,8 @@ The top-level ``toolkit.falsify(scenario, ...)`` is :func:`toolkit.falsification
 ``toolkit.risk(...)`` is :func:`toolkit.falsification.risk.risk`.
 """
 
-from toolkit.falsification.inputs import FaultOnset, InputSpace, input_space_from_dict
-from toolkit.falsification.objectives import Objective, Property
-from toolkit.falsification.risk import RiskResult, RiskStatus, risk
-from toolkit.falsification.search import FalsifyResult, FalsifyStatus, falsify
+from toolkit.faces import lazy_exports
+from toolkit.falsification.risk import risk
 
 __all__ = [
     "InputSpace",
@@ -31,3 +29,19 @@ __all__ = [
     "RiskStatus",
     "risk",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "FaultOnset": "toolkit.falsification.inputs",
+        "InputSpace": "toolkit.falsification.inputs",
+        "input_space_from_dict": "toolkit.falsification.inputs",
+        "Objective": "toolkit.falsification.objectives",
+        "Property": "toolkit.falsification.objectives",
+        "RiskResult": "toolkit.falsification.risk",
+        "RiskStatus": "toolkit.falsification.risk",
+        "FalsifyResult": "toolkit.falsification.search",
+        "FalsifyStatus": "toolkit.falsification.search",
+        "falsify": "toolkit.falsification.search",
+    },
+)

@@ -11,23 +11,7 @@ its batched runs); :mod:`~toolkit.fleet.tracking` (uncoordinated tracking of pre
 single-robot fast paths).
 """
 
-from toolkit.fleet.assumptions import AssumptionReport, check_desired_references, check_references
-from toolkit.fleet.kernel.batched import RunSummary, simulate_many
-from toolkit.fleet.loop.build import build_loop
-from toolkit.fleet.loop.sampled import step
-from toolkit.fleet.loop.state import FleetState, Loop, Sample, Status
-from toolkit.fleet.planning.planned import Plan, plan
-from toolkit.fleet.references import FleetReferences, RobotReference
-from toolkit.fleet.result import FleetResult
-from toolkit.fleet.setup import FleetSetup
-from toolkit.fleet.simulation import simulate
-from toolkit.fleet.stages.actuation import IdealActuator, MotorActuator
-from toolkit.fleet.stages.collisions import Collision
-from toolkit.fleet.stages.disturbances import Disturbances
-from toolkit.fleet.stages.faults import Fault, FaultSchedule
-from toolkit.fleet.stages.sensing import CameraSensor, PerfectSensor
-from toolkit.fleet.tracking.precomputed import track, track_disturbed
-from toolkit.fleet.tracking.summary import BatchSummary, track_summary
+from toolkit.faces import lazy_exports
 
 __all__ = [
     "FleetSetup",
@@ -61,3 +45,39 @@ __all__ = [
     "plan",
     "Plan",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "AssumptionReport": "toolkit.fleet.assumptions",
+        "check_desired_references": "toolkit.fleet.assumptions",
+        "check_references": "toolkit.fleet.assumptions",
+        "RunSummary": "toolkit.fleet.kernel.batched",
+        "simulate_many": "toolkit.fleet.kernel.batched",
+        "build_loop": "toolkit.fleet.loop.build",
+        "step": "toolkit.fleet.loop.sampled",
+        "FleetState": "toolkit.fleet.loop.state",
+        "Loop": "toolkit.fleet.loop.state",
+        "Sample": "toolkit.fleet.loop.state",
+        "Status": "toolkit.fleet.loop.state",
+        "Plan": "toolkit.fleet.planning.planned",
+        "plan": "toolkit.fleet.planning.planned",
+        "FleetReferences": "toolkit.fleet.references",
+        "RobotReference": "toolkit.fleet.references",
+        "FleetResult": "toolkit.fleet.result",
+        "FleetSetup": "toolkit.fleet.setup",
+        "simulate": "toolkit.fleet.simulation",
+        "IdealActuator": "toolkit.fleet.stages.actuation",
+        "MotorActuator": "toolkit.fleet.stages.actuation",
+        "Collision": "toolkit.fleet.stages.collisions",
+        "Disturbances": "toolkit.fleet.stages.disturbances",
+        "Fault": "toolkit.fleet.stages.faults",
+        "FaultSchedule": "toolkit.fleet.stages.faults",
+        "CameraSensor": "toolkit.fleet.stages.sensing",
+        "PerfectSensor": "toolkit.fleet.stages.sensing",
+        "track": "toolkit.fleet.tracking.precomputed",
+        "track_disturbed": "toolkit.fleet.tracking.precomputed",
+        "BatchSummary": "toolkit.fleet.tracking.summary",
+        "track_summary": "toolkit.fleet.tracking.summary",
+    },
+)

@@ -7,19 +7,7 @@ exact zero-order-hold step, the error transform (3) and the error dynamics (4);
 checks for S (9) and P_gamma (11). Nothing here imports another stage.
 """
 
-from toolkit.model.ops import CASADI, NUMPY, SYMPY, Ops, backend
-from toolkit.model.shaping import (
-    RATIONAL,
-    TANH,
-    Condition,
-    Membership,
-    Saturation,
-    check_penalty,
-    check_saturation,
-    penalty,
-    saturation_family,
-)
-from toolkit.model.unicycle import error_dynamics, tracking_error, vector_field, wrap_angle, zoh_inputs, zoh_step
+from toolkit.faces import lazy_exports
 
 __all__ = [
     "Ops",
@@ -43,3 +31,29 @@ __all__ = [
     "tracking_error",
     "error_dynamics",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "CASADI": "toolkit.model.ops",
+        "NUMPY": "toolkit.model.ops",
+        "SYMPY": "toolkit.model.ops",
+        "Ops": "toolkit.model.ops",
+        "backend": "toolkit.model.ops",
+        "RATIONAL": "toolkit.model.shaping",
+        "TANH": "toolkit.model.shaping",
+        "Condition": "toolkit.model.shaping",
+        "Membership": "toolkit.model.shaping",
+        "Saturation": "toolkit.model.shaping",
+        "check_penalty": "toolkit.model.shaping",
+        "check_saturation": "toolkit.model.shaping",
+        "penalty": "toolkit.model.shaping",
+        "saturation_family": "toolkit.model.shaping",
+        "error_dynamics": "toolkit.model.unicycle",
+        "tracking_error": "toolkit.model.unicycle",
+        "vector_field": "toolkit.model.unicycle",
+        "wrap_angle": "toolkit.model.unicycle",
+        "zoh_inputs": "toolkit.model.unicycle",
+        "zoh_step": "toolkit.model.unicycle",
+    },
+)

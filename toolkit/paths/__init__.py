@@ -7,10 +7,7 @@ trajectories; :mod:`~toolkit.paths.profiles` computes the fastest v_des(s) withi
 Theorem 1's headroom and the acceleration limits (an exact sweep and a CasADi path-domain NLP).
 """
 
-from toolkit.paths.chain import Arc, Clothoid, Line, Path, SegmentTable, Turn, load_path, smooth_junctions
-from toolkit.paths.profiles import Profile, ProfileLimits, knot_grid, plan_profile
-from toolkit.paths.segments import Segment, segment_from_dict
-from toolkit.paths.trajectory import Trajectory, load_trajectory_csv, trajectory_from_poses, trajectory_from_velocities
+from toolkit.faces import lazy_exports
 
 __all__ = [
     "Segment",
@@ -32,3 +29,27 @@ __all__ = [
     "plan_profile",
     "knot_grid",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "Arc": "toolkit.paths.chain",
+        "Clothoid": "toolkit.paths.chain",
+        "Line": "toolkit.paths.chain",
+        "Path": "toolkit.paths.chain",
+        "SegmentTable": "toolkit.paths.chain",
+        "Turn": "toolkit.paths.chain",
+        "load_path": "toolkit.paths.chain",
+        "smooth_junctions": "toolkit.paths.chain",
+        "Profile": "toolkit.paths.profiles",
+        "ProfileLimits": "toolkit.paths.profiles",
+        "knot_grid": "toolkit.paths.profiles",
+        "plan_profile": "toolkit.paths.profiles",
+        "Segment": "toolkit.paths.segments",
+        "segment_from_dict": "toolkit.paths.segments",
+        "Trajectory": "toolkit.paths.trajectory",
+        "load_trajectory_csv": "toolkit.paths.trajectory",
+        "trajectory_from_poses": "toolkit.paths.trajectory",
+        "trajectory_from_velocities": "toolkit.paths.trajectory",
+    },
+)

@@ -7,18 +7,7 @@ result objects into deterministic text (:mod:`~toolkit.report.theorem1` the proo
 :mod:`~toolkit.report.plotting` (matplotlib, imported lazily) draws them. The CLI writes the files.
 """
 
-from toolkit.report.comparison import comparison_markdown
-from toolkit.report.experiments import PROOF_MAP_CLAIMS, experiments_reproduced, experiments_summary, proof_map_markdown
-from toolkit.report.mathml import tex_to_mathml, tex_to_text
-from toolkit.report.theorem1 import (
-    VERDICT_MARK,
-    baseline_descriptions,
-    subject_descriptions,
-    theorem1_html,
-    theorem1_json,
-    theorem1_markdown,
-    user_subject_description,
-)
+from toolkit.faces import lazy_exports
 
 __all__ = [
     "theorem1_markdown",
@@ -36,3 +25,23 @@ __all__ = [
     "tex_to_text",
     "PROOF_MAP_CLAIMS",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "comparison_markdown": "toolkit.report.comparison",
+        "PROOF_MAP_CLAIMS": "toolkit.report.experiments",
+        "experiments_reproduced": "toolkit.report.experiments",
+        "experiments_summary": "toolkit.report.experiments",
+        "proof_map_markdown": "toolkit.report.experiments",
+        "tex_to_mathml": "toolkit.report.mathml",
+        "tex_to_text": "toolkit.report.mathml",
+        "VERDICT_MARK": "toolkit.report.theorem1",
+        "baseline_descriptions": "toolkit.report.theorem1",
+        "subject_descriptions": "toolkit.report.theorem1",
+        "theorem1_html": "toolkit.report.theorem1",
+        "theorem1_json": "toolkit.report.theorem1",
+        "theorem1_markdown": "toolkit.report.theorem1",
+        "user_subject_description": "toolkit.report.theorem1",
+    },
+)

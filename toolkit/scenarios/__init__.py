@@ -9,7 +9,7 @@ Schemas from it. The built-in scenarios (``paper-exp1``, ``paper-exp2``, ``cross
 ``warehouse-turns``) and campaign files ship as package data.
 """
 
-from toolkit.scenarios.schema import RobotSpec, Scenario, builtin_names, load_scenario, scenario_from_dict
+from toolkit.faces import lazy_exports
 
 __all__ = [
     "Scenario",
@@ -18,3 +18,14 @@ __all__ = [
     "scenario_from_dict",
     "builtin_names",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "RobotSpec": "toolkit.scenarios.schema",
+        "Scenario": "toolkit.scenarios.schema",
+        "builtin_names": "toolkit.scenarios.schema",
+        "load_scenario": "toolkit.scenarios.schema",
+        "scenario_from_dict": "toolkit.scenarios.schema",
+    },
+)

@@ -5,16 +5,7 @@
 turns ``*.cftc.yaml`` scenarios and the laws listed under ``[tool.cftc]`` into test items.
 """
 
-from toolkit.testing.assertions import (
-    Check,
-    DesignReport,
-    assert_profile,
-    assert_scenario,
-    assert_theorem1,
-    profile_checks,
-    scenario_checks,
-    theorem1_checks,
-)
+from toolkit.faces import lazy_exports
 
 __all__ = [
     "Check",
@@ -26,3 +17,17 @@ __all__ = [
     "scenario_checks",
     "profile_checks",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "Check": "toolkit.testing.assertions",
+        "DesignReport": "toolkit.testing.assertions",
+        "assert_profile": "toolkit.testing.assertions",
+        "assert_scenario": "toolkit.testing.assertions",
+        "assert_theorem1": "toolkit.testing.assertions",
+        "profile_checks": "toolkit.testing.assertions",
+        "scenario_checks": "toolkit.testing.assertions",
+        "theorem1_checks": "toolkit.testing.assertions",
+    },
+)

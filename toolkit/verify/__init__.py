@@ -6,11 +6,8 @@ tubes from (19) and gives the verdict certified / holds / fails; :mod:`~toolkit.
 sweeps noise, latency and stopped robots on the fleet loop.
 """
 
-from toolkit.verify.check import CheckReport, check, desired_check, initial_overlaps, safety_analysis
-from toolkit.verify.hazards import Hazard, HazardKind, SafetyReport, Verdict
-from toolkit.verify.safety import analyse, tracking_tubes, tube_radius
-from toolkit.verify.sampling import SampleTimeBound, sample_time_bound
-from toolkit.verify.sampling_fleet import FleetSampleTime, fleet_sample_time
+from toolkit.faces import lazy_exports
+from toolkit.verify.check import check
 
 __all__ = [
     "check",
@@ -30,3 +27,24 @@ __all__ = [
     "fleet_sample_time",
     "FleetSampleTime",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "CheckReport": "toolkit.verify.check",
+        "desired_check": "toolkit.verify.check",
+        "initial_overlaps": "toolkit.verify.check",
+        "safety_analysis": "toolkit.verify.check",
+        "Hazard": "toolkit.verify.hazards",
+        "HazardKind": "toolkit.verify.hazards",
+        "SafetyReport": "toolkit.verify.hazards",
+        "Verdict": "toolkit.verify.hazards",
+        "analyse": "toolkit.verify.safety",
+        "tracking_tubes": "toolkit.verify.safety",
+        "tube_radius": "toolkit.verify.safety",
+        "SampleTimeBound": "toolkit.verify.sampling",
+        "sample_time_bound": "toolkit.verify.sampling",
+        "FleetSampleTime": "toolkit.verify.sampling_fleet",
+        "fleet_sample_time": "toolkit.verify.sampling_fleet",
+    },
+)

@@ -8,8 +8,19 @@ functions (``step``, ``many``, ``formulas``, ``trig``, ``pairs``, ``grid``, ``su
 when a run needs them, after :mod:`~toolkit.fleet.kernel.cache` has chosen where numba caches them.
 """
 
-from toolkit.fleet.kernel.batched import RunSummary, kernel_batch_reason, simulate_many
-from toolkit.fleet.kernel.driver import compiled_state, run, warm
-from toolkit.fleet.kernel.eligible import eligibility
+from toolkit.faces import lazy_exports
 
 __all__ = ["eligibility", "run", "warm", "compiled_state", "simulate_many", "RunSummary", "kernel_batch_reason"]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "RunSummary": "toolkit.fleet.kernel.batched",
+        "kernel_batch_reason": "toolkit.fleet.kernel.batched",
+        "simulate_many": "toolkit.fleet.kernel.batched",
+        "compiled_state": "toolkit.fleet.kernel.driver",
+        "run": "toolkit.fleet.kernel.driver",
+        "warm": "toolkit.fleet.kernel.driver",
+        "eligibility": "toolkit.fleet.kernel.eligible",
+    },
+)

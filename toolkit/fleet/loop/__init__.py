@@ -9,11 +9,7 @@ compiled kernel is tested against; :func:`~toolkit.fleet.loop.fused.fused_law` i
 the controller's Python layers, bit for bit.
 """
 
-from toolkit.fleet.loop.build import build_loop
-from toolkit.fleet.loop.fused import fused_law
-from toolkit.fleet.loop.recorders import FullRecorder, Recorder, SummaryRecorder
-from toolkit.fleet.loop.sampled import run, step, with_stages
-from toolkit.fleet.loop.state import FleetState, Loop, Sample, Status
+from toolkit.faces import lazy_exports
 
 __all__ = [
     "FleetState",
@@ -29,3 +25,21 @@ __all__ = [
     "SummaryRecorder",
     "fused_law",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "build_loop": "toolkit.fleet.loop.build",
+        "fused_law": "toolkit.fleet.loop.fused",
+        "FullRecorder": "toolkit.fleet.loop.recorders",
+        "Recorder": "toolkit.fleet.loop.recorders",
+        "SummaryRecorder": "toolkit.fleet.loop.recorders",
+        "run": "toolkit.fleet.loop.sampled",
+        "step": "toolkit.fleet.loop.sampled",
+        "with_stages": "toolkit.fleet.loop.sampled",
+        "FleetState": "toolkit.fleet.loop.state",
+        "Loop": "toolkit.fleet.loop.state",
+        "Sample": "toolkit.fleet.loop.state",
+        "Status": "toolkit.fleet.loop.state",
+    },
+)

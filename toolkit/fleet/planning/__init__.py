@@ -7,9 +7,19 @@
 coordinated references are fixed, and Theorem 1's hypotheses checked on them, before the fleet moves.
 """
 
-from toolkit.fleet.planning.clock import planned_clock_rates
-from toolkit.fleet.planning.ordering import improve_order
-from toolkit.fleet.planning.planned import Plan, ZoneDecision, plan
-from toolkit.fleet.planning.zones import ConflictZone, conflict_zones
+from toolkit.faces import lazy_exports
 
 __all__ = ["plan", "Plan", "ZoneDecision", "ConflictZone", "conflict_zones", "improve_order", "planned_clock_rates"]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "planned_clock_rates": "toolkit.fleet.planning.clock",
+        "improve_order": "toolkit.fleet.planning.ordering",
+        "Plan": "toolkit.fleet.planning.planned",
+        "ZoneDecision": "toolkit.fleet.planning.planned",
+        "plan": "toolkit.fleet.planning.planned",
+        "ConflictZone": "toolkit.fleet.planning.zones",
+        "conflict_zones": "toolkit.fleet.planning.zones",
+    },
+)

@@ -9,20 +9,7 @@ disturbance parameters of a real robot (:mod:`~toolkit.fleet.stages.disturbances
 of them with an object of the same protocol.
 """
 
-from toolkit.fleet.stages.actuation import Actuator, IdealActuator, MotorActuator, deadband
-from toolkit.fleet.stages.collisions import ArcCollisions, Collision, CollisionDetector, min_distance_between_samples
-from toolkit.fleet.stages.coordination import (
-    Coordinator,
-    FeedbackCoordinator,
-    NeighbourList,
-    PlannedCoordinator,
-    RulePriorities,
-    Uncoordinated,
-    distances_to_collision,
-)
-from toolkit.fleet.stages.disturbances import Disturbances
-from toolkit.fleet.stages.faults import Fault, FaultSchedule, fault_consequences
-from toolkit.fleet.stages.sensing import CameraSensor, PerfectSensor, Sensor
+from toolkit.faces import lazy_exports
 
 __all__ = [
     "Sensor",
@@ -48,3 +35,31 @@ __all__ = [
     "Uncoordinated",
     "Disturbances",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "Actuator": "toolkit.fleet.stages.actuation",
+        "IdealActuator": "toolkit.fleet.stages.actuation",
+        "MotorActuator": "toolkit.fleet.stages.actuation",
+        "deadband": "toolkit.fleet.stages.actuation",
+        "ArcCollisions": "toolkit.fleet.stages.collisions",
+        "Collision": "toolkit.fleet.stages.collisions",
+        "CollisionDetector": "toolkit.fleet.stages.collisions",
+        "min_distance_between_samples": "toolkit.fleet.stages.collisions",
+        "Coordinator": "toolkit.fleet.stages.coordination",
+        "FeedbackCoordinator": "toolkit.fleet.stages.coordination",
+        "NeighbourList": "toolkit.fleet.stages.coordination",
+        "PlannedCoordinator": "toolkit.fleet.stages.coordination",
+        "RulePriorities": "toolkit.fleet.stages.coordination",
+        "Uncoordinated": "toolkit.fleet.stages.coordination",
+        "distances_to_collision": "toolkit.fleet.stages.coordination",
+        "Disturbances": "toolkit.fleet.stages.disturbances",
+        "Fault": "toolkit.fleet.stages.faults",
+        "FaultSchedule": "toolkit.fleet.stages.faults",
+        "fault_consequences": "toolkit.fleet.stages.faults",
+        "CameraSensor": "toolkit.fleet.stages.sensing",
+        "PerfectSensor": "toolkit.fleet.stages.sensing",
+        "Sensor": "toolkit.fleet.stages.sensing",
+    },
+)

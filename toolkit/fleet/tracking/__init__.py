@@ -7,8 +7,17 @@ loops; :class:`~toolkit.fleet.tracking.compiled.CompiledLoop` is one robot's loo
 (with a fallback to CasADi's virtual machine).
 """
 
-from toolkit.fleet.tracking.compiled import CompiledLoop
-from toolkit.fleet.tracking.precomputed import track, track_disturbed
-from toolkit.fleet.tracking.summary import BatchSummary, track_summary
+from toolkit.faces import lazy_exports
 
 __all__ = ["track", "track_disturbed", "track_summary", "BatchSummary", "CompiledLoop"]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "CompiledLoop": "toolkit.fleet.tracking.compiled",
+        "track": "toolkit.fleet.tracking.precomputed",
+        "track_disturbed": "toolkit.fleet.tracking.precomputed",
+        "BatchSummary": "toolkit.fleet.tracking.summary",
+        "track_summary": "toolkit.fleet.tracking.summary",
+    },
+)

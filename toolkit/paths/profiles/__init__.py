@@ -8,13 +8,8 @@ of the path keep ``v_start``/``v_end``), and turns, each timed by
 :func:`~toolkit.paths.profiles.turns.turn_profile`; the pieces are joined in time.
 """
 
-from toolkit.paths.profiles.grid import Grid, grid_on, knot_grid
-from toolkit.paths.profiles.limits import CAP_NAMES, PROFILE_DEFAULTS, ProfileDefaults, ProfileLimits
-from toolkit.paths.profiles.nlp import PathDomainNLP, solve_nlp
-from toolkit.paths.profiles.plan import plan_profile
-from toolkit.paths.profiles.result import Profile
+from toolkit.faces import lazy_exports
 from toolkit.paths.profiles.sweep import sweep
-from toolkit.paths.profiles.turns import turn_profile
 
 __all__ = [
     "Profile",
@@ -31,3 +26,21 @@ __all__ = [
     "turn_profile",
     "grid_on",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "Grid": "toolkit.paths.profiles.grid",
+        "grid_on": "toolkit.paths.profiles.grid",
+        "knot_grid": "toolkit.paths.profiles.grid",
+        "CAP_NAMES": "toolkit.paths.profiles.limits",
+        "PROFILE_DEFAULTS": "toolkit.paths.profiles.limits",
+        "ProfileDefaults": "toolkit.paths.profiles.limits",
+        "ProfileLimits": "toolkit.paths.profiles.limits",
+        "PathDomainNLP": "toolkit.paths.profiles.nlp",
+        "solve_nlp": "toolkit.paths.profiles.nlp",
+        "plan_profile": "toolkit.paths.profiles.plan",
+        "Profile": "toolkit.paths.profiles.result",
+        "turn_profile": "toolkit.paths.profiles.turns",
+    },
+)
