@@ -173,19 +173,112 @@ def plan_for(setup):
     )
 
 
-def _clock_loop(refs, T, K, rate_of):
+def _steps(k0, k1, T, start):
+    """``clip(k T + T - start, 0, T)`` for the samples ``k0 <= k < k1``: how far each clock runs at rate 1 [s]."""
+    ks = np.arange(k0, k1, dtype=float)[:, None]
+    return np.clip(ks * T + T - start, 0.0, T)
+
+
+def _clock_loop(refs, T, K, rate_of, free=None):
+    """The clock recurrence ``tau_{k+1} = tau_k + P_k clip(t_k + T - start, 0, T)`` of every robot, from 0.
+
+    ``rate_of(k, t, s) -> P_k`` gives the rates of one sample. ``free(k, tau) -> m``, when given, is the number
+    of samples from ``k`` on whose rates ``rate_of`` would give as exactly 1 (no pair engaged): those advance
+    in one step of arrays (the same sums in the same order: the values are those of the sample-by-sample loop).
+    """
     n = refs.n
     S, TAU, R = np.empty((K + 1, n)), np.empty((K + 1, n)), np.empty((K, n))
     tau = np.zeros(n)
     start = refs.start_time
-    for k in range(K):
+    k = 0
+    while k < K:
+        m = free(k, tau) if free is not None else 0
+        if m:
+            TAU[k] = tau
+            TAU[k + 1 : k + m + 1] = _steps(k, k + m, T, start)
+            np.cumsum(TAU[k : k + m + 1], axis=0, out=TAU[k : k + m + 1])  # sequential: tau + step, in order
+            S[k : k + m] = refs.profile_at(TAU[k : k + m])[0]
+            R[k : k + m] = 1.0
+            tau = TAU[k + m].copy()
+            k += m
+            continue
         s, _, _ = refs.profile_at(tau)
         S[k], TAU[k] = s, tau
         f = rate_of(k, k * T, s)
         R[k] = f
         tau = tau + f * np.clip(k * T + T - start, 0.0, T)
+        k += 1
     S[K], TAU[K] = refs.profile_at(tau)[0], tau
     return S, TAU, R
+
+
+# Samples advanced at once when no pair is engaged (bounded so that a block's arrays stay small).
+_BLOCK = 256
+_BLOCK_ELEMENTS = 1 << 20
+# Distance [m] by which a pair must clear the penalty's threshold gamma to count as free in a block: the block
+# evaluates the poses on arrays of samples, which may round differently from the sample-by-sample loop.
+_FREE_TOL = 1e-10
+
+
+def _free_samples(refs, T, K, D, gamma, nbrs, rules, last):
+    """``free(k, tau)`` of :func:`_clock_loop` for the feedback dry run: the samples from k with no engaged pair.
+
+    A sample is free when no encounter is latched and every candidate pair has ``Delta_ij >= gamma + tol`` (29):
+    every penalty is then 1, no rule is consulted (the latch stays empty) and the rate of every robot is exactly
+    1. The neighbour list is updated as the loop updates it (rebuilt at the same samples, from the same poses);
+    the last candidate pairs are left as the loop leaves them (penalties 1: nobody held).
+    """
+    n, start = refs.n, refs.start_time
+
+    def free(k, tau):
+        if rules is not None and len(rules._keys):
+            return 0  # an encounter is latched: the next sample decides with hysteresis
+        B = int(min(_BLOCK, K - k, max(1, _BLOCK_ELEMENTS // max(n, len(nbrs.i), 1))))
+        taus = np.empty((B, n))
+        taus[0] = tau
+        taus[1:] = _steps(k, k + B - 1, T, start)
+        np.cumsum(taus, axis=0, out=taus)
+        s = refs.profile_at(taus)[0]
+        x, y, _, _ = refs.pose_and_curvature(s)
+        b, listed = 0, False
+        while b < B:
+            i, j, upto = _listed_pairs(refs, nbrs, x, y, s, b, B)
+            if len(i):
+                d = np.hypot(x[b:upto, i] - x[b:upto, j], y[b:upto, i] - y[b:upto, j]) - D
+                busy = np.flatnonzero((d < gamma + _FREE_TOL).any(axis=1))
+                if len(busy):
+                    upto = b + int(busy[0])
+                    listed = listed or upto > b
+                    b = upto
+                    break
+                listed = True
+            b = upto
+        if listed:
+            last.clear()  # the loop's last candidate pairs have penalties 1: nobody is held
+        return b
+
+    return free
+
+
+def _listed_pairs(refs, nbrs, x, y, s, b, B):
+    """The neighbour list's pairs at sample ``b`` of a block and the sample before which they stay the same.
+
+    The list is updated as :meth:`~toolkit.fleet.stages.coordination.NeighbourList.update` would be at each
+    sample: where some robot may have moved half the skin from the list's anchor, the update runs on the poses
+    of the sample-by-sample loop (and rebuilds exactly when it would).
+    """
+    if refs.n < nbrs.brute:  # every pair, always
+        i, j = nbrs.update(x[b], y[b])
+        return i, j, B
+    if nbrs._anchor is not None:
+        ax, ay = nbrs._anchor
+        d2 = (x[b:] - ax) ** 2 + (y[b:] - ay) ** 2
+        moved = np.flatnonzero(d2.max(axis=1) >= (0.5 * nbrs.skin) ** 2 * (1 - 1e-9))
+        if not len(moved) or moved[0] > 0:
+            return nbrs.i, nbrs.j, (b + int(moved[0])) if len(moved) else B
+    xe, ye, _, _ = refs.pose_and_curvature(s[b])  # the loop's own poses: the update decides as it would
+    i, j = nbrs.update(xe, ye)
+    return i, j, b + 1
 
 
 def dry_run_feedback(setup) -> DryRun:
@@ -215,7 +308,11 @@ def dry_run_feedback(setup) -> DryRun:
         last.update(i=i, j=j, lower=lower, delta=delta)
         return f
 
-    S, TAU, R = _clock_loop(refs, T, K, rate_of)
+    if setup.coordination:
+        free = _free_samples(refs, T, K, D, gamma, nbrs, rules, last)
+    else:
+        free = lambda k, tau: K - k  # noqa: E731 - every rate is 1
+    S, TAU, R = _clock_loop(refs, T, K, rate_of, free)
     wait = []
     if last:
         from toolkit.model.shaping import penalty
@@ -229,8 +326,15 @@ def dry_run_feedback(setup) -> DryRun:
 def dry_run_planned(setup, the_plan) -> DryRun:
     """The planned rate table applied to the reference clocks (exactly the loop's references)."""
     refs, T = setup.references, float(setup.sample_time)
-    K = the_plan.clock_rates.shape[0]
-    S, TAU, R = _clock_loop(refs, T, K, lambda k, t, s: the_plan.clock_rates[k])
+    rates = the_plan.clock_rates
+    K = rates.shape[0]
+    # The rates are known before the run: the recurrence is one cumulative sum (the loop's sums, in its order).
+    TAU = np.empty((K + 1, refs.n))
+    TAU[0] = 0.0
+    TAU[1:] = rates * _steps(0, K, T, refs.start_time)
+    np.cumsum(TAU, axis=0, out=TAU)
+    S = refs.profile_at(TAU)[0]
+    R = np.array(rates, dtype=float)
     # Who waits for whom for good (the plan's table continued until nobody can move any more).
     wait = [(r, b) for r, by in the_plan.blocked_by.items() for b in by]
     return DryRun(np.arange(K + 1) * T, S, TAU, R, (), tuple(wait))
@@ -252,19 +356,47 @@ def _candidate_pairs(refs, D, rho, clearance, zones=None):
 
 
 def _cycles(edges):
-    """The strongly connected sets (more than one robot) of the wait-for graph: each holds a cycle."""
+    """The strongly connected sets (more than one robot) of the wait-for graph: each holds a cycle.
+
+    Tarjan's algorithm on the (few) edges, iterative; the sets are sorted, and listed by their smallest robot.
+    """
     if not edges:
         return []
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
-    nodes = sorted({u for e in edges for u in e})
-    idx = {u: k for k, u in enumerate(nodes)}
-    a = np.array([idx[u] for u, _ in edges])
-    b = np.array([idx[w] for _, w in edges])
-    g = coo_matrix((np.ones(len(a)), (a, b)), shape=(len(nodes), len(nodes)))
-    _, label = connected_components(g, directed=True, connection="strong")
-    groups = {}
-    for k, lab in enumerate(label):
-        groups.setdefault(int(lab), []).append(nodes[k])
-    return [sorted(m) for m in groups.values() if len(m) > 1]
+    succ = {}
+    for u, w in edges:
+        succ.setdefault(u, []).append(w)
+        succ.setdefault(w, [])
+    index, low, on, stack, out = {}, {}, set(), [], []
+    for root in sorted(succ):
+        if root in index:
+            continue
+        work = [(root, iter(succ[root]))]
+        index[root] = low[root] = len(index)
+        stack.append(root)
+        on.add(root)
+        while work:
+            v, it = work[-1]
+            w = next(it, None)
+            if w is not None:
+                if w not in index:
+                    index[w] = low[w] = len(index)
+                    stack.append(w)
+                    on.add(w)
+                    work.append((w, iter(succ[w])))
+                elif w in on:
+                    low[v] = min(low[v], index[w])
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[v])
+            if low[v] == index[v]:
+                comp = []
+                while True:
+                    u = stack.pop()
+                    on.discard(u)
+                    comp.append(u)
+                    if u == v:
+                        break
+                if len(comp) > 1:
+                    out.append(sorted(comp))
+    return sorted(out, key=lambda c: c[0])

@@ -24,6 +24,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from toolkit.fleet.stages.proximity import close_pairs
+
 __all__ = [
     "ConflictZone",
     "conflict_zones",
@@ -122,16 +124,11 @@ def conflict_zones(references, diameter: float, rho, clearance: float, h: float 
     step = references.length / (counts - 1)
     hh = float(np.max(step))
     base = zone_reach(diameter, hh, clearance)
-    from scipy.spatial import cKDTree  # here, not at import: scipy.spatial costs 0.5-1 s
-
-    tree = cKDTree(np.column_stack([x, y]))
-    pairs = tree.query_pairs(base + 2 * float(rho.max()), output_type="ndarray")
+    pairs = close_pairs(x, y, base + 2 * float(rho.max()), groups=rid)  # samples of two robots' paths
     if len(pairs) == 0:
         return ()
     p, q = pairs[:, 0], pairs[:, 1]
     rp, rq = rid[p], rid[q]
-    keep = rp != rq
-    p, q, rp, rq = p[keep], q[keep], rp[keep], rq[keep]
     d = np.hypot(x[p] - x[q], y[p] - y[q])
     thr = base + rho[rp] + rho[rq]
     caps = depot_caps(references, diameter, rho, clearance, hh)
@@ -239,8 +236,6 @@ def depot_caps(references, diameter: float, rho, clearance: float, h: float) -> 
     n = references.n
     if n < 2:
         return {}
-    from scipy.spatial import cKDTree  # here, not at import: scipy.spatial costs 0.5-1 s
-
     base = zone_reach(diameter, h, clearance)
     floor = diameter + h + clearance
     caps = {}
@@ -251,7 +246,7 @@ def depot_caps(references, diameter: float, rho, clearance: float, h: float) -> 
             pts = [references.robots[r].path.pose(np.array([s[r]])) for r in range(n)]
             px, py = (np.array([float(np.ravel(q[c])[0]) for q in pts]) for c in (0, 1))
         xy = np.column_stack([px, py])
-        pairs = cKDTree(xy).query_pairs(base + 2 * float(rho.max()) + h + 0.001, output_type="ndarray")
+        pairs = close_pairs(px, py, base + 2 * float(rho.max()) + h + 0.001)
         for i, j in pairs.tolist():
             i, j = min(i, j), max(i, j)
             d = float(np.hypot(*(xy[i] - xy[j])))
