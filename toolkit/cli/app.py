@@ -70,6 +70,14 @@ def _version() -> str:
         return "unknown (not installed)"
 
 
+class _Version(argparse._VersionAction):
+    """``--version``: the distribution's version, read when asked (importlib.metadata costs 0.1 s to import)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        self.version = f"cftc {_version()}"
+        super().__call__(parser, namespace, values, option_string)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(
         prog="cftc",
@@ -81,7 +89,7 @@ def build_parser() -> argparse.ArgumentParser:
         "3 internal error. File formats: `cftc schema scenario|path|campaign` and docs/formats/. "
         "Start with `cftc reproduce`.",
     )
-    p.add_argument("--version", action="version", version=f"cftc {_version()}")
+    p.add_argument("--version", action=_Version)
     p.add_argument("--debug", action="store_true", help="show the Python traceback of an internal error")
     p.add_argument(
         "-q", "--quiet", action="store_true", help="no progress bars (they are shown on a terminal only anyway)"
@@ -325,7 +333,7 @@ def _guard(args):
         from toolkit.scenarios.schema import load_scenario
 
         with phase("reading the scenario"):
-            sc = load_scenario(args.scenario)
+            sc = args.loaded_scenario = load_scenario(args.scenario)  # the command reads it from here
         over = getattr(args, "duration", None)
         if over is not None and over > 0 and over < sc.sample_time:  # <= 0 is refused by the command itself
             raise ParameterError(
@@ -334,7 +342,7 @@ def _guard(args):
         duration = over or sc.duration
         est = g.estimate_run(len(sc.robots), duration, sc.sample_time, what=f"{sc.name}: the {cmd}")
         g.check_budget(est, "--duration" if getattr(args, "duration", None) else "duration/sample_time")
-        setup = sc.setup()
+        setup = sc.setup(coordination=False)  # the initial poses only: no plan needed
         x0, y0, _ = setup.initial_pose
         hits = g.initial_overlaps(sc.names, x0, y0, sc.diameter)
         if hits:

@@ -28,10 +28,18 @@ from toolkit.verify.check import (
 __all__ = ["cmd_check", "cmd_simulate"]
 
 
-def cmd_check(args) -> int:
-    from toolkit.scenarios.schema import load_scenario
+def _scenario(args):
+    """The scenario the command's guard loaded (``args.loaded_scenario``), else loaded from ``args.scenario``."""
+    sc = getattr(args, "loaded_scenario", None)
+    if sc is None:
+        from toolkit.scenarios.schema import load_scenario
 
-    sc = load_scenario(args.scenario)
+        sc = load_scenario(args.scenario)
+    return sc
+
+
+def cmd_check(args) -> int:
+    sc = _scenario(args)
     report = check(sc)
     law = _own_law_verdict(sc) if sc.law != "kostic2009" else None
     need = getattr(args, "require", None)
@@ -151,8 +159,6 @@ SIMULATE_OUTPUTS = (
 
 
 def cmd_simulate(args) -> int:
-    from toolkit.scenarios.schema import load_scenario
-
     # One policy for every command that writes a directory: a non-empty one is refused unless --overwrite,
     # which removes only what simulate writes there (no stale figure of an earlier --plot is left).
     if getattr(args, "mcap", False):
@@ -161,7 +167,7 @@ def cmd_simulate(args) -> int:
         require_ros2("--mcap")
     target = output_dir(args.output, command="simulate", owned=SIMULATE_OUTPUTS, overwrite=args.overwrite)
     with target:  # a lock: a second `simulate -o DIR` at the same time is refused, not mixed in
-        return _simulate(args, target, load_scenario(args.scenario))
+        return _simulate(args, target, _scenario(args))
 
 
 def _simulate(args, target, sc) -> int:

@@ -54,13 +54,15 @@ def desired_check(scenario):
     )
 
 
-def safety_analysis(scenario):
+def safety_analysis(scenario, desired=None):
     """The pre-run safety analysis of the scenario's coordination (:func:`toolkit.verify.safety.analyse`).
 
     Parameters
     ----------
     scenario : toolkit.scenarios.schema.Scenario
         A loaded scenario; its coordination method (feedback or planned) is the one analysed.
+    desired : toolkit.fleet.assumptions.AssumptionReport, optional
+        Its :func:`desired_check`, when already made (not made twice).
 
     Returns
     -------
@@ -70,7 +72,7 @@ def safety_analysis(scenario):
     """
     from toolkit.verify.safety import analyse
 
-    return analyse(scenario.setup(), scenario.method)
+    return analyse(scenario.setup(), scenario.method, desired=desired)
 
 
 def fault_consequences(scenario, safety=None) -> list:
@@ -264,7 +266,7 @@ def check(scenario) -> CheckReport:
         The report; ``report.ok`` is what ``cftc check`` turns into exit code 0 (else 1).
     """
     rep = desired_check(scenario)
-    saf = safety_analysis(scenario)
+    saf = safety_analysis(scenario, desired=rep)
     return CheckReport(
         scenario=scenario.name,
         robots=len(scenario.robots),

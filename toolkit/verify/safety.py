@@ -77,7 +77,7 @@ __all__ = [
 ]
 
 
-def analyse(setup, method: str = "feedback") -> SafetyReport:
+def analyse(setup, method: str = "feedback", desired=None) -> SafetyReport:
     """Safety analysis of a fleet before the run.
 
     Parameters
@@ -85,6 +85,9 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
     setup : FleetSetup
         The scenario's setup (``clock_rates`` is ignored: the plan is rebuilt for ``method="planned"``).
     method : {"feedback", "planned"}
+    desired : AssumptionReport, optional
+        Theorem 1 on the setup's desired references, when the caller has it already
+        (:func:`toolkit.fleet.assumptions.check_desired_references` of the same references and settings).
 
     Returns
     -------
@@ -105,7 +108,8 @@ def analyse(setup, method: str = "feedback") -> SafetyReport:
     v_ref = np.where(started, v_prof * dry.rates, 0.0)
     x, y, _, kappa = refs.pose_and_curvature(np.clip(dry.s, 0.0, refs.length))
     w_ref = kappa[:K] * v_ref
-    desired = check_desired_references(refs, ctrl, T, setup.duration, setup.a_ref_max)
+    if desired is None:
+        desired = check_desired_references(refs, ctrl, T, setup.duration, setup.a_ref_max)
     coordinated = check_references(
         t[:K], v_ref, w_ref, ctrl, names, label=f"coordinated references ({method} dry run)", a_ref_max=setup.a_ref_max
     )
