@@ -78,6 +78,17 @@ class _Version(argparse._VersionAction):
         super().__call__(parser, namespace, values, option_string)
 
 
+def _sizes(text: str) -> tuple:
+    """``--sizes 100,1000``: robot counts, each a positive integer."""
+    try:
+        out = tuple(int(t) for t in text.split(","))
+    except ValueError:
+        out = ()
+    if not out or min(out) < 1:
+        raise argparse.ArgumentTypeError(f"expected positive integers separated by commas, got {text!r}")
+    return out
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(
         prog="cftc",
@@ -292,6 +303,11 @@ def _add_fleet_commands(sub):
         default="all",
     )
     b.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
+    b.add_argument(
+        "--sizes",
+        type=_sizes,
+        help="with 'check': the fleet sizes, comma-separated (e.g. 100,1000; default 10,100,1000,10000)",
+    )
     b.add_argument(
         "--figure",
         help="with 'coordination': also write the six-robot crossroad in both modes "

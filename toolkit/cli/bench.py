@@ -41,7 +41,7 @@ def cmd_bench(args) -> int:
     if args.which == "falsify":
         _bench_falsify(args.quick)
     if args.which == "check":
-        _bench_check(args.quick)
+        _bench_check(args.quick, getattr(args, "sizes", None))
     if args.which in ("all", "coordination"):
         _bench_coordination(bench, args.quick, args.figure)
     if args.which in ("all", "faults"):
@@ -475,7 +475,7 @@ def _child(argv, cwd):
     return wall, p.returncode, (kb[-1] / 1024.0 if kb else None)
 
 
-def _bench_check(quick):
+def _bench_check(quick, sizes=None):
     """`cftc check`, the compiled loop alone and `cftc simulate` end to end, side by side on the same fleets."""
     import subprocess
     import sys
@@ -487,7 +487,7 @@ def _bench_check(quick):
     from toolkit.bench.check import loop_seconds, tiled_fleet
     from toolkit.scenarios.schema import scenario_from_dict
 
-    sizes = (10, 100) if quick else (10, 100, 1000, 10000)
+    sizes = sizes or ((10, 100) if quick else (10, 100, 1000, 10000))
     t0 = time.perf_counter()
     subprocess.run([sys.executable, "-c", "pass"], check=True)
     startup = time.perf_counter() - t0
