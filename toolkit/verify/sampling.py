@@ -158,6 +158,26 @@ def _mapped(controller, n: int):
     return _jacobian_function(controller).map(n)
 
 
+def _jacobians(controller, v, w, T) -> np.ndarray:
+    """``A_d`` at the points ``(v[k], w[k], T[k])``, side by side: shape (3, 3 m), matrix k in columns 3k..3k+2.
+
+    The mapped CasADi function evaluated into NumPy's memory (``Function.buffer``): the same numbers as
+    ``np.asarray(f(v, w, T))``, without the conversion of a DM through a list of Python floats.
+    """
+    m = len(v)
+    f = _mapped(controller, m)
+    args = [np.ascontiguousarray(a, dtype=float) for a in (v, w, T)]
+    if not hasattr(f, "buffer"):  # pragma: no cover - CasADi before 3.6
+        return np.asarray(f(*(a[None] for a in args)))
+    out = np.empty(9 * m)
+    buf, run = f.buffer()
+    for i, a in enumerate(args):
+        buf.set_arg(i, memoryview(a))
+    buf.set_res(0, memoryview(out))
+    run()
+    return out.reshape(3 * m, 3).T  # CasADi stores column by column
+
+
 def discrete_linearisation(controller, v_ref: float, omega_ref: float, T: float) -> np.ndarray:
     """``A_d = dF_T/de`` at zero error: the exact one-sample linearisation of the ZOH loop.
 
@@ -218,7 +238,7 @@ def _evaluate(controller, V, W, T, slow_ok) -> np.ndarray:
     inverse[order] = np.cumsum(new) - 1
     keys = np.column_stack([c[first] for c in cols])
     m = len(keys)
-    raw = np.asarray(_mapped(controller, m)(keys[None, :, 0], keys[None, :, 1], keys[None, :, 2]))
+    raw = _jacobians(controller, keys[:, 0], keys[:, 1], keys[:, 2])
     radii = _radii(raw.reshape(3, m, 3).transpose(1, 0, 2), np.asarray(slow_ok)[first])
     return radii[inverse.ravel()]
 

@@ -263,15 +263,7 @@ def fleet_sample_time(
     # Round-off of zero (a profile's end, a clock rate of 1e-17) is zero: rest, not a point near it.
     v_ref = np.where(np.abs(v_ref) <= 1e-12 * float(controller.v_max), 0.0, v_ref)
     omega_ref = np.where(np.abs(omega_ref) <= 1e-12 * float(controller.omega_max), 0.0, omega_ref)
-    Vs, Ws, groups, inverse = [], [], [], []
-    for r in range(len(names)):
-        pts, inv = np.unique(np.column_stack([v_ref[:, r], omega_ref[:, r]]) + 0.0, axis=0, return_inverse=True)
-        Vs.append(pts[:, 0])
-        Ws.append(pts[:, 1])
-        groups.append(np.full(len(pts), r))
-        inverse.append(inv.ravel())
-    V, W, G = np.concatenate(Vs), np.concatenate(Ws), np.concatenate(groups)
-    offset = np.concatenate([[0], np.cumsum([len(v) for v in Vs])])
+    V, W, G, offset, inverse = _distinct_points(v_ref, omega_ref)
     s = _search(controller, V, W, G, len(names), float(t_min), float(t_max), float(rtol), (float(sample_time),))
     T = float(sample_time)
     late = [r for r in range(len(names)) if s.status[r] is not BoundStatus.NOT_FOUND and not T < s.lo[r]]
@@ -310,3 +302,37 @@ def fleet_sample_time(
             )
         )
     return FleetSampleTime(tuple(out), T, _rest_closed_form(controller), source, evals)
+
+
+def _distinct_points(v_ref, omega_ref):
+    """Each robot's distinct ``(v_ref, omega_ref)``, robot by robot, each robot's sorted by ``(v_ref, omega_ref)``.
+
+    What ``np.unique(column_stack([v, w]) + 0.0, axis=0, return_inverse=True)`` gives column by column (the same
+    rows in the same order, -0.0 counted as 0.0), in one sort of all robots' samples.
+
+    Returns
+    -------
+    V, W : ndarray, shape (m,)
+        The points [m/s, rad/s].
+    G : ndarray of int, shape (m,)
+        The robot of each point.
+    offset : ndarray of int, shape (n + 1,)
+        Robot r's points are ``offset[r]:offset[r + 1]``.
+    inverse : list of ndarray of int, shape (K,) each
+        Per robot, the index (within its points) of each sample's point.
+    """
+    K, n = v_ref.shape
+    v, w = (v_ref + 0.0).T.ravel(), (omega_ref + 0.0).T.ravel()  # robot-major: robot r's samples are a block
+    rob = np.repeat(np.arange(n), K)
+    order = np.lexsort((w, v, rob))
+    vs, ws, rs = v[order], w[order], rob[order]
+    new = np.ones(len(order), dtype=bool)
+    new[1:] = (rs[1:] != rs[:-1]) | (vs[1:] != vs[:-1]) | (ws[1:] != ws[:-1])
+    rank = np.cumsum(new) - 1  # the global index of each sorted sample's point
+    V, W, G = vs[new], ws[new], rs[new]
+    offset = np.searchsorted(G, np.arange(n + 1))
+    glob = np.empty(len(order), dtype=np.intp)
+    glob[order] = rank
+    glob = glob.reshape(n, K)
+    inverse = [glob[r] - offset[r] for r in range(n)]
+    return V, W, G, offset, inverse
