@@ -109,15 +109,24 @@ def _timeseries_csv(res) -> str:
         cols += ["x_meas", "y_meas", "theta_meas"]
         data += [xm, ser.y_meas, ser.theta_meas]
     lines = ["t,robot," + ",".join(cols)]
-    for k in range(K):
-        for r, name in enumerate(res.names):
-            lines.append(f"{res.t[k]:.6g},{name}," + ",".join(f"{d[k, r]:.9g}" for d in data))
+    # '%.9g' % x is f"{x:.9g}" (one C formatting routine), applied to a row's Python floats at once
+    row = ",".join(["%.9g"] * len(data))
+    names = [str(n) for n in res.names]
+    step = max(1, 65536 // max(1, len(names) * len(data)))  # samples per block: bounded Python lists
+    for k0 in range(0, K, step):
+        block = np.stack([np.asarray(d[k0 : k0 + step], dtype=float) for d in data], axis=-1).tolist()
+        for k, values in zip(range(k0, K), block):
+            t = f"{float(res.t[k]):.6g}"
+            lines += [f"{t},{name}," + row % tuple(v) for name, v in zip(names, values)]
     return "\n".join(lines) + "\n"
 
 
 def _distances_csv(res) -> str:
     head = "t," + ",".join(f"delta_{a}_{b}" for a, b in res.pairs)
-    rows = [f"{res.t[k]:.6g}," + ",".join(f"{v:.9g}" for v in res.pair_distance[k]) for k in range(len(res.t))]
+    row = ",".join(["%.9g"] * len(res.pairs))
+    t = np.asarray(res.t, dtype=float).tolist()
+    dist = np.asarray(res.pair_distance, dtype=float).reshape(len(t), len(res.pairs)).tolist()
+    rows = [f"{t[k]:.6g}," + row % tuple(dist[k]) for k in range(len(t))]
     return head + "\n" + "\n".join(rows) + "\n"
 
 
