@@ -229,11 +229,12 @@ def _free_samples(refs, T, K, D, gamma, nbrs, rules, last):
     the last candidate pairs are left as the loop leaves them (penalties 1: nobody held).
     """
     n, start = refs.n, refs.start_time
+    size = [4]  # the next block's length: doubled after a free block, back to 4 at an engaged sample
 
     def free(k, tau):
         if rules is not None and len(rules._keys):
             return 0  # an encounter is latched: the next sample decides with hysteresis
-        B = int(min(_BLOCK, K - k, max(1, _BLOCK_ELEMENTS // max(n, len(nbrs.i), 1))))
+        B = int(min(size[0], K - k, max(1, _BLOCK_ELEMENTS // max(n, len(nbrs.i), 1))))
         taus = np.empty((B, n))
         taus[0] = tau
         taus[1:] = _steps(k, k + B - 1, T, start)
@@ -255,6 +256,7 @@ def _free_samples(refs, T, K, D, gamma, nbrs, rules, last):
             b = upto
         if listed:
             last.clear()  # the loop's last candidate pairs have penalties 1: nobody is held
+        size[0] = min(2 * size[0], _BLOCK) if b == B else 4
         return b
 
     return free
