@@ -861,3 +861,39 @@ def test_points_that_share_some_coordinates_are_not_merged(paper_controller, row
     want = [_oracle_radius(paper_controller, v, w, t) for v, w, t in rows]
     assert np.allclose(got, want, rtol=0, atol=1e-10)
     assert len(set(np.round(want, 6))) == len(rows)  # the rows really differ
+
+
+def test_jury_certificate_never_certifies_a_matrix_lapack_puts_near_or_outside_the_unit_circle(paper_controller):
+    """_inside (Jury's conditions with rounding margins) certifies spectral radius < 1 - 1e-7: on random matrices
+    and on the loop's own Jacobians (near rest, at rest, cruising; T from 1 ms to 2 s) LAPACK agrees."""
+    from toolkit.verify.sampling import _inside, _jacobians
+
+    rng = np.random.default_rng(7)
+    A = rng.standard_normal((100_000, 3, 3)) * rng.choice([0.1, 0.3, 0.5, 1.0], size=(100_000, 1, 1))
+    ok = _inside(A)
+    radius = np.abs(np.linalg.eigvals(A)).max(axis=1)
+    assert ok.any() and not np.any(ok & (radius >= 1 - 5e-8))
+    assert not np.any(~ok & (radius < 1 - 1e-6))  # what it leaves in doubt is near the circle or outside
+    m = 4000
+    v = np.concatenate([rng.random(m // 2) * 0.07, rng.random(m // 4) * 1e-4, np.zeros(m // 4)])
+    w = np.concatenate([rng.random(m // 2) * 1.4 - 0.7, rng.random(m // 4) * 1e-3, rng.random(m // 4) * 1.5 - 0.75])
+    for T in (1e-3, 0.05, 0.5, 0.9, 1.0, 2.0):
+        J = _jacobians(paper_controller, v, w, np.full(m, T)).reshape(3, m, 3).transpose(1, 0, 2)
+        ok = _inside(J)
+        assert not np.any(ok & (np.abs(np.linalg.eigvals(J)).max(axis=1) >= 1 - 5e-8)), T
+
+
+def test_fleet_bound_with_the_certificate_equals_lapack_everywhere(paper_controller, monkeypatch):
+    """fleet_sample_time decides radius >= 1 with the certificate where it holds: the same report as LAPACK's radii."""
+    from toolkit.verify import sampling
+
+    rng = np.random.default_rng(3)
+    K, n = 400, 4
+    t = np.arange(K) * 0.04
+    v = np.clip(np.cumsum(rng.normal(0, 0.002, (K, n)), axis=0), 0.0, 0.065)
+    w = np.clip(np.cumsum(rng.normal(0, 0.05, (K, n)), axis=0), -1.4, 1.4) * (rng.random((K, n)) < 0.8)
+    names = [f"r{k}" for k in range(n)]
+    fast = fleet_sample_time(paper_controller, names, t, v, w, 0.04).to_dict()
+    monkeypatch.setattr(sampling, "_inside", lambda A: np.zeros(len(A), dtype=bool))
+    exact = fleet_sample_time(paper_controller, names, t, v, w, 0.04).to_dict()
+    assert fast == exact

@@ -13,8 +13,6 @@ import json
 import math
 import sys
 
-import yaml
-
 from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _integer, _number, _out, output_dir
 from toolkit.cli.progress import Phase
 from toolkit.cli.staging import Staging, _commit_uninterrupted
@@ -196,6 +194,8 @@ def cmd_falsify(args) -> int:
     else:
         name, doc = "closest.yaml", replay(problem, res.best_point, res.best_seed).scenario
     header = f"# cftc falsify: {res.message()}\n# reproduce: cftc simulate {out_dir / name} -o DIR\n"
+    import yaml
+
     stage.add(out_dir / name, header + yaml.safe_dump(doc, sort_keys=False))
     if res.history:
         stage.add_figure(out_dir / "robustness.png", plotting.falsification_figure(res))

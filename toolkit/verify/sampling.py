@@ -217,12 +217,65 @@ def _radii(A: np.ndarray, slow_ok: np.ndarray) -> np.ndarray:
     return mag.max(axis=1)
 
 
-def _evaluate(controller, V, W, T, slow_ok) -> np.ndarray:
+# Margin of the certificate of :func:`_inside`: every eigenvalue of modulus below 1 - _INSIDE.
+_INSIDE = 1e-7
+_EPS = float(np.finfo(float).eps)
+
+
+def _det3(m):
+    """Determinants of stacked 3 x 3 matrices (Leibniz's six products) and the sum of the products' moduli."""
+    t = (
+        m[:, 0, 0] * m[:, 1, 1] * m[:, 2, 2],
+        m[:, 0, 1] * m[:, 1, 2] * m[:, 2, 0],
+        m[:, 0, 2] * m[:, 1, 0] * m[:, 2, 1],
+        -m[:, 0, 2] * m[:, 1, 1] * m[:, 2, 0],
+        -m[:, 0, 0] * m[:, 1, 2] * m[:, 2, 1],
+        -m[:, 0, 1] * m[:, 1, 0] * m[:, 2, 2],
+    )
+    return t[0] + t[1] + t[2] + t[3] + t[4] + t[5], sum(np.abs(x) for x in t)
+
+
+def _inside(A) -> np.ndarray:
+    """Where every eigenvalue of ``A`` (N, 3, 3) certainly has modulus below ``1 - _INSIDE``.
+
+    Jury's conditions on the characteristic polynomial ``P(z) = det(z I - B)`` of ``B = A / (1 - _INSIDE)``:
+    ``P(1) = det(I - B) > 0``, ``-P(-1) = det(I + B) > 0``, ``|P(0)| = |det B| < 1`` and ``|b_0| > |b_2|``
+    (``b_0 = a_0^2 - 1``, ``b_2 = a_0 a_2 - a_1``), each by more than a bound of its rounding error. Such a
+    matrix has spectral radius below 1 by at least 1e-7, far beyond the error of LAPACK's eigenvalues, and no
+    eigenvalue within :data:`SLOW` of 1: :func:`_radii` says "< 1" for it too. False where in doubt.
+    """
+    B = A / (1.0 - _INSIDE)
+    eye = np.eye(3)
+    d1, s1 = _det3(eye - B)
+    d2, s2 = _det3(eye + B)
+    d0, s0 = _det3(B)
+    a2 = -(B[:, 0, 0] + B[:, 1, 1] + B[:, 2, 2])
+    m = (
+        (B[:, 0, 0] * B[:, 1, 1], -B[:, 0, 1] * B[:, 1, 0]),
+        (B[:, 0, 0] * B[:, 2, 2], -B[:, 0, 2] * B[:, 2, 0]),
+        (B[:, 1, 1] * B[:, 2, 2], -B[:, 1, 2] * B[:, 2, 1]),
+    )
+    a1 = sum(x + y for x, y in m)
+    s_1 = sum(np.abs(x) + np.abs(y) for x, y in m)
+    s_2 = np.abs(B[:, 0, 0]) + np.abs(B[:, 1, 1]) + np.abs(B[:, 2, 2])
+    a0 = -d0
+    b0, b2 = a0 * a0 - 1.0, a0 * a2 - a1
+    tol = 64 * _EPS
+    err4 = tol * ((a0 * a0 + 1) + (np.abs(a0 * a2) + np.abs(a1)) + (2 * np.abs(a0) + np.abs(a2)) * s0 + s_1 + s_2)
+    with np.errstate(invalid="ignore"):
+        ok = (d1 > tol * s1) & (d2 > tol * s2) & (np.abs(d0) < 1.0 - tol * (s0 + 1.0))
+        ok &= np.abs(b0) - np.abs(b2) > err4
+    return ok & np.isfinite(B).all(axis=(1, 2))
+
+
+def _evaluate(controller, V, W, T, slow_ok, decide: bool = False) -> np.ndarray:
     """Spectral radius at every ``(V[k], W[k])`` and sample time ``T[k]`` (arrays of one length).
 
     Each distinct ``(v_ref, omega_ref, T)`` is evaluated once: a fleet's robots visit the same operating
     points (cruise speeds, rest, the same ramps), about 20 times fewer distinct ones than samples on a
     100-robot fleet. The evaluation is pointwise, so the radii are the same bits either way.
+    With ``decide``, only ``radius >= 1`` is asked: a point whose matrix :func:`_inside` certifies gets the bound
+    ``1 - 1e-7`` in place of its radius (the same answer to that question); the others LAPACK's radius.
     """
     n = len(V)
     if n == 0:
@@ -239,7 +292,14 @@ def _evaluate(controller, V, W, T, slow_ok) -> np.ndarray:
     keys = np.column_stack([c[first] for c in cols])
     m = len(keys)
     raw = _jacobians(controller, keys[:, 0], keys[:, 1], keys[:, 2])
-    radii = _radii(raw.reshape(3, m, 3).transpose(1, 0, 2), np.asarray(slow_ok)[first])
+    A = raw.reshape(3, m, 3).transpose(1, 0, 2)
+    ok = np.asarray(slow_ok)[first]
+    if decide:
+        radii = np.full(m, 1.0 - _INSIDE)
+        doubt = ~_inside(A)
+        radii[doubt] = _radii(A[doubt], ok[doubt])
+    else:
+        radii = _radii(A, ok)
     return radii[inverse.ravel()]
 
 
@@ -268,8 +328,11 @@ class _Search:
     radius_at: tuple
 
 
-def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=()) -> _Search:
-    """First crossing of spectral radius 1 per group of operating points (see the module docstring)."""
+def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=(), decide: bool = False) -> _Search:
+    """First crossing of spectral radius 1 per group of operating points (see the module docstring).
+
+    ``decide``: the radii are only compared with 1 (:func:`_evaluate`); ``radius_at`` then holds bounds.
+    """
     slow_ok = _gains_positive(controller, V, W)
     ladder = _ladder(t_min, t_max, extra_T)
     members = [np.flatnonzero(groups == g) for g in range(n_groups)]
@@ -284,7 +347,7 @@ def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=()) 
         if not open_:
             break
         idx = np.concatenate([members[g] for g in open_])
-        r = _evaluate(controller, V[idx], W[idx], np.full(len(idx), T), slow_ok[idx])
+        r = _evaluate(controller, V[idx], W[idx], np.full(len(idx), T), slow_ok[idx], decide)
         visited.append((float(T), float(r.max())))
         bad = idx[r >= 1.0]
         still = []
@@ -308,7 +371,7 @@ def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=()) 
             mids = {g: 0.5 * (lo[g] + hi[g]) for g in todo}
             idx = np.concatenate([failing[g] for g in todo])
             Ts = np.concatenate([np.full(len(failing[g]), mids[g]) for g in todo])
-            r = _evaluate(controller, V[idx], W[idx], Ts, slow_ok[idx])
+            r = _evaluate(controller, V[idx], W[idx], Ts, slow_ok[idx], decide)
             visited.append((float(np.min(Ts)), float(r.max())))
             for g in todo:
                 sel = groups[idx] == g
@@ -321,7 +384,7 @@ def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=()) 
             break
         idx = np.concatenate([members[g] for g in found])
         Ts = np.concatenate([np.full(len(members[g]), lo[g]) for g in found])
-        r = _evaluate(controller, V[idx], W[idx], Ts, slow_ok[idx])
+        r = _evaluate(controller, V[idx], W[idx], Ts, slow_ok[idx], decide)
         visited.append((float(np.min(Ts)), float(r.max())))
         again = False
         for g in found:  # a point that fails at the bracket's bottom: a window the ladder stepped over

@@ -264,14 +264,18 @@ def fleet_sample_time(
     v_ref = np.where(np.abs(v_ref) <= 1e-12 * float(controller.v_max), 0.0, v_ref)
     omega_ref = np.where(np.abs(omega_ref) <= 1e-12 * float(controller.omega_max), 0.0, omega_ref)
     V, W, G, offset, inverse = _distinct_points(v_ref, omega_ref)
-    s = _search(controller, V, W, G, len(names), float(t_min), float(t_max), float(rtol), (float(sample_time),))
+    s = _search(
+        controller, V, W, G, len(names), float(t_min), float(t_max), float(rtol), (float(sample_time),), decide=True
+    )
     T = float(sample_time)
     late = [r for r in range(len(names)) if s.status[r] is not BoundStatus.NOT_FOUND and not T < s.lo[r]]
     fail_at_T = np.zeros(len(V), dtype=bool)
     evals = len(s.radius_at)
     if late:
         idx = np.concatenate([np.arange(offset[r], offset[r + 1]) for r in late])
-        rr = _evaluate(controller, V[idx], W[idx], np.full(len(idx), T), _gains_positive(controller, V[idx], W[idx]))
+        rr = _evaluate(
+            controller, V[idx], W[idx], np.full(len(idx), T), _gains_positive(controller, V[idx], W[idx]), decide=True
+        )
         fail_at_T[idx[rr >= 1.0]] = True
         evals += 1
     out = []
