@@ -335,7 +335,10 @@ def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=(), 
     """
     slow_ok = _gains_positive(controller, V, W)
     ladder = _ladder(t_min, t_max, extra_T)
-    members = [np.flatnonzero(groups == g) for g in range(n_groups)]
+    groups = np.asarray(groups)
+    by_group = np.argsort(groups, kind="stable")  # each group's points in increasing index, groups in order
+    cuts = np.searchsorted(groups[by_group], np.arange(n_groups + 1))
+    members = [by_group[cuts[g] : cuts[g + 1]] for g in range(n_groups)]
     status = [BoundStatus.NOT_FOUND] * n_groups
     lo = np.zeros(n_groups)
     hi = np.full(n_groups, math.inf)
@@ -350,11 +353,13 @@ def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=(), 
         r = _evaluate(controller, V[idx], W[idx], np.full(len(idx), T), slow_ok[idx], decide)
         visited.append((float(T), float(r.max())))
         bad = idx[r >= 1.0]
+        # idx lists the open groups in increasing order, each group's points together: so does bad
+        gb = groups[bad]
+        first, last = np.searchsorted(gb, open_, side="left"), np.searchsorted(gb, open_, side="right")
         still = []
-        for g in open_:
-            fails = bad[groups[bad] == g]
-            if len(fails):
-                lo[g], hi[g], failing[g] = prev, T, fails
+        for g, a, b in zip(open_, first.tolist(), last.tolist()):
+            if b > a:
+                lo[g], hi[g], failing[g] = prev, T, bad[a:b]
                 status[g] = BoundStatus.FOUND if prev > 0 else BoundStatus.NO_CONVERGENCE
             else:
                 lo[g] = T
@@ -373,12 +378,12 @@ def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=(), 
             Ts = np.concatenate([np.full(len(failing[g]), mids[g]) for g in todo])
             r = _evaluate(controller, V[idx], W[idx], Ts, slow_ok[idx], decide)
             visited.append((float(np.min(Ts)), float(r.max())))
-            for g in todo:
-                sel = groups[idx] == g
-                if np.all(r[sel] < 1.0):
+            ends = np.cumsum([len(failing[g]) for g in todo]).tolist()  # group g's points: one slice of idx
+            for g, a, b in zip(todo, [0] + ends[:-1], ends):
+                if np.all(r[a:b] < 1.0):
                     lo[g] = mids[g]
                 else:
-                    hi[g], failing[g] = mids[g], idx[sel][r[sel] >= 1.0]
+                    hi[g], failing[g] = mids[g], idx[a:b][r[a:b] >= 1.0]
         found = [g for g in range(n_groups) if status[g] is BoundStatus.FOUND]
         if not found:
             break
@@ -387,10 +392,10 @@ def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=(), 
         r = _evaluate(controller, V[idx], W[idx], Ts, slow_ok[idx], decide)
         visited.append((float(np.min(Ts)), float(r.max())))
         again = False
-        for g in found:  # a point that fails at the bracket's bottom: a window the ladder stepped over
-            sel = groups[idx] == g
-            if np.any(r[sel] >= 1.0):
-                hi[g], failing[g] = lo[g], idx[sel][r[sel] >= 1.0]
+        ends = np.cumsum([len(members[g]) for g in found]).tolist()
+        for g, a, b in zip(found, [0] + ends[:-1], ends):  # a point failing at the bracket's bottom: a window
+            if np.any(r[a:b] >= 1.0):  # the ladder stepped over
+                hi[g], failing[g] = lo[g], idx[a:b][r[a:b] >= 1.0]
                 lo[g] = max([t for t in ladder if t < hi[g]], default=0.0)
                 again = True
                 if lo[g] == 0.0:
