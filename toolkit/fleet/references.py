@@ -143,6 +143,7 @@ class FleetReferences:
         # No clothoid anywhere: affine_curvature_pose is the ZOH step for every row, called directly.
         self._clothoids = bool(np.any(self._k_tab[5] != 0))
         self._row_cache = [None, None]  # (rows, lower keys, upper keys, table[:, rows]): profiles, paths
+        self._desired_cache = None  # (key of the instants, the arrays) of the last desired()
 
     # ------------------------------------------------------------ profiles
     def _profile_rows(self, tau):
@@ -263,10 +264,18 @@ class FleetReferences:
         return x, y, th
 
     def desired(self, t):
-        """Uncoordinated references at times ``t`` of shape (K,): arrays of shape (K, n).
+        """Uncoordinated references at times ``t`` of shape (K,): arrays of shape (K, n), read-only.
 
-        Returns ``(s, v_ref, omega_ref, x, y, theta)``.
+        Returns ``(s, v_ref, omega_ref, x, y, theta)``. The last answer is kept: the pre-run check and the
+        sample-time bound ask for the same instants.
         """
         t = np.asarray(t, dtype=float)
+        key = (t.shape, t.tobytes())
+        if self._desired_cache is not None and self._desired_cache[0] == key:
+            return self._desired_cache[1]
         cols = [r.desired_at(t) for r in self.robots]
-        return tuple(np.stack([c[k] for c in cols], axis=1) for k in range(6))
+        out = tuple(np.stack([c[k] for c in cols], axis=1) for k in range(6))
+        for a in out:
+            a.flags.writeable = False
+        self._desired_cache = (key, out)
+        return out

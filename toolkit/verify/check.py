@@ -33,13 +33,15 @@ __all__ = [
 ]
 
 
-def desired_check(scenario):
+def desired_check(scenario, references=None):
     """Theorem 1's hypotheses on a scenario's desired (uncoordinated) references.
 
     Parameters
     ----------
     scenario : toolkit.scenarios.schema.Scenario
         A loaded scenario.
+    references : toolkit.fleet.references.FleetReferences, optional
+        Its references, when already built (``scenario.setup().references``).
 
     Returns
     -------
@@ -49,12 +51,13 @@ def desired_check(scenario):
     """
     from toolkit.fleet.assumptions import check_desired_references
 
+    refs = scenario.references() if references is None else references
     return check_desired_references(
-        scenario.references(), scenario.controller, scenario.sample_time, scenario.duration, scenario.a_ref_max
+        refs, scenario.controller, scenario.sample_time, scenario.duration, scenario.a_ref_max
     )
 
 
-def safety_analysis(scenario, desired=None):
+def safety_analysis(scenario, desired=None, setup=None):
     """The pre-run safety analysis of the scenario's coordination (:func:`toolkit.verify.safety.analyse`).
 
     Parameters
@@ -63,6 +66,8 @@ def safety_analysis(scenario, desired=None):
         A loaded scenario; its coordination method (feedback or planned) is the one analysed.
     desired : toolkit.fleet.assumptions.AssumptionReport, optional
         Its :func:`desired_check`, when already made (not made twice).
+    setup : toolkit.fleet.setup.FleetSetup, optional
+        Its ``scenario.setup()``, when already built.
 
     Returns
     -------
@@ -72,7 +77,7 @@ def safety_analysis(scenario, desired=None):
     """
     from toolkit.verify.safety import analyse
 
-    return analyse(scenario.setup(), scenario.method, desired=desired)
+    return analyse(scenario.setup() if setup is None else setup, scenario.method, desired=desired)
 
 
 def fault_consequences(scenario, safety=None) -> list:
@@ -265,8 +270,9 @@ def check(scenario) -> CheckReport:
     CheckReport
         The report; ``report.ok`` is what ``cftc check`` turns into exit code 0 (else 1).
     """
-    rep = desired_check(scenario)
-    saf = safety_analysis(scenario, desired=rep)
+    setup = scenario.setup()  # one set of references: the desired instants are sampled once (references.desired)
+    rep = desired_check(scenario, setup.references)
+    saf = safety_analysis(scenario, desired=rep, setup=setup)
     return CheckReport(
         scenario=scenario.name,
         robots=len(scenario.robots),
