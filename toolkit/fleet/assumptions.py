@@ -189,7 +189,7 @@ def _first(mask, t, values, limit, names, hyp, out):
             out[r].append(Violation(names[r], hyp, float(t[k[r]]), float(values[k[r], r]), float(limit)))
 
 
-_CHUNK = 1024
+_CHUNK = 256  # robots checked at once: a 1000-robot fleet's temporaries would otherwise take 600 MB
 
 
 def check_references(

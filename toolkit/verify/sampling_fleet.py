@@ -326,17 +326,28 @@ def _distinct_points(v_ref, omega_ref):
         Per robot, the index (within its points) of each sample's point.
     """
     K, n = v_ref.shape
-    v, w = (v_ref + 0.0).T.ravel(), (omega_ref + 0.0).T.ravel()  # robot-major: robot r's samples are a block
-    rob = np.repeat(np.arange(n), K)
-    order = np.lexsort((w, v, rob))
-    vs, ws, rs = v[order], w[order], rob[order]
-    new = np.ones(len(order), dtype=bool)
-    new[1:] = (rs[1:] != rs[:-1]) | (vs[1:] != vs[:-1]) | (ws[1:] != ws[:-1])
-    rank = np.cumsum(new) - 1  # the global index of each sorted sample's point
-    V, W, G = vs[new], ws[new], rs[new]
-    offset = np.searchsorted(G, np.arange(n + 1))
-    glob = np.empty(len(order), dtype=np.intp)
-    glob[order] = rank
-    glob = glob.reshape(n, K)
-    inverse = [glob[r] - offset[r] for r in range(n)]
+    Vs, Ws, Gs, inverse, sizes = [], [], [], [], []
+    for a in range(0, n, _BLOCK):  # robots in blocks: the temporaries stay a few tens of MB
+        b = min(a + _BLOCK, n)
+        v, w = (v_ref[:, a:b] + 0.0).T.ravel(), (omega_ref[:, a:b] + 0.0).T.ravel()  # robot by robot
+        rob = np.repeat(np.arange(a, b), K)
+        order = np.lexsort((w, v, rob))
+        vs, ws, rs = v[order], w[order], rob[order]
+        new = np.ones(len(order), dtype=bool)
+        new[1:] = (rs[1:] != rs[:-1]) | (vs[1:] != vs[:-1]) | (ws[1:] != ws[:-1])
+        rank = np.cumsum(new) - 1  # the block's index of each sorted sample's point
+        Vs.append(vs[new])
+        Ws.append(ws[new])
+        Gs.append(rs[new])
+        first = np.searchsorted(Gs[-1], np.arange(a, b + 1))
+        glob = np.empty(len(order), dtype=np.intp)
+        glob[order] = rank
+        glob = glob.reshape(b - a, K)
+        inverse += [glob[r - a] - first[r - a] for r in range(a, b)]
+        sizes += np.diff(first).tolist()
+    V, W, G = np.concatenate(Vs), np.concatenate(Ws), np.concatenate(Gs)
+    offset = np.concatenate([[0], np.cumsum(sizes)]).astype(np.intp)
     return V, W, G, offset, inverse
+
+
+_BLOCK = 64  # robots per block of _distinct_points
