@@ -41,6 +41,18 @@ except ImportError:  # pragma: no cover - other NumPy layouts
 
 __all__ = ["RobotReference", "FleetReferences"]
 
+# Rows of a (K, n) query evaluated at once by pose_and_curvature and state_at (bounds their temporaries).
+_ROWS_AT_ONCE = 256
+
+
+def _by_rows(f, q, outputs: int, rows: int):
+    """``f(q)`` for a (K, n) query, ``rows`` rows at a time: ``outputs`` arrays of shape (K, n)."""
+    out = [np.empty(q.shape) for _ in range(outputs)]
+    for a in range(0, q.shape[0], rows):
+        for o, part in zip(out, f(q[a : a + rows])):
+            o[a : a + rows] = part
+    return tuple(out)
+
 
 @dataclass(frozen=True)
 class RobotReference:
@@ -221,6 +233,9 @@ class FleetReferences:
             turn's offset ``psi``. Exact: ``d(theta_ref)/dtau = omega_des`` and
             ``d(x_ref, y_ref)/dtau = v_des (cos, sin)(theta_ref)``.
         """
+        tau = np.asarray(tau)
+        if tau.ndim == 2 and tau.size > _ROWS_AT_ONCE * self.n and tau.shape[0] > 1:
+            return _by_rows(self.state_at, tau, 6, max(1, _ROWS_AT_ONCE))  # elementwise, as above
         tau, i, rows = self._profile_rows(tau)
         t0, s0, v0, a, s1 = rows
         dt = tau - t0
@@ -249,6 +264,10 @@ class FleetReferences:
 
     def pose_and_curvature(self, s):
         """``(x, y, theta, kappa)`` in one segment lookup; ``s`` of shape (n,) or (K, n), within [0, length]."""
+        s = np.asarray(s)
+        if s.ndim == 2 and s.size > _ROWS_AT_ONCE * self.n and s.shape[0] > 1:
+            # elementwise: blocks of rows give the same values with a bounded set of temporaries
+            return _by_rows(self.pose_and_curvature, s, 4, max(1, _ROWS_AT_ONCE))
         _, rows = self._rows(1, self._k_keys, s + self._k_shift, self._k_hi, self._k_tab)
         k0, x0, y0, th0, kappa0, kappa1 = rows
         ds = s - k0
