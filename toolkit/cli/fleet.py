@@ -28,10 +28,18 @@ from toolkit.verify.check import (
 __all__ = ["cmd_check", "cmd_simulate"]
 
 
-def cmd_check(args) -> int:
-    from toolkit.scenarios.schema import load_scenario
+def _scenario(args):
+    """The scenario the command's guard loaded (``args.loaded_scenario``), else loaded from ``args.scenario``."""
+    sc = getattr(args, "loaded_scenario", None)
+    if sc is None:
+        from toolkit.scenarios.schema import load_scenario
 
-    sc = load_scenario(args.scenario)
+        sc = load_scenario(args.scenario)
+    return sc
+
+
+def cmd_check(args) -> int:
+    sc = _scenario(args)
     report = check(sc)
     law = _own_law_verdict(sc) if sc.law != "kostic2009" else None
     need = getattr(args, "require", None)
@@ -101,15 +109,24 @@ def _timeseries_csv(res) -> str:
         cols += ["x_meas", "y_meas", "theta_meas"]
         data += [xm, ser.y_meas, ser.theta_meas]
     lines = ["t,robot," + ",".join(cols)]
-    for k in range(K):
-        for r, name in enumerate(res.names):
-            lines.append(f"{res.t[k]:.6g},{name}," + ",".join(f"{d[k, r]:.9g}" for d in data))
+    # '%.9g' % x is f"{x:.9g}" (one C formatting routine), applied to a row's Python floats at once
+    row = ",".join(["%.9g"] * len(data))
+    names = [str(n) for n in res.names]
+    step = max(1, 65536 // max(1, len(names) * len(data)))  # samples per block: bounded Python lists
+    for k0 in range(0, K, step):
+        block = np.stack([np.asarray(d[k0 : k0 + step], dtype=float) for d in data], axis=-1).tolist()
+        for k, values in zip(range(k0, K), block):
+            t = f"{float(res.t[k]):.6g}"
+            lines += [f"{t},{name}," + row % tuple(v) for name, v in zip(names, values)]
     return "\n".join(lines) + "\n"
 
 
 def _distances_csv(res) -> str:
     head = "t," + ",".join(f"delta_{a}_{b}" for a, b in res.pairs)
-    rows = [f"{res.t[k]:.6g}," + ",".join(f"{v:.9g}" for v in res.pair_distance[k]) for k in range(len(res.t))]
+    row = ",".join(["%.9g"] * len(res.pairs))
+    t = np.asarray(res.t, dtype=float).tolist()
+    dist = np.asarray(res.pair_distance, dtype=float).reshape(len(t), len(res.pairs)).tolist()
+    rows = [f"{t[k]:.6g}," + row % tuple(dist[k]) for k in range(len(t))]
     return head + "\n" + "\n".join(rows) + "\n"
 
 
@@ -151,8 +168,6 @@ SIMULATE_OUTPUTS = (
 
 
 def cmd_simulate(args) -> int:
-    from toolkit.scenarios.schema import load_scenario
-
     # One policy for every command that writes a directory: a non-empty one is refused unless --overwrite,
     # which removes only what simulate writes there (no stale figure of an earlier --plot is left).
     if getattr(args, "mcap", False):
@@ -161,7 +176,7 @@ def cmd_simulate(args) -> int:
         require_ros2("--mcap")
     target = output_dir(args.output, command="simulate", owned=SIMULATE_OUTPUTS, overwrite=args.overwrite)
     with target:  # a lock: a second `simulate -o DIR` at the same time is refused, not mixed in
-        return _simulate(args, target, load_scenario(args.scenario))
+        return _simulate(args, target, _scenario(args))
 
 
 def _simulate(args, target, sc) -> int:
