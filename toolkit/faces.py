@@ -45,6 +45,7 @@ def lazy_exports(package: str, table: dict):
         return value
 
     def __dir__():
-        return sorted(set(vars(sys.modules[package])) | set(table))
+        # The face's own helper is how the package is built, not a name of its API.
+        return sorted((set(vars(sys.modules[package])) - {"lazy_exports"}) | set(table))
 
     return __getattr__, __dir__

@@ -335,7 +335,9 @@ def law_hypotheses(controller, invalid: str = "raise") -> tuple:
     """
     try:
         with np.errstate(all="ignore"):
-            declared = _declared(controller, NUMPY, (0.5, 0.5, 0.5, 0.5, 0.5))
+            # Arrays, not scalars: a law with extra arguments (t, reference accelerations) viewed by the claims then
+            # gets them sampled, and this reading of its metadata is not logged as a call that held them fixed.
+            declared = _declared(controller, NUMPY, tuple(np.full(1, 0.5) for _ in range(5)))
         numeric = all(isinstance(h, str) for _, h in declared)
     except Exception:  # a law NumPy cannot evaluate at that point: read its terms symbolically
         numeric = False
