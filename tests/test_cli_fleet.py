@@ -37,7 +37,7 @@ def test_check_passes_the_paper_scenarios_hypotheses(name, capsys):
 
 
 @pytest.mark.slow
-def test_check_on_the_planned_crossroad_is_no_proof_and_says_why(tmp_path, capsys):
+def test_check_on_the_planned_crossroad_is_certified_by_the_funnel_and_not_with_centimetres(tmp_path, capsys):
     from importlib import resources
 
     d = yaml.safe_load((resources.files("toolkit.scenarios") / "builtin" / "crossroad6.yaml").read_text())
@@ -45,23 +45,31 @@ def test_check_on_the_planned_crossroad_is_no_proof_and_says_why(tmp_path, capsy
     f = tmp_path / "planned.yaml"
     f.write_text(yaml.safe_dump(d))
     code, out, _ = run(["check", str(f)], capsys)
-    # the continuous-time certificate holds; the sampled-data one does not (V (19) has no robust bound on 90 s)
-    assert code == 0 and "NO HAZARD PREDICTED (NOT A PROOF)" in out and "tube of robot S5" in out
-    assert "robust certificate (sampled-data loop at T = 0.04 s): NOT CERTIFIED" in out and "no proof covers" in out
+    # the robust tubes around the references have no bound on 90 s (V (19) is not strict); with the exact pose the
+    # sampled-data run is one sequence and the funnel around it closes: certified, by the second tier, said so
+    assert code == 0 and "robust certificate (sampled-data loop at T = 0.04 s): CERTIFIED" in out
+    assert "robust tube of robot E1: no bound on the horizon" in out
+    assert "funnel around the nominal run (second tier): CERTIFIED" in out and "tube of robot S5" in out
     code, out, _ = run(["check", str(f), "--json"], capsys)
     j = json.loads(out)
-    assert code == 0 and j["safety"] == "unproven" and j["theorem1"] == "holds" and j["hazards"] == []
-    assert j["continuous_time_certified"] and not j["robust"]["certified"] and "robot E1: no bound" in j["reasons"][0]
-    assert run(["check", str(f), "--require", "certified"], capsys)[0] == 1
+    assert code == 0 and j["safety"] == "certified" and j["theorem1"] == "holds" and j["hazards"] == []
+    assert j["continuous_time_certified"] and j["robust"]["certified"] and j["robust"]["certified_by"] == "funnel"
+    assert run(["check", str(f), "--require", "certified"], capsys)[0] == 0
     # (32) at rest breaks at 2 / (k_x c_x) = 1 s; at speed the bound can only be lower; 25 Hz is far inside it
     assert 0.04 < j["sample_time"]["t_star"] <= 1.0 + 1e-9
     assert set(j["tubes"]) == {"E1", "W2", "E3", "N4", "S5", "N6"} and j["smallest_margin"]["margin"] > 0
     out_dir = tmp_path / "run"
     code, out, _ = run(["simulate", str(f), "-o", str(out_dir)], capsys)
     m = json.loads((out_dir / "metrics.json").read_text())
-    assert code == 0 and m["safety"] == "unproven" and m["collisions"] == [] and m["hazards_predicted"] == []
-    assert m["safety_message"] == "no hazard predicted (not a proof)"
+    assert code == 0 and m["safety"] == "certified" and m["collisions"] == [] and m["hazards_predicted"] == []
     assert m["coordination_method"] == "planned" and m["tube_excursion"]["max_over_fleet"] <= 1e-9
+    # 3 cm of measurement error: neither tier proves it; no proof, exit 1 under --require certified, and why
+    d["sensing"] = {"position_bound": 0.03}
+    f.write_text(yaml.safe_dump(d))
+    code, out, _ = run(["check", str(f)], capsys)
+    assert code == 0 and "NO HAZARD PREDICTED (NOT A PROOF)" in out and "no proof covers" in out
+    assert "funnel around the nominal run (second tier): NOT CERTIFIED: robot " in out
+    assert run(["check", str(f), "--require", "certified"], capsys)[0] == 1
 
 
 CROSS2 = """name: cross2

@@ -68,12 +68,16 @@ def test_assert_scenario_holds_for_the_paper_and_fails_with_a_counterexample(tmp
         assert_scenario("warehouse-turns", certified=True)  # feedback coordination: never certified
     sc = load_scenario("crossroad6")
     planned = replace(sc, method="planned")
-    # the continuous-time certificate holds, the sampled-data one breaks (the initial offsets): said, with the term
-    with pytest.raises(AssertionError, match="robot E1: no bound"):
-        assert_scenario(planned, certified=True)
-    rep = assert_scenario(planned)
+    # With the exact pose the sampled-data run is one sequence: the robust tubes give robot E1 no bound (its
+    # initial offset), the funnel around the nominal run proves it (its floating point verified), and says so.
+    rep = assert_scenario(planned, certified=True)
     (v,) = [c for c in rep.checks if c.id == "safety::verdict"]
-    assert v.verdict == "checked numerically" and v.message.startswith("no hazard predicted (not a proof): ")
+    assert v.verdict == "holds under assumptions" and v.message.startswith("certified: ")
+    assert "funnels around the nominal run" in v.message
+    # with centimetres of measurement error neither tier proves it: not certified, and the term is named
+    noisy = replace(planned, sensing={**planned.sensing, "position_bound": 0.03})
+    with pytest.raises(AssertionError, match="not certified"):
+        assert_scenario(noisy, certified=True)
     cross = tmp_path / "cross2.yaml"  # two robots crossing, planned, started on their references: certified
     cross.write_text(
         "name: cross2\nsample_time: 0.04\nduration: 50\n"

@@ -285,11 +285,14 @@ scenarios:
     mode: planned
     contract: [a, c]
     check:
-      verdict_at_most: holds
+      verdict_in: [holds, certified]
       faults_void: [E, W, N, S]
       hazards_absent: [deadlock, conflict]
     simulate: {exit_code: 0, collisions: 0, status: completed}
-    why: "A 3-sample measurement latency voids the exact-pose hypothesis for every robot: at most holds."
+    why: "A 3-sample measurement latency voids the exact-pose hypothesis of the continuous-time certificate for every
+      robot (faults_void). The measurements are exact, so the sampled-data run with the latency is one sequence: a
+      certificate of that run (the funnel around the nominal run, docs/coordination.md) may prove it; no Lyapunov
+      tube of the references does. Revised when that tier landed: certified is the mathematics' answer too."
 
   - file: 24_incomplete_waiting.yaml
     mode: planned
