@@ -223,16 +223,11 @@ class RobustStep:
                     if np.isfinite(v)
                     else f"  robust tube of robot {n}: no bound on the horizon"
                 )
-            m = c.margins
-
-            def fmt(v, scale, unit):
-                return "none (not certified at 0)" if v is None else f"{v * scale:.4g} {unit}"
-
+            m, none = c.margins, "none (not certified at 0)"
             out.append(
                 "  margins (largest still certified, the plan and the other two fixed): eps_p "
-                f"{fmt(m['eps_p'], 1e3, 'mm')}, eps_theta {fmt(m['eps_theta'], 1e3, 'mrad')}, latency "
-                f"{'none (not certified at 0)' if m['delay'] is None else str(m['delay']) + ' samples'}; "
-                "largest T: not computed (a new plan per T)"
+                f"{_margin(m['eps_p'], 1e3, 'mm', none)}, eps_theta {_margin(m['eps_theta'], 1e3, 'mrad', none)}, "
+                f"latency {_margin(m['delay'], 1, 'samples', none)}; largest T: not computed (a new plan per T)"
             )
             if c.smallest_margin is not None:
                 out.append(
@@ -252,19 +247,22 @@ class RobustStep:
                     )
             if f.certified:
                 m = f.margins
-
-                def fm(v, scale, unit):
-                    return "none" if v is None else f"{v * scale:.4g} {unit}"
-
                 out.append(
                     "    funnel margins (certified, so at least these; the plan and the other two fixed): eps_p >= "
-                    f"{fm(m['eps_p'], 1e3, 'mm')}, eps_theta >= {fm(m['eps_theta'], 1e3, 'mrad')}, latency >= "
-                    f"{'none' if m['delay'] is None else str(m['delay']) + ' samples'}"
+                    f"{_margin(m['eps_p'], 1e3, 'mm')}, eps_theta >= {_margin(m['eps_theta'], 1e3, 'mrad')}, "
+                    f"latency >= {_margin(m['delay'], 1, 'samples')}"
                 )
                 if f.smallest_margin is not None:
                     out.append(f"    smallest pair margin |p*_i - p*_j| - (D + r_i + r_j) = {f.smallest_margin:.4f} m")
         out += [f"  not covered: {w}" for w in self.not_covered]
         return out
+
+
+def _margin(v, scale, unit, none="none"):
+    """A margin as printed: ``v * scale`` in ``unit`` (a latency [samples] as the integer it is), or ``none``."""
+    if v is None:
+        return none
+    return f"{v} {unit}" if unit == "samples" else f"{v * scale:.4g} {unit}"
 
 
 def robust_step(setup, dry) -> RobustStep:
