@@ -13,6 +13,8 @@ from typing import Any
 
 import sympy as sp
 
+from toolkit.controllers.hypotheses import FLOAT_LAW, float_law
+
 __all__ = [
     "exact",
     "exact_number",
@@ -306,6 +308,11 @@ def exact_controller(controller):
             if k not in names:  # the instance's own attributes (dataclasses.replace drops them)
                 object.__setattr__(view, k, v)
         object.__setattr__(view, "__class__", _exact_class(type(controller)))
+        # NumPy and CasADi calls run on the law itself (its float fields): the exact fields are for SymPy only
+        try:
+            object.__setattr__(view, FLOAT_LAW, controller)
+        except (AttributeError, TypeError):  # a law with __slots__: its exact fields serve NumPy as well
+            pass
         for name in ("saturation_x", "saturation_theta"):
             sat = getattr(view, name, None)
             if sat is not None and dataclasses.is_dataclass(sat) and hasattr(sat, "sigma"):
@@ -341,7 +348,7 @@ def _exact_method(fn):
     def wrapper(self, *args, **kw):
         ops = kw.get("ops", args[-1] if args and hasattr(args[-1], "where") else None)
         if not _is_sympy_ops(ops):
-            return fn(self, *args, **kw)
+            return fn(float_law(self), *args, **kw)
         try:
             with sp.evaluate(False):
                 out = fn(self, *args, **kw)

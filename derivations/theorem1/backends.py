@@ -74,10 +74,9 @@ def claim_backends(controller, subject: str) -> Claim:
         vm, wm = float(controller.v_max), float(controller.omega_max)
         x, y, th, v_r, w_r = sample_points(vm, wm)
         extra = sample_arrays(names, x.shape)  # the same values for the three backends
-        v_np, w_np = (
-            np.broadcast_to(np.asarray(a, dtype=float), x.shape)
-            for a in controller(x, y, th, v_r, w_r, ops=NUMPY, **extra)
-        )
+        with np.errstate(all="ignore"):  # a NaN or an overflow is what the claim reports, not a warning line
+            out = controller(x, y, th, v_r, w_r, ops=NUMPY, **extra)
+        v_np, w_np = (np.broadcast_to(np.asarray(a, dtype=float), x.shape) for a in out)
     except TypeError:
         return Claim(
             id=cid,
@@ -111,8 +110,9 @@ def claim_backends(controller, subject: str) -> Claim:
             ("omega", w_np, wm, {"sympy": w_sp, "casadi": w_ca}),
         ):
             for bname, val in others.items():
-                scale = np.maximum(np.maximum(np.abs(ref), np.abs(val)), lim)
-                err = np.abs(val - ref) / scale
+                with np.errstate(all="ignore"):  # inf - inf: not finite, made inf on the next line
+                    scale = np.maximum(np.maximum(np.abs(ref), np.abs(val)), lim)
+                    err = np.abs(val - ref) / scale
                 err = np.where(np.isfinite(val) & np.isfinite(ref), err, np.inf)
                 i = int(np.argmax(err))
                 worst[f"{name}: numpy vs {bname}"] = float(err[i])

@@ -524,13 +524,19 @@ def theorem1_hypotheses(controller, invalid: str = "raise") -> tuple:
     """
     from toolkit.controllers.base import Form15
 
-    v_max, w_max = controller.v_max, controller.omega_max
+    law = float_law(controller)
+
+    def const(name):  # SymPy reads the (exact) field of the view it was given; NumPy the law's own float
+        exact, number = getattr(controller, name), getattr(law, name)
+        return lambda v, w, ops: exact if getattr(ops, "name", None) == "sympy" else number
+
+    v_max, w_max = const("v_max"), const("omega_max")
     out = [
         Hypothesis("|v_ref| < v_max", comparison=Comparison("<", lambda v, w, ops: ops.abs(v), v_max)),
         Hypothesis("|omega_ref| < omega_max", comparison=Comparison("<", lambda v, w, ops: ops.abs(w), w_max)),
     ]
     if isinstance(controller, Form15):
-        k_y = controller.k_y
+        k_y = const("k_y")
 
         def k_x(v, w, ops):
             return controller.gains(v, w, ops=ops)[0]
@@ -542,15 +548,27 @@ def theorem1_hypotheses(controller, invalid: str = "raise") -> tuple:
             Hypothesis("k_x(t) > 0 (18b)", comparison=Comparison(">", k_x, 0)),
             Hypothesis("k_theta(t) > 0 (18c)", comparison=Comparison(">", k_th, 0)),
             Hypothesis(
-                "|v_ref| + k_x <= v_max (18b)", comparison=Comparison("<=", k_x, lambda v, w, ops: v_max - ops.abs(v))
+                "|v_ref| + k_x <= v_max (18b)",
+                comparison=Comparison("<=", k_x, lambda v, w, ops: v_max(v, w, ops) - ops.abs(v)),
             ),
             Hypothesis(
                 "|omega_ref| + k_y |v_ref| + k_theta <= omega_max (18c)",
-                comparison=Comparison("<=", k_th, lambda v, w, ops: w_max - ops.abs(w) - k_y * ops.abs(v)),
+                comparison=Comparison(
+                    "<=", k_th, lambda v, w, ops: w_max(v, w, ops) - ops.abs(w) - k_y(v, w, ops) * ops.abs(v)
+                ),
             ),
         ]
     out += list(law_hypotheses(controller, invalid))
     return tuple(out)
+
+
+#: The attribute of an exact view of a law (the derivations' ``exact_controller``) holding the law it was made from.
+FLOAT_LAW = "__cftc_float_law__"
+
+
+def float_law(controller):
+    """The law an exact view was made from (what NumPy and CasADi evaluate), else ``controller`` itself."""
+    return getattr(controller, "__dict__", {}).get(FLOAT_LAW, controller)
 
 
 def _exact(x):
