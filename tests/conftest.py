@@ -40,8 +40,9 @@ def tree_environment(base=None) -> dict:
 MEMO_CACHES = (
     ("derivations.theorem1.functions", "_MEMBERSHIP"),
     ("toolkit.controllers.hypotheses", "_FUNCS"),
-    ("toolkit.verify.sampling", "_jacobian_function"),
-    ("toolkit.verify.sampling", "_mapped"),
+    ("toolkit.verify.linearisation", "_jacobian_function"),
+    ("toolkit.verify.linearisation", "_mapped"),
+    ("toolkit.verify.linearisation", "_DUAL_UNSUPPORTED"),
     ("toolkit.fleet.tracking.compiled", "_CACHE"),
     ("toolkit.fleet.backends", "_CAMPAIGNS"),
     ("toolkit.paths.profiles.nlp", "_CACHE"),

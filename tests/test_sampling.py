@@ -866,7 +866,8 @@ def test_points_that_share_some_coordinates_are_not_merged(paper_controller, row
 def test_jury_certificate_never_certifies_a_matrix_lapack_puts_near_or_outside_the_unit_circle(paper_controller):
     """_inside (Jury's conditions with rounding margins) certifies spectral radius < 1 - 1e-7: on random matrices
     and on the loop's own Jacobians (near rest, at rest, cruising; T from 1 ms to 2 s) LAPACK agrees."""
-    from toolkit.verify.sampling import _inside, _jacobians
+    from toolkit.verify.linearisation import jacobians
+    from toolkit.verify.sampling import _inside
 
     rng = np.random.default_rng(7)
     A = rng.standard_normal((100_000, 3, 3)) * rng.choice([0.1, 0.3, 0.5, 1.0], size=(100_000, 1, 1))
@@ -878,7 +879,7 @@ def test_jury_certificate_never_certifies_a_matrix_lapack_puts_near_or_outside_t
     v = np.concatenate([rng.random(m // 2) * 0.07, rng.random(m // 4) * 1e-4, np.zeros(m // 4)])
     w = np.concatenate([rng.random(m // 2) * 1.4 - 0.7, rng.random(m // 4) * 1e-3, rng.random(m // 4) * 1.5 - 0.75])
     for T in (1e-3, 0.05, 0.5, 0.9, 1.0, 2.0):
-        J = _jacobians(paper_controller, v, w, np.full(m, T)).reshape(3, m, 3).transpose(1, 0, 2)
+        J = jacobians(paper_controller, v, w, np.full(m, T))
         ok = _inside(J)
         assert not np.any(ok & (np.abs(np.linalg.eigvals(J)).max(axis=1) >= 1 - 5e-8)), T
 

@@ -9,8 +9,9 @@ error independently of where the robot is::
 
 with the robot placed at the origin, ``ref(e) = e`` (the reference pose seen from the origin is
 the error) and ``u(e) = controller(e, v_ref, omega_ref)`` (15). ``A_d(T) = dF_T/de`` at ``e = 0``
-is computed by CasADi's algorithmic differentiation of the toolkit's own controller, ZOH step and
-error transform (exact to round-off; no finite differences).
+is computed by forward-mode algorithmic differentiation of the toolkit's own controller, ZOH step and
+error transform, vectorised in NumPy (exact to round-off; no finite differences; CasADi's AD of the same
+code is the reference and the fallback, see :mod:`toolkit.verify.linearisation`).
 
 At rest (``v_ref = omega_ref = 0``) the ``y_e`` column of ``A_d`` is exactly the unit vector: the
 lateral error is not controlled there (Theorem 1 covers neither case), its eigenvalue is 1 for
@@ -43,13 +44,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from enum import Enum
-from functools import lru_cache
 
 import numpy as np
 
 from toolkit.errors import ParameterError
-from toolkit.model.ops import CASADI
-from toolkit.model.unicycle import tracking_error, zoh_step
+from toolkit.verify.linearisation import BLOCK, Linearisation, discrete_linearisation
 
 __all__ = [
     "BoundStatus",
@@ -137,67 +136,6 @@ class SampleTimeBound:
         }
 
 
-@lru_cache(maxsize=16)
-def _jacobian_function(controller):
-    """CasADi Function ``(v_ref, omega_ref, T) -> A_d`` (3x3), built once per controller."""
-    import casadi as ca
-
-    e = ca.SX.sym("e", 3)
-    vr, wr, T = ca.SX.sym("v_ref"), ca.SX.sym("omega_ref"), ca.SX.sym("T")
-    v, w = controller(e[0], e[1], e[2], vr, wr, ops=CASADI)
-    zero = ca.SX(0.0)
-    x1, y1, th1 = zoh_step(zero, zero, zero, v, w, T, ops=CASADI)  # the robot, from the origin
-    xr1, yr1, thr1 = zoh_step(e[0], e[1], e[2], vr, wr, T, ops=CASADI)  # the reference, from pose e
-    e1 = ca.vertcat(*tracking_error(x1, y1, th1, xr1, yr1, thr1, ops=CASADI))
-    jac = ca.substitute(ca.jacobian(e1, e), e, ca.DM.zeros(3))
-    return ca.Function("A_d", [vr, wr, T], [jac])
-
-
-@lru_cache(maxsize=64)
-def _mapped(controller, n: int):
-    return _jacobian_function(controller).map(n)
-
-
-def _jacobians(controller, v, w, T) -> np.ndarray:
-    """``A_d`` at the points ``(v[k], w[k], T[k])``, side by side: shape (3, 3 m), matrix k in columns 3k..3k+2.
-
-    The mapped CasADi function evaluated into NumPy's memory (``Function.buffer``): the same numbers as
-    ``np.asarray(f(v, w, T))``, without the conversion of a DM through a list of Python floats.
-    """
-    m = len(v)
-    f = _mapped(controller, m)
-    args = [np.ascontiguousarray(a, dtype=float) for a in (v, w, T)]
-    if not hasattr(f, "buffer"):  # pragma: no cover - CasADi before 3.6
-        return np.asarray(f(*(a[None] for a in args)))
-    out = np.empty(9 * m)
-    buf, run = f.buffer()
-    for i, a in enumerate(args):
-        buf.set_arg(i, memoryview(a))
-    buf.set_res(0, memoryview(out))
-    run()
-    return out.reshape(3 * m, 3).T  # CasADi stores column by column
-
-
-def discrete_linearisation(controller, v_ref: float, omega_ref: float, T: float) -> np.ndarray:
-    """``A_d = dF_T/de`` at zero error: the exact one-sample linearisation of the ZOH loop.
-
-    Parameters
-    ----------
-    controller : Kostic2009-like
-        Callable with ``ops=CASADI``; must be hashable (frozen dataclass).
-    v_ref, omega_ref : float
-        Constant references [m/s, rad/s].
-    T : float
-        Sample time [s].
-
-    Returns
-    -------
-    ndarray, shape (3, 3)
-        Rows and columns ordered ``(x_e, y_e, theta_e)``.
-    """
-    return np.asarray(_jacobian_function(controller)(v_ref, omega_ref, T), dtype=float)
-
-
 def _gains_positive(controller, V, W) -> np.ndarray:
     """True where every gain the law schedules is > 0 (all True for a law that schedules none)."""
     gains = getattr(controller, "sector_gains", None)
@@ -223,20 +161,27 @@ _EPS = float(np.finfo(float).eps)
 
 
 def _det3(m):
-    """Determinants of stacked 3 x 3 matrices (Leibniz's six products) and the sum of the products' moduli."""
+    """Determinants of stacked 3 x 3 matrices ``m[i, j]`` (shape (3, 3, N), Leibniz's six products) and the sum of
+    the products' moduli."""
     t = (
-        m[:, 0, 0] * m[:, 1, 1] * m[:, 2, 2],
-        m[:, 0, 1] * m[:, 1, 2] * m[:, 2, 0],
-        m[:, 0, 2] * m[:, 1, 0] * m[:, 2, 1],
-        -m[:, 0, 2] * m[:, 1, 1] * m[:, 2, 0],
-        -m[:, 0, 0] * m[:, 1, 2] * m[:, 2, 1],
-        -m[:, 0, 1] * m[:, 1, 0] * m[:, 2, 2],
+        m[0, 0] * m[1, 1] * m[2, 2],
+        m[0, 1] * m[1, 2] * m[2, 0],
+        m[0, 2] * m[1, 0] * m[2, 1],
+        -m[0, 2] * m[1, 1] * m[2, 0],
+        -m[0, 0] * m[1, 2] * m[2, 1],
+        -m[0, 1] * m[1, 0] * m[2, 2],
     )
     return t[0] + t[1] + t[2] + t[3] + t[4] + t[5], sum(np.abs(x) for x in t)
 
 
 def _inside(A) -> np.ndarray:
-    """Where every eigenvalue of ``A`` (N, 3, 3) certainly has modulus below ``1 - _INSIDE``.
+    """Where every eigenvalue of ``A`` (N, 3, 3) certainly has modulus below ``1 - _INSIDE``: :func:`_inside_cm`."""
+    return _inside_cm(np.asarray(A).transpose(1, 2, 0))
+
+
+def _inside_cm(C) -> np.ndarray:
+    """Where every eigenvalue of the matrices ``C[:, :, k]`` (shape (3, 3, N)) certainly has modulus below
+    ``1 - _INSIDE``.
 
     Jury's conditions on the characteristic polynomial ``P(z) = det(z I - B)`` of ``B = A / (1 - _INSIDE)``:
     ``P(1) = det(I - B) > 0``, ``-P(-1) = det(I + B) > 0``, ``|P(0)| = |det B| < 1`` and ``|b_0| > |b_2|``
@@ -244,20 +189,20 @@ def _inside(A) -> np.ndarray:
     matrix has spectral radius below 1 by at least 1e-7, far beyond the error of LAPACK's eigenvalues, and no
     eigenvalue within :data:`SLOW` of 1: :func:`_radii` says "< 1" for it too. False where in doubt.
     """
-    B = A / (1.0 - _INSIDE)
-    eye = np.eye(3)
+    B = C / (1.0 - _INSIDE)
+    eye = np.eye(3)[:, :, None]
     d1, s1 = _det3(eye - B)
     d2, s2 = _det3(eye + B)
     d0, s0 = _det3(B)
-    a2 = -(B[:, 0, 0] + B[:, 1, 1] + B[:, 2, 2])
+    a2 = -(B[0, 0] + B[1, 1] + B[2, 2])
     m = (
-        (B[:, 0, 0] * B[:, 1, 1], -B[:, 0, 1] * B[:, 1, 0]),
-        (B[:, 0, 0] * B[:, 2, 2], -B[:, 0, 2] * B[:, 2, 0]),
-        (B[:, 1, 1] * B[:, 2, 2], -B[:, 1, 2] * B[:, 2, 1]),
+        (B[0, 0] * B[1, 1], -B[0, 1] * B[1, 0]),
+        (B[0, 0] * B[2, 2], -B[0, 2] * B[2, 0]),
+        (B[1, 1] * B[2, 2], -B[1, 2] * B[2, 1]),
     )
     a1 = sum(x + y for x, y in m)
     s_1 = sum(np.abs(x) + np.abs(y) for x, y in m)
-    s_2 = np.abs(B[:, 0, 0]) + np.abs(B[:, 1, 1]) + np.abs(B[:, 2, 2])
+    s_2 = np.abs(B[0, 0]) + np.abs(B[1, 1]) + np.abs(B[2, 2])
     a0 = -d0
     b0, b2 = a0 * a0 - 1.0, a0 * a2 - a1
     tol = 64 * _EPS
@@ -265,42 +210,39 @@ def _inside(A) -> np.ndarray:
     with np.errstate(invalid="ignore"):
         ok = (d1 > tol * s1) & (d2 > tol * s2) & (np.abs(d0) < 1.0 - tol * (s0 + 1.0))
         ok &= np.abs(b0) - np.abs(b2) > err4
-    return ok & np.isfinite(B).all(axis=(1, 2))
+    return ok & np.isfinite(B).all(axis=(0, 1))
 
 
 def _evaluate(controller, V, W, T, slow_ok, decide: bool = False) -> np.ndarray:
-    """Spectral radius at every ``(V[k], W[k])`` and sample time ``T[k]`` (arrays of one length).
+    """Spectral radius at every ``(V[k], W[k])`` and sample time ``T[k]`` (arrays of one length): :func:`_evaluate_at`
+    on a :class:`~toolkit.verify.linearisation.Linearisation` of these points."""
+    V = np.asarray(V, dtype=float)
+    return _evaluate_at(Linearisation(controller, V, W), np.arange(len(V)), T, slow_ok, decide)
+
+
+def _evaluate_at(lin, idx, T, slow_ok, decide: bool = False) -> np.ndarray:
+    """Spectral radius at the operating points ``idx`` of ``lin`` and sample times ``T[k]`` (arrays of one length).
 
     Each distinct ``(v_ref, omega_ref, T)`` is evaluated once: a fleet's robots visit the same operating
     points (cruise speeds, rest, the same ramps), about 20 times fewer distinct ones than samples on a
     100-robot fleet. The evaluation is pointwise, so the radii are the same bits either way.
     With ``decide``, only ``radius >= 1`` is asked: a point whose matrix :func:`_inside` certifies gets the bound
     ``1 - 1e-7`` in place of its radius (the same answer to that question); the others LAPACK's radius.
+    ``slow_ok`` is aligned with ``idx``.
     """
-    n = len(V)
+    n = len(idx)
     if n == 0:
         return np.zeros(0)
-    T = np.broadcast_to(np.asarray(T, dtype=float), (n,))
-    cols = [np.asarray(c, dtype=float) + 0.0 for c in (V, W, T)]  # + 0.0: -0.0 and 0.0 are one point
-    order = np.lexsort(cols[::-1])  # stable: the first of equal rows comes first (np.unique(axis=0) is 5x slower)
-    srt = [c[order] for c in cols]
-    new = np.ones(n, dtype=bool)
-    new[1:] = (srt[0][1:] != srt[0][:-1]) | (srt[1][1:] != srt[1][:-1]) | (srt[2][1:] != srt[2][:-1])
-    first = order[new]
-    inverse = np.empty(n, dtype=np.intp)
-    inverse[order] = np.cumsum(new) - 1
-    keys = np.column_stack([c[first] for c in cols])
-    m = len(keys)
-    raw = _jacobians(controller, keys[:, 0], keys[:, 1], keys[:, 2])
-    A = raw.reshape(3, m, 3).transpose(1, 0, 2)
+    keys, times, inverse, first = lin.distinct(idx, T)
+    C = lin.matrices(keys, times)
     ok = np.asarray(slow_ok)[first]
     if decide:
-        radii = np.full(m, 1.0 - _INSIDE)
-        doubt = ~_inside(A)
-        radii[doubt] = _radii(A[doubt], ok[doubt])
+        radii = np.full(len(keys), 1.0 - _INSIDE)
+        doubt = np.concatenate([~_inside_cm(C[:, :, a : a + BLOCK]) for a in range(0, len(keys), BLOCK)])
+        radii[doubt] = _radii(C[:, :, doubt].transpose(2, 0, 1), ok[doubt])
     else:
-        radii = _radii(A, ok)
-    return radii[inverse.ravel()]
+        radii = _radii(C.transpose(2, 0, 1), ok)
+    return radii[inverse]
 
 
 def spectral_radius(controller, v_ref: float, omega_ref: float, T: float) -> float:
@@ -326,6 +268,7 @@ class _Search:
     failing: list  # indices of the group's points that fail at hi
     worst: np.ndarray  # one failing point per group (-1 when none)
     radius_at: tuple
+    lin: Linearisation  # the linearisation at the points, for further evaluations
 
 
 def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=(), decide: bool = False) -> _Search:
@@ -334,6 +277,7 @@ def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=(), 
     ``decide``: the radii are only compared with 1 (:func:`_evaluate`); ``radius_at`` then holds bounds.
     """
     slow_ok = _gains_positive(controller, V, W)
+    lin = Linearisation(controller, V, W)
     ladder = _ladder(t_min, t_max, extra_T)
     groups = np.asarray(groups)
     by_group = np.argsort(groups, kind="stable")  # each group's points in increasing index, groups in order
@@ -350,7 +294,7 @@ def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=(), 
         if not open_:
             break
         idx = np.concatenate([members[g] for g in open_])
-        r = _evaluate(controller, V[idx], W[idx], np.full(len(idx), T), slow_ok[idx], decide)
+        r = _evaluate_at(lin, idx, np.full(len(idx), T), slow_ok[idx], decide)
         visited.append((float(T), float(r.max())))
         bad = idx[r >= 1.0]
         # idx lists the open groups in increasing order, each group's points together: so does bad
@@ -376,7 +320,7 @@ def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=(), 
             mids = {g: 0.5 * (lo[g] + hi[g]) for g in todo}
             idx = np.concatenate([failing[g] for g in todo])
             Ts = np.concatenate([np.full(len(failing[g]), mids[g]) for g in todo])
-            r = _evaluate(controller, V[idx], W[idx], Ts, slow_ok[idx], decide)
+            r = _evaluate_at(lin, idx, Ts, slow_ok[idx], decide)
             visited.append((float(np.min(Ts)), float(r.max())))
             ends = np.cumsum([len(failing[g]) for g in todo]).tolist()  # group g's points: one slice of idx
             for g, a, b in zip(todo, [0] + ends[:-1], ends):
@@ -389,7 +333,7 @@ def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=(), 
             break
         idx = np.concatenate([members[g] for g in found])
         Ts = np.concatenate([np.full(len(members[g]), lo[g]) for g in found])
-        r = _evaluate(controller, V[idx], W[idx], Ts, slow_ok[idx], decide)
+        r = _evaluate_at(lin, idx, Ts, slow_ok[idx], decide)
         visited.append((float(np.min(Ts)), float(r.max())))
         again = False
         ends = np.cumsum([len(members[g]) for g in found]).tolist()
@@ -410,7 +354,7 @@ def _search(controller, V, W, groups, n_groups, t_min, t_max, rtol, extra_T=(), 
         if status[g] is BoundStatus.NO_CONVERGENCE:
             lo[g] = 0.0
     worst = np.array([int(failing[g][0]) if len(failing[g]) else -1 for g in range(n_groups)])
-    return _Search(status, lo, hi, failing, worst, tuple(visited))
+    return _Search(status, lo, hi, failing, worst, tuple(visited), lin)
 
 
 def _rest_closed_form(controller) -> float:

@@ -15,7 +15,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from toolkit.errors import ParameterError
-from toolkit.verify.sampling import T_MIN, BoundStatus, _check_t, _evaluate, _gains_positive, _rest_closed_form, _search
+from toolkit.verify.sampling import (
+    T_MIN,
+    BoundStatus,
+    _check_t,
+    _evaluate_at,
+    _gains_positive,
+    _rest_closed_form,
+    _search,
+)
 
 __all__ = ["RobotSampleTime", "FleetSampleTime", "fleet_sample_time"]
 
@@ -273,9 +281,7 @@ def fleet_sample_time(
     evals = len(s.radius_at)
     if late:
         idx = np.concatenate([np.arange(offset[r], offset[r + 1]) for r in late])
-        rr = _evaluate(
-            controller, V[idx], W[idx], np.full(len(idx), T), _gains_positive(controller, V[idx], W[idx]), decide=True
-        )
+        rr = _evaluate_at(s.lin, idx, np.full(len(idx), T), _gains_positive(controller, V[idx], W[idx]), decide=True)
         fail_at_T[idx[rr >= 1.0]] = True
         evals += 1
     out = []
