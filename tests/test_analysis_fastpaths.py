@@ -121,3 +121,68 @@ def test_comparisons_evaluate_as_their_sympy_relations(ctrl):
         if isinstance(rel, sp.core.relational.Relational):
             gap = np.broadcast_to(sp.lambdify([V_REF, OMEGA_REF], rel.gts - rel.lts, "numpy")(v, w), v.shape)
             assert np.allclose(h.margin(v, w), gap, rtol=0, atol=1e-12), h.name
+
+
+def _labels_point_by_point(cap, which, acap, v, a, rtol=1e-6):
+    """label_active's definition, one grid point at a time (the loop it replaced)."""
+    from toolkit.paths.profiles.limits import CAP_NAMES
+
+    out, n = [], len(v)
+    for i in range(n):
+        if np.isfinite(cap[i]) and v[i] >= cap[i] * (1 - rtol) and v[i] > 0:
+            out.append(CAP_NAMES[which[i]])
+        elif i == 0:
+            out.append("start")
+        elif i == n - 1:
+            out.append("end")
+        elif np.isfinite(acap[i - 1]) and a[i - 1] >= acap[i - 1] * (1 - rtol):
+            out.append("accel")
+        elif np.isfinite(acap[i]) and a[i] <= -acap[i] * (1 - rtol):
+            out.append("brake")
+        else:
+            out.append("free")
+    return tuple(out)
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), n=st.integers(1, 60))
+def test_active_labels_are_the_point_by_point_labels(seed, n):
+    """label_active, vectorised, names the same constraint at every point: ties at the caps, infinite caps, NaN."""
+    import sys
+
+    import toolkit.paths.profiles.sweep  # noqa: F401 - the module, not the function of the same name
+
+    sw = sys.modules["toolkit.paths.profiles.sweep"]
+    from toolkit.paths.profiles.limits import CAP_NAMES
+
+    rng = np.random.default_rng(seed)
+    cap = rng.choice([0.05, 0.1, np.inf], n) * rng.choice([1.0, 1.0 - 1e-7, 1.0 - 1e-5], n)
+    which = rng.integers(0, len(CAP_NAMES), n)
+    acap = rng.choice([0.5, 1.0, np.inf], max(n - 1, 0))
+    v = np.where(rng.random(n) < 0.5, np.minimum(cap, 0.2), rng.random(n) * 0.1) * (rng.random(n) < 0.9)
+    a = rng.choice([-1.0, 1.0], max(n - 1, 0)) * np.where(rng.random(max(n - 1, 0)) < 0.5, acap, 0.3)
+    a = np.where(rng.random(max(n - 1, 0)) < 0.05, np.nan, a)
+    got = sw.label_active(None, None, v, a, caps=(cap, which, acap))
+    assert got == _labels_point_by_point(cap, which, acap, v, a)
+
+
+@pytest.mark.parametrize("name", ["paper-exp2", "crossroad6", "warehouse-turns", "tiled"])
+def test_the_profiles_of_scenarios_are_labelled_point_by_point(name, monkeypatch):
+    """The sweep's labels equal the point-by-point labels of caps_on_grid recomputed, on every robot's profile."""
+    import sys
+
+    import toolkit.paths.profiles.sweep  # noqa: F401 - the module, not the function of the same name
+
+    sw = sys.modules["toolkit.paths.profiles.sweep"]
+
+    def load():
+        sc = scenario_from_dict(tiled_fleet(20, seed=4)) if name == "tiled" else load_scenario(name)
+        return [r.profile.active for r in sc.setup().references.robots]
+
+    fast = load()
+
+    def by_points(grid, limits, v, a, rtol=1e-6, extra_cap=None, coupled=False, caps=None):
+        return _labels_point_by_point(*sw.caps_on_grid(grid, limits, extra_cap, coupled=coupled), v, a, rtol)
+
+    monkeypatch.setattr(sw, "label_active", by_points)
+    assert fast == load()

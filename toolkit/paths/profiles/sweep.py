@@ -137,19 +137,19 @@ def sweep(grid: Grid, limits: ProfileLimits, extra_cap=None) -> Profile:
     a = np.diff(b) / (2.0 * ds)
     t = np.concatenate([[0.0], np.cumsum(interval_times(s, v))])
     stats = {"time_s": time.perf_counter() - t0, "grid": n}
-    active = label_active(grid, limits, v, a, extra_cap=extra_cap)
+    active = label_active(grid, limits, v, a, extra_cap=extra_cap, caps=(cap, which, acap))
     # On clothoids the coupled kappa' v^2 + kappa a is bounded conservatively: where that bound binds,
     # the profile is feasible but not proved optimal.
     status = (
         "feasible (conservative on clothoids: the NLP is the reference)"
-        if conservative_binds(grid, limits, v, a, extra_cap)
+        if conservative_binds(grid, limits, v, a, extra_cap, caps=(cap, which, acap))
         else "optimal"
     )
     return Profile(s=s, v=v, a=a, t=t, active=active, limits=limits, solver="sweep", stats=stats, status=status)
 
 
 def conservative_binds(
-    grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.ndarray, extra_cap=None, rtol: float = 1e-6
+    grid: Grid, limits: ProfileLimits, v: np.ndarray, a: np.ndarray, extra_cap=None, rtol: float = 1e-6, caps=None
 ) -> bool:
     """Whether the sweep's conservative clothoid bound (see :func:`caps_on_grid`) binds on the profile ``(v, a)``.
 
@@ -175,22 +175,30 @@ def label_active(
     rtol: float = 1e-6,
     extra_cap=None,
     coupled: bool = False,
+    caps=None,
 ) -> tuple:
-    """Name the binding constraint at each grid point (``coupled``: the NLP's caps, see :func:`caps_on_grid`)."""
-    cap, which, acap = caps_on_grid(grid, limits, extra_cap, coupled=coupled)
-    labels = []
+    """Name the binding constraint at each grid point (``coupled``: the NLP's caps, see :func:`caps_on_grid`).
+
+    A point is at its speed cap (the cap's name) if ``v >= cap (1 - rtol)`` and ``v > 0``; else ``"start"`` or
+    ``"end"`` at the ends; else ``"accel"`` if the interval before it accelerates at its cap, ``"brake"`` if the
+    interval after it brakes at its cap; else ``"free"``. ``caps``: :func:`caps_on_grid` of the same arguments,
+    when the caller has it.
+    """
+    cap, which, acap = caps_on_grid(grid, limits, extra_cap, coupled=coupled) if caps is None else caps
+    v, a = np.asarray(v, dtype=float), np.asarray(a, dtype=float)
     n = len(v)
-    for i in range(n):
-        if np.isfinite(cap[i]) and v[i] >= cap[i] * (1 - rtol) and v[i] > 0:
-            labels.append(CAP_NAMES[which[i]])
-        elif i == 0:
-            labels.append("start")
-        elif i == n - 1:
-            labels.append("end")
-        elif np.isfinite(acap[i - 1]) and a[i - 1] >= acap[i - 1] * (1 - rtol):
-            labels.append("accel")
-        elif np.isfinite(acap[i]) and a[i] <= -acap[i] * (1 - rtol):
-            labels.append("brake")
-        else:
-            labels.append("free")
-    return tuple(labels)
+    i = np.arange(n)
+    acc = np.zeros(n, dtype=bool)
+    brk = np.zeros(n, dtype=bool)
+    with np.errstate(invalid="ignore"):
+        at_cap = np.isfinite(cap) & (v >= cap * (1 - rtol)) & (v > 0)
+        if n > 2:  # the inner points: the interval before (accel) and after (brake)
+            acc[1:-1] = np.isfinite(acap[: n - 2]) & (a[: n - 2] >= acap[: n - 2] * (1 - rtol))
+            brk[1:-1] = np.isfinite(acap[1 : n - 1]) & (a[1 : n - 1] <= -acap[1 : n - 1] * (1 - rtol))
+    code = np.select([i == 0, i == n - 1, acc, brk], [0, 1, 2, 3], 4)
+    code = np.where(at_cap, len(_LABELS) + np.asarray(which), code)
+    table = _LABELS + tuple(CAP_NAMES)
+    return tuple(table[c] for c in code.tolist())
+
+
+_LABELS = ("start", "end", "accel", "brake", "free")
