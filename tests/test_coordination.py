@@ -229,7 +229,7 @@ def _brute_pairs(x, y, reach):
 def test_the_verlet_list_rebuilds_and_always_equals_the_brute_force_pairs():
     rng = np.random.default_rng(7)
     n, reach, skin = 120, 0.1, 0.04
-    nb = NeighbourList(reach, skin, brute_force_below=0)  # always the tree
+    nb = NeighbourList(reach, skin, brute_force_below=0)  # always the pair search (never all pairs)
     x, y = rng.uniform(0, 1, n), rng.uniform(0, 1, n)
     # Each robot moves 0.0095 per step (just below skin / 4), straight, bouncing off the walls: pairs approach
     # at up to skin / 2 per step, so a list that waits for a displacement of skin (not skin / 2) misses pairs.
@@ -632,3 +632,35 @@ def test_a_latched_pair_of_later_robots_keeps_its_decision_within_the_hysteresis
         lower = rule_lower(r, i, j, x, np.zeros(3), th, np.array(rem), 0.0, 0.0625, 0.125)
         assert lower.tolist() == [2]  # c (more to go) yields, and keeps yielding (not the placeholder min(i, j))
     assert r.decisions == [(0.0, "c", "b", "shorter remaining")]
+
+
+def test_the_neighbour_list_searches_the_kd_trees_pairs_without_scipy(tree_env, tmp_path):
+    """From brute_force_below robots the list is the kd-tree's query_pairs (sorted), found on a cell grid: a
+    100-robot cftc check imports no scipy.spatial (0.5-1 s)."""
+    import subprocess
+    import sys
+
+    from scipy.spatial import cKDTree
+
+    rng = np.random.default_rng(5)
+    for n, r in ((70, 0.05), (300, 0.02), (300, 0.3)):
+        x, y = rng.uniform(0, 1, n), rng.uniform(0, 2, n)
+        x[:10] = np.round(x[:10], 2)  # ties on the grid's cell sides
+        i, j = NeighbourList(r - 0.01, 0.01, brute_force_below=0).update(x, y)
+        pairs = cKDTree(np.column_stack([x, y])).query_pairs(r, output_type="ndarray")
+        pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
+        assert np.array_equal(np.column_stack([i, j]), pairs) and i.dtype == np.intp
+    import yaml
+
+    from toolkit.bench.check import tiled_fleet  # fleetgen itself uses the kd-tree: the fleet is made here
+
+    f = tmp_path / "tiled-100.yaml"
+    f.write_text(yaml.safe_dump(tiled_fleet(100), sort_keys=False))
+    code = (
+        "import sys, io, contextlib\n"
+        "from toolkit.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        f"    main(['check', {str(f)!r}])\n"
+        "assert 'scipy.spatial' not in sys.modules, 'scipy.spatial imported'\n"
+    )
+    subprocess.run([sys.executable, "-c", code], env=tree_env, check=True, timeout=300)

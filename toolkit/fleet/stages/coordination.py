@@ -125,15 +125,13 @@ class NeighbourList:
             i, j = find_pairs(x, y, r)
             self.i, self.j = i.astype(np.intp), j.astype(np.intp)
         else:
-            from scipy.spatial import cKDTree  # here, not at import: scipy.spatial costs 0.5-1 s
+            # the kd-tree's pairs, sorted by (i, j), on a cell grid: no import of scipy.spatial (0.5-1 s, more than
+            # a 100-robot cftc check's dry run); the order does not depend on the search (the kernel's grid gives
+            # the same list)
+            from toolkit.fleet.stages.proximity import close_pairs
 
-            pairs = cKDTree(np.column_stack([x, y])).query_pairs(r, output_type="ndarray")
-            if len(pairs):
-                # sorted by (i, j): the order does not depend on the tree (the kernel's grid gives the same list)
-                pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
-                self.i, self.j = pairs[:, 0].astype(np.intp), pairs[:, 1].astype(np.intp)
-            else:
-                self.i, self.j = np.zeros(0, np.intp), np.zeros(0, np.intp)
+            pairs = close_pairs(x, y, r)
+            self.i, self.j = pairs[:, 0].astype(np.intp), pairs[:, 1].astype(np.intp)
         self._anchor = (x.copy(), y.copy())
         self.rebuilds += 1
         return self.i, self.j
