@@ -86,7 +86,7 @@ def test_paper_exp2_planned_is_certified_by_the_funnel_at_half_a_millimetre_and_
     assert ok.certified and ok.smallest_margin > 0, ok.reason
     assert all(0 < r < 0.01 for r in ok.radius_max.values())
     bad = funnel_certificate(setup, dry, MeasurementBound(0.05, 0.01, 1), margins=False)
-    assert not bad.certified and "robot" in bad.reason and "does not close" in bad.reason, bad.reason
+    assert not bad.certified and "robot" in bad.reason and "blows up" in bad.reason, bad.reason
 
 
 def _attacks():
@@ -123,17 +123,101 @@ def test_attacks_within_the_bound_never_leave_the_funnel_and_the_funnel_is_not_a
 
 @pytest.mark.slow
 def test_the_largest_bound_certified_and_the_papers_camera_which_is_not():
-    """1.25 mm / 5 mrad / 1 sample closes (the largest tried); the paper's camera, 2 mm / 10 mrad / 1 sample, does
-    not: the linear propagation alone is 7-9 mm and 75-90 mrad there, and the second-order remainder over boxes of
-    that size is as large as the linear part (the reason names the robot, the time and the coordinate)."""
+    """The causal induction (toolkit.verify.funnel_causal) proves 1.8 mm / 9 mrad / 1 sample (every robot's funnel
+    blows up with 4 pieces of the mean Jacobian and closes with 16: radius 7-15 mm, 56-144 mrad; the global
+    induction's limit was 1.25 mm / 5 mrad); the paper's camera, 2 mm / 10 mrad / 1 sample, is still not certified:
+    robot 4's funnel blows up at t = 33 s (after its planned hold, where y_e is not corrected and the box remainder
+    accumulates), in the heading, while the linear propagation there is 40-45 mrad (the reason names the robot, the
+    time and the coordinate)."""
     from toolkit.verify.funnel_fleet import funnel_certificate
     from toolkit.verify.robust import MeasurementBound
 
     setup, dry = _exp2()
-    ok = funnel_certificate(setup, dry, MeasurementBound(0.00125, 0.005, 1), margins=False)
+    ok = funnel_certificate(setup, dry, MeasurementBound(0.0018, 0.009, 1), margins=False)
     assert ok.certified and ok.smallest_margin > 0, ok.reason
+    assert all(0.005 < r < 0.02 for r in ok.radius_max.values()), ok.radius_max
     cam = funnel_certificate(setup, dry, MeasurementBound(0.002, 0.01, 1), margins=False)
-    assert not cam.certified and "robot" in cam.reason and "does not close" in cam.reason, cam.reason
+    assert not cam.certified and cam.reason.startswith("robot 4: the funnel blows up"), cam.reason
+    assert "theta_e" in cam.reason and "at t = 3" in cam.reason, cam.reason
+
+
+def test_the_zonotope_advanced_by_windows_is_the_global_propagation():
+    """funnel_causal.Zonotope (resumable, window by window, copies) gives the hulls of funnel.propagate: the same set
+    and the same reduction schedule, so the causal induction's sets are the global induction's."""
+    from toolkit.verify.funnel import _base, _noise_generators, propagate
+    from toolkit.verify.funnel_causal import Zonotope
+
+    setup, dry = _exp2()
+    from toolkit.verify.funnel import nominal_run
+
+    nom = nominal_run(setup, dry.rates, 1)
+    ctrl = setup.controller
+    _, _, phi, _, start = _base(ctrl, nom)
+    J = nom.cache["point", id(ctrl)]
+    G = J[..., 6:] @ _noise_generators(0.002, 0.01)
+    hull, radius = propagate(J[..., :3], J[..., 3:6], G, phi, start, 1)
+    z = Zonotope(start, 1, G.shape[3] + 3)
+    got = []
+    for k0 in range(0, J.shape[0], 137):
+        k1 = min(k0 + 137, J.shape[0])
+        z.copy().advance(J[k0:k1, ..., :3], J[k0:k1, ..., 3:6], G[k0:k1], 10 * phi[k0:k1])  # a discarded trial
+        got.append(z.advance(J[k0:k1, ..., :3], J[k0:k1, ..., 3:6], G[k0:k1], phi[k0:k1]))
+    h = np.concatenate([g[0] for g in got])
+    r = np.concatenate([g[1] for g in got])
+    assert np.array_equal(h, hull[1:])
+    assert np.allclose(r, radius[1:], rtol=1e-12, atol=0)
+
+
+@cache
+def _causal(eps_p, eps_theta, **kw):
+    from toolkit.verify.funnel import nominal_run
+    from toolkit.verify.funnel_causal import causal_funnel
+
+    setup, dry = _exp2()
+    nom = nominal_run(setup, dry.rates, 1)
+    return setup, nom, causal_funnel(setup.controller, nom, eps_p, eps_theta, **kw)
+
+
+@pytest.mark.parametrize("eps", [(0.0005, 0.002), (0.00125, 0.005)])
+def test_the_causal_funnel_is_a_fixed_point_of_the_independent_global_induction(eps):
+    """An independent check of the window bookkeeping: the global induction (funnel.funnel_tube, one pass, all
+    samples at once), given the causal funnel's boxes as its guess, closes: every hull of the propagation over those
+    boxes is inside them, which proves them again by the global argument. The causal boxes are tighter than the
+    global induction's (no 1.25 slack on the quadratic remainder)."""
+    from toolkit.verify.funnel import funnel_tube
+
+    setup, nom, tb = _causal(*eps)
+    assert tb.ok, tb.reason
+    chk = funnel_tube(setup.controller, nom, *eps, guess=tb.boxes, passes=1)
+    assert chk.ok, chk.reason
+    glob = funnel_tube(setup.controller, nom, *eps)
+    assert glob.ok and np.max(tb.radius) < np.max(glob.radius)
+
+
+def test_a_funnel_without_the_remainder_is_caught():
+    """The deliberately wrong variant (remainder dropped: the linear propagation plus the floating point) gives
+    smaller boxes, 3.7 mm against 6.1 mm at 1.25 mm / 5 mrad; the global induction over them does not close (the
+    first step already leaves them): the remainder is what makes the funnel a proof."""
+    from toolkit.verify.funnel import funnel_tube
+
+    setup, nom, good = _causal(0.00125, 0.005)
+    _, _, bad = _causal(0.00125, 0.005, remainder=False)
+    assert bad.ok and np.max(bad.radius) < 0.75 * np.max(good.radius)
+    chk = funnel_tube(setup.controller, nom, 0.00125, 0.005, guess=bad.boxes, passes=1)
+    assert not chk.ok and "does not close" in chk.reason, chk.reason
+
+
+@pytest.mark.slow
+def test_attacks_at_the_largest_certified_bound_stay_inside_the_causal_funnel():
+    """1.8 mm / 9 mrad / 1 sample (certified by the causal induction): the constant corner biases, the square waves
+    and the greedy adversary in the real loop stay inside the funnel and collide nowhere. Measured: the attacks reach
+    3.1 mm, the funnel 9-15 mm (ratio about 4.8: the box remainder, not the clearance, limits the certificate)."""
+    from toolkit.verify.robust import MeasurementBound
+
+    setup, dry = _exp2()
+    res = _attacks().attack(setup, dry, MeasurementBound(0.0018, 0.009, 1))
+    assert all(out == 0 and not hit for _, _, out, hit in res["runs"]), res["runs"]
+    assert 1.0 <= res["ratio"] < 20.0, res["ratio"]
 
 
 @pytest.mark.slow
@@ -159,5 +243,5 @@ def test_cftc_check_of_paper_exp2_planned_with_5_cm_of_bounded_noise_is_not_cert
     r = rep.robust
     assert rep.verdict.code == "unproven" and not r.certified
     assert "the robust tubes at eps_p = 50 mm" in r.reason and "the funnel around the nominal run breaks" in r.reason
-    assert "does not close" in r.funnel.reason and "at t = " in r.funnel.reason, r.funnel.reason
+    assert "blows up" in r.funnel.reason and "at t = " in r.funnel.reason, r.funnel.reason
     assert r.funnel.margins["eps_p"] is None and r.funnel.smallest_margin is None

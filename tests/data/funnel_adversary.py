@@ -138,10 +138,11 @@ def attack(setup, dry, bound, kinds=("constant", "square", "greedy")):
         (the funnel's largest radius / ``worst``; inf when nothing moved), ``runs``: ``[(name, max deviation [m],
         outside samples, collided)]``.
     """
-    from toolkit.verify.funnel import funnel_tube, nominal_run
+    from toolkit.verify.funnel import nominal_run
+    from toolkit.verify.funnel_causal import causal_funnel
 
     nom = nominal_run(setup, dry.rates, int(bound.delay))
-    tube = funnel_tube(setup.controller, nom, bound.eps_p, bound.eps_theta)
+    tube = causal_funnel(setup.controller, nom, bound.eps_p, bound.eps_theta)  # the declared bound's, as certified
     assert tube.ok, tube.reason
     n = nom.pose.shape[2]
     if bound.eps_p == 0 and bound.eps_theta == 0:

@@ -52,7 +52,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from toolkit.model.interval import INTERVAL, interval_of_two_pi, seed
+from toolkit.model.interval import INTERVAL, IDual, interval_of_two_pi, seed
 from toolkit.model.unicycle import tracking_error, wrap_angle, zoh_step
 
 __all__ = ["FP_ALLOWANCE", "PASSES", "PIECES", "NominalRun", "FunnelTube", "nominal_run", "step_jacobian", "propagate"]
@@ -198,7 +198,9 @@ def _rot(c, s, a, b):
     return c * a - s * b, s * a + c * b
 
 
-def step_jacobian(ctrl, nom: NominalRun, e_now, B_now, e_cap, B_cap, eps_p: float, eps_theta: float):
+def step_jacobian(
+    ctrl, nom: NominalRun, e_now, B_now, e_cap, B_cap, eps_p: float, eps_theta: float, ks=None, robots=None
+):
     """Enclosures of the one-sample map in error coordinates and of its Jacobian over the boxes, all k at once.
 
     The map (module docstring): ``e_{k+1} = g_k(e_k, u(e_hat_k))`` with the measured error
@@ -218,6 +220,10 @@ def step_jacobian(ctrl, nom: NominalRun, e_now, B_now, e_cap, B_cap, eps_p: floa
         Half-widths of their boxes [m, m, rad].
     eps_p, eps_theta : float
         The measurement bound (the position error's box ``[-eps_p, eps_p]^2`` in the robot frame) [m, rad].
+    ks : ndarray of int, shape (K,), optional
+        The samples the rows are (default ``0 .. K - 1``): a window of the run.
+    robots : ndarray of int, shape (n,), optional
+        The robots the columns are (default all): the robots are independent in the funnel.
 
     Returns
     -------
@@ -227,9 +233,11 @@ def step_jacobian(ctrl, nom: NominalRun, e_now, B_now, e_cap, B_cap, eps_p: floa
     """
     from toolkit.model.interval import constant
 
-    K = e_now.shape[0]
     r = nom.reference
-    j = np.maximum(np.arange(K) - nom.delay, 0)
+    Kall = nom.v_ref.shape[0]
+    whole = ks is None and robots is None
+    ks = np.arange(Kall) if ks is None else np.asarray(ks)
+    robots = slice(None) if robots is None else np.asarray(robots)
     E = [seed(e_now[:, i] - B_now[:, i], e_now[:, i] + B_now[:, i], i, 9) for i in range(3)]
     C = [seed(e_cap[:, i] - B_cap[:, i], e_cap[:, i] + B_cap[:, i], 3 + i, 9) for i in range(3)]
     z = np.zeros_like(e_now[:, 0])
@@ -241,10 +249,14 @@ def step_jacobian(ctrl, nom: NominalRun, e_now, B_now, e_cap, B_cap, eps_p: floa
         dx, dy = constant(r[b, 0]) - r[a, 0], constant(r[b, 1]) - r[a, 1]
         return ca * dx + sa * dy, ca * dy - sa * dx, constant(r[b, 2]) - r[a, 2]
 
-    kk = np.arange(K)
-    if ("shifts", K) not in nom.cache:  # constants of the references: the same for every box
-        nom.cache["shifts", K] = (frame_shift(j, kk), frame_shift(kk, kk + 1))
-    (Dx, Dy, Dth), (Nx, Ny, Nth) = nom.cache["shifts", K]
+    if "shifts" not in nom.cache:  # constants of the references: the same for every box
+        kk = np.arange(Kall)
+        nom.cache["shifts"] = (frame_shift(np.maximum(kk - nom.delay, 0), kk), frame_shift(kk, kk + 1))
+
+    def rows(a):  # the window's rows of a cached constant
+        return a if whole else IDual(a.lo[ks][:, robots], a.hi[ks][:, robots])
+
+    (Dx, Dy, Dth), (Nx, Ny, Nth) = ([rows(a) for a in sh] for sh in nom.cache["shifts"])
     cw, sw = INTERVAL.cos(wt), INTERVAL.sin(wt)
     c, s = INTERVAL.cos(C[2]), INTERVAL.sin(C[2])
     ax, ay = _rot(c, s, Dx, Dy)
@@ -254,7 +266,8 @@ def step_jacobian(ctrl, nom: NominalRun, e_now, B_now, e_cap, B_cap, eps_p: floa
     turns = np.round((mid - wrap_angle(mid)) / (2.0 * np.pi))
     th_hat = th_raw - interval_of_two_pi(turns)
     wraps = ~((th_hat.lo > -np.pi) & (th_hat.hi < np.pi))
-    v, w = ctrl(hx, hy, th_hat, nom.v_ref, nom.omega_ref, ops=INTERVAL)
+    v_ref, omega_ref = (nom.v_ref, nom.omega_ref) if whole else (nom.v_ref[ks][:, robots], nom.omega_ref[ks][:, robots])
+    v, w = ctrl(hx, hy, th_hat, v_ref, omega_ref, ops=INTERVAL)
     T = nom.T
     # (1) over one held sample from the robot's own pose: the one chord formula, on intervals
     mx, my, turn = zoh_step(0.0, 0.0, 0.0, v, w, T, ops=INTERVAL)

@@ -7,6 +7,10 @@ Every robot's funnel must close (the induction of :mod:`toolkit.verify.funnel`) 
 ``(g_k + g_k+1 - (s_i + s_j) T) / 2`` with ``g = |p*_i - p*_j| - r_i - r_j`` and ``s`` the funnel's bound of the
 applied speed on the sample (at most v_max by (14)): :func:`toolkit.verify.dryrun.between_samples`.
 
+The declared bound's funnel is proven by the causal induction (:func:`toolkit.verify.funnel_causal.causal_funnel`:
+window by window from the proven prefix, no global guess); the margins' funnels by the global one
+(:func:`toolkit.verify.funnel.funnel_tube`, warm-started from the declared bound's boxes: cheaper; both sound).
+
 Margins (the plan fixed): lower ends, each a value that was certified. The noise margins by one geometric search on
 a common scale ``lam`` of both bounds, :data:`STEPS` funnels: from the declared ``b = (eps_p, eps_theta)`` (0.1 mm and
 1 mrad where one is 0), ``lam = 2``, then on success ``4``, on failure ``sqrt(2)``, and so on. A funnel at ``lam b``
@@ -23,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from toolkit.verify.funnel import funnel_tube, nominal_run, nominal_with_delay
+from toolkit.verify.funnel_causal import causal_funnel
 
 __all__ = ["STEPS", "MARGIN_PASSES", "MARGIN_PIECES", "FunnelCertificate", "funnel_certificate", "pair_margin"]
 
@@ -143,8 +148,10 @@ def funnel_certificate(setup, dry, bound, margins: bool = True) -> FunnelCertifi
 
     def evaluate(eps_p, eps_theta, d, guess=None, passes=None):
         nom = nominal(d)
-        kw = {} if passes is None else {"passes": passes, "pieces": MARGIN_PIECES}
-        tube = funnel_tube(ctrl, nom, eps_p, eps_theta, names, guess=guess, **kw)
+        if passes is None:  # the declared bound: the causal induction (toolkit.verify.funnel_causal)
+            tube = causal_funnel(ctrl, nom, eps_p, eps_theta, names)
+        else:  # a margin: the global induction warm-started from the declared bound's boxes (cheap; sound)
+            tube = funnel_tube(ctrl, nom, eps_p, eps_theta, names, guess=guess, passes=passes, pieces=MARGIN_PIECES)
         if not tube.ok:
             return tube, None, tube.reason
         m, why = pair_margin(nom, tube, D, names)
