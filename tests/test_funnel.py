@@ -210,8 +210,9 @@ def test_a_funnel_without_the_remainder_is_caught():
 @pytest.mark.slow
 def test_attacks_at_the_largest_certified_bound_stay_inside_the_causal_funnel():
     """1.8 mm / 9 mrad / 1 sample (certified by the causal induction): the constant corner biases, the square waves
-    and the greedy adversary in the real loop stay inside the funnel and collide nowhere. Measured: the attacks reach
-    3.1 mm, the funnel 9-15 mm (ratio about 4.8: the box remainder, not the clearance, limits the certificate)."""
+    and the greedy adversary in the real loop stay inside the funnel and collide nowhere. Measured: the greedy
+    adversary reaches 3.4 mm and 53 mrad, the funnel 7.2-14.7 mm and 56-144 mrad (ratio 4.3: the box remainder,
+    not the clearance, limits the certificate)."""
     from toolkit.verify.robust import MeasurementBound
 
     setup, dry = _exp2()

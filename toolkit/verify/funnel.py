@@ -38,7 +38,9 @@ for every k and every admissible error sequence: ``delta_0 in Z_0``; if it holds
 the guessed boxes, so ``delta_{k+1} in Z_{k+1} subset B_{k+1}``. Otherwise the guess is enlarged
 (``max(B, 1.25 hull)``) and tried again, at most :data:`PASSES` times, and given up earlier when the largest ratio
 hull / guess stops decreasing or stays above 1.5 (diverging); if it never closes, no funnel (the first sample and
-robot that broke).
+robot that broke). The declared bound's funnel is proven causally instead (:mod:`toolkit.verify.funnel_causal`:
+step ``k`` reads the boxes of samples ``<= k`` only, so no global guess is needed); this global induction proves the
+margins' funnels (warm-started) and checks the causal boxes independently (the tests).
 
 The result per robot: ``|p_k - p*_k| <= |delta e_xy| + |delta theta_e| |e*_xy| <= r_k`` (``p = p_r - R(theta) e_xy``;
 the zonotope's support function in 4 directions divided by ``cos(pi / 8)``), ``|theta_k - theta*_k| <= th_k``, and

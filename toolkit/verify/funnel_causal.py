@@ -88,7 +88,7 @@ class Zonotope:
 
     def copy(self) -> Zonotope:
         """An independent copy (the generators copied)."""
-        z = object.__new__(Zonotope)
+        z = object.__new__(type(self))
         z.__dict__.update(self.__dict__)
         z.G = self.G.copy()
         return z
@@ -181,9 +181,12 @@ def _induction(ctrl, nom, eps_p, eps_theta, cols, pieces, window, remainder, on_
     n = len(cols)
     noise = _noise_generators(eps_p, eps_theta)
     Wv = np.array([eps_p, eps_p, eps_theta])
-    pt = nom.cache["point", id(ctrl)][:, cols]
-    lin, _ = propagate(pt[..., :3], pt[..., 3:6], pt[..., 6:] @ noise, phi, start, d)  # a guide for the guesses
-    lin = np.transpose(lin, (0, 2, 1)) + 1e-12
+    key = ("linear", id(ctrl), float(eps_p), float(eps_theta))
+    if key not in nom.cache:  # the linear propagation at the nominal: only a guide for the guesses
+        pt = nom.cache["point", id(ctrl)]
+        lin = propagate(pt[..., :3], pt[..., 3:6], pt[..., 6:] @ noise, _base(ctrl, nom)[2], _base(ctrl, nom)[4], d)[0]
+        nom.cache[key] = np.transpose(lin, (0, 2, 1)) + 1e-12
+    lin = nom.cache[key][..., cols]
     Z = np.zeros((K + 1, 3, n))  # the proven hulls (rows <= k0)
     Z[0] = start.T
     rad = np.zeros((K + 1, n))
