@@ -194,6 +194,31 @@ def test_the_causal_funnel_is_a_fixed_point_of_the_independent_global_induction(
     assert glob.ok and np.max(tb.radius) < np.max(glob.radius)
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("where", ["crossroad6", "redteam_planned/23_latency_cross4.yaml"])
+def test_the_causal_funnel_at_latency_0_and_3_is_a_fixed_point_of_the_global_induction(where):
+    """The zonotope's other latencies (crossroad6 planned: exact pose, d = 0; the red team's 23_latency_cross4: exact
+    measurements 3 samples late): the global induction closes on the causal boxes. Without noise the deviation is
+    the floating point alone and the boxes are the hulls to the ulp (the pieces' centres summed in another order), so
+    the check is given them enlarged by 1e-9 relative."""
+    from toolkit.scenarios.schema import load_scenario
+    from toolkit.verify.funnel import funnel_tube, nominal_run
+    from toolkit.verify.funnel_causal import causal_funnel
+    from toolkit.verify.safety import analyse
+
+    path = where if "/" not in where else str(Path(__file__).parent / "data" / where)
+    sc = load_scenario(path)
+    setup = dataclasses.replace(sc, method="planned").setup()
+    dry = analyse(setup, "planned").dry
+    d = int(np.max(np.atleast_1d(getattr(setup.sensor, "latency", 0)))) if setup.sensor is not None else 0
+    nom = nominal_run(setup, dry.rates, d)
+    assert nom.delay == (3 if "latency" in where else 0)
+    tb = causal_funnel(setup.controller, nom, 0.0, 0.0)
+    assert tb.ok, tb.reason
+    chk = funnel_tube(setup.controller, nom, 0.0, 0.0, guess=tb.boxes * (1.0 + 1e-9), passes=1)
+    assert chk.ok, chk.reason
+
+
 def test_a_funnel_without_the_remainder_is_caught():
     """The deliberately wrong variant (remainder dropped: the linear propagation plus the floating point) gives
     smaller boxes, 3.7 mm against 6.1 mm at 1.25 mm / 5 mrad; the global induction over them does not close (the
