@@ -225,6 +225,7 @@ FLEETS = {
 
 
 @pytest.mark.parametrize("name", sorted(FLEETS))
+@pytest.mark.slow
 def test_the_intact_certificate_passes_the_oracle(name):
     assert oracle(FLEETS[name]()) == []
 
@@ -290,6 +291,7 @@ DELETIONS = {
 
 
 @pytest.mark.parametrize("term", sorted(DELETIONS))
+@pytest.mark.slow
 def test_deleting_a_term_of_the_margin_fails_the_oracle(term, monkeypatch):
     module, attr, replacement, names, claim = DELETIONS[term]
     monkeypatch.setattr(module, attr, replacement)

@@ -110,6 +110,7 @@ def test_the_declared_bound_is_passed_whole_a_std_at_6_sigma_and_the_largest_lat
     assert sensing_bound(object(), 2, 100) is None  # a sensor the certificate does not model
 
 
+@pytest.mark.slow
 def test_a_halved_noise_term_or_an_ignored_delay_changes_the_verdict():
     # The crossing is certified up to its margins; at the margin's double it is not: the bound is what decides.
     from toolkit.fleet.stages.sensing import BoundedSensor
@@ -123,9 +124,13 @@ def test_a_halved_noise_term_or_an_ignored_delay_changes_the_verdict():
     assert outside.robust.certificate.status.name == "NOT_CERTIFIED"
     late = analyse(replace(base, sensor=BoundedSensor(0.0, latency=1)), "planned")
     assert late.robust.certificate.status.name == "NOT_CERTIFIED" and "latency 1 sample" in late.robust.reason
-    # The second tier, the funnel around the nominal run, does not prove the noisy one (and says why); the latency
-    # alone it proves (the exact sensor one sample late: its own bound, not the tubes' terms), and says so.
-    assert outside.verdict is Verdict.UNPROVEN and "the funnel around the nominal run breaks" in outside.robust.reason
+    # The second tier, the funnel around the nominal run (proven sample by sample in time since the causal
+    # induction), proves the doubled bound by its own argument, not by the tubes' terms (their verdict is above); at
+    # 10 times the margin (14 mm on each robot of a 2.8 cm reference gap) neither proves it, and it says why. The
+    # latency alone the funnel proves (the exact sensor one sample late), and says so.
+    assert outside.verdict is Verdict.CERTIFIED and outside.robust.by == "funnel"
+    far = analyse(replace(base, sensor=BoundedSensor(10 * m["eps_p"])), "planned")
+    assert far.verdict is Verdict.UNPROVEN and "the funnel around the nominal run breaks" in far.robust.reason
     assert late.verdict is Verdict.CERTIFIED and late.robust.by == "funnel" and "funnels around" in late.reasons[0]
 
 

@@ -96,6 +96,7 @@ def _cross2(tmp_path, sensing="", faults=""):
     return str(f)
 
 
+@pytest.mark.slow
 def test_check_certifies_a_planned_crossing_on_its_references_and_states_its_margins(tmp_path, capsys):
     jsonschema = pytest.importorskip("jsonschema")
     schema = json.loads((REPO / "toolkit" / "schemas" / "check.json").read_text())
@@ -122,6 +123,7 @@ def test_check_certifies_a_planned_crossing_on_its_references_and_states_its_mar
     assert s["eps_p"] == pytest.approx(0.5 * eps_p) and s["eps_theta"] == pytest.approx(0.5 * eps_th)
 
 
+@pytest.mark.slow
 def test_check_with_centimetres_of_noise_or_a_fault_is_not_certified_and_says_which_margin_or_fault(tmp_path, capsys):
     f = _cross2(tmp_path, "sensing: {position_bound: 0.03}")
     code, out, _ = run(["check", f], capsys)

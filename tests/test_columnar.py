@@ -25,6 +25,7 @@ metrics: [collisions, min_distance, completed, makespan, max_abs_omega, theorem1
 """
 
 
+@pytest.mark.slow
 def test_runs_parquet_has_the_rows_of_runs_csv_with_types_and_units(tmp_path):
     pq = pytest.importorskip("pyarrow.parquet")
     (tmp_path / "tiny.yaml").write_text(CAMPAIGN)

@@ -634,6 +634,7 @@ def test_a_latched_pair_of_later_robots_keeps_its_decision_within_the_hysteresis
     assert r.decisions == [(0.0, "c", "b", "shorter remaining")]
 
 
+@pytest.mark.slow
 def test_the_neighbour_list_searches_the_kd_trees_pairs_without_scipy(tree_env, tmp_path):
     """From brute_force_below robots the list is the kd-tree's query_pairs (sorted), found on a cell grid: a
     100-robot cftc check imports no scipy.spatial (0.5-1 s)."""

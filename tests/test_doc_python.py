@@ -41,6 +41,7 @@ PY_PAGES = [p for p in PAGES if _with_python(p)]
 
 
 @pytest.mark.parametrize("page", PY_PAGES, ids=[p.relative_to(ROOT).as_posix() for p in PY_PAGES])
+@pytest.mark.slow
 def test_every_python_block_of_a_page_runs(page, tmp_path):
     env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
     ran = 0

@@ -99,6 +99,7 @@ def test_the_api_is_callable_and_typed():
     assert again.simulations == res.simulations and again.best_values == res.best_values
 
 
+@pytest.mark.slow
 def test_a_certified_fleet_gives_nothing(capsys, tmp_path):
     """crossroad6 in planned mode is certified by `cftc check`; a small box around it yields no violation."""
     raw = crossroad(coordination={"enabled": True, "method": "planned", "gamma": 0.1, "priorities": "rules"})

@@ -63,6 +63,7 @@ def _exp2():
     return setup, analyse(setup, "planned").dry
 
 
+@pytest.mark.slow
 def test_the_nominal_at_another_latency_is_the_loops_own_run_bit_for_bit():
     """nominal_with_delay (the one-sample map on the recorded references) gives the loop's nominal run exactly."""
     from toolkit.verify.funnel import nominal_run, nominal_with_delay
@@ -96,6 +97,7 @@ def _attacks():
     return funnel_adversary
 
 
+@pytest.mark.slow
 def test_the_greedy_adversary_in_the_real_loop_stays_inside_the_funnel():
     """paper-exp2 planned at 0.5 mm / 2 mrad / 1 sample: the greedy sign adversary (tests/data/funnel_adversary.py)
     reaches 0.74 mm; the funnel's largest radius is 1.8 mm (ratio 2.4)."""
@@ -141,6 +143,7 @@ def test_the_largest_bound_certified_and_the_papers_camera_which_is_not():
     assert "theta_e" in cam.reason and "at t = 3" in cam.reason, cam.reason
 
 
+@pytest.mark.slow
 def test_the_zonotope_advanced_by_windows_is_the_global_propagation():
     """funnel_causal.Zonotope (resumable, window by window, copies) gives the hulls of funnel.propagate: the same set
     and the same reduction schedule, so the causal induction's sets are the global induction's."""
@@ -179,6 +182,7 @@ def _causal(eps_p, eps_theta, **kw):
 
 
 @pytest.mark.parametrize("eps", [(0.0005, 0.002), (0.00125, 0.005)])
+@pytest.mark.slow
 def test_the_causal_funnel_is_a_fixed_point_of_the_independent_global_induction(eps):
     """An independent check of the window bookkeeping: the global induction (funnel.funnel_tube, one pass, all
     samples at once), given the causal funnel's boxes as its guess, closes: every hull of the propagation over those
@@ -219,6 +223,7 @@ def test_the_causal_funnel_at_latency_0_and_3_is_a_fixed_point_of_the_global_ind
     assert chk.ok, chk.reason
 
 
+@pytest.mark.slow
 def test_a_funnel_without_the_remainder_is_caught():
     """The deliberately wrong variant (remainder dropped: the linear propagation plus the floating point) gives
     smaller boxes, 3.7 mm against 6.1 mm at 1.25 mm / 5 mrad; the global induction over them does not close (the

@@ -284,7 +284,12 @@ def _warm(tmp_path_factory):
     load_campaign(str(_write_yaml(d, "c.yaml", CAMPAIGN)))
 
 
-@pytest.mark.parametrize("target", ["yaml", "scenario", "path", "campaign", "trajectory"])
+@pytest.mark.parametrize(
+    "target",
+    # the three whose examples run a simulation, a check or a profile are slow (3-5 s each); the long fuzz runs all five
+    ["yaml", pytest.param("scenario", marks=pytest.mark.slow), pytest.param("path", marks=pytest.mark.slow), "campaign"]
+    + [pytest.param("trajectory", marks=pytest.mark.slow)],
+)
 def test_fuzz_quick(tmp_path, target):
     _suite(QUICK if target != "yaml" else 10 * QUICK, derandomize=True)[target](tmp_path)
 

@@ -107,6 +107,7 @@ def _interrupt_once(reference, tmp_path, rng):
     return p.returncode
 
 
+@pytest.mark.slow
 def test_a_few_interrupts_at_random_times_keep_only_true_rows_and_resume_to_the_same_bytes(reference, tmp_path):
     rng = random.Random(33)
     codes = [_interrupt_once(reference, tmp_path, rng) for _ in range(3)]

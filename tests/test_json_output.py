@@ -27,6 +27,7 @@ def run_json(argv, capsys):
     return code, json.loads(out.out), out.err
 
 
+@pytest.mark.slow
 def test_derive_json_for_a_failing_controller(capsys):
     code, doc, err = run_json(
         ["derive", "--json", "--controller", f"{DATA / 'mutants.py'}:flipped_sign", "--name", "flipped"], capsys

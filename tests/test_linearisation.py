@@ -122,6 +122,7 @@ def _fleet_reports(controller, seed):
     return [fleet_sample_time(controller, names, t, v, w, T).to_dict() for T in (0.04, 0.5, 0.9)]
 
 
+@pytest.mark.slow
 def test_fleet_bounds_equal_casadi_on_random_fleets(monkeypatch):
     laws = [PAPER, LAWS[1], LAWS[2]]
     dual = [_fleet_reports(c, s) for c in laws for s in range(3)]

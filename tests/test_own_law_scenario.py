@@ -64,6 +64,7 @@ def work(tmp_path):
     return tmp_path
 
 
+@pytest.mark.slow
 def test_an_own_law_checks_with_its_proof_simulates_on_numpy_and_runs_a_campaign(work):
     r = cftc(work, "check", "own.yaml", "--json")
     assert r.returncode == 0, r.stdout + r.stderr
@@ -84,6 +85,7 @@ def test_an_own_law_checks_with_its_proof_simulates_on_numpy_and_runs_a_campaign
     assert len(rows) == 5 and all(row.endswith(",ok,") for row in rows[1:])
 
 
+@pytest.mark.slow
 def test_a_refuted_own_law_fails_the_check_and_own_gains_are_refused(work):
     (work / "flip.yaml").write_text(SCENARIO.format(law="my_laws.py:flipped"))
     r = cftc(work, "check", "flip.yaml")
@@ -93,6 +95,7 @@ def test_a_refuted_own_law_fails_the_check_and_own_gains_are_refused(work):
     assert r.returncode == 2 and "controller.k_y" in r.stderr and len(r.stderr.strip().splitlines()) == 1
 
 
+@pytest.mark.slow
 def test_an_installed_law_is_found_by_its_entry_point_name(work, tmp_path_factory):
     site = tmp_path_factory.mktemp("site")
     (site / "mylaws_pkg.py").write_text(LAWS)

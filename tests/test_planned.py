@@ -136,6 +136,7 @@ def test_hold_points_are_never_crossed_and_release_is_continuous(cross):
     assert np.all(np.abs(np.diff(rates, axis=0)).max(axis=0) <= bound + 1e-12)
 
 
+@pytest.mark.slow
 def test_the_loop_follows_the_planned_references_exactly(cross):
     sc, setup, plan = cross
     res = simulate(setup)
@@ -221,6 +222,7 @@ def test_a_rate_table_of_the_wrong_shape_is_refused(cross):
         simulate(replace(setup, clock_rates=plan.clock_rates[:-1]))
 
 
+@pytest.mark.slow
 def test_explicit_priorities_decide_every_zone_in_planned_mode(cross):
     sc, setup, _ = cross
     order = ["S5", "N6", "N4", "W2", "E3", "E1"]
@@ -239,6 +241,7 @@ def _rt(name):
     return load_scenario(str(FsPath(__file__).parent / "data" / "redteam_planned" / name))
 
 
+@pytest.mark.slow
 def test_an_unplannable_conflict_holds_the_robots_that_cannot_go_first():
     from toolkit.fleet import simulate
     from toolkit.verify.safety import plan_for

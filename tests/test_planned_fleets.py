@@ -38,6 +38,7 @@ def straight_convoy():
     return seed, _run(convoy_fleet(seed))
 
 
+@pytest.mark.slow
 def test_a_convoy_of_six_on_one_lane_follows_with_headway_and_completes(straight_convoy):
     """Six robots 10 cm apart (closer than the zones' reach) on one straight lane, speeds in random order."""
     seed, (sc, setup, rep, res) = straight_convoy
@@ -56,6 +57,7 @@ def test_a_convoy_of_six_on_one_lane_follows_with_headway_and_completes(straight
 
 
 @pytest.mark.parametrize("seed", range(4))
+@pytest.mark.slow
 def test_convoys_plan_within_1_15_of_feedback_and_never_collide(seed):
     d = convoy_fleet(seed)
     _, _, rep, res = _run(d)
@@ -67,6 +69,7 @@ def test_convoys_plan_within_1_15_of_feedback_and_never_collide(seed):
 
 
 @pytest.mark.parametrize("seed", range(3))
+@pytest.mark.slow
 def test_dense_fleets_of_slots_10_cm_apart_are_planned_without_deadlock(seed):
     d = dense_fleet(seed)
     assert 15 <= len(d["robots"]) <= 25

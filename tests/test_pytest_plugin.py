@@ -205,6 +205,7 @@ def test_the_collected_ids_are_the_ids_the_checks_produce():
     assert [c.id for c in sc.checks] == scenario_check_ids(["1", "2", "3", "4"])
 
 
+@pytest.mark.slow
 def test_the_safety_item_passes_on_no_proof_unless_certified_is_required(tmp_path):
     # "sound" has no coordination: its verdict is "no hazard predicted (not a proof)"; the item passes, labelled so,
     # and fails with --cftc-require certified (and with the ini option), naming the verdict.

@@ -179,6 +179,7 @@ def test_noise_breaks_the_continuous_time_tube(delay):
         assert np.all(traj.V_between[:k] <= c * (1 + 1e-12))
 
 
+@pytest.mark.slow
 def test_wrong_levels_are_caught_and_a_generous_level_is_not():
     ref = RR.line_arc_line(v=0.05)
     kw = dict(gains=G, T=T, **CAMERA, e0=(0.0, 0.0, 0.0))

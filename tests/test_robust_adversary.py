@@ -89,6 +89,7 @@ def _attack(setup, rep, bound: MeasurementBound):
     return out
 
 
+@pytest.mark.slow
 def test_the_suite_has_certified_fleets_with_noise_to_attack():
     certified = [f.name for f in CANDIDATES if (rep := _checked(f)[2]) is not None and rep.verdict.code == "certified"]
     assert len(certified) >= 3, certified  # tests/data/robust_certified: bounded, Gaussian, crossing
@@ -109,6 +110,7 @@ def test_no_certified_fleet_leaves_a_robust_tube_under_the_adversary(f):
         assert np.all(V_between.max(axis=1) <= V_bar[1:] * (1 + 1e-12)), (f.name, name)
 
 
+@pytest.mark.slow
 def test_the_suite_has_a_funnel_certified_fleet_to_attack():
     reps = [(f.name, _checked(f)[2]) for f in CANDIDATES]
     by = [name for name, rep in reps if rep is not None and rep.robust and rep.robust.by == "funnel"]

@@ -47,6 +47,7 @@ def messages(path):
         ]
 
 
+@pytest.mark.slow
 def test_every_topic_has_one_message_per_robot_and_sample_at_the_sample_times(run):
     table = run_table_from_csv((run / "run" / "timeseries.csv").read_text())
     K = len(table.t)
@@ -92,6 +93,7 @@ def test_export_of_the_run_directory_gives_the_same_file(run):
     assert (run / "again.mcap").read_bytes() == (run / "run" / "run.mcap").read_bytes()
 
 
+@pytest.mark.slow
 def test_conform_passes_on_the_run_and_fails_on_a_pose_moved_by_10_cm(run):
     ok = cftc("conform", "run/run.mcap", "paper-exp2", "--json", cwd=run)
     assert ok.returncode == 0, ok.stdout + ok.stderr

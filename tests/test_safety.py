@@ -220,6 +220,7 @@ def _redteam(name, **edit):
     return scenario_from_dict(d, source=str(f))
 
 
+@pytest.mark.slow
 def test_a_voided_hypothesis_caps_the_planned_verdict_and_is_named():
     sc = _redteam("22_noise_10mm_cross4.yaml")
     rep = analyse(sc.setup(), "planned")

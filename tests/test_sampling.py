@@ -296,6 +296,7 @@ def _turns_file(tmp_path, m_theta, method="planned", sample_time=0.04):
 
 
 @pytest.mark.parametrize("m_theta, omega_turn", [(1.0, 1.0), (0.5, 1.5)])
+@pytest.mark.slow
 def test_check_with_turns_gives_t_star_per_robot_and_no_hazard(tmp_path, m_theta, omega_turn):
     from toolkit.scenarios.schema import load_scenario
     from toolkit.testing.assertions import scenario_checks

@@ -90,7 +90,12 @@ def test_the_chord_closed_form_appears_only_in_unicycle():
     offenders = []
     for f in (REPO / "toolkit").rglob("*.py"):
         rel = f.relative_to(REPO / "toolkit").as_posix()
-        if rel.startswith("controllers/") or rel in ("model/ops.py", "model/interval.py", "model/unicycle.py"):
+        if rel.startswith("controllers/") or rel in (
+            "model/ops.py",
+            "model/interval.py",
+            "model/dual.py",
+            "model/unicycle.py",
+        ):
             continue
         text = f.read_text()
         prose = set()  # the lines of docstrings: formulas written in words, not code

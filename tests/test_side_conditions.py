@@ -435,6 +435,7 @@ def test_claim_19_states_its_domain_and_what_it_could_not_decide():
     assert "V(0) = 1/2 != 0. " in refuted.note and "Not decided symbolically" not in refuted.note
 
 
+@pytest.mark.slow
 def test_claim_20_names_the_sinc_value_it_uses_and_refutes_a_law_undefined_when_aligned():
     ok, undefined = run("sinc-zero-at-zero-20"), run("sinc-literal-20")
     for c in (ok, undefined):
@@ -502,6 +503,7 @@ def test_the_parameter_values_tried_satisfy_each_symbols_assumptions_in_a_fixed_
     assert inst({sp.Symbol("big", integer=True, positive=True, even=True, prime=False)}) == []
 
 
+@pytest.mark.slow
 def test_a_law_undefined_when_aligned_reports_the_state_and_claim_25_keeps_its_residual():
     th25 = run("sinc-literal-25")
     point = {"x_e": 0.1, "y_e": 0.1, "theta_e": 0.0, "v_ref": 0.05, "omega_ref": 0.1, "undefined": ["omega"]}

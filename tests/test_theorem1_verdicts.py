@@ -152,6 +152,7 @@ def test_unbounded_omega_is_refuted_with_state_reference_and_value():
     assert abs(c.counterexample["omega"]) > c.counterexample["limit"]
 
 
+@pytest.mark.slow
 def test_v_with_one_minus_cos_names_the_second_zero_and_bounded_v_is_not_proper():
     _, claims, _ = run(CASES["free-one-minus-cos"])
     c = next(c for c in claims if c.id == "free-one-minus-cos/eq19")
