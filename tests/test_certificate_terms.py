@@ -63,6 +63,7 @@ def test_the_between_samples_term_is_in_the_margin_at_25_hz():
     assert rep.smallest_margin["margin"] == pytest.approx(0.074 - 0.07 - 0.002, abs=1e-9)
 
 
+@pytest.mark.slow
 def test_the_robust_tube_not_the_nominal_one_is_in_the_robust_pair_margin():
     # Lanes 10 cm apart, started on the references: the nominal tubes of (20) are 0 and no zone is within the plan's
     # reach. The robust certificate's smallest margin is the gap less D, less the between-samples term

@@ -64,6 +64,7 @@ def test_robustness_signs():
     assert robustness(Objective(Property.FINISH, 30.0), Outcome(0.0, 0, err, np.array([1.0, np.nan]))) == -math.inf
 
 
+@pytest.mark.slow
 def test_the_search_finds_a_violation_and_its_file_reproduces_it(tmp_path, capsys):
     """crossroad6 in the box: CMA-ES finds a collision; `cftc simulate` on the written file has the same one."""
     out = tmp_path / "f"

@@ -66,6 +66,7 @@ def test_levels_must_divide_the_samples():
         subset_simulation(gaussian_tail(3.0), 2, n=1001, p0=0.2)
 
 
+@pytest.mark.slow
 def test_risk_json_on_a_fleet(capsys):
     code = main(["risk", "crossroad6", "--initial-pose", "0.03", "0.03", "15", "--n", "200", "--json"])
     doc = json.loads(capsys.readouterr().out)

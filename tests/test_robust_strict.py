@@ -180,7 +180,7 @@ def test_rate_is_decided_exactly_and_refused_beyond_lambda_max():
     [
         pytest.param((0.005, 0.005, 0.05), (0.0002, 0.001, 0), marks=pytest.mark.slow),
         pytest.param((0.01, 0.01, 0.1), (0.0005, 0.002, 0), marks=pytest.mark.slow),
-        ((0.0, 0.0, 0.0), (0.0005, 0.002, 0)),
+        pytest.param((0.0, 0.0, 0.0), (0.0005, 0.002, 0), marks=pytest.mark.slow),
     ],
 )
 def test_adversary_never_leaves_the_strict_tube(e0, eps):

@@ -79,6 +79,7 @@ def _two_robots(y2, start2=0.0, coordination=True, crossing=False):
     )
 
 
+@pytest.mark.slow
 def test_far_apart_lanes_hold_in_feedback_and_are_certified_when_planned():
     fb = analyse(_two_robots(1.0), "feedback")
     pl = analyse(_two_robots(1.0), "planned")

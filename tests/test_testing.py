@@ -35,6 +35,7 @@ def test_assert_theorem1_returns_the_report_for_the_paper():
     assert verdict.verdict == "holds under assumptions" and "omega" in verdict.message
 
 
+@pytest.mark.slow
 def test_assert_theorem1_names_the_failing_claim_and_its_residual():
     with pytest.raises(AssertionError) as e:
         assert_theorem1(_mutant("dropped_y_term"), "mutant")
