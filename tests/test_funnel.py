@@ -276,3 +276,67 @@ def test_cftc_check_of_paper_exp2_planned_with_5_cm_of_bounded_noise_is_not_cert
     assert "the robust tubes at eps_p = 50 mm" in r.reason and "the funnel around the nominal run breaks" in r.reason
     assert "blows up" in r.funnel.reason and "at t = " in r.funnel.reason, r.funnel.reason
     assert r.funnel.margins["eps_p"] is None and r.funnel.smallest_margin is None
+
+
+def test_a_radius_or_speed_that_is_not_a_number_fails_the_pairs_and_names_the_robot():
+    """NaN slips through every comparison (NaN < x is False): a funnel radius or speed bound that is not finite must
+    fail the pair check with the robot's name, never pass as a margin (review of the causal funnel, F1)."""
+    from types import SimpleNamespace
+
+    from toolkit.verify.funnel_fleet import pair_margin
+
+    K = 50
+    pose = np.zeros((K + 1, 3, 2))
+    pose[:, 0, 1] = 1.0  # two robots parked 1 m apart
+    nom = SimpleNamespace(pose=pose, T=0.04)
+    ok = SimpleNamespace(radius=np.full((K + 1, 2), 0.01), speed=np.zeros((K, 2)))
+    assert pair_margin(nom, ok, 0.07, ["a", "b"]) == (None, "")  # no pair within reach of the other: no margin
+    near = SimpleNamespace(pose=pose * 0.08, T=0.04)  # 8 cm apart: within reach, margin 0.08 - 0.02 - 0.07
+    m, why = pair_margin(near, ok, 0.07, ["a", "b"])
+    assert m == pytest.approx(0.08 - 0.02 - 0.07, abs=1e-12) and "robots a and b" in why
+    for field, shape in (("radius", (K + 1, 2)), ("speed", (K, 2))):
+        bad = np.array(getattr(ok, field))
+        bad[K // 2, 1] = np.nan
+        tube = SimpleNamespace(**{**vars(ok), field: bad})
+        m, why = pair_margin(nom, tube, 0.07, ["a", "b"])
+        assert m == -np.inf and "robot b" in why and "not finite" in why, (field, m, why)
+
+
+@pytest.mark.slow
+def test_the_causal_funnel_blows_up_on_a_radius_that_is_not_a_number(monkeypatch):
+    """A NaN in the radius the pairs read (with a finite hull) is a blow-up, not a proven sample (review, F1)."""
+    from toolkit.verify import funnel_causal
+    from toolkit.verify.funnel import nominal_run
+
+    setup, dry = _exp2()
+    nom = nominal_run(setup, dry.rates, 1)
+    real = funnel_causal.Zonotope.advance
+
+    def poisoned(self, *a, **kw):
+        hull, radius = real(self, *a, **kw)
+        if radius.shape[0] > 3:
+            radius = radius.copy()
+            radius[3, 0] = np.nan
+        return hull, radius
+
+    monkeypatch.setattr(funnel_causal.Zonotope, "advance", poisoned)
+    tb = funnel_causal.causal_funnel(setup.controller, nom, 0.0005, 0.002)
+    assert not tb.ok and "blows up" in tb.reason, tb.reason
+
+
+@pytest.mark.slow
+def test_a_guess_below_the_start_box_is_raised_to_it():
+    """The global induction checks its guess from sample 1 on; sample 0's box is delta_0's, the verified start: a guess
+    below it (here 0) must not let the induction close on a smaller set (review, F2). With the guess's sample 0 at
+    zero the funnel is the funnel of the same guess with the start box there."""
+    from toolkit.verify.funnel import _base, funnel_tube
+
+    setup, nom, tb = _causal(0.0005, 0.002)
+    start = _base(setup.controller, nom)[4]
+    g = np.array(tb.boxes) * (1.0 + 1e-9)
+    zero, at_start = g.copy(), g.copy()
+    zero[0] = 0.0
+    at_start[0] = start.T
+    a = funnel_tube(setup.controller, nom, 0.0005, 0.002, guess=zero, passes=1)
+    b = funnel_tube(setup.controller, nom, 0.0005, 0.002, guess=at_start, passes=1)
+    assert a.ok == b.ok and np.array_equal(a.radius, b.radius) and np.array_equal(a.heading, b.heading)

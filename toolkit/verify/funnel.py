@@ -544,6 +544,7 @@ def funnel_tube(
         Bx = _FIRST * np.transpose(hull, (0, 2, 1)) + 1e-9
     else:
         Bx = np.array(guess, dtype=float)
+        Bx[0] = np.maximum(Bx[0], start.T)  # delta_0's box is proven (the verified start), never a guess below it
     why, last = "", np.inf
     for it in range(1, passes + 1):
         Jc, R, enc = _averaged(ctrl, nom, es, j, Bx, eps_p, eps_theta, pieces, split)

@@ -237,7 +237,8 @@ def _induction(ctrl, nom, eps_p, eps_theta, cols, pieces, window, remainder, on_
         acc = slice(k0 + 1, k0 + m + 1)
         Z[acc], rad[acc], speed[k0 : k0 + m] = HT[:m], r[:m], np.fmin(enc["speed"][:m], ctrl.v_max)
         wr = enc["wraps"][:m]
-        big = ~((Z[acc][:, :2] <= LIMIT).all(axis=1) & (Z[acc][:, 2] <= 1.0))  # (m, n); NaN: big
+        # (m, n); NaN: big, in the hull or in the radius the pairs read (a NaN radius would pass their tests)
+        big = ~((Z[acc][:, :2] <= LIMIT).all(axis=1) & (Z[acc][:, 2] <= 1.0) & (rad[acc] <= LIMIT))
         for c in np.flatnonzero(active & (wr.any(axis=0) | big.any(axis=0))):
             kw = int(np.argmax(wr[:, c])) if wr[:, c].any() else m
             kb = int(np.argmax(big[:, c])) + 1 if big[:, c].any() else m + 1

@@ -90,6 +90,9 @@ def pair_margin(nom, tube, D: float, names):
     n = nom.pose.shape[2]
     if n < 2:
         return None, ""
+    bad = ~(np.isfinite(tube.radius).all(axis=0) & np.isfinite(tube.speed).all(axis=0))
+    if bad.any():  # a bound that is not a number proves nothing (NaN would slip through every comparison below)
+        return -np.inf, f"robot {names[int(np.argmax(bad))]}: the funnel's radius or speed bound is not finite"
     x, y = nom.pose[:, 0], nom.pose[:, 1]
     pad = np.max(tube.radius, axis=0) + 0.5 * D + float(np.max(tube.speed)) * nom.T
     lo_x, hi_x, lo_y, hi_y = x.min(0) - pad, x.max(0) + pad, y.min(0) - pad, y.max(0) + pad
@@ -104,7 +107,8 @@ def pair_margin(nom, tube, D: float, names):
         g = np.hypot(x[:, [i]] - x[:, js], y[:, [i]] - y[:, js]) - tube.radius[:, [i]] - tube.radius[:, js]
         lb = 0.5 * (g[:-1] + g[1:] - between_samples(tube.speed[:, [i]], tube.speed[:, js], nom.T))
         marg = np.minimum(np.minimum(g[:-1], g[1:]), lb) - D
-        m = float(np.min(marg))
+        m = float(np.min(marg))  # NaN (a nominal pose not a number) counts as the worst margin
+        m = -np.inf if m != m else m
         if m < best:
             best = m
             if m < 0:
