@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import contextlib
 import json
 import sys
 from pathlib import Path as FsPath
@@ -11,7 +10,7 @@ import numpy as np
 
 from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, dumps, output_dir
 from toolkit.cli.progress import Phase, phase
-from toolkit.cli.staging import Staging, _commit_uninterrupted
+from toolkit.cli.staging import Staging, _commit_uninterrupted, deferred_sigint
 from toolkit.errors import ParameterError
 
 __all__ = ["cmd_campaign", "run_builtin_studies", "OWNED", "add_command"]
@@ -152,7 +151,7 @@ def cmd_campaign(args) -> int:
     # campaign.json first and atomically (runs.csv never exists without it); "status": "running" marks a
     # runs.csv that is still partial, until the final commit writes "complete" (or Ctrl-C "interrupted").
     _commit_uninterrupted(_meta_stage(meta, spec, "running"))
-    with _deferred_sigint():  # created with its header, or not at all
+    with deferred_sigint():  # created with its header, or not at all
         fh = open(runs_csv, "a", encoding="utf-8")
         if fh.tell() == 0:
             fh.write(campaign.format_rows(spec, [], header=True))
@@ -160,7 +159,7 @@ def cmd_campaign(args) -> int:
             os.fsync(fh.fileno())
 
     def append(rows):  # streamed as they arrive: a killed campaign keeps every finished batch
-        with _deferred_sigint():  # a Ctrl-C never cuts a row in half
+        with deferred_sigint():  # a Ctrl-C never cuts a row in half
             fh.write(campaign.format_rows(spec, rows, header=False))
             fh.flush()
             os.fsync(fh.fileno())
@@ -232,25 +231,6 @@ def _meta_stage(meta, spec, status, kept=None, stage=None):
     stage = stage if stage is not None else Staging()
     stage.add(meta, dumps(doc, indent=2, sort_keys=True) + "\n")
     return stage
-
-
-@contextlib.contextmanager
-def _deferred_sigint():
-    """Ctrl-C waits until the block is done (then raises): a row is written whole or not at all."""
-    import signal
-
-    caught = []
-    try:
-        old = signal.signal(signal.SIGINT, lambda *a: caught.append(a))
-    except ValueError:  # not the main thread
-        yield
-        return
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, old)
-    if caught:
-        raise KeyboardInterrupt
 
 
 def _finished_runs(spec, out_dir, resume):

@@ -6,6 +6,7 @@ that is not a regular file (a device, a FIFO) is written in place or refused, ne
 
 from __future__ import annotations
 
+import contextlib
 import errno
 import io
 import os
@@ -41,10 +42,13 @@ class Staging:
         )
         if run_id is not None and fmt in ("png", "pdf"):
             meta["Subject" if fmt == "pdf" else "run_id"] = f"cftc run {run_id}" if fmt == "pdf" else run_id
-        fig.savefig(buf, format=fmt, metadata=meta)
         import matplotlib.pyplot as plt
 
-        plt.close(fig)
+        try:
+            with deferred_sigint():  # rendered whole; a Ctrl-C during it is raised after, as itself
+                fig.savefig(buf, format=fmt, metadata=meta)
+        finally:
+            plt.close(fig)
         self.add(path, buf.getvalue())
 
     def commit(self):
@@ -132,19 +136,31 @@ def _write_direct(path, data: bytes, kind: str):
         os.close(fd)
 
 
-def _commit_uninterrupted(stage):
-    """Move the staged files into place with Ctrl-C deferred, so a directory is never half-written."""
+@contextlib.contextmanager
+def deferred_sigint():
+    """Ctrl-C waits until the block is done, then raises KeyboardInterrupt: the block runs whole or not at all.
+
+    Used where an interrupt inside would leave half a thing (a row, a directory) or be turned into another error by
+    C code that calls back into Python (matplotlib's renderer reports a KeyboardInterrupt raised in its converters as
+    ``ValueError: Invalid bounding box``: an internal error, exit 3, for a Ctrl-C).
+    """
     import signal
 
     caught = []
     try:
         old = signal.signal(signal.SIGINT, lambda *a: caught.append(a))
     except ValueError:  # not the main thread: no signals to defer
-        stage.commit()
+        yield
         return
     try:
-        stage.commit()
+        yield
     finally:
         signal.signal(signal.SIGINT, old)
     if caught:
         raise KeyboardInterrupt
+
+
+def _commit_uninterrupted(stage):
+    """Move the staged files into place with Ctrl-C deferred, so a directory is never half-written."""
+    with deferred_sigint():
+        stage.commit()
