@@ -56,3 +56,28 @@ def test_deferred_sigint_raises_once_after_the_block_and_restores_the_handler():
     with deferred_sigint():  # no signal: nothing raised
         steps.append("quiet")
     assert steps[-1] == "quiet"
+
+
+def test_a_ctrl_c_during_an_animation_stops_it_between_frames(monkeypatch):
+    """The animation renders frame after frame for seconds: a Ctrl-C is not deferred to its end but raised at the
+    next frame, in Python (toolkit.cli.fleet._animation_bytes), never inside the renderer."""
+    from types import SimpleNamespace
+
+    from toolkit.cli import fleet
+    from toolkit.report import animation
+
+    frames = []
+
+    def fake_write(res, paths, diameter, file, title, progress):
+        for k in range(5):
+            os.kill(os.getpid(), signal.SIGINT)  # arrives while frame k "renders"
+            frames.append(k)  # the frame is finished: the renderer is never cut
+            progress(1)
+
+    monkeypatch.setattr(animation, "frame_indices", lambda res: range(5))
+    monkeypatch.setattr(animation, "write_animation", fake_write)
+    before = signal.getsignal(signal.SIGINT)
+    sc = SimpleNamespace(robots=[], diameter=0.07, name="x")
+    with pytest.raises(KeyboardInterrupt):
+        fleet._animation_bytes(None, sc)
+    assert frames == [0] and signal.getsignal(signal.SIGINT) is before

@@ -14,7 +14,7 @@ import numpy as np
 from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, dumps, output_dir
 from toolkit.cli.progress import phase
 from toolkit.cli.scenario import _metrics, _run
-from toolkit.cli.staging import Staging, _commit_uninterrupted
+from toolkit.cli.staging import Staging, _commit_uninterrupted, deferred_sigint
 from toolkit.errors import ParameterError
 from toolkit.verify.check import (
     check,
@@ -320,7 +320,15 @@ def _animation_bytes(res, sc, suffix=".gif") -> bytes:
     n = len(animation.frame_indices(res))
     with tempfile.TemporaryDirectory() as tmp, phase(f"animation ({n} frames)", total=n) as bar:
         f = FsPath(tmp) / f"run{suffix}"
-        animation.write_animation(res, [r.path for r in sc.robots], sc.diameter, f, title=sc.name, progress=bar.update)
+        # Ctrl-C is raised between frames, not inside matplotlib's renderer (which reports it as a ValueError)
+        with deferred_sigint() as caught:
+
+            def tick(*a):
+                bar.update(*a)
+                if caught:
+                    raise KeyboardInterrupt
+
+            animation.write_animation(res, [r.path for r in sc.robots], sc.diameter, f, title=sc.name, progress=tick)
         return f.read_bytes()
 
 

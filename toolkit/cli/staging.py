@@ -140,6 +140,9 @@ def _write_direct(path, data: bytes, kind: str):
 def deferred_sigint():
     """Ctrl-C waits until the block is done, then raises KeyboardInterrupt: the block runs whole or not at all.
 
+    Yields the list of the signals caught so far (empty while none): a long block may look at it between its
+    steps and raise KeyboardInterrupt itself, in Python, where nothing turns it into another error.
+
     Used where an interrupt inside would leave half a thing (a row, a directory) or be turned into another error by
     C code that calls back into Python (matplotlib's renderer reports a KeyboardInterrupt raised in its converters as
     ``ValueError: Invalid bounding box``: an internal error, exit 3, for a Ctrl-C).
@@ -150,10 +153,10 @@ def deferred_sigint():
     try:
         old = signal.signal(signal.SIGINT, lambda *a: caught.append(a))
     except ValueError:  # not the main thread: no signals to defer
-        yield
+        yield caught
         return
     try:
-        yield
+        yield caught
     finally:
         signal.signal(signal.SIGINT, old)
     if caught:
