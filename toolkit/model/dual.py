@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from toolkit.model.ops import Ops
+from toolkit.model.ops import NUMPY, Ops
 
 __all__ = ["Dual", "DUAL", "seeds", "dsinc"]
 
@@ -48,13 +48,6 @@ def dsinc(x):
     big = (xs * np.cos(xs) - np.sin(xs)) / (xs * xs)
     poly = x * (-1 / 3 + u * (1 / 30 + u * (-1 / 840 + u * (1 / 45360 + u * (-1 / 3991680 + u / 518918400)))))
     return np.where(small, poly, big)
-
-
-def _sinc_value(x):
-    """``sin(x)/x``, exactly 1 at 0 (the value NumPy's namespace gives)."""
-    x = np.asarray(x, dtype=float)
-    nz = x != 0
-    return np.divide(np.sin(x), x, out=np.ones(x.shape), where=nz)
 
 
 class Dual:
@@ -194,8 +187,8 @@ def _abs(x):
 
 def _sinc(x):
     if not isinstance(x, Dual):
-        return _sinc_value(x)
-    return x._chain(_sinc_value(x.val), dsinc(x.val))
+        return NUMPY.sinc(x)
+    return x._chain(NUMPY.sinc(x.val), dsinc(x.val))  # the value NumPy's namespace gives (exactly 1 at 0)
 
 
 def _atan2(y, x):
