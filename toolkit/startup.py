@@ -14,7 +14,21 @@ import os
 import signal
 import threading
 
-__all__ = ["sigint_deferred", "sigint_outside_imports"]
+__all__ = ["interrupt_raised", "sigint_deferred", "sigint_outside_imports"]
+
+#: KeyboardInterrupts the handler of :func:`sigint_outside_imports` has raised in its current block.
+_RAISED = [0]
+
+
+def interrupt_raised() -> bool:
+    """Whether a Ctrl-C raised ``KeyboardInterrupt`` inside the current :func:`sigint_outside_imports` block.
+
+    C extensions that call back into Python may report a ``KeyboardInterrupt`` raised inside them as another
+    error (matplotlib's pybind11 converters: ``TypeError: affine_transform(): incompatible function arguments``,
+    ``ValueError: Invalid bounding box``). A command that ends in an error after a Ctrl-C was interrupted, not
+    broken: its entry point asks this before it calls the error internal.
+    """
+    return _RAISED[0] > 0
 
 
 def _default_handler():
@@ -89,8 +103,10 @@ def sigint_outside_imports(retry_s: float = 0.05):
             timer.daemon = True
             timer.start()
             return
+        _RAISED[0] += 1
         raise KeyboardInterrupt
 
+    _RAISED[0] = 0
     signal.signal(signal.SIGINT, handler)
     try:
         yield

@@ -403,6 +403,10 @@ def _dispatch(args) -> int:
         except ToolkitError:
             raise
         except Exception as exc:  # the user's proof data: SymPy could not read or evaluate it
+            from toolkit.startup import interrupt_raised
+
+            if interrupt_raised():
+                raise KeyboardInterrupt from None
             raise ParameterError(
                 f"--controller: the proof data of {args.controller!r} cannot be evaluated "
                 f"symbolically ({type(exc).__name__}: {_one_line(exc)})"
@@ -450,15 +454,7 @@ def _main(argv) -> int:
         print(msg if msg.startswith("cftc") else f"cftc: error: {msg}", file=sys.stderr, flush=True)
         return EXIT_INPUT
     except KeyboardInterrupt:
-        where = PROGRESS.get("phase")
-        wrote = PROGRESS.get("written", 0)
-        print(
-            "cftc: interrupted"
-            + (f" during {where}" if where else "")
-            + (f" after writing {wrote} files" if wrote else ": nothing was written"),
-            file=sys.stderr,
-        )
-        return 130
+        return _interrupted()
     except BrokenPipeError:  # `cftc ... | head`: the reader left; not an error of ours
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_OK
@@ -476,6 +472,10 @@ def _main(argv) -> int:
         print("cftc: error: out of memory (the run is larger than this machine; shorten it)", file=sys.stderr)
         return EXIT_INPUT
     except Exception as exc:  # noqa: BLE001 - a bug: one line, never a bare traceback
+        from toolkit.startup import interrupt_raised
+
+        if interrupt_raised():  # a Ctrl-C that a C extension reported as another error: still a Ctrl-C
+            return _interrupted()
         if debug:
             raise
         return _internal(exc)
@@ -483,6 +483,19 @@ def _main(argv) -> int:
 
 #: Longest error line [characters]: every echoed value is already cut (toolkit.errors.fmt); this is the last net.
 _MESSAGE_CHARS = 1000
+
+
+def _interrupted() -> int:
+    """The one line of an interrupted command, with where it was and what it had written; exit 130."""
+    where = PROGRESS.get("phase")
+    wrote = PROGRESS.get("written", 0)
+    print(
+        "cftc: interrupted"
+        + (f" during {where}" if where else "")
+        + (f" after writing {wrote} files" if wrote else ": nothing was written"),
+        file=sys.stderr,
+    )
+    return 130
 
 
 def _internal(exc) -> int:

@@ -177,9 +177,7 @@ def cmd_campaign(args) -> int:
         append(rows)
         running.update(len(rows))
 
-    try:
-        res = campaign.run(spec, client=client, done=done, on_rows=got)
-    except KeyboardInterrupt:
+    def interrupted():
         running.close()
         fh.close()
         close()
@@ -191,7 +189,16 @@ def cmd_campaign(args) -> int:
             file=sys.stderr,
         )
         return 130
+
+    try:
+        res = campaign.run(spec, client=client, done=done, on_rows=got)
+    except KeyboardInterrupt:
+        return interrupted()
     except Exception as exc:  # a cluster failure (KilledWorker, lost scheduler): what finished is on disk
+        from toolkit.startup import interrupt_raised
+
+        if interrupt_raised():  # a Ctrl-C that a C extension reported as another error
+            return interrupted()
         running.close()
         fh.close()
         close()
