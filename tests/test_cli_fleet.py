@@ -44,7 +44,7 @@ def test_check_on_the_planned_crossroad_is_certified_by_the_funnel_and_not_with_
     d["coordination"]["method"] = "planned"
     f = tmp_path / "planned.yaml"
     f.write_text(yaml.safe_dump(d))
-    code, out, _ = run(["check", str(f)], capsys)
+    code, out, _ = run(["check", str(f), "--require", "certified"], capsys)  # a proof: exit 0 even so
     # the robust tubes around the references have no bound on 90 s (V (19) is not strict); with the exact pose the
     # sampled-data run is one sequence and the funnel around it closes: certified, by the second tier, said so
     assert code == 0 and "robust certificate (sampled-data loop at T = 0.04 s): CERTIFIED" in out
@@ -54,7 +54,6 @@ def test_check_on_the_planned_crossroad_is_certified_by_the_funnel_and_not_with_
     j = json.loads(out)
     assert code == 0 and j["safety"] == "certified" and j["theorem1"] == "holds" and j["hazards"] == []
     assert j["continuous_time_certified"] and j["robust"]["certified"] and j["robust"]["certified_by"] == "funnel"
-    assert run(["check", str(f), "--require", "certified"], capsys)[0] == 0
     # (32) at rest breaks at 2 / (k_x c_x) = 1 s; at speed the bound can only be lower; 25 Hz is far inside it
     assert 0.04 < j["sample_time"]["t_star"] <= 1.0 + 1e-9
     assert set(j["tubes"]) == {"E1", "W2", "E3", "N4", "S5", "N6"} and j["smallest_margin"]["margin"] > 0
@@ -66,10 +65,9 @@ def test_check_on_the_planned_crossroad_is_certified_by_the_funnel_and_not_with_
     # 3 cm of measurement error: neither tier proves it; no proof, exit 1 under --require certified, and why
     d["sensing"] = {"position_bound": 0.03}
     f.write_text(yaml.safe_dump(d))
-    code, out, _ = run(["check", str(f)], capsys)
-    assert code == 0 and "NO HAZARD PREDICTED (NOT A PROOF)" in out and "no proof covers" in out
+    code, out, _ = run(["check", str(f), "--require", "certified"], capsys)
+    assert code == 1 and "NO HAZARD PREDICTED (NOT A PROOF)" in out and "no proof covers" in out
     assert "funnel around the nominal run (second tier): NOT CERTIFIED: robot " in out
-    assert run(["check", str(f), "--require", "certified"], capsys)[0] == 1
 
 
 CROSS2 = """name: cross2

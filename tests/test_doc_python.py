@@ -1,22 +1,17 @@
-"""Every ``python`` block of the README and of the documentation pages runs, doctest-style, in a fresh directory.
+"""The ``python`` blocks of the pages that are only shown, not run: counted, and each says why.
 
-A page is read top to bottom in a temporary working directory of its own: a fenced block right after a line
-``<!-- file: NAME -->`` is written to ``NAME`` (so a later block finds the files the page asked the reader to save),
-and every other ``python`` block runs there as a script and must exit 0 (its own ``assert`` lines are the checks).
-The ``console`` transcripts are not run here (``tests/test_readme.py`` runs them, marked slow), so this is the quick
-check that the Python a reader copies still works.
+Every other ``python`` block runs, doctest-style, in tests/test_readme.py (``test_the_runnable_blocks_of_a_page_run_as
+_written``): a page is read top to bottom in a temporary directory of its own, a block after ``<!-- file: NAME -->``
+is saved as ``NAME``, each Python block runs as a script and must exit 0 (its own ``assert`` lines are the checks),
+and the ``console`` transcripts run there too. (This module ran the Python blocks a second time; one run is enough.)
 
 A block whose first line is a comment ``# not run: REASON`` (visible on the rendered page, so the reader knows) is
-skipped; the skipped blocks are counted, and each must say why.
+skipped; the skipped blocks are counted here, and each must say why.
 """
 
-import os
 import re
-import subprocess
-import sys
 
-import pytest
-from test_readme import PAGES, ROOT, blocks
+from test_readme import PAGES, blocks
 
 NOT_RUN = re.compile(r"^# not run: (?P<reason>\S.*)$")
 
@@ -31,33 +26,6 @@ def skipped(body):
     first = body.splitlines()[0] if body.strip() else ""
     m = NOT_RUN.match(first)
     return m.group("reason") if m else None
-
-
-def _with_python(page):
-    return any(kind == "python" for kind, _, _ in python_blocks(page))
-
-
-PY_PAGES = [p for p in PAGES if _with_python(p)]
-
-
-@pytest.mark.parametrize("page", PY_PAGES, ids=[p.relative_to(ROOT).as_posix() for p in PY_PAGES])
-@pytest.mark.slow
-def test_every_python_block_of_a_page_runs(page, tmp_path):
-    env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
-    ran = 0
-    for i, (kind, name, body) in enumerate(python_blocks(page)):
-        if kind == "file":
-            (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
-            (tmp_path / name).write_text(body)
-            continue
-        if skipped(body):
-            continue
-        script = tmp_path / f"_block{i}.py"
-        script.write_text(body)
-        r = subprocess.run([sys.executable, script.name], cwd=tmp_path, capture_output=True, text=True, env=env)
-        assert r.returncode == 0, f"{page.name}, python block {i}:\n{body}\n{r.stderr}"
-        ran += 1
-    assert ran + sum(1 for k, _, b in python_blocks(page) if k == "python" and skipped(b)) > 0
 
 
 def test_the_skipped_blocks_are_counted_and_say_why():
