@@ -46,3 +46,44 @@ def test_an_interrupt_renamed_by_a_c_extension_exits_130_and_a_bug_without_one_e
     monkeypatch.setattr(app, "_dispatch", _plain_bug)
     assert app.main(["derive"]) == 3
     assert "internal error: TypeError: a bug of ours" in capsys.readouterr().err
+
+
+class _RenamingSensor:
+    """A user's sensor stage backed by a C extension that renames the Ctrl-C it gets (at sample ``at``)."""
+
+    def __init__(self, at):
+        self.at = at
+
+    def start(self, n, pose0):
+        return None
+
+    def measure(self, memory, k, x, y, theta):
+        if k == self.at:
+            _renamed_interrupt(None)
+        return memory, (x, y, theta)
+
+
+def test_a_renamed_interrupt_in_a_loop_stage_aborts_the_run_as_an_interrupt_not_as_an_error():
+    from toolkit.fleet import simulate
+    from toolkit.fleet.loop import Status
+    from toolkit.scenarios.schema import load_scenario
+
+    setup = load_scenario("paper-exp2").setup(sensor=_RenamingSensor(50), duration=4.0)
+    with sigint_outside_imports():
+        res = simulate(setup)
+    assert res.status is Status.ABORTED and "interrupted at t = 2.00 s (KeyboardInterrupt)" in res.reason
+    res = simulate(setup)  # the same TypeError outside cftc's block (no handler counting): a failing stage
+    assert res.status is Status.ABORTED and res.reason.startswith("TypeError in the loop at t = 2.00 s")
+
+
+def test_a_renamed_interrupt_in_a_campaign_run_is_never_an_error_row(monkeypatch):
+    import toolkit.campaign.execution as ex
+
+    monkeypatch.setattr(ex, "_run_one", lambda spec, r: _renamed_interrupt(None))
+    run = type("R", (), {"index": 0, "combination": 0, "replicate": 0, "seed": 1, "fleet_seed": 1, "values": ()})()
+    spec = type("S", (), {"vary": (), "metrics": ("collisions",)})()
+    with sigint_outside_imports(), pytest.raises(KeyboardInterrupt):
+        ex._row(spec, run, {})
+    monkeypatch.setattr(ex, "columns", lambda spec: ["run", "status", "error"])
+    row = ex._row(spec, run, {})  # outside the block: the run's error is recorded in its row
+    assert row["status"] == "error" and "TypeError" in row["error"]

@@ -112,3 +112,4 @@ def sigint_outside_imports(retry_s: float = 0.05):
         yield
     finally:
         signal.signal(signal.SIGINT, previous)
+        _RAISED[0] = 0  # outside the block (a library call after cftc's main) no interrupt is counted

@@ -306,6 +306,10 @@ def _row(spec: CampaignSpec, r: Run, done: dict) -> dict:
         row["robots"] = m["robots"]
         row["status"], row["error"] = "ok", ""
     except Exception as exc:  # recorded, not fatal: a campaign must survive one bad run
+        from toolkit.startup import interrupt_raised
+
+        if interrupt_raised():  # a Ctrl-C that a C extension reported as another error: never a row
+            raise KeyboardInterrupt from None
         row.update({k: "" for k in spec.metrics})
         msg = " ".join(str(exc).split())[:300]
         row["status"], row["error"] = "error", f"{type(exc).__name__}: {msg}"

@@ -188,6 +188,12 @@ def run(
             raise
         status, reason = Status.ABORTED, f"interrupted at t = {state.k * lp.T:.2f} s (KeyboardInterrupt)"
     except Exception as exc:  # noqa: BLE001 - a failing stage ends the run with what it has, reported
+        from toolkit.startup import interrupt_raised
+
+        if interrupt_raised():  # a Ctrl-C that a C extension in a stage reported as another error
+            if not catch:
+                raise KeyboardInterrupt from None
+            return state, Status.ABORTED, f"interrupted at t = {state.k * lp.T:.2f} s (KeyboardInterrupt)"
         if not catch:
             raise
         status, reason = Status.ABORTED, (f"{type(exc).__name__} in the loop at t = {state.k * lp.T:.2f} s: {exc}")
