@@ -143,34 +143,6 @@ def test_the_largest_bound_certified_and_the_papers_camera_which_is_not():
     assert "theta_e" in cam.reason and "at t = 3" in cam.reason, cam.reason
 
 
-@pytest.mark.slow
-def test_the_zonotope_advanced_by_windows_is_the_global_propagation():
-    """funnel_causal.Zonotope (resumable, window by window, copies) gives the hulls of funnel.propagate: the same set
-    and the same reduction schedule, so the causal induction's sets are the global induction's."""
-    from toolkit.verify.funnel import _base, _noise_generators, propagate
-    from toolkit.verify.funnel_causal import Zonotope
-
-    setup, dry = _exp2()
-    from toolkit.verify.funnel import nominal_run
-
-    nom = nominal_run(setup, dry.rates, 1)
-    ctrl = setup.controller
-    _, _, phi, _, start = _base(ctrl, nom)
-    J = nom.cache["point", id(ctrl)]
-    G = J[..., 6:] @ _noise_generators(0.002, 0.01)
-    hull, radius = propagate(J[..., :3], J[..., 3:6], G, phi, start, 1)
-    z = Zonotope(start, 1, G.shape[3] + 3)
-    got = []
-    for k0 in range(0, J.shape[0], 137):
-        k1 = min(k0 + 137, J.shape[0])
-        z.copy().advance(J[k0:k1, ..., :3], J[k0:k1, ..., 3:6], G[k0:k1], 10 * phi[k0:k1])  # a discarded trial
-        got.append(z.advance(J[k0:k1, ..., :3], J[k0:k1, ..., 3:6], G[k0:k1], phi[k0:k1]))
-    h = np.concatenate([g[0] for g in got])
-    r = np.concatenate([g[1] for g in got])
-    assert np.array_equal(h, hull[1:])
-    assert np.allclose(r, radius[1:], rtol=1e-12, atol=0)
-
-
 @cache
 def _causal(eps_p, eps_theta, **kw):
     from toolkit.verify.funnel import nominal_run
@@ -305,12 +277,12 @@ def test_a_radius_or_speed_that_is_not_a_number_fails_the_pairs_and_names_the_ro
 @pytest.mark.slow
 def test_the_causal_funnel_blows_up_on_a_radius_that_is_not_a_number(monkeypatch):
     """A NaN in the radius the pairs read (with a finite hull) is a blow-up, not a proven sample (review, F1)."""
-    from toolkit.verify import funnel_causal
+    from toolkit.verify import funnel_causal, zonotope
     from toolkit.verify.funnel import nominal_run
 
     setup, dry = _exp2()
     nom = nominal_run(setup, dry.rates, 1)
-    real = funnel_causal.Zonotope.advance
+    real = zonotope.Zonotope.advance
 
     def poisoned(self, *a, **kw):
         hull, radius = real(self, *a, **kw)
@@ -319,7 +291,7 @@ def test_the_causal_funnel_blows_up_on_a_radius_that_is_not_a_number(monkeypatch
             radius[3, 0] = np.nan
         return hull, radius
 
-    monkeypatch.setattr(funnel_causal.Zonotope, "advance", poisoned)
+    monkeypatch.setattr(zonotope.Zonotope, "advance", poisoned)
     tb = funnel_causal.causal_funnel(setup.controller, nom, 0.0005, 0.002)
     assert not tb.ok and "blows up" in tb.reason, tb.reason
 

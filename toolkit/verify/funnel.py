@@ -30,10 +30,10 @@ is about ``(m + 1) / 2m`` of the one-box enclosure's, the second-order term's 1/
     delta_{k+1} in J_c,k xi_k + [-E_k, E_k],   E_k = R_k |xi|_max + |phi_k|,
 
 a linear map of the previous set plus a box. :func:`propagate` carries the set of ``(delta_k, ..., delta_k-d)`` as a
-zonotope (exact linear images; the noise as the octagon circumscribing the disc; every :data:`_KEEP` / 2 samples
-the oldest generators are replaced by a box in their principal axes that contains them), with the rounding of its
-float products added to
-the box. If every hull satisfies ``Z_k subset B_k`` (k = 1..K), induction on k proves ``delta_k in Z_k subset B_k``
+zonotope (:class:`toolkit.verify.zonotope.Zonotope`: exact linear images; the noise as the octagon circumscribing the
+disc; the oldest generators replaced now and then by a box in their principal axes that contains them), with the
+rounding of its float products added to the box. If every hull satisfies ``Z_k subset B_k`` (k = 1..K), induction on
+k proves ``delta_k in Z_k subset B_k``
 for every k and every admissible error sequence: ``delta_0 in Z_0``; if it holds up to k, the step above holds with
 the guessed boxes, so ``delta_{k+1} in Z_{k+1} subset B_{k+1}``. Otherwise the guess is enlarged
 (``max(B, 1.25 hull)``) and tried again, at most :data:`PASSES` times, and given up earlier when the largest ratio
@@ -56,6 +56,7 @@ import numpy as np
 
 from toolkit.model.interval import INTERVAL, IDual, interval_of_two_pi, seed
 from toolkit.model.unicycle import tracking_error, wrap_angle, zoh_step
+from toolkit.verify.zonotope import Zonotope, box_bounds
 
 __all__ = ["FP_ALLOWANCE", "PASSES", "PIECES", "NominalRun", "FunnelTube", "nominal_run", "step_jacobian", "propagate"]
 __all__ += ["funnel_tube", "nominal_with_delay"]
@@ -69,7 +70,6 @@ PIECES = 4
 _GROW = 1.25
 _FIRST = 1.25  # the first guess: the linear propagation times this
 _DIVERGES = 1.5  # from the second pass on, a hull this many times its guess: the induction is given up
-_KEEP = 320  # samples whose zonotope generators are kept exactly (older ones are reduced, see propagate)
 _OCT = 4  # the noise disc as a zonotope of _OCT segments (a regular 2 _OCT-gon circumscribing it)
 
 
@@ -299,44 +299,15 @@ def _noise_generators(eps_p: float, eps_theta: float):
     return G
 
 
-def _reduce(Gc):
-    """``2 N`` generators (n, N, 2 N) whose zonotope contains the one of ``Gc`` (n, N, c): a box in principal axes.
-
-    ``U`` the left singular vectors of ``Gc`` (the eigenvectors of ``Gc Gc^T``; any float matrix would do: only what is
-    computed below is used), ``Z = U^T Gc``
-    and the residual ``Rs = Gc - U Z`` (float). ``Gc b = U Z b + Rs b``, ``|Z b| <= sum |Z|`` and ``|Rs b| <=
-    sum |Rs|``, each sum and product rounded up by the allowance ``(c + N + 4) u`` of their magnitudes: the generators
-    ``U diag(sum |Z|)`` and ``diag(sum |Rs| + allowance)``. For the elongated sets of a contracting loop this is much
-    tighter than the axis-aligned box (the wrapping effect).
-    """
-    n, N, c = Gc.shape
-    # the principal axes from the N x N Gram matrix (its eigenvectors are the left singular vectors of Gc, at a
-    # fraction of the SVD's cost on N x c); NaN/inf entries (an unbounded set) give the identity
-    gram = Gc @ np.transpose(Gc, (0, 2, 1))
-    ok = np.isfinite(gram).all(axis=(1, 2))
-    U = np.broadcast_to(np.eye(N), (n, N, N)).copy()
-    if ok.any():
-        U[ok] = np.linalg.eigh(gram[ok])[1]
-    Ut = np.transpose(U, (0, 2, 1))
-    Z = Ut @ Gc
-    Rs = Gc - U @ Z
-    u = (c + N + 4) * np.finfo(float).eps
-    aZ = np.abs(Z).sum(axis=2) * (1.0 + u) + u * (np.abs(Ut) @ np.abs(Gc)).sum(axis=2)
-    aR = np.abs(Rs).sum(axis=2) + u * (np.abs(Gc) + np.abs(U) @ np.abs(Z)).sum(axis=2)
-    out = np.concatenate([U * aZ[:, None, :], aR[:, :, None] * np.eye(N)], axis=2)
-    # the float product U * aZ is rounded: enlarge the residual box by its bound
-    out[:, :, N:] += (u * np.abs(U) @ aZ[:, :, None])[..., 0][:, :, None] * np.eye(N)
-    return out
-
-
 def propagate(A, Bd, NG, E, start, d: int):
     """Zonotope of ``(delta_k, ..., delta_k-d)`` of every robot: ``delta_{k+1} = A delta_k + B (delta_j(k) + w) + box``.
 
-    The generators of the last :data:`_KEEP` samples are kept exactly; every :data:`_KEEP` / 2 samples the older half
-    and the accumulated part are replaced by ``2 N`` generators that contain them (:func:`_reduce`: a box in their
-    principal axes plus the residual's axis box). Reducing only generators that the closed loop has contracted for
-    many samples, and in their own axes, keeps the wrapping effect small (at 0.5 mm / 2 mrad on paper-exp2 the
-    radius is 1.8 mm; 3.1 mm with axis boxes every 80 samples).
+    One pass of :class:`Zonotope` over the whole run, with sample 0 (the box ``start``) in front: the generators
+    of the last :data:`KEEP` samples are kept exactly; every :data:`KEEP` / 2 samples the older half and the
+    accumulated part are replaced by ``2 N`` generators that contain them (:func:`reduce_generators`: a box in
+    their principal axes plus the residual's axis box). Reducing only generators that the closed loop has
+    contracted for many samples, and in their own axes, keeps the wrapping effect small (at 0.5 mm / 2 mrad on
+    paper-exp2 the radius is 1.8 mm; 3.1 mm with axis boxes every 80 samples).
 
     Parameters
     ----------
@@ -359,56 +330,9 @@ def propagate(A, Bd, NG, E, start, d: int):
         An upper bound of the Euclidean norm of the position part [m]: the support function in the directions
         0, 45, 90, 135 degrees divided by ``cos(pi / 8)``.
     """
-    K, n = A.shape[:2]
-    N = 3 * (d + 1)
-    # noise and box generators of every step at once: (K, n, 3, q + 3)
-    step_gens = np.concatenate([NG, E[..., None] * np.eye(3)], axis=3)
-    per = step_gens.shape[3]
-    L = 2 * N  # columns [0, L): the accumulated part (see _reduce)
-    cap = L + per * _KEEP
-    # G: the zonotope of the stacked (delta_k, ..., delta_k-d), one column = one generator, columns >= g zero. The
-    # row blocks rotate: delta_k-i is block (k - i) mod (d + 1), so a step writes delta_k+1 over delta_k-d in place.
-    # M[k]: delta_k+1 = A delta_k + Bd delta_k-d as a (5, N) matrix on G, with two more rows, x +- y, for the support
-    # function at 45 and 135 degrees (the octagon of the radius).
-    P = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 0], [1, -1, 0]], dtype=float)
-    M = np.zeros((K, n, 3, N))
-    ks = np.arange(K)
-    for b in range(d + 1):
-        at = ks % (d + 1) == b
-        M[at, :, :, 3 * b : 3 * b + 3] += A[at]
-        nb = (b + 1) % (d + 1)
-        M[at, :, :, 3 * nb : 3 * nb + 3] += Bd[at]
-    M = P @ M  # (K, n, 5, N); exact: sums of two floats are rounded, covered by the 1e-12 below with the 1e-14
-    gens_abs = np.abs(P @ step_gens).sum(axis=3)  # (K, n, 5)
-    G = np.zeros((n, N, cap))
-    for b in range(d + 1):
-        G[:, 3 * b : 3 * b + 3, :3] = start[:, :, None] * np.eye(3)
-    g = L  # columns [0, L): the accumulated part; then the kept generators, oldest first
-    h5 = np.zeros((K + 1, n, 5))
-    h5[0, :, :3] = start
-    h5[0, :, 3] = h5[0, :, 4] = start[:, 0] + start[:, 1]
-    for k in range(K):
-        if g + per > cap:  # reduce the accumulated part and the older half of the kept generators to 2 N columns
-            cut = L + per * (_KEEP // 2)
-            red = _reduce(G[:, :, :cut])
-            rest = G[:, :, cut:g].copy()
-            G[:, :, :L] = red
-            G[:, :, L : L + rest.shape[2]] = rest
-            G[:, :, L + rest.shape[2] : g] = 0.0
-            g = L + rest.shape[2]
-        top = np.matmul(M[k], G[:, :, :g])
-        nb = 3 * ((k + 1) % (d + 1))
-        G[:, nb : nb + 3, :g] = top[:, :3]
-        G[:, nb : nb + 3, g : g + per] = step_gens[k]
-        h5[k + 1] = np.abs(top, out=top).sum(axis=2) + gens_abs[k]
-        g += per
-    c = 1.0 / np.sqrt(2.0)
-    hull = h5[:, :, :3].copy()
-    diag = np.maximum(h5[:, :, 3], h5[:, :, 4])
-    hull *= 1.0 + 1e-12
-    diag *= c * (1.0 + 1e-12)
-    radius = np.maximum(np.maximum(hull[:, :, 0], hull[:, :, 1]), diag) * ((1.0 + 1e-12) / np.cos(np.pi / 8))
-    return hull, radius
+    hull, radius = Zonotope(start, d, NG.shape[3] + 3).advance(A, Bd, NG, E)
+    hull0, radius0 = box_bounds(start, start[:, 0] + start[:, 1])
+    return np.concatenate([hull0[None], hull]), np.concatenate([radius0[None], radius])
 
 
 @dataclass(frozen=True)

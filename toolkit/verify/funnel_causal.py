@@ -34,17 +34,16 @@ from __future__ import annotations
 import numpy as np
 
 from toolkit.verify.funnel import (
-    _KEEP,
     PIECES,
     FunnelTube,
     _base,
     _noise_generators,
-    _reduce,
     propagate,
     step_jacobian,
 )
+from toolkit.verify.zonotope import Zonotope
 
-__all__ = ["WINDOW", "SLACK", "TRIES", "FINE", "LIMIT", "Zonotope", "window_enclosure", "causal_funnel"]
+__all__ = ["WINDOW", "SLACK", "TRIES", "FINE", "LIMIT", "window_enclosure", "causal_funnel"]
 
 #: Samples enclosed at once.
 WINDOW = 100
@@ -56,88 +55,6 @@ TRIES = 3
 FINE = 16
 #: A position deviation bound beyond this [m] (or a heading bound beyond 1 rad): the funnel has blown up.
 LIMIT = 0.5
-_P5 = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 0], [1, -1, 0]], dtype=float)
-
-
-class Zonotope:
-    """The zonotope of ``(delta_k, ..., delta_k-d)`` of every robot, advanced step by step (resumable).
-
-    The same set and the same reduction schedule as :func:`toolkit.verify.funnel.propagate` (generators of the
-    last ``_KEEP`` samples exact, older ones reduced to a box in their principal axes), with the state kept between
-    calls so that a window's propagation resumes where the proven prefix ends.
-
-    Parameters
-    ----------
-    start : ndarray, shape (n, 3)
-        Half-widths of the box of ``delta_0`` (every delayed copy is ``delta_0``).
-    d : int
-        Latency [samples].
-    per : int
-        Generators added per step (the noise's and the box's 3).
-    """
-
-    def __init__(self, start, d: int, per: int):
-        n = start.shape[0]
-        self.d, self.N, self.per = int(d), 3 * (int(d) + 1), int(per)
-        self.L = 2 * self.N
-        self.cap = self.L + self.per * _KEEP
-        self.G = np.zeros((n, self.N, self.cap))
-        for b in range(self.d + 1):
-            self.G[:, 3 * b : 3 * b + 3, :3] = start[:, :, None] * np.eye(3)
-        self.g, self.k = self.L, 0
-
-    def copy(self) -> Zonotope:
-        """An independent copy (the generators copied)."""
-        z = object.__new__(type(self))
-        z.__dict__.update(self.__dict__)
-        z.G = self.G.copy()
-        return z
-
-    def advance(self, A, Bd, NG, E):
-        """Steps ``k .. k + W - 1``: ``delta_{k+1} = A delta_k + Bd delta_j(k) + NG w + [-E, E]``.
-
-        Parameters
-        ----------
-        A, Bd : ndarray, shape (W, n, 3, 3)
-        NG : ndarray, shape (W, n, 3, q)
-        E : ndarray, shape (W, n, 3)
-
-        Returns
-        -------
-        hull : ndarray, shape (W, n, 3)
-            Half-widths of the hulls of ``delta_k+1 .. delta_k+W`` (rounded up).
-        radius : ndarray, shape (W, n)
-            Bounds of the position part's Euclidean norm (the octagon's support function / cos(pi / 8)).
-        """
-        W, n = A.shape[:2]
-        d, N = self.d, self.N
-        gens = np.concatenate([NG, E[..., None] * np.eye(3)], axis=3)
-        gens_abs = np.abs(_P5 @ gens).sum(axis=3)
-        h5 = np.empty((W, n, 5))
-        M = np.zeros((n, 3, N))
-        for i in range(W):
-            if self.g + self.per > self.cap:
-                cut = self.L + self.per * (_KEEP // 2)
-                red, rest = _reduce(self.G[:, :, :cut]), self.G[:, :, cut : self.g].copy()
-                self.G[:, :, : self.L] = red
-                self.G[:, :, self.L : self.L + rest.shape[2]] = rest
-                self.G[:, :, self.L + rest.shape[2] : self.g] = 0.0
-                self.g = self.L + rest.shape[2]
-            b = self.k % (d + 1)
-            nb = (b + 1) % (d + 1)
-            M[:] = 0.0
-            M[:, :, 3 * b : 3 * b + 3] += A[i]
-            M[:, :, 3 * nb : 3 * nb + 3] += Bd[i]
-            top = np.matmul(_P5 @ M, self.G[:, :, : self.g])
-            self.G[:, 3 * nb : 3 * nb + 3, : self.g] = top[:, :3]
-            self.G[:, 3 * nb : 3 * nb + 3, self.g : self.g + self.per] = gens[i]
-            h5[i] = np.abs(top, out=top).sum(axis=2) + gens_abs[i]
-            self.g += self.per
-            self.k += 1
-        hull = h5[..., :3] * (1.0 + 1e-12)
-        diag = np.maximum(h5[..., 3], h5[..., 4]) * ((1.0 + 1e-12) / np.sqrt(2.0))
-        radius = np.maximum(np.maximum(hull[..., 0], hull[..., 1]), diag) * ((1.0 + 1e-12) / np.cos(np.pi / 8))
-        return hull, radius
 
 
 def _split(enc):
