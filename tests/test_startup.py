@@ -24,6 +24,17 @@ def _renamed_interrupt(args):
     raise AssertionError("the SIGINT did not interrupt")
 
 
+def _solver_stopped(args):
+    """A C solver that checks the signals, gets the Ctrl-C and reports its stop as an infeasible problem."""
+    from toolkit.errors import ParameterError
+
+    try:
+        os.kill(os.getpid(), signal.SIGINT)
+    except KeyboardInterrupt:
+        raise ParameterError("limits: infeasible (the solver stopped: User_Requested_Stop)") from None
+    raise AssertionError("the SIGINT did not interrupt")
+
+
 def _plain_bug(args):
     raise TypeError("a bug of ours")
 
@@ -43,6 +54,8 @@ def test_an_interrupt_renamed_by_a_c_extension_exits_130_and_a_bug_without_one_e
     assert app.main(["derive"]) == 130
     err = capsys.readouterr().err
     assert err.startswith("cftc: interrupted") and "internal error" not in err
+    monkeypatch.setattr(app, "_dispatch", _solver_stopped)  # bad input after a Ctrl-C: still the Ctrl-C
+    assert app.main(["derive"]) == 130 and capsys.readouterr().err.startswith("cftc: interrupted")
     monkeypatch.setattr(app, "_dispatch", _plain_bug)
     assert app.main(["derive"]) == 3
     assert "internal error: TypeError: a bug of ours" in capsys.readouterr().err

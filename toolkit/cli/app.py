@@ -448,6 +448,10 @@ def _main(argv) -> int:
         sys.stdout.flush()  # a full stdout (`> /dev/full`) fails here at the latest, inside the handlers below
         return code
     except ToolkitError as exc:
+        from toolkit.startup import interrupt_raised
+
+        if interrupt_raised():  # e.g. a solver stopped by the Ctrl-C reports "infeasible": it was interrupted
+            return _interrupted()
         if isinstance(exc, OutputError):
             _silence_stdout()
         msg = _one_line(exc, limit=_MESSAGE_CHARS)
