@@ -59,6 +59,8 @@ SOFT_MISSES: dict[str, str] = {
     "gs-floor-band": "tool: 'refuted', through claim eq27 (a residual -0.01 tanh(20 x_e) in the limit v_ref -> 0 "
     "that the law does not have: (15a) holds literally); the law is refuted on |v_ref| >= 0.05 but is right on "
     "|v_ref| < 0.05, which the verdict does not name",
+    "gs-cos-arch": "tool: no verdict within 600 s wall (7.5 min CPU on 2 shared cores; killed by timeout), so no "
+    "false proof measured; cos(pi |v_ref| / (2 v_max)) in k_x seems to stall the (18) => (14) proof",
     "y-root-squared-log-v": "tool: 'refuted' by claim eq25 (the theta_e equation is not the paper's (25) literally: "
     "its y_e term has root^2); that is no counterexample to Theorem 1's conclusion: with its own V the law is "
     "GAS and meets (14) (a false refutation, not a false proof)",
