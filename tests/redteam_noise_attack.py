@@ -53,7 +53,8 @@ def attack_fleet(scenario, check, series, n_random=16, greedy=True, adjoint=24, 
         ``dist`` {(a, b): smallest centre distance [m] over the attacked runs}, ``dist_noise``
         {(a, b): (noise_a, noise_b)}, ``nominal_dist`` {(a, b): [m]}, ``D`` [m], ``eps`` (eps_p, eps_t, d).
     """
-    g, T, eps_p, eps_t, d, D = S.load_scenario(scenario)
+    g, T, eps_p, eps_t, _, D = S.load_scenario(scenario)
+    lat = S.robot_latencies(scenario)  # each robot at its own latency, as the loop runs it
     robots = S.load_series(series)
     robust = check["robust"]
     names = list(robots)
@@ -65,14 +66,14 @@ def attack_fleet(scenario, check, series, n_random=16, greedy=True, adjoint=24, 
         "dist_noise": {},
         "nominal_dist": {},
         "D": D,
-        "eps": (eps_p, eps_t, d),
+        "eps": (eps_p, eps_t, max(lat.values())),
     }
     for nm, r in robots.items():
-        n = r.ref.shape[0]
+        n, d = r.ref.shape[0], lat[nm]
         p0, f0, _ = S.simulate(r, g, T, d, np.zeros((n, 3)))
         nom[nm] = (p0, f0)
     for nm, r in robots.items():
-        n = r.ref.shape[0]
+        n, d = r.ref.shape[0], lat[nm]
         noise = _batch(r, n, eps_p, eps_t, n_random, seed)
         poses, fine, noise = S.simulate(r, g, T, d, noise)
         if greedy:

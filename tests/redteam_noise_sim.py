@@ -64,6 +64,13 @@ def load_scenario(path):
     return g, float(sc.get("sample_time", 0.04)), eps_p, eps_t, d, rb.get("diameter", 0.07)
 
 
+def robot_latencies(path):
+    """Each robot's own latency [samples]: its ``sensing.latency`` override, else the fleet's (as the loop runs it)."""
+    sc = yaml.safe_load(open(path))
+    base = int(sc.get("sensing", {}).get("latency", 0))
+    return {r["name"]: int(r.get("sensing", {}).get("latency", base)) for r in sc["robots"]}
+
+
 def load_series(csv_path):
     """Read a ``timeseries.csv``: {robot name: Robot} in file order."""
     rows = {}

@@ -57,25 +57,27 @@ def test_simulator_reproduces_the_toolkit_loop(tmp_path):
         assert np.abs(S.wrap(p[0, :, 2] - r.toolkit_pose[:, 2])).max() < 5e-8
 
 
+@pytest.mark.slow
 def test_per_robot_latency_is_not_the_fleets_largest(tmp_path):
-    """22: the check's funnel bounds robot a around the nominal run at the fleet's latency 2; robot a runs with
-    latency 0 (its own, as the toolkit's simulate does) and, without any noise, leaves that funnel by 5x.
-    So `certified` is false here (the tube it reports does not contain the run)."""
+    """22: robot a runs at latency 0 (its own), robot b at 2. Without noise, a's run at latency 2 is 4 mm from its run
+    at latency 0, five times a's funnel: a funnel around the fleet's largest latency's nominal run did not contain
+    the real run (the false certified this case found). The check must prove each robot around its own latency's
+    run; the adversary then attacks each robot at its own latency and stays inside the reported funnel."""
     name = "22_per_robot_latency"
     chk = _check(name)
     series = _nominal_series(name, tmp_path)
     g, T, _, _, d, _ = S.load_scenario(DATA / f"{name}.yaml")
+    assert d == 2 and S.robot_latencies(DATA / f"{name}.yaml") == {"a": 0, "b": 2}
     rob = S.load_series(series)["a"]
-    assert d == 2
-    nominal_d, _, _ = S.simulate(rob, g, T, d, np.zeros((rob.ref.shape[0], 3)))
+    at_d, _, _ = S.simulate(rob, g, T, d, np.zeros((rob.ref.shape[0], 3)))
     own, _, _ = S.simulate(rob, g, T, 0, np.load(DATA / "evidence" / "22_robot_a_zero_noise.npy"))
     assert np.abs(own[0, :, :2] - rob.toolkit_pose[:, :2]).max() < 5e-8  # the toolkit runs a at latency 0
-    if chk["safety"] == "certified" and chk["robust"]["certified_by"] == "funnel":
-        dev = np.linalg.norm(own[0, :, :2] - nominal_d[0, :, :2], axis=-1).max()
-        assert dev <= chk["robust"]["funnel"]["radius_max"]["a"], (
-            f"robot a is {dev:.4f} m from the latency-{d} nominal, reported funnel radius "
-            f"{chk['robust']['funnel']['radius_max']['a']:.5f} m: false certified"
-        )
+    gap = np.linalg.norm(own[0, :, :2] - at_d[0, :, :2], axis=-1).max()
+    assert chk["safety"] == "certified" and chk["robust"]["certified_by"] == "funnel"
+    assert gap > 3.0 * chk["robust"]["funnel"]["radius_max"]["a"]  # the latency's run matters at this radius
+    assert chk["robust"]["margins"]["delay_per_robot"] == {"a": 1, "b": 3}
+    (tmp_path / "attack").mkdir()
+    _attack_case(name, tmp_path / "attack", n_random=4, adjoint=6)
 
 
 def _attack_case(name, tmp_path, **kw):
@@ -104,6 +106,4 @@ def test_parallel_lanes_1mm_holds(tmp_path):
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_scenario(name, tmp_path):
     """Every scenario: the demanded verdict, and for certified ones the full adversary."""
-    if name == "22_per_robot_latency":
-        pytest.skip("tested by test_per_robot_latency_is_not_the_fleets_largest")
     _attack_case(name, tmp_path)

@@ -18,18 +18,26 @@ certifies every error sequence within ``(lam eps_p, eps_theta)`` and within ``(e
 its bound), so the largest certified ``lam`` gives both margins at once, reported as "at least". Each funnel is
 warm-started from the last certified one's boxes scaled with the bound (the induction decides; a guess is only a
 guess). The delay: the declared one and the next (one more nominal run and a funnel).
+
+**Latencies per robot.** The funnel surrounds the noise-free run, and that run depends on the latency (a robot
+whose pose arrives ``d`` samples late runs about ``d v T`` behind where it runs with ``d = 0``), so a larger
+latency is not a superset of a smaller one here (it is for the tubes around the references). Each robot's funnel is
+therefore proven around the nominal run at its own declared latency (the robots are independent in planned mode:
+the run of one does not depend on the others' measurements), and the pairs are checked on those nominal runs. The
+delay margin is then searched with every robot's latency one sample more, and reported per robot too.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from toolkit.verify.funnel import funnel_tube, nominal_run, nominal_with_delay
+from toolkit.verify.funnel import FunnelTube, NominalRun, funnel_tube, nominal_run, nominal_with_delay
 from toolkit.verify.funnel_causal import causal_funnel
 
 __all__ = ["STEPS", "MARGIN_PASSES", "MARGIN_PIECES", "FunnelCertificate", "funnel_certificate", "pair_margin"]
+__all__ += ["latencies"]
 
 #: Funnels of the noise margins' search (the module docstring).
 STEPS = 1
@@ -142,6 +150,7 @@ def funnel_certificate(setup, dry, bound, margins: bool = True) -> FunnelCertifi
     """
     names = setup.references.names
     D, ctrl = float(setup.diameter), setup.controller
+    lat = latencies(setup, len(names), int(bound.delay))
     noms = {}
 
     def nominal(d):  # the loop's own run once; another latency on its recorded references (bit-identical, faster)
@@ -150,18 +159,38 @@ def funnel_certificate(setup, dry, bound, margins: bool = True) -> FunnelCertifi
             noms[d] = nominal_run(setup, dry.rates, d) if first is None else nominal_with_delay(first, ctrl, d)
         return noms[d]
 
-    def evaluate(eps_p, eps_theta, d, guess=None, passes=None):
-        nom = nominal(d)
+    def funnel(nom, eps_p, eps_theta, nm, guess, passes):
         if passes is None:  # the declared bound: the causal induction (toolkit.verify.funnel_causal)
-            tube = causal_funnel(ctrl, nom, eps_p, eps_theta, names)
-        else:  # a margin: the global induction warm-started from the declared bound's boxes (cheap; sound)
-            tube = funnel_tube(ctrl, nom, eps_p, eps_theta, names, guess=guess, passes=passes, pieces=MARGIN_PIECES)
+            return causal_funnel(ctrl, nom, eps_p, eps_theta, nm)
+        # a margin: the global induction warm-started from the declared bound's boxes (cheap; sound)
+        return funnel_tube(ctrl, nom, eps_p, eps_theta, nm, guess=guess, passes=passes, pieces=MARGIN_PIECES)
+
+    def evaluate(eps_p, eps_theta, lat, guess=None, passes=None):
+        groups = {d: [r for r in range(len(lat)) if lat[r] == d] for d in sorted(set(lat))}
+        if len(groups) == 1:
+            nom = nominal(lat[0])
+            tube = funnel(nom, eps_p, eps_theta, names, guess, passes)
+        else:  # each robot around the nominal run at its own latency (the module docstring)
+            parts = {}
+            for d, cols in groups.items():
+                sub = _robots(nominal(d), cols)
+                g = None if guess is None else guess[..., cols]
+                parts[d] = (cols, sub, funnel(sub, eps_p, eps_theta, [names[c] for c in cols], g, passes))
+                if not parts[d][2].ok:  # no funnel for the fleet: every robot's bound is unknown (inf)
+                    bad = parts[d][2]
+                    K1, n = bad.radius.shape[0], len(lat)
+                    inf = np.full((K1, n), np.inf)
+                    tube = FunnelTube(
+                        False, bad.reason, inf, inf, np.full((K1 - 1, n), float(ctrl.v_max)), bad.fp_step, 0
+                    )
+                    return tube, None, bad.reason
+            nom, tube = _stitched(nominal(lat[0]), parts)
         if not tube.ok:
             return tube, None, tube.reason
         m, why = pair_margin(nom, tube, D, names)
         return tube, m, why
 
-    tube, m, why = evaluate(bound.eps_p, bound.eps_theta, int(bound.delay))
+    tube, m, why = evaluate(bound.eps_p, bound.eps_theta, lat)
     ok = why == ""
     out = {"eps_p": None, "eps_theta": None, "delay": None, "sample_time": None}
     if ok and margins:
@@ -171,7 +200,7 @@ def funnel_certificate(setup, dry, bound, margins: bool = True) -> FunnelCertifi
         for _ in range(STEPS):
             trial = lam * step
             guess = None if boxes is None else boxes * (step * 1.1)
-            t, _, w = evaluate(trial * b[0], trial * b[1], int(bound.delay), guess, MARGIN_PASSES)
+            t, _, w = evaluate(trial * b[0], trial * b[1], lat, guess, MARGIN_PASSES)
             if not w:
                 best, boxes, lam, step = trial, t.boxes, trial, 2.0
             else:
@@ -179,10 +208,11 @@ def funnel_certificate(setup, dry, bound, margins: bool = True) -> FunnelCertifi
         # best * b >= the declared bound componentwise (b replaces only zeros); best = 0: only the declared one
         m_p, m_th = (best * b) if best > 0 else e0
         out["eps_p"], out["eps_theta"] = round(float(m_p), 9), round(float(m_th), 9)
-        d = int(bound.delay)
-        if not evaluate(bound.eps_p, bound.eps_theta, d + 1, tube.boxes * 1.5, MARGIN_PASSES)[2]:
-            d += 1
-        out["delay"] = d
+        more = tuple(d + 1 for d in lat)
+        extra = 0 if evaluate(bound.eps_p, bound.eps_theta, more, tube.boxes * 1.5, MARGIN_PASSES)[2] else 1
+        out["delay"] = max(lat) + extra
+        if len(set(lat)) > 1:  # not one number: each robot's own
+            out["delay_per_robot"] = {nm: d + extra for nm, d in zip(names, lat)}
     fin = np.isfinite(tube.radius).all(axis=0)
     return FunnelCertificate(
         ok,
@@ -193,3 +223,57 @@ def funnel_certificate(setup, dry, bound, margins: bool = True) -> FunnelCertifi
         out,
         tube.fp_step,
     )
+
+
+def latencies(setup, n: int, d_max: int) -> tuple:
+    """Each robot's declared latency [samples] (the setup's sensor; ``d_max`` for every robot when it has none).
+
+    Parameters
+    ----------
+    setup : FleetSetup
+    n : int
+        Robots.
+    d_max : int
+        The bound's latency (the largest declared) [samples].
+
+    Returns
+    -------
+    tuple of int, length n
+    """
+    lat = getattr(setup.sensor, "latency", None) if setup.sensor is not None else None
+    if lat is None:
+        return (int(d_max),) * n
+    return tuple(int(v) for v in np.broadcast_to(np.asarray(lat, dtype=np.intp), (n,)))
+
+
+def _robots(nom: NominalRun, cols) -> NominalRun:
+    """The nominal run of the robots ``cols`` only (their columns; a cache of its own)."""
+    c = np.asarray(cols)
+    return NominalRun(
+        nom.T,
+        nom.delay,
+        nom.pose[..., c],
+        nom.measured[..., c],
+        nom.reference[..., c],
+        nom.v_ref[:, c],
+        nom.omega_ref[:, c],
+    )
+
+
+def _stitched(base: NominalRun, parts):
+    """One nominal run (the poses the pairs read) and one funnel from the groups' ``(cols, sub-run, tube)``."""
+    pose = base.pose.copy()
+    first = next(iter(parts.values()))[2]
+    radius, heading, speed = (
+        np.empty(a.shape[:-1] + (pose.shape[2],)) for a in (first.radius, first.heading, first.speed)
+    )
+    boxes = None if first.boxes is None else np.empty(first.boxes.shape[:-1] + (pose.shape[2],))
+    fp, passes = 0.0, 0
+    for cols, sub, tb in parts.values():
+        pose[..., cols] = sub.pose
+        radius[:, cols], heading[:, cols], speed[:, cols] = tb.radius, tb.heading, tb.speed
+        if boxes is not None:
+            boxes[..., cols] = tb.boxes
+        fp, passes = max(fp, tb.fp_step), passes + tb.passes
+    nom = replace(base, pose=pose, cache={})
+    return nom, FunnelTube(True, "", radius, heading, speed, fp, passes, boxes)

@@ -250,7 +250,11 @@ class RobustStep:
                 out.append(
                     "    funnel margins (certified, so at least these; the plan and the other two fixed): eps_p >= "
                     f"{_margin(m['eps_p'], 1e3, 'mm')}, eps_theta >= {_margin(m['eps_theta'], 1e3, 'mrad')}, "
-                    f"latency >= {_margin(m['delay'], 1, 'samples')}"
+                    + (
+                        f"latency >= {_margin(m['delay'], 1, 'samples')}"
+                        if "delay_per_robot" not in m
+                        else "latency >= " + ", ".join(f"{k} {v}" for k, v in m["delay_per_robot"].items()) + " samples"
+                    )
                 )
                 if f.smallest_margin is not None:
                     out.append(f"    smallest pair margin |p*_i - p*_j| - (D + r_i + r_j) = {f.smallest_margin:.4f} m")

@@ -100,9 +100,10 @@ scenarios:
     why: small bounds inside the margins; the adversary (constant/body biases, square waves, random, greedy, adjoint
       worst case of the linearised loop) stays inside the reported tube and never collides
   22_per_robot_latency:
-    verdict: not certified
+    verdict: certified
     toolkit_verdict_v31: certified
-    why: 'FALSE CERTIFIED (tube): the check certifies with one latency d = 2 for the fleet, and its funnel for robot
+    why: 'Certified only with each robot proven around its own latency''s nominal run (3 cm of clearance, funnels
+      below 1 mm). Found as a FALSE CERTIFIED (tube) before that fix: the check certifies with one latency d = 2 for the fleet, and its funnel for robot
       a is the one at latency 2 (radius_max identical to 9 digits to the fleet declared at 2); robot a really runs
       with latency 0 and, with ZERO noise, is 4.0 mm from the latency-2 nominal run, 5.1 x its reported funnel radius
       0.79 mm. A larger latency is not a worse case for a funnel around a nominal run.'
