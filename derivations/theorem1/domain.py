@@ -15,8 +15,11 @@ in), or searched: the equilibrium and the axes always, the points where the quan
 symbolically for each variable with the others at dyadic anchors, so that the double NumPy evaluates is the
 exact zero, and its neighbours to 3 ulps), and a grid of far states and references for the inequalities.
 A candidate inside R and the declared hypotheses is a counterexample only when the NumPy law or the CasADi
-law is not finite there (both values are reported). The NumPy law is also evaluated on the whole grid: a
-non-finite value there (an overflow) is a counterexample the same way.
+law is not finite there (both values are reported). The NumPy law is also evaluated on the whole grid and on a
+grid of far errors (up to 1e20; ``|theta_e|`` past 1420 rad, where an exponential of ``theta_e / 2`` overflows):
+a non-finite value there is a counterexample the same way. So are the points where an ``exp``, ``cosh``, ``sinh``
+or a numeric power of the law overflows (its argument solved for at the double's edges, as the zeros above): a
+law finite on the reals may be ``inf / inf`` in floating point (``(e^{2z} - 1) / (e^{2z} + 1)`` for ``tanh z``).
 """
 
 from __future__ import annotations
@@ -348,6 +351,40 @@ def _candidates(kind, q, region, extra, syms):
     return out
 
 
+#: Arguments at and past which exp overflows to inf (710, 800) or underflows to 0 (-746, -800) in double precision.
+_EXP_EDGES = (710.0, 800.0, -746.0, -800.0)
+#: The same for cosh and sinh (both signs overflow).
+_HYP_EDGES = (711.0, -711.0, 800.0, -800.0)
+#: Far values of each error in the finiteness grid [m, m, rad]: an exponential of theta_e / 2 overflows past
+#: |theta_e| = 1420, a power of x_e past |x_e|^p = 1.8e308.
+_FAR = (0.0, 1.0, -1.0, 1e3, -1e3, 3e3, -3e3, 1e6, -1e6, 1e20, -1e20)
+
+
+def _overflow_sites(exprs):
+    """``[(argument, edges)]``: each exp, cosh, sinh and numeric power of the law with the arguments it overflows at."""
+    out, seen = [], set()
+    for e in exprs:
+        for f in sp.preorder_traversal(e):
+            arg, edges = None, ()
+            if isinstance(f, sp.exp) or (f.is_Pow and f.base == sp.E):
+                arg, edges = (f.args[0] if isinstance(f, sp.exp) else f.exp), _EXP_EDGES
+            elif isinstance(f, (sp.cosh, sp.sinh)):
+                arg, edges = f.args[0], _HYP_EDGES
+            elif f.is_Pow and f.exp.is_number and f.exp.is_positive and f.exp > 1 and f.base.free_symbols:
+                top = 1.7976931348623157e308 ** (1.0 / float(f.exp)) * 1.01
+                arg, edges = f.base, (top, -top)
+            if arg is not None and arg.free_symbols and sp.srepr(arg) not in seen:
+                seen.add(sp.srepr(arg))
+                out.append((arg, edges))
+    return out[:8]
+
+
+def _far_grid():
+    """``(x_e, y_e, theta_e)`` arrays of the far values :data:`_FAR` (every combination)."""
+    X, Y, TH = np.meshgrid(_FAR, _FAR, _FAR, indexing="ij")
+    return X.ravel(), Y.ravel(), TH.ravel()
+
+
 def claim_domain(controller, subject: str, domain=()) -> Claim:
     """The law, as NumPy and CasADi evaluate it, is defined and finite at every point of R x R^3.
 
@@ -409,6 +446,9 @@ def claim_domain(controller, subject: str, domain=()) -> Claim:
                     pts.append((*map(float, p), v, wr, *([0.0] * n_extra)))
         for kind, q, _path in unproved:
             pts += _candidates(kind, q, region, extra, syms)
+        for arg, edges in _overflow_sites(exprs):  # where an exponential or a power overflows: is the law finite?
+            for c in edges:
+                pts += _candidates("nonzero", arg - sp.Float(c), region, extra, syms)
         pts = [p for p in dict.fromkeys(pts) if _inside(p, region, list(extra))]
         if pts:
             vn, wn = ev.numpy(pts)
@@ -418,7 +458,7 @@ def claim_domain(controller, subject: str, domain=()) -> Claim:
                 cex = _report(pts[i], vn[i], wn[i], ev, syms, exprs, conds)
         if cex is None:
             # the NumPy law on the grid of far states at a few references (an overflow is a singular value too)
-            X, Y, TH = state_grid()
+            X, Y, TH = (np.concatenate(ab) for ab in zip(state_grid(), _far_grid()))
             for v in (0.0, refs_v[-1] if refs_v else 0.0):
                 for wr in (0.0, refs_w[0] if refs_w else 0.0):
                     grid = np.column_stack(
