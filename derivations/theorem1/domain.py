@@ -17,9 +17,10 @@ exact zero, and its neighbours to 3 ulps), and a grid of far states and referenc
 A candidate inside R and the declared hypotheses is a counterexample only when the NumPy law or the CasADi
 law is not finite there (both values are reported). The NumPy law is also evaluated on the whole grid and on a
 grid of far errors (up to 1e20; ``|theta_e|`` past 1420 rad, where an exponential of ``theta_e / 2`` overflows):
-a non-finite value there is a counterexample the same way. So are the points where an ``exp``, ``cosh``, ``sinh``
-or a numeric power of the law overflows (its argument solved for at the double's edges, as the zeros above): a
-law finite on the reals may be ``inf / inf`` in floating point (``(e^{2z} - 1) / (e^{2z} + 1)`` for ``tanh z``).
+a non-finite value there is a counterexample the same way. So are the points where an ``exp``, ``cosh`` or ``sinh``
+of the law overflows (its argument solved for at the double's edges, as the zeros above): a law finite on the
+reals may be ``inf / inf`` in floating point (``(e^{2z} - 1) / (e^{2z} + 1)`` for ``tanh z``). Overflow is searched
+for, never proved absent (a power overflows only past errors of 1e154, which are not searched).
 """
 
 from __future__ import annotations
@@ -361,7 +362,11 @@ _FAR = (0.0, 1.0, -1.0, 1e3, -1e3, 3e3, -3e3, 1e6, -1e6, 1e20, -1e20)
 
 
 def _overflow_sites(exprs):
-    """``[(argument, edges)]``: each exp, cosh, sinh and numeric power of the law with the arguments it overflows at."""
+    """``[(argument, edges)]``: each exp, cosh and sinh of the law with the arguments it overflows (underflows) at.
+
+    A power overflows only past ``|base| = 1e154`` (a square), errors no robot has; an exponential of ``c theta_e``
+    or ``c_x x_e`` overflows at arguments of 710, which an unwrapped heading error or a gain of 20 1/m reach.
+    """
     out, seen = [], set()
     for e in exprs:
         for f in sp.preorder_traversal(e):
@@ -370,9 +375,6 @@ def _overflow_sites(exprs):
                 arg, edges = (f.args[0] if isinstance(f, sp.exp) else f.exp), _EXP_EDGES
             elif isinstance(f, (sp.cosh, sp.sinh)):
                 arg, edges = f.args[0], _HYP_EDGES
-            elif f.is_Pow and f.exp.is_number and f.exp.is_positive and f.exp > 1 and f.base.free_symbols:
-                top = 1.7976931348623157e308 ** (1.0 / float(f.exp)) * 1.01
-                arg, edges = f.base, (top, -top)
             if arg is not None and arg.free_symbols and sp.srepr(arg) not in seen:
                 seen.add(sp.srepr(arg))
                 out.append((arg, edges))
