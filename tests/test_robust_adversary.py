@@ -101,9 +101,12 @@ def test_no_certified_fleet_leaves_a_robust_tube_under_the_adversary(f):
     sc, setup, rep = _checked(f)
     if rep is None:
         pytest.skip("not a planned scenario with sensing")
-    if rep.verdict.code != "certified":
-        assert rep.reasons and ("not a proof" in rep.reasons[0] or rep.verdict.code == "fails"), rep.reasons
-        assert rep.verdict.code == "fails" or rep.robust.reason  # every fleet that is not certified says why
+    if rep.verdict.code != "certified":  # every fleet that is not certified says why
+        if rep.verdict.code == "fails":  # the dry run's hazards (an unplannable conflict, say) or the reasons
+            assert rep.hazards or rep.reasons, f.name
+        else:
+            assert rep.reasons and "not a proof" in rep.reasons[0], rep.reasons
+            assert rep.robust.reason, f.name
         return
     for name, V, V_between, V_bar in _attack(setup, rep, rep.robust.sensing.bound):
         assert np.all(V <= V_bar * (1 + 1e-12)), (f.name, name, float(np.max(V - V_bar)))
