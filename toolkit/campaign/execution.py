@@ -25,6 +25,7 @@ from toolkit.campaign.spec import (
     _sets_sensing_seed,
     load_campaign,
 )
+from toolkit.startup import interrupt_raised
 
 __all__ = ["CampaignResult", "CampaignStatus", "run", "run_batch", "run_scenario_dict", "format_rows", "parse_rows"]
 
@@ -306,8 +307,6 @@ def _row(spec: CampaignSpec, r: Run, done: dict) -> dict:
         row["robots"] = m["robots"]
         row["status"], row["error"] = "ok", ""
     except Exception as exc:  # recorded, not fatal: a campaign must survive one bad run
-        from toolkit.startup import interrupt_raised
-
         if interrupt_raised():  # a Ctrl-C that a C extension reported as another error: never a row
             raise KeyboardInterrupt from None
         row.update({k: "" for k in spec.metrics})

@@ -31,6 +31,7 @@ from toolkit.cli.common import (
     dumps,
 )
 from toolkit.errors import ParameterError, ToolkitError
+from toolkit.startup import interrupt_raised
 
 __all__ = ["build_parser", "main"]
 
@@ -403,8 +404,6 @@ def _dispatch(args) -> int:
         except ToolkitError:
             raise
         except Exception as exc:  # the user's proof data: SymPy could not read or evaluate it
-            from toolkit.startup import interrupt_raised
-
             if interrupt_raised():
                 raise KeyboardInterrupt from None
             raise ParameterError(
@@ -448,8 +447,6 @@ def _main(argv) -> int:
         sys.stdout.flush()  # a full stdout (`> /dev/full`) fails here at the latest, inside the handlers below
         return code
     except ToolkitError as exc:
-        from toolkit.startup import interrupt_raised
-
         if interrupt_raised():  # e.g. a solver stopped by the Ctrl-C reports "infeasible": it was interrupted
             return _interrupted()
         if isinstance(exc, OutputError):
@@ -476,8 +473,6 @@ def _main(argv) -> int:
         print("cftc: error: out of memory (the run is larger than this machine; shorten it)", file=sys.stderr)
         return EXIT_INPUT
     except Exception as exc:  # noqa: BLE001 - a bug: one line, never a bare traceback
-        from toolkit.startup import interrupt_raised
-
         if interrupt_raised():  # a Ctrl-C that a C extension reported as another error: still a Ctrl-C
             return _interrupted()
         if debug:

@@ -12,6 +12,7 @@ from toolkit.cli.common import EXIT_CHECK, EXIT_OK, _out, dumps, output_dir
 from toolkit.cli.progress import Phase, phase
 from toolkit.cli.staging import Staging, _commit_uninterrupted, deferred_sigint
 from toolkit.errors import ParameterError
+from toolkit.startup import interrupt_raised
 
 __all__ = ["cmd_campaign", "run_builtin_studies", "OWNED", "add_command"]
 
@@ -195,8 +196,6 @@ def cmd_campaign(args) -> int:
     except KeyboardInterrupt:
         return interrupted()
     except Exception as exc:  # a cluster failure (KilledWorker, lost scheduler): what finished is on disk
-        from toolkit.startup import interrupt_raised
-
         if interrupt_raised():  # a Ctrl-C that a C extension reported as another error
             return interrupted()
         running.close()

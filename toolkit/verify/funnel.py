@@ -369,6 +369,12 @@ class FunnelTube:
     passes: int
     boxes: np.ndarray | None = None
 
+    @classmethod
+    def unproven(cls, reason: str, K: int, n: int, v_max: float, fp_step: float, passes: int) -> FunnelTube:
+        """No funnel: every bound unknown (``inf``), the speed bound ``v_max`` by (14), and why."""
+        inf = np.full((K + 1, n), np.inf)
+        return cls(False, reason, inf, inf, np.full((K, n), float(v_max)), fp_step, passes)
+
 
 def _start_box(nom: NominalRun, e0):
     """Half-widths (n, 3) enclosing ``e(x_0; r_0) - e*_0``: the float error of the nominal initial error, verified."""
@@ -509,5 +515,4 @@ def funnel_tube(
             break  # diverging (or not converging): more passes would only cost time
         last = worst
         Bx = np.maximum(Bx, _GROW * hullT)
-    inf = np.full((K + 1, n), np.inf)
-    return FunnelTube(False, why, inf, inf, np.full((K, n), float(ctrl.v_max)), fp, passes)
+    return FunnelTube.unproven(why, K, n, ctrl.v_max, fp, passes)

@@ -237,9 +237,7 @@ def causal_funnel(
             failed[c] = extra
     if failed:
         c = min(failed, key=lambda r: failed[r][0])
-        inf = np.full((K + 1, n), np.inf)
-        reason = f"robot {names[c]}: {failed[c][1]}"
-        return FunnelTube(False, reason, inf, inf, np.full((K, n), float(ctrl.v_max)), fp, evals)
+        return FunnelTube.unproven(f"robot {names[c]}: {failed[c][1]}", K, n, ctrl.v_max, fp, evals)
     es = _base(ctrl, nom)[1]
     # |p - p*| <= |delta e_xy| + |delta theta| |e*_xy| (p = p_r - R(theta) e_xy)
     radius = rad + Z[:, 2] * np.hypot(es[:, 0], es[:, 1]) * (1.0 + 1e-12)

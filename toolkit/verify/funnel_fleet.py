@@ -165,28 +165,28 @@ def funnel_certificate(setup, dry, bound, margins: bool = True) -> FunnelCertifi
         # a margin: the global induction warm-started from the declared bound's boxes (cheap; sound)
         return funnel_tube(ctrl, nom, eps_p, eps_theta, nm, guess=guess, passes=passes, pieces=MARGIN_PIECES)
 
+    subs = {}
+
+    def robots(d, cols):  # the nominal run at latency d of the robots cols (all: the run itself), kept with its cache
+        if len(cols) == len(names):
+            return nominal(d)
+        if (d, cols) not in subs:
+            subs[d, cols] = _robots(nominal(d), cols)
+        return subs[d, cols]
+
     def evaluate(eps_p, eps_theta, lat, guess=None, passes=None):
-        groups = {d: [r for r in range(len(lat)) if lat[r] == d] for d in sorted(set(lat))}
-        if len(groups) == 1:
-            nom = nominal(lat[0])
-            tube = funnel(nom, eps_p, eps_theta, names, guess, passes)
-        else:  # each robot around the nominal run at its own latency (the module docstring)
-            parts = {}
-            for d, cols in groups.items():
-                sub = _robots(nominal(d), cols)
-                g = None if guess is None else guess[..., cols]
-                parts[d] = (cols, sub, funnel(sub, eps_p, eps_theta, [names[c] for c in cols], g, passes))
-                if not parts[d][2].ok:  # no funnel for the fleet: every robot's bound is unknown (inf)
-                    bad = parts[d][2]
-                    K1, n = bad.radius.shape[0], len(lat)
-                    inf = np.full((K1, n), np.inf)
-                    tube = FunnelTube(
-                        False, bad.reason, inf, inf, np.full((K1 - 1, n), float(ctrl.v_max)), bad.fp_step, 0
-                    )
-                    return tube, None, bad.reason
-            nom, tube = _stitched(nominal(lat[0]), parts)
-        if not tube.ok:
-            return tube, None, tube.reason
+        # each robot around the nominal run at its own latency (the module docstring): one group per latency
+        parts = []
+        for d in sorted(set(lat)):
+            cols = tuple(r for r in range(len(lat)) if lat[r] == d)
+            sub = robots(d, cols)
+            g = None if guess is None else guess[..., list(cols)]
+            tb = funnel(sub, eps_p, eps_theta, [names[c] for c in cols], g, passes)
+            if not tb.ok:  # no funnel for the fleet
+                K = sub.v_ref.shape[0]
+                return FunnelTube.unproven(tb.reason, K, len(lat), ctrl.v_max, tb.fp_step, tb.passes), None, tb.reason
+            parts.append((list(cols), sub, tb))
+        nom, tube = (parts[0][1], parts[0][2]) if len(parts) == 1 else _stitched(nominal(lat[0]), parts)
         m, why = pair_margin(nom, tube, D, names)
         return tube, m, why
 
@@ -263,13 +263,13 @@ def _robots(nom: NominalRun, cols) -> NominalRun:
 def _stitched(base: NominalRun, parts):
     """One nominal run (the poses the pairs read) and one funnel from the groups' ``(cols, sub-run, tube)``."""
     pose = base.pose.copy()
-    first = next(iter(parts.values()))[2]
+    first = parts[0][2]
     radius, heading, speed = (
         np.empty(a.shape[:-1] + (pose.shape[2],)) for a in (first.radius, first.heading, first.speed)
     )
     boxes = None if first.boxes is None else np.empty(first.boxes.shape[:-1] + (pose.shape[2],))
     fp, passes = 0.0, 0
-    for cols, sub, tb in parts.values():
+    for cols, sub, tb in parts:
         pose[..., cols] = sub.pose
         radius[:, cols], heading[:, cols], speed[:, cols] = tb.radius, tb.heading, tb.speed
         if boxes is not None:

@@ -36,6 +36,7 @@ import numpy as np
 from toolkit.fleet.loop.state import FleetState, Loop, Sample, Status
 from toolkit.fleet.stages.coordination import distances_to_collision
 from toolkit.model.unicycle import tracking_error
+from toolkit.startup import interrupt_raised
 
 _count = np.count_nonzero  # a C call, several times cheaper than ndarray.any() on small arrays
 
@@ -183,20 +184,20 @@ def run(
                 break
             if progress is not None and sample.k % 250 == 0:
                 progress(sample.k, K)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, Exception) as exc:  # noqa: BLE001 - a failing stage ends the run with what it has
+        # a Ctrl-C, or one that a C extension in a stage reported as another error
+        renamed = not isinstance(exc, KeyboardInterrupt) and interrupt_raised()
+        interrupted = renamed or isinstance(exc, KeyboardInterrupt)
         if not catch:
-            raise
-        status, reason = Status.ABORTED, f"interrupted at t = {state.k * lp.T:.2f} s (KeyboardInterrupt)"
-    except Exception as exc:  # noqa: BLE001 - a failing stage ends the run with what it has, reported
-        from toolkit.startup import interrupt_raised
-
-        if interrupt_raised():  # a Ctrl-C that a C extension in a stage reported as another error
-            if not catch:
+            if renamed:
                 raise KeyboardInterrupt from None
-            return state, Status.ABORTED, f"interrupted at t = {state.k * lp.T:.2f} s (KeyboardInterrupt)"
-        if not catch:
             raise
-        status, reason = Status.ABORTED, (f"{type(exc).__name__} in the loop at t = {state.k * lp.T:.2f} s: {exc}")
+        status = Status.ABORTED
+        reason = (
+            f"interrupted at t = {state.k * lp.T:.2f} s (KeyboardInterrupt)"
+            if interrupted
+            else f"{type(exc).__name__} in the loop at t = {state.k * lp.T:.2f} s: {exc}"
+        )
     return state, status, reason
 
 
